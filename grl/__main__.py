@@ -1,0 +1,3 @@
+from grl.cli import main
+
+raise SystemExit(main())

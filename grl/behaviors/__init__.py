@@ -1,0 +1,1 @@
+"""behaviors: filled by a later issue (see issues)."""

@@ -1,0 +1,1 @@
+"""compiler: filled by a later issue (see issues)."""

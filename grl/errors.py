@@ -1,0 +1,118 @@
+"""The error classes of grl.
+
+Two audiences share one root, `GrlError`: language errors (a mistake in a program:
+located, one sentence, the line and a caret) and `InternalError` (a bug in grl).
+"""
+
+from __future__ import annotations
+
+from grl.source import Span, caret_excerpt
+
+
+class GrlError(Exception):
+    """Root of every error grl raises on purpose."""
+
+    def __init__(self, message: str, span: Span | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.span = span
+
+    def located(self, span: Span | None) -> GrlError:
+        """Give the error a location if it has none yet; returns self."""
+        if self.span is None:
+            self.span = span
+        return self
+
+    def details(self) -> list[str]:
+        """Extra lines printed after the excerpt (subclasses add backtraces, loops)."""
+        return []
+
+    def format(self) -> str:
+        """The full message: `file:line:col: kind: sentence`, the line and a caret."""
+        where = f"{self.span}: " if self.span is not None else ""
+        parts = [f"{where}{self.kind()}: {self.sentence()}"]
+        excerpt = caret_excerpt(self.span)
+        if excerpt:
+            parts.append(excerpt)
+        parts.extend(self.details())
+        return "\n".join(parts)
+
+    def kind(self) -> str:
+        return "error"
+
+    def sentence(self) -> str:
+        """The one-sentence description, without location."""
+        return self.message
+
+    def __str__(self) -> str:
+        return self.format()
+
+
+class GrlSyntaxError(GrlError):
+    """Text that is not valid GRL/Scheme lexical syntax."""
+
+    def kind(self) -> str:
+        return "syntax error"
+
+
+class IncompleteInput(GrlSyntaxError):
+    """Text that ends too early: an open list, string or block comment.
+
+    A REPL catches this to ask for another line.
+    """
+
+
+class SchemeError(GrlError):
+    """A Scheme condition that reached the host: an error object or a raised value.
+
+    `payload` is the raised Scheme object (an error object for `error` and for
+    errors the interpreter detects); `backtrace` lists Scheme frames, innermost
+    first, as (procedure name, span) pairs.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        span: Span | None = None,
+        irritants: tuple = (),
+        payload: object = None,
+    ) -> None:
+        super().__init__(message, span)
+        self.irritants = irritants
+        self.payload = payload
+        self.backtrace: list[tuple[str, Span | None]] = []
+
+    def sentence(self) -> str:
+        if not self.irritants:
+            return self.message
+        from grl.reader.printer import write_string
+
+        return " ".join([self.message, *(write_string(x) for x in self.irritants)])
+
+    def details(self) -> list[str]:
+        if not self.backtrace:
+            return []
+        lines = ["backtrace (innermost first):"]
+        for name, span in self.backtrace[:12]:
+            lines.append(f"  in {name}" + (f" at {span}" if span is not None else ""))
+        if len(self.backtrace) > 12:
+            lines.append(f"  ... {len(self.backtrace) - 12} more frames")
+        return lines
+
+
+class LinkError(GrlError):
+    """A signal network that cannot be linked (undefined signal, type clash, ...)."""
+
+    def kind(self) -> str:
+        return "link error"
+
+
+class CycleError(LinkError):
+    """A combinational loop or a recursive plan; names the members of the cycle."""
+
+
+class InternalError(GrlError):
+    """A bug in grl itself, never a mistake in the user's program."""
+
+    def kind(self) -> str:
+        return "internal error in grl, please report"

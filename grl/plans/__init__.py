@@ -1,0 +1,1 @@
+"""plans: filled by a later issue (see issues)."""

@@ -1,0 +1,1 @@
+"""runtime: filled by a later issue (see issues)."""

@@ -1,0 +1,1 @@
+"""signals: filled by a later issue (see issues)."""

@@ -1,0 +1,1 @@
+"""sim: filled by a later issue (see issues)."""
