@@ -25,7 +25,7 @@ QUOTE = [
     ("(cadr ''a)", "a"),
     ("(length '(quote a))", "2"),
     ("(eq? (car ''a) 'quote)", "#t"),
-    ("'\"abc\"", '"abc"'),
+    ('\'"abc"', '"abc"'),
     ('"abc"', '"abc"'),
     ("'145932", "145932"),
     ("145932", "145932"),
@@ -65,9 +65,11 @@ LAMBDA = [
     ("((lambda (x) (define y (* x 2)) (+ x y)) 5)", "15"),
     # closures capture their own mutable state
     (
-        "(define (make-counter) (let ((n 0)) (lambda () (set! n (+ n 1)) n)))"
-        "(define c1 (make-counter)) (define c2 (make-counter))"
-        "(c1) (c1) (c2) (list (c1) (c2))",
+        (
+            "(define (make-counter) (let ((n 0)) (lambda () (set! n (+ n 1)) n)))"
+            "(define c1 (make-counter)) (define c2 (make-counter))"
+            "(c1) (c1) (c2) (list (c1) (c2))"
+        ),
         "(3 2)",
     ),
     # lexical, not dynamic, scope

@@ -92,16 +92,20 @@ LET = [
 
 LETREC = [
     (
-        "(letrec ((even? (lambda (n) (if (zero? n) #t (odd? (- n 1)))))"
-        " (odd? (lambda (n) (if (zero? n) #f (even? (- n 1))))))"
-        " (even? 88))",
+        (
+            "(letrec ((even? (lambda (n) (if (zero? n) #t (odd? (- n 1)))))"
+            " (odd? (lambda (n) (if (zero? n) #f (even? (- n 1))))))"
+            " (even? 88))"
+        ),
         "#t",
     ),
     (
-        "(letrec* ((p (lambda (x) (+ 1 (q (- x 1)))))"
-        " (q (lambda (y) (if (zero? y) 0 (+ 1 (p (- y 1))))))"
-        " (x (p 5)) (y x))"
-        " y)",
+        (
+            "(letrec* ((p (lambda (x) (+ 1 (q (- x 1)))))"
+            " (q (lambda (y) (if (zero? y) 0 (+ 1 (p (- y 1))))))"
+            " (x (p 5)) (y x))"
+            " y)"
+        ),
         "5",
     ),
     ("(letrec* ((a 1) (b (+ a 1))) (list a b))", "(1 2)"),
@@ -111,8 +115,10 @@ LETREC = [
 LET_VALUES = [
     ("(let-values (((root rem) (exact-integer-sqrt 32))) (* root rem))", "35"),
     (
-        "(let ((a 'a) (b 'b) (x 'x) (y 'y))"
-        " (let*-values (((a b) (values x y)) ((x y) (values a b))) (list a b x y)))",
+        (
+            "(let ((a 'a) (b 'b) (x 'x) (y 'y))"
+            " (let*-values (((a b) (values x y)) ((x y) (values a b))) (list a b x y)))"
+        ),
         "(x y x y)",
     ),
     ("(let-values (((a . rest) (values 1 2 3))) (list a rest))", "(1 (2 3))"),
@@ -127,10 +133,12 @@ LET_VALUES = [
 
 NAMED_LET = [
     (
-        "(let loop ((numbers '(3 -2 1 6 -5)) (nonneg '()) (neg '()))"
-        " (cond ((null? numbers) (list nonneg neg))"
-        " ((>= (car numbers) 0) (loop (cdr numbers) (cons (car numbers) nonneg) neg))"
-        " ((< (car numbers) 0) (loop (cdr numbers) nonneg (cons (car numbers) neg)))))",
+        (
+            "(let loop ((numbers '(3 -2 1 6 -5)) (nonneg '()) (neg '()))"
+            " (cond ((null? numbers) (list nonneg neg))"
+            " ((>= (car numbers) 0) (loop (cdr numbers) (cons (car numbers) nonneg) neg))"
+            " ((< (car numbers) 0) (loop (cdr numbers) nonneg (cons (car numbers) neg)))))"
+        ),
         "((6 1 3) (-5 -2))",
     ),
     ("(let loop ((i 0) (acc '())) (if (= i 3) acc (loop (+ i 1) (cons i acc))))", "(2 1 0)"),
@@ -148,7 +156,10 @@ BEGIN = [
 ]
 
 DO = [
-    ("(do ((vec (make-vector 5)) (i 0 (+ i 1))) ((= i 5) vec) (vector-set! vec i i))", "#(0 1 2 3 4)"),
+    (
+        "(do ((vec (make-vector 5)) (i 0 (+ i 1))) ((= i 5) vec) (vector-set! vec i i))",
+        "#(0 1 2 3 4)",
+    ),
     ("(let ((x '(1 3 5 7 9))) (do ((x x (cdr x)) (sum 0 (+ sum (car x)))) ((null? x) sum)))", "25"),
     ("(do ((i 0 (+ i 1)) (acc '())) ((= i 3) acc) (set! acc (cons i acc)))", "(2 1 0)"),
     ("(do ((i 0 (+ i 1))) ((= i 3) 'a 'b))", "b"),
@@ -157,8 +168,10 @@ DO = [
     ("(do ((i 5)) (#t i))", "5"),
     # each iteration has fresh bindings, so closures see the value of their iteration
     (
-        "(define procs '()) (do ((i 0 (+ i 1))) ((= i 3))"
-        " (set! procs (cons (lambda () i) procs))) (map (lambda (p) (p)) procs)",
+        (
+            "(define procs '()) (do ((i 0 (+ i 1))) ((= i 3))"
+            " (set! procs (cons (lambda () i) procs))) (map (lambda (p) (p)) procs)"
+        ),
         "(2 1 0)",
     ),
 ]
@@ -167,29 +180,35 @@ PROMISES = [
     ("(force (delay (+ 1 2)))", "3"),
     ("(let ((p (delay (+ 1 2)))) (list (force p) (force p)))", "(3 3)"),
     (
-        "(define integers (letrec ((next (lambda (n) (delay (cons n (next (+ n 1))))))) (next 0)))"
-        "(define head (lambda (stream) (car (force stream))))"
-        "(define tail (lambda (stream) (cdr (force stream))))"
-        "(head (tail (tail integers)))",
+        (
+            "(define integers (letrec ((next (lambda (n) (delay (cons n (next (+ n 1))))))) (next 0)))"
+            "(define head (lambda (stream) (car (force stream))))"
+            "(define tail (lambda (stream) (cdr (force stream))))"
+            "(head (tail (tail integers)))"
+        ),
         "2",
     ),
     (
-        "(define integers (letrec ((next (lambda (n) (delay (cons n (next (+ n 1))))))) (next 0)))"
-        "(define head (lambda (stream) (car (force stream))))"
-        "(define tail (lambda (stream) (cdr (force stream))))"
-        "(define (stream-filter p? s)"
-        "  (delay-force (if (null? (force s)) (delay '())"
-        "    (let ((h (car (force s))) (t (cdr (force s))))"
-        "      (if (p? h) (delay (cons h (stream-filter p? t))) (stream-filter p? t))))))"
-        "(head (tail (tail (stream-filter odd? integers))))",
+        (
+            "(define integers (letrec ((next (lambda (n) (delay (cons n (next (+ n 1))))))) (next 0)))"
+            "(define head (lambda (stream) (car (force stream))))"
+            "(define tail (lambda (stream) (cdr (force stream))))"
+            "(define (stream-filter p? s)"
+            "  (delay-force (if (null? (force s)) (delay '())"
+            "    (let ((h (car (force s))) (t (cdr (force s))))"
+            "      (if (p? h) (delay (cons h (stream-filter p? t))) (stream-filter p? t))))))"
+            "(head (tail (tail (stream-filter odd? integers))))"
+        ),
         "5",
     ),
     # R7RS: the promise is forced once even if forcing it re-enters it
     (
-        "(define count 0)"
-        "(define p (delay (begin (set! count (+ count 1)) (if (> count x) count (force p)))))"
-        "(define x 5)"
-        "(list (force p) (begin (set! x 10) (force p)))",
+        (
+            "(define count 0)"
+            "(define p (delay (begin (set! count (+ count 1)) (if (> count x) count (force p)))))"
+            "(define x 5)"
+            "(list (force p) (begin (set! x 10) (force p)))"
+        ),
         "(6 6)",
     ),
     ("(define n 0) (define p (delay (begin (set! n (+ n 1)) n))) (force p) (force p) n", "1"),
@@ -206,8 +225,10 @@ PROMISES = [
     ("(force (delay-force (delay 'inner)))", "inner"),
     # delay-force runs an iterative lazy loop in constant space
     (
-        "(define (loop n) (delay-force (if (= n 0) (delay 'done) (loop (- n 1)))))"
-        "(force (loop 100000))",
+        (
+            "(define (loop n) (delay-force (if (= n 0) (delay 'done) (loop (- n 1)))))"
+            "(force (loop 100000))"
+        ),
         "done",
     ),
 ]
@@ -218,42 +239,54 @@ PARAMETERS = [
     ("(define p (make-parameter 1)) (parameterize ((p 2)) 'x) (p)", "1"),
     ("(define p (make-parameter 1)) (parameterize ((p 2)) (parameterize ((p 3)) (p)))", "3"),
     (
-        "(define p (make-parameter 1)) (define (get) (p))"
-        "(list (get) (parameterize ((p 2)) (get)) (get))",
+        (
+            "(define p (make-parameter 1)) (define (get) (p))"
+            "(list (get) (parameterize ((p 2)) (get)) (get))"
+        ),
         "(1 2 1)",
     ),
     ("(define p (make-parameter 10 (lambda (x) (* x 2)))) (p)", "20"),
     ("(define p (make-parameter 10 (lambda (x) (* x 2)))) (parameterize ((p 3)) (p))", "6"),
     (
-        "(define radix (make-parameter 10 (lambda (x)"
-        "  (if (and (exact-integer? x) (<= 2 x 16)) x (error \"invalid radix\")))))"
-        "(define (f n) (number->string n (radix)))"
-        "(list (f 12) (parameterize ((radix 2)) (f 12)) (f 12))",
+        (
+            "(define radix (make-parameter 10 (lambda (x)"
+            '  (if (and (exact-integer? x) (<= 2 x 16)) x (error "invalid radix")))))'
+            "(define (f n) (number->string n (radix)))"
+            "(list (f 12) (parameterize ((radix 2)) (f 12)) (f 12))"
+        ),
         '("12" "1100" "12")',
     ),
     (
-        "(define radix (make-parameter 10 (lambda (x)"
-        "  (if (and (exact-integer? x) (<= 2 x 16)) x (error \"invalid radix\")))))"
-        "(guard (e ((error-object? e) (error-object-message e))) (parameterize ((radix 0)) 'no))",
+        (
+            "(define radix (make-parameter 10 (lambda (x)"
+            '  (if (and (exact-integer? x) (<= 2 x 16)) x (error "invalid radix")))))'
+            "(guard (e ((error-object? e) (error-object-message e))) (parameterize ((radix 0)) 'no))"
+        ),
         '"invalid radix"',
     ),
     # the value is restored when control escapes from the body
     (
-        "(define p (make-parameter 1))"
-        "(call-with-current-continuation (lambda (k) (parameterize ((p 2)) (k 0))))"
-        "(p)",
+        (
+            "(define p (make-parameter 1))"
+            "(call-with-current-continuation (lambda (k) (parameterize ((p 2)) (k 0))))"
+            "(p)"
+        ),
         "1",
     ),
     (
-        "(define p (make-parameter 1))"
-        "(guard (e (#t 'caught)) (parameterize ((p 2)) (raise 'oops)))"
-        "(p)",
+        (
+            "(define p (make-parameter 1))"
+            "(guard (e (#t 'caught)) (parameterize ((p 2)) (raise 'oops)))"
+            "(p)"
+        ),
         "1",
     ),
     # all the parameter values are computed before any is bound
     (
-        "(define a (make-parameter 1)) (define b (make-parameter 2))"
-        "(parameterize ((a 10) (b (a))) (list (a) (b)))",
+        (
+            "(define a (make-parameter 1)) (define b (make-parameter 2))"
+            "(parameterize ((a 10) (b (a))) (list (a) (b)))"
+        ),
         "(10 1)",
     ),
     ("(define p (make-parameter 'x)) (parameterize ((p 'y)) 'a 'b)", "b"),
@@ -261,13 +294,17 @@ PARAMETERS = [
 
 GUARD = [
     (
-        "(guard (condition ((assq 'a condition) => cdr) ((assq 'b condition)))"
-        " (raise (list (cons 'a 42))))",
+        (
+            "(guard (condition ((assq 'a condition) => cdr) ((assq 'b condition)))"
+            " (raise (list (cons 'a 42))))"
+        ),
         "42",
     ),
     (
-        "(guard (condition ((assq 'a condition) => cdr) ((assq 'b condition)))"
-        " (raise (list (cons 'b 23))))",
+        (
+            "(guard (condition ((assq 'a condition) => cdr) ((assq 'b condition)))"
+            " (raise (list (cons 'b 23))))"
+        ),
         "(b . 23)",
     ),
     ("(guard (e (#t 'caught)) 'no-error)", "no-error"),
@@ -283,13 +320,17 @@ QUASIQUOTE = [
     ("(let ((foo '(foo bar)) (@baz 'baz)) `(list ,@foo , @baz))", "(list foo bar baz)"),
     # nesting levels: only the innermost level-0 unquotes are evaluated
     (
-        "(equal? `(a `(b ,(+ 1 2) ,(foo ,(+ 1 3) d) e) f)"
-        " '(a (quasiquote (b (unquote (+ 1 2)) (unquote (foo 4 d)) e)) f))",
+        (
+            "(equal? `(a `(b ,(+ 1 2) ,(foo ,(+ 1 3) d) e) f)"
+            " '(a (quasiquote (b (unquote (+ 1 2)) (unquote (foo 4 d)) e)) f))"
+        ),
         "#t",
     ),
     (
-        "(let ((name1 'x) (name2 'y)) (equal? `(a `(b ,,name1 ,',name2 d) e)"
-        " '(a (quasiquote (b (unquote x) (unquote (quote y)) d)) e)))",
+        (
+            "(let ((name1 'x) (name2 'y)) (equal? `(a `(b ,,name1 ,',name2 d) e)"
+            " '(a (quasiquote (b (unquote x) (unquote (quote y)) d)) e)))"
+        ),
         "#t",
     ),
     ("(quasiquote (list (unquote (+ 1 2)) 4))", "(list 3 4)"),
@@ -314,15 +355,19 @@ QUASIQUOTE = [
 
 CASE_LAMBDA = [
     (
-        "(define range (case-lambda ((e) (range 0 e))"
-        " ((b e) (do ((r '() (cons e r)) (e (- e 1) (- e 1))) ((< e b) r)))))"
-        "(list (range 3) (range 3 5))",
+        (
+            "(define range (case-lambda ((e) (range 0 e))"
+            " ((b e) (do ((r '() (cons e r)) (e (- e 1) (- e 1))) ((< e b) r)))))"
+            "(list (range 3) (range 3 5))"
+        ),
         "((0 1 2) (3 4))",
     ),
     (
-        "(define plus (case-lambda (() 0) ((x) x) ((x y) (+ x y)) ((x y z) (+ (+ x y) z))"
-        " (args (apply + args))))"
-        "(list (plus) (plus 1) (plus 1 2 3) (plus 1 2 3 4 5))",
+        (
+            "(define plus (case-lambda (() 0) ((x) x) ((x y) (+ x y)) ((x y z) (+ (+ x y) z))"
+            " (args (apply + args))))"
+            "(list (plus) (plus 1) (plus 1 2 3) (plus 1 2 3 4 5))"
+        ),
         "(0 1 6 15)",
     ),
     ("((case-lambda ((a) 'one) ((a . rest) 'many)) 1 2)", "many"),
