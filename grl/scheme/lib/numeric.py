@@ -1,0 +1,359 @@
+"""R7RS numbers (6.2), continued: integer division, rounding, roots and powers,
+exponentials and trigonometry. Helpers and the exactness rules are in `numbers.py`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from fractions import Fraction
+
+from grl.scheme.lib.args import exact_nonneg
+from grl.scheme.lib.numbers import float_div, integer_value, norm, real, to_float
+from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
+
+_MAX_EXACT_BITS = 1 << 26  # refuse to build exact powers larger than this (8 MB)
+
+
+def _values(*xs: object) -> object:
+    from grl.scheme.values import values
+
+    return values(*xs)
+
+
+def _complex(proc: str, x: object) -> Exception:
+    from grl.reader.printer import write_string
+
+    return fail(f"{proc}: the result for {write_string(x)} would be a complex number, "
+                "and complex numbers are not supported")
+
+
+# --- integer division -------------------------------------------------------------------
+
+def _operands(proc: str, a: object, b: object) -> tuple[int, int, bool]:
+    """Both integer operands exactly, and whether the result is inexact."""
+    inexact = type(a) is float or type(b) is float
+    n = integer_value(proc, a, 1)
+    d = integer_value(proc, b, 2)
+    if d == 0:
+        raise fail(f"{proc}: division by zero")
+    return n, d, inexact
+
+
+def _result(x: int, inexact: bool) -> int | float:
+    return to_float(x) if inexact else x
+
+
+def _floor_div(proc: str, a: object, b: object) -> tuple[int | float, int | float]:
+    n, d, inexact = _operands(proc, a, b)
+    q, r = divmod(n, d)  # Python's // and % already floor
+    return _result(q, inexact), _result(r, inexact)
+
+
+def _truncate_div(proc: str, a: object, b: object) -> tuple[int | float, int | float]:
+    n, d, inexact = _operands(proc, a, b)
+    q = n // d
+    if q < 0 and q * d != n:  # floor went one below truncation
+        q += 1
+    return _result(q, inexact), _result(n - q * d, inexact)
+
+
+@primitive("floor/", 2)
+def floor_slash(a: object, b: object) -> object:
+    return _values(*_floor_div("floor/", a, b))
+
+
+@primitive("floor-quotient", 2)
+def floor_quotient(a: object, b: object) -> int | float:
+    return _floor_div("floor-quotient", a, b)[0]
+
+
+@primitive("floor-remainder", 2)
+def floor_remainder(a: object, b: object) -> int | float:
+    return _floor_div("floor-remainder", a, b)[1]
+
+
+@runtime_primitive("modulo", 2)
+def modulo(a: object, b: object) -> int | float:
+    return _floor_div("modulo", a, b)[1]
+
+
+@primitive("truncate/", 2)
+def truncate_slash(a: object, b: object) -> object:
+    return _values(*_truncate_div("truncate/", a, b))
+
+
+@primitive("truncate-quotient", 2)
+def truncate_quotient(a: object, b: object) -> int | float:
+    return _truncate_div("truncate-quotient", a, b)[0]
+
+
+@primitive("truncate-remainder", 2)
+def truncate_remainder(a: object, b: object) -> int | float:
+    return _truncate_div("truncate-remainder", a, b)[1]
+
+
+@runtime_primitive("quotient", 2)
+def quotient(a: object, b: object) -> int | float:
+    return _truncate_div("quotient", a, b)[0]
+
+
+@runtime_primitive("remainder", 2)
+def remainder(a: object, b: object) -> int | float:
+    return _truncate_div("remainder", a, b)[1]
+
+
+def _integers(proc: str, args: tuple) -> tuple[list[int], bool]:
+    ints = [integer_value(proc, x, i if len(args) > 1 else None) for i, x in enumerate(args, 1)]
+    return ints, any(type(x) is float for x in args)
+
+
+@primitive("gcd", 0, None)
+def gcd(*args: object) -> int | float:
+    ints, inexact = _integers("gcd", args)
+    return _result(math.gcd(*ints), inexact)
+
+
+@primitive("lcm", 0, None)
+def lcm(*args: object) -> int | float:
+    ints, inexact = _integers("lcm", args)
+    return _result(math.lcm(*ints), inexact)
+
+
+def _rational(proc: str, x: object) -> tuple[Fraction, bool]:
+    t = type(x)
+    if t is int or t is Fraction or (t is float and math.isfinite(x)):  # type: ignore[arg-type]
+        return Fraction(x), t is float  # type: ignore[arg-type]
+    raise wrong_type(proc, "a rational number", x)
+
+
+@primitive("numerator", 1)
+def numerator(x: object) -> int | float:
+    q, inexact = _rational("numerator", x)
+    return _result(q.numerator, inexact)
+
+
+@primitive("denominator", 1)
+def denominator(x: object) -> int | float:
+    q, inexact = _rational("denominator", x)
+    return _result(q.denominator, inexact)
+
+
+# --- rounding ---------------------------------------------------------------------------
+
+def _rounding(proc: str, to_int: Callable[[object], int]) -> Callable:
+    def rounded(x: object) -> object:
+        t = type(x)
+        if t is int:
+            return x
+        if t is Fraction:
+            return to_int(x)  # exact stays exact
+        if t is float:
+            if not math.isfinite(x):  # type: ignore[arg-type]
+                return x
+            y = float(to_int(x))
+            return y if y != 0 else math.copysign(0.0, x)  # type: ignore[arg-type]
+        raise wrong_type(proc, "a number", x)
+
+    rounded.__name__ = f"num_{proc}"
+    return runtime_primitive(proc, 1)(rounded)
+
+
+num_floor = _rounding("floor", math.floor)
+num_ceiling = _rounding("ceiling", math.ceil)
+num_truncate = _rounding("truncate", math.trunc)
+num_round = _rounding("round", round)  # Python's round is round-half-to-even, as R7RS asks
+
+
+@primitive("rationalize", 2)
+def rationalize(x: object, y: object) -> object:
+    """The simplest rational within `y` of `x`."""
+    x, y = real("rationalize", x, 1), real("rationalize", y, 2)
+    if type(x) is float or type(y) is float:
+        fx, fy = to_float(x), to_float(y)
+        if math.isnan(fx) or math.isnan(fy):
+            return math.nan
+        if math.isinf(fy):
+            return math.nan if math.isinf(fx) else 0.0
+        if math.isinf(fx):
+            return fx
+        return to_float(_simplest(Fraction(fx) - abs(Fraction(fy)),
+                                  Fraction(fx) + abs(Fraction(fy))))
+    return norm(_simplest(Fraction(x) - abs(y), Fraction(x) + abs(y)))
+
+
+def _simplest(lo: Fraction, hi: Fraction) -> Fraction:
+    if lo > 0:
+        return _simplest_positive(lo, hi)
+    if hi < 0:
+        return -_simplest_positive(-hi, -lo)
+    return Fraction(0)
+
+
+def _simplest_positive(lo: Fraction, hi: Fraction) -> Fraction:
+    # Continued fractions, iteratively: float-sized fractions can have long expansions.
+    terms = []
+    while True:
+        fl = math.floor(lo)
+        if fl == lo:
+            terms.append(fl)
+            break
+        if fl < math.floor(hi):
+            terms.append(fl + 1)
+            break
+        terms.append(fl)
+        lo, hi = 1 / (hi - fl), 1 / (lo - fl)
+    result = Fraction(terms[-1])
+    for t in reversed(terms[:-1]):
+        result = t + 1 / result
+    return result
+
+
+# --- roots and powers -------------------------------------------------------------------
+
+def _iroot(k: int, n: int) -> int | None:
+    """The exact n-th root of k >= 0, or None if it is not an integer."""
+    if k < 2:
+        return k
+    if n > k.bit_length():
+        return None
+    x = 1 << -(-k.bit_length() // n)  # an upper bound; Newton's method descends from it
+    while True:
+        y = ((n - 1) * x + k // x ** (n - 1)) // n
+        if y >= x:
+            break
+        x = y
+    return x if x ** n == k else None
+
+
+@runtime_primitive("sqrt", 1)
+def sqrt(x: object) -> object:
+    """An exact root for exact perfect squares (also of rationals), else a float."""
+    x = real("sqrt", x)
+    if x < 0:
+        raise _complex("sqrt", x)
+    t = type(x)
+    if t is float:
+        return math.sqrt(x)
+    q = Fraction(x)
+    n, d = _iroot(q.numerator, 2), _iroot(q.denominator, 2)
+    if n is not None and d is not None:
+        return norm(Fraction(n, d))
+    f = to_float(x)
+    if f == 0 or math.isinf(f):  # beyond float range: root of the parts
+        return float_div(to_float(math.isqrt(q.numerator)), to_float(math.isqrt(q.denominator)))
+    return math.sqrt(f)
+
+
+@primitive("exact-integer-sqrt", 1)
+def exact_integer_sqrt(k: object) -> object:
+    n = exact_nonneg("exact-integer-sqrt", k)
+    s = math.isqrt(n)
+    return _values(s, n - s * s)
+
+
+def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
+    if type(power) is Fraction:
+        if base == 0:
+            return 0
+        if base < 0:
+            raise _complex("expt", base)
+        q = Fraction(base)
+        n = _iroot(q.numerator, power.denominator)
+        d = _iroot(q.denominator, power.denominator)
+        if n is None or d is None:
+            return None  # not exact: the caller computes a float
+        base, power = norm(Fraction(n, d)), power.numerator
+    if base == 0 and power < 0:
+        raise fail("expt: division by zero")
+    q = Fraction(base)
+    size = max(q.numerator.bit_length(), q.denominator.bit_length())
+    if abs(q) != 1 and abs(power) * size > _MAX_EXACT_BITS:
+        raise fail(f"expt: the exact result would be too large ({abs(power) * size} bits)")
+    return norm(q ** power) if power < 0 or type(base) is Fraction else base ** power
+
+
+@runtime_primitive("expt", 2)
+def expt(base: object, power: object) -> object:
+    base, power = real("expt", base, 1), real("expt", power, 2)
+    if type(base) is not float and type(power) is not float:
+        result = _exact_expt(base, power)  # type: ignore[arg-type]
+        if result is not None:
+            return result
+    b, p = to_float(base), to_float(power)
+    if b < 0 and math.isfinite(p) and not p.is_integer():
+        raise _complex("expt", base)
+    try:
+        return math.pow(b, p)
+    except ValueError:  # 0.0 to a negative power
+        return float_div(1.0, math.pow(b, -p))
+    except OverflowError:
+        odd = p.is_integer() and int(p) % 2 == 1
+        return -math.inf if b < 0 and odd else math.inf
+
+
+# --- exponentials and trigonometry ------------------------------------------------------
+
+@runtime_primitive("exp", 1)
+def exp(x: object) -> float:
+    try:
+        return math.exp(to_float(real("exp", x)))
+    except OverflowError:
+        return math.inf
+
+
+def _log(x: object, position: int | None = None) -> float:
+    x = real("log", x, position)
+    if x < 0:
+        raise _complex("log", x)
+    if x == 0:
+        return -math.inf
+    if type(x) is Fraction:  # tiny or huge rationals would not survive float()
+        return math.log(x.numerator) - math.log(x.denominator)
+    return math.log(x)  # type: ignore[arg-type]  # ints of any size are fine
+
+
+@runtime_primitive("log", 1, 2)
+def log(x: object, base: object = None) -> float:
+    if base is None:
+        return _log(x)
+    x, base = real("log", x, 1), real("log", base, 2)
+    if type(x) is not Fraction and x > 0 and base in (2, 10):  # exact for powers of 2, 10
+        return math.log2(x) if base == 2 else math.log10(x)  # type: ignore[arg-type]
+    return float_div(_log(x, 1), _log(base, 2))
+
+
+def _periodic(proc: str, f: Callable[[float], float]) -> Callable:
+    def fn(x: object) -> float:
+        v = to_float(real(proc, x))
+        return f(v) if math.isfinite(v) else math.nan
+
+    fn.__name__ = f"num_{proc}"
+    return runtime_primitive(proc, 1)(fn)
+
+
+num_sin = _periodic("sin", math.sin)
+num_cos = _periodic("cos", math.cos)
+num_tan = _periodic("tan", math.tan)
+
+
+def _inverse(proc: str, f: Callable[[float], float]) -> Callable:
+    def fn(x: object) -> float:
+        v = to_float(real(proc, x))
+        if abs(v) > 1:
+            raise _complex(proc, x)
+        return f(v)
+
+    fn.__name__ = f"num_{proc}"
+    return runtime_primitive(proc, 1)(fn)
+
+
+num_asin = _inverse("asin", math.asin)
+num_acos = _inverse("acos", math.acos)
+
+
+@runtime_primitive("atan", 1, 2)
+def atan(y: object, x: object = None) -> float:
+    if x is None:
+        return math.atan(to_float(real("atan", y)))
+    return math.atan2(to_float(real("atan", y, 1)), to_float(real("atan", x, 2)))

@@ -1,0 +1,463 @@
+"""R7RS ports (6.13): the port classes, the current-port parameters, opening and closing.
+
+Textual input ports hold their text in a buffer; a port over a stream (the console)
+refills it a line at a time. Console ports look up `sys.stdin`/`sys.stdout`/
+`sys.stderr` each time they are used, so a host (or pytest) that swaps those streams
+is honoured. The read and write procedures are in `portio.py`.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable
+from typing import IO
+
+from grl.reader.datum import EOF, UNSPECIFIED, MString
+from grl.scheme.conditions import error_object
+from grl.scheme.lib.args import string_arg
+from grl.scheme.lib.bytevectors import bytevector_arg
+from grl.scheme.primitives import PRIMITIVES, Parameter, fail, primitive, wrong_type
+
+
+class Port:
+    """A Scheme port. Subclasses say which directions and which kind of data."""
+
+    is_input = False
+    is_output = False
+    textual = True
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.is_open = True
+
+    def close(self) -> None:
+        self.is_open = False
+
+    def scheme_repr(self) -> str:
+        kind = "textual" if self.textual else "binary"
+        direction = "input" if self.is_input else "output"
+        state = "" if self.is_open else " (closed)"
+        return f"#<{kind} {direction} port {self.name}{state}>"
+
+
+class TextInputPort(Port):
+    """Characters from a string, a file's text, or a stream read line by line."""
+
+    is_input = True
+
+    def __init__(self, text: str = "", name: str = "string",
+                 stream: Callable[[], IO[str]] | None = None, source: str = "<string>") -> None:
+        super().__init__(name)
+        self.source = source  # the source name of what `read` reads from here
+        self.buffer = text
+        self.pos = 0
+        self._stream = stream
+        # Where buffer[mark] is in the whole input (0-based line and column), so that
+        # `read` can report the true position of what it reads.
+        self.mark = 0
+        self.line = 0
+        self.col = 0
+
+    def more(self) -> bool:
+        """Append the next line of the stream to the buffer; False at its end."""
+        if self._stream is None:
+            return False
+        line = self._stream().readline()
+        if not line:
+            return False
+        self.sync()
+        self.buffer = self.buffer[self.pos:] + line  # drop what was consumed
+        self.pos = self.mark = 0
+        return True
+
+    def sync(self) -> None:
+        """Account for the text consumed since the last sync in `line` and `col`."""
+        chunk = self.buffer[self.mark:self.pos]
+        newlines = chunk.count("\n")
+        if newlines:
+            self.line += newlines
+            self.col = len(chunk) - chunk.rfind("\n") - 1
+        else:
+            self.col += len(chunk)
+        self.mark = self.pos
+
+    def available(self, n: int) -> bool:
+        """Whether n characters are buffered, reading from the stream as needed."""
+        while len(self.buffer) - self.pos < n:
+            if not self.more():
+                return False
+        return True
+
+    def read_char(self) -> str | None:
+        if self.pos >= len(self.buffer) and not self.available(1):
+            return None
+        ch = self.buffer[self.pos]
+        self.pos += 1
+        return ch
+
+    def peek_char(self) -> str | None:
+        if self.pos >= len(self.buffer) and not self.available(1):
+            return None
+        return self.buffer[self.pos]
+
+    def read_line(self) -> str | None:
+        while self.buffer.find("\n", self.pos) < 0 and self.more():
+            pass
+        if self.pos >= len(self.buffer):
+            return None
+        end = self.buffer.find("\n", self.pos)
+        if end < 0:
+            end = len(self.buffer)
+        line = self.buffer[self.pos:end]
+        self.pos = min(end + 1, len(self.buffer))
+        return line.removesuffix("\r")
+
+    def read_string(self, k: int) -> str | None:
+        self.available(k)
+        if k > 0 and self.pos >= len(self.buffer):
+            return None
+        text = self.buffer[self.pos:self.pos + k]
+        self.pos += len(text)
+        return text
+
+
+class TextOutputPort(Port):
+    """Characters into a string (`target` None) or a text stream."""
+
+    is_output = True
+
+    def __init__(self, name: str = "string", target: Callable[[], IO[str]] | None = None,
+                 owned: IO[str] | None = None) -> None:
+        super().__init__(name)
+        self.chunks: list[str] = []
+        self._target = target
+        self._owned = owned  # a file this port opened, and so closes
+
+    def write(self, text: str) -> None:
+        if self._target is None:
+            self.chunks.append(text)
+        else:
+            self._target().write(text)
+
+    def getvalue(self) -> str:
+        text = "".join(self.chunks)
+        self.chunks = [text]
+        return text
+
+    def flush(self) -> None:
+        if self._target is not None:
+            self._target().flush()
+
+    def close(self) -> None:
+        if self.is_open and self._owned is not None:
+            self._owned.close()
+        super().close()
+
+
+class BinaryInputPort(Port):
+    """Bytes from a bytevector or a file's contents."""
+
+    is_input = True
+    textual = False
+
+    def __init__(self, data: bytes, name: str = "bytevector") -> None:
+        super().__init__(name)
+        self.data = bytes(data)
+        self.pos = 0
+
+    def read(self, k: int) -> bytes:
+        piece = self.data[self.pos:self.pos + k]
+        self.pos += len(piece)
+        return piece
+
+
+class BinaryOutputPort(Port):
+    """Bytes into a bytevector (`owned` None) or a binary file."""
+
+    is_output = True
+    textual = False
+
+    def __init__(self, name: str = "bytevector", owned: IO[bytes] | None = None) -> None:
+        super().__init__(name)
+        self.data = bytearray()
+        self._owned = owned
+
+    def write(self, data: bytes) -> None:
+        if self._owned is None:
+            self.data += data
+        else:
+            self._owned.write(data)
+
+    def flush(self) -> None:
+        if self._owned is not None:
+            self._owned.flush()
+
+    def close(self) -> None:
+        if self.is_open and self._owned is not None:
+            self._owned.close()
+        super().close()
+
+
+# --- the current ports ------------------------------------------------------------------
+
+console_input = TextInputPort(name="console", stream=lambda: sys.stdin, source="<stdin>")
+console_output = TextOutputPort(name="console", target=lambda: sys.stdout)
+console_error = TextOutputPort(name="console-error", target=lambda: sys.stderr)
+
+current_input_port = Parameter(console_input, name="current-input-port")
+current_output_port = Parameter(console_output, name="current-output-port")
+current_error_port = Parameter(console_error, name="current-error-port")
+
+# A Parameter is itself the procedure (calling it reads it), and its __slots__ leave
+# no room for the attributes @primitive sets, so it goes into the registry directly.
+PRIMITIVES["current-input-port"] = current_input_port
+PRIMITIVES["current-output-port"] = current_output_port
+PRIMITIVES["current-error-port"] = current_error_port
+
+
+def port_arg(proc: str, port: object, default: Parameter, *, textual: bool | None,
+             output: bool, position: int | None = None) -> Port:
+    """The port argument (or the current port): of the right kind, and open."""
+    if port is None:
+        port = default()
+    ok = isinstance(port, Port) and (port.is_output if output else port.is_input)
+    if ok and textual is not None:
+        ok = port.textual is textual  # type: ignore[union-attr]
+    if not ok:
+        kind = "" if textual is None else ("textual " if textual else "binary ")
+        raise wrong_type(proc, f"a {kind}{'output' if output else 'input'} port", port, position)
+    if not port.is_open:  # type: ignore[union-attr]
+        raise fail(f"{proc}: the port is closed", port)
+    return port  # type: ignore[return-value]
+
+
+# --- predicates -------------------------------------------------------------------------
+
+@primitive("port?", 1)
+def is_port(x: object) -> bool:
+    return isinstance(x, Port)
+
+
+@primitive("input-port?", 1)
+def is_input_port(x: object) -> bool:
+    return isinstance(x, Port) and x.is_input
+
+
+@primitive("output-port?", 1)
+def is_output_port(x: object) -> bool:
+    return isinstance(x, Port) and x.is_output
+
+
+@primitive("textual-port?", 1)
+def is_textual_port(x: object) -> bool:
+    return isinstance(x, Port) and x.textual
+
+
+@primitive("binary-port?", 1)
+def is_binary_port(x: object) -> bool:
+    return isinstance(x, Port) and not x.textual
+
+
+def _port(proc: str, x: object) -> Port:
+    if not isinstance(x, Port):
+        raise wrong_type(proc, "a port", x)
+    return x
+
+
+@primitive("input-port-open?", 1)
+def is_input_port_open(x: object) -> bool:
+    port = _port("input-port-open?", x)
+    return port.is_input and port.is_open
+
+
+@primitive("output-port-open?", 1)
+def is_output_port_open(x: object) -> bool:
+    port = _port("output-port-open?", x)
+    return port.is_output and port.is_open
+
+
+# --- closing ----------------------------------------------------------------------------
+
+@primitive("close-port", 1)
+def close_port(x: object) -> object:
+    _port("close-port", x).close()
+    return UNSPECIFIED
+
+
+@primitive("close-input-port", 1)
+def close_input_port(x: object) -> object:
+    if not is_input_port(x):
+        raise wrong_type("close-input-port", "an input port", x)
+    x.close()  # type: ignore[union-attr]
+    return UNSPECIFIED
+
+
+@primitive("close-output-port", 1)
+def close_output_port(x: object) -> object:
+    if not is_output_port(x):
+        raise wrong_type("close-output-port", "an output port", x)
+    x.close()  # type: ignore[union-attr]
+    return UNSPECIFIED
+
+
+# --- string and bytevector ports --------------------------------------------------------
+
+@primitive("open-input-string", 1)
+def open_input_string(s: object) -> TextInputPort:
+    return TextInputPort(string_arg("open-input-string", s).s)
+
+
+@primitive("open-output-string", 0)
+def open_output_string() -> TextOutputPort:
+    return TextOutputPort()
+
+
+@primitive("get-output-string", 1)
+def get_output_string(port: object) -> MString:
+    if type(port) is not TextOutputPort or port._target is not None:
+        raise wrong_type("get-output-string", "a string output port", port)
+    return MString(port.getvalue())
+
+
+@primitive("open-input-bytevector", 1)
+def open_input_bytevector(b: object) -> BinaryInputPort:
+    return BinaryInputPort(bytevector_arg("open-input-bytevector", b, None))
+
+
+@primitive("open-output-bytevector", 0)
+def open_output_bytevector() -> BinaryOutputPort:
+    return BinaryOutputPort()
+
+
+@primitive("get-output-bytevector", 1)
+def get_output_bytevector(port: object) -> bytearray:
+    if type(port) is not BinaryOutputPort or port._owned is not None:
+        raise wrong_type("get-output-bytevector", "a bytevector output port", port)
+    return bytearray(port.data)
+
+
+# --- files ------------------------------------------------------------------------------
+
+def _file_error(proc: str, filename: str, e: OSError) -> Exception:
+    reason = e.strerror or str(e)
+    return error_object(f'{proc}: cannot open "{filename}": {reason}',
+                        (MString(filename),), category="file")
+
+
+def _filename(proc: str, x: object) -> str:
+    return string_arg(proc, x).s
+
+
+def open_file(proc: str, x: object, *, output: bool, binary: bool) -> Port:
+    """Open the file named by the Scheme string `x` as a port."""
+    name = _filename(proc, x)
+    try:
+        if output:
+            if binary:
+                return BinaryOutputPort(name, owned=open(name, "wb"))
+            f = open(name, "w", encoding="utf-8")  # noqa: SIM115  # the port owns it
+            return TextOutputPort(name, target=lambda: f, owned=f)
+        if binary:
+            with open(name, "rb") as fb:
+                return BinaryInputPort(fb.read(), name)
+        with open(name, encoding="utf-8") as ft:
+            return TextInputPort(ft.read(), name, source=name)
+    except OSError as e:
+        raise _file_error(proc, name, e) from None
+    except UnicodeDecodeError:
+        raise error_object(f'{proc}: "{name}" is not UTF-8 text', (), category="file") from None
+
+
+@primitive("open-input-file", 1)
+def open_input_file(x: object) -> Port:
+    return open_file("open-input-file", x, output=False, binary=False)
+
+
+@primitive("open-binary-input-file", 1)
+def open_binary_input_file(x: object) -> Port:
+    return open_file("open-binary-input-file", x, output=False, binary=True)
+
+
+@primitive("open-output-file", 1)
+def open_output_file(x: object) -> Port:
+    return open_file("open-output-file", x, output=True, binary=False)
+
+
+@primitive("open-binary-output-file", 1)
+def open_binary_output_file(x: object) -> Port:
+    return open_file("open-binary-output-file", x, output=True, binary=True)
+
+
+@primitive("file-exists?", 1)
+def file_exists(x: object) -> bool:
+    return os.path.exists(_filename("file-exists?", x))
+
+
+@primitive("delete-file", 1)
+def delete_file(x: object) -> object:
+    name = _filename("delete-file", x)
+    try:
+        os.remove(name)
+    except OSError as e:
+        raise error_object(f'delete-file: cannot delete "{name}": {e.strerror or e}',
+                           (MString(name),), category="file") from None
+    return UNSPECIFIED
+
+
+# --- procedures that use a port for the extent of a call ---------------------------------
+
+@primitive("call-with-port", 2)
+def call_with_port(port: object, proc: object) -> object:
+    from grl.scheme.calls import call
+
+    p = _port("call-with-port", port)
+    result = call(proc, p)
+    p.close()  # only when proc returns: R7RS leaves the port open on an escape
+    return result
+
+
+@primitive("call-with-input-file", 2)
+def call_with_input_file(filename: object, proc: object) -> object:
+    return call_with_port(open_file("call-with-input-file", filename, output=False,
+                                    binary=False), proc)
+
+
+@primitive("call-with-output-file", 2)
+def call_with_output_file(filename: object, proc: object) -> object:
+    return call_with_port(open_file("call-with-output-file", filename, output=True,
+                                    binary=False), proc)
+
+
+def _with_port(param: Parameter, port: Port, thunk: object) -> object:
+    from grl.scheme.calls import call
+
+    saved = param.value
+    param.value = port
+    try:
+        return call(thunk)
+    finally:
+        param.value = saved
+        port.close()
+
+
+@primitive("with-input-from-file", 2)
+def with_input_from_file(filename: object, thunk: object) -> object:
+    port = open_file("with-input-from-file", filename, output=False, binary=False)
+    return _with_port(current_input_port, port, thunk)
+
+
+@primitive("with-output-to-file", 2)
+def with_output_to_file(filename: object, thunk: object) -> object:
+    port = open_file("with-output-to-file", filename, output=True, binary=False)
+    return _with_port(current_output_port, port, thunk)
+
+
+@primitive("eof-object", 0)
+def eof_object() -> object:
+    return EOF
+
+
+@primitive("eof-object?", 1)
+def is_eof_object(x: object) -> bool:
+    return x is EOF
