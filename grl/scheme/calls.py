@@ -9,6 +9,6 @@ from __future__ import annotations
 
 def call(proc: object, *args: object) -> object:
     """Apply the Scheme procedure `proc` to `args` and return its result."""
-    from grl.scheme.evaluator import apply_procedure
+    from grl.scheme.procedures import apply_procedure
 
     return apply_procedure(proc, args)

@@ -1,0 +1,63 @@
+"""The dynamic state of Scheme evaluation: the exception-handler stack.
+
+Kept per thread, because a host may run `(scheme ...)` code from its control loop
+while a REPL evaluates in another thread.
+"""
+
+from __future__ import annotations
+
+import threading
+
+from grl.errors import SchemeError
+from grl.scheme.conditions import error_object, raised_value
+
+GUARD = object()
+"""Marks a `guard` on the handler stack: a raise below it unwinds to the guard."""
+
+
+class _State(threading.local):
+    def __init__(self) -> None:
+        self.handlers: list = []
+
+
+_state = _State()
+
+
+def handlers() -> list:
+    """The current thread's handler stack (innermost last)."""
+    return _state.handlers
+
+
+def scheme_raise(obj: object, continuable: bool) -> object:
+    """`raise` / `raise-continuable`: call the current handler where the raise is.
+
+    With no handler, or a `guard` innermost, the raise unwinds as a Python
+    exception carrying `obj`.
+    """
+    from grl.scheme.procedures import apply_procedure
+
+    stack = _state.handlers
+    if not stack or stack[-1] is GUARD:
+        raise signaled(raised_value(obj, continuable))
+    handler = stack.pop()
+    try:
+        result = apply_procedure(handler, (obj,))
+        if continuable:
+            return result
+        # A handler that returns from a non-continuable raise: a secondary
+        # exception, raised in the handler's dynamic environment (the outer ones).
+        return scheme_raise(error_object("exception handler returned from a "
+                                         "non-continuable raise", (obj,)), False)
+    finally:
+        stack.append(handler)
+
+
+def signaled(e: SchemeError) -> SchemeError:
+    """Mark `e` as already offered to the handlers on the stack."""
+    e.signaled = True  # type: ignore[attr-defined]
+    return e
+
+
+def payload(e: SchemeError) -> object:
+    """The Scheme object a caught SchemeError carries (what `guard` binds)."""
+    return e.payload if e.payload is not None else e

@@ -1,0 +1,164 @@
+"""The Interpreter: a global environment with the standard library, and the ways in.
+
+    interp = Interpreter()
+    interp.eval_string("(define (sq x) (* x x)) (sq 7)")   # → 49
+    interp.load("prog.scm")
+
+Each top-level form is compiled and then run before the next is read, so a macro
+defined by one form is used by the next.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from grl.errors import GrlError, SchemeError
+from grl.reader.datum import UNSPECIFIED, MString, Symbol
+from grl.scheme import (  # noqa: F401  (register forms)
+    control,
+    forms,
+    forms_more,
+    lib,  # noqa: F401  (register the standard procedures)
+    syntax_rules,
+)
+from grl.scheme.compiler import SPECIAL_FORMS, Compiler
+from grl.scheme.conditions import error_object
+from grl.scheme.primitives import PRIMITIVES, fail, primitive, wrong_type
+from grl.scheme.procedures import ContinuationInvoked, resolve
+from grl.scheme.scope import UNBOUND, global_cell
+from grl.source import Span, register_source
+
+RECURSION_LIMIT = 60000
+"""Python frames allowed; deep non-tail Scheme recursion beyond it is a Scheme error."""
+
+
+class Environment:
+    """A first-class environment (for `eval`): an interpreter's global one."""
+
+    __slots__ = ("interpreter",)
+
+    def __init__(self, interpreter: Interpreter) -> None:
+        self.interpreter = interpreter
+
+    def scheme_repr(self) -> str:
+        return "#<environment>"
+
+
+class Interpreter:
+    """A Scheme with its own global environment."""
+
+    def __init__(self) -> None:
+        if sys.getrecursionlimit() < RECURSION_LIMIT:
+            sys.setrecursionlimit(RECURSION_LIMIT)
+        self.globals: dict = {}
+        for name, value in SPECIAL_FORMS.items():
+            self.define(name, value)
+        for name, value in PRIMITIVES.items():
+            self.define(name, value)
+        self.compiler = Compiler(self.globals)
+        self.environment = Environment(self)
+        self._install_reflective()
+
+    # --- the embedding API -----------------------------------------------------
+
+    def eval_string(self, text: str, source: str = "<string>") -> object:
+        """Read and evaluate every form of `text`; the value of the last one."""
+        from grl.reader import read_located
+
+        register_source(source, text)
+        value: object = UNSPECIFIED
+        for datum, span in read_located(text, source):
+            value = self.eval_datum(datum, span)
+        return value
+
+    def load(self, path: str) -> object:
+        """Evaluate the file at `path`; the value of its last form."""
+        try:
+            with open(path, encoding="utf-8") as f:
+                text = f.read()
+        except OSError as e:
+            raise error_object(f"cannot read {path}: {e.strerror}", (), category="file") \
+                from None
+        return self.eval_string(text, path)
+
+    def eval_datum(self, datum: object, span: Span | None = None) -> object:
+        """Compile and run one top-level form."""
+        try:
+            node, frame = self.compiler.compile_toplevel(datum, span)
+            env: list = [None] * frame.size
+            return resolve(node(env))
+        except RecursionError:
+            raise fail("recursion too deep (the Scheme stack is exhausted)").located(span) \
+                from None
+        except ContinuationInvoked:
+            raise fail("a continuation was invoked after its call/cc returned "
+                       "(only escaping continuations are supported)").located(span) from None
+
+    def define(self, name: str, value: object) -> None:
+        """Bind the global `name` to a Python value (a callable is a procedure)."""
+        global_cell(self.globals, Symbol.intern(name)).value = value
+
+    def lookup(self, name: str) -> object:
+        """The value of the global `name`; a SchemeError if it is unbound."""
+        cell = self.globals.get(Symbol.intern(name))
+        if cell is None or cell.value is UNBOUND:
+            raise fail(f"unbound variable: {name}")
+        return cell.value
+
+    def is_bound(self, name: str) -> bool:
+        cell = self.globals.get(Symbol.intern(name))
+        return cell is not None and cell.value is not UNBOUND
+
+    def global_names(self) -> list[str]:
+        """Every bound global name (for completion)."""
+        return sorted(s.name for s, c in self.globals.items() if c.value is not UNBOUND)
+
+    # --- procedures that need this interpreter --------------------------------------
+
+    def _install_reflective(self) -> None:
+        interp = self
+
+        def environment_of(env: object, proc: str) -> Interpreter:
+            if env is None:
+                return interp
+            if type(env) is not Environment:
+                raise wrong_type(proc, "an environment", env, 2)
+            return env.interpreter
+
+        @primitive("eval", 1, 2)
+        def scheme_eval(expr: object, env: object = None) -> object:
+            return environment_of(env, "eval").eval_datum(expr)
+
+        @primitive("interaction-environment", 0)
+        def interaction_environment() -> object:
+            return interp.environment
+
+        @primitive("environment", 0, None)
+        def environment(*specs: object) -> object:
+            return interp.environment
+
+        @primitive("scheme-report-environment", 0, 1)
+        def scheme_report_environment(version: object = 7) -> object:
+            return interp.environment
+
+        @primitive("load", 1, 2)
+        def scheme_load(path: object, env: object = None) -> object:
+            if type(path) is not MString:
+                raise wrong_type("load", "a string", path, 1)
+            target = environment_of(env, "load")
+            try:
+                target.load(path.s)
+            except SchemeError:
+                raise
+            except GrlError as e:
+                raise error_object(e.format(), (), category="read") from None
+            return UNSPECIFIED
+
+        for fn in (scheme_eval, interaction_environment, environment,
+                   scheme_report_environment, scheme_load):
+            self.define(fn.scheme_name, fn)
+        # The shared registry keeps the last interpreter's versions; each
+        # interpreter binds its own above, so remove them from the registry.
+        for fn in (scheme_eval, interaction_environment, environment,
+                   scheme_report_environment, scheme_load):
+            PRIMITIVES.pop(fn.scheme_name, None)

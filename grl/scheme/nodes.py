@@ -1,0 +1,297 @@
+"""Node factories: the Python closures that compiled Scheme runs as.
+
+Every node is `node(env) -> value`. Call nodes are generated from one template per
+argument count (so the common calls pass arguments positionally and build no
+list), in a tail and a non-tail flavour. Non-tail calls run closures to completion
+through the trampoline; tail calls of closures return a `TailCall` instead.
+Both attach the call's source span, and a backtrace frame, to any error that
+passes through them.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from types import FunctionType
+
+from grl.errors import GrlError, SchemeError
+from grl.reader.datum import NIL, UNSPECIFIED, Char, Pair
+from grl.scheme.primitives import LiftHooks, RuntimeValue, fail
+from grl.scheme.procedures import (
+    Closure,
+    TailCall,
+    apply_procedure,
+    call_other,
+    check_python_arity,
+    procedure_name,
+    resolve,
+    run_closure,
+)
+from grl.scheme.scope import UNASSIGNED, UNBOUND
+from grl.source import Span
+
+BACKTRACE_LIMIT = 40
+
+
+def locate(e: SchemeError, span: Span | None, proc: object) -> SchemeError:
+    """Give `e` the span of the innermost call it came through, and a frame."""
+    if e.span is None:
+        e.span = span
+    bt = e.backtrace
+    if len(bt) < BACKTRACE_LIMIT:
+        bt.append((procedure_name(proc), span))
+    return e
+
+
+def convert(e: Exception, span: Span | None, proc: object, args: tuple) -> BaseException:
+    """Turn a Python exception escaping a primitive into a located Scheme error."""
+    if isinstance(e, GrlError) or type(e).__name__ == "SchemeExit":
+        return e
+    name = procedure_name(proc)
+    if isinstance(e, RecursionError):
+        err = fail("recursion too deep (the Scheme stack is exhausted)")
+    elif isinstance(e, ZeroDivisionError):
+        err = fail(f"{name}: division by zero")
+    elif isinstance(e, TypeError):
+        try:
+            check_python_arity(proc, args)
+            err = fail(f"{name}: bad argument type ({e})")
+        except SchemeError as arity:
+            err = arity
+    else:
+        err = fail(f"{name}: {type(e).__name__}: {e}")
+    err.span = span
+    err.backtrace.append((name, span))
+    return err
+
+
+# Inline fast paths for the commonest primitives, guarded at run time by
+# `cell.value is prim`: a program that redefines `+` gets the generic call.
+INLINE_OPS = {
+    "+": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 + a1"),
+    "-": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 - a1"),
+    "*": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 * a1"),
+    "<": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 < a1"),
+    ">": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 > a1"),
+    "<=": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 <= a1"),
+    ">=": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 >= a1"),
+    "=": ("type(a0) is type(a1) and (type(a0) is int or type(a0) is float)", "a0 == a1"),
+    "cons": ("True", "Pair(a0, a1)"),
+    "car": ("type(a0) is Pair", "a0.car"),
+    "cdr": ("type(a0) is Pair", "a0.cdr"),
+    "null?": ("True", "a0 is NIL"),
+    "pair?": ("True", "type(a0) is Pair"),
+    "not": ("a0 is False or a0 is True", "a0 is False"),
+    "eq?": ("type(a0) is not int and type(a0) is not float and type(a0) is not Char "
+            "and not isinstance(a0, RuntimeValue) and not isinstance(a1, RuntimeValue)",
+            "a0 is a1"),
+    "vector-ref": ("type(a0) is list and type(a1) is int and 0 <= a1 < len(a0)", "a0[a1]"),
+    "zero?": ("type(a0) is int or type(a0) is float", "a0 == 0"),
+}
+
+BINARY_OPS = frozenset(["+", "-", "*", "<", ">", "<=", ">=", "=", "cons", "eq?", "vector-ref"])
+
+_CALL_TEMPLATE = """
+def make(op, prim, {params}span):
+    def node(env):
+{bind}
+{inline}
+        f = {fetch}
+        try:
+            if type(f) is Closure:
+{closure_case}
+            if type(f) is FunctionType:
+                return f({args})
+{unbound}
+            return {other}(f, ({args}{comma}))
+        except SchemeError as e:
+            raise locate(e, span, f) from None
+        except Exception as e:
+            raise convert(e, span, f, ({args}{comma})) from None
+    return node
+"""
+
+_ARG_CODE = {"L": "env[x{i}]", "K": "x{i}", "N": "x{i}(env)"}
+
+
+@cache
+def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
+    """The factory of call nodes of one shape: operator a global cell (G) or a
+    node (N); each argument a frame slot (L), a constant (K) or a node (N)."""
+    n = len(arg_kinds)
+    names = [f"a{i}" for i in range(n)]
+    params = "".join(f"x{i}, " for i in range(n))
+    bind = "\n".join(f"        a{i} = {_ARG_CODE[k].format(i=i)}"
+                     for i, k in enumerate(arg_kinds)) or "        pass"
+    args = ", ".join(names)
+    comma = "," if n == 1 else ""
+    if inline:
+        guard, expr = INLINE_OPS[inline]
+        inline_code = f"        if op.value is prim and ({guard}):\n            return {expr}"
+    else:
+        inline_code = ""
+    if tail:
+        closure_case = (f"                if f.nreq == {n} and not f.rest or f.rest and "
+                        f"f.nreq <= {n}:\n"
+                        f"                    return TailCall(f, ({args}{comma}))\n"
+                        f"                return run_closure(f, ({args}{comma}))")
+    else:
+        # The trampoline inlined for a closure whose frame is just its arguments.
+        closure_case = (f"                if f.simple == {n}:\n"
+                        f"                    r = f.body([f.env, {args}])\n"
+                        f"                    return r if type(r) is not TailCall else resolve(r)\n"
+                        f"                return run_closure(f, ({args}{comma}))")
+    unbound = ("            if f is UNBOUND:\n"
+               "                raise fail(f'unbound variable: {op.name.name}')"
+               if op_kind == "G" else "")
+    src = _CALL_TEMPLATE.format(
+        params=params, bind=bind, inline=inline_code,
+        fetch="op.value" if op_kind == "G" else "op(env)",
+        closure_case=closure_case, args=args, comma=comma, unbound=unbound,
+        other="call_other" if tail else "apply_procedure")
+    ns = {"Closure": Closure, "FunctionType": FunctionType, "TailCall": TailCall,
+          "run_closure": run_closure, "call_other": call_other,
+          "apply_procedure": apply_procedure, "SchemeError": SchemeError, "resolve": resolve,
+          "locate": locate, "convert": convert, "UNBOUND": UNBOUND, "fail": fail,
+          "Pair": Pair, "NIL": NIL, "Char": Char, "RuntimeValue": RuntimeValue}
+    exec(compile(src, f"<grl call {op_kind}{arg_kinds}{' tail' if tail else ''}>", "exec"), ns)
+    return ns["make"]
+
+
+class ArgSpec:
+    """How a call site gets one argument: kind L (frame slot), K (constant), N (node)."""
+
+    __slots__ = ("kind", "value")
+
+    def __init__(self, kind: str, value: object) -> None:
+        self.kind = kind
+        self.value = value
+
+
+def call_node(op, op_kind: str, args: list[ArgSpec], span: Span | None, tail: bool,
+              inline: tuple[str, object] | None = None):
+    """The node for a procedure call.
+
+    op is a GlobalCell (op_kind "G") or a node ("N"); `inline` (name, primitive)
+    gives a fast path used while the global still holds that primitive.
+    """
+    n = len(args)
+    if n <= 4:
+        name, prim = inline if inline else (None, None)
+        factory = _call_factory(op_kind, "".join(a.kind for a in args), tail, name)
+        return factory(op, prim, *[a.value for a in args], span)
+    nodes_ = [_as_node(a) for a in args]
+    fetch = (lambda env: _global_value(op, span)) if op_kind == "G" else op
+
+    def node(env):
+        f = fetch(env)
+        argv = tuple(a(env) for a in nodes_)
+        try:
+            if type(f) is Closure:
+                if tail and (f.nreq == n and not f.rest or f.rest and f.nreq <= n):
+                    return TailCall(f, argv)
+                return run_closure(f, argv)
+            if type(f) is FunctionType:
+                return f(*argv)
+            return call_other(f, argv) if tail else apply_procedure(f, argv)
+        except SchemeError as e:
+            raise locate(e, span, f) from None
+        except Exception as e:
+            raise convert(e, span, f, argv) from None
+
+    return node
+
+
+def _as_node(a: ArgSpec):
+    if a.kind == "L":
+        i = a.value
+        return lambda env: env[i]
+    if a.kind == "K":
+        return constant_node(a.value)
+    return a.value
+
+
+def _global_value(cell, span):
+    v = cell.value
+    if v is UNBOUND:
+        raise fail(f"unbound variable: {cell.name.name}").located(span)
+    return v
+
+
+def constant_node(value: object):
+    return lambda env: value
+
+
+def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span | None):
+    if checked:
+        def node(env):
+            for _ in range(depth):
+                env = env[0]
+            v = env[index]
+            if v is UNASSIGNED:
+                raise fail(f"variable {name} used before its definition").located(span)
+            return v
+        return node
+    if depth == 0:
+        return lambda env: env[index]
+    if depth == 1:
+        return lambda env: env[0][index]
+    if depth == 2:
+        return lambda env: env[0][0][index]
+
+    def deep(env):
+        for _ in range(depth):
+            env = env[0]
+        return env[index]
+    return deep
+
+
+def global_ref_node(cell, span: Span | None):
+    def node(env):
+        v = cell.value
+        if v is UNBOUND:
+            raise fail(f"unbound variable: {cell.name.name}").located(span)
+        return v
+    return node
+
+
+def local_set_node(depth: int, index: int, value_node):
+    def node(env):
+        v = value_node(env)
+        for _ in range(depth):
+            env = env[0]
+        env[index] = v
+        return UNSPECIFIED
+    return node
+
+
+def if_node(test, then, alt):
+    """`if`, signal-aware: a run-time test builds a multiplexer of both arms."""
+    def node(env):
+        t = test(env)
+        if t is False:
+            return alt(env)
+        if t is True or not isinstance(t, RuntimeValue):
+            return then(env)
+        return LiftHooks.mux(t, resolve(then(env)), resolve(alt(env)))
+    return node
+
+
+def sequence_node(nodes: list):
+    if not nodes:
+        return constant_node(UNSPECIFIED)
+    if len(nodes) == 1:
+        return nodes[0]
+    if len(nodes) == 2:
+        first, last = nodes
+
+        def node2(env):
+            first(env)
+            return last(env)
+        return node2
+    init, last = tuple(nodes[:-1]), nodes[-1]
+
+    def node(env):
+        for n in init:
+            n(env)
+        return last(env)
+    return node

@@ -1,0 +1,224 @@
+"""Scheme procedures at run time, and the trampoline that gives proper tail calls.
+
+A compiled expression is a Python function `node(env)`. In tail position a call
+does not call: it returns a `TailCall`, and whoever runs a closure body loops until
+the value is not a `TailCall`. So a tail-recursive loop runs in constant Python
+stack, and only non-tail calls nest.
+
+A frame is a Python list: slot 0 is the enclosing frame, then the parameters, then
+the body's local variables (see scope.FrameInfo).
+"""
+
+from __future__ import annotations
+
+from types import BuiltinFunctionType, FunctionType
+
+from grl.errors import SchemeError
+from grl.scheme.primitives import fail
+from grl.scheme.scope import UNASSIGNED
+
+
+class Closure:
+    """A procedure made by `lambda`."""
+
+    __slots__ = ("body", "nreq", "rest", "pad", "env", "name", "simple")
+
+    def __init__(self, body, nreq: int, rest: bool, pad: list, env: list, name: str) -> None:
+        self.body = body
+        # simple: the argument count when the frame is exactly [env, *args], else -1
+        self.simple = nreq if not rest and not pad else -1
+        self.nreq = nreq
+        self.rest = rest
+        self.pad = pad
+        self.env = env
+        self.name = name
+
+    def arity_text(self) -> str:
+        return f"at least {self.nreq}" if self.rest else f"exactly {self.nreq}"
+
+    def scheme_repr(self) -> str:
+        return f"#<procedure {self.name}>"
+
+
+class CaseLambda:
+    """A procedure made by `case-lambda`: the first clause whose arity fits runs."""
+
+    __slots__ = ("clauses", "name")
+
+    def __init__(self, clauses: list[Closure], name: str) -> None:
+        self.clauses = clauses
+        self.name = name
+
+    def select(self, n: int) -> Closure:
+        for c in self.clauses:
+            if n == c.nreq or (c.rest and n >= c.nreq):
+                return c
+        raise fail(f"{self.name}: wrong number of arguments: no clause accepts {n}")
+
+    def scheme_repr(self) -> str:
+        return f"#<procedure {self.name}>"
+
+
+class TailPrimitive:
+    """A Python primitive allowed to return a `TailCall` (`apply`)."""
+
+    __slots__ = ("fn", "scheme_name", "arity")
+
+    def __init__(self, fn, name: str, arity: tuple) -> None:
+        self.fn = fn
+        self.scheme_name = name
+        self.arity = arity
+
+    def scheme_repr(self) -> str:
+        return f"#<procedure {self.scheme_name}>"
+
+
+class TailCall:
+    """A call left for the trampoline to make."""
+
+    __slots__ = ("proc", "args")
+
+    def __init__(self, proc: object, args: tuple | list) -> None:
+        self.proc = proc
+        self.args = args
+
+
+class ContinuationInvoked(BaseException):
+    """Unwinds the Python stack to the `call/cc` whose continuation was invoked.
+
+    A BaseException, so that neither `guard` nor Python `except Exception` in a
+    primitive intercepts it; `dynamic-wind` sees it through try/finally."""
+
+    def __init__(self, k: Continuation, value: object) -> None:
+        self.k = k
+        self.value = value
+
+
+class Continuation:
+    """An escaping continuation: valid while its `call/cc` is still running."""
+
+    __slots__ = ("active",)
+
+    def __init__(self) -> None:
+        self.active = True
+
+    def __call__(self, *vals: object) -> object:
+        if not self.active:
+            raise fail("continuation invoked after its call/cc returned "
+                       "(this Scheme supports escaping continuations only)")
+        from grl.scheme.values import values
+
+        raise ContinuationInvoked(self, values(*vals))
+
+    def scheme_repr(self) -> str:
+        return "#<continuation>"
+
+
+PYTHON_FUNCTIONS = (FunctionType, BuiltinFunctionType)
+
+
+def is_procedure(x: object) -> bool:
+    t = type(x)
+    return (t is Closure or t is CaseLambda or t is TailPrimitive or t is Continuation
+            or t in PYTHON_FUNCTIONS or (callable(x) and not isinstance(x, type)
+                                         and hasattr(x, "scheme_repr")))
+
+
+def procedure_name(x: object) -> str:
+    name = getattr(x, "name", None) or getattr(x, "scheme_name", None)
+    return name if isinstance(name, str) else "anonymous procedure"
+
+
+def make_frame(f: Closure, args) -> list:
+    n = len(args)
+    if n == f.nreq and not f.rest:
+        frame = [f.env, *args]
+    elif f.rest and n >= f.nreq:
+        from grl.reader.datum import make_list
+
+        frame = [f.env, *args[:f.nreq], make_list(args[f.nreq:])]
+    else:
+        raise fail(f"{f.name}: wrong number of arguments: expected {f.arity_text()}, got {n}")
+    if f.pad:
+        frame += f.pad
+    return frame
+
+
+def run_closure(f: Closure, args) -> object:
+    """Call closure `f` on `args` and run tail calls until a value comes out."""
+    while True:
+        r = f.body(make_frame(f, args))
+        while type(r) is TailCall:
+            p = r.proc
+            if type(p) is Closure:
+                f = p
+                args = r.args
+                break
+            r = call_other(p, r.args)
+        else:
+            return r
+
+
+def call_other(p: object, args) -> object:
+    """Call anything that is not a Closure; may return a TailCall."""
+    t = type(p)
+    if t in PYTHON_FUNCTIONS:
+        return call_python(p, args)
+    if t is CaseLambda:
+        return TailCall(p.select(len(args)), args)
+    if t is TailPrimitive:
+        check_python_arity(p, args)
+        return p.fn(*args)
+    if callable(p) and hasattr(p, "scheme_repr"):
+        return p(*args)
+    from grl.reader.printer import write_string
+
+    raise fail(f"not a procedure: {write_string(p)}")
+
+
+def call_python(p, args) -> object:
+    try:
+        return p(*args)
+    except TypeError:
+        check_python_arity(p, args)
+        raise
+
+
+def check_python_arity(p, args) -> None:
+    arity = getattr(p, "arity", None)
+    if arity is None:
+        return
+    lo, hi = arity
+    n = len(args)
+    if n < lo or (hi is not None and n > hi):
+        text = getattr(p, "arity_text", None) or (
+            f"exactly {lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}")
+        raise fail(f"{procedure_name(p)}: wrong number of arguments: expected {text}, got {n}")
+
+
+def apply_procedure(p: object, args) -> object:
+    """Call any Scheme procedure from Python and return its final value."""
+    if type(p) is Closure:
+        return run_closure(p, args)
+    r = call_other(p, args)
+    if type(r) is TailCall:
+        return resolve(r)
+    return r
+
+
+def resolve(r: object) -> object:
+    """Run a TailCall (if `r` is one) to completion."""
+    while type(r) is TailCall:
+        p = r.proc
+        if type(p) is Closure:
+            return run_closure(p, r.args)
+        r = call_other(p, r.args)
+    return r
+
+
+def unassigned_error(name: str) -> SchemeError:
+    return fail(f"variable {name} used before its definition")
+
+
+__all__ = ["UNASSIGNED", "Closure", "CaseLambda", "TailCall", "TailPrimitive", "Continuation",
+           "ContinuationInvoked", "apply_procedure", "run_closure", "resolve", "is_procedure"]

@@ -1,0 +1,84 @@
+"""Record types of `define-record-type`: the type, its instances and procedures."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from grl.reader.datum import UNSPECIFIED
+from grl.scheme.primitives import fail, wrong_type
+
+
+class RecordType:
+    """A record type: a name and field names."""
+
+    __slots__ = ("name", "fields")
+
+    def __init__(self, name: str, fields: list[str]) -> None:
+        self.name = name
+        self.fields = fields
+
+    def scheme_repr(self) -> str:
+        return f"#<record-type {self.name}>"
+
+    def _named(self, fn: Callable, name: str, arity: tuple) -> Callable:
+        fn.scheme_name = name  # type: ignore[attr-defined]
+        fn.arity = arity  # type: ignore[attr-defined]
+        return fn
+
+    def constructor(self, name: str, fields: list[str]) -> Callable:
+        index = [self.fields.index(f) for f in fields]
+        n = len(self.fields)
+
+        def construct(*args: object) -> Record:
+            if len(args) != len(index):
+                raise fail(f"{name}: wrong number of arguments: expected exactly "
+                           f"{len(index)}, got {len(args)}")
+            values: list = [False] * n
+            for i, v in zip(index, args):
+                values[i] = v
+            return Record(self, values)
+        return self._named(construct, name, (len(index), len(index)))
+
+    def predicate(self, name: str) -> Callable:
+        return self._named(lambda x: type(x) is Record and x.rtype is self, name, (1, 1))
+
+    def accessor(self, name: str, field: str) -> Callable:
+        i = self.fields.index(field)
+        what = f"a {self.name.strip('<>')} record"
+
+        def access(r: object) -> object:
+            if type(r) is not Record or r.rtype is not self:
+                raise wrong_type(name, what, r)
+            return r.values[i]
+        return self._named(access, name, (1, 1))
+
+    def modifier(self, name: str, field: str) -> Callable:
+        i = self.fields.index(field)
+        what = f"a {self.name.strip('<>')} record"
+
+        def modify(r: object, v: object) -> object:
+            if type(r) is not Record or r.rtype is not self:
+                raise wrong_type(name, what, r)
+            r.values[i] = v
+            return UNSPECIFIED
+        return self._named(modify, name, (2, 2))
+
+
+class Record:
+    """An instance of a record type."""
+
+    __slots__ = ("rtype", "values")
+
+    def __init__(self, rtype: RecordType, values: list) -> None:
+        self.rtype = rtype
+        self.values = values
+
+    def scheme_repr(self) -> str:
+        from grl.reader.printer import write_string
+
+        fields = " ".join(f"{f}={write_string(v)}" for f, v in zip(self.rtype.fields, self.values))
+        return f"#<{self.rtype.name.strip('<>')}{' ' if fields else ''}{fields}>"
+
+
+def make_record_type(name: str, fields: list[str]) -> RecordType:
+    return RecordType(name, fields)

@@ -1,0 +1,188 @@
+"""Compile-time environments: scopes, bindings, global cells and hygienic aliases.
+
+Hygiene works by renaming. When a macro expands, every identifier its template
+introduces becomes an `Alias` of the template's symbol, remembering the scope where
+the macro was defined. An alias bound by the expansion (a `let` temporary) is a key
+of its own in the scope, so it can never capture or shadow a user's variable of the
+same name; an alias that is free in the expansion is looked up from the macro's
+definition scope, so a user's local `if` or `list` cannot break the macro.
+"""
+
+from __future__ import annotations
+
+from grl.reader.datum import Pair, Symbol
+
+
+class Unbound:
+    """The value of a global cell that has no definition yet."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "UNBOUND"
+
+
+UNBOUND = Unbound()
+
+
+class Unassigned:
+    """The value of a letrec-bound variable before its initializer has run."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "UNASSIGNED"
+
+
+UNASSIGNED = Unassigned()
+
+
+class GlobalCell:
+    """A global variable: a box the compiled code reads `value` from."""
+
+    __slots__ = ("name", "value")
+
+    def __init__(self, name: Symbol, value: object = UNBOUND) -> None:
+        self.name = name
+        self.value = value
+
+    def __repr__(self) -> str:
+        return f"GlobalCell({self.name.name})"
+
+
+class Alias:
+    """An identifier introduced by a macro expansion (see the module docstring)."""
+
+    __slots__ = ("name", "scope")
+
+    def __init__(self, name: Symbol | Alias, scope: Scope) -> None:
+        self.name = name
+        self.scope = scope
+
+    @property
+    def symbol(self) -> Symbol:
+        n = self.name
+        while type(n) is Alias:
+            n = n.name
+        return n
+
+    def __repr__(self) -> str:
+        return f"Alias({self.symbol.name})"
+
+
+def is_identifier(x: object) -> bool:
+    return type(x) is Symbol or type(x) is Alias
+
+
+def identifier_symbol(x: Symbol | Alias) -> Symbol:
+    return x if type(x) is Symbol else x.symbol
+
+
+def strip(x: object) -> object:
+    """syntax->datum: replace aliases by their symbols, copying only what changes."""
+    t = type(x)
+    if t is Alias:
+        return x.symbol
+    if t is Pair:
+        items = []
+        p = x
+        while type(p) is Pair:
+            items.append(p)
+            p = p.cdr
+        tail = strip(p)
+        changed = tail is not p
+        cars = [strip(q.car) for q in items]
+        if not changed and all(c is q.car for c, q in zip(cars, items)):
+            return x
+        result = tail
+        for q, c in zip(reversed(items), reversed(cars)):
+            result = Pair(c, result, q.span, q.car_span)
+        return result
+    if t is list:
+        new = [strip(e) for e in x]
+        return x if all(a is b for a, b in zip(new, x)) else new
+    return x
+
+
+class FrameInfo:
+    """The layout of one run-time frame: slot 0 is the parent frame."""
+
+    __slots__ = ("size", "parent")
+
+    def __init__(self, parent: FrameInfo | None) -> None:
+        self.size = 1
+        self.parent = parent
+
+    def alloc(self) -> int:
+        i = self.size
+        self.size += 1
+        return i
+
+
+class LocalVar:
+    """A lexical variable: a slot in a frame. `checked` variables (letrec and
+    internal defines) are tested for use before initialization."""
+
+    __slots__ = ("frame", "index", "name", "checked")
+
+    def __init__(self, frame: FrameInfo, index: int, name: Symbol, checked: bool = False) -> None:
+        self.frame = frame
+        self.index = index
+        self.name = name
+        self.checked = checked
+
+
+class Scope:
+    """A compile-time scope: identifiers (symbols or aliases) to bindings.
+
+    A binding is a LocalVar, or a macro/special form object for local syntax. The
+    global scope has `frame` None and resolves through `globals`.
+    """
+
+    __slots__ = ("vars", "parent", "frame", "globals")
+
+    def __init__(self, parent: Scope | None, frame: FrameInfo | None,
+                 globals: dict | None = None) -> None:
+        self.vars: dict = {}
+        self.parent = parent
+        self.frame = frame
+        self.globals = globals if globals is not None else (parent.globals if parent else {})
+
+    def bind(self, ident: Symbol | Alias, binding: object) -> None:
+        self.vars[ident] = binding
+
+    def new_var(self, ident: Symbol | Alias, checked: bool = False) -> LocalVar:
+        v = LocalVar(self.frame, self.frame.alloc(), identifier_symbol(ident), checked)
+        self.vars[ident] = v
+        return v
+
+    def lookup(self, ident: Symbol | Alias) -> object:
+        """The binding of `ident`: a LocalVar, a syntax object, or a GlobalCell."""
+        s: Scope | None = self
+        while s is not None:
+            b = s.vars.get(ident)
+            if b is not None:
+                return b
+            s = s.parent
+        if type(ident) is Alias:
+            return ident.scope.lookup(ident.name)
+        return global_cell(self.globals, ident)
+
+
+def global_cell(globals: dict, name: Symbol) -> GlobalCell:
+    cell = globals.get(name)
+    if cell is None:
+        cell = globals[name] = GlobalCell(name)
+    return cell
+
+
+def frame_depth(use: FrameInfo | None, target: FrameInfo) -> int:
+    """How many parent links lead from a frame laid out as `use` to `target`'s."""
+    depth = 0
+    f = use
+    while f is not target:
+        if f is None:
+            raise AssertionError("variable referenced outside its frame")
+        f = f.parent
+        depth += 1
+    return depth

@@ -1,0 +1,218 @@
+"""`syntax-rules` macros: matching, transcription and renaming for hygiene.
+
+A pattern variable bound under an ellipsis holds an `Ellipsis` of matches, one level
+per ellipsis. Every identifier a template introduces is renamed to an `Alias` (one
+alias per identifier per expansion), see scope.py for why that gives hygiene.
+"""
+
+from __future__ import annotations
+
+from grl.reader.datum import NIL, Pair, Symbol, equal, make_list
+from grl.reader.printer import write_string
+from grl.scheme.compiler import (
+    SPECIAL_FORMS,
+    Compiler,
+    Macro,
+    bad_syntax,
+    items,
+    special,
+    syntax_error,
+)
+from grl.scheme.scope import Alias, Scope, identifier_symbol, is_identifier, strip
+from grl.source import Span
+
+ELLIPSIS = Symbol.intern("...")
+UNDERSCORE = Symbol.intern("_")
+
+
+class Ellipsis:
+    """The matches of a pattern variable under an ellipsis."""
+
+    __slots__ = ("items",)
+
+    def __init__(self, items: list) -> None:
+        self.items = items
+
+
+class SyntaxRules(Macro):
+    """A macro defined by `(syntax-rules (literal ...) (pattern template) ...)`."""
+
+    def __init__(self, name: str, ellipsis: object, literals: list, rules: list,
+                 scope: Scope) -> None:
+        self.name = name
+        self.ellipsis = ellipsis
+        self.literals = literals
+        self.rules = rules
+        self.scope = scope
+
+    # --- matching ------------------------------------------------------------------
+
+    def is_ellipsis(self, x: object) -> bool:
+        if self.ellipsis is None:
+            return is_identifier(x) and identifier_symbol(x) is ELLIPSIS and \
+                x not in self.literals
+        return x is self.ellipsis or (is_identifier(x) and is_identifier(self.ellipsis)
+                                      and identifier_symbol(x) is identifier_symbol(self.ellipsis))
+
+    def expand(self, form: Pair, use_scope: Scope, compiler: Compiler) -> object:
+        for pattern, template in self.rules:
+            b: dict = {}
+            if self.match(pattern.cdr if type(pattern) is Pair else NIL, form.cdr, b, use_scope):
+                return self.instantiate(template, b, {})
+        raise syntax_error(f"{self.name}: no syntax-rules pattern matches "
+                           f"{write_string(strip(form))}", form.span)
+
+    def match(self, pat: object, x: object, b: dict, use_scope: Scope) -> bool:
+        while True:
+            if is_identifier(pat):
+                if pat in self.literals:
+                    return is_identifier(x) and \
+                        use_scope.lookup(x) is self.scope.lookup(pat)
+                if identifier_symbol(pat) is UNDERSCORE:
+                    return True
+                b[pat] = x
+                return True
+            if type(pat) is Pair:
+                if type(pat.cdr) is Pair and self.is_ellipsis(pat.cdr.car):
+                    return self.match_ellipsis(pat.car, pat.cdr.cdr, x, b, use_scope)
+                if type(x) is not Pair or not self.match(pat.car, x.car, b, use_scope):
+                    return False
+                pat, x = pat.cdr, x.cdr
+                continue
+            if pat is NIL:
+                return x is NIL
+            if type(pat) is list:
+                return type(x) is list and self.match(make_list(pat), make_list(x), b, use_scope)
+            return equal(strip(pat), strip(x))
+
+    def match_ellipsis(self, elem: object, rest: object, x: object, b: dict,
+                       use_scope: Scope) -> bool:
+        # (elem ... rest...): rest has a fixed number of pairs; elem takes the others
+        need = 0
+        r = rest
+        while type(r) is Pair:
+            need += 1
+            r = r.cdr
+        xs = []
+        p = x
+        while type(p) is Pair:
+            xs.append(p)
+            p = p.cdr
+        n = len(xs) - need
+        if n < 0:
+            return False
+        matches = []
+        for q in xs[:n]:
+            m: dict = {}
+            if not self.match(elem, q.car, m, use_scope):
+                return False
+            matches.append(m)
+        for v in self.pattern_vars(elem):
+            b[v] = Ellipsis([m[v] for m in matches])
+        tail = xs[n] if n < len(xs) else p
+        return self.match(rest, tail, b, use_scope)
+
+    def pattern_vars(self, pat: object) -> list:
+        out: list = []
+        stack = [pat]
+        while stack:
+            p = stack.pop()
+            if is_identifier(p):
+                if p not in self.literals and not self.is_ellipsis(p) and \
+                        identifier_symbol(p) is not UNDERSCORE:
+                    out.append(p)
+            elif type(p) is Pair:
+                stack.append(p.car)
+                stack.append(p.cdr)
+            elif type(p) is list:
+                stack.extend(p)
+        return out
+
+    # --- transcription -------------------------------------------------------------
+
+    def instantiate(self, t: object, b: dict, renames: dict, escaped: bool = False) -> object:
+        if is_identifier(t):
+            if t in b:
+                v = b[t]
+                if type(v) is Ellipsis:
+                    raise syntax_error(f"{self.name}: pattern variable "
+                                       f"{identifier_symbol(t).name} used without an ellipsis",
+                                       None)
+                return v
+            a = renames.get(t)
+            if a is None:
+                a = renames[t] = Alias(t, self.scope)
+            return a
+        if type(t) is Pair:
+            if not escaped and self.is_ellipsis(t.car) and type(t.cdr) is Pair:
+                return self.instantiate(t.cdr.car, b, renames, True)  # (... template)
+            out = []
+            p = t
+            while type(p) is Pair:
+                elem = p.car
+                p = p.cdr
+                depth = 0
+                while not escaped and type(p) is Pair and self.is_ellipsis(p.car):
+                    depth += 1
+                    p = p.cdr
+                if depth == 0:
+                    out.append(self.instantiate(elem, b, renames, escaped))
+                else:
+                    out.extend(self.repeat(elem, depth, b, renames))
+            tail = self.instantiate(p, b, renames, escaped) if p is not NIL else NIL
+            return make_list(out, tail)
+        if type(t) is list:
+            return list(self.instantiate(make_list(t), b, renames, escaped))
+        return t
+
+    def repeat(self, elem: object, depth: int, b: dict, renames: dict) -> list:
+        vars_ = [v for v in self.pattern_vars(elem) if type(b.get(v)) is Ellipsis]
+        if not vars_:
+            raise syntax_error(f"{self.name}: no pattern variable under the ellipsis in "
+                               f"template {write_string(strip(elem))}", None)
+        lengths = {len(b[v].items) for v in vars_}
+        if len(lengths) > 1:
+            raise syntax_error(f"{self.name}: pattern variables under one ellipsis matched "
+                               "different numbers of forms", None)
+        out = []
+        for i in range(lengths.pop()):
+            b2 = dict(b)
+            for v in vars_:
+                b2[v] = b[v].items[i]
+            if depth == 1:
+                out.append(self.instantiate(elem, b2, renames))
+            else:
+                out.extend(self.repeat(elem, depth - 1, b2, renames))
+        return out
+
+
+def make_syntax_rules(c: Compiler, spec: object, scope: Scope, name: str,
+                      span: Span | None) -> Macro:
+    """The macro a transformer spec `(syntax-rules ...)` denotes."""
+    shape = SPECIAL_FORMS["syntax-rules"].shape
+    if type(spec) is not Pair or c.keyword(spec.car, scope) is not SPECIAL_FORMS["syntax-rules"]:
+        raise syntax_error(f"define-syntax: {name}: the transformer must be a "
+                           "(syntax-rules ...) form", span)
+    parts = items(spec, shape, span)
+    ellipsis = None
+    if len(parts) >= 2 and is_identifier(parts[1][0]):
+        ellipsis = parts[1][0]
+        parts = parts[1:]
+    if len(parts) < 2:
+        raise bad_syntax(spec, shape, span, "missing literals list")
+    literals = [x for x, _ in items(parts[1][0], shape, span)]
+    if not all(is_identifier(x) for x in literals):
+        raise bad_syntax(spec, shape, span, "literals must be identifiers")
+    rules = []
+    for r, rspan in parts[2:]:
+        rp = items(r, shape, rspan or span) if type(r) is Pair else []
+        if len(rp) != 2 or type(rp[0][0]) is not Pair:
+            raise bad_syntax(spec, shape, rspan or span, "each rule must be (pattern template)")
+        rules.append((rp[0][0], rp[1][0]))
+    return SyntaxRules(name, ellipsis, literals, rules, scope)
+
+
+@special("syntax-rules", "(syntax-rules (literal ...) (pattern template) ...)")
+def _syntax_rules(c, form, scope, tail, span):
+    raise syntax_error("syntax-rules: bad syntax (only allowed as the transformer of "
+                       "define-syntax, let-syntax or letrec-syntax)", span)
