@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import os
 
-from grl.errors import GrlError, SchemeError
+from grl.errors import SchemeError
 from grl.reader.datum import NIL, UNSPECIFIED, Pair, Symbol, make_list
 from grl.scheme import nodes
 from grl.scheme.compiler import (
