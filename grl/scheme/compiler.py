@@ -220,8 +220,11 @@ class Compiler:
         scope.new_var(p)
         return nreq, True
 
-    def compile_body(self, body: list, scope: Scope, span: Span | None, shape: str):
+    def compile_body(self, body: list, scope: Scope, span: Span | None, shape: str,
+                     tail: bool = True):
         """A lambda/let body: internal definitions (as letrec*), then expressions."""
+        from grl.scheme.forms import compile_value
+
         if not body:
             raise bad_syntax(NIL, shape, span, "empty body")
         steps = self.scan_body(body, scope)
@@ -231,11 +234,10 @@ class Compiler:
         last = len(steps) - 1
         for i, (kind, a, b) in enumerate(steps):
             if kind == "define":
-                var, (vx, vspan) = a, b
-                value = self.compile(vx, scope, False, vspan or span)
-                out.append(nodes.local_set_node(0, var.index, value))
+                value = compile_value(self, b, scope, a.name.name, span)
+                out.append(nodes.local_set_node(0, a.index, value))
             else:
-                out.append(self.compile(a, scope, i == last, b or span))
+                out.append(self.compile(a, scope, tail and i == last, b or span))
         return nodes.sequence_node(out)
 
     def scan_body(self, body: list, scope: Scope) -> list:

@@ -42,8 +42,10 @@ def _shape(name: str) -> str:
     return SPECIAL_FORMS[name].shape
 
 
-def _is(x: object, name: str) -> bool:
-    return is_identifier(x) and identifier_symbol(x).name == name
+def _is(x: object, name: str, scope: Scope) -> bool:
+    """Is `x` the auxiliary keyword `name` (else, =>), not shadowed by a local binding?"""
+    return is_identifier(x) and identifier_symbol(x).name == name and \
+        type(scope.lookup(x)) is GlobalCell
 
 
 # --- quote, if, set!, define, lambda, begin --------------------------------------
@@ -242,7 +244,7 @@ def _let(c: Compiler, form, scope, tail, span):
             raise bad_syntax(form, shape, span, f"duplicate variable {identifier_symbol(v).name}")
         seen.add(v)
         slots.append(inner.new_var(v).index)
-    body = c.compile_body(parts[2:], inner, span, shape)
+    body = c.compile_body(parts[2:], inner, span, shape, tail)
     return _assign_then(slots, inits, body, parallel=True)
 
 
@@ -311,7 +313,7 @@ def _let_star(c: Compiler, form, scope, tail, span):
         slots.append(inner.new_var(v).index)
     if not binds:
         inner = Scope(scope, scope.frame)
-    body = c.compile_body(parts[2:], inner, span, shape)
+    body = c.compile_body(parts[2:], inner, span, shape, tail)
     if not slots:
         return body
     return _assign_then(slots, inits, body, parallel=False)
@@ -328,7 +330,7 @@ def _letrec(c: Compiler, form, scope, tail, span, name):
     vars_ = [inner.new_var(v, checked=True) for v, _ in binds]
     inits = [compile_value(c, (x, s), inner, identifier_symbol(v).name, span)
              for v, (x, s) in binds]
-    body = c.compile_body(parts[2:], inner, span, shape)
+    body = c.compile_body(parts[2:], inner, span, shape, tail)
     if not vars_:
         return body
     return _assign_then([v.index for v in vars_], inits, body, parallel=False)
@@ -485,7 +487,7 @@ def _cond(c: Compiler, form, scope, tail, span):
         if type(clause) is not Pair:
             raise bad_syntax(form, shape, cspan, "each clause must be a list")
         parts = items(clause, shape, cspan)
-        if _is(parts[0][0], "else") and c.keyword(parts[0][0], scope) is None:
+        if _is(parts[0][0], "else", scope):
             if i != len(clauses) - 1:
                 raise bad_syntax(form, shape, cspan, "else must be the last clause")
             if len(parts) < 2:
@@ -493,7 +495,7 @@ def _cond(c: Compiler, form, scope, tail, span):
             result = c.compile_seq(parts[1:], scope, tail, cspan)
             continue
         test = c.compile(parts[0][0], scope, False, parts[0][1] or cspan)
-        if len(parts) >= 2 and _is(parts[1][0], "=>"):
+        if len(parts) >= 2 and _is(parts[1][0], "=>", scope):
             if len(parts) != 3:
                 raise bad_syntax(form, shape, cspan, "=> takes exactly one receiver")
             receiver = c.compile(parts[2][0], scope, False, parts[2][1] or cspan)
@@ -534,10 +536,10 @@ def _case(c: Compiler, form, scope, tail, span):
         cp = items(clause, shape, cspan)
         if len(cp) < 2:
             raise bad_syntax(form, shape, cspan, "empty clause")
-        arrow = _is(cp[1][0], "=>")
+        arrow = _is(cp[1][0], "=>", scope)
         body = (c.compile(cp[2][0], scope, False, cspan) if arrow
                 else c.compile_seq(cp[1:], scope, tail, cspan))
-        if _is(cp[0][0], "else"):
+        if _is(cp[0][0], "else", scope):
             default = (arrow, body)
             continue
         datums = [strip(d) for d, _ in items(cp[0][0], shape, cspan)]

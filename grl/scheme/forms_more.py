@@ -79,7 +79,7 @@ def _let_syntax(c: Compiler, form, scope, tail, span, name: str, recursive: bool
         inner.bind(bp[0][0], macro)
     if type(inner) is TopScope:
         return c.compile_seq(parts[2:], inner, tail, span)
-    return c.compile_body(parts[2:], inner, span, shape)
+    return c.compile_body(parts[2:], inner, span, shape, tail)
 
 
 @special("let-syntax", "(let-syntax ((keyword (syntax-rules ...)) ...) body ...)")
@@ -230,12 +230,16 @@ def _body_define_values(c: Compiler, form, scope, span) -> list:
     out = [(make_list([c.alias("define"), tmp, make_list([make_list([q, collect]), thunk])]),
             span)]
     for i, n in enumerate(names + ([rest] if rest else [])):
-        ref = make_list([make_list([q, list.__getitem__]), tmp, i])
+        ref = make_list([make_list([q, _nth]), tmp, i])
         out.append((make_list([c.alias("define"), n, ref]), span))
     return out
 
 
 BODY_REWRITES["define-values"] = _body_define_values
+
+
+def _nth(values: list, i: int) -> object:
+    return values[i]
 
 
 def _let_values(c: Compiler, form, scope, tail, span, name: str, sequential: bool):
@@ -256,7 +260,7 @@ def _let_values(c: Compiler, form, scope, tail, span, name: str, sequential: boo
             inner = Scope(inner, scope.frame)
         slots = [inner.new_var(n).index for n in names + ([rest] if rest else [])]
         steps.append((value, slots, len(names), rest is not None))
-    body = c.compile_body(parts[2:], inner, span, shape)
+    body = c.compile_body(parts[2:], inner, span, shape, tail)
 
     def node(env):
         pending = []
@@ -365,7 +369,7 @@ def _parameterize(c: Compiler, form, scope, tail, span):
             raise bad_syntax(form, shape, bspan or span, "each binding must be (parameter value)")
         binds.append((c.compile(bp[0][0], scope, False, bp[0][1] or span),
                       c.compile(bp[1][0], scope, False, bp[1][1] or span)))
-    body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape)
+    body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape, False)
 
     def node(env):
         params = []
@@ -395,7 +399,7 @@ def _guard(c: Compiler, form, scope, tail, span):
     parts = items(form, shape, span)
     if len(parts) < 3 or type(parts[1][0]) is not Pair or not is_identifier(parts[1][0].car):
         raise bad_syntax(form, shape, span)
-    body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape)
+    body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape, False)
     inner = Scope(scope, scope.frame)
     var_slot = inner.new_var(parts[1][0].car).index
     exc_slot = inner.frame.alloc()
@@ -456,8 +460,7 @@ def force(p: object) -> object:
     if type(p) is not Promise:
         return p
     while not p.done:
-        thunk, p.thunk = p.thunk, None
-        forced_into, v = thunk()
+        forced_into, v = p.thunk()
         if p.done:
             break
         if not forced_into:
@@ -506,6 +509,23 @@ def _case_lambda(c: Compiler, form, scope, tail, span):
 
 # --- include, cond-expand, import ------------------------------------------------
 
+def _fold_case(x: object) -> object:
+    """include-ci: the data with every symbol folded to lower case."""
+    if type(x) is Symbol:
+        return Symbol.intern(x.name.casefold())
+    if type(x) is Pair:
+        p = x
+        while type(p) is Pair:
+            p.car = _fold_case(p.car)
+            if type(p.cdr) is not Pair:
+                p.cdr = _fold_case(p.cdr)
+            p = p.cdr
+        return x
+    if type(x) is list:
+        return [_fold_case(e) for e in x]
+    return x
+
+
 def _included_forms(c: Compiler, form, span, name: str) -> list:
     from grl.reader import read_located
 
@@ -523,7 +543,10 @@ def _included_forms(c: Compiler, form, span, name: str) -> list:
 
             raise error_object(f"{name}: cannot read {path}: {e.strerror}", (),
                                category="file").located(fspan or span) from None
-        out.extend(read_located(text, path))
+        forms = read_located(text, path)
+        if name == "include-ci":
+            forms = [(_fold_case(x), s) for x, s in forms]
+        out.extend(forms)
     return out
 
 
@@ -532,10 +555,31 @@ def _include(c: Compiler, form, scope, tail, span):
     forms = _included_forms(c, form, span, "include")
     if type(scope) is TopScope:
         return c.compile_seq(forms, scope, tail, span)
-    return c.compile_body(forms, Scope(scope, scope.frame), span, _shape("include"))
+    return c.compile_body(forms, Scope(scope, scope.frame), span, _shape("include"), tail)
 
 
-BODY_REWRITES["include"] = lambda c, form, scope, span: _included_forms(c, form, span, "include")
+@special("include-ci", "(include-ci \"file\" ...)")
+def _include_ci(c: Compiler, form, scope, tail, span):
+    forms = _included_forms(c, form, span, "include-ci")
+    if type(scope) is TopScope:
+        return c.compile_seq(forms, scope, tail, span)
+    return c.compile_body(forms, Scope(scope, scope.frame), span, _shape("include-ci"), tail)
+
+
+for _name in ("include", "include-ci"):
+    BODY_REWRITES[_name] = (lambda n: lambda c, form, scope, span:
+                            _included_forms(c, form, span, n))(_name)
+
+
+@special("syntax-error", "(syntax-error message irritant ...)")
+def _syntax_error(c: Compiler, form, scope, tail, span):
+    # (syntax-error "message" form ...): reported when the expansion is compiled
+    parts = items(form, _shape("syntax-error"), span)
+    if len(parts) < 2 or not hasattr(parts[1][0], "s"):
+        raise bad_syntax(form, _shape("syntax-error"), span)
+    from grl.scheme.conditions import error_object
+
+    raise error_object(parts[1][0].s, tuple(strip(x) for x, _ in parts[2:])).located(span)
 
 
 def _feature_true(req: object) -> bool:
