@@ -35,6 +35,8 @@ def span(proc: str, length: int, kind: str, start: object = None, end: object = 
     """
     s = 0 if start is None else _bound(proc, start, position, "start")
     e = length if end is None else _bound(proc, end, position + 1, "end")
+    if s > length:
+        raise fail(f"{proc}: start {s} out of range for a {kind} of length {length}")
     if e > length:
         raise fail(f"{proc}: end {e} out of range for a {kind} of length {length}")
     if s > e:

@@ -17,7 +17,7 @@ def bytevector_arg(proc: str, b: object, position: int | None = 1) -> bytearray:
 def byte(proc: str, x: object, position: int | None = None) -> int:
     """`x`, which must be an exact integer from 0 to 255."""
     if type(x) is not int or not 0 <= x <= 255:
-        raise wrong_type(proc, "a byte (an exact integer from 0 to 255)", x, position)
+        raise wrong_type(proc, "an exact integer from 0 to 255", x, position)
     return x
 
 

@@ -66,13 +66,13 @@ def apply(name: str, args: tuple) -> object:
 
 def check(name: str, args: tuple, expected: object) -> None:
     """Assert that (name . args) is `equal?` to `expected` (so exactness counts)."""
-    from grl.reader.printer import write_string
-
     from grl.reader.datum import equal
+    from grl.reader.printer import write_string
 
     result = apply(name, args)
     want = scm(expected)
-    assert equal(result, want), f"({name} ...) gave {write_string(result)}, not {write_string(want)}"
+    assert equal(result, want), (
+        f"({name} ...) gave {write_string(result)}, not {write_string(want)}")
 
 
 def check_error(name: str, args: tuple, fragment: str) -> str:
@@ -82,5 +82,5 @@ def check_error(name: str, args: tuple, fragment: str) -> str:
     with pytest.raises(SchemeError) as info:
         apply(name, args)
     text = info.value.sentence()
-    assert fragment in text
+    assert fragment in text, text
     return text
