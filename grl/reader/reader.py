@@ -1,0 +1,160 @@
+"""Reading text into Scheme data: the reader's public functions.
+
+    read_all(text, source)      every datum of the text
+    read_located(text, source)  every top-level datum with its Span
+    read_first(text, source)    the first datum and the offset just after it
+
+Every call registers `text` under the name `source` (see grl.source), so an error
+can show the offending line. Errors are `GrlSyntaxError` with a span and one
+sentence, or its subclass `IncompleteInput` when the text merely ends too early
+(an open list, string, block comment or |symbol|, a quote with nothing after it).
+Nothing else escapes: Lark's own exceptions are translated by `diagnose`.
+"""
+
+from __future__ import annotations
+
+import threading
+from pathlib import Path
+
+from lark import Lark
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput
+
+from grl.errors import GrlSyntaxError, IncompleteInput
+from grl.reader.builder import DatumBuilder, Located
+from grl.reader.comments import blank_block_comments
+from grl.reader.datum import EOF
+from grl.reader.diagnose import explain, unclosed_block_comment
+from grl.source import Span, register_source
+
+GRAMMAR = (Path(__file__).parent / "grammar.lark").read_text(encoding="utf-8")
+
+
+class _Parser:
+    """A Lark parser and the builder it calls; builders carry per-read state."""
+
+    def __init__(self) -> None:
+        self.builder = DatumBuilder()
+        self.lark = Lark(
+            GRAMMAR,
+            parser="lalr",
+            lexer="basic",
+            transformer=self.builder,
+            lexer_callbacks={"DIRECTIVE": self.builder.directive},
+            maybe_placeholders=False,
+        )
+
+
+# The transformer is fixed when a Lark parser is built and holds the state of one
+# read (source name, labels, fold-case), so each thread gets its own parser.
+_local = threading.local()
+
+
+def _parser() -> _Parser:
+    parser = getattr(_local, "parser", None)
+    if parser is None:
+        parser = _local.parser = _Parser()
+    return parser
+
+
+def _parse(text: str, source: str) -> list[Located]:
+    """Every top-level datum of `text` with its span (the text is registered)."""
+    parser = _parser()
+    blanked, unclosed = blank_block_comments(text)
+    parser.builder.reset(source)
+    try:
+        data = parser.lark.parse(blanked)
+    except UnexpectedInput as e:
+        error = explain(e, blanked, source)
+        if unclosed is not None and isinstance(error, IncompleteInput):
+            # The opener's partner was probably inside the comment: name the comment.
+            raise unclosed_block_comment(text, unclosed, source) from None
+        raise error from None
+    except RecursionError:  # not expected (parsing is iterative), but never escape
+        raise GrlSyntaxError("datum nested too deeply to read", None) from None
+    if unclosed is not None:
+        raise unclosed_block_comment(text, unclosed, source)
+    parser.builder.finish()
+    return data
+
+
+def read_all(text: str, source: str = "<string>") -> list:
+    """Every datum of `text`, in order.
+
+    Raises:
+        IncompleteInput: if the text ends inside a datum or comment.
+        GrlSyntaxError: for any other malformed text.
+    """
+    register_source(source, text)
+    return [value for value, _ in _parse(text, source)]
+
+
+def read_located(text: str, source: str = "<string>") -> list[tuple[object, Span]]:
+    """Every top-level datum of `text` with the span it was read from."""
+    register_source(source, text)
+    return _parse(text, source)
+
+
+_OPENERS = frozenset({"LPAR", "VECTOR", "BYTEVECTOR"})
+_QUOTING = frozenset({"ABBREV", "LABEL"})
+
+
+def _first_datum_end(parser: _Parser, blanked: str) -> int | None:
+    """The offset after the first datum, found by lexing only as far as it.
+
+    Returns None if the text ends first. Only token kinds matter here; parsing the
+    text up to the offset then builds the datum and reports any error in it.
+    """
+    depth = 0
+    prefixes: list[bool] = []  # for each pending prefix at depth 0: is it `#;`?
+    for tok in parser.lark.lex(blanked):
+        kind = tok.type
+        if kind in _OPENERS:
+            depth += 1
+            continue
+        if depth:
+            if kind != "RPAR":
+                continue
+            depth -= 1
+            if depth:
+                continue
+        elif kind in _QUOTING:
+            prefixes.append(False)
+            continue
+        elif kind == "DATUM_COMMENT":
+            prefixes.append(True)
+            continue
+        elif kind in ("RPAR", "DOT"):
+            return tok.end_pos  # an error: the parse of the text up to here reports it
+        # A datum ended at depth 0: it completes the quotes before it, or a `#;`.
+        while prefixes and not prefixes[-1]:
+            prefixes.pop()
+        if prefixes:
+            prefixes.pop()
+            continue
+        return tok.end_pos
+    return None
+
+
+def read_first(text: str, source: str = "<string>") -> tuple[object, int]:
+    """The first datum of `text` and the offset just after it.
+
+    Returns `(EOF, len(text))` if only whitespace and comments remain. Text after
+    the first datum is not examined, so it may be malformed or incomplete (this is
+    what `read` on a port needs).
+
+    Raises:
+        IncompleteInput, GrlSyntaxError: for a malformed or unfinished first datum.
+    """
+    register_source(source, text)
+    parser = _parser()
+    blanked, _ = blank_block_comments(text)
+    parser.builder.reset(source)
+    try:
+        end = _first_datum_end(parser, blanked)
+    except UnexpectedCharacters:
+        end = None  # the bad character is in (or before) the first datum
+    if end is None:
+        data = _parse(text, source)  # raises the error, if there is one
+        return (data[0][0], len(text)) if data else (EOF, len(text))
+    data = _parse(text[:end], source)
+    return data[0][0], end
