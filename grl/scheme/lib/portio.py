@@ -33,6 +33,7 @@ def read_datum(port: TextInputPort) -> object:
     """The next datum of `port` (EOF at its end); the port advances past it."""
     from grl.reader.reader import read_first
 
+    port.refresh()
     port.sync()
     while True:
         # Pad with the lines and columns already consumed, so spans and error

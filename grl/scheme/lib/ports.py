@@ -53,11 +53,19 @@ class TextInputPort(Port):
         self.buffer = text
         self.pos = 0
         self._stream = stream
+        self._reading: IO[str] | None = None  # the stream the buffer came from
         # Where buffer[mark] is in the whole input (0-based line and column), so that
         # `read` can report the true position of what it reads.
         self.mark = 0
         self.line = 0
         self.col = 0
+
+    def refresh(self) -> None:
+        """Forget what was buffered from a stream that is no longer the current one."""
+        if self._stream is not None and self._stream() is not self._reading:
+            self._reading = self._stream()
+            self.buffer = ""
+            self.pos = self.mark = self.line = self.col = 0
 
     def more(self) -> bool:
         """Append the next line of the stream to the buffer; False at its end."""
@@ -90,6 +98,7 @@ class TextInputPort(Port):
         return True
 
     def read_char(self) -> str | None:
+        self.refresh()
         if self.pos >= len(self.buffer) and not self.available(1):
             return None
         ch = self.buffer[self.pos]
@@ -97,11 +106,13 @@ class TextInputPort(Port):
         return ch
 
     def peek_char(self) -> str | None:
+        self.refresh()
         if self.pos >= len(self.buffer) and not self.available(1):
             return None
         return self.buffer[self.pos]
 
     def read_line(self) -> str | None:
+        self.refresh()
         while self.buffer.find("\n", self.pos) < 0 and self.more():
             pass
         if self.pos >= len(self.buffer):
@@ -114,6 +125,7 @@ class TextInputPort(Port):
         return line.removesuffix("\r")
 
     def read_string(self, k: int) -> str | None:
+        self.refresh()
         self.available(k)
         if k > 0 and self.pos >= len(self.buffer):
             return None
