@@ -93,10 +93,17 @@ class SchemeError(GrlError):
         if not self.backtrace:
             return []
         lines = ["backtrace (innermost first):"]
-        for name, span in self.backtrace[:12]:
-            lines.append(f"  in {name}" + (f" at {span}" if span is not None else ""))
-        if len(self.backtrace) > 12:
-            lines.append(f"  ... {len(self.backtrace) - 12} more frames")
+        runs: list[list] = []  # consecutive identical frames are shown once, counted
+        for frame in self.backtrace:
+            if runs and runs[-1][0] == frame:
+                runs[-1][1] += 1
+            else:
+                runs.append([frame, 1])
+        for (name, span), count in runs[:12]:
+            where = f" at {span}" if span is not None else ""
+            lines.append(f"  in {name}{where}" + (f" ({count} times)" if count > 1 else ""))
+        if len(runs) > 12:
+            lines.append(f"  ... {len(runs) - 12} more")
         return lines
 
 

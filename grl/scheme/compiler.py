@@ -158,23 +158,28 @@ class Compiler:
         head, hspan = parts[0]
         inline = None
         if is_identifier(head) and type(b := scope.lookup(head)) is GlobalCell:
-            op, op_kind = b, "G"
+            op = nodes.ArgSpec("G", b)
             prim = PRIMITIVES.get(b.name.name)
             if b.name.name in nodes.INLINE_OPS and prim is not None and b.value is prim:
                 arity = 2 if b.name.name in nodes.BINARY_OPS else 1
                 if len(parts) - 1 == arity:
                     inline = (b.name.name, prim)
         else:
-            op, op_kind = self.compile(head, scope, False, hspan or span), "N"
+            op = self.arg_spec(head, scope, hspan or span)
+            if op.kind == "K":
+                op = nodes.ArgSpec("N", nodes.constant_node(op.value))
         args = [self.arg_spec(a, scope, s or span) for a, s in parts[1:]]
-        return nodes.call_node(op, op_kind, args, span, tail, inline)
+        return nodes.call_node(op, args, span, tail, inline)
 
     def arg_spec(self, x: object, scope: Scope, span: Span | None) -> nodes.ArgSpec:
         """How a call gets argument `x`: a frame slot, a constant, or a node."""
         if is_identifier(x):
             b = scope.lookup(x)
-            if type(b) is LocalVar and not b.checked and b.frame is scope.frame:
-                return nodes.ArgSpec("L", b.index)
+            if type(b) is LocalVar and not b.checked:
+                if b.frame is scope.frame:
+                    return nodes.ArgSpec("L", b.index)
+                if b.frame is scope.frame.parent:
+                    return nodes.ArgSpec("U", b.index)
         elif type(x) is not Pair and x is not NIL and type(x) is not Alias:
             return nodes.ArgSpec("K", x)
         return nodes.ArgSpec("N", self.compile(x, scope, False, span))

@@ -110,13 +110,15 @@ def make(op, prim, {params}span):
     return node
 """
 
-_ARG_CODE = {"L": "env[x{i}]", "K": "x{i}", "N": "x{i}(env)"}
+_ARG_CODE = {"L": "env[x{i}]", "U": "env[0][x{i}]", "K": "x{i}", "N": "x{i}(env)"}
+_OP_CODE = {"G": "op.value", "L": "env[op]", "U": "env[0][op]", "N": "op(env)"}
 
 
 @cache
 def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
-    """The factory of call nodes of one shape: operator a global cell (G) or a
-    node (N); each argument a frame slot (L), a constant (K) or a node (N)."""
+    """The factory of call nodes of one shape: the operator and each argument is a
+    global cell (G, operator only), a slot of this frame (L) or of the one
+    enclosing it (U), a constant (K, arguments only) or a node (N)."""
     n = len(arg_kinds)
     names = [f"a{i}" for i in range(n)]
     params = "".join(f"x{i}, " for i in range(n))
@@ -130,8 +132,8 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
     else:
         inline_code = ""
     if tail:
-        closure_case = (f"                if f.nreq == {n} and not f.rest or f.rest and "
-                        f"f.nreq <= {n}:\n"
+        closure_case = (f"                if f.simple == {n} or f.nreq == {n} and not f.rest "
+                        f"or f.rest and f.nreq <= {n}:\n"
                         f"                    return TailCall(f, ({args}{comma}))\n"
                         f"                return run_closure(f, ({args}{comma}))")
     else:
@@ -145,7 +147,7 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
                if op_kind == "G" else "")
     src = _CALL_TEMPLATE.format(
         params=params, bind=bind, inline=inline_code,
-        fetch="op.value" if op_kind == "G" else "op(env)",
+        fetch=_OP_CODE[op_kind],
         closure_case=closure_case, args=args, comma=comma, unbound=unbound,
         other="call_other" if tail else "apply_procedure")
     ns = {"Closure": Closure, "FunctionType": FunctionType, "TailCall": TailCall,
@@ -158,7 +160,7 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
 
 
 class ArgSpec:
-    """How a call site gets one argument: kind L (frame slot), K (constant), N (node)."""
+    """How a call site gets its operator or an argument: kind G, L, U, K or N (above)."""
 
     __slots__ = ("kind", "value")
 
@@ -167,20 +169,23 @@ class ArgSpec:
         self.value = value
 
 
-def call_node(op, op_kind: str, args: list[ArgSpec], span: Span | None, tail: bool,
+def call_node(op: ArgSpec, args: list[ArgSpec], span: Span | None, tail: bool,
               inline: tuple[str, object] | None = None):
     """The node for a procedure call.
 
-    op is a GlobalCell (op_kind "G") or a node ("N"); `inline` (name, primitive)
-    gives a fast path used while the global still holds that primitive.
+    `op` says how to get the procedure (a GlobalCell for kind G); `inline`
+    (name, primitive) gives a fast path used while the global still holds that
+    primitive.
     """
+    op_kind, op = op.kind, op.value
     n = len(args)
     if n <= 4:
         name, prim = inline if inline else (None, None)
         factory = _call_factory(op_kind, "".join(a.kind for a in args), tail, name)
         return factory(op, prim, *[a.value for a in args], span)
     nodes_ = [_as_node(a) for a in args]
-    fetch = (lambda env: _global_value(op, span)) if op_kind == "G" else op
+    fetch = (lambda env: _global_value(op, span)) if op_kind == "G" else \
+        _as_node(ArgSpec(op_kind, op))
 
     def node(env):
         f = fetch(env)
@@ -202,9 +207,11 @@ def call_node(op, op_kind: str, args: list[ArgSpec], span: Span | None, tail: bo
 
 
 def _as_node(a: ArgSpec):
+    i = a.value
     if a.kind == "L":
-        i = a.value
         return lambda env: env[i]
+    if a.kind == "U":
+        return lambda env: env[0][i]
     if a.kind == "K":
         return constant_node(a.value)
     return a.value

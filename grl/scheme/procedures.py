@@ -147,16 +147,16 @@ def make_frame(f: Closure, args) -> list:
 def run_closure(f: Closure, args) -> object:
     """Call closure `f` on `args` and run tail calls until a value comes out."""
     while True:
-        r = f.body(make_frame(f, args))
-        while type(r) is TailCall:
-            p = r.proc
-            if type(p) is Closure:
-                f = p
-                args = r.args
-                break
-            r = call_other(p, r.args)
-        else:
+        r = f.body([f.env, *args] if f.simple == len(args) else make_frame(f, args))
+        if type(r) is not TailCall:
             return r
+        p, args = r.proc, r.args
+        while type(p) is not Closure:
+            r = call_other(p, args)
+            if type(r) is not TailCall:
+                return r
+            p, args = r.proc, r.args
+        f = p
 
 
 def call_other(p: object, args) -> object:
