@@ -17,11 +17,10 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from lark import Token
-
 from grl.errors import GrlSyntaxError
 from grl.reader.datum import NIL, Char, MString, Pair, sym
 from grl.reader.lexemes import CHAR_NAMES, EscapeError, decode_escapes, scalar
+from grl.reader.lexer import Lexeme
 from grl.reader.numbers import parse_number
 from grl.source import Span
 
@@ -37,6 +36,8 @@ _BOOLEANS = {"#t": True, "#true": True, "#f": False, "#false": False}
 _NUMERIC_START = frozenset("0123456789+-.")
 _DIGITS = frozenset("0123456789")
 _HEX = frozenset("0123456789abcdefABCDEF")
+# Interned symbols by name, without sym()'s two calls: most atoms are symbols.
+_SYMBOLS: dict[str, object] = {}
 _ZERO_DENOMINATOR = re.compile(r"[+-]?[0-9]+/0+", re.ASCII)
 
 
@@ -85,20 +86,27 @@ class DatumBuilder:
     def _span(self, line: int, col: int, end_line: int, end_col: int) -> Span:
         return Span(self.source, line, col, end_line, end_col)
 
-    def _token_span(self, tok: Token) -> Span:
+    def _token_span(self, tok: Lexeme) -> Span:
         return Span(self.source, tok.line, tok.column, tok.end_line, tok.end_column)
 
-    def _chain(self, items: list[Located], tail: object, line: int, col: int,
-               end: Span) -> Pair:
-        """The list of `items` ending in `tail`; its first pair spans from line:col."""
-        source, end_line, end_col = self.source, end.end_line, end.end_col
-        p = tail
-        for value, s in reversed(items[1:]):
-            p = Pair(value, p, Span(source, s.line, s.col, end_line, end_col), s)
-        value, s = items[0]
-        return Pair(value, p, Span(source, line, col, end_line, end_col), s)
+    def _chain(self, items: list[Located], tail: object, whole: Span) -> Pair:
+        """The list of `items` ending in `tail`, read from `whole`.
 
-    def _error_in_token(self, tok: Token, offset: int, message: str) -> GrlSyntaxError:
+        The first pair's span is `whole`; every other pair's runs from its element
+        to the end of `whole`.
+        """
+        source, end_line, end_col = self.source, whole.end_line, whole.end_col
+        p = tail
+        for i in range(len(items) - 1, 0, -1):
+            value, s = items[i]
+            if s.end_line != end_line or s.end_col != end_col:
+                p = Pair(value, p, Span(source, s.line, s.col, end_line, end_col), s)
+            else:  # the element ends where the list does (the x of 'x)
+                p = Pair(value, p, s, s)
+        value, s = items[0]
+        return Pair(value, p, whole, s)
+
+    def _error_in_token(self, tok: Lexeme, offset: int, message: str) -> GrlSyntaxError:
         """A syntax error at character `offset` of the token `tok`."""
         text = tok.value
         newlines = text.count("\n", 0, offset)
@@ -111,7 +119,7 @@ class DatumBuilder:
 
     # --- terminals ---------------------------------------------------------
 
-    def ATOM(self, tok: Token) -> Located:
+    def ATOM(self, tok: Lexeme) -> Located:
         text = tok.value
         if text[0] in _NUMERIC_START:
             n = parse_number(text)
@@ -121,7 +129,10 @@ class DatumBuilder:
                 raise GrlSyntaxError(self._bad_number(text), self._token_span(tok))
         if self.fold_case:
             text = text.casefold()
-        return sym(text), self._token_span(tok)
+        symbol = _SYMBOLS.get(text)
+        if symbol is None:
+            symbol = _SYMBOLS[text] = sym(text)
+        return symbol, self._token_span(tok)
 
     @staticmethod
     def _bad_number(text: str) -> str:
@@ -129,7 +140,7 @@ class DatumBuilder:
             return f"division by zero in {text}"
         return f"bad number {text} (an identifier cannot start like a number)"
 
-    def HASH_LITERAL(self, tok: Token) -> Located:
+    def HASH_LITERAL(self, tok: Lexeme) -> Located:
         text = tok.value
         value = _BOOLEANS.get(text.lower())
         if value is None:
@@ -141,7 +152,7 @@ class DatumBuilder:
                 )
         return value, self._token_span(tok)
 
-    def STRING(self, tok: Token) -> Located:
+    def STRING(self, tok: Lexeme) -> Located:
         body = tok.value[1:-1]
         if "\\" in body:
             try:
@@ -150,7 +161,7 @@ class DatumBuilder:
                 raise self._error_in_token(tok, e.offset + 1, e.message) from None
         return MString(body), self._token_span(tok)
 
-    def PIPE_SYMBOL(self, tok: Token) -> Located:
+    def PIPE_SYMBOL(self, tok: Lexeme) -> Located:
         name = tok.value[1:-1]
         if "\\" in name:
             try:
@@ -159,7 +170,7 @@ class DatumBuilder:
                 raise self._error_in_token(tok, e.offset + 1, e.message) from None
         return sym(name), self._token_span(tok)
 
-    def CHAR(self, tok: Token) -> Located:
+    def CHAR(self, tok: Lexeme) -> Located:
         name = tok.value[2:]
         if len(name) == 1:
             return Char(name), self._token_span(tok)
@@ -178,12 +189,12 @@ class DatumBuilder:
             )
         return Char(ch), self._token_span(tok)
 
-    def LABEL(self, tok: Token) -> Token:
+    def LABEL(self, tok: Lexeme) -> Lexeme:
         # `#n=` redefines n: references inside its datum must not see an older value.
         self.labels.pop(int(tok.value[1:-1]), None)
         return tok
 
-    def LABEL_REF(self, tok: Token) -> Located:
+    def LABEL_REF(self, tok: Lexeme) -> Located:
         n = int(tok.value[1:-1])
         span = self._token_span(tok)
         if n in self.labels:
@@ -192,7 +203,7 @@ class DatumBuilder:
         self.pending.setdefault(n, []).append(p)
         return p, span
 
-    def directive(self, tok: Token) -> Token:
+    def directive(self, tok: Lexeme) -> Lexeme:
         """Lexer callback for `#!fold-case` / `#!no-fold-case`."""
         name = tok.value[2:]
         if name == "fold-case":
@@ -236,7 +247,7 @@ class DatumBuilder:
         span = self._span(open_.line, open_.column, close.end_line, close.end_column)
         if len(c) == 2 or not c[1]:
             return NIL, span
-        return self._chain(c[1], NIL, open_.line, open_.column, span), span
+        return self._chain(c[1], NIL, span), span
 
     def dotted_list(self, c: list) -> Located:
         # ( seq . skip? datum skip? )
@@ -247,7 +258,7 @@ class DatumBuilder:
             )
         tail = c[-2] if c[-2] is not None else c[-3]
         span = self._span(open_.line, open_.column, close.end_line, close.end_column)
-        return self._chain(items, tail[0], open_.line, open_.column, span), span
+        return self._chain(items, tail[0], span), span
 
     def vector(self, c: list) -> Located:
         # #( seq? )
@@ -277,7 +288,7 @@ class DatumBuilder:
         tok, datum = c[0], c[-1]
         head = (_ABBREVIATIONS[tok.value], self._token_span(tok))
         whole = self._span(tok.line, tok.column, datum[1].end_line, datum[1].end_col)
-        return self._chain([head, datum], NIL, tok.line, tok.column, datum[1]), whole
+        return self._chain([head, datum], NIL, whole), whole
 
     def labeled(self, c: list) -> Located:
         # #n= skip? datum

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import re
 
-from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from grl.errors import GrlSyntaxError, IncompleteInput
+from grl.reader.lexer import Lexeme
 from grl.source import Span
 
 _OPENERS = {"LPAR", "VECTOR", "BYTEVECTOR"}
@@ -41,7 +41,7 @@ def _at(source: str, line: object, col: object, width: int = 1) -> Span | None:
     return Span(source, line, col, line, col + width)
 
 
-def _token_span(source: str, tok: Token) -> Span:
+def _token_span(source: str, tok: Lexeme) -> Span:
     return Span(source, tok.line, tok.column, tok.end_line, tok.end_column)
 
 
@@ -63,6 +63,12 @@ def _bad_character(e: UnexpectedCharacters, text: str, source: str) -> GrlSyntax
         )
     if ch == "#":
         rest = text[pos:]
+        if rest.startswith("#|"):
+            return IncompleteInput(
+                f"unclosed block comment '#|' opened at {e.line}:{e.column}: "
+                "the text ends before its '|#'",
+                _at(source, e.line, e.column, 2),
+            )
         if rest == "#\\":
             return IncompleteInput("'#\\' needs a character after it, but the text ends", here)
         word = _HASH_WORD.match(rest).group()  # type: ignore[union-attr]
@@ -75,17 +81,17 @@ def _bad_character(e: UnexpectedCharacters, text: str, source: str) -> GrlSyntax
     return GrlSyntaxError(f"unexpected character {ch!r}", here)
 
 
-def _innermost(stack: list, skip_dot: bool = False) -> Token | None:
+def _innermost(stack: list, skip_dot: bool = False) -> Lexeme | None:
     """The innermost opener or prefix the parser is still inside of."""
     for value in reversed(stack):
-        if isinstance(value, Token) and value.type in _OPEN_THINGS:
+        if isinstance(value, Lexeme) and value.type in _OPEN_THINGS:
             if skip_dot and value.type == "DOT":
                 continue
             return value
     return None
 
 
-def _shown(tok: Token) -> str:
+def _shown(tok: Lexeme) -> str:
     text = tok.value
     return repr(text if len(text) <= 30 else text[:27] + "...")
 
@@ -120,7 +126,7 @@ def _bad_token(e: UnexpectedToken, source: str) -> GrlSyntaxError:
     return GrlSyntaxError(f"unexpected {_shown(tok)}", here)
 
 
-def _ended_early(inside: Token | None, source: str) -> IncompleteInput:
+def _ended_early(inside: Lexeme | None, source: str) -> IncompleteInput:
     if inside is None:
         return IncompleteInput("the text ends too early")
     where = f"{inside.line}:{inside.column}"
@@ -133,14 +139,4 @@ def _ended_early(inside: Token | None, source: str) -> IncompleteInput:
         )
     return IncompleteInput(
         f"{_shown(inside)} at {where} must be followed by a datum, but the text ends", span
-    )
-
-
-def unclosed_block_comment(text: str, offset: int, source: str) -> IncompleteInput:
-    """The error for a `#|` at `offset` that no `|#` closes."""
-    line = text.count("\n", 0, offset) + 1
-    col = offset - (text.rfind("\n", 0, offset) + 1) + 1
-    return IncompleteInput(
-        f"unclosed block comment '#|' opened at {line}:{col}: the text ends before its '|#'",
-        Span(source, line, col, line, col + 2),
     )

@@ -19,11 +19,11 @@ from pathlib import Path
 from lark import Lark
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput
 
-from grl.errors import GrlSyntaxError, IncompleteInput
+from grl.errors import GrlSyntaxError
 from grl.reader.builder import DatumBuilder, Located
-from grl.reader.comments import blank_block_comments
 from grl.reader.datum import EOF
-from grl.reader.diagnose import explain, unclosed_block_comment
+from grl.reader.diagnose import explain
+from grl.reader.lexer import SchemeLexer
 from grl.source import Span, register_source
 
 GRAMMAR = (Path(__file__).parent / "grammar.lark").read_text(encoding="utf-8")
@@ -37,11 +37,13 @@ class _Parser:
         self.lark = Lark(
             GRAMMAR,
             parser="lalr",
-            lexer="basic",
+            lexer=SchemeLexer,
             transformer=self.builder,
             lexer_callbacks={"DIRECTIVE": self.builder.directive},
             maybe_placeholders=False,
         )
+        # A second lexer on the same terminals, for read_first's look-ahead.
+        self.lexer = SchemeLexer(self.lark.lexer_conf)
 
 
 # The transformer is fixed when a Lark parser is built and holds the state of one
@@ -59,20 +61,13 @@ def _parser() -> _Parser:
 def _parse(text: str, source: str) -> list[Located]:
     """Every top-level datum of `text` with its span (the text is registered)."""
     parser = _parser()
-    blanked, unclosed = blank_block_comments(text)
     parser.builder.reset(source)
     try:
-        data = parser.lark.parse(blanked)
+        data = parser.lark.parse(text)
     except UnexpectedInput as e:
-        error = explain(e, blanked, source)
-        if unclosed is not None and isinstance(error, IncompleteInput):
-            # The opener's partner was probably inside the comment: name the comment.
-            raise unclosed_block_comment(text, unclosed, source) from None
-        raise error from None
+        raise explain(e, text, source) from None
     except RecursionError:  # not expected (parsing is iterative), but never escape
         raise GrlSyntaxError("datum nested too deeply to read", None) from None
-    if unclosed is not None:
-        raise unclosed_block_comment(text, unclosed, source)
     parser.builder.finish()
     return data
 
@@ -98,7 +93,7 @@ _OPENERS = frozenset({"LPAR", "VECTOR", "BYTEVECTOR"})
 _QUOTING = frozenset({"ABBREV", "LABEL"})
 
 
-def _first_datum_end(parser: _Parser, blanked: str) -> int | None:
+def _first_datum_end(parser: _Parser, text: str) -> int | None:
     """The offset after the first datum, found by lexing only as far as it.
 
     Returns None if the text ends first. Only token kinds matter here; parsing the
@@ -106,7 +101,7 @@ def _first_datum_end(parser: _Parser, blanked: str) -> int | None:
     """
     depth = 0
     prefixes: list[bool] = []  # for each pending prefix at depth 0: is it `#;`?
-    for tok in parser.lark.lex(blanked):
+    for tok in parser.lexer.lex(text):
         kind = tok.type
         if kind in _OPENERS:
             depth += 1
@@ -147,10 +142,9 @@ def read_first(text: str, source: str = "<string>") -> tuple[object, int]:
     """
     register_source(source, text)
     parser = _parser()
-    blanked, _ = blank_block_comments(text)
     parser.builder.reset(source)
     try:
-        end = _first_datum_end(parser, blanked)
+        end = _first_datum_end(parser, text)
     except UnexpectedCharacters:
         end = None  # the bad character is in (or before) the first datum
     if end is None:

@@ -1,0 +1,115 @@
+"""The reader's lexer: grammar.lark's terminals, scanned without Lark's overhead.
+
+Lark's basic lexer makes a full `Token` (a str subclass) and updates a line counter
+for every terminal; on Scheme source, where tokens are a few characters long, that
+was more than half of the reading time. This lexer compiles the same terminals, in
+the same order of preference as Lark's basic lexer, into one regular expression,
+and produces `Lexeme`s: slotted objects with the attributes Lark's parser and our
+callbacks use (`type`, `value`, positions). Whitespace is skipped without making
+any object.
+
+It also does what no regular terminal can: a `#|` (the BLOCK_COMMENT terminal)
+is followed to its matching `|#`, counting nesting. A comment that never closes is
+reported as Lark's `UnexpectedCharacters` at its `#|`, which the reader explains.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+
+from lark.common import LexerConf
+from lark.exceptions import UnexpectedCharacters
+from lark.lexer import Lexer
+
+_NESTING = re.compile(r"#\||\|#")
+_FREQUENT = ("WHITESPACE", "LPAR", "RPAR")
+
+
+class Lexeme:
+    """One token: its terminal name, its text, and where it is (end exclusive)."""
+
+    __slots__ = ("type", "value", "start_pos", "line", "column", "end_line",
+                 "end_column", "end_pos")
+
+    def __init__(self, type_: str, value: str, start_pos: int, line: int, column: int,
+                 end_line: int, end_column: int, end_pos: int) -> None:
+        self.type = type_
+        self.value = value
+        self.start_pos = start_pos
+        self.line = line
+        self.column = column
+        self.end_line = end_line
+        self.end_column = end_column
+        self.end_pos = end_pos
+
+    def __repr__(self) -> str:
+        return f"Lexeme({self.type}, {self.value!r}, {self.line}:{self.column})"
+
+
+class SchemeLexer(Lexer):
+    """A Lark custom lexer (the text-only interface) for grammar.lark."""
+
+    def __init__(self, conf: LexerConf) -> None:
+        terminals = sorted(
+            conf.terminals,
+            key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name),
+        )
+        # Python's re tries alternatives in order. The most frequent terminals go
+        # first: no other terminal can start with whitespace, ';', '(' or ')', so
+        # this changes no match, and lexing gets about 15% faster.
+        terminals.sort(key=lambda t: t.name not in _FREQUENT)
+        self.regex = re.compile(
+            "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals)
+        )
+        self.ignore = frozenset(conf.ignore)
+        self.callbacks = dict(conf.callbacks)
+        self.terminal_names = frozenset(t.name for t in terminals)
+
+    def lex(self, text: str) -> Iterator[Lexeme]:  # type: ignore[override]
+        match = self.regex.match
+        ignore, callbacks = self.ignore, self.callbacks
+        line, line_start, pos, size = 1, 0, 0, len(text)
+        while pos < size:
+            m = match(text, pos)
+            if m is None:
+                raise UnexpectedCharacters(text, pos, line, pos - line_start + 1,
+                                           allowed=self.terminal_names)
+            kind = m.lastgroup
+            end = m.end()
+            if kind == "BLOCK_COMMENT":
+                end = _comment_end(text, end)
+                if end is None:
+                    raise UnexpectedCharacters(text, pos, line, pos - line_start + 1)
+            newlines = text.count("\n", pos, end)
+            if kind in ignore and kind not in callbacks:
+                if newlines:
+                    line += newlines
+                    line_start = text.rindex("\n", pos, end) + 1
+                pos = end
+                continue
+            column = pos - line_start + 1
+            if newlines:
+                start_line = line
+                line += newlines
+                line_start = text.rindex("\n", pos, end) + 1
+                tok = Lexeme(kind, m.group(), pos, start_line, column, line,  # type: ignore[arg-type]
+                             end - line_start + 1, end)
+            else:
+                tok = Lexeme(kind, m.group(), pos, line, column, line,  # type: ignore[arg-type]
+                             column + end - pos, end)
+            pos = end
+            if kind in ignore:
+                callbacks[kind](tok)  # type: ignore[index]
+                continue
+            yield tok
+
+
+def _comment_end(text: str, pos: int) -> int | None:
+    """The offset after the `|#` closing a comment whose `#|` ends at `pos`."""
+    depth = 1
+    for m in _NESTING.finditer(text, pos):
+        depth += 1 if m.group() == "#|" else -1
+        if depth == 0:
+            return m.end()
+    return None
