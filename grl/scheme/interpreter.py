@@ -31,6 +31,34 @@ from grl.source import Span, register_source
 RECURSION_LIMIT = 60000
 """Python frames allowed; deep non-tail Scheme recursion beyond it is a Scheme error."""
 
+STACK_BYTES = 512 * 1024 * 1024
+"""The C stack asked for, so that Python frames up to the limit cannot overflow it."""
+
+
+def _allow_deep_recursion() -> None:
+    """Raise Python's recursion limit as far as the C stack safely allows.
+
+    A Python frame that recurses through C code (a builtin calling back into
+    Python) costs C stack; past the stack's end the process would crash, so the
+    limit is set from the stack size (about 1 KB of C stack per frame, measured),
+    after raising the soft stack limit where the hard limit allows it.
+    """
+    stack = 8 * 1024 * 1024
+    try:
+        import resource
+
+        soft, hard = resource.getrlimit(resource.RLIMIT_STACK)
+        want = STACK_BYTES if hard == resource.RLIM_INFINITY else min(STACK_BYTES, hard)
+        if soft != resource.RLIM_INFINITY and soft < want:
+            resource.setrlimit(resource.RLIMIT_STACK, (want, hard))
+            soft = want
+        stack = STACK_BYTES if soft == resource.RLIM_INFINITY else soft
+    except (ImportError, ValueError, OSError):
+        pass
+    limit = max(1000, min(RECURSION_LIMIT, stack // 2048))
+    if sys.getrecursionlimit() < limit:
+        sys.setrecursionlimit(limit)
+
 
 class Environment:
     """A first-class environment (for `eval`): an interpreter's global one."""
@@ -48,8 +76,7 @@ class Interpreter:
     """A Scheme with its own global environment."""
 
     def __init__(self) -> None:
-        if sys.getrecursionlimit() < RECURSION_LIMIT:
-            sys.setrecursionlimit(RECURSION_LIMIT)
+        _allow_deep_recursion()
         self.globals: dict = {}
         for name, value in SPECIAL_FORMS.items():
             self.define(name, value)
