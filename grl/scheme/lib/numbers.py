@@ -177,22 +177,43 @@ def _compare(proc: str, op: Callable[[object, object], bool], args: tuple) -> bo
     return all(op(a, b) for a, b in itertools.pairwise(args))
 
 
-def _comparison(proc: str, op: Callable[[object, object], bool]) -> Callable:
-    # Python compares int, Fraction and float exactly, so chains are transitive.
-    def compare(a: object, b: object = _MISSING, *rest: object) -> bool:
-        if type(a) is int and type(b) is int and not rest:  # fast path: (< n 2)
-            return op(a, b)
-        return _compare(proc, op, (a,) if b is _MISSING else (a, b, *rest))
+# Written out one by one (not made by a factory around `operator.lt`) so that the
+# fast path for two small ints is one comparison, with no extra call: `(< n 2)` is
+# in every loop.
 
-    compare.__name__ = f"num_{op.__name__}"
-    return runtime_primitive(proc, 1, None)(compare)
+@runtime_primitive("=", 1, None)
+def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
+    if type(a) is int and type(b) is int and not rest:
+        return a == b
+    return _compare("=", operator.eq, (a,) if b is _MISSING else (a, b, *rest))
 
 
-num_eq = _comparison("=", operator.eq)
-num_lt = _comparison("<", operator.lt)
-num_gt = _comparison(">", operator.gt)
-num_le = _comparison("<=", operator.le)
-num_ge = _comparison(">=", operator.ge)
+@runtime_primitive("<", 1, None)
+def num_lt(a: object, b: object = _MISSING, *rest: object) -> bool:
+    if type(a) is int and type(b) is int and not rest:
+        return a < b  # type: ignore[operator]
+    return _compare("<", operator.lt, (a,) if b is _MISSING else (a, b, *rest))
+
+
+@runtime_primitive(">", 1, None)
+def num_gt(a: object, b: object = _MISSING, *rest: object) -> bool:
+    if type(a) is int and type(b) is int and not rest:
+        return a > b  # type: ignore[operator]
+    return _compare(">", operator.gt, (a,) if b is _MISSING else (a, b, *rest))
+
+
+@runtime_primitive("<=", 1, None)
+def num_le(a: object, b: object = _MISSING, *rest: object) -> bool:
+    if type(a) is int and type(b) is int and not rest:
+        return a <= b  # type: ignore[operator]
+    return _compare("<=", operator.le, (a,) if b is _MISSING else (a, b, *rest))
+
+
+@runtime_primitive(">=", 1, None)
+def num_ge(a: object, b: object = _MISSING, *rest: object) -> bool:
+    if type(a) is int and type(b) is int and not rest:
+        return a >= b  # type: ignore[operator]
+    return _compare(">=", operator.ge, (a,) if b is _MISSING else (a, b, *rest))
 
 
 @runtime_primitive("max", 1, None)
