@@ -18,6 +18,18 @@ def exact_nonneg(proc: str, x: object, position: int | None = None,
     return x
 
 
+MAX_LENGTH = 1 << 27
+"""The largest list, vector, string or bytevector the make- procedures will build."""
+
+
+def length_arg(proc: str, k: object, position: int | None = 1) -> int:
+    """The length argument of a make- procedure: exact, >= 0, and not absurdly large."""
+    n = exact_nonneg(proc, k, position)
+    if n > MAX_LENGTH:
+        raise fail(f"{proc}: length {n} out of range (at most {MAX_LENGTH})")
+    return n
+
+
 def index(proc: str, k: object, length: int, kind: str, position: int | None = 2) -> int:
     """A valid index into a sequence of `length` elements (a `kind`: "vector", ...)."""
     if type(k) is not int:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from grl.reader.datum import UNSPECIFIED, MString
-from grl.scheme.lib.args import destination, exact_nonneg, index, span, string_arg
+from grl.scheme.lib.args import destination, index, length_arg, span, string_arg
 from grl.scheme.primitives import fail, primitive, wrong_type
 
 
@@ -28,7 +28,7 @@ def is_bytevector(x: object) -> bool:
 
 @primitive("make-bytevector", 1, 2)
 def make_bytevector(k: object, fill: object = 0) -> bytearray:
-    n = exact_nonneg("make-bytevector", k, 1)
+    n = length_arg("make-bytevector", k, 1)
     return bytearray([byte("make-bytevector", fill, 2)]) * n
 
 

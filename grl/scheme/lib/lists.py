@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 
 from grl.reader.datum import NIL, UNSPECIFIED, Pair, equal, eqv, is_true
-from grl.scheme.lib.args import exact_nonneg
+from grl.scheme.lib.args import exact_nonneg, length_arg
 from grl.scheme.primitives import fail, primitive, wrong_type
 
 # --- pairs ------------------------------------------------------------------------------
@@ -152,7 +152,7 @@ def is_list(x: object) -> bool:
 @primitive("make-list", 1, 2)
 def make_list_(k: object, fill: object = False) -> object:
     result: object = NIL
-    for _ in range(exact_nonneg("make-list", k, 1)):
+    for _ in range(length_arg("make-list", k, 1)):
         result = Pair(fill, result)
     return result
 

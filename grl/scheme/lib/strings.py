@@ -11,7 +11,14 @@ import operator
 from collections.abc import Callable
 
 from grl.reader.datum import UNSPECIFIED, Char, MString
-from grl.scheme.lib.args import char_arg, destination, exact_nonneg, index, span, string_arg
+from grl.scheme.lib.args import (
+    char_arg,
+    destination,
+    index,
+    length_arg,
+    span,
+    string_arg,
+)
 from grl.scheme.lib.lists import elements
 from grl.scheme.primitives import primitive, wrong_type
 
@@ -23,7 +30,7 @@ def is_string(x: object) -> bool:
 
 @primitive("make-string", 1, 2)
 def make_string(k: object, fill: object = None) -> MString:
-    n = exact_nonneg("make-string", k, 1)
+    n = length_arg("make-string", k, 1)
     ch = " " if fill is None else char_arg("make-string", fill, 2)
     return MString(ch * n)
 

@@ -7,7 +7,7 @@ run-time vector operations of SPEC §5 (`vector-max`, ...) belong to the signal 
 from __future__ import annotations
 
 from grl.reader.datum import UNSPECIFIED, make_list
-from grl.scheme.lib.args import destination, exact_nonneg, index, span
+from grl.scheme.lib.args import destination, index, length_arg, span
 from grl.scheme.lib.lists import elements
 from grl.scheme.primitives import primitive, wrong_type
 
@@ -26,7 +26,7 @@ def is_vector(x: object) -> bool:
 
 @primitive("make-vector", 1, 2)
 def make_vector(k: object, fill: object = False) -> list:
-    return [fill] * exact_nonneg("make-vector", k, 1)
+    return [fill] * length_arg("make-vector", k, 1)
 
 
 @primitive("vector", 0, None)
