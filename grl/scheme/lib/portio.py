@@ -5,7 +5,7 @@ The optional port argument of each procedure defaults to the current port parame
 
 from __future__ import annotations
 
-from grl.errors import GrlSyntaxError, IncompleteInput
+from grl.errors import GrlSyntaxError
 from grl.reader.datum import EOF, UNSPECIFIED, Char, MString
 from grl.scheme.conditions import error_object
 from grl.scheme.lib.args import char_arg, exact_nonneg, span, string_arg
@@ -29,28 +29,53 @@ def _text_in(proc: str, port: object, position: int | None = 1) -> TextInputPort
                     position=position)  # type: ignore[return-value]
 
 
-def read_datum(port: TextInputPort) -> object:
-    """The next datum of `port` (EOF at its end); the port advances past it."""
-    from grl.reader.reader import read_first
+_FIRST_CHUNK = 4096
 
+
+def read_datum(port: TextInputPort) -> object:
+    """The next datum of `port` (EOF at its end); the port advances past it.
+
+    The reader is given a chunk of the unread text that grows until it holds the
+    whole datum, so reading a long text datum by datum costs time in proportion
+    to its length, not to its length times the number of data.
+    """
     port.refresh()
     port.sync()
+    size = _FIRST_CHUNK
     while True:
-        # Pad with the lines and columns already consumed, so spans and error
-        # positions are those of the whole input, not of the unread rest.
-        pad = "\n" * port.line + " " * port.col
-        try:
-            datum, end = read_first(pad + port.buffer[port.pos:], port.source)
-        except IncompleteInput as e:
-            if port.more():
-                continue
+        rest = len(port.buffer) - port.pos
+        whole = size >= rest
+        outcome = _read_chunk(port, size, final=whole and not port.more_possible())
+        if outcome is not None:
+            return outcome[0]
+        if not whole:
+            size *= 2
+        elif not port.more():
+            # The stream ended after all: read what there is, errors included.
+            return _read_chunk(port, rest, final=True)[0]  # type: ignore[index]
+
+
+def _read_chunk(port: TextInputPort, size: int, final: bool) -> tuple[object] | None:
+    """(datum,) read from the next `size` characters, or None if more text is needed."""
+    from grl.reader.reader import read_first
+
+    chunk = port.buffer[port.pos:port.pos + size]
+    # Pad with the lines and columns already consumed, so spans and error positions
+    # are those of the whole input, not of the unread rest.
+    pad = "\n" * port.line + " " * port.col
+    try:
+        datum, end = read_first(pad + chunk, port.source)
+    except GrlSyntaxError as e:
+        # A cut can make a datum look unfinished or wrong (`#\\spa` for `#\\space`).
+        if final:
             raise _read_error(e) from None
-        except GrlSyntaxError as e:
-            raise _read_error(e) from None
-        if datum is EOF and port.more():  # nothing yet but blanks: the console may have more
-            continue
-        port.pos += max(end - len(pad), 0)
-        return datum
+        return None
+    end -= len(pad)
+    # A datum that reaches the end of the chunk may go on after it (a symbol cut).
+    if not final and (datum is EOF or end >= len(chunk)):
+        return None
+    port.pos += max(end, 0)
+    return (datum,)
 
 
 def _read_error(e: GrlSyntaxError) -> Exception:

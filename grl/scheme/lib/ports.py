@@ -67,6 +67,10 @@ class TextInputPort(Port):
             self.buffer = ""
             self.pos = self.mark = self.line = self.col = 0
 
+    def more_possible(self) -> bool:
+        """Whether the stream might still add text (a string port's text is all there)."""
+        return self._stream is not None
+
     def more(self) -> bool:
         """Append the next line of the stream to the buffer; False at its end."""
         if self._stream is None:

@@ -281,3 +281,19 @@ def test_read_from_the_console_waits_for_a_complete_datum(monkeypatch):
 ])
 def test_arity(name, arity):
     assert prim(name).arity == arity
+
+
+@pytest.mark.parametrize("k", [4090, 4093, 4094, 4095, 4096, 4097, 8190])
+def test_read_across_chunk_boundaries(k):
+    # `read` gives the reader a growing chunk of the text: a datum cut by the end of
+    # a chunk (a symbol, a character name, a number) must still be read whole.
+    from grl.reader.datum import EOF
+
+    source = "x" * k + " #\\space abcdefgh 12345 (a\n b) \"s\""
+    inp = p("open-input-string", text(source))
+    got = []
+    while (d := p("read", inp)) is not EOF:
+        got.append(d)
+    assert len(got) == 6
+    assert got[0].name == "x" * k and got[1] == scm(Ch(" ")) and got[3] == 12345
+    assert got[5].s == "s"
