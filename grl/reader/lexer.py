@@ -23,7 +23,8 @@ from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer
 
 _NESTING = re.compile(r"#\||\|#")
-_FREQUENT = ("WHITESPACE", "LPAR", "RPAR")
+_FREQUENT = ("LPAR", "RPAR")
+_SPACE = "WHITESPACE"
 
 
 class Lexeme:
@@ -48,7 +49,14 @@ class Lexeme:
 
 
 class SchemeLexer(Lexer):
-    """A Lark custom lexer (the text-only interface) for grammar.lark."""
+    """A Lark custom lexer (the text-only interface) for grammar.lark.
+
+    One regular expression match per token: the ignored WHITESPACE terminal
+    (spaces and `;` comments) is matched as an atomic prefix of every token rather
+    than as a token of its own, which halves the number of matches. The other
+    terminals follow in the order of Lark's basic lexer (priority, then longest
+    pattern), so the same text gives the same tokens.
+    """
 
     def __init__(self, conf: LexerConf) -> None:
         terminals = sorted(
@@ -56,15 +64,19 @@ class SchemeLexer(Lexer):
             key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name),
         )
         # Python's re tries alternatives in order. The most frequent terminals go
-        # first: no other terminal can start with whitespace, ';', '(' or ')', so
-        # this changes no match, and lexing gets about 15% faster.
+        # first: no other terminal can start with '(' or ')', so this changes no
+        # match, and lexing gets faster.
         terminals.sort(key=lambda t: t.name not in _FREQUENT)
-        self.regex = re.compile(
-            "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals)
+        space = next(t for t in terminals if t.name == _SPACE).pattern.to_regexp()
+        tokens = "|".join(
+            f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals if t.name != _SPACE
         )
+        # Atomic: a failed token match must not backtrack into a `;` comment.
+        self.regex = re.compile(f"(?>{space})?(?:{tokens})")
+        self.space = re.compile(space)
         self.ignore = frozenset(conf.ignore)
         self.callbacks = dict(conf.callbacks)
-        self.terminal_names = frozenset(t.name for t in terminals)
+        self.terminal_names = frozenset(t.name for t in terminals if t.name not in self.ignore)
 
     def lex(self, text: str) -> Iterator[Lexeme]:  # type: ignore[override]
         match = self.regex.match
@@ -73,36 +85,54 @@ class SchemeLexer(Lexer):
         while pos < size:
             m = match(text, pos)
             if m is None:
-                raise UnexpectedCharacters(text, pos, line, pos - line_start + 1,
-                                           allowed=self.terminal_names)
+                self._fail(text, pos, line, line_start)
+                return  # only whitespace was left
             kind = m.lastgroup
-            end = m.end()
+            start, end = m.start(kind), m.end()
+            if start != pos:  # the whitespace before the token
+                newlines = text.count("\n", pos, start)
+                if newlines:
+                    line += newlines
+                    line_start = text.rindex("\n", pos, start) + 1
             if kind == "BLOCK_COMMENT":
                 end = _comment_end(text, end)
                 if end is None:
-                    raise UnexpectedCharacters(text, pos, line, pos - line_start + 1)
-            newlines = text.count("\n", pos, end)
-            if kind in ignore and kind not in callbacks:
-                if newlines:
-                    line += newlines
-                    line_start = text.rindex("\n", pos, end) + 1
-                pos = end
-                continue
-            column = pos - line_start + 1
+                    raise UnexpectedCharacters(text, start, line, start - line_start + 1)
+            newlines = text.count("\n", start, end)
+            column = start - line_start + 1
             if newlines:
                 start_line = line
                 line += newlines
-                line_start = text.rindex("\n", pos, end) + 1
-                tok = Lexeme(kind, m.group(), pos, start_line, column, line,  # type: ignore[arg-type]
-                             end - line_start + 1, end)
+                line_start = text.rindex("\n", start, end) + 1
+                if kind in ignore and kind not in callbacks:
+                    pos = end
+                    continue
+                tok = Lexeme(kind, text[start:end], start, start_line,  # type: ignore[arg-type]
+                             column, line, end - line_start + 1, end)
             else:
-                tok = Lexeme(kind, m.group(), pos, line, column, line,  # type: ignore[arg-type]
-                             column + end - pos, end)
+                if kind in ignore and kind not in callbacks:
+                    pos = end
+                    continue
+                tok = Lexeme(kind, text[start:end], start, line, column,  # type: ignore[arg-type]
+                             line, column + end - start, end)
             pos = end
             if kind in ignore:
                 callbacks[kind](tok)  # type: ignore[index]
                 continue
             yield tok
+
+    def _fail(self, text: str, pos: int, line: int, line_start: int) -> None:
+        """No token at `pos`: return if only whitespace is left, else raise."""
+        space = self.space.match(text, pos)
+        start = space.end() if space is not None else pos
+        if start == len(text):
+            return
+        newlines = text.count("\n", pos, start)
+        if newlines:
+            line += newlines
+            line_start = text.rindex("\n", pos, start) + 1
+        raise UnexpectedCharacters(text, start, line, start - line_start + 1,
+                                   allowed=self.terminal_names)
 
 
 def _comment_end(text: str, pos: int) -> int | None:

@@ -124,3 +124,13 @@ def test_pairs_made_at_run_time_have_no_spans() -> None:
 
     p = Pair(1, 2)
     assert p.span is None and p.car_span is None
+
+
+def test_the_fast_span_maker_makes_ordinary_spans() -> None:
+    from grl.reader.builder import make_span
+
+    made = make_span(SRC, 1, 2, 3, 4)
+    assert type(made) is Span
+    assert made == at(1, 2, 3, 4) and hash(made) == hash(at(1, 2, 3, 4))
+    with pytest.raises(AttributeError):
+        made.line = 5  # type: ignore[misc]  # still frozen
