@@ -3,7 +3,8 @@
 Run: python bench/reader.py [megabytes]. Generates at least 1 MB (default) of
 GRL-like source (define-signal, define-action and define-plan forms with comments,
 strings and numbers), reads it with `read_all` (every pair gets its spans), and
-prints the rate in MB/s, the best of three runs. Target (DESIGN.md): >= 0.5 MB/s.
+prints the rate in MB/s, the best of three runs, by the wall clock and by process
+CPU time. Target (DESIGN.md): >= 0.5 MB/s.
 """
 
 from __future__ import annotations
@@ -63,14 +64,17 @@ def main(argv: list[str]) -> None:
     text = generate(megabytes)
     mb = len(text.encode("utf-8")) / 1_000_000
     read_all("(warm up)", "<bench warm-up>")
-    best = float("inf")
+    best = best_cpu = float("inf")
     count = 0
     for _ in range(3):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         count = len(read_all(text, "<bench reader>"))
         best = min(best, time.perf_counter() - start)
+        best_cpu = min(best_cpu, time.process_time() - start_cpu)
     print(f"reader: {mb:.2f} MB, {count} top-level forms, best of 3: {best:.2f} s")
     print(f"reader: {mb / best:.2f} MB/s with positions (target >= 0.5 MB/s)")
+    # On a busy machine the wall clock also counts time spent waiting for a core.
+    print(f"reader: {mb / best_cpu:.2f} MB/s of process CPU time")
 
 
 if __name__ == "__main__":

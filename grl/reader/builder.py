@@ -20,7 +20,7 @@ from typing import Any
 
 from grl.errors import GrlSyntaxError
 from grl.reader.datum import NIL, Char, MString, Pair, sym
-from grl.reader.lexemes import CHAR_NAMES, EscapeError, decode_escapes, scalar
+from grl.reader.lexemes import CHAR_NAMES, EscapeError, decode_escapes, scalar, shown
 from grl.reader.lexer import Lexeme
 from grl.reader.numbers import parse_number
 from grl.source import Span
@@ -172,7 +172,7 @@ class DatumBuilder:
     def _bad_number(text: str) -> str:
         if _ZERO_DENOMINATOR.fullmatch(text):
             return f"division by zero in {text}"
-        return f"bad number {text} (an identifier cannot start like a number)"
+        return f"bad number {shown(text)} (an identifier cannot start like a number)"
 
     def HASH_LITERAL(self, tok: Lexeme) -> Located:
         text = tok.value
@@ -181,7 +181,7 @@ class DatumBuilder:
             value = parse_number(text)
             if value is None:
                 raise GrlSyntaxError(
-                    f"bad syntax {text}: not a boolean (#t #f #true #false) or a number",
+                    f"bad syntax {shown(text)}: not a boolean (#t #f #true #false) or a number",
                     self._token_span(tok),
                 )
         return value, self._token_span(tok)
@@ -217,7 +217,7 @@ class DatumBuilder:
                 raise GrlSyntaxError(e.message, self._token_span(tok)) from None
         if ch is None:
             raise GrlSyntaxError(
-                f"bad character name #\\{name} (names are {', '.join(CHAR_NAMES)}; "
+                f"bad character name #\\{shown(name)} (names are {', '.join(CHAR_NAMES)}; "
                 f"or use #\\x41 for a code point)",
                 self._token_span(tok),
             )
@@ -246,7 +246,7 @@ class DatumBuilder:
             self.fold_case = False
         else:
             raise GrlSyntaxError(
-                f"unknown directive #!{name} (known: #!fold-case, #!no-fold-case)",
+                f"unknown directive #!{shown(name)} (known: #!fold-case, #!no-fold-case)",
                 self._token_span(tok),
             )
         return tok

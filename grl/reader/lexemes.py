@@ -102,6 +102,15 @@ def _escape_char(ch: str, closer: str) -> str:
     return f"\\x{ord(ch):x};"
 
 
+def shown(text: str, limit: int = 40) -> str:
+    """`text` as an error message shows it: on one line, unprintables escaped."""
+    if len(text) > limit:
+        text = text[: limit - 3] + "..."
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() else f"\\x{ord(ch):x};" for ch in text)
+
+
 def string_literal(s: str) -> str:
     """`s` written as a Scheme string literal, with quotes."""
     if s.isprintable() and '"' not in s and "\\" not in s:

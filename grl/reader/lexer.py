@@ -25,6 +25,8 @@ from lark.lexer import Lexer
 _NESTING = re.compile(r"#\||\|#")
 _FREQUENT = ("LPAR", "RPAR")
 _SPACE = "WHITESPACE"
+# The terminals whose text may hold a newline (besides the ignored ones).
+_MULTILINE = frozenset({"STRING", "CHAR", "PIPE_SYMBOL"})
 
 
 class Lexeme:
@@ -77,10 +79,11 @@ class SchemeLexer(Lexer):
         self.ignore = frozenset(conf.ignore)
         self.callbacks = dict(conf.callbacks)
         self.terminal_names = frozenset(t.name for t in terminals if t.name not in self.ignore)
+        self.plain = self.terminal_names - _MULTILINE
 
     def lex(self, text: str) -> Iterator[Lexeme]:  # type: ignore[override]
         match = self.regex.match
-        ignore, callbacks = self.ignore, self.callbacks
+        plain = self.plain  # terminals that are neither ignored nor multi-line
         line, line_start, pos, size = 1, 0, 0, len(text)
         while pos < size:
             m = match(text, pos)
@@ -88,38 +91,35 @@ class SchemeLexer(Lexer):
                 self._fail(text, pos, line, line_start)
                 return  # only whitespace was left
             kind = m.lastgroup
-            start, end = m.start(kind), m.end()
+            start, end = m.span(m.lastindex)
             if start != pos:  # the whitespace before the token
                 newlines = text.count("\n", pos, start)
                 if newlines:
                     line += newlines
                     line_start = text.rindex("\n", pos, start) + 1
-            if kind == "BLOCK_COMMENT":
-                end = _comment_end(text, end)
-                if end is None:
-                    raise UnexpectedCharacters(text, start, line, start - line_start + 1)
-            newlines = text.count("\n", start, end)
+            pos = end
             column = start - line_start + 1
+            if kind in plain:  # the common case: a one-line token to pass on
+                yield Lexeme(kind, text[start:end], start, line, column,  # type: ignore[arg-type]
+                             line, column + end - start, end)
+                continue
+            if kind == "BLOCK_COMMENT":
+                pos = end = _comment_end(text, end)  # type: ignore[assignment]
+                if end is None:
+                    raise UnexpectedCharacters(text, start, line, column)
+            start_line = line
+            newlines = text.count("\n", start, end)
             if newlines:
-                start_line = line
                 line += newlines
                 line_start = text.rindex("\n", start, end) + 1
-                if kind in ignore and kind not in callbacks:
-                    pos = end
-                    continue
-                tok = Lexeme(kind, text[start:end], start, start_line,  # type: ignore[arg-type]
-                             column, line, end - line_start + 1, end)
-            else:
-                if kind in ignore and kind not in callbacks:
-                    pos = end
-                    continue
-                tok = Lexeme(kind, text[start:end], start, line, column,  # type: ignore[arg-type]
-                             line, column + end - start, end)
-            pos = end
-            if kind in ignore:
-                callbacks[kind](tok)  # type: ignore[index]
+            if kind in self.ignore:
+                callback = self.callbacks.get(kind)
+                if callback is not None:
+                    callback(Lexeme(kind, text[start:end], start, start_line,  # type: ignore[arg-type]
+                                    column, line, end - line_start + 1, end))
                 continue
-            yield tok
+            yield Lexeme(kind, text[start:end], start, start_line, column,  # type: ignore[arg-type]
+                         line, end - line_start + 1, end)
 
     def _fail(self, text: str, pos: int, line: int, line_start: int) -> None:
         """No token at `pos`: return if only whitespace is left, else raise."""

@@ -31,6 +31,7 @@ SYNTAX_ERRORS = [
     ("\n(a ]", "']' is not a delimiter", 2, 4),
     ("\n{a}", "'{' is not a delimiter", 2, 1),
     ("\n#\\foo", "bad character name #\\foo", 2, 1),
+    ("\n#\\\nfoo", "bad character name #\\\\xa;foo", 2, 1),  # messages stay on one line
     ("\n#\\xd800", "not a Unicode scalar value", 2, 1),
     ("\n#\\x110000", "not a Unicode scalar value", 2, 1),
     ('\n"ab\\qc"', "unknown escape '\\q' in string", 2, 4),
