@@ -13,6 +13,7 @@ Nothing else escapes: Lark's own exceptions are translated by `diagnose`.
 
 from __future__ import annotations
 
+import sys
 import threading
 from pathlib import Path
 
@@ -42,8 +43,29 @@ class _Parser:
             lexer_callbacks={"DIRECTIVE": self.builder.directive},
             maybe_placeholders=False,
         )
+        _plain_rule_names(self.lark)
         # A second lexer on the same terminals, for read_first's look-ahead.
         self.lexer = SchemeLexer(self.lark.lexer_conf)
+
+
+def _plain_rule_names(lark: Lark) -> None:
+    """Key Lark's LALR table by interned plain strings instead of grammar Tokens.
+
+    After every reduction Lark looks up the rule's name in the table. Names are
+    `Token`s (str subclasses) whose `__eq__` is Python code, and the table's keys
+    are other Token objects, so each lookup ran that `__eq__`: 11% of the reading
+    time. Equal plain strings keep every lookup's meaning. This reaches into Lark's
+    parser objects; if their layout ever differs, it does nothing.
+    """
+    try:
+        states = lark.parser.parser.parser.parse_table.states  # type: ignore[attr-defined]
+        rules = lark.rules
+    except AttributeError:
+        return
+    for state, actions in list(states.items()):
+        states[state] = {sys.intern(str(name)): action for name, action in actions.items()}
+    for rule in rules:
+        rule.origin.name = sys.intern(str(rule.origin.name))
 
 
 # The transformer is fixed when a Lark parser is built and holds the state of one
