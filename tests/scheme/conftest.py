@@ -10,9 +10,41 @@ each test, not the collection of the whole suite.
 
 from __future__ import annotations
 
+import signal
+
 import pytest
 
 SOURCE = "<test>"
+
+TIME_LIMIT = 60
+"""Seconds one test of this suite may run: a loop that never ends fails instead of hanging."""
+
+OUR_MODULES = ("test_r7rs_", "test_macros_hygiene", "test_scheme_errors", "test_tail_calls")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    """Fail (not hang) a test of this suite's modules that runs longer than TIME_LIMIT.
+
+    Armed around the test function only, so reporting a failure is never cut short.
+    """
+    name = getattr(item.module, "__name__", "").rpartition(".")[2]
+    if not name.startswith(OUR_MODULES) or not hasattr(signal, "SIGALRM"):
+        yield
+        return
+
+    def expire(signum, frame):
+        # pytest.fail raises a BaseException, so no `except Exception` in the interpreter
+        # turns it into a SchemeError that an `err` check would accept
+        pytest.fail(f"ran longer than {TIME_LIMIT} s", pytrace=False)
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, TIME_LIMIT)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def _fresh():

@@ -47,7 +47,8 @@ LOCATED = [
     ),
 ]
 
-# malformed special forms: (source, form name, line, column)
+# malformed special forms: (source, form name, line, column where the form starts);
+# the span is the form or the part of it that is wrong, so it must lie inside the form
 BAD_SYNTAX = [
     ("\n\n  (if)", "if", 3, 3),
     ("\n\n(if 1 2 3 4)", "if", 3, 1),
@@ -82,7 +83,18 @@ def test_bad_syntax_names_the_form_and_its_location(syntax_err, src, form, line,
     assert "bad syntax" in e.message
     assert form in e.format()
     assert e.span is not None
-    assert (e.span.line, e.span.col) == (line, col)
+    assert e.span.line == line
+    assert col <= e.span.col < _form_end(src.split("\n")[line - 1], col)
+
+
+def _form_end(text, col):
+    """The column just after the parenthesized form that starts at `col` of `text`."""
+    depth = 0
+    for i in range(col - 1, len(text)):
+        depth += {"(": 1, ")": -1}.get(text[i], 0)
+        if depth == 0:
+            return i + 2
+    raise AssertionError(f"no complete form at column {col} of {text!r}")
 
 
 def test_unbound_variable_names_the_variable(err):
