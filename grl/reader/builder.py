@@ -131,10 +131,7 @@ class DatumBuilder:
         p = tail
         for i in range(len(items) - 1, 0, -1):
             value, s = items[i]
-            if s.end_line != end_line or s.end_col != end_col:
-                p = Pair(value, p, make_span(source, s.line, s.col, end_line, end_col), s)
-            else:  # the element ends where the list does (the x of 'x)
-                p = Pair(value, p, s, s)
+            p = Pair(value, p, make_span(source, s.line, s.col, end_line, end_col), s)
         value, s = items[0]
         return Pair(value, p, whole, s)
 

@@ -81,7 +81,7 @@ def _parser() -> _Parser:
 
 
 def _parse(text: str, source: str) -> list[Located]:
-    """Every top-level datum of `text` with its span (the text is registered)."""
+    """Every top-level datum of `text` with its span (the caller registers the text)."""
     parser = _parser()
     parser.builder.reset(source)
     try:
