@@ -8,6 +8,7 @@ is honoured. The read and write procedures are in `portio.py`.
 
 from __future__ import annotations
 
+import itertools
 import os
 import sys
 from collections.abc import Callable
@@ -18,6 +19,8 @@ from grl.scheme.conditions import error_object
 from grl.scheme.lib.args import string_arg
 from grl.scheme.lib.bytevectors import bytevector_arg
 from grl.scheme.primitives import PRIMITIVES, Parameter, fail, primitive, wrong_type
+
+_string_ports = itertools.count(1)
 
 
 class Port:
@@ -47,9 +50,11 @@ class TextInputPort(Port):
     is_input = True
 
     def __init__(self, text: str = "", name: str = "string",
-                 stream: Callable[[], IO[str]] | None = None, source: str = "<string>") -> None:
+                 stream: Callable[[], IO[str]] | None = None, source: str | None = None) -> None:
         super().__init__(name)
-        self.source = source  # the source name of what `read` reads from here
+        # The source name of what `read` reads here; each string port has its own, as
+        # the reader registers the text under it for error excerpts.
+        self.source = source or f"<string port {next(_string_ports)}>"
         self.buffer = text
         self.pos = 0
         self._stream = stream
