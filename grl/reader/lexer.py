@@ -23,7 +23,7 @@ from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer
 
 _NESTING = re.compile(r"#\||\|#")
-_FREQUENT = ("LPAR", "RPAR")
+_FREQUENT = ("LPAR", "RPAR", "DOT", "ATOM")
 _SPACE = "WHITESPACE"
 # The terminals whose text may hold a newline (besides the ignored ones).
 _MULTILINE = frozenset({"STRING", "CHAR", "PIPE_SYMBOL"})
@@ -65,10 +65,11 @@ class SchemeLexer(Lexer):
             conf.terminals,
             key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name),
         )
-        # Python's re tries alternatives in order. The most frequent terminals go
-        # first: no other terminal can start with '(' or ')', so this changes no
-        # match, and lexing gets faster.
-        terminals.sort(key=lambda t: t.name not in _FREQUENT)
+        # Python's re tries alternatives in order, so the most frequent terminals go
+        # first. This changes no match: only DOT and ATOM can start with the same
+        # character ('.'), and DOT stays before ATOM, as its priority demands.
+        rank = {name: i for i, name in enumerate(_FREQUENT)}
+        terminals.sort(key=lambda t: rank.get(t.name, len(rank)))
         space = next(t for t in terminals if t.name == _SPACE).pattern.to_regexp()
         tokens = "|".join(
             f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in terminals if t.name != _SPACE

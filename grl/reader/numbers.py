@@ -29,6 +29,9 @@ _RATIONAL = {
     for radix, d in _DIGITS.items()
 }
 _DECIMAL = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:e([+-]?[0-9]+))?", re.ASCII)
+_PLAIN_DECIMAL = re.compile(
+    r"[+-]?[0-9]+|([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)", re.ASCII
+)
 _SPECIAL = {"+inf.0": math.inf, "-inf.0": -math.inf, "+nan.0": math.nan, "-nan.0": math.nan}
 _RADIX_PREFIX = {"x": 16, "b": 2, "o": 8, "d": 10}
 
@@ -49,8 +52,15 @@ def parse_number(text: str, radix: int = 10) -> Number | None:
     """
     if radix not in _DIGITS:
         raise ValueError(f"radix must be 2, 8, 10 or 16, not {radix}")
-    if radix == 10 and text.isascii() and text.isdigit() and len(text) < 4000:
-        return int(text)  # the common case, worth its own line
+    if radix == 10:
+        # The common cases (plain decimal integers and decimals) without the prefix
+        # and exactness machinery below: numbers are a third of a program's atoms.
+        m = _PLAIN_DECIMAL.fullmatch(text)
+        if m is not None:
+            if m.group(1) is not None:
+                return float(text)
+            if len(text) < 4000:
+                return int(text)
     s = text.lower()
     exactness = ""
     radix_given = False

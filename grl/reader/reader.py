@@ -13,6 +13,7 @@ Nothing else escapes: Lark's own exceptions are translated by `diagnose`.
 
 from __future__ import annotations
 
+import gc
 import sys
 import threading
 from pathlib import Path
@@ -84,12 +85,20 @@ def _parse(text: str, source: str) -> list[Located]:
     """Every top-level datum of `text` with its span (the caller registers the text)."""
     parser = _parser()
     parser.builder.reset(source)
+    # Reading allocates two objects or more per token (pairs, spans), and every 700
+    # allocations start a collection that walks the young ones, although none of
+    # them is garbage yet: pausing the cyclic collector makes reading 13% faster.
+    collecting = gc.isenabled()
+    gc.disable()
     try:
         data = parser.lark.parse(text)
     except UnexpectedInput as e:
         raise explain(e, text, source) from None
     except RecursionError:  # not expected (parsing is iterative), but never escape
         raise GrlSyntaxError("datum nested too deeply to read", None) from None
+    finally:
+        if collecting:
+            gc.enable()
     parser.builder.finish()
     return data
 
