@@ -10,8 +10,8 @@ from grl.scheme.dynamic import handlers, payload, scheme_raise, signaled
 from grl.scheme.forms_more import Promise, force
 from grl.scheme.primitives import PRIMITIVES, Parameter, primitive, wrong_type
 from grl.scheme.procedures import (
+    CALLCC,
     Continuation,
-    ContinuationInvoked,
     TailCall,
     TailPrimitive,
     apply_procedure,
@@ -48,23 +48,30 @@ def _apply(f: object, *args: object) -> object:
 PRIMITIVES["apply"] = TailPrimitive(_apply, "apply", (1, None))
 
 
-def _lists(proc: str, lists: tuple, first: int) -> list[list]:
-    return [_list_items(x, proc, first + i) for i, x in enumerate(lists)]
+def _columns(proc: str, lists: tuple):
+    """The argument tuples of map/for-each: the lists in lockstep, stopping at the
+    shortest (so a circular list is fine beside a finite one)."""
+    ps = list(lists)
+    while True:
+        for i, p in enumerate(ps):
+            if type(p) is not Pair:
+                if p is not NIL:
+                    raise wrong_type(proc, "a proper list", lists[i], i + 2)
+                return
+        yield tuple(p.car for p in ps)
+        ps = [p.cdr for p in ps]
 
 
 @primitive("map", 2, None)
 def scheme_map(f: object, *lists: object) -> object:
     _check_procedure("map", f)
-    if len(lists) == 1:
-        return make_list([apply_procedure(f, (x,)) for x in _list_items(lists[0], "map", 2)])
-    cols = _lists("map", lists, 2)
-    return make_list([apply_procedure(f, args) for args in zip(*cols)])
+    return make_list([apply_procedure(f, args) for args in _columns("map", lists)])
 
 
 @primitive("for-each", 2, None)
 def scheme_for_each(f: object, *lists: object) -> object:
     _check_procedure("for-each", f)
-    for args in zip(*_lists("for-each", lists, 2)):
+    for args in _columns("for-each", lists):
         apply_procedure(f, args)
     return UNSPECIFIED
 
@@ -129,22 +136,15 @@ def procedure_p(x: object) -> bool:
 
 # --- continuations and dynamic-wind ------------------------------------------------
 
-@primitive("call-with-current-continuation", 1)
-def call_cc(f: object) -> object:
-    # escaping continuations: valid while this call is on the stack
+def _call_cc(f: object) -> object:
+    # escaping continuations; (f k) is a tail call (see procedures.run_escapable)
     _check_procedure("call/cc", f)
-    k = Continuation()
-    try:
-        return apply_procedure(f, (k,))
-    except ContinuationInvoked as jump:
-        if jump.k is k:
-            return jump.value
-        raise
-    finally:
-        k.active = False
+    return TailCall(CALLCC, (f, Continuation()))
 
 
-PRIMITIVES["call/cc"] = call_cc
+PRIMITIVES["call-with-current-continuation"] = TailPrimitive(
+    _call_cc, "call-with-current-continuation", (1, 1))
+PRIMITIVES["call/cc"] = TailPrimitive(_call_cc, "call/cc", (1, 1))
 
 
 @primitive("dynamic-wind", 3)
@@ -163,11 +163,14 @@ def scheme_values(*xs: object) -> object:
     return values(*xs)
 
 
-@primitive("call-with-values", 2)
-def call_with_values(producer: object, consumer: object) -> object:
+def _call_with_values(producer: object, consumer: object) -> object:
+    # the consumer is called in tail position (R7RS 3.5)
     _check_procedure("call-with-values", producer, 1)
     _check_procedure("call-with-values", consumer, 2)
-    return apply_procedure(consumer, as_tuple(apply_procedure(producer, ())))
+    return TailCall(consumer, as_tuple(apply_procedure(producer, ())))
+
+
+PRIMITIVES["call-with-values"] = TailPrimitive(_call_with_values, "call-with-values", (2, 2))
 
 
 # --- exceptions ------------------------------------------------------------------

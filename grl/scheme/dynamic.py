@@ -11,8 +11,29 @@ import threading
 from grl.errors import SchemeError
 from grl.scheme.conditions import error_object, raised_value
 
-GUARD = object()
-"""Marks a `guard` on the handler stack: a raise below it unwinds to the guard."""
+
+class GuardFrame:
+    """A `guard` on the handler stack.
+
+    A raise under it tests the guard's clauses right where the raise happens:
+    when one matches, `GuardEscape` unwinds to the guard, which runs that clause;
+    when none does, the raise goes on to the handlers outside the guard, still in
+    place, so a `raise-continuable` can return a value through an unmatched guard.
+    """
+
+    __slots__ = ("select",)
+
+    def __init__(self, select) -> None:
+        self.select = select  # select(obj) -> the matching clause, or None
+
+
+class GuardEscape(BaseException):
+    """Unwinds from a raise to the guard whose clause matched."""
+
+    def __init__(self, frame: GuardFrame, clause: object, value: object) -> None:
+        self.frame = frame
+        self.clause = clause
+        self.value = value
 
 
 class _State(threading.local):
@@ -37,10 +58,15 @@ def scheme_raise(obj: object, continuable: bool) -> object:
     from grl.scheme.procedures import apply_procedure
 
     stack = _state.handlers
-    if not stack or stack[-1] is GUARD:
+    if not stack:
         raise signaled(raised_value(obj, continuable))
     handler = stack.pop()
     try:
+        if type(handler) is GuardFrame:
+            found = handler.select(obj)
+            if found is not None:
+                raise GuardEscape(handler, found, obj)
+            return scheme_raise(obj, continuable)
         result = apply_procedure(handler, (obj,))
         if continuable:
             return result

@@ -215,12 +215,11 @@ define-syntax): name → rewrite(c, form, scope, span) giving body forms."""
 
 def _bindings(form, bindings, shape, span) -> list:
     out = []
-    for b, bspan in items(bindings, shape, span):
-        parts = items(b, shape, bspan or span) if type(b) is Pair else None
+    # errors point at the whole form: "let: bad syntax ... in (let ((x)) x)"
+    for b, _ in items(bindings, shape, span):
+        parts = items(b, shape, span) if type(b) is Pair else None
         if not parts or len(parts) != 2 or not is_identifier(parts[0][0]):
-            raise bad_syntax(form, shape, bspan or span,
-                             f"each binding must be (variable init), not {strip(b)!r}"
-                             if type(b) is not Pair else "each binding must be (variable init)")
+            raise bad_syntax(form, shape, span, "each binding must be (variable init)")
         out.append((parts[0][0], parts[1]))
     return out
 
@@ -489,7 +488,7 @@ def _cond(c: Compiler, form, scope, tail, span):
         parts = items(clause, shape, cspan)
         if _is(parts[0][0], "else", scope):
             if i != len(clauses) - 1:
-                raise bad_syntax(form, shape, cspan, "else must be the last clause")
+                raise bad_syntax(form, shape, span, "else must be the last clause")
             if len(parts) < 2:
                 raise bad_syntax(form, shape, cspan, "empty else clause")
             result = c.compile_seq(parts[1:], scope, tail, cspan)

@@ -16,7 +16,7 @@ from grl.scheme.compiler import (
     special,
     syntax_error,
 )
-from grl.scheme.dynamic import GUARD, handlers, payload
+from grl.scheme.dynamic import GuardEscape, GuardFrame, handlers, payload
 from grl.scheme.forms import BODY_REWRITES, _shape
 from grl.scheme.primitives import Parameter, fail
 from grl.scheme.procedures import CaseLambda, apply_procedure, resolve
@@ -394,7 +394,8 @@ def _parameterize(c: Compiler, form, scope, tail, span):
 
 @special("guard", "(guard (variable clause ...) body ...)")
 def _guard(c: Compiler, form, scope, tail, span):
-    # (guard (var clause ...) body ...): clauses as in cond; re-raise if none matches
+    # (guard (var clause ...) body ...): clauses as in cond; if none matches, the
+    # raise continues to the outer handlers (see dynamic.GuardFrame)
     shape = _shape("guard")
     parts = items(form, shape, span)
     if len(parts) < 3 or type(parts[1][0]) is not Pair or not is_identifier(parts[1][0].car):
@@ -402,43 +403,59 @@ def _guard(c: Compiler, form, scope, tail, span):
     body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape, False)
     inner = Scope(scope, scope.frame)
     var_slot = inner.new_var(parts[1][0].car).index
-    exc_slot = inner.frame.alloc()
-    reraise = c.alias("guard-reraise")
-    q = c.alias("quote")
-    clauses = list(items(parts[1][0].cdr, shape, span))
-    has_else = any(type(cl) is Pair and is_identifier(cl.car)
-                   and identifier_symbol(cl.car).name == "else" for cl, _ in clauses)
-    if not has_else:
-        clauses.append((make_list([c.alias("else"), make_list([make_list([q, _reraise]),
-                                                                 reraise])]), span))
-    inner.bind(reraise, _exc_var(inner, reraise, exc_slot))
-    handler = c.compile(Pair(c.alias("cond"), make_list([cl for cl, _ in clauses]), span),
-                        inner, False, span)
+    clauses = [_guard_clause(c, cl, inner, cspan or span, form, shape)
+               for cl, cspan in items(parts[1][0].cdr, shape, span)]
+
+    def select(env, obj):
+        env[var_slot] = obj
+        for test, run in clauses:
+            v = True if test is None else resolve(test(env))
+            if v is not False:
+                return run, v
+        return None
 
     def node(env):
         stack = handlers()
         n = len(stack)
-        stack.append(GUARD)
+        frame = GuardFrame(lambda obj: select(env, obj))
+        stack.append(frame)
         try:
             try:
                 return resolve(body(env))
             finally:
                 del stack[n:]
+        except GuardEscape as jump:
+            if jump.frame is not frame:
+                raise
+            run, v = jump.clause
         except SchemeError as e:
-            env[var_slot] = payload(e)
-            env[exc_slot] = e
-            return handler(env)
+            # an error a primitive raised: it has unwound to here already
+            found = select(env, payload(e))
+            if found is None:
+                raise
+            run, v = found
+        return run(env, v)
     return node
 
 
-def _exc_var(scope: Scope, ident, slot: int):
-    from grl.scheme.scope import LocalVar
-
-    return LocalVar(scope.frame, slot, identifier_symbol(ident))
-
-
-def _reraise(e: SchemeError) -> object:
-    raise e
+def _guard_clause(c: Compiler, clause, scope, span, form, shape):
+    """(test → run) for one guard clause; test None for else."""
+    if type(clause) is not Pair:
+        raise bad_syntax(form, shape, span, "each clause must be a list")
+    cp = items(clause, shape, span)
+    head = cp[0][0]
+    if is_identifier(head) and identifier_symbol(head).name == "else" and \
+            type(scope.lookup(head)) is GlobalCell:
+        body = c.compile_seq(cp[1:], scope, False, span)
+        return None, lambda env, v: resolve(body(env))
+    test = c.compile(head, scope, False, cp[0][1] or span)
+    if len(cp) == 3 and is_identifier(cp[1][0]) and identifier_symbol(cp[1][0]).name == "=>":
+        receiver = c.compile(cp[2][0], scope, False, cp[2][1] or span)
+        return test, lambda env, v: apply_procedure(receiver(env), (v,))
+    if len(cp) == 1:
+        return test, lambda env, v: v
+    body = c.compile_seq(cp[1:], scope, False, span)
+    return test, lambda env, v: resolve(body(env))
 
 
 class Promise:

@@ -50,7 +50,10 @@ def wrong_type(proc: str, expected: str, got: object, position: int | None = Non
     from grl.reader.printer import write_string
 
     where = f" (argument {position})" if position is not None else ""
-    return fail(f"{proc}: expected {expected}{where}, got {write_string(got)}")
+    text = write_string(got)
+    if len(text) > 80:  # a long list in a message helps nobody
+        text = text[:76] + " ..."
+    return fail(f"{proc}: expected {expected}{where}, got {text}")
 
 
 def _arity_text(nmin: int, nmax: int | None) -> str:

@@ -152,11 +152,51 @@ def run_closure(f: Closure, args) -> object:
             return r
         p, args = r.proc, r.args
         while type(p) is not Closure:
+            if p is CALLCC:
+                return run_escapable(*args)
             r = call_other(p, args)
             if type(r) is not TailCall:
                 return r
             p, args = r.proc, r.args
         f = p
+
+
+class _CallCC:
+    """The procedure of the TailCall that `call/cc` returns: (CALLCC, (f, k))."""
+
+    __slots__ = ()
+
+
+CALLCC = _CallCC()
+
+
+def run_escapable(p: object, k: Continuation) -> object:
+    """Run `(p k)` and the tail calls after it, returning wherever k is invoked.
+
+    The continuation of a call/cc in tail position is the return of this whole
+    chain of tail calls, so one handler here serves every continuation the chain
+    makes, and a loop through call/cc runs in constant Python stack.
+    """
+    ks = [k]
+    args: tuple = (k,)
+    try:
+        while True:
+            r = p.body(make_frame(p, args)) if type(p) is Closure else call_other(p, args)
+            if type(r) is not TailCall:
+                return r
+            p, args = r.proc, r.args
+            if p is CALLCC:
+                p, k2 = args
+                ks.append(k2)
+                args = (k2,)
+    except ContinuationInvoked as jump:
+        for x in ks:
+            if jump.k is x:
+                return jump.value
+        raise
+    finally:
+        for x in ks:
+            x.active = False
 
 
 def call_other(p: object, args) -> object:
@@ -212,6 +252,8 @@ def resolve(r: object) -> object:
         p = r.proc
         if type(p) is Closure:
             return run_closure(p, r.args)
+        if p is CALLCC:
+            return run_escapable(*r.args)
         r = call_other(p, r.args)
     return r
 

@@ -42,7 +42,7 @@ def test_integer_division_identities(n, d):
         q, r = as_tuple(prim(name)(n, d))
         assert q * d + r == n and abs(r) < abs(d)
     assert prim("modulo")(n, d) == n % d
-    assert prim("remainder")(n, d) == int(math.copysign(abs(n) % abs(d), n)) if n else 0
+    assert prim("remainder")(n, d) == (int(math.copysign(abs(n) % abs(d), n)) if n else 0)
 
 
 @settings(deadline=None)
