@@ -124,3 +124,19 @@ def test_reading_in_threads() -> None:
     with ThreadPoolExecutor(4) as pool:
         results = list(pool.map(lambda t: len(read_all(t, f"<t{t[3]}>")), texts * 4))
     assert results == [50] * 32
+
+
+def test_reading_leaves_the_garbage_collector_as_it_was() -> None:
+    import gc
+
+    assert gc.isenabled()
+    read_all("(a b)")
+    with pytest.raises(GrlSyntaxError):
+        read_all("(a . )")
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        read_all("(a)")
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
