@@ -2,11 +2,11 @@
 
 Lark's basic lexer makes a full `Token` (a str subclass) and updates a line counter
 for every terminal; on Scheme source, where tokens are a few characters long, that
-was more than half of the reading time. This lexer compiles the same terminals, in
-the same order of preference as Lark's basic lexer, into one regular expression,
-and produces `Lexeme`s: slotted objects with the attributes Lark's parser and our
-callbacks use (`type`, `value`, positions). Whitespace is skipped without making
-any object.
+was a third of the reading time, and this lexer is about three times faster. It
+compiles the same terminals, in the same order of preference (see SchemeLexer),
+into one regular expression, and produces `Lexeme`s: slotted objects with the
+attributes Lark's parser and our callbacks use (`type`, `value`, positions).
+Whitespace is skipped without making any object.
 
 It also does what no regular terminal can: a `#|` (the BLOCK_COMMENT terminal)
 is followed to its matching `|#`, counting nesting. A comment that never closes is
