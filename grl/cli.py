@@ -23,10 +23,14 @@ def _read(args: argparse.Namespace) -> int:
 
 
 def _scheme(args: argparse.Namespace) -> int:
-    from grl.scheme import Interpreter
+    from grl.scheme import Interpreter, SchemeExit
 
-    Interpreter().load(args.file)
-    sys.stdout.flush()
+    try:
+        Interpreter().load(args.file)
+    except SchemeExit as e:
+        return e.code
+    finally:
+        sys.stdout.flush()
     return 0
 
 

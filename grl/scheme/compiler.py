@@ -112,7 +112,9 @@ class Compiler:
         """A node and its frame size for one top-level form."""
         frame = FrameInfo(None)
         scope = TopScope(self.global_scope, frame)
-        node = self.compile(x, scope, True, span)
+        # Not in tail position: the call a top-level form makes then shows in backtraces
+        # (its own loop still runs in constant space on the callee's trampoline).
+        node = self.compile(x, scope, False, span)
         return node, frame
 
     def compile(self, x: object, scope: Scope, tail: bool, span: Span | None):

@@ -1,0 +1,78 @@
+"""The command line as a user runs it: `grl read` and `grl scheme`, output and errors."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def grl(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=120)
+
+
+def test_read_prints_every_datum_with_write(tmp_path):
+    src = tmp_path / "data.scm"
+    src.write_text('; a comment\n(define-signal x "a\\x41;b") #(1 2.5) #\\space \'sym\n')
+    r = grl("read", str(src))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == ['(define-signal x "aAb")', "#(1 2.5)", "#\\space",
+                                     "(quote sym)"]
+
+
+def test_read_of_the_bundled_example_round_trips():
+    r = grl("read", str(EXAMPLES / "wander.grl"))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[0] == "(define-input sonar (make-vector 16 3000.0))"
+    assert r.stdout.splitlines()[-1] == "(start (patrol 3))"
+
+
+def test_read_reports_a_syntax_error_with_location_and_caret(tmp_path):
+    src = tmp_path / "bad.scm"
+    src.write_text("\n(a b))\n")
+    r = grl("read", str(src))
+    assert r.returncode == 1
+    assert r.stdout == ""
+    first, line, caret = r.stderr.splitlines()[:3]
+    assert first.startswith(f"{src}:2:6: syntax error:")
+    assert line.strip() == "(a b))"
+    assert caret.index("^") == line.index("(a b))") + 5
+    assert "Traceback" not in r.stderr
+
+
+def test_scheme_runs_a_program_and_prints_its_output(tmp_path):
+    src = tmp_path / "prog.scm"
+    src.write_text("(define (fact n) (if (= n 0) 1 (* n (fact (- n 1)))))\n"
+                   "(display (fact 20)) (newline)\n(write (list 1/2 \"s\" #\\a))\n")
+    r = grl("scheme", str(src))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == '2432902008176640000\n(1/2 "s" #\\a)'
+
+
+def test_scheme_error_is_one_located_message_and_a_backtrace(tmp_path):
+    src = tmp_path / "err.scm"
+    src.write_text('\n(define (f x)\n  (display "before")\n  (+ 1 (car x)))\n(f 5)\n')
+    r = grl("scheme", str(src))
+    assert r.returncode == 1
+    assert r.stdout == "before"
+    lines = r.stderr.splitlines()
+    assert lines[0] == f"{src}:4:8: error: car: expected a pair, got 5"
+    assert "in f at" in r.stderr and f"{src}:5:1" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_scheme_exit_sets_the_status(tmp_path):
+    src = tmp_path / "exit.scm"
+    src.write_text("(display 1) (exit 3) (display 2)\n")
+    r = grl("scheme", str(src))
+    assert (r.returncode, r.stdout) == (3, "1")
+
+
+def test_missing_file_is_a_clear_error(tmp_path):
+    r = grl("scheme", str(tmp_path / "nope.scm"))
+    assert r.returncode == 1
+    assert "cannot read" in r.stderr and "nope.scm" in r.stderr
+    assert "Traceback" not in r.stderr
