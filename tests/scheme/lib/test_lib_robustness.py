@@ -42,7 +42,8 @@ def test_integer_division_identities(n, d):
         q, r = as_tuple(prim(name)(n, d))
         assert q * d + r == n and abs(r) < abs(d)
     assert prim("modulo")(n, d) == n % d
-    assert prim("remainder")(n, d) == (int(math.copysign(abs(n) % abs(d), n)) if n else 0)
+    # remainder has the sign of n (exact arithmetic: floats would round big n)
+    assert prim("remainder")(n, d) == (abs(n) % abs(d)) * (1 if n >= 0 else -1)
 
 
 @settings(deadline=None)
