@@ -15,6 +15,7 @@ import re
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from grl.errors import GrlSyntaxError, IncompleteInput
+from grl.reader.lexemes import shown
 from grl.reader.lexer import Lexeme
 from grl.source import Span
 
@@ -77,7 +78,7 @@ def _bad_character(e: UnexpectedCharacters, text: str, source: str) -> GrlSyntax
             return GrlSyntaxError(
                 f"bad datum label {word}: expected {word}= or {word}#", span
             )
-        return GrlSyntaxError(f"unknown syntax {word!r}", span)
+        return GrlSyntaxError(f"unknown syntax '{shown(word)}'", span)
     return GrlSyntaxError(f"unexpected character {ch!r}", here)
 
 
@@ -92,8 +93,9 @@ def _innermost(stack: list, skip_dot: bool = False) -> Lexeme | None:
 
 
 def _shown(tok: Lexeme) -> str:
-    text = tok.value
-    return repr(text if len(text) <= 30 else text[:27] + "...")
+    """A token quoted for a message: `')'`, `"'"`, or its first characters."""
+    text = shown(tok.value, 30)
+    return repr(text) if text == tok.value else f"'{text}'"
 
 
 def _bad_token(e: UnexpectedToken, source: str) -> GrlSyntaxError:
