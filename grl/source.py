@@ -32,7 +32,9 @@ class Span:
 
 def register_source(name: str, text: str) -> None:
     """Make `text` the contents `linecache` reports for `name`."""
-    lines = text.splitlines(keepends=True)
+    # Only "\n" ends a line, as the reader counts them (splitlines would also
+    # break at form feeds and other separators, shifting the excerpts).
+    lines = [line + "\n" for line in text.split("\n")]
     linecache.cache[name] = (len(text), None, lines, name)
 
 
