@@ -118,6 +118,22 @@ class CycleError(LinkError):
     """A combinational loop or a recursive plan; names the members of the cycle."""
 
 
+class RunError(GrlError):
+    """A cycle that failed: names the signal (and its source) whose computation raised.
+
+    Nothing of the failed cycle is committed."""
+
+    def kind(self) -> str:
+        return "run-time error"
+
+
+class InputError(GrlError):
+    """A host-supplied input of the wrong name, type or shape; the cycle is not run."""
+
+    def kind(self) -> str:
+        return "input error"
+
+
 class InternalError(GrlError):
     """A bug in grl itself, never a mistake in the user's program."""
 

@@ -1,1 +1,5 @@
-"""runtime: filled by a later issue (see issues)."""
+"""The runtime: Runtime (load, step, run, inputs, outputs, tracing, redefinition)."""
+
+from grl.runtime.runtime import Runtime, Trace
+
+__all__ = ["Runtime", "Trace"]

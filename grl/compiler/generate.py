@@ -1,0 +1,205 @@
+"""Code generation: a linked Network → one Python step function (SPEC §7).
+
+    def __grl_step(__in, __st, __t, __dt, __cycle):
+        s4 = __in[0]                    # sonar  robot.grl:1:1
+        s9 = __st[0]                    # previous  robot.grl:7:3
+        s12 = s4[15:15 + 3]             # ...
+        ...
+        return (s4, s12, ...), [s12, ...]
+
+Inputs are read into locals once; each node is one assignment with its operator
+inlined; the next values of state elements come after every signal. The source is
+kept (`StepFunction.source`), registered with linecache under a unique file name,
+and each line maps back to the node (and source span) it computes.
+"""
+
+from __future__ import annotations
+
+import itertools
+import linecache
+import math
+
+import numpy as np
+
+from grl.reader.datum import Symbol
+
+from . import operators
+from .link import DELAYED, GroupNode, Network, Node
+
+_counter = itertools.count(1)
+
+
+class StateSlot:
+    """One slot of the state vector: its key across relinks and initial value."""
+
+    __slots__ = ("key", "init", "label")
+
+    def __init__(self, key: tuple, init: object, label: str) -> None:
+        self.key = key
+        self.init = init
+        self.label = label
+
+
+class StepFunction:
+    """The generated step function with everything needed to run and explain it."""
+
+    def __init__(self, fn, source: str, filename: str, line_nodes: dict[int, Node],
+                 slots: list[StateSlot], roots: dict[str, object], network: Network) -> None:
+        self.fn = fn
+        self.source = source
+        self.filename = filename
+        self.line_nodes = line_nodes
+        self.slots = slots
+        self.roots = roots  # cell name → index into the values tuple, or (GroupType, [..])
+        self.network = network
+
+    def node_at(self, lineno: int) -> Node | None:
+        return self.line_nodes.get(lineno)
+
+
+def _literal(v: object, ns: dict, name: str) -> str:
+    if type(v) is bool or v is None:
+        return repr(v)
+    if type(v) is int or (type(v) is float and math.isfinite(v)):
+        return repr(v)
+    ns[name] = v
+    return name
+
+
+def _vreduce(op, init, v):
+    from grl.scheme.procedures import apply_procedure
+
+    acc = init
+    for x in v.tolist():
+        acc = apply_procedure(op, (acc, x))
+    return acc
+
+
+def generate(net: Network, source_name: str = "program") -> StepFunction:
+    """Generate and compile the step function of `net`."""
+    ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "Symbol": Symbol}
+    code: dict[int, str] = {}  # node id → expression or local name
+    lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
+    line_nodes: dict[int, Node] = {}
+    slots: list[StateSlot] = []
+    updates: list[tuple[int, str, Node]] = []
+    state_slot: dict[int, int] = {}
+
+    def emit(text: str, node: Node) -> None:
+        where = f"  # {node.label}" + (f"  {node.span}" if node.span else "")
+        lines.append(f"    {text}{where}")
+        line_nodes[len(lines)] = node
+
+    def slot(node: Node, sub: str, init: object) -> int:
+        slots.append(StateSlot((node.key, node.op, sub), init, node.label))
+        return len(slots) - 1
+
+    for n in net.nodes:
+        local = f"s{n.order}"
+        if n.kind == "const":
+            code[id(n)] = _literal(n.value, ns, f"__k{n.order}")
+            continue
+        if n.kind == "clock":
+            code[id(n)] = {"time": "__t", "dt": "__dt", "cycle": "__cycle"}[n.op]
+            continue
+        if n.kind == "input":
+            emit(f"{local} = __in[{n.index}]", n)
+        elif n.kind == "state":
+            emit(_state_code(n, local, code, slot, state_slot), n)
+        else:
+            args = [code[id(a)] for a in n.args]
+            infos = [operators.ArgInfo(a.vtype, a.shape, a.label) for a in n.args]
+            fn_name = ""
+            if n.fn is not None:
+                fn_name = f"__f{n.order}"
+                ns[fn_name] = getattr(n.fn, "compute", n.fn)
+            emit(f"{local} = {operators.code(n.op, args, infos, n.shape, fn_name)}", n)
+        code[id(n)] = local
+    for n in net.nodes:
+        if n.kind == "state":
+            for j, text in _state_updates(n, code, state_slot[id(n)]):
+                updates.append((j, text, n))
+    nx = ["None"] * len(slots)
+    for j, text, _n in updates:
+        nx[j] = text
+    roots: dict[str, object] = {}
+    values: list[str] = []
+
+    def root(x) -> object:
+        if isinstance(x, GroupNode):
+            return (x.gtype, [root(p) for p in x.parts])
+        values.append(code[id(x)])
+        return len(values) - 1
+
+    for name, x in net.cells.items():
+        roots[name] = root(x)
+    lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), "
+                 f"[{', '.join(nx)}]")
+    source = "\n".join(lines) + "\n"
+    filename = f"<grl step {next(_counter)} {source_name}>"
+    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
+    exec(compile(source, filename, "exec"), ns)
+    return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
+
+
+def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
+    kind = n.op
+    args = [code[id(a)] for a in n.args] if kind not in DELAYED else []
+    vec = bool(n.shape)
+    if kind in DELAYED:
+        j = slot(n, "value", n.value)
+        state_slot[id(n)] = j
+        return f"{local} = __st[{j}]"
+    if kind == "latch":
+        j = slot(n, "value", n.value)
+        state_slot[id(n)] = j
+        if n.args[1].shape:
+            return f"{local} = __np.where({args[1]}, {args[0]}, __st[{j}])"
+        return f"{local} = ({args[0]} if {args[1]} is not False else __st[{j}])"
+    if kind in ("rising-edge", "falling-edge"):
+        init = np.zeros(n.shape, dtype=bool) if vec else False
+        j = slot(n, "last", init)
+        state_slot[id(n)] = j
+        b, p = args[0], f"__st[{j}]"
+        if vec:
+            if kind == "rising-edge":
+                return f"{local} = __np.logical_and({b}, __np.logical_not({p}))"
+            return f"{local} = __np.logical_and(__np.logical_not({b}), {p})"
+        if kind == "rising-edge":
+            return f"{local} = ({b} is not False and {p} is False)"
+        return f"{local} = ({b} is False and {p} is not False)"
+    if kind == "toggle":
+        j = slot(n, "value", n.value)
+        slot(n, "last", False)
+        state_slot[id(n)] = j
+        b = args[0]
+        # flips in the cycle of each rising edge of b: value xor rising-edge
+        return (f"{local} = (__st[{j}] is not False) != "
+                f"({b} is not False and __st[{j + 1}] is False)")
+    if kind == "true-time":
+        j = slot(n, "start", None)
+        state_slot[id(n)] = j
+        b = args[0]
+        return (f"{local} = (0.0 if {b} is False else "
+                f"(0.0 if __st[{j}] is None else __t - __st[{j}]))")
+    raise AssertionError(f"unknown state element {kind}")
+
+
+def _state_updates(n: Node, code: dict, j: int) -> list[tuple[int, str]]:
+    kind, local = n.op, code[id(n)]
+    if kind == "previous":
+        return [(j, code[id(n.args[0])])]
+    if kind == "integrator":
+        return [(j, f"{local} + {code[id(n.args[0])]} * __dt")]
+    if kind == "register":
+        return [(j, local)]
+    if kind == "latch":
+        return [(j, local)]
+    if kind in ("rising-edge", "falling-edge"):
+        return [(j, code[id(n.args[0])])]
+    if kind == "toggle":
+        return [(j, local), (j + 1, f"({code[id(n.args[0])]} is not False)")]
+    if kind == "true-time":
+        b = code[id(n.args[0])]
+        return [(j, f"(None if {b} is False else (__t if __st[{j}] is None else __st[{j}]))")]
+    raise AssertionError(kind)

@@ -1,0 +1,343 @@
+"""Linking: from the signal table's cells to a flat, ordered, checked network.
+
+`link(table, clocks)` resolves every cell to its definition, flattens groups into
+their components (group arithmetic becomes one node per field), turns constants
+into constant nodes, infers each node's type and shape, rejects undefined signals,
+type and shape clashes and combinational loops, and orders the nodes so that each
+comes after everything it reads in the same cycle.
+
+`previous`, `integrator` and registers expose only their committed value, so their
+inputs are resolved after them: that is what lets a feedback loop pass through them.
+"""
+
+from __future__ import annotations
+
+from grl.errors import CycleError, GrlError, LinkError
+from grl.reader.printer import write_string
+from grl.signals.lifting import runtime_value
+from grl.signals.signal import (
+    Cell,
+    Clock,
+    Computed,
+    Constant,
+    Field,
+    Group,
+    GroupType,
+    Input,
+    Signal,
+    StateElement,
+)
+from grl.signals.table import SignalTable
+from grl.source import Span
+
+from . import operators
+
+UNFOLDABLE = {"call", "vector-reduce"}
+"""Operators never computed at link time (they may have side effects)."""
+
+DELAYED = {"previous", "integrator", "register"}
+"""State elements whose value this cycle is only their committed state."""
+
+
+class Node:
+    """A scalar- or vector-valued node of the linked network."""
+
+    __slots__ = ("kind", "op", "args", "value", "fn", "label", "span", "vtype", "shape",
+                 "index", "state", "key", "order")
+
+    def __init__(self, kind: str, label: str, span: Span | None, op: str = "",
+                 args: list | None = None, value: object = None, fn: object = None) -> None:
+        self.kind = kind  # const, input, clock, op, state
+        self.op = op  # the operator, state kind, or clock name
+        self.args: list[Node] = args or []
+        self.value = value  # const: the value; state: the initial value
+        self.fn = fn
+        self.label = label
+        self.span = span
+        self.vtype = "any"
+        self.shape: tuple = ()
+        self.index = -1  # input: its slot in the input list
+        self.key: tuple | None = None  # state: its identity across relinks
+        self.order = -1
+
+
+class GroupNode:
+    """A group, linked: its type and one node (or group) per field."""
+
+    __slots__ = ("gtype", "parts")
+
+    def __init__(self, gtype: GroupType, parts: list) -> None:
+        self.gtype = gtype
+        self.parts = parts
+
+
+class Network:
+    """The linked network: nodes in evaluation order, and what each cell resolved to."""
+
+    def __init__(self) -> None:
+        self.nodes: list[Node] = []
+        self.inputs: list[Node] = []
+        self.cells: dict[str, Node | GroupNode] = {}
+        self.roles: dict[str, str] = {}
+
+
+def _where(span: Span | None) -> str:
+    return f" (at {span})" if span is not None else ""
+
+
+class Linker:
+    def __init__(self, table: SignalTable, clocks: dict) -> None:
+        self.table = table
+        self.clocks = clocks
+        self.memo: dict[int, Node | GroupNode] = {}
+        self.keep: list = []  # signals memoized by id: keep them alive while linking
+        self.resolving: list[Cell] = []
+        # (name, span) of the definitions being resolved: unnamed nodes are
+        # labelled and located by the definition they were built in
+        self.context: list[tuple[str, Span | None]] = [("program", None)]
+        self.pending: list[tuple[Node, tuple]] = []
+        self.net = Network()
+        self.inputs_by_name: dict[str, Node] = {}
+
+    def link(self) -> Network:
+        for name, cell in self.table.cells.items():
+            if cell.definition is None:
+                raise LinkError(f"{name} is declared but never defined", cell.defined_at)
+        for name, cell in self.table.cells.items():
+            self.net.cells[name] = self.resolve(cell)
+            self.net.roles[name] = cell.role
+            while self.pending:
+                node, inputs = self.pending.pop()
+                node.args = [self.scalar(self.resolve(x), node) for x in inputs]
+        self.order()
+        return self.net
+
+    # --- resolution --------------------------------------------------------------
+
+    def resolve(self, sig: object) -> Node | GroupNode:
+        if not isinstance(sig, Signal):
+            return self.constant(runtime_value(sig), None)
+        hit = self.memo.get(id(sig))
+        if hit is not None:
+            return hit
+        if isinstance(sig, Cell):
+            if sig in self.resolving:
+                loop = self.resolving[self.resolving.index(sig):] + [sig]
+                raise CycleError("combinational loop: " + " -> ".join(c.name for c in loop)
+                                 + " (put a previous or integrator in the loop)",
+                                 loop[0].defined_at)
+            if sig.definition is None:
+                raise LinkError(f"{sig.name} is declared but never defined", sig.defined_at)
+            self.resolving.append(sig)
+            self.context.append((sig.name, sig.defined_at))
+            try:
+                out = self.resolve(sig.definition)
+            finally:
+                self.resolving.pop()
+                self.context.pop()
+            if isinstance(out, Node) and out.label.endswith(f") in {sig.name}"):
+                out.label = sig.name
+        else:
+            out = self.resolve_new(sig)
+        self.memo[id(sig)] = out
+        self.keep.append(sig)
+        return out
+
+    def resolve_new(self, sig: Signal) -> Node | GroupNode:
+        where, where_span = self.context[-1]
+        label = sig.name or f"({getattr(sig, 'op', sig.kind)} ...) in {where}"
+        if sig.span is None:
+            sig.span = where_span
+        if isinstance(sig, Constant):
+            return self.constant(sig.value, sig.span)
+        if isinstance(sig, Input):
+            node = self.inputs_by_name.get(sig.name)
+            if node is None:
+                node = Node("input", sig.name, sig.span, value=sig.default)
+                node.index = len(self.net.inputs)
+                self.net.inputs.append(node)
+                self.inputs_by_name[sig.name] = node
+            return node
+        if isinstance(sig, Clock):
+            return Node("clock", sig.name, None, op=sig.name)
+        if isinstance(sig, Group):
+            return GroupNode(sig.gtype, [self.resolve(x) for x in sig.inputs])
+        if isinstance(sig, Field):
+            g = self.resolve(sig.inputs[0])
+            if not isinstance(g, GroupNode) or (sig.gtype is not None and g.gtype is not sig.gtype):
+                what = g.gtype.name if isinstance(g, GroupNode) else "not a group"
+                raise LinkError(f"{sig.gtype.name if sig.gtype else 'group'}-{sig.field}: "
+                                f"{self.name_of(sig.inputs[0])} is {what}", sig.span)
+            return g.parts[g.gtype.fields.index(sig.field)]
+        if isinstance(sig, StateElement):
+            node = Node("state", label, sig.span, op=sig.state_kind, value=sig.init)
+            node.key = sig.key
+            if sig.state_kind in DELAYED:
+                self.memo[id(sig)] = node
+                self.keep.append(sig)
+                self.pending.append((node, sig.inputs))
+            else:
+                node.args = [self.scalar(self.resolve(x), node) for x in sig.inputs]
+            return node
+        if isinstance(sig, Computed):
+            args = [self.resolve(x) for x in sig.inputs]
+            return self.computed(sig, args, label)
+        raise LinkError(f"{write_string(sig)} is not a signal", sig.span)
+
+    def computed(self, sig: Computed, args: list, label: str) -> Node | GroupNode:
+        groups = [a for a in args if isinstance(a, GroupNode)]
+        if not groups:
+            if args and all(a.kind == "const" for a in args) and sig.op not in UNFOLDABLE:
+                return self.fold(sig, args, label)
+            return Node("op", label, sig.span, op=sig.op, args=args, fn=sig.fn)
+        gtype = groups[0].gtype
+        for g in groups:
+            if g.gtype is not gtype:
+                raise LinkError(f"{sig.op}: cannot combine a {gtype.name} with a "
+                                f"{g.gtype.name}", sig.span)
+        if sig.op == "if" and isinstance(args[0], GroupNode):
+            raise LinkError("if: the test is a group, not a signal", sig.span)
+        parts = []
+        for i in range(len(gtype.fields)):
+            sub = [a.parts[i] if isinstance(a, GroupNode) else a for a in args]
+            parts.append(self.computed(sig, sub, label))
+        return GroupNode(gtype, parts)
+
+    def fold(self, sig: Computed, args: list[Node], label: str) -> Node:
+        """A computation over constants, done once at link time."""
+        values = [a.value for a in args]
+        if sig.op == "if":
+            return args[1] if values[0] is not False else args[2]
+        fn = getattr(sig.fn, "compute", sig.fn)
+        if fn is None or any(hasattr(v, "shape") for v in values):
+            return Node("op", label, sig.span, op=sig.op, args=args, fn=sig.fn)
+        try:
+            return self.constant(runtime_value(fn(*values)), sig.span)
+        except GrlError as e:
+            raise LinkError(f"{label}: {e.sentence()}", sig.span) from None
+
+    def constant(self, value: object, span: Span | None) -> Node:
+        return Node("const", write_string(value), span, value=value)
+
+    def scalar(self, x: Node | GroupNode, user: Node) -> Node:
+        if isinstance(x, GroupNode):
+            raise LinkError(f"{user.op}: groups (here a {x.gtype.name}) cannot be state "
+                            "element inputs; apply it to each field", user.span)
+        return x
+
+    def name_of(self, sig: object) -> str:
+        return sig.name if isinstance(sig, Signal) and sig.name else write_string(sig)
+
+    # --- types, shapes and order -------------------------------------------------------
+
+    def order(self) -> None:
+        """Topological order over this-cycle dependencies; loops are errors."""
+        done: set[int] = set()
+        active: list[Node] = []
+        onstack: set[int] = set()
+        out = self.net.nodes
+
+        def deps(n: Node) -> list:
+            return [] if n.kind == "state" and n.op in DELAYED else n.args
+
+        def visit(root: Node) -> None:
+            stack = [(root, iter(deps(root)))]
+            active.append(root)
+            onstack.add(id(root))
+            while stack:
+                n, it = stack[-1]
+                child = next(it, None)
+                if child is None:
+                    stack.pop()
+                    active.pop()
+                    onstack.discard(id(n))
+                    done.add(id(n))
+                    self.typecheck(n)
+                    n.order = len(out)
+                    out.append(n)
+                elif id(child) in onstack:
+                    loop = active[active.index(child):] + [child]
+                    raise CycleError("combinational loop: " + " -> ".join(
+                        f"{x.label}{_where(x.span)}" for x in loop)
+                        + " (put a previous or integrator in the loop)", child.span)
+                elif id(child) not in done:
+                    stack.append((child, iter(deps(child))))
+                    active.append(child)
+                    onstack.add(id(child))
+
+        roots = [n for n in _flatten(self.net.cells.values())]
+        for n in roots:
+            if id(n) not in done:
+                visit(n)
+        # delayed state elements read their inputs at update time: order those too
+        for n in list(out):
+            if n.kind == "state" and n.op in DELAYED:
+                for a in n.args:
+                    if id(a) not in done:
+                        visit(a)
+                self.check_state_input(n)
+
+    def typecheck(self, n: Node) -> None:
+        try:
+            if n.kind == "const" or n.kind == "input":
+                n.vtype, n.shape = value_type(n.value)
+            elif n.kind == "clock":
+                n.vtype, n.shape = "number", ()
+            elif n.kind == "state":
+                if n.op in ("rising-edge", "falling-edge", "toggle"):
+                    n.vtype, n.shape = "bool", n.args[0].shape
+                elif n.op == "true-time":
+                    n.vtype, n.shape = "number", ()
+                else:
+                    n.vtype, n.shape = value_type(n.value)
+            else:
+                infos = [operators.ArgInfo(a.vtype, a.shape, a.label,
+                                           a.value if a.kind == "const" else None)
+                         for a in n.args]
+                n.vtype, n.shape = operators.infer(n.op, infos)
+        except GrlError as e:
+            raise e.located(n.span) from None
+
+    def check_state_input(self, n: Node) -> None:
+        if n.op == "register" or not n.args:
+            return
+        x = n.args[0]
+        if x.shape != n.shape:
+            raise LinkError(f"{n.op}: the input {x.label} has shape "
+                            f"{_shape_text(x.shape)} but the initial value "
+                            f"{write_string(n.value)} has shape {_shape_text(n.shape)}",
+                            n.span)
+
+
+def _shape_text(shape: tuple) -> str:
+    return "scalar" if not shape else f"vector of {shape[0]}"
+
+
+def value_type(v: object) -> tuple[str, tuple]:
+    import numpy as np
+
+    if isinstance(v, np.ndarray):
+        kind = "bool" if v.dtype == bool else "number"
+        return kind, tuple(v.shape)
+    if type(v) is bool or isinstance(v, np.bool_):
+        return "bool", ()
+    if isinstance(v, (int, float, np.integer, np.floating)):
+        return "number", ()
+    return ("symbol" if type(v).__name__ == "Symbol" else "any"), ()
+
+
+def _flatten(items) -> list[Node]:
+    out = []
+    stack = list(items)[::-1]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, GroupNode):
+            stack.extend(x.parts[::-1])
+        else:
+            out.append(x)
+    return out
+
+
+def link(table: SignalTable, clocks: dict) -> Network:
+    """Link every cell of `table` into an ordered, checked Network."""
+    return Linker(table, clocks).link()

@@ -1,0 +1,157 @@
+"""Run-time operators: each primitive's result type and shape, and its Python code.
+
+`infer(op, args)` gives (vtype, shape) of a computed node from its arguments'
+(vtype is "number", "bool", "symbol" or "any"; shape () for a scalar, (n,) for a
+vector) or raises LinkError on a clash. `code(node, args)` gives the Python
+expression that computes it from the argument expressions; operators without an
+inline form call the primitive's own Python function every cycle.
+"""
+
+from __future__ import annotations
+
+from grl.errors import LinkError
+
+ARITHMETIC = {"+", "-", "*", "/", "quotient", "remainder", "modulo", "abs", "min", "max",
+              "floor", "ceiling", "round", "truncate", "sqrt", "exp", "log", "sin", "cos",
+              "tan", "asin", "acos", "atan", "expt", "square", "exact", "inexact", "clamp"}
+COMPARISONS = {"=", "<", ">", "<=", ">=", "zero?", "positive?", "negative?", "even?", "odd?"}
+PREDICATES = {"not", "eq?", "eqv?", "equal?"}
+REDUCERS = {"vector-max": "number", "vector-min": "number", "vector-arg-max": "number",
+            "vector-arg-min": "number", "vector-ref": "number", "vector-length": "number",
+            "vector-min-region": "number", "vector-reduce": "any"}
+MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor", "ceil"}
+
+
+class ArgInfo:
+    """What the inference needs to know of an argument."""
+
+    __slots__ = ("vtype", "shape", "label", "const")
+
+    def __init__(self, vtype: str, shape: tuple, label: str, const: object = None) -> None:
+        self.vtype = vtype
+        self.shape = shape
+        self.label = label
+        self.const = const
+
+
+def broadcast(op: str, args: list[ArgInfo]) -> tuple:
+    shape: tuple = ()
+    first = None
+    for a in args:
+        if a.shape:
+            if shape and a.shape != shape:
+                raise LinkError(f"{op}: vectors of different lengths: {first.label} has "
+                                f"{shape[0]} elements, {a.label} has {a.shape[0]}")
+            shape, first = a.shape, first or a
+    return shape
+
+
+def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    if op in ARITHMETIC:
+        for a in args:
+            if a.vtype == "bool" or a.vtype == "symbol":
+                raise LinkError(f"{op}: type clash: {a.label} is a {a.vtype}, not a number")
+        return "number", broadcast(op, args)
+    if op in COMPARISONS:
+        for a in args:
+            if a.vtype in ("bool", "symbol") and op != "=":
+                raise LinkError(f"{op}: type clash: {a.label} is a {a.vtype}, not a number")
+        return "bool", broadcast(op, args)
+    if op in PREDICATES:
+        return "bool", broadcast(op, args) if op == "not" else ()
+    if op == "if":
+        test, then, alt = args
+        vtype = then.vtype if then.vtype == alt.vtype else "any"
+        return vtype, broadcast("if", [test, then, alt])
+    if op in REDUCERS:
+        if not args[-1 if op == "vector-reduce" else 0].shape:
+            v = args[-1 if op == "vector-reduce" else 0]
+            raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
+        return REDUCERS[op], ()
+    if op in ("vector-region", "vector-region-circular"):
+        v, _, n = args
+        if not v.shape:
+            raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
+        if type(n.const) is not int:
+            raise LinkError(f"{op}: the length must be a constant integer, not {n.label}")
+        return v.vtype, (n.const,)
+    if op == "vector":
+        return (args[0].vtype if args else "number"), (len(args),)
+    return "any", ()
+
+
+def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: str) -> str:
+    """The Python expression for `op` applied to argument expressions `args`."""
+    vec = bool(shape) or any(i.shape for i in infos)
+    n = len(args)
+    if op in ("+", "*") and n >= 1:
+        return "(" + f" {op} ".join(args) + ")"
+    if op == "-":
+        return f"(-{args[0]})" if n == 1 else "(" + " - ".join(args) + ")"
+    if op == "/" and n == 2:
+        return f"({args[0]} / {args[1]})"
+    if op in ("<", ">", "<=", ">=", "=") and n == 2:
+        py = "==" if op == "=" else op
+        return f"({args[0]} {py} {args[1]})"
+    if op in ("<", ">", "<=", ">=", "=") and not vec and n > 2:
+        py = "==" if op == "=" else op
+        return "(" + f" {py} ".join(args) + ")"
+    if op == "not":
+        return f"__np.logical_not({args[0]})" if vec else f"({args[0]} is False)"
+    if op == "if":
+        if infos[0].shape:
+            return f"__np.where({args[0]}, {args[1]}, {args[2]})"
+        return f"({args[1]} if {args[0]} is not False else {args[2]})"
+    if op in ("min", "max") and n >= 1:
+        if vec:
+            fn = "__np.minimum" if op == "min" else "__np.maximum"
+            out = args[0]
+            for a in args[1:]:
+                out = f"{fn}({out}, {a})"
+            return out
+        return f"{op}({', '.join(args)})"
+    if op == "abs":
+        return f"abs({args[0]})"
+    if op == "square":
+        return f"({args[0]} * {args[0]})"
+    if op == "expt" and n == 2:
+        return f"({args[0]} ** {args[1]})"
+    if op == "clamp":
+        if vec:
+            return f"__np.clip({args[0]}, {args[1]}, {args[2]})"
+        return f"min(max({args[0]}, {args[1]}), {args[2]})"
+    if op == "zero?":
+        return f"({args[0]} == 0)"
+    if op == "positive?":
+        return f"({args[0]} > 0)"
+    if op == "negative?":
+        return f"({args[0]} < 0)"
+    if op in MATH and n == 1:
+        return f"__np.{op}({args[0]})" if vec else f"__m.{op}({args[0]})"
+    if op == "inexact" and not vec:
+        return f"float({args[0]})"
+    if op == "vector-max":
+        return f"{args[0]}.max().item()"
+    if op == "vector-min":
+        return f"{args[0]}.min().item()"
+    if op == "vector-arg-max":
+        return f"int({args[0]}.argmax())"
+    if op == "vector-arg-min":
+        return f"int({args[0]}.argmin())"
+    if op == "vector-ref":
+        return f"{args[0]}[{args[1]}].item()"
+    if op == "vector-length":
+        return str(infos[0].shape[0])
+    if op == "vector-region":
+        return f"{args[0]}[{args[1]}:{args[1]} + {args[2]}]"
+    if op == "vector-region-circular":
+        return f"__np.take({args[0]}, __np.arange({args[1]}, {args[1]} + {args[2]}), mode='wrap')"
+    if op == "vector-min-region":
+        return f"{args[0]}[{args[1]}:{args[1]} + {args[2]}].min().item()"
+    if op == "vector":
+        return f"__np.array([{', '.join(args)}])"
+    if op == "vector-reduce":
+        return f"__vreduce({args[0]}, {args[1]}, {args[2]})"
+    if vec:
+        return f"__np.vectorize({fn_name}, otypes=[object])({', '.join(args)})"
+    return f"{fn_name}({', '.join(args)})"

@@ -1,0 +1,272 @@
+"""The Runtime: the embedding API a host (CLI, simulator, REPL, a test) drives.
+
+    rt = Runtime(dt=0.01)
+    rt.load("robot.grl")             # one transaction: evaluate, link, install
+    rt.set_input("sonar", readings)
+    rt.step()                        # one cycle (SPEC §7)
+    rt.value("front")                # what a signal was in the last cycle
+    rt.eval("(define-signal b 10)")  # a redefinition: takes effect at the next cycle
+
+Every `load` and `eval` is a transaction: if the new network does not link, every
+signal-table change it made is undone, the previous step function stays, and the
+error is raised. A cycle that raises commits nothing and is retried by the next step.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable, Iterable
+
+import numpy as np
+
+from grl.compiler.generate import StepFunction, generate
+from grl.compiler.link import link, value_type
+from grl.errors import GrlError, InputError, RunError
+from grl.reader.datum import UNSPECIFIED
+from grl.scheme import Interpreter
+from grl.signals.forms import install
+from grl.signals.signal import GroupType, GroupValue
+from grl.signals.table import SignalTable
+
+
+class Runtime:
+    """A GRL program: its Scheme environment, signal table, step function and clock."""
+
+    def __init__(self, dt: float = 0.01) -> None:
+        self.dt = dt
+        self.interp = Interpreter()
+        self.table = SignalTable()
+        self.clocks = install(self.interp, self.table)
+        self.cycle = 0
+        self.time = 0.0
+        self._inputs: dict[str, object] = {}
+        self._state: dict[tuple, object] = {}
+        self._values: tuple | None = None
+        self._outputs: dict[str, list[Callable]] = {}
+        self._traces: list[Trace] = []
+        self._link()
+
+    # --- definitions ---------------------------------------------------------------
+
+    def load(self, path: str) -> object:
+        """Evaluate the file at `path` as one transaction; the last form's value."""
+        return self._transaction(lambda: self.interp.load(path))
+
+    def eval(self, text: str, source: str = "<eval>") -> object:
+        """Evaluate `text` (any number of forms) as one transaction."""
+        return self._transaction(lambda: self.interp.eval_string(text, source))
+
+    def define(self, name: str, value: object) -> None:
+        """Bind a Python value in the global environment (a callable is a procedure,
+        usable at compile time, and at run time through `(lift name)`)."""
+        self.interp.define(name, value)
+
+    def _transaction(self, body: Callable[[], object]) -> object:
+        self.table.begin()
+        try:
+            value = body()
+            self._link()
+        except BaseException:
+            self.table.rollback()
+            raise
+        self.table.commit()
+        return value
+
+    def _link(self) -> None:
+        step = generate(link(self.table, self.clocks))
+        # State survives by key: a slot whose (definition, ordinal, kind) existed keeps
+        # its committed value; a new one starts from its initial value.
+        self._state_vec = [self._state.get(s.key, s.init) for s in step.slots]
+        self._input_nodes = step.network.inputs
+        self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
+        self._step = step
+        if self._values is not None and len(self._values) != _count(step.roots):
+            self._values = None
+
+    # --- inputs and outputs ----------------------------------------------------------
+
+    def set_input(self, name: str, value: object) -> None:
+        """Supply an input's value for the next cycles (checked against its default)."""
+        for i, node in enumerate(self._input_nodes):
+            if node.label == name:
+                v = _check_input(name, value, node.value)
+                self._inputs[name] = v
+                self._input_vec[i] = v
+                return
+        raise InputError(f"{name} is not an input of this program")
+
+    def on_output(self, name: str, callback: Callable[[object], None]) -> None:
+        """Call `callback(value)` with the output's value after every cycle."""
+        if self.table.cells.get(name) is None or self.table.cells[name].role != "output":
+            raise GrlError(f"{name} is not an output of this program")
+        self._outputs.setdefault(name, []).append(callback)
+
+    def value(self, name: str) -> object:
+        """The value the named signal had in the last cycle."""
+        if name not in self._step.roots:
+            raise GrlError(f"no signal named {name}")
+        if self._values is None:
+            raise GrlError(f"no cycle has run since {name} was defined")
+        return _root_value(self._step.roots[name], self._values)
+
+    def names(self) -> list[str]:
+        return list(self._step.roots)
+
+    # --- running ---------------------------------------------------------------------
+
+    def step(self, n: int = 1) -> None:
+        """Run `n` cycles in simulated time (time = cycle * dt)."""
+        for _ in range(n):
+            self._run_cycle(self.cycle * self.dt, self.dt)
+
+    def _run_cycle(self, t: float, dt: float) -> None:
+        step = self._step
+        try:
+            values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
+        except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
+            raise _cycle_error(step, e, self.cycle) from None
+        self._state_vec = nxt
+        for s, v in zip(step.slots, nxt):
+            self._state[s.key] = v
+        self._values = values
+        self.time = t
+        for trace in self._traces:
+            trace.record(self)
+        for name, callbacks in self._outputs.items():
+            v = self.value(name)
+            for cb in callbacks:
+                cb(v)
+        self.cycle += 1
+
+    def run(self, cycles: int | None = None, hz: float | None = None,
+            until: Callable[[Runtime], bool] | None = None) -> dict:
+        """Run until `cycles` have run or `until(runtime)` is true.
+
+        Simulated time by default; with `hz`, real time on a deadline scheduler
+        (each deadline is the previous one plus the period, so lateness does not
+        accumulate). Returns the achieved rate and the lateness statistics.
+        """
+        if cycles is None and until is None:
+            raise GrlError("run needs cycles or until (or use the REPL's ,run)")
+        done = 0
+        lateness: list[float] = []
+        start = _time.perf_counter()
+        period = 1.0 / hz if hz else 0.0
+        deadline = start
+        last = start
+        while (cycles is None or done < cycles) and not (until and until(self)):
+            if hz:
+                now = _time.perf_counter()
+                if deadline > now:
+                    _time.sleep(deadline - now)
+                now = _time.perf_counter()
+                lateness.append(max(0.0, now - deadline))
+                self._run_cycle(now - start, now - last if done else period)
+                last = now
+                deadline += period
+            else:
+                self._run_cycle(self.cycle * self.dt, self.dt)
+            done += 1
+        elapsed = _time.perf_counter() - start
+        lateness.sort()
+        return {"cycles": done, "seconds": elapsed,
+                "rate": done / elapsed if elapsed > 0 else float("inf"),
+                "lateness_p99": lateness[int(0.99 * (len(lateness) - 1))] if lateness else 0.0,
+                "lateness_max": lateness[-1] if lateness else 0.0}
+
+    # --- tracing and inspection ------------------------------------------------------
+
+    def trace(self, names: Iterable[str]) -> Trace:
+        """Record the named signals' values every cycle from now on."""
+        names = list(names)
+        for n in names:
+            if n not in self._step.roots:
+                raise GrlError(f"cannot trace {n}: no signal has that name")
+        t = Trace(names)
+        self._traces.append(t)
+        return t
+
+    def generated_source(self, name: str | None = None) -> str:
+        """The step function's Python source, or the lines computing one signal."""
+        if name is None:
+            return self._step.source
+        if name not in self._step.roots:
+            raise GrlError(f"no signal named {name}")
+        lines = self._step.source.splitlines()
+        wanted = [f"  # {name}", f"  # {name}  "]
+        out = [line for line in lines if any(line.split("#", 1)[-1].startswith(w[4:])
+                                            for w in wanted if "#" in line)]
+        return "\n".join(out) if out else f"# {name} is a constant or an alias"
+
+    @property
+    def step_function(self) -> StepFunction:
+        return self._step
+
+
+class Trace:
+    """Per-cycle values of some signals: rows of (cycle, time, value, ...)."""
+
+    def __init__(self, names: list[str]) -> None:
+        self.names = names
+        self.rows: list[tuple] = []
+
+    def record(self, rt: Runtime) -> None:
+        self.rows.append((rt.cycle, rt.time, *(rt.value(n) for n in self.names)))
+
+    def column(self, name: str) -> list:
+        i = self.names.index(name) + 2
+        return [r[i] for r in self.rows]
+
+
+def _count(roots: dict) -> int:
+    n = 0
+    for r in roots.values():
+        n += len(_flat_indices(r))
+    return n
+
+
+def _flat_indices(r: object) -> list[int]:
+    if isinstance(r, tuple):
+        out = []
+        for p in r[1]:
+            out.extend(_flat_indices(p))
+        return out
+    return [r]
+
+
+def _root_value(r: object, values: tuple) -> object:
+    if isinstance(r, tuple):
+        gtype: GroupType = r[0]
+        return GroupValue(gtype.name, gtype.fields, tuple(_root_value(p, values) for p in r[1]))
+    return values[r]
+
+
+def _check_input(name: str, value: object, default: object) -> object:
+    want_type, want_shape = value_type(default)
+    if isinstance(value, (list, tuple)):
+        value = np.asarray(value, dtype=float if want_type == "number" else None)
+    got_type, got_shape = value_type(value)
+    if got_shape != want_shape:
+        what = lambda s: "a scalar" if not s else f"a vector of {s[0]}"  # noqa: E731
+        raise InputError(f"input {name} wants {what(want_shape)}, got {what(got_shape)}")
+    if want_type != "any" and got_type != want_type:
+        raise InputError(f"input {name} wants a {want_type}, got a {got_type}: {value!r}")
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
+    node = None
+    tb = e.__traceback__
+    while tb is not None:
+        if tb.tb_frame.f_code.co_filename == step.filename:
+            node = step.node_at(tb.tb_lineno) or node
+        tb = tb.tb_next
+    detail = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
+    if node is None:
+        return RunError(f"cycle {cycle} failed: {detail}")
+    return RunError(f"cycle {cycle}: computing {node.label} failed: {detail}", node.span)
+
+
+__all__ = ["Runtime", "Trace", "UNSPECIFIED"]

@@ -1,0 +1,90 @@
+"""The signal table: every global GRL name bound to a `Cell`, with transactions.
+
+A transaction (one `load` or one `eval`) records each cell's previous definition the
+first time it changes, so a transaction whose network fails to link can be undone
+exactly (SPEC §4). The table also numbers the state elements created while a
+definition is evaluated: (definition name, ordinal) is the key that lets a state
+element keep its value across a redefinition.
+"""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+from grl.signals.signal import Cell
+from grl.source import Span
+
+
+class SignalTable:
+    """Global GRL names → cells, in the order they were first defined."""
+
+    def __init__(self) -> None:
+        self.cells: dict[str, Cell] = {}
+        self._journal: dict[str, tuple] | None = None
+        self._created: list[str] = []
+        self._defining: list[list] = [["<top level>", 0]]
+
+    # --- cells -------------------------------------------------------------------
+
+    def cell(self, name: str, role: str = "signal") -> Cell:
+        """The cell called `name`, made (declared, undefined) if it is new."""
+        c = self.cells.get(name)
+        if c is None:
+            c = self.cells[name] = Cell(name, role)
+            self._created.append(name)
+        return c
+
+    def define(self, name: str, definition: object, role: str, span: Span | None) -> Cell:
+        """Give the cell `name` a new definition (journaled for rollback)."""
+        c = self.cell(name, role)
+        if self._journal is not None and name not in self._journal:
+            self._journal[name] = (c.definition, c.role, c.defined_at)
+        c.definition = definition
+        c.role = role
+        c.defined_at = span
+        return c
+
+    def declared_only(self) -> list[Cell]:
+        return [c for c in self.cells.values() if c.definition is None]
+
+    # --- transactions --------------------------------------------------------------
+
+    def begin(self) -> None:
+        self._journal = {}
+        self._created = []
+        self._defining = [["<top level>", 0]]
+
+    def changed(self) -> list[str]:
+        """Names whose definitions the open transaction changed."""
+        return list(self._journal or ())
+
+    def rollback(self) -> None:
+        """Put back every definition the open transaction changed."""
+        for name, (definition, role, span) in (self._journal or {}).items():
+            c = self.cells[name]
+            c.definition, c.role, c.defined_at = definition, role, span
+        for name in self._created:
+            c = self.cells.get(name)
+            if c is not None and name not in (self._journal or {}) and c.definition is None:
+                del self.cells[name]
+        self._journal = None
+
+    def commit(self) -> None:
+        self._journal = None
+
+    # --- state keys --------------------------------------------------------------
+
+    @contextmanager
+    def defining(self, name: str):
+        """State elements made inside are keyed (name, 0), (name, 1), ..."""
+        self._defining.append([name, 0])
+        try:
+            yield
+        finally:
+            self._defining.pop()
+
+    def state_key(self) -> tuple[str, int]:
+        top = self._defining[-1]
+        key = (top[0], top[1])
+        top[1] += 1
+        return key
