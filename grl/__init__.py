@@ -1,7 +1,8 @@
 """grl: GRL, the Generic Robot Language, hosted in Python.
 
 The embedding API: `Runtime` runs a GRL program cycle by cycle; the errors are the
-classes of grl.errors.
+classes of grl.errors. `Runtime` is imported on first use, so that `import
+grl.reader` stays light (no numpy).
 """
 
 from grl.errors import (
@@ -14,7 +15,14 @@ from grl.errors import (
     RunError,
     SchemeError,
 )
-from grl.runtime import Runtime, Trace
 
 __all__ = ["Runtime", "Trace", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
            "LinkError", "CycleError", "RunError", "InputError"]
+
+
+def __getattr__(name: str) -> object:
+    if name in ("Runtime", "Trace"):
+        from grl import runtime
+
+        return getattr(runtime, name)
+    raise AttributeError(f"module 'grl' has no attribute {name!r}")
