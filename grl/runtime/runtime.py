@@ -192,10 +192,13 @@ class Runtime:
             return self._step.source
         if name not in self._step.roots:
             raise GrlError(f"no signal named {name}")
-        lines = self._step.source.splitlines()
-        wanted = [f"  # {name}", f"  # {name}  "]
-        out = [line for line in lines if any(line.split("#", 1)[-1].startswith(w[4:])
-                                            for w in wanted if "#" in line)]
+        # each generated line ends "# label  file:line:col"; a signal's own line has
+        # its name as label, its sub-expressions "(op ...) in name"
+        out = []
+        for line in self._step.source.splitlines():
+            label = line.split("  # ", 1)[1].split("  ")[0] if "  # " in line else ""
+            if label == name or label.endswith(f") in {name}"):
+                out.append(line)
         return "\n".join(out) if out else f"# {name} is a constant or an alias"
 
     @property
