@@ -380,56 +380,42 @@ def _mux(test, then, alt):
     return LiftHooks.mux(test, then, alt)
 
 
-@special("and", "(and test ...)")
-def _and(c: Compiler, form, scope, tail, span):
-    # (and test ...): signal-aware, (and s x) is (if s x #f)
-    parts = items(form, _shape("and"), span)[1:]
+def _junction(c: Compiler, form, scope, tail, span, name: str):
+    # (and test ...) / (or test ...), signal-aware: (and s x) is (if s x #f),
+    # (or s x) is (if s s x)
+    is_and = name == "and"
+    parts = items(form, _shape(name), span)[1:]
     if not parts:
-        return nodes.constant_node(True)
+        return nodes.constant_node(is_and)
     ns = [c.compile(x, scope, tail and i == len(parts) - 1, s or span)
           for i, (x, s) in enumerate(parts)]
     if len(ns) == 1:
         return ns[0]
+    last = len(ns) - 1
 
     def run(env, k):
-        last = len(ns) - 1
         while True:
             v = ns[k](env)
             if k == last:
                 return v
-            if v is False:
-                return False
             if type(v) is not bool and isinstance(v, RuntimeValue):
-                return _mux(v, resolve(run(env, k + 1)), False)
+                rest = resolve(run(env, k + 1))
+                return _mux(v, rest, False) if is_and else _mux(v, v, rest)
+            if (v is False) == is_and:  # and stops at #f, or at a true value
+                return v
             k += 1
 
     return lambda env: run(env, 0)
+
+
+@special("and", "(and test ...)")
+def _and(c: Compiler, form, scope, tail, span):
+    return _junction(c, form, scope, tail, span, "and")
 
 
 @special("or", "(or test ...)")
 def _or(c: Compiler, form, scope, tail, span):
-    # (or test ...): signal-aware, (or s x) is (if s s x)
-    parts = items(form, _shape("or"), span)[1:]
-    if not parts:
-        return nodes.constant_node(False)
-    ns = [c.compile(x, scope, tail and i == len(parts) - 1, s or span)
-          for i, (x, s) in enumerate(parts)]
-    if len(ns) == 1:
-        return ns[0]
-
-    def run(env, k):
-        last = len(ns) - 1
-        while True:
-            v = ns[k](env)
-            if k == last:
-                return v
-            if type(v) is not bool and isinstance(v, RuntimeValue):
-                return _mux(v, v, resolve(run(env, k + 1)))
-            if v is not False:
-                return v
-            k += 1
-
-    return lambda env: run(env, 0)
+    return _junction(c, form, scope, tail, span, "or")
 
 
 @special("when", "(when test form ...)")
