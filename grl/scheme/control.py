@@ -4,7 +4,7 @@ exceptions, parameters and promises."""
 from __future__ import annotations
 
 from grl.errors import SchemeError
-from grl.reader.datum import NIL, UNSPECIFIED, MString, Pair, make_list
+from grl.reader.datum import NIL, UNSPECIFIED, MString, Pair, list_to_python, make_list
 from grl.scheme.conditions import error_object, is_error_object
 from grl.scheme.dynamic import handlers, payload, scheme_raise, signaled
 from grl.scheme.forms_more import Promise, force
@@ -21,12 +21,8 @@ from grl.scheme.values import MultipleValues, as_tuple, values
 
 
 def _list_items(x: object, proc: str, position: int) -> list:
-    out = []
-    p = x
-    while type(p) is Pair:
-        out.append(p.car)
-        p = p.cdr
-    if p is not NIL:
+    out = list_to_python(x)
+    if out is None:
         raise wrong_type(proc, "a proper list", x, position)
     return out
 

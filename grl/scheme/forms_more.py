@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 
 from grl.errors import SchemeError
-from grl.reader.datum import NIL, UNSPECIFIED, Pair, Symbol, make_list
+from grl.reader.datum import NIL, UNSPECIFIED, Pair, Symbol, list_to_python, make_list
 from grl.scheme import nodes
 from grl.scheme.compiler import (
     Compiler,
@@ -143,12 +143,8 @@ def _qq_list2(tag: Symbol, inner):
 
 
 def _append(spliced: object, rest: object, span) -> object:
-    out = []
-    p = spliced
-    while type(p) is Pair:
-        out.append(p.car)
-        p = p.cdr
-    if p is not NIL:
+    out = list_to_python(spliced)
+    if out is None:
         raise fail("unquote-splicing: expected a list, got", spliced).located(span)
     return make_list(out, rest)
 
