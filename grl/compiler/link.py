@@ -20,6 +20,7 @@ from grl.signals.signal import (
     Clock,
     Computed,
     Constant,
+    Deferred,
     Field,
     Group,
     GroupType,
@@ -182,6 +183,12 @@ class Linker:
         if isinstance(sig, Computed):
             args = [self.resolve(x) for x in sig.inputs]
             return self.computed(sig, args, label)
+        if isinstance(sig, Deferred):
+            try:
+                built = sig.build()
+            except GrlError as e:
+                raise e.located(sig.span) from None
+            return self.resolve(built)
         raise LinkError(f"{write_string(sig)} is not a signal", sig.span)
 
     def computed(self, sig: Computed, args: list, label: str) -> Node | GroupNode:

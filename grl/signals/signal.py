@@ -154,6 +154,21 @@ class Field(Signal):
         self.field = field
 
 
+class Deferred(Signal):
+    """A signal whose definition is built when the network is linked.
+
+    `build()` returns the signal (or group) to use; it runs at every link, so what
+    it gathers (an accumulator's contributions) may change between transactions.
+    """
+
+    __slots__ = ("build",)
+    kind = "deferred"
+
+    def __init__(self, build, name: str | None = None, span: Span | None = None) -> None:
+        super().__init__((), name, span)
+        self.build = build
+
+
 class GroupValue:
     """The run-time value of a group, as a host sees it: type name, fields, values."""
 
