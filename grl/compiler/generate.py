@@ -75,18 +75,36 @@ def _vreduce(op, init, v):
     return acc
 
 
+def _integrate(s, c, y):
+    """One step of Neumaier's compensated sum: (s + y, new compensation)."""
+    t = s + y
+    if isinstance(t, np.ndarray):
+        return t, c + np.where(np.abs(s) >= np.abs(y), (s - t) + y, (y - t) + s)
+    if abs(s) >= abs(y):
+        return t, c + ((s - t) + y)
+    return t, c + ((y - t) + s)
+
+
+def _vmap(fn, *args):
+    """`fn` applied element-wise over the vector arguments, scalars broadcast."""
+    n = next(len(a) for a in args if isinstance(a, np.ndarray))
+    cols = [a.tolist() if isinstance(a, np.ndarray) else [a] * n for a in args]
+    return np.array([fn(*xs) for xs in zip(*cols)])
+
+
 def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
-    ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "Symbol": Symbol}
+    ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "__vmap": _vmap,
+                "__integrate": _integrate, "Symbol": Symbol}
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     line_nodes: dict[int, Node] = {}
     slots: list[StateSlot] = []
-    updates: list[tuple[int, str, Node]] = []
+    updates: list[tuple[int | None, str, Node]] = []
     state_slot: dict[int, int] = {}
 
-    def emit(text: str, node: Node) -> None:
-        where = f"  # {node.label}" + (f"  {node.span}" if node.span else "")
+    def emit(text: str, node: Node, what: str = "") -> None:
+        where = f"  # {node.label}{what}" + (f"  {node.span}" if node.span else "")
         lines.append(f"    {text}{where}")
         line_nodes[len(lines)] = node
 
@@ -120,19 +138,31 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             for j, text in _state_updates(n, code, state_slot[id(n)]):
                 updates.append((j, text, n))
     nx = ["None"] * len(slots)
-    for j, text, _n in updates:
-        nx[j] = text
+    for j, text, n in updates:
+        if j is None:  # a statement the next values need
+            emit(text, n, ": next state")
+        else:
+            nx[j] = text
     roots: dict[str, object] = {}
     values: list[str] = []
 
-    def root(x) -> object:
+    def root(x, label: str, span) -> object:
         if isinstance(x, GroupNode):
-            return (x.gtype, [root(p) for p in x.parts])
-        values.append(code[id(x)])
+            return (x.gtype, [root(p, f"{label}.{f}", span)
+                              for f, p in zip(x.gtype.fields, x.parts)])
+        expr = code[id(x)]
+        if x.label != label or x.kind in ("const", "clock"):
+            # a constant, a clock or another signal under this name: its own line
+            # too, so every named signal has one assignment in the source
+            local = f"__v{len(values)}"
+            lines.append(f"    {local} = {expr}  # {label}" + (f"  {span}" if span else ""))
+            line_nodes[len(lines)] = x
+            expr = local
+        values.append(expr)
         return len(values) - 1
 
     for name, x in net.cells.items():
-        roots[name] = root(x)
+        roots[name] = root(x, name, net.spans.get(name))
     lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), "
                  f"[{', '.join(nx)}]")
     source = "\n".join(lines) + "\n"
@@ -146,6 +176,13 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
     kind = n.op
     args = [code[id(a)] for a in n.args] if kind not in DELAYED else []
     vec = bool(n.shape)
+    if kind == "integrator":
+        # a compensated sum (Neumaier): value = sum + compensation, so integrating
+        # a constant stays exact (x = 1, dt = 0.01: 0.0, 0.01, 0.02, ... 0.06, ...)
+        j = slot(n, "value", n.value)
+        slot(n, "compensation", 0)
+        state_slot[id(n)] = j
+        return f"{local} = __st[{j}] + __st[{j + 1}]"
     if kind in DELAYED:
         j = slot(n, "value", n.value)
         state_slot[id(n)] = j
@@ -185,12 +222,13 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
     raise AssertionError(f"unknown state element {kind}")
 
 
-def _state_updates(n: Node, code: dict, j: int) -> list[tuple[int, str]]:
+def _state_updates(n: Node, code: dict, j: int) -> list[tuple[int | None, str]]:
     kind, local = n.op, code[id(n)]
     if kind == "previous":
         return [(j, code[id(n.args[0])])]
     if kind == "integrator":
-        return [(j, f"{local} + {code[id(n.args[0])]} * __dt")]
+        pair = f"__u{j} = __integrate(__st[{j}], __st[{j + 1}], {code[id(n.args[0])]} * __dt)"
+        return [(None, pair), (j, f"__u{j}[0]"), (j + 1, f"__u{j}[1]")]
     if kind == "register":
         return [(j, local)]
     if kind == "latch":

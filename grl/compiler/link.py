@@ -80,6 +80,7 @@ class Network:
         self.inputs: list[Node] = []
         self.cells: dict[str, Node | GroupNode] = {}
         self.roles: dict[str, str] = {}
+        self.spans: dict[str, Span | None] = {}
 
 
 def _where(span: Span | None) -> str:
@@ -107,6 +108,7 @@ class Linker:
         for name, cell in self.table.cells.items():
             self.net.cells[name] = self.resolve(cell)
             self.net.roles[name] = cell.role
+            self.net.spans[name] = cell.defined_at
             while self.pending:
                 node, inputs = self.pending.pop()
                 node.args = [self.scalar(self.resolve(x), node) for x in inputs]
@@ -136,8 +138,7 @@ class Linker:
             finally:
                 self.resolving.pop()
                 self.context.pop()
-            if isinstance(out, Node) and out.label.endswith(f") in {sig.name}"):
-                out.label = sig.name
+            _name_parts(out, sig.name)
         else:
             out = self.resolve_new(sig)
         self.memo[id(sig)] = out
@@ -314,6 +315,15 @@ class Linker:
                             f"{_shape_text(x.shape)} but the initial value "
                             f"{write_string(n.value)} has shape {_shape_text(n.shape)}",
                             n.span)
+
+
+def _name_parts(x: Node | GroupNode, name: str) -> None:
+    """Label the nodes a definition built after it: `base`, or `base.rotation`."""
+    if isinstance(x, GroupNode):
+        for field, part in zip(x.gtype.fields, x.parts):
+            _name_parts(part, f"{name}.{field}")
+    elif x.label.endswith(f") in {name.split('.')[0]}"):
+        x.label = name
 
 
 def _shape_text(shape: tuple) -> str:

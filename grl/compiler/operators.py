@@ -151,7 +151,8 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "vector":
         return f"__np.array([{', '.join(args)}])"
     if op == "vector-reduce":
-        return f"__vreduce({args[0]}, {args[1]}, {args[2]})"
-    if vec:
-        return f"__np.vectorize({fn_name}, otypes=[object])({', '.join(args)})"
+        return f"__vreduce({fn_name}, {args[0]}, {args[1]})"
+    if vec and op != "call":
+        # element-wise, with Python scalars; the result array gets a plain dtype
+        return f"__vmap({fn_name}, {', '.join(args)})"
     return f"{fn_name}({', '.join(args)})"

@@ -197,7 +197,8 @@ class Runtime:
         out = []
         for line in self._step.source.splitlines():
             label = line.split("  # ", 1)[1].split("  ")[0] if "  # " in line else ""
-            if label == name or label.endswith(f") in {name}"):
+            own = label.split(": next state")[0].split(".")[0]  # i, base.rotation
+            if own == name or label.endswith(f") in {name}"):
                 out.append(line)
         return "\n".join(out) if out else f"# {name} is a constant or an alias"
 

@@ -59,11 +59,14 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
 
             def node(env):
                 if value is None:  # (define-signal name): a declaration
-                    cell = table.cell(name, role)
+                    cell = table.declare(name, role, span)
                     bind_cell(cell)
                     return cell
-                with table.defining(name):
-                    v = resolve(value(env))
+                try:
+                    with table.defining(name):
+                        v = resolve(value(env))
+                except GrlError as e:
+                    raise e.located(span) from None
                 try:
                     definition = make_definition(role, name, v, span)
                 except GrlError as e:
@@ -157,10 +160,20 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
             raise wrong_type("lift", "a procedure", f)
         name = getattr(f, "name", None) or getattr(f, "scheme_name", None) or "lifted"
 
+        if _is_scheme_procedure(f):
+            # Scheme code sees Scheme data: a vector value is a list, and a list
+            # it returns is a vector value again
+            def every_cycle(*xs: object) -> object:
+                r = apply_procedure(f, tuple(_to_scheme(x) for x in xs))
+                return runtime_value(r) if type(r) is list else r
+        else:
+            def every_cycle(*xs: object) -> object:  # a Python callable: values as they are
+                return f(*xs)
+
         def lifted(*args: object) -> object:
             if any(isinstance(a, RuntimeValue) for a in args):
                 return Computed("call", tuple(as_signal(a) for a in args),
-                                fn=lambda *xs: apply_procedure(f, xs), name=None)
+                                fn=every_cycle, name=None)
             return apply_procedure(f, args)
         return _named(lifted, f"lifted {name}", 0, None)
 
@@ -172,6 +185,14 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
 
     install_vector_ops(interp)
     return clocks
+
+
+def _is_scheme_procedure(f: object) -> bool:
+    return type(f).__name__ in ("Closure", "CaseLambda") or hasattr(f, "scheme_name")
+
+
+def _to_scheme(x: object) -> object:
+    return x.tolist() if hasattr(x, "tolist") and hasattr(x, "shape") else x
 
 
 def _accessor(gtype: GroupType, field: str, name: str):

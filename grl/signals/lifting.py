@@ -12,7 +12,7 @@ from fractions import Fraction
 import numpy as np
 
 from grl.errors import LinkError
-from grl.reader.datum import MString, Symbol
+from grl.reader.datum import UNSPECIFIED, MString, Symbol
 from grl.reader.printer import write_string
 from grl.scheme.primitives import LiftHooks
 from grl.signals.signal import Computed, Constant, Signal
@@ -52,8 +52,14 @@ def _apply(name: str, fn: object, args: tuple) -> Signal:
     return Computed(name, tuple(as_signal(a) for a in args), fn=fn)
 
 
+def _arm(x: object) -> Signal:
+    # `when`, `unless`, and a `cond` or `case` without else have no value in the
+    # cycles where no arm is chosen: as a signal, that is #f (as in `and`)
+    return as_signal(False if x is UNSPECIFIED else x)
+
+
 def _mux(test: object, then: object, alt: object) -> Signal:
-    return Computed("if", (as_signal(test), as_signal(then), as_signal(alt)))
+    return Computed("if", (as_signal(test), _arm(then), _arm(alt)))
 
 
 def install_hooks() -> None:

@@ -21,6 +21,7 @@ class SignalTable:
     def __init__(self) -> None:
         self.cells: dict[str, Cell] = {}
         self._journal: dict[str, tuple] | None = None
+        self._retired: dict[str, Cell] = {}
         self._created: list[str] = []
         self._defining: list[list] = [["<top level>", 0]]
 
@@ -30,8 +31,19 @@ class SignalTable:
         """The cell called `name`, made (declared, undefined) if it is new."""
         c = self.cells.get(name)
         if c is None:
-            c = self.cells[name] = Cell(name, role)
+            # a cell made by a rejected transaction is revived, not replaced: code
+            # that was built in it (a procedure's body) still refers to that object
+            c = self._retired.pop(name, None) or Cell(name, role)
+            c.role = role
+            self.cells[name] = c
             self._created.append(name)
+        return c
+
+    def declare(self, name: str, role: str, span: Span | None) -> Cell:
+        """`(define-signal name)`: the cell, remembering where a new one was declared."""
+        c = self.cell(name, role)
+        if c.definition is None and c.defined_at is None:
+            c.defined_at = span
         return c
 
     def define(self, name: str, definition: object, role: str, span: Span | None) -> Cell:
@@ -63,11 +75,13 @@ class SignalTable:
         for name, (definition, role, span) in (self._journal or {}).items():
             c = self.cells[name]
             c.definition, c.role, c.defined_at = definition, role, span
-        for name in self._created:
-            c = self.cells.get(name)
-            if c is not None and name not in (self._journal or {}) and c.definition is None:
-                del self.cells[name]
+        for name in self._created:  # cells the transaction made: gone again
+            c = self.cells.pop(name, None)
+            if c is not None:
+                c.definition, c.defined_at = None, None
+                self._retired[name] = c
         self._journal = None
+        self._created = []
 
     def commit(self) -> None:
         self._journal = None

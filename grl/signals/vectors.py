@@ -62,8 +62,20 @@ def _lifting(name: str, nargs: int | None, compute):
     return op
 
 
+def _vector_reduce(op: object, init: object, v: object) -> object:
+    # (vector-reduce op init v): op is a compile-time procedure, called every cycle
+    if isinstance(init, RuntimeValue) or isinstance(v, RuntimeValue):
+        return Computed("vector-reduce", (as_signal(init), as_signal(v)), fn=op)
+    return _reduce(op, init, v)
+
+
+_vector_reduce.scheme_name = "vector-reduce"
+_vector_reduce.arity = (3, 3)
+
+
 def install_vector_ops(interp: Interpreter) -> None:
     for name, (n, compute) in COMPILE_TIME.items():
         interp.define(name, _lifting(name, n, compute))
+    interp.define("vector-reduce", _vector_reduce)
     for name, n in (("vector-ref", 2), ("vector-length", 1), ("vector", None)):
         interp.define(name, _lifting(name, n, PRIMITIVES[name]))
