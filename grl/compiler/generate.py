@@ -234,7 +234,8 @@ def _state_updates(n: Node, code: dict, j: int) -> list[tuple[int | None, str]]:
     if kind == "latch":
         return [(j, local)]
     if kind in ("rising-edge", "falling-edge"):
-        return [(j, code[id(n.args[0])])]
+        b = code[id(n.args[0])]
+        return [(j, b if n.shape else f"({b} is not False)")]
     if kind == "toggle":
         return [(j, local), (j + 1, f"({code[id(n.args[0])]} is not False)")]
     if kind == "true-time":

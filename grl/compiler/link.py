@@ -97,7 +97,7 @@ class Linker:
         # (name, span) of the definitions being resolved: unnamed nodes are
         # labelled and located by the definition they were built in
         self.context: list[tuple[str, Span | None]] = [("program", None)]
-        self.pending: list[tuple[Node, tuple]] = []
+        self.pending: list[tuple[Node, tuple, tuple]] = []
         self.net = Network()
         self.inputs_by_name: dict[str, Node] = {}
 
@@ -110,8 +110,12 @@ class Linker:
             self.net.roles[name] = cell.role
             self.net.spans[name] = cell.defined_at
             while self.pending:
-                node, inputs = self.pending.pop()
-                node.args = [self.scalar(self.resolve(x), node) for x in inputs]
+                node, inputs, context = self.pending.pop()
+                self.context.append(context)  # the definition the element was built in
+                try:
+                    node.args = [self.scalar(self.resolve(x), node) for x in inputs]
+                finally:
+                    self.context.pop()
         self.order()
         return self.net
 
@@ -177,7 +181,7 @@ class Linker:
             if sig.state_kind in DELAYED:
                 self.memo[id(sig)] = node
                 self.keep.append(sig)
-                self.pending.append((node, sig.inputs))
+                self.pending.append((node, sig.inputs, self.context[-1]))
             else:
                 node.args = [self.scalar(self.resolve(x), node) for x in sig.inputs]
             return node
@@ -298,6 +302,8 @@ class Linker:
                     n.vtype, n.shape = "number", ()
                 else:
                     n.vtype, n.shape = value_type(n.value)
+                if n.op not in DELAYED:
+                    self.check_state_input(n)
             else:
                 infos = [operators.ArgInfo(a.vtype, a.shape, a.label,
                                            a.value if a.kind == "const" else None)
@@ -307,14 +313,33 @@ class Linker:
             raise e.located(n.span) from None
 
     def check_state_input(self, n: Node) -> None:
+        """A state element's input against its initial value (type and shape)."""
         if n.op == "register" or not n.args:
             return
         x = n.args[0]
+        if n.op in ("toggle", "true-time"):
+            if x.shape:
+                raise LinkError(f"{n.op}: the input {x.label} is a vector; {n.op} takes "
+                                "a boolean signal (apply it to each element)", n.span)
+            return
+        if n.op in ("rising-edge", "falling-edge"):
+            return
         if x.shape != n.shape:
             raise LinkError(f"{n.op}: the input {x.label} has shape "
                             f"{_shape_text(x.shape)} but the initial value "
                             f"{write_string(n.value)} has shape {_shape_text(n.shape)}",
                             n.span)
+        if n.op == "integrator" and x.vtype in ("bool", "symbol"):
+            raise LinkError(f"integrator: type clash: the input {x.label} is a {x.vtype}, "
+                            "not a number", n.span)
+        if "any" not in (x.vtype, n.vtype) and x.vtype != n.vtype:
+            raise LinkError(f"{n.op}: type clash: the input {x.label} is a {x.vtype} but "
+                            f"the initial value {write_string(n.value)} is a {n.vtype} "
+                            "(give an initial value of the input's type)", n.span)
+        if n.op == "latch" and n.args[1].shape and n.args[1].shape != x.shape:
+            raise LinkError(f"latch: the gate {n.args[1].label} has shape "
+                            f"{_shape_text(n.args[1].shape)} but the value {x.label} has "
+                            f"shape {_shape_text(x.shape)}", n.span)
 
 
 def _name_parts(x: Node | GroupNode, name: str) -> None:

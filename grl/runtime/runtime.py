@@ -42,6 +42,8 @@ class Runtime:
         self._inputs: dict[str, object] = {}
         self._state: dict[tuple, object] = {}
         self._values: tuple | None = None
+        self._values_roots: dict = {}
+        self._clock: dict = {}
         self._outputs: dict[str, list[Callable]] = {}
         self._traces: list[Trace] = []
         self._link()
@@ -74,14 +76,27 @@ class Runtime:
 
     def _link(self) -> None:
         step = generate(link(self.table, self.clocks))
-        # State survives by key: a slot whose (definition, ordinal, kind) existed keeps
-        # its committed value; a new one starts from its initial value.
-        self._state_vec = [self._state.get(s.key, s.init) for s in step.slots]
+        # State survives by key: a slot whose (definition, ordinal, kind) is in the
+        # running program keeps its committed value if it still has the same type and
+        # shape; a new one (or one that left the program and came back) starts from
+        # its initial value.
+        old = getattr(self, "_step", None)
+        if old is not None:
+            self._state = {s.key: v for s, v in zip(old.slots, self._state_vec)}
+        self._state_vec = [_kept(self._state, s.key, s.init) for s in step.slots]
+        self._state = {}
+        # A host-supplied input value survives while it fits the input's default.
+        inputs = {}
+        for n in step.network.inputs:
+            if n.label in self._inputs:
+                try:
+                    inputs[n.label] = _check_input(n.label, self._inputs[n.label], n.value)
+                except InputError:
+                    pass
+        self._inputs = inputs
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
-        if self._values is not None and len(self._values) != _count(step.roots):
-            self._values = None
 
     # --- inputs and outputs ----------------------------------------------------------
 
@@ -102,12 +117,17 @@ class Runtime:
         self._outputs.setdefault(name, []).append(callback)
 
     def value(self, name: str) -> object:
-        """The value the named signal had in the last cycle."""
+        """The value the named signal had in the last cycle (`time`, `dt` and
+        `cycle` too, unless the program defines signals of those names)."""
         if name not in self._step.roots:
+            if name in CLOCKS:
+                if self._values is None:
+                    raise GrlError("no cycle has run yet")
+                return self._clock[name]
             raise GrlError(f"no signal named {name}")
-        if self._values is None:
+        if self._values is None or name not in self._values_roots:
             raise GrlError(f"no cycle has run since {name} was defined")
-        return _root_value(self._step.roots[name], self._values)
+        return _root_value(self._values_roots[name], self._values)
 
     def names(self) -> list[str]:
         return list(self._step.roots)
@@ -126,9 +146,9 @@ class Runtime:
         except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
             raise _cycle_error(step, e, self.cycle) from None
         self._state_vec = nxt
-        for s, v in zip(step.slots, nxt):
-            self._state[s.key] = v
         self._values = values
+        self._values_roots = step.roots
+        self._clock = {"time": t, "dt": dt, "cycle": self.cycle}
         self.time = t
         for trace in self._traces:
             trace.record(self)
@@ -180,7 +200,7 @@ class Runtime:
         """Record the named signals' values every cycle from now on."""
         names = list(names)
         for n in names:
-            if n not in self._step.roots:
+            if n not in self._step.roots and n not in CLOCKS:
                 raise GrlError(f"cannot trace {n}: no signal has that name")
         t = Trace(names)
         self._traces.append(t)
@@ -222,20 +242,16 @@ class Trace:
         return [r[i] for r in self.rows]
 
 
-def _count(roots: dict) -> int:
-    n = 0
-    for r in roots.values():
-        n += len(_flat_indices(r))
-    return n
+CLOCKS = ("time", "dt", "cycle")
 
 
-def _flat_indices(r: object) -> list[int]:
-    if isinstance(r, tuple):
-        out = []
-        for p in r[1]:
-            out.extend(_flat_indices(p))
-        return out
-    return [r]
+def _kept(state: dict, key: tuple, init: object) -> object:
+    if key not in state:
+        return init
+    v = state[key]
+    if v is None or init is None:  # true-time's "not in a run of true cycles"
+        return v
+    return v if value_type(v) == value_type(init) else init
 
 
 def _root_value(r: object, values: tuple) -> object:
@@ -249,6 +265,8 @@ def _check_input(name: str, value: object, default: object) -> object:
     want_type, want_shape = value_type(default)
     if isinstance(value, (list, tuple)):
         value = np.asarray(value, dtype=float if want_type == "number" else None)
+    elif isinstance(value, np.ndarray):
+        value = value.copy()  # the host may reuse its array: the program keeps its own
     got_type, got_shape = value_type(value)
     if got_shape != want_shape:
         what = lambda s: "a scalar" if not s else f"a vector of {s[0]}"  # noqa: E731
@@ -257,6 +275,8 @@ def _check_input(name: str, value: object, default: object) -> object:
         raise InputError(f"input {name} wants a {want_type}, got a {got_type}: {value!r}")
     if isinstance(value, np.generic):
         return value.item()
+    if isinstance(value, np.ndarray) and want_type == "number" and value.dtype != default.dtype:
+        value = value.astype(np.result_type(value.dtype, default.dtype))
     return value
 
 
