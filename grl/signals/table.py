@@ -24,6 +24,7 @@ class SignalTable:
         self._retired: dict[str, Cell] = {}
         self._created: list[str] = []
         self._defining: list[list] = [["<top level>", 0]]
+        self.requests: list[tuple] = []
 
     # --- cells -------------------------------------------------------------------
 
@@ -72,6 +73,7 @@ class SignalTable:
 
     def rollback(self) -> None:
         """Put back every definition the open transaction changed."""
+        self.requests = []
         for name, (definition, role, span) in (self._journal or {}).items():
             c = self.cells[name]
             c.definition, c.role, c.defined_at = definition, role, span
@@ -96,6 +98,24 @@ class SignalTable:
             yield
         finally:
             self._defining.pop()
+
+    def defining_name(self) -> str:
+        """The name of the definition being evaluated (names anonymous actions)."""
+        return self._defining[-1][0]
+
+    # --- host requests made by the program (top-level start and stop) ------------
+
+    def request(self, kind: str, target: str, args: list, span: Span | None) -> object:
+        """Queue a top-level `(start (p ...))` / `(stop p)`: the runtime carries it out
+        when the transaction has linked, so it acts from the next cycle on."""
+        self.requests.append((kind, target, args, span))
+        from grl.reader.datum import UNSPECIFIED
+
+        return UNSPECIFIED
+
+    def take_requests(self) -> list[tuple]:
+        out, self.requests = self.requests, []
+        return out
 
     def state_key(self) -> tuple[str, int]:
         top = self._defining[-1]
