@@ -282,7 +282,10 @@ class Linker:
             if id(n) not in done:
                 visit(n)
         # delayed state elements read their inputs at update time: order those too
-        for n in list(out):
+        i = 0
+        while i < len(out):  # (out grows: a delayed input may hold delayed elements)
+            n = out[i]
+            i += 1
             if n.kind == "state" and n.op in DELAYED:
                 for a in n.args:
                     if id(a) not in done:
