@@ -1,1 +1,46 @@
-"""behaviors: filled by a later issue (see issues)."""
+"""Behaviors and arbitration (SPEC §8.1), installed into a Runtime's interpreter.
+
+The `behavior` group type itself (constructor and accessors) comes with the signal
+forms. This package adds the arbitration operators (arbitration.py, built at link
+time out of inlined operators), accumulators (accumulators.py), and what reads best
+in GRL itself (motors.grl: composing, suppression, motor-vector helpers).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from grl.scheme import Interpreter
+from grl.signals.table import SignalTable
+
+from .accumulators import install_accumulators
+from .arbitration import Arbitration
+
+_GRL_SOURCE = Path(__file__).with_name("motors.grl")
+
+
+def install(interp: Interpreter, table: SignalTable) -> None:
+    """Add the behavior library to `interp` (after grl.signals.forms.install)."""
+    gtype = interp.lookup("behavior")(False, 0).gtype
+    arb = Arbitration(gtype)
+    for name, fn, lo, hi in (
+            ("behavior-or", arb.behavior_or, 0, None),
+            ("behavior-max", arb.behavior_max, 0, None),
+            ("behavior-+", arb.behavior_sum, 0, None),
+            ("weighted-sum", arb.weighted_sum, 0, None),
+            ("behavior-average", arb.behavior_average, 0, None),
+            ("inhibit", arb.inhibit, 2, 2)):
+        interp.define(name, _named(fn, name, lo, hi))
+    install_accumulators(interp, table)
+    interp.load(str(_GRL_SOURCE))
+
+
+def _named(method, name: str, lo: int, hi: int | None):
+    def fn(*args: object) -> object:
+        return method(*args)
+    fn.scheme_name = name
+    fn.arity = (lo, hi)
+    return fn
+
+
+__all__ = ["install"]

@@ -19,6 +19,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
+from grl.behaviors import install as install_behaviors
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
 from grl.errors import GrlError, InputError, RunError
@@ -37,6 +38,7 @@ class Runtime:
         self.interp = Interpreter()
         self.table = SignalTable()
         self.clocks = install(self.interp, self.table)
+        install_behaviors(self.interp, self.table)
         self.cycle = 0
         self.time = 0.0
         self._inputs: dict[str, object] = {}

@@ -1,0 +1,206 @@
+"""What a signal will be once linked, read from its structure: a group of some type,
+a scalar or a vector of known length, a boolean or a number.
+
+Arbitration is built at link time (a `Deferred`), when every cell has its current
+definition, so the structure is the program as it will run. The answers are
+conservative: `None` where the structure does not tell (a lifted Python call, a
+`previous` whose initial value is not its type); the linker's own checks still run
+on everything. Used to name the behaviors in a clash of motor vectors, to find the
+leading activation of `behavior-+`, and to pick the cheapest code for an activation.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+from grl.errors import GrlError
+from grl.signals.signal import (
+    Cell,
+    Clock,
+    Computed,
+    Constant,
+    Deferred,
+    Field,
+    Group,
+    GroupType,
+    Input,
+    Signal,
+    StateElement,
+)
+
+_BOOL_OPS = {"=", "<", ">", "<=", ">=", "zero?", "positive?", "negative?", "even?", "odd?",
+             "not", "eq?", "eqv?", "equal?"}
+_NUMBER_OPS = {"+", "-", "*", "/", "quotient", "remainder", "modulo", "abs", "min", "max",
+               "floor", "ceiling", "round", "truncate", "sqrt", "exp", "log", "sin", "cos",
+               "tan", "asin", "acos", "atan", "expt", "square", "exact", "inexact", "clamp",
+               "vector-max", "vector-min", "vector-arg-max", "vector-arg-min",
+               "vector-length", "vector-min-region"}
+_SCALAR_OPS = {"vector-max", "vector-min", "vector-arg-max", "vector-arg-min", "vector-ref",
+               "vector-length", "vector-min-region", "vector-reduce", "eq?", "eqv?", "equal?"}
+
+
+class Kind:
+    """`gtype` for a group; else `shape` (() scalar, (n,) vector) and `vtype`
+    ("bool", "number", "symbol"), each None when unknown."""
+
+    __slots__ = ("gtype", "shape", "vtype")
+
+    def __init__(self, gtype: GroupType | None = None, shape: tuple | None = None,
+                 vtype: str | None = None) -> None:
+        self.gtype = gtype
+        self.shape = shape
+        self.vtype = vtype
+
+    def describe(self) -> str:
+        if self.gtype is not None:
+            name = self.gtype.name
+            return f"an {name}" if name[:1] in "aeiou" or name.startswith("rt-") else f"a {name}"
+        if self.shape:
+            return f"a vector of {self.shape[0]}"
+        if self.vtype == "symbol":
+            return "a symbol"
+        return "a scalar"
+
+    def clashes(self, other: Kind) -> bool:
+        """True when the two certainly cannot be the same kind of motor vector."""
+        if (self.gtype is None) != (other.gtype is None):
+            return self.known() and other.known()
+        if self.gtype is not None:
+            return self.gtype is not other.gtype
+        if self.shape is not None and other.shape is not None and self.shape != other.shape:
+            return True
+        symbols = (self.vtype == "symbol", other.vtype == "symbol")
+        return None not in (self.vtype, other.vtype) and symbols[0] != symbols[1]
+
+    def known(self) -> bool:
+        return self.gtype is not None or self.shape is not None
+
+
+UNKNOWN = Kind()
+
+
+def kind_of(x: object) -> Kind:
+    """The kind `x` will have when linked (UNKNOWN where its structure does not say)."""
+    return _Reader().kind(x)
+
+
+def group_of(x: object) -> Group | None:
+    """The `Group` that `x` stands for (through cells, fields and deferred signals)."""
+    return _Reader().group(x)
+
+
+class _Reader:
+    def __init__(self) -> None:
+        self.visiting: set[int] = set()
+
+    def group(self, x: object) -> Group | None:
+        for _ in range(1000):  # a chain of cells; a loop is the linker's to report
+            if isinstance(x, Group):
+                return x
+            if isinstance(x, Cell):
+                x = x.definition
+            elif isinstance(x, Field):
+                g = self.group(x.inputs[0])
+                if g is None or x.field not in g.gtype.fields:
+                    return None
+                x = g.component(x.field)
+            elif isinstance(x, Deferred):
+                try:
+                    x = x.build()
+                except GrlError:
+                    return None
+            else:
+                return None
+        return None
+
+    def kind(self, x: object) -> Kind:
+        if not isinstance(x, Signal):
+            return _value_kind(x)
+        if id(x) in self.visiting:
+            return UNKNOWN
+        self.visiting.add(id(x))
+        try:
+            return self._kind(x)
+        finally:
+            self.visiting.discard(id(x))
+
+    def _kind(self, x: Signal) -> Kind:
+        if isinstance(x, Constant):
+            return _value_kind(x.value)
+        if isinstance(x, Input):
+            return _value_kind(x.default)
+        if isinstance(x, Clock):
+            return Kind(None, (), "number")
+        if isinstance(x, (Group, Cell, Field, Deferred)):
+            g = self.group(x)
+            if g is not None:
+                return Kind(g.gtype)
+            if isinstance(x, Cell):
+                return self.kind(x.definition) if x.definition is not None else UNKNOWN
+            if isinstance(x, Field):
+                return UNKNOWN
+            if isinstance(x, Deferred):
+                try:
+                    return self.kind(x.build())
+                except GrlError:
+                    return UNKNOWN
+            return UNKNOWN
+        if isinstance(x, StateElement):
+            return self._state_kind(x)
+        if isinstance(x, Computed):
+            return self._computed_kind(x)
+        return UNKNOWN
+
+    def _state_kind(self, x: StateElement) -> Kind:
+        if x.state_kind in ("rising-edge", "falling-edge", "toggle"):
+            return Kind(None, self.kind(x.inputs[0]).shape, "bool")
+        if x.state_kind == "true-time":
+            return Kind(None, (), "number")
+        if x.state_kind == "integrator":
+            return Kind(None, _value_kind(x.init).shape, "number")
+        return Kind(None, _value_kind(x.init).shape, None)
+
+    def _computed_kind(self, x: Computed) -> Kind:
+        args = [self.kind(a) for a in x.inputs]
+        groups = [a.gtype for a in args if a.gtype is not None]
+        if groups:
+            return Kind(groups[0])
+        if x.op == "if":
+            then, alt = args[1], args[2]
+            shape = then.shape if then.shape == alt.shape else None
+            vtype = then.vtype if then.vtype == alt.vtype else None
+            return Kind(None, shape, vtype)
+        vtype = "bool" if x.op in _BOOL_OPS else "number" if x.op in _NUMBER_OPS else None
+        if x.op in _SCALAR_OPS:
+            return Kind(None, (), vtype)
+        if x.op in ("vector-region", "vector-region-circular"):
+            n = x.inputs[2]
+            return Kind(None, (n.value,) if isinstance(n, Constant) else None, args[0].vtype)
+        if x.op == "vector":
+            return Kind(None, (len(args),), args[0].vtype if args else "number")
+        if x.op == "call":
+            return UNKNOWN
+        shape: tuple | None = ()
+        for a in args:
+            if a.shape is None:
+                shape = None
+                break
+            if a.shape:
+                shape = a.shape
+        return Kind(None, shape, vtype)
+
+
+def _value_kind(v: object) -> Kind:
+    import numpy as np
+
+    if isinstance(v, np.ndarray):
+        return Kind(None, tuple(v.shape), "bool" if v.dtype == bool else "number")
+    if type(v) is list:
+        return Kind(None, (len(v),), None)
+    if type(v) is bool or isinstance(v, np.bool_):
+        return Kind(None, (), "bool")
+    if isinstance(v, (numbers.Real, np.integer, np.floating)):
+        return Kind(None, (), "number")
+    if type(v).__name__ == "Symbol":
+        return Kind(None, (), "symbol")
+    return UNKNOWN
