@@ -85,6 +85,24 @@ def _integrate(s, c, y):
     return t, c + ((y - t) + s)
 
 
+def _div(a, b):
+    """Scalar `/`: an int when two ints divide evenly (no rationals at run time)."""
+    if type(a) is int and type(b) is int and b != 0:
+        q, r = divmod(a, b)
+        return q if r == 0 else a / b
+    if b == 0 and (type(a) is float or type(b) is float):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float(np.divide(float(a), float(b)))  # +inf.0, -inf.0, +nan.0
+    return a / b
+
+
+def _inexact_if_any(pick):
+    def op(*xs):
+        r = pick(xs)
+        return float(r) if any(type(x) is float for x in xs) else r
+    return op
+
+
 def _vmap(fn, *args):
     """`fn` applied element-wise over the vector arguments, scalars broadcast."""
     n = next(len(a) for a in args if isinstance(a, np.ndarray))
@@ -95,7 +113,8 @@ def _vmap(fn, *args):
 def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
     ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "__vmap": _vmap,
-                "__integrate": _integrate, "Symbol": Symbol}
+                "__integrate": _integrate,
+                "__div": _div, "__min": _inexact_if_any(min), "__max": _inexact_if_any(max), "Symbol": Symbol}
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     line_nodes: dict[int, Node] = {}
@@ -163,13 +182,51 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
 
     for name, x in net.cells.items():
         roots[name] = root(x, name, net.spans.get(name))
+    nx_code = f"[{', '.join(nx)}]"
+    if net.actions or net.fsms:
+        lines.append(f"    __nx = {nx_code}")
+        _emit_plans(net, lines, line_nodes, code, state_slot, ns)
+        nx_code = "__nx"
     lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), "
-                 f"[{', '.join(nx)}]")
+                 f"{nx_code}")
     source = "\n".join(lines) + "\n"
     filename = f"<grl step {next(_counter)} {source_name}>"
     linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
     exec(compile(source, filename, "exec"), ns)
     return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
+
+
+def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
+                state_slot: dict, ns: dict) -> None:
+    """The actions' self-updates and the plans' FSMs (grl/plans/emit.py)."""
+    from grl.plans.emit import emit
+    from grl.scheme.procedures import apply_procedure
+
+    ns["__call"] = apply_procedure
+
+    def code_of(sig: object) -> str:
+        node = net.node_of(sig)
+        if id(node) not in code:
+            return _literal(node.value, ns, f"__k_plan{len(ns)}")
+        return code[id(node)]
+
+    def slot_of(sig: object) -> int:
+        return state_slot[id(net.node_of(sig))]
+
+    def thunk_name(fn: object) -> str:
+        name = f"__thunk{len(ns)}"
+        ns[name] = fn
+        return name
+
+    current = None  # the plan state whose code the lines belong to, for errors
+    for text in emit(net.actions, net.fsms, code_of, slot_of, thunk_name):
+        lines.append(text)
+        if text.lstrip().startswith(("if __ps", "elif __ps")):
+            current = Node("op", text.split("  # ", 1)[1], None) if "  # " in text else None
+        elif text.startswith("    #"):
+            current = None
+        if current is not None:
+            line_nodes[len(lines)] = current
 
 
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:

@@ -13,6 +13,8 @@ inputs are resolved after them: that is what lets a feedback loop pass through t
 from __future__ import annotations
 
 from grl.errors import CycleError, GrlError, LinkError
+from grl.plans.forms import RunningOf, running_signal
+from grl.plans.model import Plan
 from grl.reader.printer import write_string
 from grl.signals.lifting import runtime_value
 from grl.signals.signal import (
@@ -81,6 +83,10 @@ class Network:
         self.cells: dict[str, Node | GroupNode] = {}
         self.roles: dict[str, str] = {}
         self.spans: dict[str, Span | None] = {}
+        self.actions: list = []  # grl.plans Action, in definition order
+        self.fsms: list = []  # grl.plans FSM, in definition order
+        self.extra_roots: list[Node] = []  # what the actions' and plans' code reads
+        self.node_of = None  # signal → its node (set by the linker)
 
 
 def _where(span: Span | None) -> str:
@@ -116,8 +122,30 @@ class Linker:
                     node.args = [self.scalar(self.resolve(x), node) for x in inputs]
                 finally:
                     self.context.pop()
+        self.link_plans()
         self.order()
         return self.net
+
+    def link_plans(self) -> None:
+        """Actions and plans: their FSMs, and every signal their code reads."""
+        from grl.plans.linking import link_plans
+
+        self.net.actions, self.net.fsms, used = link_plans(self.table)
+        for sig in used:
+            node = self.resolve(sig)
+            if isinstance(node, GroupNode):
+                raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a group: "
+                                "use one of its fields", getattr(sig, "span", None))
+            self.net.extra_roots.append(node)
+            while self.pending:
+                node, inputs, context = self.pending.pop()
+                self.context.append(context)
+                try:
+                    node.args = [self.scalar(self.resolve(x), node) for x in inputs]
+                finally:
+                    self.context.pop()
+        self.net.node_of = lambda sig: self.memo[id(sig)] if isinstance(sig, Signal) \
+            else self.constant(runtime_value(sig), None)
 
     # --- resolution --------------------------------------------------------------
 
@@ -188,6 +216,10 @@ class Linker:
         if isinstance(sig, Computed):
             args = [self.resolve(x) for x in sig.inputs]
             return self.computed(sig, args, label)
+        if isinstance(sig, Plan):  # a plan's value, as a signal, is whether it runs
+            return self.resolve(sig.trigger)
+        if isinstance(sig, RunningOf):
+            return self.resolve(running_signal(sig.inputs[0]))
         if isinstance(sig, Deferred):
             try:
                 built = sig.build()
@@ -277,7 +309,7 @@ class Linker:
                     active.append(child)
                     onstack.add(id(child))
 
-        roots = [n for n in _flatten(self.net.cells.values())]
+        roots = [n for n in _flatten(self.net.cells.values())] + self.net.extra_roots
         for n in roots:
             if id(n) not in done:
                 visit(n)

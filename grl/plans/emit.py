@@ -51,7 +51,8 @@ def _plan(f: FSM, code, slot, thunk_name) -> list[str]:
            f"    if __st[{t}] is False:",
            f"        if __ps != {IDLE}:",
            f"            __nx[{s}] = {IDLE}"]
-    for st in (st for st in f.states if st.in_call):  # stopping a plan stops what it waits on in a call
+    # stopping a plan stops what it waits on in a call
+    for st in (st for st in f.states if st.in_call):
         out += [f"            if __ps == {st.sid}:",
                 f"                __w.append(({slot(st.callee)}, False))"]
     out += ["    else:",

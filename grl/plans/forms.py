@@ -76,7 +76,8 @@ def install(interp: Interpreter, table: SignalTable) -> None:
 
     # --- actions -----------------------------------------------------------------
 
-    def make_action(name: str, span, argnames: list, inits: list, body, initially: object):
+    def make_action(name: object, span, argnames: list, inits: list, body, initially: object):
+        name = name.s if isinstance(name, MString) else name
         trigger = register(name, ("trigger",), initially is not False)
         args = {a: register(name, ("arg", a), v) for a, v in zip(argnames, inits)}
         with table.defining(name):
@@ -142,7 +143,8 @@ def install(interp: Interpreter, table: SignalTable) -> None:
 
     # --- plans -------------------------------------------------------------------
 
-    def make_plan(name: str, span, argnames: list, inits: list, body) -> Plan:
+    def make_plan(name: object, span, argnames: list, inits: list, body) -> Plan:
+        name = name.s if isinstance(name, MString) else name
         versions[name] = versions.get(name, 0) + 1
         trigger = register(name, ("trigger",), False)
         args = {a: register(name, ("arg", a), v) for a, v in zip(argnames, inits)}
@@ -152,17 +154,20 @@ def install(interp: Interpreter, table: SignalTable) -> None:
 
     def step(kind: str, span, target: object, exprs: object, body: object = NIL,
              alt: object = NIL) -> Step:
+        kind = kind.s if isinstance(kind, MString) else kind
+        values = [x if kind == "scheme" else as_signal(x) for x in exprs]
         return Step(kind, span, target if not isinstance(target, MString) else target.s,
-                    [x for x in exprs], list(body), list(alt))
+                    values, list(body), list(alt))
 
-    def let_step(kind: str, span, names: list, inits: object, body) -> Step:
+    def let_step(kind: object, span, names: list, inits: object, body) -> Step:
+        kind = kind.s if isinstance(kind, MString) else kind
         regs = [StateElement("register", (), 0, table.state_key(), span, n) for n in names]
         steps = list(apply_procedure(body, tuple(regs)))
-        return Step(kind, span, None, [x for x in inits], steps, [], regs)
+        return Step(kind, span, None, [as_signal(x) for x in inits], steps, [], regs)
 
     def sleep_step(span, ms: object) -> Step:
         deadline = StateElement("register", (), 0.0, table.state_key(), span, "sleep deadline")
-        return Step("sleep", span, None, [ms], [], [], [deadline])
+        return Step("sleep", span, None, [as_signal(ms)], [], [], [deadline])
 
     def compile_step(c: Compiler, x: object, span, local: set) -> Pair:
         """Scheme code that builds the Step for plan form `x`."""
@@ -194,8 +199,8 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             target = args[0]
             if head == "start":
                 if type(target) is not Pair or not is_identifier(target.car):
-                    raise syntax_error("start: bad syntax in plan (expected (start (name arg ...)))",
-                                       span)
+                    raise syntax_error("start: bad syntax in plan (expected "
+                                       "(start (name arg ...)))", span)
                 return mk("start", MString(identifier_symbol(target.car).name), list(target.cdr))
             if not is_identifier(target):
                 raise syntax_error(f"{head}: expected the name of an action or plan", span)
@@ -316,6 +321,16 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         target = identifier_symbol(parts[1][0]).name
         return c.compile(_call(c, lambda: table.request("stop", target, [], span)), scope,
                          tail, span)
+
+
+def running_signal(x: object) -> Signal:
+    """The trigger register of the action or plan a cell holds (for `running?`)."""
+    d = x.definition if hasattr(x, "definition") else x
+    if isinstance(d, ActionGroup):
+        return d.action.trigger
+    if isinstance(d, Plan):
+        return d.trigger
+    raise LinkError(f"running?: {getattr(x, 'name', x)} is not an action or plan")
 
 
 class RunningOf(Signal):

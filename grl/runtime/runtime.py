@@ -23,6 +23,7 @@ from grl.behaviors import install as install_behaviors
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
 from grl.errors import GrlError, InputError, RunError
+from grl.plans.forms import install as install_plans
 from grl.reader.datum import UNSPECIFIED
 from grl.scheme import Interpreter
 from grl.signals.forms import install
@@ -39,6 +40,7 @@ class Runtime:
         self.table = SignalTable()
         self.clocks = install(self.interp, self.table)
         install_behaviors(self.interp, self.table)
+        install_plans(self.interp, self.table)
         self.cycle = 0
         self.time = 0.0
         self._inputs: dict[str, object] = {}
@@ -69,15 +71,17 @@ class Runtime:
         self.table.begin()
         try:
             value = body()
-            self._link()
+            self._link(self.table.take_requests())
         except BaseException:
             self.table.rollback()
             raise
         self.table.commit()
         return value
 
-    def _link(self) -> None:
+    def _link(self, requests: list | None = None) -> None:
         step = generate(link(self.table, self.clocks))
+        # top-level (start ...) / (stop ...): checked now, carried out once installed
+        writes = [w for r in requests or () for w in _request_writes(step, self.table, *r)]
         # State survives by key: a slot whose (definition, ordinal, kind) is in the
         # running program keeps its committed value if it still has the same type and
         # shape; a new one (or one that left the program and came back) starts from
@@ -99,6 +103,41 @@ class Runtime:
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
+        for j, v in writes:
+            self._state_vec[j] = v
+
+    # --- actions and plans -------------------------------------------------------------
+
+    def start(self, name: str, *args: object) -> None:
+        """Trigger the action or plan `name` with `args`, from the next cycle on."""
+        for j, v in _request_writes(self._step, self.table, "start", name, list(args), None):
+            self._state_vec[j] = v
+
+    def stop(self, name: str) -> None:
+        """Clear the trigger of the action or plan `name`, from the next cycle on."""
+        for j, v in _request_writes(self._step, self.table, "stop", name, [], None):
+            self._state_vec[j] = v
+
+    def running(self, name: str) -> bool:
+        """Whether the action or plan `name` is triggered (as committed now)."""
+        trigger, _ = _callee_registers(self.table, name, None)
+        return self._state_vec[_slot_of(self._step, trigger)] is not False
+
+    def plan_state(self, name: str) -> str:
+        """Where the plan `name` is: a readable description of its current state."""
+        from grl.plans.fsm import IDLE
+
+        for f in self._step.network.fsms:
+            if f.plan.name == name:
+                sid = self._state_vec[_slot_of(self._step, f.plan.state)]
+                if not self.running(name):
+                    return f"{name}: idle"
+                if sid == IDLE:
+                    return f"{name}: starting at its entry"
+                if 0 <= sid < len(f.states):
+                    return f.states[sid].description
+                return f"{name}: starting"
+        raise GrlError(f"{name} is not a plan")
 
     # --- inputs and outputs ----------------------------------------------------------
 
@@ -280,6 +319,39 @@ def _check_input(name: str, value: object, default: object) -> object:
     if isinstance(value, np.ndarray) and want_type == "number" and value.dtype != default.dtype:
         value = value.astype(np.result_type(value.dtype, default.dtype))
     return value
+
+
+def _callee_registers(table: SignalTable, name: str, span) -> tuple:
+    from grl.plans.linking import actions_and_plans
+
+    actions, plans = actions_and_plans(table)
+    if name in actions:
+        return actions[name].trigger, list(actions[name].args.values())
+    if name in plans:
+        return plans[name].trigger, list(plans[name].args.values())
+    raise GrlError(f"{name} is not an action or plan", span)
+
+
+def _slot_of(step: StepFunction, register: object) -> int:
+    node = step.network.node_of(register) if step.network.node_of else None
+    for i, s in enumerate(step.slots):
+        if node is not None and s.key[0] == node.key:
+            return i
+    raise GrlError(f"{getattr(register, 'name', register)} is not in the running program")
+
+
+def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str,
+                    args: list, span) -> list[tuple[int, object]]:
+    """The state writes of a host or top-level start/stop of `name`."""
+    from grl.signals.lifting import runtime_value
+
+    trigger, regs = _callee_registers(table, name, span)
+    if kind == "stop":
+        return [(_slot_of(step, trigger), False)]
+    if len(args) != len(regs):
+        raise GrlError(f"start: {name} takes {len(regs)} arguments, given {len(args)}", span)
+    return [(_slot_of(step, trigger), True)] + [
+        (_slot_of(step, r), runtime_value(v)) for r, v in zip(regs, args)]
 
 
 def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:

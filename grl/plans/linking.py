@@ -1,0 +1,68 @@
+"""Linking actions and plans: find them in the signal table, compile each plan to
+its FSM, check calls, arities, `set!` targets and recursion, and name every signal
+the generated code will read (so the linker computes it each cycle)."""
+
+from __future__ import annotations
+
+from grl.errors import LinkError
+from grl.signals.signal import Cell, Signal, StateElement
+from grl.signals.table import SignalTable
+from grl.source import Span
+
+from .fsm import FSM, Callee, check_recursion, compile_plan
+from .model import Action, ActionGroup, Plan
+
+
+def actions_and_plans(table: SignalTable) -> tuple[dict[str, Action], dict[str, Plan]]:
+    actions: dict[str, Action] = {}
+    plans: dict[str, Plan] = {}
+    for name, cell in table.cells.items():
+        d = cell.definition
+        if isinstance(d, ActionGroup):
+            actions[name] = d.action
+        elif isinstance(d, Plan):
+            plans[name] = d
+    return actions, plans
+
+
+def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[Signal]]:
+    """The actions, the compiled plans (in definition order), and every signal
+    their code reads."""
+    actions, plans = actions_and_plans(table)
+
+    def callee(name: str, span: Span | None) -> Callee:
+        if name in actions:
+            a = actions[name]
+            return Callee(name, a.trigger, list(a.args.values()), list(a.args), False)
+        if name in plans:
+            p = plans[name]
+            return Callee(name, p.trigger, list(p.args.values()), list(p.args), True)
+        cell = table.cells.get(name)
+        what = f"a {cell.role}" if isinstance(cell, Cell) and cell.definition is not None \
+            else "not defined"
+        raise LinkError(f"{name} is {what}, not an action or plan: a plan can only call, "
+                        "start and stop actions and plans", span)
+
+    def register(name: str, span: Span | None) -> StateElement:
+        cell = table.cells.get(name)
+        d = cell.definition if cell is not None else None
+        if isinstance(d, StateElement) and d.state_kind == "register":
+            return d
+        raise LinkError(f"set!: {name} is not a register (define it with define-register, "
+                        "or bind it with let in the plan)", span)
+
+    fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
+    check_recursion(fsms)
+    used: list[Signal] = []
+    for a in actions.values():
+        used += [a.trigger, *a.args.values(), a.trigger_when, a.terminate_when]
+    for f in fsms.values():
+        p = f.plan
+        used += [p.trigger, p.state, *p.args.values()]
+        for st in f.states:
+            for reg, value in st.own + st.writes:
+                used.append(reg)
+                if isinstance(value, Signal):
+                    used.append(value)
+            used += [x for x in (st.test, st.callee) if x is not None]
+    return list(actions.values()), list(fsms.values()), used
