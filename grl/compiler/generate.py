@@ -18,6 +18,7 @@ from __future__ import annotations
 import itertools
 import linecache
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -103,6 +104,14 @@ def _inexact_if_any(pick):
     return op
 
 
+def _no_rationals(fn):
+    """`fn`, with an exact rational result made a float (SPEC §5: run-time values)."""
+    def op(*xs):
+        r = fn(*xs)
+        return float(r) if type(r) is Fraction else r
+    return op
+
+
 def _vmap(fn, *args):
     """`fn` applied element-wise over the vector arguments, scalars broadcast."""
     n = next(len(a) for a in args if isinstance(a, np.ndarray))
@@ -113,8 +122,8 @@ def _vmap(fn, *args):
 def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
     ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "__vmap": _vmap,
-                "__integrate": _integrate,
-                "__div": _div, "__min": _inexact_if_any(min), "__max": _inexact_if_any(max), "Symbol": Symbol}
+                "__integrate": _integrate, "__div": _div, "__min": _inexact_if_any(min),
+                "__max": _inexact_if_any(max), "Symbol": Symbol}
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     line_nodes: dict[int, Node] = {}
@@ -149,7 +158,8 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             fn_name = ""
             if n.fn is not None:
                 fn_name = f"__f{n.order}"
-                ns[fn_name] = getattr(n.fn, "compute", n.fn)
+                fn = getattr(n.fn, "compute", n.fn)
+                ns[fn_name] = _no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
             emit(f"{local} = {operators.code(n.op, args, infos, n.shape, fn_name)}", n)
         code[id(n)] = local
     for n in net.nodes:

@@ -19,7 +19,11 @@ PREDICATES = {"not", "eq?", "eqv?", "equal?"}
 REDUCERS = {"vector-max": "number", "vector-min": "number", "vector-arg-max": "number",
             "vector-arg-min": "number", "vector-ref": "number", "vector-length": "number",
             "vector-min-region": "number", "vector-reduce": "any"}
-MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor", "ceil"}
+MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor"}
+"""Inline with numpy over vectors. Over scalars only INLINE_MATH is inline: sqrt, log,
+asin, acos and floor keep Scheme's exactness and domain rules ((sqrt 4) is 2, (floor 2.5)
+is 2.0, (log 0) is -inf.0), so they call the primitive."""
+INLINE_MATH = {"exp", "sin", "cos", "tan", "atan"}
 
 
 class ArgInfo:
@@ -89,7 +93,8 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "-":
         return f"(-{args[0]})" if n == 1 else "(" + " - ".join(args) + ")"
     if op == "/" and n == 2:
-        return f"({args[0]} / {args[1]})"
+        # scalars: exact when it divides evenly, as constant folding is
+        return f"({args[0]} / {args[1]})" if vec else f"__div({args[0]}, {args[1]})"
     if op in ("<", ">", "<=", ">=", "=") and n == 2:
         py = "==" if op == "=" else op
         return f"({args[0]} {py} {args[1]})"
@@ -109,7 +114,7 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
             for a in args[1:]:
                 out = f"{fn}({out}, {a})"
             return out
-        return f"{op}({', '.join(args)})"
+        return f"__{op}({', '.join(args)})"  # inexact if any argument is
     if op == "abs":
         return f"abs({args[0]})"
     if op == "square":
@@ -119,15 +124,17 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "clamp":
         if vec:
             return f"__np.clip({args[0]}, {args[1]}, {args[2]})"
-        return f"min(max({args[0]}, {args[1]}), {args[2]})"
+        return f"__min(__max({args[0]}, {args[1]}), {args[2]})"
     if op == "zero?":
         return f"({args[0]} == 0)"
     if op == "positive?":
         return f"({args[0]} > 0)"
     if op == "negative?":
         return f"({args[0]} < 0)"
-    if op in MATH and n == 1:
-        return f"__np.{op}({args[0]})" if vec else f"__m.{op}({args[0]})"
+    if op in MATH and n == 1 and vec:
+        return f"__np.{op}({args[0]})"
+    if op in INLINE_MATH and n == 1:
+        return f"__m.{op}({args[0]})"
     if op == "inexact" and not vec:
         return f"float({args[0]})"
     if op == "vector-max":
