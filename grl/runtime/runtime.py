@@ -49,6 +49,7 @@ class Runtime:
         self._values_roots: dict = {}
         self._clock: dict = {}
         self._outputs: dict[str, list[Callable]] = {}
+        self._sources: dict[str, Callable[[], object]] = {}
         self._traces: list[Trace] = []
         self._link()
 
@@ -151,6 +152,15 @@ class Runtime:
                 return
         raise InputError(f"{name} is not an input of this program")
 
+    def on_input(self, name: str, source: Callable[[], object]) -> None:
+        """Call `source()` before every cycle for the input's value (a sensor driver).
+
+        Its value is checked like `set_input`'s; if it raises or is refused, the cycle
+        does not run."""
+        if not any(n.label == name for n in self._input_nodes):
+            raise InputError(f"{name} is not an input of this program")
+        self._sources[name] = source
+
     def on_output(self, name: str, callback: Callable[[object], None]) -> None:
         """Call `callback(value)` with the output's value after every cycle."""
         if self.table.cells.get(name) is None or self.table.cells[name].role != "output":
@@ -181,6 +191,13 @@ class Runtime:
             self._run_cycle(self.cycle * self.dt, self.dt)
 
     def _run_cycle(self, t: float, dt: float) -> None:
+        for name, source in self._sources.items():
+            try:
+                value = source()
+            except Exception as e:  # noqa: BLE001  (a failing driver is reported, not fatal)
+                raise InputError(f"the source of input {name} failed: "
+                                 f"{type(e).__name__}: {e}") from None
+            self.set_input(name, value)
         step = self._step
         try:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
@@ -313,7 +330,8 @@ def _check_input(name: str, value: object, default: object) -> object:
         what = lambda s: "a scalar" if not s else f"a vector of {s[0]}"  # noqa: E731
         raise InputError(f"input {name} wants {what(want_shape)}, got {what(got_shape)}")
     if want_type != "any" and got_type != want_type:
-        raise InputError(f"input {name} wants a {want_type}, got a {got_type}: {value!r}")
+        got = got_type if got_type != "any" else f"Python {type(value).__name__}"
+        raise InputError(f"input {name} wants a {want_type}, got a {got}: {value!r}")
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, np.ndarray) and want_type == "number" and value.dtype != default.dtype:
