@@ -90,7 +90,11 @@ class Runtime:
         old = getattr(self, "_step", None)
         if old is not None:
             self._state = {s.key: v for s, v in zip(old.slots, self._state_vec)}
-        self._state_vec = [_kept(self._state, s.key, s.init) for s in step.slots]
+        self._state_vec = []
+        seen = set()
+        for s in step.slots:  # a key twice in one program: the later one is new
+            self._state_vec.append(s.init if s.key in seen else _kept(self._state, s.key, s.init))
+            seen.add(s.key)
         self._state = {}
         # A host-supplied input value survives while it fits the input's default.
         inputs = {}

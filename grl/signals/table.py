@@ -65,7 +65,9 @@ class SignalTable:
     def begin(self) -> None:
         self._journal = {}
         self._created = []
-        self._defining = [["<top level>", 0]]
+        # outside any definition, the ordinal is never reused: state built by plain
+        # Scheme code in two transactions must not share a key
+        self._defining = [self._defining[0]]
 
     def changed(self) -> list[str]:
         """Names whose definitions the open transaction changed."""

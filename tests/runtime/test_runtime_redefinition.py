@@ -165,3 +165,23 @@ def test_load_is_one_transaction(tmp_path):
     assert str(e.value.span) == f"{bad}:3:1"
     rt.step()
     assert rt.value("x") == 2
+
+
+def test_state_built_outside_definitions_in_two_transactions_is_two_elements():
+    rt = Runtime()
+    rt.eval("(define p1 (previous cycle 100))\n(define-signal a p1)")
+    rt.step(3)
+    rt.eval("(define p2 (previous cycle 200))\n(define-signal b p2)")
+    rt.step()
+    assert (rt.value("a"), rt.value("b")) == (2, 200)
+
+
+def test_a_state_element_built_by_a_signal_procedure_is_keyed_by_the_caller():
+    rt = Runtime()
+    rt.eval("(define (smooth x) (previous x 0))\n(define-signal a (smooth cycle))\n"
+            "(define-signal b (+ (smooth (* 2 cycle)) (smooth (* 3 cycle))))")
+    rt.step(3)
+    assert (rt.value("a"), rt.value("b")) == (1, 5)
+    rt.eval("(define-signal b (- (smooth (* 2 cycle)) (smooth (* 3 cycle))))")
+    rt.step()
+    assert rt.value("b") == 4 - 6

@@ -93,3 +93,15 @@ def test_output_of_a_group_is_a_group_value_and_reaches_on_output():
 def test_a_group_cannot_be_a_state_element_input():
     with pytest.raises(LinkError, match="groups"):
         Runtime().eval("(define-signal p (previous (rt-vector 1 cycle) 0))")
+
+
+def test_a_multiplexer_of_groups_is_one_per_field():
+    rt = run("(define-signal x (if (odd? cycle) (rt-vector 1 2) (rt-vector 3 cycle)))", cycles=3)
+    assert rt.value("x").values == (3, 2)
+    rt.step()
+    assert rt.value("x").values == (1, 2)
+
+
+def test_a_group_as_the_test_of_if_is_a_link_error():
+    with pytest.raises(LinkError, match="the test is a group"):
+        Runtime().eval("(define-signal x (if (= cycle 0) 1 2))\n(define-signal y (if (rt-vector cycle 1) 1 2))")

@@ -3,10 +3,13 @@ define-signal-procedure, and `(lift f)` for Scheme procedures and Python callabl
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
 from grl import Runtime
+from grl.reader import write_string
 from grl.reader.datum import Symbol
 
 
@@ -130,3 +133,21 @@ def test_lift_applied_to_constants_calls_at_once():
     rt = Runtime()
     rt.define("inc", lambda x: x + 1)
     assert rt.eval("((lift inc) 41)") == 42
+
+
+def test_a_signal_prints_with_its_serial_and_name():
+    rt = Runtime()
+    anonymous = rt.eval("(+ cycle 1)")
+    named = rt.eval("(define-signal front-range (+ cycle 1))")
+    assert re.fullmatch(r"#\{signal \d+\}", write_string(anonymous))
+    assert re.fullmatch(r"#\{signal \d+ front-range\}", write_string(named))
+    assert rt.eval("(+ 1 2)") == 3  # no signal argument: plain Scheme
+
+
+@pytest.mark.parametrize("src", ["(define-signal k 3)", "(define-signal k #t)", "(define-signal k 'north)"])
+def test_a_number_boolean_or_symbol_is_a_constant_signal(src):
+    rt = Runtime()
+    rt.eval(src + "\n(define-signal same (eqv? k k))")
+    rt.step(2)
+    assert write_string(rt.value("k")) == src.split()[-1].rstrip(")").lstrip("'")
+    assert rt.value("same") is True
