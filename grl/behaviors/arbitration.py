@@ -18,7 +18,7 @@ from grl.scheme.primitives import PRIMITIVES, RuntimeValue
 from grl.signals.lifting import as_signal
 from grl.signals.signal import Cell, Computed, Deferred, Group, GroupType
 
-from .kinds import Kind, group_of, kind_of
+from .kinds import Kind, article, group_of, kind_of
 
 
 class Arbitration:
@@ -78,7 +78,7 @@ class Arbitration:
         for i, b in enumerate(bs, skip):
             g = group_of(b)
             if g is None or g.gtype is not self.gtype:
-                what = _article(g.gtype.name) if g is not None else _plain(b)
+                what = article(g.gtype.name) if g is not None else _plain(b)
                 raise LinkError(f"{name}: {_name(b, i)} is {what}, not a behavior")
             out.append((g.component("activation-level"), g.component("motor-vector")))
         return out
@@ -152,7 +152,8 @@ class Arbitration:
         total = _add(nums)
         msum = self._weighted(parts, nums)
         zero = _op("=", total, 0)
-        motor = _if(zero, _op("*", 0, msum), _op("/", msum, _if(zero, 1, total)))
+        # msum - msum: the zero of msum's type, and +0.0 where 0 * msum could be -0.0
+        motor = _if(zero, _op("-", msum, msum), _op("/", msum, _if(zero, 1, total)))
         if lead is None:
             lead = _op("/", total, len(parts))
         return self._behavior(lead, motor)
@@ -209,10 +210,6 @@ def _name(b: object, i: int) -> str:
     if isinstance(b, Deferred) and b.name:
         return b.name
     return f"argument {i + 1}"
-
-
-def _article(word: str) -> str:
-    return f"an {word}" if word[:1] in "aeiou" or word.startswith("rt-") else f"a {word}"
 
 
 def _plain(b: object) -> str:

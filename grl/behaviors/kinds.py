@@ -53,8 +53,7 @@ class Kind:
 
     def describe(self) -> str:
         if self.gtype is not None:
-            name = self.gtype.name
-            return f"an {name}" if name[:1] in "aeiou" or name.startswith("rt-") else f"a {name}"
+            return article(self.gtype.name)
         if self.shape:
             return f"a vector of {self.shape[0]}"
         if self.vtype == "symbol":
@@ -77,6 +76,13 @@ class Kind:
 
 
 UNKNOWN = Kind()
+
+
+def article(word: str) -> str:
+    """`word` with "a" or "an": an rt-vector, an xy-vector, a behavior."""
+    head = word.split("-")[0]
+    spelled = len(head) <= 2 and head[:1] in "fhlmnrsx"  # letters said "ef", "ar", "ex"
+    return f"an {word}" if word[:1] in "aeiou" or spelled else f"a {word}"
 
 
 def kind_of(x: object) -> Kind:
