@@ -18,6 +18,7 @@ from __future__ import annotations
 import itertools
 import linecache
 import math
+import warnings
 from fractions import Fraction
 
 import numpy as np
@@ -104,6 +105,21 @@ def _inexact_if_any(pick):
     return op
 
 
+def _vref(v, i):
+    """`(vector-ref v i)` with Scheme's range rule (no negative indexing)."""
+    if not 0 <= i < len(v):
+        raise IndexError(f"vector-ref: index {i} is out of range for a vector of {len(v)}")
+    return v[i].item()
+
+
+def _region(v, start, n):
+    """`(vector-region v start n)`: exactly n elements, or an error."""
+    if not (0 <= start and start + n <= len(v)):
+        raise IndexError(f"vector-region: elements {start} to {start + n - 1} are out of "
+                         f"range for a vector of {len(v)}")
+    return v[start:start + n]
+
+
 def _no_rationals(fn):
     """`fn`, with an exact rational result made a float (SPEC §5: run-time values)."""
     def op(*xs):
@@ -123,7 +139,8 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
     ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "__vmap": _vmap,
                 "__integrate": _integrate, "__div": _div, "__min": _inexact_if_any(min),
-                "__max": _inexact_if_any(max), "Symbol": Symbol}
+                "__max": _inexact_if_any(max), "__vref": _vref, "__region": _region,
+                "Symbol": Symbol}
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     line_nodes: dict[int, Node] = {}
@@ -202,7 +219,9 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     source = "\n".join(lines) + "\n"
     filename = f"<grl step {next(_counter)} {source_name}>"
     linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
-    exec(compile(source, filename, "exec"), ns)
+    with warnings.catch_warnings():  # `5 is not False`: right, but Python warns
+        warnings.simplefilter("ignore", SyntaxWarning)
+        exec(compile(source, filename, "exec"), ns)
     return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
 
 

@@ -230,6 +230,8 @@ class Linker:
 
     def computed(self, sig: Computed, args: list, label: str) -> Node | GroupNode:
         groups = [a for a in args if isinstance(a, GroupNode)]
+        if sig.op == "if" and isinstance(args[0], Node) and args[0].kind == "const":
+            return args[1] if args[0].value is not False else args[2]  # a constant test
         if not groups:
             if args and all(a.kind == "const" for a in args) and sig.op not in UNFOLDABLE:
                 return self.fold(sig, args, label)

@@ -38,6 +38,17 @@ class ArgInfo:
         self.const = const
 
 
+def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
+    """A constant index (and length n) must fall inside the vector."""
+    if type(start.const) is not int or (n is not None and type(n) is not int):
+        return
+    end = start.const + (n or 0) if n else start.const + 1
+    if start.const < 0 or end > v.shape[0]:
+        what = f"{start.const}" if not n else f"{start.const} to {end - 1}"
+        raise LinkError(f"{op}: index {what} is out of range for {v.label}, which has "
+                        f"{v.shape[0]} elements")
+
+
 def broadcast(op: str, args: list[ArgInfo]) -> tuple:
     shape: tuple = ()
     first = None
@@ -68,19 +79,34 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
         vtype = then.vtype if then.vtype == alt.vtype else "any"
         return vtype, broadcast("if", [test, then, alt])
     if op in REDUCERS:
-        if not args[-1 if op == "vector-reduce" else 0].shape:
-            v = args[-1 if op == "vector-reduce" else 0]
-            raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
-        return REDUCERS[op], ()
-    if op in ("vector-region", "vector-region-circular"):
-        v, _, n = args
+        v = args[-1 if op == "vector-reduce" else 0]
         if not v.shape:
             raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
-        if type(n.const) is not int:
-            raise LinkError(f"{op}: the length must be a constant integer, not {n.label}")
+        if op == "vector-ref":
+            _check_index(op, v, args[1], 0)
+        if op == "vector-min-region":
+            _check_index(op, v, args[1], args[2].const)
+        # an element of a vector of booleans is a boolean
+        if op in ("vector-ref", "vector-max", "vector-min", "vector-min-region"):
+            return v.vtype, ()
+        return REDUCERS[op], ()
+    if op in ("vector-region", "vector-region-circular"):
+        v, start, n = args
+        if not v.shape:
+            raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
+        if type(n.const) is not int or n.const < 0:
+            raise LinkError(f"{op}: the length must be a constant integer >= 0, not {n.label}")
+        if op == "vector-region":
+            _check_index(op, v, start, n.const)
         return v.vtype, (n.const,)
     if op == "vector":
-        return (args[0].vtype if args else "number"), (len(args),)
+        for a in args:
+            if a.shape:
+                raise LinkError(f"vector: the element {a.label} is itself a vector")
+        types = {a.vtype for a in args} - {"any"}
+        if len(types) > 1:
+            raise LinkError("vector: type clash: the elements mix " + " and ".join(sorted(types)))
+        return (types.pop() if types else "number"), (len(args),)
     return "any", ()
 
 
@@ -146,15 +172,15 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "vector-arg-min":
         return f"int({args[0]}.argmin())"
     if op == "vector-ref":
-        return f"{args[0]}[{args[1]}].item()"
+        return f"__vref({args[0]}, {args[1]})"
     if op == "vector-length":
         return str(infos[0].shape[0])
     if op == "vector-region":
-        return f"{args[0]}[{args[1]}:{args[1]} + {args[2]}]"
+        return f"__region({args[0]}, {args[1]}, {args[2]})"
     if op == "vector-region-circular":
         return f"__np.take({args[0]}, __np.arange({args[1]}, {args[1]} + {args[2]}), mode='wrap')"
     if op == "vector-min-region":
-        return f"{args[0]}[{args[1]}:{args[1]} + {args[2]}].min().item()"
+        return f"__region({args[0]}, {args[1]}, {args[2]}).min().item()"
     if op == "vector":
         return f"__np.array([{', '.join(args)}])"
     if op == "vector-reduce":

@@ -173,3 +173,12 @@ def test_only_named_signals_and_what_they_read_are_computed():
     rt = Runtime()
     rt.eval("(define unused (* cycle 1000))\n(define-signal x (+ cycle 1))")
     assert "1000" not in rt.generated_source()
+
+
+def test_a_constant_test_chooses_at_link_time_without_warnings(recwarn):
+    rt = Runtime()
+    rt.eval("(define-signal k 5)\n(define-signal x (if k cycle 0))\n(define-signal e (rising-edge 5))")
+    rt.step(2)
+    assert (rt.value("x"), rt.value("e")) == (1, False)
+    assert "if" not in rt.generated_source("x")
+    assert not [w for w in recwarn if issubclass(w.category, SyntaxWarning)]

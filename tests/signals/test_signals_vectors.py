@@ -104,3 +104,36 @@ def test_vectors_of_different_lengths_are_a_link_error_naming_both():
 def test_a_reducer_of_a_scalar_is_a_link_error():
     with pytest.raises(LinkError, match="vector-min: expected a vector signal"):
         Runtime().eval("(define-signal m (vector-min cycle))")
+
+
+@pytest.mark.parametrize(("src", "words"), [
+    ("(define-signal r (vector-region sonar 14 3))", ["vector-region", "14 to 16", "sonar", "16"]),
+    ("(define-signal r (vector-ref sonar 16))", ["vector-ref", "16", "sonar"]),
+    ("(define-signal r (vector-ref sonar -1))", ["vector-ref", "-1"]),
+    ("(define-signal r (vector-min-region sonar 15 2))", ["vector-min-region", "15 to 16"]),
+    ("(define-signal r (vector-region-circular sonar 0 cycle))", ["length must be a constant"]),
+    ("(define-signal r (vector sonar 1))", ["vector", "sonar", "itself a vector"]),
+    ("(define-signal r (vector cycle (odd? cycle)))", ["vector", "type clash", "bool", "number"]),
+    ("(define-signal r (+ 1 (vector-ref (< sonar 5) 0)))", ["+", "bool"]),
+])
+def test_vector_misuse_is_a_link_error(src, words):
+    with pytest.raises(LinkError) as e:
+        Runtime().eval("(define-input sonar (make-vector 16 3000.0))\n" + src)
+    for w in words:
+        assert w in e.value.sentence()
+    assert e.value.span.line == 2
+
+
+def test_an_index_signal_out_of_range_is_a_run_error_not_a_wrap_around():
+    from grl.errors import RunError
+
+    rt = Runtime()
+    rt.eval("(define-input s (vector 1 2 3))\n(define-input i 0)\n(define-signal r (vector-ref s i))\n"
+            "(define-signal g (vector-region s i 2))")
+    rt.step()
+    assert (rt.value("r"), rt.value("g").tolist()) == (1, [1, 2])
+    for bad in (-1, 2):
+        rt.set_input("i", bad)
+        with pytest.raises(RunError, match="out of range"):
+            rt.step()
+    assert rt.cycle == 1
