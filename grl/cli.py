@@ -1,4 +1,4 @@
-"""The `grl` command line: `grl read`, `grl scheme`, `grl run`, `grl check`.
+"""The `grl` command line: `grl read`, `grl scheme`, `grl run`, `grl sim`, `grl check`.
 
 Every mistake in a program prints one clear message with file:line:col and exits
 with status 1; a Python traceback appears only with `--debug` (or for a bug in grl).
@@ -45,19 +45,77 @@ def _load(path: str, dt: float = 0.01):
 def _run(args: argparse.Namespace) -> int:
     from grl.reader import write_string
 
-    rt = _load(args.file, args.dt)
+    replay: list = []
+    dt = args.dt
+    if args.inputs:  # replay a recording: one cycle per row, inputs set before each
+        from grl.sim.report import read_inputs
+
+        inputs, replay, times = read_inputs(args.inputs)
+        if dt is None and len(times) > 1:
+            dt = times[1] - times[0]  # the recording's own step
+    rt = _load(args.file, dt or 0.01)
     if args.trace:
-        names = [n.strip() for n in args.trace.split(",") if n.strip()]
+        names = _names(args.trace)
     else:
         names = [n for n, c in rt.table.cells.items() if c.role == "output"] or rt.names()
     trace = rt.trace(names)
+    cycles = len(replay) if args.inputs and args.cycles is None else (args.cycles or 10)
     print(",".join(["cycle", "time", *names]))
-    for _ in range(args.cycles):
+    for k in range(cycles):
+        if k < len(replay):
+            for name, value in zip(inputs, replay[k]):
+                rt.set_input(name, value)
         rt.step()
         row = trace.rows.pop()
         print(",".join([str(row[0]), _time_text(row[1]),
                         *(_csv(write_string(v)) for v in row[2:])]))
     return 0
+
+
+def _names(text: str) -> list[str]:
+    return [n.strip() for n in text.split(",") if n.strip()]
+
+
+def _sim(args: argparse.Namespace) -> int:
+    import time
+
+    from grl.sim import Simulation, load_world
+    from grl.sim.report import Recorder, plot
+
+    world = load_world(args.world)
+    rt = _load(args.file, args.dt)
+    sim = Simulation(rt, world)
+    cycles = args.cycles if args.cycles is not None else round(args.seconds / args.dt)
+    names = _names(args.trace)
+    trace = rt.trace(names) if names else None
+    recorder = Recorder(args.record, sim.sensors) if args.record else None
+    started = time.perf_counter()
+    try:
+        for k in range(cycles):
+            if recorder is not None:
+                recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())
+            sim.step()
+            if k % 200 == 0 and time.perf_counter() - started > 2.0:
+                _progress(k + 1, cycles)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    if time.perf_counter() - started > 2.0:
+        _progress(cycles, cycles)
+        print(file=sys.stderr)
+    print("\n".join(sim.summary()))
+    if args.plot:
+        columns = {n: trace.column(n) for n in names} if trace else {}
+        plot(args.plot, sim, columns, [r[1] for r in trace.rows] if trace else [])
+        print(f"picture: {args.plot}")
+    return 0
+
+
+def _progress(done: int, total: int) -> None:
+    width = 30
+    filled = width * done // max(total, 1)
+    print(f"\r[{'#' * filled}{'.' * (width - filled)}] {100 * done // max(total, 1)}%",
+          end="", file=sys.stderr, flush=True)
 
 
 def _time_text(t: float) -> str:
@@ -95,11 +153,25 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(run=_scheme)
     r = sub.add_parser("run", help="run a GRL program and print a CSV trace")
     r.add_argument("file")
-    r.add_argument("--cycles", type=int, default=10, help="how many cycles (default 10)")
-    r.add_argument("--dt", type=float, default=0.01, help="seconds per cycle (default 0.01)")
+    r.add_argument("--cycles", type=int, default=None,
+                   help="how many cycles (default 10, or one per row of --inputs)")
+    r.add_argument("--inputs", default="", help="replay recorded inputs (a grl sim --record CSV)")
+    r.add_argument("--dt", type=float, default=None,
+                   help="seconds per cycle (default 0.01, or the step of --inputs)")
     r.add_argument("--trace", default="", help="comma-separated signal names "
                    "(default: the outputs, or every named signal)")
     r.set_defaults(run=_run)
+    m = sub.add_parser("sim", help="run a GRL program on the simulated robot")
+    m.add_argument("file")
+    m.add_argument("--world", default="arena", help="a bundled world (arena, corridor, "
+                   "cluttered) or a JSON world file")
+    m.add_argument("--seconds", type=float, default=30.0, help="simulated seconds (default 30)")
+    m.add_argument("--cycles", type=int, default=None, help="cycles (instead of --seconds)")
+    m.add_argument("--dt", type=float, default=0.05, help="seconds per cycle (default 0.05)")
+    m.add_argument("--trace", default="", help="comma-separated signals to plot under the map")
+    m.add_argument("--plot", default="", help="write a PNG of the world, path and traces")
+    m.add_argument("--record", default="", help="record the sensor inputs to a CSV file")
+    m.set_defaults(run=_sim)
     c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
     c.add_argument("file")
     c.set_defaults(run=_check)

@@ -1,0 +1,93 @@
+"""A Simulation hosts a Runtime on the simulated robot (the contract: docs/simulator.md).
+
+Each cycle: the robot's sensors go into whichever of the program's inputs exist
+(`sonar`, `bumper`, `odometer`, `pose-x`, `pose-y`, `heading`), the program runs one
+cycle, and its `base` output (an rt-vector: rotation rad/s, translation mm/s)
+drives the robot for `dt` seconds. Deterministic: simulated time only.
+"""
+
+from __future__ import annotations
+
+from grl.errors import GrlError
+from grl.runtime import Runtime
+from grl.signals.signal import GroupValue
+
+from .robot import Robot
+from .world import World
+
+SENSORS = ("sonar", "bumper", "odometer", "pose-x", "pose-y", "heading")
+PATH_POINTS = 4000
+"""The path is kept at most this long (thinned as it grows), so memory stays flat."""
+
+
+class Simulation:
+    """A program driving a robot in a world."""
+
+    def __init__(self, runtime: Runtime, world: World, robot: Robot | None = None) -> None:
+        self.rt = runtime
+        self.world = world
+        self.robot = robot or Robot(*world.start)
+        self.path: list[tuple[float, float]] = [(self.robot.x, self.robot.y)]
+        self._path_every = 1
+        self.active: dict[str, int] = {}
+        self.cycles = 0
+        names = set(runtime.names())
+        if "base" not in names:
+            raise GrlError("the program has no output base: define (define-output base "
+                           "(rt-vector rotation translation)) to drive the robot")
+        self.sensors = [s for s in SENSORS if s in names
+                        and runtime.table.cells[s].role == "input"]
+        self.behaviors: list[str] | None = None  # named behaviors, known after a cycle
+
+    def sense(self) -> dict[str, object]:
+        r = self.robot
+        values = {"sonar": r.sonar(self.world), "bumper": r.bumper, "odometer": r.odometer,
+                  "pose-x": r.x, "pose-y": r.y, "heading": r.heading}
+        return {s: values[s] for s in self.sensors}
+
+    def step(self) -> None:
+        for name, value in self.sense().items():
+            self.rt.set_input(name, value)
+        self.rt.step()
+        base = self.rt.value("base")
+        if not isinstance(base, GroupValue) or base.fields != ("rotation", "translation"):
+            raise GrlError(f"base must be an rt-vector (rotation translation), not {base!r}")
+        self.robot.drive(self.world, base["rotation"], base["translation"], self.rt.dt)
+        self.cycles += 1
+        if self.behaviors is None:
+            self.behaviors = [n for n in self.rt.names() if _is_behavior(self.rt, n)]
+        for b in self.behaviors:
+            a = self.rt.value(b)["activation-level"]
+            if a is True or (type(a) is not bool and isinstance(a, (int, float)) and a > 0):
+                self.active[b] = self.active.get(b, 0) + 1
+        if self.cycles % self._path_every == 0:
+            self.path.append((self.robot.x, self.robot.y))
+            if len(self.path) > PATH_POINTS:
+                self.path = self.path[::2]
+                self._path_every *= 2
+
+    def run(self, cycles: int, progress=None) -> None:
+        for i in range(cycles):
+            self.step()
+            if progress is not None:
+                progress(i + 1, cycles)
+
+    def summary(self) -> list[str]:
+        r = self.robot
+        lines = [f"simulated {self.cycles} cycles ({self.cycles * self.rt.dt:.2f} s) "
+                 f"in world {self.world.name}",
+                 f"distance driven: {r.odometer:.0f} mm",
+                 f"collisions: {r.collisions}",
+                 f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad"]
+        if self.behaviors and self.cycles:
+            lines.append("behaviors active: " + ", ".join(
+                f"{b} {100 * self.active.get(b, 0) / self.cycles:.0f}%" for b in self.behaviors))
+        return lines
+
+
+def _is_behavior(rt: Runtime, name: str) -> bool:
+    try:
+        v = rt.value(name)
+    except GrlError:
+        return False
+    return isinstance(v, GroupValue) and v.type_name == "behavior"

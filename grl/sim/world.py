@@ -1,0 +1,113 @@
+"""The simulated world: walls (line segments) and round obstacles, in millimetres.
+
+A world file is JSON:
+
+    {"name": "arena", "size": [4000, 4000],
+     "walls": [[x1, y1, x2, y2], ...],
+     "obstacles": [[x, y, radius], ...],
+     "start": [x, y, heading]}
+
+`load_world(name_or_path)` takes a bundled world's name (see `BUNDLED`) or a path.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from grl.errors import GrlError
+
+WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
+
+
+@dataclass
+class World:
+    name: str
+    size: tuple[float, float]
+    walls: np.ndarray  # (n, 4): x1 y1 x2 y2
+    obstacles: np.ndarray  # (m, 3): x y r
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    extra: dict = field(default_factory=dict)
+
+    def ray_distances(self, x: float, y: float, angles: np.ndarray, max_range: float) -> np.ndarray:
+        """Distance from (x, y) along each angle to the nearest wall or obstacle."""
+        dx, dy = np.cos(angles), np.sin(angles)
+        best = np.full(angles.shape, max_range, dtype=float)
+        if len(self.walls):
+            x1, y1, x2, y2 = (self.walls[:, i][None, :] for i in range(4))
+            ex, ey = x2 - x1, y2 - y1
+            rx, ry = dx[:, None], dy[:, None]
+            denom = rx * ey - ry * ex
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = ((x1 - x) * ey - (y1 - y) * ex) / denom
+                u = ((x1 - x) * ry - (y1 - y) * rx) / denom
+            hit = (np.abs(denom) > 1e-12) & (t >= 0) & (u >= 0) & (u <= 1)
+            t = np.where(hit, t, np.inf)
+            best = np.minimum(best, t.min(axis=1))
+        if len(self.obstacles):
+            cx, cy, r = (self.obstacles[:, i][None, :] for i in range(3))
+            ox, oy = x - cx, y - cy
+            b = ox * dx[:, None] + oy * dy[:, None]
+            c = ox * ox + oy * oy - r * r
+            disc = b * b - c
+            with np.errstate(invalid="ignore"):
+                t = -b - np.sqrt(disc)
+            t = np.where((disc >= 0) & (t >= 0), t, np.inf)
+            best = np.minimum(best, t.min(axis=1))
+        return best
+
+    def collides(self, x: float, y: float, radius: float) -> bool:
+        """Whether a disc of `radius` at (x, y) touches a wall or an obstacle."""
+        if len(self.walls):
+            x1, y1, x2, y2 = (self.walls[:, i] for i in range(4))
+            ex, ey = x2 - x1, y2 - y1
+            length2 = ex * ex + ey * ey
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = np.clip(((x - x1) * ex + (y - y1) * ey) / length2, 0.0, 1.0)
+            u = np.where(length2 > 0, u, 0.0)
+            px, py = x1 + u * ex - x, y1 + u * ey - y
+            if np.any(px * px + py * py < radius * radius):
+                return True
+        if len(self.obstacles):
+            cx, cy, r = (self.obstacles[:, i] for i in range(3))
+            if np.any((cx - x) ** 2 + (cy - y) ** 2 < (r + radius) ** 2):
+                return True
+        return False
+
+
+def world_from_dict(d: dict, name: str = "world") -> World:
+    try:
+        size = tuple(float(v) for v in d.get("size", (4000, 4000)))
+        walls = np.array(d.get("walls", []), dtype=float).reshape(-1, 4)
+        obstacles = np.array(d.get("obstacles", []), dtype=float).reshape(-1, 3)
+        start = tuple(float(v) for v in d.get("start", (size[0] / 2, size[1] / 2, 0.0)))
+    except (TypeError, ValueError) as e:
+        raise GrlError(f"world {name}: malformed ({e})") from None
+    if len(start) != 3:
+        raise GrlError(f"world {name}: start must be [x, y, heading]")
+    return World(d.get("name", name), size, walls, obstacles, start)
+
+
+def load_world(spec: str) -> World:
+    """A bundled world by name, or a JSON world file by path."""
+    path = WORLDS_DIR / f"{spec}.json"
+    if not path.exists():
+        path = Path(spec)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError:
+        names = ", ".join(sorted(p.stem for p in WORLDS_DIR.glob("*.json")))
+        raise GrlError(f"no world {spec!r}: give a bundled world ({names}) or a JSON "
+                       "file") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise GrlError(f"{path}:{e.lineno}:{e.colno}: world file is not JSON: {e.msg}") \
+            from None
+    return world_from_dict(data, path.stem)
+
+
+__all__ = ["World", "load_world", "world_from_dict"]
