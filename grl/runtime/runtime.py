@@ -24,7 +24,7 @@ from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
 from grl.errors import GrlError, InputError, RunError
 from grl.plans.forms import install as install_plans
-from grl.reader.datum import UNSPECIFIED
+from grl.reader.datum import UNSPECIFIED, Symbol
 from grl.scheme import Interpreter
 from grl.signals.forms import install
 from grl.signals.signal import GroupType, GroupValue
@@ -207,18 +207,20 @@ class Runtime:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
         except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
             raise _cycle_error(step, e, self.cycle) from None
+        # commit: the whole cycle at once, before the host sees it (a callback that
+        # raises cannot leave the state committed but the cycle counted as not run)
         self._state_vec = nxt
         self._values = values
         self._values_roots = step.roots
         self._clock = {"time": t, "dt": dt, "cycle": self.cycle}
         self.time = t
+        self.cycle += 1
         for trace in self._traces:
             trace.record(self)
         for name, callbacks in self._outputs.items():
             v = self.value(name)
             for cb in callbacks:
                 cb(v)
-        self.cycle += 1
 
     def run(self, cycles: int | None = None, hz: float | None = None,
             until: Callable[[Runtime], bool] | None = None) -> dict:
@@ -297,7 +299,8 @@ class Trace:
         self.rows: list[tuple] = []
 
     def record(self, rt: Runtime) -> None:
-        self.rows.append((rt.cycle, rt.time, *(rt.value(n) for n in self.names)))
+        """Add the row of the cycle that just ran."""
+        self.rows.append((rt.cycle - 1, rt.time, *(rt.value(n) for n in self.names)))
 
     def column(self, name: str) -> list:
         i = self.names.index(name) + 2
@@ -326,9 +329,18 @@ def _root_value(r: object, values: tuple) -> object:
 def _check_input(name: str, value: object, default: object) -> object:
     want_type, want_shape = value_type(default)
     if isinstance(value, (list, tuple)):
-        value = np.asarray(value, dtype=float if want_type == "number" else None)
+        bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
+        if any(bools) and not all(bools):
+            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: "
+                             f"{value!r}")
+        value = np.asarray(value)
     elif isinstance(value, np.ndarray):
         value = value.copy()  # the host may reuse its array: the program keeps its own
+    elif want_type == "symbol" and type(value) is str:
+        value = Symbol.intern(value)  # a host names a symbol with a string
+    if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
+        raise InputError(f"input {name}: a vector must hold numbers or booleans, got "
+                         f"{value!r}")
     got_type, got_shape = value_type(value)
     if got_shape != want_shape:
         what = lambda s: "a scalar" if not s else f"a vector of {s[0]}"  # noqa: E731
@@ -371,7 +383,8 @@ def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str
     if kind == "stop":
         return [(_slot_of(step, trigger), False)]
     if len(args) != len(regs):
-        raise GrlError(f"start: {name} takes {len(regs)} arguments, given {len(args)}", span)
+        raise GrlError(f"start: {name} takes {len(regs)} argument"
+                       f"{'' if len(regs) == 1 else 's'}, given {len(args)}", span)
     return [(_slot_of(step, trigger), True)] + [
         (_slot_of(step, r), runtime_value(v)) for r, v in zip(regs, args)]
 

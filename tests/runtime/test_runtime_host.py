@@ -191,3 +191,46 @@ def test_run_in_real_time_at_a_rate():
 def test_run_needs_cycles_or_until():
     with pytest.raises(GrlError):
         Runtime().run()
+
+
+@pytest.mark.parametrize(("value", "words"), [
+    ([True] * 15 + [1.0], ["sonar", "mix booleans and numbers"]),
+    (["near"] * 16, ["sonar", "numbers or booleans"]),
+    ([[1.0] * 16], ["sonar", "vector of 16"]),
+])
+def test_a_vector_input_of_the_wrong_element_type_is_refused(value, words):
+    rt = program()
+    with pytest.raises(InputError) as e:
+        rt.set_input("sonar", value)
+    for w in words:
+        assert w in e.value.sentence()
+
+
+def test_a_symbol_input_accepts_a_string_naming_the_symbol():
+    from grl.reader.datum import Symbol
+
+    rt = Runtime()
+    rt.eval("(define-input mode 'idle)\n(define-signal fast? (eq? mode 'fast))")
+    rt.set_input("mode", "fast")
+    rt.step()
+    assert rt.value("fast?") is True
+    rt.set_input("mode", Symbol.intern("idle"))
+    rt.step()
+    assert rt.value("fast?") is False
+
+
+def test_an_output_callback_that_raises_does_not_half_commit_a_cycle():
+    rt = Runtime()
+    rt.eval("(define-output o cycle)\n(define-signal i (integrator 1 0.0))")
+
+    def fail(v):
+        if v == 1:
+            raise RuntimeError("host trouble")
+
+    rt.on_output("o", fail)
+    rt.step()
+    with pytest.raises(RuntimeError):
+        rt.step()
+    assert rt.cycle == 2  # cycle 1 ran and was committed before the host saw it
+    rt.step()
+    assert (rt.value("o"), rt.value("i")) == (2, 0.02)
