@@ -1,0 +1,58 @@
+"""`grl sim` as a user runs it: the summary, the picture, and record/replay."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parent.parent.parent / "examples"
+
+
+def grl(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_sim_prints_a_summary_with_collisions():
+    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--seconds", "30")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0] == "simulated 600 cycles (30.00 s) in world arena"
+    assert "collisions: 0" in lines
+    assert any(line.startswith("behaviors active: wander 100%, avoid ") for line in lines)
+
+
+def test_sim_writes_a_png(tmp_path):
+    out = tmp_path / "run.png"
+    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--cycles", "100", "--world", "cluttered",
+            "--trace", "front,blocked?", "--plot", str(out))
+    assert r.returncode == 0, r.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"picture: {out}" in r.stdout
+
+
+def test_a_recorded_run_replays_to_the_same_trace(tmp_path):
+    rec = tmp_path / "rec.csv"
+    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--cycles", "80", "--record", str(rec))
+    assert r.returncode == 0, r.stderr
+    with rec.open() as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["cycle", "time", "sonar"] and len(rows) == 81
+    replay = grl("run", str(EXAMPLES / "obstacle.grl"), "--inputs", str(rec),
+                 "--trace", "front,blocked?")
+    assert replay.returncode == 0, replay.stderr
+    out = list(csv.reader(replay.stdout.splitlines()))
+    assert out[0] == ["cycle", "time", "front", "blocked?"] and len(out) == 81
+    # the recorded sonar, replayed, gives the front range the program saw
+    for rec_row, out_row in zip(rows[1:], out[1:]):
+        sonar = [float(x) for x in rec_row[2].strip("#()").split()]
+        assert float(out_row[2]) == min(sonar[15], sonar[0], sonar[1])
+        assert out_row[1] == rec_row[1]  # the recording's own dt (0.05) is used
+
+
+def test_sim_errors_are_one_clear_line():
+    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--world", "moon")
+    assert r.returncode == 1
+    assert "no world 'moon'" in r.stderr and "Traceback" not in r.stderr
