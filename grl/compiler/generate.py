@@ -258,6 +258,10 @@ def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
             line_nodes[len(lines)] = current
 
 
+def _info(n: Node) -> operators.ArgInfo:
+    return operators.ArgInfo(n.vtype, n.shape, n.label)
+
+
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
     kind = n.op
     args = [code[id(a)] for a in n.args] if kind not in DELAYED else []
@@ -277,7 +281,8 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
         j = slot(n, "value", n.value)
         state_slot[id(n)] = j
         if n.args[1].shape:
-            return f"{local} = __np.where({args[1]}, {args[0]}, __st[{j}])"
+            gate = operators.truth(args[1], _info(n.args[1]))
+            return f"{local} = __np.where({gate}, {args[0]}, __st[{j}])"
         return f"{local} = ({args[0]} if {args[1]} is not False else __st[{j}])"
     if kind in ("rising-edge", "falling-edge"):
         init = np.zeros(n.shape, dtype=bool) if vec else False
@@ -285,6 +290,7 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
         state_slot[id(n)] = j
         b, p = args[0], f"__st[{j}]"
         if vec:
+            b = operators.truth(b, _info(n.args[0]))
             if kind == "rising-edge":
                 return f"{local} = __np.logical_and({b}, __np.logical_not({p}))"
             return f"{local} = __np.logical_and(__np.logical_not({b}), {p})"
@@ -321,7 +327,9 @@ def _state_updates(n: Node, code: dict, j: int) -> list[tuple[int | None, str]]:
         return [(j, local)]
     if kind in ("rising-edge", "falling-edge"):
         b = code[id(n.args[0])]
-        return [(j, b if n.shape else f"({b} is not False)")]
+        if n.shape:
+            return [(j, operators.truth(b, _info(n.args[0])))]
+        return [(j, f"({b} is not False)")]
     if kind == "toggle":
         return [(j, local), (j + 1, f"({code[id(n.args[0])]} is not False)")]
     if kind == "true-time":

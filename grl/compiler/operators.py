@@ -110,6 +110,13 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
     return "any", ()
 
 
+def truth(expr: str, info: ArgInfo) -> str:
+    """A vector test as numpy booleans, by Scheme's rule: only #f is false."""
+    if info.vtype == "bool":
+        return expr
+    return f"__np.ones({info.shape}, dtype=bool)"
+
+
 def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: str) -> str:
     """The Python expression for `op` applied to argument expressions `args`."""
     vec = bool(shape) or any(i.shape for i in infos)
@@ -128,10 +135,14 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         py = "==" if op == "=" else op
         return "(" + f" {py} ".join(args) + ")"
     if op == "not":
-        return f"__np.logical_not({args[0]})" if vec else f"({args[0]} is False)"
+        if not vec:
+            return f"({args[0]} is False)"
+        if infos[0].vtype == "bool":
+            return f"__np.logical_not({args[0]})"
+        return f"__np.zeros({shape}, dtype=bool)"  # no number is #f
     if op == "if":
         if infos[0].shape:
-            return f"__np.where({args[0]}, {args[1]}, {args[2]})"
+            return f"__np.where({truth(args[0], infos[0])}, {args[1]}, {args[2]})"
         return f"({args[1]} if {args[0]} is not False else {args[2]})"
     if op in ("min", "max") and n >= 1:
         if vec:

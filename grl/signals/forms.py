@@ -9,6 +9,8 @@ to the cell and follows its redefinitions. The rest are procedures: state elemen
 
 from __future__ import annotations
 
+import numpy as np
+
 from grl.errors import GrlError, LinkError
 from grl.reader.datum import UNSPECIFIED, Pair, Symbol
 from grl.scheme import Interpreter
@@ -168,7 +170,9 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
                 return runtime_value(r) if type(r) is list else r
         else:
             def every_cycle(*xs: object) -> object:  # a Python callable: values as they are
-                return f(*xs)
+                r = f(*xs)
+                # a numpy scalar (np.bool_(False) is not False) becomes Python's
+                return r.item() if isinstance(r, np.generic) else r
 
         def lifted(*args: object) -> object:
             if any(isinstance(a, RuntimeValue) for a in args):

@@ -151,3 +151,14 @@ def test_a_number_boolean_or_symbol_is_a_constant_signal(src):
     rt.step(2)
     assert write_string(rt.value("k")) == src.split()[-1].rstrip(")").lstrip("'")
     assert rt.value("same") is True
+
+
+def test_a_python_callable_returning_a_numpy_boolean_is_a_proper_test():
+    rt = Runtime()
+    rt.define("near", lambda v: v.min() < 5)  # np.bool_, which `is False` would miss
+    rt.eval("(define-input s (vector 0.0 7.0))\n(define-signal k (if ((lift near) s) 'near 'far))")
+    rt.step()
+    assert rt.value("k") is Symbol.intern("near")
+    rt.set_input("s", [9.0, 9.0])
+    rt.step()
+    assert rt.value("k") is Symbol.intern("far")

@@ -137,3 +137,15 @@ def test_an_index_signal_out_of_range_is_a_run_error_not_a_wrap_around():
         with pytest.raises(RunError, match="out of range"):
             rt.step()
     assert rt.cycle == 1
+
+
+def test_only_false_is_false_element_wise_too():
+    # Scheme's truth: 0 is true, so a numeric vector as a test is all true
+    rt = Runtime()
+    rt.eval("(define-input s (vector 0 7 9))\n(define-signal n (not s))\n(define-signal w (if s 1 2))\n"
+            "(define-signal l (latch s s (vector 5 5 5)))\n(define-signal r (rising-edge s))")
+    rt.step()
+    assert rt.value("n").tolist() == [False, False, False]
+    assert rt.value("w").tolist() == [1, 1, 1]
+    assert rt.value("l").tolist() == [0, 7, 9]
+    assert rt.value("r").tolist() == [True, True, True]
