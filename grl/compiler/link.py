@@ -219,7 +219,7 @@ class Linker:
         if isinstance(sig, Plan):  # a plan's value, as a signal, is whether it runs
             return self.resolve(sig.trigger)
         if isinstance(sig, RunningOf):
-            return self.resolve(running_signal(sig.inputs[0]))
+            return self.resolve(running_signal(sig.inputs[0], sig.span))
         if isinstance(sig, Deferred):
             try:
                 built = sig.build()

@@ -55,9 +55,12 @@ def _plan(f: FSM, code, slot, thunk_name) -> list[str]:
     for st in (st for st in f.states if st.in_call):
         out += [f"            if __ps == {st.sid}:",
                 f"                __w.append(({slot(st.callee)}, False))"]
+    # starting from idle: the entry state, recorded even if it stays (a wait)
     out += ["    else:",
             f"        if __ps == {IDLE}:",
             f"            __ps = {f.entry}"]
+    if f.entry != DONE:
+        out.append(f"            __nx[{s}] = {f.entry}")
     first = True
     for st in f.states:
         out.append(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
@@ -91,7 +94,9 @@ def _state(f: FSM, st: State, code, slot, thunk_name) -> list[str]:
         return [f"__nx[{slot(reg)}] = __t * 1000.0 + {code(ms)}"] + _goto(f, st.next, slot)
     if st.kind == "sleep-wait":
         (reg, _), = st.own
-        return [f"if __t * 1000.0 >= __st[{slot(reg)}]:"] + \
+        # a deadline reached up to rounding (1 ns) counts: `time` is cycle * dt, and
+        # (k + 5) * 0.01 * 1000 may fall just short of k * 0.01 * 1000 + 50
+        return [f"if __t * 1000.0 >= __st[{slot(reg)}] - 1e-6:"] + \
             ["    " + x for x in _goto(f, st.next, slot)]
     raise AssertionError(st.kind)
 

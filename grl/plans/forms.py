@@ -323,14 +323,14 @@ def install(interp: Interpreter, table: SignalTable) -> None:
                          tail, span)
 
 
-def running_signal(x: object) -> Signal:
+def running_signal(x: object, span=None) -> Signal:
     """The trigger register of the action or plan a cell holds (for `running?`)."""
     d = x.definition if hasattr(x, "definition") else x
     if isinstance(d, ActionGroup):
         return d.action.trigger
     if isinstance(d, Plan):
         return d.trigger
-    raise LinkError(f"running?: {getattr(x, 'name', x)} is not an action or plan")
+    raise LinkError(f"running?: {getattr(x, 'name', x)} is not an action or plan", span)
 
 
 class RunningOf(Signal):

@@ -9,6 +9,7 @@ from grl.signals.signal import Cell, Signal, StateElement
 from grl.signals.table import SignalTable
 from grl.source import Span
 
+from .forms import RESERVED
 from .fsm import FSM, Callee, check_recursion, compile_plan
 from .model import Action, ActionGroup, Plan
 
@@ -25,10 +26,22 @@ def actions_and_plans(table: SignalTable) -> tuple[dict[str, Action], dict[str, 
     return actions, plans
 
 
+def _check_names(table: SignalTable, names) -> None:
+    """`(define-signal wait (action ...))` passes the syntax check of define-action;
+    a plan could never call it (`(wait)` is the wait form), so it is refused here."""
+    for name in names:
+        if name in RESERVED:
+            cell = table.cells[name]
+            what = "an action" if isinstance(cell.definition, ActionGroup) else "a plan"
+            raise LinkError(f"{name} is a plan form and cannot name {what}",
+                            cell.defined_at or getattr(cell.definition, "span", None))
+
+
 def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[Signal]]:
     """The actions, the compiled plans (in definition order), and every signal
     their code reads."""
     actions, plans = actions_and_plans(table)
+    _check_names(table, [*actions, *plans])
 
     def callee(name: str, span: Span | None) -> Callee:
         if name in actions:
@@ -38,10 +51,10 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[Signal
             p = plans[name]
             return Callee(name, p.trigger, list(p.args.values()), list(p.args), True)
         cell = table.cells.get(name)
-        what = f"a {cell.role}" if isinstance(cell, Cell) and cell.definition is not None \
-            else "not defined"
-        raise LinkError(f"{name} is {what}, not an action or plan: a plan can only call, "
-                        "start and stop actions and plans", span)
+        what = f"is a {cell.role}, not an action or plan" \
+            if isinstance(cell, Cell) and cell.definition is not None else "is not defined"
+        raise LinkError(f"{name} {what}: a plan can only call, start, stop and wait for "
+                        "actions and plans", span)
 
     def register(name: str, span: Span | None) -> StateElement:
         cell = table.cells.get(name)
