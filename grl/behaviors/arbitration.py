@@ -170,6 +170,9 @@ def _op(name: str, *args: object) -> object:
 def _if(test: object, then: object, alt: object) -> object:
     if not isinstance(test, RuntimeValue):
         return then if test is not False else alt
+    if then is alt or (not isinstance(then, RuntimeValue) and type(then) is type(alt)
+                       and then == alt):
+        return then  # the same either way (a fallback's constant #t activation)
     return Computed("if", (as_signal(test), as_signal(then), as_signal(alt)))
 
 
