@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -118,3 +119,24 @@ def test_world_files_load(tmp_path):
     path.write_text("{nope")
     with pytest.raises(GrlError, match=r"w.json:1:2: world file is not JSON"):
         load_world(str(path))
+
+
+def _laps(sim: Simulation, cycles: int, centre: tuple[float, float]) -> float:
+    """Turns of the robot around `centre` (positive: counter-clockwise)."""
+    last = math.atan2(sim.robot.y - centre[1], sim.robot.x - centre[0])
+    total = 0.0
+    for _ in range(cycles):
+        sim.step()
+        a = math.atan2(sim.robot.y - centre[1], sim.robot.x - centre[0])
+        total += (a - last + math.pi) % (2 * math.pi) - math.pi
+        last = a
+    return total / (2 * math.pi)
+
+
+def test_the_wall_follower_laps_the_corridor_without_collisions():
+    rt = Runtime(dt=0.05)
+    rt.load(str(Path(__file__).resolve().parents[2] / "examples" / "wall-follow.grl"))
+    sim = Simulation(rt, load_world("corridor"))
+    laps = _laps(sim, 3000, (3000, 2000))  # 150 simulated seconds
+    assert laps >= 3.0
+    assert sim.robot.collisions == 0
