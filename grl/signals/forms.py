@@ -120,8 +120,12 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
             return UNSPECIFIED
         return node
 
+    group_types: dict[tuple, GroupType] = {}
+
     def define_group_type(name: str, fields: tuple, accessors: dict | None = None) -> GroupType:
-        gtype = GroupType(name, fields)
+        # the same definition again (a file loaded twice) is the same type, so groups
+        # built before still fit the accessors made now
+        gtype = group_types.setdefault((name, fields), GroupType(name, fields))
 
         def construct(*xs: object) -> Group:
             if len(xs) != len(fields):

@@ -105,3 +105,15 @@ def test_a_multiplexer_of_groups_is_one_per_field():
 def test_a_group_as_the_test_of_if_is_a_link_error():
     with pytest.raises(LinkError, match="the test is a group"):
         Runtime().eval("(define-signal x (if (= cycle 0) 1 2))\n(define-signal y (if (rt-vector cycle 1) 1 2))")
+
+
+def test_loading_a_group_type_again_keeps_groups_built_before_usable(tmp_path):
+    src = tmp_path / "pose.grl"
+    src.write_text("(define-group-type pose x y)\n(define-signal p (pose cycle 1))\n")
+    rt = Runtime()
+    rt.load(str(src))
+    rt.eval("(define-signal q (pose 5 cycle))")  # built with the type of the first load
+    rt.load(str(src))
+    rt.eval("(define-signal qx (pose-x q))\n(define-signal qy (pose-y q))")
+    rt.step(2)
+    assert (rt.value("qx"), rt.value("qy")) == (5, 1)
