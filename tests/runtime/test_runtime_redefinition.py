@@ -185,3 +185,27 @@ def test_a_state_element_built_by_a_signal_procedure_is_keyed_by_the_caller():
     rt.eval("(define-signal b (- (smooth (* 2 cycle)) (smooth (* 3 cycle))))")
     rt.step()
     assert rt.value("b") == 4 - 6
+
+
+def test_a_scheme_error_after_some_definitions_rolls_them_back():
+    rt = Runtime()
+    rt.eval("(define-signal a 1)")
+    with pytest.raises(GrlError, match="car") as e:
+        rt.eval("(define-signal a 2)\n(define-signal fresh 3)\n(car '())")
+    assert e.value.span.line == 3
+    assert list(rt.table.cells) == ["a"]
+    rt.step()
+    assert rt.value("a") == 1
+
+
+def test_an_input_redefined_as_a_signal_is_no_longer_an_input():
+    from grl.errors import InputError
+
+    rt = Runtime()
+    rt.eval("(define-input speed 0.0)")
+    rt.set_input("speed", 2.0)
+    rt.eval("(define-signal speed 7.0)")
+    with pytest.raises(InputError, match="not an input"):
+        rt.set_input("speed", 1.0)
+    rt.step()
+    assert rt.value("speed") == 7.0
