@@ -143,7 +143,9 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "if":
         if infos[0].shape:
             return f"__np.where({truth(args[0], infos[0])}, {args[1]}, {args[2]})"
-        return f"({args[1]} if {args[0]} is not False else {args[2]})"
+        arms = [a if not shape or i.shape else f"__np.full({shape}, {a})"
+                for a, i in zip(args[1:], infos[1:])]  # a scalar arm of a vector choice
+        return f"({arms[0]} if {args[0]} is not False else {arms[1]})"
     if op in ("min", "max") and n >= 1:
         if vec:
             fn = "__np.minimum" if op == "min" else "__np.maximum"

@@ -149,3 +149,11 @@ def test_only_false_is_false_element_wise_too():
     assert rt.value("w").tolist() == [1, 1, 1]
     assert rt.value("l").tolist() == [0, 7, 9]
     assert rt.value("r").tolist() == [True, True, True]
+
+
+def test_a_scalar_arm_of_a_vector_multiplexer_is_broadcast():
+    rt = Runtime()
+    rt.eval("(define-signal x (if (odd? cycle) (vector 1 2) 3))\n(define-signal n (vector-length x))")
+    t = rt.trace(["x"])
+    rt.step(2)
+    assert [v.tolist() for v in t.column("x")] == [[3, 3], [1, 2]]
