@@ -323,7 +323,9 @@ def _root_value(r: object, values: tuple) -> object:
     if isinstance(r, tuple):
         gtype: GroupType = r[0]
         return GroupValue(gtype.name, gtype.fields, tuple(_root_value(p, values) for p in r[1]))
-    return values[r]
+    v = values[r]
+    # the host gets its own copy of a vector: the same array may be the program's state
+    return v.copy() if isinstance(v, np.ndarray) else v
 
 
 def _check_input(name: str, value: object, default: object) -> object:

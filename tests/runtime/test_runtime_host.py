@@ -234,3 +234,13 @@ def test_an_output_callback_that_raises_does_not_half_commit_a_cycle():
     assert rt.cycle == 2  # cycle 1 ran and was committed before the host saw it
     rt.step()
     assert (rt.value("o"), rt.value("i")) == (2, 0.02)
+
+
+def test_a_vector_the_host_reads_is_its_own_copy():
+    rt = Runtime()
+    rt.eval("(define-signal v (vector cycle 0))\n(define-signal p (previous v (vector 0 0)))")
+    rt.step()
+    rt.value("v")[1] = 99  # must not reach the state that previous will expose
+    rt.value("p")[0] = 99
+    rt.step()
+    assert rt.value("p").tolist() == [0, 0]
