@@ -81,7 +81,11 @@ def _integrate(s, c, y):
     """One step of Neumaier's compensated sum: (s + y, new compensation)."""
     t = s + y
     if isinstance(t, np.ndarray):
-        return t, c + np.where(np.abs(s) >= np.abs(y), (s - t) + y, (y - t) + s)
+        with np.errstate(invalid="ignore"):
+            c = c + np.where(np.abs(s) >= np.abs(y), (s - t) + y, (y - t) + s)
+        return t, np.where(np.isfinite(c), c, 0.0)
+    if not math.isfinite(t):  # an infinite sum has nothing to compensate
+        return t, 0.0
     if abs(s) >= abs(y):
         return t, c + ((s - t) + y)
     return t, c + ((y - t) + s)

@@ -176,3 +176,14 @@ def test_a_state_element_whose_input_does_not_fit_its_initial_value_is_refused(s
     for w in words:
         assert w in e.value.sentence()
     assert e.value.span is not None and e.value.span.line >= 2
+
+
+def test_an_integrator_of_infinity_is_infinite_not_nan():
+    rt = Runtime()
+    rt.eval("(define-input x 0.0)\n(define-input v (vector 0.0 1.0))\n(define-signal i (integrator x 0.0))\n"
+            "(define-signal j (integrator v (vector 0.0 0.0)))")
+    rt.set_input("x", float("inf"))
+    rt.set_input("v", [float("inf"), 1.0])
+    rt.step(3)
+    assert rt.value("i") == float("inf")
+    assert rt.value("j").tolist() == [float("inf"), 0.02]
