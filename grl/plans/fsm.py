@@ -71,7 +71,8 @@ class FSM:
         self.plan = plan
         self.states: list[State] = []
         self.entry = DONE
-        self.calls: set[str] = set()  # plans this plan calls (for the recursion check)
+        # plans this plan calls, with the first call's location (the recursion check)
+        self.calls: dict[str, Span | None] = {}
 
 
 def _line(span: Span | None) -> str:
@@ -96,7 +97,7 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
             raise LinkError(f"{plan.name}: {step.target} takes {len(c.args)} argument"
                             f"{'s' if len(c.args) != 1 else ''}, given {n_args}", step.span)
         if c.is_plan and step.kind == "call":
-            fsm.calls.add(c.name)
+            fsm.calls.setdefault(c.name, step.span)
         return c
 
     def seq(steps: list[Step], nxt: int, context: str) -> int:
@@ -185,12 +186,27 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
     return fsm
 
 
-def check_recursion(fsms: dict[str, FSM]) -> None:
-    """Refuse a cycle in the plans' call graph, naming it."""
+def check_recursion(fsms: dict[str, FSM], changed: tuple | list = ()) -> None:
+    """Refuse a cycle in the plans' call graph, naming it.
+
+    The cycle is reported from a plan in `changed` (those the transaction being
+    linked defined) when it has one, so a recursion created by a redefinition is
+    located at the new code: the call that closes the loop."""
     from grl.errors import CycleError
 
     state: dict[str, int] = {}
     path: list[str] = []
+
+    def refuse(loop: list[str]) -> None:
+        loop = loop[:-1]
+        fresh = [i for i, n in enumerate(loop) if n in changed]
+        k = fresh[-1] if fresh else 0
+        loop = loop[k:] + loop[:k]
+        loop.append(loop[0])
+        what = f"{loop[0]} calls itself" if len(loop) == 2 else "mutual recursion"
+        raise CycleError(f"recursive plans ({what}): {' -> '.join(loop)}; a plan may not "
+                         "call itself, directly or through other plans",
+                         fsms[loop[0]].calls[loop[1]])
 
     def visit(name: str) -> None:
         state[name] = 1
@@ -199,10 +215,7 @@ def check_recursion(fsms: dict[str, FSM]) -> None:
             if callee not in fsms:
                 continue
             if state.get(callee) == 1:
-                loop = path[path.index(callee):] + [callee]
-                kind = "calls itself" if len(loop) == 2 else "mutual recursion"
-                raise CycleError(f"recursive plans ({kind}): {' -> '.join(loop)}; plans may "
-                                 "not call themselves", fsms[loop[0]].plan.span)
+                refuse(path[path.index(callee):] + [callee])
             if callee not in state:
                 visit(callee)
         path.pop()

@@ -65,7 +65,7 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[Signal
                         "or bind it with let in the plan)", span)
 
     fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
-    check_recursion(fsms)
+    check_recursion(fsms, table.changed())
     used: list[Signal] = []
     for a in actions.values():
         used += [a.trigger, *a.args.values(), a.trigger_when, a.terminate_when]
