@@ -129,3 +129,11 @@ def test_check_reports_a_link_error_with_file_line_col(tmp_path, text, where, wo
     for w in words:
         assert w in first
     assert "Traceback" not in r.stderr
+
+
+def test_run_refuses_to_trace_an_unknown_name(tmp_path):
+    src = tmp_path / "x.grl"
+    src.write_text("(define-signal x 1)\n")
+    r = grl("run", str(src), "--cycles", "2", "--trace", "x,nope")
+    assert r.returncode == 1
+    assert "nope" in r.stderr and "Traceback" not in r.stderr

@@ -244,3 +244,13 @@ def test_a_vector_the_host_reads_is_its_own_copy():
     rt.value("p")[0] = 99
     rt.step()
     assert rt.value("p").tolist() == [0, 0]
+
+
+def test_unknown_names_are_errors():
+    rt = program()
+    with pytest.raises(GrlError, match="no signal named nope"):
+        rt.value("nope")
+    with pytest.raises(GrlError, match="nope"):
+        rt.trace(["front", "nope"])
+    with pytest.raises(GrlError, match="no cycle has run"):
+        rt.value("front")
