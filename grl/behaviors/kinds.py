@@ -164,7 +164,12 @@ class _Reader:
             return Kind(None, (), "number")
         if x.state_kind == "integrator":
             return Kind(None, _value_kind(x.init).shape, "number")
-        return Kind(None, _value_kind(x.init).shape, None)
+        init = _value_kind(x.init)
+        if x.state_kind in ("previous", "latch"):
+            # the value passed through, and init before it: known if they agree
+            vtype = self.kind(x.inputs[0]).vtype
+            return Kind(None, init.shape, vtype if vtype == init.vtype else None)
+        return Kind(None, init.shape, None)
 
     def _computed_kind(self, x: Computed) -> Kind:
         args = [self.kind(a) for a in x.inputs]
@@ -177,6 +182,8 @@ class _Reader:
             vtype = then.vtype if then.vtype == alt.vtype else None
             return Kind(None, shape, vtype)
         vtype = "bool" if x.op in _BOOL_OPS else "number" if x.op in _NUMBER_OPS else None
+        if x.op == "vector-ref":
+            return Kind(None, (), args[0].vtype)
         if x.op in _SCALAR_OPS:
             return Kind(None, (), vtype)
         if x.op in ("vector-region", "vector-region-circular"):

@@ -189,3 +189,37 @@ def test_bad_calls(expr, message):
     rt = run("(behavior-or b1 b2)")
     with pytest.raises(Exception, match=message):
         rt.eval(expr)
+
+
+@pytest.mark.parametrize(("activation", "inputs", "expected"), [
+    # graded activations from every kind of signal: inhibited to 0, counted as numbers
+    ("(previous a2 0.0)", (True, 0.5, False), "(behavior 0 (rt-vector 2 20))"),
+    ("(integrator a2)", (True, 0.5, False), "(behavior 0 (rt-vector 2 20))"),
+    ("(vector-ref (vector a2 1.0) 0)", (True, 0.5, False), "(behavior 0 (rt-vector 2 20))"),
+    ("(if a3 a2 1.0)", (True, 0.5, False), "(behavior 0 (rt-vector 2 20))"),
+    ("(true-time a1)", (True, 0.5, False), "(behavior 0 (rt-vector 2 20))"),
+    # binary ones: inhibited to #f
+    ("(rising-edge a1)", (True, 0.5, False), "(behavior #f (rt-vector 2 20))"),
+    ("(and a1 a3)", (True, 0.5, False), "(behavior #f (rt-vector 2 20))"),
+])
+def test_inhibit_keeps_the_kind_of_activation(activation, inputs, expected):
+    rt = run(f"(inhibit (behavior {activation} (rt-vector 2 20)) a1)", *inputs)
+    assert repr(rt.value("r")) == expected
+
+
+@pytest.mark.parametrize(("expr", "inputs", "expected"), [
+    # an activation from a lifted call: its type is known only at run time
+    ("(behavior-or (behavior (bool? a2) (rt-vector 1 10)) b3)", (False, 2.0, False), "(behavior #t (rt-vector 1 10))"),
+    ("(behavior-or (behavior (bool? a2) (rt-vector 1 10)) b3)", (False, 0.5, False), "(behavior #f (rt-vector 3 30))"),
+    ("(behavior-or (behavior (num a2) (rt-vector 1 10)) b3)", (False, 0.5, False), "(behavior #t (rt-vector 1 10))"),
+    ("(behavior-or (behavior (num a2) (rt-vector 1 10)) b3)", (False, -0.5, False), "(behavior #f (rt-vector 3 30))"),
+    ("(behavior-+ (behavior (bool? a2) (rt-vector 1 10)) b2)", (False, 2.0, False), "(behavior 3.0 (rt-vector 5.0 50.0))"),
+    ("(behavior-max (behavior (num a2) (rt-vector 1 10)) b1)", (True, 0.5, False), "(behavior #t (rt-vector 1 10))"),
+])
+def test_activation_of_unknown_type(expr, inputs, expected):
+    prelude = PRELUDE + """
+        (define bool? (lift (lambda (x) (> x 1))))
+        (define num (lift (lambda (x) x)))"""
+    rt = run(expr, *inputs, prelude=prelude)
+    assert repr(rt.value("r")) == expected
+
