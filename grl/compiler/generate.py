@@ -251,12 +251,14 @@ def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
         ns[name] = fn
         return name
 
+    states_at: dict = {}  # line index → the plan state whose code starts there
     current = None  # the plan state whose code the lines belong to, for errors
-    for text in emit(net.actions, net.fsms, code_of, slot_of, thunk_name):
+    body = emit(net.actions, net.fsms, code_of, slot_of, thunk_name, states_at)
+    for i, text in enumerate(body):
         lines.append(text)
-        if text.lstrip().startswith(("if __ps", "elif __ps")):
-            current = Node("op", text.split("  # ", 1)[1], None) if "  # " in text else None
-        elif text.startswith("    #"):
+        if i in states_at:
+            current = Node("op", states_at[i].description, states_at[i].span)
+        elif text.lstrip().startswith(("if __ps", "elif __ps", "#")):
             current = None
         if current is not None:
             line_nodes[len(lines)] = current

@@ -16,8 +16,12 @@ from .model import Action
 
 
 def emit(actions: list[Action], fsms: list[FSM], code: Callable[[object], str],
-         slot: Callable[[object], int], thunk_name: Callable[[object], str]) -> list[str]:
-    """Lines (indented for the step function body) for `actions` and `fsms`."""
+         slot: Callable[[object], int], thunk_name: Callable[[object], str],
+         states_at: dict[int, State] | None = None) -> list[str]:
+    """Lines (indented for the step function body) for `actions` and `fsms`.
+
+    `states_at`, if given, receives the index in the result of each state's first
+    line (what a failing line belongs to, for the error of a failing cycle)."""
     out: list[str] = []
     for a in actions:
         t = slot(a.trigger)
@@ -30,7 +34,7 @@ def emit(actions: list[Action], fsms: list[FSM], code: Callable[[object], str],
     if fsms:
         out.append("    __w = []")
     for f in fsms:
-        out += _plan(f, code, slot, thunk_name)
+        out += _plan(f, code, slot, thunk_name, len(out), states_at)
     if fsms:
         out += ["    for __j, __v in __w:", "        __nx[__j] = __v"]
     return out
@@ -43,7 +47,7 @@ def _goto(f: FSM, target: int, slot) -> list[str]:
     return [f"__nx[{s}] = {target}"]
 
 
-def _plan(f: FSM, code, slot, thunk_name) -> list[str]:
+def _plan(f: FSM, code, slot, thunk_name, base: int, states_at: dict | None) -> list[str]:
     p = f.plan
     s, t = slot(p.state), slot(p.trigger)
     out = [f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
@@ -63,6 +67,8 @@ def _plan(f: FSM, code, slot, thunk_name) -> list[str]:
         out.append(f"            __nx[{s}] = {f.entry}")
     first = True
     for st in f.states:
+        if states_at is not None:
+            states_at[base + len(out)] = st
         out.append(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
         first = False
         out += ["            " + line for line in _state(f, st, code, slot, thunk_name)]

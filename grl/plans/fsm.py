@@ -36,9 +36,10 @@ class State:
     """One state: what it does when executed, and where it goes."""
 
     __slots__ = ("sid", "kind", "writes", "own", "test", "next", "alt", "thunk", "callee",
-                 "in_call", "description")
+                 "in_call", "description", "span")
 
-    def __init__(self, sid: int, kind: str, description: str) -> None:
+    def __init__(self, sid: int, kind: str, description: str,
+                 span: Span | None = None) -> None:
         self.sid = sid
         self.kind = kind  # do, wait, branch, sleep-arm, sleep-wait, scheme
         self.writes: list = []  # (register signal, value signal): others' registers
@@ -50,6 +51,7 @@ class State:
         self.callee = None  # the trigger register waited on (wait-action / call)
         self.in_call = False  # the wait of a call: stopping the plan stops the callee
         self.description = description
+        self.span = span  # the plan form this state belongs to
 
 
 class Callee:
@@ -87,7 +89,7 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
 
     def new(kind: str, what: str, span: Span | None, context: str) -> State:
         where = f"{context}, {_line(span)}" if context else _line(span)
-        s = State(len(fsm.states), kind, f"{plan.name}: {what} ({where})")
+        s = State(len(fsm.states), kind, f"{plan.name}: {what} ({where})", span)
         fsm.states.append(s)
         return s
 
