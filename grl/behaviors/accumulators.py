@@ -116,6 +116,9 @@ def install_accumulators(interp, table: SignalTable) -> None:
             if not isinstance(p, numbers.Real) or type(p) is bool:
                 raise fail("contribute!: the priority must be a number", p).located(span)
             key = b.name if isinstance(b, Cell) else None
+            if key is None and span is not None:
+                # named in messages by where it was contributed
+                b = Deferred(lambda b=b: b, f"the contribution at {span}", span)
             definition = acc.definition.with_contribution(key, b, p, next(serials))
             table.define(acc.name, definition, "accumulator", acc.definition.span)
             return acc

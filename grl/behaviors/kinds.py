@@ -111,10 +111,7 @@ class _Reader:
                     return None
                 x = g.component(x.field)
             elif isinstance(x, Deferred):
-                try:
-                    x = x.build()
-                except GrlError:
-                    return None
+                x = x.build()  # its errors are the program's: the linker would raise them
             else:
                 return None
         return None

@@ -223,3 +223,10 @@ def test_activation_of_unknown_type(expr, inputs, expected):
     rt = run(expr, *inputs, prelude=prelude)
     assert repr(rt.value("r")) == expected
 
+
+
+def test_a_clash_inside_an_argument_is_reported_as_itself():
+    rt = run("(behavior-or b1 b2)")
+    rt.eval("(define-signal inner (behavior-or b1 b2)) (define-signal outer (behavior-max inner b3))")
+    with pytest.raises(LinkError, match="behavior-or: the motor vectors do not agree: b1's is a scalar, b2's is an rt-vector"):
+        rt.eval("(define-signal b1 (behavior a1 5))")
