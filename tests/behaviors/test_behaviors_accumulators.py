@@ -89,8 +89,8 @@ def test_redefining_the_combiner_keeps_the_contributions(rt):
 
 def test_a_rejected_contribution_is_taken_back(rt):
     with pytest.raises(LinkError, match="motor vectors do not agree: the contribution at "
-                       "<eval>:1:1's is a scalar, avoid's is a symbol"):
-        rt.eval("(contribute! drive (behavior #t 5) 30)")
+                       "<eval>:2:3's is a scalar, avoid's is a symbol"):
+        rt.eval("\n  (contribute! drive (behavior #t 5) 30)")
     assert motor(rt, 6.0) == "avoid"
     rt.eval("(contribute! drive (behavior (> x 9) 'stop) 30)")
     assert [motor(rt, x) for x in (6.0, 10.0)] == ["avoid", "stop"]
