@@ -24,7 +24,7 @@ def test_read_prints_every_datum_with_write(tmp_path):
 
 
 def test_read_of_the_bundled_example_round_trips():
-    r = grl("read", str(EXAMPLES / "wander.grl"))
+    r = grl("read", str(EXAMPLES / "spec-example.grl"))
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[0] == "(define-input sonar (make-vector 16 3000.0))"
     assert r.stdout.splitlines()[-1] == "(start (patrol 3))"
