@@ -119,7 +119,9 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
         if k == "set!":
             target = step.target
             reg = target if not isinstance(target, str) else register(target, step.span)
-            s = new("do", f"setting {getattr(reg, 'name', None) or target}", step.span, context)
+            label = getattr(reg, "name", None) or str(target)
+            label = label.removeprefix(f"{plan.name} arg ")  # an argument: its own name
+            s = new("do", f"setting {label}", step.span, context)
             (s.own if id(reg) in own else s.writes).append((reg, step.exprs[0]))
             s.next = nxt
             return s.sid

@@ -3,6 +3,7 @@ rule, and an action as a behavior for arbitration."""
 
 from __future__ import annotations
 
+import pytest
 from plans_helpers import F, T, run, steps
 
 from grl import Runtime
@@ -180,3 +181,34 @@ def test_a_plan_started_in_the_cycle_it_completes_runs_again_from_its_entry():
     assert t["q"] == [T, T, T, T, T, T, F, F]
     assert t["p"] == [T, T, T, T, F, F, F, F]
     assert t["n"] == [0, 0, 0, 0, 1, 1, 2, 2]
+
+
+def test_a_caller_defined_before_its_callee_still_beats_the_callees_completion():
+    # as above, with the caller p defined before the callee q: p's (start (q)) in
+    # cycle 3 still wins over q's own completion in cycle 3 (SPEC §7: self-writes first)
+    t = run("""
+(define-register n 0)
+(define-plan (p) (wait (>= cycle 2)) (start (q)))
+(define-plan (q) (wait (>= cycle 2)) (set! n (+ n 1)))
+(start (q))
+(start (p))""", ["q", "p", "n"], 8)
+    assert t["q"] == [T, T, T, T, T, T, F, F]
+    assert t["n"] == [0, 0, 0, 0, 1, 1, 2, 2]
+
+
+@pytest.mark.parametrize("order", ["caller first", "callee first"])
+def test_a_callers_arguments_beat_the_callees_own_set_of_them(order):
+    # cycle  q executes        p executes            q's x
+    #   0    (set! x 7)        (wait #t)             1
+    #   1    (set! x 8)        (start (q 50))        7; 8 and 50 written: 50 wins
+    #   2    (set! r x)                              50
+    #   3    ...                                           r = 50
+    p = "(define-plan (p) (wait #t) (start (q 50)))"
+    q = "(define-plan (q (x 0)) (set! x 7) (set! x 8) (set! r x) (wait #f))"
+    defs = "\n".join([p, q] if order == "caller first" else [q, p])
+    t = run(f"""
+(define-register r 0)
+{defs}
+(start (q 1))
+(start (p))""", ["r"], 4)
+    assert t["r"] == [0, 0, 0, 50]
