@@ -131,8 +131,12 @@ class Linker:
         from grl.plans.linking import link_plans
 
         self.net.actions, self.net.fsms, used = link_plans(self.table)
-        for sig in used:
-            node = self.resolve(sig)
+        for sig, owner in used:
+            self.context.append(owner)  # unnamed signals are labelled by their plan
+            try:
+                node = self.resolve(sig)
+            finally:
+                self.context.pop()
             if isinstance(node, GroupNode):
                 raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a group: "
                                 "use one of its fields", getattr(sig, "span", None))

@@ -37,9 +37,9 @@ def _check_names(table: SignalTable, names) -> None:
                             cell.defined_at or getattr(cell.definition, "span", None))
 
 
-def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[Signal]]:
+def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[tuple]]:
     """The actions, the compiled plans (in definition order), and every signal
-    their code reads."""
+    their code reads, with the (name, span) of the action or plan that reads it."""
     actions, plans = actions_and_plans(table)
     _check_names(table, [*actions, *plans])
 
@@ -66,16 +66,18 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[Signal
 
     fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
     check_recursion(fsms, table.changed())
-    used: list[Signal] = []
+    used: list[tuple[Signal, tuple[str, Span | None]]] = []  # with the owner, for messages
     for a in actions.values():
-        used += [a.trigger, *a.args.values(), a.trigger_when, a.terminate_when]
+        used += [(x, (a.name, a.span)) for x in
+                 (a.trigger, *a.args.values(), a.trigger_when, a.terminate_when)]
     for f in fsms.values():
         p = f.plan
-        used += [p.trigger, p.state, *p.args.values()]
+        owner = (p.name, p.span)
+        used += [(x, owner) for x in (p.trigger, p.state, *p.args.values())]
         for st in f.states:
             for reg, value in st.own + st.writes:
-                used.append(reg)
+                used.append((reg, owner))
                 if isinstance(value, Signal):
-                    used.append(value)
-            used += [x for x in (st.test, st.callee) if x is not None]
+                    used.append((value, owner))
+            used += [(x, owner) for x in (st.test, st.callee) if x is not None]
     return list(actions.values()), list(fsms.values()), used

@@ -1,0 +1,56 @@
+"""The bundled examples on the simulator: each is checked for its outcome."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from grl import Runtime
+from grl.sim import Simulation, load_world
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def simulate(example: str, world: str, dt: float = 0.05) -> Simulation:
+    rt = Runtime(dt=dt)
+    rt.load(str(EXAMPLES / example))
+    return Simulation(rt, load_world(world))
+
+
+def test_wander_roams_every_world_without_collisions():
+    for world in ("arena", "corridor", "cluttered"):
+        sim = simulate("wander.grl", world)
+        sim.run(1200)  # a minute
+        assert sim.robot.collisions == 0, world
+        assert sim.robot.odometer > 10_000, world
+
+
+def test_graded_blending_reaches_the_goal_through_the_clutter():
+    sim = simulate("graded.grl", "cluttered")
+    sim.run(1800)
+    r = sim.robot
+    assert math.hypot(4300 - r.x, 4300 - r.y) < 320
+    assert r.collisions == 0
+
+
+def test_patrol_visits_the_waypoints_in_order():
+    sim = simulate("patrol.grl", "arena")
+    expected = [(1000, 1000), (3000, 1000), (3000, 3000), (1000, 3000)] * 2
+    reached = []
+    for _ in range(2400):
+        sim.step()
+        if sim.rt.value("visited") > len(reached):
+            reached.append((sim.robot.x, sim.robot.y))
+    assert len(reached) == 8
+    for (x, y), (ex, ey) in zip(reached, expected):
+        assert math.hypot(x - ex, y - ey) < 200
+    assert not sim.rt.running("patrol")
+    assert sim.robot.collisions == 0
+
+
+def test_the_language_reference_example_runs():
+    sim = simulate("spec-example.grl", "arena")
+    sim.run(600)
+    assert sim.robot.collisions == 0
+    assert not sim.rt.running("patrol")  # three laps of drive + sleep are done
+    assert sim.robot.odometer > 3000
