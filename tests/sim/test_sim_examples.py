@@ -54,3 +54,21 @@ def test_the_language_reference_example_runs():
     assert sim.robot.collisions == 0
     assert not sim.rt.running("patrol")  # three laps of drive + sleep are done
     assert sim.robot.odometer > 3000
+
+
+def test_fetch_runs_plans_that_call_plans_with_arguments():
+    sim = simulate("fetch.grl", "arena")
+    carried = []
+    for _ in range(1800):
+        sim.step()
+        if sim.rt.value("carrying") and not carried[-1:] == [True]:
+            carried.append(True)
+            # picked up at the first, then the second, item
+            item = [(3000, 1000), (3000, 3000)][len([c for c in carried if c]) - 1]
+            assert math.hypot(sim.robot.x - item[0], sim.robot.y - item[1]) < 200
+        elif not sim.rt.value("carrying") and carried[-1:] == [True]:
+            carried.append(False)  # put down at home
+            assert math.hypot(sim.robot.x - 1000, sim.robot.y - 1000) < 200
+    assert carried == [True, False, True, False]
+    assert sim.rt.value("delivered") == 2
+    assert not sim.rt.running("errands") and sim.robot.collisions == 0
