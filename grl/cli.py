@@ -188,6 +188,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stdout.flush()
         print(e.format(), file=sys.stderr)
         return 1
+    except BrokenPipeError:  # `grl run ... | head`: the reader left, nothing to report
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
