@@ -1,4 +1,4 @@
-"""The `grl` command line: `grl read`, `grl scheme`, `grl run`, `grl sim`, `grl check`.
+"""The `grl` command line: read, scheme, run, sim, show, check.
 
 Every mistake in a program prints one clear message with file:line:col and exits
 with status 1; a Python traceback appears only with `--debug` (or for a bug in grl).
@@ -126,6 +126,44 @@ def _csv(text: str) -> str:
     return f'"{text}"' if "," in text or '"' in text else text
 
 
+def _show(args: argparse.Namespace) -> int:
+    rt = _load(args.file)
+    if args.dot:
+        print(_dot(rt.step_function.network, args.name))
+    else:
+        print(rt.generated_source(args.name or None))
+    return 0
+
+
+def _dot(net, name: str | None) -> str:
+    """The network as Graphviz DOT: one node per signal, an edge per input read."""
+    def quoted(text: str) -> str:
+        return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+    nodes = [n for n in net.nodes if n.kind != "const"]
+    if name:  # only what the named signal depends on
+        wanted, stack = set(), [n for n in nodes if n.label == name]
+        while stack:
+            n = stack.pop()
+            if id(n) not in wanted:
+                wanted.add(id(n))
+                stack.extend(a for a in n.args if a.kind != "const")
+        nodes = [n for n in nodes if id(n) in wanted]
+    lines = ["digraph grl {", "  rankdir=LR;", "  node [shape=box, fontname=Helvetica];"]
+    for n in nodes:
+        shape = {"input": "ellipse", "state": "box3d", "clock": "ellipse"}.get(n.kind, "box")
+        what = n.op if n.kind in ("op", "state") else n.kind
+        label = quoted(n.label)[:-1] + r"\n" + what + '"'  # DOT's line break
+        lines.append(f"  n{n.order} [label={label}, shape={shape}];")
+    shown = {id(n) for n in nodes}
+    for n in nodes:
+        for a in n.args:
+            if id(a) in shown:
+                lines.append(f"  n{a.order} -> n{n.order};")
+    lines.append("}")
+    return "\n".join(lines)
+
+
 def _check(args: argparse.Namespace) -> int:
     rt = _load(args.file)
     n = len(rt.step_function.network.nodes)
@@ -172,6 +210,12 @@ def parser() -> argparse.ArgumentParser:
     m.add_argument("--plot", default="", help="write a PNG of the world, path and traces")
     m.add_argument("--record", default="", help="record the sensor inputs to a CSV file")
     m.set_defaults(run=_sim)
+    w = sub.add_parser("show", help="print the generated step function, or the network "
+                       "as Graphviz DOT")
+    w.add_argument("file")
+    w.add_argument("name", nargs="?", default="", help="only this signal")
+    w.add_argument("--dot", action="store_true", help="the signal network as DOT")
+    w.set_defaults(run=_show)
     c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
     c.add_argument("file")
     c.set_defaults(run=_check)

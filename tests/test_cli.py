@@ -76,3 +76,16 @@ def test_missing_file_is_a_clear_error(tmp_path):
     assert r.returncode == 1
     assert "cannot read" in r.stderr and "nope.scm" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_show_prints_a_signals_generated_lines_and_the_network_as_dot():
+    r = grl("show", str(EXAMPLES / "obstacle.grl"), "front")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[-1].strip().startswith("s") and "# front  " in lines[-1]
+    assert "obstacle.grl:6:1" in lines[-1]
+    dot = grl("show", str(EXAMPLES / "obstacle.grl"), "blocked?", "--dot").stdout
+    assert dot.startswith("digraph grl {") and dot.rstrip().endswith("}")
+    assert '[label="sonar\\ninput", shape=ellipse]' in dot
+    assert dot.count("->") == 3  # sonar -> region -> front -> blocked?
+    assert "wander" not in dot  # only what blocked? depends on
