@@ -124,6 +124,7 @@ class Linker:
                     self.context.pop()
         self.link_plans()
         self.order()
+        self.check_plan_writes()
         return self.net
 
     def link_plans(self) -> None:
@@ -150,6 +151,52 @@ class Linker:
                     self.context.pop()
         self.net.node_of = lambda sig: self.memo[id(sig)] if isinstance(sig, Signal) \
             else self.constant(runtime_value(sig), None)
+        for f in self.net.fsms:  # outer let variables before inner ones
+            for reg, init in f.lets:
+                self.type_like(self.memo[id(reg)], self.memo[id(init)])
+
+    def type_like(self, reg: Node, init: Node) -> None:
+        """A plan's let variable: its register starts as a zero of its initializer's
+        type and shape, so what reads it is typed as what it will hold."""
+        done: set[int] = set()
+        stack = [(init, False)]
+        on: set[int] = set()
+        while stack:
+            n, ready = stack.pop()
+            if id(n) in done:
+                continue
+            if ready:
+                self.typecheck(n)
+                done.add(id(n))
+                on.discard(id(n))
+                continue
+            if id(n) in on:
+                return  # a combinational loop: order() reports it
+            on.add(id(n))
+            stack.append((n, True))
+            if not (n.kind == "state" and n.op in DELAYED):
+                stack.extend((a, False) for a in n.args if id(a) not in done)
+        reg.value = _zero_like(init, reg.value)
+
+    def check_plan_writes(self) -> None:
+        """What a plan writes into a register (a set!, the arguments of a call or a
+        start) has the register's type and shape, fixed by its initial value."""
+        for f in self.net.fsms:
+            for st in f.states:
+                for reg, value in st.own + st.writes:
+                    if not isinstance(value, Signal):
+                        continue
+                    r, v = self.memo[id(reg)], self.memo[id(value)]
+                    if st.kind == "sleep-arm":
+                        if v.shape or v.vtype not in ("number", "any"):
+                            raise LinkError(f"sleep: the duration {v.label} is "
+                                            f"{_type_text(v)}, not a number of ms", st.span)
+                        continue
+                    if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
+                        continue
+                    raise LinkError(f"{f.plan.name}: type clash: {v.label} is {_type_text(v)} "
+                                    f"but {r.label} holds {_type_text(r)} (its initial value "
+                                    f"is {write_string(r.value)})", st.span)
 
     # --- resolution --------------------------------------------------------------
 
@@ -390,6 +437,28 @@ def _name_parts(x: Node | GroupNode, name: str) -> None:
             _name_parts(part, f"{name}.{field}")
     elif x.label.endswith(f") in {name.split('.')[0]}"):
         x.label = name
+
+
+def _type_text(n: Node) -> str:
+    what = {"number": "number", "bool": "boolean", "symbol": "symbol"}.get(n.vtype, "value")
+    return f"a vector of {n.shape[0]} {what}s" if n.shape else f"a {what}"
+
+
+def _zero_like(n: Node, current: object) -> object:
+    """A value of `n`'s type and shape: `current` if it is one."""
+    import numpy as np
+
+    from grl.reader.datum import Symbol
+
+    if value_type(current) == (n.vtype, n.shape) or n.vtype == "any":
+        return current
+    if n.kind == "const":
+        return n.value
+    if n.vtype == "symbol":
+        return Symbol.intern("unset")  # never seen: the let binds it before any read
+    if n.shape:
+        return np.zeros(n.shape, dtype=bool if n.vtype == "bool" else float)
+    return False if n.vtype == "bool" else 0
 
 
 def _shape_text(shape: tuple) -> str:

@@ -75,6 +75,9 @@ class FSM:
         self.entry = DONE
         # plans this plan calls, with the first call's location (the recursion check)
         self.calls: dict[str, Span | None] = {}
+        # (register, initializer) of each let variable, outer before inner: the
+        # linker gives a register the type and shape of its initializer
+        self.lets: list[tuple] = []
 
 
 def _line(span: Span | None) -> str:
@@ -181,6 +184,7 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
             s = new("do", "binding " + ", ".join(r.name for r in step.regs), step.span,
                     context)
             s.own.extend(zip(step.regs, step.exprs))
+            fsm.lets.extend(zip(step.regs, step.exprs))
             own.update(id(r) for r in step.regs)
             s.next = seq(step.body, nxt, context)
             return s.sid

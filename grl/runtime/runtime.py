@@ -387,8 +387,16 @@ def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str
     if len(args) != len(regs):
         raise GrlError(f"start: {name} takes {len(regs)} argument"
                        f"{'' if len(regs) == 1 else 's'}, given {len(args)}", span)
-    return [(_slot_of(step, trigger), True)] + [
-        (_slot_of(step, r), runtime_value(v)) for r, v in zip(regs, args)]
+    writes = [(_slot_of(step, trigger), True)]
+    for r, v in zip(regs, args):
+        j = _slot_of(step, r)
+        v = np.asarray(v, dtype=float) if isinstance(v, (list, tuple)) else runtime_value(v)
+        want, got = value_type(step.slots[j].init), value_type(v)
+        if "any" not in (want[0], got[0]) and want != got:  # a register's type is fixed
+            what = lambda t: f"a {t[0]}" + (f" vector of {t[1][0]}" if t[1] else "")  # noqa
+            raise GrlError(f"start: {r.name} holds {what(want)}, given {what(got)}", span)
+        writes.append((j, v))
+    return writes
 
 
 def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:

@@ -87,6 +87,23 @@ def where(e: GrlError) -> tuple[int, int]:
 (define-plan (p) (q))
 (define-plan (q) (while #t (r)))
 (define-plan (r) (if #t (p)))""", CycleError, "r -> p -> q -> r", 4, 25),
+    # a write of the wrong type or shape: a register's type is its initial value's
+    ("""
+(define-register r 0)
+(define-plan (p)
+  (set! r #t))""", LinkError, "p: type clash: #t is a boolean but r holds a number", 4, 3),
+    ("""
+(define-action (go (v (vector 0 0))) v)
+(define-plan (p)
+  (go 5))""", LinkError, "5 is a number but go arg v holds a vector of 2 numbers", 4, 3),
+    ("""
+(define-register r 0)
+(define-plan (p)
+  (let ((b #t))
+    (set! r b)))""", LinkError, "b is a boolean but r holds a number", 5, 5),
+    ("""
+(define-plan (p)
+  (sleep #t))""", LinkError, "sleep: the duration #t is a boolean, not a number", 3, 3),
     # running? of something else: at the definition using it
     ("""
 (define-signal s 1)
@@ -173,6 +190,8 @@ def test_a_rejected_transaction_does_not_carry_out_its_top_level_start():
 
 @pytest.mark.parametrize("call, message", [
     (lambda rt: rt.start("p", 1), "start: p takes 0 arguments, given 1"),
+    (lambda rt: rt.start("b", True), "start: b arg x holds a number, given a bool"),
+    (lambda rt: rt.start("b", [1, 2]), "start: b arg x holds a number, given a number vector"),
     (lambda rt: rt.start("nothing"), "nothing is not an action or plan"),
     (lambda rt: rt.stop("r"), "r is not an action or plan"),
     (lambda rt: rt.running("r"), "r is not an action or plan"),
@@ -180,7 +199,8 @@ def test_a_rejected_transaction_does_not_carry_out_its_top_level_start():
 ])
 def test_host_requests_of_the_wrong_thing_are_refused(call, message):
     rt = Runtime()
-    rt.eval("(define-register r 0)\n(define-action (a) 0)\n(define-plan (p) (set! r 1))")
+    rt.eval("(define-register r 0)\n(define-action (a) 0)\n(define-plan (p) (set! r 1))\n"
+            "(define-action (b (x 0)) x)")
     with pytest.raises(GrlError, match=message):
         call(rt)
     assert steps(rt, ["p"], 1)["p"] == [F]

@@ -477,3 +477,32 @@ def test_running_p_is_a_signal_usable_in_other_signals():
     assert t["q"] == [T, T, T, T, F]
     assert t["both"] == [T, T, F, F, F]
     assert t["r"] == [0, 1, 2, 2, 3]
+
+
+def test_a_let_variable_has_the_type_and_shape_of_its_initializer():
+    # a vector, a boolean signal and a symbol: each let variable holds what its
+    # initializer gives, so what reads it (vector-ref, a boolean register, eq?) links
+    t = run("""
+(define-input x 5)
+(define-register first 0)
+(define-register big #f)
+(define-register left #f)
+(define-plan (p)
+  (let ((v (vector 7 8)) (b (> x 3)) (s 'left))
+    (set! first (vector-ref v 0))
+    (set! big b)
+    (set! left (eq? s 'left))))
+(start (p))""", ["first", "big", "left"], 5)
+    assert t["first"] == [0, 0, 7, 7, 7]
+    assert t["big"] == [F, F, F, T, T]
+    assert t["left"] == [F, F, F, F, T]
+
+
+def test_a_let_star_variable_built_from_a_vector_signal():
+    t = run("""
+(define-input sonar (make-vector 4 1.0))
+(define-action (go (v (vector 0.0 0.0))) v)
+(define-signal mv (motor-vector go))
+(define-plan (p) (let* ((v (vector-region sonar 1 2)) (w (* v 2))) (go w)))
+(start (p))""", ["mv"], 4)
+    assert [list(m) for m in t["mv"]] == [[0.0, 0.0]] * 3 + [[2.0, 2.0]]
