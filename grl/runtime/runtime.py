@@ -14,6 +14,7 @@ error is raised. A cycle that raises commits nothing and is retried by the next 
 
 from __future__ import annotations
 
+import threading
 import time as _time
 from collections.abc import Callable, Iterable
 
@@ -36,6 +37,9 @@ class Runtime:
 
     def __init__(self, dt: float = 0.01) -> None:
         self.dt = dt
+        # held by every cycle and every transaction, so a host thread stepping the
+        # program (the REPL's control loop) never interleaves with a redefinition
+        self.lock = threading.RLock()
         self.interp = Interpreter()
         self.table = SignalTable()
         self.clocks = install(self.interp, self.table)
@@ -69,6 +73,10 @@ class Runtime:
         self.interp.define(name, value)
 
     def _transaction(self, body: Callable[[], object]) -> object:
+        with self.lock:
+            return self._transaction_locked(body)
+
+    def _transaction_locked(self, body: Callable[[], object]) -> object:
         self.table.begin()
         try:
             value = body()
@@ -115,13 +123,15 @@ class Runtime:
 
     def start(self, name: str, *args: object) -> None:
         """Trigger the action or plan `name` with `args`, from the next cycle on."""
-        for j, v in _request_writes(self._step, self.table, "start", name, list(args), None):
-            self._state_vec[j] = v
+        with self.lock:
+            for j, v in _request_writes(self._step, self.table, "start", name, list(args), None):
+                self._state_vec[j] = v
 
     def stop(self, name: str) -> None:
         """Clear the trigger of the action or plan `name`, from the next cycle on."""
-        for j, v in _request_writes(self._step, self.table, "stop", name, [], None):
-            self._state_vec[j] = v
+        with self.lock:
+            for j, v in _request_writes(self._step, self.table, "stop", name, [], None):
+                self._state_vec[j] = v
 
     def running(self, name: str) -> bool:
         """Whether the action or plan `name` is triggered (as committed now)."""
@@ -192,7 +202,8 @@ class Runtime:
     def step(self, n: int = 1) -> None:
         """Run `n` cycles in simulated time (time = cycle * dt)."""
         for _ in range(n):
-            self._run_cycle(self.cycle * self.dt, self.dt)
+            with self.lock:
+                self._run_cycle(self.cycle * self.dt, self.dt)
 
     def _run_cycle(self, t: float, dt: float) -> None:
         for name, source in self._sources.items():
@@ -245,11 +256,13 @@ class Runtime:
                     _time.sleep(deadline - now)
                 now = _time.perf_counter()
                 lateness.append(max(0.0, now - deadline))
-                self._run_cycle(now - start, now - last if done else period)
+                with self.lock:
+                    self._run_cycle(now - start, now - last if done else period)
                 last = now
                 deadline += period
             else:
-                self._run_cycle(self.cycle * self.dt, self.dt)
+                with self.lock:
+                    self._run_cycle(self.cycle * self.dt, self.dt)
             done += 1
         elapsed = _time.perf_counter() - start
         lateness.sort()
