@@ -176,3 +176,41 @@ def test_grl_check_reports_a_recursive_plan_with_its_location(tmp_path):
     assert r.returncode != 0
     assert f"{src}:4:3" in r.stderr
     assert "q -> p -> q" in r.stderr
+
+
+def test_a_host_stop_and_start_between_two_cycles_cancel_out():
+    # the plan never sees its trigger clear in a cycle: it goes on where it was
+    rt = Runtime()
+    rt.eval("(define-register r 0)\n(define-plan (p) (wait (>= cycle 3)) (set! r cycle))"
+            "\n(start (p))")
+    steps(rt, ["p"], 2)
+    rt.stop("p")
+    rt.start("p")
+    t = steps(rt, ["p", "r"], 4)
+    assert t["p"] == [T, T, T, F]
+    assert t["r"] == [0, 0, 0, 4]  # the wait passed in cycle 3, the set! ran in 4
+
+
+def test_the_example_of_docs_plans_md():
+    rt = Runtime()
+    rt.eval("""
+(define-input odometer 0.0)
+(define-action (drive-until (target 0.0))
+  (terminate-when (>= odometer target))
+  (rt-vector 0.0 300.0))
+(define-plan (patrol (laps 2))
+  (let ((i 0))
+    (while (< i laps)
+      (drive-until (+ odometer 1000.0))
+      (sleep 500)
+      (set! i (+ i 1)))))
+(start (patrol 3))""")
+    rt.step(3)
+    assert rt.plan_state("patrol") == "patrol: waiting for drive-until (while loop, line 9)"
+    odometer = 0.0
+    while rt.running("patrol") and rt.cycle < 1000:
+        odometer += 100.0  # 100 mm per cycle: 10 cycles per drive
+        rt.set_input("odometer", odometer)
+        rt.step()
+    # per lap about 10 cycles of driving and 51 of sleep: 3 laps well within 300
+    assert not rt.running("patrol") and rt.cycle < 300
