@@ -217,7 +217,24 @@ def main() -> None:
           f"{t_step - t_a:+.1f} us)")
     print(f"{'(b) hand-written FSMs':36} {t_b:8.1f} us/cycle")
     print(f"a/b = {t_a / t_b:.2f}  (target <= 1.5)")
+    diagnose(sf, st)
     print(f"total {time.perf_counter() - t_all:.0f} s")
+
+
+def diagnose(sf, st) -> None:
+    """Where the generated time goes: the step function cut after its signals (every
+    register loaded, every signal the plans read computed, the next-state list), and
+    after the actions' self-updates; the rest is the plans' states and the return."""
+    lines = sf.source.splitlines()
+    nx = next(i for i, line in enumerate(lines) if line.startswith("    __nx = "))
+    plans = next(i for i, line in enumerate(lines) if line.startswith("    # plan ")) - 1
+    for label, cut in (("signals and next-state list", nx + 1),
+                       ("  + the actions' self-updates", plans)):
+        ns = dict(sf.fn.__globals__)
+        src = "\n".join(lines[:cut] + ["    return (), __nx"]) + "\n"
+        exec(compile(src, "<cut>", "exec"), ns)
+        t = per_cycle_us(generated_loop(ns["__grl_step"], [], st))
+        print(f"{'  (a) ' + label:36} {t:8.1f} us/cycle")
 
 
 if __name__ == "__main__":
