@@ -1,4 +1,4 @@
-"""The `grl` command line: read, scheme, run, sim, show, check.
+"""The `grl` command line: read, scheme, run, sim, show, check, repl.
 
 Every mistake in a program prints one clear message with file:line:col and exits
 with status 1; a Python traceback appears only with `--debug` (or for a bug in grl).
@@ -171,6 +171,14 @@ def _check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _repl(args: argparse.Namespace) -> int:
+    from repl.app import main as repl_main
+
+    if args.hz <= 0:
+        raise GrlError(f"--hz must be positive, not {args.hz}")
+    return repl_main(args.file or None, args.sim, args.hz)
+
+
 def _file_text(path: str) -> str:
     try:
         with open(path, encoding="utf-8") as f:
@@ -216,6 +224,12 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("name", nargs="?", default="", help="only this signal")
     w.add_argument("--dot", action="store_true", help="the signal network as DOT")
     w.set_defaults(run=_show)
+    e = sub.add_parser("repl", help="the live REPL: change a program while it runs")
+    e.add_argument("file", nargs="?", default="", help="a program to load first")
+    e.add_argument("--sim", nargs="?", const="arena", default=None, metavar="WORLD",
+                   help="drive the simulated robot (in WORLD, default arena)")
+    e.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
+    e.set_defaults(run=_repl)
     c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
     c.add_argument("file")
     c.set_defaults(run=_check)

@@ -1,0 +1,114 @@
+"""The prompt: prompt_toolkit reading complete forms, with highlighting, history,
+suggestions, completion and a toolbar, while the control loop runs behind it."""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from prompt_toolkit import PromptSession
+from prompt_toolkit.auto_suggest import AutoSuggestFromHistory
+from prompt_toolkit.completion import Completer, Completion
+from prompt_toolkit.history import FileHistory, History, InMemoryHistory
+from prompt_toolkit.key_binding import KeyBindings
+from prompt_toolkit.lexers import PygmentsLexer
+from prompt_toolkit.patch_stdout import patch_stdout
+from pygments.lexers.lisp import SchemeLexer
+
+from repl.commands import COMMANDS
+from repl.session import Quit, Session
+
+# the characters of a Scheme identifier (a word to complete)
+_WORD = re.compile(r"[^\s()\[\]'`,\";#]+$")
+
+
+def history_path() -> Path:
+    """$XDG_DATA_HOME/grl/repl-history (~/.local/share/grl/repl-history by default)."""
+    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"),
+                                                           ".local", "share")
+    return Path(base) / "grl" / "repl-history"
+
+
+class NameCompleter(Completer):
+    """Global names and signal names; meta-commands after a leading comma."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+
+    def get_completions(self, document, complete_event):
+        before = document.text_before_cursor
+        if before.lstrip().startswith(",") and " " not in before.strip():
+            word = before.strip()[1:]
+            for name in COMMANDS:
+                if name.startswith(word):
+                    yield Completion(name, -len(word))
+            return
+        m = _WORD.search(before)
+        if not m:
+            return
+        word = m.group(0)
+        for name in self.session.completions():
+            if name.startswith(word):
+                yield Completion(name, -len(word))
+
+
+def _bindings(session: Session) -> KeyBindings:
+    kb = KeyBindings()
+
+    @kb.add("enter")
+    @kb.add("c-j")
+    def _(event) -> None:
+        buf = event.current_buffer
+        if session.is_complete(buf.text):
+            buf.validate_and_handle()
+        else:
+            buf.insert_text("\n")
+
+    return kb
+
+
+def prompt_session(session: Session, history: History | None = None,
+                   **kwargs) -> PromptSession:
+    """The prompt_toolkit side of `session` (kwargs: input=, output= for tests)."""
+    if history is None:
+        path = history_path()
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            history = FileHistory(str(path))
+        except OSError:
+            history = InMemoryHistory()
+    return PromptSession(
+        "grl> ", multiline=True, prompt_continuation="... ", key_bindings=_bindings(session),
+        lexer=PygmentsLexer(SchemeLexer), history=history,
+        auto_suggest=AutoSuggestFromHistory(), completer=NameCompleter(session),
+        complete_while_typing=False, bottom_toolbar=session.toolbar, refresh_interval=0.5,
+        **kwargs)
+
+
+def interact(session: Session, prompt: PromptSession) -> None:
+    """Read and evaluate until Ctrl-D or ,quit; Ctrl-C interrupts an evaluation."""
+    with patch_stdout(raw=True):
+        while True:
+            try:
+                text = prompt.prompt()
+            except KeyboardInterrupt:  # Ctrl-C at the prompt: drop the line
+                continue
+            except EOFError:
+                break
+            try:
+                session.handle(text)
+            except Quit:
+                break
+            except KeyboardInterrupt:
+                print("interrupted")
+
+
+def main(file: str | None = None, world: str | None = None, hz: float = 20.0) -> int:
+    session = Session(file, world, hz)
+    try:
+        session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
+        interact(session, prompt_session(session))
+    finally:
+        session.close()
+    return 0

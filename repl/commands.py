@@ -1,0 +1,204 @@
+"""The meta-commands: `,name args` at the prompt."""
+
+from __future__ import annotations
+
+import fnmatch
+import time
+from collections.abc import Callable
+
+from grl import GrlError
+from grl.reader import write_string
+from repl.session import Quit, Session
+
+COMMANDS: dict[str, tuple[Callable[[Session, list[str]], None], str]] = {}
+
+
+def command(usage: str):
+    def register(f):
+        COMMANDS[usage.split()[0]] = (f, usage)
+        return f
+    return register
+
+
+def run_command(session: Session, text: str) -> None:
+    """Run the meta-command `text` (without its comma)."""
+    name, _, rest = text.partition(" ")
+    entry = COMMANDS.get(name)
+    if entry is None:
+        matches = [c for c in COMMANDS if c.startswith(name)] if name else []
+        if len(matches) != 1:
+            session.write(f"unknown command ,{name} (,help lists them)")
+            return
+        entry = COMMANDS[matches[0]]
+    try:
+        entry[0](session, rest.split() if entry[0] is not _time else [rest])
+    except GrlError as e:
+        session._error(e)
+
+
+@command("help  this list")
+def _help(s: Session, args: list[str]) -> None:
+    s.write("Type any GRL or Scheme form; a redefinition takes effect at the next cycle.")
+    s.write("*1 *2 *3 are the last results, *e the last error. Meta-commands:")
+    for _, usage in COMMANDS.values():
+        head, _, what = usage.partition("  ")
+        s.write(f"  ,{head:<18} {what.strip()}")
+
+
+@command("load FILE  evaluate a file (one transaction)")
+def _load(s: Session, args: list[str]) -> None:
+    if len(args) != 1:
+        s.write("usage: ,load FILE")
+        return
+    before = s._definitions()
+    s.rt.load(args[0])
+    for line in s._changes(before):
+        s.write(line)
+    s.write(f"loaded {args[0]}")
+
+
+@command("run [HZ]  run the control loop (at HZ cycles a second)")
+def _run(s: Session, args: list[str]) -> None:
+    hz = _number(args[0]) if args else None
+    s.loop.resume(hz)
+    s.write(f"running at {s.loop.hz:g} Hz")
+
+
+@command("pause  pause the control loop")
+def _pause(s: Session, args: list[str]) -> None:
+    s.loop.pause()
+    s.write(f"paused at cycle {s.rt.cycle}")
+
+
+@command("resume  continue the control loop")
+def _resume(s: Session, args: list[str]) -> None:
+    s.loop.resume()
+    s.write(f"running at {s.loop.hz:g} Hz from cycle {s.rt.cycle}")
+
+
+@command("step [N]  pause, then run N cycles (default 1)")
+def _step(s: Session, args: list[str]) -> None:
+    n = int(_number(args[0])) if args else 1
+    s.loop.pause()
+    with s.rt.lock:
+        for _ in range(n):
+            s._cycle()
+    s.write(f"cycle {s.rt.cycle}")
+    for name in s.watched:
+        s.write(f"  {name} = {_value(s, name)}")
+
+
+@command("watch NAME ...  show signals' values in the toolbar")
+def _watch(s: Session, args: list[str]) -> None:
+    known = set(s.rt.names()) | {"time", "dt", "cycle"}
+    for name in args:
+        if name not in known:
+            s.write(f"no signal named {name}")
+        elif name not in s.watched:
+            s.watched.append(name)
+    s.write("watching: " + (" ".join(s.watched) or "nothing"))
+
+
+@command("unwatch [NAME ...]  stop watching (all, without names)")
+def _unwatch(s: Session, args: list[str]) -> None:
+    s.watched = [n for n in s.watched if args and n not in args]
+    s.write("watching: " + (" ".join(s.watched) or "nothing"))
+
+
+@command("signals [PATTERN]  named signals and their values (PATTERN: a glob)")
+def _signals(s: Session, args: list[str]) -> None:
+    pattern = args[0] if args else "*"
+    if not any(c in pattern for c in "*?["):
+        pattern = f"*{pattern}*"
+    for name in s.rt.names():
+        if fnmatch.fnmatchcase(name, pattern):
+            cell = s.rt.table.cells.get(name)
+            role = cell.role if cell is not None else "signal"
+            s.write(f"  {name:<20} {role:<9} {_value(s, name)[:60]}")
+
+
+@command("plans  every plan and action with its state")
+def _plans(s: Session, args: list[str]) -> None:
+    with s.rt.lock:
+        callees = s.callees()
+        if not callees:
+            s.write("no plans or actions")
+        for name, is_plan in callees:
+            running = "running" if s.rt.running(name) else "idle"
+            state = f"  {s.rt.plan_state(name)}" if is_plan else ""
+            s.write(f"  {name:<16} {'plan' if is_plan else 'action':<7} {running:<8}{state}")
+
+
+@command("show NAME  a definition: where it is, and its generated code")
+def _show(s: Session, args: list[str]) -> None:
+    if len(args) != 1:
+        s.write("usage: ,show NAME")
+        return
+    name = args[0]
+    cell = s.rt.table.cells.get(name)
+    if cell is not None:
+        where = f" at {cell.defined_at}" if cell.defined_at is not None else ""
+        s.write(f"{name}: {cell.role}{where}")
+        if cell.defined_at is not None:
+            from grl.source import source_line
+
+            line = source_line(cell.defined_at.source, cell.defined_at.line) \
+                if hasattr(cell.defined_at, "source") else None
+            if line:
+                s.write(f"  {line.rstrip()}")
+        if name in s.rt.names():
+            s.write(s.rt.generated_source(name))
+        return
+    if s.rt.interp.is_bound(name):
+        s.write(f"{name} = {write_string(s.rt.interp.lookup(name))}")
+        return
+    s.write(f"nothing is named {name}")
+
+
+@command("stats  rate, lateness, time per cycle")
+def _stats(s: Session, args: list[str]) -> None:
+    loop = s.loop
+    s.write(f"target {loop.hz:g} Hz, achieved {loop.rate:.1f} Hz "
+            f"({'running' if loop.running else 'paused'})")
+    s.write(f"cycles: {s.rt.cycle} (the loop ran {loop.cycles})")
+    s.write(f"time per cycle: {1000 * loop.cycle_time:.3f} ms; "
+            f"worst lateness: {1000 * loop.lateness_max:.1f} ms")
+
+
+@command("time EXPR  evaluate and say how long it took")
+def _time(s: Session, args: list[str]) -> None:
+    started = time.perf_counter()
+    s.evaluate(args[0])
+    s.write(f"; {1000 * (time.perf_counter() - started):.3f} ms")
+
+
+@command("reset  a fresh runtime (reloading the file)")
+def _reset(s: Session, args: list[str]) -> None:
+    running = s.loop.running
+    s.close()
+    s.last_error = None
+    s._start(running)
+    s.write("reset" + (f": reloaded {s.file}" if s.file else ""))
+
+
+@command("quit  leave (Ctrl-D too)")
+def _quit(s: Session, args: list[str]) -> None:
+    raise Quit
+
+
+def _number(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise GrlError(f"not a number: {text}") from None
+    if v <= 0:
+        raise GrlError(f"must be positive: {text}")
+    return v
+
+
+def _value(s: Session, name: str) -> str:
+    try:
+        with s.rt.lock:
+            return write_string(s.rt.value(name))
+    except GrlError as e:
+        return f"({e.sentence() if hasattr(e, 'sentence') else e})"

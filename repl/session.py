@@ -1,0 +1,213 @@
+"""A REPL session without a terminal: a runtime, its control loop, and what each input does.
+
+`Session.handle(text)` evaluates one input (forms or a meta-command) and writes what
+the user should see through `write`; the prompt (repl/app.py) only reads lines.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from grl import GrlError, Runtime
+from grl.reader import read_all, write_string
+from grl.reader.datum import UNSPECIFIED
+from grl.signals.signal import Signal
+from repl.loop import ControlLoop
+
+
+class Quit(Exception):
+    """`,quit`: the session is over."""
+
+
+class Session:
+    """One program being changed live: the runtime, the simulator if any, the loop."""
+
+    def __init__(self, file: str | None = None, world: str | None = None, hz: float = 20.0,
+                 write: Callable[[str], None] = print, run: bool = True) -> None:
+        self.file = file
+        self.world = world
+        self.hz = hz
+        self.write = write
+        self.inputs = 0
+        self.last_error: GrlError | None = None
+        self.watched: list[str] = []
+        self.results: list[object] = [UNSPECIFIED, UNSPECIFIED, UNSPECIFIED]
+        self.loop: ControlLoop | None = None
+        self._callees: tuple[object, list[tuple[str, bool]]] = (None, [])
+        self._toolbar = ""
+        self._start(run)
+
+    # --- the program -----------------------------------------------------------------
+
+    def _start(self, run: bool) -> None:
+        self.rt = Runtime(dt=1.0 / self.hz)
+        self.sim = None
+        if self.file:
+            try:
+                self.rt.load(self.file)
+            except GrlError as e:
+                self._error(e)
+        if self.world:
+            from grl.sim import Simulation, load_world
+
+            try:
+                self.sim = Simulation(self.rt, load_world(self.world))
+            except GrlError as e:
+                self._error(e)
+                self.write("running without the simulator (,reset after defining base)")
+        for name in ("*1", "*2", "*3", "*e"):
+            self.rt.define(name, UNSPECIFIED if name != "*e" else False)
+        self.loop = ControlLoop(self.rt.lock, self._cycle, self._cycle_failed, self.hz)
+        if run:
+            self.loop.resume()
+
+    def _cycle(self) -> None:
+        if self.sim is not None:
+            self.sim.step()
+        else:
+            self.rt.step()
+
+    def _cycle_failed(self, e: GrlError) -> None:
+        self._error(e)
+        self.write("the control loop is paused (,resume continues)")
+
+    def _error(self, e: GrlError) -> None:
+        self.last_error = e
+        self.rt.define("*e", e)
+        self.write(e.format())
+
+    def close(self) -> None:
+        if self.loop is not None:
+            self.loop.close()
+
+    # --- one input -------------------------------------------------------------------
+
+    def handle(self, text: str) -> None:
+        """Evaluate one input: a meta-command (`,name args`) or any number of forms."""
+        stripped = text.strip()
+        if not stripped:
+            return
+        if stripped.startswith(","):
+            from repl.commands import run_command
+
+            run_command(self, stripped[1:])
+            return
+        self.evaluate(text)
+
+    def evaluate(self, text: str) -> object:
+        self.inputs += 1
+        source = f"<repl-{self.inputs}>"
+        before = self._definitions()
+        try:
+            value = self.rt.eval(text, source=source)
+        except GrlError as e:
+            self._error(e)
+            return UNSPECIFIED
+        for line in self._changes(before):
+            self.write(line)
+        if value is not UNSPECIFIED and value is not None:
+            self.results = [value, *self.results[:2]]
+            for name, v in zip(("*1", "*2", "*3"), self.results):
+                self.rt.define(name, v)
+            self.write(self.show_value(value))
+        return value
+
+    def show_value(self, value: object) -> str:
+        """A value as the REPL prints it; a named signal with its last-cycle value."""
+        text = write_string(value)
+        if isinstance(value, Signal) and value.name and value.name in self.rt.names():
+            try:
+                with self.rt.lock:
+                    now = self.rt.value(value.name)
+            except GrlError as e:
+                return f"{text} ({e.sentence() if hasattr(e, 'sentence') else e})"
+            return f"{text} = {write_string(now)}"
+        return text
+
+    def _definitions(self) -> dict[str, object]:
+        defs: dict[str, object] = {f"signal {n}": c.definition
+                                   for n, c in self.rt.table.cells.items()}
+        for n in self.rt.interp.global_names():
+            if n in self.rt.table.cells or n.startswith("*"):
+                continue
+            try:
+                defs[n] = self.rt.interp.lookup(n)
+            except GrlError:
+                pass
+        return defs
+
+    def _changes(self, before: dict[str, object]) -> list[str]:
+        after = self._definitions()
+        out = []
+        for key, value in after.items():
+            if key in before and before[key] is not None and before[key] is not value:
+                out.append(f"redefined {key.removeprefix('signal ')}")
+        return out
+
+    # --- reading the state -------------------------------------------------------------
+
+    def callees(self) -> list[tuple[str, bool]]:
+        """Every action and plan of the program: (name, is a plan)."""
+        step = self.rt.step_function
+        if self._callees[0] is not step:
+            found = []
+            for name in self.rt.names():
+                try:
+                    self.rt.running(name)
+                except GrlError:
+                    continue
+                try:
+                    self.rt.plan_state(name)
+                    found.append((name, True))
+                except GrlError:
+                    found.append((name, False))
+            self._callees = (step, found)
+        return self._callees[1]
+
+    def toolbar(self) -> str:
+        """The bottom line: rate, cycle, running plans, watched values, last error."""
+        if not self.rt.lock.acquire(timeout=0.05):
+            return self._toolbar
+        try:
+            loop = self.loop
+            state = (f"{loop.rate:.0f}/{loop.hz:g} Hz" if loop.running else "paused")
+            parts = [state, f"cycle {self.rt.cycle}"]
+            running = [n for n, _ in self.callees() if self.rt.running(n)]
+            parts.append("running: " + (" ".join(running) if running else "-"))
+            for name in self.watched:
+                try:
+                    v = write_string(self.rt.value(name))
+                except GrlError:
+                    v = "?"
+                parts.append(f"{name}={v[:30]}")
+            if self.last_error is not None:
+                parts.append("error: " + _one_line(self.last_error)[:60])
+            self._toolbar = " " + " | ".join(parts)
+        except GrlError:
+            pass
+        finally:
+            self.rt.lock.release()
+        return self._toolbar
+
+    def completions(self) -> list[str]:
+        """Every global name and signal name (for tab completion)."""
+        return sorted(set(self.rt.interp.global_names()) | set(self.rt.names()))
+
+    def is_complete(self, text: str) -> bool:
+        """Whether `text` can be evaluated now (a meta-command or balanced forms)."""
+        from grl import IncompleteInput
+
+        if text.strip().startswith(",") or not text.strip():
+            return True
+        try:
+            read_all(text, "<repl>")
+        except IncompleteInput:
+            return False
+        except GrlError:
+            return True  # evaluating it reports the syntax error
+        return True
+
+
+def _one_line(e: GrlError) -> str:
+    return e.format().splitlines()[0] if e.format() else str(e)
+
