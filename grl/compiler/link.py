@@ -140,7 +140,7 @@ class Linker:
                 self.context.pop()
             if isinstance(node, GroupNode):
                 raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a group: "
-                                "use one of its fields", getattr(sig, "span", None))
+                                "use one of its fields", getattr(sig, "span", None) or owner[1])
             self.net.extra_roots.append(node)
             while self.pending:
                 node, inputs, context = self.pending.pop()

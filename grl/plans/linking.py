@@ -75,9 +75,10 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[tuple]
         owner = (p.name, p.span)
         used += [(x, owner) for x in (p.trigger, p.state, *p.args.values())]
         for st in f.states:
+            here = (p.name, st.span or p.span)  # a state's signals: located at its form
             for reg, value in st.own + st.writes:
                 used.append((reg, owner))
                 if isinstance(value, Signal):
-                    used.append((value, owner))
-            used += [(x, owner) for x in (st.test, st.callee) if x is not None]
+                    used.append((value, here))
+            used += [(x, here) for x in (st.test, st.callee) if x is not None]
     return list(actions.values()), list(fsms.values()), used

@@ -104,6 +104,19 @@ def where(e: GrlError) -> tuple[int, int]:
     ("""
 (define-plan (p)
   (sleep #t))""", LinkError, "sleep: the duration #t is a boolean, not a number", 3, 3),
+    # a group where a plan needs a value, a type error in a plan's signal: at the form
+    ("""
+(define-action (a) 0)
+(define-plan (p)
+  (wait a))""", LinkError, "a plan tests or passes a behavior, which is a group", 4, 3),
+    ("""
+(define-register r 0)
+(define-plan (p)
+  (set! r (rt-vector 1 2)))""", LinkError, "passes a rt-vector, which is a group", 4, 3),
+    ("""
+(define-plan (p)
+  (wait #t)
+  (wait (vector-ref cycle 0)))""", LinkError, "vector-ref: expected a vector signal", 4, 3),
     # running? of something else: at the definition using it
     ("""
 (define-signal s 1)
