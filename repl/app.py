@@ -3,6 +3,7 @@ suggestions, completion and a toolbar, while the control loop runs behind it."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 from pathlib import Path
@@ -86,9 +87,11 @@ def prompt_session(session: Session, history: History | None = None,
         **kwargs)
 
 
-def interact(session: Session, prompt: PromptSession) -> None:
-    """Read and evaluate until Ctrl-D or ,quit; Ctrl-C interrupts an evaluation."""
-    with patch_stdout(raw=True):
+def interact(session: Session, prompt: PromptSession, patch: bool = True) -> None:
+    """Read and evaluate until Ctrl-D or ,quit; Ctrl-C interrupts an evaluation.
+
+    With `patch`, whatever any thread prints appears above the prompt."""
+    with patch_stdout(raw=True) if patch else contextlib.nullcontext():
         while True:
             try:
                 text = prompt.prompt()
@@ -101,7 +104,7 @@ def interact(session: Session, prompt: PromptSession) -> None:
             except Quit:
                 break
             except KeyboardInterrupt:
-                print("interrupted")
+                session.write("interrupted")
 
 
 def main(file: str | None = None, world: str | None = None, hz: float = 20.0) -> int:
