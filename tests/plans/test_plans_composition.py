@@ -242,3 +242,31 @@ def test_stopping_a_plan_waiting_on_a_wait_action_leaves_the_action_running():
     t = steps(rt, ["p", "ra"], 2)
     assert t["p"] == [F, F]
     assert t["ra"] == [T, T]
+
+
+def test_a_plan_can_stop_itself():
+    # 0 (set! r 1); 1 (stop p): p's trigger clear from 2; 2 p goes idle, the
+    # (set! r 2) never runs
+    t = run("""
+(define-register r 0)
+(define-plan (p) (set! r 1) (stop p) (set! r 2))
+(start (p))""", ["p", "r"], 5)
+    assert t["p"] == [T, T, F, F, F]
+    assert t["r"] == [0, 1, 1, 1, 1]
+
+
+def test_calling_a_plan_that_is_already_running_waits_for_it_and_sets_its_arguments():
+    # q was started with k = 1 and counts up to 3 by k; p calls it with k = 10 in
+    # cycle 0: q goes on from where it is, with the new k, and p waits for it
+    t = run("""
+(define-register n 0)
+(define-register done 0)
+(define-plan (q (k 0)) (while (< n 3) (set! n (+ n k))))
+(define-plan (p) (q 10) (set! done 1))
+(start (q 1))
+(start (p))""", ["q", "n", "done"], 6)
+    # q: 0 test (n = 0), 1 n := 0 + 10 (k is 10 from cycle 1), 2 test: leave, last
+    assert t["n"] == [0, 0, 10, 10, 10, 10]
+    assert t["q"] == [T, T, T, F, F, F]
+    # p: 0 call, 1-2 wait (q set), 3 wait (clear), 4 (set! done 1)
+    assert t["done"] == [0, 0, 0, 0, 0, 1]
