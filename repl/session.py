@@ -105,7 +105,7 @@ class Session:
             return UNSPECIFIED
         for line in self._changes(before):
             self.write(line)
-        if value is not UNSPECIFIED and value is not None:
+        if value is not UNSPECIFIED and value is not None and not _ends_in_definition(text):
             self.results = [value, *self.results[:2]]
             for name, v in zip(("*1", "*2", "*3"), self.results):
                 self.rt.define(name, v)
@@ -206,6 +206,16 @@ class Session:
         except GrlError:
             return True  # evaluating it reports the syntax error
         return True
+
+
+def _ends_in_definition(text: str) -> bool:
+    """Whether the last form is a definition (whose value, a signal, is not news)."""
+    try:
+        forms = read_all(text, "<repl>")
+    except GrlError:
+        return False
+    head = getattr(forms[-1], "car", None) if forms else None
+    return getattr(head, "name", "").startswith("define")
 
 
 def _one_line(e: GrlError) -> str:
