@@ -105,6 +105,27 @@ def _unwatch(s: Session, args: list[str]) -> None:
     s.write("watching: " + (" ".join(s.watched) or "nothing"))
 
 
+@command("trace NAME ...  print signals' values in every cycle they change")
+def _trace(s: Session, args: list[str]) -> None:
+    known = set(s.rt.names()) | {"time", "dt", "cycle"}
+    with s.rt.lock:
+        for name in args:
+            if name not in known:
+                s.write(f"no signal named {name}")
+            elif name not in s.traced:
+                s.traced.append(name)
+        s._traced_last = []
+    s.write("tracing: " + (" ".join(s.traced) or "nothing"))
+
+
+@command("untrace [NAME ...]  stop tracing (all, without names)")
+def _untrace(s: Session, args: list[str]) -> None:
+    with s.rt.lock:
+        s.traced = [n for n in s.traced if args and n not in args]
+        s._traced_last = []
+    s.write("tracing: " + (" ".join(s.traced) or "nothing"))
+
+
 @command("signals [PATTERN]  named signals and their values (PATTERN: a glob)")
 def _signals(s: Session, args: list[str]) -> None:
     pattern = args[0] if args else "*"

@@ -31,6 +31,8 @@ class Session:
         self.inputs = 0
         self.last_error: GrlError | None = None
         self.watched: list[str] = []
+        self.traced: list[str] = []
+        self._traced_last: list[str] = []
         self.results: list[object] = [UNSPECIFIED, UNSPECIFIED, UNSPECIFIED]
         self.loop: ControlLoop | None = None
         self._callees: tuple[object, list[tuple[str, bool]]] = (None, [])
@@ -66,6 +68,16 @@ class Session:
             self.sim.step()
         else:
             self.rt.step()
+        if self.traced:
+            shown = []
+            for name in self.traced:
+                try:
+                    shown.append(f"{name}={write_string(self.rt.value(name))}")
+                except GrlError:
+                    shown.append(f"{name}=?")
+            if shown != self._traced_last:  # only changes: a steady signal stays quiet
+                self._traced_last = shown
+                self.write(f"[cycle {self.rt.cycle - 1}] " + " ".join(shown))
 
     def _cycle_failed(self, e: GrlError) -> None:
         self._error(e)

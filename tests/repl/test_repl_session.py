@@ -146,3 +146,13 @@ def test_completions_include_user_names(session):
 ])
 def test_is_complete(session, text, complete):
     assert session.is_complete(text) is complete
+
+
+def test_trace_prints_values_when_they_change(session):
+    said(session, "(define-signal slow (quotient cycle 2))")
+    said(session, ",trace slow")
+    text = said(session, ",step 4")
+    assert "[cycle 0] slow=0" in text and "[cycle 2] slow=1" in text
+    assert "[cycle 1]" not in text
+    said(session, ",untrace")
+    assert "slow=" not in said(session, ",step 2")
