@@ -54,6 +54,7 @@ def _load(s: Session, args: list[str]) -> None:
     s.rt.load(args[0])
     for line in s._changes(before):
         s.write(line)
+    s._attach()
     s.write(f"loaded {args[0]}")
 
 

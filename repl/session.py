@@ -49,19 +49,50 @@ class Session:
                 self.rt.load(self.file)
             except GrlError as e:
                 self._error(e)
+        self._world = None
         if self.world:
-            from grl.sim import Simulation, load_world
+            from grl.sim import load_world
 
             try:
-                self.sim = Simulation(self.rt, load_world(self.world))
+                self._world = load_world(self.world)
             except GrlError as e:
                 self._error(e)
-                self.write("running without the simulator (,reset after defining base)")
+            self._attach(starting=True)
         for name in ("*1", "*2", "*3", "*e"):
             self.rt.define(name, UNSPECIFIED if name != "*e" else False)
         self.loop = ControlLoop(self.rt.lock, self._cycle, self._cycle_failed, self.hz)
         if run:
             self.loop.resume()
+
+    def _attach(self, starting: bool = False) -> None:
+        """Put the program on the simulated robot once it defines the output base."""
+        if self._world is None:
+            return
+        if self.sim is not None:
+            self._resense()
+            return
+        from grl.sim import Simulation
+
+        if "base" not in self.rt.names():
+            if starting:
+                self.write("running without the simulator until the program defines "
+                           "the output base")
+            return
+        with self.rt.lock:
+            self.sim = Simulation(self.rt, self._world)
+        if not starting:
+            self.write(f"the simulated robot in {self._world.name} is driven by base now")
+
+    def _resense(self) -> None:
+        # the Simulation chose its sensors and behaviors when it was made; an input or
+        # behavior defined at the prompt since then must be fed and counted too
+        from grl.sim.simulation import SENSORS
+
+        with self.rt.lock:
+            names = set(self.rt.names())
+            self.sim.sensors = [n for n in SENSORS if n in names
+                                and self.rt.table.cells[n].role == "input"]
+            self.sim.behaviors = None
 
     def _cycle(self) -> None:
         if self.sim is not None:
@@ -117,6 +148,7 @@ class Session:
             return UNSPECIFIED
         for line in self._changes(before):
             self.write(line)
+        self._attach()
         if value is not UNSPECIFIED and value is not None and not _ends_in_definition(text):
             self.results = [value, *self.results[:2]]
             for name, v in zip(("*1", "*2", "*3"), self.results):

@@ -156,3 +156,17 @@ def test_trace_prints_values_when_they_change(session):
     assert "[cycle 1]" not in text
     said(session, ",untrace")
     assert "slow=" not in said(session, ",step 2")
+
+
+def test_the_simulator_takes_over_once_base_is_defined():
+    out: list[str] = []
+    s = Session(world="arena", write=out.append, run=False)
+    try:
+        assert s.sim is None and "until the program defines" in out[-1]
+        s.handle("(define-input pose-x 0.0)")
+        s.handle("(define-output base (rt-vector 0.0 100.0))")
+        assert s.sim is not None
+        s.handle(",step 3")
+        assert s.rt.value("pose-x") > 0  # the robot's pose is fed in
+    finally:
+        s.close()
