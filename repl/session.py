@@ -140,14 +140,20 @@ class Session:
     def evaluate(self, text: str) -> object:
         self.inputs += 1
         source = f"<repl-{self.inputs}>"
-        before = self._definitions()
-        try:
-            value = self.rt.eval(text, source=source)
-        except GrlError as e:
-            self._error(e)
-            return UNSPECIFIED
-        for line in self._changes(before):
-            self.write(line)
+        with self.rt.lock:  # no cycle between the snapshot, the eval and the report
+            before = self._definitions()
+            plans = self._plan_states()
+            try:
+                value = self.rt.eval(text, source=source)
+            except GrlError as e:
+                self._error(e)
+                return UNSPECIFIED
+            changes = self._changes(before)
+            changes += [f"{name} restarted" for name, state in self._plan_states().items()
+                        if name in plans and state.endswith("starting at its entry")
+                        and not plans[name].endswith("starting at its entry")]
+        if changes:
+            self.write("; ".join(changes))
         self._attach()
         if value is not UNSPECIFIED and value is not None and not _ends_in_definition(text):
             self.results = [value, *self.results[:2]]
@@ -167,6 +173,17 @@ class Session:
                 return f"{text} ({e.sentence() if hasattr(e, 'sentence') else e})"
             return f"{text} = {write_string(now)}"
         return text
+
+    def _plan_states(self) -> dict[str, str]:
+        """Each running plan's state description."""
+        out = {}
+        for name, is_plan in self.callees():
+            try:
+                if is_plan and self.rt.running(name):
+                    out[name] = self.rt.plan_state(name)
+            except GrlError:
+                pass
+        return out
 
     def _definitions(self) -> dict[str, object]:
         defs: dict[str, object] = {f"signal {n}": c.definition

@@ -170,3 +170,15 @@ def test_the_simulator_takes_over_once_base_is_defined():
         assert s.rt.value("pose-x") > 0  # the robot's pose is fed in
     finally:
         s.close()
+
+
+def test_a_redefined_running_plan_is_reported_restarted():
+    out: list[str] = []
+    s = Session("examples/patrol.grl", write=out.append, run=False)
+    try:
+        s.handle(",step 5")
+        del out[:]
+        s.handle("(define-plan (patrol (laps 1)) (go-to 0.0 0.0))")
+        assert out == ["redefined patrol; patrol restarted"]
+    finally:
+        s.close()
