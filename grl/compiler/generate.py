@@ -175,7 +175,9 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             emit(_state_code(n, local, code, slot, state_slot), n)
         else:
             args = [code[id(a)] for a in n.args]
-            infos = [operators.ArgInfo(a.vtype, a.shape, a.label) for a in n.args]
+            infos = [operators.ArgInfo(a.vtype, a.shape, a.label,
+                                       a.value if a.kind == "const" else None, _floats(a))
+                     for a in n.args]
             fn_name = ""
             if n.fn is not None:
                 fn_name = f"__f{n.order}"
@@ -227,6 +229,14 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         warnings.simplefilter("ignore", SyntaxWarning)
         exec(compile(source, filename, "exec"), ns)
     return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
+
+
+def _floats(n: Node) -> bool:
+    """Whether vector node `n` certainly holds floats: an input with a float default,
+    or a region of such a vector."""
+    while n.kind == "op" and n.op in ("vector-region", "vector-region-circular"):
+        n = n.args[0]
+    return n.kind == "input" and getattr(getattr(n.value, "dtype", None), "kind", "") == "f"
 
 
 def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,

@@ -29,13 +29,15 @@ INLINE_MATH = {"exp", "sin", "cos", "tan", "atan"}
 class ArgInfo:
     """What the inference needs to know of an argument."""
 
-    __slots__ = ("vtype", "shape", "label", "const")
+    __slots__ = ("vtype", "shape", "label", "const", "floats")
 
-    def __init__(self, vtype: str, shape: tuple, label: str, const: object = None) -> None:
+    def __init__(self, vtype: str, shape: tuple, label: str, const: object = None,
+                 floats: bool = False) -> None:
         self.vtype = vtype
         self.shape = shape
         self.label = label
         self.const = const
+        self.floats = floats  # a vector known to hold floats: float() beats .item()
 
 
 def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
@@ -126,8 +128,11 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "-":
         return f"(-{args[0]})" if n == 1 else "(" + " - ".join(args) + ")"
     if op == "/" and n == 2:
-        # scalars: exact when it divides evenly, as constant folding is
-        return f"({args[0]} / {args[1]})" if vec else f"__div({args[0]}, {args[1]})"
+        # scalars: exact when it divides evenly, as constant folding is; by a nonzero
+        # float constant Python's / is exactly that (a float, no division by zero)
+        if vec or (type(infos[1].const) is float and infos[1].const != 0):
+            return f"({args[0]} / {args[1]})"
+        return f"__div({args[0]}, {args[1]})"
     if op in ("<", ">", "<=", ">=", "=") and n == 2:
         py = "==" if op == "=" else op
         return f"({args[0]} {py} {args[1]})"
@@ -163,6 +168,10 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "clamp":
         if vec:
             return f"__np.clip({args[0]}, {args[1]}, {args[2]})"
+        lo, hi = infos[1].const, infos[2].const
+        if type(lo) is float and type(hi) is float:  # float bounds: the result is inexact
+            x, lo_, hi_ = args
+            return f"float({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
         return f"__min(__max({args[0]}, {args[1]}), {args[2]})"
     if op == "zero?":
         return f"({args[0]} == 0)"
@@ -176,24 +185,31 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         return f"__m.{op}({args[0]})"
     if op == "inexact" and not vec:
         return f"float({args[0]})"
-    if op == "vector-max":
-        return f"{args[0]}.max().item()"
-    if op == "vector-min":
-        return f"{args[0]}.min().item()"
+    if op in ("vector-max", "vector-min"):
+        # .item() costs ~1 us on a numpy scalar; float() a tenth of that, but is only
+        # right when the elements are known to be floats (an int vector stays exact)
+        reduce = f"{args[0]}.{op[7:]}()"
+        return f"float({reduce})" if infos[0].floats else f"{reduce}.item()"
     if op == "vector-arg-max":
         return f"int({args[0]}.argmax())"
     if op == "vector-arg-min":
         return f"int({args[0]}.argmin())"
     if op == "vector-ref":
+        if type(infos[1].const) is int:  # a constant index was checked at link time
+            return f"{args[0]}.item({args[1]})"
         return f"__vref({args[0]}, {args[1]})"
     if op == "vector-length":
         return str(infos[0].shape[0])
     if op == "vector-region":
+        start = infos[1].const
+        if type(start) is int:  # constant start and length were checked at link time
+            return f"{args[0]}[{start}:{start + infos[2].const}]"
         return f"__region({args[0]}, {args[1]}, {args[2]})"
     if op == "vector-region-circular":
         return f"__np.take({args[0]}, __np.arange({args[1]}, {args[1]} + {args[2]}), mode='wrap')"
     if op == "vector-min-region":
-        return f"__region({args[0]}, {args[1]}, {args[2]}).min().item()"
+        reduce = f"__region({args[0]}, {args[1]}, {args[2]}).min()"
+        return f"float({reduce})" if infos[0].floats else f"{reduce}.item()"
     if op == "vector":
         return f"__np.array([{', '.join(args)}])"
     if op == "vector-reduce":
