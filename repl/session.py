@@ -84,15 +84,9 @@ class Session:
             self.write(f"the simulated robot in {self._world.name} is driven by base now")
 
     def _resense(self) -> None:
-        # the Simulation chose its sensors and behaviors when it was made; an input or
-        # behavior defined at the prompt since then must be fed and counted too
-        from grl.sim.simulation import SENSORS
-
+        # an input or behavior defined at the prompt must be fed and counted too
         with self.rt.lock:
-            names = set(self.rt.names())
-            self.sim.sensors = [n for n in SENSORS if n in names
-                                and self.rt.table.cells[n].role == "input"]
-            self.sim.behaviors = None
+            self.sim.relink()
 
     def _cycle(self) -> None:
         if self.sim is not None:

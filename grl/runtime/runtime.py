@@ -25,7 +25,7 @@ from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
 from grl.errors import GrlError, InputError, RunError
 from grl.plans.forms import install as install_plans
-from grl.reader.datum import UNSPECIFIED, Symbol
+from grl.reader.datum import Symbol
 from grl.scheme import Interpreter
 from grl.signals.forms import install
 from grl.signals.signal import GroupType, GroupValue
@@ -425,4 +425,4 @@ def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
     return RunError(f"cycle {cycle}: computing {node.label} failed: {detail}", node.span)
 
 
-__all__ = ["Runtime", "Trace", "UNSPECIFIED"]
+__all__ = ["Runtime", "Trace"]

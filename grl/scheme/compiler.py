@@ -17,7 +17,7 @@ from grl.reader.printer import write_string
 from grl.scheme import nodes
 from grl.scheme.conditions import error_object
 from grl.scheme.primitives import PRIMITIVES
-from grl.scheme.procedures import CaseLambda, Closure
+from grl.scheme.procedures import Closure
 from grl.scheme.scope import (
     UNASSIGNED,
     Alias,
@@ -292,5 +292,5 @@ class Compiler:
         return Alias(Symbol.intern(name), self.global_scope)
 
 
-__all__ = ["Compiler", "SpecialForm", "Macro", "special", "SPECIAL_FORMS", "CaseLambda",
-           "bad_syntax", "syntax_error", "items", "TopScope"]
+__all__ = ["Compiler", "SpecialForm", "Macro", "special", "SPECIAL_FORMS", "bad_syntax",
+           "syntax_error", "items", "TopScope"]

@@ -17,7 +17,7 @@ from grl.scheme.procedures import (
     apply_procedure,
     is_procedure,
 )
-from grl.scheme.values import MultipleValues, as_tuple, values
+from grl.scheme.values import as_tuple, values
 
 
 def _list_items(x: object, proc: str, position: int) -> list:
@@ -266,6 +266,3 @@ def make_promise(x: object) -> object:
 @primitive("promise?", 1)
 def promise_p(x: object) -> bool:
     return type(x) is Promise
-
-
-__all__ = ["MultipleValues", "scheme_map"]

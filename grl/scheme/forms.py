@@ -7,7 +7,7 @@ the global ones, so a user's local binding of `if` or `let` cannot change them.
 
 from __future__ import annotations
 
-from grl.reader.datum import NIL, UNSPECIFIED, Pair, Symbol, eqv, make_list
+from grl.reader.datum import NIL, UNSPECIFIED, Pair, eqv, make_list
 from grl.scheme import nodes
 from grl.scheme.compiler import (
     Compiler,
@@ -31,9 +31,6 @@ from grl.scheme.scope import (
     is_identifier,
     strip,
 )
-
-ELSE = Symbol.intern("else")
-ARROW = Symbol.intern("=>")
 
 
 def _shape(name: str) -> str:
@@ -132,12 +129,12 @@ def compile_value(c: Compiler, value: tuple, scope: Scope, name: str, span):
     x, vspan = value
     if type(x) is NamedLambda:
         return _lambda_named(c, x.form, scope, vspan or span, x.name)
-    if type(x) is Pair and c.keyword(x.car, scope) is _SF("lambda"):
+    if type(x) is Pair and c.keyword(x.car, scope) is _special_form("lambda"):
         return _lambda_named(c, x, scope, x.span or vspan or span, name)
     return c.compile(x, scope, False, vspan or span)
 
 
-def _SF(name: str) -> SpecialForm:
+def _special_form(name: str) -> SpecialForm:
     from grl.scheme.compiler import SPECIAL_FORMS
 
     return SPECIAL_FORMS[name]
@@ -197,7 +194,7 @@ def body_definitions(c: Compiler, x: object, scope: Scope, span):
     if kw.name == "define":
         name, value = definition_parts(c, x, x.span or span)
         if type(value[0]) is not NamedLambda and type(value[0]) is Pair \
-                and c.keyword(value[0].car, scope) is _SF("lambda"):
+                and c.keyword(value[0].car, scope) is _special_form("lambda"):
             value = (NamedLambda(value[0], identifier_symbol(name).name), value[1])
         return ("define", name, value)
     rewrite = BODY_REWRITES.get(kw.name)
@@ -566,9 +563,5 @@ def _case_node(key, clauses, default, tail, span):
     return node
 
 
-def is_toplevel(scope: Scope) -> bool:
-    return type(scope) is TopScope
 
-
-__all__ = ["body_definitions", "BODY_REWRITES", "compile_value", "is_toplevel", "ELSE",
-           "ARROW", "Closure", "run_closure"]
+__all__ = ["body_definitions", "BODY_REWRITES", "compile_value"]

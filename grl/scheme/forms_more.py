@@ -638,4 +638,4 @@ def _import(c, form, scope, tail, span):
     return nodes.constant_node(UNSPECIFIED)
 
 
-__all__ = ["Promise", "force", "GlobalCell"]
+__all__ = ["Promise", "force"]

@@ -15,7 +15,6 @@ from types import BuiltinFunctionType, FunctionType
 
 from grl.errors import SchemeError
 from grl.scheme.primitives import fail
-from grl.scheme.scope import UNASSIGNED
 
 
 class Closure:
@@ -262,5 +261,5 @@ def unassigned_error(name: str) -> SchemeError:
     return fail(f"variable {name} used before its definition")
 
 
-__all__ = ["UNASSIGNED", "Closure", "CaseLambda", "TailCall", "TailPrimitive", "Continuation",
+__all__ = ["Closure", "CaseLambda", "TailCall", "TailPrimitive", "Continuation",
            "ContinuationInvoked", "apply_procedure", "run_closure", "resolve", "is_procedure"]

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from grl.errors import GrlError, LinkError
-from grl.reader.datum import UNSPECIFIED, Pair, Symbol
+from grl.reader.datum import UNSPECIFIED, Pair
 from grl.scheme import Interpreter
-from grl.scheme.compiler import SpecialForm, bad_syntax, items, syntax_error
+from grl.scheme.compiler import SpecialForm, bad_syntax, items
 from grl.scheme.primitives import RuntimeValue, fail, wrong_type
 from grl.scheme.procedures import apply_procedure, is_procedure, resolve
 from grl.scheme.scope import identifier_symbol, is_identifier
@@ -215,4 +215,4 @@ def _accessor(gtype: GroupType, field: str, name: str):
     return access
 
 
-__all__ = ["install", "Symbol", "syntax_error"]
+__all__ = ["install"]

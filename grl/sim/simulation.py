@@ -31,13 +31,20 @@ class Simulation:
         self._path_every = 1
         self.active: dict[str, int] = {}
         self.cycles = 0
-        names = set(runtime.names())
-        if "base" not in names:
+        if "base" not in runtime.names():
             raise GrlError("the program has no output base: define (define-output base "
                            "(rt-vector rotation translation)) to drive the robot")
-        self.sensors = [s for s in SENSORS if s in names
-                        and runtime.table.cells[s].role == "input"]
+        self.sensors: list[str] = []
         self.behaviors: list[str] | None = None  # named behaviors, known after a cycle
+        self.relink()
+
+    def relink(self) -> None:
+        """Find the program's sensor inputs and behaviors again (after a redefinition
+        that may have added or removed some)."""
+        names = set(self.rt.names())
+        self.sensors = [s for s in SENSORS if s in names
+                        and self.rt.table.cells[s].role == "input"]
+        self.behaviors = None
 
     def sense(self) -> dict[str, object]:
         r = self.robot
