@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import fnmatch
+import threading
 import time
 from collections.abc import Callable
 
@@ -81,9 +82,32 @@ def _resume(s: Session, args: list[str]) -> None:
 def _step(s: Session, args: list[str]) -> None:
     n = int(_number(args[0])) if args else 1
     s.loop.pause()
-    with s.rt.lock:
-        for _ in range(n):
-            s._cycle()
+    # The cycles run in a worker thread: Ctrl-C (which only reaches the main thread)
+    # then stops them between cycles, never in the middle of one's commit.
+    stop = threading.Event()
+    failure: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            with s.rt.lock:
+                for _ in range(n):
+                    if stop.is_set():
+                        return
+                    s._cycle()
+        except BaseException as e:  # reported by the main thread below
+            failure.append(e)
+
+    worker = threading.Thread(target=work, name="grl-step", daemon=True)
+    worker.start()
+    try:
+        while worker.is_alive():
+            worker.join(0.05)
+    except KeyboardInterrupt:
+        stop.set()
+        worker.join()
+        s.write(f"interrupted after cycle {s.rt.cycle - 1}")
+    if failure:
+        raise failure[0]
     s.write(f"cycle {s.rt.cycle}")
     for name in s.watched:
         s.write(f"  {name} = {_value(s, name)}")

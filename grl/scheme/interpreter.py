@@ -41,7 +41,8 @@ def _allow_deep_recursion() -> None:
     A Python frame that recurses through C code (a builtin calling back into
     Python) costs C stack; past the stack's end the process would crash, so the
     limit is set from the stack size (about 1 KB of C stack per frame, measured),
-    after raising the soft stack limit where the hard limit allows it.
+    after raising the soft stack limit where the hard limit allows it. Threads
+    started afterwards are given a stack of the same size (virtual memory only).
     """
     stack = 8 * 1024 * 1024
     try:
@@ -55,6 +56,13 @@ def _allow_deep_recursion() -> None:
         stack = STACK_BYTES if soft == resource.RLIM_INFINITY else soft
     except (ImportError, ValueError, OSError):
         pass
+    try:  # threads started from now on (a host's control loop) get the same stack
+        import threading
+
+        if threading.stack_size() < STACK_BYTES:
+            threading.stack_size(STACK_BYTES)
+    except (ValueError, RuntimeError):
+        stack = min(stack, 8 * 1024 * 1024)
     limit = max(1000, min(RECURSION_LIMIT, stack // 2048))
     if sys.getrecursionlimit() < limit:
         sys.setrecursionlimit(limit)
