@@ -4,9 +4,8 @@ import os
 import sys
 import time
 
+import pexpect  # the test extra installs it: these tests must run, not skip
 import pytest
-
-pexpect = pytest.importorskip("pexpect")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TIMEOUT = 20
