@@ -14,6 +14,7 @@ from __future__ import annotations
 import numbers
 
 from grl.errors import GrlError
+from grl.signals.optypes import ARITHMETIC, COMPARISONS, PREDICATES, REDUCERS
 from grl.signals.signal import (
     Cell,
     Clock,
@@ -28,15 +29,9 @@ from grl.signals.signal import (
     StateElement,
 )
 
-_BOOL_OPS = {"=", "<", ">", "<=", ">=", "zero?", "positive?", "negative?", "even?", "odd?",
-             "not", "eq?", "eqv?", "equal?"}
-_NUMBER_OPS = {"+", "-", "*", "/", "quotient", "remainder", "modulo", "abs", "min", "max",
-               "floor", "ceiling", "round", "truncate", "sqrt", "exp", "log", "sin", "cos",
-               "tan", "asin", "acos", "atan", "expt", "square", "exact", "inexact", "clamp",
-               "vector-max", "vector-min", "vector-arg-max", "vector-arg-min",
-               "vector-length", "vector-min-region"}
-_SCALAR_OPS = {"vector-max", "vector-min", "vector-arg-max", "vector-arg-min", "vector-ref",
-               "vector-length", "vector-min-region", "vector-reduce", "eq?", "eqv?", "equal?"}
+_BOOL_OPS = COMPARISONS | PREDICATES
+_NUMBER_OPS = ARITHMETIC | (set(REDUCERS) - {"vector-ref", "vector-reduce"})
+_SCALAR_OPS = set(REDUCERS) | (PREDICATES - {"not"})
 
 
 class Kind:

@@ -10,15 +10,8 @@ inline form call the primitive's own Python function every cycle.
 from __future__ import annotations
 
 from grl.errors import LinkError
+from grl.signals.optypes import ARITHMETIC, COMPARISONS, PREDICATES, REDUCERS
 
-ARITHMETIC = {"+", "-", "*", "/", "quotient", "remainder", "modulo", "abs", "min", "max",
-              "floor", "ceiling", "round", "truncate", "sqrt", "exp", "log", "sin", "cos",
-              "tan", "asin", "acos", "atan", "expt", "square", "exact", "inexact", "clamp"}
-COMPARISONS = {"=", "<", ">", "<=", ">=", "zero?", "positive?", "negative?", "even?", "odd?"}
-PREDICATES = {"not", "eq?", "eqv?", "equal?"}
-REDUCERS = {"vector-max": "number", "vector-min": "number", "vector-arg-max": "number",
-            "vector-arg-min": "number", "vector-ref": "number", "vector-length": "number",
-            "vector-min-region": "number", "vector-reduce": "any"}
 MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor"}
 """Inline with numpy over vectors. Over scalars only INLINE_MATH is inline: sqrt, log,
 asin, acos and floor keep Scheme's exactness and domain rules ((sqrt 4) is 2, (floor 2.5)
