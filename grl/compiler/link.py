@@ -115,17 +115,21 @@ class Linker:
             self.net.cells[name] = self.resolve(cell)
             self.net.roles[name] = cell.role
             self.net.spans[name] = cell.defined_at
-            while self.pending:
-                node, inputs, context = self.pending.pop()
-                self.context.append(context)  # the definition the element was built in
-                try:
-                    node.args = [self.scalar(self.resolve(x), node) for x in inputs]
-                finally:
-                    self.context.pop()
+            self.resolve_pending()
         self.link_plans()
         self.order()
         self.check_plan_writes()
         return self.net
+
+    def resolve_pending(self) -> None:
+        """Resolve the inputs of delayed state elements (deferred to allow feedback)."""
+        while self.pending:
+            node, inputs, context = self.pending.pop()
+            self.context.append(context)  # the definition the element was built in
+            try:
+                node.args = [self.scalar(self.resolve(x), node) for x in inputs]
+            finally:
+                self.context.pop()
 
     def link_plans(self) -> None:
         """Actions and plans: their FSMs, and every signal their code reads."""
@@ -142,13 +146,7 @@ class Linker:
                 raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a group: "
                                 "use one of its fields", getattr(sig, "span", None) or owner[1])
             self.net.extra_roots.append(node)
-            while self.pending:
-                node, inputs, context = self.pending.pop()
-                self.context.append(context)
-                try:
-                    node.args = [self.scalar(self.resolve(x), node) for x in inputs]
-                finally:
-                    self.context.pop()
+            self.resolve_pending()
         self.net.node_of = lambda sig: self.memo[id(sig)] if isinstance(sig, Signal) \
             else self.constant(runtime_value(sig), None)
         for f in self.net.fsms:  # outer let variables before inner ones
