@@ -175,9 +175,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             emit(_state_code(n, local, code, slot, state_slot), n)
         else:
             args = [code[id(a)] for a in n.args]
-            infos = [operators.ArgInfo(a.vtype, a.shape, a.label,
-                                       a.value if a.kind == "const" else None, _floats(a))
-                     for a in n.args]
+            infos = [_info(a) for a in n.args]
             fn_name = ""
             if n.fn is not None:
                 fn_name = f"__f{n.order}"
@@ -275,7 +273,8 @@ def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
 
 
 def _info(n: Node) -> operators.ArgInfo:
-    return operators.ArgInfo(n.vtype, n.shape, n.label)
+    return operators.ArgInfo(n.vtype, n.shape, n.label,
+                             n.value if n.kind == "const" else None, _floats(n))
 
 
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
