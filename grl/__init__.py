@@ -12,12 +12,14 @@ from grl.errors import (
     IncompleteInput,
     InputError,
     LinkError,
+    MotorFault,
+    ProgramExit,
     RunError,
     SchemeError,
 )
 
 __all__ = ["Runtime", "Trace", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
-           "LinkError", "CycleError", "RunError", "InputError"]
+           "LinkError", "CycleError", "RunError", "InputError", "MotorFault", "ProgramExit"]
 
 
 def __getattr__(name: str) -> object:

@@ -180,9 +180,10 @@ def _repl(args: argparse.Namespace) -> int:
 
 
 def _file_text(path: str) -> str:
+    from grl.reader import read_source
+
     try:
-        with open(path, encoding="utf-8") as f:
-            return f.read()
+        return read_source(path)
     except OSError as e:
         raise GrlError(f"cannot read {path}: {e.strerror}") from None
 

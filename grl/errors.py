@@ -127,6 +127,40 @@ class RunError(GrlError):
         return "run-time error"
 
 
+class MotorFault(RunError):
+    """A cycle whose motor command (an output a host drives with) is not finite.
+
+    Raised like any failed cycle: nothing of it is committed. A host that moves a
+    robot answers it with a zero command (SPEC §10.1); `output` names the output."""
+
+    def __init__(self, message: str, span: Span | None = None, output: str = "") -> None:
+        super().__init__(message, span)
+        self.output = output
+
+
+class CallbackError(GrlError):
+    """A host callback (`on_output`) raised; the cycle it was handed stays committed."""
+
+    def __init__(self, message: str, span: Span | None = None, output: str = "") -> None:
+        super().__init__(message, span)
+        self.output = output
+
+    def kind(self) -> str:
+        return "host callback error"
+
+
+class ProgramExit(GrlError):
+    """The program called `(exit N)` or `(emergency-exit N)`; `status` is the exit status."""
+
+    def __init__(self, status: int, emergency: bool = False) -> None:
+        super().__init__(f"the program exited with status {status}")
+        self.status = status
+        self.emergency = emergency
+
+    def kind(self) -> str:
+        return "exit"
+
+
 class InputError(GrlError):
     """A host-supplied input of the wrong name, type or shape; the cycle is not run."""
 

@@ -22,10 +22,11 @@ from grl.reader.datum import (
     sym,
 )
 from grl.reader.printer import display_string, write_string
-from grl.reader.reader import read_all, read_first, read_located
+from grl.reader.reader import read_all, read_first, read_located, read_source
 
 __all__ = [
     "EOF", "NIL", "UNSPECIFIED", "Char", "EmptyList", "MString", "Pair", "Symbol",
     "equal", "eqv", "is_true", "list_to_python", "make_list", "sym",
     "display_string", "write_string", "read_all", "read_first", "read_located",
+    "read_source",
 ]

@@ -183,3 +183,22 @@ def read_first(text: str, source: str = "<string>") -> tuple[object, int]:
         return (data[0][0], len(text)) if data else (EOF, len(text))
     data = _parse(text[:end], source)
     return data[0][0], end
+
+
+def read_source(path: str) -> str:
+    """The text of the source file at `path`, which must be UTF-8.
+
+    OSError (a missing or unreadable file) propagates for the caller to word; bytes
+    that are not UTF-8 are a GrlSyntaxError at the line and column of the first bad
+    byte, naming its offset, so a binary file is one clear sentence."""
+    with open(path, "rb") as f:
+        data = f.read()
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        good = data[:e.start].decode("utf-8")
+        line = good.count("\n") + 1
+        col = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
+        raise GrlSyntaxError(
+            f"{path} is not UTF-8 text: byte 0x{data[e.start]:02x} at offset {e.start} "
+            f"cannot be decoded", Span(path, line, col, line, col + 1)) from None

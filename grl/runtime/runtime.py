@@ -14,6 +14,7 @@ error is raised. A cycle that raises commits nothing and is retried by the next 
 
 from __future__ import annotations
 
+import math
 import threading
 import time as _time
 from collections.abc import Callable, Iterable
@@ -23,10 +24,10 @@ import numpy as np
 from grl.behaviors import install as install_behaviors
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
-from grl.errors import GrlError, InputError, RunError
+from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.plans.forms import install as install_plans
 from grl.reader.datum import Symbol
-from grl.scheme import Interpreter
+from grl.scheme import Interpreter, SchemeExit
 from grl.signals.forms import install
 from grl.signals.signal import GroupType, GroupValue
 from grl.signals.table import SignalTable
@@ -36,7 +37,7 @@ class Runtime:
     """A GRL program: its Scheme environment, signal table, step function and clock."""
 
     def __init__(self, dt: float = 0.01) -> None:
-        self.dt = dt
+        self.dt = _positive("dt", dt)
         # held by every cycle and every transaction, so a host thread stepping the
         # program (the REPL's control loop) never interleaves with a redefinition
         self.lock = threading.RLock()
@@ -55,6 +56,8 @@ class Runtime:
         self._outputs: dict[str, list[Callable]] = {}
         self._sources: dict[str, Callable[[], object]] = {}
         self._traces: list[Trace] = []
+        self._finite: set[str] = set()  # outputs that drive a robot (require_finite)
+        self._finite_roots: list[tuple[str, int]] = []
         self._link()
 
     # --- definitions ---------------------------------------------------------------
@@ -65,6 +68,9 @@ class Runtime:
 
     def eval(self, text: str, source: str = "<eval>") -> object:
         """Evaluate `text` (any number of forms) as one transaction."""
+        if not isinstance(text, str):
+            raise TypeError(f"eval wants source text (a str), not {type(text).__name__}"
+                            + (": decode the bytes first" if isinstance(text, bytes) else ""))
         return self._transaction(lambda: self.interp.eval_string(text, source))
 
     def define(self, name: str, value: object) -> None:
@@ -81,6 +87,9 @@ class Runtime:
         try:
             value = body()
             self._link(self.table.take_requests())
+        except SchemeExit as e:  # (exit N): nothing of the transaction is kept
+            self.table.rollback()
+            raise ProgramExit(e.code, e.emergency) from None
         except BaseException:
             self.table.rollback()
             raise
@@ -116,6 +125,7 @@ class Runtime:
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
+        self._finite_roots = _flat_roots(step, self._finite)
         for j, v in writes:
             self._state_vec[j] = v
 
@@ -177,9 +187,31 @@ class Runtime:
 
     def on_output(self, name: str, callback: Callable[[object], None]) -> None:
         """Call `callback(value)` with the output's value after every cycle."""
-        if self.table.cells.get(name) is None or self.table.cells[name].role != "output":
-            raise GrlError(f"{name} is not an output of this program")
+        self._output_cell(name)
         self._outputs.setdefault(name, []).append(callback)
+
+    def require_finite(self, *names: str) -> None:
+        """Treat these outputs as motor commands (SPEC §10.1): a cycle in which one of
+        them holds NaN or ±inf fails with a MotorFault and commits nothing."""
+        for name in names:
+            self._output_cell(name)
+        with self.lock:
+            self._finite.update(names)
+            self._finite_roots = _flat_roots(self._step, self._finite)
+
+    def zero_value(self, name: str) -> object:
+        """The output's zero command: its value with every number 0.0 and every
+        boolean #f, of the type `value(name)` gives (what a host sends on a fault)."""
+        self._output_cell(name)
+        x = self._step.network.cells.get(name)
+        if x is None:
+            raise GrlError(f"{name} is not in the running program")
+        return _zero(x)
+
+    def _output_cell(self, name: str) -> None:
+        cell = self.table.cells.get(name)
+        if cell is None or cell.role != "output":
+            raise GrlError(f"{name} is not an output of this program")
 
     def value(self, name: str) -> object:
         """The value the named signal had in the last cycle (`time`, `dt` and
@@ -201,7 +233,7 @@ class Runtime:
 
     def step(self, n: int = 1) -> None:
         """Run `n` cycles in simulated time (time = cycle * dt)."""
-        for _ in range(n):
+        for _ in range(_count("step", n)):
             with self.lock:
                 self._run_cycle(self.cycle * self.dt, self.dt)
 
@@ -218,6 +250,16 @@ class Runtime:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
         except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
             raise _cycle_error(step, e, self.cycle) from None
+        except SchemeExit as e:  # a lifted Scheme procedure called (exit)
+            raise ProgramExit(e.code, e.emergency) from None
+        for name, i in self._finite_roots:  # a motor command must be finite (SPEC §10.1)
+            v = values[i]
+            if not _finite(v):
+                from grl.reader.printer import write_string
+
+                raise MotorFault(f"cycle {self.cycle}: the motor command {name} is not finite: "
+                                 f"{write_string(_root_value(step.roots[name], values))}",
+                                 step.network.spans.get(name), output=name)
         # commit: the whole cycle at once, before the host sees it (a callback that
         # raises cannot leave the state committed but the cycle counted as not run)
         self._state_vec = nxt
@@ -228,10 +270,20 @@ class Runtime:
         self.cycle += 1
         for trace in self._traces:
             trace.record(self)
+        failed: tuple | None = None
         for name, callbacks in self._outputs.items():
             v = self.value(name)
-            for cb in callbacks:
-                cb(v)
+            for cb in callbacks:  # one failing callback does not starve the others
+                try:
+                    cb(v)
+                except Exception as e:  # noqa: BLE001  (reported to the host, below)
+                    failed = failed or (name, cb, e)
+        if failed is not None:
+            name, cb, e = failed
+            raise CallbackError(f"cycle {self.cycle - 1}: the on_output callback "
+                                f"{getattr(cb, '__qualname__', repr(cb))} of {name} raised "
+                                f"{type(e).__name__}: {e} (the cycle is committed)",
+                                output=name) from e
 
     def run(self, cycles: int | None = None, hz: float | None = None,
             until: Callable[[Runtime], bool] | None = None) -> dict:
@@ -243,6 +295,10 @@ class Runtime:
         """
         if cycles is None and until is None:
             raise GrlError("run needs cycles or until (or use the REPL's ,run)")
+        if cycles is not None:
+            _count("run: cycles", cycles)
+        if hz is not None:
+            _positive("run: hz", hz)
         done = 0
         lateness: list[float] = []
         start = _time.perf_counter()
@@ -323,6 +379,57 @@ class Trace:
 CLOCKS = ("time", "dt", "cycle")
 
 
+def _positive(what: str, x: object) -> float:
+    """A period or rate: a finite number above zero (TypeError/ValueError otherwise)."""
+    if type(x) is bool or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{what} must be a number of seconds or hertz, not {x!r}")
+    if not math.isfinite(x) or x <= 0:
+        raise ValueError(f"{what} must be a finite number above zero, not {x!r}")
+    return float(x)
+
+
+def _count(what: str, n: object) -> int:
+    if type(n) is bool or not isinstance(n, (int, np.integer)):
+        raise TypeError(f"{what} wants a whole number of cycles, not {n!r}")
+    if n < 0:
+        raise ValueError(f"{what} wants a number of cycles of at least 0, not {n}")
+    return int(n)
+
+
+def _finite(v: object) -> bool:
+    if type(v) is float:
+        return v - v == 0.0  # NaN and ±inf give NaN
+    if isinstance(v, np.ndarray):
+        return v.dtype.kind != "f" or bool(np.isfinite(v).all())
+    return True
+
+
+def _flat_roots(step: StepFunction, names: set[str]) -> list[tuple[str, int]]:
+    """(output name, index into the values tuple) of every part of these outputs."""
+    out: list[tuple[str, int]] = []
+
+    def walk(name: str, r: object) -> None:
+        if isinstance(r, tuple):
+            for p in r[1]:
+                walk(name, p)
+        else:
+            out.append((name, r))
+
+    for name in sorted(names):
+        if name in step.roots:
+            walk(name, step.roots[name])
+    return out
+
+
+def _zero(x: object) -> object:
+    """The zero command of a linked node or group: every number 0.0, every boolean #f."""
+    if hasattr(x, "gtype"):
+        return GroupValue(x.gtype.name, x.gtype.fields, tuple(_zero(p) for p in x.parts))
+    if x.shape:
+        return np.zeros(x.shape, dtype=bool if x.vtype == "bool" else float)
+    return False if x.vtype == "bool" else 0.0
+
+
 def _kept(state: dict, key: tuple, init: object) -> object:
     if key not in state:
         return init
@@ -351,6 +458,8 @@ def _check_input(name: str, value: object, default: object) -> object:
         value = np.asarray(value)
     elif isinstance(value, np.ndarray):
         value = value.copy()  # the host may reuse its array: the program keeps its own
+        if value.ndim == 0:  # a numpy scalar in an array's clothing
+            value = value[()]
     elif want_type == "symbol" and type(value) is str:
         value = Symbol.intern(value)  # a host names a symbol with a string
     if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
@@ -358,15 +467,29 @@ def _check_input(name: str, value: object, default: object) -> object:
                          f"{value!r}")
     got_type, got_shape = value_type(value)
     if got_shape != want_shape:
-        what = lambda s: "a scalar" if not s else f"a vector of {s[0]}"  # noqa: E731
+        what = lambda s: ("a scalar" if not s else f"a vector of {s[0]}" if len(s) == 1  # noqa
+                          else f"a {'×'.join(map(str, s))} array")
         raise InputError(f"input {name} wants {what(want_shape)}, got {what(got_shape)}")
     if want_type != "any" and got_type != want_type:
         got = got_type if got_type != "any" else f"Python {type(value).__name__}"
         raise InputError(f"input {name} wants a {want_type}, got a {got}: {value!r}")
     if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, np.ndarray) and want_type == "number" and value.dtype != default.dtype:
-        value = value.astype(np.result_type(value.dtype, default.dtype))
+        value = value.item()
+    if isinstance(value, np.ndarray):
+        if want_type == "number" and value.dtype != default.dtype:
+            value = value.astype(np.result_type(value.dtype, default.dtype))
+        if value.dtype.kind == "f" and np.isnan(value).any():
+            raise InputError(f"input {name}: NaN is not a reading (element "
+                             f"{int(np.flatnonzero(np.isnan(value))[0])}); ±inf is")
+        return value
+    if type(default) is float and type(value) is int:  # the default's exactness (SPEC §10)
+        try:
+            value = float(value)
+        except OverflowError:
+            raise InputError(f"input {name}: an integer of {len(str(abs(value)))} digits is "
+                             f"too large for a float") from None
+    if type(value) is float and value != value:
+        raise InputError(f"input {name}: NaN is not a reading (±inf is)")
     return value
 
 

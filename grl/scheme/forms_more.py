@@ -540,7 +540,7 @@ def _fold_case(x: object) -> object:
 
 
 def _included_forms(c: Compiler, form, span, name: str) -> list:
-    from grl.reader import read_located
+    from grl.reader import read_located, read_source
 
     base = os.path.dirname(span.source) if span and os.path.exists(span.source) else "."
     out = []
@@ -549,8 +549,7 @@ def _included_forms(c: Compiler, form, span, name: str) -> list:
             raise bad_syntax(form, _shape(name), fspan or span, "file names must be strings")
         path = os.path.join(base, f.s)
         try:
-            with open(path, encoding="utf-8") as fh:
-                text = fh.read()
+            text = read_source(path)
         except OSError as e:
             from grl.scheme.conditions import error_object
 

@@ -108,9 +108,10 @@ class Interpreter:
 
     def load(self, path: str) -> object:
         """Evaluate the file at `path`; the value of its last form."""
+        from grl.reader import read_source
+
         try:
-            with open(path, encoding="utf-8") as f:
-                text = f.read()
+            text = read_source(path)
         except OSError as e:
             raise error_object(f"cannot read {path}: {e.strerror}", (), category="file") \
                 from None

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from grl import Runtime
-from grl.errors import GrlError, InputError, RunError
+from grl.errors import CallbackError, GrlError, InputError, RunError
 
 PROGRAM = """
 (define-input sonar (make-vector 16 3000.0))
@@ -229,8 +229,10 @@ def test_an_output_callback_that_raises_does_not_half_commit_a_cycle():
 
     rt.on_output("o", fail)
     rt.step()
-    with pytest.raises(RuntimeError):
+    with pytest.raises(CallbackError, match=r"callback .*fail of o raised RuntimeError: "
+                       r"host trouble \(the cycle is committed\)") as err:
         rt.step()
+    assert err.value.output == "o" and isinstance(err.value.__cause__, RuntimeError)
     assert rt.cycle == 2  # cycle 1 ran and was committed before the host saw it
     rt.step()
     assert (rt.value("o"), rt.value("i")) == (2, 0.02)
