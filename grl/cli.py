@@ -7,10 +7,12 @@ with status 1; a Python traceback appears only with `--debug` (or for a bug in g
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
 from collections.abc import Sequence
 
-from grl.errors import GrlError
+from grl.errors import GrlError, ProgramExit
 
 
 def _read(args: argparse.Namespace) -> int:
@@ -55,11 +57,11 @@ def _run(args: argparse.Namespace) -> int:
             dt = times[1] - times[0]  # the recording's own step
     rt = _load(args.file, dt or 0.01)
     if args.trace:
-        names = _names(args.trace)
+        names = args.trace
     else:
         names = [n for n, c in rt.table.cells.items() if c.role == "output"] or rt.names()
     trace = rt.trace(names)
-    cycles = len(replay) if args.inputs and args.cycles is None else (args.cycles or 10)
+    cycles = args.cycles if args.cycles is not None else len(replay) if args.inputs else 10
     print(",".join(["cycle", "time", *names]))
     for k in range(cycles):
         if k < len(replay):
@@ -73,7 +75,42 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _names(text: str) -> list[str]:
-    return [n.strip() for n in text.split(",") if n.strip()]
+    """`--trace a,b`: the names; an empty one (`a,,b`) is a usage error."""
+    names = [n.strip() for n in text.split(",")]
+    if text.strip() and not all(names):
+        raise argparse.ArgumentTypeError(f"an empty signal name in {text!r}")
+    return [n for n in names if n]
+
+
+def _positive(text: str) -> float:
+    """A duration or rate: a finite number above zero."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(x) or x <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number above zero, not {text}")
+    return x
+
+
+def _cycles(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, not {n}")
+    return n
+
+
+def _output_file(text: str) -> str:
+    """A file to write at the end of a run: its folder must exist before the run."""
+    folder = os.path.dirname(text) or "."
+    if not os.path.isdir(folder):
+        raise argparse.ArgumentTypeError(f"cannot write {text}: no folder {folder}")
+    if os.path.isdir(text):
+        raise argparse.ArgumentTypeError(f"cannot write {text}: it is a folder")
+    return text
 
 
 def _sim(args: argparse.Namespace) -> int:
@@ -86,7 +123,7 @@ def _sim(args: argparse.Namespace) -> int:
     rt = _load(args.file, args.dt)
     sim = Simulation(rt, world)
     cycles = args.cycles if args.cycles is not None else round(args.seconds / args.dt)
-    names = _names(args.trace)
+    names = args.trace
     trace = rt.trace(names) if names else None
     recorder = Recorder(args.record, sim.sensors) if args.record else None
     started = time.perf_counter()
@@ -97,6 +134,12 @@ def _sim(args: argparse.Namespace) -> int:
             sim.step()
             if k % 200 == 0 and time.perf_counter() - started > 2.0:
                 _progress(k + 1, cycles)
+    except GrlError:  # the robot was given the zero command: say where it stopped
+        if time.perf_counter() - started > 2.0:
+            print(file=sys.stderr)
+        print("\n".join(sim.summary()))
+        print("stopped: the cycle failed and the robot was given the zero command")
+        raise
     finally:
         if recorder is not None:
             recorder.close()
@@ -174,8 +217,6 @@ def _check(args: argparse.Namespace) -> int:
 def _repl(args: argparse.Namespace) -> int:
     from repl.app import main as repl_main
 
-    if args.hz <= 0:
-        raise GrlError(f"--hz must be positive, not {args.hz}")
     return repl_main(args.file or None, args.sim, args.hz)
 
 
@@ -200,24 +241,28 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(run=_scheme)
     r = sub.add_parser("run", help="run a GRL program and print a CSV trace")
     r.add_argument("file")
-    r.add_argument("--cycles", type=int, default=None,
+    r.add_argument("--cycles", type=_cycles, default=None,
                    help="how many cycles (default 10, or one per row of --inputs)")
     r.add_argument("--inputs", default="", help="replay recorded inputs (a grl sim --record CSV)")
-    r.add_argument("--dt", type=float, default=None,
+    r.add_argument("--dt", type=_positive, default=None,
                    help="seconds per cycle (default 0.01, or the step of --inputs)")
-    r.add_argument("--trace", default="", help="comma-separated signal names "
+    r.add_argument("--trace", type=_names, default=[], help="comma-separated signal names "
                    "(default: the outputs, or every named signal)")
     r.set_defaults(run=_run)
     m = sub.add_parser("sim", help="run a GRL program on the simulated robot")
     m.add_argument("file")
     m.add_argument("--world", default="arena", help="a bundled world (arena, corridor, "
                    "cluttered) or a JSON world file")
-    m.add_argument("--seconds", type=float, default=30.0, help="simulated seconds (default 30)")
-    m.add_argument("--cycles", type=int, default=None, help="cycles (instead of --seconds)")
-    m.add_argument("--dt", type=float, default=0.05, help="seconds per cycle (default 0.05)")
-    m.add_argument("--trace", default="", help="comma-separated signals to plot under the map")
-    m.add_argument("--plot", default="", help="write a PNG of the world, path and traces")
-    m.add_argument("--record", default="", help="record the sensor inputs to a CSV file")
+    m.add_argument("--seconds", type=_positive, default=30.0,
+                   help="simulated seconds (default 30)")
+    m.add_argument("--cycles", type=_cycles, default=None, help="cycles (instead of --seconds)")
+    m.add_argument("--dt", type=_positive, default=0.05, help="seconds per cycle (default 0.05)")
+    m.add_argument("--trace", type=_names, default=[],
+                   help="comma-separated signals to plot under the map")
+    m.add_argument("--plot", type=_output_file, default="",
+                   help="write a PNG of the world, path and traces")
+    m.add_argument("--record", type=_output_file, default="",
+                   help="record the sensor inputs to a CSV file")
     m.set_defaults(run=_sim)
     w = sub.add_parser("show", help="print the generated step function, or the network "
                        "as Graphviz DOT")
@@ -229,7 +274,7 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("file", nargs="?", default="", help="a program to load first")
     e.add_argument("--sim", nargs="?", const="arena", default=None, metavar="WORLD",
                    help="drive the simulated robot (in WORLD, default arena)")
-    e.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
+    e.add_argument("--hz", type=_positive, default=20.0, help="cycles a second (default 20)")
     e.set_defaults(run=_repl)
     c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
     c.add_argument("file")
@@ -241,6 +286,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.run(args)
+    except ProgramExit as e:  # (exit N): the program's own status, no message
+        sys.stdout.flush()
+        return e.status
     except GrlError as e:
         if args.debug:
             raise

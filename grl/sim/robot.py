@@ -40,7 +40,10 @@ class Robot:
 
     def drive(self, world: World, rotation: float, translation: float, dt: float) -> None:
         """Move for `dt` seconds at the commanded (limited) speeds; a move that would
-        collide is not made, and sets the bumper."""
+        collide is not made, and sets the bumper. A speed that is not finite is never
+        clamped into one (SPEC §10.1): it is refused with ValueError."""
+        if not (math.isfinite(rotation) and math.isfinite(translation)):
+            raise ValueError(f"a non-finite motor command ({rotation}, {translation})")
         w = max(-self.max_turn, min(self.max_turn, float(rotation)))
         v = max(-self.max_speed, min(self.max_speed, float(translation)))
         heading = (self.heading + w * dt) % (2 * math.pi)

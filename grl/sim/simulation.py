@@ -4,6 +4,10 @@ Each cycle: the robot's sensors go into whichever of the program's inputs exist
 (`sonar`, `bumper`, `odometer`, `pose-x`, `pose-y`, `heading`), the program runs one
 cycle, and its `base` output (an rt-vector: rotation rad/s, translation mm/s)
 drives the robot for `dt` seconds. Deterministic: simulated time only.
+
+Fail-safe (SPEC §10.1): `base` is a motor command, so a cycle whose base is not
+finite fails (a MotorFault); a cycle that fails for any reason leaves the robot with
+the zero command (it stands still) and the error goes to the host.
 """
 
 from __future__ import annotations
@@ -36,6 +40,9 @@ class Simulation:
                            "(rt-vector rotation translation)) to drive the robot")
         self.sensors: list[str] = []
         self.behaviors: list[str] | None = None  # named behaviors, known after a cycle
+        self.command = (0.0, 0.0)  # the (rotation, translation) the robot was last given
+        self.faults = 0  # failed cycles, each answered with the zero command
+        runtime.require_finite("base")
         self.relink()
 
     def relink(self) -> None:
@@ -53,13 +60,20 @@ class Simulation:
         return {s: values[s] for s in self.sensors}
 
     def step(self) -> None:
-        for name, value in self.sense().items():
-            self.rt.set_input(name, value)
-        self.rt.step()
-        base = self.rt.value("base")
-        if not isinstance(base, GroupValue) or base.fields != ("rotation", "translation"):
-            raise GrlError(f"base must be an rt-vector (rotation translation), not {base!r}")
-        self.robot.drive(self.world, base["rotation"], base["translation"], self.rt.dt)
+        try:
+            for name, value in self.sense().items():
+                self.rt.set_input(name, value)
+            self.rt.step()
+            base = self.rt.value("base")
+            if not isinstance(base, GroupValue) or base.fields != ("rotation", "translation"):
+                raise GrlError(f"base must be an rt-vector (rotation translation), "
+                               f"not {base!r}")
+        except GrlError:
+            self.command = (0.0, 0.0)  # the zero command: the robot stands still
+            self.faults += 1
+            raise
+        self.command = (base["rotation"], base["translation"])
+        self.robot.drive(self.world, *self.command, self.rt.dt)
         self.cycles += 1
         if self.behaviors is None:
             self.behaviors = [n for n in self.rt.names() if _is_behavior(self.rt, n)]
