@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import fnmatch
+import math
 import threading
 import time
 from collections.abc import Callable
@@ -208,7 +209,8 @@ def _stats(s: Session, args: list[str]) -> None:
             f"({'running' if loop.running else 'paused'})")
     s.write(f"cycles: {s.rt.cycle} (the loop ran {loop.cycles})")
     s.write(f"time per cycle: {1000 * loop.cycle_time:.3f} ms; "
-            f"worst lateness: {1000 * loop.lateness_max:.1f} ms")
+            f"worst lateness: {1000 * loop.lateness_max:.1f} ms; "
+            f"late cycles: {loop.late} (started over half a period after their deadline)")
 
 
 @command("time EXPR  evaluate and say how long it took")
@@ -237,8 +239,8 @@ def _number(text: str) -> float:
         v = float(text)
     except ValueError:
         raise GrlError(f"not a number: {text}") from None
-    if v <= 0:
-        raise GrlError(f"must be positive: {text}")
+    if not math.isfinite(v) or v <= 0:
+        raise GrlError(f"must be a finite number above zero: {text}")
     return v
 
 

@@ -26,6 +26,7 @@ class ControlLoop:
         self.rate = 0.0
         self.cycle_time = 0.0  # seconds per cycle, smoothed
         self.lateness_max = 0.0
+        self.late = 0  # cycles that started more than half a period after their deadline
         self._running = threading.Event()
         self._quit = threading.Event()
         self._thread = threading.Thread(target=self._main, name="grl control loop",
@@ -66,11 +67,14 @@ class ControlLoop:
                 self._quit.wait(deadline - now)
                 if self._quit.is_set() or not self._running.is_set():
                     continue
-            late = time.perf_counter() - deadline
-            self.lateness_max = max(self.lateness_max, late)
-            started = time.perf_counter()
             try:
                 with self.lock:
+                    # lateness counts the wait for the lock: when the cycle really starts
+                    started = time.perf_counter()
+                    late = started - deadline
+                    self.lateness_max = max(self.lateness_max, late)
+                    if late > period / 2:
+                        self.late += 1
                     if not self._running.is_set():
                         continue
                     self.cycle()

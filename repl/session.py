@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from grl import GrlError, Runtime
+from grl import GrlError, ProgramExit, Runtime
 from grl.reader import read_all, write_string
 from grl.reader.datum import UNSPECIFIED
 from grl.signals.signal import Signal
@@ -124,25 +124,37 @@ class Session:
         stripped = text.strip()
         if not stripped:
             return
-        if stripped.startswith(","):
-            from repl.commands import run_command
+        try:
+            if stripped.startswith(","):
+                from repl.commands import run_command
 
-            run_command(self, stripped[1:])
-            return
-        self.evaluate(text)
+                run_command(self, stripped[1:])
+                return
+            self.evaluate(text)
+        except (Quit, KeyboardInterrupt):
+            raise
+        except ProgramExit:  # (exit) from a meta-command's evaluation
+            raise Quit from None
+        except Exception as e:  # noqa: BLE001  (a bug of grl's must not end the session)
+            self.write(f"internal error in grl, please report: {type(e).__name__}: {e}")
 
     def evaluate(self, text: str) -> object:
+        # The evaluation runs without the runtime's lock (Runtime takes it only to
+        # install the result), so the control loop keeps its rate meanwhile.
         self.inputs += 1
         source = f"<repl-{self.inputs}>"
-        with self.rt.lock:  # no cycle between the snapshot, the eval and the report
-            before = self._definitions()
+        before = self._definitions()
+        with self.rt.lock:
             plans = self._plan_states()
-            try:
-                value = self.rt.eval(text, source=source)
-            except GrlError as e:
-                self._error(e)
-                return UNSPECIFIED
-            changes = self._changes(before)
+        try:
+            value = self.rt.eval(text, source=source)
+        except ProgramExit:
+            raise Quit from None
+        except GrlError as e:
+            self._error(e)
+            return UNSPECIFIED
+        changes = self._changes(before)
+        with self.rt.lock:
             changes += [f"{name} restarted" for name, state in self._plan_states().items()
                         if name in plans and state.endswith("starting at its entry")
                         and not plans[name].endswith("starting at its entry")]

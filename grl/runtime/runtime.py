@@ -38,9 +38,11 @@ class Runtime:
 
     def __init__(self, dt: float = 0.01) -> None:
         self.dt = _positive("dt", dt)
-        # held by every cycle and every transaction, so a host thread stepping the
-        # program (the REPL's control loop) never interleaves with a redefinition
+        # held by every cycle, by the install at the end of a transaction and by host
+        # start/stop, so a host thread stepping the program (the REPL's control loop)
+        # never sees half a redefinition; a transaction's evaluation runs without it
         self.lock = threading.RLock()
+        self._transactions = threading.RLock()  # one load/eval at a time
         self.interp = Interpreter()
         self.table = SignalTable()
         self.clocks = install(self.interp, self.table)
@@ -79,14 +81,19 @@ class Runtime:
         self.interp.define(name, value)
 
     def _transaction(self, body: Callable[[], object]) -> object:
-        with self.lock:
-            return self._transaction_locked(body)
+        # Reading, expanding, running the Scheme and linking happen outside `lock`, so
+        # a host's control loop keeps its rate through a long evaluation; the lock is
+        # taken only to install the new step function between two cycles.
+        with self._transactions:
+            return self._transaction_unlocked(body)
 
-    def _transaction_locked(self, body: Callable[[], object]) -> object:
+    def _transaction_unlocked(self, body: Callable[[], object]) -> object:
         self.table.begin()
         try:
             value = body()
-            self._link(self.table.take_requests())
+            step = generate(link(self.table, self.clocks))
+            with self.lock:
+                self._link(self.table.take_requests(), step)
         except SchemeExit as e:  # (exit N): nothing of the transaction is kept
             self.table.rollback()
             raise ProgramExit(e.code, e.emergency) from None
@@ -96,8 +103,8 @@ class Runtime:
         self.table.commit()
         return value
 
-    def _link(self, requests: list | None = None) -> None:
-        step = generate(link(self.table, self.clocks))
+    def _link(self, requests: list | None = None, step: StepFunction | None = None) -> None:
+        step = step or generate(link(self.table, self.clocks))
         # top-level (start ...) / (stop ...): checked now, carried out once installed
         writes = [w for r in requests or () for w in _request_writes(step, self.table, *r)]
         # State survives by key: a slot whose (definition, ordinal, kind) is in the

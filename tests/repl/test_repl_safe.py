@@ -1,0 +1,103 @@
+"""The REPL never dies and never stalls the loop (issue 12): bad files, bad numbers,
+internal errors and `(exit)` at the prompt; a long evaluation beside a running loop."""
+
+from __future__ import annotations
+
+import time
+
+import pexpect
+import pytest
+
+from repl.session import Quit, Session
+
+
+@pytest.fixture
+def session():
+    out: list[str] = []
+    s = Session(write=out.append, run=False)
+    s.out = out
+    yield s
+    s.close()
+
+
+def said(s: Session, text: str) -> str:
+    del s.out[:]
+    s.handle(text)
+    return "\n".join(s.out)
+
+
+def test_load_of_a_non_utf8_file_is_an_error_and_the_session_goes_on(session, tmp_path):
+    path = tmp_path / "binary.grl"
+    path.write_bytes(b"\xff\xfe\x00\x01(define-signal a 1)")
+    text = said(session, f",load {path}")
+    assert f"{path}:1:1: syntax error: {path} is not UTF-8 text: byte 0xff at offset 0" in text
+    assert said(session, "(+ 1 2)") == "3"
+
+
+@pytest.mark.parametrize("command", [",run nan", ",run -1", ",run inf", ",step nan"])
+def test_bad_numbers_in_meta_commands_are_refused(session, command):
+    text = said(session, command)
+    assert "must be a finite number above zero" in text
+    assert not session.loop.running
+
+
+def test_a_bug_inside_a_command_does_not_end_the_session(session):
+    session.rt.define("explode", lambda: {}["no such key"])
+    text = said(session, "(explode)")
+    assert "explode" in text and "error" in text  # a Python exception in a procedure
+    session.rt.step = None  # a broken runtime: ,step now fails inside grl itself
+    text = said(session, ",step")
+    assert text.startswith("internal error in grl, please report: TypeError")
+    assert said(session, "(* 6 7)") == "42"
+
+
+def test_exit_ends_the_session(session):
+    with pytest.raises(Quit):
+        session.handle("(define-signal a 1)\n(exit)")
+    with pytest.raises(Quit):
+        session.handle(",time (exit 2)")
+
+
+def test_a_long_evaluation_leaves_the_loop_at_its_rate():
+    out: list[str] = []
+    s = Session("examples/patrol.grl", "arena", hz=20.0, write=out.append)
+    try:
+        time.sleep(0.5)  # the loop is up to speed
+        cycles, late = s.loop.cycles, s.loop.late
+        started = time.perf_counter()
+        s.handle("(let ((end (+ (current-second) 3.0)))\n"
+                 "  (let spin () (if (< (current-second) end) (spin) 'done)))")
+        spent = time.perf_counter() - started
+        assert out[-1] == "done" and spent >= 3.0
+        ran = s.loop.cycles - cycles
+        expected = spent * 20.0
+        assert ran >= 0.95 * expected, (ran, expected)
+        assert s.loop.late - late <= 0.05 * expected, (s.loop.late - late, expected)
+        assert "late cycles:" in said_in(s, out, ",stats")
+    finally:
+        s.close()
+
+
+def said_in(s: Session, out: list[str], text: str) -> str:
+    del out[:]
+    s.handle(text)
+    return "\n".join(out)
+
+
+def test_exit_at_a_real_prompt_ends_cleanly(repl):
+    child = repl("examples/patrol.grl", "--sim", "arena")
+    child.send("(exit)\r")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    assert "Traceback" not in (child.before or "")
+
+
+def test_load_of_a_binary_file_at_a_real_prompt(repl, tmp_path):
+    path = tmp_path / "binary.grl"
+    path.write_bytes(b"\xff\xfe\x00\x01")
+    child = repl()
+    child.send(f",load {path}\r")
+    child.expect("is not UTF-8 text")
+    child.send("(* 1234 2)\r")
+    child.expect("2468")
