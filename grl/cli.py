@@ -279,6 +279,9 @@ def parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
     c.add_argument("file")
     c.set_defaults(run=_check)
+    from grl.bridge.cli import add_commands  # bridge, robot (zenoh loaded only when run)
+
+    add_commands(sub)
     return p
 
 

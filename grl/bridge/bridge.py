@@ -1,0 +1,358 @@
+"""The Bridge: a host that runs a program on a ROS 2 robot over Zenoh.
+
+Each cycle reads the latest message of each input's topic and publishes the outputs
+after the cycle. Because this moves real machines, the rules of SPEC §10.1 hold
+whatever happens: the robot gets a zero command (every number 0, every boolean
+false) when
+
+- an input's topic has had no message for its `stale_ms` (reported once; the
+  program's commands flow again when the messages do),
+- an output is not finite (a MotorFault: the run stops, or the REPL pauses),
+- a cycle fails, or the bridge closes (the end of a run, Ctrl-C, any exit),
+- no cycle has published for a while (a paused REPL): then every 100 ms.
+
+A malformed message (not CDR, the wrong type, a NaN reading) never reaches the
+program: it is counted, the first of each topic is reported, and the input keeps its
+previous value (so a topic sending only bad messages goes stale).
+"""
+
+from __future__ import annotations
+
+import difflib
+import sys
+import threading
+import time
+from collections.abc import Callable, Mapping, Sequence
+
+from grl.errors import GrlError
+
+from . import messages
+from .convert import InputReader, OutputWriter
+from .profile import Profile, load_profile
+from .session import open_session, topic_key, zenoh_message
+
+HOLD_EVERY = 0.1  # seconds between zero commands while no cycle publishes
+
+
+class _Topic:
+    """One subscribed topic: its readers, when it last brought a good message."""
+
+    def __init__(self, topic: str, msgtype: str, stale_ms: float) -> None:
+        self.topic = topic
+        self.msgtype = msgtype
+        self.stale_s = stale_ms / 1000.0
+        self.readers: list[InputReader] = []
+        self.last: float | None = None  # time.monotonic() of the last good message
+        self.messages = 0
+        self.malformed = 0
+        self.stale = False
+        self.stale_times = 0
+        self.subscriber = None
+
+
+class Bridge:
+    """Connects a Runtime to a robot: `profile` says which topic carries which input
+    and output; `session_or_endpoints` is an open zenoh.Session (left open on close),
+    endpoints to connect to (a string or a list), or {"connect": [...], "listen":
+    [...]}. Checks the profile against the program before it opens anything."""
+
+    def __init__(self, runtime, profile: Profile | str, session_or_endpoints: object,
+                 namespace: str = "", hz: float = 20.0,
+                 report: Callable[[str], None] | None = None, scout: bool = False) -> None:
+        self.rt = runtime
+        self.profile = profile if isinstance(profile, Profile) else load_profile(profile)
+        self.namespace = namespace.strip("/")
+        self.hz = hz
+        self.report = report or (lambda text: print(text, file=sys.stderr, flush=True))
+        self.topics: dict[str, _Topic] = {}
+        self.readers: dict[str, InputReader] = {}
+        self.writers: dict[str, OutputWriter] = {}
+        self.latest: dict[str, object] = {}
+        self.sent = 0  # the program's commands published
+        self.zeros = 0  # zero commands published
+        self.blocked: GrlError | None = None  # a mapping that no longer fits the program
+        self.stats: dict = {}
+        self._publishers: dict[str, object] = {}
+        self._attached = False
+        self._closed = False
+        self._lock = threading.Lock()  # one publisher of a command at a time
+        self._last_publish = time.monotonic()
+        self._started = time.monotonic()
+        self._bind()
+        self._owned = not hasattr(session_or_endpoints, "declare_subscriber")
+        self.session = _session(session_or_endpoints, scout) if self._owned \
+            else session_or_endpoints
+        try:
+            self._declare()
+        except BaseException:
+            self.close()
+            raise
+        self._stop_hold = threading.Event()
+        self._holder = threading.Thread(target=self._hold, name="grl bridge hold", daemon=True)
+        self._holder.start()
+
+    # --- the program and the profile -------------------------------------------------
+
+    def _bind(self) -> None:
+        rt, p = self.rt, self.profile
+        inputs = {n.label: n.value for n in rt.step_function.network.inputs}
+        roles = {name: cell.role for name, cell in rt.table.cells.items()}
+        outputs = [n for n, r in roles.items() if r == "output"]
+        readers, writers = {}, {}
+        for kind, maps, have in (("input", p.inputs, list(inputs)), ("output", p.outputs, outputs)):
+            for name, m in maps.items():
+                role = roles.get(name)
+                if role is None or (kind == "input" and name not in inputs):
+                    close = difflib.get_close_matches(
+                        name, [n for n in have if n not in maps], n=1)
+                    if close:
+                        raise GrlError(f"the program has no {kind} {name} (did you mean "
+                                       f"{close[0]}?)", m.where)
+                    continue  # a sensor this program does not use
+                if role != kind:
+                    raise GrlError(f"the profile maps {name} as an {kind}, but the program "
+                                   f"defines it as {'a signal' if role == 'signal' else role}",
+                                   m.where)
+                if kind == "input":
+                    readers[name] = InputReader(m, inputs[name])
+                else:
+                    writers[name] = OutputWriter(m, rt.zero_value(name))
+        if not writers:
+            raise GrlError(f"the program defines none of the outputs of the profile "
+                           f"{p.name} ({', '.join(p.outputs) or 'none'}), so it cannot drive "
+                           "the robot")
+        rt.require_finite(*writers)
+        self.readers, self.writers = readers, writers
+        for name in list(self.latest):
+            if name not in readers:
+                del self.latest[name]
+
+    def relink(self) -> None:
+        """Bind the profile to the program again (after a redefinition). If it no longer
+        fits, the robot gets zero commands until it does, and the error is raised."""
+        try:
+            self._bind()
+        except GrlError as e:
+            self.blocked = e
+            raise
+        self.blocked = None
+        self._declare()
+
+    def _declare(self) -> None:
+        for r in self.readers.values():
+            t = self.topics.get(r.map.topic)
+            if t is None:
+                t = self.topics[r.map.topic] = _Topic(r.map.topic, r.map.msgtype, r.map.stale_ms)
+            t.stale_s = min(t.stale_s, r.map.stale_ms / 1000.0)
+        for t in self.topics.values():
+            t.readers = [r for r in self.readers.values() if r.map.topic == t.topic]
+            if t.subscriber is None and t.readers:
+                t.subscriber = self._call(lambda t=t: self.session.declare_subscriber(
+                    topic_key(t.topic, self.namespace), lambda s, t=t: self._receive(t, s)))
+        for w in self.writers.values():
+            key = topic_key(w.map.topic, self.namespace)
+            if key not in self._publishers:
+                self._publishers[key] = self._call(lambda k=key: self.session.declare_publisher(k))
+
+    def _call(self, declare: Callable[[], object]) -> object:
+        try:
+            return declare()
+        except Exception as e:  # noqa: BLE001  (zenoh's own error class, from its module)
+            raise GrlError(f"Zenoh refused: {zenoh_message(e)}") from None
+
+    def mapping(self) -> list[str]:
+        """What travels where: `sonar <- scan (sensor_msgs/msg/LaserScan)`."""
+        ns = f"{self.namespace}/" if self.namespace else ""
+        return ([f"{n} <- {ns}{r.map.topic} ({r.map.msgtype})" for n, r in self.readers.items()]
+                + [f"{n} -> {ns}{w.map.topic} ({w.map.msgtype})" for n, w in self.writers.items()])
+
+    # --- messages in ---------------------------------------------------------------------
+
+    def _receive(self, t: _Topic, sample: object) -> None:
+        """A message of topic `t` (in Zenoh's thread): the inputs it carries, or a count."""
+        try:
+            message = messages.decode(sample.payload.to_bytes(), t.msgtype)
+            values = [(r.map.name, r.value(message)) for r in t.readers]
+        except Exception as e:  # noqa: BLE001  (nothing a peer sends may stop the bridge)
+            t.malformed += 1
+            if t.malformed == 1:
+                why = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
+                self.report(f"{self._name(t)}: a malformed message, not used ({why}); "
+                            "further ones are counted")
+            return
+        for name, v in values:
+            self.latest[name] = v
+        t.last = time.monotonic()
+        t.messages += 1
+
+    def _name(self, t: _Topic) -> str:
+        return topic_key(t.topic, self.namespace)
+
+    def _source(self, name: str) -> Callable[[], object]:
+        reader = self.readers[name]
+        return lambda: self.latest.get(name, reader.default)
+
+    def _stale(self, now: float) -> bool:
+        """Whether an input has no fresh message (none yet, or none for its stale_ms);
+        reports once when a topic has been quiet for stale_ms, and once when it is back."""
+        any_stale = False
+        for t in self.topics.values():
+            if not t.readers:
+                continue
+            age = now - (t.last if t.last is not None else self._started)
+            any_stale = any_stale or t.last is None or age > t.stale_s
+            if age > t.stale_s and not t.stale:
+                t.stale = True
+                t.stale_times += 1
+                self.report(f"{self._name(t)}: "
+                            + ("no message yet" if t.last is None else
+                               f"no message for {t.stale_s * 1000:g} ms")
+                            + ": the robot gets zero commands until messages come")
+            elif t.stale and t.last is not None and age <= t.stale_s:
+                t.stale = False
+                self.report(f"{self._name(t)}: messages again: the program drives")
+        return any_stale
+
+    # --- commands out --------------------------------------------------------------------
+
+    def _publish(self, name: str, value: object) -> None:
+        """Publish one output's value after a cycle, unless the rules say zero."""
+        now = time.monotonic()
+        with self._lock:
+            if self._closed:
+                return
+            self._last_publish = now
+            if self._stale(now) or self.blocked is not None:
+                self._put_zero(name)
+                return
+            try:
+                message = self.writers[name].message(value)
+            except GrlError:
+                self._put_zero(name)
+                raise
+            self._put(name, message)
+            self.sent += 1
+
+    def zero(self) -> None:
+        """Publish the zero command of every output."""
+        with self._lock:
+            for name in self.writers:
+                self._put_zero(name)
+
+    def _put_zero(self, name: str) -> None:
+        message = self.writers[name].zero_message()
+        if message is None:
+            return  # a string output has no zero to send
+        self._put(name, message)
+        self.zeros += 1
+
+    def _put(self, name: str, message: object) -> None:
+        w = self.writers[name]
+        data = messages.encode(message, w.map.msgtype)
+        self._publishers[topic_key(w.map.topic, self.namespace)].put(data)
+
+    def _hold(self) -> None:
+        """While no cycle publishes (a paused REPL, a stalled host), zero every 100 ms."""
+        while not self._stop_hold.wait(HOLD_EVERY):
+            quiet = time.monotonic() - self._last_publish
+            if quiet > max(0.25, 2.5 / self.hz) and not self._closed:
+                self.zero()
+
+    # --- running ---------------------------------------------------------------------------
+
+    def step(self) -> None:
+        """One cycle in simulated time, for a host that owns the loop (the REPL):
+        inputs from the latest messages, the cycle, the outputs published."""
+        for name in self.readers:
+            if name in self.latest:
+                self.rt.set_input(name, self.latest[name])
+        try:
+            self.rt.step()
+        except GrlError:
+            self.zero()
+            raise
+        for name in self.writers:
+            self._publish(name, self.rt.value(name))
+
+    def run(self, hz: float | None = None, seconds: float | None = None,
+            stop: threading.Event | None = None) -> dict:
+        """Run in real time at `hz` until `seconds` have passed or `stop` is set; leaves
+        the robot with a zero command however it ends. Returns Runtime.run's figures."""
+        self.hz = hz or self.hz
+        if not self._attached:  # a batch run: the program does not change under it
+            self._attached = True
+            for name in self.readers:
+                self.rt.on_input(name, self._source(name))
+            for name in self.writers:
+                self.rt.on_output(name, lambda v, name=name: self._publish(name, v))
+        end = None if seconds is None else time.monotonic() + seconds
+
+        def until(_rt) -> bool:
+            return (stop is not None and stop.is_set()) or (end is not None
+                                                            and time.monotonic() >= end)
+        try:
+            self.stats = self.rt.run(hz=self.hz, until=until)
+        finally:
+            self.zero()
+        return self.stats
+
+    def close(self) -> None:
+        """A zero command, then the subscriptions and (if the bridge opened it) the
+        session closed. Safe to call twice."""
+        if self._closed:
+            return
+        if hasattr(self, "_stop_hold"):
+            self._stop_hold.set()
+        if self._publishers:
+            self.zero()
+        self._closed = True
+        for t in self.topics.values():
+            if t.subscriber is not None:
+                _quietly(t.subscriber.undeclare)
+        for p in self._publishers.values():
+            _quietly(p.undeclare)
+        if self._owned and getattr(self, "session", None) is not None:
+            _quietly(self.session.close)
+
+    def __enter__(self) -> Bridge:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def summary(self) -> list[str]:
+        """What the run did, as `grl bridge` prints it."""
+        s, lines = self.stats, []
+        if s:
+            lines.append(f"ran {s['cycles']} cycles ({s['seconds']:.2f} s) at "
+                         f"{s['rate']:.1f} Hz (asked {self.hz:g}), lateness p99 "
+                         f"{s['lateness_p99'] * 1000:.1f} ms")
+        else:
+            lines.append(f"ran {self.rt.cycle} cycles")
+        for t in self.topics.values():
+            if t.readers:
+                lines.append(f"{self._name(t)}: {t.messages} messages, "
+                             f"{t.malformed} malformed, stale {t.stale_times} times")
+        outs = ", ".join(topic_key(w.map.topic, self.namespace) for w in self.writers.values())
+        lines.append(f"commands sent: {self.sent} to {outs}, zero commands: {self.zeros}")
+        return lines
+
+
+def _session(spec: object, scout: bool):
+    if isinstance(spec, str):
+        return open_session(connect=[spec], scout=scout)
+    if isinstance(spec, Mapping):
+        unknown = set(spec) - {"connect", "listen"}
+        if unknown:
+            raise GrlError(f"endpoints are given as connect and listen, not {sorted(unknown)}")
+        return open_session(list(spec.get("connect", ())), list(spec.get("listen", ())), scout)
+    if isinstance(spec, Sequence):
+        return open_session(connect=list(spec), scout=scout)
+    raise GrlError(f"a bridge needs a zenoh.Session or endpoints, not {spec!r}")
+
+
+def _quietly(fn: Callable[[], object]) -> None:
+    try:
+        fn()
+    except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell the user)
+        pass

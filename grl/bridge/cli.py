@@ -1,0 +1,147 @@
+"""`grl bridge` and `grl robot`: their arguments and what they do.
+
+Both stop cleanly on Ctrl-C (or SIGTERM) at the next cycle boundary, print their
+summary, and leave the robot with a zero command; a second Ctrl-C stops at once.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import signal
+import sys
+import threading
+from collections.abc import Iterator
+
+from grl.errors import GrlError
+
+from .session import DEFAULT_ENDPOINT
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Add `bridge` and `robot` to the `grl` command line."""
+    b = sub.add_parser("bridge", help="run a GRL program on a ROS 2 robot over Zenoh")
+    b.add_argument("file")
+    b.add_argument("--robot", default="turtlebot", metavar="PROFILE",
+                   help="a bundled robot profile (turtlebot) or a TOML profile file")
+    _session_arguments(b, "connect")
+    b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
+    b.add_argument("--seconds", type=float, default=None,
+                   help="stop after this long (default: run until Ctrl-C)")
+    b.set_defaults(run=_bridge)
+    r = sub.add_parser("robot", help="serve the simulated robot as a ROS 2 robot over Zenoh")
+    r.add_argument("--world", default="arena", help="a bundled world (arena, corridor, "
+                   "cluttered) or a JSON world file")
+    _session_arguments(r, "listen")
+    r.add_argument("--rate", type=float, default=20.0,
+                   help="simulation steps and sensor messages a second (default 20)")
+    r.add_argument("--seconds", type=float, default=None,
+                   help="stop after this long (default: run until Ctrl-C)")
+    r.set_defaults(run=_robot)
+
+
+def _session_arguments(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument("--connect", action="append", default=[], metavar="ENDPOINT",
+                   help=f"a Zenoh endpoint to connect to (default for this command: "
+                   f"{'connect' if default == 'connect' else 'listen on'} {DEFAULT_ENDPOINT})")
+    p.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
+                   help="a Zenoh endpoint to listen on")
+    p.add_argument("--namespace", default="", metavar="NS",
+                   help="the robot's namespace: topics become NS/scan, NS/cmd_vel, ...")
+    p.add_argument("--scout", action="store_true",
+                   help="find peers by multicast scouting (off unless asked)")
+
+
+def endpoints(args: argparse.Namespace, default: str) -> dict[str, list[str]]:
+    """The endpoints the user gave, or the command's default one."""
+    connect = [e for text in args.connect for e in text.split(",") if e]
+    listen = [e for text in args.listen for e in text.split(",") if e]
+    if not connect and not listen:
+        (connect if default == "connect" else listen).append(DEFAULT_ENDPOINT)
+    return {"connect": connect, "listen": listen}
+
+
+def _where(ends: dict[str, list[str]], namespace: str) -> str:
+    parts = [f"{how} {' '.join(e)}" for how, e in ends.items() if e]
+    return ", ".join(parts) + (f", namespace {namespace.strip('/')}" if namespace else "")
+
+
+@contextlib.contextmanager
+def stopping() -> Iterator[threading.Event]:
+    """An event set by the first Ctrl-C or SIGTERM (the second Ctrl-C interrupts)."""
+    stop = threading.Event()
+
+    def handler(signum, frame) -> None:
+        if stop.is_set() and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        stop.set()
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield stop
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _bridge(args: argparse.Namespace) -> int:
+    from grl import Runtime
+    from grl.errors import ProgramExit
+
+    from .bridge import Bridge
+    from .profile import load_profile
+
+    if not args.hz > 0:
+        raise GrlError(f"--hz must be positive, not {args.hz:g}")
+    if args.seconds is not None and not args.seconds > 0:
+        raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
+    profile = load_profile(args.robot)  # a bad profile stops here, before any network
+    rt = Runtime(dt=1.0 / args.hz)
+    rt.load(args.file)
+    ends = endpoints(args, "connect")
+    bridge = Bridge(rt, profile, ends, namespace=args.namespace, hz=args.hz,
+                    scout=args.scout)
+    status = 0
+    try:
+        print(f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace)}) at "
+              f"{args.hz:g} Hz", flush=True)
+        for line in bridge.mapping():
+            print(f"  {line}", flush=True)
+        with stopping() as stop:
+            try:
+                bridge.run(args.hz, args.seconds, stop)
+            except ProgramExit as e:
+                status = e.status
+            except GrlError as e:  # the robot has its zero command; say why it stopped
+                print(e.format(), file=sys.stderr, flush=True)
+                status = 1
+    finally:
+        bridge.close()
+    print("\n".join(bridge.summary()), flush=True)
+    return status
+
+
+def _robot(args: argparse.Namespace) -> int:
+    from grl.sim import load_world
+
+    from .robot import RobotServer
+    from .session import open_session
+
+    if args.seconds is not None and not args.seconds > 0:
+        raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
+    world = load_world(args.world)
+    ends = endpoints(args, "listen")
+    session = open_session(ends["connect"], ends["listen"], scout=args.scout)
+    try:
+        server = RobotServer(world, session, namespace=args.namespace, rate=args.rate)
+        k = server.keys
+        print(f"robot: the simulated robot in {world.name} ({_where(ends, args.namespace)}): "
+              f"publishes {k['scan']}, {k['odom']}, {k['bumper']}; obeys {k['cmd_vel']}",
+              flush=True)
+        with stopping() as stop:
+            server.run(args.seconds, stop)
+        server.close()
+    finally:
+        session.close()
+    print("\n".join(server.summary()), flush=True)
+    return 0

@@ -1,0 +1,159 @@
+"""`grl robot`: the simulated robot served as a ROS 2 robot over Zenoh, in real time.
+
+It publishes what a TurtleBot does: `scan` (sensor_msgs/msg/LaserScan, 360 beams
+from the centre, metres), `odom` (nav_msgs/msg/Odometry: the pose in the world's
+frame in metres, the heading as a quaternion, the speeds) and `bumper`
+(std_msgs/msg/Bool), and it obeys `cmd_vel` (geometry_msgs/msg/Twist). Like most
+bases it stops when cmd_vel has been silent for half a second, and a command that
+is not finite stops it rather than being clamped into a speed.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import threading
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from grl.errors import GrlError
+from grl.sim import Robot, World
+
+from . import messages
+from .session import topic_key
+
+BEAMS = 360
+RANGE_MIN, RANGE_MAX = 0.12, 3.5  # metres, as a TurtleBot's LDS-01 reports
+COMMAND_TIMEOUT = 0.5  # seconds without cmd_vel before the base stops
+
+
+class RobotServer:
+    """A simulated robot in `world` on an open Zenoh session."""
+
+    def __init__(self, world: World, session, namespace: str = "", rate: float = 20.0,
+                 report: Callable[[str], None] | None = None) -> None:
+        if not rate > 0:
+            raise GrlError(f"--rate must be positive, not {rate:g}")
+        self.world = world
+        self.robot = Robot(*world.start)
+        self.session = session
+        self.namespace = namespace.strip("/")
+        self.rate = rate
+        self.report = report or (lambda text: print(text, file=sys.stderr, flush=True))
+        self.cycles = 0
+        self.commands = 0
+        self.malformed = 0
+        self.seconds = 0.0
+        self._command = (0.0, 0.0, -math.inf)  # rotation rad/s, translation mm/s, when
+        self._speeds = (0.0, 0.0)
+        self._beams = np.arange(BEAMS) * (2 * math.pi / BEAMS)
+        self._scan = messages.new_message("sensor_msgs/msg/LaserScan")
+        self._scan.header.frame_id = "base_scan"
+        self._scan.angle_min, self._scan.angle_increment = 0.0, 2 * math.pi / BEAMS
+        self._scan.angle_max = (BEAMS - 1) * 2 * math.pi / BEAMS
+        self._scan.scan_time = 1.0 / rate
+        self._scan.range_min, self._scan.range_max = RANGE_MIN, RANGE_MAX
+        self._odom = messages.new_message("nav_msgs/msg/Odometry")
+        self._odom.header.frame_id, self._odom.child_frame_id = "odom", "base_footprint"
+        self._bumper = messages.new_message("std_msgs/msg/Bool")
+        self.keys = {t: topic_key(t, self.namespace) for t in ("scan", "odom", "bumper",
+                                                               "cmd_vel")}
+        self._pubs = {t: session.declare_publisher(self.keys[t]) for t in ("scan", "odom",
+                                                                          "bumper")}
+        self._sub = session.declare_subscriber(self.keys["cmd_vel"], self._receive)
+
+    def _receive(self, sample) -> None:
+        """A cmd_vel (in Zenoh's thread)."""
+        try:
+            twist = messages.decode(sample.payload.to_bytes(), "geometry_msgs/msg/Twist")
+            rotation, translation = float(twist.angular.z), float(twist.linear.x) * 1000.0
+        except Exception as e:  # noqa: BLE001  (nothing a peer sends may stop the robot)
+            self._bad(e)
+            return
+        if not (math.isfinite(rotation) and math.isfinite(translation)):
+            self._command = (0.0, 0.0, time.monotonic())  # stop; never clamp a NaN
+            self._bad(GrlError(f"cmd_vel is not finite ({rotation}, {translation}): stopped"))
+            return
+        self._command = (rotation, translation, time.monotonic())
+        self.commands += 1
+
+    def _bad(self, e: Exception) -> None:
+        self.malformed += 1
+        if self.malformed == 1:
+            why = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
+            self.report(f"{self.keys['cmd_vel']}: a malformed command, not used ({why}); "
+                        "further ones are counted")
+
+    def tick(self, dt: float) -> None:
+        """Drive for `dt` seconds on the latest command, then publish the sensors."""
+        rotation, translation, when = self._command
+        if time.monotonic() - when > COMMAND_TIMEOUT:
+            rotation = translation = 0.0
+        r = self.robot
+        odometer = r.odometer
+        r.drive(self.world, rotation, translation, dt)
+        moved = r.odometer - odometer
+        self._speeds = (math.copysign(moved / dt, translation) if dt > 0 else 0.0,
+                        max(-r.max_turn, min(r.max_turn, rotation)))
+        self.publish()
+        self.cycles += 1
+
+    def publish(self) -> None:
+        r, scan, odom = self.robot, self._scan, self._odom
+        d = self.world.ray_distances(r.x, r.y, self._beams + r.heading, RANGE_MAX * 1000.0)
+        ranges = (d / 1000.0).astype(np.float32)
+        ranges[d >= RANGE_MAX * 1000.0] = np.inf  # REP 117: nothing in range
+        scan.ranges = ranges
+        messages.stamp(scan)
+        pose = odom.pose.pose
+        pose.position.x, pose.position.y = r.x / 1000.0, r.y / 1000.0
+        pose.orientation.z, pose.orientation.w = math.sin(r.heading / 2), math.cos(r.heading / 2)
+        odom.twist.twist.linear.x = self._speeds[0] / 1000.0
+        odom.twist.twist.angular.z = self._speeds[1]
+        odom.header.stamp = scan.header.stamp
+        self._bumper.data = bool(r.bumper)
+        for topic, message, msgtype in (("scan", scan, "sensor_msgs/msg/LaserScan"),
+                                        ("odom", odom, "nav_msgs/msg/Odometry"),
+                                        ("bumper", self._bumper, "std_msgs/msg/Bool")):
+            self._pubs[topic].put(messages.encode(message, msgtype))
+
+    def run(self, seconds: float | None = None, stop: threading.Event | None = None) -> None:
+        """Serve in real time at the rate until `seconds` have passed or `stop` is set."""
+        period = 1.0 / self.rate
+        start = last = deadline = time.monotonic()
+        self.publish()  # the sensors are there before the first command
+        while not (stop is not None and stop.is_set()):
+            now = time.monotonic()
+            if seconds is not None and now - start >= seconds:
+                break
+            deadline += period
+            if deadline > now:
+                if stop is not None:
+                    stop.wait(deadline - now)
+                else:
+                    time.sleep(deadline - now)
+            elif now - deadline > 1.0:
+                deadline = now  # far behind (a stalled machine): no catching up
+            now = time.monotonic()
+            self.tick(min(now - last, 5 * period))
+            last = now
+        self.seconds = time.monotonic() - start
+
+    def close(self) -> None:
+        for p in [self._sub, *self._pubs.values()]:
+            try:
+                p.undeclare()
+            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+                pass
+
+    def summary(self) -> list[str]:
+        r = self.robot
+        rate = self.cycles / self.seconds if self.seconds > 0 else 0.0
+        return [f"served {self.cycles} cycles ({self.seconds:.2f} s) at {rate:.1f} Hz "
+                f"in world {self.world.name}",
+                f"distance driven: {r.odometer:.0f} mm",
+                f"collisions: {r.collisions}",
+                f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
+                f"{self.keys['cmd_vel']}: {self.commands} commands, {self.malformed} malformed"]
