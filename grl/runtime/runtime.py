@@ -228,7 +228,8 @@ class Runtime:
                 if self._values is None:
                     raise GrlError("no cycle has run yet")
                 return self._clock[name]
-            raise GrlError(f"no signal named {name}")
+            raise GrlError(f"no signal named {name}"
+                           + _did_you_mean(name, [*self._step.roots, *CLOCKS]))
         if self._values is None or name not in self._values_roots:
             raise GrlError(f"no cycle has run since {name} was defined")
         return _root_value(self._values_roots[name], self._values)
@@ -341,7 +342,8 @@ class Runtime:
         names = list(names)
         for n in names:
             if n not in self._step.roots and n not in CLOCKS:
-                raise GrlError(f"cannot trace {n}: no signal has that name")
+                raise GrlError(f"cannot trace {n}: no signal has that name"
+                               + _did_you_mean(n, [*self._step.roots, *CLOCKS]))
         t = Trace(names)
         self._traces.append(t)
         return t
@@ -384,6 +386,13 @@ class Trace:
 
 
 CLOCKS = ("time", "dt", "cycle")
+
+
+def _did_you_mean(name: str, names: Iterable[str]) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(name, list(names), n=1)
+    return f" (did you mean {close[0]}?)" if close else ""
 
 
 def _positive(what: str, x: object) -> float:

@@ -194,3 +194,13 @@ def test_include_of_a_non_utf8_file_is_located(tmp_path):
     (tmp_path / "main.grl").write_text('\n(include "bin.grl")\n')
     with pytest.raises(GrlSyntaxError, match=r"bin.grl:1:1: syntax error: .*byte 0xff at offset 0"):
         Runtime().load(str(tmp_path / "main.grl"))
+
+
+def test_tracing_an_unknown_name_suggests_the_close_one():
+    rt = Runtime()
+    rt.eval("(define-signal front 1)\n(define-signal back 2)")
+    with pytest.raises(GrlError, match=r"cannot trace frnt: no signal has that name "
+                       r"\(did you mean front\?\)"):
+        rt.trace(["frnt"])
+    with pytest.raises(GrlError, match=r"^error: no signal named zzz$"):
+        rt.value("zzz")
