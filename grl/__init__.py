@@ -18,7 +18,14 @@ from grl.errors import (
     SchemeError,
 )
 
-__all__ = ["Runtime", "Trace", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
+try:
+    from importlib.metadata import version as _version
+
+    __version__ = _version("grl")
+except Exception:  # noqa: BLE001  (run from a source tree that was never installed)
+    __version__ = "0+unknown"
+
+__all__ = ["__version__", "Runtime", "Trace", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
            "LinkError", "CycleError", "RunError", "InputError", "MotorFault", "ProgramExit"]
 
 

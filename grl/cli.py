@@ -45,8 +45,6 @@ def _load(path: str, dt: float = 0.01):
 
 
 def _run(args: argparse.Namespace) -> int:
-    from grl.reader import write_string
-
     replay: list = []
     dt = args.dt
     if args.inputs:  # replay a recording: one cycle per row, inputs set before each
@@ -60,18 +58,31 @@ def _run(args: argparse.Namespace) -> int:
         names = args.trace
     else:
         names = [n for n, c in rt.table.cells.items() if c.role == "output"] or rt.names()
+        if not names:
+            raise GrlError(f"{args.file} defines no signals, so there is nothing to trace "
+                           "(grl scheme runs plain Scheme)")
     trace = rt.trace(names)
     cycles = args.cycles if args.cycles is not None else len(replay) if args.inputs else 10
-    print(",".join(["cycle", "time", *names]))
+    print(_csv_header(names))
     for k in range(cycles):
         if k < len(replay):
             for name, value in zip(inputs, replay[k]):
                 rt.set_input(name, value)
         rt.step()
-        row = trace.rows.pop()
-        print(",".join([str(row[0]), _time_text(row[1]),
-                        *(_csv(write_string(v)) for v in row[2:])]))
+        print(_csv_row(trace.rows.pop()))
     return 0
+
+
+def _csv_header(names: list[str]) -> str:
+    return ",".join(["cycle", "time", *names])
+
+
+def _csv_row(row: tuple) -> str:
+    """A trace row as SPEC §10 writes it: Scheme values, RFC 4180 quoting."""
+    from grl.reader import write_string
+
+    return ",".join([str(row[0]), _time_text(row[1]),
+                     *(_csv(write_string(v)) for v in row[2:])])
 
 
 def _names(text: str) -> list[str]:
@@ -114,8 +125,7 @@ def _output_file(text: str) -> str:
 
 
 def _sim(args: argparse.Namespace) -> int:
-    import time
-
+    from grl.progress import progress
     from grl.sim import Simulation, load_world
     from grl.sim.report import Recorder, plot
 
@@ -125,28 +135,30 @@ def _sim(args: argparse.Namespace) -> int:
     cycles = args.cycles if args.cycles is not None else round(args.seconds / args.dt)
     names = args.trace
     trace = rt.trace(names) if names else None
+    # a trace nobody asked to keep elsewhere is the standard output, as `grl run`
+    # prints it; the summary then goes to standard error, so `> out.csv` is clean CSV
+    csv_out = bool(names) and not args.plot and not args.csv
+    report = sys.stderr if csv_out else sys.stdout
     recorder = Recorder(args.record, sim.sensors) if args.record else None
-    started = time.perf_counter()
     try:
-        for k in range(cycles):
-            if recorder is not None:
-                recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())
-            sim.step()
-            if k % 200 == 0 and time.perf_counter() - started > 2.0:
-                _progress(k + 1, cycles)
+        with progress(cycles, "grl sim", args.quiet) as advance:
+            for k in range(cycles):
+                if recorder is not None:
+                    recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())
+                sim.step()
+                if k % 100 == 99:
+                    advance(100)
     except GrlError:  # the robot was given the zero command: say where it stopped
-        if time.perf_counter() - started > 2.0:
-            print(file=sys.stderr)
-        print("\n".join(sim.summary()))
-        print("stopped: the cycle failed and the robot was given the zero command")
+        print("\n".join(sim.summary()), file=report)
+        print("stopped: the cycle failed and the robot was given the zero command",
+              file=report)
         raise
     finally:
         if recorder is not None:
             recorder.close()
-    if time.perf_counter() - started > 2.0:
-        _progress(cycles, cycles)
-        print(file=sys.stderr)
-    print("\n".join(sim.summary()))
+        if trace is not None and (csv_out or args.csv):
+            _write_trace(trace, args.csv)
+    print("\n".join(sim.summary()), file=report)
     if args.plot:
         columns = {n: trace.column(n) for n in names} if trace else {}
         plot(args.plot, sim, columns, [r[1] for r in trace.rows] if trace else [])
@@ -154,11 +166,14 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
-def _progress(done: int, total: int) -> None:
-    width = 30
-    filled = width * done // max(total, 1)
-    print(f"\r[{'#' * filled}{'.' * (width - filled)}] {100 * done // max(total, 1)}%",
-          end="", file=sys.stderr, flush=True)
+def _write_trace(trace, path: str) -> None:
+    """The trace as CSV: into the file `path`, or on the standard output."""
+    lines = [_csv_header(trace.names), *(_csv_row(r) for r in trace.rows)]
+    if not path:
+        print("\n".join(lines))
+        return
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
 
 
 def _time_text(t: float) -> str:
@@ -229,9 +244,16 @@ def _file_text(path: str) -> str:
         raise GrlError(f"cannot read {path}: {e.strerror}") from None
 
 
+def _version() -> str:
+    import grl
+
+    return grl.__version__
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="grl", description="GRL, the Generic Robot Language.")
     p.add_argument("--debug", action="store_true", help="show Python tracebacks")
+    p.add_argument("--version", action="version", version=f"grl {_version()}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("read", help="read a file and print each datum with write")
     r.add_argument("file")
@@ -263,6 +285,9 @@ def parser() -> argparse.ArgumentParser:
                    help="write a PNG of the world, path and traces")
     m.add_argument("--record", type=_output_file, default="",
                    help="record the sensor inputs to a CSV file")
+    m.add_argument("--csv", type=_output_file, default="",
+                   help="write the --trace signals per cycle to a CSV file")
+    m.add_argument("--quiet", action="store_true", help="no progress bar")
     m.set_defaults(run=_sim)
     w = sub.add_parser("show", help="print the generated step function, or the network "
                        "as Graphviz DOT")

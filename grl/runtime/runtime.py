@@ -558,7 +558,8 @@ def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
         if tb.tb_frame.f_code.co_filename == step.filename:
             node = step.node_at(tb.tb_lineno) or node
         tb = tb.tb_next
-    detail = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
+    # a Python class name is noise to a GRL user: the message says what went wrong
+    detail = e.sentence() if isinstance(e, GrlError) else str(e) or type(e).__name__
     if node is None:
         return RunError(f"cycle {cycle} failed: {detail}")
     return RunError(f"cycle {cycle}: computing {node.label} failed: {detail}", node.span)
