@@ -6,6 +6,8 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+import sys
+from collections.abc import Iterable
 from pathlib import Path
 
 from prompt_toolkit import PromptSession
@@ -87,10 +89,11 @@ def prompt_session(session: Session, history: History | None = None,
         **kwargs)
 
 
-def interact(session: Session, prompt: PromptSession, patch: bool = True) -> None:
-    """Read and evaluate until Ctrl-D or ,quit; Ctrl-C interrupts an evaluation.
+def interact(session: Session, prompt: PromptSession, patch: bool = True) -> int:
+    """Read and evaluate until Ctrl-D, ,quit or (exit); Ctrl-C interrupts an evaluation.
 
-    With `patch`, whatever any thread prints appears above the prompt."""
+    With `patch`, whatever any thread prints appears above the prompt. Returns the
+    exit status ((exit N) gives N)."""
     with patch_stdout(raw=True) if patch else contextlib.nullcontext():
         while True:
             try:
@@ -98,20 +101,48 @@ def interact(session: Session, prompt: PromptSession, patch: bool = True) -> Non
             except KeyboardInterrupt:  # Ctrl-C at the prompt: drop the line
                 continue
             except EOFError:
-                break
+                return 0
             try:
                 session.handle(text)
-            except Quit:
-                break
+            except Quit as q:
+                return q.status
             except KeyboardInterrupt:
                 session.write("interrupted")
 
 
+def run_script(session: Session, lines: Iterable[str]) -> int:
+    """Evaluate forms read from `lines` (standard input that is not a terminal), as
+    the prompt would, with no terminal UI: results and errors on standard output.
+
+    Returns (exit N)'s N, else 1 if any input or cycle failed, else 0."""
+    text = ""
+    for line in lines:
+        text += line
+        if not session.is_complete(text):
+            continue
+        try:
+            session.handle(text)
+        except Quit as q:
+            return q.status
+        text = ""
+    if text.strip():  # the input ended inside a form: let the reader say where
+        session.handle(text)
+    return 1 if session.errors else 0
+
+
 def main(file: str | None = None, world: str | None = None, hz: float = 20.0) -> int:
+    if file and not os.path.isfile(file):
+        print(f"error: cannot read {file}: no such file", file=sys.stderr)
+        return 1
+    if not sys.stdin.isatty():  # scripted: the loop waits for ,run or ,step
+        session = Session(file, world, hz, run=False)
+        try:
+            return run_script(session, sys.stdin)
+        finally:
+            session.close()
     session = Session(file, world, hz)
     try:
         session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
-        interact(session, prompt_session(session))
+        return interact(session, prompt_session(session))
     finally:
         session.close()
-    return 0

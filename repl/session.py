@@ -16,11 +16,17 @@ from repl.loop import ControlLoop
 
 
 class Quit(Exception):
-    """`,quit`: the session is over."""
+    """`,quit` or `(exit N)`: the session is over; `status` is the process's exit status."""
+
+    def __init__(self, status: int = 0) -> None:
+        super().__init__(status)
+        self.status = status
 
 
 class Session:
     """One program being changed live: the runtime, the simulator if any, the loop."""
+
+    source_name = "repl"  # inputs are the sources <repl-1>, <repl-2>, ...
 
     def __init__(self, file: str | None = None, world: str | None = None, hz: float = 20.0,
                  write: Callable[[str], None] = print, run: bool = True) -> None:
@@ -30,6 +36,7 @@ class Session:
         self.write = write
         self.inputs = 0
         self.last_error: GrlError | None = None
+        self.errors = 0  # inputs and cycles that failed, for a scripted session's status
         self.watched: list[str] = []
         self.traced: list[str] = []
         self._traced_last: list[str] = []
@@ -109,6 +116,7 @@ class Session:
         self.write("the control loop is paused (,resume continues)")
 
     def _error(self, e: GrlError) -> None:
+        self.errors += 1
         self.last_error = e
         self.rt.define("*e", e)
         self.write(e.format())
@@ -133,8 +141,8 @@ class Session:
             self.evaluate(text)
         except (Quit, KeyboardInterrupt):
             raise
-        except ProgramExit:  # (exit) from a meta-command's evaluation
-            raise Quit from None
+        except ProgramExit as e:  # (exit) from a meta-command's evaluation
+            raise Quit(e.status) from None
         except Exception as e:  # noqa: BLE001  (a bug of grl's must not end the session)
             self.write(f"internal error in grl, please report: {type(e).__name__}: {e}")
 
@@ -142,14 +150,14 @@ class Session:
         # The evaluation runs without the runtime's lock (Runtime takes it only to
         # install the result), so the control loop keeps its rate meanwhile.
         self.inputs += 1
-        source = f"<repl-{self.inputs}>"
+        source = f"<{self.source_name}-{self.inputs}>"
         before = self._definitions()
         with self.rt.lock:
             plans = self._plan_states()
         try:
             value = self.rt.eval(text, source=source)
-        except ProgramExit:
-            raise Quit from None
+        except ProgramExit as e:
+            raise Quit(e.status) from None
         except GrlError as e:
             self._error(e)
             return UNSPECIFIED
@@ -165,8 +173,12 @@ class Session:
             self.results = [value, *self.results[:2]]
             for name, v in zip(("*1", "*2", "*3"), self.results):
                 self.rt.define(name, v)
-            self.write(self.show_value(value))
+            self.show_result(value)
         return value
+
+    def show_result(self, value: object) -> None:
+        """Say what an input evaluated to (a notebook shows it as the cell's result)."""
+        self.write(self.show_value(value))
 
     def show_value(self, value: object) -> str:
         """A value as the REPL prints it; a named signal with its last-cycle value."""
