@@ -25,7 +25,7 @@ try:
 except Exception:  # noqa: BLE001  (run from a source tree that was never installed)
     __version__ = "0+unknown"
 
-__all__ = ["__version__", "Runtime", "Trace", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
+__all__ = ["__version__", "Runtime", "Trace", "GroupValue", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
            "LinkError", "CycleError", "RunError", "InputError", "MotorFault", "ProgramExit"]
 
 
@@ -34,4 +34,8 @@ def __getattr__(name: str) -> object:
         from grl import runtime
 
         return getattr(runtime, name)
+    if name == "GroupValue":
+        from grl.signals.signal import GroupValue
+
+        return GroupValue
     raise AttributeError(f"module 'grl' has no attribute {name!r}")

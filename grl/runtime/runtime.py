@@ -18,6 +18,7 @@ import math
 import threading
 import time as _time
 from collections.abc import Callable, Iterable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -50,6 +51,7 @@ class Runtime:
         install_plans(self.interp, self.table)
         self.cycle = 0
         self.time = 0.0
+        self._time_base = (0.0, 0)  # (time, cycle) simulated time counts from
         self._inputs: dict[str, object] = {}
         self._state: dict[tuple, object] = {}
         self._values: tuple | None = None
@@ -58,6 +60,7 @@ class Runtime:
         self._outputs: dict[str, list[Callable]] = {}
         self._sources: dict[str, Callable[[], object]] = {}
         self._traces: list[Trace] = []
+        self._relinked: list[Callable[[Runtime], None]] = []
         self._finite: set[str] = set()  # outputs that drive a robot (require_finite)
         self._finite_roots: list[tuple[str, int]] = []
         self._link()
@@ -101,6 +104,8 @@ class Runtime:
             self.table.rollback()
             raise
         self.table.commit()
+        for callback in self._relinked:
+            callback(self)
         return value
 
     def _link(self, requests: list | None = None, step: StepFunction | None = None) -> None:
@@ -235,15 +240,55 @@ class Runtime:
         return _root_value(self._values_roots[name], self._values)
 
     def names(self) -> list[str]:
+        """Every named signal of the running program (inputs, outputs, actions, ...)."""
         return list(self._step.roots)
+
+    def definitions(self) -> list[Definition]:
+        """What the running program defines: name, role (input, output, signal,
+        register, action, plan, accumulator), type ("number", "bool", "symbol", "any",
+        or a group type's name such as "rt-vector"), shape (() or (n,)), source span."""
+        from grl.plans.linking import actions_and_plans
+
+        net = self._step.network
+        actions, plans = actions_and_plans(self.table)
+        out = []
+        for name, cell in self.table.cells.items():
+            x = net.cells.get(name)
+            if x is None:
+                continue
+            role = "action" if name in actions else "plan" if name in plans else cell.role
+            vtype, shape = (x.gtype.name, ()) if hasattr(x, "gtype") else (x.vtype, x.shape)
+            out.append(Definition(name, role, vtype, shape, net.spans.get(name)))
+        return out
+
+    def on_relink(self, callback: Callable[[Runtime], None]) -> None:
+        """Call `callback(runtime)` after every accepted load or eval (a host learns that
+        inputs or outputs may have been added or changed: see `definitions()`)."""
+        self._relinked.append(callback)
 
     # --- running ---------------------------------------------------------------------
 
-    def step(self, n: int = 1) -> None:
-        """Run `n` cycles in simulated time (time = cycle * dt)."""
-        for _ in range(_count("step", n)):
+    def step(self, n: int = 1, dt: float | None = None) -> None:
+        """Run `n` cycles in simulated time (time = cycle * dt).
+
+        With `dt`, each of these cycles lasts `dt` seconds instead of the Runtime's own
+        step (a host with a measured period): `time` goes on from the end of the last
+        cycle, and later plain steps go on from there at the Runtime's `dt`."""
+        n = _count("step", n)
+        if dt is not None:
+            dt = _positive("step: dt", dt)
+        for _ in range(n):
             with self.lock:
-                self._run_cycle(self.cycle * self.dt, self.dt)
+                if dt is None:
+                    self._run_cycle(self._sim_time(), self.dt)
+                    continue
+                t = self._sim_time()
+                self._run_cycle(t, dt)
+                self._time_base = (t + dt, self.cycle)  # the next cycle starts here
+
+    def _sim_time(self) -> float:
+        t0, c0 = self._time_base
+        return t0 + (self.cycle - c0) * self.dt if c0 else self.cycle * self.dt
 
     def _run_cycle(self, t: float, dt: float) -> None:
         for name, source in self._sources.items():
@@ -326,7 +371,7 @@ class Runtime:
                 deadline += period
             else:
                 with self.lock:
-                    self._run_cycle(self.cycle * self.dt, self.dt)
+                    self._run_cycle(self._sim_time(), self.dt)
             done += 1
         elapsed = _time.perf_counter() - start
         lateness.sort()
@@ -369,6 +414,16 @@ class Runtime:
         return self._step
 
 
+class Definition(NamedTuple):
+    """One definition of the running program, as `Runtime.definitions()` lists it."""
+
+    name: str
+    role: str
+    type: str
+    shape: tuple
+    span: object
+
+
 class Trace:
     """Per-cycle values of some signals: rows of (cycle, time, value, ...)."""
 
@@ -383,6 +438,16 @@ class Trace:
     def column(self, name: str) -> list:
         i = self.names.index(name) + 2
         return [r[i] for r in self.rows]
+
+    def to_frame(self):
+        """The rows as a pandas DataFrame indexed by cycle: a `time` column, then one
+        per signal (a vector or group value stays one object per cell)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise GrlError("Trace.to_frame needs pandas: pip install pandas") from None
+        frame = pd.DataFrame(self.rows, columns=["cycle", "time", *self.names])
+        return frame.set_index("cycle")
 
 
 CLOCKS = ("time", "dt", "cycle")
@@ -565,4 +630,4 @@ def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
     return RunError(f"cycle {cycle}: computing {node.label} failed: {detail}", node.span)
 
 
-__all__ = ["Runtime", "Trace"]
+__all__ = ["Runtime", "Trace", "Definition"]

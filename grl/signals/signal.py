@@ -127,6 +127,13 @@ class GroupType:
         return f"#<group-type {self.name}>"
 
 
+def article(word: str) -> str:
+    """`word` with "a" or "an": an rt-vector, an xy-vector, a behavior."""
+    head = word.split("-")[0]
+    spelled = len(head) <= 2 and head[:1] in "fhlmnrsx"  # letters said "ef", "ar", "ex"
+    return f"an {word}" if word[:1] in "aeiou" or spelled else f"a {word}"
+
+
 class Group(Signal):
     """A compile-time bundle of named signals; flattened when linked."""
 
@@ -170,7 +177,11 @@ class Deferred(Signal):
 
 
 class GroupValue:
-    """The run-time value of a group, as a host sees it: type name, fields, values."""
+    """The run-time value of a group, as a host sees it: type name, fields, values.
+
+    Reads like a named tuple: `base["rotation"]`, `base.rotation` (a field's `-` is `_`
+    as an attribute: `b.activation_level`), `base[0]`, `tuple(base)` and `len(base)` in
+    field order, `base._asdict()` a dict of field name to value."""
 
     __slots__ = ("type_name", "fields", "values")
 
@@ -179,8 +190,35 @@ class GroupValue:
         self.fields = fields
         self.values = values
 
-    def __getitem__(self, field: str) -> object:
-        return self.values[self.fields.index(field)]
+    def __getitem__(self, field: str | int) -> object:
+        if isinstance(field, int):
+            return self.values[field]
+        try:
+            return self.values[self.fields.index(field)]
+        except ValueError:
+            raise KeyError(f"{self.type_name} has no field {field!r} (its fields: "
+                           f"{', '.join(self.fields)})") from None
+
+    def __getattr__(self, name: str) -> object:
+        fields = object.__getattribute__(self, "fields")
+        for f, v in zip(fields, object.__getattribute__(self, "values")):
+            if f.replace("-", "_") == name:
+                return v
+        raise AttributeError(f"{self.type_name} has no field {name!r} (its fields: "
+                             f"{', '.join(fields)})")
+
+    def __iter__(self):
+        return iter(self.values)
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    def _asdict(self) -> dict[str, object]:
+        return dict(zip(self.fields, self.values))
+
+    def keys(self) -> tuple:
+        """The field names, so that `dict(value)` is `value._asdict()`."""
+        return self.fields
 
     def __eq__(self, other: object) -> bool:
         return (isinstance(other, GroupValue) and other.type_name == self.type_name
