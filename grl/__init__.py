@@ -25,8 +25,8 @@ try:
 except Exception:  # noqa: BLE001  (run from a source tree that was never installed)
     __version__ = "0+unknown"
 
-__all__ = ["__version__", "Runtime", "Trace", "GroupValue", "GrlError", "GrlSyntaxError", "IncompleteInput", "SchemeError",
-           "LinkError", "CycleError", "RunError", "InputError", "MotorFault", "ProgramExit"]
+__all__ = ["__version__", "Runtime", "Trace", "GroupValue", "GrlError", "GrlSyntaxError",
+           "IncompleteInput", "SchemeError", "LinkError", "CycleError", "RunError", "InputError", "MotorFault", "ProgramExit"]
 
 
 def __getattr__(name: str) -> object:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from grl import GroupValue, Runtime
+from grl import GrlError, GroupValue, Runtime
 
 
 def test_definitions_list_roles_types_and_shapes():
@@ -30,7 +30,7 @@ def test_on_relink_tells_the_host_of_an_accepted_change_only():
     seen: list[list[str]] = []
     rt.on_relink(lambda r: seen.append([d.name for d in r.definitions() if d.role == "input"]))
     rt.eval("(define-input b (make-vector 3 0.0))")
-    with pytest.raises(Exception):
+    with pytest.raises(GrlError):
         rt.eval("(define-signal c (+ undefined-thing 1))")
     assert seen == [["a", "b"]]
 
@@ -48,7 +48,7 @@ def test_group_values_read_like_named_tuples():
     assert b.activation_level is True and b.motor_vector.translation == 300.0
     with pytest.raises(AttributeError, match="rt-vector has no field 'speed' "
                        r"\(its fields: rotation, translation\)"):
-        base.speed
+        _ = base.speed
     with pytest.raises(KeyError, match="rt-vector has no field 'speed'"):
         base["speed"]
 
@@ -71,5 +71,5 @@ def test_a_step_of_a_measured_length():
 def test_reading_an_output_before_the_first_cycle_says_so():
     rt = Runtime()
     rt.eval("(define-output o 1)")
-    with pytest.raises(Exception, match="no cycle has run since o was defined"):
+    with pytest.raises(GrlError, match="no cycle has run since o was defined"):
         rt.value("o")
