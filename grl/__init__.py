@@ -26,7 +26,8 @@ except Exception:  # noqa: BLE001  (run from a source tree that was never instal
     __version__ = "0+unknown"
 
 __all__ = ["__version__", "Runtime", "Trace", "GroupValue", "GrlError", "GrlSyntaxError",
-           "IncompleteInput", "SchemeError", "LinkError", "CycleError", "RunError", "InputError", "MotorFault", "ProgramExit"]
+           "IncompleteInput", "SchemeError", "LinkError", "CycleError", "RunError", "InputError",
+           "MotorFault", "ProgramExit"]
 
 
 def __getattr__(name: str) -> object:
