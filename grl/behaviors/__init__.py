@@ -11,6 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from grl.scheme import Interpreter
+from grl.scheme.primitives import RuntimeValue, wrong_type
+from grl.scheme.procedures import apply_procedure, is_procedure
+from grl.signals.signal import Group
 from grl.signals.table import SignalTable
 
 from .accumulators import install_accumulators
@@ -31,8 +34,28 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             ("behavior-average", arb.behavior_average, 0, None),
             ("inhibit", arb.inhibit, 2, 2)):
         interp.define(name, _named(fn, name, lo, hi))
+    for name, part in (("compose-activation", 0), ("compose-motor-vector", 1)):
+        interp.define(name, _named(_composer(interp, gtype, name, part), name, 2, 2))
     install_accumulators(interp, table)
     interp.load(str(_GRL_SOURCE))
+
+
+def _composer(interp: Interpreter, gtype, name: str, part: int):
+    """`(compose-activation f b)` / `(compose-motor-vector f b)`: `b` with `f` applied
+    to one part. In Python rather than motors.grl so that a wrong argument is reported
+    at the user's call, not inside the library."""
+    make = interp.lookup("behavior")
+    accessors = (interp.lookup("activation-level"), interp.lookup("motor-vector"))
+
+    def compose(f: object, b: object) -> object:
+        if not is_procedure(f):
+            raise wrong_type(name, "a procedure", f, 1)
+        if not isinstance(b, RuntimeValue) or (isinstance(b, Group) and b.gtype is not gtype):
+            raise wrong_type(name, "a behavior", b, 2)
+        parts = [acc(b) for acc in accessors]
+        parts[part] = apply_procedure(f, (parts[part],))
+        return make(*parts)
+    return compose
 
 
 def _named(method, name: str, lo: int, hi: int | None):

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numbers
 
 from grl.errors import GrlError
-from grl.signals.optypes import ARITHMETIC, COMPARISONS, PREDICATES, REDUCERS
+from grl.signals.optypes import ARITHMETIC, COMPARISONS, NODE_ARITY, PREDICATES, REDUCERS
 from grl.signals.signal import (
     Cell,
     Clock,
@@ -27,6 +27,7 @@ from grl.signals.signal import (
     Input,
     Signal,
     StateElement,
+    article,
 )
 
 _BOOL_OPS = COMPARISONS | PREDICATES
@@ -71,13 +72,6 @@ class Kind:
 
 
 UNKNOWN = Kind()
-
-
-def article(word: str) -> str:
-    """`word` with "a" or "an": an rt-vector, an xy-vector, a behavior."""
-    head = word.split("-")[0]
-    spelled = len(head) <= 2 and head[:1] in "fhlmnrsx"  # letters said "ef", "ar", "ex"
-    return f"an {word}" if word[:1] in "aeiou" or spelled else f"a {word}"
 
 
 def kind_of(x: object) -> Kind:
@@ -165,6 +159,9 @@ class _Reader:
 
     def _computed_kind(self, x: Computed) -> Kind:
         args = [self.kind(a) for a in x.inputs]
+        lo, hi = NODE_ARITY.get(x.op, (0, None))
+        if len(args) < lo or (hi is not None and len(args) > hi):
+            return UNKNOWN  # a wrong number of arguments: the linker's to report
         groups = [a.gtype for a in args if a.gtype is not None]
         if groups:
             return Kind(groups[0])
@@ -180,7 +177,8 @@ class _Reader:
             return Kind(None, (), vtype)
         if x.op in ("vector-region", "vector-region-circular"):
             n = x.inputs[2]
-            return Kind(None, (n.value,) if isinstance(n, Constant) else None, args[0].vtype)
+            known = isinstance(n, Constant) and type(n.value) is int
+            return Kind(None, (n.value,) if known else None, args[0].vtype)
         if x.op == "vector":
             return Kind(None, (len(args),), args[0].vtype if args else "number")
         if x.op == "call":

@@ -23,10 +23,12 @@ from fractions import Fraction
 
 import numpy as np
 
+from grl.errors import RunError
 from grl.reader.datum import Symbol
+from grl.signals.lifting import run_time_result
 
 from . import operators
-from .link import DELAYED, GroupNode, Network, Node
+from .link import DELAYED, GroupNode, Network, Node, holds_floats
 
 _counter = itertools.count(1)
 
@@ -74,7 +76,7 @@ def _vreduce(op, init, v):
     acc = init
     for x in v.tolist():
         acc = apply_procedure(op, (acc, x))
-    return acc
+    return run_time_result(acc, "vector-reduce's procedure", True)
 
 
 def _integrate(s, c, y):
@@ -110,18 +112,36 @@ def _inexact_if_any(pick):
 
 
 def _vref(v, i):
-    """`(vector-ref v i)` with Scheme's range rule (no negative indexing)."""
-    if not 0 <= i < len(v):
-        raise IndexError(f"vector-ref: index {i} is out of range for a vector of {len(v)}")
-    return v[i].item()
+    """`(vector-ref v i)` with Scheme's rule: an exact index inside (no negative ones)."""
+    if type(i) is int and 0 <= i < len(v):
+        return v[i].item()
+    raise RunError(_bad_index("vector-ref", "index", i, f"{i}", len(v)))
 
 
-def _region(v, start, n):
-    """`(vector-region v start n)`: exactly n elements, or an error."""
-    if not (0 <= start and start + n <= len(v)):
-        raise IndexError(f"vector-region: elements {start} to {start + n - 1} are out of "
-                         f"range for a vector of {len(v)}")
-    return v[start:start + n]
+def _region(v, start, n, least=0):
+    """`(vector-region v start n)`: exactly n elements, or an error (`least` 1 for
+    vector-min-region, whose region must not be empty)."""
+    if type(start) is int and type(n) is int and 0 <= start and least <= n and \
+            start + n <= len(v):
+        return v[start:start + n]
+    if type(n) is int and n < least:
+        raise RunError("vector-min-region: an empty region (length 0) has no minimum" if n == 0
+                       else f"the region's length {n} is negative")
+    op = "vector-region" if not least else "vector-min-region"
+    if type(start) is not int:
+        raise RunError(_bad_index(op, "start", start, "", len(v)))
+    if type(n) is not int:
+        raise RunError(_bad_index(op, "length", n, "", len(v)))
+    raise RunError(_bad_index(op, "start", start, f"{start} to {start + n - 1}", len(v)))
+
+
+def _bad_index(op: str, what: str, x: object, span: str, size: int) -> str:
+    from grl.reader.printer import write_string
+
+    if type(x) is not int:
+        return f"{op}: the {what} must be an exact integer, not {write_string(x)}"
+    return f"{op}: elements {span} are out of range for a vector of {size}" if what != "index" \
+        else f"{op}: index {x} is out of range for a vector of {size}"
 
 
 def _no_rationals(fn):
@@ -229,14 +249,6 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
 
 
-def _floats(n: Node) -> bool:
-    """Whether vector node `n` certainly holds floats: an input with a float default,
-    or a region of such a vector."""
-    while n.kind == "op" and n.op in ("vector-region", "vector-region-circular"):
-        n = n.args[0]
-    return n.kind == "input" and getattr(getattr(n.value, "dtype", None), "kind", "") == "f"
-
-
 def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
                 state_slot: dict, ns: dict) -> None:
     """The actions' self-updates and the plans' FSMs (grl/plans/emit.py)."""
@@ -274,7 +286,7 @@ def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
 
 def _info(n: Node) -> operators.ArgInfo:
     return operators.ArgInfo(n.vtype, n.shape, n.label,
-                             n.value if n.kind == "const" else None, _floats(n))
+                             n.value if n.kind == "const" else None, holds_floats(n))
 
 
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:

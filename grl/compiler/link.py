@@ -29,6 +29,7 @@ from grl.signals.signal import (
     Input,
     Signal,
     StateElement,
+    article,
 )
 from grl.signals.table import SignalTable
 from grl.source import Span
@@ -285,18 +286,38 @@ class Linker:
             if args and all(a.kind == "const" for a in args) and sig.op not in UNFOLDABLE:
                 return self.fold(sig, args, label)
             return Node("op", label, sig.span, op=sig.op, args=args, fn=sig.fn)
+        if sig.op == "if" and len(args) == 3:
+            self.check_arms(sig, args)
         gtype = groups[0].gtype
         for g in groups:
             if g.gtype is not gtype:
-                raise LinkError(f"{sig.op}: cannot combine a {gtype.name} with a "
-                                f"{g.gtype.name}", sig.span)
-        if sig.op == "if" and isinstance(args[0], GroupNode):
-            raise LinkError("if: the test is a group, not a signal", sig.span)
+                raise LinkError(f"{sig.op}: cannot combine {article(gtype.name)} with "
+                                f"{article(g.gtype.name)}", sig.span)
         parts = []
         for i in range(len(gtype.fields)):
             sub = [a.parts[i] if isinstance(a, GroupNode) else a for a in args]
             parts.append(self.computed(sig, sub, label))
         return GroupNode(gtype, parts)
+
+    def check_arms(self, sig: Computed, args: list) -> None:
+        """A multiplexer chooses between arms of one kind: it never turns a scalar (or a
+        vector) into a group, nor one type of group into another (SPEC §5)."""
+        test, then, alt = args
+        if isinstance(test, GroupNode):
+            raise LinkError(f"if: the test is a group ({article(test.gtype.name)}), not a "
+                            "signal", sig.span)
+        groups = (isinstance(then, GroupNode), isinstance(alt, GroupNode))
+        if groups == (False, False) or (all(groups) and then.gtype is alt.gtype):
+            return
+        first = _arm_text("first", sig.inputs[1], then)
+        second = _arm_text("second", sig.inputs[2], alt)
+        hint = ""
+        if any(isinstance(x, Node) and x.kind == "const" and x.value is False
+               for x in (then, alt)):
+            hint = (" (#f is the value of when, unless, and, or a cond or case without else "
+                    "where no arm is chosen)")
+        raise LinkError(f"if: the arms do not agree: {first}, {second}; a signal if, cond or "
+                        f"case never turns a scalar into a group{hint}", sig.span)
 
     def fold(self, sig: Computed, args: list[Node], label: str) -> Node:
         """A computation over constants, done once at link time."""
@@ -392,7 +413,8 @@ class Linker:
                     self.check_state_input(n)
             else:
                 infos = [operators.ArgInfo(a.vtype, a.shape, a.label,
-                                           a.value if a.kind == "const" else None)
+                                           a.value if a.kind == "const" else None,
+                                           holds_floats(a))
                          for a in n.args]
                 n.vtype, n.shape = operators.infer(n.op, infos)
         except GrlError as e:
@@ -437,6 +459,15 @@ def _name_parts(x: Node | GroupNode, name: str) -> None:
         x.label = name
 
 
+def _arm_text(which: str, sig: object, x: Node | GroupNode) -> str:
+    who = f"the {which} arm" + (f" {sig.name}" if isinstance(sig, Signal) and sig.name else "")
+    if isinstance(x, GroupNode):
+        return f"{who} is {article(x.gtype.name)}"
+    if x.kind == "const":
+        return f"{who} is the constant {x.label}"
+    return f"{who} is not a group"
+
+
 def _type_text(n: Node) -> str:
     what = {"number": "number", "bool": "boolean", "symbol": "symbol"}.get(n.vtype, "value")
     return f"a vector of {n.shape[0]} {what}s" if n.shape else f"a {what}"
@@ -461,6 +492,16 @@ def _zero_like(n: Node, current: object) -> object:
 
 def _shape_text(shape: tuple) -> str:
     return "scalar" if not shape else f"vector of {shape[0]}"
+
+
+def holds_floats(n: Node) -> bool:
+    """Whether node `n` certainly holds floats: an input with an inexact default (an
+    input takes its default's exactness), or a region of such a vector."""
+    while n.kind == "op" and n.op in ("vector-region", "vector-region-circular") and n.args:
+        n = n.args[0]
+    if n.kind != "input":
+        return False
+    return type(n.value) is float or getattr(getattr(n.value, "dtype", None), "kind", "") == "f"
 
 
 def value_type(v: object) -> tuple[str, tuple]:

@@ -10,13 +10,16 @@ inline form call the primitive's own Python function every cycle.
 from __future__ import annotations
 
 from grl.errors import LinkError
-from grl.signals.optypes import ARITHMETIC, COMPARISONS, PREDICATES, REDUCERS
+from grl.signals.lifting import INT64_MAX, INT64_MIN, short_integer
+from grl.signals.optypes import ARITHMETIC, COMPARISONS, NODE_ARITY, PREDICATES, REDUCERS
 
 MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor"}
 """Inline with numpy over vectors. Over scalars only INLINE_MATH is inline: sqrt, log,
 asin, acos and floor keep Scheme's exactness and domain rules ((sqrt 4) is 2, (floor 2.5)
 is 2.0, (log 0) is -inf.0), so they call the primitive."""
 INLINE_MATH = {"exp", "sin", "cos", "tan", "atan"}
+INTEGER_OPS = {"quotient", "remainder", "modulo", "even?", "odd?"}
+"""Integers in: a constant such as 0.5 or +nan.0 can be refused when linking."""
 
 
 class ArgInfo:
@@ -30,7 +33,51 @@ class ArgInfo:
         self.shape = shape
         self.label = label
         self.const = const
-        self.floats = floats  # a vector known to hold floats: float() beats .item()
+        self.floats = floats  # known to hold floats: float() beats .item()
+
+
+def arity(op: str) -> tuple[int, int | None]:
+    """(fewest, most) arguments of operator `op` as a network node; most None: any."""
+    if op in NODE_ARITY:
+        return NODE_ARITY[op]
+    from grl.scheme.primitives import PRIMITIVES
+
+    prim = PRIMITIVES.get(op)
+    return getattr(prim, "arity", (0, None))
+
+
+def _check_count(op: str, args: list[ArgInfo]) -> None:
+    lo, hi = arity(op)
+    n = len(args)
+    if n < lo or (hi is not None and n > hi):
+        want = f"exactly {lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}"
+        raise LinkError(f"{op}: wrong number of arguments: expected {want}, got {n}")
+
+
+def _number(op: str, a: ArgInfo, what: str = "") -> None:
+    if a.vtype in ("bool", "symbol"):
+        raise LinkError(f"{op}: type clash: {what}{a.label} is a {a.vtype}, not a number")
+
+
+def _vector(op: str, v: ArgInfo, nonempty: bool = False) -> None:
+    if not v.shape:
+        what = "a scalar" if v.vtype != "symbol" else "a symbol"
+        raise LinkError(f"{op}: expected a vector signal, but {v.label} is {what}")
+    if nonempty and v.shape[0] == 0:
+        raise LinkError(f"{op}: {v.label} is an empty vector")
+
+
+def _index(op: str, a: ArgInfo, what: str) -> None:
+    """An index or length: a scalar number, and an exact integer if it is constant."""
+    if a.shape:
+        raise LinkError(f"{op}: the {what} {a.label} is a vector, not an index")
+    _number(op, a, f"the {what} ")
+    if a.const is not None and type(a.const) is not int:
+        raise LinkError(f"{op}: the {what} must be an exact integer, not {a.label}")
+    if a.floats:
+        raise LinkError(f"{op}: the {what} {a.label} is an inexact number (an input with an "
+                        f"inexact default); an index is an exact integer: (exact (round "
+                        f"{a.label}))")
 
 
 def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
@@ -44,6 +91,26 @@ def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
                         f"{v.shape[0]} elements")
 
 
+def _check_length(op: str, v: ArgInfo, n: object, label: str) -> None:
+    """A constant region length: at least 0 and at most the vector's length (a longer
+    circular region would only repeat elements, and could be made huge by a typo)."""
+    if type(n) is not int:
+        return
+    if n < 0:
+        raise LinkError(f"{op}: the length must be at least 0, not {label}")
+    if n > v.shape[0]:
+        raise LinkError(f"{op}: the length {label} is longer than {v.label}, which has "
+                        f"{v.shape[0]} elements")
+
+
+def _element(op: str, a: ArgInfo, what: str) -> None:
+    """A constant that numpy would have to hold as a vector element."""
+    if type(a.const) is int and not INT64_MIN <= a.const <= INT64_MAX:
+        raise LinkError(f"{op}: the exact integer {short_integer(a.const)} is too large "
+                        f"{what} (exact integers in vectors have at most 64 bits; write it "
+                        "inexact, e.g. 1e20)")
+
+
 def broadcast(op: str, args: list[ArgInfo]) -> tuple:
     shape: tuple = ()
     first = None
@@ -53,44 +120,62 @@ def broadcast(op: str, args: list[ArgInfo]) -> tuple:
                 raise LinkError(f"{op}: vectors of different lengths: {first.label} has "
                                 f"{shape[0]} elements, {a.label} has {a.shape[0]}")
             shape, first = a.shape, first or a
+    if shape:
+        for a in args:
+            _element(op, a, "for vector arithmetic")
     return shape
 
 
 def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-    if op in ARITHMETIC:
+    """(vtype, shape) of `op` applied to `args`; a LinkError for a wrong number or
+    kind of arguments (never another exception: this is where user mistakes end)."""
+    _check_count(op, args)
+    if op in ARITHMETIC or op in COMPARISONS:
         for a in args:
-            if a.vtype == "bool" or a.vtype == "symbol":
-                raise LinkError(f"{op}: type clash: {a.label} is a {a.vtype}, not a number")
-        return "number", broadcast(op, args)
-    if op in COMPARISONS:
-        for a in args:
-            if a.vtype in ("bool", "symbol") and op != "=":
-                raise LinkError(f"{op}: type clash: {a.label} is a {a.vtype}, not a number")
-        return "bool", broadcast(op, args)
+            _number(op, a)
+            if op in INTEGER_OPS and type(a.const) is float and not a.const.is_integer():
+                raise LinkError(f"{op}: expected an integer, but {a.label} is not one")
+        return ("number" if op in ARITHMETIC else "bool"), broadcast(op, args)
     if op in PREDICATES:
         return "bool", broadcast(op, args) if op == "not" else ()
     if op == "if":
         test, then, alt = args
+        shape = broadcast("if", [test, then, alt])
+        for arm in (then, alt):
+            if shape and arm.vtype == "symbol":
+                raise LinkError(f"if: the arm {arm.label} is a symbol, but the other arm "
+                                "or the test is a vector (vectors hold numbers or booleans)")
         vtype = then.vtype if then.vtype == alt.vtype else "any"
-        return vtype, broadcast("if", [test, then, alt])
+        return vtype, shape
     if op in REDUCERS:
-        v = args[-1 if op == "vector-reduce" else 0]
-        if not v.shape:
-            raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
+        v = args[-1] if op == "vector-reduce" else args[0]
+        _vector(op, v, nonempty=op in ("vector-max", "vector-min", "vector-arg-max",
+                                       "vector-arg-min"))
         if op == "vector-ref":
+            _index(op, args[1], "index")
             _check_index(op, v, args[1], 0)
         if op == "vector-min-region":
+            _index(op, args[1], "start")
+            _index(op, args[2], "length")
+            if args[2].const == 0 and type(args[2].const) is int:
+                raise LinkError(f"vector-min-region: an empty region (length 0) of {v.label} "
+                                "has no minimum")
+            _check_length(op, v, args[2].const, args[2].label)
             _check_index(op, v, args[1], args[2].const)
+        if op == "vector-reduce" and args[0].shape:
+            raise LinkError(f"vector-reduce: the initial value {args[0].label} is a vector; "
+                            "a fold gives a scalar")
         # an element of a vector of booleans is a boolean
         if op in ("vector-ref", "vector-max", "vector-min", "vector-min-region"):
             return v.vtype, ()
         return REDUCERS[op], ()
     if op in ("vector-region", "vector-region-circular"):
         v, start, n = args
-        if not v.shape:
-            raise LinkError(f"{op}: expected a vector signal, but {v.label} is a scalar")
-        if type(n.const) is not int or n.const < 0:
+        _vector(op, v)
+        _index(op, start, "start")
+        if type(n.const) is not int or n.shape:
             raise LinkError(f"{op}: the length must be a constant integer >= 0, not {n.label}")
+        _check_length(op, v, n.const, n.label)
         if op == "vector-region":
             _check_index(op, v, start, n.const)
         return v.vtype, (n.const,)
@@ -98,6 +183,10 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
         for a in args:
             if a.shape:
                 raise LinkError(f"vector: the element {a.label} is itself a vector")
+            if a.vtype == "symbol":
+                raise LinkError(f"vector: the element {a.label} is a symbol (vectors hold "
+                                "numbers or booleans)")
+            _element(op, a, "for a vector element")
         types = {a.vtype for a in args} - {"any"}
         if len(types) > 1:
             raise LinkError("vector: type clash: the elements mix " + " and ".join(sorted(types)))
@@ -156,7 +245,10 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         return f"abs({args[0]})"
     if op == "square":
         return f"({args[0]} * {args[0]})"
-    if op == "expt" and n == 2:
+    if op == "expt" and n == 2 and (vec or (type(infos[1].const) is int
+                                            and abs(infos[1].const) <= 64)):
+        # a signal exponent calls the primitive: it refuses an exact result of
+        # millions of digits, which ** would compute for minutes
         return f"({args[0]} ** {args[1]})"
     if op == "clamp":
         if vec:
@@ -201,7 +293,7 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "vector-region-circular":
         return f"__np.take({args[0]}, __np.arange({args[1]}, {args[1]} + {args[2]}), mode='wrap')"
     if op == "vector-min-region":
-        reduce = f"__region({args[0]}, {args[1]}, {args[2]}).min()"
+        reduce = f"__region({args[0]}, {args[1]}, {args[2]}, 1).min()"
         return f"float({reduce})" if infos[0].floats else f"{reduce}.item()"
     if op == "vector":
         return f"__np.array([{', '.join(args)}])"

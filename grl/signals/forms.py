@@ -9,8 +9,6 @@ to the cell and follows its redefinitions. The rest are procedures: state elemen
 
 from __future__ import annotations
 
-import numpy as np
-
 from grl.errors import GrlError, LinkError
 from grl.reader.datum import UNSPECIFIED, Pair
 from grl.scheme import Interpreter
@@ -18,7 +16,7 @@ from grl.scheme.compiler import SpecialForm, bad_syntax, items
 from grl.scheme.primitives import RuntimeValue, fail, wrong_type
 from grl.scheme.procedures import apply_procedure, is_procedure, resolve
 from grl.scheme.scope import identifier_symbol, is_identifier
-from grl.signals.lifting import as_signal, install_hooks, runtime_value
+from grl.signals.lifting import as_signal, install_hooks, run_time_result, runtime_value
 from grl.signals.signal import Cell, Clock, Computed, Field, Group, GroupType, Signal, StateElement
 from grl.signals.table import SignalTable
 
@@ -164,19 +162,19 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
     def lift(f: object) -> object:
         if not is_procedure(f) and not callable(f):
             raise wrong_type("lift", "a procedure", f)
-        name = getattr(f, "name", None) or getattr(f, "scheme_name", None) or "lifted"
+        name = getattr(f, "name", None) or getattr(f, "scheme_name", None) or \
+            getattr(f, "__name__", None) or "lifted"
 
+        who = f"(lift {name})"
         if _is_scheme_procedure(f):
             # Scheme code sees Scheme data: a vector value is a list, and a list
             # it returns is a vector value again
             def every_cycle(*xs: object) -> object:
                 r = apply_procedure(f, tuple(_to_scheme(x) for x in xs))
-                return runtime_value(r) if type(r) is list else r
+                return run_time_result(r, who, True)
         else:
             def every_cycle(*xs: object) -> object:  # a Python callable: values as they are
-                r = f(*xs)
-                # a numpy scalar (np.bool_(False) is not False) becomes Python's
-                return r.item() if isinstance(r, np.generic) else r
+                return run_time_result(f(*xs), who, False)
 
         def lifted(*args: object) -> object:
             if any(isinstance(a, RuntimeValue) for a in args):

@@ -11,11 +11,15 @@ from fractions import Fraction
 
 import numpy as np
 
-from grl.errors import LinkError
+from grl.errors import LinkError, RunError
 from grl.reader.datum import UNSPECIFIED, MString, Symbol
 from grl.reader.printer import write_string
-from grl.scheme.primitives import LiftHooks
+from grl.scheme.primitives import PRIMITIVES, LiftHooks
+from grl.scheme.procedures import check_python_arity
 from grl.signals.signal import Computed, Constant, Signal
+
+INT64_MIN, INT64_MAX = -(1 << 63), (1 << 63) - 1
+"""The exact integers an element of an integer vector can hold."""
 
 RUNTIME_VALUE_TYPES = (bool, int, float, Symbol, np.ndarray, np.bool_, np.integer, np.floating)
 
@@ -29,7 +33,14 @@ def runtime_value(x: object, what: str = "signal") -> object:
         if items and all(type(e) is bool for e in items):
             return np.array(items, dtype=bool)
         if all(type(e) in (int, float, bool) for e in items):
-            return np.array(items, dtype=float if any(type(e) is float for e in items) else int)
+            floats = any(type(e) is float for e in items)
+            for e in items:
+                if type(e) is int and not INT64_MIN <= e <= INT64_MAX and \
+                        (not floats or not _fits_float(e)):
+                    raise LinkError(f"the exact integer {short_integer(e)} is too large for a "
+                                    "vector element (at most 64 bits; write it inexact, "
+                                    "e.g. 1e20)")
+            return np.array(items, dtype=float if floats else int)
         raise LinkError(f"a vector signal must hold numbers or booleans, not "
                         f"{write_string(x)}")
     if isinstance(x, RUNTIME_VALUE_TYPES):
@@ -41,6 +52,48 @@ def runtime_value(x: object, what: str = "signal") -> object:
                     "booleans, symbols and numeric vectors")
 
 
+def run_time_result(r: object, who: str, scheme: bool) -> object:
+    """What a lifted procedure (or a fold's procedure) returned, as a run-time value, or a
+    RunError naming `who` and the value: the cycle fails rather than pass on a None, a
+    string or a list that the code after it was not built for. `scheme`: `r` is Scheme
+    data (a Scheme vector, a Python list, becomes a vector value). Called every cycle
+    on those nodes only, so the common answers are checked first."""
+    t = type(r)
+    if t is float or t is int or t is bool or t is Symbol:
+        return r
+    if isinstance(r, np.generic) and r.dtype.kind in "biuf":
+        return r.item()  # np.bool_(False) is not False: the generated tests need bool
+    if t is np.ndarray and r.ndim == 1 and r.dtype.kind in "biuf":
+        return r
+    if t is Fraction:
+        return float(r)
+    if t is list and scheme:
+        try:
+            return runtime_value(r)
+        except LinkError:
+            pass
+    text = " ".join((write_string(r) if scheme else repr(r)).split())
+    if len(text) > 60:
+        text = text[:56] + " ..."
+    hint = " (a vector is a numpy array)" if t in (list, tuple) and not scheme else ""
+    raise RunError(f"{who} returned {text}, which is not a run-time value (a number, a "
+                   f"boolean, a symbol or a vector of numbers or booleans){hint}")
+
+
+def _fits_float(n: int) -> bool:
+    try:
+        float(n)
+    except OverflowError:
+        return False
+    return True
+
+
+def short_integer(n: int) -> str:
+    """An integer as a message shows it: a huge one by its first digits and its size."""
+    text = str(n)
+    return text if len(text) <= 30 else f"{text[:20]}... ({len(text)} digits)"
+
+
 def as_signal(x: object) -> Signal:
     """`x` if it is a signal, else a constant signal of it."""
     if isinstance(x, Signal):
@@ -49,6 +102,11 @@ def as_signal(x: object) -> Signal:
 
 
 def _apply(name: str, fn: object, args: tuple) -> Signal:
+    # a primitive that lifts before it computes (not, eq?) has not seen its arguments
+    # yet: count them here, where the error still points at the call
+    prim = PRIMITIVES.get(name)
+    if prim is not None:
+        check_python_arity(prim, args)
     return Computed(name, tuple(as_signal(a) for a in args), fn=fn)
 
 

@@ -63,7 +63,7 @@ def test_accessor_of_the_wrong_group_type_through_a_cell_is_a_link_error():
 
 
 def test_combining_groups_of_different_types_is_a_link_error():
-    with pytest.raises(LinkError, match="cannot combine a rt-vector with a xy-vector"):
+    with pytest.raises(LinkError, match="cannot combine an rt-vector with an xy-vector"):
         Runtime().eval("(define-signal g (+ (rt-vector 1 cycle) (xy-vector 1 2)))")
 
 
