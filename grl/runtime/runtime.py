@@ -28,6 +28,7 @@ from grl.compiler.link import link, value_type
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.plans.forms import install as install_plans
 from grl.reader.datum import Symbol
+from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit
 from grl.signals.forms import install
 from grl.signals.signal import GroupType, GroupValue
@@ -63,6 +64,7 @@ class Runtime:
         self._relinked: list[Callable[[Runtime], None]] = []
         self._finite: set[str] = set()  # outputs that drive a robot (require_finite)
         self._finite_roots: list[tuple[str, int]] = []
+        self._accepted: set[str] = set()  # allow_change: for the next transaction only
         self._link()
 
     # --- definitions ---------------------------------------------------------------
@@ -88,7 +90,10 @@ class Runtime:
         # a host's control loop keeps its rate through a long evaluation; the lock is
         # taken only to install the new step function between two cycles.
         with self._transactions:
-            return self._transaction_unlocked(body)
+            try:
+                return self._transaction_unlocked(body)
+            finally:
+                self._accepted.clear()
 
     def _transaction_unlocked(self, body: Callable[[], object]) -> object:
         self.table.begin()
@@ -110,6 +115,10 @@ class Runtime:
 
     def _link(self, requests: list | None = None, step: StepFunction | None = None) -> None:
         step = step or generate(link(self.table, self.clocks))
+        old = getattr(self, "_step", None)
+        if old is not None:  # what the host feeds or reads keeps its type and shape
+            check_bindings(old.network, step.network, set(self._inputs) | set(self._sources),
+                           set(self._outputs) | self._finite, self._accepted)
         # top-level (start ...) / (stop ...): checked now, carried out once installed
         writes = [w for r in requests or () for w in _request_writes(step, self.table, *r)]
         # State survives by key: a slot whose (definition, ordinal, kind) is in the
@@ -260,6 +269,17 @@ class Runtime:
             vtype, shape = (x.gtype.name, ()) if hasattr(x, "gtype") else (x.vtype, x.shape)
             out.append(Definition(name, role, vtype, shape, net.spans.get(name)))
         return out
+
+    def allow_change(self, *names: str) -> None:
+        """Let the next load or eval change the type, shape or role of these inputs and
+        outputs, which the host feeds or reads (set_input, on_input, on_output,
+        require_finite): without it such a redefinition is refused with a LinkError and
+        the old program runs on. The permission ends with that transaction."""
+        for name in names:
+            if name not in self.table.cells:
+                raise GrlError(f"allow_change: {name} is not defined"
+                               + _did_you_mean(str(name), self.table.cells))
+        self._accepted.update(names)
 
     def on_relink(self, callback: Callable[[Runtime], None]) -> None:
         """Call `callback(runtime)` after every accepted load or eval (a host learns that

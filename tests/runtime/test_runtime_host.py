@@ -88,6 +88,7 @@ def test_an_input_keeps_its_host_value_across_a_redefinition_of_other_signals():
 def test_an_input_redefined_with_another_shape_drops_the_host_value():
     rt = program()
     rt.set_input("speed", 4.0)
+    rt.allow_change("speed")  # the host feeds speed: it accepts the new shape first
     rt.eval("(define-input speed (vector 0.0 0.0))\n(define-signal odo (vector-ref speed 0))")
     rt.step()
     assert rt.value("v").tolist() == [0.0, 0.0]

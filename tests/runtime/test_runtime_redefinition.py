@@ -204,6 +204,7 @@ def test_an_input_redefined_as_a_signal_is_no_longer_an_input():
     rt = Runtime()
     rt.eval("(define-input speed 0.0)")
     rt.set_input("speed", 2.0)
+    rt.allow_change("speed")  # the host feeds speed: it accepts that it stops being an input
     rt.eval("(define-signal speed 7.0)")
     with pytest.raises(InputError, match="not an input"):
         rt.set_input("speed", 1.0)
