@@ -35,6 +35,10 @@ def __getattr__(name: str) -> object:
         from grl import runtime
 
         return getattr(runtime, name)
+    if name == "load_ipython_extension":  # %load_ext grl: the %%grl cell magic
+        from grl.kernel import load_ipython_extension
+
+        return load_ipython_extension
     if name == "GroupValue":
         from grl.signals.signal import GroupValue
 

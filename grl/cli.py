@@ -307,6 +307,9 @@ def parser() -> argparse.ArgumentParser:
     from grl.bridge.cli import add_commands  # bridge, robot (zenoh loaded only when run)
 
     add_commands(sub)
+    from grl.kernel.install import add_commands as add_kernel  # jupyter loaded when run
+
+    add_kernel(sub)
     return p
 
 

@@ -1,0 +1,5 @@
+"""`python -m grl.kernel -f CONNECTION_FILE`: what a kernelspec's argv runs."""
+
+from grl.kernel.kernel import main
+
+main()

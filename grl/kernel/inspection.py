@@ -1,0 +1,111 @@
+"""What an editor asks a kernel most: completions of a word, and what a name is."""
+
+from __future__ import annotations
+
+import re
+
+from grl import GrlError
+from grl.reader import write_string
+
+# the characters of a Scheme identifier
+_WORD_BEFORE = re.compile(r"[^\s()\[\]'`,\";#]+$")
+_WORD_AFTER = re.compile(r"^[^\s()\[\]'`,\";#]*")
+
+
+def complete(session, code: str, cursor: int) -> dict:
+    """A complete_reply: meta-commands after a leading comma, else every global name,
+    signal, action and plan starting with the word before the cursor."""
+    from grl.kernel.commands import NOTEBOOK
+    from repl.commands import COMMANDS
+
+    before = code[:cursor]
+    line = before.rsplit("\n", 1)[-1]
+    if line.lstrip().startswith(",") and " " not in line.strip():
+        word = line.strip()[1:]
+        matches = sorted(c for c in {*COMMANDS, *NOTEBOOK} if c.startswith(word))
+    else:
+        m = _WORD_BEFORE.search(before)
+        word = m.group(0) if m else ""
+        names = set(session.completions()) | {n for n, _ in session.callees()}
+        matches = sorted(n for n in names if n.startswith(word) and not n.startswith("*"))
+    return {"status": "ok", "matches": matches, "cursor_start": cursor - len(word),
+            "cursor_end": cursor, "metadata": {}}
+
+
+def word_at(code: str, cursor: int) -> str:
+    """The identifier the cursor is in or just after."""
+    m = _WORD_BEFORE.search(code[:cursor])
+    head = m.group(0) if m else ""
+    return head + _WORD_AFTER.match(code[cursor:]).group(0)
+
+
+def describe(session, name: str) -> str | None:
+    """What `name` is: a definition's kind, type, location and value, or a procedure's
+    arity and documentation; None when nothing has that name."""
+    rt = session.rt
+    cell = rt.table.cells.get(name)
+    kinds = dict(session.callees())
+    if cell is not None and cell.definition is not None:
+        kind = "plan" if kinds.get(name) else "action" if name in kinds else cell.role
+        lines = [f"{name}: {kind}" + _type(rt, name)]
+        if cell.defined_at is not None:
+            from grl.source import source_line
+
+            lines.append(f"defined at {cell.defined_at}")
+            text = source_line(cell.defined_at.source, cell.defined_at.line)
+            if text:
+                lines.append(f"  {text.rstrip()}")
+        if name in rt.names():
+            with rt.lock:
+                try:
+                    lines.append(f"value in the last cycle: {write_string(rt.value(name))}")
+                except GrlError as e:
+                    lines.append(f"({e.sentence()})")
+        return "\n".join(lines)
+    if not rt.interp.is_bound(name):
+        return None
+    value = rt.interp.lookup(name)
+    kind = type(value).__name__
+    if kind == "SpecialForm" or kind.endswith("Macro") or kind == "SyntaxRules":
+        return f"{name}: syntax (a special form or macro)"
+    arity = getattr(value, "arity_text", None)
+    if callable(arity):
+        arity = arity()
+    if arity is None and isinstance(getattr(value, "arity", None), tuple):
+        lo, hi = value.arity
+        arity = (f"at least {lo}" if hi is None else f"exactly {lo}" if lo == hi
+                 else f"{lo} to {hi}")
+    if arity is not None or callable(value):
+        what = "primitive" if hasattr(value, "scheme_name") else "procedure"
+        lines = [f"{name}: {what}" + (f", takes {arity} argument"
+                                      f"{'' if arity == 'exactly 1' else 's'}" if arity else "")]
+        if getattr(value, "lifts", False):
+            lines.append("lifts: applied to a signal it builds a signal")
+        doc = (getattr(value, "__doc__", None) or "").strip() if what == "primitive" else ""
+        if doc:
+            lines.append(doc)
+        return "\n".join(lines)
+    return f"{name}: {write_string(value)}"
+
+
+def _type(rt, name: str) -> str:
+    node = rt.step_function.network.cells.get(name)
+    if node is None:
+        return ""
+    if hasattr(node, "gtype"):
+        return f" of type {node.gtype.name}"
+    vtype = getattr(node, "vtype", None)
+    shape = getattr(node, "shape", ())
+    if vtype is None:
+        return ""
+    return f" of type {vtype}" + (f", a vector of {shape[0]}" if len(shape) == 1 else
+                                  f", a {'x'.join(map(str, shape))} array" if shape else "")
+
+
+def inspect(session, code: str, cursor: int) -> dict:
+    """An inspect_reply for the name at the cursor."""
+    name = word_at(code, cursor)
+    text = describe(session, name) if name else None
+    if text is None:
+        return {"status": "ok", "found": False, "data": {}, "metadata": {}}
+    return {"status": "ok", "found": True, "data": {"text/plain": text}, "metadata": {}}

@@ -1,0 +1,112 @@
+"""`grl kernel install` and `grl kernel uninstall`: the `grl` kernelspec.
+
+The spec runs this Python (`python -m grl.kernel -f {connection_file}`), so the kernel
+sees the same grl as the command that installed it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import sys
+import tempfile
+
+from grl.errors import GrlError
+
+NAME = "grl"
+DISPLAY_NAME = "GRL"
+
+
+def spec() -> dict:
+    """The kernel.json of the `grl` kernel."""
+    return {"argv": [sys.executable, "-m", "grl.kernel", "-f", "{connection_file}"],
+            "display_name": DISPLAY_NAME, "language": "grl", "interrupt_mode": "signal",
+            "metadata": {"debugger": False}}
+
+
+def _kernelspecs():
+    try:
+        from jupyter_client.kernelspec import KernelSpecManager
+    except ImportError:
+        raise GrlError("the kernel needs Jupyter: pip install 'grl[jupyter]'") from None
+    return KernelSpecManager()
+
+
+def install(user: bool = False, prefix: str | None = None) -> str:
+    """Write the kernelspec for the user, or under `prefix`; the folder written."""
+    manager = _kernelspecs()
+    with tempfile.TemporaryDirectory() as folder:
+        with open(os.path.join(folder, "kernel.json"), "w", encoding="utf-8") as f:
+            json.dump(spec(), f, indent=2)
+        try:
+            return manager.install_kernel_spec(folder, NAME, user=user, prefix=prefix)
+        except OSError as e:
+            raise GrlError(f"cannot install the kernel: {e.strerror}: {e.filename} "
+                           "(--user installs it for you alone)") from None
+
+
+def kernels_folder(user: bool = False, prefix: str | None = None) -> str:
+    """Where `install` puts kernelspecs under `prefix`, or for the user."""
+    from jupyter_core.paths import jupyter_data_dir
+
+    if prefix:
+        return os.path.join(prefix, "share", "jupyter", "kernels")
+    return os.path.join(jupyter_data_dir(), "kernels")
+
+
+def uninstall(user: bool = False, prefix: str | None = None,
+              anywhere: bool = True) -> str:
+    """Remove the `grl` kernelspec (from where these options say, or wherever Jupyter
+    finds it first); the folder removed."""
+    manager = _kernelspecs()
+    if anywhere:
+        found = manager.find_kernel_specs().get(NAME)
+    else:
+        found = os.path.join(kernels_folder(user, prefix), NAME)
+        found = found if os.path.isdir(found) else None
+    if not found:
+        raise GrlError("no grl kernel is installed there")
+    try:
+        shutil.rmtree(found)
+    except OSError as e:
+        raise GrlError(f"cannot remove the kernel: {e.strerror}: {e.filename}") from None
+    return found
+
+
+def _place(args: argparse.Namespace) -> tuple[bool, str | None]:
+    if args.sys_prefix:
+        return False, sys.prefix
+    return args.user, args.prefix
+
+
+def _install(args: argparse.Namespace) -> int:
+    user, prefix = _place(args)
+    folder = install(user=user or not prefix, prefix=prefix)
+    print(f"installed the kernel {DISPLAY_NAME} ({NAME}) in {folder}")
+    return 0
+
+
+def _uninstall(args: argparse.Namespace) -> int:
+    user, prefix = _place(args)
+    folder = uninstall(user, prefix, anywhere=not (user or prefix))
+    print(f"removed {folder}")
+    return 0
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Add `kernel install` and `kernel uninstall` to the `grl` command line."""
+    k = sub.add_parser("kernel", help="the GRL kernel for Jupyter (JupyterLab, VS Code)")
+    actions = k.add_subparsers(dest="kernel_command", required=True)
+    for name, run, what in (("install", _install, "write the kernelspec 'grl'"),
+                            ("uninstall", _uninstall, "remove the kernelspec 'grl'")):
+        a = actions.add_parser(name, help=what)
+        where = a.add_mutually_exclusive_group()
+        where.add_argument("--user", action="store_true",
+                           help="for the current user (the default for install)")
+        where.add_argument("--sys-prefix", action="store_true",
+                           help="in this Python's prefix (a virtualenv's, say)")
+        where.add_argument("--prefix", default=None, metavar="DIR",
+                           help="under DIR/share/jupyter/kernels")
+        a.set_defaults(run=run)

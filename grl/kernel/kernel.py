@@ -1,0 +1,116 @@
+"""The GRL Jupyter kernel: cells are evaluated as the REPL evaluates its inputs.
+
+A cell's forms are one transaction (all of them or none); lines that start with `,`
+are meta-commands, run in order with the forms around them. The control loop keeps
+running in the background between cells. A mistake in a program is an `error` reply
+with its located one-sentence message and the excerpt, never a Python traceback;
+Ctrl-C (an interrupt) undoes the evaluation it stops and leaves the kernel running.
+"""
+
+from __future__ import annotations
+
+from ipykernel.kernelbase import Kernel
+
+from grl import GrlError
+from grl.kernel import commands, inspection
+from grl.kernel.session import Outcome, session_class, split_cell
+
+VERSION = "0.1.0"
+
+
+class GrlKernel(Kernel):
+    implementation = "grl"
+    implementation_version = VERSION
+    language = "grl"
+    language_version = VERSION
+    language_info = {"name": "grl", "mimetype": "text/x-scheme", "file_extension": ".grl",
+                     "codemirror_mode": "scheme", "pygments_lexer": "scheme"}
+    banner = "GRL, the Generic Robot Language (,help lists the meta-commands)"
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.grl = session_class()(write=self._say, write_error=self._warn,
+                                       display=self._show)
+
+    # --- output ----------------------------------------------------------------------
+
+    def _stream(self, name: str, text: str) -> None:
+        self.send_response(self.iopub_socket, "stream", {"name": name, "text": text + "\n"})
+
+    def _say(self, text: str) -> None:
+        self._stream("stdout", text)
+
+    def _warn(self, text: str) -> None:
+        self._stream("stderr", text)
+
+    def _show(self, data: dict) -> None:
+        self.send_response(self.iopub_socket, "display_data", {"data": data, "metadata": {}})
+
+    # --- the messages ----------------------------------------------------------------
+
+    async def do_execute(self, code: str, silent: bool, store_history: bool = True,
+                         user_expressions: dict | None = None, allow_stdin: bool = False,
+                         **kwargs) -> dict:
+        from repl.session import Quit
+
+        s = self.grl
+        outcome = s.begin_cell()
+        payload: list[dict] = []
+        try:
+            for part in split_cell(code):
+                if part.command:
+                    commands.run(s, part.text[1:])
+                else:  # blank lines first, so a location is the cell's own line
+                    s.evaluate("\n" * part.first_line + part.text)
+                if outcome.errors:
+                    break
+        except KeyboardInterrupt:
+            outcome.errors.append(GrlError("interrupted: the cell's evaluation was undone"))
+        except Quit:
+            payload.append({"source": "ask_exit", "keepkernel": False})
+        except Exception as e:  # noqa: BLE001  (a bug of grl's must not end the kernel)
+            outcome.errors.append(GrlError(f"internal error in grl, please report: "
+                                           f"{type(e).__name__}: {e}"))
+        finally:
+            s.end_cell()
+        return self._reply(outcome, payload, silent)
+
+    def _reply(self, outcome: Outcome, payload: list[dict], silent: bool) -> dict:
+        if outcome.errors:
+            e = outcome.errors[0]
+            content = {"ename": type(e).__name__, "evalue": e.sentence(),
+                       "traceback": e.format().splitlines()}
+            if not silent:
+                self.send_response(self.iopub_socket, "error", content)
+            return {"status": "error", "execution_count": self.execution_count, **content}
+        if outcome.result is not None and not silent:
+            self.send_response(self.iopub_socket, "execute_result",
+                               {"execution_count": self.execution_count,
+                                "data": {"text/plain": outcome.result}, "metadata": {}})
+        return {"status": "ok", "execution_count": self.execution_count, "payload": payload,
+                "user_expressions": {}}
+
+    async def do_complete(self, code: str, cursor_pos: int) -> dict:
+        return inspection.complete(self.grl, code, cursor_pos)
+
+    async def do_inspect(self, code: str, cursor_pos: int, detail_level: int = 0,
+                         omit_sections: object = ()) -> dict:
+        return inspection.inspect(self.grl, code, cursor_pos)
+
+    async def do_is_complete(self, code: str) -> dict:
+        if self.grl.is_complete(code.rsplit("\n,", 1)[0]):
+            return {"status": "complete"}
+        return {"status": "incomplete", "indent": "  "}
+
+    async def do_shutdown(self, restart: bool) -> dict:
+        # closing the session stops the loop; a host driving a robot sends it the zero
+        # command as it closes (SPEC §10.1)
+        self.grl.close()
+        return {"status": "ok", "restart": restart}
+
+
+def main() -> None:
+    """Start the kernel (Jupyter runs `python -m grl.kernel -f CONNECTION_FILE`)."""
+    from ipykernel.kernelapp import IPKernelApp
+
+    IPKernelApp.launch_instance(kernel_class=GrlKernel)
