@@ -2,6 +2,10 @@
 
 Units: millimetres, radians, seconds. Sonar 0 looks straight ahead and the others
 follow counter-clockwise, 22.5 degrees apart (so sonars 15, 0 and 1 cover the front).
+
+Two sonar models: "ray" (each sonar is one ray on its axis, measured from the rim)
+and "sector" (each reads the nearest thing in its 22.5-degree sector, as a lidar scan
+reduced to sector minima does on a real robot: no thin obstacle between rays is missed).
 """
 
 from __future__ import annotations
@@ -14,6 +18,12 @@ import numpy as np
 from .world import World
 
 
+SONAR_MODELS = ("ray", "sector")
+SECTOR_RAYS = 9
+"""Rays per sector in the sector model, 2.5 degrees apart (the middle one on the axis),
+so a 10 cm post is seen from 2 m away."""
+
+
 @dataclass
 class Robot:
     x: float
@@ -24,18 +34,28 @@ class Robot:
     max_turn: float = 2.5  # rad/s
     sonar_count: int = 16
     sonar_range: float = 3000.0
+    sonar_model: str = "ray"  # or "sector"
     odometer: float = 0.0
     bumper: bool = False
     collisions: int = 0
     angles: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.angles = np.arange(self.sonar_count) * (2 * math.pi / self.sonar_count)
+        if self.sonar_model not in SONAR_MODELS:
+            raise ValueError(f"sonar model {self.sonar_model!r}: use one of "
+                             f"{', '.join(SONAR_MODELS)}")
+        step = 2 * math.pi / self.sonar_count
+        self.angles = np.arange(self.sonar_count) * step
+        if self.sonar_model == "sector":  # SECTOR_RAYS rays spread across each sector
+            offsets = (np.arange(SECTOR_RAYS) - (SECTOR_RAYS - 1) / 2) / SECTOR_RAYS * step
+            self.angles = (self.angles[:, None] + offsets[None, :]).ravel()
 
     def sonar(self, world: World) -> np.ndarray:
         """Ranges from the robot's rim, as the sonars read them (at most the range)."""
         d = world.ray_distances(self.x, self.y, self.angles + self.heading,
                                 self.sonar_range + self.radius)
+        if self.sonar_model == "sector":
+            d = d.reshape(self.sonar_count, SECTOR_RAYS).min(axis=1)
         return np.clip(d - self.radius, 0.0, self.sonar_range)
 
     def drive(self, world: World, rotation: float, translation: float, dt: float) -> None:

@@ -27,10 +27,11 @@ PATH_POINTS = 4000
 class Simulation:
     """A program driving a robot in a world."""
 
-    def __init__(self, runtime: Runtime, world: World, robot: Robot | None = None) -> None:
+    def __init__(self, runtime: Runtime, world: World, robot: Robot | None = None,
+                 sonar: str = "ray") -> None:
         self.rt = runtime
         self.world = world
-        self.robot = robot or Robot(*world.start)
+        self.robot = robot or Robot(*world.start, sonar_model=sonar)
         self.path: list[tuple[float, float]] = [(self.robot.x, self.robot.y)]
         self._path_every = 1
         self.active: dict[str, int] = {}
@@ -42,6 +43,7 @@ class Simulation:
         self.behaviors: list[str] | None = None  # named behaviors, known after a cycle
         self.command = (0.0, 0.0)  # the (rotation, translation) the robot was last given
         self.faults = 0  # failed cycles, each answered with the zero command
+        self.readings = None  # the sonar of the last cycle (what a viewer draws)
         runtime.require_finite("base")
         self.relink()
 
@@ -57,6 +59,7 @@ class Simulation:
         r = self.robot
         values = {"sonar": r.sonar(self.world), "bumper": r.bumper, "odometer": r.odometer,
                   "pose-x": r.x, "pose-y": r.y, "heading": r.heading}
+        self.readings = values["sonar"]
         return {s: values[s] for s in self.sensors}
 
     def step(self) -> None:
@@ -92,6 +95,14 @@ class Simulation:
             self.step()
             if progress is not None:
                 progress(i + 1, cycles)
+
+    def plot(self, trace=None):
+        """The world, the path so far and, beneath, a `Trace`'s signals over time: a
+        matplotlib Figure (a notebook shows it inline; `.savefig(path)` writes it)."""
+        from .report import figure
+
+        columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
+        return figure(self, columns, [r[1] for r in trace.rows] if trace is not None else [])
 
     def summary(self) -> list[str]:
         r = self.robot

@@ -135,10 +135,11 @@ def _laps(sim: Simulation, cycles: int, centre: tuple[float, float]) -> float:
     return total / (2 * math.pi)
 
 
-def test_the_wall_follower_laps_the_corridor_without_collisions():
+@pytest.mark.parametrize("sonar", ["ray", "sector"])
+def test_the_wall_follower_laps_the_corridor_without_collisions(sonar):
     rt = Runtime(dt=0.05)
     rt.load(str(Path(__file__).resolve().parents[2] / "examples" / "wall-follow.grl"))
-    sim = Simulation(rt, load_world("corridor"))
+    sim = Simulation(rt, load_world("corridor"), sonar=sonar)
     laps = _laps(sim, 3000, (3000, 2000))  # 150 simulated seconds
     assert laps >= 3.0
     assert sim.robot.collisions == 0
@@ -178,3 +179,16 @@ def test_world_files_are_checked_item_by_item(tmp_path, data, message):
     path.write_text(json.dumps(data))
     with pytest.raises(GrlError, match=message):
         load_world(str(path))
+
+
+def test_sector_sonars_see_the_nearest_thing_in_their_sector():
+    # a thin post 10 degrees off sonar 0's axis: one ray on the axis misses it, the
+    # sector minimum sees it
+    post = (2000 + 1500 * math.cos(math.radians(10)), 2000 + 1500 * math.sin(math.radians(10)))
+    world = world_from_dict({**BOX, "obstacles": [[*post, 30]]})
+    ray, sector = Robot(2000, 2000, 0.0), Robot(2000, 2000, 0.0, sonar_model="sector")
+    assert ray.sonar(world)[0] == pytest.approx(1800.0)  # the wall at x = 4000
+    assert sector.sonar(world)[0] == pytest.approx(1500 - 30 - 200, abs=5)
+    assert sector.sonar(world)[8] == pytest.approx(ray.sonar(world)[8])
+    with pytest.raises(ValueError, match="sonar model 'cone': use one of ray, sector"):
+        Robot(0, 0, 0.0, sonar_model="cone")
