@@ -6,6 +6,8 @@
 | exact integer   | `int` (not `bool`)                       |
 | exact rational  | `fractions.Fraction` (denominator > 1)   |
 | inexact real    | `float`                                  |
+| exact complex   | `ExactComplex` (rational parts, imaginary part never 0) |
+| inexact complex | `complex`                                |
 | symbol          | `Symbol`, interned: compare with `is`    |
 | empty list      | `NIL`, the one `EmptyList`               |
 | pair            | `Pair` (mutable `car`/`cdr`, optional source spans) |
@@ -22,6 +24,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator
 from fractions import Fraction
 
+from grl.reader.exact_complex import ExactComplex
 from grl.source import Span
 
 
@@ -191,7 +194,7 @@ def is_true(x: object) -> bool:
 
 def is_number(x: object) -> bool:
     t = type(x)
-    return t is int or t is float or t is Fraction or t is complex
+    return t is int or t is float or t is Fraction or t is complex or t is ExactComplex
 
 
 def make_list(items: Iterable, tail: object = NIL) -> object:
@@ -225,31 +228,83 @@ def eqv(a: object, b: object) -> bool:
     ta = type(a)
     if ta is not type(b):
         return False
-    if ta is int or ta is Fraction or ta is Char:
+    if ta is int or ta is Fraction or ta is Char or ta is ExactComplex:
         return a == b
     if ta is float:
-        # eqv? 0.0 -0.0 is #f; +nan.0 is eqv? to itself
-        return (a == b and str(a) == str(b)) or (a != a and b != b)
+        return _eqv_float(a, b)  # type: ignore[arg-type]
+    if ta is complex:
+        return _eqv_float(a.real, b.real) and _eqv_float(a.imag, b.imag)  # type: ignore[union-attr]
     return False
 
 
+def _eqv_float(a: float, b: float) -> bool:
+    # eqv? 0.0 -0.0 is #f; +nan.0 is eqv? to itself
+    return (a == b and str(a) == str(b)) or (a != a and b != b)
+
+
+_EQUAL_BUDGET = 1000
+"""Pairs and vectors `equal` compares before it starts watching for cycles."""
+
+
 def equal(a: object, b: object) -> bool:
-    """Scheme `equal?`: recurses into pairs, vectors, strings and bytevectors."""
+    """Scheme `equal?`: recurses into pairs, vectors, strings and bytevectors.
+
+    It terminates on circular structures (R7RS 6.1): two structures are equal when
+    their infinite unfoldings are. After the first `_EQUAL_BUDGET` pairs and vectors,
+    every pair of nodes compared is merged into one class (union-find, as in Adams
+    and Dybvig's algorithm); a pair already in one class is taken as equal, which is
+    sound because a mismatch anywhere ends the comparison with #f. Iterative: deep
+    nesting costs no Python stack.
+    """
+    todo: list[tuple[object, object]] = []
+    budget = _EQUAL_BUDGET
+    classes: dict[int, object] | None = None  # id -> a node of the same class
     while True:
-        if eqv(a, b):
-            return True
-        ta = type(a)
-        if ta is not type(b):
-            return False
-        if ta is Pair:
-            if not equal(a.car, b.car):
+        if not eqv(a, b):
+            ta = type(a)
+            if ta is not type(b):
                 return False
-            a, b = a.cdr, b.cdr
-            continue
-        if ta is MString:
-            return a.s == b.s
-        if ta is list:
-            return len(a) == len(b) and all(equal(x, y) for x, y in zip(a, b))
-        if ta is bytearray:
-            return a == b
-        return False
+            if ta is Pair or ta is list:
+                seen = False
+                if budget:
+                    budget -= 1
+                else:
+                    if classes is None:
+                        classes = {}
+                    ra, rb = _find(classes, a), _find(classes, b)
+                    seen = ra is rb  # already taken as equal: nothing to compare
+                    if not seen:
+                        classes[id(ra)] = rb
+                if seen:
+                    pass
+                elif ta is Pair:
+                    todo.append((a.cdr, b.cdr))  # type: ignore[union-attr]
+                    a, b = a.car, b.car  # type: ignore[union-attr]
+                    continue
+                else:
+                    if len(a) != len(b):  # type: ignore[arg-type]
+                        return False
+                    todo.extend(zip(reversed(a), reversed(b)))  # type: ignore[call-overload]
+            elif ta is MString:
+                if a.s != b.s:  # type: ignore[union-attr]
+                    return False
+            elif ta is bytearray:
+                if a != b:
+                    return False
+            else:
+                return False
+        if not todo:
+            return True
+        a, b = todo.pop()
+
+
+def _find(classes: dict[int, object], x: object) -> object:
+    """The representative of `x`'s class, compressing the path to it."""
+    root = x
+    while id(root) in classes:
+        root = classes[id(root)]
+    while x is not root:
+        parent = classes[id(x)]
+        classes[id(x)] = root
+        x = parent
+    return root

@@ -92,8 +92,9 @@ def _escape_char(ch: str, closer: str) -> str:
     if ch == closer:
         return "\\" + ch
     if ch == "\\":
-        # R7RS has no \\ escape in |symbols|; the hex escape works in both.
-        return "\\\\" if closer == '"' else "\\x5c;"
+        # R7RS lists no \\ escape in |symbols|, but other Schemes write |\\123| and
+        # the reader accepts it in both
+        return "\\\\"
     mnemonic = _WRITTEN_MNEMONIC.get(ch)
     if mnemonic is not None:
         return mnemonic
@@ -138,17 +139,25 @@ _BARE_IDENTIFIER = re.compile(
 )
 
 
+_INFNAN_START = re.compile(r"[+-](?:inf|nan)\.0", re.IGNORECASE)
+
+
 def is_bare_identifier(name: str) -> bool:
     """Whether `name` can be written without |bars| and read back as itself.
 
     It must be an R7RS identifier (non-ASCII characters count as letters if they
-    are printable) and must not spell a number, as `+inf.0` does.
+    are printable) and must not spell a number, as `+inf.0`, `+i` and `-i` do.
+    Names that start like `+inf.0` or `+nan.0` (`+nan.0abc`) are barred too: R7RS
+    reads them as identifiers, but a reader that takes the longest number prefix
+    would not, and bars cost nothing.
     """
     if _BARE_IDENTIFIER.fullmatch(name) is None:
         return False
     if not name.isascii() and not name.isprintable():
         return False
-    return not (name[0] in "+-." and parse_number(name) is not None)
+    if name[0] not in "+-.":
+        return True
+    return parse_number(name) is None and _INFNAN_START.match(name) is None
 
 
 def pipe_literal(name: str) -> str:

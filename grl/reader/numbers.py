@@ -4,14 +4,18 @@ The reader's grammar hands every number-like token to `parse_number`; the Scheme
 layer's `string->number` and `number->string` call the same two functions, so the
 syntax a program can write and the syntax `read` accepts never drift apart.
 
-Supported: the R7RS real numbers. Exact integers of any size, rationals (`1/2`,
-normalized: `4/2` is the integer 2), decimals with an optional `e` exponent, the
-special floats `+inf.0 -inf.0 +nan.0 -nan.0`, and the prefixes `#x #b #o #d` (radix)
-and `#e #i` (exactness) in either order. Case is not significant (`#X1F`, `1E3`).
+All of R7RS 7.1.1: exact integers of any size, rationals (`1/2`, normalized: `4/2` is
+the integer 2), decimals with an exponent (`1e3`; R5RS's markers `s f d l` read like
+`e`), the special floats `+inf.0 -inf.0 +nan.0 -nan.0`, complex numbers in
+rectangular (`1+2i`, `-2.5+0.0i`, `+i`, `3.0+inf.0i`) and polar (`1@2`) notation, and
+the prefixes `#x #b #o #d` (radix) and `#e #i` (exactness) in either order. Case is
+not significant (`#X1F`, `1E3`, `1+2I`).
 
-Not supported: complex numbers (`1+2i`, `+i`, `1@2`); `parse_number` returns None
-for them, so the reader treats `+i` as an identifier. Exact numbers written with huge
-exponents (`#e1e999999`) are refused (None) instead of exhausting memory.
+Values: `int`, `Fraction`, `float`; `ExactComplex` for exact complex numbers and
+Python's `complex` for inexact ones. A complex number whose imaginary part is an
+exact zero is a real (`1.0+0i` is 1.0); an inexact zero keeps it complex
+(`1+0.0i` is the complex 1.0+0.0i). Exact numbers written with huge exponents
+(`#e1e999999`) are refused (None) instead of exhausting memory.
 """
 
 from __future__ import annotations
@@ -21,14 +25,17 @@ import re
 import sys
 from fractions import Fraction
 
-Number = int | Fraction | float
+from grl.reader.exact_complex import ExactComplex, rectangular
+
+Real = int | Fraction | float
+Number = int | Fraction | float | ExactComplex | complex
 
 _DIGITS = {2: "[01]", 8: "[0-7]", 10: "[0-9]", 16: "[0-9a-f]"}
 _RATIONAL = {
     radix: re.compile(rf"([+-]?)({d}+)(?:/({d}+))?", re.ASCII)
     for radix, d in _DIGITS.items()
 }
-_DECIMAL = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:e([+-]?[0-9]+))?", re.ASCII)
+_DECIMAL = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[esfdl]([+-]?[0-9]+))?", re.ASCII)
 _PLAIN_DECIMAL = re.compile(
     r"[+-]?[0-9]+|([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)", re.ASCII
 )
@@ -75,6 +82,14 @@ def parse_number(text: str, radix: int = 10) -> Number | None:
         s = s[2:]
     if not s:
         return None
+    value = _real(s, radix, exactness)
+    if value is None and (s[-1] == "i" or "@" in s):
+        return _complex(s, radix, exactness)
+    return value
+
+
+def _real(s: str, radix: int, exactness: str) -> Real | None:
+    """The real number `s` (lower case, no prefixes) denotes, or None."""
     special = _SPECIAL.get(s)
     if special is not None:
         return None if exactness == "e" else special
@@ -86,6 +101,77 @@ def parse_number(text: str, radix: int = 10) -> Number | None:
         if m is not None and (m.group(2) or m.group(3)):
             return _decimal(s, m, exactness)
     return None
+
+
+def _complex(s: str, radix: int, exactness: str) -> Number | None:
+    """A complex number in rectangular (`1+2i`, `+i`) or polar (`1@2`) notation."""
+    if "@" in s:
+        magnitude_text, _, angle_text = s.partition("@")
+        magnitude = _real(magnitude_text, radix, exactness)
+        angle = _real(angle_text, radix, exactness)
+        if magnitude is None or angle is None:
+            return None
+        return _polar(magnitude, angle, exactness)
+    body = s[:-1]  # without the final i
+    # <real> <sign> <ureal or nothing or naninf> i: try each sign as the split, from
+    # the right (a sign may also sit in an exponent, as in 1e-2+3e-4i)
+    for k in range(len(body) - 1, 0, -1):
+        if body[k] in "+-":
+            re_part = _real(body[:k], radix, exactness)
+            if re_part is not None:
+                im_part = _imaginary(body[k:], radix, exactness)
+                if im_part is not None:
+                    return make_rectangular(re_part, im_part)
+    im_part = _imaginary(body, radix, exactness)  # +2i, -i, +inf.0i
+    return None if im_part is None else make_rectangular(0, im_part)
+
+
+def _imaginary(t: str, radix: int, exactness: str) -> Real | None:
+    """The imaginary part written `t` before the `i`: a sign, then digits or nothing."""
+    if t[:1] not in ("+", "-"):
+        return None
+    if len(t) == 1:
+        unit = 1 if t == "+" else -1
+        return float(unit) if exactness == "i" else unit
+    return _real(t, radix, exactness)
+
+
+def make_rectangular(re_part: Real, im_part: Real) -> Real | ExactComplex | complex:
+    """re + im·i: exact if both parts are, a real if `im` is an exact zero."""
+    t = type(im_part)
+    if (t is int or t is Fraction) and im_part == 0:
+        return re_part
+    if t is not float and type(re_part) is not float:
+        return rectangular(re_part, im_part)  # type: ignore[arg-type]
+    return complex(_to_float_part(re_part), _to_float_part(im_part))
+
+
+def _to_float_part(x: Real) -> float:
+    if type(x) is float:
+        return x  # type: ignore[return-value]
+    try:
+        return float(x)
+    except OverflowError:
+        return math.inf if x > 0 else -math.inf
+
+
+def make_polar(magnitude: Real, angle: Real) -> Real | complex:
+    """The number with this magnitude and angle: inexact unless the angle is exact 0."""
+    if type(angle) is not float and angle == 0:
+        return magnitude
+    m, a = _to_float_part(magnitude), _to_float_part(angle)
+    if not math.isfinite(a):
+        return complex(math.nan, math.nan)
+    return complex(m * math.cos(a), m * math.sin(a))
+
+
+def _polar(magnitude: Real, angle: Real, exactness: str) -> Number | None:
+    z = make_polar(magnitude, angle)
+    if exactness != "e" or type(z) is not complex:
+        return z
+    if not (math.isfinite(z.real) and math.isfinite(z.imag)):
+        return None
+    return rectangular(_normalize(Fraction(z.real)), _normalize(Fraction(z.imag)))
 
 
 def _rational(m: re.Match, radix: int, exactness: str) -> Number | None:
@@ -102,10 +188,12 @@ def _rational(m: re.Match, radix: int, exactness: str) -> Number | None:
     return num if den == 1 else _normalize(Fraction(num, den))
 
 
-def _decimal(s: str, m: re.Match, exactness: str) -> Number | None:
-    if exactness != "e":
-        return float(s)
+def _decimal(s: str, m: re.Match, exactness: str) -> Real | None:
     sign, whole, frac, exp = m.groups()
+    if exactness != "e":
+        if exp is not None and "e" not in s:  # 1s2, 1d2: Python spells them 1e2
+            s = f"{sign}{whole}.{frac or ''}e{exp}"
+        return float(s)
     frac = frac or ""
     exponent = int(exp or "0") - len(frac)
     if abs(exponent) > _MAX_EXACT_EXPONENT:
@@ -172,12 +260,17 @@ def _format_int(n: int, radix: int) -> str:
 def format_number(x: Number, radix: int = 10) -> str:
     """The external representation of `x`, which `parse_number` reads back exactly.
 
-    Floats use the shortest text that reads back to the same value (`1.0`, `-0.0`,
-    `1e+100`, `+inf.0`, `+nan.0`); they can only be written in radix 10.
+    Floats are written the Scheme way: the shortest digits that read back to the same
+    value, always with a point, and an exponent without `+` or leading zeros (`1.0`,
+    `-0.0`, `1.5e-7`, `1.0e21`, `5.0e-324`, `+inf.0`, `+nan.0`). Complex numbers are
+    written in rectangular notation: `1+2i`, `+2i` and `-i` (an exact zero real part
+    is left out), `0.0+2.0i`, `1.5-inf.0i`. Inexact numbers can only be written in
+    radix 10.
 
     Raises:
-        ValueError: for a radix other than 2, 8, 10, 16, or a float in radix != 10.
-        TypeError: if `x` is not an int, Fraction or float (booleans are not numbers).
+        ValueError: for a radix other than 2, 8, 10, 16, or an inexact number in
+            radix != 10.
+        TypeError: if `x` is not a number (booleans are not numbers).
     """
     if radix not in _DIGITS:
         raise ValueError(f"radix must be 2, 8, 10 or 16, not {radix}")
@@ -186,13 +279,41 @@ def format_number(x: Number, radix: int = 10) -> str:
     if isinstance(x, int):
         return _format_int(x, radix)
     if isinstance(x, Fraction):
-        return f"{_format_int(x.numerator, radix)}/{_format_int(x.denominator, radix)}"
+        return _format_rational(x, radix)
     if isinstance(x, float):
         if radix != 10:
             raise ValueError("inexact numbers can only be written in radix 10")
-        if x != x:
-            return "+nan.0"
-        if x in (math.inf, -math.inf):
-            return "+inf.0" if x > 0 else "-inf.0"
-        return repr(x)  # shortest round-trip text, always valid R7RS decimal syntax
-    raise TypeError(f"not a real number: {x!r}")
+        return format_float(x)
+    if type(x) is ExactComplex:
+        re_text = "" if x.re == 0 else _format_rational(x.re, radix)
+        if x.im == 1 or x.im == -1:
+            return f"{re_text}{'+' if x.im > 0 else '-'}i"
+        im_text = _format_rational(x.im, radix)
+        return f"{re_text}{'' if x.im < 0 else '+'}{im_text}i"
+    if isinstance(x, complex):
+        if radix != 10:
+            raise ValueError("inexact numbers can only be written in radix 10")
+        im_text = format_float(x.imag)
+        return f"{format_float(x.real)}{'' if im_text[0] in '+-' else '+'}{im_text}i"
+    raise TypeError(f"not a number: {x!r}")
+
+
+def _format_rational(q: int | Fraction, radix: int) -> str:
+    if type(q) is int:
+        return _format_int(q, radix)
+    return f"{_format_int(q.numerator, radix)}/{_format_int(q.denominator, radix)}"
+
+
+def format_float(x: float) -> str:
+    """A float as Scheme writes it (see format_number)."""
+    if x != x:
+        return "+nan.0"
+    if x in (math.inf, -math.inf):
+        return "+inf.0" if x > 0 else "-inf.0"
+    text = repr(x)  # Python's shortest round-trip digits: 1.5e-07, 1e+21, 0.001
+    if "e" not in text:
+        return text
+    mantissa, exponent = text.split("e")
+    if "." not in mantissa:
+        mantissa += ".0"
+    return f"{mantissa}e{int(exponent)}"

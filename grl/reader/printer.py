@@ -26,6 +26,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from grl.reader.datum import EOF, NIL, UNSPECIFIED, Char, MString, Pair, Symbol
+from grl.reader.exact_complex import ExactComplex
 from grl.reader.lexemes import char_literal, string_literal, symbol_literal
 from grl.reader.numbers import format_number
 
@@ -194,21 +195,12 @@ class _Printer:
             return str(scheme_repr())
         if isinstance(x, bool):
             return "#t" if x else "#f"
-        if isinstance(x, (int, float, Fraction)):  # int subclasses, e.g. IntEnum
-            return format_number(x)
+        if isinstance(x, (int, float, Fraction, complex, ExactComplex)):
+            return format_number(x)  # complex numbers; int subclasses, e.g. IntEnum
         if isinstance(x, str):
             return x if self.display else string_literal(x)
-        if isinstance(x, complex):
-            return _complex(x)
         if callable(x):
             name = getattr(x, "scheme_name", None)
             return f"#<procedure {name}>" if name is not None else "#<procedure>"
         return f"#<python {type(x).__name__}>"
 
-
-def _complex(z: complex) -> str:
-    """R7RS rectangular notation; the reader cannot read it back (no complex numbers)."""
-    imag = format_number(z.imag)
-    if imag[0] not in "+-":
-        imag = "+" + imag
-    return f"{format_number(z.real)}{imag}i"

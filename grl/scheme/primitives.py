@@ -95,7 +95,7 @@ def runtime_primitive(
             def lifting(*args: object) -> object:
                 for a in args:
                     if isinstance(a, RuntimeValue) and LiftHooks.apply is not None:
-                        return LiftHooks.apply(name, fn, args)
+                        return LiftHooks.apply(name, lifting.compute, args)
                 return fn(*args)
         else:
             def lifting(*args: object) -> object:
@@ -105,12 +105,14 @@ def runtime_primitive(
                     if LiftHooks.apply is not None:
                         for a in args:
                             if isinstance(a, RuntimeValue):
-                                return LiftHooks.apply(name, fn, args)
+                                return LiftHooks.apply(name, lifting.compute, args)
                     raise
 
         lifting.__name__ = fn.__name__
         lifting.__doc__ = fn.__doc__
-        lifting.compute = fn  # type: ignore[attr-defined]  # the unlifted operation
+        # the operation a signal computes every cycle; numeric.py makes the compute
+        # of sqrt, log, expt, asin and acos refuse complex results (SPEC §5)
+        lifting.compute = fn  # type: ignore[attr-defined]
         lifting.lifts = True  # type: ignore[attr-defined]
         primitive(name, nmin, nmax)(lifting)
         return lifting

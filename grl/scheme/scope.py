@@ -79,29 +79,72 @@ def identifier_symbol(x: Symbol | Alias) -> Symbol:
 
 
 def strip(x: object) -> object:
-    """syntax->datum: replace aliases by their symbols, copying only what changes."""
+    """syntax->datum: replace aliases by their symbols.
+
+    Data without aliases (all data read from source) is returned as it is; other
+    data is copied. Both walks keep track of the pairs and vectors they have seen,
+    so a circular literal (`'#0=(a . #0#)`) is fine.
+    """
     t = type(x)
     if t is Alias:
         return x.symbol
-    if t is Pair:
-        items = []
-        p = x
-        while type(p) is Pair:
-            items.append(p)
-            p = p.cdr
-        tail = strip(p)
-        changed = tail is not p
-        cars = [strip(q.car) for q in items]
-        if not changed and all(c is q.car for c, q in zip(cars, items)):
-            return x
-        result = tail
-        for q, c in zip(reversed(items), reversed(cars)):
-            result = Pair(c, result, q.span, q.car_span)
-        return result
+    if (t is not Pair and t is not list) or not _has_alias(x):
+        return x
+    return _stripped_copy(x, {})
+
+
+def _has_alias(x: object) -> bool:
+    seen: set[int] = set()
+    todo = [x]
+    while todo:
+        x = todo.pop()
+        while True:
+            t = type(x)
+            if t is Alias:
+                return True
+            if (t is not Pair and t is not list) or id(x) in seen:
+                break
+            seen.add(id(x))
+            if t is list:
+                todo.extend(x)
+                break
+            todo.append(x.car)
+            x = x.cdr
+    return False
+
+
+def _stripped_copy(x: object, copies: dict[int, object]) -> object:
+    """A copy of `x` without aliases; `copies` maps the pairs and vectors done so far."""
+    t = type(x)
+    if t is Alias:
+        return x.symbol
     if t is list:
-        new = [strip(e) for e in x]
-        return x if all(a is b for a, b in zip(new, x)) else new
-    return x
+        done = copies.get(id(x))
+        if done is not None:
+            return done
+        new: list = [None] * len(x)
+        copies[id(x)] = new
+        for i, e in enumerate(x):
+            new[i] = _stripped_copy(e, copies)
+        return new
+    if t is not Pair:
+        return x
+    done = copies.get(id(x))
+    if done is not None:
+        return done
+    spine: list[tuple[Pair, Pair]] = []  # (original, copy) along the cdrs
+    p = x
+    while type(p) is Pair and id(p) not in copies:
+        q = Pair(None, None, p.span, p.car_span)
+        copies[id(p)] = q
+        spine.append((p, q))
+        p = p.cdr
+    for (_, q), (_, nxt) in zip(spine, spine[1:]):
+        q.cdr = nxt
+    spine[-1][1].cdr = _stripped_copy(p, copies)
+    for orig, q in spine:
+        q.car = _stripped_copy(orig.car, copies)
+    return spine[0][1]
 
 
 class FrameInfo:

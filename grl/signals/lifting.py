@@ -12,7 +12,7 @@ from fractions import Fraction
 import numpy as np
 
 from grl.errors import LinkError, RunError
-from grl.reader.datum import UNSPECIFIED, MString, Symbol
+from grl.reader.datum import UNSPECIFIED, MString, Symbol, is_number
 from grl.reader.printer import write_string
 from grl.scheme.primitives import PRIMITIVES, LiftHooks
 from grl.scheme.procedures import check_python_arity
@@ -48,6 +48,9 @@ def runtime_value(x: object, what: str = "signal") -> object:
     if type(x) is MString:
         raise LinkError(f"a string cannot be a run-time value ({write_string(x)}); "
                         "signals carry numbers, booleans, symbols and numeric vectors")
+    if is_number(x):  # complex: Python's complex or an exact one
+        raise LinkError(f"{write_string(x)} is a complex number, which cannot be a run-time "
+                        "value; signals carry real numbers (SPEC §5)")
     raise LinkError(f"{write_string(x)} cannot be a run-time value; signals carry numbers, "
                     "booleans, symbols and numeric vectors")
 
@@ -76,7 +79,7 @@ def run_time_result(r: object, who: str, scheme: bool) -> object:
     if len(text) > 60:
         text = text[:56] + " ..."
     hint = " (a vector is a numpy array)" if t in (list, tuple) and not scheme else ""
-    raise RunError(f"{who} returned {text}, which is not a run-time value (a number, a "
+    raise RunError(f"{who} returned {text}, which is not a run-time value (a real number, a "
                    f"boolean, a symbol or a vector of numbers or booleans){hint}")
 
 

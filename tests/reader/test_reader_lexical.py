@@ -180,7 +180,7 @@ IDENTIFIERS = [
     ("-a", "-a"),
     ("+.a", "+.a"),
     (".foo", ".foo"),
-    ("+i", "+i"),  # complex numbers are not supported: this is a symbol
+    ("+in", "+in"),  # +i is a number (the imaginary unit); +in is not
     ("\u03bb", "\u03bb"),
     ("Hello", "Hello"),  # case-sensitive
     ("|two words|", "two words"),

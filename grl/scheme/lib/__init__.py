@@ -6,6 +6,7 @@ Importing this package registers every one of them in `grl.scheme.primitives.PRI
 from grl.scheme.lib import (  # noqa: F401  # imported for their registrations
     bytevectors,
     chars,
+    complexes,
     lists,
     numbers,
     numeric,

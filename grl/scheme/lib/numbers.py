@@ -1,15 +1,21 @@
-"""R7RS numbers (6.2) without complex numbers: predicates, arithmetic, comparison.
+"""R7RS numbers (6.2): predicates, arithmetic, comparison, conversion.
 
-The tower is int and Fraction (exact) and float (inexact). Exact results are
-normalized: a Fraction whose denominator is 1 becomes an int. Any float among the
-arguments makes the result a float (inexact contagion). Booleans are not numbers,
-and `type(x) is int` (never isinstance) keeps True from passing for 1.
+The tower: int and Fraction (exact reals), float (inexact reals), ExactComplex
+(exact complex numbers, grl.reader.exact_complex) and complex (inexact ones).
+Exact results are normalized: a Fraction whose denominator is 1 becomes an int, an
+exact complex number whose imaginary part is 0 becomes a real. Any inexact argument
+makes the result inexact (contagion). Booleans are not numbers, and `type(x) is int`
+(never isinstance) keeps True from passing for 1.
 
-Integer division, rounding and the transcendental functions are in `numeric.py`.
+Every arithmetic procedure first tries two ints, then two or more reals; complex
+numbers are only looked for on the slow path, so they cost the fast ones nothing.
+Integer division, rounding and the transcendental functions are in `numeric.py`,
+the complex procedures (`make-rectangular`, `magnitude` ...) in `complexes.py`.
 """
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import operator
@@ -17,11 +23,16 @@ from collections.abc import Callable
 from fractions import Fraction
 
 from grl.reader.datum import MString
+from grl.reader.exact_complex import ExactComplex, rectangular
 from grl.scheme.lib.args import string_arg
 from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
 
 REAL_TYPES = frozenset((int, Fraction, float))
+COMPLEX_TYPES = frozenset((ExactComplex, complex))
+NUMBER_TYPES = REAL_TYPES | COMPLEX_TYPES
+_EXACT_TYPES = frozenset((int, Fraction, ExactComplex))
 _MISSING = object()  # marks an absent optional argument
+_EXACT, _INEXACT, _COMPLEX = 0, 1, 2  # what number_kind finds (bits)
 
 
 # --- helpers shared with numeric.py ------------------------------------------------
@@ -43,23 +54,70 @@ def to_float(x: Fraction | float) -> float:
         return math.inf if x > 0 else -math.inf
 
 
+def not_real(proc: str, x: object, position: int | None = None) -> Exception:
+    """The error for `x` where a real number is expected."""
+    what = "a real number" if type(x) in COMPLEX_TYPES else "a number"
+    return wrong_type(proc, what, x, position)
+
+
 def real(proc: str, x: object, position: int | None = None) -> int | Fraction | float:
-    """`x`, which must be a (real) number."""
+    """`x`, which must be a real number."""
     if type(x) not in REAL_TYPES:
-        raise wrong_type(proc, "a number", x, position)
+        raise not_real(proc, x, position)
     return x  # type: ignore[return-value]
 
 
+def number(proc: str, x: object, position: int | None = None) -> object:
+    """`x`, which must be a number (complex numbers too)."""
+    if type(x) not in NUMBER_TYPES:
+        raise wrong_type(proc, "a number", x, position)
+    return x
+
+
 def check_reals(proc: str, args: tuple) -> bool:
-    """Check that every argument is a number; True if any is inexact."""
+    """Check that every argument is a real number; True if any is inexact."""
     inexact = False
     for i, x in enumerate(args, 1):
         t = type(x)
         if t is float:
             inexact = True
         elif t is not int and t is not Fraction:
-            raise wrong_type(proc, "a number", x, i if len(args) > 1 else None)
+            raise not_real(proc, x, i if len(args) > 1 else None)
     return inexact
+
+
+def number_kind(proc: str, args: tuple) -> int:
+    """Check that every argument is a number: _EXACT, or bits _INEXACT and _COMPLEX."""
+    kind = _EXACT
+    for i, x in enumerate(args, 1):
+        t = type(x)
+        if t is float:
+            kind |= _INEXACT
+        elif t is complex or t is ExactComplex:
+            kind |= _COMPLEX
+        elif t is not int and t is not Fraction:
+            raise wrong_type(proc, "a number", x, i if len(args) > 1 else None)
+    return kind
+
+
+def inexact_number(x: object) -> float | complex:
+    """A number made inexact: a float, or a complex for a complex number."""
+    t = type(x)
+    if t is ExactComplex:
+        return complex(x)  # type: ignore[arg-type]
+    if t is complex:
+        return x  # type: ignore[return-value]
+    return to_float(x)  # type: ignore[arg-type]
+
+
+def complex_div(a: object, b: object) -> object:
+    """a / b where either is complex; by an (exact or inexact) zero, IEEE-style
+    infinities and NaNs unless both are exact (the caller has refused that)."""
+    if b == 0:
+        z = inexact_number(a)
+        re, im = (z.real, z.imag) if type(z) is complex else (z, 0.0)  # type: ignore[union-attr]
+        return complex(float_div(re, 0.0), float_div(im, 0.0))
+    return a / b  # type: ignore[operator]
 
 
 def float_div(a: float, b: float) -> float:
@@ -72,16 +130,38 @@ def float_div(a: float, b: float) -> float:
         return math.copysign(math.inf, a) * math.copysign(1.0, b)
 
 
+def iroot(k: int, n: int) -> int | None:
+    """The exact n-th root of k >= 0, or None if it is not an integer."""
+    if k < 2:
+        return k
+    if n > k.bit_length():
+        return None
+    x = 1 << -(-k.bit_length() // n)  # an upper bound; Newton's method descends from it
+    while True:
+        y = ((n - 1) * x + k // x ** (n - 1)) // n
+        if y >= x:
+            break
+        x = y
+    return x if x ** n == k else None
+
+
+def exact_sqrt(q: int | Fraction) -> int | Fraction | None:
+    """The exact square root of a rational q >= 0, or None if it is irrational."""
+    q = Fraction(q)
+    n, d = iroot(q.numerator, 2), iroot(q.denominator, 2)
+    return None if n is None or d is None else norm(Fraction(n, d))
+
+
 # --- predicates -----------------------------------------------------------------------
 
 @primitive("number?", 1)
 def is_number(x: object) -> bool:
-    return type(x) in REAL_TYPES
+    return type(x) in NUMBER_TYPES
 
 
 @primitive("complex?", 1)
 def is_complex(x: object) -> bool:
-    return type(x) in REAL_TYPES  # no complex numbers: every number is real
+    return type(x) in NUMBER_TYPES  # every number is a complex number
 
 
 @primitive("real?", 1)
@@ -108,35 +188,43 @@ def is_exact_integer(x: object) -> bool:
 
 @primitive("exact?", 1)
 def is_exact(x: object) -> bool:
-    return type(real("exact?", x)) is not float
+    t = type(number("exact?", x))
+    return t is not float and t is not complex
 
 
 @primitive("inexact?", 1)
 def is_inexact(x: object) -> bool:
-    return type(real("inexact?", x)) is float
+    t = type(number("inexact?", x))
+    return t is float or t is complex
 
 
 @primitive("finite?", 1)
 def is_finite(x: object) -> bool:
-    x = real("finite?", x)
-    return type(x) is not float or math.isfinite(x)
+    t = type(number("finite?", x))
+    if t is complex:
+        return math.isfinite(x.real) and math.isfinite(x.imag)  # type: ignore[union-attr]
+    return t is not float or math.isfinite(x)  # type: ignore[arg-type]
 
 
 @primitive("infinite?", 1)
 def is_infinite(x: object) -> bool:
-    x = real("infinite?", x)
-    return type(x) is float and math.isinf(x)
+    t = type(number("infinite?", x))
+    if t is complex:
+        return math.isinf(x.real) or math.isinf(x.imag)  # type: ignore[union-attr]
+    return t is float and math.isinf(x)  # type: ignore[arg-type]
 
 
 @primitive("nan?", 1)
 def is_nan(x: object) -> bool:
-    x = real("nan?", x)
-    return type(x) is float and math.isnan(x)
+    t = type(number("nan?", x))
+    if t is complex:
+        return math.isnan(x.real) or math.isnan(x.imag)  # type: ignore[union-attr]
+    return t is float and math.isnan(x)  # type: ignore[arg-type]
 
 
 @runtime_primitive("zero?", 1)
 def is_zero(x: object) -> bool:
-    return real("zero?", x) == 0
+    return number("zero?", x) == 0
 
 
 @runtime_primitive("positive?", 1)
@@ -185,7 +273,9 @@ def _compare(proc: str, op: Callable[[object, object], bool], args: tuple) -> bo
 def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a == b
-    return _compare("=", operator.eq, (a,) if b is _MISSING else (a, b, *rest))
+    args = (a,) if b is _MISSING else (a, b, *rest)
+    number_kind("=", args)  # complex numbers too
+    return all(x == y for x, y in itertools.pairwise(args))
 
 
 @runtime_primitive("<", 1, None)
@@ -249,12 +339,15 @@ def add(a: object = 0, b: object = 0, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a + b  # type: ignore[operator]
     args = (a, b, *rest)
-    if check_reals("+", args):
+    kind = number_kind("+", args)
+    if kind == _INEXACT:
         total = 0.0
         for x in args:
             total += to_float(x)
         return total
-    return norm(sum(args))  # type: ignore[arg-type]
+    if kind == _EXACT:
+        return norm(sum(args))  # type: ignore[arg-type]
+    return functools.reduce(operator.add, args)
 
 
 @runtime_primitive("*", 0, None)
@@ -262,12 +355,15 @@ def mul(a: object = 1, b: object = 1, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a * b  # type: ignore[operator]
     args = (a, b, *rest)
-    if check_reals("*", args):
+    kind = number_kind("*", args)
+    if kind == _INEXACT:
         product = 1.0
         for x in args:
             product *= to_float(x)
         return product
-    return norm(math.prod(args))  # type: ignore[arg-type]
+    if kind == _EXACT:
+        return norm(math.prod(args))  # type: ignore[arg-type]
+    return functools.reduce(operator.mul, args)
 
 
 @runtime_primitive("-", 1, None)
@@ -275,13 +371,16 @@ def sub(a: object, b: object = _MISSING, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a - b  # type: ignore[operator]
     if b is _MISSING:
-        return -real("-", a)
+        return -number("-", a)  # type: ignore[operator]
     args = (a, b, *rest)
-    if check_reals("-", args):
+    kind = number_kind("-", args)
+    if kind == _INEXACT:
         acc = to_float(a)  # type: ignore[arg-type]
         for x in args[1:]:
             acc -= to_float(x)
         return acc
+    if kind & _COMPLEX:
+        return functools.reduce(operator.sub, args)
     acc = a
     for x in args[1:]:
         acc = acc - x  # type: ignore[operator]
@@ -291,11 +390,14 @@ def sub(a: object, b: object = _MISSING, *rest: object) -> object:
 @runtime_primitive("/", 1, None)
 def div(a: object, b: object = _MISSING, *rest: object) -> object:
     args = (1, a) if b is _MISSING else (a, b, *rest)
-    if check_reals("/", args if b is not _MISSING else (a,)):
+    kind = number_kind("/", args if b is not _MISSING else (a,))
+    if kind == _INEXACT:
         acc = to_float(args[0])
         for x in args[1:]:
             acc = float_div(acc, to_float(x))
         return acc
+    if kind & _COMPLEX:
+        return _complex_quotient(args)
     acc = Fraction(args[0])
     for x in args[1:]:
         if x == 0:
@@ -304,48 +406,59 @@ def div(a: object, b: object = _MISSING, *rest: object) -> object:
     return norm(acc)
 
 
+def _complex_quotient(args: tuple) -> object:
+    acc = args[0]
+    for x in args[1:]:
+        if type(x) is int and x == 0 and type(acc) in _EXACT_TYPES:
+            raise fail("/: division by zero")
+        acc = complex_div(acc, x)
+    return acc
+
+
 @runtime_primitive("abs", 1)
 def num_abs(x: object) -> object:
-    return abs(real("abs", x))
+    return abs(real("abs", x))  # R7RS: for complex numbers, see magnitude
 
 
 @runtime_primitive("square", 1)
 def square(x: object) -> object:
-    x = real("square", x)
-    return x * x  # the square of a non-integral rational is never integral
+    x = number("square", x)
+    return x * x  # type: ignore[operator]  # a non-integral rational's square is not integral
 
 
 # --- conversion -------------------------------------------------------------------------
 
-def _exact(proc: str, x: object) -> int | Fraction:
-    x = real(proc, x)
-    if type(x) is not float:
-        return x  # type: ignore[return-value]
-    if not math.isfinite(x):
+def _exact(proc: str, x: object) -> object:
+    t = type(number(proc, x))
+    if t is complex:
+        return rectangular(_exact(proc, x.real), _exact(proc, x.imag))  # type: ignore[union-attr, arg-type]
+    if t is not float:
+        return x
+    if not math.isfinite(x):  # type: ignore[arg-type]
         from grl.reader.printer import write_string
 
         raise fail(f"{proc}: {write_string(x)} has no exact representation")
-    return norm(Fraction(x))
+    return norm(Fraction(x))  # type: ignore[arg-type]
 
 
 @runtime_primitive("exact", 1)
-def exact(x: object) -> int | Fraction:
+def exact(x: object) -> object:
     return _exact("exact", x)
 
 
 @runtime_primitive("inexact", 1)
-def inexact(x: object) -> float:
-    return to_float(real("inexact", x))
+def inexact(x: object) -> float | complex:
+    return inexact_number(number("inexact", x))
 
 
 @primitive("inexact->exact", 1)
-def inexact_to_exact(x: object) -> int | Fraction:
+def inexact_to_exact(x: object) -> object:
     return _exact("inexact->exact", x)
 
 
 @primitive("exact->inexact", 1)
-def exact_to_inexact(x: object) -> float:
-    return to_float(real("exact->inexact", x))
+def exact_to_inexact(x: object) -> float | complex:
+    return inexact_number(number("exact->inexact", x))
 
 
 _RADIXES = (2, 8, 10, 16)
@@ -361,9 +474,9 @@ def _radix(proc: str, radix: object) -> int:
 def number_to_string(x: object, radix: object = 10) -> MString:
     from grl.reader.numbers import format_number
 
-    x = real("number->string", x, 1)
+    x = number("number->string", x, 1)
     r = _radix("number->string", radix)
-    if r != 10 and type(x) is float:
+    if r != 10 and (type(x) is float or type(x) is complex):
         raise fail(f"number->string: an inexact number can only be written in radix 10, "
                    f"not {r}", x)
     return MString(format_number(x, r))

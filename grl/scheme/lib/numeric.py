@@ -1,5 +1,11 @@
 """R7RS numbers (6.2), continued: integer division, rounding, roots and powers,
-exponentials and trigonometry. Helpers and the exactness rules are in `numbers.py`.
+exponentials and trigonometry. Helpers and the exactness rules are in `numbers.py`;
+complex arguments, and real ones whose result is complex (`(sqrt -4)` is exactly
++2i, `(log -1)` is 0.0+3.141592653589793i), go to `complexes.py`.
+
+Run-time values are real (SPEC §5): the `compute` that generated step functions call
+for `sqrt`, `log`, `expt`, `asin` and `acos` (see `_real_at_run_time`) refuses a
+complex result with a clear error instead of letting it into the signal network.
 """
 
 from __future__ import annotations
@@ -8,8 +14,20 @@ import math
 from collections.abc import Callable
 from fractions import Fraction
 
+from grl.scheme.lib import complexes
 from grl.scheme.lib.args import exact_nonneg
-from grl.scheme.lib.numbers import float_div, integer_value, norm, real, to_float
+from grl.scheme.lib.numbers import (
+    COMPLEX_TYPES,
+    complex_div,
+    exact_sqrt,
+    float_div,
+    integer_value,
+    iroot,
+    norm,
+    number,
+    real,
+    to_float,
+)
 from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
 
 _MAX_EXACT_BITS = 1 << 26  # refuse to build exact powers larger than this (8 MB)
@@ -21,11 +39,23 @@ def _values(*xs: object) -> object:
     return values(*xs)
 
 
-def _complex(proc: str, x: object) -> Exception:
-    from grl.reader.printer import write_string
+def _real_at_run_time(prim: Callable) -> None:
+    """Make the run-time `compute` of `prim` refuse complex results (SPEC §5)."""
+    compute = prim.compute  # type: ignore[attr-defined]
+    name = prim.scheme_name  # type: ignore[attr-defined]
 
-    return fail(f"{proc}: the result for {write_string(x)} would be a complex number, "
-                "and complex numbers are not supported")
+    def real_valued(*args: object) -> object:
+        result = compute(*args)
+        if type(result) in COMPLEX_TYPES:
+            from grl.reader.printer import write_string
+
+            shown = " ".join(write_string(a) for a in args)
+            raise fail(f"{name}: ({name} {shown}) is the complex number "
+                       f"{write_string(result)}, and run-time values are real numbers")
+        return result
+
+    real_valued.__name__ = f"{compute.__name__}_real"
+    prim.compute = real_valued  # type: ignore[attr-defined]
 
 
 # --- integer division -------------------------------------------------------------------
@@ -153,7 +183,7 @@ def _rounding(proc: str, to_int: Callable[[object], int]) -> Callable:
                 return x
             y = float(to_int(x))
             return y if y != 0 else math.copysign(0.0, x)  # type: ignore[arg-type]
-        raise wrong_type(proc, "a number", x)
+        raise wrong_type(proc, "a real number" if t in COMPLEX_TYPES else "a number", x)
 
     rounded.__name__ = f"num_{proc}"
     return runtime_primitive(proc, 1)(rounded)
@@ -211,35 +241,21 @@ def _simplest_positive(lo: Fraction, hi: Fraction) -> Fraction:
 
 # --- roots and powers -------------------------------------------------------------------
 
-def _iroot(k: int, n: int) -> int | None:
-    """The exact n-th root of k >= 0, or None if it is not an integer."""
-    if k < 2:
-        return k
-    if n > k.bit_length():
-        return None
-    x = 1 << -(-k.bit_length() // n)  # an upper bound; Newton's method descends from it
-    while True:
-        y = ((n - 1) * x + k // x ** (n - 1)) // n
-        if y >= x:
-            break
-        x = y
-    return x if x ** n == k else None
-
-
 @runtime_primitive("sqrt", 1)
 def sqrt(x: object) -> object:
-    """An exact root for exact perfect squares (also of rationals), else a float."""
-    x = real("sqrt", x)
-    if x < 0:
-        raise _complex("sqrt", x)
+    """An exact root for exact perfect squares (also of rationals), else inexact."""
     t = type(x)
-    if t is float:
-        return math.sqrt(x)
-    q = Fraction(x)
-    n, d = _iroot(q.numerator, 2), _iroot(q.denominator, 2)
-    if n is not None and d is not None:
-        return norm(Fraction(n, d))
-    f = to_float(x)
+    if t is float and x >= 0:  # type: ignore[operator]
+        return math.sqrt(x)  # type: ignore[arg-type]
+    if t in COMPLEX_TYPES or (t is not float and real("sqrt", x) < 0):  # type: ignore[operator]
+        return complexes.complex_sqrt(x)
+    if t is float:  # negative or NaN
+        return math.nan if x != x else complex(0.0, math.sqrt(-x))  # type: ignore[operator]
+    root = exact_sqrt(x)  # type: ignore[arg-type]
+    if root is not None:
+        return root
+    q = Fraction(x)  # type: ignore[arg-type]
+    f = to_float(q)
     if f == 0 or math.isinf(f):  # beyond float range: root of the parts
         return float_div(to_float(math.isqrt(q.numerator)), to_float(math.isqrt(q.denominator)))
     return math.sqrt(f)
@@ -257,10 +273,10 @@ def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
         if base == 0:
             return 0
         if base < 0:
-            raise _complex("expt", base)
+            return complexes.complex_expt(base, power)
         q = Fraction(base)
-        n = _iroot(q.numerator, power.denominator)
-        d = _iroot(q.denominator, power.denominator)
+        n = iroot(q.numerator, power.denominator)
+        d = iroot(q.denominator, power.denominator)
         if n is None or d is None:
             return None  # not exact: the caller computes a float
         base, power = norm(Fraction(n, d)), power.numerator
@@ -275,6 +291,8 @@ def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
 
 @runtime_primitive("expt", 2)
 def expt(base: object, power: object) -> object:
+    if type(base) in COMPLEX_TYPES or type(power) in COMPLEX_TYPES:
+        return complexes.complex_expt(number("expt", base, 1), number("expt", power, 2))
     base, power = real("expt", base, 1), real("expt", power, 2)
     if type(base) is not float and type(power) is not float:
         result = _exact_expt(base, power)  # type: ignore[arg-type]
@@ -282,7 +300,7 @@ def expt(base: object, power: object) -> object:
             return result
     b, p = to_float(base), to_float(power)
     if b < 0 and math.isfinite(p) and not p.is_integer():
-        raise _complex("expt", base)
+        return complexes.complex_expt(b, p)
     try:
         return math.pow(b, p)
     except ValueError:  # 0.0 to a negative power
@@ -295,17 +313,21 @@ def expt(base: object, power: object) -> object:
 # --- exponentials and trigonometry ------------------------------------------------------
 
 @runtime_primitive("exp", 1)
-def exp(x: object) -> float:
+def exp(x: object) -> float | complex:
+    if type(x) in COMPLEX_TYPES:
+        return complexes.complex_exp(x)
     try:
         return math.exp(to_float(real("exp", x)))
     except OverflowError:
         return math.inf
 
 
-def _log(x: object, position: int | None = None) -> float:
+def _log(x: object, position: int | None = None) -> float | complex:
+    if type(x) in COMPLEX_TYPES:
+        return complexes.complex_log(x)
     x = real("log", x, position)
     if x < 0:
-        raise _complex("log", x)
+        return complexes.complex_log(x)
     if x == 0:
         return -math.inf
     if type(x) is Fraction:  # tiny or huge rationals would not survive float()
@@ -314,17 +336,25 @@ def _log(x: object, position: int | None = None) -> float:
 
 
 @runtime_primitive("log", 1, 2)
-def log(x: object, base: object = None) -> float:
+def log(x: object, base: object = None) -> float | complex:
     if base is None:
         return _log(x)
+    if type(x) in COMPLEX_TYPES or type(base) in COMPLEX_TYPES:
+        return complex_div(_log(x, 1), _log(base, 2))
     x, base = real("log", x, 1), real("log", base, 2)
     if type(x) is not Fraction and x > 0 and base in (2, 10):  # exact for powers of 2, 10
         return math.log2(x) if base == 2 else math.log10(x)  # type: ignore[arg-type]
-    return float_div(_log(x, 1), _log(base, 2))
+    lx, lb = _log(x, 1), _log(base, 2)
+    if type(lx) is complex or type(lb) is complex:
+        return complex_div(lx, lb)
+    return float_div(lx, lb)  # type: ignore[arg-type]
 
 
-def _periodic(proc: str, f: Callable[[float], float]) -> Callable:
-    def fn(x: object) -> float:
+def _periodic(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]
+              ) -> Callable:
+    def fn(x: object) -> float | complex:
+        if type(x) in COMPLEX_TYPES:
+            return cf(x)
         v = to_float(real(proc, x))
         return f(v) if math.isfinite(v) else math.nan
 
@@ -332,28 +362,37 @@ def _periodic(proc: str, f: Callable[[float], float]) -> Callable:
     return runtime_primitive(proc, 1)(fn)
 
 
-num_sin = _periodic("sin", math.sin)
-num_cos = _periodic("cos", math.cos)
-num_tan = _periodic("tan", math.tan)
+num_sin = _periodic("sin", math.sin, complexes.complex_sin)
+num_cos = _periodic("cos", math.cos, complexes.complex_cos)
+num_tan = _periodic("tan", math.tan, complexes.complex_tan)
 
 
-def _inverse(proc: str, f: Callable[[float], float]) -> Callable:
-    def fn(x: object) -> float:
+def _inverse(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]
+             ) -> Callable:
+    def fn(x: object) -> float | complex:
+        if type(x) in COMPLEX_TYPES:
+            return cf(x)
         v = to_float(real(proc, x))
         if abs(v) > 1:
-            raise _complex(proc, x)
+            return cf(v)
         return f(v)
 
     fn.__name__ = f"num_{proc}"
     return runtime_primitive(proc, 1)(fn)
 
 
-num_asin = _inverse("asin", math.asin)
-num_acos = _inverse("acos", math.acos)
+num_asin = _inverse("asin", math.asin, complexes.complex_asin)
+num_acos = _inverse("acos", math.acos, complexes.complex_acos)
 
 
 @runtime_primitive("atan", 1, 2)
-def atan(y: object, x: object = None) -> float:
+def atan(y: object, x: object = None) -> float | complex:
     if x is None:
+        if type(y) in COMPLEX_TYPES:
+            return complexes.complex_atan(y)
         return math.atan(to_float(real("atan", y)))
     return math.atan2(to_float(real("atan", y, 1)), to_float(real("atan", x, 2)))
+
+
+for _prim in (sqrt, log, expt, num_asin, num_acos):
+    _real_at_run_time(_prim)

@@ -5,12 +5,13 @@ from __future__ import annotations
 from fractions import Fraction
 
 from grl.reader.datum import Char, MString, Symbol, equal, eqv, sym
+from grl.reader.exact_complex import ExactComplex
 from grl.scheme.lib.args import string_arg
-from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
+from grl.scheme.primitives import primitive, runtime_primitive, wrong_type
 
 # --- equivalence ------------------------------------------------------------------------
 
-_BY_VALUE = frozenset((int, Fraction, float, Char))
+_BY_VALUE = frozenset((int, Fraction, float, ExactComplex, complex, Char))
 
 
 @runtime_primitive("eq?", 2, any_type=True)
@@ -29,10 +30,7 @@ def is_eqv(a: object, b: object) -> bool:
 
 @runtime_primitive("equal?", 2, any_type=True)
 def is_equal(a: object, b: object) -> bool:
-    try:
-        return equal(a, b)
-    except RecursionError:
-        raise fail("equal?: the structures are nested too deeply to compare") from None
+    return equal(a, b)  # iterative and cycle-safe: no depth limit, always terminates
 
 
 # --- booleans ---------------------------------------------------------------------------

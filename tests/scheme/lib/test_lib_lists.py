@@ -160,17 +160,15 @@ def test_symbols():
     assert u is not a and prim("symbol?")(u) and prim("eq?")(u, a) is False
 
 
-def test_equal_on_deep_nesting_is_an_error_not_a_crash():
-    from grl.errors import SchemeError
+def test_equal_on_deep_nesting_answers():
     from grl.reader.datum import NIL, Pair
 
     a, b = NIL, NIL
     for _ in range(100_000):
-        a, b = Pair(a, NIL), Pair(b, NIL)  # nested in the car: equal? must recurse
-    try:
-        assert prim("equal?")(a, b) is True
-    except SchemeError as e:
-        assert "nested too deeply" in e.sentence()
+        a, b = Pair(a, NIL), Pair(b, NIL)  # nested in the car: equal? must go deep
+    assert prim("equal?")(a, b) is True
+    b.car.car = 1  # one difference, near the top
+    assert prim("equal?")(a, b) is False
 
 
 @pytest.mark.parametrize(("name", "arity"), [

@@ -1,4 +1,5 @@
-"""R7RS 6.2 numbers: exactness, the tower without complex numbers, and the errors."""
+"""R7RS 6.2 numbers: exactness, the tower, and the errors (complex numbers in detail:
+tests/scheme/test_r7rs_6_2_complex_numbers.py)."""
 
 from __future__ import annotations
 
@@ -164,10 +165,11 @@ def test_fast_paths_keep_booleans_out():
     ("gcd", (2, 0.5), "gcd: expected an integer (argument 2)"),
     ("exact", (INF,), "exact: +inf.0 has no exact representation"),
     ("exact", (NAN,), "no exact representation"),
-    ("sqrt", (-4,), "complex numbers are not supported"),
-    ("sqrt", (-2.0,), "sqrt: the result for -2.0 would be a complex number"),
-    ("log", (-1,), "complex"), ("asin", (2,), "complex"), ("expt", (-8, Q(1, 3)), "complex"),
-    ("expt", (-8.0, 0.5), "complex"), ("expt", (0, -1), "expt: division by zero"),
+    ("<", (1, complex(1, 2)), "<: expected a real number (argument 2), got 1.0+2.0i"),
+    ("abs", (complex(1, 2),), "abs: expected a real number, got 1.0+2.0i"),
+    ("floor", (complex(1, 2),), "floor: expected a real number"),
+    ("atan", (complex(0, 1), 1), "atan: expected a real number (argument 1)"),
+    ("expt", (0, -1), "expt: division by zero"),
     ("expt", (2, 10**12), "too large"), ("numerator", (INF,), "a rational number"),
     ("exact-integer-sqrt", (-1,), "exact-integer-sqrt: expected an exact non-negative integer"),
     ("exact-integer-sqrt", (4.0,), "exact non-negative integer"),

@@ -87,9 +87,13 @@ def test_number_string_in_every_radix(n):
 
 
 def _pool() -> list:
+    from grl.reader.exact_complex import ExactComplex
+
     literals = [0, 1, -1, 2, 3, 10**20, Q(1, 2), Q(-7, 3), 0.0, -0.0, 1.5, -2.0, math.inf,
                 math.nan, True, False, (), (1, 2), Dot((1,), 2), [1, 2], [Ch("a")], b"\x01",
-                "abc", "", Ch("a"), Ch("λ"), Sy("x")]
+                "abc", "", Ch("a"), Ch("λ"), Sy("x"),
+                ExactComplex(1, 2), ExactComplex(Q(1, 2), -1), complex(0.0, 1.0),
+                complex(-1.5, -0.0), complex(math.inf, math.nan)]
     return literals
 
 
