@@ -469,6 +469,16 @@ class Trace:
         frame = pd.DataFrame(self.rows, columns=["cycle", "time", *self.names])
         return frame.set_index("cycle")
 
+    def to_frame(self):
+        """The rows as a pandas DataFrame indexed by cycle: a `time` column, then one
+        per signal (a vector or group value stays one object per cell)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise GrlError("Trace.to_frame needs pandas: pip install pandas") from None
+        frame = pd.DataFrame(self.rows, columns=["cycle", "time", *self.names])
+        return frame.set_index("cycle")
+
 
 CLOCKS = ("time", "dt", "cycle")
 
