@@ -33,15 +33,14 @@ def _check_procedure(proc: str, f: object, position: int = 1) -> None:
 
 
 def _apply(f: object, *args: object) -> object:
-    # (apply proc arg ... list): a tail call, so loops through apply run in constant space
+    # (apply proc arg ... list): a tail call, so loops through apply run in constant space.
+    # R7RS requires the list: (apply +) is an arity error, not (+).
     _check_procedure("apply", f)
-    if not args:
-        return TailCall(f, ())
     spread = list(args[:-1]) + _list_items(args[-1], "apply", len(args) + 1)
     return TailCall(f, tuple(spread))
 
 
-PRIMITIVES["apply"] = TailPrimitive(_apply, "apply", (1, None))
+PRIMITIVES["apply"] = TailPrimitive(_apply, "apply", (2, None))
 
 
 def _columns(proc: str, lists: tuple):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import sys
 
 from grl.errors import GrlError, SchemeError
-from grl.reader.datum import UNSPECIFIED, MString, Symbol
+from grl.reader.datum import UNSPECIFIED, MString, Pair, Symbol, list_to_python
 from grl.scheme import (  # noqa: F401  (register forms)
     control,
     forms,
@@ -81,18 +81,34 @@ class Environment:
 
 
 class Interpreter:
-    """A Scheme with its own global environment."""
+    """A Scheme with its own global environment.
 
-    def __init__(self) -> None:
+    `syntax_only` makes one whose environment has only the syntactic keywords (what
+    `null-environment` gives `eval`): no procedures at all.
+    """
+
+    def __init__(self, syntax_only: bool = False) -> None:
         _allow_deep_recursion()
         self.globals: dict = {}
         for name, value in SPECIAL_FORMS.items():
             self.define(name, value)
-        for name, value in PRIMITIVES.items():
-            self.define(name, value)
+        if not syntax_only:
+            for name, value in PRIMITIVES.items():
+                self.define(name, value)
         self.compiler = Compiler(self.globals)
         self.environment = Environment(self)
-        self._install_reflective()
+        self._standard: dict[str, Environment] = {}  # made when first asked for
+        if not syntax_only:
+            self._install_reflective()
+
+    def standard_environment(self, kind: str) -> Environment:
+        """The environment `(scheme-report-environment 5)` ("report") or
+        `(null-environment 5)` ("null") gives: a separate global environment with the
+        standard procedures and syntax, or the syntax alone; one of each per interpreter."""
+        env = self._standard.get(kind)
+        if env is None:
+            env = self._standard[kind] = Interpreter(syntax_only=kind == "null").environment
+        return env
 
     # --- the embedding API -----------------------------------------------------
 
@@ -171,11 +187,26 @@ class Interpreter:
 
         @primitive("environment", 0, None)
         def environment(*specs: object) -> object:
-            return interp.environment
+            # every standard library is always present: any import set gives all of them
+            for i, spec in enumerate(specs, 1):
+                if type(spec) is not Pair or list_to_python(spec) is None:
+                    raise wrong_type("environment", "an import set such as (scheme base)",
+                                     spec, i)
+            return interp.standard_environment("report")
 
-        @primitive("scheme-report-environment", 0, 1)
-        def scheme_report_environment(version: object = 7) -> object:
-            return interp.environment
+        def report_version(proc: str, version: object) -> None:
+            if type(version) is not int or version not in (5, 7):
+                raise wrong_type(proc, "the report version 5 (or 7)", version)
+
+        @primitive("scheme-report-environment", 1)
+        def scheme_report_environment(version: object) -> object:
+            report_version("scheme-report-environment", version)
+            return interp.standard_environment("report")
+
+        @primitive("null-environment", 1)
+        def null_environment(version: object) -> object:
+            report_version("null-environment", version)
+            return interp.standard_environment("null")
 
         @primitive("load", 1, 2)
         def scheme_load(path: object, env: object = None) -> object:
@@ -190,11 +221,11 @@ class Interpreter:
                 raise error_object(e.format(), (), category="read") from None
             return UNSPECIFIED
 
-        for fn in (scheme_eval, interaction_environment, environment,
-                   scheme_report_environment, scheme_load):
+        reflective = (scheme_eval, interaction_environment, environment,
+                      scheme_report_environment, null_environment, scheme_load)
+        for fn in reflective:
             self.define(fn.scheme_name, fn)
         # The shared registry keeps the last interpreter's versions; each
         # interpreter binds its own above, so remove them from the registry.
-        for fn in (scheme_eval, interaction_environment, environment,
-                   scheme_report_environment, scheme_load):
+        for fn in reflective:
             PRIMITIVES.pop(fn.scheme_name, None)
