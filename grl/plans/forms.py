@@ -58,6 +58,18 @@ def _params(c: Compiler, header: object, shape: str, form, span) -> tuple[str, l
     return name, args, inits
 
 
+def _declared_then_defined(c, name: str, build, span):
+    """`(begin (define-signal name) (define-signal name build))`: the name is bound to
+    its cell before the body is built, so an action's clauses can say
+    `(true-time (running? name))`, how long it has been running."""
+    declare = make_list([c.alias("define-signal"), Symbol.intern(name)])
+    define = make_list([c.alias("define-signal"), Symbol.intern(name), build])
+    declare.span = define.span = span
+    whole = make_list([c.alias("begin"), declare, define])
+    whole.span = span
+    return whole
+
+
 def install(interp: Interpreter, table: SignalTable) -> None:
     """Add the action and plan forms to `interp`."""
     behavior = interp.lookup("behavior")
@@ -120,9 +132,7 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             raise bad_syntax(form, shape, span)
         name, args, inits = _params(c, parts[1][0], shape, form, span)
         build = action_form(c, MString(name), args, inits, parts[2:], form, shape, span)
-        define = make_list([c.alias("define-signal"), Symbol.intern(name), build])
-        define.span = span
-        return c.compile(define, scope, tail, span)
+        return c.compile(_declared_then_defined(c, name, build, span), scope, tail, span)
 
     @special("action", "(action (arg initial) ... clause ... motor-vector)")
     def _action(c, form, scope, tail, span):
@@ -270,9 +280,7 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             raise bad_syntax(form, shape, span)
         name, args, inits = _params(c, parts[1][0], shape, form, span)
         build = plan_form(c, MString(name), args, inits, parts[2:], span)
-        define = make_list([c.alias("define-signal"), Symbol.intern(name), build])
-        define.span = span
-        return c.compile(define, scope, tail, span)
+        return c.compile(_declared_then_defined(c, name, build, span), scope, tail, span)
 
     def plan_form(c, name_form, args, inits, parts, span):
         local = {identifier_symbol(a).name for a in args}
