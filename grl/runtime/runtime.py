@@ -14,6 +14,7 @@ error is raised. A cycle that raises commits nothing and is retried by the next 
 
 from __future__ import annotations
 
+import logging
 import math
 import threading
 import time as _time
@@ -33,6 +34,11 @@ from grl.scheme import Interpreter, SchemeExit
 from grl.signals.forms import install
 from grl.signals.signal import GroupType, GroupValue
 from grl.signals.table import SignalTable
+
+log = logging.getLogger("grl")
+"""Run-time events a host may route: redefinitions and rejections (INFO), host
+starts and stops (INFO), failed cycles and motor faults (WARNING); plan starts and
+stops inside the program at DEBUG, only while DEBUG is on for this logger."""
 
 
 class Runtime:
@@ -105,10 +111,15 @@ class Runtime:
         except SchemeExit as e:  # (exit N): nothing of the transaction is kept
             self.table.rollback()
             raise ProgramExit(e.code, e.emergency) from None
-        except BaseException:
+        except BaseException as e:
             self.table.rollback()
+            if isinstance(e, GrlError):
+                log.info("rejected: %s", e.format().splitlines()[0])
             raise
+        changed = self.table.changed()
         self.table.commit()
+        if changed:
+            log.info("defined or redefined: %s", " ".join(changed))
         for callback in self._relinked:
             callback(self)
         return value
@@ -146,6 +157,7 @@ class Runtime:
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
+        self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
         self._finite_roots = _flat_roots(step, self._finite)
         for j, v in writes:
             self._state_vec[j] = v
@@ -157,17 +169,35 @@ class Runtime:
         with self.lock:
             for j, v in _request_writes(self._step, self.table, "start", name, list(args), None):
                 self._state_vec[j] = v
+        log.info("start %s%s by the host", name, "".join(f" {a!r}" for a in args))
 
     def stop(self, name: str) -> None:
         """Clear the trigger of the action or plan `name`, from the next cycle on."""
         with self.lock:
             for j, v in _request_writes(self._step, self.table, "stop", name, [], None):
                 self._state_vec[j] = v
+        log.info("stop %s by the host", name)
 
     def running(self, name: str) -> bool:
         """Whether the action or plan `name` is triggered (as committed now)."""
-        trigger, _ = _callee_registers(self.table, name, None)
-        return self._state_vec[_slot_of(self._step, trigger)] is not False
+        slot = self._trigger_slots.get(name)
+        if slot is None:  # a host asks every cycle (a viewer's plans table): look up once
+            trigger, _ = _callee_registers(self.table, name, None)
+            slot = self._trigger_slots[name] = _slot_of(self._step, trigger)
+        return self._state_vec[slot] is not False
+
+    def _log_starts_and_stops(self, nxt: list) -> None:
+        from grl.plans.linking import actions_and_plans
+
+        actions, plans = actions_and_plans(self.table)
+        for name in (*actions, *plans):
+            try:
+                j = _slot_of(self._step, (actions.get(name) or plans[name]).trigger)
+            except GrlError:
+                continue
+            was, now = self._state_vec[j] is not False, nxt[j] is not False
+            if was != now:
+                log.debug("cycle %d: %s %s", self.cycle, name, "starts" if now else "stops")
 
     def plan_state(self, name: str) -> str:
         """Where the plan `name` is: a readable description of its current state."""
@@ -322,7 +352,9 @@ class Runtime:
         try:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
         except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
-            raise _cycle_error(step, e, self.cycle) from None
+            err = _cycle_error(step, e, self.cycle)
+            log.warning("%s", err.format().splitlines()[0])
+            raise err from None
         except SchemeExit as e:  # a lifted Scheme procedure called (exit)
             raise ProgramExit(e.code, e.emergency) from None
         for name, i in self._finite_roots:  # a motor command must be finite (SPEC §10.1)
@@ -330,11 +362,15 @@ class Runtime:
             if not _finite(v):
                 from grl.reader.printer import write_string
 
-                raise MotorFault(f"cycle {self.cycle}: the motor command {name} is not finite: "
-                                 f"{write_string(_root_value(step.roots[name], values))}",
-                                 step.network.spans.get(name), output=name)
+                fault = MotorFault(f"cycle {self.cycle}: the motor command {name} is not "
+                                   f"finite: {write_string(_root_value(step.roots[name], values))}",
+                                   step.network.spans.get(name), output=name)
+                log.warning("%s", fault.format().splitlines()[0])
+                raise fault
         # commit: the whole cycle at once, before the host sees it (a callback that
         # raises cannot leave the state committed but the cycle counted as not run)
+        if log.isEnabledFor(logging.DEBUG):
+            self._log_starts_and_stops(nxt)
         self._state_vec = nxt
         self._values = values
         self._values_roots = step.roots
@@ -458,16 +494,6 @@ class Trace:
     def column(self, name: str) -> list:
         i = self.names.index(name) + 2
         return [r[i] for r in self.rows]
-
-    def to_frame(self):
-        """The rows as a pandas DataFrame indexed by cycle: a `time` column, then one
-        per signal (a vector or group value stays one object per cell)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise GrlError("Trace.to_frame needs pandas: pip install pandas") from None
-        frame = pd.DataFrame(self.rows, columns=["cycle", "time", *self.names])
-        return frame.set_index("cycle")
 
     def to_frame(self):
         """The rows as a pandas DataFrame indexed by cycle: a `time` column, then one
