@@ -1,4 +1,5 @@
-"""The `grl` command line: read, scheme, run, sim, show, check, repl.
+"""The `grl` command line: read, scheme, run, sim, show, check, repl, examples, and the
+hosts' own commands (bridge, robot, kernel).
 
 Every mistake in a program prints one clear message with file:line:col and exits
 with status 1; a Python traceback appears only with `--debug` (or for a bug in grl).
@@ -47,13 +48,21 @@ def _load(path: str, dt: float = 0.01):
 def _run(args: argparse.Namespace) -> int:
     replay: list = []
     dt = args.dt
-    if args.inputs:  # replay a recording: one cycle per row, inputs set before each
+    recording = None
+    if args.inputs.endswith(".mcap"):  # an MCAP recording: its inputs, its dt
+        from grl.observe import read_recording
+
+        recording = read_recording(args.inputs)
+        replay, dt = recording.cycles, dt or recording.dt
+    elif args.inputs:  # replay a recording: one cycle per row, inputs set before each
         from grl.sim.report import read_inputs
 
         inputs, replay, times = read_inputs(args.inputs)
         if dt is None and len(times) > 1:
             dt = times[1] - times[0]  # the recording's own step
     rt = _load(args.file, dt or 0.01)
+    if recording is not None:
+        recording.check(rt, args.file)
     if args.trace:
         names = args.trace
     else:
@@ -65,7 +74,9 @@ def _run(args: argparse.Namespace) -> int:
     cycles = args.cycles if args.cycles is not None else len(replay) if args.inputs else 10
     print(_csv_header(names))
     for k in range(cycles):
-        if k < len(replay):
+        if recording is not None and k < len(replay):
+            recording.feed(rt, k)
+        elif k < len(replay):
             for name, value in zip(inputs, replay[k]):
                 rt.set_input(name, value)
         rt.step()
@@ -125,13 +136,15 @@ def _output_file(text: str) -> str:
 
 
 def _sim(args: argparse.Namespace) -> int:
+    import time
+
     from grl.progress import progress
     from grl.sim import Simulation, load_world
     from grl.sim.report import Recorder, plot
 
     world = load_world(args.world)
     rt = _load(args.file, args.dt)
-    sim = Simulation(rt, world)
+    sim = Simulation(rt, world, sonar=args.sonar)
     cycles = args.cycles if args.cycles is not None else round(args.seconds / args.dt)
     names = args.trace
     trace = rt.trace(names) if names else None
@@ -139,13 +152,28 @@ def _sim(args: argparse.Namespace) -> int:
     # prints it; the summary then goes to standard error, so `> out.csv` is clean CSV
     csv_out = bool(names) and not args.plot and not args.csv
     report = sys.stderr if csv_out else sys.stdout
-    recorder = Recorder(args.record, sim.sensors) if args.record else None
+    csv_record = args.record and not args.record.endswith(".mcap")
+    recorder = Recorder(args.record, sim.sensors) if csv_record else None
+    observer = _observer(args, rt, f"grl sim, world {world.name}", sim)
+    deadline = time.perf_counter()
     try:
         with progress(cycles, "grl sim", args.quiet) as advance:
             for k in range(cycles):
                 if recorder is not None:
                     recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())
-                sim.step()
+                if args.realtime:  # a cycle each dt of wall time; lateness not carried over
+                    deadline = max(deadline + rt.dt, time.perf_counter() - rt.dt)
+                    time.sleep(max(0.0, deadline - time.perf_counter()))
+                try:
+                    sim.step()
+                except GrlError as e:
+                    if observer is not None:
+                        observer.error(e)
+                    raise
+                if observer is not None:
+                    observer.publish()
+                    if k == 0 and observer.server is not None and not args.realtime:
+                        _wait_for_viewer(observer)
                 if k % 100 == 99:
                     advance(100)
     except GrlError:  # the robot was given the zero command: say where it stopped
@@ -156,6 +184,8 @@ def _sim(args: argparse.Namespace) -> int:
     finally:
         if recorder is not None:
             recorder.close()
+        if observer is not None:
+            observer.close()
         if trace is not None and (csv_out or args.csv):
             _write_trace(trace, args.csv)
     print("\n".join(sim.summary()), file=report)
@@ -163,6 +193,56 @@ def _sim(args: argparse.Namespace) -> int:
         columns = {n: trace.column(n) for n in names} if trace else {}
         plot(args.plot, sim, columns, [r[1] for r in trace.rows] if trace else [])
         print(f"picture: {args.plot}")
+    return 0
+
+
+def _observer(args: argparse.Namespace, rt, host: str, sim=None):
+    """The Observer that `--record FILE.mcap`, `--foxglove` and `--watch` ask for, or None."""
+    record = args.record if args.record.endswith(".mcap") else None
+    if not (record or args.foxglove):
+        return None
+    from grl.observe import Observer, watch_simulation
+
+    observer = Observer(rt, record=record, serve=args.foxglove, watch=args.watch,
+                        program=args.file, host=host)
+    if sim is not None:
+        watch_simulation(observer, sim)
+    if observer.server is not None:
+        print(f"foxglove: {observer.server.url}", file=sys.stderr, flush=True)
+    return observer
+
+
+def _wait_for_viewer(observer) -> None:
+    """A run faster than real time waits after its first cycle (so that every channel
+    is advertised and cycle 0 is latched) for a viewer to subscribe."""
+    print("waiting for a Foxglove viewer to subscribe (Ctrl-C to stop)", file=sys.stderr,
+          flush=True)
+    observer.wait_for_viewer()
+
+
+def _address(text: str) -> tuple[str, int]:
+    """`--foxglove [HOST:]PORT`."""
+    from grl.observe import parse_address
+
+    try:
+        return parse_address(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _recording(text: str) -> str:
+    """`--record`: a .csv (sensor inputs) or .mcap (everything) file in a folder that exists."""
+    text = _output_file(text)
+    if text and not text.endswith((".csv", ".mcap")):
+        raise argparse.ArgumentTypeError(f"cannot record to {text}: name a .csv or an "
+                                         ".mcap file")
+    return text
+
+
+def _foxglove_layout(args: argparse.Namespace) -> int:
+    from grl.observe import layout_text
+
+    print(layout_text(args.watch))
     return 0
 
 
@@ -265,7 +345,8 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("file")
     r.add_argument("--cycles", type=_cycles, default=None,
                    help="how many cycles (default 10, or one per row of --inputs)")
-    r.add_argument("--inputs", default="", help="replay recorded inputs (a grl sim --record CSV)")
+    r.add_argument("--inputs", default="", help="replay recorded inputs (a grl sim --record "
+                   "CSV or MCAP file)")
     r.add_argument("--dt", type=_positive, default=None,
                    help="seconds per cycle (default 0.01, or the step of --inputs)")
     r.add_argument("--trace", type=_names, default=[], help="comma-separated signal names "
@@ -283,11 +364,18 @@ def parser() -> argparse.ArgumentParser:
                    help="comma-separated signals to plot under the map")
     m.add_argument("--plot", type=_output_file, default="",
                    help="write a PNG of the world, path and traces")
-    m.add_argument("--record", type=_output_file, default="",
-                   help="record the sensor inputs to a CSV file")
+    m.add_argument("--record", type=_recording, default="",
+                   help="record the run: FILE.mcap (every channel, replayable; needs "
+                   "grl[observe]) or FILE.csv (the sensor inputs)")
+    m.add_argument("--realtime", action="store_true",
+                   help="run at 1/dt cycles a second of wall time")
+    observe_options(m)
     m.add_argument("--csv", type=_output_file, default="",
                    help="write the --trace signals per cycle to a CSV file")
     m.add_argument("--quiet", action="store_true", help="no progress bar")
+    m.add_argument("--sonar", choices=("ray", "sector"), default="ray",
+                   help="one ray per sonar (default), or each sonar the nearest thing in "
+                   "its 22.5-degree sector, as a lidar scan reduced to sectors reads")
     m.set_defaults(run=_sim)
     w = sub.add_parser("show", help="print the generated step function, or the network "
                        "as Graphviz DOT")
@@ -301,6 +389,13 @@ def parser() -> argparse.ArgumentParser:
                    help="drive the simulated robot (in WORLD, default arena)")
     e.add_argument("--hz", type=_positive, default=20.0, help="cycles a second (default 20)")
     e.set_defaults(run=_repl)
+    f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
+    f.add_argument("--watch", type=_names, default=[],
+                   help="comma-separated signals to plot (as --watch gave them)")
+    f.set_defaults(run=_foxglove_layout)
+    x = sub.add_parser("examples", help="list the bundled example programs, or copy them")
+    x.add_argument("--copy", metavar="DIR", default="", help="copy them into DIR")
+    x.set_defaults(run=_examples)
     c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
     c.add_argument("file")
     c.set_defaults(run=_check)
@@ -313,8 +408,39 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+def observe_options(p: argparse.ArgumentParser) -> None:
+    """--foxglove and --watch, as every host has them."""
+    p.add_argument("--foxglove", nargs="?", type=_address, default=None,
+                   const=("127.0.0.1", 8765), metavar="[HOST:]PORT",
+                   help="serve a live Foxglove view (default 127.0.0.1:8765)")
+    p.add_argument("--watch", type=_names, default=[],
+                   help="comma-separated signals to publish on /grl/signals/NAME")
+
+
+def _examples(args: argparse.Namespace) -> int:
+    from grl.bundled import copy_examples, describe, example_names
+
+    if args.copy:
+        written = copy_examples(args.copy)
+        print(f"copied {len(written)} examples into {args.copy}"
+              + (" (files already there were kept)" if len(written) < len(example_names())
+                 else ""))
+        return 0
+    names = example_names()
+    width = max(map(len, names))
+    for name in names:
+        print(f"{name:<{width}}  {describe(name)}")
+    print("run one by name: grl sim wall-follow --world corridor; "
+          "copy them: grl examples --copy DIR")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    if getattr(args, "file", ""):  # a bundled example may be named: grl sim wall-follow
+        from grl.bundled import program_path
+
+        args.file = program_path(args.file)
     try:
         return args.run(args)
     except ProgramExit as e:  # (exit N): the program's own status, no message

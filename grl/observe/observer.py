@@ -1,0 +1,249 @@
+"""The grl channels of a running program, published each cycle to a file and a viewer.
+
+    obs = Observer(rt, record="run.mcap", watch=["front"])   # or serve=("127.0.0.1", 8765)
+    rt.step(); obs.publish()                                 # after every cycle
+    obs.close()
+
+Channels (the same live and in a file; docs/observe.md):
+  /grl/inputs/NAME, /grl/outputs/NAME, /grl/signals/NAME   {"cycle", "time", "value"}
+  /grl/plans     each action and plan: running or not, and where it is
+  /grl/log       redefinitions, errors, plan starts and stops (foxglove.Log)
+A host adds its own (the simulator's robot and world: grl/observe/scene.py).
+
+The host calls `publish()` after each cycle, holding the runtime's lock, so every
+value comes from one cycle. It gathers payloads (grl/observe/encode.py); the file's
+writer process encodes them, and the server encodes only what a viewer subscribed.
+A viewer that does not read costs messages, never a wait.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from collections.abc import Callable, Iterable
+
+from grl.errors import GrlError
+
+from .encode import encode, make_channel
+from .sinks import FileSink, ServerSink
+from .values import schema_of, type_name
+
+_ids = itertools.count(1)
+
+
+class Topic:
+    """One channel: a kind (encode.py), in the file and on the server. It keeps its last
+    payload so that a viewer subscribing late gets the current state at once."""
+
+    def __init__(self, observer: Observer, kind: str, topic: str, spec: object = None) -> None:
+        self.id = next(_ids)
+        self.kind = kind
+        self.topic = topic
+        self.file = observer.file
+        self.batch = self.file.batch if self.file is not None else None  # appended to
+        self.live = None
+        if observer.server is not None:
+            self.live = make_channel(kind, topic, spec, observer.server.context)
+        if self.file is not None:
+            self.file.add(("open", self.id, kind, topic, spec))
+        self.last: tuple | None = None  # (payload, log_time)
+        observer.topics[topic] = self
+
+    def log(self, payload: tuple, log_time: int) -> None:
+        self.last = (payload, log_time)
+        if self.batch is not None:  # sent when the Observer flushes, after the cycle
+            self.batch.append((self.id, log_time, payload))
+        if self.live is not None and self.live.has_sinks():
+            self.live.log(encode(self.kind, payload), log_time=log_time)
+
+    def resend(self) -> None:
+        """Send the last message again, to the viewers only."""
+        if self.last is not None and self.live is not None:
+            self.live.log(encode(self.kind, self.last[0]), log_time=self.last[1])
+
+    def close(self) -> None:
+        if self.file is not None:
+            self.file.add(("close", self.id))
+        if self.live is not None:
+            self.live.close()
+
+
+class ValueTopic(Topic):
+    """A named signal's value each cycle, as JSON with a JSON schema of its type."""
+
+    def __init__(self, observer: Observer, topic: str, name: str, value: object) -> None:
+        self.name = name
+        self.key = _key(value)
+        schema = {"type": "object", "title": f"grl.{type_name(value)}",
+                  "properties": {"cycle": {"type": "integer"}, "time": {"type": "number"},
+                                 "value": schema_of(value)},
+                  "required": ["cycle", "time", "value"]}
+        super().__init__(observer, "value", topic, schema)
+
+
+def _key(value: object) -> str:
+    return json.dumps(schema_of(value), sort_keys=True)
+
+
+class Observer:
+    """Publishes a runtime's cycles on the grl channels."""
+
+    def __init__(self, rt, *, record: str | None = None,
+                 serve: tuple[str, int] | None = None, watch: Iterable[str] = (),
+                 program: str | None = None, host: str = "") -> None:
+        self.rt = rt
+        self.topics: dict[str, Topic] = {}
+        self.extras: list[Callable[[int, float, int], None]] = []  # a host's own channels
+        self.watched: list[str] = []
+        self._step = None
+        self._values: list[ValueTopic] = []
+        self._callees: list[tuple[str, bool]] = []
+        self._running: dict[str, bool] = {}
+        self.file = FileSink(record, self._metadata(program, host)) if record else None
+        self.server: ServerSink | None = None
+        if serve:
+            try:
+                self.server = ServerSink(*serve, on_subscribe=self._subscribed)
+            except GrlError:
+                if self.file is not None:
+                    self.file.close()
+                raise
+        self.plans = Topic(self, "plans", "/grl/plans")
+        self.logs = Topic(self, "log", "/grl/log")
+        self.watch(*watch)
+
+    def _metadata(self, program: str | None, host: str) -> dict[str, str]:
+        from grl.reader import read_source
+
+        meta = {"dt": repr(self.rt.dt), "host": host,
+                "inputs": json.dumps(self._names("input"))}
+        if program:
+            meta["program"] = program
+            try:
+                meta["sha256"] = hashlib.sha256(read_source(program).encode()).hexdigest()
+            except (OSError, GrlError):
+                pass
+        return meta
+
+    def _subscribed(self, topic: str) -> None:
+        t = self.topics.get(topic)
+        if t is not None:
+            t.resend()
+
+    # --- what is published -------------------------------------------------------------
+
+    def watch(self, *names: str) -> None:
+        """Publish these signals on /grl/signals/NAME too (from the next cycle)."""
+        for n in names:
+            if n not in self.rt.names():
+                raise GrlError(f"cannot watch {n}: no signal has that name")
+            if n not in self.watched:
+                self.watched.append(n)
+        self._step = None  # look again at the next cycle
+
+    def unwatch(self, *names: str) -> None:
+        """Stop publishing these signals (all of them, without names)."""
+        self.watched = [n for n in self.watched if names and n not in names]
+        self._step = None
+
+    def _names(self, role: str) -> list[str]:
+        cells = self.rt.table.cells
+        return [n for n in self.rt.names() if n in cells and cells[n].role == role]
+
+    def _relink(self) -> None:
+        """The program changed (or the watch list): find its channels again."""
+        rt = self.rt
+        self._step = rt.step_function
+        wanted = ([(f"/grl/inputs/{n}", n) for n in self._names("input")]
+                  + [(f"/grl/outputs/{n}", n) for n in self._names("output")]
+                  + [(f"/grl/signals/{n}", n) for n in self.watched if n in rt.names()])
+        keep = []
+        for topic, name in wanted:
+            try:
+                v = rt.value(name)
+            except GrlError:  # defined since the last cycle: found at the next one
+                self._step = None
+                continue
+            old = self.topics.get(topic)
+            if isinstance(old, ValueTopic) and old.key == _key(v):
+                keep.append(old)
+                continue
+            if old is not None:  # its type changed: a new channel with the new schema
+                old.close()
+            keep.append(ValueTopic(self, topic, name, v))
+        for t in self._values:
+            if t not in keep:
+                t.close()
+                if self.topics.get(t.topic) is t:
+                    del self.topics[t.topic]
+        self._values = keep
+        self._callees = _callees(rt)
+
+    def publish(self) -> None:
+        """Publish the cycle that just ran."""
+        rt = self.rt
+        if rt.step_function is not self._step:
+            self._relink()
+        cycle, t = rt.cycle - 1, rt.time
+        ns = round(t * 1e9)
+        value = rt.value
+        for topic in self._values:  # gathered even if no sink takes it: it is latched
+            topic.log((cycle, t, value(topic.name)), ns)
+        self._publish_plans(cycle, t, ns)
+        for extra in self.extras:
+            extra(cycle, t, ns)
+        if self.file is not None and len(self.file.batch) >= self.file.BATCH:
+            self.file.flush()
+
+    def _publish_plans(self, cycle: int, t: float, ns: int) -> None:
+        rt = self.rt
+        rows = []
+        for name, is_plan in self._callees:
+            running = rt.running(name)
+            state = rt.plan_state(name) if is_plan else (
+                f"{name}: running" if running else f"{name}: idle")
+            rows.append((name, is_plan, running, state))
+            if self._running.get(name, False) != running:
+                self._running[name] = running
+                self.log(f"{name} {'started' if running else 'stopped'}", cycle=cycle)
+        self.plans.log((cycle, t, rows), ns)
+
+    def log(self, text: str, level: str = "info", cycle: int | None = None) -> None:
+        """A line on /grl/log (level info, warning or error): a redefinition, an error,
+        a plan's start or stop."""
+        t = self.rt.time if cycle is None else cycle * self.rt.dt
+        self.logs.log((t, level, text), round(t * 1e9))
+
+    def error(self, e: GrlError) -> None:
+        self.log(e.format(), level="error")
+
+    def wait_for_viewer(self) -> None:
+        if self.server is not None:
+            self.server.wait_for_viewer()
+
+    def close(self) -> None:
+        """Finish the file and stop the server."""
+        file, server, self.file, self.server = self.file, self.server, None, None
+        try:
+            if file is not None:
+                file.close({"cycles": str(self.rt.cycle)})
+        finally:
+            if server is not None:
+                server.close()
+
+
+def _callees(rt) -> list[tuple[str, bool]]:
+    """Every action and plan of the running program: (name, is a plan)."""
+    out = []
+    for name in rt.names():
+        try:
+            rt.running(name)
+        except GrlError:
+            continue
+        try:
+            rt.plan_state(name)
+            out.append((name, True))
+        except GrlError:
+            out.append((name, False))
+    return out

@@ -1,0 +1,180 @@
+"""Where the channels go: an MCAP file, a Foxglove WebSocket server, or both.
+
+The file is written by a process of its own; the server has a foxglove Context of
+its own, so a message re-sent to a viewer that has just subscribed (the latched
+world, the current state) never lands in the recording. foxglove-sdk is imported
+only when a sink is asked for.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+import queue
+import sys
+import threading
+import time
+from collections.abc import Callable
+
+from grl.errors import GrlError
+
+DEFAULT_PORT = 8765
+BACKLOG = 1 << 16
+"""Messages buffered per viewer: a viewer that keeps up gets every cycle of a fast run;
+one that stops reading loses the oldest messages (the loop never waits for it)."""
+
+
+DRAIN = 0.5  # seconds a server stays up after the run, so the last messages get out
+RESEND_AFTER = 0.1  # seconds from a subscription to the resend of the last message
+
+
+def foxglove_module():
+    """foxglove-sdk, or the one-line error that says how to install it."""
+    try:
+        import foxglove
+    except ImportError:
+        raise GrlError("the live view and MCAP recording need foxglove-sdk: "
+                       "pip install 'grl[observe]'") from None
+    return foxglove
+
+
+def parse_address(text: str) -> tuple[str, int]:
+    """`[HOST:]PORT` as (host, port); loopback unless a host is named."""
+    host, _, port = text.rpartition(":")
+    try:
+        n = int(port)
+    except ValueError:
+        raise ValueError(f"not a port: {port!r} (give [HOST:]PORT, such as 8765)") from None
+    if not 0 <= n <= 65535:
+        raise ValueError(f"a port is 0 to 65535, not {n}")
+    return (host.strip("[]") or "127.0.0.1"), n
+
+
+class FileSink:
+    """An MCAP file, written by a process of its own (grl/observe/writer.py) from the
+    payloads the control loop gathers, sent in batches."""
+
+    BATCH = 1024  # payloads per batch sent
+
+    def __init__(self, path: str, metadata: dict[str, str]) -> None:
+        import subprocess
+
+        foxglove_module()  # the clear error here, not in the writer
+        self.path = path
+        self.batch: list[tuple] = []
+        self.process = subprocess.Popen([sys.executable, "-m", "grl.observe.writer"],
+                                        stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        self._send([("start", path, metadata)])
+        answer = self._answer()
+        if "error" in answer:
+            self.process.wait()
+            raise GrlError(f"cannot write {path}: {answer['error']}")
+        # the pipe's writes wait while the writer is behind: a thread waits, not the loop
+        self._queue: queue.SimpleQueue = queue.SimpleQueue()
+        self._failed: GrlError | None = None
+        self._thread = threading.Thread(target=self._sending, name="grl-mcap-sender",
+                                        daemon=True)
+        self._thread.start()
+
+    def _sending(self) -> None:
+        while (batch := self._queue.get()) is not None:
+            try:
+                self._send(batch)
+            except GrlError as e:
+                self._failed = e
+
+    def _send(self, batch: list) -> None:
+        from .writer import HEADER
+
+        data = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
+        try:
+            self.process.stdin.write(HEADER.pack(len(data)) + data)
+            self.process.stdin.flush()
+        except (BrokenPipeError, OSError):
+            raise GrlError(f"the writer of {self.path} stopped") from None
+
+    def _answer(self) -> dict:
+        line = self.process.stdout.readline()
+        try:
+            return json.loads(line)
+        except ValueError:
+            return {"error": "its writer process failed"}
+
+    def add(self, item: tuple) -> None:
+        self.batch.append(item)
+        if len(self.batch) >= self.BATCH:
+            self.flush()
+
+    def flush(self) -> None:
+        if self._failed is not None:
+            raise self._failed
+        if self.batch:  # the list stays: topics append to it
+            batch = self.batch[:]
+            self.batch.clear()
+            self._queue.put(batch)
+
+    def close(self, metadata: dict[str, str] | None = None) -> None:
+        """Finish the file: everything sent is written before this returns."""
+        if self.process.poll() is not None:
+            return
+        self.add(("end", metadata or {}))
+        self.flush()
+        self._queue.put(None)
+        self._thread.join()
+        self.process.stdin.close()
+        answer = self._answer()
+        self.process.wait(timeout=30)
+        if "closed" not in answer:
+            raise GrlError(f"the recording {self.path} could not be finished")
+
+
+class ServerSink:
+    """A Foxglove WebSocket server; `on_subscribe(topic)` is called in its thread."""
+
+    def __init__(self, host: str, port: int,
+                 on_subscribe: Callable[[str], None] = lambda topic: None) -> None:
+        fg = foxglove_module()
+        from foxglove.websocket import ServerListener
+
+        sink = self
+
+        class Listener(ServerListener):
+            def on_subscribe(self, client, channel) -> None:
+                sink.subscribe(channel.topic)
+
+        self.context = fg.Context()
+        self.subscribed = threading.Event()
+        self._on_subscribe = on_subscribe
+        try:
+            self.server = fg.start_server(name="grl", host=host, port=port,
+                                          context=self.context, server_listener=Listener(),
+                                          message_backlog_size=BACKLOG)
+        except Exception as e:  # noqa: BLE001
+            raise GrlError(f"cannot serve the live view on {host}:{port}: {e}") from None
+        self.host = host
+        self.port = self.server.port
+
+    @property
+    def url(self) -> str:
+        host = f"[{self.host}]" if ":" in self.host else self.host
+        return f"ws://{host}:{self.port}"
+
+    def subscribe(self, topic: str) -> None:
+        """A viewer subscribed: it gets the channel's last message once the subscription
+        is in place (a moment later, on a timer: the server calls us before)."""
+        timer = threading.Timer(RESEND_AFTER, self._on_subscribe, (topic,))
+        timer.daemon = True
+        timer.start()
+        self.subscribed.set()
+
+    def wait_for_viewer(self, settle: float = 0.5) -> None:
+        """Block until a viewer subscribes to something, then a moment more so the rest
+        of its subscriptions arrive (a viewer subscribes panel by panel)."""
+        while not self.subscribed.wait(0.2):
+            pass
+        time.sleep(settle)
+
+    def close(self) -> None:
+        if self.subscribed.is_set():  # let the last cycles' messages reach the viewers
+            time.sleep(DRAIN)
+        self.server.stop()

@@ -1,0 +1,102 @@
+"""A signal's value as JSON, the JSON schema of its type, and back (for replay).
+
+numbers are JSON numbers (an exact integer stays an integer, ±inf is written 1e999 and
+-1e999, which every JSON reader takes as ±infinity, NaN is null), booleans are booleans,
+symbols are strings, vectors are arrays, groups are objects with their field names. A
+value JSON cannot hold exactly (an exact fraction, a complex number) is a string of
+its Scheme text.
+
+Encoding is on every cycle's path, so it builds text directly instead of going
+through json.dumps of a Python structure.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from grl.reader import Symbol, write_string
+
+
+def to_json(v: object) -> str:
+    """The JSON text of a value."""
+    t = type(v)
+    if t is float:
+        return repr(v) if v - v == 0.0 else _nonfinite(v)
+    if t is bool:
+        return "true" if v else "false"
+    if t is int:
+        return str(v)
+    if t is np.ndarray:
+        return _array(v)
+    if t is Symbol:
+        return json.dumps(v.name)
+    fields = getattr(v, "fields", None)
+    if fields is not None:  # a group
+        return "{" + ",".join(f'"{f}":{to_json(p)}' for f, p in zip(fields, v.values)) + "}"
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return to_json(float(v))
+    return json.dumps(write_string(v))
+
+
+def _nonfinite(v: float) -> str:
+    return "null" if v != v else "1e999" if v > 0 else "-1e999"
+
+
+def _array(a: np.ndarray) -> str:
+    if a.dtype.kind == "f":
+        if np.isfinite(a).all():
+            return json.dumps(a.tolist())
+        return "[" + ",".join(_array(x) if a.ndim > 1 else to_json(x)
+                              for x in (a if a.ndim > 1 else a.tolist())) + "]"
+    if a.dtype.kind == "b":
+        return json.dumps(a.tolist())
+    return json.dumps(a.tolist(), default=write_string)
+
+
+def schema_of(v: object) -> dict:
+    """The JSON schema of a value's type (what Foxglove shows and plots)."""
+    t = type(v)
+    if t is bool or isinstance(v, np.bool_):
+        return {"type": "boolean"}
+    if t is int or isinstance(v, np.integer):
+        return {"type": "integer"}
+    if t is float or isinstance(v, np.floating):
+        return {"type": "number"}
+    if t is Symbol:
+        return {"type": "string"}
+    if t is np.ndarray:
+        item: dict = schema_of(v.dtype.type(0)) if v.dtype.kind in "biuf" else {}
+        for n in reversed(v.shape):
+            item = {"type": "array", "items": item, "minItems": n, "maxItems": n}
+        return item
+    fields = getattr(v, "fields", None)
+    if fields is not None:
+        return {"type": "object", "title": v.type_name,
+                "properties": {f: schema_of(p) for f, p in zip(fields, v.values)},
+                "required": list(fields)}
+    return {"type": "string"}  # its Scheme text
+
+
+def type_name(v: object) -> str:
+    """A short name of a value's type, for a schema's title: number, 16-vector, rt-vector."""
+    if type(v) is np.ndarray:
+        return "×".join(map(str, v.shape)) + "-vector"
+    fields = getattr(v, "fields", None)
+    if fields is not None:
+        return v.type_name
+    s = schema_of(v)["type"]
+    return "symbol" if type(v) is Symbol else s
+
+
+def from_json(v: object) -> object:
+    """A recorded JSON value as a host gives it to an input (a list for a vector;
+    a string stays a string, which an input of symbols takes as the symbol)."""
+    if isinstance(v, dict):
+        raise ValueError("a group is not an input value")
+    return v

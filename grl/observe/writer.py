@@ -1,0 +1,83 @@
+"""The recording's writer: a process of its own that encodes and writes the MCAP file.
+
+    python -m grl.observe.writer      (started by FileSink; speaks on stdin/stdout)
+
+The control loop only gathers each cycle's payloads and sends them here in batches
+(pickled, length-prefixed, on standard input), so the cost of a recording to the
+loop is the gathering, not the encoding (bench/observe.py). The first batch is
+("start", path, metadata); each reply is one JSON line on standard output. The end of
+standard input finishes the file, so it is complete even if the host dies.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pickle
+import struct
+import sys
+
+from .encode import encode, make_channel
+
+HEADER = struct.Struct("<I")
+
+
+def read_batches(stream):
+    """Each pickled batch on `stream`, until its end."""
+    while True:
+        head = stream.read(HEADER.size)
+        if len(head) < HEADER.size:
+            return
+        (n,) = HEADER.unpack(head)
+        yield pickle.loads(stream.read(n))
+
+
+def reply(**what: object) -> None:
+    sys.stdout.write(json.dumps(what) + "\n")
+    sys.stdout.flush()
+
+
+def main() -> int:
+    batches = read_batches(sys.stdin.buffer)
+    try:
+        [(_, path, metadata)] = next(batches)
+    except StopIteration:
+        return 0
+    try:
+        import foxglove
+        from foxglove.mcap import MCAPCompression, MCAPWriteOptions
+
+        context = foxglove.Context()
+        # lz4: cheaper than zstd, so the writer keeps up with a fast run
+        writer = foxglove.open_mcap(path, allow_overwrite=True, context=context,
+                                    writer_options=MCAPWriteOptions(
+                                        compression=MCAPCompression.Lz4))
+        writer.write_metadata("grl", metadata)
+    except Exception as e:  # noqa: BLE001  (told to the host, which reports it)
+        reply(error=str(e))
+        return 1
+    reply(ok=True)
+    channels: dict[int, tuple[str, object]] = {}
+    end: dict[str, str] = {}
+    for batch in batches:
+        for item in batch:
+            head = item[0]
+            if type(head) is int:
+                kind, channel = channels[head]
+                channel.log(encode(kind, item[2]), log_time=item[1])
+            elif head == "open":
+                _, ident, kind, topic, spec = item
+                channels[ident] = (kind, make_channel(kind, topic, spec, context))
+            elif head == "close":
+                channels.pop(item[1])[1].close()
+            elif head == "end":
+                end = item[1]
+    if end:
+        writer.write_metadata("grl.end", end)
+    writer.close()
+    reply(closed=True)
+    os._exit(0)  # the file is complete: skip the interpreter's and the SDK's teardown
+
+
+if __name__ == "__main__":
+    sys.exit(main())
