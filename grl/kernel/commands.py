@@ -223,7 +223,11 @@ def _show(s, args: list[str]) -> None:
     from grl.cli import _dot
 
     with s.rt.lock:
-        dot = _dot(s.rt.step_function.network, name or None)
+        network = s.rt.step_function.network
+        if name and not any(n.label == name for n in network.nodes):
+            raise GrlError(f"{name} is a group or a constant: ,show NAME --dot draws a "
+                           "signal's network (without NAME, the whole program's)")
+        dot = _dot(network, name or None)
     svg = _svg(dot)
     if svg is None:
         s.write("Graphviz is not installed (no dot command): the network as DOT text")

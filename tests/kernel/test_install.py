@@ -1,0 +1,64 @@
+"""`grl kernel install` / `uninstall`, and a kernel's shutdown."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+from .conftest import TIMEOUT, run, start, text
+
+
+def grl(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
+                          text=True, timeout=TIMEOUT)
+
+
+def kernelspecs(jupyter_path: str) -> dict:
+    done = subprocess.run([sys.executable, "-m", "jupyter", "kernelspec", "list", "--json"],
+                          capture_output=True, text=True, timeout=TIMEOUT,
+                          env={**os.environ, "JUPYTER_PATH": jupyter_path})
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)["kernelspecs"]
+
+
+def test_install_into_a_prefix_is_listed_and_uninstall_removes_it(jupyter_home, tmp_path):
+    done = grl("kernel", "install", "--prefix", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    folder = tmp_path / "share" / "jupyter" / "kernels" / "grl"
+    spec = json.loads((folder / "kernel.json").read_text())
+    assert spec["display_name"] == "GRL"
+    assert spec["argv"][1:3] == ["-m", "grl.kernel"]
+    found = kernelspecs(str(tmp_path / "share" / "jupyter"))
+    assert found["grl"]["resource_dir"] == str(folder)
+    done = grl("kernel", "uninstall", "--prefix", str(tmp_path))
+    assert done.returncode == 0 and not folder.exists()
+    done = grl("kernel", "uninstall", "--prefix", str(tmp_path))
+    assert done.returncode == 1
+    assert "no grl kernel is installed there" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+def test_install_options_exclude_each_other(jupyter_home, tmp_path):
+    done = grl("kernel", "install", "--user", "--prefix", str(tmp_path))
+    assert done.returncode == 2 and "not allowed with argument" in done.stderr
+
+
+def test_shutdown_stops_the_loop_and_the_kernel(jupyter_home):
+    km, kc = start("grl")
+    try:
+        reply, out = run(kc, "(define-output base (rt-vector 0.0 100.0))\n,sim arena\n,run")
+        assert reply["status"] == "ok", text(out)
+        kc.shutdown()
+        reply = kc.get_control_msg(timeout=TIMEOUT)
+        assert reply["msg_type"] == "shutdown_reply" and reply["content"]["status"] == "ok"
+        deadline = time.monotonic() + TIMEOUT
+        while km.is_alive() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not km.is_alive()
+    finally:
+        kc.stop_channels()
+        if km.is_alive():
+            km.shutdown_kernel(now=True)
