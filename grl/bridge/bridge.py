@@ -54,11 +54,13 @@ class Bridge:
     """Connects a Runtime to a robot: `profile` says which topic carries which input
     and output; `session_or_endpoints` is an open zenoh.Session (left open on close),
     endpoints to connect to (a string or a list), or {"connect": [...], "listen":
-    [...]}. Checks the profile against the program before it opens anything."""
+    [...]}. Checks the profile against the program before it opens anything. With
+    `wait`, a robot that is not up yet is waited for (reported once)."""
 
     def __init__(self, runtime, profile: Profile | str, session_or_endpoints: object,
                  namespace: str = "", hz: float = 20.0,
-                 report: Callable[[str], None] | None = None, scout: bool = False) -> None:
+                 report: Callable[[str], None] | None = None, scout: bool = False,
+                 wait: bool = False) -> None:
         self.rt = runtime
         self.profile = profile if isinstance(profile, Profile) else load_profile(profile)
         self.namespace = namespace.strip("/")
@@ -80,8 +82,8 @@ class Bridge:
         self._started = time.monotonic()
         self._bind()
         self._owned = not hasattr(session_or_endpoints, "declare_subscriber")
-        self.session = _session(session_or_endpoints, scout) if self._owned \
-            else session_or_endpoints
+        self.session = _session(session_or_endpoints, scout, self.report if wait else None) \
+            if self._owned else session_or_endpoints
         try:
             self._declare()
         except BaseException:
@@ -102,6 +104,10 @@ class Bridge:
         for kind, maps, have in (("input", p.inputs, list(inputs)), ("output", p.outputs, outputs)):
             for name, m in maps.items():
                 role = roles.get(name)
+                if role is not None and role != kind:
+                    raise GrlError(f"the profile maps {name} as an {kind}, but the program "
+                                   f"defines it as {'a signal' if role == 'signal' else role}",
+                                   m.where)
                 if role is None or (kind == "input" and name not in inputs):
                     close = difflib.get_close_matches(
                         name, [n for n in have if n not in maps], n=1)
@@ -109,10 +115,6 @@ class Bridge:
                         raise GrlError(f"the program has no {kind} {name} (did you mean "
                                        f"{close[0]}?)", m.where)
                     continue  # a sensor this program does not use
-                if role != kind:
-                    raise GrlError(f"the profile maps {name} as an {kind}, but the program "
-                                   f"defines it as {'a signal' if role == 'signal' else role}",
-                                   m.where)
                 if kind == "input":
                     readers[name] = InputReader(m, inputs[name])
                 else:
@@ -338,16 +340,17 @@ class Bridge:
         return lines
 
 
-def _session(spec: object, scout: bool):
+def _session(spec: object, scout: bool, wait: Callable[[str], None] | None):
     if isinstance(spec, str):
-        return open_session(connect=[spec], scout=scout)
+        spec = [spec]
     if isinstance(spec, Mapping):
         unknown = set(spec) - {"connect", "listen"}
         if unknown:
             raise GrlError(f"endpoints are given as connect and listen, not {sorted(unknown)}")
-        return open_session(list(spec.get("connect", ())), list(spec.get("listen", ())), scout)
+        return open_session(list(spec.get("connect", ())), list(spec.get("listen", ())), scout,
+                            wait)
     if isinstance(spec, Sequence):
-        return open_session(connect=list(spec), scout=scout)
+        return open_session(list(spec), (), scout, wait)
     raise GrlError(f"a bridge needs a zenoh.Session or endpoints, not {spec!r}")
 
 

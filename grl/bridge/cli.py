@@ -100,7 +100,7 @@ def _bridge(args: argparse.Namespace) -> int:
     rt.load(args.file)
     ends = endpoints(args, "connect")
     bridge = Bridge(rt, profile, ends, namespace=args.namespace, hz=args.hz,
-                    scout=args.scout)
+                    scout=args.scout, wait=True)
     status = 0
     try:
         print(f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace)}) at "
@@ -131,7 +131,8 @@ def _robot(args: argparse.Namespace) -> int:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
     world = load_world(args.world)
     ends = endpoints(args, "listen")
-    session = open_session(ends["connect"], ends["listen"], scout=args.scout)
+    session = open_session(ends["connect"], ends["listen"], scout=args.scout,
+                           wait=lambda text: print(text, file=sys.stderr, flush=True))
     try:
         server = RobotServer(world, session, namespace=args.namespace, rate=args.rate)
         k = server.keys

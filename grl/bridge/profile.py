@@ -108,7 +108,8 @@ def parse_profile(text: str, source: str = "<profile>") -> Profile:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"\(at line (\d+), column (\d+)\)", str(e))
-        line, col = (int(m.group(1)), int(m.group(2))) if m else (1, 1)
+        last = text.rstrip("\n").split("\n")
+        line, col = (int(m.group(1)), int(m.group(2))) if m else (len(last), len(last[-1]) + 1)
         sentence = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", str(e))
         raise GrlError(f"not TOML: {sentence}", Span(source, line, col, line, col + 1)) \
             from None

@@ -1,9 +1,9 @@
 """Zenoh sessions and key expressions, as zenoh-bridge-ros2dds names ROS 2 topics.
 
 A topic `/cmd_vel` is the key `cmd_vel`; under a namespace `robot1` it is
-`robot1/cmd_vel`, so several robots share one network. A session is a Zenoh peer
-that connects to or listens on the endpoints it is given and nothing else: multicast
-scouting is off unless asked for, and with no `listen` endpoint it opens no port.
+`robot1/cmd_vel`, so several robots share one network. A session connects to or
+listens on the endpoints it is given and nothing else: multicast scouting is off
+unless asked for, and with no `listen` endpoint it opens no port.
 
 `zenoh` is imported only here, and only when a session is opened, so the rest of
 grl runs without the `ros` extra.
@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Sequence
+import time
+from collections.abc import Callable, Sequence
 
 from grl.errors import GrlError
 
@@ -62,21 +63,36 @@ def topic_key(topic: str, namespace: str = "") -> str:
 
 
 def open_session(connect: Sequence[str] = (), listen: Sequence[str] = (),
-                 scout: bool = False):
-    """A Zenoh peer session on exactly these endpoints (multicast scouting only if
-    `scout`). Connecting keeps retrying in the background until the other side is up."""
+                 scout: bool = False, wait: Callable[[str], None] | None = None):
+    """A Zenoh session on exactly these endpoints (multicast scouting only if `scout`).
+
+    A session that listens is a peer, the hub of a small network: it routes between
+    the sessions that connect to it. One that only connects is a client, which reaches
+    everything its router or peer reaches, and reconnects when that comes back. A
+    client cannot open before its endpoint is up: without `wait` that is an error;
+    with it, `wait(sentence)` is called once and the opening retried until it works."""
     zenoh = zenoh_module()
     for e in [*connect, *listen]:
         check_endpoint(e)
     config = zenoh.Config()
     try:
-        config.insert_json5("mode", '"peer"')
+        config.insert_json5("mode", '"client"' if connect and not listen else '"peer"')
         config.insert_json5("connect/endpoints", json.dumps(list(connect)))
         config.insert_json5("listen/endpoints", json.dumps(list(listen)))
         config.insert_json5("scouting/multicast/enabled", "true" if scout else "false")
-        return zenoh.open(config)
     except zenoh.ZError as e:
-        raise GrlError(f"cannot open the Zenoh session: {zenoh_message(e)}") from None
+        raise GrlError(f"cannot configure the Zenoh session: {zenoh_message(e)}") from None
+    told = False
+    while True:
+        try:
+            return zenoh.open(config)
+        except zenoh.ZError as e:
+            if wait is None or not str(e).startswith("Unable to connect"):
+                raise GrlError(f"cannot open the Zenoh session: {zenoh_message(e)}") from None
+        if not told:
+            wait(f"waiting for {' '.join(connect)} (is the robot or router up?)")
+            told = True
+        time.sleep(0.5)
 
 
 def zenoh_message(e: Exception) -> str:
