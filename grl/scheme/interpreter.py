@@ -143,8 +143,9 @@ class Interpreter:
             raise fail("recursion too deep (the Scheme stack is exhausted)").located(span) \
                 from None
         except ContinuationInvoked:
-            raise fail("a continuation was invoked after its call/cc returned "
-                       "(only escaping continuations are supported)").located(span) from None
+            raise fail("continuation invoked after its call/cc returned "
+                       "(this Scheme supports escaping continuations only)").located(span) \
+                from None
 
     def define(self, name: str, value: object) -> None:
         """Bind the global `name` to a Python value (a callable is a procedure)."""

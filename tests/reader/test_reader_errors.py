@@ -51,6 +51,8 @@ SYNTAX_ERRORS = [
     ("\n#x#x1", "bad syntax #x#x1", 2, 1),
     ("\n12abc", "bad number 12abc", 2, 1),
     ("\n1+", "bad number 1+", 2, 1),
+    ("\n1+2j", "bad number 1+2j", 2, 1),
+    ("\n(a 1@2@3)", "bad number 1@2@3", 2, 4),
     ("\n1/0", "division by zero in 1/0", 2, 1),
     ("\n#0", "bad datum label #0", 2, 1),
     ("\n#", "unknown syntax '#'", 2, 1),

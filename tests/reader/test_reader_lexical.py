@@ -9,6 +9,7 @@ import pytest
 from reader_helpers import C, L, S, read_one, same
 
 from grl.reader import NIL, Symbol, read_all, sym
+from grl.reader.exact_complex import ExactComplex
 
 BOOLEANS = [
     ("#t", True),
@@ -63,7 +64,21 @@ NUMBERS = [
     ("+inf.0", math.inf),
     ("-inf.0", -math.inf),
     ("#i+inf.0", math.inf),
+    # R5RS's exponent markers, and complex numbers (every form: test_reader_numbers.py)
+    ("1s2", 100.0),
+    ("1L2", 100.0),
+    ("1+2i", ExactComplex(1, 2)),
+    ("+i", ExactComplex(0, 1)),
+    ("-2.5+0.0i", complex(-2.5, 0.0)),
+    ("1@0", 1),
+    ("#d10+11i", ExactComplex(10, 11)),
 ]
+
+
+def test_complex_numbers_in_a_list_keep_their_exactness() -> None:
+    items = list(read_one("(1+2i +i -i 3.0+inf.0i +in -ix)"))
+    assert [type(x) for x in items] == [ExactComplex, ExactComplex, ExactComplex, complex,
+                                        Symbol, Symbol]
 
 
 @pytest.mark.parametrize(("source", "expected"), NUMBERS)

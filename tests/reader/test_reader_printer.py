@@ -26,6 +26,10 @@ TABLE = [
     (1.0, "1.0", "1.0"),
     (-0.0, "-0.0", "-0.0"),
     (1e100, "1.0e100", "1.0e100"),
+    (1.5e-7, "1.5e-7", "1.5e-7"),
+    (5e-324, "5.0e-324", "5.0e-324"),
+    (complex(1, 2), "1.0+2.0i", "1.0+2.0i"),
+    (complex(0.0, -math.inf), "0.0-inf.0i", "0.0-inf.0i"),
     (math.inf, "+inf.0", "+inf.0"),
     (-math.inf, "-inf.0", "-inf.0"),
     (math.nan, "+nan.0", "+nan.0"),
@@ -35,6 +39,18 @@ TABLE = [
     (sym(""), "||", ""),
     (sym("1+"), "|1+|", "1+"),
     (sym("+inf.0"), "|+inf.0|", "+inf.0"),
+    # symbols that would read as numbers, or start like +inf.0 / +nan.0, get bars
+    (sym("+i"), "|+i|", "+i"),
+    (sym("-i"), "|-i|", "-i"),
+    (sym("1+2i"), "|1+2i|", "1+2i"),
+    (sym("+2i"), "|+2i|", "+2i"),
+    (sym("1@2"), "|1@2|", "1@2"),
+    (sym("+NaN.0"), "|+NaN.0|", "+NaN.0"),
+    (sym("+NaN.0abc"), "|+NaN.0abc|", "+NaN.0abc"),
+    (sym("-inf.0x"), "|-inf.0x|", "-inf.0x"),
+    (sym("+in"), "+in", "+in"),
+    (sym("-ix"), "-ix", "-ix"),
+    (sym("\\123"), "|\\\\123|", "\\123"),
     (sym("."), "|.|", "."),
     (sym("..."), "...", "..."),
     (sym("->x"), "->x", "->x"),
@@ -139,6 +155,23 @@ def test_non_data_objects() -> None:
     assert write_string(object()) == "#<python object>"
     assert write_string(None) == "#<python NoneType>"
     assert write_string(1 + 2j) == "1.0+2.0i"
+    assert read_all(write_string(1 + 2j))[0] == 1 + 2j  # complex numbers read back
+
+
+@pytest.mark.parametrize("text", ["|+i|", "|-i|", "|+NaN.0abc|", "|\\\\123|", "|1+2i|"])
+def test_symbols_that_look_like_numbers_round_trip(text: str) -> None:
+    from grl.reader import Symbol
+
+    datum = read_all(text)[0]
+    assert type(datum) is Symbol
+    assert write_string(datum) == text
+    assert read_all(write_string(datum))[0] is datum
+
+
+def test_exact_complex_numbers_are_written_exactly() -> None:
+    from grl.reader.exact_complex import ExactComplex
+
+    assert write_string(L(ExactComplex(0, 2), ExactComplex(Fraction(1, 2), -1))) == "(+2i 1/2-i)"
 
 
 def test_numpy_arrays_are_vectors_and_scalars_are_values() -> None:

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from grl.errors import GrlSyntaxError, IncompleteInput
 from grl.reader import EOF, NIL, Char, MString, Pair, equal, make_list, read_all, sym
+from grl.reader.exact_complex import rectangular
 from grl.reader.printer import write_shared_string, write_string
 from grl.reader.reader import read_first
 
@@ -20,7 +21,8 @@ PROPERTY = settings(max_examples=60, deadline=None,
 
 ODD_NAMES = ["", ".", "..", "...", "+", "-", "->x", "1+", "+1", "-inf.0", "+nan.0", "a b",
              "|", "\\", "#t", "#foo", "a;b", "(", ")", "'", "\"", "\n", "\x00", "\u03bb",
-             "+i", ".5", "a.b", "@", ",@", "#|", "|#", "[x]", "\u3000", "\x85"]
+             "+i", ".5", "a.b", "@", ",@", "#|", "|#", "[x]", "\u3000", "\x85", "-i",
+             "+NaN.0abc", "\\123", "1+2i", "+inf.0i", "1@2", "+2i", "-nan.0x"]
 
 exact_rationals = st.fractions(max_denominator=10**6).map(
     lambda q: q.numerator if q.denominator == 1 else q
@@ -31,6 +33,8 @@ atoms = st.one_of(
     exact_rationals,
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from([0.0, -0.0, 1e100, 5e-324, float("inf"), float("-inf")]),
+    st.builds(complex, st.floats(), st.floats()),  # inexact complex numbers
+    st.builds(rectangular, exact_rationals, exact_rationals),  # exact ones (or reals)
     st.text().map(MString),
     st.characters().map(Char),
     st.text().map(sym),

@@ -49,6 +49,20 @@ def test_run_traces_every_state_element_cycle_by_cycle(tmp_path):
     ]
 
 
+def test_run_writes_floats_the_scheme_way(tmp_path):
+    # the trace uses Scheme's printer: shortest round-trip digits, an exponent without
+    # + or leading zeros (Python would write 1.5e-07 and 1e+21)
+    src = tmp_path / "floats.grl"
+    src.write_text("(define-signal tiny 1.5e-7)\n(define-signal big (* 1e21 (+ cycle 1)))\n")
+    r = grl("run", str(src), "--cycles", "2", "--trace", "tiny,big")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == [
+        "cycle,time,tiny,big",
+        "0,0.0,1.5e-7,1.0e21",
+        "1,0.01,1.5e-7,2.0e21",
+    ]
+
+
 def test_run_integrator_values_stay_exact(tmp_path):
     src = tmp_path / "i.grl"
     src.write_text("(define-signal i (integrator 1 0.0))\n")

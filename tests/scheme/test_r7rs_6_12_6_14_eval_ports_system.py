@@ -24,7 +24,36 @@ EVAL = [
     ),
     # (scheme eval)'s environment procedure for the standard libraries
     ("(eval '(* 7 3) (environment '(scheme base)))", "21"),
+    ("(eval '(* 7 3) (environment '(scheme base) '(scheme inexact)))", "21"),
+    # (scheme r5rs): the report's environment and the syntax-only one
+    ("(eval '(+ 1 2) (scheme-report-environment 5))", "3"),
+    ("(eval '(let loop ((i 0)) (if (< i 3) (loop (+ i 1)) i)) (scheme-report-environment 5))",
+     "3"),
+    ("(eval '(if #t 'yes 'no) (null-environment 5))", "yes"),
+    ("(eval '(let ((x 1)) (case x ((1) 'one) (else 'other))) (null-environment 5))", "one"),
+    ("(eval '`(1 ,@'(2 3)) (null-environment 5))", "(1 2 3)"),
+    ("(eval '((lambda (x) x) 7) (null-environment 5))", "7"),
+    # the standard environments see the standard bindings, not the program's
+    ("(define (car x) 'mine) (eval '(car '(1 2)) (scheme-report-environment 5))", "1"),
+    ("(define (car x) 'mine) (eval '(car '(1 2)) (environment '(scheme base)))", "1"),
+    ("(define (car x) 'mine) (eval '(car '(1 2)) (interaction-environment))", "mine"),
+    ("(define zz 5) (eval '(define zz 6) (scheme-report-environment 5)) zz", "5"),
+    ("(eq? (scheme-report-environment 5) (scheme-report-environment 5))", "#t"),
+    ("(eq? (scheme-report-environment 5) (null-environment 5))", "#f"),
 ]
+
+
+@pytest.mark.parametrize("src, message", [
+    ("(eval '(+ 1 2) (null-environment 5))", "unbound variable: +"),
+    ("(eval 'zz (scheme-report-environment 5))", "unbound variable: zz"),
+    ("(null-environment 6)", "null-environment: expected the report version 5 (or 7), got 6"),
+    ("(scheme-report-environment 'r5rs)", "scheme-report-environment: expected the report "
+                                          "version 5"),
+    ("(scheme-report-environment)", "expected exactly 1, got 0"),
+    ("(environment 'scheme)", "environment: expected an import set such as (scheme base)"),
+])
+def test_environment_errors(err, src, message):
+    assert message in err(src).sentence()
 
 # R7RS writes |a b| for a symbol that needs bars and #u8(...) for bytevectors
 # (guile 3.0.8: #{a b}#, even for display, and #vu8(...))
