@@ -312,7 +312,7 @@ def _check(args: argparse.Namespace) -> int:
 def _repl(args: argparse.Namespace) -> int:
     from repl.app import main as repl_main
 
-    return repl_main(args.file or None, args.sim, args.hz)
+    return repl_main(args.file or None, args.sim, args.hz, args.foxglove)
 
 
 def _file_text(path: str) -> str:
@@ -388,6 +388,10 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--sim", nargs="?", const="arena", default=None, metavar="WORLD",
                    help="drive the simulated robot (in WORLD, default arena)")
     e.add_argument("--hz", type=_positive, default=20.0, help="cycles a second (default 20)")
+    e.add_argument("--foxglove", nargs="?", type=_address, default=None,
+                   const=("127.0.0.1", 8765), metavar="[HOST:]PORT",
+                   help="serve a live Foxglove view (default 127.0.0.1:8765); ,watch "
+                   "NAME publishes NAME on /grl/signals/NAME")
     e.set_defaults(run=_repl)
     f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
     f.add_argument("--watch", type=_names, default=[],

@@ -130,17 +130,18 @@ def run_script(session: Session, lines: Iterable[str]) -> int:
     return 1 if session.errors else 0
 
 
-def main(file: str | None = None, world: str | None = None, hz: float = 20.0) -> int:
+def main(file: str | None = None, world: str | None = None, hz: float = 20.0,
+         foxglove: tuple[str, int] | None = None) -> int:
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
         return 1
     if not sys.stdin.isatty():  # scripted: the loop waits for ,run or ,step
-        session = Session(file, world, hz, run=False)
+        session = Session(file, world, hz, run=False, foxglove=foxglove)
         try:
             return run_script(session, sys.stdin)
         finally:
             session.close()
-    session = Session(file, world, hz)
+    session = Session(file, world, hz, foxglove=foxglove)
     try:
         session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
         return interact(session, prompt_session(session))

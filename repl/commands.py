@@ -122,12 +122,14 @@ def _watch(s: Session, args: list[str]) -> None:
             s.write(f"no signal named {name}")
         elif name not in s.watched:
             s.watched.append(name)
+    s.sync_watch()
     s.write("watching: " + (" ".join(s.watched) or "nothing"))
 
 
 @command("unwatch [NAME ...]  stop watching (all, without names)")
 def _unwatch(s: Session, args: list[str]) -> None:
     s.watched = [n for n in s.watched if args and n not in args]
+    s.sync_watch()
     s.write("watching: " + (" ".join(s.watched) or "nothing"))
 
 

@@ -29,8 +29,11 @@ class Session:
     source_name = "repl"  # inputs are the sources <repl-1>, <repl-2>, ...
 
     def __init__(self, file: str | None = None, world: str | None = None, hz: float = 20.0,
-                 write: Callable[[str], None] = print, run: bool = True) -> None:
+                 write: Callable[[str], None] = print, run: bool = True,
+                 foxglove: tuple[str, int] | None = None) -> None:
         self.file = file
+        self.foxglove = foxglove  # (host, port) of a live Foxglove view, if asked for
+        self.observer = None
         self.world = world
         self.hz = hz
         self.write = write
@@ -67,6 +70,8 @@ class Session:
             self._attach(starting=True)
         for name in ("*1", "*2", "*3", "*e"):
             self.rt.define(name, UNSPECIFIED if name != "*e" else False)
+        if self.foxglove:
+            self._observe()
         self.loop = ControlLoop(self.rt.lock, self._cycle, self._cycle_failed, self.hz)
         if run:
             self.loop.resume()
@@ -87,6 +92,10 @@ class Session:
             return
         with self.rt.lock:
             self.sim = Simulation(self.rt, self._world)
+            if self.observer is not None:
+                from grl.observe import watch_simulation
+
+                watch_simulation(self.observer, self.sim)
         if not starting:
             self.write(f"the simulated robot in {self._world.name} is driven by base now")
 
@@ -95,11 +104,33 @@ class Session:
         with self.rt.lock:
             self.sim.relink()
 
+    def _observe(self) -> None:
+        """Serve the live view: every cycle, redefinition and error goes to Foxglove."""
+        from grl.observe import Observer, watch_simulation
+
+        try:
+            self.observer = Observer(self.rt, serve=self.foxglove, host="grl repl")
+        except GrlError as e:
+            self._error(e)
+            return
+        if self.sim is not None:
+            watch_simulation(self.observer, self.sim)
+        self.write(f"foxglove: {self.observer.server.url}")
+
+    def sync_watch(self) -> None:
+        """The live view publishes the watched signals too (/grl/signals/NAME)."""
+        if self.observer is not None:
+            with self.rt.lock:
+                self.observer.unwatch()
+                self.observer.watch(*[n for n in self.watched if n in self.rt.names()])
+
     def _cycle(self) -> None:
         if self.sim is not None:
             self.sim.step()
         else:
             self.rt.step()
+        if self.observer is not None:
+            self.observer.publish()
         if self.traced:
             shown = []
             for name in self.traced:
@@ -116,6 +147,8 @@ class Session:
         self.write("the control loop is paused (,resume continues)")
 
     def _error(self, e: GrlError) -> None:
+        if self.observer is not None:
+            self.observer.error(e)
         self.errors += 1
         self.last_error = e
         self.rt.define("*e", e)
@@ -124,6 +157,8 @@ class Session:
     def close(self) -> None:
         if self.loop is not None:
             self.loop.close()
+        if self.observer is not None:
+            self.observer.close()
 
     # --- one input -------------------------------------------------------------------
 
@@ -168,6 +203,8 @@ class Session:
                         and not plans[name].endswith("starting at its entry")]
         if changes:
             self.write("; ".join(changes))
+            if self.observer is not None:
+                self.observer.log("; ".join(changes))
         self._attach()
         if value is not UNSPECIFIED and value is not None and not _ends_in_definition(text):
             self.results = [value, *self.results[:2]]
