@@ -40,6 +40,24 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     r.set_defaults(run=_robot)
 
 
+def robot_arguments(p: argparse.ArgumentParser) -> None:
+    """`grl repl`'s options for driving a ROS 2 robot instead of the simulator."""
+    p.add_argument("--robot", default=None, metavar="PROFILE",
+                   help="drive a ROS 2 robot through the bridge, as this robot profile "
+                   "(turtlebot, or a TOML file; docs/bridge.md)")
+    _session_arguments(p, "connect")
+
+
+def robot_options(args: argparse.Namespace) -> dict | None:
+    """The bridge's options for `grl repl`, or None without --robot."""
+    if args.robot is None:
+        if args.connect or args.listen or args.namespace or args.scout:
+            raise GrlError("--connect, --listen, --namespace and --scout need --robot PROFILE")
+        return None
+    return {"profile": args.robot, **endpoints(args, "connect"), "namespace": args.namespace,
+            "scout": args.scout}
+
+
 def _session_arguments(p: argparse.ArgumentParser, default: str) -> None:
     p.add_argument("--connect", action="append", default=[], metavar="ENDPOINT",
                    help=f"a Zenoh endpoint to connect to (default for this command: "
