@@ -28,6 +28,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument("--seconds", type=float, default=None,
                    help="stop after this long (default: run until Ctrl-C)")
+    from grl.observe.options import add_options
+
+    add_options(b, record=True)  # --foxglove, --watch, --record FILE.mcap
     b.set_defaults(run=_bridge)
     r = sub.add_parser("robot", help="serve the simulated robot as a ROS 2 robot over Zenoh")
     r.add_argument("--world", default="arena", help="a bundled world (arena, corridor, "
@@ -119,6 +122,7 @@ def _bridge(args: argparse.Namespace) -> int:
     ends = endpoints(args, "connect")
     bridge = Bridge(rt, profile, ends, namespace=args.namespace, hz=args.hz,
                     scout=args.scout, wait=True)
+    observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
     status = 0
     try:
         print(f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace)}) at "
@@ -135,8 +139,27 @@ def _bridge(args: argparse.Namespace) -> int:
                 status = 1
     finally:
         bridge.close()
+        if observer is not None:
+            observer.close()
     print("\n".join(bridge.summary()), flush=True)
     return status
+
+
+def _observer(args: argparse.Namespace, rt, host: str):
+    """`--record FILE.mcap` / `--foxglove`: the grl channels of each cycle (the runtime's
+    own loop runs here, so the Observer follows it through an output's callback)."""
+    if not (args.record or args.foxglove):
+        return None
+    from grl.observe import Observer
+
+    observer = Observer(rt, record=args.record or None, serve=args.foxglove,
+                        watch=args.watch, program=args.file, host=host)
+    outputs = [d.name for d in rt.definitions() if d.role == "output"]
+    if outputs:
+        rt.on_output(outputs[0], lambda value: observer.publish())
+    if observer.server is not None:
+        print(f"foxglove: {observer.server.url}", file=sys.stderr, flush=True)
+    return observer
 
 
 def _robot(args: argparse.Namespace) -> int:

@@ -1,0 +1,46 @@
+"""The command-line options every host shares: --foxglove [HOST:]PORT and --watch NAMES
+(and --record FILE.mcap where the host has no recording of its own)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+from .sinks import DEFAULT_PORT, parse_address
+
+
+def address(text: str) -> tuple[str, int]:
+    """`--foxglove [HOST:]PORT`, as argparse wants a type."""
+    try:
+        return parse_address(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def mcap_file(text: str) -> str:
+    """`--record FILE.mcap`: in a folder that exists."""
+    folder = os.path.dirname(text) or "."
+    if not os.path.isdir(folder):
+        raise argparse.ArgumentTypeError(f"cannot write {text}: no folder {folder}")
+    if text and not text.endswith(".mcap"):
+        raise argparse.ArgumentTypeError(f"cannot record to {text}: name an .mcap file")
+    return text
+
+
+def add_options(p: argparse.ArgumentParser, record: bool = False) -> None:
+    p.add_argument("--foxglove", nargs="?", type=address, default=None,
+                   const=("127.0.0.1", DEFAULT_PORT), metavar="[HOST:]PORT",
+                   help=f"serve a live Foxglove view (default 127.0.0.1:{DEFAULT_PORT})")
+    p.add_argument("--watch", type=_names, default=[],
+                   help="comma-separated signals to publish on /grl/signals/NAME")
+    if record:
+        p.add_argument("--record", type=mcap_file, default="",
+                       help="record every channel to FILE.mcap (replay: grl run FILE "
+                       "--inputs FILE.mcap)")
+
+
+def _names(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",")]
+    if text.strip() and not all(names):
+        raise argparse.ArgumentTypeError(f"an empty signal name in {text!r}")
+    return [n for n in names if n]
