@@ -222,12 +222,9 @@ def _wait_for_viewer(observer) -> None:
 
 def _address(text: str) -> tuple[str, int]:
     """`--foxglove [HOST:]PORT`."""
-    from grl.observe import parse_address
+    from grl.observe.options import address
 
-    try:
-        return parse_address(text)
-    except ValueError as e:
-        raise argparse.ArgumentTypeError(str(e)) from None
+    return address(text)
 
 
 def _recording(text: str) -> str:
@@ -414,11 +411,9 @@ def parser() -> argparse.ArgumentParser:
 
 def observe_options(p: argparse.ArgumentParser) -> None:
     """--foxglove and --watch, as every host has them."""
-    p.add_argument("--foxglove", nargs="?", type=_address, default=None,
-                   const=("127.0.0.1", 8765), metavar="[HOST:]PORT",
-                   help="serve a live Foxglove view (default 127.0.0.1:8765)")
-    p.add_argument("--watch", type=_names, default=[],
-                   help="comma-separated signals to publish on /grl/signals/NAME")
+    from grl.observe.options import add_options
+
+    add_options(p)
 
 
 def _examples(args: argparse.Namespace) -> int:
