@@ -30,8 +30,10 @@ class Session:
 
     def __init__(self, file: str | None = None, world: str | None = None, hz: float = 20.0,
                  write: Callable[[str], None] = print, run: bool = True,
-                 foxglove: tuple[str, int] | None = None) -> None:
+                 foxglove: tuple[str, int] | None = None,
+                 robot: dict | None = None) -> None:
         self.file = file
+        self.robot = robot  # the bridge's options: profile, connect, listen, namespace
         self.foxglove = foxglove  # (host, port) of a live Foxglove view, if asked for
         self.observer = None
         self.world = world
@@ -68,6 +70,11 @@ class Session:
             except GrlError as e:
                 self._error(e)
             self._attach(starting=True)
+        from repl.robot import start as start_robot
+
+        self.host = start_robot(self.robot, self.hz, self.write, self._error)
+        if self.host is not None:
+            self._attach(starting=True)
         for name in ("*1", "*2", "*3", "*e"):
             self.rt.define(name, UNSPECIFIED if name != "*e" else False)
         if self.foxglove:
@@ -77,7 +84,14 @@ class Session:
             self.loop.resume()
 
     def _attach(self, starting: bool = False) -> None:
-        """Put the program on the simulated robot once it defines the output base."""
+        """Put the program on the simulated robot once it defines the output base
+        (or on a real one, through the bridge, once it defines a profile's output)."""
+        if getattr(self, "host", None) is not None:
+            try:
+                self.host.attach(self.rt, starting)
+            except GrlError as e:
+                self._error(e)
+            return
         if self._world is None:
             return
         if self.sim is not None:
@@ -125,7 +139,9 @@ class Session:
                 self.observer.watch(*[n for n in self.watched if n in self.rt.names()])
 
     def _cycle(self) -> None:
-        if self.sim is not None:
+        if getattr(self, "host", None) is not None and self.host.step():
+            pass  # the bridge ran the cycle on the robot
+        elif self.sim is not None:
             self.sim.step()
         else:
             self.rt.step()
@@ -157,6 +173,9 @@ class Session:
     def close(self) -> None:
         if self.loop is not None:
             self.loop.close()
+        if getattr(self, "host", None) is not None:
+            self.host.close()  # the robot's zero command
+            self.host = None
         if self.observer is not None:
             self.observer.close()
 

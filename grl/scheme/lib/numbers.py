@@ -93,9 +93,11 @@ def number_kind(proc: str, args: tuple) -> int:
         t = type(x)
         if t is float:
             kind |= _INEXACT
+        elif t is int or t is Fraction:
+            pass
         elif t is complex or t is ExactComplex:
             kind |= _COMPLEX
-        elif t is not int and t is not Fraction:
+        else:
             raise wrong_type(proc, "a number", x, i if len(args) > 1 else None)
     return kind
 
