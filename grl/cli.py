@@ -307,9 +307,13 @@ def _check(args: argparse.Namespace) -> int:
 
 
 def _repl(args: argparse.Namespace) -> int:
+    from grl.bridge.cli import robot_options
     from repl.app import main as repl_main
 
-    return repl_main(args.file or None, args.sim, args.hz, args.foxglove)
+    robot = robot_options(args)  # --robot: the bridge is the host (docs/bridge.md)
+    if robot and args.sim:
+        raise GrlError("--sim and --robot: the REPL drives one robot, choose one")
+    return repl_main(args.file or None, args.sim, args.hz, args.foxglove, robot=robot)
 
 
 def _file_text(path: str) -> str:
@@ -389,6 +393,9 @@ def parser() -> argparse.ArgumentParser:
                    const=("127.0.0.1", 8765), metavar="[HOST:]PORT",
                    help="serve a live Foxglove view (default 127.0.0.1:8765); ,watch "
                    "NAME publishes NAME on /grl/signals/NAME")
+    from grl.bridge.cli import robot_arguments
+
+    robot_arguments(e)
     e.set_defaults(run=_repl)
     f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
     f.add_argument("--watch", type=_names, default=[],

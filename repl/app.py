@@ -131,17 +131,18 @@ def run_script(session: Session, lines: Iterable[str]) -> int:
 
 
 def main(file: str | None = None, world: str | None = None, hz: float = 20.0,
-         foxglove: tuple[str, int] | None = None) -> int:
+         foxglove: tuple[str, int] | None = None,
+         robot: dict | None = None) -> int:
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
         return 1
     if not sys.stdin.isatty():  # scripted: the loop waits for ,run or ,step
-        session = Session(file, world, hz, run=False, foxglove=foxglove)
+        session = Session(file, world, hz, run=False, foxglove=foxglove, robot=robot)
         try:
             return run_script(session, sys.stdin)
         finally:
             session.close()
-    session = Session(file, world, hz, foxglove=foxglove)
+    session = Session(file, world, hz, foxglove=foxglove, robot=robot)
     try:
         session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
         return interact(session, prompt_session(session))

@@ -1,0 +1,82 @@
+"""The REPL on a ROS 2 robot: the bridge as the session's host (`grl repl --robot`).
+
+The robot is driven once the program defines one of the profile's outputs (`base`);
+after every redefinition the profile is bound to the program again. While the loop
+is paused (`,pause`, a failed cycle, a non-finite command) the bridge holds the robot
+with zero commands (docs/bridge.md).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from grl import GrlError
+
+
+class RobotHost:
+    """A Zenoh session to the robot, and the bridge of the session's current runtime."""
+
+    def __init__(self, options: dict, hz: float, write: Callable[[str], None]) -> None:
+        from grl.bridge import load_profile, open_session
+
+        self.options = options
+        self.hz = hz
+        self.write = write
+        self.profile = load_profile(options.get("profile", "turtlebot"))
+        self.session = open_session(options.get("connect", ()), options.get("listen", ()),
+                                    options.get("scout", False), wait=write)
+        self.bridge = None
+
+    def attach(self, rt, starting: bool = False) -> None:
+        """Drive the robot with `rt` once it defines an output of the profile."""
+        from grl.bridge import Bridge
+
+        if self.bridge is not None and self.bridge.rt is rt:
+            with rt.lock:
+                self.bridge.relink()
+            return
+        if self.bridge is not None:  # a fresh runtime (,reset): a fresh bridge
+            self.bridge.close()
+            self.bridge = None
+        defined = {n for n, c in rt.table.cells.items() if c.role == "output"}
+        if not defined & set(self.profile.outputs):
+            if starting:
+                self.write("running without the robot until the program defines "
+                           + " or ".join(self.profile.outputs))
+            return
+        with rt.lock:
+            self.bridge = Bridge(rt, self.profile, self.session,
+                                 namespace=self.options.get("namespace", ""), hz=self.hz,
+                                 report=self.write)
+        self.write(f"the robot ({self.profile.name}) is driven now: "
+                   + "; ".join(self.bridge.mapping()))
+
+    def step(self) -> bool:
+        """One cycle on the robot; False if there is no bridge yet."""
+        if self.bridge is None:
+            return False
+        self.bridge.step()
+        return True
+
+    def close(self) -> None:
+        try:
+            if self.bridge is not None:
+                self.bridge.close()
+        finally:
+            self.bridge = None
+            try:
+                self.session.close()
+            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+                pass
+
+
+def start(options: dict | None, hz: float, write: Callable[[str], None],
+          error: Callable[[GrlError], None]) -> RobotHost | None:
+    """The robot host, or None (the error reported) if the profile or session fails."""
+    if not options:
+        return None
+    try:
+        return RobotHost(options, hz, write)
+    except GrlError as e:
+        error(e)
+        return None
