@@ -12,6 +12,7 @@ leading activation of `behavior-+`, and to pick the cheapest code for an activat
 from __future__ import annotations
 
 import numbers
+import threading
 
 from grl.errors import GrlError
 from grl.signals.optypes import ARITHMETIC, COMPARISONS, NODE_ARITY, PREDICATES, REDUCERS
@@ -100,7 +101,7 @@ class _Reader:
                     return None
                 x = g.component(x.field)
             elif isinstance(x, Deferred):
-                x = x.build()  # its errors are the program's: the linker would raise them
+                x = _build(x)  # its errors are the program's: the linker would raise them
             else:
                 return None
         return None
@@ -133,7 +134,7 @@ class _Reader:
                 return UNKNOWN
             if isinstance(x, Deferred):
                 try:
-                    return self.kind(x.build())
+                    return self.kind(_build(x))
                 except GrlError:
                     return UNKNOWN
             return UNKNOWN
@@ -191,6 +192,25 @@ class _Reader:
             if a.shape:
                 shape = a.shape
         return Kind(None, shape, vtype)
+
+
+_building = threading.local()
+
+
+def _build(x: Deferred) -> object:
+    """`x.build()`, or None when `x` is already being built further up: an arbitration
+    that reads itself (a behavior whose activation is the output it drives) is a
+    combinational loop, which the linker reports, not a reason to recurse forever."""
+    building = getattr(_building, "ids", None)
+    if building is None:
+        building = _building.ids = set()
+    if id(x) in building:
+        return None
+    building.add(id(x))
+    try:
+        return x.build()
+    finally:
+        building.discard(id(x))
 
 
 def _value_kind(v: object) -> Kind:

@@ -135,6 +135,13 @@ def _region(v, start, n, least=0):
     raise RunError(_bad_index(op, "start", start, f"{start} to {start + n - 1}", len(v)))
 
 
+def _region_circular(v, start, n):
+    """`(vector-region-circular v start n)` with a start signal (n is a checked constant)."""
+    if type(start) is int:
+        return np.take(v, np.arange(start, start + n), mode="wrap")
+    raise RunError(_bad_index("vector-region-circular", "start", start, "", len(v)))
+
+
 def _bad_index(op: str, what: str, x: object, span: str, size: int) -> str:
     from grl.reader.printer import write_string
 
@@ -164,6 +171,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "__vmap": _vmap,
                 "__integrate": _integrate, "__div": _div, "__min": _inexact_if_any(min),
                 "__max": _inexact_if_any(max), "__vref": _vref, "__region": _region,
+                "__regc": _region_circular,
                 "Symbol": Symbol}
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]

@@ -291,6 +291,8 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
             return f"{args[0]}[{start}:{start + infos[2].const}]"
         return f"__region({args[0]}, {args[1]}, {args[2]})"
     if op == "vector-region-circular":
+        if type(infos[1].const) is not int:  # a start signal: an exact integer or an error
+            return f"__regc({args[0]}, {args[1]}, {args[2]})"
         return f"__np.take({args[0]}, __np.arange({args[1]}, {args[1]} + {args[2]}), mode='wrap')"
     if op == "vector-min-region":
         reduce = f"__region({args[0]}, {args[1]}, {args[2]}, 1).min()"

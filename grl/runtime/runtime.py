@@ -663,7 +663,12 @@ def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str
     writes = [(_slot_of(step, trigger), True)]
     for r, v in zip(regs, args):
         j = _slot_of(step, r)
-        v = np.asarray(v, dtype=float) if isinstance(v, (list, tuple)) else runtime_value(v)
+        try:  # a Scheme vector (a list) or a host's list or tuple: a vector value
+            v = runtime_value(list(v) if isinstance(v, tuple) else v)
+        except GrlError as e:
+            raise e.located(span) from None
+        if isinstance(v, np.ndarray) and v.dtype.kind in "iu":
+            v = v.astype(float)  # vector arguments are inexact, as a host's list always was
         want, got = value_type(step.slots[j].init), value_type(v)
         if "any" not in (want[0], got[0]) and want != got:  # a register's type is fixed
             what = lambda t: f"a {t[0]}" + (f" vector of {t[1][0]}" if t[1] else "")  # noqa
