@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from grl.errors import LinkError
 from grl.reader.datum import NIL, MString, Pair, Symbol, make_list
+from grl.reader.printer import write_string
 from grl.scheme import Interpreter
 from grl.scheme.compiler import Compiler, SpecialForm, bad_syntax, items, syntax_error
 from grl.scheme.procedures import apply_procedure
@@ -183,8 +184,8 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         """Scheme code that builds the Step for plan form `x`."""
         span = x.span if type(x) is Pair and x.span else span
         if type(x) is not Pair or not is_identifier(x.car):
-            raise syntax_error(f"plan form expected, got {x!r}: a plan body is made of "
-                               "calls of actions and plans and the plan forms", span)
+            raise syntax_error(f"plan form expected, got {write_string(x)}: a plan body is "
+                               "made of calls of actions and plans and the plan forms", span)
         head = identifier_symbol(x.car).name
         parts = items(x, "(plan-form ...)", span)
         args = [p for p, _ in parts[1:]]
@@ -307,7 +308,7 @@ def install(interp: Interpreter, table: SignalTable) -> None:
 
         if isinstance(x, Cell):
             return RunningOf(x)
-        raise LinkError(f"running?: {x!r} is not an action or plan")
+        raise LinkError(f"running?: {write_string(x)} is not an action or plan")
 
     interp.define("running?", _named(running, "running?"))
 

@@ -130,7 +130,7 @@ def where(e: GrlError) -> tuple[int, int]:
   (if))""", SchemeError, "if: bad syntax in plan", 3, 3),
     ("""
 (define-plan (p)
-  42)""", SchemeError, "plan form expected", 3, 3),
+  42)""", SchemeError, "plan form expected, got 42: a plan body is made of", 3, 3),
     ("""
 (define-action (a)
   (stop-when #t) 0)""", SchemeError, "unknown clause 'stop-when'", 3, 3),
