@@ -10,12 +10,16 @@ this process, blocks of CYCLES cycles of
       simulator's channels (pose, sonar, path): what `grl sim --record run.mcap` does.
 
 Each block starts from a fresh runtime and robot, so both do the same cycles. The
-medians of REPEAT blocks are compared. Target (DESIGN.md): b/a <= 1.25.
+medians of REPEAT blocks are compared: wall time (what a user waits; the writer
+process runs beside the loop, so this needs a free core), and CPU time, of the loop's
+process alone and with the writer's added (which a busy machine does not change much).
+Target (DESIGN.md): b/a <= 1.25 in wall time.
 """
 
 from __future__ import annotations
 
 import os
+import resource
 import statistics
 import tempfile
 import time
@@ -31,7 +35,8 @@ CYCLES = 1000
 REPEAT = 9
 
 
-def block(program: str, world: str, record: str | None) -> float:
+def block(program: str, world: str, record: str | None) -> tuple[float, float, float]:
+    """Wall seconds, this process's CPU seconds, the writer's CPU seconds."""
     rt = Runtime(dt=0.05)
     rt.load(str(EXAMPLES / program))
     sim = Simulation(rt, load_world(world))
@@ -39,6 +44,8 @@ def block(program: str, world: str, record: str | None) -> float:
     if record:
         obs = Observer(rt, record=record, program=str(EXAMPLES / program))
         watch_simulation(obs, sim)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = time.process_time()
     start = time.perf_counter()
     for _ in range(CYCLES):
         sim.step()
@@ -46,13 +53,17 @@ def block(program: str, world: str, record: str | None) -> float:
             obs.publish()
     if obs is not None:
         obs.close()  # finishing the file is part of recording
-    return time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    writer = (after.ru_utime + after.ru_stime) - (children.ru_utime + children.ru_stime)
+    return wall, cpu, writer
 
 
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "run.mcap")
-        print(f"{'run':<28} {'alone':>10} {'recording':>10} {'ratio':>6}")
+        print(f"{'run':<28} {'alone':>9} {'recording':>10} {'wall':>5} {'loop cpu':>9} "
+              f"{'+writer':>8}   (load {os.getloadavg()[0]:.1f})")
         for program, world in RUNS:
             alone, recording = [], []
             block(program, world, None)  # warm up: imports, first link
@@ -60,10 +71,14 @@ def main() -> None:
             for _ in range(REPEAT):
                 alone.append(block(program, world, None))
                 recording.append(block(program, world, path))
-            a, b = statistics.median(alone), statistics.median(recording)
+            med = [statistics.median(x) for x in zip(*alone)]
+            rec = [statistics.median(x) for x in zip(*recording)]
             size = os.path.getsize(path)
-            print(f"{program + ' in ' + world:<28} {a / CYCLES * 1e6:8.1f}us "
-                  f"{b / CYCLES * 1e6:8.1f}us {b / a:6.2f}   ({size / CYCLES:.0f} bytes/cycle)")
+            print(f"{program + ' in ' + world:<28} {med[0] / CYCLES * 1e6:7.1f}us "
+                  f"{rec[0] / CYCLES * 1e6:8.1f}us {rec[0] / med[0]:5.2f} "
+                  f"{rec[1] / med[1]:9.2f} {(rec[1] + rec[2]) / med[1]:8.2f}   "
+                  f"({size / CYCLES:.0f} bytes/cycle)")
+        print(f"(load {os.getloadavg()[0]:.1f} at the end)")
 
 
 if __name__ == "__main__":
