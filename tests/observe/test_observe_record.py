@@ -89,3 +89,26 @@ def test_a_record_name_must_be_csv_or_mcap(tmp_path):
     r = grl("sim", str(EXAMPLES / "patrol.grl"), "--record", str(tmp_path / "run.bag"))
     assert r.returncode == 2
     assert "name a .csv or an .mcap file" in r.stderr
+
+
+def test_without_the_extra_the_error_says_how_to_install_it(tmp_path):
+    """foxglove-sdk and mcap are imported only when asked for; missing, one line says
+    which extra to install."""
+    import subprocess
+    import sys
+
+    hide = ("import sys; sys.modules['foxglove'] = None; sys.modules['mcap'] = None; "
+            "import grl.observe; assert 'foxglove' not in [m for m in sys.modules "
+            "if sys.modules[m] is not None and m.startswith('foxglove')]; "
+            "from grl.cli import main; sys.exit(main(sys.argv[1:]))")
+    for args in (["sim", str(EXAMPLES / "patrol.grl"), "--cycles", "3",
+                  "--record", str(tmp_path / "run.mcap")],
+                 ["sim", str(EXAMPLES / "patrol.grl"), "--cycles", "3", "--foxglove"],
+                 ["run", str(EXAMPLES / "patrol.grl"), "--inputs", str(tmp_path / "r.mcap")]):
+        r = subprocess.run([sys.executable, "-c", hide, *args], capture_output=True,
+                           text=True, timeout=120)
+        assert r.returncode == 1, r.stderr
+        assert r.stderr.strip().endswith("pip install 'grl[observe]'"), r.stderr
+        assert "Traceback" not in r.stderr
+    r = grl("sim", str(EXAMPLES / "patrol.grl"), "--cycles", "3")  # and without: as before
+    assert r.returncode == 0
