@@ -18,6 +18,7 @@ from grl.scheme.lib import complexes
 from grl.scheme.lib.args import exact_nonneg
 from grl.scheme.lib.numbers import (
     COMPLEX_TYPES,
+    REAL_TYPES,
     complex_div,
     exact_sqrt,
     float_div,
@@ -245,12 +246,14 @@ def _simplest_positive(lo: Fraction, hi: Fraction) -> Fraction:
 def sqrt(x: object) -> object:
     """An exact root for exact perfect squares (also of rationals), else inexact."""
     t = type(x)
-    if t is float and x >= 0:  # type: ignore[operator]
-        return math.sqrt(x)  # type: ignore[arg-type]
-    if t in COMPLEX_TYPES or (t is not float and real("sqrt", x) < 0):  # type: ignore[operator]
-        return complexes.complex_sqrt(x)
-    if t is float:  # negative or NaN
+    if t is float:
+        if x >= 0:  # type: ignore[operator]
+            return math.sqrt(x)  # type: ignore[arg-type]
         return math.nan if x != x else complex(0.0, math.sqrt(-x))  # type: ignore[operator]
+    if t is not int and t is not Fraction:
+        return complexes.complex_sqrt(number("sqrt", x))
+    if x < 0:  # type: ignore[operator]
+        return complexes.complex_sqrt(x)  # (sqrt -4) is exactly +2i
     root = exact_sqrt(x)  # type: ignore[arg-type]
     if root is not None:
         return root
@@ -291,9 +294,10 @@ def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
 
 @runtime_primitive("expt", 2)
 def expt(base: object, power: object) -> object:
-    if type(base) in COMPLEX_TYPES or type(power) in COMPLEX_TYPES:
+    # real arguments first, with the one type test real() made: complex numbers must
+    # not slow the common case
+    if type(base) not in REAL_TYPES or type(power) not in REAL_TYPES:
         return complexes.complex_expt(number("expt", base, 1), number("expt", power, 2))
-    base, power = real("expt", base, 1), real("expt", power, 2)
     if type(base) is not float and type(power) is not float:
         result = _exact_expt(base, power)  # type: ignore[arg-type]
         if result is not None:
@@ -314,19 +318,18 @@ def expt(base: object, power: object) -> object:
 
 @runtime_primitive("exp", 1)
 def exp(x: object) -> float | complex:
-    if type(x) in COMPLEX_TYPES:
-        return complexes.complex_exp(x)
+    if type(x) not in REAL_TYPES:
+        return complexes.complex_exp(number("exp", x))
     try:
-        return math.exp(to_float(real("exp", x)))
+        return math.exp(to_float(x))  # type: ignore[arg-type]
     except OverflowError:
         return math.inf
 
 
 def _log(x: object, position: int | None = None) -> float | complex:
-    if type(x) in COMPLEX_TYPES:
-        return complexes.complex_log(x)
-    x = real("log", x, position)
-    if x < 0:
+    if type(x) not in REAL_TYPES:
+        return complexes.complex_log(number("log", x, position))
+    if x < 0:  # type: ignore[operator]
         return complexes.complex_log(x)
     if x == 0:
         return -math.inf
@@ -339,9 +342,8 @@ def _log(x: object, position: int | None = None) -> float | complex:
 def log(x: object, base: object = None) -> float | complex:
     if base is None:
         return _log(x)
-    if type(x) in COMPLEX_TYPES or type(base) in COMPLEX_TYPES:
+    if type(x) not in REAL_TYPES or type(base) not in REAL_TYPES:
         return complex_div(_log(x, 1), _log(base, 2))
-    x, base = real("log", x, 1), real("log", base, 2)
     if type(x) is not Fraction and x > 0 and base in (2, 10):  # exact for powers of 2, 10
         return math.log2(x) if base == 2 else math.log10(x)  # type: ignore[arg-type]
     lx, lb = _log(x, 1), _log(base, 2)
@@ -353,9 +355,9 @@ def log(x: object, base: object = None) -> float | complex:
 def _periodic(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]
               ) -> Callable:
     def fn(x: object) -> float | complex:
-        if type(x) in COMPLEX_TYPES:
-            return cf(x)
-        v = to_float(real(proc, x))
+        if type(x) not in REAL_TYPES:
+            return cf(number(proc, x))
+        v = to_float(x)  # type: ignore[arg-type]
         return f(v) if math.isfinite(v) else math.nan
 
     fn.__name__ = f"num_{proc}"
@@ -370,9 +372,9 @@ num_tan = _periodic("tan", math.tan, complexes.complex_tan)
 def _inverse(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]
              ) -> Callable:
     def fn(x: object) -> float | complex:
-        if type(x) in COMPLEX_TYPES:
-            return cf(x)
-        v = to_float(real(proc, x))
+        if type(x) not in REAL_TYPES:
+            return cf(number(proc, x))
+        v = to_float(x)  # type: ignore[arg-type]
         if abs(v) > 1:
             return cf(v)
         return f(v)
@@ -388,9 +390,9 @@ num_acos = _inverse("acos", math.acos, complexes.complex_acos)
 @runtime_primitive("atan", 1, 2)
 def atan(y: object, x: object = None) -> float | complex:
     if x is None:
-        if type(y) in COMPLEX_TYPES:
-            return complexes.complex_atan(y)
-        return math.atan(to_float(real("atan", y)))
+        if type(y) not in REAL_TYPES:
+            return complexes.complex_atan(number("atan", y))
+        return math.atan(to_float(y))  # type: ignore[arg-type]
     return math.atan2(to_float(real("atan", y, 1)), to_float(real("atan", x, 2)))
 
 
