@@ -104,14 +104,6 @@ class Simulation:
         columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
         return figure(self, columns, [r[1] for r in trace.rows] if trace is not None else [])
 
-    def plot(self, trace=None):
-        """The world, the path so far and, beneath, a `Trace`'s signals over time: a
-        matplotlib Figure (a notebook shows it inline; `.savefig(path)` writes it)."""
-        from .report import figure
-
-        columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
-        return figure(self, columns, [r[1] for r in trace.rows] if trace is not None else [])
-
     def summary(self) -> list[str]:
         r = self.robot
         lines = [f"simulated {self.cycles} cycles ({self.cycles * self.rt.dt:.2f} s) "
