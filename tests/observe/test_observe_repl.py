@@ -32,9 +32,11 @@ def test_a_watched_signal_and_a_redefinition_reach_the_viewer():
             ws.send(json.dumps({"op": "subscribe", "subscriptions": [
                 {"id": 1, "channelId": chans["/grl/signals/visited"]["id"]},
                 {"id": 2, "channelId": chans["/grl/log"]["id"]}]}))
-            first = _frame(ws)  # the last message again, for a viewer that came late
-            assert first[0] == 1 and json.loads(first[1]) == {"cycle": 1, "time": 0.05,
-                                                              "value": 0}
+            sub, first = _frame(ws)
+            while sub != 1:  # the log's last line may come first
+                sub, first = _frame(ws)
+            # the last message again, for a viewer that came late
+            assert json.loads(first) == {"cycle": 1, "time": 0.05, "value": 0}
             s.handle("(define-register visited 100)")
             s.handle(",step 2")
             seen_log, values = [], []
