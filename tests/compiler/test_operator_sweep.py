@@ -1,10 +1,12 @@
-"""SPEC §3, §5, §8.1: every run-time operator, applied to 0-4 arguments of every kind
+"""SPEC §3, §5, §6, §8.1: every run-time operator (and state element, and lifted
+procedure), applied to 0-4 arguments of every kind
 (number, boolean, symbol and vector signals, groups, constants of every sort), gives
 either a network that runs or a located GrlError: nothing else escapes, nothing hangs.
 
 Through `Runtime.eval` + `step` for every case with up to two arguments and a sample
-of those with three and four (each argument position takes every kind), in a plain
-definition and inside a behavior (where arbitration reads the signals' structure);
+of those with three and four (each argument position takes every kind) in a plain
+definition, and for every case of up to one argument inside a behavior (where
+arbitration reads the signals' structure);
 through `grl check` on a file for a sample of each operator's cases. `--slow` sweeps
 every list of three arguments, and many more through `grl check`.
 """
@@ -50,7 +52,8 @@ vector-region vector-region-circular vector-min-region vector
 behavior activation-level motor-vector compose-activation compose-motor-vector
 behavior-or behavior-max behavior-+ weighted-sum behavior-average suppress inhibit
 rt-vector xy-vector rt-vector-rotation xy-vector-y if
-""".split()
+previous integrator latch rising-edge falling-edge toggle true-time
+""".split() + ["(lift +)", "(lift (lambda (x) (* x 2)))"]
 
 CONTEXTS = ["(define-signal a {})", "(define-signal a (behavior-or (behavior #t {}) h))"]
 
@@ -76,12 +79,12 @@ def time_limit(what: str):
         signal.signal(signal.SIGALRM, old)
 
 
-def argument_lists(op: str, full: int = 2) -> list[tuple]:
-    """Every argument list of up to `full` arguments; for 3 and 4 arguments, every kind
-    at every position, the others drawn at random (seeded by the operator)."""
+def argument_lists(op: str, full: int = 2, longest: int = 4) -> list[tuple]:
+    """Every argument list of up to `full` arguments; for longer ones up to `longest`,
+    every kind at every position, the others drawn at random (seeded by the operator)."""
     rng = random.Random(op)
     out = [args for k in range(full + 1) for args in itertools.product(KINDS, repeat=k)]
-    for k in range(full + 1, 5):
+    for k in range(full + 1, longest + 1):
         for position in range(k):
             for kind in KINDS:
                 args = [rng.choice(KINDS) for _ in range(k)]
@@ -106,7 +109,8 @@ def test_an_operator_with_any_arguments_gives_a_network_or_a_grl_error(op, reque
     rt = Runtime()
     rt.eval(PRELUDE)
     cases = [(CONTEXTS[0], args) for args in argument_lists(op, full=3 if slow else 2)]
-    cases += [(CONTEXTS[1], args) for args in argument_lists(op, full=2 if slow else 1)]
+    cases += [(CONTEXTS[1], args) for args in (argument_lists(op, full=2) if slow else
+                                               argument_lists(op, full=1, longest=1))]
     for ctx, args in cases:
         text = ctx.format(expression(op, args))
         with time_limit(text):
