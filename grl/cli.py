@@ -140,7 +140,7 @@ def _sim(args: argparse.Namespace) -> int:
 
     from grl.progress import progress
     from grl.sim import Simulation, load_world
-    from grl.sim.report import Recorder, plot
+    from grl.sim.report import Recorder
 
     world = load_world(args.world)
     rt = _load(args.file, args.dt)
@@ -190,8 +190,9 @@ def _sim(args: argparse.Namespace) -> int:
             _write_trace(trace, args.csv)
     print("\n".join(sim.summary()), file=report)
     if args.plot:
-        columns = {n: trace.column(n) for n in names} if trace else {}
-        plot(args.plot, sim, columns, [r[1] for r in trace.rows] if trace else [])
+        from grl.sim.picture import save
+
+        save(sim.plot(trace, args.mark), args.plot)
         print(f"picture: {args.plot}")
     return 0
 
@@ -363,6 +364,9 @@ def parser() -> argparse.ArgumentParser:
     m.add_argument("--dt", type=_positive, default=0.05, help="seconds per cycle (default 0.05)")
     m.add_argument("--trace", type=_names, default=[],
                    help="comma-separated signals to plot under the map")
+    m.add_argument("--mark", type=_names, default=[],
+                   help="points to draw on the picture: X:Y signal pairs (numbers or "
+                   "vectors) or xy-vector signals, comma-separated (waypoints, goals)")
     m.add_argument("--plot", type=_output_file, default="",
                    help="write a PNG of the world, path and traces")
     m.add_argument("--record", type=_recording, default="",

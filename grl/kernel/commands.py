@@ -185,7 +185,7 @@ def _cell(v: object) -> str:
 
 @command("plot [NAME ...]  the world, the robot's path and traced signals, as a picture")
 def _plot(s, args: list[str]) -> None:
-    from grl.sim.report import figure
+    from grl.sim.picture import figure
 
     history = list(s.history)
     recorded = {name for _, row in history for name in row}

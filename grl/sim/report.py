@@ -1,8 +1,6 @@
-"""What `grl sim` writes besides its summary: the picture, and recorded inputs.
-
-The picture needs matplotlib (the `plot` extra), imported only when asked for. The
-recording is CSV with a header `cycle,time,INPUT,...` and values in Scheme syntax,
-which `grl run FILE --inputs REC.csv` replays.
+"""Recorded inputs as CSV: `grl sim --record REC.csv` writes them, `grl run FILE
+--inputs REC.csv` replays them. The header is `cycle,time,INPUT,...` and the values
+are in Scheme syntax. (The picture is grl/sim/picture.py.)
 """
 
 from __future__ import annotations
@@ -12,62 +10,6 @@ from collections.abc import Sequence
 
 from grl.errors import GrlError
 from grl.reader.printer import write_string
-
-
-def plot(path: str, sim, traces: dict[str, list], times: list[float]) -> None:
-    """Write the picture of `figure` to the PNG file `path`."""
-    figure(sim, traces, times).savefig(path, dpi=90)
-
-
-def figure(sim, traces: dict[str, list], times: list[float]):
-    """The world, the robot's path and, beneath, the traced signals over time.
-
-    A matplotlib Figure made without pyplot, so the user's backend is left as it
-    is (a notebook's inline one, say) and nothing is kept open. `sim` may be None:
-    then only the traces are drawn.
-    """
-    try:
-        from matplotlib.figure import Figure
-        from matplotlib.patches import Circle
-    except ImportError:
-        raise GrlError("a plot needs matplotlib: pip install 'grl[plot]'") from None
-    maps = 1 if sim is not None else 0
-    if not maps and not traces:
-        raise GrlError("nothing to plot: no simulated robot and no traced signals")
-    rows = maps + len(traces)
-    fig = Figure(figsize=(7, 7 * maps + 1.6 * len(traces) + (1 - maps)), layout="tight")
-    grid = fig.add_gridspec(rows, 1, height_ratios=[5] * maps + [1] * len(traces))
-    if sim is not None:
-        ax = fig.add_subplot(grid[0])
-        w = sim.world
-        for x1, y1, x2, y2 in w.walls:
-            ax.plot([x1, x2], [y1, y2], color="black", linewidth=2)
-        for x, y, r in w.obstacles:
-            ax.add_patch(Circle((x, y), r, color="gray"))
-        xs, ys = zip(*sim.path)
-        ax.plot(xs, ys, color="tab:blue", linewidth=1)
-        ax.plot(xs[0], ys[0], "go", label="start")
-        ax.plot(xs[-1], ys[-1], "ro", label="end")
-        ax.set_aspect("equal")
-        ax.set_title(f"{w.name}: {sim.robot.odometer:.0f} mm, "
-                     f"{sim.robot.collisions} collisions")
-        ax.legend(loc="upper right")
-    for i, (name, values) in enumerate(traces.items()):
-        tax = fig.add_subplot(grid[maps + i])
-        tax.plot(times, [_number(v) for v in values], linewidth=1)
-        tax.set_ylabel(name)
-    if traces:
-        tax.set_xlabel("time (s)")
-    return fig
-
-
-def _number(v: object) -> float:
-    if v is True or v is False:
-        return float(v)
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        return float("nan")
 
 
 class Recorder:

@@ -17,7 +17,6 @@ import numpy as np
 
 from .world import World
 
-
 SONAR_MODELS = ("ray", "sector")
 SECTOR_RAYS = 9
 """Rays per sector in the sector model, 2.5 degrees apart (the middle one on the axis),

@@ -12,6 +12,8 @@ the zero command (it stands still) and the error goes to the host.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from grl.errors import GrlError
 from grl.runtime import Runtime
 from grl.signals.signal import GroupValue
@@ -32,9 +34,11 @@ class Simulation:
         self.rt = runtime
         self.world = world
         self.robot = robot or Robot(*world.start, sonar_model=sonar)
+        self.start_pose = (self.robot.x, self.robot.y, self.robot.heading)
         self.path: list[tuple[float, float]] = [(self.robot.x, self.robot.y)]
+        self.path_drivers: list[str] = [""]  # who drove the base to each path point
         self._path_every = 1
-        self.active: dict[str, int] = {}
+        self.driving: dict[str, int] = {}  # cycles in which each behavior drove the base
         self.cycles = 0
         if "base" not in runtime.names():
             raise GrlError("the program has no output base: define (define-output base "
@@ -80,15 +84,30 @@ class Simulation:
         self.cycles += 1
         if self.behaviors is None:
             self.behaviors = [n for n in self.rt.names() if _is_behavior(self.rt, n)]
-        for b in self.behaviors:
-            a = self.rt.value(b)["activation-level"]
-            if a is True or (type(a) is not bool and isinstance(a, (int, float)) and a > 0):
-                self.active[b] = self.active.get(b, 0) + 1
+        driver = self._driver(base)
+        if driver:
+            self.driving[driver] = self.driving.get(driver, 0) + 1
         if self.cycles % self._path_every == 0:
             self.path.append((self.robot.x, self.robot.y))
+            self.path_drivers.append(driver)
             if len(self.path) > PATH_POINTS:
-                self.path = self.path[::2]
+                self.path, self.path_drivers = self.path[::2], self.path_drivers[::2]
                 self._path_every *= 2
+
+    def _driver(self, base: GroupValue) -> str:
+        """The behavior whose motor vector the base is this cycle: the winner of a
+        priority or winner-take-all arbitration (an active one first, else the default
+        of a behavior-or whose arguments are all inactive); "" for a blend."""
+        fallback = ""
+        for b in self.behaviors or ():
+            v = self.rt.value(b)
+            if v["motor-vector"] != base:
+                continue
+            a = v["activation-level"]
+            if a is True or (type(a) is not bool and isinstance(a, (int, float)) and a > 0):
+                return b
+            fallback = fallback or b
+        return fallback
 
     def run(self, cycles: int, progress=None) -> None:
         for i in range(cycles):
@@ -96,13 +115,37 @@ class Simulation:
             if progress is not None:
                 progress(i + 1, cycles)
 
-    def plot(self, trace=None):
-        """The world, the path so far and, beneath, a `Trace`'s signals over time: a
-        matplotlib Figure (a notebook shows it inline; `.savefig(path)` writes it)."""
-        from .report import figure
+    def plot(self, trace=None, marks: Sequence[str] = ()):
+        """The world, the path so far (coloured by the behavior driving the base) and,
+        beneath, a `Trace`'s signals over time: a matplotlib Figure (a notebook shows
+        it inline; `.savefig(path)` writes it). `marks` name signals whose points are
+        drawn on the map (see `mark_points`)."""
+        from .picture import figure
 
         columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
-        return figure(self, columns, [r[1] for r in trace.rows] if trace is not None else [])
+        return figure(self, columns, [r[1] for r in trace.rows] if trace is not None else [],
+                      {m: self.mark_points(m) for m in marks})
+
+    def mark_points(self, mark: str) -> list[tuple[float, float]]:
+        """The points a `--mark` names, from the signals' last values: `X:Y` two
+        signals (numbers, or vectors of one length: a point per element), or one
+        xy-vector signal."""
+        import numpy as np
+
+        try:
+            if ":" in mark:
+                xs, ys = (np.atleast_1d(np.asarray(self.rt.value(n), dtype=float))
+                          for n in mark.split(":", 1))
+                if xs.shape != ys.shape:
+                    raise GrlError(f"mark {mark}: {xs.shape[0]} x values, "
+                                   f"{ys.shape[0]} y values")
+                return list(zip(xs.tolist(), ys.tolist()))
+            v = self.rt.value(mark)
+        except (TypeError, ValueError):
+            raise GrlError(f"mark {mark}: its signals must hold numbers") from None
+        if isinstance(v, GroupValue) and v.fields == ("x", "y"):
+            return [(float(v["x"]), float(v["y"]))]
+        raise GrlError(f"mark {mark}: name an xy-vector signal, or two signals as X:Y")
 
     def summary(self) -> list[str]:
         r = self.robot
@@ -111,9 +154,12 @@ class Simulation:
                  f"distance driven: {r.odometer:.0f} mm",
                  f"collisions: {r.collisions}",
                  f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad"]
-        if self.behaviors and self.cycles:
-            lines.append("behaviors active: " + ", ".join(
-                f"{b} {100 * self.active.get(b, 0) / self.cycles:.0f}%" for b in self.behaviors))
+        if self.driving and self.cycles:
+            shares = sorted(self.driving.items(), key=lambda kv: -kv[1])
+            blend = self.cycles - sum(self.driving.values())
+            lines.append("driving the base: " + ", ".join(
+                f"{b} {100 * n / self.cycles:.0f}%" for b, n in shares)
+                + (f", a blend {100 * blend / self.cycles:.0f}%" if blend else ""))
         return lines
 
 

@@ -21,7 +21,11 @@ def test_sim_prints_a_summary_with_collisions():
     lines = r.stdout.splitlines()
     assert lines[0] == "simulated 600 cycles (30.00 s) in world arena"
     assert "collisions: 0" in lines
-    assert any(line.startswith("behaviors active: wander 100%, avoid ") for line in lines)
+    # which behavior won the base, as a share of the cycles: they add up to 100%
+    (driving,) = [line for line in lines if line.startswith("driving the base: ")]
+    shares = dict(part.rsplit(" ", 1) for part in driving.split(": ", 1)[1].split(", "))
+    assert set(shares) == {"wander", "avoid"}
+    assert sum(int(v.rstrip("%")) for v in shares.values()) in (99, 100, 101)
 
 
 def test_sim_writes_a_png(tmp_path):
