@@ -238,6 +238,8 @@ class Bridge:
     def zero(self) -> None:
         """Publish the zero command of every output."""
         with self._lock:
+            if self._closed:
+                return
             for name in self.writers:
                 self._put_zero(name)
 
@@ -257,8 +259,12 @@ class Bridge:
         """While no cycle publishes (a paused REPL, a stalled host), zero every 100 ms."""
         while not self._stop_hold.wait(HOLD_EVERY):
             quiet = time.monotonic() - self._last_publish
-            if quiet > max(0.25, 2.5 / self.hz) and not self._closed:
-                self.zero()
+            if quiet > max(0.25, 2.5 / self.hz):
+                try:
+                    self.zero()
+                except Exception as e:  # noqa: BLE001  (the holder must not die silently)
+                    self.report(f"the bridge cannot send zero commands any more: {e}")
+                    return  # the host closed the session under the bridge
 
     # --- running ---------------------------------------------------------------------------
 
@@ -303,11 +309,13 @@ class Bridge:
         session closed. Safe to call twice."""
         if self._closed:
             return
-        if hasattr(self, "_stop_hold"):
+        if hasattr(self, "_stop_hold"):  # no zero from the holder after the last one
             self._stop_hold.set()
+            self._holder.join(timeout=2.0)
         if self._publishers:
             self.zero()
-        self._closed = True
+        with self._lock:
+            self._closed = True
         for t in self.topics.values():
             if t.subscriber is not None:
                 _quietly(t.subscriber.undeclare)

@@ -48,6 +48,7 @@ def test_a_host_steps_the_bridge_on_its_own_session(robot_and_host):
     assert twist.angular.z == pytest.approx(-0.8)
     assert rt.value("right") == pytest.approx(1800.0, abs=1e-3)
     # no cycle for a while (a paused host): the bridge holds the robot with zeros
+    robot.wait("robot1/cmd_vel", TWIST, is_zero)
     held = robot.count("robot1/cmd_vel")
     time.sleep(1.0)
     later = robot.messages("robot1/cmd_vel", TWIST)[held:]

@@ -5,6 +5,7 @@ malformed messages and the fail-safe on a non-finite command or a failed cycle."
 from __future__ import annotations
 
 import math
+import signal
 import threading
 import time
 
@@ -167,11 +168,13 @@ def test_a_stale_input_stops_the_robot_until_messages_return(echo):
     assert "scan: messages again" in bridge.stderr
 
 
-def test_ctrl_c_leaves_the_robot_with_a_zero_command(echo):
+@pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGTERM])
+def test_ctrl_c_or_sigterm_leaves_the_robot_with_a_zero_command(echo, how):
     bridge, p, feed = echo
     feed.running.set()
     p.wait("cmd_vel", TWIST, driving)
-    assert bridge.finish(interrupt=True) == 0
+    bridge.proc.send_signal(how)
+    assert bridge.finish() == 0
     feed.stop()
     time.sleep(0.3)
     twists = p.messages("cmd_vel", TWIST)
