@@ -32,7 +32,6 @@ COMPLEX_TYPES = frozenset((ExactComplex, complex))
 NUMBER_TYPES = REAL_TYPES | COMPLEX_TYPES
 _EXACT_TYPES = frozenset((int, Fraction, ExactComplex))
 _MISSING = object()  # marks an absent optional argument
-_EXACT, _INEXACT, _COMPLEX = 0, 1, 2  # what number_kind finds (bits)
 
 
 # --- helpers shared with numeric.py ------------------------------------------------
@@ -86,20 +85,21 @@ def check_reals(proc: str, args: tuple) -> bool:
     return inexact
 
 
-def number_kind(proc: str, args: tuple) -> int:
-    """Check that every argument is a number: _EXACT, or bits _INEXACT and _COMPLEX."""
-    kind = _EXACT
+def check_numbers(proc: str, args: tuple) -> bool | None:
+    """Check that every argument is a number. True: all are real and one is inexact;
+    False: all are exact reals; None: one is complex. (The tests on real arguments
+    are check_reals' own: complex numbers cost the real cases nothing.)"""
+    inexact: bool | None = False
     for i, x in enumerate(args, 1):
         t = type(x)
         if t is float:
-            kind |= _INEXACT
-        elif t is int or t is Fraction:
-            pass
-        elif t is complex or t is ExactComplex:
-            kind |= _COMPLEX
-        else:
-            raise wrong_type(proc, "a number", x, i if len(args) > 1 else None)
-    return kind
+            if inexact is False:
+                inexact = True
+        elif t is not int and t is not Fraction:
+            if t is not complex and t is not ExactComplex:
+                raise wrong_type(proc, "a number", x, i if len(args) > 1 else None)
+            inexact = None
+    return inexact
 
 
 def inexact_number(x: object) -> float | complex:
@@ -276,7 +276,7 @@ def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a == b
     args = (a,) if b is _MISSING else (a, b, *rest)
-    number_kind("=", args)  # complex numbers too
+    check_numbers("=", args)  # complex numbers too
     return all(x == y for x, y in itertools.pairwise(args))
 
 
@@ -341,13 +341,13 @@ def add(a: object = 0, b: object = 0, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a + b  # type: ignore[operator]
     args = (a, b, *rest)
-    kind = number_kind("+", args)
-    if kind == _INEXACT:
+    inexact = check_numbers("+", args)
+    if inexact:
         total = 0.0
         for x in args:
             total += to_float(x)
         return total
-    if kind == _EXACT:
+    if inexact is False:
         return norm(sum(args))  # type: ignore[arg-type]
     return functools.reduce(operator.add, args)
 
@@ -357,13 +357,13 @@ def mul(a: object = 1, b: object = 1, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a * b  # type: ignore[operator]
     args = (a, b, *rest)
-    kind = number_kind("*", args)
-    if kind == _INEXACT:
+    inexact = check_numbers("*", args)
+    if inexact:
         product = 1.0
         for x in args:
             product *= to_float(x)
         return product
-    if kind == _EXACT:
+    if inexact is False:
         return norm(math.prod(args))  # type: ignore[arg-type]
     return functools.reduce(operator.mul, args)
 
@@ -375,13 +375,13 @@ def sub(a: object, b: object = _MISSING, *rest: object) -> object:
     if b is _MISSING:
         return -number("-", a)  # type: ignore[operator]
     args = (a, b, *rest)
-    kind = number_kind("-", args)
-    if kind == _INEXACT:
+    inexact = check_numbers("-", args)
+    if inexact:
         acc = to_float(a)  # type: ignore[arg-type]
         for x in args[1:]:
             acc -= to_float(x)
         return acc
-    if kind & _COMPLEX:
+    if inexact is None:
         return functools.reduce(operator.sub, args)
     acc = a
     for x in args[1:]:
@@ -392,13 +392,13 @@ def sub(a: object, b: object = _MISSING, *rest: object) -> object:
 @runtime_primitive("/", 1, None)
 def div(a: object, b: object = _MISSING, *rest: object) -> object:
     args = (1, a) if b is _MISSING else (a, b, *rest)
-    kind = number_kind("/", args if b is not _MISSING else (a,))
-    if kind == _INEXACT:
+    inexact = check_numbers("/", args if b is not _MISSING else (a,))
+    if inexact:
         acc = to_float(args[0])
         for x in args[1:]:
             acc = float_div(acc, to_float(x))
         return acc
-    if kind & _COMPLEX:
+    if inexact is None:
         return _complex_quotient(args)
     acc = Fraction(args[0])
     for x in args[1:]:
