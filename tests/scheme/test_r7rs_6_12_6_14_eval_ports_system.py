@@ -55,6 +55,7 @@ EVAL = [
 def test_environment_errors(err, src, message):
     assert message in err(src).sentence()
 
+
 # R7RS writes |a b| for a symbol that needs bars and #u8(...) for bytevectors
 # (guile 3.0.8: #{a b}#, even for display, and #vu8(...))
 STRING_PORTS = [
@@ -94,6 +95,13 @@ STRING_PORTS = [
         "(let ((p (open-output-string))) (write 1/2 p) (display -0.5 p) (get-output-string p))",
         '"1/2-0.5"',
     ),
+    # symbols that would read as numbers are written with bars, and read back
+    ("(let ((p (open-output-string))) (write '(|+i| |-i| |+NaN.0abc| |\\\\123|) p)"
+     " (get-output-string p))", '"(|+i| |-i| |+NaN.0abc| |\\\\\\\\123|)"'),
+    ("(let ((p (open-output-string))) (write '(|+i| |\\\\123|) p)"
+     " (equal? (read (open-input-string (get-output-string p))) '(|+i| |\\\\123|)))", "#t"),
+    ("(let ((p (open-output-string))) (write (list 1+2i (sqrt -4) 1.5e-7 1e21) p)"
+     " (get-output-string p))", '"(1+2i +2i 1.5e-7 1.0e21)"'),
     ("(let ((p (open-output-string))) (write #(1 #t #f) p) (get-output-string p))", '"#(1 #t #f)"'),
     ("(let ((p (open-output-string))) (write '() p) (get-output-string p))", '"()"'),
     (
