@@ -79,6 +79,39 @@ def test_number_string_round_trip(x):
     assert prim("eqv?")(back, x) or (x == 0 and back == 0)
 
 
+def _rect(parts):
+    from grl.reader.exact_complex import rectangular
+
+    return rectangular(*parts)
+
+
+exact_complexes = st.tuples(exacts, exacts).map(_rect)
+inexact_complexes = st.builds(complex, st.floats(width=64), st.floats(width=64))
+
+
+@settings(deadline=None)
+@given(exact_complexes, exact_complexes)
+def test_exact_complex_arithmetic(a, b):
+    add, mul, sub, div = prim("+"), prim("*"), prim("-"), prim("/")
+    assert add(a, b) == add(b, a)
+    assert sub(add(a, b), b) == a
+    if b != 0:
+        assert mul(div(a, b), b) == a
+    for r in (add(a, b), mul(a, b), sub(a, b)):
+        assert prim("exact?")(r)
+        assert prim("real?")(r) == (prim("imag-part")(r) == 0)  # normalized
+    m = prim("magnitude")(a)
+    if prim("exact?")(m):  # |a| is exact when it is rational: then |a*a| is |a|^2
+        assert prim("magnitude")(mul(a, a)) == m * m
+
+
+@settings(deadline=None)
+@given(st.one_of(exact_complexes, inexact_complexes))
+def test_complex_number_string_round_trip(z):
+    back = prim("string->number")(prim("number->string")(z))
+    assert prim("eqv?")(back, z)
+
+
 @settings(deadline=None)
 @given(exact_ints)
 def test_number_string_in_every_radix(n):
