@@ -301,7 +301,19 @@ def _dot(net, name: str | None) -> str:
 
 
 def _check(args: argparse.Namespace) -> int:
-    rt = _load(args.file)
+    from grl.runtime.check import check_program
+
+    try:
+        rt, errors = check_program(args.file)
+    except OSError as e:
+        raise GrlError(f"cannot read {args.file}: {e.strerror}") from None
+    if errors:
+        sys.stdout.flush()
+        for e in errors:
+            print(e.format(), file=sys.stderr)
+        print(f"{args.file}: {len(errors)} error{'' if len(errors) == 1 else 's'}",
+              file=sys.stderr)
+        return 1
     n = len(rt.step_function.network.nodes)
     print(f"{args.file}: ok ({len(rt.names())} named signals, {n} nodes)")
     return 0

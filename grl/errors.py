@@ -108,7 +108,11 @@ class SchemeError(GrlError):
 
 
 class LinkError(GrlError):
-    """A signal network that cannot be linked (undefined signal, type clash, ...)."""
+    """A signal network that cannot be linked (undefined signal, type clash, ...).
+
+    `definition` names the global definition whose linking failed, where known."""
+
+    definition: str | None = None
 
     def kind(self) -> str:
         return "link error"

@@ -113,10 +113,14 @@ class Linker:
             if cell.definition is None:
                 raise LinkError(f"{name} is declared but never defined", cell.defined_at)
         for name, cell in self.table.cells.items():
-            self.net.cells[name] = self.resolve(cell)
+            try:
+                self.net.cells[name] = self.resolve(cell)
+                self.resolve_pending()
+            except LinkError as e:  # which definition failed (grl check goes on past it)
+                e.definition = e.definition or name
+                raise
             self.net.roles[name] = cell.role
             self.net.spans[name] = cell.defined_at
-            self.resolve_pending()
         self.link_plans()
         self.order()
         self.check_plan_writes()

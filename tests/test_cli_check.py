@@ -1,0 +1,70 @@
+"""`grl check` reports every independent error of a file (issue 16): it goes on past a
+top-level form that fails, and a definition that fails only because one it uses
+failed is not reported again."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+PROGRAM = """
+(define-input sonar (make-vector 16 3000.0))
+(define-signal front (vector-min (vector-region-circular sonar 15 3)))
+(define-signal bad1 (car 5))
+(define-signal uses-bad1 (+ bad1 1))
+(define-signal bad2 (+ front #t))
+(define-signal uses-bad2 (* bad2 2))
+(define-signal uses-uses (- uses-bad2 1))
+(define-signal ok (< front 500))
+(define-action (go) (terminate-when ok) (rt-vector 0.0 nope))
+(define-plan (p) (go) (go-nowhere))
+(define-signal later)
+(define-output base (if ok (rt-vector 1.0 0.0) (rt-vector 0.0 300.0)))
+"""
+
+
+def check(path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "grl", "check", str(path)],
+                          capture_output=True, text=True, timeout=60)
+
+
+def test_every_independent_error_once_in_source_order(tmp_path):
+    path = tmp_path / "many.grl"
+    path.write_text(PROGRAM)
+    r = check(path)
+    assert r.returncode == 1
+    heads = [line for line in r.stderr.splitlines() if line.startswith(str(path))]
+    assert heads == [
+        f"{path}:4:21: error: car: expected a pair, got 5",
+        f"{path}:6:1: link error: +: type clash: #t is a bool, not a number",
+        f"{path}:10:56: error: unbound variable: nope",
+        f"{path}:11:23: link error: go-nowhere is not defined: a plan can only call, start, "
+        "stop and wait for actions and plans",
+        f"{path}:12:1: link error: later is declared but never defined",
+        f"{path}: 5 errors",
+    ]
+    assert "Traceback" not in r.stderr and r.stdout == ""
+
+
+def test_one_error_is_said_once(tmp_path):
+    path = tmp_path / "one.grl"
+    path.write_text("(define-signal a 1)\n(define-signal b (+ a 'x))\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[0] == f"{path}:2:1: link error: (+ ...) in b: +: expected " \
+                                       "a number (argument 2), got x"
+    assert r.stderr.splitlines()[-1] == f"{path}: 1 error"
+
+
+def test_a_syntax_error_stops_the_reading(tmp_path):
+    path = tmp_path / "syntax.grl"
+    path.write_text("(define-signal a 1)\n(define-signal b (+ a 1)\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.startswith(f"{path}:2:1: syntax error: ")
+
+
+def test_a_good_program_is_ok(tmp_path):
+    r = check("examples/fetch.grl")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("examples/fetch.grl: ok (")
