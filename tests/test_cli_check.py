@@ -68,3 +68,14 @@ def test_a_good_program_is_ok(tmp_path):
     r = check("examples/fetch.grl")
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("examples/fetch.grl: ok (")
+
+
+def test_an_unknown_name_suggests_the_close_one(tmp_path):
+    path = tmp_path / "typo.grl"
+    path.write_text("(define-input sonar (make-vector 16 3000.0))\n"
+                    "(define-signal front (vector-min sonar))\n"
+                    "(define-signal blocked? (< frnt 500))\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[0] == f"{path}:3:27: error: unbound variable: frnt " \
+                                       "(did you mean front?)"

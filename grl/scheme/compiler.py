@@ -151,7 +151,7 @@ class Compiler:
             if type(b.value) is SpecialForm or isinstance(b.value, Macro):
                 raise syntax_error(f"{b.name.name}: bad syntax (a syntactic keyword "
                                    "is not a variable)", span)
-            return nodes.global_ref_node(b, span)
+            return nodes.global_ref_node(b, span, self.globals)
         raise syntax_error(f"{identifier_symbol(ident).name}: bad syntax (a syntactic "
                            "keyword is not a variable)", span)
 

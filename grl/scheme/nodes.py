@@ -252,13 +252,25 @@ def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span 
     return deep
 
 
-def global_ref_node(cell, span: Span | None):
+def global_ref_node(cell, span: Span | None, globals: dict | None = None):
     def node(env):
         v = cell.value
         if v is UNBOUND:
-            raise fail(f"unbound variable: {cell.name.name}").located(span)
+            raise fail(f"unbound variable: {cell.name.name}"
+                       + did_you_mean(cell.name.name, globals)).located(span)
         return v
     return node
+
+
+def did_you_mean(name: str, globals: dict | None) -> str:
+    """` (did you mean front?)` for the closest bound global name, or ''."""
+    if not globals:
+        return ""
+    import difflib
+
+    bound = [s.name for s, c in globals.items() if c.value is not UNBOUND]
+    close = difflib.get_close_matches(name, bound, n=1, cutoff=0.75)
+    return f" (did you mean {close[0]}?)" if close else ""
 
 
 def local_set_node(depth: int, index: int, value_node):
