@@ -77,5 +77,5 @@ def test_an_unknown_name_suggests_the_close_one(tmp_path):
                     "(define-signal blocked? (< frnt 500))\n")
     r = check(path)
     assert r.returncode == 1
-    assert r.stderr.splitlines()[0] == f"{path}:3:27: error: unbound variable: frnt " \
+    assert r.stderr.splitlines()[0] == f"{path}:3:28: error: unbound variable: frnt " \
                                        "(did you mean front?)"
