@@ -79,3 +79,13 @@ def test_an_unknown_name_suggests_the_close_one(tmp_path):
     assert r.returncode == 1
     assert r.stderr.splitlines()[0] == f"{path}:3:28: error: unbound variable: frnt " \
                                        "(did you mean front?)"
+
+
+def test_a_call_of_an_unknown_action_suggests_the_close_one(tmp_path):
+    path = tmp_path / "call.grl"
+    path.write_text("(define-action (go-to) (rt-vector 0.0 1.0))\n(define-plan (p) (goto))\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[0].endswith("goto is not defined: a plan can only call, "
+                                             "start, stop and wait for actions and plans "
+                                             "(did you mean go-to?)")

@@ -4,6 +4,8 @@ the generated code will read (so the linker computes it each cycle)."""
 
 from __future__ import annotations
 
+import difflib
+
 from grl.errors import LinkError
 from grl.signals.signal import Cell, Signal, StateElement
 from grl.signals.table import SignalTable
@@ -53,8 +55,10 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[tuple]
         cell = table.cells.get(name)
         what = f"is a {cell.role}, not an action or plan" \
             if isinstance(cell, Cell) and cell.definition is not None else "is not defined"
+        close = difflib.get_close_matches(name, [*actions, *plans], n=1)
+        hint = f" (did you mean {close[0]}?)" if close and what == "is not defined" else ""
         raise LinkError(f"{name} {what}: a plan can only call, start, stop and wait for "
-                        "actions and plans", span)
+                        f"actions and plans{hint}", span)
 
     def register(name: str, span: Span | None) -> StateElement:
         cell = table.cells.get(name)
