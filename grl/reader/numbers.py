@@ -37,7 +37,7 @@ _RATIONAL = {
 }
 _DECIMAL = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[esfdl]([+-]?[0-9]+))?", re.ASCII)
 _PLAIN_DECIMAL = re.compile(
-    r"[+-]?[0-9]+|([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)", re.ASCII
+    r"[+-]?[0-9]+|([+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)", re.ASCII
 )
 _SPECIAL = {"+inf.0": math.inf, "-inf.0": -math.inf, "+nan.0": math.nan, "-nan.0": math.nan}
 _RADIX_PREFIX = {"x": 16, "b": 2, "o": 8, "d": 10}
@@ -103,27 +103,43 @@ def _real(s: str, radix: int, exactness: str) -> Real | None:
     return None
 
 
+def _complex_syntax(radix: int) -> tuple[re.Pattern, re.Pattern]:
+    """Regular expressions for R7RS's rectangular and polar <complex R> (lower case).
+
+    One match finds the parts (no part of a number is tried twice: a long malformed
+    token costs linear time); `_real` then converts each part.
+    """
+    d = _DIGITS[radix]
+    ureal = rf"{d}+(?:/{d}+)?"
+    if radix == 10:
+        ureal = rf"(?:{ureal}|(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[esfdl][+-]?[0-9]+)?)"
+    real = rf"(?:[+-]?{ureal}|[+-](?:inf|nan)\.0)"
+    rectangular = re.compile(rf"({real})?([+-](?:{ureal}|(?:inf|nan)\.0)?)i", re.ASCII)
+    polar = re.compile(rf"({real})@({real})", re.ASCII)
+    return rectangular, polar
+
+
+_COMPLEX_SYNTAX = {radix: _complex_syntax(radix) for radix in _DIGITS}
+
+
 def _complex(s: str, radix: int, exactness: str) -> Number | None:
     """A complex number in rectangular (`1+2i`, `+i`) or polar (`1@2`) notation."""
-    if "@" in s:
-        magnitude_text, _, angle_text = s.partition("@")
-        magnitude = _real(magnitude_text, radix, exactness)
-        angle = _real(angle_text, radix, exactness)
-        if magnitude is None or angle is None:
+    rectangular_syntax, polar_syntax = _COMPLEX_SYNTAX[radix]
+    m = rectangular_syntax.fullmatch(s)
+    if m is not None:
+        re_text, im_text = m.groups()
+        re_part = 0 if re_text is None else _real(re_text, radix, exactness)
+        im_part = _imaginary(im_text, radix, exactness)
+        if re_part is None or im_part is None:  # #e+inf.0i, 1/0+i
             return None
-        return _polar(magnitude, angle, exactness)
-    body = s[:-1]  # without the final i
-    # <real> <sign> <ureal or nothing or naninf> i: try each sign as the split, from
-    # the right (a sign may also sit in an exponent, as in 1e-2+3e-4i)
-    for k in range(len(body) - 1, 0, -1):
-        if body[k] in "+-":
-            re_part = _real(body[:k], radix, exactness)
-            if re_part is not None:
-                im_part = _imaginary(body[k:], radix, exactness)
-                if im_part is not None:
-                    return make_rectangular(re_part, im_part)
-    im_part = _imaginary(body, radix, exactness)  # +2i, -i, +inf.0i
-    return None if im_part is None else make_rectangular(0, im_part)
+        return make_rectangular(re_part, im_part)
+    m = polar_syntax.fullmatch(s)
+    if m is not None:
+        magnitude = _real(m.group(1), radix, exactness)
+        angle = _real(m.group(2), radix, exactness)
+        if magnitude is not None and angle is not None:
+            return _polar(magnitude, angle, exactness)
+    return None
 
 
 def _imaginary(t: str, radix: int, exactness: str) -> Real | None:

@@ -262,3 +262,10 @@ def test_exponent_markers_are_hex_digits_in_radix_16() -> None:
 def test_floats_shortest_text_without_plus_or_leading_zeros(value: float, written: str) -> None:
     assert format_number(value) == written
     assert parse_number(written) == value
+
+
+@pytest.mark.parametrize("text", ["1" * 100_000 + "x", "1" * 100_000 + "i", "1+" * 50_000 + "i",
+                                  "1@" * 50_000, "+-" * 50_000 + "i"])
+def test_long_malformed_tokens_are_refused(text: str) -> None:
+    # each part of a number is matched once: no pattern may backtrack quadratically
+    assert parse_number(text) is None
