@@ -9,8 +9,11 @@ dict whose `status` is one of
     ok         the program loaded and every cycle ran
     rejected   load/eval raised a GrlError (the error is described)
     run-error  a cycle raised a GrlError
-    exit       the program called (exit) or (emergency-exit): SchemeExit, or a GrlError
-               subclass once the runtime reports exit that way
+    exit       the program called (exit) or (emergency-exit): the runtime raised
+               ProgramExit (a GrlError carrying the status), `grl check` returned the
+               status. A bare SchemeExit (the Scheme layer's own signal, a BaseException)
+               leaving the runtime or the command line is an escape: the runtime
+               reports exit as ProgramExit
     timeout    the soft limit fired while the program's own compile-time Scheme was
                running: the program loops (accepted, it is the program's doing)
     hang       the soft limit fired in grl's own code (reader, linker, code generator,
@@ -38,9 +41,8 @@ from contextlib import contextmanager, redirect_stderr, redirect_stdout
 import numpy as np
 
 from grl import Runtime
-from grl.errors import GrlError
+from grl.errors import GrlError, ProgramExit
 from grl.reader import write_string
-from grl.scheme import SchemeExit
 
 ACCEPTED = ("ok", "rejected", "run-error", "exit", "timeout")
 FAILURES = ("escape", "hang", "violation", "crash")
@@ -160,13 +162,12 @@ def _error(e: GrlError) -> dict:
             "first_line": text.splitlines()[0][:200]}
 
 
-def _exit(e: BaseException) -> dict:
-    return {"status": "exit", "phase": _phase, "code": getattr(e, "code", None)
-            if isinstance(e, SchemeExit) else getattr(e, "status", None)}
+def _exit(e: ProgramExit) -> dict:
+    return {"status": "exit", "phase": _phase, "code": e.status}
 
 
 def _is_exit(e: GrlError) -> bool:
-    return hasattr(e, "status") and type(e).__name__ == "ProgramExit"
+    return isinstance(e, ProgramExit)
 
 
 def run_case(case: dict, report: Callable[[str], None]) -> dict:
@@ -201,8 +202,6 @@ def run_case(case: dict, report: Callable[[str], None]) -> dict:
         where = e.where
         result = {"status": "timeout" if where == "scheme" else "hang", "phase": _phase,
                   "where": where}
-    except SchemeExit as e:
-        result = _exit(e)
     except BaseException as e:  # noqa: BLE001  (what the suite looks for)
         result = _escape(e)
     _phase = "done"
@@ -316,15 +315,18 @@ def _check(case: dict, phase: Callable[[str], None]) -> dict:
     with redirect_stdout(out), redirect_stderr(err):
         rc = main(["check", path])
     out, err = out.getvalue(), err.getvalue()
+    if "Traceback" in err or type(rc) is not int:
+        return {"status": "violation", "phase": "check",
+                "detail": f"grl check returned {rc!r}; stdout {out[-300:]!r}; "
+                          f"stderr {err[-600:]!r}"}
     if rc == 0 and f"{path}: ok" in out:
         return {"status": "ok"}
-    if rc == 1 and err.strip() and "Traceback" not in err:
+    if rc == 1 and err.strip():
         first = err.splitlines()[0]
         return {"status": "rejected",
                 "error": {"class": "cli", "located": first.startswith(path + ":"),
                           "first_line": first.replace(path, os.path.basename(path))[:200]}}
-    return {"status": "violation", "phase": "check",
-            "detail": f"grl check returned {rc!r}; stdout {out[-300:]!r}; stderr {err[-600:]!r}"}
+    return {"status": "exit", "phase": "check", "code": rc}  # the program's (exit rc)
 
 
 def _redefine(case: dict, phase: Callable[[str], None]) -> dict:
@@ -343,9 +345,8 @@ def _redefine(case: dict, phase: Callable[[str], None]) -> dict:
     phase("eval")
     try:
         rt.eval(case["text"], case["source"])
-    except (GrlError, SchemeExit) as e:
-        rejected = _exit(e) if isinstance(e, SchemeExit) or _is_exit(e) else \
-            {"status": "rejected", "error": _error(e)}
+    except GrlError as e:
+        rejected = _exit(e) if _is_exit(e) else {"status": "rejected", "error": _error(e)}
     else:
         phase("step")
         return _cycles(rt, case)

@@ -27,7 +27,7 @@ PLAN_AND_SCHEME_FORMS = ["sleep", "wait", "wait-action", "while", "scheme", "set
                          "trigger-when", "terminate-when", "initially-running?", "let", "let*",
                          "if", "cond", "case", "when", "unless", "and", "or", "begin", "lambda",
                          "define", "quote", "do", "vector", "vector-ref", "vector-length",
-                         "make-vector", "list", "apply", "include"]
+                         "make-vector", "list", "apply", "include", "exit", "emergency-exit"]
 """Names a mutation may put in place of an identifier besides the run-time primitives and
 the GRL forms that a Runtime binds (those are read from the running code, see `names`)."""
 

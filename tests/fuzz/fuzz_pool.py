@@ -15,9 +15,11 @@ How a case is bounded:
 - the soft limit, `soft` seconds of CPU time, is a SIGPROF timer in the child; it
   raises a BaseException where the case is, which tells whose code was running (see
   fuzz_cases: a program looping at compile time is a `timeout`, grl's own code a `hang`);
-- the hard limit, `hard` seconds of wall time, is the server's: a child that has not
-  answered by then (stuck in C code, or something swallowed the soft limit) is killed
-  with SIGKILL and the case reported as a `hang` in the phase it last reported;
+- the hard limits: a case still running after `cpu_limit(soft)` CPU seconds (stuck in
+  C code, or something swallowed the soft limit) is ended by the kernel (RLIMIT_CPU,
+  SIGXCPU); one that has not answered after `hard` seconds of wall time (asleep,
+  deadlocked) is killed by the server with SIGKILL. Either is a `hang` in the phase the
+  case last reported;
 - memory: the child's address space is limited (RLIMIT_AS, `MEMORY_BYTES`), so a
   runaway allocation is a MemoryError in the child rather than a loaded machine.
 
@@ -27,6 +29,7 @@ POSIX only (fork, SIGPROF, setrlimit), like the deployment targets of a robot ho
 from __future__ import annotations
 
 import json
+import math
 import os
 import select
 import signal
@@ -41,6 +44,11 @@ ROOT = HERE.parents[1]
 
 MEMORY_BYTES = 3 * 1024**3
 """Address space a case may use: room for the 512 MB C stack the Scheme asks for."""
+
+def cpu_limit(soft: float) -> float:
+    """CPU seconds after which the kernel ends a case that the soft limit did not stop."""
+    return 2 * soft + 2
+
 
 HARNESS_FAILED = 4
 """A child's exit status after it reported a failure of the harness as its case's result."""
@@ -124,7 +132,12 @@ def _child(cases: list[dict], w: int) -> None:
     soft, hard = resource.getrlimit(resource.RLIMIT_AS)
     if hard == resource.RLIM_INFINITY or hard > MEMORY_BYTES:
         resource.setrlimit(resource.RLIMIT_AS, (MEMORY_BYTES, hard))
+    cpu_hard = resource.getrlimit(resource.RLIMIT_CPU)[1]
     for case in cases:
+        # the CPU limit the kernel enforces, C code or not: SIGXCPU ends the child
+        usage = resource.getrusage(resource.RUSAGE_SELF)
+        cpu = usage.ru_utime + usage.ru_stime + cpu_limit(case["soft"])
+        resource.setrlimit(resource.RLIMIT_CPU, (math.ceil(cpu), cpu_hard))
         result = run_case(case, lambda phase: _send(w, {"phase": phase}))
         _send(w, result)
 
@@ -189,6 +202,11 @@ def _run_forked(cases: list[dict]) -> list[dict]:
     if killed:
         results.append({"status": "hang", "phase": phase, "where": "killed",
                         "detail": f"no answer after {hard} s (the soft limit did not stop it)"})
+    elif os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGXCPU:
+        limit = cpu_limit(cases[len(results)]["soft"])
+        results.append({"status": "hang", "phase": phase, "where": "killed",
+                        "detail": f"ended by the CPU limit ({limit:g} s; the soft limit "
+                                  "did not stop it)"})
     elif os.WIFSIGNALED(status):
         results.append({"status": "crash", "phase": phase,
                         "detail": f"died of {signal.Signals(os.WTERMSIG(status)).name}"})

@@ -18,18 +18,18 @@ class Profile:
 
     cases: dict[str, int]
     cycles: int
-    soft: float  # CPU seconds a case may take before it is stopped (fuzz_pool)
-    hard: float  # wall seconds before it is killed
+    soft: float  # CPU seconds a phase of a case may take before it is stopped (fuzz_pool)
+    hard: float  # wall seconds before a case that does not answer is killed
     mutations: int  # at most this many mutations per case
 
 
 PROFILES = {
     # 9 seed programs (8 for redefine): 2,200 cases, about half a minute on two cores
-    "ci": Profile({"eval": 150, "check": 50, "redefine": 50}, cycles=60, soft=1.5, hard=15.0,
+    "ci": Profile({"eval": 150, "check": 50, "redefine": 50}, cycles=60, soft=1.5, hard=60.0,
                   mutations=2),
     # pytest --slow: about 60,000 cases, longer runs and more mutations per case
     "slow": Profile({"eval": 4000, "check": 1000, "redefine": 1600}, cycles=300, soft=5.0,
-                    hard=30.0, mutations=4),
+                    hard=120.0, mutations=4),
 }
 
 

@@ -66,7 +66,7 @@ def test_mutations_change_the_program_the_way_they_say():
 
 def case(mode, text, **more):
     return {"mode": mode, "text": text, "source": "examples/wander.grl", "cycles": 20,
-            "soft": 1.0, "hard": 4.0, "seed": "t", "id": text[:20], **more}
+            "soft": 1.0, "hard": 30.0, "seed": "t", "id": text[:20], **more}
 
 
 LIFTED_COUNTER = """
@@ -86,6 +86,12 @@ LIFTED_COUNTER = """
     (case("eval", "(define-input x 1.0)\n(define-signal y (vector-ref (vector 1 2) (* x 9)))"),
      "run-error", {}),
     (case("eval", "(exit 3)"), "exit", {"code": 3}),
+    (case("check", "(define-signal a 1)\n(exit 3)"), "exit", {"code": 3}),
+    (case("eval", "(define-input x 0)\n(define (f v) (if (> v 0) (exit 7) v))\n"
+                  "(define-signal y ((lift f) (+ x 1)))"), "exit", {"code": 7, "phase": "step"}),
+    # the runtime reports an exit as ProgramExit: the Scheme layer's bare signal is not
+    (case("exec", "from grl.scheme import SchemeExit\nraise SchemeExit(2)"), "escape",
+     {"type": "SchemeExit"}),
     (case("eval", "(let loop () (loop))"), "timeout", {"where": "scheme"}),
     (case("check", "(let loop () (loop))"), "timeout", {"where": "scheme"}),
     (case("check", "(define-signal a 1)"), "ok", {}),
@@ -105,6 +111,8 @@ LIFTED_COUNTER = """
     (case("exec", "while True: pass"), "hang", {"where": "exec"}),
     (case("exec", "import signal, time\nsignal.pthread_sigmask(signal.SIG_BLOCK, "
                   "[signal.SIGPROF])\ntime.sleep(60)", hard=2.0), "hang", {"where": "killed"}),
+    (case("exec", "import signal\nsignal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGPROF])\n"
+                  "while True: pass"), "hang", {"where": "killed"}),  # the CPU limit
     (case("exec", "import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)"), "crash",
      {"detail": "died of SIGSEGV"}),
 ], ids=lambda x: x.get("text", "")[:30].replace("\n", " ") if isinstance(x, dict) else None)
