@@ -222,6 +222,16 @@ def _time(s: Session, args: list[str]) -> None:
     s.write(f"; {1000 * (time.perf_counter() - started):.3f} ms")
 
 
+@command("allow NAME ...  let the next input change these inputs' or outputs' type or shape")
+def _allow(s: Session, args: list[str]) -> None:
+    if not args:
+        s.write("usage: ,allow NAME ...")
+        return
+    s.rt.allow_change(*args)
+    s.write(f"the next input may change {' '.join(args)} (what feeds or reads it must "
+            "then agree, or the loop pauses)")
+
+
 @command("reset  a fresh runtime (reloading the file)")
 def _reset(s: Session, args: list[str]) -> None:
     running = s.loop.running

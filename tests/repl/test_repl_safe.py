@@ -101,3 +101,28 @@ def test_load_of_a_binary_file_at_a_real_prompt(repl, tmp_path):
     child.expect("is not UTF-8 text")
     child.send("(* 1234 2)\r")
     child.expect("2468")
+
+
+def test_allow_lets_the_next_input_change_a_fed_input(tmp_path):
+    prog = tmp_path / "p.grl"
+    prog.write_text("(define-input sonar (make-vector 16 3000.0))\n"
+                    "(define-signal near (vector-min sonar))\n"
+                    "(define-output base (rt-vector 0.0 100.0))\n")
+    out: list[str] = []
+    s = Session(str(prog), "arena", write=out.append, run=False)
+    try:
+        s.handle(",step 2")
+        del out[:]
+        s.handle("(define-input sonar (make-vector 8 0.0))")
+        assert "link error: sonar is an input that the host feeds" in out[0]
+        assert s.rt.value("near") > 0.0  # refused: the old program runs on
+        del out[:]
+        s.handle(",allow sonar")
+        assert out == ["the next input may change sonar (what feeds or reads it must then "
+                       "agree, or the loop pauses)"]
+        s.handle("(define-input sonar (make-vector 8 0.0))")
+        del out[:]
+        s.handle(",step 1")  # the simulator still feeds 16 readings: the cycle is refused
+        assert "input error: input sonar wants a vector of 8, got a vector of 16" in out[0]
+    finally:
+        s.close()
