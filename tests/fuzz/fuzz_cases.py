@@ -237,12 +237,16 @@ def _link_budget(soft: float):
 # --- the modes ---------------------------------------------------------------------------
 
 def _eval(case: dict, phase: Callable[[str], None]) -> dict:
-    """Runtime.eval of the mutated program, then `cycles` steps with odd inputs now and
-    then."""
+    """Runtime.eval of the mutated program (Runtime.load of it written to a file, when
+    the case says `load`), then `cycles` steps with odd inputs now and then."""
     rt = Runtime(dt=0.01)
+    path = _write(case) if case.get("load") else None
     phase("eval")
     try:
-        rt.eval(case["text"], case["source"])
+        if path:
+            rt.load(path)
+        else:
+            rt.eval(case["text"], case["source"])
     except GrlError as e:
         return _exit(e) if _is_exit(e) else {"status": "rejected", "error": _error(e)}
     phase("step")
@@ -307,9 +311,7 @@ def _check(case: dict, phase: Callable[[str], None]) -> dict:
     """`grl check` on the mutated program written to a file."""
     from grl.cli import main
 
-    path = os.path.join(case["dir"], os.path.basename(case["source"]))
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(case["text"])
+    path = _write(case)
     out, err = _Capped(), _Capped()
     phase("check")
     with redirect_stdout(out), redirect_stderr(err):
@@ -327,6 +329,14 @@ def _check(case: dict, phase: Callable[[str], None]) -> dict:
                 "error": {"class": "cli", "located": first.startswith(path + ":"),
                           "first_line": first.replace(path, os.path.basename(path))[:200]}}
     return {"status": "exit", "phase": "check", "code": rc}  # the program's (exit rc)
+
+
+def _write(case: dict) -> str:
+    """The mutated program written to a file named like its seed; the file's path."""
+    path = os.path.join(case["dir"], os.path.basename(case["source"]))
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(case["text"])
+    return path
 
 
 def _redefine(case: dict, phase: Callable[[str], None]) -> dict:

@@ -48,6 +48,8 @@ def make_cases(mode: str, profile: Profile, seed: str) -> list[dict]:
                     "soft": profile.soft, "hard": profile.hard}
             if mode == "redefine":
                 case["original"] = text
+            if mode == "eval" and i % 2:
+                case["load"] = True  # Runtime.load of a file, not eval of the text
             out.append(case)
     return out
 

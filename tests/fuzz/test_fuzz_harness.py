@@ -80,6 +80,7 @@ LIFTED_COUNTER = """
 @pytest.mark.parametrize("given, status, more", [
     (case("eval", SEEDS["examples/wander.grl"]), "ok", {}),
     (case("eval", "(define-signal a (+ 1 b"), "rejected", {}),
+    (case("eval", SEEDS["examples/wander.grl"], load=True), "ok", {}),
     # the host feeds odd input values now and then: here -1, an index out of range
     (case("eval", "(define-input x 0)\n(define-signal y (vector-ref (vector 1 2) x))"),
      "run-error", {}),
@@ -131,9 +132,12 @@ def test_a_batch_goes_on_after_a_case_that_kills_its_process(pool):
 
 
 def test_a_located_error_is_recorded_as_located(pool):
-    [result] = pool.run([case("eval", "\n(define-signal a (+ 1 b))")])
-    assert result["error"]["located"] and result["error"]["first_line"].startswith(
+    evaluated, loaded = pool.run([case("eval", "\n(define-signal a (+ 1 b))"),
+                                  case("eval", "\n(define-signal a (+ 1 b))", load=True)])
+    assert evaluated["error"]["located"] and evaluated["error"]["first_line"].startswith(
         "examples/wander.grl:2:")
+    assert loaded["error"]["located"] and loaded["error"]["first_line"].split(":")[0].endswith(
+        "wander.grl")
 
 
 def test_a_failure_is_reduced_to_the_forms_that_still_fail(pool):
