@@ -6,6 +6,8 @@ located, one sentence, the line and a caret) and `InternalError` (a bug in grl).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from grl.source import Span, caret_excerpt
 
 
@@ -67,7 +69,8 @@ class SchemeError(GrlError):
 
     `payload` is the raised Scheme object (an error object for `error` and for
     errors the interpreter detects); `backtrace` lists Scheme frames, innermost
-    first, as (procedure name, span) pairs.
+    first, as (procedure name, span) pairs. `write` prints an irritant: the Scheme
+    layer hands in its printer (this module stands below the reader).
     """
 
     def __init__(
@@ -76,18 +79,18 @@ class SchemeError(GrlError):
         span: Span | None = None,
         irritants: tuple = (),
         payload: object = None,
+        write: Callable[[object], str] = repr,
     ) -> None:
         super().__init__(message, span)
         self.irritants = irritants
         self.payload = payload
+        self.write = write
         self.backtrace: list[tuple[str, Span | None]] = []
 
     def sentence(self) -> str:
         if not self.irritants:
             return self.message
-        from grl.reader.printer import write_string
-
-        return " ".join([self.message, *(write_string(x) for x in self.irritants)])
+        return " ".join([self.message, *(self.write(x) for x in self.irritants)])
 
     def details(self) -> list[str]:
         if not self.backtrace:

@@ -9,11 +9,12 @@ raised. `category` tells `read-error?` and `file-error?` apart.
 from __future__ import annotations
 
 from grl.errors import SchemeError
+from grl.reader.printer import write_string
 
 
 def error_object(message: str, irritants: tuple = (), category: str | None = None) -> SchemeError:
     """A new error object (not yet raised)."""
-    e = SchemeError(message, irritants=tuple(irritants))
+    e = SchemeError(message, irritants=tuple(irritants), write=write_string)
     e.payload = e
     e.category = category  # type: ignore[attr-defined]
     return e
@@ -23,8 +24,6 @@ def raised_value(obj: object, continuable: bool = False) -> SchemeError:
     """The Python exception that carries a raised Scheme value `obj`."""
     if isinstance(obj, SchemeError):
         return obj
-    from grl.reader.printer import write_string
-
     e = SchemeError(f"uncaught exception: {write_string(obj)}", payload=obj)
     e.category = None  # type: ignore[attr-defined]
     e.continuable = continuable  # type: ignore[attr-defined]
