@@ -25,7 +25,8 @@ try:
 except Exception:  # noqa: BLE001  (run from a source tree that was never installed)
     __version__ = "0+unknown"
 
-__all__ = ["__version__", "Runtime", "Trace", "GroupValue", "GrlError", "GrlSyntaxError",
+__all__ = ["__version__", "Runtime", "Trace", "Definition", "GroupValue", "Signal",
+           "check_program", "GrlError", "GrlSyntaxError",
            "IncompleteInput", "SchemeError", "LinkError", "CycleError", "RunError", "InputError",
            "MotorFault", "ProgramExit"]
 
@@ -39,8 +40,16 @@ def __getattr__(name: str) -> object:
         from grl.kernel import load_ipython_extension
 
         return load_ipython_extension
-    if name == "GroupValue":
-        from grl.signals.signal import GroupValue
+    if name == "check_program":
+        from grl.runtime.check import check_program
 
-        return GroupValue
+        return check_program
+    if name == "Definition":
+        from grl.runtime import Definition
+
+        return Definition
+    if name in ("GroupValue", "Signal"):
+        from grl.signals import signal
+
+        return getattr(signal, name)
     raise AttributeError(f"module 'grl' has no attribute {name!r}")

@@ -55,7 +55,7 @@ def _run(args: argparse.Namespace) -> int:
         recording = read_recording(args.inputs)
         replay, dt = recording.cycles, dt or recording.dt
     elif args.inputs:  # replay a recording: one cycle per row, inputs set before each
-        from grl.sim.report import read_inputs
+        from grl.sim import read_inputs
 
         inputs, replay, times = read_inputs(args.inputs)
         if dt is None and len(times) > 1:
@@ -139,8 +139,7 @@ def _sim(args: argparse.Namespace) -> int:
     import time
 
     from grl.progress import progress
-    from grl.sim import Simulation, load_world
-    from grl.sim.report import Recorder
+    from grl.sim import Recorder, Simulation, load_world
 
     world = load_world(args.world)
     rt = _load(args.file, args.dt)
@@ -190,9 +189,9 @@ def _sim(args: argparse.Namespace) -> int:
             _write_trace(trace, args.csv)
     print("\n".join(sim.summary()), file=report)
     if args.plot:
-        from grl.sim.picture import save
+        from grl.sim import save_picture
 
-        save(sim.plot(trace, args.mark), args.plot)
+        save_picture(sim.plot(trace, args.mark), args.plot)
         print(f"picture: {args.plot}")
     return 0
 
@@ -265,43 +264,14 @@ def _csv(text: str) -> str:
 def _show(args: argparse.Namespace) -> int:
     rt = _load(args.file)
     if args.dot:
-        print(_dot(rt.step_function.network, args.name))
+        print(rt.dot(args.name or None))
     else:
         print(rt.generated_source(args.name or None))
     return 0
 
 
-def _dot(net, name: str | None) -> str:
-    """The network as Graphviz DOT: one node per signal, an edge per input read."""
-    def quoted(text: str) -> str:
-        return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-    nodes = [n for n in net.nodes if n.kind != "const"]
-    if name:  # only what the named signal depends on
-        wanted, stack = set(), [n for n in nodes if n.label == name]
-        while stack:
-            n = stack.pop()
-            if id(n) not in wanted:
-                wanted.add(id(n))
-                stack.extend(a for a in n.args if a.kind != "const")
-        nodes = [n for n in nodes if id(n) in wanted]
-    lines = ["digraph grl {", "  rankdir=LR;", "  node [shape=box, fontname=Helvetica];"]
-    for n in nodes:
-        shape = {"input": "ellipse", "state": "box3d", "clock": "ellipse"}.get(n.kind, "box")
-        what = n.op if n.kind in ("op", "state") else n.kind
-        label = quoted(n.label)[:-1] + r"\n" + what + '"'  # DOT's line break
-        lines.append(f"  n{n.order} [label={label}, shape={shape}];")
-    shown = {id(n) for n in nodes}
-    for n in nodes:
-        for a in n.args:
-            if id(a) in shown:
-                lines.append(f"  n{a.order} -> n{n.order};")
-    lines.append("}")
-    return "\n".join(lines)
-
-
 def _check(args: argparse.Namespace) -> int:
-    from grl.runtime.check import check_program
+    from grl import check_program
 
     try:
         rt, errors = check_program(args.file)

@@ -189,7 +189,7 @@ def _show(s: Session, args: list[str]) -> None:
         where = f" at {cell.defined_at}" if cell.defined_at is not None else ""
         s.write(f"{name}: {cell.role}{where}")
         if cell.defined_at is not None:
-            from grl.source import source_line
+            from grl.reader import source_line
 
             line = source_line(cell.defined_at.source, cell.defined_at.line) \
                 if hasattr(cell.defined_at, "source") else None

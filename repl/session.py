@@ -8,10 +8,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from grl import GrlError, ProgramExit, Runtime
-from grl.reader import read_all, write_string
-from grl.reader.datum import UNSPECIFIED
-from grl.signals.signal import Signal
+from grl import GrlError, ProgramExit, Runtime, Signal
+from grl.reader import UNSPECIFIED, read_all, write_string
 from repl.loop import ControlLoop
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from grl.errors import GrlError
-from grl.source import Span, register_source
+from grl.reader import Span, register_source
 
 from . import messages
 from .messages import Leaf

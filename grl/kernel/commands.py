@@ -185,7 +185,7 @@ def _cell(v: object) -> str:
 
 @command("plot [NAME ...]  the world, the robot's path and traced signals, as a picture")
 def _plot(s, args: list[str]) -> None:
-    from grl.sim.picture import figure
+    from grl.sim import figure
 
     history = list(s.history)
     recorded = {name for _, row in history for name in row}
@@ -220,14 +220,11 @@ def _show(s, args: list[str]) -> None:
     name = names[0] if names else ""
     if name and name not in s.rt.names():
         raise GrlError(f"no signal named {name}")
-    from grl.cli import _dot
-
     with s.rt.lock:
-        network = s.rt.step_function.network
-        if name and not any(n.label == name for n in network.nodes):
-            raise GrlError(f"{name} is a group or a constant: ,show NAME --dot draws a "
-                           "signal's network (without NAME, the whole program's)")
-        dot = _dot(network, name or None)
+        dot = s.rt.dot(name or None)
+    if name and f'"{name}\\n' not in dot:
+        raise GrlError(f"{name} is a group or a constant: ,show NAME --dot draws a "
+                       "signal's network (without NAME, the whole program's)")
     svg = _svg(dot)
     if svg is None:
         s.write("Graphviz is not installed (no dot command): the network as DOT text")

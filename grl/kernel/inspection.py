@@ -49,7 +49,7 @@ def describe(session, name: str) -> str | None:
         kind = "plan" if kinds.get(name) else "action" if name in kinds else cell.role
         lines = [f"{name}: {kind}" + _type(rt, name)]
         if cell.defined_at is not None:
-            from grl.source import source_line
+            from grl.reader import source_line
 
             lines.append(f"defined at {cell.defined_at}")
             text = source_line(cell.defined_at.source, cell.defined_at.line)

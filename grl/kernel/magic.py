@@ -61,8 +61,7 @@ class GrlMagic:
 
     def __call__(self, line: str, cell: str) -> Shown | None:
         from grl import Runtime
-        from grl.reader import write_string
-        from grl.reader.datum import UNSPECIFIED
+        from grl.reader import UNSPECIFIED, write_string
 
         try:
             args = _arguments(line)

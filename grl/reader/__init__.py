@@ -23,10 +23,11 @@ from grl.reader.datum import (
 )
 from grl.reader.printer import display_string, write_string
 from grl.reader.reader import read_all, read_first, read_located, read_source
+from grl.source import Span, register_source, source_line
 
 __all__ = [
     "EOF", "NIL", "UNSPECIFIED", "Char", "EmptyList", "MString", "Pair", "Symbol",
     "equal", "eqv", "is_true", "list_to_python", "make_list", "sym",
     "display_string", "write_string", "read_all", "read_first", "read_located",
-    "read_source",
+    "read_source", "Span", "register_source", "source_line",
 ]

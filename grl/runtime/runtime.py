@@ -465,6 +465,13 @@ class Runtime:
                 out.append(line)
         return "\n".join(out) if out else f"# {name} is a constant or an alias"
 
+    def dot(self, name: str | None = None) -> str:
+        """The running network as Graphviz DOT: a node per signal, an edge per input
+        read; with `name`, only what that signal depends on."""
+        from grl.compiler.dot import network_dot
+
+        return network_dot(self._step.network, name)
+
     @property
     def step_function(self) -> StepFunction:
         return self._step

@@ -13,8 +13,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from grl import GroupValue
 from grl.errors import GrlError
-from grl.signals.signal import GroupValue
 
 DPI = 150
 MAP_WIDTH = 7.0  # inches: the map's width; its height follows the world's aspect

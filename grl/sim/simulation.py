@@ -14,9 +14,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from grl import GroupValue, Runtime
 from grl.errors import GrlError
-from grl.runtime import Runtime
-from grl.signals.signal import GroupValue
 
 from .robot import Robot
 from .world import World

@@ -9,7 +9,7 @@ import csv
 from collections.abc import Sequence
 
 from grl.errors import GrlError
-from grl.reader.printer import write_string
+from grl.reader import write_string
 
 
 class Recorder:

@@ -1,0 +1,133 @@
+"""The import graph follows DESIGN.md's rules (issue 13). Every module's imports are read
+with `ast`, including those inside functions (a lazy import is still a dependency).
+
+- `grl.errors` imports nothing of grl but `grl.source`; `grl.reader` nothing but
+  `grl.source`, `grl.errors` and itself.
+- (Not yet checked: the compiler and the runtime import nothing of `grl.plans` or
+  `grl.behaviors`. That needs the state-machine element protocol of issue 13.)
+- Nothing in `grl` imports the REPL at module level.
+- Hosts (`grl.sim`, `grl.bridge`, `grl.observe`, `grl.kernel`, the REPL, `grl.cli`) use
+  only the public faces: `grl`, `grl.errors`, `grl.reader`, `grl.scheme`, `grl.sim`,
+  `grl.bridge`, `grl.observe`, the small top-level modules made for hosts
+  (`grl.progress`, `grl.bundled`), and their own package. The command line is put
+  together from each host's command-line module (`grl.X.cli`, `grl.X.options`,
+  `grl.kernel.install`): those may use one another.
+- No import cycles between the packages of grl (lazy imports excepted: they are how a
+  lower layer reaches an optional upper one at run time).
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PUBLIC = {"grl", "grl.errors", "grl.reader", "grl.scheme", "grl.sim", "grl.bridge",
+          "grl.observe", "grl.progress", "grl.bundled"}
+COMMAND_LINE = {"grl.cli", "grl.bridge.cli", "grl.observe.options", "grl.kernel.install"}
+HOSTS = ("grl.sim", "grl.bridge", "grl.observe", "grl.kernel", "grl_repl", "grl.cli")
+
+
+def module_name(path: Path) -> str:
+    rel = path.relative_to(ROOT).with_suffix("")
+    parts = list(rel.parts)
+    if parts[0] == "repl":
+        parts[0] = "grl_repl"
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def modules() -> dict[str, Path]:
+    found = {}
+    for top in ("grl", "repl"):
+        for path in sorted((ROOT / top).rglob("*.py")):
+            found[module_name(path)] = path
+    return found
+
+
+def imports(name: str, path: Path) -> list[tuple[str, bool]]:
+    """(imported module, at module level) for each import of grl or the REPL."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    top_level = {id(n) for n in tree.body}
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            names = [target]
+        else:
+            continue
+        for n in names:
+            n = "grl_repl" + n[4:] if n == "repl" or n.startswith("repl.") else n
+            if n.split(".")[0] in ("grl", "grl_repl"):
+                out.append((n, id(node) in top_level))
+    return out
+
+
+GRAPH = {name: imports(name, path) for name, path in modules().items()}
+
+
+def within(name: str, package: str) -> bool:
+    return name == package or name.startswith(package + ".")
+
+
+def test_errors_and_the_reader_stand_alone():
+    wrong = []
+    for name, deps in GRAPH.items():
+        for dep, _ in deps:
+            if within(name, "grl.errors") and dep not in ("grl.source",):
+                wrong.append(f"{name} imports {dep}")
+            if within(name, "grl.reader") and not (
+                    dep in ("grl.source", "grl.errors") or within(dep, "grl.reader")):
+                wrong.append(f"{name} imports {dep}")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_nothing_in_grl_imports_the_repl_at_module_level():
+    wrong = [f"{name} imports {dep}" for name, deps in GRAPH.items() if within(name, "grl")
+             for dep, top in deps if within(dep, "grl_repl") and top]
+    assert not wrong, "\n".join(wrong)
+
+
+@pytest.mark.parametrize("host", HOSTS)
+def test_hosts_use_only_the_public_faces(host):
+    wrong = [f"{name} imports {dep}" for name, deps in GRAPH.items() if within(name, host)
+             for dep, _ in deps
+             if dep not in PUBLIC and not within(dep, host) and not within(dep, "grl_repl")
+             and not (name in COMMAND_LINE and dep in COMMAND_LINE)]
+    assert not wrong, "\n".join(wrong)
+
+
+def test_no_import_cycles_between_packages():
+    def package(name: str) -> str:
+        parts = name.split(".")
+        return ".".join(parts[:2]) if parts[0] == "grl" and len(parts) > 1 else parts[0]
+
+    edges: dict[str, set[str]] = {}
+    for name, deps in GRAPH.items():
+        for dep, top in deps:
+            a, b = package(name), package(dep)
+            if top and a != b and b != "grl":
+                edges.setdefault(a, set()).add(b)
+    cycles = []
+
+    def visit(node: str, path: list[str]) -> None:
+        for nxt in sorted(edges.get(node, ())):
+            if nxt in path:
+                cycles.append(" -> ".join(path[path.index(nxt):] + [nxt]))
+            elif len(path) < 12:
+                visit(nxt, path + [nxt])
+
+    for start in sorted(edges):
+        visit(start, [start])
+    assert not cycles, "\n".join(sorted(set(cycles)))
