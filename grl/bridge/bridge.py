@@ -23,6 +23,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from grl.errors import GrlError
 
@@ -30,6 +31,9 @@ from . import messages
 from .convert import InputReader, OutputWriter
 from .profile import Profile, load_profile
 from .session import open_session, topic_key, zenoh_message
+
+if TYPE_CHECKING:
+    from grl import Runtime
 
 HOLD_EVERY = 0.1  # seconds between zero commands while no cycle publishes
 
@@ -57,7 +61,7 @@ class Bridge:
     [...]}. Checks the profile against the program before it opens anything. With
     `wait`, a robot that is not up yet is waited for (reported once)."""
 
-    def __init__(self, runtime, profile: Profile | str, session_or_endpoints: object,
+    def __init__(self, runtime: Runtime, profile: Profile | str, session_or_endpoints: object,
                  namespace: str = "", hz: float = 20.0,
                  report: Callable[[str], None] | None = None, scout: bool = False,
                  wait: bool = False) -> None:
@@ -105,9 +109,9 @@ class Bridge:
             for name, m in maps.items():
                 role = roles.get(name)
                 if role is not None and role != kind:
+                    what = "a signal" if role == "signal" else f"an {role}"
                     raise GrlError(f"the profile maps {name} as an {kind}, but the program "
-                                   f"defines it as {'a signal' if role == 'signal' else role}",
-                                   m.where)
+                                   f"defines it as {what}", m.where)
                 if role is None or (kind == "input" and name not in inputs):
                     close = difflib.get_close_matches(
                         name, [n for n in have if n not in maps], n=1)
@@ -348,7 +352,7 @@ class Bridge:
         return lines
 
 
-def _session(spec: object, scout: bool, wait: Callable[[str], None] | None):
+def _session(spec: object, scout: bool, wait: Callable[[str], None] | None) -> object:
     if isinstance(spec, str):
         spec = [spec]
     if isinstance(spec, Mapping):

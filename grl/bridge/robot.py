@@ -15,6 +15,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,6 +25,9 @@ from grl.sim import Robot, World
 from . import messages
 from .session import topic_key
 
+if TYPE_CHECKING:
+    import zenoh
+
 BEAMS = 360
 RANGE_MIN, RANGE_MAX = 0.12, 3.5  # metres, as a TurtleBot's LDS-01 reports
 COMMAND_TIMEOUT = 0.5  # seconds without cmd_vel before the base stops
@@ -32,8 +36,8 @@ COMMAND_TIMEOUT = 0.5  # seconds without cmd_vel before the base stops
 class RobotServer:
     """A simulated robot in `world` on an open Zenoh session."""
 
-    def __init__(self, world: World, session, namespace: str = "", rate: float = 20.0,
-                 report: Callable[[str], None] | None = None) -> None:
+    def __init__(self, world: World, session: zenoh.Session, namespace: str = "",
+                 rate: float = 20.0, report: Callable[[str], None] | None = None) -> None:
         if not rate > 0:
             raise GrlError(f"--rate must be positive, not {rate:g}")
         self.world = world
@@ -64,7 +68,7 @@ class RobotServer:
                                                                           "bumper")}
         self._sub = session.declare_subscriber(self.keys["cmd_vel"], self._receive)
 
-    def _receive(self, sample) -> None:
+    def _receive(self, sample: zenoh.Sample) -> None:
         """A cmd_vel (in Zenoh's thread)."""
         try:
             twist = messages.decode(sample.payload.to_bytes(), "geometry_msgs/msg/Twist")

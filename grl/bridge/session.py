@@ -15,8 +15,12 @@ import json
 import re
 import time
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from grl.errors import GrlError
+
+if TYPE_CHECKING:
+    import zenoh
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 EXTRA = "the ROS 2 bridge needs the ros extra: pip install 'grl[ros]'"
@@ -26,7 +30,7 @@ _ENDPOINT = re.compile(r"^(tcp|udp|tls|quic|ws)/(\[[0-9A-Fa-f:.]+\]|[^/\[\]:?#]+
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$")
 
 
-def zenoh_module():
+def zenoh_module():  # the module, imported only when a session is opened
     """The zenoh package, or a one-line error saying how to install it."""
     try:
         import zenoh
@@ -63,7 +67,7 @@ def topic_key(topic: str, namespace: str = "") -> str:
 
 
 def open_session(connect: Sequence[str] = (), listen: Sequence[str] = (),
-                 scout: bool = False, wait: Callable[[str], None] | None = None):
+                 scout: bool = False, wait: Callable[[str], None] | None = None) -> zenoh.Session:
     """A Zenoh session on exactly these endpoints (multicast scouting only if `scout`).
 
     A session that listens is a peer, the hub of a small network: it routes between

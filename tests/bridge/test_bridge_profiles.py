@@ -113,7 +113,7 @@ MISFITS = [
      "std_msgs/msg/Float64 field data is a number (float64): it cannot carry go, a boolean"),
     ("(define-output base (rt-vector 0.0 1.0))",
      "\n[inputs.base]\ntopic = \"b\"\ntype = \"std_msgs/msg/Float64\"\n" + BASE, 2,
-     "the profile maps base as an input, but the program defines it as output"),
+     "the profile maps base as an input, but the program defines it as an output"),
     ("(define-input sonar 0.0) (define-output base (rt-vector 0.0 sonar))",
      "\n[inputs.sonr]\ntopic = \"b\"\ntype = \"std_msgs/msg/Float64\"\n" + BASE, 2,
      "the program has no input sonr (did you mean sonar?)"),
