@@ -291,7 +291,7 @@ def _check(args: argparse.Namespace) -> int:
 
 def _repl(args: argparse.Namespace) -> int:
     from grl.bridge.cli import robot_options
-    from repl.app import main as repl_main
+    from grl_repl.app import main as repl_main
 
     robot = robot_options(args)  # --robot: the bridge is the host (docs/bridge.md)
     if robot and args.sim:

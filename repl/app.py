@@ -19,8 +19,8 @@ from prompt_toolkit.lexers import PygmentsLexer
 from prompt_toolkit.patch_stdout import patch_stdout
 from pygments.lexers.lisp import SchemeLexer
 
-from repl.commands import COMMANDS
-from repl.session import Quit, Session
+from grl_repl.commands import COMMANDS
+from grl_repl.session import Quit, Session
 
 # the characters of a Scheme identifier (a word to complete)
 _WORD = re.compile(r"[^\s()\[\]'`,\";#]+$")

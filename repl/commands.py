@@ -10,7 +10,7 @@ from collections.abc import Callable
 
 from grl import GrlError
 from grl.reader import write_string
-from repl.session import Quit, Session
+from grl_repl.session import Quit, Session
 
 COMMANDS: dict[str, tuple[Callable[[Session, list[str]], None], str]] = {}
 

@@ -38,7 +38,7 @@ class RobotHost:
         if self.bridge is not None:  # a fresh runtime (,reset): a fresh bridge
             self.bridge.close()
             self.bridge = None
-        defined = {n for n, c in rt.table.cells.items() if c.role == "output"}
+        defined = {d.name for d in rt.definitions() if d.role == "output"}
         if not defined & set(self.profile.outputs):
             if starting:
                 self.write("running without the robot until the program defines "

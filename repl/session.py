@@ -10,7 +10,7 @@ from collections.abc import Callable
 
 from grl import GrlError, ProgramExit, Runtime, Signal
 from grl.reader import UNSPECIFIED, read_all, write_string
-from repl.loop import ControlLoop
+from grl_repl.loop import ControlLoop
 
 
 class Quit(Exception):
@@ -68,7 +68,7 @@ class Session:
             except GrlError as e:
                 self._error(e)
             self._attach(starting=True)
-        from repl.robot import start as start_robot
+        from grl_repl.robot import start as start_robot
 
         self.host = start_robot(self.robot, self.hz, self.write, self._error)
         if self.host is not None:
@@ -186,7 +186,7 @@ class Session:
             return
         try:
             if stripped.startswith(","):
-                from repl.commands import run_command
+                from grl_repl.commands import run_command
 
                 run_command(self, stripped[1:])
                 return

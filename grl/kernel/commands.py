@@ -32,7 +32,7 @@ def command(usage: str) -> Callable[[Callable], Callable]:
 
 def run(session, text: str) -> None:
     """Run the meta-command `text` (without its comma) in a notebook's session."""
-    from repl.commands import COMMANDS, run_command
+    from grl_repl.commands import COMMANDS, run_command
 
     name, _, rest = text.partition(" ")
     if name not in NOTEBOOK and name not in COMMANDS:
@@ -51,7 +51,7 @@ def run(session, text: str) -> None:
 
 @command("help  this list")
 def _help(s, args: list[str]) -> None:
-    from repl.commands import COMMANDS
+    from grl_repl.commands import COMMANDS
 
     s.write("Type any GRL or Scheme form; a cell's forms are one transaction, and a "
             "redefinition takes effect at the next cycle.")
@@ -89,7 +89,7 @@ def _stop(s, args: list[str]) -> None:
 @command("trace NAME ... [N]  trace signals; with N, a table of the next N cycles")
 def _trace(s, args: list[str]) -> None:
     if not args or not args[-1].isdigit():
-        from repl.commands import COMMANDS
+        from grl_repl.commands import COMMANDS
 
         COMMANDS["trace"][0](s, args)
         return
@@ -209,7 +209,7 @@ def _plot(s, args: list[str]) -> None:
 @command("show NAME [--dot]  a definition and its generated code, or its network as SVG")
 def _show(s, args: list[str]) -> None:
     if "--dot" not in args:
-        from repl.commands import COMMANDS
+        from grl_repl.commands import COMMANDS
 
         COMMANDS["show"][0](s, args)
         return

@@ -16,7 +16,7 @@ def complete(session, code: str, cursor: int) -> dict:
     """A complete_reply: meta-commands after a leading comma, else every global name,
     signal, action and plan starting with the word before the cursor."""
     from grl.kernel.commands import NOTEBOOK
-    from repl.commands import COMMANDS
+    from grl_repl.commands import COMMANDS
 
     before = code[:cursor]
     line = before.rsplit("\n", 1)[-1]

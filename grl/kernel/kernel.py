@@ -51,7 +51,7 @@ class GrlKernel(Kernel):
     async def do_execute(self, code: str, silent: bool, store_history: bool = True,
                          user_expressions: dict | None = None, allow_stdin: bool = False,
                          **kwargs) -> dict:
-        from repl.session import Quit
+        from grl_repl.session import Quit
 
         s = self.grl
         outcome = s.begin_cell()

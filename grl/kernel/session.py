@@ -70,7 +70,7 @@ class Outcome:
 @cache
 def session_class() -> type:
     """The REPL's Session, specialised for cells (built on first use: see the module)."""
-    from repl.session import Session
+    from grl_repl.session import Session
 
     class CellSession(Session):
         """A Session whose results and errors belong to the cell being run."""

@@ -8,7 +8,7 @@ import time
 import pexpect
 import pytest
 
-from repl.session import Quit, Session
+from grl_repl.session import Quit, Session
 
 
 @pytest.fixture

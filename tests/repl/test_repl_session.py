@@ -2,7 +2,7 @@
 
 import pytest
 
-from repl.session import Quit, Session
+from grl_repl.session import Quit, Session
 
 
 @pytest.fixture
