@@ -66,7 +66,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.trace:
         names = args.trace
     else:
-        names = [n for n, c in rt.table.cells.items() if c.role == "output"] or rt.names()
+        names = [d.name for d in rt.definitions() if d.role == "output"] or rt.names()
         if not names:
             raise GrlError(f"{args.file} defines no signals, so there is nothing to trace "
                            "(grl scheme runs plain Scheme)")
@@ -284,8 +284,7 @@ def _check(args: argparse.Namespace) -> int:
         print(f"{args.file}: {len(errors)} error{'' if len(errors) == 1 else 's'}",
               file=sys.stderr)
         return 1
-    n = len(rt.step_function.network.nodes)
-    print(f"{args.file}: ok ({len(rt.names())} named signals, {n} nodes)")
+    print(f"{args.file}: ok ({len(rt.names())} named signals, {rt.size()} nodes)")
     return 0
 
 

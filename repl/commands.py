@@ -159,11 +159,10 @@ def _signals(s: Session, args: list[str]) -> None:
     pattern = args[0] if args else "*"
     if not any(c in pattern for c in "*?["):
         pattern = f"*{pattern}*"
+    roles = {d.name: d.role for d in s.rt.definitions()}
     for name in s.rt.names():
         if fnmatch.fnmatchcase(name, pattern):
-            cell = s.rt.table.cells.get(name)
-            role = cell.role if cell is not None else "signal"
-            s.write(f"  {name:<20} {role:<9} {_value(s, name)[:60]}")
+            s.write(f"  {name:<20} {roles.get(name, 'signal'):<9} {_value(s, name)[:60]}")
 
 
 @command("plans  every plan and action with its state")
@@ -184,22 +183,19 @@ def _show(s: Session, args: list[str]) -> None:
         s.write("usage: ,show NAME")
         return
     name = args[0]
-    cell = s.rt.table.cells.get(name)
-    if cell is not None:
-        where = f" at {cell.defined_at}" if cell.defined_at is not None else ""
-        s.write(f"{name}: {cell.role}{where}")
-        if cell.defined_at is not None:
+    d = s.rt.definition(name)
+    if d is not None:
+        s.write(f"{name}: {d.role}" + (f" at {d.span}" if d.span is not None else ""))
+        if d.span is not None:
             from grl.reader import source_line
 
-            line = source_line(cell.defined_at.source, cell.defined_at.line) \
-                if hasattr(cell.defined_at, "source") else None
+            line = source_line(d.span.source, d.span.line)
             if line:
                 s.write(f"  {line.rstrip()}")
-        if name in s.rt.names():
-            s.write(s.rt.generated_source(name))
+        s.write(s.rt.generated_source(name))
         return
-    if s.rt.interp.is_bound(name):
-        s.write(f"{name} = {write_string(s.rt.interp.lookup(name))}")
+    if s.rt.is_bound(name):
+        s.write(f"{name} = {write_string(s.rt.lookup(name))}")
         return
     s.write(f"nothing is named {name}")
 

@@ -258,43 +258,37 @@ class Session:
         return out
 
     def _definitions(self) -> dict[str, object]:
-        defs: dict[str, object] = {f"signal {n}": c.definition
-                                   for n, c in self.rt.table.cells.items()}
-        for n in self.rt.interp.global_names():
-            if n in self.rt.table.cells or n.startswith("*"):
+        """The program's definitions and the Scheme globals, to tell what an input
+        redefined: a signal by name, a procedure by identity."""
+        signals = {d.name for d in self.rt.definitions()}
+        defs: dict[str, object] = {f"signal {n}": True for n in signals}
+        for n in self.rt.global_names():
+            if n in signals or n.startswith("*"):
                 continue
             try:
-                defs[n] = self.rt.interp.lookup(n)
+                defs[n] = self.rt.lookup(n)
             except GrlError:
                 pass
         return defs
 
     def _changes(self, before: dict[str, object]) -> list[str]:
-        after = self._definitions()
-        out = []
-        for key, value in after.items():
-            if key in before and before[key] is not None and before[key] is not value:
-                out.append(f"redefined {key.removeprefix('signal ')}")
+        """`redefined NAME` for each definition the last input changed that was there
+        before it (a new name is not news)."""
+        out = [f"redefined {n}" for n in self.rt.changed if f"signal {n}" in before]
+        for key, value in self._definitions().items():
+            if not key.startswith("signal ") and key in before and before[key] is not value:
+                out.append(f"redefined {key}")
         return out
 
     # --- reading the state -------------------------------------------------------------
 
     def callees(self) -> list[tuple[str, bool]]:
         """Every action and plan of the program: (name, is a plan)."""
-        step = self.rt.step_function
-        if self._callees[0] is not step:
-            found = []
-            for name in self.rt.names():
-                try:
-                    self.rt.running(name)
-                except GrlError:
-                    continue
-                try:
-                    self.rt.plan_state(name)
-                    found.append((name, True))
-                except GrlError:
-                    found.append((name, False))
-            self._callees = (step, found)
+        generation = self.rt.generation
+        if self._callees[0] != generation:
+            found = [(d.name, d.role == "plan") for d in self.rt.definitions()
+                     if d.role in ("action", "plan")]
+            self._callees = (generation, found)
         return self._callees[1]
 
     def toolbar(self) -> str:
@@ -324,7 +318,7 @@ class Session:
 
     def completions(self) -> list[str]:
         """Every global name and signal name (for tab completion)."""
-        return sorted(set(self.rt.interp.global_names()) | set(self.rt.names()))
+        return sorted(set(self.rt.global_names()) | set(self.rt.names()))
 
     def is_complete(self, text: str) -> bool:
         """Whether `text` can be evaluated now (a meta-command or balanced forms)."""

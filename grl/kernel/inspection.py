@@ -43,16 +43,14 @@ def describe(session, name: str) -> str | None:
     """What `name` is: a definition's kind, type, location and value, or a procedure's
     arity and documentation; None when nothing has that name."""
     rt = session.rt
-    cell = rt.table.cells.get(name)
-    kinds = dict(session.callees())
-    if cell is not None and cell.definition is not None:
-        kind = "plan" if kinds.get(name) else "action" if name in kinds else cell.role
-        lines = [f"{name}: {kind}" + _type(rt, name)]
-        if cell.defined_at is not None:
+    d = rt.definition(name)
+    if d is not None:
+        lines = [f"{name}: {d.role}" + _type(d)]
+        if d.span is not None:
             from grl.reader import source_line
 
-            lines.append(f"defined at {cell.defined_at}")
-            text = source_line(cell.defined_at.source, cell.defined_at.line)
+            lines.append(f"defined at {d.span}")
+            text = source_line(d.span.source, d.span.line)
             if text:
                 lines.append(f"  {text.rstrip()}")
         if name in rt.names():
@@ -62,9 +60,9 @@ def describe(session, name: str) -> str | None:
                 except GrlError as e:
                     lines.append(f"({e.sentence()})")
         return "\n".join(lines)
-    if not rt.interp.is_bound(name):
+    if not rt.is_bound(name):
         return None
-    value = rt.interp.lookup(name)
+    value = rt.lookup(name)
     kind = type(value).__name__
     if kind == "SpecialForm" or kind.endswith("Macro") or kind == "SyntaxRules":
         return f"{name}: syntax (a special form or macro)"
@@ -88,18 +86,10 @@ def describe(session, name: str) -> str | None:
     return f"{name}: {write_string(value)}"
 
 
-def _type(rt, name: str) -> str:
-    node = rt.step_function.network.cells.get(name)
-    if node is None:
-        return ""
-    if hasattr(node, "gtype"):
-        return f" of type {node.gtype.name}"
-    vtype = getattr(node, "vtype", None)
-    shape = getattr(node, "shape", ())
-    if vtype is None:
-        return ""
-    return f" of type {vtype}" + (f", a vector of {shape[0]}" if len(shape) == 1 else
-                                  f", a {'x'.join(map(str, shape))} array" if shape else "")
+def _type(d) -> str:
+    shape = d.shape
+    return f" of type {d.type}" + (f", a vector of {shape[0]}" if len(shape) == 1 else
+                                   f", a {'x'.join(map(str, shape))} array" if shape else "")
 
 
 def inspect(session, code: str, cursor: int) -> dict:

@@ -148,13 +148,12 @@ class Observer:
         self._step = None
 
     def _names(self, role: str) -> list[str]:
-        cells = self.rt.table.cells
-        return [n for n in self.rt.names() if n in cells and cells[n].role == role]
+        return [d.name for d in self.rt.definitions() if d.role == role]
 
     def _relink(self) -> None:
         """The program changed (or the watch list): find its channels again."""
         rt = self.rt
-        self._step = rt.step_function
+        self._step = rt.generation
         wanted = ([(f"/grl/inputs/{n}", n) for n in self._names("input")]
                   + [(f"/grl/outputs/{n}", n) for n in self._names("output")]
                   + [(f"/grl/signals/{n}", n) for n in self.watched if n in rt.names()])
@@ -183,7 +182,7 @@ class Observer:
     def publish(self) -> None:
         """Publish the cycle that just ran."""
         rt = self.rt
-        if rt.step_function is not self._step:
+        if rt.generation != self._step:
             self._relink()
         cycle, t = rt.cycle - 1, rt.time
         ns = round(t * 1e9)

@@ -33,8 +33,7 @@ class Recording:
 
     def check(self, rt, program: str) -> None:
         """Refuse a program whose inputs are not the recording's (names, then types)."""
-        have = [n for n in rt.names()
-                if n in rt.table.cells and rt.table.cells[n].role == "input"]
+        have = [d.name for d in rt.definitions() if d.role == "input"]
         for n in self.names:
             if n not in have:
                 raise GrlError(f"{self.path} records the input {n}, which {program} does not "

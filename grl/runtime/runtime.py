@@ -23,15 +23,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from grl.behaviors import install as install_behaviors
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
-from grl.plans.forms import install as install_plans
 from grl.reader.datum import Symbol
 from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit
 from grl.signals.forms import install
+from grl.signals.library import install_libraries
+from grl.signals.machine import machines
 from grl.signals.signal import GroupType, GroupValue
 from grl.signals.table import SignalTable
 
@@ -54,8 +54,7 @@ class Runtime:
         self.interp = Interpreter()
         self.table = SignalTable()
         self.clocks = install(self.interp, self.table)
-        install_behaviors(self.interp, self.table)
-        install_plans(self.interp, self.table)
+        install_libraries(self.interp, self.table)  # behaviors, actions and plans
         self.cycle = 0
         self.time = 0.0
         self._time_base = (0.0, 0)  # (time, cycle) simulated time counts from
@@ -71,6 +70,8 @@ class Runtime:
         self._finite: set[str] = set()  # outputs that drive a robot (require_finite)
         self._finite_roots: list[tuple[str, int]] = []
         self._accepted: set[str] = set()  # allow_change: for the next transaction only
+        self.generation = 0  # counts installed step functions: a host sees a relink
+        self.changed: list[str] = []  # what the last accepted load/eval (re)defined
         self._link()
 
     # --- definitions ---------------------------------------------------------------
@@ -118,6 +119,7 @@ class Runtime:
             raise
         changed = self.table.changed()
         self.table.commit()
+        self.changed = changed
         if changed:
             log.info("defined or redefined: %s", " ".join(changed))
         for callback in self._relinked:
@@ -157,6 +159,7 @@ class Runtime:
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
+        self.generation += 1
         self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
         self._finite_roots = _flat_roots(step, self._finite)
         for j, v in writes:
@@ -187,12 +190,9 @@ class Runtime:
         return self._state_vec[slot] is not False
 
     def _log_starts_and_stops(self, nxt: list) -> None:
-        from grl.plans.linking import actions_and_plans
-
-        actions, plans = actions_and_plans(self.table)
-        for name in (*actions, *plans):
+        for name, m in _by_role(machines(self.table)).items():
             try:
-                j = _slot_of(self._step, (actions.get(name) or plans[name]).trigger)
+                j = _slot_of(self._step, m.trigger)
             except GrlError:
                 continue
             was, now = self._state_vec[j] is not False, nxt[j] is not False
@@ -201,18 +201,13 @@ class Runtime:
 
     def plan_state(self, name: str) -> str:
         """Where the plan `name` is: a readable description of its current state."""
-        from grl.plans.fsm import IDLE
+        def read(register: object) -> object:
+            return self._state_vec[_slot_of(self._step, register)]
 
-        for f in self._step.network.fsms:
-            if f.plan.name == name:
-                sid = self._state_vec[_slot_of(self._step, f.plan.state)]
-                if not self.running(name):
-                    return f"{name}: idle"
-                if sid == IDLE:
-                    return f"{name}: starting at its entry"
-                if 0 <= sid < len(f.states):
-                    return f.states[sid].description
-                return f"{name}: starting"
+        for linked in self._step.network.machines:
+            where = linked.describe(name, read)
+            if where is not None:
+                return where
         raise GrlError(f"{name} is not a plan")
 
     # --- inputs and outputs ----------------------------------------------------------
@@ -286,19 +281,37 @@ class Runtime:
         """What the running program defines: name, role (input, output, signal,
         register, action, plan, accumulator), type ("number", "bool", "symbol", "any",
         or a group type's name such as "rt-vector"), shape (() or (n,)), source span."""
-        from grl.plans.linking import actions_and_plans
-
         net = self._step.network
-        actions, plans = actions_and_plans(self.table)
+        elements = machines(self.table)
         out = []
         for name, cell in self.table.cells.items():
             x = net.cells.get(name)
             if x is None:
                 continue
-            role = "action" if name in actions else "plan" if name in plans else cell.role
+            role = elements[name].role if name in elements else cell.role
             vtype, shape = (x.gtype.name, ()) if hasattr(x, "gtype") else (x.vtype, x.shape)
             out.append(Definition(name, role, vtype, shape, net.spans.get(name)))
         return out
+
+    def size(self) -> int:
+        """How many nodes the linked network has (what one cycle computes)."""
+        return len(self._step.network.nodes)
+
+    def definition(self, name: str) -> Definition | None:
+        """The running program's definition of `name` (see `definitions()`), or None."""
+        return next((d for d in self.definitions() if d.name == name), None)
+
+    def is_bound(self, name: str) -> bool:
+        """Whether the Scheme global `name` has a value (a procedure, a signal, ...)."""
+        return self.interp.is_bound(name)
+
+    def lookup(self, name: str) -> object:
+        """The value of the Scheme global `name` (a GrlError if it has none)."""
+        return self.interp.lookup(name)
+
+    def global_names(self) -> list[str]:
+        """Every bound Scheme global (procedures, signals' names, the library)."""
+        return self.interp.global_names()
 
     def allow_change(self, *names: str) -> None:
         """Let the next load or eval change the type, shape or role of these inputs and
@@ -638,14 +651,16 @@ def _check_input(name: str, value: object, default: object) -> object:
 
 
 def _callee_registers(table: SignalTable, name: str, span) -> tuple:
-    from grl.plans.linking import actions_and_plans
+    m = machines(table).get(name)
+    if m is None:
+        raise GrlError(f"{name} is not an action or plan", span)
+    return m.trigger, list(m.args.values())
 
-    actions, plans = actions_and_plans(table)
-    if name in actions:
-        return actions[name].trigger, list(actions[name].args.values())
-    if name in plans:
-        return plans[name].trigger, list(plans[name].args.values())
-    raise GrlError(f"{name} is not an action or plan", span)
+
+def _by_role(elements: dict) -> dict:
+    """The elements grouped by role, in definition order within one (so actions come
+    before plans, the order the debug log has always had)."""
+    return dict(sorted(elements.items(), key=lambda item: item[1].role))
 
 
 def _slot_of(step: StepFunction, register: object) -> int:

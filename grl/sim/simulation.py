@@ -53,9 +53,8 @@ class Simulation:
     def relink(self) -> None:
         """Find the program's sensor inputs and behaviors again (after a redefinition
         that may have added or removed some)."""
-        names = set(self.rt.names())
-        self.sensors = [s for s in SENSORS if s in names
-                        and self.rt.table.cells[s].role == "input"]
+        inputs = {d.name for d in self.rt.definitions() if d.role == "input"}
+        self.sensors = [s for s in SENSORS if s in inputs]
         self.behaviors = None
 
     def sense(self) -> dict[str, object]:

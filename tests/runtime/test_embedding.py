@@ -73,3 +73,21 @@ def test_reading_an_output_before_the_first_cycle_says_so():
     rt.eval("(define-output o 1)")
     with pytest.raises(GrlError, match="no cycle has run since o was defined"):
         rt.value("o")
+
+
+def test_what_a_host_asks_of_a_program_without_reaching_inside():
+    rt = Runtime()
+    first = rt.generation
+    rt.load("examples/patrol.grl")
+    assert rt.generation == first + 1
+    assert rt.changed[:3] == ["pose-x", "pose-y", "heading"] and "patrol" in rt.changed
+    d = rt.definition("go-to")
+    assert (d.role, d.type, str(d.span)) == ("action", "behavior", "examples/go-to.grl:11:1")
+    assert rt.definition("nothing") is None
+    with pytest.raises(GrlError):
+        rt.eval("(define-signal broken (+ nope 1))")
+    assert rt.generation == first + 1 and "broken" not in rt.changed  # refused: unchanged
+    rt.eval("(define-signal visited-twice (* 2 visited))")
+    assert rt.changed == ["visited-twice"] and rt.generation == first + 2
+    assert rt.is_bound("wrap") and callable(rt.lookup("wrap")) and not rt.is_bound("zz")
+    assert "wrap" in rt.global_names() and rt.size() > 10
