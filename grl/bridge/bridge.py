@@ -102,7 +102,7 @@ class Bridge:
     def _bind(self) -> None:
         rt, p = self.rt, self.profile
         inputs = {n.label: n.value for n in rt.step_function.network.inputs}
-        roles = {name: cell.role for name, cell in rt.table.cells.items()}
+        roles = {d.name: d.role for d in rt.definitions()}
         outputs = [n for n, r in roles.items() if r == "output"]
         readers, writers = {}, {}
         for kind, maps, have in (("input", p.inputs, list(inputs)), ("output", p.outputs, outputs)):
