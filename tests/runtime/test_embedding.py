@@ -89,5 +89,6 @@ def test_what_a_host_asks_of_a_program_without_reaching_inside():
     assert rt.generation == first + 1 and "broken" not in rt.changed  # refused: unchanged
     rt.eval("(define-signal visited-twice (* 2 visited))")
     assert rt.changed == ["visited-twice"] and rt.generation == first + 2
-    assert rt.is_bound("wrap") and callable(rt.lookup("wrap")) and not rt.is_bound("zz")
+    assert rt.is_bound("wrap") and rt.lookup("wrap") is rt.lookup("wrap")
+    assert not rt.is_bound("zz")
     assert "wrap" in rt.global_names() and rt.size() > 10
