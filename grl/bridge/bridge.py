@@ -101,7 +101,7 @@ class Bridge:
 
     def _bind(self) -> None:
         rt, p = self.rt, self.profile
-        inputs = {n.label: n.value for n in rt.step_function.network.inputs}
+        inputs = {d.name: d.default for d in rt.definitions() if d.role == "input"}
         roles = {d.name: d.role for d in rt.definitions()}
         outputs = [n for n, r in roles.items() if r == "output"]
         readers, writers = {}, {}

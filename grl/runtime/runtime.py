@@ -290,7 +290,8 @@ class Runtime:
                 continue
             role = elements[name].role if name in elements else cell.role
             vtype, shape = (x.gtype.name, ()) if hasattr(x, "gtype") else (x.vtype, x.shape)
-            out.append(Definition(name, role, vtype, shape, net.spans.get(name)))
+            default = x.value if role == "input" else None
+            out.append(Definition(name, role, vtype, shape, net.spans.get(name), default))
         return out
 
     def size(self) -> int:
@@ -498,6 +499,7 @@ class Definition(NamedTuple):
     type: str
     shape: tuple
     span: object
+    default: object = None  # an input's default value (what it reads until fed)
 
 
 class Trace:
