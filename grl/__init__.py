@@ -31,8 +31,18 @@ __all__ = ["__version__", "Runtime", "Trace", "Definition", "GroupValue", "Signa
            "MotorFault", "ProgramExit"]
 
 
+def _language() -> None:
+    """The behavior library, actions and plans: the runtime cannot import them (it
+    stands below them, DESIGN.md), so they register as libraries of forms when
+    imported (grl/signals/library.py), and the face imports them before handing out
+    anything that makes a Runtime. Here rather than in the runtime's package so that
+    grl.runtime keeps to its layer, and lazily so that `import grl.reader` stays light."""
+    import grl.plans  # noqa: F401  (imports grl.behaviors first)
+
+
 def __getattr__(name: str) -> object:
     if name in ("Runtime", "Trace"):
+        _language()
         from grl import runtime
 
         return getattr(runtime, name)
@@ -41,10 +51,12 @@ def __getattr__(name: str) -> object:
 
         return load_ipython_extension
     if name == "check_program":
+        _language()
         from grl.runtime.check import check_program
 
         return check_program
     if name == "Definition":
+        _language()
         from grl.runtime import Definition
 
         return Definition

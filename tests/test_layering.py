@@ -3,8 +3,9 @@ with `ast`, including those inside functions (a lazy import is still a dependenc
 
 - `grl.errors` imports nothing of grl but `grl.source`; `grl.reader` nothing but
   `grl.source`, `grl.errors` and itself.
-- (Not yet checked: the compiler and the runtime import nothing of `grl.plans` or
-  `grl.behaviors`. That needs the state-machine element protocol of issue 13.)
+- The compiler and the runtime import nothing of `grl.plans` or `grl.behaviors`, not
+  even lazily: actions and plans reach them as state-machine elements
+  (`grl/signals/machine.py`), and their forms as registered libraries.
 - Nothing in `grl` imports the REPL at module level.
 - Hosts (`grl.sim`, `grl.bridge`, `grl.observe`, `grl.kernel`, the REPL, `grl.cli`) use
   only the public faces: `grl`, `grl.errors`, `grl.reader`, `grl.scheme`, `grl.sim`,
@@ -90,6 +91,13 @@ def test_errors_and_the_reader_stand_alone():
             if within(name, "grl.reader") and not (
                     dep in ("grl.source", "grl.errors") or within(dep, "grl.reader")):
                 wrong.append(f"{name} imports {dep}")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_the_compiler_and_runtime_know_no_plans_or_behaviors():
+    wrong = [f"{name} imports {dep}" for name, deps in GRAPH.items()
+             if within(name, "grl.compiler") or within(name, "grl.runtime")
+             for dep, _ in deps if within(dep, "grl.plans") or within(dep, "grl.behaviors")]
     assert not wrong, "\n".join(wrong)
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from grl.scheme import Interpreter
 from grl.scheme.primitives import RuntimeValue, wrong_type
 from grl.scheme.procedures import apply_procedure, is_procedure
+from grl.signals.library import add_library
 from grl.signals.signal import Group
 from grl.signals.table import SignalTable
 
@@ -38,6 +39,9 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         interp.define(name, _named(_composer(interp, gtype, name, part), name, 2, 2))
     install_accumulators(interp, table)
     interp.load(str(_GRL_SOURCE))
+
+
+add_library("behaviors", install)  # every Runtime installs it (grl/signals/library.py)
 
 
 def _composer(interp: Interpreter, gtype, name: str, part: int):

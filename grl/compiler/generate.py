@@ -26,6 +26,7 @@ import numpy as np
 from grl.errors import RunError
 from grl.reader.datum import Symbol
 from grl.signals.lifting import run_time_result
+from grl.signals.machine import Emission
 
 from . import operators
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
@@ -242,9 +243,9 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     for name, x in net.cells.items():
         roots[name] = root(x, name, net.spans.get(name))
     nx_code = f"[{', '.join(nx)}]"
-    if net.actions or net.fsms:
+    if net.machines:
         lines.append(f"    __nx = {nx_code}")
-        _emit_plans(net, lines, line_nodes, code, state_slot, ns)
+        _emit_machines(net, lines, line_nodes, code, state_slot, ns)
         nx_code = "__nx"
     lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), "
                  f"{nx_code}")
@@ -257,13 +258,13 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
 
 
-def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
-                state_slot: dict, ns: dict) -> None:
-    """The actions' self-updates and the plans' FSMs (grl/plans/emit.py)."""
-    from grl.plans.emit import emit
+def _emit_machines(net: Network, lines: list[str], line_nodes: dict, code: dict,
+                   state_slot: dict, ns: dict) -> None:
+    """The code of the network's state-machine elements (actions, plans), each family
+    emitting its own through an Emission (grl/signals/machine.py)."""
     from grl.scheme.procedures import apply_procedure
 
-    ns["__call"] = apply_procedure
+    ns["__call"] = apply_procedure  # how an element's code runs a Scheme procedure
 
     def code_of(sig: object) -> str:
         node = net.node_of(sig)
@@ -279,17 +280,16 @@ def _emit_plans(net: Network, lines: list[str], line_nodes: dict, code: dict,
         ns[name] = fn
         return name
 
-    states_at: dict = {}  # line index → the plan state whose code starts there
-    current = None  # the plan state whose code the lines belong to, for errors
-    body = emit(net.actions, net.fsms, code_of, slot_of, thunk_name, states_at)
-    for i, text in enumerate(body):
-        lines.append(text)
-        if i in states_at:
-            current = Node("op", states_at[i].description, states_at[i].span)
-        elif text.lstrip().startswith(("if __ps", "elif __ps", "#")):
-            current = None
-        if current is not None:
-            line_nodes[len(lines)] = current
+    for linked in net.machines:
+        emission = Emission(code_of, slot_of, thunk_name)
+        current = None  # the part of an element the lines belong to, for errors
+        for i, text in enumerate(linked.emit(emission)):
+            lines.append(text)
+            if i in emission.located:
+                where = emission.located[i]
+                current = Node("op", *where) if where is not None else None
+            if current is not None:
+                line_nodes[len(lines)] = current
 
 
 def _info(n: Node) -> operators.ArgInfo:

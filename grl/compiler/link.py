@@ -13,10 +13,18 @@ inputs are resolved after them: that is what lets a feedback loop pass through t
 from __future__ import annotations
 
 from grl.errors import CycleError, GrlError, LinkError
-from grl.plans.forms import RunningOf, running_signal
-from grl.plans.model import Plan
 from grl.reader.printer import write_string
 from grl.signals.lifting import runtime_value
+from grl.signals.machine import (
+    Linked,
+    Linking,
+    Running,
+    SignalType,
+    StateMachine,
+    Typing,
+    machine_of,
+    machines,
+)
 from grl.signals.signal import (
     Cell,
     Clock,
@@ -84,9 +92,8 @@ class Network:
         self.cells: dict[str, Node | GroupNode] = {}
         self.roles: dict[str, str] = {}
         self.spans: dict[str, Span | None] = {}
-        self.actions: list = []  # grl.plans Action, in definition order
-        self.fsms: list = []  # grl.plans FSM, in definition order
-        self.extra_roots: list[Node] = []  # what the actions' and plans' code reads
+        self.machines: list[Linked] = []  # the state-machine elements, by family
+        self.extra_roots: list[Node] = []  # what the elements' code reads
         self.node_of = None  # signal → its node (set by the linker)
 
 
@@ -121,9 +128,11 @@ class Linker:
                 raise
             self.net.roles[name] = cell.role
             self.net.spans[name] = cell.defined_at
-        self.link_plans()
+        self.link_machines()
         self.order()
-        self.check_plan_writes()
+        typing = _Typing(self)
+        for linked in self.net.machines:
+            linked.check(typing)
         return self.net
 
     def resolve_pending(self) -> None:
@@ -136,27 +145,34 @@ class Linker:
             finally:
                 self.context.pop()
 
-    def link_plans(self) -> None:
-        """Actions and plans: their FSMs, and every signal their code reads."""
-        from grl.plans.linking import link_plans
-
-        self.net.actions, self.net.fsms, used = link_plans(self.table)
-        for sig, owner in used:
-            self.context.append(owner)  # unnamed signals are labelled by their plan
-            try:
-                node = self.resolve(sig)
-            finally:
-                self.context.pop()
-            if isinstance(node, GroupNode):
-                raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a group: "
-                                "use one of its fields", getattr(sig, "span", None) or owner[1])
-            self.net.extra_roots.append(node)
-            self.resolve_pending()
+    def link_machines(self) -> None:
+        """The state-machine elements (actions, plans): each family links its own,
+        and every signal their code reads is resolved (computed each cycle)."""
+        elements = machines(self.table)
+        families: dict = {}  # family → its elements by name, in definition order
+        for name, m in elements.items():
+            families.setdefault(m.family, {})[name] = m
+        linking = Linking(self.table, elements, self.table.changed())
+        for family, members in families.items():
+            linked = family(members, linking)
+            self.net.machines.append(linked)
+            for sig, owner in linked.reads:
+                self.context.append(owner)  # unnamed signals are labelled by their owner
+                try:
+                    node = self.resolve(sig)
+                finally:
+                    self.context.pop()
+                if isinstance(node, GroupNode):
+                    raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a "
+                                    "group: use one of its fields",
+                                    getattr(sig, "span", None) or owner[1])
+                self.net.extra_roots.append(node)
+                self.resolve_pending()
         self.net.node_of = lambda sig: self.memo[id(sig)] if isinstance(sig, Signal) \
             else self.constant(runtime_value(sig), None)
-        for f in self.net.fsms:  # outer let variables before inner ones
-            for reg, init in f.lets:
-                self.type_like(self.memo[id(reg)], self.memo[id(init)])
+        typing = _Typing(self)
+        for linked in self.net.machines:
+            linked.type_registers(typing)
 
     def type_like(self, reg: Node, init: Node) -> None:
         """A plan's let variable: its register starts as a zero of its initializer's
@@ -180,26 +196,6 @@ class Linker:
             if not (n.kind == "state" and n.op in DELAYED):
                 stack.extend((a, False) for a in n.args if id(a) not in done)
         reg.value = _zero_like(init, reg.value)
-
-    def check_plan_writes(self) -> None:
-        """What a plan writes into a register (a set!, the arguments of a call or a
-        start) has the register's type and shape, fixed by its initial value."""
-        for f in self.net.fsms:
-            for st in f.states:
-                for reg, value in st.own + st.writes:
-                    if not isinstance(value, Signal):
-                        continue
-                    r, v = self.memo[id(reg)], self.memo[id(value)]
-                    if st.kind == "sleep-arm":
-                        if v.shape or v.vtype not in ("number", "any"):
-                            raise LinkError(f"sleep: the duration {v.label} is "
-                                            f"{_type_text(v)}, not a number of ms", st.span)
-                        continue
-                    if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
-                        continue
-                    raise LinkError(f"{f.plan.name}: type clash: {v.label} is {_type_text(v)} "
-                                    f"but {r.label} holds {_type_text(r)} (its initial value "
-                                    f"is {write_string(r.value)})", st.span)
 
     # --- resolution --------------------------------------------------------------
 
@@ -270,10 +266,10 @@ class Linker:
         if isinstance(sig, Computed):
             args = [self.resolve(x) for x in sig.inputs]
             return self.computed(sig, args, label)
-        if isinstance(sig, Plan):  # a plan's value, as a signal, is whether it runs
+        if isinstance(sig, StateMachine):  # an element as a signal: whether it runs
             return self.resolve(sig.trigger)
-        if isinstance(sig, RunningOf):
-            return self.resolve(running_signal(sig.inputs[0], sig.span))
+        if isinstance(sig, Running):
+            return self.resolve(_trigger_of(sig.inputs[0], sig.span))
         if isinstance(sig, Deferred):
             try:
                 built = sig.build()
@@ -452,6 +448,30 @@ class Linker:
             raise LinkError(f"latch: the gate {n.args[1].label} has shape "
                             f"{_shape_text(n.args[1].shape)} but the value {x.label} has "
                             f"shape {_shape_text(x.shape)}", n.span)
+
+
+class _Typing(Typing):
+    """The linker's types, as an element's checks see them."""
+
+    def __init__(self, linker: Linker) -> None:
+        self.linker = linker
+
+    def type_like(self, register: Signal, init: Signal) -> None:
+        memo = self.linker.memo
+        self.linker.type_like(memo[id(register)], memo[id(init)])
+
+    def type_of(self, signal: Signal) -> SignalType:
+        n = self.linker.memo[id(signal)]
+        return SignalType(n.vtype, n.shape, n.label, n.value, _type_text(n))
+
+
+def _trigger_of(cell: Signal, span: Span | None) -> Signal:
+    """`(running? name)`: the trigger register of the element the cell holds."""
+    m = machine_of(getattr(cell, "definition", cell))
+    if m is None:
+        raise LinkError(f"running?: {getattr(cell, 'name', cell)} is not an action or plan",
+                        span)
+    return m.trigger
 
 
 def _name_parts(x: Node | GroupNode, name: str) -> None:

@@ -1,1 +1,15 @@
-"""plans: filled by a later issue (see issues)."""
+"""plans: actions and plans (SPEC §8.2-§8.3): `define-action`, `define-plan` and the plan
+forms (forms.py), what they build (model.py), the plan → FSM compiler (fsm.py), and the
+code they emit (emit.py). Actions and plans reach the compiler and the runtime only as
+state-machine elements (grl/signals/machine.py), linked as one family (linking.py).
+
+Importing the package registers its forms as a library of the Runtime; the behavior
+library is imported first, so it installs first whatever a program imported first.
+"""
+
+import grl.behaviors  # noqa: F401  (registers the behavior library before this one)
+from grl.signals.library import add_library
+
+from .forms import install
+
+add_library("plans", install)

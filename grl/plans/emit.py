@@ -24,7 +24,7 @@ Per plan, the shape of the code (S = state slot, T = trigger):
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from grl.signals.machine import Emission
 
 from .fsm import DONE, FSM, IDLE, State
 from .model import Action
@@ -52,13 +52,11 @@ class _Writes:
         return f"__nx[{j}] = {value}"
 
 
-def emit(actions: list[Action], fsms: list[FSM], code: Callable[[object], str],
-         slot: Callable[[object], int], thunk_name: Callable[[object], str],
-         states_at: dict[int, State] | None = None) -> list[str]:
-    """Lines (indented for the step function body) for `actions` and `fsms`.
-
-    `states_at`, if given, receives the index in the result of each state's first
-    line (what a failing line belongs to, for the error of a failing cycle)."""
+def emit(actions: list[Action], fsms: list[FSM], emission: Emission) -> list[str]:
+    """Lines (indented for the step function body) for `actions` and `fsms`, each
+    state's lines located at it (what a failing line belongs to, for the error of a
+    failing cycle)."""
+    code, slot, thunk_name = emission.code, emission.slot, emission.name_of
     out: list[str] = []
     for a in actions:
         t = slot(a.trigger)
@@ -79,8 +77,12 @@ def emit(actions: list[Action], fsms: list[FSM], code: Callable[[object], str],
         body += _plan(f, code, slot, thunk_name, writes, len(body), at)
     if writes.deferred:
         out.append("    __w = []")
-    if states_at is not None:
-        states_at.update((len(out) + i, st) for i, st in at.items())
+    base = len(out)
+    for i, text in enumerate(body):  # a state's lines run to the next test of __ps
+        if i in at:
+            emission.locate(base + i, at[i].description, at[i].span)
+        elif text.lstrip().startswith(("if __ps", "elif __ps", "#")):
+            emission.locate(base + i, None)
     out += body
     if writes.deferred:
         out += ["    for __j, __v in __w:", "        __nx[__j] = __v"]

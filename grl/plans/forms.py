@@ -17,6 +17,7 @@ from grl.scheme.compiler import Compiler, SpecialForm, bad_syntax, items, syntax
 from grl.scheme.procedures import apply_procedure
 from grl.scheme.scope import identifier_symbol, is_identifier
 from grl.signals.lifting import as_signal, runtime_value
+from grl.signals.machine import Running
 from grl.signals.signal import Signal, StateElement
 from grl.signals.table import SignalTable
 
@@ -307,7 +308,7 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         from grl.signals.signal import Cell
 
         if isinstance(x, Cell):
-            return RunningOf(x)
+            return Running(x)
         raise LinkError(f"running?: {write_string(x)} is not an action or plan")
 
     interp.define("running?", _named(running, "running?"))
@@ -330,26 +331,6 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         target = identifier_symbol(parts[1][0]).name
         return c.compile(_call(c, lambda: table.request("stop", target, [], span)), scope,
                          tail, span)
-
-
-def running_signal(x: object, span=None) -> Signal:
-    """The trigger register of the action or plan a cell holds (for `running?`)."""
-    d = x.definition if hasattr(x, "definition") else x
-    if isinstance(d, ActionGroup):
-        return d.action.trigger
-    if isinstance(d, Plan):
-        return d.trigger
-    raise LinkError(f"running?: {getattr(x, 'name', x)} is not an action or plan", span)
-
-
-class RunningOf(Signal):
-    """`(running? name)` of a cell: the trigger of whatever action or plan it holds."""
-
-    __slots__ = ()
-    kind = "running"
-
-    def __init__(self, cell: Signal) -> None:
-        super().__init__((cell,), None, None)
 
 
 def _named(fn, name: str):

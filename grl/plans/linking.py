@@ -1,30 +1,82 @@
-"""Linking actions and plans: find them in the signal table, compile each plan to
-its FSM, check calls, arities, `set!` targets and recursion, and name every signal
-the generated code will read (so the linker computes it each cycle)."""
+"""Linking actions and plans (one family of state-machine elements, see
+grl/signals/machine.py): compile each plan to its FSM, check calls, arities, `set!`
+targets and recursion, name every signal the generated code will read (so the linker
+computes it each cycle), and check the plans' writes once every signal is typed.
+What the linker keeps is a `LinkedPlans`: it emits the code (emit.py) and says where
+a plan is."""
 
 from __future__ import annotations
 
 import difflib
+from collections.abc import Callable
 
 from grl.errors import LinkError
+from grl.reader.printer import write_string
+from grl.signals.machine import Emission, Linked, Linking, Typing
 from grl.signals.signal import Cell, Signal, StateElement
 from grl.signals.table import SignalTable
 from grl.source import Span
 
+from . import emit
 from .forms import RESERVED
-from .fsm import FSM, Callee, check_recursion, compile_plan
+from .fsm import FSM, IDLE, Callee, check_recursion, compile_plan
 from .model import Action, ActionGroup, Plan
 
 
-def actions_and_plans(table: SignalTable) -> tuple[dict[str, Action], dict[str, Plan]]:
-    actions: dict[str, Action] = {}
-    plans: dict[str, Plan] = {}
-    for name, cell in table.cells.items():
-        d = cell.definition
-        if isinstance(d, ActionGroup):
-            actions[name] = d.action
-        elif isinstance(d, Plan):
-            plans[name] = d
+class LinkedPlans(Linked):
+    """The actions and the compiled plans of a network, in definition order."""
+
+    def __init__(self, actions: list[Action], fsms: list[FSM], reads: list) -> None:
+        self.actions = actions
+        self.fsms = fsms
+        self.reads = reads
+
+    def type_registers(self, typing: Typing) -> None:
+        for f in self.fsms:  # outer let variables before inner ones
+            for reg, init in f.lets:
+                typing.type_like(reg, init)
+
+    def check(self, typing: Typing) -> None:
+        """What a plan writes into a register (a set!, the arguments of a call or a
+        start) has the register's type and shape, fixed by its initial value."""
+        for f in self.fsms:
+            for st in f.states:
+                for reg, value in st.own + st.writes:
+                    if not isinstance(value, Signal):
+                        continue
+                    r, v = typing.type_of(reg), typing.type_of(value)
+                    if st.kind == "sleep-arm":
+                        if v.shape or v.vtype not in ("number", "any"):
+                            raise LinkError(f"sleep: the duration {v.label} is "
+                                            f"{v.text}, not a number of ms", st.span)
+                        continue
+                    if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
+                        continue
+                    raise LinkError(f"{f.plan.name}: type clash: {v.label} is {v.text} "
+                                    f"but {r.label} holds {r.text} (its initial value "
+                                    f"is {write_string(r.value)})", st.span)
+
+    def emit(self, emission: Emission) -> list[str]:
+        return emit.emit(self.actions, self.fsms, emission)
+
+    def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
+        for f in self.fsms:
+            if f.plan.name == name:
+                sid = read(f.plan.state)
+                if read(f.plan.trigger) is False:
+                    return f"{name}: idle"
+                if sid == IDLE:
+                    return f"{name}: starting at its entry"
+                if 0 <= sid < len(f.states):
+                    return f.states[sid].description
+                return f"{name}: starting"
+        return None
+
+
+def _split(elements: dict) -> tuple[dict[str, Action], dict[str, Plan]]:
+    """By the names of their cells (`(define-signal b a)` makes b a name of a too)."""
+    actions = {n: m for n, m in elements.items() if isinstance(m, Action)}
+    plans = {n: m for n, m in elements.items() if isinstance(m, Plan)}
     return actions, plans
 
 
@@ -39,10 +91,11 @@ def _check_names(table: SignalTable, names) -> None:
                             cell.defined_at or getattr(cell.definition, "span", None))
 
 
-def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[tuple]]:
+def link_plans(elements: dict, linking: Linking) -> LinkedPlans:
     """The actions, the compiled plans (in definition order), and every signal
     their code reads, with the (name, span) of the action or plan that reads it."""
-    actions, plans = actions_and_plans(table)
+    table = linking.table
+    actions, plans = _split(elements)
     _check_names(table, [*actions, *plans])
 
     def callee(name: str, span: Span | None) -> Callee:
@@ -69,7 +122,7 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[tuple]
                         "or bind it with let in the plan)", span)
 
     fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
-    check_recursion(fsms, table.changed())
+    check_recursion(fsms, linking.changed)
     used: list[tuple[Signal, tuple[str, Span | None]]] = []  # with the owner, for messages
     for a in actions.values():
         used += [(x, (a.name, a.span)) for x in
@@ -85,4 +138,4 @@ def link_plans(table: SignalTable) -> tuple[list[Action], list[FSM], list[tuple]
                 if isinstance(value, Signal):
                     used.append((value, here))
             used += [(x, here) for x in (st.test, st.callee) if x is not None]
-    return list(actions.values()), list(fsms.values()), used
+    return LinkedPlans(list(actions.values()), list(fsms.values()), used)

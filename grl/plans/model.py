@@ -8,8 +8,16 @@ is linked (so plans may be written in any order, and follow redefinitions).
 
 from __future__ import annotations
 
-from grl.signals.signal import Group, GroupType, Signal, StateElement
+from grl.signals.machine import Linked, Linking, MachineGroup, StateMachine
+from grl.signals.signal import GroupType, Signal, StateElement
 from grl.source import Span
+
+
+def _link(elements: dict, linking: Linking) -> Linked:
+    """Actions and plans are one family: a plan calls both (linking.py)."""
+    from .linking import link_plans
+
+    return link_plans(elements, linking)
 
 
 class Step:
@@ -30,11 +38,15 @@ class Step:
         self.span = span
 
 
-class Action:
+class Action(StateMachine):
     """An action: trigger and argument registers, clauses, motor vector.
 
     The cell of a defined action holds an `ActionGroup`: the behavior (trigger,
-    motor vector), which is what arbitration sees, carrying the Action."""
+    motor vector), which is what arbitration sees, carrying the Action. As an
+    element (grl/signals/machine.py) it is linked with the plans (linking.py)."""
+
+    role = "action"
+    family = staticmethod(_link)
 
     def __init__(self, name: str, trigger: StateElement, args: dict[str, StateElement],
                  trigger_when: object, terminate_when: object, motor: object,
@@ -48,11 +60,14 @@ class Action:
         self.span = span
 
 
-class Plan(Signal):
-    """A plan: a void signal that turns actions and plans on and off."""
+class Plan(Signal, StateMachine):
+    """A plan: a void signal that turns actions and plans on and off (as a signal, its
+    value is its trigger); an element linked with the actions (linking.py)."""
 
     __slots__ = ("trigger", "args", "steps", "version", "state")
     kind = "plan"
+    role = "plan"
+    family = staticmethod(_link)
 
     def __init__(self, name: str, trigger: StateElement, args: dict[str, StateElement],
                  steps: list[Step], version: int, span: Span | None) -> None:
@@ -66,11 +81,14 @@ class Plan(Signal):
                                   f"{name} state")
 
 
-class ActionGroup(Group):
+class ActionGroup(MachineGroup):
     """The behavior of an action (activation: its trigger), with the action itself."""
 
-    __slots__ = ("action",)
+    __slots__ = ()
 
     def __init__(self, gtype: GroupType, action: Action) -> None:
-        super().__init__(gtype, (action.trigger, action.motor), action.span)
-        self.action = action
+        super().__init__(gtype, (action.trigger, action.motor), action, action.span)
+
+    @property
+    def action(self) -> Action:
+        return self.machine

@@ -1,0 +1,159 @@
+"""The state-machine element protocol: how an action or a plan meets the compiler and
+the runtime without either of them knowing what an action or a plan is (DESIGN.md).
+
+An element (`StateMachine`) is something in the signal table that a trigger register
+turns on and off: it answers its name, its role ("action", "plan"), its trigger
+register and its argument registers. That is all the runtime needs to start, stop and
+ask about it. Elements of one `family` are linked together (a plan's calls are
+checked against the other elements, and recursion among plans is a property of all
+of them): the family's link function, given its elements in definition order and a
+`Linking` context, returns a `Linked` — what the compiled elements read, the checks
+they make once every signal is typed (through a `Typing` context), the code they emit
+into the step function (through an `Emission` context), and a description of an
+element's current state. The compiler keeps the `Linked` in its network; it sees
+elements, never plans.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import NamedTuple
+
+from grl.signals.signal import Group, GroupType, Signal, StateElement
+from grl.signals.table import SignalTable
+from grl.source import Span
+
+Owner = tuple[str, Span | None]
+"""(name, span) of the element (or its form) a signal is read for: unnamed signals
+are labelled and located by it."""
+
+
+class StateMachine:
+    """An element: `name`, `span`, `role`, `trigger` and `args` (name → register),
+    and `family`, the function that links the elements of its kind together:
+    `family(elements, linking) -> Linked`, with the family's elements by the names
+    of their cells, in definition order."""
+
+    __slots__ = ()
+    role = "machine"
+    family: Callable[[dict[str, StateMachine], Linking], Linked]
+
+    def registers(self) -> list[StateElement]:
+        """The trigger, then the argument registers, in order."""
+        return [self.trigger, *self.args.values()]
+
+
+class MachineGroup(Group):
+    """A group that is the behavior of an element (an action's activation and motor
+    vector): arbitration sees the group, the runtime the element it carries."""
+
+    __slots__ = ("machine",)
+
+    def __init__(self, gtype: GroupType, components: tuple, machine: StateMachine,
+                 span: Span | None = None) -> None:
+        super().__init__(gtype, components, span)
+        self.machine = machine
+
+
+def machine_of(definition: object) -> StateMachine | None:
+    """The element a cell's definition is, or is the behavior of (None: neither)."""
+    if isinstance(definition, StateMachine):
+        return definition
+    if isinstance(definition, MachineGroup):
+        return definition.machine
+    return None
+
+
+def machines(table: SignalTable) -> dict[str, StateMachine]:
+    """The table's elements by name, in definition order."""
+    out: dict[str, StateMachine] = {}
+    for name, cell in table.cells.items():
+        m = machine_of(cell.definition)
+        if m is not None:
+            out[name] = m
+    return out
+
+
+class Running(Signal):
+    """`(running? name)` of a cell: the trigger of whatever element it holds once the
+    network is linked (the cell may be defined after the expression is built)."""
+
+    __slots__ = ()
+    kind = "running"
+
+    def __init__(self, cell: Signal) -> None:
+        super().__init__((cell,), None, None)
+
+
+class Linking(NamedTuple):
+    """What a family's link function is handed: the table, every element of the
+    network by name, and the names the transaction being linked changed."""
+
+    table: SignalTable
+    machines: dict[str, StateMachine]
+    changed: list[str]
+
+
+class SignalType(NamedTuple):
+    """A linked signal's type as a check sees it: "number", "bool", "symbol" or
+    "any"; its shape (() or (n,)); its label; its value if it is a constant or a
+    register (the initial value); and `text`, e.g. "a vector of 3 numbers"."""
+
+    vtype: str
+    shape: tuple
+    label: str
+    value: object
+    text: str
+
+
+class Typing:
+    """What the linker offers a `Linked` to type its registers and check its writes."""
+
+    def type_like(self, register: Signal, init: Signal) -> None:
+        """Give `register` (a let variable) the type and shape of `init`."""
+        raise NotImplementedError
+
+    def type_of(self, signal: Signal) -> SignalType:
+        raise NotImplementedError
+
+
+class Emission:
+    """What the generator hands a `Linked` to emit its code: the Python expression of
+    a signal's committed value (`code`), the state slot of a register (`slot`), a
+    name bound to a Python object in the step function's namespace (`name_of`), and
+    `locate(index, description, span)`: the line at `index` of the emitted lines (and
+    those after it, up to the next located index) computes that part of an element,
+    what a failing cycle's error names; a description of None ends the part."""
+
+    def __init__(self, code: Callable[[object], str], slot: Callable[[object], int],
+                 name_of: Callable[[object], str]) -> None:
+        self.code = code
+        self.slot = slot
+        self.name_of = name_of
+        self.located: dict[int, tuple[str, Span | None] | None] = {}
+
+    def locate(self, index: int, description: str | None, span: Span | None = None) -> None:
+        self.located[index] = (description, span) if description is not None else None
+
+
+class Linked:
+    """A family's elements, linked. `reads`: every signal their code reads, with its
+    owner (the linker computes each one every cycle)."""
+
+    reads: list[tuple[object, Owner]]
+
+    def type_registers(self, typing: Typing) -> None:
+        """Type the registers that take their type from a signal (before ordering)."""
+
+    def check(self, typing: Typing) -> None:
+        """Checks that need every signal typed (raise LinkError)."""
+
+    def emit(self, emission: Emission) -> list[str]:
+        """Lines for the step function body (indented four spaces), run after every
+        signal is computed, with `__nx` holding the default next state."""
+        raise NotImplementedError
+
+    def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
+        """Where the element `name` is, read from committed state (`read(register)`);
+        None if `name` is not one of these elements that has states."""
+        return None
