@@ -217,18 +217,50 @@ def _run_forked(cases: list[dict]) -> list[dict]:
     return results
 
 
+WARM_PARTS = ("reader", "scheme", "signals", "compiler", "runtime", "plans", "behaviors",
+              "sim")
+"""The parts of grl a server imports whole before it forks (the hosts that need a network
+or an optional extra are left out)."""
+
+
+def _warm_up(tmp: str) -> None:
+    """Import and run everything a case may use, once, before any fork: a child then
+    neither pays first-use costs nor imports a module from disk that an edit has made
+    newer than the ones already in memory (a run tests one version of the code)."""
+    import importlib
+    import pkgutil
+    from contextlib import redirect_stdout
+
+    from fuzz_mutations import seeds
+
+    from grl import Runtime
+    from grl.cli import main
+
+    for part in WARM_PARTS:
+        package = importlib.import_module(f"grl.{part}")
+        for info in pkgutil.walk_packages(package.__path__, f"grl.{part}."):
+            importlib.import_module(info.name)
+    path = os.path.join(tmp, "warm-up.grl")
+    for text in seeds().values():
+        rt = Runtime()
+        rt.eval(text)
+        rt.step(5)
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+        with open(os.devnull, "w") as sink, redirect_stdout(sink):
+            main(["check", path])
+
+
 def serve() -> None:
     import gc
     import tempfile
 
     import fuzz_cases  # noqa: F401  (imported once, before any fork)
 
-    from grl import Runtime
-
-    Runtime().eval("(define-signal warm-up 1)")  # every first-use cost paid once, here
-    gc.collect()
-    gc.freeze()  # the children's collector leaves the server's objects (and pages) alone
     with tempfile.TemporaryDirectory(prefix="grl-fuzz-") as tmp:
+        _warm_up(tmp)
+        gc.collect()
+        gc.freeze()  # the children's collector leaves the server's objects (and pages) alone
         for line in sys.stdin:
             cases = [{**c, "dir": tmp} for c in json.loads(line)]
             print(json.dumps(_run_batch(cases)), flush=True)
