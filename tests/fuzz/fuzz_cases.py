@@ -1,9 +1,11 @@
-"""What one fuzz case does. It runs in a process of its own (fuzz_pool forks one per
-case), so a case may crash, loop or fill memory without touching the suite.
+"""What one fuzz case does. It runs in a child process (fuzz_pool forks one per batch
+of cases, and a new one when a case ends its child), so a case may crash, loop or
+fill memory without touching the suite.
 
 A case is a dict: `mode` (eval, check, redefine; exec for the harness's own tests),
 `text` (the mutated program), `source` (the seed's path, used as the source name),
-`cycles`, `soft` (CPU seconds before the case is stopped) and `seed`. The result is a
+`cycles`, `soft` (CPU seconds a phase may take before the case is stopped), `hard`
+(wall seconds before the server kills it) and `seed`. The result is a
 dict whose `status` is one of
 
     ok         the program loaded and every cycle ran
@@ -44,8 +46,8 @@ from grl import Runtime
 from grl.errors import GrlError, ProgramExit
 from grl.reader import write_string
 
-ACCEPTED = ("ok", "rejected", "run-error", "exit", "timeout")
 FAILURES = ("escape", "hang", "violation", "crash")
+"""The statuses that fail the suite; ok, rejected, run-error, exit and timeout do not."""
 
 INPUT_VALUES = [0.0, -1.0, 1e308, -1e308, math.inf, -math.inf, 5e-324, 3000.0, math.nan]
 """What the host feeds a number input now and then (NaN may be refused: an InputError)."""
@@ -144,10 +146,12 @@ def _frames(tb, last: int = 30) -> list[str]:
 
 
 def _escape(e: BaseException) -> dict:
+    """The exception that escaped; its signature names the innermost function of grl it
+    came through (without the line, so that an edit elsewhere in the file keeps it)."""
     frames = _frames(e.__traceback__)
-    own = [f for f in frames if f.startswith("grl/")]
-    innermost = own[-1].split(" in ")[0].rsplit(":", 1)[0] + " in " + own[-1].split(" in ")[1] \
-        if own else (frames[-1] if frames else "?")
+    own = [f for f in frames if f.startswith("grl/")] or frames or ["?:0 in ?"]
+    place, function = own[-1].split(" in ", 1)
+    innermost = f"{place.rsplit(':', 1)[0]} in {function}"
     return {"status": "escape", "phase": _phase, "type": type(e).__name__,
             "message": str(e)[:300], "frames": frames[-8:],
             "signature": f"{type(e).__name__} from {innermost}"}
@@ -264,14 +268,14 @@ def _cycles(rt: Runtime, case: dict) -> dict:
                 rt.set_input(name, _odd_value(rng, rt.value(name)))
             except GrlError:
                 refused += 1
-        cycle, time = rt.cycle, rt.time
+        cycle, now = rt.cycle, rt.time
         try:
             rt.step()
         except GrlError as e:
             if _is_exit(e):
                 return _exit(e)
             error = _error(e)
-            if (rt.cycle, rt.time) != (cycle, time):
+            if (rt.cycle, rt.time) != (cycle, now):
                 return {"status": "violation", "phase": "step",
                         "detail": f"a failed cycle moved the clock from cycle {cycle} to "
                                   f"{rt.cycle}: {error['first_line']}"}
@@ -295,7 +299,9 @@ def _odd_value(rng: random.Random, now: object) -> object:
         return rng.choice([True, False])
     if isinstance(now, np.ndarray):
         if now.dtype.kind == "b":
-            return rng.random() < 0.5 if rng.random() < 0.2 else np.full(now.shape, rng.random() < 0.5)
+            if rng.random() < 0.2:
+                return rng.random() < 0.5  # a scalar where a vector is wanted
+            return np.full(now.shape, rng.random() < 0.5)
         values = [rng.choice(INPUT_VALUES) for _ in range(now.size)]
         if now.dtype.kind in "iu":
             values = [rng.choice([0, -1, 2**40]) for _ in range(now.size)]

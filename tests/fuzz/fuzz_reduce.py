@@ -82,8 +82,10 @@ def summary(mode: str, results: list[dict], seconds: float) -> str:
     line = (f"fuzz {mode}: {len(results)} cases in {seconds:.1f} s: {parts}; slowest case "
             f"that finished {slowest:.2f} s of CPU")
     if unlocated:
+        samples = sorted({e["first_line"] for e in errors if not e["located"]})[:3]
         line += (f"; errors without a location: {sum(unlocated.values())} "
-                 f"({', '.join(f'{k} {v}' for k, v in unlocated.most_common())})")
+                 f"({', '.join(f'{k} {v}' for k, v in unlocated.most_common())}), e.g. "
+                 + " | ".join(samples))
     return line
 
 
