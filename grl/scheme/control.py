@@ -7,7 +7,7 @@ from grl.errors import SchemeError
 from grl.reader.datum import NIL, UNSPECIFIED, MString, Pair, list_to_python, make_list
 from grl.scheme.conditions import error_object, is_error_object
 from grl.scheme.dynamic import handlers, payload, scheme_raise, signaled
-from grl.scheme.forms_more import Promise, force
+from grl.scheme.forms_derived import Promise, force
 from grl.scheme.primitives import PRIMITIVES, Parameter, primitive, wrong_type
 from grl.scheme.procedures import (
     CALLCC,

@@ -110,7 +110,7 @@ def runtime_primitive(
 
         lifting.__name__ = fn.__name__
         lifting.__doc__ = fn.__doc__
-        # the operation a signal computes every cycle; numeric.py makes the compute
+        # the operation a signal computes every cycle; math_procedures.py makes the compute
         # of sqrt, log, expt, asin and acos refuse complex results (SPEC §5)
         lifting.compute = fn  # type: ignore[attr-defined]
         lifting.lifts = True  # type: ignore[attr-defined]

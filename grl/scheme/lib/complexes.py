@@ -1,5 +1,5 @@
 """R7RS complex numbers (6.2.6): their procedures, and the complex side of the
-transcendental functions that `numeric.py` calls for complex arguments or results.
+transcendental functions that `math_procedures.py` calls for complex arguments or results.
 
 Branch cuts follow R7RS's definitions in terms of `log` and `sqrt`: the imaginary
 part of `(log z)` is in (-pi, pi], `(sqrt z)` has a positive real part or a zero real

@@ -9,7 +9,7 @@ makes the result inexact (contagion). Booleans are not numbers, and `type(x) is 
 
 Every arithmetic procedure first tries two ints, then two or more reals; complex
 numbers are only looked for on the slow path, so they cost the fast ones nothing.
-Integer division, rounding and the transcendental functions are in `numeric.py`,
+Integer division, rounding and the transcendental functions are in `math_procedures.py`,
 the complex procedures (`make-rectangular`, `magnitude` ...) in `complexes.py`.
 """
 
@@ -34,7 +34,7 @@ _EXACT_TYPES = frozenset((int, Fraction, ExactComplex))
 _MISSING = object()  # marks an absent optional argument
 
 
-# --- helpers shared with numeric.py ------------------------------------------------
+# --- helpers shared with math_procedures.py ---------------------------------------
 
 def norm(x: int | Fraction) -> int | Fraction:
     """An exact result with an integral Fraction turned into an int."""

@@ -1,13 +1,12 @@
-"""More special forms: macros, quasiquote, values, records, parameters, guard,
-promises, case-lambda, include, cond-expand and import."""
+"""The derived forms of R7RS 4.2-4.3 that compile to their own nodes: define-values
+and let-values, define-record-type, parameterize, guard, delay and delay-force
+(promises), case-lambda."""
+
 
 from __future__ import annotations
 
-import os
-
 from grl.errors import SchemeError
-from grl.reader.datum import NIL, UNSPECIFIED, Pair, Symbol, list_to_python, make_list
-from grl.scheme import nodes
+from grl.reader.datum import NIL, UNSPECIFIED, Pair, make_list
 from grl.scheme.compiler import (
     Compiler,
     TopScope,
@@ -27,141 +26,11 @@ from grl.scheme.scope import (
     global_cell,
     identifier_symbol,
     is_identifier,
-    strip,
 )
-from grl.scheme.syntax_rules import make_syntax_rules
 from grl.scheme.values import as_tuple
 
-# --- macros ----------------------------------------------------------------------
-
-
-def _syntax_binding(c: Compiler, form, scope, span, name: str):
-    parts = items(form, _shape(name), span)
-    if len(parts) != 3 or not is_identifier(parts[1][0]):
-        raise bad_syntax(form, _shape(name), span)
-    kw = parts[1][0]
-    return kw, make_syntax_rules(c, parts[2][0], scope, identifier_symbol(kw).name,
-                                 parts[2][1] or span)
-
-
-@special("define-syntax", "(define-syntax keyword (syntax-rules ...))")
-def _define_syntax(c: Compiler, form, scope, tail, span):
-    # (define-syntax keyword transformer), at top level
-    if type(scope) is not TopScope:
-        raise syntax_error("define-syntax: bad syntax (not allowed here)", span)
-    kw, macro = _syntax_binding(c, form, scope, span, "define-syntax")
-    global_cell(c.globals, identifier_symbol(kw)).value = macro
-    return nodes.constant_node(UNSPECIFIED)
-
-
-def _body_define_syntax(c: Compiler, form, scope, span) -> list:
-    kw, macro = _syntax_binding(c, form, scope, span, "define-syntax")
-    scope.bind(kw, macro)
-    return []
-
-
-BODY_REWRITES["define-syntax"] = _body_define_syntax
-
-
-def _let_syntax(c: Compiler, form, scope, tail, span, name: str, recursive: bool):
-    shape = _shape(name)
-    parts = items(form, shape, span)
-    if len(parts) < 3:
-        raise bad_syntax(form, shape, span)
-    inner = Scope(scope, scope.frame) if type(scope) is not TopScope \
-        else TopScope(scope, scope.frame)
-    for b, bspan in items(parts[1][0], shape, span):
-        bp = items(b, shape, bspan or span) if type(b) is Pair else []
-        if len(bp) != 2 or not is_identifier(bp[0][0]):
-            raise bad_syntax(form, shape, bspan or span, "each binding must be (keyword spec)")
-        macro = make_syntax_rules(c, bp[1][0], inner if recursive else scope,
-                                  identifier_symbol(bp[0][0]).name, bspan or span)
-        inner.bind(bp[0][0], macro)
-    if type(inner) is TopScope:
-        return c.compile_seq(parts[2:], inner, tail, span)
-    return c.compile_body(parts[2:], inner, span, shape, tail)
-
-
-@special("let-syntax", "(let-syntax ((keyword (syntax-rules ...)) ...) body ...)")
-def _let_syntax_form(c, form, scope, tail, span):
-    return _let_syntax(c, form, scope, tail, span, "let-syntax", False)
-
-
-@special("letrec-syntax", "(letrec-syntax ((keyword (syntax-rules ...)) ...) body ...)")
-def _letrec_syntax_form(c, form, scope, tail, span):
-    return _let_syntax(c, form, scope, tail, span, "letrec-syntax", True)
-
-
-# --- quasiquote ------------------------------------------------------------------
-
-def _qq_tag(x: object) -> str | None:
-    if type(x) is Pair and is_identifier(x.car) and type(x.cdr) is Pair and x.cdr.cdr is NIL:
-        name = identifier_symbol(x.car).name
-        if name in ("quasiquote", "unquote", "unquote-splicing"):
-            return name
-    return None
-
-
-@special("quasiquote", "(quasiquote template)")
-def _quasiquote(c: Compiler, form, scope, tail, span):
-    # (quasiquote template), nesting levels counted
-    parts = items(form, _shape("quasiquote"), span)
-    if len(parts) != 2:
-        raise bad_syntax(form, _shape("quasiquote"), span)
-    return _qq(c, parts[1][0], 1, scope, span)
-
-
-def _qq(c: Compiler, x: object, depth: int, scope, span):
-    tag = _qq_tag(x)
-    if tag == "unquote":
-        if depth == 1:
-            return c.compile(x.cdr.car, scope, False, x.cdr.span or span)
-        return _qq_list2(Symbol.intern("unquote"), _qq(c, x.cdr.car, depth - 1, scope, span))
-    if tag == "quasiquote":
-        return _qq_list2(Symbol.intern("quasiquote"), _qq(c, x.cdr.car, depth + 1, scope, span))
-    if type(x) is Pair:
-        head = x.car
-        if _qq_tag(head) == "unquote-splicing":
-            rest = _qq(c, x.cdr, depth, scope, span)
-            if depth == 1:
-                spliced = c.compile(head.cdr.car, scope, False, head.cdr.span or span)
-                return lambda env: _append(spliced(env), rest(env), span)
-            inner = _qq_list2(Symbol.intern("unquote-splicing"),
-                              _qq(c, head.cdr.car, depth - 1, scope, span))
-            return lambda env: Pair(inner(env), rest(env))
-        car = _qq(c, head, depth, scope, span)
-        cdr = _qq(c, x.cdr, depth, scope, span)
-        return lambda env: Pair(car(env), cdr(env))
-    if type(x) is list:
-        lst = _qq(c, make_list(x), depth, scope, span)
-        return lambda env: list(lst(env))
-    return nodes.constant_node(strip(x))
-
-
-def _qq_list2(tag: Symbol, inner):
-    return lambda env: Pair(tag, Pair(inner(env), NIL))
-
-
-def _append(spliced: object, rest: object, span) -> object:
-    out = list_to_python(spliced)
-    if out is None:
-        raise fail("unquote-splicing: expected a list, got", spliced).located(span)
-    return make_list(out, rest)
-
-
-@special("unquote", "(unquote expression) inside a quasiquote")
-def _unquote(c, form, scope, tail, span):
-    raise syntax_error("unquote: bad syntax (a comma is only allowed inside a quasiquote)",
-                       span)
-
-
-@special("unquote-splicing", "(unquote-splicing expression) inside a quasiquote")
-def _unquote_splicing(c, form, scope, tail, span):
-    raise syntax_error("unquote-splicing: bad syntax (,@ is only allowed inside a "
-                       "quasiquote)", span)
-
-
 # --- multiple values -------------------------------------------------------------
+
 
 def _destructure(formals: object, shape: str, form, span) -> tuple[list, object]:
     names = []
@@ -518,123 +387,6 @@ def _case_lambda(c: Compiler, form, scope, tail, span):
         makers.append(c.compile_lambda(cp[0][0], cp[1:], scope, cspan or span,
                                        "case-lambda", shape))
     return lambda env: CaseLambda([m(env) for m in makers], "case-lambda")
-
-
-# --- include, cond-expand, import ------------------------------------------------
-
-def _fold_case(x: object) -> object:
-    """include-ci: the data with every symbol folded to lower case."""
-    if type(x) is Symbol:
-        return Symbol.intern(x.name.casefold())
-    if type(x) is Pair:
-        p = x
-        while type(p) is Pair:
-            p.car = _fold_case(p.car)
-            if type(p.cdr) is not Pair:
-                p.cdr = _fold_case(p.cdr)
-            p = p.cdr
-        return x
-    if type(x) is list:
-        return [_fold_case(e) for e in x]
-    return x
-
-
-def _included_forms(c: Compiler, form, span, name: str) -> list:
-    from grl.reader import read_located, read_source
-
-    base = os.path.dirname(span.source) if span and os.path.exists(span.source) else "."
-    out = []
-    for f, fspan in items(form, _shape(name), span)[1:]:
-        if not hasattr(f, "s"):
-            raise bad_syntax(form, _shape(name), fspan or span, "file names must be strings")
-        path = os.path.join(base, f.s)
-        try:
-            text = read_source(path)
-        except OSError as e:
-            from grl.scheme.conditions import error_object
-
-            raise error_object(f"{name}: cannot read {path}: {e.strerror}", (),
-                               category="file").located(fspan or span) from None
-        forms = read_located(text, path)
-        if name == "include-ci":
-            forms = [(_fold_case(x), s) for x, s in forms]
-        out.extend(forms)
-    return out
-
-
-@special("include", "(include \"file\" ...)")
-def _include(c: Compiler, form, scope, tail, span):
-    forms = _included_forms(c, form, span, "include")
-    if type(scope) is TopScope:
-        return c.compile_seq(forms, scope, tail, span)
-    return c.compile_body(forms, Scope(scope, scope.frame), span, _shape("include"), tail)
-
-
-@special("include-ci", "(include-ci \"file\" ...)")
-def _include_ci(c: Compiler, form, scope, tail, span):
-    forms = _included_forms(c, form, span, "include-ci")
-    if type(scope) is TopScope:
-        return c.compile_seq(forms, scope, tail, span)
-    return c.compile_body(forms, Scope(scope, scope.frame), span, _shape("include-ci"), tail)
-
-
-for _name in ("include", "include-ci"):
-    BODY_REWRITES[_name] = (lambda n: lambda c, form, scope, span:
-                            _included_forms(c, form, span, n))(_name)
-
-
-@special("syntax-error", "(syntax-error message irritant ...)")
-def _syntax_error(c: Compiler, form, scope, tail, span):
-    # (syntax-error "message" form ...): reported when the expansion is compiled
-    parts = items(form, _shape("syntax-error"), span)
-    if len(parts) < 2 or not hasattr(parts[1][0], "s"):
-        raise bad_syntax(form, _shape("syntax-error"), span)
-    from grl.scheme.conditions import error_object
-
-    raise error_object(parts[1][0].s, tuple(strip(x) for x, _ in parts[2:])).located(span)
-
-
-def _feature_true(req: object) -> bool:
-    from grl.scheme.primitives import PRIMITIVES
-
-    if is_identifier(req):
-        name = identifier_symbol(req).name
-        feats = PRIMITIVES.get("features")
-        have = {s.name for s in feats()} if feats else {"r7rs"}
-        return name in have or name == "else"
-    if type(req) is Pair and is_identifier(req.car):
-        op = identifier_symbol(req.car).name
-        args = list(req.cdr)
-        if op == "and":
-            return all(_feature_true(a) for a in args)
-        if op == "or":
-            return any(_feature_true(a) for a in args)
-        if op == "not" and len(args) == 1:
-            return not _feature_true(args[0])
-        if op == "library" and len(args) == 1 and type(args[0]) is Pair:
-            return identifier_symbol(args[0].car).name in ("scheme", "grl") \
-                if is_identifier(args[0].car) else False
-    return False
-
-
-@special("cond-expand", "(cond-expand (feature-requirement form ...) ...)")
-def _cond_expand(c: Compiler, form, scope, tail, span):
-    # (cond-expand (requirement form ...) ...): chosen when compiled
-    for cl, cspan in items(form, _shape("cond-expand"), span)[1:]:
-        if type(cl) is not Pair:
-            raise bad_syntax(form, _shape("cond-expand"), cspan or span)
-        if _feature_true(cl.car):
-            body = Pair(c.alias("begin"), cl.cdr, cspan or span)
-            if type(scope) is not TopScope and cl.cdr is NIL:
-                return nodes.constant_node(UNSPECIFIED)
-            return c.compile(body, scope, tail, cspan or span)
-    return nodes.constant_node(UNSPECIFIED)
-
-
-@special("import", "(import import-set ...)")
-def _import(c, form, scope, tail, span):
-    # (import (scheme base) ...): every standard library is always present
-    return nodes.constant_node(UNSPECIFIED)
 
 
 __all__ = ["Promise", "force"]
