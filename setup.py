@@ -3,5 +3,7 @@ top-level `repl`); everything else is in pyproject.toml."""
 
 from setuptools import find_packages, setup
 
-setup(packages=[*find_packages(include=["grl", "grl.*"]), "grl_repl"],
-      package_dir={"grl_repl": "repl"})
+setup(
+    packages=[*find_packages(include=["grl", "grl.*"]), "grl_repl"],
+    package_dir={"grl_repl": "repl"},
+)

@@ -86,9 +86,10 @@ def py_trees_tree(n: int, workload: str, world: _World):
             world.command = self.i
             return Status.SUCCESS
 
-    children = [py_trees.composites.Sequence(f"pair {i}", memory=False,
-                                             children=[Condition(i), Action(i)])
-                for i in range(n)]
+    children = [
+        py_trees.composites.Sequence(f"pair {i}", memory=False, children=[Condition(i), Action(i)])
+        for i in range(n)
+    ]
     children.append(Action(-1))
     root = py_trees.composites.Selector("arbitrate", memory=False, children=children)
     root.setup_with_descendants()
@@ -152,13 +153,16 @@ def main() -> None:
     args = parser.parse_args()
     try:
         import py_trees  # noqa: F401
+
         have_py_trees = True
     except ImportError:
         have_py_trees = False
         print("py_trees is not installed (pip install py_trees): GRL figures only")
-    print(f"{'workload':>8} {'scenario':>9} {'N':>4} {'GRL us/tick':>12} "
-          f"{'py_trees us/tick':>17} {'GRL us/node':>12} {'py_trees us/node':>17} "
-          f"{'ratio':>7}")
+    print(
+        f"{'workload':>8} {'scenario':>9} {'N':>4} {'GRL us/tick':>12} "
+        f"{'py_trees us/tick':>17} {'GRL us/node':>12} {'py_trees us/node':>17} "
+        f"{'ratio':>7}"
+    )
     for workload in ("bands", "vector"):
         name = "range" if workload == "bands" else "sensors"
         for scenario in ("rotating", "none"):
@@ -178,13 +182,16 @@ def main() -> None:
                 ratio = f"{p / g:>6.0f}x" if p else f"{'-':>7}"
                 pt = f"{p:>17.1f} " if p else f"{'-':>17} "
                 pn = f"{p / n:>17.2f} " if p else f"{'-':>17} "
-                print(f"{workload:>8} {scenario:>9} {n:>4} {g:>12.2f} {pt}{g / n:>12.3f} "
-                      f"{pn}{ratio}")
+                print(
+                    f"{workload:>8} {scenario:>9} {n:>4} {g:>12.2f} {pt}{g / n:>12.3f} {pn}{ratio}"
+                )
             g_m = (per_n[100][0] - per_n[10][0]) / 90
             if have_py_trees:
                 p_m = (per_n[100][1] - per_n[10][1]) / 90
-                print(f"{workload:>8} {scenario:>9} {'marginal':>17} {'':>17} {g_m:>12.3f} "
-                      f"{p_m:>17.2f} {p_m / g_m:>6.0f}x")
+                print(
+                    f"{workload:>8} {scenario:>9} {'marginal':>17} {'':>17} {g_m:>12.3f} "
+                    f"{p_m:>17.2f} {p_m / g_m:>6.0f}x"
+                )
             else:
                 print(f"{workload:>8} {scenario:>9} {'marginal':>17} {'':>17} {g_m:>12.3f}")
     rt = grl_runtime(10, "bands")

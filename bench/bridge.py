@@ -48,13 +48,21 @@ def code(k: int) -> float:
 
 def scan(k: int) -> bytes:
     T = STORE.types
-    header = T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=0, nanosec=0),
-                                      frame_id="base_scan")
+    header = T["std_msgs/msg/Header"](
+        stamp=T["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id="base_scan"
+    )
     msg = T["sensor_msgs/msg/LaserScan"](
-        header=header, angle_min=0.0, angle_max=2 * np.pi * 359 / 360,
-        angle_increment=2 * np.pi / 360, time_increment=0.0, scan_time=1 / HZ,
-        range_min=0.12, range_max=3.5, ranges=np.full(360, code(k), dtype=np.float32),
-        intensities=np.zeros(0, dtype=np.float32))
+        header=header,
+        angle_min=0.0,
+        angle_max=2 * np.pi * 359 / 360,
+        angle_increment=2 * np.pi / 360,
+        time_increment=0.0,
+        scan_time=1 / HZ,
+        range_min=0.12,
+        range_max=3.5,
+        ranges=np.full(360, code(k), dtype=np.float32),
+        intensities=np.zeros(0, dtype=np.float32),
+    )
     return bytes(STORE.serialize_cdr(msg, "sensor_msgs/msg/LaserScan"))
 
 
@@ -97,10 +105,25 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         program = Path(tmp) / "speed.grl"
         program.write_text(PROGRAM)
-        bridge = subprocess.Popen([sys.executable, "-m", "grl", "bridge", str(program),
-                                   "--robot", "turtlebot", "--connect", ep, "--hz", str(HZ)],
-                                  cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                  text=True)
+        bridge = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "grl",
+                "bridge",
+                str(program),
+                "--robot",
+                "turtlebot",
+                "--connect",
+                ep,
+                "--hz",
+                str(HZ),
+            ],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         try:
             k = 0
             while commands[0] == 0:  # the bridge is up once its first (zero) command comes
@@ -132,11 +155,15 @@ def main() -> None:
     session.close()
     ms = np.array(latencies) * 1000.0
     print(f"bridge at {HZ} Hz on loopback, {len(ms)} round trips of {k - 1000} scans published")
-    print(f"round trip scan -> cmd_vel: p50 {np.percentile(ms, 50):.1f} ms, "
-          f"p99 {np.percentile(ms, 99):.1f} ms, max {ms.max():.1f} ms "
-          f"(target p99 < {1000 / HZ + 5:.0f} ms)")
-    print(f"bridge CPU: {(cpu1 - cpu0) / cycles * 1e3:.2f} ms per cycle over {cycles} cycles "
-          f"({100 * (cpu1 - cpu0) / (t1 - t0):.0f}% of one core)")
+    print(
+        f"round trip scan -> cmd_vel: p50 {np.percentile(ms, 50):.1f} ms, "
+        f"p99 {np.percentile(ms, 99):.1f} ms, max {ms.max():.1f} ms "
+        f"(target p99 < {1000 / HZ + 5:.0f} ms)"
+    )
+    print(
+        f"bridge CPU: {(cpu1 - cpu0) / cycles * 1e3:.2f} ms per cycle over {cycles} cycles "
+        f"({100 * (cpu1 - cpu0) / (t1 - t0):.0f}% of one core)"
+    )
     print(out.strip().splitlines()[-3] if out.strip() else "")
 
 

@@ -62,8 +62,10 @@ def block(program: str, world: str, record: str | None) -> tuple[float, float, f
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "run.mcap")
-        print(f"{'run':<28} {'alone':>9} {'recording':>10} {'wall':>5} {'loop cpu':>9} "
-              f"{'+writer':>8}   (load {os.getloadavg()[0]:.1f})")
+        print(
+            f"{'run':<28} {'alone':>9} {'recording':>10} {'wall':>5} {'loop cpu':>9} "
+            f"{'+writer':>8}   (load {os.getloadavg()[0]:.1f})"
+        )
         for program, world in RUNS:
             alone, recording = [], []
             block(program, world, None)  # warm up: imports, first link
@@ -74,10 +76,12 @@ def main() -> None:
             med = [statistics.median(x) for x in zip(*alone)]
             rec = [statistics.median(x) for x in zip(*recording)]
             size = os.path.getsize(path)
-            print(f"{program + ' in ' + world:<28} {med[0] / CYCLES * 1e6:7.1f}us "
-                  f"{rec[0] / CYCLES * 1e6:8.1f}us {rec[0] / med[0]:5.2f} "
-                  f"{rec[1] / med[1]:9.2f} {(rec[1] + rec[2]) / med[1]:8.2f}   "
-                  f"({size / CYCLES:.0f} bytes/cycle)")
+            print(
+                f"{program + ' in ' + world:<28} {med[0] / CYCLES * 1e6:7.1f}us "
+                f"{rec[0] / CYCLES * 1e6:8.1f}us {rec[0] / med[0]:5.2f} "
+                f"{rec[1] / med[1]:9.2f} {(rec[1] + rec[2]) / med[1]:8.2f}   "
+                f"({size / CYCLES:.0f} bytes/cycle)"
+            )
         print(f"(load {os.getloadavg()[0]:.1f} at the end)")
 
 

@@ -85,7 +85,13 @@ class HandWritten:
     def step(self, st: tuple, t: float, cycle: int) -> tuple:
         n, trig, until, ptrig, state, deadline = st
         n2, trig2, until2, ptrig2, state2, deadline2 = (
-            n[:], trig[:], until[:], ptrig[:], state[:], deadline[:])
+            n[:],
+            trig[:],
+            until[:],
+            ptrig[:],
+            state[:],
+            deadline[:],
+        )
         k, ms = self.k, self.ms
         now = t * 1000.0
         values = []
@@ -149,6 +155,7 @@ def generated_loop(fn, inp, st0):
         st = st0
         for c in range(WARM, WARM + n):
             st = fn(inp, st, c * DT, DT, c)[1]
+
     return run
 
 
@@ -157,6 +164,7 @@ def hand_loop(hw: HandWritten, st0):
         st = st0
         for c in range(WARM, WARM + n):
             st = hw.step(st, c * DT, c)[1]
+
     return run
 
 
@@ -174,8 +182,14 @@ def check_same(rt: Runtime, hw: HandWritten, cycles: int) -> tuple:
     regs = []
     for i in range(N):
         a = cells[f"a{i}"].definition.action
-        regs.append((key_of(cells[f"n{i}"].definition), key_of(a.trigger),
-                     key_of(a.args["until"]), key_of(cells[f"p{i}"].definition.trigger)))
+        regs.append(
+            (
+                key_of(cells[f"n{i}"].definition),
+                key_of(a.trigger),
+                key_of(a.args["until"]),
+                key_of(cells[f"p{i}"].definition.trigger),
+            )
+        )
     st = [s.init for s in sf.slots]
     for *_, jp in regs:  # what the top-level (start (p_i)) does before cycle 0
         st[jp] = True
@@ -203,18 +217,21 @@ def main() -> None:
     st, hst, _ = check_same(rt, hw, WARM)
     *_, counts = check_same(rt, hw, WARM + CYCLES)
     lines = len(sf.source.splitlines())
-    print(f"{N} plans and {N} actions: {len(sf.slots)} state slots, {lines} generated "
-          f"lines; loaded in {t_load:.1f} s")
-    print(f"correctness: counts, triggers and arguments agree over {WARM + CYCLES} cycles "
-          f"({counts} loop iterations done in all)")
+    print(
+        f"{N} plans and {N} actions: {len(sf.slots)} state slots, {lines} generated "
+        f"lines; loaded in {t_load:.1f} s"
+    )
+    print(
+        f"correctness: counts, triggers and arguments agree over {WARM + CYCLES} cycles "
+        f"({counts} loop iterations done in all)"
+    )
 
     t_a = per_cycle_us(generated_loop(sf.fn, [], st))
     rt.step(WARM)
     t_step = per_cycle_us(rt.step)
     t_b = per_cycle_us(hand_loop(hw, hst))
     print(f"{'(a) generated step function':36} {t_a:8.1f} us/cycle")
-    print(f"{'(a) rt.step()':36} {t_step:8.1f} us/cycle  (runtime overhead "
-          f"{t_step - t_a:+.1f} us)")
+    print(f"{'(a) rt.step()':36} {t_step:8.1f} us/cycle  (runtime overhead {t_step - t_a:+.1f} us)")
     print(f"{'(b) hand-written FSMs':36} {t_b:8.1f} us/cycle")
     print(f"a/b = {t_a / t_b:.2f}  (target <= 1.5)")
     diagnose(sf, st)
@@ -228,8 +245,10 @@ def diagnose(sf, st) -> None:
     lines = sf.source.splitlines()
     nx = next(i for i, line in enumerate(lines) if line.startswith("    __nx = "))
     plans = next(i for i, line in enumerate(lines) if line.startswith("    # plan ")) - 1
-    for label, cut in (("signals and next-state list", nx + 1),
-                       ("  + the actions' self-updates", plans)):
+    for label, cut in (
+        ("signals and next-state list", nx + 1),
+        ("  + the actions' self-updates", plans),
+    ):
         ns = dict(sf.fn.__globals__)
         src = "\n".join(lines[:cut] + ["    return (), __nx"]) + "\n"
         exec(compile(src, "<cut>", "exec"), ns)

@@ -63,10 +63,18 @@ def main() -> None:
     interp.eval_string(SCHEME, "<bench>")
     workloads = [
         ("(fib 25)", lambda: interp.eval_string("(fib 25)"), lambda: fib(25), 15.0),
-        ("tail loop 10^6", lambda: interp.eval_string("(count-to 1000000)"),
-         lambda: count_to(1_000_000), None),
-        ("map/filter/assoc 10^5", lambda: interp.eval_string("(lists 100000)"),
-         lambda: lists(100_000), None),
+        (
+            "tail loop 10^6",
+            lambda: interp.eval_string("(count-to 1000000)"),
+            lambda: count_to(1_000_000),
+            None,
+        ),
+        (
+            "map/filter/assoc 10^5",
+            lambda: interp.eval_string("(lists 100000)"),
+            lambda: lists(100_000),
+            None,
+        ),
     ]
     assert interp.eval_string("(fib 20)") == fib(20)
     print(f"{'workload':24} {'scheme':>10} {'python':>10} {'ratio':>7}  target")

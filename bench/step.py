@@ -56,10 +56,13 @@ def network() -> tuple[list[tuple[str, object]], list[tuple[str, str, object]]]:
             (f"d{k}", ("abs", ("-", f"c{k}", f"v{k}"))),
             (f"m{k}", ("min", f"c{k}", f"c{k - 1}", f"v{k}") if k else ("min", "c0", "v0")),
             (f"f{k}", (">", f"m{k}", 1200.0)),
-            (f"s{k}", ("if", f"n{k}", ("*", "speed", 0.5),
-                       ("+", "speed", ("/", f"d{k}", 1000.0)))),
-            (f"x{k}", ("if", f"f{k}", ("max", f"s{k}", f"s{k - 1}"), ("-", f"s{k}", "turn"))
-             if k else ("-", "s0", "turn")),
+            (f"s{k}", ("if", f"n{k}", ("*", "speed", 0.5), ("+", "speed", ("/", f"d{k}", 1000.0)))),
+            (
+                f"x{k}",
+                ("if", f"f{k}", ("max", f"s{k}", f"s{k - 1}"), ("-", f"s{k}", "turn"))
+                if k
+                else ("-", "s0", "turn"),
+            ),
         ]
         if k % 10 == 9:
             block.append((f"e{k}", ("integrator", f"x{k}")))
@@ -72,8 +75,13 @@ def network() -> tuple[list[tuple[str, object]], list[tuple[str, str, object]]]:
         sigs += [("signal", name, expr) for name, expr in block]
     last = BLOCKS - 1
     sigs.append(("output", "speedout", ("clamp", ("min", f"s{last}", "e98", "x50"), -1.0, 1.0)))
-    sigs.append(("output", "turnout", ("clamp", ("+", ("-", f"c{last}", "c0"),
-                                                  ("*", 0.001, "e89")), -100.0, 100.0)))
+    sigs.append(
+        (
+            "output",
+            "turnout",
+            ("clamp", ("+", ("-", f"c{last}", "c0"), ("*", 0.001, "e89")), -100.0, 100.0),
+        )
+    )
     assert len(sigs) == 1000
     return inputs, sigs
 
@@ -84,8 +92,12 @@ def grl_text(inputs, sigs) -> str:
             return "(" + " ".join([e[0]] + [expr(a) for a in e[1:]]) + ")"
         return str(e)
 
-    lines = [f"(define-input {name} (make-vector {len(d)} {d[0]!r}))" if isinstance(d, list)
-             else f"(define-input {name} {d!r})" for name, d in inputs]
+    lines = [
+        f"(define-input {name} (make-vector {len(d)} {d[0]!r}))"
+        if isinstance(d, list)
+        else f"(define-input {name} {d!r})"
+        for name, d in inputs
+    ]
     lines += [f"(define-{role} {name} {expr(e)})" for role, name, e in sigs]
     return "\n".join(lines) + "\n"
 
@@ -128,20 +140,30 @@ def anchor_source(inputs, sigs) -> tuple[str, list[str]]:
         else:
             body.append(f"    {name} = {py(e)}")
     nxt = [f"{name} + {x} * dt" if kind == "integrator" else x for name, kind, x in state]
-    src = ["def anchor(inp, st, t, dt, cycle):",
-           f"    {', '.join(n for n, _ in inputs)} = inp", *body,
-           f"    return ({', '.join(names)}), [{', '.join(nxt)}]"]
+    src = [
+        "def anchor(inp, st, t, dt, cycle):",
+        f"    {', '.join(n for n, _ in inputs)} = inp",
+        *body,
+        f"    return ({', '.join(names)}), [{', '.join(nxt)}]",
+    ]
     return "\n".join(src) + "\n", names
 
 
 # --- (c) a graph interpreter: one call per node ----------------------------------------
 
 OPS = {
-    "+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv,
-    "<": operator.lt, ">": operator.gt, "min": min, "max": max, "abs": abs,
+    "+": operator.add,
+    "-": operator.sub,
+    "*": operator.mul,
+    "/": operator.truediv,
+    "<": operator.lt,
+    ">": operator.gt,
+    "min": min,
+    "max": max,
+    "abs": abs,
     "clamp": lambda x, lo, hi: min(max(x, lo), hi),
     "if": lambda c, a, b: a if c else b,
-    "vector-region": lambda v, s, n: v[s:s + n],
+    "vector-region": lambda v, s, n: v[s : s + n],
     "vector-min": lambda v: float(v.min()),
     "vector-ref": lambda v, i: float(v[i]),
 }
@@ -151,8 +173,11 @@ class Graph:
     """Nodes in topological order; one list of values: inputs, state, constants, nodes."""
 
     def __init__(self, inputs, sigs) -> None:
-        self.state = [(name, e[0], e[1]) for _r, name, e in sigs
-                      if isinstance(e, tuple) and e[0] in ("integrator", "previous")]
+        self.state = [
+            (name, e[0], e[1])
+            for _r, name, e in sigs
+            if isinstance(e, tuple) and e[0] in ("integrator", "previous")
+        ]
         ref: dict[str, tuple] = {name: ("in", i) for i, (name, _) in enumerate(inputs)}
         ref.update((name, ("st", j)) for j, (name, _k, _x) in enumerate(self.state))
         self.consts: list[object] = []
@@ -183,8 +208,10 @@ class Graph:
         vals = [*inp, *st, *self.consts]
         for fn, args in self.program:
             vals.append(fn(*[vals[i] for i in args]))
-        nxt = [vals[s] + vals[x] * dt if kind == "integrator" else vals[x]
-               for kind, s, x in self.next_of]
+        nxt = [
+            vals[s] + vals[x] * dt if kind == "integrator" else vals[x]
+            for kind, s, x in self.next_of
+        ]
         return tuple(vals[i] for i in self.out), nxt
 
 
@@ -206,6 +233,7 @@ def fixed_loop(fn, inp, st):
     def run(n: int) -> None:
         for c in range(n):
             fn(inp, st, c * DT, DT, c)
+
     return run
 
 
@@ -223,8 +251,9 @@ def check_same(gen_fn, roots, gen_inp, gen_slots, anchor_fn, a_names, graph, inp
         for i, name in enumerate(a_names):
             x, y, z = va[roots[name]], vb[i], vc[i]
             if not (same(x, y) and same(y, z)):
-                raise AssertionError(f"cycle {c}: {name}: generated {x!r}, anchor {y!r}, "
-                                     f"interpreter {z!r}")
+                raise AssertionError(
+                    f"cycle {c}: {name}: generated {x!r}, anchor {y!r}, interpreter {z!r}"
+                )
             checked += 1
     return checked, vb
 
@@ -266,19 +295,22 @@ def main() -> None:
     for i, name in enumerate(a_names):
         assert same(rt.value(name), last[i]), (name, rt.value(name), last[i])
 
-    print(f"network: {len(sigs)} signals, {len(inputs)} inputs, {lines} generated assignments,"
-          f" {len(graph.program)} interpreter nodes, {len(sf.slots)} state slots; "
-          f"loaded in {t_load * 1e3:.0f} ms")
-    print(f"correctness: {checked} values agree over 6 cycles in (a), (b), (c); "
-          f"speedout={rt.value('speedout'):.4f} turnout={rt.value('turnout'):.4f}")
+    print(
+        f"network: {len(sigs)} signals, {len(inputs)} inputs, {lines} generated assignments,"
+        f" {len(graph.program)} interpreter nodes, {len(sf.slots)} state slots; "
+        f"loaded in {t_load * 1e3:.0f} ms"
+    )
+    print(
+        f"correctness: {checked} values agree over 6 cycles in (a), (b), (c); "
+        f"speedout={rt.value('speedout'):.4f} turnout={rt.value('turnout'):.4f}"
+    )
 
     t_a = per_cycle_us(fixed_loop(sf.fn, gen_inp, gen_st))
     t_step = per_cycle_us(rt.step)
     t_b = per_cycle_us(fixed_loop(anchor, inp, [0.0] * len(graph.state)))
     t_c = per_cycle_us(fixed_loop(graph.step, inp, [0.0] * len(graph.state)))
     print(f"{'(a) generated step function':36} {t_a:8.1f} us/cycle")
-    print(f"{'(a) rt.step()':36} {t_step:8.1f} us/cycle  (runtime overhead "
-          f"{t_step - t_a:+.1f} us)")
+    print(f"{'(a) rt.step()':36} {t_step:8.1f} us/cycle  (runtime overhead {t_step - t_a:+.1f} us)")
     print(f"{'(b) hand-written straight-line':36} {t_b:8.1f} us/cycle")
     print(f"{'(c) graph interpreter':36} {t_c:8.1f} us/cycle")
     print(f"a/b = {t_a / t_b:.2f}  (target <= 1.3)")
@@ -286,9 +318,11 @@ def main() -> None:
     diagnose(sf, gen_inp, gen_st, anchor, a_src, inp, len(graph.state))
     time_redefine(rt)
     r = rt.run(cycles=300, hz=100)
-    print(f"real time, 300 cycles at 100 Hz: {r['rate']:.1f} Hz, lateness p99 "
-          f"{r['lateness_p99'] * 1e3:.2f} ms, max {r['lateness_max'] * 1e3:.2f} ms "
-          f"(target: 100 Hz, p99 < 2 ms)")
+    print(
+        f"real time, 300 cycles at 100 Hz: {r['rate']:.1f} Hz, lateness p99 "
+        f"{r['lateness_p99'] * 1e3:.2f} ms, max {r['lateness_max'] * 1e3:.2f} ms "
+        f"(target: 100 Hz, p99 < 2 ms)"
+    )
     print(f"total {time.perf_counter() - t_all:.0f} s")
 
 
@@ -302,20 +336,29 @@ def diagnose(sf, gen_inp, gen_st, anchor, a_src: str, inp, n_state: int) -> None
         ns = dict(sf.fn.__globals__)
         exec(compile(src, "<generated, float()>", "exec"), ns)
         t = per_cycle_us(fixed_loop(ns["__grl_step"], gen_inp, gen_st))
-        print(f"{'  (a) with float() for .item()':36} {t:8.1f} us/cycle  ({n + m} .item() "
-              f"replaced)")
+        print(
+            f"{'  (a) with float() for .item()':36} {t:8.1f} us/cycle  ({n + m} .item() replaced)"
+        )
     head, *body = a_src.splitlines()[1:-1]
     vec = [line for line in body if "sonar" in line]
     ns = {}
     exec("def vec(inp, st, t, dt, cycle):\n" + "\n".join([head, *vec]) + "\n", ns)
     t = per_cycle_us(fixed_loop(ns["vec"], inp, [0.0] * n_state))
-    print(f"{'  (b) its numpy statements alone':36} {t:8.1f} us/cycle  ({len(vec)} of "
-          f"{len(body)} statements)")
+    print(
+        f"{'  (b) its numpy statements alone':36} {t:8.1f} us/cycle  ({len(vec)} of "
+        f"{len(body)} statements)"
+    )
     # the anchor again with each sonar made a list once per cycle: min over a slice
     # of a list instead of numpy's reduction machinery on a 4-element view
-    lists = a_src.replace(" = inp\n", " = inp\n    " + ", ".join(
-        f"sonar{i}" for i in range(SONARS)) + " = " + ", ".join(
-        f"sonar{i}.tolist()" for i in range(SONARS)) + "\n", 1)
+    lists = a_src.replace(
+        " = inp\n",
+        " = inp\n    "
+        + ", ".join(f"sonar{i}" for i in range(SONARS))
+        + " = "
+        + ", ".join(f"sonar{i}.tolist()" for i in range(SONARS))
+        + "\n",
+        1,
+    )
     lists = re.sub(r"float\((sonar\d\[\d+:\d+\])\.min\(\)\)", r"min(\1)", lists)
     lists = re.sub(r"float\((sonar\d\[\d+\])\)", r"\1", lists)
     ns = {}
@@ -355,9 +398,11 @@ def time_redefine(rt: Runtime) -> None:
         for k, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2)):
             parts[k].append(dt)
     split = ", ".join(f"{k} {statistics.median(v) * 1e3:.1f}" for k, v in parts.items())
-    print(f"redefine c50 -> new step function in place: median "
-          f"{statistics.median(times) * 1e3:.1f} ms (min {min(times) * 1e3:.1f}, max "
-          f"{max(times) * 1e3:.1f}; target <= 20 ms); of it: {split} ms")
+    print(
+        f"redefine c50 -> new step function in place: median "
+        f"{statistics.median(times) * 1e3:.1f} ms (min {min(times) * 1e3:.1f}, max "
+        f"{max(times) * 1e3:.1f}; target <= 20 ms); of it: {split} ms"
+    )
 
 
 if __name__ == "__main__":

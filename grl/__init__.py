@@ -25,10 +25,25 @@ try:
 except Exception:  # noqa: BLE001  (run from a source tree that was never installed)
     __version__ = "0+unknown"
 
-__all__ = ["__version__", "Runtime", "Trace", "Definition", "GroupValue", "Signal",
-           "check_program", "GrlError", "GrlSyntaxError",
-           "IncompleteInput", "SchemeError", "LinkError", "CycleError", "RunError", "InputError",
-           "MotorFault", "ProgramExit"]
+__all__ = [
+    "__version__",
+    "Runtime",
+    "Trace",
+    "Definition",
+    "GroupValue",
+    "Signal",
+    "check_program",
+    "GrlError",
+    "GrlSyntaxError",
+    "IncompleteInput",
+    "SchemeError",
+    "LinkError",
+    "CycleError",
+    "RunError",
+    "InputError",
+    "MotorFault",
+    "ProgramExit",
+]
 
 
 def _language() -> None:

@@ -68,8 +68,10 @@ def _run(args: argparse.Namespace) -> int:
     else:
         names = [d.name for d in rt.definitions() if d.role == "output"] or rt.names()
         if not names:
-            raise GrlError(f"{args.file} defines no signals, so there is nothing to trace "
-                           "(grl scheme runs plain Scheme)")
+            raise GrlError(
+                f"{args.file} defines no signals, so there is nothing to trace "
+                "(grl scheme runs plain Scheme)"
+            )
     trace = rt.trace(names)
     cycles = args.cycles if args.cycles is not None else len(replay) if args.inputs else 10
     print(_csv_header(names))
@@ -92,8 +94,7 @@ def _csv_row(row: tuple) -> str:
     """A trace row as SPEC §10 writes it: Scheme values, RFC 4180 quoting."""
     from grl.reader import write_string
 
-    return ",".join([str(row[0]), _time_text(row[1]),
-                     *(_csv(write_string(v)) for v in row[2:])])
+    return ",".join([str(row[0]), _time_text(row[1]), *(_csv(write_string(v)) for v in row[2:])])
 
 
 def _names(text: str) -> list[str]:
@@ -177,8 +178,7 @@ def _sim(args: argparse.Namespace) -> int:
                     advance(100)
     except GrlError:  # the robot was given the zero command: say where it stopped
         print("\n".join(sim.summary()), file=report)
-        print("stopped: the cycle failed and the robot was given the zero command",
-              file=report)
+        print("stopped: the cycle failed and the robot was given the zero command", file=report)
         raise
     finally:
         if recorder is not None:
@@ -203,8 +203,9 @@ def _observer(args: argparse.Namespace, rt, host: str, sim=None):
         return None
     from grl.observe import Observer, watch_simulation
 
-    observer = Observer(rt, record=record, serve=args.foxglove, watch=args.watch,
-                        program=args.file, host=host)
+    observer = Observer(
+        rt, record=record, serve=args.foxglove, watch=args.watch, program=args.file, host=host
+    )
     if sim is not None:
         watch_simulation(observer, sim)
     if observer.server is not None:
@@ -215,8 +216,9 @@ def _observer(args: argparse.Namespace, rt, host: str, sim=None):
 def _wait_for_viewer(observer) -> None:
     """A run faster than real time waits after its first cycle (so that every channel
     is advertised and cycle 0 is latched) for a viewer to subscribe."""
-    print("waiting for a Foxglove viewer to subscribe (Ctrl-C to stop)", file=sys.stderr,
-          flush=True)
+    print(
+        "waiting for a Foxglove viewer to subscribe (Ctrl-C to stop)", file=sys.stderr, flush=True
+    )
     observer.wait_for_viewer()
 
 
@@ -231,8 +233,7 @@ def _recording(text: str) -> str:
     """`--record`: a .csv (sensor inputs) or .mcap (everything) file in a folder that exists."""
     text = _output_file(text)
     if text and not text.endswith((".csv", ".mcap")):
-        raise argparse.ArgumentTypeError(f"cannot record to {text}: name a .csv or an "
-                                         ".mcap file")
+        raise argparse.ArgumentTypeError(f"cannot record to {text}: name a .csv or an .mcap file")
     return text
 
 
@@ -281,8 +282,7 @@ def _check(args: argparse.Namespace) -> int:
         sys.stdout.flush()
         for e in errors:
             print(e.format(), file=sys.stderr)
-        print(f"{args.file}: {len(errors)} error{'' if len(errors) == 1 else 's'}",
-              file=sys.stderr)
+        print(f"{args.file}: {len(errors)} error{'' if len(errors) == 1 else 's'}", file=sys.stderr)
         return 1
     print(f"{args.file}: ok ({len(rt.names())} named signals, {rt.size()} nodes)")
     return 0
@@ -326,65 +326,116 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(run=_scheme)
     r = sub.add_parser("run", help="run a GRL program and print a CSV trace")
     r.add_argument("file")
-    r.add_argument("--cycles", type=_cycles, default=None,
-                   help="how many cycles (default 10, or one per row of --inputs)")
-    r.add_argument("--inputs", default="", help="replay recorded inputs (a grl sim --record "
-                   "CSV or MCAP file)")
-    r.add_argument("--dt", type=_positive, default=None,
-                   help="seconds per cycle (default 0.01, or the step of --inputs)")
-    r.add_argument("--trace", type=_names, default=[], help="comma-separated signal names "
-                   "(default: the outputs, or every named signal)")
+    r.add_argument(
+        "--cycles",
+        type=_cycles,
+        default=None,
+        help="how many cycles (default 10, or one per row of --inputs)",
+    )
+    r.add_argument(
+        "--inputs", default="", help="replay recorded inputs (a grl sim --record CSV or MCAP file)"
+    )
+    r.add_argument(
+        "--dt",
+        type=_positive,
+        default=None,
+        help="seconds per cycle (default 0.01, or the step of --inputs)",
+    )
+    r.add_argument(
+        "--trace",
+        type=_names,
+        default=[],
+        help="comma-separated signal names (default: the outputs, or every named signal)",
+    )
     r.set_defaults(run=_run)
     m = sub.add_parser("sim", help="run a GRL program on the simulated robot")
     m.add_argument("file")
-    m.add_argument("--world", default="arena", help="a bundled world (arena, corridor, "
-                   "cluttered) or a JSON world file")
-    m.add_argument("--seconds", type=_positive, default=30.0,
-                   help="simulated seconds (default 30)")
+    m.add_argument(
+        "--world",
+        default="arena",
+        help="a bundled world (arena, corridor, cluttered) or a JSON world file",
+    )
+    m.add_argument("--seconds", type=_positive, default=30.0, help="simulated seconds (default 30)")
     m.add_argument("--cycles", type=_cycles, default=None, help="cycles (instead of --seconds)")
     m.add_argument("--dt", type=_positive, default=0.05, help="seconds per cycle (default 0.05)")
-    m.add_argument("--trace", type=_names, default=[],
-                   help="comma-separated signals to plot under the map")
-    m.add_argument("--mark", type=_names, default=[],
-                   help="points to draw on the picture: X:Y signal pairs (numbers or "
-                   "vectors) or xy-vector signals, comma-separated (waypoints, goals)")
-    m.add_argument("--plot", type=_output_file, default="",
-                   help="write a PNG of the world, path and traces")
-    m.add_argument("--record", type=_recording, default="",
-                   help="record the run: FILE.mcap (every channel, replayable; needs "
-                   "grl[observe]) or FILE.csv (the sensor inputs)")
-    m.add_argument("--realtime", action="store_true",
-                   help="run at 1/dt cycles a second of wall time")
+    m.add_argument(
+        "--trace", type=_names, default=[], help="comma-separated signals to plot under the map"
+    )
+    m.add_argument(
+        "--mark",
+        type=_names,
+        default=[],
+        help="points to draw on the picture: X:Y signal pairs (numbers or "
+        "vectors) or xy-vector signals, comma-separated (waypoints, goals)",
+    )
+    m.add_argument(
+        "--plot", type=_output_file, default="", help="write a PNG of the world, path and traces"
+    )
+    m.add_argument(
+        "--record",
+        type=_recording,
+        default="",
+        help="record the run: FILE.mcap (every channel, replayable; needs "
+        "grl[observe]) or FILE.csv (the sensor inputs)",
+    )
+    m.add_argument(
+        "--realtime", action="store_true", help="run at 1/dt cycles a second of wall time"
+    )
     observe_options(m)
-    m.add_argument("--csv", type=_output_file, default="",
-                   help="write the --trace signals per cycle to a CSV file")
+    m.add_argument(
+        "--csv",
+        type=_output_file,
+        default="",
+        help="write the --trace signals per cycle to a CSV file",
+    )
     m.add_argument("--quiet", action="store_true", help="no progress bar")
-    m.add_argument("--sonar", choices=("ray", "sector"), default="ray",
-                   help="one ray per sonar (default), or each sonar the nearest thing in "
-                   "its 22.5-degree sector, as a lidar scan reduced to sectors reads")
+    m.add_argument(
+        "--sonar",
+        choices=("ray", "sector"),
+        default="ray",
+        help="one ray per sonar (default), or each sonar the nearest thing in "
+        "its 22.5-degree sector, as a lidar scan reduced to sectors reads",
+    )
     m.set_defaults(run=_sim)
-    w = sub.add_parser("show", help="print the generated step function, or the network "
-                       "as Graphviz DOT")
+    w = sub.add_parser(
+        "show", help="print the generated step function, or the network as Graphviz DOT"
+    )
     w.add_argument("file")
     w.add_argument("name", nargs="?", default="", help="only this signal")
     w.add_argument("--dot", action="store_true", help="the signal network as DOT")
     w.set_defaults(run=_show)
     e = sub.add_parser("repl", help="the live REPL: change a program while it runs")
     e.add_argument("file", nargs="?", default="", help="a program to load first")
-    e.add_argument("--sim", nargs="?", const="arena", default=None, metavar="WORLD",
-                   help="drive the simulated robot (in WORLD, default arena)")
+    e.add_argument(
+        "--sim",
+        nargs="?",
+        const="arena",
+        default=None,
+        metavar="WORLD",
+        help="drive the simulated robot (in WORLD, default arena)",
+    )
     e.add_argument("--hz", type=_positive, default=20.0, help="cycles a second (default 20)")
-    e.add_argument("--foxglove", nargs="?", type=_address, default=None,
-                   const=("127.0.0.1", 8765), metavar="[HOST:]PORT",
-                   help="serve a live Foxglove view (default 127.0.0.1:8765); ,watch "
-                   "NAME publishes NAME on /grl/signals/NAME")
+    e.add_argument(
+        "--foxglove",
+        nargs="?",
+        type=_address,
+        default=None,
+        const=("127.0.0.1", 8765),
+        metavar="[HOST:]PORT",
+        help="serve a live Foxglove view (default 127.0.0.1:8765); ,watch "
+        "NAME publishes NAME on /grl/signals/NAME",
+    )
     from grl.bridge.cli import robot_arguments
 
     robot_arguments(e)
     e.set_defaults(run=_repl)
     f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
-    f.add_argument("--watch", type=_names, default=[],
-                   help="comma-separated signals to plot (as --watch gave them)")
+    f.add_argument(
+        "--watch",
+        type=_names,
+        default=[],
+        help="comma-separated signals to plot (as --watch gave them)",
+    )
     f.set_defaults(run=_foxglove_layout)
     x = sub.add_parser("examples", help="list the bundled example programs, or copy them")
     x.add_argument("--copy", metavar="DIR", default="", help="copy them into DIR")
@@ -413,16 +464,18 @@ def _examples(args: argparse.Namespace) -> int:
 
     if args.copy:
         written = copy_examples(args.copy)
-        print(f"copied {len(written)} examples into {args.copy}"
-              + (" (files already there were kept)" if len(written) < len(example_names())
-                 else ""))
+        print(
+            f"copied {len(written)} examples into {args.copy}"
+            + (" (files already there were kept)" if len(written) < len(example_names()) else "")
+        )
         return 0
     names = example_names()
     width = max(map(len, names))
     for name in names:
         print(f"{name:<{width}}  {describe(name)}")
-    print("run one by name: grl sim wall-follow --world corridor; "
-          "copy them: grl examples --copy DIR")
+    print(
+        "run one by name: grl sim wall-follow --world corridor; copy them: grl examples --copy DIR"
+    )
     return 0
 
 

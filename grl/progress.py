@@ -21,9 +21,19 @@ def progress(total: int, label: str, quiet: bool = False) -> Iterator:
     from prompt_toolkit.shortcuts import ProgressBar
     from prompt_toolkit.shortcuts.progress_bar import formatters as f
 
-    shown = [f.Label(), f.Text(" "), f.Percentage(), f.Text(" "), f.Bar(), f.Text(" "),
-             f.Progress(), f.Text(" cycles, "), f.IterationsPerSecond(), f.Text("/s, eta "),
-             f.TimeLeft()]
+    shown = [
+        f.Label(),
+        f.Text(" "),
+        f.Percentage(),
+        f.Text(" "),
+        f.Bar(),
+        f.Text(" "),
+        f.Progress(),
+        f.Text(" cycles, "),
+        f.IterationsPerSecond(),
+        f.Text("/s, eta "),
+        f.TimeLeft(),
+    ]
     with ProgressBar(formatters=shown, output=create_output(stdout=sys.stderr)) as bar:
         counter = bar(label=label, total=total)
 

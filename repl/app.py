@@ -28,8 +28,9 @@ _WORD = re.compile(r"[^\s()\[\]'`,\";#]+$")
 
 def history_path() -> Path:
     """$XDG_DATA_HOME/grl/repl-history (~/.local/share/grl/repl-history by default)."""
-    base = os.environ.get("XDG_DATA_HOME") or os.path.join(os.path.expanduser("~"),
-                                                           ".local", "share")
+    base = os.environ.get("XDG_DATA_HOME") or os.path.join(
+        os.path.expanduser("~"), ".local", "share"
+    )
     return Path(base) / "grl" / "repl-history"
 
 
@@ -71,8 +72,7 @@ def _bindings(session: Session) -> KeyBindings:
     return kb
 
 
-def prompt_session(session: Session, history: History | None = None,
-                   **kwargs) -> PromptSession:
+def prompt_session(session: Session, history: History | None = None, **kwargs) -> PromptSession:
     """The prompt_toolkit side of `session` (kwargs: input=, output= for tests)."""
     if history is None:
         path = history_path()
@@ -82,11 +82,19 @@ def prompt_session(session: Session, history: History | None = None,
         except OSError:
             history = InMemoryHistory()
     return PromptSession(
-        "grl> ", multiline=True, prompt_continuation="... ", key_bindings=_bindings(session),
-        lexer=PygmentsLexer(SchemeLexer), history=history,
-        auto_suggest=AutoSuggestFromHistory(), completer=NameCompleter(session),
-        complete_while_typing=False, bottom_toolbar=session.toolbar, refresh_interval=0.5,
-        **kwargs)
+        "grl> ",
+        multiline=True,
+        prompt_continuation="... ",
+        key_bindings=_bindings(session),
+        lexer=PygmentsLexer(SchemeLexer),
+        history=history,
+        auto_suggest=AutoSuggestFromHistory(),
+        completer=NameCompleter(session),
+        complete_while_typing=False,
+        bottom_toolbar=session.toolbar,
+        refresh_interval=0.5,
+        **kwargs,
+    )
 
 
 def interact(session: Session, prompt: PromptSession, patch: bool = True) -> int:
@@ -130,9 +138,13 @@ def run_script(session: Session, lines: Iterable[str]) -> int:
     return 1 if session.errors else 0
 
 
-def main(file: str | None = None, world: str | None = None, hz: float = 20.0,
-         foxglove: tuple[str, int] | None = None,
-         robot: dict | None = None) -> int:
+def main(
+    file: str | None = None,
+    world: str | None = None,
+    hz: float = 20.0,
+    foxglove: tuple[str, int] | None = None,
+    robot: dict | None = None,
+) -> int:
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
         return 1

@@ -19,6 +19,7 @@ def command(usage: str):
     def register(f):
         COMMANDS[usage.split()[0]] = (f, usage)
         return f
+
     return register
 
 
@@ -203,12 +204,16 @@ def _show(s: Session, args: list[str]) -> None:
 @command("stats  rate, lateness, time per cycle")
 def _stats(s: Session, args: list[str]) -> None:
     loop = s.loop
-    s.write(f"target {loop.hz:g} Hz, achieved {loop.rate:.1f} Hz "
-            f"({'running' if loop.running else 'paused'})")
+    s.write(
+        f"target {loop.hz:g} Hz, achieved {loop.rate:.1f} Hz "
+        f"({'running' if loop.running else 'paused'})"
+    )
     s.write(f"cycles: {s.rt.cycle} (the loop ran {loop.cycles})")
-    s.write(f"time per cycle: {1000 * loop.cycle_time:.3f} ms; "
-            f"worst lateness: {1000 * loop.lateness_max:.1f} ms; "
-            f"late cycles: {loop.late} (started over half a period after their deadline)")
+    s.write(
+        f"time per cycle: {1000 * loop.cycle_time:.3f} ms; "
+        f"worst lateness: {1000 * loop.lateness_max:.1f} ms; "
+        f"late cycles: {loop.late} (started over half a period after their deadline)"
+    )
 
 
 @command("time EXPR  evaluate and say how long it took")
@@ -224,8 +229,10 @@ def _allow(s: Session, args: list[str]) -> None:
         s.write("usage: ,allow NAME ...")
         return
     s.rt.allow_change(*args)
-    s.write(f"the next input may change {' '.join(args)} (what feeds or reads it must "
-            "then agree, or the loop pauses)")
+    s.write(
+        f"the next input may change {' '.join(args)} (what feeds or reads it must "
+        "then agree, or the loop pauses)"
+    )
 
 
 @command("reset  a fresh runtime (reloading the file)")

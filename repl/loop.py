@@ -16,8 +16,13 @@ class ControlLoop:
     `on_error`; `resume()` carries on from the next cycle.
     """
 
-    def __init__(self, lock, cycle: Callable[[], None], on_error: Callable[[GrlError], None],
-                 hz: float = 20.0) -> None:
+    def __init__(
+        self,
+        lock,
+        cycle: Callable[[], None],
+        on_error: Callable[[GrlError], None],
+        hz: float = 20.0,
+    ) -> None:
         self.lock = lock
         self.cycle = cycle
         self.on_error = on_error
@@ -29,8 +34,7 @@ class ControlLoop:
         self.late = 0  # cycles that started more than half a period after their deadline
         self._running = threading.Event()
         self._quit = threading.Event()
-        self._thread = threading.Thread(target=self._main, name="grl control loop",
-                                        daemon=True)
+        self._thread = threading.Thread(target=self._main, name="grl control loop", daemon=True)
         self._thread.start()
 
     @property
@@ -84,8 +88,9 @@ class ControlLoop:
                 continue
             except Exception as e:  # noqa: BLE001  (a bug must not kill the loop silently)
                 self._running.clear()
-                self.on_error(GrlError(f"internal error in the control loop: "
-                                       f"{type(e).__name__}: {e}"))
+                self.on_error(
+                    GrlError(f"internal error in the control loop: {type(e).__name__}: {e}")
+                )
                 continue
             spent = time.perf_counter() - started
             self.cycle_time = spent if not self.cycles else 0.9 * self.cycle_time + 0.1 * spent

@@ -23,8 +23,12 @@ class RobotHost:
         self.hz = hz
         self.write = write
         self.profile = load_profile(options.get("profile", "turtlebot"))
-        self.session = open_session(options.get("connect", ()), options.get("listen", ()),
-                                    options.get("scout", False), wait=write)
+        self.session = open_session(
+            options.get("connect", ()),
+            options.get("listen", ()),
+            options.get("scout", False),
+            wait=write,
+        )
         self.bridge = None
 
     def attach(self, rt, starting: bool = False) -> None:
@@ -41,15 +45,23 @@ class RobotHost:
         defined = {d.name for d in rt.definitions() if d.role == "output"}
         if not defined & set(self.profile.outputs):
             if starting:
-                self.write("running without the robot until the program defines "
-                           + " or ".join(self.profile.outputs))
+                self.write(
+                    "running without the robot until the program defines "
+                    + " or ".join(self.profile.outputs)
+                )
             return
         with rt.lock:
-            self.bridge = Bridge(rt, self.profile, self.session,
-                                 namespace=self.options.get("namespace", ""), hz=self.hz,
-                                 report=self.write)
-        self.write(f"the robot ({self.profile.name}) is driven now: "
-                   + "; ".join(self.bridge.mapping()))
+            self.bridge = Bridge(
+                rt,
+                self.profile,
+                self.session,
+                namespace=self.options.get("namespace", ""),
+                hz=self.hz,
+                report=self.write,
+            )
+        self.write(
+            f"the robot ({self.profile.name}) is driven now: " + "; ".join(self.bridge.mapping())
+        )
 
     def step(self) -> bool:
         """One cycle on the robot; False if there is no bridge yet."""
@@ -70,8 +82,9 @@ class RobotHost:
                 pass
 
 
-def start(options: dict | None, hz: float, write: Callable[[str], None],
-          error: Callable[[GrlError], None]) -> RobotHost | None:
+def start(
+    options: dict | None, hz: float, write: Callable[[str], None], error: Callable[[GrlError], None]
+) -> RobotHost | None:
     """The robot host, or None (the error reported) if the profile or session fails."""
     if not options:
         return None

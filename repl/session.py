@@ -26,10 +26,16 @@ class Session:
 
     source_name = "repl"  # inputs are the sources <repl-1>, <repl-2>, ...
 
-    def __init__(self, file: str | None = None, world: str | None = None, hz: float = 20.0,
-                 write: Callable[[str], None] = print, run: bool = True,
-                 foxglove: tuple[str, int] | None = None,
-                 robot: dict | None = None) -> None:
+    def __init__(
+        self,
+        file: str | None = None,
+        world: str | None = None,
+        hz: float = 20.0,
+        write: Callable[[str], None] = print,
+        run: bool = True,
+        foxglove: tuple[str, int] | None = None,
+        robot: dict | None = None,
+    ) -> None:
         self.file = file
         self.robot = robot  # the bridge's options: profile, connect, listen, namespace
         self.foxglove = foxglove  # (host, port) of a live Foxglove view, if asked for
@@ -99,8 +105,9 @@ class Session:
 
         if "base" not in self.rt.names():
             if starting:
-                self.write("running without the simulator until the program defines "
-                           "the output base")
+                self.write(
+                    "running without the simulator until the program defines the output base"
+                )
             return
         with self.rt.lock:
             self.sim = Simulation(self.rt, self._world)
@@ -215,9 +222,13 @@ class Session:
             return UNSPECIFIED
         changes = self._changes(before)
         with self.rt.lock:
-            changes += [f"{name} restarted" for name, state in self._plan_states().items()
-                        if name in plans and state.endswith("starting at its entry")
-                        and not plans[name].endswith("starting at its entry")]
+            changes += [
+                f"{name} restarted"
+                for name, state in self._plan_states().items()
+                if name in plans
+                and state.endswith("starting at its entry")
+                and not plans[name].endswith("starting at its entry")
+            ]
         if changes:
             self.write("; ".join(changes))
             if self.observer is not None:
@@ -286,8 +297,11 @@ class Session:
         """Every action and plan of the program: (name, is a plan)."""
         generation = self.rt.generation
         if self._callees[0] != generation:
-            found = [(d.name, d.role == "plan") for d in self.rt.definitions()
-                     if d.role in ("action", "plan")]
+            found = [
+                (d.name, d.role == "plan")
+                for d in self.rt.definitions()
+                if d.role in ("action", "plan")
+            ]
             self._callees = (generation, found)
         return self._callees[1]
 
@@ -297,7 +311,7 @@ class Session:
             return self._toolbar
         try:
             loop = self.loop
-            state = (f"{loop.rate:.0f}/{loop.hz:g} Hz" if loop.running else "paused")
+            state = f"{loop.rate:.0f}/{loop.hz:g} Hz" if loop.running else "paused"
             parts = [state, f"cycle {self.rt.cycle}"]
             running = [n for n, _ in self.callees() if self.rt.running(n)]
             parts.append("running: " + (" ".join(running) if running else "-"))
@@ -347,4 +361,3 @@ def _ends_in_definition(text: str) -> bool:
 
 def _one_line(e: GrlError) -> str:
     return e.format().splitlines()[0] if e.format() else str(e)
-

@@ -10,8 +10,9 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
 def grl(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, cwd=cwd, timeout=120
+    )
 
 
 def test_read_prints_every_datum_with_write(tmp_path):
@@ -19,8 +20,12 @@ def test_read_prints_every_datum_with_write(tmp_path):
     src.write_text('; a comment\n(define-signal x "a\\x41;b") #(1 2.5) #\\space \'sym\n')
     r = grl("read", str(src))
     assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines() == ['(define-signal x "aAb")', "#(1 2.5)", "#\\space",
-                                     "(quote sym)"]
+    assert r.stdout.splitlines() == [
+        '(define-signal x "aAb")',
+        "#(1 2.5)",
+        "#\\space",
+        "(quote sym)",
+    ]
 
 
 def test_read_of_the_bundled_example_round_trips():
@@ -45,8 +50,10 @@ def test_read_reports_a_syntax_error_with_location_and_caret(tmp_path):
 
 def test_scheme_runs_a_program_and_prints_its_output(tmp_path):
     src = tmp_path / "prog.scm"
-    src.write_text("(define (fact n) (if (= n 0) 1 (* n (fact (- n 1)))))\n"
-                   "(display (fact 20)) (newline)\n(write (list 1/2 \"s\" #\\a))\n")
+    src.write_text(
+        "(define (fact n) (if (= n 0) 1 (* n (fact (- n 1)))))\n"
+        '(display (fact 20)) (newline)\n(write (list 1/2 "s" #\\a))\n'
+    )
     r = grl("scheme", str(src))
     assert r.returncode == 0, r.stderr
     assert r.stdout == '2432902008176640000\n(1/2 "s" #\\a)'

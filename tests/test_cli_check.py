@@ -24,8 +24,12 @@ PROGRAM = """
 
 
 def check(path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", "check", str(path)],
-                          capture_output=True, text=True, timeout=60)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", "check", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
 
 
 def test_every_independent_error_once_in_source_order(tmp_path):
@@ -51,8 +55,10 @@ def test_one_error_is_said_once(tmp_path):
     path.write_text("(define-signal a 1)\n(define-signal b (+ a 'x))\n")
     r = check(path)
     assert r.returncode == 1
-    assert r.stderr.splitlines()[0] == f"{path}:2:1: link error: (+ ...) in b: +: expected " \
-                                       "a number (argument 2), got x"
+    assert (
+        r.stderr.splitlines()[0] == f"{path}:2:1: link error: (+ ...) in b: +: expected "
+        "a number (argument 2), got x"
+    )
     assert r.stderr.splitlines()[-1] == f"{path}: 1 error"
 
 
@@ -72,13 +78,17 @@ def test_a_good_program_is_ok(tmp_path):
 
 def test_an_unknown_name_suggests_the_close_one(tmp_path):
     path = tmp_path / "typo.grl"
-    path.write_text("(define-input sonar (make-vector 16 3000.0))\n"
-                    "(define-signal front (vector-min sonar))\n"
-                    "(define-signal blocked? (< frnt 500))\n")
+    path.write_text(
+        "(define-input sonar (make-vector 16 3000.0))\n"
+        "(define-signal front (vector-min sonar))\n"
+        "(define-signal blocked? (< frnt 500))\n"
+    )
     r = check(path)
     assert r.returncode == 1
-    assert r.stderr.splitlines()[0] == f"{path}:3:28: error: unbound variable: frnt " \
-                                       "(did you mean front?)"
+    assert (
+        r.stderr.splitlines()[0] == f"{path}:3:28: error: unbound variable: frnt "
+        "(did you mean front?)"
+    )
 
 
 def test_a_call_of_an_unknown_action_suggests_the_close_one(tmp_path):
@@ -86,6 +96,8 @@ def test_a_call_of_an_unknown_action_suggests_the_close_one(tmp_path):
     path.write_text("(define-action (go-to) (rt-vector 0.0 1.0))\n(define-plan (p) (goto))\n")
     r = check(path)
     assert r.returncode == 1
-    assert r.stderr.splitlines()[0].endswith("goto is not defined: a plan can only call, "
-                                             "start, stop and wait for actions and plans "
-                                             "(did you mean go-to?)")
+    assert r.stderr.splitlines()[0].endswith(
+        "goto is not defined: a plan can only call, "
+        "start, stop and wait for actions and plans "
+        "(did you mean go-to?)"
+    )

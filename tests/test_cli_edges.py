@@ -15,27 +15,39 @@ WANDER = str(EXAMPLES / "wander.grl")
 
 
 def grl(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, cwd=cwd, timeout=120
+    )
 
 
-@pytest.mark.parametrize("args, message", [
-    (["sim", WANDER, "--dt", "0"], "argument --dt: must be a finite number above zero, not 0"),
-    (["sim", WANDER, "--dt", "-1"], "argument --dt: must be a finite number above zero, not -1"),
-    (["sim", WANDER, "--dt", "nan"], "argument --dt: must be a finite number above zero, not nan"),
-    (["sim", WANDER, "--dt", "fast"], "argument --dt: not a number: 'fast'"),
-    (["sim", WANDER, "--seconds", "nan"], "argument --seconds: must be a finite number"),
-    (["sim", WANDER, "--seconds", "inf"], "argument --seconds: must be a finite number"),
-    (["sim", WANDER, "--seconds=-5"], "argument --seconds: must be a finite number"),
-    (["sim", WANDER, "--cycles", "-3"], "argument --cycles: must be 0 or more, not -3"),
-    (["run", WANDER, "--dt", "0"], "argument --dt: must be a finite number above zero"),
-    (["run", WANDER, "--cycles", "x"], "argument --cycles: not a whole number: 'x'"),
-    (["run", WANDER, "--trace", "front,,base"],
-     "argument --trace: an empty signal name in 'front,,base'"),
-    (["sim", WANDER, "--trace", ",front"], "argument --trace: an empty signal name"),
-    (["repl", "--hz", "nan"], "argument --hz: must be a finite number above zero, not nan"),
-    (["repl", "--hz", "0"], "argument --hz: must be a finite number above zero, not 0"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["sim", WANDER, "--dt", "0"], "argument --dt: must be a finite number above zero, not 0"),
+        (
+            ["sim", WANDER, "--dt", "-1"],
+            "argument --dt: must be a finite number above zero, not -1",
+        ),
+        (
+            ["sim", WANDER, "--dt", "nan"],
+            "argument --dt: must be a finite number above zero, not nan",
+        ),
+        (["sim", WANDER, "--dt", "fast"], "argument --dt: not a number: 'fast'"),
+        (["sim", WANDER, "--seconds", "nan"], "argument --seconds: must be a finite number"),
+        (["sim", WANDER, "--seconds", "inf"], "argument --seconds: must be a finite number"),
+        (["sim", WANDER, "--seconds=-5"], "argument --seconds: must be a finite number"),
+        (["sim", WANDER, "--cycles", "-3"], "argument --cycles: must be 0 or more, not -3"),
+        (["run", WANDER, "--dt", "0"], "argument --dt: must be a finite number above zero"),
+        (["run", WANDER, "--cycles", "x"], "argument --cycles: not a whole number: 'x'"),
+        (
+            ["run", WANDER, "--trace", "front,,base"],
+            "argument --trace: an empty signal name in 'front,,base'",
+        ),
+        (["sim", WANDER, "--trace", ",front"], "argument --trace: an empty signal name"),
+        (["repl", "--hz", "nan"], "argument --hz: must be a finite number above zero, not nan"),
+        (["repl", "--hz", "0"], "argument --hz: must be a finite number above zero, not 0"),
+    ],
+)
 def test_bad_numbers_are_usage_errors(args, message):
     r = grl(*args)
     assert r.returncode == 2
@@ -59,10 +71,13 @@ def test_run_with_zero_cycles_runs_none():
 
 
 @pytest.mark.parametrize("command", ["check", "run", "sim", "read", "scheme", "show"])
-@pytest.mark.parametrize("data, where", [
-    (b"\xff\xfe(define-signal a 1)", ":1:1: syntax error: "),
-    (b"(define-signal a 1)\n  (define-signal b \"\xe9\")", ":2:21: syntax error: "),
-])
+@pytest.mark.parametrize(
+    "data, where",
+    [
+        (b"\xff\xfe(define-signal a 1)", ":1:1: syntax error: "),
+        (b'(define-signal a 1)\n  (define-signal b "\xe9")', ":2:21: syntax error: "),
+    ],
+)
 def test_a_non_utf8_file_is_one_line_and_exit_1(tmp_path, command, data, where):
     path = tmp_path / "binary.grl"
     path.write_bytes(data)
@@ -83,13 +98,17 @@ def test_exit_gives_the_programs_status(tmp_path, command):
 
 def test_a_nan_motor_command_stops_the_simulated_robot(tmp_path):
     path = tmp_path / "nan.grl"
-    path.write_text("(define-input odometer 0.0)\n"
-                    "(define-signal turn (if (> odometer 500) (* 0.0 +inf.0) 0.0))\n"
-                    "(define-output base (rt-vector turn 300.0))\n")
+    path.write_text(
+        "(define-input odometer 0.0)\n"
+        "(define-signal turn (if (> odometer 500) (* 0.0 +inf.0) 0.0))\n"
+        "(define-output base (rt-vector turn 300.0))\n"
+    )
     r = grl("sim", str(path), "--seconds", "30")
     assert r.returncode == 1
     assert "distance driven: 510 mm" in r.stdout  # it stopped where the fault came
     assert "stopped: the cycle failed and the robot was given the zero command" in r.stdout
     err = r.stderr.splitlines()[0]
-    assert err.startswith(f"{path}:3:1: run-time error: cycle 34: the motor command base is "
-                          "not finite: (rt-vector +nan.0 300.0)")
+    assert err.startswith(
+        f"{path}:3:1: run-time error: cycle 34: the motor command base is "
+        "not finite: (rt-vector +nan.0 300.0)"
+    )

@@ -15,8 +15,9 @@ WANDER = str(EXAMPLES / "wander.grl")
 
 
 def grl_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def test_version():
@@ -31,8 +32,10 @@ def test_run_of_a_file_without_signals_says_so(tmp_path):
     path.write_text("(define (f x) (* x 2))\n")
     r = grl_cli("run", str(path))
     assert r.returncode == 1
-    assert r.stderr.strip() == (f"error: {path} defines no signals, so there is nothing to "
-                                "trace (grl scheme runs plain Scheme)")
+    assert r.stderr.strip() == (
+        f"error: {path} defines no signals, so there is nothing to "
+        "trace (grl scheme runs plain Scheme)"
+    )
     assert r.stdout == ""
 
 
@@ -57,19 +60,22 @@ def test_sim_csv_writes_the_trace_to_a_file(tmp_path):
 
 
 def test_no_progress_frames_when_stderr_is_not_a_terminal():
-    r = grl_cli("sim", str(EXAMPLES / "wall-follow.grl"), "--world", "corridor",
-                "--seconds", "200")
+    r = grl_cli("sim", str(EXAMPLES / "wall-follow.grl"), "--world", "corridor", "--seconds", "200")
     assert r.returncode == 0
     assert "\r" not in r.stderr and r.stderr == ""
 
 
 def test_a_run_time_error_has_no_python_class_name(tmp_path):
     path = tmp_path / "oops.grl"
-    path.write_text("(define-input i 0)\n(define-signal v (vector 1 2))\n"
-                    "(define-signal oops (vector-ref v (+ i 5)))\n")
+    path.write_text(
+        "(define-input i 0)\n(define-signal v (vector 1 2))\n"
+        "(define-signal oops (vector-ref v (+ i 5)))\n"
+    )
     r = grl_cli("run", str(path), "--trace", "oops")
     assert r.returncode == 1
     first = r.stderr.splitlines()[0]
-    assert first.startswith(f"{path}:3:1: run-time error: cycle 0: computing oops failed: "
-                            "vector-ref: index 5 is out of range")
+    assert first.startswith(
+        f"{path}:3:1: run-time error: cycle 0: computing oops failed: "
+        "vector-ref: index 5 is out of range"
+    )
     assert "IndexError" not in r.stderr

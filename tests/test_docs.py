@@ -44,9 +44,8 @@ def blocks(kind: str) -> list:
         text = page.read_text(encoding="utf-8")
         for m in BLOCK.finditer(text):
             if m.group(2) == kind:
-                line = text[:m.start(3)].count("\n") + 1
-                out.append(pytest.param(m.group(3), bool(m.group(1)),
-                                        id=f"{page.name}:{line}"))
+                line = text[: m.start(3)].count("\n") + 1
+                out.append(pytest.param(m.group(3), bool(m.group(1)), id=f"{page.name}:{line}"))
     return out
 
 
@@ -60,8 +59,7 @@ def code_lines(text: str) -> list[str]:
 
 
 def example_texts() -> dict[str, str]:
-    return {p.name: " ".join(p.read_text(encoding="utf-8").split()) for p in
-            EXAMPLES.glob("*.grl")}
+    return {p.name: " ".join(p.read_text(encoding="utf-8").split()) for p in EXAMPLES.glob("*.grl")}
 
 
 PRELUDE = re.compile(r"<!-- prelude\n(.*?)-->", re.S)
@@ -79,7 +77,7 @@ def test_scheme_blocks_are_real(page):
     for m in BLOCK.finditer(text):
         if m.group(2) != "scheme":
             continue
-        code, where = m.group(3), f"{page.name}:{text[:m.start(3)].count(chr(10)) + 1}"
+        code, where = m.group(3), f"{page.name}:{text[: m.start(3)].count(chr(10)) + 1}"
         read_all(code, where)  # every block reads
         if m.group(1):
             continue  # a template
@@ -89,8 +87,7 @@ def test_scheme_blocks_are_real(page):
             rt.eval(code, where)
         except GrlError as e:
             wrong.append(f"{where}: {e.format().splitlines()[0]}")
-    assert not wrong, "blocks that are neither an example's excerpt nor load:\n" + \
-        "\n".join(wrong)
+    assert not wrong, "blocks that are neither an example's excerpt nor load:\n" + "\n".join(wrong)
 
 
 @pytest.fixture(scope="module")
@@ -115,11 +112,16 @@ def commands(text: str) -> list[tuple[str, list[str]]]:
 
 def runnable(command: str) -> bool:
     words = shlex.split(command) if command else []
-    return (len(words) > 1 and words[0] == "grl" and words[1] in OFFLINE
-            and not any(w in NEEDS_A_PEER for w in words)
-            and not any(re.fullmatch(r"\[?[A-Z][A-Z_]*(\.\w+)?\]?", w) or "[" in w
-                        for w in words)  # a usage line: FILE, [--sim [WORLD]]
-            and "|" not in command)
+    return (
+        len(words) > 1
+        and words[0] == "grl"
+        and words[1] in OFFLINE
+        and not any(w in NEEDS_A_PEER for w in words)
+        and not any(
+            re.fullmatch(r"\[?[A-Z][A-Z_]*(\.\w+)?\]?", w) or "[" in w for w in words
+        )  # a usage line: FILE, [--sim [WORLD]]
+        and "|" not in command
+    )
 
 
 @pytest.mark.parametrize("text, template", blocks("sh"))
@@ -128,8 +130,14 @@ def test_sh_commands_run_as_shown(text, template, scratch):
         if not runnable(command):
             continue
         words = shlex.split(command)
-        r = subprocess.run([sys.executable, "-m", "grl", *words[1:]], cwd=scratch,
-                           capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+        r = subprocess.run(
+            [sys.executable, "-m", "grl", *words[1:]],
+            cwd=scratch,
+            capture_output=True,
+            text=True,
+            timeout=300,
+            stdin=subprocess.DEVNULL,
+        )
         assert r.returncode == 0, f"{command}\n{r.stderr}"
         if output:
             assert r.stdout.splitlines() == output, command
@@ -160,8 +168,9 @@ def test_python_blocks_run_and_give_what_they_say(page, scratch, monkeypatch):
         if m.group(1):
             continue
         if m.group(2) == "python":
-            _run_python("\n".join(line for line in code.splitlines()
-                                   if not line.startswith("%")), namespace)
+            _run_python(
+                "\n".join(line for line in code.splitlines() if not line.startswith("%")), namespace
+            )
         elif m.group(2) == "" and code.startswith("%%grl\n"):  # the cell magic's cell
             namespace.setdefault("rt", Runtime()).eval(code.split("\n", 1)[1], "<grl-cell>")
 

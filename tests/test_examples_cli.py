@@ -13,13 +13,15 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def grl(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, cwd=cwd, timeout=120
+    )
 
 
 def test_the_package_sees_the_examples_folder():
-    assert sorted(p.name for p in EXAMPLES.glob("*.grl")) == \
-        sorted(p.name for p in (ROOT / "examples").glob("*.grl"))
+    assert sorted(p.name for p in EXAMPLES.glob("*.grl")) == sorted(
+        p.name for p in (ROOT / "examples").glob("*.grl")
+    )
     assert "wall-follow" in example_names()
 
 
@@ -52,5 +54,6 @@ def test_copy_writes_them_and_keeps_the_users_edits(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith(f"copied {len(example_names()) - 1} examples into out")
     assert (tmp_path / "out" / "wander.grl").read_text() == "; mine\n"
-    assert (tmp_path / "out" / "patrol.grl").read_text() == \
-        (ROOT / "examples" / "patrol.grl").read_text()
+    assert (tmp_path / "out" / "patrol.grl").read_text() == (
+        ROOT / "examples" / "patrol.grl"
+    ).read_text()

@@ -25,8 +25,17 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-PUBLIC = {"grl", "grl.errors", "grl.reader", "grl.scheme", "grl.sim", "grl.bridge",
-          "grl.observe", "grl.progress", "grl.bundled"}
+PUBLIC = {
+    "grl",
+    "grl.errors",
+    "grl.reader",
+    "grl.scheme",
+    "grl.sim",
+    "grl.bridge",
+    "grl.observe",
+    "grl.progress",
+    "grl.bundled",
+}
 COMMAND_LINE = {"grl.cli", "grl.bridge.cli", "grl.observe.options", "grl.kernel.install"}
 HOSTS = ("grl.sim", "grl.bridge", "grl.observe", "grl.kernel", "grl_repl", "grl.cli")
 
@@ -61,7 +70,7 @@ def imports(name: str, path: Path) -> list[tuple[str, bool]]:
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")
-                base = base[:len(base) - node.level + 1]
+                base = base[: len(base) - node.level + 1]
                 target = ".".join(base + ([node.module] if node.module else []))
             else:
                 target = node.module or ""
@@ -89,30 +98,46 @@ def test_errors_and_the_reader_stand_alone():
             if within(name, "grl.errors") and dep not in ("grl.source",):
                 wrong.append(f"{name} imports {dep}")
             if within(name, "grl.reader") and not (
-                    dep in ("grl.source", "grl.errors") or within(dep, "grl.reader")):
+                dep in ("grl.source", "grl.errors") or within(dep, "grl.reader")
+            ):
                 wrong.append(f"{name} imports {dep}")
     assert not wrong, "\n".join(wrong)
 
 
 def test_the_compiler_and_runtime_know_no_plans_or_behaviors():
-    wrong = [f"{name} imports {dep}" for name, deps in GRAPH.items()
-             if within(name, "grl.compiler") or within(name, "grl.runtime")
-             for dep, _ in deps if within(dep, "grl.plans") or within(dep, "grl.behaviors")]
+    wrong = [
+        f"{name} imports {dep}"
+        for name, deps in GRAPH.items()
+        if within(name, "grl.compiler") or within(name, "grl.runtime")
+        for dep, _ in deps
+        if within(dep, "grl.plans") or within(dep, "grl.behaviors")
+    ]
     assert not wrong, "\n".join(wrong)
 
 
 def test_nothing_in_grl_imports_the_repl_at_module_level():
-    wrong = [f"{name} imports {dep}" for name, deps in GRAPH.items() if within(name, "grl")
-             for dep, top in deps if within(dep, "grl_repl") and top]
+    wrong = [
+        f"{name} imports {dep}"
+        for name, deps in GRAPH.items()
+        if within(name, "grl")
+        for dep, top in deps
+        if within(dep, "grl_repl") and top
+    ]
     assert not wrong, "\n".join(wrong)
 
 
 @pytest.mark.parametrize("host", HOSTS)
 def test_hosts_use_only_the_public_faces(host):
-    wrong = [f"{name} imports {dep}" for name, deps in GRAPH.items() if within(name, host)
-             for dep, _ in deps
-             if dep not in PUBLIC and not within(dep, host) and not within(dep, "grl_repl")
-             and not (name in COMMAND_LINE and dep in COMMAND_LINE)]
+    wrong = [
+        f"{name} imports {dep}"
+        for name, deps in GRAPH.items()
+        if within(name, host)
+        for dep, _ in deps
+        if dep not in PUBLIC
+        and not within(dep, host)
+        and not within(dep, "grl_repl")
+        and not (name in COMMAND_LINE and dep in COMMAND_LINE)
+    ]
     assert not wrong, "\n".join(wrong)
 
 
@@ -132,7 +157,7 @@ def test_no_import_cycles_between_packages():
     def visit(node: str, path: list[str]) -> None:
         for nxt in sorted(edges.get(node, ())):
             if nxt in path:
-                cycles.append(" -> ".join(path[path.index(nxt):] + [nxt]))
+                cycles.append(" -> ".join(path[path.index(nxt) :] + [nxt]))
             elif len(path) < 12:
                 visit(nxt, path + [nxt])
 

@@ -28,12 +28,13 @@ def install(interp: Interpreter, table: SignalTable) -> None:
     gtype = interp.lookup("behavior")(False, 0).gtype
     arb = Arbitration(gtype)
     for name, fn, lo, hi in (
-            ("behavior-or", arb.behavior_or, 0, None),
-            ("behavior-max", arb.behavior_max, 0, None),
-            ("behavior-+", arb.behavior_sum, 0, None),
-            ("weighted-sum", arb.weighted_sum, 0, None),
-            ("behavior-average", arb.behavior_average, 0, None),
-            ("inhibit", arb.inhibit, 2, 2)):
+        ("behavior-or", arb.behavior_or, 0, None),
+        ("behavior-max", arb.behavior_max, 0, None),
+        ("behavior-+", arb.behavior_sum, 0, None),
+        ("weighted-sum", arb.weighted_sum, 0, None),
+        ("behavior-average", arb.behavior_average, 0, None),
+        ("inhibit", arb.inhibit, 2, 2),
+    ):
         interp.define(name, _named(fn, name, lo, hi))
     for name, part in (("compose-activation", 0), ("compose-motor-vector", 1)):
         interp.define(name, _named(_composer(interp, gtype, name, part), name, 2, 2))
@@ -59,12 +60,14 @@ def _composer(interp: Interpreter, gtype, name: str, part: int):
         parts = [acc(b) for acc in accessors]
         parts[part] = apply_procedure(f, (parts[part],))
         return make(*parts)
+
     return compose
 
 
 def _named(method, name: str, lo: int, hi: int | None):
     def fn(*args: object) -> object:
         return method(*args)
+
     fn.scheme_name = name
     fn.arity = (lo, hi)
     return fn

@@ -58,8 +58,9 @@ class Accumulation(Deferred):
         except GrlError as e:
             raise LinkError(f"accumulator {self.name}: {e.sentence()}") from None
 
-    def with_contribution(self, key: object, behavior: object, priority: float,
-                          serial: int) -> Accumulation:
+    def with_contribution(
+        self, key: object, behavior: object, priority: float, serial: int
+    ) -> Accumulation:
         kept = [c for c in self.contributions if key is None or c.key != key]
         old = [c for c in self.contributions if key is not None and c.key == key]
         new = Contribution(key, behavior, priority, old[0].serial if old else serial)
@@ -84,8 +85,11 @@ def install_accumulators(interp, table: SignalTable) -> None:
         def node(env):
             f = resolve(combiner(env))
             if not is_procedure(f):
-                raise fail(f"define-accumulator {name}: the combiner must be a procedure "
-                           "(behavior-or, behavior-+, ...)", f).located(span)
+                raise fail(
+                    f"define-accumulator {name}: the combiner must be a procedure "
+                    "(behavior-or, behavior-+, ...)",
+                    f,
+                ).located(span)
             old = table.cells.get(name)
             if old is not None and isinstance(old.definition, Accumulation):
                 # a redefinition keeps the contributions made from anywhere else
@@ -95,6 +99,7 @@ def install_accumulators(interp, table: SignalTable) -> None:
             cell = table.define(name, definition, "accumulator", span)
             interp.define(name, cell)
             return cell
+
         return node
 
     # (contribute! accumulator behavior priority)
@@ -103,16 +108,16 @@ def install_accumulators(interp, table: SignalTable) -> None:
         parts = items(form, shape, span)
         if len(parts) != 4:
             raise bad_syntax(form, shape, span)
-        target, behavior, priority = (c.compile(x, scope, False, s or span)
-                                      for x, s in parts[1:])
+        target, behavior, priority = (c.compile(x, scope, False, s or span) for x, s in parts[1:])
 
         def node(env):
             acc = resolve(target(env))
             b = resolve(behavior(env))
             p = resolve(priority(env))
             if not isinstance(acc, Cell) or not isinstance(acc.definition, Accumulation):
-                raise fail("contribute!: expected an accumulator (define-accumulator)",
-                           acc).located(span)
+                raise fail(
+                    "contribute!: expected an accumulator (define-accumulator)", acc
+                ).located(span)
             if not isinstance(p, numbers.Real) or type(p) is bool:
                 raise fail("contribute!: the priority must be a number", p).located(span)
             key = b.name if isinstance(b, Cell) else None
@@ -122,9 +127,14 @@ def install_accumulators(interp, table: SignalTable) -> None:
             definition = acc.definition.with_contribution(key, b, p, next(serials))
             table.define(acc.name, definition, "accumulator", acc.definition.span)
             return acc
+
         return node
 
-    interp.define("define-accumulator", SpecialForm(
-        "define-accumulator", define_accumulator, "(define-accumulator name combiner)"))
-    interp.define("contribute!", SpecialForm(
-        "contribute!", contribute, "(contribute! accumulator behavior priority)"))
+    interp.define(
+        "define-accumulator",
+        SpecialForm("define-accumulator", define_accumulator, "(define-accumulator name combiner)"),
+    )
+    interp.define(
+        "contribute!",
+        SpecialForm("contribute!", contribute, "(contribute! accumulator behavior priority)"),
+    )

@@ -46,9 +46,10 @@ class Arbitration:
 
     def inhibit(self, b: object, c: object) -> object:
         def build() -> object:
-            (a, m), = self._parts("inhibit", (b,))
+            ((a, m),) = self._parts("inhibit", (b,))
             off = 0 if kind_of(a).vtype == "number" else False
             return self._behavior(_if(c, off, a), m)
+
         return Deferred(build, None)
 
     # --- building ------------------------------------------------------------------
@@ -60,6 +61,7 @@ class Arbitration:
             parts = self._parts(name, bs, skip)
             self._agree(name, bs, [m for _, m in parts], skip)
             return combine(parts) if lead is _NONE else combine(parts, lead)
+
         return Deferred(build, None)
 
     def _leading(self, name: str, args: tuple) -> tuple[object, tuple]:
@@ -93,9 +95,11 @@ class Arbitration:
                 first = (i, k)
             elif first[1].clashes(k):
                 j, fk = first
-                raise LinkError(f"{name}: the motor vectors do not agree: "
-                                f"{_name(bs[j], j + skip)}'s is {fk.describe()}, "
-                                f"{_name(bs[i], i + skip)}'s is {k.describe()}")
+                raise LinkError(
+                    f"{name}: the motor vectors do not agree: "
+                    f"{_name(bs[j], j + skip)}'s is {fk.describe()}, "
+                    f"{_name(bs[i], i + skip)}'s is {k.describe()}"
+                )
 
     def _behavior(self, a: object, m: object) -> Group:
         return Group(self.gtype, (as_signal(a), as_signal(m)))
@@ -170,8 +174,9 @@ def _op(name: str, *args: object) -> object:
 def _if(test: object, then: object, alt: object) -> object:
     if not isinstance(test, RuntimeValue):
         return then if test is not False else alt
-    if then is alt or (not isinstance(then, RuntimeValue) and type(then) is type(alt)
-                       and then == alt):
+    if then is alt or (
+        not isinstance(then, RuntimeValue) and type(then) is type(alt) and then == alt
+    ):
         return then  # the same either way (a fallback's constant #t activation)
     return Computed("if", (as_signal(test), as_signal(then), as_signal(alt)))
 

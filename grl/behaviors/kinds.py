@@ -42,8 +42,9 @@ class Kind:
 
     __slots__ = ("gtype", "shape", "vtype")
 
-    def __init__(self, gtype: GroupType | None = None, shape: tuple | None = None,
-                 vtype: str | None = None) -> None:
+    def __init__(
+        self, gtype: GroupType | None = None, shape: tuple | None = None, vtype: str | None = None
+    ) -> None:
         self.gtype = gtype
         self.shape = shape
         self.vtype = vtype

@@ -7,9 +7,16 @@ extra) only when a session is opened or a message is made, so the command line
 and `import grl.bridge` need neither.
 """
 
-_HOMES = {"Bridge": "bridge", "Profile": "profile", "bundled": "profile",
-          "load_profile": "profile", "parse_profile": "profile", "RobotServer": "robot",
-          "open_session": "session", "topic_key": "session"}
+_HOMES = {
+    "Bridge": "bridge",
+    "Profile": "profile",
+    "bundled": "profile",
+    "load_profile": "profile",
+    "parse_profile": "profile",
+    "RobotServer": "robot",
+    "open_session": "session",
+    "topic_key": "session",
+}
 
 __all__ = sorted(_HOMES)
 

@@ -61,10 +61,17 @@ class Bridge:
     [...]}. Checks the profile against the program before it opens anything. With
     `wait`, a robot that is not up yet is waited for (reported once)."""
 
-    def __init__(self, runtime: Runtime, profile: Profile | str, session_or_endpoints: object,
-                 namespace: str = "", hz: float = 20.0,
-                 report: Callable[[str], None] | None = None, scout: bool = False,
-                 wait: bool = False) -> None:
+    def __init__(
+        self,
+        runtime: Runtime,
+        profile: Profile | str,
+        session_or_endpoints: object,
+        namespace: str = "",
+        hz: float = 20.0,
+        report: Callable[[str], None] | None = None,
+        scout: bool = False,
+        wait: bool = False,
+    ) -> None:
         self.rt = runtime
         self.profile = profile if isinstance(profile, Profile) else load_profile(profile)
         self.namespace = namespace.strip("/")
@@ -86,8 +93,11 @@ class Bridge:
         self._started = time.monotonic()
         self._bind()
         self._owned = not hasattr(session_or_endpoints, "declare_subscriber")
-        self.session = _session(session_or_endpoints, scout, self.report if wait else None) \
-            if self._owned else session_or_endpoints
+        self.session = (
+            _session(session_or_endpoints, scout, self.report if wait else None)
+            if self._owned
+            else session_or_endpoints
+        )
         try:
             self._declare()
         except BaseException:
@@ -110,23 +120,28 @@ class Bridge:
                 role = roles.get(name)
                 if role is not None and role != kind:
                     what = "a signal" if role == "signal" else f"an {role}"
-                    raise GrlError(f"the profile maps {name} as an {kind}, but the program "
-                                   f"defines it as {what}", m.where)
+                    raise GrlError(
+                        f"the profile maps {name} as an {kind}, but the program "
+                        f"defines it as {what}",
+                        m.where,
+                    )
                 if role is None or (kind == "input" and name not in inputs):
-                    close = difflib.get_close_matches(
-                        name, [n for n in have if n not in maps], n=1)
+                    close = difflib.get_close_matches(name, [n for n in have if n not in maps], n=1)
                     if close:
-                        raise GrlError(f"the program has no {kind} {name} (did you mean "
-                                       f"{close[0]}?)", m.where)
+                        raise GrlError(
+                            f"the program has no {kind} {name} (did you mean {close[0]}?)", m.where
+                        )
                     continue  # a sensor this program does not use
                 if kind == "input":
                     readers[name] = InputReader(m, inputs[name])
                 else:
                     writers[name] = OutputWriter(m, rt.zero_value(name))
         if not writers:
-            raise GrlError(f"the program defines none of the outputs of the profile "
-                           f"{p.name} ({', '.join(p.outputs) or 'none'}), so it cannot drive "
-                           "the robot")
+            raise GrlError(
+                f"the program defines none of the outputs of the profile "
+                f"{p.name} ({', '.join(p.outputs) or 'none'}), so it cannot drive "
+                "the robot"
+            )
         rt.require_finite(*writers)
         self.readers, self.writers = readers, writers
         for name in list(self.latest):
@@ -153,8 +168,11 @@ class Bridge:
         for t in self.topics.values():
             t.readers = [r for r in self.readers.values() if r.map.topic == t.topic]
             if t.subscriber is None and t.readers:
-                t.subscriber = self._call(lambda t=t: self.session.declare_subscriber(
-                    topic_key(t.topic, self.namespace), lambda s, t=t: self._receive(t, s)))
+                t.subscriber = self._call(
+                    lambda t=t: self.session.declare_subscriber(
+                        topic_key(t.topic, self.namespace), lambda s, t=t: self._receive(t, s)
+                    )
+                )
         for w in self.writers.values():
             key = topic_key(w.map.topic, self.namespace)
             if key not in self._publishers:
@@ -169,8 +187,9 @@ class Bridge:
     def mapping(self) -> list[str]:
         """What travels where: `sonar <- scan (sensor_msgs/msg/LaserScan)`."""
         ns = f"{self.namespace}/" if self.namespace else ""
-        return ([f"{n} <- {ns}{r.map.topic} ({r.map.msgtype})" for n, r in self.readers.items()]
-                + [f"{n} -> {ns}{w.map.topic} ({w.map.msgtype})" for n, w in self.writers.items()])
+        return [f"{n} <- {ns}{r.map.topic} ({r.map.msgtype})" for n, r in self.readers.items()] + [
+            f"{n} -> {ns}{w.map.topic} ({w.map.msgtype})" for n, w in self.writers.items()
+        ]
 
     # --- messages in ---------------------------------------------------------------------
 
@@ -183,8 +202,10 @@ class Bridge:
             t.malformed += 1
             if t.malformed == 1:
                 why = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
-                self.report(f"{self._name(t)}: a malformed message, not used ({why}); "
-                            "further ones are counted")
+                self.report(
+                    f"{self._name(t)}: a malformed message, not used ({why}); "
+                    "further ones are counted"
+                )
             return
         for name, v in values:
             self.latest[name] = v
@@ -210,10 +231,15 @@ class Bridge:
             if age > t.stale_s and not t.stale:
                 t.stale = True
                 t.stale_times += 1
-                self.report(f"{self._name(t)}: "
-                            + ("no message yet" if t.last is None else
-                               f"no message for {t.stale_s * 1000:g} ms")
-                            + ": the robot gets zero commands until messages come")
+                self.report(
+                    f"{self._name(t)}: "
+                    + (
+                        "no message yet"
+                        if t.last is None
+                        else f"no message for {t.stale_s * 1000:g} ms"
+                    )
+                    + ": the robot gets zero commands until messages come"
+                )
             elif t.stale and t.last is not None and age <= t.stale_s:
                 t.stale = False
                 self.report(f"{self._name(t)}: messages again: the program drives")
@@ -286,8 +312,12 @@ class Bridge:
         for name in self.writers:
             self._publish(name, self.rt.value(name))
 
-    def run(self, hz: float | None = None, seconds: float | None = None,
-            stop: threading.Event | None = None) -> dict:
+    def run(
+        self,
+        hz: float | None = None,
+        seconds: float | None = None,
+        stop: threading.Event | None = None,
+    ) -> dict:
         """Run in real time at `hz` until `seconds` have passed or `stop` is set; leaves
         the robot with a zero command however it ends. Returns Runtime.run's figures."""
         self.hz = hz or self.hz
@@ -300,8 +330,10 @@ class Bridge:
         end = None if seconds is None else time.monotonic() + seconds
 
         def until(_rt) -> bool:
-            return (stop is not None and stop.is_set()) or (end is not None
-                                                            and time.monotonic() >= end)
+            return (stop is not None and stop.is_set()) or (
+                end is not None and time.monotonic() >= end
+            )
+
         try:
             self.stats = self.rt.run(hz=self.hz, until=until)
         finally:
@@ -338,15 +370,19 @@ class Bridge:
         """What the run did, as `grl bridge` prints it."""
         s, lines = self.stats, []
         if s:
-            lines.append(f"ran {s['cycles']} cycles ({s['seconds']:.2f} s) at "
-                         f"{s['rate']:.1f} Hz (asked {self.hz:g}), lateness p99 "
-                         f"{s['lateness_p99'] * 1000:.1f} ms")
+            lines.append(
+                f"ran {s['cycles']} cycles ({s['seconds']:.2f} s) at "
+                f"{s['rate']:.1f} Hz (asked {self.hz:g}), lateness p99 "
+                f"{s['lateness_p99'] * 1000:.1f} ms"
+            )
         else:
             lines.append(f"ran {self.rt.cycle} cycles")
         for t in self.topics.values():
             if t.readers:
-                lines.append(f"{self._name(t)}: {t.messages} messages, "
-                             f"{t.malformed} malformed, stale {t.stale_times} times")
+                lines.append(
+                    f"{self._name(t)}: {t.messages} messages, "
+                    f"{t.malformed} malformed, stale {t.stale_times} times"
+                )
         outs = ", ".join(topic_key(w.map.topic, self.namespace) for w in self.writers.values())
         lines.append(f"commands sent: {self.sent} to {outs}, zero commands: {self.zeros}")
         return lines
@@ -359,8 +395,9 @@ def _session(spec: object, scout: bool, wait: Callable[[str], None] | None) -> o
         unknown = set(spec) - {"connect", "listen"}
         if unknown:
             raise GrlError(f"endpoints are given as connect and listen, not {sorted(unknown)}")
-        return open_session(list(spec.get("connect", ())), list(spec.get("listen", ())), scout,
-                            wait)
+        return open_session(
+            list(spec.get("connect", ())), list(spec.get("listen", ())), scout, wait
+        )
     if isinstance(spec, Sequence):
         return open_session(list(spec), (), scout, wait)
     raise GrlError(f"a bridge needs a zenoh.Session or endpoints, not {spec!r}")

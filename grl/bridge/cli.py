@@ -22,32 +22,55 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `bridge` and `robot` to the `grl` command line."""
     b = sub.add_parser("bridge", help="run a GRL program on a ROS 2 robot over Zenoh")
     b.add_argument("file")
-    b.add_argument("--robot", default="turtlebot", metavar="PROFILE",
-                   help="a bundled robot profile (turtlebot) or a TOML profile file")
+    b.add_argument(
+        "--robot",
+        default="turtlebot",
+        metavar="PROFILE",
+        help="a bundled robot profile (turtlebot) or a TOML profile file",
+    )
     _session_arguments(b, "connect")
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
-    b.add_argument("--seconds", type=float, default=None,
-                   help="stop after this long (default: run until Ctrl-C)")
+    b.add_argument(
+        "--seconds",
+        type=float,
+        default=None,
+        help="stop after this long (default: run until Ctrl-C)",
+    )
     from grl.observe.options import add_options
 
     add_options(b, record=True)  # --foxglove, --watch, --record FILE.mcap
     b.set_defaults(run=_bridge)
     r = sub.add_parser("robot", help="serve the simulated robot as a ROS 2 robot over Zenoh")
-    r.add_argument("--world", default="arena", help="a bundled world (arena, corridor, "
-                   "cluttered) or a JSON world file")
+    r.add_argument(
+        "--world",
+        default="arena",
+        help="a bundled world (arena, corridor, cluttered) or a JSON world file",
+    )
     _session_arguments(r, "listen")
-    r.add_argument("--rate", type=float, default=20.0,
-                   help="simulation steps and sensor messages a second (default 20)")
-    r.add_argument("--seconds", type=float, default=None,
-                   help="stop after this long (default: run until Ctrl-C)")
+    r.add_argument(
+        "--rate",
+        type=float,
+        default=20.0,
+        help="simulation steps and sensor messages a second (default 20)",
+    )
+    r.add_argument(
+        "--seconds",
+        type=float,
+        default=None,
+        help="stop after this long (default: run until Ctrl-C)",
+    )
     r.set_defaults(run=_robot)
 
 
 def robot_arguments(p: argparse.ArgumentParser) -> None:
     """`grl repl`'s options for driving a ROS 2 robot instead of the simulator."""
-    p.add_argument("--robot", default=None, metavar="PROFILE",
-                   help="drive a ROS 2 robot through the bridge, as this robot profile "
-                   "(turtlebot, or a TOML file; docs/bridge.md)")
+    p.add_argument(
+        "--robot",
+        default=None,
+        metavar="PROFILE",
+        help="drive a ROS 2 robot through the bridge, as this robot profile "
+        "(turtlebot, or a TOML file; docs/bridge.md)",
+    )
     _session_arguments(p, "connect")
 
 
@@ -57,20 +80,39 @@ def robot_options(args: argparse.Namespace) -> dict | None:
         if args.connect or args.listen or args.namespace or args.scout:
             raise GrlError("--connect, --listen, --namespace and --scout need --robot PROFILE")
         return None
-    return {"profile": args.robot, **endpoints(args, "connect"), "namespace": args.namespace,
-            "scout": args.scout}
+    return {
+        "profile": args.robot,
+        **endpoints(args, "connect"),
+        "namespace": args.namespace,
+        "scout": args.scout,
+    }
 
 
 def _session_arguments(p: argparse.ArgumentParser, default: str) -> None:
-    p.add_argument("--connect", action="append", default=[], metavar="ENDPOINT",
-                   help=f"a Zenoh endpoint to connect to (default for this command: "
-                   f"{'connect' if default == 'connect' else 'listen on'} {DEFAULT_ENDPOINT})")
-    p.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
-                   help="a Zenoh endpoint to listen on")
-    p.add_argument("--namespace", default="", metavar="NS",
-                   help="the robot's namespace: topics become NS/scan, NS/cmd_vel, ...")
-    p.add_argument("--scout", action="store_true",
-                   help="find peers by multicast scouting (off unless asked)")
+    p.add_argument(
+        "--connect",
+        action="append",
+        default=[],
+        metavar="ENDPOINT",
+        help=f"a Zenoh endpoint to connect to (default for this command: "
+        f"{'connect' if default == 'connect' else 'listen on'} {DEFAULT_ENDPOINT})",
+    )
+    p.add_argument(
+        "--listen",
+        action="append",
+        default=[],
+        metavar="ENDPOINT",
+        help="a Zenoh endpoint to listen on",
+    )
+    p.add_argument(
+        "--namespace",
+        default="",
+        metavar="NS",
+        help="the robot's namespace: topics become NS/scan, NS/cmd_vel, ...",
+    )
+    p.add_argument(
+        "--scout", action="store_true", help="find peers by multicast scouting (off unless asked)"
+    )
 
 
 def endpoints(args: argparse.Namespace, default: str) -> dict[str, list[str]]:
@@ -120,13 +162,17 @@ def _bridge(args: argparse.Namespace) -> int:
     rt = Runtime(dt=1.0 / args.hz)
     rt.load(args.file)
     ends = endpoints(args, "connect")
-    bridge = Bridge(rt, profile, ends, namespace=args.namespace, hz=args.hz,
-                    scout=args.scout, wait=True)
+    bridge = Bridge(
+        rt, profile, ends, namespace=args.namespace, hz=args.hz, scout=args.scout, wait=True
+    )
     observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
     status = 0
     try:
-        print(f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace)}) at "
-              f"{args.hz:g} Hz", flush=True)
+        print(
+            f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace)}) at "
+            f"{args.hz:g} Hz",
+            flush=True,
+        )
         for line in bridge.mapping():
             print(f"  {line}", flush=True)
         with stopping() as stop:
@@ -152,8 +198,14 @@ def _observer(args: argparse.Namespace, rt, host: str):
         return None
     from grl.observe import Observer
 
-    observer = Observer(rt, record=args.record or None, serve=args.foxglove,
-                        watch=args.watch, program=args.file, host=host)
+    observer = Observer(
+        rt,
+        record=args.record or None,
+        serve=args.foxglove,
+        watch=args.watch,
+        program=args.file,
+        host=host,
+    )
     outputs = [d.name for d in rt.definitions() if d.role == "output"]
     if outputs:
         rt.on_output(outputs[0], lambda value: observer.publish())
@@ -172,14 +224,20 @@ def _robot(args: argparse.Namespace) -> int:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
     world = load_world(args.world)
     ends = endpoints(args, "listen")
-    session = open_session(ends["connect"], ends["listen"], scout=args.scout,
-                           wait=lambda text: print(text, file=sys.stderr, flush=True))
+    session = open_session(
+        ends["connect"],
+        ends["listen"],
+        scout=args.scout,
+        wait=lambda text: print(text, file=sys.stderr, flush=True),
+    )
     try:
         server = RobotServer(world, session, namespace=args.namespace, rate=args.rate)
         k = server.keys
-        print(f"robot: the simulated robot in {world.name} ({_where(ends, args.namespace)}): "
-              f"publishes {k['scan']}, {k['odom']}, {k['bumper']}; obeys {k['cmd_vel']}",
-              flush=True)
+        print(
+            f"robot: the simulated robot in {world.name} ({_where(ends, args.namespace)}): "
+            f"publishes {k['scan']}, {k['odom']}, {k['bumper']}; obeys {k['cmd_vel']}",
+            flush=True,
+        )
         with stopping() as stop:
             server.run(args.seconds, stop)
         server.close()

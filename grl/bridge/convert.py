@@ -74,10 +74,15 @@ class InputReader:
             ok, carries = (what, shape) == (want, ()), _say((want, ()))
         if not ok:
             where = m.at.get("convert") if m.convert != "field" else m.at.get("field")
-            source = (f"convert = {m.convert!r}" if m.convert != "field"
-                      else f"{m.msgtype} field {'.'.join(m.path)}")
-            raise GrlError(f"the input {m.name} holds {_say(self.kind)}, but {source} gives "
-                           f"{carries}", where or m.where)
+            source = (
+                f"convert = {m.convert!r}"
+                if m.convert != "field"
+                else f"{m.msgtype} field {'.'.join(m.path)}"
+            )
+            raise GrlError(
+                f"the input {m.name} holds {_say(self.kind)}, but {source} gives {carries}",
+                where or m.where,
+            )
 
     def value(self, message: object) -> object:
         """The input's value from one message; a GrlError if the message has none."""
@@ -97,8 +102,9 @@ class InputReader:
         if kind == "numbers":
             v = np.asarray(raw, dtype=float)
             if v.shape != self.kind[1]:
-                raise GrlError(f"{'.'.join(m.path)} has {v.size} values, {m.name} holds "
-                               f"{self.kind[1][0]}")
+                raise GrlError(
+                    f"{'.'.join(m.path)} has {v.size} values, {m.name} holds {self.kind[1][0]}"
+                )
             return self._bounded(v * m.scale + m.offset)
         if self.integer and m.leaf.integer and m.scale == 1.0 and m.offset == 0.0:
             return int(raw)
@@ -166,30 +172,42 @@ class OutputWriter:
         m = self.map
         fields = getattr(zero, "fields", None)
         if fields is None and None not in m.parts:
-            raise GrlError(f"the output {m.name} is {_say(_kind(zero))}, not a group: map it "
-                           "with field = \"...\", not fields", m.at.get("fields") or m.where)
+            raise GrlError(
+                f"the output {m.name} is {_say(_kind(zero))}, not a group: map it "
+                'with field = "...", not fields',
+                m.at.get("fields") or m.where,
+            )
         if fields is not None:
             if None in m.parts:
-                raise GrlError(f"the output {m.name} is a group of {', '.join(fields)}: map "
-                               "each with fields = { FIELD = \"message.field\" }",
-                               m.at.get("field") or m.where)
+                raise GrlError(
+                    f"the output {m.name} is a group of {', '.join(fields)}: map "
+                    'each with fields = { FIELD = "message.field" }',
+                    m.at.get("field") or m.where,
+                )
             for part in m.parts:
                 if part not in fields:
-                    raise GrlError(f"the output {m.name} has no field {part} (its fields: "
-                                   f"{', '.join(fields)})", m.at.get(f"fields.{part}") or m.where)
+                    raise GrlError(
+                        f"the output {m.name} has no field {part} (its fields: "
+                        f"{', '.join(fields)})",
+                        m.at.get(f"fields.{part}") or m.where,
+                    )
             for part in fields:
                 if part not in m.parts:
-                    raise GrlError(f"fields does not map {m.name}'s field {part}: every part "
-                                   "of a command must reach the robot",
-                                   m.at.get("fields") or m.where)
+                    raise GrlError(
+                        f"fields does not map {m.name}'s field {part}: every part "
+                        "of a command must reach the robot",
+                        m.at.get("fields") or m.where,
+                    )
         for part, (path, leaf, _) in m.parts.items():
             kind = _kind(zero[part] if part is not None else zero)
             if not _carries(leaf, kind):
                 name = f"{m.name}.{part}" if part else m.name
-                raise GrlError(f"{m.msgtype} field {'.'.join(path)} is "
-                               f"{messages.describe(leaf)}: it cannot carry {name}, "
-                               f"{_say(kind)}", m.at.get(f"fields.{part}" if part else "field")
-                               or m.where)
+                raise GrlError(
+                    f"{m.msgtype} field {'.'.join(path)} is "
+                    f"{messages.describe(leaf)}: it cannot carry {name}, "
+                    f"{_say(kind)}",
+                    m.at.get(f"fields.{part}" if part else "field") or m.where,
+                )
 
     def message(self, value: object) -> object:
         """The message for one value of the output (a GrlError if it cannot be one)."""
@@ -197,8 +215,9 @@ class OutputWriter:
         msg = messages.new_message(m.msgtype)
         for part, (path, leaf, scale) in m.parts.items():
             v = value[part] if part is not None else value
-            messages.put(msg, path, _field_value(v, leaf, scale, f"{m.name}"
-                                                 + (f".{part}" if part else "")))
+            messages.put(
+                msg, path, _field_value(v, leaf, scale, f"{m.name}" + (f".{part}" if part else ""))
+            )
         messages.stamp(msg)
         return msg
 

@@ -19,10 +19,21 @@ from grl.errors import GrlError
 # rosbags' node kinds in a field definition
 _BASE, _NAME, _ARRAY, _SEQUENCE = 1, 2, 3, 4
 
-DTYPES = {"bool": np.bool_, "byte": np.uint8, "char": np.uint8, "int8": np.int8,
-          "uint8": np.uint8, "int16": np.int16, "uint16": np.uint16, "int32": np.int32,
-          "uint32": np.uint32, "int64": np.int64, "uint64": np.uint64,
-          "float32": np.float32, "float64": np.float64}
+DTYPES = {
+    "bool": np.bool_,
+    "byte": np.uint8,
+    "char": np.uint8,
+    "int8": np.int8,
+    "uint8": np.uint8,
+    "int16": np.int16,
+    "uint16": np.uint16,
+    "int32": np.int32,
+    "uint32": np.uint32,
+    "int64": np.int64,
+    "uint64": np.uint64,
+    "float32": np.float32,
+    "float64": np.float64,
+}
 
 
 @dataclass(frozen=True)
@@ -72,8 +83,10 @@ def leaf(msgtype: str, path: str) -> Leaf:
             raise GrlError(f"{msgtype} field {done} is {describe(here)}: it has no field {part}")
         defs = dict(typestore().fielddefs[here.msgtype][1])
         if part not in defs:
-            raise GrlError(f"{here.msgtype} has no field {part!r} (its fields: "
-                           f"{', '.join(field_names(here.msgtype))})")
+            raise GrlError(
+                f"{here.msgtype} has no field {part!r} (its fields: "
+                f"{', '.join(field_names(here.msgtype))})"
+            )
         here = _leaf_of(defs[part])
     return here
 
@@ -82,8 +95,7 @@ def _leaf_of(desc: tuple) -> Leaf:
     kind, rest = desc
     if kind == _BASE:
         base = rest[0]
-        return Leaf("string" if base == "string" else "bool" if base == "bool" else "number",
-                    base)
+        return Leaf("string" if base == "string" else "bool" if base == "bool" else "number", base)
     if kind == _NAME:
         return Leaf("message", msgtype=rest)
     inner, size = rest
@@ -95,9 +107,13 @@ def _leaf_of(desc: tuple) -> Leaf:
 
 
 def _what(x: Leaf) -> str:
-    return {"number": f"number ({x.base})", "bool": "boolean", "string": "string",
-            "numbers": f"{'array' if x.length else 'sequence'} of {x.base}",
-            "sequence": "sequence of messages"}.get(x.kind, x.kind)
+    return {
+        "number": f"number ({x.base})",
+        "bool": "boolean",
+        "string": "string",
+        "numbers": f"{'array' if x.length else 'sequence'} of {x.base}",
+        "sequence": "sequence of messages",
+    }.get(x.kind, x.kind)
 
 
 def describe(x: Leaf) -> str:
@@ -115,8 +131,15 @@ def _zero(desc: tuple) -> object:
     kind, rest = desc
     if kind == _BASE:
         base = rest[0]
-        return "" if base == "string" else False if base == "bool" else \
-            0.0 if base.startswith("float") else 0
+        return (
+            ""
+            if base == "string"
+            else False
+            if base == "bool"
+            else 0.0
+            if base.startswith("float")
+            else 0
+        )
     if kind == _NAME:
         return new_message(rest)
     inner, size = rest

@@ -27,10 +27,10 @@ DEFAULT_STALE_MS = 500.0
 
 CONVERSIONS = {
     "sectors": "a sensor_msgs/msg/LaserScan as a vector: the nearest valid range in each "
-               "of as many sectors as the vector holds, centred on the sonar axes",
+    "of as many sectors as the vector holds, centred on the sonar axes",
     "yaw": "a geometry_msgs/msg/Quaternion as the heading, radians in [0, 2pi)",
     "distance": "a geometry_msgs/msg/Point as the distance driven: the length of the path "
-                "its x, y trace",
+    "its x, y trace",
 }
 _TOP_KEYS = ("name", "stale_ms", "inputs", "outputs")
 _INPUT_KEYS = ("topic", "type", "field", "convert", "scale", "offset", "min", "max", "stale_ms")
@@ -96,8 +96,10 @@ def load_profile(spec: str) -> Profile:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
         why = e.strerror if isinstance(e, OSError) else "it is not UTF-8 text"
-        raise GrlError(f"no robot profile {spec!r} ({why}): give a bundled profile "
-                       f"({', '.join(bundled())}) or a TOML file") from None
+        raise GrlError(
+            f"no robot profile {spec!r} ({why}): give a bundled profile "
+            f"({', '.join(bundled())}) or a TOML file"
+        ) from None
     return parse_profile(text, str(path))
 
 
@@ -111,8 +113,7 @@ def parse_profile(text: str, source: str = "<profile>") -> Profile:
         last = text.rstrip("\n").split("\n")
         line, col = (int(m.group(1)), int(m.group(2))) if m else (len(last), len(last[-1]) + 1)
         sentence = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", str(e))
-        raise GrlError(f"not TOML: {sentence}", Span(source, line, col, line, col + 1)) \
-            from None
+        raise GrlError(f"not TOML: {sentence}", Span(source, line, col, line, col + 1)) from None
     return _Reader(text, source).profile(data)
 
 
@@ -155,20 +156,27 @@ class _Reader:
                 raise self.error(f"{role} must be tables: [{role}.NAME]", role)
             for signal, body in table.items():
                 if not isinstance(body, dict):
-                    raise self.error(f"{role}.{signal} must be a table of topic, type, ...",
-                                     role, signal)
+                    raise self.error(
+                        f"{role}.{signal} must be a table of topic, type, ...", role, signal
+                    )
                 out[signal] = build(signal, body, stale)
         types: dict[str, tuple[str, str]] = {}
         for role, maps in (("inputs", inputs), ("outputs", outputs)):
             for m in maps.values():
                 seen = types.setdefault(m.topic, (m.msgtype, m.name))
                 if seen[0] != m.msgtype:
-                    raise self.error(f"the topic {m.topic} carries {seen[0]} for {seen[1]}, "
-                                     f"so it cannot carry {m.msgtype}: one topic, one type",
-                                     role, m.name, "type")
+                    raise self.error(
+                        f"the topic {m.topic} carries {seen[0]} for {seen[1]}, "
+                        f"so it cannot carry {m.msgtype}: one topic, one type",
+                        role,
+                        m.name,
+                        "type",
+                    )
         if not inputs and not outputs:
-            raise self.error("the profile maps no inputs and no outputs: add [inputs.NAME] "
-                             "or [outputs.NAME] tables")
+            raise self.error(
+                "the profile maps no inputs and no outputs: add [inputs.NAME] "
+                "or [outputs.NAME] tables"
+            )
         return Profile(name, self.source, stale, inputs, outputs)
 
     def input(self, name: str, body: dict, stale: float) -> InputMap:
@@ -177,37 +185,62 @@ class _Reader:
         topic, msgtype = self.topic_and_type(body, *keys)
         convert = body.get("convert", "field")
         if convert != "field" and convert not in CONVERSIONS:
-            raise self.error(f"unknown conversion {convert!r}{_did_you_mean(convert, CONVERSIONS)} "
-                             f"(conversions: {', '.join(CONVERSIONS)})", *keys, "convert")
-        m = InputMap(name, topic, msgtype, convert, (), Leaf("message", msgtype=msgtype),
-                     stale_ms=self.number(body, "stale_ms", stale, *keys, positive=True),
-                     where=self.span(*keys), at=self.places(body, *keys))
+            raise self.error(
+                f"unknown conversion {convert!r}{_did_you_mean(convert, CONVERSIONS)} "
+                f"(conversions: {', '.join(CONVERSIONS)})",
+                *keys,
+                "convert",
+            )
+        m = InputMap(
+            name,
+            topic,
+            msgtype,
+            convert,
+            (),
+            Leaf("message", msgtype=msgtype),
+            stale_ms=self.number(body, "stale_ms", stale, *keys, positive=True),
+            where=self.span(*keys),
+            at=self.places(body, *keys),
+        )
         if convert == "sectors":
             if msgtype != "sensor_msgs/msg/LaserScan":
-                raise self.error("convert = \"sectors\" reads a sensor_msgs/msg/LaserScan, "
-                                 f"not a {msgtype}", *keys, "type")
+                raise self.error(
+                    f'convert = "sectors" reads a sensor_msgs/msg/LaserScan, not a {msgtype}',
+                    *keys,
+                    "type",
+                )
             if "field" in body:
-                raise self.error("convert = \"sectors\" reads the whole LaserScan: leave out "
-                                 "field", *keys, "field")
+                raise self.error(
+                    'convert = "sectors" reads the whole LaserScan: leave out field', *keys, "field"
+                )
         else:
             m.path, m.leaf = self.path(body, msgtype, *keys)
             want = {"yaw": "geometry_msgs/msg/Quaternion", "distance": "geometry_msgs/msg/Point"}
             if convert in want and m.leaf.msgtype != want[convert]:
-                raise self.error(f"convert = {convert!r} reads a {want[convert]}, and "
-                                 f"{'.'.join(m.path)} is {messages.describe(m.leaf)}"
-                                 + (f" ({m.leaf.msgtype})" if m.leaf.msgtype else ""),
-                                 *keys, "field")
+                raise self.error(
+                    f"convert = {convert!r} reads a {want[convert]}, and "
+                    f"{'.'.join(m.path)} is {messages.describe(m.leaf)}"
+                    + (f" ({m.leaf.msgtype})" if m.leaf.msgtype else ""),
+                    *keys,
+                    "field",
+                )
             if convert == "field" and m.leaf.kind not in ("number", "bool", "string", "numbers"):
-                raise self.error(f"{'.'.join(m.path)} is {messages.describe(m.leaf)}"
-                                 + (f" ({m.leaf.msgtype})" if m.leaf.msgtype else "")
-                                 + ": name a number, boolean, string or array field in it",
-                                 *keys, "field")
+                raise self.error(
+                    f"{'.'.join(m.path)} is {messages.describe(m.leaf)}"
+                    + (f" ({m.leaf.msgtype})" if m.leaf.msgtype else "")
+                    + ": name a number, boolean, string or array field in it",
+                    *keys,
+                    "field",
+                )
         numeric = convert in ("sectors", "distance") or m.leaf.kind in ("number", "numbers")
         for key in ("scale", "offset", "min", "max"):
             if key in body and not numeric:
-                raise self.error(f"{key} applies to numbers; {name} reads "
-                                 + ("a heading" if convert == "yaw"
-                                    else messages.describe(m.leaf)), *keys, key)
+                raise self.error(
+                    f"{key} applies to numbers; {name} reads "
+                    + ("a heading" if convert == "yaw" else messages.describe(m.leaf)),
+                    *keys,
+                    key,
+                )
         m.scale = self.number(body, "scale", 1.0, *keys)
         m.offset = self.number(body, "offset", 0.0, *keys)
         m.low = self.number(body, "min", None, *keys)
@@ -224,37 +257,50 @@ class _Reader:
         scale = body.get("scale", 1.0)
         if "fields" in body:  # a group: one message field per group field
             if "field" in body:
-                raise self.error("give field (a scalar or vector output) or fields (a group), "
-                                 "not both", *keys, "field")
+                raise self.error(
+                    "give field (a scalar or vector output) or fields (a group), not both",
+                    *keys,
+                    "field",
+                )
             fields = body["fields"]
             if not isinstance(fields, dict) or not fields:
-                raise self.error("fields must be a table: { GROUP-FIELD = \"message.field\" }",
-                                 *keys, "fields")
+                raise self.error(
+                    'fields must be a table: { GROUP-FIELD = "message.field" }', *keys, "fields"
+                )
             if not isinstance(scale, (dict, int, float)) or isinstance(scale, bool):
-                raise self.error("scale must be a number or a table { GROUP-FIELD = number }",
-                                 *keys, "scale")
+                raise self.error(
+                    "scale must be a number or a table { GROUP-FIELD = number }", *keys, "scale"
+                )
             scales = scale if isinstance(scale, dict) else dict.fromkeys(fields, scale)
             for part in scales:
                 if part not in fields:
-                    raise self.error(f"scale names {part}, which fields does not map",
-                                     *keys, "scale")
+                    raise self.error(
+                        f"scale names {part}, which fields does not map", *keys, "scale"
+                    )
             for part, path in fields.items():
-                p, leaf = self.path({"field": path}, msgtype, *keys,
-                                    where=(*keys, "fields", part))
-                m.parts[part] = (p, self.carrier(leaf, p, *keys, "fields", part),
-                                 self.number(scales, part, 1.0, *keys, "scale"))
+                p, leaf = self.path({"field": path}, msgtype, *keys, where=(*keys, "fields", part))
+                m.parts[part] = (
+                    p,
+                    self.carrier(leaf, p, *keys, "fields", part),
+                    self.number(scales, part, 1.0, *keys, "scale"),
+                )
         else:
             p, leaf = self.path(body, msgtype, *keys)
-            m.parts[None] = (p, self.carrier(leaf, p, *keys, "field"),
-                             self.number(body, "scale", 1.0, *keys))
+            m.parts[None] = (
+                p,
+                self.carrier(leaf, p, *keys, "field"),
+                self.number(body, "scale", 1.0, *keys),
+            )
         return m
 
     def carrier(self, leaf: Leaf, path: tuple, *keys: str) -> Leaf:
         if leaf.kind not in ("number", "bool", "string", "numbers"):
-            raise self.error(f"{'.'.join(path)} is {messages.describe(leaf)}"
-                             + (f" ({leaf.msgtype})" if leaf.msgtype else "")
-                             + ": an output goes to a number, boolean, string or array field",
-                             *keys)
+            raise self.error(
+                f"{'.'.join(path)} is {messages.describe(leaf)}"
+                + (f" ({leaf.msgtype})" if leaf.msgtype else "")
+                + ": an output goes to a number, boolean, string or array field",
+                *keys,
+            )
         return leaf
 
     def topic_and_type(self, body: dict, *keys: str) -> tuple[str, str]:
@@ -270,23 +316,31 @@ class _Reader:
         msgtype = body["type"]
         if not messages.known(msgtype):
             known = list(messages.typestore().fielddefs)
-            raise self.error(f"unknown message type {msgtype!r}{_did_you_mean(msgtype, known)} "
-                             "(a ROS 2 type such as std_msgs/msg/Float64)", *keys, "type")
+            raise self.error(
+                f"unknown message type {msgtype!r}{_did_you_mean(msgtype, known)} "
+                "(a ROS 2 type such as std_msgs/msg/Float64)",
+                *keys,
+                "type",
+            )
         return topic, msgtype
 
-    def path(self, body: dict, msgtype: str, *keys: str,
-             where: tuple[str, ...] = ()) -> tuple[tuple[str, ...], Leaf]:
+    def path(
+        self, body: dict, msgtype: str, *keys: str, where: tuple[str, ...] = ()
+    ) -> tuple[tuple[str, ...], Leaf]:
         where = where or (*keys, "field")
         text = body.get("field")
         if text is None:
             if "data" in messages.field_names(msgtype):
                 text = "data"  # std_msgs/msg/Float64 and the other one-value messages
             else:
-                raise self.error(f"{msgtype} is not a one-value message: say which field, "
-                                 f"field = \"...\" (its fields: "
-                                 f"{', '.join(messages.field_names(msgtype))})", *keys)
+                raise self.error(
+                    f"{msgtype} is not a one-value message: say which field, "
+                    f'field = "..." (its fields: '
+                    f"{', '.join(messages.field_names(msgtype))})",
+                    *keys,
+                )
         if not isinstance(text, str) or not text:
-            raise self.error("a field is a path such as \"linear.x\"", *where)
+            raise self.error('a field is a path such as "linear.x"', *where)
         try:
             return tuple(text.split(".")), messages.leaf(msgtype, text)
         except GrlError as e:
@@ -296,8 +350,12 @@ class _Reader:
         v = body.get(key, default)
         if v is default:
             return v
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or v != v or \
-                abs(v) == float("inf"):
+        if (
+            isinstance(v, bool)
+            or not isinstance(v, (int, float))
+            or v != v
+            or abs(v) == float("inf")
+        ):
             raise self.error(f"{key} must be a finite number, not {v!r}", *keys, key)
         if positive and v <= 0:
             raise self.error(f"{key} must be positive, not {v!r}", *keys, key)
@@ -306,9 +364,13 @@ class _Reader:
     def known(self, body: dict, allowed: tuple, what: str, *keys: str) -> None:
         for key in body:
             if key not in allowed:
-                raise self.error(f"{key} is not a setting of {what}"
-                                 f"{_did_you_mean(key, allowed)} (settings: "
-                                 f"{', '.join(allowed)})", *keys, key)
+                raise self.error(
+                    f"{key} is not a setting of {what}"
+                    f"{_did_you_mean(key, allowed)} (settings: "
+                    f"{', '.join(allowed)})",
+                    *keys,
+                    key,
+                )
 
 
 def _did_you_mean(word: str, choices) -> str:
@@ -338,17 +400,19 @@ def _key_lines(text: str) -> dict[tuple[str, ...], tuple[int, int, int]]:
                 out.setdefault(table, (n, indent + 1, len(stripped.split("#")[0].rstrip())))
             continue
         m = _DOTTED.match(line)
-        if not m or not line[m.end():].startswith("="):
+        if not m or not line[m.end() :].startswith("="):
             continue
         key = (*table, *_parts(m.group(1)))
         out.setdefault(key, (n, indent + 1, len(m.group(1))))
-        rest = line[m.end() + 1:]
+        rest = line[m.end() + 1 :]
         brace = rest.find("{")
         if brace >= 0:  # the keys of an inline table on this line
             start = m.end() + 1 + brace + 1
             for inner in re.finditer(rf"({_KEY})\s*=", line[start:]):
-                out.setdefault((*key, *_parts(inner.group(1))),
-                               (n, start + inner.start() + 1, len(inner.group(1))))
+                out.setdefault(
+                    (*key, *_parts(inner.group(1))),
+                    (n, start + inner.start() + 1, len(inner.group(1))),
+                )
     return out
 
 

@@ -36,8 +36,14 @@ COMMAND_TIMEOUT = 0.5  # seconds without cmd_vel before the base stops
 class RobotServer:
     """A simulated robot in `world` on an open Zenoh session."""
 
-    def __init__(self, world: World, session: zenoh.Session, namespace: str = "",
-                 rate: float = 20.0, report: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        world: World,
+        session: zenoh.Session,
+        namespace: str = "",
+        rate: float = 20.0,
+        report: Callable[[str], None] | None = None,
+    ) -> None:
         if not rate > 0:
             raise GrlError(f"--rate must be positive, not {rate:g}")
         self.world = world
@@ -62,10 +68,10 @@ class RobotServer:
         self._odom = messages.new_message("nav_msgs/msg/Odometry")
         self._odom.header.frame_id, self._odom.child_frame_id = "odom", "base_footprint"
         self._bumper = messages.new_message("std_msgs/msg/Bool")
-        self.keys = {t: topic_key(t, self.namespace) for t in ("scan", "odom", "bumper",
-                                                               "cmd_vel")}
-        self._pubs = {t: session.declare_publisher(self.keys[t]) for t in ("scan", "odom",
-                                                                          "bumper")}
+        self.keys = {t: topic_key(t, self.namespace) for t in ("scan", "odom", "bumper", "cmd_vel")}
+        self._pubs = {
+            t: session.declare_publisher(self.keys[t]) for t in ("scan", "odom", "bumper")
+        }
         self._sub = session.declare_subscriber(self.keys["cmd_vel"], self._receive)
 
     def _receive(self, sample: zenoh.Sample) -> None:
@@ -87,8 +93,10 @@ class RobotServer:
         self.malformed += 1
         if self.malformed == 1:
             why = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
-            self.report(f"{self.keys['cmd_vel']}: a malformed command, not used ({why}); "
-                        "further ones are counted")
+            self.report(
+                f"{self.keys['cmd_vel']}: a malformed command, not used ({why}); "
+                "further ones are counted"
+            )
 
     def tick(self, dt: float) -> None:
         """Drive for `dt` seconds on the latest command, then publish the sensors."""
@@ -99,8 +107,10 @@ class RobotServer:
         odometer = r.odometer
         r.drive(self.world, rotation, translation, dt)
         moved = r.odometer - odometer
-        self._speeds = (math.copysign(moved / dt, translation) if dt > 0 else 0.0,
-                        max(-r.max_turn, min(r.max_turn, rotation)))
+        self._speeds = (
+            math.copysign(moved / dt, translation) if dt > 0 else 0.0,
+            max(-r.max_turn, min(r.max_turn, rotation)),
+        )
         self.publish()
         self.cycles += 1
 
@@ -118,9 +128,11 @@ class RobotServer:
         odom.twist.twist.angular.z = self._speeds[1]
         odom.header.stamp = scan.header.stamp
         self._bumper.data = bool(r.bumper)
-        for topic, message, msgtype in (("scan", scan, "sensor_msgs/msg/LaserScan"),
-                                        ("odom", odom, "nav_msgs/msg/Odometry"),
-                                        ("bumper", self._bumper, "std_msgs/msg/Bool")):
+        for topic, message, msgtype in (
+            ("scan", scan, "sensor_msgs/msg/LaserScan"),
+            ("odom", odom, "nav_msgs/msg/Odometry"),
+            ("bumper", self._bumper, "std_msgs/msg/Bool"),
+        ):
             self._pubs[topic].put(messages.encode(message, msgtype))
 
     def run(self, seconds: float | None = None, stop: threading.Event | None = None) -> None:
@@ -155,9 +167,11 @@ class RobotServer:
     def summary(self) -> list[str]:
         r = self.robot
         rate = self.cycles / self.seconds if self.seconds > 0 else 0.0
-        return [f"served {self.cycles} cycles ({self.seconds:.2f} s) at {rate:.1f} Hz "
-                f"in world {self.world.name}",
-                f"distance driven: {r.odometer:.0f} mm",
-                f"collisions: {r.collisions}",
-                f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
-                f"{self.keys['cmd_vel']}: {self.commands} commands, {self.malformed} malformed"]
+        return [
+            f"served {self.cycles} cycles ({self.seconds:.2f} s) at {rate:.1f} Hz "
+            f"in world {self.world.name}",
+            f"distance driven: {r.odometer:.0f} mm",
+            f"collisions: {r.collisions}",
+            f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
+            f"{self.keys['cmd_vel']}: {self.commands} commands, {self.malformed} malformed",
+        ]

@@ -25,8 +25,10 @@ if TYPE_CHECKING:
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 EXTRA = "the ROS 2 bridge needs the ros extra: pip install 'grl[ros]'"
 
-_ENDPOINT = re.compile(r"^(tcp|udp|tls|quic|ws)/(\[[0-9A-Fa-f:.]+\]|[^/\[\]:?#]+):(\d{1,5})"
-                       r"([?#].*)?$|^(unixsock-stream|serial)/[^?#]+([?#].*)?$")
+_ENDPOINT = re.compile(
+    r"^(tcp|udp|tls|quic|ws)/(\[[0-9A-Fa-f:.]+\]|[^/\[\]:?#]+):(\d{1,5})"
+    r"([?#].*)?$|^(unixsock-stream|serial)/[^?#]+([?#].*)?$"
+)
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$")
 
 
@@ -43,8 +45,10 @@ def check_endpoint(text: str) -> str:
     """`text` if it is a Zenoh endpoint such as tcp/127.0.0.1:7447, else an error."""
     m = _ENDPOINT.match(text)
     if not m or (m.group(3) is not None and not 0 < int(m.group(3)) < 65536):
-        raise GrlError(f"{text!r} is not a Zenoh endpoint: write PROTOCOL/HOST:PORT, "
-                       f"for example {DEFAULT_ENDPOINT}")
+        raise GrlError(
+            f"{text!r} is not a Zenoh endpoint: write PROTOCOL/HOST:PORT, "
+            f"for example {DEFAULT_ENDPOINT}"
+        )
     return text
 
 
@@ -52,8 +56,9 @@ def check_topic(name: str) -> str:
     """A ROS 2 topic name without its leading slash, or an error saying why not."""
     bare = name[1:] if name.startswith("/") else name
     if not _NAME.match(bare):
-        raise GrlError(f"{name!r} is not a ROS 2 topic name (letters, digits and _ "
-                       "in parts separated by /)")
+        raise GrlError(
+            f"{name!r} is not a ROS 2 topic name (letters, digits and _ in parts separated by /)"
+        )
     return bare
 
 
@@ -66,8 +71,12 @@ def topic_key(topic: str, namespace: str = "") -> str:
     return f"{ns}/{key}" if ns else key
 
 
-def open_session(connect: Sequence[str] = (), listen: Sequence[str] = (),
-                 scout: bool = False, wait: Callable[[str], None] | None = None) -> zenoh.Session:
+def open_session(
+    connect: Sequence[str] = (),
+    listen: Sequence[str] = (),
+    scout: bool = False,
+    wait: Callable[[str], None] | None = None,
+) -> zenoh.Session:
     """A Zenoh session on exactly these endpoints (multicast scouting only if `scout`).
 
     A session that listens is a peer, the hub of a small network: it routes between

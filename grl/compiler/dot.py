@@ -5,6 +5,7 @@ from __future__ import annotations
 
 def network_dot(net, name: str | None = None) -> str:
     """The network as Graphviz DOT: one node per signal, an edge per input read."""
+
     def quoted(text: str) -> str:
         return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 

@@ -48,8 +48,16 @@ class StateSlot:
 class StepFunction:
     """The generated step function with everything needed to run and explain it."""
 
-    def __init__(self, fn, source: str, filename: str, line_nodes: dict[int, Node],
-                 slots: list[StateSlot], roots: dict[str, object], network: Network) -> None:
+    def __init__(
+        self,
+        fn,
+        source: str,
+        filename: str,
+        line_nodes: dict[int, Node],
+        slots: list[StateSlot],
+        roots: dict[str, object],
+        network: Network,
+    ) -> None:
         self.fn = fn
         self.source = source
         self.filename = filename
@@ -109,6 +117,7 @@ def _inexact_if_any(pick):
     def op(*xs):
         r = pick(xs)
         return float(r) if any(type(x) is float for x in xs) else r
+
     return op
 
 
@@ -122,12 +131,14 @@ def _vref(v, i):
 def _region(v, start, n, least=0):
     """`(vector-region v start n)`: exactly n elements, or an error (`least` 1 for
     vector-min-region, whose region must not be empty)."""
-    if type(start) is int and type(n) is int and 0 <= start and least <= n and \
-            start + n <= len(v):
-        return v[start:start + n]
+    if type(start) is int and type(n) is int and 0 <= start and least <= n and start + n <= len(v):
+        return v[start : start + n]
     if type(n) is int and n < least:
-        raise RunError("vector-min-region: an empty region (length 0) has no minimum" if n == 0
-                       else f"the region's length {n} is negative")
+        raise RunError(
+            "vector-min-region: an empty region (length 0) has no minimum"
+            if n == 0
+            else f"the region's length {n} is negative"
+        )
     op = "vector-region" if not least else "vector-min-region"
     if type(start) is not int:
         raise RunError(_bad_index(op, "start", start, "", len(v)))
@@ -148,15 +159,20 @@ def _bad_index(op: str, what: str, x: object, span: str, size: int) -> str:
 
     if type(x) is not int:
         return f"{op}: the {what} must be an exact integer, not {write_string(x)}"
-    return f"{op}: elements {span} are out of range for a vector of {size}" if what != "index" \
+    return (
+        f"{op}: elements {span} are out of range for a vector of {size}"
+        if what != "index"
         else f"{op}: index {x} is out of range for a vector of {size}"
+    )
 
 
 def _no_rationals(fn):
     """`fn`, with an exact rational result made a float (SPEC §5: run-time values)."""
+
     def op(*xs):
         r = fn(*xs)
         return float(r) if type(r) is Fraction else r
+
     return op
 
 
@@ -169,11 +185,20 @@ def _vmap(fn, *args):
 
 def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
-    ns: dict = {"__np": np, "__m": math, "__vreduce": _vreduce, "__vmap": _vmap,
-                "__integrate": _integrate, "__div": _div, "__min": _inexact_if_any(min),
-                "__max": _inexact_if_any(max), "__vref": _vref, "__region": _region,
-                "__regc": _region_circular,
-                "Symbol": Symbol}
+    ns: dict = {
+        "__np": np,
+        "__m": math,
+        "__vreduce": _vreduce,
+        "__vmap": _vmap,
+        "__integrate": _integrate,
+        "__div": _div,
+        "__min": _inexact_if_any(min),
+        "__max": _inexact_if_any(max),
+        "__vref": _vref,
+        "__region": _region,
+        "__regc": _region_circular,
+        "Symbol": Symbol,
+    }
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     line_nodes: dict[int, Node] = {}
@@ -227,8 +252,10 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
 
     def root(x, label: str, span) -> object:
         if isinstance(x, GroupNode):
-            return (x.gtype, [root(p, f"{label}.{f}", span)
-                              for f, p in zip(x.gtype.fields, x.parts)])
+            return (
+                x.gtype,
+                [root(p, f"{label}.{f}", span) for f, p in zip(x.gtype.fields, x.parts)],
+            )
         expr = code[id(x)]
         if x.label != label or x.kind in ("const", "clock"):
             # a constant, a clock or another signal under this name: its own line
@@ -247,8 +274,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         lines.append(f"    __nx = {nx_code}")
         _emit_machines(net, lines, line_nodes, code, state_slot, ns)
         nx_code = "__nx"
-    lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), "
-                 f"{nx_code}")
+    lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), {nx_code}")
     source = "\n".join(lines) + "\n"
     filename = f"<grl step {next(_counter)} {source_name}>"
     linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
@@ -258,8 +284,9 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
 
 
-def _emit_machines(net: Network, lines: list[str], line_nodes: dict, code: dict,
-                   state_slot: dict, ns: dict) -> None:
+def _emit_machines(
+    net: Network, lines: list[str], line_nodes: dict, code: dict, state_slot: dict, ns: dict
+) -> None:
     """The code of the network's state-machine elements (actions, plans), each family
     emitting its own through an Emission (grl/signals/machine.py)."""
     from grl.scheme.procedures import apply_procedure
@@ -293,8 +320,9 @@ def _emit_machines(net: Network, lines: list[str], line_nodes: dict, code: dict,
 
 
 def _info(n: Node) -> operators.ArgInfo:
-    return operators.ArgInfo(n.vtype, n.shape, n.label,
-                             n.value if n.kind == "const" else None, holds_floats(n))
+    return operators.ArgInfo(
+        n.vtype, n.shape, n.label, n.value if n.kind == "const" else None, holds_floats(n)
+    )
 
 
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
@@ -338,14 +366,16 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
         state_slot[id(n)] = j
         b = args[0]
         # flips in the cycle of each rising edge of b: value xor rising-edge
-        return (f"{local} = (__st[{j}] is not False) != "
-                f"({b} is not False and __st[{j + 1}] is False)")
+        return (
+            f"{local} = (__st[{j}] is not False) != ({b} is not False and __st[{j + 1}] is False)"
+        )
     if kind == "true-time":
         j = slot(n, "start", None)
         state_slot[id(n)] = j
         b = args[0]
-        return (f"{local} = (0.0 if {b} is False else "
-                f"(0.0 if __st[{j}] is None else __t - __st[{j}]))")
+        return (
+            f"{local} = (0.0 if {b} is False else (0.0 if __st[{j}] is None else __t - __st[{j}]))"
+        )
     raise AssertionError(f"unknown state element {kind}")
 
 

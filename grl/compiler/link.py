@@ -54,11 +54,32 @@ DELAYED = {"previous", "integrator", "register"}
 class Node:
     """A scalar- or vector-valued node of the linked network."""
 
-    __slots__ = ("kind", "op", "args", "value", "fn", "label", "span", "vtype", "shape",
-                 "index", "state", "key", "order")
+    __slots__ = (
+        "kind",
+        "op",
+        "args",
+        "value",
+        "fn",
+        "label",
+        "span",
+        "vtype",
+        "shape",
+        "index",
+        "state",
+        "key",
+        "order",
+    )
 
-    def __init__(self, kind: str, label: str, span: Span | None, op: str = "",
-                 args: list | None = None, value: object = None, fn: object = None) -> None:
+    def __init__(
+        self,
+        kind: str,
+        label: str,
+        span: Span | None,
+        op: str = "",
+        args: list | None = None,
+        value: object = None,
+        fn: object = None,
+    ) -> None:
         self.kind = kind  # const, input, clock, op, state
         self.op = op  # the operator, state kind, or clock name
         self.args: list[Node] = args or []
@@ -163,13 +184,18 @@ class Linker:
                 finally:
                     self.context.pop()
                 if isinstance(node, GroupNode):
-                    raise LinkError(f"a plan tests or passes a {node.gtype.name}, which is a "
-                                    "group: use one of its fields",
-                                    getattr(sig, "span", None) or owner[1])
+                    raise LinkError(
+                        f"a plan tests or passes a {node.gtype.name}, which is a "
+                        "group: use one of its fields",
+                        getattr(sig, "span", None) or owner[1],
+                    )
                 self.net.extra_roots.append(node)
                 self.resolve_pending()
-        self.net.node_of = lambda sig: self.memo[id(sig)] if isinstance(sig, Signal) \
+        self.net.node_of = lambda sig: (
+            self.memo[id(sig)]
+            if isinstance(sig, Signal)
             else self.constant(runtime_value(sig), None)
+        )
         typing = _Typing(self)
         for linked in self.net.machines:
             linked.type_registers(typing)
@@ -207,10 +233,13 @@ class Linker:
             return hit
         if isinstance(sig, Cell):
             if sig in self.resolving:
-                loop = self.resolving[self.resolving.index(sig):] + [sig]
-                raise CycleError("combinational loop: " + " -> ".join(c.name for c in loop)
-                                 + " (put a previous or integrator in the loop)",
-                                 loop[0].defined_at)
+                loop = self.resolving[self.resolving.index(sig) :] + [sig]
+                raise CycleError(
+                    "combinational loop: "
+                    + " -> ".join(c.name for c in loop)
+                    + " (put a previous or integrator in the loop)",
+                    loop[0].defined_at,
+                )
             if sig.definition is None:
                 raise LinkError(f"{sig.name} is declared but never defined", sig.defined_at)
             self.resolving.append(sig)
@@ -250,8 +279,11 @@ class Linker:
             g = self.resolve(sig.inputs[0])
             if not isinstance(g, GroupNode) or (sig.gtype is not None and g.gtype is not sig.gtype):
                 what = g.gtype.name if isinstance(g, GroupNode) else "not a group"
-                raise LinkError(f"{sig.gtype.name if sig.gtype else 'group'}-{sig.field}: "
-                                f"{self.name_of(sig.inputs[0])} is {what}", sig.span)
+                raise LinkError(
+                    f"{sig.gtype.name if sig.gtype else 'group'}-{sig.field}: "
+                    f"{self.name_of(sig.inputs[0])} is {what}",
+                    sig.span,
+                )
             return g.parts[g.gtype.fields.index(sig.field)]
         if isinstance(sig, StateElement):
             node = Node("state", label, sig.span, op=sig.state_kind, value=sig.init)
@@ -291,8 +323,10 @@ class Linker:
         gtype = groups[0].gtype
         for g in groups:
             if g.gtype is not gtype:
-                raise LinkError(f"{sig.op}: cannot combine {article(gtype.name)} with "
-                                f"{article(g.gtype.name)}", sig.span)
+                raise LinkError(
+                    f"{sig.op}: cannot combine {article(gtype.name)} with {article(g.gtype.name)}",
+                    sig.span,
+                )
         parts = []
         for i in range(len(gtype.fields)):
             sub = [a.parts[i] if isinstance(a, GroupNode) else a for a in args]
@@ -304,20 +338,25 @@ class Linker:
         vector) into a group, nor one type of group into another (SPEC §5)."""
         test, then, alt = args
         if isinstance(test, GroupNode):
-            raise LinkError(f"if: the test is a group ({article(test.gtype.name)}), not a "
-                            "signal", sig.span)
+            raise LinkError(
+                f"if: the test is a group ({article(test.gtype.name)}), not a signal", sig.span
+            )
         groups = (isinstance(then, GroupNode), isinstance(alt, GroupNode))
         if groups == (False, False) or (all(groups) and then.gtype is alt.gtype):
             return
         first = _arm_text("first", sig.inputs[1], then)
         second = _arm_text("second", sig.inputs[2], alt)
         hint = ""
-        if any(isinstance(x, Node) and x.kind == "const" and x.value is False
-               for x in (then, alt)):
-            hint = (" (#f is the value of when, unless, and, or a cond or case without else "
-                    "where no arm is chosen)")
-        raise LinkError(f"if: the arms do not agree: {first}, {second}; a signal if, cond or "
-                        f"case never turns a scalar into a group{hint}", sig.span)
+        if any(isinstance(x, Node) and x.kind == "const" and x.value is False for x in (then, alt)):
+            hint = (
+                " (#f is the value of when, unless, and, or a cond or case without else "
+                "where no arm is chosen)"
+            )
+        raise LinkError(
+            f"if: the arms do not agree: {first}, {second}; a signal if, cond or "
+            f"case never turns a scalar into a group{hint}",
+            sig.span,
+        )
 
     def fold(self, sig: Computed, args: list[Node], label: str) -> Node:
         """A computation over constants, done once at link time."""
@@ -337,8 +376,11 @@ class Linker:
 
     def scalar(self, x: Node | GroupNode, user: Node) -> Node:
         if isinstance(x, GroupNode):
-            raise LinkError(f"{user.op}: groups (here a {x.gtype.name}) cannot be state "
-                            "element inputs; apply it to each field", user.span)
+            raise LinkError(
+                f"{user.op}: groups (here a {x.gtype.name}) cannot be state "
+                "element inputs; apply it to each field",
+                user.span,
+            )
         return x
 
     def name_of(self, sig: object) -> str:
@@ -372,10 +414,13 @@ class Linker:
                     n.order = len(out)
                     out.append(n)
                 elif id(child) in onstack:
-                    loop = active[active.index(child):] + [child]
-                    raise CycleError("combinational loop: " + " -> ".join(
-                        f"{x.label}{_where(x.span)}" for x in loop)
-                        + " (put a previous or integrator in the loop)", child.span)
+                    loop = active[active.index(child) :] + [child]
+                    raise CycleError(
+                        "combinational loop: "
+                        + " -> ".join(f"{x.label}{_where(x.span)}" for x in loop)
+                        + " (put a previous or integrator in the loop)",
+                        child.span,
+                    )
                 elif id(child) not in done:
                     stack.append((child, iter(deps(child))))
                     active.append(child)
@@ -412,10 +457,16 @@ class Linker:
                 if n.op not in DELAYED:
                     self.check_state_input(n)
             else:
-                infos = [operators.ArgInfo(a.vtype, a.shape, a.label,
-                                           a.value if a.kind == "const" else None,
-                                           holds_floats(a))
-                         for a in n.args]
+                infos = [
+                    operators.ArgInfo(
+                        a.vtype,
+                        a.shape,
+                        a.label,
+                        a.value if a.kind == "const" else None,
+                        holds_floats(a),
+                    )
+                    for a in n.args
+                ]
                 n.vtype, n.shape = operators.infer(n.op, infos)
         except GrlError as e:
             raise e.located(n.span) from None
@@ -427,27 +478,39 @@ class Linker:
         x = n.args[0]
         if n.op in ("toggle", "true-time"):
             if x.shape:
-                raise LinkError(f"{n.op}: the input {x.label} is a vector; {n.op} takes "
-                                "a boolean signal (apply it to each element)", n.span)
+                raise LinkError(
+                    f"{n.op}: the input {x.label} is a vector; {n.op} takes "
+                    "a boolean signal (apply it to each element)",
+                    n.span,
+                )
             return
         if n.op in ("rising-edge", "falling-edge"):
             return
         if x.shape != n.shape:
-            raise LinkError(f"{n.op}: the input {x.label} has shape "
-                            f"{_shape_text(x.shape)} but the initial value "
-                            f"{write_string(n.value)} has shape {_shape_text(n.shape)}",
-                            n.span)
+            raise LinkError(
+                f"{n.op}: the input {x.label} has shape "
+                f"{_shape_text(x.shape)} but the initial value "
+                f"{write_string(n.value)} has shape {_shape_text(n.shape)}",
+                n.span,
+            )
         if n.op == "integrator" and x.vtype in ("bool", "symbol"):
-            raise LinkError(f"integrator: type clash: the input {x.label} is a {x.vtype}, "
-                            "not a number", n.span)
+            raise LinkError(
+                f"integrator: type clash: the input {x.label} is a {x.vtype}, not a number", n.span
+            )
         if "any" not in (x.vtype, n.vtype) and x.vtype != n.vtype:
-            raise LinkError(f"{n.op}: type clash: the input {x.label} is a {x.vtype} but "
-                            f"the initial value {write_string(n.value)} is a {n.vtype} "
-                            "(give an initial value of the input's type)", n.span)
+            raise LinkError(
+                f"{n.op}: type clash: the input {x.label} is a {x.vtype} but "
+                f"the initial value {write_string(n.value)} is a {n.vtype} "
+                "(give an initial value of the input's type)",
+                n.span,
+            )
         if n.op == "latch" and n.args[1].shape and n.args[1].shape != x.shape:
-            raise LinkError(f"latch: the gate {n.args[1].label} has shape "
-                            f"{_shape_text(n.args[1].shape)} but the value {x.label} has "
-                            f"shape {_shape_text(x.shape)}", n.span)
+            raise LinkError(
+                f"latch: the gate {n.args[1].label} has shape "
+                f"{_shape_text(n.args[1].shape)} but the value {x.label} has "
+                f"shape {_shape_text(x.shape)}",
+                n.span,
+            )
 
 
 class _Typing(Typing):
@@ -469,8 +532,7 @@ def _trigger_of(cell: Signal, span: Span | None) -> Signal:
     """`(running? name)`: the trigger register of the element the cell holds."""
     m = machine_of(getattr(cell, "definition", cell))
     if m is None:
-        raise LinkError(f"running?: {getattr(cell, 'name', cell)} is not an action or plan",
-                        span)
+        raise LinkError(f"running?: {getattr(cell, 'name', cell)} is not an action or plan", span)
     return m.trigger
 
 

@@ -27,8 +27,9 @@ class ArgInfo:
 
     __slots__ = ("vtype", "shape", "label", "const", "floats")
 
-    def __init__(self, vtype: str, shape: tuple, label: str, const: object = None,
-                 floats: bool = False) -> None:
+    def __init__(
+        self, vtype: str, shape: tuple, label: str, const: object = None, floats: bool = False
+    ) -> None:
         self.vtype = vtype
         self.shape = shape
         self.label = label
@@ -75,9 +76,11 @@ def _index(op: str, a: ArgInfo, what: str) -> None:
     if a.const is not None and type(a.const) is not int:
         raise LinkError(f"{op}: the {what} must be an exact integer, not {a.label}")
     if a.floats:
-        raise LinkError(f"{op}: the {what} {a.label} is an inexact number (an input with an "
-                        f"inexact default); an index is an exact integer: (exact (round "
-                        f"{a.label}))")
+        raise LinkError(
+            f"{op}: the {what} {a.label} is an inexact number (an input with an "
+            f"inexact default); an index is an exact integer: (exact (round "
+            f"{a.label}))"
+        )
 
 
 def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
@@ -87,8 +90,9 @@ def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
     end = start.const + (n or 0) if n else start.const + 1
     if start.const < 0 or end > v.shape[0]:
         what = f"{start.const}" if not n else f"{start.const} to {end - 1}"
-        raise LinkError(f"{op}: index {what} is out of range for {v.label}, which has "
-                        f"{v.shape[0]} elements")
+        raise LinkError(
+            f"{op}: index {what} is out of range for {v.label}, which has {v.shape[0]} elements"
+        )
 
 
 def _check_length(op: str, v: ArgInfo, n: object, label: str) -> None:
@@ -99,16 +103,19 @@ def _check_length(op: str, v: ArgInfo, n: object, label: str) -> None:
     if n < 0:
         raise LinkError(f"{op}: the length must be at least 0, not {label}")
     if n > v.shape[0]:
-        raise LinkError(f"{op}: the length {label} is longer than {v.label}, which has "
-                        f"{v.shape[0]} elements")
+        raise LinkError(
+            f"{op}: the length {label} is longer than {v.label}, which has {v.shape[0]} elements"
+        )
 
 
 def _element(op: str, a: ArgInfo, what: str) -> None:
     """A constant that numpy would have to hold as a vector element."""
     if type(a.const) is int and not INT64_MIN <= a.const <= INT64_MAX:
-        raise LinkError(f"{op}: the exact integer {short_integer(a.const)} is too large "
-                        f"{what} (exact integers in vectors have at most 64 bits; write it "
-                        "inexact, e.g. 1e20)")
+        raise LinkError(
+            f"{op}: the exact integer {short_integer(a.const)} is too large "
+            f"{what} (exact integers in vectors have at most 64 bits; write it "
+            "inexact, e.g. 1e20)"
+        )
 
 
 def broadcast(op: str, args: list[ArgInfo]) -> tuple:
@@ -117,8 +124,10 @@ def broadcast(op: str, args: list[ArgInfo]) -> tuple:
     for a in args:
         if a.shape:
             if shape and a.shape != shape:
-                raise LinkError(f"{op}: vectors of different lengths: {first.label} has "
-                                f"{shape[0]} elements, {a.label} has {a.shape[0]}")
+                raise LinkError(
+                    f"{op}: vectors of different lengths: {first.label} has "
+                    f"{shape[0]} elements, {a.label} has {a.shape[0]}"
+                )
             shape, first = a.shape, first or a
     if shape:
         for a in args:
@@ -143,14 +152,17 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
         shape = broadcast("if", [test, then, alt])
         for arm in (then, alt):
             if shape and arm.vtype == "symbol":
-                raise LinkError(f"if: the arm {arm.label} is a symbol, but the other arm "
-                                "or the test is a vector (vectors hold numbers or booleans)")
+                raise LinkError(
+                    f"if: the arm {arm.label} is a symbol, but the other arm "
+                    "or the test is a vector (vectors hold numbers or booleans)"
+                )
         vtype = then.vtype if then.vtype == alt.vtype else "any"
         return vtype, shape
     if op in REDUCERS:
         v = args[-1] if op == "vector-reduce" else args[0]
-        _vector(op, v, nonempty=op in ("vector-max", "vector-min", "vector-arg-max",
-                                       "vector-arg-min"))
+        _vector(
+            op, v, nonempty=op in ("vector-max", "vector-min", "vector-arg-max", "vector-arg-min")
+        )
         if op == "vector-ref":
             _index(op, args[1], "index")
             _check_index(op, v, args[1], 0)
@@ -158,13 +170,16 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
             _index(op, args[1], "start")
             _index(op, args[2], "length")
             if args[2].const == 0 and type(args[2].const) is int:
-                raise LinkError(f"vector-min-region: an empty region (length 0) of {v.label} "
-                                "has no minimum")
+                raise LinkError(
+                    f"vector-min-region: an empty region (length 0) of {v.label} has no minimum"
+                )
             _check_length(op, v, args[2].const, args[2].label)
             _check_index(op, v, args[1], args[2].const)
         if op == "vector-reduce" and args[0].shape:
-            raise LinkError(f"vector-reduce: the initial value {args[0].label} is a vector; "
-                            "a fold gives a scalar")
+            raise LinkError(
+                f"vector-reduce: the initial value {args[0].label} is a vector; "
+                "a fold gives a scalar"
+            )
         # an element of a vector of booleans is a boolean
         if op in ("vector-ref", "vector-max", "vector-min", "vector-min-region"):
             return v.vtype, ()
@@ -184,8 +199,9 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
             if a.shape:
                 raise LinkError(f"vector: the element {a.label} is itself a vector")
             if a.vtype == "symbol":
-                raise LinkError(f"vector: the element {a.label} is a symbol (vectors hold "
-                                "numbers or booleans)")
+                raise LinkError(
+                    f"vector: the element {a.label} is a symbol (vectors hold numbers or booleans)"
+                )
             _element(op, a, "for a vector element")
         types = {a.vtype for a in args} - {"any"}
         if len(types) > 1:
@@ -230,8 +246,10 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "if":
         if infos[0].shape:
             return f"__np.where({truth(args[0], infos[0])}, {args[1]}, {args[2]})"
-        arms = [a if not shape or i.shape else f"__np.full({shape}, {a})"
-                for a, i in zip(args[1:], infos[1:])]  # a scalar arm of a vector choice
+        arms = [
+            a if not shape or i.shape else f"__np.full({shape}, {a})"
+            for a, i in zip(args[1:], infos[1:])
+        ]  # a scalar arm of a vector choice
         return f"({arms[0]} if {args[0]} is not False else {arms[1]})"
     if op in ("min", "max") and n >= 1:
         if vec:
@@ -245,8 +263,11 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         return f"abs({args[0]})"
     if op == "square":
         return f"({args[0]} * {args[0]})"
-    if op == "expt" and n == 2 and (vec or (type(infos[1].const) is int
-                                            and abs(infos[1].const) <= 64)):
+    if (
+        op == "expt"
+        and n == 2
+        and (vec or (type(infos[1].const) is int and abs(infos[1].const) <= 64))
+    ):
         # a signal exponent calls the primitive: it refuses an exact result of
         # millions of digits, which ** would compute for minutes
         return f"({args[0]} ** {args[1]})"

@@ -27,6 +27,7 @@ def command(usage: str) -> Callable[[Callable], Callable]:
     def register(f: Callable) -> Callable:
         NOTEBOOK[usage.split()[0]] = (f, usage)
         return f
+
     return register
 
 
@@ -53,8 +54,10 @@ def run(session, text: str) -> None:
 def _help(s, args: list[str]) -> None:
     from grl_repl.commands import COMMANDS
 
-    s.write("Type any GRL or Scheme form; a cell's forms are one transaction, and a "
-            "redefinition takes effect at the next cycle.")
+    s.write(
+        "Type any GRL or Scheme form; a cell's forms are one transaction, and a "
+        "redefinition takes effect at the next cycle."
+    )
     s.write("*1 *2 *3 are the last results, *e the last error. Meta-commands:")
     for _, usage in sorted({**COMMANDS, **NOTEBOOK}.values(), key=lambda e: e[1]):
         head, _, what = usage.partition("  ")
@@ -166,15 +169,19 @@ def _value(s, name: str) -> object:
 def table(header: list[str], rows: list[tuple]) -> dict[str, str]:
     """Rows as text/plain (aligned columns) and text/html (a table)."""
     cells = [[_cell(v) for v in row] for row in rows]
-    widths = [max(len(h), *(len(r[i]) for r in cells)) if cells else len(h)
-              for i, h in enumerate(header)]
+    widths = [
+        max(len(h), *(len(r[i]) for r in cells)) if cells else len(h) for i, h in enumerate(header)
+    ]
     lines = ["  ".join(h.rjust(w) for h, w in zip(header, widths))]
     lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells]
     head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
-                   for r in cells)
-    return {"text/plain": "\n".join(lines),
-            "text/html": f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"}
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in cells
+    )
+    return {
+        "text/plain": "\n".join(lines),
+        "text/html": f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>",
+    }
 
 
 def _cell(v: object) -> str:
@@ -194,16 +201,18 @@ def _plot(s, args: list[str]) -> None:
             raise GrlError(f"no values of {name} to plot: ,trace {name} first")
     names = args or [n for n in dict.fromkeys([*s.traced, *s.recorded]) if n in recorded]
     times = [t for t, row in history if all(n in row for n in names)]
-    traces = {n: [row[n] for _, row in history if all(m in row for m in names)]
-              for n in names}
+    traces = {n: [row[n] for _, row in history if all(m in row for m in names)] for n in names}
     with s.rt.lock:
         fig = figure(s.sim, traces, times)
     out = io.BytesIO()
     fig.savefig(out, format="png", dpi=80)
     what = f"the robot in {s.sim.world.name}" if s.sim is not None else "traced signals"
-    s.display({"image/png": base64.b64encode(out.getvalue()).decode("ascii"),
-               "text/plain": f"<picture: {what}" + (f"; {', '.join(names)}" if names else "")
-               + ">"})
+    s.display(
+        {
+            "image/png": base64.b64encode(out.getvalue()).decode("ascii"),
+            "text/plain": f"<picture: {what}" + (f"; {', '.join(names)}" if names else "") + ">",
+        }
+    )
 
 
 @command("show NAME [--dot]  a definition and its generated code, or its network as SVG")
@@ -223,8 +232,10 @@ def _show(s, args: list[str]) -> None:
     with s.rt.lock:
         dot = s.rt.dot(name or None)
     if name and f'"{name}\\n' not in dot:
-        raise GrlError(f"{name} is a group or a constant: ,show NAME --dot draws a "
-                       "signal's network (without NAME, the whole program's)")
+        raise GrlError(
+            f"{name} is a group or a constant: ,show NAME --dot draws a "
+            "signal's network (without NAME, the whole program's)"
+        )
     svg = _svg(dot)
     if svg is None:
         s.write("Graphviz is not installed (no dot command): the network as DOT text")
@@ -239,8 +250,9 @@ def _svg(dot: str) -> str | None:
     if program is None:
         return None
     try:
-        done = subprocess.run([program, "-Tsvg"], input=dot, capture_output=True, text=True,
-                              timeout=30, check=False)
+        done = subprocess.run(
+            [program, "-Tsvg"], input=dot, capture_output=True, text=True, timeout=30, check=False
+        )
     except (OSError, subprocess.TimeoutExpired) as e:
         raise GrlError(f"Graphviz failed: {e}") from None
     if done.returncode != 0:

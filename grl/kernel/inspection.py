@@ -28,8 +28,13 @@ def complete(session, code: str, cursor: int) -> dict:
         word = m.group(0) if m else ""
         names = set(session.completions()) | {n for n, _ in session.callees()}
         matches = sorted(n for n in names if n.startswith(word) and not n.startswith("*"))
-    return {"status": "ok", "matches": matches, "cursor_start": cursor - len(word),
-            "cursor_end": cursor, "metadata": {}}
+    return {
+        "status": "ok",
+        "matches": matches,
+        "cursor_start": cursor - len(word),
+        "cursor_end": cursor,
+        "metadata": {},
+    }
 
 
 def word_at(code: str, cursor: int) -> str:
@@ -71,12 +76,13 @@ def describe(session, name: str) -> str | None:
         arity = arity()
     if arity is None and isinstance(getattr(value, "arity", None), tuple):
         lo, hi = value.arity
-        arity = (f"at least {lo}" if hi is None else f"exactly {lo}" if lo == hi
-                 else f"{lo} to {hi}")
+        arity = f"at least {lo}" if hi is None else f"exactly {lo}" if lo == hi else f"{lo} to {hi}"
     if arity is not None or callable(value):
         what = "primitive" if hasattr(value, "scheme_name") else "procedure"
-        lines = [f"{name}: {what}" + (f", takes {arity} argument"
-                                      f"{'' if arity == 'exactly 1' else 's'}" if arity else "")]
+        lines = [
+            f"{name}: {what}"
+            + (f", takes {arity} argument{'' if arity == 'exactly 1' else 's'}" if arity else "")
+        ]
         if getattr(value, "lifts", False):
             lines.append("lifts: applied to a signal it builds a signal")
         doc = (getattr(value, "__doc__", None) or "").strip() if what == "primitive" else ""
@@ -88,8 +94,13 @@ def describe(session, name: str) -> str | None:
 
 def _type(d) -> str:
     shape = d.shape
-    return f" of type {d.type}" + (f", a vector of {shape[0]}" if len(shape) == 1 else
-                                   f", a {'x'.join(map(str, shape))} array" if shape else "")
+    return f" of type {d.type}" + (
+        f", a vector of {shape[0]}"
+        if len(shape) == 1
+        else f", a {'x'.join(map(str, shape))} array"
+        if shape
+        else ""
+    )
 
 
 def inspect(session, code: str, cursor: int) -> dict:

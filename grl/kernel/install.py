@@ -21,9 +21,13 @@ DISPLAY_NAME = "GRL"
 
 def spec() -> dict:
     """The kernel.json of the `grl` kernel."""
-    return {"argv": [sys.executable, "-m", "grl.kernel", "-f", "{connection_file}"],
-            "display_name": DISPLAY_NAME, "language": "grl", "interrupt_mode": "signal",
-            "metadata": {"debugger": False}}
+    return {
+        "argv": [sys.executable, "-m", "grl.kernel", "-f", "{connection_file}"],
+        "display_name": DISPLAY_NAME,
+        "language": "grl",
+        "interrupt_mode": "signal",
+        "metadata": {"debugger": False},
+    }
 
 
 def _kernelspecs():
@@ -43,8 +47,10 @@ def install(user: bool = False, prefix: str | None = None) -> str:
         try:
             return manager.install_kernel_spec(folder, NAME, user=user, prefix=prefix)
         except OSError as e:
-            raise GrlError(f"cannot install the kernel: {e.strerror}: {e.filename} "
-                           "(--user installs it for you alone)") from None
+            raise GrlError(
+                f"cannot install the kernel: {e.strerror}: {e.filename} "
+                "(--user installs it for you alone)"
+            ) from None
 
 
 def kernels_folder(user: bool = False, prefix: str | None = None) -> str:
@@ -56,8 +62,7 @@ def kernels_folder(user: bool = False, prefix: str | None = None) -> str:
     return os.path.join(jupyter_data_dir(), "kernels")
 
 
-def uninstall(user: bool = False, prefix: str | None = None,
-              anywhere: bool = True) -> str:
+def uninstall(user: bool = False, prefix: str | None = None, anywhere: bool = True) -> str:
     """Remove the `grl` kernelspec (from where these options say, or wherever Jupyter
     finds it first); the folder removed."""
     manager = _kernelspecs()
@@ -99,14 +104,21 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `kernel install` and `kernel uninstall` to the `grl` command line."""
     k = sub.add_parser("kernel", help="the GRL kernel for Jupyter (JupyterLab, VS Code)")
     actions = k.add_subparsers(dest="kernel_command", required=True)
-    for name, run, what in (("install", _install, "write the kernelspec 'grl'"),
-                            ("uninstall", _uninstall, "remove the kernelspec 'grl'")):
+    for name, run, what in (
+        ("install", _install, "write the kernelspec 'grl'"),
+        ("uninstall", _uninstall, "remove the kernelspec 'grl'"),
+    ):
         a = actions.add_parser(name, help=what)
         where = a.add_mutually_exclusive_group()
-        where.add_argument("--user", action="store_true",
-                           help="for the current user (the default for install)")
-        where.add_argument("--sys-prefix", action="store_true",
-                           help="in this Python's prefix (a virtualenv's, say)")
-        where.add_argument("--prefix", default=None, metavar="DIR",
-                           help="under DIR/share/jupyter/kernels")
+        where.add_argument(
+            "--user", action="store_true", help="for the current user (the default for install)"
+        )
+        where.add_argument(
+            "--sys-prefix",
+            action="store_true",
+            help="in this Python's prefix (a virtualenv's, say)",
+        )
+        where.add_argument(
+            "--prefix", default=None, metavar="DIR", help="under DIR/share/jupyter/kernels"
+        )
         a.set_defaults(run=run)

@@ -23,14 +23,18 @@ class GrlKernel(Kernel):
     implementation_version = VERSION
     language = "grl"
     language_version = VERSION
-    language_info = {"name": "grl", "mimetype": "text/x-scheme", "file_extension": ".grl",
-                     "codemirror_mode": "scheme", "pygments_lexer": "scheme"}
+    language_info = {
+        "name": "grl",
+        "mimetype": "text/x-scheme",
+        "file_extension": ".grl",
+        "codemirror_mode": "scheme",
+        "pygments_lexer": "scheme",
+    }
     banner = "GRL, the Generic Robot Language (,help lists the meta-commands)"
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        self.grl = session_class()(write=self._say, write_error=self._warn,
-                                       display=self._show)
+        self.grl = session_class()(write=self._say, write_error=self._warn, display=self._show)
 
     # --- output ----------------------------------------------------------------------
 
@@ -48,9 +52,15 @@ class GrlKernel(Kernel):
 
     # --- the messages ----------------------------------------------------------------
 
-    async def do_execute(self, code: str, silent: bool, store_history: bool = True,
-                         user_expressions: dict | None = None, allow_stdin: bool = False,
-                         **kwargs) -> dict:
+    async def do_execute(
+        self,
+        code: str,
+        silent: bool,
+        store_history: bool = True,
+        user_expressions: dict | None = None,
+        allow_stdin: bool = False,
+        **kwargs,
+    ) -> dict:
         from grl_repl.session import Quit
 
         s = self.grl
@@ -69,8 +79,9 @@ class GrlKernel(Kernel):
         except Quit:
             payload.append({"source": "ask_exit", "keepkernel": False})
         except Exception as e:  # noqa: BLE001  (a bug of grl's must not end the kernel)
-            outcome.errors.append(GrlError(f"internal error in grl, please report: "
-                                           f"{type(e).__name__}: {e}"))
+            outcome.errors.append(
+                GrlError(f"internal error in grl, please report: {type(e).__name__}: {e}")
+            )
         finally:
             s.end_cell()
         return self._reply(outcome, payload, silent)
@@ -78,23 +89,37 @@ class GrlKernel(Kernel):
     def _reply(self, outcome: Outcome, payload: list[dict], silent: bool) -> dict:
         if outcome.errors:
             e = outcome.errors[0]
-            content = {"ename": type(e).__name__, "evalue": e.sentence(),
-                       "traceback": e.format().splitlines()}
+            content = {
+                "ename": type(e).__name__,
+                "evalue": e.sentence(),
+                "traceback": e.format().splitlines(),
+            }
             if not silent:
                 self.send_response(self.iopub_socket, "error", content)
             return {"status": "error", "execution_count": self.execution_count, **content}
         if outcome.result is not None and not silent:
-            self.send_response(self.iopub_socket, "execute_result",
-                               {"execution_count": self.execution_count,
-                                "data": {"text/plain": outcome.result}, "metadata": {}})
-        return {"status": "ok", "execution_count": self.execution_count, "payload": payload,
-                "user_expressions": {}}
+            self.send_response(
+                self.iopub_socket,
+                "execute_result",
+                {
+                    "execution_count": self.execution_count,
+                    "data": {"text/plain": outcome.result},
+                    "metadata": {},
+                },
+            )
+        return {
+            "status": "ok",
+            "execution_count": self.execution_count,
+            "payload": payload,
+            "user_expressions": {},
+        }
 
     async def do_complete(self, code: str, cursor_pos: int) -> dict:
         return inspection.complete(self.grl, code, cursor_pos)
 
-    async def do_inspect(self, code: str, cursor_pos: int, detail_level: int = 0,
-                         omit_sections: object = ()) -> dict:
+    async def do_inspect(
+        self, code: str, cursor_pos: int, detail_level: int = 0, omit_sections: object = ()
+    ) -> dict:
         return inspection.inspect(self.grl, code, cursor_pos)
 
     async def do_is_complete(self, code: str) -> dict:

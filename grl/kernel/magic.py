@@ -45,8 +45,9 @@ def _arguments(line: str) -> argparse.Namespace:
     except (argparse.ArgumentError, ValueError) as e:
         raise GrlError(f"%%grl: {e} (usage: %%grl [--runtime NAME])") from None
     if extra:
-        raise GrlError(f"%%grl: unknown arguments {' '.join(extra)} "
-                       "(usage: %%grl [--runtime NAME])")
+        raise GrlError(
+            f"%%grl: unknown arguments {' '.join(extra)} (usage: %%grl [--runtime NAME])"
+        )
     if not args.runtime.isidentifier():
         raise GrlError(f"%%grl: --runtime wants a Python name, not {args.runtime!r}")
     return args
@@ -69,8 +70,7 @@ class GrlMagic:
             if rt is None:
                 rt = self.shell.user_ns[args.runtime] = Runtime()
             elif not isinstance(rt, Runtime):
-                raise GrlError(f"%%grl: {args.runtime} is a {type(rt).__name__}, "
-                               "not a grl.Runtime")
+                raise GrlError(f"%%grl: {args.runtime} is a {type(rt).__name__}, not a grl.Runtime")
             self.cells += 1
             # a blank first line for the %%grl line: a location is the cell's own line
             value = rt.eval("\n" + cell, source=f"<grl-cell-{self.cells}>")

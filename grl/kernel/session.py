@@ -77,8 +77,13 @@ def session_class() -> type:
 
         source_name = "cell"
 
-        def __init__(self, write: Callable[[str], None], write_error: Callable[[str], None],
-                     display: Callable[[dict], None], hz: float = 20.0) -> None:
+        def __init__(
+            self,
+            write: Callable[[str], None],
+            write_error: Callable[[str], None],
+            display: Callable[[dict], None],
+            hz: float = 20.0,
+        ) -> None:
             self.write_error = write_error
             self.display = display  # a rich output: {mime type: data}
             self.outcome: Outcome | None = None  # set while a cell runs

@@ -13,5 +13,12 @@ from grl.observe.replay import Recording, read_recording
 from grl.observe.scene import watch_simulation
 from grl.observe.sinks import DEFAULT_PORT, parse_address
 
-__all__ = ["DEFAULT_PORT", "Observer", "Recording", "layout_text", "parse_address",
-           "read_recording", "watch_simulation"]
+__all__ = [
+    "DEFAULT_PORT",
+    "Observer",
+    "Recording",
+    "layout_text",
+    "parse_address",
+    "read_recording",
+    "watch_simulation",
+]

@@ -35,12 +35,17 @@ def make_channel(kind: str, topic: str, spec: object, context):
     from foxglove import channels
 
     if kind == "value":
-        return foxglove.Channel(topic, schema=spec, context=context,
-                                metadata={"signal": topic.rsplit("/", 1)[-1]})
+        return foxglove.Channel(
+            topic, schema=spec, context=context, metadata={"signal": topic.rsplit("/", 1)[-1]}
+        )
     if kind == "plans":
         return foxglove.Channel(topic, schema=PLANS_SCHEMA, context=context)
-    cls = {"log": channels.LogChannel, "pose": channels.PoseInFrameChannel,
-           "scan": channels.LaserScanChannel, "scene": channels.SceneUpdateChannel}[kind]
+    cls = {
+        "log": channels.LogChannel,
+        "pose": channels.PoseInFrameChannel,
+        "scan": channels.LaserScanChannel,
+        "scene": channels.SceneUpdateChannel,
+    }[kind]
     return cls(topic, context=context)
 
 
@@ -54,14 +59,16 @@ def encode(kind: str, payload: tuple) -> object:
         body = ",".join(
             f'{{"name":{json.dumps(n)},"kind":"{"plan" if p else "action"}",'
             f'"running":{"true" if r else "false"},"state":{json.dumps(s)}}}'
-            for n, p, r, s in rows)
+            for n, p, r, s in rows
+        )
         return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"plans":[{body}]}}'.encode()
     from foxglove import messages as m
 
     if kind == "log":
         t, level, text = payload
-        level = {"info": m.LogLevel.Info, "warning": m.LogLevel.Warning,
-                 "error": m.LogLevel.Error}[level]
+        level = {"info": m.LogLevel.Info, "warning": m.LogLevel.Warning, "error": m.LogLevel.Error}[
+            level
+        ]
         return m.Log(timestamp=_stamp(t), level=level, message=text, name="grl")
     if kind == "pose":
         t, x, y, heading = payload
@@ -70,28 +77,49 @@ def encode(kind: str, payload: tuple) -> object:
         t, x, y, heading, ranges = payload  # ranges: float64 bytes (cheap to send)
         ranges = (np.frombuffer(ranges) / 1000).tolist()
         n = len(ranges)
-        return m.LaserScan(timestamp=_stamp(t), frame_id=FRAME, pose=_pose(x, y, heading),
-                           start_angle=0.0, end_angle=2 * math.pi * (n - 1) / max(n, 1),
-                           ranges=ranges)
+        return m.LaserScan(
+            timestamp=_stamp(t),
+            frame_id=FRAME,
+            pose=_pose(x, y, heading),
+            start_angle=0.0,
+            end_angle=2 * math.pi * (n - 1) / max(n, 1),
+            ranges=ranges,
+        )
     if kind == "scene":
         t, entity, lines, cylinders = payload
-        return m.SceneUpdate(entities=[m.SceneEntity(
-            timestamp=_stamp(t), frame_id=FRAME, id=entity,
-            lines=[_line(*line) for line in lines],
-            cylinders=[_cylinder(*c) for c in cylinders])])
+        return m.SceneUpdate(
+            entities=[
+                m.SceneEntity(
+                    timestamp=_stamp(t),
+                    frame_id=FRAME,
+                    id=entity,
+                    lines=[_line(*line) for line in lines],
+                    cylinders=[_cylinder(*c) for c in cylinders],
+                )
+            ]
+        )
     raise ValueError(f"no channel kind {kind!r}")
 
 
 PLANS_SCHEMA = {
-    "type": "object", "title": "grl.plans",
+    "type": "object",
+    "title": "grl.plans",
     "properties": {
-        "cycle": {"type": "integer"}, "time": {"type": "number"},
-        "plans": {"type": "array", "items": {
-            "type": "object",
-            "properties": {"name": {"type": "string"},
-                           "kind": {"type": "string", "enum": ["plan", "action"]},
-                           "running": {"type": "boolean"}, "state": {"type": "string"}},
-        }}},
+        "cycle": {"type": "integer"},
+        "time": {"type": "number"},
+        "plans": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "name": {"type": "string"},
+                    "kind": {"type": "string", "enum": ["plan", "action"]},
+                    "running": {"type": "boolean"},
+                    "state": {"type": "string"},
+                },
+            },
+        },
+    },
 }
 
 
@@ -100,26 +128,32 @@ def _line(strip: bool, points: list, thickness: float, rgba: tuple):
 
     return m.LinePrimitive(
         type=m.LinePrimitiveLineType.LineStrip if strip else m.LinePrimitiveLineType.LineList,
-        thickness=thickness, pose=_pose(0.0, 0.0, 0.0),
+        thickness=thickness,
+        pose=_pose(0.0, 0.0, 0.0),
         points=[m.Point3(x=x / 1000, y=y / 1000, z=0.01) for x, y in points],
-        color=m.Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3]))
+        color=m.Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3]),
+    )
 
 
 def _cylinder(x: float, y: float, r: float):
     from foxglove import messages as m
 
-    return m.CylinderPrimitive(pose=_pose(x, y, 0.0, z=0.15),
-                               size=m.Vector3(x=2 * r / 1000, y=2 * r / 1000, z=0.3),
-                               bottom_scale=1.0, top_scale=1.0,
-                               color=m.Color(r=0.55, g=0.55, b=0.6, a=1.0))
+    return m.CylinderPrimitive(
+        pose=_pose(x, y, 0.0, z=0.15),
+        size=m.Vector3(x=2 * r / 1000, y=2 * r / 1000, z=0.3),
+        bottom_scale=1.0,
+        top_scale=1.0,
+        color=m.Color(r=0.55, g=0.55, b=0.6, a=1.0),
+    )
 
 
 def _pose(x: float, y: float, heading: float, z: float = 0.0):
     from foxglove import messages as m
 
-    return m.Pose(position=m.Vector3(x=x / 1000, y=y / 1000, z=z),
-                  orientation=m.Quaternion(x=0.0, y=0.0, z=math.sin(heading / 2),
-                                           w=math.cos(heading / 2)))
+    return m.Pose(
+        position=m.Vector3(x=x / 1000, y=y / 1000, z=z),
+        orientation=m.Quaternion(x=0.0, y=0.0, z=math.sin(heading / 2), w=math.cos(heading / 2)),
+    )
 
 
 def _stamp(t: float):

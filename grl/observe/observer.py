@@ -75,10 +75,16 @@ class ValueTopic(Topic):
     def __init__(self, observer: Observer, topic: str, name: str, value: object) -> None:
         self.name = name
         self.key = _key(value)
-        schema = {"type": "object", "title": f"grl.{type_name(value)}",
-                  "properties": {"cycle": {"type": "integer"}, "time": {"type": "number"},
-                                 "value": schema_of(value)},
-                  "required": ["cycle", "time", "value"]}
+        schema = {
+            "type": "object",
+            "title": f"grl.{type_name(value)}",
+            "properties": {
+                "cycle": {"type": "integer"},
+                "time": {"type": "number"},
+                "value": schema_of(value),
+            },
+            "required": ["cycle", "time", "value"],
+        }
         super().__init__(observer, "value", topic, schema)
 
 
@@ -89,9 +95,16 @@ def _key(value: object) -> str:
 class Observer:
     """Publishes a runtime's cycles on the grl channels."""
 
-    def __init__(self, rt, *, record: str | None = None,
-                 serve: tuple[str, int] | None = None, watch: Iterable[str] = (),
-                 program: str | None = None, host: str = "") -> None:
+    def __init__(
+        self,
+        rt,
+        *,
+        record: str | None = None,
+        serve: tuple[str, int] | None = None,
+        watch: Iterable[str] = (),
+        program: str | None = None,
+        host: str = "",
+    ) -> None:
         self.rt = rt
         self.topics: dict[str, Topic] = {}
         self.extras: list[Callable[[int, float, int], None]] = []  # a host's own channels
@@ -116,8 +129,7 @@ class Observer:
     def _metadata(self, program: str | None, host: str) -> dict[str, str]:
         from grl.reader import read_source
 
-        meta = {"dt": repr(self.rt.dt), "host": host,
-                "inputs": json.dumps(self._names("input"))}
+        meta = {"dt": repr(self.rt.dt), "host": host, "inputs": json.dumps(self._names("input"))}
         if program:
             meta["program"] = program
             try:
@@ -154,9 +166,11 @@ class Observer:
         """The program changed (or the watch list): find its channels again."""
         rt = self.rt
         self._step = rt.generation
-        wanted = ([(f"/grl/inputs/{n}", n) for n in self._names("input")]
-                  + [(f"/grl/outputs/{n}", n) for n in self._names("output")]
-                  + [(f"/grl/signals/{n}", n) for n in self.watched if n in rt.names()])
+        wanted = (
+            [(f"/grl/inputs/{n}", n) for n in self._names("input")]
+            + [(f"/grl/outputs/{n}", n) for n in self._names("output")]
+            + [(f"/grl/signals/{n}", n) for n in self.watched if n in rt.names()]
+        )
         keep = []
         for topic, name in wanted:
             try:
@@ -200,8 +214,11 @@ class Observer:
         rows = []
         for name, is_plan in self._callees:
             running = rt.running(name)
-            state = rt.plan_state(name) if is_plan else (
-                f"{name}: running" if running else f"{name}: idle")
+            state = (
+                rt.plan_state(name)
+                if is_plan
+                else (f"{name}: running" if running else f"{name}: idle")
+            )
             rows.append((name, is_plan, running, state))
             if self._running.get(name, False) != running:
                 self._running[name] = running

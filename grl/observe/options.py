@@ -28,15 +28,28 @@ def mcap_file(text: str) -> str:
 
 
 def add_options(p: argparse.ArgumentParser, record: bool = False) -> None:
-    p.add_argument("--foxglove", nargs="?", type=address, default=None,
-                   const=("127.0.0.1", DEFAULT_PORT), metavar="[HOST:]PORT",
-                   help=f"serve a live Foxglove view (default 127.0.0.1:{DEFAULT_PORT})")
-    p.add_argument("--watch", type=_names, default=[],
-                   help="comma-separated signals to publish on /grl/signals/NAME")
+    p.add_argument(
+        "--foxglove",
+        nargs="?",
+        type=address,
+        default=None,
+        const=("127.0.0.1", DEFAULT_PORT),
+        metavar="[HOST:]PORT",
+        help=f"serve a live Foxglove view (default 127.0.0.1:{DEFAULT_PORT})",
+    )
+    p.add_argument(
+        "--watch",
+        type=_names,
+        default=[],
+        help="comma-separated signals to publish on /grl/signals/NAME",
+    )
     if record:
-        p.add_argument("--record", type=mcap_file, default="",
-                       help="record every channel to FILE.mcap (replay: grl run FILE "
-                       "--inputs FILE.mcap)")
+        p.add_argument(
+            "--record",
+            type=mcap_file,
+            default="",
+            help="record every channel to FILE.mcap (replay: grl run FILE --inputs FILE.mcap)",
+        )
 
 
 def _names(text: str) -> list[str]:

@@ -17,8 +17,9 @@ INPUTS = "/grl/inputs/"
 class Recording:
     """What a recorded run's program was given: per cycle, each input's value."""
 
-    def __init__(self, path: str, metadata: dict[str, str], names: list[str],
-                 cycles: list[dict[str, object]]) -> None:
+    def __init__(
+        self, path: str, metadata: dict[str, str], names: list[str], cycles: list[dict[str, object]]
+    ) -> None:
         self.path = path
         self.metadata = metadata
         self.names = names
@@ -36,12 +37,16 @@ class Recording:
         have = [d.name for d in rt.definitions() if d.role == "input"]
         for n in self.names:
             if n not in have:
-                raise GrlError(f"{self.path} records the input {n}, which {program} does not "
-                               f"define (its inputs: {', '.join(have) or 'none'})")
+                raise GrlError(
+                    f"{self.path} records the input {n}, which {program} does not "
+                    f"define (its inputs: {', '.join(have) or 'none'})"
+                )
         for n in have:
             if n not in self.names:
-                raise GrlError(f"{program} has the input {n}, which {self.path} does not "
-                               f"record (it records: {', '.join(self.names) or 'none'})")
+                raise GrlError(
+                    f"{program} has the input {n}, which {self.path} does not "
+                    f"record (it records: {', '.join(self.names) or 'none'})"
+                )
         if self.cycles:
             self.feed(rt, 0)
 
@@ -51,8 +56,10 @@ class Recording:
             try:
                 rt.set_input(name, value)
             except InputError as e:
-                raise GrlError(f"{self.path} does not fit the program: cycle {k}: "
-                               f"{e.sentence() if hasattr(e, 'sentence') else e}") from None
+                raise GrlError(
+                    f"{self.path} does not fit the program: cycle {k}: "
+                    f"{e.sentence() if hasattr(e, 'sentence') else e}"
+                ) from None
 
 
 def read_recording(path: str) -> Recording:
@@ -61,8 +68,9 @@ def read_recording(path: str) -> Recording:
         from mcap.exceptions import McapError
         from mcap.reader import make_reader
     except ImportError:
-        raise GrlError("replaying an MCAP recording needs mcap: "
-                       "pip install 'grl[observe]'") from None
+        raise GrlError(
+            "replaying an MCAP recording needs mcap: pip install 'grl[observe]'"
+        ) from None
     try:
         f = open(path, "rb")  # noqa: SIM115
     except OSError as e:
@@ -80,8 +88,9 @@ def read_recording(path: str) -> Recording:
             for _, channel, message in reader.iter_messages(log_time_order=True):
                 if channel.topic.startswith(INPUTS):
                     body = json.loads(message.data)
-                    by_cycle.setdefault(body["cycle"], {})[channel.topic[len(INPUTS):]] = \
-                        body["value"]
+                    by_cycle.setdefault(body["cycle"], {})[channel.topic[len(INPUTS) :]] = body[
+                        "value"
+                    ]
         except (McapError, ValueError, KeyError, EOFError) as e:
             raise GrlError(f"{path}: not a readable MCAP recording ({e})") from None
     try:

@@ -43,8 +43,15 @@ class SimulationView:
         self.sensed_at = (r.x, r.y, r.heading)  # where this cycle's sonar read
         w = sim.world
         walls = [(x, y) for x1, y1, x2, y2 in w.walls.tolist() for x, y in ((x1, y1), (x2, y2))]
-        self.world.log((0.0, f"world/{w.name}", [(False, walls, 0.04, WALLS)],
-                        [tuple(o) for o in w.obstacles.tolist()]), 0)
+        self.world.log(
+            (
+                0.0,
+                f"world/{w.name}",
+                [(False, walls, 0.04, WALLS)],
+                [tuple(o) for o in w.obstacles.tolist()],
+            ),
+            0,
+        )
         observer.extras.append(self.publish)
 
     def publish(self, cycle: int, t: float, ns: int) -> None:
@@ -77,8 +84,9 @@ class PathTopic(Topic):
         if self.live is not None:
             from .encode import encode
 
-            self.live.log(encode("scene", self.view.whole_path()),
-                          log_time=round(self.view.obs.rt.time * 1e9))
+            self.live.log(
+                encode("scene", self.view.whole_path()), log_time=round(self.view.obs.rt.time * 1e9)
+            )
 
 
 def _path(t: float, entity: str, points: list) -> tuple:

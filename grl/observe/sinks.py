@@ -33,8 +33,9 @@ def foxglove_module():
     try:
         import foxglove
     except ImportError:
-        raise GrlError("the live view and MCAP recording need foxglove-sdk: "
-                       "pip install 'grl[observe]'") from None
+        raise GrlError(
+            "the live view and MCAP recording need foxglove-sdk: pip install 'grl[observe]'"
+        ) from None
     return foxglove
 
 
@@ -62,8 +63,11 @@ class FileSink:
         foxglove_module()  # the clear error here, not in the writer
         self.path = path
         self.batch: list[tuple] = []
-        self.process = subprocess.Popen([sys.executable, "-m", "grl.observe.writer"],
-                                        stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "grl.observe.writer"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+        )
         self._send([("start", path, metadata)])
         answer = self._answer()
         if "error" in answer:
@@ -72,8 +76,7 @@ class FileSink:
         # the pipe's writes wait while the writer is behind: a thread waits, not the loop
         self._queue: queue.SimpleQueue = queue.SimpleQueue()
         self._failed: GrlError | None = None
-        self._thread = threading.Thread(target=self._sending, name="grl-mcap-sender",
-                                        daemon=True)
+        self._thread = threading.Thread(target=self._sending, name="grl-mcap-sender", daemon=True)
         self._thread.start()
 
     def _sending(self) -> None:
@@ -131,8 +134,9 @@ class FileSink:
 class ServerSink:
     """A Foxglove WebSocket server; `on_subscribe(topic)` is called in its thread."""
 
-    def __init__(self, host: str, port: int,
-                 on_subscribe: Callable[[str], None] = lambda topic: None) -> None:
+    def __init__(
+        self, host: str, port: int, on_subscribe: Callable[[str], None] = lambda topic: None
+    ) -> None:
         fg = foxglove_module()
         from foxglove.websocket import ServerListener
 
@@ -146,9 +150,14 @@ class ServerSink:
         self.subscribed = threading.Event()
         self._on_subscribe = on_subscribe
         try:
-            self.server = fg.start_server(name="grl", host=host, port=port,
-                                          context=self.context, server_listener=Listener(),
-                                          message_backlog_size=BACKLOG)
+            self.server = fg.start_server(
+                name="grl",
+                host=host,
+                port=port,
+                context=self.context,
+                server_listener=Listener(),
+                message_backlog_size=BACKLOG,
+            )
         except Exception as e:  # noqa: BLE001
             raise GrlError(f"cannot serve the live view on {host}:{port}: {e}") from None
         self.host = host

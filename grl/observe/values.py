@@ -52,8 +52,13 @@ def _array(a: np.ndarray) -> str:
     if a.dtype.kind == "f":
         if np.isfinite(a).all():
             return json.dumps(a.tolist())
-        return "[" + ",".join(_array(x) if a.ndim > 1 else to_json(x)
-                              for x in (a if a.ndim > 1 else a.tolist())) + "]"
+        return (
+            "["
+            + ",".join(
+                _array(x) if a.ndim > 1 else to_json(x) for x in (a if a.ndim > 1 else a.tolist())
+            )
+            + "]"
+        )
     if a.dtype.kind == "b":
         return json.dumps(a.tolist())
     return json.dumps(a.tolist(), default=write_string)
@@ -77,9 +82,12 @@ def schema_of(v: object) -> dict:
         return item
     fields = getattr(v, "fields", None)
     if fields is not None:
-        return {"type": "object", "title": v.type_name,
-                "properties": {f: schema_of(p) for f, p in zip(fields, v.values)},
-                "required": list(fields)}
+        return {
+            "type": "object",
+            "title": v.type_name,
+            "properties": {f: schema_of(p) for f, p in zip(fields, v.values)},
+            "required": list(fields),
+        }
     return {"type": "string"}  # its Scheme text
 
 

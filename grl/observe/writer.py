@@ -49,9 +49,12 @@ def main() -> int:
 
         context = foxglove.Context()
         # lz4: cheaper than zstd, so the writer keeps up with a fast run
-        writer = foxglove.open_mcap(path, allow_overwrite=True, context=context,
-                                    writer_options=MCAPWriteOptions(
-                                        compression=MCAPCompression.Lz4))
+        writer = foxglove.open_mcap(
+            path,
+            allow_overwrite=True,
+            context=context,
+            writer_options=MCAPWriteOptions(compression=MCAPCompression.Lz4),
+        )
         writer.write_metadata("grl", metadata)
     except Exception as e:  # noqa: BLE001  (told to the host, which reports it)
         reply(error=str(e))

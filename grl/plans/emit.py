@@ -105,23 +105,29 @@ def _goto(f: FSM, target: int, slot) -> list[str]:
     return [f"__nx[{s}] = {target}"]
 
 
-def _plan(f: FSM, code, slot, thunk_name, writes: _Writes, base: int,
-          states_at: dict) -> list[str]:
+def _plan(f: FSM, code, slot, thunk_name, writes: _Writes, base: int, states_at: dict) -> list[str]:
     p = f.plan
     s = slot(p.state)
-    out = [f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
-           f"    __ps = {code(p.state)}",
-           f"    if {code(p.trigger)} is False:",
-           f"        if __ps != {IDLE}:",
-           f"            __nx[{s}] = {IDLE}"]
+    out = [
+        f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
+        f"    __ps = {code(p.state)}",
+        f"    if {code(p.trigger)} is False:",
+        f"        if __ps != {IDLE}:",
+        f"            __nx[{s}] = {IDLE}",
+    ]
     # stopping a plan stops what it waits on in a call
     for st in (st for st in f.states if st.in_call):
-        out += [f"            if __ps == {st.sid}:",
-                "                " + writes.line(st.callee, slot(st.callee), "False")]
+        out += [
+            f"            if __ps == {st.sid}:",
+            "                " + writes.line(st.callee, slot(st.callee), "False"),
+        ]
     # starting from idle: the entry state, recorded even if it stays (a wait)
     out += ["    else:", f"        if __ps == {IDLE}:"]
-    out.append(f"            __ps = __nx[{s}] = {f.entry}" if f.entry != DONE
-               else f"            __ps = {DONE}")
+    out.append(
+        f"            __ps = __nx[{s}] = {f.entry}"
+        if f.entry != DONE
+        else f"            __ps = {DONE}"
+    )
     # the waiting states first: they are where a running plan spends its cycles
     order = [st for st in f.states if st.kind in ("wait", "sleep-wait")]
     order += [st for st in f.states if st.kind not in ("wait", "sleep-wait")]
@@ -149,23 +155,26 @@ def _state(f: FSM, st: State, code, slot, thunk_name, writes: _Writes) -> list[s
         return lines + _goto(f, st.next, slot)
     if st.kind == "wait":
         if st.callee is not None:
-            return [f"if {code(st.callee)} is False:"] + \
-                ["    " + x for x in _goto(f, st.next, slot)]
+            return [f"if {code(st.callee)} is False:"] + [
+                "    " + x for x in _goto(f, st.next, slot)
+            ]
         return _if(code(st.test), _goto(f, st.next, slot), "")
     if st.kind == "branch":
         test = code(st.test)
         if test in ("True", "False"):
             return _goto(f, st.next if test == "True" else st.alt, slot)
-        return ([f"if {test} is not False:"]
-                + ["    " + x for x in _goto(f, st.next, slot)]
-                + ["else:"] + ["    " + x for x in _goto(f, st.alt, slot)])
+        return (
+            [f"if {test} is not False:"]
+            + ["    " + x for x in _goto(f, st.next, slot)]
+            + ["else:"]
+            + ["    " + x for x in _goto(f, st.alt, slot)]
+        )
     if st.kind == "sleep-arm":
-        (reg, ms), = st.own
+        ((reg, ms),) = st.own
         # the deadline is kept less the slack, so the wait is one comparison
-        return [f"__nx[{slot(reg)}] = __now + {code(ms)} - {SLACK_MS!r}"] + \
-            _goto(f, st.next, slot)
+        return [f"__nx[{slot(reg)}] = __now + {code(ms)} - {SLACK_MS!r}"] + _goto(f, st.next, slot)
     if st.kind == "sleep-wait":
-        (reg, _), = st.own
+        ((reg, _),) = st.own
         return [f"if __now >= {code(reg)}:"] + ["    " + x for x in _goto(f, st.next, slot)]
     raise AssertionError(st.kind)
 

@@ -23,8 +23,22 @@ from grl.signals.table import SignalTable
 
 from .model import Action, ActionGroup, Plan, Step
 
-RESERVED = {"scheme", "start", "stop", "wait-action", "sleep", "wait", "set!", "begin",
-            "while", "if", "when", "unless", "let", "let*"}
+RESERVED = {
+    "scheme",
+    "start",
+    "stop",
+    "wait-action",
+    "sleep",
+    "wait",
+    "set!",
+    "begin",
+    "while",
+    "if",
+    "when",
+    "unless",
+    "let",
+    "let*",
+}
 """Plan form names: not usable as action or plan names."""
 
 CLAUSES = ("initially-running?", "trigger-when", "terminate-when")
@@ -82,11 +96,18 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         def register(handler):
             interp.define(name, SpecialForm(name, handler, shape))
             return handler
+
         return register
 
     def register(owner: str, what: tuple, init: object) -> StateElement:
-        return StateElement("register", (), runtime_value(init), (owner, *what), None,
-                            f"{owner} {' '.join(map(str, what))}")
+        return StateElement(
+            "register",
+            (),
+            runtime_value(init),
+            (owner, *what),
+            None,
+            f"{owner} {' '.join(map(str, what))}",
+        )
 
     # --- actions -----------------------------------------------------------------
 
@@ -96,8 +117,15 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         args = {a: register(name, ("arg", a), v) for a, v in zip(argnames, inits)}
         with table.defining(name):
             trigger_when, terminate_when, motor = apply_procedure(body, tuple(args.values()))
-        action = Action(name, trigger, args, as_signal(trigger_when),
-                        as_signal(terminate_when), as_signal(motor), span)
+        action = Action(
+            name,
+            trigger,
+            args,
+            as_signal(trigger_when),
+            as_signal(terminate_when),
+            as_signal(motor),
+            span,
+        )
         return ActionGroup(behavior_type, action)
 
     def action_parts(c: Compiler, form, parts, shape, span) -> tuple:
@@ -107,11 +135,16 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             raise bad_syntax(form, shape, span, "no motor vector")
         motor = rest.pop()
         for x, s in rest:
-            head = identifier_symbol(x.car).name if type(x) is Pair and is_identifier(x.car) \
-                else None
+            head = (
+                identifier_symbol(x.car).name if type(x) is Pair and is_identifier(x.car) else None
+            )
             if head not in CLAUSES:
-                raise bad_syntax(form, shape, s or span, f"unknown clause {head or x!r}; "
-                                 f"expected one of {', '.join(CLAUSES)}")
+                raise bad_syntax(
+                    form,
+                    shape,
+                    s or span,
+                    f"unknown clause {head or x!r}; expected one of {', '.join(CLAUSES)}",
+                )
             cp = items(x, shape, s or span)
             if len(cp) != 2:
                 raise bad_syntax(form, shape, s or span, f"{head} takes one expression")
@@ -120,11 +153,25 @@ def install(interp: Interpreter, table: SignalTable) -> None:
 
     def action_form(c: Compiler, name_form, args, inits, parts, form, shape, span):
         clauses, motor = action_parts(c, form, parts, shape, span)
-        body = make_list([c.alias("lambda"), make_list(args), make_list(
-            [c.alias("list"), clauses["trigger-when"], clauses["terminate-when"], motor])])
-        return _call(c, make_action, name_form, _q(c, span),
-                     _q(c, [identifier_symbol(a).name for a in args]),
-                     make_list([c.alias("list"), *inits]), body, clauses["initially-running?"])
+        body = make_list(
+            [
+                c.alias("lambda"),
+                make_list(args),
+                make_list(
+                    [c.alias("list"), clauses["trigger-when"], clauses["terminate-when"], motor]
+                ),
+            ]
+        )
+        return _call(
+            c,
+            make_action,
+            name_form,
+            _q(c, span),
+            _q(c, [identifier_symbol(a).name for a in args]),
+            make_list([c.alias("list"), *inits]),
+            body,
+            clauses["initially-running?"],
+        )
 
     @special("define-action", "(define-action (name (arg initial) ...) clause ... motor-vector)")
     def _define_action(c, form, scope, tail, span):
@@ -141,16 +188,29 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         shape = "(action (arg initial) ... clause ... motor-vector)"
         parts = items(form, shape, span)[1:]
         args, inits = [], []
-        while parts and type(parts[0][0]) is Pair and is_identifier(parts[0][0].car) \
-                and identifier_symbol(parts[0][0].car).name not in CLAUSES and len(parts) > 1:
+        while (
+            parts
+            and type(parts[0][0]) is Pair
+            and is_identifier(parts[0][0].car)
+            and identifier_symbol(parts[0][0].car).name not in CLAUSES
+            and len(parts) > 1
+        ):
             spec = items(parts[0][0], shape, span)
             if len(spec) != 2:
                 break
             args.append(spec[0][0])
             inits.append(spec[1][0])
             parts = parts[1:]
-        build = action_form(c, _call(c, lambda: MString(table.defining_name())), args, inits,
-                            parts, form, shape, span)
+        build = action_form(
+            c,
+            _call(c, lambda: MString(table.defining_name())),
+            args,
+            inits,
+            parts,
+            form,
+            shape,
+            span,
+        )
         return c.compile(build, scope, tail, span)
 
     # --- plans -------------------------------------------------------------------
@@ -164,12 +224,19 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             steps = list(apply_procedure(body, tuple(args.values())))
         return Plan(name, trigger, args, steps, versions[name], span)
 
-    def step(kind: str, span, target: object, exprs: object, body: object = NIL,
-             alt: object = NIL) -> Step:
+    def step(
+        kind: str, span, target: object, exprs: object, body: object = NIL, alt: object = NIL
+    ) -> Step:
         kind = kind.s if isinstance(kind, MString) else kind
         values = [x if kind == "scheme" else as_signal(x) for x in exprs]
-        return Step(kind, span, target if not isinstance(target, MString) else target.s,
-                    values, list(body), list(alt))
+        return Step(
+            kind,
+            span,
+            target if not isinstance(target, MString) else target.s,
+            values,
+            list(body),
+            list(alt),
+        )
 
     def let_step(kind: object, span, names: list, inits: object, body) -> Step:
         kind = kind.s if isinstance(kind, MString) else kind
@@ -185,8 +252,11 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         """Scheme code that builds the Step for plan form `x`."""
         span = x.span if type(x) is Pair and x.span else span
         if type(x) is not Pair or not is_identifier(x.car):
-            raise syntax_error(f"plan form expected, got {write_string(x)}: a plan body is "
-                               "made of calls of actions and plans and the plan forms", span)
+            raise syntax_error(
+                f"plan form expected, got {write_string(x)}: a plan body is "
+                "made of calls of actions and plans and the plan forms",
+                span,
+            )
         head = identifier_symbol(x.car).name
         parts = items(x, "(plan-form ...)", span)
         args = [p for p, _ in parts[1:]]
@@ -196,8 +266,16 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             return make_list([L, *[compile_step(c, f, span, local) for f in forms]])
 
         def mk(kind, target, exprs, body=(), alt=()):
-            return _call(c, step, MString(kind), _q(c, span), target, make_list([L, *exprs]),
-                         steps(body), steps(alt))
+            return _call(
+                c,
+                step,
+                MString(kind),
+                _q(c, span),
+                target,
+                make_list([L, *exprs]),
+                steps(body),
+                steps(alt),
+            )
 
         def need(n: int, what: str) -> None:
             if len(args) != n:
@@ -211,8 +289,9 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             target = args[0]
             if head == "start":
                 if type(target) is not Pair or not is_identifier(target.car):
-                    raise syntax_error("start: bad syntax in plan (expected "
-                                       "(start (name arg ...)))", span)
+                    raise syntax_error(
+                        "start: bad syntax in plan (expected (start (name arg ...)))", span
+                    )
                 return mk("start", MString(identifier_symbol(target.car).name), list(target.cdr))
             if not is_identifier(target):
                 raise syntax_error(f"{head}: expected the name of an action or plan", span)
@@ -233,44 +312,70 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             return mk("begin", False, [], args)
         if head == "while":
             if not args:
-                raise syntax_error("while: bad syntax in plan (expected (while test form ...))",
-                                   span)
+                raise syntax_error(
+                    "while: bad syntax in plan (expected (while test form ...))", span
+                )
             return mk("while", False, [args[0]], args[1:])
         if head == "if":
             if len(args) not in (2, 3):
-                raise syntax_error("if: bad syntax in plan (expected (if test then [else]))",
-                                   span)
+                raise syntax_error("if: bad syntax in plan (expected (if test then [else]))", span)
             return mk("if", False, [args[0]], [args[1]], args[2:])
         if head in ("when", "unless"):
             if not args:
-                raise syntax_error(f"{head}: bad syntax in plan (expected ({head} test form ...))",
-                                   span)
+                raise syntax_error(
+                    f"{head}: bad syntax in plan (expected ({head} test form ...))", span
+                )
             then, alt = (args[1:], []) if head == "when" else ([], args[1:])
-            return mk("if", False, [args[0]], [make_list([c.alias("begin"), *then])]
-                      if then else [], [make_list([c.alias("begin"), *alt])] if alt else [])
+            return mk(
+                "if",
+                False,
+                [args[0]],
+                [make_list([c.alias("begin"), *then])] if then else [],
+                [make_list([c.alias("begin"), *alt])] if alt else [],
+            )
         if head in ("let", "let*"):
             if not args or (args[0] is not NIL and type(args[0]) is not Pair):
-                raise syntax_error(f"{head}: bad syntax in plan (expected ({head} ((var init) "
-                                   "...) form ...))", span)
-            binds = [items(b, "(var init)", span) for b, _ in items(args[0], "(binding ...)",
-                                                                    span)]
+                raise syntax_error(
+                    f"{head}: bad syntax in plan (expected ({head} ((var init) ...) form ...))",
+                    span,
+                )
+            binds = [items(b, "(var init)", span) for b, _ in items(args[0], "(binding ...)", span)]
             if any(len(b) != 2 or not is_identifier(b[0][0]) for b in binds):
                 raise syntax_error(f"{head}: each binding must be (var init)", span)
             names = [b[0][0] for b in binds]
             if head == "let*" and len(binds) > 1:
-                inner = make_list([x.car, make_list([make_list([binds[0][0][0],
-                                                                 binds[0][1][0]])]),
-                                   make_list([x.car, make_list(
-                                       [make_list([n[0][0], n[1][0]]) for n in binds[1:]]),
-                                       *args[1:]])])
+                inner = make_list(
+                    [
+                        x.car,
+                        make_list([make_list([binds[0][0][0], binds[0][1][0]])]),
+                        make_list(
+                            [
+                                x.car,
+                                make_list([make_list([n[0][0], n[1][0]]) for n in binds[1:]]),
+                                *args[1:],
+                            ]
+                        ),
+                    ]
+                )
                 inner.span = span
                 return compile_step(c, inner, span, local)
             inner_local = local | {identifier_symbol(n).name for n in names}
-            body = make_list([c.alias("lambda"), make_list(names), make_list(
-                [L, *[compile_step(c, f, span, inner_local) for f in args[1:]]])])
-            return _call(c, let_step, MString(head), _q(c, span),
-                         _q(c, [identifier_symbol(n).name for n in names]),
-                         make_list([L, *[b[1][0] for b in binds]]), body)
+            body = make_list(
+                [
+                    c.alias("lambda"),
+                    make_list(names),
+                    make_list([L, *[compile_step(c, f, span, inner_local) for f in args[1:]]]),
+                ]
+            )
+            return _call(
+                c,
+                let_step,
+                MString(head),
+                _q(c, span),
+                _q(c, [identifier_symbol(n).name for n in names]),
+                make_list([L, *[b[1][0] for b in binds]]),
+                body,
+            )
         # a call of an action or plan
         return mk("call", MString(head), args)
 
@@ -286,17 +391,34 @@ def install(interp: Interpreter, table: SignalTable) -> None:
 
     def plan_form(c, name_form, args, inits, parts, span):
         local = {identifier_symbol(a).name for a in args}
-        body = make_list([c.alias("lambda"), make_list(args), make_list(
-            [c.alias("list"), *[compile_step(c, f, s or span, local) for f, s in parts]])])
-        return _call(c, make_plan, name_form, _q(c, span),
-                     _q(c, [identifier_symbol(a).name for a in args]),
-                     make_list([c.alias("list"), *inits]), body)
+        body = make_list(
+            [
+                c.alias("lambda"),
+                make_list(args),
+                make_list(
+                    [c.alias("list"), *[compile_step(c, f, s or span, local) for f, s in parts]]
+                ),
+            ]
+        )
+        return _call(
+            c,
+            make_plan,
+            name_form,
+            _q(c, span),
+            _q(c, [identifier_symbol(a).name for a in args]),
+            make_list([c.alias("list"), *inits]),
+            body,
+        )
 
     @special("plan", "(plan plan-form ...)")
     def _plan(c, form, scope, tail, span):
         parts = items(form, "(plan plan-form ...)", span)[1:]
-        return c.compile(plan_form(c, _call(c, lambda: MString(table.defining_name())), [],
-                                   [], parts, span), scope, tail, span)
+        return c.compile(
+            plan_form(c, _call(c, lambda: MString(table.defining_name())), [], [], parts, span),
+            scope,
+            tail,
+            span,
+        )
 
     # --- running? and top-level start / stop ------------------------------------------
 
@@ -320,8 +442,12 @@ def install(interp: Interpreter, table: SignalTable) -> None:
             raise bad_syntax(form, "(start (name arg ...))", span)
         target = identifier_symbol(parts[1][0].car).name
         values = make_list([c.alias("list"), *parts[1][0].cdr])
-        return c.compile(_call(c, lambda vs: table.request("start", target, list(vs), span),
-                               values), scope, tail, span)
+        return c.compile(
+            _call(c, lambda vs: table.request("start", target, list(vs), span), values),
+            scope,
+            tail,
+            span,
+        )
 
     @special("stop", "(stop name)")
     def _stop(c, form, scope, tail, span):
@@ -329,8 +455,9 @@ def install(interp: Interpreter, table: SignalTable) -> None:
         if len(parts) != 2 or not is_identifier(parts[1][0]):
             raise bad_syntax(form, "(stop name)", span)
         target = identifier_symbol(parts[1][0]).name
-        return c.compile(_call(c, lambda: table.request("stop", target, [], span)), scope,
-                         tail, span)
+        return c.compile(
+            _call(c, lambda: table.request("stop", target, [], span)), scope, tail, span
+        )
 
 
 def _named(fn, name: str):

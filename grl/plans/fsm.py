@@ -35,11 +35,22 @@ IDLE = -1
 class State:
     """One state: what it does when executed, and where it goes."""
 
-    __slots__ = ("sid", "kind", "writes", "own", "test", "next", "alt", "thunk", "callee",
-                 "in_call", "description", "span")
+    __slots__ = (
+        "sid",
+        "kind",
+        "writes",
+        "own",
+        "test",
+        "next",
+        "alt",
+        "thunk",
+        "callee",
+        "in_call",
+        "description",
+        "span",
+    )
 
-    def __init__(self, sid: int, kind: str, description: str,
-                 span: Span | None = None) -> None:
+    def __init__(self, sid: int, kind: str, description: str, span: Span | None = None) -> None:
         self.sid = sid
         self.kind = kind  # do, wait, branch, sleep-arm, sleep-wait, scheme
         self.writes: list = []  # (register signal, value signal): others' registers
@@ -57,8 +68,7 @@ class State:
 class Callee:
     """What the FSM needs of an action or plan it calls: its registers."""
 
-    def __init__(self, name: str, trigger, args: list, arg_names: list[str],
-                 is_plan: bool) -> None:
+    def __init__(self, name: str, trigger, args: list, arg_names: list[str], is_plan: bool) -> None:
         self.name = name
         self.trigger = trigger
         self.args = args
@@ -99,8 +109,11 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
     def target_of(step: Step, n_args: int) -> Callee:
         c = callee(step.target, step.span)
         if len(c.args) != n_args:
-            raise LinkError(f"{plan.name}: {step.target} takes {len(c.args)} argument"
-                            f"{'s' if len(c.args) != 1 else ''}, given {n_args}", step.span)
+            raise LinkError(
+                f"{plan.name}: {step.target} takes {len(c.args)} argument"
+                f"{'s' if len(c.args) != 1 else ''}, given {n_args}",
+                step.span,
+            )
         if c.is_plan and step.kind == "call":
             fsm.calls.setdefault(c.name, step.span)
         return c
@@ -136,8 +149,9 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
                 wait.callee = c.trigger
                 wait.in_call = True
                 wait.next = nxt
-            s = new("do", f"{'calling' if k == 'call' else 'starting'} {c.name}", step.span,
-                    context)
+            s = new(
+                "do", f"{'calling' if k == 'call' else 'starting'} {c.name}", step.span, context
+            )
             s.writes.append((c.trigger, True))
             s.writes.extend(zip(c.args, step.exprs))
             s.next = wait.sid if wait else nxt
@@ -181,8 +195,7 @@ def compile_plan(plan: Plan, callee, register) -> FSM:
             t.alt = nxt
             return t.sid
         if k in ("let", "let*"):
-            s = new("do", "binding " + ", ".join(r.name for r in step.regs), step.span,
-                    context)
+            s = new("do", "binding " + ", ".join(r.name for r in step.regs), step.span, context)
             s.own.extend(zip(step.regs, step.exprs))
             fsm.lets.extend(zip(step.regs, step.exprs))
             own.update(id(r) for r in step.regs)
@@ -212,9 +225,11 @@ def check_recursion(fsms: dict[str, FSM], changed: tuple | list = ()) -> None:
         loop = loop[k:] + loop[:k]
         loop.append(loop[0])
         what = f"{loop[0]} calls itself" if len(loop) == 2 else "mutual recursion"
-        raise CycleError(f"recursive plans ({what}): {' -> '.join(loop)}; a plan may not "
-                         "call itself, directly or through other plans",
-                         fsms[loop[0]].calls[loop[1]])
+        raise CycleError(
+            f"recursive plans ({what}): {' -> '.join(loop)}; a plan may not "
+            "call itself, directly or through other plans",
+            fsms[loop[0]].calls[loop[1]],
+        )
 
     def visit(name: str) -> None:
         state[name] = 1
@@ -223,7 +238,7 @@ def check_recursion(fsms: dict[str, FSM], changed: tuple | list = ()) -> None:
             if callee not in fsms:
                 continue
             if state.get(callee) == 1:
-                refuse(path[path.index(callee):] + [callee])
+                refuse(path[path.index(callee) :] + [callee])
             if callee not in state:
                 visit(callee)
         path.pop()

@@ -47,14 +47,19 @@ class LinkedPlans(Linked):
                     r, v = typing.type_of(reg), typing.type_of(value)
                     if st.kind == "sleep-arm":
                         if v.shape or v.vtype not in ("number", "any"):
-                            raise LinkError(f"sleep: the duration {v.label} is "
-                                            f"{v.text}, not a number of ms", st.span)
+                            raise LinkError(
+                                f"sleep: the duration {v.label} is {v.text}, not a number of ms",
+                                st.span,
+                            )
                         continue
                     if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
                         continue
-                    raise LinkError(f"{f.plan.name}: type clash: {v.label} is {v.text} "
-                                    f"but {r.label} holds {r.text} (its initial value "
-                                    f"is {write_string(r.value)})", st.span)
+                    raise LinkError(
+                        f"{f.plan.name}: type clash: {v.label} is {v.text} "
+                        f"but {r.label} holds {r.text} (its initial value "
+                        f"is {write_string(r.value)})",
+                        st.span,
+                    )
 
     def emit(self, emission: Emission) -> list[str]:
         return emit.emit(self.actions, self.fsms, emission)
@@ -87,8 +92,10 @@ def _check_names(table: SignalTable, names) -> None:
         if name in RESERVED:
             cell = table.cells[name]
             what = "an action" if isinstance(cell.definition, ActionGroup) else "a plan"
-            raise LinkError(f"{name} is a plan form and cannot name {what}",
-                            cell.defined_at or getattr(cell.definition, "span", None))
+            raise LinkError(
+                f"{name} is a plan form and cannot name {what}",
+                cell.defined_at or getattr(cell.definition, "span", None),
+            )
 
 
 def link_plans(elements: dict, linking: Linking) -> LinkedPlans:
@@ -106,27 +113,38 @@ def link_plans(elements: dict, linking: Linking) -> LinkedPlans:
             p = plans[name]
             return Callee(name, p.trigger, list(p.args.values()), list(p.args), True)
         cell = table.cells.get(name)
-        what = f"is a {cell.role}, not an action or plan" \
-            if isinstance(cell, Cell) and cell.definition is not None else "is not defined"
+        what = (
+            f"is a {cell.role}, not an action or plan"
+            if isinstance(cell, Cell) and cell.definition is not None
+            else "is not defined"
+        )
         close = difflib.get_close_matches(name, [*actions, *plans], n=1)
         hint = f" (did you mean {close[0]}?)" if close and what == "is not defined" else ""
-        raise LinkError(f"{name} {what}: a plan can only call, start, stop and wait for "
-                        f"actions and plans{hint}", span)
+        raise LinkError(
+            f"{name} {what}: a plan can only call, start, stop and wait for "
+            f"actions and plans{hint}",
+            span,
+        )
 
     def register(name: str, span: Span | None) -> StateElement:
         cell = table.cells.get(name)
         d = cell.definition if cell is not None else None
         if isinstance(d, StateElement) and d.state_kind == "register":
             return d
-        raise LinkError(f"set!: {name} is not a register (define it with define-register, "
-                        "or bind it with let in the plan)", span)
+        raise LinkError(
+            f"set!: {name} is not a register (define it with define-register, "
+            "or bind it with let in the plan)",
+            span,
+        )
 
     fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
     check_recursion(fsms, linking.changed)
     used: list[tuple[Signal, tuple[str, Span | None]]] = []  # with the owner, for messages
     for a in actions.values():
-        used += [(x, (a.name, a.span)) for x in
-                 (a.trigger, *a.args.values(), a.trigger_when, a.terminate_when)]
+        used += [
+            (x, (a.name, a.span))
+            for x in (a.trigger, *a.args.values(), a.trigger_when, a.terminate_when)
+        ]
     for f in fsms.values():
         p = f.plan
         owner = (p.name, p.span)

@@ -26,9 +26,16 @@ class Step:
 
     __slots__ = ("kind", "target", "exprs", "body", "alt", "regs", "span")
 
-    def __init__(self, kind: str, span: Span | None, target: str | None = None,
-                 exprs: list | None = None, body: list | None = None,
-                 alt: list | None = None, regs: list | None = None) -> None:
+    def __init__(
+        self,
+        kind: str,
+        span: Span | None,
+        target: str | None = None,
+        exprs: list | None = None,
+        body: list | None = None,
+        alt: list | None = None,
+        regs: list | None = None,
+    ) -> None:
         self.kind = kind
         self.target = target  # the action/plan called, started, stopped; set!'s register
         self.exprs = exprs or []
@@ -48,9 +55,16 @@ class Action(StateMachine):
     role = "action"
     family = staticmethod(_link)
 
-    def __init__(self, name: str, trigger: StateElement, args: dict[str, StateElement],
-                 trigger_when: object, terminate_when: object, motor: object,
-                 span: Span | None) -> None:
+    def __init__(
+        self,
+        name: str,
+        trigger: StateElement,
+        args: dict[str, StateElement],
+        trigger_when: object,
+        terminate_when: object,
+        motor: object,
+        span: Span | None,
+    ) -> None:
         self.name = name
         self.trigger = trigger
         self.args = args
@@ -69,16 +83,24 @@ class Plan(Signal, StateMachine):
     role = "plan"
     family = staticmethod(_link)
 
-    def __init__(self, name: str, trigger: StateElement, args: dict[str, StateElement],
-                 steps: list[Step], version: int, span: Span | None) -> None:
+    def __init__(
+        self,
+        name: str,
+        trigger: StateElement,
+        args: dict[str, StateElement],
+        steps: list[Step],
+        version: int,
+        span: Span | None,
+    ) -> None:
         super().__init__((), name, span)
         self.trigger = trigger
         self.args = args
         self.steps = steps
         self.version = version
         # the FSM's state register: keyed by version, so a redefinition restarts it
-        self.state = StateElement("register", (), -1, (name, "state", version), span,
-                                  f"{name} state")
+        self.state = StateElement(
+            "register", (), -1, (name, "state", version), span, f"{name} state"
+        )
 
 
 class ActionGroup(MachineGroup):

@@ -361,4 +361,3 @@ class DatumBuilder:
         if type(x) is Pair or type(x) is list:
             stack.append(x)
         return x
-

@@ -94,8 +94,9 @@ class Pair:
 
     __slots__ = ("car", "cdr", "span", "car_span")
 
-    def __init__(self, car: object, cdr: object, span: Span | None = None,
-                 car_span: Span | None = None) -> None:
+    def __init__(
+        self, car: object, cdr: object, span: Span | None = None, car_span: Span | None = None
+    ) -> None:
         self.car = car
         self.cdr = cdr
         self.span = span
@@ -186,6 +187,7 @@ EOF = EofObject()
 
 
 # --- helpers on data -------------------------------------------------------------
+
 
 def is_true(x: object) -> bool:
     """Scheme truth: everything but #f."""

@@ -75,9 +75,7 @@ def _bad_character(e: UnexpectedCharacters, text: str, source: str) -> GrlSyntax
         word = _HASH_WORD.match(rest).group()  # type: ignore[union-attr]
         span = _at(source, e.line, e.column, len(word))
         if word[1:].isdigit():
-            return GrlSyntaxError(
-                f"bad datum label {word}: expected {word}= or {word}#", span
-            )
+            return GrlSyntaxError(f"bad datum label {word}: expected {word}= or {word}#", span)
         return GrlSyntaxError(f"unknown syntax '{shown(word)}'", span)
     return GrlSyntaxError(f"unexpected character {ch!r}", here)
 
@@ -111,8 +109,7 @@ def _bad_token(e: UnexpectedToken, source: str) -> GrlSyntaxError:
     kind = inside.type if inside is not None else None
     here = _token_span(source, tok)
     if kind in _PREFIXES:
-        return GrlSyntaxError(f"expected a datum after {_shown(inside)}, found {_shown(tok)}",
-                              here)
+        return GrlSyntaxError(f"expected a datum after {_shown(inside)}, found {_shown(tok)}", here)
     if kind == "DOT":
         return GrlSyntaxError(_DOT_RULE, here)
     if tok.type == "RPAR":

@@ -30,9 +30,7 @@ WRITTEN_CHAR_NAMES = {ch: name for name, ch in CHAR_NAMES.items() if name != "de
 _MNEMONIC = {"a": "\x07", "b": "\x08", "t": "\t", "n": "\n", "r": "\r"}
 _WRITTEN_MNEMONIC = {ch: f"\\{c}" for c, ch in _MNEMONIC.items()}
 
-_STRING_ESCAPE = re.compile(
-    r"\\(?:x([0-9a-fA-F]+);|[ \t]*(?:\r\n|\n|\r)[ \t]*|(.?))", re.S
-)
+_STRING_ESCAPE = re.compile(r"\\(?:x([0-9a-fA-F]+);|[ \t]*(?:\r\n|\n|\r)[ \t]*|(.?))", re.S)
 
 
 class EscapeError(Exception):
@@ -83,9 +81,7 @@ def decode_escapes(body: str, closer: str) -> str:
 
 def _bad_escape(offset: int, other: str, kind: str) -> str:
     shown = repr(other)[1:-1] if other else ""
-    raise EscapeError(
-        offset, f"unknown escape '\\{shown}' in {kind} (use \\\\ for a backslash)"
-    )
+    raise EscapeError(offset, f"unknown escape '\\{shown}' in {kind} (use \\\\ for a backslash)")
 
 
 def _escape_char(ch: str, closer: str) -> str:

@@ -32,11 +32,28 @@ _MULTILINE = frozenset({"STRING", "CHAR", "PIPE_SYMBOL"})
 class Lexeme:
     """One token: its terminal name, its text, and where it is (end exclusive)."""
 
-    __slots__ = ("type", "value", "start_pos", "line", "column", "end_line",
-                 "end_column", "end_pos")
+    __slots__ = (
+        "type",
+        "value",
+        "start_pos",
+        "line",
+        "column",
+        "end_line",
+        "end_column",
+        "end_pos",
+    )
 
-    def __init__(self, type_: str, value: str, start_pos: int, line: int, column: int,
-                 end_line: int, end_column: int, end_pos: int) -> None:
+    def __init__(
+        self,
+        type_: str,
+        value: str,
+        start_pos: int,
+        line: int,
+        column: int,
+        end_line: int,
+        end_column: int,
+        end_pos: int,
+    ) -> None:
         self.type = type_
         self.value = value
         self.start_pos = start_pos
@@ -101,8 +118,16 @@ class SchemeLexer(Lexer):
             pos = end
             column = start - line_start + 1
             if kind in plain:  # the common case: a one-line token to pass on
-                yield Lexeme(kind, text[start:end], start, line, column,  # type: ignore[arg-type]
-                             line, column + end - start, end)
+                yield Lexeme(
+                    kind,
+                    text[start:end],
+                    start,
+                    line,
+                    column,  # type: ignore[arg-type]
+                    line,
+                    column + end - start,
+                    end,
+                )
                 continue
             if kind == "BLOCK_COMMENT":
                 pos = end = _comment_end(text, end)  # type: ignore[assignment]
@@ -116,11 +141,29 @@ class SchemeLexer(Lexer):
             if kind in self.ignore:
                 callback = self.callbacks.get(kind)
                 if callback is not None:
-                    callback(Lexeme(kind, text[start:end], start, start_line,  # type: ignore[arg-type]
-                                    column, line, end - line_start + 1, end))
+                    callback(
+                        Lexeme(
+                            kind,
+                            text[start:end],
+                            start,
+                            start_line,  # type: ignore[arg-type]
+                            column,
+                            line,
+                            end - line_start + 1,
+                            end,
+                        )
+                    )
                 continue
-            yield Lexeme(kind, text[start:end], start, start_line, column,  # type: ignore[arg-type]
-                         line, end - line_start + 1, end)
+            yield Lexeme(
+                kind,
+                text[start:end],
+                start,
+                start_line,
+                column,  # type: ignore[arg-type]
+                line,
+                end - line_start + 1,
+                end,
+            )
 
     def _fail(self, text: str, pos: int, line: int, line_start: int) -> None:
         """No token at `pos`: return if only whitespace is left, else raise."""
@@ -132,8 +175,9 @@ class SchemeLexer(Lexer):
         if newlines:
             line += newlines
             line_start = text.rindex("\n", pos, start) + 1
-        raise UnexpectedCharacters(text, start, line, start - line_start + 1,
-                                   allowed=self.terminal_names)
+        raise UnexpectedCharacters(
+            text, start, line, start - line_start + 1, allowed=self.terminal_names
+        )
 
 
 def _comment_end(text: str, pos: int) -> int | None:

@@ -32,8 +32,7 @@ Number = int | Fraction | float | ExactComplex | complex
 
 _DIGITS = {2: "[01]", 8: "[0-7]", 10: "[0-9]", 16: "[0-9a-f]"}
 _RATIONAL = {
-    radix: re.compile(rf"([+-]?)({d}+)(?:/({d}+))?", re.ASCII)
-    for radix, d in _DIGITS.items()
+    radix: re.compile(rf"([+-]?)({d}+)(?:/({d}+))?", re.ASCII) for radix, d in _DIGITS.items()
 }
 _DECIMAL = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[esfdl]([+-]?[0-9]+))?", re.ASCII)
 _PLAIN_DECIMAL = re.compile(

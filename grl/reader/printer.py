@@ -203,4 +203,3 @@ class _Printer:
             name = getattr(x, "scheme_name", None)
             return f"#<procedure {name}>" if name is not None else "#<procedure>"
         return f"#<python {type(x).__name__}>"
-

@@ -196,9 +196,11 @@ def read_source(path: str) -> str:
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
-        good = data[:e.start].decode("utf-8")
+        good = data[: e.start].decode("utf-8")
         line = good.count("\n") + 1
         col = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
         raise GrlSyntaxError(
             f"{path} is not UTF-8 text: byte 0x{data[e.start]:02x} at offset {e.start} "
-            f"cannot be decoded", Span(path, line, col, line, col + 1)) from None
+            f"cannot be decoded",
+            Span(path, line, col, line, col + 1),
+        ) from None

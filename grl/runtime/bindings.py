@@ -17,8 +17,9 @@ from grl.errors import LinkError
 from grl.signals.signal import article
 
 
-def check_bindings(old: Network, new: Network, fed: set[str], read: set[str],
-                   accepted: set[str]) -> None:
+def check_bindings(
+    old: Network, new: Network, fed: set[str], read: set[str], accepted: set[str]
+) -> None:
     """Raise a LinkError for the first bound name whose role, type or shape `new`
     changes, unless it is in `accepted`."""
     names = sorted(fed - accepted) + sorted(read - fed - accepted)  # causes first
@@ -27,26 +28,38 @@ def check_bindings(old: Network, new: Network, fed: set[str], read: set[str],
         if before is None:
             continue
         role = "input" if name in fed else "output"
-        if after is not None and new.roles.get(name) == old.roles.get(name) and \
-                _same(_signature(before), _signature(after)):
+        if (
+            after is not None
+            and new.roles.get(name) == old.roles.get(name)
+            and _same(_signature(before), _signature(after))
+        ):
             continue
-        host = ("feeds (set_input, on_input)" if role == "input" else
-                "reads (on_output, require_finite)")
+        host = (
+            "feeds (set_input, on_input)"
+            if role == "input"
+            else "reads (on_output, require_finite)"
+        )
         if new.roles.get(name) != role:
             change = f"it {article(new.roles.get(name) or 'signal')}, not an {role}"
         else:
             change = _change(name, before, after)
-        raise LinkError(f"{name} is an {role} that the host {host}: the new definition makes "
-                        f"{change}; a host that can take the change accepts it first "
-                        f"(Runtime.allow_change(\"{name}\"))", new.spans.get(name))
+        raise LinkError(
+            f"{name} is an {role} that the host {host}: the new definition makes "
+            f"{change}; a host that can take the change accepts it first "
+            f'(Runtime.allow_change("{name}"))',
+            new.spans.get(name),
+        )
 
 
 def _change(name: str, before: Node | GroupNode, after: Node | GroupNode | None) -> str:
     """What changed, down to the field of a group that did: `its translation a vector
     of 3 numbers instead of a number`."""
     path = ""
-    while isinstance(before, GroupNode) and isinstance(after, GroupNode) and \
-            before.gtype is after.gtype:
+    while (
+        isinstance(before, GroupNode)
+        and isinstance(after, GroupNode)
+        and before.gtype is after.gtype
+    ):
         for field, p, q in zip(before.gtype.fields, before.parts, after.parts):
             if not _same(_signature(p), _signature(q)):
                 path, before, after = f"{path}{'.' if path else ''}{field}", p, q

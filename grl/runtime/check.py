@@ -21,8 +21,10 @@ from grl.source import Span
 from .runtime import Runtime
 
 MAX_LINK_ERRORS = 100
-_NAMED = re.compile(r"^(?:unbound variable: (\S+)|(\S+) is declared but never defined"
-                    r"|(\S+) is not defined)")
+_NAMED = re.compile(
+    r"^(?:unbound variable: (\S+)|(\S+) is declared but never defined"
+    r"|(\S+) is not defined)"
+)
 
 
 def check_program(path: str) -> tuple[Runtime, list[GrlError]]:
@@ -97,9 +99,11 @@ def _form_name(forms: list, span: Span | None) -> str | None:
     if span is None:
         return None
     for datum, fspan in forms:
-        if fspan.source == span.source and \
-                (fspan.line, fspan.col) <= (span.line, span.col) and \
-                (span.line, span.col) < (fspan.end_line, fspan.end_col):
+        if (
+            fspan.source == span.source
+            and (fspan.line, fspan.col) <= (span.line, span.col)
+            and (span.line, span.col) < (fspan.end_line, fspan.end_col)
+        ):
             names = _defined_names(datum)
             return names[0] if names else None
     return None

@@ -83,8 +83,10 @@ class Runtime:
     def eval(self, text: str, source: str = "<eval>") -> object:
         """Evaluate `text` (any number of forms) as one transaction."""
         if not isinstance(text, str):
-            raise TypeError(f"eval wants source text (a str), not {type(text).__name__}"
-                            + (": decode the bytes first" if isinstance(text, bytes) else ""))
+            raise TypeError(
+                f"eval wants source text (a str), not {type(text).__name__}"
+                + (": decode the bytes first" if isinstance(text, bytes) else "")
+            )
         return self._transaction(lambda: self.interp.eval_string(text, source))
 
     def define(self, name: str, value: object) -> None:
@@ -130,8 +132,13 @@ class Runtime:
         step = step or generate(link(self.table, self.clocks))
         old = getattr(self, "_step", None)
         if old is not None:  # what the host feeds or reads keeps its type and shape
-            check_bindings(old.network, step.network, set(self._inputs) | set(self._sources),
-                           set(self._outputs) | self._finite, self._accepted)
+            check_bindings(
+                old.network,
+                step.network,
+                set(self._inputs) | set(self._sources),
+                set(self._outputs) | self._finite,
+                self._accepted,
+            )
         # top-level (start ...) / (stop ...): checked now, carried out once installed
         writes = [w for r in requests or () for w in _request_writes(step, self.table, *r)]
         # State survives by key: a slot whose (definition, ordinal, kind) is in the
@@ -201,6 +208,7 @@ class Runtime:
 
     def plan_state(self, name: str) -> str:
         """Where the plan `name` is: a readable description of its current state."""
+
         def read(register: object) -> object:
             return self._state_vec[_slot_of(self._step, register)]
 
@@ -267,8 +275,9 @@ class Runtime:
                 if self._values is None:
                     raise GrlError("no cycle has run yet")
                 return self._clock[name]
-            raise GrlError(f"no signal named {name}"
-                           + _did_you_mean(name, [*self._step.roots, *CLOCKS]))
+            raise GrlError(
+                f"no signal named {name}" + _did_you_mean(name, [*self._step.roots, *CLOCKS])
+            )
         if self._values is None or name not in self._values_roots:
             raise GrlError(f"no cycle has run since {name} was defined")
         return _root_value(self._values_roots[name], self._values)
@@ -321,8 +330,10 @@ class Runtime:
         the old program runs on. The permission ends with that transaction."""
         for name in names:
             if name not in self.table.cells:
-                raise GrlError(f"allow_change: {name} is not defined"
-                               + _did_you_mean(str(name), self.table.cells))
+                raise GrlError(
+                    f"allow_change: {name} is not defined"
+                    + _did_you_mean(str(name), self.table.cells)
+                )
         self._accepted.update(names)
 
     def on_relink(self, callback: Callable[[Runtime], None]) -> None:
@@ -359,8 +370,9 @@ class Runtime:
             try:
                 value = source()
             except Exception as e:  # noqa: BLE001  (a failing driver is reported, not fatal)
-                raise InputError(f"the source of input {name} failed: "
-                                 f"{type(e).__name__}: {e}") from None
+                raise InputError(
+                    f"the source of input {name} failed: {type(e).__name__}: {e}"
+                ) from None
             self.set_input(name, value)
         step = self._step
         try:
@@ -376,9 +388,12 @@ class Runtime:
             if not _finite(v):
                 from grl.reader.printer import write_string
 
-                fault = MotorFault(f"cycle {self.cycle}: the motor command {name} is not "
-                                   f"finite: {write_string(_root_value(step.roots[name], values))}",
-                                   step.network.spans.get(name), output=name)
+                fault = MotorFault(
+                    f"cycle {self.cycle}: the motor command {name} is not "
+                    f"finite: {write_string(_root_value(step.roots[name], values))}",
+                    step.network.spans.get(name),
+                    output=name,
+                )
                 log.warning("%s", fault.format().splitlines()[0])
                 raise fault
         # commit: the whole cycle at once, before the host sees it (a callback that
@@ -403,13 +418,19 @@ class Runtime:
                     failed = failed or (name, cb, e)
         if failed is not None:
             name, cb, e = failed
-            raise CallbackError(f"cycle {self.cycle - 1}: the on_output callback "
-                                f"{getattr(cb, '__qualname__', repr(cb))} of {name} raised "
-                                f"{type(e).__name__}: {e} (the cycle is committed)",
-                                output=name) from e
+            raise CallbackError(
+                f"cycle {self.cycle - 1}: the on_output callback "
+                f"{getattr(cb, '__qualname__', repr(cb))} of {name} raised "
+                f"{type(e).__name__}: {e} (the cycle is committed)",
+                output=name,
+            ) from e
 
-    def run(self, cycles: int | None = None, hz: float | None = None,
-            until: Callable[[Runtime], bool] | None = None) -> dict:
+    def run(
+        self,
+        cycles: int | None = None,
+        hz: float | None = None,
+        until: Callable[[Runtime], bool] | None = None,
+    ) -> dict:
         """Run until `cycles` have run or `until(runtime)` is true.
 
         Simulated time by default; with `hz`, real time on a deadline scheduler
@@ -445,10 +466,13 @@ class Runtime:
             done += 1
         elapsed = _time.perf_counter() - start
         lateness.sort()
-        return {"cycles": done, "seconds": elapsed,
-                "rate": done / elapsed if elapsed > 0 else float("inf"),
-                "lateness_p99": lateness[int(0.99 * (len(lateness) - 1))] if lateness else 0.0,
-                "lateness_max": lateness[-1] if lateness else 0.0}
+        return {
+            "cycles": done,
+            "seconds": elapsed,
+            "rate": done / elapsed if elapsed > 0 else float("inf"),
+            "lateness_p99": lateness[int(0.99 * (len(lateness) - 1))] if lateness else 0.0,
+            "lateness_max": lateness[-1] if lateness else 0.0,
+        }
 
     # --- tracing and inspection ------------------------------------------------------
 
@@ -457,8 +481,10 @@ class Runtime:
         names = list(names)
         for n in names:
             if n not in self._step.roots and n not in CLOCKS:
-                raise GrlError(f"cannot trace {n}: no signal has that name"
-                               + _did_you_mean(n, [*self._step.roots, *CLOCKS]))
+                raise GrlError(
+                    f"cannot trace {n}: no signal has that name"
+                    + _did_you_mean(n, [*self._step.roots, *CLOCKS])
+                )
         t = Trace(names)
         self._traces.append(t)
         return t
@@ -612,8 +638,7 @@ def _check_input(name: str, value: object, default: object) -> object:
     if isinstance(value, (list, tuple)):
         bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
         if any(bools) and not all(bools):
-            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: "
-                             f"{value!r}")
+            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: {value!r}")
         value = np.asarray(value)
     elif isinstance(value, np.ndarray):
         value = value.copy()  # the host may reuse its array: the program keeps its own
@@ -622,13 +647,12 @@ def _check_input(name: str, value: object, default: object) -> object:
     elif want_type == "symbol" and type(value) is str:
         value = Symbol.intern(value)  # a host names a symbol with a string
     if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
-        raise InputError(f"input {name}: a vector must hold numbers or booleans, got "
-                         f"{value!r}")
+        raise InputError(f"input {name}: a vector must hold numbers or booleans, got {value!r}")
     got_type, got_shape = value_type(value)
     if got_shape != want_shape:
-        what = lambda s: ("a scalar" if not s else f"a vector of {s[0]}" if len(s) == 1  # noqa
-                          else f"a {'×'.join(map(str, s))} array")
-        raise InputError(f"input {name} wants {what(want_shape)}, got {what(got_shape)}")
+        raise InputError(
+            f"input {name} wants {_shape_words(want_shape)}, got {_shape_words(got_shape)}"
+        )
     if want_type != "any" and got_type != want_type:
         got = got_type if got_type != "any" else f"Python {type(value).__name__}"
         raise InputError(f"input {name} wants a {want_type}, got a {got}: {value!r}")
@@ -638,15 +662,19 @@ def _check_input(name: str, value: object, default: object) -> object:
         if want_type == "number" and value.dtype != default.dtype:
             value = value.astype(np.result_type(value.dtype, default.dtype))
         if value.dtype.kind == "f" and np.isnan(value).any():
-            raise InputError(f"input {name}: NaN is not a reading (element "
-                             f"{int(np.flatnonzero(np.isnan(value))[0])}); ±inf is")
+            raise InputError(
+                f"input {name}: NaN is not a reading (element "
+                f"{int(np.flatnonzero(np.isnan(value))[0])}); ±inf is"
+            )
         return value
     if type(default) is float and type(value) is int:  # the default's exactness (SPEC §10)
         try:
             value = float(value)
         except OverflowError:
-            raise InputError(f"input {name}: an integer of {len(str(abs(value)))} digits is "
-                             f"too large for a float") from None
+            raise InputError(
+                f"input {name}: an integer of {len(str(abs(value)))} digits is "
+                f"too large for a float"
+            ) from None
     if type(value) is float and value != value:
         raise InputError(f"input {name}: NaN is not a reading (±inf is)")
     return value
@@ -673,8 +701,9 @@ def _slot_of(step: StepFunction, register: object) -> int:
     raise GrlError(f"{getattr(register, 'name', register)} is not in the running program")
 
 
-def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str,
-                    args: list, span) -> list[tuple[int, object]]:
+def _request_writes(
+    step: StepFunction, table: SignalTable, kind: str, name: str, args: list, span
+) -> list[tuple[int, object]]:
     """The state writes of a host or top-level start/stop of `name`."""
     from grl.signals.lifting import runtime_value
 
@@ -682,8 +711,11 @@ def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str
     if kind == "stop":
         return [(_slot_of(step, trigger), False)]
     if len(args) != len(regs):
-        raise GrlError(f"start: {name} takes {len(regs)} argument"
-                       f"{'' if len(regs) == 1 else 's'}, given {len(args)}", span)
+        raise GrlError(
+            f"start: {name} takes {len(regs)} argument"
+            f"{'' if len(regs) == 1 else 's'}, given {len(args)}",
+            span,
+        )
     writes = [(_slot_of(step, trigger), True)]
     for r, v in zip(regs, args):
         j = _slot_of(step, r)
@@ -699,6 +731,14 @@ def _request_writes(step: StepFunction, table: SignalTable, kind: str, name: str
             raise GrlError(f"start: {r.name} holds {what(want)}, given {what(got)}", span)
         writes.append((j, v))
     return writes
+
+
+def _shape_words(shape: tuple) -> str:
+    if not shape:
+        return "a scalar"
+    if len(shape) == 1:
+        return f"a vector of {shape[0]}"
+    return f"a {'×'.join(map(str, shape))} array"
 
 
 def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:

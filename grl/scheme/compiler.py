@@ -52,9 +52,11 @@ SPECIAL_FORMS: dict[str, SpecialForm] = {}
 
 def special(name: str, shape: str) -> Callable[[Callable], Callable]:
     """Register the handler of a special form; `shape` is its syntax for messages."""
+
     def register(fn: Callable) -> Callable:
         SPECIAL_FORMS[name] = SpecialForm(name, fn, shape)
         return fn
+
     return register
 
 
@@ -83,8 +85,9 @@ def syntax_error(message: str, span: Span | None) -> SchemeError:
 def bad_syntax(form: object, shape: str, span: Span | None, why: str = "") -> SchemeError:
     name = shape[1:].split()[0].rstrip(")") if shape.startswith("(") else shape
     detail = f": {why}" if why else ""
-    return syntax_error(f"{name}: bad syntax{detail} in {write_string(strip(form))} "
-                        f"(expected {shape})", span)
+    return syntax_error(
+        f"{name}: bad syntax{detail} in {write_string(strip(form))} (expected {shape})", span
+    )
 
 
 def items(form: object, shape: str, span: Span | None) -> list[tuple[object, Span | None]]:
@@ -149,11 +152,14 @@ class Compiler:
             return nodes.local_ref_node(depth, b.index, b.name.name, b.checked, span)
         if type(b) is GlobalCell:
             if type(b.value) is SpecialForm or isinstance(b.value, Macro):
-                raise syntax_error(f"{b.name.name}: bad syntax (a syntactic keyword "
-                                   "is not a variable)", span)
+                raise syntax_error(
+                    f"{b.name.name}: bad syntax (a syntactic keyword is not a variable)", span
+                )
             return nodes.global_ref_node(b, span, self.globals)
-        raise syntax_error(f"{identifier_symbol(ident).name}: bad syntax (a syntactic "
-                           "keyword is not a variable)", span)
+        raise syntax_error(
+            f"{identifier_symbol(ident).name}: bad syntax (a syntactic keyword is not a variable)",
+            span,
+        )
 
     def compile_call(self, form: Pair, scope: Scope, tail: bool, span: Span | None):
         parts = items(form, "(procedure argument ...)", span)
@@ -189,13 +195,23 @@ class Compiler:
     def compile_seq(self, forms: list, scope: Scope, tail: bool, span: Span | None):
         last = len(forms) - 1
         return nodes.sequence_node(
-            [self.compile(x, scope, tail and i == last, s or span)
-             for i, (x, s) in enumerate(forms)])
+            [
+                self.compile(x, scope, tail and i == last, s or span)
+                for i, (x, s) in enumerate(forms)
+            ]
+        )
 
     # --- lambda and bodies -------------------------------------------------------
 
-    def compile_lambda(self, params: object, body: list, scope: Scope, span: Span | None,
-                       name: str, shape: str = "(lambda formals body ...)"):
+    def compile_lambda(
+        self,
+        params: object,
+        body: list,
+        scope: Scope,
+        span: Span | None,
+        name: str,
+        shape: str = "(lambda formals body ...)",
+    ):
         """A node that makes a Closure; `body` is a list of (form, span)."""
         frame = FrameInfo(scope.frame)
         inner = Scope(scope, frame)
@@ -205,10 +221,12 @@ class Compiler:
 
         def node(env):
             return Closure(body_node, nreq, rest, pad, env, name)
+
         return node
 
-    def bind_formals(self, params: object, scope: Scope, shape: str,
-                     span: Span | None) -> tuple[int, bool]:
+    def bind_formals(
+        self, params: object, scope: Scope, shape: str, span: Span | None
+    ) -> tuple[int, bool]:
         nreq = 0
         seen = set()
         p = params
@@ -227,8 +245,9 @@ class Compiler:
         scope.new_var(p)
         return nreq, True
 
-    def compile_body(self, body: list, scope: Scope, span: Span | None, shape: str,
-                     tail: bool = True):
+    def compile_body(
+        self, body: list, scope: Scope, span: Span | None, shape: str, tail: bool = True
+    ):
         """A lambda/let body: internal definitions (as letrec*), then expressions."""
         from grl.scheme.forms import compile_value
 
@@ -292,5 +311,14 @@ class Compiler:
         return Alias(Symbol.intern(name), self.global_scope)
 
 
-__all__ = ["Compiler", "SpecialForm", "Macro", "special", "SPECIAL_FORMS", "bad_syntax",
-           "syntax_error", "items", "TopScope"]
+__all__ = [
+    "Compiler",
+    "SpecialForm",
+    "Macro",
+    "special",
+    "SPECIAL_FORMS",
+    "bad_syntax",
+    "syntax_error",
+    "items",
+    "TopScope",
+]

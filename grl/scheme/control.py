@@ -131,6 +131,7 @@ def procedure_p(x: object) -> bool:
 
 # --- continuations and dynamic-wind ------------------------------------------------
 
+
 def _call_cc(f: object) -> object:
     # escaping continuations; (f k) is a tail call (see procedures.run_escapable)
     _check_procedure("call/cc", f)
@@ -138,7 +139,8 @@ def _call_cc(f: object) -> object:
 
 
 PRIMITIVES["call-with-current-continuation"] = TailPrimitive(
-    _call_cc, "call-with-current-continuation", (1, 1))
+    _call_cc, "call-with-current-continuation", (1, 1)
+)
 PRIMITIVES["call/cc"] = TailPrimitive(_call_cc, "call/cc", (1, 1))
 
 
@@ -170,6 +172,7 @@ PRIMITIVES["call-with-values"] = TailPrimitive(_call_with_values, "call-with-val
 
 # --- exceptions ------------------------------------------------------------------
 
+
 @primitive("with-exception-handler", 2)
 def with_exception_handler(handler: object, thunk: object) -> object:
     _check_procedure("with-exception-handler", handler, 1)
@@ -189,8 +192,10 @@ def with_exception_handler(handler: object, thunk: object) -> object:
         # offer it to this handler in the outer dynamic environment.
         signaled(e)
         apply_procedure(handler, (payload(e),))
-        return scheme_raise(error_object("exception handler returned from a "
-                                         "non-continuable error", (payload(e),)), False)
+        return scheme_raise(
+            error_object("exception handler returned from a non-continuable error", (payload(e),)),
+            False,
+        )
 
 
 @primitive("raise", 1)
@@ -243,6 +248,7 @@ def file_error_p(x: object) -> bool:
 
 
 # --- parameters and promises ---------------------------------------------------------
+
 
 @primitive("make-parameter", 1, 2)
 def make_parameter(value: object, converter: object = None) -> object:

@@ -72,8 +72,9 @@ def scheme_raise(obj: object, continuable: bool) -> object:
             return result
         # A handler that returns from a non-continuable raise: a secondary
         # exception, raised in the handler's dynamic environment (the outer ones).
-        return scheme_raise(error_object("exception handler returned from a "
-                                         "non-continuable raise", (obj,)), False)
+        return scheme_raise(
+            error_object("exception handler returned from a non-continuable raise", (obj,)), False
+        )
     finally:
         stack.append(handler)
 

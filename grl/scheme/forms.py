@@ -41,11 +41,15 @@ def _shape(name: str) -> str:
 
 def _is(x: object, name: str, scope: Scope) -> bool:
     """Is `x` the auxiliary keyword `name` (else, =>), not shadowed by a local binding?"""
-    return is_identifier(x) and identifier_symbol(x).name == name and \
-        type(scope.lookup(x)) is GlobalCell
+    return (
+        is_identifier(x)
+        and identifier_symbol(x).name == name
+        and type(scope.lookup(x)) is GlobalCell
+    )
 
 
 # --- quote, if, set!, define, lambda, begin --------------------------------------
+
 
 @special("quote", "(quote datum)")
 def _quote(c: Compiler, form, scope, tail, span):
@@ -61,12 +65,16 @@ def _if(c: Compiler, form, scope, tail, span):
     # (if test consequent [alternative])
     parts = items(form, _shape("if"), span)
     if len(parts) not in (3, 4):
-        raise bad_syntax(form, _shape("if"), span,
-                         "too few parts" if len(parts) < 3 else "too many parts")
+        raise bad_syntax(
+            form, _shape("if"), span, "too few parts" if len(parts) < 3 else "too many parts"
+        )
     test = c.compile(parts[1][0], scope, False, parts[1][1] or span)
     then = c.compile(parts[2][0], scope, tail, parts[2][1] or span)
-    alt = (c.compile(parts[3][0], scope, tail, parts[3][1] or span) if len(parts) == 4
-           else nodes.constant_node(UNSPECIFIED))
+    alt = (
+        c.compile(parts[3][0], scope, tail, parts[3][1] or span)
+        if len(parts) == 4
+        else nodes.constant_node(UNSPECIFIED)
+    )
     return nodes.if_node(test, then, alt)
 
 
@@ -81,8 +89,10 @@ def _set(c: Compiler, form, scope, tail, span):
     if type(b) is LocalVar:
         return nodes.local_set_node(frame_depth(scope.frame, b.frame), b.index, value)
     if type(b) is not GlobalCell or type(b.value) is SpecialForm or isinstance(b.value, Macro):
-        raise syntax_error(f"set!: {identifier_symbol(parts[1][0]).name} is a syntactic "
-                           "keyword, not a variable", span)
+        raise syntax_error(
+            f"set!: {identifier_symbol(parts[1][0]).name} is a syntactic keyword, not a variable",
+            span,
+        )
     cell, vspan = b, parts[1][1] or span
 
     def node(env):
@@ -91,6 +101,7 @@ def _set(c: Compiler, form, scope, tail, span):
             raise nodes.fail(f"set!: unbound variable: {cell.name.name}").located(vspan)
         cell.value = v
         return UNSPECIFIED
+
     return node
 
 
@@ -145,8 +156,11 @@ def _define(c: Compiler, form, scope, tail, span):
     # (define name expression) | (define (name . formals) body ...)
     name, value = definition_parts(c, form, span)
     if type(scope) is not TopScope:
-        raise syntax_error("define: bad syntax (a definition is not allowed here; "
-                           "definitions go at the top level or at the start of a body)", span)
+        raise syntax_error(
+            "define: bad syntax (a definition is not allowed here; "
+            "definitions go at the top level or at the start of a body)",
+            span,
+        )
     sym = identifier_symbol(name)
     cell = global_cell(c.globals, sym)
     vnode = compile_value(c, value, scope, sym.name, span)
@@ -154,6 +168,7 @@ def _define(c: Compiler, form, scope, tail, span):
     def node(env):
         cell.value = vnode(env)
         return UNSPECIFIED
+
     return node
 
 
@@ -193,8 +208,11 @@ def body_definitions(c: Compiler, x: object, scope: Scope, span):
         return ("splice", items(x, kw.shape, x.span or span)[1:])
     if kw.name == "define":
         name, value = definition_parts(c, x, x.span or span)
-        if type(value[0]) is not NamedLambda and type(value[0]) is Pair \
-                and c.keyword(value[0].car, scope) is _special_form("lambda"):
+        if (
+            type(value[0]) is not NamedLambda
+            and type(value[0]) is Pair
+            and c.keyword(value[0].car, scope) is _special_form("lambda")
+        ):
             value = (NamedLambda(value[0], identifier_symbol(name).name), value[1])
         return ("define", name, value)
     rewrite = BODY_REWRITES.get(kw.name)
@@ -209,6 +227,7 @@ define-syntax): name → rewrite(c, form, scope, span) giving body forms."""
 
 
 # --- let and friends -------------------------------------------------------------
+
 
 def _bindings(form, bindings, shape, span) -> list:
     out = []
@@ -251,20 +270,24 @@ def _assign_then(slots: list, inits: list, body, parallel: bool):
         def node1(env):
             env[i0] = n0(env)
             return body(env)
+
         return node1
     pairs = tuple(zip(slots, inits))
     if parallel:
+
         def node(env):
             vals = [n(env) for _, n in pairs]
             for (i, _), v in zip(pairs, vals):
                 env[i] = v
             return body(env)
+
         return node
 
     def seq(env):
         for i, n in pairs:
             env[i] = n(env)
         return body(env)
+
     return seq
 
 
@@ -279,8 +302,7 @@ def _named_let(c: Compiler, form, parts, scope, tail, span):
     inner = Scope(scope, scope.frame)
     loop_var = inner.new_var(name)
     params = make_list([v for v, _ in binds])
-    make = c.compile_lambda(params, parts[3:], inner, span, identifier_symbol(name).name,
-                            shape)
+    make = c.compile_lambda(params, parts[3:], inner, span, identifier_symbol(name).name, shape)
     slot = loop_var.index
 
     def node(env):
@@ -290,6 +312,7 @@ def _named_let(c: Compiler, form, parts, scope, tail, span):
         if tail:
             return TailCall(f, args)
         return run_closure(f, args)
+
     return node
 
 
@@ -324,8 +347,9 @@ def _letrec(c: Compiler, form, scope, tail, span, name):
     binds = _bindings(form, parts[1][0], shape, span)
     inner = Scope(scope, scope.frame)
     vars_ = [inner.new_var(v, checked=True) for v, _ in binds]
-    inits = [compile_value(c, (x, s), inner, identifier_symbol(v).name, span)
-             for v, (x, s) in binds]
+    inits = [
+        compile_value(c, (x, s), inner, identifier_symbol(v).name, span) for v, (x, s) in binds
+    ]
     body = c.compile_body(parts[2:], inner, span, shape, tail)
     if not vars_:
         return body
@@ -360,18 +384,22 @@ def _do(c: Compiler, form, scope, tail, span):
     test_parts = items(parts[2][0], shape, span)
     loop = c.alias("do-loop")
     A = c.alias
-    result = make_list([A("begin"), Pair(A("quote"), Pair(UNSPECIFIED, NIL)),
-                        *[x for x, _ in test_parts[1:]]])
-    again = make_list([A("begin"), *[x for x, _ in parts[3:]],
-                       make_list([loop, *[s for _, _, s in specs]])])
+    result = make_list(
+        [A("begin"), Pair(A("quote"), Pair(UNSPECIFIED, NIL)), *[x for x, _ in test_parts[1:]]]
+    )
+    again = make_list(
+        [A("begin"), *[x for x, _ in parts[3:]], make_list([loop, *[s for _, _, s in specs]])]
+    )
     body = make_list([A("if"), test_parts[0][0], result, again])
-    rewritten = make_list([A("let"), loop, make_list([make_list([v, i]) for v, i, _ in specs]),
-                           body])
+    rewritten = make_list(
+        [A("let"), loop, make_list([make_list([v, i]) for v, i, _ in specs]), body]
+    )
     rewritten.span = span
     return c.compile(rewritten, scope, tail, span)
 
 
 # --- and, or, when, unless, cond, case -------------------------------------------
+
 
 def _mux(test, then, alt):
     return LiftHooks.mux(test, then, alt)
@@ -384,8 +412,10 @@ def _junction(c: Compiler, form, scope, tail, span, name: str):
     parts = items(form, _shape(name), span)[1:]
     if not parts:
         return nodes.constant_node(is_and)
-    ns = [c.compile(x, scope, tail and i == len(parts) - 1, s or span)
-          for i, (x, s) in enumerate(parts)]
+    ns = [
+        c.compile(x, scope, tail and i == len(parts) - 1, s or span)
+        for i, (x, s) in enumerate(parts)
+    ]
     if len(ns) == 1:
         return ns[0]
     last = len(ns) - 1
@@ -422,8 +452,9 @@ def _when(c: Compiler, form, scope, tail, span):
     if len(parts) < 3:
         raise bad_syntax(form, _shape("when"), span, "no body")
     test = c.compile(parts[1][0], scope, False, parts[1][1] or span)
-    return nodes.if_node(test, c.compile_seq(parts[2:], scope, tail, span),
-                         nodes.constant_node(UNSPECIFIED))
+    return nodes.if_node(
+        test, c.compile_seq(parts[2:], scope, tail, span), nodes.constant_node(UNSPECIFIED)
+    )
 
 
 @special("unless", "(unless test form ...)")
@@ -433,8 +464,9 @@ def _unless(c: Compiler, form, scope, tail, span):
     if len(parts) < 3:
         raise bad_syntax(form, _shape("unless"), span, "no body")
     test = c.compile(parts[1][0], scope, False, parts[1][1] or span)
-    return nodes.if_node(test, nodes.constant_node(UNSPECIFIED),
-                         c.compile_seq(parts[2:], scope, tail, span))
+    return nodes.if_node(
+        test, nodes.constant_node(UNSPECIFIED), c.compile_seq(parts[2:], scope, tail, span)
+    )
 
 
 def _arrow_node(test, receiver, span, tail, rest):
@@ -454,6 +486,7 @@ def _arrow_node(test, receiver, span, tail, rest):
             return apply_procedure(f, (t,))
         except nodes.SchemeError as e:
             raise nodes.locate(e, span, f) from None
+
     return node
 
 
@@ -498,6 +531,7 @@ def _test_only(test, rest):
         if type(t) is not bool and isinstance(t, RuntimeValue):
             return _mux(t, t, resolve(rest(env)))
         return t
+
     return node
 
 
@@ -519,8 +553,11 @@ def _case(c: Compiler, form, scope, tail, span):
         if len(cp) < 2:
             raise bad_syntax(form, shape, cspan, "empty clause")
         arrow = _is(cp[1][0], "=>", scope)
-        body = (c.compile(cp[2][0], scope, False, cspan) if arrow
-                else c.compile_seq(cp[1:], scope, tail, cspan))
+        body = (
+            c.compile(cp[2][0], scope, False, cspan)
+            if arrow
+            else c.compile_seq(cp[1:], scope, tail, cspan)
+        )
         if _is(cp[0][0], "else", scope):
             default = (arrow, body)
             continue
@@ -561,7 +598,6 @@ def _case_node(key, clauses, default, tail, span):
         return result
 
     return node
-
 
 
 __all__ = ["body_definitions", "BODY_REWRITES", "compile_value"]

@@ -2,7 +2,6 @@
 and let-values, define-record-type, parameterize, guard, delay and delay-force
 (promises), case-lambda."""
 
-
 from __future__ import annotations
 
 from grl.errors import SchemeError
@@ -47,8 +46,9 @@ def _destructure(formals: object, shape: str, form, span) -> tuple[list, object]
 
 def _split_values(vals: tuple, nreq: int, rest: bool, span) -> list:
     if len(vals) < nreq or (not rest and len(vals) != nreq):
-        raise fail(f"expected {'at least ' if rest else ''}{nreq} values, got {len(vals)}"
-                   ).located(span)
+        raise fail(f"expected {'at least ' if rest else ''}{nreq} values, got {len(vals)}").located(
+            span
+        )
     out = list(vals[:nreq])
     if rest:
         out.append(make_list(vals[nreq:]))
@@ -70,10 +70,12 @@ def _define_values(c: Compiler, form, scope, tail, span):
     nreq, has_rest = len(names), rest is not None
 
     def node(env):
-        for cell, v in zip(cells, _split_values(as_tuple(resolve(value(env))), nreq,
-                                                has_rest, span)):
+        for cell, v in zip(
+            cells, _split_values(as_tuple(resolve(value(env))), nreq, has_rest, span)
+        ):
             cell.value = v
         return UNSPECIFIED
+
     return node
 
 
@@ -92,8 +94,7 @@ def _body_define_values(c: Compiler, form, scope, span) -> list:
         return _split_values(as_tuple(apply_procedure(producer, ())), nreq, has_rest, span)
 
     thunk = make_list([c.alias("lambda"), NIL, parts[2][0]])
-    out = [(make_list([c.alias("define"), tmp, make_list([make_list([q, collect]), thunk])]),
-            span)]
+    out = [(make_list([c.alias("define"), tmp, make_list([make_list([q, collect]), thunk])]), span)]
     for i, n in enumerate(names + ([rest] if rest else [])):
         ref = make_list([make_list([q, _nth]), tmp, i])
         out.append((make_list([c.alias("define"), n, ref]), span))
@@ -140,6 +141,7 @@ def _let_values(c: Compiler, form, scope, tail, span, name: str, sequential: boo
             for i, v in zip(slots, vals):
                 env[i] = v
         return body(env)
+
     return node
 
 
@@ -155,6 +157,7 @@ def _let_star_values_form(c, form, scope, tail, span):
 
 # --- records ---------------------------------------------------------------------
 
+
 def _record_definitions(c: Compiler, form, scope, span) -> list:
     # (define-record-type <name> (ctor field ...) pred (field accessor [modifier]) ...)
     shape = _shape("define-record-type")
@@ -168,8 +171,9 @@ def _record_definitions(c: Compiler, form, scope, span) -> list:
     for f, fspan in parts[4:]:
         fp = [x for x, _ in items(f, shape, fspan or span)] if type(f) is Pair else [f]
         if not fp or not all(is_identifier(x) for x in fp) or len(fp) > 3:
-            raise bad_syntax(form, shape, fspan or span,
-                             "each field must be (field accessor [modifier])")
+            raise bad_syntax(
+                form, shape, fspan or span, "each field must be (field accessor [modifier])"
+            )
         fields.append(fp)
     field_names = [identifier_symbol(fp[0]).name for fp in fields]
     ctor = parts[2][0]
@@ -194,8 +198,9 @@ def _record_definitions(c: Compiler, form, scope, span) -> list:
 
     out = [define(tname, rt)]
     if ctor_name is not None:
-        out.append(define(ctor_name, rt.constructor(identifier_symbol(ctor_name).name,
-                                                     ctor_fields)))
+        out.append(
+            define(ctor_name, rt.constructor(identifier_symbol(ctor_name).name, ctor_fields))
+        )
     if is_identifier(pname):
         out.append(define(pname, rt.predicate(identifier_symbol(pname).name)))
     for fp in fields:
@@ -207,8 +212,10 @@ def _record_definitions(c: Compiler, form, scope, span) -> list:
     return out
 
 
-@special("define-record-type", "(define-record-type name (constructor field ...) predicate "
-                               "(field accessor [modifier]) ...)")
+@special(
+    "define-record-type",
+    "(define-record-type name (constructor field ...) predicate (field accessor [modifier]) ...)",
+)
 def _define_record_type(c: Compiler, form, scope, tail, span):
     if type(scope) is not TopScope:
         raise syntax_error("define-record-type: bad syntax (not allowed here)", span)
@@ -219,6 +226,7 @@ BODY_REWRITES["define-record-type"] = _record_definitions
 
 
 # --- parameterize, guard, promises, case-lambda ------------------------------------
+
 
 @special("parameterize", "(parameterize ((parameter value) ...) body ...)")
 def _parameterize(c: Compiler, form, scope, tail, span):
@@ -232,8 +240,12 @@ def _parameterize(c: Compiler, form, scope, tail, span):
         bp = items(b, shape, bspan or span) if type(b) is Pair else []
         if len(bp) != 2:
             raise bad_syntax(form, shape, bspan or span, "each binding must be (parameter value)")
-        binds.append((c.compile(bp[0][0], scope, False, bp[0][1] or span),
-                      c.compile(bp[1][0], scope, False, bp[1][1] or span)))
+        binds.append(
+            (
+                c.compile(bp[0][0], scope, False, bp[0][1] or span),
+                c.compile(bp[1][0], scope, False, bp[1][1] or span),
+            )
+        )
     body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape, False)
 
     def node(env):
@@ -254,6 +266,7 @@ def _parameterize(c: Compiler, form, scope, tail, span):
         finally:
             for p, old in saved:
                 p.value = old
+
     return node
 
 
@@ -268,8 +281,10 @@ def _guard(c: Compiler, form, scope, tail, span):
     body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape, False)
     inner = Scope(scope, scope.frame)
     var_slot = inner.new_var(parts[1][0].car).index
-    clauses = [_guard_clause(c, cl, inner, cspan or span, form, shape)
-               for cl, cspan in items(parts[1][0].cdr, shape, span)]
+    clauses = [
+        _guard_clause(c, cl, inner, cspan or span, form, shape)
+        for cl, cspan in items(parts[1][0].cdr, shape, span)
+    ]
 
     def select(env, obj):
         env[var_slot] = obj
@@ -300,6 +315,7 @@ def _guard(c: Compiler, form, scope, tail, span):
                 raise
             run, v = found
         return run(env, v)
+
     return node
 
 
@@ -309,8 +325,11 @@ def _guard_clause(c: Compiler, clause, scope, span, form, shape):
         raise bad_syntax(form, shape, span, "each clause must be a list")
     cp = items(clause, shape, span)
     head = cp[0][0]
-    if is_identifier(head) and identifier_symbol(head).name == "else" and \
-            type(scope.lookup(head)) is GlobalCell:
+    if (
+        is_identifier(head)
+        and identifier_symbol(head).name == "else"
+        and type(scope.lookup(head)) is GlobalCell
+    ):
         body = c.compile_seq(cp[1:], scope, False, span)
         return None, lambda env, v: resolve(body(env))
     test = c.compile(head, scope, False, cp[0][1] or span)
@@ -384,8 +403,9 @@ def _case_lambda(c: Compiler, form, scope, tail, span):
         cp = items(cl, shape, cspan or span) if type(cl) is Pair else []
         if len(cp) < 2:
             raise bad_syntax(form, shape, cspan or span, "each clause must be (formals body ...)")
-        makers.append(c.compile_lambda(cp[0][0], cp[1:], scope, cspan or span,
-                                       "case-lambda", shape))
+        makers.append(
+            c.compile_lambda(cp[0][0], cp[1:], scope, cspan or span, "case-lambda", shape)
+        )
     return lambda env: CaseLambda([m(env) for m in makers], "case-lambda")
 
 

@@ -1,7 +1,6 @@
 """Macros, quasiquote and program structure: define-syntax, let-syntax,
 letrec-syntax, quasiquote, include, include-ci, syntax-error, cond-expand, import."""
 
-
 from __future__ import annotations
 
 import os
@@ -35,8 +34,9 @@ def _syntax_binding(c: Compiler, form, scope, span, name: str):
     if len(parts) != 3 or not is_identifier(parts[1][0]):
         raise bad_syntax(form, _shape(name), span)
     kw = parts[1][0]
-    return kw, make_syntax_rules(c, parts[2][0], scope, identifier_symbol(kw).name,
-                                 parts[2][1] or span)
+    return kw, make_syntax_rules(
+        c, parts[2][0], scope, identifier_symbol(kw).name, parts[2][1] or span
+    )
 
 
 @special("define-syntax", "(define-syntax keyword (syntax-rules ...))")
@@ -63,14 +63,20 @@ def _let_syntax(c: Compiler, form, scope, tail, span, name: str, recursive: bool
     parts = items(form, shape, span)
     if len(parts) < 3:
         raise bad_syntax(form, shape, span)
-    inner = Scope(scope, scope.frame) if type(scope) is not TopScope \
-        else TopScope(scope, scope.frame)
+    inner = (
+        Scope(scope, scope.frame) if type(scope) is not TopScope else TopScope(scope, scope.frame)
+    )
     for b, bspan in items(parts[1][0], shape, span):
         bp = items(b, shape, bspan or span) if type(b) is Pair else []
         if len(bp) != 2 or not is_identifier(bp[0][0]):
             raise bad_syntax(form, shape, bspan or span, "each binding must be (keyword spec)")
-        macro = make_syntax_rules(c, bp[1][0], inner if recursive else scope,
-                                  identifier_symbol(bp[0][0]).name, bspan or span)
+        macro = make_syntax_rules(
+            c,
+            bp[1][0],
+            inner if recursive else scope,
+            identifier_symbol(bp[0][0]).name,
+            bspan or span,
+        )
         inner.bind(bp[0][0], macro)
     if type(inner) is TopScope:
         return c.compile_seq(parts[2:], inner, tail, span)
@@ -88,6 +94,7 @@ def _letrec_syntax_form(c, form, scope, tail, span):
 
 
 # --- quasiquote ------------------------------------------------------------------
+
 
 def _qq_tag(x: object) -> str | None:
     if type(x) is Pair and is_identifier(x.car) and type(x.cdr) is Pair and x.cdr.cdr is NIL:
@@ -121,8 +128,9 @@ def _qq(c: Compiler, x: object, depth: int, scope, span):
             if depth == 1:
                 spliced = c.compile(head.cdr.car, scope, False, head.cdr.span or span)
                 return lambda env: _append(spliced(env), rest(env), span)
-            inner = _qq_list2(Symbol.intern("unquote-splicing"),
-                              _qq(c, head.cdr.car, depth - 1, scope, span))
+            inner = _qq_list2(
+                Symbol.intern("unquote-splicing"), _qq(c, head.cdr.car, depth - 1, scope, span)
+            )
             return lambda env: Pair(inner(env), rest(env))
         car = _qq(c, head, depth, scope, span)
         cdr = _qq(c, x.cdr, depth, scope, span)
@@ -146,15 +154,14 @@ def _append(spliced: object, rest: object, span) -> object:
 
 @special("unquote", "(unquote expression) inside a quasiquote")
 def _unquote(c, form, scope, tail, span):
-    raise syntax_error("unquote: bad syntax (a comma is only allowed inside a quasiquote)",
-                       span)
+    raise syntax_error("unquote: bad syntax (a comma is only allowed inside a quasiquote)", span)
 
 
 @special("unquote-splicing", "(unquote-splicing expression) inside a quasiquote")
 def _unquote_splicing(c, form, scope, tail, span):
-    raise syntax_error("unquote-splicing: bad syntax (,@ is only allowed inside a "
-                       "quasiquote)", span)
-
+    raise syntax_error(
+        "unquote-splicing: bad syntax (,@ is only allowed inside a quasiquote)", span
+    )
 
 
 # --- include, cond-expand, import ------------------------------------------------
@@ -191,8 +198,9 @@ def _included_forms(c: Compiler, form, span, name: str) -> list:
         except OSError as e:
             from grl.scheme.conditions import error_object
 
-            raise error_object(f"{name}: cannot read {path}: {e.strerror}", (),
-                               category="file").located(fspan or span) from None
+            raise error_object(
+                f"{name}: cannot read {path}: {e.strerror}", (), category="file"
+            ).located(fspan or span) from None
         forms = read_located(text, path)
         if name == "include-ci":
             forms = [(_fold_case(x), s) for x, s in forms]
@@ -200,7 +208,7 @@ def _included_forms(c: Compiler, form, span, name: str) -> list:
     return out
 
 
-@special("include", "(include \"file\" ...)")
+@special("include", '(include "file" ...)')
 def _include(c: Compiler, form, scope, tail, span):
     forms = _included_forms(c, form, span, "include")
     if type(scope) is TopScope:
@@ -208,7 +216,7 @@ def _include(c: Compiler, form, scope, tail, span):
     return c.compile_body(forms, Scope(scope, scope.frame), span, _shape("include"), tail)
 
 
-@special("include-ci", "(include-ci \"file\" ...)")
+@special("include-ci", '(include-ci "file" ...)')
 def _include_ci(c: Compiler, form, scope, tail, span):
     forms = _included_forms(c, form, span, "include-ci")
     if type(scope) is TopScope:
@@ -217,8 +225,9 @@ def _include_ci(c: Compiler, form, scope, tail, span):
 
 
 for _name in ("include", "include-ci"):
-    BODY_REWRITES[_name] = (lambda n: lambda c, form, scope, span:
-                            _included_forms(c, form, span, n))(_name)
+    BODY_REWRITES[_name] = (
+        lambda n: lambda c, form, scope, span: _included_forms(c, form, span, n)
+    )(_name)
 
 
 @special("syntax-error", "(syntax-error message irritant ...)")
@@ -250,8 +259,11 @@ def _feature_true(req: object) -> bool:
         if op == "not" and len(args) == 1:
             return not _feature_true(args[0])
         if op == "library" and len(args) == 1 and type(args[0]) is Pair:
-            return identifier_symbol(args[0].car).name in ("scheme", "grl") \
-                if is_identifier(args[0].car) else False
+            return (
+                identifier_symbol(args[0].car).name in ("scheme", "grl")
+                if is_identifier(args[0].car)
+                else False
+            )
     return False
 
 

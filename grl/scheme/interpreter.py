@@ -130,8 +130,7 @@ class Interpreter:
         try:
             text = read_source(path)
         except OSError as e:
-            raise error_object(f"cannot read {path}: {e.strerror}", (), category="file") \
-                from None
+            raise error_object(f"cannot read {path}: {e.strerror}", (), category="file") from None
         return self.eval_string(text, path)
 
     def eval_datum(self, datum: object, span: Span | None = None) -> object:
@@ -141,12 +140,12 @@ class Interpreter:
             env: list = [None] * frame.size
             return resolve(node(env))
         except RecursionError:
-            raise fail("recursion too deep (the Scheme stack is exhausted)").located(span) \
-                from None
+            raise fail("recursion too deep (the Scheme stack is exhausted)").located(span) from None
         except ContinuationInvoked:
-            raise fail("continuation invoked after its call/cc returned "
-                       "(this Scheme supports escaping continuations only)").located(span) \
-                from None
+            raise fail(
+                "continuation invoked after its call/cc returned "
+                "(this Scheme supports escaping continuations only)"
+            ).located(span) from None
 
     def define(self, name: str, value: object) -> None:
         """Bind the global `name` to a Python value (a callable is a procedure)."""
@@ -192,8 +191,7 @@ class Interpreter:
             # every standard library is always present: any import set gives all of them
             for i, spec in enumerate(specs, 1):
                 if type(spec) is not Pair or list_to_python(spec) is None:
-                    raise wrong_type("environment", "an import set such as (scheme base)",
-                                     spec, i)
+                    raise wrong_type("environment", "an import set such as (scheme base)", spec, i)
             return interp.standard_environment("report")
 
         def report_version(proc: str, version: object) -> None:
@@ -223,8 +221,14 @@ class Interpreter:
                 raise error_object(e.format(), (), category="read") from None
             return UNSPECIFIED
 
-        reflective = (scheme_eval, interaction_environment, environment,
-                      scheme_report_environment, null_environment, scheme_load)
+        reflective = (
+            scheme_eval,
+            interaction_environment,
+            environment,
+            scheme_report_environment,
+            null_environment,
+            scheme_load,
+        )
         for fn in reflective:
             self.define(fn.scheme_name, fn)
         # The shared registry keeps the last interpreter's versions; each

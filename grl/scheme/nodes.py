@@ -81,9 +81,11 @@ INLINE_OPS = {
     "null?": ("True", "a0 is NIL"),
     "pair?": ("True", "type(a0) is Pair"),
     "not": ("a0 is False or a0 is True", "a0 is False"),
-    "eq?": ("type(a0) is not int and type(a0) is not float and type(a0) is not Char "
-            "and not isinstance(a0, RuntimeValue) and not isinstance(a1, RuntimeValue)",
-            "a0 is a1"),
+    "eq?": (
+        "type(a0) is not int and type(a0) is not float and type(a0) is not Char "
+        "and not isinstance(a0, RuntimeValue) and not isinstance(a1, RuntimeValue)",
+        "a0 is a1",
+    ),
     "vector-ref": ("type(a0) is list and type(a1) is int and 0 <= a1 < len(a0)", "a0[a1]"),
     "zero?": ("type(a0) is int or type(a0) is float", "a0 == 0"),
 }
@@ -122,8 +124,10 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
     n = len(arg_kinds)
     names = [f"a{i}" for i in range(n)]
     params = "".join(f"x{i}, " for i in range(n))
-    bind = "\n".join(f"        a{i} = {_ARG_CODE[k].format(i=i)}"
-                     for i, k in enumerate(arg_kinds)) or "        pass"
+    bind = (
+        "\n".join(f"        a{i} = {_ARG_CODE[k].format(i=i)}" for i, k in enumerate(arg_kinds))
+        or "        pass"
+    )
     args = ", ".join(names)
     comma = "," if n == 1 else ""
     if inline:
@@ -132,29 +136,55 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
     else:
         inline_code = ""
     if tail:
-        closure_case = (f"                if f.simple == {n} or f.nreq == {n} and not f.rest "
-                        f"or f.rest and f.nreq <= {n}:\n"
-                        f"                    return TailCall(f, ({args}{comma}))\n"
-                        f"                return run_closure(f, ({args}{comma}))")
+        closure_case = (
+            f"                if f.simple == {n} or f.nreq == {n} and not f.rest "
+            f"or f.rest and f.nreq <= {n}:\n"
+            f"                    return TailCall(f, ({args}{comma}))\n"
+            f"                return run_closure(f, ({args}{comma}))"
+        )
     else:
         # The trampoline inlined for a closure whose frame is just its arguments.
-        closure_case = (f"                if f.simple == {n}:\n"
-                        f"                    r = f.body([f.env, {args}])\n"
-                        f"                    return r if type(r) is not TailCall else resolve(r)\n"
-                        f"                return run_closure(f, ({args}{comma}))")
-    unbound = ("            if f is UNBOUND:\n"
-               "                raise fail(f'unbound variable: {op.name.name}')"
-               if op_kind == "G" else "")
+        closure_case = (
+            f"                if f.simple == {n}:\n"
+            f"                    r = f.body([f.env, {args}])\n"
+            f"                    return r if type(r) is not TailCall else resolve(r)\n"
+            f"                return run_closure(f, ({args}{comma}))"
+        )
+    unbound = (
+        "            if f is UNBOUND:\n"
+        "                raise fail(f'unbound variable: {op.name.name}')"
+        if op_kind == "G"
+        else ""
+    )
     src = _CALL_TEMPLATE.format(
-        params=params, bind=bind, inline=inline_code,
+        params=params,
+        bind=bind,
+        inline=inline_code,
         fetch=_OP_CODE[op_kind],
-        closure_case=closure_case, args=args, comma=comma, unbound=unbound,
-        other="call_other" if tail else "apply_procedure")
-    ns = {"Closure": Closure, "FunctionType": FunctionType, "TailCall": TailCall,
-          "run_closure": run_closure, "call_other": call_other,
-          "apply_procedure": apply_procedure, "SchemeError": SchemeError, "resolve": resolve,
-          "locate": locate, "convert": convert, "UNBOUND": UNBOUND, "fail": fail,
-          "Pair": Pair, "NIL": NIL, "Char": Char, "RuntimeValue": RuntimeValue}
+        closure_case=closure_case,
+        args=args,
+        comma=comma,
+        unbound=unbound,
+        other="call_other" if tail else "apply_procedure",
+    )
+    ns = {
+        "Closure": Closure,
+        "FunctionType": FunctionType,
+        "TailCall": TailCall,
+        "run_closure": run_closure,
+        "call_other": call_other,
+        "apply_procedure": apply_procedure,
+        "SchemeError": SchemeError,
+        "resolve": resolve,
+        "locate": locate,
+        "convert": convert,
+        "UNBOUND": UNBOUND,
+        "fail": fail,
+        "Pair": Pair,
+        "NIL": NIL,
+        "Char": Char,
+        "RuntimeValue": RuntimeValue,
+    }
     exec(compile(src, f"<grl call {op_kind}{arg_kinds}{' tail' if tail else ''}>", "exec"), ns)
     return ns["make"]
 
@@ -169,8 +199,13 @@ class ArgSpec:
         self.value = value
 
 
-def call_node(op: ArgSpec, args: list[ArgSpec], span: Span | None, tail: bool,
-              inline: tuple[str, object] | None = None):
+def call_node(
+    op: ArgSpec,
+    args: list[ArgSpec],
+    span: Span | None,
+    tail: bool,
+    inline: tuple[str, object] | None = None,
+):
     """The node for a procedure call.
 
     `op` says how to get the procedure (a GlobalCell for kind G); `inline`
@@ -184,8 +219,9 @@ def call_node(op: ArgSpec, args: list[ArgSpec], span: Span | None, tail: bool,
         factory = _call_factory(op_kind, "".join(a.kind for a in args), tail, name)
         return factory(op, prim, *[a.value for a in args], span)
     nodes_ = [_as_node(a) for a in args]
-    fetch = (lambda env: _global_value(op, span)) if op_kind == "G" else \
-        _as_node(ArgSpec(op_kind, op))
+    fetch = (
+        (lambda env: _global_value(op, span)) if op_kind == "G" else _as_node(ArgSpec(op_kind, op))
+    )
 
     def node(env):
         f = fetch(env)
@@ -230,6 +266,7 @@ def constant_node(value: object):
 
 def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span | None):
     if checked:
+
         def node(env):
             for _ in range(depth):
                 env = env[0]
@@ -237,6 +274,7 @@ def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span 
             if v is UNASSIGNED:
                 raise fail(f"variable {name} used before its definition").located(span)
             return v
+
         return node
     if depth == 0:
         return lambda env: env[index]
@@ -249,6 +287,7 @@ def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span 
         for _ in range(depth):
             env = env[0]
         return env[index]
+
     return deep
 
 
@@ -256,9 +295,11 @@ def global_ref_node(cell, span: Span | None, globals: dict | None = None):
     def node(env):
         v = cell.value
         if v is UNBOUND:
-            raise fail(f"unbound variable: {cell.name.name}"
-                       + did_you_mean(cell.name.name, globals)).located(span)
+            raise fail(
+                f"unbound variable: {cell.name.name}" + did_you_mean(cell.name.name, globals)
+            ).located(span)
         return v
+
     return node
 
 
@@ -280,11 +321,13 @@ def local_set_node(depth: int, index: int, value_node):
             env = env[0]
         env[index] = v
         return UNSPECIFIED
+
     return node
 
 
 def if_node(test, then, alt):
     """`if`, signal-aware: a run-time test builds a multiplexer of both arms."""
+
     def node(env):
         t = test(env)
         if t is False:
@@ -292,6 +335,7 @@ def if_node(test, then, alt):
         if t is True or not isinstance(t, RuntimeValue):
             return then(env)
         return LiftHooks.mux(t, resolve(then(env)), resolve(alt(env)))
+
     return node
 
 
@@ -306,6 +350,7 @@ def sequence_node(nodes: list):
         def node2(env):
             first(env)
             return last(env)
+
         return node2
     init, last = tuple(nodes[:-1]), nodes[-1]
 
@@ -313,4 +358,5 @@ def sequence_node(nodes: list):
         for n in init:
             n(env)
         return last(env)
+
     return node

@@ -92,12 +92,14 @@ def runtime_primitive(
 
     def register(fn: Callable) -> Callable:
         if any_type:
+
             def lifting(*args: object) -> object:
                 for a in args:
                     if isinstance(a, RuntimeValue) and LiftHooks.apply is not None:
                         return LiftHooks.apply(name, lifting.compute, args)
                 return fn(*args)
         else:
+
             def lifting(*args: object) -> object:
                 try:
                     return fn(*args)

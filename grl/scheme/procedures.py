@@ -103,8 +103,10 @@ class Continuation:
 
     def __call__(self, *vals: object) -> object:
         if not self.active:
-            raise fail("continuation invoked after its call/cc returned "
-                       "(this Scheme supports escaping continuations only)")
+            raise fail(
+                "continuation invoked after its call/cc returned "
+                "(this Scheme supports escaping continuations only)"
+            )
         from grl.scheme.values import values
 
         raise ContinuationInvoked(self, values(*vals))
@@ -118,9 +120,14 @@ PYTHON_FUNCTIONS = (FunctionType, BuiltinFunctionType)
 
 def is_procedure(x: object) -> bool:
     t = type(x)
-    return (t is Closure or t is CaseLambda or t is TailPrimitive or t is Continuation
-            or t in PYTHON_FUNCTIONS or (callable(x) and not isinstance(x, type)
-                                         and hasattr(x, "scheme_repr")))
+    return (
+        t is Closure
+        or t is CaseLambda
+        or t is TailPrimitive
+        or t is Continuation
+        or t in PYTHON_FUNCTIONS
+        or (callable(x) and not isinstance(x, type) and hasattr(x, "scheme_repr"))
+    )
 
 
 def procedure_name(x: object) -> str:
@@ -135,7 +142,7 @@ def make_frame(f: Closure, args) -> list:
     elif f.rest and n >= f.nreq:
         from grl.reader.datum import make_list
 
-        frame = [f.env, *args[:f.nreq], make_list(args[f.nreq:])]
+        frame = [f.env, *args[: f.nreq], make_list(args[f.nreq :])]
     else:
         raise fail(f"{f.name}: wrong number of arguments: expected {f.arity_text()}, got {n}")
     if f.pad:
@@ -231,7 +238,8 @@ def check_python_arity(p, args) -> None:
     n = len(args)
     if n < lo or (hi is not None and n > hi):
         text = getattr(p, "arity_text", None) or (
-            f"exactly {lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}")
+            f"exactly {lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}"
+        )
         raise fail(f"{procedure_name(p)}: wrong number of arguments: expected {text}, got {n}")
 
 
@@ -261,5 +269,15 @@ def unassigned_error(name: str) -> SchemeError:
     return fail(f"variable {name} used before its definition")
 
 
-__all__ = ["Closure", "CaseLambda", "TailCall", "TailPrimitive", "Continuation",
-           "ContinuationInvoked", "apply_procedure", "run_closure", "resolve", "is_procedure"]
+__all__ = [
+    "Closure",
+    "CaseLambda",
+    "TailCall",
+    "TailPrimitive",
+    "Continuation",
+    "ContinuationInvoked",
+    "apply_procedure",
+    "run_closure",
+    "resolve",
+    "is_procedure",
+]

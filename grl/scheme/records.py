@@ -31,12 +31,15 @@ class RecordType:
 
         def construct(*args: object) -> Record:
             if len(args) != len(index):
-                raise fail(f"{name}: wrong number of arguments: expected exactly "
-                           f"{len(index)}, got {len(args)}")
+                raise fail(
+                    f"{name}: wrong number of arguments: expected exactly "
+                    f"{len(index)}, got {len(args)}"
+                )
             values: list = [False] * n
             for i, v in zip(index, args):
                 values[i] = v
             return Record(self, values)
+
         return self._named(construct, name, (len(index), len(index)))
 
     def predicate(self, name: str) -> Callable:
@@ -50,6 +53,7 @@ class RecordType:
             if type(r) is not Record or r.rtype is not self:
                 raise wrong_type(name, what, r)
             return r.values[i]
+
         return self._named(access, name, (1, 1))
 
     def modifier(self, name: str, field: str) -> Callable:
@@ -61,6 +65,7 @@ class RecordType:
                 raise wrong_type(name, what, r)
             r.values[i] = v
             return UNSPECIFIED
+
         return self._named(modify, name, (2, 2))
 
 

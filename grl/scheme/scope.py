@@ -184,8 +184,9 @@ class Scope:
 
     __slots__ = ("vars", "parent", "frame", "globals")
 
-    def __init__(self, parent: Scope | None, frame: FrameInfo | None,
-                 globals: dict | None = None) -> None:
+    def __init__(
+        self, parent: Scope | None, frame: FrameInfo | None, globals: dict | None = None
+    ) -> None:
         self.vars: dict = {}
         self.parent = parent
         self.frame = frame

@@ -37,8 +37,9 @@ class Ellipsis:
 class SyntaxRules(Macro):
     """A macro defined by `(syntax-rules (literal ...) (pattern template) ...)`."""
 
-    def __init__(self, name: str, ellipsis: object, literals: list, rules: list,
-                 scope: Scope) -> None:
+    def __init__(
+        self, name: str, ellipsis: object, literals: list, rules: list, scope: Scope
+    ) -> None:
         self.name = name
         self.ellipsis = ellipsis
         self.literals = literals
@@ -49,25 +50,27 @@ class SyntaxRules(Macro):
 
     def is_ellipsis(self, x: object) -> bool:
         if self.ellipsis is None:
-            return is_identifier(x) and identifier_symbol(x) is ELLIPSIS and \
-                x not in self.literals
-        return x is self.ellipsis or (is_identifier(x) and is_identifier(self.ellipsis)
-                                      and identifier_symbol(x) is identifier_symbol(self.ellipsis))
+            return is_identifier(x) and identifier_symbol(x) is ELLIPSIS and x not in self.literals
+        return x is self.ellipsis or (
+            is_identifier(x)
+            and is_identifier(self.ellipsis)
+            and identifier_symbol(x) is identifier_symbol(self.ellipsis)
+        )
 
     def expand(self, form: Pair, use_scope: Scope, compiler: Compiler) -> object:
         for pattern, template in self.rules:
             b: dict = {}
             if self.match(pattern.cdr if type(pattern) is Pair else NIL, form.cdr, b, use_scope):
                 return self.instantiate(template, b, {})
-        raise syntax_error(f"{self.name}: no syntax-rules pattern matches "
-                           f"{write_string(strip(form))}", form.span)
+        raise syntax_error(
+            f"{self.name}: no syntax-rules pattern matches {write_string(strip(form))}", form.span
+        )
 
     def match(self, pat: object, x: object, b: dict, use_scope: Scope) -> bool:
         while True:
             if is_identifier(pat):
                 if pat in self.literals:
-                    return is_identifier(x) and \
-                        use_scope.lookup(x) is self.scope.lookup(pat)
+                    return is_identifier(x) and use_scope.lookup(x) is self.scope.lookup(pat)
                 if identifier_symbol(pat) is UNDERSCORE:
                     return True
                 b[pat] = x
@@ -85,8 +88,9 @@ class SyntaxRules(Macro):
                 return type(x) is list and self.match(make_list(pat), make_list(x), b, use_scope)
             return equal(strip(pat), strip(x))
 
-    def match_ellipsis(self, elem: object, rest: object, x: object, b: dict,
-                       use_scope: Scope) -> bool:
+    def match_ellipsis(
+        self, elem: object, rest: object, x: object, b: dict, use_scope: Scope
+    ) -> bool:
         # (elem ... rest...): rest has a fixed number of pairs; elem takes the others
         need = 0
         r = rest
@@ -118,8 +122,11 @@ class SyntaxRules(Macro):
         while stack:
             p = stack.pop()
             if is_identifier(p):
-                if p not in self.literals and not self.is_ellipsis(p) and \
-                        identifier_symbol(p) is not UNDERSCORE:
+                if (
+                    p not in self.literals
+                    and not self.is_ellipsis(p)
+                    and identifier_symbol(p) is not UNDERSCORE
+                ):
                     out.append(p)
             elif type(p) is Pair:
                 stack.append(p.car)
@@ -135,9 +142,11 @@ class SyntaxRules(Macro):
             if t in b:
                 v = b[t]
                 if type(v) is Ellipsis:
-                    raise syntax_error(f"{self.name}: pattern variable "
-                                       f"{identifier_symbol(t).name} used without an ellipsis",
-                                       None)
+                    raise syntax_error(
+                        f"{self.name}: pattern variable "
+                        f"{identifier_symbol(t).name} used without an ellipsis",
+                        None,
+                    )
                 return v
             a = renames.get(t)
             if a is None:
@@ -168,12 +177,18 @@ class SyntaxRules(Macro):
     def repeat(self, elem: object, depth: int, b: dict, renames: dict) -> list:
         vars_ = [v for v in self.pattern_vars(elem) if type(b.get(v)) is Ellipsis]
         if not vars_:
-            raise syntax_error(f"{self.name}: no pattern variable under the ellipsis in "
-                               f"template {write_string(strip(elem))}", None)
+            raise syntax_error(
+                f"{self.name}: no pattern variable under the ellipsis in "
+                f"template {write_string(strip(elem))}",
+                None,
+            )
         lengths = {len(b[v].items) for v in vars_}
         if len(lengths) > 1:
-            raise syntax_error(f"{self.name}: pattern variables under one ellipsis matched "
-                               "different numbers of forms", None)
+            raise syntax_error(
+                f"{self.name}: pattern variables under one ellipsis matched "
+                "different numbers of forms",
+                None,
+            )
         out = []
         for i in range(lengths.pop()):
             b2 = dict(b)
@@ -186,13 +201,15 @@ class SyntaxRules(Macro):
         return out
 
 
-def make_syntax_rules(c: Compiler, spec: object, scope: Scope, name: str,
-                      span: Span | None) -> Macro:
+def make_syntax_rules(
+    c: Compiler, spec: object, scope: Scope, name: str, span: Span | None
+) -> Macro:
     """The macro a transformer spec `(syntax-rules ...)` denotes."""
     shape = SPECIAL_FORMS["syntax-rules"].shape
     if type(spec) is not Pair or c.keyword(spec.car, scope) is not SPECIAL_FORMS["syntax-rules"]:
-        raise syntax_error(f"define-syntax: {name}: the transformer must be a "
-                           "(syntax-rules ...) form", span)
+        raise syntax_error(
+            f"define-syntax: {name}: the transformer must be a (syntax-rules ...) form", span
+        )
     parts = items(spec, shape, span)
     ellipsis = None
     if len(parts) >= 2 and is_identifier(parts[1][0]):
@@ -214,5 +231,8 @@ def make_syntax_rules(c: Compiler, spec: object, scope: Scope, name: str,
 
 @special("syntax-rules", "(syntax-rules (literal ...) (pattern template) ...)")
 def _syntax_rules(c, form, scope, tail, span):
-    raise syntax_error("syntax-rules: bad syntax (only allowed as the transformer of "
-                       "define-syntax, let-syntax or letrec-syntax)", span)
+    raise syntax_error(
+        "syntax-rules: bad syntax (only allowed as the transformer of "
+        "define-syntax, let-syntax or letrec-syntax)",
+        span,
+    )

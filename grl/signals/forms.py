@@ -35,12 +35,14 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
         def register(handler):
             interp.define(name, SpecialForm(name, handler, shape))
             return handler
+
         return register
 
     def proc(name: str, lo: int, hi: int | None = -1):
         def register(fn):
             interp.define(name, _named(fn, name, lo, lo if hi == -1 else hi))
             return fn
+
         return register
 
     def bind_cell(cell: Cell) -> None:
@@ -50,12 +52,14 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
         # (define-X name expr): evaluate expr while defining `name` (for state keys)
         def handler(c, form, scope, tail, span):
             parts = items(form, shape, span)
-            if len(parts) not in ((3,) if need_value else (2, 3)) or \
-                    not is_identifier(parts[1][0]):
+            if len(parts) not in ((3,) if need_value else (2, 3)) or not is_identifier(parts[1][0]):
                 raise bad_syntax(form, shape, span)
             name = identifier_symbol(parts[1][0]).name
-            value = c.compile(parts[2][0], scope, False, parts[2][1] or span) \
-                if len(parts) == 3 else None
+            value = (
+                c.compile(parts[2][0], scope, False, parts[2][1] or span)
+                if len(parts) == 3
+                else None
+            )
 
             def node(env):
                 if value is None:  # (define-signal name): a declaration
@@ -74,7 +78,9 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
                 cell = table.define(name, definition, role, span)
                 bind_cell(cell)
                 return cell
+
             return node
+
         return handler
 
     def make_definition(role: str, name: str, v: object, span) -> object:
@@ -87,16 +93,22 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
         if isinstance(v, RuntimeValue):
             return v
         if is_procedure(v):
-            raise LinkError(f"define-{role} {name}: a procedure is not a signal "
-                            "(apply it to signals, or use lift)")
+            raise LinkError(
+                f"define-{role} {name}: a procedure is not a signal "
+                "(apply it to signals, or use lift)"
+            )
         return as_signal(v)
 
-    for role, shape in (("signal", "(define-signal name [expression])"),
-                        ("input", "(define-input name default)"),
-                        ("output", "(define-output name expression)"),
-                        ("register", "(define-register name initial-value)")):
-        interp.define(f"define-{role}", SpecialForm(
-            f"define-{role}", definition_form(role, shape, role != "signal"), shape))
+    for role, shape in (
+        ("signal", "(define-signal name [expression])"),
+        ("input", "(define-input name default)"),
+        ("output", "(define-output name expression)"),
+        ("register", "(define-register name initial-value)"),
+    ):
+        interp.define(
+            f"define-{role}",
+            SpecialForm(f"define-{role}", definition_form(role, shape, role != "signal"), shape),
+        )
 
     @special("define-signal-procedure", "(define-signal-procedure (name arg ...) body ...)")
     def _define_signal_procedure(c, form, scope, tail, span):
@@ -116,6 +128,7 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
         def node(env):
             define_group_type(names[0], tuple(names[1:]))
             return UNSPECIFIED
+
         return node
 
     group_types: dict[tuple, GroupType] = {}
@@ -127,28 +140,36 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
 
         def construct(*xs: object) -> Group:
             if len(xs) != len(fields):
-                raise fail(f"{name}: wrong number of arguments: expected exactly "
-                           f"{len(fields)}, got {len(xs)}")
-            return Group(gtype, tuple(as_signal(x) if not isinstance(x, Signal) else x
-                                      for x in xs))
+                raise fail(
+                    f"{name}: wrong number of arguments: expected exactly "
+                    f"{len(fields)}, got {len(xs)}"
+                )
+            return Group(gtype, tuple(as_signal(x) if not isinstance(x, Signal) else x for x in xs))
+
         interp.define(name, _named(construct, name, len(fields), len(fields)))
-        interp.define(f"{name}?", _named(
-            lambda x: isinstance(x, Group) and x.gtype is gtype, f"{name}?", 1, 1))
+        interp.define(
+            f"{name}?",
+            _named(lambda x: isinstance(x, Group) and x.gtype is gtype, f"{name}?", 1, 1),
+        )
         for f in fields:
             acc = (accessors or {}).get(f, f"{name}-{f}")
             interp.define(acc, _named(_accessor(gtype, f, acc), acc, 1, 1))
         return gtype
 
-    define_group_type("behavior", ("activation-level", "motor-vector"),
-                      {"activation-level": "activation-level", "motor-vector": "motor-vector"})
+    define_group_type(
+        "behavior",
+        ("activation-level", "motor-vector"),
+        {"activation-level": "activation-level", "motor-vector": "motor-vector"},
+    )
     define_group_type("rt-vector", ("rotation", "translation"))
     define_group_type("xy-vector", ("x", "y"))
 
     # --- state elements --------------------------------------------------------
 
     def state(kind: str, inputs: tuple, init: object) -> StateElement:
-        return StateElement(kind, tuple(as_signal(x) for x in inputs), runtime_value(init),
-                            table.state_key())
+        return StateElement(
+            kind, tuple(as_signal(x) for x in inputs), runtime_value(init), table.state_key()
+        )
 
     proc("previous", 1, 2)(lambda x, init=False: state("previous", (x,), init))
     proc("integrator", 1, 2)(lambda x, init=0.0: state("integrator", (x,), init))
@@ -162,8 +183,12 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
     def lift(f: object) -> object:
         if not is_procedure(f) and not callable(f):
             raise wrong_type("lift", "a procedure", f)
-        name = getattr(f, "name", None) or getattr(f, "scheme_name", None) or \
-            getattr(f, "__name__", None) or "lifted"
+        name = (
+            getattr(f, "name", None)
+            or getattr(f, "scheme_name", None)
+            or getattr(f, "__name__", None)
+            or "lifted"
+        )
 
         who = f"(lift {name})"
         if _is_scheme_procedure(f):
@@ -173,14 +198,17 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
                 r = apply_procedure(f, tuple(_to_scheme(x) for x in xs))
                 return run_time_result(r, who, True)
         else:
+
             def every_cycle(*xs: object) -> object:  # a Python callable: values as they are
                 return run_time_result(f(*xs), who, False)
 
         def lifted(*args: object) -> object:
             if any(isinstance(a, RuntimeValue) for a in args):
-                return Computed("call", tuple(as_signal(a) for a in args),
-                                fn=every_cycle, name=None)
+                return Computed(
+                    "call", tuple(as_signal(a) for a in args), fn=every_cycle, name=None
+                )
             return apply_procedure(f, args)
+
         return _named(lifted, f"lifted {name}", 0, None)
 
     clocks = {n: Clock((), n) for n in ("time", "dt", "cycle")}
@@ -210,6 +238,7 @@ def _accessor(gtype: GroupType, field: str, name: str):
         if isinstance(x, Signal):
             return Field(x, gtype, field)
         raise wrong_type(name, f"a {gtype.name}", x)
+
     return access
 
 

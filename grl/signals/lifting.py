@@ -35,24 +35,34 @@ def runtime_value(x: object, what: str = "signal") -> object:
         if all(type(e) in (int, float, bool) for e in items):
             floats = any(type(e) is float for e in items)
             for e in items:
-                if type(e) is int and not INT64_MIN <= e <= INT64_MAX and \
-                        (not floats or not _fits_float(e)):
-                    raise LinkError(f"the exact integer {short_integer(e)} is too large for a "
-                                    "vector element (at most 64 bits; write it inexact, "
-                                    "e.g. 1e20)")
+                if (
+                    type(e) is int
+                    and not INT64_MIN <= e <= INT64_MAX
+                    and (not floats or not _fits_float(e))
+                ):
+                    raise LinkError(
+                        f"the exact integer {short_integer(e)} is too large for a "
+                        "vector element (at most 64 bits; write it inexact, "
+                        "e.g. 1e20)"
+                    )
             return np.array(items, dtype=float if floats else int)
-        raise LinkError(f"a vector signal must hold numbers or booleans, not "
-                        f"{write_string(x)}")
+        raise LinkError(f"a vector signal must hold numbers or booleans, not {write_string(x)}")
     if isinstance(x, RUNTIME_VALUE_TYPES):
         return x
     if type(x) is MString:
-        raise LinkError(f"a string cannot be a run-time value ({write_string(x)}); "
-                        "signals carry numbers, booleans, symbols and numeric vectors")
+        raise LinkError(
+            f"a string cannot be a run-time value ({write_string(x)}); "
+            "signals carry numbers, booleans, symbols and numeric vectors"
+        )
     if is_number(x):  # complex: Python's complex or an exact one
-        raise LinkError(f"{write_string(x)} is a complex number, which cannot be a run-time "
-                        "value; signals carry real numbers (SPEC §5)")
-    raise LinkError(f"{write_string(x)} cannot be a run-time value; signals carry numbers, "
-                    "booleans, symbols and numeric vectors")
+        raise LinkError(
+            f"{write_string(x)} is a complex number, which cannot be a run-time "
+            "value; signals carry real numbers (SPEC §5)"
+        )
+    raise LinkError(
+        f"{write_string(x)} cannot be a run-time value; signals carry numbers, "
+        "booleans, symbols and numeric vectors"
+    )
 
 
 def run_time_result(r: object, who: str, scheme: bool) -> object:
@@ -79,8 +89,10 @@ def run_time_result(r: object, who: str, scheme: bool) -> object:
     if len(text) > 60:
         text = text[:56] + " ..."
     hint = " (a vector is a numpy array)" if t in (list, tuple) and not scheme else ""
-    raise RunError(f"{who} returned {text}, which is not a run-time value (a real number, a "
-                   f"boolean, a symbol or a vector of numbers or booleans){hint}")
+    raise RunError(
+        f"{who} returned {text}, which is not a run-time value (a real number, a "
+        f"boolean, a symbol or a vector of numbers or booleans){hint}"
+    )
 
 
 def _fits_float(n: int) -> bool:

@@ -49,8 +49,9 @@ class MachineGroup(Group):
 
     __slots__ = ("machine",)
 
-    def __init__(self, gtype: GroupType, components: tuple, machine: StateMachine,
-                 span: Span | None = None) -> None:
+    def __init__(
+        self, gtype: GroupType, components: tuple, machine: StateMachine, span: Span | None = None
+    ) -> None:
         super().__init__(gtype, components, span)
         self.machine = machine
 
@@ -125,8 +126,12 @@ class Emission:
     those after it, up to the next located index) computes that part of an element,
     what a failing cycle's error names; a description of None ends the part."""
 
-    def __init__(self, code: Callable[[object], str], slot: Callable[[object], int],
-                 name_of: Callable[[object], str]) -> None:
+    def __init__(
+        self,
+        code: Callable[[object], str],
+        slot: Callable[[object], int],
+        name_of: Callable[[object], str],
+    ) -> None:
         self.code = code
         self.slot = slot
         self.name_of = name_of

@@ -22,8 +22,9 @@ class Signal(RuntimeValue):
     __slots__ = ("serial", "name", "inputs", "span")
     kind = "signal"
 
-    def __init__(self, inputs: tuple = (), name: str | None = None,
-                 span: Span | None = None) -> None:
+    def __init__(
+        self, inputs: tuple = (), name: str | None = None, span: Span | None = None
+    ) -> None:
         self.serial = next(_serials)
         self.name = name
         self.inputs = tuple(inputs)
@@ -76,8 +77,14 @@ class Computed(Signal):
     __slots__ = ("op", "fn")
     kind = "computed"
 
-    def __init__(self, op: str, inputs: tuple, fn: object = None, span: Span | None = None,
-                 name: str | None = None) -> None:
+    def __init__(
+        self,
+        op: str,
+        inputs: tuple,
+        fn: object = None,
+        span: Span | None = None,
+        name: str | None = None,
+    ) -> None:
         super().__init__(inputs, name, span)
         self.op = op
         self.fn = fn
@@ -93,8 +100,15 @@ class StateElement(Signal):
     __slots__ = ("state_kind", "init", "key")
     kind = "state"
 
-    def __init__(self, state_kind: str, inputs: tuple, init: object, key: tuple,
-                 span: Span | None = None, name: str | None = None) -> None:
+    def __init__(
+        self,
+        state_kind: str,
+        inputs: tuple,
+        init: object,
+        key: tuple,
+        span: Span | None = None,
+        name: str | None = None,
+    ) -> None:
         super().__init__(inputs, name, span)
         self.state_kind = state_kind
         self.init = init
@@ -154,8 +168,9 @@ class Field(Signal):
     __slots__ = ("gtype", "field")
     kind = "field"
 
-    def __init__(self, of: Signal, gtype: GroupType | None, field: str,
-                 span: Span | None = None) -> None:
+    def __init__(
+        self, of: Signal, gtype: GroupType | None, field: str, span: Span | None = None
+    ) -> None:
         super().__init__((of,), None, span)
         self.gtype = gtype
         self.field = field
@@ -196,16 +211,18 @@ class GroupValue:
         try:
             return self.values[self.fields.index(field)]
         except ValueError:
-            raise KeyError(f"{self.type_name} has no field {field!r} (its fields: "
-                           f"{', '.join(self.fields)})") from None
+            raise KeyError(
+                f"{self.type_name} has no field {field!r} (its fields: {', '.join(self.fields)})"
+            ) from None
 
     def __getattr__(self, name: str) -> object:
         fields = object.__getattribute__(self, "fields")
         for f, v in zip(fields, object.__getattribute__(self, "values")):
             if f.replace("-", "_") == name:
                 return v
-        raise AttributeError(f"{self.type_name} has no field {name!r} (its fields: "
-                             f"{', '.join(fields)})")
+        raise AttributeError(
+            f"{self.type_name} has no field {name!r} (its fields: {', '.join(fields)})"
+        )
 
     def __iter__(self):
         return iter(self.values)
@@ -221,8 +238,11 @@ class GroupValue:
         return self.fields
 
     def __eq__(self, other: object) -> bool:
-        return (isinstance(other, GroupValue) and other.type_name == self.type_name
-                and all(_same(a, b) for a, b in zip(self.values, other.values)))
+        return (
+            isinstance(other, GroupValue)
+            and other.type_name == self.type_name
+            and all(_same(a, b) for a, b in zip(self.values, other.values))
+        )
 
     def __hash__(self) -> int:
         return hash(self.type_name)

@@ -45,14 +45,14 @@ def _region(name: str, v: object, start: object, n: object) -> list:
     start = _integer(name, start, "start", 2)
     n = _integer(name, n, "length", 3)
     if n < 0 or n > len(v):
-        raise fail(f"{name}: the length {n} is not between 0 and the vector's length "
-                   f"{len(v)}")
+        raise fail(f"{name}: the length {n} is not between 0 and the vector's length {len(v)}")
     if name == "vector-region-circular":
         return [v[(start + i) % len(v)] for i in range(n)]
     if start < 0 or start + n > len(v):
-        raise fail(f"{name}: elements {start} to {start + n - 1} are out of range for a "
-                   f"vector of {len(v)}")
-    return v[start:start + n]
+        raise fail(
+            f"{name}: elements {start} to {start + n - 1} are out of range for a vector of {len(v)}"
+        )
+    return v[start : start + n]
 
 
 def _min_region(v: object, start: object, n: object) -> object:
@@ -91,9 +91,12 @@ COMPILE_TIME = {
     "vector-min-region": _min_region,
 }
 
-_INDICES = {"vector-ref": ((2, "index"),), "vector-region": ((2, "start"), (3, "length")),
-            "vector-region-circular": ((2, "start"), (3, "length")),
-            "vector-min-region": ((2, "start"), (3, "length"))}
+_INDICES = {
+    "vector-ref": ((2, "index"),),
+    "vector-region": ((2, "start"), (3, "length")),
+    "vector-region-circular": ((2, "start"), (3, "length")),
+    "vector-min-region": ((2, "start"), (3, "length")),
+}
 """The arguments (1-based position, what) that must be exact integers."""
 
 
@@ -119,6 +122,7 @@ def _lifting(name: str, compute):
             _check_constants(name, args)
             return Computed(name, tuple(as_signal(a) for a in args))
         return compute(*args)
+
     op.scheme_name = name
     op.arity = VECTOR_ARITY[name]
     return op

@@ -8,5 +8,13 @@ from grl.sim.robot import Robot
 from grl.sim.simulation import Simulation
 from grl.sim.world import World, load_world
 
-__all__ = ["Robot", "Simulation", "World", "load_world", "figure", "save_picture",
-           "Recorder", "read_inputs"]
+__all__ = [
+    "Robot",
+    "Simulation",
+    "World",
+    "load_world",
+    "figure",
+    "save_picture",
+    "Recorder",
+    "read_inputs",
+]

@@ -19,12 +19,26 @@ from grl.errors import GrlError
 DPI = 150
 MAP_WIDTH = 7.0  # inches: the map's width; its height follows the world's aspect
 TRACE_HEIGHT = 1.5
-PALETTE = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink",
-           "tab:olive", "tab:cyan", "tab:red", "tab:gray")
+PALETTE = (
+    "tab:blue",
+    "tab:orange",
+    "tab:green",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:olive",
+    "tab:cyan",
+    "tab:red",
+    "tab:gray",
+)
 
 
-def figure(sim, traces: dict[str, list], times: Sequence[float],
-           marks: dict[str, list[tuple[float, float]]] | None = None):
+def figure(
+    sim,
+    traces: dict[str, list],
+    times: Sequence[float],
+    marks: dict[str, list[tuple[float, float]]] | None = None,
+):
     """The Figure: `sim`'s world and path (None: traces only), then one panel per
     traced signal; `marks` are labelled points to draw on the map (waypoints, goals).
 
@@ -41,8 +55,11 @@ def figure(sim, traces: dict[str, list], times: Sequence[float],
     if sim is not None:
         w, h = sim.world.size
         map_height = min(MAP_WIDTH * h / w, 9.0) + 0.8  # room for the title and labels
-    fig = Figure(figsize=(MAP_WIDTH + 2.4, map_height + TRACE_HEIGHT * len(traces) + 0.4),
-                 layout="constrained", dpi=DPI)
+    fig = Figure(
+        figsize=(MAP_WIDTH + 2.4, map_height + TRACE_HEIGHT * len(traces) + 0.4),
+        layout="constrained",
+        dpi=DPI,
+    )
     ratios = ([map_height] if sim is not None else []) + [TRACE_HEIGHT] * len(traces)
     grid = fig.add_gridspec(len(ratios), 1, height_ratios=ratios)
     row = 0
@@ -56,7 +73,7 @@ def figure(sim, traces: dict[str, list], times: Sequence[float],
         _draw_trace(ax, name, list(times), values)
         row += 1
     if first is not None:
-        for ax in fig.axes[1 if sim is not None else 0:-1]:
+        for ax in fig.axes[1 if sim is not None else 0 : -1]:
             ax.tick_params(labelbottom=False)
         fig.axes[-1].set_xlabel("time (s)")
     return fig
@@ -87,20 +104,31 @@ def _draw_map(ax, sim, marks: dict) -> None:
         if i == len(xs) or drivers[i] != drivers[start]:
             stop = min(i + 1, len(xs))
             who = drivers[start]
-            ax.plot(xs[start:stop], ys[start:stop], color=colour.get(who, "0.4"),
-                    linewidth=1.4, label=who if who else None)
+            ax.plot(
+                xs[start:stop],
+                ys[start:stop],
+                color=colour.get(who, "0.4"),
+                linewidth=1.4,
+                label=who if who else None,
+            )
             start = i
     r = sim.robot.radius
     _robot(ax, sim.start_pose, r, "tab:green", "start")
     _robot(ax, (sim.robot.x, sim.robot.y, sim.robot.heading), r, "tab:red", "end")
     for j, (label, points) in enumerate(marks.items()):
         px, py = zip(*points) if points else ((), ())
-        ax.plot(px, py, linestyle="none", marker="X", markersize=9,
-                color=PALETTE[(len(names) + j) % len(PALETTE)], label=label)
+        ax.plot(
+            px,
+            py,
+            linestyle="none",
+            marker="X",
+            markersize=9,
+            color=PALETTE[(len(names) + j) % len(PALETTE)],
+            label=label,
+        )
         for k, (x, y) in enumerate(points):
             if len(points) > 1:
-                ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(6, 6),
-                            fontsize=8)
+                ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=8)
     w, h = world.size
     pad = 0.03 * max(w, h)
     ax.set_xlim(-pad, w + pad)
@@ -108,28 +136,41 @@ def _draw_map(ax, sim, marks: dict) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"{world.name}: {sim.robot.odometer / 1000:.1f} m driven, "
-                 f"{sim.robot.collisions} collision{'' if sim.robot.collisions == 1 else 's'}"
-                 f", {sim.cycles * sim.rt.dt:.0f} s")
+    ax.set_title(
+        f"{world.name}: {sim.robot.odometer / 1000:.1f} m driven, "
+        f"{sim.robot.collisions} collision{'' if sim.robot.collisions == 1 else 's'}"
+        f", {sim.cycles * sim.rt.dt:.0f} s"
+    )
     handles, labels = ax.get_legend_handles_labels()
     # unique labels: a driver drawn in several runs appears once; a figure legend
     # "outside" is one the layout makes room for, beside the map, never on the walls
     seen = dict(zip(labels, handles))
-    ax.figure.legend(seen.values(), seen.keys(), loc="outside right upper", frameon=False,
-                     title="path: driving the base")
+    ax.figure.legend(
+        seen.values(),
+        seen.keys(),
+        loc="outside right upper",
+        frameon=False,
+        title="path: driving the base",
+    )
 
 
-def _robot(ax, pose: tuple[float, float, float], radius: float, colour: str,
-           label: str) -> None:
+def _robot(ax, pose: tuple[float, float, float], radius: float, colour: str, label: str) -> None:
     from matplotlib.patches import Circle
 
     x, y, heading = pose
-    ax.add_patch(Circle((x, y), radius, facecolor="none", edgecolor=colour, linewidth=1.6,
-                        zorder=4))
-    ax.plot([x, x + radius * math.cos(heading)], [y, y + radius * math.sin(heading)],
-            color=colour, linewidth=1.6, zorder=4)
-    ax.plot([x], [y], marker="o", markersize=3, color=colour, linestyle="none", label=label,
-            zorder=4)
+    ax.add_patch(
+        Circle((x, y), radius, facecolor="none", edgecolor=colour, linewidth=1.6, zorder=4)
+    )
+    ax.plot(
+        [x, x + radius * math.cos(heading)],
+        [y, y + radius * math.sin(heading)],
+        color=colour,
+        linewidth=1.6,
+        zorder=4,
+    )
+    ax.plot(
+        [x], [y], marker="o", markersize=3, color=colour, linestyle="none", label=label, zorder=4
+    )
 
 
 # --- the traces ---------------------------------------------------------------------
@@ -138,8 +179,15 @@ def _robot(ax, pose: tuple[float, float, float], radius: float, colour: str,
 def _draw_trace(ax, name: str, times: list[float], values: list) -> None:
     lines = _columns(name, values)
     if not lines:
-        ax.text(0.5, 0.5, f"{name}: no numeric value to draw", transform=ax.transAxes,
-                ha="center", va="center", color="0.4")
+        ax.text(
+            0.5,
+            0.5,
+            f"{name}: no numeric value to draw",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            color="0.4",
+        )
     booleans = all(_kind(vs) == "bool" for vs in lines.values())
     integers = all(_kind(vs) in ("int", "bool") for vs in lines.values())
     for label, vs in lines.items():
@@ -157,8 +205,9 @@ def _draw_trace(ax, name: str, times: list[float], values: list) -> None:
         ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_ylabel(name, rotation=0, ha="right", va="center")
     if len(lines) > 1:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0,
-                  frameon=False, fontsize=8)
+        ax.legend(
+            loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0, frameon=False, fontsize=8
+        )
     ax.grid(True, linewidth=0.3, alpha=0.5)
 
 

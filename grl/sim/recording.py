@@ -24,8 +24,9 @@ class Recorder:
         self.writer.writerow(["cycle", "time", *names])
 
     def record(self, cycle: int, time: float, values: dict) -> None:
-        self.writer.writerow([cycle, repr(round(time, 9)),
-                              *(write_string(v) for v in values.values())])
+        self.writer.writerow(
+            [cycle, repr(round(time, 9)), *(write_string(v) for v in values.values())]
+        )
 
     def close(self) -> None:
         self.file.close()

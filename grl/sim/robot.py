@@ -41,8 +41,9 @@ class Robot:
 
     def __post_init__(self) -> None:
         if self.sonar_model not in SONAR_MODELS:
-            raise ValueError(f"sonar model {self.sonar_model!r}: use one of "
-                             f"{', '.join(SONAR_MODELS)}")
+            raise ValueError(
+                f"sonar model {self.sonar_model!r}: use one of {', '.join(SONAR_MODELS)}"
+            )
         step = 2 * math.pi / self.sonar_count
         self.angles = np.arange(self.sonar_count) * step
         if self.sonar_model == "sector":  # SECTOR_RAYS rays spread across each sector
@@ -51,8 +52,9 @@ class Robot:
 
     def sonar(self, world: World) -> np.ndarray:
         """Ranges from the robot's rim, as the sonars read them (at most the range)."""
-        d = world.ray_distances(self.x, self.y, self.angles + self.heading,
-                                self.sonar_range + self.radius)
+        d = world.ray_distances(
+            self.x, self.y, self.angles + self.heading, self.sonar_range + self.radius
+        )
         if self.sonar_model == "sector":
             d = d.reshape(self.sonar_count, SECTOR_RAYS).min(axis=1)
         return np.clip(d - self.radius, 0.0, self.sonar_range)

@@ -28,8 +28,9 @@ PATH_POINTS = 4000
 class Simulation:
     """A program driving a robot in a world."""
 
-    def __init__(self, runtime: Runtime, world: World, robot: Robot | None = None,
-                 sonar: str = "ray") -> None:
+    def __init__(
+        self, runtime: Runtime, world: World, robot: Robot | None = None, sonar: str = "ray"
+    ) -> None:
         self.rt = runtime
         self.world = world
         self.robot = robot or Robot(*world.start, sonar_model=sonar)
@@ -40,8 +41,10 @@ class Simulation:
         self.driving: dict[str, int] = {}  # cycles in which each behavior drove the base
         self.cycles = 0
         if "base" not in runtime.names():
-            raise GrlError("the program has no output base: define (define-output base "
-                           "(rt-vector rotation translation)) to drive the robot")
+            raise GrlError(
+                "the program has no output base: define (define-output base "
+                "(rt-vector rotation translation)) to drive the robot"
+            )
         self.sensors: list[str] = []
         self.behaviors: list[str] | None = None  # named behaviors, known after a cycle
         self.command = (0.0, 0.0)  # the (rotation, translation) the robot was last given
@@ -59,8 +62,14 @@ class Simulation:
 
     def sense(self) -> dict[str, object]:
         r = self.robot
-        values = {"sonar": r.sonar(self.world), "bumper": r.bumper, "odometer": r.odometer,
-                  "pose-x": r.x, "pose-y": r.y, "heading": r.heading}
+        values = {
+            "sonar": r.sonar(self.world),
+            "bumper": r.bumper,
+            "odometer": r.odometer,
+            "pose-x": r.x,
+            "pose-y": r.y,
+            "heading": r.heading,
+        }
         self.readings = values["sonar"]
         return {s: values[s] for s in self.sensors}
 
@@ -71,8 +80,7 @@ class Simulation:
             self.rt.step()
             base = self.rt.value("base")
             if not isinstance(base, GroupValue) or base.fields != ("rotation", "translation"):
-                raise GrlError(f"base must be an rt-vector (rotation translation), "
-                               f"not {base!r}")
+                raise GrlError(f"base must be an rt-vector (rotation translation), not {base!r}")
         except GrlError:
             self.command = (0.0, 0.0)  # the zero command: the robot stands still
             self.faults += 1
@@ -121,8 +129,12 @@ class Simulation:
         from .picture import figure
 
         columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
-        return figure(self, columns, [r[1] for r in trace.rows] if trace is not None else [],
-                      {m: self.mark_points(m) for m in marks})
+        return figure(
+            self,
+            columns,
+            [r[1] for r in trace.rows] if trace is not None else [],
+            {m: self.mark_points(m) for m in marks},
+        )
 
     def mark_points(self, mark: str) -> list[tuple[float, float]]:
         """The points a `--mark` names, from the signals' last values: `X:Y` two
@@ -132,11 +144,12 @@ class Simulation:
 
         try:
             if ":" in mark:
-                xs, ys = (np.atleast_1d(np.asarray(self.rt.value(n), dtype=float))
-                          for n in mark.split(":", 1))
+                xs, ys = (
+                    np.atleast_1d(np.asarray(self.rt.value(n), dtype=float))
+                    for n in mark.split(":", 1)
+                )
                 if xs.shape != ys.shape:
-                    raise GrlError(f"mark {mark}: {xs.shape[0]} x values, "
-                                   f"{ys.shape[0]} y values")
+                    raise GrlError(f"mark {mark}: {xs.shape[0]} x values, {ys.shape[0]} y values")
                 return list(zip(xs.tolist(), ys.tolist()))
             v = self.rt.value(mark)
         except (TypeError, ValueError):
@@ -147,17 +160,21 @@ class Simulation:
 
     def summary(self) -> list[str]:
         r = self.robot
-        lines = [f"simulated {self.cycles} cycles ({self.cycles * self.rt.dt:.2f} s) "
-                 f"in world {self.world.name}",
-                 f"distance driven: {r.odometer:.0f} mm",
-                 f"collisions: {r.collisions}",
-                 f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad"]
+        lines = [
+            f"simulated {self.cycles} cycles ({self.cycles * self.rt.dt:.2f} s) "
+            f"in world {self.world.name}",
+            f"distance driven: {r.odometer:.0f} mm",
+            f"collisions: {r.collisions}",
+            f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
+        ]
         if self.driving and self.cycles:
             shares = sorted(self.driving.items(), key=lambda kv: -kv[1])
             blend = self.cycles - sum(self.driving.values())
-            lines.append("driving the base: " + ", ".join(
-                f"{b} {100 * n / self.cycles:.0f}%" for b, n in shares)
-                + (f", a blend {100 * blend / self.cycles:.0f}%" if blend else ""))
+            lines.append(
+                "driving the base: "
+                + ", ".join(f"{b} {100 * n / self.cycles:.0f}%" for b, n in shares)
+                + (f", a blend {100 * blend / self.cycles:.0f}%" if blend else "")
+            )
         return lines
 
 

@@ -87,27 +87,35 @@ def world_from_dict(d: dict, name: str = "world") -> World:
     `size` [width, height] is the world's boundary: its four edges are walls whether
     the file lists them or not, so no robot leaves the world."""
     if not isinstance(d, dict):
-        raise GrlError(f"world {name}: a world file holds one JSON object, not "
-                       f"{type(d).__name__}")
+        raise GrlError(f"world {name}: a world file holds one JSON object, not {type(d).__name__}")
     unknown = [k for k in d if k not in KEYS]
     if unknown:
-        raise GrlError(f"world {name}: unknown key {unknown[0]!r} (a world has "
-                       f"{', '.join(KEYS)})")
+        raise GrlError(f"world {name}: unknown key {unknown[0]!r} (a world has {', '.join(KEYS)})")
     size = _numbers(d.get("size", [4000, 4000]), 2, f"world {name}: size", "[width, height]")
     if size[0] <= 0 or size[1] <= 0:
         raise GrlError(f"world {name}: size must be two lengths above zero, not {list(size)}")
-    walls = [_numbers(w, 4, f"world {name}: walls[{i}]", "[x1, y1, x2, y2]")
-             for i, w in enumerate(_items(d.get("walls", []), f"world {name}: walls"))]
-    obstacles = [_numbers(o, 3, f"world {name}: obstacles[{i}]", "[x, y, radius]")
-                 for i, o in enumerate(_items(d.get("obstacles", []), f"world {name}: obstacles"))]
+    walls = [
+        _numbers(w, 4, f"world {name}: walls[{i}]", "[x1, y1, x2, y2]")
+        for i, w in enumerate(_items(d.get("walls", []), f"world {name}: walls"))
+    ]
+    obstacles = [
+        _numbers(o, 3, f"world {name}: obstacles[{i}]", "[x, y, radius]")
+        for i, o in enumerate(_items(d.get("obstacles", []), f"world {name}: obstacles"))
+    ]
     for i, (_, _, r) in enumerate(obstacles):
         if r <= 0:
             raise GrlError(f"world {name}: obstacles[{i}] has a radius of {r:g}, not above 0")
-    start = _numbers(d.get("start", [size[0] / 2, size[1] / 2, 0.0]), 3,
-                     f"world {name}: start", "[x, y, heading]")
+    start = _numbers(
+        d.get("start", [size[0] / 2, size[1] / 2, 0.0]),
+        3,
+        f"world {name}: start",
+        "[x, y, heading]",
+    )
     if not (0 < start[0] < size[0] and 0 < start[1] < size[1]):
-        raise GrlError(f"world {name}: start ({start[0]:g}, {start[1]:g}) is outside its "
-                       f"size {size[0]:g} x {size[1]:g}")
+        raise GrlError(
+            f"world {name}: start ({start[0]:g}, {start[1]:g}) is outside its "
+            f"size {size[0]:g} x {size[1]:g}"
+        )
     w, h = size
     for edge in ((0, 0, w, 0), (w, 0, w, h), (w, h, 0, h), (0, h, 0, 0)):
         if edge not in walls and (edge[2], edge[3], edge[0], edge[1]) not in walls:
@@ -115,8 +123,13 @@ def world_from_dict(d: dict, name: str = "world") -> World:
     label = d.get("name", name)
     if not isinstance(label, str):
         raise GrlError(f"world {name}: name must be a string, not {label!r}")
-    return World(label, size, np.array(walls, dtype=float).reshape(-1, 4),
-                 np.array(obstacles, dtype=float).reshape(-1, 3), start)
+    return World(
+        label,
+        size,
+        np.array(walls, dtype=float).reshape(-1, 4),
+        np.array(obstacles, dtype=float).reshape(-1, 3),
+        start,
+    )
 
 
 def _items(value: object, what: str) -> list:
@@ -126,8 +139,11 @@ def _items(value: object, what: str) -> list:
 
 
 def _numbers(value: object, n: int, what: str, shape: str) -> tuple:
-    ok = (isinstance(value, list) and len(value) == n
-          and all(type(v) in (int, float) and np.isfinite(v) for v in value))
+    ok = (
+        isinstance(value, list)
+        and len(value) == n
+        and all(type(v) in (int, float) and np.isfinite(v) for v in value)
+    )
     if not ok:
         raise GrlError(f"{what} must be {n} finite numbers {shape}, not {json.dumps(value)}")
     return tuple(float(v) for v in value)
@@ -142,13 +158,13 @@ def load_world(spec: str) -> World:
         text = path.read_text(encoding="utf-8")
     except OSError:
         names = ", ".join(sorted(p.stem for p in WORLDS_DIR.glob("*.json")))
-        raise GrlError(f"no world {spec!r}: give a bundled world ({names}) or a JSON "
-                       "file") from None
+        raise GrlError(
+            f"no world {spec!r}: give a bundled world ({names}) or a JSON file"
+        ) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
-        raise GrlError(f"{path}:{e.lineno}:{e.colno}: world file is not JSON: {e.msg}") \
-            from None
+        raise GrlError(f"{path}:{e.lineno}:{e.colno}: world file is not JSON: {e.msg}") from None
     return world_from_dict(data, path.stem)
 
 

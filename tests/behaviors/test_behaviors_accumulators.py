@@ -64,8 +64,8 @@ def test_contributing_a_named_behavior_again_moves_it(rt):
 
 def test_reloading_a_file_contributes_named_behaviors_once(tmp_path):
     (tmp_path / "push.grl").write_text(
-        "(define-signal forward (behavior 1 (rt-vector 0 100)))\n"
-        "(contribute! push forward 1)\n")
+        "(define-signal forward (behavior 1 (rt-vector 0 100)))\n(contribute! push forward 1)\n"
+    )
     rt = Runtime()
     rt.eval("(define-accumulator push behavior-+)")
     for _ in range(3):
@@ -88,8 +88,11 @@ def test_redefining_the_combiner_keeps_the_contributions(rt):
 
 
 def test_a_rejected_contribution_is_taken_back(rt):
-    with pytest.raises(LinkError, match="motor vectors do not agree: the contribution at "
-                       "<eval>:2:3's is a scalar, avoid's is a symbol"):
+    with pytest.raises(
+        LinkError,
+        match="motor vectors do not agree: the contribution at "
+        "<eval>:2:3's is a scalar, avoid's is a symbol",
+    ):
         rt.eval("\n  (contribute! drive (behavior #t 5) 30)")
     assert motor(rt, 6.0) == "avoid"
     rt.eval("(contribute! drive (behavior (> x 9) 'stop) 30)")
@@ -119,15 +122,23 @@ def test_no_contributions_yet_is_inactive():
     assert repr(rt.value("drive")) == "(behavior #f 0)"
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    ("(define-accumulator a 5)", "the combiner must be a procedure"),
-    ("(define-accumulator 5 behavior-or)", "define-accumulator"),
-    ("(define-accumulator a behavior-or) (contribute! a (behavior #t 1) 'high)",
-     "the priority must be a number"),
-    ("(define-signal s 1) (contribute! s (behavior #t 1) 1)", "expected an accumulator"),
-    ("(define-accumulator a (lambda (b) b)) (contribute! a (behavior #t 1) 1) "
-     "(contribute! a (behavior #t 2) 2)", "accumulator a"),
-])
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("(define-accumulator a 5)", "the combiner must be a procedure"),
+        ("(define-accumulator 5 behavior-or)", "define-accumulator"),
+        (
+            "(define-accumulator a behavior-or) (contribute! a (behavior #t 1) 'high)",
+            "the priority must be a number",
+        ),
+        ("(define-signal s 1) (contribute! s (behavior #t 1) 1)", "expected an accumulator"),
+        (
+            "(define-accumulator a (lambda (b) b)) (contribute! a (behavior #t 1) 1) "
+            "(contribute! a (behavior #t 2) 2)",
+            "accumulator a",
+        ),
+    ],
+)
 def test_errors(text, message):
     rt = Runtime()
     with pytest.raises(GrlError, match=message):

@@ -43,24 +43,38 @@ SCHEDULE = [  # (front, stuck, side), base
     ((3000, False, 400), "(rt-vector -0.2 200)"),
     ((3000, False, 3000), "(rt-vector 0.0 300)"),
 ]
-IN_CONTROL = ["wander", "follow-wall", "escape", "avoid", "avoid", "escape", "follow-wall",
-              "wander"]
+IN_CONTROL = [
+    "wander",
+    "follow-wall",
+    "escape",
+    "avoid",
+    "avoid",
+    "escape",
+    "follow-wall",
+    "wander",
+]
 
 
 def stack_source(kind: str) -> str:
     if STACKS[kind] is None:
         # the same stack gathered from contributions, in any order
-        return ("(define-accumulator drive behavior-or)\n"
-                "(contribute! drive wander 1)\n(contribute! drive avoid 4)\n"
-                "(contribute! drive follow-wall 2)\n(contribute! drive escape 3)\n")
+        return (
+            "(define-accumulator drive behavior-or)\n"
+            "(contribute! drive wander 1)\n(contribute! drive avoid 4)\n"
+            "(contribute! drive follow-wall 2)\n(contribute! drive escape 3)\n"
+        )
     return f"(define-signal drive {STACKS[kind]})\n"
 
 
 @pytest.mark.parametrize("kind", list(STACKS))
 def test_stack_cycle_by_cycle(kind):
     rt = Runtime()
-    rt.eval("(define-input front 3000) (define-input stuck #f) (define-input side 3000)"
-            + BEHAVIORS + stack_source(kind) + "(define-output base (motor-vector drive))")
+    rt.eval(
+        "(define-input front 3000) (define-input stuck #f) (define-input side 3000)"
+        + BEHAVIORS
+        + stack_source(kind)
+        + "(define-output base (motor-vector drive))"
+    )
     seen = []
     rt.on_output("base", lambda v: seen.append(repr(v)))
     for cycle, ((front, stuck, side), base) in enumerate(SCHEDULE):
@@ -70,8 +84,11 @@ def test_stack_cycle_by_cycle(kind):
         rt.step()
         assert repr(rt.value("base")) == base, f"cycle {cycle}"
         assert rt.value("drive")["activation-level"] is True
-        who = [n for n in ("avoid", "escape", "follow-wall", "wander")
-               if _active(rt.value(n)["activation-level"])][0]
+        who = [
+            n
+            for n in ("avoid", "escape", "follow-wall", "wander")
+            if _active(rt.value(n)["activation-level"])
+        ][0]
         assert who == IN_CONTROL[cycle], f"cycle {cycle}"
     assert seen == [b for _, b in SCHEDULE]
     assert "__f" not in rt.generated_source("drive")
@@ -91,12 +108,26 @@ def test_stack_through_grl_run_trace(tmp_path):
         f"\n(define-signal front (vector-ref #({fronts}) cycle))"
         f"\n(define-signal stuck (vector-ref #({stucks}) cycle))"
         f"\n(define-signal side (vector-ref #({sides}) cycle))"
-        + BEHAVIORS + stack_source("behavior-or")
-        + "(define-output base (motor-vector drive))\n")
+        + BEHAVIORS
+        + stack_source("behavior-or")
+        + "(define-output base (motor-vector drive))\n"
+    )
     out = subprocess.run(
-        [sys.executable, "-m", "grl", "run", str(program), "--cycles", str(len(SCHEDULE)),
-         "--trace", "base,front"],
-        capture_output=True, text=True, check=True).stdout.splitlines()
+        [
+            sys.executable,
+            "-m",
+            "grl",
+            "run",
+            str(program),
+            "--cycles",
+            str(len(SCHEDULE)),
+            "--trace",
+            "base,front",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.splitlines()
     assert out[0] == "cycle,time,base,front"
     rows = [line.split(",") for line in out[1:]]
     assert [r[0] for r in rows] == [str(i) for i in range(len(SCHEDULE))]
@@ -106,8 +137,11 @@ def test_stack_through_grl_run_trace(tmp_path):
 
 def test_redefining_a_layer_while_running():
     rt = Runtime()
-    rt.eval("(define-input front 3000) (define-input stuck #f) (define-input side 3000)"
-            + BEHAVIORS + stack_source("behavior-or"))
+    rt.eval(
+        "(define-input front 3000) (define-input stuck #f) (define-input side 3000)"
+        + BEHAVIORS
+        + stack_source("behavior-or")
+    )
     rt.set_input("stuck", True)
     rt.step()
     assert repr(rt.value("drive")["motor-vector"]) == "(rt-vector -0.5 -100)"

@@ -17,19 +17,35 @@ def scheme(x) -> str:
 
 def test_every_operator_case_in_one_trace(tmp_path):
     columns = list(zip(*ROWS))
-    lines = [f"(define-signal {name} (vector-ref #({' '.join(scheme(x) for x in col)}) cycle))"
-             for name, col in zip(("a1", "a2", "a3"), columns)]
-    lines += ["(define-signal b1 (behavior a1 (rt-vector 1 10)))",
-              "(define-signal b2 (behavior a2 (rt-vector 2 20)))",
-              "(define-signal b3 (behavior a3 (rt-vector 3 30)))"]
+    lines = [
+        f"(define-signal {name} (vector-ref #({' '.join(scheme(x) for x in col)}) cycle))"
+        for name, col in zip(("a1", "a2", "a3"), columns)
+    ]
+    lines += [
+        "(define-signal b1 (behavior a1 (rt-vector 1 10)))",
+        "(define-signal b2 (behavior a2 (rt-vector 2 20)))",
+        "(define-signal b3 (behavior a3 (rt-vector 3 30)))",
+    ]
     lines += [f"(define-signal r{k} {expr})" for k, expr in enumerate(EXPRS)]
     program = tmp_path / "operators.grl"
     program.write_text("\n" + "\n".join(lines) + "\n")
     names = [f"r{k}" for k in range(len(EXPRS))]
     out = subprocess.run(
-        [sys.executable, "-m", "grl", "run", str(program), "--cycles", str(len(ROWS)),
-         "--trace", ",".join(names)],
-        capture_output=True, text=True, check=True).stdout.splitlines()
+        [
+            sys.executable,
+            "-m",
+            "grl",
+            "run",
+            str(program),
+            "--cycles",
+            str(len(ROWS)),
+            "--trace",
+            ",".join(names),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.splitlines()
     assert out[0] == "cycle,time," + ",".join(names)
     trace = [line.split(",") for line in out[1:]]
     assert len(trace) == len(ROWS)

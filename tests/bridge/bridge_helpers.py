@@ -41,15 +41,20 @@ class Grl:
 
     def __init__(self, *args: str, cwd: Path = ROOT) -> None:
         self.args = args
-        self.proc = subprocess.Popen([sys.executable, "-m", "grl", *args], cwd=cwd,
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                     text=True)
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "grl", *args],
+            cwd=cwd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         self.out: list[str] = []
         self.err: list[str] = []
         self._lines: queue.Queue[str] = queue.Queue()
-        self._readers = [threading.Thread(target=self._read, args=(stream, into), daemon=True)
-                         for stream, into in ((self.proc.stdout, self.out),
-                                              (self.proc.stderr, self.err))]
+        self._readers = [
+            threading.Thread(target=self._read, args=(stream, into), daemon=True)
+            for stream, into in ((self.proc.stdout, self.out), (self.proc.stderr, self.err))
+        ]
         for t in self._readers:
             t.start()
 
@@ -71,8 +76,10 @@ class Grl:
                 continue
             if text in line:
                 return line
-        raise AssertionError(f"grl {' '.join(self.args)} never printed {text!r}; "
-                             f"stdout {''.join(self.out)!r} stderr {''.join(self.err)!r}")
+        raise AssertionError(
+            f"grl {' '.join(self.args)} never printed {text!r}; "
+            f"stdout {''.join(self.out)!r} stderr {''.join(self.err)!r}"
+        )
 
     def finish(self, timeout: float = 30.0, interrupt: bool = False) -> int:
         """Wait for the process to end (after a Ctrl-C if `interrupt`); its status."""
@@ -82,9 +89,10 @@ class Grl:
             rc = self.proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
             self.kill()
-            raise AssertionError(f"grl {' '.join(self.args)} did not end in {timeout} s; "
-                                 f"stdout {''.join(self.out)!r} stderr {''.join(self.err)!r}"
-                                 ) from None
+            raise AssertionError(
+                f"grl {' '.join(self.args)} did not end in {timeout} s; "
+                f"stdout {''.join(self.out)!r} stderr {''.join(self.err)!r}"
+            ) from None
         for t in self._readers:  # the last lines
             t.join(timeout=5)
         return rc
@@ -125,7 +133,9 @@ class Peer:
         def got(sample) -> None:
             with self._lock:
                 self.received.setdefault(str(sample.key_expr), []).append(
-                    (time.monotonic(), bytes(sample.payload.to_bytes())))
+                    (time.monotonic(), bytes(sample.payload.to_bytes()))
+                )
+
         self._subs.append(self.session.declare_subscriber(key, got))
 
     def messages(self, key: str, msgtype: str) -> list:
@@ -171,15 +181,27 @@ def header():
     return STORE.types["std_msgs/msg/Header"](stamp=t, frame_id="base_scan")
 
 
-def laser_scan(ranges, angle_min: float = -math.pi, increment: float = math.radians(1.0),
-               range_min: float = 0.12, range_max: float = 3.5):
+def laser_scan(
+    ranges,
+    angle_min: float = -math.pi,
+    increment: float = math.radians(1.0),
+    range_min: float = 0.12,
+    range_max: float = 3.5,
+):
     import numpy as np
 
     return STORE.types["sensor_msgs/msg/LaserScan"](
-        header=header(), angle_min=angle_min, angle_max=angle_min + increment * (len(ranges) - 1),
-        angle_increment=increment, time_increment=0.0, scan_time=0.05, range_min=range_min,
-        range_max=range_max, ranges=np.asarray(ranges, dtype=np.float32),
-        intensities=np.zeros(0, dtype=np.float32))
+        header=header(),
+        angle_min=angle_min,
+        angle_max=angle_min + increment * (len(ranges) - 1),
+        angle_increment=increment,
+        time_increment=0.0,
+        scan_time=0.05,
+        range_min=range_min,
+        range_max=range_max,
+        ranges=np.asarray(ranges, dtype=np.float32),
+        intensities=np.zeros(0, dtype=np.float32),
+    )
 
 
 def odometry(x: float, y: float, yaw: float):
@@ -188,14 +210,18 @@ def odometry(x: float, y: float, yaw: float):
     T = STORE.types
     pose = T["geometry_msgs/msg/Pose"](
         position=T["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
-        orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2),
-                                                      w=math.cos(yaw / 2)))
+        orientation=T["geometry_msgs/msg/Quaternion"](
+            x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)
+        ),
+    )
     zero3 = T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
     twist = T["geometry_msgs/msg/Twist"](linear=zero3, angular=zero3)
     return T["nav_msgs/msg/Odometry"](
-        header=header(), child_frame_id="base_footprint",
+        header=header(),
+        child_frame_id="base_footprint",
         pose=T["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.zeros(36)),
-        twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36)))
+        twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36)),
+    )
 
 
 def float64(value: float):
@@ -203,5 +229,14 @@ def float64(value: float):
 
 
 def is_zero(twist) -> bool:
-    return all(v == 0.0 for v in (twist.linear.x, twist.linear.y, twist.linear.z,
-                                  twist.angular.x, twist.angular.y, twist.angular.z))
+    return all(
+        v == 0.0
+        for v in (
+            twist.linear.x,
+            twist.linear.y,
+            twist.linear.z,
+            twist.angular.x,
+            twist.angular.y,
+            twist.angular.z,
+        )
+    )

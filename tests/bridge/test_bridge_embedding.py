@@ -33,8 +33,10 @@ def test_a_host_steps_the_bridge_on_its_own_session(robot_and_host):
     rt = Runtime(dt=0.05)
     rt.load(str(ROOT / "examples" / "wall-follow.grl"))
     bridge = Bridge(rt, "turtlebot", host, namespace="/robot1/")
-    assert bridge.mapping() == ["sonar <- robot1/scan (sensor_msgs/msg/LaserScan)",
-                                "base -> robot1/cmd_vel (geometry_msgs/msg/Twist)"]
+    assert bridge.mapping() == [
+        "sonar <- robot1/scan (sensor_msgs/msg/LaserScan)",
+        "base -> robot1/cmd_vel (geometry_msgs/msg/Twist)",
+    ]
     scan = laser_scan([2.0] * 360)  # a wall 1.8 m from the rim all round
     deadline = time.monotonic() + 15
     while not any(not is_zero(t) for t in robot.messages("robot1/cmd_vel", TWIST)):
@@ -62,8 +64,10 @@ def test_a_host_steps_the_bridge_on_its_own_session(robot_and_host):
 def test_a_host_runs_the_bridge_in_real_time(robot_and_host):
     robot, host = robot_and_host
     rt = Runtime(dt=0.05)
-    rt.eval("(define-input sonar (make-vector 16 3000.0))"
-            "(define-output base (rt-vector 0.0 (vector-ref sonar 0)))")
+    rt.eval(
+        "(define-input sonar (make-vector 16 3000.0))"
+        "(define-output base (rt-vector 0.0 (vector-ref sonar 0)))"
+    )
     with Bridge(rt, "turtlebot", host, namespace="robot1") as bridge:
         stats = bridge.run(hz=50, seconds=0.5)  # no scan: the robot is held still
         assert stats["cycles"] >= 10 and stats["rate"] > 0
@@ -79,20 +83,28 @@ def test_keys_follow_zenoh_bridge_ros2dds():
     assert topic_key("/scan", "/fleet/robot2/") == "fleet/robot2/scan"
 
 
-BLOCKED = ("import sys; sys.modules['zenoh'] = None; sys.modules['rosbags'] = None; "
-           "from grl.cli import main; sys.exit(main(sys.argv[1:]))")
+BLOCKED = (
+    "import sys; sys.modules['zenoh'] = None; sys.modules['rosbags'] = None; "
+    "from grl.cli import main; sys.exit(main(sys.argv[1:]))"
+)
 
 
 @pytest.mark.parametrize("args", [["bridge", "examples/wall-follow.grl"], ["robot"]])
 def test_without_the_ros_extra_a_bridge_command_says_what_to_install(args):
-    r = subprocess.run([sys.executable, "-c", BLOCKED, *args], cwd=ROOT, capture_output=True,
-                       text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-c", BLOCKED, *args], cwd=ROOT, capture_output=True, text=True, timeout=60
+    )
     assert r.returncode == 1
     assert r.stderr == "error: the ROS 2 bridge needs the ros extra: pip install 'grl[ros]'\n"
 
 
 def test_without_the_ros_extra_grl_runs():
-    r = subprocess.run([sys.executable, "-c", BLOCKED, "run", "examples/wall-follow.grl",
-                        "--cycles", "2"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-c", BLOCKED, "run", "examples/wall-follow.grl", "--cycles", "2"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("cycle,time,base\n0,0.0,(rt-vector -0.8 400.0)\n")

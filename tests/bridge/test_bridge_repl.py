@@ -20,10 +20,23 @@ def repl_on(tmp_path):
     children = []
 
     def spawn(*args: str):
-        env = dict(os.environ, XDG_DATA_HOME=str(tmp_path), PROMPT_TOOLKIT_NO_CPR="1",
-                   TERM="xterm", COLUMNS="120", LINES="40")
-        child = pexpect.spawn(sys.executable, ["-m", "grl", "repl", *args], cwd=str(ROOT),
-                              env=env, encoding="utf-8", timeout=20, dimensions=(40, 120))
+        env = dict(
+            os.environ,
+            XDG_DATA_HOME=str(tmp_path),
+            PROMPT_TOOLKIT_NO_CPR="1",
+            TERM="xterm",
+            COLUMNS="120",
+            LINES="40",
+        )
+        child = pexpect.spawn(
+            sys.executable,
+            ["-m", "grl", "repl", *args],
+            cwd=str(ROOT),
+            env=env,
+            encoding="utf-8",
+            timeout=20,
+            dimensions=(40, 120),
+        )
         children.append(child)
         return child
 
@@ -43,9 +56,9 @@ def test_live_programming_the_served_robot(grl, peer, repl_on):
     child.expect(r"the robot \(turtlebot\) is driven now: .*base -> cmd_vel")
     child.expect("grl>")
     p.wait("cmd_vel", TWIST, lambda t: t.linear.x > 0)  # patrol heads for its first corner
-    child.send("(define-action (go-to (x 0.0) (y 0.0))\r"
-               "  (terminate-when #f)\r"
-               "  (rt-vector 0.25 0.0))\r")
+    child.send(
+        "(define-action (go-to (x 0.0) (y 0.0))\r  (terminate-when #f)\r  (rt-vector 0.25 0.0))\r"
+    )
     child.expect("redefined go-to")
     p.wait("cmd_vel", TWIST, lambda t: t.angular.z == 0.25 and t.linear.x == 0.0)
     # heading * inf is not finite whatever the heading: a motor fault
@@ -76,8 +89,9 @@ def test_a_repl_without_base_waits_to_drive(grl, peer, repl_on):
     child.expect("running without the robot until the program defines base")
     child.expect("grl>")
     child.send("(define-input sonar (make-vector 16 3000.0))\r")
-    child.send("(define-output base (rt-vector 0.0 (if (< (vector-ref sonar 0) 600.0) 0.0 "
-               "150.0)))\r")
+    child.send(
+        "(define-output base (rt-vector 0.0 (if (< (vector-ref sonar 0) 600.0) 0.0 150.0)))\r"
+    )
     child.expect(r"the robot \(turtlebot\) is driven now: sonar <- scan")
     p.wait("cmd_vel", TWIST, lambda t: t.linear.x == pytest.approx(0.15))
     child.sendeof()

@@ -14,8 +14,9 @@ TWIST = "geometry_msgs/msg/Twist"
 
 def twist(translation: float, rotation: float = 0.0):
     v3 = STORE.types["geometry_msgs/msg/Vector3"]
-    return STORE.types[TWIST](linear=v3(x=translation, y=0.0, z=0.0),
-                              angular=v3(x=0.0, y=0.0, z=rotation))
+    return STORE.types[TWIST](
+        linear=v3(x=translation, y=0.0, z=0.0), angular=v3(x=0.0, y=0.0, z=rotation)
+    )
 
 
 def summary_number(text: str, label: str) -> float:
@@ -61,8 +62,16 @@ def test_the_wall_follower_laps_the_served_corridor(grl):
     ep = endpoint()
     robot = grl("robot", "--world", "corridor", "--listen", ep)
     robot.wait_for("robot:")
-    bridge = grl("bridge", "examples/wall-follow.grl", "--robot", "turtlebot", "--connect", ep,
-                 "--seconds", "30")
+    bridge = grl(
+        "bridge",
+        "examples/wall-follow.grl",
+        "--robot",
+        "turtlebot",
+        "--connect",
+        ep,
+        "--seconds",
+        "30",
+    )
     assert bridge.finish(timeout=60) == 0, bridge.stderr
     assert robot.finish(interrupt=True) == 0
     assert summary_number(robot.stdout, "collisions") == 0
@@ -90,13 +99,16 @@ def test_two_namespaced_robots_and_bridges_do_not_hear_each_other(tmp_path, grl,
     for name, speed in (("robot1", 200.0), ("robot2", 100.0)):
         program = tmp_path / f"{name}.grl"
         program.write_text(DRIVE.format(speed=speed))
-        bridges.append(grl("bridge", str(program), "--connect", ep, "--namespace", name,
-                           "--seconds", "5"))
+        bridges.append(
+            grl("bridge", str(program), "--connect", ep, "--namespace", name, "--seconds", "5")
+        )
     for b in bridges:
         assert b.finish(timeout=40) == 0, b.stderr
     assert one.finish(interrupt=True) == 0 and two.finish(interrupt=True) == 0
-    speeds = {key: {round(t.linear.x, 6) for t in p.messages(key, TWIST)}
-              for key in ("robot1/cmd_vel", "robot2/cmd_vel")}
+    speeds = {
+        key: {round(t.linear.x, 6) for t in p.messages(key, TWIST)}
+        for key in ("robot1/cmd_vel", "robot2/cmd_vel")
+    }
     assert speeds == {"robot1/cmd_vel": {0.0, 0.2}, "robot2/cmd_vel": {0.0, 0.1}}
     assert "publishes robot1/scan" in one.stdout and "robot1/cmd_vel" in bridges[0].stdout
     d1 = summary_number(one.stdout, "distance driven")
@@ -104,7 +116,9 @@ def test_two_namespaced_robots_and_bridges_do_not_hear_each_other(tmp_path, grl,
     assert d1 > d2 > 100  # each drove at its own bridge's speed: 200 and 100 mm/s
     assert abs(d1 - 2 * d2) < 0.3 * d1
     for b, r in zip(bridges, (one, two)):  # each robot heard its own bridge only
-        published = sum(int(n) for n in re.search(r"commands sent: (\d+) .*zero commands: (\d+)",
-                                                   b.stdout).groups())
+        published = sum(
+            int(n)
+            for n in re.search(r"commands sent: (\d+) .*zero commands: (\d+)", b.stdout).groups()
+        )
         heard = int(re.search(r"cmd_vel: (\d+) commands", r.stdout).group(1))
         assert 0 < heard <= published

@@ -41,27 +41,28 @@ type = "std_msgs/msg/Float64MultiArray"
 def scan_ranges() -> list[float]:
     """360 beams, one a degree from -180: each sector shows one rule of REP 117."""
     r = {deg: 2.0 for deg in range(-180, 180)}
-    r[0], r[-3], r[5], r[-11] = math.nan, math.nan, 0.9, 0.4      # sector 0: NaN left out
+    r[0], r[-3], r[5], r[-11] = math.nan, math.nan, 0.9, 0.4  # sector 0: NaN left out
     for d in range(12, 34):
-        r[d] = math.nan                                          # sector 1: no valid reading
+        r[d] = math.nan  # sector 1: no valid reading
     for d in range(34, 57):
-        r[d] = math.inf                                          # sector 2: inf and a 3.1
+        r[d] = math.inf  # sector 2: inf and a 3.1
     r[40] = 3.1
     for d in range(57, 79):
-        r[d] = math.inf                                          # sector 3: nothing in range
-    r[90] = -math.inf                                            # sector 4: too close
-    r[100], r[110] = 0.05, 0.3                                   # sector 5: below range_min
+        r[d] = math.inf  # sector 3: nothing in range
+    r[90] = -math.inf  # sector 4: too close
+    r[100], r[110] = 0.05, 0.3  # sector 5: below range_min
     for d in range(124, 147):
-        r[d] = 3.6                                               # sector 6: above range_max
-    r[-175], r[175] = 0.25, 0.26                                 # sector 8: around +-180
+        r[d] = 3.6  # sector 6: above range_max
+    r[-175], r[175] = 0.25, 0.26  # sector 8: around +-180
     for d in range(-101, -78):
-        r[d] = 0.15                                              # sector 12: inside the rim
-    r[-12] = 1.0                                                 # sector 15
+        r[d] = 0.15  # sector 12: inside the rim
+    r[-12] = 1.0  # sector 15
     return [r[d] for d in range(-180, 180)]
 
 
-def expected_sonar(ranges: list[float], range_min: float = 0.12,
-                   range_max: float = 3.5) -> list[float]:
+def expected_sonar(
+    ranges: list[float], range_min: float = 0.12, range_max: float = 3.5
+) -> list[float]:
     """The profile's rule, written out: per sector the nearest valid range in mm from
     the rim (scale 1000, offset -200, within 0..3000); +inf is 3000, -inf is 0, NaN and
     ranges outside range_min..range_max are left out; no valid reading reads 0."""
@@ -227,19 +228,29 @@ SPEED = """
 """
 
 
-@pytest.mark.parametrize("speed, index, error", [
-    (0.0, 0, "the motor command base is not finite"),       # 100/0 is +inf
-    (1.0, 7, "vector-ref: index 7 is out of range"),        # a failed cycle
-])
-def test_a_faulty_command_stops_the_run_with_the_robot_at_zero(tmp_path, grl, peer, speed,
-                                                                index, error):
+@pytest.mark.parametrize(
+    "speed, index, error",
+    [
+        (0.0, 0, "the motor command base is not finite"),  # 100/0 is +inf
+        (1.0, 7, "vector-ref: index 7 is out of range"),  # a failed cycle
+    ],
+)
+def test_a_faulty_command_stops_the_run_with_the_robot_at_zero(
+    tmp_path, grl, peer, speed, index, error
+):
     (tmp_path / "speed.grl").write_text(SPEED)
     (tmp_path / "speed.toml").write_text(SPEED_PROFILE)
     ep = endpoint()
     p = peer(listen=ep)
     p.record("cmd_vel")
-    bridge = grl("bridge", str(tmp_path / "speed.grl"), "--robot", str(tmp_path / "speed.toml"),
-                 "--connect", ep)
+    bridge = grl(
+        "bridge",
+        str(tmp_path / "speed.grl"),
+        "--robot",
+        str(tmp_path / "speed.toml"),
+        "--connect",
+        ep,
+    )
     bridge.wait_for("bridge:")
     index_msg = STORE.types["std_msgs/msg/Int32"](data=0)
     deadline = time.monotonic() + 15
@@ -270,8 +281,18 @@ def test_the_end_of_seconds_leaves_a_zero_command(tmp_path, grl, peer):
     ep = endpoint()
     p = peer(listen=ep)
     p.record("cmd_vel")
-    bridge = grl("bridge", str(tmp_path / "speed.grl"), "--robot", str(tmp_path / "speed.toml"),
-                 "--connect", ep, "--seconds", "3", "--hz", "50")
+    bridge = grl(
+        "bridge",
+        str(tmp_path / "speed.grl"),
+        "--robot",
+        str(tmp_path / "speed.toml"),
+        "--connect",
+        ep,
+        "--seconds",
+        "3",
+        "--hz",
+        "50",
+    )
     bridge.wait_for("bridge:")
     index_msg = STORE.types["std_msgs/msg/Int32"](data=1)
     while bridge.proc.poll() is None:

@@ -21,7 +21,13 @@ def column(src: str, name: str, cycles: int) -> list:
 
 
 def test_a_counter_through_previous_counts():
-    assert column("(define-signal n)\n(define-signal n (previous (+ n 1) 0))", "n", 5) == [0, 1, 2, 3, 4]
+    assert column("(define-signal n)\n(define-signal n (previous (+ n 1) 0))", "n", 5) == [
+        0,
+        1,
+        2,
+        3,
+        4,
+    ]
 
 
 def test_a_feedback_loop_through_an_integrator_works():
@@ -37,17 +43,22 @@ def test_a_loop_through_two_signals_and_a_previous_works():
     assert column(src, "a", 4) == [0, 2, 4, 6]
 
 
-@pytest.mark.parametrize(("src", "names"), [
-    ("(define-signal n)\n(define-signal n (+ n 1))", ["n"]),
-    ("(define-signal a)\n(define-signal b (+ a 1))\n(define-signal a (* b 2))", ["a", "b"]),
-    ("(define-signal a)\n(define-signal c (- a))\n(define-signal b (+ c 1))\n(define-signal a (* b 2))",
-     ["a", "b", "c"]),
-    # latch, edges, toggle and true-time use this cycle's input: still a loop
-    ("(define-signal n)\n(define-signal n (latch (+ n 1) #t 0))", ["n"]),
-    ("(define-signal b)\n(define-signal b (not (rising-edge b)))", ["b"]),
-    ("(define-signal b)\n(define-signal b (toggle (not b) #f))", ["b"]),
-    ("(define-signal b)\n(define-signal b (< (true-time b) 1))", ["b"]),
-])
+@pytest.mark.parametrize(
+    ("src", "names"),
+    [
+        ("(define-signal n)\n(define-signal n (+ n 1))", ["n"]),
+        ("(define-signal a)\n(define-signal b (+ a 1))\n(define-signal a (* b 2))", ["a", "b"]),
+        (
+            "(define-signal a)\n(define-signal c (- a))\n(define-signal b (+ c 1))\n(define-signal a (* b 2))",
+            ["a", "b", "c"],
+        ),
+        # latch, edges, toggle and true-time use this cycle's input: still a loop
+        ("(define-signal n)\n(define-signal n (latch (+ n 1) #t 0))", ["n"]),
+        ("(define-signal b)\n(define-signal b (not (rising-edge b)))", ["b"]),
+        ("(define-signal b)\n(define-signal b (toggle (not b) #f))", ["b"]),
+        ("(define-signal b)\n(define-signal b (< (true-time b) 1))", ["b"]),
+    ],
+)
 def test_a_combinational_loop_is_a_cycle_error_naming_the_loop(src, names):
     rt = Runtime()
     with pytest.raises(CycleError) as e:
@@ -63,7 +74,9 @@ def test_a_combinational_loop_is_a_cycle_error_naming_the_loop(src, names):
 
 def test_a_loop_inside_one_definition_through_a_latch_is_refused():
     with pytest.raises(CycleError, match="combinational loop"):
-        Runtime().eval("(define-signal a) (define-signal l (latch (+ a 1) #t 0)) (define-signal a (* l 2))")
+        Runtime().eval(
+            "(define-signal a) (define-signal l (latch (+ a 1) #t 0)) (define-signal a (* l 2))"
+        )
 
 
 def test_an_unbound_name_is_refused_by_eval():
@@ -88,10 +101,13 @@ def test_a_declaration_defined_in_a_later_form_of_the_same_transaction_links():
     assert rt.value("x") == 42
 
 
-@pytest.mark.parametrize(("src", "words"), [
-    ("(define-input flag #f)\n(define-signal x (+ flag 1))", ["+", "flag", "bool"]),
-    ("(define-input mode 'fast)\n(define-signal x (< mode 3))", ["<", "mode", "symbol"]),
-])
+@pytest.mark.parametrize(
+    ("src", "words"),
+    [
+        ("(define-input flag #f)\n(define-signal x (+ flag 1))", ["+", "flag", "bool"]),
+        ("(define-input mode 'fast)\n(define-signal x (< mode 3))", ["<", "mode", "symbol"]),
+    ],
+)
 def test_a_type_clash_is_a_link_error(src, words):
     with pytest.raises(LinkError) as e:
         Runtime().eval("\n" + src)
@@ -177,7 +193,9 @@ def test_only_named_signals_and_what_they_read_are_computed():
 
 def test_a_constant_test_chooses_at_link_time_without_warnings(recwarn):
     rt = Runtime()
-    rt.eval("(define-signal k 5)\n(define-signal x (if k cycle 0))\n(define-signal e (rising-edge 5))")
+    rt.eval(
+        "(define-signal k 5)\n(define-signal x (if k cycle 0))\n(define-signal e (rising-edge 5))"
+    )
     rt.step(2)
     assert (rt.value("x"), rt.value("e")) == (1, False)
     assert "if" not in rt.generated_source("x")

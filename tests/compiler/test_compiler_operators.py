@@ -14,14 +14,57 @@ from grl.reader import write_string
 from grl.signals.lifting import runtime_value
 
 EXPRESSIONS = [
-    "(+ a b)", "(- a b)", "(* a b)", "(/ a b)", "(/ a)", "(/ a b 3)", "(- a)", "(+ a)", "(quotient a b)",
-    "(remainder a b)", "(modulo a b)", "(abs a)", "(min a b)", "(max a b)", "(max a 2.0)",
-    "(min a 2.5)", "(floor a)", "(ceiling a)", "(round a)", "(truncate a)", "(sqrt a)",
-    "(exp a)", "(log a)", "(log a 2)", "(sin a)", "(cos a)", "(tan a)", "(asin (/ a 10))",
-    "(acos (/ a 10))", "(atan a)", "(atan a b)", "(expt a b)", "(square a)", "(exact a)",
-    "(inexact a)", "(= a b)", "(< a b)", "(> a b)", "(<= a b)", "(>= a b)", "(< a b 10)",
-    "(not a)", "(eq? a b)", "(eqv? a b)", "(equal? a b)", "(zero? a)", "(positive? a)",
-    "(negative? a)", "(even? a)", "(odd? a)", "(clamp a 0 3)",
+    "(+ a b)",
+    "(- a b)",
+    "(* a b)",
+    "(/ a b)",
+    "(/ a)",
+    "(/ a b 3)",
+    "(- a)",
+    "(+ a)",
+    "(quotient a b)",
+    "(remainder a b)",
+    "(modulo a b)",
+    "(abs a)",
+    "(min a b)",
+    "(max a b)",
+    "(max a 2.0)",
+    "(min a 2.5)",
+    "(floor a)",
+    "(ceiling a)",
+    "(round a)",
+    "(truncate a)",
+    "(sqrt a)",
+    "(exp a)",
+    "(log a)",
+    "(log a 2)",
+    "(sin a)",
+    "(cos a)",
+    "(tan a)",
+    "(asin (/ a 10))",
+    "(acos (/ a 10))",
+    "(atan a)",
+    "(atan a b)",
+    "(expt a b)",
+    "(square a)",
+    "(exact a)",
+    "(inexact a)",
+    "(= a b)",
+    "(< a b)",
+    "(> a b)",
+    "(<= a b)",
+    "(>= a b)",
+    "(< a b 10)",
+    "(not a)",
+    "(eq? a b)",
+    "(eqv? a b)",
+    "(equal? a b)",
+    "(zero? a)",
+    "(positive? a)",
+    "(negative? a)",
+    "(even? a)",
+    "(odd? a)",
+    "(clamp a 0 3)",
 ]
 VALUES = [(7, 2), (-7, 2), (7.5, 2), (2, 7.0), (0, 3), (-2.5, -1), (3, 3), (4, 0.5)]
 
@@ -47,10 +90,26 @@ def test_run_time_scalar_agrees_with_compile_time(expr, ab):
     assert write_string(rt.value("x")) == write_string(expected)
 
 
-@pytest.mark.parametrize("expr", ["(+ v 1)", "(* v v)", "(- v)", "(/ v 2)", "(abs v)",
-                                  "(max v 2)", "(min v 2)", "(sqrt (abs v))", "(floor (/ v 3))",
-                                  "(< v 2)", "(= v 2)", "(zero? v)", "(clamp v 0 2)",
-                                  "(remainder v 2)", "(exact (round (/ v 2)))"])
+@pytest.mark.parametrize(
+    "expr",
+    [
+        "(+ v 1)",
+        "(* v v)",
+        "(- v)",
+        "(/ v 2)",
+        "(abs v)",
+        "(max v 2)",
+        "(min v 2)",
+        "(sqrt (abs v))",
+        "(floor (/ v 3))",
+        "(< v 2)",
+        "(= v 2)",
+        "(zero? v)",
+        "(clamp v 0 2)",
+        "(remainder v 2)",
+        "(exact (round (/ v 2)))",
+    ],
+)
 def test_run_time_vector_is_element_wise(expr):
     values = [4, -1, 2, 0]
     rt = Runtime()
@@ -66,8 +125,10 @@ def test_run_time_vector_is_element_wise(expr):
 
 def test_division_of_constants_folds_like_run_time_division():
     rt = Runtime()
-    rt.eval("(define-input six 6)\n(define-signal folded (/ 6 3))\n(define-signal computed (/ six 3))"
-            "\n(define-signal half (/ six 4))")
+    rt.eval(
+        "(define-input six 6)\n(define-signal folded (/ 6 3))\n(define-signal computed (/ six 3))"
+        "\n(define-signal half (/ six 4))"
+    )
     rt.step()
     assert (rt.value("folded"), rt.value("computed"), rt.value("half")) == (2, 2, 1.5)
     assert type(rt.value("computed")) is int

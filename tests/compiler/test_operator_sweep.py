@@ -37,13 +37,28 @@ PRELUDE = """
 """
 
 KINDS = [
-    "s", "n", "b", "y", "v", "bv",        # number (inexact, exact), boolean, symbol, vectors
-    "g", "h",                              # groups: an rt-vector, a behavior
-    "2", "0.5", "-1", "#t", "'a", "99999999999999999999", "+nan.0",  # constants
-    "#(1 2)", "\"x\"", "+",                # a Scheme vector, a string, a procedure
+    "s",
+    "n",
+    "b",
+    "y",
+    "v",
+    "bv",  # number (inexact, exact), boolean, symbol, vectors
+    "g",
+    "h",  # groups: an rt-vector, a behavior
+    "2",
+    "0.5",
+    "-1",
+    "#t",
+    "'a",
+    "99999999999999999999",
+    "+nan.0",  # constants
+    "#(1 2)",
+    '"x"',
+    "+",  # a Scheme vector, a string, a procedure
 ]
 
-OPERATORS = """
+OPERATORS = (
+    """
 + - * / quotient remainder modulo abs min max floor ceiling round truncate sqrt exp log
 sin cos tan asin acos atan expt square exact inexact = < > <= >= not eq? eqv? equal?
 zero? positive? negative? even? odd? clamp
@@ -53,7 +68,9 @@ behavior activation-level motor-vector compose-activation compose-motor-vector
 behavior-or behavior-max behavior-+ weighted-sum behavior-average suppress inhibit
 rt-vector xy-vector rt-vector-rotation xy-vector-y if
 previous integrator latch rising-edge falling-edge toggle true-time
-""".split() + ["(lift +)", "(lift (lambda (x) (* x 2)))"]
+""".split()
+    + ["(lift +)", "(lift (lambda (x) (* x 2)))"]
+)
 
 CONTEXTS = ["(define-signal a {})", "(define-signal a (behavior-or (behavior #t {}) h))"]
 
@@ -70,6 +87,7 @@ class Hang(Exception):
 def time_limit(what: str):
     def alarm(*_):
         raise Hang(f"{what} ran for more than {SECONDS} s")
+
     old = signal.signal(signal.SIGALRM, alarm)
     signal.setitimer(signal.ITIMER_REAL, SECONDS)
     try:
@@ -109,8 +127,10 @@ def test_an_operator_with_any_arguments_gives_a_network_or_a_grl_error(op, reque
     rt = Runtime()
     rt.eval(PRELUDE)
     cases = [(CONTEXTS[0], args) for args in argument_lists(op, full=3 if slow else 2)]
-    cases += [(CONTEXTS[1], args) for args in (argument_lists(op, full=2) if slow else
-                                               argument_lists(op, full=1, longest=1))]
+    cases += [
+        (CONTEXTS[1], args)
+        for args in (argument_lists(op, full=2) if slow else argument_lists(op, full=1, longest=1))
+    ]
     for ctx, args in cases:
         text = ctx.format(expression(op, args))
         with time_limit(text):
@@ -133,14 +153,18 @@ def check_cases(op: str, slow: bool) -> list[tuple]:
 
 
 @pytest.mark.parametrize("op", OPERATORS)
-def test_grl_check_of_an_operator_with_any_arguments_prints_one_located_error(op, tmp_path,
-                                                                              request):
+def test_grl_check_of_an_operator_with_any_arguments_prints_one_located_error(
+    op, tmp_path, request
+):
     for args in check_cases(op, request.config.getoption("--slow")):
         path = tmp_path / "case.grl"
         path.write_text(PRELUDE + "\n" + CONTEXTS[0].format(expression(op, args)) + "\n")
         out, err = io.StringIO(), io.StringIO()
-        with time_limit(str(args)), contextlib.redirect_stdout(out), \
-                contextlib.redirect_stderr(err):
+        with (
+            time_limit(str(args)),
+            contextlib.redirect_stdout(out),
+            contextlib.redirect_stderr(err),
+        ):
             status = main(["check", str(path)])
         assert status in (0, 1)
         if status == 1:
@@ -150,18 +174,28 @@ def test_grl_check_of_an_operator_with_any_arguments_prints_one_located_error(op
             assert out.getvalue().startswith(f"{path}: ok")
 
 
-@pytest.mark.parametrize("text", [
-    "(vector-region-circular s 12)", "(vector-min-region v)", "(vector-ref v)",
-    "(behavior-or (behavior #t (vector-region v 0)) h)",
-    "(vector-region-circular v 0 100000000)", "(make-vector 2 99999999999999999999)",
-    "(if (< s 1) (rt-vector 1.0 0.0) 300.0)", "(expt n 99999999999999999999)",
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "(vector-region-circular s 12)",
+        "(vector-min-region v)",
+        "(vector-ref v)",
+        "(behavior-or (behavior #t (vector-region v 0)) h)",
+        "(vector-region-circular v 0 100000000)",
+        "(make-vector 2 99999999999999999999)",
+        "(if (< s 1) (rt-vector 1.0 0.0) 300.0)",
+        "(expt n 99999999999999999999)",
+    ],
+)
 def test_grl_check_of_the_reported_escapes_is_one_located_line(text, tmp_path):
     path = tmp_path / "case.grl"
     path.write_text(PRELUDE + "\n(define-signal a " + text + ")\n")
     err = io.StringIO()
-    with time_limit(text), contextlib.redirect_stdout(io.StringIO()), \
-            contextlib.redirect_stderr(err):
+    with (
+        time_limit(text),
+        contextlib.redirect_stdout(io.StringIO()),
+        contextlib.redirect_stderr(err),
+    ):
         status = main(["check", str(path)]) if "expt" not in text else None
     if status is None:  # links; its first cycle must refuse the huge power, at once
         rt = Runtime()

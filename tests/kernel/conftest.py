@@ -20,15 +20,22 @@ def jupyter_home(tmp_path_factory) -> Iterator:
     """A prefix with the grl kernelspec (installed by `grl kernel install --prefix`),
     and the environment that makes Jupyter look only there."""
     home = tmp_path_factory.mktemp("jupyter")
-    done = subprocess.run([sys.executable, "-m", "grl", "kernel", "install", "--prefix",
-                           str(home / "prefix")], capture_output=True, text=True,
-                          timeout=TIMEOUT)
+    done = subprocess.run(
+        [sys.executable, "-m", "grl", "kernel", "install", "--prefix", str(home / "prefix")],
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+    )
     assert done.returncode == 0, done.stderr
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("JUPYTER_PATH", str(home / "prefix" / "share" / "jupyter"))
-        for var, folder in (("JUPYTER_RUNTIME_DIR", "runtime"), ("JUPYTER_DATA_DIR", "data"),
-                            ("JUPYTER_CONFIG_DIR", "config"), ("IPYTHONDIR", "ipython"),
-                            ("MPLCONFIGDIR", "mpl")):
+        for var, folder in (
+            ("JUPYTER_RUNTIME_DIR", "runtime"),
+            ("JUPYTER_DATA_DIR", "data"),
+            ("JUPYTER_CONFIG_DIR", "config"),
+            ("IPYTHONDIR", "ipython"),
+            ("MPLCONFIGDIR", "mpl"),
+        ):
             mp.setenv(var, str(home / folder))
         mp.setenv("JUPYTER_PLATFORM_DIRS", "1")
         yield home
@@ -81,8 +88,11 @@ def text(out: list[dict]) -> str:
     parts = []
     for m in out:
         c = m["content"]
-        parts.append(c.get("text") or c.get("data", {}).get("text/plain", "")
-                     or "\n".join(c.get("traceback", [])))
+        parts.append(
+            c.get("text")
+            or c.get("data", {}).get("text/plain", "")
+            or "\n".join(c.get("traceback", []))
+        )
     return "\n".join(p.rstrip("\n") for p in parts)
 
 

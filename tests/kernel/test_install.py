@@ -12,14 +12,19 @@ from .conftest import TIMEOUT, run, start, text
 
 
 def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, timeout=TIMEOUT)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=TIMEOUT
+    )
 
 
 def kernelspecs(jupyter_path: str) -> dict:
-    done = subprocess.run([sys.executable, "-m", "jupyter", "kernelspec", "list", "--json"],
-                          capture_output=True, text=True, timeout=TIMEOUT,
-                          env={**os.environ, "JUPYTER_PATH": jupyter_path})
+    done = subprocess.run(
+        [sys.executable, "-m", "jupyter", "kernelspec", "list", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+        env={**os.environ, "JUPYTER_PATH": jupyter_path},
+    )
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)["kernelspecs"]
 

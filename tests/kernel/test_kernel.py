@@ -63,7 +63,8 @@ def test_a_failing_cell_changes_nothing(kc):
     _, out = run(kc, ",step\nkept")
     assert result(out).endswith("kept} = 1")
     assert "fresh" not in run(kc, ",signals fresh")[1] and "fresh" not in text(
-        run(kc, ",signals fresh")[1])
+        run(kc, ",signals fresh")[1]
+    )
 
 
 def test_a_meta_command_line_follows_the_forms_of_its_cell(kc):
@@ -75,8 +76,10 @@ def test_completion_offers_the_signals_with_the_prefix(kc):
     reply = kc.complete("(+ 1 speed-", 11, reply=True, timeout=TIMEOUT)["content"]
     assert reply["matches"] == ["speed-left", "speed-right"]
     assert (reply["cursor_start"], reply["cursor_end"]) == (5, 11)
-    assert "mission" in kc.complete("(start (miss", 12, reply=True,
-                                    timeout=TIMEOUT)["content"]["matches"]
+    assert (
+        "mission"
+        in kc.complete("(start (miss", 12, reply=True, timeout=TIMEOUT)["content"]["matches"]
+    )
     reply = kc.complete(",pl", 3, reply=True, timeout=TIMEOUT)["content"]
     assert reply["matches"] == ["plans", "plot"]
 
@@ -119,8 +122,11 @@ def test_show_dot_draws_the_network(kc):
 
 
 def test_a_redefinition_while_the_loop_drives_the_robot_and_a_plot(kc):
-    reply, out = run(kc, ",sim arena\n(define-output base (rt-vector 0.0 100.0))\n"
-                         "(start (mission))\n,trace phase\n,run")
+    reply, out = run(
+        kc,
+        ",sim arena\n(define-output base (rt-vector 0.0 100.0))\n"
+        "(start (mission))\n,trace phase\n,run",
+    )
     assert reply["status"] == "ok", text(out)
     assert "driven by base" in text(out)
     assert _until(kc, ",plans", "mission: waiting")
@@ -134,8 +140,7 @@ def test_a_redefinition_while_the_loop_drives_the_robot_and_a_plot(kc):
     assert "arena" in png["text/plain"] and "phase" in png["text/plain"]
     import matplotlib.image
 
-    picture = matplotlib.image.imread(io.BytesIO(base64.b64decode(png["image/png"])),
-                                      format="png")
+    picture = matplotlib.image.imread(io.BytesIO(base64.b64decode(png["image/png"])), format="png")
     assert picture.shape[0] > 100 and picture.shape[1] > 100
     run(kc, ",untrace")
 
@@ -179,7 +184,6 @@ def _busy(kc, msg_id: str) -> None:
     deadline = time.monotonic() + TIMEOUT
     while time.monotonic() < deadline:
         msg = kc.get_iopub_msg(timeout=TIMEOUT)
-        if (msg["parent_header"].get("msg_id") == msg_id
-                and msg["msg_type"] == "execute_input"):
+        if msg["parent_header"].get("msg_id") == msg_id and msg["msg_type"] == "execute_input":
             return
     raise AssertionError("the cell never started")

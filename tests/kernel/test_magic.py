@@ -42,13 +42,18 @@ def test_a_mistake_is_its_located_message_without_a_python_traceback(kc):
 
 
 def test_a_trace_as_a_data_frame_and_a_simulation_picture_inline(kc):
-    reply, out = run(kc, """\
+    reply, out = run(
+        kc,
+        """\
 %%grl --runtime robot
 (define-input sonar (make-vector 16 5000.0))
 (define-signal ahead (vector-ref sonar 0))
-(define-output base (rt-vector 0.3 200.0))""")
+(define-output base (rt-vector 0.3 200.0))""",
+    )
     assert reply["status"] == "ok", text(out)
-    reply, out = run(kc, """\
+    reply, out = run(
+        kc,
+        """\
 import matplotlib
 backend = matplotlib.get_backend()
 from grl.sim import Simulation, load_world
@@ -58,7 +63,9 @@ for _ in range(40):
     sim.step()
 frame = trace.to_frame()
 print(type(frame).__name__, len(frame), list(frame.columns))
-sim.plot(trace)""", timeout=TIMEOUT)
+sim.plot(trace)""",
+        timeout=TIMEOUT,
+    )
     assert reply["status"] == "ok", text(out)
     assert "DataFrame 40 ['time', 'ahead']" in text(out)
     [picture] = [m["content"]["data"] for m in out if m["msg_type"] == "execute_result"]

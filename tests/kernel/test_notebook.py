@@ -32,8 +32,12 @@ def shown(cell) -> list[tuple[str, tuple, str]]:
 def test_the_tour_runs_and_shows_what_it_stores(jupyter_home):
     stored = nbformat.read(TOUR, as_version=4)
     fresh = nbformat.read(TOUR, as_version=4)
-    nbclient.NotebookClient(fresh, timeout=TIMEOUT, kernel_name="grl",
-                            resources={"metadata": {"path": str(TOUR.parent)}}).execute()
+    nbclient.NotebookClient(
+        fresh,
+        timeout=TIMEOUT,
+        kernel_name="grl",
+        resources={"metadata": {"path": str(TOUR.parent)}},
+    ).execute()
     code = [(a, b) for a, b in zip(stored.cells, fresh.cells) if a.cell_type == "code"]
     # the first cell pauses the loop, which ran a varying number of cycles till then
     for old, new in code[1:]:

@@ -16,8 +16,9 @@ EXAMPLES = Path(__file__).resolve().parent.parent.parent / "examples"
 
 
 def grl(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=timeout
+    )
 
 
 def read_mcap(path: Path) -> dict:
@@ -33,7 +34,12 @@ def read_mcap(path: Path) -> dict:
         channels = {}
         for c in summary.channels.values():
             s = summary.schemas.get(c.schema_id)
-            channels[c.topic] = (s.name, s.encoding, s.data.decode("utf-8", "replace"), c.message_encoding)
+            channels[c.topic] = (
+                s.name,
+                s.encoding,
+                s.data.decode("utf-8", "replace"),
+                c.message_encoding,
+            )
         messages: dict[str, list] = {}
         for _, channel, message in reader.iter_messages(log_time_order=True):
             messages.setdefault(channel.topic, []).append((message.log_time, message.data))

@@ -28,9 +28,12 @@ CYCLES = 300
 
 def start_sim(*args: str) -> tuple[subprocess.Popen, str]:
     """grl sim with a live view on a free loopback port: the process and its URL."""
-    p = subprocess.Popen([sys.executable, "-m", "grl", "sim", *args, "--foxglove",
-                          "127.0.0.1:0", "--quiet"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "grl", "sim", *args, "--foxglove", "127.0.0.1:0", "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     line = p.stderr.readline()
     m = re.search(r"foxglove: (ws://127\.0\.0\.1:\d+)", line)
     if m is None:
@@ -53,27 +56,48 @@ def channels_of(ws, wanted: set[str]) -> dict[str, dict]:
 
 def subscribe(ws, chans: dict, topics: list[str]) -> dict[int, str]:
     subs = {i + 1: t for i, t in enumerate(topics)}
-    ws.send(json.dumps({"op": "subscribe", "subscriptions": [
-        {"id": i, "channelId": chans[t]["id"]} for i, t in subs.items()]}))
+    ws.send(
+        json.dumps(
+            {
+                "op": "subscribe",
+                "subscriptions": [{"id": i, "channelId": chans[t]["id"]} for i, t in subs.items()],
+            }
+        )
+    )
     return subs
 
 
 def test_a_viewer_gets_the_channels_and_the_values_the_runtime_computed():
-    p, url = start_sim(str(EXAMPLES / "wall-follow.grl"), "--world", "corridor",
-                       "--cycles", str(CYCLES), "--watch", "front,right")
+    p, url = start_sim(
+        str(EXAMPLES / "wall-follow.grl"),
+        "--world",
+        "corridor",
+        "--cycles",
+        str(CYCLES),
+        "--watch",
+        "front,right",
+    )
     try:
         with connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=30) as ws:
             assert ws.subprotocol == "foxglove.sdk.v1"
-            topics = ["/grl/signals/front", "/grl/signals/right", "/grl/outputs/base",
-                      "/grl/inputs/sonar", "/grl/plans", "/grl/log", "/grl/pose",
-                      "/grl/sonar", "/grl/world", "/grl/path"]
+            topics = [
+                "/grl/signals/front",
+                "/grl/signals/right",
+                "/grl/outputs/base",
+                "/grl/inputs/sonar",
+                "/grl/plans",
+                "/grl/log",
+                "/grl/pose",
+                "/grl/sonar",
+                "/grl/world",
+                "/grl/path",
+            ]
             chans = channels_of(ws, set(topics))
             front = chans["/grl/signals/front"]
             assert front["encoding"] == "json" and front["schemaEncoding"] == "jsonschema"
             assert json.loads(front["schema"])["properties"]["value"] == {"type": "number"}
             assert chans["/grl/pose"]["schemaName"] == "foxglove.PoseInFrame"
-            subs = subscribe(ws, chans, ["/grl/signals/front", "/grl/outputs/base",
-                                         "/grl/world"])
+            subs = subscribe(ws, chans, ["/grl/signals/front", "/grl/outputs/base", "/grl/world"])
             got: dict[str, list] = {t: [] for t in subs.values()}
             try:
                 while True:
@@ -95,11 +119,13 @@ def test_a_viewer_gets_the_channels_and_the_values_the_runtime_computed():
     fronts = [json.loads(d) for _, d in got["/grl/signals/front"]]
     assert [m["cycle"] for m in fronts] == list(range(CYCLES))  # every cycle, in order
     assert [m["value"] for m in fronts] == trace.column("front")
-    assert [t for t, _ in got["/grl/signals/front"]] == [round(k * 0.05 * 1e9)
-                                                         for k in range(CYCLES)]
+    assert [t for t, _ in got["/grl/signals/front"]] == [
+        round(k * 0.05 * 1e9) for k in range(CYCLES)
+    ]
     bases = [json.loads(d)["value"] for _, d in got["/grl/outputs/base"]]
-    assert bases == [{"rotation": b["rotation"], "translation": b["translation"]}
-                     for b in trace.column("base")]
+    assert bases == [
+        {"rotation": b["rotation"], "translation": b["translation"]} for b in trace.column("base")
+    ]
     assert len(got["/grl/world"]) >= 1  # latched: sent to a viewer that subscribed late
 
 
@@ -119,11 +145,17 @@ def test_a_viewer_that_never_reads_costs_messages_not_cycles():
     message, so it stops taking data off its socket): the run still ends with every
     cycle run, while megabytes of messages are left unread."""
     cycles = 8000
-    p, url = start_sim(str(EXAMPLES / "wall-follow.grl"), "--world", "corridor",
-                       "--cycles", str(cycles), "--watch", "front,right")
+    p, url = start_sim(
+        str(EXAMPLES / "wall-follow.grl"),
+        "--world",
+        "corridor",
+        "--cycles",
+        str(cycles),
+        "--watch",
+        "front,right",
+    )
     try:
-        with connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=30,
-                     max_queue=1) as ws:
+        with connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=30, max_queue=1) as ws:
             ws.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
             chans = channels_of(ws, {"/grl/inputs/sonar", "/grl/sonar", "/grl/pose"})
             subscribe(ws, chans, sorted(chans))

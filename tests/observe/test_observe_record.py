@@ -11,8 +11,16 @@ CYCLES = 120
 
 def test_a_recording_has_every_channel_with_its_schema(tmp_path):
     rec = tmp_path / "patrol.mcap"
-    r = grl("sim", str(EXAMPLES / "patrol.grl"), "--cycles", str(CYCLES), "--record", str(rec),
-            "--watch", "visited,waypoints-x")
+    r = grl(
+        "sim",
+        str(EXAMPLES / "patrol.grl"),
+        "--cycles",
+        str(CYCLES),
+        "--record",
+        str(rec),
+        "--watch",
+        "visited,waypoints-x",
+    )
     assert r.returncode == 0, r.stderr
     got = read_mcap(rec)
     ch = got["channels"]
@@ -21,8 +29,10 @@ def test_a_recording_has_every_channel_with_its_schema(tmp_path):
         assert ch[f"/grl/inputs/{name}"][3] == "json"
     base = json.loads(ch["/grl/outputs/base"][2])
     assert base["title"] == "grl.rt-vector"
-    assert base["properties"]["value"]["properties"] == {"rotation": {"type": "number"},
-                                                         "translation": {"type": "number"}}
+    assert base["properties"]["value"]["properties"] == {
+        "rotation": {"type": "number"},
+        "translation": {"type": "number"},
+    }
     assert json.loads(ch["/grl/signals/visited"][2])["properties"]["value"] == {"type": "integer"}
     wx = json.loads(ch["/grl/signals/waypoints-x"][2])["properties"]["value"]
     assert wx == {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4}
@@ -36,12 +46,30 @@ def test_a_recording_has_every_channel_with_its_schema(tmp_path):
 
 def test_one_message_per_cycle_each_dt_apart(tmp_path):
     rec = tmp_path / "wall.mcap"
-    r = grl("sim", str(EXAMPLES / "wall-follow.grl"), "--world", "corridor", "--cycles",
-            str(CYCLES), "--dt", "0.1", "--record", str(rec), "--watch", "front")
+    r = grl(
+        "sim",
+        str(EXAMPLES / "wall-follow.grl"),
+        "--world",
+        "corridor",
+        "--cycles",
+        str(CYCLES),
+        "--dt",
+        "0.1",
+        "--record",
+        str(rec),
+        "--watch",
+        "front",
+    )
     assert r.returncode == 0, r.stderr
     got = read_mcap(rec)
-    for topic in ("/grl/inputs/sonar", "/grl/outputs/base", "/grl/signals/front", "/grl/plans",
-                  "/grl/pose", "/grl/sonar"):
+    for topic in (
+        "/grl/inputs/sonar",
+        "/grl/outputs/base",
+        "/grl/signals/front",
+        "/grl/plans",
+        "/grl/pose",
+        "/grl/sonar",
+    ):
         times = [t for t, _ in got["messages"][topic]]
         assert len(times) == CYCLES, topic
         assert times == [round(k * 0.1 * 1e9) for k in range(CYCLES)], topic
@@ -78,8 +106,12 @@ def test_plans_and_log_say_what_the_plans_did(tmp_path):
     first = {p["name"]: p for p in plans[0]["plans"]}
     assert first["patrol"]["kind"] == "plan" and first["patrol"]["running"] is True
     assert first["patrol"]["state"].startswith("patrol: ")
-    assert first["go-to"] == {"name": "go-to", "kind": "action", "running": False,
-                              "state": "go-to: idle"}
+    assert first["go-to"] == {
+        "name": "go-to",
+        "kind": "action",
+        "running": False,
+        "state": "go-to: idle",
+    }
     texts = [data for _, data in got["messages"]["/grl/log"]]  # foxglove.Log: text inside
     assert any(b"patrol started" in t for t in texts)
     assert any(b"go-to started" in t for t in texts) and any(b"go-to stopped" in t for t in texts)
@@ -97,16 +129,27 @@ def test_without_the_extra_the_error_says_how_to_install_it(tmp_path):
     import subprocess
     import sys
 
-    hide = ("import sys; sys.modules['foxglove'] = None; sys.modules['mcap'] = None; "
-            "import grl.observe; assert 'foxglove' not in [m for m in sys.modules "
-            "if sys.modules[m] is not None and m.startswith('foxglove')]; "
-            "from grl.cli import main; sys.exit(main(sys.argv[1:]))")
-    for args in (["sim", str(EXAMPLES / "patrol.grl"), "--cycles", "3",
-                  "--record", str(tmp_path / "run.mcap")],
-                 ["sim", str(EXAMPLES / "patrol.grl"), "--cycles", "3", "--foxglove"],
-                 ["run", str(EXAMPLES / "patrol.grl"), "--inputs", str(tmp_path / "r.mcap")]):
-        r = subprocess.run([sys.executable, "-c", hide, *args], capture_output=True,
-                           text=True, timeout=120)
+    hide = (
+        "import sys; sys.modules['foxglove'] = None; sys.modules['mcap'] = None; "
+        "import grl.observe; assert 'foxglove' not in [m for m in sys.modules "
+        "if sys.modules[m] is not None and m.startswith('foxglove')]; "
+        "from grl.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
+    for args in (
+        [
+            "sim",
+            str(EXAMPLES / "patrol.grl"),
+            "--cycles",
+            "3",
+            "--record",
+            str(tmp_path / "run.mcap"),
+        ],
+        ["sim", str(EXAMPLES / "patrol.grl"), "--cycles", "3", "--foxglove"],
+        ["run", str(EXAMPLES / "patrol.grl"), "--inputs", str(tmp_path / "r.mcap")],
+    ):
+        r = subprocess.run(
+            [sys.executable, "-c", hide, *args], capture_output=True, text=True, timeout=120
+        )
         assert r.returncode == 1, r.stderr
         assert r.stderr.strip().endswith("pip install 'grl[observe]'"), r.stderr
         assert "Traceback" not in r.stderr

@@ -16,8 +16,14 @@ from grl_repl.session import Session  # noqa: E402
 
 def test_a_watched_signal_and_a_redefinition_reach_the_viewer():
     lines: list[str] = []
-    s = Session(str(EXAMPLES / "patrol.grl"), "arena", 20.0, write=lines.append, run=False,
-                foxglove=("127.0.0.1", 0))
+    s = Session(
+        str(EXAMPLES / "patrol.grl"),
+        "arena",
+        20.0,
+        write=lines.append,
+        run=False,
+        foxglove=("127.0.0.1", 0),
+    )
     try:
         url = next(line.split(" ", 1)[1] for line in lines if line.startswith("foxglove: "))
         s.handle(",step 1")
@@ -29,9 +35,17 @@ def test_a_watched_signal_and_a_redefinition_reach_the_viewer():
             while not {"/grl/signals/visited", "/grl/log", "/grl/pose"} <= chans.keys():
                 msg = json.loads(ws.recv(timeout=30))
                 chans.update({c["topic"]: c for c in msg.get("channels", [])})
-            ws.send(json.dumps({"op": "subscribe", "subscriptions": [
-                {"id": 1, "channelId": chans["/grl/signals/visited"]["id"]},
-                {"id": 2, "channelId": chans["/grl/log"]["id"]}]}))
+            ws.send(
+                json.dumps(
+                    {
+                        "op": "subscribe",
+                        "subscriptions": [
+                            {"id": 1, "channelId": chans["/grl/signals/visited"]["id"]},
+                            {"id": 2, "channelId": chans["/grl/log"]["id"]},
+                        ],
+                    }
+                )
+            )
             sub, first = _frame(ws)
             while sub != 1:  # the log's last line may come first
                 sub, first = _frame(ws)

@@ -22,14 +22,27 @@ def scheme_value(text: str) -> object:
     return datum
 
 
-@pytest.mark.parametrize("program, world, watch", [
-    ("patrol.grl", "arena", "visited"),
-    ("wall-follow.grl", "corridor", "front"),
-])
+@pytest.mark.parametrize(
+    "program, world, watch",
+    [
+        ("patrol.grl", "arena", "visited"),
+        ("wall-follow.grl", "corridor", "front"),
+    ],
+)
 def test_a_replay_gives_every_output_of_every_cycle_again(tmp_path, program, world, watch):
     rec = tmp_path / "run.mcap"
-    r = grl("sim", str(EXAMPLES / program), "--world", world, "--seconds", "40",
-            "--record", str(rec), "--watch", watch)
+    r = grl(
+        "sim",
+        str(EXAMPLES / program),
+        "--world",
+        world,
+        "--seconds",
+        "40",
+        "--record",
+        str(rec),
+        "--watch",
+        watch,
+    )
     assert r.returncode == 0, r.stderr
     recorded = read_mcap(rec)
     base = values(recorded, "/grl/outputs/base")
@@ -37,8 +50,7 @@ def test_a_replay_gives_every_output_of_every_cycle_again(tmp_path, program, wor
     assert len(base) == 800
     assert len({(m["value"]["rotation"], m["value"]["translation"]) for m in base}) > 20
 
-    replay = grl("run", str(EXAMPLES / program), "--inputs", str(rec), "--trace",
-                 f"base,{watch}")
+    replay = grl("run", str(EXAMPLES / program), "--inputs", str(rec), "--trace", f"base,{watch}")
     assert replay.returncode == 0, replay.stderr
     rows = list(csv.reader(replay.stdout.splitlines()))
     assert rows[0] == ["cycle", "time", "base", watch]
@@ -51,8 +63,10 @@ def test_a_replay_gives_every_output_of_every_cycle_again(tmp_path, program, wor
 
 def test_a_program_with_other_inputs_is_refused(tmp_path):
     rec = tmp_path / "patrol.mcap"
-    assert grl("sim", str(EXAMPLES / "patrol.grl"), "--cycles", "20",
-               "--record", str(rec)).returncode == 0
+    assert (
+        grl("sim", str(EXAMPLES / "patrol.grl"), "--cycles", "20", "--record", str(rec)).returncode
+        == 0
+    )
     r = grl("run", str(EXAMPLES / "wall-follow.grl"), "--inputs", str(rec))
     assert r.returncode == 1
     assert f"{rec} records the input pose-x, which " in r.stderr
@@ -62,8 +76,10 @@ def test_a_program_with_other_inputs_is_refused(tmp_path):
 
 def test_a_program_missing_from_the_recording_is_refused(tmp_path):
     rec = tmp_path / "patrol.mcap"
-    assert grl("sim", str(EXAMPLES / "patrol.grl"), "--cycles", "20",
-               "--record", str(rec)).returncode == 0
+    assert (
+        grl("sim", str(EXAMPLES / "patrol.grl"), "--cycles", "20", "--record", str(rec)).returncode
+        == 0
+    )
     more = tmp_path / "more.grl"
     more.write_text(f'(include "{EXAMPLES / "patrol.grl"}")\n(define-input bumper #f)\n')
     r = grl("run", str(more), "--inputs", str(rec))
@@ -73,14 +89,27 @@ def test_a_program_missing_from_the_recording_is_refused(tmp_path):
 
 def test_an_input_of_another_type_is_refused(tmp_path):
     rec = tmp_path / "wall.mcap"
-    assert grl("sim", str(EXAMPLES / "wall-follow.grl"), "--world", "corridor", "--cycles",
-               "20", "--record", str(rec)).returncode == 0
+    assert (
+        grl(
+            "sim",
+            str(EXAMPLES / "wall-follow.grl"),
+            "--world",
+            "corridor",
+            "--cycles",
+            "20",
+            "--record",
+            str(rec),
+        ).returncode
+        == 0
+    )
     scalar = tmp_path / "scalar.grl"
     scalar.write_text("(define-input sonar 3000.0)\n(define-output base (rt-vector 0.0 sonar))\n")
     r = grl("run", str(scalar), "--inputs", str(rec))
     assert r.returncode == 1
-    assert f"{rec} does not fit the program: cycle 0: input sonar wants a scalar, " \
-           "got a vector of 16" in r.stderr
+    assert (
+        f"{rec} does not fit the program: cycle 0: input sonar wants a scalar, "
+        "got a vector of 16" in r.stderr
+    )
     assert r.stdout == ""
 
 

@@ -11,8 +11,9 @@ from grl import Runtime
 T, F = True, False
 
 
-def run(src: str, names: list[str], cycles: int, dt: float = 0.01,
-        rt: Runtime | None = None) -> dict[str, list]:
+def run(
+    src: str, names: list[str], cycles: int, dt: float = 0.01, rt: Runtime | None = None
+) -> dict[str, list]:
     """Evaluate `src` (one transaction), trace `names` for `cycles` cycles."""
     rt = rt if rt is not None else Runtime(dt=dt)
     rt.eval(src)

@@ -63,5 +63,9 @@ def test_an_action_names_itself_in_its_clauses():
     trace = rt.trace(["turn", "time"])
     rt.step(60)
     active = [b["activation-level"] for b in trace.column("turn")]
-    assert runs_of(active, trace.column("time")) == [1.1, 1.1, 1.1]  # > 0.95 s at 1.0, cleared a cycle later
+    assert runs_of(active, trace.column("time")) == [
+        1.1,
+        1.1,
+        1.1,
+    ]  # > 0.95 s at 1.0, cleared a cycle later
     assert rt.value("calls") == 3

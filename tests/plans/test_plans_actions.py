@@ -20,28 +20,40 @@ def drive(rt: Runtime, names: list[str], inputs: list[dict]) -> dict[str, list]:
 
 
 def test_the_defaults_an_action_is_idle_until_triggered_and_runs_until_stopped():
-    t = run("""
+    t = run(
+        """
 (define-action (a) 7)
 (define-signal ra (running? a))
-(define-signal mv (motor-vector a))""", ["ra", "mv"], 3)
+(define-signal mv (motor-vector a))""",
+        ["ra", "mv"],
+        3,
+    )
     assert t["ra"] == [F, F, F]
     assert t["mv"] == [7, 7, 7]
 
 
 def test_initially_running():
-    t = run("""
+    t = run(
+        """
 (define-action (a) (initially-running? #t) 7)
 (define-signal ra (running? a))
-(define-signal act (activation-level a))""", ["ra", "act"], 3)
+(define-signal act (activation-level a))""",
+        ["ra", "act"],
+        3,
+    )
     assert t["ra"] == [T, T, T]
     assert t["act"] == [T, T, T]
 
 
 def test_initially_running_with_terminate_when_already_true_stops_after_cycle_0():
     # cycle 0: triggered and terminate-when holds: clear (from cycle 1)
-    t = run("""
+    t = run(
+        """
 (define-action (a) (initially-running? #t) (terminate-when #t) 7)
-(define-signal ra (running? a))""", ["ra"], 3)
+(define-signal ra (running? a))""",
+        ["ra"],
+        3,
+    )
     assert t["ra"] == [T, F, F]
 
 
@@ -91,39 +103,55 @@ def test_clauses_and_motor_vector_see_the_argument_registers():
 
 
 def test_an_action_is_a_behavior_for_arbitration():
-    t = run("""
+    t = run(
+        """
 (define-action (a) (initially-running? #t) (rt-vector 0.5 100.0))
 (define-signal b a)
-(define-signal rot (rt-vector-rotation (motor-vector b)))""", ["b", "rot"], 1)
+(define-signal rot (rt-vector-rotation (motor-vector b)))""",
+        ["b", "rot"],
+        1,
+    )
     assert t["rot"] == [0.5]
     assert t["b"][0].values[0] is True  # the group's activation is the trigger
 
 
 def test_the_anonymous_action_form():
-    t = run("""
+    t = run(
+        """
 (define-input go #f)
 (define-signal a (action (x 3) (initially-running? #t) (terminate-when (>= cycle 1)) (+ x 1)))
 (define-signal ra (running? a))
-(define-signal mv (motor-vector a))""", ["ra", "mv"], 3)
+(define-signal mv (motor-vector a))""",
+        ["ra", "mv"],
+        3,
+    )
     assert t["ra"] == [T, T, F]
     assert t["mv"] == [4, 4, 4]
 
 
 def test_an_anonymous_action_with_no_argument_and_a_motor_vector_form():
-    t = run("""
+    t = run(
+        """
 (define-signal a (action (trigger-when (= cycle 1)) (rt-vector 1.0 2.0)))
 (define-signal ra (running? a))
-(define-signal tr (rt-vector-translation (motor-vector a)))""", ["ra", "tr"], 3)
+(define-signal tr (rt-vector-translation (motor-vector a)))""",
+        ["ra", "tr"],
+        3,
+    )
     assert t["ra"] == [F, F, T]
     assert t["tr"] == [2.0, 2.0, 2.0]
 
 
 def test_an_anonymous_action_can_be_called_by_its_name():
-    t = run("""
+    t = run(
+        """
 (define-register r 0)
 (define-signal a (action (x 0) (terminate-when #t) x))
 (define-plan (p) (a 5) (set! r 1))
-(start (p))""", ["p", "r"], 5)
+(start (p))""",
+        ["p", "r"],
+        5,
+    )
     assert t["p"] == [T, T, T, T, F]
     assert t["r"] == [0, 0, 0, 0, 1]
 
@@ -134,13 +162,17 @@ def test_re_triggering_a_running_action_overwrites_its_arguments():
     #   1    (set! r 1)        #t   1
     #   2    (start (a 2))     #t   1   a keeps running: unsynchronized
     #   3    idle              #t   2
-    t = run("""
+    t = run(
+        """
 (define-register r 0)
 (define-action (a (x 0)) x)
 (define-signal ax (motor-vector a))
 (define-signal ra (running? a))
 (define-plan (p) (start (a 1)) (set! r 1) (start (a 2)))
-(start (p))""", ["p", "ra", "ax"], 4)
+(start (p))""",
+        ["p", "ra", "ax"],
+        4,
+    )
     assert t["ra"] == [F, T, T, T]
     assert t["ax"] == [0, 1, 1, 2]
     assert t["p"] == [T, T, T, F]
@@ -156,11 +188,15 @@ def test_a_start_in_the_cycle_the_action_terminates_wins():
     #   4    (start (a))       #f             -                 #t
     #   5    (start (a))       #t             terminate: #f     q's #t wins
     #   6    while test        #t             terminate: #f     #f
-    t = run("""
+    t = run(
+        """
 (define-action (a) (terminate-when #t) 0)
 (define-signal ra (running? a))
 (define-plan (q) (while #t (start (a)) (start (a))))
-(start (q))""", ["ra"], 8)
+(start (q))""",
+        ["ra"],
+        8,
+    )
     assert t["ra"] == [F, F, T, T, F, T, T, F]
 
 
@@ -172,12 +208,16 @@ def test_a_plan_started_in_the_cycle_it_completes_runs_again_from_its_entry():
     #   4    entry again: wait passes        idle
     #   5    (set! n (+ n 1)): last state
     #   6    idle                                                     n = 2
-    t = run("""
+    t = run(
+        """
 (define-register n 0)
 (define-plan (q) (wait (>= cycle 2)) (set! n (+ n 1)))
 (define-plan (p) (wait (>= cycle 2)) (start (q)))
 (start (q))
-(start (p))""", ["q", "p", "n"], 8)
+(start (p))""",
+        ["q", "p", "n"],
+        8,
+    )
     assert t["q"] == [T, T, T, T, T, T, F, F]
     assert t["p"] == [T, T, T, T, F, F, F, F]
     assert t["n"] == [0, 0, 0, 0, 1, 1, 2, 2]
@@ -186,12 +226,16 @@ def test_a_plan_started_in_the_cycle_it_completes_runs_again_from_its_entry():
 def test_a_caller_defined_before_its_callee_still_beats_the_callees_completion():
     # as above, with the caller p defined before the callee q: p's (start (q)) in
     # cycle 3 still wins over q's own completion in cycle 3 (SPEC §7: self-writes first)
-    t = run("""
+    t = run(
+        """
 (define-register n 0)
 (define-plan (p) (wait (>= cycle 2)) (start (q)))
 (define-plan (q) (wait (>= cycle 2)) (set! n (+ n 1)))
 (start (q))
-(start (p))""", ["q", "p", "n"], 8)
+(start (p))""",
+        ["q", "p", "n"],
+        8,
+    )
     assert t["q"] == [T, T, T, T, T, T, F, F]
     assert t["n"] == [0, 0, 0, 0, 1, 1, 2, 2]
 
@@ -206,9 +250,13 @@ def test_a_callers_arguments_beat_the_callees_own_set_of_them(order):
     p = "(define-plan (p) (wait #t) (start (q 50)))"
     q = "(define-plan (q (x 0)) (set! x 7) (set! x 8) (set! r x) (wait #f))"
     defs = "\n".join([p, q] if order == "caller first" else [q, p])
-    t = run(f"""
+    t = run(
+        f"""
 (define-register r 0)
 {defs}
 (start (q 1))
-(start (p))""", ["r"], 4)
+(start (p))""",
+        ["r"],
+        4,
+    )
     assert t["r"] == [0, 0, 0, 50]

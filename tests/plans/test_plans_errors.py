@@ -22,119 +22,294 @@ def where(e: GrlError) -> tuple[int, int]:
     return e.span.line, e.span.col
 
 
-@pytest.mark.parametrize("src, kind, message, line, col", [
-    # a call of something that is neither action nor plan: at the call
-    ("""
+@pytest.mark.parametrize(
+    "src, kind, message, line, col",
+    [
+        # a call of something that is neither action nor plan: at the call
+        (
+            """
 (define-signal s 1)
 (define-plan (p)
-  (s))""", LinkError, "s is a signal, not an action or plan", 4, 3),
-    ("""
+  (s))""",
+            LinkError,
+            "s is a signal, not an action or plan",
+            4,
+            3,
+        ),
+        (
+            """
 (define-register reg 0)
 (define-plan (p)
-  (start (reg)))""", LinkError, "reg is a register, not an action or plan", 4, 3),
-    ("""
+  (start (reg)))""",
+            LinkError,
+            "reg is a register, not an action or plan",
+            4,
+            3,
+        ),
+        (
+            """
 (define-plan (p)
   (wait #t)
-  (q))""", LinkError, "q is not defined", 4, 3),
-    ("""
+  (q))""",
+            LinkError,
+            "q is not defined",
+            4,
+            3,
+        ),
+        (
+            """
 (define-input s 0)
 (define-plan (p)
-  (stop s))""", LinkError, "s is a input, not an action or plan", 4, 3),
-    ("""
+  (stop s))""",
+            LinkError,
+            "s is a input, not an action or plan",
+            4,
+            3,
+        ),
+        (
+            """
 (define-signal s 1)
 (define-plan (p)
-     (wait-action s))""", LinkError, "s is a signal, not an action or plan", 4, 6),
-    # wrong number of arguments: at the call
-    ("""
+     (wait-action s))""",
+            LinkError,
+            "s is a signal, not an action or plan",
+            4,
+            6,
+        ),
+        # wrong number of arguments: at the call
+        (
+            """
 (define-action (a (x 0)) x)
 (define-plan (p)
-  (a 1 2))""", LinkError, "p: a takes 1 argument, given 2", 4, 3),
-    ("""
+  (a 1 2))""",
+            LinkError,
+            "p: a takes 1 argument, given 2",
+            4,
+            3,
+        ),
+        (
+            """
 (define-plan (q (x 0) (y 0)) (wait #t))
 (define-plan (p)
-  (start (q 1)))""", LinkError, "p: q takes 2 arguments, given 1", 4, 3),
-    # set! of a non-register: at the set!
-    ("""
+  (start (q 1)))""",
+            LinkError,
+            "p: q takes 2 arguments, given 1",
+            4,
+            3,
+        ),
+        # set! of a non-register: at the set!
+        (
+            """
 (define-signal s 1)
 (define-plan (p)
-  (set! s 2))""", LinkError, "set!: s is not a register", 4, 3),
-    ("""
+  (set! s 2))""",
+            LinkError,
+            "set!: s is not a register",
+            4,
+            3,
+        ),
+        (
+            """
 (define-plan (p)
-  (set! nowhere 2))""", LinkError, "set!: nowhere is not a register", 3, 3),
-    # a reserved form name as an action or plan name: at the definition
-    ("""
-(define-action (wait) 0)""", SchemeError, "wait is a plan form and cannot name", 2, 1),
-    ("""
-(define-action (sleep (ms 0)) 0)""", SchemeError, "sleep is a plan form", 2, 1),
-    ("""
-(define-plan (while) (wait #t))""", SchemeError, "while is a plan form", 2, 1),
-    ("""
-(define-signal set! (action 0))""", LinkError, "set! is a plan form and cannot name an "
-     "action", 2, 1),
-    ("""
-(define-signal stop (plan (wait #t)))""", LinkError, "stop is a plan form and cannot name a "
-     "plan", 2, 1),
-    # recursion: at the call that closes the loop
-    ("""
+  (set! nowhere 2))""",
+            LinkError,
+            "set!: nowhere is not a register",
+            3,
+            3,
+        ),
+        # a reserved form name as an action or plan name: at the definition
+        (
+            """
+(define-action (wait) 0)""",
+            SchemeError,
+            "wait is a plan form and cannot name",
+            2,
+            1,
+        ),
+        (
+            """
+(define-action (sleep (ms 0)) 0)""",
+            SchemeError,
+            "sleep is a plan form",
+            2,
+            1,
+        ),
+        (
+            """
+(define-plan (while) (wait #t))""",
+            SchemeError,
+            "while is a plan form",
+            2,
+            1,
+        ),
+        (
+            """
+(define-signal set! (action 0))""",
+            LinkError,
+            "set! is a plan form and cannot name an action",
+            2,
+            1,
+        ),
+        (
+            """
+(define-signal stop (plan (wait #t)))""",
+            LinkError,
+            "stop is a plan form and cannot name a plan",
+            2,
+            1,
+        ),
+        # recursion: at the call that closes the loop
+        (
+            """
 (define-plan (p)
   (wait #t)
-  (p))""", CycleError, "recursive plans (p calls itself): p -> p", 4, 3),
-    ("""
+  (p))""",
+            CycleError,
+            "recursive plans (p calls itself): p -> p",
+            4,
+            3,
+        ),
+        (
+            """
 (define-plan (p) (q))
 (define-plan (q)
-  (p))""", CycleError, "recursive plans (mutual recursion): q -> p -> q", 4, 3),
-    ("""
+  (p))""",
+            CycleError,
+            "recursive plans (mutual recursion): q -> p -> q",
+            4,
+            3,
+        ),
+        (
+            """
 (define-plan (p) (q))
 (define-plan (q) (while #t (r)))
-(define-plan (r) (if #t (p)))""", CycleError, "r -> p -> q -> r", 4, 25),
-    # a write of the wrong type or shape: a register's type is its initial value's
-    ("""
+(define-plan (r) (if #t (p)))""",
+            CycleError,
+            "r -> p -> q -> r",
+            4,
+            25,
+        ),
+        # a write of the wrong type or shape: a register's type is its initial value's
+        (
+            """
 (define-register r 0)
 (define-plan (p)
-  (set! r #t))""", LinkError, "p: type clash: #t is a boolean but r holds a number", 4, 3),
-    ("""
+  (set! r #t))""",
+            LinkError,
+            "p: type clash: #t is a boolean but r holds a number",
+            4,
+            3,
+        ),
+        (
+            """
 (define-action (go (v (vector 0 0))) v)
 (define-plan (p)
-  (go 5))""", LinkError, "5 is a number but go arg v holds a vector of 2 numbers", 4, 3),
-    ("""
+  (go 5))""",
+            LinkError,
+            "5 is a number but go arg v holds a vector of 2 numbers",
+            4,
+            3,
+        ),
+        (
+            """
 (define-register r 0)
 (define-plan (p)
   (let ((b #t))
-    (set! r b)))""", LinkError, "b is a boolean but r holds a number", 5, 5),
-    ("""
+    (set! r b)))""",
+            LinkError,
+            "b is a boolean but r holds a number",
+            5,
+            5,
+        ),
+        (
+            """
 (define-plan (p)
-  (sleep #t))""", LinkError, "sleep: the duration #t is a boolean, not a number", 3, 3),
-    # a group where a plan needs a value, a type error in a plan's signal: at the form
-    ("""
+  (sleep #t))""",
+            LinkError,
+            "sleep: the duration #t is a boolean, not a number",
+            3,
+            3,
+        ),
+        # a group where a plan needs a value, a type error in a plan's signal: at the form
+        (
+            """
 (define-action (a) 0)
 (define-plan (p)
-  (wait a))""", LinkError, "a plan tests or passes a behavior, which is a group", 4, 3),
-    ("""
+  (wait a))""",
+            LinkError,
+            "a plan tests or passes a behavior, which is a group",
+            4,
+            3,
+        ),
+        (
+            """
 (define-register r 0)
 (define-plan (p)
-  (set! r (rt-vector 1 2)))""", LinkError, "passes a rt-vector, which is a group", 4, 3),
-    ("""
+  (set! r (rt-vector 1 2)))""",
+            LinkError,
+            "passes a rt-vector, which is a group",
+            4,
+            3,
+        ),
+        (
+            """
 (define-plan (p)
   (wait #t)
-  (wait (vector-ref cycle 0)))""", LinkError, "vector-ref: expected a vector signal", 4, 3),
-    # running? of something else: at the definition using it
-    ("""
+  (wait (vector-ref cycle 0)))""",
+            LinkError,
+            "vector-ref: expected a vector signal",
+            4,
+            3,
+        ),
+        # running? of something else: at the definition using it
+        (
+            """
 (define-signal s 1)
-(define-signal t (running? s))""", LinkError, "running?: s is not an action or plan", 3, 1),
-    # a malformed plan form: at the form
-    ("""
+(define-signal t (running? s))""",
+            LinkError,
+            "running?: s is not an action or plan",
+            3,
+            1,
+        ),
+        # a malformed plan form: at the form
+        (
+            """
 (define-plan (p)
-  (sleep))""", SchemeError, "sleep: bad syntax in plan", 3, 3),
-    ("""
+  (sleep))""",
+            SchemeError,
+            "sleep: bad syntax in plan",
+            3,
+            3,
+        ),
+        (
+            """
 (define-plan (p)
-  (if))""", SchemeError, "if: bad syntax in plan", 3, 3),
-    ("""
+  (if))""",
+            SchemeError,
+            "if: bad syntax in plan",
+            3,
+            3,
+        ),
+        (
+            """
 (define-plan (p)
-  42)""", SchemeError, "plan form expected, got 42: a plan body is made of", 3, 3),
-    ("""
+  42)""",
+            SchemeError,
+            "plan form expected, got 42: a plan body is made of",
+            3,
+            3,
+        ),
+        (
+            """
 (define-action (a)
-  (stop-when #t) 0)""", SchemeError, "unknown clause 'stop-when'", 3, 3),
-])
+  (stop-when #t) 0)""",
+            SchemeError,
+            "unknown clause 'stop-when'",
+            3,
+            3,
+        ),
+    ],
+)
 def test_each_error_names_its_cause_and_location(src, kind, message, line, col):
     e = error_of(src)
     assert isinstance(e, kind)
@@ -201,31 +376,47 @@ def test_a_rejected_transaction_does_not_carry_out_its_top_level_start():
     assert t["r"] == [0, 0]
 
 
-@pytest.mark.parametrize("call, message", [
-    (lambda rt: rt.start("p", 1), "start: p takes 0 arguments, given 1"),
-    (lambda rt: rt.start("b", True), "start: b arg x holds a number, given a bool"),
-    (lambda rt: rt.start("b", [1, 2]), "start: b arg x holds a number, given a number vector"),
-    (lambda rt: rt.start("nothing"), "nothing is not an action or plan"),
-    (lambda rt: rt.stop("r"), "r is not an action or plan"),
-    (lambda rt: rt.running("r"), "r is not an action or plan"),
-    (lambda rt: rt.plan_state("a"), "a is not a plan"),
-])
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda rt: rt.start("p", 1), "start: p takes 0 arguments, given 1"),
+        (lambda rt: rt.start("b", True), "start: b arg x holds a number, given a bool"),
+        (lambda rt: rt.start("b", [1, 2]), "start: b arg x holds a number, given a number vector"),
+        (lambda rt: rt.start("nothing"), "nothing is not an action or plan"),
+        (lambda rt: rt.stop("r"), "r is not an action or plan"),
+        (lambda rt: rt.running("r"), "r is not an action or plan"),
+        (lambda rt: rt.plan_state("a"), "a is not a plan"),
+    ],
+)
 def test_host_requests_of_the_wrong_thing_are_refused(call, message):
     rt = Runtime()
-    rt.eval("(define-register r 0)\n(define-action (a) 0)\n(define-plan (p) (set! r 1))\n"
-            "(define-action (b (x 0)) x)")
+    rt.eval(
+        "(define-register r 0)\n(define-action (a) 0)\n(define-plan (p) (set! r 1))\n"
+        "(define-action (b (x 0)) x)"
+    )
     with pytest.raises(GrlError, match=message):
         call(rt)
     assert steps(rt, ["p"], 1)["p"] == [F]
 
 
-@pytest.mark.parametrize("src, message, line, col", [
-    ("\n(define-plan (p (x 0)) (wait #t))\n(start (p))", "start: p takes 1 argument, given 0",
-     3, 1),
-    ("\n(start (nothing 1))", "nothing is not an action or plan", 2, 1),
-    ("\n(define-plan (p) (wait #t))\n  (stop nothing)", "nothing is not an action or plan",
-     3, 3),
-])
+@pytest.mark.parametrize(
+    "src, message, line, col",
+    [
+        (
+            "\n(define-plan (p (x 0)) (wait #t))\n(start (p))",
+            "start: p takes 1 argument, given 0",
+            3,
+            1,
+        ),
+        ("\n(start (nothing 1))", "nothing is not an action or plan", 2, 1),
+        (
+            "\n(define-plan (p) (wait #t))\n  (stop nothing)",
+            "nothing is not an action or plan",
+            3,
+            3,
+        ),
+    ],
+)
 def test_top_level_start_and_stop_errors_are_located(src, message, line, col):
     e = error_of(src)
     assert message in e.sentence()

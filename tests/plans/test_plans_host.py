@@ -15,10 +15,14 @@ from grl.errors import RunError
 
 
 def test_top_level_start_acts_from_cycle_0_when_nothing_has_run():
-    t = run("""
+    t = run(
+        """
 (define-register r 0)
 (define-plan (p (x 1) y) (set! r (+ x y)))
-(start (p 3 4))""", ["p", "r"], 3)
+(start (p 3 4))""",
+        ["p", "r"],
+        3,
+    )
     assert t["p"] == [T, F, F]
     assert t["r"] == [0, 7, 7]
 
@@ -144,8 +148,9 @@ def test_plan_states_are_generated_into_the_step_function():
 
 
 def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def test_grl_run_traces_the_worked_example(tmp_path):
@@ -181,8 +186,9 @@ def test_grl_check_reports_a_recursive_plan_with_its_location(tmp_path):
 def test_a_host_stop_and_start_between_two_cycles_cancel_out():
     # the plan never sees its trigger clear in a cycle: it goes on where it was
     rt = Runtime()
-    rt.eval("(define-register r 0)\n(define-plan (p) (wait (>= cycle 3)) (set! r cycle))"
-            "\n(start (p))")
+    rt.eval(
+        "(define-register r 0)\n(define-plan (p) (wait (>= cycle 3)) (set! r cycle))\n(start (p))"
+    )
     steps(rt, ["p"], 2)
     rt.stop("p")
     rt.start("p")

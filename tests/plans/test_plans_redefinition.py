@@ -20,10 +20,13 @@ CALLER = """
 """
 
 
-@pytest.mark.parametrize("redefine", [
-    "(define-action (a (x 0)) (* x 100))",
-    "(define-signal a (action (x 0) (* x 100)))",
-])
+@pytest.mark.parametrize(
+    "redefine",
+    [
+        "(define-action (a (x 0)) (* x 100))",
+        "(define-signal a (action (x 0) (* x 100)))",
+    ],
+)
 def test_redefining_a_called_action_keeps_its_trigger_and_arguments(redefine):
     # p calls a (x = 5) in cycle 0; a runs until stopped, p waits
     rt = Runtime()
@@ -39,10 +42,13 @@ def test_redefining_a_called_action_keeps_its_trigger_and_arguments(redefine):
     assert rt.plan_state("p").startswith("p: waiting for a")
 
 
-@pytest.mark.parametrize("redefine", [
-    "(define-action (a (x 0)) (terminate-when #t) x)",
-    "(define-signal a (action (x 0) (terminate-when #t) x))",
-])
+@pytest.mark.parametrize(
+    "redefine",
+    [
+        "(define-action (a (x 0)) (terminate-when #t) x)",
+        "(define-signal a (action (x 0) (terminate-when #t) x))",
+    ],
+)
 def test_a_redefined_action_that_now_terminates_lets_its_caller_move_on(redefine):
     rt = Runtime()
     rt.eval(CALLER)
@@ -81,10 +87,13 @@ LOOP = """
 """
 
 
-@pytest.mark.parametrize("redefine", [
-    "(define-plan (p (k 1)) (set! r (* k 100)) (while #t (set! r (+ r 1))))",
-    "(define-signal p (plan (set! r 200) (while #t (set! r (+ r 1)))))",
-])
+@pytest.mark.parametrize(
+    "redefine",
+    [
+        "(define-plan (p (k 1)) (set! r (* k 100)) (while #t (set! r (+ r 1))))",
+        "(define-signal p (plan (set! r 200) (while #t (set! r (+ r 1)))))",
+    ],
+)
 def test_redefining_a_running_plan_restarts_it_at_its_entry(redefine):
     # before: 0 test, 1 r := 2, 2 test, 3 r := 4
     # after (cycle 4 on): 4 entry: r := k * 100 with the current k = 2; 5 test; 6 r += 1

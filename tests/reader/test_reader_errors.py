@@ -120,9 +120,7 @@ def test_error_format_shows_file_line_column_and_caret() -> None:
     with pytest.raises(GrlSyntaxError) as info:
         read_all("(define x 1)\n(f #(1 . 2))\n", "robot.grl")
     assert info.value.format() == (
-        "robot.grl:2:8: syntax error: vectors cannot be dotted\n"
-        "  (f #(1 . 2))\n"
-        "         ^"
+        "robot.grl:2:8: syntax error: vectors cannot be dotted\n  (f #(1 . 2))\n         ^"
     )
 
 

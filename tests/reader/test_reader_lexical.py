@@ -77,8 +77,14 @@ NUMBERS = [
 
 def test_complex_numbers_in_a_list_keep_their_exactness() -> None:
     items = list(read_one("(1+2i +i -i 3.0+inf.0i +in -ix)"))
-    assert [type(x) for x in items] == [ExactComplex, ExactComplex, ExactComplex, complex,
-                                        Symbol, Symbol]
+    assert [type(x) for x in items] == [
+        ExactComplex,
+        ExactComplex,
+        ExactComplex,
+        complex,
+        Symbol,
+        Symbol,
+    ]
 
 
 @pytest.mark.parametrize(("source", "expected"), NUMBERS)
@@ -223,7 +229,11 @@ def test_symbols_are_interned() -> None:
 
 def test_case_folding_directives() -> None:
     assert read_all("Abc #!fold-case Abc #\\SPACE |Abc| #!no-fold-case Abc") == [
-        sym("Abc"), sym("abc"), C(" "), sym("Abc"), sym("Abc"),
+        sym("Abc"),
+        sym("abc"),
+        C(" "),
+        sym("Abc"),
+        sym("Abc"),
     ]
 
 
@@ -258,7 +268,7 @@ LISTS = [
     ("(a .b)", L("a", ".b")),
     ("(1 .5)", L(1, 0.5)),
     ("(a .. b)", L("a", "..", "b")),
-    ("(\"s\" #\\c 1.5 #t)", L(S("s"), C("c"), 1.5, True)),
+    ('("s" #\\c 1.5 #t)', L(S("s"), C("c"), 1.5, True)),
     ("(a;comment\nb)", L("a", "b")),
     ("(a . #;x b)", L("a", tail=sym("b"))),
     ("(a . b #;c)", L("a", tail=sym("b"))),
@@ -297,7 +307,7 @@ COMMENTS = [
     ("#| a #| nested |# b |# x", [sym("x")]),
     ("#|#|#||#|#|# x", [sym("x")]),
     ("#| multi\nline\n|# x", [sym("x")]),
-    ("#| \"|# x", [sym("x")]),  # strings are not special inside block comments
+    ('#| "|# x', [sym("x")]),  # strings are not special inside block comments
     ("a#| glued |#b", [sym("a"), sym("b")]),
     ("#;(skipped) x", [sym("x")]),
     ("#; (skipped) x", [sym("x")]),

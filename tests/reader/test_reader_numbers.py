@@ -47,10 +47,46 @@ def test_parse_number(text: str, radix: int, expected: object) -> None:
 
 
 NOT_NUMBERS = [
-    "", "+", "-", ".", "..", "...", "abc", "1a", "1+", "i", "2i", "1+2", "1@", "#x", "#e",
-    "#x#x1", "#e#i1", "#q1", "1/0", "1/", "/2", "1/2/3", "1.5/2", "1e", "1e+", "e1",
-    "#x1.5", "#b2", "#o8", "1_000", "\u0661", "١٢", "#e+inf.0", "#e+nan.0", "+inf.1",
-    "inf.0", "1.2.3", " 1", "1 ", "#e1e999999",
+    "",
+    "+",
+    "-",
+    ".",
+    "..",
+    "...",
+    "abc",
+    "1a",
+    "1+",
+    "i",
+    "2i",
+    "1+2",
+    "1@",
+    "#x",
+    "#e",
+    "#x#x1",
+    "#e#i1",
+    "#q1",
+    "1/0",
+    "1/",
+    "/2",
+    "1/2/3",
+    "1.5/2",
+    "1e",
+    "1e+",
+    "e1",
+    "#x1.5",
+    "#b2",
+    "#o8",
+    "1_000",
+    "\u0661",
+    "١٢",
+    "#e+inf.0",
+    "#e+nan.0",
+    "+inf.1",
+    "inf.0",
+    "1.2.3",
+    " 1",
+    "1 ",
+    "#e1e999999",
 ]
 
 
@@ -126,6 +162,7 @@ def test_exact_numbers_read_back_in_every_radix(radix: int, value: object) -> No
 # --- complex numbers (R7RS 7.1.1 <complex R>) ------------------------------------------
 # (text, exact parts (re, im), or inexact complex, and how format_number writes it back)
 
+
 def _exact(re: object, im: object) -> object:
     from grl.reader.exact_complex import rectangular
 
@@ -175,8 +212,11 @@ COMPLEX = [
     # <real R> @ <real R>
     ("1@0", 1, "1"),
     ("1@2", complex(math.cos(2), math.sin(2)), "-0.4161468365471424+0.9092974268256817i"),
-    ("-2@0.5", complex(-2 * math.cos(0.5), -2 * math.sin(0.5)),
-     "-1.7551651237807455-0.958851077208406i"),
+    (
+        "-2@0.5",
+        complex(-2 * math.cos(0.5), -2 * math.sin(0.5)),
+        "-1.7551651237807455-0.958851077208406i",
+    ),
     ("1.5@0", 1.5, "1.5"),
     # prefixes apply to both parts
     ("#d10+11i", _exact(10, 11), "10+11i"),
@@ -210,9 +250,29 @@ def test_complex_numbers_written_read_back(text: str, value: object, written: st
 
 
 NOT_COMPLEX = [
-    "1+2", "2i", "i", "1+2ii", "1+2i3", "1++2i", "1+-2i", "++i", "1e+2i", "1.5e+2i",
-    "1@", "@1", "1@2i", "1@2@3", "#e+inf.0i", "#e1+inf.0i", "1/0+i", "1+/2i", "+i+i",
-    "1+2j", "1+nan.1i", "inf.0i", "#x1.5+2i",
+    "1+2",
+    "2i",
+    "i",
+    "1+2ii",
+    "1+2i3",
+    "1++2i",
+    "1+-2i",
+    "++i",
+    "1e+2i",
+    "1.5e+2i",
+    "1@",
+    "@1",
+    "1@2i",
+    "1@2@3",
+    "#e+inf.0i",
+    "#e1+inf.0i",
+    "1/0+i",
+    "1+/2i",
+    "+i+i",
+    "1+2j",
+    "1+nan.1i",
+    "inf.0i",
+    "#x1.5+2i",
 ]
 
 
@@ -221,9 +281,14 @@ def test_not_complex_numbers(text: str) -> None:
     assert parse_number(text) is None
 
 
-@pytest.mark.parametrize(("text", "radix", "expected"), [
-    ("1+10i", 2, (1, 2)), ("ff+i", 16, (255, 1)), ("-7/2-i", 8, (Fraction(-7, 2), -1)),
-])
+@pytest.mark.parametrize(
+    ("text", "radix", "expected"),
+    [
+        ("1+10i", 2, (1, 2)),
+        ("ff+i", 16, (255, 1)),
+        ("-7/2-i", 8, (Fraction(-7, 2), -1)),
+    ],
+)
 def test_complex_numbers_in_a_default_radix(text: str, radix: int, expected: tuple) -> None:
     got = parse_number(text, radix)
     assert (got.re, got.im) == expected
@@ -237,11 +302,26 @@ def test_inexact_complex_numbers_only_in_radix_10() -> None:
 
 # --- exponent markers: R5RS's s f d l read like e (R7RS 7.1.1 accepts only e) --------
 
-@pytest.mark.parametrize(("text", "expected"), [
-    ("1s2", 100.0), ("1S2", 100.0), ("1f2", 100.0), ("1F2", 100.0), ("1d2", 100.0),
-    ("1D2", 100.0), ("1l2", 100.0), ("1L2", 100.0), ("1.5d-1", 0.15), (".5f1", 5.0),
-    ("-2s0", -2.0), ("#e1s2", 100), ("#e1.5l1", 15), ("#i1d1", 10.0),
-])
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("1s2", 100.0),
+        ("1S2", 100.0),
+        ("1f2", 100.0),
+        ("1F2", 100.0),
+        ("1d2", 100.0),
+        ("1D2", 100.0),
+        ("1l2", 100.0),
+        ("1L2", 100.0),
+        ("1.5d-1", 0.15),
+        (".5f1", 5.0),
+        ("-2s0", -2.0),
+        ("#e1s2", 100),
+        ("#e1.5l1", 15),
+        ("#i1d1", 10.0),
+    ],
+)
 def test_exponent_markers(text: str, expected: object) -> None:
     got = parse_number(text)
     assert type(got) is type(expected) and got == expected
@@ -254,18 +334,37 @@ def test_exponent_markers_are_hex_digits_in_radix_16() -> None:
 
 # --- floats are written the Scheme way -------------------------------------------------
 
-@pytest.mark.parametrize(("value", "written"), [
-    (1.5e-7, "1.5e-7"), (1e21, "1.0e21"), (5e-324, "5.0e-324"), (1e-5, "1.0e-5"),
-    (1.7976931348623157e308, "1.7976931348623157e308"), (-2.5e-10, "-2.5e-10"),
-    (1e16, "1.0e16"), (1e15, "1000000000000000.0"), (0.0001, "0.0001"), (100.0, "100.0"),
-])
+
+@pytest.mark.parametrize(
+    ("value", "written"),
+    [
+        (1.5e-7, "1.5e-7"),
+        (1e21, "1.0e21"),
+        (5e-324, "5.0e-324"),
+        (1e-5, "1.0e-5"),
+        (1.7976931348623157e308, "1.7976931348623157e308"),
+        (-2.5e-10, "-2.5e-10"),
+        (1e16, "1.0e16"),
+        (1e15, "1000000000000000.0"),
+        (0.0001, "0.0001"),
+        (100.0, "100.0"),
+    ],
+)
 def test_floats_shortest_text_without_plus_or_leading_zeros(value: float, written: str) -> None:
     assert format_number(value) == written
     assert parse_number(written) == value
 
 
-@pytest.mark.parametrize("text", ["1" * 100_000 + "x", "1" * 100_000 + "i", "1+" * 50_000 + "i",
-                                  "1@" * 50_000, "+-" * 50_000 + "i"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "1" * 100_000 + "x",
+        "1" * 100_000 + "i",
+        "1+" * 50_000 + "i",
+        "1@" * 50_000,
+        "+-" * 50_000 + "i",
+    ],
+)
 def test_long_malformed_tokens_are_refused(text: str) -> None:
     # each part of a number is matched once: no pattern may backtrack quadratically
     assert parse_number(text) is None

@@ -14,15 +14,53 @@ from grl.reader.printer import write_shared_string, write_string
 from grl.reader.reader import read_first
 
 # Budget: all hypothesis tests here together stay under about 20 s.
-ROUND_TRIP = settings(max_examples=200, deadline=None,
-                      suppress_health_check=[HealthCheck.too_slow])
-PROPERTY = settings(max_examples=60, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+ROUND_TRIP = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
-ODD_NAMES = ["", ".", "..", "...", "+", "-", "->x", "1+", "+1", "-inf.0", "+nan.0", "a b",
-             "|", "\\", "#t", "#foo", "a;b", "(", ")", "'", "\"", "\n", "\x00", "\u03bb",
-             "+i", ".5", "a.b", "@", ",@", "#|", "|#", "[x]", "\u3000", "\x85", "-i",
-             "+NaN.0abc", "\\123", "1+2i", "+inf.0i", "1@2", "+2i", "-nan.0x"]
+ODD_NAMES = [
+    "",
+    ".",
+    "..",
+    "...",
+    "+",
+    "-",
+    "->x",
+    "1+",
+    "+1",
+    "-inf.0",
+    "+nan.0",
+    "a b",
+    "|",
+    "\\",
+    "#t",
+    "#foo",
+    "a;b",
+    "(",
+    ")",
+    "'",
+    '"',
+    "\n",
+    "\x00",
+    "\u03bb",
+    "+i",
+    ".5",
+    "a.b",
+    "@",
+    ",@",
+    "#|",
+    "|#",
+    "[x]",
+    "\u3000",
+    "\x85",
+    "-i",
+    "+NaN.0abc",
+    "\\123",
+    "1+2i",
+    "+inf.0i",
+    "1@2",
+    "+2i",
+    "-nan.0x",
+]
 
 exact_rationals = st.fractions(max_denominator=10**6).map(
     lambda q: q.numerator if q.denominator == 1 else q
@@ -143,7 +181,7 @@ def mutated_programs(draw: st.DrawFn) -> str:
         pos = draw(st.integers(min_value=0, max_value=len(text)))
         if draw(st.booleans()) and pos < len(text):
             length = draw(st.integers(min_value=1, max_value=3))
-            text = text[:pos] + text[pos + length:]
+            text = text[:pos] + text[pos + length :]
         else:
             text = text[:pos] + draw(st.sampled_from(MUTATION_CHARS)) + text[pos:]
     return text
@@ -173,4 +211,3 @@ def test_cutting_the_program_inside_a_list_is_incomplete(cut: int) -> None:
             read_all(prefix)
     else:
         read_all(prefix)
-

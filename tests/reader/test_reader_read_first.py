@@ -57,7 +57,7 @@ def test_read_first_at_end(text: str) -> None:
 
 
 def test_read_first_successive_reads() -> None:
-    text = "(define x 1) 'y #;z \"s\" "
+    text = '(define x 1) \'y #;z "s" '
     out = []
     pos = 0
     while True:
@@ -71,9 +71,20 @@ def test_read_first_successive_reads() -> None:
 
 @pytest.mark.parametrize(
     ("text", "incomplete"),
-    [("(a b", True), ('"abc', True), ("'", True), ("#;", True), ("#| x", True),
-     ("#\\", True), (")", False), ("(a . )", False), ("#(1 . 2)", False), ("[x]", False),
-     ("#\\foo x", False), ("#!bogus x", False)],
+    [
+        ("(a b", True),
+        ('"abc', True),
+        ("'", True),
+        ("#;", True),
+        ("#| x", True),
+        ("#\\", True),
+        (")", False),
+        ("(a . )", False),
+        ("#(1 . 2)", False),
+        ("[x]", False),
+        ("#\\foo x", False),
+        ("#!bogus x", False),
+    ],
 )
 def test_read_first_errors(text: str, incomplete: bool) -> None:
     with pytest.raises(GrlSyntaxError) as info:
@@ -120,7 +131,7 @@ def test_long_flat_list_reads() -> None:
 def test_reading_in_threads() -> None:
     from concurrent.futures import ThreadPoolExecutor
 
-    texts = [f"(a {i} #0=(b . #0#) \"{i}\")" * 50 for i in range(8)]
+    texts = [f'(a {i} #0=(b . #0#) "{i}")' * 50 for i in range(8)]
     with ThreadPoolExecutor(4) as pool:
         results = list(pool.map(lambda t: len(read_all(t, f"<t{t[3]}>")), texts * 4))
     assert results == [50] * 32

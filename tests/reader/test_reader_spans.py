@@ -40,7 +40,9 @@ def test_a_definition_spans_every_pair_and_atom() -> None:
     body = third.car
     assert body.span == at(3, 3, 3, 11)
     assert [p.car_span for p in (body, body.cdr, body.cdr.cdr)] == [
-        at(3, 4, 3, 5), at(3, 6, 3, 7), at(3, 8, 3, 10),
+        at(3, 4, 3, 5),
+        at(3, 6, 3, 7),
+        at(3, 8, 3, 10),
     ]
 
 

@@ -15,11 +15,23 @@ def repl(tmp_path):
     children = []
 
     def spawn(*args: str):
-        env = dict(os.environ, XDG_DATA_HOME=str(tmp_path), PROMPT_TOOLKIT_NO_CPR="1",
-                   TERM="xterm", COLUMNS="120", LINES="40")
-        child = pexpect.spawn(sys.executable, ["-m", "grl", "repl", *args], cwd=ROOT,
-                              env=env, encoding="utf-8", timeout=TIMEOUT,
-                              dimensions=(40, 120))
+        env = dict(
+            os.environ,
+            XDG_DATA_HOME=str(tmp_path),
+            PROMPT_TOOLKIT_NO_CPR="1",
+            TERM="xterm",
+            COLUMNS="120",
+            LINES="40",
+        )
+        child = pexpect.spawn(
+            sys.executable,
+            ["-m", "grl", "repl", *args],
+            cwd=ROOT,
+            env=env,
+            encoding="utf-8",
+            timeout=TIMEOUT,
+            dimensions=(40, 120),
+        )
         children.append(child)
         child.expect("grl>")
         return child

@@ -22,8 +22,7 @@ def typed(keys: str, file: str | None = None) -> list[str]:
     try:
         with create_pipe_input() as inp:
             inp.send_text(keys + "\x04")
-            interact(session, prompt_session(session, input=inp, output=DummyOutput()),
-                     patch=False)
+            interact(session, prompt_session(session, input=inp, output=DummyOutput()), patch=False)
     finally:
         session.close()
     return out
@@ -61,8 +60,7 @@ def test_completion_of_a_user_defined_name():
     session = Session(write=lambda _: None, run=False)
     try:
         session.handle("(define (my-long-name) 1)")
-        got = [c.text for c in NameCompleter(session).get_completions(
-            Document("(my-lo"), None)]
+        got = [c.text for c in NameCompleter(session).get_completions(Document("(my-lo"), None)]
         assert got == ["my-long-name"]
         got = [c.text for c in NameCompleter(session).get_completions(Document(",pl"), None)]
         assert got == ["plans"]

@@ -65,8 +65,10 @@ def test_a_long_evaluation_leaves_the_loop_at_its_rate():
         time.sleep(0.5)  # the loop is up to speed
         cycles, late = s.loop.cycles, s.loop.late
         started = time.perf_counter()
-        s.handle("(let ((end (+ (current-second) 3.0)))\n"
-                 "  (let spin () (if (< (current-second) end) (spin) 'done)))")
+        s.handle(
+            "(let ((end (+ (current-second) 3.0)))\n"
+            "  (let spin () (if (< (current-second) end) (spin) 'done)))"
+        )
         spent = time.perf_counter() - started
         assert out[-1] == "done" and spent >= 3.0
         ran = s.loop.cycles - cycles
@@ -105,9 +107,11 @@ def test_load_of_a_binary_file_at_a_real_prompt(repl, tmp_path):
 
 def test_allow_lets_the_next_input_change_a_fed_input(tmp_path):
     prog = tmp_path / "p.grl"
-    prog.write_text("(define-input sonar (make-vector 16 3000.0))\n"
-                    "(define-signal near (vector-min sonar))\n"
-                    "(define-output base (rt-vector 0.0 100.0))\n")
+    prog.write_text(
+        "(define-input sonar (make-vector 16 3000.0))\n"
+        "(define-signal near (vector-min sonar))\n"
+        "(define-output base (rt-vector 0.0 100.0))\n"
+    )
     out: list[str] = []
     s = Session(str(prog), "arena", write=out.append, run=False)
     try:
@@ -118,8 +122,10 @@ def test_allow_lets_the_next_input_change_a_fed_input(tmp_path):
         assert s.rt.value("near") > 0.0  # refused: the old program runs on
         del out[:]
         s.handle(",allow sonar")
-        assert out == ["the next input may change sonar (what feeds or reads it must then "
-                       "agree, or the loop pauses)"]
+        assert out == [
+            "the next input may change sonar (what feeds or reads it must then "
+            "agree, or the loop pauses)"
+        ]
         s.handle("(define-input sonar (make-vector 8 0.0))")
         del out[:]
         s.handle(",step 1")  # the simulator still feeds 16 readings: the cycle is refused

@@ -8,8 +8,13 @@ import sys
 
 
 def repl(stdin: str, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", "repl", *args], input=stdin,
-                          capture_output=True, text=True, timeout=60)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", "repl", *args],
+        input=stdin,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
 
 
 def test_forms_from_a_pipe_are_evaluated_in_order():
@@ -28,7 +33,7 @@ def test_an_error_is_printed_the_session_goes_on_and_the_status_is_1():
 
 
 def test_exit_gives_its_status_and_stops_reading():
-    r = repl("(+ 1 2)\n(exit 5)\n(display \"not reached\")\n")
+    r = repl('(+ 1 2)\n(exit 5)\n(display "not reached")\n')
     assert r.returncode == 5
     assert r.stdout.splitlines() == ["3"]
 

@@ -20,13 +20,16 @@ def said(s: Session, text: str) -> str:
     return "\n".join(s.out)
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("(+ 1 2)", "3"),
-    ("'(a \"b\" #\\c)", "(a \"b\" #\\c)"),
-    ("(define x 3)", ""),
-    ("(if #f #f)", ""),
-    ("1 2 (* 3 4)", "12"),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("(+ 1 2)", "3"),
+        ('\'(a "b" #\\c)', '(a "b" #\\c)'),
+        ("(define x 3)", ""),
+        ("(if #f #f)", ""),
+        ("1 2 (* 3 4)", "12"),
+    ],
+)
 def test_values_print_with_write(session, text, expected):
     assert said(session, text) == expected
 
@@ -136,14 +139,17 @@ def test_completions_include_user_names(session):
     assert "my-helper" in names and "my-signal" in names and "define-signal" in names
 
 
-@pytest.mark.parametrize("text, complete", [
-    ("(define (f x)", False),
-    ("(define (f x)\n  (* x 2))", True),
-    ("(+ 1 2) (foo", False),
-    (",plans", True),
-    ("", True),
-    (")", True),  # a syntax error: evaluating it says so
-])
+@pytest.mark.parametrize(
+    "text, complete",
+    [
+        ("(define (f x)", False),
+        ("(define (f x)\n  (* x 2))", True),
+        ("(+ 1 2) (foo", False),
+        (",plans", True),
+        ("", True),
+        (")", True),  # a syntax error: evaluating it says so
+    ],
+)
 def test_is_complete(session, text, complete):
     assert session.is_complete(text) is complete
 

@@ -26,9 +26,9 @@ def test_a_running_plan_picks_up_a_redefined_action(repl):
     child = repl("examples/patrol.grl", "--sim", "arena")
     child.send(",plans\r")
     child.expect(r"patrol\s+plan\s+running")
-    child.send("(define-action (go-to (x 0.0) (y 0.0))\r"
-               "  (terminate-when #f)\r"
-               "  (rt-vector 0.25 0.0))\r")
+    child.send(
+        "(define-action (go-to (x 0.0) (y 0.0))\r  (terminate-when #f)\r  (rt-vector 0.25 0.0))\r"
+    )
     child.expect("redefined go-to")
     time.sleep(0.5)  # a few cycles at 20 Hz
     child.send("base\r")

@@ -13,8 +13,11 @@ def test_definitions_list_roles_types_and_shapes():
     rt = Runtime()
     rt.load("examples/patrol.grl")
     defs = {d.name: d for d in rt.definitions()}
-    assert (defs["pose-x"].role, defs["pose-x"].type, defs["pose-x"].shape) == \
-        ("input", "number", ())
+    assert (defs["pose-x"].role, defs["pose-x"].type, defs["pose-x"].shape) == (
+        "input",
+        "number",
+        (),
+    )
     assert (defs["base"].role, defs["base"].type) == ("output", "rt-vector")
     assert (defs["go-to"].role, defs["go-to"].type) == ("action", "behavior")
     assert defs["patrol"].role == "plan"
@@ -46,8 +49,11 @@ def test_group_values_read_like_named_tuples():
     assert base._asdict() == dict(base) == {"rotation": 0.5, "translation": 300.0}
     b = rt.value("b")
     assert b.activation_level is True and b.motor_vector.translation == 300.0
-    with pytest.raises(AttributeError, match="rt-vector has no field 'speed' "
-                       r"\(its fields: rotation, translation\)"):
+    with pytest.raises(
+        AttributeError,
+        match="rt-vector has no field 'speed' "
+        r"\(its fields: rotation, translation\)",
+    ):
         _ = base.speed
     with pytest.raises(KeyError, match="rt-vector has no field 'speed'"):
         base["speed"]

@@ -43,8 +43,9 @@ def test_a_failed_cycle_is_a_warning(caplog):
         rt.step()
     (record,) = [r for r in caplog.records if r.name == "grl"]
     assert record.levelname == "WARNING"
-    assert record.getMessage().startswith("<prog>:2:1: run-time error: cycle 0: computing "
-                                          "inverse failed")
+    assert record.getMessage().startswith(
+        "<prog>:2:1: run-time error: cycle 0: computing inverse failed"
+    )
 
 
 def test_plan_starts_and_stops_are_debug_only_when_asked(caplog):
@@ -58,5 +59,10 @@ def test_plan_starts_and_stops_are_debug_only_when_asked(caplog):
     rt.start("twice")
     rt.step(12)
     debug = [r.getMessage() for r in caplog.records if r.levelname == "DEBUG"]
-    assert [m.split(": ", 1)[1] for m in debug] == ["turn starts", "turn stops", "turn starts",
-                                                   "turn stops", "twice stops"]
+    assert [m.split(": ", 1)[1] for m in debug] == [
+        "turn starts",
+        "turn stops",
+        "turn starts",
+        "turn stops",
+        "twice stops",
+    ]

@@ -33,13 +33,20 @@ def fed(how: str) -> Runtime:
 
 
 @pytest.mark.parametrize("how", ["set_input", "on_input"])
-@pytest.mark.parametrize(("text", "words"), [
-    ("(define-input pose-x (make-vector 3 0.0))", "makes it a vector of 3 numbers instead "
-                                                  "of a number"),
-    ("(define-input pose-x #f)\n(define-signal x2 (if pose-x 1 2))",
-     "makes it a boolean instead of a number"),
-    ("(define-signal pose-x 2.0)", "makes it a signal, not an input"),
-])
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        (
+            "(define-input pose-x (make-vector 3 0.0))",
+            "makes it a vector of 3 numbers instead of a number",
+        ),
+        (
+            "(define-input pose-x #f)\n(define-signal x2 (if pose-x 1 2))",
+            "makes it a boolean instead of a number",
+        ),
+        ("(define-signal pose-x 2.0)", "makes it a signal, not an input"),
+    ],
+)
 def test_a_fed_input_that_would_change_is_refused_and_the_old_program_runs(how, text, words):
     rt = fed(how)
     with pytest.raises(LinkError) as e:
@@ -76,8 +83,9 @@ def test_allow_change_accepts_the_change_for_one_transaction():
     rt = fed("set_input")
     rt.allow_change("pose-x")
     with pytest.raises(LinkError, match=r"\*: vectors"):  # the consumer is re-checked
-        rt.eval("(define-input pose-x (make-vector 3 0.0))\n(define-signal x2 (* pose-x "
-                "(vector 1 2)))")
+        rt.eval(
+            "(define-input pose-x (make-vector 3 0.0))\n(define-signal x2 (* pose-x (vector 1 2)))"
+        )
     with pytest.raises(LinkError, match="allow_change"):  # that transaction used it up
         rt.eval("(define-input pose-x (make-vector 3 0.0))")
     rt.allow_change("pose-x")
@@ -99,8 +107,10 @@ def test_an_output_the_host_reads_keeps_its_group_type():
     rt.step()
     with pytest.raises(LinkError) as e:
         rt.eval("(define-output base (xy-vector 1.0 2.0))")
-    assert "base is an output that the host reads (on_output, require_finite): the new " \
-           "definition makes it an xy-vector instead of an rt-vector" in e.value.sentence()
+    assert (
+        "base is an output that the host reads (on_output, require_finite): the new "
+        "definition makes it an xy-vector instead of an rt-vector" in e.value.sentence()
+    )
     with pytest.raises(LinkError, match="makes it a number instead of an rt-vector"):
         rt.eval("(define-output base 0.0)")
     rt.eval("(define-output base (rt-vector 0.1 (* 2 pose-x)))")  # same type: fine
@@ -114,8 +124,10 @@ def test_an_output_the_host_reads_keeps_its_group_type():
 
 def test_the_simulator_refuses_a_pose_input_that_changes_shape_while_it_runs():
     rt = Runtime(dt=0.05)
-    rt.eval("(define-input pose-x 0.0)\n(define-input sonar (make-vector 16 3000.0))\n"
-            "(define-output base (rt-vector 0.0 (if (< pose-x 2000) 200.0 0.0)))")
+    rt.eval(
+        "(define-input pose-x 0.0)\n(define-input sonar (make-vector 16 3000.0))\n"
+        "(define-output base (rt-vector 0.0 (if (< pose-x 2000) 200.0 0.0)))"
+    )
     sim = Simulation(rt, load_world("arena"))
     sim.run(cycles=3)
     with pytest.raises(LinkError, match="pose-x is an input that the host feeds"):

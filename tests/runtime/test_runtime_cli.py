@@ -10,8 +10,9 @@ import pytest
 
 
 def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def rows(out: str) -> list[list[str]]:
@@ -35,8 +36,9 @@ STATE = """
 def test_run_traces_every_state_element_cycle_by_cycle(tmp_path):
     src = tmp_path / "state.grl"
     src.write_text(STATE)
-    r = grl("run", str(src), "--cycles", "6", "--dt", "0.01",
-            "--trace", "i,p,gate,l,b,r,f,tg,tt,c,dt")
+    r = grl(
+        "run", str(src), "--cycles", "6", "--dt", "0.01", "--trace", "i,p,gate,l,b,r,f,tg,tt,c,dt"
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines() == [
         "cycle,time,i,p,gate,l,b,r,f,tg,tt,c,dt",
@@ -127,12 +129,18 @@ def test_check_a_good_program(tmp_path):
     assert r.stdout.startswith(f"{src}: ok")
 
 
-@pytest.mark.parametrize(("text", "where", "words"), [
-    ("\n(define-signal a)\n(define-signal b (+ a 1))\n(define-signal a (* b 2))\n",
-     "4:1", ["combinational loop", "a", "b"]),
-    ("\n\n(define-signal x)\n", "3:1", ["x is declared but never defined"]),
-    ("\n(define-input f #f)\n(define-signal x (+ f 1))\n", "3:1", ["type clash"]),
-])
+@pytest.mark.parametrize(
+    ("text", "where", "words"),
+    [
+        (
+            "\n(define-signal a)\n(define-signal b (+ a 1))\n(define-signal a (* b 2))\n",
+            "4:1",
+            ["combinational loop", "a", "b"],
+        ),
+        ("\n\n(define-signal x)\n", "3:1", ["x is declared but never defined"]),
+        ("\n(define-input f #f)\n(define-signal x (+ f 1))\n", "3:1", ["type clash"]),
+    ],
+)
 def test_check_reports_a_link_error_with_file_line_col(tmp_path, text, where, words):
     src = tmp_path / "bad.grl"
     src.write_text(text)

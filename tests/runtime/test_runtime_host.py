@@ -55,14 +55,17 @@ def test_a_list_is_accepted_for_a_vector_input_and_the_host_array_is_copied():
     assert rt.value("front") == 400.0
 
 
-@pytest.mark.parametrize(("name", "value", "words"), [
-    ("sonar", np.zeros(8), ["sonar", "16", "8"]),
-    ("sonar", 5.0, ["sonar", "vector of 16", "scalar"]),
-    ("speed", True, ["speed", "number", "bool"]),
-    ("speed", [1.0, 2.0], ["speed", "scalar", "vector of 2"]),
-    ("bumped", 1.0, ["bumped", "bool", "number"]),
-    ("nosuch", 1.0, ["nosuch", "not an input"]),
-])
+@pytest.mark.parametrize(
+    ("name", "value", "words"),
+    [
+        ("sonar", np.zeros(8), ["sonar", "16", "8"]),
+        ("sonar", 5.0, ["sonar", "vector of 16", "scalar"]),
+        ("speed", True, ["speed", "number", "bool"]),
+        ("speed", [1.0, 2.0], ["speed", "scalar", "vector of 2"]),
+        ("bumped", 1.0, ["bumped", "bool", "number"]),
+        ("nosuch", 1.0, ["nosuch", "not an input"]),
+    ],
+)
 def test_an_input_of_the_wrong_shape_or_type_is_refused_and_no_cycle_runs(name, value, words):
     rt = program()
     rt.set_input("speed", 3.0)
@@ -113,12 +116,15 @@ def failing_program() -> Runtime:
 
     rt = Runtime()
     rt.define("boom", boom)
-    rt.eval("""
+    rt.eval(
+        """
 (define-signal i (integrator 1 0.0))
 (define-signal c (previous cycle -1))
 (define-signal b
   ((lift boom) cycle))
-""", "robot.grl")
+""",
+        "robot.grl",
+    )
     return rt
 
 
@@ -194,11 +200,14 @@ def test_run_needs_cycles_or_until():
         Runtime().run()
 
 
-@pytest.mark.parametrize(("value", "words"), [
-    ([True] * 15 + [1.0], ["sonar", "mix booleans and numbers"]),
-    (["near"] * 16, ["sonar", "numbers or booleans"]),
-    ([[1.0] * 16], ["sonar", "vector of 16"]),
-])
+@pytest.mark.parametrize(
+    ("value", "words"),
+    [
+        ([True] * 15 + [1.0], ["sonar", "mix booleans and numbers"]),
+        (["near"] * 16, ["sonar", "numbers or booleans"]),
+        ([[1.0] * 16], ["sonar", "vector of 16"]),
+    ],
+)
 def test_a_vector_input_of_the_wrong_element_type_is_refused(value, words):
     rt = program()
     with pytest.raises(InputError) as e:
@@ -230,8 +239,11 @@ def test_an_output_callback_that_raises_does_not_half_commit_a_cycle():
 
     rt.on_output("o", fail)
     rt.step()
-    with pytest.raises(CallbackError, match=r"callback .*fail of o raised RuntimeError: "
-                       r"host trouble \(the cycle is committed\)") as err:
+    with pytest.raises(
+        CallbackError,
+        match=r"callback .*fail of o raised RuntimeError: "
+        r"host trouble \(the cycle is committed\)",
+    ) as err:
         rt.step()
     assert err.value.output == "o" and isinstance(err.value.__cause__, RuntimeError)
     assert rt.cycle == 2  # cycle 1 ran and was committed before the host saw it

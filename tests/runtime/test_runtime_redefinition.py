@@ -107,14 +107,24 @@ def test_state_whose_shape_changed_starts_from_its_initial_value():
 BAD = [
     ("(define-signal b (+ a 1))", CycleError, "combinational loop: b -> a -> b"),
     ("(define-signal b (* 2 ghost))", GrlError, "unbound variable: ghost"),
-    ("(define-signal ghost)\n(define-signal b ghost)", LinkError, "ghost is declared but never defined"),
+    (
+        "(define-signal ghost)\n(define-signal b ghost)",
+        LinkError,
+        "ghost is declared but never defined",
+    ),
     ("(define-input flag #t)\n(define-signal b (+ flag 1))", LinkError, "type clash"),
-    ("(define-signal b 5)\n(define-signal c (vector-min b))", LinkError, "expected a vector signal"),
+    (
+        "(define-signal b 5)\n(define-signal c (vector-min b))",
+        LinkError,
+        "expected a vector signal",
+    ),
 ]
 
 
 @pytest.mark.parametrize(("bad", "error", "message"), BAD)
-def test_a_refused_redefinition_leaves_the_table_and_the_running_program_as_they_were(bad, error, message):
+def test_a_refused_redefinition_leaves_the_table_and_the_running_program_as_they_were(
+    bad, error, message
+):
     rt = Runtime()
     rt.eval("(define-signal b 1)\n(define-signal a (+ b 1))\n(define-signal i (integrator a 0.0))")
     t = rt.trace(["a", "i"])
@@ -135,7 +145,9 @@ def test_a_refused_transaction_undoes_every_definition_it_made():
     rt = Runtime()
     rt.eval("(define-signal b 1)")
     with pytest.raises(CycleError):
-        rt.eval("(define-signal b 2)\n(define-signal fresh 3)\n(define-signal x)\n(define-signal x (+ x 1))")
+        rt.eval(
+            "(define-signal b 2)\n(define-signal fresh 3)\n(define-signal x)\n(define-signal x (+ x 1))"
+        )
     assert list(rt.table.cells) == ["b"]
     rt.step()
     assert rt.value("b") == 1
@@ -178,8 +190,10 @@ def test_state_built_outside_definitions_in_two_transactions_is_two_elements():
 
 def test_a_state_element_built_by_a_signal_procedure_is_keyed_by_the_caller():
     rt = Runtime()
-    rt.eval("(define (smooth x) (previous x 0))\n(define-signal a (smooth cycle))\n"
-            "(define-signal b (+ (smooth (* 2 cycle)) (smooth (* 3 cycle))))")
+    rt.eval(
+        "(define (smooth x) (previous x 0))\n(define-signal a (smooth cycle))\n"
+        "(define-signal b (+ (smooth (* 2 cycle)) (smooth (* 3 cycle))))"
+    )
     rt.step(3)
     assert (rt.value("a"), rt.value("b")) == (1, 5)
     rt.eval("(define-signal b (- (smooth (* 2 cycle)) (smooth (* 3 cycle))))")

@@ -11,11 +11,14 @@ from grl.errors import GrlError
 ACTION = "(define-action (a (target (vector 0.0 0.0))) 0)\n"
 
 
-@pytest.mark.parametrize(("arg", "words"), [
-    ("(vector 'x 1)", "a vector signal must hold numbers or booleans, not #(x 1)"),
-    ("car", "#<procedure car> cannot be a run-time value"),
-    ("\"far\"", "a string cannot be a run-time value"),
-])
+@pytest.mark.parametrize(
+    ("arg", "words"),
+    [
+        ("(vector 'x 1)", "a vector signal must hold numbers or booleans, not #(x 1)"),
+        ("car", "#<procedure car> cannot be a run-time value"),
+        ('"far"', "a string cannot be a run-time value"),
+    ],
+)
 def test_a_top_level_start_with_a_bad_argument_is_an_error_at_the_start(arg, words):
     rt = Runtime()
     with pytest.raises(GrlError) as e:
@@ -27,8 +30,10 @@ def test_a_top_level_start_with_a_bad_argument_is_an_error_at_the_start(arg, wor
 
 def test_vector_arguments_from_scheme_or_the_host_are_inexact_vectors():
     rt = Runtime()
-    rt.eval("(define-action (b (target (vector 0.0 0.0))) (vector-ref target 1))\n"
-            "(define-signal m (motor-vector b))\n(start (b (vector 1 2)))")
+    rt.eval(
+        "(define-action (b (target (vector 0.0 0.0))) (vector-ref target 1))\n"
+        "(define-signal m (motor-vector b))\n(start (b (vector 1 2)))"
+    )
     rt.step()
     assert rt.value("m") == 2.0 and type(rt.value("m")) is float
     rt.start("b", (3, 4))

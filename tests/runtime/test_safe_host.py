@@ -26,32 +26,38 @@ def program() -> Runtime:
     return rt
 
 
-@pytest.mark.parametrize("dt, error, text", [
-    (0, ValueError, "dt must be a finite number above zero, not 0"),
-    (-1, ValueError, "dt must be a finite number above zero, not -1"),
-    (math.nan, ValueError, "not nan"),
-    (math.inf, ValueError, "not inf"),
-    ("0.1", TypeError, "dt must be a number of seconds or hertz, not '0.1'"),
-    (True, TypeError, "not True"),
-    (None, TypeError, "not None"),
-])
+@pytest.mark.parametrize(
+    "dt, error, text",
+    [
+        (0, ValueError, "dt must be a finite number above zero, not 0"),
+        (-1, ValueError, "dt must be a finite number above zero, not -1"),
+        (math.nan, ValueError, "not nan"),
+        (math.inf, ValueError, "not inf"),
+        ("0.1", TypeError, "dt must be a number of seconds or hertz, not '0.1'"),
+        (True, TypeError, "not True"),
+        (None, TypeError, "not None"),
+    ],
+)
 def test_a_bad_dt_is_refused_with_one_line(dt, error, text):
     with pytest.raises(error, match=text.replace("(", r"\(")) as e:
         Runtime(dt=dt)
     assert "\n" not in str(e.value)
 
 
-@pytest.mark.parametrize("call, error, text", [
-    (lambda rt: rt.step(-1), ValueError, "step wants a number of cycles of at least 0, not -1"),
-    (lambda rt: rt.step("3"), TypeError, "step wants a whole number of cycles, not '3'"),
-    (lambda rt: rt.step(1.5), TypeError, "not 1.5"),
-    (lambda rt: rt.run(cycles=-2), ValueError, "not -2"),
-    (lambda rt: rt.run(cycles=1, hz=0), ValueError, "hz must be a finite number above zero"),
-    (lambda rt: rt.run(cycles=1, hz=-5), ValueError, "not -5"),
-    (lambda rt: rt.run(cycles=1, hz=math.nan), ValueError, "not nan"),
-    (lambda rt: rt.eval(None), TypeError, "eval wants source text \\(a str\\), not NoneType"),
-    (lambda rt: rt.eval(b"(+ 1 2)"), TypeError, "not bytes: decode the bytes first"),
-])
+@pytest.mark.parametrize(
+    "call, error, text",
+    [
+        (lambda rt: rt.step(-1), ValueError, "step wants a number of cycles of at least 0, not -1"),
+        (lambda rt: rt.step("3"), TypeError, "step wants a whole number of cycles, not '3'"),
+        (lambda rt: rt.step(1.5), TypeError, "not 1.5"),
+        (lambda rt: rt.run(cycles=-2), ValueError, "not -2"),
+        (lambda rt: rt.run(cycles=1, hz=0), ValueError, "hz must be a finite number above zero"),
+        (lambda rt: rt.run(cycles=1, hz=-5), ValueError, "not -5"),
+        (lambda rt: rt.run(cycles=1, hz=math.nan), ValueError, "not nan"),
+        (lambda rt: rt.eval(None), TypeError, "eval wants source text \\(a str\\), not NoneType"),
+        (lambda rt: rt.eval(b"(+ 1 2)"), TypeError, "not bytes: decode the bytes first"),
+    ],
+)
 def test_bad_host_calls_are_clear_errors(call, error, text):
     rt = program()
     with pytest.raises(error, match=text):
@@ -103,7 +109,7 @@ def test_an_exact_number_given_to_a_float_input_becomes_a_float():
     rt.step()
     assert type(rt.value("base")["rotation"]) is float
     with pytest.raises(InputError, match="an integer of 401 digits is too large for a float"):
-        rt.set_input("x", 10 ** 400)
+        rt.set_input("x", 10**400)
 
 
 def test_a_column_vector_is_described_as_given():
@@ -117,13 +123,17 @@ def test_a_non_finite_motor_command_is_a_fault_and_commits_nothing():
     rt.require_finite("base")
     rt.step()
     rt.set_input("x", 0.0)  # 1/0.0 is +inf: a full-speed turn nobody asked for
-    with pytest.raises(MotorFault, match=r"cycle 1: the motor command base is not finite: "
-                       r"\(rt-vector \+inf.0 100.0\)") as e:
+    with pytest.raises(
+        MotorFault,
+        match=r"cycle 1: the motor command base is not finite: "
+        r"\(rt-vector \+inf.0 100.0\)",
+    ) as e:
         rt.step()
     assert e.value.output == "base" and str(e.value.span).startswith("<prog>:5:")
     assert rt.cycle == 1 and rt.value("n") == 0.0  # cycle 1 was not committed
     assert rt.zero_value("base") == rt.value("base").__class__(
-        "rt-vector", ("rotation", "translation"), (0.0, 0.0))
+        "rt-vector", ("rotation", "translation"), (0.0, 0.0)
+    )
     rt.set_input("x", 2.0)
     rt.step()
     assert rt.cycle == 2 and rt.value("n") == pytest.approx(0.1)
@@ -169,8 +179,9 @@ def test_exit_in_a_transaction_is_a_program_exit_and_keeps_nothing():
 
 def test_exit_from_a_lifted_procedure_during_a_cycle():
     rt = Runtime()
-    rt.eval("(define-input x 0)\n(define (f v) (if (> v 0) (exit 7) v))\n"
-            "(define-signal y ((lift f) x))")
+    rt.eval(
+        "(define-input x 0)\n(define (f v) (if (> v 0) (exit 7) v))\n(define-signal y ((lift f) x))"
+    )
     rt.step()
     rt.set_input("x", 1)
     with pytest.raises(ProgramExit) as e:
@@ -180,7 +191,7 @@ def test_exit_from_a_lifted_procedure_during_a_cycle():
 
 def test_a_non_utf8_source_is_one_located_error(tmp_path):
     path = tmp_path / "bad.grl"
-    path.write_bytes(b"(define-signal a 1)\n(display \"\xe9\")\n")
+    path.write_bytes(b'(define-signal a 1)\n(display "\xe9")\n')
     rt = Runtime()
     with pytest.raises(GrlSyntaxError) as e:
         rt.load(str(path))
@@ -199,8 +210,11 @@ def test_include_of_a_non_utf8_file_is_located(tmp_path):
 def test_tracing_an_unknown_name_suggests_the_close_one():
     rt = Runtime()
     rt.eval("(define-signal front 1)\n(define-signal back 2)")
-    with pytest.raises(GrlError, match=r"cannot trace frnt: no signal has that name "
-                       r"\(did you mean front\?\)"):
+    with pytest.raises(
+        GrlError,
+        match=r"cannot trace frnt: no signal has that name "
+        r"\(did you mean front\?\)",
+    ):
         rt.trace(["frnt"])
     with pytest.raises(GrlError, match=r"^error: no signal named zzz$"):
         rt.value("zzz")

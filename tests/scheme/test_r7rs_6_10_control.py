@@ -265,8 +265,10 @@ def test_apply_of_a_non_list_is_an_error(err):
 
 def test_apply_needs_a_list(err):
     # R7RS: (apply proc arg1 ... args); the list is not optional
-    assert "apply: wrong number of arguments: expected at least 2, got 1" in \
-        err("(apply +)").sentence()
+    assert (
+        "apply: wrong number of arguments: expected at least 2, got 1"
+        in err("(apply +)").sentence()
+    )
     assert "expected at least 2, got 0" in err("(apply)").sentence()
 
 
@@ -279,9 +281,13 @@ def test_reentering_a_continuation_says_only_escapes_are_supported(interp):
     interp.eval_string(
         "(dynamic-wind (lambda () (set! log (cons 'in log)))"
         " (lambda () (call/cc (lambda (c) (set! k c))))"
-        " (lambda () (set! log (cons 'out log))))", source="<test>")
+        " (lambda () (set! log (cons 'out log))))",
+        source="<test>",
+    )
     with pytest.raises(SchemeError) as info:
         interp.eval_string("(k 1)", source="<test>")
-    assert info.value.sentence() == ("continuation invoked after its call/cc returned "
-                                     "(this Scheme supports escaping continuations only)")
+    assert info.value.sentence() == (
+        "continuation invoked after its call/cc returned "
+        "(this Scheme supports escaping continuations only)"
+    )
     assert interp.eval_string("(length log)", source="<test>") == 2

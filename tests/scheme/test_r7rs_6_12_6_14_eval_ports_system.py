@@ -27,8 +27,7 @@ EVAL = [
     ("(eval '(* 7 3) (environment '(scheme base) '(scheme inexact)))", "21"),
     # (scheme r5rs): the report's environment and the syntax-only one
     ("(eval '(+ 1 2) (scheme-report-environment 5))", "3"),
-    ("(eval '(let loop ((i 0)) (if (< i 3) (loop (+ i 1)) i)) (scheme-report-environment 5))",
-     "3"),
+    ("(eval '(let loop ((i 0)) (if (< i 3) (loop (+ i 1)) i)) (scheme-report-environment 5))", "3"),
     ("(eval '(if #t 'yes 'no) (null-environment 5))", "yes"),
     ("(eval '(let ((x 1)) (case x ((1) 'one) (else 'other))) (null-environment 5))", "one"),
     ("(eval '`(1 ,@'(2 3)) (null-environment 5))", "(1 2 3)"),
@@ -43,15 +42,20 @@ EVAL = [
 ]
 
 
-@pytest.mark.parametrize("src, message", [
-    ("(eval '(+ 1 2) (null-environment 5))", "unbound variable: +"),
-    ("(eval 'zz (scheme-report-environment 5))", "unbound variable: zz"),
-    ("(null-environment 6)", "null-environment: expected the report version 5 (or 7), got 6"),
-    ("(scheme-report-environment 'r5rs)", "scheme-report-environment: expected the report "
-                                          "version 5"),
-    ("(scheme-report-environment)", "expected exactly 1, got 0"),
-    ("(environment 'scheme)", "environment: expected an import set such as (scheme base)"),
-])
+@pytest.mark.parametrize(
+    "src, message",
+    [
+        ("(eval '(+ 1 2) (null-environment 5))", "unbound variable: +"),
+        ("(eval 'zz (scheme-report-environment 5))", "unbound variable: zz"),
+        ("(null-environment 6)", "null-environment: expected the report version 5 (or 7), got 6"),
+        (
+            "(scheme-report-environment 'r5rs)",
+            "scheme-report-environment: expected the report version 5",
+        ),
+        ("(scheme-report-environment)", "expected exactly 1, got 0"),
+        ("(environment 'scheme)", "environment: expected an import set such as (scheme base)"),
+    ],
+)
 def test_environment_errors(err, src, message):
     assert message in err(src).sentence()
 
@@ -96,12 +100,21 @@ STRING_PORTS = [
         '"1/2-0.5"',
     ),
     # symbols that would read as numbers are written with bars, and read back
-    ("(let ((p (open-output-string))) (write '(|+i| |-i| |+NaN.0abc| |\\\\123|) p)"
-     " (get-output-string p))", '"(|+i| |-i| |+NaN.0abc| |\\\\\\\\123|)"'),
-    ("(let ((p (open-output-string))) (write '(|+i| |\\\\123|) p)"
-     " (equal? (read (open-input-string (get-output-string p))) '(|+i| |\\\\123|)))", "#t"),
-    ("(let ((p (open-output-string))) (write (list 1+2i (sqrt -4) 1.5e-7 1e21) p)"
-     " (get-output-string p))", '"(1+2i +2i 1.5e-7 1.0e21)"'),
+    (
+        "(let ((p (open-output-string))) (write '(|+i| |-i| |+NaN.0abc| |\\\\123|) p)"
+        " (get-output-string p))",
+        '"(|+i| |-i| |+NaN.0abc| |\\\\\\\\123|)"',
+    ),
+    (
+        "(let ((p (open-output-string))) (write '(|+i| |\\\\123|) p)"
+        " (equal? (read (open-input-string (get-output-string p))) '(|+i| |\\\\123|)))",
+        "#t",
+    ),
+    (
+        "(let ((p (open-output-string))) (write (list 1+2i (sqrt -4) 1.5e-7 1e21) p)"
+        " (get-output-string p))",
+        '"(1+2i +2i 1.5e-7 1.0e21)"',
+    ),
     ("(let ((p (open-output-string))) (write #(1 #t #f) p) (get-output-string p))", '"#(1 #t #f)"'),
     ("(let ((p (open-output-string))) (write '() p) (get-output-string p))", '"()"'),
     (

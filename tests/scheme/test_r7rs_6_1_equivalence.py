@@ -110,9 +110,11 @@ EQUAL = [
 ]
 
 # (ring n k): the list 0 ... n-1 made circular, with element k replaced by z
-_RING = ("(define (ring n k) (let ((l (let build ((i (- n 1)) (acc '()))"
-         " (if (< i 0) acc (build (- i 1) (cons (if (eqv? i k) 'z i) acc))))))"
-         " (let walk ((p l)) (if (null? (cdr p)) (set-cdr! p l) (walk (cdr p)))) l)) ")
+_RING = (
+    "(define (ring n k) (let ((l (let build ((i (- n 1)) (acc '()))"
+    " (if (< i 0) acc (build (- i 1) (cons (if (eqv? i k) 'z i) acc))))))"
+    " (let walk ((p l)) (if (null? (cdr p)) (set-cdr! p l) (walk (cdr p)))) l)) "
+)
 
 # R7RS 6.1: equal? always terminates, even on circular structures; two structures are
 # equal when their (infinite) unfoldings are
@@ -124,10 +126,16 @@ CIRCULAR = [
     ("(equal? '#0=#(1 #0#) '#1=#(1 #(1 #1#)))", "#t"),
     ("(equal? '#0=#(1 #0#) '#1=#(1 #(2 #1#)))", "#f"),
     ("(equal? '#0=((#0#) . 1) '#1=((#1#) . 1))", "#t"),
-    ("(let ((x (list 1 2)) (y (list 1 2 1 2)))"
-     " (set-cdr! (cdr x) x) (set-cdr! (cdddr y) y) (equal? x y))", "#t"),
-    ("(let ((x (list 1 2)) (y (list 1 2 1 3)))"
-     " (set-cdr! (cdr x) x) (set-cdr! (cdddr y) y) (equal? x y))", "#f"),
+    (
+        "(let ((x (list 1 2)) (y (list 1 2 1 2)))"
+        " (set-cdr! (cdr x) x) (set-cdr! (cdddr y) y) (equal? x y))",
+        "#t",
+    ),
+    (
+        "(let ((x (list 1 2)) (y (list 1 2 1 3)))"
+        " (set-cdr! (cdr x) x) (set-cdr! (cdddr y) y) (equal? x y))",
+        "#f",
+    ),
     # a long circular list that differs only far along: the cycle check starts late
     (_RING + "(equal? (ring 5000 #f) (ring 5000 #f))", "#t"),
     (_RING + "(equal? (ring 5000 #f) (ring 5000 4000))", "#f"),

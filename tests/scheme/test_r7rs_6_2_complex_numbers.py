@@ -22,15 +22,15 @@ KINDS = {
 }
 #                      complex? real? rational? integer? exact? inexact?
 PREDICATE_TABLE = {
-    "exact integer":    (1, 1, 1, 1, 1, 0),
-    "exact rational":   (1, 1, 1, 0, 1, 0),
-    "inexact real":     (1, 1, 1, 0, 0, 1),
-    "inexact integer":  (1, 1, 1, 1, 0, 1),
-    "infinity":         (1, 1, 0, 0, 0, 1),
-    "nan":              (1, 1, 0, 0, 0, 1),
-    "exact complex":    (1, 0, 0, 0, 1, 0),
-    "exact imaginary":  (1, 0, 0, 0, 1, 0),
-    "inexact complex":  (1, 0, 0, 0, 0, 1),
+    "exact integer": (1, 1, 1, 1, 1, 0),
+    "exact rational": (1, 1, 1, 0, 1, 0),
+    "inexact real": (1, 1, 1, 0, 0, 1),
+    "inexact integer": (1, 1, 1, 1, 0, 1),
+    "infinity": (1, 1, 0, 0, 0, 1),
+    "nan": (1, 1, 0, 0, 0, 1),
+    "exact complex": (1, 0, 0, 0, 1, 0),
+    "exact imaginary": (1, 0, 0, 0, 1, 0),
+    "inexact complex": (1, 0, 0, 0, 0, 1),
     "inexact complex, zero imaginary part": (1, 0, 0, 0, 0, 1),
 }
 PREDICATES = ("complex?", "real?", "rational?", "integer?", "exact?", "inexact?")
@@ -91,8 +91,7 @@ CONSTRUCTION = [
     ("(angle +i)", "1.5707963267948966"),
     ("(angle -1.0-0.0i)", "-3.141592653589793"),
     ("(let ((z 3-4i)) (= z (make-rectangular (real-part z) (imag-part z))))", "#t"),
-    ("(let ((z 1.5+2.5i)) (< (magnitude (- z (make-polar (magnitude z) (angle z)))) 1e-15))",
-     "#t"),
+    ("(let ((z 1.5+2.5i)) (< (magnitude (- z (make-polar (magnitude z) (angle z)))) 1e-15))", "#t"),
 ]
 
 ARITHMETIC = [
@@ -259,22 +258,27 @@ def test_exact_complex_values_are_exact_python_parts(ev):
     assert ev("(sqrt -2.0)") == complex(0, 2**0.5)
 
 
-@pytest.mark.parametrize("src, message", [
-    ("(< 1+2i 2)", "<: expected a real number (argument 1), got 1+2i"),
-    ("(max 1 +i)", "max: expected a real number (argument 2), got +i"),
-    ("(abs -i)", "abs: expected a real number, got -i"),
-    ("(positive? 1+i)", "positive?: expected a real number, got 1+i"),
-    ("(round 1.5+0.5i)", "round: expected a real number, got 1.5+0.5i"),
-    ("(atan 1+i 1)", "atan: expected a real number (argument 1), got 1+i"),
-    ("(make-rectangular 1+i 2)", "make-rectangular: expected a real number (argument 1)"),
-    ("(exact-integer-sqrt -4)", "exact-integer-sqrt: expected an exact non-negative integer"),
-    ("(/ 1+2i 0)", "/: division by zero"),
-    ("(atan +i)", "atan: undefined for +i"),
-    ("(expt 0 -1+i)", "expt: 0 to the power -1+i is undefined"),
-    ("(exact +inf.0+1.0i)", "exact: +inf.0 has no exact representation"),
-    ("(number->string 1.0+2.0i 2)", "number->string: an inexact number can only be written "
-                                    "in radix 10"),
-    ("(real-part 'a)", "real-part: expected a number, got a"),
-])
+@pytest.mark.parametrize(
+    "src, message",
+    [
+        ("(< 1+2i 2)", "<: expected a real number (argument 1), got 1+2i"),
+        ("(max 1 +i)", "max: expected a real number (argument 2), got +i"),
+        ("(abs -i)", "abs: expected a real number, got -i"),
+        ("(positive? 1+i)", "positive?: expected a real number, got 1+i"),
+        ("(round 1.5+0.5i)", "round: expected a real number, got 1.5+0.5i"),
+        ("(atan 1+i 1)", "atan: expected a real number (argument 1), got 1+i"),
+        ("(make-rectangular 1+i 2)", "make-rectangular: expected a real number (argument 1)"),
+        ("(exact-integer-sqrt -4)", "exact-integer-sqrt: expected an exact non-negative integer"),
+        ("(/ 1+2i 0)", "/: division by zero"),
+        ("(atan +i)", "atan: undefined for +i"),
+        ("(expt 0 -1+i)", "expt: 0 to the power -1+i is undefined"),
+        ("(exact +inf.0+1.0i)", "exact: +inf.0 has no exact representation"),
+        (
+            "(number->string 1.0+2.0i 2)",
+            "number->string: an inexact number can only be written in radix 10",
+        ),
+        ("(real-part 'a)", "real-part: expected a number, got a"),
+    ],
+)
 def test_complex_errors_are_clear(err, src, message):
     assert message in err(src).sentence()

@@ -25,20 +25,25 @@ def sym(*names: str) -> list:
     return [Symbol.intern(n) if isinstance(n, str) else n for n in names]
 
 
-@pytest.mark.parametrize(("expr", "expected"), [
-    # cycle:                                                   0  1  2  3  4
-    ("(if (odd? cycle) 1 2)",                                  [2, 1, 2, 1, 2]),
-    ("(cond ((= cycle 0) 'zero) ((< cycle 3) 'small) (else 'big))",
-     sym("zero", "small", "small", "big", "big")),
-    ("(case cycle ((0 1) 'a) ((2) 'b) (else 'c))",             sym("a", "a", "b", "c", "c")),
-    ("(and (odd? cycle) 7)",                                   [False, 7, False, 7, False]),
-    ("(or (odd? cycle) 8)",                                    [8, True, 8, True, 8]),
-    ("(and (> cycle 0) (< cycle 3))",                          [False, True, True, False, False]),
-    ("(when (odd? cycle) 5)",                                  [False, 5, False, 5, False]),
-    ("(unless (odd? cycle) 5)",                                [5, False, 5, False, 5]),
-    ("(cond ((> cycle 2) 'late))",                             [False, False, False] + sym("late", "late")),
-    ("(if #t cycle 99)",                                       [0, 1, 2, 3, 4]),
-])
+@pytest.mark.parametrize(
+    ("expr", "expected"),
+    [
+        # cycle:                                                   0  1  2  3  4
+        ("(if (odd? cycle) 1 2)", [2, 1, 2, 1, 2]),
+        (
+            "(cond ((= cycle 0) 'zero) ((< cycle 3) 'small) (else 'big))",
+            sym("zero", "small", "small", "big", "big"),
+        ),
+        ("(case cycle ((0 1) 'a) ((2) 'b) (else 'c))", sym("a", "a", "b", "c", "c")),
+        ("(and (odd? cycle) 7)", [False, 7, False, 7, False]),
+        ("(or (odd? cycle) 8)", [8, True, 8, True, 8]),
+        ("(and (> cycle 0) (< cycle 3))", [False, True, True, False, False]),
+        ("(when (odd? cycle) 5)", [False, 5, False, 5, False]),
+        ("(unless (odd? cycle) 5)", [5, False, 5, False, 5]),
+        ("(cond ((> cycle 2) 'late))", [False, False, False] + sym("late", "late")),
+        ("(if #t cycle 99)", [0, 1, 2, 3, 4]),
+    ],
+)
 def test_conditionals_on_signals_build_multiplexers(expr, expected):
     assert trace(f"(define-signal x {expr})", ["x"], 5)["x"] == expected
 
@@ -57,7 +62,9 @@ def test_state_in_both_arms_advances_every_cycle():
     # a:     0.0  0.01  0.02 0.03  0.04   (integrator 1)
     # b:     0.0  0.1   0.2  0.3   0.4    (integrator 10)
     # x:     b    a     b    a     b
-    got = trace("(define-signal x (if (odd? cycle) (integrator 1 0.0) (integrator 10 0.0)))", ["x"], 5)
+    got = trace(
+        "(define-signal x (if (odd? cycle) (integrator 1 0.0) (integrator 10 0.0)))", ["x"], 5
+    )
     assert got["x"] == [0.0, 0.01, 0.2, 0.03, 0.4]
 
 
@@ -144,7 +151,9 @@ def test_a_signal_prints_with_its_serial_and_name():
     assert rt.eval("(+ 1 2)") == 3  # no signal argument: plain Scheme
 
 
-@pytest.mark.parametrize("src", ["(define-signal k 3)", "(define-signal k #t)", "(define-signal k 'north)"])
+@pytest.mark.parametrize(
+    "src", ["(define-signal k 3)", "(define-signal k #t)", "(define-signal k 'north)"]
+)
 def test_a_number_boolean_or_symbol_is_a_constant_signal(src):
     rt = Runtime()
     rt.eval(src + "\n(define-signal same (eqv? k k))")

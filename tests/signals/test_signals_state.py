@@ -40,17 +40,22 @@ def test_integrator_starts_at_init_and_sums_earlier_cycles_only():
 
 def test_integrator_of_a_vector_is_element_wise():
     rt = Runtime()
-    rt.eval("(define-input v (vector 1.0 -2.0))\n(define-signal i (integrator v (vector 0.0 10.0)))")
+    rt.eval(
+        "(define-input v (vector 1.0 -2.0))\n(define-signal i (integrator v (vector 0.0 10.0)))"
+    )
     rt.step(3)
     assert rt.value("i").tolist() == [0.02, 9.96]
 
 
-@pytest.mark.parametrize(("src", "expected"), [
-    # cycle:                                         0   1  2  3  4
-    ("(define-signal p (previous cycle -1))",        [-1, 0, 1, 2, 3]),
-    ("(define-signal p (previous (* 10 cycle) 7))",  [7, 0, 10, 20, 30]),
-    ("(define-signal p (previous (odd? cycle) #t))", [True, False, True, False, True]),
-])
+@pytest.mark.parametrize(
+    ("src", "expected"),
+    [
+        # cycle:                                         0   1  2  3  4
+        ("(define-signal p (previous cycle -1))", [-1, 0, 1, 2, 3]),
+        ("(define-signal p (previous (* 10 cycle) 7))", [7, 0, 10, 20, 30]),
+        ("(define-signal p (previous (odd? cycle) #t))", [True, False, True, False, True]),
+    ],
+)
 def test_previous_is_init_in_cycle_0_then_last_cycles_value(src, expected):
     assert trace(src, ["p"], 5)["p"] == expected
 
@@ -109,12 +114,15 @@ def test_edges_of_a_vector_are_element_wise():
     assert rt.value("r").tolist() == [False, True]
 
 
-@pytest.mark.parametrize(("init", "expected"), [
-    # cycle:  0   1   2   3   4   5   6   7
-    # b:      #f  #t  #t  #f  #t  #f  #f  #t
-    ("#f", [False, True, True, True, False, False, False, True]),
-    ("#t", [True, False, False, False, True, True, True, False]),
-])
+@pytest.mark.parametrize(
+    ("init", "expected"),
+    [
+        # cycle:  0   1   2   3   4   5   6   7
+        # b:      #f  #t  #t  #f  #t  #f  #f  #t
+        ("#f", [False, True, True, True, False, False, False, True]),
+        ("#t", [True, False, False, False, True, True, True, False]),
+    ],
+)
 def test_toggle_flips_in_the_cycle_of_each_rising_edge(init, expected):
     src = f"""(define-signal b (case cycle ((1 2 4 7) #t) (else #f)))
 (define-signal t (toggle b {init}))"""
@@ -162,13 +170,22 @@ def test_registers_hold_their_initial_value():
     assert trace("(define-register r 4)", ["r"], 3)["r"] == [4, 4, 4]
 
 
-@pytest.mark.parametrize(("src", "words"), [
-    ("(define-signal p (previous cycle #f))", ["previous", "cycle", "number", "#f"]),
-    ("(define-signal p (latch 1.5 (odd? cycle) #f))", ["latch", "#f"]),
-    ("(define-signal p (integrator (odd? cycle) 0))", ["integrator", "bool"]),
-    ("(define-input s (vector 1 2))\n(define-signal p (previous s 0))", ["previous", "s", "vector of 2", "scalar"]),
-    ("(define-input s (vector 1 2))\n(define-signal p (toggle (< s 1) #f))", ["toggle", "vector"]),
-])
+@pytest.mark.parametrize(
+    ("src", "words"),
+    [
+        ("(define-signal p (previous cycle #f))", ["previous", "cycle", "number", "#f"]),
+        ("(define-signal p (latch 1.5 (odd? cycle) #f))", ["latch", "#f"]),
+        ("(define-signal p (integrator (odd? cycle) 0))", ["integrator", "bool"]),
+        (
+            "(define-input s (vector 1 2))\n(define-signal p (previous s 0))",
+            ["previous", "s", "vector of 2", "scalar"],
+        ),
+        (
+            "(define-input s (vector 1 2))\n(define-signal p (toggle (< s 1) #f))",
+            ["toggle", "vector"],
+        ),
+    ],
+)
 def test_a_state_element_whose_input_does_not_fit_its_initial_value_is_refused(src, words):
     # SPEC §6 writes init in every signature; one of another type is a type clash
     with pytest.raises(LinkError) as e:
@@ -180,8 +197,10 @@ def test_a_state_element_whose_input_does_not_fit_its_initial_value_is_refused(s
 
 def test_an_integrator_of_infinity_is_infinite_not_nan():
     rt = Runtime()
-    rt.eval("(define-input x 0.0)\n(define-input v (vector 0.0 1.0))\n(define-signal i (integrator x 0.0))\n"
-            "(define-signal j (integrator v (vector 0.0 0.0)))")
+    rt.eval(
+        "(define-input x 0.0)\n(define-input v (vector 0.0 1.0))\n(define-signal i (integrator x 0.0))\n"
+        "(define-signal j (integrator v (vector 0.0 0.0)))"
+    )
     rt.set_input("x", float("inf"))
     rt.set_input("v", [float("inf"), 1.0])
     rt.step(3)

@@ -50,8 +50,7 @@ def test_the_map_and_each_trace_are_labelled_and_none_is_empty(run):
     map_ax, *panels = fig.axes
     assert (map_ax.get_xlabel(), map_ax.get_ylabel()) == ("x (mm)", "y (mm)")
     assert map_ax.get_title().startswith("arena: ") and "collision" in map_ax.get_title()
-    assert [ax.get_ylabel() for ax in panels] == ["front", "blocked?", "wheels", "base",
-                                                  "count"]
+    assert [ax.get_ylabel() for ax in panels] == ["front", "blocked?", "wheels", "base", "count"]
     for ax in [map_ax, *panels]:
         assert lines_of(ax), f"an empty panel: {ax.get_ylabel() or 'the map'}"
     assert panels[-1].get_xlabel() == "time (s)"
@@ -63,10 +62,14 @@ def test_vectors_and_groups_draw_a_labelled_line_per_part(run):
     sim, trace = run
     fig = sim.plot(trace)
     by_name = {ax.get_ylabel(): ax for ax in fig.axes[1:]}
-    assert [line.get_label() for line in by_name["wheels"].get_lines()] == \
-        ["wheels[0]", "wheels[1]"]
-    assert [line.get_label() for line in by_name["base"].get_lines()] == \
-        ["base.rotation", "base.translation"]
+    assert [line.get_label() for line in by_name["wheels"].get_lines()] == [
+        "wheels[0]",
+        "wheels[1]",
+    ]
+    assert [line.get_label() for line in by_name["base"].get_lines()] == [
+        "base.rotation",
+        "base.translation",
+    ]
     wheels = by_name["wheels"].get_lines()
     assert np.allclose(wheels[1].get_ydata(), 2 * np.asarray(wheels[0].get_ydata()))
 

@@ -11,8 +11,9 @@ EXAMPLES = Path(__file__).resolve().parent.parent.parent / "examples"
 
 
 def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "grl", *args], capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=300
+    )
 
 
 def test_sim_prints_a_summary_with_collisions():
@@ -30,8 +31,18 @@ def test_sim_prints_a_summary_with_collisions():
 
 def test_sim_writes_a_png(tmp_path):
     out = tmp_path / "run.png"
-    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--cycles", "100", "--world", "cluttered",
-            "--trace", "front,blocked?", "--plot", str(out))
+    r = grl(
+        "sim",
+        str(EXAMPLES / "obstacle.grl"),
+        "--cycles",
+        "100",
+        "--world",
+        "cluttered",
+        "--trace",
+        "front,blocked?",
+        "--plot",
+        str(out),
+    )
     assert r.returncode == 0, r.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert f"picture: {out}" in r.stdout
@@ -44,8 +55,9 @@ def test_a_recorded_run_replays_to_the_same_trace(tmp_path):
     with rec.open() as f:
         rows = list(csv.reader(f))
     assert rows[0] == ["cycle", "time", "sonar"] and len(rows) == 81
-    replay = grl("run", str(EXAMPLES / "obstacle.grl"), "--inputs", str(rec),
-                 "--trace", "front,blocked?")
+    replay = grl(
+        "run", str(EXAMPLES / "obstacle.grl"), "--inputs", str(rec), "--trace", "front,blocked?"
+    )
     assert replay.returncode == 0, replay.stderr
     out = list(csv.reader(replay.stdout.splitlines()))
     assert out[0] == ["cycle", "time", "front", "blocked?"] and len(out) == 81

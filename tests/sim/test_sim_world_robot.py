@@ -13,10 +13,12 @@ from grl.sim import Robot, Simulation, World, load_world
 from grl.sim.simulation import PATH_POINTS
 from grl.sim.world import world_from_dict
 
-BOX = {"name": "box", "size": [4000, 4000],
-       "walls": [[0, 0, 4000, 0], [4000, 0, 4000, 4000], [4000, 4000, 0, 4000],
-                 [0, 4000, 0, 0]],
-       "start": [2000, 2000, 0.0]}
+BOX = {
+    "name": "box",
+    "size": [4000, 4000],
+    "walls": [[0, 0, 4000, 0], [4000, 0, 4000, 4000], [4000, 4000, 0, 4000], [0, 4000, 0, 0]],
+    "start": [2000, 2000, 0.0],
+}
 
 
 def test_sonar_ranges_from_the_rim_to_the_walls():
@@ -36,8 +38,15 @@ def test_sonar_ranges_from_the_rim_to_the_walls():
 
 
 def test_sonar_sees_round_obstacles_and_saturates_at_its_range():
-    world = world_from_dict({**BOX, "obstacles": [[20500, 20000, 100]], "size": [40000, 40000],
-                             "walls": [], "start": [20000, 20000, 0.0]})
+    world = world_from_dict(
+        {
+            **BOX,
+            "obstacles": [[20500, 20000, 100]],
+            "size": [40000, 40000],
+            "walls": [],
+            "start": [20000, 20000, 0.0],
+        }
+    )
     robot = Robot(20000, 20000, 0.0)  # far from the world's boundary
     ranges = robot.sonar(world)
     assert ranges[0] == pytest.approx(200.0)  # 2500-100 = 2400, from 2000, less the rim
@@ -116,8 +125,16 @@ def test_world_files_load(tmp_path):
     w = load_world(str(path))
     assert isinstance(w, World) and w.start == (1.0, 2.0, 0.0)
     # the file's wall, then the edges of the default 4000 x 4000 size: the boundary
-    assert np.array_equal(w.walls, [[0, 0, 10, 0], [0, 0, 4000, 0], [4000, 0, 4000, 4000],
-                                    [4000, 4000, 0, 4000], [0, 4000, 0, 0]])
+    assert np.array_equal(
+        w.walls,
+        [
+            [0, 0, 10, 0],
+            [0, 0, 4000, 0],
+            [4000, 0, 4000, 4000],
+            [4000, 4000, 0, 4000],
+            [0, 4000, 0, 0],
+        ],
+    )
     path.write_text("{nope")
     with pytest.raises(GrlError, match=r"w.json:1:2: world file is not JSON"):
         load_world(str(path))
@@ -156,22 +173,30 @@ def test_size_is_a_boundary_the_robot_cannot_leave():
     assert robot.sonar(world)[4] == pytest.approx(300.0)  # y = 500 to the edge at 1000
 
 
-@pytest.mark.parametrize("data, message", [
-    ({"walls": [[0, 0, 10]]},
-     r"world w: walls\[0\] must be 4 finite numbers \[x1, y1, x2, y2\], not \[0, 0, 10\]"),
-    ({"walls": [[0, 0, 10, "x"]]}, r"walls\[0\] must be 4 finite numbers"),
-    ({"walls": "none"}, r"world w: walls must be a list, not \"none\""),
-    ({"obstacles": [[1, 2]]}, r"obstacles\[0\] must be 3 finite numbers \[x, y, radius\]"),
-    ({"obstacles": [[100, 100, -5]]}, r"obstacles\[0\] has a radius of -5, not above 0"),
-    ({"wals": []}, r"world w: unknown key 'wals' \(a world has name, size, walls, "
-                   r"obstacles, start\)"),
-    ({"size": [0, 100]}, r"size must be two lengths above zero, not \[0.0, 100.0\]"),
-    ({"size": [100]}, r"size must be 2 finite numbers \[width, height\], not \[100\]"),
-    ({"start": [5000, 10, 0]}, r"start \(5000, 10\) is outside its size 4000 x 4000"),
-    ({"start": [1, 2]}, r"start must be 3 finite numbers \[x, y, heading\]"),
-    ({"name": 5}, r"name must be a string, not 5"),
-    ([1, 2], r"a world file holds one JSON object, not list"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        (
+            {"walls": [[0, 0, 10]]},
+            r"world w: walls\[0\] must be 4 finite numbers \[x1, y1, x2, y2\], not \[0, 0, 10\]",
+        ),
+        ({"walls": [[0, 0, 10, "x"]]}, r"walls\[0\] must be 4 finite numbers"),
+        ({"walls": "none"}, r"world w: walls must be a list, not \"none\""),
+        ({"obstacles": [[1, 2]]}, r"obstacles\[0\] must be 3 finite numbers \[x, y, radius\]"),
+        ({"obstacles": [[100, 100, -5]]}, r"obstacles\[0\] has a radius of -5, not above 0"),
+        (
+            {"wals": []},
+            r"world w: unknown key 'wals' \(a world has name, size, walls, "
+            r"obstacles, start\)",
+        ),
+        ({"size": [0, 100]}, r"size must be two lengths above zero, not \[0.0, 100.0\]"),
+        ({"size": [100]}, r"size must be 2 finite numbers \[width, height\], not \[100\]"),
+        ({"start": [5000, 10, 0]}, r"start \(5000, 10\) is outside its size 4000 x 4000"),
+        ({"start": [1, 2]}, r"start must be 3 finite numbers \[x, y, heading\]"),
+        ({"name": 5}, r"name must be a string, not 5"),
+        ([1, 2], r"a world file holds one JSON object, not list"),
+    ],
+)
 def test_world_files_are_checked_item_by_item(tmp_path, data, message):
     import json
 

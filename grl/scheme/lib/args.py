@@ -10,8 +10,9 @@ from grl.reader.datum import Char, MString
 from grl.scheme.primitives import fail, wrong_type
 
 
-def exact_nonneg(proc: str, x: object, position: int | None = None,
-                 what: str = "an exact non-negative integer") -> int:
+def exact_nonneg(
+    proc: str, x: object, position: int | None = None, what: str = "an exact non-negative integer"
+) -> int:
     """`x` as a Python int, which it must be (and not a boolean), and >= 0."""
     if type(x) is not int or x < 0:
         raise wrong_type(proc, what, x, position)
@@ -39,8 +40,9 @@ def index(proc: str, k: object, length: int, kind: str, position: int | None = 2
     return k
 
 
-def span(proc: str, length: int, kind: str, start: object = None, end: object = None,
-         position: int = 2) -> tuple[int, int]:
+def span(
+    proc: str, length: int, kind: str, start: object = None, end: object = None, position: int = 2
+) -> tuple[int, int]:
     """The (start, end) of an optional start/end pair of arguments, checked.
 
     `position` is the argument number of `start` (for messages); None means absent.
@@ -52,8 +54,9 @@ def span(proc: str, length: int, kind: str, start: object = None, end: object = 
     if e > length:
         raise fail(f"{proc}: end {e} out of range for a {kind} of length {length}")
     if s > e:
-        raise fail(f"{proc}: start {s} out of range (after end {e}) for a {kind} "
-                   f"of length {length}")
+        raise fail(
+            f"{proc}: start {s} out of range (after end {e}) for a {kind} of length {length}"
+        )
     return s, e
 
 
@@ -70,8 +73,10 @@ def destination(proc: str, at: object, length: int, count: int) -> int:
     if type(at) is not int:
         raise wrong_type(proc, "an exact integer index", at, 2)
     if not 0 <= at <= length - count:
-        raise fail(f"{proc}: destination index {at} out of range: {count} elements "
-                   f"do not fit in a sequence of length {length}")
+        raise fail(
+            f"{proc}: destination index {at} out of range: {count} elements "
+            f"do not fit in a sequence of length {length}"
+        )
     return at
 
 

@@ -68,12 +68,13 @@ def bytevector_copy(b: object, start: object = None, end: object = None) -> byte
 
 
 @primitive("bytevector-copy!", 3, 5)
-def bytevector_copy_into(to: object, at: object, source: object, start: object = None,
-                         end: object = None) -> object:
+def bytevector_copy_into(
+    to: object, at: object, source: object, start: object = None, end: object = None
+) -> object:
     target = bytevector_arg("bytevector-copy!", to)
     piece = _slice("bytevector-copy!", source, start, end, position=3)
     k = destination("bytevector-copy!", at, len(target), len(piece))
-    target[k:k + len(piece)] = piece
+    target[k : k + len(piece)] = piece
     return UNSPECIFIED
 
 

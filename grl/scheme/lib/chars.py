@@ -45,8 +45,13 @@ def _comparison(proc: str, op: Callable[[str, str], bool], key: Callable[[str], 
     primitive(proc, 1, None)(compare)
 
 
-for _suffix, _op in (("=?", operator.eq), ("<?", operator.lt), (">?", operator.gt),
-                     ("<=?", operator.le), (">=?", operator.ge)):
+for _suffix, _op in (
+    ("=?", operator.eq),
+    ("<?", operator.lt),
+    (">?", operator.gt),
+    ("<=?", operator.le),
+    (">=?", operator.ge),
+):
     _comparison(f"char{_suffix}", _op, ord)
     _comparison(f"char-ci{_suffix}", _op, lambda c: ord(fold(c)))
 
@@ -86,8 +91,10 @@ def integer_to_char(n: object) -> Char:
     if type(n) is not int:
         raise wrong_type("integer->char", "an exact integer", n)
     if not 0 <= n <= 0x10FFFF or 0xD800 <= n <= 0xDFFF:
-        raise fail(f"integer->char: {n} out of range: not a Unicode scalar value "
-                   "(0 to #x10FFFF, excluding #xD800 to #xDFFF)")
+        raise fail(
+            f"integer->char: {n} out of range: not a Unicode scalar value "
+            "(0 to #x10FFFF, excluding #xD800 to #xDFFF)"
+        )
     return Char(chr(n))
 
 

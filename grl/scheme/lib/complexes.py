@@ -43,6 +43,7 @@ def _undefined(proc: str, x: object) -> Exception:
 
 # --- construction and parts -------------------------------------------------------------
 
+
 @primitive("make-rectangular", 2)
 def make_rectangular(x: object, y: object) -> object:
     return _make_rectangular(real("make-rectangular", x, 1), real("make-rectangular", y, 2))
@@ -95,6 +96,7 @@ def angle(z: object) -> object:
 
 # --- roots, exponentials, logarithms ---------------------------------------------------------
 
+
 def _on_cut(z: complex) -> complex:
     """`z` with a zero imaginary part made +0.0, so that a cut along the real axis
     takes R7RS's side (log -1.0-0.0i is +pi i, as for -1)."""
@@ -134,8 +136,9 @@ def complex_exp(x: object) -> complex:
         return cmath.exp(z)
     except OverflowError:  # e^re beyond the floats: infinite parts, by the angle's signs
         c, s = math.cos(z.imag), math.sin(z.imag)
-        return complex(math.copysign(math.inf, c) if c else 0.0,
-                       math.copysign(math.inf, s) if s else 0.0)
+        return complex(
+            math.copysign(math.inf, c) if c else 0.0, math.copysign(math.inf, s) if s else 0.0
+        )
 
 
 def complex_expt(base: object, power: object) -> object:
@@ -145,7 +148,7 @@ def complex_expt(base: object, power: object) -> object:
     if type(power) is int:
         if base == 0 and power < 0:
             raise fail("expt: division by zero")
-        return base ** power  # type: ignore[operator]
+        return base**power  # type: ignore[operator]
     if base == 0:  # R7RS: 0^0 is 1, 0^z is 0 when z's real part is positive
         exact = type(base) is not complex and type(power) is not complex
         if power == 0 or real_part(power) > 0:  # type: ignore[operator]
@@ -157,11 +160,12 @@ def complex_expt(base: object, power: object) -> object:
     if type(power) is Fraction and power.denominator == 2 and type(base) is not complex:
         root = complex_sqrt(base) if type(base) is not float else None
         if type(root) is ExactComplex:
-            return root ** power.numerator
+            return root**power.numerator
     return complex_exp(as_complex(power) * complex_log(base))
 
 
 # --- trigonometry -------------------------------------------------------------------------
+
 
 def complex_sin(x: object) -> complex:
     return cmath.sin(as_complex(x))

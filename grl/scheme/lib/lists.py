@@ -83,6 +83,7 @@ for _name in _cxr_names():
 
 # --- walking lists ----------------------------------------------------------------------
 
+
 def _circular(proc: str, position: int | None) -> Exception:
     where = f" (argument {position})" if position is not None else ""
     return fail(f"{proc}: expected a proper list{where}, got a circular list")
@@ -124,6 +125,7 @@ def pairs(proc: str, x: object, position: int | None = None) -> Iterator[Pair]:
 
 
 # --- lists ------------------------------------------------------------------------------
+
 
 @primitive("null?", 1)
 def is_null(x: object) -> bool:
@@ -250,6 +252,7 @@ def _spine(proc: str, x: object) -> Iterator[Pair]:
 
 # --- searching --------------------------------------------------------------------------
 
+
 def _compare(proc: str, compare: object) -> Callable[[object, object], bool]:
     from grl.scheme.calls import call
 
@@ -291,8 +294,9 @@ def _assoc(proc: str, x: object, alist: object, same: Callable[[object, object],
         if type(entry) is not Pair:
             from grl.reader.printer import write_string
 
-            raise fail(f"{proc}: expected a pair in the association list, "
-                       f"got {write_string(entry)}")
+            raise fail(
+                f"{proc}: expected a pair in the association list, got {write_string(entry)}"
+            )
         if same(x, entry.car):
             return entry
     return False

@@ -51,8 +51,10 @@ def _real_at_run_time(prim: Callable) -> None:
             from grl.reader.printer import write_string
 
             shown = " ".join(write_string(a) for a in args)
-            raise fail(f"{name}: ({name} {shown}) is the complex number "
-                       f"{write_string(result)}, and run-time values are real numbers")
+            raise fail(
+                f"{name}: ({name} {shown}) is the complex number "
+                f"{write_string(result)}, and run-time values are real numbers"
+            )
         return result
 
     real_valued.__name__ = f"{compute.__name__}_real"
@@ -60,6 +62,7 @@ def _real_at_run_time(prim: Callable) -> None:
 
 
 # --- integer division -------------------------------------------------------------------
+
 
 def _operands(proc: str, a: object, b: object) -> tuple[int, int, bool]:
     """Both integer operands exactly, and whether the result is inexact."""
@@ -172,6 +175,7 @@ def denominator(x: object) -> int | float:
 
 # --- rounding ---------------------------------------------------------------------------
 
+
 def _rounding(proc: str, to_int: Callable[[object], int]) -> Callable:
     def rounded(x: object) -> object:
         t = type(x)
@@ -208,8 +212,9 @@ def rationalize(x: object, y: object) -> object:
             return math.nan if math.isinf(fx) else 0.0
         if math.isinf(fx):
             return fx
-        return to_float(_simplest(Fraction(fx) - abs(Fraction(fy)),
-                                  Fraction(fx) + abs(Fraction(fy))))
+        return to_float(
+            _simplest(Fraction(fx) - abs(Fraction(fy)), Fraction(fx) + abs(Fraction(fy)))
+        )
     return norm(_simplest(Fraction(x) - abs(y), Fraction(x) + abs(y)))
 
 
@@ -241,6 +246,7 @@ def _simplest_positive(lo: Fraction, hi: Fraction) -> Fraction:
 
 
 # --- roots and powers -------------------------------------------------------------------
+
 
 @runtime_primitive("sqrt", 1)
 def sqrt(x: object) -> object:
@@ -289,7 +295,7 @@ def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
     size = max(q.numerator.bit_length(), q.denominator.bit_length())
     if abs(q) != 1 and abs(power) * size > _MAX_EXACT_BITS:
         raise fail(f"expt: the exact result would be too large ({abs(power) * size} bits)")
-    return norm(q ** power) if power < 0 or type(base) is Fraction else base ** power
+    return norm(q**power) if power < 0 or type(base) is Fraction else base**power
 
 
 @runtime_primitive("expt", 2)
@@ -315,6 +321,7 @@ def expt(base: object, power: object) -> object:
 
 
 # --- exponentials and trigonometry ------------------------------------------------------
+
 
 @runtime_primitive("exp", 1)
 def exp(x: object) -> float | complex:
@@ -352,8 +359,7 @@ def log(x: object, base: object = None) -> float | complex:
     return float_div(lx, lb)  # type: ignore[arg-type]
 
 
-def _periodic(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]
-              ) -> Callable:
+def _periodic(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]) -> Callable:
     def fn(x: object) -> float | complex:
         if type(x) not in REAL_TYPES:
             return cf(number(proc, x))
@@ -369,8 +375,7 @@ num_cos = _periodic("cos", math.cos, complexes.complex_cos)
 num_tan = _periodic("tan", math.tan, complexes.complex_tan)
 
 
-def _inverse(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]
-             ) -> Callable:
+def _inverse(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]) -> Callable:
     def fn(x: object) -> float | complex:
         if type(x) not in REAL_TYPES:
             return cf(number(proc, x))

@@ -36,6 +36,7 @@ _MISSING = object()  # marks an absent optional argument
 
 # --- helpers shared with math_procedures.py ---------------------------------------
 
+
 def norm(x: int | Fraction) -> int | Fraction:
     """An exact result with an integral Fraction turned into an int."""
     if type(x) is Fraction and x.denominator == 1:
@@ -144,7 +145,7 @@ def iroot(k: int, n: int) -> int | None:
         if y >= x:
             break
         x = y
-    return x if x ** n == k else None
+    return x if x**n == k else None
 
 
 def exact_sqrt(q: int | Fraction) -> int | Fraction | None:
@@ -155,6 +156,7 @@ def exact_sqrt(q: int | Fraction) -> int | Fraction | None:
 
 
 # --- predicates -----------------------------------------------------------------------
+
 
 @primitive("number?", 1)
 def is_number(x: object) -> bool:
@@ -261,6 +263,7 @@ def is_even(x: object) -> bool:
 
 # --- comparison -------------------------------------------------------------------------
 
+
 def _compare(proc: str, op: Callable[[object, object], bool], args: tuple) -> bool:
     check_reals(proc, args)
     # All arguments are checked first, so (< 2 1 'a) is an error, not #f.
@@ -270,6 +273,7 @@ def _compare(proc: str, op: Callable[[object, object], bool], args: tuple) -> bo
 # Written out one by one (not made by a factory around `operator.lt`) so that the
 # fast path for two small ints is one comparison, with no extra call: `(< n 2)` is
 # in every loop.
+
 
 @runtime_primitive("=", 1, None)
 def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
@@ -335,6 +339,7 @@ def clamp(x: object, lo: object, hi: object) -> object:
 
 
 # --- arithmetic -------------------------------------------------------------------------
+
 
 @runtime_primitive("+", 0, None)
 def add(a: object = 0, b: object = 0, *rest: object) -> object:
@@ -430,6 +435,7 @@ def square(x: object) -> object:
 
 # --- conversion -------------------------------------------------------------------------
 
+
 def _exact(proc: str, x: object) -> object:
     t = type(number(proc, x))
     if t is complex:
@@ -479,8 +485,7 @@ def number_to_string(x: object, radix: object = 10) -> MString:
     x = number("number->string", x, 1)
     r = _radix("number->string", radix)
     if r != 10 and (type(x) is float or type(x) is complex):
-        raise fail(f"number->string: an inexact number can only be written in radix 10, "
-                   f"not {r}", x)
+        raise fail(f"number->string: an inexact number can only be written in radix 10, not {r}", x)
     return MString(format_number(x, r))
 
 

@@ -25,8 +25,7 @@ from grl.scheme.primitives import primitive
 
 
 def _text_in(proc: str, port: object, position: int | None = 1) -> TextInputPort:
-    return port_arg(proc, port, current_input_port, textual=True, output=False,
-                    position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_input_port, textual=True, output=False, position=position)  # type: ignore[return-value]
 
 
 _FIRST_CHUNK = 4096
@@ -59,7 +58,7 @@ def _read_chunk(port: TextInputPort, size: int, final: bool) -> tuple[object] | 
     """(datum,) read from the next `size` characters, or None if more text is needed."""
     from grl.reader.reader import read_first
 
-    chunk = port.buffer[port.pos:port.pos + size]
+    chunk = port.buffer[port.pos : port.pos + size]
     # Pad with the lines and columns already consumed, so spans and error positions
     # are those of the whole input, not of the unread rest.
     pad = "\n" * port.line + " " * port.col
@@ -124,9 +123,9 @@ def char_ready(port: object = None) -> bool:
 
 # --- textual output ---------------------------------------------------------------------
 
+
 def _text_out(proc: str, port: object, position: int | None = 2) -> TextOutputPort:
-    return port_arg(proc, port, current_output_port, textual=True, output=True,
-                    position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_output_port, textual=True, output=True, position=position)  # type: ignore[return-value]
 
 
 def _printer(proc: str, to_text_name: str) -> None:
@@ -161,8 +160,9 @@ def write_char(c: object, port: object = None) -> object:
 
 
 @primitive("write-string", 1, 4)
-def write_string(s: object, port: object = None, start: object = None,
-                 end: object = None) -> object:
+def write_string(
+    s: object, port: object = None, start: object = None, end: object = None
+) -> object:
     text = string_arg("write-string", s, 1).s
     out = _text_out("write-string", port)
     i, j = span("write-string", len(text), "string", start, end, position=3)
@@ -179,9 +179,9 @@ def flush_output_port(port: object = None) -> object:
 
 # --- binary input -----------------------------------------------------------------------
 
+
 def _bin_in(proc: str, port: object, position: int | None = 1) -> BinaryInputPort:
-    return port_arg(proc, port, current_input_port, textual=False, output=False,
-                    position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_input_port, textual=False, output=False, position=position)  # type: ignore[return-value]
 
 
 @primitive("read-u8", 0, 1)
@@ -210,23 +210,24 @@ def read_bytevector(k: object, port: object = None) -> object:
 
 
 @primitive("read-bytevector!", 1, 4)
-def read_bytevector_into(b: object, port: object = None, start: object = None,
-                         end: object = None) -> object:
+def read_bytevector_into(
+    b: object, port: object = None, start: object = None, end: object = None
+) -> object:
     bv = bytevector_arg("read-bytevector!", b, 1)
     p = _bin_in("read-bytevector!", port, 2)
     i, j = span("read-bytevector!", len(bv), "bytevector", start, end, position=3)
     piece = p.read(j - i)
     if not piece and j > i:
         return EOF
-    bv[i:i + len(piece)] = piece
+    bv[i : i + len(piece)] = piece
     return len(piece)
 
 
 # --- binary output ----------------------------------------------------------------------
 
+
 def _bin_out(proc: str, port: object, position: int | None = 2) -> BinaryOutputPort:
-    return port_arg(proc, port, current_output_port, textual=False, output=True,
-                    position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_output_port, textual=False, output=True, position=position)  # type: ignore[return-value]
 
 
 @primitive("write-u8", 1, 2)
@@ -237,8 +238,9 @@ def write_u8(x: object, port: object = None) -> object:
 
 
 @primitive("write-bytevector", 1, 4)
-def write_bytevector(b: object, port: object = None, start: object = None,
-                     end: object = None) -> object:
+def write_bytevector(
+    b: object, port: object = None, start: object = None, end: object = None
+) -> object:
     bv = bytevector_arg("write-bytevector", b, 1)
     out = _bin_out("write-bytevector", port)
     i, j = span("write-bytevector", len(bv), "bytevector", start, end, position=3)

@@ -49,8 +49,13 @@ class TextInputPort(Port):
 
     is_input = True
 
-    def __init__(self, text: str = "", name: str = "string",
-                 stream: Callable[[], IO[str]] | None = None, source: str | None = None) -> None:
+    def __init__(
+        self,
+        text: str = "",
+        name: str = "string",
+        stream: Callable[[], IO[str]] | None = None,
+        source: str | None = None,
+    ) -> None:
         super().__init__(name)
         # The source name of what `read` reads here; each string port has its own, as
         # the reader registers the text under it for error excerpts.
@@ -84,13 +89,13 @@ class TextInputPort(Port):
         if not line:
             return False
         self.sync()
-        self.buffer = self.buffer[self.pos:] + line  # drop what was consumed
+        self.buffer = self.buffer[self.pos :] + line  # drop what was consumed
         self.pos = self.mark = 0
         return True
 
     def sync(self) -> None:
         """Account for the text consumed since the last sync in `line` and `col`."""
-        chunk = self.buffer[self.mark:self.pos]
+        chunk = self.buffer[self.mark : self.pos]
         newlines = chunk.count("\n")
         if newlines:
             self.line += newlines
@@ -129,7 +134,7 @@ class TextInputPort(Port):
         end = self.buffer.find("\n", self.pos)
         if end < 0:
             end = len(self.buffer)
-        line = self.buffer[self.pos:end]
+        line = self.buffer[self.pos : end]
         self.pos = min(end + 1, len(self.buffer))
         return line.removesuffix("\r")
 
@@ -138,7 +143,7 @@ class TextInputPort(Port):
         self.available(k)
         if k > 0 and self.pos >= len(self.buffer):
             return None
-        text = self.buffer[self.pos:self.pos + k]
+        text = self.buffer[self.pos : self.pos + k]
         self.pos += len(text)
         return text
 
@@ -148,8 +153,12 @@ class TextOutputPort(Port):
 
     is_output = True
 
-    def __init__(self, name: str = "string", target: Callable[[], IO[str]] | None = None,
-                 owned: IO[str] | None = None) -> None:
+    def __init__(
+        self,
+        name: str = "string",
+        target: Callable[[], IO[str]] | None = None,
+        owned: IO[str] | None = None,
+    ) -> None:
         super().__init__(name)
         self.chunks: list[str] = []
         self._target = target
@@ -188,7 +197,7 @@ class BinaryInputPort(Port):
         self.pos = 0
 
     def read(self, k: int) -> bytes:
-        piece = self.data[self.pos:self.pos + k]
+        piece = self.data[self.pos : self.pos + k]
         self.pos += len(piece)
         return piece
 
@@ -237,8 +246,15 @@ PRIMITIVES["current-output-port"] = current_output_port
 PRIMITIVES["current-error-port"] = current_error_port
 
 
-def port_arg(proc: str, port: object, default: Parameter, *, textual: bool | None,
-             output: bool, position: int | None = None) -> Port:
+def port_arg(
+    proc: str,
+    port: object,
+    default: Parameter,
+    *,
+    textual: bool | None,
+    output: bool,
+    position: int | None = None,
+) -> Port:
     """The port argument (or the current port): of the right kind, and open."""
     if port is None:
         port = default()
@@ -254,6 +270,7 @@ def port_arg(proc: str, port: object, default: Parameter, *, textual: bool | Non
 
 
 # --- predicates -------------------------------------------------------------------------
+
 
 @primitive("port?", 1)
 def is_port(x: object) -> bool:
@@ -300,6 +317,7 @@ def is_output_port_open(x: object) -> bool:
 
 # --- closing ----------------------------------------------------------------------------
 
+
 @primitive("close-port", 1)
 def close_port(x: object) -> object:
     _port("close-port", x).close()
@@ -323,6 +341,7 @@ def close_output_port(x: object) -> object:
 
 
 # --- string and bytevector ports --------------------------------------------------------
+
 
 @primitive("open-input-string", 1)
 def open_input_string(s: object) -> TextInputPort:
@@ -360,10 +379,12 @@ def get_output_bytevector(port: object) -> bytearray:
 
 # --- files ------------------------------------------------------------------------------
 
+
 def _file_error(proc: str, filename: str, e: OSError) -> Exception:
     reason = e.strerror or str(e)
-    return error_object(f'{proc}: cannot open "{filename}": {reason}',
-                        (MString(filename),), category="file")
+    return error_object(
+        f'{proc}: cannot open "{filename}": {reason}', (MString(filename),), category="file"
+    )
 
 
 def _filename(proc: str, x: object) -> str:
@@ -421,12 +442,16 @@ def delete_file(x: object) -> object:
     try:
         os.remove(name)
     except OSError as e:
-        raise error_object(f'delete-file: cannot delete "{name}": {e.strerror or e}',
-                           (MString(name),), category="file") from None
+        raise error_object(
+            f'delete-file: cannot delete "{name}": {e.strerror or e}',
+            (MString(name),),
+            category="file",
+        ) from None
     return UNSPECIFIED
 
 
 # --- procedures that use a port for the extent of a call ---------------------------------
+
 
 @primitive("call-with-port", 2)
 def call_with_port(port: object, proc: object) -> object:
@@ -440,14 +465,16 @@ def call_with_port(port: object, proc: object) -> object:
 
 @primitive("call-with-input-file", 2)
 def call_with_input_file(filename: object, proc: object) -> object:
-    return call_with_port(open_file("call-with-input-file", filename, output=False,
-                                    binary=False), proc)
+    return call_with_port(
+        open_file("call-with-input-file", filename, output=False, binary=False), proc
+    )
 
 
 @primitive("call-with-output-file", 2)
 def call_with_output_file(filename: object, proc: object) -> object:
-    return call_with_port(open_file("call-with-output-file", filename, output=True,
-                                    binary=False), proc)
+    return call_with_port(
+        open_file("call-with-output-file", filename, output=True, binary=False), proc
+    )
 
 
 def _with_port(param: Parameter, port: Port, thunk: object) -> object:

@@ -55,11 +55,12 @@ def string_ref(s: object, k: object) -> Char:
 def string_set(s: object, k: object, c: object) -> object:
     ms = string_arg("string-set!", s, 1)
     i = index("string-set!", k, len(ms.s), "string")
-    ms.s = ms.s[:i] + char_arg("string-set!", c, 3) + ms.s[i + 1:]
+    ms.s = ms.s[:i] + char_arg("string-set!", c, 3) + ms.s[i + 1 :]
     return UNSPECIFIED
 
 
 # --- comparison -------------------------------------------------------------------------
+
 
 def _comparison(proc: str, op: Callable[[str, str], bool], key: Callable[[str], str]) -> None:
     def compare(*args: object) -> bool:
@@ -70,13 +71,19 @@ def _comparison(proc: str, op: Callable[[str, str], bool], key: Callable[[str], 
     primitive(proc, 1, None)(compare)
 
 
-for _suffix, _op in (("=?", operator.eq), ("<?", operator.lt), (">?", operator.gt),
-                     ("<=?", operator.le), (">=?", operator.ge)):
+for _suffix, _op in (
+    ("=?", operator.eq),
+    ("<?", operator.lt),
+    (">?", operator.gt),
+    ("<=?", operator.le),
+    (">=?", operator.ge),
+):
     _comparison(f"string{_suffix}", _op, str)  # Python orders str by code point
     _comparison(f"string-ci{_suffix}", _op, str.casefold)
 
 
 # --- pieces -----------------------------------------------------------------------------
+
 
 def _slice(proc: str, s: object, start: object, end: object) -> str:
     text = string_arg(proc, s, 1).s
@@ -96,8 +103,7 @@ def string_copy(s: object, start: object = None, end: object = None) -> MString:
 
 @primitive("string-append", 0, None)
 def string_append(*strings: object) -> MString:
-    return MString("".join(string_arg("string-append", s, i).s
-                           for i, s in enumerate(strings, 1)))
+    return MString("".join(string_arg("string-append", s, i).s for i, s in enumerate(strings, 1)))
 
 
 @primitive("string->list", 1, 3)
@@ -138,13 +144,15 @@ def vector_to_string(v: object, start: object = None, end: object = None) -> MSt
 
 # --- mutation ---------------------------------------------------------------------------
 
+
 @primitive("string-copy!", 3, 5)
-def string_copy_into(to: object, at: object, source: object, start: object = None,
-                     end: object = None) -> object:
+def string_copy_into(
+    to: object, at: object, source: object, start: object = None, end: object = None
+) -> object:
     target = string_arg("string-copy!", to, 1)
     piece = _slice_at("string-copy!", source, start, end)
     k = destination("string-copy!", at, len(target.s), len(piece))
-    target.s = target.s[:k] + piece + target.s[k + len(piece):]
+    target.s = target.s[:k] + piece + target.s[k + len(piece) :]
     return UNSPECIFIED
 
 
@@ -165,6 +173,7 @@ def string_fill(s: object, fill: object, start: object = None, end: object = Non
 
 
 # --- case -------------------------------------------------------------------------------
+
 
 @primitive("string-upcase", 1)
 def string_upcase(s: object) -> MString:

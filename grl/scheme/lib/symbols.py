@@ -35,6 +35,7 @@ def is_equal(a: object, b: object) -> bool:
 
 # --- booleans ---------------------------------------------------------------------------
 
+
 @runtime_primitive("not", 1, any_type=True)
 def not_(x: object) -> bool:
     return x is False
@@ -54,6 +55,7 @@ def boolean_eq(*args: object) -> bool:
 
 
 # --- symbols ----------------------------------------------------------------------------
+
 
 @primitive("symbol?", 1)
 def is_symbol(x: object) -> bool:

@@ -74,12 +74,13 @@ def vector_copy(v: object, start: object = None, end: object = None) -> list:
 
 
 @primitive("vector-copy!", 3, 5)
-def vector_copy_into(to: object, at: object, source: object, start: object = None,
-                     end: object = None) -> object:
+def vector_copy_into(
+    to: object, at: object, source: object, start: object = None, end: object = None
+) -> object:
     target = vector_arg("vector-copy!", to)
     piece = _slice("vector-copy!", source, start, end, position=3)  # a copy: overlap is safe
     k = destination("vector-copy!", at, len(target), len(piece))
-    target[k:k + len(piece)] = piece
+    target[k : k + len(piece)] = piece
     return UNSPECIFIED
 
 

@@ -72,7 +72,8 @@ def check(name: str, args: tuple, expected: object) -> None:
     result = apply(name, args)
     want = scm(expected)
     assert equal(result, want), (
-        f"({name} ...) gave {write_string(result)}, not {write_string(want)}")
+        f"({name} ...) gave {write_string(result)}, not {write_string(want)}"
+    )
 
 
 def check_error(name: str, args: tuple, fragment: str) -> str:

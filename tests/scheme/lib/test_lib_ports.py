@@ -95,16 +95,19 @@ def test_port_predicates_and_closing():
     assert "input port" in sin.scheme_repr()
 
 
-@pytest.mark.parametrize(("name", "args", "fragment"), [
-    ("read-char", (5,), "read-char: expected a textual input port, got 5"),
-    ("write-char", (Ch("a"), 5), "write-char: expected a textual output port (argument 2)"),
-    ("write-char", ("a",), "write-char: expected a character"),
-    ("write-string", (Ch("a"),), "write-string: expected a string"),
-    ("open-input-string", (5,), "open-input-string: expected a string"),
-    ("read-string", (-1,), "read-string: expected an exact non-negative integer"),
-    ("write-u8", (256,), "write-u8: expected an exact integer from 0 to 255"),
-    ("get-output-string", (5,), "get-output-string: expected a string output port"),
-])
+@pytest.mark.parametrize(
+    ("name", "args", "fragment"),
+    [
+        ("read-char", (5,), "read-char: expected a textual input port, got 5"),
+        ("write-char", (Ch("a"), 5), "write-char: expected a textual output port (argument 2)"),
+        ("write-char", ("a",), "write-char: expected a character"),
+        ("write-string", (Ch("a"),), "write-string: expected a string"),
+        ("open-input-string", (5,), "open-input-string: expected a string"),
+        ("read-string", (-1,), "read-string: expected an exact non-negative integer"),
+        ("write-u8", (256,), "write-u8: expected an exact integer from 0 to 255"),
+        ("get-output-string", (5,), "get-output-string: expected a string output port"),
+    ],
+)
 def test_errors(name, args, fragment):
     check_error(name, args, fragment)
 
@@ -220,7 +223,7 @@ def test_eof_object():
 
 
 def test_read_from_a_string_port():
-    inp = p("open-input-string", text("(a . b) 42 \"s\" #\\x ; comment\n  sym"))
+    inp = p("open-input-string", text('(a . b) 42 "s" #\\x ; comment\n  sym'))
     from grl.reader.datum import EOF, sym
 
     first = p("read", inp)
@@ -274,11 +277,21 @@ def test_read_from_the_console_waits_for_a_complete_datum(monkeypatch):
     assert p("eof-object?", p("read"))
 
 
-@pytest.mark.parametrize(("name", "arity"), [
-    ("read", (0, 1)), ("write", (1, 2)), ("display", (1, 2)), ("newline", (0, 1)),
-    ("write-string", (1, 4)), ("read-string", (1, 2)), ("write-bytevector", (1, 4)),
-    ("read-bytevector!", (1, 4)), ("call-with-port", (2, 2)), ("open-output-string", (0, 0)),
-])
+@pytest.mark.parametrize(
+    ("name", "arity"),
+    [
+        ("read", (0, 1)),
+        ("write", (1, 2)),
+        ("display", (1, 2)),
+        ("newline", (0, 1)),
+        ("write-string", (1, 4)),
+        ("read-string", (1, 2)),
+        ("write-bytevector", (1, 4)),
+        ("read-bytevector!", (1, 4)),
+        ("call-with-port", (2, 2)),
+        ("open-output-string", (0, 0)),
+    ],
+)
 def test_arity(name, arity):
     assert prim(name).arity == arity
 
@@ -289,7 +302,7 @@ def test_read_across_chunk_boundaries(k):
     # a chunk (a symbol, a character name, a number) must still be read whole.
     from grl.reader.datum import EOF
 
-    source = "x" * k + " #\\space abcdefgh 12345 (a\n b) \"s\""
+    source = "x" * k + ' #\\space abcdefgh 12345 (a\n b) "s"'
     inp = p("open-input-string", text(source))
     got = []
     while (d := p("read", inp)) is not EOF:

@@ -12,9 +12,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scheme_cases import Ch, Dot, Sy, prim, scm
 
-exact_ints = st.integers(min_value=-10**30, max_value=10**30)
+exact_ints = st.integers(min_value=-(10**30), max_value=10**30)
 rationals = st.fractions(max_denominator=10**12).map(
-    lambda q: q.numerator if q.denominator == 1 else q)
+    lambda q: q.numerator if q.denominator == 1 else q
+)
 exacts = st.one_of(exact_ints, rationals)
 floats = st.floats(allow_nan=False, allow_infinity=False, width=64)
 nonzero_ints = exact_ints.filter(lambda n: n != 0)
@@ -122,20 +123,60 @@ def test_number_string_in_every_radix(n):
 def _pool() -> list:
     from grl.reader.exact_complex import ExactComplex
 
-    literals = [0, 1, -1, 2, 3, 10**20, Q(1, 2), Q(-7, 3), 0.0, -0.0, 1.5, -2.0, math.inf,
-                math.nan, True, False, (), (1, 2), Dot((1,), 2), [1, 2], [Ch("a")], b"\x01",
-                "abc", "", Ch("a"), Ch("λ"), Sy("x"),
-                ExactComplex(1, 2), ExactComplex(Q(1, 2), -1), complex(0.0, 1.0),
-                complex(-1.5, -0.0), complex(math.inf, math.nan)]
+    literals = [
+        0,
+        1,
+        -1,
+        2,
+        3,
+        10**20,
+        Q(1, 2),
+        Q(-7, 3),
+        0.0,
+        -0.0,
+        1.5,
+        -2.0,
+        math.inf,
+        math.nan,
+        True,
+        False,
+        (),
+        (1, 2),
+        Dot((1,), 2),
+        [1, 2],
+        [Ch("a")],
+        b"\x01",
+        "abc",
+        "",
+        Ch("a"),
+        Ch("λ"),
+        Sy("x"),
+        ExactComplex(1, 2),
+        ExactComplex(Q(1, 2), -1),
+        complex(0.0, 1.0),
+        complex(-1.5, -0.0),
+        complex(math.inf, math.nan),
+    ]
     return literals
 
 
 _SKIP = {
     # touch the file system, read the console, leave the process or call procedures
-    "open-input-file", "open-output-file", "open-binary-input-file", "open-binary-output-file",
-    "delete-file", "file-exists?", "call-with-input-file", "call-with-output-file",
-    "with-input-from-file", "with-output-to-file", "exit", "emergency-exit", "call-with-port",
-    "member", "assoc",
+    "open-input-file",
+    "open-output-file",
+    "open-binary-input-file",
+    "open-binary-output-file",
+    "delete-file",
+    "file-exists?",
+    "call-with-input-file",
+    "call-with-output-file",
+    "with-input-from-file",
+    "with-output-to-file",
+    "exit",
+    "emergency-exit",
+    "call-with-port",
+    "member",
+    "assoc",
 }
 
 
@@ -161,8 +202,11 @@ def test_any_arguments_give_scheme_errors_only(arity, capsys, monkeypatch):
         lo, hi = fn.arity
         if arity < lo or (hi is not None and arity > hi):
             continue
-        combos = itertools.product(pool, repeat=arity) if arity < 3 else \
-            itertools.islice(itertools.product(pool, repeat=3), 0, None, 13)
+        combos = (
+            itertools.product(pool, repeat=arity)
+            if arity < 3
+            else itertools.islice(itertools.product(pool, repeat=3), 0, None, 13)
+        )
         for args in combos:
             try:
                 fn(*[scm(a) for a in args])
