@@ -10,7 +10,8 @@
 Inputs are read into locals once; each node is one assignment with its operator
 inlined; the next values of state elements come after every signal. The source is
 kept (`StepFunction.source`), registered with linecache under a unique file name,
-and each line maps back to the node (and source span) it computes.
+and each line maps back to the node (and source span) it computes. What the code
+calls while it runs is in support.py.
 """
 
 from __future__ import annotations
@@ -19,16 +20,12 @@ import itertools
 import linecache
 import math
 import warnings
-from fractions import Fraction
 
 import numpy as np
 
-from grl.errors import RunError
-from grl.reader.datum import Symbol
-from grl.signals.lifting import run_time_result
 from grl.signals.machine import Emission
 
-from . import operators
+from . import operators, support
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
 
 _counter = itertools.count(1)
@@ -79,126 +76,9 @@ def _literal(v: object, ns: dict, name: str) -> str:
     return name
 
 
-def _vreduce(op, init, v):
-    from grl.scheme.procedures import apply_procedure
-
-    acc = init
-    for x in v.tolist():
-        acc = apply_procedure(op, (acc, x))
-    return run_time_result(acc, "vector-reduce's procedure", True)
-
-
-def _integrate(s, c, y):
-    """One step of Neumaier's compensated sum: (s + y, new compensation)."""
-    t = s + y
-    if isinstance(t, np.ndarray):
-        with np.errstate(invalid="ignore"):
-            c = c + np.where(np.abs(s) >= np.abs(y), (s - t) + y, (y - t) + s)
-        return t, np.where(np.isfinite(c), c, 0.0)
-    if not math.isfinite(t):  # an infinite sum has nothing to compensate
-        return t, 0.0
-    if abs(s) >= abs(y):
-        return t, c + ((s - t) + y)
-    return t, c + ((y - t) + s)
-
-
-def _div(a, b):
-    """Scalar `/`: an int when two ints divide evenly (no rationals at run time)."""
-    if type(a) is int and type(b) is int and b != 0:
-        q, r = divmod(a, b)
-        return q if r == 0 else a / b
-    if b == 0 and (type(a) is float or type(b) is float):
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return float(np.divide(float(a), float(b)))  # +inf.0, -inf.0, +nan.0
-    return a / b
-
-
-def _inexact_if_any(pick):
-    def op(*xs):
-        r = pick(xs)
-        return float(r) if any(type(x) is float for x in xs) else r
-
-    return op
-
-
-def _vref(v, i):
-    """`(vector-ref v i)` with Scheme's rule: an exact index inside (no negative ones)."""
-    if type(i) is int and 0 <= i < len(v):
-        return v[i].item()
-    raise RunError(_bad_index("vector-ref", "index", i, f"{i}", len(v)))
-
-
-def _region(v, start, n, least=0):
-    """`(vector-region v start n)`: exactly n elements, or an error (`least` 1 for
-    vector-min-region, whose region must not be empty)."""
-    if type(start) is int and type(n) is int and 0 <= start and least <= n and start + n <= len(v):
-        return v[start : start + n]
-    if type(n) is int and n < least:
-        raise RunError(
-            "vector-min-region: an empty region (length 0) has no minimum"
-            if n == 0
-            else f"the region's length {n} is negative"
-        )
-    op = "vector-region" if not least else "vector-min-region"
-    if type(start) is not int:
-        raise RunError(_bad_index(op, "start", start, "", len(v)))
-    if type(n) is not int:
-        raise RunError(_bad_index(op, "length", n, "", len(v)))
-    raise RunError(_bad_index(op, "start", start, f"{start} to {start + n - 1}", len(v)))
-
-
-def _region_circular(v, start, n):
-    """`(vector-region-circular v start n)` with a start signal (n is a checked constant)."""
-    if type(start) is int:
-        return np.take(v, np.arange(start, start + n), mode="wrap")
-    raise RunError(_bad_index("vector-region-circular", "start", start, "", len(v)))
-
-
-def _bad_index(op: str, what: str, x: object, span: str, size: int) -> str:
-    from grl.reader.printer import write_string
-
-    if type(x) is not int:
-        return f"{op}: the {what} must be an exact integer, not {write_string(x)}"
-    return (
-        f"{op}: elements {span} are out of range for a vector of {size}"
-        if what != "index"
-        else f"{op}: index {x} is out of range for a vector of {size}"
-    )
-
-
-def _no_rationals(fn):
-    """`fn`, with an exact rational result made a float (SPEC §5: run-time values)."""
-
-    def op(*xs):
-        r = fn(*xs)
-        return float(r) if type(r) is Fraction else r
-
-    return op
-
-
-def _vmap(fn, *args):
-    """`fn` applied element-wise over the vector arguments, scalars broadcast."""
-    n = next(len(a) for a in args if isinstance(a, np.ndarray))
-    cols = [a.tolist() if isinstance(a, np.ndarray) else [a] * n for a in args]
-    return np.array([fn(*xs) for xs in zip(*cols)])
-
-
 def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
-    ns: dict = {
-        "__np": np,
-        "__m": math,
-        "__vreduce": _vreduce,
-        "__vmap": _vmap,
-        "__integrate": _integrate,
-        "__div": _div,
-        "__min": _inexact_if_any(min),
-        "__max": _inexact_if_any(max),
-        "__vref": _vref,
-        "__region": _region,
-        "__regc": _region_circular,
-        "Symbol": Symbol,
-    }
+    ns = support.namespace()
     code: dict[int, str] = {}  # node id → expression or local name
     lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     line_nodes: dict[int, Node] = {}
@@ -234,7 +114,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             if n.fn is not None:
                 fn_name = f"__f{n.order}"
                 fn = getattr(n.fn, "compute", n.fn)
-                ns[fn_name] = _no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
+                ns[fn_name] = support.no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
             emit(f"{local} = {operators.code(n.op, args, infos, n.shape, fn_name)}", n)
         code[id(n)] = local
     for n in net.nodes:
@@ -289,9 +169,6 @@ def _emit_machines(
 ) -> None:
     """The code of the network's state-machine elements (actions, plans), each family
     emitting its own through an Emission (grl/signals/machine.py)."""
-    from grl.scheme.procedures import apply_procedure
-
-    ns["__call"] = apply_procedure  # how an element's code runs a Scheme procedure
 
     def code_of(sig: object) -> str:
         node = net.node_of(sig)
