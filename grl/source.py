@@ -31,10 +31,14 @@ class Span:
 
 
 def register_source(name: str, text: str) -> None:
-    """Make `text` the contents `linecache` reports for `name`."""
-    # Only "\n" ends a line, as the reader counts them (splitlines would also
-    # break at form feeds and other separators, shifting the excerpts).
-    lines = [line + "\n" for line in text.split("\n")]
+    """Make `text` the contents `linecache` reports for `name`: the one way a text is
+    registered, for read sources and for generated step functions alike."""
+    # Only "\n" ends a line, as the reader and Python's compiler count them (splitlines
+    # would also break at form feeds and other separators, shifting the excerpts); a
+    # final newline ends the last line, it does not start another (as linecache reads
+    # a file).
+    parts = text.split("\n")
+    lines = [line + "\n" for line in parts[:-1]] + ([parts[-1] + "\n"] if parts[-1] else [])
     linecache.cache[name] = (len(text), None, lines, name)
 
 

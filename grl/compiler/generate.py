@@ -17,13 +17,13 @@ calls while it runs is in support.py.
 from __future__ import annotations
 
 import itertools
-import linecache
 import math
 import warnings
 
 import numpy as np
 
 from grl.signals.machine import Emission
+from grl.source import register_source
 
 from . import operators, support
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
@@ -157,7 +157,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), {nx_code}")
     source = "\n".join(lines) + "\n"
     filename = f"<grl step {next(_counter)} {source_name}>"
-    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
+    register_source(filename, source)
     with warnings.catch_warnings():  # `5 is not False`: right, but Python warns
         warnings.simplefilter("ignore", SyntaxWarning)
         exec(compile(source, filename, "exec"), ns)
