@@ -54,6 +54,7 @@ class StepFunction:
         slots: list[StateSlot],
         roots: dict[str, object],
         network: Network,
+        signal_lines: dict[str, list[int]],
     ) -> None:
         self.fn = fn
         self.source = source
@@ -62,6 +63,12 @@ class StepFunction:
         self.slots = slots
         self.roots = roots  # cell name → index into the values tuple, or (GroupType, [..])
         self.network = network
+        self.signal_lines = signal_lines  # signal name → the line numbers computing it
+
+    def lines_of(self, name: str) -> list[str]:
+        """The lines of the source that compute the signal `name`, in order."""
+        text = self.source.split("\n")
+        return [text[i - 1] for i in self.signal_lines.get(name, ())]
 
     def node_at(self, lineno: int) -> Node | None:
         return self.line_nodes.get(lineno)
@@ -85,11 +92,13 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     slots: list[StateSlot] = []
     updates: list[tuple[int | None, str, Node]] = []
     state_slot: dict[int, int] = {}
+    signal_lines: dict[str, list[int]] = {}
 
     def emit(text: str, node: Node, what: str = "") -> None:
         where = f"  # {node.label}{what}" + (f"  {node.span}" if node.span else "")
         lines.append(f"    {text}{where}")
         line_nodes[len(lines)] = node
+        _belongs(f"{node.label}{what}", len(lines), signal_lines)
 
     def slot(node: Node, sub: str, init: object) -> int:
         slots.append(StateSlot((node.key, node.op, sub), init, node.label))
@@ -143,6 +152,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             local = f"__v{len(values)}"
             lines.append(f"    {local} = {expr}  # {label}" + (f"  {span}" if span else ""))
             line_nodes[len(lines)] = x
+            _belongs(label, len(lines), signal_lines)
             expr = local
         values.append(expr)
         return len(values) - 1
@@ -161,7 +171,23 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     with warnings.catch_warnings():  # `5 is not False`: right, but Python warns
         warnings.simplefilter("ignore", SyntaxWarning)
         exec(compile(source, filename, "exec"), ns)
-    return StepFunction(ns["__grl_step"], source, filename, line_nodes, slots, roots, net)
+    return StepFunction(
+        ns["__grl_step"], source, filename, line_nodes, slots, roots, net, signal_lines
+    )
+
+
+def _belongs(label: str, lineno: int, signal_lines: dict[str, list[int]]) -> None:
+    """Record line `lineno`, commented `label`, under the signals it computes: the one
+    it names ("i", "base.rotation", "i: next state" all belong to their base name) and,
+    for a sub-expression labelled "(op ...) in name", that name."""
+    label = label.split("  ")[0]  # the comment's label ends where its location starts
+    names = {label.split(": next state")[0].split(".")[0]}
+    at = label.find(") in ")
+    while at >= 0:
+        names.add(label[at + len(") in ") :])
+        at = label.find(") in ", at + 1)
+    for name in names:
+        signal_lines.setdefault(name, []).append(lineno)
 
 
 def _emit_machines(

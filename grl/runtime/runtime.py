@@ -495,14 +495,7 @@ class Runtime:
             return self._step.source
         if name not in self._step.roots:
             raise GrlError(f"no signal named {name}")
-        # each generated line ends "# label  file:line:col"; a signal's own line has
-        # its name as label, its sub-expressions "(op ...) in name"
-        out = []
-        for line in self._step.source.splitlines():
-            label = line.split("  # ", 1)[1].split("  ")[0] if "  # " in line else ""
-            own = label.split(": next state")[0].split(".")[0]  # i, base.rotation
-            if own == name or label.endswith(f") in {name}"):
-                out.append(line)
+        out = self._step.lines_of(name)  # as the generator recorded them
         return "\n".join(out) if out else f"# {name} is a constant or an alias"
 
     def dot(self, name: str | None = None) -> str:
