@@ -60,6 +60,65 @@ def special(name: str, shape: str) -> Callable[[Callable], Callable]:
     return register
 
 
+class FormRegistry:
+    """The special forms and procedures of a library outside the core Scheme (the signal
+    forms, the plan forms), declared at module level and bound to an interpreter at
+    install time.
+
+    A library makes one registry, declares module-level handlers on it with
+    `@forms.special(name, shape)` (called `handler(context, compiler, form, scope, tail,
+    span)`) and `@forms.procedure(name, lo, hi)` (called `fn(context, *args)`), and
+    installs them with `forms.install(interp, context)`: the context, what the handlers
+    need (a signal table, the interpreter, ...), reaches them as an argument instead of
+    through a closure made by the install function."""
+
+    def __init__(self) -> None:
+        self._forms: list[tuple[str, str, Callable]] = []
+        self._procedures: list[tuple[str, int, int | None, Callable]] = []
+
+    def special(self, name: str, shape: str) -> Callable[[Callable], Callable]:
+        """Declare the handler of the special form `name`; `shape` is its syntax."""
+
+        def register(handler: Callable) -> Callable:
+            self._forms.append((name, shape, handler))
+            return handler
+
+        return register
+
+    def procedure(self, name: str, lo: int, hi: int | None) -> Callable[[Callable], Callable]:
+        """Declare the procedure `name` taking `lo` to `hi` arguments (None: any more)."""
+
+        def register(fn: Callable) -> Callable:
+            self._procedures.append((name, lo, hi, fn))
+            return fn
+
+        return register
+
+    def install(self, interp, context: object) -> None:
+        """Define every declared form and procedure in `interp`, bound to `context`."""
+        for name, shape, handler in self._forms:
+            interp.define(name, SpecialForm(name, _bound_handler(handler, context), shape))
+        for name, lo, hi, fn in self._procedures:
+            bound = _bound_procedure(fn, context)
+            bound.scheme_name = name
+            bound.arity = (lo, hi)
+            interp.define(name, bound)
+
+
+def _bound_handler(handler: Callable, context: object) -> Callable:
+    def compile_form(c, form, scope, tail, span):
+        return handler(context, c, form, scope, tail, span)
+
+    return compile_form
+
+
+def _bound_procedure(fn: Callable, context: object) -> Callable:
+    def call(*args):
+        return fn(context, *args)
+
+    return call
+
+
 class Macro:
     """Base class of macros: `expand(form, use_scope, compiler)` returns a form."""
 
@@ -314,6 +373,7 @@ class Compiler:
 __all__ = [
     "Compiler",
     "SpecialForm",
+    "FormRegistry",
     "Macro",
     "special",
     "SPECIAL_FORMS",
