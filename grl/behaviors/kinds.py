@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import numbers
 import threading
+from contextlib import contextmanager
 
-from grl.errors import GrlError
+from grl.errors import CycleError, GrlError
 from grl.signals.optypes import ARITHMETIC, COMPARISONS, NODE_ARITY, PREDICATES, REDUCERS
 from grl.signals.signal import (
     Cell,
@@ -76,14 +77,40 @@ class Kind:
 UNKNOWN = Kind()
 
 
+MAX_NESTING = 40
+"""How deeply kind_of and group_of may call each other through arbitrations that are
+built while they are read (an accumulator's arbitration is built anew each time): past
+it the structure is a combinational loop, reported as a CycleError naming what was
+being built."""
+
+
 def kind_of(x: object) -> Kind:
     """The kind `x` will have when linked (UNKNOWN where its structure does not say)."""
-    return _Reader().kind(x)
+    with _nested() as deep:
+        return UNKNOWN if deep else _Reader().kind(x)
 
 
 def group_of(x: object) -> Group | None:
     """The `Group` that `x` stands for (through cells, fields and deferred signals)."""
-    return _Reader().group(x)
+    with _nested() as deep:
+        return None if deep else _Reader().group(x)
+
+
+@contextmanager
+def _nested():
+    depth = getattr(_building, "depth", 0)
+    if depth >= MAX_NESTING:
+        spans = [s for s in getattr(_building, "spans", []) if s is not None]
+        raise CycleError(
+            "combinational loop: an arbitration reads its own result (put a previous or "
+            "integrator in the loop)",
+            spans[0] if spans else None,
+        )
+    _building.depth = depth + 1
+    try:
+        yield False
+    finally:
+        _building.depth = depth
 
 
 class _Reader:
@@ -205,13 +232,16 @@ def _build(x: Deferred) -> object:
     building = getattr(_building, "ids", None)
     if building is None:
         building = _building.ids = set()
+        _building.spans = []
     if id(x) in building:
         return None
     building.add(id(x))
+    _building.spans.append(x.span)
     try:
         return x.build()
     finally:
         building.discard(id(x))
+        _building.spans.pop()
 
 
 def _value_kind(v: object) -> Kind:
