@@ -43,8 +43,11 @@ def locate(e: SchemeError, span: Span | None, proc: object) -> SchemeError:
 
 
 def convert(e: Exception, span: Span | None, proc: object, args: tuple) -> BaseException:
-    """Turn a Python exception escaping a primitive into a located Scheme error."""
-    if isinstance(e, GrlError) or type(e).__name__ == "SchemeExit":
+    """Turn a Python exception escaping a primitive into a located Scheme error; a
+    GrlError that has no location yet gets the call's."""
+    if isinstance(e, GrlError):
+        return e.located(span)
+    if type(e).__name__ == "SchemeExit":
         return e
     name = procedure_name(proc)
     if isinstance(e, RecursionError):

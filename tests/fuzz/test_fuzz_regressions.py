@@ -4,6 +4,8 @@ raises a GrlError (or runs) and nothing else."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from grl import Runtime
@@ -61,3 +63,21 @@ def test_grl_check_reports_a_located_error(name, tmp_path, capsys):
     assert main(["check", str(path)]) == 1
     err = capsys.readouterr().err
     assert err.startswith(f"{path}:") and "Traceback" not in err
+
+
+@pytest.mark.parametrize("text, col, words", [
+    # an action's argument whose initial value is a procedure, outside any definition
+    ("(define (wrap a) a)\n(action (wrap sin) 0.0)", 1, "#<procedure sin> cannot be a run-time"),
+    # a state element of a string, outside any definition
+    ('(list (integrator "drive"))', 7, 'a string cannot be a run-time value ("drive")'),
+    # inside a definition: the call, not the whole definition
+    ('(define-signal i (integrator "drive"))', 18, "a string cannot be a run-time value"),
+])
+def test_an_error_raised_inside_a_call_is_located_at_the_call(text, col, words):
+    # the fuzz suite found these without a location: a GrlError raised by a procedure
+    # that the Scheme called passed through without the call's place
+    rt = Runtime()
+    with pytest.raises(GrlError, match=re.escape(words)) as e:
+        rt.eval("\n" + text, "<located>")
+    assert (e.value.span.source, e.value.span.line, e.value.span.col) == (
+        "<located>", 1 + text.count("\n") + 1, col)
