@@ -110,8 +110,9 @@ def _where(frame) -> str:
         frame = frame.f_back
     if any(f.startswith("<grl step") for f, _ in stack) or _phase == "step":
         return "cycle"
-    if any(_grl_part(f) == "compiler" or (_grl_part(f) == "runtime" and n == "_link")
-           for f, n in stack):
+    if any(
+        _grl_part(f) == "compiler" or (_grl_part(f) == "runtime" and n == "_link") for f, n in stack
+    ):
         return "link"
     if any(_grl_part(f) == "reader" and f.rsplit("/", 1)[-1] in READING for f, _ in stack):
         return "reader"
@@ -152,9 +153,14 @@ def _escape(e: BaseException) -> dict:
     own = [f for f in frames if f.startswith("grl/")] or frames or ["?:0 in ?"]
     place, function = own[-1].split(" in ", 1)
     innermost = f"{place.rsplit(':', 1)[0]} in {function}"
-    return {"status": "escape", "phase": _phase, "type": type(e).__name__,
-            "message": str(e)[:300], "frames": frames[-8:],
-            "signature": f"{type(e).__name__} from {innermost}"}
+    return {
+        "status": "escape",
+        "phase": _phase,
+        "type": type(e).__name__,
+        "message": str(e)[:300],
+        "frames": frames[-8:],
+        "signature": f"{type(e).__name__} from {innermost}",
+    }
 
 
 def _error(e: GrlError) -> dict:
@@ -162,8 +168,11 @@ def _error(e: GrlError) -> dict:
     text = e.format()
     if not isinstance(text, str) or not text:
         raise AssertionError(f"{type(e).__name__}.format() gave {text!r}")
-    return {"class": type(e).__name__, "located": e.span is not None,
-            "first_line": text.splitlines()[0][:200]}
+    return {
+        "class": type(e).__name__,
+        "located": e.span is not None,
+        "first_line": text.splitlines()[0][:200],
+    }
 
 
 def _exit(e: ProgramExit) -> dict:
@@ -204,8 +213,11 @@ def run_case(case: dict, report: Callable[[str], None]) -> dict:
             signal.setitimer(signal.ITIMER_PROF, 0)
     except CaseTimeout as e:
         where = e.where
-        result = {"status": "timeout" if where == "scheme" else "hang", "phase": _phase,
-                  "where": where}
+        result = {
+            "status": "timeout" if where == "scheme" else "hang",
+            "phase": _phase,
+            "where": where,
+        }
     except BaseException as e:  # noqa: BLE001  (what the suite looks for)
         result = _escape(e)
     _phase = "done"
@@ -239,6 +251,7 @@ def _link_budget(soft: float):
 
 
 # --- the modes ---------------------------------------------------------------------------
+
 
 def _eval(case: dict, phase: Callable[[str], None]) -> dict:
     """Runtime.eval of the mutated program (Runtime.load of it written to a file, when
@@ -276,17 +289,23 @@ def _cycles(rt: Runtime, case: dict) -> dict:
                 return _exit(e)
             error = _error(e)
             if (rt.cycle, rt.time) != (cycle, now):
-                return {"status": "violation", "phase": "step",
-                        "detail": f"a failed cycle moved the clock from cycle {cycle} to "
-                                  f"{rt.cycle}: {error['first_line']}"}
+                return {
+                    "status": "violation",
+                    "phase": "step",
+                    "detail": f"a failed cycle moved the clock from cycle {cycle} to "
+                    f"{rt.cycle}: {error['first_line']}",
+                }
             try:  # the same cycle again, from the same state: it must fail the same way
                 rt.step()
             except GrlError:
                 pass
             else:
-                return {"status": "violation", "phase": "step",
-                        "detail": f"cycle {cycle} failed, then ran when retried: the failed "
-                                  f"cycle changed something ({error['first_line']})"}
+                return {
+                    "status": "violation",
+                    "phase": "step",
+                    "detail": f"cycle {cycle} failed, then ran when retried: the failed "
+                    f"cycle changed something ({error['first_line']})",
+                }
             return {"status": "run-error", "cycles": k, "error": error, "refused": refused}
     for name in rt.names():
         write_string(rt.value(name))  # every value a host reads can be printed
@@ -324,16 +343,23 @@ def _check(case: dict, phase: Callable[[str], None]) -> dict:
         rc = main(["check", path])
     out, err = out.getvalue(), err.getvalue()
     if "Traceback" in err or type(rc) is not int:
-        return {"status": "violation", "phase": "check",
-                "detail": f"grl check returned {rc!r}; stdout {out[-300:]!r}; "
-                          f"stderr {err[-600:]!r}"}
+        return {
+            "status": "violation",
+            "phase": "check",
+            "detail": f"grl check returned {rc!r}; stdout {out[-300:]!r}; stderr {err[-600:]!r}",
+        }
     if rc == 0 and f"{path}: ok" in out:
         return {"status": "ok"}
     if rc == 1 and err.strip():
         first = err.splitlines()[0]
-        return {"status": "rejected",
-                "error": {"class": "cli", "located": first.startswith(path + ":"),
-                          "first_line": first.replace(path, os.path.basename(path))[:200]}}
+        return {
+            "status": "rejected",
+            "error": {
+                "class": "cli",
+                "located": first.startswith(path + ":"),
+                "first_line": first.replace(path, os.path.basename(path))[:200],
+            },
+        }
     return {"status": "exit", "phase": "check", "code": rc}  # the program's (exit rc)
 
 
@@ -370,22 +396,31 @@ def _redefine(case: dict, phase: Callable[[str], None]) -> dict:
     for _ in range(case["cycles"]):
         got, want = _try_step(rt), _try_step(control)
         if got != want:
-            return {"status": "violation", "phase": "step",
-                    "detail": f"after a rejected redefinition ({rejected.get('error')}), "
-                              f"cycle {control.cycle} gave {got or 'no error'}, "
-                              f"not {want or 'no error'}"}
+            return {
+                "status": "violation",
+                "phase": "step",
+                "detail": f"after a rejected redefinition ({rejected.get('error')}), "
+                f"cycle {control.cycle} gave {got or 'no error'}, "
+                f"not {want or 'no error'}",
+            }
         if want:
             break  # the running program fails the same way with or without it
         if rt.names() != control.names():
-            return {"status": "violation", "phase": "step",
-                    "detail": f"after a rejected redefinition the signals are {rt.names()}, "
-                              f"not {control.names()}"}
+            return {
+                "status": "violation",
+                "phase": "step",
+                "detail": f"after a rejected redefinition the signals are {rt.names()}, "
+                f"not {control.names()}",
+            }
         for name in control.names():
             got, want = write_string(rt.value(name)), write_string(control.value(name))
             if got != want:
-                return {"status": "violation", "phase": "step",
-                        "detail": f"after a rejected redefinition ({rejected.get('error')}), "
-                                  f"{name} is {got} in cycle {rt.cycle - 1}, not {want}"}
+                return {
+                    "status": "violation",
+                    "phase": "step",
+                    "detail": f"after a rejected redefinition ({rejected.get('error')}), "
+                    f"{name} is {got} in cycle {rt.cycle - 1}, not {want}",
+                }
     return rejected
 
 

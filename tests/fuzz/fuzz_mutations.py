@@ -18,20 +18,63 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 SEEDS = Path(__file__).resolve().parent / "seeds"
 
-EXTREME_NUMBERS = ["99999999999999999999", "+nan.0", "+inf.0", "-inf.0", "1e308", "0", "-1",
-                   "-0.0", "5e-324", "1/3", "123456789012345678901234567890123456789",
-                   "-99999999999999999999.5", "#e1e30", "100000000"]
+EXTREME_NUMBERS = [
+    "99999999999999999999",
+    "+nan.0",
+    "+inf.0",
+    "-inf.0",
+    "1e308",
+    "0",
+    "-1",
+    "-0.0",
+    "5e-324",
+    "1/3",
+    "123456789012345678901234567890123456789",
+    "-99999999999999999999.5",
+    "#e1e30",
+    "100000000",
+]
 """What a number of the program may become: huge, not finite, zero, negative, exact."""
 
-PLAN_AND_SCHEME_FORMS = ["sleep", "wait", "wait-action", "while", "scheme", "set!",
-                         "trigger-when", "terminate-when", "initially-running?", "let", "let*",
-                         "if", "cond", "case", "when", "unless", "and", "or", "begin", "lambda",
-                         "define", "quote", "do", "vector", "vector-ref", "vector-length",
-                         "make-vector", "list", "apply", "include", "exit", "emergency-exit"]
+PLAN_AND_SCHEME_FORMS = [
+    "sleep",
+    "wait",
+    "wait-action",
+    "while",
+    "scheme",
+    "set!",
+    "trigger-when",
+    "terminate-when",
+    "initially-running?",
+    "let",
+    "let*",
+    "if",
+    "cond",
+    "case",
+    "when",
+    "unless",
+    "and",
+    "or",
+    "begin",
+    "lambda",
+    "define",
+    "quote",
+    "do",
+    "vector",
+    "vector-ref",
+    "vector-length",
+    "make-vector",
+    "list",
+    "apply",
+    "include",
+    "exit",
+    "emergency-exit",
+]
 """Names a mutation may put in place of an identifier besides the run-time primitives and
 the GRL forms that a Runtime binds (those are read from the running code, see `names`)."""
 
-_TOKEN = re.compile(r"""
+_TOKEN = re.compile(
+    r"""
     (?P<space>\s+|;[^\n]*|\#\|(?:.|\n)*?\|\#)
   | (?P<string>"(?:[^"\\]|\\.)*")
   | (?P<open>\#u8\(|\#\(|\()
@@ -39,14 +82,16 @@ _TOKEN = re.compile(r"""
   | (?P<quote>,@|[`',])
   | (?P<char>\#\\(?:[A-Za-z]+|.))
   | (?P<atom>[^\s()";']+)
-""", re.VERBOSE)
+""",
+    re.VERBOSE,
+)
 
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^[+-](inf|nan)\.0$")
 
 
 @dataclass(frozen=True)
 class Token:
-    kind: str   # open, close, string, quote, char, number, bool, ident
+    kind: str  # open, close, string, quote, char, number, bool, ident
     text: str
     before: str  # the space and comments before it
 
@@ -61,8 +106,13 @@ def tokenize(text: str) -> tuple[list[Token], str]:
             before += value
             continue
         if kind == "atom":
-            kind = ("number" if _NUMBER.match(value)
-                    else "bool" if value in ("#t", "#f", "#true", "#false") else "ident")
+            kind = (
+                "number"
+                if _NUMBER.match(value)
+                else "bool"
+                if value in ("#t", "#f", "#true", "#false")
+                else "ident"
+            )
         tokens.append(Token(kind, value, before))
         before = ""
     return tokens, before
@@ -114,6 +164,7 @@ def names() -> list[str]:
 
 # --- mutations -------------------------------------------------------------------------
 
+
 def _matching(tokens: list[Token]) -> dict[int, int]:
     """Index of each open token -> index of its close token (balanced pairs only)."""
     stack, pairs = [], {}
@@ -148,12 +199,25 @@ def _pick(rng: random.Random, tokens: list[Token], kinds: tuple[str, ...]) -> in
     return rng.choice(where) if where else None
 
 
-def mutate_once(rng: random.Random, tokens: list[Token], pool: list[str]) -> tuple[list[Token], str]:
+def mutate_once(
+    rng: random.Random, tokens: list[Token], pool: list[str]
+) -> tuple[list[Token], str]:
     """One mutation of `tokens`; the new tokens and a description of what changed."""
     kind = rng.choices(
-        ["delete", "insert", "swap", "number", "ident-file", "ident-name", "paren-drop",
-         "paren-add", "subtree-replace", "subtree-swap"],
-        weights=[1, 1, 1, 2.5, 2, 2.5, 0.5, 0.5, 1.5, 0.5])[0]
+        [
+            "delete",
+            "insert",
+            "swap",
+            "number",
+            "ident-file",
+            "ident-name",
+            "paren-drop",
+            "paren-add",
+            "subtree-replace",
+            "subtree-swap",
+        ],
+        weights=[1, 1, 1, 2.5, 2, 2.5, 0.5, 0.5, 1.5, 0.5],
+    )[0]
     t = list(tokens)
     # token deletion, insertion and swap mostly leave the parentheses alone: the reader
     # has a fuzz suite of its own, and a program that does not read tests little else
@@ -174,8 +238,10 @@ def mutate_once(rng: random.Random, tokens: list[Token], pool: list[str]) -> tup
         if i is not None and i != j:
             t[i] = _respaced(tokens[j], tokens[i].before)
             t[j] = _respaced(tokens[i], tokens[j].before)
-            return t, (f"swap {tokens[i].text!r} at {_at(tokens, i)} with {tokens[j].text!r} "
-                       f"at {_at(tokens, j)}")
+            return t, (
+                f"swap {tokens[i].text!r} at {_at(tokens, i)} with {tokens[j].text!r} "
+                f"at {_at(tokens, j)}"
+            )
     if kind == "number":  # mostly a number of the program, sometimes any atom
         i = _pick(rng, t, ("number",) if rng.random() < 0.75 else ("number", "ident", "bool"))
         if i is not None:
@@ -211,14 +277,17 @@ def mutate_once(rng: random.Random, tokens: list[Token], pool: list[str]) -> tup
         (a, b), (c, d) = rng.choice(spans), rng.choice(spans)
         if kind == "subtree-replace" and (a, b) != (c, d):
             what = "".join(x.before + x.text for x in t[c:d]).strip()
-            piece = [_respaced(t[c], t[a].before), *t[c + 1:d]]
+            piece = [_respaced(t[c], t[a].before), *t[c + 1 : d]]
             t[a:b] = piece
             return t, f"replace the expression at {_at(tokens, a)} by {what[:60]!r}"
         if b <= c or d <= a:  # two expressions that do not overlap
             (a, b), (c, d) = sorted([(a, b), (c, d)])
             first, second = t[a:b], t[c:d]
-            new = ([_respaced(second[0], first[0].before), *second[1:]] + t[b:c]
-                   + [_respaced(first[0], second[0].before), *first[1:]])
+            new = (
+                [_respaced(second[0], first[0].before), *second[1:]]
+                + t[b:c]
+                + [_respaced(first[0], second[0].before), *first[1:]]
+            )
             t[a:d] = new
             return t, f"swap the expressions at {_at(tokens, a)} and {_at(tokens, c)}"
     return mutate_once(rng, tokens, pool)  # that mutation did not apply here: another

@@ -45,6 +45,7 @@ ROOT = HERE.parents[1]
 MEMORY_BYTES = 3 * 1024**3
 """Address space a case may use: room for the 512 MB C stack the Scheme asks for."""
 
+
 def cpu_limit(soft: float) -> float:
     """CPU seconds after which the kernel ends a case that the soft limit did not stop."""
     return 2 * soft + 2
@@ -61,9 +62,15 @@ class Pool:
         env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
         self.jobs = max(1, jobs)
         self._servers = [
-            subprocess.Popen([sys.executable, str(Path(__file__).resolve())], cwd=ROOT,
-                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-                             bufsize=1, env=env)
+            subprocess.Popen(
+                [sys.executable, str(Path(__file__).resolve())],
+                cwd=ROOT,
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                text=True,
+                bufsize=1,
+                env=env,
+            )
             for _ in range(self.jobs)
         ]
 
@@ -114,10 +121,11 @@ class Pool:
 
 # --- the server ----------------------------------------------------------------------------
 
+
 def _send(fd: int, message: dict) -> None:
     data = (json.dumps(message) + "\n").encode()
     while data:
-        data = data[os.write(fd, data):]
+        data = data[os.write(fd, data) :]
 
 
 def _child(cases: list[dict], w: int) -> None:
@@ -145,7 +153,7 @@ def _child(cases: list[dict], w: int) -> None:
 def _run_batch(cases: list[dict]) -> list[dict]:
     results: list[dict] = []
     while len(results) < len(cases):
-        results.extend(_run_forked(cases[len(results):]))
+        results.extend(_run_forked(cases[len(results) :]))
     return results
 
 
@@ -195,30 +203,50 @@ def _run_forked(cases: list[dict]) -> list[dict]:
                     deadline = time.monotonic() + cases[len(results)]["hard"]
     os.close(r)
     _, status = os.waitpid(pid, 0)
-    if len(results) == len(cases) or (not killed and os.WIFEXITED(status)
-                                       and os.WEXITSTATUS(status) == HARNESS_FAILED):
+    if len(results) == len(cases) or (
+        not killed and os.WIFEXITED(status) and os.WEXITSTATUS(status) == HARNESS_FAILED
+    ):
         return results
     hard = cases[len(results)]["hard"]
     if killed:
-        results.append({"status": "hang", "phase": phase, "where": "killed",
-                        "detail": f"no answer after {hard} s (the soft limit did not stop it)"})
+        results.append(
+            {
+                "status": "hang",
+                "phase": phase,
+                "where": "killed",
+                "detail": f"no answer after {hard} s (the soft limit did not stop it)",
+            }
+        )
     elif os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGXCPU:
         limit = cpu_limit(cases[len(results)]["soft"])
-        results.append({"status": "hang", "phase": phase, "where": "killed",
-                        "detail": f"ended by the CPU limit ({limit:g} s; the soft limit "
-                                  "did not stop it)"})
+        results.append(
+            {
+                "status": "hang",
+                "phase": phase,
+                "where": "killed",
+                "detail": f"ended by the CPU limit ({limit:g} s; the soft limit did not stop it)",
+            }
+        )
     elif os.WIFSIGNALED(status):
-        results.append({"status": "crash", "phase": phase,
-                        "detail": f"died of {signal.Signals(os.WTERMSIG(status)).name}"})
+        results.append(
+            {
+                "status": "crash",
+                "phase": phase,
+                "detail": f"died of {signal.Signals(os.WTERMSIG(status)).name}",
+            }
+        )
     else:
-        results.append({"status": "crash", "phase": phase,
-                        "detail": f"exited with status {os.waitstatus_to_exitcode(status)} "
-                                  "and no result"})
+        results.append(
+            {
+                "status": "crash",
+                "phase": phase,
+                "detail": f"exited with status {os.waitstatus_to_exitcode(status)} and no result",
+            }
+        )
     return results
 
 
-WARM_PARTS = ("reader", "scheme", "signals", "compiler", "runtime", "plans", "behaviors",
-              "sim")
+WARM_PARTS = ("reader", "scheme", "signals", "compiler", "runtime", "plans", "behaviors", "sim")
 """The parts of grl a server imports whole before it forks (the hosts that need a network
 or an optional extra are left out)."""
 

@@ -25,11 +25,17 @@ class Profile:
 
 PROFILES = {
     # 9 seed programs (8 for redefine): 2,200 cases, about half a minute on two cores
-    "ci": Profile({"eval": 150, "check": 50, "redefine": 50}, cycles=60, soft=1.5, hard=60.0,
-                  mutations=2),
+    "ci": Profile(
+        {"eval": 150, "check": 50, "redefine": 50}, cycles=60, soft=1.5, hard=60.0, mutations=2
+    ),
     # pytest --slow: about 60,000 cases, longer runs and more mutations per case
-    "slow": Profile({"eval": 4000, "check": 1000, "redefine": 1600}, cycles=300, soft=5.0,
-                    hard=120.0, mutations=4),
+    "slow": Profile(
+        {"eval": 4000, "check": 1000, "redefine": 1600},
+        cycles=300,
+        soft=5.0,
+        hard=120.0,
+        mutations=4,
+    ),
 }
 
 
@@ -43,9 +49,17 @@ def make_cases(mode: str, profile: Profile, seed: str) -> list[dict]:
         for i in range(profile.cases[mode]):
             key = f"{seed}:{mode}:{source}:{i}"
             mutated, what = mutate(text, random.Random(key), pool, profile.mutations)
-            case = {"id": key, "mode": mode, "source": source, "text": mutated,
-                    "mutations": what, "seed": key, "cycles": profile.cycles,
-                    "soft": profile.soft, "hard": profile.hard}
+            case = {
+                "id": key,
+                "mode": mode,
+                "source": source,
+                "text": mutated,
+                "mutations": what,
+                "seed": key,
+                "cycles": profile.cycles,
+                "soft": profile.soft,
+                "hard": profile.hard,
+            }
             if mode == "redefine":
                 case["original"] = text
             if mode == "eval" and i % 2:
@@ -79,13 +93,17 @@ def summary(mode: str, results: list[dict], seconds: float) -> str:
     unlocated = Counter(e["class"] for e in errors if not e["located"])
     parts = ", ".join(f"{k} {counts[k]}" for k in sorted(counts))
     slowest = max((r.get("cpu", 0.0) for r in results if r["status"] != "timeout"), default=0)
-    line = (f"fuzz {mode}: {len(results)} cases in {seconds:.1f} s: {parts}; slowest case "
-            f"that finished {slowest:.2f} s of CPU")
+    line = (
+        f"fuzz {mode}: {len(results)} cases in {seconds:.1f} s: {parts}; slowest case "
+        f"that finished {slowest:.2f} s of CPU"
+    )
     if unlocated:
         samples = sorted({e["first_line"] for e in errors if not e["located"]})[:3]
-        line += (f"; errors without a location: {sum(unlocated.values())} "
-                 f"({', '.join(f'{k} {v}' for k, v in unlocated.most_common())}), e.g. "
-                 + " | ".join(samples))
+        line += (
+            f"; errors without a location: {sum(unlocated.values())} "
+            f"({', '.join(f'{k} {v}' for k, v in unlocated.most_common())}), e.g. "
+            + " | ".join(samples)
+        )
     return line
 
 
@@ -100,15 +118,19 @@ def report_failures(pool, cases: list[dict], results: list[dict], most: int = 10
         i = min(idx, key=lambda j: len(cases[j]["text"]))
         case, result = cases[i], results[i]
         small = reduce(pool, case, sig)
-        lines.append(f"- {sig}: {len(idx)} case(s), e.g. {case['id']} "
-                     f"({'; '.join(case['mutations'])})")
+        lines.append(
+            f"- {sig}: {len(idx)} case(s), e.g. {case['id']} ({'; '.join(case['mutations'])})"
+        )
         if result["status"] == "escape":
             lines.append(f"  {result['type']}: {result['message']}")
             lines.extend(f"    {f}" for f in result["frames"][-4:])
         elif "detail" in result:
             lines.append(f"  {result['detail']}")
-        where = f"evaluated over {case['source']}" if case["mode"] == "redefine" else \
-            f"{case['mode']} of"
+        where = (
+            f"evaluated over {case['source']}"
+            if case["mode"] == "redefine"
+            else f"{case['mode']} of"
+        )
         lines.append(f"  reduced reproducer ({where}):")
         lines.extend(f"    {line}" for line in small.strip().splitlines())
     if len(groups) > most:
@@ -120,8 +142,15 @@ def _tidy(tokens: list[Token]) -> list[Token]:
     """The tokens with comments gone: a newline before each top-level form."""
     out, depth = [], 0
     for t in tokens:
-        out.append(Token(t.kind, t.text, ("\n" if out else "") if depth == 0 else
-                         ("" if t.kind == "close" or out[-1].kind in ("open", "quote") else " ")))
+        out.append(
+            Token(
+                t.kind,
+                t.text,
+                ("\n" if out else "")
+                if depth == 0
+                else ("" if t.kind == "close" or out[-1].kind in ("open", "quote") else " "),
+            )
+        )
         depth += (t.kind == "open") - (t.kind == "close")
     return out
 
@@ -149,7 +178,7 @@ def reduce(pool, case: dict, sig: str, seconds: float = 40.0) -> str:
         for k in range(0, len(spans), width):
             if time.monotonic() >= stop:
                 break
-            candidates = [tokens[:a] + tokens[b:] for a, b in spans[k:k + width]]
+            candidates = [tokens[:a] + tokens[b:] for a, b in spans[k : k + width]]
             smaller = failing([c for c in candidates if c])
             if smaller is not None:
                 tokens, progress = smaller, True

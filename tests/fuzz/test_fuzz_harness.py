@@ -57,16 +57,25 @@ def test_mutations_change_the_program_the_way_they_say():
         if what.startswith("identifier"):
             assert what.split(" -> ")[1].split()[0] in {t.text for t in new}
         assert render(new, trailing) != render(tokens, trailing) or what.startswith(
-            ("identifier", "swap", "number"))  # a name replaced by itself
-    assert seen >= {"delete", "insert", "swap", "number", "identifier", "drop", "add",
-                    "replace"}
+            ("identifier", "swap", "number")
+        )  # a name replaced by itself
+    assert seen >= {"delete", "insert", "swap", "number", "identifier", "drop", "add", "replace"}
     text, done = mutate(SEEDS["examples/wander.grl"], random.Random(1), pool, most=3)
     assert 1 <= len(done) <= 3 and text != SEEDS["examples/wander.grl"]
 
 
 def case(mode, text, **more):
-    return {"mode": mode, "text": text, "source": "examples/wander.grl", "cycles": 20,
-            "soft": 1.0, "hard": 30.0, "seed": "t", "id": text[:20], **more}
+    return {
+        "mode": mode,
+        "text": text,
+        "source": "examples/wander.grl",
+        "cycles": 20,
+        "soft": 1.0,
+        "hard": 30.0,
+        "seed": "t",
+        "id": text[:20],
+        **more,
+    }
 
 
 LIFTED_COUNTER = """
@@ -77,46 +86,106 @@ LIFTED_COUNTER = """
 """
 
 
-@pytest.mark.parametrize("given, status, more", [
-    (case("eval", SEEDS["examples/wander.grl"]), "ok", {}),
-    (case("eval", "(define-signal a (+ 1 b"), "rejected", {}),
-    (case("eval", SEEDS["examples/wander.grl"], load=True), "ok", {}),
-    # the host feeds odd input values now and then: here -1, an index out of range
-    (case("eval", "(define-input x 0)\n(define-signal y (vector-ref (vector 1 2) x))"),
-     "run-error", {}),
-    (case("eval", "(define-input x 1.0)\n(define-signal y (vector-ref (vector 1 2) (* x 9)))"),
-     "run-error", {}),
-    (case("eval", "(exit 3)"), "exit", {"code": 3}),
-    (case("check", "(define-signal a 1)\n(exit 3)"), "exit", {"code": 3}),
-    (case("eval", "(define-input x 0)\n(define (f v) (if (> v 0) (exit 7) v))\n"
-                  "(define-signal y ((lift f) (+ x 1)))"), "exit", {"code": 7, "phase": "step"}),
-    # the runtime reports an exit as ProgramExit: the Scheme layer's bare signal is not
-    (case("exec", "from grl.scheme import SchemeExit\nraise SchemeExit(2)"), "escape",
-     {"type": "SchemeExit"}),
-    (case("eval", "(let loop () (loop))"), "timeout", {"where": "scheme"}),
-    (case("check", "(let loop () (loop))"), "timeout", {"where": "scheme"}),
-    (case("check", "(define-signal a 1)"), "ok", {}),
-    (case("check", "(define-signal a (+ 1 b))"), "rejected", {}),
-    (case("redefine", "(define-signal front 1)\n(define-signal x (+ y 1))",
-          original=SEEDS["examples/wander.grl"]), "rejected", {}),
-    (case("redefine", "(define-signal front 1)", original=SEEDS["examples/wander.grl"]),
-     "ok", {}),
-    # the detectors themselves: a lifted procedure with a side effect makes a failed
-    # cycle succeed when it is retried, which is what a half-committed cycle looks like
-    (case("eval", LIFTED_COUNTER), "violation", {"phase": "step"}),
-    (case("redefine", "(set! calls 2)\n(define-signal z (+ nowhere 1))", cycles=40,
-          original=LIFTED_COUNTER.replace("(= calls 3)", "(= calls 30)")),
-     "violation", {"phase": "step"}),
-    (case("exec", "raise ValueError('boom')"), "escape",
-     {"type": "ValueError", "signature": "ValueError from <string>:1 in <module>"}),
-    (case("exec", "while True: pass"), "hang", {"where": "exec"}),
-    (case("exec", "import signal, time\nsignal.pthread_sigmask(signal.SIG_BLOCK, "
-                  "[signal.SIGPROF])\ntime.sleep(60)", hard=2.0), "hang", {"where": "killed"}),
-    (case("exec", "import signal\nsignal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGPROF])\n"
-                  "while True: pass"), "hang", {"where": "killed"}),  # the CPU limit
-    (case("exec", "import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)"), "crash",
-     {"detail": "died of SIGSEGV"}),
-], ids=lambda x: x.get("text", "")[:30].replace("\n", " ") if isinstance(x, dict) else None)
+@pytest.mark.parametrize(
+    "given, status, more",
+    [
+        (case("eval", SEEDS["examples/wander.grl"]), "ok", {}),
+        (case("eval", "(define-signal a (+ 1 b"), "rejected", {}),
+        (case("eval", SEEDS["examples/wander.grl"], load=True), "ok", {}),
+        # the host feeds odd input values now and then: here -1, an index out of range
+        (
+            case("eval", "(define-input x 0)\n(define-signal y (vector-ref (vector 1 2) x))"),
+            "run-error",
+            {},
+        ),
+        (
+            case(
+                "eval", "(define-input x 1.0)\n(define-signal y (vector-ref (vector 1 2) (* x 9)))"
+            ),
+            "run-error",
+            {},
+        ),
+        (case("eval", "(exit 3)"), "exit", {"code": 3}),
+        (case("check", "(define-signal a 1)\n(exit 3)"), "exit", {"code": 3}),
+        (
+            case(
+                "eval",
+                "(define-input x 0)\n(define (f v) (if (> v 0) (exit 7) v))\n"
+                "(define-signal y ((lift f) (+ x 1)))",
+            ),
+            "exit",
+            {"code": 7, "phase": "step"},
+        ),
+        # the runtime reports an exit as ProgramExit: the Scheme layer's bare signal is not
+        (
+            case("exec", "from grl.scheme import SchemeExit\nraise SchemeExit(2)"),
+            "escape",
+            {"type": "SchemeExit"},
+        ),
+        (case("eval", "(let loop () (loop))"), "timeout", {"where": "scheme"}),
+        (case("check", "(let loop () (loop))"), "timeout", {"where": "scheme"}),
+        (case("check", "(define-signal a 1)"), "ok", {}),
+        (case("check", "(define-signal a (+ 1 b))"), "rejected", {}),
+        (
+            case(
+                "redefine",
+                "(define-signal front 1)\n(define-signal x (+ y 1))",
+                original=SEEDS["examples/wander.grl"],
+            ),
+            "rejected",
+            {},
+        ),
+        (
+            case("redefine", "(define-signal front 1)", original=SEEDS["examples/wander.grl"]),
+            "ok",
+            {},
+        ),
+        # the detectors themselves: a lifted procedure with a side effect makes a failed
+        # cycle succeed when it is retried, which is what a half-committed cycle looks like
+        (case("eval", LIFTED_COUNTER), "violation", {"phase": "step"}),
+        (
+            case(
+                "redefine",
+                "(set! calls 2)\n(define-signal z (+ nowhere 1))",
+                cycles=40,
+                original=LIFTED_COUNTER.replace("(= calls 3)", "(= calls 30)"),
+            ),
+            "violation",
+            {"phase": "step"},
+        ),
+        (
+            case("exec", "raise ValueError('boom')"),
+            "escape",
+            {"type": "ValueError", "signature": "ValueError from <string> in <module>"},
+        ),
+        (case("exec", "while True: pass"), "hang", {"where": "exec"}),
+        (
+            case(
+                "exec",
+                "import signal, time\nsignal.pthread_sigmask(signal.SIG_BLOCK, "
+                "[signal.SIGPROF])\ntime.sleep(60)",
+                hard=2.0,
+            ),
+            "hang",
+            {"where": "killed"},
+        ),
+        (
+            case(
+                "exec",
+                "import signal\nsignal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGPROF])\n"
+                "while True: pass",
+            ),
+            "hang",
+            {"where": "killed"},
+        ),  # the CPU limit
+        (
+            case("exec", "import os, signal\nos.kill(os.getpid(), signal.SIGSEGV)"),
+            "crash",
+            {"detail": "died of SIGSEGV"},
+        ),
+    ],
+    ids=lambda x: x.get("text", "")[:30].replace("\n", " ") if isinstance(x, dict) else None,
+)
 def test_the_watchdog_tells_the_outcomes_apart(pool, given, status, more):
     [result] = pool.run([given])
     assert result["status"] == status, result
@@ -132,12 +201,18 @@ def test_a_batch_goes_on_after_a_case_that_kills_its_process(pool):
 
 
 def test_a_located_error_is_recorded_as_located(pool):
-    evaluated, loaded = pool.run([case("eval", "\n(define-signal a (+ 1 b))"),
-                                  case("eval", "\n(define-signal a (+ 1 b))", load=True)])
+    evaluated, loaded = pool.run(
+        [
+            case("eval", "\n(define-signal a (+ 1 b))"),
+            case("eval", "\n(define-signal a (+ 1 b))", load=True),
+        ]
+    )
     assert evaluated["error"]["located"] and evaluated["error"]["first_line"].startswith(
-        "examples/wander.grl:2:")
+        "examples/wander.grl:2:"
+    )
     assert loaded["error"]["located"] and loaded["error"]["first_line"].split(":")[0].endswith(
-        "wander.grl")
+        "wander.grl"
+    )
 
 
 def test_a_failure_is_reduced_to_the_forms_that_still_fail(pool):
