@@ -1,10 +1,13 @@
-"""`repl`: spawns `grl repl` in a real pseudo-terminal (pexpect), typed as a user would."""
+"""`repl`: spawns `grl repl` in a real pseudo-terminal (pexpect), typed as a user would;
+`session`: a Session without a terminal or a running loop."""
 
 import os
 import sys
 
 import pexpect  # the test extra installs it: these tests must run, not skip
 import pytest
+
+from grl_repl.session import Session
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TIMEOUT = 20
@@ -40,3 +43,13 @@ def repl(tmp_path):
     for child in children:
         if child.isalive():
             child.terminate(force=True)
+
+
+@pytest.fixture
+def session():
+    """A session with no loop running; what it writes is kept in `session.out`."""
+    out: list[str] = []
+    s = Session(write=out.append, run=False)
+    s.out = out
+    yield s
+    s.close()

@@ -11,15 +11,6 @@ import pytest
 from grl_repl.session import Quit, Session
 
 
-@pytest.fixture
-def session():
-    out: list[str] = []
-    s = Session(write=out.append, run=False)
-    s.out = out
-    yield s
-    s.close()
-
-
 def said(s: Session, text: str) -> str:
     del s.out[:]
     s.handle(text)
