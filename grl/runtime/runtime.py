@@ -15,7 +15,6 @@ error is raised. A cycle that raises commits nothing and is retried by the next 
 from __future__ import annotations
 
 import logging
-import math
 import threading
 import time as _time
 from collections.abc import Callable, Iterable
@@ -26,14 +25,24 @@ import numpy as np
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.link import link, value_type
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
-from grl.reader.datum import Symbol
 from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit
 from grl.signals.forms import install
 from grl.signals.library import install_libraries
 from grl.signals.machine import machines
-from grl.signals.signal import GroupType, GroupValue
 from grl.signals.table import SignalTable
+
+from .values import (
+    check_input,
+    count,
+    did_you_mean,
+    finite,
+    flat_roots,
+    kept,
+    positive,
+    root_value,
+    zero,
+)
 
 log = logging.getLogger("grl")
 """Run-time events a host may route: redefinitions and rejections (INFO), host
@@ -45,7 +54,7 @@ class Runtime:
     """A GRL program: its Scheme environment, signal table, step function and clock."""
 
     def __init__(self, dt: float = 0.01) -> None:
-        self.dt = _positive("dt", dt)
+        self.dt = positive("dt", dt)
         # held by every cycle, by the install at the end of a transaction and by host
         # start/stop, so a host thread stepping the program (the REPL's control loop)
         # never sees half a redefinition; a transaction's evaluation runs without it
@@ -67,7 +76,7 @@ class Runtime:
         self._sources: dict[str, Callable[[], object]] = {}
         self._traces: list[Trace] = []
         self._relinked: list[Callable[[Runtime], None]] = []
-        self._finite: set[str] = set()  # outputs that drive a robot (require_finite)
+        self.finite: set[str] = set()  # outputs that drive a robot (require_finite)
         self._finite_roots: list[tuple[str, int]] = []
         self._accepted: set[str] = set()  # allow_change: for the next transaction only
         self.generation = 0  # counts installed step functions: a host sees a relink
@@ -136,7 +145,7 @@ class Runtime:
                 old.network,
                 step.network,
                 set(self._inputs) | set(self._sources),
-                set(self._outputs) | self._finite,
+                set(self._outputs) | self.finite,
                 self._accepted,
             )
         # top-level (start ...) / (stop ...): checked now, carried out once installed
@@ -151,7 +160,7 @@ class Runtime:
         self._state_vec = []
         seen = set()
         for s in step.slots:  # a key twice in one program: the later one is new
-            self._state_vec.append(s.init if s.key in seen else _kept(self._state, s.key, s.init))
+            self._state_vec.append(s.init if s.key in seen else kept(self._state, s.key, s.init))
             seen.add(s.key)
         self._state = {}
         # A host-supplied input value survives while it fits the input's default.
@@ -159,7 +168,7 @@ class Runtime:
         for n in step.network.inputs:
             if n.label in self._inputs:
                 try:
-                    inputs[n.label] = _check_input(n.label, self._inputs[n.label], n.value)
+                    inputs[n.label] = check_input(n.label, self._inputs[n.label], n.value)
                 except InputError:
                     pass
         self._inputs = inputs
@@ -168,7 +177,7 @@ class Runtime:
         self._step = step
         self.generation += 1
         self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
-        self._finite_roots = _flat_roots(step, self._finite)
+        self._finite_roots = flat_roots(step, self.finite)
         for j, v in writes:
             self._state_vec[j] = v
 
@@ -224,7 +233,7 @@ class Runtime:
         """Supply an input's value for the next cycles (checked against its default)."""
         for i, node in enumerate(self._input_nodes):
             if node.label == name:
-                v = _check_input(name, value, node.value)
+                v = check_input(name, value, node.value)
                 self._inputs[name] = v
                 self._input_vec[i] = v
                 return
@@ -250,8 +259,8 @@ class Runtime:
         for name in names:
             self._output_cell(name)
         with self.lock:
-            self._finite.update(names)
-            self._finite_roots = _flat_roots(self._step, self._finite)
+            self.finite.update(names)
+            self._finite_roots = flat_roots(self._step, self.finite)
 
     def zero_value(self, name: str) -> object:
         """The output's zero command: its value with every number 0.0 and every
@@ -260,7 +269,7 @@ class Runtime:
         x = self._step.network.cells.get(name)
         if x is None:
             raise GrlError(f"{name} is not in the running program")
-        return _zero(x)
+        return zero(x)
 
     def _output_cell(self, name: str) -> None:
         cell = self.table.cells.get(name)
@@ -276,11 +285,11 @@ class Runtime:
                     raise GrlError("no cycle has run yet")
                 return self._clock[name]
             raise GrlError(
-                f"no signal named {name}" + _did_you_mean(name, [*self._step.roots, *CLOCKS])
+                f"no signal named {name}" + did_you_mean(name, [*self._step.roots, *CLOCKS])
             )
         if self._values is None or name not in self._values_roots:
             raise GrlError(f"no cycle has run since {name} was defined")
-        return _root_value(self._values_roots[name], self._values)
+        return root_value(self._values_roots[name], self._values)
 
     def names(self) -> list[str]:
         """Every named signal of the running program (inputs, outputs, actions, ...)."""
@@ -332,7 +341,7 @@ class Runtime:
             if name not in self.table.cells:
                 raise GrlError(
                     f"allow_change: {name} is not defined"
-                    + _did_you_mean(str(name), self.table.cells)
+                    + did_you_mean(str(name), self.table.cells)
                 )
         self._accepted.update(names)
 
@@ -349,9 +358,9 @@ class Runtime:
         With `dt`, each of these cycles lasts `dt` seconds instead of the Runtime's own
         step (a host with a measured period): `time` goes on from the end of the last
         cycle, and later plain steps go on from there at the Runtime's `dt`."""
-        n = _count("step", n)
+        n = count("step", n)
         if dt is not None:
-            dt = _positive("step: dt", dt)
+            dt = positive("step: dt", dt)
         for _ in range(n):
             with self.lock:
                 if dt is None:
@@ -385,12 +394,12 @@ class Runtime:
             raise ProgramExit(e.code, e.emergency) from None
         for name, i in self._finite_roots:  # a motor command must be finite (SPEC §10.1)
             v = values[i]
-            if not _finite(v):
+            if not finite(v):
                 from grl.reader.printer import write_string
 
                 fault = MotorFault(
                     f"cycle {self.cycle}: the motor command {name} is not "
-                    f"finite: {write_string(_root_value(step.roots[name], values))}",
+                    f"finite: {write_string(root_value(step.roots[name], values))}",
                     step.network.spans.get(name),
                     output=name,
                 )
@@ -440,9 +449,9 @@ class Runtime:
         if cycles is None and until is None:
             raise GrlError("run needs cycles or until (or use the REPL's ,run)")
         if cycles is not None:
-            _count("run: cycles", cycles)
+            count("run: cycles", cycles)
         if hz is not None:
-            _positive("run: hz", hz)
+            positive("run: hz", hz)
         done = 0
         lateness: list[float] = []
         start = _time.perf_counter()
@@ -483,7 +492,7 @@ class Runtime:
             if n not in self._step.roots and n not in CLOCKS:
                 raise GrlError(
                     f"cannot trace {n}: no signal has that name"
-                    + _did_you_mean(n, [*self._step.roots, *CLOCKS])
+                    + did_you_mean(n, [*self._step.roots, *CLOCKS])
                 )
         t = Trace(names)
         self._traces.append(t)
@@ -550,129 +559,6 @@ class Trace:
 CLOCKS = ("time", "dt", "cycle")
 
 
-def _did_you_mean(name: str, names: Iterable[str]) -> str:
-    import difflib
-
-    close = difflib.get_close_matches(name, list(names), n=1)
-    return f" (did you mean {close[0]}?)" if close else ""
-
-
-def _positive(what: str, x: object) -> float:
-    """A period or rate: a finite number above zero (TypeError/ValueError otherwise)."""
-    if type(x) is bool or not isinstance(x, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{what} must be a number of seconds or hertz, not {x!r}")
-    if not math.isfinite(x) or x <= 0:
-        raise ValueError(f"{what} must be a finite number above zero, not {x!r}")
-    return float(x)
-
-
-def _count(what: str, n: object) -> int:
-    if type(n) is bool or not isinstance(n, (int, np.integer)):
-        raise TypeError(f"{what} wants a whole number of cycles, not {n!r}")
-    if n < 0:
-        raise ValueError(f"{what} wants a number of cycles of at least 0, not {n}")
-    return int(n)
-
-
-def _finite(v: object) -> bool:
-    if type(v) is float:
-        return v - v == 0.0  # NaN and ±inf give NaN
-    if isinstance(v, np.ndarray):
-        return v.dtype.kind != "f" or bool(np.isfinite(v).all())
-    return True
-
-
-def _flat_roots(step: StepFunction, names: set[str]) -> list[tuple[str, int]]:
-    """(output name, index into the values tuple) of every part of these outputs."""
-    out: list[tuple[str, int]] = []
-
-    def walk(name: str, r: object) -> None:
-        if isinstance(r, tuple):
-            for p in r[1]:
-                walk(name, p)
-        else:
-            out.append((name, r))
-
-    for name in sorted(names):
-        if name in step.roots:
-            walk(name, step.roots[name])
-    return out
-
-
-def _zero(x: object) -> object:
-    """The zero command of a linked node or group: every number 0.0, every boolean #f."""
-    if hasattr(x, "gtype"):
-        return GroupValue(x.gtype.name, x.gtype.fields, tuple(_zero(p) for p in x.parts))
-    if x.shape:
-        return np.zeros(x.shape, dtype=bool if x.vtype == "bool" else float)
-    return False if x.vtype == "bool" else 0.0
-
-
-def _kept(state: dict, key: tuple, init: object) -> object:
-    if key not in state:
-        return init
-    v = state[key]
-    if v is None or init is None:  # true-time's "not in a run of true cycles"
-        return v
-    return v if value_type(v) == value_type(init) else init
-
-
-def _root_value(r: object, values: tuple) -> object:
-    if isinstance(r, tuple):
-        gtype: GroupType = r[0]
-        return GroupValue(gtype.name, gtype.fields, tuple(_root_value(p, values) for p in r[1]))
-    v = values[r]
-    # the host gets its own copy of a vector: the same array may be the program's state
-    return v.copy() if isinstance(v, np.ndarray) else v
-
-
-def _check_input(name: str, value: object, default: object) -> object:
-    want_type, want_shape = value_type(default)
-    if isinstance(value, (list, tuple)):
-        bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
-        if any(bools) and not all(bools):
-            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: {value!r}")
-        value = np.asarray(value)
-    elif isinstance(value, np.ndarray):
-        value = value.copy()  # the host may reuse its array: the program keeps its own
-        if value.ndim == 0:  # a numpy scalar in an array's clothing
-            value = value[()]
-    elif want_type == "symbol" and type(value) is str:
-        value = Symbol.intern(value)  # a host names a symbol with a string
-    if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
-        raise InputError(f"input {name}: a vector must hold numbers or booleans, got {value!r}")
-    got_type, got_shape = value_type(value)
-    if got_shape != want_shape:
-        raise InputError(
-            f"input {name} wants {_shape_words(want_shape)}, got {_shape_words(got_shape)}"
-        )
-    if want_type != "any" and got_type != want_type:
-        got = got_type if got_type != "any" else f"Python {type(value).__name__}"
-        raise InputError(f"input {name} wants a {want_type}, got a {got}: {value!r}")
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, np.ndarray):
-        if want_type == "number" and value.dtype != default.dtype:
-            value = value.astype(np.result_type(value.dtype, default.dtype))
-        if value.dtype.kind == "f" and np.isnan(value).any():
-            raise InputError(
-                f"input {name}: NaN is not a reading (element "
-                f"{int(np.flatnonzero(np.isnan(value))[0])}); ±inf is"
-            )
-        return value
-    if type(default) is float and type(value) is int:  # the default's exactness (SPEC §10)
-        try:
-            value = float(value)
-        except OverflowError:
-            raise InputError(
-                f"input {name}: an integer of {len(str(abs(value)))} digits is "
-                f"too large for a float"
-            ) from None
-    if type(value) is float and value != value:
-        raise InputError(f"input {name}: NaN is not a reading (±inf is)")
-    return value
-
-
 def _callee_registers(table: SignalTable, name: str, span) -> tuple:
     m = machines(table).get(name)
     if m is None:
@@ -724,14 +610,6 @@ def _request_writes(
             raise GrlError(f"start: {r.name} holds {what(want)}, given {what(got)}", span)
         writes.append((j, v))
     return writes
-
-
-def _shape_words(shape: tuple) -> str:
-    if not shape:
-        return "a scalar"
-    if len(shape) == 1:
-        return f"a vector of {shape[0]}"
-    return f"a {'×'.join(map(str, shape))} array"
 
 
 def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:

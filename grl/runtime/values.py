@@ -1,0 +1,147 @@
+"""The values a host exchanges with a Runtime: inputs checked against their defaults,
+outputs read out of a cycle's values, motor commands checked and zeroed, and the checks
+of the host calls' own arguments."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+
+from grl.compiler.generate import StepFunction
+from grl.compiler.link import value_type
+from grl.errors import InputError
+from grl.reader.datum import Symbol
+from grl.signals.signal import GroupType, GroupValue
+
+
+def did_you_mean(name: str, names: Iterable[str]) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(name, list(names), n=1)
+    return f" (did you mean {close[0]}?)" if close else ""
+
+
+def positive(what: str, x: object) -> float:
+    """A period or rate: a finite number above zero (TypeError/ValueError otherwise)."""
+    if type(x) is bool or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{what} must be a number of seconds or hertz, not {x!r}")
+    if not math.isfinite(x) or x <= 0:
+        raise ValueError(f"{what} must be a finite number above zero, not {x!r}")
+    return float(x)
+
+
+def count(what: str, n: object) -> int:
+    if type(n) is bool or not isinstance(n, (int, np.integer)):
+        raise TypeError(f"{what} wants a whole number of cycles, not {n!r}")
+    if n < 0:
+        raise ValueError(f"{what} wants a number of cycles of at least 0, not {n}")
+    return int(n)
+
+
+def finite(v: object) -> bool:
+    if type(v) is float:
+        return v - v == 0.0  # NaN and ±inf give NaN
+    if isinstance(v, np.ndarray):
+        return v.dtype.kind != "f" or bool(np.isfinite(v).all())
+    return True
+
+
+def flat_roots(step: StepFunction, names: set[str]) -> list[tuple[str, int]]:
+    """(output name, index into the values tuple) of every part of these outputs."""
+    out: list[tuple[str, int]] = []
+
+    def walk(name: str, r: object) -> None:
+        if isinstance(r, tuple):
+            for p in r[1]:
+                walk(name, p)
+        else:
+            out.append((name, r))
+
+    for name in sorted(names):
+        if name in step.roots:
+            walk(name, step.roots[name])
+    return out
+
+
+def zero(x: object) -> object:
+    """The zero command of a linked node or group: every number 0.0, every boolean #f."""
+    if hasattr(x, "gtype"):
+        return GroupValue(x.gtype.name, x.gtype.fields, tuple(zero(p) for p in x.parts))
+    if x.shape:
+        return np.zeros(x.shape, dtype=bool if x.vtype == "bool" else float)
+    return False if x.vtype == "bool" else 0.0
+
+
+def kept(state: dict, key: tuple, init: object) -> object:
+    if key not in state:
+        return init
+    v = state[key]
+    if v is None or init is None:  # true-time's "not in a run of true cycles"
+        return v
+    return v if value_type(v) == value_type(init) else init
+
+
+def root_value(r: object, values: tuple) -> object:
+    if isinstance(r, tuple):
+        gtype: GroupType = r[0]
+        return GroupValue(gtype.name, gtype.fields, tuple(root_value(p, values) for p in r[1]))
+    v = values[r]
+    # the host gets its own copy of a vector: the same array may be the program's state
+    return v.copy() if isinstance(v, np.ndarray) else v
+
+
+def check_input(name: str, value: object, default: object) -> object:
+    want_type, want_shape = value_type(default)
+    if isinstance(value, (list, tuple)):
+        bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
+        if any(bools) and not all(bools):
+            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: {value!r}")
+        value = np.asarray(value)
+    elif isinstance(value, np.ndarray):
+        value = value.copy()  # the host may reuse its array: the program keeps its own
+        if value.ndim == 0:  # a numpy scalar in an array's clothing
+            value = value[()]
+    elif want_type == "symbol" and type(value) is str:
+        value = Symbol.intern(value)  # a host names a symbol with a string
+    if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
+        raise InputError(f"input {name}: a vector must hold numbers or booleans, got {value!r}")
+    got_type, got_shape = value_type(value)
+    if got_shape != want_shape:
+        raise InputError(
+            f"input {name} wants {shape_words(want_shape)}, got {shape_words(got_shape)}"
+        )
+    if want_type != "any" and got_type != want_type:
+        got = got_type if got_type != "any" else f"Python {type(value).__name__}"
+        raise InputError(f"input {name} wants a {want_type}, got a {got}: {value!r}")
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, np.ndarray):
+        if want_type == "number" and value.dtype != default.dtype:
+            value = value.astype(np.result_type(value.dtype, default.dtype))
+        if value.dtype.kind == "f" and np.isnan(value).any():
+            raise InputError(
+                f"input {name}: NaN is not a reading (element "
+                f"{int(np.flatnonzero(np.isnan(value))[0])}); ±inf is"
+            )
+        return value
+    if type(default) is float and type(value) is int:  # the default's exactness (SPEC §10)
+        try:
+            value = float(value)
+        except OverflowError:
+            raise InputError(
+                f"input {name}: an integer of {len(str(abs(value)))} digits is "
+                f"too large for a float"
+            ) from None
+    if type(value) is float and value != value:
+        raise InputError(f"input {name}: NaN is not a reading (±inf is)")
+    return value
+
+
+def shape_words(shape: tuple) -> str:
+    if not shape:
+        return "a scalar"
+    if len(shape) == 1:
+        return f"a vector of {shape[0]}"
+    return f"a {'×'.join(map(str, shape))} array"
