@@ -175,6 +175,7 @@ class Runtime:
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
+        self._definitions = self._describe_definitions(step)
         self.generation += 1
         self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
         self._finite_roots = flat_roots(step, self.finite)
@@ -299,10 +300,15 @@ class Runtime:
         """What the running program defines: name, role (input, output, signal,
         register, action, plan, accumulator), type ("number", "bool", "symbol", "any",
         or a group type's name such as "rt-vector"), shape (() or (n,)), source span."""
-        net = self._step.network
+        return list(self._definitions)
+
+    def _describe_definitions(self, step: StepFunction) -> list[Definition]:
+        # made when a step function is installed, while the table agrees with it: a
+        # host thread may ask during the next evaluation, which changes the table
+        net = step.network
         elements = machines(self.table)
         out = []
-        for name, cell in self.table.cells.items():
+        for name, cell in list(self.table.cells.items()):
             x = net.cells.get(name)
             if x is None:
                 continue

@@ -15,7 +15,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import EXAMPLES
+from observe_helpers import EXAMPLES
 
 websockets = pytest.importorskip("websockets", reason="the test extra: pip install 'grl[test]'")
 from websockets.sync.client import connect  # noqa: E402

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from conftest import EXAMPLES, grl, read_mcap, values
+from observe_helpers import EXAMPLES, grl, read_mcap, values
 
 CYCLES = 120
 

@@ -6,7 +6,7 @@ import json
 import struct
 
 import pytest
-from conftest import EXAMPLES
+from observe_helpers import EXAMPLES
 
 websockets = pytest.importorskip("websockets", reason="the test extra: pip install 'grl[test]'")
 from websockets.sync.client import connect  # noqa: E402

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 
 import pytest
-from conftest import EXAMPLES, grl, read_mcap, values
+from observe_helpers import EXAMPLES, grl, read_mcap, values
 
 from grl.reader import read_all
 
