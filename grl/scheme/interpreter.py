@@ -139,6 +139,9 @@ class Interpreter:
             node, frame = self.compiler.compile_toplevel(datum, span)
             env: list = [None] * frame.size
             return resolve(node(env))
+        except GrlError as e:  # raised where no call could place it (a signal if's arms)
+            e.located(span)
+            raise
         except RecursionError:
             raise fail("recursion too deep (the Scheme stack is exhausted)").located(span) from None
         except ContinuationInvoked:

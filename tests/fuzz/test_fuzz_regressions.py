@@ -79,6 +79,14 @@ def test_grl_check_reports_a_located_error(name, tmp_path, capsys):
         ),
         # a state element of a string, outside any definition
         ('(list (integrator "drive"))', 7, 'a string cannot be a run-time value ("drive")'),
+        # a signal if whose arm is a procedure, outside any definition: the whole form
+        (
+            "(define-input a 1.0)\n"
+            "(define-signal avoid (behavior (< a 2) (rt-vector 0.0 0.0)))\n"
+            "(list (if (activation-level avoid) < 3))",
+            1,
+            "#<procedure <> cannot be a run-time value",
+        ),
         # inside a definition: the call, not the whole definition
         ('(define-signal i (integrator "drive"))', 18, "a string cannot be a run-time value"),
     ],
