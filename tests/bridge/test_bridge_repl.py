@@ -4,55 +4,22 @@ non-finite command that pauses the program with the robot held at zero."""
 
 from __future__ import annotations
 
-import os
-import sys
 import time
 
 import pexpect  # the test extra installs it: these tests must run, not skip
 import pytest
-from bridge_helpers import ROOT, endpoint, is_zero
+from bridge_helpers import endpoint, is_zero
 
 TWIST = "geometry_msgs/msg/Twist"
 
 
-@pytest.fixture
-def repl_on(tmp_path):
-    children = []
-
-    def spawn(*args: str):
-        env = dict(
-            os.environ,
-            XDG_DATA_HOME=str(tmp_path),
-            PROMPT_TOOLKIT_NO_CPR="1",
-            TERM="xterm",
-            COLUMNS="120",
-            LINES="40",
-        )
-        child = pexpect.spawn(
-            sys.executable,
-            ["-m", "grl", "repl", *args],
-            cwd=str(ROOT),
-            env=env,
-            encoding="utf-8",
-            timeout=20,
-            dimensions=(40, 120),
-        )
-        children.append(child)
-        return child
-
-    yield spawn
-    for child in children:
-        if child.isalive():
-            child.terminate(force=True)
-
-
-def test_live_programming_the_served_robot(grl, peer, repl_on):
+def test_live_programming_the_served_robot(grl, peer, repl):
     ep = endpoint()
     robot = grl("robot", "--world", "arena", "--listen", ep)
     robot.wait_for("robot:")
     p = peer(connect=ep)
     p.record("cmd_vel")
-    child = repl_on("examples/patrol.grl", "--robot", "turtlebot", "--connect", ep)
+    child = repl("examples/patrol.grl", "--robot", "turtlebot", "--connect", ep, prompt=False)
     child.expect(r"the robot \(turtlebot\) is driven now: .*base -> cmd_vel")
     child.expect("grl>")
     p.wait("cmd_vel", TWIST, lambda t: t.linear.x > 0)  # patrol heads for its first corner
@@ -79,13 +46,13 @@ def test_live_programming_the_served_robot(grl, peer, repl_on):
     assert "collisions: 0" in robot.stdout
 
 
-def test_a_repl_without_base_waits_to_drive(grl, peer, repl_on):
+def test_a_repl_without_base_waits_to_drive(grl, peer, repl):
     ep = endpoint()
     robot = grl("robot", "--listen", ep)
     robot.wait_for("robot:")
     p = peer(connect=ep)
     p.record("cmd_vel")
-    child = repl_on("--robot", "turtlebot", "--connect", ep)
+    child = repl("--robot", "turtlebot", "--connect", ep, prompt=False)
     child.expect("running without the robot until the program defines base")
     child.expect("grl>")
     child.send("(define-input sonar (make-vector 16 3000.0))\r")
