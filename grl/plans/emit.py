@@ -26,12 +26,9 @@ from __future__ import annotations
 
 from grl.signals.machine import Emission
 
+from . import vocabulary
 from .fsm import DONE, FSM, IDLE, State
 from .model import Action
-
-SLACK_MS = 1e-6
-"""A sleep's deadline counts as reached up to rounding (1 ns): `time` is cycle * dt,
-and (k + 5) * 0.01 * 1000 may fall just short of k * 0.01 * 1000 + 50."""
 
 
 class _Writes:
@@ -70,7 +67,7 @@ def emit(actions: list[Action], fsms: list[FSM], emission: Emission) -> list[str
     writes = _Writes(fsms)
     body: list[str] = []
     at: dict[int, State] = {}  # index in `body` → state
-    if any(st.kind == "sleep-arm" for f in fsms for st in f.states):
+    if any(vocabulary.KINDS[st.kind].now for f in fsms for st in f.states):
         body.append("    __now = __t * 1000.0")
     for i, f in enumerate(fsms):
         writes.plan = i
@@ -108,6 +105,7 @@ def _goto(f: FSM, target: int, slot) -> list[str]:
 def _plan(f: FSM, code, slot, thunk_name, writes: _Writes, base: int, states_at: dict) -> list[str]:
     p = f.plan
     s = slot(p.state)
+    k = StateCode(f, code, slot, thunk_name, writes)
     out = [
         f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
         f"    __ps = {code(p.state)}",
@@ -129,54 +127,45 @@ def _plan(f: FSM, code, slot, thunk_name, writes: _Writes, base: int, states_at:
         else f"            __ps = {DONE}"
     )
     # the waiting states first: they are where a running plan spends its cycles
-    order = [st for st in f.states if st.kind in ("wait", "sleep-wait")]
-    order += [st for st in f.states if st.kind not in ("wait", "sleep-wait")]
+    waiting = [vocabulary.KINDS[st.kind].waiting for st in f.states]
+    order = [st for st, w in zip(f.states, waiting) if w]
+    order += [st for st, w in zip(f.states, waiting) if not w]
     first = True
     for st in order:
         states_at[base + len(out)] = st
         out.append(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
         first = False
-        out += ["            " + line for line in _state(f, st, code, slot, thunk_name, writes)]
+        out += ["            " + line for line in vocabulary.KINDS[st.kind].code(k, st)]
     if f.entry == DONE:
         out.append(f"        {'if' if first else 'elif'} __ps == {DONE}:")
         out += ["            " + line for line in _goto(f, DONE, slot)]
     return out
 
 
-def _state(f: FSM, st: State, code, slot, thunk_name, writes: _Writes) -> list[str]:
-    lines: list[str] = []
-    if st.kind == "do":
-        if st.thunk is not None:
-            lines.append(f"__call({thunk_name(st.thunk)}, ())")
-        for reg, value in st.own:
-            lines.append(f"__nx[{slot(reg)}] = {_value(value, code)}")
-        for reg, value in st.writes:
-            lines.append(writes.line(reg, slot(reg), _value(value, code)))
-        return lines + _goto(f, st.next, slot)
-    if st.kind == "wait":
-        if st.callee is not None:
-            return [f"if {code(st.callee)} is False:"] + [
-                "    " + x for x in _goto(f, st.next, slot)
-            ]
-        return _if(code(st.test), _goto(f, st.next, slot), "")
-    if st.kind == "branch":
-        test = code(st.test)
-        if test in ("True", "False"):
-            return _goto(f, st.next if test == "True" else st.alt, slot)
-        return (
-            [f"if {test} is not False:"]
-            + ["    " + x for x in _goto(f, st.next, slot)]
-            + ["else:"]
-            + ["    " + x for x in _goto(f, st.alt, slot)]
-        )
-    if st.kind == "sleep-arm":
-        ((reg, ms),) = st.own
-        # the deadline is kept less the slack, so the wait is one comparison
-        return [f"__nx[{slot(reg)}] = __now + {code(ms)} - {SLACK_MS!r}"] + _goto(f, st.next, slot)
-    if st.kind == "sleep-wait":
-        ((reg, _),) = st.own
-        return [f"if __now >= {code(reg)}:"] + ["    " + x for x in _goto(f, st.next, slot)]
-    raise AssertionError(st.kind)
+class StateCode:
+    """What a state kind's code (vocabulary.py) is written with: `code(signal)` its
+    committed value, `slot(register)`, `name_of(object)` a name bound to it, `value`
+    the code of a written value (a signal or #t/#f), `own(register, text)` a write to
+    the plan's own register, `write(register, text)` one to another's (ordered, see
+    above), `goto(state id)` the transition, `when(test, lines)` a guarded block."""
+
+    def __init__(self, f: FSM, code, slot, name_of, writes: _Writes) -> None:
+        self.f, self.code, self.slot, self.name_of, self.writes = f, code, slot, name_of, writes
+
+    def value(self, v: object) -> str:
+        return _value(v, self.code)
+
+    def own(self, reg: object, value: str) -> str:
+        return f"__nx[{self.slot(reg)}] = {value}"
+
+    def write(self, reg: object, value: str) -> str:
+        return self.writes.line(reg, self.slot(reg), value)
+
+    def goto(self, target: int) -> list[str]:
+        return _goto(self.f, target, self.slot)
+
+    def when(self, test: str, then: list[str]) -> list[str]:
+        return _if(test, then, "")
 
 
 def _value(v: object, code) -> str:

@@ -21,24 +21,10 @@ from grl.signals.machine import Running
 from grl.signals.signal import Signal, StateElement
 from grl.signals.table import SignalTable
 
+from . import vocabulary
 from .model import Action, ActionGroup, Plan, Step
 
-RESERVED = {
-    "scheme",
-    "start",
-    "stop",
-    "wait-action",
-    "sleep",
-    "wait",
-    "set!",
-    "begin",
-    "while",
-    "if",
-    "when",
-    "unless",
-    "let",
-    "let*",
-}
+RESERVED = vocabulary.RESERVED
 """Plan form names: not usable as action or plan names."""
 
 CLAUSES = ("initially-running?", "trigger-when", "terminate-when")
@@ -256,16 +242,62 @@ def _step(
     )
 
 
-def _let_step(ctx: _Plans, kind: object, span, names: list, inits: object, body) -> Step:
-    kind = kind.s if isinstance(kind, MString) else kind
-    regs = [StateElement("register", (), 0, ctx.table.state_key(), span, n) for n in names]
-    steps = list(apply_procedure(body, tuple(regs)))
-    return Step(kind, span, None, [as_signal(x) for x in inits], steps, [], regs)
+class Syntax:
+    """What a plan form's `syntax` (vocabulary.py) is handed: the form, its `head`
+    name, its `args` and `span`, the names of the plan's own registers in scope
+    (`local`), and the helpers that write the Scheme code building its Step."""
 
+    __slots__ = ("ctx", "c", "form", "head", "args", "span", "local")
 
-def _sleep_step(ctx: _Plans, span, ms: object) -> Step:
-    deadline = StateElement("register", (), 0.0, ctx.table.state_key(), span, "sleep deadline")
-    return Step("sleep", span, None, [as_signal(ms)], [], [], [deadline])
+    def __init__(self, ctx: _Plans, c: Compiler, form: Pair, span, local: set) -> None:
+        self.ctx, self.c, self.form, self.span, self.local = ctx, c, form, span, local
+        self.head = identifier_symbol(form.car).name
+        self.args = [p for p, _ in items(form, "(plan-form ...)", span)[1:]]
+
+    def alias(self, name: str) -> object:
+        """An identifier for a global name (lambda, list, begin) user code cannot shadow."""
+        return self.c.alias(name)
+
+    def quote(self, value: object) -> Pair:
+        return _q(self.c, value)
+
+    def error(self, message: str) -> Exception:
+        """A syntax error at the form, to raise."""
+        return syntax_error(message, self.span)
+
+    def need(self, n: int, what: str) -> None:
+        """Refuse the form unless it has `n` arguments; `what` is its shape."""
+        if len(self.args) != n:
+            raise syntax_error(f"{self.head}: bad syntax in plan (expected {what})", self.span)
+
+    def compile(self, form: object, local: set | None = None) -> Pair:
+        """The code building the Step of the plan form `form` (a sub-form)."""
+        return _compile_step(
+            self.ctx, self.c, form, self.span, self.local if local is None else local
+        )
+
+    def steps(self, forms) -> Pair:
+        """The code building the list of the Steps of `forms`."""
+        return make_list([self.alias("list"), *[self.compile(f) for f in forms]])
+
+    def step_of(self, kind: str, target: object, exprs: list, body=(), alt=()) -> Pair:
+        """The code building `Step(kind, span, target, exprs, body, alt)`: `exprs` are
+        evaluated to signals, `body` and `alt` are plan forms."""
+        return _call(
+            self.c,
+            _step,
+            MString(kind),
+            self.quote(self.span),
+            target,
+            make_list([self.alias("list"), *exprs]),
+            self.steps(body),
+            self.steps(alt),
+        )
+
+    def build(self, fn, *forms: object) -> Pair:
+        """The code calling `fn(ctx, span, *values of forms)` when the plan is defined,
+        which returns the Step (`vocabulary.register(ctx, ...)` gives it registers)."""
+        return _call(self.c, fn, self.quote(self.ctx), self.quote(self.span), *forms)
 
 
 def _compile_step(ctx: _Plans, c: Compiler, x: object, span, local: set) -> Pair:
@@ -277,126 +309,8 @@ def _compile_step(ctx: _Plans, c: Compiler, x: object, span, local: set) -> Pair
             "made of calls of actions and plans and the plan forms",
             span,
         )
-    head = identifier_symbol(x.car).name
-    parts = items(x, "(plan-form ...)", span)
-    args = [p for p, _ in parts[1:]]
-    L = c.alias("list")
-
-    def steps(forms) -> Pair:
-        return make_list([L, *[_compile_step(ctx, c, f, span, local) for f in forms]])
-
-    def mk(kind, target, exprs, body=(), alt=()):
-        return _call(
-            c,
-            _step,
-            MString(kind),
-            _q(c, span),
-            target,
-            make_list([L, *exprs]),
-            steps(body),
-            steps(alt),
-        )
-
-    def need(n: int, what: str) -> None:
-        if len(args) != n:
-            raise syntax_error(f"{head}: bad syntax in plan (expected {what})", span)
-
-    if head == "scheme":
-        thunk = make_list([c.alias("lambda"), NIL, *args])
-        return mk("scheme", False, [thunk])
-    if head in ("start", "stop", "wait-action"):
-        need(1, f"({head} {'(name arg ...)' if head == 'start' else 'name'})")
-        target = args[0]
-        if head == "start":
-            if type(target) is not Pair or not is_identifier(target.car):
-                raise syntax_error(
-                    "start: bad syntax in plan (expected (start (name arg ...)))", span
-                )
-            return mk("start", MString(identifier_symbol(target.car).name), list(target.cdr))
-        if not is_identifier(target):
-            raise syntax_error(f"{head}: expected the name of an action or plan", span)
-        return mk(head, MString(identifier_symbol(target).name), [])
-    if head in ("sleep", "wait"):
-        need(1, f"({head} expression)")
-        if head == "sleep":
-            return _call(c, _sleep_step, _q(c, ctx), _q(c, span), args[0])
-        return mk("wait", False, [args[0]])
-    if head == "set!":
-        need(2, "(set! register expression)")
-        if not is_identifier(args[0]):
-            raise syntax_error("set!: the target must be a register name", span)
-        name = identifier_symbol(args[0]).name
-        target = args[0] if name in local else MString(name)
-        return mk("set!", target, [args[1]])
-    if head == "begin":
-        return mk("begin", False, [], args)
-    if head == "while":
-        if not args:
-            raise syntax_error("while: bad syntax in plan (expected (while test form ...))", span)
-        return mk("while", False, [args[0]], args[1:])
-    if head == "if":
-        if len(args) not in (2, 3):
-            raise syntax_error("if: bad syntax in plan (expected (if test then [else]))", span)
-        return mk("if", False, [args[0]], [args[1]], args[2:])
-    if head in ("when", "unless"):
-        if not args:
-            raise syntax_error(
-                f"{head}: bad syntax in plan (expected ({head} test form ...))", span
-            )
-        then, alt = (args[1:], []) if head == "when" else ([], args[1:])
-        return mk(
-            "if",
-            False,
-            [args[0]],
-            [make_list([c.alias("begin"), *then])] if then else [],
-            [make_list([c.alias("begin"), *alt])] if alt else [],
-        )
-    if head in ("let", "let*"):
-        if not args or (args[0] is not NIL and type(args[0]) is not Pair):
-            raise syntax_error(
-                f"{head}: bad syntax in plan (expected ({head} ((var init) ...) form ...))",
-                span,
-            )
-        binds = [items(b, "(var init)", span) for b, _ in items(args[0], "(binding ...)", span)]
-        if any(len(b) != 2 or not is_identifier(b[0][0]) for b in binds):
-            raise syntax_error(f"{head}: each binding must be (var init)", span)
-        names = [b[0][0] for b in binds]
-        if head == "let*" and len(binds) > 1:
-            inner = make_list(
-                [
-                    x.car,
-                    make_list([make_list([binds[0][0][0], binds[0][1][0]])]),
-                    make_list(
-                        [
-                            x.car,
-                            make_list([make_list([n[0][0], n[1][0]]) for n in binds[1:]]),
-                            *args[1:],
-                        ]
-                    ),
-                ]
-            )
-            inner.span = span
-            return _compile_step(ctx, c, inner, span, local)
-        inner_local = local | {identifier_symbol(n).name for n in names}
-        body = make_list(
-            [
-                c.alias("lambda"),
-                make_list(names),
-                make_list([L, *[_compile_step(ctx, c, f, span, inner_local) for f in args[1:]]]),
-            ]
-        )
-        return _call(
-            c,
-            _let_step,
-            _q(c, ctx),
-            MString(head),
-            _q(c, span),
-            _q(c, [identifier_symbol(n).name for n in names]),
-            make_list([L, *[b[1][0] for b in binds]]),
-            body,
-        )
-    # a call of an action or plan
-    return mk("call", MString(head), args)
+    s = Syntax(ctx, c, x, span, local)
+    return vocabulary.FORMS.get(s.head, vocabulary.CALL).syntax(s)
 
 
 @FORMS.special("define-plan", "(define-plan (name (arg initial) ...) plan-form ...)")

@@ -18,9 +18,9 @@ from grl.signals.table import SignalTable
 from grl.source import Span
 
 from . import emit
-from .forms import RESERVED
 from .fsm import FSM, IDLE, Callee, check_recursion, compile_plan
 from .model import Action, ActionGroup, Plan
+from .vocabulary import KINDS, RESERVED
 
 
 class LinkedPlans(Linked):
@@ -45,12 +45,9 @@ class LinkedPlans(Linked):
                     if not isinstance(value, Signal):
                         continue
                     r, v = typing.type_of(reg), typing.type_of(value)
-                    if st.kind == "sleep-arm":
-                        if v.shape or v.vtype not in ("number", "any"):
-                            raise LinkError(
-                                f"sleep: the duration {v.label} is {v.text}, not a number of ms",
-                                st.span,
-                            )
+                    own_check = KINDS[st.kind].check  # e.g. a sleep's: a number of ms
+                    if own_check is not None:
+                        own_check(st, r, v)
                         continue
                     if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
                         continue

@@ -21,8 +21,9 @@ def _link(elements: dict, linking: Linking) -> Linked:
 
 
 class Step:
-    """One plan form. `kind` is scheme, call, start, stop, wait-action, sleep, wait,
-    set!, begin, while, if, let, let*; `exprs` are signals (or a thunk for scheme)."""
+    """One plan form. `kind` names its entry in vocabulary.py (scheme, call, start,
+    stop, wait-action, sleep, wait, set!, begin, while, if, let, let*, or a form added
+    there); `exprs` are signals (or a thunk for scheme)."""
 
     __slots__ = ("kind", "target", "exprs", "body", "alt", "regs", "span")
 
