@@ -223,9 +223,9 @@ def _emit_machines(
 
 
 def _info(n: Node) -> operators.ArgInfo:
-    return operators.ArgInfo(
-        n.vtype, n.shape, n.label, n.value if n.kind == "const" else None, holds_floats(n)
-    )
+    floats = holds_floats(n) or (bool(n.shape) and n.certain == "float")
+    const = n.value if n.kind == "const" else None
+    return operators.ArgInfo(n.vtype, n.shape, n.label, const, floats, n.certain)
 
 
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
@@ -249,7 +249,8 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
         if n.args[1].shape:
             gate = operators.truth(args[1], _info(n.args[1]))
             return f"{local} = __np.where({gate}, {args[0]}, __st[{j}])"
-        return f"{local} = ({args[0]} if {args[1]} is not False else __st[{j}])"
+        gate = operators.test(args[1], _info(n.args[1]))
+        return f"{local} = ({args[0]} if {gate} else __st[{j}])"
     if kind in ("rising-edge", "falling-edge"):
         init = np.zeros(n.shape, dtype=bool) if vec else False
         j = slot(n, "last", init)

@@ -42,7 +42,7 @@ from grl.signals.signal import (
 from grl.signals.table import SignalTable
 from grl.source import Span
 
-from . import operators
+from . import certain, operators
 
 UNFOLDABLE = {"call", "vector-reduce"}
 """Operators never computed at link time (they may have side effects)."""
@@ -68,6 +68,7 @@ class Node:
         "state",
         "key",
         "order",
+        "certain",
     )
 
     def __init__(
@@ -92,6 +93,9 @@ class Node:
         self.index = -1  # input: its slot in the input list
         self.key: tuple | None = None  # state: its identity across relinks
         self.order = -1
+        # what the node certainly holds at run time (of each element, for a vector):
+        # "float", "int", "bool", "symbol", or None when that is not known (certain.py)
+        self.certain: str | None = None
 
 
 class GroupNode:
@@ -151,6 +155,7 @@ class Linker:
             self.net.spans[name] = cell.defined_at
         self.link_machines()
         self.order()
+        certain.infer(self.net.nodes)
         typing = _Typing(self)
         for linked in self.net.machines:
             linked.check(typing)

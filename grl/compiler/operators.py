@@ -18,6 +18,7 @@ MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floo
 asin, acos and floor keep Scheme's exactness and domain rules ((sqrt 4) is 2, (floor 2.5)
 is 2.0, (log 0) is -inf.0), so they call the primitive."""
 INLINE_MATH = {"exp", "sin", "cos", "tan", "atan"}
+NUMBERS = ("float", "int")
 INTEGER_OPS = {"quotient", "remainder", "modulo", "even?", "odd?"}
 """Integers in: a constant such as 0.5 or +nan.0 can be refused when linking."""
 
@@ -25,16 +26,23 @@ INTEGER_OPS = {"quotient", "remainder", "modulo", "even?", "odd?"}
 class ArgInfo:
     """What the inference needs to know of an argument."""
 
-    __slots__ = ("vtype", "shape", "label", "const", "floats")
+    __slots__ = ("vtype", "shape", "label", "const", "floats", "certain")
 
     def __init__(
-        self, vtype: str, shape: tuple, label: str, const: object = None, floats: bool = False
+        self,
+        vtype: str,
+        shape: tuple,
+        label: str,
+        const: object = None,
+        floats: bool = False,
+        certain: str | None = None,
     ) -> None:
         self.vtype = vtype
         self.shape = shape
         self.label = label
         self.const = const
         self.floats = floats  # known to hold floats: float() beats .item()
+        self.certain = certain  # what it certainly holds (certain.py), None: unknown
 
 
 def arity(op: str) -> tuple[int, int | None]:
@@ -210,6 +218,29 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
     return "any", ()
 
 
+def test(expr: str, info: ArgInfo) -> str:
+    """A scalar test by Scheme's rule (only #f is false): a plain truth test when the
+    test is certainly a boolean."""
+    return expr if info.certain == "bool" else f"{expr} is not False"
+
+
+def _inexact(args: list[str], infos: list[ArgInfo]) -> tuple[list[str], bool]:
+    """The arguments of a min, max or clamp over numbers of known exactness, and
+    whether its result must be made a float: inexact if any argument is, with exact
+    constants written as floats (their comparisons are the same) so no float() is
+    needed unless a signal argument is exact."""
+    if not any(i.certain == "float" for i in infos):
+        return args, False
+    out, wrap = [], False
+    for a, i in zip(args, infos):
+        if i.certain == "int" and type(i.const) is int and abs(i.const) <= 2**53:
+            a = repr(float(i.const))
+        elif i.certain == "int":
+            wrap = True
+        out.append(a)
+    return out, wrap
+
+
 def truth(expr: str, info: ArgInfo) -> str:
     """A vector test as numpy booleans, by Scheme's rule: only #f is false."""
     if info.vtype == "bool":
@@ -239,7 +270,7 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         return "(" + f" {py} ".join(args) + ")"
     if op == "not":
         if not vec:
-            return f"({args[0]} is False)"
+            return f"(not {args[0]})" if infos[0].certain == "bool" else f"({args[0]} is False)"
         if infos[0].vtype == "bool":
             return f"__np.logical_not({args[0]})"
         return f"__np.zeros({shape}, dtype=bool)"  # no number is #f
@@ -250,7 +281,7 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
             a if not shape or i.shape else f"__np.full({shape}, {a})"
             for a, i in zip(args[1:], infos[1:])
         ]  # a scalar arm of a vector choice
-        return f"({arms[0]} if {args[0]} is not False else {arms[1]})"
+        return f"({arms[0]} if {test(args[0], infos[0])} else {arms[1]})"
     if op in ("min", "max") and n >= 1:
         if vec:
             fn = "__np.minimum" if op == "min" else "__np.maximum"
@@ -258,7 +289,15 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
             for a in args[1:]:
                 out = f"{fn}({out}, {a})"
             return out
-        return f"__{op}({', '.join(args)})"  # inexact if any argument is
+        if n == 1 or not all(i.certain in NUMBERS for i in infos):
+            return f"__{op}({', '.join(args)})"  # inexact if any argument is
+        args, wrap = _inexact(args, infos)
+        if n == 2:  # builtin min's rule: the first unless the second is less
+            a, b = args
+            out = f"({b} if {b} {'<' if op == 'min' else '>'} {a} else {a})"
+        else:
+            out = f"{op}({', '.join(args)})"
+        return f"float({out})" if wrap else out
     if op == "abs":
         return f"abs({args[0]})"
     if op == "square":
@@ -275,6 +314,13 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         if vec:
             return f"__np.clip({args[0]}, {args[1]}, {args[2]})"
         lo, hi = infos[1].const, infos[2].const
+        if all(i.certain in NUMBERS for i in infos):
+            (x, lo_, hi_), wrap = _inexact(args, infos)
+            if type(lo) in (int, float) and type(hi) in (int, float) and lo <= hi:
+                out = f"({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
+            else:  # (min (max x lo) hi), each with builtin min's rule
+                out = f"({hi_} if {hi_} < (__m := ({lo_} if {lo_} > {x} else {x})) else __m)"
+            return f"float({out})" if wrap else out
         if type(lo) is float and type(hi) is float:  # float bounds: the result is inexact
             x, lo_, hi_ = args
             return f"float({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"

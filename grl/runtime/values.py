@@ -80,7 +80,18 @@ def kept(state: dict, key: tuple, init: object) -> object:
     v = state[key]
     if v is None or init is None:  # true-time's "not in a run of true cycles"
         return v
-    return v if value_type(v) == value_type(init) else init
+    if value_type(v) != value_type(init):
+        return init
+    # an inexact initial value keeps the value inexact, as an input's default does: the
+    # generated code relies on a float state element holding floats (certain.py)
+    if type(init) is float and type(v) is int:
+        try:
+            return float(v)
+        except OverflowError:
+            return init
+    if isinstance(init, np.ndarray) and init.dtype.kind == "f" and v.dtype.kind != "f":
+        return v.astype(init.dtype)
+    return v
 
 
 def root_value(r: object, values: tuple) -> object:

@@ -1,0 +1,114 @@
+"""Types known at link time (grl/compiler/certain.py): where a node is certainly a float,
+an exact integer or a boolean, the step function uses plain Python (`b if b < a else
+a`, no float() around clamp, plain truth tests) and gives exactly what the general code
+gives: the same values, of the same exactness, cycle by cycle."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from grl import Runtime
+
+PROGRAM = """
+(define-input x 0.0)
+(define-input n 0)
+(define-signal lo (min x 3))
+(define-signal hi (max 3 x))
+(define-signal mixed (min x n))
+(define-signal exact (min n 3))
+(define-signal three (max x n 1))
+(define-signal c (clamp x -1 1.5))
+(define-signal cn (clamp n 0 2))
+(define-signal cx (clamp x n 2.0))
+(define-signal counted (min cycle 3))
+(define-signal pick (if (< x 1) x 2.0))
+(define-signal neg (not (< x 1)))
+"""
+
+INPUTS = [(0.5, 0), (3, 5), (-2.0, -1), (1.5, 2), (math.inf, 7), (-math.inf, -3), (3.0, 3)]
+
+
+def expected(x: float, n: int) -> dict:
+    """What SPEC says, written with Scheme's contagion: inexact if any argument is."""
+
+    def inexact_if(r, *xs):
+        return float(r) if any(type(v) is float for v in xs) else r
+
+    return {
+        "lo": inexact_if(min(x, 3), x, 3),
+        "hi": inexact_if(max(3, x), 3, x),
+        "mixed": inexact_if(min(x, n), x, n),
+        "exact": min(n, 3),
+        "three": inexact_if(max(x, n, 1), x, n, 1),
+        "c": inexact_if(min(max(x, -1), 1.5), x, 1.5),
+        "cn": min(max(n, 0), 2),
+        "cx": inexact_if(min(max(x, n), 2.0), x, 2.0),
+        "pick": x if x < 1 else 2.0,
+        "neg": not (x < 1),
+    }
+
+
+def test_known_types_give_the_general_codes_values_with_the_same_exactness():
+    rt = Runtime()
+    rt.eval(PROGRAM)
+    for cycle, (x, n) in enumerate(INPUTS):
+        rt.set_input("x", x)
+        rt.set_input("n", n)
+        rt.step()
+        assert rt.value("counted") == min(cycle, 3) and type(rt.value("counted")) is int
+        for name, want in expected(float(x), n).items():
+            got = rt.value(name)
+            assert got == want and type(got) is type(want), (name, x, n, got, want)
+
+
+def test_plain_python_where_the_types_are_known():
+    rt = Runtime()
+    rt.eval(PROGRAM)
+    lines = {name: rt.generated_source(name) for name in ("lo", "c", "pick", "neg", "counted")}
+    assert "__min" not in lines["lo"] and " < " in lines["lo"]
+    assert "float(" not in lines["c"] and "__m" not in lines["c"]
+    assert "is not False" not in lines["pick"] and "is False" not in lines["neg"]
+    assert "__min" not in lines["counted"] and "float(" not in lines["counted"]
+    # an input of unknown exactness keeps the general code
+    rt.eval("(define-input u 0)\n(define-signal g (min u x))")
+    assert "__min" in rt.generated_source("g")
+
+
+def test_an_exact_number_given_to_a_float_input_becomes_a_float():
+    rt = Runtime()
+    rt.eval("(define-input x 0.0)\n(define-signal y (min x 5))")
+    rt.set_input("x", 7)
+    rt.step()
+    assert (repr(rt.value("x")), repr(rt.value("y"))) == ("7.0", "5.0")
+    rt.eval("(define-input v (make-vector 2 0.0))\n(define-signal m (vector-min v))")
+    rt.set_input("v", [3, 4])
+    rt.step()
+    assert repr(rt.value("m")) == "3.0"
+
+
+def test_a_float_state_element_stays_a_float_across_a_relink():
+    # the committed value of an exact previous is kept by a relink that makes its
+    # initial value inexact: it becomes inexact, as an input does, so the new code's
+    # plain min over floats is right in the first cycle after the relink
+    rt = Runtime()
+    rt.eval("(define-signal p (previous cycle 0))\n(define-signal m (min p 10))")
+    rt.step(3)
+    rt.eval("(define-signal p (previous (* 1.0 cycle) 0.0))")
+    rt.step()
+    assert repr(rt.value("p")) == "2.0" and repr(rt.value("m")) == "2.0"
+
+
+@pytest.mark.parametrize("x", [0.25, 2.5, -7.0])
+def test_a_feedback_loop_through_previous_keeps_its_float_fact(x):
+    rt = Runtime()
+    rt.eval(f"""
+(define-signal acc)
+(define-signal acc (previous (min (+ acc {x!r}) 4) 0.0))""")
+    want = 0.0
+    for _ in range(6):
+        rt.step()
+        assert rt.value("acc") == want and type(rt.value("acc")) is float
+        want = float(min(want + x, 4))
+    assert "__min" not in rt.generated_source("acc")
