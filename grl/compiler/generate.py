@@ -25,7 +25,7 @@ import numpy as np
 from grl.signals.machine import Emission
 from grl.source import register_source
 
-from . import operators, support
+from . import folding, operators, support
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
 
 _counter = itertools.count(1)
@@ -104,6 +104,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         slots.append(StateSlot((node.key, node.op, sub), init, node.label))
         return len(slots) - 1
 
+    folds = folding.folds(net)
     for n in net.nodes:
         local = f"s{n.order}"
         if n.kind == "const":
@@ -124,7 +125,11 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
                 fn_name = f"__f{n.order}"
                 fn = getattr(n.fn, "compute", n.fn)
                 ns[fn_name] = support.no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
-            emit(f"{local} = {operators.code(n.op, args, infos, n.shape, fn_name)}", n)
+            expr = operators.code(n.op, args, infos, n.shape, fn_name)
+            if id(n) in folds:  # a single-use temporary: part of its reader's line
+                code[id(n)] = expr
+                continue
+            emit(f"{local} = {expr}", n)
         code[id(n)] = local
     for n in net.nodes:
         if n.kind == "state":
