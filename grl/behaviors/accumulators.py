@@ -51,7 +51,7 @@ class Accumulation(Deferred):
         self.combiner = combiner
         self.contributions = contributions
 
-    def _combine(self) -> object:
+    def _combine(self, typing: object) -> object:  # the contributions build their own
         ordered = sorted(self.contributions, key=lambda c: (-c.priority, c.serial))
         try:
             return resolve(apply_procedure(self.combiner, tuple(c.behavior for c in ordered)))
@@ -123,7 +123,7 @@ def install_accumulators(interp, table: SignalTable) -> None:
             key = b.name if isinstance(b, Cell) else None
             if key is None and span is not None:
                 # named in messages by where it was contributed
-                b = Deferred(lambda b=b: b, f"the contribution at {span}", span)
+                b = Deferred(lambda typing, b=b: b, f"the contribution at {span}", span)
             definition = acc.definition.with_contribution(key, b, p, next(serials))
             table.define(acc.name, definition, "accumulator", acc.definition.span)
             return acc

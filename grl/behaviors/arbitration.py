@@ -5,7 +5,8 @@ linked, from the behaviors' current definitions, out of `if`, `+`, `*`, `/`, `>`
 `=`, which the code generator inlines, so arbitration makes no Python call per cycle.
 Building at link time is what lets the operator see what each argument is (a binary
 or a graded behavior, a scalar, vector or group motor vector) and name the behaviors
-when their motor vectors do not agree.
+when their motor vectors do not agree: what each argument is, is the linker's answer
+(the build is handed its `Typing`; grl/behaviors/kinds.py words it).
 
 "Active" means an activation that is true or > 0. Where arithmetic needs a number, a
 boolean activation counts as 1 (true) or 0 (false).
@@ -16,9 +17,10 @@ from __future__ import annotations
 from grl.errors import LinkError
 from grl.scheme.primitives import PRIMITIVES, RuntimeValue
 from grl.signals.lifting import as_signal
-from grl.signals.signal import Cell, Computed, Deferred, Group, GroupType
+from grl.signals.machine import Typing
+from grl.signals.signal import Cell, Computed, Deferred, Field, Group, GroupType, Signal
 
-from .kinds import Kind, article, group_of, kind_of
+from .kinds import Kind, kind_of
 
 
 class Arbitration:
@@ -45,9 +47,9 @@ class Arbitration:
         return self._deferred("behavior-average", args, self._average)
 
     def inhibit(self, b: object, c: object) -> object:
-        def build() -> object:
-            ((a, m),) = self._parts("inhibit", (b,))
-            off = 0 if kind_of(a).vtype == "number" else False
+        def build(typing: Typing) -> object:
+            ((a, m),) = self._parts(typing, "inhibit", (b,))
+            off = 0 if kind_of(typing, a).vtype == "number" else False
             return self._behavior(_if(c, off, a), m)
 
         return Deferred(build, None)
@@ -55,40 +57,52 @@ class Arbitration:
     # --- building ------------------------------------------------------------------
 
     def _deferred(self, name: str, args: tuple, combine) -> Deferred:
-        def build() -> object:
-            lead, bs = self._leading(name, args)
+        def build(typing: Typing) -> object:
+            lead, bs = self._leading(typing, name, args)
             skip = len(args) - len(bs)
-            parts = self._parts(name, bs, skip)
-            self._agree(name, bs, [m for _, m in parts], skip)
-            return combine(parts) if lead is _NONE else combine(parts, lead)
+            parts = self._parts(typing, name, bs, skip)
+            self._agree(typing, name, bs, [m for _, m in parts], skip)
+            return combine(typing, parts) if lead is _NONE else combine(typing, parts, lead)
 
         return Deferred(build, None)
 
-    def _leading(self, name: str, args: tuple) -> tuple[object, tuple]:
+    def _leading(self, typing: Typing, name: str, args: tuple) -> tuple[object, tuple]:
         # behavior-+ and behavior-average take an optional leading activation: a
         # first argument that is not a behavior
-        if name in ("behavior-+", "behavior-average") and args and not self._is_behavior(args[0]):
-            return args[0], args[1:]
+        if name in ("behavior-+", "behavior-average") and args:
+            if typing.type_of(args[0]).gtype is not self.gtype:
+                return args[0], args[1:]
         return _NONE, args
 
-    def _is_behavior(self, x: object) -> bool:
-        g = group_of(x)
-        return g is not None and g.gtype is self.gtype
-
-    def _parts(self, name: str, bs: tuple, skip: int = 0) -> list[tuple[object, object]]:
+    def _parts(
+        self, typing: Typing, name: str, bs: tuple, skip: int = 0
+    ) -> list[tuple[object, object]]:
         out = []
+        seen: dict[int, tuple[object, object]] = {}  # a behavior given twice: the same parts
         for i, b in enumerate(bs, skip):
-            g = group_of(b)
-            if g is None or g.gtype is not self.gtype:
-                what = article(g.gtype.name) if g is not None else _plain(b)
+            t = typing.type_of(b)
+            if t.gtype is not self.gtype:
+                what = t.text if t.gtype is not None else _plain(b)
                 raise LinkError(f"{name}: {_name(b, i)} is {what}, not a behavior")
-            out.append((g.component("activation-level"), g.component("motor-vector")))
+            if id(b) not in seen:
+                seen[id(b)] = (
+                    self._part(typing, b, "activation-level"),
+                    self._part(typing, b, "motor-vector"),
+                )
+            out.append(seen[id(b)])
         return out
 
-    def _agree(self, name: str, bs: tuple, motors: list, skip: int = 0) -> None:
+    def _part(self, typing: Typing, b: Signal, field: str) -> object:
+        """A field of the behavior `b`; a scalar constant as its value, so that the
+        arbitration is simplified where it is known (an activation of #t or 0)."""
+        f = Field(b, self.gtype, field)
+        t = typing.type_of(f)
+        return t.value if t.constant and not t.shape else f
+
+    def _agree(self, typing: Typing, name: str, bs: tuple, motors: list, skip: int = 0) -> None:
         first: tuple[int, Kind] | None = None
         for i, m in enumerate(motors):
-            k = kind_of(m)
+            k = kind_of(typing, m)
             if not k.known() and k.vtype is None:
                 continue
             if first is None:
@@ -104,11 +118,11 @@ class Arbitration:
     def _behavior(self, a: object, m: object) -> Group:
         return Group(self.gtype, (as_signal(a), as_signal(m)))
 
-    def _or(self, parts: list) -> Group:
+    def _or(self, typing: Typing, parts: list) -> Group:
         # priority: the first active argument's motor vector; none active: the last's
         if not parts:
             return self._behavior(False, 0)
-        acts = [active(a) for a, _ in parts]
+        acts = [active(typing, a) for a, _ in parts]
         motor = parts[-1][1]
         activation = acts[-1]
         for act, (_, m) in zip(acts[-2::-1], parts[-2::-1]):
@@ -116,45 +130,45 @@ class Arbitration:
             activation = _if(act, True, activation)
         return self._behavior(activation, motor)
 
-    def _max(self, parts: list) -> Group:
+    def _max(self, typing: Typing, parts: list) -> Group:
         # winner take all; strictly greater replaces, so the earliest wins a tie
         if not parts:
             return self._behavior(False, 0)
         best_a, best_m = parts[0]
-        best_n = number(best_a)
+        best_n = number(typing, best_a)
         for a, m in parts[1:]:
-            n = number(a)
+            n = number(typing, a)
             take = _op(">", n, best_n)
             best_n, best_a = _if(take, n, best_n), _if(take, a, best_a)
             best_m = _if(take, m, best_m)
         return self._behavior(best_a, best_m)
 
-    def _weighted(self, parts: list, nums: list | None = None) -> object:
+    def _weighted(self, typing: Typing, parts: list, nums: list | None = None) -> object:
         # Σ aᵢ·mᵢ; no term left (all weights the constant 0): the zero of the motor type
         if not parts:
             return 0
         terms = []
-        for n, (_, m) in zip(nums or [number(a) for a, _ in parts], parts):
+        for n, (_, m) in zip(nums or [number(typing, a) for a, _ in parts], parts):
             if isinstance(n, RuntimeValue) or n != 0:
                 terms.append(m if not isinstance(n, RuntimeValue) and n == 1 else _op("*", n, m))
         if not terms:
             return _op("*", 0, parts[0][1])
         return terms[0] if len(terms) == 1 else _op("+", *terms)
 
-    def _sum(self, parts: list, lead: object = None) -> Group:
-        nums = [number(a) for a, _ in parts]
-        motor = self._weighted(parts, nums)
+    def _sum(self, typing: Typing, parts: list, lead: object = None) -> Group:
+        nums = [number(typing, a) for a, _ in parts]
+        motor = self._weighted(typing, parts, nums)
         if lead is None:
             lead = _add(nums)
         return self._behavior(lead, motor)
 
-    def _average(self, parts: list, lead: object = None) -> Group:
+    def _average(self, typing: Typing, parts: list, lead: object = None) -> Group:
         # Σ aᵢ·mᵢ / Σ aᵢ, the zero vector when Σ aᵢ = 0; activation: the mean aᵢ
         if not parts:
             return self._behavior(False if lead is None else lead, 0)
-        nums = [number(a) for a, _ in parts]
+        nums = [number(typing, a) for a, _ in parts]
         total = _add(nums)
-        msum = self._weighted(parts, nums)
+        msum = self._weighted(typing, parts, nums)
         zero = _op("=", total, 0)
         # msum - msum: the zero of msum's type, and +0.0 where 0 * msum could be -0.0
         motor = _if(zero, _op("-", msum, msum), _op("/", msum, _if(zero, 1, total)))
@@ -188,11 +202,11 @@ def _add(xs: list) -> object:
     return xs[0] if len(xs) == 1 else _op("+", *xs)
 
 
-def number(a: object) -> object:
+def number(typing: Typing, a: object) -> object:
     """The activation `a` as a number: a boolean is 1 or 0."""
     if not isinstance(a, RuntimeValue):
         return (1 if a else 0) if type(a) is bool else a
-    vtype = kind_of(a).vtype
+    vtype = kind_of(typing, a).vtype
     if vtype == "number":
         return a
     if vtype == "bool":
@@ -200,11 +214,11 @@ def number(a: object) -> object:
     return _op("*", 1, _if(a, a, 0))  # either: a boolean is 1 * #t = 1 or 0
 
 
-def active(a: object) -> object:
+def active(typing: Typing, a: object) -> object:
     """Whether the activation `a` is active: true, or a number > 0."""
     if not isinstance(a, RuntimeValue):
         return a if type(a) is bool else a > 0
-    vtype = kind_of(a).vtype
+    vtype = kind_of(typing, a).vtype
     if vtype == "bool":
         return a
     if vtype == "number":

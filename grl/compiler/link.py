@@ -139,6 +139,8 @@ class Linker:
         self.pending: list[tuple[Node, tuple, tuple]] = []
         self.net = Network()
         self.inputs_by_name: dict[str, Node] = {}
+        self.typed: dict[int, Node] = {}  # nodes typed before order(), by type_now
+        self.building = _Typing(self, building=True)  # what a Deferred's build asks
 
     def link(self) -> Network:
         for name, cell in self.table.cells.items():
@@ -228,6 +230,43 @@ class Linker:
                 stack.extend((a, False) for a in n.args if id(a) not in done)
         reg.value = _zero_like(init, reg.value)
 
+    def type_now(self, node: Node) -> bool:
+        """Type `node` and what it reads this cycle before the network is ordered (a
+        Deferred's build asks). A register's type is fixed only once the elements are
+        linked (a let variable takes its initializer's), so where one is read the
+        types are provisional: the register counts as "any" of its initial value's
+        shape, nothing is remembered, and an error is left for order() to report
+        (False: the type is not known)."""
+        if id(node) in self.typed:
+            return True
+        post: list[Node] = []
+        seen: set[int] = set()
+        stack = [(node, False)]
+        final = True
+        while stack:
+            n, ready = stack.pop()
+            if ready:
+                post.append(n)
+            elif id(n) not in seen and id(n) not in self.typed:
+                seen.add(id(n))
+                stack.append((n, True))
+                if n.kind == "state" and n.op == "register":
+                    final = False
+                elif not (n.kind == "state" and n.op in DELAYED):
+                    stack.extend((a, False) for a in n.args)
+        try:
+            for n in post:
+                self.typecheck(n)
+                if not final and n.kind == "state" and n.op == "register":
+                    n.vtype = "any"
+        except GrlError:
+            if final:
+                raise
+            return False
+        if final:
+            self.typed.update((id(n), n) for n in post)
+        return True
+
     # --- resolution --------------------------------------------------------------
 
     def resolve(self, sig: object) -> Node | GroupNode:
@@ -309,7 +348,7 @@ class Linker:
             return self.resolve(_trigger_of(sig.inputs[0], sig.span))
         if isinstance(sig, Deferred):
             try:
-                built = sig.build()
+                built = sig.build(self.building)
             except GrlError as e:
                 raise e.located(sig.span) from None
             return self.resolve(built)
@@ -519,18 +558,40 @@ class Linker:
 
 
 class _Typing(Typing):
-    """The linker's types, as an element's checks see them."""
+    """The linker's types, as an element's checks see them (every signal is linked
+    and typed), or as a Deferred's build asks (`building`: the signal is resolved and
+    typed then and there)."""
 
-    def __init__(self, linker: Linker) -> None:
+    def __init__(self, linker: Linker, building: bool = False) -> None:
         self.linker = linker
+        self.building = building
 
     def type_like(self, register: Signal, init: Signal) -> None:
         memo = self.linker.memo
         self.linker.type_like(memo[id(register)], memo[id(init)])
 
-    def type_of(self, signal: Signal) -> SignalType:
-        n = self.linker.memo[id(signal)]
-        return SignalType(n.vtype, n.shape, n.label, n.value, _type_text(n))
+    def type_of(self, signal: object) -> SignalType:
+        linker = self.linker
+        if not self.building:
+            return _signal_type(linker.memo[id(signal)])
+        if not isinstance(signal, Signal):
+            try:
+                n = linker.constant(runtime_value(signal), None)
+            except GrlError:  # not a run-time value: what it is is its user's to say
+                return SignalType("any", (), write_string(signal), signal, "a value")
+            linker.typecheck(n)
+            return _signal_type(n)
+        n = linker.resolve(signal)
+        if isinstance(n, Node) and not linker.type_now(n):
+            return SignalType("any", (), n.label, n.value, "a value")
+        return _signal_type(n)
+
+
+def _signal_type(n: Node | GroupNode) -> SignalType:
+    if isinstance(n, GroupNode):
+        name = n.gtype.name
+        return SignalType("group", (), name, None, article(name), n.gtype)
+    return SignalType(n.vtype, n.shape, n.label, n.value, _type_text(n), None, n.kind == "const")
 
 
 def _trigger_of(cell: Signal, span: Span | None) -> Signal:

@@ -97,24 +97,35 @@ class Linking(NamedTuple):
 
 class SignalType(NamedTuple):
     """A linked signal's type as a check sees it: "number", "bool", "symbol" or
-    "any"; its shape (() or (n,)); its label; its value if it is a constant or a
-    register (the initial value); and `text`, e.g. "a vector of 3 numbers"."""
+    "any" ("group" for a group, with its `gtype`); its shape (() or (n,)); its label;
+    its value if it is a constant or a register (the initial value); `text`, e.g. "a
+    vector of 3 numbers"; and `constant`, whether it is a constant (known at link
+    time: `value`)."""
 
     vtype: str
     shape: tuple
     label: str
     value: object
     text: str
+    gtype: GroupType | None = None
+    constant: bool = False
 
 
 class Typing:
-    """What the linker offers a `Linked` to type its registers and check its writes."""
+    """What the linker offers a `Linked` to type its registers and check its writes,
+    and a `Deferred`'s build (grl/signals/signal.py) to ask what a signal is: the
+    linker is the one home of types and shapes."""
 
     def type_like(self, register: Signal, init: Signal) -> None:
         """Give `register` (a let variable) the type and shape of `init`."""
         raise NotImplementedError
 
-    def type_of(self, signal: Signal) -> SignalType:
+    def type_of(self, signal: object) -> SignalType:
+        """The type of `signal` once linked. Asked by a Deferred's build, the linker
+        resolves `signal` then and there (a loop back to what is being built is its
+        CycleError), and a plain value is typed as the constant it links to; "any"
+        where the type is not known yet (a register, typed once every element is
+        linked)."""
         raise NotImplementedError
 
 

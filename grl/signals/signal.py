@@ -179,8 +179,10 @@ class Field(Signal):
 class Deferred(Signal):
     """A signal whose definition is built when the network is linked.
 
-    `build()` returns the signal (or group) to use; it runs at every link, so what
-    it gathers (an accumulator's contributions) may change between transactions.
+    `build(typing)` returns the signal (or group) to use; it runs at every link, so
+    what it gathers (an accumulator's contributions) may change between transactions.
+    `typing` is the linker's `Typing` (grl/signals/machine.py): what a signal it
+    builds from is (a group, a vector of 3 numbers, a constant) is the linker's answer.
     """
 
     __slots__ = ("build",)

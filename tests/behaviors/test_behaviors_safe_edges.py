@@ -11,7 +11,9 @@ from grl.errors import CycleError, SchemeError
 
 def test_a_behavior_whose_activation_is_the_output_it_drives_is_a_loop():
     rt = Runtime()
-    with pytest.raises(CycleError, match="combinational loop: bumper -> bumper") as e:
+    # the loop is named through the behavior it passes (the linker resolves escape
+    # when behavior-or asks what it is)
+    with pytest.raises(CycleError, match="combinational loop: bumper -> escape -> bumper") as e:
         rt.eval(
             "\n(define-input bumper #f)\n"
             "(define-signal escape (behavior bumper (rt-vector 1.0 -150.0)))\n"
