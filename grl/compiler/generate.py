@@ -18,14 +18,13 @@ from __future__ import annotations
 
 import itertools
 import math
-import warnings
 
 import numpy as np
 
 from grl.signals.machine import Emission
-from grl.source import register_source
 
 from . import folding, operators, support
+from .assemble import Assembly, Line, assemble, build, global_index
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
 
 _counter = itertools.count(1)
@@ -50,20 +49,46 @@ class StepFunction:
         fn,
         source: str,
         filename: str,
-        line_nodes: dict[int, Node],
+        where: list[tuple[int, list]],
         slots: list[StateSlot],
         roots: dict[str, object],
         network: Network,
-        signal_lines: dict[str, list[int]],
+        assembly: Assembly | None = None,
     ) -> None:
         self.fn = fn
         self.source = source
         self.filename = filename
-        self.line_nodes = line_nodes
         self.slots = slots
         self.roots = roots  # cell name → index into the values tuple, or (GroupType, [..])
         self.network = network
-        self.signal_lines = signal_lines  # signal name → the line numbers computing it
+        self.assembly = assembly  # what a redefinition rebuilds from (regenerate)
+        self._where = where  # each function's first line and the Line of each line
+        self._line_nodes: dict[int, Node] | None = None
+        self._signal_lines: dict[str, list[int]] | None = None
+
+    @property
+    def line_nodes(self) -> dict[int, Node]:
+        """Line number → the node it computes (made when first asked: errors, views)."""
+        if self._line_nodes is None:
+            out: dict[int, Node] = {}
+            for first, lines in self._where:
+                for i, line in enumerate(lines):
+                    if line is not None and line.node is not None:
+                        out[first + i] = line.node
+            self._line_nodes = out
+        return self._line_nodes
+
+    @property
+    def signal_lines(self) -> dict[str, list[int]]:
+        """Signal name → the line numbers computing it."""
+        if self._signal_lines is None:
+            out: dict[str, list[int]] = {}
+            for first, lines in self._where:
+                for i, line in enumerate(lines):
+                    if line is not None and line.label is not None:
+                        _belongs(line.label, first + i, out)
+            self._signal_lines = out
+        return self._signal_lines
 
     def lines_of(self, name: str) -> list[str]:
         """The lines of the source that compute the signal `name`, in order."""
@@ -87,18 +112,11 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
     ns = support.namespace()
     code: dict[int, str] = {}  # node id → expression or local name
-    lines = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
-    line_nodes: dict[int, Node] = {}
+    body: list[Line] = []  # the nodes' lines, in evaluation order
+    tail: list[Line] = []  # what comes after every signal: next state, aliases, elements
     slots: list[StateSlot] = []
     updates: list[tuple[int | None, str, Node]] = []
     state_slot: dict[int, int] = {}
-    signal_lines: dict[str, list[int]] = {}
-
-    def emit(text: str, node: Node, what: str = "") -> None:
-        where = f"  # {node.label}{what}" + (f"  {node.span}" if node.span else "")
-        lines.append(f"    {text}{where}")
-        line_nodes[len(lines)] = node
-        _belongs(f"{node.label}{what}", len(lines), signal_lines)
 
     def slot(node: Node, sub: str, init: object) -> int:
         slots.append(StateSlot((node.key, node.op, sub), init, node.label))
@@ -106,31 +124,9 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
 
     folds = folding.folds(net)
     for n in net.nodes:
-        local = f"s{n.order}"
-        if n.kind == "const":
-            code[id(n)] = _literal(n.value, ns, f"__k{n.order}")
-            continue
-        if n.kind == "clock":
-            code[id(n)] = {"time": "__t", "dt": "__dt", "cycle": "__cycle"}[n.op]
-            continue
-        if n.kind == "input":
-            emit(f"{local} = __in[{n.index}]", n)
-        elif n.kind == "state":
-            emit(_state_code(n, local, code, slot, state_slot), n)
-        else:
-            args = [code[id(a)] for a in n.args]
-            infos = [_info(a) for a in n.args]
-            fn_name = ""
-            if n.fn is not None:
-                fn_name = f"__f{n.order}"
-                fn = getattr(n.fn, "compute", n.fn)
-                ns[fn_name] = support.no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
-            expr = operators.code(n.op, args, infos, n.shape, fn_name)
-            if id(n) in folds:  # a single-use temporary: part of its reader's line
-                code[id(n)] = expr
-                continue
-            emit(f"{local} = {expr}", n)
-        code[id(n)] = local
+        text = _node_code(n, code, ns, slot, state_slot, folds)
+        if text is not None:
+            body.append(Line(text, n, n.label))
     for n in net.nodes:
         if n.kind == "state":
             for j, text in _state_updates(n, code, state_slot[id(n)]):
@@ -138,7 +134,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     nx = ["None"] * len(slots)
     for j, text, n in updates:
         if j is None:  # a statement the next values need
-            emit(text, n, ": next state")
+            tail.append(Line(text, n, f"{n.label}: next state"))
         else:
             nx[j] = text
     roots: dict[str, object] = {}
@@ -155,9 +151,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             # a constant, a clock or another signal under this name: its own line
             # too, so every named signal has one assignment in the source
             local = f"__v{len(values)}"
-            lines.append(f"    {local} = {expr}  # {label}" + (f"  {span}" if span else ""))
-            line_nodes[len(lines)] = x
-            _belongs(label, len(lines), signal_lines)
+            tail.append(Line(f"{local} = {expr}", x, label, span=span or False))
             expr = local
         values.append(expr)
         return len(values) - 1
@@ -166,19 +160,66 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         roots[name] = root(x, name, net.spans.get(name))
     nx_code = f"[{', '.join(nx)}]"
     if net.machines:
-        lines.append(f"    __nx = {nx_code}")
-        _emit_machines(net, lines, line_nodes, code, state_slot, ns)
+        tail.append(Line(f"    __nx = {nx_code}", None, None, raw=True))
+        _emit_machines(net, tail, code, state_slot, ns)
         nx_code = "__nx"
-    lines.append(f"    return ({', '.join(values)}{',' if len(values) == 1 else ''}), {nx_code}")
-    source = "\n".join(lines) + "\n"
+    a = Assembly()
+    a.ns, a.code, a.tail, a.nx = ns, code, tail, nx_code
+    a.state = {"slots": slots, "state_slot": state_slot}
+    assemble(a, body, values, single=bool(net.machines))
+    a.roots_template = roots
+    return _install(a, net, source_name, None)
+
+
+def _install(
+    a: Assembly, net: Network, source_name: str, dirty: set[int] | None, roots: dict | None = None
+) -> StepFunction:
     filename = f"<grl step {next(_counter)} {source_name}>"
-    register_source(filename, source)
-    with warnings.catch_warnings():  # `5 is not False`: right, but Python warns
-        warnings.simplefilter("ignore", SyntaxWarning)
-        exec(compile(source, filename, "exec"), ns)
-    return StepFunction(
-        ns["__grl_step"], source, filename, line_nodes, slots, roots, net, signal_lines
-    )
+    head = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
+    fn, source, where = build(a, head, filename, dirty)
+    if roots is None:  # (a redefinition that moved no value passes the old ones)
+        index = global_index(a)
+        roots = {name: _reindex(r, index) for name, r in a.roots_template.items()}
+    return StepFunction(fn, source, filename, where, a.state["slots"], roots, net, a)
+
+
+def _reindex(r: object, index: list[int]) -> object:
+    if isinstance(r, tuple):
+        return (r[0], [_reindex(p, index) for p in r[1]])
+    return index[r]
+
+
+def _node_code(
+    n: Node, code: dict, ns: dict, slot, state_slot: dict, folds: set[int] = frozenset()
+) -> str | None:
+    """The line computing node `n` (None for a constant or a clock: inlined where read);
+    sets `code[id(n)]` to what its readers write for it."""
+    local = f"s{n.order}"
+    if n.kind == "const":
+        code[id(n)] = _literal(n.value, ns, f"__k{n.order}")
+        return None
+    if n.kind == "clock":
+        code[id(n)] = {"time": "__t", "dt": "__dt", "cycle": "__cycle"}[n.op]
+        return None
+    if n.kind == "input":
+        text = f"{local} = __in[{n.index}]"
+    elif n.kind == "state":
+        text = _state_code(n, local, code, slot, state_slot)
+    else:
+        args = [code[id(a)] for a in n.args]
+        infos = [_info(a) for a in n.args]
+        fn_name = ""
+        if n.fn is not None:
+            fn_name = f"__f{n.order}"
+            fn = getattr(n.fn, "compute", n.fn)
+            ns[fn_name] = support.no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
+        expr = operators.code(n.op, args, infos, n.shape, fn_name)
+        if id(n) in folds:  # a single-use temporary: part of its reader's line (folding.py)
+            code[id(n)] = expr
+            return None
+        text = f"{local} = {expr}"
+    code[id(n)] = local
+    return text
 
 
 def _belongs(label: str, lineno: int, signal_lines: dict[str, list[int]]) -> None:
@@ -195,9 +236,7 @@ def _belongs(label: str, lineno: int, signal_lines: dict[str, list[int]]) -> Non
         signal_lines.setdefault(name, []).append(lineno)
 
 
-def _emit_machines(
-    net: Network, lines: list[str], line_nodes: dict, code: dict, state_slot: dict, ns: dict
-) -> None:
+def _emit_machines(net: Network, out: list[Line], code: dict, state_slot: dict, ns: dict) -> None:
     """The code of the network's state-machine elements (actions, plans), each family
     emitting its own through an Emission (grl/signals/machine.py)."""
 
@@ -219,12 +258,10 @@ def _emit_machines(
         emission = Emission(code_of, slot_of, thunk_name)
         current = None  # the part of an element the lines belong to, for errors
         for i, text in enumerate(linked.emit(emission)):
-            lines.append(text)
             if i in emission.located:
                 where = emission.located[i]
                 current = Node("op", *where) if where is not None else None
-            if current is not None:
-                line_nodes[len(lines)] = current
+            out.append(Line(text, current, None, raw=True))
 
 
 def _info(n: Node) -> operators.ArgInfo:

@@ -23,7 +23,8 @@ from typing import NamedTuple
 import numpy as np
 
 from grl.compiler.generate import StepFunction, generate
-from grl.compiler.link import link, value_type
+from grl.compiler.incremental import Change, Linker, regenerate, relink
+from grl.compiler.link import value_type
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit
@@ -81,6 +82,7 @@ class Runtime:
         self._accepted: set[str] = set()  # allow_change: for the next transaction only
         self.generation = 0  # counts installed step functions: a host sees a relink
         self.changed: list[str] = []  # what the last accepted load/eval (re)defined
+        self._linker: Linker | None = None  # the running network's (relink reuses it)
         self._link()
 
     # --- definitions ---------------------------------------------------------------
@@ -115,15 +117,23 @@ class Runtime:
 
     def _transaction_unlocked(self, body: Callable[[], object]) -> object:
         self.table.begin()
+        change = None
         try:
             value = body()
-            step = generate(link(self.table, self.clocks))
+            step, change, linker = self._relink()
             with self.lock:
-                self._link(self.table.take_requests(), step)
+                self._link(self.table.take_requests(), step, change)
+            if change is not None:
+                change.commit()
+            self._linker = linker
         except SchemeExit as e:  # (exit N): nothing of the transaction is kept
+            if change is not None:
+                change.rollback()
             self.table.rollback()
             raise ProgramExit(e.code, e.emergency) from None
         except BaseException as e:
+            if change is not None:
+                change.rollback()
             self.table.rollback()
             if isinstance(e, GrlError):
                 log.info("rejected: %s", e.format().splitlines()[0])
@@ -137,8 +147,33 @@ class Runtime:
             callback(self)
         return value
 
-    def _link(self, requests: list | None = None, step: StepFunction | None = None) -> None:
-        step = step or generate(link(self.table, self.clocks))
+    def _relink(self) -> tuple[StepFunction, Change | None, Linker]:
+        """The new step function: only the changed definitions relinked and their chunks
+        recompiled when that is sure to give what the full work gives (incremental.py),
+        else a full link and generation."""
+        inc = relink(self._linker, self.table)
+        if inc is not None:
+            net, change = inc
+            try:
+                step = regenerate(self._step, net, change)
+            except BaseException:
+                change.rollback()
+                raise
+            if step is not None:
+                return step, change, self._linker
+            change.rollback()
+        linker = Linker(self.table, self.clocks)
+        return generate(linker.link()), None, linker
+
+    def _link(
+        self,
+        requests: list | None = None,
+        step: StepFunction | None = None,
+        change: Change | None = None,
+    ) -> None:
+        if step is None:
+            self._linker = Linker(self.table, self.clocks)
+            step = generate(self._linker.link())
         old = getattr(self, "_step", None)
         if old is not None:  # what the host feeds or reads keeps its type and shape
             check_bindings(
@@ -155,14 +190,16 @@ class Runtime:
         # shape; a new one (or one that left the program and came back) starts from
         # its initial value.
         old = getattr(self, "_step", None)
-        if old is not None:
-            self._state = {s.key: v for s, v in zip(old.slots, self._state_vec)}
-        self._state_vec = []
-        seen = set()
-        for s in step.slots:  # a key twice in one program: the later one is new
-            self._state_vec.append(s.init if s.key in seen else kept(self._state, s.key, s.init))
-            seen.add(s.key)
-        self._state = {}
+        if old is None or step.slots is not old.slots:  # (the same slots: the same state)
+            if old is not None:
+                self._state = {s.key: v for s, v in zip(old.slots, self._state_vec)}
+            self._state_vec = []
+            seen = set()
+            for s in step.slots:  # a key twice in one program: the later one is new
+                init = s.init if s.key in seen else kept(self._state, s.key, s.init)
+                self._state_vec.append(init)
+                seen.add(s.key)
+            self._state = {}
         # A host-supplied input value survives while it fits the input's default.
         inputs = {}
         for n in step.network.inputs:
@@ -175,7 +212,14 @@ class Runtime:
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
-        self._definitions = self._describe_definitions(step)
+        if change is not None:  # the same definitions, some of them moved
+            spans, moved = step.network.spans, set(self.table.changed())
+            self._definitions = [
+                d._replace(span=spans.get(d.name)) if d.name in moved else d
+                for d in self._definitions
+            ]
+        else:
+            self._definitions = self._describe_definitions(step)
         self.generation += 1
         self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
         self._finite_roots = flat_roots(step, self.finite)

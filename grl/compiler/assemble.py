@@ -1,0 +1,294 @@
+"""Assembly: the generated lines → the step function, compiled in chunks.
+
+A small program (or one with actions and plans) is one function, as the module
+docstring of generate.py shows. A larger one is cut into chunk functions of about
+CHUNK node lines, called in order by the step function, so that a redefinition
+recompiles only the chunks whose text changed (`reassemble`):
+
+    def __grl_step(__in, __st, __t, __dt, __cycle):
+        __r0 = __c0(__in, __st, __t, __dt, __cycle)
+        __r1 = __c1(__in, __st, __t, __dt, __cycle, __r0)
+        __v, __nx = __tail(__in, __st, __t, __dt, __cycle, __r1)
+        return (*__r0, *__r1, *__v), __nx
+
+    def __c1(__in, __st, __t, __dt, __cycle, __r0):
+        s140 = __r0[17]                 # what it reads of an earlier chunk
+        s151 = s140 + s149              # x  robot.grl:12:1
+        ...
+        return (s151, ...)              # the named signals and what others read
+
+A chunk returns its named signals (the values tuple is the chunks' tuples one after
+the other) and the locals a later chunk or the tail reads. Compiled code is kept by
+the chunk's text; a chunk compiled before is only moved to its new first line.
+"""
+
+from __future__ import annotations
+
+import builtins
+import re
+import types
+import warnings
+
+from grl.source import register_source
+
+CHUNK = 400
+"""Node lines per chunk function. A chunk call and its reads of earlier chunks cost
+a little every cycle; a redefinition recompiles at least one chunk (bench/redefine.py)."""
+
+HEAD = "__in, __st, __t, __dt, __cycle"
+_LOCAL = re.compile(r"\bs\d+\b")
+
+
+class Line:
+    """One generated line: its code, the node it computes (for errors) and the label
+    of its comment (for `lines_of`); `raw` lines (an element's code) are kept as given."""
+
+    __slots__ = ("code", "node", "label", "raw", "local", "reads", "span", "indent")
+
+    def __init__(
+        self,
+        code: str,
+        node,
+        label: str | None,
+        raw: bool = False,
+        span: object = None,
+        indent: int = 1,
+    ) -> None:
+        self.code = code
+        self.indent = indent  # statement depth in the function (an if's arm: 2, ...)
+        self.node = node
+        self.label = label
+        self.raw = raw
+        self.span = span if span is not None else getattr(node, "span", None)
+        head = code.split(" = ", 1)[0] if not raw else ""
+        self.local = head if _LOCAL.fullmatch(head) else None
+        self.reads: list[str] | None = None  # locals read, found when chunking needs it
+
+    def text(self) -> str:
+        if self.raw:
+            return self.code
+        span = f"  {self.span}" if self.span else ""
+        return f"{'    ' * self.indent}{self.code}  # {self.label}{span}"
+
+    def splits(self) -> bool:
+        """Whether a chunk may start at this line (not inside an if statement's arms)."""
+        if self.raw:
+            return len(self.code) > 4 and self.code[:4] == "    " and self.code[4] != " "
+        return self.indent == 1 and not self.code.startswith(("else", "elif"))
+
+    def read(self) -> list[str]:
+        if self.reads is None:
+            found = _LOCAL.findall(self.code)
+            self.reads = [x for x in found if x != self.local] if self.local else found
+        return self.reads
+
+
+class Chunk:
+    """Consecutive node lines compiled as one function."""
+
+    __slots__ = ("lines", "exports", "imports", "text", "nlines")
+
+    def __init__(self, lines: list[Line], exports: list[str | None]) -> None:
+        self.lines = lines
+        self.exports = exports  # locals returned, in a fixed order (None: gone)
+        self.imports: dict[str, tuple[int, int]] = {}  # local → (chunk, index)
+        self.text = ""
+        self.nlines = 0
+
+
+class Assembly:
+    """Everything a later redefinition needs to rebuild only what changed."""
+
+    def __init__(self) -> None:
+        self.chunks: list[Chunk] = []
+        self.chunked = False
+        self.tail: list[Line] = []
+        self.tail_values: list[str] = []  # the tail's own values (aliases, constants)
+        self.nx = "[]"
+        self.tail_imports: dict[str, tuple[int, int]] = {}
+        self.roots_offsets: list[int] = []
+        self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
+        self.roots_template: dict = {}  # roots over `values` indices
+        self.where: dict[int, int] = {}  # id(node) → its chunk
+        self.home: dict[str, int] = {}  # local → its chunk
+        self.compiled: dict[str, types.CodeType] = {}  # a function's text → its code
+        self.ns: dict = {}
+        self.code: dict = {}
+        self.state: dict = {}  # what the generator keeps: slots, state slots, ...
+
+
+def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool) -> None:
+    """Cut `body` into chunks and decide what each exports (a full generation)."""
+    a.chunked = not single and len(body) > CHUNK
+    a.chunks = [Chunk(part, []) for part in _cut(body)] if a.chunked else [Chunk(body, [])]
+    a.where, a.home = {}, {}
+    for k, c in enumerate(a.chunks):
+        for line in c.lines:
+            if line.node is not None:
+                a.where[id(line.node)] = k
+            if line.local:
+                a.home[line.local] = k
+    if not a.chunked:
+        a.values = [(-1, i) for i in range(len(value_exprs))]
+        a.tail_values = list(value_exprs)
+        return
+    exported: list[dict[str, int]] = [{} for _ in a.chunks]
+
+    def export(local: str) -> tuple[int, int]:
+        k = a.home[local]
+        pos = exported[k].setdefault(local, len(exported[k]))
+        return k, pos
+
+    a.values, a.tail_values = [], []
+    for e in value_exprs:  # the named signals first, in order
+        if e in a.home:
+            a.values.append(export(e))
+        else:
+            a.values.append((-1, len(a.tail_values)))
+            a.tail_values.append(e)
+    for k, c in enumerate(a.chunks):
+        for line in c.lines:
+            for x in line.read():
+                j = a.home.get(x)
+                if j is not None and j != k and x not in c.imports:
+                    c.imports[x] = export(x)
+    a.tail_imports = _tail_imports(a, export)
+    for k, c in enumerate(a.chunks):
+        c.exports = list(exported[k])
+
+
+def _cut(body: list[Line]) -> list[list[Line]]:
+    parts, start = [], 0
+    for i, line in enumerate(body):
+        if i - start >= CHUNK and line.splits():
+            parts.append(body[start:i])
+            start = i
+    parts.append(body[start:])
+    return parts
+
+
+def _tail_imports(a: Assembly, export) -> dict[str, tuple[int, int]]:
+    imports: dict[str, tuple[int, int]] = {}
+    for text in [*(line.code for line in a.tail), *a.tail_values, a.nx]:
+        for x in _LOCAL.findall(text):
+            if x in a.home and x not in imports:
+                imports[x] = export(x)
+    return imports
+
+
+def reimport(a: Assembly, dirty: set[int], own) -> bool:
+    """After the lines of the `dirty` chunks changed: their imports anew, and what the
+    chunks they read export (appended, so nothing else moves). False if a local some
+    other chunk reads is gone (then the caller generates everything anew). `own(j)`
+    makes chunk j the caller's to change (copied from the previous assembly)."""
+    if not a.chunked:
+        return True
+    for k in sorted(dirty):
+        c = a.chunks[k]
+        defined = {line.local for line in c.lines if line.local}
+        for i, x in enumerate(c.exports):
+            if x is not None and x not in defined:
+                c.exports[i] = None  # gone: its place stays, so no other index moves
+        c.imports = {}
+        for line in c.lines:
+            for x in line.read():
+                j = a.home.get(x)
+                if j is None or j == k or x in c.imports:
+                    continue
+                if j > k:
+                    return False
+                if x not in a.chunks[j].exports:
+                    own(j)  # its text changes: one more local returned
+                    a.chunks[j].exports.append(x)
+                src = a.chunks[j]
+                c.imports[x] = (j, src.exports.index(x))
+    for c in [*a.chunks, None]:  # every read still finds what it reads
+        imports = a.tail_imports if c is None else c.imports
+        for x, (j, i) in imports.items():
+            if a.chunks[j].exports[i] != x:
+                return False
+    return True
+
+
+def build(
+    a: Assembly, head_lines: list[str], filename: str, dirty: set[int] | None = None
+) -> tuple[object, str, list[tuple[int, Chunk | None, list]]]:
+    """Texts of the changed functions, compiled (or taken from `a.compiled`); the step
+    function bound to `a.ns`, the whole source, and where each function starts."""
+    compiled: dict[str, types.CodeType] = {}
+    parts: list[tuple[str, list]] = []  # (text, the Line of each line or None)
+    if not a.chunked:
+        lines = [*a.chunks[0].lines, *a.tail]
+        body = [line.text() for line in lines]
+        ret = _values_code(a.tail_values)
+        text = "\n".join([*head_lines, *body, f"    return {ret}, {a.nx}"]) + "\n"
+        parts.append((text, [None] * len(head_lines) + lines + [None]))
+        names = ["__grl_step"]
+    else:
+        offsets, at = [], 0
+        for c in a.chunks:
+            offsets.append(at)
+            at += len(c.exports)
+        main = [head_lines[0]]
+        for k, c in enumerate(a.chunks):
+            if dirty is None or k in dirty or not c.text:
+                c.text = _chunk_text(k, c)
+            reads = "".join(f", __r{j}" for j in sorted({j for j, _ in c.imports.values()}))
+            main.append(f"    __r{k} = __c{k}({HEAD}{reads})")
+        tail_reads = sorted({j for j, _ in a.tail_imports.values()})
+        main.append(f"    __v, __nx = __tail({HEAD}{''.join(f', __r{j}' for j in tail_reads)})")
+        spread = ", ".join([*(f"*__r{k}" for k in range(len(a.chunks))), "*__v"])
+        main.append(f"    return ({spread}), __nx")
+        parts.append(("\n".join(main) + "\n", [None] * len(main)))
+        for c in a.chunks:
+            parts.append((c.text, [None] * (1 + len(c.imports)) + c.lines + [None]))
+        tail = [f"def __tail({HEAD}{''.join(f', __r{j}' for j in tail_reads)}):"]
+        tail += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
+        tail += [line.text() for line in a.tail]
+        tail.append(f"    return {_values_code(a.tail_values)}, {a.nx}")
+        parts.append(("\n".join(tail) + "\n", [None] * (1 + len(a.tail_imports)) + a.tail + [None]))
+        names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks))), "__tail"]
+        a.roots_offsets = offsets
+    source = "".join(text for text, _ in parts)
+    register_source(filename, source)
+    first, where = 1, []
+    a.ns.setdefault("__builtins__", builtins)  # what exec() would give the code
+    for name, (text, lines) in zip(names, parts):
+        code = a.compiled.get(text) or _compile(text, filename)
+        compiled[text] = code
+        a.ns[name] = types.FunctionType(
+            code.replace(co_filename=filename, co_firstlineno=first), a.ns, name
+        )
+        where.append((first, lines))
+        first += len(lines)
+    a.compiled = compiled  # only what the current functions use
+    return a.ns["__grl_step"], source, where
+
+
+def global_index(a: Assembly) -> list[int]:
+    """Value index → its place in the values tuple the step function returns."""
+    if not a.chunked:
+        return [p for _, p in a.values]
+    total = sum(len(c.exports) for c in a.chunks)
+    offsets = a.roots_offsets
+    return [total + p if k < 0 else offsets[k] + p for k, p in a.values]
+
+
+def _chunk_text(k: int, c: Chunk) -> str:
+    reads = "".join(f", __r{j}" for j in sorted({j for j, _ in c.imports.values()}))
+    out = [f"def __c{k}({HEAD}{reads}):"]
+    out += [f"    {x} = __r{j}[{i}]" for x, (j, i) in c.imports.items()]
+    out += [line.text() for line in c.lines]
+    out.append(f"    return ({''.join(f'{x or None}, ' for x in c.exports)})")
+    return "\n".join(out) + "\n"
+
+
+def _values_code(values: list[str]) -> str:
+    return f"({', '.join(values)}{',' if len(values) == 1 else ''})"
+
+
+def _compile(text: str, filename: str) -> types.CodeType:
+    with warnings.catch_warnings():  # `5 is not False`: right, but Python warns
+        warnings.simplefilter("ignore", SyntaxWarning)
+        module = compile(text, filename, "exec")
+    return next(c for c in module.co_consts if isinstance(c, types.CodeType))

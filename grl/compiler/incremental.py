@@ -1,0 +1,369 @@
+"""Incremental redefinition: relink and regenerate only the definitions that changed.
+
+A transaction that redefines signals whose new definitions have the type facts of the
+old ones (type, shape, exactness, ...) changes no line of anything that reads them:
+their readers keep their nodes and their code. `relink` resolves each changed
+definition anew and puts the new root's contents into the old root node (which every
+reader points to, and whose local name every reader's line uses); `regenerate`
+writes the lines of the new nodes into the chunk that held the old root, and
+assemble.py recompiles only the chunks whose text changed.
+
+Whenever this cannot be sure to give what a full link and generation give, it says
+so (None) and the caller does the full work: a new, removed or retyped definition, a
+changed role, a state element, a group, an action or a plan anywhere in the program,
+a definition whose nodes another definition reads through a shared Scheme value, a
+new definition that reads something computed after it, or any error (the full link
+reports it with its usual message).
+"""
+
+from __future__ import annotations
+
+from grl.errors import GrlError
+from grl.signals.signal import Cell, Signal
+from grl.signals.table import SignalTable
+
+from . import folding
+from . import link as _link
+from .assemble import Line, reimport
+from .generate import StepFunction, _install, _node_code
+from .link import GroupNode, Network, Node
+
+STRUCTURE = {"kind", "op", "args", "value", "fn", "label", "span", "index", "state", "key", "order"}
+"""Node fields that say what a node computes; the others are facts its readers use."""
+MAX_CHANGED = 16
+
+
+class _Fallback(Exception):
+    """The incremental path cannot be sure: do the full link."""
+
+
+class Linker(_link.Linker):
+    """The linker, remembering which definition made each node, so that a later
+    redefinition can be relinked on its own (`relink`)."""
+
+    def __init__(self, table: SignalTable, clocks: dict) -> None:
+        super().__init__(table, clocks)
+        self.owner: dict[int, str] = {}  # id(node) → the definition that made it
+        self.owned: dict[str, list[Node]] = {}
+        self.shared: set[str] = set()  # definitions whose nodes others read directly
+        self.next_order = 0
+        self.recent: list[int] = []  # memo keys set while relinking one definition
+
+    def link(self) -> Network:
+        net = super().link()
+        self.next_order = len(net.nodes)
+        return net
+
+    def resolve(self, sig: object) -> Node | GroupNode:
+        if isinstance(sig, Signal) and not isinstance(sig, Cell):
+            hit = self.memo.get(id(sig))
+            if hit is not None:  # a signal object reached twice (a Scheme value)
+                for n in _link._flatten([hit]):
+                    if n.order == -2:
+                        raise _Fallback  # a node a redefinition removed
+                    owner = self.owner.get(id(n))
+                    if owner is not None and owner != self.context[-1][0]:
+                        self.shared.add(owner)
+                return hit
+        out = super().resolve(sig)
+        if isinstance(sig, Signal):
+            self.recent.append(id(sig))
+        if isinstance(out, Node) and id(out) not in self.owner and out.kind != "clock":
+            name = self.context[-1][0]
+            self.owner[id(out)] = name
+            self.owned.setdefault(name, []).append(out)
+            self.keep.append(out)  # its id stays its own while `owner` names it
+        return out
+
+
+class Change:
+    """What `relink` did, to finish (`commit`) or take back (`rollback`)."""
+
+    def __init__(self, linker: Linker, net: Network) -> None:
+        self.linker = linker
+        self.net = net
+        self.replaced: list[tuple[Node, list[Node], list[Node]]] = []  # root, new, removed
+        self.made: list[Node] = []  # every node made while relinking
+        self.undo: list = []
+
+    def rollback(self) -> None:
+        for fn in reversed(self.undo):
+            fn()
+        self.undo = []
+        for n in self.made:  # a Scheme value may hold their signals: never reuse them
+            n.order = -2
+
+    def commit(self) -> None:
+        for _, _, removed in self.replaced:
+            for n in removed:
+                n.order = -2  # a later read of its signal object relinks in full
+        self.linker.net = self.net
+        self.undo = []
+
+
+def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change] | None:
+    """The network with the transaction's changed definitions relinked, or None."""
+    if linker is None or not isinstance(linker, Linker):
+        return None
+    net = linker.net
+    changed = table.changed()
+    if not changed or len(changed) > MAX_CHANGED or net.machines or net.extra_roots:
+        return None
+    if len(table.cells) != len(net.cells) or list(table.cells) != list(net.cells):
+        return None
+    new_net = _copy(net)
+    change = Change(linker, new_net)
+    try:
+        for name in changed:
+            if not _relink_one(linker, table, new_net, name, change):
+                change.rollback()
+                return None
+    except (_Fallback, GrlError, RecursionError):
+        change.rollback()
+        return None
+    except BaseException:
+        change.rollback()
+        raise
+    return new_net, change
+
+
+def _copy(net: Network) -> Network:
+    out = Network()
+    out.nodes = list(net.nodes)
+    out.inputs = net.inputs
+    out.cells = dict(net.cells)
+    out.roles = net.roles
+    out.spans = dict(net.spans)
+    out.machines = net.machines
+    out.extra_roots = net.extra_roots
+    out.node_of = net.node_of
+    return out
+
+
+def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch: Change) -> bool:
+    cell = table.cells[name]
+    old = net.cells.get(name)
+    if cell.definition is None or cell.role != net.roles.get(name) or name in linker.shared:
+        return False
+    if not isinstance(old, Node) or old.kind != "op" or linker.owner.get(id(old)) != name:
+        return False
+    old_owned = linker.owned.get(name, [])
+    if any(n.kind in ("state", "input") for n in old_owned):
+        return False
+    old_ids = {id(n) for n in old_owned}
+    memo, owned = linker.memo, linker.owned
+    shared = set(linker.shared)
+
+    def undo() -> None:
+        memo[id(cell)] = old
+        owned[name] = old_owned
+        linker.shared = shared
+
+    ch.undo.append(undo)
+    del memo[id(cell)]
+    owned[name] = []
+    linker.context, linker.resolving, linker.pending = [("program", None)], [], []
+    linker.recent = []
+    try:
+        new = linker.resolve(cell)
+    finally:
+        ch.made.extend(n for n in owned[name])
+    if linker.pending or not isinstance(new, Node) or new.kind != "op" or id(new) in old_ids:
+        return False
+    if linker.owner.get(id(new)) != name:
+        return False
+    # what the new definition computes: its own nodes, old ones it reuses included
+    reach: dict[int, Node] = {}
+    stack = [new]
+    while stack:
+        n = stack.pop()
+        if id(n) in reach:
+            continue
+        reach[id(n)] = n
+        stack.extend(a for a in n.args if linker.owner.get(id(a)) == name)
+    if id(old) in reach:
+        return False
+    fresh = _in_order(new, {i for i in reach if i not in old_ids})
+    if any(n.kind in ("state", "input") for n in fresh):
+        return False
+    for n in fresh:
+        linker.typecheck(n)
+        n.order = linker.next_order
+        linker.next_order += 1
+    certain = getattr(_link, "certain", None)
+    if certain is not None:
+        certain.infer(fresh)
+    if not _same_facts(old, new):
+        return False
+    owned[name] = [n for n in old_owned if id(n) in reach] + [n for n in fresh if n is not new]
+    owned[name].append(old)
+    removed = [n for n in old_owned if id(n) not in reach and n is not old]
+    # the old root takes the new root's contents: readers keep pointing at it
+    saved = {s: getattr(old, s, _UNSET) for s in Node.__slots__}
+
+    def restore() -> None:
+        for s, v in saved.items():
+            _set(old, s, v)
+
+    ch.undo.append(restore)
+    for s in Node.__slots__:
+        if s != "order":
+            _set(old, s, getattr(new, s, _UNSET))
+    for key in linker.recent:  # the signals that resolved to the new root: to the old
+        if memo.get(key) is new:
+            memo[key] = old
+    memo[id(cell)] = old
+    linker.owner[id(old)] = name
+    fresh = [n for n in fresh if n is not new]
+    gone = {id(n) for n in removed}
+    if gone or fresh:
+        at = next(i for i, n in enumerate(net.nodes) if n is old)
+        before = [n for n in net.nodes[:at] if id(n) not in gone]
+        after = [n for n in net.nodes[at:] if id(n) not in gone]
+        net.nodes = before + fresh + after
+    net.spans[name] = cell.defined_at
+    ch.replaced.append((old, fresh, removed))
+    return True
+
+
+_UNSET = object()
+
+
+def _set(node: Node, slot: str, v: object) -> None:
+    if v is _UNSET:
+        if hasattr(node, slot):
+            delattr(node, slot)
+    else:
+        setattr(node, slot, v)
+
+
+def _in_order(root: Node, ids: set[int]) -> list[Node]:
+    """The nodes of `ids` under `root`, each after what it reads."""
+    out: list[Node] = []
+    done: set[int] = set()
+    stack = [(root, False)]
+    while stack:
+        n, ready = stack.pop()
+        if id(n) in done:
+            continue
+        if ready:
+            done.add(id(n))
+            out.append(n)
+            continue
+        stack.append((n, True))
+        stack.extend((a, False) for a in n.args if id(a) in ids and id(a) not in done)
+    return out
+
+
+def _same_facts(old: Node, new: Node) -> bool:
+    """Whether readers of `old` would be generated the same when reading `new`."""
+    if _link.holds_floats(old) != _link.holds_floats(new):
+        return False
+    return all(
+        getattr(old, s, None) == getattr(new, s, None) for s in Node.__slots__ if s not in STRUCTURE
+    )
+
+
+# --- generation -----------------------------------------------------------------------
+
+
+def regenerate(
+    old: StepFunction, net: Network, change: Change, source_name: str = "program"
+) -> StepFunction | None:
+    """The step function of `net` from `old`'s, rebuilding what `change` touched; None if
+    it cannot (the caller generates in full)."""
+    try:
+        return _regenerate(old, net, change, source_name)
+    except _Fallback:
+        return None
+
+
+def _regenerate(old: StepFunction, net: Network, change: Change, source_name: str):
+    prev = old.assembly
+    if prev is None or net.machines:
+        return None
+    a = _copy_assembly(prev)
+    dirty: set[int] = set()
+    for root, fresh, removed in change.replaced:
+        k = a.where.get(id(root))
+        if k is None:
+            return None
+        for n in removed:  # their lines leave their chunks
+            j = a.where.pop(id(n), None)
+            if j is not None:
+                _own(a, j, dirty)
+                a.chunks[j].lines = [x for x in a.chunks[j].lines if x.node is not n]
+        _own(a, k, dirty)
+        chunk = a.chunks[k]
+        at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
+        if at is None:
+            return None
+        placed = {id(x.node): (k, i) for i, x in enumerate(chunk.lines) if x.node is not None}
+        mini = Network()
+        mini.nodes = [*fresh, root]
+        mini.cells = {root.label: root}
+        folds = folding.folds(mini)
+        lines = []
+        for n in [*fresh, root]:
+            for arg in n.args:  # what it reads is computed before it, as a plain local
+                if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
+                    continue
+                j = a.where.get(id(arg))
+                if j is None or j > k or (j == k and placed[id(arg)][1] > at):
+                    return None
+                if a.code.get(id(arg)) != f"s{arg.order}":
+                    return None
+            text = _node_code(n, a.code, a.ns, _no_slot, a.state["state_slot"], folds)
+            if n is root:
+                if text is None or a.code[id(root)] != f"s{root.order}":
+                    return None
+                lines.append(Line(text, n, n.label))
+            elif text is not None:
+                lines.append(Line(text, n, n.label))
+        chunk.lines = chunk.lines[:at] + lines + chunk.lines[at + 1 :]
+        for line in lines:
+            a.where[id(line.node)] = k
+            if line.local:
+                a.home[line.local] = k
+    for _, _, removed in change.replaced:
+        for n in removed:
+            a.home.pop(f"s{n.order}", None)
+    if not reimport(a, dirty, lambda j: _own(a, j, dirty)):
+        return None
+    same = all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
+    return _install(a, net, source_name, dirty, old.roots if same else None)
+
+
+def _no_slot(node: Node, sub: str, init: object) -> int:
+    raise _Fallback  # a state element: never on this path
+
+
+def _own(a, k: int, dirty: set[int]) -> None:
+    """Chunk `k` of the new assembly, copied before its first change."""
+    if k in dirty:
+        return
+    old = a.chunks[k]
+    c = type(old)(list(old.lines), list(old.exports))
+    c.imports = dict(old.imports)
+    a.chunks[k] = c
+    dirty.add(k)
+
+
+def _copy_assembly(prev):
+    a = type(prev)()
+    a.chunks = list(prev.chunks)
+    a.chunked = prev.chunked
+    a.tail = prev.tail
+    a.tail_values = prev.tail_values
+    a.tail_imports = prev.tail_imports
+    a.nx = prev.nx
+    a.values = prev.values
+    a.roots_template = prev.roots_template
+    a.roots_offsets = prev.roots_offsets
+    a.where = dict(prev.where)
+    a.home = dict(prev.home)
+    a.compiled = prev.compiled
+    a.ns = dict(prev.ns)
+    a.code = dict(prev.code)
+    a.state = prev.state
+    return a

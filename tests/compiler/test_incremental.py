@@ -1,0 +1,261 @@
+"""Incremental redefinition (grl/compiler/incremental.py): a redefinition in a running
+Runtime gives, cycle by cycle, exactly what the full relink gives, whether it took the
+incremental path or fell back to the full one."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import grl.compiler.assemble as assemble
+import grl.compiler.incremental as incremental
+import grl.runtime.runtime as runtime_module
+from grl import Runtime
+from grl.errors import CycleError, GrlError, LinkError, RunError
+
+
+@pytest.fixture
+def chunks(monkeypatch):
+    """Small chunks, so that even a short program is several chunk functions; and a
+    count of the redefinitions that took the incremental path."""
+    monkeypatch.setattr(assemble, "CHUNK", 3)
+    taken = {"incremental": 0}
+    real = incremental._regenerate
+
+    def spy(*args):
+        step = real(*args)
+        taken["incremental"] += step is not None
+        return step
+
+    monkeypatch.setattr(incremental, "_regenerate", spy)
+    return taken
+
+
+def full_only(monkeypatch) -> None:
+    monkeypatch.setattr(runtime_module, "relink", lambda linker, table: None)
+
+
+def same(x, y) -> bool:
+    if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+        return np.array_equal(x, y)
+    if isinstance(x, float) and isinstance(y, float) and math.isnan(x):
+        return math.isnan(y)
+    return type(x) is type(y) and x == y
+
+
+def run(program: str, steps: list, inputs: dict | None = None) -> tuple[list, Runtime]:
+    """Load `program`, then for each step: an eval text (a redefinition) or a number
+    of cycles; every named signal's value after each cycle."""
+    rt = Runtime()
+    rt.eval(program)
+    for name, v in (inputs or {}).items():
+        rt.set_input(name, v)
+    rows = []
+    for s in steps:
+        if isinstance(s, str):
+            try:
+                rt.eval(s)
+            except GrlError as e:  # refused: the same error either way
+                rows.append({"refused": e.format()})
+            continue
+        for _ in range(s):
+            rt.step()
+            rows.append({n: rt.value(n) for n in rt.names()})
+    return rows, rt
+
+
+def assert_same_rows(a: list, b: list) -> None:
+    assert len(a) == len(b)
+    for cycle, (x, y) in enumerate(zip(a, b)):
+        assert x.keys() == y.keys(), cycle
+        for name in x:
+            assert same(x[name], y[name]), (cycle, name, x[name], y[name])
+
+
+def against_full(monkeypatch, program: str, steps: list, inputs=None) -> Runtime:
+    """The run with the incremental path against the same run with full relinks only."""
+    got, rt = run(program, steps, inputs)
+    with monkeypatch.context() as m:
+        full_only(m)
+        want, full = run(program, steps, inputs)
+    assert_same_rows(got, want)
+    assert rt.size() == full.size()
+    assert rt.definitions() == full.definitions()
+    return rt
+
+
+CHAIN = """
+(define-input speed 0.5)
+(define-input turn 0.25)
+(define-signal a (+ speed 1.0))
+(define-signal b (* a 2.0))
+(define-signal c (min a b turn))
+(define-signal d (if (< c 0.5) a b))
+(define-signal e (- d c))
+(define-signal f (clamp e -1.0 1.0))
+(define-signal p (previous f 0.0))
+(define-signal i (integrator e 0.0))
+(define-signal g (+ p i f))
+(define-output out (* g 0.5))
+"""
+
+
+def test_a_redefinition_of_the_same_type_is_incremental_and_gives_what_a_fresh_program_gives(
+    chunks,
+):
+    redefined = "(define-signal d (if (>= c 0.25) (* b 3.0) (- a 1.0)))"
+    rows, rt = run(CHAIN, [2, redefined, 3], {"speed": 0.75})
+    assert chunks["incremental"] == 1
+    assert rt.value("d") == 2 * 1.75 * 3.0
+    fresh = Runtime()
+    fresh.eval(CHAIN + redefined)
+    fresh.set_input("speed", 0.75)
+    fresh.step(5)  # no state reads d: every value but the state's is the fresh one's
+    for name in ("a", "b", "c", "d", "e", "f", "out"):
+        if name != "out":
+            assert same(rt.value(name), fresh.value(name)), name
+    assert "* 3.0)" in rt.generated_source("d")
+    assert rt.generated_source().startswith("def __grl_step(")
+
+
+def test_redefinitions_against_the_full_relink_cycle_by_cycle(monkeypatch, chunks):
+    steps = [
+        2,
+        "(define-signal d (if (> c 0.25) (* b 3.0) (- a 1.0)))",
+        2,
+        "(define-signal a (- speed 2.0))\n(define-signal c (max a turn))",  # two at once
+        2,
+        "(define-signal b (* a a))",
+        1,
+        "(define-signal e (+ d 1.5))",
+        3,
+    ]
+    against_full(monkeypatch, CHAIN, steps, {"speed": 0.75})
+    assert chunks["incremental"] >= 4
+
+
+@pytest.mark.parametrize(
+    "redefinition",
+    [
+        "(define-signal d (< c 0.5))",  # a number becomes a boolean
+        "(define-signal d (vector c c))",  # a scalar becomes a vector
+        "(define-signal d (previous c 0.0))",  # a new state element
+        "(define-signal p (+ f 1.0))",  # a state element goes
+        "(define-signal d (+ g 1.0))",  # reads what is computed after it
+        "(define-signal z (+ a 1.0))",  # a new definition
+        "(define-signal d 5.0)",  # a constant
+        "(define-signal d a)",  # another signal under this name
+        "(define-output d (+ a 1.0))",  # another role
+    ],
+)
+def test_what_the_incremental_path_cannot_do_falls_back_to_the_full_relink(
+    monkeypatch, chunks, redefinition
+):
+    against_full(monkeypatch, CHAIN, [3, redefinition, 3], {"speed": 0.75})
+
+
+def test_state_elements_keep_their_values_across_an_incremental_redefinition(monkeypatch, chunks):
+    steps = [5, "(define-signal c (min a turn))", 1, "(define-signal f (clamp e -0.5 0.5))", 4]
+    rt = against_full(monkeypatch, CHAIN, steps)
+    assert chunks["incremental"] >= 2
+    assert rt.value("i") != 0.0 and rt.value("p") != 0.0
+
+
+@pytest.mark.parametrize(
+    ("bad", "error"),
+    [
+        ("(define-signal d (+ nowhere 1.0))", GrlError),
+        ("(define-signal d (+ d 1.0))", CycleError),
+        ("(define-signal d (+ a (vector 1.0 2.0 3.0)))", LinkError),
+    ],
+)
+def test_a_refused_redefinition_leaves_the_old_code_running(chunks, bad, error):
+    rt = Runtime()
+    rt.eval(CHAIN)
+    rt.step(2)
+    source, values = rt.generated_source(), {n: rt.value(n) for n in rt.names()}
+    generation = rt.generation
+    with pytest.raises(error):
+        rt.eval(bad)
+    assert rt.generated_source() == source and rt.generation == generation
+    rt.step()
+    fresh = Runtime()
+    fresh.eval(CHAIN)
+    fresh.step(3)
+    for name in values:
+        assert same(rt.value(name), fresh.value(name)), name
+    rt.eval("(define-signal d (* b 0.5))")  # and the next redefinition still works
+    rt.step()
+    assert rt.value("d") == rt.value("b") * 0.5
+
+
+def test_a_cycle_that_fails_in_a_redefined_signal_is_located_at_its_new_definition(chunks):
+    rt = Runtime()
+    rt.eval("(define-input k 0)\n(define-input v (vector 1.0 2.0))\n" + CHAIN)
+    rt.step()
+    rt.eval("\n\n(define-signal d (+ a (vector-ref v k)))", "<redefined>")
+    assert chunks["incremental"] == 1
+    rt.step()
+    assert rt.value("d") == 1.5 + 1.0
+    rt.set_input("k", 5)
+    with pytest.raises(RunError) as e:
+        rt.step()
+    span = e.value.span
+    assert (span.source, span.line) == ("<redefined>", 3)
+    assert "computing" in str(e.value)
+
+
+def test_a_signal_shared_through_a_scheme_value(monkeypatch, chunks):
+    program = CHAIN + "(define half (* a 0.5))\n(define-signal h1 (+ half 1.0))\n"
+    program += "(define-signal h2 (- half 1.0))\n"
+    steps = [2, "(define-signal h1 (* half 3.0))", 2, "(define-signal h2 (+ half b))", 2]
+    against_full(monkeypatch, program, steps)
+
+
+def test_a_value_of_a_refused_transaction_used_later(monkeypatch, chunks):
+    def scenario() -> list:
+        rt = Runtime()
+        rt.eval(CHAIN)
+        rt.step()
+        with pytest.raises(GrlError):
+            rt.eval("(define later (* b 4.0))\n(define-signal d (+ later nowhere))")
+        rt.eval("(define-signal e (+ later 1.0))")
+        rt.step(2)
+        return [{n: rt.value(n) for n in rt.names()}]
+
+    got = scenario()
+    with monkeypatch.context() as m:
+        full_only(m)
+        want = scenario()
+    assert_same_rows(got, want)
+
+
+PLANS = """
+(define-input range 100.0)
+(define-signal near (< range 50.0))
+(define-signal speed (if near 0.1 0.5))
+(define-register n 0)
+(define-action (drive (v 0.0)) (* v 2.0))
+(define-plan (go)
+  (while #t
+    (drive speed)
+    (sleep 20)
+    (set! n (+ n 1))))
+(define-signal avoid (behavior near (rt-vector 0.0 1.0)))
+(define-signal cruise (behavior #t (rt-vector speed 0.0)))
+(define-output motor (motor-vector (behavior-or avoid cruise)))
+(start (go))
+"""
+
+
+def test_plans_actions_and_arbitration_against_the_full_relink(monkeypatch, chunks):
+    steps = [
+        5,
+        "(define-signal speed (if near 0.2 0.7))",
+        5,
+        "(define-signal near (< range 80.0))",
+        5,
+    ]
+    against_full(monkeypatch, PLANS, steps, {"range": 60.0})
