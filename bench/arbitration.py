@@ -19,16 +19,19 @@ Scenarios:
   pair every cycle)
 - none: no condition holds; the fallback wins (py_trees visits every pair)
 
-Both sides are checked to produce the same command every tick before timing; each
-figure is the best of three runs. Per node is microseconds per tick divided by N;
-"marginal" is the cost of one more pair, (t(100) - t(10)) / 90, which leaves out
-the fixed cost of a tick. Ratios are py_trees / GRL. Target (DESIGN.md): GRL at
-least 50x faster per node.
+A plain-Python baseline runs the same priority chain as an early-exit loop over the
+conditions (what a careful person would write, with no framework): the limit of what a
+tick can cost. All three are checked to produce the same command every tick before
+timing; each figure is the median of 5 interleaved rounds. Per node is microseconds
+per tick divided by N; "marginal" is the cost of one more pair, (t(100) - t(10)) / 90,
+which leaves out the fixed cost of a tick. Ratios are GRL / plain and py_trees / GRL.
+Target (DESIGN.md): GRL at least 50x faster per node than py_trees.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 
 import numpy as np
@@ -111,30 +114,73 @@ def schedule(n: int, workload: str, scenario: str) -> list:
     return out
 
 
-def time_grl(rt: Runtime, name: str, inputs: list, ticks: int) -> float:
-    best = float("inf")
-    m = len(inputs)
+def grl_ticks(rt: Runtime, name: str, inputs: list):
     readings = [g for g, _ in inputs]
-    for _ in range(3):
-        start = time.perf_counter()
+    m = len(readings)
+
+    def run(ticks: int) -> None:
         for k in range(ticks):
             rt.set_input(name, readings[k % m])
             rt.step()
-        best = min(best, time.perf_counter() - start)
-    return best / ticks * 1e6
+
+    return run
 
 
-def time_py_trees(root, world: _World, inputs: list, ticks: int) -> float:
-    best = float("inf")
-    m = len(inputs)
+def py_trees_ticks(root, world: _World, inputs: list):
     readings = [p for _, p in inputs]
-    for _ in range(3):
-        start = time.perf_counter()
+    m = len(readings)
+
+    def run(ticks: int) -> None:
         for k in range(ticks):
             world.reading = readings[k % m]
             root.tick_once()
-        best = min(best, time.perf_counter() - start)
-    return best / ticks * 1e6
+
+    return run
+
+
+def plain_chain(n: int, workload: str):
+    """The same priority chain in plain Python: the first condition that holds wins,
+    checked in order with an early exit, else the fallback."""
+    if workload == "bands":
+        limits = [10.0 * (i + 1) for i in range(n)]
+
+        def command(reading: float) -> int:
+            for i, limit in enumerate(limits):
+                if reading < limit:
+                    return i
+            return -1
+    else:
+
+        def command(reading: list) -> int:
+            for i, x in enumerate(reading):
+                if x > 0.5:
+                    return i
+            return -1
+
+    return command
+
+
+def plain_ticks(command, world: _World, inputs: list):
+    readings = [p for _, p in inputs]
+    m = len(readings)
+
+    def run(ticks: int) -> None:
+        for k in range(ticks):
+            world.reading = readings[k % m]
+            world.command = command(world.reading)
+
+    return run
+
+
+def interleaved(runs: dict, ticks: int, repeat: int = 5) -> dict[str, float]:
+    """µs per tick of each run: the median of `repeat` rounds, each running all in turn."""
+    times: dict[str, list[float]] = {k: [] for k in runs}
+    for _ in range(repeat):
+        for k, run in runs.items():
+            start = time.perf_counter()
+            run(ticks)
+            times[k].append(time.perf_counter() - start)
+    return {k: statistics.median(v) / ticks * 1e6 for k, v in times.items()}
 
 
 def check_same(rt: Runtime, name: str, root, world: _World, inputs: list) -> None:
@@ -157,11 +203,11 @@ def main() -> None:
         have_py_trees = True
     except ImportError:
         have_py_trees = False
-        print("py_trees is not installed (pip install py_trees): GRL figures only")
+        print("py_trees is not installed (pip install py_trees): GRL and plain Python only")
     print(
-        f"{'workload':>8} {'scenario':>9} {'N':>4} {'GRL us/tick':>12} "
+        f"{'workload':>8} {'scenario':>9} {'N':>4} {'GRL us/tick':>12} {'plain us/tick':>14} "
         f"{'py_trees us/tick':>17} {'GRL us/node':>12} {'py_trees us/node':>17} "
-        f"{'ratio':>7}"
+        f"{'GRL/plain':>10} {'py_trees/GRL':>13}"
     )
     for workload in ("bands", "vector"):
         name = "range" if workload == "bands" else "sensors"
@@ -171,32 +217,47 @@ def main() -> None:
                 rt = grl_runtime(n, workload)
                 inputs = schedule(n, workload, scenario)
                 ticks = max(1000, args.ticks * 10 // n)
-                g = time_grl(rt, name, inputs, ticks)
-                p = None
+                world = _World()
+                command = plain_chain(n, workload)
+                check_plain(rt, name, command, inputs)
+                runs = {"grl": grl_ticks(rt, name, inputs)}
+                runs["plain"] = plain_ticks(command, _World(), inputs)
                 if have_py_trees:
-                    world = _World()
                     root = py_trees_tree(n, workload, world)
                     check_same(rt, name, root, world, inputs)
-                    p = time_py_trees(root, world, inputs, ticks)
-                per_n[n] = (g, p)
-                ratio = f"{p / g:>6.0f}x" if p else f"{'-':>7}"
+                    runs["py_trees"] = py_trees_ticks(root, world, inputs)
+                t = interleaved(runs, ticks)
+                g, q, p = t["grl"], t["plain"], t.get("py_trees")
+                per_n[n] = (g, p, q)
                 pt = f"{p:>17.1f} " if p else f"{'-':>17} "
                 pn = f"{p / n:>17.2f} " if p else f"{'-':>17} "
+                ratio = f"{p / g:>12.0f}x" if p else f"{'-':>13}"
                 print(
-                    f"{workload:>8} {scenario:>9} {n:>4} {g:>12.2f} {pt}{g / n:>12.3f} {pn}{ratio}"
+                    f"{workload:>8} {scenario:>9} {n:>4} {g:>12.2f} {q:>14.2f} {pt}"
+                    f"{g / n:>12.3f} {pn}{g / q:>9.1f}x {ratio}"
                 )
             g_m = (per_n[100][0] - per_n[10][0]) / 90
+            q_m = (per_n[100][2] - per_n[10][2]) / 90
+            line = f"{workload:>8} {scenario:>9} {'marginal':>4} {'':>12} {'':>14} "
             if have_py_trees:
                 p_m = (per_n[100][1] - per_n[10][1]) / 90
                 print(
-                    f"{workload:>8} {scenario:>9} {'marginal':>17} {'':>17} {g_m:>12.3f} "
-                    f"{p_m:>17.2f} {p_m / g_m:>6.0f}x"
+                    f"{line}{'':>17} {g_m:>12.3f} {p_m:>17.2f} {g_m / q_m:>9.1f}x "
+                    f"{p_m / g_m:>12.0f}x   (plain {q_m:.3f} us/node)"
                 )
             else:
-                print(f"{workload:>8} {scenario:>9} {'marginal':>17} {'':>17} {g_m:>12.3f}")
+                print(f"{line}{'':>17} {g_m:>12.3f} (plain {q_m:.3f} us/node)")
     rt = grl_runtime(10, "bands")
     calls = [line for line in rt.generated_source("command").splitlines() if "__f" in line]
     print(f"Python calls per cycle in the arbitration itself: {len(calls)}")
+
+
+def check_plain(rt: Runtime, name: str, command, inputs: list) -> None:
+    for g, p in inputs * 2:
+        rt.set_input(name, g)
+        rt.step()
+        if rt.value("command") != command(p):
+            raise AssertionError(f"GRL says {rt.value('command')}, plain Python {command(p)}")
 
 
 if __name__ == "__main__":

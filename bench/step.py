@@ -10,7 +10,13 @@ written three ways, all timed in this process with the same inputs and state:
   (c) a graph interpreter: one Python call per node, in topological order, over
       a list of (op, args) tuples.
 
-Targets (DESIGN.md): a/b <= 1.3, c/a >= 8; redefining one signal of the program
+Then the scalar network of bench/scalar.py (1000 signals of `+ * min clamp if -`
+against the same computation hand-written with builtins) and the wall follower on the
+simulator at 100 Hz (bench/wall.py: lateness and per-cycle memory). Every timing is the
+median of 7 interleaved rounds of 300 cycles.
+
+Targets (DESIGN.md): a/b <= 1.3, c/a >= 8 (issue 14: a/b <= 0.8 here and on the scalar
+network); redefining one signal of the program
 until the new step function is in place <= 20 ms; rt.run(hz=100) holds 100 Hz
 with p99 lateness < 2 ms. The network: 4 sonar vectors of 16 and 2 scalar inputs;
 per block, the minimum over a region of a sonar, a clamp, comparisons, a
@@ -35,7 +41,7 @@ SONARS = 4
 BLOCKS = 100
 DT = 0.01
 CYCLES = 300  # per timed run
-REPEAT = 5  # timed runs; the best is reported
+REPEAT = 7  # interleaved rounds; the median is reported
 
 # --- the network, once -----------------------------------------------------------------
 # An expression is a signal's name (str), a number, or a tuple (op, arg, ...).
@@ -219,14 +225,22 @@ class Graph:
 
 
 def per_cycle_us(run_cycles) -> float:
-    """Best of REPEAT runs of CYCLES cycles, in microseconds per cycle."""
-    best = math.inf
-    for _ in range(REPEAT):
-        gc.collect()
-        t = time.perf_counter()
-        run_cycles(CYCLES)
-        best = min(best, time.perf_counter() - t)
-    return best / CYCLES * 1e6
+    """Median of REPEAT runs of CYCLES cycles, in microseconds per cycle."""
+    return interleaved({"x": run_cycles})["x"]
+
+
+def interleaved(runs: dict, repeat: int = REPEAT) -> dict[str, float]:
+    """Microseconds per cycle of each of `runs` (name -> run(n) doing n cycles): the
+    median of `repeat` rounds, each round running every one once, in turn, so a change
+    of the machine's load reaches all of them alike."""
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeat):
+        for name, run in runs.items():
+            gc.collect()
+            t = time.perf_counter()
+            run(CYCLES)
+            times[name].append(time.perf_counter() - t)
+    return {name: statistics.median(v) / CYCLES * 1e6 for name, v in times.items()}
 
 
 def fixed_loop(fn, inp, st):
@@ -305,10 +319,15 @@ def main() -> None:
         f"speedout={rt.value('speedout'):.4f} turnout={rt.value('turnout'):.4f}"
     )
 
-    t_a = per_cycle_us(fixed_loop(sf.fn, gen_inp, gen_st))
-    t_step = per_cycle_us(rt.step)
-    t_b = per_cycle_us(fixed_loop(anchor, inp, [0.0] * len(graph.state)))
-    t_c = per_cycle_us(fixed_loop(graph.step, inp, [0.0] * len(graph.state)))
+    t = interleaved(
+        {
+            "a": fixed_loop(sf.fn, gen_inp, gen_st),
+            "step": rt.step,
+            "b": fixed_loop(anchor, inp, [0.0] * len(graph.state)),
+            "c": fixed_loop(graph.step, inp, [0.0] * len(graph.state)),
+        }
+    )
+    t_a, t_step, t_b, t_c = t["a"], t["step"], t["b"], t["c"]
     print(f"{'(a) generated step function':36} {t_a:8.1f} us/cycle")
     print(f"{'(a) rt.step()':36} {t_step:8.1f} us/cycle  (runtime overhead {t_step - t_a:+.1f} us)")
     print(f"{'(b) hand-written straight-line':36} {t_b:8.1f} us/cycle")
@@ -323,6 +342,11 @@ def main() -> None:
         f"{r['lateness_p99'] * 1e3:.2f} ms, max {r['lateness_max'] * 1e3:.2f} ms "
         f"(target: 100 Hz, p99 < 2 ms)"
     )
+    import scalar  # the scalar network, and the wall follower on the simulator
+    import wall
+
+    scalar.main()
+    wall.main()
     print(f"total {time.perf_counter() - t_all:.0f} s")
 
 

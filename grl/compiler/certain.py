@@ -134,3 +134,15 @@ def _state(n, args: list) -> str | None:
     if init in ("float", "bool", "symbol") and (args is None or (args and args[0] == init)):
         return init
     return None
+
+
+def nan_free(n) -> bool:
+    """Whether vector node `n` certainly holds no NaN: an input of floats (a host's NaN
+    is refused, SPEC §10) whose default has none, or a region of one."""
+    import numpy as np
+
+    while n.kind == "op" and n.op in ("vector-region", "vector-region-circular") and n.args:
+        n = n.args[0]
+    if n.kind != "input" or _of_value(n.value) != "float" or not n.shape:
+        return False
+    return not bool(np.isnan(n.value).any())

@@ -23,7 +23,7 @@ import numpy as np
 
 from grl.signals.machine import Emission
 
-from . import folding, operators, support
+from . import certain, folding, operators, support
 from .assemble import Assembly, Line, assemble, build, global_index
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
 
@@ -267,7 +267,8 @@ def _emit_machines(net: Network, out: list[Line], code: dict, state_slot: dict, 
 def _info(n: Node) -> operators.ArgInfo:
     floats = holds_floats(n) or (bool(n.shape) and n.certain == "float")
     const = n.value if n.kind == "const" else None
-    return operators.ArgInfo(n.vtype, n.shape, n.label, const, floats, n.certain)
+    nan_free = floats and bool(n.shape) and certain.nan_free(n)
+    return operators.ArgInfo(n.vtype, n.shape, n.label, const, floats, n.certain, nan_free)
 
 
 def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:

@@ -26,7 +26,7 @@ INTEGER_OPS = {"quotient", "remainder", "modulo", "even?", "odd?"}
 class ArgInfo:
     """What the inference needs to know of an argument."""
 
-    __slots__ = ("vtype", "shape", "label", "const", "floats", "certain")
+    __slots__ = ("vtype", "shape", "label", "const", "floats", "certain", "nan_free")
 
     def __init__(
         self,
@@ -36,6 +36,7 @@ class ArgInfo:
         const: object = None,
         floats: bool = False,
         certain: str | None = None,
+        nan_free: bool = False,
     ) -> None:
         self.vtype = vtype
         self.shape = shape
@@ -43,6 +44,7 @@ class ArgInfo:
         self.const = const
         self.floats = floats  # known to hold floats: float() beats .item()
         self.certain = certain  # what it certainly holds (certain.py), None: unknown
+        self.nan_free = nan_free  # a vector of floats that holds no NaN
 
 
 def arity(op: str) -> tuple[int, int | None]:
@@ -341,6 +343,11 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
         # .item() costs ~1 us on a numpy scalar; float() a tenth of that, but is only
         # right when the elements are known to be floats (an int vector stays exact)
         reduce = f"{args[0]}.{op[7:]}()"
+        if infos[0].nan_free:
+            # Python's min over the elements as floats: a third of numpy's cost on short
+            # vectors, and the same number unless it is a zero, whose sign numpy's
+            # reduction may choose otherwise: then numpy's answer
+            return f"(__x if (__x := {op[7:]}({args[0]}.tolist())) != 0.0 else float({reduce}))"
         return f"float({reduce})" if infos[0].floats else f"{reduce}.item()"
     if op == "vector-arg-max":
         return f"int({args[0]}.argmax())"

@@ -86,6 +86,14 @@ def test_an_exact_number_given_to_a_float_input_becomes_a_float():
     rt.set_input("v", [3, 4])
     rt.step()
     assert repr(rt.value("m")) == "3.0"
+    # an exact default takes an inexact number as it is: only "a number" is known
+    rt.eval("(define-input k 0)\n(define-signal j (min k 1))")
+    rt.set_input("k", 0.5)
+    rt.step()
+    assert repr(rt.value("j")) == "0.5"
+    rt.set_input("k", 3)
+    rt.step()
+    assert repr(rt.value("j")) == "1"
 
 
 def test_a_float_state_element_stays_a_float_across_a_relink():
@@ -112,3 +120,27 @@ def test_a_feedback_loop_through_previous_keeps_its_float_fact(x):
         assert rt.value("acc") == want and type(rt.value("acc")) is float
         want = float(min(want + x, 4))
     assert "__min" not in rt.generated_source("acc")
+
+
+def test_a_reduction_of_a_float_input_gives_numpys_answer_zeros_and_infinities_too():
+    import numpy as np
+
+    rt = Runtime()
+    rt.eval("""(define-input v (make-vector 4 0.0))
+(define-signal lo (vector-min v))
+(define-signal hi (vector-max (vector-region v 1 3)))""")
+    assert ".tolist()" in rt.generated_source("lo")
+    cases = [
+        [0.0, -0.0, 1.0, 2.0],
+        [-0.0, 0.0, -0.0, 0.0],
+        [3.5, math.inf, -math.inf, 0.0],
+        [1.0, 2.0, 2.0, -0.0],
+        [-5.0, 7.25, 1e300, -1e-300],
+    ]
+    for v in cases:
+        rt.set_input("v", v)
+        rt.step()
+        a = np.array(v)
+        for name, want in (("lo", float(a.min())), ("hi", float(a[1:4].max()))):
+            got = rt.value(name)
+            assert got == want and math.copysign(1, got) == math.copysign(1, want), (name, v)
