@@ -2,7 +2,7 @@
 
 `Compiler.compile(x, scope, tail, span)` checks the shape of `x`, expands macros,
 resolves every variable to a frame slot or a global cell, and returns a node. The
-special forms live in `SPECIAL_FORMS` (filled by forms.py with `@special`); the
+special forms live in `SPECIAL_FORMS` (filled by forms*.py with `@special`); the
 interpreter binds them as `SpecialForm` values of global cells, so a program may
 shadow or redefine them like any other name.
 """

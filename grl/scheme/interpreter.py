@@ -17,6 +17,8 @@ from grl.reader.datum import UNSPECIFIED, MString, Pair, Symbol, list_to_python
 from grl.scheme import (  # noqa: F401  (register forms)
     control,
     forms,
+    forms_binding,
+    forms_conditional,
     forms_derived,
     forms_syntax,
     lib,  # noqa: F401  (register the standard procedures)
