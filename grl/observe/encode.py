@@ -7,7 +7,7 @@ the recording's writer process for the file (grl/observe/writer.py), so that enc
 a cycle never costs the control loop more than gathering it.
 
   kind     payload                                     message
-  value    (cycle, time, value)                        JSON {"cycle","time","value"}
+  value    (cycle, time, value as Runtime.sampler reads it)   JSON {"cycle","time","value"}
   plans    (cycle, time, [(name, is_plan, running, state)])   JSON {"cycle","time","plans"}
   log      (time, level, text)                         foxglove.Log
   pose     (time, x, y, heading)                       foxglove.PoseInFrame
@@ -15,24 +15,34 @@ a cycle never costs the control loop more than gathering it.
   scene    (time, id, lines, cylinders)                foxglove.SceneUpdate
 
 Lengths arrive in millimetres and leave in metres, in the frame "world".
+
+A recording sends each cycle's values and plans as one record (CYCLE, log time, cycle,
+time, what Runtime.sampler read: the values in the order of the last "values" record,
+then the plans' states; the plans' rows, or None when they have not changed), so the
+loop pays for one tuple a cycle, not one a channel.
 """
 
 from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 
 import numpy as np
 
-from .values import to_json
+from . import protobuf
+from .values import value_encoder
 
 FRAME = "world"
+_FRAME = FRAME.encode()
+CYCLE = 0  # the head of a cycle's record (a channel's own messages start with its id)
 
 
 def make_channel(kind: str, topic: str, spec: object, context):
     """A channel of this kind in a foxglove context (`spec`: a value channel's schema)."""
     import foxglove
     from foxglove import channels
+    from foxglove import messages as m
 
     if kind == "value":
         return foxglove.Channel(
@@ -40,28 +50,29 @@ def make_channel(kind: str, topic: str, spec: object, context):
         )
     if kind == "plans":
         return foxglove.Channel(topic, schema=PLANS_SCHEMA, context=context)
-    cls = {
-        "log": channels.LogChannel,
-        "pose": channels.PoseInFrameChannel,
-        "scan": channels.LaserScanChannel,
-        "scene": channels.SceneUpdateChannel,
-    }[kind]
+    if kind in ("pose", "scan"):  # encoded here (protobuf.py): a channel of bytes
+        message = m.PoseInFrame if kind == "pose" else m.LaserScan
+        return foxglove.Channel(
+            topic, schema=message.get_schema(), message_encoding="protobuf", context=context
+        )
+    cls = {"log": channels.LogChannel, "scene": channels.SceneUpdateChannel}[kind]
     return cls(topic, context=context)
 
 
 def encode(kind: str, payload: tuple) -> object:
-    """The message of one payload."""
-    if kind == "value":
-        cycle, t, v = payload
-        return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"value":{to_json(v)}}}'.encode()
+    """The message of one payload (a value channel's: `encoder`, which knows its schema)."""
+    if kind == "pose":
+        t, x, y, heading = payload
+        return protobuf.pose_in_frame(_FRAME, t, x / 1000, y / 1000, heading)
+    if kind == "scan":
+        t, x, y, heading, ranges = payload  # ranges: float64 bytes in mm (cheap to send)
+        n = len(ranges) // 8
+        metres = (np.frombuffer(ranges) / 1000).tobytes()
+        end = 2 * math.pi * (n - 1) / max(n, 1)
+        return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres)
     if kind == "plans":
         cycle, t, rows = payload
-        body = ",".join(
-            f'{{"name":{json.dumps(n)},"kind":"{"plan" if p else "action"}",'
-            f'"running":{"true" if r else "false"},"state":{json.dumps(s)}}}'
-            for n, p, r, s in rows
-        )
-        return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"plans":[{body}]}}'.encode()
+        return plans_message(cycle, t, plans_body(rows))
     from foxglove import messages as m
 
     if kind == "log":
@@ -70,21 +81,6 @@ def encode(kind: str, payload: tuple) -> object:
             level
         ]
         return m.Log(timestamp=_stamp(t), level=level, message=text, name="grl")
-    if kind == "pose":
-        t, x, y, heading = payload
-        return m.PoseInFrame(timestamp=_stamp(t), frame_id=FRAME, pose=_pose(x, y, heading))
-    if kind == "scan":
-        t, x, y, heading, ranges = payload  # ranges: float64 bytes (cheap to send)
-        ranges = (np.frombuffer(ranges) / 1000).tolist()
-        n = len(ranges)
-        return m.LaserScan(
-            timestamp=_stamp(t),
-            frame_id=FRAME,
-            pose=_pose(x, y, heading),
-            start_angle=0.0,
-            end_angle=2 * math.pi * (n - 1) / max(n, 1),
-            ranges=ranges,
-        )
     if kind == "scene":
         t, entity, lines, cylinders = payload
         return m.SceneUpdate(
@@ -99,6 +95,27 @@ def encode(kind: str, payload: tuple) -> object:
             ]
         )
     raise ValueError(f"no channel kind {kind!r}")
+
+
+def encoder(kind: str, spec: object) -> Callable[[tuple], object]:
+    """The message maker of one kind of channel (a value channel's from its schema)."""
+    if kind == "value":
+        make = value_encoder(spec)
+        return lambda payload: make(*payload)
+    return lambda payload: encode(kind, payload)
+
+
+def plans_body(rows: list) -> str:
+    """The /grl/plans rows as JSON (a recording makes it again only when they change)."""
+    return ",".join(
+        f'{{"name":{json.dumps(n)},"kind":"{"plan" if p else "action"}",'
+        f'"running":{"true" if r else "false"},"state":{json.dumps(s)}}}'
+        for n, p, r, s in rows
+    )
+
+
+def plans_message(cycle: int, t: float, body: str) -> bytes:
+    return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"plans":[{body}]}}'.encode()
 
 
 PLANS_SCHEMA = {

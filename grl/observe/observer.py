@@ -11,9 +11,10 @@ Channels (the same live and in a file; docs/observe.md):
 A host adds its own (the simulator's robot and world: grl/observe/scene.py).
 
 The host calls `publish()` after each cycle, holding the runtime's lock, so every
-value comes from one cycle. It gathers payloads (grl/observe/encode.py); the file's
-writer process encodes them, and the server encodes only what a viewer subscribed.
-A viewer that does not read costs messages, never a wait.
+value comes from one cycle. It reads the cycle in one call (`Runtime.sampler`) and
+gathers payloads (grl/observe/encode.py); the file's writer process encodes them, and
+the server encodes only what a viewer subscribed. A viewer that does not read costs
+messages, never a wait.
 """
 
 from __future__ import annotations
@@ -23,11 +24,13 @@ import itertools
 import json
 from collections.abc import Callable, Iterable
 
+import numpy as np
+
 from grl.errors import GrlError
 
-from .encode import encode, make_channel
+from .encode import CYCLE, encode, make_channel
 from .sinks import FileSink, ServerSink
-from .values import schema_of, type_name
+from .values import schema_of, type_name, value_encoder
 
 _ids = itertools.count(1)
 
@@ -51,16 +54,24 @@ class Topic:
         observer.topics[topic] = self
 
     def log(self, payload: tuple, log_time: int) -> None:
-        self.last = (payload, log_time)
         if self.batch is not None:  # sent when the Observer flushes, after the cycle
             self.batch.append((self.id, log_time, payload))
+        if self.live is not None:
+            self.send(payload, log_time)
+
+    def send(self, payload: tuple, log_time: int) -> None:
+        """To the viewers only (and kept for one that subscribes later)."""
+        self.last = (payload, log_time)
         if self.live is not None and self.live.has_sinks():
-            self.live.log(encode(self.kind, payload), log_time=log_time)
+            self.live.log(self.encode(payload), log_time=log_time)
+
+    def encode(self, payload: tuple) -> object:
+        return encode(self.kind, payload)
 
     def resend(self) -> None:
         """Send the last message again, to the viewers only."""
         if self.last is not None and self.live is not None:
-            self.live.log(encode(self.kind, self.last[0]), log_time=self.last[1])
+            self.live.log(self.encode(self.last[0]), log_time=self.last[1])
 
     def close(self) -> None:
         if self.file is not None:
@@ -85,7 +96,11 @@ class ValueTopic(Topic):
             },
             "required": ["cycle", "time", "value"],
         }
+        self._encode = value_encoder(schema)
         super().__init__(observer, "value", topic, schema)
+
+    def encode(self, payload: tuple) -> bytes:
+        return self._encode(*payload)  # (cycle, time, the value as the sampler reads it)
 
 
 def _key(value: object) -> str:
@@ -112,6 +127,9 @@ class Observer:
         self._step = None
         self._values: list[ValueTopic] = []
         self._callees: list[tuple[str, bool]] = []
+        self._sample: Callable[[], tuple] = tuple
+        self._plans: tuple | None = None  # the plans' (running, state) last published
+        self._rows: list[tuple] = []
         self._running: dict[str, bool] = {}
         self.file = FileSink(record, self._metadata(program, host)) if record else None
         self.server: ServerSink | None = None
@@ -192,38 +210,55 @@ class Observer:
                     del self.topics[t.topic]
         self._values = keep
         self._callees = _callees(rt)
+        names, plans = [t.name for t in keep], [n for n, _ in self._callees]
+        self._sample = rt.sampler(names, plans, vector=np.ndarray.tolist)  # cheap to pickle
+        self._plans = None  # the rows go out again at the next cycle
+        if self.file is not None:  # the order of the values in each cycle's record
+            self.file.add(("values", [t.id for t in keep], self.plans.id))
 
     def publish(self) -> None:
         """Publish the cycle that just ran."""
         rt = self.rt
         if rt.generation != self._step:
             self._relink()
+        try:
+            sample = self._sample()
+        except GrlError:  # the last cycle ran the program before a redefinition (a host
+            self._step = None  # that does not hold rt.lock): from the next cycle on
+            return
         cycle, t = rt.cycle - 1, rt.time
         ns = round(t * 1e9)
-        value = rt.value
-        for topic in self._values:  # gathered even if no sink takes it: it is latched
-            topic.log((cycle, t, value(topic.name)), ns)
-        self._publish_plans(cycle, t, ns)
+        rows = None  # in the file: unchanged since the last cycle
+        if self._callees:
+            plans = sample[len(self._values) :]
+            if plans != self._plans:
+                self._plans = plans
+                rows = self._rows = self._plan_rows(plans, cycle)
+        elif self._plans is None:
+            self._plans = ()
+            rows = self._rows = []
+        if self.file is not None:  # the values first, then the plans (which it skips)
+            self.file.batch.append((CYCLE, ns, cycle, t, sample, rows))
+        if self.server is not None:  # kept even if no viewer takes it: it is latched
+            for topic, v in zip(self._values, sample):
+                topic.send((cycle, t, v), ns)
+            self.plans.send((cycle, t, self._rows), ns)
         for extra in self.extras:
             extra(cycle, t, ns)
         if self.file is not None and len(self.file.batch) >= self.file.BATCH:
             self.file.flush()
 
-    def _publish_plans(self, cycle: int, t: float, ns: int) -> None:
-        rt = self.rt
+    def _plan_rows(self, plans: tuple, cycle: int) -> list[tuple]:
+        """The /grl/plans rows, and a log line for each start and stop."""
         rows = []
-        for name, is_plan in self._callees:
-            running = rt.running(name)
-            state = (
-                rt.plan_state(name)
-                if is_plan
-                else (f"{name}: running" if running else f"{name}: idle")
-            )
+        for (name, is_plan), (running, state) in zip(self._callees, plans):
+            if not is_plan:
+                state = f"{name}: running" if running else f"{name}: idle"
             rows.append((name, is_plan, running, state))
             if self._running.get(name, False) != running:
                 self._running[name] = running
                 self.log(f"{name} {'started' if running else 'stopped'}", cycle=cycle)
-        self.plans.log((cycle, t, rows), ns)
+        return rows
 
     def log(self, text: str, level: str = "info", cycle: int | None = None) -> None:
         """A line on /grl/log (level info, warning or error): a redefinition, an error,

@@ -9,8 +9,9 @@ only when a sink is asked for.
 from __future__ import annotations
 
 import json
+import os
 import pickle
-import queue
+import select
 import sys
 import threading
 import time
@@ -23,6 +24,8 @@ BACKLOG = 1 << 16
 """Messages buffered per viewer: a viewer that keeps up gets every cycle of a fast run;
 one that stops reading loses the oldest messages (the loop never waits for it)."""
 
+
+PIPE_SIZE = 1 << 20  # bytes the pipe to a recording's writer holds: some 3,000 cycles
 
 DRAIN = 0.5  # seconds a server stays up after the run, so the last messages get out
 RESEND_AFTER = 0.1  # seconds from a subscription to the resend of the last message
@@ -53,9 +56,11 @@ def parse_address(text: str) -> tuple[str, int]:
 
 class FileSink:
     """An MCAP file, written by a process of its own (grl/observe/writer.py) from the
-    payloads the control loop gathers, sent in batches."""
+    payloads the control loop gathers, sent in pickled batches on a pipe that never
+    makes the loop wait: what the pipe does not take yet waits in `pending` (the pipe
+    is made 1 MiB where the system lets it) and goes at the next flush."""
 
-    BATCH = 1024  # payloads per batch sent
+    BATCH = 256  # payloads per batch sent: the writer is never far behind, nor the close
 
     def __init__(self, path: str, metadata: dict[str, str]) -> None:
         import subprocess
@@ -63,38 +68,51 @@ class FileSink:
         foxglove_module()  # the clear error here, not in the writer
         self.path = path
         self.batch: list[tuple] = []
+        self.pending = bytearray()
         self.process = subprocess.Popen(
             [sys.executable, "-m", "grl.observe.writer"],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
         )
+        self._fd = self.process.stdin.fileno()
         self._send([("start", path, metadata)])
+        self._write(block=True)
         answer = self._answer()
         if "error" in answer:
             self.process.wait()
             raise GrlError(f"cannot write {path}: {answer['error']}")
-        # the pipe's writes wait while the writer is behind: a thread waits, not the loop
-        self._queue: queue.SimpleQueue = queue.SimpleQueue()
-        self._failed: GrlError | None = None
-        self._thread = threading.Thread(target=self._sending, name="grl-mcap-sender", daemon=True)
-        self._thread.start()
+        try:
+            import fcntl
 
-    def _sending(self) -> None:
-        while (batch := self._queue.get()) is not None:
-            try:
-                self._send(batch)
-            except GrlError as e:
-                self._failed = e
+            fcntl.fcntl(self._fd, fcntl.F_SETPIPE_SZ, PIPE_SIZE)
+        except (ImportError, AttributeError, OSError):
+            pass  # the system's size: more waits in `pending`
+        try:
+            os.set_blocking(self._fd, False)
+            self._blocking = False
+        except OSError:  # a system whose pipes cannot: the loop waits while the writer is behind
+            self._blocking = True
 
     def _send(self, batch: list) -> None:
         from .writer import HEADER
 
         data = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
-        try:
-            self.process.stdin.write(HEADER.pack(len(data)) + data)
-            self.process.stdin.flush()
-        except (BrokenPipeError, OSError):
-            raise GrlError(f"the writer of {self.path} stopped") from None
+        self.pending += HEADER.pack(len(data))
+        self.pending += data
+
+    def _write(self, block: bool = False) -> None:
+        """Give the pipe what it takes now (everything, if `block`)."""
+        while self.pending:
+            try:
+                n = os.write(self._fd, self.pending)
+            except BlockingIOError:
+                if not block:
+                    return
+                select.select([], [self._fd], [])
+                continue
+            except OSError:
+                raise GrlError(f"the writer of {self.path} stopped") from None
+            del self.pending[:n]
 
     def _answer(self) -> dict:
         line = self.process.stdout.readline()
@@ -109,24 +127,24 @@ class FileSink:
             self.flush()
 
     def flush(self) -> None:
-        if self._failed is not None:
-            raise self._failed
         if self.batch:  # the list stays: topics append to it
-            batch = self.batch[:]
+            self._send(self.batch)
             self.batch.clear()
-            self._queue.put(batch)
+        self._write(block=self._blocking)
 
     def close(self, metadata: dict[str, str] | None = None) -> None:
         """Finish the file: everything sent is written before this returns."""
         if self.process.poll() is not None:
             return
         self.add(("end", metadata or {}))
-        self.flush()
-        self._queue.put(None)
-        self._thread.join()
+        if self.batch:
+            self._send(self.batch)
+            self.batch.clear()
+        self._write(block=True)
         self.process.stdin.close()
         answer = self._answer()
-        self.process.wait(timeout=30)
+        # a writer that said "closed" is exiting: wait for it without Popen's polling
+        self.process.wait(timeout=None if "closed" in answer else 30)
         if "closed" not in answer:
             raise GrlError(f"the recording {self.path} could not be finished")
 

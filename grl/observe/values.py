@@ -6,17 +6,26 @@ symbols are strings, vectors are arrays, groups are objects with their field nam
 value JSON cannot hold exactly (an exact fraction, a complex number) is a string of
 its Scheme text.
 
-Encoding is on every cycle's path, so it builds text directly instead of going
-through json.dumps of a Python structure.
+A recording encodes every value of every cycle, so `value_encoder` makes each
+channel's messages with orjson where it is installed (the `observe` extra; some ten
+times faster than Python's float formatting), and checks its output: a non-finite
+number (which orjson writes as null) or a value orjson does not take goes through
+`to_json`, which builds the text directly.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 
 import numpy as np
 
 from grl.reader import Symbol, write_string
+
+try:
+    import orjson
+except ImportError:  # the recording works without it, more slowly
+    orjson = None
 
 
 def to_json(v: object) -> str:
@@ -32,6 +41,10 @@ def to_json(v: object) -> str:
         return _array(v)
     if t is Symbol:
         return json.dumps(v.name)
+    if t is dict:  # a group as value_encoder's plain form gives it
+        return "{" + ",".join(f"{json.dumps(f)}:{to_json(p)}" for f, p in v.items()) + "}"
+    if t is list:  # a vector as a recording reads it (Runtime.sampler's tolist)
+        return "[" + ",".join(map(to_json, v)) + "]"
     fields = getattr(v, "fields", None)
     if fields is not None:  # a group
         return "{" + ",".join(f'"{f}":{to_json(p)}' for f, p in zip(fields, v.values)) + "}"
@@ -62,6 +75,56 @@ def _array(a: np.ndarray) -> str:
     if a.dtype.kind == "b":
         return json.dumps(a.tolist())
     return json.dumps(a.tolist(), default=write_string)
+
+
+def value_encoder(schema: dict) -> Callable[[int, float, object], bytes]:
+    """The messages `{"cycle", "time", "value"}` of a value channel whose JSON schema is
+    `schema`, from the value as the Observer's `Runtime.sampler` reads it (a group: the
+    tuple of its fields' values; a vector: a list, nested for a matrix)."""
+    plain = _plain(schema["properties"]["value"])
+
+    def slow(cycle: int, t: float, v: object) -> bytes:
+        v = plain(v) if plain is not None else v
+        return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"value":{to_json(v)}}}'.encode()
+
+    if orjson is None:
+        return slow
+    dumps, option = orjson.dumps, orjson.OPT_SERIALIZE_NUMPY
+
+    def fast(cycle: int, t: float, v: object) -> bytes:
+        try:
+            value = plain(v) if plain is not None else v
+            out = dumps(
+                {"cycle": cycle, "time": round(t, 9), "value": value},
+                default=_default,
+                option=option,
+            )
+        except TypeError:  # an integer beyond 64 bits, a vector orjson does not take
+            return slow(cycle, t, v)
+        return out if b"null" not in out else slow(cycle, t, v)  # ±inf is 1e999, not null
+
+    return fast
+
+
+def _default(v: object) -> object:
+    """What orjson writes for a value it does not know: a symbol's name, or the Scheme
+    text (a rational, a complex number)."""
+    if type(v) is Symbol:
+        return v.name
+    if isinstance(v, (np.bool_, np.integer, np.floating)):
+        return v.item()
+    return write_string(v)
+
+
+def _plain(schema: dict) -> Callable[[tuple], dict] | None:
+    """A group's tuple of field values as a dict of its fields (None: not a group)."""
+    if schema.get("type") != "object":
+        return None
+    fields = schema["required"]
+    inner = [_plain(schema["properties"][f]) for f in fields]
+    if not any(inner):
+        return lambda v: dict(zip(fields, v))
+    return lambda v: {f: p if g is None else g(p) for f, g, p in zip(fields, inner, v)}
 
 
 def schema_of(v: object) -> dict:

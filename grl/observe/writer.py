@@ -16,8 +16,10 @@ import os
 import pickle
 import struct
 import sys
+from collections.abc import Callable
 
-from .encode import encode, make_channel
+from .encode import CYCLE, encoder, make_channel, plans_body, plans_message
+from .values import value_encoder
 
 HEADER = struct.Struct("<I")
 
@@ -30,6 +32,15 @@ def read_batches(stream):
             return
         (n,) = HEADER.unpack(head)
         yield pickle.loads(stream.read(n))
+
+
+def raw_log(channel) -> Callable[[bytes, int, None], None]:
+    """`log(message, log_time, None)` of a channel of bytes: the SDK's own, without the
+    checks of Channel.log that a writer of every cycle's values pays for each message."""
+    base = getattr(channel, "base", None)
+    if base is not None and hasattr(base, "log"):
+        return base.log
+    return lambda message, log_time, sink: channel.log(message, log_time=log_time)
 
 
 def reply(**what: object) -> None:
@@ -60,19 +71,35 @@ def main() -> int:
         reply(error=str(e))
         return 1
     reply(ok=True)
-    channels: dict[int, tuple[str, object]] = {}
+    channels: dict[int, tuple[object, Callable, object]] = {}  # id: (channel, maker, spec)
+    values: list[Callable] = []  # the channels of a cycle's record, in its order
+    makers: list[Callable] = []
+    plans = None
+    body = ""
     end: dict[str, str] = {}
     for batch in batches:
         for item in batch:
             head = item[0]
-            if type(head) is int:
-                kind, channel = channels[head]
-                channel.log(encode(kind, item[2]), log_time=item[1])
+            if head == CYCLE:
+                _, ns, cycle, t, vals, rows = item
+                for log, make, v in zip(values, makers, vals):
+                    log(make(cycle, t, v), ns, None)
+                if rows is not None:  # else the plans are as in the cycle before
+                    body = plans_body(rows)
+                plans(plans_message(cycle, t, body), ns, None)
+            elif type(head) is int:
+                channel, make, _ = channels[head]
+                channel.log(make(item[2]), log_time=item[1])
+            elif head == "values":
+                values = [raw_log(channels[i][0]) for i in item[1]]
+                makers = [value_encoder(channels[i][2]) for i in item[1]]
+                plans = raw_log(channels[item[2]][0])
             elif head == "open":
                 _, ident, kind, topic, spec = item
-                channels[ident] = (kind, make_channel(kind, topic, spec, context))
+                channel = make_channel(kind, topic, spec, context)
+                channels[ident] = (channel, encoder(kind, spec), spec)
             elif head == "close":
-                channels.pop(item[1])[1].close()
+                channels.pop(item[1])[0].close()
             elif head == "end":
                 end = item[1]
     if end:

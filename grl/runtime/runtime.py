@@ -272,6 +272,21 @@ class Runtime:
                 return where
         raise GrlError(f"{name} is not a plan")
 
+    def sampler(
+        self, names: Iterable[str], plans: Iterable[str] = (), vector: Callable | None = None
+    ) -> Callable[[], tuple]:
+        """A function that reads the last cycle in one call, for a host that records
+        every cycle (grl.observe): `read()` is a tuple with, for each of `names`, its
+        value as `value()` gives it except that a group is the tuple of its fields'
+        values and a vector is `vector(array)` (default: a copy; `np.ndarray.tolist`),
+        then for each action or plan of `plans` (running, state), the state being
+        `plan_state`'s text for a plan and None for an action. It is made for the
+        running step function: when `generation` changes, make a new one (an old one
+        raises a GrlError)."""
+        from .sampling import make_sampler
+
+        return make_sampler(self, names, plans, vector)
+
     # --- inputs and outputs ----------------------------------------------------------
 
     def set_input(self, name: str, value: object) -> None:
