@@ -1,7 +1,8 @@
 """Benchmark of 1000 plans running at once, against the same FSMs hand-written in Python.
 
-Run: python bench/plans.py (about 20 s). Each plan i calls its own action, sleeps and
-counts, for ever:
+Run: python bench/plans.py (about a minute). Two workloads, each of N = 1000 plans.
+
+(1) Each plan i calls its own action, sleeps and counts, for ever:
 
     (define-register n_i 0)
     (define-action (a_i (until 0)) (terminate-when (>= cycle until)) (* until 2))
@@ -13,34 +14,54 @@ counts, for ever:
     (start (p_i))
 
 so the plans drift apart and every state of the FSM is being executed by some plan in
-every cycle. Timed in this process, threading each one's own state from cycle to cycle:
+every cycle.
+
+(2) Each plan counts and sleeps (issue 14's workload):
+
+    (define-register r_i 0)
+    (define-plan (q_i) (while #t (set! r_i (+ r_i 1)) (sleep 25)))
+    (start (q_i))
+
+Timed in this process, interleaved (one run of each in turn, ROUNDS rounds, the median
+of each), threading each one's own state from cycle to cycle:
 
   (a) the generated step function (`rt.step_function.fn`) called directly, and
-      `rt.step()` to show the runtime's own overhead per cycle;
-  (b) the anchor: the same 1000 FSMs and actions hand-written in Python as a person
-      would (one loop over the plans, the state in lists, one `if`/`elif` per state),
-      with the same semantics: every read sees the committed state (SPEC §7), every
-      write goes to the next state, an action's self-update first and its plan's
-      writes after; it returns the same values (each n_i, each action's activation
-      and motor vector, each plan's running flag).
+      `rt.step()` to show the runtime's own overhead per cycle (workload 1);
+  (b) the anchor of workload 1: the same FSMs and actions hand-written in Python as a
+      person would (one loop over the plans, the state in lists copied once per cycle,
+      one `if`/`elif` per state), with the same semantics: every read sees the
+      committed state (SPEC §7), every write goes to the next state, an action's
+      self-update first and its plan's writes after; it returns the same values (each
+      n_i, each action's activation and motor vector, each plan's running flag);
+  (c) the lean anchor, of both workloads: the same FSMs with the state updated in
+      place (each plan reads what it needs of its committed state into locals first,
+      so no copy is needed), returning the same values.
 
-Both give the same n_i, triggers and arguments for 400 cycles (checked below).
-Target (DESIGN.md): a/b <= 1.5.
+Each hand-written version gives the same counts, triggers and arguments as the
+generated code, cycle by cycle (checked below). Targets: (1) a/b <= 1.5 (DESIGN.md);
+(2) a/c <= 1.3 (issue 14).
+
+`--save DIR` writes the generated step functions' source; `--against DIR` also times
+step functions saved so by another commit (the same programs: the same state slots),
+interleaved with the rest, for before/after figures.
 """
 
 from __future__ import annotations
 
+import argparse
 import gc
-import math
+import os
+import statistics
 import time
+from pathlib import Path
 
 from grl import Runtime
 
-N = 1000
+N = int(os.environ.get("GRL_BENCH_N", "1000"))
 DT = 0.01
 WARM = 100  # cycles run before timing, so the plans have drifted apart
 CYCLES = 300  # per timed run
-REPEAT = 5  # timed runs; the best is reported
+ROUNDS = 7  # interleaved rounds: one timed run of each per round; medians reported
 LIMIT = 1_000_000
 
 
@@ -53,6 +74,7 @@ def ms_of(i: int) -> int:
 
 
 def grl_text() -> str:
+    """Workload 1."""
     out = []
     for i in range(N):
         out.append(f"""(define-register n{i} 0)
@@ -136,124 +158,295 @@ class HandWritten:
         return values, (n2, trig2, until2, ptrig2, state2, deadline2)
 
 
+class Lean:
+    """Workload 1's plans and actions updated in place: each plan reads what it needs of
+    its committed state into locals before it writes, so there is nothing to copy."""
+
+    def __init__(self) -> None:
+        self.k = [k_of(i) for i in range(N)]
+        self.ms = [float(ms_of(i)) for i in range(N)]
+
+    def initial(self) -> tuple:
+        return HandWritten.initial(self)
+
+    def step(self, st: tuple, t: float, cycle: int) -> tuple:
+        n, trig, until, ptrig, state, deadline = st
+        k, ms = self.k, self.ms
+        now = t * 1000.0
+        values = []
+        for i in range(N):
+            ni, ti, ui, pi = n[i], trig[i], until[i], ptrig[i]
+            values += (ni, ti, ui * 2, pi)
+            if ti and cycle >= ui:  # the action's self-update
+                trig[i] = False
+            s = state[i]
+            if not pi:
+                if s != IDLE:
+                    state[i] = IDLE
+                    if s == WAIT:
+                        trig[i] = False
+                continue
+            if s == IDLE:
+                s = state[i] = TEST
+            if s == TEST:
+                if ni < LIMIT:
+                    state[i] = CALL
+                else:
+                    state[i] = IDLE
+                    ptrig[i] = False
+            elif s == CALL:
+                trig[i] = True
+                until[i] = cycle + k[i]
+                state[i] = WAIT
+            elif s == WAIT:
+                if not ti:
+                    state[i] = ARM
+            elif s == ARM:
+                deadline[i] = now + ms[i]
+                state[i] = SLEEP
+            elif s == SLEEP:
+                if now >= deadline[i] - 1e-6:
+                    state[i] = SET
+            elif s == SET:
+                n[i] = ni + 1
+                state[i] = TEST
+        return values, st
+
+
+# --- workload 2 --------------------------------------------------------------------------
+
+
+def counter_text() -> str:
+    """Workload 2."""
+    out = []
+    for i in range(N):
+        out.append(
+            f"(define-register r{i} 0)\n"
+            f"(define-plan (q{i}) (while #t (set! r{i} (+ r{i} 1)) (sleep 25)))\n"
+            f"(start (q{i}))"
+        )
+    return "\n".join(out) + "\n"
+
+
+class LeanCounter:
+    """Workload 2 updated in place: test (always true), count, arm the sleep, sleep."""
+
+    def initial(self) -> tuple:
+        # r, plan trigger, plan state, sleep deadline
+        return ([0] * N, [True] * N, [IDLE] * N, [0.0] * N)
+
+    def step(self, st: tuple, t: float, cycle: int) -> tuple:
+        r, ptrig, state, deadline = st
+        now = t * 1000.0
+        values = []
+        for i in range(N):
+            ri, pi = r[i], ptrig[i]
+            values += (ri, pi)
+            s = state[i]
+            if not pi:
+                if s != IDLE:
+                    state[i] = IDLE
+                continue
+            if s == IDLE:
+                s = state[i] = TEST
+            if s == SLEEP:
+                if now >= deadline[i]:
+                    state[i] = TEST
+            elif s == TEST:
+                state[i] = SET
+            elif s == SET:
+                r[i] = ri + 1
+                state[i] = ARM
+            elif s == ARM:
+                deadline[i] = now + 25.0 - 1e-6
+                state[i] = SLEEP
+        return values, st
+
+
 # --- measuring -------------------------------------------------------------------------
 
 
-def per_cycle_us(run_cycles) -> float:
-    """Best of REPEAT runs of CYCLES cycles, in microseconds per cycle."""
-    best = math.inf
-    for _ in range(REPEAT):
-        gc.collect()
-        t = time.perf_counter()
-        run_cycles(CYCLES)
-        best = min(best, time.perf_counter() - t)
-    return best / CYCLES * 1e6
+def interleaved(runs: dict) -> dict[str, float]:
+    """`runs`: name → a function making a fresh run of `n` cycles. One timed run of
+    CYCLES cycles of each in turn, ROUNDS rounds; the median of each, us per cycle."""
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(ROUNDS):
+        for name, make in runs.items():
+            run = make()
+            gc.collect()
+            t = time.perf_counter()
+            run(CYCLES)
+            times[name].append((time.perf_counter() - t) / CYCLES * 1e6)
+    return {name: statistics.median(ts) for name, ts in times.items()}
 
 
-def generated_loop(fn, inp, st0):
-    def run(n: int) -> None:
-        st = st0
-        for c in range(WARM, WARM + n):
-            st = fn(inp, st, c * DT, DT, c)[1]
+def generated_run(fn, inp, st0):
+    def make():
+        def run(n: int) -> None:
+            st = st0
+            for c in range(WARM, WARM + n):
+                st = fn(inp, st, c * DT, DT, c)[1]
 
-    return run
+        return run
 
-
-def hand_loop(hw: HandWritten, st0):
-    def run(n: int) -> None:
-        st = st0
-        for c in range(WARM, WARM + n):
-            st = hw.step(st, c * DT, c)[1]
-
-    return run
+    return make
 
 
-def check_same(rt: Runtime, hw: HandWritten, cycles: int) -> tuple:
-    """Run both `cycles` cycles from the start; compare every count, trigger and
-    argument in every cycle. Returns the generated and hand-written states after,
-    and the number of loop iterations done."""
+def hand_run(hw, st0):
+    """A run from a copy of `st0` (the lean versions update it in place)."""
+
+    def make():
+        st = tuple(x[:] for x in st0)
+
+        def run(n: int) -> None:
+            s = st
+            for c in range(WARM, WARM + n):
+                s = hw.step(s, c * DT, c)[1]
+
+        return run
+
+    return make
+
+
+def step_run(rt: Runtime):
+    """`rt.step()`, continuing from where the runtime is."""
+
+    def make():
+        return rt.step
+
+    return make
+
+
+def slots_of(rt: Runtime, names: list[list]) -> list[tuple[int, ...]]:
+    """For each plan, the state slots of the registers named (signals of the table)."""
     sf = rt.step_function
+    where = {}
+    for j, s in enumerate(sf.slots):
+        where.setdefault(s.key[0], j)
+    return [tuple(where[sf.network.node_of(sig).key] for sig in regs) for regs in names]
 
-    def key_of(sig) -> int:
-        node = sf.network.node_of(sig)
-        return next(j for j, s in enumerate(sf.slots) if s.key[0] == node.key)
 
+def workload1_registers(rt: Runtime) -> list[list]:
     cells = rt.table.cells
-    regs = []
+    out = []
     for i in range(N):
         a = cells[f"a{i}"].definition.action
-        regs.append(
-            (
-                key_of(cells[f"n{i}"].definition),
-                key_of(a.trigger),
-                key_of(a.args["until"]),
-                key_of(cells[f"p{i}"].definition.trigger),
-            )
+        out.append(
+            [
+                cells[f"n{i}"].definition,
+                a.trigger,
+                a.args["until"],
+                cells[f"p{i}"].definition.trigger,
+            ]
         )
+    return out
+
+
+def workload2_registers(rt: Runtime) -> list[list]:
+    cells = rt.table.cells
+    return [[cells[f"r{i}"].definition, cells[f"q{i}"].definition.trigger] for i in range(N)]
+
+
+def check_same(rt: Runtime, hws: list, regs: list[tuple[int, ...]], cycles: int) -> tuple:
+    """Run the generated code and each hand-written version `cycles` cycles from the
+    start; compare every register of `regs` (slots per plan; the hand-written state
+    holds them as its first lists, in that order) in every cycle. Returns the states
+    after, and the sum of the first register (the loop iterations done)."""
+    sf = rt.step_function
     st = [s.init for s in sf.slots]
     for *_, jp in regs:  # what the top-level (start (p_i)) does before cycle 0
         st[jp] = True
-    hst = hw.initial()
+    hsts = [hw.initial() for hw in hws]
     for c in range(cycles):
         _, st = sf.fn([], st, c * DT, DT, c)
-        _, hst = hw.step(hst, c * DT, c)
-        for i, (jn, jt, ju, jp) in enumerate(regs):
-            got = (st[jn], st[jt], st[ju], st[jp])
-            want = (hst[0][i], hst[1][i], hst[2][i], hst[3][i])
-            if got != want:
-                raise AssertionError(f"cycle {c}, plan {i}: generated {got}, hand {want}")
-    return st, hst, sum(st[jn] for jn, *_ in regs)
+        for k, hw in enumerate(hws):
+            _, hsts[k] = hw.step(hsts[k], c * DT, c)
+        for i, js in enumerate(regs):
+            got = tuple(st[j] for j in js)
+            for hw, hst in zip(hws, hsts):
+                want = tuple(hst[m][i] for m in range(len(js)))
+                if got != want:
+                    name = type(hw).__name__
+                    raise AssertionError(f"cycle {c}, plan {i}: generated {got}, {name} {want}")
+    return st, hsts, sum(st[js[0]] for js in regs)
+
+
+def load(text: str, name: str) -> tuple[Runtime, float]:
+    rt = Runtime(dt=DT)
+    t = time.perf_counter()
+    rt.eval(text, name)
+    return rt, time.perf_counter() - t
+
+
+def saved(directory: str | None, name: str, like, st):
+    """The step function saved by `--save` in `directory` (another commit's), bound to
+    the namespace of `like` (this one's), as a run; None without `--against`."""
+    if directory is None:
+        return None
+    ns = dict(like.__globals__)
+    source = (Path(directory) / f"{name}.py").read_text()
+    exec(compile(source, f"<{name} saved>", "exec"), ns)  # noqa: S102  (our own output)
+    return generated_run(ns["__grl_step"], [], st)
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--save", help="write the generated step functions' source here")
+    ap.add_argument("--against", help="also time the step functions saved in this folder")
+    args = ap.parse_args()
     t_all = time.perf_counter()
-    text = grl_text()
-    rt = Runtime(dt=DT)
-    t = time.perf_counter()
-    rt.eval(text, "<bench 1000 plans>")
-    t_load = time.perf_counter() - t
+
+    rt, t_load = load(grl_text(), "<bench 1000 plans>")
     sf = rt.step_function
-    hw = HandWritten()
-    st, hst, _ = check_same(rt, hw, WARM)
-    *_, counts = check_same(rt, hw, WARM + CYCLES)
+    hw, lean = HandWritten(), Lean()
+    regs = slots_of(rt, workload1_registers(rt))
+    st, (hst, lst), _ = check_same(rt, [hw, lean], regs, WARM)
+    *_, counts = check_same(rt, [hw, lean], regs, WARM + CYCLES)
     lines = len(sf.source.splitlines())
     print(
-        f"{N} plans and {N} actions: {len(sf.slots)} state slots, {lines} generated "
-        f"lines; loaded in {t_load:.1f} s"
+        f"workload 1: {N} plans and {N} actions: {len(sf.slots)} state slots, {lines} "
+        f"generated lines; loaded in {t_load:.1f} s; counts, triggers and arguments "
+        f"agree over {WARM + CYCLES} cycles ({counts} loop iterations done in all)"
     )
+    rt2, t_load2 = load(counter_text(), "<bench 1000 counters>")
+    sf2 = rt2.step_function
+    lean2 = LeanCounter()
+    regs2 = slots_of(rt2, workload2_registers(rt2))
+    st2, (lst2,), _ = check_same(rt2, [lean2], regs2, WARM)
+    *_, counts2 = check_same(rt2, [lean2], regs2, WARM + CYCLES)
     print(
-        f"correctness: counts, triggers and arguments agree over {WARM + CYCLES} cycles "
-        f"({counts} loop iterations done in all)"
+        f"workload 2: {N} plans: {len(sf2.slots)} state slots, "
+        f"{len(sf2.source.splitlines())} generated lines; loaded in {t_load2:.1f} s; "
+        f"counts agree over {WARM + CYCLES} cycles ({counts2} counted in all)"
     )
-
-    t_a = per_cycle_us(generated_loop(sf.fn, [], st))
     rt.step(WARM)
-    t_step = per_cycle_us(rt.step)
-    t_b = per_cycle_us(hand_loop(hw, hst))
-    print(f"{'(a) generated step function':36} {t_a:8.1f} us/cycle")
-    print(f"{'(a) rt.step()':36} {t_step:8.1f} us/cycle  (runtime overhead {t_step - t_a:+.1f} us)")
-    print(f"{'(b) hand-written FSMs':36} {t_b:8.1f} us/cycle")
-    print(f"a/b = {t_a / t_b:.2f}  (target <= 1.5)")
-    diagnose(sf, st)
+    if args.save:
+        Path(args.save).mkdir(parents=True, exist_ok=True)
+        (Path(args.save) / "workload1.py").write_text(sf.source)
+        (Path(args.save) / "workload2.py").write_text(sf2.source)
+    runs = {
+        "1 (a) generated": generated_run(sf.fn, [], st),
+        "1 (a) rt.step()": step_run(rt),
+        "1 (b) hand-written": hand_run(hw, hst),
+        "1 (c) lean": hand_run(lean, lst),
+        "2 (a) generated": generated_run(sf2.fn, [], st2),
+        "2 (c) lean": hand_run(lean2, lst2),
+    }
+    for w, (f, s) in {"1": (sf.fn, st), "2": (sf2.fn, st2)}.items():
+        other = saved(args.against, f"workload{w}", f, s)
+        if other is not None:
+            runs[f"{w} (a') generated, saved"] = other
+    us = interleaved(runs)
+    for name, v in us.items():
+        print(f"{name:32} {v:8.1f} us/cycle")
+    print(f"workload 1: a/b = {us['1 (a) generated'] / us['1 (b) hand-written']:.2f} (<= 1.5)")
+    print(f"workload 1: a/c = {us['1 (a) generated'] / us['1 (c) lean']:.2f}")
+    print(f"workload 2: a/c = {us['2 (a) generated'] / us['2 (c) lean']:.2f} (<= 1.3)")
+    for w, lean_name in (("1", "1 (c) lean"), ("2", "2 (c) lean")):
+        name = f"{w} (a') generated, saved"
+        if name in us:
+            print(f"workload {w}: saved a'/c = {us[name] / us[lean_name]:.2f}")
     print(f"total {time.perf_counter() - t_all:.0f} s")
-
-
-def diagnose(sf, st) -> None:
-    """Where the generated time goes: the step function cut after its signals (every
-    register loaded, every signal the plans read computed, the next-state list), and
-    after the actions' self-updates; the rest is the plans' states and the return."""
-    lines = sf.source.splitlines()
-    nx = next(i for i, line in enumerate(lines) if line.startswith("    __nx = "))
-    plans = next(i for i, line in enumerate(lines) if line.startswith("    # plan ")) - 1
-    for label, cut in (
-        ("signals and next-state list", nx + 1),
-        ("  + the actions' self-updates", plans),
-    ):
-        ns = dict(sf.fn.__globals__)
-        src = "\n".join(lines[:cut] + ["    return (), __nx"]) + "\n"
-        exec(compile(src, "<cut>", "exec"), ns)
-        t = per_cycle_us(generated_loop(ns["__grl_step"], [], st))
-        print(f"{'  (a) ' + label:36} {t:8.1f} us/cycle")
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ import numpy as np
 
 from grl.signals.machine import Emission
 
-from . import certain, folding, operators, support
+from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Line, assemble, build, global_index
 from .link import DELAYED, GroupNode, Network, Node, holds_floats
 
@@ -123,10 +123,16 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         return len(slots) - 1
 
     folds = folding.folds(net)
+    placed = parts.place(net) if net.machines else {}  # computed in a plan state, or unread
+    local: dict[object, list[Line]] = {}  # a part of an element's code → its lines
     for n in net.nodes:
         text = _node_code(n, code, ns, slot, state_slot, folds)
         if text is not None:
-            body.append(Line(text, n, n.label))
+            where = placed.get(id(n), parts.EVERY)
+            if where is parts.EVERY:
+                body.append(Line(text, n, n.label))
+            elif where is not parts.UNREAD:
+                local.setdefault(where, []).append(Line(text, n, n.label))
     for n in net.nodes:
         if n.kind == "state":
             for j, text in _state_updates(n, code, state_slot[id(n)]):
@@ -160,8 +166,13 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         roots[name] = root(x, name, net.spans.get(name))
     nx_code = f"[{', '.join(nx)}]"
     if net.machines:
-        tail.append(Line(f"    __nx = {nx_code}", None, None, raw=True))
-        _emit_machines(net, tail, code, state_slot, ns)
+        # a copy of the committed state with the state elements' next values written
+        # in: a register (written only by elements and the host) keeps its value unread
+        tail.append(Line("    __nx = __st[:]", None, None, raw=True))
+        for j, text, n in updates:
+            if j is not None and n.op != "register":
+                tail.append(Line(f"    __nx[{j}] = {text}", n, None, raw=True))
+        _emit_machines(net, tail, code, state_slot, ns, placed, local)
         nx_code = "__nx"
     a = Assembly()
     a.ns, a.code, a.tail, a.nx = ns, code, tail, nx_code
@@ -236,15 +247,37 @@ def _belongs(label: str, lineno: int, signal_lines: dict[str, list[int]]) -> Non
         signal_lines.setdefault(name, []).append(lineno)
 
 
-def _emit_machines(net: Network, out: list[Line], code: dict, state_slot: dict, ns: dict) -> None:
+def _emit_machines(
+    net: Network,
+    out: list[Line],
+    code: dict,
+    state_slot: dict,
+    ns: dict,
+    placed: dict[int, object],
+    local: dict[object, list[Line]],
+) -> None:
     """The code of the network's state-machine elements (actions, plans), each family
-    emitting its own through an Emission (grl/signals/machine.py)."""
+    emitting its own through an Emission (grl/signals/machine.py); the lines of the
+    signals only one part reads (`local`, parts.py) go where that part asks for them."""
+    handed: dict[str, Line] = {}  # a local line's text → its Line
+    current_part: list = [parts.EVERY]
 
     def code_of(sig: object) -> str:
         node = net.node_of(sig)
         if id(node) not in code:
             return _literal(node.value, ns, f"__k_plan{len(ns)}")
+        where = placed.get(id(node), parts.EVERY)
+        if where is not parts.EVERY and where is not current_part[0]:
+            raise AssertionError(f"{node.label} is read where its placed_reads do not say")
         return code[id(node)]
+
+    def local_lines(part: object) -> list[str]:
+        current_part[0] = part
+        texts = []
+        for line in local.pop(part, ()):
+            texts.append(line.text().strip())
+            handed[texts[-1]] = line
+        return texts
 
     def slot_of(sig: object) -> int:
         return state_slot[id(net.node_of(sig))]
@@ -255,13 +288,20 @@ def _emit_machines(net: Network, out: list[Line], code: dict, state_slot: dict, 
         return name
 
     for linked in net.machines:
-        emission = Emission(code_of, slot_of, thunk_name)
+        emission = Emission(code_of, slot_of, thunk_name, local_lines)
         current = None  # the part of an element the lines belong to, for errors
         for i, text in enumerate(linked.emit(emission)):
             if i in emission.located:
                 where = emission.located[i]
                 current = Node("op", *where) if where is not None else None
-            out.append(Line(text, current, None, raw=True))
+            line = handed.get(text.strip())  # a signal's line: errors name the signal
+            if line is not None:
+                out.append(Line(text, line.node, line.label, raw=True, span=line.span))
+            else:
+                out.append(Line(text, current, None, raw=True))
+        current_part[0] = parts.EVERY
+    if local:
+        raise AssertionError("lines placed in a part that did not ask for them")
 
 
 def _info(n: Node) -> operators.ArgInfo:

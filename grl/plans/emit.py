@@ -1,7 +1,9 @@
 """Python code for actions and plans, generated into the step function (SPEC §7).
 
 Runs after every signal of the cycle is computed and `__nx` holds the default next
-state; every read is of a committed value (the locals the step function loaded).
+state; every read is of a committed value (the locals the step function loaded). A
+signal that only one state reads is computed first in that state's code, in the
+cycles it runs (`Emission.local`, `LinkedPlans.placed_reads`).
 Writes follow the commit order of SPEC §7: self-writes first (an action's trigger
 update, a plan's completion and its own registers), then the writes of plans in
 definition order, the later winning. The code is laid out in that order — actions
@@ -53,11 +55,12 @@ def emit(actions: list[Action], fsms: list[FSM], emission: Emission) -> list[str
     """Lines (indented for the step function body) for `actions` and `fsms`, each
     state's lines located at it (what a failing line belongs to, for the error of a
     failing cycle)."""
-    code, slot, thunk_name = emission.code, emission.slot, emission.name_of
+    code, slot = emission.code, emission.slot
     out: list[str] = []
     for a in actions:
         t = slot(a.trigger)
         out += [f"    # action {a.name}", f"    if {code(a.trigger)} is not False:"]
+        out += ["        " + x for x in emission.local(a)]  # terminate-when: read if running
         out += _if(code(a.terminate_when), [f"__nx[{t}] = False"], "        ")
         stop = code(a.trigger_when)
         if stop != "False":
@@ -71,7 +74,7 @@ def emit(actions: list[Action], fsms: list[FSM], emission: Emission) -> list[str
         body.append("    __now = __t * 1000.0")
     for i, f in enumerate(fsms):
         writes.plan = i
-        body += _plan(f, code, slot, thunk_name, writes, len(body), at)
+        body += _plan(f, emission, writes, len(body), at)
     if writes.deferred:
         out.append("    __w = []")
     base = len(out)
@@ -102,10 +105,11 @@ def _goto(f: FSM, target: int, slot) -> list[str]:
     return [f"__nx[{s}] = {target}"]
 
 
-def _plan(f: FSM, code, slot, thunk_name, writes: _Writes, base: int, states_at: dict) -> list[str]:
+def _plan(f: FSM, emission: Emission, writes: _Writes, base: int, states_at: dict) -> list[str]:
+    code, slot = emission.code, emission.slot
     p = f.plan
     s = slot(p.state)
-    k = StateCode(f, code, slot, thunk_name, writes)
+    k = StateCode(f, code, slot, emission.name_of, writes)
     out = [
         f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
         f"    __ps = {code(p.state)}",
@@ -135,7 +139,8 @@ def _plan(f: FSM, code, slot, thunk_name, writes: _Writes, base: int, states_at:
         states_at[base + len(out)] = st
         out.append(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
         first = False
-        out += ["            " + line for line in vocabulary.KINDS[st.kind].code(k, st)]
+        lines = emission.local(st) + vocabulary.KINDS[st.kind].code(k, st)
+        out += ["            " + line for line in lines]
     if f.entry == DONE:
         out.append(f"        {'if' if first else 'elif'} __ps == {DONE}:")
         out += ["            " + line for line in _goto(f, DONE, slot)]

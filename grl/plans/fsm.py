@@ -42,7 +42,7 @@ class State:
         self.sid = sid
         self.kind = kind  # a state kind of vocabulary.py: do, wait, branch, ...
         self.writes: list = []  # (register signal, value signal): others' registers
-        self.own: list = []  # (register signal, value signal | "deadline"): this plan's
+        self.own: list = []  # (register, value signal | None: the state reads it): its own
         self.test = None  # the signal tested by wait/branch states
         self.next = DONE
         self.alt = DONE

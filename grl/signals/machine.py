@@ -135,17 +135,24 @@ class Emission:
     name bound to a Python object in the step function's namespace (`name_of`), and
     `locate(index, description, span)`: the line at `index` of the emitted lines (and
     those after it, up to the next located index) computes that part of an element,
-    what a failing cycle's error names; a description of None ends the part."""
+    what a failing cycle's error names; a description of None ends the part.
+
+    `local(part)`: the lines (not indented) that compute the signals only `part` reads
+    (a part named in `Linked.placed_reads`: nothing else in the network reads them and
+    SPEC does not need them every cycle), to put first in that part's code; those
+    signals are computed only in the cycles the part runs."""
 
     def __init__(
         self,
         code: Callable[[object], str],
         slot: Callable[[object], int],
         name_of: Callable[[object], str],
+        local: Callable[[object], list[str]] | None = None,
     ) -> None:
         self.code = code
         self.slot = slot
         self.name_of = name_of
+        self.local = local if local is not None else lambda part: []
         self.located: dict[int, tuple[str, Span | None] | None] = {}
 
     def locate(self, index: int, description: str | None, span: Span | None = None) -> None:
@@ -153,10 +160,16 @@ class Emission:
 
 
 class Linked:
-    """A family's elements, linked. `reads`: every signal their code reads, with its
-    owner (the linker computes each one every cycle)."""
+    """A family's elements, linked. `reads`: every signal their code reads or writes,
+    with its owner (the linker links each one)."""
 
     reads: list[tuple[object, Owner]]
+
+    def placed_reads(self) -> list[tuple[object, object]]:
+        """Every signal the emitted code reads, with the part of the code that reads it
+        (a hashable key, e.g. a plan state, handed back to `Emission.local`), or None
+        where it is read every cycle. A register only written is not read."""
+        return [(sig, None) for sig, _ in self.reads]
 
     def type_registers(self, typing: Typing) -> None:
         """Type the registers that take their type from a signal (before ordering)."""
@@ -166,7 +179,8 @@ class Linked:
 
     def emit(self, emission: Emission) -> list[str]:
         """Lines for the step function body (indented four spaces), run after every
-        signal is computed, with `__nx` holding the default next state."""
+        signal is computed, with `__nx` holding the default next state (the committed
+        one with the state elements' next values)."""
         raise NotImplementedError
 
     def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
