@@ -39,7 +39,7 @@ def install(interp: Interpreter, table: SignalTable) -> None:
     for name, part in (("compose-activation", 0), ("compose-motor-vector", 1)):
         interp.define(name, _named(_composer(interp, gtype, name, part), name, 2, 2))
     install_accumulators(interp, table)
-    interp.load(str(_GRL_SOURCE))
+    interp.load(str(_GRL_SOURCE), library=True)
 
 
 add_library("behaviors", install)  # every Runtime installs it (grl/signals/library.py)

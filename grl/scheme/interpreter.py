@@ -26,6 +26,7 @@ from grl.scheme import (  # noqa: F401  (register forms)
 )
 from grl.scheme.compiler import SPECIAL_FORMS, Compiler
 from grl.scheme.conditions import error_object
+from grl.scheme.nodes import LIBRARY_SOURCES
 from grl.scheme.primitives import PRIMITIVES, fail, primitive, wrong_type
 from grl.scheme.procedures import ContinuationInvoked, resolve
 from grl.scheme.scope import UNBOUND, global_cell
@@ -125,14 +126,17 @@ class Interpreter:
             value = self.eval_datum(datum, span)
         return value
 
-    def load(self, path: str) -> object:
-        """Evaluate the file at `path`; the value of its last form."""
+    def load(self, path: str, library: bool = False) -> object:
+        """Evaluate the file at `path`; the value of its last form. A `library`'s
+        procedures report a mistake at the program's call of them (nodes.locate)."""
         from grl.reader import read_source
 
         try:
             text = read_source(path)
         except OSError as e:
             raise error_object(f"cannot read {path}: {e.strerror}", (), category="file") from None
+        if library:
+            LIBRARY_SOURCES.add(path)
         return self.eval_string(text, path)
 
     def eval_datum(self, datum: object, span: Span | None = None) -> object:

@@ -31,11 +31,25 @@ from grl.source import Span
 
 BACKTRACE_LIMIT = 40
 
+LIBRARY_SOURCES: set[str] = set()
+"""Sources of the libraries written in GRL (`Interpreter.load(path, library=True)`,
+grl/behaviors/motors.grl): an error raised inside one of their procedures is the
+mistake of the call that reached it from a program, and is located there."""
+
 
 def locate(e: SchemeError, span: Span | None, proc: object) -> SchemeError:
-    """Give `e` the span of the innermost call it came through, and a frame."""
+    """Give `e` the span of the innermost call it came through, and a frame; an error
+    coming out of a library procedure is moved to the program's call of it, named by
+    that procedure (the library's line stays in the backtrace)."""
     if e.span is None:
         e.span = span
+    elif (
+        span is not None and e.span.source in LIBRARY_SOURCES and span.source not in LIBRARY_SOURCES
+    ):
+        e.span = span
+        name = procedure_name(proc)
+        if not e.message.startswith(f"{name}:"):
+            e.message = f"{name}: {e.message}"
     bt = e.backtrace
     if len(bt) < BACKTRACE_LIMIT:
         bt.append((procedure_name(proc), span))
