@@ -3,17 +3,21 @@ the same run without it.
 
 Run: python bench/observe.py (about a minute). For each example (patrol in the arena,
 wall-follow in the corridor, wander in the cluttered room) it times, interleaved in
-this process, blocks of CYCLES cycles of
+this process, blocks of CYCLES cycles (a two-minute run at dt 0.05, the issue's
+example) of
 
   (a) the simulator alone: `Simulation.step()` per cycle, as `grl sim` runs it;
   (b) the same, plus `Observer.publish()` into an MCAP file after each cycle, with the
       simulator's channels (pose, sonar, path): what `grl sim --record run.mcap` does.
+      The block ends when the file is finished (`Observer.close()`).
 
 Each block starts from a fresh runtime and robot, so both do the same cycles. The
 medians of REPEAT blocks are compared: wall time (what a user waits; the writer
-process runs beside the loop, so this needs a free core), and CPU time, of the loop's
-process alone and with the writer's added (which a busy machine does not change much).
-Target (DESIGN.md): b/a <= 1.25 in wall time.
+process runs beside the loop, so this needs a free core), the CPU time of the loop's
+process, and the writer's CPU time per cycle (its start-up, measured with empty
+recordings, taken out; it is given apart, with the time `Observer(...)` takes to
+start the writer). "cpu total" is (loop + writer) / alone: what the wall ratio tends
+to on a machine with no free core. Target (DESIGN.md): b/a <= 1.25 in wall time.
 """
 
 from __future__ import annotations
@@ -31,32 +35,37 @@ from grl.sim import Simulation, load_world
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 RUNS = [("patrol.grl", "arena"), ("wall-follow.grl", "corridor"), ("wander.grl", "cluttered")]
-CYCLES = 1000
+CYCLES = 2400
 REPEAT = 9
 
 
-def block(program: str, world: str, record: str | None) -> tuple[float, float, float]:
-    """Wall seconds, this process's CPU seconds, the writer's CPU seconds."""
+def _children() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def block(program: str, world: str, record: str | None, cycles: int = CYCLES) -> tuple:
+    """Wall seconds, this process's CPU seconds, the writer's CPU seconds, the seconds
+    the Observer took to start."""
     rt = Runtime(dt=0.05)
     rt.load(str(EXAMPLES / program))
     sim = Simulation(rt, load_world(world))
     obs = None
+    children = _children()
+    opened = time.perf_counter()
     if record:
         obs = Observer(rt, record=record, program=str(EXAMPLES / program))
         watch_simulation(obs, sim)
-    children = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = time.process_time()
     start = time.perf_counter()
-    for _ in range(CYCLES):
+    for _ in range(cycles):
         sim.step()
         if obs is not None:
             obs.publish()
     if obs is not None:
         obs.close()  # finishing the file is part of recording
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    writer = (after.ru_utime + after.ru_stime) - (children.ru_utime + children.ru_stime)
-    return wall, cpu, writer
+    return wall, cpu, _children() - children, start - opened
 
 
 def main() -> None:
@@ -64,8 +73,9 @@ def main() -> None:
         path = os.path.join(tmp, "run.mcap")
         print(
             f"{'run':<28} {'alone':>9} {'recording':>10} {'wall':>5} {'loop cpu':>9} "
-            f"{'+writer':>8}   (load {os.getloadavg()[0]:.1f})"
+            f"{'writer':>9} {'cpu total':>9}   (load {os.getloadavg()[0]:.1f})"
         )
+        starts, opens = [], []
         for program, world in RUNS:
             alone, recording = [], []
             block(program, world, None)  # warm up: imports, first link
@@ -73,16 +83,24 @@ def main() -> None:
             for _ in range(REPEAT):
                 alone.append(block(program, world, None))
                 recording.append(block(program, world, path))
+                size = os.path.getsize(path)
+                empty = block(program, world, path, cycles=0)  # the writer's start-up
+                starts.append(empty[2])
+                opens.append(empty[3])
             med = [statistics.median(x) for x in zip(*alone)]
             rec = [statistics.median(x) for x in zip(*recording)]
-            size = os.path.getsize(path)
+            writer = max(0.0, rec[2] - statistics.median(starts))
             print(
                 f"{program + ' in ' + world:<28} {med[0] / CYCLES * 1e6:7.1f}us "
                 f"{rec[0] / CYCLES * 1e6:8.1f}us {rec[0] / med[0]:5.2f} "
-                f"{rec[1] / med[1]:9.2f} {(rec[1] + rec[2]) / med[1]:8.2f}   "
-                f"({size / CYCLES:.0f} bytes/cycle)"
+                f"{rec[1] / med[1]:9.2f} {writer / CYCLES * 1e6:7.1f}us "
+                f"{(rec[1] + writer) / med[1]:9.2f}   ({size / CYCLES:.0f} bytes/cycle)"
             )
-        print(f"(load {os.getloadavg()[0]:.1f} at the end)")
+        print(
+            f"writer start-up: {statistics.median(opens) * 1e3:.0f} ms to open, "
+            f"{statistics.median(starts) * 1e3:.0f} ms of its CPU; "
+            f"load {os.getloadavg()[0]:.1f} at the end"
+        )
 
 
 if __name__ == "__main__":

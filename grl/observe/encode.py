@@ -11,7 +11,7 @@ a cycle never costs the control loop more than gathering it.
   plans    (cycle, time, [(name, is_plan, running, state)])   JSON {"cycle","time","plans"}
   log      (time, level, text)                         foxglove.Log
   pose     (time, x, y, heading)                       foxglove.PoseInFrame
-  scan     (time, x, y, heading, ranges as float64 bytes)  foxglove.LaserScan
+  scan     (time, x, y, heading, ranges as float64 bytes, + offset)  foxglove.LaserScan
   scene    (time, id, lines, cylinders)                foxglove.SceneUpdate
 
 Lengths arrive in millimetres and leave in metres, in the frame "world".
@@ -65,9 +65,9 @@ def encode(kind: str, payload: tuple) -> object:
         t, x, y, heading = payload
         return protobuf.pose_in_frame(_FRAME, t, x / 1000, y / 1000, heading)
     if kind == "scan":
-        t, x, y, heading, ranges = payload  # ranges: float64 bytes in mm (cheap to send)
+        t, x, y, heading, ranges, offset = payload  # float64 bytes in mm (cheap to send)
         n = len(ranges) // 8
-        metres = (np.frombuffer(ranges) / 1000).tobytes()
+        metres = ((np.frombuffer(ranges) + offset) / 1000).tobytes()
         end = 2 * math.pi * (n - 1) / max(n, 1)
         return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres)
     if kind == "plans":

@@ -211,7 +211,7 @@ class Observer:
         self._values = keep
         self._callees = _callees(rt)
         names, plans = [t.name for t in keep], [n for n, _ in self._callees]
-        self._sample = rt.sampler(names, plans, vector=np.ndarray.tolist)  # cheap to pickle
+        self._sample = rt.sampler(names, plans, vector=_untracked)
         self._plans = None  # the rows go out again at the next cycle
         if self.file is not None:  # the order of the values in each cycle's record
             self.file.add(("values", [t.id for t in keep], self.plans.id))
@@ -298,3 +298,9 @@ def _callees(rt) -> list[tuple[str, bool]]:
         except GrlError:
             out.append((name, False))
     return out
+
+
+def _untracked(a: np.ndarray) -> tuple | list:
+    """A vector as the recording keeps it until its batch is sent: a tuple of numbers,
+    cheap to pickle and, holding no container, left alone by the garbage collector."""
+    return tuple(a.tolist()) if a.ndim == 1 else a.tolist()

@@ -56,12 +56,13 @@ class SimulationView:
 
     def publish(self, cycle: int, t: float, ns: int) -> None:
         r = self.sim.robot
-        self.pose.log((t, r.x, r.y, r.heading), ns)
-        ranges = self.sim.readings
+        x, y, heading = r.x, r.y, r.heading
+        self.pose.log((t, x, y, heading), ns)
+        ranges = self.sim.readings  # from the robot's edge: the writer adds its radius
         if ranges is not None:
-            self.sonar.log((t, *self.sensed_at, (ranges + r.radius).tobytes()), ns)
-        self.sensed_at = (r.x, r.y, r.heading)  # the next cycle senses from here
-        self.segment.append((r.x, r.y))
+            self.sonar.log((t, *self.sensed_at, ranges.tobytes(), r.radius), ns)
+        self.sensed_at = (x, y, heading)  # the next cycle senses from here
+        self.segment.append((x, y))
         if len(self.segment) >= PATH_EVERY:
             start = self.points[-1]
             self.points.extend(self.segment)

@@ -43,7 +43,7 @@ def to_json(v: object) -> str:
         return json.dumps(v.name)
     if t is dict:  # a group as value_encoder's plain form gives it
         return "{" + ",".join(f"{json.dumps(f)}:{to_json(p)}" for f, p in v.items()) + "}"
-    if t is list:  # a vector as a recording reads it (Runtime.sampler's tolist)
+    if t is list or t is tuple:  # a vector as a recording reads it (observer.py)
         return "[" + ",".join(map(to_json, v)) + "]"
     fields = getattr(v, "fields", None)
     if fields is not None:  # a group

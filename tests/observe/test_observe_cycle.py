@@ -221,14 +221,15 @@ def test_pose_and_scan_decode_as_foxglove_sdks_own():
             ranges = np.array([rng.uniform(0, 5000) for _ in range(n)])
             if n:
                 ranges[0] = math.inf
-            mine = encode("scan", (t, x, y, heading, ranges.tobytes()))
+            edge = ranges - 90.0  # as the simulator reads them; the scan is from the centre
+            mine = encode("scan", (t, x, y, heading, edge.tobytes(), 90.0))
             sdk = m.LaserScan(
                 timestamp=stamp(t),
                 frame_id="world",
                 pose=pose(x, y, heading),
                 start_angle=0.0,
                 end_angle=2 * math.pi * (n - 1) / max(n, 1),
-                ranges=(ranges / 1000).tolist(),
+                ranges=((edge + 90.0) / 1000).tolist(),
             )
             assert decode(mine, MESSAGES) == decode(sdk.encode(), MESSAGES)
 
