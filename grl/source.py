@@ -30,16 +30,22 @@ class Span:
         return Span(self.source, self.line, self.col, other.end_line, other.end_col)
 
 
-def register_source(name: str, text: str) -> None:
+def register_source(name: str, text: str, lines: list[str] | None = None) -> None:
     """Make `text` the contents `linecache` reports for `name`: the one way a text is
-    registered, for read sources and for generated step functions alike."""
+    registered, for read sources and for generated step functions alike. `lines`: the
+    text's lines as `text_lines` gives them, when the caller has them (a step function
+    assembled from chunks whose lines it kept)."""
+    linecache.cache[name] = (len(text), None, lines or text_lines(text), name)
+
+
+def text_lines(text: str) -> list[str]:
+    """`text`'s lines, each with its newline, as linecache holds them."""
     # Only "\n" ends a line, as the reader and Python's compiler count them (splitlines
     # would also break at form feeds and other separators, shifting the excerpts); a
     # final newline ends the last line, it does not start another (as linecache reads
     # a file).
     parts = text.split("\n")
-    lines = [line + "\n" for line in parts[:-1]] + ([parts[-1] + "\n"] if parts[-1] else [])
-    linecache.cache[name] = (len(text), None, lines, name)
+    return [line + "\n" for line in parts[:-1]] + ([parts[-1] + "\n"] if parts[-1] else [])
 
 
 def source_line(name: str, line: int) -> str:

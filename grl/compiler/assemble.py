@@ -3,13 +3,15 @@
 A small program (or one with actions and plans) is one function, as the module
 docstring of generate.py shows. A larger one is cut into chunk functions of about
 CHUNK node lines, called in order by the step function, so that a redefinition
-recompiles only the chunks whose text changed (`reassemble`):
+recompiles only the chunks whose text changed (incremental.py):
 
     def __grl_step(__in, __st, __t, __dt, __cycle):
         __r0 = __c0(__in, __st, __t, __dt, __cycle)
         __r1 = __c1(__in, __st, __t, __dt, __cycle, __r0)
-        __v, __nx = __tail(__in, __st, __t, __dt, __cycle, __r1)
-        return (*__r0, *__r1, *__v), __nx
+        s151 = __r1[0]                  # what the next state and aliases read
+        __u3 = __integrate(__st[3], __st[4], s151 * __dt)  # i: next state ...
+        __v7 = s151                     # alias  robot.grl:20:1
+        return [*__r0, *__r1, __v7], [s151, __u3[0], __u3[1], ...]
 
     def __c1(__in, __st, __t, __dt, __cycle, __r0):
         s140 = __r0[17]                 # what it reads of an earlier chunk
@@ -17,9 +19,10 @@ recompiles only the chunks whose text changed (`reassemble`):
         ...
         return (s151, ...)              # the named signals and what others read
 
-A chunk returns its named signals (the values tuple is the chunks' tuples one after
-the other) and the locals a later chunk or the tail reads. Compiled code is kept by
-the chunk's text; a chunk compiled before is only moved to its new first line.
+A chunk returns its named signals (the values are the chunks' tuples one after the
+other, in one list) and the locals a later chunk or the step function itself reads.
+Compiled code is kept by the function's text; a chunk compiled before is only moved
+to its new first line.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ import re
 import types
 import warnings
 
-from grl.source import register_source
+from grl.source import register_source, text_lines
 
 CHUNK = 400
 """Node lines per chunk function. A chunk call and its reads of earlier chunks cost
@@ -93,7 +96,7 @@ class Chunk:
         self.exports = exports  # locals returned, in a fixed order (None: gone)
         self.imports: dict[str, tuple[int, int]] = {}  # local → (chunk, index)
         self.text = ""
-        self.nlines = 0
+        self.nlines: list[str] = []  # the text's lines, as linecache holds them
 
 
 class Assembly:
@@ -212,48 +215,47 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
 
 def build(
     a: Assembly, head_lines: list[str], filename: str, dirty: set[int] | None = None
-) -> tuple[object, str, list[tuple[int, Chunk | None, list]]]:
+) -> tuple[object, str, list[tuple[int, list]]]:
     """Texts of the changed functions, compiled (or taken from `a.compiled`); the step
     function bound to `a.ns`, the whole source, and where each function starts."""
     compiled: dict[str, types.CodeType] = {}
-    parts: list[tuple[str, list]] = []  # (text, the Line of each line or None)
+    parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
+    tail_lines = [line.text() for line in a.tail]
     if not a.chunked:
         lines = [*a.chunks[0].lines, *a.tail]
-        body = [line.text() for line in lines]
+        body = [line.text() for line in a.chunks[0].lines]
         ret = _values_code(a.tail_values)
-        text = "\n".join([*head_lines, *body, f"    return {ret}, {a.nx}"]) + "\n"
-        parts.append((text, [None] * len(head_lines) + lines + [None]))
+        text = "\n".join([*head_lines, *body, *tail_lines, f"    return {ret}, {a.nx}"]) + "\n"
+        parts.append((text, text_lines(text), [None] * len(head_lines) + lines + [None]))
         names = ["__grl_step"]
     else:
         offsets, at = [], 0
         for c in a.chunks:
             offsets.append(at)
             at += len(c.exports)
+        a.roots_offsets = offsets
         main = [head_lines[0]]
         for k, c in enumerate(a.chunks):
             if dirty is None or k in dirty or not c.text:
                 c.text = _chunk_text(k, c)
-            reads = "".join(f", __r{j}" for j in sorted({j for j, _ in c.imports.values()}))
-            main.append(f"    __r{k} = __c{k}({HEAD}{reads})")
-        tail_reads = sorted({j for j, _ in a.tail_imports.values()})
-        main.append(f"    __v, __nx = __tail({HEAD}{''.join(f', __r{j}' for j in tail_reads)})")
-        spread = ", ".join([*(f"*__r{k}" for k in range(len(a.chunks))), "*__v"])
-        main.append(f"    return ({spread}), __nx")
-        parts.append(("\n".join(main) + "\n", [None] * len(main)))
+                c.nlines = text_lines(c.text)
+            main.append(f"    __r{k} = __c{k}({HEAD}{_reads(c.imports)})")
+        main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
+        known = [None] * len(main)
+        main += tail_lines
+        # one list of every chunk's values: no tuple built from them again
+        spread = ", ".join([*(f"*__r{k}" for k in range(len(a.chunks))), *a.tail_values])
+        main.append(f"    return [{spread}], {a.nx}")
+        text = "\n".join(main) + "\n"
+        parts.append((text, text_lines(text), known + a.tail + [None]))
         for c in a.chunks:
-            parts.append((c.text, [None] * (1 + len(c.imports)) + c.lines + [None]))
-        tail = [f"def __tail({HEAD}{''.join(f', __r{j}' for j in tail_reads)}):"]
-        tail += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
-        tail += [line.text() for line in a.tail]
-        tail.append(f"    return {_values_code(a.tail_values)}, {a.nx}")
-        parts.append(("\n".join(tail) + "\n", [None] * (1 + len(a.tail_imports)) + a.tail + [None]))
-        names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks))), "__tail"]
-        a.roots_offsets = offsets
-    source = "".join(text for text, _ in parts)
-    register_source(filename, source)
+            parts.append((c.text, c.nlines, [None] * (1 + len(c.imports)) + c.lines + [None]))
+        names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
+    source = "".join(text for text, _, _ in parts)
+    register_source(filename, source, [x for _, nl, _ in parts for x in nl])
     first, where = 1, []
     a.ns.setdefault("__builtins__", builtins)  # what exec() would give the code
-    for name, (text, lines) in zip(names, parts):
+    for name, (text, _, lines) in zip(names, parts):
         code = a.compiled.get(text) or _compile(text, filename)
         compiled[text] = code
         a.ns[name] = types.FunctionType(
@@ -263,6 +265,10 @@ def build(
         first += len(lines)
     a.compiled = compiled  # only what the current functions use
     return a.ns["__grl_step"], source, where
+
+
+def _reads(imports: dict[str, tuple[int, int]]) -> str:
+    return "".join(f", __r{j}" for j in sorted({j for j, _ in imports.values()}))
 
 
 def global_index(a: Assembly) -> list[int]:
@@ -275,8 +281,7 @@ def global_index(a: Assembly) -> list[int]:
 
 
 def _chunk_text(k: int, c: Chunk) -> str:
-    reads = "".join(f", __r{j}" for j in sorted({j for j, _ in c.imports.values()}))
-    out = [f"def __c{k}({HEAD}{reads}):"]
+    out = [f"def __c{k}({HEAD}{_reads(c.imports)}):"]
     out += [f"    {x} = __r{j}[{i}]" for x, (j, i) in c.imports.items()]
     out += [line.text() for line in c.lines]
     out.append(f"    return ({''.join(f'{x or None}, ' for x in c.exports)})")

@@ -19,6 +19,7 @@ reports it with its usual message).
 from __future__ import annotations
 
 from grl.errors import GrlError
+from grl.reader.printer import write_string
 from grl.signals.signal import Cell, Signal
 from grl.signals.table import SignalTable
 
@@ -48,6 +49,7 @@ class Linker(_link.Linker):
         self.shared: set[str] = set()  # definitions whose nodes others read directly
         self.next_order = 0
         self.recent: list[int] = []  # memo keys set while relinking one definition
+        self.labels: dict[tuple, str] = {}  # a constant → its label
 
     def link(self) -> Network:
         net = super().link()
@@ -55,16 +57,16 @@ class Linker(_link.Linker):
         return net
 
     def resolve(self, sig: object) -> Node | GroupNode:
-        if isinstance(sig, Signal) and not isinstance(sig, Cell):
-            hit = self.memo.get(id(sig))
-            if hit is not None:  # a signal object reached twice (a Scheme value)
+        hit = self.memo.get(id(sig))  # (only signals, which this keeps alive, are keys)
+        if hit is not None:
+            if type(sig) is not Cell:  # a signal object reached twice (a Scheme value)
                 for n in _link._flatten([hit]):
                     if n.order == -2:
                         raise _Fallback  # a node a redefinition removed
                     owner = self.owner.get(id(n))
                     if owner is not None and owner != self.context[-1][0]:
                         self.shared.add(owner)
-                return hit
+            return hit
         out = super().resolve(sig)
         if isinstance(sig, Signal):
             self.recent.append(id(sig))
@@ -74,6 +76,16 @@ class Linker(_link.Linker):
             self.owned.setdefault(name, []).append(out)
             self.keep.append(out)  # its id stays its own while `owner` names it
         return out
+
+    def constant(self, value: object, span) -> Node:
+        # the label is the value as Scheme writes it: the same few constants recur
+        key = (type(value), repr(value)) if type(value) in (int, float) else None
+        if key is None:
+            return super().constant(value, span)
+        label = self.labels.get(key)
+        if label is None:
+            label = self.labels[key] = write_string(value)
+        return Node("const", label, span, value=value)
 
 
 class Change:
@@ -109,7 +121,8 @@ def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change] 
     changed = table.changed()
     if not changed or len(changed) > MAX_CHANGED or net.machines or net.extra_roots:
         return None
-    if len(table.cells) != len(net.cells) or list(table.cells) != list(net.cells):
+    # cells are never removed, so the same number of them is the same cells in order
+    if len(table.cells) != len(net.cells) or any(name not in net.cells for name in changed):
         return None
     new_net = _copy(net)
     change = Change(linker, new_net)
@@ -215,12 +228,14 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     memo[id(cell)] = old
     linker.owner[id(old)] = name
     fresh = [n for n in fresh if n is not new]
-    gone = {id(n) for n in removed}
-    if gone or fresh:
-        at = next(i for i, n in enumerate(net.nodes) if n is old)
-        before = [n for n in net.nodes[:at] if id(n) not in gone]
-        after = [n for n in net.nodes[at:] if id(n) not in gone]
-        net.nodes = before + fresh + after
+    if fresh:
+        at = net.nodes.index(old)  # (nodes compare by identity)
+        net.nodes[at:at] = fresh
+    for n in removed:
+        try:
+            del net.nodes[net.nodes.index(n)]
+        except ValueError:  # made but never read (the arm a constant test did not take)
+            pass
     net.spans[name] = cell.defined_at
     ch.replaced.append((old, fresh, removed))
     return True

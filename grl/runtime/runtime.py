@@ -213,13 +213,14 @@ class Runtime:
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
         if change is not None:  # the same definitions, some of them moved
-            spans, moved = step.network.spans, set(self.table.changed())
-            self._definitions = [
-                d._replace(span=spans.get(d.name)) if d.name in moved else d
-                for d in self._definitions
-            ]
+            spans, defs = step.network.spans, list(self._definitions)
+            for name in self.table.changed():
+                i = self._definition_at[name]
+                defs[i] = defs[i]._replace(span=spans.get(name))
+            self._definitions = defs
         else:
             self._definitions = self._describe_definitions(step)
+            self._definition_at = {d.name: i for i, d in enumerate(self._definitions)}
         self.generation += 1
         self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
         self._finite_roots = flat_roots(step, self.finite)

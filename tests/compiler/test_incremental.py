@@ -38,6 +38,10 @@ def full_only(monkeypatch) -> None:
 
 
 def same(x, y) -> bool:
+    if hasattr(x, "values") and hasattr(x, "fields"):  # a group's value
+        return type(x) is type(y) and x.fields == y.fields and same(x.values, y.values)
+    if isinstance(x, tuple):
+        return isinstance(y, tuple) and len(x) == len(y) and all(map(same, x, y))
     if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
         return np.array_equal(x, y)
     if isinstance(x, float) and isinstance(y, float) and math.isnan(x):
@@ -82,7 +86,8 @@ def against_full(monkeypatch, program: str, steps: list, inputs=None) -> Runtime
         want, full = run(program, steps, inputs)
     assert_same_rows(got, want)
     assert rt.size() == full.size()
-    assert rt.definitions() == full.definitions()
+    assert [d[:5] for d in rt.definitions()] == [d[:5] for d in full.definitions()]
+    assert all(same(a.default, b.default) for a, b in zip(rt.definitions(), full.definitions()))
     return rt
 
 
@@ -259,3 +264,42 @@ def test_plans_actions_and_arbitration_against_the_full_relink(monkeypatch, chun
         5,
     ]
     against_full(monkeypatch, PLANS, steps, {"range": 60.0})
+
+
+BEHAVIORS = """
+(define-input sonar (make-vector 16 3000.0))
+(define-signal right (vector-min (vector-region sonar 11 3)))
+(define-signal front (vector-min (vector-region-circular sonar 15 3)))
+(define-input k 1.0)
+(define-signal gain (* 0.004 k))
+(define-signal steer (clamp (* (- gain) (- right 400.0)) -0.8 0.8))
+(define-signal follow (behavior #t (rt-vector steer 400.0)))
+(define-signal corner (behavior (< front 800.0) (rt-vector 1.2 150.0)))
+(define-signal wander (behavior (> front 2000.0) (rt-vector (* steer 0.5) 300.0)))
+(define-accumulator drive behavior-or)
+(contribute! drive corner 10)
+(contribute! drive wander 5)
+(contribute! drive follow 1)
+(define-output base (motor-vector drive))
+(define-output other (motor-vector (behavior-or corner follow)))
+"""
+
+
+def test_behaviors_arbitration_groups_and_accumulators_against_the_full_relink(monkeypatch, chunks):
+    sonar = [2500.0] * 16
+    sonar[12] = 350.0
+    steps = [
+        2,
+        "(define-signal gain (* 0.008 k))",  # read by behaviors' motor vectors
+        2,
+        "(define-signal front (vector-min (vector-region sonar 0 2)))",  # their tests
+        2,
+        "(define-signal steer (clamp (* gain (- 400.0 right)) -0.5 0.5))",
+        2,
+        "(contribute! drive corner 0)",  # the accumulator itself: in full
+        2,
+        "(define-signal follow (behavior #t (rt-vector (- steer) 500.0)))",  # a group
+        2,
+    ]
+    against_full(monkeypatch, BEHAVIORS, steps, {"sonar": sonar})
+    assert chunks["incremental"] >= 2  # gain and front; the others fall back

@@ -1,0 +1,132 @@
+"""Benchmark of redefinition: one signal of a large program redefined, then one cycle.
+
+Run: python bench/redefine.py (about a minute). For 1,000 and 10,000 signals it builds
+a scalar network (`+ * min clamp if -` chained at random over the last 40 signals,
+every 50th a `previous`), loads it with Runtime.eval and times, in this process:
+
+  load       rt.eval of the whole program (read, evaluate, link, generate, compile);
+  redefine   rt.eval of one define-signal (same type, a new constant) then rt.step();
+  full       the same with the incremental path refused (a full relink), the baseline;
+  cycle      the step function called directly, against the same program generated
+             as one function (no chunks), interleaved: the cost of the chunks.
+
+Medians of interleaved runs. Targets (issue 14): redefine <= 5 ms at 1,000 signals
+and <= 15 ms at 10,000; load of 10,000 <= 1 s; cycle no slower than one function.
+"""
+
+from __future__ import annotations
+
+import gc
+import random
+import statistics
+import time
+
+from grl import Runtime
+
+try:
+    from grl.compiler import assemble
+except ImportError:  # a commit from before the chunks (a before/after comparison)
+    assemble = None
+
+OPS = [
+    "(+ {a} {b})",
+    "(* {a} 0.5)",
+    "(min {a} {b})",
+    "(clamp {a} -10.0 10.0)",
+    "(if (< {a} {b}) {a} {b})",
+    "(- {a} {b})",
+]
+
+
+def program(n: int, seed: int = 1) -> str:
+    rnd = random.Random(seed)
+    lines = ["(define-input speed 0.5)", "(define-input turn 0.0)"]
+    names = ["speed", "turn"]
+    for i in range(n):
+        a, b = rnd.choice(names[-40:]), rnd.choice(names[-40:])
+        e = f"(previous {a} 0.0)" if i % 50 == 49 else rnd.choice(OPS).format(a=a, b=b)
+        lines.append(f"(define-signal x{i} {e})")
+        names.append(f"x{i}")
+    return "\n".join(lines) + "\n"
+
+
+def median_ms(xs: list[float]) -> float:
+    return statistics.median(xs) * 1e3
+
+
+def per_cycle_us(fn, inp, st, cycles: int = 100) -> float:
+    t = time.perf_counter()
+    for c in range(cycles):
+        fn(inp, st, c * 0.01, 0.01, c)
+    return (time.perf_counter() - t) / cycles * 1e6
+
+
+def run(n: int, repeat: int) -> None:
+    text = program(n)
+    loads = []
+    for _ in range(3 if n > 2000 else 5):
+        gc.collect()
+        rt = Runtime()
+        t = time.perf_counter()
+        rt.eval(text, f"<{n} signals>")
+        loads.append(time.perf_counter() - t)
+    rt.step()
+    mid = n // 2
+    redefine, full = [], []
+    for i in range(repeat):  # interleaved: incremental, then the full relink
+        for times, incremental in ((redefine, True), (full, False)):
+            if not incremental:
+                rt._linker = None  # the incremental path needs the linker: refused
+            gc.collect()
+            t = time.perf_counter()
+            rt.eval(f"(define-signal x{mid} (+ x{mid - 1} {i + 0.5 * incremental!r}))")
+            rt.step()
+            times.append(time.perf_counter() - t)
+    assert rt.value(f"x{mid}") == rt.value(f"x{mid - 1}") + repeat - 1
+    if assemble is None:
+        fn, inp, st = rt.step_function.fn, rt._input_vec, rt._state_vec
+        cycle = statistics.median(per_cycle_us(fn, inp, st) for _ in range(max(repeat, 7)))
+        print(
+            f"{n:6} signals: load {median_ms(loads):7.1f} ms; redefine + cycle "
+            f"{median_ms(redefine):6.2f} ms (no incremental path: the same as full "
+            f"{median_ms(full):7.1f} ms); cycle {cycle:7.1f} us"
+        )
+        return
+    chunks = len(rt.step_function.assembly.chunks)
+    chunked = rt.step_function
+    saved = assemble.CHUNK
+    assemble.CHUNK = 10**9
+    try:
+        one = Runtime()
+        one.eval(text, f"<{n} signals, one function>")
+    finally:
+        assemble.CHUNK = saved
+    one.eval(f"(define-signal x{mid} (+ x{mid - 1} {float(repeat - 1)!r}))")
+    inp, st = rt._input_vec, rt._state_vec
+    a_vals, _ = chunked.fn(inp, st, 0.0, 0.01, 0)
+    b_vals, _ = one.step_function.fn(inp, st, 0.0, 0.01, 0)
+    for name, i in chunked.roots.items():  # the same values, name by name
+        assert a_vals[i] == b_vals[one.step_function.roots[name]], name
+    ca, cb = [], []
+    for _ in range(max(repeat, 7)):
+        ca.append(per_cycle_us(chunked.fn, inp, st))
+        cb.append(per_cycle_us(one.step_function.fn, inp, st))
+    print(
+        f"{n:6} signals, {chunks} chunks: load {median_ms(loads):7.1f} ms; "
+        f"redefine + cycle {median_ms(redefine):6.2f} ms (full relink "
+        f"{median_ms(full):7.1f} ms, x{median_ms(full) / median_ms(redefine):.0f}); "
+        f"cycle {statistics.median(ca):7.1f} us chunked vs {statistics.median(cb):7.1f} us "
+        f"one function ({statistics.median(ca) / statistics.median(cb):.3f})"
+    )
+
+
+def main() -> None:
+    import os
+
+    print(f"load average {os.getloadavg()[0]:.1f}")
+    run(1000, 9)
+    run(10000, 7)
+
+
+if __name__ == "__main__":
+    main()
