@@ -59,6 +59,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="stop after this long (default: run until Ctrl-C)",
     )
+    add_options(r, record=True, watch=False)  # the robot's world, pose, scan and path
     r.set_defaults(run=_robot)
 
 
@@ -230,8 +231,10 @@ def _robot(args: argparse.Namespace) -> int:
         scout=args.scout,
         wait=lambda text: print(text, file=sys.stderr, flush=True),
     )
+    observer = None
     try:
         server = RobotServer(world, session, namespace=args.namespace, rate=args.rate)
+        observer = _robot_observer(args, server)
         k = server.keys
         print(
             f"robot: the simulated robot in {world.name} ({_where(ends, args.namespace)}): "
@@ -242,6 +245,29 @@ def _robot(args: argparse.Namespace) -> int:
             server.run(args.seconds, stop)
         server.close()
     finally:
+        if observer is not None:
+            observer.close()
         session.close()
     print("\n".join(server.summary()), flush=True)
     return 0
+
+
+def _robot_observer(args: argparse.Namespace, server):
+    """`grl robot --record FILE.mcap` / `--foxglove`: the served robot's world, pose,
+    scan and path (no program runs here, so no inputs, outputs or plans), each time it
+    publishes its sensors."""
+    if not (args.record or args.foxglove):
+        return None
+    from grl.observe import Observer, watch_simulation
+
+    observer = Observer(
+        record=args.record or None,
+        serve=args.foxglove,
+        host=f"grl robot, world {server.world.name}",
+        dt=1.0 / server.rate,
+    )
+    watch_simulation(observer, server, lidar=True)
+    server.watchers.append(observer.publish)
+    if observer.server is not None:
+        print(f"foxglove: {observer.server.url}", file=sys.stderr, flush=True)
+    return observer

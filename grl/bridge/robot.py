@@ -73,6 +73,12 @@ class RobotServer:
             t: session.declare_publisher(self.keys[t]) for t in ("scan", "odom", "bumper")
         }
         self._sub = session.declare_subscriber(self.keys["cmd_vel"], self._receive)
+        # after each publish, (its number from 0, seconds since the start): a live view
+        # or recording of the robot (grl robot --foxglove/--record, grl.observe)
+        self.watchers: list[Callable[[int, float], None]] = []
+        self.readings: np.ndarray | None = None  # the last scan, mm from the centre
+        self.published = 0
+        self._start = time.monotonic()
 
     def _receive(self, sample: zenoh.Sample) -> None:
         """A cmd_vel (in Zenoh's thread)."""
@@ -117,8 +123,9 @@ class RobotServer:
     def publish(self) -> None:
         r, scan, odom = self.robot, self._scan, self._odom
         d = self.world.ray_distances(r.x, r.y, self._beams + r.heading, RANGE_MAX * 1000.0)
+        d[d >= RANGE_MAX * 1000.0] = np.inf  # REP 117: nothing in range
+        self.readings = d
         ranges = (d / 1000.0).astype(np.float32)
-        ranges[d >= RANGE_MAX * 1000.0] = np.inf  # REP 117: nothing in range
         scan.ranges = ranges
         messages.stamp(scan)
         pose = odom.pose.pose
@@ -134,11 +141,14 @@ class RobotServer:
             ("bumper", self._bumper, "std_msgs/msg/Bool"),
         ):
             self._pubs[topic].put(messages.encode(message, msgtype))
+        for watcher in self.watchers:
+            watcher(self.published, time.monotonic() - self._start)
+        self.published += 1
 
     def run(self, seconds: float | None = None, stop: threading.Event | None = None) -> None:
         """Serve in real time at the rate until `seconds` have passed or `stop` is set."""
         period = 1.0 / self.rate
-        start = last = deadline = time.monotonic()
+        start = last = deadline = self._start = time.monotonic()
         self.publish()  # the sensors are there before the first command
         while not (stop is not None and stop.is_set()):
             now = time.monotonic()

@@ -108,19 +108,27 @@ def _key(value: object) -> str:
 
 
 class Observer:
-    """Publishes a runtime's cycles on the grl channels."""
+    """Publishes a runtime's cycles on the grl channels. A host that runs no program
+    (`grl robot`) passes `rt=None` and its period `dt`, adds its own channels, and
+    gives each cycle's number and time to `publish`."""
 
     def __init__(
         self,
-        rt,
+        rt=None,
         *,
         record: str | None = None,
         serve: tuple[str, int] | None = None,
         watch: Iterable[str] = (),
         program: str | None = None,
         host: str = "",
+        dt: float | None = None,
     ) -> None:
+        if rt is None and dt is None:
+            raise TypeError("Observer: a host without a runtime gives its period, dt")
         self.rt = rt
+        self.dt = rt.dt if rt is not None else dt
+        self.cycles = 0  # published so far (a host without a runtime)
+        self.time = 0.0  # of the last cycle published (a host without a runtime)
         self.topics: dict[str, Topic] = {}
         self.extras: list[Callable[[int, float, int], None]] = []  # a host's own channels
         self.watched: list[str] = []
@@ -140,14 +148,15 @@ class Observer:
                 if self.file is not None:
                     self.file.close()
                 raise
-        self.plans = Topic(self, "plans", "/grl/plans")
+        self.plans = Topic(self, "plans", "/grl/plans") if rt is not None else None
         self.logs = Topic(self, "log", "/grl/log")
         self.watch(*watch)
 
     def _metadata(self, program: str | None, host: str) -> dict[str, str]:
         from grl.reader import read_source
 
-        meta = {"dt": repr(self.rt.dt), "host": host, "inputs": json.dumps(self._names("input"))}
+        inputs = self._names("input") if self.rt is not None else []
+        meta = {"dt": repr(self.dt), "host": host, "inputs": json.dumps(inputs)}
         if program:
             meta["program"] = program
             try:
@@ -166,6 +175,8 @@ class Observer:
     def watch(self, *names: str) -> None:
         """Publish these signals on /grl/signals/NAME too (from the next cycle)."""
         for n in names:
+            if self.rt is None:
+                raise GrlError(f"cannot watch {n}: this host runs no program")
             if n not in self.rt.names():
                 raise GrlError(f"cannot watch {n}: no signal has that name")
             if n not in self.watched:
@@ -216,9 +227,23 @@ class Observer:
         if self.file is not None:  # the order of the values in each cycle's record
             self.file.add(("values", [t.id for t in keep], self.plans.id))
 
-    def publish(self) -> None:
-        """Publish the cycle that just ran."""
+    @property
+    def now(self) -> float:
+        """The time of the last cycle."""
+        return self.rt.time if self.rt is not None else self.time
+
+    def publish(self, cycle: int | None = None, time: float | None = None) -> None:
+        """Publish the cycle that just ran (a host without a runtime says which, and
+        when: its number from 0 and its time in seconds)."""
         rt = self.rt
+        if rt is None:
+            self.cycles, self.time = cycle + 1, time
+            ns = round(time * 1e9)
+            for extra in self.extras:
+                extra(cycle, time, ns)
+            if self.file is not None and len(self.file.batch) >= self.file.BATCH:
+                self.file.flush()
+            return
         if rt.generation != self._step:
             self._relink()
         try:
@@ -263,7 +288,7 @@ class Observer:
     def log(self, text: str, level: str = "info", cycle: int | None = None) -> None:
         """A line on /grl/log (level info, warning or error): a redefinition, an error,
         a plan's start or stop."""
-        t = self.rt.time if cycle is None else cycle * self.rt.dt
+        t = self.now if cycle is None else cycle * self.dt
         self.logs.log((t, level, text), round(t * 1e9))
 
     def error(self, e: GrlError) -> None:
@@ -278,7 +303,8 @@ class Observer:
         file, server, self.file, self.server = self.file, self.server, None, None
         try:
             if file is not None:
-                file.close({"cycles": str(self.rt.cycle)})
+                cycles = self.rt.cycle if self.rt is not None else self.cycles
+                file.close({"cycles": str(cycles)})
         finally:
             if server is not None:
                 server.close()

@@ -27,7 +27,9 @@ def mcap_file(text: str) -> str:
     return text
 
 
-def add_options(p: argparse.ArgumentParser, record: bool = False) -> None:
+def add_options(p: argparse.ArgumentParser, record: bool = False, watch: bool = True) -> None:
+    """--foxglove, and --watch (for a host that runs a program) and --record FILE.mcap
+    (for one that has no recording of its own)."""
     p.add_argument(
         "--foxglove",
         nargs="?",
@@ -37,12 +39,13 @@ def add_options(p: argparse.ArgumentParser, record: bool = False) -> None:
         metavar="[HOST:]PORT",
         help=f"serve a live Foxglove view (default 127.0.0.1:{DEFAULT_PORT})",
     )
-    p.add_argument(
-        "--watch",
-        type=_names,
-        default=[],
-        help="comma-separated signals to publish on /grl/signals/NAME",
-    )
+    if watch:
+        p.add_argument(
+            "--watch",
+            type=_names,
+            default=[],
+            help="comma-separated signals to publish on /grl/signals/NAME",
+        )
     if record:
         p.add_argument(
             "--record",

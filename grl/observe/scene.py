@@ -20,17 +20,23 @@ WALLS = (0.9, 0.9, 0.9, 1.0)
 PATH = (0.2, 0.6, 1.0, 1.0)
 
 
-def watch_simulation(observer: Observer, sim) -> None:
-    """Publish `sim`'s world, robot pose, sonar and path on `observer`'s channels."""
-    SimulationView(observer, sim)
+def watch_simulation(observer: Observer, sim, lidar: bool = False) -> None:
+    """Publish `sim`'s world, robot pose, sonar and path on `observer`'s channels.
+
+    `sim` is a grl.sim.Simulation, or any host with its `world`, `robot` and the last
+    cycle's `readings` (mm, an array): the simulator's sonar, read from the robot's edge
+    at the pose before the cycle moved it, or with `lidar` a scan from the robot's
+    centre at the pose it has now (grl robot's 360 beams)."""
+    SimulationView(observer, sim, lidar)
 
 
 class SimulationView:
     """Gathers the robot's payloads after each cycle (an Observer extra)."""
 
-    def __init__(self, observer: Observer, sim) -> None:
+    def __init__(self, observer: Observer, sim, lidar: bool = False) -> None:
         self.obs = observer
         self.sim = sim
+        self.lidar = lidar
         self.world = Topic(observer, "scene", "/grl/world")
         self.pose = Topic(observer, "pose", "/grl/pose")
         self.sonar = Topic(observer, "scan", "/grl/sonar")
@@ -58,8 +64,10 @@ class SimulationView:
         r = self.sim.robot
         x, y, heading = r.x, r.y, r.heading
         self.pose.log((t, x, y, heading), ns)
-        ranges = self.sim.readings  # from the robot's edge: the writer adds its radius
-        if ranges is not None:
+        ranges = self.sim.readings  # the sonar's from the robot's edge: plus its radius
+        if self.lidar:
+            self.sonar.log((t, x, y, heading, ranges.tobytes(), 0.0), ns)
+        elif ranges is not None:
             self.sonar.log((t, *self.sensed_at, ranges.tobytes(), r.radius), ns)
         self.sensed_at = (x, y, heading)  # the next cycle senses from here
         self.segment.append((x, y))
@@ -73,7 +81,7 @@ class SimulationView:
             self.segment = []
 
     def whole_path(self) -> tuple:
-        return _path(self.obs.rt.time, "path/all", self.points + self.segment)
+        return _path(self.obs.now, "path/all", self.points + self.segment)
 
 
 class PathTopic(Topic):
@@ -86,7 +94,7 @@ class PathTopic(Topic):
             from .encode import encode
 
             self.live.log(
-                encode("scene", self.view.whole_path()), log_time=round(self.view.obs.rt.time * 1e9)
+                encode("scene", self.view.whole_path()), log_time=round(self.view.obs.now * 1e9)
             )
 
 
