@@ -6,8 +6,9 @@ Run: python bench/wall.py [--cycles N] (bench/step.py runs it too). Each cycle i
 robot), scheduled as `Runtime.run(hz=...)` does: each deadline the previous one plus
 the period, the loop sleeping until it. Lateness is how long after its deadline a
 cycle started (p50, p99, max). Memory: tracemalloc's bytes allocated during one cycle
-(the peak above the level before it, median over the cycles), and what stays
-allocated per cycle after all of them (the growth over the run divided by the cycles).
+(the peak above the level before it, median over the cycles), what stays allocated
+per cycle after all of them (the growth over the run divided by the cycles), and the
+same peak and the time of the program's own cycle (`rt.step()` alone).
 """
 
 from __future__ import annotations
@@ -69,8 +70,32 @@ def memory(cycles: int) -> dict:
         sim.step()
         peaks.append(tracemalloc.get_traced_memory()[1] - before)
     kept = tracemalloc.get_traced_memory()[0] - base
+    program = []  # the program's own cycle, the robot standing still
+    for _ in range(cycles):
+        tracemalloc.reset_peak()
+        before = tracemalloc.get_traced_memory()[0]
+        sim.rt.step()
+        program.append(tracemalloc.get_traced_memory()[1] - before)
     tracemalloc.stop()
-    return {"per_cycle": statistics.median(peaks), "kept": kept / cycles}
+    return {
+        "per_cycle": statistics.median(peaks),
+        "kept": kept / cycles,
+        "program": statistics.median(program),
+    }
+
+
+def program_time(cycles: int = 300, repeat: int = 7) -> float:
+    """µs of the program's own cycle (rt.step with the last readings), median of rounds."""
+    sim = simulation()
+    for _ in range(50):
+        sim.step()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        for _ in range(cycles):
+            sim.rt.step()
+        times.append((time.perf_counter() - t) / cycles)
+    return statistics.median(times) * 1e6
 
 
 def main(cycles: int = 1000) -> None:
@@ -83,7 +108,8 @@ def main(cycles: int = 1000) -> None:
     )
     print(
         f"  memory: {m['per_cycle'] / 1024:.1f} KiB allocated within a cycle (median), "
-        f"{m['kept']:.0f} bytes per cycle kept"
+        f"{m['kept']:.0f} bytes per cycle kept; the program's own cycle (rt.step) "
+        f"{m['program'] / 1024:.1f} KiB and {program_time():.1f} us"
     )
 
 
