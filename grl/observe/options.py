@@ -51,7 +51,9 @@ def add_options(p: argparse.ArgumentParser, record: bool = False, watch: bool = 
             "--record",
             type=mcap_file,
             default="",
-            help="record every channel to FILE.mcap (replay: grl run FILE --inputs FILE.mcap)",
+            metavar="FILE.mcap",
+            help="record every channel to FILE.mcap"
+            + (" (replay: grl run FILE --inputs FILE.mcap)" if watch else ""),
         )
 
 
