@@ -266,11 +266,11 @@ class LeanCounter:
 # --- measuring -------------------------------------------------------------------------
 
 
-def interleaved(runs: dict) -> dict[str, float]:
+def interleaved(runs: dict, rounds: int = ROUNDS) -> dict[str, float]:
     """`runs`: name → a function making a fresh run of `n` cycles. One timed run of
-    CYCLES cycles of each in turn, ROUNDS rounds; the median of each, us per cycle."""
+    CYCLES cycles of each in turn, `rounds` rounds; the median of each, us per cycle."""
     times: dict[str, list[float]] = {name: [] for name in runs}
-    for _ in range(ROUNDS):
+    for _ in range(rounds):
         for name, make in runs.items():
             run = make()
             gc.collect()
@@ -378,11 +378,9 @@ def load(text: str, name: str) -> tuple[Runtime, float]:
     return rt, time.perf_counter() - t
 
 
-def saved(directory: str | None, name: str, like, st):
+def saved(directory: str, name: str, like, st):
     """The step function saved by `--save` in `directory` (another commit's), bound to
-    the namespace of `like` (this one's), as a run; None without `--against`."""
-    if directory is None:
-        return None
+    the namespace of `like` (this one's), as a run."""
     ns = dict(like.__globals__)
     source = (Path(directory) / f"{name}.py").read_text()
     exec(compile(source, f"<{name} saved>", "exec"), ns)  # noqa: S102  (our own output)
@@ -392,7 +390,13 @@ def saved(directory: str | None, name: str, like, st):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--save", help="write the generated step functions' source here")
-    ap.add_argument("--against", help="also time the step functions saved in this folder")
+    ap.add_argument(
+        "--against",
+        action="append",
+        default=[],
+        help="also time the step functions saved in this folder (may be repeated)",
+    )
+    ap.add_argument("--rounds", type=int, default=ROUNDS, help="interleaved rounds")
     args = ap.parse_args()
     t_all = time.perf_counter()
 
@@ -433,19 +437,18 @@ def main() -> None:
         "2 (c) lean": hand_run(lean2, lst2),
     }
     for w, (f, s) in {"1": (sf.fn, st), "2": (sf2.fn, st2)}.items():
-        other = saved(args.against, f"workload{w}", f, s)
-        if other is not None:
-            runs[f"{w} (a') generated, saved"] = other
-    us = interleaved(runs)
+        for d in args.against:
+            runs[f"{w} (a') {Path(d).name}"] = saved(d, f"workload{w}", f, s)
+    us = interleaved(runs, args.rounds)
     for name, v in us.items():
         print(f"{name:32} {v:8.1f} us/cycle")
     print(f"workload 1: a/b = {us['1 (a) generated'] / us['1 (b) hand-written']:.2f} (<= 1.5)")
     print(f"workload 1: a/c = {us['1 (a) generated'] / us['1 (c) lean']:.2f}")
     print(f"workload 2: a/c = {us['2 (a) generated'] / us['2 (c) lean']:.2f} (<= 1.3)")
-    for w, lean_name in (("1", "1 (c) lean"), ("2", "2 (c) lean")):
-        name = f"{w} (a') generated, saved"
-        if name in us:
-            print(f"workload {w}: saved a'/c = {us[name] / us[lean_name]:.2f}")
+    for w in "12":
+        for d in args.against:
+            a = us[f"{w} (a') {Path(d).name}"]
+            print(f"workload {w}: {Path(d).name} a'/c = {a / us[f'{w} (c) lean']:.2f}")
     print(f"total {time.perf_counter() - t_all:.0f} s")
 
 

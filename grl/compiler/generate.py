@@ -131,7 +131,9 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
             where = placed.get(id(n), parts.EVERY)
             if where is parts.EVERY:
                 body.append(Line(text, n, n.label))
-            elif where is not parts.UNREAD:
+            elif n.kind == "state":  # a register one part reads: read where it is used
+                code[id(n)] = f"__st[{state_slot[id(n)]}]"
+            else:
                 local.setdefault(where, []).append(Line(text, n, n.label))
     for n in net.nodes:
         if n.kind == "state":

@@ -14,7 +14,7 @@ Those few are collected in `__w` and applied last.
 
 Per plan, the shape of the code (S = state slot, T = trigger):
 
-    __ps = <state>
+    __ps = __st[S]
     if <trigger> is False:             # stopped: go idle (stop the callee of a call)
         if __ps != IDLE: __nx[S] = IDLE; ...
     else:
@@ -112,7 +112,7 @@ def _plan(f: FSM, emission: Emission, writes: _Writes, base: int, states_at: dic
     k = StateCode(f, code, slot, emission.name_of, writes)
     out = [
         f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
-        f"    __ps = {code(p.state)}",
+        f"    __ps = __st[{s}]",  # committed: read once, here
         f"    if {code(p.trigger)} is False:",
         f"        if __ps != {IDLE}:",
         f"            __nx[{s}] = {IDLE}",

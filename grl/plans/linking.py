@@ -60,16 +60,17 @@ class LinkedPlans(Linked):
 
     def placed_reads(self) -> list[tuple[object, object]]:
         """What the code reads: each action's trigger and trigger-when and each plan's
-        trigger and state every cycle; an action's terminate-when in the part of its
-        code that runs while the action runs (the part: the Action); the rest inside
-        the state (the part) reading it: its test, the callee it waits on, the values
-        it writes, and the registers of its own it reads (`(register, None)` in `own`:
-        a sleep's deadline in the state that waits on it)."""
+        trigger every cycle (a plan reads its state register from `__st` itself); an
+        action's terminate-when in the part of its code that runs while the action
+        runs (the part: the Action); the rest inside the state (the part) reading it:
+        its test, the callee it waits on, the values it writes, and the registers of
+        its own it reads (`(register, None)` in `own`: a sleep's deadline in the
+        state that waits on it)."""
         out: list[tuple[object, object]] = []
         for a in self.actions:
             out += [(a.trigger, None), (a.trigger_when, None), (a.terminate_when, a)]
         for f in self.fsms:
-            out += [(f.plan.trigger, None), (f.plan.state, None)]
+            out.append((f.plan.trigger, None))  # its state: read as __st[slot]
             for st in f.states:
                 out += [(x, st) for x in (st.test, st.callee) if x is not None]
                 for reg, value in st.own:
