@@ -92,6 +92,23 @@ def run(n: int, repeat: int) -> None:
             f"{median_ms(full):7.1f} ms); cycle {cycle:7.1f} us"
         )
         return
+    from grl.compiler.generate import generate
+    from grl.compiler.incremental import Linker
+    from grl.reader import read_all
+
+    parts: dict[str, list[float]] = {"read": [], "link": [], "generate": []}
+    for _ in range(3):  # what the load is made of (the rest: evaluating the forms)
+        gc.collect()
+        t0 = time.perf_counter()
+        read_all(text, "<parts>")
+        t1 = time.perf_counter()
+        net = Linker(rt.table, rt.clocks).link()
+        t2 = time.perf_counter()
+        generate(net)
+        t3 = time.perf_counter()
+        for k, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2)):
+            parts[k].append(dt)
+    made_of = ", ".join(f"{k} {median_ms(v):.0f}" for k, v in parts.items())
     chunks = len(rt.step_function.assembly.chunks)
     chunked = rt.step_function
     saved = assemble.CHUNK
@@ -116,7 +133,8 @@ def run(n: int, repeat: int) -> None:
         f"redefine + cycle {median_ms(redefine):6.2f} ms (full relink "
         f"{median_ms(full):7.1f} ms, x{median_ms(full) / median_ms(redefine):.0f}); "
         f"cycle {statistics.median(ca):7.1f} us chunked vs {statistics.median(cb):7.1f} us "
-        f"one function ({statistics.median(ca) / statistics.median(cb):.3f})"
+        f"one function ({statistics.median(ca) / statistics.median(cb):.3f}); "
+        f"the load: {made_of} ms, the rest evaluating the forms"
     )
 
 

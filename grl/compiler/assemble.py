@@ -21,25 +21,28 @@ recompiles only the chunks whose text changed (incremental.py):
 
 A chunk returns its named signals (the values are the chunks' tuples one after the
 other, in one list) and the locals a later chunk or the step function itself reads.
-Compiled code is kept by the function's text; a chunk compiled before is only moved
-to its new first line.
+Compiled code is kept by the function's text, under a file name of its own (so it
+needs no change when the source around it moves); the step function maps a frame's
+code and line to the node it computes (`StepFunction.node_in`).
 """
 
 from __future__ import annotations
 
 import builtins
+import itertools
 import re
 import types
 import warnings
 
 from grl.source import register_source, text_lines
 
-CHUNK = 400
+CHUNK = 200
 """Node lines per chunk function. A chunk call and its reads of earlier chunks cost
 a little every cycle; a redefinition recompiles at least one chunk (bench/redefine.py)."""
 
 HEAD = "__in, __st, __t, __dt, __cycle"
 _LOCAL = re.compile(r"\bs\d+\b")
+_codes = itertools.count(1)
 
 
 class Line:
@@ -89,7 +92,7 @@ class Line:
 class Chunk:
     """Consecutive node lines compiled as one function."""
 
-    __slots__ = ("lines", "exports", "imports", "text", "nlines")
+    __slots__ = ("lines", "exports", "imports", "text", "nlines", "map", "reads")
 
     def __init__(self, lines: list[Line], exports: list[str | None]) -> None:
         self.lines = lines
@@ -97,6 +100,8 @@ class Chunk:
         self.imports: dict[str, tuple[int, int]] = {}  # local → (chunk, index)
         self.text = ""
         self.nlines: list[str] = []  # the text's lines, as linecache holds them
+        self.map: list = []  # the Line of each line of the text (None: no node)
+        self.reads = ""  # the chunks it reads, as parameters
 
 
 class Assembly:
@@ -215,7 +220,7 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
 
 def build(
     a: Assembly, head_lines: list[str], filename: str, dirty: set[int] | None = None
-) -> tuple[object, str, list[tuple[int, list]]]:
+) -> tuple[object, str, list[tuple[int, list, types.CodeType]]]:
     """Texts of the changed functions, compiled (or taken from `a.compiled`); the step
     function bound to `a.ns`, the whole source, and where each function starts."""
     compiled: dict[str, types.CodeType] = {}
@@ -237,9 +242,11 @@ def build(
         main = [head_lines[0]]
         for k, c in enumerate(a.chunks):
             if dirty is None or k in dirty or not c.text:
+                c.reads = _reads(c.imports)
                 c.text = _chunk_text(k, c)
                 c.nlines = text_lines(c.text)
-            main.append(f"    __r{k} = __c{k}({HEAD}{_reads(c.imports)})")
+                c.map = [None] * (1 + len(c.imports)) + c.lines + [None]
+            main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
         main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
         known = [None] * len(main)
         main += tail_lines
@@ -248,20 +255,26 @@ def build(
         main.append(f"    return [{spread}], {a.nx}")
         text = "\n".join(main) + "\n"
         parts.append((text, text_lines(text), known + a.tail + [None]))
-        for c in a.chunks:
-            parts.append((c.text, c.nlines, [None] * (1 + len(c.imports)) + c.lines + [None]))
+        parts += [(c.text, c.nlines, c.map) for c in a.chunks]
         names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
     source = "".join(text for text, _, _ in parts)
-    register_source(filename, source, [x for _, nl, _ in parts for x in nl])
+    every: list[str] = []
+    for _, nl, _ in parts:
+        every += nl
+    register_source(filename, source, every)
     first, where = 1, []
     a.ns.setdefault("__builtins__", builtins)  # what exec() would give the code
-    for name, (text, _, lines) in zip(names, parts):
-        code = a.compiled.get(text) or _compile(text, filename)
+    for name, (text, nl, lines) in zip(names, parts):
+        code = a.compiled.get(text)
+        if code is None:
+            # each function's code under a name of its own, which linecache knows: kept
+            # for later step functions as it is, wherever their source puts its text
+            own = f"<grl code {next(_codes)}>"
+            code = _compile(text, own)
+            register_source(own, text, nl)
         compiled[text] = code
-        a.ns[name] = types.FunctionType(
-            code.replace(co_filename=filename, co_firstlineno=first), a.ns, name
-        )
-        where.append((first, lines))
+        a.ns[name] = types.FunctionType(code, a.ns, name)
+        where.append((first, lines, code))
         first += len(lines)
     a.compiled = compiled  # only what the current functions use
     return a.ns["__grl_step"], source, where
@@ -281,10 +294,11 @@ def global_index(a: Assembly) -> list[int]:
 
 
 def _chunk_text(k: int, c: Chunk) -> str:
-    out = [f"def __c{k}({HEAD}{_reads(c.imports)}):"]
+    out = [f"def __c{k}({HEAD}{c.reads}):"]
     out += [f"    {x} = __r{j}[{i}]" for x, (j, i) in c.imports.items()]
     out += [line.text() for line in c.lines]
-    out.append(f"    return ({''.join(f'{x or None}, ' for x in c.exports)})")
+    returned = [x or "None" for x in c.exports]
+    out.append(f"    return ({', '.join(returned)},)" if returned else "    return ()")
     return "\n".join(out) + "\n"
 
 

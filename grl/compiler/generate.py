@@ -49,7 +49,7 @@ class StepFunction:
         fn,
         source: str,
         filename: str,
-        where: list[tuple[int, list]],
+        where: list[tuple[int, list, object]],
         slots: list[StateSlot],
         roots: dict[str, object],
         network: Network,
@@ -62,16 +62,17 @@ class StepFunction:
         self.roots = roots  # cell name → index into the values tuple, or (GroupType, [..])
         self.network = network
         self.assembly = assembly  # what a redefinition rebuilds from (regenerate)
-        self._where = where  # each function's first line and the Line of each line
+        self._where = where  # each function's first line, the Line of each line, its code
         self._line_nodes: dict[int, Node] | None = None
         self._signal_lines: dict[str, list[int]] | None = None
+        self._codes: dict[int, list] | None = None  # id(a function's code) → its Lines
 
     @property
     def line_nodes(self) -> dict[int, Node]:
         """Line number → the node it computes (made when first asked: errors, views)."""
         if self._line_nodes is None:
             out: dict[int, Node] = {}
-            for first, lines in self._where:
+            for first, lines, _ in self._where:
                 for i, line in enumerate(lines):
                     if line is not None and line.node is not None:
                         out[first + i] = line.node
@@ -83,7 +84,7 @@ class StepFunction:
         """Signal name → the line numbers computing it."""
         if self._signal_lines is None:
             out: dict[str, list[int]] = {}
-            for first, lines in self._where:
+            for first, lines, _ in self._where:
                 for i, line in enumerate(lines):
                     if line is not None and line.label is not None:
                         _belongs(line.label, first + i, out)
@@ -97,6 +98,17 @@ class StepFunction:
 
     def node_at(self, lineno: int) -> Node | None:
         return self.line_nodes.get(lineno)
+
+    def node_in(self, code: object, lineno: int) -> Node | None:
+        """The node computed at line `lineno` of `code`, one of this step function's
+        functions (a frame of a failing cycle), or None."""
+        if self._codes is None:
+            self._codes = {id(c): lines for _, lines, c in self._where}
+        lines = self._codes.get(id(code))
+        i = lineno - getattr(code, "co_firstlineno", 0)
+        if lines is None or not 0 <= i < len(lines) or lines[i] is None:
+            return None
+        return lines[i].node
 
 
 def _literal(v: object, ns: dict, name: str) -> str:

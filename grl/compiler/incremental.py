@@ -379,6 +379,6 @@ def _copy_assembly(prev):
     a.home = dict(prev.home)
     a.compiled = prev.compiled
     a.ns = dict(prev.ns)
-    a.code = dict(prev.code)
+    a.code = prev.code  # (only added to: a node's code never changes but the root's)
     a.state = prev.state
     return a

@@ -682,8 +682,7 @@ def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
     node = None
     tb = e.__traceback__
     while tb is not None:
-        if tb.tb_frame.f_code.co_filename == step.filename:
-            node = step.node_at(tb.tb_lineno) or node
+        node = step.node_in(tb.tb_frame.f_code, tb.tb_lineno) or node
         tb = tb.tb_next
     # a Python class name is noise to a GRL user: the message says what went wrong
     detail = e.sentence() if isinstance(e, GrlError) else str(e) or type(e).__name__
