@@ -104,6 +104,13 @@ def root_value(r: object, values: tuple) -> object:
 
 
 def check_input(name: str, value: object, default: object) -> object:
+    kind = type(value)
+    if kind is float and type(default) in (float, int):
+        if value != value:  # the common case first: a reading for a number
+            raise InputError(f"input {name}: NaN is not a reading (±inf is)")
+        return value
+    if kind is bool and type(default) is bool:
+        return value
     want_type, want_shape = value_type(default)
     if isinstance(value, (list, tuple)):
         bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
