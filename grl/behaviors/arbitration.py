@@ -17,7 +17,7 @@ from __future__ import annotations
 from grl.errors import LinkError
 from grl.scheme.primitives import PRIMITIVES, RuntimeValue
 from grl.signals.lifting import as_signal
-from grl.signals.machine import Typing
+from grl.signals.machine import SignalType, Typing
 from grl.signals.signal import Cell, Computed, Deferred, Field, Group, GroupType, Signal
 
 from .kinds import Kind, kind_of
@@ -48,6 +48,7 @@ class Arbitration:
 
     def inhibit(self, b: object, c: object) -> object:
         def build(typing: Typing) -> object:
+            typing = _Asked(typing)
             ((a, m),) = self._parts(typing, "inhibit", (b,))
             off = 0 if kind_of(typing, a).vtype == "number" else False
             return self._behavior(_if(c, off, a), m)
@@ -58,6 +59,7 @@ class Arbitration:
 
     def _deferred(self, name: str, args: tuple, combine) -> Deferred:
         def build(typing: Typing) -> object:
+            typing = _Asked(typing)
             lead, bs = self._leading(typing, name, args)
             skip = len(args) - len(bs)
             parts = self._parts(typing, name, bs, skip)
@@ -85,17 +87,14 @@ class Arbitration:
                 what = t.text if t.gtype is not None else _plain(b)
                 raise LinkError(f"{name}: {_name(b, i)} is {what}, not a behavior")
             if id(b) not in seen:
-                seen[id(b)] = (
-                    self._part(typing, b, "activation-level"),
-                    self._part(typing, b, "motor-vector"),
-                )
+                seen[id(b)] = (self._activation(typing, b), Field(b, self.gtype, "motor-vector"))
             out.append(seen[id(b)])
         return out
 
-    def _part(self, typing: Typing, b: Signal, field: str) -> object:
-        """A field of the behavior `b`; a scalar constant as its value, so that the
+    def _activation(self, typing: Typing, b: Signal) -> object:
+        """The activation of the behavior `b`; a constant as its value, so that the
         arbitration is simplified where it is known (an activation of #t or 0)."""
-        f = Field(b, self.gtype, field)
+        f = Field(b, self.gtype, "activation-level")
         t = typing.type_of(f)
         return t.value if t.constant and not t.shape else f
 
@@ -178,6 +177,20 @@ class Arbitration:
 
 
 _NONE = object()
+
+
+class _Asked(Typing):
+    """The linker's answers, asked once per signal while one arbitration is built."""
+
+    def __init__(self, typing: Typing) -> None:
+        self.typing = typing
+        self.answers: dict[int, SignalType] = {}
+
+    def type_of(self, signal: object) -> SignalType:
+        t = self.answers.get(id(signal))
+        if t is None:
+            t = self.answers[id(signal)] = self.typing.type_of(signal)
+        return t
 
 
 def _op(name: str, *args: object) -> object:

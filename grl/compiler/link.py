@@ -237,7 +237,8 @@ class Linker:
         types are provisional: the register counts as "any" of its initial value's
         shape, nothing is remembered, and an error is left for order() to report
         (False: the type is not known)."""
-        if id(node) in self.typed:
+        typed = self.typed
+        if id(node) in typed:
             return True
         post: list[Node] = []
         seen: set[int] = set()
@@ -247,8 +248,11 @@ class Linker:
             n, ready = stack.pop()
             if ready:
                 post.append(n)
-            elif id(n) not in seen and id(n) not in self.typed:
+            elif id(n) not in seen and id(n) not in typed:
                 seen.add(id(n))
+                if n.kind in ("const", "input", "clock"):
+                    post.append(n)  # a leaf
+                    continue
                 stack.append((n, True))
                 if n.kind == "state" and n.op == "register":
                     final = False
@@ -264,7 +268,7 @@ class Linker:
                 raise
             return False
         if final:
-            self.typed.update((id(n), n) for n in post)
+            typed.update((id(n), n) for n in post)
         return True
 
     # --- resolution --------------------------------------------------------------
@@ -454,7 +458,8 @@ class Linker:
                     active.pop()
                     onstack.discard(id(n))
                     done.add(id(n))
-                    self.typecheck(n)
+                    if id(n) not in self.typed:  # else typed already, for an arbitration
+                        self.typecheck(n)
                     n.order = len(out)
                     out.append(n)
                 elif id(child) in onstack:
