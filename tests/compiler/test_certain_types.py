@@ -144,3 +144,85 @@ def test_a_reduction_of_a_float_input_gives_numpys_answer_zeros_and_infinities_t
         for name, want in (("lo", float(a.min())), ("hi", float(a[1:4].max()))):
             got = rt.value(name)
             assert got == want and math.copysign(1, got) == math.copysign(1, want), (name, v)
+
+
+def _random_program(rng) -> str:
+    """Scalar signals over float and exact inputs, constants and clocks, with the
+    operators whose code depends on the types (contagion, ties, zeros' signs)."""
+    names = ["f", "g", "n", "cycle", "time", "p"]
+    consts = ["0", "1", "-2", "3", "0.0", "-0.0", "2.5", "-1.5", "+inf.0"]
+    lines = [
+        "(define-input f 0.0)",
+        "(define-input g -1.0)",
+        "(define-input n 0)",
+        "(define-signal p)",
+    ]
+
+    def arg() -> str:
+        return rng.choice(names + consts) if rng.random() < 0.8 else rng.choice(consts)
+
+    for k in range(30):
+        op = rng.choice(["+", "-", "*", "min", "max", "clamp", "abs", "if", "not", "<", "="])
+        if op == "clamp":
+            lo, hi = sorted(rng.sample([-3, -1.5, 0, 0.0, 2, 4.5], 2), key=float)
+            e = f"(clamp {arg()} {lo} {hi})"
+        elif op == "abs":
+            e = f"(abs {arg()})"
+        elif op == "if":
+            e = f"(if (< {arg()} {arg()}) {arg()} {arg()})"
+        elif op == "not":
+            e = f"(not (> {arg()} {arg()}))"
+        elif op in ("min", "max") and rng.random() < 0.3:
+            e = f"({op} {arg()} {arg()} {arg()})"
+        else:
+            e = f"({op} {arg()} {arg()})"
+        lines.append(f"(define-signal s{k} {e})")
+        if op not in ("<", "=", "not"):
+            names.append(f"s{k}")
+    lines.append(f"(define-signal p (previous (min {names[-1]} 100.0) 0.0))")
+    return "\n".join(lines)
+
+
+def _trace(text: str, readings: list) -> list:
+    rt = Runtime(dt=0.25)
+    rt.eval(text)
+    out = []
+    for f, g, n in readings:
+        rt.set_input("f", f)
+        rt.set_input("g", g)
+        rt.set_input("n", n)
+        rt.step()
+        row = []
+        for name in sorted(rt.names()):
+            v = rt.value(name)
+            row.append((name, repr(v), math.copysign(1, v) if type(v) is float else None))
+        out.append(row)
+    return out
+
+
+def test_random_programs_give_the_general_codes_values_exactly(monkeypatch):
+    """Against the same programs with every type fact unknown (today's general code):
+    the same values, exactness and signs of zeros, cycle by cycle."""
+    import random
+
+    from grl.compiler import certain
+
+    rng = random.Random(1414)
+    readings = [
+        (
+            rng.choice([0.0, -0.0, 1.5, -2.0, 3, math.inf, -math.inf, 7.25]),
+            rng.choice([-1.0, 0.0, 2.5, -0.0, 4]),
+            rng.choice([0, 1, -3, 2.5, 5, -0.0]),
+        )
+        for _ in range(8)
+    ]
+    programs = [_random_program(rng) for _ in range(25)]
+    typed = [_trace(p, readings) for p in programs]
+
+    def unknown(nodes):
+        for n in nodes:
+            n.certain = None
+
+    monkeypatch.setattr(certain, "infer", unknown)
+    for p, want in zip(programs, typed):
+        assert _trace(p, readings) == want, p
