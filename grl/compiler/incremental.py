@@ -26,7 +26,7 @@ from grl.signals.table import SignalTable
 from . import folding
 from . import link as _link
 from .assemble import Line, reimport
-from .generate import StepFunction, _install, _node_code
+from .generate import StepFunction, _info, _install, _node_code
 from .link import GroupNode, Network, Node
 
 STRUCTURE = {"kind", "op", "args", "value", "fn", "label", "span", "index", "state", "key", "order"}
@@ -270,9 +270,15 @@ def _in_order(root: Node, ids: set[int]) -> list[Node]:
     return out
 
 
+def _facts(n: Node) -> tuple:
+    info = _info(n)
+    return tuple(getattr(info, s, None) for s in type(info).__slots__)
+
+
 def _same_facts(old: Node, new: Node) -> bool:
-    """Whether readers of `old` would be generated the same when reading `new`."""
-    if _link.holds_floats(old) != _link.holds_floats(new):
+    """Whether readers of `old` would be generated the same when reading `new`: the
+    same facts on the node, and the same facts the generator gives its readers."""
+    if _link.holds_floats(old) != _link.holds_floats(new) or _facts(old) != _facts(new):
         return False
     return all(
         getattr(old, s, None) == getattr(new, s, None) for s in Node.__slots__ if s not in STRUCTURE

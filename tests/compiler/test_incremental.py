@@ -43,7 +43,8 @@ def same(x, y) -> bool:
     if isinstance(x, tuple):
         return isinstance(y, tuple) and len(x) == len(y) and all(map(same, x, y))
     if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-        return np.array_equal(x, y)
+        floats = getattr(getattr(x, "dtype", None), "kind", "") == "f"
+        return type(x) is type(y) and x.dtype == y.dtype and np.array_equal(x, y, floats)
     if isinstance(x, float) and isinstance(y, float) and math.isnan(x):
         return math.isnan(y)
     return type(x) is type(y) and x == y
@@ -303,3 +304,15 @@ def test_behaviors_arbitration_groups_and_accumulators_against_the_full_relink(m
     ]
     against_full(monkeypatch, BEHAVIORS, steps, {"sonar": sonar})
     assert chunks["incremental"] >= 2  # gain and front; the others fall back
+
+
+def test_a_vector_that_may_now_hold_a_nan_is_read_as_such(monkeypatch, chunks):
+    program = """
+(define-input clean (vector 1.0 2.0 3.0))
+(define-input dirty (vector 1.0 +nan.0 3.0))
+(define-signal v (vector-region clean 0 3))
+(define-signal low (vector-min v))
+(define-signal high (vector-max v))
+"""
+    steps = [1, "(define-signal v (vector-region dirty 0 3))", 2]
+    against_full(monkeypatch, program, steps)
