@@ -67,9 +67,10 @@ def encode(kind: str, payload: tuple) -> object:
     if kind == "scan":
         t, x, y, heading, ranges, offset = payload  # float64 bytes in mm (cheap to send)
         n = len(ranges) // 8
-        metres = ((np.frombuffer(ranges) + offset) / 1000).tobytes()
+        metres = np.frombuffer(ranges) + offset
+        metres /= 1000
         end = 2 * math.pi * (n - 1) / max(n, 1)
-        return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres)
+        return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres.tobytes())
     if kind == "plans":
         cycle, t, rows = payload
         return plans_message(cycle, t, plans_body(rows))

@@ -22,7 +22,7 @@ _DOUBLE = struct.Struct("<d")
 
 # Pose {position {x y}, orientation {z w}}: the robot is on the floor, turned about z
 _POSE = struct.Struct("<BB BdBd BB BdBd")
-_DOUBLE = struct.Struct("<Bd")
+_ANGLES = struct.Struct("<BdBd")  # LaserScan's start_angle (4) and end_angle (5)
 
 
 def pose_in_frame(frame: bytes, t: float, x: float, y: float, heading: float) -> bytes:
@@ -41,13 +41,14 @@ def laser_scan(
 ) -> bytes:
     """A LaserScan from (x, y, heading), from angle 0 to `end_angle`; `ranges`: float64
     bytes in metres, little-endian (numpy's on every machine grl runs on)."""
-    return (
-        _head(frame, t, x, y, heading)
-        + _DOUBLE.pack(0x21, 0.0)
-        + _DOUBLE.pack(0x29, end_angle)
-        + b"\x32"
-        + _varint(len(ranges))
-        + ranges
+    return b"".join(
+        (
+            _head(frame, t, x, y, heading),
+            _ANGLES.pack(0x21, 0.0, 0x29, end_angle),
+            b"\x32",
+            _varint(len(ranges)),
+            ranges,
+        )
     )
 
 
@@ -58,21 +59,25 @@ def _head(frame: bytes, t: float, x: float, y: float, heading: float) -> bytes:
     stamp = b"\x08" + _varint(sec) + b"\x10" + _varint(nsec)
     h = heading / 2
     pose = _POSE.pack(0x0A, 18, 0x09, x, 0x11, y, 0x12, 18, 0x19, math.sin(h), 0x21, math.cos(h))
-    return (
-        b"\x0a"
-        + bytes((len(stamp),))  # at most 17 bytes
-        + stamp
-        + b"\x12"
-        + _varint(len(frame))
-        + frame
-        + b"\x1a\x28"  # the pose: 40 bytes
-        + pose
+    return b"".join(
+        (
+            b"\x0a",
+            bytes((len(stamp),)),  # at most 17 bytes
+            stamp,
+            b"\x12",
+            _varint(len(frame)),
+            frame,
+            b"\x1a\x28",  # the pose: 40 bytes
+            pose,
+        )
     )
 
 
 def _varint(n: int) -> bytes:
     if 0 <= n < 0x80:
         return bytes((n,))
+    if 0 < n < 0x4000:
+        return bytes((n & 0x7F | 0x80, n >> 7))
     if n < 0:  # an int64 below zero: ten bytes of two's complement
         n += 1 << 64
     out = bytearray()

@@ -80,28 +80,33 @@ def _array(a: np.ndarray) -> str:
 def value_encoder(schema: dict) -> Callable[[int, float, object], bytes]:
     """The messages `{"cycle", "time", "value"}` of a value channel whose JSON schema is
     `schema`, from the value as the Observer's `Runtime.sampler` reads it (a group: the
-    tuple of its fields' values; a vector: a list, nested for a matrix)."""
+    tuple of its fields' values; a vector: a tuple or list, nested for a matrix)."""
+    body = value_body(schema)
+    return lambda cycle, t, v: message_head(cycle, t) + body(v) + b"}"
+
+
+def message_head(cycle: int, t: float) -> bytes:
+    """What every value message of a cycle starts with (a recording makes it once)."""
+    return b'{"cycle":%d,"time":%b,"value":' % (cycle, repr(round(t, 9)).encode())
+
+
+def value_body(schema: dict) -> Callable[[object], bytes]:
+    """The JSON of a value of this schema (see value_encoder)."""
     plain = _plain(schema["properties"]["value"])
 
-    def slow(cycle: int, t: float, v: object) -> bytes:
-        v = plain(v) if plain is not None else v
-        return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"value":{to_json(v)}}}'.encode()
+    def slow(v: object) -> bytes:
+        return to_json(plain(v) if plain is not None else v).encode()
 
     if orjson is None:
         return slow
     dumps, option = orjson.dumps, orjson.OPT_SERIALIZE_NUMPY
 
-    def fast(cycle: int, t: float, v: object) -> bytes:
+    def fast(v: object) -> bytes:
         try:
-            value = plain(v) if plain is not None else v
-            out = dumps(
-                {"cycle": cycle, "time": round(t, 9), "value": value},
-                default=_default,
-                option=option,
-            )
+            out = dumps(plain(v) if plain is not None else v, default=_default, option=option)
         except TypeError:  # an integer beyond 64 bits, a vector orjson does not take
-            return slow(cycle, t, v)
-        return out if b"null" not in out else slow(cycle, t, v)  # ±inf is 1e999, not null
+            return slow(v)
+        return out if b"null" not in out else slow(v)  # ±inf is 1e999, not null
 
     return fast
 

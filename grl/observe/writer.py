@@ -19,7 +19,7 @@ import sys
 from collections.abc import Callable
 
 from .encode import CYCLE, encoder, make_channel, plans_body, plans_message
-from .values import value_encoder
+from .values import message_head, value_body
 
 HEADER = struct.Struct("<I")
 
@@ -41,6 +41,14 @@ def raw_log(channel) -> Callable[[bytes, int, None], None]:
     if base is not None and hasattr(base, "log"):
         return base.log
     return lambda message, log_time, sink: channel.log(message, log_time=log_time)
+
+
+def typed_log(channel) -> Callable[[object, int, None], None]:
+    """`log(message, log_time, None)` of a channel of foxglove message objects."""
+    return lambda message, log_time, sink: channel.log(message, log_time=log_time)
+
+
+BYTES = ("value", "plans", "pose", "scan")  # the kinds whose messages encode.py makes
 
 
 def reply(**what: object) -> None:
@@ -71,9 +79,10 @@ def main() -> int:
         reply(error=str(e))
         return 1
     reply(ok=True)
-    channels: dict[int, tuple[object, Callable, object]] = {}  # id: (channel, maker, spec)
+    # id: (its log, its message maker, its spec, the channel)
+    channels: dict[int, tuple[Callable, Callable, object, object]] = {}
     values: list[Callable] = []  # the channels of a cycle's record, in its order
-    makers: list[Callable] = []
+    bodies: list[Callable] = []
     plans = None
     body = ""
     end: dict[str, str] = {}
@@ -82,24 +91,26 @@ def main() -> int:
             head = item[0]
             if head == CYCLE:
                 _, ns, cycle, t, vals, rows = item
-                for log, make, v in zip(values, makers, vals):
-                    log(make(cycle, t, v), ns, None)
+                start = message_head(cycle, t)  # the same for every value of the cycle
+                for log, json_of, v in zip(values, bodies, vals):
+                    log(start + json_of(v) + b"}", ns, None)
                 if rows is not None:  # else the plans are as in the cycle before
                     body = plans_body(rows)
                 plans(plans_message(cycle, t, body), ns, None)
             elif type(head) is int:
-                channel, make, _ = channels[head]
-                channel.log(make(item[2]), log_time=item[1])
+                log, make = channels[head][:2]
+                log(make(item[2]), item[1], None)
             elif head == "values":
-                values = [raw_log(channels[i][0]) for i in item[1]]
-                makers = [value_encoder(channels[i][2]) for i in item[1]]
-                plans = raw_log(channels[item[2]][0])
+                values = [channels[i][0] for i in item[1]]
+                bodies = [value_body(channels[i][2]) for i in item[1]]
+                plans = channels[item[2]][0]
             elif head == "open":
                 _, ident, kind, topic, spec = item
                 channel = make_channel(kind, topic, spec, context)
-                channels[ident] = (channel, encoder(kind, spec), spec)
+                log = raw_log(channel) if kind in BYTES else typed_log(channel)
+                channels[ident] = (log, encoder(kind, spec), spec, channel)
             elif head == "close":
-                channels.pop(item[1])[0].close()
+                channels.pop(item[1])[3].close()
             elif head == "end":
                 end = item[1]
     if end:
