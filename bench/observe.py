@@ -14,9 +14,9 @@ example) of
 Each block starts from a fresh runtime and robot, so both do the same cycles. The
 medians of REPEAT blocks are compared: wall time (what a user waits; the writer
 process runs beside the loop, so this needs a free core), the CPU time of the loop's
-process, and the writer's CPU time per cycle (its start-up, measured with empty
-recordings, taken out; it is given apart, with the time `Observer(...)` takes to
-start the writer). "cpu total" is (loop + writer) / alone: what the wall ratio tends
+process, and the writer's CPU time per cycle as it counts it from its start (its
+start-up, measured with empty recordings, is given apart, with the time `Observer(...)`
+takes to start the writer). "cpu total" is (loop + writer) / alone: what the wall ratio tends
 to on a machine with no free core. Target (DESIGN.md): b/a <= 1.25 in wall time.
 """
 
@@ -45,8 +45,9 @@ def _children() -> float:
 
 
 def block(program: str, world: str, record: str | None, cycles: int = CYCLES) -> tuple:
-    """Wall seconds, this process's CPU seconds, the writer's CPU seconds, the seconds
-    the Observer took to start."""
+    """Wall seconds, this process's CPU seconds, the writer's CPU seconds from its start
+    (as it counts them), the seconds the Observer took to start, the writer's whole CPU
+    seconds (its start-up included)."""
     rt = Runtime(dt=0.05)
     rt.load(str(EXAMPLES / program))
     sim = Simulation(rt, load_world(world))
@@ -62,10 +63,12 @@ def block(program: str, world: str, record: str | None, cycles: int = CYCLES) ->
         sim.step()
         if obs is not None:
             obs.publish()
+    file = obs.file if obs is not None else None
     if obs is not None:
         obs.close()  # finishing the file is part of recording
     wall, cpu = time.perf_counter() - start, time.process_time() - cpu
-    return wall, cpu, _children() - children, start - opened
+    writer = file.writer_cpu if file is not None else 0.0  # the writer's own count
+    return wall, cpu, writer, start - opened, _children() - children
 
 
 def main() -> None:
@@ -85,11 +88,11 @@ def main() -> None:
                 recording.append(block(program, world, path))
                 size = os.path.getsize(path)
                 empty = block(program, world, path, cycles=0)  # the writer's start-up
-                starts.append(empty[2])
+                starts.append(empty[4] - empty[2])
                 opens.append(empty[3])
             med = [statistics.median(x) for x in zip(*alone)]
             rec = [statistics.median(x) for x in zip(*recording)]
-            writer = max(0.0, rec[2] - statistics.median(starts))
+            writer = rec[2]
             print(
                 f"{program + ' in ' + world:<28} {med[0] / CYCLES * 1e6:7.1f}us "
                 f"{rec[0] / CYCLES * 1e6:8.1f}us {rec[0] / med[0]:5.2f} "

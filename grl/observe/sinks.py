@@ -69,6 +69,7 @@ class FileSink:
         self.path = path
         self.batch: list[tuple] = []
         self.pending = bytearray()
+        self.writer_cpu: float | None = None  # the writer's CPU seconds, told at the close
         self.process = subprocess.Popen(
             [sys.executable, "-m", "grl.observe.writer"],
             stdin=subprocess.PIPE,
@@ -143,6 +144,7 @@ class FileSink:
         self._write(block=True)
         self.process.stdin.close()
         answer = self._answer()
+        self.writer_cpu = answer.get("cpu")  # from its start-up's end to the file's
         # a writer that said "closed" is exiting: wait for it without Popen's polling
         self.process.wait(timeout=None if "closed" in answer else 30)
         if "closed" not in answer:

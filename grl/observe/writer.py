@@ -16,6 +16,7 @@ import os
 import pickle
 import struct
 import sys
+import time
 from collections.abc import Callable
 
 from .encode import CYCLE, encoder, make_channel, plans_body, plans_message
@@ -79,6 +80,7 @@ def main() -> int:
         reply(error=str(e))
         return 1
     reply(ok=True)
+    cpu = time.process_time()  # what writing costs, from here (its start-up apart)
     # id: (its log, its message maker, its spec, the channel)
     channels: dict[int, tuple[Callable, Callable, object, object]] = {}
     values: list[Callable] = []  # the channels of a cycle's record, in its order
@@ -116,7 +118,7 @@ def main() -> int:
     if end:
         writer.write_metadata("grl.end", end)
     writer.close()
-    reply(closed=True)
+    reply(closed=True, cpu=time.process_time() - cpu)
     os._exit(0)  # the file is complete: skip the interpreter's and the SDK's teardown
 
 
