@@ -7,6 +7,7 @@ every 50th a `previous`), loads it with Runtime.eval and times, in this process:
   load       rt.eval of the whole program (read, evaluate, link, generate, compile);
   redefine   rt.eval of one define-signal (same type, a new constant) then rt.step();
   full       the same with the incremental path refused (a full relink), the baseline;
+  new signal a define-signal of a new name then rt.step(), the same two ways;
   cycle      the step function called directly, against the same program generated
              as one function (no chunks), interleaved: the cost of the chunks.
 
@@ -61,6 +62,22 @@ def per_cycle_us(fn, inp, st, cycles: int = 100) -> float:
     return (time.perf_counter() - t) / cycles * 1e6
 
 
+def time_new(rt: Runtime, n: int, repeat: int) -> str:
+    """A new signal defined then one cycle, incremental and full, interleaved."""
+    mid = n // 2
+    added, added_full = [], []
+    for i in range(repeat):  # a new signal, then one cycle: the same two ways
+        for times, incremental in ((added, True), (added_full, False)):
+            if not incremental:
+                rt._linker = None
+            gc.collect()
+            t = time.perf_counter()
+            rt.eval(f"(define-signal new{i}{'i' * incremental} (+ x{n - 1} x{mid} 0.5))")
+            rt.step()
+            times.append(time.perf_counter() - t)
+    return f"new signal + cycle {median_ms(added):.2f} ms (full {median_ms(added_full):.1f} ms)"
+
+
 def run(n: int, repeat: int) -> None:
     text = program(n)
     loads = []
@@ -89,7 +106,7 @@ def run(n: int, repeat: int) -> None:
         print(
             f"{n:6} signals: load {median_ms(loads):7.1f} ms; redefine + cycle "
             f"{median_ms(redefine):6.2f} ms (no incremental path: the same as full "
-            f"{median_ms(full):7.1f} ms); cycle {cycle:7.1f} us"
+            f"{median_ms(full):7.1f} ms); {time_new(rt, n, repeat)}; cycle {cycle:7.1f} us"
         )
         return
     from grl.compiler.generate import generate
@@ -128,10 +145,11 @@ def run(n: int, repeat: int) -> None:
     for _ in range(max(repeat, 7)):
         ca.append(per_cycle_us(chunked.fn, inp, st))
         cb.append(per_cycle_us(one.step_function.fn, inp, st))
+    new = time_new(rt, n, repeat)  # (after the cycles: they compare the same program)
     print(
         f"{n:6} signals, {chunks} chunks: load {median_ms(loads):7.1f} ms; "
         f"redefine + cycle {median_ms(redefine):6.2f} ms (full relink "
-        f"{median_ms(full):7.1f} ms, x{median_ms(full) / median_ms(redefine):.0f}); "
+        f"{median_ms(full):7.1f} ms, x{median_ms(full) / median_ms(redefine):.0f}); {new}; "
         f"cycle {statistics.median(ca):7.1f} us chunked vs {statistics.median(cb):7.1f} us "
         f"one function ({statistics.median(ca) / statistics.median(cb):.3f}); "
         f"the load: {made_of} ms, the rest evaluating the forms"

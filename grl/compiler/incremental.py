@@ -6,26 +6,29 @@ their readers keep their nodes and their code. `relink` resolves each changed
 definition anew and puts the new root's contents into the old root node (which every
 reader points to, and whose local name every reader's line uses); `regenerate`
 writes the lines of the new nodes into the chunk that held the old root, and
-assemble.py recompiles only the chunks whose text changed.
+assemble.py recompiles only the chunks whose text changed. A new definition is linked
+the same way and its lines go at the end of the last chunk.
 
 Whenever this cannot be sure to give what a full link and generation give, it says
-so (None) and the caller does the full work: a new, removed or retyped definition, a
-changed role, a state element, a group, an action or a plan anywhere in the program,
-a definition whose nodes another definition reads through a shared Scheme value, a
-new definition that reads something computed after it, or any error (the full link
-reports it with its usual message).
+so (None) and the caller does the full work: a retyped definition, a changed role, a
+state element, a group, an action or a plan anywhere in the program, a definition
+whose nodes another definition reads through a shared Scheme value, a new definition
+that reads something computed after it, or any error (the full link reports it with
+its usual message).
 """
 
 from __future__ import annotations
+
+import itertools
 
 from grl.errors import GrlError
 from grl.reader.printer import write_string
 from grl.signals.signal import Cell, Signal
 from grl.signals.table import SignalTable
 
-from . import folding
+from . import assemble, folding
 from . import link as _link
-from .assemble import Line, reimport
+from .assemble import Chunk, Line, reimport
 from .generate import StepFunction, _info, _install, _node_code
 from .link import GroupNode, Network, Node
 
@@ -121,14 +124,18 @@ def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change] 
     changed = table.changed()
     if not changed or len(changed) > MAX_CHANGED or net.machines or net.extra_roots:
         return None
-    # cells are never removed, so the same number of them is the same cells in order
-    if len(table.cells) != len(net.cells) or any(name not in net.cells for name in changed):
+    # cells are never removed: new ones come last, after the same cells in the same order
+    added = [name for name in changed if name not in net.cells]
+    if len(table.cells) != len(net.cells) + len(added):
+        return None
+    if added and list(itertools.islice(reversed(table.cells), len(added)))[::-1] != added:
         return None
     new_net = _copy(net)
     change = Change(linker, new_net)
     try:
         for name in changed:
-            if not _relink_one(linker, table, new_net, name, change):
+            one = _link_new if name in added else _relink_one
+            if not one(linker, table, new_net, name, change):
                 change.rollback()
                 return None
     except (_Fallback, GrlError, RecursionError):
@@ -193,7 +200,7 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
         if id(n) in reach:
             continue
         reach[id(n)] = n
-        stack.extend(a for a in n.args if linker.owner.get(id(a)) == name)
+        stack.extend(a for a in n.args if linker.owner.get(id(a)) == name or _new_clock(a))
     if id(old) in reach:
         return False
     fresh = _in_order(new, {i for i in reach if i not in old_ids})
@@ -252,6 +259,62 @@ def _set(node: Node, slot: str, v: object) -> None:
         setattr(node, slot, v)
 
 
+def _link_new(linker: Linker, table: SignalTable, net: Network, name: str, ch: Change) -> bool:
+    """A new definition: its nodes after every other (all it reads is computed before)."""
+    cell = table.cells[name]
+    if cell.definition is None:
+        return False
+    memo, owned = linker.memo, linker.owned
+
+    def undo() -> None:
+        memo.pop(id(cell), None)
+        owned.pop(name, None)
+
+    ch.undo.append(undo)
+    owned[name] = []
+    linker.context, linker.resolving, linker.pending = [("program", None)], [], []
+    try:
+        new = linker.resolve(cell)
+    finally:
+        ch.made.extend(owned[name])
+    if linker.pending or not isinstance(new, Node) or new.kind != "op":
+        return False
+    if linker.owner.get(id(new)) != name or new.label != name:
+        return False
+    ids: set[int] = set()
+    stack = [new]
+    while stack:
+        n = stack.pop()
+        if id(n) not in ids:
+            ids.add(id(n))
+            stack.extend(a for a in n.args if linker.owner.get(id(a)) == name or _new_clock(a))
+    fresh = _in_order(new, ids)
+    if any(n.kind in ("state", "input") for n in fresh):
+        return False
+    for n in fresh:
+        linker.typecheck(n)
+        n.order = linker.next_order
+        linker.next_order += 1
+    certain = getattr(_link, "certain", None)
+    if certain is not None:
+        certain.infer(fresh)
+    owned[name] = fresh
+    net.cells[name] = new
+    if net.roles is linker.net.roles:
+        net.roles = dict(net.roles)
+    net.roles[name] = cell.role
+    net.spans[name] = cell.defined_at
+    net.nodes.extend(fresh)
+    ch.replaced.append((None, fresh, []))
+    return True
+
+
+def _new_clock(n: Node) -> bool:
+    """A clock (`time`, `dt`, `cycle`) the program reads for the first time: belongs to
+    no definition (see Linker.resolve), but is one more node of the network."""
+    return n.kind == "clock" and n.order < 0
+
+
 def _in_order(root: Node, ids: set[int]) -> list[Node]:
     """The nodes of `ids` under `root`, each after what it reads."""
     out: list[Node] = []
@@ -306,6 +369,10 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
     a = _copy_assembly(prev)
     dirty: set[int] = set()
     for root, fresh, removed in change.replaced:
+        if root is None:  # a new definition
+            if not _add(a, fresh, dirty):
+                return None
+            continue
         k = a.where.get(id(root))
         if k is None:
             return None
@@ -351,8 +418,55 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
             a.home.pop(f"s{n.order}", None)
     if not reimport(a, dirty, lambda j: _own(a, j, dirty)):
         return None
-    same = all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
+    same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
+    same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
     return _install(a, net, source_name, dirty, old.roots if same else None)
+
+
+def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
+    """The lines of a new definition at the end of the last chunk (or of a new one), its
+    value returned from there."""
+    root = fresh[-1]
+    k = len(a.chunks) - 1
+    if a.chunked and len(a.chunks[k].lines) >= assemble.CHUNK:
+        a.chunks.append(Chunk([], []))
+        k += 1
+        dirty.add(k)
+    _own(a, k, dirty)
+    mini = Network()
+    mini.nodes = list(fresh)
+    mini.cells = {root.label: root}
+    folds = folding.folds(mini)
+    lines = []
+    for n in fresh:
+        for arg in n.args:  # every other chunk comes before: only its code matters
+            if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
+                continue
+            if a.where.get(id(arg)) is None or a.code.get(id(arg)) != f"s{arg.order}":
+                return False
+        text = _node_code(n, a.code, a.ns, _no_slot, a.state["state_slot"], folds)
+        if text is not None:
+            lines.append(Line(text, n, n.label))
+        elif n is root:
+            return False
+    if a.code[id(root)] != f"s{root.order}":
+        return False
+    a.chunks[k].lines = a.chunks[k].lines + lines
+    for line in lines:
+        a.where[id(line.node)] = k
+        if line.local:
+            a.home[line.local] = k
+    local = a.code[id(root)]
+    a.values = list(a.values)
+    a.roots_template = dict(a.roots_template)
+    if a.chunked:
+        a.chunks[k].exports.append(local)
+        a.values.append((k, len(a.chunks[k].exports) - 1))
+    else:
+        a.tail_values = [*a.tail_values, local]
+        a.values.append((-1, len(a.tail_values) - 1))
+    a.roots_template[root.label] = len(a.values) - 1
+    return True
 
 
 def _no_slot(node: Node, sub: str, init: object) -> int:

@@ -213,10 +213,16 @@ class Runtime:
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         self._step = step
         if change is not None:  # the same definitions, some of them moved
-            spans, defs = step.network.spans, list(self._definitions)
+            net, defs = step.network, list(self._definitions)
             for name in self.table.changed():
-                i = self._definition_at[name]
-                defs[i] = defs[i]._replace(span=spans.get(name))
+                i = self._definition_at.get(name)
+                if i is None:  # a new signal (never an element: they relink in full)
+                    x = net.cells[name]
+                    self._definition_at[name] = len(defs)
+                    role = self.table.cells[name].role
+                    defs.append(Definition(name, role, x.vtype, x.shape, net.spans.get(name)))
+                else:
+                    defs[i] = defs[i]._replace(span=net.spans.get(name))
             self._definitions = defs
         else:
             self._definitions = self._describe_definitions(step)

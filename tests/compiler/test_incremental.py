@@ -316,3 +316,58 @@ def test_a_vector_that_may_now_hold_a_nan_is_read_as_such(monkeypatch, chunks):
 """
     steps = [1, "(define-signal v (vector-region dirty 0 3))", 2]
     against_full(monkeypatch, program, steps)
+
+
+def test_new_definitions_are_incremental_and_give_what_the_full_relink_gives(monkeypatch, chunks):
+    steps = [
+        2,
+        "(define-signal n1 (+ a c))",  # reads old signals: at the end of the last chunk
+        2,
+        "(define-signal n2 (* n1 2.0))\n(define-signal n3 (- n2 e))",  # one reads the other
+        1,
+        "(define-output n4 (max n3 n1 f))",
+        1,
+        "(define-signal n5 (+ n4 0.5))\n(define-signal n6 (min n5 n2))",
+        2,
+        "(define-signal n1 (- a c))",  # and a new one redefined
+        2,
+        "(define-signal n7 n1)",  # another name for a signal: in full
+        "(define-signal n8 (previous n1 0.0))",  # a state element: in full
+        "(define-signal n9 (+ nowhere 1.0))",  # refused
+        2,
+    ]
+    rt = against_full(monkeypatch, CHAIN, steps, {"speed": 0.75})
+    assert chunks["incremental"] >= 5
+    assert rt.value("n6") == min(rt.value("n4") + 0.5, rt.value("n2"))
+    assert rt.definition("n4").role == "output"
+
+
+def test_a_new_signal_has_no_value_until_a_cycle_runs(chunks):
+    rt = Runtime()
+    rt.eval(CHAIN)
+    rt.step()
+    rt.eval("(define-signal late (+ a 1.0))")
+    assert chunks["incremental"] == 1
+    with pytest.raises(GrlError, match="no cycle has run since late was defined"):
+        rt.value("late")
+    rt.step()
+    assert rt.value("late") == rt.value("a") + 1.0
+    assert "late" in rt.names() and "# late" in rt.generated_source("late")
+
+
+def test_a_clock_read_for_the_first_time(monkeypatch, chunks):
+    steps = [
+        2,
+        "(define-signal d (+ a (* 0.0 time)))",  # the program's first use of time
+        2,
+        "(define-signal late (+ c cycle))",  # a new definition, the first use of cycle
+        2,
+        "(define-signal e (+ d (* dt 0.0)))",
+        2,
+    ]
+    against_full(monkeypatch, CHAIN, steps)
+    assert chunks["incremental"] == 3
+    rt = Runtime()
+    rt.eval("(define-signal x (+ cycle 1))")  # a new definition in an empty program
+    rt.step(3)
+    assert rt.value("x") == 3
