@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import builtins
 import itertools
+import linecache
 import re
 import types
 import warnings
@@ -276,6 +277,9 @@ def build(
         a.ns[name] = types.FunctionType(code, a.ns, name)
         where.append((first, lines, code))
         first += len(lines)
+    for text, code in a.compiled.items():  # code no longer used: linecache forgets it
+        if text not in compiled:
+            linecache.cache.pop(code.co_filename, None)
     a.compiled = compiled  # only what the current functions use
     return a.ns["__grl_step"], source, where
 

@@ -14,10 +14,13 @@ error is raised. A cycle that raises commits nothing and is retried by the next 
 
 from __future__ import annotations
 
+import gc
+import linecache
 import logging
 import threading
 import time as _time
 from collections.abc import Callable, Iterable
+from contextlib import contextmanager
 from typing import NamedTuple
 
 import numpy as np
@@ -151,6 +154,10 @@ class Runtime:
         """The new step function: only the changed definitions relinked and their chunks
         recompiled when that is sure to give what the full work gives (incremental.py),
         else a full link and generation."""
+        with _collector_paused():
+            return self._relink_unpaused()
+
+    def _relink_unpaused(self) -> tuple[StepFunction, Change | None, Linker]:
         inc = relink(self._linker, self.table)
         if inc is not None:
             net, change = inc
@@ -211,6 +218,8 @@ class Runtime:
         self._inputs = inputs
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
+        if old is not None:  # its source is no longer anybody's to show
+            linecache.cache.pop(old.filename, None)
         self._step = step
         if change is not None:  # the same definitions, some of them moved
             net, defs = step.network, list(self._definitions)
@@ -682,6 +691,19 @@ def _request_writes(
             raise GrlError(f"start: {r.name} holds {what(want)}, given {what(got)}", span)
         writes.append((j, v))
     return writes
+
+
+@contextmanager
+def _collector_paused():
+    """The cyclic garbage collector paused while a network is linked and generated: it
+    makes many objects and none is garbage yet (about 10% of a full link)."""
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if collecting:
+            gc.enable()
 
 
 def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
