@@ -371,3 +371,26 @@ def test_a_clock_read_for_the_first_time(monkeypatch, chunks):
     rt.eval("(define-signal x (+ cycle 1))")  # a new definition in an empty program
     rt.step(3)
     assert rt.value("x") == 3
+
+
+def test_a_host_s_outputs_traces_and_motor_checks_across_incremental_redefinitions(chunks):
+    from grl.errors import MotorFault
+
+    rt = Runtime()
+    rt.eval(CHAIN)
+    seen = []
+    rt.on_output("out", seen.append)
+    rt.require_finite("out")
+    trace = rt.trace(["d", "out"])
+    rt.step(2)
+    rt.eval("(define-signal d (* b 4.0))")
+    rt.eval("(define-output out (* g 0.25))")
+    rt.step(2)
+    assert chunks["incremental"] == 2
+    assert seen == trace.column("out") and len(seen) == 4
+    assert trace.column("d")[2:] == [rt.value("b") * 4.0] * 2
+    rt.eval("(define-output out (/ g 0.0))")  # +inf: a motor command must be finite
+    assert chunks["incremental"] == 3
+    with pytest.raises(MotorFault, match="out is not finite"):
+        rt.step()
+    assert len(seen) == 4  # the failed cycle committed nothing
