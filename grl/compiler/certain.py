@@ -13,6 +13,8 @@ plan computes is unknown: None, and the generator keeps its general code for it.
 
 from __future__ import annotations
 
+from .network import DELAYED
+
 NUMBERS = ("float", "int")
 CONTAGION = {"+", "-", "*", "min", "max", "clamp"}
 """Exact if every argument is, inexact if any is."""
@@ -30,8 +32,6 @@ def infer(nodes: list) -> None:
     element (previous, integrator) is first taken to hold its initial value's type,
     and made unknown when its input does not agree; a loop through such elements
     settles in a few passes (each pass can only make a fact unknown)."""
-    from .link import DELAYED
-
     delayed = [n for n in nodes if n.kind == "state" and n.op in DELAYED]
     assumed = {id(n): _state(n, None) for n in delayed}
     while True:

@@ -11,7 +11,7 @@ in the cycles that take that arm: the conditional expression evaluates one arm.
 
 from __future__ import annotations
 
-from .link import Network, Node, _flatten
+from .network import Network, Node, flatten
 
 NUMBERS = ("float", "int")
 SAFE_READERS = {"+", "-", "*", "/", "<", ">", "<=", ">=", "=", "not", "if", "abs"}
@@ -22,7 +22,7 @@ MAX_DEPTH = 6
 
 def folds(net: Network) -> set[int]:
     """The ids of the nodes that fold into their one reader's line."""
-    roots: set[int] = {id(n) for n in _flatten(net.cells.values())}
+    roots: set[int] = {id(n) for n in flatten(net.cells.values())}
     roots.update(id(n) for n in net.extra_roots)
     count: dict[int, int] = {}
     reader: dict[int, Node] = {}

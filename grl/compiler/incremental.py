@@ -63,7 +63,7 @@ class Linker(_link.Linker):
         hit = self.memo.get(id(sig))  # (only signals, which this keeps alive, are keys)
         if hit is not None:
             if type(sig) is not Cell:  # a signal object reached twice (a Scheme value)
-                for n in _link._flatten([hit]):
+                for n in _link.flatten([hit]):
                     if n.order == -2:
                         raise _Fallback  # a node a redefinition removed
                     owner = self.owner.get(id(n))

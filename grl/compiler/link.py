@@ -16,12 +16,9 @@ from grl.errors import CycleError, GrlError, LinkError
 from grl.reader.printer import write_string
 from grl.signals.lifting import runtime_value
 from grl.signals.machine import (
-    Linked,
     Linking,
     Running,
-    SignalType,
     StateMachine,
-    Typing,
     machine_of,
     machines,
 )
@@ -33,7 +30,6 @@ from grl.signals.signal import (
     Deferred,
     Field,
     Group,
-    GroupType,
     Input,
     Signal,
     StateElement,
@@ -42,84 +38,31 @@ from grl.signals.signal import (
 from grl.signals.table import SignalTable
 from grl.source import Span
 
-from . import certain, operators
+from . import certain
+from .network import (
+    DELAYED,
+    UNFOLDABLE,
+    GroupNode,
+    Network,
+    Node,
+    flatten,
+    holds_floats,
+    value_type,
+)
+from .typecheck import LinkTyping, check_state_input, typecheck, zero_like
 
-UNFOLDABLE = {"call", "vector-reduce"}
-"""Operators never computed at link time (they may have side effects)."""
-
-DELAYED = {"previous", "integrator", "register"}
-"""State elements whose value this cycle is only their committed state."""
-
-
-class Node:
-    """A scalar- or vector-valued node of the linked network."""
-
-    __slots__ = (
-        "kind",
-        "op",
-        "args",
-        "value",
-        "fn",
-        "label",
-        "span",
-        "vtype",
-        "shape",
-        "index",
-        "state",
-        "key",
-        "order",
-        "certain",
-    )
-
-    def __init__(
-        self,
-        kind: str,
-        label: str,
-        span: Span | None,
-        op: str = "",
-        args: list | None = None,
-        value: object = None,
-        fn: object = None,
-    ) -> None:
-        self.kind = kind  # const, input, clock, op, state
-        self.op = op  # the operator, state kind, or clock name
-        self.args: list[Node] = args or []
-        self.value = value  # const: the value; state: the initial value
-        self.fn = fn
-        self.label = label
-        self.span = span
-        self.vtype = "any"
-        self.shape: tuple = ()
-        self.index = -1  # input: its slot in the input list
-        self.key: tuple | None = None  # state: its identity across relinks
-        self.order = -1
-        # what the node certainly holds at run time (of each element, for a vector):
-        # "float", "int", "bool", "symbol", or None when that is not known (certain.py)
-        self.certain: str | None = None
-
-
-class GroupNode:
-    """A group, linked: its type and one node (or group) per field."""
-
-    __slots__ = ("gtype", "parts")
-
-    def __init__(self, gtype: GroupType, parts: list) -> None:
-        self.gtype = gtype
-        self.parts = parts
-
-
-class Network:
-    """The linked network: nodes in evaluation order, and what each cell resolved to."""
-
-    def __init__(self) -> None:
-        self.nodes: list[Node] = []
-        self.inputs: list[Node] = []
-        self.cells: dict[str, Node | GroupNode] = {}
-        self.roles: dict[str, str] = {}
-        self.spans: dict[str, Span | None] = {}
-        self.machines: list[Linked] = []  # the state-machine elements, by family
-        self.extra_roots: list[Node] = []  # what the elements' code reads
-        self.node_of = None  # signal → its node (set by the linker)
+# generate.py, incremental.py and runtime.py still name these by link (the network's
+# home is network.py)
+__all__ = [
+    "Linker",
+    "link",
+    "DELAYED",
+    "GroupNode",
+    "Network",
+    "Node",
+    "holds_floats",
+    "value_type",
+]
 
 
 def _where(span: Span | None) -> str:
@@ -140,7 +83,7 @@ class Linker:
         self.net = Network()
         self.inputs_by_name: dict[str, Node] = {}
         self.typed: dict[int, Node] = {}  # nodes typed before order(), by type_now
-        self.building = _Typing(self, building=True)  # what a Deferred's build asks
+        self.building = LinkTyping(self, building=True)  # what a Deferred's build asks
 
     def link(self) -> Network:
         for name, cell in self.table.cells.items():
@@ -158,7 +101,7 @@ class Linker:
         self.link_machines()
         self.order()
         certain.infer(self.net.nodes)
-        typing = _Typing(self)
+        typing = LinkTyping(self)
         for linked in self.net.machines:
             linked.check(typing)
         return self.net
@@ -203,7 +146,7 @@ class Linker:
             if isinstance(sig, Signal)
             else self.constant(runtime_value(sig), None)
         )
-        typing = _Typing(self)
+        typing = LinkTyping(self)
         for linked in self.net.machines:
             linked.type_registers(typing)
 
@@ -228,7 +171,7 @@ class Linker:
             stack.append((n, True))
             if not (n.kind == "state" and n.op in DELAYED):
                 stack.extend((a, False) for a in n.args if id(a) not in done)
-        reg.value = _zero_like(init, reg.value)
+        reg.value = zero_like(init, reg.value)
 
     def type_now(self, node: Node) -> bool:
         """Type `node` and what it reads this cycle before the network is ordered (a
@@ -436,6 +379,8 @@ class Linker:
 
     # --- types, shapes and order -------------------------------------------------------
 
+    typecheck = staticmethod(typecheck)
+
     def order(self) -> None:
         """Topological order over this-cycle dependencies; loops are errors."""
         done: set[int] = set()
@@ -475,7 +420,7 @@ class Linker:
                     active.append(child)
                     onstack.add(id(child))
 
-        roots = [n for n in _flatten(self.net.cells.values())] + self.net.extra_roots
+        roots = [n for n in flatten(self.net.cells.values())] + self.net.extra_roots
         for n in roots:
             if id(n) not in done:
                 visit(n)
@@ -488,115 +433,7 @@ class Linker:
                 for a in n.args:
                     if id(a) not in done:
                         visit(a)
-                self.check_state_input(n)
-
-    def typecheck(self, n: Node) -> None:
-        try:
-            if n.kind == "const" or n.kind == "input":
-                n.vtype, n.shape = value_type(n.value)
-            elif n.kind == "clock":
-                n.vtype, n.shape = "number", ()
-            elif n.kind == "state":
-                if n.op in ("rising-edge", "falling-edge", "toggle"):
-                    n.vtype, n.shape = "bool", n.args[0].shape
-                elif n.op == "true-time":
-                    n.vtype, n.shape = "number", ()
-                else:
-                    n.vtype, n.shape = value_type(n.value)
-                if n.op not in DELAYED:
-                    self.check_state_input(n)
-            else:
-                infos = [
-                    operators.ArgInfo(
-                        a.vtype,
-                        a.shape,
-                        a.label,
-                        a.value if a.kind == "const" else None,
-                        holds_floats(a),
-                    )
-                    for a in n.args
-                ]
-                n.vtype, n.shape = operators.infer(n.op, infos)
-        except GrlError as e:
-            raise e.located(n.span) from None
-
-    def check_state_input(self, n: Node) -> None:
-        """A state element's input against its initial value (type and shape)."""
-        if n.op == "register" or not n.args:
-            return
-        x = n.args[0]
-        if n.op in ("toggle", "true-time"):
-            if x.shape:
-                raise LinkError(
-                    f"{n.op}: the input {x.label} is a vector; {n.op} takes "
-                    "a boolean signal (apply it to each element)",
-                    n.span,
-                )
-            return
-        if n.op in ("rising-edge", "falling-edge"):
-            return
-        if x.shape != n.shape:
-            raise LinkError(
-                f"{n.op}: the input {x.label} has shape "
-                f"{_shape_text(x.shape)} but the initial value "
-                f"{write_string(n.value)} has shape {_shape_text(n.shape)}",
-                n.span,
-            )
-        if n.op == "integrator" and x.vtype in ("bool", "symbol"):
-            raise LinkError(
-                f"integrator: type clash: the input {x.label} is a {x.vtype}, not a number", n.span
-            )
-        if "any" not in (x.vtype, n.vtype) and x.vtype != n.vtype:
-            raise LinkError(
-                f"{n.op}: type clash: the input {x.label} is a {x.vtype} but "
-                f"the initial value {write_string(n.value)} is a {n.vtype} "
-                "(give an initial value of the input's type)",
-                n.span,
-            )
-        if n.op == "latch" and n.args[1].shape and n.args[1].shape != x.shape:
-            raise LinkError(
-                f"latch: the gate {n.args[1].label} has shape "
-                f"{_shape_text(n.args[1].shape)} but the value {x.label} has "
-                f"shape {_shape_text(x.shape)}",
-                n.span,
-            )
-
-
-class _Typing(Typing):
-    """The linker's types, as an element's checks see them (every signal is linked
-    and typed), or as a Deferred's build asks (`building`: the signal is resolved and
-    typed then and there)."""
-
-    def __init__(self, linker: Linker, building: bool = False) -> None:
-        self.linker = linker
-        self.building = building
-
-    def type_like(self, register: Signal, init: Signal) -> None:
-        memo = self.linker.memo
-        self.linker.type_like(memo[id(register)], memo[id(init)])
-
-    def type_of(self, signal: object) -> SignalType:
-        linker = self.linker
-        if not self.building:
-            return _signal_type(linker.memo[id(signal)])
-        if not isinstance(signal, Signal):
-            try:
-                n = linker.constant(runtime_value(signal), None)
-            except GrlError:  # not a run-time value: what it is is its user's to say
-                return SignalType("any", (), write_string(signal), signal, "a value")
-            linker.typecheck(n)
-            return _signal_type(n)
-        n = linker.resolve(signal)
-        if isinstance(n, Node) and not linker.type_now(n):
-            return SignalType("any", (), n.label, n.value, "a value")
-        return _signal_type(n)
-
-
-def _signal_type(n: Node | GroupNode) -> SignalType:
-    if isinstance(n, GroupNode):
-        name = n.gtype.name
-        return SignalType("group", (), name, None, article(name), n.gtype)
-    return SignalType(n.vtype, n.shape, n.label, n.value, _type_text(n), None, n.kind == "const")
+                check_state_input(n)
 
 
 def _trigger_of(cell: Signal, span: Span | None) -> Signal:
@@ -623,67 +460,6 @@ def _arm_text(which: str, sig: object, x: Node | GroupNode) -> str:
     if x.kind == "const":
         return f"{who} is the constant {x.label}"
     return f"{who} is not a group"
-
-
-def _type_text(n: Node) -> str:
-    what = {"number": "number", "bool": "boolean", "symbol": "symbol"}.get(n.vtype, "value")
-    return f"a vector of {n.shape[0]} {what}s" if n.shape else f"a {what}"
-
-
-def _zero_like(n: Node, current: object) -> object:
-    """A value of `n`'s type and shape: `current` if it is one."""
-    import numpy as np
-
-    from grl.reader.datum import Symbol
-
-    if value_type(current) == (n.vtype, n.shape) or n.vtype == "any":
-        return current
-    if n.kind == "const":
-        return n.value
-    if n.vtype == "symbol":
-        return Symbol.intern("unset")  # never seen: the let binds it before any read
-    if n.shape:
-        return np.zeros(n.shape, dtype=bool if n.vtype == "bool" else float)
-    return False if n.vtype == "bool" else 0
-
-
-def _shape_text(shape: tuple) -> str:
-    return "scalar" if not shape else f"vector of {shape[0]}"
-
-
-def holds_floats(n: Node) -> bool:
-    """Whether node `n` certainly holds floats: an input with an inexact default (an
-    input takes its default's exactness), or a region of such a vector."""
-    while n.kind == "op" and n.op in ("vector-region", "vector-region-circular") and n.args:
-        n = n.args[0]
-    if n.kind != "input":
-        return False
-    return type(n.value) is float or getattr(getattr(n.value, "dtype", None), "kind", "") == "f"
-
-
-def value_type(v: object) -> tuple[str, tuple]:
-    import numpy as np
-
-    if isinstance(v, np.ndarray):
-        kind = "bool" if v.dtype == bool else "number"
-        return kind, tuple(v.shape)
-    if type(v) is bool or isinstance(v, np.bool_):
-        return "bool", ()
-    if isinstance(v, (int, float, np.integer, np.floating)):
-        return "number", ()
-    return ("symbol" if type(v).__name__ == "Symbol" else "any"), ()
-
-
-def _flatten(items) -> list[Node]:
-    out = []
-    stack = list(items)[::-1]
-    while stack:
-        x = stack.pop()
-        if isinstance(x, GroupNode):
-            stack.extend(x.parts[::-1])
-        else:
-            out.append(x)
-    return out
 
 
 def link(table: SignalTable, clocks: dict) -> Network:

@@ -16,7 +16,7 @@ not written keeps its value unread.
 
 from __future__ import annotations
 
-from .link import Network, Node, _flatten
+from .network import Network, Node, flatten
 
 EVERY = None
 """The part of what is read every cycle (outside every part)."""
@@ -36,7 +36,7 @@ def place(net: Network) -> dict[int, object]:
     for linked in net.machines:
         for sig, part in linked.placed_reads():
             read(net.node_of(sig), part)
-    for n in _flatten(net.cells.values()):
+    for n in flatten(net.cells.values()):
         read(n, EVERY)
     for n in net.nodes:  # first: a previous or an integrator comes before what it reads
         if n.kind == "state":

@@ -12,7 +12,7 @@ that it can take the change.
 
 from __future__ import annotations
 
-from grl.compiler.link import GroupNode, Network, Node
+from grl.compiler.network import GroupNode, Network, Node
 from grl.errors import LinkError
 from grl.signals.signal import article
 

@@ -10,7 +10,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from grl.compiler.generate import StepFunction
-from grl.compiler.link import value_type
+from grl.compiler.network import value_type
 from grl.errors import InputError
 from grl.reader.datum import Symbol
 from grl.signals.signal import GroupType, GroupValue
