@@ -21,13 +21,9 @@ import threading
 import time as _time
 from collections.abc import Callable, Iterable
 from contextlib import contextmanager
-from typing import NamedTuple
-
-import numpy as np
 
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.incremental import Change, Linker, regenerate, relink
-from grl.compiler.link import value_type
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit
@@ -36,6 +32,8 @@ from grl.signals.library import install_libraries
 from grl.signals.machine import machines
 from grl.signals.table import SignalTable
 
+from .elements import by_role, callee_registers, request_writes, slot_of
+from .records import Definition, Trace
 from .values import (
     check_input,
     count,
@@ -191,7 +189,7 @@ class Runtime:
                 self._accepted,
             )
         # top-level (start ...) / (stop ...): checked now, carried out once installed
-        writes = [w for r in requests or () for w in _request_writes(step, self.table, *r)]
+        writes = [w for r in requests or () for w in request_writes(step, self.table, *r)]
         # State survives by key: a slot whose (definition, ordinal, kind) is in the
         # running program keeps its committed value if it still has the same type and
         # shape; a new one (or one that left the program and came back) starts from
@@ -247,14 +245,14 @@ class Runtime:
     def start(self, name: str, *args: object) -> None:
         """Trigger the action or plan `name` with `args`, from the next cycle on."""
         with self.lock:
-            for j, v in _request_writes(self._step, self.table, "start", name, list(args), None):
+            for j, v in request_writes(self._step, self.table, "start", name, list(args), None):
                 self._state_vec[j] = v
         log.info("start %s%s by the host", name, "".join(f" {a!r}" for a in args))
 
     def stop(self, name: str) -> None:
         """Clear the trigger of the action or plan `name`, from the next cycle on."""
         with self.lock:
-            for j, v in _request_writes(self._step, self.table, "stop", name, [], None):
+            for j, v in request_writes(self._step, self.table, "stop", name, [], None):
                 self._state_vec[j] = v
         log.info("stop %s by the host", name)
 
@@ -262,14 +260,14 @@ class Runtime:
         """Whether the action or plan `name` is triggered (as committed now)."""
         slot = self._trigger_slots.get(name)
         if slot is None:  # a host asks every cycle (a viewer's plans table): look up once
-            trigger, _ = _callee_registers(self.table, name, None)
-            slot = self._trigger_slots[name] = _slot_of(self._step, trigger)
+            trigger, _ = callee_registers(self.table, name, None)
+            slot = self._trigger_slots[name] = slot_of(self._step, trigger)
         return self._state_vec[slot] is not False
 
     def _log_starts_and_stops(self, nxt: list) -> None:
-        for name, m in _by_role(machines(self.table)).items():
+        for name, m in by_role(machines(self.table)).items():
             try:
-                j = _slot_of(self._step, m.trigger)
+                j = slot_of(self._step, m.trigger)
             except GrlError:
                 continue
             was, now = self._state_vec[j] is not False, nxt[j] is not False
@@ -280,7 +278,7 @@ class Runtime:
         """Where the plan `name` is: a readable description of its current state."""
 
         def read(register: object) -> object:
-            return self._state_vec[_slot_of(self._step, register)]
+            return self._state_vec[slot_of(self._step, register)]
 
         for linked in self._step.network.machines:
             where = linked.describe(name, read)
@@ -600,97 +598,7 @@ class Runtime:
         return self._step
 
 
-class Definition(NamedTuple):
-    """One definition of the running program, as `Runtime.definitions()` lists it."""
-
-    name: str
-    role: str
-    type: str
-    shape: tuple
-    span: object
-    default: object = None  # an input's default value (what it reads until fed)
-
-
-class Trace:
-    """Per-cycle values of some signals: rows of (cycle, time, value, ...)."""
-
-    def __init__(self, names: list[str]) -> None:
-        self.names = names
-        self.rows: list[tuple] = []
-
-    def record(self, rt: Runtime) -> None:
-        """Add the row of the cycle that just ran."""
-        self.rows.append((rt.cycle - 1, rt.time, *(rt.value(n) for n in self.names)))
-
-    def column(self, name: str) -> list:
-        i = self.names.index(name) + 2
-        return [r[i] for r in self.rows]
-
-    def to_frame(self):
-        """The rows as a pandas DataFrame indexed by cycle: a `time` column, then one
-        per signal (a vector or group value stays one object per cell)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise GrlError("Trace.to_frame needs pandas: pip install pandas") from None
-        frame = pd.DataFrame(self.rows, columns=["cycle", "time", *self.names])
-        return frame.set_index("cycle")
-
-
 CLOCKS = ("time", "dt", "cycle")
-
-
-def _callee_registers(table: SignalTable, name: str, span) -> tuple:
-    m = machines(table).get(name)
-    if m is None:
-        raise GrlError(f"{name} is not an action or plan", span)
-    return m.trigger, list(m.args.values())
-
-
-def _by_role(elements: dict) -> dict:
-    """The elements grouped by role, in definition order within one (so actions come
-    before plans, the order the debug log has always had)."""
-    return dict(sorted(elements.items(), key=lambda item: item[1].role))
-
-
-def _slot_of(step: StepFunction, register: object) -> int:
-    node = step.network.node_of(register) if step.network.node_of else None
-    for i, s in enumerate(step.slots):
-        if node is not None and s.key[0] == node.key:
-            return i
-    raise GrlError(f"{getattr(register, 'name', register)} is not in the running program")
-
-
-def _request_writes(
-    step: StepFunction, table: SignalTable, kind: str, name: str, args: list, span
-) -> list[tuple[int, object]]:
-    """The state writes of a host or top-level start/stop of `name`."""
-    from grl.signals.lifting import runtime_value
-
-    trigger, regs = _callee_registers(table, name, span)
-    if kind == "stop":
-        return [(_slot_of(step, trigger), False)]
-    if len(args) != len(regs):
-        raise GrlError(
-            f"start: {name} takes {len(regs)} argument"
-            f"{'' if len(regs) == 1 else 's'}, given {len(args)}",
-            span,
-        )
-    writes = [(_slot_of(step, trigger), True)]
-    for r, v in zip(regs, args):
-        j = _slot_of(step, r)
-        try:  # a Scheme vector (a list) or a host's list or tuple: a vector value
-            v = runtime_value(list(v) if isinstance(v, tuple) else v)
-        except GrlError as e:
-            raise e.located(span) from None
-        if isinstance(v, np.ndarray) and v.dtype.kind in "iu":
-            v = v.astype(float)  # vector arguments are inexact, as a host's list always was
-        want, got = value_type(step.slots[j].init), value_type(v)
-        if "any" not in (want[0], got[0]) and want != got:  # a register's type is fixed
-            what = lambda t: f"a {t[0]}" + (f" vector of {t[1][0]}" if t[1] else "")  # noqa
-            raise GrlError(f"start: {r.name} holds {what(want)}, given {what(got)}", span)
-        writes.append((j, v))
-    return writes
 
 
 @contextmanager

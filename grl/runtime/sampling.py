@@ -75,13 +75,13 @@ class _Callee:
         return running, self.text
 
     def _describe(self, state: list) -> tuple[str, tuple[int, ...]]:
-        from .runtime import _slot_of
+        from .elements import slot_of
 
         step = self.rt._step
         read_slots: list[int] = []
 
         def read(register: object) -> object:
-            j = _slot_of(step, register)
+            j = slot_of(step, register)
             read_slots.append(j)
             return state[j]
 
@@ -108,10 +108,10 @@ def _same(a: tuple, b: tuple | None) -> bool:
 
 
 def _slot(rt, step, name: str) -> int:
-    from .runtime import _callee_registers, _slot_of
+    from .elements import callee_registers, slot_of
 
-    trigger, _ = _callee_registers(rt.table, name, None)
-    return _slot_of(step, trigger)
+    trigger, _ = callee_registers(rt.table, name, None)
+    return slot_of(step, trigger)
 
 
 def _is_plan(step, name: str) -> bool:
