@@ -1,9 +1,10 @@
 """Assembly: the generated lines → the step function, compiled in chunks.
 
-A small program (or one with actions and plans) is one function, as the module
-docstring of generate.py shows. A larger one is cut into chunk functions of about
-CHUNK node lines, called in order by the step function, so that a redefinition
-recompiles only the chunks whose text changed (incremental.py):
+A small program is one function, as the module docstring of generate.py shows. A
+larger one is cut into chunk functions of about CHUNK node lines, called in order by
+the step function, so that a redefinition recompiles only the chunks whose text
+changed (incremental.py); the step function keeps the tail (next state, aliases, and
+the code of the actions and plans, which runs after every signal):
 
     def __grl_step(__in, __st, __t, __dt, __cycle):
         __r0 = __c0(__in, __st, __t, __dt, __cycle)
@@ -21,6 +22,9 @@ recompiles only the chunks whose text changed (incremental.py):
 
 A chunk returns its named signals (the values are the chunks' tuples one after the
 other, in one list) and the locals a later chunk or the step function itself reads.
+A load (`s4 = __in[0]`, `s9 = __st[3]`: neither is written during a cycle) is not
+returned but read again where it is read, in the step function (its line, with its
+comment) and in each chunk that reads it (a copy, "(read again)").
 Compiled code is kept by the function's text, under a file name of its own (so it
 needs no change when the source around it moves); the step function maps a frame's
 code and line to the node it computes (`StepFunction.node_in`).
@@ -43,6 +47,7 @@ a little every cycle; a redefinition recompiles at least one chunk (bench/redefi
 
 HEAD = "__in, __st, __t, __dt, __cycle"
 _LOCAL = re.compile(r"\bs\d+\b")
+_LOAD = re.compile(r"s\d+ = __(?:st|in)\[\d+\]")
 _codes = itertools.count(1)
 
 
@@ -93,12 +98,13 @@ class Line:
 class Chunk:
     """Consecutive node lines compiled as one function."""
 
-    __slots__ = ("lines", "exports", "imports", "text", "nlines", "map", "reads")
+    __slots__ = ("lines", "exports", "imports", "loads", "text", "nlines", "map", "reads")
 
     def __init__(self, lines: list[Line], exports: list[str | None]) -> None:
         self.lines = lines
         self.exports = exports  # locals returned, in a fixed order (None: gone)
         self.imports: dict[str, tuple[int, int]] = {}  # local → (chunk, index)
+        self.loads: list[Line] = []  # the loads (`__st[j]`, `__in[i]`) it reads, its own
         self.text = ""
         self.nlines: list[str] = []  # the text's lines, as linecache holds them
         self.map: list = []  # the Line of each line of the text (None: no node)
@@ -115,6 +121,8 @@ class Assembly:
         self.tail_values: list[str] = []  # the tail's own values (aliases, constants)
         self.nx = "[]"
         self.tail_imports: dict[str, tuple[int, int]] = {}
+        self.loads: dict[str, Line] = {}  # local → its load line, copied where read
+        self.tail_loads: list[Line] = []  # the loads the step function itself reads
         self.roots_offsets: list[int] = []
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
@@ -129,8 +137,13 @@ class Assembly:
 def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool) -> None:
     """Cut `body` into chunks and decide what each exports (a full generation)."""
     a.chunked = not single and len(body) > CHUNK
+    a.loads, a.tail_loads = {}, []
+    if a.chunked:  # a load is read again where it is read: cheaper than returned by a chunk
+        a.loads = {x.local: x for x in body if x.indent == 1 and _LOAD.fullmatch(x.code)}
+        body = [x for x in body if x.local not in a.loads]
     a.chunks = [Chunk(part, []) for part in _cut(body)] if a.chunked else [Chunk(body, [])]
-    a.where, a.home = {}, {}
+    a.where = {id(x.node): -1 for x in a.loads.values()}
+    a.home = {}
     for k, c in enumerate(a.chunks):
         for line in c.lines:
             if line.node is not None:
@@ -156,6 +169,7 @@ def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool
             a.values.append((-1, len(a.tail_values)))
             a.tail_values.append(e)
     for k, c in enumerate(a.chunks):
+        c.loads = _loads_of(a, c.lines)
         for line in c.lines:
             for x in line.read():
                 j = a.home.get(x)
@@ -182,7 +196,22 @@ def _tail_imports(a: Assembly, export) -> dict[str, tuple[int, int]]:
         for x in _LOCAL.findall(text):
             if x in a.home and x not in imports:
                 imports[x] = export(x)
+    # every load in the step function itself (a named one is a value anyway): there its
+    # line says what it is; a chunk's copy does not (`grl show`: one line per signal)
+    a.tail_loads = list(a.loads.values())
     return imports
+
+
+def _loads_of(a: Assembly, lines: list[Line]) -> list[Line]:
+    """The load lines `lines` read (each once, in the order first read)."""
+    if not a.loads:
+        return []
+    out: dict[str, Line] = {}
+    for line in lines:
+        for x in line.read():
+            if x in a.loads:
+                out.setdefault(x, a.loads[x])
+    return list(out.values())
 
 
 def reimport(a: Assembly, dirty: set[int], own) -> bool:
@@ -199,6 +228,7 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
             if x is not None and x not in defined:
                 c.exports[i] = None  # gone: its place stays, so no other index moves
         c.imports = {}
+        c.loads = _loads_of(a, c.lines)
         for line in c.lines:
             for x in line.read():
                 j = a.home.get(x)
@@ -246,10 +276,11 @@ def build(
                 c.reads = _reads(c.imports)
                 c.text = _chunk_text(k, c)
                 c.nlines = text_lines(c.text)
-                c.map = [None] * (1 + len(c.imports)) + c.lines + [None]
+                c.map = [None] * (1 + len(c.imports) + len(c.loads)) + c.lines + [None]
             main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
         main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
-        known = [None] * len(main)
+        known: list = [None] * len(main) + a.tail_loads
+        main += [line.text() for line in a.tail_loads]
         main += tail_lines
         # one list of every chunk's values: no tuple built from them again
         spread = ", ".join([*(f"*__r{k}" for k in range(len(a.chunks))), *a.tail_values])
@@ -300,6 +331,7 @@ def global_index(a: Assembly) -> list[int]:
 def _chunk_text(k: int, c: Chunk) -> str:
     out = [f"def __c{k}({HEAD}{c.reads}):"]
     out += [f"    {x} = __r{j}[{i}]" for x, (j, i) in c.imports.items()]
+    out += [f"    {line.code}  # {line.label} (read again)" for line in c.loads]
     out += [line.text() for line in c.lines]
     returned = [x or "None" for x in c.exports]
     out.append(f"    return ({', '.join(returned)},)" if returned else "    return ()")

@@ -11,10 +11,13 @@ the same way and its lines go at the end of the last chunk.
 
 Whenever this cannot be sure to give what a full link and generation give, it says
 so (None) and the caller does the full work: a retyped definition, a changed role, a
-state element, a group, an action or a plan anywhere in the program, a definition
-whose nodes another definition reads through a shared Scheme value, a new definition
-that reads something computed after it, or any error (the full link reports it with
-its usual message).
+state element, a group, an action or a plan (its family links all its elements anew),
+a definition whose nodes another definition reads through a shared Scheme value, in
+a program with actions or plans one that read an unnamed node of another definition
+(whether the elements' code computes that node in a plan state depends on who reads
+it: parts.py), a new definition that reads something computed after it, or any error
+(the full link reports it with its usual message). The code of the actions and plans
+(in the step function's tail) reads the redefined root by its unchanged local name.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import itertools
 
 from grl.errors import GrlError
 from grl.reader.printer import write_string
+from grl.signals.machine import machine_of
 from grl.signals.signal import Cell, Signal
 from grl.signals.table import SignalTable
 
@@ -122,8 +126,10 @@ def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change] 
         return None
     net = linker.net
     changed = table.changed()
-    if not changed or len(changed) > MAX_CHANGED or net.machines or net.extra_roots:
+    if not changed or len(changed) > MAX_CHANGED:
         return None
+    if net.machines and any(machine_of(table.cells[n].definition) for n in changed):
+        return None  # an action or a plan: its family links all of its elements anew
     # cells are never removed: new ones come last, after the same cells in the same order
     added = [name for name in changed if name not in net.cells]
     if len(table.cells) != len(net.cells) + len(added):
@@ -171,6 +177,8 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     if any(n.kind in ("state", "input") for n in old_owned):
         return False
     old_ids = {id(n) for n in old_owned}
+    if net.machines and not _reads_only_named(old_owned, old_ids, net):
+        return False
     memo, owned = linker.memo, linker.owned
     shared = set(linker.shared)
 
@@ -249,6 +257,18 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
 
 
 _UNSET = object()
+
+
+def _reads_only_named(nodes: list[Node], ids: set[int], net: Network) -> bool:
+    """Whether what `nodes` read outside themselves is named signals, inputs, constants
+    and clocks only: computed every cycle whoever reads them (parts.py), so that the
+    others' placement in the elements' code cannot change when `nodes` stop reading."""
+    for n in nodes:
+        for a in n.args:
+            if id(a) not in ids and a.kind not in ("const", "clock", "input"):
+                if net.cells.get(a.label) is not a:
+                    return False
+    return True
 
 
 def _set(node: Node, slot: str, v: object) -> None:
@@ -364,7 +384,7 @@ def regenerate(
 
 def _regenerate(old: StepFunction, net: Network, change: Change, source_name: str):
     prev = old.assembly
-    if prev is None or net.machines:
+    if prev is None:
         return None
     a = _copy_assembly(prev)
     dirty: set[int] = set()
@@ -480,6 +500,7 @@ def _own(a, k: int, dirty: set[int]) -> None:
     old = a.chunks[k]
     c = type(old)(list(old.lines), list(old.exports))
     c.imports = dict(old.imports)
+    c.loads = old.loads
     a.chunks[k] = c
     dirty.add(k)
 
@@ -491,6 +512,8 @@ def _copy_assembly(prev):
     a.tail = prev.tail
     a.tail_values = prev.tail_values
     a.tail_imports = prev.tail_imports
+    a.loads = prev.loads
+    a.tail_loads = prev.tail_loads
     a.nx = prev.nx
     a.values = prev.values
     a.roots_template = prev.roots_template

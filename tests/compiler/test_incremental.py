@@ -50,9 +50,12 @@ def same(x, y) -> bool:
     return type(x) is type(y) and x == y
 
 
-def run(program: str, steps: list, inputs: dict | None = None) -> tuple[list, Runtime]:
+def run(
+    program: str, steps: list, inputs: dict | None = None, plans: tuple = ()
+) -> tuple[list, Runtime]:
     """Load `program`, then for each step: an eval text (a redefinition) or a number
-    of cycles; every named signal's value after each cycle."""
+    of cycles; every named signal's value after each cycle (and the state and running
+    flag of each of `plans`)."""
     rt = Runtime()
     rt.eval(program)
     for name, v in (inputs or {}).items():
@@ -68,6 +71,9 @@ def run(program: str, steps: list, inputs: dict | None = None) -> tuple[list, Ru
         for _ in range(s):
             rt.step()
             rows.append({n: rt.value(n) for n in rt.names()})
+            for p in plans:
+                rows[-1][f"{p} state"] = rt.plan_state(p)
+                rows[-1][f"{p} running"] = rt.running(p)
     return rows, rt
 
 
@@ -79,12 +85,12 @@ def assert_same_rows(a: list, b: list) -> None:
             assert same(x[name], y[name]), (cycle, name, x[name], y[name])
 
 
-def against_full(monkeypatch, program: str, steps: list, inputs=None) -> Runtime:
+def against_full(monkeypatch, program: str, steps: list, inputs=None, plans=()) -> Runtime:
     """The run with the incremental path against the same run with full relinks only."""
-    got, rt = run(program, steps, inputs)
+    got, rt = run(program, steps, inputs, plans)
     with monkeypatch.context() as m:
         full_only(m)
-        want, full = run(program, steps, inputs)
+        want, full = run(program, steps, inputs, plans)
     assert_same_rows(got, want)
     assert rt.size() == full.size()
     assert [d[:5] for d in rt.definitions()] == [d[:5] for d in full.definitions()]
@@ -394,3 +400,76 @@ def test_a_host_s_outputs_traces_and_motor_checks_across_incremental_redefinitio
     with pytest.raises(MotorFault, match="out is not finite"):
         rt.step()
     assert len(seen) == 4  # the failed cycle committed nothing
+
+
+ELEMENTS = """
+(define-input range 100.0)
+(define-signal near (< range 50.0))
+(define-signal speed (if near 0.1 0.5))
+(define-signal limit (+ speed 0.25))
+(define-signal extra (if near 1 2))
+(define-register n 0)
+(define-register total 0.0)
+(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle (+ until extra))) (* v 2.0))
+(define-plan (go)
+  (while #t
+    (drive speed (+ cycle 2))
+    (sleep 40)
+    (set! total (+ total limit))
+    (set! n (+ n 1))))
+(define-plan (count) (while #t (sleep 30) (if near (set! n (+ n 10)))))
+(define-signal shown (+ total n))
+(start (go))
+(start (count))
+"""
+
+
+def test_plain_redefinitions_with_plans_mid_sleep_and_mid_call_are_incremental(monkeypatch, chunks):
+    steps = [
+        3,  # go waits for drive (its call), count sleeps
+        "(define-signal extra (if near 3 1))",  # what drive's terminate-when reads
+        4,
+        "(define-signal limit (- speed 0.5))",  # what go's set! writes, mid-sleep
+        3,
+        "(define-signal speed (if near 0.3 0.9))",  # drive's argument
+        2,
+        "(define-signal near (> range 70.0))",
+        9,
+        "(define-signal shown (* total 2.0))",  # reads what plans write
+        5,
+    ]
+    rt = against_full(monkeypatch, ELEMENTS, steps, {"range": 60.0}, ("go", "count"))
+    assert chunks["incremental"] == 5
+    assert len(rt.step_function.assembly.chunks) > 1  # the elements' code: the tail
+
+
+def test_an_element_or_a_register_it_writes_redefined_falls_back(monkeypatch, chunks):
+    steps = [
+        6,
+        "(define-register total 1.5)",  # a set! target, mid-call
+        4,
+        "(define-signal limit (+ speed 1.0))",  # incremental again after it
+        3,
+        "(define-plan (count) (while #t (sleep 20) (set! n (+ n 100))))",  # a plan
+        5,
+        "(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle until)) v)",
+        5,
+        "(define-signal extra (+ range 1))",  # retyped: an exact integer no more
+        4,
+    ]
+    rt = against_full(monkeypatch, ELEMENTS, steps, {"range": 60.0}, ("go", "count"))
+    assert chunks["incremental"] == 1
+    assert rt.value("n") >= 100
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        "(define-signal limit (+ speed nowhere))",  # unbound
+        "(define-signal limit (vector 1.0 2.0))",  # go's set! of total: a type clash
+        "(define-signal near (+ range 1.0))",  # retyped, accepted: the full relink
+    ],
+)
+def test_a_refused_redefinition_with_plans_keeps_the_old_code(monkeypatch, chunks, bad):
+    steps = [5, bad, 6, "(define-signal limit (* speed 2.0))", 4]
+    against_full(monkeypatch, ELEMENTS, steps, {"range": 40.0}, ("go", "count"))
