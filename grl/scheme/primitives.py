@@ -9,9 +9,9 @@ location of the call and the backtrace.
 The lifting seam (DESIGN.md): `RuntimeValue` marks values that exist only at run
 time (signals). A primitive registered with `@runtime_primitive` is wrapped so that,
 when it is applied to a `RuntimeValue`, the registered `apply` hook builds a
-run-time computation instead. The check costs nothing on the ordinary path: the
-wrapper only looks for run-time values after the primitive has refused its
-arguments with a type error (or always, for the few that accept any type).
+run-time computation instead. The wrapper looks for run-time values after the
+primitive has refused its arguments with a type error, or first for the arithmetic
+and comparisons (which are sure to refuse one) and the few that accept any type.
 """
 
 from __future__ import annotations
@@ -82,16 +82,25 @@ def primitive(name: str, nmin: int = 0, nmax: int | None = -1) -> Callable[[Call
 
 
 def runtime_primitive(
-    name: str, nmin: int = 0, nmax: int | None = -1, *, any_type: bool = False
+    name: str,
+    nmin: int = 0,
+    nmax: int | None = -1,
+    *,
+    any_type: bool = False,
+    checks_first: bool = False,
 ) -> Callable[[Callable], Callable]:
     """Register a primitive that lifts: applied to a signal it builds a signal.
 
     any_type: the primitive accepts every type (`not`, `eq?`), so the wrapper must
     look for run-time values before calling it rather than after a type error.
+    checks_first: the primitive refuses, with a SchemeError, any argument that is not a
+    number before it uses one (`+`, `<`, `clamp`), so a run-time value among them is
+    sure to be refused: the wrapper looks for one first, as for any_type, and building
+    a signal costs no exception (a raise and a printed message were most of the cost).
     """
 
     def register(fn: Callable) -> Callable:
-        if any_type:
+        if any_type or checks_first:
 
             def lifting(*args: object) -> object:
                 for a in args:

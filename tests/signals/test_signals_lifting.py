@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from grl import Runtime
+from grl.errors import GrlError
 from grl.reader import write_string
 from grl.reader.datum import Symbol
 
@@ -171,3 +172,64 @@ def test_a_python_callable_returning_a_numpy_boolean_is_a_proper_test():
     rt.set_input("s", [9.0, 9.0])
     rt.step()
     assert rt.value("k") is Symbol.intern("far")
+
+
+@pytest.mark.parametrize(
+    ("expr", "values"),
+    [
+        # each arithmetic primitive and comparison, a signal in any position
+        ("(+ 1 a 2.5)", [4.5, 5.5, 6.5]),
+        ("(- a)", [-1.0, -2.0, -3.0]),
+        ("(- 10 a)", [9.0, 8.0, 7.0]),
+        ("(* a a)", [1.0, 4.0, 9.0]),
+        ("(/ 6 a)", [6.0, 3.0, 2.0]),
+        ("(min 2 a)", [1.0, 2.0, 2.0]),
+        ("(max a 2)", [2.0, 2.0, 3.0]),
+        ("(clamp a 1.5 2.5)", [1.5, 2.0, 2.5]),
+        ("(< 1 a)", [False, True, True]),
+        ("(= a 2)", [False, True, False]),
+        ("(>= 2 a)", [True, True, False]),
+        ("(abs (- a))", [1.0, 2.0, 3.0]),
+        ("(square a)", [1.0, 4.0, 9.0]),
+        ("(zero? (- a 2))", [False, True, False]),
+        ("(positive? (- a 2))", [False, False, True]),
+    ],
+)
+def test_arithmetic_on_a_signal_builds_a_signal(expr, values):
+    rt = Runtime()
+    rt.eval(f"(define-input a 1.0) (define-signal s {expr})")
+    seen = []
+    for a in (1.0, 2.0, 3.0):
+        rt.set_input("a", a)
+        rt.step()
+        seen.append(rt.value("s"))
+    assert seen == values
+
+
+@pytest.mark.parametrize(
+    ("src", "message", "where"),
+    [
+        # the arithmetic looks for a signal before it checks its arguments: what a
+        # wrong argument beside a signal gives stays what it was
+        (
+            '(define-signal s (+ "x" a))',
+            'link error: a string cannot be a run-time value ("x")',
+            "<t>:1:18",
+        ),
+        (
+            "(define-signal s (clamp a 1))",
+            "error: clamp: wrong number of arguments: expected exactly 3, got 2",
+            "<t>:1:18",
+        ),
+        ("(define-signal s (+ 'q a))", "link error: +: type clash: q is a symbol", "<t>:1:1"),
+        ("(car a)", "error: car: expected a pair, got #{signal", "<t>:1:1"),
+        ('(+ "x" 1)', 'error: +: expected a number (argument 1), got "x"', "<t>:1:1"),
+    ],
+)
+def test_a_wrong_argument_beside_a_signal_is_reported_as_before(src, message, where):
+    rt = Runtime()
+    rt.eval("(define-input a 1.0)")
+    with pytest.raises(GrlError) as e:
+        rt.eval(src, "<t>")
+    first = e.value.format().splitlines()[0]
+    assert first.startswith(f"{where}: {message}"), first

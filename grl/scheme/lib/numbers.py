@@ -226,17 +226,17 @@ def is_nan(x: object) -> bool:
     return t is float and math.isnan(x)  # type: ignore[arg-type]
 
 
-@runtime_primitive("zero?", 1)
+@runtime_primitive("zero?", 1, checks_first=True)
 def is_zero(x: object) -> bool:
     return number("zero?", x) == 0
 
 
-@runtime_primitive("positive?", 1)
+@runtime_primitive("positive?", 1, checks_first=True)
 def is_positive(x: object) -> bool:
     return real("positive?", x) > 0
 
 
-@runtime_primitive("negative?", 1)
+@runtime_primitive("negative?", 1, checks_first=True)
 def is_negative(x: object) -> bool:
     return real("negative?", x) < 0
 
@@ -275,7 +275,7 @@ def _compare(proc: str, op: Callable[[object, object], bool], args: tuple) -> bo
 # in every loop.
 
 
-@runtime_primitive("=", 1, None)
+@runtime_primitive("=", 1, None, checks_first=True)
 def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a == b
@@ -284,40 +284,40 @@ def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
     return all(x == y for x, y in itertools.pairwise(args))
 
 
-@runtime_primitive("<", 1, None)
+@runtime_primitive("<", 1, None, checks_first=True)
 def num_lt(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a < b  # type: ignore[operator]
     return _compare("<", operator.lt, (a,) if b is _MISSING else (a, b, *rest))
 
 
-@runtime_primitive(">", 1, None)
+@runtime_primitive(">", 1, None, checks_first=True)
 def num_gt(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a > b  # type: ignore[operator]
     return _compare(">", operator.gt, (a,) if b is _MISSING else (a, b, *rest))
 
 
-@runtime_primitive("<=", 1, None)
+@runtime_primitive("<=", 1, None, checks_first=True)
 def num_le(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a <= b  # type: ignore[operator]
     return _compare("<=", operator.le, (a,) if b is _MISSING else (a, b, *rest))
 
 
-@runtime_primitive(">=", 1, None)
+@runtime_primitive(">=", 1, None, checks_first=True)
 def num_ge(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
         return a >= b  # type: ignore[operator]
     return _compare(">=", operator.ge, (a,) if b is _MISSING else (a, b, *rest))
 
 
-@runtime_primitive("max", 1, None)
+@runtime_primitive("max", 1, None, checks_first=True)
 def num_max(*args: object) -> object:
     return _extreme("max", max, args)
 
 
-@runtime_primitive("min", 1, None)
+@runtime_primitive("min", 1, None, checks_first=True)
 def num_min(*args: object) -> object:
     return _extreme("min", min, args)
 
@@ -331,7 +331,7 @@ def _extreme(proc: str, pick: Callable, args: tuple) -> object:
     return pick(args)
 
 
-@runtime_primitive("clamp", 3)
+@runtime_primitive("clamp", 3, checks_first=True)
 def clamp(x: object, lo: object, hi: object) -> object:
     """(clamp x lo hi) is (min (max x lo) hi), with the same inexact contagion."""
     check_reals("clamp", (x, lo, hi))
@@ -341,7 +341,7 @@ def clamp(x: object, lo: object, hi: object) -> object:
 # --- arithmetic -------------------------------------------------------------------------
 
 
-@runtime_primitive("+", 0, None)
+@runtime_primitive("+", 0, None, checks_first=True)
 def add(a: object = 0, b: object = 0, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a + b  # type: ignore[operator]
@@ -357,7 +357,7 @@ def add(a: object = 0, b: object = 0, *rest: object) -> object:
     return functools.reduce(operator.add, args)
 
 
-@runtime_primitive("*", 0, None)
+@runtime_primitive("*", 0, None, checks_first=True)
 def mul(a: object = 1, b: object = 1, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a * b  # type: ignore[operator]
@@ -373,7 +373,7 @@ def mul(a: object = 1, b: object = 1, *rest: object) -> object:
     return functools.reduce(operator.mul, args)
 
 
-@runtime_primitive("-", 1, None)
+@runtime_primitive("-", 1, None, checks_first=True)
 def sub(a: object, b: object = _MISSING, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
         return a - b  # type: ignore[operator]
@@ -394,7 +394,7 @@ def sub(a: object, b: object = _MISSING, *rest: object) -> object:
     return norm(acc)  # type: ignore[arg-type]
 
 
-@runtime_primitive("/", 1, None)
+@runtime_primitive("/", 1, None, checks_first=True)
 def div(a: object, b: object = _MISSING, *rest: object) -> object:
     args = (1, a) if b is _MISSING else (a, b, *rest)
     inexact = check_numbers("/", args if b is not _MISSING else (a,))
@@ -422,12 +422,12 @@ def _complex_quotient(args: tuple) -> object:
     return acc
 
 
-@runtime_primitive("abs", 1)
+@runtime_primitive("abs", 1, checks_first=True)
 def num_abs(x: object) -> object:
     return abs(real("abs", x))  # R7RS: for complex numbers, see magnitude
 
 
-@runtime_primitive("square", 1)
+@runtime_primitive("square", 1, checks_first=True)
 def square(x: object) -> object:
     x = number("square", x)
     return x * x  # type: ignore[operator]  # a non-integral rational's square is not integral
