@@ -10,7 +10,10 @@ defined by one form is used by the next.
 
 from __future__ import annotations
 
+import gc
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from grl.errors import GrlError, SchemeError
 from grl.reader.datum import UNSPECIFIED, MString, Pair, Symbol, list_to_python
@@ -31,6 +34,29 @@ from grl.scheme.primitives import PRIMITIVES, fail, primitive, wrong_type
 from grl.scheme.procedures import ContinuationInvoked, resolve
 from grl.scheme.scope import UNBOUND, global_cell
 from grl.source import Span, register_source
+
+
+@contextmanager
+def _existing_objects_frozen() -> Iterator[None]:
+    """Every object that exists now left out of the cyclic collector's walks while the
+    forms are evaluated (gc.freeze), and given back to it after (gc.unfreeze).
+
+    The data just read (two objects or more per token, read with the collector paused,
+    so all of them young) and the program built so far are not garbage, but each
+    collection during the evaluation walked them again: 40% of the evaluation of a
+    program of 10,000 signals. Unlike a paused collector, the garbage the forms make is
+    still collected. Nothing is done when something else froze objects (a host that
+    freezes after fork: unfreeze would give those back too) or the collector is off.
+    """
+    if gc.get_freeze_count() or not gc.isenabled():
+        yield
+        return
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
 
 RECURSION_LIMIT = 60000
 """Python frames allowed; deep non-tail Scheme recursion beyond it is a Scheme error."""
@@ -122,8 +148,10 @@ class Interpreter:
 
         register_source(source, text)
         value: object = UNSPECIFIED
-        for datum, span in read_located(text, source):
-            value = self.eval_datum(datum, span)
+        data = read_located(text, source)
+        with _existing_objects_frozen():
+            for datum, span in data:
+                value = self.eval_datum(datum, span)
         return value
 
     def load(self, path: str, library: bool = False) -> object:
