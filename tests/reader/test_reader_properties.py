@@ -74,7 +74,7 @@ atoms = st.one_of(
     st.builds(complex, st.floats(), st.floats()),  # inexact complex numbers
     st.builds(rectangular, exact_rationals, exact_rationals),  # exact ones (or reals)
     st.text().map(MString),
-    st.characters().map(Char),
+    st.characters(exclude_categories=("Cs",)).map(Char),  # chars are scalar values: no surrogates
     st.text().map(sym),
     st.sampled_from(ODD_NAMES).map(sym),
     st.booleans(),
