@@ -11,6 +11,12 @@ every 50th a `previous`), loads it with Runtime.eval and times, in this process:
   cycle      the step function called directly, against the same program generated
              as one function (no chunks), interleaved: the cost of the chunks.
 
+Then two programs with actions and plans (`python bench/redefine.py elements` runs
+only these): the 1,000 signals with 100 plans that count, sleep and test one signal
+each; and bench/plans.py's 1000 plans and 1000 actions (workload 1) with one input and
+one signal appended, which every 10th plan's loop test reads. Timed: a plain signal
+redefined then one cycle, against the same with a full relink, interleaved.
+
 Medians of interleaved runs. Targets (issue 14): redefine <= 5 ms at 1,000 signals
 and <= 15 ms at 10,000; load of 10,000 <= 1 s; cycle no slower than one function.
 """
@@ -156,12 +162,82 @@ def run(n: int, repeat: int) -> None:
     )
 
 
+def with_plans(n: int, plans: int) -> str:
+    """program(n) and `plans` plans, plan i reading x{10 i} in its loop."""
+    out = [program(n)]
+    for i in range(plans):
+        out.append(
+            f"(define-register c{i} 0)\n(define-plan (p{i}) (while #t (set! c{i} (+ c{i} 1))"
+            f" (sleep 25) (when (> x{10 * i % n} 0.0) (set! c{i} 0))))\n(start (p{i}))"
+        )
+    return "\n".join(out) + "\n"
+
+
+def plans_program() -> str:
+    """bench/plans.py's workload 1 with a signal that every 10th plan's loop reads."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    import plans
+
+    text = "(define-input gain 1.0)\n(define-signal level (* gain 2.0))\n" + plans.grl_text()
+    for i in range(0, plans.N, 10):  # each reads level: (< n_i 1000000) → ... level
+        text = text.replace(f"(while (< n{i} 1000000)", f"(while (< n{i} (* level 500000))", 1)
+    return text
+
+
+def run_elements(label: str, text: str, redefinition, repeat: int) -> None:
+    rt = Runtime()
+    t = time.perf_counter()
+    rt.eval(text, f"<{label}>")
+    load = time.perf_counter() - t
+    rt.step()
+    inc, full = [], []
+    taken = 0
+    for i in range(repeat):
+        for times, incremental in ((inc, True), (full, False)):
+            if not incremental:
+                rt._linker = None
+            before = rt.step_function.slots
+            gc.collect()
+            t = time.perf_counter()
+            rt.eval(redefinition(i, incremental))
+            rt.step()
+            times.append(time.perf_counter() - t)
+            taken += incremental and rt.step_function.slots is before
+    print(
+        f"{label}: load {load * 1e3:.0f} ms; redefine + cycle {median_ms(inc):6.2f} ms "
+        f"({taken}/{repeat} incremental) against the full relink {median_ms(full):7.1f} ms "
+        f"(x{median_ms(full) / median_ms(inc):.0f})"
+    )
+
+
+def elements(repeat: int) -> None:
+    mid = 500
+    run_elements(
+        "1,000 signals + 100 plans",
+        with_plans(1000, 100),
+        lambda i, inc: f"(define-signal x{mid} (+ x{mid - 1} {i + 0.5 * inc!r}))",
+        repeat,
+    )
+    run_elements(
+        "bench/plans.py's 1000 plans + 1000 actions",
+        plans_program(),
+        lambda i, inc: f"(define-signal level (* gain {2.0 + i + 0.5 * inc!r}))",
+        repeat,
+    )
+
+
 def main() -> None:
     import os
+    import sys
 
     print(f"load average {os.getloadavg()[0]:.1f}")
-    run(1000, 9)
-    run(10000, 7)
+    if sys.argv[1:] != ["elements"]:
+        run(1000, 9)
+        run(10000, 7)
+    elements(7)
 
 
 if __name__ == "__main__":

@@ -123,6 +123,7 @@ class Assembly:
         self.tail_imports: dict[str, tuple[int, int]] = {}
         self.loads: dict[str, Line] = {}  # local → its load line, copied where read
         self.tail_loads: list[Line] = []  # the loads the step function itself reads
+        self.main: tuple | None = None  # the step function's text, kept while it is the same
         self.roots_offsets: list[int] = []
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
@@ -256,8 +257,8 @@ def build(
     function bound to `a.ns`, the whole source, and where each function starts."""
     compiled: dict[str, types.CodeType] = {}
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
-    tail_lines = [line.text() for line in a.tail]
     if not a.chunked:
+        tail_lines = [line.text() for line in a.tail]
         lines = [*a.chunks[0].lines, *a.tail]
         body = [line.text() for line in a.chunks[0].lines]
         ret = _values_code(a.tail_values)
@@ -280,13 +281,23 @@ def build(
             main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
         main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
         known: list = [None] * len(main) + a.tail_loads
-        main += [line.text() for line in a.tail_loads]
-        main += tail_lines
         # one list of every chunk's values: no tuple built from them again
         spread = ", ".join([*(f"*__r{k}" for k in range(len(a.chunks))), *a.tail_values])
-        main.append(f"    return [{spread}], {a.nx}")
-        text = "\n".join(main) + "\n"
-        parts.append((text, text_lines(text), known + a.tail + [None]))
+        ret = f"    return [{spread}], {a.nx}\n"
+        prefix = "\n".join(main) + "\n"
+        # the tail (the elements' code: most of a program with many plans) is the same
+        # list on the incremental path: its text is made once, the function's if the
+        # rest is the same too
+        kept = a.main
+        if kept is None or kept[0] is not a.tail or kept[1] is not a.tail_loads:
+            rest = "".join(f"{line.text()}\n" for line in [*a.tail_loads, *a.tail])
+            kept = (a.tail, a.tail_loads, rest, None, None)
+        if kept[3] != prefix + ret:
+            text = prefix + kept[2] + ret
+            made = (text, text_lines(text), known + a.tail + [None])
+            kept = (*kept[:3], prefix + ret, made)
+        a.main = kept
+        parts.append(kept[4])
         parts += [(c.text, c.nlines, c.map) for c in a.chunks]
         names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
     source = "".join(text for text, _, _ in parts)

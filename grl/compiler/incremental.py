@@ -514,6 +514,7 @@ def _copy_assembly(prev):
     a.tail_imports = prev.tail_imports
     a.loads = prev.loads
     a.tail_loads = prev.tail_loads
+    a.main = prev.main
     a.nx = prev.nx
     a.values = prev.values
     a.roots_template = prev.roots_template
