@@ -14,7 +14,7 @@ every 50th a `previous`), loads it with Runtime.eval and times, in this process:
 Then two programs with actions and plans (`python bench/redefine.py elements` runs
 only these): the 1,000 signals with 100 plans that count, sleep and test one signal
 each; and bench/plans.py's 1000 plans and 1000 actions (workload 1) with one input and
-one signal appended, which every 10th plan's loop test reads. Timed: a plain signal
+one signal put first, which every 10th plan's loop test reads. Timed: a plain signal
 redefined then one cycle, against the same with a full relink, interleaved.
 
 Medians of interleaved runs. Targets (issue 14): redefine <= 5 ms at 1,000 signals

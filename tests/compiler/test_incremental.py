@@ -473,3 +473,18 @@ def test_an_element_or_a_register_it_writes_redefined_falls_back(monkeypatch, ch
 def test_a_refused_redefinition_with_plans_keeps_the_old_code(monkeypatch, chunks, bad):
     steps = [5, bad, 6, "(define-signal limit (* speed 2.0))", 4]
     against_full(monkeypatch, ELEMENTS, steps, {"range": 40.0}, ("go", "count"))
+
+
+def test_with_plans_a_definition_that_read_another_s_unnamed_node_falls_back(monkeypatch, chunks):
+    program = """
+(define-input range 100.0)
+(define e (+ range 1.0))
+(define-signal y (* e 2.0))
+(define-signal x (+ e 3.0))
+(define-register total 0.0)
+(define-plan (go) (while #t (set! total (+ total e)) (sleep 20)))
+(start (go))
+"""
+    steps = [3, "(define-signal x (+ range 4.0))", 3, "(define-signal y (* range 5.0))", 3]
+    against_full(monkeypatch, program, steps, {"range": 2.0}, ("go",))
+    assert chunks["incremental"] == 0  # x read e, y's; y's e is read by the plan
