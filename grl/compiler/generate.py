@@ -25,7 +25,7 @@ from grl.signals.machine import Emission
 
 from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Line, assemble, build, global_index
-from .link import DELAYED, GroupNode, Network, Node, holds_floats
+from .network import DELAYED, GroupNode, Network, Node, holds_floats
 
 _counter = itertools.count(1)
 

@@ -34,7 +34,7 @@ from . import assemble, folding
 from . import link as _link
 from .assemble import Chunk, Line, reimport
 from .generate import StepFunction, _info, _install, _node_code
-from .link import GroupNode, Network, Node
+from .network import GroupNode, Network, Node, flatten, holds_floats
 
 STRUCTURE = {"kind", "op", "args", "value", "fn", "label", "span", "index", "state", "key", "order"}
 """Node fields that say what a node computes; the others are facts its readers use."""
@@ -67,7 +67,7 @@ class Linker(_link.Linker):
         hit = self.memo.get(id(sig))  # (only signals, which this keeps alive, are keys)
         if hit is not None:
             if type(sig) is not Cell:  # a signal object reached twice (a Scheme value)
-                for n in _link.flatten([hit]):
+                for n in flatten([hit]):
                     if n.order == -2:
                         raise _Fallback  # a node a redefinition removed
                     owner = self.owner.get(id(n))
@@ -361,7 +361,7 @@ def _facts(n: Node) -> tuple:
 def _same_facts(old: Node, new: Node) -> bool:
     """Whether readers of `old` would be generated the same when reading `new`: the
     same facts on the node, and the same facts the generator gives its readers."""
-    if _link.holds_floats(old) != _link.holds_floats(new) or _facts(old) != _facts(new):
+    if holds_floats(old) != holds_floats(new) or _facts(old) != _facts(new):
         return False
     return all(
         getattr(old, s, None) == getattr(new, s, None) for s in Node.__slots__ if s not in STRUCTURE
