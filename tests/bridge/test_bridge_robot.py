@@ -50,6 +50,10 @@ def test_the_served_robot_publishes_a_turtlebots_topics_and_obeys_cmd_vel(grl, p
     assert moved > 2.1
     p.put_raw("cmd_vel", b"not a twist")
     p.put("cmd_vel", twist(math.nan), TWIST)
+    # a good command after the bad ones: once it shows in odom, both bad ones were
+    # taken (one publisher's samples arrive in order), so the interrupt comes after them
+    p.put("cmd_vel", twist(0.0, 0.25), TWIST)
+    p.wait("odom", "nav_msgs/msg/Odometry", lambda m: m.twist.twist.angular.z == 0.25, 20)
     assert robot.finish(interrupt=True) == 0
     assert "cmd_vel: a malformed command, not used" in robot.stderr
     assert summary_number(robot.stdout, "distance driven") > 100
