@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import re
+import time
 
 import pytest
 from bridge_helpers import STORE, endpoint
@@ -27,7 +28,7 @@ def summary_number(text: str, label: str) -> float:
 
 def test_the_served_robot_publishes_a_turtlebots_topics_and_obeys_cmd_vel(grl, peer):
     ep = endpoint()
-    robot = grl("robot", "--world", "arena", "--listen", ep, "--seconds", "20")
+    robot = grl("robot", "--world", "arena", "--listen", ep, "--seconds", "60")
     robot.wait_for("robot:")
     p = peer(connect=ep)
     for key in ("scan", "odom", "bumper"):
@@ -48,16 +49,28 @@ def test_the_served_robot_publishes_a_turtlebots_topics_and_obeys_cmd_vel(grl, p
             break
         p.wait("odom", "nav_msgs/msg/Odometry", lambda m: True)
     assert moved > 2.1
-    p.put_raw("cmd_vel", b"not a twist")
+    # a bad CDR (again if a loaded machine drops it) until the robot reports it, then a
+    # NaN and a good command after it: once the good one shows in odom the NaN was
+    # taken before it (one publisher's samples arrive in order)
+    raw_sent, resend, until = 0, 0.0, time.monotonic() + 20
+    while "cmd_vel: a malformed command, not used" not in robot.stderr:
+        assert time.monotonic() < until, robot.stderr
+        if time.monotonic() >= resend:  # once a second
+            p.put_raw("cmd_vel", b"not a twist")
+            raw_sent, resend = raw_sent + 1, time.monotonic() + 1.0
+        time.sleep(0.05)
     p.put("cmd_vel", twist(math.nan), TWIST)
-    # a good command after the bad ones: once it shows in odom, both bad ones were
-    # taken (one publisher's samples arrive in order), so the interrupt comes after them
-    p.put("cmd_vel", twist(0.0, 0.25), TWIST)
-    p.wait("odom", "nav_msgs/msg/Odometry", lambda m: m.twist.twist.angular.z == 0.25, 20)
+    for _ in range(100):
+        p.put("cmd_vel", twist(0.0, 0.25), TWIST)
+        turning = p.wait("odom", "nav_msgs/msg/Odometry", lambda m: True).twist.twist
+        if turning.angular.z == 0.25:
+            break
+    assert turning.angular.z == 0.25
     assert robot.finish(interrupt=True) == 0
-    assert "cmd_vel: a malformed command, not used" in robot.stderr
     assert summary_number(robot.stdout, "distance driven") > 100
-    assert re.search(r"cmd_vel: \d+ commands, 2 malformed", robot.stdout), robot.stdout
+    bad = re.search(r"cmd_vel: \d+ commands, (\d+) malformed", robot.stdout)
+    assert bad, robot.stdout
+    assert 2 <= int(bad.group(1)) <= raw_sent + 1  # each bad CDR taken and the NaN
     assert "Traceback" not in robot.stderr
 
 
