@@ -61,7 +61,9 @@ def test_a_long_evaluation_leaves_the_loop_at_its_rate():
             "  (let spin () (if (< (current-second) end) (spin) 'done)))"
         )
         spent = time.perf_counter() - started
-        assert out[-1] == "done" and spent >= 3.0
+        # current-second is the wall clock (time.time), spent the monotonic one: they
+        # may disagree by a few ms over 3 s (the clock being slewed)
+        assert out[-1] == "done" and spent >= 2.9
         ran = s.loop.cycles - cycles
         expected = spent * 20.0
         assert ran >= 0.95 * expected, (ran, expected)
