@@ -135,7 +135,7 @@ class Linker:
                     self.context.pop()
                 if isinstance(node, GroupNode):
                     raise LinkError(
-                        f"a plan tests or passes a {node.gtype.name}, which is a "
+                        f"a plan tests or passes {article(node.gtype.name)}, which is a "
                         "group: use one of its fields",
                         getattr(sig, "span", None) or owner[1],
                     )

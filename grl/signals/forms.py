@@ -17,7 +17,17 @@ from grl.scheme.primitives import RuntimeValue, fail, wrong_type
 from grl.scheme.procedures import apply_procedure, is_procedure, resolve
 from grl.scheme.scope import identifier_symbol, is_identifier
 from grl.signals.lifting import as_signal, install_hooks, run_time_result, runtime_value
-from grl.signals.signal import Cell, Clock, Computed, Field, Group, GroupType, Signal, StateElement
+from grl.signals.signal import (
+    Cell,
+    Clock,
+    Computed,
+    Field,
+    Group,
+    GroupType,
+    Signal,
+    StateElement,
+    article,
+)
 from grl.signals.table import SignalTable
 
 
@@ -243,11 +253,11 @@ def _accessor(gtype: GroupType, field: str, name: str):
     def access(x: object) -> object:
         if isinstance(x, Group):
             if x.gtype is not gtype:
-                raise fail(f"{name}: expected a {gtype.name}, got a {x.gtype.name}")
+                raise fail(f"{name}: expected {article(gtype.name)}, got {article(x.gtype.name)}")
             return x.component(field)
         if isinstance(x, Signal):
             return Field(x, gtype, field)
-        raise wrong_type(name, f"a {gtype.name}", x)
+        raise wrong_type(name, article(gtype.name), x)
 
     return access
 

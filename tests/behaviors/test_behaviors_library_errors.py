@@ -11,7 +11,7 @@ from grl.cli import main
 from grl.errors import SchemeError
 
 CASES = [
-    ("(xy->rt 0.8 0.0)", "xy->rt: xy-vector-x: expected a xy-vector, got 0.8", 15),
+    ("(xy->rt 0.8 0.0)", "xy->rt: xy-vector-x: expected an xy-vector, got 0.8", 15),
     ("(saturate 'a 1)", "saturate: clamp: expected a number (argument 1), got a", 23),
     ("(saturate (rt-vector 1 2) (vector 1 2 3))", "saturate: -: expected a number, got", 23),
 ]
@@ -49,7 +49,7 @@ def test_a_mistake_inside_the_users_own_procedure_stays_where_it_is():
     rt = Runtime()
     with pytest.raises(SchemeError) as e:
         rt.eval("(define (ahead v)\n  (xy-vector-x v))\n(define-signal m (ahead 0.8))", "prog.grl")
-    assert e.value.sentence() == "xy-vector-x: expected a xy-vector, got 0.8"
+    assert e.value.sentence() == "xy-vector-x: expected an xy-vector, got 0.8"
     assert (e.value.span.line, e.value.span.col) == (2, 3)
 
 
@@ -60,11 +60,11 @@ def test_a_library_procedure_called_by_the_users_procedure_is_placed_in_it():
         rt.eval(
             "(define (steer g)\n  (* 2 (xy->rt g 1.0)))\n(define-signal m (steer 0.8))", "prog.grl"
         )
-    assert e.value.sentence() == "xy->rt: xy-vector-x: expected a xy-vector, got 0.8"
+    assert e.value.sentence() == "xy->rt: xy-vector-x: expected an xy-vector, got 0.8"
     assert (e.value.span.line, e.value.span.col) == (2, 8)
     # a tail call leaves no frame of its own: the call of the procedure making it is
     # the innermost one left in the program
     with pytest.raises(SchemeError) as e:
         rt.eval("(define (steer g)\n  (xy->rt g 1.0))\n(define-signal m (steer 0.8))", "prog.grl")
-    assert e.value.sentence() == "steer: xy-vector-x: expected a xy-vector, got 0.8"
+    assert e.value.sentence() == "steer: xy-vector-x: expected an xy-vector, got 0.8"
     assert (e.value.span.line, e.value.span.col) == (3, 18)

@@ -247,7 +247,7 @@ def where(e: GrlError) -> tuple[int, int]:
 (define-plan (p)
   (set! r (rt-vector 1 2)))""",
             LinkError,
-            "passes a rt-vector, which is a group",
+            "passes an rt-vector, which is a group",
             4,
             3,
         ),
