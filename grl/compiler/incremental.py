@@ -30,7 +30,7 @@ from grl.signals.machine import machine_of
 from grl.signals.signal import Cell, Signal
 from grl.signals.table import SignalTable
 
-from . import assemble, folding
+from . import assemble, certain, folding
 from . import link as _link
 from .assemble import Chunk, Line, reimport
 from .generate import StepFunction, _info, _install, _node_code
@@ -201,27 +201,11 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     if linker.owner.get(id(new)) != name:
         return False
     # what the new definition computes: its own nodes, old ones it reuses included
-    reach: dict[int, Node] = {}
-    stack = [new]
-    while stack:
-        n = stack.pop()
-        if id(n) in reach:
-            continue
-        reach[id(n)] = n
-        stack.extend(a for a in n.args if linker.owner.get(id(a)) == name or _new_clock(a))
+    reach = _reach(linker, name, new)
     if id(old) in reach:
         return False
-    fresh = _in_order(new, {i for i in reach if i not in old_ids})
-    if any(n.kind in ("state", "input") for n in fresh):
-        return False
-    for n in fresh:
-        linker.typecheck(n)
-        n.order = linker.next_order
-        linker.next_order += 1
-    certain = getattr(_link, "certain", None)
-    if certain is not None:
-        certain.infer(fresh)
-    if not _same_facts(old, new):
+    fresh = _typed(linker, _in_order(new, {i for i in reach if i not in old_ids}))
+    if fresh is None or not _same_facts(old, new):
         return False
     owned[name] = [n for n in old_owned if id(n) in reach] + [n for n in fresh if n is not new]
     owned[name].append(old)
@@ -301,23 +285,9 @@ def _link_new(linker: Linker, table: SignalTable, net: Network, name: str, ch: C
         return False
     if linker.owner.get(id(new)) != name or new.label != name:
         return False
-    ids: set[int] = set()
-    stack = [new]
-    while stack:
-        n = stack.pop()
-        if id(n) not in ids:
-            ids.add(id(n))
-            stack.extend(a for a in n.args if linker.owner.get(id(a)) == name or _new_clock(a))
-    fresh = _in_order(new, ids)
-    if any(n.kind in ("state", "input") for n in fresh):
+    fresh = _typed(linker, _in_order(new, set(_reach(linker, name, new))))
+    if fresh is None:
         return False
-    for n in fresh:
-        linker.typecheck(n)
-        n.order = linker.next_order
-        linker.next_order += 1
-    certain = getattr(_link, "certain", None)
-    if certain is not None:
-        certain.infer(fresh)
     owned[name] = fresh
     net.cells[name] = new
     if net.roles is linker.net.roles:
@@ -327,6 +297,32 @@ def _link_new(linker: Linker, table: SignalTable, net: Network, name: str, ch: C
     net.nodes.extend(fresh)
     ch.replaced.append((None, fresh, []))
     return True
+
+
+def _reach(linker: Linker, name: str, root: Node) -> dict[int, Node]:
+    """The nodes of definition `name` from `root`: those it owns, and new clocks."""
+    reach: dict[int, Node] = {}
+    stack = [root]
+    while stack:
+        n = stack.pop()
+        if id(n) in reach:
+            continue
+        reach[id(n)] = n
+        stack.extend(a for a in n.args if linker.owner.get(id(a)) == name or _new_clock(a))
+    return reach
+
+
+def _typed(linker: Linker, fresh: list[Node]) -> list[Node] | None:
+    """Type and number the new nodes in order, and say what they certainly hold; None
+    if one is a state element or an input (the full link places those)."""
+    if any(n.kind in ("state", "input") for n in fresh):
+        return None
+    for n in fresh:
+        linker.typecheck(n)
+        n.order = linker.next_order
+        linker.next_order += 1
+    certain.infer(fresh)
+    return fresh
 
 
 def _new_clock(n: Node) -> bool:
