@@ -124,7 +124,6 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
     ns = support.namespace()
     code: dict[int, str] = {}  # node id → expression or local name
-    body: list[Line] = []  # the nodes' lines, in evaluation order
     tail: list[Line] = []  # what comes after every signal: next state, aliases, elements
     slots: list[StateSlot] = []
     updates: list[tuple[int | None, str, Node]] = []
@@ -135,18 +134,8 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
         return len(slots) - 1
 
     folds = folding.folds(net)
-    placed = parts.place(net) if net.machines else {}  # computed in a plan state, or unread
-    local: dict[object, list[Line]] = {}  # a part of an element's code → its lines
-    for n in net.nodes:
-        text = _node_code(n, code, ns, slot, state_slot, folds)
-        if text is not None:
-            where = placed.get(id(n), parts.EVERY)
-            if where is parts.EVERY:
-                body.append(Line(text, n, n.label))
-            elif n.kind == "state":  # a register one part reads: read where it is used
-                code[id(n)] = f"__st[{state_slot[id(n)]}]"
-            else:
-                local.setdefault(where, []).append(Line(text, n, n.label))
+    placed, arms = placement(net)
+    body, local = body_lines(net.nodes, code, ns, slot, state_slot, folds, placed, arms)
     for n in net.nodes:
         if n.kind == "state":
             for j, text in _state_updates(n, code, state_slot[id(n)]):
@@ -194,6 +183,85 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     assemble(a, body, values, single=False)  # elements' code: the step function's tail
     a.roots_template = roots
     return _install(a, net, source_name, None)
+
+
+def placement(net: Network) -> tuple[dict[int, object], dict]:
+    """Where each node is computed (parts.py): only worked out where there is a part."""
+    if net.machines or parts.has_arms(net):
+        return parts.place(net)
+    return {}, {}
+
+
+def body_lines(
+    nodes: list[Node],
+    code: dict,
+    ns: dict,
+    slot,
+    state_slot: dict,
+    folds: set[int],
+    placed: dict[int, object],
+    arms: dict[int, tuple],
+) -> tuple[list[Line], dict[object, list[Line]]]:
+    """The lines of `nodes` at the top of the step function, in evaluation order, with
+    an `if` statement for a mux whose arm computes what only that arm reads; and the
+    lines of each element's part (a plan state), which its code asks for."""
+    blocks = _blocks(nodes, folds, placed, arms)
+    body: list[Line] = []
+    inner: dict[parts.Arm, list[Line]] = {}  # an arm → its lines, until its `if` is written
+    local: dict[object, list[Line]] = {}  # a part of an element's code → its lines
+    for n in nodes:
+        where = placed.get(id(n), parts.EVERY)
+        arm = isinstance(where, parts.Arm)
+        indent = where.depth + 1 if arm else 1
+        if id(n) in blocks:
+            lines = _block(n, code, arms[id(n)], inner, indent)
+        else:
+            text = _node_code(n, code, ns, slot, state_slot, folds)
+            if text is None:
+                continue
+            if n.kind == "state" and where is not parts.EVERY:
+                code[id(n)] = f"__st[{state_slot[id(n)]}]"  # a register: read where used
+                continue
+            lines = [Line(text, n, n.label, indent=indent)]
+        if where is parts.EVERY:
+            body += lines
+        else:
+            (inner if arm else local).setdefault(where, []).extend(lines)
+    if inner:
+        raise AssertionError("lines placed in an arm no `if` statement holds")
+    return body, local
+
+
+def _blocks(nodes: list[Node], folds: set[int], placed: dict, arms: dict) -> set[int]:
+    """The ids of the muxes written as an `if` statement: those with a line in an arm
+    (an inner one first). Such a mux has a line of its own: it does not fold."""
+    filled: set[int] = set()  # id(arm) of the arms holding a line
+    out: set[int] = set()
+    for n in nodes:
+        pair = arms.get(id(n))
+        if pair is not None and (id(pair[0]) in filled or id(pair[1]) in filled):
+            out.add(id(n))
+            folds.discard(id(n))
+        where = placed.get(id(n))
+        if isinstance(where, parts.Arm) and n.kind == "op" and id(n) not in folds:
+            filled.add(id(where))
+    return out
+
+
+def _block(n: Node, code: dict, pair: tuple, inner: dict, indent: int) -> list[Line]:
+    """A mux as an `if` statement: each arm's own lines, then the mux's value."""
+    infos = [_info(a) for a in n.args]
+    test = operators.test(code[id(n.args[0])], infos[0])
+    values = operators.arms([code[id(a)] for a in n.args[1:]], infos[1:], n.shape)
+    local = f"s{n.order}"
+    out = [Line(f"if {test}:", n, n.label, indent=indent)]
+    for arm, value in zip(pair, values):
+        if arm.branch == 2:
+            out.append(Line("else:", n, n.label, indent=indent))
+        out += inner.pop(arm, [])
+        out.append(Line(f"{local} = {value}", n, n.label, indent=indent + 1))
+    code[id(n)] = local
+    return out
 
 
 def _install(

@@ -13,9 +13,10 @@ Whenever this cannot be sure to give what a full link and generation give, it sa
 so (None) and the caller does the full work: a retyped definition, a changed role, a
 state element, a group, an action or a plan (its family links all its elements anew),
 a definition whose nodes another definition reads through a shared Scheme value, in
-a program with actions or plans one that read an unnamed node of another definition
-(whether the elements' code computes that node in a plan state depends on who reads
-it: parts.py), a new definition that reads something computed after it, or any error
+one that read an unnamed node of another definition (whether that node is computed
+in a plan state or an `if`'s arm depends on who reads it: parts.py), a new definition
+that reads something computed after it or inside an arm, an `if` in a redefinition
+that keeps one of the old definition's nodes, or any error
 (the full link reports it with its usual message). The code of the actions and plans
 (in the step function's tail) reads the redefined root by its unchanged local name.
 """
@@ -33,7 +34,7 @@ from grl.signals.table import SignalTable
 from . import assemble, certain, folding
 from . import link as _link
 from .assemble import Chunk, Line, reimport
-from .generate import StepFunction, _info, _install, _node_code
+from .generate import StepFunction, _info, _install, body_lines, placement
 from .network import GroupNode, Network, Node, flatten, holds_floats
 
 STRUCTURE = {"kind", "op", "args", "value", "fn", "label", "span", "index", "state", "key", "order"}
@@ -177,7 +178,7 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     if any(n.kind in ("state", "input") for n in old_owned):
         return False
     old_ids = {id(n) for n in old_owned}
-    if net.machines and not _reads_only_named(old_owned, old_ids, net):
+    if not _reads_only_named(old_owned, old_ids, net):
         return False
     memo, owned = linker.memo, linker.owned
     shared = set(linker.shared)
@@ -207,6 +208,8 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     fresh = _typed(linker, _in_order(new, {i for i in reach if i not in old_ids}))
     if fresh is None or not _same_facts(old, new):
         return False
+    if len(fresh) < len(reach) and any(n.op == "if" for n in [*old_owned, *fresh]):
+        return False  # an old node kept, and an `if` block that may have held it (parts.py)
     owned[name] = [n for n in old_owned if id(n) in reach] + [n for n in fresh if n is not new]
     owned[name].append(old)
     removed = [n for n in old_owned if id(n) not in reach and n is not old]
@@ -402,12 +405,12 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
         at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
         if at is None:
             return None
+        end = at  # the root's last line: an `if` statement's lines are all the root's
+        while end + 1 < len(chunk.lines) and not chunk.lines[end + 1].splits():
+            end += 1
+        if any(x.node is not root for x in chunk.lines[at : end + 1]):
+            return None
         placed = {id(x.node): (k, i) for i, x in enumerate(chunk.lines) if x.node is not None}
-        mini = Network()
-        mini.nodes = [*fresh, root]
-        mini.cells = {root.label: root}
-        folds = folding.folds(mini)
-        lines = []
         for n in [*fresh, root]:
             for arg in n.args:  # what it reads is computed before it, as a plain local
                 if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
@@ -415,16 +418,12 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
                 j = a.where.get(id(arg))
                 if j is None or j > k or (j == k and placed[id(arg)][1] > at):
                     return None
-                if a.code.get(id(arg)) != f"s{arg.order}":
+                if a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
                     return None
-            text = _node_code(n, a.code, a.ns, _no_slot, a.state["state_slot"], folds)
-            if n is root:
-                if text is None or a.code[id(root)] != f"s{root.order}":
-                    return None
-                lines.append(Line(text, n, n.label))
-            elif text is not None:
-                lines.append(Line(text, n, n.label))
-        chunk.lines = chunk.lines[:at] + lines + chunk.lines[at + 1 :]
+        lines = _lines(a, [*fresh, root])
+        if lines is None:
+            return None
+        chunk.lines = chunk.lines[:at] + lines + chunk.lines[end + 1 :]
         for line in lines:
             a.where[id(line.node)] = k
             if line.local:
@@ -449,22 +448,16 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
         k += 1
         dirty.add(k)
     _own(a, k, dirty)
-    mini = Network()
-    mini.nodes = list(fresh)
-    mini.cells = {root.label: root}
-    folds = folding.folds(mini)
-    lines = []
     for n in fresh:
         for arg in n.args:  # every other chunk comes before: only its code matters
             if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
                 continue
-            if a.where.get(id(arg)) is None or a.code.get(id(arg)) != f"s{arg.order}":
+            j = a.where.get(id(arg))
+            if j is None or a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
                 return False
-        text = _node_code(n, a.code, a.ns, _no_slot, a.state["state_slot"], folds)
-        if text is not None:
-            lines.append(Line(text, n, n.label))
-        elif n is root:
-            return False
+    lines = _lines(a, fresh)
+    if lines is None:
+        return False
     if a.code[id(root)] != f"s{root.order}":
         return False
     a.chunks[k].lines = a.chunks[k].lines + lines
@@ -483,6 +476,30 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
         a.values.append((-1, len(a.tail_values) - 1))
     a.roots_template[root.label] = len(a.values) - 1
     return True
+
+
+def _lines(a, nodes: list[Node]) -> list[Line] | None:
+    """The lines of one definition's `nodes` (its root last), generated as the full
+    generation does (folds, `if` statements); None if the root has no line."""
+    root = nodes[-1]
+    mini = Network()
+    mini.nodes = nodes
+    mini.cells = {root.label: root}
+    placed, arms = placement(mini)
+    folds = folding.folds(mini)
+    lines, _ = body_lines(nodes, a.code, a.ns, _no_slot, a.state["state_slot"], folds, placed, arms)
+    if not lines or lines[-1].node is not root or a.code[id(root)] != f"s{root.order}":
+        return None
+    return lines
+
+
+def _in_arm(a, node: Node, k: int) -> bool:
+    """Whether `node`'s line is inside an `if` statement of chunk `k` (computed only in
+    one arm: a reader elsewhere cannot read it)."""
+    if k < 0:
+        return False
+    first = next((x for x in a.chunks[k].lines if x.node is node), None)  # (an `if`: its head)
+    return first is not None and first.indent > 1
 
 
 def _no_slot(node: Node, sub: str, init: object) -> int:

@@ -243,6 +243,12 @@ def _inexact(args: list[str], infos: list[ArgInfo]) -> tuple[list[str], bool]:
     return out, wrap
 
 
+def arms(args: list[str], infos: list[ArgInfo], shape: tuple) -> list[str]:
+    """The two arms of a choice by a scalar test: a scalar arm of a vector choice is
+    made a vector of the choice's shape."""
+    return [a if not shape or i.shape else f"__np.full({shape}, {a})" for a, i in zip(args, infos)]
+
+
 def truth(expr: str, info: ArgInfo) -> str:
     """A vector test as numpy booleans, by Scheme's rule: only #f is false."""
     if info.vtype == "bool":
@@ -279,11 +285,8 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "if":
         if infos[0].shape:
             return f"__np.where({truth(args[0], infos[0])}, {args[1]}, {args[2]})"
-        arms = [
-            a if not shape or i.shape else f"__np.full({shape}, {a})"
-            for a, i in zip(args[1:], infos[1:])
-        ]  # a scalar arm of a vector choice
-        return f"({arms[0]} if {test(args[0], infos[0])} else {arms[1]})"
+        then, alt = arms(args[1:], infos[1:], shape)
+        return f"({then} if {test(args[0], infos[0])} else {alt})"
     if op in ("min", "max") and n >= 1:
         if vec:
             fn = "__np.minimum" if op == "min" else "__np.maximum"
