@@ -136,6 +136,6 @@ class GrlKernel(Kernel):
 
 def main() -> None:
     """Start the kernel (Jupyter runs `python -m grl.kernel -f CONNECTION_FILE`)."""
-    from ipykernel.kernelapp import IPKernelApp
+    from grl.kernel.app import launch
 
-    IPKernelApp.launch_instance(kernel_class=GrlKernel)
+    launch(GrlKernel)

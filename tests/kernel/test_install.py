@@ -63,6 +63,9 @@ def test_shutdown_stops_the_loop_and_the_kernel(jupyter_home):
         while km.is_alive() and time.monotonic() < deadline:
             time.sleep(0.05)
         assert not km.is_alive()
+        # 0, not the status of the kernel's exit watchdog (grl/kernel/app.py): the
+        # teardown itself ended, the watchdog did not have to end it
+        assert km.provisioner.process.returncode == 0
     finally:
         kc.stop_channels()
         if km.is_alive():
