@@ -11,6 +11,7 @@ import time
 
 import pytest
 from bridge_helpers import endpoint
+from protobuf_helpers import fields
 
 pytest.importorskip("foxglove", reason="the observe extra: pip install 'grl[observe]'")
 pytest.importorskip("mcap", reason="the observe extra: pip install 'grl[observe]'")
@@ -31,36 +32,6 @@ def read_mcap(path) -> tuple[dict, dict, dict]:
             messages.setdefault(channel.topic, []).append((message.log_time, message.data))
         metadata = {m.name: dict(m.metadata) for m in reader.iter_metadata()}
     return schemas, messages, metadata
-
-
-def fields(data: bytes) -> dict[int, object]:
-    """One protobuf message's fields (numbers as ints, doubles as floats, the rest bytes)."""
-    out: dict[int, object] = {}
-    i = 0
-
-    def varint() -> int:
-        nonlocal i
-        n = shift = 0
-        while True:
-            b = data[i]
-            i += 1
-            n |= (b & 0x7F) << shift
-            shift += 7
-            if b < 0x80:
-                return n
-
-    while i < len(data):
-        key = varint()
-        if key & 7 == 0:
-            out[key >> 3] = varint()
-        elif key & 7 == 1:
-            out[key >> 3] = struct.unpack_from("<d", data, i)[0]
-            i += 8
-        else:
-            n = varint()
-            out[key >> 3] = data[i : i + n]
-            i += n
-    return out
 
 
 def position(pose_in_frame: bytes) -> tuple[float, float]:

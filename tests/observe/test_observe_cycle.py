@@ -7,11 +7,11 @@ from __future__ import annotations
 import json
 import math
 import random
-import struct
 
 import numpy as np
 import pytest
 from observe_helpers import EXAMPLES, read_mcap, values
+from protobuf_helpers import fields
 
 from grl import GrlError, Runtime
 from grl.observe import Observer
@@ -154,35 +154,7 @@ def test_each_cycle_of_plans_is_what_plan_state_said(tmp_path):
 def decode(data: bytes, messages: dict) -> dict:
     """A protobuf message as {field: value} (`messages`: which fields hold messages, and
     theirs); a field left out reads as zero, so both encoders' choices compare equal."""
-    out: dict = {}
-    i = 0
-
-    def varint() -> int:
-        nonlocal i
-        n = shift = 0
-        while True:
-            b = data[i]
-            i += 1
-            n |= (b & 0x7F) << shift
-            shift += 7
-            if b < 0x80:
-                return n
-
-    while i < len(data):
-        key = varint()
-        field, wire = key >> 3, key & 7
-        if wire == 0:
-            value: object = varint()
-        elif wire == 1:
-            (value,) = struct.unpack_from("<d", data, i)
-            i += 8
-        else:
-            n = varint()
-            value = data[i : i + n]
-            i += n
-            if field in messages:
-                value = decode(value, messages[field])
-        out[field] = value
+    out = {f: decode(v, messages[f]) if f in messages else v for f, v in fields(data).items()}
     return {f: v for f, v in out.items() if v not in (0, 0.0, b"", {})}
 
 
