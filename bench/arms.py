@@ -12,19 +12,15 @@ rounds (median of 7 rounds of 300 cycles).
 
 from __future__ import annotations
 
-import gc
 import random
-import statistics
-import time
 
 import numpy as np
+from timing import REPEAT, interleaved
 
 import grl.compiler.parts as parts
 from grl import Runtime
 
 MUXES = 200
-CYCLES = 300
-REPEAT = 7
 SONAR = [round(300.0 + 97.0 * i % 2000, 1) for i in range(16)]
 
 
@@ -104,15 +100,7 @@ def measure(repeat: int = REPEAT) -> dict:
         for _ in range(n):
             hand(sonar, 3, 0.3)
 
-    runs = {"arms": with_arms, "every cycle": without, "hand": by_hand}
-    times: dict[str, list[float]] = {k: [] for k in runs}
-    for _ in range(repeat):
-        for k, run in runs.items():
-            gc.collect()
-            t = time.perf_counter()
-            run(CYCLES)
-            times[k].append(time.perf_counter() - t)
-    med = {k: statistics.median(v) / CYCLES * 1e6 for k, v in times.items()}
+    med = interleaved({"arms": with_arms, "every cycle": without, "hand": by_hand}, repeat)
     med["taken"] = sum(0.3 < t for t, _, _ in muxes)
     med["ifs"] = sf.source.count("    if ")
     med["plain ifs"] = plain.source.count("    if ")

@@ -10,10 +10,9 @@ rounds (median of 7 rounds of 300 cycles). Target (issue 14): generated <= 0.8x 
 
 from __future__ import annotations
 
-import gc
 import random
-import statistics
-import time
+
+from timing import CYCLES, REPEAT, interleaved
 
 from grl import Runtime
 
@@ -21,8 +20,6 @@ SIGNALS = 1000
 WINDOW = 40
 INPUTS = 4
 SEED = 14
-CYCLES = 300
-REPEAT = 7
 
 
 def network(seed: int = SEED) -> list[tuple]:
@@ -110,15 +107,9 @@ def measure(repeat: int = REPEAT) -> dict:
 
         return run
 
-    runs = {"generated": loop(sf.fn, inp, st), "hand": loop(hand, values, [])}
-    times: dict[str, list[float]] = {k: [] for k in runs}
-    for _ in range(repeat):
-        for k, run in runs.items():
-            gc.collect()
-            t = time.perf_counter()
-            run(CYCLES)
-            times[k].append(time.perf_counter() - t)
-    med = {k: statistics.median(v) / CYCLES * 1e6 for k, v in times.items()}
+    med = interleaved(
+        {"generated": loop(sf.fn, inp, st), "hand": loop(hand, values, [])}, repeat, CYCLES
+    )
     lines = [line for line in sf.source.splitlines() if " = " in line]
     return {**med, "lines": len(lines)}
 

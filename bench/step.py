@@ -34,14 +34,13 @@ import statistics
 import time
 
 import numpy as np
+from timing import interleaved
 
 from grl import Runtime
 
 SONARS = 4
 BLOCKS = 100
 DT = 0.01
-CYCLES = 300  # per timed run
-REPEAT = 7  # interleaved rounds; the median is reported
 
 # --- the network, once -----------------------------------------------------------------
 # An expression is a signal's name (str), a number, or a tuple (op, arg, ...).
@@ -227,20 +226,6 @@ class Graph:
 def per_cycle_us(run_cycles) -> float:
     """Median of REPEAT runs of CYCLES cycles, in microseconds per cycle."""
     return interleaved({"x": run_cycles})["x"]
-
-
-def interleaved(runs: dict, repeat: int = REPEAT) -> dict[str, float]:
-    """Microseconds per cycle of each of `runs` (name -> run(n) doing n cycles): the
-    median of `repeat` rounds, each round running every one once, in turn, so a change
-    of the machine's load reaches all of them alike."""
-    times: dict[str, list[float]] = {name: [] for name in runs}
-    for _ in range(repeat):
-        for name, run in runs.items():
-            gc.collect()
-            t = time.perf_counter()
-            run(CYCLES)
-            times[name].append(time.perf_counter() - t)
-    return {name: statistics.median(v) / CYCLES * 1e6 for name, v in times.items()}
 
 
 def fixed_loop(fn, inp, st):
