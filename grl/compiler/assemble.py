@@ -3,8 +3,7 @@
 A small program is one function, as the module docstring of generate.py shows. A
 larger one is cut into chunk functions of about CHUNK node lines, called in order by
 the step function, so that a redefinition recompiles only the chunks whose text
-changed (incremental.py); the step function keeps the tail (next state, aliases, and
-the code of the actions and plans, which runs after every signal):
+changed (incremental.py); the step function keeps the tail (next state, aliases):
 
     def __grl_step(__in, __st, __t, __dt, __cycle):
         __r0 = __c0(__in, __st, __t, __dt, __cycle)
@@ -25,6 +24,25 @@ other, in one list) and the locals a later chunk or the step function itself rea
 A load (`s4 = __in[0]`, `s9 = __st[3]`: neither is written during a cycle) is not
 returned but read again where it is read, in the step function (its line, with its
 comment) and in each chunk that reads it (a copy, "(read again)").
+
+The elements' code (actions, plans: one Block each) is cut into group functions of
+about ECHUNK lines, called after the tail with the next state; a group reads each load
+that it is the first to read (the step function does not) and returns the values
+among them, with their aliases; the step function is then small, which made its cycle
+faster (docs/benchmarks.md), and a redefined element's group is all that is compiled:
+
+        __nx = __st[:]
+        __g0 = __e0(__in, __st, __t, __dt, __cycle, __nx, __r0)
+        return [*__r0, *__r1, *__g0, ...], __nx
+
+    def __e0(__in, __st, __t, __dt, __cycle, __nx, __r0):
+        s2 = __r0[0]                    # a signal it reads
+        s13 = __st[2]                   # drive trigger  robot.grl:9:1
+        __v7 = s13                      # drive.activation-level  robot.grl:9:1
+        # action drive
+        if s13 is not False: ...
+        return (__v7,)
+
 Compiled code is kept by the function's text, under a file name of its own (so it
 needs no change when the source around it moves); the step function maps a frame's
 code and line to the node it computes (`StepFunction.node_in`).
@@ -44,6 +62,9 @@ from grl.source import register_source, text_lines
 CHUNK = 200
 """Node lines per chunk function. A chunk call and its reads of earlier chunks cost
 a little every cycle; a redefinition recompiles at least one chunk (bench/redefine.py)."""
+ECHUNK = 400
+"""Lines of elements' code per group function: a call and its parameters cost a little
+every cycle, a redefined element's group is compiled again (bench/redefine.py)."""
 
 HEAD = "__in, __st, __t, __dt, __cycle"
 _LOCAL = re.compile(r"\bs\d+\b")
@@ -55,7 +76,7 @@ class Line:
     """One generated line: its code, the node it computes (for errors) and the label
     of its comment (for `lines_of`); `raw` lines (an element's code) are kept as given."""
 
-    __slots__ = ("code", "node", "label", "raw", "local", "reads", "span", "indent")
+    __slots__ = ("code", "node", "label", "raw", "local", "reads", "span", "indent", "block")
 
     def __init__(
         self,
@@ -75,6 +96,7 @@ class Line:
         head = code.split(" = ", 1)[0] if not raw else ""
         self.local = head if _LOCAL.fullmatch(head) else None
         self.reads: list[str] | None = None  # locals read, found when chunking needs it
+        self.block: Block | None = None  # the element whose code it is, if any
 
     def text(self) -> str:
         if self.raw:
@@ -111,6 +133,43 @@ class Chunk:
         self.reads = ""  # the chunks it reads, as parameters
 
 
+class Block:
+    """The code of one state-machine element (an action, a plan): its lines, and the
+    per-cycle values it reads that the generator defines (`__now`, `__w`)."""
+
+    __slots__ = ("key", "lines", "uses")
+
+    def __init__(self, key: tuple, uses: set[str]) -> None:
+        self.key = key  # (the family's index, the element's name)
+        self.lines: list[Line] = []
+        self.uses = uses
+
+
+class Group:
+    """Consecutive elements' code compiled as one function, called by the step function
+    after every signal: the loads it is the first to read (`own`, its lines; the step
+    function does not read them) and the aliases of those it returns with them as
+    values (`exports`, fixed when the group is made: a redefinition changes this
+    function's text only); what it reads of the chunks (`imports`) and any other load
+    (read again)."""
+
+    __slots__ = ("blocks", "own", "aliases", "exports", "imports", "reads", "text", "nlines", "map")
+
+    def __init__(self, blocks: list[Block]) -> None:
+        self.blocks = blocks
+        self.own: list[Line] = []
+        self.aliases: list[Line] = []
+        self.exports: list[str] = []
+        self.imports: dict[str, tuple[int, int]] = {}  # local → (chunk, index)
+        self.reads = ""
+        self.text = ""
+        self.nlines: list[str] = []
+        self.map: list = []
+
+    def lines(self) -> list[Line]:
+        return [line for b in self.blocks for line in b.lines]
+
+
 class Assembly:
     """Everything a later redefinition needs to rebuild only what changed."""
 
@@ -125,6 +184,9 @@ class Assembly:
         self.tail_loads: list[Line] = []  # the loads the step function itself reads
         self.main: tuple | None = None  # the step function's text, kept while it is the same
         self.roots_offsets: list[int] = []
+        self.blocks: list[Block] = []  # the elements' code, in the order it runs
+        self.groups: list[Group] = []  # the blocks cut into functions (when chunked)
+        self.group_of: dict[tuple, int] = {}  # a block's key → its group
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
         self.where: dict[int, int] = {}  # id(node) → its chunk
@@ -136,8 +198,16 @@ class Assembly:
 
 
 def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool) -> None:
-    """Cut `body` into chunks and decide what each exports (a full generation)."""
-    a.chunked = not single and len(body) > CHUNK
+    """Cut `body` into chunks and decide what each exports (a full generation); the
+    elements' code (the tail's lines of a Block) into groups."""
+    blocks: dict[int, Block] = {}
+    for line in a.tail:
+        if line.block is not None:
+            blocks.setdefault(id(line.block), line.block).lines.append(line)
+    a.blocks = list(blocks.values())
+    a.tail = [line for line in a.tail if line.block is None]
+    size = len(body) + sum(len(b.lines) for b in a.blocks)
+    a.chunked = not single and size > CHUNK
     a.loads, a.tail_loads = {}, []
     if a.chunked:  # a load is read again where it is read: cheaper than returned by a chunk
         a.loads = {x.local: x for x in body if x.indent == 1 and _LOAD.fullmatch(x.code)}
@@ -162,10 +232,15 @@ def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool
         pos = exported[k].setdefault(local, len(exported[k]))
         return k, pos
 
+    homes = _groups(a)
     a.values, a.tail_values = [], []
     for e in value_exprs:  # the named signals first, in order
         if e in a.home:
             a.values.append(export(e))
+        elif e in homes:
+            g = a.groups[homes[e]]
+            a.values.append((-2 - homes[e], len(g.exports)))
+            g.exports.append(e)
         else:
             a.values.append((-1, len(a.tail_values)))
             a.tail_values.append(e)
@@ -176,9 +251,45 @@ def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool
                 j = a.home.get(x)
                 if j is not None and j != k and x not in c.imports:
                     c.imports[x] = export(x)
+    for g in a.groups:
+        for line in g.lines():
+            for x in line.read():
+                if x in a.home and x not in g.imports:
+                    g.imports[x] = export(x)
     a.tail_imports = _tail_imports(a, export)
     for k, c in enumerate(a.chunks):
         c.exports = list(exported[k])
+
+
+_ALIAS = re.compile(r"(__v\d+) = (s\d+)")
+
+
+def _groups(a: Assembly) -> dict[str, int]:
+    """The elements' blocks cut into groups; each load goes to the first group reading
+    it, with the aliases of it: what each group computes of the values, by local."""
+    a.groups = [Group(part) for part in _cut_blocks(a.blocks)]
+    a.group_of = {}
+    owner: dict[str, int] = {}
+    for k, g in enumerate(a.groups):
+        a.group_of.update((b.key, k) for b in g.blocks)
+        for line in g.lines():
+            for x in line.read():
+                if x in a.loads:
+                    owner.setdefault(x, k)
+    for x, k in owner.items():
+        a.groups[k].own.append(a.loads[x])
+    tail = []
+    homes = dict(owner)
+    for line in a.tail:
+        m = None if line.raw else _ALIAS.fullmatch(line.code)
+        k = owner.get(m.group(2)) if m else None
+        if k is None:
+            tail.append(line)
+        else:
+            a.groups[k].aliases.append(line)
+            homes[m.group(1)] = k
+    a.tail = tail
+    return homes
 
 
 def _cut(body: list[Line]) -> list[list[Line]]:
@@ -191,15 +302,36 @@ def _cut(body: list[Line]) -> list[list[Line]]:
     return parts
 
 
+def _cut_blocks(blocks: list[Block]) -> list[list[Block]]:
+    """Consecutive blocks, ECHUNK lines or more a group (a block is never cut)."""
+    parts: list[list[Block]] = [[]]
+    size = 0
+    for b in blocks:
+        if size >= ECHUNK:
+            parts.append([])
+            size = 0
+        parts[-1].append(b)
+        size += len(b.lines)
+    return parts if blocks else []
+
+
+def group_uses(g: Group) -> set[str]:
+    return set().union(*(b.uses for b in g.blocks))
+
+
 def _tail_imports(a: Assembly, export) -> dict[str, tuple[int, int]]:
     imports: dict[str, tuple[int, int]] = {}
+    read: set[str] = set()
     for text in [*(line.code for line in a.tail), *a.tail_values, a.nx]:
         for x in _LOCAL.findall(text):
+            read.add(x)
             if x in a.home and x not in imports:
                 imports[x] = export(x)
-    # every load in the step function itself (a named one is a value anyway): there its
-    # line says what it is; a chunk's copy does not (`grl show`: one line per signal)
-    a.tail_loads = list(a.loads.values())
+    # every load in the step function itself but those a group reads first (a named one
+    # is a value anyway): there its line says what it is; a chunk's copy does not (`grl
+    # show`: one line per signal)
+    owned = {line.local for g in a.groups for line in g.own}
+    a.tail_loads = [x for x in a.loads.values() if x.local not in owned or x.local in read]
     return imports
 
 
@@ -242,7 +374,7 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
                     a.chunks[j].exports.append(x)
                 src = a.chunks[j]
                 c.imports[x] = (j, src.exports.index(x))
-    for c in [*a.chunks, None]:  # every read still finds what it reads
+    for c in [*a.chunks, *a.groups, None]:  # every read still finds what it reads
         imports = a.tail_imports if c is None else c.imports
         for x, (j, i) in imports.items():
             if a.chunks[j].exports[i] != x:
@@ -251,18 +383,30 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
 
 
 def build(
-    a: Assembly, head_lines: list[str], filename: str, dirty: set[int] | None = None
+    a: Assembly,
+    head_lines: list[str],
+    filename: str,
+    dirty: set[int] | None = None,
+    dirty_groups: set[int] | None = None,
 ) -> tuple[object, str, list[tuple[int, list, types.CodeType]]]:
     """Texts of the changed functions, compiled (or taken from `a.compiled`); the step
     function bound to `a.ns`, the whole source, and where each function starts."""
     compiled: dict[str, types.CodeType] = {}
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
+    uses = set().union(*(b.uses for b in a.blocks)) if a.blocks else set()
+    before = ["    __w = []"] if "__w" in uses else []
+    after = ["    for __j, __v in __w:", "        __nx[__j] = __v"] if "__w" in uses else []
     if not a.chunked:
-        tail_lines = [line.text() for line in a.tail]
-        lines = [*a.chunks[0].lines, *a.tail]
+        if "__now" in uses:
+            before.append("    __now = __t * 1000.0")
+        elements = [line for b in a.blocks for line in b.lines]
+        lines = [*a.chunks[0].lines, *a.tail, *[None] * len(before), *elements]
+        lines += [None] * len(after)
         body = [line.text() for line in a.chunks[0].lines]
         ret = _values_code(a.tail_values)
-        text = "\n".join([*head_lines, *body, *tail_lines, f"    return {ret}, {a.nx}"]) + "\n"
+        rest = [line.text() for line in [*a.tail]] + before
+        rest += [line.text() for line in elements] + after
+        text = "\n".join([*head_lines, *body, *rest, f"    return {ret}, {a.nx}"]) + "\n"
         parts.append((text, text_lines(text), [None] * len(head_lines) + lines + [None]))
         names = ["__grl_step"]
     else:
@@ -281,25 +425,43 @@ def build(
             main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
         main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
         known: list = [None] * len(main) + a.tail_loads
-        # one list of every chunk's values: no tuple built from them again
-        spread = ", ".join([*(f"*__r{k}" for k in range(len(a.chunks))), *a.tail_values])
-        ret = f"    return [{spread}], {a.nx}\n"
+        w = ", __w" if "__w" in uses else ""
+        for k, g in enumerate(a.groups):
+            if dirty is None or not g.text or k in (dirty_groups or ()):
+                _group_text(a, k, g, w)
+        calls = (
+            before
+            + [f"    __g{k} = __e{k}({HEAD}, __nx{w}{g.reads})" for k, g in enumerate(a.groups)]
+            + after
+        )
+        # one list of every chunk's and group's values: no tuple built from them again
+        spread = ", ".join(
+            [
+                *(f"*__r{k}" for k in range(len(a.chunks))),
+                *(f"*__g{k}" for k in range(len(a.groups))),
+                *a.tail_values,
+            ]
+        )
+        ret = "\n".join(calls) + ("\n" if calls else "") + f"    return [{spread}], {a.nx}\n"
         prefix = "\n".join(main) + "\n"
-        # the tail (the elements' code: most of a program with many plans) is the same
-        # list on the incremental path: its text is made once, the function's if the
-        # rest is the same too
+        # the loads and the tail (the aliases and next state: most of the step function
+        # of a program with many plans) are the same lists on the incremental path: their
+        # text is made once, the function's if the rest is the same too
         kept = a.main
         if kept is None or kept[0] is not a.tail or kept[1] is not a.tail_loads:
             rest = "".join(f"{line.text()}\n" for line in [*a.tail_loads, *a.tail])
             kept = (a.tail, a.tail_loads, rest, None, None)
         if kept[3] != prefix + ret:
             text = prefix + kept[2] + ret
-            made = (text, text_lines(text), known + a.tail + [None])
+            tail_map = [None] * (len(calls) + 1)
+            made = (text, text_lines(text), known + a.tail + tail_map)
             kept = (*kept[:3], prefix + ret, made)
         a.main = kept
         parts.append(kept[4])
         parts += [(c.text, c.nlines, c.map) for c in a.chunks]
+        parts += [(g.text, g.nlines, g.map) for g in a.groups]
         names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
+        names += [f"__e{k}" for k in range(len(a.groups))]
     source = "".join(text for text, _, _ in parts)
     every: list[str] = []
     for _, nl, _ in parts:
@@ -326,6 +488,33 @@ def build(
     return a.ns["__grl_step"], source, where
 
 
+def _group_text(a: Assembly, k: int, g: Group, w: str) -> None:
+    """Group k's function: what it reads of the chunks, its own loads, the other loads it
+    reads (read again), its aliases, `__now` if its code reads it, its elements' lines,
+    and the values it returns."""
+    lines = g.lines()
+    own = {line.local for line in g.own}
+    again: dict[str, Line] = {}
+    for line in lines:
+        for x in line.read():
+            if x in a.loads and x not in own:
+                again.setdefault(x, a.loads[x])
+    g.reads = _reads(g.imports)
+    out = [f"def __e{k}({HEAD}, __nx{w}{g.reads}):"]
+    out += [f"    {x} = __r{j}[{i}]" for x, (j, i) in g.imports.items()]
+    out += [f"    {line.code}  # {line.label} (read again)" for line in again.values()]
+    out += [line.text() for line in [*g.own, *g.aliases]]
+    g.map = [None] * (len(out) - len(g.own) - len(g.aliases)) + [*g.own, *g.aliases]
+    if "__now" in group_uses(g):
+        out.append("    __now = __t * 1000.0")
+        g.map.append(None)
+    out += [line.text() for line in lines]
+    g.map += [*lines, None]
+    out.append(f"    return ({', '.join(g.exports)},)" if g.exports else "    return ()")
+    g.text = "\n".join(out) + "\n"
+    g.nlines = text_lines(g.text)
+
+
 def _reads(imports: dict[str, tuple[int, int]]) -> str:
     return "".join(f", __r{j}" for j in sorted({j for j, _ in imports.values()}))
 
@@ -335,8 +524,15 @@ def global_index(a: Assembly) -> list[int]:
     if not a.chunked:
         return [p for _, p in a.values]
     total = sum(len(c.exports) for c in a.chunks)
+    goffsets = []
+    for g in a.groups:
+        goffsets.append(total)
+        total += len(g.exports)
     offsets = a.roots_offsets
-    return [total + p if k < 0 else offsets[k] + p for k, p in a.values]
+    return [
+        offsets[k] + p if k >= 0 else total + p if k == -1 else goffsets[-2 - k] + p
+        for k, p in a.values
+    ]
 
 
 def _chunk_text(k: int, c: Chunk) -> str:

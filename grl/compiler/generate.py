@@ -24,7 +24,7 @@ import numpy as np
 from grl.signals.machine import Emission
 
 from . import certain, folding, operators, parts, support
-from .assemble import Assembly, Line, assemble, build, global_index
+from .assemble import Assembly, Block, Line, assemble, build, global_index
 from .network import DELAYED, GroupNode, Network, Node, holds_floats
 
 _counter = itertools.count(1)
@@ -339,8 +339,27 @@ def _emit_machines(
     local: dict[object, list[Line]],
 ) -> None:
     """The code of the network's state-machine elements (actions, plans), each family
-    emitting its own through an Emission (grl/signals/machine.py); the lines of the
-    signals only one part reads (`local`, parts.py) go where that part asks for them."""
+    emitting its own through an Emission (grl/signals/machine.py), each element's
+    lines a Block of its own (assemble.py); the lines of the signals only one part
+    reads (`local`, parts.py) go where that part asks for them."""
+    for f, linked in enumerate(net.machines):
+        for name in linked.names() or [None]:
+            out += element_code(net, linked, (f, name), code, state_slot, ns, placed, local)
+    if local:
+        raise AssertionError("lines placed in a part that did not ask for them")
+
+
+def element_code(
+    net: Network,
+    linked: object,
+    key: tuple,
+    code: dict,
+    state_slot: dict,
+    ns: dict,
+    placed: dict[int, object],
+    local: dict[object, list[Line]],
+) -> list[Line]:
+    """The lines of element `key[1]` of `linked` (all its elements: None), one Block."""
     handed: dict[str, Line] = {}  # a local line's text → its Line
     current_part: list = [parts.EVERY]
 
@@ -369,21 +388,23 @@ def _emit_machines(
         ns[name] = fn
         return name
 
-    for linked in net.machines:
-        emission = Emission(code_of, slot_of, thunk_name, local_lines)
-        current = None  # the part of an element the lines belong to, for errors
-        for i, text in enumerate(linked.emit(emission)):
-            if i in emission.located:
-                where = emission.located[i]
-                current = Node("op", *where) if where is not None else None
-            line = handed.get(text.strip())  # a signal's line: errors name the signal
-            if line is not None:
-                out.append(Line(text, line.node, line.label, raw=True, span=line.span))
-            else:
-                out.append(Line(text, current, None, raw=True))
-        current_part[0] = parts.EVERY
-    if local:
-        raise AssertionError("lines placed in a part that did not ask for them")
+    emission = Emission(code_of, slot_of, thunk_name, local_lines)
+    name = key[1]
+    texts = linked.emit(emission) if name is None else linked.emit_element(name, emission)
+    block = Block(key, emission.uses)
+    out: list[Line] = []
+    current = None  # the part of an element the lines belong to, for errors
+    for i, text in enumerate(texts):
+        if i in emission.located:
+            where = emission.located[i]
+            current = Node("op", *where) if where is not None else None
+        line = handed.get(text.strip())  # a signal's line: errors name the signal
+        if line is not None:
+            out.append(Line(text, line.node, line.label, raw=True, span=line.span))
+        else:
+            out.append(Line(text, current, None, raw=True))
+        out[-1].block = block
+    return out
 
 
 def _info(n: Node) -> operators.ArgInfo:

@@ -523,6 +523,9 @@ def _copy_assembly(prev):
     a.chunks = list(prev.chunks)
     a.chunked = prev.chunked
     a.tail = prev.tail
+    a.blocks = prev.blocks
+    a.groups = list(prev.groups)
+    a.group_of = prev.group_of
     a.tail_values = prev.tail_values
     a.tail_imports = prev.tail_imports
     a.loads = prev.loads

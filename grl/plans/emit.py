@@ -12,6 +12,11 @@ except where a self-write comes later in the code than a write it must lose to: 
 write to plan P's trigger or arguments by P itself or by a plan defined before P.
 Those few are collected in `__w` and applied last.
 
+Each action's and each plan's code is its own block (`action_code`, `plan_code`),
+so that the generator can put each in a function of its own and a redefinition
+regenerate only its block; the `__now` (the time in ms) and `__w` a block reads are
+made by the generator (`Emission.use`).
+
 Per plan, the shape of the code (S = state slot, T = trigger):
 
     __ps = __st[S]
@@ -51,41 +56,35 @@ class _Writes:
         return f"__nx[{j}] = {value}"
 
 
-def emit(actions: list[Action], fsms: list[FSM], emission: Emission) -> list[str]:
-    """Lines (indented for the step function body) for `actions` and `fsms`, each
-    state's lines located at it (what a failing line belongs to, for the error of a
-    failing cycle)."""
+def action_code(a: Action, emission: Emission) -> list[str]:
+    """The lines of action `a` (indented for the step function body)."""
     code, slot = emission.code, emission.slot
-    out: list[str] = []
-    for a in actions:
-        t = slot(a.trigger)
-        out += [f"    # action {a.name}", f"    if {code(a.trigger)} is not False:"]
-        out += ["        " + x for x in emission.local(a)]  # terminate-when: read if running
-        out += _if(code(a.terminate_when), [f"__nx[{t}] = False"], "        ")
-        stop = code(a.trigger_when)
-        if stop != "False":
-            out += [f"    elif {stop} is not False:", f"        __nx[{t}] = True"]
-    if not fsms:
-        return out
-    writes = _Writes(fsms)
-    body: list[str] = []
-    at: dict[int, State] = {}  # index in `body` → state
-    if any(vocabulary.KINDS[st.kind].now for f in fsms for st in f.states):
-        body.append("    __now = __t * 1000.0")
-    for i, f in enumerate(fsms):
-        writes.plan = i
-        body += _plan(f, emission, writes, len(body), at)
+    t = slot(a.trigger)
+    out = [f"    # action {a.name}", f"    if {code(a.trigger)} is not False:"]
+    out += ["        " + x for x in emission.local(a)]  # terminate-when: read if running
+    out += _if(code(a.terminate_when), [f"__nx[{t}] = False"], "        ")
+    stop = code(a.trigger_when)
+    if stop != "False":
+        out += [f"    elif {stop} is not False:", f"        __nx[{t}] = True"]
+    return out
+
+
+def plan_code(f: FSM, writes: _Writes, emission: Emission) -> list[str]:
+    """The lines of plan `f` (its index in `writes`: `writes.plan`), each state's lines
+    located at it (what a failing line belongs to, for the error of a failing cycle);
+    the `__now` and `__w` it reads are asked for (`Emission.use`)."""
+    at: dict[int, State] = {}  # index in the lines → state
+    writes.deferred = False
+    out = _plan(f, emission, writes, 0, at)
+    if any(vocabulary.KINDS[st.kind].now for st in f.states):
+        emission.use("__now")
     if writes.deferred:
-        out.append("    __w = []")
-    base = len(out)
-    for i, text in enumerate(body):  # a state's lines run to the next test of __ps
+        emission.use("__w")
+    for i, text in enumerate(out):  # a state's lines run to the next test of __ps
         if i in at:
-            emission.locate(base + i, at[i].description, at[i].span)
+            emission.locate(i, at[i].description, at[i].span)
         elif text.lstrip().startswith(("if __ps", "elif __ps", "#")):
-            emission.locate(base + i, None)
-    out += body
-    if writes.deferred:
-        out += ["    for __j, __v in __w:", "        __nx[__j] = __v"]
+            emission.locate(i, None)
     return out
 
 

@@ -24,39 +24,66 @@ from .vocabulary import KINDS, RESERVED
 
 
 class LinkedPlans(Linked):
-    """The actions and the compiled plans of a network, in definition order."""
+    """The actions and the compiled plans of a network, by the names of their cells,
+    in definition order, and what each one's code reads."""
 
-    def __init__(self, actions: list[Action], fsms: list[FSM], reads: list) -> None:
-        self.actions = actions
-        self.fsms = fsms
-        self.reads = reads
+    def __init__(
+        self, actions: dict[str, Action], fsms: dict[str, FSM], reads: dict[str, list]
+    ) -> None:
+        self.by_action = actions
+        self.by_plan = fsms
+        self.reads_by = reads
+        self._writes: emit._Writes | None = None
+
+    @property
+    def actions(self) -> list[Action]:
+        return list(self.by_action.values())
+
+    @property
+    def fsms(self) -> list[FSM]:
+        return list(self.by_plan.values())
+
+    @property
+    def reads(self) -> list:
+        return [r for name in self.names() for r in self.reads_by[name]]
+
+    def names(self) -> list[str]:
+        return [*self.by_action, *self.by_plan]
 
     def type_registers(self, typing: Typing) -> None:
-        for f in self.fsms:  # outer let variables before inner ones
-            for reg, init in f.lets:
-                typing.type_like(reg, init)
+        for name in self.by_plan:
+            self.type_registers_of(name, typing)
+
+    def type_registers_of(self, name: str, typing: Typing) -> None:
+        f = self.by_plan.get(name)
+        for reg, init in f.lets if f is not None else ():  # outer let variables first
+            typing.type_like(reg, init)
 
     def check(self, typing: Typing) -> None:
+        for name in self.by_plan:
+            self.check_of(name, typing)
+
+    def check_of(self, name: str, typing: Typing) -> None:
         """What a plan writes into a register (a set!, the arguments of a call or a
         start) has the register's type and shape, fixed by its initial value."""
-        for f in self.fsms:
-            for st in f.states:
-                for reg, value in st.own + st.writes:
-                    if not isinstance(value, Signal):
-                        continue
-                    r, v = typing.type_of(reg), typing.type_of(value)
-                    own_check = KINDS[st.kind].check  # e.g. a sleep's: a number of ms
-                    if own_check is not None:
-                        own_check(st, r, v)
-                        continue
-                    if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
-                        continue
-                    raise LinkError(
-                        f"{f.plan.name}: type clash: {v.label} is {v.text} "
-                        f"but {r.label} holds {r.text} (its initial value "
-                        f"is {write_string(r.value)})",
-                        st.span,
-                    )
+        f = self.by_plan.get(name)
+        for st in f.states if f is not None else ():
+            for reg, value in st.own + st.writes:
+                if not isinstance(value, Signal):
+                    continue
+                r, v = typing.type_of(reg), typing.type_of(value)
+                own_check = KINDS[st.kind].check  # e.g. a sleep's: a number of ms
+                if own_check is not None:
+                    own_check(st, r, v)
+                    continue
+                if "any" in (r.vtype, v.vtype) or (r.vtype, r.shape) == (v.vtype, v.shape):
+                    continue
+                raise LinkError(
+                    f"{f.plan.name}: type clash: {v.label} is {v.text} "
+                    f"but {r.label} holds {r.text} (its initial value "
+                    f"is {write_string(r.value)})",
+                    st.span,
+                )
 
     def placed_reads(self) -> list[tuple[object, object]]:
         """What the code reads: each action's trigger and trigger-when and each plan's
@@ -66,23 +93,86 @@ class LinkedPlans(Linked):
         its test, the callee it waits on, the values it writes, and the registers of
         its own it reads (`(register, None)` in `own`: a sleep's deadline in the
         state that waits on it)."""
-        out: list[tuple[object, object]] = []
-        for a in self.actions:
-            out += [(a.trigger, None), (a.trigger_when, None), (a.terminate_when, a)]
-        for f in self.fsms:
-            out.append((f.plan.trigger, None))  # its state: read as __st[slot]
-            for st in f.states:
-                out += [(x, st) for x in (st.test, st.callee) if x is not None]
-                for reg, value in st.own:
-                    out.append((value, st) if isinstance(value, Signal) else (reg, st))
-                out += [(v, st) for _, v in st.writes if isinstance(v, Signal)]
+        return [r for name in self.names() for r in self.placed_reads_of(name)]
+
+    def placed_reads_of(self, name: str) -> list[tuple[object, object]]:
+        a = self.by_action.get(name)
+        if a is not None:
+            return [(a.trigger, None), (a.trigger_when, None), (a.terminate_when, a)]
+        f = self.by_plan[name]
+        out: list[tuple[object, object]] = [(f.plan.trigger, None)]  # its state: __st[slot]
+        for st in f.states:
+            out += [(x, st) for x in (st.test, st.callee) if x is not None]
+            for reg, value in st.own:
+                out.append((value, st) if isinstance(value, Signal) else (reg, st))
+            out += [(v, st) for _, v in st.writes if isinstance(v, Signal)]
         return out
 
     def emit(self, emission: Emission) -> list[str]:
-        return emit.emit(self.actions, self.fsms, emission)
+        out: list[str] = []
+        for name in self.names():
+            out += self.emit_element(name, emission)
+        return out
+
+    def emit_element(self, name: str, emission: Emission) -> list[str]:
+        a = self.by_action.get(name)
+        if a is not None:
+            return emit.action_code(a, emission)
+        if self._writes is None:
+            self._writes = emit._Writes(self.fsms)
+            self._index = {n: i for i, n in enumerate(self.by_plan)}
+        self._writes.plan = self._index[name]
+        return emit.plan_code(self.by_plan[name], self._writes, emission)
+
+    def registers_of(self, name: str) -> list[StateElement]:
+        """The trigger, the arguments, then (a plan's) its state and its own registers
+        (let variables, sleep deadlines) in the order of their keys."""
+        a = self.by_action.get(name)
+        if a is not None:
+            return a.registers()
+        f = self.by_plan[name]
+        own: dict[int, StateElement] = {}
+        known = {id(r) for r in f.plan.registers()}
+        for reg, _ in f.lets:
+            if id(reg) not in known:
+                own.setdefault(id(reg), reg)
+        for st in f.states:
+            for reg, _ in st.own:
+                if isinstance(reg, StateElement) and id(reg) not in known:
+                    own.setdefault(id(reg), reg)
+        ordered = sorted(own.values(), key=lambda r: repr(r.key))
+        return [*f.plan.registers(), f.plan.state, *ordered]
+
+    def reads_of(self, name: str) -> list:
+        return self.reads_by[name]
+
+    def redefine(self, elements: dict, linking: Linking) -> LinkedPlans | None:
+        """The family with `elements` replacing the actions and plans of their names:
+        the same kind, the same argument names; each new plan compiled, the calls and
+        recursion checked as `link_plans` checks them."""
+        actions, fsms, reads = dict(self.by_action), dict(self.by_plan), dict(self.reads_by)
+        for name, m in elements.items():
+            old = actions.get(name) or getattr(fsms.get(name), "plan", None)
+            if type(old) is not type(m) or list(old.args) != list(m.args):
+                return None
+            if old.name != name or m.name != name:
+                return None  # an element under another cell's name too
+        _check_names(linking.table, list(elements))
+        plans = {n: f.plan for n, f in fsms.items()}
+        for name, m in elements.items():
+            (actions if isinstance(m, Action) else plans)[name] = m
+        callee, register = _lookups(linking.table, actions, plans)
+        for name, m in elements.items():
+            if isinstance(m, Action):
+                reads[name] = _action_reads(m)
+            else:
+                fsms[name] = compile_plan(m, callee, register)
+                reads[name] = _plan_reads(fsms[name])
+        check_recursion(fsms, linking.changed)
+        return LinkedPlans(actions, fsms, reads)
 
     def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
-        for f in self.fsms:
+        for f in self.by_plan.values():
             if f.plan.name == name:
                 sid = read(f.plan.state)
                 if read(f.plan.trigger) is False:
@@ -121,6 +211,16 @@ def link_plans(elements: dict, linking: Linking) -> LinkedPlans:
     table = linking.table
     actions, plans = _split(elements)
     _check_names(table, [*actions, *plans])
+    callee, register = _lookups(table, actions, plans)
+    fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
+    check_recursion(fsms, linking.changed)
+    reads = {name: _action_reads(a) for name, a in actions.items()}
+    reads.update((name, _plan_reads(f)) for name, f in fsms.items())
+    return LinkedPlans(actions, fsms, reads)
+
+
+def _lookups(table: SignalTable, actions: dict, plans: dict) -> tuple[Callable, Callable]:
+    """What compile_plan looks names up with: a callee, a register (LinkError if none)."""
 
     def callee(name: str, span: Span | None) -> Callee:
         if name in actions:
@@ -154,23 +254,24 @@ def link_plans(elements: dict, linking: Linking) -> LinkedPlans:
             span,
         )
 
-    fsms = {name: compile_plan(p, callee, register) for name, p in plans.items()}
-    check_recursion(fsms, linking.changed)
-    used: list[tuple[Signal, tuple[str, Span | None]]] = []  # with the owner, for messages
-    for a in actions.values():
-        used += [
-            (x, (a.name, a.span))
-            for x in (a.trigger, *a.args.values(), a.trigger_when, a.terminate_when)
-        ]
-    for f in fsms.values():
-        p = f.plan
-        owner = (p.name, p.span)
-        used += [(x, owner) for x in (p.trigger, p.state, *p.args.values())]
-        for st in f.states:
-            here = (p.name, st.span or p.span)  # a state's signals: located at its form
-            for reg, value in st.own + st.writes:
-                used.append((reg, owner))
-                if isinstance(value, Signal):
-                    used.append((value, here))
-            used += [(x, here) for x in (st.test, st.callee) if x is not None]
-    return LinkedPlans(list(actions.values()), list(fsms.values()), used)
+    return callee, register
+
+
+def _action_reads(a: Action) -> list:
+    """Every signal an action's code reads or writes, with its owner (for messages)."""
+    owner = (a.name, a.span)
+    return [(x, owner) for x in (a.trigger, *a.args.values(), a.trigger_when, a.terminate_when)]
+
+
+def _plan_reads(f: FSM) -> list:
+    p = f.plan
+    owner = (p.name, p.span)
+    used: list = [(x, owner) for x in (p.trigger, p.state, *p.args.values())]
+    for st in f.states:
+        here = (p.name, st.span or p.span)  # a state's signals: located at its form
+        for reg, value in st.own + st.writes:
+            used.append((reg, owner))
+            if isinstance(value, Signal):
+                used.append((value, here))
+        used += [(x, here) for x in (st.test, st.callee) if x is not None]
+    return used

@@ -140,7 +140,11 @@ class Emission:
     `local(part)`: the lines (not indented) that compute the signals only `part` reads
     (a part named in `Linked.placed_reads`: nothing else in the network reads them and
     SPEC does not need them every cycle), to put first in that part's code; those
-    signals are computed only in the cycles the part runs."""
+    signals are computed only in the cycles the part runs.
+
+    `use(name)`: the code reads `__now` (the cycle's time in ms, `__t * 1000.0`) or
+    `__w` (a list of `(slot, value)` writes, applied in order after every element's
+    code): the generator defines them where the code runs (`uses`)."""
 
     def __init__(
         self,
@@ -154,6 +158,12 @@ class Emission:
         self.name_of = name_of
         self.local = local if local is not None else lambda part: []
         self.located: dict[int, tuple[str, Span | None] | None] = {}
+        self.uses: set[str] = set()
+
+    def use(self, name: str) -> None:
+        if name not in ("__now", "__w"):
+            raise ValueError(f"{name} is not a value the generator defines")
+        self.uses.add(name)
 
     def locate(self, index: int, description: str | None, span: Span | None = None) -> None:
         self.located[index] = (description, span) if description is not None else None
@@ -180,8 +190,44 @@ class Linked:
     def emit(self, emission: Emission) -> list[str]:
         """Lines for the step function body (indented four spaces), run after every
         signal is computed, with `__nx` holding the default next state (the committed
-        one with the state elements' next values)."""
+        one with the state elements' next values). A family whose `names` are its
+        elements emits each with `emit_element` instead."""
         raise NotImplementedError
+
+    def names(self) -> list[str]:
+        """The elements whose code `emit_element` gives one at a time, in the order
+        their code runs (empty: the family's code is one block, `emit`)."""
+        return []
+
+    def emit_element(self, name: str, emission: Emission) -> list[str]:
+        """The lines of element `name` alone (as `emit`'s), located from 0."""
+        raise NotImplementedError
+
+    def redefine(self, elements: dict[str, StateMachine], linking: Linking) -> Linked | None:
+        """The family with `elements` (by name: each replaces the element of that name
+        and kind, whose parameters it has) in place of the old ones and everything
+        else as it is, for a redefinition relinked on its own; None if the family
+        must be linked anew (a LinkError is the one the full link would report)."""
+        return None
+
+    def registers_of(self, name: str) -> list[StateElement]:
+        """Every register the code of element `name` owns (trigger, arguments, its
+        internal state), in an order a redefinition with the same shape repeats."""
+        return []
+
+    def reads_of(self, name: str) -> list[tuple[object, Owner]]:
+        """What `reads` holds for element `name`."""
+        return []
+
+    def placed_reads_of(self, name: str) -> list[tuple[object, object]]:
+        """What `placed_reads` holds for element `name`."""
+        return []
+
+    def type_registers_of(self, name: str, typing: Typing) -> None:
+        """`type_registers` for element `name` alone."""
+
+    def check_of(self, name: str, typing: Typing) -> None:
+        """`check` for element `name` alone."""
 
     def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
         """Where the element `name` is, read from committed state (`read(register)`);
