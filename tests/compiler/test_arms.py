@@ -282,3 +282,51 @@ def test_redefinitions_with_arms_against_the_full_relink(monkeypatch):
         m.setattr(runtime_module, "relink", lambda linker, table: None)
         want = run()
     assert got == want
+
+
+def test_a_group_choice_computes_each_field_in_its_arm():
+    rt = Runtime()
+    rt.eval(
+        """
+(define-input sonar (vector 100.0 200.0 300.0))
+(define-input i 0)
+(define-input near #t)
+(define-signal turn (if near (rt-vector (* 0.001 (vector-ref sonar i)) 0.0) (rt-vector 0.0 300.0)))
+(define-output base turn)
+""",
+        "g.grl",
+    )
+    rt.step()
+    assert rt.value("base").values == (0.1, 0.0)
+    rt.set_input("near", False)
+    rt.set_input("i", 3)  # out of range, and not read: near is false
+    rt.step()
+    assert rt.value("base").values == (0.0, 300.0)
+    rt.set_input("near", True)
+    with pytest.raises(
+        RunError, match=r"g.grl:5:1: .*\(vector-ref \.\.\.\) in turn failed: vector-ref: index 3"
+    ):
+        rt.step()
+
+
+def test_a_choice_a_plan_state_reads_is_computed_in_that_state():
+    rt = Runtime()
+    rt.eval(
+        """
+(define-input v (vector 1.0 2.0))
+(define-input i 0)
+(define-input c #f)
+(define-register r 0.0)
+(define-plan (p) (wait (> cycle 2)) (set! r (if c (vector-ref v i) -1.0)))
+(start (p))
+""",
+        "p.grl",
+    )
+    rt.set_input("i", 9)  # out of range, but nothing reads it until the plan's set!
+    rt.set_input("c", True)
+    rt.step(4)  # cycle 3: the wait ends
+    with pytest.raises(RunError, match="vector-ref: index 9"):
+        rt.step()  # cycle 4: the set! state
+    rt.set_input("i", 1)
+    rt.step(2)
+    assert rt.value("r") == 2.0
