@@ -15,7 +15,9 @@ Then two programs with actions and plans (`python bench/redefine.py elements` ru
 only these): the 1,000 signals with 100 plans that count, sleep and test one signal
 each; and bench/plans.py's 1000 plans and 1000 actions (workload 1) with one input and
 one signal put first, which every 10th plan's loop test reads. Timed: a plain signal
-redefined then one cycle, against the same with a full relink, interleaved.
+redefined then one cycle, one plan's body changed then one cycle, one action's
+terminate-when changed then one cycle; each against the same with a full relink,
+interleaved.
 
 Medians of interleaved runs. Targets (issue 14): redefine <= 5 ms at 1,000 signals
 and <= 15 ms at 10,000; load of 10,000 <= 1 s; cycle no slower than one function.
@@ -199,13 +201,13 @@ def run_elements(label: str, text: str, redefinition, repeat: int) -> None:
         for times, incremental in ((inc, True), (full, False)):
             if not incremental:
                 rt._linker = None
-            before = rt.step_function.slots
+            before = rt._linker
             gc.collect()
             t = time.perf_counter()
             rt.eval(redefinition(i, incremental))
             rt.step()
             times.append(time.perf_counter() - t)
-            taken += incremental and rt.step_function.slots is before
+            taken += incremental and rt._linker is before  # (a full relink: a new linker)
     print(
         f"{label}: load {load * 1e3:.0f} ms; redefine + cycle {median_ms(inc):6.2f} ms "
         f"({taken}/{repeat} incremental) against the full relink {median_ms(full):7.1f} ms "
@@ -221,10 +223,31 @@ def elements(repeat: int) -> None:
         lambda i, inc: f"(define-signal x{mid} (+ x{mid - 1} {i + 0.5 * inc!r}))",
         repeat,
     )
+    text = plans_program()
     run_elements(
         "bench/plans.py's 1000 plans + 1000 actions",
-        plans_program(),
+        text,
         lambda i, inc: f"(define-signal level (* gain {2.0 + i + 0.5 * inc!r}))",
+        repeat,
+    )
+    # one plan's body changed (its sleep), one action's terminate-when: bench/plans.py's
+    # p501 and a501, each redefinition a new constant
+    run_elements(
+        "the same, redefine one plan",
+        text,
+        lambda i, inc: (
+            f"(define-plan (p501)\n  (while (< n501 1000000)\n    (a501 (+ cycle 2))\n"
+            f"    (sleep {20 + 2 * i + inc})\n    (set! n501 (+ n501 1))))"
+        ),
+        repeat,
+    )
+    run_elements(
+        "the same, redefine one action",
+        text,
+        lambda i, inc: (
+            f"(define-action (a501 (until 0)) (terminate-when (>= cycle (+ until {2 * i + inc})))"
+            " (* until 2))"
+        ),
         repeat,
     )
 

@@ -265,11 +265,16 @@ def _block(n: Node, code: dict, pair: tuple, inner: dict, indent: int) -> list[L
 
 
 def _install(
-    a: Assembly, net: Network, source_name: str, dirty: set[int] | None, roots: dict | None = None
+    a: Assembly,
+    net: Network,
+    source_name: str,
+    dirty: set[int] | None,
+    roots: dict | None = None,
+    dirty_groups: set[int] | None = None,
 ) -> StepFunction:
     filename = f"<grl step {next(_counter)} {source_name}>"
     head = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
-    fn, source, where = build(a, head, filename, dirty)
+    fn, source, where = build(a, head, filename, dirty, dirty_groups)
     if roots is None:  # (a redefinition that moved no value passes the old ones)
         index = global_index(a)
         roots = {name: _reindex(r, index) for name, r in a.roots_template.items()}

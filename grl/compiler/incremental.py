@@ -31,7 +31,7 @@ from grl.signals.machine import machine_of
 from grl.signals.signal import Cell, Signal
 from grl.signals.table import SignalTable
 
-from . import assemble, certain, folding
+from . import assemble, certain, elements, folding
 from . import link as _link
 from .assemble import Chunk, Line, reimport
 from .generate import StepFunction, _info, _install, body_lines, placement
@@ -55,6 +55,7 @@ class Linker(_link.Linker):
         self.owner: dict[int, str] = {}  # id(node) → the definition that made it
         self.owned: dict[str, list[Node]] = {}
         self.shared: set[str] = set()  # definitions whose nodes others read directly
+        self.crossed: set[int] = set()  # ids of those nodes
         self.next_order = 0
         self.recent: list[int] = []  # memo keys set while relinking one definition
         self.labels: dict[tuple, str] = {}  # a constant → its label
@@ -74,6 +75,7 @@ class Linker(_link.Linker):
                     owner = self.owner.get(id(n))
                     if owner is not None and owner != self.context[-1][0]:
                         self.shared.add(owner)
+                        self.crossed.add(id(n))
             return hit
         out = super().resolve(sig)
         if isinstance(sig, Signal):
@@ -104,6 +106,7 @@ class Change:
         self.net = net
         self.replaced: list[tuple[Node, list[Node], list[Node]]] = []  # root, new, removed
         self.made: list[Node] = []  # every node made while relinking
+        self.elements: list = []  # the elements relinked (elements.Redefined)
         self.undo: list = []
 
     def rollback(self) -> None:
@@ -114,9 +117,9 @@ class Change:
             n.order = -2
 
     def commit(self) -> None:
-        for _, _, removed in self.replaced:
-            for n in removed:
-                n.order = -2  # a later read of its signal object relinks in full
+        removed = [n for _, _, gone in self.replaced for n in gone]
+        for n in removed + [n for r in self.elements for n in r.removed]:
+            n.order = -2  # a later read of its signal object relinks in full
         self.linker.net = self.net
         self.undo = []
 
@@ -129,10 +132,15 @@ def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change] 
     changed = table.changed()
     if not changed or len(changed) > MAX_CHANGED:
         return None
-    if net.machines and any(machine_of(table.cells[n].definition) for n in changed):
-        return None  # an action or a plan: its family links all of its elements anew
     # cells are never removed: new ones come last, after the same cells in the same order
     added = [name for name in changed if name not in net.cells]
+    redefined = [
+        name
+        for name in changed
+        if name not in added and machine_of(table.cells[name].definition) is not None
+    ]
+    if redefined and not net.machines:
+        return None
     if len(table.cells) != len(net.cells) + len(added):
         return None
     if added and list(itertools.islice(reversed(table.cells), len(added)))[::-1] != added:
@@ -141,10 +149,15 @@ def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change] 
     change = Change(linker, new_net)
     try:
         for name in changed:
+            if name in redefined:
+                continue  # an action or a plan: after the signals it may read
             one = _link_new if name in added else _relink_one
             if not one(linker, table, new_net, name, change):
                 change.rollback()
                 return None
+        if redefined and not elements.relink(linker, table, new_net, redefined, change):
+            change.rollback()
+            return None
     except (_Fallback, GrlError, RecursionError):
         change.rollback()
         return None
@@ -431,11 +444,14 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
     for _, _, removed in change.replaced:
         for n in removed:
             a.home.pop(f"s{n.order}", None)
+    groups: set[int] = set()
+    if change.elements:
+        elements.regenerate(a, net, change, dirty, groups)
     if not reimport(a, dirty, lambda j: _own(a, j, dirty)):
         return None
     same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
     same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
-    return _install(a, net, source_name, dirty, old.roots if same else None)
+    return _install(a, net, source_name, dirty, old.roots if same else None, groups)
 
 
 def _add(a, fresh: list[Node], dirty: set[int]) -> bool:

@@ -450,15 +450,15 @@ def test_an_element_or_a_register_it_writes_redefined_falls_back(monkeypatch, ch
         4,
         "(define-signal limit (+ speed 1.0))",  # incremental again after it
         3,
-        "(define-plan (count) (while #t (sleep 20) (set! n (+ n 100))))",  # a plan
+        "(define-plan (count) (while #t (sleep 20) (set! n (+ n 100))))",  # a plan: incremental
         5,
-        "(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle until)) v)",
+        "(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle until)) v)",  # motor
         5,
         "(define-signal extra (+ range 1))",  # retyped: an exact integer no more
         4,
     ]
     rt = against_full(monkeypatch, ELEMENTS, steps, {"range": 60.0}, ("go", "count"))
-    assert chunks["incremental"] == 1
+    assert chunks["incremental"] == 2
     assert rt.value("n") >= 100
 
 
@@ -488,3 +488,35 @@ def test_with_plans_a_definition_that_read_another_s_unnamed_node_falls_back(mon
     steps = [3, "(define-signal x (+ range 4.0))", 3, "(define-signal y (* range 5.0))", 3]
     against_full(monkeypatch, program, steps, {"range": 2.0}, ("go",))
     assert chunks["incremental"] == 0  # x read e, y's; y's e is read by the plan
+
+
+# --- redefining an action or a plan (grl/compiler/elements.py) -------------------------
+
+
+def test_a_plan_redefined_mid_sleep_and_mid_call_is_incremental(monkeypatch, chunks):
+    steps = [
+        3,  # go waits for drive (its call), count sleeps
+        "(define-plan (count) (while #t (sleep 20) (if near (set! n (+ n 100)))))",  # mid-sleep
+        4,
+        "(define-plan (go)\n  (while #t\n    (drive (* speed 2.0) (+ cycle 3))\n"
+        "    (sleep 30)\n    (set! total (+ total limit))\n    (set! n (+ n 2))))",  # mid-call
+        12,
+        "(define-plan (count) (while #t (sleep 10) (set! n (+ n 1000))))",  # another body
+        6,
+    ]
+    rt = against_full(monkeypatch, ELEMENTS, steps, {"range": 40.0}, ("go", "count"))
+    assert chunks["incremental"] == 3
+    assert rt.value("n") >= 1000
+
+
+def test_an_action_redefined_while_it_runs_is_incremental(monkeypatch, chunks):
+    steps = [
+        2,  # drive runs (go's call)
+        "(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle until)) (* v 2.0))",
+        5,
+        "(define-action (drive (v 0.0) (until 0)) (terminate-when (> cycle (* until 2))) "
+        "(* v 2.0))",
+        9,
+    ]
+    against_full(monkeypatch, ELEMENTS, steps, {"range": 60.0}, ("go", "count"))
+    assert chunks["incremental"] == 2

@@ -1,0 +1,423 @@
+"""Incremental redefinition of state-machine elements (actions, plans): the one that
+changed is relinked, its code regenerated and its group function (assemble.py)
+compiled again; every other element, signal and line stays as it is.
+
+A redefined element has the shape of the old one (its family says so: `Linked.redefine`
+compiles it against the others and checks calls and recursion as the full link does):
+each of its registers (`Linked.registers_of`: trigger, arguments, its own state) is
+given the old one's node, so every reader and slot stays, and a register whose key
+changed (a plan's state: keyed by its version, so that a redefined plan restarts, SPEC
+§4) keeps its slot under the new key, which the runtime then starts from its initial
+value as it does after a full relink. What the new code reads is linked like a
+definition: its new nodes are computed in the parts of its code that read them
+(parts.py), and what it reads of the rest must be computed every cycle whoever reads
+it (a named signal, an input, a constant, a clock, a state element), so that no other
+node moves. Whenever that is not certain this says so and the caller does the full
+link: an element new or gone, another kind or other parameters, registers that differ
+in number, initial value or type, a node of the new code computed every cycle (an
+action's trigger-when), a new state element, an action whose motor vector changed, a
+read of another definition's unnamed node, a plan that starts to collect writes in
+`__w`, any error (the full link reports it with its usual message).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from grl.signals.machine import Linking, machine_of
+from grl.signals.signal import StateElement
+
+from . import folding, incremental, parts
+from .assemble import Group, Line
+from .generate import StateSlot, _node_code, element_code
+from .network import GroupNode, Network, Node, flatten
+from .typecheck import LinkTyping
+
+EVERY = parts.EVERY
+
+
+class Redefined:
+    """What `relink` did to one element, for regenerate."""
+
+    def __init__(self, name: str, old: object, registers: list[Node]) -> None:
+        self.name = name
+        self.old = old  # the Linked it was an element of
+        self.registers = registers  # its registers' nodes (the old ones, kept)
+        self.fresh: list[Node] = []  # the new nodes its code reads, in order
+        self.body: list[Node] = []  # the nodes its code computes (new, or its old ones)
+        self.removed: list[Node] = []  # the old ones nothing reads any more
+        self.old_nodes: list[Node] = []  # the old nodes of its code (what it owned)
+
+
+def relink(linker, table, net: Network, names: list[str], ch) -> bool:
+    """Relink the elements `names` (redefined, all of one family) into `net`."""
+    if len(net.machines) != 1:
+        return False
+    old = net.machines[0]
+    known = set(old.names())
+    news = {}
+    for name in names:
+        cell = table.cells[name]
+        if name not in known or cell.role != net.roles.get(name):
+            return False
+        news[name] = machine_of(cell.definition)
+    new = old.redefine(news, Linking(table, news, table.changed()))
+    if new is None:
+        return False
+    memo, owned = linker.memo, linker.owned
+    shared = set(linker.shared)
+    saved_owned = {name: owned.get(name, []) for name in names}
+    mapped: list[int] = []
+    keys: list[tuple[Node, tuple]] = []
+    values: list[tuple[Node, object]] = []
+
+    def undo() -> None:
+        for i in mapped:
+            memo.pop(i, None)
+        for node, key in keys:
+            node.key = key
+        for node, value in values:
+            node.value = value
+        owned.update(saved_owned)
+        linker.shared = shared
+
+    ch.undo.append(undo)
+    done = []
+    for name in names:
+        regs = _pair(old.registers_of(name), new.registers_of(name), memo, mapped, keys)
+        if regs is None:
+            return False
+        values += [(n, n.value) for n in regs]
+        done.append(Redefined(name, old, regs))
+        owned[name] = []
+    linker.context, linker.resolving, linker.pending = [("program", None)], [], []
+    roots: dict[str, list[Node]] = {}
+    try:
+        for r in done:
+            kept = _same_behavior(linker, table, r)
+            if kept is None:
+                return False
+            regs = {id(n) for n in r.registers}
+            r.old_nodes = [
+                n for n in saved_owned[r.name] if id(n) not in regs and id(n) not in kept
+            ]
+            roots[r.name] = []
+            for sig, who in new.reads_of(r.name):
+                linker.context.append(who)
+                try:
+                    node = linker.resolve(sig)
+                finally:
+                    linker.context.pop()
+                if isinstance(node, GroupNode):
+                    return False  # the full link says what is wrong
+                roots[r.name].append(node)
+                linker.resolve_pending()
+    finally:
+        ch.made.extend(n for r in done for n in owned[r.name] if n.order == -1)
+    typing = LinkTyping(linker)
+    for r in done:
+        new.type_registers_of(r.name, typing)
+    if any(not _same(n.value, v) for n, v in values):
+        return False  # a let variable of another type: its slot's initial value changes
+    fresh = incremental._typed(linker, _new_nodes([n for x in roots.values() for n in x]))
+    if fresh is None:
+        return False
+    for r in done:
+        new.check_of(r.name, typing)
+    made = {id(n) for n in fresh}
+    taken: set[int] = set()
+    for r in done:
+        old_ids = {id(n) for n in r.old_nodes}
+        r.body = _under(roots[r.name], made | old_ids)
+        r.fresh = [n for n in r.body if id(n) in made and id(n) not in taken]
+        taken.update(id(n) for n in r.body)
+        reached = {id(n) for n in r.body}
+        r.removed = [n for n in r.old_nodes if id(n) not in reached]
+        if any(id(n) in linker.crossed for n in r.old_nodes):
+            return False  # another definition reads a node of its old code
+        owned[r.name] = [*r.registers, *(n for n in saved_owned[r.name] if id(n) not in old_ids)]
+        owned[r.name] += [n for n in r.body if n.kind != "clock"]
+        net.spans[r.name] = table.cells[r.name].defined_at
+    if len(taken & made) != len(made) or len(taken) != sum(len(r.body) for r in done):
+        return False  # a node two of them read (a shared value): the full link
+    gone = {id(n) for r in done for n in r.removed}
+    net.nodes = [n for n in net.nodes if id(n) not in gone] + fresh
+    net.machines = [new]
+    ch.elements = done
+    return True
+
+
+def _pair(olds: list, news: list, memo: dict, mapped: list, keys: list) -> list[Node] | None:
+    """The old registers' nodes, each now also the node of the new register in its
+    place; None if they do not pair (number, kind, initial value)."""
+    if len(olds) != len(news):
+        return None
+    out = []
+    for o, n in zip(olds, news):
+        node = memo.get(id(o))
+        if not (isinstance(o, StateElement) and isinstance(n, StateElement)):
+            return None
+        if node is None or node.kind != "state" or node.op != "register" or o is n:
+            return None
+        if n.state_kind != "register" or not _same(o.init, n.init) or id(n) in memo:
+            return None
+        if any(node is x for x in out):
+            return None
+        memo[id(n)] = node
+        mapped.append(id(n))
+        if n.key != node.key:
+            keys.append((node, node.key))
+            node.key = n.key
+        out.append(node)
+    return out
+
+
+def _same(a: object, b: object) -> bool:
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return (
+            type(a) is type(b) and a.dtype == b.dtype and np.array_equal(a, b, a.dtype.kind == "f")
+        )
+    return type(a) is type(b) and a == b
+
+
+def _same_behavior(linker, table, r: Redefined) -> set[int] | None:
+    """The cell of an element that is also a signal (an action's behavior: its
+    activation and motor vector) resolves as before, to the same nodes: their ids (the
+    old ones kept), or None."""
+    cell = table.cells[r.name]
+    root = linker.memo.get(id(cell))
+    d = cell.definition
+    if not hasattr(d, "gtype"):  # a plan: its cell is its trigger, a register kept
+        return set() if any(root is x for x in r.registers) else None
+    if not isinstance(root, GroupNode) or len(root.parts) != len(d.inputs):
+        return None
+    kept: set[int] = set()
+    for part, sig in zip(root.parts, d.inputs):
+        linker.context.append((r.name, cell.defined_at))
+        linker.recent = []
+        try:
+            got = linker.resolve(sig)
+        finally:
+            linker.context.pop()
+        pairs: dict[int, tuple[Node, Node]] = {}
+        if not _same_tree(got, part, pairs):
+            return None
+        for key in linker.recent:  # their signals read the old nodes
+            hit = linker.memo.get(key)
+            if hit is not None and id(hit) in pairs:
+                linker.memo[key] = pairs[id(hit)][1]
+        for new, old in pairs.values():
+            new.order = -2  # never part of the network
+            kept.add(id(old))
+        if isinstance(part, Node) and part.kind != "state":
+            kept.add(id(part))
+    return kept
+
+
+def _same_tree(new: object, old: object, pairs: dict) -> bool:
+    """Whether `new` (just linked) computes what `old` does, node for node; `pairs`:
+    id(new node) → (new, old) of the nodes made anew."""
+    if new is old:
+        return True
+    if not (isinstance(new, Node) and isinstance(old, Node)) or new.order != -1:
+        return False
+    if (new.kind, new.op, new.fn, len(new.args)) != (old.kind, old.op, old.fn, len(old.args)):
+        return False
+    if new.kind in ("state", "input", "clock") or not _same(new.value, old.value):
+        return False
+    pairs[id(new)] = (new, old)
+    return all(_same_tree(a, b, pairs) for a, b in zip(new.args, old.args))
+
+
+def _under(roots: list[Node], ids: set[int]) -> list[Node]:
+    """The nodes of `ids` under `roots`, each after what it reads."""
+    out: list[Node] = []
+    done: set[int] = set()
+    for root in roots:
+        stack = [(root, False)]
+        while stack:
+            n, ready = stack.pop()
+            if id(n) in done or id(n) not in ids:
+                continue
+            if ready:
+                done.add(id(n))
+                out.append(n)
+                continue
+            stack.append((n, True))
+            stack.extend((a, False) for a in n.args if id(a) not in done)
+    return out
+
+
+def _new_nodes(roots: list[Node]) -> list[Node]:
+    """The nodes never linked before (order -1) under `roots`, each after what it reads."""
+    out: list[Node] = []
+    done: set[int] = set()
+    for root in roots:
+        stack = [(root, False)]
+        while stack:
+            n, ready = stack.pop()
+            if id(n) in done or n.order != -1:
+                continue
+            if ready:
+                done.add(id(n))
+                out.append(n)
+                continue
+            stack.append((n, True))
+            stack.extend((a, False) for a in n.args if id(a) not in done and a.order == -1)
+    return out
+
+
+# --- generation -----------------------------------------------------------------------
+
+
+def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) -> None:
+    """The redefined elements' code into their groups (raises incremental._Fallback)."""
+    if not a.chunked or not a.groups:
+        raise incremental._Fallback
+    linked = net.machines[0]
+    roots = {id(n) for n in flatten(net.cells.values())}
+    uses = set().union(*(b.uses for b in a.blocks))
+    blocks = list(a.blocks)
+    at = {id(b): i for i, b in enumerate(blocks)}
+    slots = a.state["slots"]
+    for r in change.elements:
+        placed = _placement(a, net, linked, r, roots)
+        local: dict[object, list] = {}
+        mini = Network()
+        mini.nodes = r.body
+        mini.extra_roots = [net.node_of(sig) for sig, _ in linked.reads_of(r.name)]
+        folds = folding.folds(mini)
+        for n in r.body:
+            text = _node_code(n, a.code, a.ns, incremental._no_slot, a.state["state_slot"], folds)
+            if text is not None:
+                local.setdefault(placed[id(n)], []).append(Line(text, n, n.label))
+        key = (0, r.name)
+        k = a.group_of.get(key)
+        if k is None:
+            raise incremental._Fallback
+        ss = a.state["state_slot"]
+        lines = element_code(net, linked, key, a.code, ss, a.ns, placed, local)
+        if local or not lines:
+            raise incremental._Fallback
+        block = lines[0].block
+        block.lines = lines
+        if not block.uses <= uses:
+            raise incremental._Fallback  # `__w` where there was none: the step function
+        old = a.groups[k]
+        g = Group([block if b.key == key else b for b in old.blocks])
+        g.own, g.aliases, g.exports = old.own, old.aliases, old.exports
+        g.imports = dict(old.imports)
+        _imports(a, g, block, dirty)
+        a.groups[k] = g
+        dirty_groups.add(k)
+        i = next((at[id(b)] for b in old.blocks if b.key == key), None)
+        if i is None:
+            raise incremental._Fallback
+        blocks[i] = block
+        for node in r.registers:  # a register whose key changed: its slot's key too
+            j = ss[id(node)]
+            s = slots[j]
+            if s.key[0] != node.key:
+                if slots is a.state["slots"]:
+                    slots = list(slots)
+                slots[j] = StateSlot((node.key, *s.key[1:]), s.init, s.label)
+    a.blocks = blocks
+    if slots is not a.state["slots"]:
+        a.state = {**a.state, "slots": slots}
+
+
+def _imports(a, g: Group, block, dirty: set[int]) -> None:
+    """What the block's lines read: their own locals, a load, or a chunk's local (the
+    group imports it, the chunk returns it)."""
+    defined = set()
+    for line in block.lines:
+        head = line.code.strip().split(" = ", 1)
+        if len(head) == 2 and head[0].startswith("s") and head[0][1:].isdigit():
+            defined.add(head[0])
+    own = {line.local for line in g.own}
+    for line in block.lines:
+        for x in line.read():
+            if x in defined or x in own or x in a.loads or x in g.imports:
+                continue
+            j = a.home.get(x)
+            if j is None:
+                raise incremental._Fallback  # a local of the step function: not here
+            if x not in a.chunks[j].exports:
+                incremental._own(a, j, dirty)
+                a.chunks[j].exports.append(x)
+            g.imports[x] = (j, a.chunks[j].exports.index(x))
+
+
+def _placement(a, net: Network, linked, r: Redefined, roots: set[int]) -> dict[int, object]:
+    """Where the new code's nodes are computed (its parts), its registers read: the same
+    as a full generation would place them, or _Fallback."""
+    new_readers, seen = _readers(net, linked.placed_reads_of(r.name), r.body)
+    old_readers, seen_old = _readers(net, r.old.placed_reads_of(r.name), _ordered(r.old_nodes))
+    seen.update(seen_old)
+    body = {id(n) for n in r.body}
+    regs = {id(n): n for n in r.registers}
+    old_ids = {id(n) for n in r.old_nodes}
+    placed: dict[int, object] = {}
+    for n in r.body:
+        if n.kind in ("const", "clock"):
+            continue
+        here = _part(new_readers.get(id(n), set()))
+        if n.kind != "op" or n.op == "call" or here is EVERY or here is parts.UNREAD:
+            raise incremental._Fallback  # computed every cycle: a line of a chunk
+        placed[id(n)] = here
+    for n in r.old_nodes:
+        if n.kind not in ("const", "clock") and a.where.get(id(n)) is not None:
+            raise incremental._Fallback  # the old code's node had a line at the top
+    for readers, nodes in ((new_readers, body), (old_readers, old_ids)):
+        for i in readers:
+            if i not in nodes and i not in regs and not _pinned(seen[i], roots):
+                raise incremental._Fallback  # another definition's node that may move
+    for i, node in regs.items():
+        # loaded at the top (read every cycle), or read where it is used (`__st[j]`);
+        # only signals read an element's own registers besides its code (an action's
+        # motor vector, kept), and they read them every cycle
+        top = a.code.get(id(node)) == f"s{node.order}"
+        old_here = _part(old_readers.get(i, set()))
+        new_here = _part(new_readers.get(i, set()))
+        if top and old_here is EVERY and new_here is not EVERY:
+            raise incremental._Fallback  # whether a signal reads it too is not known
+        if not top and new_here is EVERY:
+            raise incremental._Fallback  # read every cycle now: a load of its own
+        if not top:
+            placed[i] = new_here
+    return placed
+
+
+def _readers(net: Network, reads: list, nodes: list[Node]) -> tuple[dict, dict]:
+    """id(node) → the parts reading it, from the element's reads and `nodes` (its own,
+    each after what it reads); and id(node) → node."""
+    out: dict[int, set] = {}
+    seen: dict[int, Node] = {}
+    for sig, part in reads:
+        n = net.node_of(sig)
+        seen[id(n)] = n
+        out.setdefault(id(n), set()).add(part)
+    for n in reversed(nodes):
+        here = _part(out.get(id(n), set()))
+        for x in n.args:
+            seen[id(x)] = x
+            out.setdefault(id(x), set()).add(here)
+    return out, seen
+
+
+def _part(readers: set) -> object:
+    """parts.py's rule: a node one part alone reads is computed there."""
+    if len(readers) == 1 and EVERY not in readers:
+        return next(iter(readers))
+    return EVERY if readers else parts.UNREAD
+
+
+def _pinned(n: Node, roots: set[int]) -> bool:
+    """Computed every cycle whoever reads it (parts.py)."""
+    if n.kind in ("const", "clock", "input") or id(n) in roots:
+        return True
+    return (n.kind == "state" and n.op != "register") or (n.kind == "op" and n.op == "call")
+
+
+def _ordered(nodes: list[Node]) -> list[Node]:
+    return sorted(nodes, key=lambda n: n.order)
