@@ -187,6 +187,7 @@ class Assembly:
         self.blocks: list[Block] = []  # the elements' code, in the order it runs
         self.groups: list[Group] = []  # the blocks cut into functions (when chunked)
         self.group_of: dict[tuple, int] = {}  # a block's key → its group
+        self.root_ids: frozenset[int] | None = None  # the cells' nodes, once asked for
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
         self.where: dict[int, int] = {}  # id(node) → its chunk

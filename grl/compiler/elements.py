@@ -84,7 +84,7 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     ch.undo.append(undo)
     done = []
     for name in names:
-        regs = _pair(old.registers_of(name), new.registers_of(name), memo, mapped, keys)
+        regs = _pair(old.registers_of(name), new.registers_of(name), linker, mapped, keys)
         if regs is None:
             return False
         values += [(n, n.value) for n in regs]
@@ -140,18 +140,31 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
         net.spans[r.name] = table.cells[r.name].defined_at
     if len(taken & made) != len(made) or len(taken) != sum(len(r.body) for r in done):
         return False  # a node two of them read (a shared value): the full link
-    gone = {id(n) for r in done for n in r.removed}
-    net.nodes = [n for n in net.nodes if id(n) not in gone] + fresh
+    _remove(net.nodes, [n for r in done for n in r.removed])
+    net.nodes += fresh
     net.machines = [new]
     ch.elements = done
     return True
 
 
-def _pair(olds: list, news: list, memo: dict, mapped: list, keys: list) -> list[Node] | None:
+def _remove(nodes: list[Node], gone: list[Node]) -> None:
+    """Take `gone` out of `nodes` (an element's nodes are mostly together: each is
+    looked for after the one before, then from the start)."""
+    at = 0
+    for n in sorted(gone, key=lambda n: n.order):
+        try:
+            at = nodes.index(n, at)
+        except ValueError:
+            at = nodes.index(n)  # (nodes compare by identity)
+        del nodes[at]
+
+
+def _pair(olds: list, news: list, linker, mapped: list, keys: list) -> list[Node] | None:
     """The old registers' nodes, each now also the node of the new register in its
     place; None if they do not pair (number, kind, initial value)."""
     if len(olds) != len(news):
         return None
+    memo = linker.memo
     out = []
     for o, n in zip(olds, news):
         node = memo.get(id(o))
@@ -164,6 +177,7 @@ def _pair(olds: list, news: list, memo: dict, mapped: list, keys: list) -> list[
         if any(node is x for x in out):
             return None
         memo[id(n)] = node
+        linker.keep.append(n)  # its id stays its own while the memo names it
         mapped.append(id(n))
         if n.key != node.key:
             keys.append((node, node.key))
@@ -270,16 +284,19 @@ def _new_nodes(roots: list[Node]) -> list[Node]:
 # --- generation -----------------------------------------------------------------------
 
 
-def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) -> None:
-    """The redefined elements' code into their groups (raises incremental._Fallback)."""
+def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) -> list[int]:
+    """The redefined elements' code into their groups (raises incremental._Fallback);
+    the slots whose keys changed."""
     if not a.chunked or not a.groups:
         raise incremental._Fallback
     linked = net.machines[0]
-    roots = {id(n) for n in flatten(net.cells.values())}
+    if a.root_ids is None:  # (kept while the cells are the same nodes: incremental.py)
+        a.root_ids = frozenset(id(n) for n in flatten(net.cells.values()))
+    roots = a.root_ids
     uses = set().union(*(b.uses for b in a.blocks))
     blocks = list(a.blocks)
-    at = {id(b): i for i, b in enumerate(blocks)}
     slots = a.state["slots"]
+    renewed: list[int] = []
     for r in change.elements:
         placed = _placement(a, net, linked, r, roots)
         local: dict[object, list] = {}
@@ -310,20 +327,33 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         _imports(a, g, block, dirty)
         a.groups[k] = g
         dirty_groups.add(k)
-        i = next((at[id(b)] for b in old.blocks if b.key == key), None)
-        if i is None:
-            raise incremental._Fallback
-        blocks[i] = block
+        was = next(b for b in old.blocks if b.key == key)
+        blocks[blocks.index(was)] = block  # (blocks compare by identity)
         for node in r.registers:  # a register whose key changed: its slot's key too
             j = ss[id(node)]
             s = slots[j]
             if s.key[0] != node.key:
                 if slots is a.state["slots"]:
-                    slots = list(slots)
-                slots[j] = StateSlot((node.key, *s.key[1:]), s.init, s.label)
+                    slots, keys = list(slots), set(_keys(a))
+                key = (node.key, *s.key[1:])
+                if key in keys:
+                    raise incremental._Fallback  # a key the program has: the runtime's rule
+                keys.discard(s.key)
+                keys.add(key)
+                slots[j] = StateSlot(key, s.init, s.label)
+                renewed.append(j)
     a.blocks = blocks
     if slots is not a.state["slots"]:
-        a.state = {**a.state, "slots": slots}
+        a.state = {**a.state, "slots": slots, "keys": keys}
+    return renewed
+
+
+def _keys(a) -> set:
+    """The keys of the program's slots (kept with them once made)."""
+    keys = a.state.get("keys")
+    if keys is None:
+        keys = a.state["keys"] = {s.key for s in a.state["slots"]}
+    return keys
 
 
 def _imports(a, g: Group, block, dirty: set[int]) -> None:

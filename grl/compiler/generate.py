@@ -62,6 +62,9 @@ class StepFunction:
         self.roots = roots  # cell name → index into the values tuple, or (GroupType, [..])
         self.network = network
         self.assembly = assembly  # what a redefinition rebuilds from (regenerate)
+        # the slots whose keys are new to the program, the others the same as the
+        # previous step function's (a redefined plan's state: elements.py), or None
+        self.renewed: list[int] | None = None
         self._where = where  # each function's first line, the Line of each line, its code
         self._line_nodes: dict[int, Node] | None = None
         self._signal_lines: dict[str, list[int]] | None = None

@@ -445,13 +445,15 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
         for n in removed:
             a.home.pop(f"s{n.order}", None)
     groups: set[int] = set()
-    if change.elements:
-        elements.regenerate(a, net, change, dirty, groups)
+    renewed = elements.regenerate(a, net, change, dirty, groups) if change.elements else []
     if not reimport(a, dirty, lambda j: _own(a, j, dirty)):
         return None
     same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
     same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
-    return _install(a, net, source_name, dirty, old.roots if same else None, groups)
+    step = _install(a, net, source_name, dirty, old.roots if same else None, groups)
+    if renewed:
+        step.renewed = renewed
+    return step
 
 
 def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
@@ -491,6 +493,7 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
         a.tail_values = [*a.tail_values, local]
         a.values.append((-1, len(a.tail_values) - 1))
     a.roots_template[root.label] = len(a.values) - 1
+    a.root_ids = None
     return True
 
 
@@ -554,6 +557,7 @@ def _copy_assembly(prev):
     a.where = dict(prev.where)
     a.home = dict(prev.home)
     a.compiled = prev.compiled
+    a.root_ids = prev.root_ids  # (the same cells: a new definition's _add forgets them)
     a.ns = dict(prev.ns)
     a.code = prev.code  # (only added to: a node's code never changes but the root's)
     a.state = prev.state

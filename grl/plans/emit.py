@@ -41,13 +41,18 @@ from .model import Action
 class _Writes:
     """Where a plan's write to another register goes: `__nx` or `__w` (see above)."""
 
-    def __init__(self, fsms: list[FSM]) -> None:
-        self.owner: dict[int, int] = {}  # id(register) → index of the plan it belongs to
-        for i, f in enumerate(fsms):
-            for reg in (f.plan.trigger, *f.plan.args.values()):
-                self.owner[id(reg)] = i
+    def __init__(self, fsms: list[FSM], owner: dict[int, int] | None = None) -> None:
+        if owner is None:
+            owner = {}  # id(register) → index of the plan it belongs to
+            for i, f in enumerate(fsms):
+                owner.update(self.of(f, i))
+        self.owner = owner
         self.deferred = False
         self.plan = 0  # the index of the plan whose code is being emitted
+
+    @staticmethod
+    def of(f: FSM, i: int) -> dict[int, int]:
+        return {id(reg): i for reg in (f.plan.trigger, *f.plan.args.values())}
 
     def line(self, reg: object, j: int, value: str) -> str:
         if self.owner.get(id(reg), -1) >= self.plan:

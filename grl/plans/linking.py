@@ -34,6 +34,7 @@ class LinkedPlans(Linked):
         self.by_plan = fsms
         self.reads_by = reads
         self._writes: emit._Writes | None = None
+        self._index: dict[str, int] = {}
 
     @property
     def actions(self) -> list[Action]:
@@ -168,8 +169,19 @@ class LinkedPlans(Linked):
             else:
                 fsms[name] = compile_plan(m, callee, register)
                 reads[name] = _plan_reads(fsms[name])
-        check_recursion(fsms, linking.changed)
-        return LinkedPlans(actions, fsms, reads)
+        if any(_calls_back(fsms, name) for name in elements if name in fsms):
+            return None  # recursion: the full link says where
+        out = LinkedPlans(actions, fsms, reads)
+        if self._writes is not None:  # the same plans in the same places
+            out._index = self._index
+            owner = dict(self._writes.owner)
+            for name in elements:
+                if name in fsms:  # (the old plan's registers: no one's now)
+                    for key in emit._Writes.of(self.by_plan[name], 0):
+                        owner.pop(key, None)
+                    owner.update(emit._Writes.of(fsms[name], self._index[name]))
+            out._writes = emit._Writes(out.fsms, owner)
+        return out
 
     def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
         for f in self.by_plan.values():
@@ -183,6 +195,21 @@ class LinkedPlans(Linked):
                     return f.states[sid].description
                 return f"{name}: starting"
         return None
+
+
+def _calls_back(fsms: dict[str, FSM], start: str) -> bool:
+    """Whether plan `start` calls itself, directly or through others (the other plans
+    were linked without recursion: any new cycle goes through a redefined plan)."""
+    stack, seen = list(fsms[start].calls), set()
+    while stack:
+        name = stack.pop()
+        if name == start:
+            return True
+        if name in seen or name not in fsms:
+            continue
+        seen.add(name)
+        stack.extend(fsms[name].calls)
+    return False
 
 
 def _split(elements: dict) -> tuple[dict[str, Action], dict[str, Plan]]:

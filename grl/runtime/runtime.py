@@ -195,7 +195,13 @@ class Runtime:
         # shape; a new one (or one that left the program and came back) starts from
         # its initial value.
         old = getattr(self, "_step", None)
-        if old is None or step.slots is not old.slots:  # (the same slots: the same state)
+        if old is not None and step.renewed is not None and change is not None:
+            # the same slots but these, whose keys are new to the program (a redefined
+            # plan's state, elements.py): they start from their initial values
+            self._state_vec = list(self._state_vec)
+            for j in step.renewed:
+                self._state_vec[j] = step.slots[j].init
+        elif old is None or step.slots is not old.slots:  # (the same slots: the same state)
             if old is not None:
                 self._state = {s.key: v for s, v in zip(old.slots, self._state_vec)}
             self._state_vec = []
