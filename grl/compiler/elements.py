@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from grl.signals.machine import Linking, machine_of
+from grl.signals.machine import Linking, MachineGroup, machine_of
 from grl.signals.signal import StateElement
 
 from . import folding, incremental, parts
@@ -201,7 +201,7 @@ def _same_behavior(linker, table, r: Redefined) -> set[int] | None:
     cell = table.cells[r.name]
     root = linker.memo.get(id(cell))
     d = cell.definition
-    if not hasattr(d, "gtype"):  # a plan: its cell is its trigger, a register kept
+    if not isinstance(d, MachineGroup):  # a plan: its cell is its trigger, a register kept
         return set() if any(root is x for x in r.registers) else None
     if not isinstance(root, GroupNode) or len(root.parts) != len(d.inputs):
         return None

@@ -7,18 +7,19 @@ definition anew and puts the new root's contents into the old root node (which e
 reader points to, and whose local name every reader's line uses); `regenerate`
 writes the lines of the new nodes into the chunk that held the old root, and
 assemble.py recompiles only the chunks whose text changed. A new definition is linked
-the same way and its lines go at the end of the last chunk.
+the same way and its lines go at the end of the last chunk. A redefined action or
+plan is relinked and regenerated on its own by elements.py.
 
 Whenever this cannot be sure to give what a full link and generation give, it says
 so (None) and the caller does the full work: a retyped definition, a changed role, a
-state element, a group, an action or a plan (its family links all its elements anew),
+state element, a group, a new action or plan (and what elements.py cannot do),
 a definition whose nodes another definition reads through a shared Scheme value, in
 one that read an unnamed node of another definition (whether that node is computed
 in a plan state or an `if`'s arm depends on who reads it: parts.py), a new definition
 that reads something computed after it or inside an arm, an `if` in a redefinition
 that keeps one of the old definition's nodes, or any error
 (the full link reports it with its usual message). The code of the actions and plans
-(in the step function's tail) reads the redefined root by its unchanged local name.
+(the group functions, assemble.py) reads the redefined root by its unchanged local name.
 """
 
 from __future__ import annotations

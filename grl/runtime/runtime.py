@@ -229,7 +229,7 @@ class Runtime:
             net, defs = step.network, list(self._definitions)
             for name in self.table.changed():
                 i = self._definition_at.get(name)
-                if i is None:  # a new signal (never an element: they relink in full)
+                if i is None:  # a new signal (never an element: a new one relinks in full)
                     x = net.cells[name]
                     self._definition_at[name] = len(defs)
                     role = self.table.cells[name].role

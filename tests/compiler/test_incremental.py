@@ -520,3 +520,157 @@ def test_an_action_redefined_while_it_runs_is_incremental(monkeypatch, chunks):
     ]
     against_full(monkeypatch, ELEMENTS, steps, {"range": 60.0}, ("go", "count"))
     assert chunks["incremental"] == 2
+
+
+@pytest.fixture
+def taken(monkeypatch):
+    """The count of redefinitions that took the incremental path, chunks as they are."""
+    count = {"incremental": 0}
+    real = incremental._regenerate
+
+    def spy(*args):
+        step = real(*args)
+        count["incremental"] += step is not None
+        return step
+
+    monkeypatch.setattr(incremental, "_regenerate", spy)
+    return count
+
+
+def test_without_chunks_a_redefined_plan_is_the_full_relink(monkeypatch, taken):
+    steps = [3, "(define-plan (count) (while #t (sleep 20) (set! n (+ n 100))))", 5]
+    against_full(monkeypatch, ELEMENTS, steps, {"range": 40.0}, ("go", "count"))
+    assert taken["incremental"] == 0  # one function: nothing to compile on its own
+
+
+def test_a_plan_redefined_in_a_larger_program_is_incremental_with_the_usual_chunks(
+    monkeypatch, taken
+):
+    counters = "".join(
+        f"(define-register k{i} 0)\n(define-plan (q{i}) (while #t (set! k{i} (+ k{i} 1)) "
+        f"(sleep {10 * (1 + i % 3)})))\n(start (q{i}))\n"
+        for i in range(60)
+    )
+    steps = [
+        4,
+        "(define-plan (q7) (while #t (set! k7 (+ k7 5)) (sleep 30)))",
+        6,
+        "(define-plan (count) (while #t (sleep 10) (set! n (+ n 7))))",
+        5,
+    ]
+    rt = against_full(monkeypatch, ELEMENTS + counters, steps, {"range": 40.0}, ("q7", "count"))
+    assert taken["incremental"] == 2
+    assert len(rt.step_function.assembly.groups) > 1
+
+
+def test_a_terminated_plan_redefined_then_started_again(monkeypatch, chunks):
+    program = ELEMENTS + "(define-plan (once) (set! n (+ n 1)) (sleep 20) (set! n (+ n 1)))\n"
+    program += "(start (once))\n"
+    steps = [
+        6,  # once has finished
+        "(define-plan (once) (set! n (+ n 50)) (sleep 20) (set! n (+ n 50)))",
+        2,
+        "(start (once))",
+        6,
+    ]
+    rt = against_full(monkeypatch, program, steps, {"range": 60.0}, ("once", "go", "count"))
+    assert chunks["incremental"] == 1
+    assert rt.plan_state("once") == "once: idle" and rt.value("n") >= 102
+
+
+def test_several_elements_and_a_signal_redefined_in_one_transaction(monkeypatch, chunks):
+    steps = [
+        5,
+        "(define-plan (count) (while #t (sleep 10) (set! n (+ n 3))))\n"
+        "(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle (+ until 1))) "
+        "(* v 2.0))\n"
+        "(define-signal limit (* speed 3.0))",
+        10,
+    ]
+    against_full(monkeypatch, ELEMENTS, steps, {"range": 40.0}, ("go", "count"))
+    assert chunks["incremental"] == 1
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        "(define-plan (count) (while #t (sleep 30) (walk)))",  # no such action
+        "(define-plan (count) (while #t (sleep 30) (set! total (< range 1.0))))",  # a clash
+        "(define-plan (count) (while #t (sleep 30) (set! nowhere 1)))",  # not a register
+        "(define-plan (count) (while #t (sleep 30) (count)))",  # calls itself
+        "(define-plan (count) (while #t (sleep 30) (drive 1.0)))",  # drive takes 2
+    ],
+)
+def test_a_refused_plan_leaves_the_old_one_running(monkeypatch, chunks, bad):
+    steps = [4, bad, 8, "(define-plan (count) (while #t (sleep 20) (set! n (+ n 9))))", 6]
+    against_full(monkeypatch, ELEMENTS, steps, {"range": 40.0}, ("go", "count"))
+    assert chunks["incremental"] == 1  # the good one after it
+    rt = Runtime()
+    rt.eval(ELEMENTS)
+    rt.step(4)
+    source = rt.generated_source()
+    with pytest.raises(GrlError) as e:
+        rt.eval("\n" + bad, "<bad>")
+    assert (e.value.span.source, e.value.span.line) == ("<bad>", 2)
+    assert rt.generated_source() == source and "count: " in rt.plan_state("count")
+
+
+@pytest.mark.parametrize(
+    "redefinition",
+    [
+        "(define-plan (count (x 1)) (while #t (sleep 30) (set! n (+ n x))))",  # a parameter
+        "(define-plan (count) (while #t (sleep 30) (sleep 10) (set! n (+ n 1))))",  # a register
+        "(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle until)) "
+        "(* v 3.0))",  # its motor vector
+        "(define-action (drive (v 0.0) (until 0)) (trigger-when (> range 10.0)) "
+        "(terminate-when (>= cycle until)) (* v 2.0))",  # computed every cycle
+        "(define-plan (count) (while #t (sleep 30) (if (> half 5.0) (set! n 0))))",  # h's node
+        "(define-signal count (+ range 1.0))",  # a plan becomes a signal
+        "(define-plan (walk) (while #t (sleep 30)))",  # a new plan
+    ],
+)
+def test_what_an_element_s_incremental_path_cannot_do_falls_back(monkeypatch, chunks, redefinition):
+    program = ELEMENTS + "(define half (* range 0.5))\n(define-signal h (+ half 1.0))\n"
+    against_full(monkeypatch, program, [4, redefinition, 8], {"range": 40.0}, ("go",))
+    assert chunks["incremental"] == 0
+
+
+def test_a_cycle_that_fails_in_a_redefined_plan_is_located_at_it(chunks):
+    rt = Runtime()
+    rt.eval("(define-input k 0)\n(define-input v (vector 1.0 2.0))\n" + ELEMENTS)
+    rt.step(3)
+    rt.eval(
+        "(define-plan (count)\n  (while #t\n    (sleep 10)\n"
+        "    (set! total (+ total (vector-ref v k)))))",
+        "<redefined>",
+    )
+    assert chunks["incremental"] == 1
+    rt.step(3)
+    rt.set_input("k", 5)
+    with pytest.raises(RunError) as e:
+        rt.step(5)
+    assert (e.value.span.source, e.value.span.line) == ("<redefined>", 4)
+    assert "count" in str(e.value)
+
+
+def test_a_called_plan_and_its_caller_redefined_mid_call(monkeypatch, chunks):
+    program = (
+        ELEMENTS
+        + """
+(define-register m 0)
+(define-plan (inner (x 1)) (sleep 30) (set! m (+ m x)))
+(define-plan (outer) (while #t (inner 2) (sleep 10)))
+(define-signal busy (running? inner))
+(start (outer))
+"""
+    )
+    steps = [
+        2,  # outer waits for inner, which sleeps
+        "(define-plan (inner (x 1)) (sleep 20) (set! m (+ m (* x 10))))",
+        6,
+        "(define-plan (outer) (while #t (inner 3) (sleep 20)))",  # while inner runs
+        12,
+    ]
+    rt = against_full(monkeypatch, program, steps, {"range": 40.0}, ("inner", "outer"))
+    assert chunks["incremental"] == 2
+    assert rt.value("m") > 0
