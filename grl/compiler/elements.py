@@ -43,7 +43,6 @@ class Redefined:
         self.name = name
         self.old = old  # the Linked it was an element of
         self.registers = registers  # its registers' nodes (the old ones, kept)
-        self.fresh: list[Node] = []  # the new nodes its code reads, in order
         self.body: list[Node] = []  # the nodes its code computes (new, or its old ones)
         self.removed: list[Node] = []  # the old ones nothing reads any more
         self.old_nodes: list[Node] = []  # the old nodes of its code (what it owned)
@@ -129,14 +128,14 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     for r in done:
         old_ids = {id(n) for n in r.old_nodes}
         r.body = _under(roots[r.name], made | old_ids)
-        r.fresh = [n for n in r.body if id(n) in made and id(n) not in taken]
         taken.update(id(n) for n in r.body)
         reached = {id(n) for n in r.body}
         r.removed = [n for n in r.old_nodes if id(n) not in reached]
         if any(id(n) in linker.crossed for n in r.old_nodes):
             return False  # another definition reads a node of its old code
-        owned[r.name] = [*r.registers, *(n for n in saved_owned[r.name] if id(n) not in old_ids)]
-        owned[r.name] += [n for n in r.body if n.kind != "clock"]
+        regs = {id(n) for n in r.registers}
+        kept = [n for n in saved_owned[r.name] if id(n) not in old_ids and id(n) not in regs]
+        owned[r.name] = [*r.registers, *kept, *(n for n in r.body if n.kind != "clock")]
         net.spans[r.name] = table.cells[r.name].defined_at
     if len(taken & made) != len(made) or len(taken) != sum(len(r.body) for r in done):
         return False  # a node two of them read (a shared value): the full link
@@ -335,12 +334,12 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
             if s.key[0] != node.key:
                 if slots is a.state["slots"]:
                     slots, keys = list(slots), set(_keys(a))
-                key = (node.key, *s.key[1:])
-                if key in keys:
+                renamed = (node.key, *s.key[1:])
+                if renamed in keys:
                     raise incremental._Fallback  # a key the program has: the runtime's rule
                 keys.discard(s.key)
-                keys.add(key)
-                slots[j] = StateSlot(key, s.init, s.label)
+                keys.add(renamed)
+                slots[j] = StateSlot(renamed, s.init, s.label)
                 renewed.append(j)
     a.blocks = blocks
     if slots is not a.state["slots"]:
