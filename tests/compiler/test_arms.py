@@ -144,6 +144,30 @@ def test_state_elements_and_lifted_procedures_in_an_arm_run_every_cycle():
     assert calls == [0.0, 2.0, 4.0, 6.0] and rt.value("lifted") == 6.0
 
 
+def test_a_vector_reduce_in_an_arm_calls_its_procedure_every_cycle():
+    # its procedure is a Scheme (or Python) procedure called at run time, like a lifted one
+    calls = []
+    rt = Runtime()
+    rt.define("add", lambda acc, x: calls.append(x) or acc + x)
+    rt.eval(
+        """
+(define-input v (vector 1.0 1.0))
+(define-input c #f)
+(define-signal s (if c (* 2.0 (vector-reduce add 0.0 v)) 0.0))
+(define-signal t (if c (vector-reduce (lambda (a x) (if (> x 1.5) (car '()) (+ a x))) 0.0 v) 1.0))
+""",
+        "t.grl",
+    )
+    rt.step(2)
+    assert calls == [1.0, 1.0, 1.0, 1.0] and (rt.value("s"), rt.value("t")) == (0.0, 1.0)
+    rt.set_input("v", [1.0, 2.0])  # t's procedure fails, in an arm c does not take
+    with pytest.raises(RunError, match=r"t.grl:5:1: .*vector-reduce"):
+        rt.step()
+    assert rt.cycle == 2
+    reduces = [x for x in rt.generated_source().split("\n") if "__vreduce" in x]
+    assert len(reduces) == 2 and all(x.startswith("    s") for x in reduces)  # at the top
+
+
 def test_a_vector_choice_by_a_scalar_test():
     rt = Runtime()
     rt.eval(
