@@ -188,6 +188,7 @@ class Assembly:
         self.groups: list[Group] = []  # the blocks cut into functions (when chunked)
         self.group_of: dict[tuple, int] = {}  # a block's key → its group
         self.root_ids: frozenset[int] | None = None  # the cells' nodes, once asked for
+        self.uses: set[str] | None = None  # what the blocks ask for (`__now`, `__w`), once found
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
         self.where: dict[int, int] = {}  # id(node) → its chunk
@@ -394,7 +395,9 @@ def build(
     function bound to `a.ns`, the whole source, and where each function starts."""
     compiled: dict[str, types.CodeType] = {}
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
-    uses = set().union(*(b.uses for b in a.blocks)) if a.blocks else set()
+    if a.uses is None:
+        a.uses = set().union(*(b.uses for b in a.blocks)) if a.blocks else set()
+    uses = a.uses
     before = ["    __w = []"] if "__w" in uses else []
     after = ["    for __j, __v in __w:", "        __nx[__j] = __v"] if "__w" in uses else []
     if not a.chunked:

@@ -292,7 +292,9 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
     if a.root_ids is None:  # (kept while the cells are the same nodes: incremental.py)
         a.root_ids = frozenset(id(n) for n in flatten(net.cells.values()))
     roots = a.root_ids
-    uses = set().union(*(b.uses for b in a.blocks))
+    if a.uses is None:
+        a.uses = set().union(*(b.uses for b in a.blocks))
+    uses = a.uses
     blocks = list(a.blocks)
     slots = a.state["slots"]
     renewed: list[int] = []

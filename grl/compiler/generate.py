@@ -183,7 +183,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     a = Assembly()
     a.ns, a.code, a.tail, a.nx = ns, code, tail, nx_code
     a.state = {"slots": slots, "state_slot": state_slot}
-    assemble(a, body, values, single=False)  # elements' code: the step function's tail
+    assemble(a, body, values, single=False)  # elements' code: group functions
     a.roots_template = roots
     return _install(a, net, source_name, None)
 
