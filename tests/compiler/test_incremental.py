@@ -674,3 +674,56 @@ def test_a_called_plan_and_its_caller_redefined_mid_call(monkeypatch, chunks):
     rt = against_full(monkeypatch, program, steps, {"range": 40.0}, ("inner", "outer"))
     assert chunks["incremental"] == 2
     assert rt.value("m") > 0
+
+
+FORMS = """
+(define-input range 100.0)
+(define-register n 0)
+(define-register log 0)
+(define-action (blink (times 1)) (terminate-when (>= cycle (+ times 3))) (* times 1.0))
+(define-plan (helper (k 0)) (sleep 20) (set! n (+ n k)))
+(define-plan (boss)
+  (let ((i 0))
+    (while (< i 100)
+      (start (helper 2))
+      (wait (> n i))
+      (set! i (+ i 1))
+      (sleep 10))))
+(define-plan (other)
+  (while #t
+    (let* ((a 1) (b (+ a 1)))
+      (blink (+ cycle b))
+      (wait-action blink)
+      (scheme (set! counted (+ counted 1)))
+      (set! log (+ log a)))))
+(define counted 0)
+(start (boss))
+(start (other))
+"""
+
+
+@pytest.mark.parametrize(
+    "redefinition",
+    [
+        # the same registers (a let, a sleep), other values and tests
+        "(define-plan (boss)\n  (let ((i 5))\n    (while (< i 200)\n      (start (helper 3))\n"
+        "      (wait (> n (* i 2)))\n      (set! i (+ i 2))\n      (sleep 30))))",
+        # stop instead of start: a write to another plan's trigger
+        "(define-plan (boss)\n  (let ((i 0))\n    (while (< i 100)\n      (stop helper)\n"
+        "      (wait (> range i))\n      (set! i (+ i 1))\n      (sleep 10))))",
+        # a let* and Scheme code, the action waited on
+        "(define-plan (other)\n  (while #t\n    (let* ((a 2) (b (* a 3)))\n"
+        "      (blink (+ cycle b))\n      (wait-action blink)\n"
+        "      (scheme (set! counted (+ counted 10)))\n      (set! log (+ log b)))))",
+        # a let variable of another type: its register's initial value differs
+        "(define-plan (boss)\n  (let ((i 0.5))\n    (while (< i 100.0)\n"
+        "      (start (helper 2))\n      (wait (> n i))\n      (set! i (+ i 1.0))\n"
+        "      (sleep 10))))",
+        "(define-plan (helper (k 0)) (sleep 40) (set! n (+ n (* k 3))))",  # a started plan
+    ],
+)
+def test_plan_forms_redefined_against_the_full_relink(monkeypatch, chunks, redefinition):
+    steps = [7, redefinition, 15, redefinition.replace("(sleep 10)", "(sleep 20)"), 10]
+    against_full(monkeypatch, FORMS, steps, {"range": 30.0}, ("boss", "other", "helper"))
+    # (other's first: b, a register read in one state, read in two: the full relink)
+    assert chunks["incremental"] >= 1
