@@ -15,8 +15,9 @@ it (a named signal, an input, a constant, a clock, a state element), so that no 
 node moves. Whenever that is not certain this says so and the caller does the full
 link: an element new or gone, another kind or other parameters, registers that differ
 in number, initial value or type, a register of its own that starts or stops being
-loaded every cycle (read in more than one state), a node of the new code computed every cycle (an
-action's trigger-when), a new state element, an action whose motor vector changed, a
+loaded every cycle (read in more than one state), a node of the new code computed
+every cycle (an action's trigger-when), a new state element, an action whose motor
+vector changed, a
 read of another definition's unnamed node, a plan that starts to collect writes in
 `__w`, any error (the full link reports it with its usual message).
 """

@@ -158,6 +158,9 @@ class LinkedPlans(Linked):
                 return None
             if old.name != name or m.name != name:
                 return None  # an element under another cell's name too
+            others = [*actions.values(), *(f.plan for f in fsms.values())]
+            if sum(x.name == name for x in others) != 1:
+                return None  # (the same, the other way round)
         _check_names(linking.table, list(elements))
         plans = {n: f.plan for n, f in fsms.items()}
         for name, m in elements.items():

@@ -727,3 +727,35 @@ def test_plan_forms_redefined_against_the_full_relink(monkeypatch, chunks, redef
     against_full(monkeypatch, FORMS, steps, {"range": 30.0}, ("boss", "other", "helper"))
     # (other's first: b, a register read in one state, read in two: the full relink)
     assert chunks["incremental"] >= 1
+
+
+def test_a_plan_redefined_with_a_new_signal_it_reads_and_one_another_signal_names(
+    monkeypatch, chunks
+):
+    program = ELEMENTS + "(define-signal tally count)\n"  # a signal: count's trigger
+    steps = [
+        3,
+        "(define-signal bonus (* range 0.5))\n"
+        "(define-plan (go) (while #t (sleep 20) (if (> bonus 10.0) (set! n (+ n 4)))))",
+        6,
+        "(define-plan (count) (while #t (sleep 10) (set! n (+ n 2))))",
+        6,
+    ]
+    rt = against_full(monkeypatch, program, steps, {"range": 40.0}, ("go", "count"))
+    assert chunks["incremental"] == 2
+    assert rt.value("tally") is True
+
+
+def test_one_plan_under_two_names_redefined_under_one(monkeypatch, chunks):
+    program = (
+        ELEMENTS
+        + """
+(define twice (plan (while #t (sleep 10) (set! n (+ n 1)))))
+(define-signal first-name twice)
+(define-signal second-name twice)
+(start (first-name))
+"""
+    )
+    steps = [4, "(define-signal first-name (plan (while #t (sleep 20) (set! n (+ n 5)))))", 8]
+    against_full(monkeypatch, program, steps, {"range": 40.0}, ("go", "count"))
+    assert chunks["incremental"] == 0  # a plan not under its own name: the full relink
