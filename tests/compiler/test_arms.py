@@ -266,6 +266,95 @@ def test_random_programs_give_the_same_values_with_and_without_arms(monkeypatch,
         assert "    if " in rt.generated_source(), "no arm in the random program"
 
 
+def mixed_program(seed: int, n: int = 10) -> str:
+    """Signal ifs of every form (cond, case, and, or, when, unless, nested in tests and
+    arms), `let`-shared nodes also read by state elements, lifted procedures, vector
+    arms, group choices and a plan whose states read choices; every index in range."""
+    rnd = random.Random(seed)
+    out = [
+        "(define-input v (vector 1.0 5.0 -2.0 7.5))",
+        "(define-input x 0.5)",
+        "(define-input k 1)",
+        "(define-input c #t)",
+        "(define-input s 'a)",
+        "(define-register r 0.0)",
+    ]
+    names, shared = ["x", "r"], []
+
+    def num(d: int) -> str:
+        if d == 0:
+            pool = [rnd.choice(names[-6:]), f"{rnd.uniform(-3, 3):.2f}", "(vector-ref v k)"]
+            return rnd.choice(pool + shared[-2:] + ["(vector-min (vector-region v k 2))"])
+        a, b = num(d - 1), num(d - 1)
+        return rnd.choice(
+            [
+                f"(+ {a} {b})",
+                f"(* {a} 0.5)",
+                f"(min {a} {b})",
+                f"(if {test(d - 1)} {a} {b})",
+                f"(cond ({test(d - 1)} {a}) ({test(d - 1)} {b}) (else {num(d - 1)}))",
+                f"(case s ((a) {a}) ((b) {b}) (else {num(d - 1)}))",
+                f"(let ((q {a})) (if {test(d - 1)} (* q q) (- q {b})))",
+                f"(if c (previous {a} 0.0) {b})",
+                f"(if {test(d - 1)} (latch {a} c 0.0) (true-time (> {b} 0.0)))",
+                f"(if c ((lift count) {a}) {b})",
+                f"(vector-ref (if c (vector-region v 1 2) (vector {a} {b})) 1)",
+                f"(rt-vector-rotation (if c (rt-vector {a} 1.0) (rt-vector 0.0 {b})))",
+            ]
+        )
+
+    def test(d: int) -> str:
+        a, b = num(d), num(d)
+        return rnd.choice(
+            [
+                "c",
+                f"(< {a} {b})",
+                f"(and c (> {a} 0.0))",
+                f"(or (< {a} 1.0) (not c))",
+                f"(or (when c (> {a} {b})) (unless c (< {a} 0.0)))",
+                f"(if c (> {a} 0.0) (< {b} 2.0))",
+            ]
+        )
+
+    for i in range(n):
+        if rnd.random() < 0.3:
+            out.append(f"(define sh{i} {num(1)})")
+            shared.append(f"sh{i}")
+            out.append(f"(define-signal e{i} (rising-edge (> sh{i} 1.0)))")
+        out.append(f"(define-signal z{i} {num(rnd.randrange(1, 4))})")
+        names.append(f"z{i}")
+    out.append(f"(define-plan (p) (while #t (wait {test(1)}) (set! r {num(2)}) (sleep 10)))")
+    out.append("(start (p))")
+    return "\n".join(out) + "\n"
+
+
+def mixed_rows(text: str, cycles: int = 10) -> tuple[list, list]:
+    calls: list = []
+    rt = Runtime()
+    rt.define("count", lambda a: calls.append(a) or a)
+    rt.eval(text, "m.grl")
+    out = []
+    for c in range(cycles):
+        rt.set_input("x", [0.5, -1.0, 3.0, 0.0, 2.5][c % 5])
+        rt.set_input("k", c % 3)
+        rt.set_input("c", c % 3 != 1)
+        rt.set_input("s", _symbol(rt, "ab"[c % 2]))
+        rt.step()
+        out.append(values(rt))
+    return out, calls
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_mixed_programs_give_the_same_values_and_calls_with_and_without_arms(monkeypatch, seed):
+    monkeypatch.setattr(assemble, "CHUNK", 3)
+    text = mixed_program(seed)
+    got = mixed_rows(text)
+    with monkeypatch.context() as m:
+        m.setattr(parts, "_element_part", lambda part: True)  # no arm: every node at the top
+        want = mixed_rows(text)
+    assert got == want  # every named signal, cycle by cycle, and every lifted call
+
+
 # --- redefinition ----------------------------------------------------------------------
 
 
