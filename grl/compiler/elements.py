@@ -48,6 +48,7 @@ class Redefined:
         self.body: list[Node] = []  # the nodes its code computes (new, or its old ones)
         self.removed: list[Node] = []  # the old ones nothing reads any more
         self.old_nodes: list[Node] = []  # the old nodes of its code (what it owned)
+        self.respan: list[Node] = []  # kept nodes of its behavior, now at the new form
 
 
 def relink(linker, table, net: Network, names: list[str], ch) -> bool:
@@ -71,8 +72,11 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     mapped: list[int] = []
     keys: list[tuple[Node, tuple]] = []
     values: list[tuple[Node, object]] = []
+    spans: list[tuple[Node, object]] = []
 
     def undo() -> None:
+        for node, span in spans:
+            node.span = span
         for i in mapped:
             memo.pop(i, None)
         for node, key in keys:
@@ -89,6 +93,11 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
         if regs is None:
             return False
         values += [(n, n.value) for n in regs]
+        spans += [(n, n.span) for n in regs]
+        for reg, n in zip(new.registers_of(name), regs):  # located as the full link does
+            if reg.span is None:
+                reg.span = table.cells[name].defined_at
+            n.span = reg.span
         done.append(Redefined(name, old, regs))
         owned[name] = []
     linker.context, linker.resolving, linker.pending = [("program", None)], [], []
@@ -98,6 +107,10 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
             kept = _same_behavior(linker, table, r)
             if kept is None:
                 return False
+            spans += [(n, n.span) for n, _ in r.respan]
+            for n, span in r.respan:  # where the full link would say they are
+                n.span = span
+            r.respan = [n for n, _ in r.respan]
             regs = {id(n) for n in r.registers}
             r.old_nodes = [
                 n for n in saved_owned[r.name] if id(n) not in regs and id(n) not in kept
@@ -224,6 +237,8 @@ def _same_behavior(linker, table, r: Redefined) -> set[int] | None:
         for new, old in pairs.values():
             new.order = -2  # never part of the network
             kept.add(id(old))
+            if new.span != old.span:
+                r.respan.append((old, new.span))
         if isinstance(part, Node) and part.kind != "state":
             kept.add(id(part))
     return kept
@@ -326,8 +341,7 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         old = a.groups[k]
         g = Group([block if b.key == key else b for b in old.blocks])
         g.own, g.aliases, g.exports = old.own, old.aliases, old.exports
-        g.imports = dict(old.imports)
-        _imports(a, g, block, dirty)
+        _imports(a, g, dirty)
         a.groups[k] = g
         dirty_groups.add(k)
         was = next(b for b in old.blocks if b.key == key)
@@ -346,9 +360,64 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
                 slots[j] = StateSlot(renamed, s.init, s.label)
                 renewed.append(j)
     a.blocks = blocks
+    _respan(a, net, change, dirty, dirty_groups)
     if slots is not a.state["slots"]:
         a.state = {**a.state, "slots": slots, "keys": keys}
     return renewed
+
+
+def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) -> None:
+    """The lines whose comment says where a redefined element is: its behavior's kept
+    nodes (an action's motor vector, in a chunk) and the aliases of its cell (in a group
+    or the step function), at the new form, as the full generation writes them."""
+    for r in change.elements:
+        for n in r.respan:
+            k = a.where.get(id(n))
+            if k is None or k < 0:
+                continue
+            incremental._own(a, k, dirty)
+            c = a.chunks[k]
+            c.lines = [_moved(x, x.span if x.node is not n else n.span) for x in c.lines]
+    loads = {}  # a register's load line, at its new place
+    for r in change.elements:
+        for n in r.registers:
+            line = a.loads.get(a.code.get(id(n)))
+            if line is not None and line.node is n and line.span != n.span:
+                loads[id(line)] = _moved(line, n.span)
+    if loads:
+        a.loads = {x: loads.get(id(line), line) for x, line in a.loads.items()}
+        if any(id(line) in loads for line in a.tail_loads):  # (the step function's text)
+            a.tail_loads = [loads.get(id(line), line) for line in a.tail_loads]
+        for k, g in enumerate(a.groups):
+            if any(id(line) in loads for line in g.own):
+                if k not in dirty_groups:
+                    old = g
+                    g = a.groups[k] = Group(old.blocks)
+                    g.aliases, g.exports, g.imports = old.aliases, old.exports, old.imports
+                    dirty_groups.add(k)
+                g.own = [loads.get(id(line), line) for line in g.own]
+    spans = {r.name: net.spans.get(r.name) or False for r in change.elements}
+
+    def span_of(line: Line) -> object:
+        name = (line.label or "").split(".")[0]
+        return spans.get(name, line.span) if name in spans else line.span
+
+    for k, g in enumerate(a.groups):
+        if any(span_of(x) != x.span for x in g.aliases):
+            if k not in dirty_groups:
+                old = g
+                g = a.groups[k] = Group(old.blocks)
+                g.own, g.exports, g.imports = old.own, old.exports, old.imports
+                dirty_groups.add(k)
+            g.aliases = [_moved(x, span_of(x)) for x in g.aliases]
+    if any(span_of(x) != x.span for x in a.tail if not x.raw):
+        a.tail = [x if x.raw else _moved(x, span_of(x)) for x in a.tail]
+
+
+def _moved(line: Line, span: object) -> Line:
+    if span == line.span:
+        return line
+    return Line(line.code, line.node, line.label, span=span, indent=line.indent)
 
 
 def _keys(a) -> set:
@@ -359,16 +428,18 @@ def _keys(a) -> set:
     return keys
 
 
-def _imports(a, g: Group, block, dirty: set[int]) -> None:
-    """What the block's lines read: their own locals, a load, or a chunk's local (the
+def _imports(a, g: Group, dirty: set[int]) -> None:
+    """What the group's lines read: their own locals, a load, or a chunk's local (the
     group imports it, the chunk returns it)."""
     defined = set()
-    for line in block.lines:
+    lines = g.lines()
+    for line in lines:
         head = line.code.strip().split(" = ", 1)
         if len(head) == 2 and head[0].startswith("s") and head[0][1:].isdigit():
             defined.add(head[0])
     own = {line.local for line in g.own}
-    for line in block.lines:
+    g.imports = {}
+    for line in lines:
         for x in line.read():
             if x in defined or x in own or x in a.loads or x in g.imports:
                 continue
