@@ -759,3 +759,32 @@ def test_one_plan_under_two_names_redefined_under_one(monkeypatch, chunks):
     steps = [4, "(define-signal first-name (plan (while #t (sleep 20) (set! n (+ n 5)))))", 8]
     against_full(monkeypatch, program, steps, {"range": 40.0}, ("go", "count"))
     assert chunks["incremental"] == 0  # a plan not under its own name: the full relink
+
+
+@pytest.mark.parametrize(
+    "redefinition",
+    [
+        "\n(define-plan (count) (while #t (sleep 20) (if near (set! n (+ n 100)))))",
+        "\n\n(define-action (drive (v 0.0) (until 0)) (terminate-when (>= cycle (+ until 2)))"
+        " (* v 2.0))",
+    ],
+)
+def test_an_incremental_redefinition_shows_the_code_the_full_relink_shows(
+    monkeypatch, chunks, redefinition
+):
+    import re
+
+    def shown() -> str:
+        rt = Runtime()
+        rt.eval(ELEMENTS)
+        rt.step(2)
+        rt.eval(redefinition, "<redefined>")
+        return re.sub(r"\bs\d+\b|__v\d+|__k_plan\d+|__thunk\d+", "x", rt.generated_source())
+
+    got = shown()
+    assert chunks["incremental"] == 1
+    with monkeypatch.context() as m:
+        full_only(m)
+        want = shown()
+    assert got == want  # but for the numbers of the locals
+    assert "<redefined>:" in got
