@@ -188,6 +188,7 @@ class Assembly:
         self.groups: list[Group] = []  # the blocks cut into functions (when chunked)
         self.group_of: dict[tuple, int] = {}  # a block's key → its group
         self.root_ids: frozenset[int] | None = None  # the cells' nodes, once asked for
+        self.load_owner: dict[str, int] = {}  # a load's local → the group reading it first
         self.uses: set[str] | None = None  # what the blocks ask for (`__now`, `__w`), once found
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
@@ -280,6 +281,7 @@ def _groups(a: Assembly) -> dict[str, int]:
                     owner.setdefault(x, k)
     for x, k in owner.items():
         a.groups[k].own.append(a.loads[x])
+    a.load_owner = owner
     tail = []
     homes = dict(owner)
     for line in a.tail:

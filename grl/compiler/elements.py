@@ -402,7 +402,10 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
         name = (line.label or "").split(".")[0]
         return spans.get(name, line.span) if name in spans else line.span
 
-    for k, g in enumerate(a.groups):
+    # the aliases of a cell's registers are where their loads are
+    places = {a.load_owner.get(a.code.get(id(n)), -1) for r in change.elements for n in r.registers}
+    for k in sorted(places - {-1}):
+        g = a.groups[k]
         if any(span_of(x) != x.span for x in g.aliases):
             if k not in dirty_groups:
                 old = g
@@ -410,7 +413,7 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
                 g.own, g.exports, g.imports = old.own, old.exports, old.imports
                 dirty_groups.add(k)
             g.aliases = [_moved(x, span_of(x)) for x in g.aliases]
-    if any(span_of(x) != x.span for x in a.tail if not x.raw):
+    if -1 in places and any(span_of(x) != x.span for x in a.tail if not x.raw):
         a.tail = [x if x.raw else _moved(x, span_of(x)) for x in a.tail]
 
 

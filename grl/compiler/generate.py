@@ -25,7 +25,7 @@ from grl.signals.machine import Emission
 
 from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Block, Line, assemble, build, global_index
-from .network import DELAYED, GroupNode, Network, Node, holds_floats
+from .network import DELAYED, GroupNode, Network, Node, flatten, holds_floats
 
 _counter = itertools.count(1)
 
@@ -278,6 +278,9 @@ def _install(
     filename = f"<grl step {next(_counter)} {source_name}>"
     head = ["def __grl_step(__in, __st, __t, __dt, __cycle):"]
     fn, source, where = build(a, head, filename, dirty, dirty_groups)
+    if dirty is None and net.machines:  # what redefining an element reads (elements.py)
+        a.root_ids = frozenset(id(n) for n in flatten(net.cells.values()))
+        a.state["keys"] = {s.key for s in a.state["slots"]}
     if roots is None:  # (a redefinition that moved no value passes the old ones)
         index = global_index(a)
         roots = {name: _reindex(r, index) for name, r in a.roots_template.items()}

@@ -560,6 +560,7 @@ def _copy_assembly(prev):
     a.compiled = prev.compiled
     a.root_ids = prev.root_ids  # (the same cells: a new definition's _add forgets them)
     a.uses = prev.uses  # (elements.py keeps it the same)
+    a.load_owner = prev.load_owner
     a.ns = dict(prev.ns)
     a.code = prev.code  # (only added to: a node's code never changes but the root's)
     a.state = prev.state

@@ -35,6 +35,7 @@ class LinkedPlans(Linked):
         self.reads_by = reads
         self._writes: emit._Writes | None = None
         self._index: dict[str, int] = {}
+        self._own_names: bool | None = None
 
     @property
     def actions(self) -> list[Action]:
@@ -50,6 +51,13 @@ class LinkedPlans(Linked):
 
     def names(self) -> list[str]:
         return [*self.by_action, *self.by_plan]
+
+    def _plain(self) -> bool:
+        """Whether every element is under its own name only (found once)."""
+        if self._own_names is None:
+            every = [*self.by_action.items(), *((n, f.plan) for n, f in self.by_plan.items())]
+            self._own_names = all(n == m.name for n, m in every)
+        return self._own_names
 
     def type_registers(self, typing: Typing) -> None:
         for name in self.by_plan:
@@ -158,9 +166,8 @@ class LinkedPlans(Linked):
                 return None
             if old.name != name or m.name != name:
                 return None  # an element under another cell's name too
-            others = [*actions.values(), *(f.plan for f in fsms.values())]
-            if sum(x.name == name for x in others) != 1:
-                return None  # (the same, the other way round)
+        if not self._plain():
+            return None  # an element under another cell's name
         _check_names(linking.table, list(elements))
         plans = {n: f.plan for n, f in fsms.items()}
         for name, m in elements.items():
@@ -175,6 +182,7 @@ class LinkedPlans(Linked):
         if any(_calls_back(fsms, name) for name in elements if name in fsms):
             return None  # recursion: the full link says where
         out = LinkedPlans(actions, fsms, reads)
+        out._own_names = True  # (each new one is under its own name, checked above)
         if self._writes is not None:  # the same plans in the same places
             out._index = self._index
             owner = dict(self._writes.owner)
