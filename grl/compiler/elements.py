@@ -390,11 +390,7 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
             a.tail_loads = [loads.get(id(line), line) for line in a.tail_loads]
         for k, g in enumerate(a.groups):
             if any(id(line) in loads for line in g.own):
-                if k not in dirty_groups:
-                    old = g
-                    g = a.groups[k] = Group(old.blocks)
-                    g.aliases, g.exports, g.imports = old.aliases, old.exports, old.imports
-                    dirty_groups.add(k)
+                g = _owned(a, k, dirty_groups)
                 g.own = [loads.get(id(line), line) for line in g.own]
     spans = {r.name: net.spans.get(r.name) or False for r in change.elements}
 
@@ -405,16 +401,22 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
     # the aliases of a cell's registers are where their loads are
     places = {a.load_owner.get(a.code.get(id(n)), -1) for r in change.elements for n in r.registers}
     for k in sorted(places - {-1}):
-        g = a.groups[k]
-        if any(span_of(x) != x.span for x in g.aliases):
-            if k not in dirty_groups:
-                old = g
-                g = a.groups[k] = Group(old.blocks)
-                g.own, g.exports, g.imports = old.own, old.exports, old.imports
-                dirty_groups.add(k)
+        if any(span_of(x) != x.span for x in a.groups[k].aliases):
+            g = _owned(a, k, dirty_groups)
             g.aliases = [_moved(x, span_of(x)) for x in g.aliases]
     if -1 in places and any(span_of(x) != x.span for x in a.tail if not x.raw):
         a.tail = [x if x.raw else _moved(x, span_of(x)) for x in a.tail]
+
+
+def _owned(a, k: int, dirty_groups: set[int]) -> Group:
+    """Group k of the new assembly, copied before its first change (its lists are the
+    old group's: each change makes a new list)."""
+    if k not in dirty_groups:
+        old = a.groups[k]
+        g = a.groups[k] = Group(old.blocks)
+        g.own, g.aliases, g.exports, g.imports = old.own, old.aliases, old.exports, old.imports
+        dirty_groups.add(k)
+    return a.groups[k]
 
 
 def _moved(line: Line, span: object) -> Line:

@@ -18,9 +18,11 @@ from grl.errors import CycleError, GrlError, LinkError, RunError
 
 @pytest.fixture
 def chunks(monkeypatch):
-    """Small chunks, so that even a short program is several chunk functions; and a
-    count of the redefinitions that took the incremental path."""
+    """Small chunks, so that even a short program is several chunk functions (and its
+    elements' code several groups); and a count of the redefinitions that took the
+    incremental path."""
     monkeypatch.setattr(assemble, "CHUNK", 3)
+    monkeypatch.setattr(assemble, "ECHUNK", 12)
     taken = {"incremental": 0}
     real = incremental._regenerate
 
@@ -788,3 +790,60 @@ def test_an_incremental_redefinition_shows_the_code_the_full_relink_shows(
         want = shown()
     assert got == want  # but for the numbers of the locals
     assert "<redefined>:" in got
+
+
+def _many_plans(n: int) -> str:
+    out = ["(define-input gain 1.0)", "(define-signal level (* gain 2.0))"]
+    out.append("(define-signal low (< gain 0.5))")
+    for i in range(n):
+        out.append(
+            f"(define-register n{i} 0)\n"
+            f"(define-action (a{i} (until 0)) (terminate-when (>= cycle until)) (* until 2))\n"
+            f"(define-plan (p{i})\n  (while (< n{i} 1000000)\n    (a{i} (+ cycle {1 + i % 5}))\n"
+            f"    (sleep {10 * (1 + i % 7)})\n    (set! n{i} (+ n{i} 1))))\n(start (p{i}))"
+        )
+    return "\n".join(out) + "\n"
+
+
+def _a_redefinition(rnd, n: int) -> str:
+    forms = [
+        lambda i: (
+            f"(define-plan (p{i})\n  (while (< n{i} 1000000)\n    (a{i} (+ cycle "
+            f"{rnd.randint(1, 5)}))\n    (sleep {rnd.randint(1, 9) * 10})\n"
+            f"    (set! n{i} (+ n{i} {rnd.randint(1, 4)}))))"
+        ),
+        lambda i: (
+            f"(define-plan (p{i})\n  (while (< n{i} (* level 100))\n    (a{i} (+ cycle 2))\n"
+            f"    (sleep 20)\n    (when low (set! n{i} (+ n{i} 7)))\n"
+            f"    (set! n{i} (+ n{i} 1))))"
+        ),
+        lambda i: (
+            f"(define-action (a{i} (until 0)) (terminate-when (>= cycle (+ until "
+            f"{rnd.randint(0, 3)}))) (* until 2))"
+        ),
+        lambda i: (
+            f"(define-plan (p{i})\n  (while #t\n    (a{i} (+ cycle 1))\n    (sleep 30)\n"
+            f"    (set! n{(i + 1) % n} (+ n{(i + 1) % n} 1))))"
+        ),
+        lambda i: f"(define-signal level (* gain {rnd.randint(1, 5)}.0))",
+        lambda i: (
+            f"(define-plan (p{i})\n  (while (< n{i} 1000000)\n    (p{(i + 3) % n})\n    (sleep 10)))"
+        ),
+    ]
+    return rnd.choice(forms)(rnd.randrange(n))
+
+
+@pytest.mark.parametrize("seed", [9, 21])
+def test_random_redefinitions_of_many_elements_against_the_full_relink(monkeypatch, chunks, seed):
+    import random
+
+    monkeypatch.setattr(assemble, "ECHUNK", 20)
+    rnd = random.Random(seed)
+    steps: list = [3]
+    for _ in range(25):  # one or two definitions at a time, then a few cycles
+        rnd.randrange(60)  # (seed 9's sequence once lost a group's own loads and aliases)
+        count = rnd.choice([1, 1, 1, 2])
+        steps.append("\n".join(_a_redefinition(rnd, 60) for _ in range(count)))
+        steps.append(rnd.randint(1, 6))
+    against_full(monkeypatch, _many_plans(60), steps, {"gain": 0.4}, ("p0", "p1", "p5"))
+    assert chunks["incremental"] >= 20
