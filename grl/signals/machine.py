@@ -206,8 +206,9 @@ class Linked:
     def redefine(self, elements: dict[str, StateMachine], linking: Linking) -> Linked | None:
         """The family with `elements` (by name: each replaces the element of that name
         and kind, whose parameters it has) in place of the old ones and everything
-        else as it is, for a redefinition relinked on its own; None if the family
-        must be linked anew (a LinkError is the one the full link would report)."""
+        else as it is, for a redefinition relinked on its own (`linking.machines`
+        holds only `elements`); None if the family must be linked anew (a LinkError is
+        the one the full link would report)."""
         return None
 
     def registers_of(self, name: str) -> list[StateElement]:
