@@ -32,7 +32,7 @@ from grl.signals.signal import StateElement
 from . import folding, incremental, parts
 from .assemble import Group, Line
 from .generate import StateSlot, _node_code, element_code
-from .network import GroupNode, Network, Node, flatten
+from .network import UNFOLDABLE, GroupNode, Network, Node, flatten
 from .typecheck import LinkTyping
 
 EVERY = parts.EVERY
@@ -471,7 +471,7 @@ def _placement(a, net: Network, linked, r: Redefined, roots: set[int]) -> dict[i
         if n.kind in ("const", "clock"):
             continue
         here = _part(new_readers.get(id(n), set()))
-        if n.kind != "op" or n.op == "call" or here is EVERY or here is parts.UNREAD:
+        if n.kind != "op" or n.op in UNFOLDABLE or here is EVERY or here is parts.UNREAD:
             raise incremental._Fallback  # computed every cycle: a line of a chunk
         placed[id(n)] = here
     for n in r.old_nodes:
@@ -525,7 +525,7 @@ def _pinned(n: Node, roots: set[int]) -> bool:
     """Computed every cycle whoever reads it (parts.py)."""
     if n.kind in ("const", "clock", "input") or id(n) in roots:
         return True
-    return (n.kind == "state" and n.op != "register") or (n.kind == "op" and n.op == "call")
+    return (n.kind == "state" and n.op != "register") or (n.kind == "op" and n.op in UNFOLDABLE)
 
 
 def _ordered(nodes: list[Node]) -> list[Node]:

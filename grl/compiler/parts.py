@@ -14,10 +14,9 @@ kinds of part:
 
 What SPEC needs every cycle stays at the top: every named signal (a host may read it
 with `rt.value`, so only unnamed signals move), every state element but a register
-(they advance every cycle) and what they read, and a lifted procedure (called every
-cycle); in an arm, also a `vector-reduce` (its procedure is a Scheme or Python one,
-called every cycle like a lifted one). A register that only one part reads is read
-where it is used (`__st[j]`: the committed state is never written during a cycle), and
+(they advance every cycle) and what they read, and a lifted procedure or a
+`vector-reduce`'s (a Scheme or Python procedure: called every cycle). A register that
+only one part reads is read where it is used (`__st[j]`: the committed state is never written during a cycle), and
 one that nothing reads is not loaded at all: the next state is a copy of the committed
 one (`__nx = __st[:]`), so a register that is not written keeps its value unread.
 """
@@ -102,7 +101,7 @@ def place(net: Network) -> tuple[dict[int, object], dict[int, tuple[Arm, Arm]]]:
         kind = n.kind
         here = readers.get(id(n), UNREAD)  # (missing: nothing reads it)
         if here is not EVERY:
-            if kind == "op" and here is not UNREAD and _movable(n.op, here):
+            if kind == "op" and here is not UNREAD and n.op not in UNFOLDABLE:
                 out[id(n)] = here
             elif kind == "state" and n.op == "register":
                 out[id(n)] = here  # (UNREAD when nothing reads it)
@@ -126,9 +125,3 @@ def place(net: Network) -> tuple[dict[int, object], dict[int, tuple[Arm, Arm]]]:
 def _element_part(part: object) -> bool:
     """Whether `part` is an element's (its code is the element's, not an `if` block)."""
     return part is not EVERY and not isinstance(part, Arm)
-
-
-def _movable(op: str, part: object) -> bool:
-    """Whether an operator's node may be computed in `part` only: not a procedure of the
-    program called at run time (a lifted one anywhere; a vector-reduce's in an arm)."""
-    return op != "call" and (op not in UNFOLDABLE or _element_part(part))

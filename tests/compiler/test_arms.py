@@ -443,3 +443,22 @@ def test_a_choice_a_plan_state_reads_is_computed_in_that_state():
     rt.set_input("i", 1)
     rt.step(2)
     assert rt.value("r") == 2.0
+
+
+def test_a_vector_reduce_a_plan_state_reads_calls_its_procedure_every_cycle():
+    calls = []
+    rt = Runtime()
+    rt.define("add", lambda acc, x: calls.append(x) or acc + x)
+    rt.eval(
+        """
+(define-input v (vector 1.0 1.0))
+(define-register r 0.0)
+(define-plan (p) (wait (> cycle 2)) (set! r (vector-reduce add 0.0 v)))
+(start (p))
+""",
+        "p.grl",
+    )
+    rt.step(3)
+    assert calls == [1.0, 1.0] * 3  # SPEC 3: called every cycle, whatever state p is in
+    rt.step(3)
+    assert rt.value("r") == 2.0
