@@ -357,7 +357,7 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
                     raise incremental._Fallback  # a key the program has: the runtime's rule
                 keys.discard(s.key)
                 keys.add(renamed)
-                slots[j] = StateSlot(renamed, s.init, s.label)
+                slots[j] = StateSlot(renamed, s.init, s.label, s.certain)
                 renewed.append(j)
     a.blocks = blocks
     _respan(a, net, change, dirty, dirty_groups)

@@ -31,14 +31,16 @@ _counter = itertools.count(1)
 
 
 class StateSlot:
-    """One slot of the state vector: its key across relinks and initial value."""
+    """One slot of the state vector: its key across relinks, its initial value, and
+    what its element certainly holds (certain.py), which a kept value must agree with."""
 
-    __slots__ = ("key", "init", "label")
+    __slots__ = ("key", "init", "label", "certain")
 
-    def __init__(self, key: tuple, init: object, label: str) -> None:
+    def __init__(self, key: tuple, init: object, label: str, certain: str | None = None) -> None:
         self.key = key
         self.init = init
         self.label = label
+        self.certain = certain
 
 
 class StepFunction:
@@ -133,7 +135,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     state_slot: dict[int, int] = {}
 
     def slot(node: Node, sub: str, init: object) -> int:
-        slots.append(StateSlot((node.key, node.op, sub), init, node.label))
+        slots.append(StateSlot((node.key, node.op, sub), init, node.label, node.certain))
         return len(slots) - 1
 
     folds = folding.folds(net)

@@ -16,9 +16,10 @@ What SPEC needs every cycle stays at the top: every named signal (a host may rea
 with `rt.value`, so only unnamed signals move), every state element but a register
 (they advance every cycle) and what they read, and a lifted procedure or a
 `vector-reduce`'s (a Scheme or Python procedure: called every cycle). A register that
-only one part reads is read where it is used (`__st[j]`: the committed state is never written during a cycle), and
-one that nothing reads is not loaded at all: the next state is a copy of the committed
-one (`__nx = __st[:]`), so a register that is not written keeps its value unread.
+only one part reads is read where it is used (`__st[j]`: the committed state is never
+written during a cycle), and one that nothing reads is not loaded at all: the next
+state is a copy of the committed one (`__nx = __st[:]`), so a register that is not
+written keeps its value unread.
 """
 
 from __future__ import annotations

@@ -191,9 +191,9 @@ class Runtime:
         # top-level (start ...) / (stop ...): checked now, carried out once installed
         writes = [w for r in requests or () for w in request_writes(step, self.table, *r)]
         # State survives by key: a slot whose (definition, ordinal, kind) is in the
-        # running program keeps its committed value if it still has the same type and
-        # shape; a new one (or one that left the program and came back) starts from
-        # its initial value.
+        # running program keeps its committed value if its type and shape are still
+        # the element's (values.kept); a new one (or one that left the program and
+        # came back) starts from its initial value.
         old = getattr(self, "_step", None)
         if old is not None and step.renewed is not None and change is not None:
             # the same slots but these, whose keys are new to the program (a redefined
@@ -203,11 +203,11 @@ class Runtime:
                 self._state_vec[j] = step.slots[j].init
         elif old is None or step.slots is not old.slots:  # (the same slots: the same state)
             if old is not None:
-                self._state = {s.key: v for s, v in zip(old.slots, self._state_vec)}
+                self._state = {s.key: (v, s.init) for s, v in zip(old.slots, self._state_vec)}
             self._state_vec = []
             seen = set()
             for s in step.slots:  # a key twice in one program: the later one is new
-                init = s.init if s.key in seen else kept(self._state, s.key, s.init)
+                init = s.init if s.key in seen else kept(self._state, s)
                 self._state_vec.append(init)
                 seen.add(s.key)
             self._state = {}

@@ -9,7 +9,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from grl.compiler.generate import StepFunction
+from grl.compiler.generate import StateSlot, StepFunction
 from grl.compiler.network import value_type
 from grl.errors import InputError
 from grl.reader.datum import Symbol
@@ -74,14 +74,21 @@ def zero(x: object) -> object:
     return False if x.vtype == "bool" else 0.0
 
 
-def kept(state: dict, key: tuple, init: object) -> object:
-    if key not in state:
+def kept(state: dict, slot: StateSlot) -> object:
+    """The value state slot `slot` starts from after a relink: its committed value in
+    `state` (key → (value, the initial value it had)) if the element still holds such
+    values (SPEC §4), else its initial value."""
+    init = slot.init
+    if slot.key not in state:
         return init
-    v = state[key]
+    v, before = state[slot.key]
     if v is None or init is None:  # true-time's "not in a run of true cycles"
         return v
     if value_type(v) != value_type(init):
-        return init
+        # a value of another type than the initial one (a previous of `(when c x)`
+        # holding #f): kept while the element's type is the same and nothing takes it
+        # to hold its initial value's type; a changed type or shape starts anew
+        return v if slot.certain is None and value_type(before) == value_type(init) else init
     # an inexact initial value keeps the value inexact, as an input's default does: the
     # generated code relies on a float state element holding floats (certain.py)
     if type(init) is float and type(v) is int:

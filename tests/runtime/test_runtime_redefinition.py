@@ -104,6 +104,26 @@ def test_state_whose_shape_changed_starts_from_its_initial_value():
     assert rt.value("p").tolist() == [7, 7]
 
 
+@pytest.mark.parametrize("full", [False, True])
+def test_a_state_element_holding_another_type_than_its_initial_value_keeps_it(monkeypatch, full):
+    import grl.runtime.runtime as runtime_module
+
+    if full:  # the same through the full relink as through the incremental one
+        monkeypatch.setattr(runtime_module, "relink", lambda linker, table: None)
+    rt = Runtime()
+    rt.eval(
+        "(define-input c #f)\n(define-signal z (when c 2.0))\n(define-signal pv (previous z 0.0))"
+    )
+    rt.step(2)
+    assert rt.value("pv") is False
+    rt.eval("(define-signal w (not c))")  # same key, same kind: the value is kept (SPEC 4)
+    rt.step()
+    assert rt.value("pv") is False
+    rt.eval("(define-input x 0.5)\n(define-signal z (* 2.0 x))")  # now certainly a float
+    rt.step()
+    assert rt.value("pv") == 0.0  # #f is no value of a float previous: its initial value
+
+
 BAD = [
     ("(define-signal b (+ a 1))", CycleError, "combinational loop: b -> a -> b"),
     ("(define-signal b (* 2 ghost))", GrlError, "unbound variable: ghost"),
