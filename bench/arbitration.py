@@ -31,10 +31,9 @@ Target (DESIGN.md): GRL at least 50x faster per node than py_trees.
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import numpy as np
+from timing import interleaved
 
 from grl import Runtime
 
@@ -172,17 +171,6 @@ def plain_ticks(command, world: _World, inputs: list):
     return run
 
 
-def interleaved(runs: dict, ticks: int, repeat: int = 5) -> dict[str, float]:
-    """µs per tick of each run: the median of `repeat` rounds, each running all in turn."""
-    times: dict[str, list[float]] = {k: [] for k in runs}
-    for _ in range(repeat):
-        for k, run in runs.items():
-            start = time.perf_counter()
-            run(ticks)
-            times[k].append(time.perf_counter() - start)
-    return {k: statistics.median(v) / ticks * 1e6 for k, v in times.items()}
-
-
 def check_same(rt: Runtime, name: str, root, world: _World, inputs: list) -> None:
     for g, p in inputs * 2:
         rt.set_input(name, g)
@@ -226,7 +214,7 @@ def main() -> None:
                     root = py_trees_tree(n, workload, world)
                     check_same(rt, name, root, world, inputs)
                     runs["py_trees"] = py_trees_ticks(root, world, inputs)
-                t = interleaved(runs, ticks)
+                t = interleaved(runs, 5, ticks)
                 g, q, p = t["grl"], t["plain"], t.get("py_trees")
                 per_n[n] = (g, p, q)
                 pt = f"{p:>17.1f} " if p else f"{'-':>17} "
