@@ -32,7 +32,7 @@ from grl.signals.signal import StateElement
 from . import folding, incremental, parts
 from .assemble import Group, Line
 from .generate import StateSlot, _node_code, element_code
-from .network import UNFOLDABLE, GroupNode, Network, Node, flatten
+from .network import UNFOLDABLE, GroupNode, Network, Node, flatten, in_order
 from .typecheck import LinkTyping
 
 EVERY = parts.EVERY
@@ -133,7 +133,8 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
         new.type_registers_of(r.name, typing)
     if any(not _same(n.value, v) for n, v in values):
         return False  # a let variable of another type: its slot's initial value changes
-    fresh = incremental._typed(linker, _new_nodes([n for x in roots.values() for n in x]))
+    heads = [n for x in roots.values() for n in x]
+    fresh = incremental._typed(linker, in_order(heads, lambda n: n.order == -1))
     if fresh is None:
         return False
     for r in done:
@@ -142,7 +143,7 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     taken: set[int] = set()
     for r in done:
         old_ids = {id(n) for n in r.old_nodes}
-        r.body = _under(roots[r.name], made | old_ids)
+        r.body = in_order(roots[r.name], lambda n, ids=made | old_ids: id(n) in ids)
         taken.update(id(n) for n in r.body)
         reached = {id(n) for n in r.body}
         r.removed = [n for n in r.old_nodes if id(n) not in reached]
@@ -257,44 +258,6 @@ def _same_tree(new: object, old: object, pairs: dict) -> bool:
         return False
     pairs[id(new)] = (new, old)
     return all(_same_tree(a, b, pairs) for a, b in zip(new.args, old.args))
-
-
-def _under(roots: list[Node], ids: set[int]) -> list[Node]:
-    """The nodes of `ids` under `roots`, each after what it reads."""
-    out: list[Node] = []
-    done: set[int] = set()
-    for root in roots:
-        stack = [(root, False)]
-        while stack:
-            n, ready = stack.pop()
-            if id(n) in done or id(n) not in ids:
-                continue
-            if ready:
-                done.add(id(n))
-                out.append(n)
-                continue
-            stack.append((n, True))
-            stack.extend((a, False) for a in n.args if id(a) not in done)
-    return out
-
-
-def _new_nodes(roots: list[Node]) -> list[Node]:
-    """The nodes never linked before (order -1) under `roots`, each after what it reads."""
-    out: list[Node] = []
-    done: set[int] = set()
-    for root in roots:
-        stack = [(root, False)]
-        while stack:
-            n, ready = stack.pop()
-            if id(n) in done or n.order != -1:
-                continue
-            if ready:
-                done.add(id(n))
-                out.append(n)
-                continue
-            stack.append((n, True))
-            stack.extend((a, False) for a in n.args if id(a) not in done and a.order == -1)
-    return out
 
 
 # --- generation -----------------------------------------------------------------------

@@ -36,7 +36,7 @@ from . import assemble, certain, elements, folding
 from . import link as _link
 from .assemble import Chunk, Line, reimport
 from .generate import StepFunction, _info, _install, body_lines, placement
-from .network import GroupNode, Network, Node, flatten, holds_floats
+from .network import GroupNode, Network, Node, flatten, holds_floats, in_order
 
 STRUCTURE = {"kind", "op", "args", "value", "fn", "label", "span", "index", "state", "key", "order"}
 """Node fields that say what a node computes; the others are facts its readers use."""
@@ -219,7 +219,7 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     reach = _reach(linker, name, new)
     if id(old) in reach:
         return False
-    fresh = _typed(linker, _in_order(new, {i for i in reach if i not in old_ids}))
+    fresh = _typed(linker, in_order([new], lambda n: id(n) in reach and id(n) not in old_ids))
     if fresh is None or not _same_facts(old, new):
         return False
     if len(fresh) < len(reach) and any(n.op == "if" for n in [*old_owned, *fresh]):
@@ -302,7 +302,8 @@ def _link_new(linker: Linker, table: SignalTable, net: Network, name: str, ch: C
         return False
     if linker.owner.get(id(new)) != name or new.label != name:
         return False
-    fresh = _typed(linker, _in_order(new, set(_reach(linker, name, new))))
+    reach = _reach(linker, name, new)
+    fresh = _typed(linker, in_order([new], lambda n: id(n) in reach))
     if fresh is None:
         return False
     owned[name] = fresh
@@ -346,24 +347,6 @@ def _new_clock(n: Node) -> bool:
     """A clock (`time`, `dt`, `cycle`) the program reads for the first time: belongs to
     no definition (see Linker.resolve), but is one more node of the network."""
     return n.kind == "clock" and n.order < 0
-
-
-def _in_order(root: Node, ids: set[int]) -> list[Node]:
-    """The nodes of `ids` under `root`, each after what it reads."""
-    out: list[Node] = []
-    done: set[int] = set()
-    stack = [(root, False)]
-    while stack:
-        n, ready = stack.pop()
-        if id(n) in done:
-            continue
-        if ready:
-            done.add(id(n))
-            out.append(n)
-            continue
-        stack.append((n, True))
-        stack.extend((a, False) for a in n.args if id(a) in ids and id(a) not in done)
-    return out
 
 
 def _facts(n: Node) -> tuple:

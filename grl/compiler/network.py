@@ -4,6 +4,8 @@ that the linker, the generator and the runtime share (`value_type`, `holds_float
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from grl.signals.machine import Linked
 from grl.signals.signal import GroupType
 from grl.source import Span
@@ -119,4 +121,24 @@ def flatten(items) -> list[Node]:
             stack.extend(x.parts[::-1])
         else:
             out.append(x)
+    return out
+
+
+def in_order(roots: list[Node], keep: Callable[[Node], bool]) -> list[Node]:
+    """The nodes under `roots` that `keep` accepts, each after what it reads (the walk
+    does not go past a node `keep` refuses)."""
+    out: list[Node] = []
+    done: set[int] = set()
+    for root in roots:
+        stack = [(root, False)]
+        while stack:
+            n, ready = stack.pop()
+            if id(n) in done or not keep(n):
+                continue
+            if ready:
+                done.add(id(n))
+                out.append(n)
+                continue
+            stack.append((n, True))
+            stack.extend((a, False) for a in n.args if id(a) not in done)
     return out
