@@ -17,21 +17,12 @@ from grl.errors import CycleError, GrlError, LinkError, RunError
 
 
 @pytest.fixture
-def chunks(monkeypatch):
+def chunks(monkeypatch, taken):
     """Small chunks, so that even a short program is several chunk functions (and its
     elements' code several groups); and a count of the redefinitions that took the
     incremental path."""
     monkeypatch.setattr(assemble, "CHUNK", 3)
     monkeypatch.setattr(assemble, "ECHUNK", 12)
-    taken = {"incremental": 0}
-    real = incremental._regenerate
-
-    def spy(*args):
-        step = real(*args)
-        taken["incremental"] += step is not None
-        return step
-
-    monkeypatch.setattr(incremental, "_regenerate", spy)
     return taken
 
 
