@@ -29,7 +29,7 @@ import numpy as np
 from grl.signals.machine import Linking, MachineGroup, machine_of
 from grl.signals.signal import StateElement
 
-from . import folding, incremental, parts
+from . import folding, incremental, parts, rebuild
 from .assemble import Group, Line
 from .generate import StateSlot, _node_code, element_code
 from .network import UNFOLDABLE, GroupNode, Network, Node, flatten, in_order
@@ -286,7 +286,7 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         mini.extra_roots = [net.node_of(sig) for sig, _ in linked.reads_of(r.name)]
         folds = folding.folds(mini)
         for n in r.body:
-            text = _node_code(n, a.code, a.ns, incremental._no_slot, a.state["state_slot"], folds)
+            text = _node_code(n, a.code, a.ns, rebuild._no_slot, a.state["state_slot"], folds)
             if text is not None:
                 local.setdefault(placed[id(n)], []).append(Line(text, n, n.label))
         key = (0, r.name)
@@ -338,7 +338,7 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
             k = a.where.get(id(n))
             if k is None or k < 0:
                 continue
-            incremental._own(a, k, dirty)
+            rebuild._own(a, k, dirty)
             c = a.chunks[k]
             c.lines = [_moved(x, x.span if x.node is not n else n.span) for x in c.lines]
     loads = {}  # a register's load line, at its new place
@@ -415,7 +415,7 @@ def _imports(a, g: Group, dirty: set[int]) -> None:
             if j is None:
                 raise incremental._Fallback  # a local of the step function: not here
             if x not in a.chunks[j].exports:
-                incremental._own(a, j, dirty)
+                rebuild._own(a, j, dirty)
                 a.chunks[j].exports.append(x)
             g.imports[x] = (j, a.chunks[j].exports.index(x))
 

@@ -23,7 +23,8 @@ from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 
 from grl.compiler.generate import StepFunction, generate
-from grl.compiler.incremental import Change, Linker, regenerate, relink
+from grl.compiler.incremental import Change, Linker, relink
+from grl.compiler.rebuild import regenerate
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit

@@ -11,8 +11,8 @@ import random
 import pytest
 
 import grl.compiler.assemble as assemble
-import grl.compiler.incremental as incremental
 import grl.compiler.parts as parts
+import grl.compiler.rebuild as rebuild
 import grl.runtime.runtime as runtime_module
 from grl import Runtime
 from grl.errors import RunError
@@ -373,8 +373,8 @@ def test_redefinitions_with_arms_against_the_full_relink(monkeypatch):
         "(define-signal s3 (if (> x 1.0) 2.0 (- y 1.0)))",
     ]
     taken = []
-    real = incremental._regenerate
-    monkeypatch.setattr(incremental, "_regenerate", lambda *a: taken.append(real(*a)) or taken[-1])
+    real = rebuild._regenerate
+    monkeypatch.setattr(rebuild, "_regenerate", lambda *a: taken.append(real(*a)) or taken[-1])
 
     def run() -> list:
         rt = Runtime()

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import grl.compiler.assemble as assemble
-import grl.compiler.incremental as incremental
+import grl.compiler.rebuild as rebuild
 import grl.runtime.runtime as runtime_module
 from grl import Runtime
 from grl.errors import CycleError, GrlError, LinkError, RunError
@@ -519,14 +519,14 @@ def test_an_action_redefined_while_it_runs_is_incremental(monkeypatch, chunks):
 def taken(monkeypatch):
     """The count of redefinitions that took the incremental path, chunks as they are."""
     count = {"incremental": 0}
-    real = incremental._regenerate
+    real = rebuild._regenerate
 
     def spy(*args):
         step = real(*args)
         count["incremental"] += step is not None
         return step
 
-    monkeypatch.setattr(incremental, "_regenerate", spy)
+    monkeypatch.setattr(rebuild, "_regenerate", spy)
     return count
 
 

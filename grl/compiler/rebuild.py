@@ -1,0 +1,205 @@
+"""Regeneration after an incremental relink (incremental.py): the step function of the
+relinked network made from the old one's, rebuilding only what the Change touched.
+
+`regenerate` writes the lines of a redefinition's new nodes into the chunk that held
+the old root (an `if` statement's lines included, parts.py), a new definition's at the
+end of the last chunk, and a redefined element's code into its group (elements.py);
+assemble.py then compiles only the functions whose text changed. Whenever the result
+might differ from a full generation it says so (None) and the caller generates in
+full.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from . import assemble, elements, folding, incremental
+from .assemble import Chunk, Line, reimport
+from .generate import StepFunction, _install, body_lines, placement
+from .network import Network, Node
+
+if TYPE_CHECKING:
+    from .incremental import Change
+
+
+def regenerate(
+    old: StepFunction, net: Network, change: Change, source_name: str = "program"
+) -> StepFunction | None:
+    """The step function of `net` from `old`'s, rebuilding what `change` touched; None if
+    it cannot (the caller generates in full)."""
+    try:
+        return _regenerate(old, net, change, source_name)
+    except incremental._Fallback:
+        return None
+
+
+def _regenerate(old: StepFunction, net: Network, change: Change, source_name: str):
+    prev = old.assembly
+    if prev is None:
+        return None
+    a = _copy_assembly(prev)
+    dirty: set[int] = set()
+    for root, fresh, removed in change.replaced:
+        if root is None:  # a new definition
+            if not _add(a, fresh, dirty):
+                return None
+            continue
+        k = a.where.get(id(root))
+        if k is None:
+            return None
+        for n in removed:  # their lines leave their chunks
+            j = a.where.pop(id(n), None)
+            if j is not None:
+                _own(a, j, dirty)
+                a.chunks[j].lines = [x for x in a.chunks[j].lines if x.node is not n]
+        _own(a, k, dirty)
+        chunk = a.chunks[k]
+        at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
+        if at is None:
+            return None
+        end = at  # the root's last line: an `if` statement's lines are all the root's
+        while end + 1 < len(chunk.lines) and not chunk.lines[end + 1].splits():
+            end += 1
+        if any(x.node is not root for x in chunk.lines[at : end + 1]):
+            return None
+        placed = {id(x.node): (k, i) for i, x in enumerate(chunk.lines) if x.node is not None}
+        for n in [*fresh, root]:
+            for arg in n.args:  # what it reads is computed before it, as a plain local
+                if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
+                    continue
+                j = a.where.get(id(arg))
+                if j is None or j > k or (j == k and placed[id(arg)][1] > at):
+                    return None
+                if a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
+                    return None
+        lines = _lines(a, [*fresh, root])
+        if lines is None:
+            return None
+        chunk.lines = chunk.lines[:at] + lines + chunk.lines[end + 1 :]
+        for line in lines:
+            a.where[id(line.node)] = k
+            if line.local:
+                a.home[line.local] = k
+    for _, _, removed in change.replaced:
+        for n in removed:
+            a.home.pop(f"s{n.order}", None)
+    groups: set[int] = set()
+    renewed = elements.regenerate(a, net, change, dirty, groups) if change.elements else []
+    if not reimport(a, dirty, lambda j: _own(a, j, dirty)):
+        return None
+    same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
+    same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
+    step = _install(a, net, source_name, dirty, old.roots if same else None, groups)
+    if renewed:
+        step.renewed = renewed
+    return step
+
+
+def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
+    """The lines of a new definition at the end of the last chunk (or of a new one), its
+    value returned from there."""
+    root = fresh[-1]
+    k = len(a.chunks) - 1
+    if a.chunked and len(a.chunks[k].lines) >= assemble.CHUNK:
+        a.chunks.append(Chunk([], []))
+        k += 1
+        dirty.add(k)
+    _own(a, k, dirty)
+    for n in fresh:
+        for arg in n.args:  # every other chunk comes before: only its code matters
+            if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
+                continue
+            j = a.where.get(id(arg))
+            if j is None or a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
+                return False
+    lines = _lines(a, fresh)
+    if lines is None:
+        return False
+    if a.code[id(root)] != f"s{root.order}":
+        return False
+    a.chunks[k].lines = a.chunks[k].lines + lines
+    for line in lines:
+        a.where[id(line.node)] = k
+        if line.local:
+            a.home[line.local] = k
+    local = a.code[id(root)]
+    a.values = list(a.values)
+    a.roots_template = dict(a.roots_template)
+    if a.chunked:
+        a.chunks[k].exports.append(local)
+        a.values.append((k, len(a.chunks[k].exports) - 1))
+    else:
+        a.tail_values = [*a.tail_values, local]
+        a.values.append((-1, len(a.tail_values) - 1))
+    a.roots_template[root.label] = len(a.values) - 1
+    a.root_ids = None
+    return True
+
+
+def _lines(a, nodes: list[Node]) -> list[Line] | None:
+    """The lines of one definition's `nodes` (its root last), generated as the full
+    generation does (folds, `if` statements); None if the root has no line."""
+    root = nodes[-1]
+    mini = Network()
+    mini.nodes = nodes
+    mini.cells = {root.label: root}
+    placed, arms = placement(mini)
+    folds = folding.folds(mini)
+    lines, _ = body_lines(nodes, a.code, a.ns, _no_slot, a.state["state_slot"], folds, placed, arms)
+    if not lines or lines[-1].node is not root or a.code[id(root)] != f"s{root.order}":
+        return None
+    return lines
+
+
+def _in_arm(a, node: Node, k: int) -> bool:
+    """Whether `node`'s line is inside an `if` statement of chunk `k` (computed only in
+    one arm: a reader elsewhere cannot read it)."""
+    if k < 0:
+        return False
+    first = next((x for x in a.chunks[k].lines if x.node is node), None)  # (an `if`: its head)
+    return first is not None and first.indent > 1
+
+
+def _no_slot(node: Node, sub: str, init: object) -> int:
+    raise incremental._Fallback  # a state element: never on this path
+
+
+def _own(a, k: int, dirty: set[int]) -> None:
+    """Chunk `k` of the new assembly, copied before its first change."""
+    if k in dirty:
+        return
+    old = a.chunks[k]
+    c = type(old)(list(old.lines), list(old.exports))
+    c.imports = dict(old.imports)
+    c.loads = old.loads
+    a.chunks[k] = c
+    dirty.add(k)
+
+
+def _copy_assembly(prev):
+    a = type(prev)()
+    a.chunks = list(prev.chunks)
+    a.chunked = prev.chunked
+    a.tail = prev.tail
+    a.blocks = prev.blocks
+    a.groups = list(prev.groups)
+    a.group_of = prev.group_of
+    a.tail_values = prev.tail_values
+    a.tail_imports = prev.tail_imports
+    a.loads = prev.loads
+    a.tail_loads = prev.tail_loads
+    a.main = prev.main
+    a.nx = prev.nx
+    a.values = prev.values
+    a.roots_template = prev.roots_template
+    a.roots_offsets = prev.roots_offsets
+    a.where = dict(prev.where)
+    a.home = dict(prev.home)
+    a.compiled = prev.compiled
+    a.root_ids = prev.root_ids  # (the same cells: a new definition's _add forgets them)
+    a.uses = prev.uses  # (elements.py keeps it the same)
+    a.load_owner = prev.load_owner
+    a.ns = dict(prev.ns)
+    a.code = prev.code  # (only added to: a node's code never changes but the root's)
+    a.state = prev.state
+    return a
