@@ -118,6 +118,16 @@ def check_input(name: str, value: object, default: object) -> object:
         return value
     if kind is bool and type(default) is bool:
         return value
+    if (
+        kind is np.ndarray
+        and type(default) is np.ndarray
+        and value.dtype == default.dtype
+        and value.shape == default.shape
+    ):  # a sensor's vector, the common case: its own copy, checked for NaN
+        value = value.copy()  # the host may reuse its array: the program keeps its own
+        if value.dtype.kind == "f" and _holds_nan(value):
+            raise _nan_error(name, value)
+        return value
     want_type, want_shape = value_type(default)
     if isinstance(value, (list, tuple)):
         bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
@@ -145,11 +155,8 @@ def check_input(name: str, value: object, default: object) -> object:
     if isinstance(value, np.ndarray):
         if want_type == "number" and value.dtype != default.dtype:
             value = value.astype(np.result_type(value.dtype, default.dtype))
-        if value.dtype.kind == "f" and np.isnan(value).any():
-            raise InputError(
-                f"input {name}: NaN is not a reading (element "
-                f"{int(np.flatnonzero(np.isnan(value))[0])}); ±inf is"
-            )
+        if value.dtype.kind == "f" and _holds_nan(value):
+            raise _nan_error(name, value)
         return value
     if type(default) is float and type(value) is int:  # the default's exactness (SPEC §10)
         try:
@@ -162,6 +169,19 @@ def check_input(name: str, value: object, default: object) -> object:
     if type(value) is float and value != value:
         raise InputError(f"input {name}: NaN is not a reading (±inf is)")
     return value
+
+
+def _holds_nan(v: np.ndarray) -> bool:
+    if v.ndim == 1 and v.size <= 64:  # a short vector: Python's sum is cheaper than numpy
+        total = sum(v.tolist())  # NaN if an element is, or if +inf and -inf both are
+        if total == total:
+            return False
+    return bool(np.isnan(v).any())
+
+
+def _nan_error(name: str, v: np.ndarray) -> InputError:
+    at = int(np.flatnonzero(np.isnan(v))[0])
+    return InputError(f"input {name}: NaN is not a reading (element {at}); ±inf is")
 
 
 def shape_words(shape: tuple) -> str:

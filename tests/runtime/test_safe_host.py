@@ -82,16 +82,25 @@ def test_nan_is_refused_as_an_input(value):
     assert rt.value("base")["rotation"] == 1.0  # the default still stands
 
 
-def test_nan_in_a_vector_input_names_the_element():
+@pytest.mark.parametrize("as_array", [False, True])
+def test_nan_in_a_vector_input_names_the_element(as_array):
     rt = program()
+    value = [0.0, math.nan]
     with pytest.raises(InputError, match=r"input v: NaN is not a reading \(element 1\)"):
-        rt.set_input("v", [0.0, math.nan])
+        rt.set_input("v", np.array(value) if as_array else value)
+    rt.eval("(define-input long (make-vector 100 0.0))")
+    long = np.zeros(100)
+    long[70] = math.nan
+    with pytest.raises(InputError, match=r"input long: NaN is not a reading \(element 70\)"):
+        rt.set_input("long", long)
 
 
-def test_infinity_is_a_valid_reading():
+@pytest.mark.parametrize("as_array", [False, True])
+def test_infinity_is_a_valid_reading(as_array):
     rt = program()
     rt.set_input("x", math.inf)
-    rt.set_input("v", [math.inf, -math.inf])
+    value = [math.inf, -math.inf]  # (their sum is NaN: no NaN for all that)
+    rt.set_input("v", np.array(value) if as_array else value)
     rt.step()
     assert rt.value("base")["rotation"] == 0.0
 
