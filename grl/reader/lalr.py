@@ -13,6 +13,7 @@ the text again with Lark, which gives exactly the error it always gave.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from typing import Any
 
@@ -51,11 +52,14 @@ class LalrLoop:
         state_stack = [self.start]
         value_stack: list = []
         push_state, push_value = state_stack.append, value_stack.append
-        for token in self.lex(text):
-            kind = token.type
+        end = self.end
+        for token in itertools.chain(self.lex(text), (None,)):  # None: the end of the text
+            kind = "$END" if token is None else token.type
             while True:
                 new, reduce, size, origin = states[state_stack[-1]][kind]
                 if new is not None:
+                    if token is None:
+                        raise ValueError("a shift at the end of the text")  # Lark: an assertion
                     push_state(new)
                     callback = on_terminal.get(kind)
                     push_value(token if callback is None else callback(token))
@@ -68,18 +72,5 @@ class LalrLoop:
                     args = []
                 push_value(reduce(args))
                 push_state(states[state_stack[-1]][origin][0])
-        end = self.end
-        while True:  # the end of the text: reduce until the start rule is complete
-            new, reduce, size, origin = states[state_stack[-1]]["$END"]
-            if new is not None:
-                raise ValueError("a shift at the end of the text")  # Lark: an assertion
-            if size:
-                args = value_stack[-size:]
-                del state_stack[-size:]
-                del value_stack[-size:]
-            else:
-                args = []
-            push_value(reduce(args))
-            push_state(states[state_stack[-1]][origin][0])
-            if state_stack[-1] == end:
-                return value_stack[-1]
+                if token is None and state_stack[-1] == end:  # the start rule is complete
+                    return value_stack[-1]
