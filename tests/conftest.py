@@ -3,10 +3,23 @@
 from __future__ import annotations
 
 import os
-import sys
 
-import pexpect  # the test extra installs it: these tests must run, not skip
-import pytest
+# DDS discovery is multicast by default: every participant the test suite makes (in this process
+# or in a process it starts, which inherits the environment) talks on 127.0.0.1 only, whatever the
+# caller's environment says. Set before anything can import cyclonedds, which reads it once.
+# tests/bridge/test_dds_loopback.py checks that it is in force.
+LOOPBACK_CYCLONEDDS_URI = (
+    '<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/>'
+    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+    "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"
+    '<Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
+)
+os.environ["CYCLONEDDS_URI"] = LOOPBACK_CYCLONEDDS_URI
+
+import sys  # noqa: E402
+
+import pexpect  # noqa: E402  # the test extra installs it: these tests must run, not skip
+import pytest  # noqa: E402
 
 
 def pytest_addoption(parser):
