@@ -70,10 +70,13 @@ class FileSink:
         self.batch: list[tuple] = []
         self.pending = bytearray()
         self.writer_cpu: float | None = None  # the writer's CPU seconds, told at the close
+        # a process group of its own: a terminal's Ctrl-C (sent to the foreground group)
+        # reaches the host, which finishes the file, and not the writer (docs/observe.md)
         self.process = subprocess.Popen(
             [sys.executable, "-m", "grl.observe.writer"],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
+            process_group=0,
         )
         self._fd = self.process.stdin.fileno()
         self._send([("start", path, metadata)])

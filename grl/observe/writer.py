@@ -7,6 +7,11 @@ The control loop only gathers each cycle's payloads and sends them here in batch
 loop is the gathering, not the encoding (bench/observe.py). The first batch is
 ("start", path, metadata); each reply is one JSON line on standard output. The end of
 standard input finishes the file, so it is complete even if the host dies.
+
+Its end is the end of its input, never a signal: it runs in a process group of its own
+(so a terminal's Ctrl-C does not reach it) and ignores SIGINT, SIGTERM and SIGHUP (which
+a service manager or `kill -- -PGID` may still send it), so the host that was signalled
+finishes the file with its last cycles and end metadata.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import signal
 import struct
 import sys
 import time
@@ -58,6 +64,8 @@ def reply(**what: object) -> None:
 
 
 def main() -> int:
+    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, signal.SIG_IGN)
     batches = read_batches(sys.stdin.buffer)
     try:
         [(_, path, metadata)] = next(batches)
