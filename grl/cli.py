@@ -137,9 +137,7 @@ def _output_file(text: str) -> str:
 
 
 def _sim(args: argparse.Namespace) -> int:
-    import time
-
-    from grl.progress import progress
+    from grl.progress import stopping
     from grl.sim import Recorder, Simulation, load_world
 
     world = load_world(args.world)
@@ -155,45 +153,69 @@ def _sim(args: argparse.Namespace) -> int:
     csv_record = args.record and not args.record.endswith(".mcap")
     recorder = Recorder(args.record, sim.sensors) if csv_record else None
     observer = _observer(args, rt, f"grl sim, world {world.name}", sim)
-    deadline = time.perf_counter()
-    try:
-        with progress(cycles, "grl sim", args.quiet) as advance:
-            for k in range(cycles):
-                if recorder is not None:
-                    recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())
-                if args.realtime:  # a cycle each dt of wall time; lateness not carried over
-                    deadline = max(deadline + rt.dt, time.perf_counter() - rt.dt)
-                    time.sleep(max(0.0, deadline - time.perf_counter()))
-                try:
-                    sim.step()
-                except GrlError as e:
-                    if observer is not None:
-                        observer.error(e)
-                    raise
-                if observer is not None:
-                    observer.publish()
-                    if k == 0 and observer.server is not None and not args.realtime:
-                        _wait_for_viewer(observer)
-                if k % 100 == 99:
-                    advance(100)
-    except GrlError:  # the robot was given the zero command: say where it stopped
-        print("\n".join(sim.summary()), file=report)
-        print("stopped: the cycle failed and the robot was given the zero command", file=report)
-        raise
-    finally:
-        if recorder is not None:
-            recorder.close()
-        if observer is not None:
-            observer.close()
-        if trace is not None and (csv_out or args.csv):
-            _write_trace(trace, args.csv)
+    fault = None
+    # Ctrl-C or SIGTERM ends the run at a cycle boundary: what ran is then summed up,
+    # drawn and recorded as a finished run is (a second Ctrl-C interrupts at once)
+    with stopping() as stop:
+        try:
+            _simulate(args, sim, cycles, recorder, observer, stop)
+        except GrlError as e:  # the robot was given the zero command: say where it stopped
+            fault = e
+        finally:
+            if recorder is not None:
+                recorder.close()
+            if observer is not None:
+                observer.close()
+            if trace is not None and (csv_out or args.csv):
+                _write_trace(trace, args.csv)
     print("\n".join(sim.summary()), file=report)
+    if fault is not None:
+        print("stopped: the cycle failed and the robot was given the zero command", file=report)
+    elif stop.by:
+        print(
+            f"stopped by {stop.by} after {sim.cycles} of {cycles} cycles: "
+            "the summary and the picture are of the part that ran",
+            file=report,
+        )
     if args.plot:
         from grl.sim import save_picture
 
         save_picture(sim.plot(trace, args.mark), args.plot)
-        print(f"picture: {args.plot}")
+        print(f"picture: {args.plot}", file=report)
+    if fault is not None:
+        raise fault
     return 0
+
+
+def _simulate(args: argparse.Namespace, sim, cycles: int, recorder, observer, stop) -> None:
+    """`grl sim`'s loop: up to `cycles` cycles, fewer if `stop` is set."""
+    import time
+
+    from grl.progress import progress
+
+    rt = sim.rt
+    deadline = time.perf_counter()
+    with progress(cycles, "grl sim", args.quiet) as advance:
+        for k in range(cycles):
+            if stop.is_set():
+                return
+            if recorder is not None:
+                recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())
+            if args.realtime:  # a cycle each dt of wall time; lateness not carried over
+                deadline = max(deadline + rt.dt, time.perf_counter() - rt.dt)
+                stop.wait(max(0.0, deadline - time.perf_counter()))
+            try:
+                sim.step()
+            except GrlError as e:
+                if observer is not None:
+                    observer.error(e)
+                raise
+            if observer is not None:
+                observer.publish()
+                if k == 0 and observer.server is not None and not args.realtime:
+                    _wait_for_viewer(observer, stop)
+            if k % 100 == 99:
+                advance(100)
 
 
 def _observer(args: argparse.Namespace, rt, host: str, sim=None):
@@ -213,13 +235,18 @@ def _observer(args: argparse.Namespace, rt, host: str, sim=None):
     return observer
 
 
-def _wait_for_viewer(observer) -> None:
+def _wait_for_viewer(observer, stop) -> None:
     """A run faster than real time waits after its first cycle (so that every channel
-    is advertised and cycle 0 is latched) for a viewer to subscribe."""
+    is advertised and cycle 0 is latched) for a viewer to subscribe, or for Ctrl-C."""
+    import threading
+
     print(
         "waiting for a Foxglove viewer to subscribe (Ctrl-C to stop)", file=sys.stderr, flush=True
     )
-    observer.wait_for_viewer()
+    waiting = threading.Thread(target=observer.wait_for_viewer, daemon=True)
+    waiting.start()
+    while waiting.is_alive() and not stop.wait(0.1):
+        pass
 
 
 def _address(text: str) -> tuple[str, int]:
@@ -460,32 +487,48 @@ def observe_options(p: argparse.ArgumentParser) -> None:
 
 
 def _examples(args: argparse.Namespace) -> int:
-    from grl.bundled import copy_examples, describe, example_names
+    from grl.bundled import bundled_files, copy_examples, describe, library_names, program_names
 
     if args.copy:
         written = copy_examples(args.copy)
+        kept = len(bundled_files()) - len(written)
         print(
-            f"copied {len(written)} examples into {args.copy}"
-            + (" (files already there were kept)" if len(written) < len(example_names()) else "")
+            f"copied {len(written)} files (the examples and the tour notebook) into {args.copy}"
+            + (f" ({kept} already there were kept)" if kept else "")
         )
         return 0
-    names = example_names()
-    width = max(map(len, names))
-    for name in names:
+    programs, libraries = program_names(), library_names()
+    width = max(map(len, programs + libraries))
+    for name in programs:
         print(f"{name:<{width}}  {describe(name)}")
+    if libraries:
+        print('libraries, for (include "NAME.grl") in a program, not run by themselves:')
+        for name in libraries:
+            print(f"{name:<{width}}  {describe(name)}")
     print(
         "run one by name: grl sim wall-follow --world corridor; copy them: grl examples --copy DIR"
     )
     return 0
 
 
+def _bundled(args: argparse.Namespace) -> None:
+    """The program file, a bundled example's if it names one; `grl sim` of a bundled
+    library is an error: it defines no output to drive the robot. (`grl run` traces its
+    signals; the REPL may load it to build a program on it.)"""
+    from grl.bundled import library_error, program_path
+
+    args.file = program_path(args.file)
+    if args.command == "sim":
+        error = library_error(args.file)
+        if error is not None:
+            raise error
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
-    if getattr(args, "file", ""):  # a bundled example may be named: grl sim wall-follow
-        from grl.bundled import program_path
-
-        args.file = program_path(args.file)
     try:
+        if getattr(args, "file", ""):  # a bundled example may be named: grl sim wall-follow
+            _bundled(args)
         return args.run(args)
     except ProgramExit as e:  # (exit N): the program's own status, no message
         sys.stdout.flush()

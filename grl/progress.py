@@ -1,4 +1,5 @@
-"""A progress bar for long runs: prompt_toolkit's, on standard error, only on a terminal.
+"""A long run's progress bar (prompt_toolkit's, on standard error, only on a terminal),
+and its stop at a cycle boundary on Ctrl-C or SIGTERM.
 
 A log file or a pipe gets no carriage-return frames: off a terminal (or with
 `--quiet`) the bar is not drawn at all.
@@ -6,7 +7,9 @@ A log file or a pipe gets no carriage-return frames: off a terminal (or with
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -43,3 +46,34 @@ def progress(total: int, label: str, quiet: bool = False) -> Iterator:
 
         yield advance
         counter.done = True
+
+
+class Stop(threading.Event):
+    """Set by the first Ctrl-C or SIGTERM; `by` names the signal ("" until then)."""
+
+    by = ""
+
+
+@contextmanager
+def stopping() -> Iterator[Stop]:
+    """A Stop set by the first Ctrl-C (SIGINT) or SIGTERM, so a long run ends at a cycle
+    boundary and its host can still say what ran; the second Ctrl-C interrupts at once
+    (KeyboardInterrupt). Off the main thread, where no handler can be installed, the
+    Stop is never set and Ctrl-C interrupts as it always does."""
+    stop = Stop()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+
+    def handler(signum, frame) -> None:
+        if stop.is_set() and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        stop.by = stop.by or ("Ctrl-C (SIGINT)" if signum == signal.SIGINT else "SIGTERM")
+        stop.set()
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield stop
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)

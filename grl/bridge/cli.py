@@ -7,13 +7,10 @@ summary, and leave the robot with a zero command; a second Ctrl-C stops at once.
 from __future__ import annotations
 
 import argparse
-import contextlib
-import signal
 import sys
-import threading
-from collections.abc import Iterator
 
 from grl.errors import GrlError
+from grl.progress import stopping
 
 from .session import DEFAULT_ENDPOINT
 
@@ -128,24 +125,6 @@ def endpoints(args: argparse.Namespace, default: str) -> dict[str, list[str]]:
 def _where(ends: dict[str, list[str]], namespace: str) -> str:
     parts = [f"{how} {' '.join(e)}" for how, e in ends.items() if e]
     return ", ".join(parts) + (f", namespace {namespace.strip('/')}" if namespace else "")
-
-
-@contextlib.contextmanager
-def stopping() -> Iterator[threading.Event]:
-    """An event set by the first Ctrl-C or SIGTERM (the second Ctrl-C interrupts)."""
-    stop = threading.Event()
-
-    def handler(signum, frame) -> None:
-        if stop.is_set() and signum == signal.SIGINT:
-            raise KeyboardInterrupt
-        stop.set()
-
-    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield stop
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
 
 
 def _bridge(args: argparse.Namespace) -> int:
