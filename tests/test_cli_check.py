@@ -7,6 +7,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 PROGRAM = """
 (define-input sonar (make-vector 16 3000.0))
 (define-signal front (vector-min (vector-region-circular sonar 15 3)))
@@ -88,6 +90,72 @@ def test_an_unknown_name_suggests_the_close_one(tmp_path):
     assert (
         r.stderr.splitlines()[0] == f"{path}:3:28: error: unbound variable: frnt "
         "(did you mean front?)"
+    )
+
+
+@pytest.mark.slow
+def test_a_misspelt_operator_suggests_the_close_one(tmp_path):
+    path = tmp_path / "op.grl"
+    path.write_text(
+        "(define-input sonar (make-vector 16 3000.0))\n"
+        "(define-signal front (vector-min (vector-regoin sonar 7 3)))\n"
+    )
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[0] == (
+        f"{path}:2:34: error: unbound variable: vector-regoin (did you mean vector-region?)"
+    )
+
+
+SELF = (
+    "a signal cannot read itself in its own definition (for feedback, declare it first "
+    "with (define-signal x) and read it through a state element, as in (previous x 0))"
+)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "body, col", [("(+ x 1)", 21), ("(+ (previous x 0) 1)", 31), ("(if #t x 0)", 25)]
+)
+def test_a_signal_that_reads_itself_is_told_so(tmp_path, body, col):
+    path = tmp_path / "self.grl"
+    path.write_text(f"(define-input y 0.0)\n(define-signal x {body})\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[0] == f"{path}:2:{col}: error: define-signal x: {SELF}"
+
+
+@pytest.mark.slow
+def test_a_declared_signal_that_reads_itself_is_a_combinational_loop(tmp_path):
+    path = tmp_path / "loop.grl"
+    path.write_text("(define-signal x)\n(define-signal x (+ x 1))\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert "combinational loop: x -> x" in r.stderr.splitlines()[0]
+
+
+@pytest.mark.slow
+def test_the_feedback_the_message_suggests_runs(tmp_path):
+    path = tmp_path / "count.grl"
+    path.write_text("(define-signal x)\n(define-signal x (+ (previous x 0) 1))\n")
+    r = subprocess.run(
+        [sys.executable, "-m", "grl", "run", str(path), "--cycles", "3", "--trace", "x"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    assert [line.split(",")[2] for line in r.stdout.splitlines()[1:]] == ["1", "2", "3"]
+
+
+@pytest.mark.slow
+def test_another_unbound_name_in_a_definition_is_still_unbound(tmp_path):
+    path = tmp_path / "other.grl"
+    path.write_text("(define-signal front 1)\n(define-signal x (+ frnt 1))\n")
+    r = check(path)
+    assert r.returncode == 1
+    assert r.stderr.splitlines()[0] == (
+        f"{path}:2:21: error: unbound variable: frnt (did you mean front?)"
     )
 
 

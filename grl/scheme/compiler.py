@@ -236,7 +236,7 @@ class Compiler:
             if op.kind == "K":
                 op = nodes.ArgSpec("N", nodes.constant_node(op.value))
         args = [self.arg_spec(a, scope, s or span) for a, s in parts[1:]]
-        return nodes.call_node(op, args, span, tail, inline)
+        return nodes.call_node(op, args, span, tail, inline, self.globals)
 
     def arg_spec(self, x: object, scope: Scope, span: Span | None) -> nodes.ArgSpec:
         """How a call gets argument `x`: a frame slot, a constant, or a node."""

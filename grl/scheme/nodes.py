@@ -110,7 +110,7 @@ INLINE_OPS = {
 BINARY_OPS = frozenset(["+", "-", "*", "<", ">", "<=", ">=", "=", "cons", "eq?", "vector-ref"])
 
 _CALL_TEMPLATE = """
-def make(op, prim, {params}span):
+def make(op, prim, {params}span, globals=None):
     def node(env):
 {bind}
 {inline}
@@ -169,7 +169,8 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
         )
     unbound = (
         "            if f is UNBOUND:\n"
-        "                raise fail(f'unbound variable: {op.name.name}')"
+        "                raise fail(f'unbound variable: {op.name.name}'"
+        " + did_you_mean(op.name.name, globals))"
         if op_kind == "G"
         else ""
     )
@@ -197,6 +198,7 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
         "convert": convert,
         "UNBOUND": UNBOUND,
         "fail": fail,
+        "did_you_mean": did_you_mean,
         "Pair": Pair,
         "NIL": NIL,
         "Char": Char,
@@ -222,22 +224,26 @@ def call_node(
     span: Span | None,
     tail: bool,
     inline: tuple[str, object] | None = None,
+    globals: dict | None = None,
 ):
     """The node for a procedure call.
 
     `op` says how to get the procedure (a GlobalCell for kind G); `inline`
     (name, primitive) gives a fast path used while the global still holds that
-    primitive.
+    primitive; `globals`, the table an unbound operator's name is matched against
+    for `(did you mean ...?)`, as a variable's is.
     """
     op_kind, op = op.kind, op.value
     n = len(args)
     if n <= 4:
         name, prim = inline if inline else (None, None)
         factory = _call_factory(op_kind, "".join(a.kind for a in args), tail, name)
-        return factory(op, prim, *[a.value for a in args], span)
+        return factory(op, prim, *[a.value for a in args], span, globals)
     nodes_ = [_as_node(a) for a in args]
     fetch = (
-        (lambda env: _global_value(op, span)) if op_kind == "G" else _as_node(ArgSpec(op_kind, op))
+        (lambda env: _global_value(op, span, globals))
+        if op_kind == "G"
+        else _as_node(ArgSpec(op_kind, op))
     )
 
     def node(env):
@@ -270,10 +276,11 @@ def _as_node(a: ArgSpec):
     return a.value
 
 
-def _global_value(cell, span):
+def _global_value(cell, span, globals=None):
     v = cell.value
     if v is UNBOUND:
-        raise fail(f"unbound variable: {cell.name.name}").located(span)
+        name = cell.name.name
+        raise fail(f"unbound variable: {name}" + did_you_mean(name, globals)).located(span)
     return v
 
 

@@ -117,7 +117,7 @@ def _define(ctx: _Signals, role: str, name: str, value, env, span) -> Cell:
         with table.defining(name):
             v = resolve(value(env))
     except GrlError as e:
-        raise e.located(span) from None
+        raise _reads_itself(e, role, name).located(span) from None
     try:
         definition = _make_definition(role, name, v, span)
     except GrlError as e:
@@ -125,6 +125,22 @@ def _define(ctx: _Signals, role: str, name: str, value, env, span) -> Cell:
     cell = table.define(name, definition, role, span)
     ctx.interp.define(cell.name, cell)
     return cell
+
+
+def _reads_itself(e: GrlError, role: str, name: str) -> GrlError:
+    """`(define-signal x (+ x 1))` before x is declared: the name is unbound only because
+    its own definition reads it, so say that (at the reference) rather than `unbound
+    variable: x`; any other error as it is."""
+    if not e.message.startswith(f"unbound variable: {name}"):
+        return e
+    rest = e.message.removeprefix(f"unbound variable: {name}")
+    if rest and not rest.startswith(" (did you mean"):
+        return e  # a longer name that begins with this one
+    return fail(
+        f"define-{role} {name}: a signal cannot read itself in its own definition "
+        f"(for feedback, declare it first with (define-signal {name}) and read it "
+        f"through a state element, as in (previous {name} 0))"
+    ).located(e.span)
 
 
 def _make_definition(role: str, name: str, v: object, span) -> object:

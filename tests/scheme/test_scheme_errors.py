@@ -104,6 +104,18 @@ def test_unbound_variable_names_the_variable(err):
     assert e.span.end_col - e.span.col == len("surely-undefined-name")
 
 
+@pytest.mark.parametrize("args", ["1", "1 2 3 4 5"])  # the shaped call nodes and the general one
+def test_an_unbound_procedure_name_suggests_the_close_one(err, args):
+    e = err(f"\n(define (square-it x) (* x x))\n(sqaure-it {args})")
+    assert e.message == "unbound variable: sqaure-it (did you mean square-it?)"
+    assert (e.span.line, e.span.col) == (3, 1)
+
+
+def test_an_unbound_procedure_name_far_from_every_name_gets_no_suggestion(err):
+    e = err("\n(zzqqxx 1)")
+    assert e.message == "unbound variable: zzqqxx"
+
+
 def test_wrong_number_of_arguments_names_the_procedure_and_arity(err):
     e = err("\n(define (two-args a b) a)\n(two-args 1)")
     assert "wrong number of arguments" in e.message
