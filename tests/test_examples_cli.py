@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from grl.bundled import EXAMPLES, example_names, program_path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -28,9 +30,51 @@ def test_the_package_sees_the_examples_folder():
 def test_grl_examples_lists_each_with_its_summary(tmp_path):
     r = grl("examples", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    listed = {line.split()[0]: line for line in r.stdout.splitlines()[:-1]}
-    assert sorted(listed) == example_names()
-    assert "follow the wall on the robot's right" in listed["wall-follow"]
+    lines = r.stdout.splitlines()[:-1]
+    apart = lines.index('libraries, for (include "NAME.grl") in a program, not run by themselves:')
+    programs = {line.split()[0]: line for line in lines[:apart]}
+    libraries = {line.split()[0]: line for line in lines[apart + 1 :]}
+    assert sorted([*programs, *libraries]) == example_names()
+    assert list(libraries) == ["go-to"]  # it defines no output: patrol and fetch include it
+    assert "follow the wall on the robot's right" in programs["wall-follow"]
+
+
+@pytest.mark.slow
+def test_every_listed_program_runs_in_the_simulator(tmp_path):
+    r = grl("examples", cwd=tmp_path)
+    lines = r.stdout.splitlines()
+    apart = next(i for i, line in enumerate(lines) if line.startswith("libraries"))
+    for name in (line.split()[0] for line in lines[:apart]):
+        r = grl("sim", name, "--seconds", "1", "--quiet", cwd=tmp_path)
+        assert r.returncode == 0, (name, r.stderr)
+
+
+@pytest.mark.slow
+def test_a_library_is_not_run_by_itself(tmp_path):
+    r = grl("sim", "go-to", cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stderr == (
+        "error: go-to is a library of the bundled examples, used by fetch and patrol: it "
+        "defines no output, so it is not run by itself; include it in a program with "
+        '(include "go-to.grl")\n'
+    )
+    (tmp_path / "go-to.grl").write_text("(define-output base (rt-vector 0.0 0.0))\n")
+    r = grl("sim", "go-to.grl", "--seconds", "1", "--quiet", cwd=tmp_path)  # the user's own file
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.slow
+def test_a_misspelt_example_name_suggests_the_bundled_one(tmp_path):
+    for text in ("patroll", "patroll.grl"):
+        r = grl("sim", text, cwd=tmp_path)
+        assert r.returncode == 1
+        assert r.stderr == (
+            f"error: cannot read {text}: no such file, nor a bundled example of that name "
+            "(did you mean patrol? grl examples lists them)\n"
+        )
+    r = grl("sim", "zzqqxx", cwd=tmp_path)  # nothing close: the reader's own words
+    assert r.returncode == 1
+    assert r.stderr == "error: cannot read zzqqxx: No such file or directory\n"
 
 
 def test_an_example_runs_by_name_from_any_folder(tmp_path):
@@ -52,8 +96,13 @@ def test_copy_writes_them_and_keeps_the_users_edits(tmp_path):
     (tmp_path / "out" / "wander.grl").write_text("; mine\n")
     r = grl("examples", "--copy", "out", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.startswith(f"copied {len(example_names()) - 1} examples into out")
+    copied = len(example_names()) + 1 - 1  # the .grl files and tour.ipynb, not wander.grl
+    assert r.stdout == (
+        f"copied {copied} files (the examples and the tour notebook) into out "
+        "(1 already there were kept)\n"
+    )
     assert (tmp_path / "out" / "wander.grl").read_text() == "; mine\n"
-    assert (tmp_path / "out" / "patrol.grl").read_text() == (
-        ROOT / "examples" / "patrol.grl"
-    ).read_text()
+    for name in ("patrol.grl", "go-to.grl", "tour.ipynb"):
+        assert (tmp_path / "out" / name).read_bytes() == (ROOT / "examples" / name).read_bytes()
+    r = grl("check", "out/patrol.grl", cwd=tmp_path)  # the copy's include finds its go-to.grl
+    assert r.returncode == 0, r.stderr
