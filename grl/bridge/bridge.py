@@ -1,4 +1,5 @@
-"""The Bridge: a host that runs a program on a ROS 2 robot over Zenoh.
+"""The Bridge: a host that runs a program on a ROS 2 robot, over one of the middlewares
+of grl.bridge.middleware (zenoh-bridge unless told otherwise).
 
 Each cycle reads the latest message of each input's topic and publishes the outputs
 after the cycle. Because this moves real machines, the rules of SPEC §10.1 hold
@@ -11,9 +12,12 @@ false) when
 - a cycle fails, or the bridge closes (the end of a run, Ctrl-C, any exit),
 - no cycle has published for a while (a paused REPL): then every 100 ms.
 
-A malformed message (not CDR, the wrong type, a NaN reading) never reaches the
+A malformed message (not CDR, the wrong type, the wrong length) never reaches the
 program: it is counted, the first of each topic is reported, and the input keeps its
-previous value (so a topic sending only bad messages goes stale).
+previous value (so a topic sending only bad messages goes stale). A message with no
+valid reading (an all-NaN scan, one with no ranges, a NaN Range) is a failed sensor:
+counted, and it does not refresh the input, which goes stale after its `stale_ms`
+like a silent topic (reported then as a failed sensor).
 """
 
 from __future__ import annotations
@@ -28,9 +32,10 @@ from typing import TYPE_CHECKING
 from grl.errors import GrlError
 
 from . import messages
-from .convert import InputReader, OutputWriter
+from .convert import InputReader, NoReading, OutputWriter
 from .profile import Profile, load_profile
-from .session import open_session, topic_key, zenoh_message
+from .middleware import COMMAND_QOS, SENSOR_QOS, Middleware, check_node_name, middleware_for
+from .session import ros_name, topic_key, zenoh_message
 
 if TYPE_CHECKING:
     from grl import Runtime
@@ -49,17 +54,23 @@ class _Topic:
         self.last: float | None = None  # time.monotonic() of the last good message
         self.messages = 0
         self.malformed = 0
+        self.failed = 0  # messages with no valid reading (a failed sensor)
+        self.failing = False  # the last message had no valid reading
         self.stale = False
         self.stale_times = 0
+        self.stale_why = "messages"  # what the robot waits for while the topic is stale
         self.subscriber = None
 
 
 class Bridge:
     """Connects a Runtime to a robot: `profile` says which topic carries which input
-    and output; `session_or_endpoints` is an open zenoh.Session (left open on close),
-    endpoints to connect to (a string or a list), or {"connect": [...], "listen":
-    [...]}. Checks the profile against the program before it opens anything. With
-    `wait`, a robot that is not up yet is waited for (reported once)."""
+    and output; `session_or_endpoints` is an open zenoh.Session or Transport (left open
+    on close), endpoints to connect to (a string or a list), or {"connect": [...],
+    "listen": [...]}. `middleware` (a name or an entry of grl.bridge.middleware) is what
+    the robot speaks, zenoh-bridge by default; `domain` and `node_name` are grl's ROS
+    domain and node name on the native middlewares. Checks the profile against the
+    program before it opens anything. With `wait`, a robot that is not up yet is waited
+    for (reported once)."""
 
     def __init__(
         self,
@@ -71,6 +82,9 @@ class Bridge:
         report: Callable[[str], None] | None = None,
         scout: bool = False,
         wait: bool = False,
+        middleware: str | Middleware | None = None,
+        domain: int = 0,
+        node_name: str = "grl",
     ) -> None:
         self.rt = runtime
         self.profile = profile if isinstance(profile, Profile) else load_profile(profile)
@@ -92,9 +106,20 @@ class Bridge:
         self._last_publish = time.monotonic()
         self._started = time.monotonic()
         self._bind()
-        self._owned = not hasattr(session_or_endpoints, "declare_subscriber")
-        self.session = (
-            _session(session_or_endpoints, scout, self.report if wait else None)
+        check_node_name(node_name)
+        entry = middleware_for(middleware or "zenoh-bridge", {})
+        self._owned = not hasattr(session_or_endpoints, "publishers_of")
+        self.transport = (
+            _transport(
+                entry,
+                session_or_endpoints,
+                scout=scout,
+                wait=self.report if wait else None,
+                domain=domain,
+                namespace=self.namespace,
+                node_name=node_name,
+                report=self.report,
+            )
             if self._owned
             else session_or_endpoints
         )
@@ -169,20 +194,29 @@ class Bridge:
             t.readers = [r for r in self.readers.values() if r.map.topic == t.topic]
             if t.subscriber is None and t.readers:
                 t.subscriber = self._call(
-                    lambda t=t: self.session.declare_subscriber(
-                        topic_key(t.topic, self.namespace), lambda s, t=t: self._receive(t, s)
+                    lambda t=t: self.transport.subscriber(
+                        ros_name(t.topic, self.namespace),
+                        t.msgtype,
+                        SENSOR_QOS,  # a best-effort reader takes reliable writers too
+                        lambda data, t=t: self._receive(t, data),
                     )
                 )
         for w in self.writers.values():
             key = topic_key(w.map.topic, self.namespace)
             if key not in self._publishers:
-                self._publishers[key] = self._call(lambda k=key: self.session.declare_publisher(k))
+                self._publishers[key] = self._call(
+                    lambda w=w: self.transport.publisher(
+                        ros_name(w.map.topic, self.namespace), w.map.msgtype, COMMAND_QOS
+                    )
+                )
 
     def _call(self, declare: Callable[[], object]) -> object:
         try:
             return declare()
-        except Exception as e:  # noqa: BLE001  (zenoh's own error class, from its module)
-            raise GrlError(f"Zenoh refused: {zenoh_message(e)}") from None
+        except GrlError:
+            raise
+        except Exception as e:  # noqa: BLE001  (the middleware's own error class)
+            raise GrlError(f"{self.transport.name} refused: {zenoh_message(e)}") from None
 
     def mapping(self) -> list[str]:
         """What travels where: `sonar <- scan (sensor_msgs/msg/LaserScan)`."""
@@ -193,11 +227,15 @@ class Bridge:
 
     # --- messages in ---------------------------------------------------------------------
 
-    def _receive(self, t: _Topic, sample: object) -> None:
-        """A message of topic `t` (in Zenoh's thread): the inputs it carries, or a count."""
+    def _receive(self, t: _Topic, data: bytes) -> None:
+        """A message of topic `t` (in the middleware's thread): its inputs, or a count."""
         try:
-            message = messages.decode(sample.payload.to_bytes(), t.msgtype)
+            message = messages.decode(data, t.msgtype)
             values = [(r.map.name, r.value(message)) for r in t.readers]
+        except NoReading:  # a failed sensor: the input is not refreshed, so it goes stale
+            t.failed += 1
+            t.failing = True
+            return
         except Exception as e:  # noqa: BLE001  (nothing a peer sends may stop the bridge)
             t.malformed += 1
             if t.malformed == 1:
@@ -210,6 +248,7 @@ class Bridge:
         for name, v in values:
             self.latest[name] = v
         t.last = time.monotonic()
+        t.failing = False
         t.messages += 1
 
     def _name(self, t: _Topic) -> str:
@@ -231,18 +270,26 @@ class Bridge:
             if age > t.stale_s and not t.stale:
                 t.stale = True
                 t.stale_times += 1
-                self.report(
-                    f"{self._name(t)}: "
-                    + (
+                if t.failing:
+                    what = "valid readings"
+                    why = (
+                        f"no valid reading for {t.stale_s * 1000:g} ms "
+                        f"(a failed sensor: {t.failed} messages with none)"
+                    )
+                else:
+                    what = "messages"
+                    why = (
                         "no message yet"
                         if t.last is None
                         else f"no message for {t.stale_s * 1000:g} ms"
                     )
-                    + ": the robot gets zero commands until messages come"
+                t.stale_why = what
+                self.report(
+                    f"{self._name(t)}: {why}: the robot gets zero commands until {what} come"
                 )
             elif t.stale and t.last is not None and age <= t.stale_s:
                 t.stale = False
-                self.report(f"{self._name(t)}: messages again: the program drives")
+                self.report(f"{self._name(t)}: {t.stale_why} again: the program drives")
         return any_stale
 
     # --- commands out --------------------------------------------------------------------
@@ -357,8 +404,8 @@ class Bridge:
                 _quietly(t.subscriber.undeclare)
         for p in self._publishers.values():
             _quietly(p.undeclare)
-        if self._owned and getattr(self, "session", None) is not None:
-            _quietly(self.session.close)
+        if self._owned and getattr(self, "transport", None) is not None:
+            _quietly(self.transport.close)
 
     def __enter__(self) -> Bridge:
         return self
@@ -381,26 +428,30 @@ class Bridge:
             if t.readers:
                 lines.append(
                     f"{self._name(t)}: {t.messages} messages, "
-                    f"{t.malformed} malformed, stale {t.stale_times} times"
+                    f"{t.malformed} malformed, {t.failed} with no valid reading, "
+                    f"stale {t.stale_times} times"
                 )
         outs = ", ".join(topic_key(w.map.topic, self.namespace) for w in self.writers.values())
         lines.append(f"commands sent: {self.sent} to {outs}, zero commands: {self.zeros}")
         return lines
 
 
-def _session(spec: object, scout: bool, wait: Callable[[str], None] | None) -> object:
+def _transport(entry: Middleware, spec: object, **options: object) -> object:
+    """The transport of `entry` on a host's zenoh.Session or on endpoints."""
+    if hasattr(spec, "declare_subscriber"):  # the host's Zenoh session, left open
+        return entry.open(session=spec, **options)
     if isinstance(spec, str):
         spec = [spec]
     if isinstance(spec, Mapping):
         unknown = set(spec) - {"connect", "listen"}
         if unknown:
             raise GrlError(f"endpoints are given as connect and listen, not {sorted(unknown)}")
-        return open_session(
-            list(spec.get("connect", ())), list(spec.get("listen", ())), scout, wait
-        )
-    if isinstance(spec, Sequence):
-        return open_session(list(spec), (), scout, wait)
-    raise GrlError(f"a bridge needs a zenoh.Session or endpoints, not {spec!r}")
+        connect, listen = list(spec.get("connect", ())), list(spec.get("listen", ()))
+    elif isinstance(spec, Sequence):
+        connect, listen = list(spec), []
+    else:
+        raise GrlError(f"a bridge needs a zenoh.Session, a Transport or endpoints, not {spec!r}")
+    return entry.open(connect=connect, listen=listen, session=None, **options)
 
 
 def _quietly(fn: Callable[[], object]) -> None:

@@ -3,9 +3,11 @@
 `InputReader` and `OutputWriter` are a profile's mappings bound to one program:
 binding checks that the field can carry the signal's value (a LaserScan's sectors
 into a vector of numbers, a Bool into a boolean), so a mismatch is refused before
-anything runs, at the profile's file:line. A message that cannot become a value (a
-NaN reading, the wrong length) raises GrlError; the bridge counts it and keeps the
-input's previous value.
+anything runs, at the profile's file:line. A message that cannot become a value (the
+wrong length) raises GrlError; the bridge counts it and keeps the input's previous
+value. A message that holds no valid reading (a NaN range, a scan with every range
+NaN or out of range, or no ranges at all) raises NoReading: a failed sensor, which
+the bridge does not let refresh the input, so it goes stale (SPEC §10.1).
 
 Readings follow REP 117: in a range, +inf means nothing in range (the cap, `max`),
 -inf means too close (0), NaN is an invalid reading.
@@ -25,6 +27,10 @@ from .messages import DTYPES, Leaf
 from .profile import InputMap, OutputMap
 
 TAU = 2 * math.pi
+
+
+class NoReading(GrlError):
+    """A message with no valid reading in it: a failed sensor, not a value."""
 
 
 def _kind(value: object) -> tuple[str, tuple]:
@@ -112,7 +118,7 @@ class InputReader:
 
     def _bounded(self, v):
         if np.any(np.isnan(v)):
-            raise GrlError(f"{'.'.join(self.map.path)} is not a number (NaN)")
+            raise NoReading(f"{'.'.join(self.map.path)} is not a number (NaN)")
         if self.map.low is not None or self.map.high is not None:
             v = np.clip(v, self.map.low, self.map.high)
         return v
@@ -131,6 +137,12 @@ class InputReader:
         low = float(scan.range_min) if math.isfinite(scan.range_min) else 0.0
         high = float(scan.range_max) if math.isfinite(scan.range_max) else math.inf
         valid = ~np.isnan(ranges) & (np.isinf(ranges) | ((ranges >= low) & (ranges <= high)))
+        if not valid.any():  # nothing seen at all is a failed sensor, not a wall at the rim
+            raise NoReading(
+                "the scan has no ranges"
+                if ranges.size == 0
+                else f"none of the scan's {ranges.size} ranges is valid"
+            )
         top = m.high if m.high is not None else math.inf
         with np.errstate(invalid="ignore"):
             v = ranges * m.scale + m.offset
@@ -139,13 +151,14 @@ class InputReader:
             v = np.where(np.isinf(ranges), v, np.clip(v, m.low, m.high))
         out = np.full(n, math.inf)
         np.minimum.at(out, sector[valid], v[valid])
-        out[np.bincount(sector[valid], minlength=n) == 0] = 0.0  # no valid reading: the safe side
+        # a sector with no valid reading in a scan that has some: an obstacle at the rim
+        out[np.bincount(sector[valid], minlength=n) == 0] = 0.0
         return out
 
     def _distance(self, point: object) -> float:
         x, y = float(point.x), float(point.y)
         if not (math.isfinite(x) and math.isfinite(y)):
-            raise GrlError("the position is not finite")
+            raise NoReading("the position is not finite")
         if self._last is not None:
             self.total += math.hypot(x - self._last[0], y - self._last[1]) * self.map.scale
         self._last = (x, y)
@@ -155,7 +168,7 @@ class InputReader:
 def _yaw(q: object) -> float:
     x, y, z, w = (float(q.x), float(q.y), float(q.z), float(q.w))
     if not all(map(math.isfinite, (x, y, z, w))) or x == y == z == w == 0.0:
-        raise GrlError("the orientation is not a rotation (a NaN, inf or zero quaternion)")
+        raise NoReading("the orientation is not a rotation (a NaN, inf or zero quaternion)")
     yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)) % TAU
     return 0.0 if yaw >= TAU else yaw  # -1e-17 % 2pi rounds to 2pi
 

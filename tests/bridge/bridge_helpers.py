@@ -173,6 +173,31 @@ class Peer:
         self.session.close()
 
 
+class Feed:
+    """Publishes the latest scan and odometry (if any) every 50 ms until paused or stopped."""
+
+    def __init__(self, peer, scan, odom=None) -> None:
+        self.peer, self.scan, self.odom = peer, scan, odom
+        self.running = threading.Event()
+        self.done = threading.Event()
+        self.last = 0.0
+        self.thread = threading.Thread(target=self._main, daemon=True)
+        self.thread.start()
+
+    def _main(self) -> None:
+        while not self.done.is_set():
+            if self.running.wait(0.05):
+                self.peer.put("scan", self.scan, "sensor_msgs/msg/LaserScan")
+                if self.odom is not None:
+                    self.peer.put("odom", self.odom, "nav_msgs/msg/Odometry")
+                self.last = time.monotonic()
+                time.sleep(0.05)
+
+    def stop(self) -> None:
+        self.done.set()
+        self.thread.join(timeout=5)
+
+
 # --- messages, built with rosbags' own classes -------------------------------------
 
 

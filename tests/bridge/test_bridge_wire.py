@@ -6,12 +6,20 @@ from __future__ import annotations
 
 import math
 import signal
-import threading
 import time
 
 import numpy as np
 import pytest
-from bridge_helpers import STORE, TURTLEBOT, endpoint, float64, is_zero, laser_scan, odometry
+from bridge_helpers import (
+    STORE,
+    TURTLEBOT,
+    Feed,
+    endpoint,
+    float64,
+    is_zero,
+    laser_scan,
+    odometry,
+)
 
 TWIST = "geometry_msgs/msg/Twist"
 ARRAY = "std_msgs/msg/Float64MultiArray"
@@ -82,30 +90,6 @@ def expected_sonar(
                 found.append(min(max(r * 1000.0 - 200.0, 0.0), 3000.0))
         out.append(min(found) if found else 0.0)
     return out
-
-
-class Feed:
-    """Publishes the latest scan and odometry every 50 ms until paused or stopped."""
-
-    def __init__(self, peer, scan, odom) -> None:
-        self.peer, self.scan, self.odom = peer, scan, odom
-        self.running = threading.Event()
-        self.done = threading.Event()
-        self.last = 0.0
-        self.thread = threading.Thread(target=self._main, daemon=True)
-        self.thread.start()
-
-    def _main(self) -> None:
-        while not self.done.is_set():
-            if self.running.wait(0.05):
-                self.peer.put("scan", self.scan, "sensor_msgs/msg/LaserScan")
-                self.peer.put("odom", self.odom, "nav_msgs/msg/Odometry")
-                self.last = time.monotonic()
-                time.sleep(0.05)
-
-    def stop(self) -> None:
-        self.done.set()
-        self.thread.join(timeout=5)
 
 
 @pytest.fixture
@@ -193,13 +177,14 @@ def test_malformed_messages_are_counted_and_never_used(echo):
     data = bytes(STORE.serialize_cdr(good, "sensor_msgs/msg/LaserScan"))
     for bad in (b"garbage", b"\x00\x07\x00\x00" + data[4:], data[:-12], b""):
         p.put_raw("scan", bad)
-    p.put("odom", odometry(math.nan, 0.0, 0.0), "nav_msgs/msg/Odometry")  # a NaN reading
+    p.put("odom", odometry(math.nan, 0.0, 0.0), "nav_msgs/msg/Odometry")  # no valid reading
     time.sleep(0.5)
     twist = p.wait("cmd_vel", TWIST, driving)
     assert twist.angular.z == pytest.approx(1.5, abs=1e-9)  # the NaN x never arrived
     assert bridge.finish(interrupt=True) == 0
     assert "scan: a malformed message, not used" in bridge.stderr
-    assert "odom: a malformed message, not used" in bridge.stderr
+    assert "odom: a malformed message" not in bridge.stderr  # a failed reading, counted
+    assert "odom: " in bridge.stdout and " 1 with no valid reading" in bridge.stdout
     assert "4 malformed" in bridge.stdout  # scan's
     assert "Traceback" not in bridge.stderr
 
