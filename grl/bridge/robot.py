@@ -1,11 +1,14 @@
-"""`grl robot`: the simulated robot served as a ROS 2 robot over Zenoh, in real time.
+"""`grl robot`: the simulated robot served as a ROS 2 robot, in real time, over any of the
+middlewares of grl.bridge.middleware.
 
 It publishes what a TurtleBot does: `scan` (sensor_msgs/msg/LaserScan, 360 beams
 from the centre, metres), `odom` (nav_msgs/msg/Odometry: the pose in the world's
 frame in metres, the heading as a quaternion, the speeds) and `bumper`
 (std_msgs/msg/Bool), and it obeys `cmd_vel` (geometry_msgs/msg/Twist). Like most
 bases it stops when cmd_vel has been silent for half a second, and a command that
-is not finite stops it rather than being clamped into a speed.
+is not finite stops it rather than being clamped into a speed. The QoS are a TurtleBot
+driver's: the scan and the bumper best effort, depth 5 (sensor data); odom and cmd_vel
+reliable, depth 10 (turtlebot3_node's).
 """
 
 from __future__ import annotations
@@ -20,10 +23,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from grl.errors import GrlError
-from grl.sim import Robot, World
+from grl.sim import ClosestApproach, Robot, World
 
 from . import messages
-from .session import topic_key
+from .middleware import COMMAND_QOS, SENSOR_QOS, Transport
+from .session import ZenohBridge, ros_name, topic_key
 
 if TYPE_CHECKING:
     import zenoh
@@ -31,15 +35,22 @@ if TYPE_CHECKING:
 BEAMS = 360
 RANGE_MIN, RANGE_MAX = 0.12, 3.5  # metres, as a TurtleBot's LDS-01 reports
 COMMAND_TIMEOUT = 0.5  # seconds without cmd_vel before the base stops
+TOPICS = {  # what the robot serves: topic -> (type, QoS)
+    "scan": ("sensor_msgs/msg/LaserScan", SENSOR_QOS),
+    "odom": ("nav_msgs/msg/Odometry", COMMAND_QOS),
+    "bumper": ("std_msgs/msg/Bool", SENSOR_QOS),
+    "cmd_vel": ("geometry_msgs/msg/Twist", COMMAND_QOS),
+}
 
 
 class RobotServer:
-    """A simulated robot in `world` on an open Zenoh session."""
+    """A simulated robot in `world` on an open Transport (or a Zenoh session, served as
+    zenoh-bridge-ros2dds would)."""
 
     def __init__(
         self,
         world: World,
-        session: zenoh.Session,
+        session: Transport | zenoh.Session,
         namespace: str = "",
         rate: float = 20.0,
         report: Callable[[str], None] | None = None,
@@ -48,7 +59,7 @@ class RobotServer:
             raise GrlError(f"--rate must be positive, not {rate:g}")
         self.world = world
         self.robot = Robot(*world.start)
-        self.session = session
+        self.transport = session if hasattr(session, "publishers_of") else ZenohBridge(session)
         self.namespace = namespace.strip("/")
         self.rate = rate
         self.report = report or (lambda text: print(text, file=sys.stderr, flush=True))
@@ -69,21 +80,24 @@ class RobotServer:
         self._odom.header.frame_id, self._odom.child_frame_id = "odom", "base_footprint"
         self._bumper = messages.new_message("std_msgs/msg/Bool")
         self.keys = {t: topic_key(t, self.namespace) for t in ("scan", "odom", "bumper", "cmd_vel")}
+        names = {t: ros_name(t, self.namespace) for t in TOPICS}
         self._pubs = {
-            t: session.declare_publisher(self.keys[t]) for t in ("scan", "odom", "bumper")
+            t: self.transport.publisher(names[t], *TOPICS[t]) for t in ("scan", "odom", "bumper")
         }
-        self._sub = session.declare_subscriber(self.keys["cmd_vel"], self._receive)
+        self._sub = self.transport.subscriber(names["cmd_vel"], *TOPICS["cmd_vel"], self._receive)
         # after each publish, (its number from 0, seconds since the start): a live view
         # or recording of the robot (grl robot --foxglove/--record, grl.observe)
         self.watchers: list[Callable[[int, float], None]] = []
         self.readings: np.ndarray | None = None  # the last scan, mm from the centre
         self.published = 0
         self._start = time.monotonic()
+        self.approach = ClosestApproach()  # the summary's closest approach to a wall
+        self.approach.update(world, self.robot, 0.0)
 
-    def _receive(self, sample: zenoh.Sample) -> None:
-        """A cmd_vel (in Zenoh's thread)."""
+    def _receive(self, data: bytes) -> None:
+        """A cmd_vel (in the middleware's thread)."""
         try:
-            twist = messages.decode(sample.payload.to_bytes(), "geometry_msgs/msg/Twist")
+            twist = messages.decode(data, "geometry_msgs/msg/Twist")
             rotation, translation = float(twist.angular.z), float(twist.linear.x) * 1000.0
         except Exception as e:  # noqa: BLE001  (nothing a peer sends may stop the robot)
             self._bad(e)
@@ -113,6 +127,7 @@ class RobotServer:
         odometer = r.odometer
         r.drive(self.world, rotation, translation, dt)
         moved = r.odometer - odometer
+        self.approach.update(self.world, r, time.monotonic() - self._start)
         self._speeds = (
             math.copysign(moved / dt, translation) if dt > 0 else 0.0,
             max(-r.max_turn, min(r.max_turn, rotation)),
@@ -135,12 +150,8 @@ class RobotServer:
         odom.twist.twist.angular.z = self._speeds[1]
         odom.header.stamp = scan.header.stamp
         self._bumper.data = bool(r.bumper)
-        for topic, message, msgtype in (
-            ("scan", scan, "sensor_msgs/msg/LaserScan"),
-            ("odom", odom, "nav_msgs/msg/Odometry"),
-            ("bumper", self._bumper, "std_msgs/msg/Bool"),
-        ):
-            self._pubs[topic].put(messages.encode(message, msgtype))
+        for topic, message in (("scan", scan), ("odom", odom), ("bumper", self._bumper)):
+            self._pubs[topic].put(messages.encode(message, TOPICS[topic][0]))
         for watcher in self.watchers:
             watcher(self.published, time.monotonic() - self._start)
         self.published += 1
@@ -182,6 +193,7 @@ class RobotServer:
             f"in world {self.world.name}",
             f"distance driven: {r.odometer:.0f} mm",
             f"collisions: {r.collisions}",
+            self.approach.line(),
             f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
             f"{self.keys['cmd_vel']}: {self.commands} commands, {self.malformed} malformed",
         ]

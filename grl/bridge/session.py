@@ -1,9 +1,11 @@
-"""Zenoh sessions and key expressions, as zenoh-bridge-ros2dds names ROS 2 topics.
+"""Zenoh sessions, and the zenoh-bridge middleware: ROS 2 topics as zenoh-bridge-ros2dds
+names them on Zenoh.
 
 A topic `/cmd_vel` is the key `cmd_vel`; under a namespace `robot1` it is
-`robot1/cmd_vel`, so several robots share one network. A session connects to or
-listens on the endpoints it is given and nothing else: multicast scouting is off
-unless asked for, and with no `listen` endpoint it opens no port.
+`robot1/cmd_vel`, so several robots share one network; the payload is the CDR message,
+nothing attached. A session connects to or listens on the endpoints it is given and
+nothing else: multicast scouting is off unless asked for, and with no `listen`
+endpoint it opens no port.
 
 `zenoh` is imported only here, and only when a session is opened, so the rest of
 grl runs without the `ros` extra.
@@ -18,6 +20,8 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 from grl.errors import GrlError
+
+from .presence import Presence
 
 if TYPE_CHECKING:
     import zenoh
@@ -71,6 +75,11 @@ def topic_key(topic: str, namespace: str = "") -> str:
     return f"{ns}/{key}" if ns else key
 
 
+def ros_name(topic: str, namespace: str = "") -> str:
+    """The fully qualified ROS name of a topic under a namespace: `/robot1/cmd_vel`."""
+    return "/" + topic_key(topic, namespace)
+
+
 def open_session(
     connect: Sequence[str] = (),
     listen: Sequence[str] = (),
@@ -113,3 +122,76 @@ def zenoh_message(e: Exception) -> str:
     text = re.sub(r" at /\S+\.rs:\d+\.?", "", str(e))
     m = re.search(r'msg: "(.*?)"', text)  # a configuration error wraps the sentence
     return (m.group(1) if m else text).strip()
+
+
+class ZenohBridge:
+    """The zenoh-bridge transport (grl.bridge.middleware.Transport) on a Zenoh session,
+    closed with the transport only if `owned`."""
+
+    name = "zenoh-bridge"
+
+    def __init__(self, session: zenoh.Session, owned: bool = False) -> None:
+        self.session = session
+        self.owned = owned
+        self.failed = 0  # messages whose delivery raised (the callback's own bug)
+        self.presence: Presence | None = None  # the other publishers heard (presence.py)
+
+    def publisher(self, topic: str, msgtype: str, qos: object) -> _Named:
+        # each sample names this session, so another grl sees who commands (presence.py)
+        return _Named(self.session.declare_publisher(topic_key(topic)), self._presence())
+
+    def subscriber(
+        self, topic: str, msgtype: str, qos: object, callback: Callable[[bytes], None]
+    ) -> zenoh.Subscriber:
+        def got(sample: zenoh.Sample) -> None:
+            try:
+                callback(bytes(sample.payload.to_bytes()))
+            except Exception:  # noqa: BLE001  (nothing may raise into Zenoh's thread)
+                self.failed += 1
+
+        return self.session.declare_subscriber(topic_key(topic), got)
+
+    def publishers_of(self, topic: str) -> list[str]:
+        """The other sessions heard publishing on the topic's key within the last
+        presence.WINDOW seconds (the first call starts listening: see presence.py)."""
+        return self._presence().publishers_of(topic_key(topic))
+
+    def _presence(self) -> Presence:
+        if self.presence is None:
+            self.presence = Presence(self.session)
+        return self.presence
+
+    def close(self) -> None:
+        if self.presence is not None:
+            self.presence.close()
+        if self.owned:
+            self.session.close()
+
+
+class _Named:
+    """A Zenoh publisher whose samples carry this session's name."""
+
+    def __init__(self, publisher: zenoh.Publisher, presence: Presence) -> None:
+        self.publisher = publisher
+        self.attachment = presence.attachment
+
+    def put(self, data: bytes) -> None:
+        self.publisher.put(data, attachment=self.attachment)
+
+    def undeclare(self) -> None:
+        self.publisher.undeclare()
+
+
+def open_transport(
+    *,
+    connect: Sequence[str] = (),
+    listen: Sequence[str] = (),
+    scout: bool = False,
+    wait: Callable[[str], None] | None = None,
+    session: zenoh.Session | None = None,
+    **_ros: object,  # domain, namespace, node_name, report: nothing to zenoh-bridge-ros2dds
+) -> ZenohBridge:
+    """The zenoh-bridge middleware's entry: the host's session, or one opened here."""
+    if session is not None:
+        return ZenohBridge(session)
+    return ZenohBridge(open_session(connect, listen, scout, wait), owned=True)
