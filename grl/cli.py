@@ -37,7 +37,12 @@ def _scheme(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load(path: str, dt: float = 0.01):
+DT = 0.05
+"""Seconds per cycle unless told: grl run and grl sim (--dt), the REPL and the bridge
+(--hz 20) all run at this one rate, so a trace of `grl run` reads as the robot's would."""
+
+
+def _load(path: str, dt: float = DT):
     from grl import Runtime
 
     rt = Runtime(dt=dt)
@@ -60,9 +65,11 @@ def _run(args: argparse.Namespace) -> int:
         inputs, replay, times = read_inputs(args.inputs)
         if dt is None and len(times) > 1:
             dt = times[1] - times[0]  # the recording's own step
-    rt = _load(args.file, dt or 0.01)
+    rt = _load(args.file, dt or DT)
     if recording is not None:
         recording.check(rt, args.file)
+        for note in recording.notes:  # cut short, ...
+            print(note, file=sys.stderr)
     if args.trace:
         names = args.trace
     else:
@@ -169,6 +176,9 @@ def _sim(args: argparse.Namespace) -> int:
             if trace is not None and (csv_out or args.csv):
                 _write_trace(trace, args.csv)
     print("\n".join(sim.summary()), file=report)
+    if args.record:
+        recorded = recorder.rows if recorder is not None else rt.cycle
+        print(f"recorded {recorded} cycles to {args.record}", file=report)
     if fault is not None:
         print("stopped: the cycle failed and the robot was given the zero command", file=report)
     elif stop.by:
@@ -366,7 +376,8 @@ def parser() -> argparse.ArgumentParser:
         "--dt",
         type=_positive,
         default=None,
-        help="seconds per cycle (default 0.01, or the step of --inputs)",
+        help=f"seconds per cycle (default {DT:g}, as grl sim, grl repl and grl bridge run; "
+        "a recording given by --inputs its own step)",
     )
     r.add_argument(
         "--trace",
@@ -384,7 +395,7 @@ def parser() -> argparse.ArgumentParser:
     )
     m.add_argument("--seconds", type=_positive, default=30.0, help="simulated seconds (default 30)")
     m.add_argument("--cycles", type=_cycles, default=None, help="cycles (instead of --seconds)")
-    m.add_argument("--dt", type=_positive, default=0.05, help="seconds per cycle (default 0.05)")
+    m.add_argument("--dt", type=_positive, default=DT, help=f"seconds per cycle (default {DT:g})")
     m.add_argument(
         "--trace", type=_names, default=[], help="comma-separated signals to plot under the map"
     )

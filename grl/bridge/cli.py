@@ -26,6 +26,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         help="a bundled robot profile (turtlebot) or a TOML profile file",
     )
     _session_arguments(b, "connect")
+    _commander_arguments(b)
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument(
         "--seconds",
@@ -70,19 +71,32 @@ def robot_arguments(p: argparse.ArgumentParser) -> None:
         "(turtlebot, or a TOML file; docs/bridge.md)",
     )
     _session_arguments(p, "connect")
+    _commander_arguments(p)
+
+
+def _commander_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--shared",
+        action="store_true",
+        help="command the robot even if another commander drives it (the robot must "
+        "arbitrate; docs/bridge.md)",
+    )
 
 
 def robot_options(args: argparse.Namespace) -> dict | None:
     """The bridge's options for `grl repl`, or None without --robot."""
     if args.robot is None:
-        if args.connect or args.listen or args.namespace or args.scout:
-            raise GrlError("--connect, --listen, --namespace and --scout need --robot PROFILE")
+        if args.connect or args.listen or args.namespace or args.scout or args.shared:
+            raise GrlError(
+                "--connect, --listen, --namespace, --scout and --shared need --robot PROFILE"
+            )
         return None
     return {
         "profile": args.robot,
         **endpoints(args, "connect"),
         "namespace": args.namespace,
         "scout": args.scout,
+        "shared": args.shared,
     }
 
 
@@ -143,7 +157,14 @@ def _bridge(args: argparse.Namespace) -> int:
     rt.load(args.file)
     ends = endpoints(args, "connect")
     bridge = Bridge(
-        rt, profile, ends, namespace=args.namespace, hz=args.hz, scout=args.scout, wait=True
+        rt,
+        profile,
+        ends,
+        namespace=args.namespace,
+        hz=args.hz,
+        scout=args.scout,
+        wait=True,
+        shared=args.shared,
     )
     observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
     status = 0
@@ -168,6 +189,8 @@ def _bridge(args: argparse.Namespace) -> int:
         if observer is not None:
             observer.close()
     print("\n".join(bridge.summary()), flush=True)
+    if observer is not None and args.record:
+        print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
     return status
 
 
@@ -228,6 +251,8 @@ def _robot(args: argparse.Namespace) -> int:
             observer.close()
         session.close()
     print("\n".join(server.summary()), flush=True)
+    if observer is not None and args.record:
+        print(f"recorded {observer.cycles} cycles to {args.record}", flush=True)
     return 0
 
 

@@ -4,12 +4,13 @@ its world, the simulation loop, the picture of a run, and CSV recordings of inpu
 from grl.sim.picture import figure
 from grl.sim.picture import save as save_picture
 from grl.sim.recording import Recorder, read_inputs
-from grl.sim.robot import Robot
+from grl.sim.robot import ClosestApproach, Robot
 from grl.sim.simulation import Simulation
 from grl.sim.world import World, load_world
 
 __all__ = [
     "Robot",
+    "ClosestApproach",
     "Simulation",
     "World",
     "load_world",

@@ -22,11 +22,13 @@ class Recorder:
             raise GrlError(f"cannot write {path}: {e.strerror}") from None
         self.writer = csv.writer(self.file)
         self.writer.writerow(["cycle", "time", *names])
+        self.rows = 0  # cycles recorded
 
     def record(self, cycle: int, time: float, values: dict) -> None:
         self.writer.writerow(
             [cycle, repr(round(time, 9)), *(write_string(v) for v in values.values())]
         )
+        self.rows += 1
 
     def close(self) -> None:
         self.file.close()

@@ -79,3 +79,23 @@ class Robot:
             self.x, self.y = nx, ny
             self.odometer += abs(v) * dt
         self.bumper = hit
+
+
+class ClosestApproach:
+    """The closest a robot's rim came to any wall or obstacle in a run, and when: the
+    line `closest approach: 212 mm at 41.3 s` of a host's summary (0 mm is contact)."""
+
+    def __init__(self) -> None:
+        self.distance = math.inf
+        self.time = 0.0
+
+    def update(self, world: World, robot: Robot, time: float) -> None:
+        """Measure the robot where it is now, `time` seconds into the run."""
+        d = max(0.0, world.distance(robot.x, robot.y) - robot.radius)
+        if d < self.distance:
+            self.distance, self.time = d, time
+
+    def line(self) -> str:
+        if not math.isfinite(self.distance):
+            return "closest approach: nothing in the world to approach"
+        return f"closest approach: {self.distance:.0f} mm at {self.time:.1f} s"

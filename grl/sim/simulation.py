@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from grl import GroupValue, Runtime
 from grl.errors import GrlError
 
-from .robot import Robot
+from .robot import ClosestApproach, Robot
 from .world import World
 
 SENSORS = ("sonar", "bumper", "odometer", "pose-x", "pose-y", "heading")
@@ -50,6 +50,8 @@ class Simulation:
         self.command = (0.0, 0.0)  # the (rotation, translation) the robot was last given
         self.faults = 0  # failed cycles, each answered with the zero command
         self.readings = None  # the sonar of the last cycle (what a viewer draws)
+        self.approach = ClosestApproach()
+        self.approach.update(world, self.robot, 0.0)
         runtime.require_finite("base")
         self.relink()
 
@@ -88,6 +90,7 @@ class Simulation:
         self.command = (base["rotation"], base["translation"])
         self.robot.drive(self.world, *self.command, self.rt.dt)
         self.cycles += 1
+        self.approach.update(self.world, self.robot, self.cycles * self.rt.dt)
         if self.behaviors is None:
             self.behaviors = [n for n in self.rt.names() if _is_behavior(self.rt, n)]
         driver = self._driver(base)
@@ -165,6 +168,7 @@ class Simulation:
             f"in world {self.world.name}",
             f"distance driven: {r.odometer:.0f} mm",
             f"collisions: {r.collisions}",
+            self.approach.line(),
             f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
         ]
         if self.driving and self.cycles:

@@ -59,6 +59,23 @@ class World:
             best = np.minimum(best, t.min(axis=1))
         return best
 
+    def distance(self, x: float, y: float) -> float:
+        """How far (x, y) is from the nearest wall or obstacle's edge (negative inside
+        an obstacle)."""
+        best = np.inf
+        if len(self.walls):
+            x1, y1, x2, y2 = (self.walls[:, i] for i in range(4))
+            ex, ey = x2 - x1, y2 - y1
+            length2 = ex * ex + ey * ey
+            with np.errstate(divide="ignore", invalid="ignore"):
+                u = np.clip(((x - x1) * ex + (y - y1) * ey) / length2, 0.0, 1.0)
+            u = np.where(length2 > 0, u, 0.0)
+            best = float(np.sqrt(np.min((x1 + u * ex - x) ** 2 + (y1 + u * ey - y) ** 2)))
+        if len(self.obstacles):
+            cx, cy, r = (self.obstacles[:, i] for i in range(3))
+            best = min(best, float(np.min(np.hypot(cx - x, cy - y) - r)))
+        return best
+
     def collides(self, x: float, y: float, radius: float) -> bool:
         """Whether a disc of `radius` at (x, y) touches a wall or an obstacle."""
         if len(self.walls):

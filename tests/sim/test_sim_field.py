@@ -52,3 +52,92 @@ def test_ctrl_c_on_a_long_run_keeps_the_summary_the_picture_and_the_recording(tm
     assert f"picture: {picture}" in out
     with rec.open() as f:
         assert len(list(csv.reader(f))) == cycles + 1  # the header, a row per cycle that ran
+
+
+def sim(capsys, *args: str) -> tuple[int, str, str]:
+    """`grl sim ARGS` in this process: (status, standard output, standard error)."""
+    from grl.cli import main
+
+    status = main(["sim", *args, "--quiet"])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+STRAIGHT = """
+(define-input sonar (make-vector 16 3000.0))
+(define-signal right (vector-ref sonar 12))
+(define-output base (rt-vector 0.0 300.0))
+"""
+
+
+@pytest.fixture
+def straight(tmp_path) -> str:
+    """A program that drives straight ahead at 300 mm/s (in the arena: from (2000, 2000)
+    toward the wall at x = 4000)."""
+    path = tmp_path / "straight.grl"
+    path.write_text(STRAIGHT)
+    return str(path)
+
+
+def test_the_summary_gives_the_closest_approach_beside_the_collisions(capsys, straight):
+    status, out, err = sim(capsys, straight, "--cycles", "100")
+    assert status == 0, err
+    lines = out.splitlines()
+    # 100 cycles of 0.05 s at 300 mm/s: the centre at x 3500, its rim 300 mm from the wall
+    at = lines.index("collisions: 0")
+    assert lines[at + 1] == "closest approach: 300 mm at 5.0 s"
+
+
+def test_the_closest_approach_is_the_least_over_the_run_not_the_last(capsys, tmp_path):
+    program = tmp_path / "there-and-back.grl"
+    program.write_text(
+        "(define-output base (rt-vector 0.0 (if (< time 5.0) 300.0 -300.0)))\n"
+    )  # out to 300 mm from the wall at t = 5 s, then back
+    status, out, err = sim(capsys, str(program), "--cycles", "160")
+    assert status == 0, err
+    assert "closest approach: 300 mm at 5.0 s" in out.splitlines()
+
+
+def test_a_recording_says_where_it_went_and_how_many_cycles(capsys, tmp_path):
+    rec = tmp_path / "run.csv"
+    status, out, err = sim(capsys, "obstacle", "--cycles", "120", "--record", str(rec))
+    assert status == 0, err
+    assert f"recorded 120 cycles to {rec}" in out.splitlines()
+    assert len(rec.read_text().splitlines()) == 121
+
+
+def test_an_mcap_recording_says_where_it_went(capsys, tmp_path):
+    pytest.importorskip("mcap")
+    rec = tmp_path / "run.mcap"
+    status, out, err = sim(capsys, "obstacle", "--cycles", "40", "--record", str(rec))
+    assert status == 0, err
+    assert f"recorded 40 cycles to {rec}" in out.splitlines()
+    from grl.observe import read_recording
+
+    assert len(read_recording(str(rec)).cycles) == 40
+
+
+@pytest.mark.slow
+def test_grl_robot_gives_the_closest_approach_and_its_recording(tmp_path):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    rec = tmp_path / "robot.mcap"
+    r = subprocess.run(
+        [sys.executable, "-m", "grl", "robot", "--listen", f"tcp/127.0.0.1:{port}"]
+        + ["--seconds", "1", "--record", str(rec)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    # no commander: the robot stands at the arena's middle, its rim 1800 mm from each wall
+    at = lines.index("collisions: 0")
+    assert lines[at + 1] == "closest approach: 1800 mm at 0.0 s"
+    (recorded,) = [line for line in lines if line.startswith("recorded ")]
+    assert re.fullmatch(rf"recorded \d+ cycles to {re.escape(str(rec))}", recorded)
+    assert rec.stat().st_size > 0
