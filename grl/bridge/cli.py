@@ -26,7 +26,6 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         help="a bundled robot profile (turtlebot) or a TOML profile file",
     )
     _session_arguments(b, "connect")
-    _commander_arguments(b)
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument(
         "--seconds",
@@ -71,32 +70,19 @@ def robot_arguments(p: argparse.ArgumentParser) -> None:
         "(turtlebot, or a TOML file; docs/bridge.md)",
     )
     _session_arguments(p, "connect")
-    _commander_arguments(p)
-
-
-def _commander_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--shared",
-        action="store_true",
-        help="command the robot even if another commander drives it (the robot must "
-        "arbitrate; docs/bridge.md)",
-    )
 
 
 def robot_options(args: argparse.Namespace) -> dict | None:
     """The bridge's options for `grl repl`, or None without --robot."""
     if args.robot is None:
-        if args.connect or args.listen or args.namespace or args.scout or args.shared:
-            raise GrlError(
-                "--connect, --listen, --namespace, --scout and --shared need --robot PROFILE"
-            )
+        if args.connect or args.listen or args.namespace or args.scout:
+            raise GrlError("--connect, --listen, --namespace and --scout need --robot PROFILE")
         return None
     return {
         "profile": args.robot,
         **endpoints(args, "connect"),
         "namespace": args.namespace,
         "scout": args.scout,
-        "shared": args.shared,
     }
 
 
@@ -157,14 +143,7 @@ def _bridge(args: argparse.Namespace) -> int:
     rt.load(args.file)
     ends = endpoints(args, "connect")
     bridge = Bridge(
-        rt,
-        profile,
-        ends,
-        namespace=args.namespace,
-        hz=args.hz,
-        scout=args.scout,
-        wait=True,
-        shared=args.shared,
+        rt, profile, ends, namespace=args.namespace, hz=args.hz, scout=args.scout, wait=True
     )
     observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
     status = 0
