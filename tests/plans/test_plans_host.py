@@ -167,10 +167,10 @@ def test_grl_run_traces_the_worked_example(tmp_path):
     assert r.stdout.splitlines() == [
         "cycle,time,p,ra,r",
         "0,0.0,#t,#f,0",
-        "1,0.01,#t,#t,0",
-        "2,0.02,#t,#f,0",
-        "3,0.03,#t,#f,0",
-        "4,0.04,#f,#f,1",
+        "1,0.05,#t,#t,0",
+        "2,0.1,#t,#f,0",
+        "3,0.15,#t,#f,0",
+        "4,0.2,#f,#f,1",
     ]
 
 

@@ -61,14 +61,14 @@ def test_run_writes_floats_the_scheme_way(tmp_path):
     assert r.stdout.splitlines() == [
         "cycle,time,tiny,big",
         "0,0.0,1.5e-7,1.0e21",
-        "1,0.01,1.5e-7,2.0e21",
+        "1,0.05,1.5e-7,2.0e21",
     ]
 
 
 def test_run_integrator_values_stay_exact(tmp_path):
     src = tmp_path / "i.grl"
     src.write_text("(define-signal i (integrator 1 0.0))\n")
-    r = grl("run", str(src), "--cycles", "100", "--trace", "i")
+    r = grl("run", str(src), "--cycles", "100", "--dt", "0.01", "--trace", "i")
     assert r.returncode == 0, r.stderr
     got = [row[2] for row in rows(r.stdout)[1:]]
     assert got == [repr(k * 0.01) for k in range(100)]
@@ -91,7 +91,7 @@ def test_run_writes_values_in_scheme_syntax(tmp_path):
     assert r.stdout.splitlines() == [
         "cycle,time,v,close,n,half,s,base",
         "0,0.0,#(0 2),#(#f #t #t),3,0.5,fast,(rt-vector 0.8 0.0)",
-        "1,0.01,#(1 2),#(#f #t #t),3,0.5,fast,(rt-vector 0.8 0.0)",
+        "1,0.05,#(1 2),#(#f #t #t),3,0.5,fast,(rt-vector 0.8 0.0)",
     ]
 
 
@@ -111,12 +111,30 @@ def test_run_with_dt(tmp_path):
     assert r.stdout.splitlines() == ["cycle,time,i", "0,0.0,1.0", "1,0.5,2.0", "2,1.0,3.0"]
 
 
+def test_run_default_dt_is_the_other_hosts_one(tmp_path):
+    # grl run steps as grl sim, the REPL (20 Hz) and the bridge do: 0.05 s a cycle
+    src = tmp_path / "clock.grl"
+    src.write_text("(define-signal i (integrator 1 0.0))\n")
+    r = grl("run", str(src), "--cycles", "3", "--trace", "dt,i")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == [
+        "cycle,time,dt,i",
+        "0,0.0,0.05,0.0",
+        "1,0.05,0.05,0.05",
+        "2,0.1,0.05,0.1",
+    ]
+    from grl.cli import parser
+
+    sim = parser().parse_args(["sim", str(src)])
+    assert sim.dt == 0.05
+
+
 def test_run_reports_a_failing_cycle_with_its_location(tmp_path):
     src = tmp_path / "fail.grl"
     src.write_text("\n(define (f x) (if (> x 1) (car x) x))\n(define-signal y ((lift f) cycle))\n")
     r = grl("run", str(src), "--cycles", "5", "--trace", "y")
     assert r.returncode == 1
-    assert r.stdout.splitlines() == ["cycle,time,y", "0,0.0,0", "1,0.01,1"]
+    assert r.stdout.splitlines() == ["cycle,time,y", "0,0.0,0", "1,0.05,1"]
     assert r.stderr.startswith(f"{src}:3:1: run-time error: cycle 2")
     assert "Traceback" not in r.stderr
 
