@@ -8,8 +8,11 @@ for cycle. The file is read with `mcap` (the reference reader), imported only he
 from __future__ import annotations
 
 import json
+import math
 
 from grl.errors import GrlError, InputError
+
+from .records import RecordFile
 
 INPUTS = "/grl/inputs/"
 
@@ -24,6 +27,7 @@ class Recording:
         self.metadata = metadata
         self.names = names
         self.cycles = cycles
+        self.notes: list[str] = []  # one line each, for standard error: cut short, ...
 
     @property
     def dt(self) -> float | None:
@@ -63,43 +67,87 @@ class Recording:
 
 
 def read_recording(path: str) -> Recording:
-    """Read the grl metadata and the input channels of an MCAP file."""
+    """Read the grl metadata and the input channels of an MCAP file: a damaged file is a
+    located GrlError; one cut short gives the complete cycles it holds, and says so."""
     try:
-        from mcap.exceptions import McapError
-        from mcap.reader import make_reader
+        import mcap  # noqa: F401
     except ImportError:
         raise GrlError(
             "replaying an MCAP recording needs mcap: pip install 'grl[observe]'"
         ) from None
-    try:
-        f = open(path, "rb")  # noqa: SIM115
-    except OSError as e:
-        raise GrlError(f"cannot read {path}: {e.strerror}") from None
-    with f:
-        try:
-            reader = make_reader(f)
-            metadata: dict[str, str] = {}
-            for m in reader.iter_metadata():
-                if m.name == "grl":
-                    metadata = dict(m.metadata)
-            if not metadata:
-                raise GrlError(f"{path}: not a grl recording (no grl metadata)")
-            by_cycle: dict[int, dict[str, object]] = {}
-            for _, channel, message in reader.iter_messages(log_time_order=True):
-                if channel.topic.startswith(INPUTS):
-                    body = json.loads(message.data)
-                    by_cycle.setdefault(body["cycle"], {})[channel.topic[len(INPUTS) :]] = body[
-                        "value"
-                    ]
-        except (McapError, ValueError, KeyError, EOFError) as e:
-            raise GrlError(f"{path}: not a readable MCAP recording ({e})") from None
-    try:
-        names = json.loads(metadata.get("inputs", "[]"))
-    except ValueError:
-        names = []
+    from mcap.records import Channel, Message, Metadata
+
+    file = RecordFile(path)
+    metadata: dict[str, dict[str, str]] = {}
+    topics: dict[int, str] = {}  # channel id: input name
+    by_cycle: dict[int, dict[str, object]] = {}
+    for record in file.records():
+        if isinstance(record, Metadata):
+            metadata[record.name] = dict(record.metadata)
+        elif isinstance(record, Channel):
+            if record.topic.startswith(INPUTS):
+                topics[record.id] = record.topic[len(INPUTS) :]
+        elif isinstance(record, Message) and record.channel_id in topics:
+            name = topics[record.channel_id]
+            cycle, value = _input_message(path, name, record.data)
+            by_cycle.setdefault(cycle, {})[name] = value
+    meta = metadata.get("grl")
+    if meta is None:
+        if file.cut is not None:
+            raise GrlError(f"{path}: cut short before its grl metadata ({file.cut})")
+        raise GrlError(f"{path}: not a grl recording (no grl metadata)")
+    names = _metadata_list(path, meta, "inputs")
+    _metadata_dt(path, meta)
     cycles = [by_cycle[k] for k in sorted(by_cycle)]
+    cut = file.cut
+    if cut is None and "grl.end" not in metadata:
+        cut = "it has no grl.end record: its host stopped without finishing it"
+    if cut is not None:  # the cycles after the last complete one were being written
+        while cycles and any(n not in cycles[-1] for n in names):
+            cycles.pop()
+        if not cycles:
+            raise GrlError(f"{path}: cut short before its first complete cycle ({cut})")
     for k, c in enumerate(cycles):
         missing = [n for n in names if n not in c]
         if missing:
             raise GrlError(f"{path}: cycle {k} has no value for {', '.join(missing)}")
-    return Recording(path, metadata, names, cycles)
+    recording = Recording(path, meta, names, cycles)
+    if cut is not None:
+        recording.notes.append(
+            f"note: {path} was cut short ({cut}): replaying the {len(cycles)} complete "
+            f"cycle{'' if len(cycles) == 1 else 's'} it holds"
+        )
+    return recording
+
+
+def _input_message(path: str, name: str, data: bytes) -> tuple[int, object]:
+    """(cycle, value) of a message on /grl/inputs/NAME."""
+    try:
+        body = json.loads(data)
+        cycle, value = body["cycle"], body["value"]
+    except (ValueError, TypeError, KeyError):
+        raise GrlError(
+            f"{path}: damaged: a message on {INPUTS}{name} is not a grl value message"
+        ) from None
+    if type(cycle) is not int or cycle < 0:
+        raise GrlError(f"{path}: damaged: a message on {INPUTS}{name} has no cycle number")
+    return cycle, value
+
+
+def _metadata_list(path: str, meta: dict[str, str], key: str) -> list[str]:
+    try:
+        names = json.loads(meta.get(key, "[]"))
+    except ValueError:
+        names = None
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise GrlError(f"{path}: damaged: its grl metadata's {key} is not a list of names")
+    return names
+
+
+def _metadata_dt(path: str, meta: dict[str, str]) -> None:
+    try:
+        dt = float(meta["dt"])
+    except (KeyError, ValueError):
+        dt = math.nan
+    if not (math.isfinite(dt) and dt > 0):
+        raise GrlError(f"{path}: damaged: its grl metadata's dt is not a positive number")

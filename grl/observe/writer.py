@@ -29,6 +29,7 @@ from .encode import CYCLE, encoder, make_channel, plans_body, plans_message
 from .values import message_head, value_body
 
 HEADER = struct.Struct("<I")
+CHUNK = 64 * 1024  # uncompressed bytes a chunk of the file holds: some 3 s of wall-follow
 
 
 def read_batches(stream):
@@ -76,12 +77,13 @@ def main() -> int:
         from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
         context = foxglove.Context()
-        # lz4: cheaper than zstd, so the writer keeps up with a fast run
+        # lz4: cheaper than zstd, so the writer keeps up with a fast run; chunks of
+        # CHUNK bytes, so a writer that dies (a power cut) loses at most the last one
         writer = foxglove.open_mcap(
             path,
             allow_overwrite=True,
             context=context,
-            writer_options=MCAPWriteOptions(compression=MCAPCompression.Lz4),
+            writer_options=MCAPWriteOptions(compression=MCAPCompression.Lz4, chunk_size=CHUNK),
         )
         writer.write_metadata("grl", metadata)
     except Exception as e:  # noqa: BLE001  (told to the host, which reports it)

@@ -118,5 +118,5 @@ def test_not_a_recording(tmp_path):
     bad.write_bytes(b"not an mcap file at all")
     r = grl("run", str(EXAMPLES / "patrol.grl"), "--inputs", str(bad))
     assert r.returncode == 1
-    assert f"{bad}: not a readable MCAP recording" in r.stderr
+    assert r.stderr == f"error: {bad}: not an MCAP file (it does not start as one does)\n"
     assert "Traceback" not in r.stderr
