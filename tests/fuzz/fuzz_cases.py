@@ -39,6 +39,7 @@ import sys
 import time
 from collections.abc import Callable
 from contextlib import contextmanager, redirect_stderr, redirect_stdout
+from functools import cache
 
 import numpy as np
 
@@ -135,15 +136,33 @@ def _frames(tb, last: int = 30) -> list[str]:
     while tb is not None:
         entries.append((tb.tb_frame.f_code, tb.tb_lineno))
         tb = tb.tb_next
-    out = []
-    for code, line in entries[-last:]:
-        name = code.co_filename.replace("\\", "/")
-        if "/grl/" in name:
-            name = "grl/" + name.rsplit("/grl/", 1)[1]
-        elif "/tests/" in name:
-            name = "tests/" + name.rsplit("/tests/", 1)[1]
-        out.append(f"{name}:{line} in {code.co_name}")
-    return out
+    return [
+        f"{_short(code.co_filename)}:{line} in {code.co_name}" for code, line in entries[-last:]
+    ]
+
+
+@cache
+def _roots() -> tuple[tuple[str, str], ...]:
+    """(folder, name) of the grl package this process imported and of the tests: a frame's
+    file is named from them by where it is, not by a `/grl/` in its path, which any
+    checkout in a folder named grl has (`/src/grl/tests/...` is tests/, not grl/)."""
+    import grl
+
+    package = os.path.dirname(os.path.realpath(grl.__file__))
+    tests = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    return ((package, "grl"), (tests, "tests"))
+
+
+def _short(filename: str) -> str:
+    """`grl/runtime/runtime.py` for a file of the package, `tests/...` for a test's, and
+    anything else (`<string>`, generated code, the standard library) as it is."""
+    if filename.startswith("<"):
+        return filename
+    path = os.path.realpath(filename)
+    for folder, name in _roots():
+        if path.startswith(folder + os.sep):
+            return name + "/" + os.path.relpath(path, folder).replace(os.sep, "/")
+    return filename.replace("\\", "/")
 
 
 def _escape(e: BaseException) -> dict:

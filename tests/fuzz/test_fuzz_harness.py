@@ -224,3 +224,44 @@ def test_a_failure_is_reduced_to_the_forms_that_still_fail(pool):
     assert "noise" not in small and "(lift flaky)" in small
     [again] = pool.run([{**given, "text": small}])
     assert signature(again) == signature(result)
+
+
+def test_a_frame_is_grls_by_where_its_file_is_not_by_a_folder_named_grl():
+    from fuzz_cases import _short
+
+    import grl.runtime.runtime
+
+    assert _short(grl.runtime.runtime.__file__) == "grl/runtime/runtime.py"
+    assert _short(__file__) == "tests/fuzz/test_fuzz_harness.py"
+    elsewhere = "/src/grl/tests/fuzz/fuzz_cases.py"  # another checkout, in a folder named grl
+    assert _short(elsewhere) == elsewhere
+    assert _short("<string>") == "<string>"
+
+
+@pytest.mark.slow
+def test_an_escape_is_told_apart_in_a_checkout_named_grl(tmp_path):
+    # the harness itself run from a folder named grl: its own frames are not grl's, so the
+    # escape's signature is the code that raised, as in any other checkout
+    import json
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    here = tmp_path / "grl" / "tests" / "fuzz"
+    here.mkdir(parents=True)
+    shutil.copy(Path(__file__).with_name("fuzz_cases.py"), here)
+    script = (
+        "import json, sys\n"
+        f"sys.path.insert(0, {str(here)!r})\n"
+        "import fuzz_cases\n"
+        f"r = fuzz_cases.run_case({case('exec', 'raise ValueError(1)')!r}, lambda p: None)\n"
+        "sys.__stdout__.write(json.dumps(r))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, cwd=here
+    )
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    assert result["status"] == "escape", result
+    assert result["signature"] == "ValueError from <string> in <module>", result
