@@ -319,7 +319,7 @@ def _node_code(
             fn_name = f"__f{n.order}"
             fn = getattr(n.fn, "compute", n.fn)
             ns[fn_name] = support.no_rationals(fn) if n.op in ("/", "exact", "expt") else fn
-        expr = operators.code(n.op, args, infos, n.shape, fn_name)
+        expr = operators.code(n.op, args, infos, n.shape, fn_name, n.fn)
         if id(n) in folds:  # a single-use temporary: part of its reader's line (folding.py)
             code[id(n)] = expr
             return None

@@ -256,8 +256,33 @@ def truth(expr: str, info: ArgInfo) -> str:
     return f"__np.ones({info.shape}, dtype=bool)"
 
 
-def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: str) -> str:
-    """The Python expression for `op` applied to argument expressions `args`."""
+NUMPY_FOLDS = {"+": "__vsum", "*": "__vprod", "min": "__vmin", "max": "__vmax"}
+"""The support function of a vector-reduce whose procedure is one of these primitives
+(the procedure object itself, not another procedure of the same name): the same left
+fold, computed by numpy (support.py)."""
+
+
+def numpy_fold(fn: object) -> str | None:
+    """The support function computing `(vector-reduce fn init v)`, or None: `fn` is
+    then a procedure the fold calls for each element."""
+    from grl.scheme.primitives import PRIMITIVES
+
+    for name, support in NUMPY_FOLDS.items():
+        if fn is PRIMITIVES.get(name):
+            return support
+    return None
+
+
+def code(
+    op: str,
+    args: list[str],
+    infos: list[ArgInfo],
+    shape: tuple,
+    fn_name: str,
+    fn: object = None,
+) -> str:
+    """The Python expression for `op` applied to argument expressions `args` (`fn`: the
+    node's procedure, `fn_name` what the code calls it)."""
     vec = bool(shape) or any(i.shape for i in infos)
     n = len(args)
     if op in ("+", "*") and n >= 1:
@@ -377,6 +402,9 @@ def code(op: str, args: list[str], infos: list[ArgInfo], shape: tuple, fn_name: 
     if op == "vector":
         return f"__np.array([{', '.join(args)}])"
     if op == "vector-reduce":
+        fold = numpy_fold(fn)
+        if fold is not None:
+            return f"{fold}({args[0]}, {args[1]})"
         return f"__vreduce({fn_name}, {args[0]}, {args[1]})"
     if vec and op != "call":
         # element-wise, with Python scalars; the result array gets a plain dtype

@@ -25,6 +25,10 @@ def namespace() -> dict:
         "__np": np,
         "__m": math,
         "__vreduce": vreduce,
+        "__vsum": vsum,
+        "__vprod": vprod,
+        "__vmin": vmin,
+        "__vmax": vmax,
         "__vmap": vmap,
         "__integrate": integrate,
         "__div": div,
@@ -45,6 +49,89 @@ def vreduce(op, init, v):
     for x in v.tolist():
         acc = apply_procedure(op, (acc, x))
     return run_time_result(acc, "vector-reduce's procedure", True)
+
+
+# `(vector-reduce op init v)` with op the primitive +, *, min or max: the same left fold
+# from `init` as the Scheme procedure gives, to the bit, at numpy's speed. Exact integers
+# stay exact; a fold in floats is numpy's `accumulate`, which adds (or multiplies) in
+# order as the left fold does, not numpy's pairwise `sum`, whose rounding differs. An
+# initial value or vector these do not cover (booleans, a symbol) takes the Scheme fold,
+# which gives its own error.
+
+
+def vsum(init, v):
+    """`(vector-reduce + init v)`."""
+    t, kind = type(init), v.dtype.kind
+    if not len(v) or (t is not int and t is not float) or kind not in "if":
+        return init if not len(v) else vreduce(_primitive("+"), init, v)
+    if t is int and kind == "i":
+        lo, hi = int(v.min()), int(v.max())
+        if max(hi, -lo) * len(v) < 1 << 63:  # no partial sum overflows 64 bits
+            return init + int(v.sum())
+        return init + sum(v.tolist())
+    # 0.0 + x is Scheme's float +: -0.0 becomes 0.0, which only the first term can be
+    return _accumulate(np.add, 0.0 + _to_float(init), v)
+
+
+def vprod(init, v):
+    """`(vector-reduce * init v)`."""
+    t, kind = type(init), v.dtype.kind
+    if not len(v) or (t is not int and t is not float) or kind not in "if":
+        return init if not len(v) else vreduce(_primitive("*"), init, v)
+    if t is int and kind == "i":
+        return math.prod(v.tolist(), start=init)
+    return _accumulate(np.multiply, _to_float(init), v)
+
+
+def vmin(init, v):
+    """`(vector-reduce min init v)`."""
+    return _extreme("min", init, v)
+
+
+def vmax(init, v):
+    """`(vector-reduce max init v)`."""
+    return _extreme("max", init, v)
+
+
+def _extreme(name: str, init, v):
+    # Scheme's min keeps the first of equal arguments (so the fold keeps `init`, or the
+    # first element equal to the extreme), is inexact if either argument is, and is NaN
+    # if either is NaN
+    t, kind = type(init), v.dtype.kind
+    if not len(v) or (t is not int and t is not float) or kind not in "if":
+        return init if not len(v) else vreduce(_primitive(name), init, v)
+    m = (v.min() if name == "min" else v.max()).item()
+    if t is int and kind == "i":
+        return m if (m < init if name == "min" else m > init) else init
+    first, m = _to_float(init), float(m)
+    if first != first or m != m:
+        return math.nan
+    if not (m < first if name == "min" else m > first):
+        return first
+    if m == 0.0:  # the first zero of the vector, with its sign
+        return float(v[int(np.argmax(v == 0))])
+    return m
+
+
+def _accumulate(ufunc, first: float, v) -> float:
+    out = np.empty(len(v) + 1)
+    out[0] = first
+    out[1:] = v  # an integer element as Scheme makes it inexact: correctly rounded
+    with np.errstate(all="ignore"):  # inf, nan: values, as in the Scheme fold
+        ufunc.accumulate(out, out=out)
+    return float(out[-1])
+
+
+def _to_float(x) -> float:
+    from grl.scheme.lib.numbers import to_float
+
+    return to_float(x)
+
+
+def _primitive(name: str):
+    from grl.scheme.primitives import PRIMITIVES
+
+    return PRIMITIVES[name].compute
 
 
 def integrate(s, c, y):
