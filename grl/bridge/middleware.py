@@ -129,6 +129,14 @@ register(
         endpoint="tcp/localhost:7447",
     )
 )
+register(
+    Middleware(
+        "dds",
+        "ROS 2 on DDS (Cyclone DDS; Humble, Jazzy and later): grl is a ROS node, no bridge",
+        ("rmw_cyclonedds_cpp", "rmw_fastrtps_cpp", "rmw_fastrtps_dynamic_cpp", "rmw_connextdds"),
+        lazy("grl.bridge.dds"),
+    )
+)
 
 
 def names() -> str:

@@ -1,0 +1,154 @@
+"""Test peers of the DDS tests: plain `cyclonedds`, with the ROS 2 types declared here by hand
+(not grl's generated ones), as a ROS 2 node on Cyclone DDS would have them.
+
+Every participant is made under tests/conftest.py's loopback CYCLONEDDS_URI and deleted
+at the end of its test (the `dds_peer` fixture of tests/bridge/conftest.py).
+"""
+
+# no `from __future__ import annotations`: cyclonedds reads the struct fields' real types
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from cyclonedds.core import Policy, Qos
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.idl import IdlStruct
+from cyclonedds.idl.types import (
+    array,
+    bounded_str,
+    float32,
+    float64,
+    int32,
+    sequence,
+    uint8,
+    uint32,
+)
+from cyclonedds.pub import DataWriter
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+from cyclonedds.util import duration
+
+
+@dataclass
+class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
+    x: float64
+    y: float64
+    z: float64
+
+
+@dataclass
+class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
+    linear: Vector3
+    angular: Vector3
+
+
+@dataclass
+class Bool(IdlStruct, typename="std_msgs::msg::dds_::Bool_"):
+    data: bool
+
+
+@dataclass
+class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
+    sec: int32
+    nanosec: uint32
+
+
+@dataclass
+class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
+    stamp: Time
+    frame_id: str
+
+
+@dataclass
+class LaserScan(IdlStruct, typename="sensor_msgs::msg::dds_::LaserScan_"):
+    header: Header
+    angle_min: float32
+    angle_max: float32
+    angle_increment: float32
+    time_increment: float32
+    scan_time: float32
+    range_min: float32
+    range_max: float32
+    ranges: sequence[float32]
+    intensities: sequence[float32]
+
+
+def discovery_types(gid_bytes: int):
+    """rmw_dds_common's Gid_, NodeEntitiesInfo_ and ParticipantEntitiesInfo_ with a Gid of
+    `gid_bytes` (16 from Iron on, 24 in Humble)."""
+
+    @dataclass
+    class Gid(IdlStruct, typename="rmw_dds_common::msg::dds_::Gid_"):
+        data: array[uint8, gid_bytes]
+
+    @dataclass
+    class NodeEntitiesInfo(IdlStruct, typename="rmw_dds_common::msg::dds_::NodeEntitiesInfo_"):
+        node_namespace: bounded_str[256]
+        node_name: bounded_str[256]
+        reader_gid_seq: sequence[Gid]
+        writer_gid_seq: sequence[Gid]
+
+    @dataclass
+    class ParticipantEntitiesInfo(
+        IdlStruct, typename="rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"
+    ):
+        gid: Gid
+        node_entities_info_seq: sequence[NodeEntitiesInfo]
+
+    return Gid, NodeEntitiesInfo, ParticipantEntitiesInfo
+
+
+def ros_qos(reliable: bool = True, depth: int = 10, transient_local: bool = False) -> Qos:
+    return Qos(
+        Policy.Reliability.Reliable(duration(seconds=1))
+        if reliable
+        else Policy.Reliability.BestEffort,
+        Policy.Durability.TransientLocal if transient_local else Policy.Durability.Volatile,
+        Policy.History.KeepLast(depth),
+    )
+
+
+class DdsPeer:
+    """One DDS participant of a test, and its readers and writers."""
+
+    def __init__(self, domain: int = 0) -> None:
+        self.participant = DomainParticipant(domain)
+        self.entities: list = []
+        self._topics: dict[str, Topic] = {}
+
+    def topic(self, name: str, struct) -> Topic:
+        if name not in self._topics:
+            self._topics[name] = Topic(self.participant, name, struct)
+        return self._topics[name]
+
+    def writer(self, name: str, struct, qos: Qos | None = None) -> DataWriter:
+        w = DataWriter(self.participant, self.topic(name, struct), qos or ros_qos())
+        self.entities.append(w)
+        return w
+
+    def reader(self, name: str, struct, qos: Qos | None = None) -> DataReader:
+        r = DataReader(self.participant, self.topic(name, struct), qos or ros_qos())
+        self.entities.append(r)
+        return r
+
+    def close(self) -> None:
+        for e in [*reversed(self.entities), *self._topics.values(), self.participant]:
+            e.__del__()  # cyclonedds deletes an entity when its object goes; now, in order
+        self.entities.clear()
+
+
+def wait_for(what: Callable[[], object], seconds: float = 10.0, every: float = 0.02):
+    """`what()` once it is true, polled for up to `seconds`; else its last value."""
+    end = time.monotonic() + seconds
+    while True:
+        got = what()
+        if got or time.monotonic() >= end:
+            return got
+        time.sleep(every)
+
+
+def matched(endpoint) -> int:
+    """How many remote endpoints a writer or reader has matched."""
+    if isinstance(endpoint, DataWriter):
+        return len(endpoint.get_matched_subscriptions())
+    return len(endpoint.get_matched_publications())
