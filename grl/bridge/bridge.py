@@ -32,9 +32,10 @@ from typing import TYPE_CHECKING
 from grl.errors import GrlError
 
 from . import messages
+from .commanders import Commanders, and_list, refusal
 from .convert import InputReader, NoReading, OutputWriter
-from .profile import Profile, load_profile
 from .middleware import COMMAND_QOS, SENSOR_QOS, Middleware, check_node_name, middleware_for
+from .profile import Profile, load_profile
 from .session import ros_name, topic_key, zenoh_message
 
 if TYPE_CHECKING:
@@ -85,8 +86,10 @@ class Bridge:
         middleware: str | Middleware | None = None,
         domain: int = 0,
         node_name: str = "grl",
+        shared: bool = False,
     ) -> None:
         self.rt = runtime
+        self.shared = shared  # other commanders of its topics allowed (--shared)
         self.profile = profile if isinstance(profile, Profile) else load_profile(profile)
         self.namespace = namespace.strip("/")
         self.hz = hz
@@ -102,12 +105,18 @@ class Bridge:
         self._publishers: dict[str, object] = {}
         self._attached = False
         self._closed = False
+        self._commanding = False  # nothing is sent before the listen for other commanders
+        self.others: dict[str, list[str]] = {}  # key -> other commanders heard in the run
         self._lock = threading.Lock()  # one publisher of a command at a time
         self._last_publish = time.monotonic()
         self._started = time.monotonic()
         self._bind()
         check_node_name(node_name)
-        entry = middleware_for(middleware or "zenoh-bridge", {})
+        entry = (
+            middleware
+            if isinstance(middleware, Middleware)
+            else middleware_for(middleware or "zenoh-bridge", {})
+        )
         self._owned = not hasattr(session_or_endpoints, "publishers_of")
         self.transport = (
             _transport(
@@ -125,9 +134,12 @@ class Bridge:
         )
         try:
             self._declare()
+            self.commanders = Commanders(self.transport, self.report)
+            self._listen()
         except BaseException:
             self.close()
             raise
+        self._commanding = True
         self._stop_hold = threading.Event()
         self._holder = threading.Thread(target=self._hold, name="grl bridge hold", daemon=True)
         self._holder.start()
@@ -197,7 +209,8 @@ class Bridge:
                     lambda t=t: self.transport.subscriber(
                         ros_name(t.topic, self.namespace),
                         t.msgtype,
-                        SENSOR_QOS,  # a best-effort reader takes reliable writers too
+                        # a best-effort reader takes reliable writers too
+                        self.profile.qos.get(t.topic, SENSOR_QOS),
                         lambda data, t=t: self._receive(t, data),
                     )
                 )
@@ -206,9 +219,53 @@ class Bridge:
             if key not in self._publishers:
                 self._publishers[key] = self._call(
                     lambda w=w: self.transport.publisher(
-                        ros_name(w.map.topic, self.namespace), w.map.msgtype, COMMAND_QOS
+                        ros_name(w.map.topic, self.namespace),
+                        w.map.msgtype,
+                        self.profile.qos.get(w.map.topic, COMMAND_QOS),
                     )
                 )
+
+    def _command_topics(self) -> dict[str, str]:
+        """The outputs' topics: fully qualified ROS name -> key."""
+        return {
+            ros_name(w.map.topic, self.namespace): topic_key(w.map.topic, self.namespace)
+            for w in self.writers.values()
+        }
+
+    def _listen(self) -> None:
+        """Before the first command: another commander heard on a topic within
+        commanders.LISTEN seconds is a refusal to start (unless shared)."""
+        topics = self._command_topics()
+        for topic, names in self.commanders.listen(list(topics)).items():
+            if not self.shared:
+                raise refusal(topics[topic], names)
+            self.others.setdefault(topics[topic], []).extend(names)
+            self.report(
+                f"{topics[topic]}: another commander already drives the robot: "
+                f"{and_list(names)} (--shared: this bridge commands too)"
+            )
+
+    def _another(self, name: str) -> bool:
+        """Whether another commander is heard on the output's topic now (each reported
+        as it comes and goes): unless shared, this bridge then sends zero commands."""
+        w = self.writers[name]
+        key = topic_key(w.map.topic, self.namespace)
+        now, new, gone = self.commanders.check(ros_name(w.map.topic, self.namespace))
+        for n in new:
+            if n not in self.others.setdefault(key, []):
+                self.others[key].append(n)
+            self.report(
+                f"{key}: another commander: {n}: "
+                + (
+                    "--shared: this bridge commands too"
+                    if self.shared
+                    else "the robot gets zero commands from this bridge while it commands"
+                )
+            )
+        for n in gone:
+            drives = not self.shared and not now
+            self.report(f"{key}: {n} is gone" + (": the program drives" if drives else ""))
+        return bool(now) and not self.shared
 
     def _call(self, declare: Callable[[], object]) -> object:
         try:
@@ -301,7 +358,8 @@ class Bridge:
             if self._closed:
                 return
             self._last_publish = now
-            if self._stale(now) or self.blocked is not None:
+            another = self._another(name)
+            if self._stale(now) or self.blocked is not None or another:
                 self._put_zero(name)
                 return
             try:
@@ -313,9 +371,10 @@ class Bridge:
             self.sent += 1
 
     def zero(self) -> None:
-        """Publish the zero command of every output."""
+        """Publish the zero command of every output (not before the bridge commands: a
+        bridge that refuses to start sends nothing to a robot another commander drives)."""
         with self._lock:
-            if self._closed:
+            if self._closed or not self._commanding:
                 return
             for name in self.writers:
                 self._put_zero(name)
@@ -433,6 +492,8 @@ class Bridge:
                 )
         outs = ", ".join(topic_key(w.map.topic, self.namespace) for w in self.writers.values())
         lines.append(f"commands sent: {self.sent} to {outs}, zero commands: {self.zeros}")
+        for key, names in self.others.items():
+            lines.append(f"{key}: other commanders heard: {and_list(names)}")
         return lines
 
 

@@ -7,11 +7,13 @@ summary, and leave the robot with a zero command; a second Ctrl-C stops at once.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from grl.errors import GrlError
 from grl.progress import stopping
 
+from .middleware import MIDDLEWARES, Middleware, check_node_name, domain_for, middleware_for
 from .session import DEFAULT_ENDPOINT
 
 
@@ -26,6 +28,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         help="a bundled robot profile (turtlebot) or a TOML profile file",
     )
     _session_arguments(b, "connect")
+    _commander_arguments(b)
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument(
         "--seconds",
@@ -70,19 +73,38 @@ def robot_arguments(p: argparse.ArgumentParser) -> None:
         "(turtlebot, or a TOML file; docs/bridge.md)",
     )
     _session_arguments(p, "connect")
+    _commander_arguments(p)
+
+
+def _commander_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--shared",
+        action="store_true",
+        help="command the robot even if another commander drives it (the robot must "
+        "arbitrate; docs/bridge.md)",
+    )
 
 
 def robot_options(args: argparse.Namespace) -> dict | None:
     """The bridge's options for `grl repl`, or None without --robot."""
     if args.robot is None:
-        if args.connect or args.listen or args.namespace or args.scout:
-            raise GrlError("--connect, --listen, --namespace and --scout need --robot PROFILE")
+        if args.connect or args.listen or args.namespace or args.scout or args.shared:
+            raise GrlError(
+                "--connect, --listen, --namespace, --scout and --shared need --robot PROFILE"
+            )
+        if args.middleware or args.domain is not None or args.node_name:
+            raise GrlError("--middleware, --domain and --node-name need --robot PROFILE")
         return None
+    ros = ros_options(args, "grl")
     return {
         "profile": args.robot,
-        **endpoints(args, "connect"),
+        **endpoints(args, "connect", ros["middleware"]),
+        "middleware": ros["middleware"].name,
+        "domain": ros["domain"],
+        "node_name": ros["node_name"],
         "namespace": args.namespace,
         "scout": args.scout,
+        "shared": args.shared,
     }
 
 
@@ -111,19 +133,72 @@ def _session_arguments(p: argparse.ArgumentParser, default: str) -> None:
     p.add_argument(
         "--scout", action="store_true", help="find peers by multicast scouting (off unless asked)"
     )
+    p.add_argument(
+        "--middleware",
+        default=None,
+        metavar="NAME",
+        help=f"what the robot speaks: {', '.join(MIDDLEWARES)} (default: the one "
+        "RMW_IMPLEMENTATION names, else zenoh-bridge; docs/bridge.md)",
+    )
+    p.add_argument(
+        "--domain",
+        type=int,
+        default=None,
+        metavar="N",
+        help="the ROS domain id on dds and rmw_zenoh (default: ROS_DOMAIN_ID, else 0)",
+    )
+    p.add_argument(
+        "--node-name",
+        default=None,
+        metavar="NAME",
+        help="grl's ROS node name on dds and rmw_zenoh (default: grl; grl robot: grl_robot)",
+    )
 
 
-def endpoints(args: argparse.Namespace, default: str) -> dict[str, list[str]]:
-    """The endpoints the user gave, or the command's default one."""
+def ros_options(args: argparse.Namespace, node_name: str) -> dict:
+    """The middleware (--middleware, else RMW_IMPLEMENTATION, else zenoh-bridge), the domain
+    and the node name, each checked against what the middleware has."""
+    entry = middleware_for(args.middleware, os.environ)
+    if not entry.domains and args.domain is not None:
+        raise GrlError(
+            f"--domain means nothing on {entry.name}: zenoh-bridge-ros2dds has the "
+            "domain of its DDS side (its own -d option)"
+        )
+    if not entry.nodes and args.node_name is not None:
+        raise GrlError(
+            f"--node-name means nothing on {entry.name}: grl is no ROS node there "
+            "(zenoh-bridge-ros2dds is)"
+        )
+    return {
+        "middleware": entry,
+        "domain": domain_for(args.domain, os.environ) if entry.domains else 0,
+        "node_name": check_node_name(args.node_name or node_name),
+    }
+
+
+def endpoints(
+    args: argparse.Namespace, default: str, entry: Middleware | None = None
+) -> dict[str, list[str]]:
+    """The endpoints the user gave, or the middleware's default one (a robot listens on
+    it where the middleware says so)."""
     connect = [e for text in args.connect for e in text.split(",") if e]
     listen = [e for text in args.listen for e in text.split(",") if e]
-    if not connect and not listen:
-        (connect if default == "connect" else listen).append(DEFAULT_ENDPOINT)
+    endpoint = DEFAULT_ENDPOINT if entry is None else entry.endpoint
+    if endpoint is None and (connect or listen):
+        raise GrlError(f"--connect and --listen mean nothing on {entry.name}: it finds its peers")
+    if not connect and not listen and endpoint is not None:
+        listens = default == "listen" and (entry is None or entry.robot_listens)
+        (listen if listens else connect).append(endpoint)
     return {"connect": connect, "listen": listen}
 
 
-def _where(ends: dict[str, list[str]], namespace: str) -> str:
+def _where(ends: dict[str, list[str]], namespace: str, ros: dict | None = None) -> str:
     parts = [f"{how} {' '.join(e)}" for how, e in ends.items() if e]
+    if ros is not None and ros["middleware"].nodes:
+        ns = namespace.strip("/")
+        node = f"/{ns}/{ros['node_name']}" if ns else f"/{ros['node_name']}"
+        parts.insert(0, f"{ros['middleware'].name}, domain {ros['domain']}, node {node}")
+        return ", ".join(parts)
     return ", ".join(parts) + (f", namespace {namespace.strip('/')}" if namespace else "")
 
 
@@ -141,15 +216,24 @@ def _bridge(args: argparse.Namespace) -> int:
     profile = load_profile(args.robot)  # a bad profile stops here, before any network
     rt = Runtime(dt=1.0 / args.hz)
     rt.load(args.file)
-    ends = endpoints(args, "connect")
+    ros = ros_options(args, "grl")
+    ends = endpoints(args, "connect", ros["middleware"])
     bridge = Bridge(
-        rt, profile, ends, namespace=args.namespace, hz=args.hz, scout=args.scout, wait=True
+        rt,
+        profile,
+        ends,
+        namespace=args.namespace,
+        hz=args.hz,
+        scout=args.scout,
+        wait=True,
+        shared=args.shared,
+        **ros,
     )
     observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
     status = 0
     try:
         print(
-            f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace)}) at "
+            f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace, ros)}) at "
             f"{args.hz:g} Hz",
             flush=True,
         )
@@ -200,25 +284,33 @@ def _robot(args: argparse.Namespace) -> int:
     from grl.sim import load_world
 
     from .robot import RobotServer
-    from .session import open_session
 
     if args.seconds is not None and not args.seconds > 0:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
     world = load_world(args.world)
-    ends = endpoints(args, "listen")
-    session = open_session(
-        ends["connect"],
-        ends["listen"],
+    ros = ros_options(args, "grl_robot")
+    ends = endpoints(args, "listen", ros["middleware"])
+
+    def tell(text: str) -> None:
+        print(text, file=sys.stderr, flush=True)
+
+    transport = ros["middleware"].open(
+        **ends,
         scout=args.scout,
-        wait=lambda text: print(text, file=sys.stderr, flush=True),
+        wait=tell,
+        session=None,
+        domain=ros["domain"],
+        namespace=args.namespace.strip("/"),
+        node_name=ros["node_name"],
+        report=tell,
     )
     observer = None
     try:
-        server = RobotServer(world, session, namespace=args.namespace, rate=args.rate)
+        server = RobotServer(world, transport, namespace=args.namespace, rate=args.rate)
         observer = _robot_observer(args, server)
         k = server.keys
         print(
-            f"robot: the simulated robot in {world.name} ({_where(ends, args.namespace)}): "
+            f"robot: the simulated robot in {world.name} ({_where(ends, args.namespace, ros)}): "
             f"publishes {k['scan']}, {k['odom']}, {k['bumper']}; obeys {k['cmd_vel']}",
             flush=True,
         )
@@ -228,7 +320,7 @@ def _robot(args: argparse.Namespace) -> int:
     finally:
         if observer is not None:
             observer.close()
-        session.close()
+        transport.close()
     print("\n".join(server.summary()), flush=True)
     if observer is not None and args.record:
         print(f"recorded {observer.cycles} cycles to {args.record}", flush=True)

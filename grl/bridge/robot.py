@@ -26,6 +26,7 @@ from grl.errors import GrlError
 from grl.sim import ClosestApproach, Robot, World
 
 from . import messages
+from .commanders import Commanders, and_list
 from .middleware import COMMAND_QOS, SENSOR_QOS, Transport
 from .session import ZenohBridge, ros_name, topic_key
 
@@ -66,6 +67,8 @@ class RobotServer:
         self.cycles = 0
         self.commands = 0
         self.malformed = 0
+        self.two = False  # two commanders heard at once: the robot stops (a fault)
+        self._commanders: Commanders | None = None  # created at the first tick
         self.seconds = 0.0
         self._command = (0.0, 0.0, -math.inf)  # rotation rad/s, translation mm/s, when
         self._speeds = (0.0, 0.0)
@@ -118,10 +121,34 @@ class RobotServer:
                 "further ones are counted"
             )
 
+    def _commanded(self) -> bool:
+        """Whether one commander at most is heard on cmd_vel (each new one reported, and
+        when it goes): two at once are a fault (SPEC §10.1), in which the robot stops."""
+        if self._commanders is None:
+            self._commanders = Commanders(self.transport, self.report)
+        names, new, gone = self._commanders.check(ros_name("cmd_vel", self.namespace))
+        key, fault = self.keys["cmd_vel"], len(names) > 1
+        if gone:
+            self.report(
+                f"{key}: {and_list(gone)} stopped commanding"
+                + (f": one commander again, {names[0]}" if self.two and len(names) == 1 else "")
+            )
+        if new:
+            if fault:
+                self.report(
+                    f"{key}: {'a second' if len(names) == 2 else 'another'} commander: "
+                    f"{and_list(names)}: the robot stops while more than one commands"
+                )
+            else:
+                self.report(f"{key}: commanded by {names[0]}")
+        self.two = fault
+        return not fault
+
     def tick(self, dt: float) -> None:
         """Drive for `dt` seconds on the latest command, then publish the sensors."""
         rotation, translation, when = self._command
-        if time.monotonic() - when > COMMAND_TIMEOUT:
+        commanded = self._commanded()  # every tick, so each commander is reported
+        if time.monotonic() - when > COMMAND_TIMEOUT or not commanded:
             rotation = translation = 0.0
         r = self.robot
         odometer = r.odometer

@@ -51,6 +51,7 @@ class Grl:
         self.out: list[str] = []
         self.err: list[str] = []
         self._lines: queue.Queue[str] = queue.Queue()
+        self._errors: queue.Queue[str] = queue.Queue()
         self._readers = [
             threading.Thread(target=self._read, args=(stream, into), daemon=True)
             for stream, into in ((self.proc.stdout, self.out), (self.proc.stderr, self.err))
@@ -61,17 +62,18 @@ class Grl:
     def _read(self, stream, into: list[str]) -> None:
         for line in stream:
             into.append(line)
-            if into is self.out:
-                self._lines.put(line)
+            (self._lines if into is self.out else self._errors).put(line)
 
-    def wait_for(self, text: str, timeout: float = 20.0) -> str:
-        """The first line of standard output holding `text` (fails after `timeout`)."""
+    def wait_for(self, text: str, timeout: float = 20.0, stderr: bool = False) -> str:
+        """The first line of standard output (or error) from now on holding `text`
+        (fails after `timeout`)."""
+        lines = self._errors if stderr else self._lines
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             try:
-                line = self._lines.get(timeout=0.1)
+                line = lines.get(timeout=0.1)
             except queue.Empty:
-                if self.proc.poll() is not None and self._lines.empty():
+                if self.proc.poll() is not None and lines.empty():
                     break
                 continue
             if text in line:
@@ -126,14 +128,19 @@ class Peer:
     def __init__(self, session) -> None:
         self.session = session
         self.received: dict[str, list[tuple[float, bytes]]] = {}
+        self.senders: dict[str, list[bytes]] = {}  # key -> each sample's attachment
         self._lock = threading.Lock()
         self._subs = []
 
     def record(self, key: str) -> None:
         def got(sample) -> None:
+            attachment = sample.attachment
             with self._lock:
                 self.received.setdefault(str(sample.key_expr), []).append(
                     (time.monotonic(), bytes(sample.payload.to_bytes()))
+                )
+                self.senders.setdefault(str(sample.key_expr), []).append(
+                    b"" if attachment is None else bytes(attachment.to_bytes())
                 )
 
         self._subs.append(self.session.declare_subscriber(key, got))
@@ -141,6 +148,14 @@ class Peer:
     def messages(self, key: str, msgtype: str) -> list:
         with self._lock:
             return [STORE.deserialize_cdr(b, msgtype) for _, b in self.received.get(key, [])]
+
+    def messages_from(self, key: str, msgtype: str, pid: int) -> list:
+        """The messages on `key` that the grl process `pid` published (its samples name
+        it: grl/bridge/presence.py)."""
+        mark = f"grl pid {pid} on ".encode()
+        with self._lock:
+            pairs = list(zip(self.received.get(key, []), self.senders.get(key, [])))
+        return [STORE.deserialize_cdr(b, msgtype) for (_, b), who in pairs if mark in who]
 
     def count(self, key: str) -> int:
         with self._lock:

@@ -1,0 +1,63 @@
+"""Two commanders on one robot are a fault (SPEC §10.1): who else publishes on a command
+topic, as the transport sees it (`Transport.publishers_of`), and what each side says.
+
+A bridge listens for `LISTEN` seconds before it commands a topic: another commander heard
+then makes it refuse to start (unless `--shared`). While it runs it checks every cycle;
+a commander that appears later is reported, and the bridge sends zero commands while it
+is heard (with `--shared` it goes on commanding). The robot side (`grl robot`) reports
+every commander it hears and stops while it hears more than one.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+from grl.errors import GrlError
+
+LISTEN = 0.5  # seconds a bridge listens for other commanders before it commands
+
+
+class Commanders:
+    """The publishers a transport hears on some topics (fully qualified ROS names), and
+    which came and went since the last look."""
+
+    def __init__(self, transport: object, report: Callable[[str], None]) -> None:
+        self.transport = transport
+        self.report = report
+        self.heard: dict[str, list[str]] = {}  # topic -> the names heard at the last check
+
+    def listen(self, topics: Sequence[str], seconds: float = LISTEN) -> dict[str, list[str]]:
+        """Listen to `topics` for up to `seconds`: the publishers heard on each (stops
+        early once one is heard)."""
+        for topic in topics:
+            self.transport.publishers_of(topic)  # the first call starts listening
+        end = time.monotonic() + seconds
+        while True:
+            found = {t: names for t in topics if (names := self.transport.publishers_of(t))}
+            if found or time.monotonic() >= end:
+                for t in topics:
+                    self.heard[t] = found.get(t, [])
+                return found
+            time.sleep(0.02)
+
+    def check(self, topic: str) -> tuple[list[str], list[str], list[str]]:
+        """(every name heard on `topic` now, the new ones, the ones gone) since the last
+        check of that topic."""
+        now = self.transport.publishers_of(topic)
+        before = self.heard.get(topic, [])
+        self.heard[topic] = now
+        return now, [n for n in now if n not in before], [n for n in before if n not in now]
+
+
+def refusal(key: str, names: Sequence[str]) -> GrlError:
+    """Why a bridge does not start commanding `key`."""
+    return GrlError(
+        f"{key}: another commander already drives the robot: {and_list(names)}; "
+        "stop it, or start this bridge with --shared"
+    )
+
+
+def and_list(names: Sequence[str]) -> str:
+    names = list(names)
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
