@@ -10,7 +10,7 @@ inline form call the primitive's own Python function every cycle.
 from __future__ import annotations
 
 from grl.errors import LinkError
-from grl.signals.lifting import INT64_MAX, INT64_MIN, short_integer
+from grl.signals.lifting import INT64_MAX, INT64_MIN, MAX_VECTOR_LENGTH, short_integer
 from grl.signals.optypes import ARITHMETIC, COMPARISONS, NODE_ARITY, PREDICATES, REDUCERS
 
 MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor"}
@@ -205,6 +205,11 @@ def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
             _check_index(op, v, start, n.const)
         return v.vtype, (n.const,)
     if op == "vector":
+        if len(args) > MAX_VECTOR_LENGTH:
+            raise LinkError(
+                f"vector: {len(args):,} elements are too many for a signal: a vector "
+                f"signal holds at most {MAX_VECTOR_LENGTH:,}"
+            )
         for a in args:
             if a.shape:
                 raise LinkError(f"vector: the element {a.label} is itself a vector")

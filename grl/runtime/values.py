@@ -13,6 +13,7 @@ from grl.compiler.generate import StateSlot, StepFunction
 from grl.compiler.network import value_type
 from grl.errors import InputError
 from grl.reader.datum import Symbol
+from grl.signals.lifting import MAX_VECTOR_LENGTH
 from grl.signals.signal import GroupType, GroupValue
 
 
@@ -130,6 +131,10 @@ def check_input(name: str, value: object, default: object) -> object:
         return value
     want_type, want_shape = value_type(default)
     if isinstance(value, (list, tuple)):
+        if len(value) > MAX_VECTOR_LENGTH:  # longer than any input: not looked through
+            raise InputError(
+                f"input {name} wants {shape_words(want_shape)}, got a list of {len(value):,}"
+            )
         bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
         if any(bools) and not all(bools):
             raise InputError(f"input {name}: a vector cannot mix booleans and numbers: {value!r}")

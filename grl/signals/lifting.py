@@ -23,12 +23,21 @@ INT64_MIN, INT64_MAX = -(1 << 63), (1 << 63) - 1
 
 RUNTIME_VALUE_TYPES = (bool, int, float, Symbol, np.ndarray, np.bool_, np.integer, np.floating)
 
+MAX_VECTOR_LENGTH = 1_000_000
+"""The most elements a vector signal holds: far beyond any sensor (a laser scan has a few
+thousand), so a bigger one is a mistake, refused where it is defined rather than costing
+seconds to convert and every cycle after."""
+
 
 def runtime_value(x: object, what: str = "signal") -> object:
     """A compile-time constant as a run-time value: vectors become numpy arrays."""
     if type(x) is Fraction:
         return float(x)
     if type(x) is list:
+        _check_length(len(x))
+        fast = _numbers(x)
+        if fast is not None:
+            return fast
         items = [runtime_value(e, what) for e in x]
         if items and all(type(e) is bool for e in items):
             return np.array(items, dtype=bool)
@@ -48,6 +57,8 @@ def runtime_value(x: object, what: str = "signal") -> object:
             return np.array(items, dtype=float if floats else int)
         raise LinkError(f"a vector signal must hold numbers or booleans, not {write_string(x)}")
     if isinstance(x, RUNTIME_VALUE_TYPES):
+        if type(x) is np.ndarray:
+            _check_length(x.size)
         return x
     if type(x) is MString:
         raise LinkError(
@@ -81,6 +92,11 @@ def run_time_result(r: object, who: str, scheme: bool) -> object:
     if t is Fraction:
         return float(r)
     if t is list and scheme:
+        if len(r) > MAX_VECTOR_LENGTH:  # (and not its text: millions of elements)
+            raise RunError(
+                f"{who} returned a vector of {len(r):,} elements; a vector signal holds "
+                f"at most {MAX_VECTOR_LENGTH:,}"
+            )
         try:
             return runtime_value(r)
         except LinkError:
@@ -93,6 +109,30 @@ def run_time_result(r: object, who: str, scheme: bool) -> object:
         f"{who} returned {text}, which is not a run-time value (a real number, a "
         f"boolean, a symbol or a vector of numbers or booleans){hint}"
     )
+
+
+def _check_length(n: int) -> None:
+    if n > MAX_VECTOR_LENGTH:
+        raise LinkError(
+            f"a vector of {n:,} elements is too long for a signal: a vector signal holds "
+            f"at most {MAX_VECTOR_LENGTH:,} elements (far more than any sensor gives)"
+        )
+
+
+def _numbers(x: list) -> np.ndarray | None:
+    """A list of plain numbers or booleans as runtime_value makes it, at numpy's speed
+    (a sensor's default of thousands of floats); None for anything else (a Fraction, a
+    nested list, an integer beyond 64 bits), which the element by element path takes."""
+    kinds = set(map(type, x))
+    if kinds == {bool}:
+        return np.array(x, dtype=bool)
+    if not kinds <= {int, float, bool}:
+        return None
+    if int in kinds or bool in kinds:
+        ints = x if float not in kinds else [e for e in x if type(e) is not float]
+        if ints and not (INT64_MIN <= min(ints) and max(ints) <= INT64_MAX):
+            return None
+    return np.array(x, dtype=float if float in kinds else int)
 
 
 def _fits_float(n: int) -> bool:

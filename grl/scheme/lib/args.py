@@ -19,8 +19,10 @@ def exact_nonneg(
     return x
 
 
-MAX_LENGTH = 1 << 27
-"""The largest list, vector, string or bytevector the make- procedures will build."""
+MAX_LENGTH = 1 << 24
+"""The largest list, vector, string or bytevector the make- procedures will build: a
+limit of memory (a vector of 2**24 elements is 128 MiB of references and a tenth of a
+second to make), so a typo's 100,000,000 is an error at once, not a second and 800 MB."""
 
 
 def length_arg(proc: str, k: object, position: int | None = 1) -> int:
