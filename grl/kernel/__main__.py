@@ -1,4 +1,4 @@
-"""`python -m grl.kernel -f CONNECTION_FILE`: what a kernelspec's argv runs."""
+"""`python -P -m grl.kernel -f CONNECTION_FILE`: what a kernelspec's argv runs."""
 
 from grl.kernel.kernel import main
 

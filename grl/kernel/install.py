@@ -1,7 +1,11 @@
 """`grl kernel install` and `grl kernel uninstall`: the `grl` kernelspec.
 
-The spec runs this Python (`python -m grl.kernel -f {connection_file}`), so the kernel
-sees the same grl as the command that installed it.
+The spec runs this Python (`python -P -m grl.kernel -f {connection_file}`), so the kernel
+sees the same grl as the command that installed it. Jupyter starts a kernel in the
+notebook's folder, and `python -m` would put that folder first on sys.path: a folder named
+`grl` there (a checkout of grl, the user's own project) would be imported instead of the
+installed package. `-P` (Python 3.11) leaves it off; the kernel's working folder, where
+`(load "x.grl")` looks, is still the notebook's.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ DISPLAY_NAME = "GRL"
 def spec() -> dict:
     """The kernel.json of the `grl` kernel."""
     return {
-        "argv": [sys.executable, "-m", "grl.kernel", "-f", "{connection_file}"],
+        "argv": [sys.executable, "-P", "-m", "grl.kernel", "-f", "{connection_file}"],
         "display_name": DISPLAY_NAME,
         "language": "grl",
         "interrupt_mode": "signal",

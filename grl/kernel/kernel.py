@@ -135,7 +135,7 @@ class GrlKernel(Kernel):
 
 
 def main() -> None:
-    """Start the kernel (Jupyter runs `python -m grl.kernel -f CONNECTION_FILE`)."""
+    """Start the kernel (Jupyter runs `python -P -m grl.kernel -f CONNECTION_FILE`)."""
     from grl.kernel.app import launch
 
     launch(GrlKernel)

@@ -41,12 +41,13 @@ def jupyter_home(tmp_path_factory) -> Iterator:
         yield home
 
 
-def start(name: str):
-    """A started kernel of the kernelspec `name` and a ready client."""
+def start(name: str, cwd: str | None = None):
+    """A started kernel of the kernelspec `name` (in the folder `cwd`, as Jupyter starts
+    one in its notebook's folder) and a ready client."""
     from jupyter_client.manager import KernelManager
 
     km = KernelManager(kernel_name=name, ip="127.0.0.1", transport="tcp")
-    km.start_kernel()
+    km.start_kernel(**({"cwd": cwd} if cwd else {}))
     kc = km.client()
     kc.start_channels()
     try:

@@ -8,7 +8,9 @@ import subprocess
 import sys
 import time
 
-from .conftest import TIMEOUT, run, start, text
+import pytest
+
+from .conftest import TIMEOUT, result, run, start, stop, text
 
 
 def grl(*args: str) -> subprocess.CompletedProcess:
@@ -35,7 +37,7 @@ def test_install_into_a_prefix_is_listed_and_uninstall_removes_it(jupyter_home, 
     folder = tmp_path / "share" / "jupyter" / "kernels" / "grl"
     spec = json.loads((folder / "kernel.json").read_text())
     assert spec["display_name"] == "GRL"
-    assert spec["argv"][1:3] == ["-m", "grl.kernel"]
+    assert spec["argv"][1:4] == ["-P", "-m", "grl.kernel"]
     found = kernelspecs(str(tmp_path / "share" / "jupyter"))
     assert found["grl"]["resource_dir"] == str(folder)
     done = grl("kernel", "uninstall", "--prefix", str(tmp_path))
@@ -70,3 +72,19 @@ def test_shutdown_stops_the_loop_and_the_kernel(jupyter_home):
         kc.stop_channels()
         if km.is_alive():
             km.shutdown_kernel(now=True)
+
+
+@pytest.mark.slow
+def test_a_folder_named_grl_where_the_kernel_starts_does_not_hide_grl(jupyter_home, tmp_path):
+    # Jupyter starts a kernel in the notebook's folder; a checkout or a project folder
+    # named grl there is not the package the kernelspec was installed with
+    (tmp_path / "grl").mkdir()
+    (tmp_path / "grl" / "__init__.py").write_text("raise ImportError('the wrong grl')\n")
+    (tmp_path / "here.grl").write_text("(define here 42)\n")
+    km, kc = start("grl", cwd=str(tmp_path))
+    try:
+        reply, out = run(kc, '(load "here.grl")\nhere')  # the working folder is still its own
+        assert reply["status"] == "ok", text(out)
+        assert result(out) == "42"
+    finally:
+        stop(km, kc)
