@@ -20,6 +20,7 @@ from grl.reader import Span, register_source
 
 from . import messages
 from .messages import Leaf
+from .middleware import COMMAND_QOS, SENSOR_QOS, Qos
 from .session import check_topic
 
 PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
@@ -33,8 +34,13 @@ CONVERSIONS = {
     "its x, y trace",
 }
 _TOP_KEYS = ("name", "stale_ms", "inputs", "outputs")
-_INPUT_KEYS = ("topic", "type", "field", "convert", "scale", "offset", "min", "max", "stale_ms")
-_OUTPUT_KEYS = ("topic", "type", "field", "fields", "scale")
+_INPUT_KEYS = ("topic", "type", "field", "convert", "scale", "offset", "min", "max")
+_INPUT_KEYS += ("stale_ms", "qos")
+_OUTPUT_KEYS = ("topic", "type", "field", "fields", "scale", "qos")
+# ROS 2's QoS presets a topic's `qos` may name (ros2 topic pub --qos-profile); or a table of
+# reliability, durability and depth, the rest the role's own (inputs sensor_data, outputs default)
+QOS_PRESETS = {"sensor_data": SENSOR_QOS, "default": COMMAND_QOS}
+_QOS_KEYS = ("reliability", "durability", "depth")
 
 
 @dataclass
@@ -78,6 +84,7 @@ class Profile:
     stale_ms: float
     inputs: dict[str, InputMap]
     outputs: dict[str, OutputMap]
+    qos: dict[str, Qos] = field(default_factory=dict)  # the topics whose profile sets one
 
     def topics(self) -> list[str]:
         return sorted({m.topic for m in [*self.inputs.values(), *self.outputs.values()]})
@@ -172,12 +179,82 @@ class _Reader:
                         m.name,
                         "type",
                     )
+        qos: dict[str, tuple[Qos, str]] = {}
+        for role, maps in (("inputs", inputs), ("outputs", outputs)):
+            for m in maps.values():
+                if "qos" not in m.at:
+                    continue
+                q = self.qos(
+                    data[role][m.name]["qos"],
+                    SENSOR_QOS if role == "inputs" else COMMAND_QOS,
+                    role,
+                    m.name,
+                )
+                seen_q = qos.setdefault(m.topic, (q, m.name))
+                if seen_q[0] != q:
+                    raise self.error(
+                        f"the topic {m.topic} has another qos for {seen_q[1]}: one topic, one qos",
+                        role,
+                        m.name,
+                        "qos",
+                    )
         if not inputs and not outputs:
             raise self.error(
                 "the profile maps no inputs and no outputs: add [inputs.NAME] "
                 "or [outputs.NAME] tables"
             )
-        return Profile(name, self.source, stale, inputs, outputs)
+        return Profile(
+            name, self.source, stale, inputs, outputs, {t: q for t, (q, _) in qos.items()}
+        )
+
+    def qos(self, value: object, base: Qos, *keys: str) -> Qos:
+        """A topic's `qos`: a preset's name or a table over the role's own QoS."""
+        if isinstance(value, str):
+            if value not in QOS_PRESETS:
+                raise self.error(
+                    f"unknown qos {value!r}{_did_you_mean(value, QOS_PRESETS)} (presets: "
+                    f"{', '.join(QOS_PRESETS)}; or a table of {', '.join(_QOS_KEYS)})",
+                    *keys,
+                    "qos",
+                )
+            return QOS_PRESETS[value]
+        if not isinstance(value, dict):
+            raise self.error(
+                f"qos is a preset ({', '.join(QOS_PRESETS)}) or a table "
+                '{ reliability = "reliable", durability = "volatile", depth = 10 }',
+                *keys,
+                "qos",
+            )
+        self.known(value, _QOS_KEYS, "a qos", *keys, "qos")
+        words = {
+            "reliability": ("reliable", "best_effort"),
+            "durability": ("volatile", "transient_local"),
+        }
+        for key, allowed in words.items():
+            if key in value and value[key] not in allowed:
+                raise self.error(
+                    f"{key} is {' or '.join(repr(w) for w in allowed)}, not {value[key]!r}",
+                    *keys,
+                    "qos",
+                    key,
+                )
+        depth = value.get("depth", base.depth)
+        if isinstance(depth, bool) or not isinstance(depth, int) or not 1 <= depth <= 10000:
+            raise self.error(
+                f"depth is a whole number of messages from 1 to 10000, not {depth!r}",
+                *keys,
+                "qos",
+                "depth",
+            )
+        return Qos(
+            reliable=value.get("reliability", "reliable" if base.reliable else "best_effort")
+            == "reliable",
+            transient_local=value.get(
+                "durability", "transient_local" if base.transient_local else "volatile"
+            )
+            == "transient_local",
+            depth=depth,
+        )
 
     def input(self, name: str, body: dict, stale: float) -> InputMap:
         keys = ("inputs", name)

@@ -34,3 +34,47 @@ def peer():
     yield make
     for p in made:
         p.close()
+
+
+# DDS (tests/bridge/test_dds_*.py): every participant on tests/conftest.py's loopback
+# configuration, on a domain of the test's own, closed at the end of the test
+@pytest.fixture
+def domain() -> int:
+    """A DDS domain of this test's own, so that DDS tests run at once do not meet."""
+    from dds_peers import random_domain
+
+    return random_domain()
+
+
+@pytest.fixture
+def open_dds(domain):
+    """open_dds(**options): a dds Transport on the test's domain, closed at the end."""
+    from grl.bridge import dds
+
+    made = []
+
+    def make(**options):
+        t = dds.open_transport(domain=domain, **options)
+        made.append(t)
+        return t
+
+    yield make
+    for t in made:
+        t.close()
+
+
+@pytest.fixture
+def dds_peer(domain):
+    """dds_peer(): a plain cyclonedds participant on the test's domain, closed at the end."""
+    from dds_peers import DdsPeer
+
+    made = []
+
+    def make():
+        p = DdsPeer(domain)
+        made.append(p)
+        return p
+
+    yield make
+    for p in made:
+        p.close()

@@ -6,6 +6,7 @@ at the end of its test (the `dds_peer` fixture of tests/bridge/conftest.py).
 """
 
 # no `from __future__ import annotations`: cyclonedds reads the struct fields' real types
+import random
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -135,6 +136,12 @@ class DdsPeer:
         for e in [*reversed(self.entities), *self._topics.values(), self.participant]:
             e.__del__()  # cyclonedds deletes an entity when its object goes; now, in order
         self.entities.clear()
+
+
+def random_domain() -> int:
+    """A DDS domain id for one test (1 to 232), so that two test runs on one machine (each on
+    loopback) do not hear each other."""
+    return random.randint(1, 232)
 
 
 def wait_for(what: Callable[[], object], seconds: float = 10.0, every: float = 0.02):

@@ -13,7 +13,6 @@ pytest.importorskip("cyclonedds")  # the ros extra; the test extra installs it
 
 from dds_peers import (  # noqa: E402
     Bool,
-    DdsPeer,
     Header,
     LaserScan,
     Time,
@@ -32,36 +31,6 @@ from grl.errors import GrlError  # noqa: E402
 pytestmark = pytest.mark.slow  # DDS participants open sockets (on 127.0.0.1)
 
 TWIST = "geometry_msgs/msg/Twist"
-
-
-@pytest.fixture
-def open_dds():
-    """open_dds(**options): a dds Transport, closed at the end."""
-    made = []
-
-    def make(**options):
-        t = dds.open_transport(**options)
-        made.append(t)
-        return t
-
-    yield make
-    for t in made:
-        t.close()
-
-
-@pytest.fixture
-def peer():
-    """A plain cyclonedds participant, closed at the end."""
-    made = []
-
-    def make(domain: int = 0) -> DdsPeer:
-        p = DdsPeer(domain)
-        made.append(p)
-        return p
-
-    yield make
-    for p in made:
-        p.close()
 
 
 def twist(x: float = 0.0, turn: float = 0.0) -> Twist:
@@ -84,9 +53,9 @@ def test_topic_and_node_names_as_ros_2_maps_them():
     assert dds.distro_for("kilted", {"ROS_DISTRO": "humble"}) == "kilted"
 
 
-def test_a_command_reaches_a_ros_node_and_back(open_dds, peer):
+def test_a_command_reaches_a_ros_node_and_back(open_dds, dds_peer):
     grl = open_dds()
-    p = peer()
+    p = dds_peer()
     robot_side = p.reader("rt/cmd_vel", Twist, ros_qos(reliable=True, depth=10))
     out = grl.publisher("/cmd_vel", TWIST, COMMAND_QOS)
     assert wait_for(lambda: matched(robot_side))
@@ -107,17 +76,17 @@ def test_a_command_reaches_a_ros_node_and_back(open_dds, peer):
     assert heard[0] == twist(1.5, 0.75).serialize()  # the bytes on the wire, untouched
 
 
-def test_a_namespace_is_part_of_the_dds_topic(open_dds, peer):
+def test_a_namespace_is_part_of_the_dds_topic(open_dds, dds_peer):
     grl = open_dds(namespace="robot1")
-    p = peer()
+    p = dds_peer()
     r = p.reader("rt/robot1/cmd_vel", Twist)
     grl.publisher("/robot1/cmd_vel", TWIST, COMMAND_QOS)
     assert wait_for(lambda: matched(r))
 
 
-def test_a_short_message_is_padded_as_dds_pads_it(open_dds, peer):
+def test_a_short_message_is_padded_as_dds_pads_it(open_dds, dds_peer):
     grl = open_dds()
-    p = peer()
+    p = dds_peer()
     r = p.reader("rt/bumper", Bool)
     out = grl.publisher("/bumper", "std_msgs/msg/Bool", COMMAND_QOS)
     assert wait_for(lambda: matched(r))
@@ -128,9 +97,9 @@ def test_a_short_message_is_padded_as_dds_pads_it(open_dds, peer):
     assert [s.data for s in got] == [True]
 
 
-def test_sensor_qos_hears_a_best_effort_lidar_and_a_reliable_reader_does_not(open_dds, peer):
+def test_sensor_qos_hears_a_best_effort_lidar_and_a_reliable_reader_does_not(open_dds, dds_peer):
     grl = open_dds()
-    p = peer()
+    p = dds_peer()
     lidar = p.writer("rt/scan", LaserScan, ros_qos(reliable=False, depth=5))
     strict: list[bytes] = []
     grl.subscriber("/scan", "sensor_msgs/msg/LaserScan", COMMAND_QOS, strict.append)
@@ -149,12 +118,12 @@ def test_sensor_qos_hears_a_best_effort_lidar_and_a_reliable_reader_does_not(ope
     assert matched(lidar) == 1 and not strict
 
 
-def test_grl_s_node_and_endpoints_are_on_ros_discovery_info(open_dds, peer):
+def test_grl_s_node_and_endpoints_are_on_ros_discovery_info(open_dds, dds_peer):
     grl = open_dds(node_name="pilot", namespace="robot1")
     out = grl.publisher("/robot1/cmd_vel", TWIST, COMMAND_QOS)
     sub = grl.subscriber("/robot1/scan", "sensor_msgs/msg/LaserScan", SENSOR_QOS, print)
     gid, _, info = discovery_types(16)  # jazzy, the default
-    p = peer()
+    p = dds_peer()
     ros = p.reader("ros_discovery_info", info, ros_qos(depth=100, transient_local=True))
 
     def grl_info():
@@ -175,10 +144,10 @@ def test_grl_s_node_and_endpoints_are_on_ros_discovery_info(open_dds, peer):
     del gid
 
 
-def test_humble_s_gid_holds_24_bytes(open_dds, peer):
+def test_humble_s_gid_holds_24_bytes(open_dds, dds_peer):
     grl = open_dds(distro="humble")
     _, _, info = discovery_types(24)
-    p = peer()
+    p = dds_peer()
     ros = p.reader("ros_discovery_info", info, ros_qos(depth=100, transient_local=True))
     got = wait_for(lambda: [s for s in ros.take(N=20) if s.node_entities_info_seq])
     assert got, "no 24-byte ParticipantEntitiesInfo from grl"
@@ -186,11 +155,11 @@ def test_humble_s_gid_holds_24_bytes(open_dds, peer):
     assert got[-1].node_entities_info_seq[0].node_name == "grl"
 
 
-def test_publishers_of_names_other_nodes_writers(open_dds, peer):
+def test_publishers_of_names_other_nodes_writers(open_dds, dds_peer):
     grl = open_dds()
     grl.publisher("/cmd_vel", TWIST, COMMAND_QOS)  # its own writer is not another's
     assert wait_for(lambda: grl.publishers_of("/cmd_vel"), seconds=1) == []
-    p = peer()
+    p = dds_peer()
     teleop = p.writer("rt/cmd_vel", Twist)
     anonymous = wait_for(lambda: grl.publishers_of("/cmd_vel"))
     assert anonymous == [f"a DDS writer of participant {p.participant.guid}"]
@@ -211,7 +180,7 @@ def test_publishers_of_names_other_nodes_writers(open_dds, peer):
     assert wait_for(lambda: grl.publishers_of("/cmd_vel") == [])
 
 
-def test_a_callback_s_exception_is_counted_never_raised_into_dds(open_dds, peer):
+def test_a_callback_s_exception_is_counted_never_raised_into_dds(open_dds, dds_peer):
     from cyclonedds._clayer import ddspy_write
 
     grl = open_dds()
@@ -225,7 +194,7 @@ def test_a_callback_s_exception_is_counted_never_raised_into_dds(open_dds, peer)
         heard.append(m)
 
     s = grl.subscriber("/cmd_vel", TWIST, COMMAND_QOS, drive)
-    p = peer()
+    p = dds_peer()
     w = p.writer("rt/cmd_vel", Twist)
     assert wait_for(lambda: matched(w))
     # bytes that are no Twist never reach the wire: DDS checks CDR against the type
@@ -249,11 +218,11 @@ def test_a_message_dds_refuses_is_counted_and_reported_once(open_dds):
     assert out.failed == 2
 
 
-def test_dds_needs_no_endpoints_and_checks_names():
+def test_dds_needs_no_endpoints_and_checks_names(domain):
     with pytest.raises(GrlError, match="--connect and --listen are Zenoh endpoints"):
-        dds.open_transport(connect=["tcp/127.0.0.1:7447"])
+        dds.open_transport(domain=domain, connect=["tcp/127.0.0.1:7447"])
     with pytest.raises(GrlError, match="not a ROS 2 node name"):
-        dds.open_transport(node_name="9lives")
+        dds.open_transport(domain=domain, node_name="9lives")
 
 
 def test_close_closes(open_dds):
