@@ -17,17 +17,23 @@ class RobotHost:
     """A Zenoh session to the robot, and the bridge of the session's current runtime."""
 
     def __init__(self, options: dict, hz: float, write: Callable[[str], None]) -> None:
-        from grl.bridge import load_profile, open_session
+        from grl.bridge import load_profile, open_transport
 
         self.options = options
         self.hz = hz
         self.write = write
         self.profile = load_profile(options.get("profile", "turtlebot"))
-        self.session = open_session(
-            options.get("connect", ()),
-            options.get("listen", ()),
-            options.get("scout", False),
+        self.session = open_transport(  # the middleware's connection, the bridges' in turn
+            options.get("middleware", "zenoh-bridge"),
+            connect=options.get("connect", ()),
+            listen=options.get("listen", ()),
+            scout=options.get("scout", False),
             wait=write,
+            session=None,
+            domain=options.get("domain", 0),
+            namespace=options.get("namespace", "").strip("/"),
+            node_name=options.get("node_name", "grl"),
+            report=write,
         )
         self.bridge = None
 
@@ -58,6 +64,7 @@ class RobotHost:
                 namespace=self.options.get("namespace", ""),
                 hz=self.hz,
                 report=self.write,
+                shared=self.options.get("shared", False),
             )
         self.write(
             f"the robot ({self.profile.name}) is driven now: " + "; ".join(self.bridge.mapping())

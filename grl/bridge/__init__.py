@@ -1,4 +1,5 @@
-"""A host that connects a Runtime to ROS 2 robots over Zenoh (docs/bridge.md).
+"""A host that connects a Runtime to ROS 2 robots (docs/bridge.md), over any middleware of
+grl.bridge.middleware's table (zenoh-bridge, rmw_zenoh, dds).
 
 `Bridge(runtime, profile, session_or_endpoints)` runs a program on a robot that a
 profile describes; `RobotServer` serves the simulated robot the same way (`grl
@@ -13,8 +14,13 @@ _HOMES = {
     "bundled": "profile",
     "load_profile": "profile",
     "parse_profile": "profile",
+    "Middleware": "middleware",
+    "MIDDLEWARES": "middleware",
     "RobotServer": "robot",
+    "middleware_for": "middleware",
     "open_session": "session",
+    "open_transport": "middleware",
+    "register": "middleware",
     "topic_key": "session",
 }
 
