@@ -54,6 +54,7 @@ def open_dds(domain):
     made = []
 
     def make(**options):
+        options.setdefault("distro", "jazzy")  # not the ROS_DISTRO of whoever runs the tests
         t = dds.open_transport(domain=domain, **options)
         made.append(t)
         return t

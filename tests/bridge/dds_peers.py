@@ -74,6 +74,47 @@ class LaserScan(IdlStruct, typename="sensor_msgs::msg::dds_::LaserScan_"):
     intensities: sequence[float32]
 
 
+@dataclass
+class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
+    x: float64
+    y: float64
+    z: float64
+
+
+@dataclass
+class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
+    x: float64
+    y: float64
+    z: float64
+    w: float64
+
+
+@dataclass
+class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
+    position: Point
+    orientation: Quaternion
+
+
+@dataclass
+class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovariance_"):
+    pose: Pose
+    covariance: array[float64, 36]
+
+
+@dataclass
+class TwistWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::TwistWithCovariance_"):
+    twist: Twist
+    covariance: array[float64, 36]
+
+
+@dataclass
+class Odometry(IdlStruct, typename="nav_msgs::msg::dds_::Odometry_"):
+    header: Header
+    child_frame_id: str
+    pose: PoseWithCovariance
+    twist: TwistWithCovariance
+
+
 def discovery_types(gid_bytes: int):
     """rmw_dds_common's Gid_, NodeEntitiesInfo_ and ParticipantEntitiesInfo_ with a Gid of
     `gid_bytes` (16 from Iron on, 24 in Humble)."""
@@ -159,3 +200,50 @@ def matched(endpoint) -> int:
     if isinstance(endpoint, DataWriter):
         return len(endpoint.get_matched_subscriptions())
     return len(endpoint.get_matched_publications())
+
+
+class Graph:
+    """What a ROS 2 tool learns of the graph: each node on ros_discovery_info with the topics
+    of its readers and writers (their GIDs looked up in DDS's built-in topics)."""
+
+    def __init__(self, peer: DdsPeer, gid_bytes: int = 16) -> None:
+        from cyclonedds.builtin import (
+            BuiltinDataReader,
+            BuiltinTopicDcpsPublication,
+            BuiltinTopicDcpsSubscription,
+        )
+
+        _, _, info = discovery_types(gid_bytes)
+        self.info = peer.reader(
+            "ros_discovery_info", info, ros_qos(depth=100, transient_local=True)
+        )
+        self.builtin = [
+            BuiltinDataReader(peer.participant, BuiltinTopicDcpsPublication),
+            BuiltinDataReader(peer.participant, BuiltinTopicDcpsSubscription),
+        ]
+        peer.entities += self.builtin
+        self.participants: dict[bytes, list] = {}
+        self.topics: dict[bytes, tuple[str, str]] = {}  # guid -> (topic, type)
+
+    def update(self) -> None:
+        for s in self.info.take(N=100):
+            self.participants[bytes(s.gid.data[:16])] = s.node_entities_info_seq
+        for r in self.builtin:
+            for e in r.take(N=100):
+                if e.topic_name is not None:
+                    self.topics[e.key.bytes] = (e.topic_name, e.type_name)
+
+    def node(self, full_name: str) -> dict | None:
+        """{"readers": [(topic, type)], "writers": [...]} of a node `/ns/name`, if known."""
+        self.update()
+        for nodes in self.participants.values():
+            for n in nodes:
+                if f"{n.node_namespace.rstrip('/')}/{n.node_name}" == full_name:
+                    return {
+                        kind: sorted(self.topics.get(bytes(g.data[:16]), ("?", "?")) for g in gids)
+                        for kind, gids in (
+                            ("readers", n.reader_gid_seq),
+                            ("writers", n.writer_gid_seq),
+                        )
+                    }
+        return None
