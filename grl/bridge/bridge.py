@@ -70,8 +70,8 @@ class Bridge:
     "listen": [...]}. `middleware` (a name or an entry of grl.bridge.middleware) is what
     the robot speaks, zenoh-bridge by default; `domain` and `node_name` are grl's ROS
     domain and node name on the native middlewares. Checks the profile against the
-    program before it opens anything. With `wait`, a robot that is not up yet is waited
-    for (reported once)."""
+    program before it opens anything. With `wait` (True, or at most that many seconds),
+    a robot that is not up yet is waited for (reported once; then "no robot at ...")."""
 
     def __init__(
         self,
@@ -82,7 +82,7 @@ class Bridge:
         hz: float = 20.0,
         report: Callable[[str], None] | None = None,
         scout: bool = False,
-        wait: bool = False,
+        wait: bool | float = False,
         middleware: str | Middleware | None = None,
         domain: int = 0,
         node_name: str = "grl",
@@ -123,7 +123,8 @@ class Bridge:
                 entry,
                 session_or_endpoints,
                 scout=scout,
-                wait=self.report if wait else None,
+                wait=None if wait is False or wait is None else self.report,
+                wait_s=None if wait is True or wait is False else wait,
                 domain=domain,
                 namespace=self.namespace,
                 node_name=node_name,

@@ -9,12 +9,15 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 
 from grl.errors import GrlError
 from grl.progress import stopping
 
 from .middleware import MIDDLEWARES, Middleware, check_node_name, domain_for, middleware_for
 from .session import DEFAULT_ENDPOINT
+
+WAIT = 30.0  # seconds grl bridge waits for its robot by default
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
@@ -29,6 +32,13 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     )
     _session_arguments(b, "connect")
     _commander_arguments(b)
+    b.add_argument(
+        "--wait",
+        type=float,
+        default=WAIT,
+        metavar="S",
+        help=f"wait at most this long for the robot (default {WAIT:g}; --seconds bounds it too)",
+    )
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument(
         "--seconds",
@@ -213,11 +223,14 @@ def _bridge(args: argparse.Namespace) -> int:
         raise GrlError(f"--hz must be positive, not {args.hz:g}")
     if args.seconds is not None and not args.seconds > 0:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
+    if not args.wait >= 0:
+        raise GrlError(f"--wait must be a number of seconds, 0 or more, not {args.wait:g}")
     profile = load_profile(args.robot)  # a bad profile stops here, before any network
     rt = Runtime(dt=1.0 / args.hz)
     rt.load(args.file)
     ros = ros_options(args, "grl")
     ends = endpoints(args, "connect", ros["middleware"])
+    started = time.monotonic()  # --seconds bounds the whole run, the wait included
     bridge = Bridge(
         rt,
         profile,
@@ -225,9 +238,12 @@ def _bridge(args: argparse.Namespace) -> int:
         namespace=args.namespace,
         hz=args.hz,
         scout=args.scout,
-        wait=True,
+        wait=args.wait if args.seconds is None else min(args.wait, args.seconds),
         shared=args.shared,
         **ros,
+    )
+    seconds = (
+        None if args.seconds is None else max(0.0, args.seconds - (time.monotonic() - started))
     )
     observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
     status = 0
@@ -241,7 +257,7 @@ def _bridge(args: argparse.Namespace) -> int:
             print(f"  {line}", flush=True)
         with stopping() as stop:
             try:
-                bridge.run(args.hz, args.seconds, stop)
+                bridge.run(args.hz, seconds, stop)
             except ProgramExit as e:
                 status = e.status
             except GrlError as e:  # the robot has its zero command; say why it stopped

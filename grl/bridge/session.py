@@ -85,6 +85,7 @@ def open_session(
     listen: Sequence[str] = (),
     scout: bool = False,
     wait: Callable[[str], None] | None = None,
+    wait_s: float | None = None,
 ) -> zenoh.Session:
     """A Zenoh session on exactly these endpoints (multicast scouting only if `scout`).
 
@@ -92,7 +93,8 @@ def open_session(
     the sessions that connect to it. One that only connects is a client, which reaches
     everything its router or peer reaches, and reconnects when that comes back. A
     client cannot open before its endpoint is up: without `wait` that is an error;
-    with it, `wait(sentence)` is called once and the opening retried until it works."""
+    with it, `wait(sentence)` is called once and the opening retried until it works,
+    for at most `wait_s` seconds if given (then no_robot's error)."""
     zenoh = zenoh_module()
     for e in [*connect, *listen]:
         check_endpoint(e)
@@ -105,16 +107,26 @@ def open_session(
     except zenoh.ZError as e:
         raise GrlError(f"cannot configure the Zenoh session: {zenoh_message(e)}") from None
     told = False
+    end = None if wait_s is None else time.monotonic() + wait_s
     while True:
         try:
             return zenoh.open(config)
         except zenoh.ZError as e:
             if wait is None or not str(e).startswith("Unable to connect"):
                 raise GrlError(f"cannot open the Zenoh session: {zenoh_message(e)}") from None
+        left = None if end is None else end - time.monotonic()
+        if left is not None and left <= 0:
+            raise no_robot(connect)
         if not told:
-            wait(f"waiting for {' '.join(connect)} (is the robot or router up?)")
+            bound = "" if wait_s is None else f", up to {wait_s:g} s"
+            wait(f"waiting for {' '.join(connect)} (is the robot or router up?{bound})")
             told = True
-        time.sleep(0.5)
+        time.sleep(0.5 if left is None else min(0.5, left))
+
+
+def no_robot(connect: Sequence[str]) -> GrlError:
+    """What a host says when the robot did not answer within its wait."""
+    return GrlError(f"no robot at {' '.join(connect)}: is it up?")
 
 
 def zenoh_message(e: Exception) -> str:
@@ -189,9 +201,10 @@ def open_transport(
     scout: bool = False,
     wait: Callable[[str], None] | None = None,
     session: zenoh.Session | None = None,
+    wait_s: float | None = None,
     **_ros: object,  # domain, namespace, node_name, report: nothing to zenoh-bridge-ros2dds
 ) -> ZenohBridge:
     """The zenoh-bridge middleware's entry: the host's session, or one opened here."""
     if session is not None:
         return ZenohBridge(session)
-    return ZenohBridge(open_session(connect, listen, scout, wait), owned=True)
+    return ZenohBridge(open_session(connect, listen, scout, wait, wait_s), owned=True)
