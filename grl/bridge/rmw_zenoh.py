@@ -43,7 +43,7 @@ from grl.errors import GrlError
 from . import messages
 from .idl import dds_type_name
 from .middleware import Qos
-from .session import check_endpoint, zenoh_message, zenoh_module
+from .session import check_endpoint, no_robot, zenoh_message, zenoh_module
 
 if TYPE_CHECKING:
     import zenoh
@@ -379,9 +379,11 @@ def open_session(
     listen: Sequence[str],
     scout: bool = False,
     wait: Callable[[str], None] | None = None,
+    wait_s: float | None = None,
 ) -> zenoh.Session:
-    """A Zenoh peer as rmw_zenoh's nodes open one. With `wait`, it returns once it has
-    reached a router or peer (told once while it has not)."""
+    """A Zenoh peer as rmw_zenoh's nodes open one. A peer opens whether or not its router
+    is up (and reaches it when it comes); with `wait` this returns only once it has reached
+    a router or peer (told once while it has not), waiting at most `wait_s` if given."""
     zenoh = zenoh_module()
     for e in [*connect, *listen]:
         check_endpoint(e)
@@ -395,15 +397,20 @@ def open_session(
     except zenoh.ZError as e:
         raise GrlError(f"cannot open the Zenoh session: {zenoh_message(e)}") from None
     if wait is not None and connect:
+        end = None if wait_s is None else time.monotonic() + wait_s
         told = False
         while not (list(session.info.routers_zid()) or list(session.info.peers_zid())):
+            if end is not None and time.monotonic() >= end:
+                session.close()
+                raise no_robot(connect)
             if not told:
+                bound = "" if wait_s is None else f", up to {wait_s:g} s"
                 wait(
                     f"waiting for {' '.join(connect)} (is the Zenoh router up? "
-                    "ros2 run rmw_zenoh_cpp rmw_zenohd, or zenohd)"
+                    f"ros2 run rmw_zenoh_cpp rmw_zenohd{bound})"
                 )
                 told = True
-            time.sleep(0.2)
+            time.sleep(0.1)
     return session
 
 
@@ -413,6 +420,7 @@ def open_transport(
     listen: Sequence[str] = (),
     scout: bool = False,
     wait: Callable[[str], None] | None = None,
+    wait_s: float | None = None,
     session: zenoh.Session | None = None,
     domain: int = 0,
     namespace: str = "",
@@ -426,7 +434,7 @@ def open_transport(
         return RmwZenoh(session, False, domain, namespace, node_name, report)
     if not connect and not listen:
         connect = [DEFAULT_ENDPOINT]
-    opened = open_session(connect, listen, scout, wait)
+    opened = open_session(connect, listen, scout, wait, wait_s)
     try:
         return RmwZenoh(opened, True, domain, namespace, node_name, report)
     except BaseException:
