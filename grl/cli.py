@@ -487,6 +487,9 @@ def parser() -> argparse.ArgumentParser:
     from grl.kernel.install import add_commands as add_kernel  # jupyter loaded when run
 
     add_kernel(sub)
+    from grl.testing.cli import add_commands as add_test  # grl test
+
+    add_test(sub)
     return p
 
 

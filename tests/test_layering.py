@@ -7,9 +7,9 @@ with `ast`, including those inside functions (a lazy import is still a dependenc
   even lazily: actions and plans reach them as state-machine elements
   (`grl/signals/machine.py`), and their forms as registered libraries.
 - Nothing in `grl` imports the REPL at module level.
-- Hosts (`grl.sim`, `grl.bridge`, `grl.observe`, `grl.kernel`, the REPL, `grl.cli`) use
-  only the public faces: `grl`, `grl.errors`, `grl.reader`, `grl.scheme`, `grl.sim`,
-  `grl.bridge`, `grl.observe`, the small top-level modules made for hosts
+- Hosts (`grl.sim`, `grl.bridge`, `grl.observe`, `grl.kernel`, `grl.testing`, the REPL,
+  `grl.cli`) use only the public faces: `grl`, `grl.errors`, `grl.reader`, `grl.scheme`,
+  `grl.sim`, `grl.bridge`, `grl.observe`, the small top-level modules made for hosts
   (`grl.progress`, `grl.bundled`), and their own package. The command line is put
   together from each host's command-line module (`grl.X.cli`, `grl.X.options`,
   `grl.kernel.install`): those may use one another.
@@ -36,8 +36,14 @@ PUBLIC = {
     "grl.progress",
     "grl.bundled",
 }
-COMMAND_LINE = {"grl.cli", "grl.bridge.cli", "grl.observe.options", "grl.kernel.install"}
-HOSTS = ("grl.sim", "grl.bridge", "grl.observe", "grl.kernel", "grl_repl", "grl.cli")
+COMMAND_LINE = {
+    "grl.cli",
+    "grl.bridge.cli",
+    "grl.observe.options",
+    "grl.kernel.install",
+    "grl.testing.cli",
+}
+HOSTS = ("grl.sim", "grl.bridge", "grl.observe", "grl.kernel", "grl.testing", "grl_repl", "grl.cli")
 
 
 def module_name(path: Path) -> str:

@@ -133,7 +133,7 @@ class Fixture:
                 if i == 0 and o.pose is not None:
                     ax.plot(*o.pose, marker="X", color="red", markersize=12, zorder=10)
                     ax.annotate(
-                        f"expect {o.expectation.index} failed at {o.time:.2f} s",
+                        f"expect {o.index} failed at {o.time:.2f} s",
                         o.pose,
                         textcoords="offset points",
                         xytext=(8, 8),

@@ -21,9 +21,12 @@ from .forms import DT, TestFile, TestSpec
 
 @dataclass
 class Outcome:
-    """How one expectation was decided: at which cycle, and what it read then."""
+    """How one expectation was decided: at which cycle, and what it read then (plain
+    data, so a result crosses from a worker process)."""
 
-    expectation: expect.Expectation
+    index: int  # the expectation's ordinal in its test, from 1
+    text: str  # the expect form as written
+    where: str  # file:line:col of the expect form
     passed: bool
     cycle: int
     time: float
@@ -162,4 +165,6 @@ def _outcome(
         except GrlError:
             continue
     why = expect.explain(e, passed, t, end, count)
-    return Outcome(e, passed, rt.cycle - 1, t, why, values, fixture.pose())
+    return Outcome(
+        e.index, e.text, str(e.span), passed, rt.cycle - 1, t, why, values, fixture.pose()
+    )
