@@ -155,7 +155,7 @@ class Dds:
         idl.cyclonedds_module()  # or the error saying how to install it
         from cyclonedds import core, pub, qos, sub, topic, util
         from cyclonedds import domain as ddsdomain
-        from cyclonedds._clayer import ddspy_take, ddspy_write
+        from cyclonedds._clayer import ddspy_take, ddspy_write  # type: ignore[import-not-found]
         from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication
 
         self._core, self._pub, self._sub, self._topic_mod = core, pub, sub, topic
@@ -186,8 +186,11 @@ class Dds:
             self.participant = ddsdomain.DomainParticipant(
                 domain, qos=qos.Qos(qos.Policy.Userdata(b"enclave=/;"))
             )
-        except Exception as e:  # noqa: BLE001  (a bad CYCLONEDDS_URI, no interface, ...)
-            raise GrlError(f"cannot join DDS domain {domain}: {e}") from None
+        except core.DDSException as e:  # a bad CYCLONEDDS_URI, no such interface, ...
+            raise GrlError(
+                f"cannot join DDS domain {domain}: Cyclone DDS refused (code {e.code}; "
+                "is CYCLONEDDS_URI right? Cyclone DDS says why just above)"
+            ) from None
         try:
             discovery = self._make_topic(DISCOVERY_TOPIC, self._info_class)
             dq = Qos(reliable=True, transient_local=True, depth=1)
@@ -265,8 +268,10 @@ class Dds:
             self._waitset.set_trigger(True)
         self._thread.join(timeout=5.0)
         with self._lock:
-            for e in [*self._subscribers, *self._publishers]:
-                self._delete_endpoint(e)
+            for s in self._subscribers:
+                self._delete_endpoint(s)
+            for p in self._publishers:
+                self._delete_endpoint(p)
             self._subscribers.clear()
             self._publishers.clear()
             for e in [*self._conditions, self._waitset, self._publications, self._discovery]:
@@ -331,11 +336,13 @@ class Dds:
         with self._lock:
             if self._closed:
                 return
-            for group in (self._publishers, self._subscribers):
-                if endpoint in group:
-                    group.remove(endpoint)
-                    self._delete_endpoint(endpoint)
-                    self._announce()
+            group: list = (
+                self._subscribers if isinstance(endpoint, DdsSubscriber) else self._publishers
+            )
+            if endpoint in group:
+                group.remove(endpoint)
+                self._delete_endpoint(endpoint)
+                self._announce()
 
     def _delete_endpoint(self, endpoint: DdsPublisher | DdsSubscriber) -> None:
         if isinstance(endpoint, DdsSubscriber):

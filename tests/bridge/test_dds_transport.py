@@ -7,6 +7,11 @@ middleware has them; grl's side generates its own from rosbags. Everything on lo
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 
 pytest.importorskip("cyclonedds")  # the ros extra; the test extra installs it
@@ -31,6 +36,7 @@ from grl.errors import GrlError  # noqa: E402
 pytestmark = pytest.mark.slow  # DDS participants open sockets (on 127.0.0.1)
 
 TWIST = "geometry_msgs/msg/Twist"
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def twist(x: float = 0.0, turn: float = 0.0) -> Twist:
@@ -231,3 +237,47 @@ def test_close_closes(open_dds):
     grl.close()
     with pytest.raises(GrlError, match="the DDS transport is closed"):
         grl.publisher("/cmd_vel", TWIST, COMMAND_QOS)
+
+
+def run_grl(*args: str, env: dict | None = None, block: str = "") -> subprocess.CompletedProcess:
+    """`grl ARGS` in a subprocess (with the module `block` made unimportable)."""
+    code = (
+        f"import sys; sys.modules[{block!r}] = None\n" if block else "import sys\n"
+    ) + "from grl.cli import main\nsys.exit(main(sys.argv[1:]))"
+    return subprocess.run(
+        [sys.executable, "-c", code, *args],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, **(env or {})},
+        cwd=ROOT,
+    )
+
+
+def test_without_cyclonedds_dds_says_how_to_install_it(domain):
+    ran = run_grl(
+        "bridge", "examples/wall-follow.grl", "--middleware", "dds", "--domain", str(domain),
+        block="cyclonedds",
+    )  # fmt: skip
+    assert ran.returncode == 1
+    assert ran.stderr == (
+        "error: the DDS middleware needs the ros extra: pip install 'grl[ros]' (cyclonedds)\n"
+    )
+
+
+def test_a_configuration_cyclone_refuses_is_a_one_line_error(domain):
+    # the suite's loopback configuration with one bad value: Cyclone DDS makes no participant
+    bad = os.environ["CYCLONEDDS_URI"].replace(
+        "<ParticipantIndex>auto</ParticipantIndex>", "<ParticipantIndex>bogus</ParticipantIndex>"
+    )
+    assert bad != os.environ["CYCLONEDDS_URI"]
+    ran = run_grl(
+        "robot", "--middleware", "dds", "--domain", str(domain), "--seconds", "1",
+        env={"CYCLONEDDS_URI": bad},
+    )  # fmt: skip
+    assert ran.returncode == 1
+    assert ran.stderr.splitlines()[-1] == (
+        f"error: cannot join DDS domain {domain}: Cyclone DDS refused (code -1; "
+        "is CYCLONEDDS_URI right? Cyclone DDS says why just above)"
+    )
+    assert "ParticipantIndex" in ran.stderr and "Traceback" not in ran.stderr
