@@ -218,8 +218,8 @@ def explain(e: Expectation, passed: bool, time: float, end: float, count: int | 
         return f"it was true at {_s(time)}" if not passed else f"it never held {window}"
     if e.kind == "eventually":
         return f"it held at {_s(time)}" if passed else f"it was never true {window}"
-    times = "time" if count == 1 else "times"
-    held = f"it held {count} {times} {window}"
+    cycles = "cycle" if count == 1 else "cycles"
+    held = f"it was true in {count} {cycles} {window}"
     if e.kind == "at-least":
         return f"{held}, fewer than {e.count}" if not passed else f"{held}"
     if e.kind == "at-most":

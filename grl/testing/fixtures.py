@@ -139,7 +139,7 @@ class Fixture:
                         xytext=(8, 8),
                         color="red",
                     )
-                elif o.pose is None or i > 0:
+                elif (o.pose is None or i > 0) and ax.lines:  # a trace's panel, not a legend's
                     ax.axvline(o.time, color="red", linestyle="--")
         os.makedirs(folder, exist_ok=True)
         stem = os.path.basename(self.source.path).removesuffix(".grl")
