@@ -20,6 +20,8 @@ attachment without field names): Rolling 0.6.0 on, Kilted, Jazzy 0.2.4 on, Humbl
   the enclave `/` are `%`).
 - The GID of an entity: rmw_zenoh hashes its token key with XXH3-128; grl takes the first
   16 bytes of the key's SHA-256 instead (no dependency; receivers only copy the GID).
+- Humble's rmw_zenoh (ROS_DISTRO=humble) has no type hashes, `TypeHashNotSupported` in
+  their place, and 24-byte GIDs (the 16 of the hash, then zeros): grl writes those there.
 - The session is a Zenoh peer, as rmw_zenoh's nodes open it: it connects to the router
   at tcp/localhost:7447 unless told otherwise, listens on a free loopback port (so the
   peers of one machine reach each other directly, as rmw_zenoh's tcp/localhost:0),
@@ -41,7 +43,8 @@ from typing import TYPE_CHECKING
 from grl.errors import GrlError
 
 from . import messages
-from .idl import dds_type_name
+from .dds import distro_for
+from .idl import dds_type_name, gid_store
 from .middleware import Qos
 from .session import check_endpoint, no_robot, zenoh_message, zenoh_module
 
@@ -53,7 +56,8 @@ DEFAULT_ENDPOINT = "tcp/localhost:7447"  # rmw_zenoh's router
 LISTEN = "tcp/127.0.0.1:0"
 ADMIN = "@ros2_lv"
 KINDS = ("NN", "MP", "MS", "SS", "SC")
-GID_SIZE = 16
+GID_SIZE = 16  # RMW_GID_STORAGE_SIZE from Iron on (Humble's is 24)
+NO_HASH = "TypeHashNotSupported"  # Humble's rmw_zenoh, in place of a hash
 _ATTACHMENT = struct.Struct("<qqB")  # sequence number, source timestamp, GID length
 ATTACHMENT_SIZE = _ATTACHMENT.size + GID_SIZE  # 33
 QOS_DEPTH = 42  # rmw_zenoh's default depth: a token leaves out whatever is its default
@@ -136,9 +140,9 @@ class Entity:
         """The node's fully qualified name: `/robot1/teleop`."""
         return f"{self.namespace.rstrip('/')}/{self.node}"
 
-    @property
-    def gid(self) -> bytes:
-        return hashlib.sha256(self.key.encode()).digest()[:GID_SIZE]
+    def gid(self, size: int = GID_SIZE) -> bytes:
+        """The entity's GID: 16 bytes of its key's hash, then zeros up to `size`."""
+        return hashlib.sha256(self.key.encode()).digest()[:GID_SIZE].ljust(size, b"\0")
 
 
 def parse_token(key: str) -> Entity:
@@ -158,17 +162,18 @@ def parse_token(key: str) -> Entity:
 
 
 def attachment(sequence: int, timestamp_ns: int, gid: bytes) -> bytes:
-    """The 33 bytes rmw_zenoh attaches to a sample."""
-    return _ATTACHMENT.pack(sequence, timestamp_ns, GID_SIZE) + gid
+    """What rmw_zenoh attaches to a sample: 33 bytes (41 on Humble, whose GIDs are 24)."""
+    return _ATTACHMENT.pack(sequence, timestamp_ns, len(gid)) + gid
 
 
 def read_attachment(data: bytes) -> tuple[int, int, bytes]:
     """(sequence number, source timestamp ns, GID) of an attachment; ValueError if it is
     not one."""
-    if len(data) != ATTACHMENT_SIZE or data[16] != GID_SIZE:
+    size = _ATTACHMENT.size
+    if len(data) < size or data[size - 1] not in (16, 24) or len(data) != size + data[size - 1]:
         raise ValueError(f"not an rmw_zenoh attachment ({len(data)} bytes)")
     sequence, timestamp, _ = _ATTACHMENT.unpack_from(data)
-    return sequence, timestamp, bytes(data[_ATTACHMENT.size :])
+    return sequence, timestamp, bytes(data[size:])
 
 
 class _Publisher:
@@ -176,7 +181,7 @@ class _Publisher:
 
     def __init__(self, owner: RmwZenoh, entity: Entity, publisher: object, token: object):
         self.owner, self.entity, self._publisher, self._token = owner, entity, publisher, token
-        self._gid = entity.gid
+        self._gid = entity.gid(owner.gid_size)
         self._sequence = itertools.count(1)
         self._lock = threading.Lock()
 
@@ -222,11 +227,14 @@ class RmwZenoh:
         node_name: str = "grl",
         report: Callable[[str], None] | None = None,
         enclave: str = "/",
+        distro: str = "jazzy",
     ) -> None:
         self.zenoh = zenoh_module()
         self.session = session
         self.owned = owned
         self.domain = domain
+        self.humble = gid_store(distro) == "humble"
+        self.gid_size = 24 if self.humble else GID_SIZE
         self.report = report or (lambda text: None)
         self.zid = str(session.info.zid())
         self._ids = itertools.count()  # one per node and endpoint, as rmw_zenoh's context
@@ -296,7 +304,7 @@ class RmwZenoh:
             n.node,
             topic,
             dds_type_name(msgtype),
-            type_hash(msgtype),
+            NO_HASH if self.humble else type_hash(msgtype),
             qos_string(qos),
         )
 
@@ -426,17 +434,20 @@ def open_transport(
     namespace: str = "",
     node_name: str = "grl",
     report: Callable[[str], None] | None = None,
+    distro: str | None = None,
     **_other: object,
 ) -> RmwZenoh:
     """The rmw_zenoh middleware's entry: a node on the host's session, or on one opened
-    here (connected to tcp/localhost:7447 when no endpoint is given)."""
+    here (connected to tcp/localhost:7447 when no endpoint is given). `distro` (else
+    ROS_DISTRO, else jazzy) says whether it is Humble's rmw_zenoh."""
+    distro = distro_for(distro)
     if session is not None:
-        return RmwZenoh(session, False, domain, namespace, node_name, report)
+        return RmwZenoh(session, False, domain, namespace, node_name, report, distro=distro)
     if not connect and not listen:
         connect = [DEFAULT_ENDPOINT]
     opened = open_session(connect, listen, scout, wait, wait_s)
     try:
-        return RmwZenoh(opened, True, domain, namespace, node_name, report)
+        return RmwZenoh(opened, True, domain, namespace, node_name, report, distro=distro)
     except BaseException:
         opened.close()
         raise

@@ -83,14 +83,15 @@ class Node:
     def attachment(self) -> bytes:
         return struct.pack("<qqB", next(self.sequence), time.time_ns(), 16) + self.gid
 
-    def subscribe_strict(self, key: str) -> None:
-        """As rmw_zenoh's subscription: a sample without a well-formed attachment is dropped."""
+    def subscribe_strict(self, key: str, gid: int = 16) -> None:
+        """As rmw_zenoh's subscription: a sample without a well-formed attachment is dropped
+        (the GID's length is RMW_GID_STORAGE_SIZE: 16, or Humble's 24)."""
 
         def got(sample) -> None:
             extra = sample.attachment
             raw = b"" if extra is None else bytes(extra.to_bytes())
             with self._lock:
-                if len(raw) != 33 or raw[16] != 16:
+                if len(raw) != 17 + gid or raw[16] != gid:
                     self.dropped += 1
                     return
                 seq, ts = struct.unpack_from("<qq", raw)
@@ -110,6 +111,13 @@ class Node:
         for k in self._keep:
             k.undeclare()
         self.session.close()
+
+
+@pytest.fixture(autouse=True)
+def no_ros_environment(monkeypatch):
+    """The shell's ROS 2 settings do not steer these tests (each sets what it tests)."""
+    for name in ("RMW_IMPLEMENTATION", "ROS_DOMAIN_ID", "ROS_DISTRO"):
+        monkeypatch.delenv(name, raising=False)
 
 
 @pytest.fixture
@@ -196,6 +204,28 @@ def test_grl_is_a_node_whose_commands_carry_rmw_zenohs_attachment(hub):
     assert all(abs(ts - time.time_ns()) < 60e9 for _, ts, _, _ in got)  # ns since the epoch
     assert len({gid for _, _, gid, _ in got}) == 1  # one publisher, one GID
     eventually(lambda: not hub.alive(rf"@ros2_lv/0/{zid}/.*"))  # closed: gone from the graph
+
+
+def test_on_humble_grl_writes_humbles_keys_tokens_and_attachments(hub, monkeypatch):
+    """Humble's rmw_zenoh has no type hashes (TypeHashNotSupported) and 24-byte GIDs."""
+    monkeypatch.setenv("ROS_DISTRO", "humble")
+    cmd_key = f"0/cmd_vel/{TWIST_DDS}/TypeHashNotSupported"
+    hub.subscribe_strict(cmd_key, gid=24)
+    bridge = Bridge(
+        wall_follower(), "turtlebot", {"connect": [hub.endpoint]}, middleware="rmw_zenoh", wait=True
+    )
+    try:
+        hub.wait_token(
+            rf"@ros2_lv/0/\w+/\d+/\d+/MP/%/%/grl/%cmd_vel/{TWIST_DDS}/TypeHashNotSupported/"
+            + re.escape(DEFAULT_QOS)
+        )
+        bridge.zero()
+        eventually(lambda: hub.received(cmd_key))
+    finally:
+        bridge.close()
+    assert hub.dropped == 0
+    gid = hub.received(cmd_key)[0][2]
+    assert len(gid) == 24 and gid[16:] == bytes(8)  # a 16-byte hash, then zeros
 
 
 def test_samples_with_another_distributions_hash_or_no_attachment_are_read(hub):
