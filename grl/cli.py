@@ -143,6 +143,29 @@ def _output_file(text: str) -> str:
     return text
 
 
+def _picture_file(text: str) -> str:
+    """`--plot OUT`: a file matplotlib can write (OUT with no extension is OUT.png), in a
+    folder that exists, checked before the run."""
+    text = _output_file(text)
+    if not text:
+        return text
+    if not os.path.splitext(text)[1]:
+        text += ".png"
+    try:
+        from matplotlib.backend_bases import FigureCanvasBase
+    except ImportError:
+        raise argparse.ArgumentTypeError(
+            "a picture needs matplotlib: pip install 'grl[plot]'"
+        ) from None
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    ext = os.path.splitext(text)[1][1:].lower()
+    if ext not in kinds:
+        raise argparse.ArgumentTypeError(
+            f"cannot draw {text}: matplotlib writes {', '.join(sorted(kinds))}, not {ext}"
+        )
+    return text
+
+
 def _sim(args: argparse.Namespace) -> int:
     from grl.progress import stopping
     from grl.sim import Recorder, Simulation, load_world
@@ -150,6 +173,8 @@ def _sim(args: argparse.Namespace) -> int:
     world = load_world(args.world)
     rt = _load(args.file, args.dt)
     sim = Simulation(rt, world, sonar=args.sonar)
+    if args.plot:  # a mark naming no signal, a malformed declaration: now, not after
+        marks, _ = sim.marks(args.mark), sim.units()
     cycles = args.cycles if args.cycles is not None else round(args.seconds / args.dt)
     names = args.trace
     trace = rt.trace(names) if names else None
@@ -190,7 +215,7 @@ def _sim(args: argparse.Namespace) -> int:
     if args.plot:
         from grl.sim import save_picture
 
-        save_picture(sim.plot(trace, args.mark), args.plot)
+        save_picture(sim.plot(trace, marks), args.plot)
         print(f"picture: {args.plot}", file=report)
     if fault is not None:
         raise fault
@@ -407,7 +432,11 @@ def parser() -> argparse.ArgumentParser:
         "vectors) or xy-vector signals, comma-separated (waypoints, goals)",
     )
     m.add_argument(
-        "--plot", type=_output_file, default="", help="write a PNG of the world, path and traces"
+        "--plot",
+        type=_picture_file,
+        default="",
+        help="write a picture of the world, path and traces (OUT.png, or any format "
+        "matplotlib writes: .svg, .pdf, ...; no extension: OUT.png)",
     )
     m.add_argument(
         "--record",

@@ -239,7 +239,7 @@ def _allow(s: Session, args: list[str]) -> None:
 def _reset(s: Session, args: list[str]) -> None:
     running = s.loop.running
     s.close()
-    s.last_error = None
+    s.last_error = s.toolbar_error = None
     s._start(running)
     s.write("reset" + (f": reloaded {s.file}" if s.file else ""))
 

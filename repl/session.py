@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from grl import GrlError, ProgramExit, Runtime, Signal
+from grl import GrlError, ProgramExit, RunError, Runtime, Signal
 from grl.reader import UNSPECIFIED, read_all, write_string
 from grl_repl.loop import ControlLoop
+from grl_repl.shown import toolbar_value
 
 
 class Quit(Exception):
@@ -45,6 +46,9 @@ class Session:
         self.write = write
         self.inputs = 0
         self.last_error: GrlError | None = None
+        # the toolbar's error: the last one, until it is over (see _error)
+        self.toolbar_error: GrlError | None = None
+        self._error_of_cycle = False
         self.errors = 0  # inputs and cycles that failed, for a scripted session's status
         self.watched: list[str] = []
         self.traced: list[str] = []
@@ -150,6 +154,8 @@ class Session:
             self.sim.step()
         else:
             self.rt.step()
+        if self._error_of_cycle:  # this cycle ran: the one that failed is over
+            self.toolbar_error, self._error_of_cycle = None, False
         if self.observer is not None:
             self.observer.publish()
         if self.traced:
@@ -164,16 +170,27 @@ class Session:
                 self.write(f"[cycle {self.rt.cycle - 1}] " + " ".join(shown))
 
     def _cycle_failed(self, e: GrlError) -> None:
-        self._error(e)
+        self._error(e, cycle=True)
         self.write("the control loop is paused (,resume continues)")
 
-    def _error(self, e: GrlError) -> None:
+    def _error(self, e: GrlError, cycle: bool = False) -> None:
+        """Report `e` (once: above the prompt, to the live view, as *e, in the toolbar).
+
+        The toolbar shows it until it is over: a cycle's error (`cycle`, or any RunError,
+        as ,step raises them) until a later cycle runs, an input's until an input is
+        accepted."""
         if self.observer is not None:
             self.observer.error(e)
         self.errors += 1
-        self.last_error = e
+        self.last_error = self.toolbar_error = e
+        self._error_of_cycle = cycle or isinstance(e, RunError)
         self.rt.define("*e", e)
         self.write(e.format())
+
+    def _accepted(self) -> None:
+        """An input went through without an error: an input's error is over."""
+        if self.toolbar_error is not None and not self._error_of_cycle:
+            self.toolbar_error = None
 
     def close(self) -> None:
         if self.loop is not None:
@@ -191,13 +208,16 @@ class Session:
         stripped = text.strip()
         if not stripped:
             return
+        errors = self.errors
         try:
             if stripped.startswith(","):
                 from grl_repl.commands import run_command
 
                 run_command(self, stripped[1:])
-                return
-            self.evaluate(text)
+            else:
+                self.evaluate(text)
+            if self.errors == errors:
+                self._accepted()
         except (Quit, KeyboardInterrupt):
             raise
         except ProgramExit as e:  # (exit) from a meta-command's evaluation
@@ -317,12 +337,12 @@ class Session:
             parts.append("running: " + (" ".join(running) if running else "-"))
             for name in self.watched:
                 try:
-                    v = write_string(self.rt.value(name))
+                    v = toolbar_value(self.rt.value(name))
                 except GrlError:
                     v = "?"
-                parts.append(f"{name}={v[:30]}")
-            if self.last_error is not None:
-                parts.append("error: " + _one_line(self.last_error)[:60])
+                parts.append(f"{name}={v}")
+            if self.toolbar_error is not None:
+                parts.append("error: " + _one_line(self.toolbar_error)[:60])
             self._toolbar = " " + " | ".join(parts)
         except GrlError:
             pass

@@ -52,15 +52,20 @@ def repl(tmp_path):
     """Spawns `grl repl ARGS` in a real pseudo-terminal (pexpect), typed as a user would."""
     children = []
 
-    def spawn(*args: str, prompt: bool = True):
+    def spawn(*args: str, prompt: bool = True, cpr: bool = False):
+        # cpr: prompt_toolkit asks the terminal where its cursor is (and shows the
+        # toolbar only once told); the test answers (tests/repl/repl_screen.py), so it
+        # reads the first prompt itself
         env = dict(
             os.environ,
             XDG_DATA_HOME=str(tmp_path),
-            PROMPT_TOOLKIT_NO_CPR="1",
             TERM="xterm",
             COLUMNS="120",
             LINES="40",
         )
+        if not cpr:
+            env["PROMPT_TOOLKIT_NO_CPR"] = "1"
+        prompt = prompt and not cpr
         child = pexpect.spawn(
             sys.executable,
             ["-m", "grl", "repl", *args],

@@ -474,7 +474,7 @@ class Runtime:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
         except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
             err = _cycle_error(step, e, self.cycle)
-            log.warning("%s", err.format().splitlines()[0])
+            _log_raised(err)
             raise err from None
         except SchemeExit as e:  # a lifted Scheme procedure called (exit)
             raise ProgramExit(e.code, e.emergency) from None
@@ -489,7 +489,7 @@ class Runtime:
                     step.network.spans.get(name),
                     output=name,
                 )
-                log.warning("%s", fault.format().splitlines()[0])
+                _log_raised(fault)
                 raise fault
         # commit: the whole cycle at once, before the host sees it (a callback that
         # raises cannot leave the state committed but the cycle counted as not run)
@@ -619,6 +619,15 @@ def _collector_paused():
     finally:
         if collecting:
             gc.enable()
+
+
+def _log_raised(err: GrlError) -> None:
+    """A failed cycle's warning (its first line), for a host that routes the log. It is
+    raised as well, and the host reports it: with no handler configured anywhere,
+    logging's last resort would print it a second time (grl run, the REPL), so then
+    it is not logged."""
+    if log.hasHandlers():
+        log.warning("%s", err.format().splitlines()[0])
 
 
 def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:

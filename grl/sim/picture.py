@@ -9,7 +9,7 @@ imported only when a picture is asked for.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -19,18 +19,23 @@ from grl.errors import GrlError
 DPI = 150
 MAP_WIDTH = 7.0  # inches: the map's width; its height follows the world's aspect
 TRACE_HEIGHT = 1.5
+LEGEND_WIDTH = 2.6  # inches: the legend column beside the panels
 PALETTE = (
     "tab:blue",
     "tab:orange",
-    "tab:green",
     "tab:purple",
     "tab:brown",
     "tab:pink",
     "tab:olive",
     "tab:cyan",
-    "tab:red",
     "tab:gray",
+    "tab:green",
+    "tab:red",
 )
+"""The colours of who drove the base, green and red last: they are the start and end."""
+
+MARK_COLOURS = ("black", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+"""Marks' colours: black first, never the start's green or the end's red."""
 
 
 def figure(
@@ -38,12 +43,16 @@ def figure(
     traces: dict[str, list],
     times: Sequence[float],
     marks: dict[str, list[tuple[float, float]]] | None = None,
+    units: Callable[[str], str] | None = None,
 ):
     """The Figure: `sim`'s world and path (None: traces only), then one panel per
-    traced signal; `marks` are labelled points to draw on the map (waypoints, goals).
+    traced signal; `marks` are labelled points to draw on the map (waypoints, goals);
+    `units(line)` is the unit of a drawn line ("" if none is known).
 
     Vectors and groups are drawn one line per element or field, labelled
     (`base.rotation`); booleans as steps between #f and #t; integers with whole ticks.
+    The path is coloured by who drove the base, with arrows coloured by time (laps
+    that overlap told apart); the same stretches are shaded on the traces.
     """
     try:
         from matplotlib.figure import Figure
@@ -54,29 +63,61 @@ def figure(
     map_height = 0.0
     if sim is not None:
         w, h = sim.world.size
-        map_height = min(MAP_WIDTH * h / w, 9.0) + 0.8  # room for the title and labels
+        map_height = min(MAP_WIDTH * h / w, 9.0) + 0.9  # room for the title and labels
     fig = Figure(
-        figsize=(MAP_WIDTH + 2.4, map_height + TRACE_HEIGHT * len(traces) + 0.4),
+        figsize=(MAP_WIDTH + LEGEND_WIDTH + 1.4, map_height + TRACE_HEIGHT * len(traces) + 0.4),
         layout="constrained",
         dpi=DPI,
     )
     ratios = ([map_height] if sim is not None else []) + [TRACE_HEIGHT] * len(traces)
-    grid = fig.add_gridspec(len(ratios), 1, height_ratios=ratios)
+    # a column of its own for the legends, so a long one narrows no panel
+    grid = fig.add_gridspec(
+        len(ratios), 2, height_ratios=ratios, width_ratios=[MAP_WIDTH, LEGEND_WIDTH]
+    )
     row = 0
+    colours = _driver_colours(sim) if sim is not None else {}
     if sim is not None:
-        _draw_map(fig.add_subplot(grid[0]), sim, marks or {})
+        _draw_map(
+            fig.add_subplot(grid[0, 0], label="map"),
+            _side(fig, grid[0, 1]),
+            sim,
+            marks or {},
+            colours,
+        )
         row = 1
-    first = None
+    panels: list = []
     for name, values in traces.items():
-        ax = fig.add_subplot(grid[row], sharex=first)
-        first = first or ax
-        _draw_trace(ax, name, list(times), values)
+        ax = fig.add_subplot(
+            grid[row, 0], sharex=panels[0] if panels else None, label=f"trace {name}"
+        )
+        panels.append(ax)
+        _draw_trace(ax, name, list(times), values, units or (lambda line: ""))
+        if len(ax.get_lines()) > 1:
+            _side(fig, grid[row, 1]).legend(
+                *ax.get_legend_handles_labels(), loc="center left", frameon=False, fontsize=8
+            )
+        if sim is not None and times:
+            _shade_drivers(ax, sim, colours, times[-1] + sim.rt.dt)
         row += 1
-    if first is not None:
-        for ax in fig.axes[1 if sim is not None else 0 : -1]:
+    if panels:
+        for ax in panels[:-1]:
             ax.tick_params(labelbottom=False)
-        fig.axes[-1].set_xlabel("time (s)")
+        panels[-1].set_xlabel("time (s)")
     return fig
+
+
+def panels(fig) -> tuple:
+    """The map (None if there is none) and the trace panels of a `figure`, in order."""
+    axes = {ax.get_label(): ax for ax in fig.axes}
+    traces = [ax for label, ax in axes.items() if label.startswith("trace ")]
+    return axes.get("map"), traces
+
+
+def _side(fig, cell):
+    """An empty cell of the legend column."""
+    ax = fig.add_subplot(cell, label="legend")
+    ax.axis("off")
+    return ax
 
 
 def save(fig, path: str) -> None:
@@ -87,7 +128,13 @@ def save(fig, path: str) -> None:
 # --- the map ----------------------------------------------------------------------
 
 
-def _draw_map(ax, sim, marks: dict) -> None:
+def _driver_colours(sim) -> dict[str, str]:
+    """A colour per behavior that drove the base, in the order they first did."""
+    names = [n for n in dict.fromkeys([d for _, d in sim.drives] + sim.path_drivers) if n]
+    return {n: PALETTE[i % len(PALETTE)] for i, n in enumerate(names)}
+
+
+def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str]) -> None:
     from matplotlib.patches import Circle
 
     world = sim.world
@@ -96,8 +143,6 @@ def _draw_map(ax, sim, marks: dict) -> None:
     for x, y, r in world.obstacles:
         ax.add_patch(Circle((x, y), r, color="0.55"))
     drivers = sim.path_drivers
-    names = [n for n in dict.fromkeys(drivers) if n]
-    colour = {n: PALETTE[i % len(PALETTE)] for i, n in enumerate(names)}
     xs, ys = np.array([p[0] for p in sim.path]), np.array([p[1] for p in sim.path])
     start = 0
     for i in range(1, len(xs) + 1):  # one line per run of the same driver
@@ -112,6 +157,7 @@ def _draw_map(ax, sim, marks: dict) -> None:
                 label=who if who else None,
             )
             start = i
+    arrows = _arrows(ax, xs, ys, np.array(sim.path_times()), 0.028 * max(world.size))
     r = sim.robot.radius
     _robot(ax, sim.start_pose, r, "tab:green", "start")
     _robot(ax, (sim.robot.x, sim.robot.y, sim.robot.heading), r, "tab:red", "end")
@@ -123,7 +169,7 @@ def _draw_map(ax, sim, marks: dict) -> None:
             linestyle="none",
             marker="X",
             markersize=9,
-            color=PALETTE[(len(names) + j) % len(PALETTE)],
+            color=MARK_COLOURS[j % len(MARK_COLOURS)],
             label=label,
         )
         for k, (x, y) in enumerate(points):
@@ -142,16 +188,63 @@ def _draw_map(ax, sim, marks: dict) -> None:
         f", {sim.cycles * sim.rt.dt:.0f} s"
     )
     handles, labels = ax.get_legend_handles_labels()
-    # unique labels: a driver drawn in several runs appears once; a figure legend
-    # "outside" is one the layout makes room for, beside the map, never on the walls
+    # unique labels: a driver drawn in several runs appears once; in the legend column,
+    # beside the map, never on the walls
     seen = dict(zip(labels, handles))
-    ax.figure.legend(
+    side.legend(
         seen.values(),
         seen.keys(),
-        loc="outside right upper",
+        loc="upper left",
         frameon=False,
-        title="path: driving the base",
+        title="driving the base\n(the path; shaded\non the traces)",
+        alignment="left",
     )
+    if arrows is not None:  # the arrows' time scale, under the legend
+        bar = ax.figure.colorbar(arrows, cax=side.inset_axes([0.04, 0.04, 0.07, 0.4]))
+        bar.set_label("arrows: time (s)")
+
+
+ARROWS = 24  # direction arrows along a path, at most
+
+
+def _arrows(ax, xs: np.ndarray, ys: np.ndarray, ts: np.ndarray, size: float):
+    """Arrows along the path, evenly spaced by distance, pointing the way the robot went
+    and coloured by when (a colour bar in seconds): a second lap over the first shows
+    in other colours, and which way each went. `size` is an arrow's length in mm. The
+    arrows (a matplotlib Quiver), or None on a path too short for one."""
+    if len(xs) < 2:
+        return None
+    steps = np.hypot(np.diff(xs), np.diff(ys))
+    along = np.concatenate([[0.0], np.cumsum(steps)])
+    if along[-1] <= 0:
+        return None
+    spacing = max(along[-1] / ARROWS, 150.0)
+    at = np.searchsorted(along, np.arange(spacing / 2, along[-1], spacing))
+    at = at[(at > 0) & (at < len(xs))]
+    dx, dy = xs[at] - xs[at - 1], ys[at] - ys[at - 1]
+    length = np.hypot(dx, dy)
+    keep = length > 0
+    at, dx, dy, length = at[keep], dx[keep], dy[keep], length[keep]
+    if not len(at):
+        return None
+    arrows = ax.quiver(
+        xs[at],
+        ys[at],
+        dx / length * size,
+        dy / length * size,
+        ts[at],
+        cmap="viridis",
+        angles="xy",
+        scale_units="xy",
+        scale=1,
+        width=0.006,
+        pivot="mid",
+        zorder=3,
+    )
+    # the colours span the arrows' own times: a run that ends standing still still
+    # gets the whole scale for the part where it moved
+    arrows.set_clim(float(ts[at[0]]), max(float(ts[at[-1]]), float(ts[at[0]]) + 1e-9))
+    return arrows
 
 
 def _robot(ax, pose: tuple[float, float, float], radius: float, colour: str, label: str) -> None:
@@ -176,7 +269,16 @@ def _robot(ax, pose: tuple[float, float, float], radius: float, colour: str, lab
 # --- the traces ---------------------------------------------------------------------
 
 
-def _draw_trace(ax, name: str, times: list[float], values: list) -> None:
+def _shade_drivers(ax, sim, colour: dict[str, str], end: float) -> None:
+    """The stretches each behavior drove the base, shaded in its colour on a trace."""
+    drives = sim.drives
+    for k, (start, who) in enumerate(drives):
+        stop = drives[k + 1][0] if k + 1 < len(drives) else end
+        if who and stop > start:
+            ax.axvspan(start, stop, color=colour.get(who, "0.8"), alpha=0.12, linewidth=0)
+
+
+def _draw_trace(ax, name: str, times: list[float], values: list, units: Callable) -> None:
     lines = _columns(name, values)
     if not lines:
         ax.text(
@@ -190,12 +292,16 @@ def _draw_trace(ax, name: str, times: list[float], values: list) -> None:
         )
     booleans = all(_kind(vs) == "bool" for vs in lines.values())
     integers = all(_kind(vs) in ("int", "bool") for vs in lines.values())
+    unit = {label: "" if _kind(vs) == "bool" else units(label) for label, vs in lines.items()}
+    shared = set(unit.values())
+    one = shared.pop() if len(shared) == 1 else None  # the axis's unit, if one for all
     for label, vs in lines.items():
         ys = [float(v) if v is not None else math.nan for v in vs]
+        text = label if one is not None or not unit[label] else f"{label} ({unit[label]})"
         if _kind(vs) == "bool":
-            ax.step(times, ys, where="post", linewidth=1.2, label=label)
+            ax.step(times, ys, where="post", linewidth=1.2, label=text)
         else:
-            ax.plot(times, ys, linewidth=1.2, label=label)
+            ax.plot(times, ys, linewidth=1.2, label=text)
     if booleans:
         ax.set_yticks([0, 1], ["#f", "#t"])
         ax.set_ylim(-0.15, 1.15)
@@ -203,11 +309,7 @@ def _draw_trace(ax, name: str, times: list[float], values: list) -> None:
         from matplotlib.ticker import MaxNLocator
 
         ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.set_ylabel(name, rotation=0, ha="right", va="center")
-    if len(lines) > 1:
-        ax.legend(
-            loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0, frameon=False, fontsize=8
-        )
+    ax.set_ylabel(f"{name}\n({one})" if one else name, rotation=0, ha="right", va="center")
     ax.grid(True, linewidth=0.3, alpha=0.5)
 
 

@@ -17,7 +17,9 @@ from collections.abc import Sequence
 from grl import GroupValue, Runtime
 from grl.errors import GrlError
 
+from .marks import check_marks, declared_marks, declared_units, given_marks, mark_points
 from .robot import ClosestApproach, Robot
+from .units import Units
 from .world import World
 
 SENSORS = ("sonar", "bumper", "odometer", "pose-x", "pose-y", "heading")
@@ -39,6 +41,9 @@ class Simulation:
         self.path_drivers: list[str] = [""]  # who drove the base to each path point
         self._path_every = 1
         self.driving: dict[str, int] = {}  # cycles in which each behavior drove the base
+        # (time, driver) at each change of who drove the base: the stretches a picture
+        # shades on the traces ("" a blend)
+        self.drives: list[tuple[float, str]] = []
         self.cycles = 0
         if "base" not in runtime.names():
             raise GrlError(
@@ -96,6 +101,8 @@ class Simulation:
         driver = self._driver(base)
         if driver:
             self.driving[driver] = self.driving.get(driver, 0) + 1
+        if not self.drives or self.drives[-1][1] != driver:
+            self.drives.append((self.rt.time, driver))
         if self.cycles % self._path_every == 0:
             self.path.append((self.robot.x, self.robot.y))
             self.path_drivers.append(driver)
@@ -124,42 +131,42 @@ class Simulation:
             if progress is not None:
                 progress(i + 1, cycles)
 
-    def plot(self, trace=None, marks: Sequence[str] = ()):
-        """The world, the path so far (coloured by the behavior driving the base) and,
-        beneath, a `Trace`'s signals over time: a matplotlib Figure (a notebook shows
-        it inline; `.savefig(path)` writes it). `marks` name signals whose points are
-        drawn on the map (see `mark_points`)."""
+    def plot(self, trace=None, marks: Sequence[str] | dict[str, tuple[str, ...]] = ()):
+        """The world, the path so far (coloured by the behavior driving the base, with
+        arrows coloured by time) and, beneath, a `Trace`'s signals over time, each axis
+        with its unit and the stretches each behavior drove the base shaded: a
+        matplotlib Figure (a notebook shows it inline; `.savefig(path)` writes it).
+        The marks drawn are the program's `plot-marks` and `marks` (`--mark` texts:
+        `X:Y` or an xy-vector signal's name), or `marks` as `marks()` gave them."""
         from .picture import figure
 
+        wanted = marks if isinstance(marks, dict) else self.marks(marks)
         columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
         return figure(
             self,
             columns,
             [r[1] for r in trace.rows] if trace is not None else [],
-            {m: self.mark_points(m) for m in marks},
+            {label: mark_points(self.rt, label, names) for label, names in wanted.items()},
+            self.units().of,
         )
 
-    def mark_points(self, mark: str) -> list[tuple[float, float]]:
-        """The points a `--mark` names, from the signals' last values: `X:Y` two
-        signals (numbers, or vectors of one length: a point per element), or one
-        xy-vector signal."""
-        import numpy as np
+    def units(self) -> Units:
+        """The units of the program's signals as a picture labels them (its
+        `plot-units`, the simulator's own, inferred: grl/sim/units.py)."""
+        return Units(self.rt, declared_units(self.rt))
 
-        try:
-            if ":" in mark:
-                xs, ys = (
-                    np.atleast_1d(np.asarray(self.rt.value(n), dtype=float))
-                    for n in mark.split(":", 1)
-                )
-                if xs.shape != ys.shape:
-                    raise GrlError(f"mark {mark}: {xs.shape[0]} x values, {ys.shape[0]} y values")
-                return list(zip(xs.tolist(), ys.tolist()))
-            v = self.rt.value(mark)
-        except (TypeError, ValueError):
-            raise GrlError(f"mark {mark}: its signals must hold numbers") from None
-        if isinstance(v, GroupValue) and v.fields == ("x", "y"):
-            return [(float(v["x"]), float(v["y"]))]
-        raise GrlError(f"mark {mark}: name an xy-vector signal, or two signals as X:Y")
+    def marks(self, given: Sequence[str] = ()) -> dict[str, tuple[str, ...]]:
+        """The marks a picture draws: label → signals, the program's `plot-marks` then
+        `given` (`--mark` texts), each signal checked to exist (call it before a run
+        to fail before it)."""
+        wanted = {**declared_marks(self.rt), **given_marks(given)}
+        check_marks(self.rt, wanted)
+        return wanted
+
+    def path_times(self) -> list[float]:
+        """The simulated time of each point of `path` (point i is cycle i × the
+        thinning step, which doubles each time the path is thinned)."""
+        return [i * self._path_every * self.rt.dt for i in range(len(self.path))]
 
     def summary(self) -> list[str]:
         r = self.robot

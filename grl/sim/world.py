@@ -78,21 +78,7 @@ class World:
 
     def collides(self, x: float, y: float, radius: float) -> bool:
         """Whether a disc of `radius` at (x, y) touches a wall or an obstacle."""
-        if len(self.walls):
-            x1, y1, x2, y2 = (self.walls[:, i] for i in range(4))
-            ex, ey = x2 - x1, y2 - y1
-            length2 = ex * ex + ey * ey
-            with np.errstate(divide="ignore", invalid="ignore"):
-                u = np.clip(((x - x1) * ex + (y - y1) * ey) / length2, 0.0, 1.0)
-            u = np.where(length2 > 0, u, 0.0)
-            px, py = x1 + u * ex - x, y1 + u * ey - y
-            if np.any(px * px + py * py < radius * radius):
-                return True
-        if len(self.obstacles):
-            cx, cy, r = (self.obstacles[:, i] for i in range(3))
-            if np.any((cx - x) ** 2 + (cy - y) ** 2 < (r + radius) ** 2):
-                return True
-        return False
+        return self.distance(x, y) < radius
 
 
 KEYS = ("name", "size", "walls", "obstacles", "start")

@@ -179,3 +179,47 @@ def test_a_redefined_running_plan_is_reported_restarted():
         assert out == ["redefined patrol; patrol restarted"]
     finally:
         s.close()
+
+
+def test_the_toolbar_error_stays_until_a_cycle_runs_after_the_fix(session):
+    said(session, "(define-input n 0)")
+    said(session, "(define-signal q (vector-ref (vector 1 2) n))")
+    said(session, ",step")
+    session.rt.set_input("n", 5)
+    failed = said(session, ",step")
+    assert failed.count("run-time error") == 1
+    assert "error: <repl-2>:1:1: run-time error: cycle 1: computing q" in session.toolbar()
+    said(session, "(define-signal q (vector-ref (vector 1 2 3 4 5 6) n))")  # the fix
+    assert "error: " in session.toolbar()  # not over until a cycle runs
+    said(session, ",step")
+    assert "error" not in session.toolbar()
+    assert said(session, "q").endswith("= 6")
+
+
+def test_an_input_error_stays_in_the_toolbar_until_an_input_is_accepted(session):
+    said(session, "(car 1)")
+    assert "error: <repl-1>:1:1: error: car: expected a pair" in session.toolbar()
+    said(session, "(+ 1 2)")
+    assert "error" not in session.toolbar()
+    said(session, ",load no-such-file.grl")
+    assert "error: " in session.toolbar()
+    said(session, ",signals")
+    assert "error" not in session.toolbar()
+
+
+def test_watched_values_are_rounded_for_the_toolbar(session):
+    said(session, "(define-signal third (* 0.1 3))")
+    said(session, "(define-signal far (+ 12345.678 0))")
+    said(session, "(define-signal v (vector (/ 1.0 3) 2.0 0.000123456))")
+    said(session, "(define-signal m (rt-vector (/ 2.0 3) 300.0))")
+    said(session, "(define-signal many (make-vector 40 (/ 1.0 3)))")
+    said(session, ",watch third far v m many cycle")
+    said(session, ",step 2")
+    bar = session.toolbar()
+    assert "third=0.3 |" in bar
+    assert "far=12345.7 |" in bar
+    assert "v=#(0.3333 2.0 0.0001235) |" in bar
+    assert "m=(rt-vector 0.6667 300.0) |" in bar
+    assert "many=#(0.3333 0.3333 0.3333 0.3333…" in bar  # cut to 30 characters
+    assert "cycle=1" in bar
+    assert said(session, "third").endswith("= 0.30000000000000004")  # the prompt's: in full

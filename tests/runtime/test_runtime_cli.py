@@ -136,6 +136,7 @@ def test_run_reports_a_failing_cycle_with_its_location(tmp_path):
     assert r.returncode == 1
     assert r.stdout.splitlines() == ["cycle,time,y", "0,0.0,0", "1,0.05,1"]
     assert r.stderr.startswith(f"{src}:3:1: run-time error: cycle 2")
+    assert r.stderr.count("run-time error") == 1  # not logging's own copy of it as well
     assert "Traceback" not in r.stderr
 
 

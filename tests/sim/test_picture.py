@@ -13,7 +13,7 @@ import pytest
 
 from grl import GrlError, Runtime
 from grl.sim import Simulation, load_world
-from grl.sim.picture import DPI, save
+from grl.sim.picture import DPI, panels, save
 
 PROGRAM = """
 (define-input sonar (make-vector 16 3000.0))
@@ -47,28 +47,36 @@ def lines_of(ax) -> list:
 def test_the_map_and_each_trace_are_labelled_and_none_is_empty(run):
     sim, trace = run
     fig = sim.plot(trace, marks=["goal"])
-    map_ax, *panels = fig.axes
+    map_ax, traces = panels(fig)
     assert (map_ax.get_xlabel(), map_ax.get_ylabel()) == ("x (mm)", "y (mm)")
     assert map_ax.get_title().startswith("arena: ") and "collision" in map_ax.get_title()
-    assert [ax.get_ylabel() for ax in panels] == ["front", "blocked?", "wheels", "base", "count"]
-    for ax in [map_ax, *panels]:
+    # a unit where one is known for the whole panel: front is a sonar reading, in mm;
+    # base's lines have units of their own (in its legend), count has none
+    assert [ax.get_ylabel() for ax in traces] == [
+        "front\n(mm)",
+        "blocked?",
+        "wheels",
+        "base",
+        "count",
+    ]
+    for ax in [map_ax, *traces]:
         assert lines_of(ax), f"an empty panel: {ax.get_ylabel() or 'the map'}"
-    assert panels[-1].get_xlabel() == "time (s)"
-    shared = panels[0].get_shared_x_axes()
-    assert all(shared.joined(panels[0], ax) for ax in panels)
+    assert traces[-1].get_xlabel() == "time (s)"
+    shared = traces[0].get_shared_x_axes()
+    assert all(shared.joined(traces[0], ax) for ax in traces)
 
 
 def test_vectors_and_groups_draw_a_labelled_line_per_part(run):
     sim, trace = run
     fig = sim.plot(trace)
-    by_name = {ax.get_ylabel(): ax for ax in fig.axes[1:]}
+    by_name = {ax.get_ylabel(): ax for ax in panels(fig)[1]}
     assert [line.get_label() for line in by_name["wheels"].get_lines()] == [
         "wheels[0]",
         "wheels[1]",
     ]
     assert [line.get_label() for line in by_name["base"].get_lines()] == [
-        "base.rotation",
-        "base.translation",
+        "base.rotation (rad/s)",
+        "base.translation (mm/s)",
     ]
     wheels = by_name["wheels"].get_lines()
     assert np.allclose(wheels[1].get_ydata(), 2 * np.asarray(wheels[0].get_ydata()))
@@ -77,7 +85,7 @@ def test_vectors_and_groups_draw_a_labelled_line_per_part(run):
 def test_booleans_are_steps_and_integers_get_whole_ticks(run):
     sim, trace = run
     fig = sim.plot(trace)
-    by_name = {ax.get_ylabel(): ax for ax in fig.axes[1:]}
+    by_name = {ax.get_ylabel(): ax for ax in panels(fig)[1]}
     blocked = by_name["blocked?"]
     assert [t.get_text() for t in blocked.get_yticklabels()] == ["#f", "#t"]
     assert blocked.get_lines()[0].get_drawstyle() == "steps-post"
@@ -88,19 +96,24 @@ def test_booleans_are_steps_and_integers_get_whole_ticks(run):
 def test_the_legend_is_beside_the_map_and_names_who_drove(run):
     sim, trace = run
     fig = sim.plot(trace, marks=["goal"])
-    (legend,) = fig.legends
-    labels = [t.get_text() for t in legend.get_texts()]
+    map_ax, traces = panels(fig)
+    # the legend column: the map's legend first, then one per trace of several lines
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_label() == "legend"]
+    labels = [t.get_text() for t in legends[0].get_texts()]
     assert {"cruise", "avoid", "start", "end", "goal"} <= set(labels)
-    assert not fig.axes[0].get_legend()  # nothing drawn over the walls
+    assert len(legends) == 3  # the map's, wheels', base's
+    assert not map_ax.get_legend()  # nothing drawn over the walls
+    assert not any(ax.get_legend() for ax in traces)  # nor over the lines
     assert sim.driving["cruise"] + sim.driving.get("avoid", 0) == sim.cycles
 
 
 def test_marks_and_the_robot_at_start_and_end(run):
     sim, trace = run
     fig = sim.plot(trace, marks=["goal"])
-    (goal,) = [line for line in fig.axes[0].get_lines() if line.get_label() == "goal"]
+    map_ax = panels(fig)[0]
+    (goal,) = [line for line in map_ax.get_lines() if line.get_label() == "goal"]
     assert list(goal.get_xdata()) == [3000.0] and list(goal.get_ydata()) == [1000.0]
-    circles = [p for p in fig.axes[0].patches if p.get_radius() == sim.robot.radius]
+    circles = [p for p in map_ax.patches if p.get_radius() == sim.robot.radius]
     assert [c.center for c in circles] == [sim.start_pose[:2], (sim.robot.x, sim.robot.y)]
     with pytest.raises(GrlError, match="mark front: name an xy-vector signal, or two"):
         sim.plot(trace, marks=["front"])

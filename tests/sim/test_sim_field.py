@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent.parent
@@ -141,3 +142,207 @@ def test_grl_robot_gives_the_closest_approach_and_its_recording(tmp_path):
     (recorded,) = [line for line in lines if line.startswith("recorded ")]
     assert re.fullmatch(rf"recorded \d+ cycles to {re.escape(str(rec))}", recorded)
     assert rec.stat().st_size > 0
+
+
+# --- pictures that show what matters without flags ---------------------------------
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The Figures `grl sim --plot` saves, as matplotlib drew them (saved as well)."""
+    import grl.sim
+
+    figures = []
+    save = grl.sim.save_picture
+
+    def keep(fig, path):
+        figures.append(fig)
+        save(fig, path)
+
+    monkeypatch.setattr(grl.sim, "save_picture", keep)
+    return figures
+
+
+def test_every_trace_axis_has_its_unit(capsys, drawn, tmp_path):
+    out = tmp_path / "w.png"
+    args = ["wall-follow", "--world", "corridor", "--cycles", "200", "--plot", str(out)]
+    status, _, err = sim(capsys, *args, "--trace", "right,front,follow,base")
+    assert status == 0, err
+    from grl.sim.picture import panels
+
+    _, traces = panels(drawn[0])
+    # right and front are sonar readings through vector-min of a region (mm); a group's
+    # lines each carry their own
+    labels = [ax.get_ylabel() for ax in traces]
+    assert labels == ["right\n(mm)", "front\n(mm)", "follow", "base"]
+    follow, base = ([line.get_label() for line in ax.get_lines()] for ax in traces[2:])
+    assert follow == [
+        "follow.activation-level",
+        "follow.motor-vector.rotation (rad/s)",
+        "follow.motor-vector.translation (mm/s)",
+    ]
+    assert base == ["base.rotation (rad/s)", "base.translation (mm/s)"]
+    assert traces[-1].get_xlabel() == "time (s)"
+
+
+def test_the_simulators_inputs_and_the_clock_have_their_units(capsys, drawn, tmp_path):
+    out = tmp_path / "p.png"
+    traced = "heading,pose-x,time,visited"
+    status, _, err = sim(capsys, "patrol", "--cycles", "30", "--plot", str(out), "--trace", traced)
+    assert status == 0, err
+    from grl.sim.picture import panels
+
+    labels = [ax.get_ylabel() for ax in panels(drawn[0])[1]]
+    assert labels == ["heading\n(rad)", "pose-x\n(mm)", "time\n(s)", "visited"]
+
+
+def test_a_program_declares_units_the_picture_cannot_infer(capsys, drawn, tmp_path):
+    out = tmp_path / "g.png"
+    status, _, err = sim(
+        capsys, "graded", "--cycles", "60", "--plot", str(out), "--trace", "bearing,push-back"
+    )
+    assert status == 0, err
+    from grl.sim.picture import panels
+
+    bearing, push = panels(drawn[0])[1]
+    assert bearing.get_ylabel() == "bearing\n(rad)"  # (define plot-units '(... (bearing rad)))
+    assert push.get_ylabel() == "push-back"
+
+
+TWO_DRIVERS = """
+(define-input sonar (make-vector 16 3000.0))
+(define-signal early (behavior (< time 2.0) (rt-vector 0.0 100.0)))
+(define-signal late (behavior #t (rt-vector 0.5 0.0)))
+(define-signal speed (vector-ref sonar 0))
+(define-output base (motor-vector (behavior-or early late)))
+"""
+
+
+def test_the_stretches_each_behavior_drove_are_shaded_on_every_trace(capsys, drawn, tmp_path):
+    program = tmp_path / "two.grl"
+    program.write_text(TWO_DRIVERS)
+    out = tmp_path / "two.png"
+    status, _, err = sim(
+        capsys, str(program), "--cycles", "80", "--plot", str(out), "--trace", "speed,base"
+    )
+    assert status == 0, err
+    from matplotlib.colors import to_rgb
+
+    from grl.sim.picture import panels
+
+    map_ax, traces = panels(drawn[0])
+    path = {line.get_label(): to_rgb(line.get_color()) for line in map_ax.get_lines()}
+    for ax in traces:
+        spans = [
+            (p.get_x(), p.get_x() + p.get_width(), to_rgb(p.get_facecolor())) for p in ax.patches
+        ]
+        # early drove while time < 2.0 (cycles 0-39), late from 2.0 to the end (80 × 0.05 s)
+        assert [(round(a, 6), round(b, 6)) for a, b, _ in spans] == [(0.0, 2.0), (2.0, 4.0)]
+        assert [c for _, _, c in spans] == [path["early"], path["late"]]
+
+
+def test_the_laps_are_told_apart_by_the_arrows_colour(capsys, drawn, tmp_path):
+    out = tmp_path / "p.png"
+    status, _, err = sim(capsys, "patrol", "--seconds", "60", "--plot", str(out))
+    assert status == 0, err
+    from matplotlib.quiver import Quiver
+
+    from grl.sim.picture import panels
+
+    map_ax = panels(drawn[0])[0]
+    (arrows,) = [c for c in map_ax.collections if isinstance(c, Quiver)]
+    times = np.asarray(arrows.get_array())
+    assert np.all(np.diff(times) >= 0) and times[-1] - times[0] > 30  # coloured by when
+    xy = arrows.get_offsets()
+    # patrol goes round its square twice: somewhere an arrow of the second lap lies
+    # beside one of the first, 10 s later or more
+    near = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1)) < 400
+    assert (near & (np.abs(times[:, None] - times[None, :]) > 10)).any()
+    # each arrow points the way the robot went: from the path point before it
+    u, v = arrows.U, arrows.V
+    assert np.all(np.hypot(u, v) > 0)
+    bars = [child for ax in map_ax.figure.axes for child in ax.child_axes]  # its scale
+    assert [bar.get_ylabel() for bar in bars] == ["arrows: time (s)"]
+
+
+def test_a_programs_declared_marks_are_drawn_without_mark(capsys, drawn, tmp_path):
+    out = tmp_path / "p.png"
+    status, stdout, err = sim(capsys, "patrol", "--cycles", "20", "--plot", str(out))
+    assert status == 0, err
+    from grl.sim.picture import panels
+
+    map_ax = panels(drawn[0])[0]
+    (waypoints,) = [line for line in map_ax.get_lines() if line.get_label() == "waypoints"]
+    points = list(zip(waypoints.get_xdata(), waypoints.get_ydata()))
+    assert points == [(1000.0, 1000.0), (3000.0, 1000.0), (3000.0, 3000.0), (1000.0, 3000.0)]
+    numbers = [t.get_text() for t in map_ax.texts]
+    assert numbers == ["0", "1", "2", "3"]
+    status, _, err = sim(capsys, "graded", "--cycles", "5", "--plot", str(tmp_path / "g.png"))
+    assert status == 0, err
+    (goal,) = [line for line in panels(drawn[1])[0].get_lines() if line.get_label() == "goal"]
+    assert list(zip(goal.get_xdata(), goal.get_ydata())) == [(4300.0, 4300.0)]
+
+
+def test_the_marks_pixels_are_in_the_png(capsys, tmp_path):
+    """The same run drawn with and without the program's marks: the PNGs are the same
+    size and differ where the marks are."""
+    from PIL import Image, ImageChops
+
+    source = (EXAMPLES / "patrol.grl").read_text()
+    assert "(define plot-marks" in source
+    (tmp_path / "go-to.grl").write_text((EXAMPLES / "go-to.grl").read_text())
+    unmarked = tmp_path / "unmarked.grl"
+    unmarked.write_text(source.replace("(define plot-marks", "(define not-plot-marks"))
+    marked = tmp_path / "marked.grl"
+    marked.write_text(source)
+    for program in (marked, unmarked):
+        status, _, err = sim(
+            capsys, str(program), "--cycles", "20", "--plot", str(program.with_suffix(""))
+        )
+        assert status == 0, err
+    with Image.open(tmp_path / "marked.png") as a, Image.open(tmp_path / "unmarked.png") as b:
+        assert a.size == b.size
+        assert ImageChops.difference(a.convert("RGB"), b.convert("RGB")).getbbox() is not None
+
+
+@pytest.mark.parametrize(
+    ("declaration", "message"),
+    [
+        ("(define plot-marks '((stops xs ys)))", "error: mark stops: no signal named xs"),
+        ("(define plot-marks '((stops)))", "plot-marks: each entry is (LABEL X Y) or (LABEL XY)"),
+        ("(define plot-marks 7)", "plot-marks must be a list of entries"),
+        ("(define plot-units '((speed)))", "plot-units: each entry is (NAME UNIT)"),
+    ],
+)
+def test_a_bad_declaration_is_an_error_before_the_run(capsys, tmp_path, declaration, message):
+    program = tmp_path / "bad.grl"
+    program.write_text(STRAIGHT + declaration + "\n")
+    status, out, err = sim(capsys, str(program), "--cycles", "10", "--plot", str(tmp_path / "b"))
+    assert status == 1
+    assert message in err and len(err.strip().splitlines()) == 1
+    assert "simulated" not in out  # before the run
+    assert not (tmp_path / "b.png").exists()
+
+
+def test_plot_with_no_extension_writes_a_png_and_names_it(capsys, tmp_path):
+    status, out, err = sim(capsys, "obstacle", "--cycles", "10", "--plot", str(tmp_path / "out"))
+    assert status == 0, err
+    assert (tmp_path / "out.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"picture: {tmp_path / 'out.png'}" in out.splitlines()
+
+
+def test_plot_in_another_format_matplotlib_writes(capsys, tmp_path):
+    status, out, err = sim(capsys, "obstacle", "--cycles", "10", "--plot", str(tmp_path / "o.svg"))
+    assert status == 0, err
+    assert (tmp_path / "o.svg").read_text().lstrip().startswith("<?xml")
+
+
+def test_a_format_matplotlib_cannot_write_is_an_argument_error_before_the_run(capsys, tmp_path):
+    from grl.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["sim", "obstacle", "--cycles", "10", "--plot", str(tmp_path / "out.docx")])
+    out, err = capsys.readouterr()
+    assert e.value.code == 2
+    assert "argument --plot: cannot draw" in err and "not docx" in err and "png" in err
+    assert out == ""  # nothing ran

@@ -1,0 +1,42 @@
+"""A signal's value as the toolbar shows it: rounded to what its few columns can show.
+
+The full value is one `,signals` or a name at the prompt away; the toolbar's is for
+watching a value move: a float keeps four significant digits, but never fewer than its
+whole part and one decimal (`0.30000000000000004` is `0.3`, `12345.678` is `12345.7`,
+`0.000123456` is `0.0001235`), element by element in a vector or a group, and what is
+still longer than `WIDTH` characters is cut with `…`.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Integral, Real
+
+from grl.reader import write_string
+
+WIDTH = 30  # characters of one watched value
+
+
+def toolbar_value(value: object, width: int = WIDTH) -> str:
+    """`value` written as the toolbar shows it (Scheme's syntax, rounded, cut to width)."""
+    text = _written(value)
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
+def _written(value: object) -> str:
+    type_name = getattr(value, "type_name", None)
+    if type_name is not None:  # a group: (rt-vector 0.3 300.0)
+        return "(" + " ".join([type_name, *(_written(v) for v in value)]) + ")"
+    if hasattr(value, "shape") and getattr(value, "ndim", 0) == 1:  # a vector
+        return "#(" + " ".join(_written(v) for v in value) + ")"
+    if isinstance(value, Real) and not isinstance(value, (bool, Integral)):
+        return write_string(rounded(float(value)))
+    return write_string(value)
+
+
+def rounded(x: float) -> float:
+    """`x` to four significant digits, keeping its whole part and one decimal."""
+    if x == 0 or not math.isfinite(x):
+        return x
+    decimals = max(1, 3 - math.floor(math.log10(abs(x))))
+    return round(x, decimals)
