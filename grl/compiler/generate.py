@@ -71,6 +71,7 @@ class StepFunction:
         self._line_nodes: dict[int, Node] | None = None
         self._signal_lines: dict[str, list[int]] | None = None
         self._codes: dict[int, list] | None = None  # id(a function's code) → its Lines
+        self._firsts: dict[int, int] | None = None  # id(a function's code) → its first line
 
     @property
     def line_nodes(self) -> dict[int, Node]:
@@ -100,6 +101,19 @@ class StepFunction:
         """The lines of the source that compute the signal `name`, in order."""
         text = self.source.split("\n")
         return [text[i - 1] for i in self.signal_lines.get(name, ())]
+
+    @property
+    def codes(self) -> frozenset:
+        """The code objects of the step function and of the functions it calls (its
+        chunks and groups): what a line tracer follows (grl/runtime/overrun.py)."""
+        return frozenset(c for _, _, c in self._where)
+
+    def source_line(self, code: object, lineno: int) -> int:
+        """The line of `source` that holds line `lineno` of `code`, one of `codes` (each
+        function is compiled on its own, so its lines count from its own first)."""
+        if self._firsts is None:
+            self._firsts = {id(c): first for first, _, c in self._where}
+        return self._firsts[id(code)] + lineno - getattr(code, "co_firstlineno", 1)
 
     def node_at(self, lineno: int) -> Node | None:
         return self.line_nodes.get(lineno)

@@ -34,6 +34,7 @@ from grl.signals.machine import machines
 from grl.signals.table import SignalTable
 
 from .elements import by_role, callee_registers, request_writes, slot_of
+from .overrun import Overrun, Overruns, Pace
 from .records import Definition, Trace
 from .values import (
     check_input,
@@ -85,6 +86,10 @@ class Runtime:
         self.generation = 0  # counts installed step functions: a host sees a relink
         self.changed: list[str] = []  # what the last accepted load/eval (re)defined
         self._linker: Linker | None = None  # the running network's (relink reuses it)
+        self.hz: float | None = None  # the real-time rate a host runs the cycles at
+        self.overruns = Overruns()
+        self.overrun_callbacks: list[Callable[[Overrun], None]] = []  # on_overrun's
+        self._one_cycle: Callable[[float, float], None] = self._run_cycle  # or a Pace
         self._link()
 
     # --- definitions ---------------------------------------------------------------
@@ -450,10 +455,10 @@ class Runtime:
         for _ in range(n):
             with self.lock:
                 if dt is None:
-                    self._run_cycle(self._sim_time(), self.dt)
+                    self._one_cycle(self._sim_time(), self.dt)
                     continue
                 t = self._sim_time()
-                self._run_cycle(t, dt)
+                self._one_cycle(t, dt)
                 self._time_base = (t + dt, self.cycle)  # the next cycle starts here
 
     def _sim_time(self) -> float:
@@ -538,6 +543,16 @@ class Runtime:
             count("run: cycles", cycles)
         if hz is not None:
             positive("run: hz", hz)
+        host_hz = self.hz
+        if hz:
+            self.real_time(hz)
+        try:
+            return self._run(cycles, hz, until)
+        finally:
+            if hz:
+                self.real_time(host_hz)
+
+    def _run(self, cycles: int | None, hz: float | None, until) -> dict:
         done = 0
         lateness: list[float] = []
         start = _time.perf_counter()
@@ -552,12 +567,12 @@ class Runtime:
                 now = _time.perf_counter()
                 lateness.append(max(0.0, now - deadline))
                 with self.lock:
-                    self._run_cycle(now - start, now - last if done else period)
+                    self._one_cycle(now - start, now - last if done else period)
                 last = now
                 deadline += period
             else:
                 with self.lock:
-                    self._run_cycle(self._sim_time(), self.dt)
+                    self._one_cycle(self._sim_time(), self.dt)
             done += 1
         elapsed = _time.perf_counter() - start
         lateness.sort()
@@ -568,6 +583,30 @@ class Runtime:
             "lateness_p99": lateness[int(0.99 * (len(lateness) - 1))] if lateness else 0.0,
             "lateness_max": lateness[-1] if lateness else 0.0,
         }
+
+    def real_time(self, hz: float | None) -> None:
+        """Say that the host runs the cycles `hz` times a second of wall time (its own
+        loop: the REPL's; `run(hz=...)` says it for its run), or None: not in real time.
+
+        Each cycle is then timed; the first of a program (each accepted load or eval
+        makes a new one) and rate to take longer than its period is an overrun told
+        once, naming the signal that cost most (`cycle 3 took 1140 ms at 20 Hz: most of
+        it in bs`): to the `on_overrun` callbacks, or with none as a warning of the
+        logger `grl`. Every overrun is counted in `overruns`."""
+        if hz is not None:
+            positive("real_time: hz", hz)
+        with self.lock:
+            if hz == self.hz:
+                return
+            if isinstance(self._one_cycle, Pace):
+                self._one_cycle.close()
+            self.hz = hz
+            self._one_cycle = self._run_cycle if hz is None else Pace(self, hz)
+
+    def on_overrun(self, callback: Callable[[Overrun], None]) -> None:
+        """Call `callback(overrun)` when an overrun is told (see `real_time`); `str` of
+        it is the sentence to show. It runs in the cycle's thread, after the commit."""
+        self.overrun_callbacks.append(callback)
 
     # --- tracing and inspection ------------------------------------------------------
 
