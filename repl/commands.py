@@ -201,7 +201,7 @@ def _show(s: Session, args: list[str]) -> None:
     s.write(f"nothing is named {name}")
 
 
-@command("stats  rate, lateness, time per cycle")
+@command("stats  rate, lateness, time per cycle, overruns")
 def _stats(s: Session, args: list[str]) -> None:
     loop = s.loop
     s.write(
@@ -214,6 +214,15 @@ def _stats(s: Session, args: list[str]) -> None:
         f"worst lateness: {1000 * loop.lateness_max:.1f} ms; "
         f"late cycles: {loop.late} (started over half a period after their deadline)"
     )
+    overruns = s.rt.overruns
+    if not overruns.count:
+        s.write("overruns: none (no cycle took longer than its period)")
+        return
+    s.write(f"overruns: {overruns.count} cycles took longer than their period")
+    if overruns.told is not None:
+        s.write(f"  told: {overruns.told}")
+    if overruns.last is not None and overruns.last is not overruns.told:
+        s.write(f"  the last: {overruns.last}")
 
 
 @command("time EXPR  evaluate and say how long it took")

@@ -63,6 +63,7 @@ class Session:
 
     def _start(self, run: bool) -> None:
         self.rt = Runtime(dt=1.0 / self.hz)
+        self.rt.on_overrun(self._overran)
         self.sim = None
         if self.file:
             try:
@@ -148,6 +149,11 @@ class Session:
                 self.observer.watch(*[n for n in self.watched if n in self.rt.names()])
 
     def _cycle(self) -> None:
+        # the loop's cycles are real time (an overrun is told); ,step's are not
+        loop = self.loop
+        hz = loop.hz if loop is not None and loop.running else None
+        if hz != self.rt.hz:
+            self.rt.real_time(hz)
         if getattr(self, "host", None) is not None and self.host.step():
             pass  # the bridge ran the cycle on the robot
         elif self.sim is not None:
@@ -168,6 +174,12 @@ class Session:
             if shown != self._traced_last:  # only changes: a steady signal stays quiet
                 self._traced_last = shown
                 self.write(f"[cycle {self.rt.cycle - 1}] " + " ".join(shown))
+
+    def _overran(self, overrun: object) -> None:
+        """A cycle took longer than the loop's period (told once per program and rate)."""
+        self.write(str(overrun))
+        if self.observer is not None:
+            self.observer.log(str(overrun), "warning")
 
     def _cycle_failed(self, e: GrlError) -> None:
         self._error(e, cycle=True)
