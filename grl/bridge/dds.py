@@ -33,6 +33,7 @@ from __future__ import annotations
 import os
 import sys
 import threading
+import time
 import uuid
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -49,6 +50,7 @@ DISCOVERY_TYPE = "rmw_dds_common/msg/ParticipantEntitiesInfo"
 DEFAULT_DISTRO = "jazzy"
 GUID_BYTES = 16
 _TAKE = 64  # samples taken from a reader at a time
+NAMING = 0.25  # seconds a writer no node claims yet waits for its node's name
 
 
 def dds_topic(topic: str) -> str:
@@ -178,7 +180,8 @@ class Dds:
         self._topics: dict[str, Any] = {}
         self._publishers: list[DdsPublisher] = []
         self._subscribers: list[DdsSubscriber] = []
-        self._writers: dict[bytes, tuple[str, bytes]] = {}  # others': guid -> (topic, ppant)
+        # every writer discovery shows: guid -> (topic, participant, when first seen)
+        self._writers: dict[bytes, tuple[str, bytes, float]] = {}
         self._nodes: dict[bytes, list[tuple[str, str, set, set]]] = {}  # others' nodes
         self.discovery_malformed = 0
         self._closed = False
@@ -243,14 +246,19 @@ class Dds:
     def publishers_of(self, topic: str) -> list[str]:
         """Other participants' DDS writers of `topic`, by the node that owns each (as
         `/namespace/name`, or `a DDS writer of participant GUID` for a writer no node
-        claims): every writer DDS discovery reports, whatever its QoS."""
+        claims): every writer DDS discovery reports, whatever its QoS. A writer no node
+        claims yet is held back for NAMING seconds after it was discovered, the time its
+        node's ros_discovery_info takes to follow, so that it is told by its name."""
         name = dds_topic(topic)
         mine = self.participant.guid.bytes
+        now = time.monotonic()
         out = set()
         with self._lock:
-            for guid, (t, ppant) in self._writers.items():
+            for guid, (t, ppant, seen) in self._writers.items():
                 if t == name and ppant != mine:
-                    out.add(self._owner(guid, ppant))
+                    owner = self._owner(guid, ppant)
+                    if owner is not None or now - seen >= NAMING:
+                        out.add(owner or f"a DDS writer of participant {uuid.UUID(bytes=ppant)}")
         return sorted(out)
 
     def nodes(self) -> list[str]:
@@ -382,8 +390,11 @@ class Dds:
                 if self._closed:
                     return
                 self._learn()
-                for s in list(self._subscribers):
-                    s.drain()
+                subscribers = list(self._subscribers)
+            # the callbacks run outside the lock, so that one may call back into the
+            # transport (publishers_of); a reader undeclared meanwhile takes nothing
+            for s in subscribers:
+                s.drain()
 
     def _learn(self) -> None:
         """Take what discovery brought: others' writers and others' nodes."""
@@ -396,7 +407,8 @@ class Dds:
                 if w.sample_info.instance_state != self._core.InstanceState.Alive:
                     self._writers.pop(key, None)
                 elif w.topic_name is not None:
-                    self._writers[key] = (w.topic_name, w.participant_key.bytes)
+                    seen = self._writers.get(key, ("", b"", time.monotonic()))[2]
+                    self._writers[key] = (w.topic_name, w.participant_key.bytes, seen)
         while True:
             got = self._take(self._discovery)
             if not isinstance(got, list) or not got:
@@ -418,11 +430,12 @@ class Dds:
                 except Exception:  # noqa: BLE001  (another distribution's layout, or junk)
                     self.discovery_malformed += 1
 
-    def _owner(self, guid: bytes, ppant: bytes) -> str:
+    def _owner(self, guid: bytes, ppant: bytes) -> str | None:
+        """The node (`/ns/name`) whose ros_discovery_info claims the writer, if one does."""
         for ns, name, _, writers in self._nodes.get(ppant, []):
             if guid in writers:
                 return _full_name(ns, name)
-        return f"a DDS writer of participant {uuid.UUID(bytes=ppant)}"  # as cyclonedds ls
+        return None
 
 
 def _full_name(namespace: str, name: str) -> str:
