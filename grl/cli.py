@@ -67,7 +67,7 @@ def _run(args: argparse.Namespace) -> int:
             dt = times[1] - times[0]  # the recording's own step
     rt = _load(args.file, dt or DT)
     if recording is not None:
-        recording.check(rt, args.file)
+        recording.check(rt, args.file, args.any_program)
         for note in recording.notes:  # cut short, ...
             print(note, file=sys.stderr)
     if args.trace:
@@ -357,7 +357,9 @@ def _repl(args: argparse.Namespace) -> int:
     robot = robot_options(args)  # --robot: the bridge is the host (docs/bridge.md)
     if robot and args.sim:
         raise GrlError("--sim and --robot: the REPL drives one robot, choose one")
-    return repl_main(args.file or None, args.sim, args.hz, args.foxglove, robot=robot)
+    return repl_main(
+        args.file or None, args.sim, args.hz, args.foxglove, robot=robot, record=args.record
+    )
 
 
 def _file_text(path: str) -> str:
@@ -396,6 +398,11 @@ def parser() -> argparse.ArgumentParser:
     )
     r.add_argument(
         "--inputs", default="", help="replay recorded inputs (a grl sim --record CSV or MCAP file)"
+    )
+    r.add_argument(
+        "--any-program",
+        action="store_true",
+        help="replay an MCAP recording through a program other than the one that made it",
     )
     r.add_argument(
         "--dt",
@@ -491,6 +498,15 @@ def parser() -> argparse.ArgumentParser:
         metavar="[HOST:]PORT",
         help="serve a live Foxglove view (default 127.0.0.1:8765); ,watch "
         "NAME publishes NAME on /grl/signals/NAME",
+    )
+    from grl.observe.options import mcap_file
+
+    e.add_argument(
+        "--record",
+        type=mcap_file,
+        default="",
+        metavar="FILE.mcap",
+        help="record the session's cycles to FILE.mcap (redefinitions are in its /grl/log)",
     )
     from grl.bridge.cli import robot_arguments
 

@@ -19,7 +19,6 @@ messages, never a wait.
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import json
 from collections.abc import Callable, Iterable
@@ -140,6 +139,8 @@ class Observer:
         self._rows: list[tuple] = []
         self._running: dict[str, bool] = {}
         self.file = FileSink(record, self._metadata(program, host)) if record else None
+        if self.file is not None and self._source:
+            self.file.add(("metadata", "grl.source", self._source))
         self.server: ServerSink | None = None
         if serve:
             try:
@@ -153,16 +154,21 @@ class Observer:
         self.watch(*watch)
 
     def _metadata(self, program: str | None, host: str) -> dict[str, str]:
-        from grl.reader import read_source
+        """The record `grl`: what a replay needs, and which program made the file."""
+        from .program import digest, program_files
 
         inputs = self._names("input") if self.rt is not None else []
         meta = {"dt": repr(self.dt), "host": host, "inputs": json.dumps(inputs)}
+        self._source: dict[str, str] = {}  # the record `grl.source`: each file's text
         if program:
             meta["program"] = program
             try:
-                meta["sha256"] = hashlib.sha256(read_source(program).encode()).hexdigest()
+                files = program_files(program)
             except (OSError, GrlError):
-                pass
+                return meta
+            meta["digest"] = digest(files)
+            meta["files"] = json.dumps([p for p, _ in files])
+            self._source = dict(files)
         return meta
 
     def _subscribed(self, topic: str) -> None:

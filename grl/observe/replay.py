@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
 from grl.errors import GrlError, InputError
 
+from .program import digest, program_files
 from .records import RecordFile
 
 INPUTS = "/grl/inputs/"
@@ -27,6 +29,7 @@ class Recording:
         self.metadata = metadata
         self.names = names
         self.cycles = cycles
+        self.texts: dict[str, str] = {}  # the record grl.source: each file's text, by path
         self.notes: list[str] = []  # one line each, for standard error: cut short, ...
 
     @property
@@ -36,8 +39,20 @@ class Recording:
         except (KeyError, ValueError):
             return None
 
-    def check(self, rt, program: str) -> None:
-        """Refuse a program whose inputs are not the recording's (names, then types)."""
+    @property
+    def source(self) -> list[tuple[str, str]]:
+        """(path, text) of each file of the program that made the recording, in load
+        order (empty for a recording made before grl kept them)."""
+        try:
+            files = json.loads(self.metadata.get("files", "[]"))
+        except ValueError:
+            return []
+        return [(p, self.texts[p]) for p in files if isinstance(p, str) and p in self.texts]
+
+    def check(self, rt, program: str, any_program: bool = False) -> None:
+        """Refuse a program whose inputs are not the recording's (names, then types),
+        then one other than the program that made it (unless `any_program`: then a
+        warning), which --any-program can only replay if its inputs fit."""
         have = [d.name for d in rt.definitions() if d.role == "input"]
         for n in self.names:
             if n not in have:
@@ -53,6 +68,38 @@ class Recording:
                 )
         if self.cycles:
             self.feed(rt, 0)
+        self.check_program(program, any_program)
+
+    def check_program(self, program: str, any_program: bool = False) -> None:
+        """The digest of `program`'s files against the recording's (docs/observe.md)."""
+        recorded = self.metadata.get("digest")
+        if recorded is None:
+            why = (
+                "it was recorded before recordings held their program's digest"
+                if "sha256" in self.metadata
+                else "its host ran no program file"
+            )
+            self.notes.append(
+                f"note: {self.path} does not say which program made it ({why}): not checked"
+            )
+            return
+        try:
+            files = program_files(program)
+        except (OSError, GrlError):
+            return  # loading it said what is wrong
+        if digest(files) == recorded:
+            return
+        made = self.metadata.get("program", "another program")
+        changed = [p for p, text in files if p in self.texts and self.texts[p] != text]
+        if os.path.basename(made) == os.path.basename(program):
+            why = f"{self.path} was recorded by another version of {program}" + (
+                f" ({', '.join(changed)} changed since)" if changed else ""
+            )
+        else:
+            why = f"{self.path} was recorded by {made}, not by {program}"
+        if not any_program:
+            raise GrlError(f"{why}; --any-program replays it anyway")
+        self.notes.append(f"warning: {why}; replaying it anyway (--any-program)")
 
     def feed(self, rt, k: int) -> None:
         """Set the inputs of recorded cycle `k`."""
@@ -112,6 +159,7 @@ def read_recording(path: str) -> Recording:
         if missing:
             raise GrlError(f"{path}: cycle {k} has no value for {', '.join(missing)}")
     recording = Recording(path, meta, names, cycles)
+    recording.texts = metadata.get("grl.source", {})
     if cut is not None:
         recording.notes.append(
             f"note: {path} was cut short ({cut}): replaying the {len(cycles)} complete "

@@ -123,6 +123,8 @@ def main() -> int:
                 channels[ident] = (log, encoder(kind, spec), spec, channel)
             elif head == "close":
                 channels.pop(item[1])[3].close()
+            elif head == "metadata":  # ("metadata", name, {key: text})
+                writer.write_metadata(item[1], item[2])
             elif head == "end":
                 end = item[1]
     if end:

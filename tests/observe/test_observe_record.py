@@ -87,11 +87,9 @@ def test_the_metadata_says_how_to_replay(tmp_path):
     program = EXAMPLES / "patrol.grl"
     r = grl("sim", str(program), "--cycles", "10", "--record", str(rec))
     assert r.returncode == 0, r.stderr
-    import hashlib
-
     meta = read_mcap(rec)["metadata"]
     assert meta["grl"]["program"] == str(program)
-    assert meta["grl"]["sha256"] == hashlib.sha256(program.read_bytes()).hexdigest()
+    assert meta["grl"]["digest"].startswith("sha256:")  # tests/observe/test_observe_program.py
     assert meta["grl"]["dt"] == "0.05"
     assert json.loads(meta["grl"]["inputs"]) == ["pose-x", "pose-y", "heading"]
     assert meta["grl.end"] == {"cycles": "10"}
