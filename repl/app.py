@@ -144,19 +144,38 @@ def main(
     hz: float = 20.0,
     foxglove: tuple[str, int] | None = None,
     robot: dict | None = None,
+    record: str = "",
 ) -> int:
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
         return 1
-    if not sys.stdin.isatty():  # scripted: the loop waits for ,run or ,step
-        session = Session(file, world, hz, run=False, foxglove=foxglove, robot=robot)
+    options = {"foxglove": foxglove, "robot": robot, "record": record}
+    with terminated():
+        if not sys.stdin.isatty():  # scripted: the loop waits for ,run or ,step
+            session = Session(file, world, hz, run=False, **options)
+            try:
+                return run_script(session, sys.stdin)
+            finally:
+                session.close()
+        session = Session(file, world, hz, **options)
         try:
-            return run_script(session, sys.stdin)
+            session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
+            return interact(session, prompt_session(session))
         finally:
             session.close()
-    session = Session(file, world, hz, foxglove=foxglove, robot=robot)
+
+
+@contextlib.contextmanager
+def terminated():
+    """SIGTERM ends the session as Ctrl-D does, through its close (the robot's zero
+    command, the recording finished), with the status 143 of a terminated process."""
+    import signal
+
+    def handler(signum, frame) -> None:
+        raise SystemExit(128 + signum)
+
+    old = signal.signal(signal.SIGTERM, handler)
     try:
-        session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
-        return interact(session, prompt_session(session))
+        yield
     finally:
-        session.close()
+        signal.signal(signal.SIGTERM, old)

@@ -134,6 +134,19 @@ def _unwatch(s: Session, args: list[str]) -> None:
     s.write("watching: " + (" ".join(s.watched) or "nothing"))
 
 
+@command("record [FILE.mcap | stop]  record the cycles to an MCAP file, or finish it")
+def _record(s: Session, args: list[str]) -> None:
+    if not args:
+        rec = s.recording
+        s.write(f"recording to {rec.file.path}" if rec is not None else "not recording")
+    elif args == ["stop"]:
+        s.stop_recording()
+    elif len(args) == 1 and args[0].endswith(".mcap"):
+        s.start_recording(args[0])
+    else:
+        s.write("usage: ,record FILE.mcap  or  ,record stop")
+
+
 @command("trace NAME ...  print signals' values in every cycle they change")
 def _trace(s: Session, args: list[str]) -> None:
     known = set(s.rt.names()) | {"time", "dt", "cycle"}

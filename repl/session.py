@@ -36,11 +36,14 @@ class Session:
         run: bool = True,
         foxglove: tuple[str, int] | None = None,
         robot: dict | None = None,
+        record: str = "",
     ) -> None:
         self.file = file
+        self.record = record  # an MCAP file to record the session's cycles to, if asked for
         self.robot = robot  # the bridge's options: profile, connect, listen, namespace
         self.foxglove = foxglove  # (host, port) of a live Foxglove view, if asked for
-        self.observer = None
+        self.observer = None  # the live view's Observer
+        self.recording = None  # the recording's Observer (--record, ,record FILE.mcap)
         self.world = world
         self.hz = hz
         self.write = write
@@ -88,6 +91,11 @@ class Session:
             self.rt.define(name, UNSPECIFIED if name != "*e" else False)
         if self.foxglove:
             self._observe()
+        if self.record:
+            try:
+                self.start_recording(self.record)
+            except GrlError as e:
+                self._error(e)
         self.loop = ControlLoop(self.rt.lock, self._cycle, self._cycle_failed, self.hz)
         if run:
             self.loop.resume()
@@ -116,10 +124,10 @@ class Session:
             return
         with self.rt.lock:
             self.sim = Simulation(self.rt, self._world)
-            if self.observer is not None:
-                from grl.observe import watch_simulation
+            from grl.observe import watch_simulation
 
-                watch_simulation(self.observer, self.sim)
+            for o in self._observers():
+                watch_simulation(o, self.sim)
         if not starting:
             self.write(f"the simulated robot in {self._world.name} is driven by base now")
 
@@ -141,12 +149,49 @@ class Session:
             watch_simulation(self.observer, self.sim)
         self.write(f"foxglove: {self.observer.server.url}")
 
+    def _observers(self) -> list:
+        return [o for o in (self.observer, self.recording) if o is not None]
+
+    def start_recording(self, path: str) -> None:
+        """Record every cycle from the next one to the MCAP file `path` (with the watched
+        signals, redefinitions and errors), until stop_recording or the session's end."""
+        from grl.observe import Observer, watch_simulation
+
+        if self.recording is not None:
+            raise GrlError(
+                f"already recording to {self.recording.file.path} (,record stop finishes it)"
+            )
+        with self.rt.lock:  # the loop publishes to what is here at its next cycle
+            recording = Observer(
+                self.rt,
+                record=path,
+                program=self.file,
+                host="grl repl",
+                watch=[n for n in self.watched if n in self.rt.names()],
+            )
+            if self.sim is not None:
+                watch_simulation(recording, self.sim)
+            self.recording = recording
+        self.write(f"recording to {path}")
+
+    def stop_recording(self) -> None:
+        """Finish the recording (its end metadata written) and say how many cycles it has."""
+        recording = self.recording
+        if recording is None:
+            raise GrlError("not recording (,record FILE.mcap starts)")
+        path = recording.file.path
+        with self.rt.lock:
+            self.recording = None
+            cycles = self.rt.cycle
+        recording.close()  # outside the lock: the writer finishes while the loop goes on
+        self.write(f"recorded to {path} until cycle {cycles}")
+
     def sync_watch(self) -> None:
         """The live view publishes the watched signals too (/grl/signals/NAME)."""
-        if self.observer is not None:
-            with self.rt.lock:
-                self.observer.unwatch()
-                self.observer.watch(*[n for n in self.watched if n in self.rt.names()])
+        with self.rt.lock:
+            for o in self._observers():
+                o.unwatch()
+                o.watch(*[n for n in self.watched if n in self.rt.names()])
 
     def _cycle(self) -> None:
         # the loop's cycles are real time (an overrun is told); ,step's are not
@@ -162,8 +207,8 @@ class Session:
             self.rt.step()
         if self._error_of_cycle:  # this cycle ran: the one that failed is over
             self.toolbar_error, self._error_of_cycle = None, False
-        if self.observer is not None:
-            self.observer.publish()
+        for o in self._observers():
+            o.publish()
         if self.traced:
             shown = []
             for name in self.traced:
@@ -178,8 +223,8 @@ class Session:
     def _overran(self, overrun: object) -> None:
         """A cycle took longer than the loop's period (told once per program and rate)."""
         self.write(str(overrun))
-        if self.observer is not None:
-            self.observer.log(str(overrun), "warning")
+        for o in self._observers():
+            o.log(str(overrun), "warning")
 
     def _cycle_failed(self, e: GrlError) -> None:
         self._error(e, cycle=True)
@@ -191,8 +236,8 @@ class Session:
         The toolbar shows it until it is over: a cycle's error (`cycle`, or any RunError,
         as ,step raises them) until a later cycle runs, an input's until an input is
         accepted."""
-        if self.observer is not None:
-            self.observer.error(e)
+        for o in self._observers():
+            o.error(e)
         self.errors += 1
         self.last_error = self.toolbar_error = e
         self._error_of_cycle = cycle or isinstance(e, RunError)
@@ -210,8 +255,9 @@ class Session:
         if getattr(self, "host", None) is not None:
             self.host.close()  # the robot's zero command
             self.host = None
-        if self.observer is not None:
-            self.observer.close()
+        for o in self._observers():
+            o.close()
+        self.observer = self.recording = None
 
     # --- one input -------------------------------------------------------------------
 
@@ -263,8 +309,8 @@ class Session:
             ]
         if changes:
             self.write("; ".join(changes))
-            if self.observer is not None:
-                self.observer.log("; ".join(changes))
+            for o in self._observers():
+                o.log("; ".join(changes))
         self._attach()
         if value is not UNSPECIFIED and value is not None and not _ends_in_definition(text):
             self.results = [value, *self.results[:2]]

@@ -87,3 +87,19 @@ def test_a_signal_to_the_simulator_finishes_its_recording(group, tmp_path, signu
     simulated = int(re.search(r"simulated (\d+) cycles", sim.stdout).group(1))
     assert "stopped by " in sim.stdout
     assert complete(path) == simulated
+
+
+@pytest.mark.parametrize(
+    "signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"]
+)
+def test_a_signal_to_the_repl_finishes_its_recording(group, tmp_path, signum, status):
+    path = tmp_path / "repl.mcap"
+    repl = group(
+        "repl", "examples/wall-follow.grl", "--sim", "corridor", "--record", str(path),
+        stdin=",run\n",
+    )  # fmt: skip
+    repl.wait_for("running at 20 Hz")
+    wait_for_cycles(3)
+    assert repl.interrupt(signum) == status, repl.stderr
+    assert "Traceback" not in repl.stderr + repl.stdout
+    assert complete(path) > 20
