@@ -16,6 +16,7 @@ import threading
 import time
 
 import numpy as np
+import pexpect
 import pytest
 import zenoh
 from bridge_helpers import ROOT, STORE, endpoint, is_zero, laser_scan
@@ -368,3 +369,26 @@ def test_the_wall_follower_drives_the_served_corridor_on_rmw_zenoh(grl, hub):
     assert max(x) - min(x) > 0.5  # metres: it drove along the corridor
     assert all(math.isfinite(v) for v in x) and np.isfinite(odom[-1].pose.pose.orientation.w)
     assert "Traceback" not in robot.stderr + bridge.stderr
+
+
+def test_the_repl_drives_a_robot_on_rmw_zenoh(grl, hub, repl):
+    robot = grl("robot", "--middleware", "rmw_zenoh", "--connect", hub.endpoint)
+    robot.wait_for("robot:")
+    cmd_key = f"0/cmd_vel/{TWIST_DDS}/{TWIST_HASH}"
+    hub.subscribe_strict(cmd_key)
+    child = repl(
+        "--robot", "turtlebot", "--middleware", "rmw_zenoh", "--connect", hub.endpoint, prompt=False
+    )
+    child.expect("running without the robot until the program defines base")
+    child.expect("grl>")
+    child.send("(define-input sonar (make-vector 16 3000.0))\r")
+    child.send(
+        "(define-output base (rt-vector 0.0 (if (< (vector-ref sonar 0) 600.0) 0.0 150.0)))\r"
+    )
+    child.expect(r"the robot \(turtlebot\) is driven now: sonar <- scan")
+    eventually(lambda: any(t.linear.x == pytest.approx(0.15) for t in twists(hub, cmd_key)))
+    child.sendeof()
+    child.expect(pexpect.EOF)
+    assert is_zero(twists(hub, cmd_key)[-1]) and hub.dropped == 0
+    assert robot.finish(interrupt=True) == 0
+    assert re.search(r"cmd_vel: \d+ commands, 0 malformed", robot.stdout), robot.stdout
