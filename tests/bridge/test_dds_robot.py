@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import re
 
+import pexpect  # the test extra installs it
 import pytest
 
 pytest.importorskip("cyclonedds")  # the ros extra; the test extra installs it
@@ -118,3 +119,30 @@ def test_humble_s_discovery_message_under_ros_distro_humble(grl, dds_peer, domai
     graph = Graph(dds_peer(), gid_bytes=24)
     assert wait_for(lambda: graph.node("/grl_robot")) == ROBOT_TOPICS
     assert robot.finish(interrupt=True) == 0
+
+
+def test_live_programming_the_served_robot_on_dds(grl, dds_peer, domain, repl):
+    ros = ("--middleware", "dds", "--domain", str(domain))
+    robot = grl("robot", *ros, "--world", "arena")
+    robot.wait_for("robot:")
+    base = dds_peer().reader("rt/cmd_vel", Twist, ros_qos(depth=100))
+    child = repl("examples/patrol.grl", "--robot", "turtlebot", *ros, prompt=False)
+    child.expect(r"the robot \(turtlebot\) is driven now: .*base -> cmd_vel")
+    child.expect("grl>")
+    assert wait_for(lambda: any(t.linear.x > 0 for t in base.take(N=100)))  # patrol drives
+    child.send(
+        "(define-action (go-to (x 0.0) (y 0.0))\r  (terminate-when #f)\r  (rt-vector 0.25 0.0))\r"
+    )
+    child.expect("redefined go-to")
+
+    def turning() -> bool:
+        return any(t.angular.z == 0.25 and t.linear.x == 0.0 for t in base.take(N=100))
+
+    assert wait_for(turning)
+    child.sendeof()
+    child.expect(pexpect.EOF)
+    last = []
+    wait_for(lambda: last.extend(base.take(N=100)) or (last and last[-1].angular.z == 0.0))
+    assert last and (last[-1].linear.x, last[-1].angular.z) == (0.0, 0.0)  # left at zero
+    assert robot.finish(interrupt=True) == 0
+    assert "collisions: 0" in robot.stdout
