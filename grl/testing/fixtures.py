@@ -80,9 +80,13 @@ class Fixture:
                         e.condition_span,
                     )
 
-    def start(self) -> None:
-        """Called once the expectations are in the network, before cycle 0."""
-        names = list(dict.fromkeys(n for e in self.test.expectations for n in e.reads))
+    def start(self, watch: tuple[str, ...] = ()) -> None:
+        """Called once the expectations are in the network, before cycle 0: trace what
+        they read and `watch` ("*": every signal of the program)."""
+        if "*" in watch:
+            watch = tuple(n for n in self.rt.names() if not n.startswith(expect.PREFIX))
+        reads = [n for e in self.test.expectations for n in e.reads]
+        names = list(dict.fromkeys([*reads, *watch]))
         self.trace = self.rt.trace([n for n in names if n not in ("time", "cycle", "dt")])
 
     def before(self, k: int) -> None:

@@ -32,12 +32,6 @@ from . import expect
 from .source import TestSource, elements, number
 
 DT = 0.05  # the step of a test, as grl sim's (grl.cli.DT)
-PATTERNS = ("*.test.grl", "test_*.grl")
-
-
-def is_test_file(name: str) -> bool:
-    """Whether a file name is a test file's: `*.test.grl` or `test_*.grl`."""
-    return name.endswith(".test.grl") or (name.startswith("test_") and name.endswith(".grl"))
 
 
 @dataclass
@@ -100,7 +94,11 @@ class TestFile:
 
 def read_test_file(path: str) -> TestFile:
     """Read and check the forms of a test file (a located GrlError if one is wrong)."""
-    source = TestSource.read(path)
+    return parse_test_file(TestSource.read(path))
+
+
+def parse_test_file(source: TestSource) -> TestFile:
+    """The forms of a test file's text, checked."""
     prelude: list[tuple[str, object, Span]] = []
     tests: list[TestSpec] = []
     seen: dict[str, Span] = {}

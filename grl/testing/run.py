@@ -65,6 +65,7 @@ class Options:
     seed: int = 0  # the seed of a test that names none
     plots: str | None = None  # a folder for the pictures of failing runs
     keep_trace: bool = True
+    watch: tuple[str, ...] = ()  # signals to trace besides what expectations read ("*": all)
 
 
 def build(test_file: TestFile, test: TestSpec, options: Options) -> tuple[Runtime, Fixture]:
@@ -101,27 +102,37 @@ def cycles_of(test: TestSpec, fixture: Fixture, dt: float) -> int:
 
 def run_test(test_file: TestFile, test: TestSpec, options: Options | None = None) -> Result:
     """Run `test` of `test_file`: its Result (an error in it is a failed Result)."""
+    return run_kept(test_file, test, options)[0]
+
+
+def run_kept(
+    test_file: TestFile, test: TestSpec, options: Options | None = None
+) -> tuple[Result, Fixture | None]:
+    """`run_test`, keeping the fixture that ran (its Runtime, its trace, its simulation:
+    what the Python API hands on); None when the test could not be built."""
     import time as clock
 
     options = options or Options()
     began = clock.perf_counter()
     result = Result(test.name, test_file.source.path, test.span.line, False)
+    kept: list[Fixture] = []
     try:
-        _run(test_file, test, options, result)
+        _run(test_file, test, options, result, kept)
     except GrlError as e:
         result.passed = False
         result.error = e.format()
     result.wall = clock.perf_counter() - began
-    return result
+    return result, (kept[0] if kept else None)
 
 
-def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result) -> None:
+def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result, kept: list) -> None:
     rt, fixture = build(test_file, test, options)
+    kept.append(fixture)
     result.seed = fixture.seed
     n = cycles_of(test, fixture, rt.dt)
     fixture.check_names(test.expectations)
     expect.compile_all(rt, test_file.source, test.expectations, n - 1)
-    fixture.start()
+    fixture.start(options.watch)
     statuses = [e.status for e in test.expectations]
     read = rt.sampler(statuses)
     decided: dict[int, Outcome] = {}

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 from grl.errors import GrlError
 
-from .forms import TestFile, is_test_file, read_test_file
+from .forms import TestFile, read_test_file
+from .names import is_test_file
 from .run import Options, Result, run_test
 
 SKIPPED_FOLDERS = ("__pycache__", "node_modules")
