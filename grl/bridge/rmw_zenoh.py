@@ -176,11 +176,26 @@ def read_attachment(data: bytes) -> tuple[int, int, bytes]:
     return sequence, timestamp, bytes(data[size:])
 
 
-class _Publisher:
-    """A publisher: its data key, its token, the attachment of each sample."""
+class _Endpoint:
+    """A publisher or subscription: its Zenoh side and its token, undeclared together."""
+
+    def __init__(self, owner: RmwZenoh, entity: Entity, zenoh_side: object, token: object):
+        self.owner, self.entity, self._zenoh, self._token = owner, entity, zenoh_side, token
+
+    def undeclare(self) -> None:
+        self.owner._forget(self.entity)
+        for part in (self._token, self._zenoh):
+            try:
+                part.undeclare()
+            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+                pass
+
+
+class _Publisher(_Endpoint):
+    """A publisher: each sample with the attachment rmw_zenoh's subscriptions need."""
 
     def __init__(self, owner: RmwZenoh, entity: Entity, publisher: object, token: object):
-        self.owner, self.entity, self._publisher, self._token = owner, entity, publisher, token
+        super().__init__(owner, entity, publisher, token)
         self._gid = entity.gid(owner.gid_size)
         self._sequence = itertools.count(1)
         self._lock = threading.Lock()
@@ -188,28 +203,7 @@ class _Publisher:
     def put(self, data: bytes) -> None:
         with self._lock:  # the sequence numbers in the order the samples go out
             extra = attachment(next(self._sequence), time.time_ns(), self._gid)
-            self._publisher.put(data, attachment=extra)
-
-    def undeclare(self) -> None:
-        self.owner._forget(self.entity)
-        for part in (self._token, self._publisher):
-            try:
-                part.undeclare()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
-                pass
-
-
-class _Subscription:
-    def __init__(self, owner: RmwZenoh, entity: Entity, subscriber: object, token: object):
-        self.owner, self.entity, self._subscriber, self._token = owner, entity, subscriber, token
-
-    def undeclare(self) -> None:
-        self.owner._forget(self.entity)
-        for part in (self._token, self._subscriber):
-            try:
-                part.undeclare()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
-                pass
+            self._zenoh.put(data, attachment=extra)
 
 
 class RmwZenoh:
@@ -332,7 +326,7 @@ class RmwZenoh:
 
     def subscriber(
         self, topic: str, msgtype: str, qos: Qos, callback: Callable[[bytes], None]
-    ) -> _Subscription:
+    ) -> _Endpoint:
         entity = self._entity("MS", topic, msgtype, qos)
         ours = entity.hash
 
@@ -370,7 +364,7 @@ class RmwZenoh:
             )
         else:
             subscriber = self.session.declare_subscriber(key, got)
-        return _Subscription(self, entity, subscriber, self._declare_token(entity))
+        return _Endpoint(self, entity, subscriber, self._declare_token(entity))
 
     def close(self) -> None:
         for part in (self._node_token, self._graph_sub):

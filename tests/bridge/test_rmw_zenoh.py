@@ -150,6 +150,14 @@ def drive(bridge: Bridge, hub: Node, scan_key: str, until, attach: bool = True, 
         bridge.step()
 
 
+def node_bridge(hub: Node, **options) -> Bridge:
+    """The wall follower bridged on rmw_zenoh to the hub."""
+    connect = {"connect": [hub.endpoint]}
+    return Bridge(
+        wall_follower(), "turtlebot", connect, middleware="rmw_zenoh", wait=True, **options
+    )
+
+
 def eventually(test, timeout: float = 15.0) -> None:
     end = time.monotonic() + timeout
     while not test():
@@ -164,14 +172,7 @@ def twists(hub: Node, key: str) -> list:
 def test_grl_is_a_node_whose_commands_carry_rmw_zenohs_attachment(hub):
     cmd_key = f"0/robot1/cmd_vel/{TWIST_DDS}/{TWIST_HASH}"
     hub.subscribe_strict(cmd_key)
-    bridge = Bridge(
-        wall_follower(),
-        "turtlebot",
-        {"connect": [hub.endpoint]},
-        namespace="robot1",
-        middleware="rmw_zenoh",
-        wait=True,
-    )
+    bridge = node_bridge(hub, namespace="robot1")
     try:
         # the ROS graph: grl's node, a subscription to scan, a publisher of cmd_vel
         node = hub.wait_token(r"@ros2_lv/0/([0-9a-f]+)/(\d+)/(\d+)/NN/%/%robot1/grl")
@@ -212,9 +213,7 @@ def test_on_humble_grl_writes_humbles_keys_tokens_and_attachments(hub, monkeypat
     monkeypatch.setenv("ROS_DISTRO", "humble")
     cmd_key = f"0/cmd_vel/{TWIST_DDS}/TypeHashNotSupported"
     hub.subscribe_strict(cmd_key, gid=24)
-    bridge = Bridge(
-        wall_follower(), "turtlebot", {"connect": [hub.endpoint]}, middleware="rmw_zenoh", wait=True
-    )
+    bridge = node_bridge(hub)
     try:
         hub.wait_token(
             rf"@ros2_lv/0/\w+/\d+/\d+/MP/%/%/grl/%cmd_vel/{TWIST_DDS}/TypeHashNotSupported/"
@@ -231,14 +230,7 @@ def test_on_humble_grl_writes_humbles_keys_tokens_and_attachments(hub, monkeypat
 
 def test_samples_with_another_distributions_hash_or_no_attachment_are_read(hub):
     notes: list[str] = []
-    bridge = Bridge(
-        wall_follower(),
-        "turtlebot",
-        {"connect": [hub.endpoint]},
-        middleware="rmw_zenoh",
-        wait=True,
-        report=notes.append,
-    )
+    bridge = node_bridge(hub, report=notes.append)
     cmd_key = f"0/cmd_vel/{TWIST_DDS}/{TWIST_HASH}"
     hub.subscribe_strict(cmd_key)
     try:
@@ -265,14 +257,7 @@ def test_samples_with_another_distributions_hash_or_no_attachment_are_read(hub):
 
 def test_malformed_samples_and_tokens_are_counted_never_a_crash(hub):
     notes: list[str] = []
-    bridge = Bridge(
-        wall_follower(),
-        "turtlebot",
-        {"connect": [hub.endpoint]},
-        middleware="rmw_zenoh",
-        wait=True,
-        report=notes.append,
-    )
+    bridge = node_bridge(hub, report=notes.append)
     scan_key = f"0/scan/{SCAN_DDS}/{SCAN_HASH}"
     cmd_key = f"0/cmd_vel/{TWIST_DDS}/{TWIST_HASH}"
     hub.subscribe_strict(cmd_key)
@@ -308,13 +293,7 @@ def test_another_nodes_publisher_is_another_commander(hub):
         f"@ros2_lv/0/{hub.zid}/0/3/MP/%/%/teleop/%cmd_vel/{TWIST_DDS}/{TWIST_HASH}/{DEFAULT_QOS}"
     )
     with pytest.raises(GrlError) as e:
-        Bridge(
-            wall_follower(),
-            "turtlebot",
-            {"connect": [hub.endpoint]},
-            middleware="rmw_zenoh",
-            wait=True,
-        )
+        node_bridge(hub)
     assert e.value.sentence().startswith(
         f"cmd_vel: another commander already drives the robot: /teleop (zenoh session {hub.zid[:8]})"
     )
