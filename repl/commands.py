@@ -260,6 +260,8 @@ def _allow(s: Session, args: list[str]) -> None:
 @command("reset  a fresh runtime (reloading the file)")
 def _reset(s: Session, args: list[str]) -> None:
     running = s.loop.running
+    if s.recording is not None:  # a fresh runtime is another run: ,record FILE.mcap records it
+        s.stop_recording()
     s.close()
     s.last_error = s.toolbar_error = None
     s._start(running)

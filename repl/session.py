@@ -92,8 +92,9 @@ class Session:
         if self.foxglove:
             self._observe()
         if self.record:
+            record, self.record = self.record, ""  # once: a ,reset does not write over it
             try:
-                self.start_recording(self.record)
+                self.start_recording(record)
             except GrlError as e:
                 self._error(e)
         self.loop = ControlLoop(self.rt.lock, self._cycle, self._cycle_failed, self.hz)

@@ -50,6 +50,7 @@ class Topic:
         if self.file is not None:
             self.file.add(("open", self.id, kind, topic, spec))
         self.last: tuple | None = None  # (payload, log_time)
+        self.closed = False
         observer.topics[topic] = self
 
     def log(self, payload: tuple, log_time: int) -> None:
@@ -73,6 +74,9 @@ class Topic:
             self.live.log(self.encode(self.last[0]), log_time=self.last[1])
 
     def close(self) -> None:
+        if self.closed:  # a channel whose type changed is closed once, not again as unused
+            return
+        self.closed = True
         if self.file is not None:
             self.file.add(("close", self.id))
         if self.live is not None:
