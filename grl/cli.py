@@ -173,6 +173,8 @@ def _sim(args: argparse.Namespace) -> int:
     world = load_world(args.world)
     rt = _load(args.file, args.dt)
     sim = Simulation(rt, world, sonar=args.sonar)
+    if args.realtime:  # a cycle longer than dt is told on stderr (docs/reliability.md)
+        rt.real_time(1.0 / args.dt)
     if args.plot:  # a mark naming no signal, a malformed declaration: now, not after
         marks, _ = sim.marks(args.mark), sim.units()
     cycles = args.cycles if args.cycles is not None else round(args.seconds / args.dt)

@@ -176,3 +176,22 @@ def test_real_time_refuses_a_bad_rate():
     rt = Runtime()
     with pytest.raises(ValueError, match="hz"):
         rt.real_time(0)
+
+
+def test_grl_sim_realtime_tells_an_overrun_on_stderr(tmp_path):
+    import subprocess
+    import sys
+
+    path = tmp_path / "heavy.grl"
+    path.write_text(HEAVY + "(define-output base (rt-vector 0.0 speed))\n")
+    r = subprocess.run(
+        [sys.executable, "-m", "grl", "sim", str(path), "--realtime", "--dt", "0.0002"]
+        + ["--cycles", "4"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    told = [line for line in r.stderr.splitlines() if line.startswith("cycle ")]
+    assert len(told) == 1 and TOLD.match(told[0]), r.stderr
+    assert "simulated 4 cycles" in r.stdout
