@@ -184,24 +184,32 @@ def line_costs(
     at: list = [None, 0.0]  # the source line being timed, and since when
     callers: list = []  # the lines of the step function's frames that called a group
 
-    def line(frame, event, arg):
-        now = clock()
+    def charge(now: float) -> None:
         if at[0] is not None:
             costs[at[0]] = costs.get(at[0], 0.0) + now - at[1]
-        if event == "line":
-            at[0] = step.source_line(frame.f_code, frame.f_lineno)
-        elif event == "return":
-            at[0] = callers.pop() if callers else None
+
+    # an exception in a tracer would be raised in the traced frame, which may be a real
+    # cycle (the next one's measure): none must get out of these two
+    def line(frame, event, arg):
+        try:
+            charge(clock())
+            if event == "line" and frame.f_lineno is not None:
+                at[0] = step.source_line(frame.f_code, frame.f_lineno)
+            elif event == "return":
+                at[0] = callers.pop() if callers else None
+        except Exception:  # noqa: BLE001, S110  (a line left unmeasured at worst)
+            pass
         at[1] = clock()
         return line
 
     def enter(frame, event, arg):
         if frame.f_code not in codes:
             return None
-        now = clock()
-        if at[0] is not None:
-            costs[at[0]] = costs.get(at[0], 0.0) + now - at[1]
-        callers.append(at[0])
+        try:
+            charge(clock())
+            callers.append(at[0])
+        except Exception:  # noqa: BLE001, S110  (as above)
+            pass
         at[0] = None
         at[1] = clock()
         return line
