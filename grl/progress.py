@@ -1,23 +1,28 @@
 """A long run's progress bar (prompt_toolkit's, on standard error, only on a terminal),
-and its stop at a cycle boundary on Ctrl-C or SIGTERM.
+a live status line for runs without an end (`grl bridge`, `grl robot`), and their stop
+at a cycle boundary on Ctrl-C or SIGTERM.
 
 A log file or a pipe gets no carriage-return frames: off a terminal (or with
-`--quiet`) the bar is not drawn at all.
+`--quiet`) the bar is not drawn at all, and the status line is a plain line now and
+then.
 """
 
 from __future__ import annotations
 
+import os
+import shutil
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+import time
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 
 @contextmanager
 def progress(total: int, label: str, quiet: bool = False) -> Iterator:
     """Yields `advance(n)`, to call as work gets done; draws nothing off a terminal."""
-    if quiet or total <= 0 or not sys.stderr.isatty():
+    if quiet or total <= 0 or not on_terminal(sys.stderr):
         yield lambda n=1: None
         return
     from prompt_toolkit.output import create_output
@@ -46,6 +51,81 @@ def progress(total: int, label: str, quiet: bool = False) -> Iterator:
 
         yield advance
         counter.done = True
+
+
+def on_terminal(stream: object) -> bool:
+    """Whether `stream` is a terminal, where a line can be redrawn in place."""
+    isatty = getattr(stream, "isatty", None)
+    return bool(isatty and isatty())
+
+
+REDRAW = 0.25  # seconds between redraws of a status line on a terminal
+
+
+class Status:
+    """One live line on `stream` (standard error) saying how a run goes.
+
+    On a terminal the line is redrawn in place at most every REDRAW seconds, and a
+    `note` (a report of its own) is printed above it. Elsewhere (a log, a pipe) there
+    are no carriage returns: every `every` seconds the status is a plain line of its
+    own, `LABEL: TEXT` (the first `every` seconds after the first update), and notes
+    are plain lines. `every=0` shows no status at all
+    (notes are still printed). Safe to call from several threads."""
+
+    def __init__(self, label: str, every: float = 10.0, stream: object = None) -> None:
+        self.label = label
+        self.every = every
+        self.stream = stream if stream is not None else sys.stderr
+        self.live = on_terminal(self.stream) and every > 0
+        self.period = REDRAW if self.live else every
+        self._shown = ""  # the line on the terminal now ("" when none)
+        self._due: float | None = None  # when the next line is due; set by the first update
+        self._lock = threading.Lock()
+
+    def update(self, text: Callable[[], str]) -> None:
+        """Show `text()` if a line is due (it is called only then: it may be costly)."""
+        if self.every <= 0 or (self._due is not None and time.monotonic() < self._due):
+            return
+        with self._lock:
+            now = time.monotonic()
+            if self._due is None and not self.live:  # the first plain line after `every`
+                self._due = now + self.every
+            if self._due is not None and now < self._due:
+                return
+            self._due = now + self.period
+            line = f"{self.label}: {text()}"
+            if self.live:
+                width = max(20, self._columns() - 1)
+                self._shown = line[:width]
+                self._write(f"\r{self._shown}\x1b[K")
+            else:
+                self._write(line + "\n")
+
+    def note(self, text: str) -> None:
+        """A line of its own (a report); on a terminal, above the status line."""
+        with self._lock:
+            if self._shown:
+                self._write(f"\r\x1b[K{text}\n{self._shown}\x1b[K")
+            else:
+                self._write(text + "\n")
+
+    def close(self) -> None:
+        """Clear the status line from the terminal (what follows starts a clean line)."""
+        with self._lock:
+            if self._shown:
+                self._write("\r\x1b[K")
+                self._shown = ""
+            self.every = 0
+
+    def _columns(self) -> int:
+        try:  # the stream's own terminal: standard output may be a pipe
+            return os.get_terminal_size(self.stream.fileno()).columns
+        except (AttributeError, OSError, ValueError):
+            return shutil.get_terminal_size((100, 24)).columns
+
+    def _write(self, text: str) -> None:
+        self.stream.write(text)
+        self.stream.flush()
 
 
 class Stop(threading.Event):

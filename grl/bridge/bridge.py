@@ -26,10 +26,12 @@ import difflib
 import sys
 import threading
 import time
+from collections import deque
 from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from grl.errors import GrlError
+from grl.reader import display_string
 
 from . import messages
 from .commanders import Commanders, and_list, refusal
@@ -107,6 +109,10 @@ class Bridge:
         self._closed = False
         self._commanding = False  # nothing is sent before the listen for other commanders
         self.others: dict[str, list[str]] = {}  # key -> other commanders heard in the run
+        self.commanded: dict[str, str] = {}  # output -> its last command, as the status says
+        self._cycles: deque[tuple[float, float]] = deque(maxlen=1000)  # (when, lateness)
+        self._first_cycle: float | None = None  # when the run's cycle 0 published
+        self._count = 0  # cycles published since then
         self._lock = threading.Lock()  # one publisher of a command at a time
         self._last_publish = time.monotonic()
         self._started = time.monotonic()
@@ -359,17 +365,57 @@ class Bridge:
             if self._closed:
                 return
             self._last_publish = now
+            if name == next(iter(self.writers)):
+                self._cycle(now)
             another = self._another(name)
             if self._stale(now) or self.blocked is not None or another:
                 self._put_zero(name)
+                self.commanded[name] = "zero"
                 return
             try:
                 message = self.writers[name].message(value)
             except GrlError:
                 self._put_zero(name)
+                self.commanded[name] = "zero"
                 raise
             self._put(name, message)
+            self.commanded[name] = display_string(value)
             self.sent += 1
+
+    def _cycle(self, now: float) -> None:
+        """A cycle published: its time and how late it was on the run's deadlines (cycle
+        k's is the first cycle's time plus k periods, as Runtime.run schedules them)."""
+        if self._first_cycle is None:
+            self._first_cycle, self._count = now, 0
+        deadline = self._first_cycle + self._count / self.hz
+        self._count += 1
+        self._cycles.append((now, max(0.0, now - deadline)))
+
+    def status_line(self) -> str:
+        """How the run goes now: `20.0 Hz, late 1.2 ms, stale: none, base (rt-vector 0.5
+        0.0), commanders: this bridge only` (the rate and the worst lateness over the
+        last second)."""
+        now = time.monotonic()
+        recent = [late for when, late in self._cycles if now - when <= 1.0]
+        span = min(1.0, now - self._first_cycle) if self._first_cycle is not None else 0.0
+        rate = len(recent) / span if span > 0 else 0.0
+        stale = [  # no fresh message: the inputs that hold the robot at zero now
+            self._name(t)
+            for t in self.topics.values()
+            if t.readers and (t.last is None or now - t.last > t.stale_s)
+        ]
+        parts = [
+            f"{rate:.1f} Hz",
+            f"late {max(recent, default=0.0) * 1000:.1f} ms",
+            "stale: " + (", ".join(stale) or "none"),
+            *(f"{name} {text}" for name, text in self.commanded.items()),
+        ]
+        others = list(dict.fromkeys(n for names in self.commanders.heard.values() for n in names))
+        parts.append(
+            "commanders: "
+            + (f"this bridge and {and_list(others)}" if others else "this bridge only")
+        )
+        return ", ".join(parts)
 
     def zero(self) -> None:
         """Publish the zero command of every output (not before the bridge commands: a
@@ -379,6 +425,7 @@ class Bridge:
                 return
             for name in self.writers:
                 self._put_zero(name)
+                self.commanded[name] = "zero"
 
     def _put_zero(self, name: str) -> None:
         message = self.writers[name].zero_message()

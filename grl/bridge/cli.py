@@ -12,7 +12,7 @@ import sys
 import time
 
 from grl.errors import GrlError
-from grl.progress import stopping
+from grl.progress import Status, stopping
 
 from .middleware import MIDDLEWARES, Middleware, check_node_name, domain_for, middleware_for
 from .session import DEFAULT_ENDPOINT
@@ -48,6 +48,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     )
     from grl.observe.options import add_options
 
+    _status_argument(b)
     add_options(b, record=True)  # --foxglove, --watch, --record FILE.mcap
     b.set_defaults(run=_bridge)
     r = sub.add_parser("robot", help="serve the simulated robot as a ROS 2 robot over Zenoh")
@@ -69,6 +70,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="stop after this long (default: run until Ctrl-C)",
     )
+    _status_argument(r)
     add_options(r, record=True, watch=False)  # the robot's world, pose, scan and path
     r.set_defaults(run=_robot)
 
@@ -84,6 +86,17 @@ def robot_arguments(p: argparse.ArgumentParser) -> None:
     )
     _session_arguments(p, "connect")
     _commander_arguments(p)
+
+
+def _status_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--status",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="seconds between status lines when standard error is not a terminal "
+        "(default 10; on a terminal the line is redrawn in place; 0: none)",
+    )
 
 
 def _commander_arguments(p: argparse.ArgumentParser) -> None:
@@ -225,6 +238,7 @@ def _bridge(args: argparse.Namespace) -> int:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
     if not args.wait >= 0:
         raise GrlError(f"--wait must be a number of seconds, 0 or more, not {args.wait:g}")
+    shown = _status(args)
     profile = load_profile(args.robot)  # a bad profile stops here, before any network
     rt = Runtime(dt=1.0 / args.hz)
     rt.load(args.file)
@@ -240,8 +254,10 @@ def _bridge(args: argparse.Namespace) -> int:
         scout=args.scout,
         wait=args.wait if args.seconds is None else min(args.wait, args.seconds),
         shared=args.shared,
+        report=shown.note,
         **ros,
     )
+    rt.on_output(next(iter(bridge.writers)), lambda value: shown.update(bridge.status_line))
     seconds = (
         None if args.seconds is None else max(0.0, args.seconds - (time.monotonic() - started))
     )
@@ -265,12 +281,20 @@ def _bridge(args: argparse.Namespace) -> int:
                 status = 1
     finally:
         bridge.close()
+        shown.close()
         if observer is not None:
             observer.close()
     print("\n".join(bridge.summary()), flush=True)
     if observer is not None and args.record:
         print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
     return status
+
+
+def _status(args: argparse.Namespace) -> Status:
+    """The run's status line (and where its reports go), on standard error."""
+    if not args.status >= 0:
+        raise GrlError(f"--status must be a number of seconds, 0 or more, not {args.status:g}")
+    return Status("status", every=args.status)
 
 
 def _observer(args: argparse.Namespace, rt, host: str):
@@ -303,13 +327,12 @@ def _robot(args: argparse.Namespace) -> int:
 
     if args.seconds is not None and not args.seconds > 0:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
+    shown = _status(args)
     world = load_world(args.world)
     ros = ros_options(args, "grl_robot")
     ends = endpoints(args, "listen", ros["middleware"])
 
-    def tell(text: str) -> None:
-        print(text, file=sys.stderr, flush=True)
-
+    tell = shown.note
     transport = ros["middleware"].open(
         **ends,
         scout=args.scout,
@@ -322,7 +345,10 @@ def _robot(args: argparse.Namespace) -> int:
     )
     observer = None
     try:
-        server = RobotServer(world, transport, namespace=args.namespace, rate=args.rate)
+        server = RobotServer(
+            world, transport, namespace=args.namespace, rate=args.rate, report=shown.note
+        )
+        server.watchers.append(lambda n, t: shown.update(server.status_line))
         observer = _robot_observer(args, server)
         k = server.keys
         print(
@@ -334,6 +360,7 @@ def _robot(args: argparse.Namespace) -> int:
             server.run(args.seconds, stop)
         server.close()
     finally:
+        shown.close()
         if observer is not None:
             observer.close()
         transport.close()

@@ -17,6 +17,7 @@ import math
 import sys
 import threading
 import time
+from collections import deque
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -68,6 +69,7 @@ class RobotServer:
         self.commands = 0
         self.malformed = 0
         self.two = False  # two commanders heard at once: the robot stops (a fault)
+        self._cycles: deque[tuple[float, float]] = deque(maxlen=1000)  # (when, lateness)
         self._commanders: Commanders | None = None  # created at the first tick
         self.seconds = 0.0
         self._command = (0.0, 0.0, -math.inf)  # rotation rad/s, translation mm/s, when
@@ -96,6 +98,7 @@ class RobotServer:
         self._start = time.monotonic()
         self.approach = ClosestApproach()  # the summary's closest approach to a wall
         self.approach.update(world, self.robot, 0.0)
+        self.noise = None  # a grl.sim.Noise: errors in the scan and the odometry (--noise)
 
     def _receive(self, data: bytes) -> None:
         """A cmd_vel (in the middleware's thread)."""
@@ -166,13 +169,17 @@ class RobotServer:
         r, scan, odom = self.robot, self._scan, self._odom
         d = self.world.ray_distances(r.x, r.y, self._beams + r.heading, RANGE_MAX * 1000.0)
         d[d >= RANGE_MAX * 1000.0] = np.inf  # REP 117: nothing in range
+        x, y, heading = r.x, r.y, r.heading
+        if self.noise is not None:
+            d = self.noise.ranges(d, 0.0, RANGE_MAX * 1000.0)
+            x, y, heading, _ = self.noise.odometry(r)
         self.readings = d
         ranges = (d / 1000.0).astype(np.float32)
         scan.ranges = ranges
         messages.stamp(scan)
         pose = odom.pose.pose
-        pose.position.x, pose.position.y = r.x / 1000.0, r.y / 1000.0
-        pose.orientation.z, pose.orientation.w = math.sin(r.heading / 2), math.cos(r.heading / 2)
+        pose.position.x, pose.position.y = x / 1000.0, y / 1000.0
+        pose.orientation.z, pose.orientation.w = math.sin(heading / 2), math.cos(heading / 2)
         odom.twist.twist.linear.x = self._speeds[0] / 1000.0
         odom.twist.twist.angular.z = self._speeds[1]
         odom.header.stamp = scan.header.stamp
@@ -201,9 +208,32 @@ class RobotServer:
             elif now - deadline > 1.0:
                 deadline = now  # far behind (a stalled machine): no catching up
             now = time.monotonic()
+            self._cycles.append((now, max(0.0, now - deadline)))
             self.tick(min(now - last, 5 * period))
             last = now
         self.seconds = time.monotonic() - start
+
+    def status_line(self) -> str:
+        """How the serving goes now: `20.0 Hz, late 0.4 ms, cmd_vel (0.50 rad/s, 200 mm/s),
+        commanders: NAME` (the rate and the worst lateness over the last second)."""
+        now = time.monotonic()
+        recent = [late for when, late in self._cycles if now - when <= 1.0]
+        span = min(1.0, now - self._start)
+        rotation, translation, when = self._command
+        key = self.keys["cmd_vel"]
+        if now - when > COMMAND_TIMEOUT:
+            command = f"{key} silent: stopped"
+        elif self.two:
+            command = f"{key}: stopped (two commanders)"
+        else:
+            command = f"{key} ({rotation:.2f} rad/s, {translation:.0f} mm/s)"
+        heard = self._commanders.heard if self._commanders is not None else {}
+        names = heard.get(ros_name("cmd_vel", self.namespace), [])
+        return (
+            f"{len(recent) / span if span > 0 else 0.0:.1f} Hz, "
+            f"late {max(recent, default=0.0) * 1000:.1f} ms, {command}, "
+            f"commanders: {and_list(names) if names else 'none'}"
+        )
 
     def close(self) -> None:
         for p in [self._sub, *self._pubs.values()]:

@@ -16,6 +16,7 @@ import subprocess
 import sys
 import threading
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import zenoh  # the test extra installs the ros extra: these tests must run, not skip
@@ -211,6 +212,32 @@ class Feed:
     def stop(self) -> None:
         self.done.set()
         self.thread.join(timeout=5)
+
+
+def twist(rotation: float):
+    """A Twist that turns at `rotation` rad/s."""
+    v3 = STORE.types["geometry_msgs/msg/Vector3"]
+    return STORE.types["geometry_msgs/msg/Twist"](
+        linear=v3(x=0.0, y=0.0, z=0.0), angular=v3(x=0.0, y=0.0, z=rotation)
+    )
+
+
+@contextmanager
+def commanding(p, rotation: float):
+    """A commander that is not grl: `p` publishes cmd_vel at 20 Hz inside the block."""
+    done = threading.Event()
+
+    def main() -> None:
+        while not done.wait(0.05):
+            p.put("cmd_vel", twist(rotation), "geometry_msgs/msg/Twist")
+
+    thread = threading.Thread(target=main, daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        done.set()
+        thread.join(timeout=5)
 
 
 # --- messages, built with rosbags' own classes -------------------------------------

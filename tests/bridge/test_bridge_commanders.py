@@ -6,12 +6,10 @@ The other commanders are grl bridges (named by their samples) and a bare zenoh p
 
 from __future__ import annotations
 
-import contextlib
-import threading
 import time
 
 import pytest
-from bridge_helpers import STORE, endpoint
+from bridge_helpers import commanding, endpoint
 
 pytestmark = pytest.mark.slow
 
@@ -19,29 +17,6 @@ TWIST = "geometry_msgs/msg/Twist"
 UNNAMED = "a publisher that does not name itself (not grl)"
 
 SPIN = "(define-output base (rt-vector {turn} 0.0))\n"  # no input: it commands at once
-
-
-def twist(rotation: float):
-    v3 = STORE.types["geometry_msgs/msg/Vector3"]
-    return STORE.types[TWIST](linear=v3(x=0.0, y=0.0, z=0.0), angular=v3(x=0.0, y=0.0, z=rotation))
-
-
-@contextlib.contextmanager
-def commanding(p, rotation: float):
-    """A commander that is not grl: `p` publishes cmd_vel at 20 Hz inside the block."""
-    done = threading.Event()
-
-    def main() -> None:
-        while not done.wait(0.05):
-            p.put("cmd_vel", twist(rotation), TWIST)
-
-    thread = threading.Thread(target=main, daemon=True)
-    thread.start()
-    try:
-        yield
-    finally:
-        done.set()
-        thread.join(timeout=5)
 
 
 def spinner(tmp_path, turn: float) -> str:
