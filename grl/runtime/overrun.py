@@ -48,13 +48,9 @@ class Overrun(NamedTuple):
         text = f"cycle {self.cycle} took {_ms(self.seconds)} ms at {self.hz:g} Hz"
         if self.elsewhere is not None:
             again = _ms(self.elsewhere)
-            what = (
-                "the next cycle's signals took"
-                if self.next_cycle
-                else ("computing its signals again took")
-            )
+            what = "the next cycle's signals" if self.next_cycle else "its signals, computed again,"
             return (
-                f"{text}, but {what} {again} ms, within the period: the time went "
+                f"{text}, but {what} took {again} ms, within the period: the time went "
                 "elsewhere (the host's input sources or output callbacks, the garbage "
                 "collector, another thread or process)"
             )

@@ -145,7 +145,7 @@ def test_an_overrun_of_the_host_is_not_blamed_on_a_signal():
     rt.run(cycles=2, hz=100)
     assert len(told) == 1 and told[0].culprit is None
     text = str(told[0])
-    assert re.match(r"^cycle 0 took \d+ ms at 100 Hz, but computing its signals again took", text)
+    assert re.match(r"^cycle 0 took \d+ ms at 100 Hz, but its signals, computed again, took", text)
     assert "the time went elsewhere (the host's input sources or output callbacks" in text
 
 
