@@ -28,6 +28,7 @@ def robot_and_host(peer):
     host.close()
 
 
+@pytest.mark.slow
 def test_a_host_steps_the_bridge_on_its_own_session(robot_and_host):
     robot, host = robot_and_host
     rt = Runtime(dt=0.05)
@@ -61,6 +62,7 @@ def test_a_host_steps_the_bridge_on_its_own_session(robot_and_host):
     assert not host.is_closed()  # the host's session is the host's
 
 
+@pytest.mark.slow
 def test_a_host_runs_the_bridge_in_real_time(robot_and_host):
     robot, host = robot_and_host
     rt = Runtime(dt=0.05)
@@ -89,6 +91,7 @@ BLOCKED = (
 )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args", [["bridge", "examples/wall-follow.grl"], ["robot"]])
 def test_without_the_ros_extra_a_bridge_command_says_what_to_install(args):
     r = subprocess.run(
@@ -98,6 +101,7 @@ def test_without_the_ros_extra_a_bridge_command_says_what_to_install(args):
     assert r.stderr == "error: the ROS 2 bridge needs the ros extra: pip install 'grl[ros]'\n"
 
 
+@pytest.mark.slow
 def test_without_the_ros_extra_grl_runs():
     r = subprocess.run(
         [sys.executable, "-c", BLOCKED, "run", "examples/wall-follow.grl", "--cycles", "2"],

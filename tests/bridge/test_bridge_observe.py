@@ -18,6 +18,8 @@ pytest.importorskip("mcap", reason="the observe extra: pip install 'grl[observe]
 websockets = pytest.importorskip("websockets", reason="the test extra: pip install 'grl[test]'")
 from websockets.sync.client import connect  # noqa: E402
 
+pytestmark = pytest.mark.slow  # processes and loopback sockets
+
 
 def read_mcap(path) -> tuple[dict, dict, dict]:
     """{topic: schema name}, {topic: [(log_time, data)]}, {metadata name: dict}."""

@@ -217,6 +217,7 @@ def test_a_profile_that_does_not_fit_the_program_is_refused(program, text, line,
     assert words in message
 
 
+@pytest.mark.slow
 def test_a_bad_profile_on_the_command_line_publishes_nothing(tmp_path, grl, peer):
     bad = tmp_path / "bad.toml"
     bad.write_text(
@@ -238,6 +239,7 @@ def test_a_bad_profile_on_the_command_line_publishes_nothing(tmp_path, grl, peer
     assert p.received == {}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "args, words",
     [

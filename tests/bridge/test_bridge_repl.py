@@ -8,7 +8,9 @@ import time
 
 import pexpect  # the test extra installs it: these tests must run, not skip
 import pytest
-from bridge_helpers import endpoint, is_zero
+from bridge_helpers import commanding, endpoint, is_zero
+
+pytestmark = pytest.mark.slow  # processes and loopback sockets
 
 TWIST = "geometry_msgs/msg/Twist"
 
@@ -73,3 +75,29 @@ def test_the_repl_refuses_two_hosts(grl):
     r = grl("repl", "--connect", endpoint())
     assert r.finish() == 1
     assert "need --robot PROFILE" in r.stderr
+
+
+def test_the_repl_does_not_drive_a_robot_another_commander_drives(grl, peer, repl):
+    """Refused, the program runs without the robot; with --shared it drives it too."""
+    ep = endpoint()
+    robot = grl("robot", "--listen", ep)
+    robot.wait_for("robot:")
+    p = peer(connect=ep)
+    with commanding(peer(connect=ep), 0.125):
+        robot.wait_for("cmd_vel: commanded by ", stderr=True)
+        child = repl("--robot", "turtlebot", "--connect", ep, prompt=False)
+        child.expect("grl>")
+        child.send("(define-output base (rt-vector 0.5 0.0))\r")
+        child.expect("error: cmd_vel: another commander already drives the robot: a publisher")
+        child.sendeof()
+        child.expect(pexpect.EOF)
+        p.record("cmd_vel")
+        child = repl("--robot", "turtlebot", "--connect", ep, "--shared", prompt=False)
+        child.expect("grl>")
+        child.send("(define-output base (rt-vector 0.5 0.0))\r")
+        child.expect(r"the robot \(turtlebot\) is driven now")
+        p.wait("cmd_vel", TWIST, lambda t: t.angular.z == 0.5)
+        robot.wait_for("cmd_vel: a second commander: ", stderr=True)
+        child.sendeof()
+        child.expect(pexpect.EOF)
+    assert robot.finish(interrupt=True) == 0

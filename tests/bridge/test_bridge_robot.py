@@ -10,6 +10,8 @@ import time
 import pytest
 from bridge_helpers import STORE, endpoint
 
+pytestmark = pytest.mark.slow  # processes and loopback sockets
+
 TWIST = "geometry_msgs/msg/Twist"
 
 

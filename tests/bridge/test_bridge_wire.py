@@ -21,6 +21,8 @@ from bridge_helpers import (
     odometry,
 )
 
+pytestmark = pytest.mark.slow  # processes and loopback sockets
+
 TWIST = "geometry_msgs/msg/Twist"
 ARRAY = "std_msgs/msg/Float64MultiArray"
 
