@@ -20,8 +20,11 @@ EXAMPLES = Path(__file__).resolve().parent / "examples"
 
 
 def example_names() -> list[str]:
-    """The bundled examples' names (file names without `.grl`), sorted."""
-    return sorted(p.stem for p in EXAMPLES.glob("*.grl"))
+    """The bundled examples' names (file names without `.grl`), sorted; their test files
+    (`wall-follow.test.grl`, run by `grl test`) are not examples, though copied with them."""
+    from grl.testing.names import is_test_file
+
+    return sorted(p.stem for p in EXAMPLES.glob("*.grl") if not is_test_file(p.name))
 
 
 def program_names() -> list[str]:
@@ -119,5 +122,6 @@ def copy_examples(folder: str) -> list[str]:
 
 
 def bundled_files() -> list[Path]:
-    """What `grl examples --copy` copies: the programs, the libraries and the notebooks."""
+    """What `grl examples --copy` copies: the programs, the libraries, their test files
+    and the notebooks."""
     return sorted([*EXAMPLES.glob("*.grl"), *EXAMPLES.glob("*.ipynb")])

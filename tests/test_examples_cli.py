@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from grl.bundled import EXAMPLES, example_names, program_path
+from grl.bundled import EXAMPLES, bundled_files, example_names, program_path
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -96,7 +96,7 @@ def test_copy_writes_them_and_keeps_the_users_edits(tmp_path):
     (tmp_path / "out" / "wander.grl").write_text("; mine\n")
     r = grl("examples", "--copy", "out", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    copied = len(example_names()) + 1 - 1  # the .grl files and tour.ipynb, not wander.grl
+    copied = len(bundled_files()) - 1  # the .grl files and tour.ipynb, not wander.grl
     assert r.stdout == (
         f"copied {copied} files (the examples and the tour notebook) into out "
         "(1 already there were kept)\n"

@@ -14,6 +14,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from grl.testing.names import is_test_file
+
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 SEEDS = Path(__file__).resolve().parent / "seeds"
@@ -144,7 +146,8 @@ def seeds() -> dict[str, str]:
     """Every example program (includes spliced in) and the fuzz suite's own seeds
     (seeds/: compile-time loops and recursion, and the forms the examples leave out),
     by path from the repository's root."""
-    paths = sorted(EXAMPLES.glob("*.grl")) + sorted(SEEDS.glob("*.grl"))
+    programs = [p for p in EXAMPLES.glob("*.grl") if not is_test_file(p.name)]  # not grl test's
+    paths = sorted(programs) + sorted(SEEDS.glob("*.grl"))
     return {p.relative_to(ROOT).as_posix(): seed_text(p) for p in paths}
 
 
