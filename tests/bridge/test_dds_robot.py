@@ -41,8 +41,9 @@ def test_the_served_robot_is_a_ros_node_with_a_turtlebots_topics(grl, dds_peer, 
     assert "(dds, domain" in robot.wait_for("robot:")
     p = dds_peer()
     graph = Graph(p)
-    node = wait_for(lambda: graph.node("/sim"))
-    assert node == ROBOT_TOPICS
+    # a node is announced as it is made, then again with each reader and writer it adds
+    wait_for(lambda: graph.node("/sim") == ROBOT_TOPICS)
+    assert graph.node("/sim") == ROBOT_TOPICS
     # as a lidar driver does, scans are best effort: a best-effort reader hears them
     scans = p.reader("rt/scan", LaserScan, ros_qos(reliable=False, depth=5))
     odoms = p.reader("rt/odom", Odometry)
@@ -92,15 +93,18 @@ def test_the_wall_follower_drives_the_served_corridor_on_dds(grl, dds_peer, doma
         "--namespace", "robot1", "--seconds", "15",
     )  # fmt: skip
     graph = Graph(dds_peer())
-    pilot = wait_for(lambda: graph.node("/robot1/grl"))
-    assert pilot == {
+    pilot = {
         "readers": [("rt/robot1/scan", "sensor_msgs::msg::dds_::LaserScan_")],
         "writers": [("rt/robot1/cmd_vel", "geometry_msgs::msg::dds_::Twist_")],
     }
-    assert wait_for(lambda: graph.node("/robot1/grl_robot")) == {
+    wait_for(lambda: graph.node("/robot1/grl") == pilot)
+    assert graph.node("/robot1/grl") == pilot
+    served = {
         kind: [(t.replace("rt/", "rt/robot1/"), n) for t, n in topics]
         for kind, topics in ROBOT_TOPICS.items()
     }
+    wait_for(lambda: graph.node("/robot1/grl_robot") == served)
+    assert graph.node("/robot1/grl_robot") == served
     assert bridge.finish(timeout=60) == 0, bridge.stderr
     assert robot.finish(interrupt=True) == 0
     assert summary_number(robot.stdout, "collisions") == 0
@@ -117,7 +121,8 @@ def test_humble_s_discovery_message_under_ros_distro_humble(grl, dds_peer, domai
     robot = grl("robot", "--middleware", "dds", "--domain", str(domain), "--seconds", "30")
     robot.wait_for("robot:")
     graph = Graph(dds_peer(), gid_bytes=24)
-    assert wait_for(lambda: graph.node("/grl_robot")) == ROBOT_TOPICS
+    wait_for(lambda: graph.node("/grl_robot") == ROBOT_TOPICS)
+    assert graph.node("/grl_robot") == ROBOT_TOPICS
     assert robot.finish(interrupt=True) == 0
 
 
