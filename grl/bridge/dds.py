@@ -171,9 +171,7 @@ class Dds:
         self.distro = distro
         gids = idl.gid_store(distro)
         self._gid_class = idl.struct("rmw_dds_common/msg/Gid", gids)
-        self._gid_length = dict(idl.store(gids).fielddefs["rmw_dds_common/msg/Gid"][1])["data"][1][
-            1
-        ]
+        self._gid_length = idl.gid_bytes(distro)
         self._info_class = idl.struct(DISCOVERY_TYPE, gids)
         self._node_class = idl.struct("rmw_dds_common/msg/NodeEntitiesInfo", gids)
         self._lock = threading.RLock()

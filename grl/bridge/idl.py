@@ -74,6 +74,12 @@ def gid_store(distro: str) -> str:
     return "humble" if distro.lower() in _OLD_GID else "jazzy"
 
 
+def gid_bytes(distro: str) -> int:
+    """How many bytes a distribution's rmw_dds_common/msg/Gid holds (24 or 16)."""
+    fields = dict(store(gid_store(distro)).fielddefs["rmw_dds_common/msg/Gid"][1])
+    return fields["data"][1][1]  # an array (of char): (item, length)
+
+
 @cache
 def struct(msgtype: str, distro: str = "") -> Any:
     """The IDL struct class of `msgtype` in that distribution's definitions (see store)."""

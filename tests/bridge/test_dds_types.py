@@ -145,6 +145,7 @@ def test_the_gid_has_the_length_of_the_distribution():
     for distro, length in (("humble", 24), ("jazzy", 16), ("kilted", 16)):
         gid = idl.struct("rmw_dds_common/msg/Gid", idl.gid_store(distro))
         assert len(gid(data=[7] * length).serialize()) == 4 + length
+        assert idl.gid_bytes(distro) == length
     assert idl.gid_store("Humble") == "humble" and idl.gid_store("rolling") == "jazzy"
 
 
