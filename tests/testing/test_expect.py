@@ -97,7 +97,7 @@ def test_a_decision_reports_the_values_its_condition_read(tmp_path):
         (
             "(always (and (eventually x) #t))",
             "(eventually ...) is an expectation, not a signal",
-            25,
+            24,
         ),
         ("(always (> y 1))", "unbound variable: y", 22),
         ("(always (> clearance 1))", "clearance is what the simulator measures", 19),
