@@ -13,6 +13,7 @@ import numpy as np
 
 from grl.errors import RunError
 from grl.reader.datum import Symbol
+from grl.scheme.lib.numbers import to_float
 from grl.signals.lifting import run_time_result
 
 
@@ -65,12 +66,13 @@ def vsum(init, v):
     if not len(v) or (t is not int and t is not float) or kind not in "if":
         return init if not len(v) else vreduce(_primitive("+"), init, v)
     if t is int and kind == "i":
-        lo, hi = int(v.min()), int(v.max())
-        if max(hi, -lo) * len(v) < 1 << 63:  # no partial sum overflows 64 bits
-            return init + int(v.sum())
+        if len(v) > SHORT:
+            lo, hi = int(v.min()), int(v.max())
+            if max(hi, -lo) * len(v) < 1 << 63:  # no partial sum overflows 64 bits
+                return init + int(v.sum())
         return init + sum(v.tolist())
     # 0.0 + x is Scheme's float +: -0.0 becomes 0.0, which only the first term can be
-    return _accumulate(np.add, 0.0 + _to_float(init), v)
+    return _accumulate(np.add, 0.0 + to_float(init), v)
 
 
 def vprod(init, v):
@@ -80,7 +82,7 @@ def vprod(init, v):
         return init if not len(v) else vreduce(_primitive("*"), init, v)
     if t is int and kind == "i":
         return math.prod(v.tolist(), start=init)
-    return _accumulate(np.multiply, _to_float(init), v)
+    return _accumulate(np.multiply, to_float(init), v)
 
 
 def vmin(init, v):
@@ -103,7 +105,7 @@ def _extreme(name: str, init, v):
     m = (v.min() if name == "min" else v.max()).item()
     if t is int and kind == "i":
         return m if (m < init if name == "min" else m > init) else init
-    first, m = _to_float(init), float(m)
+    first, m = to_float(init), float(m)
     if first != first or m != m:
         return math.nan
     if not (m < first if name == "min" else m > first):
@@ -113,19 +115,27 @@ def _extreme(name: str, init, v):
     return m
 
 
+SHORT = 32
+"""Up to this many elements, a fold in Python floats (the same IEEE operations in the same
+order) beats numpy's fixed cost per call."""
+
+
 def _accumulate(ufunc, first: float, v) -> float:
+    if len(v) <= SHORT:
+        acc = first
+        if ufunc is np.add:
+            for x in v.tolist():
+                acc += x
+        else:
+            for x in v.tolist():
+                acc *= x
+        return acc
     out = np.empty(len(v) + 1)
     out[0] = first
     out[1:] = v  # an integer element as Scheme makes it inexact: correctly rounded
     with np.errstate(all="ignore"):  # inf, nan: values, as in the Scheme fold
         ufunc.accumulate(out, out=out)
     return float(out[-1])
-
-
-def _to_float(x) -> float:
-    from grl.scheme.lib.numbers import to_float
-
-    return to_float(x)
 
 
 def _primitive(name: str):

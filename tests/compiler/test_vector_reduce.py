@@ -16,16 +16,16 @@ from grl import Runtime
 from grl.errors import RunError
 
 OPS = ("+", "*", "min", "max")
-N = 24
+SIZES = (5, 100)  # a short vector is folded in Python floats, a long one by numpy
 
 # (name of the init input, name of the vector input or signal)
 PAIRS = [("fi", "fv"), ("ni", "nv"), ("ni", "fv"), ("fi", "nv"), ("fi", "nanv"), ("ni", "ev")]
 
 
-def program() -> str:
+def program(n: int) -> str:
     lines = [
-        f"(define-input fv (make-vector {N} 0.0))",
-        f"(define-input nv (make-vector {N} 0))",
+        f"(define-input fv (make-vector {n} 0.0))",
+        f"(define-input nv (make-vector {n} 0))",
         "(define-input ev (make-vector 0 0))",
         "(define-input fi 0.0)",
         "(define-input ni 0)",
@@ -54,34 +54,35 @@ FLOATS = [0.0, -0.0, 1.0, -1.0, 0.1, 1e308, -1e308, 5e-324, math.inf, -math.inf,
 INTS = [0, 1, -1, 2, 3, -7, (1 << 62) + 1, -(1 << 62), (1 << 63) - 1, -(1 << 63), 10**15]
 
 
-def vectors(rng: random.Random):
-    for _ in range(400):
+def vectors(rng: random.Random, n: int):
+    for _ in range(200):
         mode = rng.random()
         if mode < 0.3:  # special values, often repeated: zeros' signs, ties, infinities
-            fv = [rng.choice(FLOATS) for _ in range(N)]
+            fv = [rng.choice(FLOATS) for _ in range(n)]
         elif mode < 0.6:  # cancellation: the order of the additions shows in the result
-            fv = [rng.choice((1.0, -1.0)) * 10 ** rng.uniform(-20, 20) for _ in range(N)]
+            fv = [rng.choice((1.0, -1.0)) * 10 ** rng.uniform(-20, 20) for _ in range(n)]
         else:
-            fv = [rng.uniform(-2, 2) for _ in range(N)]
+            fv = [rng.uniform(-2, 2) for _ in range(n)]
         if rng.random() < 0.5:
-            nv = [rng.choice(INTS) for _ in range(N)]
+            nv = [rng.choice(INTS) for _ in range(n)]
         else:
-            nv = [rng.randint(-3, 3) for _ in range(N)]
+            nv = [rng.randint(-3, 3) for _ in range(n)]
         fi = rng.choice([*FLOATS, rng.uniform(-5, 5)])
         ni = rng.choice([*INTS, 10**30])
         yield fv, nv, fi, ni
 
 
-def test_the_numpy_folds_give_the_left_fold_to_the_bit():
+@pytest.mark.parametrize("n", SIZES)
+def test_the_numpy_folds_give_the_left_fold_to_the_bit(n):
     rt = Runtime()
-    rt.eval(program())
+    rt.eval(program(n))
     source = rt.generated_source()
     for fold in ("__vsum(", "__vprod(", "__vmin(", "__vmax("):
         assert fold in source  # the primitives' folds run as numpy ...
     assert "__vreduce(" in source  # ... and the lambdas as the Scheme fold
     rng = random.Random(23)
     checked = 0
-    for fv, nv, fi, ni in vectors(rng):
+    for fv, nv, fi, ni in vectors(rng, n):
         rt.set_input("fv", np.array(fv))
         rt.set_input("nv", np.array(nv, dtype=np.int64))
         rt.set_input("fi", fi)
@@ -92,7 +93,7 @@ def test_the_numpy_folds_give_the_left_fold_to_the_bit():
                 got, want = rt.value(f"r{k}-{init}-{v}"), rt.value(f"f{k}-{init}-{v}")
                 assert same(got, want), (op, init, v, fv, nv, fi, ni, got, want)
                 checked += 1
-    assert checked == 400 * len(OPS) * len(PAIRS)
+    assert checked == 200 * len(OPS) * len(PAIRS)
 
 
 def test_exact_integers_stay_exact_beyond_64_bits():
