@@ -81,9 +81,8 @@ def run(args: argparse.Namespace) -> int:
     except GrlError as e:
         return _usage(e.sentence())
     if not files:
-        return _usage(
-            f"no test files in {', '.join(paths)} (test files are *.test.grl, test_*.grl)"
-        )
+        where = ", ".join(paths)
+        return _usage(f"no test files in {where} (test files are *.test.grl and test_*.grl)")
     jobs, broken = plan(files, args.keyword)
     if not jobs and not broken:
         return _usage(f"no test's name holds {args.keyword!r}")

@@ -111,6 +111,9 @@ class Fixture:
     def step(self) -> None:
         self.rt.step()
 
+    def relinked(self) -> None:
+        """The test redefined something during the run (an `at` form)."""
+
     def summary(self) -> list[str]:
         return []
 
@@ -226,6 +229,9 @@ class World(Fixture):
 
     def step(self) -> None:
         self.sim.step()
+
+    def relinked(self) -> None:
+        self.sim.relink()
 
     def summary(self) -> list[str]:
         return self.sim.summary()

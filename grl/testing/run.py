@@ -139,8 +139,13 @@ def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result, 
     end = (n - 1) * rt.dt
     counters = {e.index: e.counter for e in test.expectations if e.kind in expect.COUNTED}
     try:
+        generation = rt.generation
         for k in range(n):
             fixture.before(k)
+            if rt.generation != generation:  # an (at S (define-signal ...)): relinked
+                generation = rt.generation
+                read = rt.sampler(statuses)
+                fixture.relinked()
             fixture.step()
             now = read()
             if options.keep_trace:
