@@ -44,7 +44,7 @@ from grl.errors import GrlError
 
 from . import messages
 from .dds import distro_for
-from .idl import dds_type_name, gid_store
+from .idl import dds_type_name, gid_bytes, gid_store
 from .middleware import Qos
 from .session import check_endpoint, no_robot, zenoh_message, zenoh_module
 
@@ -227,8 +227,8 @@ class RmwZenoh:
         self.session = session
         self.owned = owned
         self.domain = domain
-        self.humble = gid_store(distro) == "humble"
-        self.gid_size = 24 if self.humble else GID_SIZE
+        self.humble = gid_store(distro) == "humble"  # before Iron: no type hashes
+        self.gid_size = gid_bytes(distro)  # RMW_GID_STORAGE_SIZE: 24 before Iron, then 16
         self.report = report or (lambda text: None)
         self.zid = str(session.info.zid())
         self._ids = itertools.count()  # one per node and endpoint, as rmw_zenoh's context
