@@ -172,7 +172,7 @@ def _sim(args: argparse.Namespace) -> int:
 
     world = load_world(args.world)
     rt = _load(args.file, args.dt)
-    sim = Simulation(rt, world, sonar=args.sonar)
+    sim = Simulation(rt, world, sonar=args.sonar, noise=args.noise, seed=args.seed)
     if args.realtime:  # a cycle longer than dt is told on stderr (docs/reliability.md)
         rt.real_time(1.0 / args.dt)
     if args.plot:  # a mark naming no signal, a malformed declaration: now, not after
@@ -472,6 +472,9 @@ def parser() -> argparse.ArgumentParser:
         help="one ray per sonar (default), or each sonar the nearest thing in "
         "its 22.5-degree sector, as a lidar scan reduced to sectors reads",
     )
+    from grl.sim import noise_options
+
+    noise_options(m)  # --noise, --seed
     m.set_defaults(run=_sim)
     w = sub.add_parser(
         "show", help="print the generated step function, or the network as Graphviz DOT"

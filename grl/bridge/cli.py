@@ -72,6 +72,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     )
     _status_argument(r)
     add_options(r, record=True, watch=False)  # the robot's world, pose, scan and path
+    from grl.sim import noise_options
+
+    noise_options(r)  # --noise, --seed: errors in the scan and the odometry
     r.set_defaults(run=_robot)
 
 
@@ -321,7 +324,7 @@ def _observer(args: argparse.Namespace, rt, host: str):
 
 
 def _robot(args: argparse.Namespace) -> int:
-    from grl.sim import load_world
+    from grl.sim import Noise, load_world
 
     from .robot import RobotServer
 
@@ -348,6 +351,8 @@ def _robot(args: argparse.Namespace) -> int:
         server = RobotServer(
             world, transport, namespace=args.namespace, rate=args.rate, report=shown.note
         )
+        if args.noise is not None:
+            server.noise = Noise(args.noise, args.seed)
         server.watchers.append(lambda n, t: shown.update(server.status_line))
         observer = _robot_observer(args, server)
         k = server.keys

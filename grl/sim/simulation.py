@@ -12,12 +12,15 @@ the zero command (it stands still) and the error goes to the host.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from grl import GroupValue, Runtime
 from grl.errors import GrlError
 
 from .marks import check_marks, declared_marks, declared_units, given_marks, mark_points
+from .noise import Noise, NoiseModel
+from .noise import check as check_noise
 from .robot import ClosestApproach, Robot
 from .units import Units
 from .world import World
@@ -31,8 +34,15 @@ class Simulation:
     """A program driving a robot in a world."""
 
     def __init__(
-        self, runtime: Runtime, world: World, robot: Robot | None = None, sonar: str = "ray"
+        self,
+        runtime: Runtime,
+        world: World,
+        robot: Robot | None = None,
+        sonar: str = "ray",
+        noise: NoiseModel | None = None,
+        seed: int = 0,
     ) -> None:
+        check_noise(noise)
         self.rt = runtime
         self.world = world
         self.robot = robot or Robot(*world.start, sonar_model=sonar)
@@ -55,6 +65,9 @@ class Simulation:
         self.command = (0.0, 0.0)  # the (rotation, translation) the robot was last given
         self.faults = 0  # failed cycles, each answered with the zero command
         self.readings = None  # the sonar of the last cycle (what a viewer draws)
+        # the sensors' errors (grl/sim/noise.py), None for perfect sensors
+        self.noise = Noise(noise, seed) if noise is not None else None
+        self._sensed: tuple | None = None  # (where and when, what the sensors read)
         self.approach = ClosestApproach()
         self.approach.update(world, self.robot, 0.0)
         runtime.require_finite("base")
@@ -66,19 +79,32 @@ class Simulation:
         inputs = {d.name for d in self.rt.definitions() if d.role == "input"}
         self.sensors = [s for s in SENSORS if s in inputs]
         self.behaviors = None
+        self._sensed = None
 
     def sense(self) -> dict[str, object]:
+        """What the sensors read now, for the program's sensor inputs: read once per
+        cycle and robot pose (a recording of this cycle and the cycle itself get the
+        same readings, noise and all)."""
         r = self.robot
+        now = (self.cycles, r.x, r.y, r.heading, r.bumper)
+        if self._sensed is not None and self._sensed[0] == now:
+            return self._sensed[1]
+        sonar = r.sonar(self.world)
+        x, y, heading, odometer = r.x, r.y, r.heading, r.odometer
+        if self.noise is not None:
+            sonar = self.noise.ranges(sonar, 0.0, r.sonar_range)
+            x, y, heading, odometer = self.noise.odometry(r)
         values = {
-            "sonar": r.sonar(self.world),
+            "sonar": sonar,
             "bumper": r.bumper,
-            "odometer": r.odometer,
-            "pose-x": r.x,
-            "pose-y": r.y,
-            "heading": r.heading,
+            "odometer": odometer,
+            "pose-x": x,
+            "pose-y": y,
+            "heading": heading,
         }
-        self.readings = values["sonar"]
-        return {s: values[s] for s in self.sensors}
+        self.readings = sonar
+        self._sensed = (now, {s: values[s] for s in self.sensors})
+        return self._sensed[1]
 
     def step(self) -> None:
         try:
@@ -178,6 +204,14 @@ class Simulation:
             self.approach.line(),
             f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
         ]
+        if self.noise is not None:
+            lines.append(self.noise.describe())
+            if self.noise.pose is not None:
+                x, y, heading = self.noise.pose
+                lines.append(
+                    f"odometry's pose: x {x:.0f} mm, y {y:.0f} mm, heading {heading:.2f} rad "
+                    f"({math.hypot(x - r.x, y - r.y):.0f} mm from the true one)"
+                )
         if self.driving and self.cycles:
             shares = sorted(self.driving.items(), key=lambda kv: -kv[1])
             blend = self.cycles - sum(self.driving.values())

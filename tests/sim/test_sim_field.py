@@ -346,3 +346,225 @@ def test_a_format_matplotlib_cannot_write_is_an_argument_error_before_the_run(ca
     assert e.value.code == 2
     assert "argument --plot: cannot draw" in err and "not docx" in err and "png" in err
     assert out == ""  # nothing ran
+
+
+# --- simulated sensors a controller can be tested against --------------------------
+
+
+def run_csv(capsys, tmp_path, name: str, *args: str) -> tuple[list[str], str]:
+    """`grl sim wander` in the cluttered room, 300 cycles, its front and odometer traced:
+    (the summary's lines, the trace's CSV)."""
+    out = tmp_path / f"{name}.csv"
+    program = tmp_path / "wander-odometer.grl"
+    if not program.exists():
+        program.write_text(
+            (EXAMPLES / "wander.grl").read_text() + "\n(define-input odometer 0.0)\n"
+            "(define-input pose-x 0.0)\n(define-signal x pose-x)\n"
+        )
+    status, stdout, err = sim(
+        capsys, str(program), "--world", "cluttered", "--cycles", "300",
+        "--trace", "front,odometer,x", "--csv", str(out), *args,
+    )  # fmt: skip
+    assert status == 0, err
+    return stdout.splitlines(), out.read_text()
+
+
+def test_noise_with_a_seed_is_the_same_run_every_time_and_another_seed_another(capsys, tmp_path):
+    plain = run_csv(capsys, tmp_path, "plain")
+    noisy = run_csv(capsys, tmp_path, "a", "--noise", "--seed", "5")
+    again = run_csv(capsys, tmp_path, "b", "--noise", "--seed", "5")
+    other = run_csv(capsys, tmp_path, "c", "--noise", "--seed", "6")
+    assert noisy == again  # the same summary, the same trace, cycle for cycle
+    assert noisy[1] != other[1] and noisy[1] != plain[1]
+    assert "noise: sonar 20 mm, odometry 0.02 of each wheel's travel (seed 5)" in noisy[0]
+    assert any(line.startswith("odometry's pose: x ") for line in noisy[0])
+    # no noise asked for, or a model of none: the run without noise, exactly
+    zero = run_csv(capsys, tmp_path, "d", "--noise", "sonar=0,odometry=0")
+    assert zero[1] == plain[1]
+
+
+def test_the_default_seed_is_0(capsys, tmp_path):
+    assert (
+        run_csv(capsys, tmp_path, "a", "--noise")[1]
+        == run_csv(capsys, tmp_path, "b", "--noise", "--seed", "0")[1]
+    )
+
+
+STANDING = """
+(define-input sonar (make-vector 16 3000.0))
+(define-input odometer 0.0)
+(define-input pose-x 0.0)
+(define-input pose-y 0.0)
+(define-input heading 0.0)
+(define-output base (rt-vector 0.0 0.0))
+"""
+
+
+def readings(
+    noise=None, seed: int = 0, cycles: int = 400, program: str = STANDING, world="cluttered"
+):
+    """What a program's sensor inputs were given each cycle, through the public API."""
+    from grl import Runtime
+    from grl.sim import Simulation, load_world
+
+    rt = Runtime(dt=0.05)
+    rt.eval(program)
+    s = Simulation(rt, load_world(world), noise=noise, seed=seed)
+    trace = rt.trace(["sonar", "odometer", "pose-x", "pose-y", "heading"])
+    s.run(cycles)
+    columns = {n: np.array(trace.column(n), dtype=float) for n in trace.names}
+    return s, columns
+
+
+def test_the_sonar_noise_is_gaussian_of_the_given_deviation_around_the_truth():
+    from grl.sim import NoiseModel
+
+    _, truth = readings()
+    _, noisy = readings(NoiseModel(sonar=40.0))
+    error = noisy["sonar"] - truth["sonar"]
+    inside = (truth["sonar"] > 200) & (truth["sonar"] < 2800)  # away from the clipping
+    assert abs(error[inside].mean()) < 2.0  # 6,400 readings: no bias
+    assert 38.0 < error[inside].std() < 42.0
+    assert np.isfinite(noisy["sonar"]).all()
+    assert (noisy["sonar"] >= 0).all() and (noisy["sonar"] <= 3000).all()
+    # sonar noise alone leaves the odometry true
+    assert np.array_equal(noisy["pose-x"], truth["pose-x"])
+
+
+def test_noise_never_makes_a_nan_even_at_its_largest():
+    from grl.sim import NoiseModel
+
+    driving = STANDING.replace("(rt-vector 0.0 0.0)", "(rt-vector 0.4 300.0)")
+    _, noisy = readings(NoiseModel(sonar=10_000.0, odometry=0.5), program=driving, world="arena")
+    for name, values in noisy.items():
+        assert np.isfinite(values).all(), name
+    assert (noisy["sonar"] >= 0).all() and (noisy["sonar"] <= 3000).all()  # kept in range
+
+
+def test_odometry_drifts_away_from_the_true_pose_as_the_robot_drives():
+    from grl.sim import NoiseModel
+
+    driving = STANDING.replace("(rt-vector 0.0 0.0)", "(rt-vector 0.3 250.0)")  # a circle
+    s, truth = readings(program=driving, world="arena", cycles=600)
+    s2, noisy = readings(NoiseModel(odometry=0.05), program=driving, world="arena", cycles=600)
+    assert s.robot.odometer == s2.robot.odometer  # the robot drove the same: only its odometry
+    assert (s.robot.x, s.robot.y) == (s2.robot.x, s2.robot.y)  # ... errs, not its wheels
+    drift = np.hypot(noisy["pose-x"] - truth["pose-x"], noisy["pose-y"] - truth["pose-y"])
+    assert drift[0] == 0.0  # odometry starts at the true pose
+    assert drift[-1] > 50.0 and drift[-100:].mean() > drift[:100].mean()
+    assert noisy["odometer"][-1] != truth["odometer"][-1]
+    assert abs(noisy["odometer"][-1] - truth["odometer"][-1]) < 0.2 * truth["odometer"][-1]
+
+
+def test_a_noisy_run_recorded_replays_to_the_same_trace(capsys, tmp_path):
+    rec, csv_out = tmp_path / "rec.csv", tmp_path / "trace.csv"
+    status, _, err = sim(
+        capsys, "obstacle", "--cycles", "150", "--noise", "--seed", "3",
+        "--record", str(rec), "--trace", "front,base", "--csv", str(csv_out),
+    )  # fmt: skip
+    assert status == 0, err
+    from grl.cli import main
+
+    assert main(["run", "obstacle", "--inputs", str(rec), "--trace", "front,base"]) == 0
+    replayed, _ = capsys.readouterr()
+    assert replayed.splitlines() == csv_out.read_text().splitlines()
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("sonar=-1", "sonar=-1: must be from 0 to 10000"),
+        ("odometry=nan", "odometry=nan: must be from 0 to 0.5"),
+        ("sonar=20,sonar=30", "sonar given twice"),
+        ("wheels=3", "wheels=3: give sonar=MM or odometry=FRACTION"),
+        ("sonar=lots", "sonar=lots: not a number"),
+    ],
+)
+def test_a_bad_noise_is_a_usage_error(capsys, text, message):
+    from grl.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["sim", "obstacle", "--noise", text])
+    assert e.value.code == 2
+    assert f"argument --noise: {message}" in capsys.readouterr().err
+
+
+class Memory:
+    """A Transport (grl.bridge.middleware) that keeps what is published, in memory."""
+
+    def __init__(self) -> None:
+        self.sent: dict[str, list[bytes]] = {}
+
+    def publisher(self, topic, msgtype, qos):
+        sent = self.sent.setdefault(topic, [])
+
+        class Publisher:
+            def put(self, data: bytes) -> None:
+                sent.append(bytes(data))
+
+            def undeclare(self) -> None:
+                pass
+
+        return Publisher()
+
+    def subscriber(self, topic, msgtype, qos, callback):
+        return self.publisher(topic, msgtype, qos)
+
+    def publishers_of(self, topic):
+        return []
+
+    def close(self) -> None:
+        pass
+
+
+def served(noise=None, seed: int = 0, cycles: int = 20):
+    """The scans' ranges and odometry poses a `grl robot` publishes while it drives."""
+    from grl.bridge import messages
+    from grl.bridge.robot import RobotServer
+    from grl.sim import Noise, load_world
+
+    world = load_world("arena")
+    transport = Memory()
+    server = RobotServer(world, transport)
+    if noise is not None:
+        server.noise = Noise(noise, seed)
+    for _ in range(cycles):
+        server.publish()
+        server.robot.drive(world, 0.5, 300.0, 0.05)
+    (scan,) = [t for t in transport.sent if t.endswith("scan")]
+    (odometry,) = [t for t in transport.sent if t.endswith("odom")]
+    scans = [
+        np.array(messages.decode(d, "sensor_msgs/msg/LaserScan").ranges)
+        for d in transport.sent[scan]
+    ]
+    odom = [messages.decode(d, "nav_msgs/msg/Odometry").pose.pose for d in transport.sent[odometry]]
+    return np.array(scans), np.array([(p.position.x, p.position.y) for p in odom])
+
+
+def test_grl_robot_serves_noisy_scans_and_odometry_deterministically():
+    from grl.sim import NoiseModel
+
+    model = NoiseModel(sonar=20.0, odometry=0.05)
+    true_scans, true_poses = served()
+    scans, poses = served(model, seed=1)
+    again = served(model, seed=1)
+    other = served(model, seed=2)
+    assert np.array_equal(scans, again[0]) and np.array_equal(poses, again[1])
+    assert not np.array_equal(scans, other[0])
+    assert not np.isnan(scans).any() and not np.isnan(poses).any()
+    seen = np.isfinite(true_scans)
+    assert np.array_equal(np.isfinite(scans), seen)  # nothing in range stays so
+    error = (scans - true_scans)[seen] * 1000  # mm
+    assert 15 < error.std() < 25
+    assert np.array_equal(poses[0], true_poses[0])  # odometry starts at the true pose
+    assert not np.allclose(poses[-1], true_poses[-1], atol=1e-4)
+
+
+def test_grl_robot_takes_noise_and_seed():
+    from grl.cli import parser
+    from grl.sim import NoiseModel
+
+    args = parser().parse_args(["robot", "--noise", "sonar=30", "--seed", "4"])
+    assert (args.noise, args.seed) == (NoiseModel(sonar=30.0), 4)
+    args = parser().parse_args(["robot", "--noise"])
+    assert args.noise == NoiseModel(sonar=20.0, odometry=0.02)
