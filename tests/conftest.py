@@ -21,6 +21,33 @@ import sys  # noqa: E402
 import pexpect  # noqa: E402  # the test extra installs it: these tests must run, not skip
 import pytest  # noqa: E402
 
+# The modules written before the `slow` marker whose tests start `python -m grl` or a kernel,
+# open sockets, drive a pseudo-terminal or run wall-clock loops: the whole module is slow. A
+# new module marks itself (`pytestmark = pytest.mark.slow`) or its tests; this list only
+# shrinks (a module moves out of it when its tests run in process).
+SLOW_MODULES = frozenset(
+    f"tests/{name}.py"
+    for name in """
+    behaviors/test_behaviors_subsumption behaviors/test_behaviors_traces
+    bridge/test_bridge_embedding bridge/test_bridge_observe bridge/test_bridge_profiles
+    bridge/test_bridge_repl bridge/test_bridge_robot bridge/test_bridge_wire
+    fuzz/test_fuzz_runtime fuzz/test_fuzz_harness
+    kernel/test_install kernel/test_kernel kernel/test_magic kernel/test_notebook
+    observe/test_observe_live observe/test_observe_record observe/test_observe_replay
+    plans/test_plans_host repl/test_repl_safe repl/test_repl_script repl/test_repl_terminal
+    runtime/test_runtime_cli sim/test_sim_cli
+    test_cli test_cli_check test_cli_edges test_cli_first_hour test_docs test_examples_cli
+    """.split()
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    slow = pytest.mark.slow
+    for item in items:
+        path = os.path.relpath(str(item.path), ROOT).replace(os.sep, "/")
+        if path in SLOW_MODULES or "repl" in getattr(item, "fixturenames", ()):
+            item.add_marker(slow)
+
 
 def pytest_addoption(parser):
     group = parser.getgroup("grl")

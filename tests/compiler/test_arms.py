@@ -344,6 +344,7 @@ def mixed_rows(text: str, cycles: int = 10) -> tuple[list, list]:
     return out, calls
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 @pytest.mark.parametrize("seed", range(10))
 def test_mixed_programs_give_the_same_values_and_calls_with_and_without_arms(monkeypatch, seed):
     monkeypatch.setattr(assemble, "CHUNK", 3)
@@ -358,6 +359,7 @@ def test_mixed_programs_give_the_same_values_and_calls_with_and_without_arms(mon
 # --- redefinition ----------------------------------------------------------------------
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 def test_redefinitions_with_arms_against_the_full_relink(monkeypatch):
     monkeypatch.setattr(assemble, "CHUNK", 3)
     text = random_program(3, 30)

@@ -200,6 +200,7 @@ def _trace(text: str, readings: list) -> list:
     return out
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 def test_random_programs_give_the_general_codes_values_exactly(monkeypatch):
     """Against the same programs with every type fact unknown (today's general code):
     the same values, exactness and signs of zeros, cycle by cycle."""

@@ -824,6 +824,7 @@ def _a_redefinition(rnd, n: int) -> str:
     return rnd.choice(forms)(rnd.randrange(n))
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 @pytest.mark.parametrize("seed", [9, 21])
 def test_random_redefinitions_of_many_elements_against_the_full_relink(monkeypatch, chunks, seed):
     import random

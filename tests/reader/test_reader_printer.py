@@ -186,6 +186,7 @@ def test_numpy_arrays_are_vectors_and_scalars_are_values() -> None:
     assert write_string(L(np.float64(1.0))) == "(1.0)"
 
 
+@pytest.mark.slow  # starts a Python process
 def test_numpy_is_not_imported_by_the_printer() -> None:
     import subprocess
     import sys
@@ -198,6 +199,7 @@ def test_numpy_is_not_imported_by_the_printer() -> None:
     assert out.stdout.strip() == "False", out.stderr
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 def test_long_list_does_not_recurse() -> None:
     from grl.reader import make_list
 

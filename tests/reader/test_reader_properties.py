@@ -13,6 +13,9 @@ from grl.reader.exact_complex import rectangular
 from grl.reader.printer import write_shared_string, write_string
 from grl.reader.reader import read_first
 
+# Property tests over thousands of generated data: in CI, not in the fast tier.
+pytestmark = pytest.mark.slow
+
 # Budget: all hypothesis tests here together stay under about 20 s.
 ROUND_TRIP = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])

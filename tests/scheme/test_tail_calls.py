@@ -168,6 +168,7 @@ def test_long_lists(run, src, expected):
     assert run(src) == expected
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 def test_printing_a_long_list(run):
     assert len(run("(make-list 100000 1)")) == 200001
 

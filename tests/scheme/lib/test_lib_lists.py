@@ -174,6 +174,7 @@ def test_circular_lists():
     assert prim("list?")(one) is False
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 def test_long_lists_do_not_recurse():
     n = 10**6
     lst = prim("make-list")(n, 0)

@@ -190,6 +190,7 @@ def _library_procedures():
             yield name, fn
 
 
+@pytest.mark.slow  # a long computation: in CI, not in the fast tier
 @pytest.mark.parametrize("arity", [1, 2, 3])
 def test_any_arguments_give_scheme_errors_only(arity, capsys, monkeypatch):
     import io
