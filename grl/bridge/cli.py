@@ -22,7 +22,9 @@ WAIT = 30.0  # seconds grl bridge waits for its robot by default
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `bridge` and `robot` to the `grl` command line."""
-    b = sub.add_parser("bridge", help="run a GRL program on a ROS 2 robot over Zenoh")
+    b = sub.add_parser(
+        "bridge", help="run a GRL program on a ROS 2 robot (zenoh-bridge, rmw_zenoh or dds)"
+    )
     b.add_argument("file")
     b.add_argument(
         "--robot",
@@ -51,7 +53,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     _status_argument(b)
     add_options(b, record=True)  # --foxglove, --watch, --record FILE.mcap
     b.set_defaults(run=_bridge)
-    r = sub.add_parser("robot", help="serve the simulated robot as a ROS 2 robot over Zenoh")
+    r = sub.add_parser(
+        "robot", help="serve the simulated robot as a ROS 2 robot (zenoh-bridge, rmw_zenoh or dds)"
+    )
     r.add_argument(
         "--world",
         default="arena",
