@@ -22,7 +22,8 @@ import zenoh
 from bridge_helpers import ROOT, STORE, endpoint, is_zero, laser_scan
 
 from grl import GrlError, Runtime
-from grl.bridge import Bridge
+from grl.bridge import Bridge, open_transport
+from grl.bridge.middleware import Qos
 
 pytestmark = pytest.mark.slow
 
@@ -297,6 +298,25 @@ def test_another_nodes_publisher_is_another_commander(hub):
     assert e.value.sentence().startswith(
         f"cmd_vel: another commander already drives the robot: /teleop (zenoh session {hub.zid[:8]})"
     )
+
+
+def test_publishers_of_follows_other_nodes_mp_tokens(hub):
+    transport = open_transport("rmw_zenoh", connect=[hub.endpoint], wait=lambda text: None)
+    try:
+        teleop = hub.session.liveliness().declare_token(
+            f"@ros2_lv/0/{hub.zid}/0/7/MP/%/%robot1/teleop/%robot1%cmd_vel/{TWIST_DDS}/"
+            f"{TWIST_HASH}/{DEFAULT_QOS}"
+        )
+        others = [f"/robot1/teleop (zenoh session {hub.zid[:8]})"]
+        eventually(lambda: transport.publishers_of("/robot1/cmd_vel") == others)
+        assert transport.publishers_of("/cmd_vel") == []  # another topic
+        transport.publisher("/robot1/cmd_vel", TWIST, Qos())  # grl's own is not another's
+        hub.wait_token(rf"@ros2_lv/0/{transport.zid}/0/\d+/MP/%/%/grl/%robot1%cmd_vel/.*")
+        assert transport.publishers_of("/robot1/cmd_vel") == others
+        teleop.undeclare()
+        eventually(lambda: transport.publishers_of("/robot1/cmd_vel") == [])
+    finally:
+        transport.close()
 
 
 def summary_number(text: str, label: str) -> float:
