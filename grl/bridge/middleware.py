@@ -8,11 +8,13 @@ the Bridge and the robot server speak only to that. Adding a middleware is one e
 where `open_mine(**options)` returns a Transport. The options every entry is opened
 with (keywords): `connect`, `listen` (endpoint lists), `scout` (multicast scouting),
 `wait` (None, or a callable told once while the other side is not up yet),
-`domain` (the ROS domain id), `namespace` (the node's, "" or "robot1"), `node_name`,
-`report` (where the transport's own notices go), and `session` (a host's open
-zenoh.Session to use instead of opening one, or None). An entry uses those that mean
-something to it. Each entry's module is imported only when it is opened, so neither
-the command line nor `import grl.bridge` needs the middleware's packages.
+`wait_s` (None, or the most seconds to wait before "no robot at ..."), `domain` (the
+ROS domain id), `namespace` (the node's, "" or "robot1"), `node_name`, `report` (where
+the transport's own notices go), and `session` (a host's open zenoh.Session to use
+instead of opening one, or None). An entry uses those that mean something to it and
+takes the others as `**options` (a future option reaches every entry unharmed). Each
+entry's module is imported only when it is opened, so neither the command line nor
+`import grl.bridge` needs the middleware's packages.
 """
 
 from __future__ import annotations
