@@ -11,7 +11,6 @@ each cycle.
 
 from __future__ import annotations
 
-import inspect
 import math
 import os
 import re
@@ -163,7 +162,11 @@ class ScriptedInputs(Fixture):
         super().__init__(rt, source, test)
         self.recorded: list[dict[str, object]] = []
         if test.recording:
-            self.recorded = recording(test.recording, rt)
+            try:
+                self.recorded = recording(test.recording, rt)
+            except GrlError as e:
+                e.located(test.recording_span)
+                raise
         for name, span in test.inputs:
             try:
                 self.set(name, self._value(span))
@@ -202,18 +205,14 @@ class World(Fixture):
                 "\n".join(f"(define-input {n} {wanted[n]})" for n in missing),
                 "<grl test: what the simulator measures>",
             )
-        self.world = load_world(test.world)
+        try:
+            self.world = load_world(test.world)
+        except GrlError as e:
+            e.located(test.world_span)
+            raise
         options: dict[str, object] = {"sonar": test.sonar}
         if test.noise is not None:
-            accepted = inspect.signature(Simulation).parameters
-            if "noise" not in accepted:
-                raise GrlError(
-                    "(noise ...): this grl's simulator has no noise model (docs/simulator.md)",
-                    test.span,
-                )
-            options["noise"] = test.noise
-            if "seed" in accepted:
-                options["seed"] = seed
+            options["noise"], options["seed"] = _noise(test), seed
             self.seed = seed
         self.sim = Simulation(rt, self.world, **options)
         self.measured = [n for n in MEASURED if n in {d.name for d in rt.definitions()}]
@@ -241,6 +240,18 @@ class World(Fixture):
 
     def figure(self):
         return self.sim.plot(self.trace)
+
+
+def _noise(test: TestSpec) -> object:
+    """The noise model of `(noise ...)`, read as grl sim reads `--noise`."""
+    try:
+        from grl.sim import noise_model
+    except ImportError:
+        raise GrlError("noise: this grl's simulator has no noise model", test.noise_span) from None
+    try:
+        return noise_model(test.noise or "")
+    except ValueError as e:
+        raise GrlError(f"noise: {e}", test.noise_span) from None
 
 
 def make_fixture(rt: Runtime, source: TestSource, test: TestSpec, seed: int) -> Fixture:

@@ -7,7 +7,8 @@ Every top-level form that is not a `define-test` is the test file's prelude, eva
 each test's fresh Runtime in order (a top-level `load` names a file beside the test
 file). A test's clauses (docs/testing.md):
 
-    (world NAME-OR-FILE) (sonar ray|sector) (noise X) (seed N)    the simulator fixture
+    (world NAME-OR-FILE) (sonar ray|sector)     the simulator fixture, and its noise:
+    (noise) (noise (sonar MM) (odometry F))     grl sim's --noise; (seed N) its --seed
     (inputs (NAME EXPR) ...)      scripted inputs' values from the start
     (inputs-from "run.mcap")      a recording's inputs, cycle by cycle (.mcap or .csv)
     (at S action ...)             at S seconds: (set-input! NAME [INDEX] EXPR), or any
@@ -65,14 +66,17 @@ class TestSpec:
     span: Span
     setup: list[Span] = field(default_factory=list)
     world: str | None = None
+    world_span: Span | None = None
     sonar: str = "ray"
-    noise: float | None = None
+    noise: str | None = None  # the model as grl sim's --noise gives it ("" the default)
+    noise_span: Span | None = None
     seed: int | None = None
     seconds: float | None = None
     cycles: int | None = None
     dt: float | None = None  # None: the recording's, else DT
     inputs: list[tuple[str, Span]] = field(default_factory=list)
     recording: str | None = None
+    recording_span: Span | None = None
     events: list[Event] = field(default_factory=list)
     ramps: list[Ramp] = field(default_factory=list)
     expectations: list[expect.Expectation] = field(default_factory=list)
@@ -190,6 +194,7 @@ def _clause(source: TestSource, test: TestSpec, clause: Pair, args: list, where:
 
     if head == "world":
         value, at = one("name")
+        test.world_span = where
         if isinstance(value, Symbol):
             test.world = value.name
         elif isinstance(value, MString):
@@ -201,8 +206,15 @@ def _clause(source: TestSource, test: TestSpec, clause: Pair, args: list, where:
         if not isinstance(value, Symbol) or value.name not in ("ray", "sector"):
             raise GrlError(f"sonar is ray or sector, not {write_string(value)}", at)
         test.sonar = value.name
-    elif head == "noise":
-        test.noise = number(*one("amount"), "noise")
+    elif head == "noise":  # (noise) the default model, (noise (sonar 30) (odometry 0.05))
+        parts = []
+        for item, at in args[1:]:
+            pair = elements(item, at) if isinstance(item, Pair) else []
+            if len(pair) != 2 or not isinstance(pair[0][0], Symbol):
+                raise GrlError("noise takes (sonar MM) and (odometry FRACTION), or nothing", at)
+            parts.append(f"{pair[0][0].name}={write_string(pair[1][0])}")
+        test.noise = ",".join(parts)
+        test.noise_span = where
     elif head == "seed":
         value, at = one("number")
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:
@@ -230,6 +242,7 @@ def _clause(source: TestSource, test: TestSpec, clause: Pair, args: list, where:
         if not isinstance(value, MString):
             raise GrlError('inputs-from takes a file name: (inputs-from "run.mcap")', at)
         test.recording = source.resolve(value.s)
+        test.recording_span = where
     elif head == "at":
         if len(args) < 3:
             raise GrlError("at takes seconds and what happens then: (at S (set-input! x 1))", where)

@@ -111,7 +111,7 @@ def simulate(
     inputs: Mapping[str, str] | None = None,
     setup: str = "",
     seed: int = 0,
-    noise: float | None = None,
+    noise: str | None = None,
     sonar: str = "ray",
 ) -> Run:
     """Run `program` (a file) as a test would: in `world` (a bundled name or a JSON
@@ -125,8 +125,9 @@ def simulate(
         if os.path.sep not in world and not world.endswith(".json"):
             clauses[-1] = f"(world {world})"
         clauses.append(f"(sonar {sonar})")
-    if noise is not None:
-        clauses.append(f"(noise {float(noise)!r})")
+    if noise is not None:  # grl sim's --noise text: "" the default model, "sonar=30"
+        parts = [part.partition("=") for part in noise.split(",") if part.strip()]
+        clauses.append("(noise" + "".join(f" ({k.strip()} {v.strip()})" for k, _, v in parts) + ")")
     if seconds is not None:
         clauses.append(f"(seconds {float(seconds)!r})")
     if cycles is not None:

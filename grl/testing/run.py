@@ -73,7 +73,11 @@ def build(test_file: TestFile, test: TestSpec, options: Options) -> tuple[Runtim
     expectations are added."""
     dt = test.dt
     if dt is None and test.recording:
-        dt = recording_dt(test.recording)
+        try:
+            dt = recording_dt(test.recording)
+        except GrlError as e:
+            e.located(test.recording_span)
+            raise
     rt = Runtime(dt=dt or DT)
     source = test_file.source
     for kind, path, span in test_file.prelude:
@@ -154,14 +158,10 @@ def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result, 
                 if status != 0 and e.index not in decided:
                     count = rt.value(counters[e.index]) if e.index in counters else None
                     decided[e.index] = _outcome(rt, fixture, e, status == 1, end, count)
-    except GrlError as e:
-        result.cycles = rt.cycle
-        result.seconds = rt.cycle * rt.dt
+    except GrlError:  # a failed cycle (its error names it), or a change the test made
+        result.cycles, result.seconds = rt.cycle, rt.cycle * rt.dt
         result.summary = fixture.summary()
-        raise GrlError(
-            f"cycle {rt.cycle} ({round(rt.cycle * rt.dt, 6)!r} s) failed: {e.sentence()}",
-            e.span,
-        ) from None
+        raise
     result.cycles, result.seconds = n, end
     result.outcomes = [decided[e.index] for e in test.expectations]
     result.passed = all(o.passed for o in result.outcomes)

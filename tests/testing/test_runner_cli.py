@@ -12,7 +12,7 @@ import pytest
 from testing_helpers import EXAMPLES
 
 from grl.cli import main
-from grl.testing import read_test_file, run_test
+from grl.testing import Options, read_test_file, run_test
 
 WALL = EXAMPLES / "wall-follow.grl"
 TESTS = f"""
@@ -260,3 +260,33 @@ def test_j_gives_the_serial_results(tmp_path, capsys):
         return [(c.get("name"), [(f.tag, f.text) for f in c]) for c in root.iter("testcase")]
 
     assert cases(tmp_path / "s.xml") == cases(tmp_path / "p.xml")
+
+
+NOISY = f"""
+(load "{WALL}")
+(define-test "noisy laps"
+  (world corridor)
+  (noise (sonar 30) (odometry 0.05))
+  (seconds 3)
+  (expect (always (> clearance 100)))
+  (expect (eventually (> front 0))))
+"""
+
+
+@pytest.mark.skipif(
+    not hasattr(__import__("grl.sim").sim, "noise_model"),
+    reason="the simulator's noise model (grl sim --noise) is not in this grl yet",
+)
+def test_a_noisy_run_depends_only_on_its_seed(tmp_path):
+    path = tmp_path / "n.test.grl"
+    path.write_text(NOISY)
+    tf = read_test_file(str(path))
+    first, again = run_test(tf, tf.tests[0]), run_test(tf, tf.tests[0])
+    other = run_test(tf, tf.tests[0], Options(seed=1))
+    assert first.seed == 0 and other.seed == 1
+    assert first.trace == again.trace and first.summary == again.summary
+    assert [o.values for o in first.outcomes] == [o.values for o in again.outcomes]
+    assert [o.values for o in first.outcomes] != [o.values for o in other.outcomes]
+    path.write_text(NOISY.replace("(seconds 3)", "(seconds 3) (seed 1)"))
+    seeded = read_test_file(str(path))
+    assert run_test(seeded, seeded.tests[0]).trace == other.trace  # (seed N) as --seed N
