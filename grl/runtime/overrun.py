@@ -4,8 +4,8 @@ that cost most.
 A host that runs the cycles in real time says at what rate (`Runtime.real_time(hz)`;
 `Runtime.run(hz=...)` does it for its run). Each cycle is then timed, from its input
 sources to its output callbacks: two clock readings, nothing else. The first cycle of a
-program (a generation of the step function) and rate that takes longer than its period
-is told once, `cycle 3 took 1140 ms at 20 Hz: most of it in bs`, to the `on_overrun`
+program (until a load or eval defines something) and rate that takes longer than its
+period is told once, `cycle 3 took 1140 ms at 20 Hz: most of it in bs`, to the `on_overrun`
 callbacks (the REPL prints it above the prompt) or, with none, as a warning of the
 logger `grl`; later ones are counted (`Runtime.overruns`).
 
@@ -77,7 +77,14 @@ class Overruns:
         self.count = 0
         self.last: Overrun | None = None
         self.told: Overrun | None = None
-        self.told_for: tuple | None = None  # (generation, hz) of the last one told
+        self.told_for: tuple | None = None  # (program, hz) of the last one told
+        self.program = 0  # counts the changes of the program (a load or eval that defines)
+
+    def new_program(self) -> None:
+        """The program changed (a load or eval defined or redefined something): its first
+        overrun is told again. (An eval that defines nothing, `(+ 1 2)` at the prompt,
+        relinks but is the same program.)"""
+        self.program += 1
 
 
 class Pace:
@@ -87,7 +94,7 @@ class Pace:
         self.rt = rt
         self.hz = hz
         self.period = 1.0 / hz
-        self.pending: tuple[Overrun, StepFunction] | None = None  # to measure next cycle
+        self.pending: tuple[Overrun, int] | None = None  # to measure next cycle, program
 
     def __call__(self, t: float, dt: float) -> None:
         rt = self.rt
@@ -107,11 +114,11 @@ class Pace:
         record = rt.overruns
         record.count += 1
         record.last = o
-        if record.told_for == (rt.generation, self.hz):
+        if record.told_for == (record.program, self.hz):
             return
-        record.told_for = (rt.generation, self.hz)
+        record.told_for = (record.program, self.hz)
         if not pure(step):
-            self.pending = (o, step)
+            self.pending = (o, record.program)
             return
         inputs = list(rt._input_vec)
         try:
@@ -129,9 +136,10 @@ class Pace:
 
     def _measure_next(self, t: float, dt: float) -> None:
         rt = self.rt
-        o, step = self.pending
+        o, program = self.pending
         self.pending = None
-        if rt._step is not step:  # the program changed: there is nothing to measure
+        step = rt._step
+        if rt.overruns.program != program:  # a new program: not the one that overran
             tell(rt, o)
             self(t, dt)
             return

@@ -149,6 +149,7 @@ class Runtime:
         self.table.commit()
         self.changed = changed
         if changed:
+            self.overruns.new_program()
             log.info("defined or redefined: %s", " ".join(changed))
         for callback in self._relinked:
             callback(self)
@@ -588,11 +589,11 @@ class Runtime:
         """Say that the host runs the cycles `hz` times a second of wall time (its own
         loop: the REPL's; `run(hz=...)` says it for its run), or None: not in real time.
 
-        Each cycle is then timed; the first of a program (each accepted load or eval
-        makes a new one) and rate to take longer than its period is an overrun told
-        once, naming the signal that cost most (`cycle 3 took 1140 ms at 20 Hz: most of
-        it in bs`): to the `on_overrun` callbacks, or with none as a warning of the
-        logger `grl`. Every overrun is counted in `overruns`."""
+        Each cycle is then timed; the first of a program (each load or eval that
+        defines something makes a new one) and rate to take longer than its period is
+        an overrun told once, naming the signal that cost most (`cycle 3 took 1140 ms
+        at 20 Hz: most of it in bs`): to the `on_overrun` callbacks, or with none as a
+        warning of the logger `grl`. Every overrun is counted in `overruns`."""
         if hz is not None:
             positive("real_time: hz", hz)
         with self.lock:

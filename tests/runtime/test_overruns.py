@@ -112,10 +112,13 @@ def test_a_new_program_is_told_again_and_a_new_rate_too():
     rt.run(cycles=2, hz=5000)
     rt.run(cycles=2, hz=5000)  # the same program at the same rate: not told again
     assert len(told) == 1
-    rt.run(cycles=2, hz=50000)
-    assert len(told) == 2 and told[1].hz == 50000
-    rt.eval("(define-signal speed (if near 0.0 200.0))")  # an accepted redefinition
-    rt.run(cycles=2, hz=50000)
+    rt.run(cycles=2, hz=10000)
+    assert len(told) == 2 and told[1].hz == 10000
+    rt.eval("(+ 1 2)")  # relinks, but defines nothing: the same program
+    rt.run(cycles=2, hz=10000)
+    assert len(told) == 2
+    rt.eval("(define-signal speed (if near 0.0 200.0))")  # a redefinition: a new program
+    rt.run(cycles=2, hz=10000)
     assert len(told) == 3 and told[2].culprit == "bs"
 
 
