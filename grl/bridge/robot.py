@@ -251,6 +251,7 @@ class RobotServer:
             f"distance driven: {r.odometer:.0f} mm",
             f"collisions: {r.collisions}",
             self.approach.line(),
+            *([self.noise.describe()] if self.noise is not None else []),  # --noise
             f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
             f"{self.keys['cmd_vel']}: {self.commands} commands, {self.malformed} malformed",
         ]

@@ -83,6 +83,7 @@ def figure(
             sim,
             marks or {},
             colours,
+            shaded=bool(traces),
         )
         row = 1
     panels: list = []
@@ -134,7 +135,7 @@ def _driver_colours(sim) -> dict[str, str]:
     return {n: PALETTE[i % len(PALETTE)] for i, n in enumerate(names)}
 
 
-def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str]) -> None:
+def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str], shaded: bool) -> None:
     from matplotlib.patches import Circle
 
     world = sim.world
@@ -196,7 +197,9 @@ def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str]) -> None:
         seen.keys(),
         loc="upper left",
         frameon=False,
-        title="driving the base\n(the path; shaded\non the traces)",
+        title="driving the base\n(the path; shaded\non the traces)"
+        if shaded
+        else "driving the base",
         alignment="left",
     )
     if arrows is not None:  # the arrows' time scale, under the legend

@@ -128,7 +128,7 @@ def test_grl_robot_gives_the_closest_approach_and_its_recording(tmp_path):
     rec = tmp_path / "robot.mcap"
     r = subprocess.run(
         [sys.executable, "-m", "grl", "robot", "--listen", f"tcp/127.0.0.1:{port}"]
-        + ["--seconds", "1", "--record", str(rec)],
+        + ["--seconds", "1", "--record", str(rec), "--noise", "--seed", "3"],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -138,7 +138,8 @@ def test_grl_robot_gives_the_closest_approach_and_its_recording(tmp_path):
     lines = r.stdout.splitlines()
     # no commander: the robot stands at the arena's middle, its rim 1800 mm from each wall
     at = lines.index("collisions: 0")
-    assert lines[at + 1] == "closest approach: 1800 mm at 0.0 s"
+    assert lines[at + 1] == "closest approach: 1800 mm at 0.0 s"  # the truth, noise or not
+    assert "noise: sonar 20 mm, odometry 0.02 of each wheel's travel (seed 3)" in lines
     (recorded,) = [line for line in lines if line.startswith("recorded ")]
     assert re.fullmatch(rf"recorded \d+ cycles to {re.escape(str(rec))}", recorded)
     assert rec.stat().st_size > 0
