@@ -39,7 +39,10 @@ def read_batches(stream):
         if len(head) < HEADER.size:
             return
         (n,) = HEADER.unpack(head)
-        yield pickle.loads(stream.read(n))
+        data = stream.read(n)
+        if len(data) < n:  # the host died while sending it: the file ends before it
+            return
+        yield pickle.loads(data)
 
 
 def raw_log(channel) -> Callable[[bytes, int, None], None]:
@@ -64,33 +67,8 @@ def reply(**what: object) -> None:
     sys.stdout.flush()
 
 
-def main() -> int:
-    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        signal.signal(signum, signal.SIG_IGN)
-    batches = read_batches(sys.stdin.buffer)
-    try:
-        [(_, path, metadata)] = next(batches)
-    except StopIteration:
-        return 0
-    try:
-        import foxglove
-        from foxglove.mcap import MCAPCompression, MCAPWriteOptions
-
-        context = foxglove.Context()
-        # lz4: cheaper than zstd, so the writer keeps up with a fast run; chunks of
-        # CHUNK bytes, so a writer that dies (a power cut) loses at most the last one
-        writer = foxglove.open_mcap(
-            path,
-            allow_overwrite=True,
-            context=context,
-            writer_options=MCAPWriteOptions(compression=MCAPCompression.Lz4, chunk_size=CHUNK),
-        )
-        writer.write_metadata("grl", metadata)
-    except Exception as e:  # noqa: BLE001  (told to the host, which reports it)
-        reply(error=str(e))
-        return 1
-    reply(ok=True)
-    cpu = time.process_time()  # what writing costs, from here (its start-up apart)
+def write_items(batches, writer, context) -> dict[str, str]:
+    """Write every batch's items to the file; the end metadata the host sent, if any."""
     # id: (its log, its message maker, its spec, the channel)
     channels: dict[int, tuple[Callable, Callable, object, object]] = {}
     values: list[Callable] = []  # the channels of a cycle's record, in its order
@@ -127,6 +105,41 @@ def main() -> int:
                 writer.write_metadata(item[1], item[2])
             elif head == "end":
                 end = item[1]
+    return end
+
+
+def main() -> int:
+    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, signal.SIG_IGN)
+    batches = read_batches(sys.stdin.buffer)
+    try:
+        [(_, path, metadata)] = next(batches)
+    except StopIteration:
+        return 0
+    try:
+        import foxglove
+        from foxglove.mcap import MCAPCompression, MCAPWriteOptions
+
+        context = foxglove.Context()
+        # lz4: cheaper than zstd, so the writer keeps up with a fast run; chunks of
+        # CHUNK bytes, so a writer that dies (a power cut) loses at most the last one
+        writer = foxglove.open_mcap(
+            path,
+            allow_overwrite=True,
+            context=context,
+            writer_options=MCAPWriteOptions(compression=MCAPCompression.Lz4, chunk_size=CHUNK),
+        )
+        writer.write_metadata("grl", metadata)
+    except Exception as e:  # noqa: BLE001  (told to the host, which reports it)
+        reply(error=str(e))
+        return 1
+    reply(ok=True)
+    cpu = time.process_time()  # what writing costs, from here (its start-up apart)
+    try:
+        end = write_items(batches, writer, context)
+    except BaseException:
+        writer.close()  # a bug of grl's: what the file holds is still readable, cut short
+        raise
     if end:
         writer.write_metadata("grl.end", end)
     writer.close()

@@ -48,6 +48,13 @@ def complete(path, program: str | None = "examples/wall-follow.grl") -> int:
     return cycles
 
 
+def wait_for_file(path, timeout: float = 60.0) -> None:
+    end = time.monotonic() + timeout
+    while not path.exists():
+        assert time.monotonic() < end, f"no {path} after {timeout} s"
+        time.sleep(0.05)
+
+
 def wait_for_cycles(seconds: float) -> None:
     time.sleep(seconds)  # the run goes on meanwhile; what it did is read from the file
 
@@ -81,6 +88,7 @@ def test_a_signal_to_the_simulator_finishes_its_recording(group, tmp_path, signu
         "sim", "wall-follow", "--world", "corridor", "--realtime", "--seconds", "600",
         "--record", str(path),
     )  # fmt: skip
+    wait_for_file(path)  # the recording is open: the run is on its way
     wait_for_cycles(4)
     assert sim.interrupt(signum) == 0, sim.stderr
     assert "Traceback" not in sim.stderr + sim.stdout
