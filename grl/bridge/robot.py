@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from grl.errors import GrlError
-from grl.sim import ClosestApproach, Robot, World
+from grl.sim import ClosestApproach, Noise, Robot, World
 
 from . import messages
 from .commanders import Commanders, and_list
@@ -98,7 +98,7 @@ class RobotServer:
         self._start = time.monotonic()
         self.approach = ClosestApproach()  # the summary's closest approach to a wall
         self.approach.update(world, self.robot, 0.0)
-        self.noise = None  # a grl.sim.Noise: errors in the scan and the odometry (--noise)
+        self.noise: Noise | None = None  # errors in the scan and the odometry (--noise)
 
     def _receive(self, data: bytes) -> None:
         """A cmd_vel (in the middleware's thread)."""
