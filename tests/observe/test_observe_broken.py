@@ -133,7 +133,10 @@ def test_a_recording_whose_host_was_killed(tmp_path):
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True,
     )  # fmt: skip
     try:
-        time.sleep(6)
+        end = time.monotonic() + 60
+        while not path.exists() and time.monotonic() < end:  # the recording is open
+            time.sleep(0.05)
+        time.sleep(6)  # some 120 cycles, all but the last batch of them sent to the writer
         os.kill(sim.pid, signal.SIGKILL)
         sim.wait(timeout=30)
         end = time.monotonic() + 30  # the writer, in its own group, finishes the file
