@@ -126,12 +126,15 @@ class Fixture:
         columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
         return figure(None, columns, [r[1] for r in trace.rows] if trace is not None else [])
 
-    def picture(self, folder: str, test: TestSpec, result) -> str | None:
-        """Write the picture of a failed run with its failing moments marked; its path."""
+    def picture(self, folder: str, test: TestSpec, result) -> str:
+        """Write the picture of a failed run with its failing moments marked: the line
+        the report prints of it (where it went, or why there is none)."""
         try:
             fig = self.figure()
-        except GrlError:
-            return None
+        except ImportError:
+            return "no picture: drawing needs matplotlib: pip install 'grl[plot]'"
+        except GrlError as e:
+            return f"no picture: {e.sentence()}"
         failed = result.failures
         axes = fig.get_axes()
         for i, ax in enumerate(axes):
@@ -147,12 +150,15 @@ class Fixture:
                     )
                 elif (o.pose is None or i > 0) and ax.lines:  # a trace's panel, not a legend's
                     ax.axvline(o.time, color="red", linestyle="--")
-        os.makedirs(folder, exist_ok=True)
         stem = os.path.basename(self.source.path).removesuffix(".grl")
         name = re.sub(r"[^A-Za-z0-9]+", "-", test.name).strip("-")
         path = os.path.join(folder, f"{stem}-{name}.png")
-        fig.savefig(path, dpi=150)
-        return path
+        try:
+            os.makedirs(folder, exist_ok=True)
+            fig.savefig(path, dpi=150)
+        except OSError as e:
+            return f"no picture: cannot write {path}: {e.strerror}"
+        return f"picture: {path}"
 
 
 class ScriptedInputs(Fixture):

@@ -25,7 +25,7 @@ def headline(r: Result) -> str:
     if r.cycles == 0 and r.error is not None:
         return f"{word} {r.name}"
     seed = f", seed {r.seed}" if r.seed is not None else ""
-    return f"{word} {r.name} ({seconds(r.seconds)[:-2]} s, {r.cycles} cycles{seed})"
+    return f"{word} {r.name} ({seconds(r.seconds)}, {r.cycles} cycles{seed})"
 
 
 def outcome_lines(o: Outcome) -> list[str]:
@@ -46,7 +46,7 @@ def details(r: Result) -> list[str]:
     for o in r.failures:
         lines += outcome_lines(o)
     if r.plot:
-        lines.append(f"picture: {r.plot}")
+        lines.append(r.plot)
     return lines
 
 

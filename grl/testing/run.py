@@ -50,7 +50,7 @@ class Result:
     seed: int | None = None
     summary: list[str] = field(default_factory=list)  # the simulator's, in a world
     trace: list[tuple] = field(default_factory=list)  # (cycle, time, statuses...)
-    plot: str | None = None  # the picture written for a failure (--plots)
+    plot: str | None = None  # "picture: PATH" of a failure's (--plots), or why none
     wall: float = 0.0  # seconds it took (JUnit's time)
 
     @property
@@ -163,6 +163,9 @@ def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result, 
         result.summary = fixture.summary()
         raise
     result.cycles, result.seconds = n, end
+    open_ = [e for e in test.expectations if e.index not in decided]
+    if open_:  # the last cycle decides every expectation: a bug of grl's if not
+        raise GrlError(f"internal error in grl: expectation {open_[0].index} was not decided")
     result.outcomes = [decided[e.index] for e in test.expectations]
     result.passed = all(o.passed for o in result.outcomes)
     result.summary = fixture.summary()
