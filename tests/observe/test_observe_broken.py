@@ -158,3 +158,19 @@ def test_a_recording_whose_host_was_killed(tmp_path):
 
 
 test_a_recording_whose_host_was_killed = pytest.mark.slow(test_a_recording_whose_host_was_killed)
+
+
+def test_the_replay_api_says_the_same(recording, tmp_path):
+    from grl import GrlError
+    from grl.observe import read_recording
+
+    data, full = recording
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    rec = read_recording(str(cut))
+    assert 0 < len(rec.cycles) < len(full) - 1
+    assert len(rec.notes) == 1 and rec.notes[0].startswith(f"note: {cut} was cut short (")
+    flipped = tmp_path / "flipped.mcap"
+    flipped.write_bytes(data[:100] + bytes([data[100] ^ 4]) + data[101:])
+    with pytest.raises(GrlError, match=rf"^error: {re.escape(str(flipped))}: damaged at byte \d+: "):
+        read_recording(str(flipped))

@@ -128,3 +128,13 @@ def test_a_recording_from_before_digests_replays_with_a_note(patrol, tmp_path, c
         f"note: {old} does not say which program made it (it was recorded before "
         "recordings held their program's digest): not checked\n"
     )
+
+
+def test_the_recording_gives_back_the_program_that_made_it(patrol, tmp_path):
+    from grl.observe import read_recording
+
+    rec = tmp_path / "patrol.mcap"
+    record(patrol, rec)
+    go_to = patrol.parent / "go-to.grl"
+    source = read_recording(str(rec)).source
+    assert source == [(str(patrol), patrol.read_text()), (str(go_to), go_to.read_text())]
