@@ -134,7 +134,8 @@ def test_live_programming_the_served_robot_on_dds(grl, dds_peer, domain, repl):
     child = repl("examples/patrol.grl", "--robot", "turtlebot", *ros, prompt=False)
     child.expect(r"the robot \(turtlebot\) is driven now: .*base -> cmd_vel")
     child.expect("grl>")
-    assert wait_for(lambda: any(t.linear.x > 0 for t in base.take(N=100)))  # patrol drives
+    drives = wait_for(lambda: any(t.linear.x > 0 for t in base.take(N=100)), seconds=20)
+    assert drives, f"patrol never drove the robot; robot said {robot.stderr!r}"
     child.send(
         "(define-action (go-to (x 0.0) (y 0.0))\r  (terminate-when #f)\r  (rt-vector 0.25 0.0))\r"
     )
@@ -143,11 +144,13 @@ def test_live_programming_the_served_robot_on_dds(grl, dds_peer, domain, repl):
     def turning() -> bool:
         return any(t.angular.z == 0.25 and t.linear.x == 0.0 for t in base.take(N=100))
 
-    assert wait_for(turning)
+    assert wait_for(turning, seconds=20), f"no turn in place; robot said {robot.stderr!r}"
     child.sendeof()
     child.expect(pexpect.EOF)
     last = []
-    wait_for(lambda: last.extend(base.take(N=100)) or (last and last[-1].angular.z == 0.0))
-    assert last and (last[-1].linear.x, last[-1].angular.z) == (0.0, 0.0)  # left at zero
+    wait_for(
+        lambda: last.extend(base.take(N=100)) or (last and last[-1].angular.z == 0.0), seconds=20
+    )
+    assert last and (last[-1].linear.x, last[-1].angular.z) == (0.0, 0.0), last[-3:]  # zero
     assert robot.finish(interrupt=True) == 0
     assert "collisions: 0" in robot.stdout
