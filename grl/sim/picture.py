@@ -273,12 +273,27 @@ def _robot(ax, pose: tuple[float, float, float], radius: float, colour: str, lab
 
 
 def _shade_drivers(ax, sim, colour: dict[str, str], end: float) -> None:
-    """The stretches each behavior drove the base, shaded in its colour on a trace."""
+    """The stretches each behavior drove the base, shaded in its colour on a trace: one
+    collection per behavior (a long run has many stretches), full height, behind the
+    lines; labelled with the behavior's name."""
     drives = sim.drives
+    stretches: dict[str, list[tuple[float, float]]] = {}
     for k, (start, who) in enumerate(drives):
         stop = drives[k + 1][0] if k + 1 < len(drives) else end
         if who and stop > start:
-            ax.axvspan(start, stop, color=colour.get(who, "0.8"), alpha=0.12, linewidth=0)
+            stretches.setdefault(who, []).append((start, stop - start))
+    for who, spans in stretches.items():
+        ax.broken_barh(
+            spans,
+            (0.0, 1.0),
+            transform=ax.get_xaxis_transform(),
+            facecolors=colour.get(who, "0.8"),
+            alpha=0.12,
+            linewidth=0,
+            antialiased=False,  # no pale seam where two stretches meet
+            zorder=0,
+            label=f"_{who} drove the base",  # (a leading _: kept out of the legends)
+        )
 
 
 def _draw_trace(ax, name: str, times: list[float], values: list, units: Callable) -> None:

@@ -234,12 +234,17 @@ def test_the_stretches_each_behavior_drove_are_shaded_on_every_trace(capsys, dra
     map_ax, traces = panels(drawn[0])
     path = {line.get_label(): to_rgb(line.get_color()) for line in map_ax.get_lines()}
     for ax in traces:
-        spans = [
-            (p.get_x(), p.get_x() + p.get_width(), to_rgb(p.get_facecolor())) for p in ax.patches
-        ]
+        shaded = {c.get_label(): c for c in ax.collections}
         # early drove while time < 2.0 (cycles 0-39), late from 2.0 to the end (80 × 0.05 s)
-        assert [(round(a, 6), round(b, 6)) for a, b, _ in spans] == [(0.0, 2.0), (2.0, 4.0)]
-        assert [c for _, _, c in spans] == [path["early"], path["late"]]
+        assert set(shaded) == {"_early drove the base", "_late drove the base"}
+        for who, stretch in (("early", (0.0, 2.0)), ("late", (2.0, 4.0))):
+            c = shaded[f"_{who} drove the base"]
+            spans = [
+                (round(p.vertices[:, 0].min(), 6), round(p.vertices[:, 0].max(), 6))
+                for p in c.get_paths()
+            ]
+            assert spans == [stretch]
+            assert to_rgb(c.get_facecolor()[0][:3]) == path[who]  # the path's colour
 
 
 def test_the_laps_are_told_apart_by_the_arrows_colour(capsys, drawn, tmp_path):
