@@ -14,6 +14,7 @@ import os
 import struct
 import zlib
 from collections.abc import Iterator
+from typing import Any
 
 from grl.errors import GrlError
 
@@ -124,7 +125,7 @@ class RecordFile:
             yield self._parse(readers[kind], body, offset, kind)
         # the rest (message indexes, attachments) say nothing a replay needs
 
-    def _parse(self, read, body: bytes, offset: int, kind) -> object:
+    def _parse(self, read, body: bytes, offset: int, kind) -> Any:
         stream = _Exact(io.BytesIO(body))
         try:
             record = read(stream)
