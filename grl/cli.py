@@ -54,6 +54,8 @@ def _run(args: argparse.Namespace) -> int:
     replay: list = []
     dt = args.dt
     recording = None
+    if args.any_program and not args.inputs.endswith(".mcap"):
+        raise GrlError("--any-program is for replaying an MCAP recording (--inputs FILE.mcap)")
     if args.inputs.endswith(".mcap"):  # an MCAP recording: its inputs, its dt
         from grl.observe import read_recording
 

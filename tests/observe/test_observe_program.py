@@ -138,3 +138,9 @@ def test_the_recording_gives_back_the_program_that_made_it(patrol, tmp_path):
     go_to = patrol.parent / "go-to.grl"
     source = read_recording(str(rec)).source
     assert source == [(str(patrol), patrol.read_text()), (str(go_to), go_to.read_text())]
+
+
+def test_any_program_needs_an_mcap_recording(capsys):
+    status, out, err = replay(capsys, str(EXAMPLES / "wall-follow.grl"), "--any-program")
+    assert (status, out) == (1, "")
+    assert err == "error: --any-program is for replaying an MCAP recording (--inputs FILE.mcap)\n"
