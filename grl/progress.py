@@ -17,6 +17,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import TextIO
 
 
 @contextmanager
@@ -72,10 +73,10 @@ class Status:
     are plain lines. `every=0` shows no status at all
     (notes are still printed). Safe to call from several threads."""
 
-    def __init__(self, label: str, every: float = 10.0, stream: object = None) -> None:
+    def __init__(self, label: str, every: float = 10.0, stream: TextIO | None = None) -> None:
         self.label = label
         self.every = every
-        self.stream = stream if stream is not None else sys.stderr
+        self.stream: TextIO = stream if stream is not None else sys.stderr
         self.live = on_terminal(self.stream) and every > 0
         self.period = REDRAW if self.live else every
         self._shown = ""  # the line on the terminal now ("" when none)

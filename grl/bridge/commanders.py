@@ -12,30 +12,37 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from grl.errors import GrlError
 
+if TYPE_CHECKING:
+    from .middleware import Transport
+
 LISTEN = 0.5  # seconds a bridge listens for other commanders before it commands
+POLLS = 25  # and at least so many looks, 20 ms apart
 
 
 class Commanders:
     """The publishers a transport hears on some topics (fully qualified ROS names), and
     which came and went since the last look."""
 
-    def __init__(self, transport: object, report: Callable[[str], None]) -> None:
+    def __init__(self, transport: Transport, report: Callable[[str], None]) -> None:
         self.transport = transport
         self.report = report
         self.heard: dict[str, list[str]] = {}  # topic -> the names heard at the last check
 
     def listen(self, topics: Sequence[str], seconds: float = LISTEN) -> dict[str, list[str]]:
         """Listen to `topics` for up to `seconds`: the publishers heard on each (stops
-        early once one is heard)."""
+        early once one is heard). The listen also lasts POLLS looks, so a process that a
+        loaded machine does not run for a while still gets its time to hear."""
         for topic in topics:
             self.transport.publishers_of(topic)  # the first call starts listening
-        end = time.monotonic() + seconds
+        end, looks = time.monotonic() + seconds, 0
         while True:
             found = {t: names for t in topics if (names := self.transport.publishers_of(t))}
-            if found or time.monotonic() >= end:
+            looks += 1
+            if found or (time.monotonic() >= end and looks >= POLLS):
                 for t in topics:
                     self.heard[t] = found.get(t, [])
                 return found

@@ -7,8 +7,9 @@ takes remote samples only (`allowed_origin=Locality.REMOTE`): whatever arrives t
 published by another session. A sample without grl's attachment comes from a publisher
 that does not name itself (a ROS 2 node behind zenoh-bridge-ros2dds, a teleop); all such
 are one name, as Zenoh does not say which session sent a sample. A publisher is present
-while it has published within `WINDOW` seconds: a base that stops on a command silent
-for half a second (as a TurtleBot does) is no longer driven by one quieter than that.
+while it has published within `WINDOW` seconds: a little more than the half second
+after which a base such as a TurtleBot stops on a silent command, so that a commander
+on a loaded machine, late by a few cycles, does not seem to come and go.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     import zenoh
 
-WINDOW = 0.5  # seconds: a publisher heard within this is present
+WINDOW = 1.0  # seconds: a publisher heard within this is present
 PREFIX = b"grl-publisher "
 UNNAMED = "a publisher that does not name itself (not grl)"
 
@@ -32,7 +33,7 @@ def identity(session: zenoh.Session) -> str:
     return f"grl pid {os.getpid()} on {socket.gethostname()} (zenoh {str(session.zid())[:8]})"
 
 
-def sender(attachment: object) -> str:
+def sender(attachment: zenoh.ZBytes | None) -> str:
     """The name a sample's attachment carries, or UNNAMED."""
     if attachment is None:
         return UNNAMED
@@ -51,7 +52,7 @@ class Presence:
         self.name = identity(session)
         self.attachment = PREFIX + self.name.encode("utf-8")
         self._heard: dict[str, dict[str, float]] = {}  # key -> name -> when last heard
-        self._watchers: dict[str, object] = {}
+        self._watchers: dict[str, zenoh.Subscriber] = {}
         self._lock = threading.Lock()
 
     def publishers_of(self, key: str) -> list[str]:
@@ -63,8 +64,12 @@ class Presence:
 
             with self._lock:
                 self._heard[key] = {}
+
+            def hear(sample: zenoh.Sample, key: str = key) -> None:
+                self._hear(key, sample)
+
             self._watchers[key] = self.session.declare_subscriber(
-                key, lambda s, key=key: self._hear(key, s), allowed_origin=zenoh.Locality.REMOTE
+                key, hear, allowed_origin=zenoh.Locality.REMOTE
             )
             return []
         now = time.monotonic()
