@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import itertools
 import json
-import math
 import os
 import re
 import struct
@@ -310,11 +309,12 @@ def test_publishers_of_follows_other_nodes_mp_tokens(hub):
         others = [f"/robot1/teleop (zenoh session {hub.zid[:8]})"]
         eventually(lambda: transport.publishers_of("/robot1/cmd_vel") == others)
         assert transport.publishers_of("/cmd_vel") == []  # another topic
-        transport.publisher("/robot1/cmd_vel", TWIST, Qos())  # grl's own is not another's
+        ours = transport.publisher("/robot1/cmd_vel", TWIST, Qos())  # grl's own: not another's
         hub.wait_token(rf"@ros2_lv/0/{transport.zid}/0/\d+/MP/%/%/grl/%robot1%cmd_vel/.*")
         assert transport.publishers_of("/robot1/cmd_vel") == others
         teleop.undeclare()
         eventually(lambda: transport.publishers_of("/robot1/cmd_vel") == [])
+        ours.undeclare()
     finally:
         transport.close()
 
@@ -364,9 +364,10 @@ def test_the_wall_follower_drives_the_served_corridor_on_rmw_zenoh(grl, hub):
         STORE.deserialize_cdr(cdr, "nav_msgs/msg/Odometry") for *_, cdr in hub.received(odom_key)
     ]
     assert odom and hub.dropped == 0  # the robot's samples carry the attachment too
-    x = [o.pose.pose.position.x for o in odom]
-    assert max(x) - min(x) > 0.5  # metres: it drove along the corridor
-    assert all(math.isfinite(v) for v in x) and np.isfinite(odom[-1].pose.pose.orientation.w)
+    xy = np.array([(o.pose.pose.position.x, o.pose.pose.position.y) for o in odom])
+    assert np.isfinite(xy).all()
+    path = np.hypot(*np.diff(xy, axis=0).T).sum()  # metres, as the robot reports them
+    assert path == pytest.approx(summary_number(robot.stdout, "distance driven") / 1000, abs=0.5)
     assert "Traceback" not in robot.stderr + bridge.stderr
 
 
