@@ -7,6 +7,9 @@ A world file is JSON:
      "obstacles": [[x, y, radius], ...],
      "start": [x, y, heading]}
 
+`start` may instead be a list of poses, `[[x, y, heading], ...]`: one robot's start
+each, for `grl robot --robots N` (grl.sim.fleet); the first is the start of a single robot.
+
 `load_world(name_or_path)` takes a bundled world's name (see `BUNDLED`) or a path.
 """
 
@@ -31,6 +34,7 @@ class World:
     obstacles: np.ndarray  # (m, 3): x y r
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     extra: dict = field(default_factory=dict)
+    starts: tuple[tuple[float, float, float], ...] = ()  # every start pose; () is (start,)
 
     def ray_distances(self, x: float, y: float, angles: np.ndarray, max_range: float) -> np.ndarray:
         """Distance from (x, y) along each angle to the nearest wall or obstacle."""
@@ -108,17 +112,25 @@ def world_from_dict(d: dict, name: str = "world") -> World:
     for i, (_, _, r) in enumerate(obstacles):
         if r <= 0:
             raise GrlError(f"world {name}: obstacles[{i}] has a radius of {r:g}, not above 0")
-    start = _numbers(
-        d.get("start", [size[0] / 2, size[1] / 2, 0.0]),
-        3,
-        f"world {name}: start",
-        "[x, y, heading]",
-    )
-    if not (0 < start[0] < size[0] and 0 < start[1] < size[1]):
-        raise GrlError(
-            f"world {name}: start ({start[0]:g}, {start[1]:g}) is outside its "
-            f"size {size[0]:g} x {size[1]:g}"
+    given = d.get("start", [size[0] / 2, size[1] / 2, 0.0])
+    several = isinstance(given, list) and bool(given) and isinstance(given[0], list)
+    poses = given if several else [given]
+    starts = tuple(
+        _numbers(
+            pose,
+            3,
+            f"world {name}: start" + (f"[{i}]" if several else ""),
+            "[x, y, heading]",
         )
+        for i, pose in enumerate(poses)
+    )
+    for i, start in enumerate(starts):
+        if not (0 < start[0] < size[0] and 0 < start[1] < size[1]):
+            where = f"start[{i}]" if several else "start"
+            raise GrlError(
+                f"world {name}: {where} ({start[0]:g}, {start[1]:g}) is outside its "
+                f"size {size[0]:g} x {size[1]:g}"
+            )
     w, h = size
     for edge in ((0, 0, w, 0), (w, 0, w, h), (w, h, 0, h), (0, h, 0, 0)):
         if edge not in walls and (edge[2], edge[3], edge[0], edge[1]) not in walls:
@@ -131,7 +143,8 @@ def world_from_dict(d: dict, name: str = "world") -> World:
         size,
         np.array(walls, dtype=float).reshape(-1, 4),
         np.array(obstacles, dtype=float).reshape(-1, 3),
-        start,
+        starts[0],
+        starts=starts,
     )
 
 
