@@ -7,6 +7,7 @@ located, one sentence, the line and a caret) and `InternalError` (a bug in grl).
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from grl.source import Span, caret_excerpt
 
@@ -77,7 +78,7 @@ class SchemeError(GrlError):
         self,
         message: str,
         span: Span | None = None,
-        irritants: tuple = (),
+        irritants: tuple[object, ...] = (),
         payload: object = None,
         write: Callable[[object], str] = repr,
     ) -> None:
@@ -96,7 +97,7 @@ class SchemeError(GrlError):
         if not self.backtrace:
             return []
         lines = ["backtrace (innermost first):"]
-        runs: list[list] = []  # consecutive identical frames are shown once, counted
+        runs: list[list[Any]] = []  # consecutive identical frames are shown once, counted
         for frame in self.backtrace:
             if runs and runs[-1][0] == frame:
                 runs[-1][1] += 1

@@ -25,6 +25,10 @@ from grl.reader.lexer import Lexeme
 from grl.reader.numbers import parse_number
 from grl.source import Span
 
+Children = list[Any]
+"""What a rule's callback is given: its children's values (the methods named `list` and
+`vector` below shadow the builtin inside the class)."""
+
 Located = tuple[Any, Span]
 
 _ABBREVIATIONS = {
@@ -173,7 +177,7 @@ class DatumBuilder:
 
     def HASH_LITERAL(self, tok: Lexeme) -> Located:
         text = tok.value
-        value = _BOOLEANS.get(text.lower())
+        value: object = _BOOLEANS.get(text.lower())
         if value is None:
             value = parse_number(text)
             if value is None:
@@ -250,29 +254,31 @@ class DatumBuilder:
 
     # --- rules ---------------------------------------------------------------
 
-    def start(self, c: list) -> list[Located]:
+    def start(self, c: Children) -> list[Located]:
         return c[0] if c else []
 
-    def seq_first(self, c: list) -> list[Located]:
+    def seq_first(self, c: Children) -> list[Located]:
         return [c[0]]
 
-    def seq_empty(self, c: list) -> list[Located]:
+    def seq_empty(self, c: Children) -> list[Located]:
         return []
 
-    def seq_more(self, c: list) -> list[Located]:
-        c[0].append(c[1])
-        return c[0]
+    def seq_more(self, c: Children) -> list[Located]:
+        items: list[Located] = c[0]
+        items.append(c[1])
+        return items
 
-    def seq_same(self, c: list) -> list[Located]:
-        return c[0]
+    def seq_same(self, c: Children) -> list[Located]:
+        items: list[Located] = c[0]
+        return items
 
-    def datum_comment(self, c: list) -> None:
+    def datum_comment(self, c: Children) -> None:
         return None
 
-    def skip(self, c: list) -> None:
+    def skip(self, c: Children) -> None:
         return None
 
-    def list(self, c: list) -> Located:
+    def list(self, c: Children) -> Located:
         # ( seq? )
         open_, close = c[0], c[-1]
         span = self._span(open_.line, open_.column, close.end_line, close.end_column)
@@ -280,7 +286,7 @@ class DatumBuilder:
             return NIL, span
         return self._chain(c[1], NIL, span), span
 
-    def dotted_list(self, c: list) -> Located:
+    def dotted_list(self, c: Children) -> Located:
         # ( seq . skip? datum skip? )
         open_, items, dot, close = c[0], c[1], c[2], c[-1]
         if not items:
@@ -291,14 +297,14 @@ class DatumBuilder:
         span = self._span(open_.line, open_.column, close.end_line, close.end_column)
         return self._chain(items, tail[0], span), span
 
-    def vector(self, c: list) -> Located:
+    def vector(self, c: Children) -> Located:
         # #( seq? )
         open_, close = c[0], c[-1]
         items = c[1] if len(c) == 3 else []
         span = self._span(open_.line, open_.column, close.end_line, close.end_column)
         return [value for value, _ in items], span
 
-    def bytevector(self, c: list) -> Located:
+    def bytevector(self, c: Children) -> Located:
         # #u8( seq? )
         open_, close = c[0], c[-1]
         items = c[1] if len(c) == 3 else []
@@ -314,14 +320,14 @@ class DatumBuilder:
         span = self._span(open_.line, open_.column, close.end_line, close.end_column)
         return bytearray(value for value, _ in items), span
 
-    def abbreviation(self, c: list) -> Located:
+    def abbreviation(self, c: Children) -> Located:
         # ' skip? datum  =>  (quote datum)
         tok, datum = c[0], c[-1]
         head = (_ABBREVIATIONS[tok.value], self._token_span(tok))
         whole = self._span(tok.line, tok.column, datum[1].end_line, datum[1].end_col)
         return self._chain([head, datum], NIL, whole), whole
 
-    def labeled(self, c: list) -> Located:
+    def labeled(self, c: Children) -> Located:
         # #n= skip? datum
         tok, (value, span) = c[0], c[-1]
         n = int(tok.value[1:-1])
@@ -354,7 +360,7 @@ class DatumBuilder:
                 raise GrlSyntaxError(f"datum label #{n}# is used before #{n}= defines it", p.span)
 
     @staticmethod
-    def _filled(x: object, n: int, value: object, stack: list) -> object:
+    def _filled(x: object, n: int, value: object, stack: Children) -> object:
         if type(x) is Placeholder and x.label == n:
             x.resolved = True
             return value

@@ -73,7 +73,7 @@ class EmptyList:
     def __repr__(self) -> str:
         return "NIL"
 
-    def __iter__(self) -> Iterator:
+    def __iter__(self) -> Iterator[object]:
         return iter(())
 
     def __len__(self) -> int:
@@ -102,7 +102,7 @@ class Pair:
         self.span = span
         self.car_span = car_span
 
-    def __iter__(self) -> Iterator:
+    def __iter__(self) -> Iterator[object]:
         """Iterate over the elements of a proper list; stops at a dotted tail."""
         p: object = self
         while type(p) is Pair:
@@ -199,7 +199,7 @@ def is_number(x: object) -> bool:
     return t is int or t is float or t is Fraction or t is complex or t is ExactComplex
 
 
-def make_list(items: Iterable, tail: object = NIL) -> object:
+def make_list(items: Iterable[object], tail: object = NIL) -> object:
     """A Scheme list of `items`, ending in `tail` (NIL for a proper list)."""
     result = tail
     for x in reversed(list(items)):
@@ -207,9 +207,9 @@ def make_list(items: Iterable, tail: object = NIL) -> object:
     return result
 
 
-def list_to_python(x: object) -> list | None:
+def list_to_python(x: object) -> list[object] | None:
     """The elements of a proper list, or None if `x` is not a proper list."""
-    out = []
+    out: list[object] = []
     seen = 0
     slow = x
     while type(x) is Pair:
@@ -217,7 +217,7 @@ def list_to_python(x: object) -> list | None:
         x = x.cdr
         seen += 1
         if seen % 2 == 0:  # Floyd: a circular list is not a proper list
-            slow = slow.cdr
+            slow = slow.cdr  # type: ignore[attr-defined]  # behind x: a Pair
             if slow is x and type(x) is Pair:
                 return None
     return out if x is NIL else None
@@ -235,7 +235,7 @@ def eqv(a: object, b: object) -> bool:
     if ta is float:
         return _eqv_float(a, b)  # type: ignore[arg-type]
     if ta is complex:
-        return _eqv_float(a.real, b.real) and _eqv_float(a.imag, b.imag)  # type: ignore[union-attr]
+        return _eqv_float(a.real, b.real) and _eqv_float(a.imag, b.imag)  # type: ignore[attr-defined]
     return False
 
 
@@ -280,15 +280,15 @@ def equal(a: object, b: object) -> bool:
                 if seen:
                     pass
                 elif ta is Pair:
-                    todo.append((a.cdr, b.cdr))  # type: ignore[union-attr]
-                    a, b = a.car, b.car  # type: ignore[union-attr]
+                    todo.append((a.cdr, b.cdr))  # type: ignore[attr-defined]
+                    a, b = a.car, b.car  # type: ignore[attr-defined]
                     continue
                 else:
                     if len(a) != len(b):  # type: ignore[arg-type]
                         return False
                     todo.extend(zip(reversed(a), reversed(b)))  # type: ignore[call-overload]
             elif ta is MString:
-                if a.s != b.s:  # type: ignore[union-attr]
+                if a.s != b.s:  # type: ignore[attr-defined]
                     return False
             elif ta is bytearray:
                 if a != b:

@@ -11,6 +11,7 @@ another line.
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
@@ -48,7 +49,7 @@ def _token_span(source: str, tok: Lexeme) -> Span:
 
 def _bad_character(e: UnexpectedCharacters, text: str, source: str) -> GrlSyntaxError:
     pos = e.pos_in_stream
-    ch = text[pos]
+    ch = text[pos]  # type: ignore[index]  # Lark sets it for a character error
     here = _at(source, e.line, e.column)
     if ch == '"':
         return IncompleteInput("unclosed string: the text ends before its closing '\"'", here)
@@ -80,7 +81,7 @@ def _bad_character(e: UnexpectedCharacters, text: str, source: str) -> GrlSyntax
     return GrlSyntaxError(f"unexpected character {ch!r}", here)
 
 
-def _innermost(stack: list, skip_dot: bool = False) -> Lexeme | None:
+def _innermost(stack: list[Any], skip_dot: bool = False) -> Lexeme | None:
     """The innermost opener or prefix the parser is still inside of."""
     for value in reversed(stack):
         if isinstance(value, Lexeme) and value.type in _OPEN_THINGS:
@@ -109,7 +110,8 @@ def _bad_token(e: UnexpectedToken, source: str) -> GrlSyntaxError:
     kind = inside.type if inside is not None else None
     here = _token_span(source, tok)
     if kind in _PREFIXES:
-        return GrlSyntaxError(f"expected a datum after {_shown(inside)}, found {_shown(tok)}", here)
+        shown = _shown(inside)  # type: ignore[arg-type]  # kind is inside's
+        return GrlSyntaxError(f"expected a datum after {shown}, found {_shown(tok)}", here)
     if kind == "DOT":
         return GrlSyntaxError(_DOT_RULE, here)
     if tok.type == "RPAR":

@@ -60,11 +60,11 @@ class ExactComplex:
         return f"ExactComplex({self.re!r}, {self.im!r})"
 
     def __eq__(self, other: object) -> bool:
+        if type(other) is ExactComplex:
+            return self.re == other.re and self.im == other.im
+        if type(other) is complex:
+            return self.re == other.real and self.im == other.imag
         t = type(other)
-        if t is ExactComplex:
-            return self.re == other.re and self.im == other.im  # type: ignore[union-attr]
-        if t is complex:
-            return self.re == other.real and self.im == other.imag  # type: ignore[union-attr]
         if t is int or t is Fraction or t is float:
             return False  # the imaginary part is never zero
         return NotImplemented
@@ -81,11 +81,10 @@ class ExactComplex:
 
     def _parts(self, other: object) -> tuple[Rational, Rational] | None:
         """`other` as exact parts, or None if it is inexact or not a number."""
-        t = type(other)
-        if t is ExactComplex:
-            return other.re, other.im  # type: ignore[union-attr]
-        if t is int or t is Fraction:
-            return other, 0  # type: ignore[return-value]
+        if type(other) is ExactComplex:
+            return other.re, other.im
+        if type(other) is int or type(other) is Fraction:
+            return other, 0
         return None
 
     def _inexact(self, other: object) -> complex | None:
@@ -158,15 +157,15 @@ class ExactComplex:
     def __pow__(self, power: object) -> object:
         """Exact for an exact integer power (by repeated squaring), else inexact."""
         if type(power) is not int:
-            return complex(self) ** complex(power)  # type: ignore[arg-type]
+            return complex(self) ** complex(power)  # type: ignore[call-overload]
         base: Rational | ExactComplex = self
         if power < 0:
-            base, power = 1 / self, -power  # type: ignore[assignment, operator]
+            base, power = 1 / self, -power  # type: ignore[assignment]
         result: object = 1
         while power:
             if power & 1:
                 result = result * base  # type: ignore[operator]
             power >>= 1
             if power:
-                base = base * base  # type: ignore[assignment, operator]
+                base = base * base  # type: ignore[assignment]
         return result

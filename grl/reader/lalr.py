@@ -25,7 +25,7 @@ class LalrLoop:
     """Lark's LALR table of one parser, each action prepared as a tuple."""
 
     def __init__(self, lark: Lark, lex: Callable[[str], Any]) -> None:
-        inner = lark.parser.parser.parser  # type: ignore[attr-defined]
+        inner = lark.parser.parser.parser
         table = inner.parse_table
         callbacks = inner.callbacks
         start = lark.options.start[0]
@@ -34,7 +34,7 @@ class LalrLoop:
         self.end = table.end_states[start]
         # a shift: (next state, None, 0, None); a reduction: (None, the rule's
         # callback, how many values it takes, the name of the rule's nonterminal)
-        self.states = {
+        self.states: dict[Any, dict[str, tuple[Any, Any, int, Any]]] = {
             state: {
                 key: (arg, None, 0, None)
                 if action is Shift
@@ -50,7 +50,7 @@ class LalrLoop:
         simply succeed, and the caller then asks Lark."""
         states, on_terminal = self.states, self.terminal_callbacks
         state_stack = [self.start]
-        value_stack: list = []
+        value_stack: list[Any] = []
         push_state, push_value = state_stack.append, value_stack.append
         end = self.end
         for token in itertools.chain(self.lex(text), (None,)):  # None: the end of the text

@@ -59,7 +59,7 @@ def decode_escapes(body: str, closer: str) -> str:
         EscapeError: for an unknown escape or a bad hex escape.
     """
 
-    def replace(m: re.Match) -> str:
+    def replace(m: re.Match[str]) -> str:
         hex_digits, other = m.group(1), m.group(2)
         if hex_digits is not None:
             return scalar(int(hex_digits, 16), m.start(), f"\\x{hex_digits};")

@@ -109,7 +109,7 @@ class SchemeLexer(Lexer):
                 self._fail(text, pos, line, line_start)
                 return  # only whitespace was left
             kind = m.lastgroup
-            start, end = m.span(m.lastindex)
+            start, end = m.span(m.lastindex)  # type: ignore[arg-type]  # a token matched
             if start != pos:  # the whitespace before the token
                 newlines = text.count("\n", pos, start)
                 if newlines:
@@ -123,7 +123,7 @@ class SchemeLexer(Lexer):
                     text[start:end],
                     start,
                     line,
-                    column,  # type: ignore[arg-type]
+                    column,
                     line,
                     column + end - start,
                     end,
@@ -155,11 +155,11 @@ class SchemeLexer(Lexer):
                     )
                 continue
             yield Lexeme(
-                kind,
+                kind,  # type: ignore[arg-type]  # the group that matched
                 text[start:end],
                 start,
                 start_line,
-                column,  # type: ignore[arg-type]
+                column,
                 line,
                 end - line_start + 1,
                 end,
@@ -175,7 +175,7 @@ class SchemeLexer(Lexer):
         if newlines:
             line += newlines
             line_start = text.rindex("\n", pos, start) + 1
-        raise UnexpectedCharacters(
+        raise UnexpectedCharacters(  # type: ignore[no-untyped-call]
             text, start, line, start - line_start + 1, allowed=self.terminal_names
         )
 

@@ -24,6 +24,7 @@ import math
 import re
 import sys
 from fractions import Fraction
+from typing import cast
 
 from grl.reader.exact_complex import ExactComplex, rectangular
 
@@ -102,7 +103,7 @@ def _real(s: str, radix: int, exactness: str) -> Real | None:
     return None
 
 
-def _complex_syntax(radix: int) -> tuple[re.Pattern, re.Pattern]:
+def _complex_syntax(radix: int) -> tuple[re.Pattern[str], re.Pattern[str]]:
     """Regular expressions for R7RS's rectangular and polar <complex R> (lower case).
 
     One match finds the parts (no part of a number is tried twice: a long malformed
@@ -163,7 +164,7 @@ def make_rectangular(re_part: Real, im_part: Real) -> Real | ExactComplex | comp
 
 def _to_float_part(x: Real) -> float:
     if type(x) is float:
-        return x  # type: ignore[return-value]
+        return x
     try:
         return float(x)
     except OverflowError:
@@ -189,7 +190,7 @@ def _polar(magnitude: Real, angle: Real, exactness: str) -> Number | None:
     return rectangular(_normalize(Fraction(z.real)), _normalize(Fraction(z.imag)))
 
 
-def _rational(m: re.Match, radix: int, exactness: str) -> Number | None:
+def _rational(m: re.Match[str], radix: int, exactness: str) -> Real | None:
     sign, num_text, den_text = m.groups()
     num = _parse_int(num_text, radix)
     den = 1 if den_text is None else _parse_int(den_text, radix)
@@ -203,7 +204,7 @@ def _rational(m: re.Match, radix: int, exactness: str) -> Number | None:
     return num if den == 1 else _normalize(Fraction(num, den))
 
 
-def _decimal(s: str, m: re.Match, exactness: str) -> Real | None:
+def _decimal(s: str, m: re.Match[str], exactness: str) -> Real | None:
     sign, whole, frac, exp = m.groups()
     if exactness != "e":
         if exp is not None and "e" not in s:  # 1s2, 1d2: Python spells them 1e2
@@ -217,7 +218,7 @@ def _decimal(s: str, m: re.Match, exactness: str) -> Real | None:
     if sign == "-":
         mantissa = -mantissa
     if exponent >= 0:
-        return mantissa * 10**exponent
+        return mantissa * cast(int, 10**exponent)
     return _normalize(Fraction(mantissa, 10**-exponent))
 
 
@@ -246,7 +247,7 @@ def _parse_int(digits: str, radix: int) -> int:
     if radix != 10 or len(digits) <= _digit_limit():
         return int(digits, radix)
     half = len(digits) // 2
-    return _parse_int(digits[:half], 10) * 10 ** (len(digits) - half) + _parse_int(
+    return _parse_int(digits[:half], 10) * cast(int, 10 ** (len(digits) - half)) + _parse_int(
         digits[half:], 10
     )
 

@@ -87,10 +87,10 @@ def _labels(root: object, shared: bool) -> dict[int, object]:
         state[id(x)] = True
         stack.append((True, x))
         if t is Pair:
-            stack.append((False, x.cdr))
-            stack.append((False, x.car))
+            stack.append((False, x.cdr))  # type: ignore[attr-defined]
+            stack.append((False, x.car))  # type: ignore[attr-defined]
         else:
-            stack.extend((False, item) for item in reversed(x))
+            stack.extend((False, item) for item in reversed(x))  # type: ignore[call-overload]
     return labels
 
 
@@ -126,7 +126,7 @@ class _Printer:
         out.append(f"#{n}=")
         return False
 
-    def _print(self, x: object, out: list[str], stack: list) -> None:
+    def _print(self, x: object, out: list[str], stack: list[tuple[int, object]]) -> None:
         t = type(x)
         if t is Pair:
             if self._label(x, out):
@@ -141,7 +141,7 @@ class _Printer:
         else:
             out.append(self._atom(x))
 
-    def _sequence(self, opener: str, items: list, stack: list) -> None:
+    def _sequence(self, opener: str, items: list[object], stack: list[tuple[int, object]]) -> None:
         stack.append((_EMIT, ")"))
         for i in range(len(items) - 1, -1, -1):
             stack.append((_PRINT, items[i]))
@@ -149,7 +149,7 @@ class _Printer:
                 stack.append((_EMIT, " "))
         stack.append((_EMIT, opener))
 
-    def _tail(self, rest: object, out: list[str], stack: list) -> None:
+    def _tail(self, rest: object, out: list[str], stack: list[tuple[int, object]]) -> None:
         """Continue a list after an element: `rest` is the cdr just reached."""
         if rest is NIL:
             out.append(")")

@@ -64,7 +64,7 @@ def _plain_rule_names(lark: Lark) -> None:
     parser objects; if their layout ever differs, it does nothing.
     """
     try:
-        states = lark.parser.parser.parser.parse_table.states  # type: ignore[attr-defined]
+        states = lark.parser.parser.parser.parse_table.states
         rules = lark.rules
     except AttributeError:
         return
@@ -96,9 +96,8 @@ def _parse(text: str, source: str) -> list[Located]:
     collecting = gc.isenabled()
     gc.disable()
     try:
-        data = _lean_parse(parser, text, source)
-        if data is None:
-            data = parser.lark.parse(text)
+        lean = _lean_parse(parser, text, source)
+        data: list[Located] = parser.lark.parse(text) if lean is None else lean  # type: ignore[assignment]
     except UnexpectedInput as e:
         raise explain(e, text, source) from None
     except RecursionError:  # not expected (parsing is iterative), but never escape
@@ -117,13 +116,14 @@ def _lean_parse(parser: _Parser, text: str, source: str) -> list[Located] | None
     if parser.loop is None:
         return None
     try:
-        return parser.loop.parse(text)
+        data: list[Located] = parser.loop.parse(text)
     except Exception:
         parser.builder.reset(source)  # Lark starts again from the beginning
         return None
+    return data
 
 
-def read_all(text: str, source: str = "<string>") -> list:
+def read_all(text: str, source: str = "<string>") -> list[object]:
     """Every datum of `text`, in order.
 
     Raises:
