@@ -15,6 +15,9 @@ with `ast`, including those inside functions (a lazy import is still a dependenc
   `grl.kernel.install`): those may use one another.
 - No import cycles between the packages of grl (lazy imports excepted: they are how a
   lower layer reaches an optional upper one at run time).
+- Inside `grl.compiler`, no import circle between modules at module level (its stages are
+  a line, docs/architecture.md "The compiler's stages"), and no module imports or reads
+  another's private name (`from .x import _y`, `x._y`).
 """
 
 from __future__ import annotations
@@ -170,3 +173,71 @@ def test_no_import_cycles_between_packages():
     for start in sorted(edges):
         visit(start, [start])
     assert not cycles, "\n".join(sorted(set(cycles)))
+
+
+def compiler_imports(path: Path) -> set[str]:
+    """The compiler's modules a compiler module imports at module level (`from . import
+    x` counts as importing x)."""
+    out = set()
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            if node.module is None:
+                out.update(f"grl.compiler.{a.name}" for a in node.names)
+            else:
+                out.add(f"grl.compiler.{node.module}")
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+            if isinstance(node, ast.ImportFrom):
+                names = [node.module or ""] + [f"{node.module}.{a.name}" for a in node.names]
+            out.update(n for n in names if within(n, "grl.compiler") and n in GRAPH)
+    return out
+
+
+def test_no_import_circle_inside_the_compiler():
+    edges = {
+        name: compiler_imports(path) - {name}
+        for name, path in modules().items()
+        if within(name, "grl.compiler")
+    }
+    circles = []
+
+    def visit(node: str, path: list[str]) -> None:
+        for nxt in sorted(edges.get(node, ())):
+            if nxt in path:
+                circles.append(" -> ".join(path[path.index(nxt) :] + [nxt]))
+            else:
+                visit(nxt, path + [nxt])
+
+    for start in sorted(edges):
+        visit(start, [start])
+    assert not circles, "\n".join(sorted(set(circles)))
+
+
+def private_names(path: Path) -> list[str]:
+    """The private names a module takes from the compiler's other modules: imported by
+    name, or read as an attribute of an imported module."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    modules: set[str] = set()
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            for a in node.names:
+                if node.module is None:
+                    modules.add(a.asname or a.name)
+                elif a.name.startswith("_"):
+                    out.append(f"from .{node.module} import {a.name}")
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name):
+            if node.value.id in modules and node.attr.startswith("_"):
+                out.append(f"{node.value.id}.{node.attr}")
+    return out
+
+
+def test_no_private_name_crosses_a_compiler_module():
+    wrong = [
+        f"{name}: {x}"
+        for name, path in modules().items()
+        if within(name, "grl.compiler")
+        for x in private_names(path)
+    ]
+    assert not wrong, "\n".join(wrong)

@@ -351,6 +351,19 @@ def _loads_of(a: Assembly, lines: list[Line]) -> list[Line]:
     return list(out.values())
 
 
+def own_chunk(a: Assembly, k: int, dirty: set[int]) -> None:
+    """Chunk `k` of an assembly copied from a previous one (a redefinition's), copied
+    in turn before its first change; `dirty`: the chunks already its own."""
+    if k in dirty:
+        return
+    old = a.chunks[k]
+    c = type(old)(list(old.lines), list(old.exports))
+    c.imports = dict(old.imports)
+    c.loads = old.loads
+    a.chunks[k] = c
+    dirty.add(k)
+
+
 def reimport(a: Assembly, dirty: set[int], own) -> bool:
     """After the lines of the `dirty` chunks changed: their imports anew, and what the
     chunks they read export (appended, so nothing else moves). False if a local some

@@ -201,7 +201,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     a.state = {"slots": slots, "state_slot": state_slot}
     assemble(a, body, values, single=False)  # elements' code: group functions
     a.roots_template = roots
-    return _install(a, net, source_name, None)
+    return install(a, net, source_name, None)
 
 
 def placement(net: Network) -> tuple[dict[int, object], dict]:
@@ -235,7 +235,7 @@ def body_lines(
         if id(n) in blocks:
             lines = _block(n, code, arms[id(n)], inner, indent)
         else:
-            text = _node_code(n, code, ns, slot, state_slot, folds)
+            text = node_code(n, code, ns, slot, state_slot, folds)
             if text is None:
                 continue
             if n.kind == "state" and where is not parts.EVERY:
@@ -269,7 +269,7 @@ def _blocks(nodes: list[Node], folds: set[int], placed: dict, arms: dict) -> set
 
 def _block(n: Node, code: dict, pair: tuple, inner: dict, indent: int) -> list[Line]:
     """A mux as an `if` statement: each arm's own lines, then the mux's value."""
-    infos = [_info(a) for a in n.args]
+    infos = [arg_info(a) for a in n.args]
     test = operators.test(code[id(n.args[0])], infos[0])
     values = operators.arms([code[id(a)] for a in n.args[1:]], infos[1:], n.shape)
     local = f"s{n.order}"
@@ -283,7 +283,7 @@ def _block(n: Node, code: dict, pair: tuple, inner: dict, indent: int) -> list[L
     return out
 
 
-def _install(
+def install(
     a: Assembly,
     net: Network,
     source_name: str,
@@ -309,7 +309,7 @@ def _reindex(r: object, index: list[int]) -> object:
     return index[r]
 
 
-def _node_code(
+def node_code(
     n: Node, code: dict, ns: dict, slot, state_slot: dict, folds: set[int] = frozenset()
 ) -> str | None:
     """The line computing node `n` (None for a constant or a clock: inlined where read);
@@ -327,7 +327,7 @@ def _node_code(
         text = _state_code(n, local, code, slot, state_slot)
     else:
         args = [code[id(a)] for a in n.args]
-        infos = [_info(a) for a in n.args]
+        infos = [arg_info(a) for a in n.args]
         fn_name = ""
         if n.fn is not None:
             fn_name = f"__f{n.order}"
@@ -434,7 +434,7 @@ def element_code(
     return out
 
 
-def _info(n: Node) -> operators.ArgInfo:
+def arg_info(n: Node) -> operators.ArgInfo:
     floats = holds_floats(n) or (bool(n.shape) and n.certain == "float")
     const = n.value if n.kind == "const" else None
     nan_free = floats and bool(n.shape) and certain.nan_free(n)
@@ -460,9 +460,9 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
         j = slot(n, "value", n.value)
         state_slot[id(n)] = j
         if n.args[1].shape:
-            gate = operators.truth(args[1], _info(n.args[1]))
+            gate = operators.truth(args[1], arg_info(n.args[1]))
             return f"{local} = __np.where({gate}, {args[0]}, __st[{j}])"
-        gate = operators.test(args[1], _info(n.args[1]))
+        gate = operators.test(args[1], arg_info(n.args[1]))
         return f"{local} = ({args[0]} if {gate} else __st[{j}])"
     if kind in ("rising-edge", "falling-edge"):
         init = np.zeros(n.shape, dtype=bool) if vec else False
@@ -470,7 +470,7 @@ def _state_code(n: Node, local: str, code: dict, slot, state_slot: dict) -> str:
         state_slot[id(n)] = j
         b, p = args[0], f"__st[{j}]"
         if vec:
-            b = operators.truth(b, _info(n.args[0]))
+            b = operators.truth(b, arg_info(n.args[0]))
             if kind == "rising-edge":
                 return f"{local} = __np.logical_and({b}, __np.logical_not({p}))"
             return f"{local} = __np.logical_and(__np.logical_not({b}), {p})"
@@ -510,7 +510,7 @@ def _state_updates(n: Node, code: dict, j: int) -> list[tuple[int | None, str]]:
     if kind in ("rising-edge", "falling-edge"):
         b = code[id(n.args[0])]
         if n.shape:
-            return [(j, operators.truth(b, _info(n.args[0])))]
+            return [(j, operators.truth(b, arg_info(n.args[0])))]
         return [(j, f"({b} is not False)")]
     if kind == "toggle":
         return [(j, local), (j + 1, f"({code[id(n.args[0])]} is not False)")]

@@ -11,15 +11,11 @@ full.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-from . import assemble, elements, folding, incremental
-from .assemble import Chunk, Line, reimport
-from .generate import StepFunction, _install, body_lines, placement
+from . import assemble, folding, regroup
+from .assemble import Chunk, Line, own_chunk, reimport
+from .change import Change, Fallback, no_slot
+from .generate import StepFunction, body_lines, install, placement
 from .network import Network, Node
-
-if TYPE_CHECKING:
-    from .incremental import Change
 
 
 def regenerate(
@@ -29,7 +25,7 @@ def regenerate(
     it cannot (the caller generates in full)."""
     try:
         return _regenerate(old, net, change, source_name)
-    except incremental._Fallback:
+    except Fallback:
         return None
 
 
@@ -50,9 +46,9 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
         for n in removed:  # their lines leave their chunks
             j = a.where.pop(id(n), None)
             if j is not None:
-                _own(a, j, dirty)
+                own_chunk(a, j, dirty)
                 a.chunks[j].lines = [x for x in a.chunks[j].lines if x.node is not n]
-        _own(a, k, dirty)
+        own_chunk(a, k, dirty)
         chunk = a.chunks[k]
         at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
         if at is None:
@@ -84,12 +80,12 @@ def _regenerate(old: StepFunction, net: Network, change: Change, source_name: st
         for n in removed:
             a.home.pop(f"s{n.order}", None)
     groups: set[int] = set()
-    renewed = elements.regenerate(a, net, change, dirty, groups) if change.elements else []
-    if not reimport(a, dirty, lambda j: _own(a, j, dirty)):
+    renewed = regroup.regenerate(a, net, change, dirty, groups) if change.elements else []
+    if not reimport(a, dirty, lambda j: own_chunk(a, j, dirty)):
         return None
     same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
     same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
-    step = _install(a, net, source_name, dirty, old.roots if same else None, groups)
+    step = install(a, net, source_name, dirty, old.roots if same else None, groups)
     if renewed:
         step.renewed = renewed
     return step
@@ -104,7 +100,7 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
         a.chunks.append(Chunk([], []))
         k += 1
         dirty.add(k)
-    _own(a, k, dirty)
+    own_chunk(a, k, dirty)
     for n in fresh:
         for arg in n.args:  # every other chunk comes before: only its code matters
             if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
@@ -145,7 +141,7 @@ def _lines(a, nodes: list[Node]) -> list[Line] | None:
     mini.cells = {root.label: root}
     placed, arms = placement(mini)
     folds = folding.folds(mini)
-    lines, _ = body_lines(nodes, a.code, a.ns, _no_slot, a.state["state_slot"], folds, placed, arms)
+    lines, _ = body_lines(nodes, a.code, a.ns, no_slot, a.state["state_slot"], folds, placed, arms)
     if not lines or lines[-1].node is not root or a.code[id(root)] != f"s{root.order}":
         return None
     return lines
@@ -158,22 +154,6 @@ def _in_arm(a, node: Node, k: int) -> bool:
         return False
     first = next((x for x in a.chunks[k].lines if x.node is node), None)  # (an `if`: its head)
     return first is not None and first.indent > 1
-
-
-def _no_slot(node: Node, sub: str, init: object) -> int:
-    raise incremental._Fallback  # a state element: never on this path
-
-
-def _own(a, k: int, dirty: set[int]) -> None:
-    """Chunk `k` of the new assembly, copied before its first change."""
-    if k in dirty:
-        return
-    old = a.chunks[k]
-    c = type(old)(list(old.lines), list(old.exports))
-    c.imports = dict(old.imports)
-    c.loads = old.loads
-    a.chunks[k] = c
-    dirty.add(k)
 
 
 def _copy_assembly(prev):
