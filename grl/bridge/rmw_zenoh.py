@@ -395,6 +395,7 @@ def open_session(
         config.insert_json5("connect/endpoints", json.dumps(list(connect)))
         config.insert_json5("listen/endpoints", json.dumps(list(listen) or [LISTEN]))
         config.insert_json5("scouting/multicast/enabled", "true" if scout else "false")
+        config.insert_json5("timestamping/enabled", "true")  # as rmw_zenoh: transient local
         session = zenoh.open(config)
     except zenoh.ZError as e:
         raise GrlError(f"cannot open the Zenoh session: {zenoh_message(e)}") from None

@@ -18,6 +18,7 @@ import numpy as np
 import pexpect
 import pytest
 import zenoh
+import zenoh.ext as zext
 from bridge_helpers import ROOT, STORE, endpoint, is_zero, laser_scan
 
 from grl import GrlError, Runtime
@@ -315,6 +316,38 @@ def test_publishers_of_follows_other_nodes_mp_tokens(hub):
         teleop.undeclare()
         eventually(lambda: transport.publishers_of("/robot1/cmd_vel") == [])
         ours.undeclare()
+    finally:
+        transport.close()
+
+
+def test_a_transient_local_publisher_reaches_a_late_subscriber(hub):
+    """As rmw_zenoh's TRANSIENT_LOCAL: zenoh-ext's advanced publisher keeps `depth` samples
+    for subscriptions that come later (here one written with zenoh.ext directly)."""
+    transport = open_transport("rmw_zenoh", connect=[hub.endpoint], wait=lambda text: None)
+    try:
+        latched = transport.publisher("/map_name", "std_msgs/msg/String", Qos(True, True, 1))
+        hub.wait_token(
+            rf"@ros2_lv/0/{transport.zid}/0/\d+/MP/%/%/grl/%map_name/std_msgs::msg::dds_::String_/"
+            + r"RIHS01_\w+/"
+            + re.escape(":1:,1:,:,:,,")
+        )
+        message = STORE.types["std_msgs/msg/String"](data="corridor")
+        latched.put(bytes(STORE.serialize_cdr(message, "std_msgs/msg/String")))
+        late: list = []
+        subscriber = zext.declare_advanced_subscriber(
+            hub.session,
+            "0/map_name/std_msgs::msg::dds_::String_/*",
+            lambda sample: late.append(sample),
+            history=zext.HistoryConfig(detect_late_publishers=True, max_samples=1),
+            subscriber_detection=True,
+        )
+        eventually(lambda: late)
+        assert (
+            STORE.deserialize_cdr(bytes(late[0].payload.to_bytes()), "std_msgs/msg/String").data
+            == "corridor"
+        )
+        assert len(late[0].attachment.to_bytes()) == 33
+        subscriber.undeclare()
     finally:
         transport.close()
 
