@@ -27,7 +27,7 @@ from grl import Runtime
 from grl.errors import GrlError
 from grl.reader import Pair, Span, Symbol, write_string
 
-from .source import TestSource, elements, number
+from .source import TestSource, elements, number, whole
 
 QUANTIFIERS = ("always", "never", "eventually", "at-least", "at-most", "exactly")
 WINDOWS = ("after", "within")
@@ -107,10 +107,7 @@ def parse(source: TestSource, index: int, form: Pair, span: Span) -> Expectation
             shape = f"({kind} N C)" if kind in COUNTED else f"({kind} C)"
             raise GrlError(f"{kind} takes {want - 1} argument(s): {shape}", where)
         if kind in COUNTED:
-            n = args[1][0]
-            if isinstance(n, bool) or not isinstance(n, int) or n < 0:
-                raise GrlError(f"{kind}'s count must be a whole number, not {n}", args[1][1])
-            count = n
+            count = whole(*args[1], f"{kind}'s count")
         datum, where = args[-1]
     kind = kind or "always"
     _no_temporal_inside(datum, where)

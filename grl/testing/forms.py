@@ -30,7 +30,7 @@ from grl.errors import GrlError
 from grl.reader import MString, Pair, Span, Symbol, write_string
 
 from . import expect
-from .source import TestSource, elements, number
+from .source import TestSource, elements, named_pairs, number, whole
 
 DT = 0.05  # the step of a test, as grl sim's (grl.cli.DT)
 
@@ -207,36 +207,23 @@ def _clause(source: TestSource, test: TestSpec, clause: Pair, args: list, where:
             raise GrlError(f"sonar is ray or sector, not {write_string(value)}", at)
         test.sonar = value.name
     elif head == "noise":  # (noise) the default model, (noise (sonar 30) (odometry 0.05))
-        parts = []
-        for item, at in args[1:]:
-            pair = elements(item, at) if isinstance(item, Pair) else []
-            if len(pair) != 2 or not isinstance(pair[0][0], Symbol):
-                raise GrlError("noise takes (sonar MM) and (odometry FRACTION), or nothing", at)
-            parts.append(f"{pair[0][0].name}={write_string(pair[1][0])}")
-        test.noise = ",".join(parts)
+        message = "noise takes (sonar MM) and (odometry FRACTION), or nothing"
+        pairs = named_pairs(args[1:], message)
+        test.noise = ",".join(f"{name}={write_string(value)}" for name, value, _ in pairs)
         test.noise_span = where
     elif head == "seed":
-        value, at = one("number")
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise GrlError(f"seed must be a whole number, not {write_string(value)}", at)
-        test.seed = value
+        test.seed = whole(*one("number"), "seed")
     elif head == "seconds":
         test.seconds = number(*one("seconds"), "seconds")
     elif head == "cycles":
-        value, at = one("count")
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise GrlError(f"cycles must be a whole number above 0, not {write_string(value)}", at)
-        test.cycles = value
+        test.cycles = whole(*one("count"), "cycles", 1)
     elif head == "dt":
         test.dt = number(*one("seconds"), "dt")
         if test.dt == 0:
             raise GrlError("dt must be above 0", where)
     elif head == "inputs":
-        for item, at in args[1:]:
-            pair = elements(item, at) if isinstance(item, Pair) else []
-            if len(pair) != 2 or not isinstance(pair[0][0], Symbol):
-                raise GrlError("inputs takes (NAME EXPR) pairs: (inputs (sonar 3000.0))", at)
-            test.inputs.append((pair[0][0].name, pair[1][1]))
+        message = "inputs takes (NAME EXPR) pairs: (inputs (sonar 3000.0))"
+        test.inputs += [(name, at) for name, _, at in named_pairs(args[1:], message)]
     elif head == "inputs-from":
         value, at = one("file")
         if not isinstance(value, MString):
@@ -263,21 +250,15 @@ def _event(t: float, action: object, at: Span) -> Event:
         raise GrlError("set-input! takes a name, an optional index and a value", at)
     index = None
     if len(parts) == 4:
-        index = _index(*parts[2])
+        index = whole(*parts[2], "an index")
     return Event(t, at, parts[1][0].name, index, parts[-1][1])
-
-
-def _index(value: object, at: Span) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise GrlError(f"an index must be a whole number, not {write_string(value)}", at)
-    return value
 
 
 def _ramp(args: list, where: Span) -> Ramp:
     shape = "(ramp NAME [INDEX] FROM TO START END)"
     if len(args) not in (6, 7) or not isinstance(args[1][0], Symbol):
         raise GrlError(f"ramp takes {shape}", where)
-    index = _index(*args[2]) if len(args) == 7 else None
+    index = whole(*args[2], "an index") if len(args) == 7 else None
     a, b, s0, s1 = args[-4:]
     lo, hi = number(*s0, "ramp's start"), number(*s1, "ramp's end")
     if hi <= lo:

@@ -15,7 +15,7 @@ import os
 
 from grl import Runtime
 from grl.errors import GrlError
-from grl.reader import NIL, Pair, Span, read_located, register_source, write_string
+from grl.reader import NIL, Pair, Span, Symbol, read_located, register_source, write_string
 
 
 class TestSource:
@@ -84,3 +84,23 @@ def number(value: object, at: Span, what: str) -> float:
     if not math.isfinite(value) or value < 0:
         raise GrlError(f"{what} must be a finite number of at least 0, not {value}", at)
     return float(value)
+
+
+def whole(value: object, at: Span, what: str, least: int = 0) -> int:
+    """A literal whole number of at least `least`, or a located error."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < least:
+        above = "" if least == 0 else f" of at least {least}"
+        raise GrlError(f"{what} must be a whole number{above}, not {write_string(value)}", at)
+    return value
+
+
+def named_pairs(args: list, message: str) -> list[tuple[str, object, Span]]:
+    """The (NAME VALUE) lists among `args`: (name, value datum, its span) each; anything
+    else is a located error saying `message`."""
+    out = []
+    for item, where in args:
+        pair = elements(item, where) if isinstance(item, Pair) else []
+        if len(pair) != 2 or not isinstance(pair[0][0], Symbol):
+            raise GrlError(message, where)
+        out.append((pair[0][0].name, pair[1][0], pair[1][1]))
+    return out

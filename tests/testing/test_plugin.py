@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from testing_helpers import EXAMPLES, plugin_args
+from testing_helpers import EXAMPLES, TESTS, WALL, plugin_args
 
 import grl.sim  # noqa: F401
 import grl.testing.python  # noqa: F401
@@ -19,23 +19,7 @@ Runtime()
 
 pytest_plugins = ["pytester"]
 
-PROGRAM = f'(load "{EXAMPLES / "wall-follow.grl"}")\n'
-TESTS = (
-    PROGRAM
-    + """
-(define-test "turns away when something appears ahead"
-  (inputs (sonar (make-vector 16 3000.0)))
-  (at 1.0 (set-input! sonar 0 250.0))
-  (seconds 3)
-  (expect (after 1.0 (within 0.2 (> (rt-vector-rotation base) 0.3)))))
-
-(define-test "drives straight on forever"
-  (inputs (sonar (make-vector 16 3000.0)))
-  (at 1.0 (set-input! sonar 0 250.0))
-  (seconds 2)
-  (expect (always (> (rt-vector-translation base) 200))))
-"""
-)
+PROGRAM = f'(load "{WALL}")\n'
 
 
 def test_pytest_collects_each_define_test_as_an_item(pytester):
@@ -43,7 +27,7 @@ def test_pytest_collects_each_define_test_as_an_item(pytester):
     r = pytester.runpytest(*plugin_args(), "--collect-only", "-q")
     out = r.stdout.str()
     assert "wall.test.grl::turns away when something appears ahead" in out
-    assert "wall.test.grl::drives straight on forever" in out
+    assert "wall.test.grl::keeps its speed" in out
     assert "2 tests collected" in out
 
 
@@ -53,7 +37,8 @@ def test_a_failure_is_the_runners_report_not_a_traceback(pytester):
     r.assert_outcomes(passed=1, failed=1)
     out = r.stdout.str()
     assert (
-        "wall.test.grl:13:3: expectation 1 failed: (expect (always (> (rt-vector-translation" in out
+        "wall.test.grl:14:3: expectation 2 failed: (expect (always (> (rt-vector-translation"
+        in out  # makefile strips the first newline
     )
     assert "decided at cycle 20 (1.0 s): it was false at 1.0 s" in out
     assert "base = (rt-vector 1.2 150.0)" in out
@@ -64,14 +49,14 @@ def test_k_x_and_junitxml_work_as_for_python_tests(pytester):
     pytester.makefile(".test.grl", wall=TESTS)
     r = pytester.runpytest(*plugin_args(), "-k", "turns")
     r.assert_outcomes(passed=1, deselected=1)
-    r = pytester.runpytest(*plugin_args(), "-x", "-k", "straight or turns")
+    r = pytester.runpytest(*plugin_args(), "-x", "-k", "speed or turns")
     r.assert_outcomes(passed=1, failed=1)
     xml = pytester.path / "out.xml"
     r = pytester.runpytest(*plugin_args(), f"--junitxml={xml}")
     cases = {c.get("name"): c for c in ET.parse(xml).getroot().iter("testcase")}
-    assert set(cases) == {"turns away when something appears ahead", "drives straight on forever"}
-    failure = cases["drives straight on forever"].find("failure")
-    assert failure is not None and "expectation 1 failed" in failure.get("message")
+    assert set(cases) == {"turns away when something appears ahead", "keeps its speed"}
+    failure = cases["keeps its speed"].find("failure")
+    assert failure is not None and "expectation 2 failed" in failure.get("message")
 
 
 def test_a_test_file_that_does_not_read_is_a_collection_error(pytester):

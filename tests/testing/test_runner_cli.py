@@ -9,28 +9,10 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 import pytest
-from testing_helpers import EXAMPLES
+from testing_helpers import TESTS, WALL
 
 from grl.cli import main
 from grl.testing import Options, read_test_file, run_test
-
-WALL = EXAMPLES / "wall-follow.grl"
-TESTS = f"""
-(load "{WALL}")
-
-(define-test "turns away when something appears ahead"
-  (inputs (sonar (make-vector 16 3000.0)))
-  (at 1.0 (set-input! sonar 0 250.0))
-  (seconds 3)
-  (expect (after 1.0 (within 0.2 (> (rt-vector-rotation base) 0.3)))))
-
-(define-test "keeps its speed"
-  (inputs (sonar (make-vector 16 3000.0)))
-  (at 1.0 (set-input! sonar 0 250.0))
-  (seconds 3)
-  (expect (never (> front 3000)))
-  (expect (always (> (rt-vector-translation base) 200))))
-"""
 
 
 def grl_test(capsys, *args: str) -> tuple[int, str, str]:
