@@ -18,7 +18,7 @@ import os
 from collections.abc import Mapping
 
 from grl.errors import GrlError
-from grl.reader import register_source, write_string
+from grl.reader import MString, register_source, write_string
 
 from .forms import parse_test_file
 from .report import text
@@ -46,7 +46,7 @@ class Verdict:
 class Run:
     """A finished run of a program: its summary, its trace, and its expectations."""
 
-    def __init__(self, clauses: str, program: str, setup: str, seed: int) -> None:
+    def __init__(self, clauses: str, program: MString, setup: str, seed: int) -> None:
         self._program = program
         self._clauses = clauses
         self._setup = setup
@@ -117,8 +117,6 @@ def simulate(
     """Run `program` (a file) as a test would: in `world` (a bundled name or a JSON
     file), or on scripted `inputs` (name → GRL expression text); `setup` is GRL source
     evaluated first (redefinitions, `(start (plan))`). A Run, or a GrlError."""
-    from grl.reader import MString
-
     clauses = []
     if world is not None:
         clauses.append(f"(world {write_string(MString(os.path.abspath(world)))})")
