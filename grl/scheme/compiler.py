@@ -10,6 +10,7 @@ shadow or redefine them like any other name.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from grl.errors import SchemeError
 from grl.reader.datum import NIL, Pair, Symbol
@@ -31,6 +32,9 @@ from grl.scheme.scope import (
     strip,
 )
 from grl.source import Span
+
+Node = Callable[[Any], object]
+"""A compiled expression: called with the run-time environment, it returns the value."""
 
 
 class SpecialForm:
@@ -179,7 +183,7 @@ class Compiler:
         node = self.compile(x, scope, False, span)
         return node, frame
 
-    def compile(self, x: object, scope: Scope, tail: bool, span: Span | None):
+    def compile(self, x: object, scope: Scope, tail: bool, span: Span | None) -> Node:
         t = type(x)
         if t is Symbol or t is Alias:
             return self.compile_ref(x, scope, span)

@@ -10,6 +10,8 @@ definition scope, so a user's local `if` or `list` cannot break the macro.
 
 from __future__ import annotations
 
+from typing import TypeGuard
+
 from grl.reader.datum import Pair, Symbol
 
 
@@ -70,7 +72,7 @@ class Alias:
         return f"Alias({self.symbol.name})"
 
 
-def is_identifier(x: object) -> bool:
+def is_identifier(x: object) -> TypeGuard[Symbol | Alias]:
     return type(x) is Symbol or type(x) is Alias
 
 

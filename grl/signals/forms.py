@@ -9,13 +9,16 @@ to the cell and follows its redefinitions. The rest are procedures: state elemen
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 from grl.errors import GrlError, LinkError
 from grl.reader.datum import UNSPECIFIED, Pair
 from grl.scheme import Interpreter
-from grl.scheme.compiler import FormRegistry, SpecialForm, bad_syntax, items
+from grl.scheme.compiler import Compiler, FormRegistry, Node, SpecialForm, bad_syntax, items
 from grl.scheme.primitives import RuntimeValue, fail, wrong_type
 from grl.scheme.procedures import apply_procedure, is_procedure, resolve
-from grl.scheme.scope import identifier_symbol, is_identifier
+from grl.scheme.scope import Scope, identifier_symbol, is_identifier
 from grl.signals.lifting import as_signal, install_hooks, run_time_result, runtime_value
 from grl.signals.signal import (
     Cell,
@@ -29,11 +32,12 @@ from grl.signals.signal import (
     article,
 )
 from grl.signals.table import SignalTable
+from grl.source import Span
 
 
-def _named(fn, name: str, lo: int, hi: int | None):
-    fn.scheme_name = name
-    fn.arity = (lo, hi)
+def _named(fn: Callable[..., object], name: str, lo: int, hi: int | None) -> Callable[..., object]:
+    fn.scheme_name = name  # type: ignore[attr-defined]
+    fn.arity = (lo, hi)  # type: ignore[attr-defined]
     return fn
 
 
@@ -57,7 +61,7 @@ class _Signals:
     def __init__(self, interp: Interpreter, table: SignalTable) -> None:
         self.interp = interp
         self.table = table
-        self.group_types: dict[tuple, GroupType] = {}
+        self.group_types: dict[tuple[Any, ...], GroupType] = {}
 
 
 def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
@@ -88,12 +92,12 @@ def install(interp: Interpreter, table: SignalTable) -> dict[str, Clock]:
     return clocks
 
 
-def _definition_form(ctx: _Signals, role: str, shape: str):
+def _definition_form(ctx: _Signals, role: str, shape: str) -> Callable[..., Node]:
     """The handler of (define-X name expr): evaluate expr while defining `name` (for
     state keys); (define-signal name) alone declares it."""
     need_value = role != "signal"
 
-    def handler(c, form, scope, tail, span):
+    def handler(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
         parts = items(form, shape, span)
         if len(parts) not in ((3,) if need_value else (2, 3)) or not is_identifier(parts[1][0]):
             raise bad_syntax(form, shape, span)
@@ -106,7 +110,9 @@ def _definition_form(ctx: _Signals, role: str, shape: str):
     return handler
 
 
-def _define(ctx: _Signals, role: str, name: str, value, env, span) -> Cell:
+def _define(
+    ctx: _Signals, role: str, name: str, value: Node | None, env: object, span: Span | None
+) -> Cell:
     """Run one definition: declare or define the cell `name` and bind its name to it."""
     table = ctx.table
     if value is None:  # (define-signal name): a declaration
@@ -143,7 +149,7 @@ def _reads_itself(e: GrlError, role: str, name: str) -> GrlError:
     ).located(e.span)
 
 
-def _make_definition(role: str, name: str, v: object, span) -> object:
+def _make_definition(role: str, name: str, v: object, span: Span | None) -> object:
     if role == "input":
         from grl.signals.signal import Input
 
@@ -160,7 +166,9 @@ def _make_definition(role: str, name: str, v: object, span) -> object:
 
 
 @FORMS.special("define-signal-procedure", "(define-signal-procedure (name arg ...) body ...)")
-def _define_signal_procedure(ctx: _Signals, c, form, scope, tail, span):
+def _define_signal_procedure(
+    ctx: _Signals, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     # the same as define; the name is recorded on the procedure for messages
     parts = items(form, "(define-signal-procedure (name arg ...) body ...)", span)
     if len(parts) < 3 or type(parts[1][0]) is not Pair:
@@ -169,13 +177,15 @@ def _define_signal_procedure(ctx: _Signals, c, form, scope, tail, span):
 
 
 @FORMS.special("define-group-type", "(define-group-type name field ...)")
-def _define_group_type_form(ctx: _Signals, c, form, scope, tail, span):
+def _define_group_type_form(
+    ctx: _Signals, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     parts = items(form, "(define-group-type name field ...)", span)
     if len(parts) < 2 or not all(is_identifier(x) for x, _ in parts[1:]):
         raise bad_syntax(form, "(define-group-type name field ...)", span)
-    names = [identifier_symbol(x).name for x, _ in parts[1:]]
+    names = [identifier_symbol(x).name for x, _ in parts[1:] if is_identifier(x)]  # all are
 
-    def node(env):
+    def node(env: object) -> object:
         _define_group_type(ctx, names[0], tuple(names[1:]))
         return UNSPECIFIED
 
@@ -183,7 +193,7 @@ def _define_group_type_form(ctx: _Signals, c, form, scope, tail, span):
 
 
 def _define_group_type(
-    ctx: _Signals, name: str, fields: tuple, accessors: dict | None = None
+    ctx: _Signals, name: str, fields: tuple[Any, ...], accessors: dict[str, Any] | None = None
 ) -> GroupType:
     # the same definition again (a file loaded twice) is the same type, so groups
     # built before still fit the accessors made now
@@ -211,7 +221,7 @@ def _define_group_type(
 # --- state elements ------------------------------------------------------------
 
 
-def _state(ctx: _Signals, kind: str, inputs: tuple, init: object) -> StateElement:
+def _state(ctx: _Signals, kind: str, inputs: tuple[Any, ...], init: object) -> StateElement:
     return StateElement(
         kind, tuple(as_signal(x) for x in inputs), runtime_value(init), ctx.table.state_key()
     )
@@ -247,7 +257,7 @@ def _lift(ctx: _Signals, f: object) -> object:
     else:
 
         def every_cycle(*xs: object) -> object:  # a Python callable: values as they are
-            return run_time_result(f(*xs), who, False)
+            return run_time_result(f(*xs), who, False)  # type: ignore[operator]
 
     def lifted(*args: object) -> object:
         if any(isinstance(a, RuntimeValue) for a in args):
@@ -265,7 +275,7 @@ def _to_scheme(x: object) -> object:
     return x.tolist() if hasattr(x, "tolist") and hasattr(x, "shape") else x
 
 
-def _accessor(gtype: GroupType, field: str, name: str):
+def _accessor(gtype: GroupType, field: str, name: str) -> Callable[[object], object]:
     def access(x: object) -> object:
         if isinstance(x, Group):
             if x.gtype is not gtype:

@@ -8,6 +8,7 @@ stands where a signal is expected into a signal (`as_signal`).
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -87,11 +88,11 @@ def run_time_result(r: object, who: str, scheme: bool) -> object:
         return r
     if isinstance(r, np.generic) and r.dtype.kind in "biuf":
         return r.item()  # np.bool_(False) is not False: the generated tests need bool
-    if t is np.ndarray and r.ndim == 1 and r.dtype.kind in "biuf":
+    if type(r) is np.ndarray and r.ndim == 1 and r.dtype.kind in "biuf":
         return r
-    if t is Fraction:
+    if type(r) is Fraction:
         return float(r)
-    if t is list and scheme:
+    if type(r) is list and scheme:
         if len(r) > MAX_VECTOR_LENGTH:  # (and not its text: millions of elements)
             raise RunError(
                 f"{who} returned a vector of {len(r):,} elements; a vector signal holds "
@@ -119,7 +120,7 @@ def _check_length(n: int) -> None:
         )
 
 
-def _numbers(x: list) -> np.ndarray | None:
+def _numbers(x: list[Any]) -> np.ndarray | None:
     """A list of plain numbers or booleans as runtime_value makes it, at numpy's speed
     (a sensor's default of thousands of floats); None for anything else (a Fraction, a
     nested list, an integer beyond 64 bits), which the element by element path takes."""
@@ -156,7 +157,7 @@ def as_signal(x: object) -> Signal:
     return Constant(runtime_value(x))
 
 
-def _apply(name: str, fn: object, args: tuple) -> Signal:
+def _apply(name: str, fn: object, args: tuple[Any, ...]) -> Signal:
     # a primitive that lifts before it computes (not, eq?) has not seen its arguments
     # yet: count them here, where the error still points at the call
     prim = PRIMITIVES.get(name)

@@ -17,7 +17,7 @@ elements, never plans.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from grl.signals.signal import Group, GroupType, Signal, StateElement
 from grl.signals.table import SignalTable
@@ -37,6 +37,11 @@ class StateMachine:
     __slots__ = ()
     role = "machine"
     family: Callable[[dict[str, StateMachine], Linking], Linked]
+    # what every element has (declared here, set by each kind of element)
+    name: str
+    span: Span | None
+    trigger: StateElement
+    args: dict[str, StateElement]
 
     def registers(self) -> list[StateElement]:
         """The trigger, then the argument registers, in order."""
@@ -50,7 +55,11 @@ class MachineGroup(Group):
     __slots__ = ("machine",)
 
     def __init__(
-        self, gtype: GroupType, components: tuple, machine: StateMachine, span: Span | None = None
+        self,
+        gtype: GroupType,
+        components: tuple[Any, ...],
+        machine: StateMachine,
+        span: Span | None = None,
     ) -> None:
         super().__init__(gtype, components, span)
         self.machine = machine
@@ -103,7 +112,7 @@ class SignalType(NamedTuple):
     time: `value`)."""
 
     vtype: str
-    shape: tuple
+    shape: tuple[Any, ...]
     label: str
     value: object
     text: str

@@ -9,6 +9,8 @@ over time: the compiler links the network and generates the step function.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable, Iterator
+from typing import Any
 
 from grl.scheme.primitives import RuntimeValue
 from grl.source import Span
@@ -23,7 +25,7 @@ class Signal(RuntimeValue):
     kind = "signal"
 
     def __init__(
-        self, inputs: tuple = (), name: str | None = None, span: Span | None = None
+        self, inputs: tuple[Any, ...] = (), name: str | None = None, span: Span | None = None
     ) -> None:
         self.serial = next(_serials)
         self.name = name
@@ -80,7 +82,7 @@ class Computed(Signal):
     def __init__(
         self,
         op: str,
-        inputs: tuple,
+        inputs: tuple[Any, ...],
         fn: object = None,
         span: Span | None = None,
         name: str | None = None,
@@ -103,9 +105,9 @@ class StateElement(Signal):
     def __init__(
         self,
         state_kind: str,
-        inputs: tuple,
+        inputs: tuple[Any, ...],
         init: object,
-        key: tuple,
+        key: tuple[Any, ...],
         span: Span | None = None,
         name: str | None = None,
     ) -> None:
@@ -120,6 +122,7 @@ class Cell(Signal):
 
     __slots__ = ("definition", "role", "defined_at")
     kind = "cell"
+    name: str  # a cell always has its global name
 
     def __init__(self, name: str, role: str = "signal") -> None:
         super().__init__((), name, None)
@@ -154,7 +157,9 @@ class Group(Signal):
     __slots__ = ("gtype",)
     kind = "group"
 
-    def __init__(self, gtype: GroupType, components: tuple, span: Span | None = None) -> None:
+    def __init__(
+        self, gtype: GroupType, components: tuple[Any, ...], span: Span | None = None
+    ) -> None:
         super().__init__(components, None, span)
         self.gtype = gtype
 
@@ -188,7 +193,9 @@ class Deferred(Signal):
     __slots__ = ("build",)
     kind = "deferred"
 
-    def __init__(self, build, name: str | None = None, span: Span | None = None) -> None:
+    def __init__(
+        self, build: Callable[[], object], name: str | None = None, span: Span | None = None
+    ) -> None:
         super().__init__((), name, span)
         self.build = build
 
@@ -202,7 +209,7 @@ class GroupValue:
 
     __slots__ = ("type_name", "fields", "values")
 
-    def __init__(self, type_name: str, fields: tuple, values: tuple) -> None:
+    def __init__(self, type_name: str, fields: tuple[Any, ...], values: tuple[Any, ...]) -> None:
         self.type_name = type_name
         self.fields = fields
         self.values = values
@@ -226,7 +233,7 @@ class GroupValue:
             f"{self.type_name} has no field {name!r} (its fields: {', '.join(fields)})"
         )
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[object]:
         return iter(self.values)
 
     def __len__(self) -> int:
@@ -235,7 +242,7 @@ class GroupValue:
     def _asdict(self) -> dict[str, object]:
         return dict(zip(self.fields, self.values))
 
-    def keys(self) -> tuple:
+    def keys(self) -> tuple[Any, ...]:
         """The field names, so that `dict(value)` is `value._asdict()`."""
         return self.fields
 

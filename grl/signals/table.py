@@ -9,7 +9,9 @@ element keep its value across a redefinition.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import Any
 
 from grl.signals.signal import Cell
 from grl.source import Span
@@ -20,11 +22,11 @@ class SignalTable:
 
     def __init__(self) -> None:
         self.cells: dict[str, Cell] = {}
-        self._journal: dict[str, tuple] | None = None
+        self._journal: dict[str, tuple[Any, ...]] | None = None
         self._retired: dict[str, Cell] = {}
         self._created: list[str] = []
-        self._defining: list[list] = [["<top level>", 0]]
-        self.requests: list[tuple] = []
+        self._defining: list[list[Any]] = [["<top level>", 0]]
+        self.requests: list[tuple[Any, ...]] = []
 
     # --- cells -------------------------------------------------------------------
 
@@ -80,10 +82,10 @@ class SignalTable:
             c = self.cells[name]
             c.definition, c.role, c.defined_at = definition, role, span
         for name in self._created:  # cells the transaction made: gone again
-            c = self.cells.pop(name, None)
-            if c is not None:
-                c.definition, c.defined_at = None, None
-                self._retired[name] = c
+            made = self.cells.pop(name, None)
+            if made is not None:
+                made.definition, made.defined_at = None, None
+                self._retired[name] = made
         self._journal = None
         self._created = []
 
@@ -93,7 +95,7 @@ class SignalTable:
     # --- state keys --------------------------------------------------------------
 
     @contextmanager
-    def defining(self, name: str):
+    def defining(self, name: str) -> Iterator[None]:
         """State elements made inside are keyed (name, 0), (name, 1), ..."""
         self._defining.append([name, 0])
         try:
@@ -103,11 +105,12 @@ class SignalTable:
 
     def defining_name(self) -> str:
         """The name of the definition being evaluated (names anonymous actions)."""
-        return self._defining[-1][0]
+        name: str = self._defining[-1][0]
+        return name
 
     # --- host requests made by the program (top-level start and stop) ------------
 
-    def request(self, kind: str, target: str, args: list, span: Span | None) -> object:
+    def request(self, kind: str, target: str, args: list[Any], span: Span | None) -> object:
         """Queue a top-level `(start (p ...))` / `(stop p)`: the runtime carries it out
         when the transaction has linked, so it acts from the next cycle on."""
         self.requests.append((kind, target, args, span))
@@ -115,7 +118,7 @@ class SignalTable:
 
         return UNSPECIFIED
 
-    def take_requests(self) -> list[tuple]:
+    def take_requests(self) -> list[tuple[Any, ...]]:
         out, self.requests = self.requests, []
         return out
 

@@ -11,6 +11,8 @@ index falls inside it) when the definitions are known.
 from __future__ import annotations
 
 import numbers
+from collections.abc import Callable
+from typing import Any
 
 from grl.scheme import Interpreter
 from grl.scheme.primitives import PRIMITIVES, RuntimeValue, fail, wrong_type
@@ -20,7 +22,7 @@ from grl.signals.optypes import VECTOR_ARITY
 from grl.signals.signal import Computed
 
 
-def _elements(name: str, v: object, nonempty: bool = True) -> list:
+def _elements(name: str, v: object, nonempty: bool = True) -> list[Any]:
     """A Scheme vector whose elements an extreme can compare: all real numbers, or
     all booleans (as at run time, the extreme of booleans is a boolean)."""
     if type(v) is not list or (nonempty and not v):
@@ -37,7 +39,7 @@ def _integer(name: str, x: object, what: str, position: int) -> int:
     return x
 
 
-def _region(name: str, v: object, start: object, n: object) -> list:
+def _region(name: str, v: object, start: object, n: object) -> list[Any]:
     """`(vector-region[-circular] v start n)` on a Scheme vector, checked first: a
     region is never longer than its vector (a typo could otherwise ask for 10^8)."""
     if type(v) is not list:
@@ -62,7 +64,7 @@ def _min_region(v: object, start: object, n: object) -> object:
     return min(_elements("vector-min-region", region))
 
 
-def _arg_extreme(v: list, better) -> int:
+def _arg_extreme(v: list[Any], better: Callable[[Any, Any], bool]) -> int:
     best = 0
     for i, x in enumerate(v):
         if better(x, v[best]):
@@ -81,7 +83,7 @@ def _reduce(op: object, init: object, v: object) -> object:
     return acc
 
 
-COMPILE_TIME = {
+COMPILE_TIME: dict[str, Callable[..., object]] = {
     "vector-max": lambda v: max(_elements("vector-max", v)),
     "vector-min": lambda v: min(_elements("vector-min", v)),
     "vector-arg-max": lambda v: _arg_extreme(_elements("vector-arg-max", v), lambda a, b: a > b),
@@ -100,7 +102,7 @@ _INDICES = {
 """The arguments (1-based position, what) that must be exact integers."""
 
 
-def _check_constants(name: str, args: tuple) -> None:
+def _check_constants(name: str, args: tuple[Any, ...]) -> None:
     """What a call with a signal argument can be refused for before linking: a constant
     in the place of the vector that is not one, a constant index that is not an exact
     integer, a negative constant length."""
@@ -115,7 +117,7 @@ def _check_constants(name: str, args: tuple) -> None:
                 raise fail(f"{name}: the length must be at least 0, not {x}")
 
 
-def _lifting(name: str, compute):
+def _lifting(name: str, compute: Callable[..., object]) -> Callable[..., object]:
     def op(*args: object) -> object:
         check_python_arity(op, args)
         if any(isinstance(a, RuntimeValue) for a in args):
@@ -123,8 +125,8 @@ def _lifting(name: str, compute):
             return Computed(name, tuple(as_signal(a) for a in args))
         return compute(*args)
 
-    op.scheme_name = name
-    op.arity = VECTOR_ARITY[name]
+    op.scheme_name = name  # type: ignore[attr-defined]
+    op.arity = VECTOR_ARITY[name]  # type: ignore[attr-defined]
     return op
 
 
@@ -138,8 +140,8 @@ def _vector_reduce(op: object, init: object, v: object) -> object:
     return _reduce(op, init, v)
 
 
-_vector_reduce.scheme_name = "vector-reduce"
-_vector_reduce.arity = VECTOR_ARITY["vector-reduce"]
+_vector_reduce.scheme_name = "vector-reduce"  # type: ignore[attr-defined]
+_vector_reduce.arity = VECTOR_ARITY["vector-reduce"]  # type: ignore[attr-defined]
 
 
 def install_vector_ops(interp: Interpreter) -> None:
