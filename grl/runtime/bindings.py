@@ -12,6 +12,8 @@ that it can take the change.
 
 from __future__ import annotations
 
+from typing import Any
+
 from grl.compiler.network import GroupNode, Network, Node
 from grl.errors import LinkError
 from grl.signals.signal import article
@@ -69,13 +71,13 @@ def _change(name: str, before: Node | GroupNode, after: Node | GroupNode | None)
     return f"{'its ' + path if path else 'it'} {_describe(after)} instead of {_describe(before)}"
 
 
-def _signature(x: Node | GroupNode) -> tuple:
+def _signature(x: Node | GroupNode) -> tuple[Any, ...]:
     if isinstance(x, GroupNode):
         return ("group", x.gtype.name, tuple(_signature(p) for p in x.parts))
     return ("node", x.vtype, x.shape)
 
 
-def _same(a: tuple, b: tuple) -> bool:
+def _same(a: tuple[Any, ...], b: tuple[Any, ...]) -> bool:
     """Signatures equal, where a type the linker could not tell ("any") fits any."""
     if a[0] != b[0] or a[0] == "group" and a[1] != b[1]:
         return False

@@ -11,6 +11,7 @@ dependent: it is taken out too, but not reported again.
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from grl.errors import GrlError, LinkError, ProgramExit
 from grl.reader import read_located, read_source
@@ -94,7 +95,7 @@ def _defined_names(datum: object) -> list[str]:
     return [target.name] if isinstance(target, Symbol) else []
 
 
-def _form_name(forms: list, span: Span | None) -> str | None:
+def _form_name(forms: list[Any], span: Span | None) -> str | None:
     """The name defined by the top-level form whose text holds `span`."""
     if span is None:
         return None
@@ -109,5 +110,5 @@ def _form_name(forms: list, span: Span | None) -> str | None:
     return None
 
 
-def _place(span: Span | None) -> tuple:
+def _place(span: Span | None) -> tuple[Any, ...]:
     return (0, "", 0, 0) if span is None else (1, span.source, span.line, span.col)

@@ -4,6 +4,8 @@ that the host or a top-level form asks for (SPEC §8.2-§8.3)."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from grl.compiler.generate import StepFunction
@@ -13,14 +15,14 @@ from grl.signals.machine import machines
 from grl.signals.table import SignalTable
 
 
-def callee_registers(table: SignalTable, name: str, span) -> tuple:
+def callee_registers(table: SignalTable, name: str, span) -> tuple[Any, ...]:
     m = machines(table).get(name)
     if m is None:
         raise GrlError(f"{name} is not an action or plan", span)
     return m.trigger, list(m.args.values())
 
 
-def by_role(elements: dict) -> dict:
+def by_role(elements: dict[str, Any]) -> dict[str, Any]:
     """The elements grouped by role, in definition order within one (so actions come
     before plans, the order the debug log has always had)."""
     return dict(sorted(elements.items(), key=lambda item: item[1].role))
@@ -35,7 +37,7 @@ def slot_of(step: StepFunction, register: object) -> int:
 
 
 def request_writes(
-    step: StepFunction, table: SignalTable, kind: str, name: str, args: list, span
+    step: StepFunction, table: SignalTable, kind: str, name: str, args: list[Any], span
 ) -> list[tuple[int, object]]:
     """The state writes of a host or top-level start/stop of `name`."""
     from grl.signals.lifting import runtime_value

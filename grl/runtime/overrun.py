@@ -25,7 +25,7 @@ import logging
 import sys
 import time
 from collections.abc import Callable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from grl.compiler.generate import StepFunction
 from grl.compiler.operators import numpy_fold
@@ -77,7 +77,7 @@ class Overruns:
         self.count = 0
         self.last: Overrun | None = None
         self.told: Overrun | None = None
-        self.told_for: tuple | None = None  # (program, hz) of the last one told
+        self.told_for: tuple[Any, ...] | None = None  # (program, hz) of the last one told
         self.program = 0  # counts the changes of the program (a load or eval that defines)
 
     def new_program(self) -> None:
@@ -108,7 +108,9 @@ class Pace:
         if took > self.period:
             self._overran(step, state, t, dt, took)
 
-    def _overran(self, step: StepFunction, state: list, t: float, dt: float, took: float) -> None:
+    def _overran(
+        self, step: StepFunction, state: list[Any], t: float, dt: float, took: float
+    ) -> None:
         rt = self.rt
         o = Overrun(rt.cycle - 1, took, self.hz)
         record = rt.overruns
@@ -185,8 +187,8 @@ def line_costs(
     costs = {} if costs is None else costs
     codes = step.codes
     clock = time.perf_counter
-    at: list = [None, 0.0]  # the source line being timed, and since when
-    callers: list = []  # the lines of the step function's frames that called a group
+    at: list[Any] = [None, 0.0]  # the source line being timed, and since when
+    callers: list[Any] = []  # the lines of the step function's frames that called a group
 
     def charge(now: float) -> None:
         if at[0] is not None:

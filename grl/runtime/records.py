@@ -4,7 +4,7 @@ cycle (`Runtime.trace()`)."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from grl.errors import GrlError
 
@@ -18,7 +18,7 @@ class Definition(NamedTuple):
     name: str
     role: str
     type: str
-    shape: tuple
+    shape: tuple[Any, ...]
     span: object
     default: object = None  # an input's default value (what it reads until fed)
 
@@ -28,13 +28,13 @@ class Trace:
 
     def __init__(self, names: list[str]) -> None:
         self.names = names
-        self.rows: list[tuple] = []
+        self.rows: list[tuple[Any, ...]] = []
 
     def record(self, rt: Runtime) -> None:
         """Add the row of the cycle that just ran."""
         self.rows.append((rt.cycle - 1, rt.time, *(rt.value(n) for n in self.names)))
 
-    def column(self, name: str) -> list:
+    def column(self, name: str) -> list[Any]:
         i = self.names.index(name) + 2
         return [r[i] for r in self.rows]
 

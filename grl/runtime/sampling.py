@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from operator import itemgetter
+from typing import Any
 
 import numpy as np
 
@@ -18,8 +19,8 @@ from grl.errors import GrlError
 
 
 def make_sampler(
-    rt, names: Iterable[str], plans: Iterable[str], vector: Callable | None
-) -> Callable[[], tuple]:
+    rt, names: Iterable[str], plans: Iterable[str], vector: Callable[..., Any] | None
+) -> Callable[[], tuple[Any, ...]]:
     """The function `Runtime.sampler` returns (see there)."""
     step = rt._step
     roots = step.roots
@@ -39,7 +40,7 @@ def make_sampler(
     values = eval(f"lambda v: ({body}{',' if len(names) == 1 else ''})", space)
     readers = [_Callee(rt, step, n).read for n in plans]
 
-    def read() -> tuple:
+    def read() -> tuple[Any, ...]:
         if rt._values_roots is not roots or rt._step is not step:
             raise GrlError("this sampler was made for another step function: make a new one")
         if not readers:
@@ -59,11 +60,11 @@ class _Callee:
         self.trigger = _slot(rt, step, name)
         self.is_plan = _is_plan(step, name)
         # the state slots the last description read, and what they held
-        self.key_of: Callable[[list], tuple] = lambda state: ()
-        self.key: tuple | None = None
+        self.key_of: Callable[[list[Any]], tuple[Any, ...]] = lambda state: ()
+        self.key: tuple[Any, ...] | None = None
         self.text: str | None = None
 
-    def read(self, state: list) -> tuple[bool, str | None]:
+    def read(self, state: list[Any]) -> tuple[bool, str | None]:
         running = state[self.trigger] is not False
         if not self.is_plan:
             return running, None
@@ -74,7 +75,7 @@ class _Callee:
             self.key = self.key_of(state)
         return running, self.text
 
-    def _describe(self, state: list) -> tuple[str, tuple[int, ...]]:
+    def _describe(self, state: list[Any]) -> tuple[str, tuple[int, ...]]:
         from .elements import slot_of
 
         step = self.rt._step
@@ -92,13 +93,13 @@ class _Callee:
         raise GrlError(f"{self.name} is not a plan")
 
 
-def _getter(slots: tuple[int, ...]) -> Callable[[list], tuple]:
+def _getter(slots: tuple[int, ...]) -> Callable[[list[Any]], tuple[Any, ...]]:
     if len(slots) > 1:
         return itemgetter(*slots)
     return lambda state: tuple(state[j] for j in slots)
 
 
-def _same(a: tuple, b: tuple | None) -> bool:
+def _same(a: tuple[Any, ...], b: tuple[Any, ...] | None) -> bool:
     """Whether two keys of state slots hold the same values (a plan's state number and
     trigger; a vector compares as changed, and its description is made again)."""
     try:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -75,7 +76,7 @@ def zero(x: object) -> object:
     return False if x.vtype == "bool" else 0.0
 
 
-def kept(state: dict, slot: StateSlot) -> object:
+def kept(state: dict[tuple[Any, ...], tuple[Any, Any]], slot: StateSlot) -> object:
     """The value state slot `slot` starts from after a relink: its committed value in
     `state` (key → (value, the initial value it had)) if the element still holds such
     values (SPEC §4), else its initial value."""
@@ -102,7 +103,7 @@ def kept(state: dict, slot: StateSlot) -> object:
     return v
 
 
-def root_value(r: object, values: tuple) -> object:
+def root_value(r: object, values: tuple[Any, ...]) -> object:
     if isinstance(r, tuple):
         gtype: GroupType = r[0]
         return GroupValue(gtype.name, gtype.fields, tuple(root_value(p, values) for p in r[1]))
@@ -189,7 +190,7 @@ def _nan_error(name: str, v: np.ndarray) -> InputError:
     return InputError(f"input {name}: NaN is not a reading (element {at}); ±inf is")
 
 
-def shape_words(shape: tuple) -> str:
+def shape_words(shape: tuple[Any, ...]) -> str:
     if not shape:
         return "a scalar"
     if len(shape) == 1:
