@@ -61,6 +61,14 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         default="arena",
         help="a bundled world (arena, corridor, cluttered) or a JSON world file",
     )
+    r.add_argument(
+        "--robots",
+        type=int,
+        default=None,
+        metavar="N",
+        help="serve N robots in the one world, robot1 ... robotN, each in its own namespace "
+        "and an obstacle to the others (the world needs N start poses; docs/bridge.md)",
+    )
     _session_arguments(r, "listen")
     r.add_argument(
         "--rate",
@@ -338,6 +346,10 @@ def _robot(args: argparse.Namespace) -> int:
     world = load_world(args.world)
     ros = ros_options(args, "grl_robot")
     ends = endpoints(args, "listen", ros["middleware"])
+    if args.robots is not None:  # several robots in one world (grl/bridge/fleet.py)
+        from .fleet import serve_fleet
+
+        return serve_fleet(args, world, ros, ends, shown, _where(ends, "robotK", ros))
 
     tell = shown.note
     transport = ros["middleware"].open(

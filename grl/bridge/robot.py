@@ -56,11 +56,12 @@ class RobotServer:
         namespace: str = "",
         rate: float = 20.0,
         report: Callable[[str], None] | None = None,
+        robot: Robot | None = None,  # one of a fleet's (grl.sim.fleet); else a new one
     ) -> None:
         if not rate > 0:
             raise GrlError(f"--rate must be positive, not {rate:g}")
         self.world = world
-        self.robot = Robot(*world.start)
+        self.robot = robot or Robot(*world.start)
         self.transport = session if hasattr(session, "publishers_of") else ZenohBridge(session)
         self.namespace = namespace.strip("/")
         self.rate = rate
@@ -149,6 +150,13 @@ class RobotServer:
 
     def tick(self, dt: float) -> None:
         """Drive for `dt` seconds on the latest command, then publish the sensors."""
+        self.move(dt)
+        self.publish()
+        self.cycles += 1
+
+    def move(self, dt: float) -> None:
+        """Drive for `dt` seconds on the latest command (zero when it is stale or two
+        commanders are heard)."""
         rotation, translation, when = self._command
         commanded = self._commanded()  # every tick, so each commander is reported
         if time.monotonic() - when > COMMAND_TIMEOUT or not commanded:
@@ -162,8 +170,6 @@ class RobotServer:
             math.copysign(moved / dt, translation) if dt > 0 else 0.0,
             max(-r.max_turn, min(r.max_turn, rotation)),
         )
-        self.publish()
-        self.cycles += 1
 
     def publish(self) -> None:
         r, scan, odom = self.robot, self._scan, self._odom
@@ -192,26 +198,7 @@ class RobotServer:
 
     def run(self, seconds: float | None = None, stop: threading.Event | None = None) -> None:
         """Serve in real time at the rate until `seconds` have passed or `stop` is set."""
-        period = 1.0 / self.rate
-        start = last = deadline = self._start = time.monotonic()
-        self.publish()  # the sensors are there before the first command
-        while not (stop is not None and stop.is_set()):
-            now = time.monotonic()
-            if seconds is not None and now - start >= seconds:
-                break
-            deadline += period
-            if deadline > now:
-                if stop is not None:
-                    stop.wait(deadline - now)
-                else:
-                    time.sleep(deadline - now)
-            elif now - deadline > 1.0:
-                deadline = now  # far behind (a stalled machine): no catching up
-            now = time.monotonic()
-            self._cycles.append((now, max(0.0, now - deadline)))
-            self.tick(min(now - last, 5 * period))
-            last = now
-        self.seconds = time.monotonic() - start
+        serve([self], seconds, stop)
 
     def status_line(self) -> str:
         """How the serving goes now: `20.0 Hz, late 0.4 ms, cmd_vel (0.50 rad/s, 200 mm/s),
@@ -255,3 +242,44 @@ class RobotServer:
             f"final pose: x {r.x:.0f} mm, y {r.y:.0f} mm, heading {r.heading:.2f} rad",
             f"{self.keys['cmd_vel']}: {self.commands} commands, {self.malformed} malformed",
         ]
+
+
+def serve(
+    servers: list[RobotServer],
+    seconds: float | None = None,
+    stop: threading.Event | None = None,
+    settle: Callable[[], None] | None = None,
+) -> None:
+    """Serve robots in real time at the first one's rate until `seconds` have passed or
+    `stop` is set. Each step every robot moves on its latest command, then `settle()` (a
+    fleet's: grl.sim.fleet), then each publishes its sensors."""
+    period = 1.0 / servers[0].rate
+    start = last = deadline = time.monotonic()
+    for server in servers:
+        server._start = start
+        server.publish()  # the sensors are there before the first command
+    while not (stop is not None and stop.is_set()):
+        now = time.monotonic()
+        if seconds is not None and now - start >= seconds:
+            break
+        deadline += period
+        if deadline > now:
+            if stop is not None:
+                stop.wait(deadline - now)
+            else:
+                time.sleep(deadline - now)
+        elif now - deadline > 1.0:
+            deadline = now  # far behind (a stalled machine): no catching up
+        now = time.monotonic()
+        dt = min(now - last, 5 * period)
+        for server in servers:
+            server._cycles.append((now, max(0.0, now - deadline)))
+            server.move(dt)
+        if settle is not None:
+            settle()
+        for server in servers:
+            server.publish()
+            server.cycles += 1
+        last = now
+    for server in servers:
+        server.seconds = time.monotonic() - start
