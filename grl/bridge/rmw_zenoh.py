@@ -18,8 +18,8 @@ attachment without field names): Rolling 0.6.0 on, Kilted, Jazzy 0.2.4 on, Humbl
   publisher (MP) and subscription (MS), `.../<nid>/<eid>/MP/<enclave>/<namespace>/<node>/
   <topic>/<type>/<hash>/<qos>`, with `/` written `%` in names (the empty namespace and
   the enclave `/` are `%`).
-- The GID of an entity: rmw_zenoh hashes its token key with XXH3-128; grl takes the first
-  16 bytes of the key's SHA-256 instead (no dependency; receivers only copy the GID).
+- The GID of an entity is XXH3-128 of its token key, as rmw_zenoh computes it
+  (grl/bridge/xxh3.py), so the GID a message carries is the one the graph shows.
 - Humble's rmw_zenoh (ROS_DISTRO=humble) has no type hashes, `TypeHashNotSupported` in
   their place, and 24-byte GIDs (the 16 of the hash, then zeros): grl writes those there.
 - The session is a Zenoh peer, as rmw_zenoh's nodes open it: it connects to the router
@@ -30,7 +30,6 @@ attachment without field names): Rolling 0.6.0 on, Kilted, Jazzy 0.2.4 on, Humbl
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import json
 import struct
@@ -47,6 +46,7 @@ from .dds import distro_for
 from .idl import dds_type_name, gid_bytes, gid_store
 from .middleware import Qos
 from .session import check_endpoint, no_robot, zenoh_message, zenoh_module
+from .xxh3 import gid as key_gid
 
 if TYPE_CHECKING:
     import zenoh
@@ -141,8 +141,8 @@ class Entity:
         return f"{self.namespace.rstrip('/')}/{self.node}"
 
     def gid(self, size: int = GID_SIZE) -> bytes:
-        """The entity's GID: 16 bytes of its key's hash, then zeros up to `size`."""
-        return hashlib.sha256(self.key.encode()).digest()[:GID_SIZE].ljust(size, b"\0")
+        """The entity's GID: XXH3-128 of its key, then zeros up to `size` (Humble's 24)."""
+        return key_gid(self.key).ljust(size, b"\0")
 
 
 def parse_token(key: str) -> Entity:

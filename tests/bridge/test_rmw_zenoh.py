@@ -24,6 +24,7 @@ from bridge_helpers import ROOT, STORE, endpoint, is_zero, laser_scan
 from grl import GrlError, Runtime
 from grl.bridge import Bridge, open_transport
 from grl.bridge.middleware import Qos
+from grl.bridge.xxh3 import gid as xxh3_gid
 
 pytestmark = pytest.mark.slow
 
@@ -205,7 +206,7 @@ def test_grl_is_a_node_whose_commands_carry_rmw_zenohs_attachment(hub):
     assert hub.dropped == 0  # a strict rmw_zenoh subscriber takes every sample grl sends
     assert [seq for seq, *_ in got] == list(range(1, len(got) + 1))  # from 1, none skipped
     assert all(abs(ts - time.time_ns()) < 60e9 for _, ts, _, _ in got)  # ns since the epoch
-    assert len({gid for _, _, gid, _ in got}) == 1  # one publisher, one GID
+    assert {gid for _, _, gid, _ in got} == {xxh3_gid(mp.group(0))}  # its token key's XXH3
     eventually(lambda: not hub.alive(rf"@ros2_lv/0/{zid}/.*"))  # closed: gone from the graph
 
 
