@@ -59,7 +59,6 @@ KINDS = ("NN", "MP", "MS", "SS", "SC")
 GID_SIZE = 16  # RMW_GID_STORAGE_SIZE from Iron on (Humble's is 24)
 NO_HASH = "TypeHashNotSupported"  # Humble's rmw_zenoh, in place of a hash
 _ATTACHMENT = struct.Struct("<qqB")  # sequence number, source timestamp, GID length
-ATTACHMENT_SIZE = _ATTACHMENT.size + GID_SIZE  # 33
 QOS_DEPTH = 42  # rmw_zenoh's default depth: a token leaves out whatever is its default
 
 
