@@ -33,7 +33,7 @@ from grl.reader import read_all, write_string
 ROOT = Path(__file__).resolve().parent.parent
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 EXAMPLES = ROOT / "examples"
-OFFLINE = {"run", "check", "sim", "read", "scheme", "show", "examples", "repl"}
+OFFLINE = {"run", "check", "sim", "read", "scheme", "show", "examples", "repl", "test"}
 NEEDS_A_PEER = ("--foxglove", "--realtime", "--robot", "--connect", "--listen")
 BLOCK = re.compile(r"(<!-- template[^>]*-->\n)?```(\w+)\n(.*?)```", re.S)
 
