@@ -36,7 +36,11 @@ _ids = itertools.count(1)
 
 class Topic:
     """One channel: a kind (encode.py), in the file and on the server. It keeps its last
-    payload so that a viewer subscribing late gets the current state at once."""
+    payload so that a viewer subscribing late gets the current state at once, and counts
+    the messages that went out to a viewer (`sent`: the latch, sinks.ServerSink, tells
+    by it whether a new subscriber has the last one)."""
+
+    sent = 0
 
     def __init__(self, observer: Observer, kind: str, topic: str, spec: object = None) -> None:
         self.id = next(_ids)
@@ -47,6 +51,7 @@ class Topic:
         self.live = None
         if observer.server is not None:
             self.live = make_channel(kind, topic, spec, observer.server.context)
+            self.lock = observer.server.lock  # a send and the latch's resend, one at a time
         if self.file is not None:
             self.file.add(("open", self.id, kind, topic, spec))
         self.last: tuple | None = None  # (payload, log_time)
@@ -61,9 +66,14 @@ class Topic:
 
     def send(self, payload: tuple, log_time: int) -> None:
         """To the viewers only (and kept for one that subscribes later)."""
-        self.last = (payload, log_time)
-        if self.live is not None and self.live.has_sinks():
-            self.live.log(self.encode(payload), log_time=log_time)
+        if self.live is None:
+            self.last = (payload, log_time)
+            return
+        with self.lock:
+            self.last = (payload, log_time)
+            if self.live.has_sinks():
+                self.live.log(self.encode(payload), log_time=log_time)
+                self.sent += 1
 
     def encode(self, payload: tuple) -> object:
         return encode(self.kind, payload)
@@ -148,7 +158,7 @@ class Observer:
         self.server: ServerSink | None = None
         if serve:
             try:
-                self.server = ServerSink(*serve, on_subscribe=self._subscribed)
+                self.server = ServerSink(*serve, topics=self.topics)
             except GrlError:
                 if self.file is not None:
                     self.file.close()
@@ -174,11 +184,6 @@ class Observer:
             meta["files"] = json.dumps([p for p, _ in files])
             self._source = dict(files)
         return meta
-
-    def _subscribed(self, topic: str) -> None:
-        t = self.topics.get(topic)
-        if t is not None:
-            t.resend()
 
     # --- what is published -------------------------------------------------------------
 

@@ -15,7 +15,7 @@ import select
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Mapping
 
 from grl.errors import GrlError
 
@@ -28,7 +28,9 @@ one that stops reading loses the oldest messages (the loop never waits for it)."
 PIPE_SIZE = 1 << 20  # bytes the pipe to a recording's writer holds: some 3,000 cycles
 
 DRAIN = 0.5  # seconds a server stays up after the run, so the last messages get out
-RESEND_AFTER = 0.1  # seconds from a subscription to the resend of the last message
+LATCH_TICK = 0.02  # seconds between the latch's looks at the channels' subscribers
+SCENE_EVERY = 2.0  # seconds between resends of a scene to its viewers
+STATE_KINDS = ("scene",)  # channels whose message a viewer replaces, not appends
 
 
 def foxglove_module():
@@ -155,49 +157,80 @@ class FileSink:
 
 
 class ServerSink:
-    """A Foxglove WebSocket server; `on_subscribe(topic)` is called in its thread."""
+    """A Foxglove WebSocket server, and the latch that gives a viewer subscribing to a
+    quiet channel its last message, once.
 
-    def __init__(
-        self, host: str, port: int, on_subscribe: Callable[[str], None] = lambda topic: None
-    ) -> None:
+    `topics` maps each topic to its channel (observer.Topic: `live`, `last`, `resend()`,
+    `kind` and `sent`, the count of its messages that went out to a viewer); `lock` is
+    held by each send and by the latch's look and resend, so nothing goes out between
+    the two.
+
+    The latch takes no callback from the server: foxglove calls a Python listener for
+    every subscribe and unsubscribe a client sends, and its stop waits until a client
+    sending them without end is quiet, which may be never. Instead the latch looks at
+    each channel every LATCH_TICK seconds: one that had no subscriber and has one now
+    gets its last message again, unless a newer one went out since the last look (the
+    new subscriber has that). A message goes to all of a channel's subscribers (foxglove
+    sends to no single one), so one subscribing beside others gets the next message, not
+    a resend that the others would get twice; a scene (the world, the path so far),
+    which a viewer replaces rather than appends, is resent every SCENE_EVERY seconds
+    for such a viewer."""
+
+    def __init__(self, host: str, port: int, topics: Mapping[str, object]) -> None:
         fg = foxglove_module()
-        from foxglove.websocket import ServerListener
-
-        sink = self
-
-        class Listener(ServerListener):
-            def on_subscribe(self, client, channel) -> None:
-                sink.subscribe(channel.topic)
-
         self.context = fg.Context()
         self.subscribed = threading.Event()
-        self._on_subscribe = on_subscribe
+        self.topics = topics
+        self.lock = threading.RLock()
+        self._looked: dict[object, tuple[bool, int]] = {}  # topic -> (had sinks, sent) then
+        self._scenes_at = 0.0
+        self._stop = threading.Event()
         try:
             self.server = fg.start_server(
                 name="grl",
                 host=host,
                 port=port,
                 context=self.context,
-                server_listener=Listener(),
                 message_backlog_size=BACKLOG,
             )
         except Exception as e:  # noqa: BLE001
             raise GrlError(f"cannot serve the live view on {host}:{port}: {e}") from None
         self.host = host
         self.port = self.server.port
+        self._latch = threading.Thread(target=self._latching, name="grl latch", daemon=True)
+        self._latch.start()
 
     @property
     def url(self) -> str:
         host = f"[{self.host}]" if ":" in self.host else self.host
         return f"ws://{host}:{self.port}"
 
-    def subscribe(self, topic: str) -> None:
-        """A viewer subscribed: it gets the channel's last message once the subscription
-        is in place (a moment later, on a timer: the server calls us before)."""
-        timer = threading.Timer(RESEND_AFTER, self._on_subscribe, (topic,))
-        timer.daemon = True
-        timer.start()
-        self.subscribed.set()
+    def _latching(self) -> None:
+        while not self._stop.wait(LATCH_TICK):
+            with self.lock:
+                self._look()
+
+    def _look(self) -> None:
+        now = time.monotonic()
+        scenes = now - self._scenes_at >= SCENE_EVERY
+        if scenes:
+            self._scenes_at = now
+        looked = {}
+        for t in list(self.topics.values()):
+            live = getattr(t, "live", None)
+            if live is None:
+                continue
+            has = live.has_sinks()
+            had, sent = self._looked.get(t, (False, 0))
+            if has:
+                self.subscribed.set()
+                new = not had and t.sent == sent  # nothing went out to it since it came
+                again = scenes and t.kind in STATE_KINDS
+                if t.last is not None and (new or again):
+                    t.resend()
+                    t.sent += 1
+            looked[t] = (has, t.sent)
+        self._looked = looked
 
     def wait_for_viewer(self, settle: float = 0.5) -> None:
         """Block until a viewer subscribes to something, then a moment more so the rest
@@ -207,6 +240,10 @@ class ServerSink:
         time.sleep(settle)
 
     def close(self) -> None:
-        if self.subscribed.is_set():  # let the last cycles' messages reach the viewers
+        """Stop the latch, let the last cycles' messages reach the viewers, stop the
+        server."""
+        self._stop.set()
+        self._latch.join(timeout=5)
+        if self.subscribed.is_set():
             time.sleep(DRAIN)
         self.server.stop()
