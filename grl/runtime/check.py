@@ -70,7 +70,7 @@ def check_program(path: str) -> tuple[Runtime, list[GrlError]]:
 
 def _dependent(e: GrlError, failed: set[str]) -> bool:
     m = _NAMED.match(e.message)
-    return bool(m) and next(g for g in m.groups() if g) in failed
+    return m is not None and next(g for g in m.groups() if g) in failed
 
 
 def _take_out(rt: Runtime, names: set[str]) -> None:

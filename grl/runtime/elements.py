@@ -12,10 +12,14 @@ from grl.compiler.generate import StepFunction
 from grl.compiler.network import value_type
 from grl.errors import GrlError
 from grl.signals.machine import machines
+from grl.signals.signal import StateElement
 from grl.signals.table import SignalTable
+from grl.source import Span
 
 
-def callee_registers(table: SignalTable, name: str, span) -> tuple[Any, ...]:
+def callee_registers(
+    table: SignalTable, name: str, span: Span | None
+) -> tuple[StateElement, list[StateElement]]:
     m = machines(table).get(name)
     if m is None:
         raise GrlError(f"{name} is not an action or plan", span)
@@ -37,7 +41,7 @@ def slot_of(step: StepFunction, register: object) -> int:
 
 
 def request_writes(
-    step: StepFunction, table: SignalTable, kind: str, name: str, args: list[Any], span
+    step: StepFunction, table: SignalTable, kind: str, name: str, args: list[Any], span: Span | None
 ) -> list[tuple[int, object]]:
     """The state writes of a host or top-level start/stop of `name`."""
     from grl.signals.lifting import runtime_value
@@ -51,7 +55,7 @@ def request_writes(
             f"{'' if len(regs) == 1 else 's'}, given {len(args)}",
             span,
         )
-    writes = [(slot_of(step, trigger), True)]
+    writes: list[tuple[int, object]] = [(slot_of(step, trigger), True)]
     for r, v in zip(regs, args):
         j = slot_of(step, r)
         try:  # a Scheme vector (a list) or a host's list or tuple: a vector value
@@ -62,7 +66,13 @@ def request_writes(
             v = v.astype(float)  # vector arguments are inexact, as a host's list always was
         want, got = value_type(step.slots[j].init), value_type(v)
         if "any" not in (want[0], got[0]) and want != got:  # a register's type is fixed
-            what = lambda t: f"a {t[0]}" + (f" vector of {t[1][0]}" if t[1] else "")  # noqa
-            raise GrlError(f"start: {r.name} holds {what(want)}, given {what(got)}", span)
+            raise GrlError(
+                f"start: {r.name} holds {_type_words(want)}, given {_type_words(got)}", span
+            )
         writes.append((j, v))
     return writes
+
+
+def _type_words(t: tuple[Any, ...]) -> str:
+    """A value type (a kind, a shape) as start's message says it: `a number vector of 16`."""
+    return f"a {t[0]}" + (f" vector of {t[1][0]}" if t[1] else "")

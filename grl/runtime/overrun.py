@@ -25,10 +25,16 @@ import logging
 import sys
 import time
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from types import FrameType
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from grl.compiler.generate import StepFunction
 from grl.compiler.operators import numpy_fold
+
+if TYPE_CHECKING:
+    from _typeshed import TraceFunction
+
+    from .runtime import Runtime
 
 log = logging.getLogger("grl")
 
@@ -90,7 +96,7 @@ class Overruns:
 class Pace:
     """A Runtime's cycle at `hz` in real time: timed, and an overrun told (see above)."""
 
-    def __init__(self, rt, hz: float) -> None:
+    def __init__(self, rt: Runtime, hz: float) -> None:
         self.rt = rt
         self.hz = hz
         self.period = 1.0 / hz
@@ -138,6 +144,8 @@ class Pace:
 
     def _measure_next(self, t: float, dt: float) -> None:
         rt = self.rt
+        if self.pending is None:
+            return
         o, program = self.pending
         self.pending = None
         step = rt._step
@@ -152,7 +160,7 @@ class Pace:
             tell(rt, explained(o, step, costs, next_cycle=True))
 
 
-def tell(rt, o: Overrun) -> None:
+def tell(rt: Runtime, o: Overrun) -> None:
     """Tell the host of the overrun `o`: its on_overrun callbacks, else the log."""
     record = rt.overruns
     record.told = o
@@ -196,7 +204,7 @@ def line_costs(
 
     # an exception in a tracer would be raised in the traced frame, which may be a real
     # cycle (the next one's measure): none must get out of these two
-    def line(frame, event, arg):
+    def line(frame: FrameType, event: str, arg: Any) -> TraceFunction:
         try:
             charge(clock())
             if event == "line" and frame.f_lineno is not None:
@@ -208,7 +216,7 @@ def line_costs(
         at[1] = clock()
         return line
 
-    def enter(frame, event, arg):
+    def enter(frame: FrameType, event: str, arg: Any) -> TraceFunction | None:
         if frame.f_code not in codes:
             return None
         try:

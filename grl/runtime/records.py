@@ -38,11 +38,11 @@ class Trace:
         i = self.names.index(name) + 2
         return [r[i] for r in self.rows]
 
-    def to_frame(self):
+    def to_frame(self) -> Any:  # a pandas DataFrame (pandas is optional)
         """The rows as a pandas DataFrame indexed by cycle: a `time` column, then one
         per signal (a vector or group value stays one object per cell)."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped]
         except ImportError:
             raise GrlError("Trace.to_frame needs pandas: pip install pandas") from None
         frame = pd.DataFrame(self.rows, columns=["cycle", "time", *self.names])

@@ -11,15 +11,20 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from operator import itemgetter
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from grl.errors import GrlError
 
+if TYPE_CHECKING:
+    from grl.compiler.generate import StepFunction
+
+    from .runtime import Runtime
+
 
 def make_sampler(
-    rt, names: Iterable[str], plans: Iterable[str], vector: Callable[..., Any] | None
+    rt: Runtime, names: Iterable[str], plans: Iterable[str], vector: Callable[..., Any] | None
 ) -> Callable[[], tuple[Any, ...]]:
     """The function `Runtime.sampler` returns (see there)."""
     step = rt._step
@@ -37,7 +42,9 @@ def make_sampler(
             raise GrlError(f"no signal named {n} in the running program")
     body = ", ".join(expr(roots[n]) for n in names)
     space = {"A": np.ndarray, "V": vector or np.ndarray.copy}
-    values = eval(f"lambda v: ({body}{',' if len(names) == 1 else ''})", space)
+    values: Callable[[Any], tuple[Any, ...]] = eval(
+        f"lambda v: ({body}{',' if len(names) == 1 else ''})", space
+    )
     readers = [_Callee(rt, step, n).read for n in plans]
 
     def read() -> tuple[Any, ...]:
@@ -54,7 +61,7 @@ def make_sampler(
 class _Callee:
     """An action's or a plan's (running, state) from the committed state."""
 
-    def __init__(self, rt, step, name: str) -> None:
+    def __init__(self, rt: Runtime, step: StepFunction, name: str) -> None:
         self.rt = rt
         self.name = name
         self.trigger = _slot(rt, step, name)
@@ -108,14 +115,14 @@ def _same(a: tuple[Any, ...], b: tuple[Any, ...] | None) -> bool:
         return False
 
 
-def _slot(rt, step, name: str) -> int:
+def _slot(rt: Runtime, step: StepFunction, name: str) -> int:
     from .elements import callee_registers, slot_of
 
     trigger, _ = callee_registers(rt.table, name, None)
     return slot_of(step, trigger)
 
 
-def _is_plan(step, name: str) -> bool:
+def _is_plan(step: StepFunction, name: str) -> bool:
     return any(
         linked.describe(name, lambda r: False) is not None for linked in step.network.machines
     )

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -54,12 +54,12 @@ def flat_roots(step: StepFunction, names: set[str]) -> list[tuple[str, int]]:
     """(output name, index into the values tuple) of every part of these outputs."""
     out: list[tuple[str, int]] = []
 
-    def walk(name: str, r: object) -> None:
+    def walk(name: str, r: object) -> None:  # r: an index, or (GroupType, its parts' roots)
         if isinstance(r, tuple):
             for p in r[1]:
                 walk(name, p)
         else:
-            out.append((name, r))
+            out.append((name, cast(int, r)))
 
     for name in sorted(names):
         if name in step.roots:
@@ -67,7 +67,7 @@ def flat_roots(step: StepFunction, names: set[str]) -> list[tuple[str, int]]:
     return out
 
 
-def zero(x: object) -> object:
+def zero(x: Any) -> object:  # x: a linked node (shape, vtype) or a group of them
     """The zero command of a linked node or group: every number 0.0, every boolean #f."""
     if hasattr(x, "gtype"):
         return GroupValue(x.gtype.name, x.gtype.fields, tuple(zero(p) for p in x.parts))
@@ -103,7 +103,7 @@ def kept(state: dict[tuple[Any, ...], tuple[Any, Any]], slot: StateSlot) -> obje
     return v
 
 
-def root_value(r: object, values: tuple[Any, ...]) -> object:
+def root_value(r: Any, values: tuple[Any, ...]) -> object:  # r as in flat_roots
     if isinstance(r, tuple):
         gtype: GroupType = r[0]
         return GroupValue(gtype.name, gtype.fields, tuple(root_value(p, values) for p in r[1]))
@@ -112,7 +112,7 @@ def root_value(r: object, values: tuple[Any, ...]) -> object:
     return v.copy() if isinstance(v, np.ndarray) else v
 
 
-def check_input(name: str, value: object, default: object) -> object:
+def check_input(name: str, value: Any, default: Any) -> object:
     kind = type(value)
     if kind is float and type(default) in (float, int):
         if value != value:  # the common case first: a reading for a number
