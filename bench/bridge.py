@@ -1,18 +1,28 @@
 """Benchmark of the ROS 2 bridge: the round trip from a scan published to the cmd_vel it
-causes, on loopback, and the bridge's CPU per cycle.
+causes, on loopback, and the bridge's CPU per cycle; with --fleet, how many robot/bridge
+pairs run at 20 Hz with every bridge's lateness p99 under 10 ms.
 
-Run: python bench/bridge.py (about 40 s). It starts `grl bridge` at 50 Hz on the
-turtlebot profile with a program whose speed is the front sonar,
+Run: python bench/bridge.py [--middleware zenoh-bridge|rmw_zenoh|dds] (about 40 s), or
+python bench/bridge.py --fleet [--middleware M] [--seconds 15] (a few minutes). DDS runs on
+loopback only (CYCLONEDDS_URI is set to a loopback configuration unless already set).
+
+The round trip starts `grl bridge` at 50 Hz on the turtlebot profile with a program
+whose speed is the front sonar,
 
   (define-output base (rt-vector 0.0 (vector-ref sonar 0)))
 
-and, in this process, a ROS 2 peer made of zenoh + rosbags that publishes a
-LaserScan about every 20 ms (jittered, so the scans fall at every phase of the
+and, in this process, a ROS 2 peer (a grl transport of the middleware, the messages
+made by rosbags; on Zenoh middlewares its session is the hub the others connect to)
+that publishes a LaserScan about every 20 ms (jittered, so the scans fall at every phase of the
 bridge's cycle), each scan's ranges coding its number. A cmd_vel whose linear.x
 decodes to scan k closes k's round trip: latency = when it arrived - when k was
 published. Scans superseded before a cycle read them have no round trip. The bridge's
 CPU time (user + system, from /proc) over the measured window, divided by the cycles
 it ran, is its CPU per cycle. Target (DESIGN.md): p99 < one period (20 ms) + 5 ms.
+
+The fleet (bench/bridge_fleet.py): `grl robot --robots N` and N `grl bridge --namespace
+robotK` processes of a program that drives on the scan, for --seconds each, N = 1, 2, ...
+until a bridge's lateness p99 (from its summary) reaches 10 ms or it runs below 19.5 Hz.
 """
 
 from __future__ import annotations
@@ -29,7 +39,16 @@ import time
 from pathlib import Path
 
 import numpy as np
-import zenoh
+
+if "CYCLONEDDS_URI" not in os.environ:  # DDS on loopback only, before cyclonedds is imported
+    os.environ["CYCLONEDDS_URI"] = (
+        '<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface '
+        'address="127.0.0.1"/></Interfaces><AllowMulticast>false</AllowMulticast></General>'
+        "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60"
+        '</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'
+        "</Domain></CycloneDDS>"
+    )
+import zenoh  # noqa: E402
 from rosbags.typesys import Stores, get_typestore
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -72,24 +91,66 @@ def cpu_seconds(pid: int) -> float:
 
 
 def main() -> None:
+    import argparse
+
+    parser = argparse.ArgumentParser(description="grl bridge benchmark")
+    parser.add_argument("--middleware", default="zenoh-bridge", help="zenoh-bridge, rmw_zenoh, dds")
+    parser.add_argument("--fleet", action="store_true", help="how many robot/bridge pairs")
+    parser.add_argument("--seconds", type=float, default=15.0, help="each fleet size's run")
+    parser.add_argument("--max", type=int, default=12, help="the largest fleet tried")
+    args = parser.parse_args()
+    if args.fleet:
+        from bridge_fleet import fleet
+
+        fleet(args.middleware, args.seconds, args.max)
+    else:
+        round_trip(args.middleware)
+
+
+def peer(middleware: str):
+    """(a transport of `middleware` in this process, the bridge's options to reach it,
+    what to close)."""
+    from grl.bridge.middleware import open_transport
+
+    if middleware == "dds":
+        domain = random.randint(1, 232)
+        t = open_transport("dds", domain=domain, distro="jazzy")
+        return t, ["--middleware", "dds", "--domain", str(domain)], [t.close]
+    ep = hub_endpoint()
+    session = hub(ep)
+    t = open_transport(middleware, session=session, node_name="bench")
+    return t, ["--middleware", middleware, "--connect", ep], [t.close, session.close]
+
+
+def hub_endpoint() -> str:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
-        ep = f"tcp/127.0.0.1:{s.getsockname()[1]}"
+        return f"tcp/127.0.0.1:{s.getsockname()[1]}"
+
+
+def hub(ep: str) -> zenoh.Session:
+    """A Zenoh peer listening on `ep`: zenoh-bridge-ros2dds's or a router's place."""
     config = zenoh.Config()
     config.insert_json5("mode", '"peer"')
     config.insert_json5("listen/endpoints", json.dumps([ep]))
     config.insert_json5("connect/endpoints", "[]")
     config.insert_json5("scouting/multicast/enabled", "false")
-    session = zenoh.open(config)
+    return zenoh.open(config)
+
+
+def round_trip(middleware: str) -> None:
+    from grl.bridge.middleware import COMMAND_QOS, SENSOR_QOS
+
+    transport, options, closers = peer(middleware)
     sent: dict[int, float] = {}
     latencies: list[float] = []
     closed: set[int] = set()
     commands = [0]
     lock = threading.Lock()
 
-    def on_twist(sample) -> None:
+    def on_twist(data: bytes) -> None:
         now = time.monotonic()
-        twist = STORE.deserialize_cdr(bytes(sample.payload.to_bytes()), "geometry_msgs/msg/Twist")
+        twist = STORE.deserialize_cdr(data, "geometry_msgs/msg/Twist")
         with lock:
             commands[0] += 1
             mm = round(twist.linear.x * 1000.0)
@@ -100,8 +161,8 @@ def main() -> None:
                 latencies.append(now - sent[k])
                 break
 
-    session.declare_subscriber("cmd_vel", on_twist)
-    scans = session.declare_publisher("scan")
+    transport.subscriber("/cmd_vel", "geometry_msgs/msg/Twist", COMMAND_QOS, on_twist)
+    scans = transport.publisher("/scan", "sensor_msgs/msg/LaserScan", SENSOR_QOS)
     with tempfile.TemporaryDirectory() as tmp:
         program = Path(tmp) / "speed.grl"
         program.write_text(PROGRAM)
@@ -114,8 +175,7 @@ def main() -> None:
                 str(program),
                 "--robot",
                 "turtlebot",
-                "--connect",
-                ep,
+                *options,
                 "--hz",
                 str(HZ),
             ],
@@ -152,9 +212,14 @@ def main() -> None:
         finally:
             if bridge.poll() is None:
                 bridge.kill()
-    session.close()
+    for close in closers:
+        close()
     ms = np.array(latencies) * 1000.0
-    print(f"bridge at {HZ} Hz on loopback, {len(ms)} round trips of {k - 1000} scans published")
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(
+        f"bridge at {HZ} Hz on {middleware}, loopback, {len(ms)} round trips of "
+        f"{k - 1000} scans published"
+    )
     print(
         f"round trip scan -> cmd_vel: p50 {np.percentile(ms, 50):.1f} ms, "
         f"p99 {np.percentile(ms, 99):.1f} ms, max {ms.max():.1f} ms "
