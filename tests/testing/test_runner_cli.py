@@ -272,3 +272,18 @@ def test_a_noisy_run_depends_only_on_its_seed(tmp_path):
     path.write_text(NOISY.replace("(seconds 3)", "(seconds 3) (seed 1)"))
     seeded = read_test_file(str(path))
     assert run_test(seeded, seeded.tests[0]).trace == other.trace  # (seed N) as --seed N
+
+
+def test_plots_writes_the_picture_of_each_failing_run(tmp_path, capsys):
+    pytest.importorskip("matplotlib")  # the plot extra; the test extra has it
+    (tmp_path / "wall.test.grl").write_text(TESTS)
+    (tmp_path / "w.test.grl").write_text(
+        WORLD_TEST.replace("(> clearance 150)", "(> clearance 400)")
+    )
+    status, out, _ = grl_test(capsys, str(tmp_path), "--plots", str(tmp_path / "pictures"))
+    assert status == 1
+    written = sorted(p.name for p in (tmp_path / "pictures").iterdir())
+    assert written == ["w.test-laps.png", "wall.test-keeps-its-speed.png"]  # failures only
+    assert f"  picture: {tmp_path / 'pictures' / 'w.test-laps.png'}" in out.splitlines()
+    for name in written:
+        assert (tmp_path / "pictures" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
