@@ -72,7 +72,7 @@ def plan(files: list[str], keyword: str = "") -> tuple[list[Job], list[Result]]:
     return jobs, broken
 
 
-_files: dict[str, TestFile] = {}  # a worker reads each file once
+_files: dict[str, TestFile] = {}  # a run reads each file once (a worker: once per worker)
 
 
 def run_job(job: Job, options: Options) -> Result:
@@ -93,6 +93,7 @@ def run_jobs(
     """Run `jobs` in order (in `workers` processes when more than 1), calling `each` with
     every result as it is known, in order; `stop_at_failure` stops after the first
     failure (later results are not reported even if a worker had them)."""
+    _files.clear()  # read afresh: a file may have changed since an earlier run here
     results = []
     for result in _results(jobs, options, workers):
         results.append(result)
