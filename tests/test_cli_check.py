@@ -93,16 +93,23 @@ def test_an_unknown_name_suggests_the_close_one(tmp_path):
     )
 
 
+def first_error(tmp_path, text: str) -> tuple[str, str]:
+    """`grl check` of a file holding `text`, which must fail: (its path, the first line)."""
+    path = tmp_path / "prog.grl"
+    path.write_text(text)
+    r = check(path)
+    assert r.returncode == 1, r.stdout
+    return str(path), r.stderr.splitlines()[0]
+
+
 @pytest.mark.slow
 def test_a_misspelt_operator_suggests_the_close_one(tmp_path):
-    path = tmp_path / "op.grl"
-    path.write_text(
+    path, line = first_error(
+        tmp_path,
         "(define-input sonar (make-vector 16 3000.0))\n"
-        "(define-signal front (vector-min (vector-regoin sonar 7 3)))\n"
+        "(define-signal front (vector-min (vector-regoin sonar 7 3)))\n",
     )
-    r = check(path)
-    assert r.returncode == 1
-    assert r.stderr.splitlines()[0] == (
+    assert line == (
         f"{path}:2:34: error: unbound variable: vector-regoin (did you mean vector-region?)"
     )
 
@@ -118,20 +125,14 @@ SELF = (
     "body, col", [("(+ x 1)", 21), ("(+ (previous x 0) 1)", 31), ("(if #t x 0)", 25)]
 )
 def test_a_signal_that_reads_itself_is_told_so(tmp_path, body, col):
-    path = tmp_path / "self.grl"
-    path.write_text(f"(define-input y 0.0)\n(define-signal x {body})\n")
-    r = check(path)
-    assert r.returncode == 1
-    assert r.stderr.splitlines()[0] == f"{path}:2:{col}: error: define-signal x: {SELF}"
+    path, line = first_error(tmp_path, f"(define-input y 0.0)\n(define-signal x {body})\n")
+    assert line == f"{path}:2:{col}: error: define-signal x: {SELF}"
 
 
 @pytest.mark.slow
 def test_a_declared_signal_that_reads_itself_is_a_combinational_loop(tmp_path):
-    path = tmp_path / "loop.grl"
-    path.write_text("(define-signal x)\n(define-signal x (+ x 1))\n")
-    r = check(path)
-    assert r.returncode == 1
-    assert "combinational loop: x -> x" in r.stderr.splitlines()[0]
+    _, line = first_error(tmp_path, "(define-signal x)\n(define-signal x (+ x 1))\n")
+    assert "combinational loop: x -> x" in line
 
 
 @pytest.mark.slow
@@ -150,13 +151,8 @@ def test_the_feedback_the_message_suggests_runs(tmp_path):
 
 @pytest.mark.slow
 def test_another_unbound_name_in_a_definition_is_still_unbound(tmp_path):
-    path = tmp_path / "other.grl"
-    path.write_text("(define-signal front 1)\n(define-signal x (+ frnt 1))\n")
-    r = check(path)
-    assert r.returncode == 1
-    assert r.stderr.splitlines()[0] == (
-        f"{path}:2:21: error: unbound variable: frnt (did you mean front?)"
-    )
+    path, line = first_error(tmp_path, "(define-signal front 1)\n(define-signal x (+ frnt 1))\n")
+    assert line == f"{path}:2:21: error: unbound variable: frnt (did you mean front?)"
 
 
 def test_a_call_of_an_unknown_action_suggests_the_close_one(tmp_path):
