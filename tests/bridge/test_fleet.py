@@ -10,7 +10,9 @@ import re
 import time
 
 import pytest
-from bridge_helpers import STORE, endpoint
+from bridge_helpers import endpoint
+from test_bridge_robot import summary_number as number
+from test_bridge_robot import twist
 
 pytestmark = pytest.mark.slow  # processes and loopback sockets
 
@@ -34,24 +36,11 @@ def no_ros_environment(monkeypatch):
         monkeypatch.delenv(name, raising=False)
 
 
-def twist(translation: float, rotation: float = 0.0):
-    v3 = STORE.types["geometry_msgs/msg/Vector3"]
-    return STORE.types[TWIST](
-        linear=v3(x=translation, y=0.0, z=0.0), angular=v3(x=0.0, y=0.0, z=rotation)
-    )
-
-
 def robot_summary(stdout: str, name: str) -> str:
     """The summary lines under `name:` in grl robot --robots N's output."""
     m = re.search(rf"^{name}:\n((?:  .*\n?)+)", stdout, re.MULTILINE)
     assert m, stdout
     return m.group(1)
-
-
-def number(text: str, label: str) -> float:
-    m = re.search(rf"{label}: (-?[\d.]+)", text)
-    assert m, text
-    return float(m.group(1))
 
 
 def test_each_robots_scan_sees_the_others_and_each_obeys_and_times_out_on_its_own(grl, peer):
