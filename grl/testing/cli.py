@@ -72,10 +72,12 @@ def run(args: argparse.Namespace) -> int:
     from .session import find_files, plan, run_jobs
 
     paths = args.paths or ["."]
-    for out in (args.junit,):
+    for out in (args.junit, args.plots):  # checked before any test runs, as grl sim does
         folder = os.path.dirname(os.path.abspath(out)) if out else ""
         if out and not os.path.isdir(folder):
             return _usage(f"cannot write {out}: no folder {folder}")
+    if args.plots and os.path.exists(args.plots) and not os.path.isdir(args.plots):
+        return _usage(f"--plots {args.plots}: not a folder")
     try:
         files = find_files(paths)
     except GrlError as e:

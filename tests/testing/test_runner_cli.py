@@ -64,6 +64,13 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     (tmp_path / "test_wall.grl").write_text(TESTS)
     status, _, err = grl_test(capsys, str(tmp_path), "-k", "nothing like it")
     assert (status, err) == (2, "error: no test's name holds 'nothing like it'\n")
+    status, _, err = grl_test(capsys, str(tmp_path), "--plots", str(tmp_path / "a" / "b"))
+    assert (status, err) == (
+        2,
+        f"error: cannot write {tmp_path / 'a' / 'b'}: no folder {tmp_path / 'a'}\n",
+    )
+    status, _, err = grl_test(capsys, str(tmp_path), "--plots", str(tmp_path / "test_wall.grl"))
+    assert (status, err) == (2, f"error: --plots {tmp_path / 'test_wall.grl'}: not a folder\n")
     with pytest.raises(SystemExit) as stop:
         main(["test", "-j", "0"])
     assert stop.value.code == 2
