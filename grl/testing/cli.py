@@ -87,7 +87,9 @@ def run(args: argparse.Namespace) -> int:
         return _usage(f"no test files in {where} (test files are *.test.grl and test_*.grl)")
     jobs, broken = plan(files, args.keyword)
     if not jobs and not broken:
-        return _usage(f"no test's name holds {args.keyword!r}")
+        if args.keyword:
+            return _usage(f"no test's name holds {args.keyword!r}")
+        return _usage(f"no define-test in {', '.join(files)}")
     options = Options(seed=args.seed, plots=args.plots or None, keep_trace=False)
     for result in broken:
         print(text(result), flush=True)

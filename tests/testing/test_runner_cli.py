@@ -61,6 +61,9 @@ def test_usage_errors_exit_2(tmp_path, capsys):
         2,
         f"error: no test files in {tmp_path} (test files are *.test.grl and test_*.grl)\n",
     )
+    (tmp_path / "test_wall.grl").write_text("(define-signal x 1)\n")
+    status, _, err = grl_test(capsys, str(tmp_path))
+    assert (status, err) == (2, f"error: no define-test in {tmp_path / 'test_wall.grl'}\n")
     (tmp_path / "test_wall.grl").write_text(TESTS)
     status, _, err = grl_test(capsys, str(tmp_path), "-k", "nothing like it")
     assert (status, err) == (2, "error: no test's name holds 'nothing like it'\n")
