@@ -89,6 +89,7 @@ def test_the_repl_does_not_drive_a_robot_another_commander_drives(grl, peer, rep
         child.expect("grl>")
         child.send("(define-output base (rt-vector 0.5 0.0))\r")
         child.expect("error: cmd_vel: another commander already drives the robot: a publisher")
+        child.expect("grl>")  # the session goes on, without the robot
         child.sendeof()
         child.expect(pexpect.EOF)
         p.record("cmd_vel")
@@ -98,6 +99,7 @@ def test_the_repl_does_not_drive_a_robot_another_commander_drives(grl, peer, rep
         child.expect(r"the robot \(turtlebot\) is driven now")
         p.wait("cmd_vel", TWIST, lambda t: t.angular.z == 0.5)
         robot.wait_for("cmd_vel: a second commander: ", stderr=True)
+        child.expect("grl>")
         child.sendeof()
         child.expect(pexpect.EOF)
     assert robot.finish(interrupt=True) == 0
