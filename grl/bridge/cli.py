@@ -39,7 +39,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=WAIT,
         metavar="S",
-        help=f"wait at most this long for the robot (default {WAIT:g}; --seconds bounds it too)",
+        help=f"wait at most S seconds for the robot to be up (default {WAIT:g}; --seconds "
+        "bounds the wait too)",
     )
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument(
