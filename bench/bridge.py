@@ -98,11 +98,14 @@ def main() -> None:
     parser.add_argument("--fleet", action="store_true", help="how many robot/bridge pairs")
     parser.add_argument("--seconds", type=float, default=15.0, help="each fleet size's run")
     parser.add_argument("--max", type=int, default=12, help="the largest fleet tried")
+    parser.add_argument(
+        "--late-ms", type=float, default=10.0, help="the fleet's bound on lateness p99"
+    )
     args = parser.parse_args()
     if args.fleet:
         from bridge_fleet import fleet
 
-        fleet(args.middleware, args.seconds, args.max)
+        fleet(args.middleware, args.seconds, args.max, args.late_ms)
     else:
         round_trip(args.middleware)
 

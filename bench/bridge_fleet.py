@@ -4,9 +4,10 @@ on this machine with every bridge's cycle lateness p99 under 10 ms, on one middl
 For N = 1, 2, ...: `grl robot --robots N` in a world of its own (8 x 8 m, a grid of start
 poses 1.5 m apart) and N `grl bridge --namespace robotK` processes of a program that drives
 on its scan, each for the same seconds. A size passes when every bridge's summary says
-lateness p99 < 10 ms and at least 19.5 Hz, and each robot served at 19.5 Hz or more; the
-figure is the largest N that passes before the first that does not. The load average is
-printed beside each size: the machine may be shared.
+lateness p99 < 10 ms (--late-ms) and at least 19.5 Hz, and each robot served at 19.5 Hz or more. The
+sizes go up until two in a row fail (one failure may be a moment of someone else's load);
+the figure is the largest N that passed. The load average is printed beside each size:
+the machine may be shared.
 """
 
 from __future__ import annotations
@@ -100,19 +101,19 @@ def run(n: int, middleware: str, seconds: float, tmp: Path) -> tuple[list, list]
     return figures, rates
 
 
-def fleet(middleware: str, seconds: float, largest: int) -> None:
+def fleet(middleware: str, seconds: float, largest: int, late_ms: float = LATE_MS) -> None:
     with tempfile.TemporaryDirectory() as name:
         tmp = Path(name)
         world(tmp / "fleet.json")
         (tmp / "drive.grl").write_text(PROGRAM)
-        passed = 0
+        passed, failed = 0, 0
         for n in range(1, largest + 1):
             load = os.getloadavg()[0]
             started = time.monotonic()
             figures, rates = run(n, middleware, seconds, tmp)
             worst = max(p for p, _ in figures)
             slowest = min([hz for _, hz in figures] + rates)
-            ok = worst < LATE_MS and slowest >= RATE and len(rates) == n
+            ok = worst < late_ms and slowest >= RATE and len(rates) == n
             print(
                 f"{middleware}: {n} pair{'s' if n > 1 else ''}: bridges' lateness p99 worst "
                 f"{worst:.1f} ms, slowest {slowest:.1f} Hz (load average {load:.1f} before, "
@@ -120,10 +121,13 @@ def fleet(middleware: str, seconds: float, largest: int) -> None:
                 f"{'pass' if ok else 'fail'}",
                 flush=True,
             )
-            if not ok:
-                break
-            passed = n
+            if ok:
+                passed, failed = n, 0
+            else:
+                failed += 1
+                if failed == 2:
+                    break
         print(
             f"{middleware}: {passed} robot/bridge pairs at 20 Hz with lateness p99 < "
-            f"{LATE_MS:g} ms on {os.cpu_count()} cores"
+            f"{late_ms:g} ms on {os.cpu_count()} cores"
         )
