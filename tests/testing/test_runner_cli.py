@@ -265,10 +265,6 @@ NOISY = f"""
 """
 
 
-@pytest.mark.skipif(
-    not hasattr(__import__("grl.sim").sim, "noise_model"),
-    reason="the simulator's noise model (grl sim --noise) is not in this grl yet",
-)
 def test_a_noisy_run_depends_only_on_its_seed(tmp_path):
     path = tmp_path / "n.test.grl"
     path.write_text(NOISY)
