@@ -250,10 +250,8 @@ class World(Fixture):
 
 def _noise(test: TestSpec) -> object:
     """The noise model of `(noise ...)`, read as grl sim reads `--noise`."""
-    try:
-        from grl.sim import noise_model
-    except ImportError:
-        raise GrlError("noise: this grl's simulator has no noise model", test.noise_span) from None
+    from grl.sim import noise_model
+
     try:
         return noise_model(test.noise or "")
     except ValueError as e:
