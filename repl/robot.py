@@ -29,6 +29,7 @@ class RobotHost:
             listen=options.get("listen", ()),
             scout=options.get("scout", False),
             wait=write,
+            wait_s=options.get("wait"),  # then "no robot at ...": the session has none
             session=None,
             domain=options.get("domain", 0),
             namespace=options.get("namespace", "").strip("/"),

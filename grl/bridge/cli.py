@@ -34,14 +34,6 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     )
     _session_arguments(b, "connect")
     _commander_arguments(b)
-    b.add_argument(
-        "--wait",
-        type=float,
-        default=WAIT,
-        metavar="S",
-        help=f"wait at most S seconds for the robot to be up (default {WAIT:g}; --seconds "
-        "bounds the wait too)",
-    )
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
     b.add_argument(
         "--seconds",
@@ -116,6 +108,15 @@ def _status_argument(p: argparse.ArgumentParser) -> None:
 
 
 def _commander_arguments(p: argparse.ArgumentParser) -> None:
+    """--shared and --wait: a bridge's, in grl bridge and grl repl --robot."""
+    p.add_argument(
+        "--wait",
+        type=float,
+        default=None,
+        metavar="S",
+        help=f"wait at most S seconds for the robot to be up (default {WAIT:g}; in grl "
+        "bridge --seconds bounds the wait too)",
+    )
     p.add_argument(
         "--shared",
         action="store_true",
@@ -131,6 +132,8 @@ def robot_options(args: argparse.Namespace) -> dict | None:
             raise GrlError(
                 "--connect, --listen, --namespace, --scout and --shared need --robot PROFILE"
             )
+        if args.wait is not None:
+            raise GrlError("--wait needs --robot PROFILE")
         if args.middleware or args.domain is not None or args.node_name:
             raise GrlError("--middleware, --domain and --node-name need --robot PROFILE")
         return None
@@ -144,6 +147,7 @@ def robot_options(args: argparse.Namespace) -> dict | None:
         "namespace": args.namespace,
         "scout": args.scout,
         "shared": args.shared,
+        "wait": _wait(args),
     }
 
 
@@ -252,8 +256,7 @@ def _bridge(args: argparse.Namespace) -> int:
         raise GrlError(f"--hz must be positive, not {args.hz:g}")
     if args.seconds is not None and not args.seconds > 0:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
-    if not args.wait >= 0:
-        raise GrlError(f"--wait must be a number of seconds, 0 or more, not {args.wait:g}")
+    wait = _wait(args)
     shown = _status(args)
     profile = load_profile(args.robot)  # a bad profile stops here, before any network
     rt = Runtime(dt=1.0 / args.hz)
@@ -268,7 +271,7 @@ def _bridge(args: argparse.Namespace) -> int:
         namespace=args.namespace,
         hz=args.hz,
         scout=args.scout,
-        wait=args.wait if args.seconds is None else min(args.wait, args.seconds),
+        wait=wait if args.seconds is None else min(wait, args.seconds),
         shared=args.shared,
         report=shown.note,
         **ros,
@@ -304,6 +307,15 @@ def _bridge(args: argparse.Namespace) -> int:
     if observer is not None and args.record:
         print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
     return status
+
+
+def _wait(args: argparse.Namespace) -> float:
+    """--wait's seconds (WAIT unless given)."""
+    if args.wait is None:
+        return WAIT
+    if not args.wait >= 0:
+        raise GrlError(f"--wait must be a number of seconds, 0 or more, not {args.wait:g}")
+    return args.wait
 
 
 def _status(args: argparse.Namespace) -> Status:

@@ -75,6 +75,19 @@ def test_the_repl_refuses_two_hosts(grl):
     r = grl("repl", "--connect", endpoint())
     assert r.finish() == 1
     assert "need --robot PROFILE" in r.stderr
+    r = grl("repl", "--wait", "5")
+    assert r.finish() == 1
+    assert "error: --wait needs --robot PROFILE" in r.stderr
+
+
+def test_the_repl_waits_for_its_robot_a_bounded_time(repl):
+    ep = endpoint()  # nothing listens there
+    child = repl("--robot", "turtlebot", "--connect", ep, "--wait", "1", prompt=False)
+    child.expect(f"waiting for {ep} \\(is the robot or router up\\?, up to 1 s\\)")
+    child.expect(f"error: no robot at {ep}: is it up\\?")
+    child.expect("grl>")  # the session goes on without a robot
+    child.sendeof()
+    child.expect(pexpect.EOF)
 
 
 def test_the_repl_does_not_drive_a_robot_another_commander_drives(grl, peer, repl):
