@@ -330,6 +330,12 @@ def _csv(text: str) -> str:
 
 def _show(args: argparse.Namespace) -> int:
     rt = _load(args.file)
+    for path in args.then:  # redefinitions, as the REPL's ,load makes them
+        rt.load(path)
+    if args.why_full_relink:  # how the last load was linked (docs/signals.md)
+        step = rt.step_function
+        print("incremental" if step.incremental else f"full relink: {step.why_full_relink}")
+        return 0
     if args.dot:
         print(rt.dot(args.name or None))
     else:
@@ -484,6 +490,18 @@ def parser() -> argparse.ArgumentParser:
     w.add_argument("file")
     w.add_argument("name", nargs="?", default="", help="only this signal")
     w.add_argument("--dot", action="store_true", help="the signal network as DOT")
+    w.add_argument(
+        "--then",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="load FILE into the program afterwards (its redefinitions); repeatable",
+    )
+    w.add_argument(
+        "--why-full-relink",
+        action="store_true",
+        help="say whether the last load was relinked incrementally, and if not why",
+    )
     w.set_defaults(run=_show)
     e = sub.add_parser("repl", help="the live REPL: change a program while it runs")
     e.add_argument("file", nargs="?", default="", help="a program to load first")

@@ -11,12 +11,8 @@ function (rebuild.py).
 
 from __future__ import annotations
 
-import logging
-
 from . import certain
 from .network import Node
-
-log = logging.getLogger("grl.compiler")
 
 
 class Fallback(Exception):

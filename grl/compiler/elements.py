@@ -12,14 +12,8 @@ value as it does after a full relink. What the new code reads is linked like a
 definition: its new nodes are computed in the parts of its code that read them
 (parts.py), and what it reads of the rest must be computed every cycle whoever reads
 it (a named signal, an input, a constant, a clock, a state element), so that no other
-node moves. Whenever that is not certain this says so and the caller does the full
-link: an element new or gone, another kind or other parameters, registers that differ
-in number, initial value or type, a register of its own that starts or stops being
-loaded every cycle (read in more than one state), a node of the new code computed
-every cycle (an action's trigger-when), a new state element, an action whose motor
-vector changed, a
-read of another definition's unnamed node, a plan that starts to collect writes in
-`__w`, any error (the full link reports it with its usual message).
+node moves. Whenever that is not certain this raises Fallback (change.py) with the
+reason, and the caller does the full link; an error is the full link's to report.
 """
 
 from __future__ import annotations
@@ -29,26 +23,30 @@ import numpy as np
 from grl.signals.machine import Linking, MachineGroup, machine_of
 from grl.signals.signal import StateElement
 
-from .change import Redefined, typed
+from .change import Fallback, Redefined, typed
 from .network import GroupNode, Network, Node, in_order
 from .typecheck import LinkTyping
 
 
-def relink(linker, table, net: Network, names: list[str], ch) -> bool:
-    """Relink the elements `names` (redefined, all of one family) into `net`."""
+def relink(linker, table, net: Network, names: list[str], ch) -> None:
+    """Relink the elements `names` (redefined, all of one family) into `net`; a Fallback
+    if the full link must."""
     if len(net.machines) != 1:
-        return False
+        raise Fallback(f"the program has {len(net.machines)} families of elements")
     old = net.machines[0]
     known = set(old.names())
     news = {}
     for name in names:
         cell = table.cells[name]
-        if name not in known or cell.role != net.roles.get(name):
-            return False
+        if name not in known:
+            raise Fallback(f"{name} is a new action or plan")
+        if cell.role != net.roles.get(name):
+            raise Fallback(f"{name} changed its role")
         news[name] = machine_of(cell.definition)
     new = old.redefine(news, Linking(table, news, table.changed()))
     if new is None:
-        return False
+        # another kind or other parameters, or what the family's link checks anew
+        raise Fallback(f"{' and '.join(names)}: the family of elements must be linked anew")
     memo, owned = linker.memo, linker.owned
     shared = set(linker.shared)
     saved_owned = {name: owned.get(name, []) for name in names}
@@ -72,9 +70,7 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     ch.undo.append(undo)
     done = []
     for name in names:
-        regs = _pair(old.registers_of(name), new.registers_of(name), linker, mapped, keys)
-        if regs is None:
-            return False
+        regs = _pair(name, old.registers_of(name), new.registers_of(name), linker, mapped, keys)
         values += [(n, n.value) for n in regs]
         spans += [(n, n.span) for n in regs]
         for reg, n in zip(new.registers_of(name), regs):  # located as the full link does
@@ -88,8 +84,6 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     try:
         for r in done:
             kept = _same_behavior(linker, table, r)
-            if kept is None:
-                return False
             spans += [(n, n.span) for n, _ in r.respan]
             for n, span in r.respan:  # where the full link would say they are
                 n.span = span
@@ -105,8 +99,8 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
                     node = linker.resolve(sig)
                 finally:
                     linker.context.pop()
-                if isinstance(node, GroupNode):
-                    return False  # the full link says what is wrong
+                if isinstance(node, GroupNode):  # the full link says what is wrong
+                    raise Fallback(f"{r.name} reads a group as a value")
                 roots[r.name].append(node)
                 linker.resolve_pending()
     finally:
@@ -114,12 +108,11 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
     typing = LinkTyping(linker)
     for r in done:
         new.type_registers_of(r.name, typing)
-    if any(not _same(n.value, v) for n, v in values):
-        return False  # a let variable of another type: its slot's initial value changes
+    for n, v in values:  # a let variable of another type: its slot's initial value changes
+        if not _same(n.value, v):
+            raise Fallback(f"the register {n.label}'s initial value changed type")
     heads = [n for x in roots.values() for n in x]
     fresh = typed(linker, in_order(heads, lambda n: n.order == -1))
-    if fresh is None:
-        return False
     for r in done:
         new.check_of(r.name, typing)
     made = {id(n) for n in fresh}
@@ -131,18 +124,17 @@ def relink(linker, table, net: Network, names: list[str], ch) -> bool:
         reached = {id(n) for n in r.body}
         r.removed = [n for n in r.old_nodes if id(n) not in reached]
         if any(id(n) in linker.crossed for n in r.old_nodes):
-            return False  # another definition reads a node of its old code
+            raise Fallback(f"another definition reads a node of {r.name}'s old code")
         regs = {id(n) for n in r.registers}
         kept = [n for n in saved_owned[r.name] if id(n) not in old_ids and id(n) not in regs]
         owned[r.name] = [*r.registers, *kept, *(n for n in r.body if n.kind != "clock")]
         net.spans[r.name] = table.cells[r.name].defined_at
     if len(taken & made) != len(made) or len(taken) != sum(len(r.body) for r in done):
-        return False  # a node two of them read (a shared value): the full link
+        raise Fallback("two redefined elements read one node (a shared Scheme value)")
     _remove(net.nodes, [n for r in done for n in r.removed])
     net.nodes += fresh
     net.machines = [new]
     ch.elements = done
-    return True
 
 
 def _remove(nodes: list[Node], gone: list[Node]) -> None:
@@ -157,23 +149,25 @@ def _remove(nodes: list[Node], gone: list[Node]) -> None:
         del nodes[at]
 
 
-def _pair(olds: list, news: list, linker, mapped: list, keys: list) -> list[Node] | None:
-    """The old registers' nodes, each now also the node of the new register in its
-    place; None if they do not pair (number, kind, initial value)."""
+def _pair(name: str, olds: list, news: list, linker, mapped: list, keys: list) -> list[Node]:
+    """The old registers' nodes of element `name`, each now also the node of the new
+    register in its place; a Fallback if they do not pair (number, kind, initial value)."""
     if len(olds) != len(news):
-        return None
+        raise Fallback(f"{name} has {len(news)} registers, not {len(olds)}")
     memo = linker.memo
     out = []
     for o, n in zip(olds, news):
         node = memo.get(id(o))
         if not (isinstance(o, StateElement) and isinstance(n, StateElement)):
-            return None
+            raise Fallback(f"a register of {name} is not a state element")
         if node is None or node.kind != "state" or node.op != "register" or o is n:
-            return None
-        if n.state_kind != "register" or not _same(o.init, n.init) or id(n) in memo:
-            return None
+            raise Fallback(f"a register of {name} was not linked as one")
+        if n.state_kind != "register" or id(n) in memo:
+            raise Fallback(f"a register of {name} is now another kind of state element")
+        if not _same(o.init, n.init):
+            raise Fallback(f"a register of {name} has another initial value")
         if any(node is x for x in out):
-            return None
+            raise Fallback(f"two registers of {name} are one node")
         memo[id(n)] = node
         linker.keep.append(n)  # its id stays its own while the memo names it
         mapped.append(id(n))
@@ -192,17 +186,19 @@ def _same(a: object, b: object) -> bool:
     return type(a) is type(b) and a == b
 
 
-def _same_behavior(linker, table, r: Redefined) -> set[int] | None:
+def _same_behavior(linker, table, r: Redefined) -> set[int]:
     """The cell of an element that is also a signal (an action's behavior: its
     activation and motor vector) resolves as before, to the same nodes: their ids (the
-    old ones kept), or None."""
+    old ones kept), or a Fallback."""
     cell = table.cells[r.name]
     root = linker.memo.get(id(cell))
     d = cell.definition
     if not isinstance(d, MachineGroup):  # a plan: its cell is its trigger, a register kept
-        return set() if any(root is x for x in r.registers) else None
+        if any(root is x for x in r.registers):
+            return set()
+        raise Fallback(f"{r.name}'s cell is not its trigger")
     if not isinstance(root, GroupNode) or len(root.parts) != len(d.inputs):
-        return None
+        raise Fallback(f"{r.name}'s behavior has other parts")
     kept: set[int] = set()
     for part, sig in zip(root.parts, d.inputs):
         linker.context.append((r.name, cell.defined_at))
@@ -213,7 +209,7 @@ def _same_behavior(linker, table, r: Redefined) -> set[int] | None:
             linker.context.pop()
         pairs: dict[int, tuple[Node, Node]] = {}
         if not _same_tree(got, part, pairs):
-            return None
+            raise Fallback(f"{r.name}'s behavior (its motor vector) changed")
         for key in linker.recent:  # their signals read the old nodes
             hit = linker.memo.get(key)
             if hit is not None and id(hit) in pairs:

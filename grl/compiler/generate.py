@@ -67,6 +67,11 @@ class StepFunction:
         # the slots whose keys are new to the program, the others the same as the
         # previous step function's (a redefined plan's state: elements.py), or None
         self.renewed: list[int] | None = None
+        # made by the incremental path (rebuild.py) from the previous step function; if
+        # not, why a redefinition relinked everything (a Fallback's reason, set by the
+        # runtime; None for a program's first link)
+        self.incremental = False
+        self.why_full_relink: str | None = None
         self._where = where  # each function's first line, the Line of each line, its code
         self._line_nodes: dict[int, Node] | None = None
         self._signal_lines: dict[str, list[int]] | None = None

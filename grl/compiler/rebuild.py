@@ -3,10 +3,10 @@ relinked network made from the old one's, rebuilding only what the Change touche
 
 `regenerate` writes the lines of a redefinition's new nodes into the chunk that held
 the old root (an `if` statement's lines included, parts.py), a new definition's at the
-end of the last chunk, and a redefined element's code into its group (elements.py);
+end of the last chunk, and a redefined element's code into its group (regroup.py);
 assemble.py then compiles only the functions whose text changed. Whenever the result
-might differ from a full generation it says so (None) and the caller generates in
-full.
+might differ from a full generation it raises Fallback (change.py) and the caller
+generates in full.
 """
 
 from __future__ import annotations
@@ -20,78 +20,76 @@ from .network import Network, Node
 
 def regenerate(
     old: StepFunction, net: Network, change: Change, source_name: str = "program"
-) -> StepFunction | None:
-    """The step function of `net` from `old`'s, rebuilding what `change` touched; None if
-    it cannot (the caller generates in full)."""
-    try:
-        return _regenerate(old, net, change, source_name)
-    except Fallback:
-        return None
-
-
-def _regenerate(old: StepFunction, net: Network, change: Change, source_name: str):
+) -> StepFunction:
+    """The step function of `net` from `old`'s, rebuilding what `change` touched; a
+    Fallback if it cannot (the caller generates in full)."""
     prev = old.assembly
     if prev is None:
-        return None
+        raise Fallback("the step function was not made to be rebuilt")
     a = _copy_assembly(prev)
     dirty: set[int] = set()
     for root, fresh, removed in change.replaced:
         if root is None:  # a new definition
-            if not _add(a, fresh, dirty):
-                return None
-            continue
-        k = a.where.get(id(root))
-        if k is None:
-            return None
-        for n in removed:  # their lines leave their chunks
-            j = a.where.pop(id(n), None)
-            if j is not None:
-                own_chunk(a, j, dirty)
-                a.chunks[j].lines = [x for x in a.chunks[j].lines if x.node is not n]
-        own_chunk(a, k, dirty)
-        chunk = a.chunks[k]
-        at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
-        if at is None:
-            return None
-        end = at  # the root's last line: an `if` statement's lines are all the root's
-        while end + 1 < len(chunk.lines) and not chunk.lines[end + 1].splits():
-            end += 1
-        if any(x.node is not root for x in chunk.lines[at : end + 1]):
-            return None
-        placed = {id(x.node): (k, i) for i, x in enumerate(chunk.lines) if x.node is not None}
-        for n in [*fresh, root]:
-            for arg in n.args:  # what it reads is computed before it, as a plain local
-                if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
-                    continue
-                j = a.where.get(id(arg))
-                if j is None or j > k or (j == k and placed[id(arg)][1] > at):
-                    return None
-                if a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
-                    return None
-        lines = _lines(a, [*fresh, root])
-        if lines is None:
-            return None
-        chunk.lines = chunk.lines[:at] + lines + chunk.lines[end + 1 :]
-        for line in lines:
-            a.where[id(line.node)] = k
-            if line.local:
-                a.home[line.local] = k
+            _add(a, fresh, dirty)
+        else:
+            _replace(a, root, fresh, removed, dirty)
     for _, _, removed in change.replaced:
         for n in removed:
             a.home.pop(f"s{n.order}", None)
     groups: set[int] = set()
     renewed = regroup.regenerate(a, net, change, dirty, groups) if change.elements else []
     if not reimport(a, dirty, lambda j: own_chunk(a, j, dirty)):
-        return None
+        raise Fallback("a local another chunk reads is gone, or is computed after it")
     same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
     same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
     step = install(a, net, source_name, dirty, old.roots if same else None, groups)
     if renewed:
         step.renewed = renewed
+    step.incremental = True
     return step
 
 
-def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
+def _replace(a, root: Node, fresh: list[Node], removed: list[Node], dirty: set[int]) -> None:
+    """A redefinition's lines in place of the old root's (in the chunk that held it), the
+    lines of the nodes it no longer reads out of theirs."""
+    name = root.label
+    k = a.where.get(id(root))
+    if k is None:
+        raise Fallback(f"{name} had no line of its own")
+    for n in removed:  # their lines leave their chunks
+        j = a.where.pop(id(n), None)
+        if j is not None:
+            own_chunk(a, j, dirty)
+            a.chunks[j].lines = [x for x in a.chunks[j].lines if x.node is not n]
+    own_chunk(a, k, dirty)
+    chunk = a.chunks[k]
+    at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
+    if at is None:
+        raise Fallback(f"{name}'s line is not in its chunk")
+    end = at  # the root's last line: an `if` statement's lines are all the root's
+    while end + 1 < len(chunk.lines) and not chunk.lines[end + 1].splits():
+        end += 1
+    if any(x.node is not root for x in chunk.lines[at : end + 1]):
+        raise Fallback(f"{name}'s if statement holds another definition's lines")
+    placed = {id(x.node): (k, i) for i, x in enumerate(chunk.lines) if x.node is not None}
+    for n in [*fresh, root]:
+        for arg in n.args:  # what it reads is computed before it, as a plain local
+            if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
+                continue
+            j = a.where.get(id(arg))
+            if j is None or j > k or (j == k and placed[id(arg)][1] > at):
+                raise Fallback(f"{name} now reads {arg.label}, computed after it")
+            if a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
+                raise Fallback(f"{name} now reads {arg.label}, not a local of every cycle")
+    lines = _lines(a, [*fresh, root])
+    chunk.lines = chunk.lines[:at] + lines + chunk.lines[end + 1 :]
+    for line in lines:
+        a.where[id(line.node)] = k
+        if line.local:
+            a.home[line.local] = k
+
+
+def _add(a, fresh: list[Node], dirty: set[int]) -> None:
     """The lines of a new definition at the end of the last chunk (or of a new one), its
     value returned from there."""
     root = fresh[-1]
@@ -107,12 +105,10 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
                 continue
             j = a.where.get(id(arg))
             if j is None or a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
-                return False
+                raise Fallback(
+                    f"the new {root.label} reads {arg.label}, not a local of every cycle"
+                )
     lines = _lines(a, fresh)
-    if lines is None:
-        return False
-    if a.code[id(root)] != f"s{root.order}":
-        return False
     a.chunks[k].lines = a.chunks[k].lines + lines
     for line in lines:
         a.where[id(line.node)] = k
@@ -129,12 +125,11 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> bool:
         a.values.append((-1, len(a.tail_values) - 1))
     a.roots_template[root.label] = len(a.values) - 1
     a.root_ids = None
-    return True
 
 
-def _lines(a, nodes: list[Node]) -> list[Line] | None:
+def _lines(a, nodes: list[Node]) -> list[Line]:
     """The lines of one definition's `nodes` (its root last), generated as the full
-    generation does (folds, `if` statements); None if the root has no line."""
+    generation does (folds, `if` statements); a Fallback if the root has no line."""
     root = nodes[-1]
     mini = Network()
     mini.nodes = nodes
@@ -143,7 +138,7 @@ def _lines(a, nodes: list[Node]) -> list[Line] | None:
     folds = folding.folds(mini)
     lines, _ = body_lines(nodes, a.code, a.ns, no_slot, a.state["state_slot"], folds, placed, arms)
     if not lines or lines[-1].node is not root or a.code[id(root)] != f"s{root.order}":
-        return None
+        raise Fallback(f"{root.label} has no line of its own (a constant or an alias)")
     return lines
 
 

@@ -23,7 +23,8 @@ from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 
 from grl.compiler.generate import StepFunction, generate
-from grl.compiler.incremental import Change, Linker, relink
+from grl.compiler.change import Change, Fallback
+from grl.compiler.incremental import Linker, relink
 from grl.compiler.rebuild import regenerate
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.runtime.bindings import check_bindings
@@ -163,19 +164,20 @@ class Runtime:
             return self._relink_unpaused()
 
     def _relink_unpaused(self) -> tuple[StepFunction, Change | None, Linker]:
-        inc = relink(self._linker, self.table)
-        if inc is not None:
-            net, change = inc
+        try:
+            net, change = relink(self._linker, self.table)
             try:
-                step = regenerate(self._step, net, change)
+                return regenerate(self._step, net, change), change, self._linker
             except BaseException:
                 change.rollback()
                 raise
-            if step is not None:
-                return step, change, self._linker
-            change.rollback()
+        except Fallback as e:  # the full work; why, for grl show --why-full-relink
+            why = e.reason
+            log.debug("full relink: %s", why)
         linker = Linker(self.table, self.clocks)
-        return generate(linker.link()), None, linker
+        step = generate(linker.link())
+        step.why_full_relink = why
+        return step, None, linker
 
     def _link(
         self,

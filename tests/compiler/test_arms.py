@@ -9,10 +9,10 @@ from __future__ import annotations
 import random
 
 import pytest
+from redefining import made_incrementally, refuse
 
 import grl.compiler.assemble as assemble
 import grl.compiler.parts as parts
-import grl.compiler.rebuild as rebuild
 import grl.runtime.runtime as runtime_module
 from grl import Runtime
 from grl.errors import RunError
@@ -374,9 +374,7 @@ def test_redefinitions_with_arms_against_the_full_relink(monkeypatch):
         "(define-signal s4 (+ inner 1.0))",  # reads what was computed in s3's arm only
         "(define-signal s3 (if (> x 1.0) 2.0 (- y 1.0)))",
     ]
-    taken = []
-    real = rebuild._regenerate
-    monkeypatch.setattr(rebuild, "_regenerate", lambda *a: taken.append(real(*a)) or taken[-1])
+    taken = made_incrementally(monkeypatch)
 
     def run() -> list:
         rt = Runtime()
@@ -392,9 +390,18 @@ def test_redefinitions_with_arms_against_the_full_relink(monkeypatch):
         return out
 
     got = run()
-    assert [step is not None for step in taken] == [True, True, True, True, False, True, False]
+    assert taken[1:] == [  # each redefinition's step function: incremental, or why not
+        True,
+        True,
+        True,
+        True,
+        "the new s2 reads (vector-ref ...) in s1, not a local of every cycle",
+        True,
+        "the new s4 reads (* ...) in s3, not a local of every cycle",
+        "another definition reads s3's nodes through a Scheme value",
+    ]
     with monkeypatch.context() as m:
-        m.setattr(runtime_module, "relink", lambda linker, table: None)
+        m.setattr(runtime_module, "relink", refuse)
         want = run()
     assert got == want
 

@@ -8,10 +8,9 @@ import math
 
 import numpy as np
 import pytest
+from redefining import Taken, full_only, made_incrementally
 
 import grl.compiler.assemble as assemble
-import grl.compiler.rebuild as rebuild
-import grl.runtime.runtime as runtime_module
 from grl import Runtime
 from grl.errors import CycleError, GrlError, LinkError, RunError
 
@@ -24,10 +23,6 @@ def chunks(monkeypatch, taken):
     monkeypatch.setattr(assemble, "CHUNK", 3)
     monkeypatch.setattr(assemble, "ECHUNK", 12)
     return taken
-
-
-def full_only(monkeypatch) -> None:
-    monkeypatch.setattr(runtime_module, "relink", lambda linker, table: None)
 
 
 def same(x, y) -> bool:
@@ -518,16 +513,7 @@ def test_an_action_redefined_while_it_runs_is_incremental(monkeypatch, chunks):
 @pytest.fixture
 def taken(monkeypatch):
     """The count of redefinitions that took the incremental path, chunks as they are."""
-    count = {"incremental": 0}
-    real = rebuild._regenerate
-
-    def spy(*args):
-        step = real(*args)
-        count["incremental"] += step is not None
-        return step
-
-    monkeypatch.setattr(rebuild, "_regenerate", spy)
-    return count
+    return Taken(made_incrementally(monkeypatch))
 
 
 def test_without_chunks_a_redefined_plan_is_the_full_relink(monkeypatch, taken):

@@ -104,12 +104,18 @@ def test_state_whose_shape_changed_starts_from_its_initial_value():
     assert rt.value("p").tolist() == [7, 7]
 
 
+def _refuse(linker, table):
+    from grl.compiler.change import Fallback
+
+    raise Fallback("full relinks only")
+
+
 @pytest.mark.parametrize("full", [False, True])
 def test_a_state_element_holding_another_type_than_its_initial_value_keeps_it(monkeypatch, full):
     import grl.runtime.runtime as runtime_module
 
     if full:  # the same through the full relink as through the incremental one
-        monkeypatch.setattr(runtime_module, "relink", lambda linker, table: None)
+        monkeypatch.setattr(runtime_module, "relink", _refuse)
     rt = Runtime()
     rt.eval(
         "(define-input c #f)\n(define-signal z (when c 2.0))\n(define-signal pv (previous z 0.0))"
