@@ -130,15 +130,20 @@ class Status:
 
 
 class Stop(threading.Event):
-    """Set by the first Ctrl-C or SIGTERM; `by` names the signal ("" until then)."""
+    """Set by the first Ctrl-C, SIGTERM or SIGHUP; `by` names the signal ("" until then)."""
 
     by = ""
 
 
+_SIGNAL_WORDS = {signal.SIGINT: "Ctrl-C (SIGINT)"}
+if hasattr(signal, "SIGHUP"):
+    _SIGNAL_WORDS[signal.SIGHUP] = "SIGHUP (the terminal closed)"
+
+
 @contextmanager
 def stopping() -> Iterator[Stop]:
-    """A Stop set by the first Ctrl-C (SIGINT) or SIGTERM, so a long run ends at a cycle
-    boundary and its host can still say what ran; the second Ctrl-C interrupts at once
+    """A Stop set by the first Ctrl-C (SIGINT), SIGTERM or SIGHUP, so a long run ends at a
+    cycle boundary and its host can still say what ran; the second Ctrl-C interrupts at once
     (KeyboardInterrupt). Off the main thread, where no handler can be installed, the
     Stop is never set and Ctrl-C interrupts as it always does."""
     stop = Stop()
@@ -149,10 +154,15 @@ def stopping() -> Iterator[Stop]:
     def handler(signum, frame) -> None:
         if stop.is_set() and signum == signal.SIGINT:
             raise KeyboardInterrupt
-        stop.by = stop.by or ("Ctrl-C (SIGINT)" if signum == signal.SIGINT else "SIGTERM")
+        stop.by = stop.by or _SIGNAL_WORDS.get(signum, signal.Signals(signum).name)
         stop.set()
 
-    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    # SIGHUP (the terminal or the ssh session closed) ends a run the same way, unless it
+    # is ignored already (under nohup the run must go on)
+    wanted = [signal.SIGINT, signal.SIGTERM]
+    if hasattr(signal, "SIGHUP") and signal.getsignal(signal.SIGHUP) is not signal.SIG_IGN:
+        wanted.append(signal.SIGHUP)
+    old = {s: signal.signal(s, handler) for s in wanted}
     try:
         yield stop
     finally:

@@ -59,7 +59,9 @@ def wait_for_cycles(seconds: float) -> None:
     time.sleep(seconds)  # the run goes on meanwhile; what it did is read from the file
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+@pytest.mark.parametrize(
+    "signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=["SIGINT", "SIGTERM", "SIGHUP"]
+)
 def test_a_signal_to_the_bridge_and_the_robot_finishes_both_recordings(group, tmp_path, signum):
     ep = f"tcp/127.0.0.1:{free_port()}"
     robot_file, bridge_file = tmp_path / "robot.mcap", tmp_path / "bridge.mcap"
@@ -81,7 +83,9 @@ def test_a_signal_to_the_bridge_and_the_robot_finishes_both_recordings(group, tm
     assert complete(robot_file, program=None) == served + 1  # and the sensors before the first
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+@pytest.mark.parametrize(
+    "signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=["SIGINT", "SIGTERM", "SIGHUP"]
+)
 def test_a_signal_to_the_simulator_finishes_its_recording(group, tmp_path, signum):
     path = tmp_path / "run.mcap"
     sim = group(
