@@ -4,20 +4,12 @@ non-finite motor command on the simulator stopping the robot."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 WANDER = str(EXAMPLES / "wander.grl")
-
-
-def grl(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, cwd=cwd, timeout=120
-    )
 
 
 @pytest.mark.parametrize(
@@ -48,24 +40,24 @@ def grl(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
         (["repl", "--hz", "0"], "argument --hz: must be a finite number above zero, not 0"),
     ],
 )
-def test_bad_numbers_are_usage_errors(args, message):
-    r = grl(*args)
+def test_bad_numbers_are_usage_errors(grl_cli, args, message):
+    r = grl_cli(*args)
     assert r.returncode == 2
     assert message in r.stderr
     assert "Traceback" not in r.stderr and r.stderr.strip().splitlines()[-1].startswith("grl")
 
 
 @pytest.mark.parametrize("option", ["--plot", "--record"])
-def test_output_files_in_a_missing_folder_are_refused_before_the_run(tmp_path, option):
+def test_output_files_in_a_missing_folder_are_refused_before_the_run(grl_cli, tmp_path, option):
     target = tmp_path / "missing" / "out.file"
-    r = grl("sim", WANDER, "--seconds", "600", option, str(target))
+    r = grl_cli("sim", WANDER, "--seconds", "600", option, str(target))
     assert r.returncode == 2
     assert f"cannot write {target}: no folder {target.parent}" in r.stderr
     assert "simulated" not in r.stdout  # nothing ran
 
 
-def test_run_with_zero_cycles_runs_none():
-    r = grl("run", WANDER, "--cycles", "0", "--trace", "base")
+def test_run_with_zero_cycles_runs_none(grl_cli):
+    r = grl_cli("run", WANDER, "--cycles", "0", "--trace", "base")
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines() == ["cycle,time,base"]
 
@@ -78,32 +70,32 @@ def test_run_with_zero_cycles_runs_none():
         (b'(define-signal a 1)\n  (define-signal b "\xe9")', ":2:21: syntax error: "),
     ],
 )
-def test_a_non_utf8_file_is_one_line_and_exit_1(tmp_path, command, data, where):
+def test_a_non_utf8_file_is_one_line_and_exit_1(grl_cli, tmp_path, command, data, where):
     path = tmp_path / "binary.grl"
     path.write_bytes(data)
-    r = grl(command, str(path))
+    r = grl_cli(command, str(path))
     assert r.returncode == 1
     assert r.stderr.splitlines()[0].startswith(f"{path}{where}{path} is not UTF-8 text: byte 0x")
     assert "Traceback" not in r.stderr
 
 
 @pytest.mark.parametrize("command", ["run", "check", "sim"])
-def test_exit_gives_the_programs_status(tmp_path, command):
+def test_exit_gives_the_programs_status(grl_cli, tmp_path, command):
     path = tmp_path / "quit.grl"
     path.write_text("(define-output base (rt-vector 0.0 0.0))\n(exit 4)\n")
-    r = grl(command, str(path))
+    r = grl_cli(command, str(path))
     assert r.returncode == 4, r.stderr
     assert r.stderr == ""
 
 
-def test_a_nan_motor_command_stops_the_simulated_robot(tmp_path):
+def test_a_nan_motor_command_stops_the_simulated_robot(grl_cli, tmp_path):
     path = tmp_path / "nan.grl"
     path.write_text(
         "(define-input odometer 0.0)\n"
         "(define-signal turn (if (> odometer 500) (* 0.0 +inf.0) 0.0))\n"
         "(define-output base (rt-vector turn 300.0))\n"
     )
-    r = grl("sim", str(path), "--seconds", "30")
+    r = grl_cli("sim", str(path), "--seconds", "30")
     assert r.returncode == 1
     assert "distance driven: 510 mm" in r.stdout  # it stopped where the fault came
     assert "stopped: the cycle failed and the robot was given the zero command" in r.stdout

@@ -3,21 +3,13 @@
 from __future__ import annotations
 
 import csv
-import subprocess
-import sys
 from pathlib import Path
 
 EXAMPLES = Path(__file__).resolve().parent.parent.parent / "examples"
 
 
-def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=300
-    )
-
-
-def test_sim_prints_a_summary_with_collisions():
-    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--seconds", "30")
+def test_sim_prints_a_summary_with_collisions(grl_cli):
+    r = grl_cli("sim", str(EXAMPLES / "obstacle.grl"), "--seconds", "30")
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[0] == "simulated 600 cycles (30.00 s) in world arena"
@@ -29,9 +21,9 @@ def test_sim_prints_a_summary_with_collisions():
     assert sum(int(v.rstrip("%")) for v in shares.values()) in (99, 100, 101)
 
 
-def test_sim_writes_a_png(tmp_path):
+def test_sim_writes_a_png(grl_cli, tmp_path):
     out = tmp_path / "run.png"
-    r = grl(
+    r = grl_cli(
         "sim",
         str(EXAMPLES / "obstacle.grl"),
         "--cycles",
@@ -48,14 +40,14 @@ def test_sim_writes_a_png(tmp_path):
     assert f"picture: {out}" in r.stdout
 
 
-def test_a_recorded_run_replays_to_the_same_trace(tmp_path):
+def test_a_recorded_run_replays_to_the_same_trace(grl_cli, tmp_path):
     rec = tmp_path / "rec.csv"
-    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--cycles", "80", "--record", str(rec))
+    r = grl_cli("sim", str(EXAMPLES / "obstacle.grl"), "--cycles", "80", "--record", str(rec))
     assert r.returncode == 0, r.stderr
     with rec.open() as f:
         rows = list(csv.reader(f))
     assert rows[0] == ["cycle", "time", "sonar"] and len(rows) == 81
-    replay = grl(
+    replay = grl_cli(
         "run", str(EXAMPLES / "obstacle.grl"), "--inputs", str(rec), "--trace", "front,blocked?"
     )
     assert replay.returncode == 0, replay.stderr
@@ -68,7 +60,7 @@ def test_a_recorded_run_replays_to_the_same_trace(tmp_path):
         assert out_row[1] == rec_row[1]  # the recording's own dt (0.05) is used
 
 
-def test_sim_errors_are_one_clear_line():
-    r = grl("sim", str(EXAMPLES / "obstacle.grl"), "--world", "moon")
+def test_sim_errors_are_one_clear_line(grl_cli):
+    r = grl_cli("sim", str(EXAMPLES / "obstacle.grl"), "--world", "moon")
     assert r.returncode == 1
     assert "no world 'moon'" in r.stderr and "Traceback" not in r.stderr
