@@ -33,14 +33,13 @@ import pytest  # noqa: E402
 SLOW_MODULES = frozenset(
     f"tests/{name}.py"
     for name in """
-    behaviors/test_behaviors_subsumption behaviors/test_behaviors_traces
     bridge/test_bridge_embedding bridge/test_bridge_observe bridge/test_bridge_profiles
     bridge/test_bridge_repl bridge/test_bridge_robot bridge/test_bridge_wire
     fuzz/test_fuzz_runtime fuzz/test_fuzz_harness
     kernel/test_install kernel/test_kernel kernel/test_magic kernel/test_notebook
     observe/test_observe_live observe/test_observe_record observe/test_observe_replay
-    plans/test_plans_host repl/test_repl_safe repl/test_repl_script repl/test_repl_terminal
-    test_cli_check test_cli_first_hour test_docs test_examples_cli
+    repl/test_repl_safe repl/test_repl_script repl/test_repl_terminal
+    test_cli_check test_docs test_examples_cli
     """.split()
 )
 

@@ -4,8 +4,6 @@ run-time errors without Python class names."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import grl
@@ -14,20 +12,14 @@ EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 WANDER = str(EXAMPLES / "wander.grl")
 
 
-def grl_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=120
-    )
-
-
-def test_version():
+def test_version(grl_cli):
     r = grl_cli("--version")
     assert r.returncode == 0
     assert r.stdout.strip() == f"grl {grl.__version__}"
     assert grl.__version__[0].isdigit()
 
 
-def test_run_of_a_file_without_signals_says_so(tmp_path):
+def test_run_of_a_file_without_signals_says_so(grl_cli, tmp_path):
     path = tmp_path / "plain.scm"
     path.write_text("(define (f x) (* x 2))\n")
     r = grl_cli("run", str(path))
@@ -39,7 +31,7 @@ def test_run_of_a_file_without_signals_says_so(tmp_path):
     assert r.stdout == ""
 
 
-def test_sim_trace_without_a_picture_is_csv_on_stdout_and_the_summary_on_stderr():
+def test_sim_trace_without_a_picture_is_csv_on_stdout_and_the_summary_on_stderr(grl_cli):
     r = grl_cli("sim", WANDER, "--seconds", "1", "--trace", "front,base")
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
@@ -50,7 +42,7 @@ def test_sim_trace_without_a_picture_is_csv_on_stdout_and_the_summary_on_stderr(
     assert "simulated 20 cycles (1.00 s)" in r.stderr
 
 
-def test_sim_csv_writes_the_trace_to_a_file(tmp_path):
+def test_sim_csv_writes_the_trace_to_a_file(grl_cli, tmp_path):
     out = tmp_path / "trace.csv"
     r = grl_cli("sim", WANDER, "--seconds", "1", "--trace", "front", "--csv", str(out))
     assert r.returncode == 0, r.stderr
@@ -59,13 +51,13 @@ def test_sim_csv_writes_the_trace_to_a_file(tmp_path):
     assert rows[0] == "cycle,time,front" and len(rows) == 21
 
 
-def test_no_progress_frames_when_stderr_is_not_a_terminal():
+def test_no_progress_frames_when_stderr_is_not_a_terminal(grl_cli):
     r = grl_cli("sim", str(EXAMPLES / "wall-follow.grl"), "--world", "corridor", "--seconds", "200")
     assert r.returncode == 0
     assert "\r" not in r.stderr and r.stderr == ""
 
 
-def test_a_run_time_error_has_no_python_class_name(tmp_path):
+def test_a_run_time_error_has_no_python_class_name(grl_cli, tmp_path):
     path = tmp_path / "oops.grl"
     path.write_text(
         "(define-input i 0)\n(define-signal v (vector 1 2))\n"

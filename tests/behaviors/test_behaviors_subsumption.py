@@ -12,9 +12,6 @@ cycle by cycle while the inputs switch which behavior is in control.
     7      3000   #f     3000   wander
 """
 
-import subprocess
-import sys
-
 import pytest
 
 from grl import Runtime
@@ -98,7 +95,7 @@ def _active(a) -> bool:
     return a is True or (type(a) is not bool and a > 0)
 
 
-def test_stack_through_grl_run_trace(tmp_path):
+def test_stack_through_grl_run_trace(grl_cli, tmp_path):
     # the inputs are a schedule indexed by cycle, so the program runs on its own
     fronts = " ".join(str(f) for (f, _, _), _ in SCHEDULE)
     stucks = " ".join("#t" if s else "#f" for (_, s, _), _ in SCHEDULE)
@@ -112,22 +109,9 @@ def test_stack_through_grl_run_trace(tmp_path):
         + stack_source("behavior-or")
         + "(define-output base (motor-vector drive))\n"
     )
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "grl",
-            "run",
-            str(program),
-            "--cycles",
-            str(len(SCHEDULE)),
-            "--trace",
-            "base,front",
-        ],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.splitlines()
+    ran = grl_cli("run", str(program), "--cycles", str(len(SCHEDULE)), "--trace", "base,front")
+    assert ran.returncode == 0, ran.stderr
+    out = ran.stdout.splitlines()
     assert out[0] == "cycle,time,base,front"
     rows = [line.split(",") for line in out[1:]]
     assert [r[0] for r in rows] == [str(i) for i in range(len(SCHEDULE))]

@@ -2,9 +2,6 @@
 test_behaviors_operators.py in one program whose inputs are a schedule indexed by
 `cycle`, so each cycle is one row of the table (the inputs a1, a2, a3 of that row)."""
 
-import subprocess
-import sys
-
 from test_behaviors_operators import CASES
 
 EXPRS = sorted({expr for expr, _, _ in CASES})
@@ -15,7 +12,7 @@ def scheme(x) -> str:
     return ("#t" if x else "#f") if type(x) is bool else repr(float(x))
 
 
-def test_every_operator_case_in_one_trace(tmp_path):
+def test_every_operator_case_in_one_trace(grl_cli, tmp_path):
     columns = list(zip(*ROWS))
     lines = [
         f"(define-signal {name} (vector-ref #({' '.join(scheme(x) for x in col)}) cycle))"
@@ -30,22 +27,9 @@ def test_every_operator_case_in_one_trace(tmp_path):
     program = tmp_path / "operators.grl"
     program.write_text("\n" + "\n".join(lines) + "\n")
     names = [f"r{k}" for k in range(len(EXPRS))]
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "grl",
-            "run",
-            str(program),
-            "--cycles",
-            str(len(ROWS)),
-            "--trace",
-            ",".join(names),
-        ],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.splitlines()
+    ran = grl_cli("run", str(program), "--cycles", str(len(ROWS)), "--trace", ",".join(names))
+    assert ran.returncode == 0, ran.stderr
+    out = ran.stdout.splitlines()
     assert out[0] == "cycle,time," + ",".join(names)
     trace = [line.split(",") for line in out[1:]]
     assert len(trace) == len(ROWS)

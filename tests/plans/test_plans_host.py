@@ -4,9 +4,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
 from plans_helpers import F, T, run, steps
 
@@ -147,13 +144,7 @@ def test_plan_states_are_generated_into_the_step_function():
     assert "p: setting r (line 4)" in src
 
 
-def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=120
-    )
-
-
-def test_grl_run_traces_the_worked_example(tmp_path):
+def test_grl_run_traces_the_worked_example(grl_cli, tmp_path):
     src = tmp_path / "example.grl"
     src.write_text("""
 (define-register r 0)
@@ -162,7 +153,7 @@ def test_grl_run_traces_the_worked_example(tmp_path):
 (define-signal ra (running? a))
 (start (p))
 """)
-    r = grl("run", str(src), "--cycles", "5", "--trace", "p,ra,r")
+    r = grl_cli("run", str(src), "--cycles", "5", "--trace", "p,ra,r")
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines() == [
         "cycle,time,p,ra,r",
@@ -174,10 +165,10 @@ def test_grl_run_traces_the_worked_example(tmp_path):
     ]
 
 
-def test_grl_check_reports_a_recursive_plan_with_its_location(tmp_path):
+def test_grl_check_reports_a_recursive_plan_with_its_location(grl_cli, tmp_path):
     src = tmp_path / "loop.grl"
     src.write_text("\n(define-plan (p) (q))\n(define-plan (q)\n  (p))\n")
-    r = grl("check", str(src))
+    r = grl_cli("check", str(src))
     assert r.returncode != 0
     assert f"{src}:4:3" in r.stderr
     assert "q -> p -> q" in r.stderr
