@@ -1,10 +1,22 @@
-"""The kinds of channel and how each turns a cycle's payload into a message.
+"""The kinds of channel: one entry per kind in CHANNELS, the only place a kind is defined.
+
+An entry (`ChannelKind`) holds everything about its kind:
+
+- `make(topic, spec, context)`: its foxglove channel in a foxglove Context (`spec`: what
+  the channel was opened with, a value channel's JSON schema; None for most kinds);
+- `encode(payload)`: the message of one payload (bytes, or a foxglove message object);
+- `bytes`: its messages are bytes (the recording's writer logs them through the SDK's
+  raw log, skipping the checks of Channel.log; writer.py);
+- `of_spec(spec)`: instead of `encode`, for a kind whose messages depend on the spec
+  the channel was opened with: the `encode` of one such channel (the value kind's).
 
 A payload is plain data gathered in the control loop (numbers, arrays, the value of a
 signal); making the message from it (JSON text, a foxglove protobuf) is done here,
 by the live server in the loop's process for the channels a viewer subscribed, and by
 the recording's writer process for the file (grl/observe/writer.py), so that encoding
-a cycle never costs the control loop more than gathering it.
+a cycle never costs the control loop more than gathering it. observer.py, sinks.py and
+writer.py look a kind up here, so adding a kind is `add(ChannelKind(...))`
+(docs/observe.md, "Adding a channel kind").
 
   kind     payload                                     message
   value    (cycle, time, value as Runtime.sampler reads it)   JSON {"cycle","time","value"}
@@ -26,7 +38,9 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import NamedTuple
 
 import numpy as np
 
@@ -38,72 +52,180 @@ _FRAME = FRAME.encode()
 CYCLE = 0  # the head of a cycle's record (a channel's own messages start with its id)
 
 
+class ChannelKind(NamedTuple):
+    """One kind of channel: its name, its foxglove channel, and its messages."""
+
+    name: str
+    make: Callable[[str, object, object], object]
+    encode: Callable[[tuple], object] | None
+    bytes: bool
+    of_spec: Callable[[object], Callable[[tuple], object]] | None = None
+
+
+CHANNELS: dict[str, ChannelKind] = {}
+"""The channel kinds by name, in the order they were added."""
+
+
+def add(kind: ChannelKind) -> ChannelKind:
+    """Add `kind` to the table (a name already there is refused)."""
+    if kind.name in CHANNELS:
+        raise ValueError(f"channel kind {kind.name} is already defined")
+    if (kind.encode is None) == (kind.of_spec is None):
+        raise ValueError(f"channel kind {kind.name}: give one of encode and of_spec")
+    CHANNELS[kind.name] = kind
+    return kind
+
+
+def remove(name: str) -> None:
+    """Take the kind `name` out of the table."""
+    del CHANNELS[name]
+
+
+@contextmanager
+def added(kind: ChannelKind) -> Iterator[ChannelKind]:
+    """`with added(kind): ...`: the table with `kind`, as it was after."""
+    add(kind)
+    try:
+        yield kind
+    finally:
+        remove(kind.name)
+
+
+def kind_of(name: str) -> ChannelKind:
+    try:
+        return CHANNELS[name]
+    except KeyError:
+        raise ValueError(f"no channel kind {name!r}") from None
+
+
 def make_channel(kind: str, topic: str, spec: object, context):
     """A channel of this kind in a foxglove context (`spec`: a value channel's schema)."""
-    import foxglove
-    from foxglove import channels
-    from foxglove import messages as m
-
-    if kind == "value":
-        return foxglove.Channel(
-            topic, schema=spec, context=context, metadata={"signal": topic.rsplit("/", 1)[-1]}
-        )
-    if kind == "plans":
-        return foxglove.Channel(topic, schema=PLANS_SCHEMA, context=context)
-    if kind in ("pose", "scan"):  # encoded here (protobuf.py): a channel of bytes
-        message = m.PoseInFrame if kind == "pose" else m.LaserScan
-        return foxglove.Channel(
-            topic, schema=message.get_schema(), message_encoding="protobuf", context=context
-        )
-    cls = {"log": channels.LogChannel, "scene": channels.SceneUpdateChannel}[kind]
-    return cls(topic, context=context)
+    return kind_of(kind).make(topic, spec, context)
 
 
 def encode(kind: str, payload: tuple) -> object:
     """The message of one payload (a value channel's: `encoder`, which knows its schema)."""
-    if kind == "pose":
-        t, x, y, heading = payload
-        return protobuf.pose_in_frame(_FRAME, t, x / 1000, y / 1000, heading)
-    if kind == "scan":
-        t, x, y, heading, ranges, offset = payload  # float64 bytes in mm (cheap to send)
-        n = len(ranges) // 8
-        metres = np.frombuffer(ranges) + offset
-        metres /= 1000
-        end = 2 * math.pi * (n - 1) / max(n, 1)
-        return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres.tobytes())
-    if kind == "plans":
-        cycle, t, rows = payload
-        return plans_message(cycle, t, plans_body(rows))
-    from foxglove import messages as m
-
-    if kind == "log":
-        t, level, text = payload
-        level = {"info": m.LogLevel.Info, "warning": m.LogLevel.Warning, "error": m.LogLevel.Error}[
-            level
-        ]
-        return m.Log(timestamp=_stamp(t), level=level, message=text, name="grl")
-    if kind == "scene":
-        t, entity, lines, cylinders = payload
-        return m.SceneUpdate(
-            entities=[
-                m.SceneEntity(
-                    timestamp=_stamp(t),
-                    frame_id=FRAME,
-                    id=entity,
-                    lines=[_line(*line) for line in lines],
-                    cylinders=[_cylinder(*c) for c in cylinders],
-                )
-            ]
-        )
-    raise ValueError(f"no channel kind {kind!r}")
+    entry = CHANNELS.get(kind)
+    if entry is None or entry.encode is None:
+        kind_of(kind)
+        raise ValueError(f"a {kind} channel's messages need its spec: encoder({kind!r}, spec)")
+    return entry.encode(payload)
 
 
 def encoder(kind: str, spec: object) -> Callable[[tuple], object]:
-    """The message maker of one kind of channel (a value channel's from its schema)."""
-    if kind == "value":
-        make = value_encoder(spec)
-        return lambda payload: make(*payload)
-    return lambda payload: encode(kind, payload)
+    """The message maker of one channel of this kind (a value channel's from its schema)."""
+    entry = kind_of(kind)
+    return entry.of_spec(spec) if entry.of_spec is not None else entry.encode
+
+
+def opened(kind: str) -> str | ChannelKind:
+    """What an "open" record of a recording names its kind by: the name of a built-in
+    kind; the entry of an added one, which the writer process adds to its own table (so
+    its functions must be importable there by name: docs/observe.md)."""
+    return kind if kind in BUILT_IN else kind_of(kind)
+
+
+# --- the kinds grl defines ---------------------------------------------------------
+
+
+def _value_channel(topic: str, spec: object, context):
+    import foxglove
+
+    return foxglove.Channel(
+        topic, schema=spec, context=context, metadata={"signal": topic.rsplit("/", 1)[-1]}
+    )
+
+
+def _value_encoder(spec: object) -> Callable[[tuple], bytes]:
+    make = value_encoder(spec)
+    return lambda payload: make(*payload)
+
+
+def _plans_channel(topic: str, spec: object, context):
+    import foxglove
+
+    return foxglove.Channel(topic, schema=PLANS_SCHEMA, context=context)
+
+
+def _plans(payload: tuple) -> bytes:
+    cycle, t, rows = payload
+    return plans_message(cycle, t, plans_body(rows))
+
+
+def _protobuf_channel(message: str) -> Callable[[str, object, object], object]:
+    """A channel of bytes of a foxglove message that protobuf.py encodes."""
+
+    def make(topic: str, spec: object, context):
+        import foxglove
+        from foxglove import messages as m
+
+        schema = getattr(m, message).get_schema()
+        return foxglove.Channel(topic, schema=schema, message_encoding="protobuf", context=context)
+
+    return make
+
+
+def _pose_message(payload: tuple) -> bytes:
+    t, x, y, heading = payload
+    return protobuf.pose_in_frame(_FRAME, t, x / 1000, y / 1000, heading)
+
+
+def _scan(payload: tuple) -> bytes:
+    t, x, y, heading, ranges, offset = payload  # float64 bytes in mm (cheap to send)
+    n = len(ranges) // 8
+    metres = np.frombuffer(ranges) + offset
+    metres /= 1000
+    end = 2 * math.pi * (n - 1) / max(n, 1)
+    return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres.tobytes())
+
+
+def _log_channel(topic: str, spec: object, context):
+    from foxglove.channels import LogChannel
+
+    return LogChannel(topic, context=context)
+
+
+def _log(payload: tuple):
+    from foxglove import messages as m
+
+    t, level, text = payload
+    level = {"info": m.LogLevel.Info, "warning": m.LogLevel.Warning, "error": m.LogLevel.Error}[
+        level
+    ]
+    return m.Log(timestamp=_stamp(t), level=level, message=text, name="grl")
+
+
+def _scene_channel(topic: str, spec: object, context):
+    from foxglove.channels import SceneUpdateChannel
+
+    return SceneUpdateChannel(topic, context=context)
+
+
+def _scene(payload: tuple):
+    from foxglove import messages as m
+
+    t, entity, lines, cylinders = payload
+    return m.SceneUpdate(
+        entities=[
+            m.SceneEntity(
+                timestamp=_stamp(t),
+                frame_id=FRAME,
+                id=entity,
+                lines=[_line(*line) for line in lines],
+                cylinders=[_cylinder(*c) for c in cylinders],
+            )
+        ]
+    )
+
+
+add(ChannelKind("value", _value_channel, None, True, _value_encoder))
+add(ChannelKind("plans", _plans_channel, _plans, True))
+add(ChannelKind("log", _log_channel, _log, False))
+add(ChannelKind("pose", _protobuf_channel("PoseInFrame"), _pose_message, True))
+add(ChannelKind("scan", _protobuf_channel("LaserScan"), _scan, True))
+add(ChannelKind("scene", _scene_channel, _scene, False))
+BUILT_IN = frozenset(CHANNELS)
+"""The kinds grl defines: a recording's writer process knows them already."""
 
 
 def plans_body(rows: list) -> str:

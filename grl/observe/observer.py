@@ -27,7 +27,7 @@ import numpy as np
 
 from grl.errors import GrlError
 
-from .encode import CYCLE, encode, make_channel
+from .encode import CYCLE, encode, make_channel, opened
 from .sinks import FileSink, ServerSink
 from .values import schema_of, type_name, value_encoder
 
@@ -53,7 +53,7 @@ class Topic:
             self.live = make_channel(kind, topic, spec, observer.server.context)
             self.lock = observer.server.lock  # a send and the latch's resend, one at a time
         if self.file is not None:
-            self.file.add(("open", self.id, kind, topic, spec))
+            self.file.add(("open", self.id, opened(kind), topic, spec))
         self.last: tuple | None = None  # (payload, log_time)
         self.closed = False
         observer.topics[topic] = self

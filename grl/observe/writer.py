@@ -25,7 +25,7 @@ import sys
 import time
 from collections.abc import Callable
 
-from .encode import CYCLE, encoder, make_channel, plans_body, plans_message
+from .encode import CHANNELS, CYCLE, add, encoder, make_channel, plans_body, plans_message
 from .values import message_head, value_body
 
 HEADER = struct.Struct("<I")
@@ -57,9 +57,6 @@ def raw_log(channel) -> Callable[[bytes, int, None], None]:
 def typed_log(channel) -> Callable[[object, int, None], None]:
     """`log(message, log_time, None)` of a channel of foxglove message objects."""
     return lambda message, log_time, sink: channel.log(message, log_time=log_time)
-
-
-BYTES = ("value", "plans", "pose", "scan")  # the kinds whose messages encode.py makes
 
 
 def reply(**what: object) -> None:
@@ -96,8 +93,10 @@ def write_items(batches, writer, context) -> dict[str, str]:
                 plans = channels[item[2]][0]
             elif head == "open":
                 _, ident, kind, topic, spec = item
+                if type(kind) is not str:  # the entry of a kind the host added (encode.opened)
+                    kind = (CHANNELS.get(kind.name) or add(kind)).name
                 channel = make_channel(kind, topic, spec, context)
-                log = raw_log(channel) if kind in BYTES else typed_log(channel)
+                log = raw_log(channel) if CHANNELS[kind].bytes else typed_log(channel)
                 channels[ident] = (log, encoder(kind, spec), spec, channel)
             elif head == "close":
                 channels.pop(item[1])[3].close()
