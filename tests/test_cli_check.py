@@ -4,9 +4,6 @@ failed is not reported again."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
 
 PROGRAM = """
@@ -25,16 +22,13 @@ PROGRAM = """
 """
 
 
-def check(path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", "check", str(path)],
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
+@pytest.fixture
+def check(grl_cli):
+    """`grl check PATH` (in process, tests/conftest.py's grl_cli)."""
+    return lambda path: grl_cli("check", path)
 
 
-def test_every_independent_error_once_in_source_order(tmp_path):
+def test_every_independent_error_once_in_source_order(check, tmp_path):
     path = tmp_path / "many.grl"
     path.write_text(PROGRAM)
     r = check(path)
@@ -52,7 +46,7 @@ def test_every_independent_error_once_in_source_order(tmp_path):
     assert "Traceback" not in r.stderr and r.stdout == ""
 
 
-def test_one_error_is_said_once(tmp_path):
+def test_one_error_is_said_once(check, tmp_path):
     path = tmp_path / "one.grl"
     path.write_text("(define-signal a 1)\n(define-signal b (+ a 'x))\n")
     r = check(path)
@@ -64,7 +58,7 @@ def test_one_error_is_said_once(tmp_path):
     assert r.stderr.splitlines()[-1] == f"{path}: 1 error"
 
 
-def test_a_syntax_error_stops_the_reading(tmp_path):
+def test_a_syntax_error_stops_the_reading(check, tmp_path):
     path = tmp_path / "syntax.grl"
     path.write_text("(define-signal a 1)\n(define-signal b (+ a 1)\n")
     r = check(path)
@@ -72,13 +66,13 @@ def test_a_syntax_error_stops_the_reading(tmp_path):
     assert r.stderr.startswith(f"{path}:2:1: syntax error: ")
 
 
-def test_a_good_program_is_ok(tmp_path):
+def test_a_good_program_is_ok(check, tmp_path):
     r = check("examples/fetch.grl")
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("examples/fetch.grl: ok (")
 
 
-def test_an_unknown_name_suggests_the_close_one(tmp_path):
+def test_an_unknown_name_suggests_the_close_one(check, tmp_path):
     path = tmp_path / "typo.grl"
     path.write_text(
         "(define-input sonar (make-vector 16 3000.0))\n"
@@ -93,7 +87,7 @@ def test_an_unknown_name_suggests_the_close_one(tmp_path):
     )
 
 
-def first_error(tmp_path, text: str) -> tuple[str, str]:
+def first_error(check, tmp_path, text: str) -> tuple[str, str]:
     """`grl check` of a file holding `text`, which must fail: (its path, the first line)."""
     path = tmp_path / "prog.grl"
     path.write_text(text)
@@ -102,9 +96,9 @@ def first_error(tmp_path, text: str) -> tuple[str, str]:
     return str(path), r.stderr.splitlines()[0]
 
 
-@pytest.mark.slow
-def test_a_misspelt_operator_suggests_the_close_one(tmp_path):
+def test_a_misspelt_operator_suggests_the_close_one(check, tmp_path):
     path, line = first_error(
+        check,
         tmp_path,
         "(define-input sonar (make-vector 16 3000.0))\n"
         "(define-signal front (vector-min (vector-regoin sonar 7 3)))\n",
@@ -120,42 +114,35 @@ SELF = (
 )
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize(
     "body, col", [("(+ x 1)", 21), ("(+ (previous x 0) 1)", 31), ("(if #t x 0)", 25)]
 )
-def test_a_signal_that_reads_itself_is_told_so(tmp_path, body, col):
-    path, line = first_error(tmp_path, f"(define-input y 0.0)\n(define-signal x {body})\n")
+def test_a_signal_that_reads_itself_is_told_so(check, tmp_path, body, col):
+    path, line = first_error(check, tmp_path, f"(define-input y 0.0)\n(define-signal x {body})\n")
     assert line == f"{path}:2:{col}: error: define-signal x: {SELF}"
 
 
-@pytest.mark.slow
-def test_a_declared_signal_that_reads_itself_is_a_combinational_loop(tmp_path):
-    _, line = first_error(tmp_path, "(define-signal x)\n(define-signal x (+ x 1))\n")
+def test_a_declared_signal_that_reads_itself_is_a_combinational_loop(check, tmp_path):
+    _, line = first_error(check, tmp_path, "(define-signal x)\n(define-signal x (+ x 1))\n")
     assert "combinational loop: x -> x" in line
 
 
-@pytest.mark.slow
-def test_the_feedback_the_message_suggests_runs(tmp_path):
+def test_the_feedback_the_message_suggests_runs(grl_cli, tmp_path):
     path = tmp_path / "count.grl"
     path.write_text("(define-signal x)\n(define-signal x (+ (previous x 0) 1))\n")
-    r = subprocess.run(
-        [sys.executable, "-m", "grl", "run", str(path), "--cycles", "3", "--trace", "x"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    r = grl_cli("run", path, "--cycles", "3", "--trace", "x")
     assert r.returncode == 0, r.stderr
     assert [line.split(",")[2] for line in r.stdout.splitlines()[1:]] == ["1", "2", "3"]
 
 
-@pytest.mark.slow
-def test_another_unbound_name_in_a_definition_is_still_unbound(tmp_path):
-    path, line = first_error(tmp_path, "(define-signal front 1)\n(define-signal x (+ frnt 1))\n")
+def test_another_unbound_name_in_a_definition_is_still_unbound(check, tmp_path):
+    path, line = first_error(
+        check, tmp_path, "(define-signal front 1)\n(define-signal x (+ frnt 1))\n"
+    )
     assert line == f"{path}:2:21: error: unbound variable: frnt (did you mean front?)"
 
 
-def test_a_call_of_an_unknown_action_suggests_the_close_one(tmp_path):
+def test_a_call_of_an_unknown_action_suggests_the_close_one(check, tmp_path):
     path = tmp_path / "call.grl"
     path.write_text("(define-action (go-to) (rt-vector 0.0 1.0))\n(define-plan (p) (goto))\n")
     r = check(path)
