@@ -3,21 +3,11 @@ any folder, copied out. (CI also builds the wheel and runs the main job from it.
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
-
-import pytest
 
 from grl.bundled import EXAMPLES, bundled_files, example_names, program_path
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def grl(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, cwd=cwd, timeout=120
-    )
 
 
 def test_the_package_sees_the_examples_folder():
@@ -27,8 +17,8 @@ def test_the_package_sees_the_examples_folder():
     assert "wall-follow" in example_names()
 
 
-def test_grl_examples_lists_each_with_its_summary(tmp_path):
-    r = grl("examples", cwd=tmp_path)
+def test_grl_examples_lists_each_with_its_summary(grl_cli, tmp_path):
+    r = grl_cli("examples", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()[:-1]
     apart = lines.index('libraries, for (include "NAME.grl") in a program, not run by themselves:')
@@ -39,19 +29,17 @@ def test_grl_examples_lists_each_with_its_summary(tmp_path):
     assert "follow the wall on the robot's right" in programs["wall-follow"]
 
 
-@pytest.mark.slow
-def test_every_listed_program_runs_in_the_simulator(tmp_path):
-    r = grl("examples", cwd=tmp_path)
+def test_every_listed_program_runs_in_the_simulator(grl_cli, tmp_path):
+    r = grl_cli("examples", cwd=tmp_path)
     lines = r.stdout.splitlines()
     apart = next(i for i, line in enumerate(lines) if line.startswith("libraries"))
     for name in (line.split()[0] for line in lines[:apart]):
-        r = grl("sim", name, "--seconds", "1", "--quiet", cwd=tmp_path)
+        r = grl_cli("sim", name, "--seconds", "1", "--quiet", cwd=tmp_path)
         assert r.returncode == 0, (name, r.stderr)
 
 
-@pytest.mark.slow
-def test_a_library_is_not_run_by_itself(tmp_path):
-    r = grl("sim", "go-to", cwd=tmp_path)
+def test_a_library_is_not_run_by_itself(grl_cli, tmp_path):
+    r = grl_cli("sim", "go-to", cwd=tmp_path)
     assert r.returncode == 1
     assert r.stderr == (
         "error: go-to is a library of the bundled examples, used by fetch and patrol: it "
@@ -59,29 +47,30 @@ def test_a_library_is_not_run_by_itself(tmp_path):
         '(include "go-to.grl")\n'
     )
     (tmp_path / "go-to.grl").write_text("(define-output base (rt-vector 0.0 0.0))\n")
-    r = grl("sim", "go-to.grl", "--seconds", "1", "--quiet", cwd=tmp_path)  # the user's own file
+    r = grl_cli(
+        "sim", "go-to.grl", "--seconds", "1", "--quiet", cwd=tmp_path
+    )  # the user's own file
     assert r.returncode == 0, r.stderr
 
 
-@pytest.mark.slow
-def test_a_misspelt_example_name_suggests_the_bundled_one(tmp_path):
+def test_a_misspelt_example_name_suggests_the_bundled_one(grl_cli, tmp_path):
     for text in ("patroll", "patroll.grl"):
-        r = grl("sim", text, cwd=tmp_path)
+        r = grl_cli("sim", text, cwd=tmp_path)
         assert r.returncode == 1
         assert r.stderr == (
             f"error: cannot read {text}: no such file, nor a bundled example of that name "
             "(did you mean patrol? grl examples lists them)\n"
         )
-    r = grl("sim", "zzqqxx", cwd=tmp_path)  # nothing close: the reader's own words
+    r = grl_cli("sim", "zzqqxx", cwd=tmp_path)  # nothing close: the reader's own words
     assert r.returncode == 1
     assert r.stderr == "error: cannot read zzqqxx: No such file or directory\n"
 
 
-def test_an_example_runs_by_name_from_any_folder(tmp_path):
-    r = grl("sim", "wall-follow", "--world", "corridor", "--seconds", "10", cwd=tmp_path)
+def test_an_example_runs_by_name_from_any_folder(grl_cli, tmp_path):
+    r = grl_cli("sim", "wall-follow", "--world", "corridor", "--seconds", "10", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "collisions: 0" in r.stdout
-    r = grl("check", "patrol.grl", cwd=tmp_path)  # its include of go-to.grl resolves too
+    r = grl_cli("check", "patrol.grl", cwd=tmp_path)  # its include of go-to.grl resolves too
     assert r.returncode == 0, r.stderr
 
 
@@ -91,10 +80,10 @@ def test_a_file_of_that_name_wins_over_the_example(tmp_path):
     assert program_path("no-such-example") == "no-such-example"
 
 
-def test_copy_writes_them_and_keeps_the_users_edits(tmp_path):
+def test_copy_writes_them_and_keeps_the_users_edits(grl_cli, tmp_path):
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "wander.grl").write_text("; mine\n")
-    r = grl("examples", "--copy", "out", cwd=tmp_path)
+    r = grl_cli("examples", "--copy", "out", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     copied = len(bundled_files()) - 1  # the .grl files and tour.ipynb, not wander.grl
     assert r.stdout == (
@@ -104,5 +93,5 @@ def test_copy_writes_them_and_keeps_the_users_edits(tmp_path):
     assert (tmp_path / "out" / "wander.grl").read_text() == "; mine\n"
     for name in ("patrol.grl", "go-to.grl", "tour.ipynb"):
         assert (tmp_path / "out" / name).read_bytes() == (ROOT / "examples" / name).read_bytes()
-    r = grl("check", "out/patrol.grl", cwd=tmp_path)  # the copy's include finds its go-to.grl
+    r = grl_cli("check", "out/patrol.grl", cwd=tmp_path)  # the copy's include finds its go-to.grl
     assert r.returncode == 0, r.stderr
