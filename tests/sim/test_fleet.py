@@ -4,8 +4,6 @@ rays and moves; a contact between two robots counts a collision for both; start 
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -148,23 +146,16 @@ def test_a_list_of_start_poses_is_checked_pose_by_pose():
     assert (single.start, single.starts) == ((100.0, 200.0, 1.0), ((100.0, 200.0, 1.0),))
 
 
-def sim(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", "sim", *args], capture_output=True, text=True, timeout=300
-    )
-
-
-@pytest.mark.slow  # a process
-def test_grl_sim_starts_its_one_robot_at_a_worlds_first_start_pose(tmp_path):
+def test_grl_sim_starts_its_one_robot_at_a_worlds_first_start_pose(grl_cli, tmp_path):
     world = tmp_path / "two.json"
     world.write_text('{"size": [3000, 3000], "start": [[500, 700, 1.0], [2000, 2000, 0]]}')
     program = tmp_path / "still.grl"
     program.write_text("(define-output base (rt-vector 0.0 0.0))\n")
-    r = sim(str(program), "--world", str(world), "--seconds", "0.1")
+    r = grl_cli("sim", str(program), "--world", str(world), "--seconds", "0.1")
     assert r.returncode == 0, r.stderr
     assert "final pose: x 500 mm, y 700 mm, heading 1.00 rad" in r.stdout.splitlines()
     world.write_text('{"size": [3000, 3000], "start": [[500, 700, 1.0], [2000]]}')
-    r = sim(str(program), "--world", str(world), "--seconds", "0.1")
+    r = grl_cli("sim", str(program), "--world", str(world), "--seconds", "0.1")
     assert r.returncode == 1
     assert r.stderr.strip() == (
         "error: world two: start[1] must be 3 finite numbers [x, y, heading], not [2000]"
