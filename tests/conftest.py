@@ -39,7 +39,6 @@ SLOW_MODULES = frozenset(
     kernel/test_install kernel/test_kernel kernel/test_magic kernel/test_notebook
     observe/test_observe_live observe/test_observe_record observe/test_observe_replay
     repl/test_repl_safe repl/test_repl_script repl/test_repl_terminal
-    test_docs
     """.split()
 )
 

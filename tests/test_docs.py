@@ -21,8 +21,6 @@ from __future__ import annotations
 import os
 import re
 import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -124,20 +122,27 @@ def runnable(command: str) -> bool:
     )
 
 
-@pytest.mark.parametrize("text, template", blocks("sh"))
-def test_sh_commands_run_as_shown(text, template, scratch):
+def sh_blocks() -> list:
+    """The sh blocks; one that runs a command on an MCAP file is slow: its writer is a
+    process."""
+    return [
+        pytest.param(*p.values, id=p.id, marks=pytest.mark.slow) if _records(p.values[0]) else p
+        for p in blocks("sh")
+    ]
+
+
+def _records(text: str) -> bool:
+    return any(".mcap" in command for command, _ in commands(text) if runnable(command))
+
+
+@pytest.mark.parametrize("text, template", sh_blocks())
+def test_sh_commands_run_as_shown(text, template, scratch, grl_cli):
+    """Each command as shown runs (in process: tests/conftest.py's grl_cli, in a scratch
+    folder) and prints what the page shows under it."""
     for command, output in commands(text):
         if not runnable(command):
             continue
-        words = shlex.split(command)
-        r = subprocess.run(
-            [sys.executable, "-m", "grl", *words[1:]],
-            cwd=scratch,
-            capture_output=True,
-            text=True,
-            timeout=300,
-            stdin=subprocess.DEVNULL,
-        )
+        r = grl_cli(*shlex.split(command)[1:], cwd=scratch)
         assert r.returncode == 0, f"{command}\n{r.stderr}"
         if output:
             assert r.stdout.splitlines() == output, command
