@@ -147,6 +147,7 @@ class Bridge:
             self.close()
             raise
         self._commanding = True
+        self._started = time.monotonic()  # an input's stale_ms counts from here, not the wait
         self._stop_hold = threading.Event()
         self._holder = threading.Thread(target=self._hold, name="grl bridge hold", daemon=True)
         self._holder.start()
