@@ -65,6 +65,9 @@ class ChannelKind(NamedTuple):
 CHANNELS: dict[str, ChannelKind] = {}
 """The channel kinds by name, in the order they were added."""
 
+_ENCODE: dict[str, Callable[[tuple], object]] = {}  # each kind's `encode`: the live server's
+# look-up for every message it sends, one dict access (faster than the entry's attribute)
+
 
 def add(kind: ChannelKind) -> ChannelKind:
     """Add `kind` to the table (a name already there is refused)."""
@@ -73,12 +76,15 @@ def add(kind: ChannelKind) -> ChannelKind:
     if (kind.encode is None) == (kind.of_spec is None):
         raise ValueError(f"channel kind {kind.name}: give one of encode and of_spec")
     CHANNELS[kind.name] = kind
+    if kind.encode is not None:
+        _ENCODE[kind.name] = kind.encode
     return kind
 
 
 def remove(name: str) -> None:
     """Take the kind `name` out of the table."""
     del CHANNELS[name]
+    _ENCODE.pop(name, None)
 
 
 @contextmanager
@@ -105,11 +111,14 @@ def make_channel(kind: str, topic: str, spec: object, context):
 
 def encode(kind: str, payload: tuple) -> object:
     """The message of one payload (a value channel's: `encoder`, which knows its schema)."""
-    entry = CHANNELS.get(kind)
-    if entry is None or entry.encode is None:
+    try:
+        make = _ENCODE[kind]
+    except KeyError:
         kind_of(kind)
-        raise ValueError(f"a {kind} channel's messages need its spec: encoder({kind!r}, spec)")
-    return entry.encode(payload)
+        raise ValueError(
+            f"a {kind} channel's messages need its spec: encoder({kind!r}, spec)"
+        ) from None
+    return make(payload)
 
 
 def encoder(kind: str, spec: object) -> Callable[[tuple], object]:
