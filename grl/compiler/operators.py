@@ -1,56 +1,128 @@
-"""Run-time operators: each primitive's result type and shape, and its Python code.
+"""Run-time operators: one table entry per operator, the only place one is defined.
 
-`infer(op, args)` gives (vtype, shape) of a computed node from its arguments'
-(vtype is "number", "bool", "symbol" or "any"; shape () for a scalar, (n,) for a
-vector) or raises LinkError on a clash. `code(node, args)` gives the Python
-expression that computes it from the argument expressions; operators without an
-inline form call the primitive's own Python function every cycle.
+An entry (`Operator`) holds everything the compiler knows of its operator:
+
+- `name`: the Scheme primitive it is (a node's `op`);
+- `arity`: (fewest, most) inputs of its network node, most None for any; None when
+  they are the primitive's own arguments (`arity(op)`);
+- `infer(op, args)`: the (vtype, shape) of its node from what is known of its inputs
+  (`ArgInfo`: vtype "number", "bool", "symbol" or "any"; shape () for a scalar, (n,)
+  for a vector), or a LinkError for a clash (the checks it may share: argtypes.py);
+- `code(c)`: the Python expression computing it from its inputs' expressions (`Code`:
+  the arguments, what is known of them, the result's shape, the node's procedure), or
+  None where it has no inline form: the code then calls the primitive every cycle
+  (`Code.call`, element-wise over vectors);
+- `compute`: for an operator that is not yet a Scheme primitive, the Python function
+  computing it; `add` makes it the Scheme procedure `name` (applied to constants it
+  computes at once, applied to a signal it builds one), `remove` takes it away again.
+  The primitives of grl.scheme (+, sqrt, vector-ref, ...) have their own.
+
+An operator the table does not hold (any other Scheme primitive applied to a signal)
+is computed by calling its primitive, with the primitive's arity and an "any" result.
+So adding a run-time operator is one `add(Operator(...))` (docs/architecture.md,
+"Adding a run-time operator"). `infer(op, args)` and `code(...)` are what the linker
+(typecheck.py) and the generator (generate.py) ask.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import NamedTuple
+
 from grl.errors import LinkError
-from grl.signals.lifting import INT64_MAX, INT64_MIN, MAX_VECTOR_LENGTH, short_integer
-from grl.signals.optypes import ARITHMETIC, COMPARISONS, NODE_ARITY, PREDICATES, REDUCERS
+from grl.signals.lifting import MAX_VECTOR_LENGTH
 
-MATH = {"sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "floor"}
-"""Inline with numpy over vectors. Over scalars only INLINE_MATH is inline: sqrt, log,
-asin, acos and floor keep Scheme's exactness and domain rules ((sqrt 4) is 2, (floor 2.5)
-is 2.0, (log 0) is -inf.0), so they call the primitive."""
-INLINE_MATH = {"exp", "sin", "cos", "tan", "atan"}
+from .argtypes import (
+    ArgInfo,
+    broadcast,
+    check_index,
+    check_length,
+    element,
+    index,
+    number,
+    vector,
+)
+
+__all__ = ["OPERATORS", "ArgInfo", "Code", "Operator", "add", "arity", "code", "infer", "remove"]
+
 NUMBERS = ("float", "int")
-INTEGER_OPS = {"quotient", "remainder", "modulo", "even?", "odd?"}
-"""Integers in: a constant such as 0.5 or +nan.0 can be refused when linking."""
 
 
-class ArgInfo:
-    """What the inference needs to know of an argument."""
+class Code(NamedTuple):
+    """What an entry's `code` is given: the node's operator, its arguments' expressions
+    and what is known of them, the shape of its result, its procedure (`fn`) and the
+    name the code calls it by (`fn_name`)."""
 
-    __slots__ = ("vtype", "shape", "label", "const", "floats", "certain", "nan_free")
+    op: str
+    args: list[str]
+    infos: list[ArgInfo]
+    shape: tuple
+    fn_name: str
+    fn: object
 
-    def __init__(
-        self,
-        vtype: str,
-        shape: tuple,
-        label: str,
-        const: object = None,
-        floats: bool = False,
-        certain: str | None = None,
-        nan_free: bool = False,
-    ) -> None:
-        self.vtype = vtype
-        self.shape = shape
-        self.label = label
-        self.const = const
-        self.floats = floats  # known to hold floats: float() beats .item()
-        self.certain = certain  # what it certainly holds (certain.py), None: unknown
-        self.nan_free = nan_free  # a vector of floats that holds no NaN
+    @property
+    def vec(self) -> bool:
+        """Whether the result or an argument is a vector."""
+        return bool(self.shape) or any(i.shape for i in self.infos)
+
+    def call(self) -> str:
+        """The primitive called every cycle: element-wise over vectors, with Python
+        scalars (the result array gets a plain dtype)."""
+        if self.vec and self.op != "call":
+            return f"__vmap({self.fn_name}, {', '.join(self.args)})"
+        return f"{self.fn_name}({', '.join(self.args)})"
+
+
+class Operator(NamedTuple):
+    """One run-time operator: its name, node arity, type inference, code and (for one
+    that is not a Scheme primitive yet) the Python function computing it."""
+
+    name: str
+    arity: tuple[int, int | None] | None
+    infer: Callable[[str, list[ArgInfo]], tuple[str, tuple]]
+    code: Callable[[Code], str | None] | None = None
+    compute: Callable | None = None
+
+
+OPERATORS: dict[str, Operator] = {}
+"""The run-time operators by name, in the order they were added."""
+
+
+def add(op: Operator) -> Operator:
+    """Add `op` to the table (a name already there is refused); with `compute`, make it
+    the Scheme procedure `op.name` of the interpreters made from now on, lifting onto
+    signals (a primitive of that name is refused)."""
+    from grl.scheme.primitives import PRIMITIVES, runtime_primitive
+
+    if op.name in OPERATORS:
+        raise ValueError(f"run-time operator {op.name} is already defined")
+    if op.compute is not None:
+        if op.name in PRIMITIVES:
+            raise ValueError(f"{op.name} is already a Scheme procedure")
+        if op.arity is None:
+            raise ValueError(f"run-time operator {op.name}: its compute needs an arity")
+        lo, hi = op.arity
+        # any_type: a signal among the arguments is looked for before `compute` sees them
+        runtime_primitive(op.name, lo, hi, any_type=True)(op.compute)
+    OPERATORS[op.name] = op
+    return op
+
+
+def remove(name: str) -> None:
+    """Take operator `name` out of the table, and its Scheme procedure if `add` made
+    it (another primitive is then called every cycle, as any)."""
+    from grl.scheme.primitives import PRIMITIVES
+
+    op = OPERATORS.pop(name)
+    if op.compute is not None:
+        PRIMITIVES.pop(name, None)
 
 
 def arity(op: str) -> tuple[int, int | None]:
     """(fewest, most) arguments of operator `op` as a network node; most None: any."""
-    if op in NODE_ARITY:
-        return NODE_ARITY[op]
+    entry = OPERATORS.get(op)
+    if entry is not None and entry.arity is not None:
+        return entry.arity
     from grl.scheme.primitives import PRIMITIVES
 
     prim = PRIMITIVES.get(op)
@@ -65,164 +137,33 @@ def _check_count(op: str, args: list[ArgInfo]) -> None:
         raise LinkError(f"{op}: wrong number of arguments: expected {want}, got {n}")
 
 
-def _number(op: str, a: ArgInfo, what: str = "") -> None:
-    if a.vtype in ("bool", "symbol"):
-        raise LinkError(f"{op}: type clash: {what}{a.label} is a {a.vtype}, not a number")
-
-
-def _vector(op: str, v: ArgInfo, nonempty: bool = False) -> None:
-    if not v.shape:
-        what = "a scalar" if v.vtype != "symbol" else "a symbol"
-        raise LinkError(f"{op}: expected a vector signal, but {v.label} is {what}")
-    if nonempty and v.shape[0] == 0:
-        raise LinkError(f"{op}: {v.label} is an empty vector")
-
-
-def _index(op: str, a: ArgInfo, what: str) -> None:
-    """An index or length: a scalar number, and an exact integer if it is constant."""
-    if a.shape:
-        raise LinkError(f"{op}: the {what} {a.label} is a vector, not an index")
-    _number(op, a, f"the {what} ")
-    if a.const is not None and type(a.const) is not int:
-        raise LinkError(f"{op}: the {what} must be an exact integer, not {a.label}")
-    if a.floats:
-        raise LinkError(
-            f"{op}: the {what} {a.label} is an inexact number (an input with an "
-            f"inexact default); an index is an exact integer: (exact (round "
-            f"{a.label}))"
-        )
-
-
-def _check_index(op: str, v: ArgInfo, start: ArgInfo, n: object) -> None:
-    """A constant index (and length n) must fall inside the vector."""
-    if type(start.const) is not int or (n is not None and type(n) is not int):
-        return
-    end = start.const + (n or 0) if n else start.const + 1
-    if start.const < 0 or end > v.shape[0]:
-        what = f"{start.const}" if not n else f"{start.const} to {end - 1}"
-        raise LinkError(
-            f"{op}: index {what} is out of range for {v.label}, which has {v.shape[0]} elements"
-        )
-
-
-def _check_length(op: str, v: ArgInfo, n: object, label: str) -> None:
-    """A constant region length: at least 0 and at most the vector's length (a longer
-    circular region would only repeat elements, and could be made huge by a typo)."""
-    if type(n) is not int:
-        return
-    if n < 0:
-        raise LinkError(f"{op}: the length must be at least 0, not {label}")
-    if n > v.shape[0]:
-        raise LinkError(
-            f"{op}: the length {label} is longer than {v.label}, which has {v.shape[0]} elements"
-        )
-
-
-def _element(op: str, a: ArgInfo, what: str) -> None:
-    """A constant that numpy would have to hold as a vector element."""
-    if type(a.const) is int and not INT64_MIN <= a.const <= INT64_MAX:
-        raise LinkError(
-            f"{op}: the exact integer {short_integer(a.const)} is too large "
-            f"{what} (exact integers in vectors have at most 64 bits; write it "
-            "inexact, e.g. 1e20)"
-        )
-
-
-def broadcast(op: str, args: list[ArgInfo]) -> tuple:
-    shape: tuple = ()
-    first = None
-    for a in args:
-        if a.shape:
-            if shape and a.shape != shape:
-                raise LinkError(
-                    f"{op}: vectors of different lengths: {first.label} has "
-                    f"{shape[0]} elements, {a.label} has {a.shape[0]}"
-                )
-            shape, first = a.shape, first or a
-    if shape:
-        for a in args:
-            _element(op, a, "for vector arithmetic")
-    return shape
-
-
 def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
     """(vtype, shape) of `op` applied to `args`; a LinkError for a wrong number or
     kind of arguments (never another exception: this is where user mistakes end)."""
     _check_count(op, args)
-    if op in ARITHMETIC or op in COMPARISONS:
-        for a in args:
-            _number(op, a)
-            if op in INTEGER_OPS and type(a.const) is float and not a.const.is_integer():
-                raise LinkError(f"{op}: expected an integer, but {a.label} is not one")
-        return ("number" if op in ARITHMETIC else "bool"), broadcast(op, args)
-    if op in PREDICATES:
-        return "bool", broadcast(op, args) if op == "not" else ()
-    if op == "if":
-        test, then, alt = args
-        shape = broadcast("if", [test, then, alt])
-        for arm in (then, alt):
-            if shape and arm.vtype == "symbol":
-                raise LinkError(
-                    f"if: the arm {arm.label} is a symbol, but the other arm "
-                    "or the test is a vector (vectors hold numbers or booleans)"
-                )
-        vtype = then.vtype if then.vtype == alt.vtype else "any"
-        return vtype, shape
-    if op in REDUCERS:
-        v = args[-1] if op == "vector-reduce" else args[0]
-        _vector(
-            op, v, nonempty=op in ("vector-max", "vector-min", "vector-arg-max", "vector-arg-min")
-        )
-        if op == "vector-ref":
-            _index(op, args[1], "index")
-            _check_index(op, v, args[1], 0)
-        if op == "vector-min-region":
-            _index(op, args[1], "start")
-            _index(op, args[2], "length")
-            if args[2].const == 0 and type(args[2].const) is int:
-                raise LinkError(
-                    f"vector-min-region: an empty region (length 0) of {v.label} has no minimum"
-                )
-            _check_length(op, v, args[2].const, args[2].label)
-            _check_index(op, v, args[1], args[2].const)
-        if op == "vector-reduce" and args[0].shape:
-            raise LinkError(
-                f"vector-reduce: the initial value {args[0].label} is a vector; "
-                "a fold gives a scalar"
-            )
-        # an element of a vector of booleans is a boolean
-        if op in ("vector-ref", "vector-max", "vector-min", "vector-min-region"):
-            return v.vtype, ()
-        return REDUCERS[op], ()
-    if op in ("vector-region", "vector-region-circular"):
-        v, start, n = args
-        _vector(op, v)
-        _index(op, start, "start")
-        if type(n.const) is not int or n.shape:
-            raise LinkError(f"{op}: the length must be a constant integer >= 0, not {n.label}")
-        _check_length(op, v, n.const, n.label)
-        if op == "vector-region":
-            _check_index(op, v, start, n.const)
-        return v.vtype, (n.const,)
-    if op == "vector":
-        if len(args) > MAX_VECTOR_LENGTH:
-            raise LinkError(
-                f"vector: {len(args):,} elements are too many for a signal: a vector "
-                f"signal holds at most {MAX_VECTOR_LENGTH:,}"
-            )
-        for a in args:
-            if a.shape:
-                raise LinkError(f"vector: the element {a.label} is itself a vector")
-            if a.vtype == "symbol":
-                raise LinkError(
-                    f"vector: the element {a.label} is a symbol (vectors hold numbers or booleans)"
-                )
-            _element(op, a, "for a vector element")
-        types = {a.vtype for a in args} - {"any"}
-        if len(types) > 1:
-            raise LinkError("vector: type clash: the elements mix " + " and ".join(sorted(types)))
-        return (types.pop() if types else "number"), (len(args),)
-    return "any", ()
+    entry = OPERATORS.get(op)
+    if entry is None:
+        return "any", ()
+    return entry.infer(op, args)
+
+
+def code(
+    op: str,
+    args: list[str],
+    infos: list[ArgInfo],
+    shape: tuple,
+    fn_name: str,
+    fn: object = None,
+) -> str:
+    """The Python expression for `op` applied to argument expressions `args` (`fn`: the
+    node's procedure, `fn_name` what the code calls it)."""
+    c = Code(op, args, infos, shape, fn_name, fn)
+    entry = OPERATORS.get(op)
+    out = entry.code(c) if entry is not None and entry.code is not None else None
+    return c.call() if out is None else out
+
+
+# --- what the entries share ------------------------------------------------------------
 
 
 def test(expr: str, info: ArgInfo) -> str:
@@ -278,140 +219,357 @@ def numpy_fold(fn: object) -> str | None:
     return None
 
 
-def code(
-    op: str,
-    args: list[str],
-    infos: list[ArgInfo],
-    shape: tuple,
-    fn_name: str,
-    fn: object = None,
-) -> str:
-    """The Python expression for `op` applied to argument expressions `args` (`fn`: the
-    node's procedure, `fn_name` what the code calls it)."""
-    vec = bool(shape) or any(i.shape for i in infos)
-    n = len(args)
-    if op in ("+", "*") and n >= 1:
-        return "(" + f" {op} ".join(args) + ")"
-    if op == "-":
-        return f"(-{args[0]})" if n == 1 else "(" + " - ".join(args) + ")"
-    if op == "/" and n == 2:
-        # scalars: exact when it divides evenly, as constant folding is; by a nonzero
-        # float constant Python's / is exactly that (a float, no division by zero)
-        if vec or (type(infos[1].const) is float and infos[1].const != 0):
-            return f"({args[0]} / {args[1]})"
-        return f"__div({args[0]}, {args[1]})"
-    if op in ("<", ">", "<=", ">=", "=") and n == 2:
-        py = "==" if op == "=" else op
-        return f"({args[0]} {py} {args[1]})"
-    if op in ("<", ">", "<=", ">=", "=") and not vec and n > 2:
-        py = "==" if op == "=" else op
-        return "(" + f" {py} ".join(args) + ")"
-    if op == "not":
-        if not vec:
-            return f"(not {args[0]})" if infos[0].certain == "bool" else f"({args[0]} is False)"
-        if infos[0].vtype == "bool":
-            return f"__np.logical_not({args[0]})"
-        return f"__np.zeros({shape}, dtype=bool)"  # no number is #f
-    if op == "if":
-        if infos[0].shape:
-            return f"__np.where({truth(args[0], infos[0])}, {args[1]}, {args[2]})"
-        then, alt = arms(args[1:], infos[1:], shape)
-        return f"({then} if {test(args[0], infos[0])} else {alt})"
-    if op in ("min", "max") and n >= 1:
-        if vec:
-            fn = "__np.minimum" if op == "min" else "__np.maximum"
-            out = args[0]
-            for a in args[1:]:
-                out = f"{fn}({out}, {a})"
-            return out
-        if n == 1 or not all(i.certain in NUMBERS for i in infos):
-            return f"__{op}({', '.join(args)})"  # inexact if any argument is
-        args, wrap = _inexact(args, infos)
-        if n == 2:  # builtin min's rule: the first unless the second is less
-            a, b = args
-            out = f"({b} if {b} {'<' if op == 'min' else '>'} {a} else {a})"
-        else:
-            out = f"{op}({', '.join(args)})"
-        return f"float({out})" if wrap else out
-    if op == "abs":
-        return f"abs({args[0]})"
-    if op == "square":
-        return f"({args[0]} * {args[0]})"
-    if (
-        op == "expt"
-        and n == 2
-        and (vec or (type(infos[1].const) is int and abs(infos[1].const) <= 64))
+# --- type inference --------------------------------------------------------------------
+
+
+def numeric(result: str, integers: bool = False) -> Callable:
+    """The inference of an element-wise operator over numbers, giving `result`
+    ("number" or "bool"); `integers`: a constant such as 0.5 or +nan.0 is refused."""
+
+    def infer_numeric(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+        for a in args:
+            number(op, a)
+            if integers and type(a.const) is float and not a.const.is_integer():
+                raise LinkError(f"{op}: expected an integer, but {a.label} is not one")
+        return result, broadcast(op, args)
+
+    return infer_numeric
+
+
+def _infer_not(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    return "bool", broadcast(op, args)
+
+
+def _infer_equivalence(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    return "bool", ()
+
+
+def _infer_any(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    return "any", ()
+
+
+def _infer_if(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    test, then, alt = args
+    shape = broadcast("if", [test, then, alt])
+    for arm in (then, alt):
+        if shape and arm.vtype == "symbol":
+            raise LinkError(
+                f"if: the arm {arm.label} is a symbol, but the other arm "
+                "or the test is a vector (vectors hold numbers or booleans)"
+            )
+    vtype = then.vtype if then.vtype == alt.vtype else "any"
+    return vtype, shape
+
+
+def reducer(result: str | None, nonempty: bool = False, check: Callable | None = None):
+    """The inference of an operator giving a scalar of a vector (its first argument):
+    `result` the type, None for the type of the vector's elements (an element of a
+    vector of booleans is a boolean); `nonempty`: an empty vector is refused; `check`:
+    the operator's own checks of its other arguments, given (op, vector, args)."""
+
+    def infer_reducer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+        v = args[0]
+        vector(op, v, nonempty=nonempty)
+        if check is not None:
+            check(op, v, args)
+        return (v.vtype if result is None else result), ()
+
+    return infer_reducer
+
+
+def _check_ref(op: str, v: ArgInfo, args: list[ArgInfo]) -> None:
+    index(op, args[1], "index")
+    check_index(op, v, args[1], 0)
+
+
+def _check_min_region(op: str, v: ArgInfo, args: list[ArgInfo]) -> None:
+    index(op, args[1], "start")
+    index(op, args[2], "length")
+    if args[2].const == 0 and type(args[2].const) is int:
+        raise LinkError(
+            f"vector-min-region: an empty region (length 0) of {v.label} has no minimum"
+        )
+    check_length(op, v, args[2].const, args[2].label)
+    check_index(op, v, args[1], args[2].const)
+
+
+def _infer_reduce(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    vector(op, args[-1])  # the node holds (init, vector), its procedure aside
+    if args[0].shape:
+        raise LinkError(
+            f"vector-reduce: the initial value {args[0].label} is a vector; a fold gives a scalar"
+        )
+    return "any", ()
+
+
+def _infer_region(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    v, start, n = args
+    vector(op, v)
+    index(op, start, "start")
+    if type(n.const) is not int or n.shape:
+        raise LinkError(f"{op}: the length must be a constant integer >= 0, not {n.label}")
+    check_length(op, v, n.const, n.label)
+    if op == "vector-region":
+        check_index(op, v, start, n.const)
+    return v.vtype, (n.const,)
+
+
+def _infer_vector(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
+    if len(args) > MAX_VECTOR_LENGTH:
+        raise LinkError(
+            f"vector: {len(args):,} elements are too many for a signal: a vector "
+            f"signal holds at most {MAX_VECTOR_LENGTH:,}"
+        )
+    for a in args:
+        if a.shape:
+            raise LinkError(f"vector: the element {a.label} is itself a vector")
+        if a.vtype == "symbol":
+            raise LinkError(
+                f"vector: the element {a.label} is a symbol (vectors hold numbers or booleans)"
+            )
+        element(op, a, "for a vector element")
+    types = {a.vtype for a in args} - {"any"}
+    if len(types) > 1:
+        raise LinkError("vector: type clash: the elements mix " + " and ".join(sorted(types)))
+    return (types.pop() if types else "number"), (len(args),)
+
+
+# --- code ------------------------------------------------------------------------------
+
+
+def _sum_product(c: Code) -> str | None:
+    if not c.args:
+        return None
+    return "(" + f" {c.op} ".join(c.args) + ")"
+
+
+def _minus(c: Code) -> str:
+    args = c.args
+    return f"(-{args[0]})" if len(args) == 1 else "(" + " - ".join(args) + ")"
+
+
+def _divide(c: Code) -> str | None:
+    if len(c.args) != 2:
+        return None
+    a, b = c.args
+    # scalars: exact when it divides evenly, as constant folding is; by a nonzero
+    # float constant Python's / is exactly that (a float, no division by zero)
+    if c.vec or (type(c.infos[1].const) is float and c.infos[1].const != 0):
+        return f"({a} / {b})"
+    return f"__div({a}, {b})"
+
+
+def _compare(c: Code) -> str | None:
+    py = "==" if c.op == "=" else c.op
+    n = len(c.args)
+    if n == 2 or (not c.vec and n > 2):
+        return "(" + f" {py} ".join(c.args) + ")"
+    return None
+
+
+def _not(c: Code) -> str:
+    (a,), (info,) = c.args, c.infos
+    if not c.vec:
+        return f"(not {a})" if info.certain == "bool" else f"({a} is False)"
+    if info.vtype == "bool":
+        return f"__np.logical_not({a})"
+    return f"__np.zeros({c.shape}, dtype=bool)"  # no number is #f
+
+
+def _if(c: Code) -> str:
+    args, infos = c.args, c.infos
+    if infos[0].shape:
+        return f"__np.where({truth(args[0], infos[0])}, {args[1]}, {args[2]})"
+    then, alt = arms(args[1:], infos[1:], c.shape)
+    return f"({then} if {test(args[0], infos[0])} else {alt})"
+
+
+def _min_max(c: Code) -> str | None:
+    op, args, infos, n = c.op, c.args, c.infos, len(c.args)
+    if n == 0:
+        return None
+    if c.vec:
+        fn = "__np.minimum" if op == "min" else "__np.maximum"
+        out = args[0]
+        for a in args[1:]:
+            out = f"{fn}({out}, {a})"
+        return out
+    if n == 1 or not all(i.certain in NUMBERS for i in infos):
+        return f"__{op}({', '.join(args)})"  # inexact if any argument is
+    args, wrap = _inexact(args, infos)
+    if n == 2:  # builtin min's rule: the first unless the second is less
+        a, b = args
+        out = f"({b} if {b} {'<' if op == 'min' else '>'} {a} else {a})"
+    else:
+        out = f"{op}({', '.join(args)})"
+    return f"float({out})" if wrap else out
+
+
+def _expt(c: Code) -> str | None:
+    if len(c.args) == 2 and (
+        c.vec or (type(c.infos[1].const) is int and abs(c.infos[1].const) <= 64)
     ):
         # a signal exponent calls the primitive: it refuses an exact result of
         # millions of digits, which ** would compute for minutes
-        return f"({args[0]} ** {args[1]})"
-    if op == "clamp":
-        if vec:
-            return f"__np.clip({args[0]}, {args[1]}, {args[2]})"
-        lo, hi = infos[1].const, infos[2].const
-        if all(i.certain in NUMBERS for i in infos):
-            (x, lo_, hi_), wrap = _inexact(args, infos)
-            if type(lo) in (int, float) and type(hi) in (int, float) and lo <= hi:
-                out = f"({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
-            else:  # (min (max x lo) hi), each with builtin min's rule
-                out = f"({hi_} if {hi_} < (__m := ({lo_} if {lo_} > {x} else {x})) else __m)"
-            return f"float({out})" if wrap else out
-        if type(lo) is float and type(hi) is float:  # float bounds: the result is inexact
-            x, lo_, hi_ = args
-            return f"float({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
-        return f"__min(__max({args[0]}, {args[1]}), {args[2]})"
-    if op == "zero?":
-        return f"({args[0]} == 0)"
-    if op == "positive?":
-        return f"({args[0]} > 0)"
-    if op == "negative?":
-        return f"({args[0]} < 0)"
-    if op in MATH and n == 1 and vec:
-        return f"__np.{op}({args[0]})"
-    if op in INLINE_MATH and n == 1:
-        return f"__m.{op}({args[0]})"
-    if op == "inexact" and not vec:
-        return f"float({args[0]})"
-    if op in ("vector-max", "vector-min"):
-        # .item() costs ~1 us on a numpy scalar; float() a tenth of that, but is only
-        # right when the elements are known to be floats (an int vector stays exact)
-        reduce = f"{args[0]}.{op[7:]}()"
-        if infos[0].nan_free:
-            # Python's min over the elements as floats: a third of numpy's cost on short
-            # vectors, and the same number unless it is a zero, whose sign numpy's
-            # reduction may choose otherwise: then numpy's answer
-            return f"(__x if (__x := {op[7:]}({args[0]}.tolist())) != 0.0 else float({reduce}))"
-        return f"float({reduce})" if infos[0].floats else f"{reduce}.item()"
-    if op == "vector-arg-max":
-        return f"int({args[0]}.argmax())"
-    if op == "vector-arg-min":
-        return f"int({args[0]}.argmin())"
-    if op == "vector-ref":
-        if type(infos[1].const) is int:  # a constant index was checked at link time
-            return f"{args[0]}.item({args[1]})"
-        return f"__vref({args[0]}, {args[1]})"
-    if op == "vector-length":
-        return str(infos[0].shape[0])
-    if op == "vector-region":
-        start = infos[1].const
-        if type(start) is int:  # constant start and length were checked at link time
-            return f"{args[0]}[{start}:{start + infos[2].const}]"
-        return f"__region({args[0]}, {args[1]}, {args[2]})"
-    if op == "vector-region-circular":
-        if type(infos[1].const) is not int:  # a start signal: an exact integer or an error
-            return f"__regc({args[0]}, {args[1]}, {args[2]})"
-        return f"__np.take({args[0]}, __np.arange({args[1]}, {args[1]} + {args[2]}), mode='wrap')"
-    if op == "vector-min-region":
-        reduce = f"__region({args[0]}, {args[1]}, {args[2]}, 1).min()"
-        return f"float({reduce})" if infos[0].floats else f"{reduce}.item()"
-    if op == "vector":
-        return f"__np.array([{', '.join(args)}])"
-    if op == "vector-reduce":
-        fold = numpy_fold(fn)
-        if fold is not None:
-            return f"{fold}({args[0]}, {args[1]})"
-        return f"__vreduce({fn_name}, {args[0]}, {args[1]})"
-    if vec and op != "call":
-        # element-wise, with Python scalars; the result array gets a plain dtype
-        return f"__vmap({fn_name}, {', '.join(args)})"
-    return f"{fn_name}({', '.join(args)})"
+        return f"({c.args[0]} ** {c.args[1]})"
+    return None
+
+
+def _clamp(c: Code) -> str:
+    args, infos = c.args, c.infos
+    if c.vec:
+        return f"__np.clip({args[0]}, {args[1]}, {args[2]})"
+    lo, hi = infos[1].const, infos[2].const
+    if all(i.certain in NUMBERS for i in infos):
+        (x, lo_, hi_), wrap = _inexact(args, infos)
+        if type(lo) in (int, float) and type(hi) in (int, float) and lo <= hi:
+            out = f"({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
+        else:  # (min (max x lo) hi), each with builtin min's rule
+            out = f"({hi_} if {hi_} < (__m := ({lo_} if {lo_} > {x} else {x})) else __m)"
+        return f"float({out})" if wrap else out
+    if type(lo) is float and type(hi) is float:  # float bounds: the result is inexact
+        x, lo_, hi_ = args
+        return f"float({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
+    return f"__min(__max({args[0]}, {args[1]}), {args[2]})"
+
+
+def inline(template: str) -> Callable[[Code], str]:
+    """The code of a one-argument operator written the same over scalars and vectors:
+    `template` with {0} its argument."""
+    return lambda c: template.format(*c.args)
+
+
+def math(inline_scalar: bool) -> Callable[[Code], str | None]:
+    """A function of one number: numpy's over vectors; over scalars Python's math
+    module's when `inline_scalar`, else the primitive (sqrt, log, asin, acos and floor
+    keep Scheme's exactness and domain rules: (sqrt 4) is 2, (floor 2.5) is 2.0,
+    (log 0) is -inf.0)."""
+
+    def math_code(c: Code) -> str | None:
+        if len(c.args) != 1:
+            return None
+        if c.vec:
+            return f"__np.{c.op}({c.args[0]})"
+        return f"__m.{c.op}({c.args[0]})" if inline_scalar else None
+
+    return math_code
+
+
+def _inexact_code(c: Code) -> str | None:
+    return None if c.vec else f"float({c.args[0]})"
+
+
+def _extreme(c: Code) -> str:
+    (v,), (info,) = c.args, c.infos
+    # .item() costs ~1 us on a numpy scalar; float() a tenth of that, but is only
+    # right when the elements are known to be floats (an int vector stays exact)
+    which = c.op[7:]
+    reduce = f"{v}.{which}()"
+    if info.nan_free:
+        # Python's min over the elements as floats: a third of numpy's cost on short
+        # vectors, and the same number unless it is a zero, whose sign numpy's
+        # reduction may choose otherwise: then numpy's answer
+        return f"(__x if (__x := {which}({v}.tolist())) != 0.0 else float({reduce}))"
+    return f"float({reduce})" if info.floats else f"{reduce}.item()"
+
+
+def _ref(c: Code) -> str:
+    v, i = c.args
+    if type(c.infos[1].const) is int:  # a constant index was checked at link time
+        return f"{v}.item({i})"
+    return f"__vref({v}, {i})"
+
+
+def _region(c: Code) -> str:
+    start = c.infos[1].const
+    if type(start) is int:  # constant start and length were checked at link time
+        return f"{c.args[0]}[{start}:{start + c.infos[2].const}]"
+    return f"__region({', '.join(c.args)})"
+
+
+def _region_circular(c: Code) -> str:
+    v, start, n = c.args
+    if type(c.infos[1].const) is not int:  # a start signal: an exact integer or an error
+        return f"__regc({v}, {start}, {n})"
+    return f"__np.take({v}, __np.arange({start}, {start} + {n}), mode='wrap')"
+
+
+def _min_region(c: Code) -> str:
+    reduce = f"__region({', '.join(c.args)}, 1).min()"
+    return f"float({reduce})" if c.infos[0].floats else f"{reduce}.item()"
+
+
+def _reduce(c: Code) -> str:
+    fold = numpy_fold(c.fn)
+    if fold is not None:
+        return f"{fold}({c.args[0]}, {c.args[1]})"
+    return f"__vreduce({c.fn_name}, {c.args[0]}, {c.args[1]})"
+
+
+# --- the table -------------------------------------------------------------------------
+
+_numbers = numeric("number")
+_integers = numeric("number", integers=True)
+_tests = numeric("bool")
+for _op in [
+    Operator("+", None, _numbers, _sum_product),
+    Operator("-", None, _numbers, _minus),
+    Operator("*", None, _numbers, _sum_product),
+    Operator("/", None, _numbers, _divide),
+    Operator("quotient", None, _integers),
+    Operator("remainder", None, _integers),
+    Operator("modulo", None, _integers),
+    Operator("abs", None, _numbers, inline("abs({0})")),
+    Operator("min", None, _numbers, _min_max),
+    Operator("max", None, _numbers, _min_max),
+    Operator("floor", None, _numbers, math(inline_scalar=False)),
+    Operator("ceiling", None, _numbers),
+    Operator("round", None, _numbers),
+    Operator("truncate", None, _numbers),
+    Operator("sqrt", None, _numbers, math(inline_scalar=False)),
+    Operator("exp", None, _numbers, math(inline_scalar=True)),
+    Operator("log", None, _numbers, math(inline_scalar=False)),
+    Operator("sin", None, _numbers, math(inline_scalar=True)),
+    Operator("cos", None, _numbers, math(inline_scalar=True)),
+    Operator("tan", None, _numbers, math(inline_scalar=True)),
+    Operator("asin", None, _numbers, math(inline_scalar=False)),
+    Operator("acos", None, _numbers, math(inline_scalar=False)),
+    Operator("atan", None, _numbers, math(inline_scalar=True)),
+    Operator("expt", None, _numbers, _expt),
+    Operator("square", None, _numbers, inline("({0} * {0})")),
+    Operator("exact", None, _numbers),
+    Operator("inexact", None, _numbers, _inexact_code),
+    Operator("clamp", None, _numbers, _clamp),
+    Operator("=", None, _tests, _compare),
+    Operator("<", None, _tests, _compare),
+    Operator(">", None, _tests, _compare),
+    Operator("<=", None, _tests, _compare),
+    Operator(">=", None, _tests, _compare),
+    Operator("zero?", None, _tests, inline("({0} == 0)")),
+    Operator("positive?", None, _tests, inline("({0} > 0)")),
+    Operator("negative?", None, _tests, inline("({0} < 0)")),
+    Operator("even?", None, numeric("bool", integers=True)),
+    Operator("odd?", None, numeric("bool", integers=True)),
+    Operator("not", None, _infer_not, _not),
+    Operator("eq?", None, _infer_equivalence),
+    Operator("eqv?", None, _infer_equivalence),
+    Operator("equal?", None, _infer_equivalence),
+    Operator("if", (3, 3), _infer_if, _if),  # a multiplexer: (test, then, else)
+    Operator("call", (0, None), _infer_any),  # a lifted Python call
+    Operator("vector-max", (1, 1), reducer(None, nonempty=True), _extreme),
+    Operator("vector-min", (1, 1), reducer(None, nonempty=True), _extreme),
+    Operator(
+        "vector-arg-max", (1, 1), reducer("number", nonempty=True), inline("int({0}.argmax())")
+    ),
+    Operator(
+        "vector-arg-min", (1, 1), reducer("number", nonempty=True), inline("int({0}.argmin())")
+    ),
+    Operator("vector-ref", (2, 2), reducer(None, check=_check_ref), _ref),
+    Operator("vector-length", (1, 1), reducer("number"), lambda c: str(c.infos[0].shape[0])),
+    Operator("vector-min-region", (3, 3), reducer(None, check=_check_min_region), _min_region),
+    Operator("vector-reduce", (2, 2), _infer_reduce, _reduce),  # (init, vector), its fn aside
+    Operator("vector-region", (3, 3), _infer_region, _region),
+    Operator("vector-region-circular", (3, 3), _infer_region, _region_circular),
+    Operator("vector", (0, None), _infer_vector, lambda c: f"__np.array([{', '.join(c.args)}])"),
+]:
+    add(_op)

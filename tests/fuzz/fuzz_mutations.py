@@ -155,12 +155,12 @@ def names() -> list[str]:
     """The run-time primitives, the GRL forms a Runtime binds, and some Scheme and plan
     forms: the names an identifier may be replaced by."""
     from grl import Runtime
+    from grl.compiler.operators import OPERATORS
     from grl.scheme import Interpreter
-    from grl.signals import optypes
 
     grl_forms = set(Runtime().interp.globals) - set(Interpreter().globals)
     out = {s.name for s in grl_forms}
-    out |= optypes.ARITHMETIC | optypes.COMPARISONS | optypes.PREDICATES | set(optypes.REDUCERS)
+    out |= set(OPERATORS) - {"call"}  # (a lifted call's node: no Scheme name)
     out |= set(PLAN_AND_SCHEME_FORMS)
     return sorted(out)
 
