@@ -14,14 +14,14 @@ on one endpoint) and each is its own transport on it (on rmw_zenoh its own ROS n
 from __future__ import annotations
 
 import argparse
-import sys
 import threading
 from collections.abc import Callable
 from contextlib import ExitStack
+from typing import Any
 
 from grl.errors import GrlError
-from grl.sim import Noise, World
-from grl.sim.fleet import Fleet
+from grl.progress import Status, stopping
+from grl.sim import Fleet, Noise, World
 
 from .middleware import Middleware, Transport
 from .robot import RobotServer, serve
@@ -75,33 +75,53 @@ class FleetServer:
 
 
 def open_transports(
-    entry: Middleware, count: int, ends: dict[str, list[str]], close: ExitStack, **options: object
+    entry: Middleware,
+    count: int,
+    ends: dict[str, list[str]],
+    close: ExitStack,
+    *,
+    scout: bool,
+    wait: Callable[[str], None] | None,
+    domain: int,
+    node_name: str,
+    report: Callable[[str], None],
 ) -> list[Transport]:
     """One transport per robot, in namespaces robot1 ... robotN, each closed by `close`.
-    A middleware with endpoints is Zenoh: one session for all (a robot that listens can
-    listen on an endpoint once), each robot a transport on it."""
-    opened: list[Transport] = []
+    A middleware with endpoints is a Zenoh one: the robots share one session (a robot
+    that listens can listen on its endpoint once), each robot a transport on it."""
     session = None
     if entry.endpoint is not None:
         from .session import open_session
 
-        wait = options.get("wait")
-        session = open_session(ends["connect"], ends["listen"], bool(options.get("scout")), wait)  # type: ignore[arg-type]
+        session = open_session(ends["connect"], ends["listen"], scout, wait)
         close.callback(session.close)
         ends = {"connect": [], "listen": []}
+    opened: list[Transport] = []
     for ns in namespaces(count):
-        transport = entry.open(**ends, **{**options, "session": session, "namespace": ns})
+        transport = entry.open(
+            **ends,
+            scout=scout,
+            wait=wait,
+            session=session,
+            domain=domain,
+            namespace=ns,
+            node_name=node_name,
+            report=report,
+        )
         close.callback(transport.close)
         opened.append(transport)
     return opened
 
 
 def serve_fleet(
-    args: argparse.Namespace, world: World, ros: dict, ends: dict, shown, where: str
+    args: argparse.Namespace,
+    world: World,
+    ros: dict[str, Any],
+    ends: dict[str, list[str]],
+    shown: Status,
+    where: str,
 ) -> int:
     """`grl robot --robots N`: serve until --seconds or Ctrl-C, then each robot's summary."""
-    from grl.progress import stopping
-
     if args.namespace:
         raise GrlError(
             "--namespace names one robot; --robots N serves robot1 ... robotN (each its own "
@@ -141,7 +161,7 @@ def serve_fleet(
                 server.run(args.seconds, stop)
         finally:
             shown.close()
-    print("\n".join(server.summary()), file=sys.stdout, flush=True)
+    print("\n".join(server.summary()), flush=True)
     return 0
 
 

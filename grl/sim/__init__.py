@@ -1,6 +1,7 @@
 """A small 2-D differential-drive robot simulator that hosts a Runtime: the robot and
 its world, the simulation loop, the picture of a run, and CSV recordings of inputs."""
 
+from grl.sim.fleet import Fleet
 from grl.sim.noise import Noise, NoiseModel, noise_model
 from grl.sim.noise import add_options as noise_options
 from grl.sim.picture import figure
@@ -13,6 +14,7 @@ from grl.sim.world import World, load_world
 __all__ = [
     "Robot",
     "ClosestApproach",
+    "Fleet",
     "Noise",
     "NoiseModel",
     "noise_model",

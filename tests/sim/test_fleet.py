@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from grl.errors import GrlError
-from grl.sim import load_world
-from grl.sim.fleet import Fleet
+from grl.sim import Fleet, load_world
 from grl.sim.world import world_from_dict
 
 DT = 0.05
