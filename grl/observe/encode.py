@@ -14,7 +14,7 @@ A payload is plain data gathered in the control loop (numbers, arrays, the value
 signal); making the message from it (JSON text, a foxglove protobuf) is done here,
 by the live server in the loop's process for the channels a viewer subscribed, and by
 the recording's writer process for the file (grl/observe/writer.py), so that encoding
-a cycle never costs the control loop more than gathering it. observer.py, sinks.py and
+a cycle never costs the control loop more than gathering it. observer.py and
 writer.py look a kind up here, so adding a kind is `add(ChannelKind(...))`
 (docs/observe.md, "Adding a channel kind").
 
@@ -128,10 +128,20 @@ def encoder(kind: str, spec: object) -> Callable[[tuple], object]:
 
 
 def opened(kind: str) -> str | ChannelKind:
-    """What an "open" record of a recording names its kind by: the name of a built-in
-    kind; the entry of an added one, which the writer process adds to its own table (so
-    its functions must be importable there by name: docs/observe.md)."""
-    return kind if kind in BUILT_IN else kind_of(kind)
+    """What an "open" record of a recording names its kind by: the name of a kind grl
+    defines; the entry of one added (or replaced) since, which the writer process puts in
+    its own table (so its functions must be importable there by name: docs/observe.md)."""
+    entry = kind_of(kind)
+    return kind if BUILT_IN.get(kind) is entry else entry
+
+
+def adopt(entry: ChannelKind) -> str:
+    """The writer's side of `opened`: the host's entry, in this process's table too."""
+    if CHANNELS.get(entry.name) != entry:
+        CHANNELS.pop(entry.name, None)
+        _ENCODE.pop(entry.name, None)
+        add(entry)
+    return entry.name
 
 
 # --- the kinds grl defines ---------------------------------------------------------
@@ -233,7 +243,7 @@ add(ChannelKind("log", _log_channel, _log, False))
 add(ChannelKind("pose", _protobuf_channel("PoseInFrame"), _pose_message, True))
 add(ChannelKind("scan", _protobuf_channel("LaserScan"), _scan, True))
 add(ChannelKind("scene", _scene_channel, _scene, False))
-BUILT_IN = frozenset(CHANNELS)
+BUILT_IN = dict(CHANNELS)
 """The kinds grl defines: a recording's writer process knows them already."""
 
 

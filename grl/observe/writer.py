@@ -25,7 +25,7 @@ import sys
 import time
 from collections.abc import Callable
 
-from .encode import CHANNELS, CYCLE, add, encoder, make_channel, plans_body, plans_message
+from .encode import CHANNELS, CYCLE, adopt, encoder, make_channel, plans_body, plans_message
 from .values import message_head, value_body
 
 HEADER = struct.Struct("<I")
@@ -94,7 +94,7 @@ def write_items(batches, writer, context) -> dict[str, str]:
             elif head == "open":
                 _, ident, kind, topic, spec = item
                 if type(kind) is not str:  # the entry of a kind the host added (encode.opened)
-                    kind = (CHANNELS.get(kind.name) or add(kind)).name
+                    kind = adopt(kind)
                 channel = make_channel(kind, topic, spec, context)
                 log = raw_log(channel) if CHANNELS[kind].bytes else typed_log(channel)
                 channels[ident] = (log, encoder(kind, spec), spec, channel)

@@ -50,7 +50,7 @@ def battery_folder(tmp_path, monkeypatch):
 
 def test_grl_defines_its_kinds_in_the_table():
     assert list(channels.CHANNELS) == BUILT_IN
-    assert channels.BUILT_IN == set(BUILT_IN)
+    assert channels.BUILT_IN == channels.CHANNELS
     assert [k for k in BUILT_IN if channels.CHANNELS[k].bytes] == ["value", "plans", "pose", "scan"]
 
 
@@ -71,6 +71,36 @@ def test_a_kind_is_added_once_and_removed():
     assert list(channels.CHANNELS) == BUILT_IN
     with pytest.raises(ValueError, match="no channel kind 'toy'"):
         channels.encode("toy", (1, 2))
+
+
+def test_a_kind_grl_defines_replaced_by_a_host_goes_to_the_writer_as_its_entry():
+    def make(topic, spec, context):
+        return None
+
+    saved = dict(channels.CHANNELS)
+    pose = saved["pose"]
+    mine = pose._replace(encode=repr)
+    channels.remove("pose")
+    try:
+        with channels.added(mine):
+            assert channels.opened("pose") is mine
+            # the writer's side: its table takes the host's entry in place of its own
+            assert channels.adopt(mine) == "pose" and channels.CHANNELS["pose"] is mine
+            assert channels.encode("pose", (1,)) == "(1,)"
+    finally:  # the table as it was, in its order
+        for name in list(channels.CHANNELS):
+            channels.remove(name)
+        for kind in saved.values():
+            channels.add(kind)
+    assert list(channels.CHANNELS) == BUILT_IN and channels.opened("pose") == "pose"
+    toy = channels.ChannelKind("toy", make, repr, True)
+    try:
+        assert channels.adopt(toy) == "toy" and channels.adopt(toy) == "toy"
+        other = toy._replace(encode=str)
+        channels.adopt(other)
+        assert channels.CHANNELS["toy"] is other and channels.encode("toy", (1,)) == "(1,)"
+    finally:
+        channels.remove("toy")
 
 
 def test_a_kind_gives_encode_or_of_spec_not_both():
