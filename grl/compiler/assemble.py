@@ -408,79 +408,101 @@ def build(
 ) -> tuple[object, str, list[tuple[int, list, types.CodeType]]]:
     """Texts of the changed functions, compiled (or taken from `a.compiled`); the step
     function bound to `a.ns`, the whole source, and where each function starts."""
-    compiled: dict[str, types.CodeType] = {}
-    parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
     if a.uses is None:
         a.uses = set().union(*(b.uses for b in a.blocks)) if a.blocks else set()
     uses = a.uses
     before = ["    __w = []"] if "__w" in uses else []
     after = ["    for __j, __v in __w:", "        __nx[__j] = __v"] if "__w" in uses else []
     if not a.chunked:
-        if "__now" in uses:
-            before.append("    __now = __t * 1000.0")
-        elements = [line for b in a.blocks for line in b.lines]
-        lines = [*a.chunks[0].lines, *a.tail, *[None] * len(before), *elements]
-        lines += [None] * len(after)
-        body = [line.text() for line in a.chunks[0].lines]
-        ret = _values_code(a.tail_values)
-        rest = [line.text() for line in [*a.tail]] + before
-        rest += [line.text() for line in elements] + after
-        text = "\n".join([*head_lines, *body, *rest, f"    return {ret}, {a.nx}"]) + "\n"
-        parts.append((text, text_lines(text), [None] * len(head_lines) + lines + [None]))
-        names = ["__grl_step"]
+        parts, names = _one_function(a, head_lines, before, after)
     else:
-        offsets, at = [], 0
-        for c in a.chunks:
-            offsets.append(at)
-            at += len(c.exports)
-        a.roots_offsets = offsets
-        main = [head_lines[0]]
-        for k, c in enumerate(a.chunks):
-            if dirty is None or k in dirty or not c.text:
-                c.reads = _reads(c.imports)
-                c.text = _chunk_text(k, c)
-                c.nlines = text_lines(c.text)
-                c.map = [None] * (1 + len(c.imports) + len(c.loads)) + c.lines + [None]
-            main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
-        main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
-        known: list = [None] * len(main) + a.tail_loads
-        w = ", __w" if "__w" in uses else ""
-        for k, g in enumerate(a.groups):
-            if dirty is None or not g.text or k in (dirty_groups or ()):
-                _group_text(a, k, g, w)
-        calls = (
-            before
-            + [f"    __g{k} = __e{k}({HEAD}, __nx{w}{g.reads})" for k, g in enumerate(a.groups)]
-            + after
-        )
-        # one list of every chunk's and group's values: no tuple built from them again
-        spread = ", ".join(
-            [
-                *(f"*__r{k}" for k in range(len(a.chunks))),
-                *(f"*__g{k}" for k in range(len(a.groups))),
-                *a.tail_values,
-            ]
-        )
-        ret = "\n".join(calls) + ("\n" if calls else "") + f"    return [{spread}], {a.nx}\n"
-        prefix = "\n".join(main) + "\n"
-        # the loads and the tail (the aliases and next state: most of the step function
-        # of a program with many plans) are the same lists on the incremental path: their
-        # text is made once, the function's if the rest is the same too
-        kept = a.main
-        if kept is None or kept[0] is not a.tail or kept[1] is not a.tail_loads:
-            rest = "".join(f"{line.text()}\n" for line in [*a.tail_loads, *a.tail])
-            kept = (a.tail, a.tail_loads, rest, None, None)
-        if kept[3] != prefix + ret:
-            text = prefix + kept[2] + ret
-            tail_map = [None] * (len(calls) + 1)
-            made = (text, text_lines(text), known + a.tail + tail_map)
-            kept = (*kept[:3], prefix + ret, made)
-        a.main = kept
-        parts.append(kept[4])
-        parts += [(c.text, c.nlines, c.map) for c in a.chunks]
-        parts += [(g.text, g.nlines, g.map) for g in a.groups]
-        names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
-        names += [f"__e{k}" for k in range(len(a.groups))]
+        parts, names = _chunked(a, head_lines, before, after, dirty, dirty_groups)
+    return _compile_parts(a, filename, parts, names)
+
+
+def _one_function(a: Assembly, head_lines: list[str], before: list[str], after: list[str]):
+    """The program as one function (a short one): its text, lines and Lines; its name."""
+    uses = a.uses
+    parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
+    if "__now" in uses:
+        before.append("    __now = __t * 1000.0")
+    elements = [line for b in a.blocks for line in b.lines]
+    lines = [*a.chunks[0].lines, *a.tail, *[None] * len(before), *elements]
+    lines += [None] * len(after)
+    body = [line.text() for line in a.chunks[0].lines]
+    ret = _values_code(a.tail_values)
+    rest = [line.text() for line in [*a.tail]] + before
+    rest += [line.text() for line in elements] + after
+    text = "\n".join([*head_lines, *body, *rest, f"    return {ret}, {a.nx}"]) + "\n"
+    parts.append((text, text_lines(text), [None] * len(head_lines) + lines + [None]))
+    names = ["__grl_step"]
+    return parts, names
+
+
+def _chunked(a: Assembly, head_lines, before, after, dirty, dirty_groups):
+    """The step function, its chunks and its groups: each one's text (made anew if it is
+    `dirty`), lines and Lines; their names."""
+    uses = a.uses
+    parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
+    offsets, at = [], 0
+    for c in a.chunks:
+        offsets.append(at)
+        at += len(c.exports)
+    a.roots_offsets = offsets
+    main = [head_lines[0]]
+    for k, c in enumerate(a.chunks):
+        if dirty is None or k in dirty or not c.text:
+            c.reads = _reads(c.imports)
+            c.text = _chunk_text(k, c)
+            c.nlines = text_lines(c.text)
+            c.map = [None] * (1 + len(c.imports) + len(c.loads)) + c.lines + [None]
+        main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
+    main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
+    known: list = [None] * len(main) + a.tail_loads
+    w = ", __w" if "__w" in uses else ""
+    for k, g in enumerate(a.groups):
+        if dirty is None or not g.text or k in (dirty_groups or ()):
+            _group_text(a, k, g, w)
+    calls = (
+        before
+        + [f"    __g{k} = __e{k}({HEAD}, __nx{w}{g.reads})" for k, g in enumerate(a.groups)]
+        + after
+    )
+    # one list of every chunk's and group's values: no tuple built from them again
+    spread = ", ".join(
+        [
+            *(f"*__r{k}" for k in range(len(a.chunks))),
+            *(f"*__g{k}" for k in range(len(a.groups))),
+            *a.tail_values,
+        ]
+    )
+    ret = "\n".join(calls) + ("\n" if calls else "") + f"    return [{spread}], {a.nx}\n"
+    prefix = "\n".join(main) + "\n"
+    # the loads and the tail (the aliases and next state: most of the step function
+    # of a program with many plans) are the same lists on the incremental path: their
+    # text is made once, the function's if the rest is the same too
+    kept = a.main
+    if kept is None or kept[0] is not a.tail or kept[1] is not a.tail_loads:
+        rest = "".join(f"{line.text()}\n" for line in [*a.tail_loads, *a.tail])
+        kept = (a.tail, a.tail_loads, rest, None, None)
+    if kept[3] != prefix + ret:
+        text = prefix + kept[2] + ret
+        tail_map = [None] * (len(calls) + 1)
+        made = (text, text_lines(text), known + a.tail + tail_map)
+        kept = (*kept[:3], prefix + ret, made)
+    a.main = kept
+    parts.append(kept[4])
+    parts += [(c.text, c.nlines, c.map) for c in a.chunks]
+    parts += [(g.text, g.nlines, g.map) for g in a.groups]
+    names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
+    names += [f"__e{k}" for k in range(len(a.groups))]
+    return parts, names
+
+
+def _compile_parts(a: Assembly, filename: str, parts: list, names: list[str]):
+    """Each function compiled (or its code taken from `a.compiled`), bound to `a.ns`; the
+    step function, the whole source, and where each function starts."""
+    compiled: dict[str, types.CodeType] = {}
     source = "".join(text for text, _, _ in parts)
     every: list[str] = []
     for _, nl, _ in parts:

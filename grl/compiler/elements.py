@@ -30,23 +30,9 @@ from .typecheck import LinkTyping
 
 def relink(linker, table, net: Network, names: list[str], ch) -> None:
     """Relink the elements `names` (redefined, all of one family) into `net`; a Fallback
-    if the full link must."""
-    if len(net.machines) != 1:
-        raise Fallback(f"the program has {len(net.machines)} families of elements")
-    old = net.machines[0]
-    known = set(old.names())
-    news = {}
-    for name in names:
-        cell = table.cells[name]
-        if name not in known:
-            raise Fallback(f"{name} is a new action or plan")
-        if cell.role != net.roles.get(name):
-            raise Fallback(f"{name} changed its role")
-        news[name] = machine_of(cell.definition)
-    new = old.redefine(news, Linking(table, news, table.changed()))
-    if new is None:
-        # another kind or other parameters, or what the family's link checks anew
-        raise Fallback(f"{' and '.join(names)}: the family of elements must be linked anew")
+    if the full link must. In steps: the family with the new elements; their registers
+    given the old ones' nodes; what their code reads resolved; their bodies."""
+    old, new = _family(table, net, names)
     memo, owned = linker.memo, linker.owned
     shared = set(linker.shared)
     saved_owned = {name: owned.get(name, []) for name in names}
@@ -115,6 +101,40 @@ def relink(linker, table, net: Network, names: list[str], ch) -> None:
     fresh = typed(linker, in_order(heads, lambda n: n.order == -1))
     for r in done:
         new.check_of(r.name, typing)
+    _bodies(linker, table, net, done, roots, fresh, saved_owned)
+    _remove(net.nodes, [n for r in done for n in r.removed])
+    net.nodes += fresh
+    net.machines = [new]
+    ch.elements = done
+
+
+def _family(table, net: Network, names: list[str]) -> tuple:
+    """The family of elements, old and with the redefined `names` (its `redefine`
+    checks them against the others as the full link does); else a Fallback."""
+    if len(net.machines) != 1:
+        raise Fallback(f"the program has {len(net.machines)} families of elements")
+    old = net.machines[0]
+    known = set(old.names())
+    news = {}
+    for name in names:
+        cell = table.cells[name]
+        if name not in known:
+            raise Fallback(f"{name} is a new action or plan")
+        if cell.role != net.roles.get(name):
+            raise Fallback(f"{name} changed its role")
+        news[name] = machine_of(cell.definition)
+    new = old.redefine(news, Linking(table, news, table.changed()))
+    if new is None:
+        # another kind or other parameters, or what the family's link checks anew
+        raise Fallback(f"{' and '.join(names)}: the family of elements must be linked anew")
+    return old, new
+
+
+def _bodies(linker, table, net: Network, done: list, roots: dict, fresh: list, saved_owned) -> None:
+    """Each redefined element's body (the nodes its code computes, each after what it
+    reads), its old nodes nothing reads any more, and what it owns now; a Fallback if
+    another definition reads its old code or two of them read one new node."""
+    owned = linker.owned
     made = {id(n) for n in fresh}
     taken: set[int] = set()
     for r in done:
@@ -131,10 +151,6 @@ def relink(linker, table, net: Network, names: list[str], ch) -> None:
         net.spans[r.name] = table.cells[r.name].defined_at
     if len(taken & made) != len(made) or len(taken) != sum(len(r.body) for r in done):
         raise Fallback("two redefined elements read one node (a shared Scheme value)")
-    _remove(net.nodes, [n for r in done for n in r.removed])
-    net.nodes += fresh
-    net.machines = [new]
-    ch.elements = done
 
 
 def _remove(nodes: list[Node], gone: list[Node]) -> None:

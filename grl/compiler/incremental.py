@@ -162,6 +162,14 @@ def _copy(net: Network) -> Network:
 
 def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch: Change) -> None:
     """A redefined signal: its new nodes, and the new root's contents in the old root."""
+    old, old_owned = _replaceable(linker, table, net, name)
+    new, fresh, reach = _resolve_again(linker, table, name, old, old_owned, ch)
+    _put_in_place(linker, table, net, name, ch, (old, old_owned), (new, fresh, reach))
+
+
+def _replaceable(linker: Linker, table: SignalTable, net: Network, name: str):
+    """The old root of definition `name` and the nodes it owned, if the new definition
+    can take its place; else a Fallback."""
     cell = table.cells[name]
     old = net.cells.get(name)
     if cell.definition is None:
@@ -171,15 +179,22 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     if name in linker.shared:
         raise Fallback(f"another definition reads {name}'s nodes through a Scheme value")
     if not isinstance(old, Node) or old.kind != "op":
-        raise Fallback(f"{name} was not a computed signal (a state element, an input, a group)")
+        kind = "group" if isinstance(old, GroupNode) else getattr(old, "kind", "?")
+        raise Fallback(f"{name} was {KINDS.get(kind, f'a {kind}')}, not a computed signal")
     if linker.owner.get(id(old)) != name:
         raise Fallback(f"{name} was another definition's node")
     old_owned = linker.owned.get(name, [])
     if any(n.kind in ("state", "input") for n in old_owned):
         raise Fallback(f"{name} held a state element or an input")
-    old_ids = {id(n) for n in old_owned}
-    if not _reads_only_named(old_owned, old_ids, net):
+    if not _reads_only_named(old_owned, {id(n) for n in old_owned}, net):
         raise Fallback(f"{name} read an unnamed node of another definition")
+    return old, old_owned
+
+
+def _resolve_again(linker: Linker, table: SignalTable, name: str, old: Node, old_owned, ch):
+    """The new root of definition `name`, its new nodes typed and numbered, and all it
+    computes (`_reach`), if it can take the old root's place; else a Fallback."""
+    cell = table.cells[name]
     memo, owned = linker.memo, linker.owned
     shared = set(linker.shared)
 
@@ -198,6 +213,7 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     finally:
         ch.made.extend(n for n in owned[name])
     _computed(linker, name, new)
+    old_ids = {id(n) for n in old_owned}
     if id(new) in old_ids:
         raise Fallback(f"{name}'s new root is one of its old nodes")
     # what the new definition computes: its own nodes, old ones it reuses included
@@ -210,10 +226,17 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     if len(fresh) < len(reach) and any(n.op == "if" for n in [*old_owned, *fresh]):
         # an old node kept, and an `if` block that may have held it (parts.py)
         raise Fallback(f"{name} keeps an old node and has an if (its arm may have held it)")
+    return new, fresh, reach
+
+
+def _put_in_place(linker: Linker, table, net: Network, name: str, ch: Change, was, now) -> None:
+    """The old root takes the new root's contents (its readers keep pointing at it), the
+    new nodes go before it, the old ones nothing reads leave the network."""
+    (old, old_owned), (new, fresh, reach) = was, now
+    memo, owned = linker.memo, linker.owned
     owned[name] = [n for n in old_owned if id(n) in reach] + [n for n in fresh if n is not new]
     owned[name].append(old)
     removed = [n for n in old_owned if id(n) not in reach and n is not old]
-    # the old root takes the new root's contents: readers keep pointing at it
     saved = {s: getattr(old, s, _UNSET) for s in Node.__slots__}
 
     def restore() -> None:
@@ -227,7 +250,7 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
     for key in linker.recent:  # the signals that resolved to the new root: to the old
         if memo.get(key) is new:
             memo[key] = old
-    memo[id(cell)] = old
+    memo[id(table.cells[name])] = old
     linker.owner[id(old)] = name
     fresh = [n for n in fresh if n is not new]
     if fresh:
@@ -238,7 +261,7 @@ def _relink_one(linker: Linker, table: SignalTable, net: Network, name: str, ch:
             del net.nodes[net.nodes.index(n)]
         except ValueError:  # made but never read (the arm a constant test did not take)
             pass
-    net.spans[name] = cell.defined_at
+    net.spans[name] = table.cells[name].defined_at
     ch.replaced.append((old, fresh, removed))
 
 
