@@ -196,6 +196,7 @@ class Feed:
         self.peer, self.scan, self.odom = peer, scan, odom
         self.running = threading.Event()
         self.done = threading.Event()
+        self.idle = threading.Event()  # set once a wait for `running` found it clear
         self.last = 0.0
         self.thread = threading.Thread(target=self._main, daemon=True)
         self.thread.start()
@@ -208,6 +209,14 @@ class Feed:
                     self.peer.put("odom", self.odom, "nav_msgs/msg/Odometry")
                 self.last = time.monotonic()
                 time.sleep(0.05)
+            else:
+                self.idle.set()
+
+    def pause(self, timeout: float = 5.0) -> None:
+        """Stop publishing; returns once the last message is sent (`last` is its time)."""
+        self.idle.clear()
+        self.running.clear()
+        assert self.idle.wait(timeout), "the feed did not pause"
 
     def stop(self) -> None:
         self.done.set()

@@ -118,6 +118,18 @@ def driving(twist) -> bool:
     return not is_zero(twist)
 
 
+def ended_with_zero(p, timeout: float = 10.0) -> list:
+    """The twists `p` recorded on cmd_vel, once the last one is a zero command: the
+    bridge has ended, so what it sent last is on its way (fails after `timeout`)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        twists = p.messages("cmd_vel", TWIST)
+        if twists and is_zero(twists[-1]):
+            return twists
+        assert time.monotonic() < deadline, f"the last command was not zero: {twists[-3:]}"
+        time.sleep(0.02)
+
+
 def test_values_and_units_are_the_profiles(echo):
     bridge, p, feed = echo
     feed.running.set()
@@ -141,8 +153,7 @@ def test_a_stale_input_stops_the_robot_until_messages_return(echo):
     bridge, p, feed = echo
     feed.running.set()
     p.wait("cmd_vel", TWIST, driving)
-    feed.running.clear()
-    time.sleep(0.06)
+    feed.pause()
     silent_since = feed.last
     # the profile's stale_ms is 500 and a cycle 50 ms: the wait is that bound plus
     # scheduling slack, so a bridge that never stops the robot fails here
@@ -151,7 +162,7 @@ def test_a_stale_input_stops_the_robot_until_messages_return(echo):
     feed.running.set()
     p.wait("cmd_vel", TWIST, driving)
     assert bridge.finish(interrupt=True) == 0
-    assert "scan: no message for 500 ms" in bridge.stderr
+    assert "scan: no message for 500 ms" in bridge.stderr, bridge.stderr
     assert "scan: messages again" in bridge.stderr
 
 
@@ -163,10 +174,8 @@ def test_ctrl_c_or_sigterm_leaves_the_robot_with_a_zero_command(echo, how):
     bridge.proc.send_signal(how)
     assert bridge.finish() == 0
     feed.stop()
-    time.sleep(0.3)
-    twists = p.messages("cmd_vel", TWIST)
+    twists = ended_with_zero(p)
     assert any(driving(t) for t in twists)
-    assert is_zero(twists[-1])
     assert "commands sent:" in bridge.stdout
     assert "zero commands:" in bridge.stdout
 
@@ -180,10 +189,15 @@ def test_malformed_messages_are_counted_and_never_used(echo):
     for bad in (b"garbage", b"\x00\x07\x00\x00" + data[4:], data[:-12], b""):
         p.put_raw("scan", bad)
     p.put("odom", odometry(math.nan, 0.0, 0.0), "nav_msgs/msg/Odometry")  # no valid reading
-    time.sleep(0.5)
-    twist = p.wait("cmd_vel", TWIST, driving)
-    assert twist.angular.z == pytest.approx(1.5, abs=1e-9)  # the NaN x never arrived
+    feed.odom = odometry(2.0, -0.25, -0.5)  # on the same key after it: its mark
+    bridge.wait_for("scan: a malformed message, not used", stderr=True)
+    p.wait("cmd_vel", TWIST, lambda t: t.angular.z == pytest.approx(2.0, abs=1e-9))
     assert bridge.finish(interrupt=True) == 0
+    # the NaN x never arrived: every command turned at pose-x's 1.5 m, then at the 2.0 m
+    turns = [t.angular.z for t in p.messages("cmd_vel", TWIST) if driving(t)]
+    assert all(
+        z == pytest.approx(1.5, abs=1e-9) or z == pytest.approx(2.0, abs=1e-9) for z in turns
+    )
     assert "scan: a malformed message, not used" in bridge.stderr
     assert "odom: a malformed message" not in bridge.stderr  # a failed reading, counted
     assert "odom: " in bridge.stdout and " 1 with no valid reading" in bridge.stdout
@@ -254,11 +268,9 @@ def test_a_faulty_command_stops_the_run_with_the_robot_at_zero(
     assert bridge.finish() == 1
     assert error in bridge.stderr
     assert "Traceback" not in bridge.stderr
-    time.sleep(0.3)
-    twists = p.messages("cmd_vel", TWIST)
+    twists = ended_with_zero(p)
     assert any(t.linear.x == pytest.approx(0.05) for t in twists)  # 100/2 mm/s
     assert all(math.isfinite(t.linear.x) and math.isfinite(t.angular.z) for t in twists)
-    assert is_zero(twists[-1])
     assert "commands sent:" in bridge.stdout
 
 
@@ -287,8 +299,6 @@ def test_the_end_of_seconds_leaves_a_zero_command(tmp_path, grl, peer):
         p.put("index", index_msg, "std_msgs/msg/Int32")
         time.sleep(0.02)
     assert bridge.finish() == 0
-    time.sleep(0.3)
-    twists = p.messages("cmd_vel", TWIST)
+    twists = ended_with_zero(p)
     assert any(t.linear.x == pytest.approx(0.05) for t in twists)  # 2 * 100/4 mm/s
-    assert is_zero(twists[-1])
     assert "ran " in bridge.stdout and "at 50" in bridge.stdout
