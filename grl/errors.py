@@ -1,7 +1,7 @@
 """The error classes of grl.
 
-Two audiences share one root, `GrlError`: language errors (a mistake in a program:
-located, one sentence, the line and a caret) and `InternalError` (a bug in grl).
+One root, `GrlError`, for the mistakes in a program (located, one sentence, the line
+and a caret); a bug in grl itself is any other Python exception, a traceback.
 """
 
 from __future__ import annotations
@@ -174,10 +174,3 @@ class InputError(GrlError):
 
     def kind(self) -> str:
         return "input error"
-
-
-class InternalError(GrlError):
-    """A bug in grl itself, never a mistake in the user's program."""
-
-    def kind(self) -> str:
-        return "internal error in grl, please report"

@@ -168,11 +168,3 @@ def type_name(v: object) -> str:
         return v.type_name
     s = schema_of(v)["type"]
     return "symbol" if type(v) is Symbol else s
-
-
-def from_json(v: object) -> object:
-    """A recorded JSON value as a host gives it to an input (a list for a vector;
-    a string stays a string, which an input of symbols takes as the symbol)."""
-    if isinstance(v, dict):
-        raise ValueError("a group is not an input value")
-    return v

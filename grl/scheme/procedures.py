@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from types import BuiltinFunctionType, FunctionType
 
-from grl.errors import SchemeError
 from grl.scheme.primitives import fail
 
 
@@ -263,10 +262,6 @@ def resolve(r: object) -> object:
             return run_escapable(*r.args)
         r = call_other(p, r.args)
     return r
-
-
-def unassigned_error(name: str) -> SchemeError:
-    return fail(f"variable {name} used before its definition")
 
 
 __all__ = [

@@ -59,9 +59,6 @@ class SignalTable:
         c.defined_at = span
         return c
 
-    def declared_only(self) -> list[Cell]:
-        return [c for c in self.cells.values() if c.definition is None]
-
     # --- transactions --------------------------------------------------------------
 
     def begin(self) -> None:
