@@ -383,7 +383,7 @@ def saved(directory: str, name: str, like, st):
     the namespace of `like` (this one's), as a run."""
     ns = dict(like.__globals__)
     source = (Path(directory) / f"{name}.py").read_text()
-    exec(compile(source, f"<{name} saved>", "exec"), ns)  # noqa: S102  (our own output)
+    exec(compile(source, f"<{name} saved>", "exec"), ns)  # our own output
     return generated_run(ns["__grl_step"], [], st)
 
 

@@ -22,7 +22,7 @@ try:
     from importlib.metadata import version as _version
 
     __version__ = _version("grl")
-except Exception:  # noqa: BLE001  (run from a source tree that was never installed)
+except Exception:  # run from a source tree that was never installed
     __version__ = "0+unknown"
 
 __all__ = [

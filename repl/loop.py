@@ -86,7 +86,7 @@ class ControlLoop:
                 self._running.clear()
                 self.on_error(e)
                 continue
-            except Exception as e:  # noqa: BLE001  (a bug must not kill the loop silently)
+            except Exception as e:  # a bug must not kill the loop silently
                 self._running.clear()
                 self.on_error(
                     GrlError(f"internal error in the control loop: {type(e).__name__}: {e}")

@@ -86,7 +86,7 @@ class RobotHost:
             self.bridge = None
             try:
                 self.session.close()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+            except Exception:  # closing: nothing left to tell
                 pass
 
 

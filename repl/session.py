@@ -281,7 +281,7 @@ class Session:
             raise
         except ProgramExit as e:  # (exit) from a meta-command's evaluation
             raise Quit(e.status) from None
-        except Exception as e:  # noqa: BLE001  (a bug of grl's must not end the session)
+        except Exception as e:  # a bug of grl's must not end the session
             self.write(f"internal error in grl, please report: {type(e).__name__}: {e}")
 
     def evaluate(self, text: str) -> object:

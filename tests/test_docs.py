@@ -167,7 +167,7 @@ def test_python_blocks_run_and_give_what_they_say(page, scratch, monkeypatch):
     text = page.read_text(encoding="utf-8")
     prelude = re.search(r"<!-- python prelude\n(.*?)-->", text, re.S)
     if prelude:
-        exec(prelude.group(1), namespace)  # noqa: S102
+        exec(prelude.group(1), namespace)
     for m in re.finditer(r"(<!-- template[^>]*-->\n)?```(\w*)\n(.*?)```", text, re.S):
         code = m.group(3)
         if m.group(1):
@@ -185,12 +185,12 @@ def _run_python(text: str, namespace: dict) -> None:
     for statement in _statements(text):
         expr = statement.split("#", 1)[0].strip()
         if statement.split("# →", 1)[0].strip() in shown:
-            value = eval(expr, namespace)  # noqa: S307  (the docs' own example)
+            value = eval(expr, namespace)  # the docs' own example
             want = shown[statement.split("# →", 1)[0].strip()]
             got = write_string(value) if not isinstance(value, (int, float)) else repr(value)
             assert got == want, f"{expr} gave {got}, the docs say {want}"
         else:
-            exec(statement, namespace)  # noqa: S102
+            exec(statement, namespace)
 
 
 def _statements(text: str) -> list[str]:

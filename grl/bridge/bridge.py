@@ -280,7 +280,7 @@ class Bridge:
             return declare()
         except GrlError:
             raise
-        except Exception as e:  # noqa: BLE001  (the middleware's own error class)
+        except Exception as e:  # the middleware's own error class
             raise GrlError(f"{self.transport.name} refused: {zenoh_message(e)}") from None
 
     def mapping(self) -> list[str]:
@@ -301,7 +301,7 @@ class Bridge:
             t.failed += 1
             t.failing = True
             return
-        except Exception as e:  # noqa: BLE001  (nothing a peer sends may stop the bridge)
+        except Exception as e:  # nothing a peer sends may stop the bridge
             t.malformed += 1
             if t.malformed == 1:
                 why = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
@@ -447,7 +447,7 @@ class Bridge:
             if quiet > max(0.25, 2.5 / self.hz):
                 try:
                     self.zero()
-                except Exception as e:  # noqa: BLE001  (the holder must not die silently)
+                except Exception as e:  # the holder must not die silently
                     self.report(f"the bridge cannot send zero commands any more: {e}")
                     return  # the host closed the session under the bridge
 
@@ -567,5 +567,5 @@ def _transport(entry: Middleware, spec: object, **options: object) -> object:
 def _quietly(fn: Callable[[], object]) -> None:
     try:
         fn()
-    except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell the user)
+    except Exception:  # closing: nothing left to tell the user
         pass

@@ -76,7 +76,7 @@ def _delete(entity: Any) -> None:
     its __del__ is that deletion, safe to call twice)."""
     try:
         entity.__del__()
-    except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+    except Exception:  # closing: nothing left to tell
         pass
 
 
@@ -134,7 +134,7 @@ class DdsSubscriber:
                     continue
                 try:
                     self.callback(bytes(data))
-                except Exception:  # noqa: BLE001  (nothing may raise into DDS)
+                except Exception:  # nothing may raise into DDS
                     self.failed += 1
 
     def undeclare(self) -> None:
@@ -328,7 +328,7 @@ class Dds:
             try:  # from Iron on, an endpoint's type hash travels in its USER_DATA
                 hash_ = messages.typestore().hash_rihs01(msgtype)
                 policies.append(P.Userdata(f"typehash={hash_};".encode()))
-            except Exception:  # noqa: BLE001, S110  (optional: ROS shows an unknown hash)
+            except Exception:  # optional: ROS shows an unknown hash
                 pass
         return self._qos_class(*policies)
 
@@ -354,7 +354,7 @@ class Dds:
         if isinstance(endpoint, DdsSubscriber):
             try:
                 self._waitset.detach(endpoint.condition)
-            except Exception:  # noqa: BLE001, S110  (already detached)
+            except Exception:  # already detached
                 pass
             _delete(endpoint.condition)
             _delete(endpoint.reader)
@@ -382,7 +382,7 @@ class Dds:
         while True:
             try:
                 self._waitset.wait(forever)
-            except Exception:  # noqa: BLE001  (deleted under us: closing)
+            except Exception:  # deleted under us: closing
                 return
             with self._lock:
                 if self._closed:
@@ -425,7 +425,7 @@ class Dds:
                         )
                         for x in m.node_entities_info_seq
                     ]
-                except Exception:  # noqa: BLE001  (another distribution's layout, or junk)
+                except Exception:  # another distribution's layout, or junk
                     self.discovery_malformed += 1
 
     def _owner(self, guid: bytes, ppant: bytes) -> str | None:

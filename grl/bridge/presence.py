@@ -85,6 +85,6 @@ class Presence:
         for w in self._watchers.values():
             try:
                 w.undeclare()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+            except Exception:  # closing: nothing left to tell
                 pass
         self._watchers.clear()

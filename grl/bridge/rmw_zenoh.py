@@ -186,7 +186,7 @@ class _Endpoint:
         for part in (self._token, self._zenoh):
             try:
                 part.undeclare()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+            except Exception:  # closing: nothing left to tell
                 pass
 
 
@@ -347,7 +347,7 @@ class RmwZenoh:
                         f"grl's {ours} (another ROS 2 distribution?): read as {msgtype}"
                     )
                 callback(bytes(sample.payload.to_bytes()))
-            except Exception:  # noqa: BLE001  (nothing may raise into Zenoh's thread)
+            except Exception:  # nothing may raise into Zenoh's thread
                 self.failed += 1
 
         key = data_key(self.domain, topic, msgtype, "*")  # any distribution's hash
@@ -369,7 +369,7 @@ class RmwZenoh:
         for part in (self._node_token, self._graph_sub):
             try:
                 part.undeclare()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+            except Exception:  # closing: nothing left to tell
                 pass
         if self.owned:
             self.session.close()

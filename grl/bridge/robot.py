@@ -106,7 +106,7 @@ class RobotServer:
         try:
             twist = messages.decode(data, "geometry_msgs/msg/Twist")
             rotation, translation = float(twist.angular.z), float(twist.linear.x) * 1000.0
-        except Exception as e:  # noqa: BLE001  (nothing a peer sends may stop the robot)
+        except Exception as e:  # nothing a peer sends may stop the robot
             self._bad(e)
             return
         if not (math.isfinite(rotation) and math.isfinite(translation)):
@@ -226,7 +226,7 @@ class RobotServer:
         for p in [self._sub, *self._pubs.values()]:
             try:
                 p.undeclare()
-            except Exception:  # noqa: BLE001, S110  (closing: nothing left to tell)
+            except Exception:  # closing: nothing left to tell
                 pass
 
     def summary(self) -> list[str]:

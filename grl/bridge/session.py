@@ -158,7 +158,7 @@ class ZenohBridge:
         def got(sample: zenoh.Sample) -> None:
             try:
                 callback(bytes(sample.payload.to_bytes()))
-            except Exception:  # noqa: BLE001  (nothing may raise into Zenoh's thread)
+            except Exception:  # nothing may raise into Zenoh's thread
                 self.failed += 1
 
         return self.session.declare_subscriber(topic_key(topic), got)

@@ -78,7 +78,7 @@ class GrlKernel(Kernel):
             outcome.errors.append(GrlError("interrupted: the cell's evaluation was undone"))
         except Quit:
             payload.append({"source": "ask_exit", "keepkernel": False})
-        except Exception as e:  # noqa: BLE001  (a bug of grl's must not end the kernel)
+        except Exception as e:  # a bug of grl's must not end the kernel
             outcome.errors.append(
                 GrlError(f"internal error in grl, please report: {type(e).__name__}: {e}")
             )

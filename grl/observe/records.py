@@ -36,7 +36,7 @@ class RecordFile:
 
     def records(self) -> Iterator[object]:
         try:
-            f = open(self.path, "rb")  # noqa: SIM115
+            f = open(self.path, "rb")
         except OSError as e:
             raise GrlError(f"cannot read {self.path}: {e.strerror}") from None
         with f:
@@ -118,7 +118,7 @@ class RecordFile:
             chunk = self._parse(Chunk.read, body, offset, kind)
             try:
                 inner = breakup_chunk(chunk, validate_crc=True)
-            except Exception as e:  # noqa: BLE001  (mcap, lz4 or zstd on damaged bytes)
+            except Exception as e:  # mcap, lz4 or zstd on damaged bytes
                 raise self.damaged(offset, f"its chunk cannot be read ({_why(e)})") from None
             yield from inner
         elif kind in readers:
@@ -129,7 +129,7 @@ class RecordFile:
         stream = _Exact(io.BytesIO(body))
         try:
             record = read(stream)
-        except Exception as e:  # noqa: BLE001  (mcap's parser on damaged bytes)
+        except Exception as e:  # mcap's parser on damaged bytes
             raise self.damaged(offset, f"its {kind.name.lower()} record ({_why(e)})") from None
         return record
 

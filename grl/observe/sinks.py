@@ -193,7 +193,7 @@ class ServerSink:
                 context=self.context,
                 message_backlog_size=BACKLOG,
             )
-        except Exception as e:  # noqa: BLE001
+        except Exception as e:
             raise GrlError(f"cannot serve the live view on {host}:{port}: {e}") from None
         self.host = host
         self.port = self.server.port

@@ -129,7 +129,7 @@ def main() -> int:
             writer_options=MCAPWriteOptions(compression=MCAPCompression.Lz4, chunk_size=CHUNK),
         )
         writer.write_metadata("grl", metadata)
-    except Exception as e:  # noqa: BLE001  (told to the host, which reports it)
+    except Exception as e:  # told to the host, which reports it
         reply(error=str(e))
         return 1
     reply(ok=True)

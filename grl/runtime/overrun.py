@@ -131,7 +131,7 @@ class Pace:
         inputs = list(rt._input_vec)
         try:
             costs = line_costs(step, lambda: step.fn(inputs, state, t, dt, o.cycle))
-        except Exception:  # noqa: BLE001  (the cycle ran; its second run only explains it)
+        except Exception:  # the cycle ran; its second run only explains it
             costs = None
         tell(rt, explained(o, step, costs))
 
@@ -173,7 +173,7 @@ def tell(rt: Runtime, o: Overrun) -> None:
     for callback in rt.overrun_callbacks:
         try:
             callback(o)
-        except Exception as e:  # noqa: BLE001  (telling must not stop the program)
+        except Exception as e:  # telling must not stop the program
             log.warning("the on_overrun callback %r raised %s: %s", callback, type(e).__name__, e)
 
 
@@ -211,7 +211,7 @@ def line_costs(
                 at[0] = step.source_line(frame.f_code, frame.f_lineno)
             elif event == "return":
                 at[0] = callers.pop() if callers else None
-        except Exception:  # noqa: BLE001, S110  (a line left unmeasured at worst)
+        except Exception:  # a line left unmeasured at worst
             pass
         at[1] = clock()
         return line
@@ -222,7 +222,7 @@ def line_costs(
         try:
             charge(clock())
             callers.append(at[0])
-        except Exception:  # noqa: BLE001, S110  (as above)
+        except Exception:  # as above
             pass
         at[0] = None
         at[1] = clock()

@@ -472,7 +472,7 @@ class Runtime:
         for name, source in self._sources.items():
             try:
                 value = source()
-            except Exception as e:  # noqa: BLE001  (a failing driver is reported, not fatal)
+            except Exception as e:  # a failing driver is reported, not fatal
                 raise InputError(
                     f"the source of input {name} failed: {type(e).__name__}: {e}"
                 ) from None
@@ -480,7 +480,7 @@ class Runtime:
         step = self._step
         try:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
-        except Exception as e:  # noqa: BLE001  (any failure of a cycle is reported)
+        except Exception as e:  # any failure of a cycle is reported
             err = _cycle_error(step, e, self.cycle)
             _log_raised(err)
             raise err from None
@@ -517,7 +517,7 @@ class Runtime:
             for cb in callbacks:  # one failing callback does not starve the others
                 try:
                     cb(v)
-                except Exception as e:  # noqa: BLE001  (reported to the host, below)
+                except Exception as e:  # reported to the host, below
                     failed = failed or (name, cb, e)
         if failed is not None:
             name, cb, e = failed

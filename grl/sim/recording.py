@@ -17,7 +17,7 @@ class Recorder:
 
     def __init__(self, path: str, names: Sequence[str]) -> None:
         try:
-            self.file = open(path, "w", newline="", encoding="utf-8")  # noqa: SIM115
+            self.file = open(path, "w", newline="", encoding="utf-8")
         except OSError as e:
             raise GrlError(f"cannot write {path}: {e.strerror}") from None
         self.writer = csv.writer(self.file)

@@ -237,7 +237,7 @@ def run_case(case: dict, report: Callable[[str], None]) -> dict:
             "phase": _phase,
             "where": where,
         }
-    except BaseException as e:  # noqa: BLE001  (what the suite looks for)
+    except BaseException as e:  # what the suite looks for
         result = _escape(e)
     _phase = "done"
     return {**result, "cpu": round(time.process_time() - started, 4)}

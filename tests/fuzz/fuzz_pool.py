@@ -96,7 +96,7 @@ class Pool:
                         raise RuntimeError(f"a fuzz server ended (status {server.poll()})")
                     for i, r in zip(idx, json.loads(line)):
                         results[i] = {**r, "id": cases[i].get("id")}
-            except BaseException as e:  # noqa: BLE001  (reported by run)
+            except BaseException as e:  # reported by run
                 failures.append(e)
 
         threads = [threading.Thread(target=serve, args=(s,)) for s in self._servers]
@@ -166,11 +166,11 @@ def _run_forked(cases: list[dict]) -> list[dict]:
         try:
             os.close(r)
             _child(cases, w)
-        except BaseException as e:  # noqa: BLE001
+        except BaseException as e:
             code = HARNESS_FAILED  # the current case's result says why
             try:
                 _send(w, {"status": "crash", "detail": f"the harness failed: {e!r}"})
-            except BaseException:  # noqa: BLE001
+            except BaseException:
                 code = 3
         finally:
             os._exit(code)

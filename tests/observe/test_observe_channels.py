@@ -128,7 +128,7 @@ def test_a_topic_of_a_kind_not_in_the_table_is_refused(tmp_path):
 @pytest.mark.slow  # the recording's writer is a process
 def test_the_docs_battery_channel_is_recorded_by_the_writer_process(battery_folder):
     _, host = _blocks()
-    exec(compile(host, "docs/observe.md", "exec"), {"__name__": "host"})  # noqa: S102
+    exec(compile(host, "docs/observe.md", "exec"), {"__name__": "host"})
     assert "battery" not in channels.CHANNELS  # `with added(...)` put the table back
     rec = read_mcap(battery_folder / "battery.mcap")
     name, encoding, schema, message_encoding = rec["channels"]["/robot/battery"]

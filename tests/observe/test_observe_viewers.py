@@ -178,7 +178,7 @@ def test_grl_sim_ends_on_time_after_a_heavy_session():
                 work()
             except websockets.ConnectionClosed:
                 pass  # the server stopped: the run is over
-            except BaseException as e:  # noqa: BLE001  (reported by the test)
+            except BaseException as e:  # reported by the test
                 failures.append(e)
 
         return threading.Thread(target=run, daemon=True)

@@ -8,7 +8,7 @@ from grl.errors import GrlSyntaxError, IncompleteInput
 from grl.reader import NIL, Char, MString, Pair, equal, make_list, read_all, sym
 
 
-def L(*items: object, tail: object = NIL) -> object:  # noqa: N802 - reads like Scheme's list
+def L(*items: object, tail: object = NIL) -> object:  # reads like Scheme's list
     """A Scheme list of `items`: Python strs stand for symbols, tuples for sublists."""
     return make_list([_conv(x) for x in items], _conv(tail))
 
@@ -21,11 +21,11 @@ def _conv(x: object) -> object:
     return x
 
 
-def S(text: str) -> MString:  # noqa: N802
+def S(text: str) -> MString:
     return MString(text)
 
 
-def C(ch: str) -> Char:  # noqa: N802
+def C(ch: str) -> Char:
     return Char(ch)
 
 

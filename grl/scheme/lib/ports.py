@@ -398,7 +398,7 @@ def open_file(proc: str, x: object, *, output: bool, binary: bool) -> Port:
         if output:
             if binary:
                 return BinaryOutputPort(name, owned=open(name, "wb"))
-            f = open(name, "w", encoding="utf-8")  # noqa: SIM115  # the port owns it
+            f = open(name, "w", encoding="utf-8")  # the port owns it
             return TextOutputPort(name, target=lambda: f, owned=f)
         if binary:
             with open(name, "rb") as fb:

@@ -213,7 +213,7 @@ def test_any_arguments_give_scheme_errors_only(arity, capsys, monkeypatch):
                 fn(*[scm(a) for a in args])
             except SchemeError:
                 pass
-            except Exception as e:  # noqa: BLE001  # the point: report what escaped
+            except Exception as e:  # the point: report what escaped
                 pytest.fail(f"({name} {' '.join(map(repr, args))}) raised {e!r}")
 
 
