@@ -120,9 +120,6 @@ class StepFunction:
             self._firsts = {id(c): first for first, _, c in self._where}
         return self._firsts[id(code)] + lineno - getattr(code, "co_firstlineno", 1)
 
-    def node_at(self, lineno: int) -> Node | None:
-        return self.line_nodes.get(lineno)
-
     def node_in(self, code: object, lineno: int) -> Node | None:
         """The node computed at line `lineno` of `code`, one of this step function's
         functions (a frame of a failing cycle), or None."""
