@@ -13,12 +13,6 @@ import pytest
 from .conftest import TIMEOUT, result, run, start, stop, text
 
 
-def grl(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=TIMEOUT
-    )
-
-
 def kernelspecs(jupyter_path: str) -> dict:
     done = subprocess.run(
         [sys.executable, "-m", "jupyter", "kernelspec", "list", "--json"],
@@ -31,8 +25,8 @@ def kernelspecs(jupyter_path: str) -> dict:
     return json.loads(done.stdout)["kernelspecs"]
 
 
-def test_install_into_a_prefix_is_listed_and_uninstall_removes_it(jupyter_home, tmp_path):
-    done = grl("kernel", "install", "--prefix", str(tmp_path))
+def test_install_into_a_prefix_is_listed_and_uninstall_removes_it(grl_cli, jupyter_home, tmp_path):
+    done = grl_cli("kernel", "install", "--prefix", str(tmp_path))
     assert done.returncode == 0, done.stderr
     folder = tmp_path / "share" / "jupyter" / "kernels" / "grl"
     spec = json.loads((folder / "kernel.json").read_text())
@@ -40,16 +34,16 @@ def test_install_into_a_prefix_is_listed_and_uninstall_removes_it(jupyter_home, 
     assert spec["argv"][1:4] == ["-P", "-m", "grl.kernel"]
     found = kernelspecs(str(tmp_path / "share" / "jupyter"))
     assert found["grl"]["resource_dir"] == str(folder)
-    done = grl("kernel", "uninstall", "--prefix", str(tmp_path))
+    done = grl_cli("kernel", "uninstall", "--prefix", str(tmp_path))
     assert done.returncode == 0 and not folder.exists()
-    done = grl("kernel", "uninstall", "--prefix", str(tmp_path))
+    done = grl_cli("kernel", "uninstall", "--prefix", str(tmp_path))
     assert done.returncode == 1
     assert "no grl kernel is installed there" in done.stderr
     assert "Traceback" not in done.stderr
 
 
-def test_install_options_exclude_each_other(jupyter_home, tmp_path):
-    done = grl("kernel", "install", "--user", "--prefix", str(tmp_path))
+def test_install_options_exclude_each_other(grl_cli, jupyter_home, tmp_path):
+    done = grl_cli("kernel", "install", "--user", "--prefix", str(tmp_path))
     assert done.returncode == 2 and "not allowed with argument" in done.stderr
 
 
