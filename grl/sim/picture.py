@@ -172,14 +172,20 @@ def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str], shaded: bool) 
             markersize=9,
             color=MARK_COLOURS[j % len(MARK_COLOURS)],
             label=label,
+            zorder=5,  # a target is drawn over the path and the robot that reached it
         )
         for k, (x, y) in enumerate(points):
             if len(points) > 1:
                 ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=8)
+    # the world, and every mark even off it (graded's goal in the arena, a waypoint past
+    # a wall): a target the picture cuts off is the one it was asked to show
     w, h = world.size
-    pad = 0.03 * max(w, h)
-    ax.set_xlim(-pad, w + pad)
-    ax.set_ylim(-pad, h + pad)
+    points = [(x, y) for ps in marks.values() for x, y in ps if np.isfinite(x) and np.isfinite(y)]
+    x0, x1 = min([0.0, *(x for x, _ in points)]), max([w, *(x for x, _ in points)])
+    y0, y1 = min([0.0, *(y for _, y in points)]), max([h, *(y for _, y in points)])
+    pad = 0.03 * max(x1 - x0, y1 - y0)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")

@@ -289,6 +289,22 @@ def test_a_programs_declared_marks_are_drawn_without_mark(capsys, drawn, tmp_pat
     assert list(zip(goal.get_xdata(), goal.get_ydata())) == [(4300.0, 4300.0)]
 
 
+def test_a_mark_off_the_world_is_still_on_the_picture_and_over_the_path(capsys, drawn, tmp_path):
+    """graded's goal (4300, 4300) lies outside the default arena (4 m square): the map
+    takes it in, drawn over the path, the arrows and the robot's circles."""
+    status, _, err = sim(capsys, "graded", "--cycles", "100", "--plot", str(tmp_path / "g"))
+    assert status == 0, err
+    from grl.sim.picture import panels
+
+    map_ax = panels(drawn[0])[0]
+    (goal,) = [line for line in map_ax.get_lines() if line.get_label() == "goal"]
+    (x0, x1), (y0, y1) = map_ax.get_xlim(), map_ax.get_ylim()
+    assert x0 < 0 < 4300 < x1 and y0 < 0 < 4300 < y1
+    others = [a for a in map_ax.get_children() if a is not goal and a.get_visible()]
+    others = [a for a in others if a not in (map_ax.patch, *map_ax.spines.values())]
+    assert goal.get_zorder() > max(a.get_zorder() for a in others if a.axes is map_ax)
+
+
 def test_the_marks_pixels_are_in_the_png(capsys, tmp_path):
     """The same run drawn with and without the program's marks: the PNGs are the same
     size and differ where the marks are."""
