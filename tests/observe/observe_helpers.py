@@ -1,4 +1,4 @@
-"""Helpers of the observe tests: the CLI as a subprocess, MCAP read with `mcap`. (A
+"""Helpers of the observe tests: the CLI in process, MCAP read with `mcap`. (A
 module of its own, not conftest.py: another folder's conftest has the same module
 name, so `from conftest import` would find whichever came first.)"""
 
@@ -11,13 +11,15 @@ import subprocess
 import sys
 from pathlib import Path
 
+from cli_in_process import CLIResult, run_grl_in_process
+
 EXAMPLES = Path(__file__).resolve().parent.parent.parent / "examples"
 
 
-def grl(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "grl", *args], capture_output=True, text=True, timeout=timeout
-    )
+def grl(*args: str) -> CLIResult:
+    """`grl ARGS` in this process (tests/cli_in_process.py): fixtures of a whole module
+    (tests/observe/test_observe_broken.py's recording) use it too, so it is no fixture."""
+    return run_grl_in_process([str(a) for a in args])
 
 
 def read_mcap(path: Path) -> dict:

@@ -41,7 +41,7 @@ def complete(path, program: str | None = "examples/wall-follow.grl") -> int:
         return cycles
     for topic in ("/grl/inputs/sonar", "/grl/outputs/base"):
         assert [m["cycle"] for m in values(rec, topic)] == list(range(cycles))
-    run = grl("run", program, "--inputs", str(path), "--trace", "base", timeout=120)
+    run = grl("run", program, "--inputs", str(path), "--trace", "base")
     assert run.returncode == 0, run.stderr
     rows = run.stdout.splitlines()[1:]
     assert len(rows) == cycles
