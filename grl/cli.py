@@ -237,6 +237,7 @@ def _simulate(args: argparse.Namespace, sim, cycles: int, recorder, observer, st
     with progress(cycles, "grl sim", args.quiet) as advance:
         for k in range(cycles):
             if stop.is_set():
+                advance(k % 100)  # the bar ends at the cycle it stopped at
                 return
             if recorder is not None:
                 recorder.record(rt.cycle, rt.cycle * rt.dt, sim.sense())

@@ -51,7 +51,11 @@ def progress(total: int, label: str, quiet: bool = False) -> Iterator:
             bar.invalidate()
 
         yield advance
-        counter.done = True
+        # a run stopped early (Ctrl-C) is drawn where it stopped, not as a full bar
+        if counter.items_completed >= total:
+            counter.done = True
+        else:
+            counter.stopped = True
 
 
 def on_terminal(stream: object) -> bool:

@@ -55,6 +55,32 @@ def test_ctrl_c_on_a_long_run_keeps_the_summary_the_picture_and_the_recording(tm
         assert len(list(csv.reader(f))) == cycles + 1  # the header, a row per cycle that ran
 
 
+@pytest.mark.slow
+def test_ctrl_c_on_a_terminal_leaves_the_bar_where_the_run_stopped():
+    """In a terminal the progress bar's last frame is the cycle the run stopped at, not a
+    full bar: Ctrl-C typed on a pseudo-terminal reaches the foreground group."""
+    import pexpect
+
+    args = ["-m", "grl", "sim", "wall-follow", "--world", "corridor", "--seconds", "100000"]
+    child = pexpect.spawn(
+        sys.executable, args, cwd=str(ROOT), encoding="utf-8", timeout=60, dimensions=(24, 150)
+    )
+    try:
+        child.expect(r"\d+/2000000")  # the bar is drawn
+        child.sendintr()
+        child.expect(pexpect.EOF)
+        out = child.before
+    finally:
+        child.close(force=True)
+    assert child.exitstatus == 0, out
+    cycles = int(re.search(r"simulated (\d+) cycles", out).group(1))
+    assert f"stopped by Ctrl-C (SIGINT) after {cycles} of 2000000 cycles" in out
+    frames = re.findall(r"grl sim +(\d+\.\d)% \[([=> ]+)\] +(\d+)/2000000", out)
+    percent, bar, counted = frames[-1]  # the last frame, drawn whole as the bar closes
+    assert int(counted) == cycles
+    assert bar.count("=") <= float(percent) / 100 * len(bar) + 1, bar
+
+
 def sim(capsys, *args: str) -> tuple[int, str, str]:
     """`grl sim ARGS` in this process: (status, standard output, standard error)."""
     from grl.cli import main
