@@ -35,8 +35,10 @@ def run_grl_in_process(
     logging handler (so logging's last resort writes to that standard error, as in a
     process), and everything the command may change put back afterwards: the working
     folder, the environment, the signal handlers, the logging configuration, matplotlib's
-    settings, the recursion limit and the threads' stack size. A Python exception that
-    escapes main() is its traceback on standard error and status 1, as in a process."""
+    settings, the recursion limit, the threads' stack size and sys.path; a thread the
+    command leaves running (one that would keep a process from exiting) fails the test.
+    A Python exception that escapes main() is its traceback on standard error and status
+    1, as in a process."""
     import logging
     import threading
     import traceback
@@ -56,6 +58,8 @@ def run_grl_in_process(
     saved_root = root.handlers[:], root.level
     saved_grl = grl_log.handlers[:], grl_log.level, grl_log.propagate
     saved_limit, saved_stack = sys.getrecursionlimit(), threading.stack_size()
+    saved_path = sys.path[:]
+    threads = set(threading.enumerate())
     out, err = io.StringIO(), io.StringIO()
     try:
         if cwd is not None:
@@ -88,4 +92,10 @@ def run_grl_in_process(
             matplotlib.rcParams.update(saved_rc)
         sys.setrecursionlimit(saved_limit)
         threading.stack_size(saved_stack)
+        sys.path[:] = saved_path
+    # a thread the command left running would keep a real process from exiting
+    for t in set(threading.enumerate()) - threads:
+        if not t.daemon:
+            t.join(timeout=10)
+            assert not t.is_alive(), f"grl {' '.join(argv)} left the thread {t.name} running"
     return CLIResult(list(argv), code, out.getvalue(), err.getvalue())
