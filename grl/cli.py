@@ -163,7 +163,8 @@ def _picture_file(text: str) -> str:
     ext = os.path.splitext(text)[1][1:].lower()
     if ext not in kinds:
         raise argparse.ArgumentTypeError(
-            f"cannot draw {text}: matplotlib writes {', '.join(sorted(kinds))}, not {ext}"
+            f"cannot draw {text}: matplotlib writes {', '.join(sorted(kinds))}, "
+            f"not {ext or 'a name that ends in a dot'}"
         )
     return text
 

@@ -396,6 +396,17 @@ def test_a_format_matplotlib_cannot_write_is_an_argument_error_before_the_run(ca
     assert out == ""  # nothing ran
 
 
+def test_a_picture_name_ending_in_a_dot_is_an_argument_error_that_says_so(capsys, tmp_path):
+    from grl.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["sim", "obstacle", "--cycles", "10", "--plot", str(tmp_path / "out.")])
+    out, err = capsys.readouterr()
+    assert e.value.code == 2
+    assert err.rstrip().endswith("not a name that ends in a dot"), err
+    assert out == ""
+
+
 # --- simulated sensors a controller can be tested against --------------------------
 
 
