@@ -159,6 +159,9 @@ def test_a_stale_input_stops_the_robot_until_messages_return(echo):
     # scheduling slack, so a bridge that never stops the robot fails here
     p.wait("cmd_vel", TWIST, is_zero, timeout=0.5 + 0.05 + 1.0)
     assert time.monotonic() - silent_since >= 0.45  # not before the input went stale
+    # odom and scan stopped together, but the first to go stale gives the zero command:
+    # scan's report may come a cycle later
+    bridge.wait_for("scan: no message for 500 ms", stderr=True)
     feed.running.set()
     p.wait("cmd_vel", TWIST, driving)
     assert bridge.finish(interrupt=True) == 0
