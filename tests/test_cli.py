@@ -114,4 +114,7 @@ def test_python_m_grl_is_the_command_as_a_process(tmp_path, text, status, out, e
         timeout=120,
     )
     assert (r.returncode, r.stdout) == (status, out), r.stderr
-    assert err in r.stderr and "Traceback" not in r.stderr
+    if err:
+        assert r.stderr.startswith(f"{src}{err}") and "Traceback" not in r.stderr
+    else:
+        assert r.stderr == ""
