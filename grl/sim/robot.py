@@ -90,8 +90,11 @@ class ClosestApproach:
         self.time = 0.0
 
     def update(self, world: World, robot: Robot, time: float) -> None:
-        """Measure the robot where it is now, `time` seconds into the run."""
-        d = max(0.0, world.distance(robot.x, robot.y) - robot.radius)
+        """Measure the robot where it is now, `time` seconds into the run. A pressed
+        bumper is contact, 0 mm: a move that would touch is not made, so the rim stops
+        short of the wall by up to one cycle's travel, and a collision beside a closest
+        approach above 0 mm would contradict it."""
+        d = 0.0 if robot.bumper else max(0.0, world.distance(robot.x, robot.y) - robot.radius)
         if d < self.distance:
             self.distance, self.time = d, time
 

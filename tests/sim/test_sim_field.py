@@ -115,6 +115,22 @@ def test_the_summary_gives_the_closest_approach_beside_the_collisions(capsys, st
     assert lines[at + 1] == "closest approach: 300 mm at 5.0 s"
 
 
+def test_a_collision_is_a_closest_approach_of_0_mm(capsys, tmp_path):
+    """At 280 mm/s a cycle moves 14 mm: the rim, 1800 mm from the wall, is 8 mm short of
+    it after 128 cycles and the 129th move is refused (a collision). That is contact,
+    0 mm, not the 8 mm the refused move left."""
+    program = tmp_path / "ram.grl"
+    program.write_text("(define-output base (rt-vector 0.0 280.0))\n")
+    status, out, err = sim(capsys, str(program), "--cycles", "200")
+    assert status == 0, err
+    lines = out.splitlines()
+    at = lines.index("collisions: 1")
+    approach = re.fullmatch(r"closest approach: (\d+) mm at ([\d.]+) s", lines[at + 1])
+    assert approach, lines[at + 1]
+    assert approach.group(1) == "0"
+    assert 6.4 <= float(approach.group(2)) <= 6.5  # cycle 129 of 0.05 s (simulated time)
+
+
 def test_the_closest_approach_is_the_least_over_the_run_not_the_last(capsys, tmp_path):
     program = tmp_path / "there-and-back.grl"
     program.write_text(
