@@ -84,6 +84,8 @@ class Operator(NamedTuple):
     compute: Callable | None = None
 
 
+_make_code = tuple.__new__
+
 OPERATORS: dict[str, Operator] = {}
 """The run-time operators by name, in the order they were added."""
 
@@ -157,7 +159,7 @@ def code(
 ) -> str:
     """The Python expression for `op` applied to argument expressions `args` (`fn`: the
     node's procedure, `fn_name` what the code calls it)."""
-    c = Code(op, args, infos, shape, fn_name, fn)
+    c = _make_code(Code, (op, args, infos, shape, fn_name, fn))  # (NamedTuple's __new__, faster)
     entry = OPERATORS.get(op)
     out = entry.code(c) if entry is not None and entry.code is not None else None
     return c.call() if out is None else out
