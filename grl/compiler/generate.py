@@ -69,7 +69,7 @@ class StepFunction:
         self.renewed: list[int] | None = None
         # made by the incremental path (rebuild.py) from the previous step function; if
         # not, why a redefinition relinked everything (a Fallback's reason, set by the
-        # runtime; None for a program's first link)
+        # runtime; None for a step function made otherwise: a Runtime's empty program)
         self.incremental = False
         self.why_full_relink: str | None = None
         self._where = where  # each function's first line, the Line of each line, its code
