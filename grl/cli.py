@@ -448,7 +448,8 @@ def parser() -> argparse.ArgumentParser:
         type=_names,
         default=[],
         help="points to draw on the picture: X:Y signal pairs (numbers or "
-        "vectors) or xy-vector signals, comma-separated (waypoints, goals)",
+        "vectors; X or Y may be a number, 1000:2500) or xy-vector signals, "
+        "comma-separated (waypoints, goals)",
     )
     m.add_argument(
         "--plot",

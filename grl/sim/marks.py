@@ -13,6 +13,7 @@ a point per element) or one xy-vector signal; its points are the signals' last v
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 
 import numpy as np
@@ -59,12 +60,22 @@ def given_marks(specs: Sequence[str]) -> dict[str, tuple[str, ...]]:
     return {m: tuple(m.split(":", 1)) if ":" in m else (m,) for m in specs}
 
 
+NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+"""A coordinate written as a number (`--mark 1000:2500`): never a signal's name, which
+Scheme reads as a symbol, not a number."""
+
+
+def _number(text: str) -> float | None:
+    return float(text) if NUMBER.fullmatch(text) else None
+
+
 def check_marks(rt: Runtime, marks: dict[str, tuple[str, ...]]) -> None:
-    """Every signal a mark names exists (before a run, not after it)."""
+    """Every signal a mark names exists (before a run, not after it); an X:Y pair may
+    give either coordinate as a number instead."""
     names = set(rt.names())
     for label, signals in marks.items():
         for name in signals:
-            if name not in names:
+            if name not in names and not (len(signals) == 2 and _number(name) is not None):
                 raise GrlError(f"mark {label}: no signal named {name}")
 
 
@@ -72,7 +83,12 @@ def mark_points(rt: Runtime, label: str, signals: tuple[str, ...]) -> list[tuple
     """The points of one mark, from its signals' last values."""
     try:
         if len(signals) == 2:
-            xs, ys = (np.atleast_1d(np.asarray(rt.value(n), dtype=float)) for n in signals)
+            values = [rt.value(n) if _number(n) is None else _number(n) for n in signals]
+            xs, ys = (np.atleast_1d(np.asarray(v, dtype=float)) for v in values)
+            if _number(signals[0]) is not None:  # a number beside a vector: each point's x
+                xs = np.full(ys.shape, xs[0])
+            if _number(signals[1]) is not None:
+                ys = np.full(xs.shape, ys[0])
             if xs.shape != ys.shape:
                 raise GrlError(f"mark {label}: {xs.shape[0]} x values, {ys.shape[0]} y values")
             return list(zip(xs.tolist(), ys.tolist()))

@@ -347,6 +347,30 @@ def test_a_mark_off_the_world_is_still_on_the_picture_and_over_the_path(capsys, 
     assert goal.get_zorder() > max(a.get_zorder() for a in others if a.axes is map_ax)
 
 
+def test_mark_takes_numbers_for_x_or_y(capsys, drawn, tmp_path):
+    """`--mark 5000:-500` is a point, not a signal named 5000; a number beside a vector
+    signal is every point's coordinate."""
+    args = ["patrol", "--cycles", "5", "--plot", str(tmp_path / "p")]
+    status, _, err = sim(capsys, *args, "--mark=5000:-500,waypoints-x:3500")
+    assert status == 0, err
+    from grl.sim.picture import panels
+
+    lines = {line.get_label(): line for line in panels(drawn[0])[0].get_lines()}
+    point = lines["5000:-500"]
+    assert list(zip(point.get_xdata(), point.get_ydata())) == [(5000.0, -500.0)]
+    row = lines["waypoints-x:3500"]
+    assert list(zip(row.get_xdata(), row.get_ydata())) == [
+        (1000.0, 3500.0),
+        (3000.0, 3500.0),
+        (3000.0, 3500.0),
+        (1000.0, 3500.0),
+    ]
+    status, _, err = sim(
+        capsys, "patrol", "--cycles", "5", "--plot", str(tmp_path / "q"), "--mark", "nan:1"
+    )
+    assert status == 1 and "mark nan:1: no signal named nan" in err  # nan is a name
+
+
 def test_the_marks_pixels_are_in_the_png(capsys, tmp_path):
     """The same run drawn with and without the program's marks: the PNGs are the same
     size and differ where the marks are."""
