@@ -55,7 +55,15 @@ class FleetServer:
 
     def run(self, seconds: float | None = None, stop: threading.Event | None = None) -> None:
         """Serve every robot in real time until `seconds` have passed or `stop` is set."""
-        serve(self.servers, seconds, stop, self.fleet.settle)
+        serve(self.servers, seconds, stop, self.settle)
+
+    def settle(self) -> None:
+        """After a step's moves: the fleet's contacts, and each robot another ran into
+        measured again (its bumper pressed: contact, 0 mm, in its closest approach)."""
+        self.fleet.settle()
+        for server in self.servers:
+            if server.robot.bumper:
+                server.approach.update(server.world, server.robot, server.elapsed())
 
     def status_line(self) -> str:
         """Each robot's status line, `robot1: 20.0 Hz, ... | robot2: ...`."""

@@ -165,11 +165,15 @@ class RobotServer:
         odometer = r.odometer
         r.drive(self.world, rotation, translation, dt)
         moved = r.odometer - odometer
-        self.approach.update(self.world, r, time.monotonic() - self._start)
+        self.approach.update(self.world, r, self.elapsed())
         self._speeds = (
             math.copysign(moved / dt, translation) if dt > 0 else 0.0,
             max(-r.max_turn, min(r.max_turn, rotation)),
         )
+
+    def elapsed(self) -> float:
+        """Seconds since the serving started."""
+        return time.monotonic() - self._start
 
     def publish(self) -> None:
         r, scan, odom = self.robot, self._scan, self._odom
