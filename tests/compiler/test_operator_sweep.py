@@ -25,6 +25,9 @@ from grl import Runtime
 from grl.cli import main
 from grl.errors import GrlError, RunError
 
+# every operator with every kind of argument: in CI, not in the fast tier
+pytestmark = pytest.mark.slow
+
 PRELUDE = """
 (define-input s 1.0)
 (define-input n 3)

@@ -53,6 +53,7 @@ def check_outcome(path, status: int, rows: list[str], err: str, full: list[str])
     return "error"
 
 
+@pytest.mark.slow  # hundreds of damaged files: in CI, not in the fast tier
 def test_truncated_at_many_sizes(recording, tmp_path, capsys):
     data, full = recording
     sizes = sorted({*range(0, 64, 7), *random.Random(1).sample(range(64, len(data)), 60)})
@@ -79,6 +80,7 @@ def test_the_end_cut_off_still_replays_every_cycle(recording, tmp_path, capsys):
     )
 
 
+@pytest.mark.slow  # hundreds of damaged files: in CI, not in the fast tier
 def test_a_flipped_bit_anywhere_is_found(recording, tmp_path, capsys):
     data, full = recording
     offsets = random.Random(2).sample(range(len(data)), 80)
@@ -172,5 +174,7 @@ def test_the_replay_api_says_the_same(recording, tmp_path):
     assert len(rec.notes) == 1 and rec.notes[0].startswith(f"note: {cut} was cut short (")
     flipped = tmp_path / "flipped.mcap"
     flipped.write_bytes(data[:100] + bytes([data[100] ^ 4]) + data[101:])
-    with pytest.raises(GrlError, match=rf"^error: {re.escape(str(flipped))}: damaged at byte \d+: "):
+    with pytest.raises(
+        GrlError, match=rf"^error: {re.escape(str(flipped))}: damaged at byte \d+: "
+    ):
         read_recording(str(flipped))

@@ -163,6 +163,7 @@ LONG_LISTS = [
 ]
 
 
+@pytest.mark.slow  # lists of 100,000 elements: in CI, not in the fast tier
 @pytest.mark.parametrize("src, expected", LONG_LISTS)
 def test_long_lists(run, src, expected):
     assert run(src) == expected
