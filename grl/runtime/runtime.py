@@ -22,8 +22,8 @@ import time as _time
 from collections.abc import Callable, Iterable
 from contextlib import contextmanager
 
-from grl.compiler.generate import StepFunction, generate
 from grl.compiler.change import Change, Fallback
+from grl.compiler.generate import StepFunction, generate
 from grl.compiler.incremental import Linker, relink
 from grl.compiler.rebuild import regenerate
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
