@@ -19,12 +19,14 @@ import linecache
 import logging
 import threading
 import time as _time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
+from typing import Any
 
 from grl.compiler.change import Change, Fallback
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.incremental import Linker, relink
+from grl.compiler.network import GroupNode, Node
 from grl.compiler.rebuild import regenerate
 from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
 from grl.runtime.bindings import check_bindings
@@ -73,11 +75,15 @@ class Runtime:
         self.time = 0.0
         self._time_base = (0.0, 0)  # (time, cycle) simulated time counts from
         self._inputs: dict[str, object] = {}
-        self._state: dict[tuple, object] = {}
-        self._values: tuple | None = None
-        self._values_roots: dict = {}
-        self._clock: dict = {}
-        self._outputs: dict[str, list[Callable]] = {}
+        # a relink's committed values by slot key: (value, the slot's initial value)
+        self._state: dict[tuple[Any, ...], tuple[Any, Any]] = {}
+        self._state_vec: list[Any] = []  # the committed state, a value per slot
+        self._values: tuple[Any, ...] | None = None
+        self._values_roots: dict[str, object] = {}
+        self._clock: dict[str, float | int] = {}
+        self._outputs: dict[str, list[Callable[[object], object]]] = {}
+        self._definitions: list[Definition] = []
+        self._definition_at: dict[str, int] = {}
         self._sources: dict[str, Callable[[], object]] = {}
         self._traces: list[Trace] = []
         self._relinked: list[Callable[[Runtime], None]] = []
@@ -156,14 +162,14 @@ class Runtime:
             callback(self)
         return value
 
-    def _relink(self) -> tuple[StepFunction, Change | None, Linker]:
+    def _relink(self) -> tuple[StepFunction, Change | None, Linker | None]:
         """The new step function: only the changed definitions relinked and their chunks
         recompiled when that is sure to give what the full work gives (incremental.py),
         else a full link and generation."""
         with _collector_paused():
             return self._relink_unpaused()
 
-    def _relink_unpaused(self) -> tuple[StepFunction, Change | None, Linker]:
+    def _relink_unpaused(self) -> tuple[StepFunction, Change | None, Linker | None]:
         try:
             net, change = relink(self._linker, self.table)
             try:
@@ -181,7 +187,7 @@ class Runtime:
 
     def _link(
         self,
-        requests: list | None = None,
+        requests: list[tuple[Any, ...]] | None = None,
         step: StepFunction | None = None,
         change: Change | None = None,
     ) -> None:
@@ -242,7 +248,8 @@ class Runtime:
                     x = net.cells[name]
                     self._definition_at[name] = len(defs)
                     role = self.table.cells[name].role
-                    defs.append(Definition(name, role, x.vtype, x.shape, net.spans.get(name)))
+                    vtype, shape = _type_of(x)
+                    defs.append(Definition(name, role, vtype, shape, net.spans.get(name)))
                 else:
                     defs[i] = defs[i]._replace(span=net.spans.get(name))
             self._definitions = defs
@@ -279,7 +286,7 @@ class Runtime:
             slot = self._trigger_slots[name] = slot_of(self._step, trigger)
         return self._state_vec[slot] is not False
 
-    def _log_starts_and_stops(self, nxt: list) -> None:
+    def _log_starts_and_stops(self, nxt: list[Any]) -> None:
         for name, m in by_role(machines(self.table)).items():
             try:
                 j = slot_of(self._step, m.trigger)
@@ -302,8 +309,11 @@ class Runtime:
         raise GrlError(f"{name} is not a plan")
 
     def sampler(
-        self, names: Iterable[str], plans: Iterable[str] = (), vector: Callable | None = None
-    ) -> Callable[[], tuple]:
+        self,
+        names: Iterable[str],
+        plans: Iterable[str] = (),
+        vector: Callable[..., Any] | None = None,
+    ) -> Callable[[], tuple[Any, ...]]:
         """A function that reads the last cycle in one call, for a host that records
         every cycle (grl.observe): `read()` is a tuple with, for each of `names`, its
         value as `value()` gives it except that a group is the tuple of its fields'
@@ -401,8 +411,8 @@ class Runtime:
             if x is None:
                 continue
             role = elements[name].role if name in elements else cell.role
-            vtype, shape = (x.gtype.name, ()) if hasattr(x, "gtype") else (x.vtype, x.shape)
-            default = x.value if role == "input" else None
+            vtype, shape = _type_of(x)
+            default = x.value if role == "input" and isinstance(x, Node) else None
             out.append(Definition(name, role, vtype, shape, net.spans.get(name), default))
         return out
 
@@ -511,7 +521,7 @@ class Runtime:
         self.cycle += 1
         for trace in self._traces:
             trace.record(self)
-        failed: tuple | None = None
+        failed: tuple[str, Callable[[object], object], Exception] | None = None
         for name, callbacks in self._outputs.items():
             v = self.value(name)
             for cb in callbacks:  # one failing callback does not starve the others
@@ -520,20 +530,20 @@ class Runtime:
                 except Exception as e:  # reported to the host, below
                     failed = failed or (name, cb, e)
         if failed is not None:
-            name, cb, e = failed
+            name, cb, error = failed
             raise CallbackError(
                 f"cycle {self.cycle - 1}: the on_output callback "
                 f"{getattr(cb, '__qualname__', repr(cb))} of {name} raised "
-                f"{type(e).__name__}: {e} (the cycle is committed)",
+                f"{type(error).__name__}: {error} (the cycle is committed)",
                 output=name,
-            ) from e
+            ) from error
 
     def run(
         self,
         cycles: int | None = None,
         hz: float | None = None,
         until: Callable[[Runtime], bool] | None = None,
-    ) -> dict:
+    ) -> dict[str, Any]:
         """Run until `cycles` have run or `until(runtime)` is true.
 
         Simulated time by default; with `hz`, real time on a deadline scheduler
@@ -555,7 +565,9 @@ class Runtime:
             if hz:
                 self.real_time(host_hz)
 
-    def _run(self, cycles: int | None, hz: float | None, until) -> dict:
+    def _run(
+        self, cycles: int | None, hz: float | None, until: Callable[[Runtime], bool] | None
+    ) -> dict[str, Any]:
         done = 0
         lateness: list[float] = []
         start = _time.perf_counter()
@@ -650,8 +662,13 @@ class Runtime:
 CLOCKS = ("time", "dt", "cycle")
 
 
+def _type_of(x: Node | GroupNode) -> tuple[str, tuple[int, ...]]:
+    """A linked definition's type and shape, as Definition says them (a group: its type)."""
+    return (x.gtype.name, ()) if isinstance(x, GroupNode) else (x.vtype, x.shape)
+
+
 @contextmanager
-def _collector_paused():
+def _collector_paused() -> Iterator[None]:
     """The cyclic garbage collector paused while a network is linked and generated: it
     makes many objects and none is garbage yet (about 10% of a full link)."""
     collecting = gc.isenabled()
