@@ -366,20 +366,19 @@ class Bridge:
             if self._closed:
                 return
             self._last_publish = now
-            if name == next(iter(self.writers)):
-                self._cycle(now)
-            another = self._another(name)
-            if self._stale(now) or self.blocked is not None or another:
-                self._put_zero(name)
-                self.commanded[name] = "zero"
-                return
             try:
-                message = self.writers[name].message(value)
-            except GrlError:
-                self._put_zero(name)
+                if name == next(iter(self.writers)):
+                    self._cycle(now)
+                another = self._another(name)
+                if self._stale(now) or self.blocked is not None or another:
+                    self._put_zero(name)
+                    self.commanded[name] = "zero"
+                    return
+                self._put(name, self.writers[name].message(value))
+            except BaseException:  # a non-finite value, a check or a send that failed: zero
+                _quietly(lambda: self._put_zero(name))
                 self.commanded[name] = "zero"
                 raise
-            self._put(name, message)
             self.commanded[name] = display_string(value)
             self.sent += 1
 
@@ -422,11 +421,22 @@ class Bridge:
         """Publish the zero command of every output (not before the bridge commands: a
         bridge that refuses to start sends nothing to a robot another commander drives)."""
         with self._lock:
-            if self._closed or not self._commanding:
-                return
-            for name in self.writers:
+            self._zero_all()
+
+    def _zero_all(self) -> None:
+        """Every output's zero, each tried even if another's send fails (the first such
+        failure raised after)."""
+        if self._closed or not self._commanding:
+            return
+        failed: Exception | None = None
+        for name in self.writers:
+            try:
                 self._put_zero(name)
-                self.commanded[name] = "zero"
+            except Exception as e:
+                failed = failed or e
+            self.commanded[name] = "zero"
+        if failed is not None:
+            raise failed
 
     def _put_zero(self, name: str) -> None:
         message = self.writers[name].zero_message()
@@ -461,7 +471,7 @@ class Bridge:
                 self.rt.set_input(name, self.latest[name])
         try:
             self.rt.step()
-        except GrlError:
+        except BaseException:  # an error, or Ctrl-C in the middle of the cycle
             self.zero()
             raise
         for name in self.writers:
@@ -503,9 +513,11 @@ class Bridge:
         if hasattr(self, "_stop_hold"):  # no zero from the holder after the last one
             self._stop_hold.set()
             self._holder.join(timeout=2.0)
-        if self._publishers:
-            self.zero()
-        with self._lock:
+        with self._lock:  # the last command is this zero: no cycle publishes after it
+            try:
+                self._zero_all()
+            except Exception as e:  # the subscriptions and the session are closed all the same
+                self.report(f"the bridge could not send its last zero command: {e}")
             self._closed = True
         for t in self.topics.values():
             if t.subscriber is not None:
