@@ -276,13 +276,14 @@ def _bridge(args: argparse.Namespace) -> int:
         report=shown.note,
         **ros,
     )
-    rt.on_output(next(iter(bridge.writers)), lambda value: shown.update(bridge.status_line))
     seconds = (
         None if args.seconds is None else max(0.0, args.seconds - (time.monotonic() - started))
     )
-    observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
+    observer = None
     status = 0
-    try:
+    try:  # from here on the bridge is closed however this ends (a bad --watch as well)
+        rt.on_output(next(iter(bridge.writers)), lambda value: shown.update(bridge.status_line))
+        observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
         print(
             f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace, ros)}) at "
             f"{args.hz:g} Hz",

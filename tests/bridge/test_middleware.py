@@ -226,3 +226,13 @@ def test_grl_bridge_runs_on_a_middleware_of_one_entry(loopback, tmp_path, monkey
     assert moving and all(m == pytest.approx((0.5, 0.1)) for m in moving)  # rad/s, m/s
     assert f"commands sent: {len(moving)} to cmd_vel" in out
     assert (twists[-1].angular.z, twists[-1].linear.x) == (0.0, 0.0)  # the zero at the end
+
+
+def test_a_bad_watch_closes_the_bridge_it_comes_after(loopback, tmp_path, monkeypatch, capsys):
+    program = tmp_path / "go.grl"
+    program.write_text("(define-output base (rt-vector 0.5 100.0))")
+    monkeypatch.setenv("RMW_IMPLEMENTATION", "rmw_loopback_cpp")
+    argv = ["bridge", str(program), "--record", str(tmp_path / "run.mcap"), "--watch", "nosuch"]
+    assert main([*argv, "--seconds", "1"]) == 1
+    assert "error: cannot watch nosuch: no signal has that name" in capsys.readouterr().err
+    assert OPENED[-1].closed  # the bridge's transport, not left open behind the error
