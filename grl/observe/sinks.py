@@ -56,6 +56,16 @@ def parse_address(text: str) -> tuple[str, int]:
     return (host.strip("[]") or "127.0.0.1"), n
 
 
+# The writer process imports this grl, not a folder named grl in the host's working folder
+# (a notebook's, say): that folder stays on its path for the modules of the host's own
+# channel kinds (docs/observe.md), but the package is bound first from where this one is.
+_HOME = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+_WRITER = (
+    "import sys; sys.path.insert(0, {home!r}); import grl; sys.path.remove({home!r}); "
+    "from grl.observe.writer import main; sys.exit(main())"
+)
+
+
 class FileSink:
     """An MCAP file, written by a process of its own (grl/observe/writer.py) from the
     payloads the control loop gathers, sent in pickled batches on a pipe that never
@@ -75,7 +85,7 @@ class FileSink:
         # a process group of its own: a terminal's Ctrl-C (sent to the foreground group)
         # reaches the host, which finishes the file, and not the writer (docs/observe.md)
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "grl.observe.writer"],
+            [sys.executable, "-c", _WRITER.format(home=_HOME)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             process_group=0,
