@@ -62,10 +62,9 @@ def vreduce(op, init, v):
 
 def vsum(init, v):
     """`(vector-reduce + init v)`."""
-    t, kind = type(init), v.dtype.kind
-    if not len(v) or (t is not int and t is not float) or kind not in "if":
-        return init if not len(v) else vreduce(_primitive("+"), init, v)
-    if t is int and kind == "i":
+    if not len(v) or not _numbers(init, v):
+        return _scheme_fold("+", init, v)
+    if type(init) is int and v.dtype.kind == "i":
         if len(v) > SHORT:
             lo, hi = int(v.min()), int(v.max())
             if max(hi, -lo) * len(v) < 1 << 63:  # no partial sum overflows 64 bits
@@ -77,10 +76,9 @@ def vsum(init, v):
 
 def vprod(init, v):
     """`(vector-reduce * init v)`."""
-    t, kind = type(init), v.dtype.kind
-    if not len(v) or (t is not int and t is not float) or kind not in "if":
-        return init if not len(v) else vreduce(_primitive("*"), init, v)
-    if t is int and kind == "i":
+    if not len(v) or not _numbers(init, v):
+        return _scheme_fold("*", init, v)
+    if type(init) is int and v.dtype.kind == "i":
         return math.prod(v.tolist(), start=init)
     return _accumulate(np.multiply, to_float(init), v)
 
@@ -99,11 +97,10 @@ def _extreme(name: str, init, v):
     # Scheme's min keeps the first of equal arguments (so the fold keeps `init`, or the
     # first element equal to the extreme), is inexact if either argument is, and is NaN
     # if either is NaN
-    t, kind = type(init), v.dtype.kind
-    if not len(v) or (t is not int and t is not float) or kind not in "if":
-        return init if not len(v) else vreduce(_primitive(name), init, v)
+    if not len(v) or not _numbers(init, v):
+        return _scheme_fold(name, init, v)
     m = (v.min() if name == "min" else v.max()).item()
-    if t is int and kind == "i":
+    if type(init) is int and v.dtype.kind == "i":
         return m if (m < init if name == "min" else m > init) else init
     first, m = to_float(init), float(m)
     if first != first or m != m:
@@ -138,10 +135,20 @@ def _accumulate(ufunc, first: float, v) -> float:
     return float(out[-1])
 
 
-def _primitive(name: str):
+def _numbers(init, v) -> bool:
+    """Whether the numpy fold covers `init` and `v`: an exact integer or a float, and a
+    vector of either."""
+    return (type(init) is int or type(init) is float) and v.dtype.kind in "if"
+
+
+def _scheme_fold(name: str, init, v):
+    """The fold of the primitive `name` as Scheme runs it; `init` itself for an empty
+    vector."""
+    if not len(v):
+        return init
     from grl.scheme.primitives import PRIMITIVES
 
-    return PRIMITIVES[name].compute
+    return vreduce(PRIMITIVES[name].compute, init, v)
 
 
 def integrate(s, c, y):

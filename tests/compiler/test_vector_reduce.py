@@ -163,3 +163,24 @@ def test_a_vector_of_booleans_fails_as_the_scheme_fold_does():
         rt.step()
     assert "computing r failed" in e.value.sentence() and "+" in e.value.sentence()
     assert rt.cycle == 0
+
+
+@pytest.mark.parametrize("op", OPS)
+@pytest.mark.parametrize("init", ["#t", "'a"])
+def test_an_init_of_another_type_is_the_scheme_folds_answer(op, init):
+    # a boolean or a symbol as init: over an empty vector the fold is init itself, over
+    # numbers the same error as the procedure's fold gives (the numpy fold defers to it)
+    def run(proc: str, v: str) -> str:
+        rt = Runtime()
+        rt.eval(f"(define-input v {v})\n(define-signal r (vector-reduce {proc} {init} v))")
+        try:
+            rt.step()
+        except RunError as e:
+            return e.sentence()
+        return repr(rt.value("r"))
+
+    lam = f"(lambda (a b) ({op} a b))"
+    for v in ("(make-vector 0 0.0)", "(vector 1.0 2.0)", "(vector 1 2)"):
+        got, want = run(op, v), run(lam, v)
+        assert got == want, (v, got, want)
+    assert run(op, "(make-vector 0 0.0)") == ("True" if init == "#t" else "Symbol('a')")
