@@ -18,8 +18,23 @@ from grl.scheme import Interpreter
 from grl.scheme.primitives import PRIMITIVES, RuntimeValue, fail, wrong_type
 from grl.scheme.procedures import apply_procedure, check_python_arity, is_procedure
 from grl.signals.lifting import as_signal
-from grl.signals.optypes import VECTOR_ARITY
 from grl.signals.signal import Computed
+
+VECTOR_ARITY = {
+    "vector-max": (1, 1),
+    "vector-min": (1, 1),
+    "vector-arg-max": (1, 1),
+    "vector-arg-min": (1, 1),
+    "vector-ref": (2, 2),
+    "vector-length": (1, 1),
+    "vector-region": (3, 3),
+    "vector-region-circular": (3, 3),
+    "vector-min-region": (3, 3),
+    "vector-reduce": (3, 3),
+    "vector": (0, None),
+}
+"""(fewest, most) arguments of each vector operation as Scheme calls it. (What the
+compiler knows of each as a run-time operator is its entry in operators.py's table.)"""
 
 
 def _elements(name: str, v: object, nonempty: bool = True) -> list[Any]:
