@@ -182,6 +182,7 @@ class Dds:
         self._writers: dict[bytes, tuple[str, bytes, float]] = {}
         self._nodes: dict[bytes, list[tuple[str, str, set, set]]] = {}  # others' nodes
         self.discovery_malformed = 0
+        self.broken: str | None = None  # why the transport's thread stopped, if it did
         self._closed = False
         try:
             self.participant = ddsdomain.DomainParticipant(
@@ -247,6 +248,8 @@ class Dds:
         claims): every writer DDS discovery reports, whatever its QoS. A writer no node
         claims yet is held back for NAMING seconds after it was discovered, the time its
         node's ros_discovery_info takes to follow, so that it is told by its name."""
+        if self.broken is not None:  # no discovery any more: another commander goes unseen
+            raise GrlError(f"the DDS transport stopped receiving ({self.broken})")
         name = dds_topic(topic)
         mine = self.participant.guid.bytes
         now = time.monotonic()
@@ -377,7 +380,19 @@ class Dds:
         self._announcer.write(info)
 
     def _dispatch(self) -> None:
-        """The transport's thread: wait for messages and discovery, hand them on."""
+        """The transport's thread. If it fails it says so, and every later publishers_of
+        raises: a bridge then stops with the zero command rather than drive blind."""
+        try:
+            self._receive()
+        except Exception as e:
+            self.broken = f"{type(e).__name__}: {e}"
+            self.report(
+                f"the DDS transport stopped receiving ({self.broken}): no message and no "
+                "other commander is heard any more"
+            )
+
+    def _receive(self) -> None:
+        """Wait for messages and discovery, hand them on."""
         forever = self._duration(seconds=1)
         while True:
             try:

@@ -121,3 +121,37 @@ def test_another_nodes_cmd_vel_writer_is_refused_by_its_name(dds_peer, domain):
         "stop it, or start this bridge with --shared"
     )
     assert base.take(N=100) == []  # a refused bridge sends nothing, not even a zero
+
+
+def test_a_dds_transport_whose_thread_fails_stops_the_bridge_with_a_zero(dds_peer, domain):
+    base = dds_peer().reader("rt/cmd_vel", Twist, ros_qos(depth=100))
+    rt = Runtime(dt=0.05)
+    rt.eval("(define-output base (rt-vector 0.5 100.0))")  # no input to go stale
+    reports: list[str] = []
+    bridge = Bridge(rt, "turtlebot", [], middleware="dds", domain=domain, report=reports.append)
+    got: list[Twist] = []
+    try:
+
+        def commanded() -> bool:
+            bridge.step()
+            got.extend(base.take(N=100))
+            return any(t.linear.x != 0.0 for t in got)
+
+        assert wait_for(commanded, seconds=15, every=0.05)
+
+        def fail() -> None:
+            raise RuntimeError("discovery failed")
+
+        bridge.transport._learn = fail  # a fault in the transport's own thread
+        bridge.transport._waitset.set_trigger(True)  # which wakes it
+        assert wait_for(lambda: any("stopped receiving" in r for r in reports), seconds=5)
+        assert reports[-1] == (
+            "the DDS transport stopped receiving (RuntimeError: discovery failed): "
+            "no message and no other commander is heard any more"
+        )
+        with pytest.raises(GrlError, match=r"stopped receiving \(RuntimeError: discovery"):
+            bridge.step()  # blind to other commanders: the bridge stops, it does not drive on
+        assert wait_for(lambda: got.extend(base.take(N=100)) or got[-1].linear.x == 0.0, 5)
+    finally:
+        bridge.close()
+    assert (got[-1].linear.x, got[-1].angular.z) == (0.0, 0.0)
