@@ -129,8 +129,13 @@ class Status:
             return shutil.get_terminal_size((100, 24)).columns
 
     def _write(self, text: str) -> None:
-        self.stream.write(text)
-        self.stream.flush()
+        try:
+            self.stream.write(text)
+            self.stream.flush()
+        except OSError:  # the terminal is gone (SIGHUP: EIO): nothing more is shown, and
+            # the run's own ending (the zero command, the recording's close) goes on
+            self.every = 0
+            self._shown = ""
 
 
 class Stop(threading.Event):

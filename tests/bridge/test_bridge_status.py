@@ -148,3 +148,30 @@ def test_the_status_component_on_a_terminal_and_off_one(monkeypatch):
     s.update(lambda: "never")
     s.note("a report")
     assert quiet.getvalue() == "a report\n"
+
+
+def test_a_terminal_that_hung_up_ends_the_status_line_without_an_error():
+    # after SIGHUP (the terminal or ssh session closed) a write to it fails with EIO: the
+    # status line must not raise in the bridge's output callback or in its close, which
+    # comes before the recording's close
+    import os
+    import pty
+
+    master, slave = pty.openpty()
+    tty = open(slave, "w", closefd=False)
+    try:
+        s = Status("status", every=10.0, stream=tty)
+        s.update(lambda: "running")
+        os.close(master)  # the terminal hangs up
+        s.update(lambda: "not shown")
+        s.note("a report")
+        s.close()
+        calls: list[str] = []
+        s.update(lambda: calls.append("computed") or "")
+        assert not calls  # nothing more is drawn, not even computed
+    finally:
+        try:
+            tty.close()  # (its flush of what the terminal did not take fails again)
+        except OSError:
+            pass
+        os.close(slave)
