@@ -13,10 +13,10 @@ Which signal cost most is found without slowing any other cycle: the overrun cyc
 computation is run once more, on the same committed state and inputs, under a line
 tracer on the step function's code, whose lines map to signals as `grl show` names
 them; its results are thrown away, nothing of it is committed. A cycle is a pure
-function of its state and inputs unless it calls Scheme (a lifted procedure, a
-`vector-reduce` of a procedure, a plan's `(scheme ...)`), whose side effects must not
-happen twice: such a program's next cycle, which runs and commits as any other, is the
-one traced instead.
+function of its state and inputs unless it calls Scheme or the host (a lifted
+procedure, a `vector-reduce` of a procedure, a plan's `(scheme ...)`, an operator a host
+added with its own `compute`), whose side effects must not happen twice: such a
+program's next cycle, which runs and commits as any other, is the one traced instead.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from grl.compiler.generate import StepFunction
-from grl.compiler.operators import numpy_fold
+from grl.compiler.operators import OPERATORS, numpy_fold
 
 if TYPE_CHECKING:
     from _typeshed import TraceFunction
@@ -179,9 +179,13 @@ def tell(rt: Runtime, o: Overrun) -> None:
 
 def pure(step: StepFunction) -> bool:
     """Whether the step function calls no Scheme or host procedure, so that running it
-    again has no effect beyond its result (the primitives are pure)."""
+    again has no effect beyond its result (the primitives are pure; an operator a host
+    added with its own `compute` is the host's code)."""
     for n in step.network.nodes:
         if n.op == "call" or (n.op == "vector-reduce" and numpy_fold(n.fn) is None):
+            return False
+        entry = OPERATORS.get(n.op)
+        if entry is not None and entry.compute is not None:
             return False
     return not any(name.startswith("__thunk") for name in step.fn.__globals__)
 

@@ -198,3 +198,30 @@ def test_grl_sim_realtime_tells_an_overrun_on_stderr(tmp_path):
     told = [line for line in r.stderr.splitlines() if line.startswith("cycle ")]
     assert len(told) == 1 and TOLD.match(told[0]), r.stderr
     assert "simulated 4 cycles" in r.stdout
+
+
+def test_an_operator_a_host_added_is_not_run_twice():
+    # a host's operator brings its own compute, the host's code: like a lifted procedure,
+    # the cycle after the overrun is the one measured
+    from grl.compiler import operators as ops
+
+    calls: list[float] = []
+
+    def slow_sum(x: float) -> float:
+        calls.append(x)
+        total = 0.0
+        for k in range(200_000):  # a few tens of milliseconds of Python
+            total += k * x
+        return total
+
+    ops.add(ops.Operator("slow-sum", (1, 1), ops.numeric("number"), compute=slow_sum))
+    try:
+        rt = Runtime()
+        rt.eval(HEAVY.replace("(vector-reduce + 0 big)", "(slow-sum front)"))
+        told = told_by(rt)
+        rt.run(cycles=4, hz=5000)
+    finally:
+        ops.remove("slow-sum")
+    assert len(calls) == 4  # once a cycle
+    assert [o.culprit for o in told] == ["bs"]
+    assert str(told[0]).endswith("most of it in bs (measured in the next cycle)")
