@@ -471,11 +471,11 @@ class Bridge:
                 self.rt.set_input(name, self.latest[name])
         try:
             self.rt.step()
-        except BaseException:  # an error, or Ctrl-C in the middle of the cycle
-            self.zero()
+            for name in self.writers:
+                self._publish(name, self.rt.value(name))
+        except BaseException:  # an error, or Ctrl-C in the middle of the cycle: every
+            self.zero()  # output's zero, not only the one that failed
             raise
-        for name in self.writers:
-            self._publish(name, self.rt.value(name))
 
     def run(
         self,

@@ -45,7 +45,7 @@ from . import messages
 from .dds import distro_for
 from .idl import dds_type_name, gid_bytes, gid_store
 from .middleware import Qos
-from .session import check_endpoint, no_robot, zenoh_message, zenoh_module
+from .session import no_robot, zenoh_config, zenoh_message, zenoh_module
 from .xxh3 import gid as key_gid
 
 if TYPE_CHECKING:
@@ -386,15 +386,11 @@ def open_session(
     is up (and reaches it when it comes); with `wait` this returns only once it has reached
     a router or peer (told once while it has not), waiting at most `wait_s` if given."""
     zenoh = zenoh_module()
-    for e in [*connect, *listen]:
-        check_endpoint(e)
-    config = zenoh.Config()
+    more = {"timestamping/enabled": "true"}  # as rmw_zenoh: its transient-local cache
+    if not listen:  # port 0, a free one: no endpoint the user may give (check_endpoint)
+        more["listen/endpoints"] = json.dumps([LISTEN])
+    config = zenoh_config("peer", connect, listen, scout, **more)
     try:
-        config.insert_json5("mode", '"peer"')
-        config.insert_json5("connect/endpoints", json.dumps(list(connect)))
-        config.insert_json5("listen/endpoints", json.dumps(list(listen) or [LISTEN]))
-        config.insert_json5("scouting/multicast/enabled", "true" if scout else "false")
-        config.insert_json5("timestamping/enabled", "true")  # as rmw_zenoh: transient local
         session = zenoh.open(config)
     except zenoh.ZError as e:
         raise GrlError(f"cannot open the Zenoh session: {zenoh_message(e)}") from None

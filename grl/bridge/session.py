@@ -96,16 +96,8 @@ def open_session(
     with it, `wait(sentence)` is called once and the opening retried until it works,
     for at most `wait_s` seconds if given (then no_robot's error)."""
     zenoh = zenoh_module()
-    for e in [*connect, *listen]:
-        check_endpoint(e)
-    config = zenoh.Config()
-    try:
-        config.insert_json5("mode", '"client"' if connect and not listen else '"peer"')
-        config.insert_json5("connect/endpoints", json.dumps(list(connect)))
-        config.insert_json5("listen/endpoints", json.dumps(list(listen)))
-        config.insert_json5("scouting/multicast/enabled", "true" if scout else "false")
-    except zenoh.ZError as e:
-        raise GrlError(f"cannot configure the Zenoh session: {zenoh_message(e)}") from None
+    mode = "client" if connect and not listen else "peer"
+    config = zenoh_config(mode, connect, listen, scout)
     told = False
     end = None if wait_s is None else time.monotonic() + wait_s
     while True:
@@ -122,6 +114,30 @@ def open_session(
             wait(f"waiting for {' '.join(connect)} (is the robot or router up?{bound})")
             told = True
         time.sleep(0.5 if left is None else min(0.5, left))
+
+
+def zenoh_config(
+    mode: str, connect: Sequence[str], listen: Sequence[str], scout: bool, **more: str
+) -> zenoh.Config:
+    """A Zenoh configuration on exactly these endpoints (each checked first), multicast
+    scouting only if `scout`, and `more` keys (`timestamping/enabled="true"`) as JSON5."""
+    zenoh = zenoh_module()
+    for e in [*connect, *listen]:
+        check_endpoint(e)
+    config = zenoh.Config()
+    settings = {
+        "mode": json.dumps(mode),
+        "connect/endpoints": json.dumps(list(connect)),
+        "listen/endpoints": json.dumps(list(listen)),
+        "scouting/multicast/enabled": "true" if scout else "false",
+        **more,
+    }
+    try:
+        for key, value in settings.items():
+            config.insert_json5(key, value)
+    except zenoh.ZError as e:
+        raise GrlError(f"cannot configure the Zenoh session: {zenoh_message(e)}") from None
+    return config
 
 
 def no_robot(connect: Sequence[str]) -> GrlError:

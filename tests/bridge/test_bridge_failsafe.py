@@ -8,7 +8,7 @@ from __future__ import annotations
 import pytest
 from bridge_helpers import STORE
 
-from grl import Runtime
+from grl import GrlError, Runtime
 from grl.bridge import Bridge
 
 TWIST = "geometry_msgs/msg/Twist"
@@ -108,3 +108,33 @@ def test_a_close_whose_zero_cannot_be_sent_still_undeclares_everything():
     assert transport.undeclared == 1  # the transport is the host's, left open
     assert reports[-1] == "the bridge could not send its last zero command: session closed"
     bridge.close()  # twice is harmless
+
+
+TWO_OUTPUTS = """
+name = "two"
+[outputs.base]
+topic = "cmd_vel"
+type = "geometry_msgs/msg/Twist"
+fields = { rotation = "angular.z", translation = "linear.x" }
+scale = { translation = 0.001 }
+[outputs.level]
+topic = "level"
+type = "std_msgs/msg/Int8"
+field = "data"
+"""
+
+
+def test_an_output_that_cannot_be_sent_leaves_every_output_a_zero(tmp_path):
+    profile = tmp_path / "two.toml"
+    profile.write_text(TWO_OUTPUTS)
+    rt = Runtime(dt=0.05)
+    rt.eval(DRIVE + "(define-output level 1000)")  # more than an Int8 holds
+    transport, reports = Kept(), []
+    bridge = Bridge(rt, str(profile), transport, report=reports.append)
+    try:
+        with pytest.raises(GrlError, match="level is 1000, which a int8 field cannot hold"):
+            bridge.step()
+        # base was published before level failed: the cycle's error zeroes it too
+        assert transport.twists()[-1] == (0.0, 0.0)
+    finally:
+        bridge.close()

@@ -201,7 +201,8 @@ def test_grl_is_a_node_whose_commands_carry_rmw_zenohs_attachment(hub):
     # the wall follower: right = 1800 mm, too far from its 400 mm, so it steers right
     moving = [t for t in twists(hub, cmd_key) if not is_zero(t)]
     assert moving[-1].linear.x == pytest.approx(0.4) and moving[-1].angular.z == pytest.approx(-0.8)
-    assert is_zero(twists(hub, cmd_key)[-1])  # the zero command on close
+    # the zero command on close, the last to arrive (it may still be on its way)
+    eventually(lambda: is_zero(twists(hub, cmd_key)[-1]))
     got = hub.received(cmd_key)
     assert hub.dropped == 0  # a strict rmw_zenoh subscriber takes every sample grl sends
     assert [seq for seq, *_ in got] == list(range(1, len(got) + 1))  # from 1, none skipped
