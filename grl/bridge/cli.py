@@ -307,7 +307,26 @@ def _bridge(args: argparse.Namespace) -> int:
     print("\n".join(bridge.summary()), flush=True)
     if observer is not None and args.record:
         print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
+    silent = _never_heard(bridge)
+    if silent and status == 0:  # a robot that never answered is not a run that went well
+        print(
+            f"error: no robot at {_where(ends, args.namespace, ros)}: nothing came on "
+            f"{', '.join(silent)} in the whole run: is it up?",
+            file=sys.stderr,
+            flush=True,
+        )
+        status = 1
     return status
+
+
+def _never_heard(bridge) -> list[str]:
+    """The topics of the program's inputs when none of them brought any message at all
+    (not even a malformed one or one without a valid reading): the robot was never
+    reached. Empty when one did, or when the program reads no topic."""
+    topics = [t for t in bridge.topics.values() if t.readers]
+    if any(t.messages or t.malformed or t.failed for t in topics):
+        return []
+    return [t.topic for t in topics]
 
 
 def _wait(args: argparse.Namespace) -> float:

@@ -49,3 +49,16 @@ def test_a_negative_wait_is_refused(spin, grl):
     bridge = grl("bridge", spin, "--wait", "-1")
     assert bridge.finish(timeout=15) == 1
     assert "error: --wait must be a number of seconds, 0 or more, not -1" in bridge.stderr
+
+
+def test_a_run_that_never_hears_its_robot_exits_1(grl):
+    # listening (or behind a router) there is nothing to wait for: the run goes on, its
+    # inputs stale (zero commands); but if no message ever came, the robot was never reached
+    ep = endpoint()
+    bridge = grl("bridge", "examples/wall-follow.grl", "--listen", ep, "--seconds", "1.5")
+    assert bridge.finish(timeout=30) == 1
+    assert f"error: no robot at listen {ep}: nothing came on scan in the whole run" in (
+        bridge.stderr
+    )
+    assert "Traceback" not in bridge.stderr
+    assert "ran " in bridge.stdout  # the summary is still printed
