@@ -408,7 +408,8 @@ class Bridge:
             f"{rate:.1f} Hz",
             f"late {max(recent, default=0.0) * 1000:.1f} ms",
             "stale: " + (", ".join(stale) or "none"),
-            *(f"{name} {text}" for name, text in self.commanded.items()),
+            # a copy: the hold thread may add an output while this is read
+            *(f"{name} {text}" for name, text in dict(self.commanded).items()),
         ]
         others = list(dict.fromkeys(n for names in self.commanders.heard.values() for n in names))
         parts.append(
