@@ -22,6 +22,22 @@ from pathlib import Path  # noqa: E402
 
 import pexpect  # noqa: E402  # the test extra installs it: these tests must run, not skip
 import pytest  # noqa: E402
+import zmq  # noqa: E402  # the test extra installs it (jupyter_client's)
+
+
+def _unclosed_context(self) -> None:
+    # pyzmq's Context.__del__ destroys an unclosed context; when the collector finalizes it
+    # in one cycle with its sockets, their weak references are gone first, destroy() cannot
+    # close them and term() waits for them forever, in whatever test happens to collect
+    # (a kernel test's client left to the collector hung an MCAP test in CI). Tell it
+    # instead, and leave the context to the process's end.
+    if not self._shadow and not self.closed:
+        import warnings
+
+        warnings.warn(f"unclosed zmq context {self}", ResourceWarning, stacklevel=2)
+
+
+zmq.Context.__del__ = _unclosed_context
 from cli_in_process import CLIResult, run_grl_in_process  # noqa: E402
 
 # The modules written before the `slow` marker whose tests start `python -m grl` or a kernel,

@@ -58,10 +58,16 @@ def start(name: str, cwd: str | None = None):
     return km, kc
 
 
-def stop(km, kc) -> None:
+def stop(km, kc, now: bool = False) -> None:
+    """The client's channels closed and the kernel shut down; a kernel that ended by itself
+    still has its manager's sockets and zmq context here: those are closed too (left to the
+    garbage collector, the context's term() waits for them forever, in whatever test runs
+    then)."""
     kc.stop_channels()
     if km.is_alive():
-        km.shutdown_kernel(now=False)
+        km.shutdown_kernel(now=now)
+    else:
+        km.cleanup_resources()
 
 
 @pytest.fixture(scope="module")

@@ -63,9 +63,7 @@ def test_shutdown_stops_the_loop_and_the_kernel(jupyter_home):
         # teardown itself ended, the watchdog did not have to end it
         assert km.provisioner.process.returncode == 0
     finally:
-        kc.stop_channels()
-        if km.is_alive():
-            km.shutdown_kernel(now=True)
+        stop(km, kc, now=True)
 
 
 @pytest.mark.slow
