@@ -8,6 +8,7 @@ with status 1; a Python traceback appears only with `--debug` (or for a bug in g
 from __future__ import annotations
 
 import argparse
+import errno
 import math
 import os
 import sys
@@ -627,10 +628,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(e.format(), file=sys.stderr)
         return 1
     except BrokenPipeError:  # `grl run ... | head`: the reader left, nothing to report
-        import os
-
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except OSError as e:
+        if e.errno != errno.EIO:
+            raise
+        # the terminal hung up (SIGHUP: the run has ended and closed what it wrote); its
+        # summary has nowhere to go, and neither has a traceback
+        for stream in (sys.stdout, sys.stderr):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), stream.fileno())
+        return 0
