@@ -84,13 +84,13 @@ def test_the_served_robot_is_a_ros_node_with_a_turtlebots_topics(grl, dds_peer, 
 
 
 def test_the_wall_follower_drives_the_served_corridor_on_dds(grl, dds_peer, domain):
-    """Two processes, grl's nodes both on the graph, 15 s of real time: no collision."""
+    """Two processes, grl's nodes both on the graph, 30 s of real time: no collision."""
     ros = ("--middleware", "dds", "--domain", str(domain))
     robot = grl("robot", *ros, "--world", "corridor", "--namespace", "robot1")
     robot.wait_for("robot:")
     bridge = grl(
         "bridge", "examples/wall-follow.grl", "--robot", "turtlebot", *ros,
-        "--namespace", "robot1", "--seconds", "15",
+        "--namespace", "robot1", "--seconds", "30",
     )  # fmt: skip
     graph = Graph(dds_peer())
     pilot = {
@@ -105,14 +105,14 @@ def test_the_wall_follower_drives_the_served_corridor_on_dds(grl, dds_peer, doma
     }
     wait_for(lambda: graph.node("/robot1/grl_robot") == served)
     assert graph.node("/robot1/grl_robot") == served
-    assert bridge.finish(timeout=60) == 0, bridge.stderr
+    assert bridge.finish(timeout=90) == 0, bridge.stderr
     assert robot.finish(interrupt=True) == 0
     assert summary_number(robot.stdout, "collisions") == 0
     assert summary_number(robot.stdout, "distance driven") > 2000  # mm
     assert "commanded by /robot1/grl" in robot.stderr + robot.stdout
     assert re.search(r"scan: \d+ messages, 0 malformed", bridge.stdout), bridge.stdout
     sent = int(re.search(r"commands sent: (\d+)", bridge.stdout).group(1))
-    assert sent > 150  # most of 300 cycles drove the robot
+    assert sent > 300  # most of 600 cycles drove the robot
     assert "Traceback" not in robot.stderr + bridge.stderr
 
 
@@ -140,6 +140,7 @@ def test_live_programming_the_served_robot_on_dds(grl, dds_peer, domain, repl):
         "(define-action (go-to (x 0.0) (y 0.0))\r  (terminate-when #f)\r  (rt-vector 0.25 0.0))\r"
     )
     child.expect("redefined go-to")
+    child.expect("grl>")  # the definition's evaluation is over: Ctrl-D meets an empty prompt
 
     def turning() -> bool:
         return any(t.angular.z == 0.25 and t.linear.x == 0.0 for t in base.take(N=100))

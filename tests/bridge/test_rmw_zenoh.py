@@ -361,7 +361,7 @@ def summary_number(text: str, label: str) -> float:
 
 
 def test_the_wall_follower_drives_the_served_corridor_on_rmw_zenoh(grl, hub):
-    """grl robot and grl bridge as processes, each a node on the hub, 15 s: no collision."""
+    """grl robot and grl bridge as processes, each a node on the hub, 30 s: no collision."""
     robot = grl(
         "robot", "--world", "corridor", "--middleware", "rmw_zenoh", "--connect", hub.endpoint
     )
@@ -387,14 +387,14 @@ def test_the_wall_follower_drives_the_served_corridor_on_rmw_zenoh(grl, hub):
         "--connect",
         hub.endpoint,
         "--seconds",
-        "15",
+        "30",
     )
-    assert bridge.finish(timeout=60) == 0, bridge.stderr
+    assert bridge.finish(timeout=90) == 0, bridge.stderr
     assert robot.finish(interrupt=True) == 0, robot.stderr
     assert summary_number(robot.stdout, "collisions") == 0
     assert summary_number(robot.stdout, "distance driven") > 2500  # mm
     assert re.search(r"scan: \d+ messages, 0 malformed", bridge.stdout), bridge.stdout
-    assert int(re.search(r"commands sent: (\d+)", bridge.stdout).group(1)) > 150
+    assert int(re.search(r"commands sent: (\d+)", bridge.stdout).group(1)) > 300
     odom = [
         STORE.deserialize_cdr(cdr, "nav_msgs/msg/Odometry") for *_, cdr in hub.received(odom_key)
     ]
@@ -421,6 +421,7 @@ def test_the_repl_drives_a_robot_on_rmw_zenoh(grl, hub, repl):
         "(define-output base (rt-vector 0.0 (if (< (vector-ref sonar 0) 600.0) 0.0 150.0)))\r"
     )
     child.expect(r"the robot \(turtlebot\) is driven now: sonar <- scan")
+    child.expect("grl>")  # the definition's evaluation is over: Ctrl-D meets an empty prompt
     eventually(lambda: any(t.linear.x == pytest.approx(0.15) for t in twists(hub, cmd_key)))
     child.sendeof()
     child.expect(pexpect.EOF)
