@@ -35,7 +35,8 @@ from grl.reader import display_string
 
 from . import messages
 from .commanders import Commanders, and_list, refusal
-from .convert import InputReader, NoReading, OutputWriter
+from .conversions import NoReading
+from .convert import InputReader, OutputWriter
 from .middleware import COMMAND_QOS, SENSOR_QOS, Middleware, check_node_name, middleware_for
 from .profile import Profile, load_profile
 from .session import ros_name, topic_key, zenoh_message

@@ -19,6 +19,7 @@ from grl.errors import GrlError
 from grl.reader import Span, register_source
 
 from . import messages
+from .conversions import CONVERSIONS, FIELD_KINDS, Conversion
 from .messages import Leaf
 from .middleware import COMMAND_QOS, SENSOR_QOS, Qos
 from .session import check_topic
@@ -26,13 +27,6 @@ from .session import check_topic
 PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 DEFAULT_STALE_MS = 500.0
 
-CONVERSIONS = {
-    "sectors": "a sensor_msgs/msg/LaserScan as a vector: the nearest valid range in each "
-    "of as many sectors as the vector holds, centred on the sonar axes",
-    "yaw": "a geometry_msgs/msg/Quaternion as the heading, radians in [0, 2pi)",
-    "distance": "a geometry_msgs/msg/Point as the distance driven: the length of the path "
-    "its x, y trace",
-}
 _TOP_KEYS = ("name", "stale_ms", "inputs", "outputs")
 _INPUT_KEYS = ("topic", "type", "field", "convert", "scale", "offset", "min", "max")
 _INPUT_KEYS += ("stale_ms", "qos")
@@ -50,7 +44,7 @@ class InputMap:
     name: str
     topic: str
     msgtype: str
-    convert: str  # "field", or a name in CONVERSIONS
+    convert: str  # a name in grl/bridge/conversions.py's CONVERSIONS ("field" unless said)
     path: tuple[str, ...]
     leaf: Leaf
     scale: float = 1.0
@@ -261,7 +255,8 @@ class _Reader:
         self.known(body, _INPUT_KEYS, "an input", *keys)
         topic, msgtype = self.topic_and_type(body, *keys)
         convert = body.get("convert", "field")
-        if convert != "field" and convert not in CONVERSIONS:
+        conversion = CONVERSIONS.get(convert) if isinstance(convert, str) else None
+        if conversion is None:
             raise self.error(
                 f"unknown conversion {convert!r}{_did_you_mean(convert, CONVERSIONS)} "
                 f"(conversions: {', '.join(CONVERSIONS)})",
@@ -279,42 +274,47 @@ class _Reader:
             where=self.span(*keys),
             at=self.places(body, *keys),
         )
-        if convert == "sectors":
-            if msgtype != "sensor_msgs/msg/LaserScan":
+        self.reads(m, conversion, body, *keys)
+        self.linear(m, conversion, body, *keys)
+        return m
+
+    def reads(self, m: InputMap, conversion: Conversion, body: dict, *keys: str) -> None:
+        """Check that the input's message (or its field) is what `conversion` reads."""
+        said = f'convert = "{conversion.name}"'
+        if conversion.whole:
+            if m.msgtype != conversion.reads:
                 raise self.error(
-                    f'convert = "sectors" reads a sensor_msgs/msg/LaserScan, not a {msgtype}',
-                    *keys,
-                    "type",
+                    f"{said} reads a {conversion.reads}, not a {m.msgtype}", *keys, "type"
                 )
             if "field" in body:
-                raise self.error(
-                    'convert = "sectors" reads the whole LaserScan: leave out field', *keys, "field"
-                )
-        else:
-            m.path, m.leaf = self.path(body, msgtype, *keys)
-            want = {"yaw": "geometry_msgs/msg/Quaternion", "distance": "geometry_msgs/msg/Point"}
-            if convert in want and m.leaf.msgtype != want[convert]:
-                raise self.error(
-                    f"convert = {convert!r} reads a {want[convert]}, and "
-                    f"{'.'.join(m.path)} is {messages.describe(m.leaf)}"
-                    + (f" ({m.leaf.msgtype})" if m.leaf.msgtype else ""),
-                    *keys,
-                    "field",
-                )
-            if convert == "field" and m.leaf.kind not in ("number", "bool", "string", "numbers"):
-                raise self.error(
-                    f"{'.'.join(m.path)} is {messages.describe(m.leaf)}"
-                    + (f" ({m.leaf.msgtype})" if m.leaf.msgtype else "")
-                    + ": name a number, boolean, string or array field in it",
-                    *keys,
-                    "field",
-                )
-        numeric = convert in ("sectors", "distance") or m.leaf.kind in ("number", "numbers")
+                short = m.msgtype.rsplit("/", 1)[-1]
+                raise self.error(f"{said} reads the whole {short}: leave out field", *keys, "field")
+            return
+        m.path, m.leaf = self.path(body, m.msgtype, *keys)
+        field = f"{'.'.join(m.path)} is {messages.describe(m.leaf)}" + (
+            f" ({m.leaf.msgtype})" if m.leaf.msgtype else ""
+        )
+        if conversion.reads is None and m.leaf.kind not in FIELD_KINDS:
+            raise self.error(
+                f"{field}: name a number, boolean, string or array field in it", *keys, "field"
+            )
+        if conversion.reads is not None and m.leaf.msgtype != conversion.reads:
+            raise self.error(
+                f"convert = {conversion.name!r} reads a {conversion.reads}, and {field}",
+                *keys,
+                "field",
+            )
+
+    def linear(self, m: InputMap, conversion: Conversion, body: dict, *keys: str) -> None:
+        """The input's scale, offset, min and max, where its value is a number."""
+        numeric = conversion.numeric
+        if numeric is None:
+            numeric = m.leaf.kind in ("number", "numbers")
         for key in ("scale", "offset", "min", "max"):
             if key in body and not numeric:
                 raise self.error(
-                    f"{key} applies to numbers; {name} reads "
-                    + ("a heading" if convert == "yaw" else messages.describe(m.leaf)),
+                    f"{key} applies to numbers; {m.name} reads "
+                    + (conversion.reading or messages.describe(m.leaf)),
                     *keys,
                     key,
                 )
@@ -324,7 +324,6 @@ class _Reader:
         m.high = self.number(body, "max", None, *keys)
         if m.low is not None and m.high is not None and m.low > m.high:
             raise self.error(f"min {m.low:g} is above max {m.high:g}", *keys, "min")
-        return m
 
     def output(self, name: str, body: dict, stale: float) -> OutputMap:
         keys = ("outputs", name)
