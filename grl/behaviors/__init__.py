@@ -8,7 +8,9 @@ in GRL itself (motors.grl: composing, suppression, motor-vector helpers).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from grl.scheme import Interpreter
 from grl.scheme.primitives import RuntimeValue, wrong_type
@@ -25,7 +27,7 @@ _GRL_SOURCE = Path(__file__).with_name("motors.grl")
 
 def install(interp: Interpreter, table: SignalTable) -> None:
     """Add the behavior library to `interp` (after grl.signals.forms.install)."""
-    gtype = interp.lookup("behavior")(False, 0).gtype
+    gtype = _procedure(interp, "behavior")(False, 0).gtype
     arb = Arbitration(gtype)
     for name, fn, lo, hi in (
         ("behavior-or", arb.behavior_or, 0, None),
@@ -49,8 +51,8 @@ def _composer(interp: Interpreter, gtype, name: str, part: int):
     """`(compose-activation f b)` / `(compose-motor-vector f b)`: `b` with `f` applied
     to one part. In Python rather than motors.grl so that a wrong argument is reported
     at the user's call, not inside the library."""
-    make = interp.lookup("behavior")
-    accessors = (interp.lookup("activation-level"), interp.lookup("motor-vector"))
+    make = _procedure(interp, "behavior")
+    accessors = (_procedure(interp, "activation-level"), _procedure(interp, "motor-vector"))
 
     def compose(f: object, b: object) -> object:
         if not is_procedure(f):
@@ -64,12 +66,19 @@ def _composer(interp: Interpreter, gtype, name: str, part: int):
     return compose
 
 
+def _procedure(interp: Interpreter, name: str) -> Callable[..., Any]:
+    """The procedure grl/signals/forms.py defined as `name`."""
+    fn = interp.lookup(name)
+    assert callable(fn), name
+    return fn
+
+
 def _named(method, name: str, lo: int, hi: int | None):
     def fn(*args: object) -> object:
         return method(*args)
 
-    fn.scheme_name = name
-    fn.arity = (lo, hi)
+    fn.scheme_name = name  # type: ignore[attr-defined]
+    fn.arity = (lo, hi)  # type: ignore[attr-defined]
     return fn
 
 

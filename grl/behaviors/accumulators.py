@@ -20,12 +20,14 @@ is a new contribution each time.
 from __future__ import annotations
 
 import numbers
+from collections.abc import Callable
 
 from grl.errors import GrlError, LinkError
 from grl.scheme.compiler import SpecialForm, bad_syntax, items
 from grl.scheme.primitives import fail
 from grl.scheme.procedures import apply_procedure, is_procedure, resolve
 from grl.scheme.scope import identifier_symbol, is_identifier
+from grl.signals.machine import Typing
 from grl.signals.signal import Cell, Deferred
 from grl.signals.table import SignalTable
 
@@ -33,7 +35,7 @@ from grl.signals.table import SignalTable
 class Contribution:
     __slots__ = ("key", "behavior", "priority", "serial")
 
-    def __init__(self, key: object, behavior: object, priority: float, serial: int) -> None:
+    def __init__(self, key: object, behavior: object, priority: numbers.Real, serial: int) -> None:
         self.key = key
         self.behavior = behavior
         self.priority = priority
@@ -45,13 +47,14 @@ class Accumulation(Deferred):
     contributions in priority order."""
 
     __slots__ = ("combiner", "contributions")
+    name: str  # an accumulator always has its name
 
     def __init__(self, name: str, combiner: object, contributions: tuple, span) -> None:
         super().__init__(self._combine, name, span)
         self.combiner = combiner
         self.contributions = contributions
 
-    def _combine(self, typing: object) -> object:  # the contributions build their own
+    def _combine(self, typing: Typing) -> object:  # the contributions build their own
         ordered = sorted(self.contributions, key=lambda c: (-c.priority, c.serial))
         try:
             return resolve(apply_procedure(self.combiner, tuple(c.behavior for c in ordered)))
@@ -59,7 +62,7 @@ class Accumulation(Deferred):
             raise LinkError(f"accumulator {self.name}: {e.sentence()}") from None
 
     def with_contribution(
-        self, key: object, behavior: object, priority: float, serial: int
+        self, key: object, behavior: object, priority: numbers.Real, serial: int
     ) -> Accumulation:
         kept = [c for c in self.contributions if key is None or c.key != key]
         old = [c for c in self.contributions if key is not None and c.key == key]
@@ -118,12 +121,12 @@ def install_accumulators(interp, table: SignalTable) -> None:
                 raise fail(
                     "contribute!: expected an accumulator (define-accumulator)", acc
                 ).located(span)
-            if not isinstance(p, numbers.Real) or type(p) is bool:
+            if not isinstance(p, numbers.Real) or isinstance(p, bool):
                 raise fail("contribute!: the priority must be a number", p).located(span)
             key = b.name if isinstance(b, Cell) else None
             if key is None and span is not None:
                 # named in messages by where it was contributed
-                b = Deferred(lambda typing, b=b: b, f"the contribution at {span}", span)
+                b = Deferred(_constantly(b), f"the contribution at {span}", span)
             definition = acc.definition.with_contribution(key, b, p, next(serials))
             table.define(acc.name, definition, "accumulator", acc.definition.span)
             return acc
@@ -138,3 +141,12 @@ def install_accumulators(interp, table: SignalTable) -> None:
         "contribute!",
         SpecialForm("contribute!", contribute, "(contribute! accumulator behavior priority)"),
     )
+
+
+def _constantly(value: object) -> Callable[[Typing], object]:
+    """A Deferred's build that is `value` whatever the linker says."""
+
+    def build(typing: Typing) -> object:
+        return value
+
+    return build

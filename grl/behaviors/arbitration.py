@@ -14,6 +14,8 @@ boolean activation counts as 1 (true) or 0 (false).
 
 from __future__ import annotations
 
+from typing import Any
+
 from grl.errors import LinkError
 from grl.scheme.primitives import PRIMITIVES, RuntimeValue
 from grl.signals.lifting import as_signal
@@ -230,7 +232,10 @@ def number(typing: Typing, a: object) -> object:
 def active(typing: Typing, a: object) -> object:
     """Whether the activation `a` is active: true, or a number > 0."""
     if not isinstance(a, RuntimeValue):
-        return a if type(a) is bool else a > 0
+        if isinstance(a, bool):
+            return a
+        number: Any = a  # a constant activation: a number (a numpy one keeps its type)
+        return number > 0
     vtype = kind_of(typing, a).vtype
     if vtype == "bool":
         return a

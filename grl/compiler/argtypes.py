@@ -98,10 +98,11 @@ def element(op: str, a: ArgInfo, what: str) -> None:
 
 def broadcast(op: str, args: list[ArgInfo]) -> tuple:
     shape: tuple = ()
-    first = None
+    first: ArgInfo | None = None
     for a in args:
         if a.shape:
             if shape and a.shape != shape:
+                assert first is not None  # it gave the shape
                 raise LinkError(
                     f"{op}: vectors of different lengths: {first.label} has "
                     f"{shape[0]} elements, {a.label} has {a.shape[0]}"

@@ -213,7 +213,11 @@ def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool
     a.chunked = not single and size > CHUNK
     a.loads, a.tail_loads = {}, []
     if a.chunked:  # a load is read again where it is read: cheaper than returned by a chunk
-        a.loads = {x.local: x for x in body if x.indent == 1 and _LOAD.fullmatch(x.code)}
+        a.loads = {
+            x.local: x
+            for x in body
+            if x.local is not None and x.indent == 1 and _LOAD.fullmatch(x.code)
+        }
         body = [x for x in body if x.local not in a.loads]
     a.chunks = [Chunk(part, []) for part in _cut(body)] if a.chunked else [Chunk(body, [])]
     a.where = {id(x.node): -1 for x in a.loads.values()}
@@ -282,16 +286,16 @@ def _groups(a: Assembly) -> dict[str, int]:
     for x, k in owner.items():
         a.groups[k].own.append(a.loads[x])
     a.load_owner = owner
-    tail = []
+    tail: list[Line] = []
     homes = dict(owner)
     for line in a.tail:
         m = None if line.raw else _ALIAS.fullmatch(line.code)
-        k = owner.get(m.group(2)) if m else None
-        if k is None:
+        home = owner.get(m.group(2)) if m else None
+        if m is None or home is None:
             tail.append(line)
         else:
-            a.groups[k].aliases.append(line)
-            homes[m.group(1)] = k
+            a.groups[home].aliases.append(line)
+            homes[m.group(1)] = home
     a.tail = tail
     return homes
 
@@ -389,10 +393,9 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
                 if x not in a.chunks[j].exports:
                     own(j)  # its text changes: one more local returned
                     a.chunks[j].exports.append(x)
-                src = a.chunks[j]
-                c.imports[x] = (j, src.exports.index(x))
-    for c in [*a.chunks, *a.groups, None]:  # every read still finds what it reads
-        imports = a.tail_imports if c is None else c.imports
+                c.imports[x] = (j, a.chunks[j].exports.index(x))
+    for part in [*a.chunks, *a.groups, None]:  # every read still finds what it reads
+        imports = a.tail_imports if part is None else part.imports
         for x, (j, i) in imports.items():
             if a.chunks[j].exports[i] != x:
                 return False
@@ -411,6 +414,7 @@ def build(
     if a.uses is None:
         a.uses = set().union(*(b.uses for b in a.blocks)) if a.blocks else set()
     uses = a.uses
+    assert uses is not None  # found by build
     before = ["    __w = []"] if "__w" in uses else []
     after = ["    for __j, __v in __w:", "        __nx[__j] = __v"] if "__w" in uses else []
     if not a.chunked:
@@ -423,6 +427,7 @@ def build(
 def _one_function(a: Assembly, head_lines: list[str], before: list[str], after: list[str]):
     """The program as one function (a short one): its text, lines and Lines; its name."""
     uses = a.uses
+    assert uses is not None  # found by build
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
     if "__now" in uses:
         before.append("    __now = __t * 1000.0")
@@ -443,6 +448,7 @@ def _chunked(a: Assembly, head_lines, before, after, dirty, dirty_groups):
     """The step function, its chunks and its groups: each one's text (made anew if it is
     `dirty`), lines and Lines; their names."""
     uses = a.uses
+    assert uses is not None  # found by build
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
     offsets, at = [], 0
     for c in a.chunks:

@@ -13,7 +13,7 @@ plan computes is unknown: None, and the generator keeps its general code for it.
 
 from __future__ import annotations
 
-from .network import DELAYED
+from .network import DELAYED, Node
 
 NUMBERS = ("float", "int")
 CONTAGION = {"+", "-", "*", "min", "max", "clamp"}
@@ -115,7 +115,7 @@ def _certain(n) -> str | None:
     return None
 
 
-def _state(n, args: list) -> str | None:
+def _state(n: Node, args: list[str | None] | None) -> str | None:
     op, init = n.op, _of_value(n.value)
     if op in ("rising-edge", "falling-edge", "toggle"):
         return "bool"

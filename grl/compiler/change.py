@@ -11,6 +11,9 @@ function (rebuild.py).
 
 from __future__ import annotations
 
+from grl.signals.machine import Linked
+from grl.source import Span
+
 from . import certain
 from .network import Node
 
@@ -27,14 +30,15 @@ class Fallback(Exception):
 class Redefined:
     """What the relink did to one element (an action or a plan), for its regeneration."""
 
-    def __init__(self, name: str, old: object, registers: list[Node]) -> None:
+    def __init__(self, name: str, old: Linked, registers: list[Node]) -> None:
         self.name = name
         self.old = old  # the Linked it was an element of
         self.registers = registers  # its registers' nodes (the old ones, kept)
         self.body: list[Node] = []  # the nodes its code computes (new, or its old ones)
         self.removed: list[Node] = []  # the old ones nothing reads any more
         self.old_nodes: list[Node] = []  # the old nodes of its code (what it owned)
-        self.respan: list[Node] = []  # kept nodes of its behavior, now at the new form
+        # kept nodes of its behavior, with the new form's span they are now at
+        self.respan: list[tuple[Node, Span | None]] = []
 
 
 class Change:
@@ -43,7 +47,8 @@ class Change:
     def __init__(self, linker, net) -> None:
         self.linker = linker
         self.net = net
-        self.replaced: list[tuple[Node, list[Node], list[Node]]] = []  # root, new, removed
+        # (old root or None for a new definition, new nodes, removed nodes)
+        self.replaced: list[tuple[Node | None, list[Node], list[Node]]] = []
         self.made: list[Node] = []  # every node made while relinking
         self.elements: list[Redefined] = []  # the elements relinked
         self.undo: list = []

@@ -18,17 +18,22 @@ reason, and the caller does the full link; an error is the full link's to report
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
-from grl.signals.machine import Linking, MachineGroup, machine_of
+from grl.signals.machine import Linked, Linking, MachineGroup, StateMachine, machine_of
 from grl.signals.signal import StateElement
+from grl.signals.table import SignalTable
+from grl.source import Span
 
-from .change import Fallback, Redefined, typed
+from .change import Change, Fallback, Redefined, typed
 from .network import GroupNode, Network, Node, in_order
+from .owners import Linker
 from .typecheck import LinkTyping
 
 
-def relink(linker, table, net: Network, names: list[str], ch) -> None:
+def relink(linker: Linker, table: SignalTable, net: Network, names: list[str], ch: Change) -> None:
     """Relink the elements `names` (redefined, all of one family) into `net`; a Fallback
     if the full link must. In steps: the family with the new elements; their registers
     given the old ones' nodes; what their code reads resolved; their bodies."""
@@ -37,9 +42,9 @@ def relink(linker, table, net: Network, names: list[str], ch) -> None:
     shared = set(linker.shared)
     saved_owned = {name: owned.get(name, []) for name in names}
     mapped: list[int] = []
-    keys: list[tuple[Node, tuple]] = []
+    keys: list[tuple[Node, tuple | None]] = []
     values: list[tuple[Node, object]] = []
-    spans: list[tuple[Node, object]] = []
+    spans: list[tuple[Node, Span | None]] = []
 
     def undo() -> None:
         for node, span in spans:
@@ -73,10 +78,9 @@ def relink(linker, table, net: Network, names: list[str], ch) -> None:
             spans += [(n, n.span) for n, _ in r.respan]
             for n, span in r.respan:  # where the full link would say they are
                 n.span = span
-            r.respan = [n for n, _ in r.respan]
-            regs = {id(n) for n in r.registers}
+            reg_ids = {id(n) for n in r.registers}
             r.old_nodes = [
-                n for n in saved_owned[r.name] if id(n) not in regs and id(n) not in kept
+                n for n in saved_owned[r.name] if id(n) not in reg_ids and id(n) not in kept
             ]
             roots[r.name] = []
             for sig, who in new.reads_of(r.name):
@@ -108,21 +112,23 @@ def relink(linker, table, net: Network, names: list[str], ch) -> None:
     ch.elements = done
 
 
-def _family(table, net: Network, names: list[str]) -> tuple:
+def _family(table: SignalTable, net: Network, names: list[str]) -> tuple[Linked, Linked]:
     """The family of elements, old and with the redefined `names` (its `redefine`
     checks them against the others as the full link does); else a Fallback."""
     if len(net.machines) != 1:
         raise Fallback(f"the program has {len(net.machines)} families of elements")
     old = net.machines[0]
     known = set(old.names())
-    news = {}
+    news: dict[str, StateMachine] = {}
     for name in names:
         cell = table.cells[name]
         if name not in known:
             raise Fallback(f"{name} is a new action or plan")
         if cell.role != net.roles.get(name):
             raise Fallback(f"{name} changed its role")
-        news[name] = machine_of(cell.definition)
+        m = machine_of(cell.definition)
+        assert m is not None  # an element of the family, redefined as one (its role)
+        news[name] = m
     new = old.redefine(news, Linking(table, news, table.changed()))
     if new is None:
         # another kind or other parameters, or what the family's link checks anew
@@ -130,7 +136,15 @@ def _family(table, net: Network, names: list[str]) -> tuple:
     return old, new
 
 
-def _bodies(linker, table, net: Network, done: list, roots: dict, fresh: list, saved_owned) -> None:
+def _bodies(
+    linker: Linker,
+    table: SignalTable,
+    net: Network,
+    done: list[Redefined],
+    roots: dict[str, list[Node]],
+    fresh: list[Node],
+    saved_owned: dict[str, list[Node]],
+) -> None:
     """Each redefined element's body (the nodes its code computes, each after what it
     reads), its old nodes nothing reads any more, and what it owns now; a Fallback if
     another definition reads its old code or two of them read one new node."""
@@ -139,7 +153,7 @@ def _bodies(linker, table, net: Network, done: list, roots: dict, fresh: list, s
     taken: set[int] = set()
     for r in done:
         old_ids = {id(n) for n in r.old_nodes}
-        r.body = in_order(roots[r.name], lambda n, ids=made | old_ids: id(n) in ids)
+        r.body = in_order(roots[r.name], _among(made | old_ids))
         taken.update(id(n) for n in r.body)
         reached = {id(n) for n in r.body}
         r.removed = [n for n in r.old_nodes if id(n) not in reached]
@@ -151,6 +165,10 @@ def _bodies(linker, table, net: Network, done: list, roots: dict, fresh: list, s
         net.spans[r.name] = table.cells[r.name].defined_at
     if len(taken & made) != len(made) or len(taken) != sum(len(r.body) for r in done):
         raise Fallback("two redefined elements read one node (a shared Scheme value)")
+
+
+def _among(ids: set[int]) -> Callable[[Node], bool]:
+    return lambda n: id(n) in ids
 
 
 def _remove(nodes: list[Node], gone: list[Node]) -> None:
@@ -165,18 +183,25 @@ def _remove(nodes: list[Node], gone: list[Node]) -> None:
         del nodes[at]
 
 
-def _pair(name: str, olds: list, news: list, linker, mapped: list, keys: list) -> list[Node]:
+def _pair(
+    name: str,
+    olds: list[StateElement],
+    news: list[StateElement],
+    linker: Linker,
+    mapped: list[int],
+    keys: list[tuple[Node, tuple | None]],
+) -> list[Node]:
     """The old registers' nodes of element `name`, each now also the node of the new
     register in its place; a Fallback if they do not pair (number, kind, initial value)."""
     if len(olds) != len(news):
         raise Fallback(f"{name} has {len(news)} registers, not {len(olds)}")
     memo = linker.memo
-    out = []
+    out: list[Node] = []
     for o, n in zip(olds, news):
         node = memo.get(id(o))
         if not (isinstance(o, StateElement) and isinstance(n, StateElement)):
             raise Fallback(f"a register of {name} is not a state element")
-        if node is None or node.kind != "state" or node.op != "register" or o is n:
+        if not isinstance(node, Node) or node.kind != "state" or node.op != "register" or o is n:
             raise Fallback(f"a register of {name} was not linked as one")
         if n.state_kind != "register" or id(n) in memo:
             raise Fallback(f"a register of {name} is now another kind of state element")
@@ -197,12 +222,16 @@ def _pair(name: str, olds: list, news: list, linker, mapped: list, keys: list) -
 def _same(a: object, b: object) -> bool:
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         return (
-            type(a) is type(b) and a.dtype == b.dtype and np.array_equal(a, b, a.dtype.kind == "f")
+            isinstance(a, np.ndarray)
+            and isinstance(b, np.ndarray)
+            and type(a) is type(b)
+            and a.dtype == b.dtype
+            and np.array_equal(a, b, a.dtype.kind == "f")
         )
     return type(a) is type(b) and a == b
 
 
-def _same_behavior(linker, table, r: Redefined) -> set[int]:
+def _same_behavior(linker: Linker, table: SignalTable, r: Redefined) -> set[int]:
     """The cell of an element that is also a signal (an action's behavior: its
     activation and motor vector) resolves as before, to the same nodes: their ids (the
     old ones kept), or a Fallback."""

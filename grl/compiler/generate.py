@@ -18,14 +18,16 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable, Sequence
+from collections.abc import Set as AbstractSet
 
 import numpy as np
 
-from grl.signals.machine import Emission
+from grl.signals.machine import Emission, Linked
 
 from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Block, Line, assemble, build, global_index
-from .network import DELAYED, GroupNode, Network, Node, flatten, holds_floats
+from .network import DELAYED, GroupNode, Network, Node, flatten, holds_floats, scalar
 
 _counter = itertools.count(1)
 
@@ -51,7 +53,7 @@ class StepFunction:
         fn,
         source: str,
         filename: str,
-        where: list[tuple[int, list, object]],
+        where: Sequence[tuple[int, list, object]],
         slots: list[StateSlot],
         roots: dict[str, object],
         network: Network,
@@ -232,8 +234,8 @@ def body_lines(
     local: dict[object, list[Line]] = {}  # a part of an element's code → its lines
     for n in nodes:
         where = placed.get(id(n), parts.EVERY)
-        arm = isinstance(where, parts.Arm)
-        indent = where.depth + 1 if arm else 1
+        arm = where if isinstance(where, parts.Arm) else None
+        indent = arm.depth + 1 if arm is not None else 1
         if id(n) in blocks:
             lines = _block(n, code, arms[id(n)], inner, indent)
         else:
@@ -246,8 +248,10 @@ def body_lines(
             lines = [Line(text, n, n.label, indent=indent)]
         if where is parts.EVERY:
             body += lines
+        elif arm is not None:
+            inner.setdefault(arm, []).extend(lines)
         else:
-            (inner if arm else local).setdefault(where, []).extend(lines)
+            local.setdefault(where, []).extend(lines)
     if inner:
         raise AssertionError("lines placed in an arm no `if` statement holds")
     return body, local
@@ -308,11 +312,17 @@ def install(
 def _reindex(r: object, index: list[int]) -> object:
     if isinstance(r, tuple):
         return (r[0], [_reindex(p, index) for p in r[1]])
+    assert isinstance(r, int)  # a cell's index into the values tuple
     return index[r]
 
 
 def node_code(
-    n: Node, code: dict, ns: dict, slot, state_slot: dict, folds: set[int] = frozenset()
+    n: Node,
+    code: dict,
+    ns: dict,
+    slot: Callable[[Node, str, object], int],
+    state_slot: dict,
+    folds: AbstractSet[int] = frozenset(),
 ) -> str | None:
     """The line computing node `n` (None for a constant or a clock: inlined where read);
     sets `code[id(n)]` to what its readers write for it."""
@@ -372,7 +382,8 @@ def _emit_machines(
     lines a Block of its own (assemble.py); the lines of the signals only one part
     reads (`local`, parts.py) go where that part asks for them."""
     for f, linked in enumerate(net.machines):
-        for name in linked.names() or [None]:
+        names: list[str | None] = [*linked.names()] or [None]  # None: the family's one block
+        for name in names:
             out += element_code(net, linked, (f, name), code, state_slot, ns, placed, local)
     if local:
         raise AssertionError("lines placed in a part that did not ask for them")
@@ -380,7 +391,7 @@ def _emit_machines(
 
 def element_code(
     net: Network,
-    linked: object,
+    linked: Linked,
     key: tuple,
     code: dict,
     state_slot: dict,
@@ -393,7 +404,7 @@ def element_code(
     current_part: list = [parts.EVERY]
 
     def code_of(sig: object) -> str:
-        node = net.node_of(sig)
+        node = scalar(net.node_of(sig))
         if id(node) not in code:
             return _literal(node.value, ns, f"__k_plan{len(ns)}")
         where = placed.get(id(node), parts.EVERY)

@@ -27,74 +27,20 @@ from __future__ import annotations
 import itertools
 
 from grl.errors import GrlError
-from grl.reader.printer import write_string
 from grl.signals.machine import machine_of
-from grl.signals.signal import Cell, Signal
 from grl.signals.table import SignalTable
 
 from . import elements
-from . import link as _link
 from .change import Change, Fallback, typed
 from .generate import arg_info
-from .network import GroupNode, Network, Node, flatten, holds_floats, in_order
+from .network import GroupNode, Network, Node, holds_floats, in_order
+from .owners import Linker
 
 STRUCTURE = {"kind", "op", "args", "value", "fn", "label", "span", "index", "state", "key", "order"}
 """Node fields that say what a node computes; the others are facts its readers use."""
 MAX_CHANGED = 16
 KINDS = {"input": "an input", "state": "a state element", "const": "a constant", "group": "a group"}
 """What a definition that is not a computed signal is, in a Fallback's reason."""
-
-
-class Linker(_link.Linker):
-    """The linker, remembering which definition made each node, so that a later
-    redefinition can be relinked on its own (`relink`)."""
-
-    def __init__(self, table: SignalTable, clocks: dict) -> None:
-        super().__init__(table, clocks)
-        self.owner: dict[int, str] = {}  # id(node) → the definition that made it
-        self.owned: dict[str, list[Node]] = {}
-        self.shared: set[str] = set()  # definitions whose nodes others read directly
-        self.crossed: set[int] = set()  # ids of those nodes
-        self.next_order = 0
-        self.recent: list[int] = []  # memo keys set while relinking one definition
-        self.labels: dict[tuple, str] = {}  # a constant → its label
-
-    def link(self) -> Network:
-        net = super().link()
-        self.next_order = len(net.nodes)
-        return net
-
-    def resolve(self, sig: object) -> Node | GroupNode:
-        hit = self.memo.get(id(sig))  # (only signals, which this keeps alive, are keys)
-        if hit is not None:
-            if type(sig) is not Cell:  # a signal object reached twice (a Scheme value)
-                for n in flatten([hit]):
-                    if n.order == -2:
-                        raise Fallback(f"{n.label} was removed by a redefinition")
-                    owner = self.owner.get(id(n))
-                    if owner is not None and owner != self.context[-1][0]:
-                        self.shared.add(owner)
-                        self.crossed.add(id(n))
-            return hit
-        out = super().resolve(sig)
-        if isinstance(sig, Signal):
-            self.recent.append(id(sig))
-        if isinstance(out, Node) and id(out) not in self.owner and out.kind != "clock":
-            name = self.context[-1][0]
-            self.owner[id(out)] = name
-            self.owned.setdefault(name, []).append(out)
-            self.keep.append(out)  # its id stays its own while `owner` names it
-        return out
-
-    def constant(self, value: object, span) -> Node:
-        # the label is the value as Scheme writes it: the same few constants recur
-        key = (type(value), repr(value)) if type(value) in (int, float) else None
-        if key is None:
-            return super().constant(value, span)
-        label = self.labels.get(key)
-        if label is None:
-            label = self.labels[key] = write_string(value)
-        return Node("const", label, span, value=value)
 
 
 def relink(linker: Linker | None, table: SignalTable) -> tuple[Network, Change]:
@@ -212,7 +158,7 @@ def _resolve_again(linker: Linker, table: SignalTable, name: str, old: Node, old
         new = linker.resolve(cell)
     finally:
         ch.made.extend(n for n in owned[name])
-    _computed(linker, name, new)
+    new = _computed(linker, name, new)
     old_ids = {id(n) for n in old_owned}
     if id(new) in old_ids:
         raise Fallback(f"{name}'s new root is one of its old nodes")
@@ -306,7 +252,7 @@ def _link_new(linker: Linker, table: SignalTable, net: Network, name: str, ch: C
         new = linker.resolve(cell)
     finally:
         ch.made.extend(owned[name])
-    _computed(linker, name, new)
+    new = _computed(linker, name, new)
     if new.label != name:
         raise Fallback(f"the new {name} is another signal under a second name")
     reach = _reach(linker, name, new)
@@ -321,7 +267,7 @@ def _link_new(linker: Linker, table: SignalTable, net: Network, name: str, ch: C
     ch.replaced.append((None, fresh, []))
 
 
-def _computed(linker: Linker, name: str, new: object) -> None:
+def _computed(linker: Linker, name: str, new: object) -> Node:
     """That definition `name` resolved to a computed node of its own (not a state
     element, an input, a group, a constant or another's node), nothing left pending."""
     if linker.pending:
@@ -332,12 +278,13 @@ def _computed(linker: Linker, name: str, new: object) -> None:
         raise Fallback(f"{name} is {kind}, not a computed signal")
     if linker.owner.get(id(new)) != name:
         raise Fallback(f"{name} is now another definition's node")
+    return new
 
 
 def _difference(old: Node, new: Node) -> str:
     """The first fact (`_same_facts`) that differs between `old` and `new`, for a
     Fallback's reason: "vtype number -> bool"."""
-    pairs = [("floats", holds_floats(old), holds_floats(new))]
+    pairs: list[tuple[str, object, object]] = [("floats", holds_floats(old), holds_floats(new))]
     info = type(arg_info(old)).__slots__
     pairs += [(s, a, b) for s, a, b in zip(info, _facts(old), _facts(new))]
     pairs += [(s, getattr(old, s, None), getattr(new, s, None)) for s in Node.__slots__]

@@ -355,7 +355,7 @@ class Linker:
         if sig.op == "if":
             return args[1] if values[0] is not False else args[2]
         fn = getattr(sig.fn, "compute", sig.fn)
-        if fn is None or any(hasattr(v, "shape") for v in values):
+        if not callable(fn) or any(hasattr(v, "shape") for v in values):
             return Node("op", label, sig.span, op=sig.op, args=args, fn=sig.fn)
         try:
             return self.constant(runtime_value(fn(*values)), sig.span)

@@ -85,7 +85,17 @@ class Network:
         self.spans: dict[str, Span | None] = {}
         self.machines: list[Linked] = []  # the state-machine elements, by family
         self.extra_roots: list[Node] = []  # what the elements' code reads
-        self.node_of = None  # signal → its node (set by the linker)
+        self.node_of: Callable[[object], Node | GroupNode] = _unlinked  # set by the linker
+
+
+def _unlinked(sig: object) -> Node | GroupNode:
+    raise AssertionError("the network is not linked yet")
+
+
+def scalar(node: Node | GroupNode) -> Node:
+    """`node`, which its use says is a scalar or vector node (not a group)."""
+    assert isinstance(node, Node), node
+    return node
 
 
 def holds_floats(n: Node) -> bool:

@@ -424,7 +424,13 @@ def _clamp(c: Code) -> str:
     lo, hi = infos[1].const, infos[2].const
     if all(i.certain in NUMBERS for i in infos):
         (x, lo_, hi_), wrap = _inexact(args, infos)
-        if type(lo) in (int, float) and type(hi) in (int, float) and lo <= hi:
+        if (
+            type(lo) in (int, float)
+            and type(hi) in (int, float)
+            and isinstance(lo, int | float)  # (what the line above says, for mypy)
+            and isinstance(hi, int | float)
+            and lo <= hi
+        ):
             out = f"({lo_} if {x} < {lo_} else ({hi_} if {x} > {hi_} else {x}))"
         else:  # (min (max x lo) hi), each with builtin min's rule
             out = f"({hi_} if {hi_} < (__m := ({lo_} if {lo_} > {x} else {x})) else __m)"
@@ -483,9 +489,10 @@ def _ref(c: Code) -> str:
 
 
 def _region(c: Code) -> str:
-    start = c.infos[1].const
+    start, length = c.infos[1].const, c.infos[2].const
     if type(start) is int:  # constant start and length were checked at link time
-        return f"{c.args[0]}[{start}:{start + c.infos[2].const}]"
+        assert isinstance(length, int)
+        return f"{c.args[0]}[{start}:{start + length}]"
     return f"__region({', '.join(c.args)})"
 
 

@@ -24,7 +24,7 @@ written keeps its value unread.
 
 from __future__ import annotations
 
-from .network import UNFOLDABLE, Network, Node, flatten
+from .network import UNFOLDABLE, GroupNode, Network, Node, flatten
 
 EVERY = None
 """The part of what is read every cycle (outside every part)."""
@@ -42,7 +42,7 @@ class Arm:
         self.mux = mux
         self.branch = branch
         self.parent = parent  # the arm holding the `if`, or EVERY
-        self.depth = 1 if parent is None else parent.depth + 1
+        self.depth: int = 1 if parent is None else parent.depth + 1
 
 
 def _common(a: object, b: object) -> object:
@@ -52,12 +52,19 @@ def _common(a: object, b: object) -> object:
     if not (isinstance(a, Arm) and isinstance(b, Arm)):
         return EVERY
     while a.depth > b.depth:
-        a = a.parent
+        a = _up(a)
     while b.depth > a.depth:
-        b = b.parent
+        b = _up(b)
     while a is not b:
-        a, b = a.parent, b.parent
+        if a.parent is None:  # two outermost arms (of the same depth: b's is None too)
+            return EVERY
+        a, b = a.parent, _up(b)
     return a
+
+
+def _up(arm: Arm) -> Arm:
+    assert arm.parent is not None  # an arm deeper than another one is inside an arm
+    return arm.parent
 
 
 def has_arms(net: Network) -> bool:
@@ -80,7 +87,7 @@ def place(net: Network) -> tuple[dict[int, object], dict[int, tuple[Arm, Arm]]]:
     other node is computed every cycle); and id(mux) → its two arms."""
     readers: dict[int, object] = {}  # id(node) → the innermost part holding its readers
 
-    def read(node: Node, part: object) -> None:
+    def read(node: Node | GroupNode, part: object) -> None:
         k = id(node)
         if k in readers:
             readers[k] = _common(readers[k], part)
@@ -113,6 +120,7 @@ def place(net: Network) -> tuple[dict[int, object], dict[int, tuple[Arm, Arm]]]:
             continue
         args = n.args
         if n.op == "if" and len(args) == 3 and not args[0].shape and not _element_part(here):
+            assert here is EVERY or isinstance(here, Arm)  # not an element's part
             pair = arms[id(n)] = (Arm(n, 1, here), Arm(n, 2, here))
             read(args[0], here)
             read(args[1], pair[0])

@@ -6,11 +6,13 @@ a full generation this raises Fallback (change.py) and the caller generates in f
 
 from __future__ import annotations
 
+from grl.signals.machine import Linked
+
 from . import folding, parts
-from .assemble import Group, Line, own_chunk
+from .assemble import Assembly, Group, Line, own_chunk
 from .change import Fallback, Redefined, no_slot
 from .generate import StateSlot, element_code, node_code
-from .network import UNFOLDABLE, Network, Node, flatten
+from .network import UNFOLDABLE, Network, Node, flatten, scalar
 
 EVERY = parts.EVERY
 
@@ -35,7 +37,7 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         local: dict[object, list] = {}
         mini = Network()
         mini.nodes = r.body
-        mini.extra_roots = [net.node_of(sig) for sig, _ in linked.reads_of(r.name)]
+        mini.extra_roots = [scalar(net.node_of(sig)) for sig, _ in linked.reads_of(r.name)]
         folds = folding.folds(mini)
         for n in r.body:
             text = node_code(n, a.code, a.ns, no_slot, a.state["state_slot"], folds)
@@ -50,6 +52,7 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         if local or not lines:
             raise Fallback(f"{r.name}'s code left a line unplaced")
         block = lines[0].block
+        assert block is not None  # element_code puts its lines in one
         block.lines = lines
         if not block.uses <= uses:
             # `__w` where there was none: the step function's text changes
@@ -88,7 +91,7 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
     nodes (an action's motor vector, in a chunk) and the aliases of its cell (in a group
     or the step function), at the new form, as the full generation writes them."""
     for r in change.elements:
-        for n in r.respan:
+        for n, _ in r.respan:
             k = a.where.get(id(n))
             if k is None or k < 0:
                 continue
@@ -174,7 +177,9 @@ def _imports(a, g: Group, dirty: set[int]) -> None:
             g.imports[x] = (j, a.chunks[j].exports.index(x))
 
 
-def _placement(a, net: Network, linked, r: Redefined, roots: set[int]) -> dict[int, object]:
+def _placement(
+    a: Assembly, net: Network, linked: Linked, r: Redefined, roots: set[int]
+) -> dict[int, object]:
     """Where the new code's nodes are computed (its parts), its registers read: the same
     as a full generation would place them, or Fallback."""
     new_readers, seen = _readers(net, linked.placed_reads_of(r.name), r.body)
@@ -225,7 +230,7 @@ def _readers(net: Network, reads: list, nodes: list[Node]) -> tuple[dict, dict]:
     out: dict[int, set] = {}
     seen: dict[int, Node] = {}
     for sig, part in reads:
-        n = net.node_of(sig)
+        n = scalar(net.node_of(sig))
         seen[id(n)] = n
         out.setdefault(id(n), set()).add(part)
     for n in reversed(nodes):

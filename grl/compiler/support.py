@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from typing import cast
 
 import numpy as np
 
@@ -146,9 +147,10 @@ def _scheme_fold(name: str, init, v):
     vector."""
     if not len(v):
         return init
-    from grl.scheme.primitives import PRIMITIVES
+    from grl.scheme.primitives import PRIMITIVES, Lifting
 
-    return vreduce(PRIMITIVES[name].compute, init, v)
+    # + * min max: run-time primitives, which carry the operation a signal computes
+    return vreduce(cast(Lifting, PRIMITIVES[name]).compute, init, v)
 
 
 def integrate(s, c, y):

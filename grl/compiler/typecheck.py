@@ -6,6 +6,8 @@ shapes: behaviors ask it too (grl/behaviors/kinds.py)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from grl.errors import GrlError, LinkError
 from grl.reader.printer import write_string
 from grl.signals.lifting import runtime_value
@@ -13,7 +15,10 @@ from grl.signals.machine import SignalType, Typing
 from grl.signals.signal import Signal, article
 
 from . import operators
-from .network import DELAYED, GroupNode, Node, holds_floats, value_type
+from .network import DELAYED, GroupNode, Node, holds_floats, scalar, value_type
+
+if TYPE_CHECKING:  # the linker builds on this module; this one only names its type
+    from .link import Linker
 
 
 def typecheck(n: Node) -> None:
@@ -95,13 +100,13 @@ class LinkTyping(Typing):
     and typed), or as a Deferred's build asks (`building`: the signal is resolved and
     typed then and there)."""
 
-    def __init__(self, linker: object, building: bool = False) -> None:
+    def __init__(self, linker: Linker, building: bool = False) -> None:
         self.linker = linker
         self.building = building
 
     def type_like(self, register: Signal, init: Signal) -> None:
         memo = self.linker.memo
-        self.linker.type_like(memo[id(register)], memo[id(init)])
+        self.linker.type_like(scalar(memo[id(register)]), scalar(memo[id(init)]))
 
     def type_of(self, signal: object) -> SignalType:
         linker = self.linker
@@ -114,10 +119,10 @@ class LinkTyping(Typing):
                 return SignalType("any", (), write_string(signal), signal, "a value")
             linker.typecheck(n)
             return signal_type(n)
-        n = linker.resolve(signal)
-        if isinstance(n, Node) and not linker.type_now(n):
-            return SignalType("any", (), n.label, n.value, "a value")
-        return signal_type(n)
+        resolved = linker.resolve(signal)
+        if isinstance(resolved, Node) and not linker.type_now(resolved):
+            return SignalType("any", (), resolved.label, resolved.value, "a value")
+        return signal_type(resolved)
 
 
 def signal_type(n: Node | GroupNode) -> SignalType:

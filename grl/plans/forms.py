@@ -9,20 +9,24 @@ registers, so the expressions mean what they say (SPEC §8.3).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
+
 from grl.errors import LinkError
-from grl.reader.datum import NIL, MString, Pair, Symbol, make_list
+from grl.reader.datum import NIL, EmptyList, MString, Pair, Symbol, make_list
 from grl.reader.printer import write_string
 from grl.scheme import Interpreter
-from grl.scheme.compiler import Compiler, FormRegistry, bad_syntax, items, syntax_error
+from grl.scheme.compiler import Compiler, FormRegistry, Node, bad_syntax, items, syntax_error
 from grl.scheme.procedures import apply_procedure
-from grl.scheme.scope import identifier_symbol, is_identifier
+from grl.scheme.scope import Alias, Scope, identifier_symbol, is_identifier
 from grl.signals.lifting import as_signal, runtime_value
 from grl.signals.machine import Running
-from grl.signals.signal import Signal, StateElement
+from grl.signals.signal import GroupType, Signal, StateElement
 from grl.signals.table import SignalTable
+from grl.source import Span
 
 from . import vocabulary
 from .model import Action, ActionGroup, Plan, Step
+from .vocabulary import scheme_form, steps_of
 
 RESERVED = vocabulary.RESERVED
 """Plan form names: not usable as action or plan names."""
@@ -32,21 +36,24 @@ CLAUSES = ("initially-running?", "trigger-when", "terminate-when")
 
 def _q(c: Compiler, value: object) -> Pair:
     """(quote value): a Python object embedded in generated Scheme code."""
-    return make_list([c.alias("quote"), value])
+    return scheme_form([c.alias("quote"), value])
 
 
-def _call(c: Compiler, fn, *args: object) -> Pair:
-    return make_list([_q(c, fn), *args])
+def _call(c: Compiler, fn: Callable[..., object], *args: object) -> Pair:
+    return scheme_form([_q(c, fn), *args])
 
 
-def _params(c: Compiler, header: object, shape: str, form, span) -> tuple[str, list, list]:
+def _params(
+    c: Compiler, header: object, shape: str, form: Pair, span: Span | None
+) -> tuple[str, list[Symbol | Alias], list[object]]:
     """(name (arg init) ... | arg ...) → name, [arg identifiers], [init forms]."""
     if type(header) is not Pair or not is_identifier(header.car):
         raise bad_syntax(form, shape, span)
     name = identifier_symbol(header.car).name
     if name in RESERVED:
         raise syntax_error(f"{name} is a plan form and cannot name an action or plan", span)
-    args, inits = [], []
+    args: list[Symbol | Alias] = []
+    inits: list[object] = []
     for spec, _ in items(header.cdr, shape, span):
         if is_identifier(spec):
             args.append(spec)
@@ -60,29 +67,29 @@ def _params(c: Compiler, header: object, shape: str, form, span) -> tuple[str, l
     return name, args, inits
 
 
-def _declared_then_defined(c, name: str, build, span):
+def _declared_then_defined(c: Compiler, name: str, build: Pair, span: Span | None) -> Pair:
     """`(begin (define-signal name) (define-signal name build))`: the name is bound to
     its cell before the body is built, so an action's clauses can say
     `(true-time (running? name))`, how long it has been running."""
-    declare = make_list([c.alias("define-signal"), Symbol.intern(name)])
-    define = make_list([c.alias("define-signal"), Symbol.intern(name), build])
+    declare = scheme_form([c.alias("define-signal"), Symbol.intern(name)])
+    define = scheme_form([c.alias("define-signal"), Symbol.intern(name), build])
     declare.span = define.span = span
-    whole = make_list([c.alias("begin"), declare, define])
+    whole = scheme_form([c.alias("begin"), declare, define])
     whole.span = span
     return whole
 
 
 FORMS = FormRegistry()
-"""The action and plan forms; their context is a `_Plans`."""
+"""The action and plan forms; their context is a `PlanContext`."""
 
 
-class _Plans:
+class PlanContext:
     """What the plan forms work on: the signal table, the behavior group type (an action
     is a behavior), and each plan name's number of definitions so far."""
 
     __slots__ = ("table", "behavior_type", "versions")
 
-    def __init__(self, table: SignalTable, behavior_type: object) -> None:
+    def __init__(self, table: SignalTable, behavior_type: GroupType) -> None:
         self.table = table
         self.behavior_type = behavior_type
         self.versions: dict[str, int] = {}
@@ -90,7 +97,9 @@ class _Plans:
 
 def install(interp: Interpreter, table: SignalTable) -> None:
     """Add the action and plan forms to `interp`."""
-    FORMS.install(interp, _Plans(table, interp.lookup("behavior")(False, 0).gtype))
+    behavior = interp.lookup("behavior")
+    assert callable(behavior)  # grl/behaviors defines it before the plan forms
+    FORMS.install(interp, PlanContext(table, behavior(False, 0).gtype))
 
 
 def _register(owner: str, what: tuple, init: object) -> StateElement:
@@ -108,13 +117,21 @@ def _register(owner: str, what: tuple, init: object) -> StateElement:
 
 
 def _make_action(
-    ctx: _Plans, name: object, span, argnames: list, inits: list, body, initially: object
-):
+    ctx: PlanContext,
+    name: MString | str,
+    span: Span | None,
+    argnames: list[str],
+    inits: list[object],
+    body: object,
+    initially: object,
+) -> ActionGroup:
     name = name.s if isinstance(name, MString) else name
     trigger = _register(name, ("trigger",), initially is not False)
     args = {a: _register(name, ("arg", a), v) for a, v in zip(argnames, inits)}
     with ctx.table.defining(name):
-        trigger_when, terminate_when, motor = apply_procedure(body, tuple(args.values()))
+        clauses = apply_procedure(body, tuple(args.values()))
+    assert isinstance(clauses, Pair)  # (list trigger-when terminate-when motor-vector)
+    trigger_when, terminate_when, motor = clauses
     action = Action(
         name,
         trigger,
@@ -127,15 +144,25 @@ def _make_action(
     return ActionGroup(ctx.behavior_type, action)
 
 
-def _action_parts(form, parts, shape, span) -> tuple:
-    clauses = {"initially-running?": False, "trigger-when": False, "terminate-when": False}
+Parts = list[tuple[object, Span | None]]
+"""The elements of a form with their spans, as `items` gives them."""
+
+
+def _action_parts(
+    form: Pair, parts: Parts, shape: str, span: Span | None
+) -> tuple[dict[str, object], object]:
+    clauses: dict[str, object] = {
+        "initially-running?": False,
+        "trigger-when": False,
+        "terminate-when": False,
+    }
     rest = list(parts)
     if not rest:
         raise bad_syntax(form, shape, span, "no motor vector")
     motor = rest.pop()
     for x, s in rest:
         head = identifier_symbol(x.car).name if type(x) is Pair and is_identifier(x.car) else None
-        if head not in CLAUSES:
+        if head is None or head not in CLAUSES:
             raise bad_syntax(
                 form,
                 shape,
@@ -149,13 +176,25 @@ def _action_parts(form, parts, shape, span) -> tuple:
     return clauses, motor[0]
 
 
-def _action_form(ctx: _Plans, c: Compiler, name_form, args, inits, parts, form, shape, span):
+def _action_form(
+    ctx: PlanContext,
+    c: Compiler,
+    name_form: object,
+    args: list[Symbol | Alias],
+    inits: list[object],
+    parts: Parts,
+    form: Pair,
+    shape: str,
+    span: Span | None,
+) -> Pair:
     clauses, motor = _action_parts(form, parts, shape, span)
     body = make_list(
         [
             c.alias("lambda"),
             make_list(args),
-            make_list([c.alias("list"), clauses["trigger-when"], clauses["terminate-when"], motor]),
+            scheme_form(
+                [c.alias("list"), clauses["trigger-when"], clauses["terminate-when"], motor]
+            ),
         ]
     )
     return _call(
@@ -165,14 +204,16 @@ def _action_form(ctx: _Plans, c: Compiler, name_form, args, inits, parts, form, 
         name_form,
         _q(c, span),
         _q(c, [identifier_symbol(a).name for a in args]),
-        make_list([c.alias("list"), *inits]),
+        scheme_form([c.alias("list"), *inits]),
         body,
         clauses["initially-running?"],
     )
 
 
 @FORMS.special("define-action", "(define-action (name (arg initial) ...) clause ... motor-vector)")
-def _define_action(ctx: _Plans, c, form, scope, tail, span):
+def _define_action(
+    ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     shape = "(define-action (name (arg initial) ...) clause ... motor-vector)"
     parts = items(form, shape, span)
     if len(parts) < 3:
@@ -183,10 +224,13 @@ def _define_action(ctx: _Plans, c, form, scope, tail, span):
 
 
 @FORMS.special("action", "(action (arg initial) ... clause ... motor-vector)")
-def _action(ctx: _Plans, c, form, scope, tail, span):
+def _action(
+    ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     shape = "(action (arg initial) ... clause ... motor-vector)"
     parts = items(form, shape, span)[1:]
-    args, inits = [], []
+    args: list[Symbol | Alias] = []
+    inits: list[object] = []
     while (
         parts
         and type(parts[0][0]) is Pair
@@ -197,7 +241,9 @@ def _action(ctx: _Plans, c, form, scope, tail, span):
         spec = items(parts[0][0], shape, span)
         if len(spec) != 2:
             break
-        args.append(spec[0][0])
+        arg = spec[0][0]
+        assert is_identifier(arg)  # the loop's test
+        args.append(arg)
         inits.append(spec[1][0])
         parts = parts[1:]
     build = _action_form(
@@ -217,18 +263,30 @@ def _action(ctx: _Plans, c, form, scope, tail, span):
 # --- plans -------------------------------------------------------------------
 
 
-def _make_plan(ctx: _Plans, name: object, span, argnames: list, inits: list, body) -> Plan:
+def _make_plan(
+    ctx: PlanContext,
+    name: MString | str,
+    span: Span | None,
+    argnames: list[str],
+    inits: list[object],
+    body: object,
+) -> Plan:
     name = name.s if isinstance(name, MString) else name
     ctx.versions[name] = ctx.versions.get(name, 0) + 1
     trigger = _register(name, ("trigger",), False)
     args = {a: _register(name, ("arg", a), v) for a, v in zip(argnames, inits)}
     with ctx.table.defining(name):
-        steps = list(apply_procedure(body, tuple(args.values())))
+        steps = steps_of(apply_procedure(body, tuple(args.values())))
     return Plan(name, trigger, args, steps, ctx.versions[name], span)
 
 
 def _step(
-    kind: str, span, target: object, exprs: object, body: object = NIL, alt: object = NIL
+    kind: MString | str,
+    span: Span | None,
+    target: object,
+    exprs: Pair | EmptyList,
+    body: object = NIL,
+    alt: object = NIL,
 ) -> Step:
     kind = kind.s if isinstance(kind, MString) else kind
     values = [x if kind == "scheme" else as_signal(x) for x in exprs]
@@ -237,8 +295,8 @@ def _step(
         span,
         target if not isinstance(target, MString) else target.s,
         values,
-        list(body),
-        list(alt),
+        steps_of(body),
+        steps_of(alt),
     )
 
 
@@ -249,8 +307,11 @@ class Syntax:
 
     __slots__ = ("ctx", "c", "form", "head", "args", "span", "local")
 
-    def __init__(self, ctx: _Plans, c: Compiler, form: Pair, span, local: set) -> None:
+    def __init__(
+        self, ctx: PlanContext, c: Compiler, form: Pair, span: Span | None, local: set[str]
+    ) -> None:
         self.ctx, self.c, self.form, self.span, self.local = ctx, c, form, span, local
+        assert is_identifier(form.car)  # _compile_step checked it
         self.head = identifier_symbol(form.car).name
         self.args = [p for p, _ in items(form, "(plan-form ...)", span)[1:]]
 
@@ -270,17 +331,24 @@ class Syntax:
         if len(self.args) != n:
             raise syntax_error(f"{self.head}: bad syntax in plan (expected {what})", self.span)
 
-    def compile(self, form: object, local: set | None = None) -> Pair:
+    def compile(self, form: object, local: set[str] | None = None) -> Pair:
         """The code building the Step of the plan form `form` (a sub-form)."""
         return _compile_step(
             self.ctx, self.c, form, self.span, self.local if local is None else local
         )
 
-    def steps(self, forms) -> Pair:
+    def steps(self, forms: Iterable[object]) -> Pair:
         """The code building the list of the Steps of `forms`."""
-        return make_list([self.alias("list"), *[self.compile(f) for f in forms]])
+        return scheme_form([self.alias("list"), *[self.compile(f) for f in forms]])
 
-    def step_of(self, kind: str, target: object, exprs: list, body=(), alt=()) -> Pair:
+    def step_of(
+        self,
+        kind: str,
+        target: object,
+        exprs: list[object],
+        body: Iterable[object] = (),
+        alt: Iterable[object] = (),
+    ) -> Pair:
         """The code building `Step(kind, span, target, exprs, body, alt)`: `exprs` are
         evaluated to signals, `body` and `alt` are plan forms."""
         return _call(
@@ -289,18 +357,20 @@ class Syntax:
             MString(kind),
             self.quote(self.span),
             target,
-            make_list([self.alias("list"), *exprs]),
+            scheme_form([self.alias("list"), *exprs]),
             self.steps(body),
             self.steps(alt),
         )
 
-    def build(self, fn, *forms: object) -> Pair:
+    def build(self, fn: Callable[..., Step], *forms: object) -> Pair:
         """The code calling `fn(ctx, span, *values of forms)` when the plan is defined,
         which returns the Step (`vocabulary.register(ctx, ...)` gives it registers)."""
         return _call(self.c, fn, self.quote(self.ctx), self.quote(self.span), *forms)
 
 
-def _compile_step(ctx: _Plans, c: Compiler, x: object, span, local: set) -> Pair:
+def _compile_step(
+    ctx: PlanContext, c: Compiler, x: object, span: Span | None, local: set[str]
+) -> Pair:
     """Scheme code that builds the Step for plan form `x`."""
     span = x.span if type(x) is Pair and x.span else span
     if type(x) is not Pair or not is_identifier(x.car):
@@ -314,7 +384,9 @@ def _compile_step(ctx: _Plans, c: Compiler, x: object, span, local: set) -> Pair
 
 
 @FORMS.special("define-plan", "(define-plan (name (arg initial) ...) plan-form ...)")
-def _define_plan(ctx: _Plans, c, form, scope, tail, span):
+def _define_plan(
+    ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     shape = "(define-plan (name (arg initial) ...) plan-form ...)"
     parts = items(form, shape, span)
     if len(parts) < 2:
@@ -324,7 +396,15 @@ def _define_plan(ctx: _Plans, c, form, scope, tail, span):
     return c.compile(_declared_then_defined(c, name, build, span), scope, tail, span)
 
 
-def _plan_form(ctx: _Plans, c, name_form, args, inits, parts, span):
+def _plan_form(
+    ctx: PlanContext,
+    c: Compiler,
+    name_form: object,
+    args: list[Symbol | Alias],
+    inits: list[object],
+    parts: Parts,
+    span: Span | None,
+) -> Pair:
     local = {identifier_symbol(a).name for a in args}
     body = make_list(
         [
@@ -342,13 +422,15 @@ def _plan_form(ctx: _Plans, c, name_form, args, inits, parts, span):
         name_form,
         _q(c, span),
         _q(c, [identifier_symbol(a).name for a in args]),
-        make_list([c.alias("list"), *inits]),
+        scheme_form([c.alias("list"), *inits]),
         body,
     )
 
 
 @FORMS.special("plan", "(plan plan-form ...)")
-def _plan(ctx: _Plans, c, form, scope, tail, span):
+def _plan(
+    ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     parts = items(form, "(plan plan-form ...)", span)[1:]
     return c.compile(
         _plan_form(ctx, c, _call(c, _defining_name, _q(c, ctx.table)), [], [], parts, span),
@@ -362,7 +444,7 @@ def _plan(ctx: _Plans, c, form, scope, tail, span):
 
 
 @FORMS.procedure("running?", 1, 1)
-def _running(ctx: _Plans, x: object) -> Signal:
+def _running(ctx: PlanContext, x: object) -> Signal:
     if isinstance(x, ActionGroup):
         return x.action.trigger
     if isinstance(x, Plan):
@@ -375,12 +457,17 @@ def _running(ctx: _Plans, x: object) -> Signal:
 
 
 @FORMS.special("start", "(start (name arg ...))")
-def _start(ctx: _Plans, c, form, scope, tail, span):
+def _start(
+    ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     parts = items(form, "(start (name arg ...))", span)
     if len(parts) != 2 or type(parts[1][0]) is not Pair or not is_identifier(parts[1][0].car):
         raise bad_syntax(form, "(start (name arg ...))", span)
-    target = identifier_symbol(parts[1][0].car).name
-    values = make_list([c.alias("list"), *parts[1][0].cdr])
+    call = parts[1][0]
+    assert type(call) is Pair and is_identifier(call.car)  # checked above
+    target = identifier_symbol(call.car).name
+    args = [x for x, _ in items(call.cdr, "(start (name arg ...))", span)]
+    values = scheme_form([c.alias("list"), *args])
     return c.compile(
         _call(c, _request, _q(c, ctx.table), _q(c, "start"), _q(c, target), values, _q(c, span)),
         scope,
@@ -390,7 +477,9 @@ def _start(ctx: _Plans, c, form, scope, tail, span):
 
 
 @FORMS.special("stop", "(stop name)")
-def _stop(ctx: _Plans, c, form, scope, tail, span):
+def _stop(
+    ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     parts = items(form, "(stop name)", span)
     if len(parts) != 2 or not is_identifier(parts[1][0]):
         raise bad_syntax(form, "(stop name)", span)
@@ -408,6 +497,8 @@ def _defining_name(table: SignalTable) -> MString:
     return MString(table.defining_name())
 
 
-def _request(table: SignalTable, what: str, target: str, values, span) -> object:
+def _request(
+    table: SignalTable, what: str, target: str, values: Iterable[object], span: Span | None
+) -> object:
     """A top-level (start (name arg ...)) or (stop name)."""
     return table.request(what, target, list(values), span)

@@ -10,7 +10,10 @@ DONE (reaching the end) clears the plan's own trigger and makes it idle.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from grl.errors import LinkError
+from grl.signals.signal import Signal
 from grl.source import Span
 
 from . import vocabulary
@@ -41,13 +44,15 @@ class State:
     def __init__(self, sid: int, kind: str, description: str, span: Span | None = None) -> None:
         self.sid = sid
         self.kind = kind  # a state kind of vocabulary.py: do, wait, branch, ...
-        self.writes: list = []  # (register signal, value signal): others' registers
-        self.own: list = []  # (register, value signal | None: the state reads it): its own
-        self.test = None  # the signal tested by wait/branch states
+        # (register signal, value: a signal, #t or #f): others' registers
+        self.writes: list[tuple[Signal, object]] = []
+        # (register, value signal | None: the state reads it): its own
+        self.own: list[tuple[Signal, object]] = []
+        self.test: object = None  # the signal tested by wait/branch states
         self.next = DONE
         self.alt = DONE
-        self.thunk = None
-        self.callee = None  # the trigger register waited on (wait-action / call)
+        self.thunk: object = None  # the Scheme procedure a scheme step runs
+        self.callee: Signal | None = None  # the trigger waited on (wait-action / call)
         self.in_call = False  # the wait of a call: stopping the plan stops the callee
         self.description = description
         self.span = span  # the plan form this state belongs to
@@ -88,7 +93,12 @@ class Builder:
     (raising a located LinkError), `own` holds the ids of the plan's own registers
     (its arguments and let variables in scope), `fsm` is the FSM being built."""
 
-    def __init__(self, plan: Plan, callee, register) -> None:
+    def __init__(
+        self,
+        plan: Plan,
+        callee: Callable[[str, Span | None], Callee],
+        register: Callable[[str, Span | None], Signal],
+    ) -> None:
         self.plan = plan
         self.fsm = FSM(plan)
         self.callee = callee
@@ -104,7 +114,7 @@ class Builder:
 
     def target_of(self, step: Step, n_args: int) -> Callee:
         """The action or plan a call or start names, given `n_args` arguments."""
-        c = self.callee(step.target, step.span)
+        c = self.callee(step.target_name(), step.span)
         if len(c.args) != n_args:
             raise LinkError(
                 f"{self.plan.name}: {step.target} takes {len(c.args)} argument"
@@ -125,7 +135,11 @@ class Builder:
         return nxt
 
 
-def compile_plan(plan: Plan, callee, register) -> FSM:
+def compile_plan(
+    plan: Plan,
+    callee: Callable[[str, Span | None], Callee],
+    register: Callable[[str, Span | None], Signal],
+) -> FSM:
     """Compile `plan`; `callee(name, span)` gives a Callee, `register(name, span)` a
     global register signal (both raise LinkError when there is none)."""
     b = Builder(plan, callee, register)

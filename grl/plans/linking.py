@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Callable
+from numbers import Integral
 
 from grl.errors import LinkError
 from grl.reader.printer import write_string
-from grl.signals.machine import Emission, Linked, Linking, Typing
+from grl.signals.machine import Emission, Linked, Linking, Owner, StateMachine, Typing
 from grl.signals.signal import Cell, Signal, StateElement
 from grl.signals.table import SignalTable
 from grl.source import Span
@@ -46,7 +47,7 @@ class LinkedPlans(Linked):
         return list(self.by_plan.values())
 
     @property
-    def reads(self) -> list:
+    def reads(self) -> list[tuple[object, Owner]]:
         return [r for name in self.names() for r in self.reads_by[name]]
 
     def names(self) -> list[str]:
@@ -76,7 +77,9 @@ class LinkedPlans(Linked):
         """What a plan writes into a register (a set!, the arguments of a call or a
         start) has the register's type and shape, fixed by its initial value."""
         f = self.by_plan.get(name)
-        for st in f.states if f is not None else ():
+        if f is None:
+            return
+        for st in f.states:
             for reg, value in st.own + st.writes:
                 if not isinstance(value, Signal):
                     continue
@@ -161,8 +164,10 @@ class LinkedPlans(Linked):
         recursion checked as `link_plans` checks them."""
         actions, fsms, reads = dict(self.by_action), dict(self.by_plan), dict(self.reads_by)
         for name, m in elements.items():
-            old = actions.get(name) or getattr(fsms.get(name), "plan", None)
-            if type(old) is not type(m) or list(old.args) != list(m.args):
+            old: StateMachine | None = actions.get(name)
+            if old is None and name in fsms:
+                old = fsms[name].plan
+            if old is None or type(old) is not type(m) or list(old.args) != list(m.args):
                 return None
             if old.name != name or m.name != name:
                 return None  # an element under another cell's name too
@@ -202,8 +207,8 @@ class LinkedPlans(Linked):
                     return f"{name}: idle"
                 if sid == IDLE:
                     return f"{name}: starting at its entry"
-                if 0 <= sid < len(f.states):
-                    return f.states[sid].description
+                if isinstance(sid, Integral) and 0 <= int(sid) < len(f.states):
+                    return f.states[int(sid)].description
                 return f"{name}: starting"
         return None
 

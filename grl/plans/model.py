@@ -31,19 +31,26 @@ class Step:
         self,
         kind: str,
         span: Span | None,
-        target: str | None = None,
-        exprs: list | None = None,
-        body: list | None = None,
-        alt: list | None = None,
-        regs: list | None = None,
+        target: object = None,
+        exprs: list[object] | None = None,
+        body: list[Step] | None = None,
+        alt: list[Step] | None = None,
+        regs: list[StateElement] | None = None,
     ) -> None:
         self.kind = kind
-        self.target = target  # the action/plan called, started, stopped; set!'s register
+        # the action/plan called, started, stopped (its name); set!'s register (its
+        # signal, or its name for a global register); False for the other forms
+        self.target = target
         self.exprs = exprs or []
         self.body = body or []  # sub-steps (while/if/let bodies; begin's forms)
         self.alt = alt or []  # if's alternative
         self.regs = regs or []  # let variables: their registers
         self.span = span
+
+    def target_name(self) -> str:
+        """The name of the action or plan the step calls, starts, stops or waits for."""
+        assert isinstance(self.target, str), self.target
+        return self.target
 
 
 class Action(StateMachine):
@@ -75,7 +82,9 @@ class Action(StateMachine):
         self.span = span
 
 
-class Plan(Signal, StateMachine):
+# Signal.name may be None and StateMachine.name may not: a plan always has its name, but
+# mypy checks the two bases' declarations against each other, not Plan's use of them.
+class Plan(Signal, StateMachine):  # type: ignore[misc]
     """A plan: a void signal that turns actions and plans on and off (as a signal, its
     value is its trigger); an element linked with the actions (linking.py)."""
 
@@ -114,4 +123,5 @@ class ActionGroup(MachineGroup):
 
     @property
     def action(self) -> Action:
+        assert isinstance(self.machine, Action)  # what __init__ was given
         return self.machine

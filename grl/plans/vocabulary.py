@@ -2,9 +2,9 @@
 
 An entry (`PlanForm`) holds everything about its form:
 
-- `syntax(s)`: its syntax check and the Scheme code that builds its `Step` when the
+- `syntax(syntax)`: its syntax check and the Scheme code that builds its `Step` when the
   plan is defined (forms.py hands it a `Syntax`: the form's parts and the helpers);
-- `states(b, step, next, context)`: the FSM states it compiles to, wired to `next`,
+- `states(builder, step, next, context)`: the FSM states it compiles to, wired to `next`,
   returning its entry state (fsm.py hands it a `Builder`);
 - `cost`: those states and the cycles the form takes in the plan (`table()` lists
   every entry's);
@@ -19,19 +19,26 @@ here, so adding a form is `add(PlanForm(...))` (docs/plans.md, "Adding a plan fo
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from grl.errors import LinkError
-from grl.reader.datum import NIL, MString, Pair, make_list
+from grl.reader.datum import NIL, EmptyList, MString, Pair, make_list
 from grl.scheme.compiler import items, syntax_error
 from grl.scheme.procedures import apply_procedure
 from grl.scheme.scope import identifier_symbol, is_identifier
 from grl.signals.lifting import as_signal
-from grl.signals.signal import StateElement
+from grl.signals.machine import SignalType
+from grl.signals.signal import Signal, StateElement
+from grl.source import Span
 
 from .model import Step
+
+if TYPE_CHECKING:  # the modules that hand an entry these objects import this one
+    from .emit import StateCode
+    from .forms import PlanContext, Syntax
+    from .fsm import Builder, State
 
 SLACK_MS = 1e-6
 """A sleep's deadline counts as reached up to rounding (1 ns): `time` is cycle * dt,
@@ -39,15 +46,15 @@ and (k + 5) * 0.01 * 1000 may fall just short of k * 0.01 * 1000 + 50."""
 
 
 class StateKind(NamedTuple):
-    """A kind of FSM state: `code(k, state)`, its lines given a `StateCode`; `waiting`:
+    """A kind of FSM state: `code(emit, state)`, its lines given a `StateCode`; `waiting`:
     a running plan spends its cycles in it (tested first); `now`: its code reads `__now`
     (the cycle's time in ms); `check(state, register, value)`: the type check of its
     writes (types as `Typing.type_of` gives them), instead of the register's own."""
 
-    code: Callable
+    code: Callable[[StateCode, State], list[str]]
     waiting: bool = False
     now: bool = False
-    check: Callable | None = None
+    check: Callable[[State, SignalType, SignalType], None] | None = None
 
 
 class PlanForm(NamedTuple):
@@ -55,8 +62,8 @@ class PlanForm(NamedTuple):
 
     name: str
     shape: str
-    syntax: Callable
-    states: Callable
+    syntax: Callable[[Syntax], Pair]
+    states: Callable[[Builder, Step, int, str], int]
     cost: str
     kinds: dict[str, StateKind] = {}
 
@@ -110,16 +117,37 @@ def table() -> str:
     return "\n".join(f"{f.shape:24} {f.cost}" for f in (*FORMS.values(), CALL))
 
 
-def register(ctx: object, span, label: str, init: object = 0) -> StateElement:
+def register(ctx: PlanContext, span: Span | None, label: str, init: object = 0) -> StateElement:
     """A register of the plan being defined (a let variable, a sleep's deadline): for a
     Step builder, run when the plan is defined, with the `ctx` the Syntax passed it."""
     return StateElement("register", (), init, ctx.table.state_key(), span, label)
 
 
-def step(kind: str, span, exprs: list, body: list = (), regs: list = ()) -> Step:
+def step(
+    kind: str,
+    span: Span | None,
+    exprs: Iterable[object],
+    body: Iterable[Step] = (),
+    regs: Iterable[StateElement] = (),
+) -> Step:
     """For a Step builder: a Step of `kind` whose `exprs` (values of expressions) are
     made signals, with sub-steps `body` and registers `regs`."""
     return Step(kind, span, None, [as_signal(x) for x in exprs], list(body), [], list(regs))
+
+
+def steps_of(values: object) -> list[Step]:
+    """The Steps that a Scheme list of the code of plan forms evaluated to."""
+    assert isinstance(values, Pair | EmptyList), values
+    out: list[Step] = []
+    for x in values:
+        assert isinstance(x, Step), x  # what the code of a plan form builds
+        out.append(x)
+    return out
+
+
+def scheme_form(parts: list[object]) -> Pair:
+    """The Scheme list of `parts` (at least one): a form of the code a syntax writes."""
+    return Pair(parts[0], make_list(parts[1:]))
 
 
 def indent(lines: list[str]) -> list[str]:
@@ -129,31 +157,34 @@ def indent(lines: list[str]) -> list[str]:
 # --- the state kinds several forms share ------------------------------------------
 
 
-def _do(k, st) -> list[str]:
+def _do(emit: StateCode, state: State) -> list[str]:
     """Run a thunk, write registers, go on."""
     lines: list[str] = []
-    if st.thunk is not None:
-        lines.append(f"__call({k.name_of(st.thunk)}, ())")
-    for reg, value in st.own:
-        lines.append(k.own(reg, k.value(value)))
-    for reg, value in st.writes:
-        lines.append(k.write(reg, k.value(value)))
-    return lines + k.goto(st.next)
+    if state.thunk is not None:
+        lines.append(f"__call({emit.name_of(state.thunk)}, ())")
+    for reg, value in state.own:
+        lines.append(emit.own(reg, emit.value(value)))
+    for reg, value in state.writes:
+        lines.append(emit.write(reg, emit.value(value)))
+    return lines + emit.goto(state.next)
 
 
-def _wait(k, st) -> list[str]:
+def _wait(emit: StateCode, state: State) -> list[str]:
     """Stay until the callee's trigger is clear, or the test holds."""
-    if st.callee is not None:
-        return [f"if {k.code(st.callee)} is False:"] + indent(k.goto(st.next))
-    return k.when(k.code(st.test), k.goto(st.next))
+    if state.callee is not None:
+        return [f"if {emit.code(state.callee)} is False:"] + indent(emit.goto(state.next))
+    return emit.when(emit.code(state.test), emit.goto(state.next))
 
 
-def _branch(k, st) -> list[str]:
-    test = k.code(st.test)
+def _branch(emit: StateCode, state: State) -> list[str]:
+    test = emit.code(state.test)
     if test in ("True", "False"):
-        return k.goto(st.next if test == "True" else st.alt)
+        return emit.goto(state.next if test == "True" else state.alt)
     return (
-        [f"if {test} is not False:"] + indent(k.goto(st.next)) + ["else:"] + indent(k.goto(st.alt))
+        [f"if {test} is not False:"]
+        + indent(emit.goto(state.next))
+        + ["else:"]
+        + indent(emit.goto(state.alt))
     )
 
 
@@ -165,195 +196,216 @@ KINDS.update(
 # --- the forms ---------------------------------------------------------------------
 
 
-def _scheme_syntax(s) -> Pair:
-    return s.step_of("scheme", False, [make_list([s.alias("lambda"), NIL, *s.args])])
+def _scheme_syntax(syntax: Syntax) -> Pair:
+    return syntax.step_of(
+        "scheme", False, [scheme_form([syntax.alias("lambda"), NIL, *syntax.args])]
+    )
 
 
-def _scheme_states(b, step: Step, nxt: int, context: str) -> int:
-    s = b.new("do", "running Scheme code", step.span, context)
-    s.thunk = step.exprs[0]
-    s.next = nxt
-    return s.sid
+def _scheme_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    state = builder.new("do", "running Scheme code", step.span, context)
+    state.thunk = step.exprs[0]
+    state.next = nxt
+    return state.sid
 
 
-def _start_syntax(s) -> Pair:
-    s.need(1, "(start (name arg ...))")
-    target = s.args[0]
+def _start_syntax(syntax: Syntax) -> Pair:
+    syntax.need(1, "(start (name arg ...))")
+    target = syntax.args[0]
     if type(target) is not Pair or not is_identifier(target.car):
-        raise syntax_error("start: bad syntax in plan (expected (start (name arg ...)))", s.span)
-    return s.step_of("start", MString(identifier_symbol(target.car).name), list(target.cdr))
+        raise syntax_error(
+            "start: bad syntax in plan (expected (start (name arg ...)))", syntax.span
+        )
+    args = [x for x, _ in items(target.cdr, "(start (name arg ...))", syntax.span)]
+    return syntax.step_of("start", MString(identifier_symbol(target.car).name), args)
 
 
-def _call_states(b, step: Step, nxt: int, context: str) -> int:
+def _call_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
     """A start, or a call: a start then a wait for the callee."""
-    c = b.target_of(step, len(step.exprs))
+    c = builder.target_of(step, len(step.exprs))
     wait = None
     if step.kind == "call":
-        wait = b.new("wait", f"waiting for {c.name}", step.span, context)
+        wait = builder.new("wait", f"waiting for {c.name}", step.span, context)
         wait.callee = c.trigger
         wait.in_call = True
         wait.next = nxt
-    s = b.new(
+    state = builder.new(
         "do", f"{'calling' if step.kind == 'call' else 'starting'} {c.name}", step.span, context
     )
-    s.writes.append((c.trigger, True))
-    s.writes.extend(zip(c.args, step.exprs))
-    s.next = wait.sid if wait else nxt
-    return s.sid
+    state.writes.append((c.trigger, True))
+    state.writes.extend(zip(c.args, step.exprs))
+    state.next = wait.sid if wait else nxt
+    return state.sid
 
 
-def _named_syntax(s) -> Pair:
+def _named_syntax(syntax: Syntax) -> Pair:
     """(stop name), (wait-action name)."""
-    s.need(1, f"({s.head} name)")
-    if not is_identifier(s.args[0]):
-        raise syntax_error(f"{s.head}: expected the name of an action or plan", s.span)
-    return s.step_of(s.head, MString(identifier_symbol(s.args[0]).name), [])
+    syntax.need(1, f"({syntax.head} name)")
+    if not is_identifier(syntax.args[0]):
+        raise syntax_error(f"{syntax.head}: expected the name of an action or plan", syntax.span)
+    return syntax.step_of(syntax.head, MString(identifier_symbol(syntax.args[0]).name), [])
 
 
-def _stop_states(b, step: Step, nxt: int, context: str) -> int:
-    c = b.callee(step.target, step.span)
-    s = b.new("do", f"stopping {c.name}", step.span, context)
-    s.writes.append((c.trigger, False))
-    s.next = nxt
-    return s.sid
+def _stop_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    c = builder.callee(step.target_name(), step.span)
+    state = builder.new("do", f"stopping {c.name}", step.span, context)
+    state.writes.append((c.trigger, False))
+    state.next = nxt
+    return state.sid
 
 
-def _wait_action_states(b, step: Step, nxt: int, context: str) -> int:
-    c = b.callee(step.target, step.span)
-    s = b.new("wait", f"waiting for {c.name}", step.span, context)
-    s.callee = c.trigger
-    s.next = nxt
-    return s.sid
+def _wait_action_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    c = builder.callee(step.target_name(), step.span)
+    state = builder.new("wait", f"waiting for {c.name}", step.span, context)
+    state.callee = c.trigger
+    state.next = nxt
+    return state.sid
 
 
-def _wait_syntax(s) -> Pair:
-    s.need(1, "(wait expression)")
-    return s.step_of("wait", False, [s.args[0]])
+def _wait_syntax(syntax: Syntax) -> Pair:
+    syntax.need(1, "(wait expression)")
+    return syntax.step_of("wait", False, [syntax.args[0]])
 
 
-def _wait_states(b, step: Step, nxt: int, context: str) -> int:
-    s = b.new("wait", "waiting", step.span, context)
-    s.test = step.exprs[0]
-    s.next = nxt
-    return s.sid
+def _wait_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    state = builder.new("wait", "waiting", step.span, context)
+    state.test = step.exprs[0]
+    state.next = nxt
+    return state.sid
 
 
-def _sleep_step(ctx: object, span, ms: object) -> Step:
+def _sleep_step(ctx: PlanContext, span: Span | None, ms: object) -> Step:
     return step("sleep", span, [ms], regs=[register(ctx, span, "sleep deadline", 0.0)])
 
 
-def _sleep_syntax(s) -> Pair:
-    s.need(1, "(sleep expression)")
-    return s.build(_sleep_step, s.args[0])
+def _sleep_syntax(syntax: Syntax) -> Pair:
+    syntax.need(1, "(sleep expression)")
+    return syntax.build(_sleep_step, syntax.args[0])
 
 
-def _sleep_states(b, step: Step, nxt: int, context: str) -> int:
+def _sleep_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
     deadline = step.regs[0]
-    wait = b.new("sleep-wait", "sleeping", step.span, context)
+    wait = builder.new("sleep-wait", "sleeping", step.span, context)
     wait.own.append((deadline, None))
     wait.next = nxt
-    arm = b.new("sleep-arm", "starting to sleep", step.span, context)
+    arm = builder.new("sleep-arm", "starting to sleep", step.span, context)
     arm.own.append((deadline, step.exprs[0]))
     arm.next = wait.sid
     return arm.sid
 
 
-def _sleep_arm(k, st) -> list[str]:
-    ((reg, ms),) = st.own
+def _sleep_arm(emit: StateCode, state: State) -> list[str]:
+    ((reg, ms),) = state.own
     # the deadline is kept less the slack, so the wait is one comparison
-    return [k.own(reg, f"__now + {k.code(ms)} - {SLACK_MS!r}")] + k.goto(st.next)
+    return [emit.own(reg, f"__now + {emit.code(ms)} - {SLACK_MS!r}")] + emit.goto(state.next)
 
 
-def _sleep_wait(k, st) -> list[str]:
-    ((reg, _),) = st.own
-    return [f"if __now >= {k.code(reg)}:"] + indent(k.goto(st.next))
+def _sleep_wait(emit: StateCode, state: State) -> list[str]:
+    ((reg, _),) = state.own
+    return [f"if __now >= {emit.code(reg)}:"] + indent(emit.goto(state.next))
 
 
-def _sleep_check(st, r, v) -> None:
-    if v.shape or v.vtype not in ("number", "any"):
-        raise LinkError(f"sleep: the duration {v.label} is {v.text}, not a number of ms", st.span)
+def _sleep_check(state: State, register: SignalType, value: SignalType) -> None:
+    if value.shape or value.vtype not in ("number", "any"):
+        raise LinkError(
+            f"sleep: the duration {value.label} is {value.text}, not a number of ms", state.span
+        )
 
 
-def _set_syntax(s) -> Pair:
-    s.need(2, "(set! register expression)")
-    if not is_identifier(s.args[0]):
-        raise syntax_error("set!: the target must be a register name", s.span)
-    name = identifier_symbol(s.args[0]).name
-    target = s.args[0] if name in s.local else MString(name)
-    return s.step_of("set!", target, [s.args[1]])
+def _set_syntax(syntax: Syntax) -> Pair:
+    syntax.need(2, "(set! register expression)")
+    if not is_identifier(syntax.args[0]):
+        raise syntax_error("set!: the target must be a register name", syntax.span)
+    name = identifier_symbol(syntax.args[0]).name
+    target = syntax.args[0] if name in syntax.local else MString(name)
+    return syntax.step_of("set!", target, [syntax.args[1]])
 
 
-def _set_states(b, step: Step, nxt: int, context: str) -> int:
+def _set_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
     target = step.target
-    reg = target if not isinstance(target, str) else b.register(target, step.span)
-    label = getattr(reg, "name", None) or str(target)
-    label = label.removeprefix(f"{b.plan.name} arg ")  # an argument: its own name
-    s = b.new("do", f"setting {label}", step.span, context)
-    (s.own if id(reg) in b.own else s.writes).append((reg, step.exprs[0]))
-    s.next = nxt
-    return s.sid
+    if isinstance(target, str):  # a global register, by name
+        reg = builder.register(target, step.span)
+    else:  # one of the plan's own
+        assert isinstance(target, Signal), target
+        reg = target
+    label = reg.name or str(target)
+    label = label.removeprefix(f"{builder.plan.name} arg ")  # an argument: its own name
+    state = builder.new("do", f"setting {label}", step.span, context)
+    (state.own if id(reg) in builder.own else state.writes).append((reg, step.exprs[0]))
+    state.next = nxt
+    return state.sid
 
 
-def _begin_syntax(s) -> Pair:
-    return s.step_of("begin", False, [], s.args)
+def _begin_syntax(syntax: Syntax) -> Pair:
+    return syntax.step_of("begin", False, [], syntax.args)
 
 
-def _begin_states(b, step: Step, nxt: int, context: str) -> int:
-    return b.seq(step.body, nxt, context)
+def _begin_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    return builder.seq(step.body, nxt, context)
 
 
-def _while_syntax(s) -> Pair:
-    if not s.args:
-        raise syntax_error("while: bad syntax in plan (expected (while test form ...))", s.span)
-    return s.step_of("while", False, [s.args[0]], s.args[1:])
+def _while_syntax(syntax: Syntax) -> Pair:
+    if not syntax.args:
+        raise syntax_error(
+            "while: bad syntax in plan (expected (while test form ...))", syntax.span
+        )
+    return syntax.step_of("while", False, [syntax.args[0]], syntax.args[1:])
 
 
-def _while_states(b, step: Step, nxt: int, context: str) -> int:
-    t = b.new("branch", "testing the loop", step.span, "while loop")
+def _while_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    t = builder.new("branch", "testing the loop", step.span, "while loop")
     t.test = step.exprs[0]
-    t.next = b.seq(step.body, t.sid, "while loop")
+    t.next = builder.seq(step.body, t.sid, "while loop")
     t.alt = nxt
     return t.sid
 
 
-def _if_syntax(s) -> Pair:
-    if len(s.args) not in (2, 3):
-        raise syntax_error("if: bad syntax in plan (expected (if test then [else]))", s.span)
-    return s.step_of("if", False, [s.args[0]], [s.args[1]], s.args[2:])
+def _if_syntax(syntax: Syntax) -> Pair:
+    if len(syntax.args) not in (2, 3):
+        raise syntax_error("if: bad syntax in plan (expected (if test then [else]))", syntax.span)
+    return syntax.step_of("if", False, [syntax.args[0]], [syntax.args[1]], syntax.args[2:])
 
 
-def _if_states(b, step: Step, nxt: int, context: str) -> int:
-    t = b.new("branch", "testing", step.span, context or "if")
+def _if_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    t = builder.new("branch", "testing", step.span, context or "if")
     t.test = step.exprs[0]
-    t.next = b.seq(step.body, nxt, context or "if")
-    t.alt = b.seq(step.alt, nxt, context or "if")
+    t.next = builder.seq(step.body, nxt, context or "if")
+    t.alt = builder.seq(step.alt, nxt, context or "if")
     return t.sid
 
 
-def _when_syntax(s) -> Pair:
+def _when_syntax(syntax: Syntax) -> Pair:
     """(when test form ...) and (unless test form ...): an if step."""
-    if not s.args:
+    if not syntax.args:
         raise syntax_error(
-            f"{s.head}: bad syntax in plan (expected ({s.head} test form ...))", s.span
+            f"{syntax.head}: bad syntax in plan (expected ({syntax.head} test form ...))",
+            syntax.span,
         )
-    then, alt = (s.args[1:], []) if s.head == "when" else ([], s.args[1:])
-    return s.step_of(
+    then, alt = (syntax.args[1:], []) if syntax.head == "when" else ([], syntax.args[1:])
+    return syntax.step_of(
         "if",
         False,
-        [s.args[0]],
-        [make_list([s.alias("begin"), *then])] if then else [],
-        [make_list([s.alias("begin"), *alt])] if alt else [],
+        [syntax.args[0]],
+        [scheme_form([syntax.alias("begin"), *then])] if then else [],
+        [scheme_form([syntax.alias("begin"), *alt])] if alt else [],
     )
 
 
-def _let_step(ctx: object, span, kind: object, names: list, inits: object, body) -> Step:
+def _let_step(
+    ctx: PlanContext,
+    span: Span | None,
+    kind: MString | str,
+    names: list[str],
+    inits: Iterable[object],
+    body: object,
+) -> Step:
     kind = kind.s if isinstance(kind, MString) else kind
     regs = [register(ctx, span, n) for n in names]
-    return step(kind, span, list(inits), apply_procedure(body, tuple(regs)), regs)
+    return step(kind, span, list(inits), steps_of(apply_procedure(body, tuple(regs))), regs)
 
 
-def _let_syntax(s) -> Pair:
-    head, args, span = s.head, s.args, s.span
+def _let_syntax(syntax: Syntax) -> Pair:
+    head, args, span = syntax.head, syntax.args, syntax.span
     if not args or (args[0] is not NIL and type(args[0]) is not Pair):
         raise syntax_error(
             f"{head}: bad syntax in plan (expected ({head} ((var init) ...) form ...))", span
@@ -361,41 +413,47 @@ def _let_syntax(s) -> Pair:
     binds = [items(b, "(var init)", span) for b, _ in items(args[0], "(binding ...)", span)]
     if any(len(b) != 2 or not is_identifier(b[0][0]) for b in binds):
         raise syntax_error(f"{head}: each binding must be (var init)", span)
-    names = [b[0][0] for b in binds]
+    names = [n for b in binds if is_identifier(n := b[0][0])]  # all of them (checked)
     if head == "let*" and len(binds) > 1:  # (let* (b) (let* (more) form ...))
         rest = make_list([make_list([n[0][0], n[1][0]]) for n in binds[1:]])
-        first = make_list([make_list([binds[0][0][0], binds[0][1][0]])])
-        inner = make_list([s.form.car, first, make_list([s.form.car, rest, *args[1:]])])
+        first = scheme_form([scheme_form([binds[0][0][0], binds[0][1][0]])])
+        inner = scheme_form(
+            [syntax.form.car, first, scheme_form([syntax.form.car, rest, *args[1:]])]
+        )
         inner.span = span
-        return s.compile(inner, s.local)
-    inner_local = s.local | {identifier_symbol(n).name for n in names}
+        return syntax.compile(inner, syntax.local)
+    inner_local = syntax.local | {identifier_symbol(n).name for n in names}
     body = make_list(
         [
-            s.alias("lambda"),
+            syntax.alias("lambda"),
             make_list(names),
-            make_list([s.alias("list"), *[s.compile(f, inner_local) for f in args[1:]]]),
+            scheme_form(
+                [syntax.alias("list"), *[syntax.compile(f, inner_local) for f in args[1:]]]
+            ),
         ]
     )
-    return s.build(
+    return syntax.build(
         _let_step,
-        s.quote(MString(head)),
-        s.quote([identifier_symbol(n).name for n in names]),
-        make_list([s.alias("list"), *[b[1][0] for b in binds]]),
+        syntax.quote(MString(head)),
+        syntax.quote([identifier_symbol(n).name for n in names]),
+        scheme_form([syntax.alias("list"), *[b[1][0] for b in binds]]),
         body,
     )
 
 
-def _let_states(b, step: Step, nxt: int, context: str) -> int:
-    s = b.new("do", "binding " + ", ".join(r.name for r in step.regs), step.span, context)
-    s.own.extend(zip(step.regs, step.exprs))
-    b.fsm.lets.extend(zip(step.regs, step.exprs))
-    b.own.update(id(r) for r in step.regs)
-    s.next = b.seq(step.body, nxt, context)
-    return s.sid
+def _let_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
+    state = builder.new(
+        "do", "binding " + ", ".join(r.label() for r in step.regs), step.span, context
+    )
+    state.own.extend(zip(step.regs, step.exprs))
+    builder.fsm.lets.extend(zip(step.regs, step.exprs))
+    builder.own.update(id(r) for r in step.regs)
+    state.next = builder.seq(step.body, nxt, context)
+    return state.sid
 
 
-def _call_syntax(s) -> Pair:
-    return s.step_of("call", MString(s.head), s.args)
+def _call_syntax(syntax: Syntax) -> Pair:
+    return syntax.step_of("call", MString(syntax.head), syntax.args)
 
 
 CALL = PlanForm(

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from grl.compiler.generate import StepFunction
-from grl.compiler.network import value_type
+from grl.compiler.network import Node, value_type
 from grl.errors import GrlError
 from grl.signals.machine import machines
 from grl.signals.signal import StateElement
@@ -33,9 +33,9 @@ def by_role(elements: dict[str, Any]) -> dict[str, Any]:
 
 
 def slot_of(step: StepFunction, register: object) -> int:
-    node = step.network.node_of(register) if step.network.node_of else None
+    node = step.network.node_of(register)  # (a step function's network is linked)
     for i, s in enumerate(step.slots):
-        if node is not None and s.key[0] == node.key:
+        if isinstance(node, Node) and s.key[0] == node.key:
             return i
     raise GrlError(f"{getattr(register, 'name', register)} is not in the running program")
 

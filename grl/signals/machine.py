@@ -179,10 +179,13 @@ class Emission:
 
 
 class Linked:
-    """A family's elements, linked. `reads`: every signal their code reads or writes,
-    with its owner (the linker links each one)."""
+    """A family's elements, linked."""
 
-    reads: list[tuple[object, Owner]]
+    @property
+    def reads(self) -> list[tuple[object, Owner]]:
+        """Every signal their code reads or writes, with its owner (the linker links
+        each one)."""
+        raise NotImplementedError
 
     def placed_reads(self) -> list[tuple[object, object]]:
         """Every signal the emitted code reads, with the part of the code that reads it

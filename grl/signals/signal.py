@@ -10,10 +10,13 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable, Iterator
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from grl.scheme.primitives import RuntimeValue
 from grl.source import Span
+
+if TYPE_CHECKING:  # machine.py, which defines Typing, builds on this module
+    from grl.signals.machine import Typing
 
 _serials = itertools.count(1)
 
@@ -56,6 +59,7 @@ class Input(Signal):
 
     __slots__ = ("default",)
     kind = "input"
+    name: str  # an input always has its name
 
     def __init__(self, name: str, default: object, span: Span | None = None) -> None:
         super().__init__((), name, span)
@@ -67,6 +71,7 @@ class Clock(Signal):
 
     __slots__ = ()
     kind = "clock"
+    name: str  # time, dt or cycle
 
 
 class Computed(Signal):
@@ -194,7 +199,10 @@ class Deferred(Signal):
     kind = "deferred"
 
     def __init__(
-        self, build: Callable[[], object], name: str | None = None, span: Span | None = None
+        self,
+        build: Callable[[Typing], object],
+        name: str | None = None,
+        span: Span | None = None,
     ) -> None:
         super().__init__((), name, span)
         self.build = build

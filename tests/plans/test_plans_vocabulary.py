@@ -21,29 +21,29 @@ def _repeat_step(ctx, span, n, body):
     return v.step("repeat", span, [n], body, [counter])
 
 
-def _repeat_syntax(s):
-    if not s.args:
-        raise s.error("repeat: bad syntax in plan (expected (repeat n form ...))")
-    return s.build(_repeat_step, s.args[0], s.steps(s.args[1:]))
+def _repeat_syntax(syntax):
+    if not syntax.args:
+        raise syntax.error("repeat: bad syntax in plan (expected (repeat n form ...))")
+    return syntax.build(_repeat_step, syntax.args[0], syntax.steps(syntax.args[1:]))
 
 
-def _repeat_states(b, step, nxt, context):
+def _repeat_states(builder, step, nxt, context):
     (counter,) = step.regs
-    test = b.new("repeat-test", "counting down", step.span, "repeat")
+    test = builder.new("repeat-test", "counting down", step.span, "repeat")
     test.own.append((counter, None))
-    test.next = b.seq(step.body, test.sid, "repeat")
+    test.next = builder.seq(step.body, test.sid, "repeat")
     test.alt = nxt
-    arm = b.new("do", "counting", step.span, context)
+    arm = builder.new("do", "counting", step.span, context)
     arm.own.append((counter, step.exprs[0]))
     arm.next = test.sid
     return arm.sid
 
 
-def _repeat_test(k, st):
-    ((counter, _),) = st.own
-    c = k.code(counter)
-    then = [k.own(counter, f"{c} - 1"), *k.goto(st.next)]
-    return [f"if {c} > 0:", *v.indent(then), "else:", *v.indent(k.goto(st.alt))]
+def _repeat_test(emit, state):
+    ((counter, _),) = state.own
+    c = emit.code(counter)
+    then = [emit.own(counter, f"{c} - 1"), *emit.goto(state.next)]
+    return [f"if {c} > 0:", *v.indent(then), "else:", *v.indent(emit.goto(state.alt))]
 
 
 REPEAT = v.PlanForm(
