@@ -10,20 +10,21 @@ shadow or redefine them like any other name.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, NamedTuple
 
 from grl.errors import SchemeError
 from grl.reader.datum import NIL, Pair, Symbol
 from grl.reader.printer import write_string
 from grl.scheme import nodes
 from grl.scheme.conditions import error_object
-from grl.scheme.primitives import PRIMITIVES
-from grl.scheme.procedures import Closure
+from grl.scheme.primitives import PRIMITIVES, named
+from grl.scheme.procedures import Closure, Frame, Node
 from grl.scheme.scope import (
     UNASSIGNED,
     Alias,
     FrameInfo,
     GlobalCell,
+    Identifier,
     LocalVar,
     Scope,
     frame_depth,
@@ -33,8 +34,20 @@ from grl.scheme.scope import (
 )
 from grl.source import Span
 
-Node = Callable[[Any], object]
-"""A compiled expression: called with the run-time environment, it returns the value."""
+if TYPE_CHECKING:
+    from grl.scheme.interpreter import Interpreter
+
+Located = tuple[object, Span | None]
+"""A part of a form and its span (None where the reader recorded none): what `items`
+gives, and what a body is a list of."""
+
+Handler = Callable[["Compiler", Pair, Scope, bool, Span | None], Node]
+"""The handler of a special form: `handler(compiler, form, scope, tail, span)` checks the
+form's shape and returns its node; `tail` says the form is in tail position, `span` is
+the form's location (or its nearest enclosing one's)."""
+
+ContextHandler = Callable[..., Node]
+"""A `FormRegistry` handler: a `Handler` with the registry's context first."""
 
 
 class SpecialForm:
@@ -42,7 +55,7 @@ class SpecialForm:
 
     __slots__ = ("name", "handler", "shape")
 
-    def __init__(self, name: str, handler: Callable, shape: str) -> None:
+    def __init__(self, name: str, handler: Handler, shape: str) -> None:
         self.name = name
         self.handler = handler
         self.shape = shape
@@ -54,10 +67,10 @@ class SpecialForm:
 SPECIAL_FORMS: dict[str, SpecialForm] = {}
 
 
-def special(name: str, shape: str) -> Callable[[Callable], Callable]:
+def special(name: str, shape: str) -> Callable[[Handler], Handler]:
     """Register the handler of a special form; `shape` is its syntax for messages."""
 
-    def register(fn: Callable) -> Callable:
+    def register(fn: Handler) -> Handler:
         SPECIAL_FORMS[name] = SpecialForm(name, fn, shape)
         return fn
 
@@ -77,47 +90,46 @@ class FormRegistry:
     through a closure made by the install function."""
 
     def __init__(self) -> None:
-        self._forms: list[tuple[str, str, Callable]] = []
-        self._procedures: list[tuple[str, int, int | None, Callable]] = []
+        self._forms: list[tuple[str, str, ContextHandler]] = []
+        self._procedures: list[tuple[str, int, int | None, Callable[..., object]]] = []
 
-    def special(self, name: str, shape: str) -> Callable[[Callable], Callable]:
+    def special(self, name: str, shape: str) -> Callable[[ContextHandler], ContextHandler]:
         """Declare the handler of the special form `name`; `shape` is its syntax."""
 
-        def register(handler: Callable) -> Callable:
+        def register(handler: ContextHandler) -> ContextHandler:
             self._forms.append((name, shape, handler))
             return handler
 
         return register
 
-    def procedure(self, name: str, lo: int, hi: int | None) -> Callable[[Callable], Callable]:
+    def procedure(
+        self, name: str, lo: int, hi: int | None
+    ) -> Callable[[Callable[..., object]], Callable[..., object]]:
         """Declare the procedure `name` taking `lo` to `hi` arguments (None: any more)."""
 
-        def register(fn: Callable) -> Callable:
+        def register(fn: Callable[..., object]) -> Callable[..., object]:
             self._procedures.append((name, lo, hi, fn))
             return fn
 
         return register
 
-    def install(self, interp, context: object) -> None:
+    def install(self, interp: Interpreter, context: object) -> None:
         """Define every declared form and procedure in `interp`, bound to `context`."""
         for name, shape, handler in self._forms:
             interp.define(name, SpecialForm(name, _bound_handler(handler, context), shape))
         for name, lo, hi, fn in self._procedures:
-            bound = _bound_procedure(fn, context)
-            bound.scheme_name = name
-            bound.arity = (lo, hi)
-            interp.define(name, bound)
+            interp.define(name, named(_bound_procedure(fn, context), name, lo, hi))
 
 
-def _bound_handler(handler: Callable, context: object) -> Callable:
-    def compile_form(c, form, scope, tail, span):
+def _bound_handler(handler: ContextHandler, context: object) -> Handler:
+    def compile_form(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
         return handler(context, c, form, scope, tail, span)
 
     return compile_form
 
 
-def _bound_procedure(fn: Callable, context: object) -> Callable:
-    def call(*args):
+def _bound_procedure(fn: Callable[..., object], context: object) -> Callable[..., object]:
+    def call(*args: object) -> object:
         return fn(context, *args)
 
     return call
@@ -135,6 +147,15 @@ class Macro:
         return f"#<macro {self.name}>"
 
 
+class BodyStep(NamedTuple):
+    """One form of a body: an expression (`var` None) or the value of an internal
+    definition of `var`."""
+
+    var: LocalVar | None
+    form: object
+    span: Span | None
+
+
 class TopScope(Scope):
     """The scope of one top-level form: its `define`s are global definitions."""
 
@@ -142,7 +163,9 @@ class TopScope(Scope):
 
 
 def syntax_error(message: str, span: Span | None) -> SchemeError:
-    return error_object(message).located(span)
+    e = error_object(message)
+    e.span = span
+    return e
 
 
 def bad_syntax(form: object, shape: str, span: Span | None, why: str = "") -> SchemeError:
@@ -153,9 +176,9 @@ def bad_syntax(form: object, shape: str, span: Span | None, why: str = "") -> Sc
     )
 
 
-def items(form: object, shape: str, span: Span | None) -> list[tuple[object, Span | None]]:
+def items(form: object, shape: str, span: Span | None) -> list[Located]:
     """The elements of a proper list with their spans; bad syntax otherwise."""
-    out = []
+    out: list[Located] = []
     p = form
     while type(p) is Pair:
         out.append((p.car, p.car_span or (p.car.span if type(p.car) is Pair else None)))
@@ -174,7 +197,7 @@ class Compiler:
 
     # --- entry points ------------------------------------------------------------
 
-    def compile_toplevel(self, x: object, span: Span | None):
+    def compile_toplevel(self, x: object, span: Span | None) -> tuple[Node, FrameInfo]:
         """A node and its frame size for one top-level form."""
         frame = FrameInfo(None)
         scope = TopScope(self.global_scope, frame)
@@ -184,13 +207,12 @@ class Compiler:
         return node, frame
 
     def compile(self, x: object, scope: Scope, tail: bool, span: Span | None) -> Node:
-        t = type(x)
-        if t is Symbol or t is Alias:
+        if type(x) is Symbol or type(x) is Alias:
             return self.compile_ref(x, scope, span)
-        if t is Pair:
+        if type(x) is Pair:
             span = x.span or span
             head = x.car
-            if type(head) is Symbol or type(head) is Alias:
+            if is_identifier(head):
                 b = scope.lookup(head)
                 syn = b.value if type(b) is GlobalCell else b
                 if type(syn) is SpecialForm:
@@ -208,7 +230,7 @@ class Compiler:
             out.span = span
         return out
 
-    def compile_ref(self, ident: Symbol | Alias, scope: Scope, span: Span | None):
+    def compile_ref(self, ident: Identifier, scope: Scope, span: Span | None) -> Node:
         b = scope.lookup(ident)
         if type(b) is LocalVar:
             depth = frame_depth(scope.frame, b.frame)
@@ -224,7 +246,7 @@ class Compiler:
             span,
         )
 
-    def compile_call(self, form: Pair, scope: Scope, tail: bool, span: Span | None):
+    def compile_call(self, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
         parts = items(form, "(procedure argument ...)", span)
         head, hspan = parts[0]
         inline = None
@@ -249,13 +271,15 @@ class Compiler:
             if type(b) is LocalVar and not b.checked:
                 if b.frame is scope.frame:
                     return nodes.ArgSpec("L", b.index)
-                if b.frame is scope.frame.parent:
+                if scope.frame is not None and b.frame is scope.frame.parent:
                     return nodes.ArgSpec("U", b.index)
         elif type(x) is not Pair and x is not NIL and type(x) is not Alias:
             return nodes.ArgSpec("K", x)
         return nodes.ArgSpec("N", self.compile(x, scope, False, span))
 
-    def compile_seq(self, forms: list, scope: Scope, tail: bool, span: Span | None):
+    def compile_seq(
+        self, forms: list[Located], scope: Scope, tail: bool, span: Span | None
+    ) -> Node:
         last = len(forms) - 1
         return nodes.sequence_node(
             [
@@ -269,20 +293,20 @@ class Compiler:
     def compile_lambda(
         self,
         params: object,
-        body: list,
+        body: list[Located],
         scope: Scope,
         span: Span | None,
         name: str,
         shape: str = "(lambda formals body ...)",
-    ):
+    ) -> Callable[[Frame], Closure]:
         """A node that makes a Closure; `body` is a list of (form, span)."""
         frame = FrameInfo(scope.frame)
         inner = Scope(scope, frame)
         nreq, rest = self.bind_formals(params, inner, shape, span)
         body_node = self.compile_body(body, inner, span, shape)
-        pad = [UNASSIGNED] * (frame.size - 1 - nreq - (1 if rest else 0))
+        pad: list[object] = [UNASSIGNED] * (frame.size - 1 - nreq - (1 if rest else 0))
 
-        def node(env):
+        def node(env: Frame) -> Closure:
             return Closure(body_node, nreq, rest, pad, env, name)
 
         return node
@@ -291,7 +315,7 @@ class Compiler:
         self, params: object, scope: Scope, shape: str, span: Span | None
     ) -> tuple[int, bool]:
         nreq = 0
-        seen = set()
+        seen: set[object] = set()
         p = params
         while type(p) is Pair:
             if not is_identifier(p.car) or p.car in seen:
@@ -309,46 +333,45 @@ class Compiler:
         return nreq, True
 
     def compile_body(
-        self, body: list, scope: Scope, span: Span | None, shape: str, tail: bool = True
-    ):
+        self, body: list[Located], scope: Scope, span: Span | None, shape: str, tail: bool = True
+    ) -> Node:
         """A lambda/let body: internal definitions (as letrec*), then expressions."""
         from grl.scheme.forms import compile_value
 
         if not body:
             raise bad_syntax(NIL, shape, span, "empty body")
         steps = self.scan_body(body, scope)
-        if not any(kind == "expr" for kind, *_ in steps):
+        if not any(step.var is None for step in steps):
             raise syntax_error("bad syntax: a body must end with an expression", span)
         out = []
         last = len(steps) - 1
-        for i, (kind, a, b) in enumerate(steps):
-            if kind == "define":
-                value = compile_value(self, b, scope, a.name.name, span)
-                out.append(nodes.local_set_node(0, a.index, value))
+        for i, (var, x, s) in enumerate(steps):
+            if var is not None:
+                value = compile_value(self, (x, s), scope, var.name.name, span)
+                out.append(nodes.local_set_node(0, var.index, value))
             else:
-                out.append(self.compile(a, scope, tail and i == last, b or span))
+                out.append(self.compile(x, scope, tail and i == last, s or span))
         return nodes.sequence_node(out)
 
-    def scan_body(self, body: list, scope: Scope) -> list:
+    def scan_body(self, body: list[Located], scope: Scope) -> list[BodyStep]:
         """Expand body forms far enough to find definitions; bind them in `scope`."""
-        from grl.scheme.forms import body_definitions
+        from grl.scheme.forms import BodyDefinition, body_definitions
 
-        steps: list = []
+        steps: list[BodyStep] = []
         queue = list(body)
         while queue:
             x, s = queue.pop(0)
             x = self.expand_head(x, scope, s)
             found = body_definitions(self, x, scope, s)
             if found is None:
-                steps.append(("expr", x, s))
-            elif found[0] == "splice":
-                queue[0:0] = found[1]
-            elif found[0] == "define":
-                name, value = found[1], found[2]
-                var = scope.vars.get(name)
+                steps.append(BodyStep(None, x, s))
+            elif isinstance(found, BodyDefinition):
+                var = scope.vars.get(found.name)
                 if type(var) is not LocalVar:
-                    var = scope.new_var(name, checked=True)
-                steps.append(("define", var, value))
+                    var = scope.new_var(found.name, checked=True)
+                steps.append(BodyStep(var, *found.value))
+            else:  # a splice: (begin ...), or forms a definition form rewrote into
+                queue[0:0] = found
         return steps
 
     def expand_head(self, x: object, scope: Scope, span: Span | None) -> object:
@@ -361,13 +384,13 @@ class Compiler:
             x = self.expand(syn, x, scope, x.span or span)
         return x
 
-    def keyword(self, x: object, scope: Scope) -> object:
+    def keyword(self, x: object, scope: Scope) -> SpecialForm | Macro | None:
         """The special form or macro `x` names in `scope`, or None."""
         if not is_identifier(x):
             return None
         b = scope.lookup(x)
         syn = b.value if type(b) is GlobalCell else b
-        return syn if type(syn) is SpecialForm or isinstance(syn, Macro) else None
+        return syn if isinstance(syn, (SpecialForm, Macro)) else None
 
     def alias(self, name: str) -> Alias:
         """An identifier for a global name that user bindings cannot shadow."""
@@ -376,6 +399,9 @@ class Compiler:
 
 __all__ = [
     "Compiler",
+    "Handler",
+    "Located",
+    "Node",
     "SpecialForm",
     "FormRegistry",
     "Macro",

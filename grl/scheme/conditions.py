@@ -8,11 +8,15 @@ raised. `category` tells `read-error?` and `file-error?` apart.
 
 from __future__ import annotations
 
+from typing import TypeGuard
+
 from grl.errors import SchemeError
 from grl.reader.printer import write_string
 
 
-def error_object(message: str, irritants: tuple = (), category: str | None = None) -> SchemeError:
+def error_object(
+    message: str, irritants: tuple[object, ...] = (), category: str | None = None
+) -> SchemeError:
     """A new error object (not yet raised)."""
     e = SchemeError(message, irritants=tuple(irritants), write=write_string)
     e.payload = e
@@ -30,5 +34,5 @@ def raised_value(obj: object, continuable: bool = False) -> SchemeError:
     return e
 
 
-def is_error_object(obj: object) -> bool:
+def is_error_object(obj: object) -> TypeGuard[SchemeError]:
     return isinstance(obj, SchemeError)

@@ -3,14 +3,17 @@ exceptions, parameters and promises."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 from grl.errors import SchemeError
 from grl.reader.datum import NIL, UNSPECIFIED, MString, Pair, list_to_python, make_list
 from grl.scheme.conditions import error_object, is_error_object
 from grl.scheme.dynamic import handlers, payload, scheme_raise, signaled
 from grl.scheme.forms_derived import Promise, force
-from grl.scheme.primitives import PRIMITIVES, Parameter, primitive, wrong_type
+from grl.scheme.primitives import Parameter, primitive, wrong_type
 from grl.scheme.procedures import (
     CALLCC,
+    TAIL_PRIMITIVES,
     Continuation,
     TailCall,
     TailPrimitive,
@@ -20,7 +23,7 @@ from grl.scheme.procedures import (
 from grl.scheme.values import as_tuple, values
 
 
-def _list_items(x: object, proc: str, position: int) -> list:
+def _list_items(x: object, proc: str, position: int) -> list[object]:
     out = list_to_python(x)
     if out is None:
         raise wrong_type(proc, "a proper list", x, position)
@@ -40,21 +43,23 @@ def _apply(f: object, *args: object) -> object:
     return TailCall(f, tuple(spread))
 
 
-PRIMITIVES["apply"] = TailPrimitive(_apply, "apply", (2, None))
+TAIL_PRIMITIVES["apply"] = TailPrimitive(_apply, "apply", (2, None))
 
 
-def _columns(proc: str, lists: tuple):
+def _columns(proc: str, lists: tuple[object, ...]) -> Iterator[tuple[object, ...]]:
     """The argument tuples of map/for-each: the lists in lockstep, stopping at the
     shortest (so a circular list is fine beside a finite one)."""
     ps = list(lists)
     while True:
+        pairs: list[Pair] = []
         for i, p in enumerate(ps):
             if type(p) is not Pair:
                 if p is not NIL:
                     raise wrong_type(proc, "a proper list", lists[i], i + 2)
                 return
-        yield tuple(p.car for p in ps)
-        ps = [p.cdr for p in ps]
+            pairs.append(p)
+        yield tuple(p.car for p in pairs)
+        ps = [p.cdr for p in pairs]
 
 
 @primitive("map", 2, None)
@@ -71,33 +76,32 @@ def scheme_for_each(f: object, *lists: object) -> object:
     return UNSPECIFIED
 
 
-def _vectors(proc: str, vs: tuple) -> None:
+def _vectors(proc: str, vs: tuple[object, ...]) -> list[list[object]]:
     for i, v in enumerate(vs):
         if type(v) is not list:
             raise wrong_type(proc, "a vector", v, i + 2)
+    return [v for v in vs if type(v) is list]
 
 
 @primitive("vector-map", 2, None)
 def vector_map(f: object, *vs: object) -> object:
     _check_procedure("vector-map", f)
-    _vectors("vector-map", vs)
-    return [apply_procedure(f, args) for args in zip(*vs)]
+    return [apply_procedure(f, args) for args in zip(*_vectors("vector-map", vs))]
 
 
 @primitive("vector-for-each", 2, None)
 def vector_for_each(f: object, *vs: object) -> object:
     _check_procedure("vector-for-each", f)
-    _vectors("vector-for-each", vs)
-    for args in zip(*vs):
+    for args in zip(*_vectors("vector-for-each", vs)):
         apply_procedure(f, args)
     return UNSPECIFIED
 
 
-def _strings(proc: str, ss: tuple) -> list[str]:
+def _strings(proc: str, ss: tuple[object, ...]) -> list[str]:
     for i, s in enumerate(ss):
         if type(s) is not MString:
             raise wrong_type(proc, "a string", s, i + 2)
-    return [s.s for s in ss]
+    return [s.s for s in ss if type(s) is MString]
 
 
 @primitive("string-map", 2, None)
@@ -138,10 +142,10 @@ def _call_cc(f: object) -> object:
     return TailCall(CALLCC, (f, Continuation()))
 
 
-PRIMITIVES["call-with-current-continuation"] = TailPrimitive(
+TAIL_PRIMITIVES["call-with-current-continuation"] = TailPrimitive(
     _call_cc, "call-with-current-continuation", (1, 1)
 )
-PRIMITIVES["call/cc"] = TailPrimitive(_call_cc, "call/cc", (1, 1))
+TAIL_PRIMITIVES["call/cc"] = TailPrimitive(_call_cc, "call/cc", (1, 1))
 
 
 @primitive("dynamic-wind", 3)
@@ -167,7 +171,7 @@ def _call_with_values(producer: object, consumer: object) -> object:
     return TailCall(consumer, as_tuple(apply_procedure(producer, ())))
 
 
-PRIMITIVES["call-with-values"] = TailPrimitive(_call_with_values, "call-with-values", (2, 2))
+TAIL_PRIMITIVES["call-with-values"] = TailPrimitive(_call_with_values, "call-with-values", (2, 2))
 
 
 # --- exceptions ------------------------------------------------------------------

@@ -7,9 +7,15 @@ while a REPL evaluates in another thread.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
+from typing import Any
 
 from grl.errors import SchemeError
 from grl.scheme.conditions import error_object, raised_value
+
+Clause = tuple[Callable[[list[Any], object], object], object]
+"""A guard clause that matched a raise: what it runs, `run(env, v)`, and its test's value
+`v` (the raised object is in the guard's variable already)."""
 
 
 class GuardFrame:
@@ -23,14 +29,14 @@ class GuardFrame:
 
     __slots__ = ("select",)
 
-    def __init__(self, select) -> None:
+    def __init__(self, select: Callable[[object], Clause | None]) -> None:
         self.select = select  # select(obj) -> the matching clause, or None
 
 
 class GuardEscape(BaseException):
     """Unwinds from a raise to the guard whose clause matched."""
 
-    def __init__(self, frame: GuardFrame, clause: object, value: object) -> None:
+    def __init__(self, frame: GuardFrame, clause: Clause, value: object) -> None:
         self.frame = frame
         self.clause = clause
         self.value = value
@@ -38,13 +44,13 @@ class GuardEscape(BaseException):
 
 class _State(threading.local):
     def __init__(self) -> None:
-        self.handlers: list = []
+        self.handlers: list[object] = []  # procedures and GuardFrames
 
 
 _state = _State()
 
 
-def handlers() -> list:
+def handlers() -> list[object]:
     """The current thread's handler stack (innermost last)."""
     return _state.handlers
 

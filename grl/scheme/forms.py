@@ -12,11 +12,16 @@ cannot change them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import NamedTuple
+
 from grl.reader.datum import UNSPECIFIED, Pair
 from grl.scheme import nodes
 from grl.scheme.compiler import (
     Compiler,
+    Located,
     Macro,
+    Node,
     SpecialForm,
     TopScope,
     bad_syntax,
@@ -24,8 +29,10 @@ from grl.scheme.compiler import (
     special,
     syntax_error,
 )
+from grl.scheme.procedures import Frame
 from grl.scheme.scope import (
     GlobalCell,
+    Identifier,
     LocalVar,
     Scope,
     frame_depth,
@@ -34,6 +41,7 @@ from grl.scheme.scope import (
     is_identifier,
     strip,
 )
+from grl.source import Span
 
 
 def _shape(name: str) -> str:
@@ -55,7 +63,7 @@ def _is(x: object, name: str, scope: Scope) -> bool:
 
 
 @special("quote", "(quote datum)")
-def _quote(c: Compiler, form, scope, tail, span):
+def _quote(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (quote datum)
     parts = items(form, _shape("quote"), span)
     if len(parts) != 2:
@@ -64,7 +72,7 @@ def _quote(c: Compiler, form, scope, tail, span):
 
 
 @special("if", "(if test consequent [alternative])")
-def _if(c: Compiler, form, scope, tail, span):
+def _if(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (if test consequent [alternative])
     parts = items(form, _shape("if"), span)
     if len(parts) not in (3, 4):
@@ -82,23 +90,24 @@ def _if(c: Compiler, form, scope, tail, span):
 
 
 @special("set!", "(set! variable expression)")
-def _set(c: Compiler, form, scope, tail, span):
+def _set(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (set! variable expression)
     parts = items(form, _shape("set!"), span)
-    if len(parts) != 3 or not is_identifier(parts[1][0]):
+    target = parts[1][0] if len(parts) == 3 else None
+    if not is_identifier(target):
         raise bad_syntax(form, _shape("set!"), span)
     value = c.compile(parts[2][0], scope, False, parts[2][1] or span)
-    b = scope.lookup(parts[1][0])
+    b = scope.lookup(target)
     if type(b) is LocalVar:
         return nodes.local_set_node(frame_depth(scope.frame, b.frame), b.index, value)
     if type(b) is not GlobalCell or type(b.value) is SpecialForm or isinstance(b.value, Macro):
         raise syntax_error(
-            f"set!: {identifier_symbol(parts[1][0]).name} is a syntactic keyword, not a variable",
+            f"set!: {identifier_symbol(target).name} is a syntactic keyword, not a variable",
             span,
         )
     cell, vspan = b, parts[1][1] or span
 
-    def node(env):
+    def node(env: Frame) -> object:
         v = value(env)
         if cell.value is nodes.UNBOUND:
             raise nodes.fail(f"set!: unbound variable: {cell.name.name}").located(vspan)
@@ -108,7 +117,15 @@ def _set(c: Compiler, form, scope, tail, span):
     return node
 
 
-def definition_parts(c: Compiler, form, span) -> tuple:
+class BodyDefinition(NamedTuple):
+    """A definition in a body: the name defined and its value form, with its span (the
+    value form is a `NamedLambda` for `(define (name . formals) body ...)`)."""
+
+    name: Identifier
+    value: Located
+
+
+def definition_parts(c: Compiler, form: Pair, span: Span | None) -> BodyDefinition:
     """(define name expr) or (define (name . formals) body ...) → (name, (expr, span))."""
     shape = _shape("define")
     parts = items(form, shape, span)
@@ -119,12 +136,16 @@ def definition_parts(c: Compiler, form, span) -> tuple:
         if len(parts) > 3:
             raise bad_syntax(form, shape, span, "too many parts")
         value = parts[2] if len(parts) == 3 else (UNSPECIFIED, span)
-        return target, value
+        return BodyDefinition(target, value)
     if type(target) is Pair and is_identifier(target.car):
         if len(parts) < 3:
             raise bad_syntax(form, shape, span, "empty body")
-        lam = Pair(c.alias("lambda"), Pair(target.cdr, form.cdr.cdr), span)
-        return target.car, (NamedLambda(lam, identifier_symbol(target.car).name), span)
+        after_define = form.cdr
+        assert type(after_define) is Pair  # the form has 3 parts or more
+        lam = Pair(c.alias("lambda"), Pair(target.cdr, after_define.cdr), span)
+        return BodyDefinition(
+            target.car, (NamedLambda(lam, identifier_symbol(target.car).name), span)
+        )
     raise bad_syntax(form, shape, span)
 
 
@@ -138,7 +159,7 @@ class NamedLambda:
         self.name = name
 
 
-def compile_value(c: Compiler, value: tuple, scope: Scope, name: str, span):
+def compile_value(c: Compiler, value: Located, scope: Scope, name: str, span: Span | None) -> Node:
     """Compile a definition's value; a lambda gets the defined name."""
     x, vspan = value
     if type(x) is NamedLambda:
@@ -155,7 +176,7 @@ def _special_form(name: str) -> SpecialForm:
 
 
 @special("define", "(define name expression) or (define (name . formals) body ...)")
-def _define(c: Compiler, form, scope, tail, span):
+def _define(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (define name expression) | (define (name . formals) body ...)
     name, value = definition_parts(c, form, span)
     if type(scope) is not TopScope:
@@ -168,7 +189,7 @@ def _define(c: Compiler, form, scope, tail, span):
     cell = global_cell(c.globals, sym)
     vnode = compile_value(c, value, scope, sym.name, span)
 
-    def node(env):
+    def node(env: Frame) -> object:
         cell.value = vnode(env)
         return UNSPECIFIED
 
@@ -176,12 +197,12 @@ def _define(c: Compiler, form, scope, tail, span):
 
 
 @special("lambda", "(lambda formals body ...)")
-def _lambda(c: Compiler, form, scope, tail, span):
+def _lambda(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (lambda formals body ...)
     return _lambda_named(c, form, scope, span, "anonymous procedure")
 
 
-def _lambda_named(c: Compiler, form, scope, span, name: str):
+def _lambda_named(c: Compiler, form: Pair, scope: Scope, span: Span | None, name: str) -> Node:
     parts = items(form, _shape("lambda"), span)
     if len(parts) < 3:
         raise bad_syntax(form, _shape("lambda"), span, "empty body")
@@ -189,7 +210,7 @@ def _lambda_named(c: Compiler, form, scope, span, name: str):
 
 
 @special("begin", "(begin form ...)")
-def _begin(c: Compiler, form, scope, tail, span):
+def _begin(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (begin form ...): at top level its definitions are global
     parts = items(form, _shape("begin"), span)[1:]
     if type(scope) is TopScope:
@@ -199,34 +220,36 @@ def _begin(c: Compiler, form, scope, tail, span):
     return c.compile_seq(parts, scope, tail, span)
 
 
-def body_definitions(c: Compiler, x: object, scope: Scope, span):
-    """What a body form defines: None (an expression), ('splice', forms),
-    or ('define', name, (value, span))."""
+def body_definitions(
+    c: Compiler, x: object, scope: Scope, span: Span | None
+) -> BodyDefinition | list[Located] | None:
+    """What a body form defines: None (an expression), the forms to splice in its place,
+    or a definition."""
     if type(x) is not Pair:
         return None
     kw = c.keyword(x.car, scope)
-    if kw is None or type(kw) is not SpecialForm:
+    if type(kw) is not SpecialForm:
         return None
     if kw.name == "begin":
-        return ("splice", items(x, kw.shape, x.span or span)[1:])
+        return items(x, kw.shape, x.span or span)[1:]
     if kw.name == "define":
-        name, value = definition_parts(c, x, x.span or span)
-        if (
-            type(value[0]) is not NamedLambda
-            and type(value[0]) is Pair
-            and c.keyword(value[0].car, scope) is _special_form("lambda")
-        ):
-            value = (NamedLambda(value[0], identifier_symbol(name).name), value[1])
-        return ("define", name, value)
+        name, (value, vspan) = definition_parts(c, x, x.span or span)
+        if type(value) is Pair and c.keyword(value.car, scope) is _special_form("lambda"):
+            return BodyDefinition(name, (NamedLambda(value, identifier_symbol(name).name), vspan))
+        return BodyDefinition(name, (value, vspan))
     rewrite = BODY_REWRITES.get(kw.name)
     if rewrite is not None:
-        return ("splice", rewrite(c, x, scope, x.span or span))
+        return rewrite(c, x, scope, x.span or span)
     return None
 
 
-BODY_REWRITES: dict = {}
+BodyRewrite = Callable[[Compiler, Pair, Scope, Span | None], list[Located]]
+"""A definition form's meaning in a body: `rewrite(compiler, form, scope, span)` gives
+the forms (with spans) it stands for there."""
+
+BODY_REWRITES: dict[str, BodyRewrite] = {}
 """Definition forms other than define/begin (define-values, define-record-type,
 define-syntax): name → rewrite(c, form, scope, span) giving body forms."""
 
 
-__all__ = ["body_definitions", "BODY_REWRITES", "compile_value"]
+__all__ = ["body_definitions", "BodyDefinition", "BODY_REWRITES", "BodyRewrite", "compile_value"]

@@ -8,25 +8,30 @@ global ones (forms.py), so a user's local binding of `let` or `if` cannot change
 from __future__ import annotations
 
 from grl.reader.datum import NIL, UNSPECIFIED, Pair, make_list
-from grl.scheme.compiler import Compiler, bad_syntax, items, special
+from grl.scheme.compiler import Compiler, Located, Node, bad_syntax, items, special
 from grl.scheme.forms import _shape, compile_value
-from grl.scheme.procedures import TailCall, run_closure
-from grl.scheme.scope import Scope, identifier_symbol, is_identifier
+from grl.scheme.procedures import Frame, TailCall, run_closure
+from grl.scheme.scope import Identifier, Scope, identifier_symbol, is_identifier
+from grl.source import Span
 
 
-def _bindings(form, bindings, shape, span) -> list:
+def _bindings(
+    form: Pair, bindings: object, shape: str, span: Span | None
+) -> list[tuple[Identifier, Located]]:
+    """The ((variable init) ...) of a let, each as (variable, (init, span))."""
     out = []
     # errors point at the whole form: "let: bad syntax ... in (let ((x)) x)"
     for b, _ in items(bindings, shape, span):
-        parts = items(b, shape, span) if type(b) is Pair else None
-        if not parts or len(parts) != 2 or not is_identifier(parts[0][0]):
+        parts = items(b, shape, span) if type(b) is Pair else []
+        var = parts[0][0] if len(parts) == 2 else None
+        if not is_identifier(var):
             raise bad_syntax(form, shape, span, "each binding must be (variable init)")
-        out.append((parts[0][0], parts[1]))
+        out.append((var, parts[1]))
     return out
 
 
 @special("let", "(let ((variable init) ...) body ...) or (let name ((variable init) ...) body ...)")
-def _let(c: Compiler, form, scope, tail, span):
+def _let(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (let ((v init) ...) body ...) | (let name ((v init) ...) body ...)
     shape = _shape("let")
     parts = items(form, shape, span)
@@ -37,7 +42,7 @@ def _let(c: Compiler, form, scope, tail, span):
     binds = _bindings(form, parts[1][0], shape, span)
     inits = [c.compile(x, scope, False, s or span) for _, (x, s) in binds]
     inner = Scope(scope, scope.frame)
-    seen = set()
+    seen: set[Identifier] = set()
     slots = []
     for v, _ in binds:
         if v in seen:
@@ -48,11 +53,13 @@ def _let(c: Compiler, form, scope, tail, span):
     return _assign_then(slots, inits, body, parallel=True)
 
 
-def _assign_then(slots: list, inits: list, body, parallel: bool):
+def _assign_then(slots: list[int], inits: list[Node], body: Node, parallel: bool) -> Node:
+    """Set each slot to its init's value, all computed first (`parallel`, let) or one
+    after the other (let*, letrec), then run the body."""
     if len(slots) == 1:
         (i0,), (n0,) = slots, inits
 
-        def node1(env):
+        def node1(env: Frame) -> object:
             env[i0] = n0(env)
             return body(env)
 
@@ -60,7 +67,7 @@ def _assign_then(slots: list, inits: list, body, parallel: bool):
     pairs = tuple(zip(slots, inits))
     if parallel:
 
-        def node(env):
+        def node(env: Frame) -> object:
             vals = [n(env) for _, n in pairs]
             for (i, _), v in zip(pairs, vals):
                 env[i] = v
@@ -68,7 +75,7 @@ def _assign_then(slots: list, inits: list, body, parallel: bool):
 
         return node
 
-    def seq(env):
+    def seq(env: Frame) -> object:
         for i, n in pairs:
             env[i] = n(env)
         return body(env)
@@ -76,12 +83,15 @@ def _assign_then(slots: list, inits: list, body, parallel: bool):
     return seq
 
 
-def _named_let(c: Compiler, form, parts, scope, tail, span):
+def _named_let(
+    c: Compiler, form: Pair, parts: list[Located], scope: Scope, tail: bool, span: Span | None
+) -> Node:
     # (let name ((v init) ...) body ...)
     shape = _shape("let")
     if len(parts) < 4:
         raise bad_syntax(form, shape, span, "empty body")
     name = parts[1][0]
+    assert is_identifier(name)  # _let tested it
     binds = _bindings(form, parts[2][0], shape, span)
     inits = [c.compile(x, scope, False, s or span) for _, (x, s) in binds]
     inner = Scope(scope, scope.frame)
@@ -90,7 +100,7 @@ def _named_let(c: Compiler, form, parts, scope, tail, span):
     make = c.compile_lambda(params, parts[3:], inner, span, identifier_symbol(name).name, shape)
     slot = loop_var.index
 
-    def node(env):
+    def node(env: Frame) -> object:
         f = make(env)
         env[slot] = f
         args = tuple(i(env) for i in inits)
@@ -102,7 +112,7 @@ def _named_let(c: Compiler, form, parts, scope, tail, span):
 
 
 @special("let*", "(let* ((variable init) ...) body ...)")
-def _let_star(c: Compiler, form, scope, tail, span):
+def _let_star(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (let* ((v init) ...) body ...): each init sees the variables before it
     shape = _shape("let*")
     parts = items(form, shape, span)
@@ -110,7 +120,8 @@ def _let_star(c: Compiler, form, scope, tail, span):
         raise bad_syntax(form, shape, span, "too few parts")
     binds = _bindings(form, parts[1][0], shape, span)
     inner = scope
-    slots, inits = [], []
+    slots: list[int] = []
+    inits: list[Node] = []
     for v, (x, s) in binds:
         inits.append(c.compile(x, inner, False, s or span))
         inner = Scope(inner, scope.frame)
@@ -123,7 +134,9 @@ def _let_star(c: Compiler, form, scope, tail, span):
     return _assign_then(slots, inits, body, parallel=False)
 
 
-def _letrec(c: Compiler, form, scope, tail, span, name):
+def _letrec(
+    c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None, name: str
+) -> Node:
     # (letrec ((v init) ...) body ...): inits see all the variables
     shape = _shape(name)
     parts = items(form, shape, span)
@@ -142,17 +155,17 @@ def _letrec(c: Compiler, form, scope, tail, span, name):
 
 
 @special("letrec", "(letrec ((variable init) ...) body ...)")
-def _letrec_form(c, form, scope, tail, span):
+def _letrec_form(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _letrec(c, form, scope, tail, span, "letrec")
 
 
 @special("letrec*", "(letrec* ((variable init) ...) body ...)")
-def _letrec_star(c, form, scope, tail, span):
+def _letrec_star(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _letrec(c, form, scope, tail, span, "letrec*")
 
 
 @special("do", "(do ((variable init [step]) ...) (test expression ...) command ...)")
-def _do(c: Compiler, form, scope, tail, span):
+def _do(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (do ((v init step) ...) (test res ...) cmd ...)
     #   => (let %loop ((v init) ...) (if test (begin #!unspecified res ...)
     #                                    (begin cmd ... (%loop step ...))))
@@ -176,8 +189,8 @@ def _do(c: Compiler, form, scope, tail, span):
         [A("begin"), *[x for x, _ in parts[3:]], make_list([loop, *[s for _, _, s in specs]])]
     )
     body = make_list([A("if"), test_parts[0][0], result, again])
-    rewritten = make_list(
-        [A("let"), loop, make_list([make_list([v, i]) for v, i, _ in specs]), body]
+    rewritten = Pair(
+        A("let"), make_list([loop, make_list([make_list([v, i]) for v, i, _ in specs]), body])
     )
     rewritten.span = span
     return c.compile(rewritten, scope, tail, span)

@@ -9,18 +9,18 @@ from __future__ import annotations
 
 from grl.reader.datum import UNSPECIFIED, Pair, eqv
 from grl.scheme import nodes
-from grl.scheme.compiler import Compiler, bad_syntax, items, special
+from grl.scheme.compiler import Compiler, Node, bad_syntax, items, special
 from grl.scheme.forms import _is, _shape
-from grl.scheme.primitives import LiftHooks, RuntimeValue
-from grl.scheme.procedures import Closure, TailCall, resolve
-from grl.scheme.scope import strip
+from grl.scheme.nodes import mux as _mux
+from grl.scheme.primitives import RuntimeValue
+from grl.scheme.procedures import Closure, Frame, TailCall, resolve
+from grl.scheme.scope import Scope, strip
+from grl.source import Span
 
 
-def _mux(test, then, alt):
-    return LiftHooks.mux(test, then, alt)
-
-
-def _junction(c: Compiler, form, scope, tail, span, name: str):
+def _junction(
+    c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None, name: str
+) -> Node:
     # (and test ...) / (or test ...), signal-aware: (and s x) is (if s x #f),
     # (or s x) is (if s s x)
     is_and = name == "and"
@@ -35,7 +35,7 @@ def _junction(c: Compiler, form, scope, tail, span, name: str):
         return ns[0]
     last = len(ns) - 1
 
-    def run(env, k):
+    def run(env: Frame, k: int) -> object:
         while True:
             v = ns[k](env)
             if k == last:
@@ -51,17 +51,17 @@ def _junction(c: Compiler, form, scope, tail, span, name: str):
 
 
 @special("and", "(and test ...)")
-def _and(c: Compiler, form, scope, tail, span):
+def _and(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _junction(c, form, scope, tail, span, "and")
 
 
 @special("or", "(or test ...)")
-def _or(c: Compiler, form, scope, tail, span):
+def _or(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _junction(c, form, scope, tail, span, "or")
 
 
 @special("when", "(when test form ...)")
-def _when(c: Compiler, form, scope, tail, span):
+def _when(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (when test form ...)
     parts = items(form, _shape("when"), span)
     if len(parts) < 3:
@@ -73,7 +73,7 @@ def _when(c: Compiler, form, scope, tail, span):
 
 
 @special("unless", "(unless test form ...)")
-def _unless(c: Compiler, form, scope, tail, span):
+def _unless(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (unless test form ...)
     parts = items(form, _shape("unless"), span)
     if len(parts) < 3:
@@ -84,16 +84,16 @@ def _unless(c: Compiler, form, scope, tail, span):
     )
 
 
-def _arrow_node(test, receiver, span, tail, rest):
+def _arrow_node(test: Node, receiver: Node, span: Span | None, tail: bool, rest: Node) -> Node:
     # (test => receiver): call the receiver on the test's value
-    def node(env):
+    def node(env: Frame) -> object:
         t = test(env)
         if t is False:
             return rest(env)
         f = receiver(env)
         from grl.scheme.procedures import apply_procedure
 
-        if isinstance(t, RuntimeValue) and type(t) is not bool:
+        if isinstance(t, RuntimeValue):
             return _mux(t, apply_procedure(f, (t,)), resolve(rest(env)))
         if tail and type(f) is Closure:
             return TailCall(f, (t,))
@@ -106,7 +106,7 @@ def _arrow_node(test, receiver, span, tail, rest):
 
 
 @special("cond", "(cond (test expression ...) ... [(else expression ...)])")
-def _cond(c: Compiler, form, scope, tail, span):
+def _cond(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (cond (test expr ...) ... (test => receiver) ... (else expr ...))
     shape = _shape("cond")
     clauses = items(form, shape, span)[1:]
@@ -137,9 +137,9 @@ def _cond(c: Compiler, form, scope, tail, span):
     return result
 
 
-def _test_only(test, rest):
+def _test_only(test: Node, rest: Node) -> Node:
     # (cond (test) ...): the value of the test if true
-    def node(env):
+    def node(env: Frame) -> object:
         t = test(env)
         if t is False:
             return rest(env)
@@ -151,15 +151,15 @@ def _test_only(test, rest):
 
 
 @special("case", "(case key ((datum ...) expression ...) ... [(else expression ...)])")
-def _case(c: Compiler, form, scope, tail, span):
+def _case(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (case key ((d ...) e ...) ... (else e ...)), with => in clauses allowed
     shape = _shape("case")
     parts = items(form, shape, span)
     if len(parts) < 2:
         raise bad_syntax(form, shape, span, "no key")
     key = c.compile(parts[1][0], scope, False, parts[1][1] or span)
-    clauses = []
-    default = None
+    clauses: list[_CaseClause] = []
+    default: tuple[bool, Node] | None = None
     for clause, cspan in parts[2:]:
         cspan = cspan or span
         if type(clause) is not Pair:
@@ -181,17 +181,27 @@ def _case(c: Compiler, form, scope, tail, span):
     return _case_node(key, clauses, default, tail, span)
 
 
-def _case_node(key, clauses, default, tail, span):
+_CaseClause = tuple[list[object], bool, Node]
+"""A clause of `case`: its data, whether it is `=>`, and its body (or receiver)."""
+
+
+def _case_node(
+    key: Node,
+    clauses: list[_CaseClause],
+    default: tuple[bool, Node] | None,
+    tail: bool,
+    span: Span | None,
+) -> Node:
     from grl.scheme.primitives import PRIMITIVES
     from grl.scheme.procedures import apply_procedure
 
-    def run(arrow, body, k, env):
+    def run(arrow: bool, body: Node, k: object, env: Frame) -> object:
         if not arrow:
             return body(env)
         f = body(env)
         return TailCall(f, (k,)) if tail else apply_procedure(f, (k,))
 
-    def node(env):
+    def node(env: Frame) -> object:
         k = key(env)
         if type(k) is not bool and isinstance(k, RuntimeValue):
             return lifted(k, env)
@@ -203,7 +213,7 @@ def _case_node(key, clauses, default, tail, span):
             return run(default[0], default[1], k, env)
         return UNSPECIFIED
 
-    def lifted(k, env):
+    def lifted(k: RuntimeValue, env: Frame) -> object:
         eqv_p = PRIMITIVES["eqv?"]
         result = resolve(run(default[0], default[1], k, env)) if default else UNSPECIFIED
         for datums, arrow, body in reversed(clauses):

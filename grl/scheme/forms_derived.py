@@ -4,34 +4,44 @@ and let-values, define-record-type, parameterize, guard, delay and delay-force
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from grl.errors import SchemeError
 from grl.reader.datum import NIL, UNSPECIFIED, Pair, make_list
 from grl.scheme.compiler import (
     Compiler,
+    Located,
+    Node,
     TopScope,
     bad_syntax,
     items,
     special,
     syntax_error,
 )
-from grl.scheme.dynamic import GuardEscape, GuardFrame, handlers, payload
+from grl.scheme.dynamic import Clause, GuardEscape, GuardFrame, handlers, payload
 from grl.scheme.forms import BODY_REWRITES, _shape
 from grl.scheme.primitives import Parameter, fail
-from grl.scheme.procedures import CaseLambda, apply_procedure, resolve
+from grl.scheme.procedures import CaseLambda, Frame, apply_procedure, resolve
 from grl.scheme.records import make_record_type
 from grl.scheme.scope import (
     GlobalCell,
+    Identifier,
     Scope,
     global_cell,
     identifier_symbol,
+    identifiers,
     is_identifier,
 )
 from grl.scheme.values import as_tuple
+from grl.source import Span
 
 # --- multiple values -------------------------------------------------------------
 
 
-def _destructure(formals: object, shape: str, form, span) -> tuple[list, object]:
+def _destructure(
+    formals: object, shape: str, form: Pair, span: Span | None
+) -> tuple[list[Identifier], Identifier | None]:
+    """The required names of `formals` and its rest name (None if it has none)."""
     names = []
     p = formals
     while type(p) is Pair:
@@ -39,12 +49,16 @@ def _destructure(formals: object, shape: str, form, span) -> tuple[list, object]
             raise bad_syntax(form, shape, span, "formals must be identifiers")
         names.append(p.car)
         p = p.cdr
-    if p is not NIL and not is_identifier(p):
+    if p is NIL:
+        return names, None
+    if not is_identifier(p):
         raise bad_syntax(form, shape, span, "formals must be identifiers")
-    return names, (p if p is not NIL else None)
+    return names, p
 
 
-def _split_values(vals: tuple, nreq: int, rest: bool, span) -> list:
+def _split_values(
+    vals: tuple[object, ...], nreq: int, rest: bool, span: Span | None
+) -> list[object]:
     if len(vals) < nreq or (not rest and len(vals) != nreq):
         raise fail(f"expected {'at least ' if rest else ''}{nreq} values, got {len(vals)}").located(
             span
@@ -56,7 +70,7 @@ def _split_values(vals: tuple, nreq: int, rest: bool, span) -> list:
 
 
 @special("define-values", "(define-values formals expression)")
-def _define_values(c: Compiler, form, scope, tail, span):
+def _define_values(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (define-values formals expression), at top level
     shape = _shape("define-values")
     parts = items(form, shape, span)
@@ -69,7 +83,7 @@ def _define_values(c: Compiler, form, scope, tail, span):
     value = c.compile(parts[2][0], scope, False, parts[2][1] or span)
     nreq, has_rest = len(names), rest is not None
 
-    def node(env):
+    def node(env: Frame) -> object:
         for cell, v in zip(
             cells, _split_values(as_tuple(resolve(value(env))), nreq, has_rest, span)
         ):
@@ -79,7 +93,7 @@ def _define_values(c: Compiler, form, scope, tail, span):
     return node
 
 
-def _body_define_values(c: Compiler, form, scope, span) -> list:
+def _body_define_values(c: Compiler, form: Pair, scope: Scope, span: Span | None) -> list[Located]:
     # internal (define-values (a b . r) e) → (define tmp (vals e)) (define a (ref tmp 0)) ...
     shape = _shape("define-values")
     parts = items(form, shape, span)
@@ -90,11 +104,13 @@ def _body_define_values(c: Compiler, form, scope, span) -> list:
     nreq, has_rest = len(names), rest is not None
     tmp = c.alias("values")
 
-    def collect(producer):
+    def collect(producer: object) -> list[object]:
         return _split_values(as_tuple(apply_procedure(producer, ())), nreq, has_rest, span)
 
     thunk = make_list([c.alias("lambda"), NIL, parts[2][0]])
-    out = [(make_list([c.alias("define"), tmp, make_list([make_list([q, collect]), thunk])]), span)]
+    out: list[Located] = [
+        (make_list([c.alias("define"), tmp, make_list([make_list([q, collect]), thunk])]), span)
+    ]
     for i, n in enumerate(names + ([rest] if rest else [])):
         ref = make_list([make_list([q, _nth]), tmp, i])
         out.append((make_list([c.alias("define"), n, ref]), span))
@@ -104,18 +120,26 @@ def _body_define_values(c: Compiler, form, scope, span) -> list:
 BODY_REWRITES["define-values"] = _body_define_values
 
 
-def _nth(values: list, i: int) -> object:
+def _nth(values: list[object], i: int) -> object:
     return values[i]
 
 
-def _let_values(c: Compiler, form, scope, tail, span, name: str, sequential: bool):
+def _let_values(
+    c: Compiler,
+    form: Pair,
+    scope: Scope,
+    tail: bool,
+    span: Span | None,
+    name: str,
+    sequential: bool,
+) -> Node:
     # (let-values (((formals) expr) ...) body ...)
     shape = _shape(name)
     parts = items(form, shape, span)
     if len(parts) < 3:
         raise bad_syntax(form, shape, span)
     inner = Scope(scope, scope.frame)
-    steps = []
+    steps: list[tuple[Node, list[int], int, bool]] = []
     for b, bspan in items(parts[1][0], shape, span):
         bp = items(b, shape, bspan or span) if type(b) is Pair else []
         if len(bp) != 2:
@@ -128,8 +152,8 @@ def _let_values(c: Compiler, form, scope, tail, span, name: str, sequential: boo
         steps.append((value, slots, len(names), rest is not None))
     body = c.compile_body(parts[2:], inner, span, shape, tail)
 
-    def node(env):
-        pending = []
+    def node(env: Frame) -> object:
+        pending: list[tuple[list[int], list[object]]] = []
         for value, slots, nreq, has_rest in steps:
             vals = _split_values(as_tuple(resolve(value(env))), nreq, has_rest, span)
             if sequential:
@@ -146,19 +170,21 @@ def _let_values(c: Compiler, form, scope, tail, span, name: str, sequential: boo
 
 
 @special("let-values", "(let-values ((formals init) ...) body ...)")
-def _let_values_form(c, form, scope, tail, span):
+def _let_values_form(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _let_values(c, form, scope, tail, span, "let-values", False)
 
 
 @special("let*-values", "(let*-values ((formals init) ...) body ...)")
-def _let_star_values_form(c, form, scope, tail, span):
+def _let_star_values_form(
+    c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     return _let_values(c, form, scope, tail, span, "let*-values", True)
 
 
 # --- records ---------------------------------------------------------------------
 
 
-def _record_definitions(c: Compiler, form, scope, span) -> list:
+def _record_definitions(c: Compiler, form: Pair, scope: Scope, span: Span | None) -> list[Located]:
     # (define-record-type <name> (ctor field ...) pred (field accessor [modifier]) ...)
     shape = _shape("define-record-type")
     parts = items(form, shape, span)
@@ -167,23 +193,24 @@ def _record_definitions(c: Compiler, form, scope, span) -> list:
     tname = parts[1][0]
     if not is_identifier(tname):
         raise bad_syntax(form, shape, span, "the type name must be an identifier")
-    fields = []
+    fields: list[list[Identifier]] = []
     for f, fspan in parts[4:]:
-        fp = [x for x, _ in items(f, shape, fspan or span)] if type(f) is Pair else [f]
-        if not fp or not all(is_identifier(x) for x in fp) or len(fp) > 3:
+        fp = identifiers([x for x, _ in items(f, shape, fspan or span)] if type(f) is Pair else [f])
+        if not fp or len(fp) > 3:
             raise bad_syntax(
                 form, shape, fspan or span, "each field must be (field accessor [modifier])"
             )
         fields.append(fp)
     field_names = [identifier_symbol(fp[0]).name for fp in fields]
     ctor = parts[2][0]
+    ctor_name: Identifier | None
     if ctor is False or ctor is NIL:
         ctor_name, ctor_fields = None, []
     elif is_identifier(ctor):
         ctor_name, ctor_fields = ctor, field_names
     else:
-        cp = [x for x, _ in items(ctor, shape, span)]
-        if not cp or not all(is_identifier(x) for x in cp):
+        cp = identifiers([x for x, _ in items(ctor, shape, span)])
+        if not cp:
             raise bad_syntax(form, shape, span, "bad constructor spec")
         ctor_name, ctor_fields = cp[0], [identifier_symbol(x).name for x in cp[1:]]
         unknown = [n for n in ctor_fields if n not in field_names]
@@ -193,7 +220,7 @@ def _record_definitions(c: Compiler, form, scope, span) -> list:
     rt = make_record_type(identifier_symbol(tname).name, field_names)
     q, d = c.alias("quote"), c.alias("define")
 
-    def define(name, value):
+    def define(name: Identifier, value: object) -> Located:
         return (make_list([d, name, make_list([q, value])]), span)
 
     out = [define(tname, rt)]
@@ -216,7 +243,9 @@ def _record_definitions(c: Compiler, form, scope, span) -> list:
     "define-record-type",
     "(define-record-type name (constructor field ...) predicate (field accessor [modifier]) ...)",
 )
-def _define_record_type(c: Compiler, form, scope, tail, span):
+def _define_record_type(
+    c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
+) -> Node:
     if type(scope) is not TopScope:
         raise syntax_error("define-record-type: bad syntax (not allowed here)", span)
     return c.compile_seq(_record_definitions(c, form, scope, span), scope, False, span)
@@ -229,7 +258,7 @@ BODY_REWRITES["define-record-type"] = _record_definitions
 
 
 @special("parameterize", "(parameterize ((parameter value) ...) body ...)")
-def _parameterize(c: Compiler, form, scope, tail, span):
+def _parameterize(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (parameterize ((p v) ...) body ...): rebinds for the body's dynamic extent
     shape = _shape("parameterize")
     parts = items(form, shape, span)
@@ -248,7 +277,7 @@ def _parameterize(c: Compiler, form, scope, tail, span):
         )
     body = c.compile_body(parts[2:], Scope(scope, scope.frame), span, shape, False)
 
-    def node(env):
+    def node(env: Frame) -> object:
         params = []
         for pn, vn in binds:
             p = pn(env)
@@ -271,7 +300,7 @@ def _parameterize(c: Compiler, form, scope, tail, span):
 
 
 @special("guard", "(guard (variable clause ...) body ...)")
-def _guard(c: Compiler, form, scope, tail, span):
+def _guard(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (guard (var clause ...) body ...): clauses as in cond; if none matches, the
     # raise continues to the outer handlers (see dynamic.GuardFrame)
     shape = _shape("guard")
@@ -286,7 +315,7 @@ def _guard(c: Compiler, form, scope, tail, span):
         for cl, cspan in items(parts[1][0].cdr, shape, span)
     ]
 
-    def select(env, obj):
+    def select(env: Frame, obj: object) -> Clause | None:
         env[var_slot] = obj
         for test, run in clauses:
             v = True if test is None else resolve(test(env))
@@ -294,7 +323,7 @@ def _guard(c: Compiler, form, scope, tail, span):
                 return run, v
         return None
 
-    def node(env):
+    def node(env: Frame) -> object:
         stack = handlers()
         n = len(stack)
         frame = GuardFrame(lambda obj: select(env, obj))
@@ -319,7 +348,13 @@ def _guard(c: Compiler, form, scope, tail, span):
     return node
 
 
-def _guard_clause(c: Compiler, clause, scope, span, form, shape):
+_ClauseBody = Callable[[Frame, object], object]
+"""What a guard clause runs: `run(env, v)`, with `v` the value of its test."""
+
+
+def _guard_clause(
+    c: Compiler, clause: object, scope: Scope, span: Span | None, form: Pair, shape: str
+) -> tuple[Node | None, _ClauseBody]:
     """(test → run) for one guard clause; test None for else."""
     if type(clause) is not Pair:
         raise bad_syntax(form, shape, span, "each clause must be a list")
@@ -342,12 +377,16 @@ def _guard_clause(c: Compiler, clause, scope, span, form, shape):
     return test, lambda env, v: resolve(body(env))
 
 
+Thunk = Callable[[], tuple[bool, object]]
+"""A promise's computation: `thunk()` gives (is the value a promise to chain to, value)."""
+
+
 class Promise:
     """A promise of `delay`, `delay-force` or `make-promise`."""
 
     __slots__ = ("done", "value", "thunk")
 
-    def __init__(self, done: bool, value: object = None, thunk=None) -> None:
+    def __init__(self, done: bool, value: object = None, thunk: Thunk | None = None) -> None:
         self.done = done
         self.value = value
         self.thunk = thunk
@@ -361,6 +400,7 @@ def force(p: object) -> object:
     if type(p) is not Promise:
         return p
     while not p.done:
+        assert p.thunk is not None  # a promise not yet done has its computation
         forced_into, v = p.thunk()
         if p.done:
             break
@@ -376,7 +416,9 @@ def force(p: object) -> object:
     return p.value
 
 
-def _promise_form(c: Compiler, form, scope, span, name: str, chain: bool):
+def _promise_form(
+    c: Compiler, form: Pair, scope: Scope, span: Span | None, name: str, chain: bool
+) -> Node:
     parts = items(form, _shape(name), span)
     if len(parts) != 2:
         raise bad_syntax(form, _shape(name), span)
@@ -385,17 +427,17 @@ def _promise_form(c: Compiler, form, scope, span, name: str, chain: bool):
 
 
 @special("delay", "(delay expression)")
-def _delay(c, form, scope, tail, span):
+def _delay(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _promise_form(c, form, scope, span, "delay", False)
 
 
 @special("delay-force", "(delay-force expression)")
-def _delay_force(c, form, scope, tail, span):
+def _delay_force(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     return _promise_form(c, form, scope, span, "delay-force", True)
 
 
 @special("case-lambda", "(case-lambda (formals body ...) ...)")
-def _case_lambda(c: Compiler, form, scope, tail, span):
+def _case_lambda(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     # (case-lambda (formals body ...) ...)
     shape = _shape("case-lambda")
     makers = []

@@ -27,12 +27,12 @@ from grl.scheme import (  # noqa: F401  (register forms)
     lib,  # noqa: F401  (register the standard procedures)
     syntax_rules,
 )
-from grl.scheme.compiler import SPECIAL_FORMS, Compiler
+from grl.scheme.compiler import SPECIAL_FORMS, Compiler, FormRegistry
 from grl.scheme.conditions import error_object
 from grl.scheme.nodes import LIBRARY_SOURCES
-from grl.scheme.primitives import PRIMITIVES, fail, primitive, wrong_type
-from grl.scheme.procedures import ContinuationInvoked, resolve
-from grl.scheme.scope import UNBOUND, global_cell
+from grl.scheme.primitives import PRIMITIVES, fail, wrong_type
+from grl.scheme.procedures import TAIL_PRIMITIVES, ContinuationInvoked, Frame, resolve
+from grl.scheme.scope import UNBOUND, GlobalCell, global_cell
 from grl.source import Span, register_source
 
 
@@ -119,17 +119,19 @@ class Interpreter:
 
     def __init__(self, syntax_only: bool = False) -> None:
         _allow_deep_recursion()
-        self.globals: dict = {}
-        for name, value in SPECIAL_FORMS.items():
-            self.define(name, value)
+        self.globals: dict[Symbol, GlobalCell] = {}
+        for name, form in SPECIAL_FORMS.items():
+            self.define(name, form)
         if not syntax_only:
-            for name, value in PRIMITIVES.items():
-                self.define(name, value)
+            for name, prim in PRIMITIVES.items():
+                self.define(name, prim)
+            for name, tail_prim in TAIL_PRIMITIVES.items():
+                self.define(name, tail_prim)
         self.compiler = Compiler(self.globals)
         self.environment = Environment(self)
         self._standard: dict[str, Environment] = {}  # made when first asked for
         if not syntax_only:
-            self._install_reflective()
+            REFLECTIVE.install(self, self)
 
     def standard_environment(self, kind: str) -> Environment:
         """The environment `(scheme-report-environment 5)` ("report") or
@@ -171,7 +173,7 @@ class Interpreter:
         """Compile and run one top-level form."""
         try:
             node, frame = self.compiler.compile_toplevel(datum, span)
-            env: list = [None] * frame.size
+            env: Frame = [None] * frame.size
             return resolve(node(env))
         except GrlError as e:  # raised where no call could place it (a signal if's arms)
             e.located(span)
@@ -203,72 +205,68 @@ class Interpreter:
         """Every bound global name (for completion)."""
         return sorted(s.name for s, c in self.globals.items() if c.value is not UNBOUND)
 
-    # --- procedures that need this interpreter --------------------------------------
 
-    def _install_reflective(self) -> None:
-        interp = self
+# --- procedures that need the interpreter they run in ----------------------------------
 
-        def environment_of(env: object, proc: str) -> Interpreter:
-            if env is None:
-                return interp
-            if type(env) is not Environment:
-                raise wrong_type(proc, "an environment", env, 2)
-            return env.interpreter
+REFLECTIVE = FormRegistry()
+"""`eval`, `load` and the environments: procedures whose context is the Interpreter that
+binds them (each interpreter binds its own)."""
 
-        @primitive("eval", 1, 2)
-        def scheme_eval(expr: object, env: object = None) -> object:
-            return environment_of(env, "eval").eval_datum(expr)
 
-        @primitive("interaction-environment", 0)
-        def interaction_environment() -> object:
-            return interp.environment
+def _environment_of(interp: Interpreter, env: object, proc: str) -> Interpreter:
+    """The interpreter of the optional environment argument `env` (None: `interp`'s)."""
+    if env is None:
+        return interp
+    if type(env) is not Environment:
+        raise wrong_type(proc, "an environment", env, 2)
+    return env.interpreter
 
-        @primitive("environment", 0, None)
-        def environment(*specs: object) -> object:
-            # every standard library is always present: any import set gives all of them
-            for i, spec in enumerate(specs, 1):
-                if type(spec) is not Pair or list_to_python(spec) is None:
-                    raise wrong_type("environment", "an import set such as (scheme base)", spec, i)
-            return interp.standard_environment("report")
 
-        def report_version(proc: str, version: object) -> None:
-            if type(version) is not int or version not in (5, 7):
-                raise wrong_type(proc, "the report version 5 (or 7)", version)
+def _report_version(proc: str, version: object) -> None:
+    if type(version) is not int or version not in (5, 7):
+        raise wrong_type(proc, "the report version 5 (or 7)", version)
 
-        @primitive("scheme-report-environment", 1)
-        def scheme_report_environment(version: object) -> object:
-            report_version("scheme-report-environment", version)
-            return interp.standard_environment("report")
 
-        @primitive("null-environment", 1)
-        def null_environment(version: object) -> object:
-            report_version("null-environment", version)
-            return interp.standard_environment("null")
+@REFLECTIVE.procedure("eval", 1, 2)
+def _eval(interp: Interpreter, expr: object, env: object = None) -> object:
+    return _environment_of(interp, env, "eval").eval_datum(expr)
 
-        @primitive("load", 1, 2)
-        def scheme_load(path: object, env: object = None) -> object:
-            if type(path) is not MString:
-                raise wrong_type("load", "a string", path, 1)
-            target = environment_of(env, "load")
-            try:
-                target.load(path.s)
-            except SchemeError:
-                raise
-            except GrlError as e:
-                raise error_object(e.format(), (), category="read") from None
-            return UNSPECIFIED
 
-        reflective = (
-            scheme_eval,
-            interaction_environment,
-            environment,
-            scheme_report_environment,
-            null_environment,
-            scheme_load,
-        )
-        for fn in reflective:
-            self.define(fn.scheme_name, fn)
-        # The shared registry keeps the last interpreter's versions; each
-        # interpreter binds its own above, so remove them from the registry.
-        for fn in reflective:
-            PRIMITIVES.pop(fn.scheme_name, None)
+@REFLECTIVE.procedure("interaction-environment", 0, 0)
+def _interaction_environment(interp: Interpreter) -> object:
+    return interp.environment
+
+
+@REFLECTIVE.procedure("environment", 0, None)
+def _environment(interp: Interpreter, *specs: object) -> object:
+    # every standard library is always present: any import set gives all of them
+    for i, spec in enumerate(specs, 1):
+        if type(spec) is not Pair or list_to_python(spec) is None:
+            raise wrong_type("environment", "an import set such as (scheme base)", spec, i)
+    return interp.standard_environment("report")
+
+
+@REFLECTIVE.procedure("scheme-report-environment", 1, 1)
+def _scheme_report_environment(interp: Interpreter, version: object) -> object:
+    _report_version("scheme-report-environment", version)
+    return interp.standard_environment("report")
+
+
+@REFLECTIVE.procedure("null-environment", 1, 1)
+def _null_environment(interp: Interpreter, version: object) -> object:
+    _report_version("null-environment", version)
+    return interp.standard_environment("null")
+
+
+@REFLECTIVE.procedure("load", 1, 2)
+def _load(interp: Interpreter, path: object, env: object = None) -> object:
+    if type(path) is not MString:
+        raise wrong_type("load", "a string", path, 1)
+    target = _environment_of(interp, env, "load")
+    try:
+        target.load(path.s)
+    except SchemeError:
+        raise
+    except GrlError as e:
+        raise error_object(e.format(), (), category="read") from None
+    return UNSPECIFIED

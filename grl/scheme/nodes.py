@@ -10,14 +10,19 @@ passes through them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cache
 from types import FunctionType
+from typing import Any
 
 from grl.errors import GrlError, SchemeError
-from grl.reader.datum import NIL, UNSPECIFIED, Char, Pair
+from grl.reader.datum import NIL, UNSPECIFIED, Char, Pair, Symbol
 from grl.scheme.primitives import LiftHooks, RuntimeValue, fail
 from grl.scheme.procedures import (
+    Args,
     Closure,
+    Frame,
+    Node,
     TailCall,
     apply_procedure,
     call_other,
@@ -26,8 +31,11 @@ from grl.scheme.procedures import (
     resolve,
     run_closure,
 )
-from grl.scheme.scope import UNASSIGNED, UNBOUND
+from grl.scheme.scope import UNASSIGNED, UNBOUND, GlobalCell
 from grl.source import Span
+
+Globals = dict[Symbol, GlobalCell]
+"""An interpreter's global variables by name."""
 
 BACKTRACE_LIMIT = 40
 
@@ -56,7 +64,7 @@ def locate(e: SchemeError, span: Span | None, proc: object) -> SchemeError:
     return e
 
 
-def convert(e: Exception, span: Span | None, proc: object, args: tuple) -> BaseException:
+def convert(e: Exception, span: Span | None, proc: object, args: Args) -> BaseException:
     """Turn a Python exception escaping a primitive into a located Scheme error; a
     GrlError that has no location yet gets the call's."""
     if isinstance(e, GrlError):
@@ -133,59 +141,17 @@ _ARG_CODE = {"L": "env[x{i}]", "U": "env[0][x{i}]", "K": "x{i}", "N": "x{i}(env)
 _OP_CODE = {"G": "op.value", "L": "env[op]", "U": "env[0][op]", "N": "op(env)"}
 
 
+CallFactory = Callable[..., Node]
+"""`make(op, prim, x0, ..., span, globals)`: the node of one call of a shape."""
+
+
 @cache
-def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
+def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None) -> CallFactory:
     """The factory of call nodes of one shape: the operator and each argument is a
     global cell (G, operator only), a slot of this frame (L) or of the one
     enclosing it (U), a constant (K, arguments only) or a node (N)."""
-    n = len(arg_kinds)
-    names = [f"a{i}" for i in range(n)]
-    params = "".join(f"x{i}, " for i in range(n))
-    bind = (
-        "\n".join(f"        a{i} = {_ARG_CODE[k].format(i=i)}" for i, k in enumerate(arg_kinds))
-        or "        pass"
-    )
-    args = ", ".join(names)
-    comma = "," if n == 1 else ""
-    if inline:
-        guard, expr = INLINE_OPS[inline]
-        inline_code = f"        if op.value is prim and ({guard}):\n            return {expr}"
-    else:
-        inline_code = ""
-    if tail:
-        closure_case = (
-            f"                if f.simple == {n} or f.nreq == {n} and not f.rest "
-            f"or f.rest and f.nreq <= {n}:\n"
-            f"                    return TailCall(f, ({args}{comma}))\n"
-            f"                return run_closure(f, ({args}{comma}))"
-        )
-    else:
-        # The trampoline inlined for a closure whose frame is just its arguments.
-        closure_case = (
-            f"                if f.simple == {n}:\n"
-            f"                    r = f.body([f.env, {args}])\n"
-            f"                    return r if type(r) is not TailCall else resolve(r)\n"
-            f"                return run_closure(f, ({args}{comma}))"
-        )
-    unbound = (
-        "            if f is UNBOUND:\n"
-        "                raise fail(f'unbound variable: {op.name.name}'"
-        " + did_you_mean(op.name.name, globals))"
-        if op_kind == "G"
-        else ""
-    )
-    src = _CALL_TEMPLATE.format(
-        params=params,
-        bind=bind,
-        inline=inline_code,
-        fetch=_OP_CODE[op_kind],
-        closure_case=closure_case,
-        args=args,
-        comma=comma,
-        unbound=unbound,
-        other="call_other" if tail else "apply_procedure",
-    )
-    ns = {
+    src = _call_source(op_kind, arg_kinds, tail, inline)
+    ns: dict[str, Any] = {
         "Closure": Closure,
         "FunctionType": FunctionType,
         "TailCall": TailCall,
@@ -205,7 +171,60 @@ def _call_factory(op_kind: str, arg_kinds: str, tail: bool, inline: str | None):
         "RuntimeValue": RuntimeValue,
     }
     exec(compile(src, f"<grl call {op_kind}{arg_kinds}{' tail' if tail else ''}>", "exec"), ns)
-    return ns["make"]
+    factory: CallFactory = ns["make"]
+    return factory
+
+
+def _call_source(op_kind: str, arg_kinds: str, tail: bool, inline: str | None) -> str:
+    """The Python text of `_call_factory`'s factory: _CALL_TEMPLATE filled in."""
+    n = len(arg_kinds)
+    args = ", ".join(f"a{i}" for i in range(n))
+    comma = "," if n == 1 else ""
+    bind = (
+        "\n".join(f"        a{i} = {_ARG_CODE[k].format(i=i)}" for i, k in enumerate(arg_kinds))
+        or "        pass"
+    )
+    if inline:
+        guard, expr = INLINE_OPS[inline]
+        inline_code = f"        if op.value is prim and ({guard}):\n            return {expr}"
+    else:
+        inline_code = ""
+    unbound = (
+        "            if f is UNBOUND:\n"
+        "                raise fail(f'unbound variable: {op.name.name}'"
+        " + did_you_mean(op.name.name, globals))"
+        if op_kind == "G"
+        else ""
+    )
+    return _CALL_TEMPLATE.format(
+        params="".join(f"x{i}, " for i in range(n)),
+        bind=bind,
+        inline=inline_code,
+        fetch=_OP_CODE[op_kind],
+        closure_case=_closure_case(n, args, comma, tail),
+        args=args,
+        comma=comma,
+        unbound=unbound,
+        other="call_other" if tail else "apply_procedure",
+    )
+
+
+def _closure_case(n: int, args: str, comma: str, tail: bool) -> str:
+    """The lines of a call node that call a closure `f` on `n` arguments."""
+    if tail:
+        return (
+            f"                if f.simple == {n} or f.nreq == {n} and not f.rest "
+            f"or f.rest and f.nreq <= {n}:\n"
+            f"                    return TailCall(f, ({args}{comma}))\n"
+            f"                return run_closure(f, ({args}{comma}))"
+        )
+    # The trampoline inlined for a closure whose frame is just its arguments.
+    return (
+        f"                if f.simple == {n}:\n"
+        f"                    r = f.body([f.env, {args}])\n"
+        f"                    return r if type(r) is not TailCall else resolve(r)\n"
+        f"                return run_closure(f, ({args}{comma}))"
+    )
 
 
 class ArgSpec:
@@ -224,8 +243,8 @@ def call_node(
     span: Span | None,
     tail: bool,
     inline: tuple[str, object] | None = None,
-    globals: dict | None = None,
-):
+    globals: Globals | None = None,
+) -> Node:
     """The node for a procedure call.
 
     `op` says how to get the procedure (a GlobalCell for kind G); `inline`
@@ -233,20 +252,25 @@ def call_node(
     primitive; `globals`, the table an unbound operator's name is matched against
     for `(did you mean ...?)`, as a variable's is.
     """
-    op_kind, op = op.kind, op.value
     n = len(args)
     if n <= 4:
         name, prim = inline if inline else (None, None)
-        factory = _call_factory(op_kind, "".join(a.kind for a in args), tail, name)
-        return factory(op, prim, *[a.value for a in args], span, globals)
+        factory = _call_factory(op.kind, "".join(a.kind for a in args), tail, name)
+        return factory(op.value, prim, *[a.value for a in args], span, globals)
     nodes_ = [_as_node(a) for a in args]
-    fetch = (
-        (lambda env: _global_value(op, span, globals))
-        if op_kind == "G"
-        else _as_node(ArgSpec(op_kind, op))
-    )
+    fetch: Node
+    if op.kind == "G":
+        cell = op.value
+        assert type(cell) is GlobalCell
 
-    def node(env):
+        def fetch_global(env: Frame) -> object:
+            return _global_value(cell, span, globals)
+
+        fetch = fetch_global
+    else:
+        fetch = _as_node(op)
+
+    def node(env: Frame) -> object:
         f = fetch(env)
         argv = tuple(a(env) for a in nodes_)
         try:
@@ -265,7 +289,7 @@ def call_node(
     return node
 
 
-def _as_node(a: ArgSpec):
+def _as_node(a: ArgSpec) -> Node:
     i = a.value
     if a.kind == "L":
         return lambda env: env[i]
@@ -273,10 +297,12 @@ def _as_node(a: ArgSpec):
         return lambda env: env[0][i]
     if a.kind == "K":
         return constant_node(a.value)
-    return a.value
+    node = a.value  # kind N: a node
+    assert callable(node)
+    return node
 
 
-def _global_value(cell, span, globals=None):
+def _global_value(cell: GlobalCell, span: Span | None, globals: Globals | None = None) -> object:
     v = cell.value
     if v is UNBOUND:
         name = cell.name.name
@@ -284,14 +310,14 @@ def _global_value(cell, span, globals=None):
     return v
 
 
-def constant_node(value: object):
+def constant_node(value: object) -> Node:
     return lambda env: value
 
 
-def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span | None):
+def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span | None) -> Node:
     if checked:
 
-        def node(env):
+        def node(env: Frame) -> object:
             for _ in range(depth):
                 env = env[0]
             v = env[index]
@@ -307,7 +333,7 @@ def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span 
     if depth == 2:
         return lambda env: env[0][0][index]
 
-    def deep(env):
+    def deep(env: Frame) -> object:
         for _ in range(depth):
             env = env[0]
         return env[index]
@@ -315,8 +341,8 @@ def local_ref_node(depth: int, index: int, name: str, checked: bool, span: Span 
     return deep
 
 
-def global_ref_node(cell, span: Span | None, globals: dict | None = None):
-    def node(env):
+def global_ref_node(cell: GlobalCell, span: Span | None, globals: Globals | None = None) -> Node:
+    def node(env: Frame) -> object:
         v = cell.value
         if v is UNBOUND:
             raise fail(
@@ -327,7 +353,7 @@ def global_ref_node(cell, span: Span | None, globals: dict | None = None):
     return node
 
 
-def did_you_mean(name: str, globals: dict | None) -> str:
+def did_you_mean(name: str, globals: Globals | None) -> str:
     """` (did you mean front?)` for the closest bound global name, or ''."""
     if not globals:
         return ""
@@ -338,8 +364,8 @@ def did_you_mean(name: str, globals: dict | None) -> str:
     return f" (did you mean {close[0]}?)" if close else ""
 
 
-def local_set_node(depth: int, index: int, value_node):
-    def node(env):
+def local_set_node(depth: int, index: int, value_node: Node) -> Node:
+    def node(env: Frame) -> object:
         v = value_node(env)
         for _ in range(depth):
             env = env[0]
@@ -349,21 +375,30 @@ def local_set_node(depth: int, index: int, value_node):
     return node
 
 
-def if_node(test, then, alt):
+def if_node(test: Node, then: Node, alt: Node) -> Node:
     """`if`, signal-aware: a run-time test builds a multiplexer of both arms."""
 
-    def node(env):
+    def node(env: Frame) -> object:
         t = test(env)
         if t is False:
             return alt(env)
         if t is True or not isinstance(t, RuntimeValue):
             return then(env)
-        return LiftHooks.mux(t, resolve(then(env)), resolve(alt(env)))
+        return mux(t, resolve(then(env)), resolve(alt(env)))
 
     return node
 
 
-def sequence_node(nodes: list):
+def mux(test: RuntimeValue, then: object, alt: object) -> object:
+    """The signal that is `then` in the cycles where `test` is true, else `alt`: the
+    signal layer's hook (a run-time test exists only once that layer is installed)."""
+    hook = LiftHooks.mux
+    if hook is None:
+        raise AssertionError("a run-time value without the signal layer's hooks")
+    return hook(test, then, alt)
+
+
+def sequence_node(nodes: list[Node]) -> Node:
     if not nodes:
         return constant_node(UNSPECIFIED)
     if len(nodes) == 1:
@@ -371,14 +406,14 @@ def sequence_node(nodes: list):
     if len(nodes) == 2:
         first, last = nodes
 
-        def node2(env):
+        def node2(env: Frame) -> object:
             first(env)
             return last(env)
 
         return node2
     init, last = tuple(nodes[:-1]), nodes[-1]
 
-    def node(env):
+    def node(env: Frame) -> object:
         for n in init:
             n(env)
         return last(env)

@@ -17,12 +17,15 @@ and comparisons (which are sure to refuse one) and the few that accept any type.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol, TypeVar, cast
 
 from grl.errors import SchemeError
 
-PRIMITIVES: dict[str, Callable] = {}
-"""Every registered primitive by its Scheme name, in registration order."""
+PRIMITIVES: dict[str, Callable[..., Any]] = {}
+"""Every registered primitive by its Scheme name, in registration order (the few that
+make tail calls, `apply` and `call/cc`, are `procedures.TAIL_PRIMITIVES`)."""
+
+F = TypeVar("F", bound=Callable[..., Any])
 
 
 class RuntimeValue:
@@ -34,8 +37,8 @@ class RuntimeValue:
 class LiftHooks:
     """The hooks the signal layer installs; None until it does."""
 
-    apply: Callable[[str, Callable, tuple], Any] | None = None
-    mux: Callable[..., Any] | None = None
+    apply: Callable[[str, Callable[..., Any], tuple[Any, ...]], Any] | None = None
+    mux: Callable[[object, object, object], Any] | None = None
 
 
 def fail(message: str, *irritants: object) -> SchemeError:
@@ -64,21 +67,43 @@ def _arity_text(nmin: int, nmax: int | None) -> str:
     return f"{nmin} to {nmax}"
 
 
-def primitive(name: str, nmin: int = 0, nmax: int | None = -1) -> Callable[[Callable], Callable]:
+def named(fn: F, name: str, nmin: int, nmax: int | None) -> F:
+    """`fn` marked as the Scheme procedure `name` taking `nmin` to `nmax` arguments (None:
+    any number): the attributes messages, arity checks and the printer read."""
+    # Attributes of a function object are plain Python, but mypy knows only those of
+    # Callable; these three are set here and nowhere else.
+    fn.scheme_name = name  # type: ignore[attr-defined]
+    fn.arity = (nmin, nmax)  # type: ignore[attr-defined]
+    fn.arity_text = _arity_text(nmin, nmax)  # type: ignore[attr-defined]
+    return fn
+
+
+def primitive(name: str, nmin: int = 0, nmax: int | None = -1) -> Callable[[F], F]:
     """Register a Python function as the Scheme procedure `name`.
 
     nmax = -1 (the default) means exactly nmin arguments; None means any number.
     """
 
-    def register(fn: Callable) -> Callable:
-        hi = nmin if nmax == -1 else nmax
-        fn.scheme_name = name  # type: ignore[attr-defined]
-        fn.arity = (nmin, hi)  # type: ignore[attr-defined]
-        fn.arity_text = _arity_text(nmin, hi)  # type: ignore[attr-defined]
-        PRIMITIVES[name] = fn
+    def register(fn: F) -> F:
+        PRIMITIVES[name] = named(fn, name, nmin, nmin if nmax == -1 else nmax)
         return fn
 
     return register
+
+
+class Lifting(Protocol):
+    """A primitive made by `@runtime_primitive`: a function with the attributes of a
+    primitive, plus `compute`, the operation a signal built from it computes every cycle
+    (math_procedures.py replaces it for sqrt, log, expt, asin and acos, whose run-time
+    results must be real: SPEC §5), and `lifts`, always True."""
+
+    __name__: str
+    scheme_name: str
+    arity: tuple[int, int | None]
+    compute: Callable[..., Any]
+    lifts: bool
+
+    def __call__(self, *args: Any) -> Any: ...
 
 
 def runtime_primitive(
@@ -88,7 +113,7 @@ def runtime_primitive(
     *,
     any_type: bool = False,
     checks_first: bool = False,
-) -> Callable[[Callable], Callable]:
+) -> Callable[[Callable[..., Any]], Lifting]:
     """Register a primitive that lifts: applied to a signal it builds a signal.
 
     any_type: the primitive accepts every type (`not`, `eq?`), so the wrapper must
@@ -99,13 +124,15 @@ def runtime_primitive(
     a signal costs no exception (a raise and a printed message were most of the cost).
     """
 
-    def register(fn: Callable) -> Callable:
+    def register(fn: Callable[..., Any]) -> Lifting:
+        lifted: Lifting  # the wrapper below, once its attributes are set
+
         if any_type or checks_first:
 
             def lifting(*args: object) -> object:
                 for a in args:
                     if isinstance(a, RuntimeValue) and LiftHooks.apply is not None:
-                        return LiftHooks.apply(name, lifting.compute, args)
+                        return LiftHooks.apply(name, lifted.compute, args)
                 return fn(*args)
         else:
 
@@ -116,17 +143,17 @@ def runtime_primitive(
                     if LiftHooks.apply is not None:
                         for a in args:
                             if isinstance(a, RuntimeValue):
-                                return LiftHooks.apply(name, lifting.compute, args)
+                                return LiftHooks.apply(name, lifted.compute, args)
                     raise
 
         lifting.__name__ = fn.__name__
         lifting.__doc__ = fn.__doc__
-        # the operation a signal computes every cycle; math_procedures.py makes the compute
-        # of sqrt, log, expt, asin and acos refuse complex results (SPEC §5)
-        lifting.compute = fn  # type: ignore[attr-defined]
-        lifting.lifts = True  # type: ignore[attr-defined]
         primitive(name, nmin, nmax)(lifting)
-        return lifting
+        lifting.compute = fn  # type: ignore[attr-defined]  # as in named()
+        lifting.lifts = True  # type: ignore[attr-defined]
+        # the attributes Lifting names are all set now, which mypy cannot follow on a function
+        lifted = cast(Lifting, lifting)
+        return lifted
 
     return register
 

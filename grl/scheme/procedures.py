@@ -11,9 +11,21 @@ the body's local variables (see scope.FrameInfo).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from types import BuiltinFunctionType, FunctionType
+from typing import Any
 
 from grl.scheme.primitives import fail
+
+Frame = list[Any]
+"""A run-time frame: slot 0 the enclosing frame (None at top level), then the slots."""
+
+Node = Callable[[Any], object]
+"""A compiled expression: called with the run-time frame, it returns the value (in tail
+position it may return a TailCall)."""
+
+Args = Sequence[object]
+"""The arguments of a call: a tuple, or a list a call node built."""
 
 
 class Closure:
@@ -21,7 +33,9 @@ class Closure:
 
     __slots__ = ("body", "nreq", "rest", "pad", "env", "name", "simple")
 
-    def __init__(self, body, nreq: int, rest: bool, pad: list, env: list, name: str) -> None:
+    def __init__(
+        self, body: Node, nreq: int, rest: bool, pad: list[object], env: Frame, name: str
+    ) -> None:
         self.body = body
         # simple: the argument count when the frame is exactly [env, *args], else -1
         self.simple = nreq if not rest and not pad else -1
@@ -62,7 +76,7 @@ class TailPrimitive:
 
     __slots__ = ("fn", "scheme_name", "arity")
 
-    def __init__(self, fn, name: str, arity: tuple) -> None:
+    def __init__(self, fn: Callable[..., object], name: str, arity: tuple[int, int | None]) -> None:
         self.fn = fn
         self.scheme_name = name
         self.arity = arity
@@ -71,12 +85,17 @@ class TailPrimitive:
         return f"#<procedure {self.scheme_name}>"
 
 
+TAIL_PRIMITIVES: dict[str, TailPrimitive] = {}
+"""The primitives that make tail calls (`apply`, `call/cc`, `call-with-values`) by their
+Scheme name: bound in every interpreter beside `primitives.PRIMITIVES`."""
+
+
 class TailCall:
     """A call left for the trampoline to make."""
 
     __slots__ = ("proc", "args")
 
-    def __init__(self, proc: object, args: tuple | list) -> None:
+    def __init__(self, proc: object, args: Args) -> None:
         self.proc = proc
         self.args = args
 
@@ -134,7 +153,7 @@ def procedure_name(x: object) -> str:
     return name if isinstance(name, str) else "anonymous procedure"
 
 
-def make_frame(f: Closure, args) -> list:
+def make_frame(f: Closure, args: Args) -> Frame:
     n = len(args)
     if n == f.nreq and not f.rest:
         frame = [f.env, *args]
@@ -149,7 +168,7 @@ def make_frame(f: Closure, args) -> list:
     return frame
 
 
-def run_closure(f: Closure, args) -> object:
+def run_closure(f: Closure, args: Args) -> object:
     """Call closure `f` on `args` and run tail calls until a value comes out."""
     while True:
         r = f.body([f.env, *args] if f.simple == len(args) else make_frame(f, args))
@@ -158,7 +177,7 @@ def run_closure(f: Closure, args) -> object:
         p, args = r.proc, r.args
         while type(p) is not Closure:
             if p is CALLCC:
-                return run_escapable(*args)
+                return run_escapable(*escape_args(args))
             r = call_other(p, args)
             if type(r) is not TailCall:
                 return r
@@ -175,6 +194,13 @@ class _CallCC:
 CALLCC = _CallCC()
 
 
+def escape_args(args: Args) -> tuple[object, Continuation]:
+    """The procedure and continuation of call/cc's TailCall, (CALLCC, (f, k))."""
+    p, k = args
+    assert type(k) is Continuation  # only call/cc makes a TailCall of CALLCC
+    return p, k
+
+
 def run_escapable(p: object, k: Continuation) -> object:
     """Run `(p k)` and the tail calls after it, returning wherever k is invoked.
 
@@ -183,7 +209,7 @@ def run_escapable(p: object, k: Continuation) -> object:
     makes, and a loop through call/cc runs in constant Python stack.
     """
     ks = [k]
-    args: tuple = (k,)
+    args: Args = (k,)
     try:
         while True:
             r = p.body(make_frame(p, args)) if type(p) is Closure else call_other(p, args)
@@ -191,7 +217,7 @@ def run_escapable(p: object, k: Continuation) -> object:
                 return r
             p, args = r.proc, r.args
             if p is CALLCC:
-                p, k2 = args
+                p, k2 = escape_args(args)
                 ks.append(k2)
                 args = (k2,)
     except ContinuationInvoked as jump:
@@ -204,14 +230,13 @@ def run_escapable(p: object, k: Continuation) -> object:
             x.active = False
 
 
-def call_other(p: object, args) -> object:
+def call_other(p: object, args: Args) -> object:
     """Call anything that is not a Closure; may return a TailCall."""
-    t = type(p)
-    if t in PYTHON_FUNCTIONS:
+    if isinstance(p, PYTHON_FUNCTIONS):  # neither type can be subclassed: type(p) is one
         return call_python(p, args)
-    if t is CaseLambda:
+    if type(p) is CaseLambda:
         return TailCall(p.select(len(args)), args)
-    if t is TailPrimitive:
+    if type(p) is TailPrimitive:
         check_python_arity(p, args)
         return p.fn(*args)
     if callable(p) and hasattr(p, "scheme_repr"):
@@ -221,7 +246,7 @@ def call_other(p: object, args) -> object:
     raise fail(f"not a procedure: {write_string(p)}")
 
 
-def call_python(p, args) -> object:
+def call_python(p: Callable[..., object], args: Args) -> object:
     try:
         return p(*args)
     except TypeError:
@@ -229,7 +254,7 @@ def call_python(p, args) -> object:
         raise
 
 
-def check_python_arity(p, args) -> None:
+def check_python_arity(p: object, args: Args) -> None:
     arity = getattr(p, "arity", None)
     if arity is None:
         return
@@ -242,7 +267,7 @@ def check_python_arity(p, args) -> None:
         raise fail(f"{procedure_name(p)}: wrong number of arguments: expected {text}, got {n}")
 
 
-def apply_procedure(p: object, args) -> object:
+def apply_procedure(p: object, args: Args) -> object:
     """Call any Scheme procedure from Python and return its final value."""
     if type(p) is Closure:
         return run_closure(p, args)
@@ -259,7 +284,7 @@ def resolve(r: object) -> object:
         if type(p) is Closure:
             return run_closure(p, r.args)
         if p is CALLCC:
-            return run_escapable(*r.args)
+            return run_escapable(*escape_args(r.args))
         r = call_other(p, r.args)
     return r
 
@@ -269,6 +294,7 @@ __all__ = [
     "CaseLambda",
     "TailCall",
     "TailPrimitive",
+    "TAIL_PRIMITIVES",
     "Continuation",
     "ContinuationInvoked",
     "apply_procedure",

@@ -64,7 +64,7 @@ class Alias:
     @property
     def symbol(self) -> Symbol:
         n = self.name
-        while type(n) is Alias:
+        while isinstance(n, Alias):
             n = n.name
         return n
 
@@ -72,12 +72,22 @@ class Alias:
         return f"Alias({self.symbol.name})"
 
 
-def is_identifier(x: object) -> TypeGuard[Symbol | Alias]:
+Identifier = Symbol | Alias
+"""A name in a program: a symbol, or an alias a macro expansion introduced."""
+
+
+def is_identifier(x: object) -> TypeGuard[Identifier]:
     return type(x) is Symbol or type(x) is Alias
 
 
-def identifier_symbol(x: Symbol | Alias) -> Symbol:
-    return x if type(x) is Symbol else x.symbol
+def identifier_symbol(x: Identifier) -> Symbol:
+    return x if isinstance(x, Symbol) else x.symbol
+
+
+def identifiers(xs: list[object]) -> list[Identifier] | None:
+    """`xs` if every one of them is an identifier, else None."""
+    out = [x for x in xs if is_identifier(x)]
+    return out if len(out) == len(xs) else None
 
 
 def strip(x: object) -> object:
@@ -87,10 +97,9 @@ def strip(x: object) -> object:
     data is copied. Both walks keep track of the pairs and vectors they have seen,
     so a circular literal (`'#0=(a . #0#)`) is fine.
     """
-    t = type(x)
-    if t is Alias:
+    if type(x) is Alias:
         return x.symbol
-    if (t is not Pair and t is not list) or not _has_alias(x):
+    if (type(x) is not Pair and type(x) is not list) or not _has_alias(x):
         return x
     return _stripped_copy(x, {})
 
@@ -101,41 +110,43 @@ def _has_alias(x: object) -> bool:
     while todo:
         x = todo.pop()
         while True:
-            t = type(x)
-            if t is Alias:
+            if type(x) is Alias:
                 return True
-            if (t is not Pair and t is not list) or id(x) in seen:
+            if id(x) in seen:
                 break
-            seen.add(id(x))
-            if t is list:
+            if type(x) is Pair:
+                seen.add(id(x))
+                todo.append(x.car)
+                x = x.cdr
+            elif type(x) is list:
+                seen.add(id(x))
                 todo.extend(x)
                 break
-            todo.append(x.car)
-            x = x.cdr
+            else:
+                break
     return False
 
 
 def _stripped_copy(x: object, copies: dict[int, object]) -> object:
     """A copy of `x` without aliases; `copies` maps the pairs and vectors done so far."""
-    t = type(x)
-    if t is Alias:
+    if type(x) is Alias:
         return x.symbol
-    if t is list:
+    if type(x) is list:
         done = copies.get(id(x))
         if done is not None:
             return done
-        new: list = [None] * len(x)
+        new: list[object] = [None] * len(x)
         copies[id(x)] = new
         for i, e in enumerate(x):
             new[i] = _stripped_copy(e, copies)
         return new
-    if t is not Pair:
+    if type(x) is not Pair:
         return x
     done = copies.get(id(x))
     if done is not None:
         return done
     spine: list[tuple[Pair, Pair]] = []  # (original, copy) along the cdrs
-    p = x
+    p: object = x
     while type(p) is Pair and id(p) not in copies:
         q = Pair(None, None, p.span, p.car_span)
         copies[id(p)] = q
@@ -187,22 +198,30 @@ class Scope:
     __slots__ = ("vars", "parent", "frame", "globals")
 
     def __init__(
-        self, parent: Scope | None, frame: FrameInfo | None, globals: dict | None = None
+        self,
+        parent: Scope | None,
+        frame: FrameInfo | None,
+        globals: dict[Symbol, GlobalCell] | None = None,
     ) -> None:
-        self.vars: dict = {}
+        self.vars: dict[Identifier, object] = {}
         self.parent = parent
         self.frame = frame
-        self.globals = globals if globals is not None else (parent.globals if parent else {})
+        self.globals: dict[Symbol, GlobalCell] = (
+            globals if globals is not None else (parent.globals if parent else {})
+        )
 
-    def bind(self, ident: Symbol | Alias, binding: object) -> None:
+    def bind(self, ident: Identifier, binding: object) -> None:
         self.vars[ident] = binding
 
-    def new_var(self, ident: Symbol | Alias, checked: bool = False) -> LocalVar:
-        v = LocalVar(self.frame, self.frame.alloc(), identifier_symbol(ident), checked)
+    def new_var(self, ident: Identifier, checked: bool = False) -> LocalVar:
+        frame = self.frame
+        if frame is None:
+            raise AssertionError("a variable bound in the global scope")  # only TopScope's
+        v = LocalVar(frame, frame.alloc(), identifier_symbol(ident), checked)
         self.vars[ident] = v
         return v
 
-    def lookup(self, ident: Symbol | Alias) -> object:
+    def lookup(self, ident: Identifier) -> object:
         """The binding of `ident`: a LocalVar, a syntax object, or a GlobalCell."""
         s: Scope | None = self
         while s is not None:
@@ -210,12 +229,12 @@ class Scope:
             if b is not None:
                 return b
             s = s.parent
-        if type(ident) is Alias:
+        if isinstance(ident, Alias):
             return ident.scope.lookup(ident.name)
         return global_cell(self.globals, ident)
 
 
-def global_cell(globals: dict, name: Symbol) -> GlobalCell:
+def global_cell(globals: dict[Symbol, GlobalCell], name: Symbol) -> GlobalCell:
     cell = globals.get(name)
     if cell is None:
         cell = globals[name] = GlobalCell(name)

@@ -13,12 +13,21 @@ from grl.scheme.compiler import (
     SPECIAL_FORMS,
     Compiler,
     Macro,
+    Node,
     bad_syntax,
     items,
     special,
     syntax_error,
 )
-from grl.scheme.scope import Alias, Scope, identifier_symbol, is_identifier, strip
+from grl.scheme.scope import (
+    Alias,
+    Identifier,
+    Scope,
+    identifier_symbol,
+    identifiers,
+    is_identifier,
+    strip,
+)
 from grl.source import Span
 
 ELLIPSIS = Symbol.intern("...")
@@ -30,15 +39,27 @@ class Ellipsis:
 
     __slots__ = ("items",)
 
-    def __init__(self, items: list) -> None:
+    def __init__(self, items: list[object]) -> None:
         self.items = items
+
+
+Bindings = dict[Identifier, object]
+"""What a match bound: each pattern variable to its form, or to an `Ellipsis` of them."""
+
+Renames = dict[Identifier, Alias]
+"""The alias of each identifier one expansion's template introduced."""
 
 
 class SyntaxRules(Macro):
     """A macro defined by `(syntax-rules (literal ...) (pattern template) ...)`."""
 
     def __init__(
-        self, name: str, ellipsis: object, literals: list, rules: list, scope: Scope
+        self,
+        name: str,
+        ellipsis: Identifier | None,
+        literals: list[Identifier],
+        rules: list[tuple[Pair, object]],
+        scope: Scope,
     ) -> None:
         self.name = name
         self.ellipsis = ellipsis
@@ -59,14 +80,14 @@ class SyntaxRules(Macro):
 
     def expand(self, form: Pair, use_scope: Scope, compiler: Compiler) -> object:
         for pattern, template in self.rules:
-            b: dict = {}
+            b: Bindings = {}
             if self.match(pattern.cdr if type(pattern) is Pair else NIL, form.cdr, b, use_scope):
                 return self.instantiate(template, b, {})
         raise syntax_error(
             f"{self.name}: no syntax-rules pattern matches {write_string(strip(form))}", form.span
         )
 
-    def match(self, pat: object, x: object, b: dict, use_scope: Scope) -> bool:
+    def match(self, pat: object, x: object, b: Bindings, use_scope: Scope) -> bool:
         while True:
             if is_identifier(pat):
                 if pat in self.literals:
@@ -89,7 +110,7 @@ class SyntaxRules(Macro):
             return equal(strip(pat), strip(x))
 
     def match_ellipsis(
-        self, elem: object, rest: object, x: object, b: dict, use_scope: Scope
+        self, elem: object, rest: object, x: object, b: Bindings, use_scope: Scope
     ) -> bool:
         # (elem ... rest...): rest has a fixed number of pairs; elem takes the others
         need = 0
@@ -107,7 +128,7 @@ class SyntaxRules(Macro):
             return False
         matches = []
         for q in xs[:n]:
-            m: dict = {}
+            m: Bindings = {}
             if not self.match(elem, q.car, m, use_scope):
                 return False
             matches.append(m)
@@ -116,8 +137,8 @@ class SyntaxRules(Macro):
         tail = xs[n] if n < len(xs) else p
         return self.match(rest, tail, b, use_scope)
 
-    def pattern_vars(self, pat: object) -> list:
-        out: list = []
+    def pattern_vars(self, pat: object) -> list[Identifier]:
+        out: list[Identifier] = []
         stack = [pat]
         while stack:
             p = stack.pop()
@@ -137,7 +158,9 @@ class SyntaxRules(Macro):
 
     # --- transcription -------------------------------------------------------------
 
-    def instantiate(self, t: object, b: dict, renames: dict, escaped: bool = False) -> object:
+    def instantiate(
+        self, t: object, b: Bindings, renames: Renames, escaped: bool = False
+    ) -> object:
         if is_identifier(t):
             if t in b:
                 v = b[t]
@@ -155,34 +178,43 @@ class SyntaxRules(Macro):
         if type(t) is Pair:
             if not escaped and self.is_ellipsis(t.car) and type(t.cdr) is Pair:
                 return self.instantiate(t.cdr.car, b, renames, True)  # (... template)
-            out = []
-            p = t
-            while type(p) is Pair:
-                elem = p.car
-                p = p.cdr
-                depth = 0
-                while not escaped and type(p) is Pair and self.is_ellipsis(p.car):
-                    depth += 1
-                    p = p.cdr
-                if depth == 0:
-                    out.append(self.instantiate(elem, b, renames, escaped))
-                else:
-                    out.extend(self.repeat(elem, depth, b, renames))
-            tail = self.instantiate(p, b, renames, escaped) if p is not NIL else NIL
+            out, rest = self.instantiate_elements(t, b, renames, escaped)
+            tail = self.instantiate(rest, b, renames, escaped) if rest is not NIL else NIL
             return make_list(out, tail)
         if type(t) is list:
-            return list(self.instantiate(make_list(t), b, renames, escaped))
+            # #(element ...): (... template) is a list template, not a vector's elements
+            return self.instantiate_elements(make_list(t), b, renames, escaped)[0]
         return t
 
-    def repeat(self, elem: object, depth: int, b: dict, renames: dict) -> list:
-        vars_ = [v for v in self.pattern_vars(elem) if type(b.get(v)) is Ellipsis]
-        if not vars_:
+    def instantiate_elements(
+        self, t: object, b: Bindings, renames: Renames, escaped: bool
+    ) -> tuple[list[object], object]:
+        """The elements of the list template `t`, each followed by its ellipses, and
+        what ends it (NIL, or the template of a dotted tail)."""
+        out: list[object] = []
+        p = t
+        while type(p) is Pair:
+            elem = p.car
+            p = p.cdr
+            depth = 0
+            while not escaped and type(p) is Pair and self.is_ellipsis(p.car):
+                depth += 1
+                p = p.cdr
+            if depth == 0:
+                out.append(self.instantiate(elem, b, renames, escaped))
+            else:
+                out.extend(self.repeat(elem, depth, b, renames))
+        return out, p
+
+    def repeat(self, elem: object, depth: int, b: Bindings, renames: Renames) -> list[object]:
+        under = {v: e for v in self.pattern_vars(elem) if isinstance(e := b.get(v), Ellipsis)}
+        if not under:
             raise syntax_error(
                 f"{self.name}: no pattern variable under the ellipsis in "
                 f"template {write_string(strip(elem))}",
                 None,
             )
-        lengths = {len(b[v].items) for v in vars_}
+        lengths = {len(e.items) for e in under.values()}
         if len(lengths) > 1:
             raise syntax_error(
                 f"{self.name}: pattern variables under one ellipsis matched "
@@ -192,8 +224,8 @@ class SyntaxRules(Macro):
         out = []
         for i in range(lengths.pop()):
             b2 = dict(b)
-            for v in vars_:
-                b2[v] = b[v].items[i]
+            for v, e in under.items():
+                b2[v] = e.items[i]
             if depth == 1:
                 out.append(self.instantiate(elem, b2, renames))
             else:
@@ -211,26 +243,28 @@ def make_syntax_rules(
             f"define-syntax: {name}: the transformer must be a (syntax-rules ...) form", span
         )
     parts = items(spec, shape, span)
-    ellipsis = None
-    if len(parts) >= 2 and is_identifier(parts[1][0]):
-        ellipsis = parts[1][0]
+    ellipsis = parts[1][0] if len(parts) >= 2 else None
+    if is_identifier(ellipsis):
         parts = parts[1:]
+    else:
+        ellipsis = None
     if len(parts) < 2:
         raise bad_syntax(spec, shape, span, "missing literals list")
-    literals = [x for x, _ in items(parts[1][0], shape, span)]
-    if not all(is_identifier(x) for x in literals):
+    literals = identifiers([x for x, _ in items(parts[1][0], shape, span)])
+    if literals is None:
         raise bad_syntax(spec, shape, span, "literals must be identifiers")
     rules = []
     for r, rspan in parts[2:]:
         rp = items(r, shape, rspan or span) if type(r) is Pair else []
-        if len(rp) != 2 or type(rp[0][0]) is not Pair:
+        pattern = rp[0][0] if len(rp) == 2 else None
+        if type(pattern) is not Pair:
             raise bad_syntax(spec, shape, rspan or span, "each rule must be (pattern template)")
-        rules.append((rp[0][0], rp[1][0]))
+        rules.append((pattern, rp[1][0]))
     return SyntaxRules(name, ellipsis, literals, rules, scope)
 
 
 @special("syntax-rules", "(syntax-rules (literal ...) (pattern template) ...)")
-def _syntax_rules(c, form, scope, tail, span):
+def _syntax_rules(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -> Node:
     raise syntax_error(
         "syntax-rules: bad syntax (only allowed as the transformer of "
         "define-syntax, let-syntax or letrec-syntax)",

@@ -342,6 +342,10 @@ QUASIQUOTE = [
     ("`()", "()"),
     ("`#()", "#()"),
     ("`(,@'(1 2) . 3)", "(1 2 . 3)"),
+    # a vector's elements are templates one by one: the symbols unquote and x in a vector
+    # are two elements, not an (unquote x) (a Python TypeError, or both dropped, before)
+    ("(let ((x 5)) `#(unquote x))", "#(unquote x)"),
+    ("(let ((x 5)) `#(1 ,x ,@(list 2 3) unquote x))", "#(1 5 2 3 unquote x)"),
     ("`#(,@'())", "#()"),
     ("`#(1 ,@(list 2 3))", "#(1 2 3)"),
     ("(let ((x 5)) `(a . ,x))", "(a . 5)"),
@@ -461,3 +465,12 @@ def test_case_lambda(run, src, expected):
 
 def test_case_lambda_with_no_matching_clause_is_an_error(err):
     err("((case-lambda ((a) a) ((a b c) a)) 1 2)")
+
+
+@pytest.mark.parametrize("requirement", ["(and . r7rs)", "(or r7rs . x)", "(library . x)"])
+def test_cond_expand_requirement_that_is_not_a_proper_list_is_bad_syntax(syntax_err, requirement):
+    # a Python TypeError ('Symbol' object is not iterable) before
+    e = syntax_err(f"(cond-expand ({requirement} 1) (else 2))")
+    assert e.message.startswith("cond-expand: bad syntax: the requirement")
+    assert f"{requirement} is not a proper list" in e.message
+    assert (e.span.line, e.span.col) == (1, 14)

@@ -233,3 +233,17 @@ def test_syntax_error_in_the_chosen_rule_reports_its_message(syntax_err):
         "(only-one 5 6)"
     )
     assert "only-one takes one argument" in e.message
+
+
+def test_vector_template_elements_are_instantiated_one_by_one(run):
+    # (... template) escapes ellipses in a list template; a vector's first element being
+    # ... made its elements a Python TypeError ('int' object is not iterable) before
+    assert run("(define-syntax v (syntax-rules () ((_ x) '#(... x)))) (v 1)") == "#(... 1)"
+    assert run("(define-syntax w (syntax-rules () ((_ x ...) '#(x ... 0)))) (w 1 2)") == (
+        "#(1 2 0)"
+    )
+
+
+def test_vector_template_of_ellipses_alone_is_a_syntax_error(syntax_err):
+    e = syntax_err("(define-syntax v (syntax-rules () ((_ x) '#(... ...)))) (v 1)")
+    assert "v: no pattern variable under the ellipsis" in e.message
