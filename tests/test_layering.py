@@ -44,6 +44,7 @@ COMMAND_LINE = {
     "grl.bridge.cli",
     "grl.observe.options",
     "grl.kernel.install",
+    "grl.sim.cli",
     "grl.testing.cli",
 }
 HOSTS = ("grl.sim", "grl.bridge", "grl.observe", "grl.kernel", "grl.testing", "grl_repl", "grl.cli")

@@ -27,43 +27,32 @@ import sys
 import threading
 import time
 from collections import deque
-from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TYPE_CHECKING, cast
 
 from grl.errors import GrlError
 from grl.reader import display_string
 
 from . import messages
-from .commanders import Commanders, and_list, refusal
-from .conversions import NoReading
+from .commanders import BridgeCommanders, and_list
 from .convert import InputReader, OutputWriter
-from .middleware import COMMAND_QOS, SENSOR_QOS, Middleware, check_node_name, middleware_for
+from .middleware import (
+    COMMAND_QOS,
+    SENSOR_QOS,
+    Middleware,
+    Transport,
+    check_node_name,
+    middleware_for,
+    open_on,
+)
 from .profile import Profile, load_profile
 from .session import ros_name, topic_key, zenoh_message
+from .topics import Topic
 
 if TYPE_CHECKING:
     from grl import Runtime
 
 HOLD_EVERY = 0.1  # seconds between zero commands while no cycle publishes
-
-
-class _Topic:
-    """One subscribed topic: its readers, when it last brought a good message."""
-
-    def __init__(self, topic: str, msgtype: str, stale_ms: float) -> None:
-        self.topic = topic
-        self.msgtype = msgtype
-        self.stale_s = stale_ms / 1000.0
-        self.readers: list[InputReader] = []
-        self.last: float | None = None  # time.monotonic() of the last good message
-        self.messages = 0
-        self.malformed = 0
-        self.failed = 0  # messages with no valid reading (a failed sensor)
-        self.failing = False  # the last message had no valid reading
-        self.stale = False
-        self.stale_times = 0
-        self.stale_why = "messages"  # what the robot waits for while the topic is stale
-        self.subscriber = None
 
 
 class Bridge:
@@ -97,7 +86,7 @@ class Bridge:
         self.namespace = namespace.strip("/")
         self.hz = hz
         self.report = report or (lambda text: print(text, file=sys.stderr, flush=True))
-        self.topics: dict[str, _Topic] = {}
+        self.topics: dict[str, Topic] = {}
         self.readers: dict[str, InputReader] = {}
         self.writers: dict[str, OutputWriter] = {}
         self.latest: dict[str, object] = {}
@@ -109,7 +98,6 @@ class Bridge:
         self._attached = False
         self._closed = False
         self._commanding = False  # nothing is sent before the listen for other commanders
-        self.others: dict[str, list[str]] = {}  # key -> other commanders heard in the run
         self.commanded: dict[str, str] = {}  # output -> its last command, as the status says
         self._cycles: deque[tuple[float, float]] = deque(maxlen=1000)  # (when, lateness)
         self._first_cycle: float | None = None  # when the run's cycle 0 published
@@ -118,40 +106,43 @@ class Bridge:
         self._last_publish = time.monotonic()
         self._started = time.monotonic()
         self._bind()
-        check_node_name(node_name)
-        entry = (
-            middleware
-            if isinstance(middleware, Middleware)
-            else middleware_for(middleware or "zenoh-bridge", {})
-        )
-        self._owned = not hasattr(session_or_endpoints, "publishers_of")
-        self.transport = (
-            _transport(
-                entry,
-                session_or_endpoints,
-                scout=scout,
-                wait=None if wait is False or wait is None else self.report,
-                wait_s=None if wait is True or wait is False else wait,
-                domain=domain,
-                namespace=self.namespace,
-                node_name=node_name,
-                report=self.report,
-            )
-            if self._owned
-            else session_or_endpoints
+        self.transport = self._open(
+            session_or_endpoints,
+            middleware,
+            scout=scout,
+            wait=None if wait is False or wait is None else self.report,
+            wait_s=None if wait is True or wait is False else wait,
+            domain=domain,
+            namespace=self.namespace,
+            node_name=check_node_name(node_name),
+            report=self.report,
         )
         try:
             self._declare()
-            self.commanders = Commanders(self.transport, self.report)
-            self._listen()
+            self.commanders = BridgeCommanders(self.transport, self.report, shared)
+            self.commanders.start(self._command_topics())
         except BaseException:
             self.close()
             raise
         self._commanding = True
         self._started = time.monotonic()  # an input's stale_ms counts from here, not the wait
-        self._stop_hold = threading.Event()
-        self._holder = threading.Thread(target=self._hold, name="grl bridge hold", daemon=True)
-        self._holder.start()
+        self._start_holding()
+
+    def _open(
+        self, spec: object, middleware: str | Middleware | None, **options: object
+    ) -> Transport:
+        """The transport the bridge runs on: a host's own (left open on close), or one it
+        opens on `middleware` (zenoh-bridge unless said) from `spec`."""
+        if hasattr(spec, "publishers_of"):  # a Transport already
+            self._owned = False
+            return cast(Transport, spec)
+        self._owned = True
+        entry = (
+            middleware
+            if isinstance(middleware, Middleware)
+            else middleware_for(middleware or "zenoh-bridge", {})
+        )
+        return open_on(entry, spec, **options)
 
     # --- the program and the profile -------------------------------------------------
 
@@ -209,7 +200,7 @@ class Bridge:
         for r in self.readers.values():
             t = self.topics.get(r.map.topic)
             if t is None:
-                t = self.topics[r.map.topic] = _Topic(r.map.topic, r.map.msgtype, r.map.stale_ms)
+                t = self.topics[r.map.topic] = Topic(r.map.topic, r.map.msgtype, r.map.stale_ms)
             t.stale_s = min(t.stale_s, r.map.stale_ms / 1000.0)
         for t in self.topics.values():
             t.readers = [r for r in self.readers.values() if r.map.topic == t.topic]
@@ -241,40 +232,11 @@ class Bridge:
             for w in self.writers.values()
         }
 
-    def _listen(self) -> None:
-        """Before the first command: another commander heard on a topic within
-        commanders.LISTEN seconds is a refusal to start (unless shared)."""
-        topics = self._command_topics()
-        for topic, names in self.commanders.listen(list(topics)).items():
-            if not self.shared:
-                raise refusal(topics[topic], names)
-            self.others.setdefault(topics[topic], []).extend(names)
-            self.report(
-                f"{topics[topic]}: another commander already drives the robot: "
-                f"{and_list(names)} (--shared: this bridge commands too)"
-            )
-
     def _another(self, name: str) -> bool:
-        """Whether another commander is heard on the output's topic now (each reported
-        as it comes and goes): unless shared, this bridge then sends zero commands."""
+        """Whether another commander drives the output's topic now (commanders.py)."""
         w = self.writers[name]
         key = topic_key(w.map.topic, self.namespace)
-        now, new, gone = self.commanders.check(ros_name(w.map.topic, self.namespace))
-        for n in new:
-            if n not in self.others.setdefault(key, []):
-                self.others[key].append(n)
-            self.report(
-                f"{key}: another commander: {n}: "
-                + (
-                    "--shared: this bridge commands too"
-                    if self.shared
-                    else "the robot gets zero commands from this bridge while it commands"
-                )
-            )
-        for n in gone:
-            drives = not self.shared and not now
-            self.report(f"{key}: {n} is gone" + (": the program drives" if drives else ""))
-        return bool(now) and not self.shared
+        return self.commanders.another(ros_name(w.map.topic, self.namespace), key)
 
     def _call(self, declare: Callable[[], object]) -> object:
         try:
@@ -293,32 +255,18 @@ class Bridge:
 
     # --- messages in ---------------------------------------------------------------------
 
-    def _receive(self, t: _Topic, data: bytes) -> None:
+    def _receive(self, t: Topic, data: bytes) -> None:
         """A message of topic `t` (in the middleware's thread): its inputs, or a count."""
-        try:
-            message = messages.decode(data, t.msgtype)
-            values = [(r.map.name, r.value(message)) for r in t.readers]
-        except NoReading:  # a failed sensor: the input is not refreshed, so it goes stale
-            t.failed += 1
-            t.failing = True
-            return
-        except Exception as e:  # nothing a peer sends may stop the bridge
-            t.malformed += 1
-            if t.malformed == 1:
-                why = e.sentence() if isinstance(e, GrlError) else f"{type(e).__name__}: {e}"
-                self.report(
-                    f"{self._name(t)}: a malformed message, not used ({why}); "
-                    "further ones are counted"
-                )
-            return
-        for name, v in values:
-            self.latest[name] = v
-        t.last = time.monotonic()
-        t.failing = False
-        t.messages += 1
+        values = t.receive(data, self._tell(t))
+        if values is not None:
+            self.latest.update(values)
 
-    def _name(self, t: _Topic) -> str:
+    def _name(self, t: Topic) -> str:
         return topic_key(t.topic, self.namespace)
+
+    def _tell(self, t: Topic) -> Callable[[str], None]:
+        """Report a notice of topic `t`, named as the user knows it."""
+        return lambda text: self.report(f"{self._name(t)}: {text}")
 
     def _source(self, name: str) -> Callable[[], object]:
         reader = self.readers[name]
@@ -329,33 +277,8 @@ class Bridge:
         reports once when a topic has been quiet for stale_ms, and once when it is back."""
         any_stale = False
         for t in self.topics.values():
-            if not t.readers:
-                continue
-            age = now - (t.last if t.last is not None else self._started)
-            any_stale = any_stale or t.last is None or age > t.stale_s
-            if age > t.stale_s and not t.stale:
-                t.stale = True
-                t.stale_times += 1
-                if t.failing:
-                    what = "valid readings"
-                    why = (
-                        f"no valid reading for {t.stale_s * 1000:g} ms "
-                        f"(a failed sensor: {t.failed} messages with none)"
-                    )
-                else:
-                    what = "messages"
-                    why = (
-                        "no message yet"
-                        if t.last is None
-                        else f"no message for {t.stale_s * 1000:g} ms"
-                    )
-                t.stale_why = what
-                self.report(
-                    f"{self._name(t)}: {why}: the robot gets zero commands until {what} come"
-                )
-            elif t.stale and t.last is not None and age <= t.stale_s:
-                t.stale = False
-                self.report(f"{self._name(t)}: {t.stale_why} again: the program drives")
+            if t.readers:
+                any_stale = t.check(now, self._started, self._tell(t)) or any_stale
         return any_stale
 
     # --- commands out --------------------------------------------------------------------
@@ -401,9 +324,7 @@ class Bridge:
         span = min(1.0, now - self._first_cycle) if self._first_cycle is not None else 0.0
         rate = len(recent) / span if span > 0 else 0.0
         stale = [  # no fresh message: the inputs that hold the robot at zero now
-            self._name(t)
-            for t in self.topics.values()
-            if t.readers and (t.last is None or now - t.last > t.stale_s)
+            self._name(t) for t in self.topics.values() if t.readers and t.quiet(now)
         ]
         parts = [
             f"{rate:.1f} Hz",
@@ -451,6 +372,11 @@ class Bridge:
         w = self.writers[name]
         data = messages.encode(message, w.map.msgtype)
         self._publishers[topic_key(w.map.topic, self.namespace)].put(data)
+
+    def _start_holding(self) -> None:
+        self._stop_hold = threading.Event()
+        self._holder = threading.Thread(target=self._hold, name="grl bridge hold", daemon=True)
+        self._holder.start()
 
     def _hold(self) -> None:
         """While no cycle publishes (a paused REPL, a stalled host), zero every 100 ms."""
@@ -548,34 +474,12 @@ class Bridge:
             lines.append(f"ran {self.rt.cycle} cycles")
         for t in self.topics.values():
             if t.readers:
-                lines.append(
-                    f"{self._name(t)}: {t.messages} messages, "
-                    f"{t.malformed} malformed, {t.failed} with no valid reading, "
-                    f"stale {t.stale_times} times"
-                )
+                lines.append(t.summary(self._name(t)))
         outs = ", ".join(topic_key(w.map.topic, self.namespace) for w in self.writers.values())
         lines.append(f"commands sent: {self.sent} to {outs}, zero commands: {self.zeros}")
-        for key, names in self.others.items():
+        for key, names in self.commanders.others.items():
             lines.append(f"{key}: other commanders heard: {and_list(names)}")
         return lines
-
-
-def _transport(entry: Middleware, spec: object, **options: object) -> object:
-    """The transport of `entry` on a host's zenoh.Session or on endpoints."""
-    if hasattr(spec, "declare_subscriber"):  # the host's Zenoh session, left open
-        return entry.open(session=spec, **options)
-    if isinstance(spec, str):
-        spec = [spec]
-    if isinstance(spec, Mapping):
-        unknown = set(spec) - {"connect", "listen"}
-        if unknown:
-            raise GrlError(f"endpoints are given as connect and listen, not {sorted(unknown)}")
-        connect, listen = list(spec.get("connect", ())), list(spec.get("listen", ()))
-    elif isinstance(spec, Sequence):
-        connect, listen = list(spec), []
-    else:
-        raise GrlError(f"a bridge needs a zenoh.Session, a Transport or endpoints, not {spec!r}")
-    return entry.open(connect=connect, listen=listen, session=None, **options)
 
 
 def _quietly(fn: Callable[[], object]) -> None:

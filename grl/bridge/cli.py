@@ -247,7 +247,6 @@ def _where(ends: dict[str, list[str]], namespace: str, ros: dict | None = None) 
 
 def _bridge(args: argparse.Namespace) -> int:
     from grl import Runtime
-    from grl.errors import ProgramExit
 
     from .bridge import Bridge
     from .profile import load_profile
@@ -279,16 +278,35 @@ def _bridge(args: argparse.Namespace) -> int:
     seconds = (
         None if args.seconds is None else max(0.0, args.seconds - (time.monotonic() - started))
     )
-    observer = None
-    status = 0
-    try:  # from here on the bridge is closed however this ends (a bad --watch as well)
-        rt.on_output(next(iter(bridge.writers)), lambda value: shown.update(bridge.status_line))
-        observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
+    where = _where(ends, args.namespace, ros)
+    status, observer = _run_bridge(args, bridge, shown, seconds, where)
+    print("\n".join(bridge.summary()), flush=True)
+    if observer is not None and args.record:
+        print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
+    silent = _never_heard(bridge)
+    if silent and status == 0:  # a robot that never answered is not a run that went well
         print(
-            f"bridge: {args.file} on {profile.name} ({_where(ends, args.namespace, ros)}) at "
-            f"{args.hz:g} Hz",
+            f"error: no robot at {where}: nothing came on "
+            f"{', '.join(silent)} in the whole run: is it up?",
+            file=sys.stderr,
             flush=True,
         )
+        status = 1
+    return status
+
+
+def _run_bridge(args: argparse.Namespace, bridge, shown, seconds: float | None, where: str):
+    """Run the bridge until --seconds, Ctrl-C or a fault: (exit status, observer). The
+    bridge is closed however this ends (a bad --watch as well)."""
+    from grl.errors import ProgramExit
+
+    rt, profile = bridge.rt, bridge.profile
+    observer = None
+    status = 0
+    try:
+        rt.on_output(next(iter(bridge.writers)), lambda value: shown.update(bridge.status_line))
+        observer = _observer(args, rt, f"grl bridge, robot {profile.name}")
+        print(f"bridge: {args.file} on {profile.name} ({where}) at {args.hz:g} Hz", flush=True)
         for line in bridge.mapping():
             print(f"  {line}", flush=True)
         with stopping() as stop:
@@ -304,19 +322,7 @@ def _bridge(args: argparse.Namespace) -> int:
         shown.close()
         if observer is not None:
             observer.close()
-    print("\n".join(bridge.summary()), flush=True)
-    if observer is not None and args.record:
-        print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
-    silent = _never_heard(bridge)
-    if silent and status == 0:  # a robot that never answered is not a run that went well
-        print(
-            f"error: no robot at {_where(ends, args.namespace, ros)}: nothing came on "
-            f"{', '.join(silent)} in the whole run: is it up?",
-            file=sys.stderr,
-            flush=True,
-        )
-        status = 1
-    return status
+    return status, observer
 
 
 def _never_heard(bridge) -> list[str]:

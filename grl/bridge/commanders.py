@@ -57,6 +57,49 @@ class Commanders:
         return now, [n for n in now if n not in before], [n for n in before if n not in now]
 
 
+class BridgeCommanders(Commanders):
+    """The other commanders of a bridge's command topics: refused before the first
+    command (unless `shared`), then each reported as it comes and goes; `others` keeps
+    every one heard in the run, by the topic's key, for the summary."""
+
+    def __init__(self, transport: Transport, report: Callable[[str], None], shared: bool) -> None:
+        super().__init__(transport, report)
+        self.shared = shared
+        self.others: dict[str, list[str]] = {}
+
+    def start(self, topics: dict[str, str]) -> None:
+        """Before the first command (`topics`: fully qualified ROS name -> key): another
+        commander heard within LISTEN seconds is a refusal to start (unless shared)."""
+        for topic, names in self.listen(list(topics)).items():
+            if not self.shared:
+                raise refusal(topics[topic], names)
+            self.others.setdefault(topics[topic], []).extend(names)
+            self.report(
+                f"{topics[topic]}: another commander already drives the robot: "
+                f"{and_list(names)} (--shared: this bridge commands too)"
+            )
+
+    def another(self, topic: str, key: str) -> bool:
+        """Whether another commander is heard on `topic` now (each reported as it comes
+        and goes): unless shared, the bridge then sends zero commands."""
+        now, new, gone = self.check(topic)
+        for n in new:
+            if n not in self.others.setdefault(key, []):
+                self.others[key].append(n)
+            self.report(
+                f"{key}: another commander: {n}: "
+                + (
+                    "--shared: this bridge commands too"
+                    if self.shared
+                    else "the robot gets zero commands from this bridge while it commands"
+                )
+            )
+        for n in gone:
+            drives = not self.shared and not now
+            self.report(f"{key}: {n} is gone" + (": the program drives" if drives else ""))
+        return bool(now) and not self.shared
+
+
 def refusal(key: str, names: Sequence[str]) -> GrlError:
     """Why a bridge does not start commanding `key`."""
     return GrlError(

@@ -71,6 +71,17 @@ def distro_for(arg: str | None, environ: Mapping[str, str] = os.environ) -> str:
     return (arg or environ.get("ROS_DISTRO", "").strip() or DEFAULT_DISTRO).lower()
 
 
+def _join(ddsdomain: Any, core: Any, qos: Any, domain: int) -> Any:
+    """grl's participant on DDS domain `domain` (ROS 2's enclave in its user data)."""
+    try:
+        return ddsdomain.DomainParticipant(domain, qos=qos.Qos(qos.Policy.Userdata(b"enclave=/;")))
+    except core.DDSException as e:  # a bad CYCLONEDDS_URI, no such interface, ...
+        raise GrlError(
+            f"cannot join DDS domain {domain}: Cyclone DDS refused (code {e.code}; "
+            "is CYCLONEDDS_URI right? Cyclone DDS says why just above)"
+        ) from None
+
+
 def _delete(entity: Any) -> None:
     """Delete a cyclonedds entity now (cyclonedds deletes one when its object is collected;
     its __del__ is that deletion, safe to call twice)."""
@@ -184,37 +195,35 @@ class Dds:
         self.discovery_malformed = 0
         self.broken: str | None = None  # why the transport's thread stopped, if it did
         self._closed = False
+        self.participant = _join(ddsdomain, core, qos, domain)
         try:
-            self.participant = ddsdomain.DomainParticipant(
-                domain, qos=qos.Qos(qos.Policy.Userdata(b"enclave=/;"))
-            )
-        except core.DDSException as e:  # a bad CYCLONEDDS_URI, no such interface, ...
-            raise GrlError(
-                f"cannot join DDS domain {domain}: Cyclone DDS refused (code {e.code}; "
-                "is CYCLONEDDS_URI right? Cyclone DDS says why just above)"
-            ) from None
-        try:
-            discovery = self._make_topic(DISCOVERY_TOPIC, self._info_class)
-            dq = Qos(reliable=True, transient_local=True, depth=1)
-            self._announcer = pub.DataWriter(self.participant, discovery, self._dds_qos(dq))
-            self._discovery = sub.DataReader(
-                self.participant,
-                discovery,
-                self._dds_qos(Qos(reliable=True, transient_local=True, depth=100), local=False),
-            )
-            self._publications = BuiltinDataReader(self.participant, BuiltinTopicDcpsPublication)
-            self._waitset = core.WaitSet(self.participant)
-            self._conditions = [
-                core.ReadCondition(r, self._any) for r in (self._discovery, self._publications)
-            ]
-            for c in self._conditions:
-                self._waitset.attach(c)
+            self._discover(BuiltinDataReader, BuiltinTopicDcpsPublication)
             self._announce()
         except BaseException:
             _delete(self.participant)
             raise
         self._thread = threading.Thread(target=self._dispatch, name="grl dds", daemon=True)
         self._thread.start()
+
+    def _discover(self, builtin_reader: Any, publication: Any) -> None:
+        """The readers of discovery: others' nodes (ros_discovery_info, announced on
+        it too) and their writers (the DCPSPublication built-in topic), in one waitset."""
+        core, pub, sub = self._core, self._pub, self._sub
+        discovery = self._make_topic(DISCOVERY_TOPIC, self._info_class)
+        dq = Qos(reliable=True, transient_local=True, depth=1)
+        self._announcer = pub.DataWriter(self.participant, discovery, self._dds_qos(dq))
+        self._discovery = sub.DataReader(
+            self.participant,
+            discovery,
+            self._dds_qos(Qos(reliable=True, transient_local=True, depth=100), local=False),
+        )
+        self._publications = builtin_reader(self.participant, publication)
+        self._waitset = core.WaitSet(self.participant)
+        self._conditions = [
+            core.ReadCondition(r, self._any) for r in (self._discovery, self._publications)
+        ]
+        for c in self._conditions:
+            self._waitset.attach(c)
 
     # --- the Transport -------------------------------------------------------------------
 

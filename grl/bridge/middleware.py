@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import import_module
 from typing import Protocol
@@ -198,3 +198,22 @@ def open_transport(middleware: str | Middleware = DEFAULT, **options: object) ->
     """Open `middleware` (an entry or its name) with the options of the module docstring."""
     entry = middleware if isinstance(middleware, Middleware) else middleware_for(middleware, {})
     return entry.open(**options)
+
+
+def open_on(entry: Middleware, spec: object, **options: object) -> Transport:
+    """The transport of `entry` on a host's zenoh.Session or on endpoints: a string, a
+    list, or {"connect": [...], "listen": [...]} (a Bridge's `session_or_endpoints`)."""
+    if hasattr(spec, "declare_subscriber"):  # the host's Zenoh session, left open
+        return entry.open(session=spec, **options)
+    if isinstance(spec, str):
+        spec = [spec]
+    if isinstance(spec, Mapping):
+        unknown = set(spec) - {"connect", "listen"}
+        if unknown:
+            raise GrlError(f"endpoints are given as connect and listen, not {sorted(unknown)}")
+        connect, listen = list(spec.get("connect", ())), list(spec.get("listen", ()))
+    elif isinstance(spec, Sequence):
+        connect, listen = list(spec), []
+    else:
+        raise GrlError(f"a bridge needs a zenoh.Session, a Transport or endpoints, not {spec!r}")
+    return entry.open(connect=connect, listen=listen, session=None, **options)

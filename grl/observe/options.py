@@ -62,3 +62,22 @@ def _names(text: str) -> list[str]:
     if text.strip() and not all(names):
         raise argparse.ArgumentTypeError(f"an empty signal name in {text!r}")
     return [n for n in names if n]
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Add `foxglove-layout` to the `grl` command line."""
+    f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
+    f.add_argument(
+        "--watch",
+        type=_names,
+        default=[],
+        help="comma-separated signals to plot (as --watch gave them)",
+    )
+    f.set_defaults(run=_foxglove_layout)
+
+
+def _foxglove_layout(args: argparse.Namespace) -> int:
+    from grl.observe import layout_text
+
+    print(layout_text(args.watch))
+    return 0

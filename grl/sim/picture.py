@@ -60,20 +60,7 @@ def figure(
         raise GrlError("a picture needs matplotlib: pip install 'grl[plot]'") from None
     if sim is None and not traces:
         raise GrlError("nothing to draw: no simulated robot and no traced signals")
-    map_height = 0.0
-    if sim is not None:
-        w, h = sim.world.size
-        map_height = min(MAP_WIDTH * h / w, 9.0) + 0.9  # room for the title and labels
-    fig = Figure(
-        figsize=(MAP_WIDTH + LEGEND_WIDTH + 1.4, map_height + TRACE_HEIGHT * len(traces) + 0.4),
-        layout="constrained",
-        dpi=DPI,
-    )
-    ratios = ([map_height] if sim is not None else []) + [TRACE_HEIGHT] * len(traces)
-    # a column of its own for the legends, so a long one narrows no panel
-    grid = fig.add_gridspec(
-        len(ratios), 2, height_ratios=ratios, width_ratios=[MAP_WIDTH, LEGEND_WIDTH]
-    )
+    fig, grid = _canvas(Figure, sim, len(traces))
     row = 0
     colours = _driver_colours(sim) if sim is not None else {}
     if sim is not None:
@@ -86,13 +73,38 @@ def figure(
             shaded=bool(traces),
         )
         row = 1
+    _draw_traces(fig, grid, row, sim, traces, times, colours, units or (lambda line: ""))
+    return fig
+
+
+def _canvas(figure_class, sim, traces: int):
+    """The Figure and its grid: the map's row (if there is a `sim`), one row per trace,
+    and a column of its own for the legends, so a long one narrows no panel."""
+    map_height = 0.0
+    if sim is not None:
+        w, h = sim.world.size
+        map_height = min(MAP_WIDTH * h / w, 9.0) + 0.9  # room for the title and labels
+    fig = figure_class(
+        figsize=(MAP_WIDTH + LEGEND_WIDTH + 1.4, map_height + TRACE_HEIGHT * traces + 0.4),
+        layout="constrained",
+        dpi=DPI,
+    )
+    ratios = ([map_height] if sim is not None else []) + [TRACE_HEIGHT] * traces
+    grid = fig.add_gridspec(
+        len(ratios), 2, height_ratios=ratios, width_ratios=[MAP_WIDTH, LEGEND_WIDTH]
+    )
+    return fig, grid
+
+
+def _draw_traces(fig, grid, row: int, sim, traces: dict, times, colours: dict, units) -> None:
+    """One panel per traced signal from grid row `row` on, sharing the time axis."""
     panels: list = []
     for name, values in traces.items():
         ax = fig.add_subplot(
             grid[row, 0], sharex=panels[0] if panels else None, label=f"trace {name}"
         )
         panels.append(ax)
-        _draw_trace(ax, name, list(times), values, units or (lambda line: ""))
+        _draw_trace(ax, name, list(times), values, units)
         if len(ax.get_lines()) > 1:
             _side(fig, grid[row, 1]).legend(
                 *ax.get_legend_handles_labels(), loc="center left", frameon=False, fontsize=8
@@ -104,7 +116,6 @@ def figure(
         for ax in panels[:-1]:
             ax.tick_params(labelbottom=False)
         panels[-1].set_xlabel("time (s)")
-    return fig
 
 
 def panels(fig) -> tuple:
@@ -143,10 +154,32 @@ def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str], shaded: bool) 
         ax.plot([x1, x2], [y1, y2], color="black", linewidth=2, solid_capstyle="round")
     for x, y, r in world.obstacles:
         ax.add_patch(Circle((x, y), r, color="0.55"))
-    drivers = sim.path_drivers
     xs, ys = np.array([p[0] for p in sim.path]), np.array([p[1] for p in sim.path])
+    _draw_path(ax, xs, ys, sim.path_drivers, colour)
+    arrows = _arrows(ax, xs, ys, np.array(sim.path_times()), 0.028 * max(world.size))
+    r = sim.robot.radius
+    _robot(ax, sim.start_pose, r, "tab:green", "start")
+    _robot(ax, (sim.robot.x, sim.robot.y, sim.robot.heading), r, "tab:red", "end")
+    _draw_marks(ax, marks)
+    _frame(ax, world.size, marks)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(
+        f"{world.name}: {sim.robot.odometer / 1000:.1f} m driven, "
+        f"{sim.robot.collisions} collision{'' if sim.robot.collisions == 1 else 's'}"
+        f", {sim.cycles * sim.rt.dt:.0f} s"
+    )
+    _map_legend(ax, side, arrows, shaded)
+
+
+ARROWS = 24  # direction arrows along a path, at most
+
+
+def _draw_path(ax, xs, ys, drivers: list, colour: dict[str, str]) -> None:
+    """The path, one line per run of the same driver, in its colour."""
     start = 0
-    for i in range(1, len(xs) + 1):  # one line per run of the same driver
+    for i in range(1, len(xs) + 1):
         if i == len(xs) or drivers[i] != drivers[start]:
             stop = min(i + 1, len(xs))
             who = drivers[start]
@@ -158,10 +191,10 @@ def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str], shaded: bool) 
                 label=who if who else None,
             )
             start = i
-    arrows = _arrows(ax, xs, ys, np.array(sim.path_times()), 0.028 * max(world.size))
-    r = sim.robot.radius
-    _robot(ax, sim.start_pose, r, "tab:green", "start")
-    _robot(ax, (sim.robot.x, sim.robot.y, sim.robot.heading), r, "tab:red", "end")
+
+
+def _draw_marks(ax, marks: dict) -> None:
+    """Each mark's points (waypoints, goals), numbered where it has several."""
     for j, (label, points) in enumerate(marks.items()):
         px, py = zip(*points) if points else ((), ())
         ax.plot(
@@ -177,26 +210,24 @@ def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str], shaded: bool) 
         for k, (x, y) in enumerate(points):
             if len(points) > 1:
                 ax.annotate(str(k), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=8)
-    # the world, and every mark even off it (graded's goal in the arena, a waypoint past
-    # a wall): a target the picture cuts off is the one it was asked to show
-    w, h = world.size
+
+
+def _frame(ax, size: tuple[float, float], marks: dict) -> None:
+    """The map's limits: the world, and every mark even off it (graded's goal in the arena,
+    a waypoint past a wall): a target the picture cuts off is the one it was asked to show."""
+    w, h = size
     points = [(x, y) for ps in marks.values() for x, y in ps if np.isfinite(x) and np.isfinite(y)]
     x0, x1 = min([0.0, *(x for x, _ in points)]), max([w, *(x for x, _ in points)])
     y0, y1 = min([0.0, *(y for _, y in points)]), max([h, *(y for _, y in points)])
     pad = 0.03 * max(x1 - x0, y1 - y0)
     ax.set_xlim(x0 - pad, x1 + pad)
     ax.set_ylim(y0 - pad, y1 + pad)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_title(
-        f"{world.name}: {sim.robot.odometer / 1000:.1f} m driven, "
-        f"{sim.robot.collisions} collision{'' if sim.robot.collisions == 1 else 's'}"
-        f", {sim.cycles * sim.rt.dt:.0f} s"
-    )
+
+
+def _map_legend(ax, side, arrows, shaded: bool) -> None:
+    """Who drove the base, in the legend column beside the map, and the arrows' time."""
     handles, labels = ax.get_legend_handles_labels()
-    # unique labels: a driver drawn in several runs appears once; in the legend column,
-    # beside the map, never on the walls
+    # unique labels: a driver drawn in several runs appears once; never on the walls
     seen = dict(zip(labels, handles))
     side.legend(
         seen.values(),
@@ -211,9 +242,6 @@ def _draw_map(ax, side, sim, marks: dict, colour: dict[str, str], shaded: bool) 
     if arrows is not None:  # the arrows' time scale, under the legend
         bar = ax.figure.colorbar(arrows, cax=side.inset_axes([0.04, 0.04, 0.07, 0.4]))
         bar.set_label("arrows: time (s)")
-
-
-ARROWS = 24  # direction arrows along a path, at most
 
 
 def _arrows(ax, xs: np.ndarray, ys: np.ndarray, ts: np.ndarray, size: float):
