@@ -23,7 +23,7 @@ from collections.abc import Set as AbstractSet
 
 import numpy as np
 
-from grl.signals.machine import Emission, Linked
+from grl.signals.machine import Code, Emission, Linked
 
 from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Block, Line, assemble, build, global_index
@@ -382,8 +382,7 @@ def _emit_machines(
     lines a Block of its own (assemble.py); the lines of the signals only one part
     reads (`local`, parts.py) go where that part asks for them."""
     for f, linked in enumerate(net.machines):
-        names: list[str | None] = [*linked.names()] or [None]  # None: the family's one block
-        for name in names:
+        for name in linked.names():
             out += element_code(net, linked, (f, name), code, state_slot, ns, placed, local)
     if local:
         raise AssertionError("lines placed in a part that did not ask for them")
@@ -392,15 +391,16 @@ def _emit_machines(
 def element_code(
     net: Network,
     linked: Linked,
-    key: tuple,
+    key: tuple[int, str],
     code: dict,
     state_slot: dict,
     ns: dict,
     placed: dict[int, object],
     local: dict[object, list[Line]],
 ) -> list[Line]:
-    """The lines of element `key[1]` of `linked` (all its elements: None), one Block."""
-    handed: dict[str, Line] = {}  # a local line's text → its Line
+    """The lines of element `key[1]` of `linked`, one Block; a line `Emission.local`
+    handed out comes back as a `Code` whose origin is its Line (its errors name its
+    signal)."""
     current_part: list = [parts.EVERY]
 
     def code_of(sig: object) -> str:
@@ -412,13 +412,9 @@ def element_code(
             raise AssertionError(f"{node.label} is read where its placed_reads do not say")
         return code[id(node)]
 
-    def local_lines(part: object) -> list[str]:
+    def local_lines(part: object) -> list[Code]:
         current_part[0] = part
-        texts = []
-        for line in local.pop(part, ()):
-            texts.append(line.text().strip())
-            handed[texts[-1]] = line
-        return texts
+        return [Code(line.text().strip(), line) for line in local.pop(part, ())]
 
     def slot_of(sig: object) -> int:
         return state_slot[id(net.node_of(sig))]
@@ -429,18 +425,16 @@ def element_code(
         return name
 
     emission = Emission(code_of, slot_of, thunk_name, local_lines)
-    name = key[1]
-    texts = linked.emit(emission) if name is None else linked.emit_element(name, emission)
+    codes = linked.emit_element(key[1], emission)
     block = Block(key, emission.uses)
     out: list[Line] = []
     current = None  # the part of an element the lines belong to, for errors
-    for i, text in enumerate(texts):
+    for i, (text, origin) in enumerate(codes):
         if i in emission.located:
             where = emission.located[i]
             current = Node("op", *where) if where is not None else None
-        line = handed.get(text.strip())  # a signal's line: errors name the signal
-        if line is not None:
-            out.append(Line(text, line.node, line.label, raw=True, span=line.span))
+        if isinstance(origin, Line):  # a signal's line: errors name the signal
+            out.append(Line(text, origin.node, origin.label, raw=True, span=origin.span))
         else:
             out.append(Line(text, current, None, raw=True))
         out[-1].block = block

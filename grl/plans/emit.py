@@ -31,7 +31,7 @@ Per plan, the shape of the code (S = state slot, T = trigger):
 
 from __future__ import annotations
 
-from grl.signals.machine import Emission
+from grl.signals.machine import Code, Emission
 
 from . import vocabulary
 from .fsm import DONE, FSM, IDLE, State
@@ -61,20 +61,25 @@ class _Writes:
         return f"__nx[{j}] = {value}"
 
 
-def action_code(a: Action, emission: Emission) -> list[str]:
+def action_code(a: Action, emission: Emission) -> list[Code]:
     """The lines of action `a` (indented for the step function body)."""
     code, slot = emission.code, emission.slot
     t = slot(a.trigger)
-    out = [f"    # action {a.name}", f"    if {code(a.trigger)} is not False:"]
-    out += ["        " + x for x in emission.local(a)]  # terminate-when: read if running
-    out += _if(code(a.terminate_when), [f"__nx[{t}] = False"], "        ")
+    out = _own([f"    # action {a.name}", f"    if {code(a.trigger)} is not False:"])
+    out += [x.indented("        ") for x in emission.local(a)]  # terminate-when: if running
+    out += _own(_if(code(a.terminate_when), [f"__nx[{t}] = False"], "        "))
     stop = code(a.trigger_when)
     if stop != "False":
-        out += [f"    elif {stop} is not False:", f"        __nx[{t}] = True"]
+        out += _own([f"    elif {stop} is not False:", f"        __nx[{t}] = True"])
     return out
 
 
-def plan_code(f: FSM, writes: _Writes, emission: Emission) -> list[str]:
+def _own(lines: list[str]) -> list[Code]:
+    """The element's own lines (no signal's)."""
+    return [Code(x) for x in lines]
+
+
+def plan_code(f: FSM, writes: _Writes, emission: Emission) -> list[Code]:
     """The lines of plan `f` (its index in `writes`: `writes.plan`), each state's lines
     located at it (what a failing line belongs to, for the error of a failing cycle);
     the `__now` and `__w` it reads are asked for (`Emission.use`)."""
@@ -85,10 +90,10 @@ def plan_code(f: FSM, writes: _Writes, emission: Emission) -> list[str]:
         emission.use("__now")
     if writes.deferred:
         emission.use("__w")
-    for i, text in enumerate(out):  # a state's lines run to the next test of __ps
+    for i, line in enumerate(out):  # a state's lines run to the next test of __ps
         if i in at:
             emission.locate(i, at[i].description, at[i].span)
-        elif text.lstrip().startswith(("if __ps", "elif __ps", "#")):
+        elif line.text.lstrip().startswith(("if __ps", "elif __ps", "#")):
             emission.locate(i, None)
     return out
 
@@ -109,12 +114,14 @@ def _goto(f: FSM, target: int, slot) -> list[str]:
     return [f"__nx[{s}] = {target}"]
 
 
-def _plan(f: FSM, emission: Emission, writes: _Writes, base: int, states_at: dict) -> list[str]:
+def _plan(
+    f: FSM, emission: Emission, writes: _Writes, base: int, states_at: dict[int, State]
+) -> list[Code]:
     code, slot = emission.code, emission.slot
     p = f.plan
     s = slot(p.state)
-    k = StateCode(f, code, slot, emission.name_of, writes)
-    out = [
+    state_code = StateCode(f, code, slot, emission.name_of, writes)
+    head = [
         f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
         f"    __ps = __st[{s}]",  # committed: read once, here
         f"    if {code(p.trigger)} is False:",
@@ -123,17 +130,18 @@ def _plan(f: FSM, emission: Emission, writes: _Writes, base: int, states_at: dic
     ]
     # stopping a plan stops what it waits on in a call
     for st in (st for st in f.states if st.in_call):
-        out += [
+        head += [
             f"            if __ps == {st.sid}:",
             "                " + writes.line(st.callee, slot(st.callee), "False"),
         ]
     # starting from idle: the entry state, recorded even if it stays (a wait)
-    out += ["    else:", f"        if __ps == {IDLE}:"]
-    out.append(
+    head += ["    else:", f"        if __ps == {IDLE}:"]
+    head.append(
         f"            __ps = __nx[{s}] = {f.entry}"
         if f.entry != DONE
         else f"            __ps = {DONE}"
     )
+    out = _own(head)
     # the waiting states first: they are where a running plan spends its cycles
     waiting = [vocabulary.KINDS[st.kind].waiting for st in f.states]
     order = [st for st, w in zip(f.states, waiting) if w]
@@ -141,13 +149,15 @@ def _plan(f: FSM, emission: Emission, writes: _Writes, base: int, states_at: dic
     first = True
     for st in order:
         states_at[base + len(out)] = st
-        out.append(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
+        out.append(
+            Code(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
+        )
         first = False
-        lines = emission.local(st) + vocabulary.KINDS[st.kind].code(k, st)
-        out += ["            " + line for line in lines]
+        out += [x.indented("            ") for x in emission.local(st)]
+        out += _own(["            " + x for x in vocabulary.KINDS[st.kind].code(state_code, st)])
     if f.entry == DONE:
-        out.append(f"        {'if' if first else 'elif'} __ps == {DONE}:")
-        out += ["            " + line for line in _goto(f, DONE, slot)]
+        out.append(Code(f"        {'if' if first else 'elif'} __ps == {DONE}:"))
+        out += _own(["            " + line for line in _goto(f, DONE, slot)])
     return out
 
 

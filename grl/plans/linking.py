@@ -13,7 +13,7 @@ from numbers import Integral
 
 from grl.errors import LinkError
 from grl.reader.printer import write_string
-from grl.signals.machine import Emission, Linked, Linking, Owner, StateMachine, Typing
+from grl.signals.machine import Code, Emission, Linked, Linking, Owner, StateMachine, Typing
 from grl.signals.signal import Cell, Signal, StateElement
 from grl.signals.table import SignalTable
 from grl.source import Span
@@ -46,10 +46,6 @@ class LinkedPlans(Linked):
     def fsms(self) -> list[FSM]:
         return list(self.by_plan.values())
 
-    @property
-    def reads(self) -> list[tuple[object, Owner]]:
-        return [r for name in self.names() for r in self.reads_by[name]]
-
     def names(self) -> list[str]:
         return [*self.by_action, *self.by_plan]
 
@@ -60,18 +56,10 @@ class LinkedPlans(Linked):
             self._own_names = all(n == m.name for n, m in every)
         return self._own_names
 
-    def type_registers(self, typing: Typing) -> None:
-        for name in self.by_plan:
-            self.type_registers_of(name, typing)
-
     def type_registers_of(self, name: str, typing: Typing) -> None:
         f = self.by_plan.get(name)
         for reg, init in f.lets if f is not None else ():  # outer let variables first
             typing.type_like(reg, init)
-
-    def check(self, typing: Typing) -> None:
-        for name in self.by_plan:
-            self.check_of(name, typing)
 
     def check_of(self, name: str, typing: Typing) -> None:
         """What a plan writes into a register (a set!, the arguments of a call or a
@@ -97,7 +85,7 @@ class LinkedPlans(Linked):
                     st.span,
                 )
 
-    def placed_reads(self) -> list[tuple[object, object]]:
+    def placed_reads_of(self, name: str) -> list[tuple[object, object]]:
         """What the code reads: each action's trigger and trigger-when and each plan's
         trigger every cycle (a plan reads its state register from `__st` itself); an
         action's terminate-when in the part of its code that runs while the action
@@ -105,9 +93,6 @@ class LinkedPlans(Linked):
         its test, the callee it waits on, the values it writes, and the registers of
         its own it reads (`(register, None)` in `own`: a sleep's deadline in the
         state that waits on it)."""
-        return [r for name in self.names() for r in self.placed_reads_of(name)]
-
-    def placed_reads_of(self, name: str) -> list[tuple[object, object]]:
         a = self.by_action.get(name)
         if a is not None:
             return [(a.trigger, None), (a.trigger_when, None), (a.terminate_when, a)]
@@ -120,13 +105,7 @@ class LinkedPlans(Linked):
             out += [(v, st) for _, v in st.writes if isinstance(v, Signal)]
         return out
 
-    def emit(self, emission: Emission) -> list[str]:
-        out: list[str] = []
-        for name in self.names():
-            out += self.emit_element(name, emission)
-        return out
-
-    def emit_element(self, name: str, emission: Emission) -> list[str]:
+    def emit_element(self, name: str, emission: Emission) -> list[Code]:
         a = self.by_action.get(name)
         if a is not None:
             return emit.action_code(a, emission)
@@ -155,7 +134,7 @@ class LinkedPlans(Linked):
         ordered = sorted(own.values(), key=lambda r: repr(r.key))
         return [*f.plan.registers(), f.plan.state, *ordered]
 
-    def reads_of(self, name: str) -> list:
+    def reads_of(self, name: str) -> list[tuple[object, Owner]]:
         return self.reads_by[name]
 
     def redefine(self, elements: dict, linking: Linking) -> LinkedPlans | None:

@@ -1,5 +1,6 @@
 """The state-machine element protocol: how an action or a plan meets the compiler and
-the runtime without either of them knowing what an action or a plan is (DESIGN.md).
+the runtime without either of them knowing what an action or a plan is
+(docs/architecture.md, "The element protocol").
 
 An element (`StateMachine`) is something in the signal table that a trigger register
 turns on and off: it answers its name, its role ("action", "plan"), its trigger
@@ -7,15 +8,17 @@ register and its argument registers. That is all the runtime needs to start, sto
 ask about it. Elements of one `family` are linked together (a plan's calls are
 checked against the other elements, and recursion among plans is a property of all
 of them): the family's link function, given its elements in definition order and a
-`Linking` context, returns a `Linked` — what the compiled elements read, the checks
-they make once every signal is typed (through a `Typing` context), the code they emit
-into the step function (through an `Emission` context), and a description of an
-element's current state. The compiler keeps the `Linked` in its network; it sees
-elements, never plans.
+`Linking` context, returns a `Linked`, which answers for each element by name what
+its code reads, the checks it makes once every signal is typed (through a `Typing`
+context), the code it emits into the step function (through an `Emission` context:
+`Code` lines, each paired with what the generator handed it), and a description of
+its current state. The compiler keeps the `Linked` in its network; it sees elements,
+never plans.
 """
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -138,18 +141,33 @@ class Typing:
         raise NotImplementedError
 
 
-class Emission:
-    """What the generator hands a `Linked` to emit its code: the Python expression of
-    a signal's committed value (`code`), the state slot of a register (`slot`), a
-    name bound to a Python object in the step function's namespace (`name_of`), and
-    `locate(index, description, span)`: the line at `index` of the emitted lines (and
-    those after it, up to the next located index) computes that part of an element,
-    what a failing cycle's error names; a description of None ends the part.
+class Code(NamedTuple):
+    """One line of an element's code: its `text`, and `origin`, what the generator
+    paired it with when it handed it out (`Emission.local`: the line computing a signal
+    only one part reads), handed back unchanged so that a failing cycle's error names
+    that signal; None for the element's own lines (located by `Emission.locate`)."""
 
-    `local(part)`: the lines (not indented) that compute the signals only `part` reads
-    (a part named in `Linked.placed_reads`: nothing else in the network reads them and
-    SPEC does not need them every cycle), to put first in that part's code; those
-    signals are computed only in the cycles the part runs.
+    text: str
+    origin: object = None
+
+    def indented(self, prefix: str) -> Code:
+        return Code(prefix + self.text, self.origin)
+
+
+class Emission:
+    """What the generator hands a family to emit an element's code: the Python
+    expression of a signal's committed value (`code`), the state slot of a register
+    (`slot`), a name bound to a Python object in the step function's namespace
+    (`name_of`), and `locate(index, description, span)`: the line at `index` of the
+    emitted lines (and those after it, up to the next located index) computes that part
+    of the element, what a failing cycle's error names; a description of None ends the
+    part.
+
+    `local(part)`: the lines (`Code`, not indented) that compute the signals only
+    `part` reads (a part named in `Linked.placed_reads_of`: nothing else in the network
+    reads them and SPEC does not need them every cycle), to put first in that part's
+    code, each kept with its `origin`; those signals are computed only in the cycles the
+    part runs.
 
     `use(name)`: the code reads `__now` (the cycle's time in ms, `__t * 1000.0`) or
     `__w` (a list of `(slot, value)` writes, applied in order after every element's
@@ -160,7 +178,7 @@ class Emission:
         code: Callable[[object], str],
         slot: Callable[[object], int],
         name_of: Callable[[object], str],
-        local: Callable[[object], list[str]] | None = None,
+        local: Callable[[object], list[Code]] | None = None,
     ) -> None:
         self.code = code
         self.slot = slot
@@ -178,42 +196,54 @@ class Emission:
         self.located[index] = (description, span) if description is not None else None
 
 
-class Linked:
-    """A family's elements, linked."""
+class Linked(ABC):
+    """A family's elements, linked: what the compiler asks of them, one element at a
+    time (`names`, in the order their code runs). A family implements `names`,
+    `reads_of`, `registers_of` and `emit_element`, and where it has them
+    `placed_reads_of`, `type_registers_of`, `check_of`, `describe` and `redefine`; the
+    whole family's `reads`, `placed_reads`, `type_registers` and `check` are those of
+    its elements in order."""
 
-    @property
-    def reads(self) -> list[tuple[object, Owner]]:
-        """Every signal their code reads or writes, with its owner (the linker links
-        each one)."""
-        raise NotImplementedError
-
-    def placed_reads(self) -> list[tuple[object, object]]:
-        """Every signal the emitted code reads, with the part of the code that reads it
-        (a hashable key, e.g. a plan state, handed back to `Emission.local`), or None
-        where it is read every cycle. A register only written is not read."""
-        return [(sig, None) for sig, _ in self.reads]
-
-    def type_registers(self, typing: Typing) -> None:
-        """Type the registers that take their type from a signal (before ordering)."""
-
-    def check(self, typing: Typing) -> None:
-        """Checks that need every signal typed (raise LinkError)."""
-
-    def emit(self, emission: Emission) -> list[str]:
-        """Lines for the step function body (indented four spaces), run after every
-        signal is computed, with `__nx` holding the default next state (the committed
-        one with the state elements' next values). A family whose `names` are its
-        elements emits each with `emit_element` instead."""
-        raise NotImplementedError
-
+    @abstractmethod
     def names(self) -> list[str]:
-        """The elements whose code `emit_element` gives one at a time, in the order
-        their code runs (empty: the family's code is one block, `emit`)."""
-        return []
+        """The elements, in the order their code runs."""
 
-    def emit_element(self, name: str, emission: Emission) -> list[str]:
-        """The lines of element `name` alone (as `emit`'s), located from 0."""
-        raise NotImplementedError
+    @abstractmethod
+    def reads_of(self, name: str) -> list[tuple[object, Owner]]:
+        """Every signal the code of element `name` reads or writes, with its owner (the
+        linker links each one)."""
+
+    @abstractmethod
+    def registers_of(self, name: str) -> list[StateElement]:
+        """Every register the code of element `name` owns (trigger, arguments, its
+        internal state), in an order a redefinition with the same shape repeats."""
+
+    @abstractmethod
+    def emit_element(self, name: str, emission: Emission) -> list[Code]:
+        """The lines of element `name` for the step function body (indented four
+        spaces), run after every signal is computed, with `__nx` holding the default
+        next state (the committed one with the state elements' next values); located
+        from 0 (`Emission.locate`)."""
+
+    def placed_reads_of(self, name: str) -> list[tuple[object, object]]:
+        """Every signal the code of element `name` reads, with the part of the code that
+        reads it (a hashable key, e.g. a plan state, handed back to `Emission.local`),
+        or None where it is read every cycle. A register only written is not read."""
+        return [(sig, None) for sig, _ in self.reads_of(name)]
+
+    def type_registers_of(self, name: str, typing: Typing) -> None:
+        """Type the registers of element `name` that take their type from a signal
+        (before ordering)."""
+        return None
+
+    def check_of(self, name: str, typing: Typing) -> None:
+        """Checks of element `name` that need every signal typed (raise LinkError)."""
+        return None
+
+    def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
+        """Where the element `name` is, read from committed state (`read(register)`);
+        None if `name` is not one of these elements that has states."""
+        return None
 
     def redefine(self, elements: dict[str, StateMachine], linking: Linking) -> Linked | None:
         """The family with `elements` (by name: each replaces the element of that name
@@ -223,26 +253,17 @@ class Linked:
         the one the full link would report)."""
         return None
 
-    def registers_of(self, name: str) -> list[StateElement]:
-        """Every register the code of element `name` owns (trigger, arguments, its
-        internal state), in an order a redefinition with the same shape repeats."""
-        return []
+    @property
+    def reads(self) -> list[tuple[object, Owner]]:
+        return [r for name in self.names() for r in self.reads_of(name)]
 
-    def reads_of(self, name: str) -> list[tuple[object, Owner]]:
-        """What `reads` holds for element `name`."""
-        return []
+    def placed_reads(self) -> list[tuple[object, object]]:
+        return [r for name in self.names() for r in self.placed_reads_of(name)]
 
-    def placed_reads_of(self, name: str) -> list[tuple[object, object]]:
-        """What `placed_reads` holds for element `name`."""
-        return []
+    def type_registers(self, typing: Typing) -> None:
+        for name in self.names():
+            self.type_registers_of(name, typing)
 
-    def type_registers_of(self, name: str, typing: Typing) -> None:
-        """`type_registers` for element `name` alone."""
-
-    def check_of(self, name: str, typing: Typing) -> None:
-        """`check` for element `name` alone."""
-
-    def describe(self, name: str, read: Callable[[Signal], object]) -> str | None:
-        """Where the element `name` is, read from committed state (`read(register)`);
-        None if `name` is not one of these elements that has states."""
-        return None
+    def check(self, typing: Typing) -> None:
+        for name in self.names():
+            self.check_of(name, typing)
