@@ -134,7 +134,7 @@ def run(n: int, repeat: int) -> None:
         for k, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2)):
             parts[k].append(dt)
     made_of = ", ".join(f"{k} {median_ms(v):.0f}" for k, v in parts.items())
-    chunks = len(rt.step_function.assembly.chunks)
+    chunks = len(rt.step_function.assembly.chunking.chunks)
     chunked = rt.step_function
     saved = assemble.CHUNK
     assemble.CHUNK = 10**9

@@ -59,6 +59,8 @@ import warnings
 
 from grl.source import register_source, text_lines
 
+from .layout import StateLayout
+
 CHUNK = 200
 """Node lines per chunk function. A chunk call and its reads of earlier chunks cost
 a little every cycle; a redefinition recompiles at least one chunk (bench/redefine.py)."""
@@ -170,34 +172,109 @@ class Group:
         return [line for b in self.blocks for line in b.lines]
 
 
-class Assembly:
-    """Everything a later redefinition needs to rebuild only what changed."""
+class ChunkPlan:
+    """The node lines cut into chunk functions: the chunks (one when the program is
+    short: `chunked` False), where each node's line and each local is (`where`, `home`:
+    the chunk, -1 for a load, which is read again where it is read), the loads, and
+    what the step function itself reads of the chunks and of the loads."""
+
+    __slots__ = ("chunked", "chunks", "loads", "where", "home", "tail_imports", "tail_loads")
 
     def __init__(self) -> None:
-        self.chunks: list[Chunk] = []
         self.chunked = False
+        self.chunks: list[Chunk] = []
+        self.loads: dict[str, Line] = {}  # local → its load line, copied where read
+        self.where: dict[int, int] = {}  # id(node) → its chunk
+        self.home: dict[str, int] = {}  # local → its chunk
+        self.tail_imports: dict[str, tuple[int, int]] = {}
+        self.tail_loads: list[Line] = []  # the loads the step function itself reads
+
+    def copy(self) -> ChunkPlan:
+        """For a redefinition: the list of chunks and the maps it changes its own (a
+        chunk itself is copied before its first change, `own_chunk`); the loads and
+        what the step function reads shared until it replaces them."""
+        out = ChunkPlan()
+        out.chunked = self.chunked
+        out.chunks = list(self.chunks)
+        out.loads = self.loads
+        out.where = dict(self.where)
+        out.home = dict(self.home)
+        out.tail_imports = self.tail_imports
+        out.tail_loads = self.tail_loads
+        return out
+
+
+class GroupPlan:
+    """The elements' code: one Block per element in the order it runs, cut into group
+    functions (`groups`; `group_of`, a block's key → its group), the group that first
+    reads each load (`load_owner`), and what the blocks ask the generator for (`uses`:
+    `__now`, `__w`), found once."""
+
+    __slots__ = ("blocks", "groups", "group_of", "load_owner", "uses")
+
+    def __init__(self) -> None:
+        self.blocks: list[Block] = []
+        self.groups: list[Group] = []
+        self.group_of: dict[tuple, int] = {}
+        self.load_owner: dict[str, int] = {}  # a load's local → the group reading it first
+        self.uses: set[str] | None = None
+
+    def copy(self) -> GroupPlan:
+        """For a redefinition: the list of groups its own (a group itself is copied
+        before its first change, regroup.py); the rest shared until it replaces them
+        (the same elements in the same groups)."""
+        out = GroupPlan()
+        out.blocks = self.blocks
+        out.groups = list(self.groups)
+        out.group_of = self.group_of
+        out.load_owner = self.load_owner
+        out.uses = self.uses  # (elements.py keeps it the same)
+        return out
+
+
+class Assembly:
+    """Everything a later redefinition needs to rebuild only what changed: the state
+    layout (`layout`), the chunk plan (`chunking`), the group plan (`grouping`); the
+    tail (next state, aliases) and the values the step function returns; the code of
+    each node and the namespace the functions run in; the compiled functions."""
+
+    def __init__(self, layout: StateLayout) -> None:
+        self.layout = layout
+        self.chunking = ChunkPlan()
+        self.grouping = GroupPlan()
         self.tail: list[Line] = []
         self.tail_values: list[str] = []  # the tail's own values (aliases, constants)
         self.nx = "[]"
-        self.tail_imports: dict[str, tuple[int, int]] = {}
-        self.loads: dict[str, Line] = {}  # local → its load line, copied where read
-        self.tail_loads: list[Line] = []  # the loads the step function itself reads
         self.main: tuple | None = None  # the step function's text, kept while it is the same
         self.roots_offsets: list[int] = []
-        self.blocks: list[Block] = []  # the elements' code, in the order it runs
-        self.groups: list[Group] = []  # the blocks cut into functions (when chunked)
-        self.group_of: dict[tuple, int] = {}  # a block's key → its group
         self.root_ids: frozenset[int] | None = None  # the cells' nodes, once asked for
-        self.load_owner: dict[str, int] = {}  # a load's local → the group reading it first
-        self.uses: set[str] | None = None  # what the blocks ask for (`__now`, `__w`), once found
         self.values: list[tuple[int, int]] = []  # value index → (chunk or -1, position)
         self.roots_template: dict = {}  # roots over `values` indices
-        self.where: dict[int, int] = {}  # id(node) → its chunk
-        self.home: dict[str, int] = {}  # local → its chunk
         self.compiled: dict[str, types.CodeType] = {}  # a function's text → its code
         self.ns: dict = {}
-        self.code: dict = {}
-        self.state: dict = {}  # what the generator keeps: slots, state slots, ...
+        self.code: dict[int, str] = {}  # id(node) → the expression or local its readers write
+
+    def copy(self) -> Assembly:
+        """The assembly a redefinition rebuilds from this one: the chunk and group
+        plans copied (`ChunkPlan.copy`, `GroupPlan.copy`) and the namespace (it binds
+        new functions); the rest shared until the redefinition replaces it (the state
+        layout; the code of each node, only added to: a node's code never changes but
+        the root's)."""
+        a = Assembly(self.layout)
+        a.chunking = self.chunking.copy()
+        a.grouping = self.grouping.copy()
+        a.tail = self.tail
+        a.tail_values = self.tail_values
+        a.nx = self.nx
+        a.main = self.main
+        a.roots_offsets = self.roots_offsets
+        a.root_ids = self.root_ids  # (the same cells: a new definition's _add forgets them)
+        a.values = self.values
+        a.roots_template = self.roots_template
+        a.compiled = self.compiled
+        a.ns = dict(self.ns)
+        a.code = self.code
+        return a
 
 
 def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool) -> None:
@@ -207,64 +284,68 @@ def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool
     for line in a.tail:
         if line.block is not None:
             blocks.setdefault(id(line.block), line.block).lines.append(line)
-    a.blocks = list(blocks.values())
+    a.grouping.blocks = list(blocks.values())
     a.tail = [line for line in a.tail if line.block is None]
-    size = len(body) + sum(len(b.lines) for b in a.blocks)
-    a.chunked = not single and size > CHUNK
-    a.loads, a.tail_loads = {}, []
-    if a.chunked:  # a load is read again where it is read: cheaper than returned by a chunk
-        a.loads = {
+    size = len(body) + sum(len(b.lines) for b in a.grouping.blocks)
+    a.chunking.chunked = not single and size > CHUNK
+    a.chunking.loads, a.chunking.tail_loads = {}, []
+    if (
+        a.chunking.chunked
+    ):  # a load is read again where it is read: cheaper than returned by a chunk
+        a.chunking.loads = {
             x.local: x
             for x in body
             if x.local is not None and x.indent == 1 and _LOAD.fullmatch(x.code)
         }
-        body = [x for x in body if x.local not in a.loads]
-    a.chunks = [Chunk(part, []) for part in _cut(body)] if a.chunked else [Chunk(body, [])]
-    a.where = {id(x.node): -1 for x in a.loads.values()}
-    a.home = {}
-    for k, c in enumerate(a.chunks):
+        body = [x for x in body if x.local not in a.chunking.loads]
+    a.chunking.chunks = (
+        [Chunk(part, []) for part in _cut(body)] if a.chunking.chunked else [Chunk(body, [])]
+    )
+    a.chunking.where = {id(x.node): -1 for x in a.chunking.loads.values()}
+    a.chunking.home = {}
+    for k, c in enumerate(a.chunking.chunks):
         for line in c.lines:
             if line.node is not None:
-                a.where[id(line.node)] = k
+                a.chunking.where[id(line.node)] = k
             if line.local:
-                a.home[line.local] = k
-    if not a.chunked:
+                a.chunking.home[line.local] = k
+    if not a.chunking.chunked:
         a.values = [(-1, i) for i in range(len(value_exprs))]
         a.tail_values = list(value_exprs)
         return
-    exported: list[dict[str, int]] = [{} for _ in a.chunks]
+    exported: list[dict[str, int]] = [{} for _ in a.chunking.chunks]
 
     def export(local: str) -> tuple[int, int]:
-        k = a.home[local]
+        k = a.chunking.home[local]
         pos = exported[k].setdefault(local, len(exported[k]))
         return k, pos
 
     homes = _groups(a)
     a.values, a.tail_values = [], []
     for e in value_exprs:  # the named signals first, in order
-        if e in a.home:
+        if e in a.chunking.home:
             a.values.append(export(e))
         elif e in homes:
-            g = a.groups[homes[e]]
+            g = a.grouping.groups[homes[e]]
             a.values.append((-2 - homes[e], len(g.exports)))
             g.exports.append(e)
         else:
             a.values.append((-1, len(a.tail_values)))
             a.tail_values.append(e)
-    for k, c in enumerate(a.chunks):
-        c.loads = _loads_of(a, c.lines)
+    for k, c in enumerate(a.chunking.chunks):
+        c.loads = _loads_of(a.chunking, c.lines)
         for line in c.lines:
             for x in line.read():
-                j = a.home.get(x)
+                j = a.chunking.home.get(x)
                 if j is not None and j != k and x not in c.imports:
                     c.imports[x] = export(x)
-    for g in a.groups:
+    for g in a.grouping.groups:
         for line in g.lines():
             for x in line.read():
-                if x in a.home and x not in g.imports:
+                if x in a.chunking.home and x not in g.imports:
                     g.imports[x] = export(x)
-    a.tail_imports = _tail_imports(a, export)
-    for k, c in enumerate(a.chunks):
+    a.chunking.tail_imports = _tail_imports(a, export)
+    for k, c in enumerate(a.chunking.chunks):
         c.exports = list(exported[k])
 
 
@@ -274,18 +355,18 @@ _ALIAS = re.compile(r"(__v\d+) = (s\d+)")
 def _groups(a: Assembly) -> dict[str, int]:
     """The elements' blocks cut into groups; each load goes to the first group reading
     it, with the aliases of it: what each group computes of the values, by local."""
-    a.groups = [Group(part) for part in _cut_blocks(a.blocks)]
-    a.group_of = {}
+    a.grouping.groups = [Group(part) for part in _cut_blocks(a.grouping.blocks)]
+    a.grouping.group_of = {}
     owner: dict[str, int] = {}
-    for k, g in enumerate(a.groups):
-        a.group_of.update((b.key, k) for b in g.blocks)
+    for k, g in enumerate(a.grouping.groups):
+        a.grouping.group_of.update((b.key, k) for b in g.blocks)
         for line in g.lines():
             for x in line.read():
-                if x in a.loads:
+                if x in a.chunking.loads:
                     owner.setdefault(x, k)
     for x, k in owner.items():
-        a.groups[k].own.append(a.loads[x])
-    a.load_owner = owner
+        a.grouping.groups[k].own.append(a.chunking.loads[x])
+    a.grouping.load_owner = owner
     tail: list[Line] = []
     homes = dict(owner)
     for line in a.tail:
@@ -294,7 +375,7 @@ def _groups(a: Assembly) -> dict[str, int]:
         if m is None or home is None:
             tail.append(line)
         else:
-            a.groups[home].aliases.append(line)
+            a.grouping.groups[home].aliases.append(line)
             homes[m.group(1)] = home
     a.tail = tail
     return homes
@@ -333,38 +414,41 @@ def _tail_imports(a: Assembly, export) -> dict[str, tuple[int, int]]:
     for text in [*(line.code for line in a.tail), *a.tail_values, a.nx]:
         for x in _LOCAL.findall(text):
             read.add(x)
-            if x in a.home and x not in imports:
+            if x in a.chunking.home and x not in imports:
                 imports[x] = export(x)
     # every load in the step function itself but those a group reads first (a named one
     # is a value anyway): there its line says what it is; a chunk's copy does not (`grl
     # show`: one line per signal)
-    owned = {line.local for g in a.groups for line in g.own}
-    a.tail_loads = [x for x in a.loads.values() if x.local not in owned or x.local in read]
+    owned = {line.local for g in a.grouping.groups for line in g.own}
+    a.chunking.tail_loads = [
+        x for x in a.chunking.loads.values() if x.local not in owned or x.local in read
+    ]
     return imports
 
 
-def _loads_of(a: Assembly, lines: list[Line]) -> list[Line]:
+def _loads_of(chunking: ChunkPlan, lines: list[Line]) -> list[Line]:
     """The load lines `lines` read (each once, in the order first read)."""
-    if not a.loads:
+    loads = chunking.loads
+    if not loads:
         return []
     out: dict[str, Line] = {}
     for line in lines:
         for x in line.read():
-            if x in a.loads:
-                out.setdefault(x, a.loads[x])
+            if x in loads:
+                out.setdefault(x, loads[x])
     return list(out.values())
 
 
-def own_chunk(a: Assembly, k: int, dirty: set[int]) -> None:
-    """Chunk `k` of an assembly copied from a previous one (a redefinition's), copied
-    in turn before its first change; `dirty`: the chunks already its own."""
+def own_chunk(chunking: ChunkPlan, k: int, dirty: set[int]) -> None:
+    """Chunk `k` of a plan copied from a previous one (a redefinition's), copied in
+    turn before its first change; `dirty`: the chunks already its own."""
     if k in dirty:
         return
-    old = a.chunks[k]
+    old = chunking.chunks[k]
     c = type(old)(list(old.lines), list(old.exports))
     c.imports = dict(old.imports)
     c.loads = old.loads
-    a.chunks[k] = c
+    chunking.chunks[k] = c
     dirty.add(k)
 
 
@@ -373,31 +457,35 @@ def reimport(a: Assembly, dirty: set[int], own) -> bool:
     chunks they read export (appended, so nothing else moves). False if a local some
     other chunk reads is gone (then the caller generates everything anew). `own(j)`
     makes chunk j the caller's to change (copied from the previous assembly)."""
-    if not a.chunked:
+    if not a.chunking.chunked:
         return True
     for k in sorted(dirty):
-        c = a.chunks[k]
+        c = a.chunking.chunks[k]
         defined = {line.local for line in c.lines if line.local}
         for i, x in enumerate(c.exports):
             if x is not None and x not in defined:
                 c.exports[i] = None  # gone: its place stays, so no other index moves
         c.imports = {}
-        c.loads = _loads_of(a, c.lines)
+        c.loads = _loads_of(a.chunking, c.lines)
         for line in c.lines:
             for x in line.read():
-                j = a.home.get(x)
+                j = a.chunking.home.get(x)
                 if j is None or j == k or x in c.imports:
                     continue
                 if j > k:
                     return False
-                if x not in a.chunks[j].exports:
+                if x not in a.chunking.chunks[j].exports:
                     own(j)  # its text changes: one more local returned
-                    a.chunks[j].exports.append(x)
-                c.imports[x] = (j, a.chunks[j].exports.index(x))
-    for part in [*a.chunks, *a.groups, None]:  # every read still finds what it reads
-        imports = a.tail_imports if part is None else part.imports
+                    a.chunking.chunks[j].exports.append(x)
+                c.imports[x] = (j, a.chunking.chunks[j].exports.index(x))
+    for part in [
+        *a.chunking.chunks,
+        *a.grouping.groups,
+        None,
+    ]:  # every read still finds what it reads
+        imports = a.chunking.tail_imports if part is None else part.imports
         for x, (j, i) in imports.items():
-            if a.chunks[j].exports[i] != x:
+            if a.chunking.chunks[j].exports[i] != x:
                 return False
     return True
 
@@ -411,13 +499,15 @@ def build(
 ) -> tuple[object, str, list[tuple[int, list, types.CodeType]]]:
     """Texts of the changed functions, compiled (or taken from `a.compiled`); the step
     function bound to `a.ns`, the whole source, and where each function starts."""
-    if a.uses is None:
-        a.uses = set().union(*(b.uses for b in a.blocks)) if a.blocks else set()
-    uses = a.uses
+    if a.grouping.uses is None:
+        a.grouping.uses = (
+            set().union(*(b.uses for b in a.grouping.blocks)) if a.grouping.blocks else set()
+        )
+    uses = a.grouping.uses
     assert uses is not None  # found by build
     before = ["    __w = []"] if "__w" in uses else []
     after = ["    for __j, __v in __w:", "        __nx[__j] = __v"] if "__w" in uses else []
-    if not a.chunked:
+    if not a.chunking.chunked:
         parts, names = _one_function(a, head_lines, before, after)
     else:
         parts, names = _chunked(a, head_lines, before, after, dirty, dirty_groups)
@@ -426,15 +516,15 @@ def build(
 
 def _one_function(a: Assembly, head_lines: list[str], before: list[str], after: list[str]):
     """The program as one function (a short one): its text, lines and Lines; its name."""
-    uses = a.uses
+    uses = a.grouping.uses
     assert uses is not None  # found by build
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
     if "__now" in uses:
         before.append("    __now = __t * 1000.0")
-    elements = [line for b in a.blocks for line in b.lines]
-    lines = [*a.chunks[0].lines, *a.tail, *[None] * len(before), *elements]
+    elements = [line for b in a.grouping.blocks for line in b.lines]
+    lines = [*a.chunking.chunks[0].lines, *a.tail, *[None] * len(before), *elements]
     lines += [None] * len(after)
-    body = [line.text() for line in a.chunks[0].lines]
+    body = [line.text() for line in a.chunking.chunks[0].lines]
     ret = _values_code(a.tail_values)
     rest = [line.text() for line in [*a.tail]] + before
     rest += [line.text() for line in elements] + after
@@ -447,38 +537,41 @@ def _one_function(a: Assembly, head_lines: list[str], before: list[str], after: 
 def _chunked(a: Assembly, head_lines, before, after, dirty, dirty_groups):
     """The step function, its chunks and its groups: each one's text (made anew if it is
     `dirty`), lines and Lines; their names."""
-    uses = a.uses
+    uses = a.grouping.uses
     assert uses is not None  # found by build
     parts: list[tuple[str, list, list]] = []  # (text, its lines, the Line of each or None)
     offsets, at = [], 0
-    for c in a.chunks:
+    for c in a.chunking.chunks:
         offsets.append(at)
         at += len(c.exports)
     a.roots_offsets = offsets
     main = [head_lines[0]]
-    for k, c in enumerate(a.chunks):
+    for k, c in enumerate(a.chunking.chunks):
         if dirty is None or k in dirty or not c.text:
             c.reads = _reads(c.imports)
             c.text = _chunk_text(k, c)
             c.nlines = text_lines(c.text)
             c.map = [None] * (1 + len(c.imports) + len(c.loads)) + c.lines + [None]
         main.append(f"    __r{k} = __c{k}({HEAD}{c.reads})")
-    main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.tail_imports.items()]
-    known: list = [None] * len(main) + a.tail_loads
+    main += [f"    {x} = __r{j}[{i}]" for x, (j, i) in a.chunking.tail_imports.items()]
+    known: list = [None] * len(main) + a.chunking.tail_loads
     w = ", __w" if "__w" in uses else ""
-    for k, g in enumerate(a.groups):
+    for k, g in enumerate(a.grouping.groups):
         if dirty is None or not g.text or k in (dirty_groups or ()):
             _group_text(a, k, g, w)
     calls = (
         before
-        + [f"    __g{k} = __e{k}({HEAD}, __nx{w}{g.reads})" for k, g in enumerate(a.groups)]
+        + [
+            f"    __g{k} = __e{k}({HEAD}, __nx{w}{g.reads})"
+            for k, g in enumerate(a.grouping.groups)
+        ]
         + after
     )
     # one list of every chunk's and group's values: no tuple built from them again
     spread = ", ".join(
         [
-            *(f"*__r{k}" for k in range(len(a.chunks))),
-            *(f"*__g{k}" for k in range(len(a.groups))),
+            *(f"*__r{k}" for k in range(len(a.chunking.chunks))),
+            *(f"*__g{k}" for k in range(len(a.grouping.groups))),
             *a.tail_values,
         ]
     )
@@ -488,9 +581,9 @@ def _chunked(a: Assembly, head_lines, before, after, dirty, dirty_groups):
     # of a program with many plans) are the same lists on the incremental path: their
     # text is made once, the function's if the rest is the same too
     kept = a.main
-    if kept is None or kept[0] is not a.tail or kept[1] is not a.tail_loads:
-        rest = "".join(f"{line.text()}\n" for line in [*a.tail_loads, *a.tail])
-        kept = (a.tail, a.tail_loads, rest, None, None)
+    if kept is None or kept[0] is not a.tail or kept[1] is not a.chunking.tail_loads:
+        rest = "".join(f"{line.text()}\n" for line in [*a.chunking.tail_loads, *a.tail])
+        kept = (a.tail, a.chunking.tail_loads, rest, None, None)
     if kept[3] != prefix + ret:
         text = prefix + kept[2] + ret
         tail_map = [None] * (len(calls) + 1)
@@ -498,10 +591,10 @@ def _chunked(a: Assembly, head_lines, before, after, dirty, dirty_groups):
         kept = (*kept[:3], prefix + ret, made)
     a.main = kept
     parts.append(kept[4])
-    parts += [(c.text, c.nlines, c.map) for c in a.chunks]
-    parts += [(g.text, g.nlines, g.map) for g in a.groups]
-    names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunks)))]
-    names += [f"__e{k}" for k in range(len(a.groups))]
+    parts += [(c.text, c.nlines, c.map) for c in a.chunking.chunks]
+    parts += [(g.text, g.nlines, g.map) for g in a.grouping.groups]
+    names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunking.chunks)))]
+    names += [f"__e{k}" for k in range(len(a.grouping.groups))]
     return parts, names
 
 
@@ -544,8 +637,8 @@ def _group_text(a: Assembly, k: int, g: Group, w: str) -> None:
     again: dict[str, Line] = {}
     for line in lines:
         for x in line.read():
-            if x in a.loads and x not in own:
-                again.setdefault(x, a.loads[x])
+            if x in a.chunking.loads and x not in own:
+                again.setdefault(x, a.chunking.loads[x])
     g.reads = _reads(g.imports)
     out = [f"def __e{k}({HEAD}, __nx{w}{g.reads}):"]
     out += [f"    {x} = __r{j}[{i}]" for x, (j, i) in g.imports.items()]
@@ -568,11 +661,11 @@ def _reads(imports: dict[str, tuple[int, int]]) -> str:
 
 def global_index(a: Assembly) -> list[int]:
     """Value index → its place in the values tuple the step function returns."""
-    if not a.chunked:
+    if not a.chunking.chunked:
         return [p for _, p in a.values]
-    total = sum(len(c.exports) for c in a.chunks)
+    total = sum(len(c.exports) for c in a.chunking.chunks)
     goffsets = []
-    for g in a.groups:
+    for g in a.grouping.groups:
         goffsets.append(total)
         total += len(g.exports)
     offsets = a.roots_offsets

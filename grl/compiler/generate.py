@@ -27,22 +27,10 @@ from grl.signals.machine import Code, Emission, Linked
 
 from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Block, Line, assemble, build, global_index
+from .layout import StateLayout, StateSlot
 from .network import DELAYED, GroupNode, Network, Node, flatten, holds_floats, scalar
 
 _counter = itertools.count(1)
-
-
-class StateSlot:
-    """One slot of the state vector: its key across relinks, its initial value, and
-    what its element certainly holds (certain.py), which a kept value must agree with."""
-
-    __slots__ = ("key", "init", "label", "certain")
-
-    def __init__(self, key: tuple, init: object, label: str, certain: str | None = None) -> None:
-        self.key = key
-        self.init = init
-        self.label = label
-        self.certain = certain
 
 
 class StepFunction:
@@ -200,9 +188,8 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
                 tail.append(Line(f"    __nx[{j}] = {text}", n, None, raw=True))
         _emit_machines(net, tail, code, state_slot, ns, placed, local)
         nx_code = "__nx"
-    a = Assembly()
+    a = Assembly(StateLayout(slots, state_slot))
     a.ns, a.code, a.tail, a.nx = ns, code, tail, nx_code
-    a.state = {"slots": slots, "state_slot": state_slot}
     assemble(a, body, values, single=False)  # elements' code: group functions
     a.roots_template = roots
     return install(a, net, source_name, None)
@@ -302,11 +289,11 @@ def install(
     fn, source, where = build(a, head, filename, dirty, dirty_groups)
     if dirty is None and net.machines:  # what redefining an element reads (elements.py)
         a.root_ids = frozenset(id(n) for n in flatten(net.cells.values()))
-        a.state["keys"] = {s.key for s in a.state["slots"]}
+        a.layout.keys()  # (made now, while the slots are the program's)
     if roots is None:  # (a redefinition that moved no value passes the old ones)
         index = global_index(a)
         roots = {name: _reindex(r, index) for name, r in a.roots_template.items()}
-    return StepFunction(fn, source, filename, where, a.state["slots"], roots, net, a)
+    return StepFunction(fn, source, filename, where, a.layout.slots, roots, net, a)
 
 
 def _reindex(r: object, index: list[int]) -> object:

@@ -12,7 +12,7 @@ generates in full.
 from __future__ import annotations
 
 from . import assemble, folding, regroup
-from .assemble import Chunk, Line, own_chunk, reimport
+from .assemble import Assembly, Chunk, Line, own_chunk, reimport
 from .change import Change, Fallback, no_slot
 from .generate import StepFunction, body_lines, install, placement
 from .network import Network, Node
@@ -26,7 +26,7 @@ def regenerate(
     prev = old.assembly
     if prev is None:
         raise Fallback("the step function was not made to be rebuilt")
-    a = _copy_assembly(prev)
+    a = prev.copy()
     dirty: set[int] = set()
     for root, fresh, removed in change.replaced:
         if root is None:  # a new definition
@@ -35,13 +35,14 @@ def regenerate(
             _replace(a, root, fresh, removed, dirty)
     for _, _, removed in change.replaced:
         for n in removed:
-            a.home.pop(f"s{n.order}", None)
+            a.chunking.home.pop(f"s{n.order}", None)
     groups: set[int] = set()
     renewed = regroup.regenerate(a, net, change, dirty, groups) if change.elements else []
-    if not reimport(a, dirty, lambda j: own_chunk(a, j, dirty)):
+    if not reimport(a, dirty, lambda j: own_chunk(a.chunking, j, dirty)):
         raise Fallback("a local another chunk reads is gone, or is computed after it")
-    same = len(a.chunks) == len(prev.chunks) and len(a.values) == len(prev.values)
-    same = same and all(len(c.exports) == len(p.exports) for c, p in zip(a.chunks, prev.chunks))
+    chunks, before = a.chunking.chunks, prev.chunking.chunks
+    same = len(chunks) == len(before) and len(a.values) == len(prev.values)
+    same = same and all(len(c.exports) == len(p.exports) for c, p in zip(chunks, before))
     step = install(a, net, source_name, dirty, old.roots if same else None, groups)
     if renewed:
         step.renewed = renewed
@@ -49,20 +50,22 @@ def regenerate(
     return step
 
 
-def _replace(a, root: Node, fresh: list[Node], removed: list[Node], dirty: set[int]) -> None:
+def _replace(
+    a: Assembly, root: Node, fresh: list[Node], removed: list[Node], dirty: set[int]
+) -> None:
     """A redefinition's lines in place of the old root's (in the chunk that held it), the
     lines of the nodes it no longer reads out of theirs."""
     name = root.label
-    k = a.where.get(id(root))
+    k = a.chunking.where.get(id(root))
     if k is None:
         raise Fallback(f"{name} had no line of its own")
     for n in removed:  # their lines leave their chunks
-        j = a.where.pop(id(n), None)
+        j = a.chunking.where.pop(id(n), None)
         if j is not None:
-            own_chunk(a, j, dirty)
-            a.chunks[j].lines = [x for x in a.chunks[j].lines if x.node is not n]
-    own_chunk(a, k, dirty)
-    chunk = a.chunks[k]
+            own_chunk(a.chunking, j, dirty)
+            a.chunking.chunks[j].lines = [x for x in a.chunking.chunks[j].lines if x.node is not n]
+    own_chunk(a.chunking, k, dirty)
+    chunk = a.chunking.chunks[k]
     at = next((i for i, x in enumerate(chunk.lines) if x.node is root), None)
     if at is None:
         raise Fallback(f"{name}'s line is not in its chunk")
@@ -76,7 +79,7 @@ def _replace(a, root: Node, fresh: list[Node], removed: list[Node], dirty: set[i
         for arg in n.args:  # what it reads is computed before it, as a plain local
             if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
                 continue
-            j = a.where.get(id(arg))
+            j = a.chunking.where.get(id(arg))
             if j is None or j > k or (j == k and placed[id(arg)][1] > at):
                 raise Fallback(f"{name} now reads {arg.label}, computed after it")
             if a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
@@ -84,42 +87,42 @@ def _replace(a, root: Node, fresh: list[Node], removed: list[Node], dirty: set[i
     lines = _lines(a, [*fresh, root])
     chunk.lines = chunk.lines[:at] + lines + chunk.lines[end + 1 :]
     for line in lines:
-        a.where[id(line.node)] = k
+        a.chunking.where[id(line.node)] = k
         if line.local:
-            a.home[line.local] = k
+            a.chunking.home[line.local] = k
 
 
-def _add(a, fresh: list[Node], dirty: set[int]) -> None:
+def _add(a: Assembly, fresh: list[Node], dirty: set[int]) -> None:
     """The lines of a new definition at the end of the last chunk (or of a new one), its
     value returned from there."""
     root = fresh[-1]
-    k = len(a.chunks) - 1
-    if a.chunked and len(a.chunks[k].lines) >= assemble.CHUNK:
-        a.chunks.append(Chunk([], []))
+    k = len(a.chunking.chunks) - 1
+    if a.chunking.chunked and len(a.chunking.chunks[k].lines) >= assemble.CHUNK:
+        a.chunking.chunks.append(Chunk([], []))
         k += 1
         dirty.add(k)
-    own_chunk(a, k, dirty)
+    own_chunk(a.chunking, k, dirty)
     for n in fresh:
         for arg in n.args:  # every other chunk comes before: only its code matters
             if arg.kind in ("const", "clock") or any(arg is f for f in fresh):
                 continue
-            j = a.where.get(id(arg))
+            j = a.chunking.where.get(id(arg))
             if j is None or a.code.get(id(arg)) != f"s{arg.order}" or _in_arm(a, arg, j):
                 raise Fallback(
                     f"the new {root.label} reads {arg.label}, not a local of every cycle"
                 )
     lines = _lines(a, fresh)
-    a.chunks[k].lines = a.chunks[k].lines + lines
+    a.chunking.chunks[k].lines = a.chunking.chunks[k].lines + lines
     for line in lines:
-        a.where[id(line.node)] = k
+        a.chunking.where[id(line.node)] = k
         if line.local:
-            a.home[line.local] = k
+            a.chunking.home[line.local] = k
     local = a.code[id(root)]
     a.values = list(a.values)
     a.roots_template = dict(a.roots_template)
-    if a.chunked:
-        a.chunks[k].exports.append(local)
-        a.values.append((k, len(a.chunks[k].exports) - 1))
+    if a.chunking.chunked:
+        a.chunking.chunks[k].exports.append(local)
+        a.values.append((k, len(a.chunking.chunks[k].exports) - 1))
     else:
         a.tail_values = [*a.tail_values, local]
         a.values.append((-1, len(a.tail_values) - 1))
@@ -127,7 +130,7 @@ def _add(a, fresh: list[Node], dirty: set[int]) -> None:
     a.root_ids = None
 
 
-def _lines(a, nodes: list[Node]) -> list[Line]:
+def _lines(a: Assembly, nodes: list[Node]) -> list[Line]:
     """The lines of one definition's `nodes` (its root last), generated as the full
     generation does (folds, `if` statements); a Fallback if the root has no line."""
     root = nodes[-1]
@@ -136,45 +139,18 @@ def _lines(a, nodes: list[Node]) -> list[Line]:
     mini.cells = {root.label: root}
     placed, arms = placement(mini)
     folds = folding.folds(mini)
-    lines, _ = body_lines(nodes, a.code, a.ns, no_slot, a.state["state_slot"], folds, placed, arms)
+    lines, _ = body_lines(nodes, a.code, a.ns, no_slot, a.layout.state_slot, folds, placed, arms)
     if not lines or lines[-1].node is not root or a.code[id(root)] != f"s{root.order}":
         raise Fallback(f"{root.label} has no line of its own (a constant or an alias)")
     return lines
 
 
-def _in_arm(a, node: Node, k: int) -> bool:
+def _in_arm(a: Assembly, node: Node, k: int) -> bool:
     """Whether `node`'s line is inside an `if` statement of chunk `k` (computed only in
     one arm: a reader elsewhere cannot read it)."""
     if k < 0:
         return False
-    first = next((x for x in a.chunks[k].lines if x.node is node), None)  # (an `if`: its head)
+    first = next(
+        (x for x in a.chunking.chunks[k].lines if x.node is node), None
+    )  # (an `if`: its head)
     return first is not None and first.indent > 1
-
-
-def _copy_assembly(prev):
-    a = type(prev)()
-    a.chunks = list(prev.chunks)
-    a.chunked = prev.chunked
-    a.tail = prev.tail
-    a.blocks = prev.blocks
-    a.groups = list(prev.groups)
-    a.group_of = prev.group_of
-    a.tail_values = prev.tail_values
-    a.tail_imports = prev.tail_imports
-    a.loads = prev.loads
-    a.tail_loads = prev.tail_loads
-    a.main = prev.main
-    a.nx = prev.nx
-    a.values = prev.values
-    a.roots_template = prev.roots_template
-    a.roots_offsets = prev.roots_offsets
-    a.where = dict(prev.where)
-    a.home = dict(prev.home)
-    a.compiled = prev.compiled
-    a.root_ids = prev.root_ids  # (the same cells: a new definition's _add forgets them)
-    a.uses = prev.uses  # (elements.py keeps it the same)
-    a.load_owner = prev.load_owner
-    a.ns = dict(prev.ns)
-    a.code = prev.code  # (only added to: a node's code never changes but the root's)
-    a.state = prev.state
-    return a

@@ -10,27 +10,30 @@ from grl.signals.machine import Linked
 
 from . import folding, parts
 from .assemble import Assembly, Group, Line, own_chunk
-from .change import Fallback, Redefined, no_slot
-from .generate import StateSlot, element_code, node_code
+from .change import Change, Fallback, Redefined, no_slot
+from .generate import element_code, node_code
+from .layout import StateSlot
 from .network import UNFOLDABLE, Network, Node, flatten, scalar
 
 EVERY = parts.EVERY
 
 
-def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) -> list[int]:
+def regenerate(
+    a: Assembly, net: Network, change: Change, dirty: set[int], dirty_groups: set[int]
+) -> list[int]:
     """The redefined elements' code into their groups (raises Fallback);
     the slots whose keys changed."""
-    if not a.chunked or not a.groups:
+    if not a.chunking.chunked or not a.grouping.groups:
         raise Fallback("the elements' code is one function (a short program): no group of its own")
     linked = net.machines[0]
     if a.root_ids is None:  # (kept while the cells are the same nodes: incremental.py)
         a.root_ids = frozenset(id(n) for n in flatten(net.cells.values()))
     roots = a.root_ids
-    if a.uses is None:
-        a.uses = set().union(*(b.uses for b in a.blocks))
-    uses = a.uses
-    blocks = list(a.blocks)
-    slots = a.state["slots"]
+    if a.grouping.uses is None:
+        a.grouping.uses = set().union(*(b.uses for b in a.grouping.blocks))
+    uses = a.grouping.uses
+    blocks = list(a.grouping.blocks)
+    slots = a.layout.slots
     renewed: list[int] = []
     for r in change.elements:
         placed = _placement(a, net, linked, r, roots)
@@ -40,14 +43,14 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         mini.extra_roots = [scalar(net.node_of(sig)) for sig, _ in linked.reads_of(r.name)]
         folds = folding.folds(mini)
         for n in r.body:
-            text = node_code(n, a.code, a.ns, no_slot, a.state["state_slot"], folds)
+            text = node_code(n, a.code, a.ns, no_slot, a.layout.state_slot, folds)
             if text is not None:
                 local.setdefault(placed[id(n)], []).append(Line(text, n, n.label))
         key = (0, r.name)
-        k = a.group_of.get(key)
+        k = a.grouping.group_of.get(key)
         if k is None:
             raise Fallback(f"{r.name} has no group function of its own")
-        ss = a.state["state_slot"]
+        ss = a.layout.state_slot
         lines = element_code(net, linked, key, a.code, ss, a.ns, placed, local)
         if local or not lines:
             raise Fallback(f"{r.name}'s code left a line unplaced")
@@ -57,11 +60,11 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
         if not block.uses <= uses:
             # `__w` where there was none: the step function's text changes
             raise Fallback(f"{r.name} now collects writes (__w) where the program did not")
-        old = a.groups[k]
+        old = a.grouping.groups[k]
         g = Group([block if b.key == key else b for b in old.blocks])
         g.own, g.aliases, g.exports = old.own, old.aliases, old.exports
         _imports(a, g, dirty)
-        a.groups[k] = g
+        a.grouping.groups[k] = g
         dirty_groups.add(k)
         was = next(b for b in old.blocks if b.key == key)
         blocks[blocks.index(was)] = block  # (blocks compare by identity)
@@ -69,7 +72,7 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
             j = ss[id(node)]
             s = slots[j]
             if s.key[0] != node.key:
-                if slots is a.state["slots"]:
+                if slots is a.layout.slots:
                     slots, keys = list(slots), set(_keys(a))
                 renamed = (node.key, *s.key[1:])
                 if renamed in keys:
@@ -79,36 +82,38 @@ def regenerate(a, net: Network, change, dirty: set[int], dirty_groups: set[int])
                 keys.add(renamed)
                 slots[j] = StateSlot(renamed, s.init, s.label, s.certain)
                 renewed.append(j)
-    a.blocks = blocks
+    a.grouping.blocks = blocks
     _respan(a, net, change, dirty, dirty_groups)
-    if slots is not a.state["slots"]:
-        a.state = {**a.state, "slots": slots, "keys": keys}
+    if slots is not a.layout.slots:
+        a.layout = a.layout.renamed(slots, keys)
     return renewed
 
 
-def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) -> None:
+def _respan(
+    a: Assembly, net: Network, change: Change, dirty: set[int], dirty_groups: set[int]
+) -> None:
     """The lines whose comment says where a redefined element is: its behavior's kept
     nodes (an action's motor vector, in a chunk) and the aliases of its cell (in a group
     or the step function), at the new form, as the full generation writes them."""
     for r in change.elements:
         for n, _ in r.respan:
-            k = a.where.get(id(n))
+            k = a.chunking.where.get(id(n))
             if k is None or k < 0:
                 continue
-            own_chunk(a, k, dirty)
-            c = a.chunks[k]
+            own_chunk(a.chunking, k, dirty)
+            c = a.chunking.chunks[k]
             c.lines = [_moved(x, x.span if x.node is not n else n.span) for x in c.lines]
     loads = {}  # a register's load line, at its new place
     for r in change.elements:
         for n in r.registers:
-            line = a.loads.get(a.code.get(id(n)))
+            line = a.chunking.loads.get(a.code.get(id(n), ""))
             if line is not None and line.node is n and line.span != n.span:
                 loads[id(line)] = _moved(line, n.span)
     if loads:
-        a.loads = {x: loads.get(id(line), line) for x, line in a.loads.items()}
-        if any(id(line) in loads for line in a.tail_loads):  # (the step function's text)
-            a.tail_loads = [loads.get(id(line), line) for line in a.tail_loads]
-        for k, g in enumerate(a.groups):
+        a.chunking.loads = {x: loads.get(id(line), line) for x, line in a.chunking.loads.items()}
+        if any(id(line) in loads for line in a.chunking.tail_loads):  # (the step function's text)
+            a.chunking.tail_loads = [loads.get(id(line), line) for line in a.chunking.tail_loads]
+        for k, g in enumerate(a.grouping.groups):
             if any(id(line) in loads for line in g.own):
                 g = _owned(a, k, dirty_groups)
                 g.own = [loads.get(id(line), line) for line in g.own]
@@ -119,24 +124,28 @@ def _respan(a, net: Network, change, dirty: set[int], dirty_groups: set[int]) ->
         return spans.get(name, line.span) if name in spans else line.span
 
     # the aliases of a cell's registers are where their loads are
-    places = {a.load_owner.get(a.code.get(id(n)), -1) for r in change.elements for n in r.registers}
+    places = {
+        a.grouping.load_owner.get(a.code.get(id(n), ""), -1)
+        for r in change.elements
+        for n in r.registers
+    }
     for k in sorted(places - {-1}):
-        if any(span_of(x) != x.span for x in a.groups[k].aliases):
+        if any(span_of(x) != x.span for x in a.grouping.groups[k].aliases):
             g = _owned(a, k, dirty_groups)
             g.aliases = [_moved(x, span_of(x)) for x in g.aliases]
     if -1 in places and any(span_of(x) != x.span for x in a.tail if not x.raw):
         a.tail = [x if x.raw else _moved(x, span_of(x)) for x in a.tail]
 
 
-def _owned(a, k: int, dirty_groups: set[int]) -> Group:
+def _owned(a: Assembly, k: int, dirty_groups: set[int]) -> Group:
     """Group k of the new assembly, copied before its first change (its lists are the
     old group's: each change makes a new list)."""
     if k not in dirty_groups:
-        old = a.groups[k]
-        g = a.groups[k] = Group(old.blocks)
+        old = a.grouping.groups[k]
+        g = a.grouping.groups[k] = Group(old.blocks)
         g.own, g.aliases, g.exports, g.imports = old.own, old.aliases, old.exports, old.imports
         dirty_groups.add(k)
-    return a.groups[k]
+    return a.grouping.groups[k]
 
 
 def _moved(line: Line, span: object) -> Line:
@@ -145,15 +154,12 @@ def _moved(line: Line, span: object) -> Line:
     return Line(line.code, line.node, line.label, span=span, indent=line.indent)
 
 
-def _keys(a) -> set:
+def _keys(a: Assembly) -> set[tuple]:
     """The keys of the program's slots (kept with them once made)."""
-    keys = a.state.get("keys")
-    if keys is None:
-        keys = a.state["keys"] = {s.key for s in a.state["slots"]}
-    return keys
+    return a.layout.keys()
 
 
-def _imports(a, g: Group, dirty: set[int]) -> None:
+def _imports(a: Assembly, g: Group, dirty: set[int]) -> None:
     """What the group's lines read: their own locals, a load, or a chunk's local (the
     group imports it, the chunk returns it)."""
     defined = set()
@@ -166,19 +172,19 @@ def _imports(a, g: Group, dirty: set[int]) -> None:
     g.imports = {}
     for line in lines:
         for x in line.read():
-            if x in defined or x in own or x in a.loads or x in g.imports:
+            if x in defined or x in own or x in a.chunking.loads or x in g.imports:
                 continue
-            j = a.home.get(x)
+            j = a.chunking.home.get(x)
             if j is None:
                 raise Fallback(f"a group reads {x}, a local of the step function")
-            if x not in a.chunks[j].exports:
-                own_chunk(a, j, dirty)
-                a.chunks[j].exports.append(x)
-            g.imports[x] = (j, a.chunks[j].exports.index(x))
+            if x not in a.chunking.chunks[j].exports:
+                own_chunk(a.chunking, j, dirty)
+                a.chunking.chunks[j].exports.append(x)
+            g.imports[x] = (j, a.chunking.chunks[j].exports.index(x))
 
 
 def _placement(
-    a: Assembly, net: Network, linked: Linked, r: Redefined, roots: set[int]
+    a: Assembly, net: Network, linked: Linked, r: Redefined, roots: frozenset[int]
 ) -> dict[int, object]:
     """Where the new code's nodes are computed (its parts), its registers read: the same
     as a full generation would place them, or Fallback."""
@@ -198,7 +204,7 @@ def _placement(
             raise Fallback(f"{r.name}'s new code computes {n.label} every cycle")
         placed[id(n)] = here
     for n in r.old_nodes:
-        if n.kind not in ("const", "clock") and a.where.get(id(n)) is not None:
+        if n.kind not in ("const", "clock") and a.chunking.where.get(id(n)) is not None:
             raise Fallback(f"{r.name}'s old code computed {n.label} every cycle")
     for readers, nodes in ((new_readers, body), (old_readers, old_ids)):
         for i in readers:
@@ -248,7 +254,7 @@ def _part(readers: set) -> object:
     return EVERY if readers else parts.UNREAD
 
 
-def _pinned(n: Node, roots: set[int]) -> bool:
+def _pinned(n: Node, roots: frozenset[int]) -> bool:
     """Computed every cycle whoever reads it (parts.py)."""
     if n.kind in ("const", "clock", "input") or id(n) in roots:
         return True

@@ -10,7 +10,8 @@ from typing import Any, cast
 
 import numpy as np
 
-from grl.compiler.generate import StateSlot, StepFunction
+from grl.compiler.generate import StepFunction
+from grl.compiler.layout import StateSlot
 from grl.compiler.network import value_type
 from grl.errors import InputError
 from grl.reader.datum import Symbol

@@ -428,7 +428,7 @@ def test_plain_redefinitions_with_plans_mid_sleep_and_mid_call_are_incremental(m
     ]
     rt = against_full(monkeypatch, ELEMENTS, steps, {"range": 60.0}, ("go", "count"))
     assert chunks["incremental"] == 5
-    assert len(rt.step_function.assembly.chunks) > 1  # the elements' code: the tail
+    assert len(rt.step_function.assembly.chunking.chunks) > 1  # the elements' code: the tail
 
 
 def test_an_element_or_a_register_it_writes_redefined_falls_back(monkeypatch, chunks):
@@ -539,7 +539,7 @@ def test_a_plan_redefined_in_a_larger_program_is_incremental_with_the_usual_chun
     ]
     rt = against_full(monkeypatch, ELEMENTS + counters, steps, {"range": 40.0}, ("q7", "count"))
     assert taken["incremental"] == 2
-    assert len(rt.step_function.assembly.groups) > 1
+    assert len(rt.step_function.assembly.grouping.groups) > 1
 
 
 def test_a_terminated_plan_redefined_then_started_again(monkeypatch, chunks):
