@@ -5,6 +5,8 @@ classes of grl.errors. `Runtime` is imported on first use, so that `import
 grl.reader` stays light (no numpy).
 """
 
+from typing import TYPE_CHECKING
+
 from grl.errors import (
     CycleError,
     GrlError,
@@ -17,6 +19,11 @@ from grl.errors import (
     RunError,
     SchemeError,
 )
+
+if TYPE_CHECKING:  # what __getattr__ hands out, as the type checker should see it
+    from grl.runtime import Definition, Runtime, Trace
+    from grl.runtime.check import check_program
+    from grl.signals.signal import GroupValue, Signal
 
 try:
     from importlib.metadata import version as _version

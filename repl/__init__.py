@@ -1,1 +1,2 @@
-"""The interactive GRL REPL (prompt_toolkit); uses only grl's public API."""
+"""The interactive GRL REPL: the prompt_toolkit application (app.py) in front of
+grl.interactive's session, which the Jupyter kernel shares."""

@@ -1,5 +1,6 @@
 """The prompt: prompt_toolkit reading complete forms, with highlighting, history,
-suggestions, completion and a toolbar, while the control loop runs behind it."""
+suggestions, completion and a toolbar, while the control loop runs behind it. The session
+and its meta-commands are grl's own (grl/interactive), shared with the Jupyter kernel."""
 
 from __future__ import annotations
 
@@ -19,8 +20,7 @@ from prompt_toolkit.lexers import PygmentsLexer
 from prompt_toolkit.patch_stdout import patch_stdout
 from pygments.lexers.lisp import SchemeLexer
 
-from grl_repl.commands import COMMANDS
-from grl_repl.session import Quit, Session
+from grl.interactive import COMMANDS, Quit, Session
 
 # the characters of a Scheme identifier (a word to complete)
 _WORD = re.compile(r"[^\s()\[\]'`,\";#]+$")
@@ -149,15 +149,16 @@ def main(
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
         return 1
-    options = {"foxglove": foxglove, "robot": robot, "record": record}
     with terminated():
-        if not sys.stdin.isatty():  # scripted: the loop waits for ,run or ,step
-            session = Session(file, world, hz, run=False, **options)
+        scripted = not sys.stdin.isatty()  # then the loop waits for ,run or ,step
+        session = Session(
+            file, world, hz, run=not scripted, foxglove=foxglove, robot=robot, record=record
+        )
+        if scripted:
             try:
                 return run_script(session, sys.stdin)
             finally:
                 session.close()
-        session = Session(file, world, hz, **options)
         try:
             session.write("GRL REPL: ,help for commands, Ctrl-D to leave")
             return interact(session, prompt_session(session))

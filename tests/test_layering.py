@@ -6,10 +6,12 @@ with `ast`, including those inside functions (a lazy import is still a dependenc
 - The compiler and the runtime import nothing of `grl.plans` or `grl.behaviors`, not
   even lazily: actions and plans reach them as state-machine elements
   (`grl/signals/machine.py`), and their forms as registered libraries.
-- Nothing in `grl` imports the REPL at module level.
-- Hosts (`grl.sim`, `grl.bridge`, `grl.observe`, `grl.kernel`, `grl.testing`, the REPL,
-  `grl.cli`) use only the public faces: `grl`, `grl.errors`, `grl.reader`, `grl.scheme`,
-  `grl.sim`, `grl.bridge`, `grl.observe`, the small top-level modules made for hosts
+- Nothing in `grl` imports the REPL (its prompt_toolkit application), but the command line
+  that starts it, lazily: the session and its meta-commands are `grl.interactive`'s.
+- Hosts (`grl.sim`, `grl.bridge`, `grl.observe`, `grl.interactive`, `grl.kernel`,
+  `grl.testing`, the REPL, `grl.cli`) use only the public faces: `grl`, `grl.errors`,
+  `grl.reader`, `grl.scheme`, `grl.sim`, `grl.bridge`, `grl.observe`, `grl.interactive`
+  (the REPL's and the kernel's session), the small top-level modules made for hosts
   (`grl.progress`, `grl.bundled`), and their own package. The command line is put
   together from each host's command-line module (`grl.X.cli`, `grl.X.options`,
   `grl.kernel.install`): those may use one another.
@@ -36,6 +38,7 @@ PUBLIC = {
     "grl.sim",
     "grl.bridge",
     "grl.observe",
+    "grl.interactive",
     "grl.progress",
     "grl.bundled",
 }
@@ -47,7 +50,16 @@ COMMAND_LINE = {
     "grl.sim.cli",
     "grl.testing.cli",
 }
-HOSTS = ("grl.sim", "grl.bridge", "grl.observe", "grl.kernel", "grl.testing", "grl_repl", "grl.cli")
+HOSTS = (
+    "grl.sim",
+    "grl.bridge",
+    "grl.observe",
+    "grl.interactive",
+    "grl.kernel",
+    "grl.testing",
+    "grl_repl",
+    "grl.cli",
+)
 
 
 def module_name(path: Path) -> str:
@@ -125,13 +137,13 @@ def test_the_compiler_and_runtime_know_no_plans_or_behaviors():
     assert not wrong, "\n".join(wrong)
 
 
-def test_nothing_in_grl_imports_the_repl_at_module_level():
+def test_nothing_in_grl_imports_the_repl_but_the_command_line_that_starts_it():
     wrong = [
-        f"{name} imports {dep}"
+        f"{name} imports {dep}" + (" at module level" if top else "")
         for name, deps in GRAPH.items()
         if within(name, "grl")
         for dep, top in deps
-        if within(dep, "grl_repl") and top
+        if within(dep, "grl_repl") and (top or name != "grl.cli")
     ]
     assert not wrong, "\n".join(wrong)
 
@@ -145,7 +157,7 @@ def test_hosts_use_only_the_public_faces(host):
         for dep, _ in deps
         if dep not in PUBLIC
         and not within(dep, host)
-        and not within(dep, "grl_repl")
+        and not (within(dep, "grl_repl") and name == "grl.cli")
         and not (name in COMMAND_LINE and dep in COMMAND_LINE)
     ]
     assert not wrong, "\n".join(wrong)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 
 from grl import GrlError
+from grl.interactive import COMMANDS, Session
 from grl.reader import write_string
 
 # the characters of a Scheme identifier
@@ -12,17 +13,14 @@ _WORD_BEFORE = re.compile(r"[^\s()\[\]'`,\";#]+$")
 _WORD_AFTER = re.compile(r"^[^\s()\[\]'`,\";#]*")
 
 
-def complete(session, code: str, cursor: int) -> dict:
+def complete(session: Session, code: str, cursor: int) -> dict:
     """A complete_reply: meta-commands after a leading comma, else every global name,
     signal, action and plan starting with the word before the cursor."""
-    from grl.kernel.commands import NOTEBOOK
-    from grl_repl.commands import COMMANDS
-
     before = code[:cursor]
     line = before.rsplit("\n", 1)[-1]
     if line.lstrip().startswith(",") and " " not in line.strip():
         word = line.strip()[1:]
-        matches = sorted(c for c in {*COMMANDS, *NOTEBOOK} if c.startswith(word))
+        matches = sorted(c for c in COMMANDS if c.startswith(word))
     else:
         m = _WORD_BEFORE.search(before)
         word = m.group(0) if m else ""
@@ -41,10 +39,11 @@ def word_at(code: str, cursor: int) -> str:
     """The identifier the cursor is in or just after."""
     m = _WORD_BEFORE.search(code[:cursor])
     head = m.group(0) if m else ""
-    return head + _WORD_AFTER.match(code[cursor:]).group(0)
+    tail = _WORD_AFTER.match(code[cursor:])  # matches always: it may match nothing
+    return head + (tail.group(0) if tail else "")
 
 
-def describe(session, name: str) -> str | None:
+def describe(session: Session, name: str) -> str | None:
     """What `name` is: a definition's kind, type, location and value, or a procedure's
     arity and documentation; None when nothing has that name."""
     rt = session.rt
@@ -74,8 +73,9 @@ def describe(session, name: str) -> str | None:
     arity = getattr(value, "arity_text", None)
     if callable(arity):
         arity = arity()
-    if arity is None and isinstance(getattr(value, "arity", None), tuple):
-        lo, hi = value.arity
+    arities = getattr(value, "arity", None)
+    if arity is None and isinstance(arities, tuple):
+        lo, hi = arities
         arity = f"at least {lo}" if hi is None else f"exactly {lo}" if lo == hi else f"{lo} to {hi}"
     if arity is not None or callable(value):
         what = "primitive" if hasattr(value, "scheme_name") else "procedure"
@@ -103,7 +103,7 @@ def _type(d) -> str:
     )
 
 
-def inspect(session, code: str, cursor: int) -> dict:
+def inspect(session: Session, code: str, cursor: int) -> dict:
     """An inspect_reply for the name at the cursor."""
     name = word_at(code, cursor)
     text = describe(session, name) if name else None

@@ -12,8 +12,9 @@ from __future__ import annotations
 from ipykernel.kernelbase import Kernel
 
 from grl import GrlError
-from grl.kernel import commands, inspection
-from grl.kernel.session import Outcome, session_class, split_cell
+from grl.interactive import Quit, run_command
+from grl.kernel import inspection
+from grl.kernel.frontend import CellFrontend, Outcome, cell_session, split_cell
 
 VERSION = "0.1.0"
 
@@ -34,7 +35,8 @@ class GrlKernel(Kernel):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        self.grl = session_class()(write=self._say, write_error=self._warn, display=self._show)
+        self.frontend = CellFrontend(write=self._say, write_error=self._warn, display=self._show)
+        self.grl = cell_session(self.frontend)
 
     # --- output ----------------------------------------------------------------------
 
@@ -61,15 +63,13 @@ class GrlKernel(Kernel):
         allow_stdin: bool = False,
         **kwargs,
     ) -> dict:
-        from grl_repl.session import Quit
-
         s = self.grl
-        outcome = s.begin_cell()
+        outcome = self.frontend.begin_cell()
         payload: list[dict] = []
         try:
             for part in split_cell(code):
                 if part.command:
-                    commands.run(s, part.text[1:])
+                    run_command(s, part.text[1:])
                 else:  # blank lines first, so a location is the cell's own line
                     s.evaluate("\n" * part.first_line + part.text)
                 if outcome.errors:
@@ -83,7 +83,7 @@ class GrlKernel(Kernel):
                 GrlError(f"internal error in grl, please report: {type(e).__name__}: {e}")
             )
         finally:
-            s.end_cell()
+            self.frontend.end_cell()
         return self._reply(outcome, payload, silent)
 
     def _reply(self, outcome: Outcome, payload: list[dict], silent: bool) -> dict:

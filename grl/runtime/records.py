@@ -7,6 +7,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from grl.errors import GrlError
+from grl.source import Span
 
 if TYPE_CHECKING:
     from .runtime import Runtime
@@ -19,7 +20,7 @@ class Definition(NamedTuple):
     role: str
     type: str
     shape: tuple[Any, ...]
-    span: object
+    span: Span | None  # where it is defined (None: made by the host, not by source)
     default: object = None  # an input's default value (what it reads until fed)
 
 

@@ -11,7 +11,7 @@ from observe_helpers import EXAMPLES
 websockets = pytest.importorskip("websockets", reason="the test extra: pip install 'grl[test]'")
 from websockets.sync.client import connect  # noqa: E402
 
-from grl_repl.session import Session  # noqa: E402
+from grl.interactive import Session  # noqa: E402
 
 
 def test_a_watched_signal_and_a_redefinition_reach_the_viewer():

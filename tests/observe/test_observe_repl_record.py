@@ -7,7 +7,7 @@ import json
 
 from observe_helpers import EXAMPLES, read_mcap, values
 
-from grl_repl.session import Session
+from grl.interactive import Session
 
 
 def session(lines: list[str]) -> Session:
@@ -57,7 +57,7 @@ def test_record_mistakes_are_told(tmp_path):
         s.close()
     assert "error: not recording (,record FILE.mcap starts)" in lines
     assert f"error: already recording to {tmp_path / 'a.mcap'} (,record stop finishes it)" in lines
-    assert "usage: ,record FILE.mcap  or  ,record stop" in lines
+    assert "error: usage: ,record FILE.mcap  or  ,record stop" in lines
     assert f"recorded to {tmp_path / 'a.mcap'} until cycle 0" in lines
     assert lines[-1] == "not recording"
     assert not (tmp_path / "b.mcap").exists()

@@ -3,7 +3,7 @@ real pseudo-terminal, is in tests/conftest.py: the bridge tests use it too.)"""
 
 import pytest
 
-from grl_repl.session import Session
+from grl.interactive import Session
 
 
 @pytest.fixture

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from grl_repl.session import Session
+from grl.interactive import Session
 
 pytestmark = pytest.mark.slow
 

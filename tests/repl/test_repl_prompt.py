@@ -6,7 +6,7 @@ from prompt_toolkit.input import create_pipe_input
 from prompt_toolkit.output import DummyOutput
 
 from grl_repl.app import NameCompleter, history_path, interact, prompt_session
-from grl_repl.session import Session
+from grl.interactive import Session
 
 
 @pytest.fixture(autouse=True)
@@ -62,7 +62,7 @@ def test_completion_of_a_user_defined_name():
         session.handle("(define (my-long-name) 1)")
         got = [c.text for c in NameCompleter(session).get_completions(Document("(my-lo"), None)]
         assert got == ["my-long-name"]
-        got = [c.text for c in NameCompleter(session).get_completions(Document(",pl"), None)]
+        got = [c.text for c in NameCompleter(session).get_completions(Document(",pla"), None)]
         assert got == ["plans"]
     finally:
         session.close()

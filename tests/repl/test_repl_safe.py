@@ -8,7 +8,7 @@ import time
 import pexpect
 import pytest
 
-from grl_repl.session import Quit, Session
+from grl.interactive import Quit, Session
 
 
 def said(s: Session, text: str) -> str:
@@ -38,7 +38,7 @@ def test_a_bug_inside_a_command_does_not_end_the_session(session):
     assert "explode" in text and "error" in text  # a Python exception in a procedure
     session.rt.step = None  # a broken runtime: ,step now fails inside grl itself
     text = said(session, ",step")
-    assert text.startswith("internal error in grl, please report: TypeError")
+    assert text.startswith("error: internal error in grl, please report: TypeError")
     assert said(session, "(* 6 7)") == "42"
 
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from grl_repl.session import Quit, Session
+from grl.interactive import Quit, Session
 
 
 def said(s: Session, text: str) -> str:

@@ -1,17 +1,32 @@
-"""A REPL session without a terminal: a runtime, its control loop, and what each input does.
+"""An interactive session without a terminal: a runtime, its control loop, and what each
+input does. The REPL (repl/) and the Jupyter kernel (grl/kernel) are two front ends of it.
 
-`Session.handle(text)` evaluates one input (forms or a meta-command) and writes what
-the user should see through `write`; the prompt (repl/app.py) only reads lines.
+`Session.handle(text)` evaluates one input (forms or a meta-command) and hands what the
+user should see to its `Frontend`: lines of text, a result, an error, a rich display. The
+prompt only reads lines; the kernel only turns these into Jupyter's messages.
 """
 
 from __future__ import annotations
 
+import threading
+from collections import deque
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-from grl import GrlError, ProgramExit, RunError, Runtime, Signal
+from grl import GrlError, IncompleteInput, ProgramExit, RunError, Runtime, Signal
+from grl.interactive.changes import Before, ends_in_definition
+from grl.interactive.frontend import Frontend
+from grl.interactive.loop import ControlLoop
+from grl.interactive.shown import status
 from grl.reader import UNSPECIFIED, read_all, write_string
-from grl_repl.loop import ControlLoop
-from grl_repl.shown import toolbar_value
+
+if TYPE_CHECKING:
+    from grl.interactive.robot import RobotHost
+    from grl.observe import Observer
+    from grl.sim import Simulation, World
+
+VALUES_KEPT = 5000
+"""Cycles of traced values kept for `,plot` (the oldest are dropped)."""
 
 
 class Quit(Exception):
@@ -23,9 +38,12 @@ class Quit(Exception):
 
 
 class Session:
-    """One program being changed live: the runtime, the simulator if any, the loop."""
+    """One program being changed live: the runtime, the simulator if any, the loop.
 
-    source_name = "repl"  # inputs are the sources <repl-1>, <repl-2>, ...
+    `source_name` names the inputs (<repl-1>, <cell-2>, ...); `unit` is what a front end
+    calls one input in ,help ("input", "cell")."""
+
+    loop: ControlLoop  # made by _start, again at each reset
 
     def __init__(
         self,
@@ -37,27 +55,35 @@ class Session:
         foxglove: tuple[str, int] | None = None,
         robot: dict | None = None,
         record: str = "",
+        frontend: Frontend | None = None,
+        source_name: str = "repl",
+        unit: str = "input",
     ) -> None:
+        self.frontend = frontend if frontend is not None else Frontend(write)
+        self.write = self.frontend.write
+        self.source_name = source_name
+        self.unit = unit
         self.file = file
         self.record = record  # an MCAP file to record the session's cycles to, if asked for
         self.robot = robot  # the bridge's options: profile, connect, listen, namespace
         self.foxglove = foxglove  # (host, port) of a live Foxglove view, if asked for
-        self.observer = None  # the live view's Observer
-        self.recording = None  # the recording's Observer (--record, ,record FILE.mcap)
+        self.observer: Observer | None = None  # the live view's Observer
+        self.recording: Observer | None = None  # the recording's (--record, ,record FILE)
         self.world = world
         self.hz = hz
-        self.write = write
         self.inputs = 0
         self.last_error: GrlError | None = None
-        # the toolbar's error: the last one, until it is over (see _error)
+        # the toolbar's error: the last one, until it is over (see report)
         self.toolbar_error: GrlError | None = None
         self._error_of_cycle = False
         self.errors = 0  # inputs and cycles that failed, for a scripted session's status
         self.watched: list[str] = []
         self.traced: list[str] = []
         self._traced_last: list[str] = []
+        self.recorded: list[str] = []  # names kept in `values` besides the traced ones
+        self.values: deque[tuple[float, dict[str, object]]] = deque(maxlen=VALUES_KEPT)
+        self.after_cycle: list[Callable[[], None]] = []  # called (under the lock) per cycle
         self.results: list[object] = [UNSPECIFIED, UNSPECIFIED, UNSPECIFIED]
-        self.loop: ControlLoop | None = None
         self._callees: tuple[object, list[tuple[str, bool]]] = (None, [])
         self._toolbar = ""
         self._start(run)
@@ -67,26 +93,27 @@ class Session:
     def _start(self, run: bool) -> None:
         self.rt = Runtime(dt=1.0 / self.hz)
         self.rt.on_overrun(self._overran)
-        self.sim = None
+        self.sim: Simulation | None = None
+        self.host: RobotHost | None = None
         if self.file:
             try:
                 self.rt.load(self.file)
             except GrlError as e:
-                self._error(e)
-        self._world = None
+                self.report(e)
+        self._world: World | None = None
         if self.world:
             from grl.sim import load_world
 
             try:
                 self._world = load_world(self.world)
             except GrlError as e:
-                self._error(e)
-            self._attach(starting=True)
-        from grl_repl.robot import start as start_robot
+                self.report(e)
+            self.attach(starting=True)
+        from grl.interactive.robot import start as start_robot
 
-        self.host = start_robot(self.robot, self.hz, self.write, self._error)
+        self.host = start_robot(self.robot, self.hz, self.write, self.report)
         if self.host is not None:
-            self._attach(starting=True)
+            self.attach(starting=True)
         for name in ("*1", "*2", "*3", "*e"):
             self.rt.define(name, UNSPECIFIED if name != "*e" else False)
         if self.foxglove:
@@ -96,19 +123,40 @@ class Session:
             try:
                 self.start_recording(record)
             except GrlError as e:
-                self._error(e)
-        self.loop = ControlLoop(self.rt.lock, self._cycle, self._cycle_failed, self.hz)
+                self.report(e)
+        self.loop = ControlLoop(self.rt.lock, self.cycle, self._cycle_failed, self.hz)
         if run:
             self.loop.resume()
 
-    def _attach(self, starting: bool = False) -> None:
+    def reset(self) -> None:
+        """A fresh runtime (the file reloaded), the loop as it was: running or paused."""
+        running = self.loop.running
+        if self.recording is not None:  # a fresh runtime is another run: record it anew
+            self.stop_recording()
+        self.close()
+        self.last_error = self.toolbar_error = None
+        self.values.clear()
+        self._start(running)
+
+    def use_world(self, spec: str) -> None:
+        """Drive the simulated robot in the world `spec` (a name or a file) from now on."""
+        from grl.sim import load_world
+
+        world = load_world(spec)
+        with self.rt.lock:
+            self.world, self._world, self.sim = spec, world, None
+        self.values.clear()
+        self.attach(starting=True)
+
+    def attach(self, starting: bool = False) -> None:
         """Put the program on the simulated robot once it defines the output base
-        (or on a real one, through the bridge, once it defines a profile's output)."""
-        if getattr(self, "host", None) is not None:
+        (or on a real one, through the bridge, once it defines a profile's output).
+        Called after every input: an input or behavior defined since is fed too."""
+        if self.host is not None:
             try:
                 self.host.attach(self.rt, starting)
             except GrlError as e:
-                self._error(e)
+                self.report(e)
             return
         if self._world is None:
             return
@@ -135,23 +183,28 @@ class Session:
     def _resense(self) -> None:
         # an input or behavior defined at the prompt must be fed and counted too
         with self.rt.lock:
-            self.sim.relink()
+            if self.sim is not None:
+                self.sim.relink()
 
     def _observe(self) -> None:
         """Serve the live view: every cycle, redefinition and error goes to Foxglove."""
         from grl.observe import Observer, watch_simulation
 
         try:
-            self.observer = Observer(self.rt, serve=self.foxglove, host="grl repl")
+            self.observer = Observer(self.rt, serve=self.foxglove, host=self._host_name())
         except GrlError as e:
-            self._error(e)
+            self.report(e)
             return
         if self.sim is not None:
             watch_simulation(self.observer, self.sim)
-        self.write(f"foxglove: {self.observer.server.url}")
+        if self.observer.server is not None:
+            self.write(f"foxglove: {self.observer.server.url}")
 
-    def _observers(self) -> list:
+    def _observers(self) -> list[Observer]:
         return [o for o in (self.observer, self.recording) if o is not None]
+
+    def _host_name(self) -> str:
+        return "grl kernel" if self.source_name == "cell" else "grl repl"
 
     def start_recording(self, path: str) -> None:
         """Record every cycle from the next one to the MCAP file `path` (with the watched
@@ -160,14 +213,14 @@ class Session:
 
         if self.recording is not None:
             raise GrlError(
-                f"already recording to {self.recording.file.path} (,record stop finishes it)"
+                f"already recording to {self.recording_path()} (,record stop finishes it)"
             )
         with self.rt.lock:  # the loop publishes to what is here at its next cycle
             recording = Observer(
                 self.rt,
                 record=path,
                 program=self.file,
-                host="grl repl",
+                host=self._host_name(),
                 watch=[n for n in self.watched if n in self.rt.names()],
             )
             if self.sim is not None:
@@ -175,17 +228,26 @@ class Session:
             self.recording = recording
         self.write(f"recording to {path}")
 
+    def recording_path(self) -> str | None:
+        """The MCAP file the session is recording to, if any."""
+        file = self.recording.file if self.recording is not None else None
+        return file.path if file is not None else None
+
     def stop_recording(self) -> None:
         """Finish the recording (its end metadata written) and say how many cycles it has."""
         recording = self.recording
         if recording is None:
             raise GrlError("not recording (,record FILE.mcap starts)")
-        path = recording.file.path
+        path = self.recording_path()
         with self.rt.lock:
             self.recording = None
             cycles = self.rt.cycle
         recording.close()  # outside the lock: the writer finishes while the loop goes on
         self.write(f"recorded to {path} until cycle {cycles}")
+
+    def restart_trace(self) -> None:
+        """The next cycle prints every traced value, changed or not (the list changed)."""
+        self._traced_last = []
 
     def sync_watch(self) -> None:
         """The live view publishes the watched signals too (/grl/signals/NAME)."""
@@ -194,13 +256,14 @@ class Session:
                 o.unwatch()
                 o.watch(*[n for n in self.watched if n in self.rt.names()])
 
-    def _cycle(self) -> None:
+    def cycle(self) -> None:
+        """One cycle (the caller holds the runtime's lock): on the robot, the simulator or
+        the bare runtime, then the observers, the traced values and `after_cycle`."""
         # the loop's cycles are real time (an overrun is told); ,step's are not
-        loop = self.loop
-        hz = loop.hz if loop is not None and loop.running else None
+        hz = self.loop.hz if self.loop.running else None
         if hz != self.rt.hz:
             self.rt.real_time(hz)
-        if getattr(self, "host", None) is not None and self.host.step():
+        if self.host is not None and self.host.step():
             pass  # the bridge ran the cycle on the robot
         elif self.sim is not None:
             self.sim.step()
@@ -220,6 +283,48 @@ class Session:
             if shown != self._traced_last:  # only changes: a steady signal stays quiet
                 self._traced_last = shown
                 self.write(f"[cycle {self.rt.cycle - 1}] " + " ".join(shown))
+        names = list(dict.fromkeys([*self.traced, *self.recorded]))
+        if names:
+            row = {}
+            for name in names:
+                try:
+                    row[name] = self.rt.value(name)
+                except GrlError:
+                    pass
+            self.values.append((self.rt.time, row))
+        for hook in list(self.after_cycle):
+            hook()
+
+    def run_cycles(self, n: int | None = None, done: threading.Event | None = None) -> int:
+        """Run `n` cycles (or until `done` is set) in a worker thread, the loop paused;
+        Ctrl-C (which only reaches the main thread) then stops them between cycles, never
+        in the middle of one's commit, and is raised again. Returns the cycles run."""
+        stop = done if done is not None else threading.Event()
+        failure: list[BaseException] = []
+        ran = [0]
+
+        def work() -> None:
+            try:
+                with self.rt.lock:
+                    while not stop.is_set() and (n is None or ran[0] < n):
+                        self.cycle()
+                        ran[0] += 1
+            except BaseException as e:  # raised again by the calling thread below
+                failure.append(e)
+                stop.set()
+
+        worker = threading.Thread(target=work, name="grl-step", daemon=True)
+        worker.start()
+        try:
+            while worker.is_alive():
+                worker.join(0.05)
+        except KeyboardInterrupt:
+            stop.set()
+            worker.join()
+            raise
+        if failure:
+            raise failure[0]
+        return ran[0]
 
     def _overran(self, overrun: object) -> None:
         """A cycle took longer than the loop's period (told once per program and rate)."""
@@ -228,11 +333,11 @@ class Session:
             o.log(str(overrun), "warning")
 
     def _cycle_failed(self, e: GrlError) -> None:
-        self._error(e, cycle=True)
+        self.report(e, cycle=True)
         self.write("the control loop is paused (,resume continues)")
 
-    def _error(self, e: GrlError, cycle: bool = False) -> None:
-        """Report `e` (once: above the prompt, to the live view, as *e, in the toolbar).
+    def report(self, e: GrlError, cycle: bool = False) -> None:
+        """Report `e` once: to the front end, the live view, as *e, in the toolbar.
 
         The toolbar shows it until it is over: a cycle's error (`cycle`, or any RunError,
         as ,step raises them) until a later cycle runs, an input's until an input is
@@ -243,7 +348,7 @@ class Session:
         self.last_error = self.toolbar_error = e
         self._error_of_cycle = cycle or isinstance(e, RunError)
         self.rt.define("*e", e)
-        self.write(e.format())
+        self.frontend.error(e)
 
     def _accepted(self) -> None:
         """An input went through without an error: an input's error is over."""
@@ -251,9 +356,8 @@ class Session:
             self.toolbar_error = None
 
     def close(self) -> None:
-        if self.loop is not None:
-            self.loop.close()
-        if getattr(self, "host", None) is not None:
+        self.loop.close()
+        if self.host is not None:
             self.host.close()  # the robot's zero command
             self.host = None
         for o in self._observers():
@@ -270,7 +374,7 @@ class Session:
         errors = self.errors
         try:
             if stripped.startswith(","):
-                from grl_repl.commands import run_command
+                from grl.interactive.commands import run_command
 
                 run_command(self, stripped[1:])
             else:
@@ -282,38 +386,42 @@ class Session:
         except ProgramExit as e:  # (exit) from a meta-command's evaluation
             raise Quit(e.status) from None
         except Exception as e:  # a bug of grl's must not end the session
-            self.write(f"internal error in grl, please report: {type(e).__name__}: {e}")
+            self.report(GrlError(f"internal error in grl, please report: {type(e).__name__}: {e}"))
+
+    def load(self, path: str) -> None:
+        """Evaluate the file `path` as one transaction, saying what it redefined."""
+        before = Before(self.rt, self._plans())
+        self.rt.load(path)
+        self._changed(before)
+        self.write(f"loaded {path}")
+
+    def _changed(self, before: Before) -> None:
+        """Say what an accepted input changed, and drive the robot with what it defined."""
+        changes = before.changes(self.rt, self._plans())
+        if changes:
+            self.write("; ".join(changes))
+            for o in self._observers():
+                o.log("; ".join(changes))
+        self.attach()
+
+    def _plans(self) -> list[str]:
+        return [name for name, is_plan in self.callees() if is_plan]
 
     def evaluate(self, text: str) -> object:
         # The evaluation runs without the runtime's lock (Runtime takes it only to
         # install the result), so the control loop keeps its rate meanwhile.
         self.inputs += 1
         source = f"<{self.source_name}-{self.inputs}>"
-        before = self._definitions()
-        with self.rt.lock:
-            plans = self._plan_states()
+        before = Before(self.rt, self._plans())
         try:
             value = self.rt.eval(text, source=source)
         except ProgramExit as e:
             raise Quit(e.status) from None
         except GrlError as e:
-            self._error(e)
+            self.report(e)
             return UNSPECIFIED
-        changes = self._changes(before)
-        with self.rt.lock:
-            changes += [
-                f"{name} restarted"
-                for name, state in self._plan_states().items()
-                if name in plans
-                and state.endswith("starting at its entry")
-                and not plans[name].endswith("starting at its entry")
-            ]
-        if changes:
-            self.write("; ".join(changes))
-            for o in self._observers():
-                o.log("; ".join(changes))
-        self._attach()
-        if value is not UNSPECIFIED and value is not None and not _ends_in_definition(text):
+        self._changed(before)
+        if value is not UNSPECIFIED and value is not None and not ends_in_definition(text):
             self.results = [value, *self.results[:2]]
             for name, v in zip(("*1", "*2", "*3"), self.results):
                 self.rt.define(name, v)
@@ -322,7 +430,11 @@ class Session:
 
     def show_result(self, value: object) -> None:
         """Say what an input evaluated to (a notebook shows it as the cell's result)."""
-        self.write(self.show_value(value))
+        self.frontend.result(self.show_value(value))
+
+    def display(self, data: dict[str, str]) -> None:
+        """A rich output ({MIME type: data}): a table, a picture, SVG."""
+        self.frontend.display(data)
 
     def show_value(self, value: object) -> str:
         """A value as the REPL prints it; a named signal with its last-cycle value."""
@@ -332,43 +444,17 @@ class Session:
                 with self.rt.lock:
                     now = self.rt.value(value.name)
             except GrlError as e:
-                return f"{text} ({e.sentence() if hasattr(e, 'sentence') else e})"
+                return f"{text} ({e.sentence()})"
             return f"{text} = {write_string(now)}"
         return text
 
-    def _plan_states(self) -> dict[str, str]:
-        """Each running plan's state description."""
-        out = {}
-        for name, is_plan in self.callees():
-            try:
-                if is_plan and self.rt.running(name):
-                    out[name] = self.rt.plan_state(name)
-            except GrlError:
-                pass
-        return out
-
-    def _definitions(self) -> dict[str, object]:
-        """The program's definitions and the Scheme globals, to tell what an input
-        redefined: a signal by name, a procedure by identity."""
-        signals = {d.name for d in self.rt.definitions()}
-        defs: dict[str, object] = {f"signal {n}": True for n in signals}
-        for n in self.rt.global_names():
-            if n in signals or n.startswith("*"):
-                continue
-            try:
-                defs[n] = self.rt.lookup(n)
-            except GrlError:
-                pass
-        return defs
-
-    def _changes(self, before: dict[str, object]) -> list[str]:
-        """`redefined NAME` for each definition the last input changed that was there
-        before it (a new name is not news)."""
-        out = [f"redefined {n}" for n in self.rt.changed if f"signal {n}" in before]
-        for key, value in self._definitions().items():
-            if not key.startswith("signal ") and key in before and before[key] is not value:
-                out.append(f"redefined {key}")
-        return out
+    def value_text(self, name: str) -> str:
+        """A signal's value in the last cycle as Scheme writes it, or why it has none."""
+        try:
+            with self.rt.lock:
+                return write_string(self.rt.value(name))
+        except GrlError as e:
+            return f"({e.sentence()})"
 
     # --- reading the state -------------------------------------------------------------
 
@@ -389,19 +475,7 @@ class Session:
         if not self.rt.lock.acquire(timeout=0.05):
             return self._toolbar
         try:
-            loop = self.loop
-            state = f"{loop.rate:.0f}/{loop.hz:g} Hz" if loop.running else "paused"
-            parts = [state, f"cycle {self.rt.cycle}"]
-            running = [n for n, _ in self.callees() if self.rt.running(n)]
-            parts.append("running: " + (" ".join(running) if running else "-"))
-            for name in self.watched:
-                try:
-                    v = toolbar_value(self.rt.value(name))
-                except GrlError:
-                    v = "?"
-                parts.append(f"{name}={v}")
-            if self.toolbar_error is not None:
-                parts.append("error: " + _one_line(self.toolbar_error)[:60])
+            parts = status(self)
             self._toolbar = " " + " | ".join(parts)
         except GrlError:
             pass
@@ -415,28 +489,18 @@ class Session:
 
     def is_complete(self, text: str) -> bool:
         """Whether `text` can be evaluated now (a meta-command or balanced forms)."""
-        from grl import IncompleteInput
+        return text.strip().startswith(",") or complete(text)
 
-        if text.strip().startswith(",") or not text.strip():
-            return True
-        try:
-            read_all(text, "<repl>")
-        except IncompleteInput:
-            return False
-        except GrlError:
-            return True  # evaluating it reports the syntax error
+
+def complete(text: str) -> bool:
+    """Whether the forms of `text` are complete (a syntax error is: evaluating it says
+    where), so a front end knows whether to read another line."""
+    if not text.strip():
         return True
-
-
-def _ends_in_definition(text: str) -> bool:
-    """Whether the last form is a definition (whose value, a signal, is not news)."""
     try:
-        forms = read_all(text, "<repl>")
-    except GrlError:
+        read_all(text, "<input>")
+    except IncompleteInput:
         return False
-    head = getattr(forms[-1], "car", None) if forms else None
-    return getattr(head, "name", "").startswith("define")
-
-
-def _one_line(e: GrlError) -> str:
-    return e.format().splitlines()[0] if e.format() else str(e)
+    except GrlError:
+        return True
+    return True
