@@ -136,9 +136,25 @@ TRANSCENDENTAL = [
     ("(sqrt -4)", "+2i"),  # exact
     ("(sqrt -1/4)", "+1/2i"),
     ("(sqrt -2)", "0.0+1.4142135623730951i"),
+    # a negative exact real beyond the floats' range has the root (sqrt 2e400) has
+    # (+inf.0i and 0.0i before)
+    ("(sqrt (* -2 (expt 10 400)))", "0.0+1.414213562373095e200i"),
+    ("(sqrt (/ -2 (expt 10 400)))", "0.0+1.414213562373095e-200i"),
     ("(sqrt -4.0)", "0.0+2.0i"),
     ("(sqrt -3-4i)", "1-2i"),  # an exact root of an exact complex number
     ("(sqrt 3+4i)", "2+i"),
+    # exact roots of exact complex numbers with parts beyond the floats' precision or range
+    # (an inexact root, or an OverflowError from a float division, before)
+    (
+        "(equal? (sqrt (make-rectangular (* 3 (expt 10 200)) (* 4 (expt 10 200))))"
+        " (make-rectangular (* 2 (expt 10 100)) (expt 10 100)))",
+        "#t",
+    ),
+    (
+        "(equal? (sqrt (make-rectangular (* -3 (expt 10 400)) (* -4 (expt 10 400))))"
+        " (make-rectangular (expt 10 200) (* -2 (expt 10 200))))",
+        "#t",
+    ),
     ("(sqrt +2i)", "1+i"),
     ("(sqrt +i)", "0.7071067811865476+0.7071067811865475i"),
     ("(sqrt -1.0-0.0i)", "0.0+1.0i"),  # R7RS: never a negative imaginary part on the cut

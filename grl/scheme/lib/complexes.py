@@ -17,11 +17,13 @@ import math
 from fractions import Fraction
 
 from grl.reader.exact_complex import ExactComplex, rectangular
+from grl.reader.numbers import Number, Real
 from grl.reader.numbers import make_polar as _make_polar
 from grl.reader.numbers import make_rectangular as _make_rectangular
 from grl.scheme.lib.numbers import (
     exact_sqrt,
     inexact_number,
+    inexact_sqrt,
     number,
     real,
     to_float,
@@ -29,10 +31,10 @@ from grl.scheme.lib.numbers import (
 from grl.scheme.primitives import fail, primitive
 
 
-def as_complex(x: object) -> complex:
+def as_complex(x: Number) -> complex:
     """A number as an inexact complex number."""
     z = inexact_number(x)
-    return z if type(z) is complex else complex(z, 0.0)  # type: ignore[arg-type]
+    return z if isinstance(z, complex) else complex(z, 0.0)
 
 
 def _undefined(proc: str, x: object) -> Exception:
@@ -55,43 +57,47 @@ def make_polar(magnitude: object, angle: object) -> object:
 
 
 @primitive("real-part", 1)
-def real_part(z: object) -> object:
-    t = type(number("real-part", z))
-    if t is ExactComplex:
-        return z.re  # type: ignore[union-attr]
-    return z.real if t is complex else z  # type: ignore[union-attr]
+def real_part(z: object) -> Real:
+    return _real_part(number("real-part", z))
+
+
+def _real_part(z: Number) -> Real:
+    # number() gives one of its five types exactly, so isinstance is a type test here
+    if isinstance(z, ExactComplex):
+        return z.re
+    return z.real if isinstance(z, complex) else z
 
 
 @primitive("imag-part", 1)
-def imag_part(z: object) -> object:
-    t = type(number("imag-part", z))
-    if t is ExactComplex:
-        return z.im  # type: ignore[union-attr]
-    return z.imag if t is complex else 0  # type: ignore[union-attr]
+def imag_part(z: object) -> Real:
+    w = number("imag-part", z)
+    if isinstance(w, ExactComplex):
+        return w.im
+    return w.imag if isinstance(w, complex) else 0
 
 
 @primitive("magnitude", 1)
 def magnitude(z: object) -> object:
-    t = type(number("magnitude", z))
-    if t is ExactComplex:
-        root = exact_sqrt(z.re * z.re + z.im * z.im)  # type: ignore[union-attr]
+    w = number("magnitude", z)
+    if isinstance(w, ExactComplex):
+        root = exact_sqrt(w.re * w.re + w.im * w.im)
         if root is not None:
             return root
-        return math.hypot(to_float(z.re), to_float(z.im))  # type: ignore[union-attr]
-    if t is complex:
-        return math.hypot(z.real, z.imag)  # type: ignore[union-attr]
-    return abs(z)  # type: ignore[arg-type]
+        return math.hypot(to_float(w.re), to_float(w.im))
+    if isinstance(w, complex):
+        return math.hypot(w.real, w.imag)
+    return abs(w)
 
 
 @primitive("angle", 1)
-def angle(z: object) -> object:
-    t = type(number("angle", z))
-    if t is int or t is Fraction:
-        return 0 if z >= 0 else math.pi  # type: ignore[operator]
-    if t is float:
-        return math.atan2(0.0, z)  # type: ignore[arg-type]
-    w = as_complex(z)
-    return math.atan2(w.imag, w.real)
+def angle(z: object) -> Real:
+    w = number("angle", z)
+    if isinstance(w, (int, Fraction)):
+        return 0 if w >= 0 else math.pi
+    if isinstance(w, float):
+        return math.atan2(0.0, w)
+    v = as_complex(w)
+    return math.atan2(v.imag, v.real)
 
 
 # --- roots, exponentials, logarithms ---------------------------------------------------------
@@ -103,26 +109,27 @@ def _on_cut(z: complex) -> complex:
     return complex(z.real, 0.0) if z.imag == 0 else z
 
 
-def complex_sqrt(x: object) -> object:
+def complex_sqrt(x: Number) -> Number:
     """The principal square root of a complex number or a negative real; exact when
     an exact argument has an exact root (`(sqrt -4)` is +2i, `(sqrt -3-4i)` 1-2i)."""
-    t = type(x)
-    if t is int or t is Fraction:  # a negative exact real
-        root = exact_sqrt(-x)  # type: ignore[operator]
+    # x is one of the number types exactly, so isinstance is a type test here
+    if isinstance(x, (int, Fraction)):  # a negative exact real
+        root = exact_sqrt(-x)
         if root is not None:
             return rectangular(0, root)
-        return complex(0.0, math.sqrt(to_float(-x)))  # type: ignore[operator]
-    if t is ExactComplex:
-        a, b = x.re, x.im  # type: ignore[union-attr]
+        return complex(0.0, inexact_sqrt(Fraction(-x)))
+    if isinstance(x, ExactComplex):
+        a, b = x.re, x.im
         m = exact_sqrt(a * a + b * b)
         if m is not None:
-            re, im = exact_sqrt((m + a) / 2), exact_sqrt((m - a) / 2)
+            # Fraction(n, 2), not n / 2: a float there loses the exactness of large parts
+            re, im = exact_sqrt(Fraction(m + a, 2)), exact_sqrt(Fraction(m - a, 2))
             if re is not None and im is not None:
                 return rectangular(re, im if b > 0 else -im)
     return cmath.sqrt(_on_cut(as_complex(x)))
 
 
-def complex_log(x: object) -> complex:
+def complex_log(x: Number) -> complex:
     """The natural logarithm of a complex number or a negative real."""
     z = as_complex(x)
     if z == 0:
@@ -130,7 +137,7 @@ def complex_log(x: object) -> complex:
     return cmath.log(_on_cut(z))
 
 
-def complex_exp(x: object) -> complex:
+def complex_exp(x: Number) -> complex:
     z = as_complex(x)
     try:
         return cmath.exp(z)
@@ -141,17 +148,17 @@ def complex_exp(x: object) -> complex:
         )
 
 
-def complex_expt(base: object, power: object) -> object:
+def complex_expt(base: Number, power: Number) -> object:
     """base^power when either is complex or the result is (a negative base to a
     non-integral power): exact for an exact complex base and an exact integer power,
     and for an exact negative base to a power n/2 whose root is exact."""
     if type(power) is int:
         if base == 0 and power < 0:
             raise fail("expt: division by zero")
-        return base**power  # type: ignore[operator]
+        return base**power
     if base == 0:  # R7RS: 0^0 is 1, 0^z is 0 when z's real part is positive
         exact = type(base) is not complex and type(power) is not complex
-        if power == 0 or real_part(power) > 0:  # type: ignore[operator]
+        if power == 0 or _real_part(power) > 0:
             value = 1 if power == 0 else 0
             return value if exact and type(base) is not float else float(value)
         from grl.reader.printer import write_string
@@ -167,15 +174,15 @@ def complex_expt(base: object, power: object) -> object:
 # --- trigonometry -------------------------------------------------------------------------
 
 
-def complex_sin(x: object) -> complex:
+def complex_sin(x: Number) -> complex:
     return cmath.sin(as_complex(x))
 
 
-def complex_cos(x: object) -> complex:
+def complex_cos(x: Number) -> complex:
     return cmath.cos(as_complex(x))
 
 
-def complex_tan(x: object) -> complex:
+def complex_tan(x: Number) -> complex:
     return cmath.tan(as_complex(x))
 
 
@@ -187,15 +194,15 @@ def _real_axis_side(z: complex) -> complex:
     return z
 
 
-def complex_asin(x: object) -> complex:
+def complex_asin(x: Number) -> complex:
     return cmath.asin(_real_axis_side(as_complex(x)))
 
 
-def complex_acos(x: object) -> complex:
+def complex_acos(x: Number) -> complex:
     return cmath.acos(_real_axis_side(as_complex(x)))
 
 
-def complex_atan(x: object) -> complex:
+def complex_atan(x: Number) -> complex:
     z = as_complex(x)
     if z.real == 0 and abs(z.imag) > 1:  # the cut along the imaginary axis
         z = complex(0.0 if z.imag > 0 else -0.0, z.imag)

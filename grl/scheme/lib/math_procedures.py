@@ -14,14 +14,19 @@ import math
 from collections.abc import Callable
 from fractions import Fraction
 
+from grl.reader.numbers import Number
 from grl.scheme.lib import complexes
 from grl.scheme.lib.args import exact_nonneg
 from grl.scheme.lib.numbers import (
     COMPLEX_TYPES,
     REAL_TYPES,
+    as_real,
+    as_reals,
     complex_div,
     exact_sqrt,
     float_div,
+    inexact_number,
+    inexact_sqrt,
     integer_value,
     iroot,
     norm,
@@ -29,7 +34,7 @@ from grl.scheme.lib.numbers import (
     real,
     to_float,
 )
-from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
+from grl.scheme.primitives import Lifting, fail, primitive, runtime_primitive, wrong_type
 
 _MAX_EXACT_BITS = 1 << 26  # refuse to build exact powers larger than this (8 MB)
 
@@ -40,10 +45,10 @@ def _values(*xs: object) -> object:
     return values(*xs)
 
 
-def _real_at_run_time(prim: Callable) -> None:
+def _real_at_run_time(prim: Lifting) -> None:
     """Make the run-time `compute` of `prim` refuse complex results (SPEC §5)."""
-    compute = prim.compute  # type: ignore[attr-defined]
-    name = prim.scheme_name  # type: ignore[attr-defined]
+    compute = prim.compute
+    name = prim.scheme_name
 
     def real_valued(*args: object) -> object:
         result = compute(*args)
@@ -58,7 +63,7 @@ def _real_at_run_time(prim: Callable) -> None:
         return result
 
     real_valued.__name__ = f"{compute.__name__}_real"
-    prim.compute = real_valued  # type: ignore[attr-defined]
+    prim.compute = real_valued
 
 
 # --- integer division -------------------------------------------------------------------
@@ -155,9 +160,10 @@ def lcm(*args: object) -> int | float:
 
 
 def _rational(proc: str, x: object) -> tuple[Fraction, bool]:
-    t = type(x)
-    if t is int or t is Fraction or (t is float and math.isfinite(x)):  # type: ignore[arg-type]
-        return Fraction(x), t is float  # type: ignore[arg-type]
+    if type(x) is int or type(x) is Fraction:
+        return Fraction(x), False
+    if type(x) is float and math.isfinite(x):
+        return Fraction(x), True
     raise wrong_type(proc, "a rational number", x)
 
 
@@ -176,19 +182,18 @@ def denominator(x: object) -> int | float:
 # --- rounding ---------------------------------------------------------------------------
 
 
-def _rounding(proc: str, to_int: Callable[[object], int]) -> Callable:
+def _rounding(proc: str, to_int: Callable[[Fraction | float], int]) -> Lifting:
     def rounded(x: object) -> object:
-        t = type(x)
-        if t is int:
+        if type(x) is int:
             return x
-        if t is Fraction:
+        if type(x) is Fraction:
             return to_int(x)  # exact stays exact
-        if t is float:
-            if not math.isfinite(x):  # type: ignore[arg-type]
+        if type(x) is float:
+            if not math.isfinite(x):
                 return x
             y = float(to_int(x))
-            return y if y != 0 else math.copysign(0.0, x)  # type: ignore[arg-type]
-        raise wrong_type(proc, "a real number" if t in COMPLEX_TYPES else "a number", x)
+            return y if y != 0 else math.copysign(0.0, x)
+        raise wrong_type(proc, "a real number" if type(x) in COMPLEX_TYPES else "a number", x)
 
     rounded.__name__ = f"num_{proc}"
     return runtime_primitive(proc, 1)(rounded)
@@ -203,9 +208,9 @@ num_round = _rounding("round", round)  # Python's round is round-half-to-even, a
 @primitive("rationalize", 2)
 def rationalize(x: object, y: object) -> object:
     """The simplest rational within `y` of `x`."""
-    x, y = real("rationalize", x, 1), real("rationalize", y, 2)
-    if type(x) is float or type(y) is float:
-        fx, fy = to_float(x), to_float(y)
+    rx, ry = real("rationalize", x, 1), real("rationalize", y, 2)
+    if type(rx) is float or type(ry) is float:
+        fx, fy = to_float(rx), to_float(ry)
         if math.isnan(fx) or math.isnan(fy):
             return math.nan
         if math.isinf(fy):
@@ -215,7 +220,8 @@ def rationalize(x: object, y: object) -> object:
         return to_float(
             _simplest(Fraction(fx) - abs(Fraction(fy)), Fraction(fx) + abs(Fraction(fy)))
         )
-    return norm(_simplest(Fraction(x) - abs(y), Fraction(x) + abs(y)))
+    qx, qy = Fraction(rx), abs(Fraction(ry))  # exact: neither is a float
+    return norm(_simplest(qx - qy, qx + qy))
 
 
 def _simplest(lo: Fraction, hi: Fraction) -> Fraction:
@@ -251,23 +257,19 @@ def _simplest_positive(lo: Fraction, hi: Fraction) -> Fraction:
 @runtime_primitive("sqrt", 1)
 def sqrt(x: object) -> object:
     """An exact root for exact perfect squares (also of rationals), else inexact."""
-    t = type(x)
-    if t is float:
-        if x >= 0:  # type: ignore[operator]
-            return math.sqrt(x)  # type: ignore[arg-type]
-        return math.nan if x != x else complex(0.0, math.sqrt(-x))  # type: ignore[operator]
-    if t is not int and t is not Fraction:
+    if type(x) is float:
+        if x >= 0:
+            return math.sqrt(x)
+        return math.nan if x != x else complex(0.0, math.sqrt(-x))
+    if type(x) is not int and type(x) is not Fraction:
         return complexes.complex_sqrt(number("sqrt", x))
-    if x < 0:  # type: ignore[operator]
+    q = Fraction(x)
+    if q < 0:
         return complexes.complex_sqrt(x)  # (sqrt -4) is exactly +2i
-    root = exact_sqrt(x)  # type: ignore[arg-type]
+    root = exact_sqrt(q)
     if root is not None:
         return root
-    q = Fraction(x)  # type: ignore[arg-type]
-    f = to_float(q)
-    if f == 0 or math.isinf(f):  # beyond float range: root of the parts
-        return float_div(to_float(math.isqrt(q.numerator)), to_float(math.isqrt(q.denominator)))
-    return math.sqrt(f)
+    return inexact_sqrt(q)
 
 
 @primitive("exact-integer-sqrt", 1)
@@ -278,7 +280,8 @@ def exact_integer_sqrt(k: object) -> object:
 
 
 def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
-    if type(power) is Fraction:
+    # both exactly int or Fraction (expt tested their types), so isinstance is a type test
+    if isinstance(power, Fraction):
         if base == 0:
             return 0
         if base < 0:
@@ -288,14 +291,16 @@ def _exact_expt(base: int | Fraction, power: int | Fraction) -> object:
         d = iroot(q.denominator, power.denominator)
         if n is None or d is None:
             return None  # not exact: the caller computes a float
-        base, power = norm(Fraction(n, d)), power.numerator
-    if base == 0 and power < 0:
+        base, exponent = norm(Fraction(n, d)), power.numerator
+    else:
+        exponent = power
+    if base == 0 and exponent < 0:
         raise fail("expt: division by zero")
     q = Fraction(base)
     size = max(q.numerator.bit_length(), q.denominator.bit_length())
-    if abs(q) != 1 and abs(power) * size > _MAX_EXACT_BITS:
-        raise fail(f"expt: the exact result would be too large ({abs(power) * size} bits)")
-    return norm(q**power) if power < 0 or type(base) is Fraction else base**power
+    if abs(q) != 1 and abs(exponent) * size > _MAX_EXACT_BITS:
+        raise fail(f"expt: the exact result would be too large ({abs(exponent) * size} bits)")
+    return norm(q**exponent) if exponent < 0 or type(base) is Fraction else base**exponent
 
 
 @runtime_primitive("expt", 2)
@@ -304,11 +309,12 @@ def expt(base: object, power: object) -> object:
     # not slow the common case
     if type(base) not in REAL_TYPES or type(power) not in REAL_TYPES:
         return complexes.complex_expt(number("expt", base, 1), number("expt", power, 2))
-    if type(base) is not float and type(power) is not float:
-        result = _exact_expt(base, power)  # type: ignore[arg-type]
+    rb, rp = as_reals((base, power))
+    if not isinstance(rb, float) and not isinstance(rp, float):  # type tests: exact types
+        result = _exact_expt(rb, rp)
         if result is not None:
             return result
-    b, p = to_float(base), to_float(power)
+    b, p = to_float(rb), to_float(rp)
     if b < 0 and math.isfinite(p) and not p.is_integer():
         return complexes.complex_expt(b, p)
     try:
@@ -328,7 +334,7 @@ def exp(x: object) -> float | complex:
     if type(x) not in REAL_TYPES:
         return complexes.complex_exp(number("exp", x))
     try:
-        return math.exp(to_float(x))  # type: ignore[arg-type]
+        return math.exp(to_float(as_real(x)))
     except OverflowError:
         return math.inf
 
@@ -336,13 +342,14 @@ def exp(x: object) -> float | complex:
 def _log(x: object, position: int | None = None) -> float | complex:
     if type(x) not in REAL_TYPES:
         return complexes.complex_log(number("log", x, position))
-    if x < 0:  # type: ignore[operator]
-        return complexes.complex_log(x)
-    if x == 0:
+    r = as_real(x)
+    if r < 0:
+        return complexes.complex_log(r)
+    if r == 0:
         return -math.inf
-    if type(x) is Fraction:  # tiny or huge rationals would not survive float()
-        return math.log(x.numerator) - math.log(x.denominator)
-    return math.log(x)  # type: ignore[arg-type]  # ints of any size are fine
+    if type(r) is Fraction:  # tiny or huge rationals would not survive float()
+        return math.log(r.numerator) - math.log(r.denominator)
+    return math.log(r)  # ints of any size are fine
 
 
 @runtime_primitive("log", 1, 2)
@@ -350,20 +357,21 @@ def log(x: object, base: object = None) -> float | complex:
     if base is None:
         return _log(x)
     if type(x) not in REAL_TYPES or type(base) not in REAL_TYPES:
-        return complex_div(_log(x, 1), _log(base, 2))
-    if type(x) is not Fraction and x > 0 and base in (2, 10):  # exact for powers of 2, 10
-        return math.log2(x) if base == 2 else math.log10(x)  # type: ignore[arg-type]
-    lx, lb = _log(x, 1), _log(base, 2)
-    if type(lx) is complex or type(lb) is complex:
-        return complex_div(lx, lb)
-    return float_div(lx, lb)  # type: ignore[arg-type]
+        return inexact_number(complex_div(_log(x, 1), _log(base, 2)))
+    r = as_real(x)
+    if type(r) is not Fraction and r > 0 and base in (2, 10):  # exact for powers of 2, 10
+        return math.log2(r) if base == 2 else math.log10(r)
+    lx, lb = _log(r, 1), _log(base, 2)
+    if isinstance(lx, complex) or isinstance(lb, complex):
+        return inexact_number(complex_div(lx, lb))
+    return float_div(lx, lb)
 
 
-def _periodic(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]) -> Callable:
+def _periodic(proc: str, f: Callable[[float], float], cf: Callable[[Number], complex]) -> Lifting:
     def fn(x: object) -> float | complex:
         if type(x) not in REAL_TYPES:
             return cf(number(proc, x))
-        v = to_float(x)  # type: ignore[arg-type]
+        v = to_float(as_real(x))
         return f(v) if math.isfinite(v) else math.nan
 
     fn.__name__ = f"num_{proc}"
@@ -375,11 +383,13 @@ num_cos = _periodic("cos", math.cos, complexes.complex_cos)
 num_tan = _periodic("tan", math.tan, complexes.complex_tan)
 
 
-def _inverse(proc: str, f: Callable[[float], float], cf: Callable[[object], complex]) -> Callable:
+def _inverse(
+    proc: str, f: Callable[[float], float], cf: Callable[[Number], float | complex]
+) -> Lifting:
     def fn(x: object) -> float | complex:
         if type(x) not in REAL_TYPES:
             return cf(number(proc, x))
-        v = to_float(x)  # type: ignore[arg-type]
+        v = to_float(as_real(x))
         if abs(v) > 1:
             return cf(v)
         return f(v)
@@ -397,7 +407,7 @@ def atan(y: object, x: object = None) -> float | complex:
     if x is None:
         if type(y) not in REAL_TYPES:
             return complexes.complex_atan(number("atan", y))
-        return math.atan(to_float(y))  # type: ignore[arg-type]
+        return math.atan(to_float(as_real(y)))
     return math.atan2(to_float(real("atan", y, 1)), to_float(real("atan", x, 2)))
 
 

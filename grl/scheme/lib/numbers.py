@@ -19,11 +19,13 @@ import functools
 import itertools
 import math
 import operator
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from fractions import Fraction
+from typing import cast
 
 from grl.reader.datum import MString
 from grl.reader.exact_complex import ExactComplex, rectangular
+from grl.reader.numbers import Number, Real
 from grl.scheme.lib.args import string_arg
 from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
 
@@ -60,21 +62,23 @@ def not_real(proc: str, x: object, position: int | None = None) -> Exception:
     return wrong_type(proc, what, x, position)
 
 
-def real(proc: str, x: object, position: int | None = None) -> int | Fraction | float:
+def real(proc: str, x: object, position: int | None = None) -> Real:
     """`x`, which must be a real number."""
-    if type(x) not in REAL_TYPES:
-        raise not_real(proc, x, position)
-    return x  # type: ignore[return-value]
+    if type(x) is int or type(x) is float or type(x) is Fraction:
+        return x
+    raise not_real(proc, x, position)
 
 
-def number(proc: str, x: object, position: int | None = None) -> object:
+def number(proc: str, x: object, position: int | None = None) -> Number:
     """`x`, which must be a number (complex numbers too)."""
-    if type(x) not in NUMBER_TYPES:
-        raise wrong_type(proc, "a number", x, position)
-    return x
+    if type(x) is int or type(x) is float or type(x) is Fraction:
+        return x
+    if type(x) is complex or type(x) is ExactComplex:
+        return x
+    raise wrong_type(proc, "a number", x, position)
 
 
-def check_reals(proc: str, args: tuple) -> bool:
+def check_reals(proc: str, args: tuple[object, ...]) -> bool:
     """Check that every argument is a real number; True if any is inexact."""
     inexact = False
     for i, x in enumerate(args, 1):
@@ -86,7 +90,7 @@ def check_reals(proc: str, args: tuple) -> bool:
     return inexact
 
 
-def check_numbers(proc: str, args: tuple) -> bool | None:
+def check_numbers(proc: str, args: tuple[object, ...]) -> bool | None:
     """Check that every argument is a number. True: all are real and one is inexact;
     False: all are exact reals; None: one is complex. (The tests on real arguments
     are check_reals' own: complex numbers cost the real cases nothing.)"""
@@ -103,24 +107,45 @@ def check_numbers(proc: str, args: tuple) -> bool | None:
     return inexact
 
 
-def inexact_number(x: object) -> float | complex:
+def as_real(x: object) -> Real:
+    """`x`, whose type the caller has found in REAL_TYPES (one set lookup, where `real`
+    makes up to three type tests)."""
+    return cast(Real, x)
+
+
+def as_reals(args: tuple[object, ...]) -> tuple[Real, ...]:
+    """`args`, each of which `check_reals` (or `check_numbers`, answering True or False)
+    has found to be a real number."""
+    return cast(tuple[Real, ...], args)
+
+
+def as_rationals(args: tuple[object, ...]) -> tuple[int | Fraction, ...]:
+    """`args`, each of which `check_numbers` (answering False) has found exact and real."""
+    return cast(tuple[int | Fraction, ...], args)
+
+
+def as_numbers(args: tuple[object, ...]) -> tuple[Number, ...]:
+    """`args`, each of which `check_numbers` has found to be a number."""
+    return cast(tuple[Number, ...], args)
+
+
+def inexact_number(x: Number) -> float | complex:
     """A number made inexact: a float, or a complex for a complex number."""
-    t = type(x)
-    if t is ExactComplex:
-        return complex(x)  # type: ignore[arg-type]
-    if t is complex:
-        return x  # type: ignore[return-value]
-    return to_float(x)  # type: ignore[arg-type]
+    if type(x) is int or type(x) is float or type(x) is Fraction:
+        return to_float(x)
+    if type(x) is complex:
+        return x
+    return complex(x)  # an ExactComplex
 
 
-def complex_div(a: object, b: object) -> object:
+def complex_div(a: Number, b: Number) -> Number:
     """a / b where either is complex; by an (exact or inexact) zero, IEEE-style
     infinities and NaNs unless both are exact (the caller has refused that)."""
     if b == 0:
         z = inexact_number(a)
-        re, im = (z.real, z.imag) if type(z) is complex else (z, 0.0)  # type: ignore[union-attr]
+        re, im = (z.real, z.imag) if isinstance(z, complex) else (z, 0.0)
         return complex(float_div(re, 0.0), float_div(im, 0.0))
-    return a / b  # type: ignore[operator]
+    return cast(Number, a / b)  # ExactComplex's operators are typed to return object
 
 
 def float_div(a: float, b: float) -> float:
@@ -155,6 +180,15 @@ def exact_sqrt(q: int | Fraction) -> int | Fraction | None:
     return None if n is None or d is None else norm(Fraction(n, d))
 
 
+def inexact_sqrt(q: Fraction) -> float:
+    """The square root of a rational q >= 0 as a float, also for a q beyond the floats'
+    range (which would be 0.0 or inf.0 as a float): then the root of its parts."""
+    f = to_float(q)
+    if f == 0 or math.isinf(f):
+        return float_div(to_float(math.isqrt(q.numerator)), to_float(math.isqrt(q.denominator)))
+    return math.sqrt(f)
+
+
 # --- predicates -----------------------------------------------------------------------
 
 
@@ -175,14 +209,12 @@ def is_real(x: object) -> bool:
 
 @primitive("rational?", 1)
 def is_rational(x: object) -> bool:
-    t = type(x)
-    return t is int or t is Fraction or (t is float and math.isfinite(x))
+    return type(x) is int or type(x) is Fraction or (type(x) is float and math.isfinite(x))
 
 
 @primitive("integer?", 1)
 def is_integer(x: object) -> bool:
-    t = type(x)
-    return t is int or (t is float and x.is_integer())
+    return type(x) is int or (type(x) is float and x.is_integer())
 
 
 @primitive("exact-integer?", 1)
@@ -204,26 +236,26 @@ def is_inexact(x: object) -> bool:
 
 @primitive("finite?", 1)
 def is_finite(x: object) -> bool:
-    t = type(number("finite?", x))
-    if t is complex:
-        return math.isfinite(x.real) and math.isfinite(x.imag)  # type: ignore[union-attr]
-    return t is not float or math.isfinite(x)  # type: ignore[arg-type]
+    z = number("finite?", x)
+    if type(z) is complex:
+        return math.isfinite(z.real) and math.isfinite(z.imag)
+    return type(z) is not float or math.isfinite(z)
 
 
 @primitive("infinite?", 1)
 def is_infinite(x: object) -> bool:
-    t = type(number("infinite?", x))
-    if t is complex:
-        return math.isinf(x.real) or math.isinf(x.imag)  # type: ignore[union-attr]
-    return t is float and math.isinf(x)  # type: ignore[arg-type]
+    z = number("infinite?", x)
+    if type(z) is complex:
+        return math.isinf(z.real) or math.isinf(z.imag)
+    return type(z) is float and math.isinf(z)
 
 
 @primitive("nan?", 1)
 def is_nan(x: object) -> bool:
-    t = type(number("nan?", x))
-    if t is complex:
-        return math.isnan(x.real) or math.isnan(x.imag)  # type: ignore[union-attr]
-    return t is float and math.isnan(x)  # type: ignore[arg-type]
+    z = number("nan?", x)
+    if type(z) is complex:
+        return math.isnan(z.real) or math.isnan(z.imag)
+    return type(z) is float and math.isnan(z)
 
 
 @runtime_primitive("zero?", 1, checks_first=True)
@@ -243,11 +275,10 @@ def is_negative(x: object) -> bool:
 
 def integer_value(proc: str, x: object, position: int | None = None) -> int:
     """The exact value of an integer argument (an int or an integral float)."""
-    t = type(x)
-    if t is int:
-        return x  # type: ignore[return-value]
-    if t is float and x.is_integer():  # type: ignore[union-attr]
-        return int(x)  # type: ignore[arg-type]
+    if type(x) is int:
+        return x
+    if type(x) is float and x.is_integer():
+        return int(x)
     raise wrong_type(proc, "an integer", x, position)
 
 
@@ -264,10 +295,10 @@ def is_even(x: object) -> bool:
 # --- comparison -------------------------------------------------------------------------
 
 
-def _compare(proc: str, op: Callable[[object, object], bool], args: tuple) -> bool:
+def _compare(proc: str, op: Callable[[Real, Real], bool], args: tuple[object, ...]) -> bool:
     check_reals(proc, args)
     # All arguments are checked first, so (< 2 1 'a) is an error, not #f.
-    return all(op(a, b) for a, b in itertools.pairwise(args))
+    return all(op(a, b) for a, b in itertools.pairwise(as_reals(args)))
 
 
 # Written out one by one (not made by a factory around `operator.lt`) so that the
@@ -287,28 +318,28 @@ def num_eq(a: object, b: object = _MISSING, *rest: object) -> bool:
 @runtime_primitive("<", 1, None, checks_first=True)
 def num_lt(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
-        return a < b  # type: ignore[operator]
+        return a < b
     return _compare("<", operator.lt, (a,) if b is _MISSING else (a, b, *rest))
 
 
 @runtime_primitive(">", 1, None, checks_first=True)
 def num_gt(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
-        return a > b  # type: ignore[operator]
+        return a > b
     return _compare(">", operator.gt, (a,) if b is _MISSING else (a, b, *rest))
 
 
 @runtime_primitive("<=", 1, None, checks_first=True)
 def num_le(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
-        return a <= b  # type: ignore[operator]
+        return a <= b
     return _compare("<=", operator.le, (a,) if b is _MISSING else (a, b, *rest))
 
 
 @runtime_primitive(">=", 1, None, checks_first=True)
 def num_ge(a: object, b: object = _MISSING, *rest: object) -> bool:
     if type(a) is int and type(b) is int and not rest:
-        return a >= b  # type: ignore[operator]
+        return a >= b
     return _compare(">=", operator.ge, (a,) if b is _MISSING else (a, b, *rest))
 
 
@@ -322,13 +353,15 @@ def num_min(*args: object) -> object:
     return _extreme("min", min, args)
 
 
-def _extreme(proc: str, pick: Callable, args: tuple) -> object:
-    if check_reals(proc, args):
-        floats = [to_float(x) for x in args]
+def _extreme(proc: str, pick: Callable[[Iterable[Real]], Real], args: tuple[object, ...]) -> Real:
+    inexact = check_reals(proc, args)
+    reals = as_reals(args)
+    if inexact:
+        floats = [to_float(x) for x in reals]
         if any(math.isnan(x) for x in floats):
             return math.nan
         return pick(floats)
-    return pick(args)
+    return pick(reals)
 
 
 @runtime_primitive("clamp", 3, checks_first=True)
@@ -344,54 +377,56 @@ def clamp(x: object, lo: object, hi: object) -> object:
 @runtime_primitive("+", 0, None, checks_first=True)
 def add(a: object = 0, b: object = 0, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
-        return a + b  # type: ignore[operator]
+        return a + b
     args = (a, b, *rest)
     inexact = check_numbers("+", args)
     if inexact:
         total = 0.0
-        for x in args:
+        for x in as_reals(args):
             total += to_float(x)
         return total
     if inexact is False:
-        return norm(sum(args))  # type: ignore[arg-type]
-    return functools.reduce(operator.add, args)
+        return norm(sum(as_rationals(args)))
+    return functools.reduce(operator.add, as_numbers(args))
 
 
 @runtime_primitive("*", 0, None, checks_first=True)
 def mul(a: object = 1, b: object = 1, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
-        return a * b  # type: ignore[operator]
+        return a * b
     args = (a, b, *rest)
     inexact = check_numbers("*", args)
     if inexact:
         product = 1.0
-        for x in args:
+        for x in as_reals(args):
             product *= to_float(x)
         return product
     if inexact is False:
-        return norm(math.prod(args))  # type: ignore[arg-type]
-    return functools.reduce(operator.mul, args)
+        return norm(math.prod(as_rationals(args)))
+    return functools.reduce(operator.mul, as_numbers(args))
 
 
 @runtime_primitive("-", 1, None, checks_first=True)
 def sub(a: object, b: object = _MISSING, *rest: object) -> object:
     if type(a) is int and type(b) is int and not rest:
-        return a - b  # type: ignore[operator]
+        return a - b
     if b is _MISSING:
-        return -number("-", a)  # type: ignore[operator]
+        return -number("-", a)
     args = (a, b, *rest)
     inexact = check_numbers("-", args)
     if inexact:
-        acc = to_float(a)  # type: ignore[arg-type]
-        for x in args[1:]:
-            acc -= to_float(x)
-        return acc
+        reals = as_reals(args)
+        difference = to_float(reals[0])
+        for x in reals[1:]:
+            difference -= to_float(x)
+        return difference
     if inexact is None:
-        return functools.reduce(operator.sub, args)
-    acc = a
-    for x in args[1:]:
-        acc = acc - x  # type: ignore[operator]
-    return norm(acc)  # type: ignore[arg-type]
+        return functools.reduce(operator.sub, as_numbers(args))
+    rationals = as_rationals(args)
+    acc = rationals[0]
+    for q in rationals[1:]:
+        acc = acc - q
+    return norm(acc)
 
 
 @runtime_primitive("/", 1, None, checks_first=True)
@@ -399,21 +434,23 @@ def div(a: object, b: object = _MISSING, *rest: object) -> object:
     args = (1, a) if b is _MISSING else (a, b, *rest)
     inexact = check_numbers("/", args if b is not _MISSING else (a,))
     if inexact:
-        acc = to_float(args[0])
-        for x in args[1:]:
-            acc = float_div(acc, to_float(x))
-        return acc
+        reals = as_reals(args)
+        quotient = to_float(reals[0])
+        for x in reals[1:]:
+            quotient = float_div(quotient, to_float(x))
+        return quotient
     if inexact is None:
-        return _complex_quotient(args)
-    acc = Fraction(args[0])
-    for x in args[1:]:
-        if x == 0:
+        return _complex_quotient(as_numbers(args))
+    rationals = as_rationals(args)
+    acc = Fraction(rationals[0])
+    for q in rationals[1:]:
+        if q == 0:
             raise fail("/: division by zero")
-        acc /= x
+        acc /= q
     return norm(acc)
 
 
-def _complex_quotient(args: tuple) -> object:
+def _complex_quotient(args: tuple[Number, ...]) -> object:
     acc = args[0]
     for x in args[1:]:
         if type(x) is int and x == 0 and type(acc) in _EXACT_TYPES:
@@ -429,24 +466,28 @@ def num_abs(x: object) -> object:
 
 @runtime_primitive("square", 1, checks_first=True)
 def square(x: object) -> object:
-    x = number("square", x)
-    return x * x  # type: ignore[operator]  # a non-integral rational's square is not integral
+    z = number("square", x)
+    return z * z  # a non-integral rational's square is not integral
 
 
 # --- conversion -------------------------------------------------------------------------
 
 
-def _exact(proc: str, x: object) -> object:
-    t = type(number(proc, x))
-    if t is complex:
-        return rectangular(_exact(proc, x.real), _exact(proc, x.imag))  # type: ignore[union-attr, arg-type]
-    if t is not float:
-        return x
-    if not math.isfinite(x):  # type: ignore[arg-type]
+def _exact(proc: str, x: object) -> int | Fraction | ExactComplex:
+    z = number(proc, x)  # one of the five types exactly, so isinstance is a type test
+    if isinstance(z, float):
+        return _exact_real(proc, z)
+    if isinstance(z, complex):
+        return rectangular(_exact_real(proc, z.real), _exact_real(proc, z.imag))
+    return z
+
+
+def _exact_real(proc: str, x: float) -> int | Fraction:
+    if not math.isfinite(x):
         from grl.reader.printer import write_string
 
         raise fail(f"{proc}: {write_string(x)} has no exact representation")
-    return norm(Fraction(x))  # type: ignore[arg-type]
+    return norm(Fraction(x))
 
 
 @runtime_primitive("exact", 1)
