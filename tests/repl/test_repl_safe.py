@@ -50,12 +50,17 @@ def test_exit_ends_the_session(session):
 
 
 def test_a_long_evaluation_leaves_the_loop_at_its_rate():
+    # The budget is measured, not assumed: the loop's cycles during 3 s of evaluation are
+    # compared with its cycles during the 3 s just before, on the same (maybe loaded)
+    # machine. An evaluation that held the runtime's lock would leave it almost none.
     out: list[str] = []
     s = Session("examples/patrol.grl", "arena", hz=20.0, write=out.append)
     try:
         time.sleep(0.5)  # the loop is up to speed
-        cycles, late = s.loop.cycles, s.loop.late
-        started = time.perf_counter()
+        cycles, late, started = s.loop.cycles, s.loop.late, time.perf_counter()
+        time.sleep(3.0)
+        idle = s.loop.cycles - cycles, s.loop.late - late, time.perf_counter() - started
+        cycles, late, started = s.loop.cycles, s.loop.late, time.perf_counter()
         s.handle(
             "(let ((end (+ (current-second) 3.0)))\n"
             "  (let spin () (if (< (current-second) end) (spin) 'done)))"
@@ -64,10 +69,10 @@ def test_a_long_evaluation_leaves_the_loop_at_its_rate():
         # current-second is the wall clock (time.time), spent the monotonic one: they
         # may disagree by a few ms over 3 s (the clock being slewed)
         assert out[-1] == "done" and spent >= 2.9
-        ran = s.loop.cycles - cycles
-        expected = spent * 20.0
-        assert ran >= 0.95 * expected, (ran, expected)
-        assert s.loop.late - late <= 0.05 * expected, (s.loop.late - late, expected)
+        ran, was_late = s.loop.cycles - cycles, s.loop.late - late
+        rate = idle[0] / idle[2]  # what this machine gives the loop now
+        assert ran >= 0.8 * rate * spent, (ran, idle, spent)
+        assert was_late <= idle[1] + 0.1 * rate * spent, (was_late, idle, spent)
         assert "late cycles:" in said_in(s, out, ",stats")
     finally:
         s.close()
