@@ -418,3 +418,20 @@ def test_with_output_to_string_port_by_parameterize(interp, capsys):
     )
     assert display_string(got) == "inside"
     assert capsys.readouterr().out == "outside"
+
+
+@pytest.mark.parametrize(
+    "src, message",
+    [
+        ("(flush-output-port 5)", "flush-output-port: expected an output port, got 5"),
+        (
+            '(flush-output-port (open-input-string ""))',
+            "flush-output-port: expected an output port, got #<textual input port string>",
+        ),
+        ('(read-u8 (open-input-string ""))', "read-u8: expected a binary input port"),
+        ("(write-u8 1 5)", "write-u8: expected a binary output port (argument 2), got 5"),
+    ],
+)
+def test_a_port_of_the_wrong_kind_is_named_in_the_message(err, src, message):
+    # flush-output-port said "expected a output port" before
+    assert err(src).message.startswith(message)

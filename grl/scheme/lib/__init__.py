@@ -7,6 +7,7 @@ from grl.scheme.lib import (  # noqa: F401  # imported for their registrations
     bytevectors,
     chars,
     complexes,
+    files,
     lists,
     math_procedures,
     numbers,

@@ -32,11 +32,13 @@ def is_char(x: object) -> bool:
     return type(x) is Char
 
 
-def _chars(proc: str, args: tuple) -> list[str]:
+def _chars(proc: str, args: tuple[object, ...]) -> list[str]:
     return [char_arg(proc, x, i) for i, x in enumerate(args, 1)]
 
 
-def _comparison(proc: str, op: Callable[[str, str], bool], key: Callable[[str], object]) -> None:
+def _comparison(proc: str, op: Callable[[int, int], bool], key: Callable[[str], int]) -> None:
+    """Define `proc`, which compares characters by `op` on their `key` (a code point)."""
+
     def compare(*args: object) -> bool:
         keys = [key(c) for c in _chars(proc, args)]
         return all(op(a, b) for a, b in itertools.pairwise(keys))

@@ -7,6 +7,7 @@ every walk that could go round a circular list forever uses Floyd's two pointers
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from typing import Any
 
 from grl.reader.datum import NIL, UNSPECIFIED, Pair, equal, eqv, is_true
 from grl.scheme.lib.args import exact_nonneg, length_arg
@@ -92,7 +93,8 @@ def _circular(proc: str, position: int | None) -> Exception:
 def elements(proc: str, x: object, position: int | None = None) -> list:
     """The elements of the proper list `x` as a Python list."""
     out = []
-    slow = fast = x
+    slow: Any = x  # a pair fast has passed, once it moves (mypy cannot follow that)
+    fast = x
     while type(fast) is Pair:
         out.append(fast.car)
         fast = fast.cdr
@@ -100,7 +102,7 @@ def elements(proc: str, x: object, position: int | None = None) -> list:
             break
         out.append(fast.car)
         fast = fast.cdr
-        slow = slow.cdr  # type: ignore[union-attr]
+        slow = slow.cdr
         if fast is slow:
             raise _circular(proc, position)
     if fast is not NIL:
@@ -110,13 +112,14 @@ def elements(proc: str, x: object, position: int | None = None) -> list:
 
 def pairs(proc: str, x: object, position: int | None = None) -> Iterator[Pair]:
     """The successive pairs of the proper list `x`, lazily (for searches)."""
-    slow = fast = x
+    slow: Any = x  # a pair fast has passed, once it moves (mypy cannot follow that)
+    fast = x
     moved = False
     while type(fast) is Pair:
         yield fast
         fast = fast.cdr
         if moved:
-            slow = slow.cdr  # type: ignore[union-attr]
+            slow = slow.cdr
             if fast is slow:
                 raise _circular(proc, position)
         moved = not moved
@@ -134,7 +137,8 @@ def is_null(x: object) -> bool:
 
 @primitive("list?", 1)
 def is_list(x: object) -> bool:
-    slow = fast = x
+    slow: Any = x  # a pair fast has passed, once it moves (mypy cannot follow that)
+    fast = x
     while True:
         if fast is NIL:
             return True
@@ -146,7 +150,7 @@ def is_list(x: object) -> bool:
         if type(fast) is not Pair:
             return False
         fast = fast.cdr
-        slow = slow.cdr  # type: ignore[union-attr]
+        slow = slow.cdr
         if fast is slow:
             return False
 
@@ -197,32 +201,38 @@ def reverse(x: object) -> object:
     return result
 
 
-def _tail(proc: str, x: object, k: object, strict: bool) -> object:
-    """The k-th cdr of `x`; with strict, it must also be a pair (for list-ref)."""
+def _tail(proc: str, x: object, k: object) -> tuple[object, int]:
+    """The k-th cdr of `x`, and k."""
     n = exact_nonneg(proc, k, 2)
     p = x
     for i in range(n):
         if type(p) is not Pair:
             raise fail(f"{proc}: index {n} out of range for a list of length {i}")
         p = p.cdr
-    if strict and type(p) is not Pair:
+    return p, n
+
+
+def _pair_at(proc: str, x: object, k: object) -> Pair:
+    """The pair whose car is element k of `x` (for list-ref and list-set!)."""
+    p, n = _tail(proc, x, k)
+    if type(p) is not Pair:
         raise fail(f"{proc}: index {n} out of range for a list of length {n}")
     return p
 
 
 @primitive("list-tail", 2)
 def list_tail(x: object, k: object) -> object:
-    return _tail("list-tail", x, k, False)
+    return _tail("list-tail", x, k)[0]
 
 
 @primitive("list-ref", 2)
 def list_ref(x: object, k: object) -> object:
-    return _tail("list-ref", x, k, True).car  # type: ignore[union-attr]
+    return _pair_at("list-ref", x, k).car
 
 
 @primitive("list-set!", 3)
 def list_set(x: object, k: object, value: object) -> object:
-    _tail("list-set!", x, k, True).car = value  # type: ignore[union-attr]
+    _pair_at("list-set!", x, k).car = value
     return UNSPECIFIED
 
 
@@ -238,13 +248,14 @@ def list_copy(x: object) -> object:
 
 def _spine(proc: str, x: object) -> Iterator[Pair]:
     # The pairs of a possibly improper list; only a circular one is an error.
-    slow = fast = x
+    slow: Any = x  # a pair fast has passed, once it moves (mypy cannot follow that)
+    fast = x
     moved = False
     while type(fast) is Pair:
         yield fast
         fast = fast.cdr
         if moved:
-            slow = slow.cdr  # type: ignore[union-attr]
+            slow = slow.cdr
             if fast is slow:
                 raise _circular(proc, None)
         moved = not moved
@@ -269,7 +280,7 @@ def _member(proc: str, x: object, lst: object, same: Callable[[object, object], 
 def _is(a: object, b: object) -> bool:
     from grl.scheme.lib.symbols import is_eq
 
-    return is_eq.compute(a, b)  # type: ignore[attr-defined]
+    return is_eq.compute(a, b)  # eq? itself, without the lifting wrapper
 
 
 @primitive("memq", 2)

@@ -13,6 +13,7 @@ from grl.scheme.lib.bytevectors import byte, bytevector_arg
 from grl.scheme.lib.ports import (
     BinaryInputPort,
     BinaryOutputPort,
+    OutputPort,
     TextInputPort,
     TextOutputPort,
     current_input_port,
@@ -25,7 +26,7 @@ from grl.scheme.primitives import primitive
 
 
 def _text_in(proc: str, port: object, position: int | None = 1) -> TextInputPort:
-    return port_arg(proc, port, current_input_port, textual=True, output=False, position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_input_port, TextInputPort, position)
 
 
 _FIRST_CHUNK = 4096
@@ -51,7 +52,9 @@ def read_datum(port: TextInputPort) -> object:
             size *= 2
         elif not port.more():
             # The stream ended after all: read what there is, errors included.
-            return _read_chunk(port, rest, final=True)[0]  # type: ignore[index]
+            last = _read_chunk(port, rest, final=True)
+            assert last is not None  # final: a datum, or the read error raised
+            return last[0]
 
 
 def _read_chunk(port: TextInputPort, size: int, final: bool) -> tuple[object] | None:
@@ -125,7 +128,7 @@ def char_ready(port: object = None) -> bool:
 
 
 def _text_out(proc: str, port: object, position: int | None = 2) -> TextOutputPort:
-    return port_arg(proc, port, current_output_port, textual=True, output=True, position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_output_port, TextOutputPort, position)
 
 
 def _printer(proc: str, to_text_name: str) -> None:
@@ -172,8 +175,7 @@ def write_string(
 
 @primitive("flush-output-port", 0, 1)
 def flush_output_port(port: object = None) -> object:
-    p = port_arg("flush-output-port", port, current_output_port, textual=None, output=True)
-    p.flush()  # type: ignore[attr-defined]
+    port_arg("flush-output-port", port, current_output_port, OutputPort).flush()
     return UNSPECIFIED
 
 
@@ -181,7 +183,7 @@ def flush_output_port(port: object = None) -> object:
 
 
 def _bin_in(proc: str, port: object, position: int | None = 1) -> BinaryInputPort:
-    return port_arg(proc, port, current_input_port, textual=False, output=False, position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_input_port, BinaryInputPort, position)
 
 
 @primitive("read-u8", 0, 1)
@@ -227,7 +229,7 @@ def read_bytevector_into(
 
 
 def _bin_out(proc: str, port: object, position: int | None = 2) -> BinaryOutputPort:
-    return port_arg(proc, port, current_output_port, textual=False, output=True, position=position)  # type: ignore[return-value]
+    return port_arg(proc, port, current_output_port, BinaryOutputPort, position)
 
 
 @primitive("write-u8", 1, 2)

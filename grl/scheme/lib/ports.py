@@ -1,21 +1,20 @@
-"""R7RS ports (6.13): the port classes, the current-port parameters, opening and closing.
+"""R7RS ports (6.13): the port classes, the current-port parameters, string and
+bytevector ports, and closing.
 
 Textual input ports hold their text in a buffer; a port over a stream (the console)
 refills it a line at a time. Console ports look up `sys.stdin`/`sys.stdout`/
 `sys.stderr` each time they are used, so a host (or pytest) that swaps those streams
-is honoured. The read and write procedures are in `portio.py`.
+is honoured. The read and write procedures are in `portio.py`, file ports in `files.py`.
 """
 
 from __future__ import annotations
 
 import itertools
-import os
 import sys
 from collections.abc import Callable
-from typing import IO
+from typing import IO, TypeVar
 
 from grl.reader.datum import EOF, UNSPECIFIED, MString
-from grl.scheme.conditions import error_object
 from grl.scheme.lib.args import string_arg
 from grl.scheme.lib.bytevectors import bytevector_arg
 from grl.scheme.primitives import PRIMITIVES, Parameter, fail, primitive, wrong_type
@@ -24,11 +23,13 @@ _string_ports = itertools.count(1)
 
 
 class Port:
-    """A Scheme port. Subclasses say which directions and which kind of data."""
+    """A Scheme port. Subclasses say which directions and which kind of data, and
+    `what` the port is called in a message (`read-char: expected a textual input port`)."""
 
     is_input = False
     is_output = False
     textual = True
+    what = "a port"
 
     def __init__(self, name: str) -> None:
         self.name = name
@@ -48,6 +49,7 @@ class TextInputPort(Port):
     """Characters from a string, a file's text, or a stream read line by line."""
 
     is_input = True
+    what = "a textual input port"
 
     def __init__(
         self,
@@ -148,10 +150,20 @@ class TextInputPort(Port):
         return text
 
 
-class TextOutputPort(Port):
-    """Characters into a string (`target` None) or a text stream."""
+class OutputPort(Port):
+    """A port written to: textual or binary."""
 
     is_output = True
+    what = "an output port"
+
+    def flush(self) -> None:
+        """Pass what was written on to the file or stream (if there is one)."""
+
+
+class TextOutputPort(OutputPort):
+    """Characters into a string (`target` None) or a text stream."""
+
+    what = "a textual output port"
 
     def __init__(
         self,
@@ -190,8 +202,9 @@ class BinaryInputPort(Port):
 
     is_input = True
     textual = False
+    what = "a binary input port"
 
-    def __init__(self, data: bytes, name: str = "bytevector") -> None:
+    def __init__(self, data: bytes | bytearray, name: str = "bytevector") -> None:
         super().__init__(name)
         self.data = bytes(data)
         self.pos = 0
@@ -202,11 +215,11 @@ class BinaryInputPort(Port):
         return piece
 
 
-class BinaryOutputPort(Port):
+class BinaryOutputPort(OutputPort):
     """Bytes into a bytevector (`owned` None) or a binary file."""
 
-    is_output = True
     textual = False
+    what = "a binary output port"
 
     def __init__(self, name: str = "bytevector", owned: IO[bytes] | None = None) -> None:
         super().__init__(name)
@@ -246,27 +259,21 @@ PRIMITIVES["current-output-port"] = current_output_port
 PRIMITIVES["current-error-port"] = current_error_port
 
 
+P = TypeVar("P", bound=Port)
+
+
 def port_arg(
-    proc: str,
-    port: object,
-    default: Parameter,
-    *,
-    textual: bool | None,
-    output: bool,
-    position: int | None = None,
-) -> Port:
-    """The port argument (or the current port): of the right kind, and open."""
+    proc: str, port: object, default: Parameter, kind: type[P], position: int | None = None
+) -> P:
+    """The port argument, or the current port `default` holds when it is None: a `kind`
+    of port, and open."""
     if port is None:
         port = default()
-    ok = isinstance(port, Port) and (port.is_output if output else port.is_input)
-    if ok and textual is not None:
-        ok = port.textual is textual  # type: ignore[union-attr]
-    if not ok:
-        kind = "" if textual is None else ("textual " if textual else "binary ")
-        raise wrong_type(proc, f"a {kind}{'output' if output else 'input'} port", port, position)
-    if not port.is_open:  # type: ignore[union-attr]
+    if not isinstance(port, kind):
+        raise wrong_type(proc, kind.what, port, position)
+    if not port.is_open:
         raise fail(f"{proc}: the port is closed", port)
-    return port  # type: ignore[return-value]
+    return port
 
 
 # --- predicates -------------------------------------------------------------------------
@@ -326,17 +333,17 @@ def close_port(x: object) -> object:
 
 @primitive("close-input-port", 1)
 def close_input_port(x: object) -> object:
-    if not is_input_port(x):
+    if not isinstance(x, Port) or not x.is_input:
         raise wrong_type("close-input-port", "an input port", x)
-    x.close()  # type: ignore[union-attr]
+    x.close()
     return UNSPECIFIED
 
 
 @primitive("close-output-port", 1)
 def close_output_port(x: object) -> object:
-    if not is_output_port(x):
-        raise wrong_type("close-output-port", "an output port", x)
-    x.close()  # type: ignore[union-attr]
+    if not isinstance(x, OutputPort):
+        raise wrong_type("close-output-port", OutputPort.what, x)
+    x.close()
     return UNSPECIFIED
 
 
@@ -377,79 +384,6 @@ def get_output_bytevector(port: object) -> bytearray:
     return bytearray(port.data)
 
 
-# --- files ------------------------------------------------------------------------------
-
-
-def _file_error(proc: str, filename: str, e: OSError) -> Exception:
-    reason = e.strerror or str(e)
-    return error_object(
-        f'{proc}: cannot open "{filename}": {reason}', (MString(filename),), category="file"
-    )
-
-
-def _filename(proc: str, x: object) -> str:
-    return string_arg(proc, x).s
-
-
-def open_file(proc: str, x: object, *, output: bool, binary: bool) -> Port:
-    """Open the file named by the Scheme string `x` as a port."""
-    name = _filename(proc, x)
-    try:
-        if output:
-            if binary:
-                return BinaryOutputPort(name, owned=open(name, "wb"))
-            f = open(name, "w", encoding="utf-8")  # the port owns it
-            return TextOutputPort(name, target=lambda: f, owned=f)
-        if binary:
-            with open(name, "rb") as fb:
-                return BinaryInputPort(fb.read(), name)
-        with open(name, encoding="utf-8") as ft:
-            return TextInputPort(ft.read(), name, source=name)
-    except OSError as e:
-        raise _file_error(proc, name, e) from None
-    except UnicodeDecodeError:
-        raise error_object(f'{proc}: "{name}" is not UTF-8 text', (), category="file") from None
-
-
-@primitive("open-input-file", 1)
-def open_input_file(x: object) -> Port:
-    return open_file("open-input-file", x, output=False, binary=False)
-
-
-@primitive("open-binary-input-file", 1)
-def open_binary_input_file(x: object) -> Port:
-    return open_file("open-binary-input-file", x, output=False, binary=True)
-
-
-@primitive("open-output-file", 1)
-def open_output_file(x: object) -> Port:
-    return open_file("open-output-file", x, output=True, binary=False)
-
-
-@primitive("open-binary-output-file", 1)
-def open_binary_output_file(x: object) -> Port:
-    return open_file("open-binary-output-file", x, output=True, binary=True)
-
-
-@primitive("file-exists?", 1)
-def file_exists(x: object) -> bool:
-    return os.path.exists(_filename("file-exists?", x))
-
-
-@primitive("delete-file", 1)
-def delete_file(x: object) -> object:
-    name = _filename("delete-file", x)
-    try:
-        os.remove(name)
-    except OSError as e:
-        raise error_object(
-            f'delete-file: cannot delete "{name}": {e.strerror or e}',
-            (MString(name),),
-            category="file",
-        ) from None
-    return UNSPECIFIED
-
-
 # --- procedures that use a port for the extent of a call ---------------------------------
 
 
@@ -461,44 +395,6 @@ def call_with_port(port: object, proc: object) -> object:
     result = call(proc, p)
     p.close()  # only when proc returns: R7RS leaves the port open on an escape
     return result
-
-
-@primitive("call-with-input-file", 2)
-def call_with_input_file(filename: object, proc: object) -> object:
-    return call_with_port(
-        open_file("call-with-input-file", filename, output=False, binary=False), proc
-    )
-
-
-@primitive("call-with-output-file", 2)
-def call_with_output_file(filename: object, proc: object) -> object:
-    return call_with_port(
-        open_file("call-with-output-file", filename, output=True, binary=False), proc
-    )
-
-
-def _with_port(param: Parameter, port: Port, thunk: object) -> object:
-    from grl.scheme.calls import call
-
-    saved = param.value
-    param.value = port
-    try:
-        return call(thunk)
-    finally:
-        param.value = saved
-        port.close()
-
-
-@primitive("with-input-from-file", 2)
-def with_input_from_file(filename: object, thunk: object) -> object:
-    port = open_file("with-input-from-file", filename, output=False, binary=False)
-    return _with_port(current_input_port, port, thunk)
-
-
-@primitive("with-output-to-file", 2)
-def with_output_to_file(filename: object, thunk: object) -> object:
-    port = open_file("with-output-to-file", filename, output=True, binary=False)
-    return _with_port(current_output_port, port, thunk)
 
 
 @primitive("eof-object", 0)
