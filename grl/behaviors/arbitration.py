@@ -68,7 +68,7 @@ class Arbitration:
             self._agree(typing, name, bs, [m for _, m in parts], skip)
             return combine(typing, parts) if lead is _NONE else combine(typing, parts, lead)
 
-        return Deferred(build, None)
+        return Deferred(build, None, origin=(name, args))
 
     def _leading(self, typing: Typing, name: str, args: tuple) -> tuple[object, tuple]:
         # behavior-+ and behavior-average take an optional leading activation: a

@@ -280,50 +280,60 @@ class Assembly:
 def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool) -> None:
     """Cut `body` into chunks and decide what each exports (a full generation); the
     elements' code (the tail's lines of a Block) into groups."""
+    g = a.grouping
     blocks: dict[int, Block] = {}
     for line in a.tail:
         if line.block is not None:
             blocks.setdefault(id(line.block), line.block).lines.append(line)
-    a.grouping.blocks = list(blocks.values())
+    g.blocks = list(blocks.values())
     a.tail = [line for line in a.tail if line.block is None]
-    size = len(body) + sum(len(b.lines) for b in a.grouping.blocks)
-    a.chunking.chunked = not single and size > CHUNK
-    a.chunking.loads, a.chunking.tail_loads = {}, []
-    if (
-        a.chunking.chunked
-    ):  # a load is read again where it is read: cheaper than returned by a chunk
-        a.chunking.loads = {
-            x.local: x
-            for x in body
-            if x.local is not None and x.indent == 1 and _LOAD.fullmatch(x.code)
-        }
-        body = [x for x in body if x.local not in a.chunking.loads]
-    a.chunking.chunks = (
-        [Chunk(part, []) for part in _cut(body)] if a.chunking.chunked else [Chunk(body, [])]
-    )
-    a.chunking.where = {id(x.node): -1 for x in a.chunking.loads.values()}
-    a.chunking.home = {}
-    for k, c in enumerate(a.chunking.chunks):
-        for line in c.lines:
-            if line.node is not None:
-                a.chunking.where[id(line.node)] = k
-            if line.local:
-                a.chunking.home[line.local] = k
+    size = len(body) + sum(len(b.lines) for b in g.blocks)
+    _chunk(a.chunking, body, chunked=not single and size > CHUNK)
     if not a.chunking.chunked:
         a.values = [(-1, i) for i in range(len(value_exprs))]
         a.tail_values = list(value_exprs)
         return
-    exported: list[dict[str, int]] = [{} for _ in a.chunking.chunks]
+    _exports(a, value_exprs)
+
+
+def _chunk(c: ChunkPlan, body: list[Line], chunked: bool) -> None:
+    """`body` cut into chunks (one if not `chunked`), and where each node and local is."""
+    c.chunked = chunked
+    c.loads, c.tail_loads = {}, []
+    if chunked:  # a load is read again where it is read: cheaper than returned by a chunk
+        c.loads = {
+            x.local: x
+            for x in body
+            if x.local is not None and x.indent == 1 and _LOAD.fullmatch(x.code)
+        }
+        body = [x for x in body if x.local not in c.loads]
+    c.chunks = [Chunk(part, []) for part in _cut(body)] if chunked else [Chunk(body, [])]
+    c.where = {id(x.node): -1 for x in c.loads.values()}
+    c.home = {}
+    for k, chunk in enumerate(c.chunks):
+        for line in chunk.lines:
+            if line.node is not None:
+                c.where[id(line.node)] = k
+            if line.local:
+                c.home[line.local] = k
+
+
+def _exports(a: Assembly, value_exprs: list[str]) -> None:
+    """The elements' groups; where each value comes from (a chunk, a group or the step
+    function itself), what each chunk and group imports, and so what each chunk
+    exports."""
+    c = a.chunking
+    exported: list[dict[str, int]] = [{} for _ in c.chunks]
 
     def export(local: str) -> tuple[int, int]:
-        k = a.chunking.home[local]
+        k = c.home[local]
         pos = exported[k].setdefault(local, len(exported[k]))
         return k, pos
 
     homes = _groups(a)
     a.values, a.tail_values = [], []
     for e in value_exprs:  # the named signals first, in order
-        if e in a.chunking.home:
+        if e in c.home:
             a.values.append(export(e))
         elif e in homes:
             g = a.grouping.groups[homes[e]]
@@ -332,21 +342,21 @@ def assemble(a: Assembly, body: list[Line], value_exprs: list[str], single: bool
         else:
             a.values.append((-1, len(a.tail_values)))
             a.tail_values.append(e)
-    for k, c in enumerate(a.chunking.chunks):
-        c.loads = _loads_of(a.chunking, c.lines)
-        for line in c.lines:
+    for k, chunk in enumerate(c.chunks):
+        chunk.loads = _loads_of(c, chunk.lines)
+        for line in chunk.lines:
             for x in line.read():
-                j = a.chunking.home.get(x)
-                if j is not None and j != k and x not in c.imports:
-                    c.imports[x] = export(x)
+                j = c.home.get(x)
+                if j is not None and j != k and x not in chunk.imports:
+                    chunk.imports[x] = export(x)
     for g in a.grouping.groups:
         for line in g.lines():
             for x in line.read():
-                if x in a.chunking.home and x not in g.imports:
+                if x in c.home and x not in g.imports:
                     g.imports[x] = export(x)
-    a.chunking.tail_imports = _tail_imports(a, export)
-    for k, c in enumerate(a.chunking.chunks):
-        c.exports = list(exported[k])
+    c.tail_imports = _tail_imports(a, export)
+    for k, chunk in enumerate(c.chunks):
+        chunk.exports = list(exported[k])
 
 
 _ALIAS = re.compile(r"(__v\d+) = (s\d+)")

@@ -36,80 +36,101 @@ from .typecheck import LinkTyping
 def relink(linker: Linker, table: SignalTable, net: Network, names: list[str], ch: Change) -> None:
     """Relink the elements `names` (redefined, all of one family) into `net`; a Fallback
     if the full link must. In steps: the family with the new elements; their registers
-    given the old ones' nodes; what their code reads resolved; their bodies."""
+    given the old ones' nodes; what their code reads resolved; the new nodes typed and
+    the elements checked; their bodies."""
     old, new = _family(table, net, names)
-    memo, owned = linker.memo, linker.owned
-    shared = set(linker.shared)
-    saved_owned = {name: owned.get(name, []) for name in names}
-    mapped: list[int] = []
-    keys: list[tuple[Node, tuple | None]] = []
-    values: list[tuple[Node, object]] = []
-    spans: list[tuple[Node, Span | None]] = []
-
-    def undo() -> None:
-        for node, span in spans:
-            node.span = span
-        for i in mapped:
-            memo.pop(i, None)
-        for node, key in keys:
-            node.key = key
-        for node, value in values:
-            node.value = value
-        owned.update(saved_owned)
-        linker.shared = shared
-
-    ch.undo.append(undo)
-    done = []
-    for name in names:
-        regs = _pair(name, old.registers_of(name), new.registers_of(name), linker, mapped, keys)
-        values += [(n, n.value) for n in regs]
-        spans += [(n, n.span) for n in regs]
-        for reg, n in zip(new.registers_of(name), regs):  # located as the full link does
-            if reg.span is None:
-                reg.span = table.cells[name].defined_at
-            n.span = reg.span
-        done.append(Redefined(name, old, regs))
-        owned[name] = []
+    restore = _Restore(linker, names)
+    ch.undo.append(restore.undo)
+    done = [_registers(linker, table, old, new, name, restore) for name in names]
     linker.context, linker.resolving, linker.pending = [("program", None)], [], []
-    roots: dict[str, list[Node]] = {}
     try:
-        for r in done:
-            kept = _same_behavior(linker, table, r)
-            spans += [(n, n.span) for n, _ in r.respan]
-            for n, span in r.respan:  # where the full link would say they are
-                n.span = span
-            reg_ids = {id(n) for n in r.registers}
-            r.old_nodes = [
-                n for n in saved_owned[r.name] if id(n) not in reg_ids and id(n) not in kept
-            ]
-            roots[r.name] = []
-            for sig, who in new.reads_of(r.name):
-                linker.context.append(who)
-                try:
-                    node = linker.resolve(sig)
-                finally:
-                    linker.context.pop()
-                if isinstance(node, GroupNode):  # the full link says what is wrong
-                    raise Fallback(f"{r.name} reads a group as a value")
-                roots[r.name].append(node)
-                linker.resolve_pending()
+        roots = {r.name: _reads(linker, table, new, r, restore) for r in done}
     finally:
-        ch.made.extend(n for r in done for n in owned[r.name] if n.order == -1)
+        ch.made.extend(n for r in done for n in linker.owned[r.name] if n.order == -1)
     typing = LinkTyping(linker)
     for r in done:
         new.type_registers_of(r.name, typing)
-    for n, v in values:  # a let variable of another type: its slot's initial value changes
+    for n, v in restore.values:  # a let variable of another type: its slot's initial value
         if not _same(n.value, v):
             raise Fallback(f"the register {n.label}'s initial value changed type")
     heads = [n for x in roots.values() for n in x]
     fresh = typed(linker, in_order(heads, lambda n: n.order == -1))
     for r in done:
         new.check_of(r.name, typing)
-    _bodies(linker, table, net, done, roots, fresh, saved_owned)
+    _bodies(linker, table, net, done, roots, fresh, restore.owned)
     _remove(net.nodes, [n for r in done for n in r.removed])
     net.nodes += fresh
     net.machines = [new]
     ch.elements = done
+
+
+class _Restore:
+    """What relinking the elements changes in the linker and in kept nodes, to undo: the
+    memo entries it maps, the keys, values and spans of the nodes it reuses, what each
+    element owned and which definitions were shared."""
+
+    def __init__(self, linker: Linker, names: list[str]) -> None:
+        self.linker = linker
+        self.shared = set(linker.shared)
+        self.owned = {name: linker.owned.get(name, []) for name in names}
+        self.mapped: list[int] = []
+        self.keys: list[tuple[Node, tuple | None]] = []
+        self.values: list[tuple[Node, object]] = []
+        self.spans: list[tuple[Node, Span | None]] = []
+
+    def undo(self) -> None:
+        for node, span in self.spans:
+            node.span = span
+        for i in self.mapped:
+            self.linker.memo.pop(i, None)
+        for node, key in self.keys:
+            node.key = key
+        for node, value in self.values:
+            node.value = value
+        self.linker.owned.update(self.owned)
+        self.linker.shared = self.shared
+
+
+def _registers(
+    linker: Linker, table: SignalTable, old: Linked, new: Linked, name: str, restore: _Restore
+) -> Redefined:
+    """Element `name` with its new registers given the old ones' nodes (`_pair`),
+    located as the full link locates them; it owns nothing yet."""
+    news = new.registers_of(name)
+    regs = _pair(name, old.registers_of(name), news, linker, restore.mapped, restore.keys)
+    restore.values += [(n, n.value) for n in regs]
+    restore.spans += [(n, n.span) for n in regs]
+    for reg, n in zip(news, regs):
+        if reg.span is None:
+            reg.span = table.cells[name].defined_at
+        n.span = reg.span
+    linker.owned[name] = []
+    return Redefined(name, old, regs)
+
+
+def _reads(
+    linker: Linker, table: SignalTable, new: Linked, r: Redefined, restore: _Restore
+) -> list[Node]:
+    """What the new code of `r` reads, resolved (the nodes it reads); its behavior kept
+    as it was (`_same_behavior`) and its old nodes, but the registers and those kept."""
+    kept = _same_behavior(linker, table, r)
+    restore.spans += [(n, n.span) for n, _ in r.respan]
+    for n, span in r.respan:  # where the full link would say they are
+        n.span = span
+    reg_ids = {id(n) for n in r.registers}
+    r.old_nodes = [n for n in restore.owned[r.name] if id(n) not in reg_ids and id(n) not in kept]
+    out: list[Node] = []
+    for sig, who in new.reads_of(r.name):
+        linker.context.append(who)
+        try:
+            node = linker.resolve(sig)
+        finally:
+            linker.context.pop()
+        if isinstance(node, GroupNode):  # the full link says what is wrong
+            raise Fallback(f"{r.name} reads a group as a value")
+        out.append(node)
+        linker.resolve_pending()
+    return out
 
 
 def _family(table: SignalTable, net: Network, names: list[str]) -> tuple[Linked, Linked]:

@@ -24,6 +24,7 @@ from collections.abc import Set as AbstractSet
 import numpy as np
 
 from grl.signals.machine import Code, Emission, Linked
+from grl.source import Span
 
 from . import certain, folding, operators, parts, support
 from .assemble import Assembly, Block, Line, assemble, build, global_index
@@ -135,9 +136,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     """Generate and compile the step function of `net`."""
     ns = support.namespace()
     code: dict[int, str] = {}  # node id → expression or local name
-    tail: list[Line] = []  # what comes after every signal: next state, aliases, elements
     slots: list[StateSlot] = []
-    updates: list[tuple[int | None, str, Node]] = []
     state_slot: dict[int, int] = {}
 
     def slot(node: Node, sub: str, init: object) -> int:
@@ -147,20 +146,46 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
     folds = folding.folds(net)
     placed, arms = placement(net)
     body, local = body_lines(net.nodes, code, ns, slot, state_slot, folds, placed, arms)
-    for n in net.nodes:
-        if n.kind == "state":
-            for j, text in _state_updates(n, code, state_slot[id(n)]):
-                updates.append((j, text, n))
+    updates = [
+        (j, text, n)
+        for n in net.nodes
+        if n.kind == "state"
+        for j, text in _state_updates(n, code, state_slot[id(n)])
+    ]
+    # what comes after every signal: next state, aliases, elements
+    tail = [Line(text, n, f"{n.label}: next state") for j, text, n in updates if j is None]
     nx = ["None"] * len(slots)
-    for j, text, n in updates:
-        if j is None:  # a statement the next values need
-            tail.append(Line(text, n, f"{n.label}: next state"))
-        else:
+    for j, text, _ in updates:
+        if j is not None:
             nx[j] = text
+    roots, values = _roots(net, code, tail)
+    nx_code = f"[{', '.join(nx)}]"
+    if net.machines:
+        # a copy of the committed state with the state elements' next values written
+        # in: a register (written only by elements and the host) keeps its value unread
+        tail.append(Line("    __nx = __st[:]", None, None, raw=True))
+        for j, text, n in updates:
+            if j is not None and n.op != "register":
+                tail.append(Line(f"    __nx[{j}] = {text}", n, None, raw=True))
+        _emit_machines(net, tail, code, state_slot, ns, placed, local)
+        nx_code = "__nx"
+    a = Assembly(StateLayout(slots, state_slot))
+    a.ns, a.code, a.tail, a.nx = ns, code, tail, nx_code
+    assemble(a, body, values, single=False)  # elements' code: group functions
+    a.roots_template = roots
+    return install(a, net, source_name, None)
+
+
+def _roots(
+    net: Network, code: dict[int, str], tail: list[Line]
+) -> tuple[dict[str, object], list[str]]:
+    """Each cell's root (an index into the values the step function returns, or a
+    group's type with its fields' roots) and the values' expressions; a named signal
+    that is not its node's own line gets one in the tail (an alias)."""
     roots: dict[str, object] = {}
     values: list[str] = []
 
-    def root(x, label: str, span) -> object:
+    def root(x: Node | GroupNode, label: str, span: Span | None) -> object:
         if isinstance(x, GroupNode):
             return (
                 x.gtype,
@@ -178,21 +203,7 @@ def generate(net: Network, source_name: str = "program") -> StepFunction:
 
     for name, x in net.cells.items():
         roots[name] = root(x, name, net.spans.get(name))
-    nx_code = f"[{', '.join(nx)}]"
-    if net.machines:
-        # a copy of the committed state with the state elements' next values written
-        # in: a register (written only by elements and the host) keeps its value unread
-        tail.append(Line("    __nx = __st[:]", None, None, raw=True))
-        for j, text, n in updates:
-            if j is not None and n.op != "register":
-                tail.append(Line(f"    __nx[{j}] = {text}", n, None, raw=True))
-        _emit_machines(net, tail, code, state_slot, ns, placed, local)
-        nx_code = "__nx"
-    a = Assembly(StateLayout(slots, state_slot))
-    a.ns, a.code, a.tail, a.nx = ns, code, tail, nx_code
-    assemble(a, body, values, single=False)  # elements' code: group functions
-    a.roots_template = roots
-    return install(a, net, source_name, None)
+    return roots, values
 
 
 def placement(net: Network) -> tuple[dict[int, object], dict]:

@@ -9,10 +9,10 @@ from __future__ import annotations
 from grl.signals.machine import Linked
 
 from . import folding, parts
-from .assemble import Assembly, Group, Line, own_chunk
+from .assemble import Assembly, Block, Group, Line, own_chunk
 from .change import Change, Fallback, Redefined, no_slot
 from .generate import element_code, node_code
-from .layout import StateSlot
+from .layout import StateLayout, StateSlot
 from .network import UNFOLDABLE, Network, Node, flatten, scalar
 
 EVERY = parts.EVERY
@@ -28,65 +28,101 @@ def regenerate(
     linked = net.machines[0]
     if a.root_ids is None:  # (kept while the cells are the same nodes: incremental.py)
         a.root_ids = frozenset(id(n) for n in flatten(net.cells.values()))
-    roots = a.root_ids
     if a.grouping.uses is None:
         a.grouping.uses = set().union(*(b.uses for b in a.grouping.blocks))
-    uses = a.grouping.uses
     blocks = list(a.grouping.blocks)
-    slots = a.layout.slots
-    renewed: list[int] = []
+    renaming = _Renaming(a)
     for r in change.elements:
-        placed = _placement(a, net, linked, r, roots)
-        local: dict[object, list] = {}
-        mini = Network()
-        mini.nodes = r.body
-        mini.extra_roots = [scalar(net.node_of(sig)) for sig, _ in linked.reads_of(r.name)]
-        folds = folding.folds(mini)
-        for n in r.body:
-            text = node_code(n, a.code, a.ns, no_slot, a.layout.state_slot, folds)
-            if text is not None:
-                local.setdefault(placed[id(n)], []).append(Line(text, n, n.label))
-        key = (0, r.name)
-        k = a.grouping.group_of.get(key)
-        if k is None:
-            raise Fallback(f"{r.name} has no group function of its own")
-        ss = a.layout.state_slot
-        lines = element_code(net, linked, key, a.code, ss, a.ns, placed, local)
-        if local or not lines:
-            raise Fallback(f"{r.name}'s code left a line unplaced")
-        block = lines[0].block
-        assert block is not None  # element_code puts its lines in one
-        block.lines = lines
-        if not block.uses <= uses:
-            # `__w` where there was none: the step function's text changes
-            raise Fallback(f"{r.name} now collects writes (__w) where the program did not")
-        old = a.grouping.groups[k]
-        g = Group([block if b.key == key else b for b in old.blocks])
-        g.own, g.aliases, g.exports = old.own, old.aliases, old.exports
-        _imports(a, g, dirty)
-        a.grouping.groups[k] = g
-        dirty_groups.add(k)
-        was = next(b for b in old.blocks if b.key == key)
+        k, block = _block(a, net, linked, r, a.root_ids, a.grouping.uses)
+        was = _regroup(a, k, block, dirty, dirty_groups)
         blocks[blocks.index(was)] = block  # (blocks compare by identity)
-        for node in r.registers:  # a register whose key changed: its slot's key too
-            j = ss[id(node)]
-            s = slots[j]
-            if s.key[0] != node.key:
-                if slots is a.layout.slots:
-                    slots, keys = list(slots), set(_keys(a))
-                renamed = (node.key, *s.key[1:])
-                if renamed in keys:
-                    # a key the program has: the runtime's rule for a key twice
-                    raise Fallback(f"{r.name}'s new state key is one the program has")
-                keys.discard(s.key)
-                keys.add(renamed)
-                slots[j] = StateSlot(renamed, s.init, s.label, s.certain)
-                renewed.append(j)
+        renaming.rename(r)
     a.grouping.blocks = blocks
     _respan(a, net, change, dirty, dirty_groups)
-    if slots is not a.layout.slots:
-        a.layout = a.layout.renamed(slots, keys)
-    return renewed
+    a.layout = renaming.layout()
+    return renaming.renewed
+
+
+def _block(
+    a: Assembly,
+    net: Network,
+    linked: Linked,
+    r: Redefined,
+    roots: frozenset[int],
+    uses: set[str],
+) -> tuple[int, Block]:
+    """The new code of element `r` (its Block), placed as the full generation places
+    it, and its group; a Fallback if it is not that group's alone to change."""
+    placed = _placement(a, net, linked, r, roots)
+    local: dict[object, list] = {}
+    mini = Network()
+    mini.nodes = r.body
+    mini.extra_roots = [scalar(net.node_of(sig)) for sig, _ in linked.reads_of(r.name)]
+    folds = folding.folds(mini)
+    for n in r.body:
+        text = node_code(n, a.code, a.ns, no_slot, a.layout.state_slot, folds)
+        if text is not None:
+            local.setdefault(placed[id(n)], []).append(Line(text, n, n.label))
+    key = (0, r.name)
+    k = a.grouping.group_of.get(key)
+    if k is None:
+        raise Fallback(f"{r.name} has no group function of its own")
+    lines = element_code(net, linked, key, a.code, a.layout.state_slot, a.ns, placed, local)
+    if local or not lines:
+        raise Fallback(f"{r.name}'s code left a line unplaced")
+    block = lines[0].block
+    assert block is not None  # element_code puts its lines in one
+    block.lines = lines
+    if not block.uses <= uses:
+        # `__w` where there was none: the step function's text changes
+        raise Fallback(f"{r.name} now collects writes (__w) where the program did not")
+    return k, block
+
+
+def _regroup(a: Assembly, k: int, block: Block, dirty: set[int], dirty_groups: set[int]) -> Block:
+    """Group `k` anew with `block` in place of the old block of its key (what it imports
+    found again); the old block."""
+    old = a.grouping.groups[k]
+    g = Group([block if b.key == block.key else b for b in old.blocks])
+    g.own, g.aliases, g.exports = old.own, old.aliases, old.exports
+    _imports(a, g, dirty)
+    a.grouping.groups[k] = g
+    dirty_groups.add(k)
+    return next(b for b in old.blocks if b.key == block.key)
+
+
+class _Renaming:
+    """The slots of registers whose keys a redefinition changed (a redefined plan's
+    state), renamed: a new list of slots once one is (`renewed`: their indices)."""
+
+    def __init__(self, a: Assembly) -> None:
+        self.before = a.layout
+        self.slots = a.layout.slots
+        self.keys: set[tuple] = set()
+        self.renewed: list[int] = []
+
+    def rename(self, r: Redefined) -> None:
+        for node in r.registers:  # a register whose key changed: its slot's key too
+            j = self.before.state_slot[id(node)]
+            s = self.slots[j]
+            if s.key[0] == node.key:
+                continue
+            if self.slots is self.before.slots:
+                self.slots, self.keys = list(self.slots), set(self.before.keys())
+            renamed = (node.key, *s.key[1:])
+            if renamed in self.keys:
+                # a key the program has: the runtime's rule for a key twice
+                raise Fallback(f"{r.name}'s new state key is one the program has")
+            self.keys.discard(s.key)
+            self.keys.add(renamed)
+            self.slots[j] = StateSlot(renamed, s.init, s.label, s.certain)
+            self.renewed.append(j)
+
+    def layout(self) -> StateLayout:
+        """The layout after the renaming (the one before if nothing was renamed)."""
+        if self.slots is self.before.slots:
+            return self.before
+        return self.before.renamed(self.slots, self.keys)
 
 
 def _respan(
@@ -152,11 +188,6 @@ def _moved(line: Line, span: object) -> Line:
     if span == line.span:
         return line
     return Line(line.code, line.node, line.label, span=span, indent=line.indent)
-
-
-def _keys(a: Assembly) -> set[tuple]:
-    """The keys of the program's slots (kept with them once made)."""
-    return a.layout.keys()
 
 
 def _imports(a: Assembly, g: Group, dirty: set[int]) -> None:

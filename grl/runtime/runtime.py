@@ -14,21 +14,16 @@ error is raised. A cycle that raises commits nothing and is retried by the next 
 
 from __future__ import annotations
 
-import gc
 import linecache
 import logging
 import threading
-import time as _time
-from collections.abc import Callable, Iterable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable, Iterable
 from typing import Any
 
-from grl.compiler.change import Change, Fallback
+from grl.compiler.change import Change
 from grl.compiler.generate import StepFunction, generate
-from grl.compiler.incremental import Linker, relink
-from grl.compiler.network import GroupNode, Node
-from grl.compiler.rebuild import regenerate
-from grl.errors import CallbackError, GrlError, InputError, MotorFault, ProgramExit, RunError
+from grl.compiler.incremental import Linker
+from grl.errors import GrlError, InputError, ProgramExit
 from grl.runtime.bindings import check_bindings
 from grl.scheme import Interpreter, SchemeExit
 from grl.signals.forms import install
@@ -36,16 +31,19 @@ from grl.signals.library import install_libraries
 from grl.signals.machine import machines
 from grl.signals.table import SignalTable
 
+from .cycles import callback_error, cycle_error, log_raised, motor_fault, run_loop
 from .elements import by_role, callee_registers, request_writes, slot_of
+from .history import Frame, History, cycles_for
+from .install import carried_inputs, carried_state, describe_definitions, redescribed
 from .overrun import Overrun, Overruns, Pace
 from .records import Definition, Trace
+from .relinking import new_step_function
 from .values import (
     check_input,
     count,
     did_you_mean,
     finite,
     flat_roots,
-    kept,
     positive,
     root_value,
     zero,
@@ -97,6 +95,7 @@ class Runtime:
         self.overruns = Overruns()
         self.overrun_callbacks: list[Callable[[Overrun], None]] = []  # on_overrun's
         self._one_cycle: Callable[[float, float], None] = self._run_cycle  # or a Pace
+        self.history: History | None = None  # keep_history: the last cycles, to go back to
         self._link()
 
     # --- definitions ---------------------------------------------------------------
@@ -134,7 +133,9 @@ class Runtime:
         change = None
         try:
             value = body()
-            step, change, linker = self._relink()
+            step, change, linker = new_step_function(
+                self._step, self._linker, self.table, self.clocks
+            )
             with self.lock:
                 self._link(self.table.take_requests(), step, change)
             if change is not None:
@@ -162,29 +163,6 @@ class Runtime:
             callback(self)
         return value
 
-    def _relink(self) -> tuple[StepFunction, Change | None, Linker | None]:
-        """The new step function: only the changed definitions relinked and their chunks
-        recompiled when that is sure to give what the full work gives (incremental.py),
-        else a full link and generation."""
-        with _collector_paused():
-            return self._relink_unpaused()
-
-    def _relink_unpaused(self) -> tuple[StepFunction, Change | None, Linker | None]:
-        try:
-            net, change = relink(self._linker, self.table)
-            try:
-                return regenerate(self._step, net, change), change, self._linker
-            except BaseException:
-                change.rollback()
-                raise
-        except Fallback as e:  # the full work; why, for grl show --why-full-relink
-            why = e.reason
-            log.debug("full relink: %s", why)
-        linker = Linker(self.table, self.clocks)
-        step = generate(linker.link())
-        step.why_full_relink = why
-        return step, None, linker
-
     def _link(
         self,
         requests: list[tuple[Any, ...]] | None = None,
@@ -205,56 +183,22 @@ class Runtime:
             )
         # top-level (start ...) / (stop ...): checked now, carried out once installed
         writes = [w for r in requests or () for w in request_writes(step, self.table, *r)]
-        # State survives by key: a slot whose (definition, ordinal, kind) is in the
-        # running program keeps its committed value if its type and shape are still
-        # the element's (values.kept); a new one (or one that left the program and
-        # came back) starts from its initial value.
         old = getattr(self, "_step", None)
-        if old is not None and step.renewed is not None and change is not None:
-            # the same slots but these, whose keys are new to the program (a redefined
-            # plan's state, elements.py): they start from their initial values
-            self._state_vec = list(self._state_vec)
-            for j in step.renewed:
-                self._state_vec[j] = step.slots[j].init
-        elif old is None or step.slots is not old.slots:  # (the same slots: the same state)
-            if old is not None:
-                self._state = {s.key: (v, s.init) for s, v in zip(old.slots, self._state_vec)}
-            self._state_vec = []
-            seen = set()
-            for s in step.slots:  # a key twice in one program: the later one is new
-                init = s.init if s.key in seen else kept(self._state, s)
-                self._state_vec.append(init)
-                seen.add(s.key)
-            self._state = {}
-        # A host-supplied input value survives while it fits the input's default.
-        inputs = {}
-        for n in step.network.inputs:
-            if n.label in self._inputs:
-                try:
-                    inputs[n.label] = check_input(n.label, self._inputs[n.label], n.value)
-                except InputError:
-                    pass
-        self._inputs = inputs
+        self._state_vec, self._state = carried_state(
+            old, step, change, self._state_vec, self._state
+        )
+        self._inputs = carried_inputs(step, self._inputs)
         self._input_nodes = step.network.inputs
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         if old is not None:  # its source is no longer anybody's to show
             linecache.cache.pop(old.filename, None)
         self._step = step
         if change is not None:  # the same definitions, some of them moved
-            net, defs = step.network, list(self._definitions)
-            for name in self.table.changed():
-                i = self._definition_at.get(name)
-                if i is None:  # a new signal (never an element: a new one relinks in full)
-                    x = net.cells[name]
-                    self._definition_at[name] = len(defs)
-                    role = self.table.cells[name].role
-                    vtype, shape = _type_of(x)
-                    defs.append(Definition(name, role, vtype, shape, net.spans.get(name)))
-                else:
-                    defs[i] = defs[i]._replace(span=net.spans.get(name))
-            self._definitions = defs
+            self._definitions = redescribed(
+                self.table, step, self._definitions, self._definition_at
+            )
         else:
-            self._definitions = self._describe_definitions(step)
+            self._definitions = describe_definitions(self.table, step)
             self._definition_at = {d.name: i for i, d in enumerate(self._definitions)}
         self.generation += 1
         self._trigger_slots: dict[str, int] = {}  # running(): found once per step function
@@ -400,22 +344,6 @@ class Runtime:
         or a group type's name such as "rt-vector"), shape (() or (n,)), source span."""
         return list(self._definitions)
 
-    def _describe_definitions(self, step: StepFunction) -> list[Definition]:
-        # made when a step function is installed, while the table agrees with it: a
-        # host thread may ask during the next evaluation, which changes the table
-        net = step.network
-        elements = machines(self.table)
-        out = []
-        for name, cell in list(self.table.cells.items()):
-            x = net.cells.get(name)
-            if x is None:
-                continue
-            role = elements[name].role if name in elements else cell.role
-            vtype, shape = _type_of(x)
-            default = x.value if role == "input" and isinstance(x, Node) else None
-            out.append(Definition(name, role, vtype, shape, net.spans.get(name), default))
-        return out
-
     def size(self) -> int:
         """How many nodes the linked network has (what one cycle computes)."""
         return len(self._step.network.nodes)
@@ -488,26 +416,30 @@ class Runtime:
                 ) from None
             self.set_input(name, value)
         step = self._step
+        history = self.history
+        if history is not None:  # what the cycle starts from, before the step can change it
+            frame = Frame(
+                self.cycle,
+                t,
+                dt,
+                tuple(self._input_vec),
+                tuple(self._state_vec),
+                step,
+                self.generation,
+            )
         try:
             values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
         except Exception as e:  # any failure of a cycle is reported
-            err = _cycle_error(step, e, self.cycle)
-            _log_raised(err)
+            err = cycle_error(step, e, self.cycle)
+            log_raised(err)
             raise err from None
         except SchemeExit as e:  # a lifted Scheme procedure called (exit)
             raise ProgramExit(e.code, e.emergency) from None
         for name, i in self._finite_roots:  # a motor command must be finite (SPEC §10.1)
             v = values[i]
             if not finite(v):
-                from grl.reader.printer import write_string
-
-                fault = MotorFault(
-                    f"cycle {self.cycle}: the motor command {name} is not "
-                    f"finite: {write_string(root_value(step.roots[name], values))}",
-                    step.network.spans.get(name),
-                    output=name,
-                )
-                _log_raised(fault)
+                fault = motor_fault(step, name, values, self.cycle)
+                log_raised(fault)
                 raise fault
         # commit: the whole cycle at once, before the host sees it (a callback that
         # raises cannot leave the state committed but the cycle counted as not run)
@@ -519,6 +451,8 @@ class Runtime:
         self._clock = {"time": t, "dt": dt, "cycle": self.cycle}
         self.time = t
         self.cycle += 1
+        if history is not None:
+            history.keep(frame)
         for trace in self._traces:
             trace.record(self)
         failed: tuple[str, Callable[[object], object], Exception] | None = None
@@ -531,12 +465,7 @@ class Runtime:
                     failed = failed or (name, cb, e)
         if failed is not None:
             name, cb, error = failed
-            raise CallbackError(
-                f"cycle {self.cycle - 1}: the on_output callback "
-                f"{getattr(cb, '__qualname__', repr(cb))} of {name} raised "
-                f"{type(error).__name__}: {error} (the cycle is committed)",
-                output=name,
-            ) from error
+            raise callback_error(self.cycle - 1, name, cb, error) from error
 
     def run(
         self,
@@ -568,36 +497,14 @@ class Runtime:
     def _run(
         self, cycles: int | None, hz: float | None, until: Callable[[Runtime], bool] | None
     ) -> dict[str, Any]:
-        done = 0
-        lateness: list[float] = []
-        start = _time.perf_counter()
-        period = 1.0 / hz if hz else 0.0
-        deadline = start
-        last = start
-        while (cycles is None or done < cycles) and not (until and until(self)):
-            if hz:
-                now = _time.perf_counter()
-                if deadline > now:
-                    _time.sleep(deadline - now)
-                now = _time.perf_counter()
-                lateness.append(max(0.0, now - deadline))
-                with self.lock:
-                    self._one_cycle(now - start, now - last if done else period)
-                last = now
-                deadline += period
-            else:
-                with self.lock:
-                    self._one_cycle(self._sim_time(), self.dt)
-            done += 1
-        elapsed = _time.perf_counter() - start
-        lateness.sort()
-        return {
-            "cycles": done,
-            "seconds": elapsed,
-            "rate": done / elapsed if elapsed > 0 else float("inf"),
-            "lateness_p99": lateness[int(0.99 * (len(lateness) - 1))] if lateness else 0.0,
-            "lateness_max": lateness[-1] if lateness else 0.0,
-        }
+        return run_loop(
+            lambda t, dt: self._one_cycle(t, dt),
+            lambda: self._one_cycle(self._sim_time(), self.dt),
+            self.lock,
+            cycles,
+            hz,
+            (lambda: until(self)) if until else None,
+        )
 
     def real_time(self, hz: float | None) -> None:
         """Say that the host runs the cycles `hz` times a second of wall time (its own
@@ -654,52 +561,68 @@ class Runtime:
 
         return network_dot(self._step.network, name)
 
+    # --- history ---------------------------------------------------------------------
+
+    def keep_history(self, seconds: float | None = 60.0, hz: float | None = None) -> History | None:
+        """Keep the last `seconds` of cycles (at `hz` cycles a second, default 1/dt) in
+        `history`, to compute any of their values again and to rewind to; None stops."""
+        with self.lock:
+            if seconds is None:
+                self.history = None
+            else:
+                self.history = History(cycles_for(seconds, self.dt, hz), self)
+        return self.history
+
+    def rewind(self, cycles: int) -> int:
+        """Put the program back to how it was `cycles` cycles ago, before the cycle it
+        then ran: its state, inputs, clocks and cycle count; that cycle is the next to
+        run, and the history after it is dropped. Returns that cycle's number. Only as
+        far back as the running program goes (a redefinition since is refused)."""
+        history = self.history
+        if history is None:
+            raise GrlError("no history is kept (keep_history starts one)")
+        if cycles < 1:
+            raise GrlError(f"rewind by at least one cycle, not {cycles}")
+        with self.lock:
+            target = self.cycle - cycles
+            span = history.span()
+            if span is None or target < span[0]:
+                raise GrlError(
+                    f"cannot rewind {cycles} cycles to cycle {target}: the history keeps "
+                    f"{history.describe_span()}"
+                )
+            frame = history.frame(target)
+            if frame.step is not self._step:
+                since = next((f.cycle for f in history.frames if f.step is self._step), self.cycle)
+                raise GrlError(
+                    f"the program was redefined at cycle {since}: a rewind goes back to that "
+                    f"cycle at most ({self.cycle - since} cycles)"
+                )
+            before = history.values(target - 1)[1] if target > span[0] else None
+            self._state_vec = list(frame.state)
+            self._input_vec[:] = frame.inputs
+            for node, v in zip(self._input_nodes, frame.inputs):
+                self._inputs[node.label] = v
+            self.cycle = target
+            self._time_base = (frame.time, target)  # the next simulated cycle runs at its time
+            if before is not None:
+                prev = history.frame(target - 1)
+                self._values = before
+                self._clock = {"time": prev.time, "dt": prev.dt, "cycle": prev.cycle}
+                self.time = prev.time
+            else:
+                self._values = None
+                self._clock = {}
+                self.time = frame.time - frame.dt
+            history.drop_after(target)
+        return target
+
     @property
     def step_function(self) -> StepFunction:
         return self._step
 
 
 CLOCKS = ("time", "dt", "cycle")
-
-
-def _type_of(x: Node | GroupNode) -> tuple[str, tuple[int, ...]]:
-    """A linked definition's type and shape, as Definition says them (a group: its type)."""
-    return (x.gtype.name, ()) if isinstance(x, GroupNode) else (x.vtype, x.shape)
-
-
-@contextmanager
-def _collector_paused() -> Iterator[None]:
-    """The cyclic garbage collector paused while a network is linked and generated: it
-    makes many objects and none is garbage yet (about 10% of a full link)."""
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if collecting:
-            gc.enable()
-
-
-def _log_raised(err: GrlError) -> None:
-    """A failed cycle's warning (its first line), for a host that routes the log. It is
-    raised as well, and the host reports it: with no handler configured anywhere,
-    logging's last resort would print it a second time (grl run, the REPL), so then
-    it is not logged."""
-    if log.hasHandlers():
-        log.warning("%s", err.format().splitlines()[0])
-
-
-def _cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
-    node = None
-    tb = e.__traceback__
-    while tb is not None:
-        node = step.node_in(tb.tb_frame.f_code, tb.tb_lineno) or node
-        tb = tb.tb_next
-    # a Python class name is noise to a GRL user: the message says what went wrong
-    detail = e.sentence() if isinstance(e, GrlError) else str(e) or type(e).__name__
-    if node is None:
-        return RunError(f"cycle {cycle} failed: {detail}")
-    return RunError(f"cycle {cycle}: computing {node.label} failed: {detail}", node.span)
 
 
 __all__ = ["Runtime", "Trace", "Definition"]

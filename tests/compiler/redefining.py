@@ -4,18 +4,18 @@ incremental path, as its step function says, and a runtime that never takes it."
 
 from __future__ import annotations
 
-import grl.runtime.runtime as runtime_module
+import grl.runtime.relinking as relinking
 from grl import Runtime
 from grl.compiler.change import Fallback
 
 
 def refuse(linker, table):
-    """grl.runtime.runtime's relink for a run of full relinks only (the baseline)."""
+    """grl.runtime.relinking's relink for a run of full relinks only (the baseline)."""
     raise Fallback("full relinks only (the baseline)")
 
 
 def full_only(monkeypatch) -> None:
-    monkeypatch.setattr(runtime_module, "relink", refuse)
+    monkeypatch.setattr(relinking, "relink", refuse)
 
 
 def made_incrementally(monkeypatch) -> list:

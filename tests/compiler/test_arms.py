@@ -13,7 +13,7 @@ from redefining import made_incrementally, refuse
 
 import grl.compiler.assemble as assemble
 import grl.compiler.parts as parts
-import grl.runtime.runtime as runtime_module
+import grl.runtime.relinking as relinking
 from grl import Runtime
 from grl.errors import RunError
 
@@ -401,7 +401,7 @@ def test_redefinitions_with_arms_against_the_full_relink(monkeypatch):
         "another definition reads s3's nodes through a Scheme value",
     ]
     with monkeypatch.context() as m:
-        m.setattr(runtime_module, "relink", refuse)
+        m.setattr(relinking, "relink", refuse)
         want = run()
     assert got == want
 

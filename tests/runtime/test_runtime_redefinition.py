@@ -112,10 +112,10 @@ def _refuse(linker, table):
 
 @pytest.mark.parametrize("full", [False, True])
 def test_a_state_element_holding_another_type_than_its_initial_value_keeps_it(monkeypatch, full):
-    import grl.runtime.runtime as runtime_module
+    import grl.runtime.relinking as relinking
 
     if full:  # the same through the full relink as through the incremental one
-        monkeypatch.setattr(runtime_module, "relink", _refuse)
+        monkeypatch.setattr(relinking, "relink", _refuse)
     rt = Runtime()
     rt.eval(
         "(define-input c #f)\n(define-signal z (when c 2.0))\n(define-signal pv (previous z 0.0))"
