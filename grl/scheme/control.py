@@ -263,8 +263,8 @@ def make_parameter(value: object, converter: object = None) -> object:
 
 
 @primitive("force", 1)
-def scheme_force(p: object) -> object:
-    return force(p)
+def scheme_force(promise: object) -> object:
+    return force(promise)
 
 
 @primitive("make-promise", 1)

@@ -35,17 +35,17 @@ def _junction(
         return ns[0]
     last = len(ns) - 1
 
-    def run(env: Frame, k: int) -> object:
+    def run(env: Frame, i: int) -> object:
         while True:
-            v = ns[k](env)
-            if k == last:
+            v = ns[i](env)
+            if i == last:
                 return v
             if type(v) is not bool and isinstance(v, RuntimeValue):
-                rest = resolve(run(env, k + 1))
+                rest = resolve(run(env, i + 1))
                 return _mux(v, rest, False) if is_and else _mux(v, v, rest)
             if (v is False) == is_and:  # and stops at #f, or at a true value
                 return v
-            k += 1
+            i += 1
 
     return lambda env: run(env, 0)
 
@@ -195,11 +195,11 @@ def _case_node(
     from grl.scheme.primitives import PRIMITIVES
     from grl.scheme.procedures import apply_procedure
 
-    def run(arrow: bool, body: Node, k: object, env: Frame) -> object:
+    def run(arrow: bool, body: Node, key_value: object, env: Frame) -> object:
         if not arrow:
             return body(env)
         f = body(env)
-        return TailCall(f, (k,)) if tail else apply_procedure(f, (k,))
+        return TailCall(f, (key_value,)) if tail else apply_procedure(f, (key_value,))
 
     def node(env: Frame) -> object:
         k = key(env)
@@ -213,13 +213,13 @@ def _case_node(
             return run(default[0], default[1], k, env)
         return UNSPECIFIED
 
-    def lifted(k: RuntimeValue, env: Frame) -> object:
+    def lifted(key_value: RuntimeValue, env: Frame) -> object:
         eqv_p = PRIMITIVES["eqv?"]
-        result = resolve(run(default[0], default[1], k, env)) if default else UNSPECIFIED
+        result = resolve(run(default[0], default[1], key_value, env)) if default else UNSPECIFIED
         for datums, arrow, body in reversed(clauses):
-            value = resolve(run(arrow, body, k, env))
+            value = resolve(run(arrow, body, key_value, env))
             for d in reversed(datums):
-                result = _mux(eqv_p(k, d), value, result)
+                result = _mux(eqv_p(key_value, d), value, result)
         return result
 
     return node

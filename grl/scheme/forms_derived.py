@@ -395,25 +395,25 @@ class Promise:
         return "#<promise>"
 
 
-def force(p: object) -> object:
+def force(promise: object) -> object:
     """`force`, iterative for chains of delay-force (R7RS 4.2.5)."""
-    if type(p) is not Promise:
-        return p
-    while not p.done:
-        assert p.thunk is not None  # a promise not yet done has its computation
-        forced_into, v = p.thunk()
-        if p.done:
+    if type(promise) is not Promise:
+        return promise
+    while not promise.done:
+        assert promise.thunk is not None  # a promise not yet done has its computation
+        forced_into, v = promise.thunk()
+        if promise.done:
             break
         if not forced_into:
-            p.done, p.value = True, v
+            promise.done, promise.value = True, v
         elif type(v) is not Promise:
             raise fail("force: delay-force expression did not give a promise:", v)
         elif v.done:
-            p.done, p.value = True, v.value
+            promise.done, promise.value = True, v.value
         else:
-            p.thunk = v.thunk
-            v.thunk = lambda: (True, p)  # share: forcing v later forces p
-    return p.value
+            promise.thunk = v.thunk
+            v.thunk = lambda: (True, promise)  # share: forcing v later forces this promise
+    return promise.value
 
 
 def _promise_form(

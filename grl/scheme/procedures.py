@@ -106,8 +106,8 @@ class ContinuationInvoked(BaseException):
     A BaseException, so that neither `guard` nor Python `except Exception` in a
     primitive intercepts it; `dynamic-wind` sees it through try/finally."""
 
-    def __init__(self, k: Continuation, value: object) -> None:
-        self.k = k
+    def __init__(self, continuation: Continuation, value: object) -> None:
+        self.continuation = continuation
         self.value = value
 
 
@@ -196,33 +196,38 @@ CALLCC = _CallCC()
 
 def escape_args(args: Args) -> tuple[object, Continuation]:
     """The procedure and continuation of call/cc's TailCall, (CALLCC, (f, k))."""
-    p, k = args
-    assert type(k) is Continuation  # only call/cc makes a TailCall of CALLCC
-    return p, k
+    procedure, continuation = args
+    assert type(continuation) is Continuation  # only call/cc makes a TailCall of CALLCC
+    return procedure, continuation
 
 
-def run_escapable(p: object, k: Continuation) -> object:
-    """Run `(p k)` and the tail calls after it, returning wherever k is invoked.
+def run_escapable(procedure: object, continuation: Continuation) -> object:
+    """Run `(procedure continuation)` and the tail calls after it, returning wherever the
+    continuation is invoked.
 
     The continuation of a call/cc in tail position is the return of this whole
     chain of tail calls, so one handler here serves every continuation the chain
     makes, and a loop through call/cc runs in constant Python stack.
     """
-    ks = [k]
-    args: Args = (k,)
+    ks = [continuation]
+    args: Args = (continuation,)
     try:
         while True:
-            r = p.body(make_frame(p, args)) if type(p) is Closure else call_other(p, args)
+            r = (
+                procedure.body(make_frame(procedure, args))
+                if type(procedure) is Closure
+                else call_other(procedure, args)
+            )
             if type(r) is not TailCall:
                 return r
-            p, args = r.proc, r.args
-            if p is CALLCC:
-                p, k2 = escape_args(args)
-                ks.append(k2)
-                args = (k2,)
+            procedure, args = r.proc, r.args
+            if procedure is CALLCC:
+                procedure, inner = escape_args(args)
+                ks.append(inner)
+                args = (inner,)
     except ContinuationInvoked as jump:
         for x in ks:
-            if jump.k is x:
+            if jump.continuation is x:
                 return jump.value
         raise
     finally:
@@ -230,63 +235,65 @@ def run_escapable(p: object, k: Continuation) -> object:
             x.active = False
 
 
-def call_other(p: object, args: Args) -> object:
+def call_other(procedure: object, args: Args) -> object:
     """Call anything that is not a Closure; may return a TailCall."""
-    if isinstance(p, PYTHON_FUNCTIONS):  # neither type can be subclassed: type(p) is one
-        return call_python(p, args)
-    if type(p) is CaseLambda:
-        return TailCall(p.select(len(args)), args)
-    if type(p) is TailPrimitive:
-        check_python_arity(p, args)
-        return p.fn(*args)
-    if callable(p) and hasattr(p, "scheme_repr"):
-        return p(*args)
+    if isinstance(procedure, PYTHON_FUNCTIONS):  # neither can be subclassed
+        return call_python(procedure, args)
+    if type(procedure) is CaseLambda:
+        return TailCall(procedure.select(len(args)), args)
+    if type(procedure) is TailPrimitive:
+        check_python_arity(procedure, args)
+        return procedure.fn(*args)
+    if callable(procedure) and hasattr(procedure, "scheme_repr"):
+        return procedure(*args)
     from grl.reader.printer import write_string
 
-    raise fail(f"not a procedure: {write_string(p)}")
+    raise fail(f"not a procedure: {write_string(procedure)}")
 
 
-def call_python(p: Callable[..., object], args: Args) -> object:
+def call_python(procedure: Callable[..., object], args: Args) -> object:
     try:
-        return p(*args)
+        return procedure(*args)
     except TypeError:
-        check_python_arity(p, args)
+        check_python_arity(procedure, args)
         raise
 
 
-def check_python_arity(p: object, args: Args) -> None:
-    arity = getattr(p, "arity", None)
+def check_python_arity(procedure: object, args: Args) -> None:
+    arity = getattr(procedure, "arity", None)
     if arity is None:
         return
     lo, hi = arity
     n = len(args)
     if n < lo or (hi is not None and n > hi):
-        text = getattr(p, "arity_text", None) or (
+        text = getattr(procedure, "arity_text", None) or (
             f"exactly {lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}"
         )
-        raise fail(f"{procedure_name(p)}: wrong number of arguments: expected {text}, got {n}")
+        raise fail(
+            f"{procedure_name(procedure)}: wrong number of arguments: expected {text}, got {n}"
+        )
 
 
-def apply_procedure(p: object, args: Args) -> object:
+def apply_procedure(procedure: object, args: Args) -> object:
     """Call any Scheme procedure from Python and return its final value."""
-    if type(p) is Closure:
-        return run_closure(p, args)
-    r = call_other(p, args)
-    if type(r) is TailCall:
-        return resolve(r)
-    return r
+    if type(procedure) is Closure:
+        return run_closure(procedure, args)
+    result = call_other(procedure, args)
+    if type(result) is TailCall:
+        return resolve(result)
+    return result
 
 
-def resolve(r: object) -> object:
-    """Run a TailCall (if `r` is one) to completion."""
-    while type(r) is TailCall:
-        p = r.proc
-        if type(p) is Closure:
-            return run_closure(p, r.args)
-        if p is CALLCC:
-            return run_escapable(*escape_args(r.args))
-        r = call_other(p, r.args)
-    return r
+def resolve(result: object) -> object:
+    """Run a TailCall (if `result` is one) to completion."""
+    while type(result) is TailCall:
+        procedure = result.proc
+        if type(procedure) is Closure:
+            return run_closure(procedure, result.args)
+        if procedure is CALLCC:
+            return run_escapable(*escape_args(result.args))
+        result = call_other(procedure, result.args)
+    return result
 
 
 __all__ = [

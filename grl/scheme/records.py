@@ -49,10 +49,10 @@ class RecordType:
         i = self.fields.index(field)
         what = f"a {self.name.strip('<>')} record"
 
-        def access(r: object) -> object:
-            if type(r) is not Record or r.rtype is not self:
-                raise wrong_type(name, what, r)
-            return r.values[i]
+        def access(record: object) -> object:
+            if type(record) is not Record or record.rtype is not self:
+                raise wrong_type(name, what, record)
+            return record.values[i]
 
         return self._named(access, name, (1, 1))
 
@@ -60,10 +60,10 @@ class RecordType:
         i = self.fields.index(field)
         what = f"a {self.name.strip('<>')} record"
 
-        def modify(r: object, v: object) -> object:
-            if type(r) is not Record or r.rtype is not self:
-                raise wrong_type(name, what, r)
-            r.values[i] = v
+        def modify(record: object, value: object) -> object:
+            if type(record) is not Record or record.rtype is not self:
+                raise wrong_type(name, what, record)
+            record.values[i] = value
             return UNSPECIFIED
 
         return self._named(modify, name, (2, 2))

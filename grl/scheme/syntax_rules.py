@@ -87,30 +87,32 @@ class SyntaxRules(Macro):
             f"{self.name}: no syntax-rules pattern matches {write_string(strip(form))}", form.span
         )
 
-    def match(self, pat: object, x: object, b: Bindings, use_scope: Scope) -> bool:
+    def match(self, pat: object, x: object, bindings: Bindings, use_scope: Scope) -> bool:
         while True:
             if is_identifier(pat):
                 if pat in self.literals:
                     return is_identifier(x) and use_scope.lookup(x) is self.scope.lookup(pat)
                 if identifier_symbol(pat) is UNDERSCORE:
                     return True
-                b[pat] = x
+                bindings[pat] = x
                 return True
             if type(pat) is Pair:
                 if type(pat.cdr) is Pair and self.is_ellipsis(pat.cdr.car):
-                    return self.match_ellipsis(pat.car, pat.cdr.cdr, x, b, use_scope)
-                if type(x) is not Pair or not self.match(pat.car, x.car, b, use_scope):
+                    return self.match_ellipsis(pat.car, pat.cdr.cdr, x, bindings, use_scope)
+                if type(x) is not Pair or not self.match(pat.car, x.car, bindings, use_scope):
                     return False
                 pat, x = pat.cdr, x.cdr
                 continue
             if pat is NIL:
                 return x is NIL
             if type(pat) is list:
-                return type(x) is list and self.match(make_list(pat), make_list(x), b, use_scope)
+                return type(x) is list and self.match(
+                    make_list(pat), make_list(x), bindings, use_scope
+                )
             return equal(strip(pat), strip(x))
 
     def match_ellipsis(
-        self, elem: object, rest: object, x: object, b: Bindings, use_scope: Scope
+        self, elem: object, rest: object, x: object, bindings: Bindings, use_scope: Scope
     ) -> bool:
         # (elem ... rest...): rest has a fixed number of pairs; elem takes the others
         need = 0
@@ -133,9 +135,9 @@ class SyntaxRules(Macro):
                 return False
             matches.append(m)
         for v in self.pattern_vars(elem):
-            b[v] = Ellipsis([m[v] for m in matches])
+            bindings[v] = Ellipsis([m[v] for m in matches])
         tail = xs[n] if n < len(xs) else p
-        return self.match(rest, tail, b, use_scope)
+        return self.match(rest, tail, bindings, use_scope)
 
     def pattern_vars(self, pat: object) -> list[Identifier]:
         out: list[Identifier] = []
@@ -159,40 +161,40 @@ class SyntaxRules(Macro):
     # --- transcription -------------------------------------------------------------
 
     def instantiate(
-        self, t: object, b: Bindings, renames: Renames, escaped: bool = False
+        self, template: object, bindings: Bindings, renames: Renames, escaped: bool = False
     ) -> object:
-        if is_identifier(t):
-            if t in b:
-                v = b[t]
+        if is_identifier(template):
+            if template in bindings:
+                v = bindings[template]
                 if type(v) is Ellipsis:
                     raise syntax_error(
                         f"{self.name}: pattern variable "
-                        f"{identifier_symbol(t).name} used without an ellipsis",
+                        f"{identifier_symbol(template).name} used without an ellipsis",
                         None,
                     )
                 return v
-            a = renames.get(t)
+            a = renames.get(template)
             if a is None:
-                a = renames[t] = Alias(t, self.scope)
+                a = renames[template] = Alias(template, self.scope)
             return a
-        if type(t) is Pair:
-            if not escaped and self.is_ellipsis(t.car) and type(t.cdr) is Pair:
-                return self.instantiate(t.cdr.car, b, renames, True)  # (... template)
-            out, rest = self.instantiate_elements(t, b, renames, escaped)
-            tail = self.instantiate(rest, b, renames, escaped) if rest is not NIL else NIL
+        if type(template) is Pair:
+            if not escaped and self.is_ellipsis(template.car) and type(template.cdr) is Pair:
+                return self.instantiate(template.cdr.car, bindings, renames, True)  # (... template)
+            out, rest = self.instantiate_elements(template, bindings, renames, escaped)
+            tail = self.instantiate(rest, bindings, renames, escaped) if rest is not NIL else NIL
             return make_list(out, tail)
-        if type(t) is list:
+        if type(template) is list:
             # #(element ...): (... template) is a list template, not a vector's elements
-            return self.instantiate_elements(make_list(t), b, renames, escaped)[0]
-        return t
+            return self.instantiate_elements(make_list(template), bindings, renames, escaped)[0]
+        return template
 
     def instantiate_elements(
-        self, t: object, b: Bindings, renames: Renames, escaped: bool
+        self, template: object, bindings: Bindings, renames: Renames, escaped: bool
     ) -> tuple[list[object], object]:
         """The elements of the list template `t`, each followed by its ellipses, and
         what ends it (NIL, or the template of a dotted tail)."""
         out: list[object] = []
-        p = t
+        p = template
         while type(p) is Pair:
             elem = p.car
             p = p.cdr
@@ -201,13 +203,17 @@ class SyntaxRules(Macro):
                 depth += 1
                 p = p.cdr
             if depth == 0:
-                out.append(self.instantiate(elem, b, renames, escaped))
+                out.append(self.instantiate(elem, bindings, renames, escaped))
             else:
-                out.extend(self.repeat(elem, depth, b, renames))
+                out.extend(self.repeat(elem, depth, bindings, renames))
         return out, p
 
-    def repeat(self, elem: object, depth: int, b: Bindings, renames: Renames) -> list[object]:
-        under = {v: e for v in self.pattern_vars(elem) if isinstance(e := b.get(v), Ellipsis)}
+    def repeat(
+        self, elem: object, depth: int, bindings: Bindings, renames: Renames
+    ) -> list[object]:
+        under = {
+            v: e for v in self.pattern_vars(elem) if isinstance(e := bindings.get(v), Ellipsis)
+        }
         if not under:
             raise syntax_error(
                 f"{self.name}: no pattern variable under the ellipsis in "
@@ -223,13 +229,13 @@ class SyntaxRules(Macro):
             )
         out = []
         for i in range(lengths.pop()):
-            b2 = dict(b)
+            element_bindings = dict(bindings)
             for v, e in under.items():
-                b2[v] = e.items[i]
+                element_bindings[v] = e.items[i]
             if depth == 1:
-                out.append(self.instantiate(elem, b2, renames))
+                out.append(self.instantiate(elem, element_bindings, renames))
             else:
-                out.extend(self.repeat(elem, depth - 1, b2, renames))
+                out.extend(self.repeat(elem, depth - 1, element_bindings, renames))
         return out
 
 

@@ -24,8 +24,8 @@ def values(*xs: object) -> object:
     return MultipleValues(xs)
 
 
-def as_tuple(v: object) -> tuple:
+def as_tuple(value: object) -> tuple:
     """The values of `v` as a tuple (one value: a 1-tuple)."""
-    if type(v) is MultipleValues:
-        return v.items
-    return (v,)
+    if type(value) is MultipleValues:
+        return value.items
+    return (value,)

@@ -7,11 +7,11 @@ from grl.scheme.lib.args import destination, index, length_arg, span, string_arg
 from grl.scheme.primitives import fail, primitive, wrong_type
 
 
-def bytevector_arg(proc: str, b: object, position: int | None = 1) -> bytearray:
+def bytevector_arg(proc: str, bytevector: object, position: int | None = 1) -> bytearray:
     """`b`, which must be a bytevector."""
-    if type(b) is not bytearray:
-        raise wrong_type(proc, "a bytevector", b, position)
-    return b
+    if type(bytevector) is not bytearray:
+        raise wrong_type(proc, "a bytevector", bytevector, position)
+    return bytevector
 
 
 def byte(proc: str, x: object, position: int | None = None) -> int:
@@ -38,33 +38,35 @@ def bytevector(*items: object) -> bytearray:
 
 
 @primitive("bytevector-length", 1)
-def bytevector_length(b: object) -> int:
-    return len(bytevector_arg("bytevector-length", b, None))
+def bytevector_length(bytevector: object) -> int:
+    return len(bytevector_arg("bytevector-length", bytevector, None))
 
 
 @primitive("bytevector-u8-ref", 2)
-def bytevector_u8_ref(b: object, k: object) -> int:
-    bv = bytevector_arg("bytevector-u8-ref", b)
+def bytevector_u8_ref(bytevector: object, k: object) -> int:
+    bv = bytevector_arg("bytevector-u8-ref", bytevector)
     return bv[index("bytevector-u8-ref", k, len(bv), "bytevector")]
 
 
 @primitive("bytevector-u8-set!", 3)
-def bytevector_u8_set(b: object, k: object, x: object) -> object:
-    bv = bytevector_arg("bytevector-u8-set!", b)
+def bytevector_u8_set(bytevector: object, k: object, x: object) -> object:
+    bv = bytevector_arg("bytevector-u8-set!", bytevector)
     i = index("bytevector-u8-set!", k, len(bv), "bytevector")
     bv[i] = byte("bytevector-u8-set!", x, 3)
     return UNSPECIFIED
 
 
-def _slice(proc: str, b: object, start: object, end: object, position: int = 1) -> bytearray:
-    bv = bytevector_arg(proc, b, position)
+def _slice(
+    proc: str, bytevector: object, start: object, end: object, position: int = 1
+) -> bytearray:
+    bv = bytevector_arg(proc, bytevector, position)
     i, j = span(proc, len(bv), "bytevector", start, end, position + 1)
     return bv[i:j]
 
 
 @primitive("bytevector-copy", 1, 3)
-def bytevector_copy(b: object, start: object = None, end: object = None) -> bytearray:
-    return _slice("bytevector-copy", b, start, end)
+def bytevector_copy(bytevector: object, start: object = None, end: object = None) -> bytearray:
+    return _slice("bytevector-copy", bytevector, start, end)
 
 
 @primitive("bytevector-copy!", 3, 5)
@@ -87,8 +89,8 @@ def bytevector_append(*items: object) -> bytearray:
 
 
 @primitive("utf8->string", 1, 3)
-def utf8_to_string(b: object, start: object = None, end: object = None) -> MString:
-    data = _slice("utf8->string", b, start, end)
+def utf8_to_string(bytevector: object, start: object = None, end: object = None) -> MString:
+    data = _slice("utf8->string", bytevector, start, end)
     try:
         return MString(data.decode("utf-8"))
     except UnicodeDecodeError as e:

@@ -41,18 +41,18 @@ def cdr(x: object) -> object:
 
 
 @primitive("set-car!", 2)
-def set_car(p: object, x: object) -> object:
-    if type(p) is not Pair:
-        raise wrong_type("set-car!", "a pair", p, 1)
-    p.car = x
+def set_car(pair: object, x: object) -> object:
+    if type(pair) is not Pair:
+        raise wrong_type("set-car!", "a pair", pair, 1)
+    pair.car = x
     return UNSPECIFIED
 
 
 @primitive("set-cdr!", 2)
-def set_cdr(p: object, x: object) -> object:
-    if type(p) is not Pair:
-        raise wrong_type("set-cdr!", "a pair", p, 1)
-    p.cdr = x
+def set_cdr(pair: object, x: object) -> object:
+    if type(pair) is not Pair:
+        raise wrong_type("set-cdr!", "a pair", pair, 1)
+    pair.cdr = x
     return UNSPECIFIED
 
 

@@ -156,8 +156,8 @@ def newline(port: object = None) -> object:
 
 
 @primitive("write-char", 1, 2)
-def write_char(c: object, port: object = None) -> object:
-    ch = char_arg("write-char", c, 1)
+def write_char(char: object, port: object = None) -> object:
+    ch = char_arg("write-char", char, 1)
     _text_out("write-char", port).write(ch)
     return UNSPECIFIED
 
@@ -213,9 +213,9 @@ def read_bytevector(k: object, port: object = None) -> object:
 
 @primitive("read-bytevector!", 1, 4)
 def read_bytevector_into(
-    b: object, port: object = None, start: object = None, end: object = None
+    bytevector: object, port: object = None, start: object = None, end: object = None
 ) -> object:
-    bv = bytevector_arg("read-bytevector!", b, 1)
+    bv = bytevector_arg("read-bytevector!", bytevector, 1)
     p = _bin_in("read-bytevector!", port, 2)
     i, j = span("read-bytevector!", len(bv), "bytevector", start, end, position=3)
     piece = p.read(j - i)
@@ -241,9 +241,9 @@ def write_u8(x: object, port: object = None) -> object:
 
 @primitive("write-bytevector", 1, 4)
 def write_bytevector(
-    b: object, port: object = None, start: object = None, end: object = None
+    bytevector: object, port: object = None, start: object = None, end: object = None
 ) -> object:
-    bv = bytevector_arg("write-bytevector", b, 1)
+    bv = bytevector_arg("write-bytevector", bytevector, 1)
     out = _bin_out("write-bytevector", port)
     i, j = span("write-bytevector", len(bv), "bytevector", start, end, position=3)
     out.write(bytes(bv[i:j]))

@@ -368,8 +368,8 @@ def get_output_string(port: object) -> MString:
 
 
 @primitive("open-input-bytevector", 1)
-def open_input_bytevector(b: object) -> BinaryInputPort:
-    return BinaryInputPort(bytevector_arg("open-input-bytevector", b, None))
+def open_input_bytevector(bytevector: object) -> BinaryInputPort:
+    return BinaryInputPort(bytevector_arg("open-input-bytevector", bytevector, None))
 
 
 @primitive("open-output-bytevector", 0)

@@ -52,10 +52,10 @@ def string_ref(s: object, k: object) -> Char:
 
 
 @primitive("string-set!", 3)
-def string_set(s: object, k: object, c: object) -> object:
+def string_set(s: object, k: object, char: object) -> object:
     ms = string_arg("string-set!", s, 1)
     i = index("string-set!", k, len(ms.s), "string")
-    ms.s = ms.s[:i] + char_arg("string-set!", c, 3) + ms.s[i + 1 :]
+    ms.s = ms.s[:i] + char_arg("string-set!", char, 3) + ms.s[i + 1 :]
     return UNSPECIFIED
 
 
