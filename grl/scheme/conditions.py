@@ -20,6 +20,8 @@ def error_object(
     """A new error object (not yet raised)."""
     e = SchemeError(message, irritants=tuple(irritants), write=write_string)
     e.payload = e
+    # grl.errors.SchemeError does not declare the attributes this layer adds to it:
+    # category (read-error?, file-error?), continuable, and dynamic.signaled's
     e.category = category  # type: ignore[attr-defined]
     return e
 

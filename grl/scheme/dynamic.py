@@ -87,7 +87,7 @@ def scheme_raise(obj: object, continuable: bool) -> object:
 
 def signaled(e: SchemeError) -> SchemeError:
     """Mark `e` as already offered to the handlers on the stack."""
-    e.signaled = True  # type: ignore[attr-defined]
+    e.signaled = True  # type: ignore[attr-defined]  # not declared by SchemeError: conditions.py
     return e
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from grl.reader.datum import UNSPECIFIED
-from grl.scheme.primitives import fail, wrong_type
+from grl.scheme.primitives import fail, named, wrong_type
 
 
 class RecordType:
@@ -20,12 +20,7 @@ class RecordType:
     def scheme_repr(self) -> str:
         return f"#<record-type {self.name}>"
 
-    def _named(self, fn: Callable, name: str, arity: tuple) -> Callable:
-        fn.scheme_name = name  # type: ignore[attr-defined]
-        fn.arity = arity  # type: ignore[attr-defined]
-        return fn
-
-    def constructor(self, name: str, fields: list[str]) -> Callable:
+    def constructor(self, name: str, fields: list[str]) -> Callable[..., object]:
         index = [self.fields.index(f) for f in fields]
         n = len(self.fields)
 
@@ -35,17 +30,20 @@ class RecordType:
                     f"{name}: wrong number of arguments: expected exactly "
                     f"{len(index)}, got {len(args)}"
                 )
-            values: list = [False] * n
+            values: list[object] = [False] * n
             for i, v in zip(index, args):
                 values[i] = v
             return Record(self, values)
 
-        return self._named(construct, name, (len(index), len(index)))
+        return named(construct, name, len(index), len(index))
 
-    def predicate(self, name: str) -> Callable:
-        return self._named(lambda x: type(x) is Record and x.rtype is self, name, (1, 1))
+    def predicate(self, name: str) -> Callable[..., object]:
+        def is_record(x: object) -> bool:
+            return type(x) is Record and x.rtype is self
 
-    def accessor(self, name: str, field: str) -> Callable:
+        return named(is_record, name, 1, 1)
+
+    def accessor(self, name: str, field: str) -> Callable[..., object]:
         i = self.fields.index(field)
         what = f"a {self.name.strip('<>')} record"
 
@@ -54,9 +52,9 @@ class RecordType:
                 raise wrong_type(name, what, record)
             return record.values[i]
 
-        return self._named(access, name, (1, 1))
+        return named(access, name, 1, 1)
 
-    def modifier(self, name: str, field: str) -> Callable:
+    def modifier(self, name: str, field: str) -> Callable[..., object]:
         i = self.fields.index(field)
         what = f"a {self.name.strip('<>')} record"
 
@@ -66,7 +64,7 @@ class RecordType:
             record.values[i] = value
             return UNSPECIFIED
 
-        return self._named(modify, name, (2, 2))
+        return named(modify, name, 2, 2)
 
 
 class Record:
@@ -74,7 +72,7 @@ class Record:
 
     __slots__ = ("rtype", "values")
 
-    def __init__(self, rtype: RecordType, values: list) -> None:
+    def __init__(self, rtype: RecordType, values: list[object]) -> None:
         self.rtype = rtype
         self.values = values
 

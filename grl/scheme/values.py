@@ -8,7 +8,7 @@ class MultipleValues:
 
     __slots__ = ("items",)
 
-    def __init__(self, items: tuple) -> None:
+    def __init__(self, items: tuple[object, ...]) -> None:
         self.items = items
 
     def scheme_repr(self) -> str:
@@ -24,7 +24,7 @@ def values(*xs: object) -> object:
     return MultipleValues(xs)
 
 
-def as_tuple(value: object) -> tuple:
+def as_tuple(value: object) -> tuple[object, ...]:
     """The values of `v` as a tuple (one value: a 1-tuple)."""
     if type(value) is MultipleValues:
         return value.items

@@ -90,7 +90,7 @@ def _circular(proc: str, position: int | None) -> Exception:
     return fail(f"{proc}: expected a proper list{where}, got a circular list")
 
 
-def elements(proc: str, x: object, position: int | None = None) -> list:
+def elements(proc: str, x: object, position: int | None = None) -> list[object]:
     """The elements of the proper list `x` as a Python list."""
     out = []
     slow: Any = x  # a pair fast has passed, once it moves (mypy cannot follow that)
@@ -176,7 +176,7 @@ def length(x: object) -> int:
     return len(elements("length", x))
 
 
-def _prepend(items: list, tail: object) -> object:
+def _prepend(items: list[object], tail: object) -> object:
     for x in reversed(items):
         tail = Pair(x, tail)
     return tail

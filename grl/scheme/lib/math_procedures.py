@@ -142,7 +142,7 @@ def remainder(a: object, b: object) -> int | float:
     return _truncate_div("remainder", a, b)[1]
 
 
-def _integers(proc: str, args: tuple) -> tuple[list[int], bool]:
+def _integers(proc: str, args: tuple[object, ...]) -> tuple[list[int], bool]:
     ints = [integer_value(proc, x, i if len(args) > 1 else None) for i, x in enumerate(args, 1)]
     return ints, any(type(x) is float for x in args)
 

@@ -125,7 +125,7 @@ def list_to_string(lst: object) -> MString:
 
 
 @primitive("string->vector", 1, 3)
-def string_to_vector(s: object, start: object = None, end: object = None) -> list:
+def string_to_vector(s: object, start: object = None, end: object = None) -> list[object]:
     return [Char(c) for c in _slice("string->vector", s, start, end)]
 
 

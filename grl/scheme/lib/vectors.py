@@ -12,7 +12,7 @@ from grl.scheme.lib.lists import elements
 from grl.scheme.primitives import primitive, wrong_type
 
 
-def vector_arg(proc: str, v: object, position: int | None = 1) -> list:
+def vector_arg(proc: str, v: object, position: int | None = 1) -> list[object]:
     """`v`, which must be a vector."""
     if type(v) is not list:
         raise wrong_type(proc, "a vector", v, position)
@@ -25,12 +25,12 @@ def is_vector(x: object) -> bool:
 
 
 @primitive("make-vector", 1, 2)
-def make_vector(k: object, fill: object = False) -> list:
+def make_vector(k: object, fill: object = False) -> list[object]:
     return [fill] * length_arg("make-vector", k, 1)
 
 
 @primitive("vector", 0, None)
-def vector(*items: object) -> list:
+def vector(*items: object) -> list[object]:
     return list(items)
 
 
@@ -52,7 +52,7 @@ def vector_set(v: object, k: object, x: object) -> object:
     return UNSPECIFIED
 
 
-def _slice(proc: str, v: object, start: object, end: object, position: int = 1) -> list:
+def _slice(proc: str, v: object, start: object, end: object, position: int = 1) -> list[object]:
     vec = vector_arg(proc, v, position)
     i, j = span(proc, len(vec), "vector", start, end, position + 1)
     return vec[i:j]
@@ -64,12 +64,12 @@ def vector_to_list(v: object, start: object = None, end: object = None) -> objec
 
 
 @primitive("list->vector", 1)
-def list_to_vector(lst: object) -> list:
+def list_to_vector(lst: object) -> list[object]:
     return elements("list->vector", lst)
 
 
 @primitive("vector-copy", 1, 3)
-def vector_copy(v: object, start: object = None, end: object = None) -> list:
+def vector_copy(v: object, start: object = None, end: object = None) -> list[object]:
     return _slice("vector-copy", v, start, end)
 
 
@@ -93,8 +93,8 @@ def vector_fill(v: object, fill: object, start: object = None, end: object = Non
 
 
 @primitive("vector-append", 0, None)
-def vector_append(*vectors: object) -> list:
-    out: list = []
+def vector_append(*vectors: object) -> list[object]:
+    out: list[object] = []
     for i, v in enumerate(vectors, 1):
         out.extend(vector_arg("vector-append", v, i))
     return out
