@@ -195,7 +195,7 @@ class Deferred(Signal):
     builds from is (a group, a vector of 3 numbers, a constant) is the linker's answer.
     """
 
-    __slots__ = ("build",)
+    __slots__ = ("build", "origin")
     kind = "deferred"
 
     def __init__(
@@ -203,9 +203,13 @@ class Deferred(Signal):
         build: Callable[[Typing], object],
         name: str | None = None,
         span: Span | None = None,
+        origin: tuple[str, tuple[object, ...]] | None = None,
     ) -> None:
         super().__init__((), name, span)
         self.build = build
+        # what it is made of, for a host that explains a value (`,why`): the operator's
+        # name and its arguments (an arbitration's behaviors)
+        self.origin = origin
 
 
 class GroupValue:

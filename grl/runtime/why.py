@@ -1,0 +1,204 @@
+"""Why a signal had its value at a past cycle: what it is computed from, as a tree.
+
+Each named signal in the tree shows its value at that cycle (computed again from the
+history); a signal without a name shows what it does (`(< front 200)`), its operands
+below it. An arbitration (`behavior-or`, `behavior-max`, the blends) says which of its
+behaviors won and by what rule, with each one's activation and motor vector; a plan or an
+action says where it was and since which cycle. The tree follows the definitions of the
+running program: for a cycle that an older program ran, it says so.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from grl.errors import GrlError
+from grl.reader import write_string
+from grl.signals.signal import (
+    Cell,
+    Clock,
+    Computed,
+    Constant,
+    Deferred,
+    Field,
+    Group,
+    GroupValue,
+    Input,
+    Signal,
+    StateElement,
+)
+
+from .elements import callee_registers
+
+if TYPE_CHECKING:
+    from .history import History
+
+DEPTH = 3  # levels of named signals below the one asked about
+RULES = {
+    "behavior-or": "the first active of",
+    "behavior-max": "the most active of",
+    "behavior-+": "the sum of",
+    "weighted-sum": "the sum weighted by activation of",
+    "behavior-average": "the average weighted by activation of",
+}
+
+
+def why(history: History, name: str, cycle: int | None = None) -> list[str]:
+    """The explanation of `name`'s value at `cycle` (default the last; -K: K cycles
+    before the last), as lines."""
+    span = history.span()
+    c = history.cycle_of(span[1] if cycle is None and span is not None else cycle or 0)
+    rt = history.rt
+    cell = rt.table.cells.get(name)
+    definition = rt.definition(name)
+    if cell is None or cell.definition is None or definition is None:
+        raise GrlError(f"no definition named {name}")
+    lines: list[str] = []
+    if history.frame(c).step is not rt.step_function:
+        lines.append(f"(cycle {c} ran an older program: the definitions shown are today's)")
+    if definition.role in ("plan", "action"):
+        return lines + _callee(history, cell, definition.role, c)
+    lines.append(f"{name} = {_value(history, c, name)} at cycle {c}")
+    lines += _tree(history, c, cell.definition, 1, DEPTH)
+    return lines
+
+
+def _tree(history: History, c: int, sig: object, indent: int, depth: int) -> list[str]:
+    pad = "  " * indent
+    if isinstance(sig, Cell):
+        head = f"{pad}{sig.name} = {_value(history, c, sig.name)}"
+        if isinstance(sig.definition, Input):
+            return [head + " (an input)"]
+        if depth <= 0 or sig.definition is None:
+            return [head]
+        return [head, *_tree(history, c, sig.definition, indent + 1, depth - 1)]
+    if isinstance(sig, Deferred) and sig.origin is not None:
+        return _arbitration(history, c, sig.origin, pad, indent, depth)
+    if isinstance(sig, Constant):
+        return [f"{pad}{write_string(sig.value)}"]
+    if isinstance(sig, (Input, Clock)):
+        return [f"{pad}{sig.label()}"]
+    if isinstance(sig, Field):
+        return [f"{pad}the {sig.field} of", *_tree(history, c, sig.inputs[0], indent + 1, depth)]
+    if isinstance(sig, (Group, Computed, StateElement)):
+        below = [x for x in sig.inputs if isinstance(x, (Cell, Signal)) and not _leaf(x)]
+        return [
+            f"{pad}{_short(sig, 2)}",
+            *(line for x in below for line in _tree(history, c, x, indent + 1, depth)),
+        ]
+    if isinstance(sig, Signal):
+        return [f"{pad}{sig.label()}"]
+    return [f"{pad}{write_string(sig)}"]
+
+
+def _leaf(x: object) -> bool:
+    """Shown in its reader's line and not below it: a constant, a clock, an input."""
+    return isinstance(x, (Constant, Clock, Input)) or not isinstance(x, Signal)
+
+
+def _short(sig: object, depth: int) -> str:
+    """A signal as an expression on one line: names, constants, nested operators."""
+    if isinstance(sig, Cell):
+        return sig.name
+    if isinstance(sig, Constant):
+        return write_string(sig.value)
+    if isinstance(sig, (Input, Clock)):
+        return sig.label()
+    if isinstance(sig, Field):
+        return f"({sig.field} {_short(sig.inputs[0], depth)})"
+    if isinstance(sig, Deferred):
+        return f"({sig.origin[0]} ...)" if sig.origin is not None else "(...)"
+    head = (
+        sig.gtype.name
+        if isinstance(sig, Group)
+        else ("a Scheme procedure" if sig.op == "call" else sig.op)
+        if isinstance(sig, Computed)
+        else sig.state_kind
+        if isinstance(sig, StateElement)
+        else None
+    )
+    if head is None:
+        return write_string(sig)
+    if depth <= 0:
+        return f"({head} ...)"
+    assert isinstance(sig, Signal)
+    return "(" + " ".join([head, *(_short(x, depth - 1) for x in sig.inputs)]) + ")"
+
+
+def _arbitration(
+    history: History,
+    c: int,
+    origin: tuple[str, tuple[object, ...]],
+    pad: str,
+    indent: int,
+    depth: int,
+) -> list[str]:
+    op, args = origin
+    behaviors = [b for b in args if isinstance(b, Cell)]
+    names = " ".join(b.name for b in behaviors)
+    parts = []
+    active: list[tuple[str, float]] = []  # (name, how active: true counts as 1)
+    for b in behaviors:
+        v = history.value(c, b.name)
+        if not isinstance(v, GroupValue):
+            continue
+        a = v["activation-level"]
+        level = 1.0 if a is True else float(a) if isinstance(a, (int, float)) else 0.0
+        on = a is True or (type(a) is not bool and level > 0)
+        if on:
+            active.append((b.name, level))
+        parts.append((b, on, a, v["motor-vector"]))
+    rule = RULES.get(op, f"{op} of")
+    if not active:
+        verdict = f"none active of ({names}): inactive itself"
+    elif op == "behavior-or":
+        verdict = f"{active[0][0]} won: {rule} ({names})"
+    elif op == "behavior-max":
+        top = max(active, key=lambda p: p[1])
+        verdict = f"{top[0]} won: {rule} ({names})"
+    else:
+        verdict = f"a blend: {rule} ({names})"
+    lines = [f"{pad}({op} {names}): {verdict}"]
+    for b, on, a, motor in parts:
+        state = "active" if on else "inactive"
+        lines.append(
+            f"{pad}  {b.name}: {state} (activation {write_string(a)}), "
+            f"motor vector {write_string(motor)}"
+        )
+        if depth > 0 and b.definition is not None and not on:  # why it did not take part
+            lines += _tree(history, c, b.definition, indent + 2, depth - 1)
+    return lines
+
+
+def _callee(history: History, cell: Cell, kind: str, c: int) -> list[str]:
+    name = cell.name
+    trigger, _ = callee_registers(history.rt.table, name, None)
+    running = history.state(c, trigger) is not False
+    where = history.plan_state(c, name) if kind == "plan" else None
+    since = c
+    first = history.frames[0].cycle
+    while since > first:  # back to where it came to be as it is
+        before = since - 1
+        was = history.state(before, trigger) is not False
+        if was != running or (where is not None and history.plan_state(before, name) != where):
+            break
+        since = before
+    if not running:
+        return [f"{name}: {kind}, not running after cycle {c} (since cycle {since})"]
+    lines = [f"{name}: {kind}, running after cycle {c} (since cycle {since})"]
+    if where is not None:
+        lines.append(f"  {where}")
+    if since == first:
+        lines.append(f"  (the history begins at cycle {first})")
+    return lines
+
+
+WIDTH = 72  # characters of a value in the tree (a long vector is cut)
+
+
+def _value(history: History, c: int, name: str) -> str:
+    try:
+        text = write_string(history.value(c, name))
+    except GrlError as e:
+        return f"? ({e.sentence()})"
+    return text if len(text) <= WIDTH else text[: WIDTH - 1] + "…"
