@@ -20,7 +20,7 @@ from grl.reader.exact_complex import ExactComplex, rectangular
 from grl.reader.numbers import Number, Real
 from grl.reader.numbers import make_polar as _make_polar
 from grl.reader.numbers import make_rectangular as _make_rectangular
-from grl.scheme.lib.numbers import (
+from grl.scheme.lib.tower import (
     exact_sqrt,
     inexact_number,
     inexact_sqrt,

@@ -17,7 +17,7 @@ from fractions import Fraction
 from grl.reader.numbers import Number
 from grl.scheme.lib import complexes
 from grl.scheme.lib.args import exact_nonneg
-from grl.scheme.lib.numbers import (
+from grl.scheme.lib.tower import (
     COMPLEX_TYPES,
     REAL_TYPES,
     as_real,
