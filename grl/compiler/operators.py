@@ -22,156 +22,60 @@ is computed by calling its primitive, with the primitive's arity and an "any" re
 So adding a run-time operator is one `add(Operator(...))` (docs/architecture.md,
 "Adding a run-time operator"). `infer(op, args)` and `code(...)` are what the linker
 (typecheck.py) and the generator (generate.py) ask.
+
+The table and its look-ups are operator_table.py's and the vector operators' entries
+vector_operators.py's; this module holds the scalar operators' entries, adds every
+entry in order, and is what the compiler and a host import.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import NamedTuple
 
 from grl.errors import LinkError
-from grl.signals.lifting import MAX_VECTOR_LENGTH
 
-from .argtypes import (
-    ArgInfo,
-    broadcast,
-    check_index,
-    check_length,
-    element,
-    index,
-    number,
-    vector,
+from .argtypes import ArgInfo, broadcast
+from .operator_table import (
+    NUMBERS,
+    OPERATORS,
+    Code,
+    Operator,
+    add,
+    arity,
+    arms,
+    code,
+    infer,
+    inline,
+    numeric,
+    reducer,
+    remove,
+    test,
+    truth,
 )
+from .vector_operators import NUMPY_FOLDS, VECTOR_OPERATORS, numpy_fold
 
-__all__ = ["OPERATORS", "ArgInfo", "Code", "Operator", "add", "arity", "code", "infer", "remove"]
+__all__ = [
+    "NUMPY_FOLDS",
+    "OPERATORS",
+    "ArgInfo",
+    "Code",
+    "Operator",
+    "add",
+    "arity",
+    "arms",
+    "code",
+    "infer",
+    "inline",
+    "math",
+    "numeric",
+    "numpy_fold",
+    "reducer",
+    "remove",
+    "test",
+    "truth",
+]
 
-NUMBERS = ("float", "int")
-
-
-class Code(NamedTuple):
-    """What an entry's `code` is given: the node's operator, its arguments' expressions
-    and what is known of them, the shape of its result, its procedure (`fn`) and the
-    name the code calls it by (`fn_name`)."""
-
-    op: str
-    args: list[str]
-    infos: list[ArgInfo]
-    shape: tuple
-    fn_name: str
-    fn: object
-
-    @property
-    def vec(self) -> bool:
-        """Whether the result or an argument is a vector."""
-        return bool(self.shape) or any(i.shape for i in self.infos)
-
-    def call(self) -> str:
-        """The primitive called every cycle: element-wise over vectors, with Python
-        scalars (the result array gets a plain dtype)."""
-        if self.vec and self.op != "call":
-            return f"__vmap({self.fn_name}, {', '.join(self.args)})"
-        return f"{self.fn_name}({', '.join(self.args)})"
-
-
-class Operator(NamedTuple):
-    """One run-time operator: its name, node arity, type inference, code and (for one
-    that is not a Scheme primitive yet) the Python function computing it."""
-
-    name: str
-    arity: tuple[int, int | None] | None
-    infer: Callable[[str, list[ArgInfo]], tuple[str, tuple]]
-    code: Callable[[Code], str | None] | None = None
-    compute: Callable | None = None
-
-
-_make_code = tuple.__new__
-
-OPERATORS: dict[str, Operator] = {}
-"""The run-time operators by name, in the order they were added."""
-
-
-def add(op: Operator) -> Operator:
-    """Add `op` to the table (a name already there is refused); with `compute`, make it
-    the Scheme procedure `op.name` of the interpreters made from now on, lifting onto
-    signals (a primitive of that name is refused)."""
-    from grl.scheme.primitives import PRIMITIVES, runtime_primitive
-
-    if op.name in OPERATORS:
-        raise ValueError(f"run-time operator {op.name} is already defined")
-    if op.compute is not None:
-        if op.name in PRIMITIVES:
-            raise ValueError(f"{op.name} is already a Scheme procedure")
-        if op.arity is None:
-            raise ValueError(f"run-time operator {op.name}: its compute needs an arity")
-        lo, hi = op.arity
-        # any_type: a signal among the arguments is looked for before `compute` sees them
-        runtime_primitive(op.name, lo, hi, any_type=True)(op.compute)
-    OPERATORS[op.name] = op
-    return op
-
-
-def remove(name: str) -> None:
-    """Take operator `name` out of the table, and its Scheme procedure if `add` made
-    it (another primitive is then called every cycle, as any)."""
-    from grl.scheme.primitives import PRIMITIVES
-
-    op = OPERATORS.pop(name)
-    if op.compute is not None:
-        PRIMITIVES.pop(name, None)
-
-
-def arity(op: str) -> tuple[int, int | None]:
-    """(fewest, most) arguments of operator `op` as a network node; most None: any."""
-    entry = OPERATORS.get(op)
-    if entry is not None and entry.arity is not None:
-        return entry.arity
-    from grl.scheme.primitives import PRIMITIVES
-
-    prim = PRIMITIVES.get(op)
-    return getattr(prim, "arity", (0, None))
-
-
-def _check_count(op: str, args: list[ArgInfo]) -> None:
-    lo, hi = arity(op)
-    n = len(args)
-    if n < lo or (hi is not None and n > hi):
-        want = f"exactly {lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}"
-        raise LinkError(f"{op}: wrong number of arguments: expected {want}, got {n}")
-
-
-def infer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-    """(vtype, shape) of `op` applied to `args`; a LinkError for a wrong number or
-    kind of arguments (never another exception: this is where user mistakes end)."""
-    _check_count(op, args)
-    entry = OPERATORS.get(op)
-    if entry is None:
-        return "any", ()
-    return entry.infer(op, args)
-
-
-def code(
-    op: str,
-    args: list[str],
-    infos: list[ArgInfo],
-    shape: tuple,
-    fn_name: str,
-    fn: object = None,
-) -> str:
-    """The Python expression for `op` applied to argument expressions `args` (`fn`: the
-    node's procedure, `fn_name` what the code calls it)."""
-    c = _make_code(Code, (op, args, infos, shape, fn_name, fn))  # (NamedTuple's __new__, faster)
-    entry = OPERATORS.get(op)
-    out = entry.code(c) if entry is not None and entry.code is not None else None
-    return c.call() if out is None else out
-
-
-# --- what the entries share ------------------------------------------------------------
-
-
-def test(expr: str, info: ArgInfo) -> str:
-    """A scalar test by Scheme's rule (only #f is false): a plain truth test when the
-    test is certainly a boolean."""
-    return expr if info.certain == "bool" else f"{expr} is not False"
+# --- what the scalar entries share -----------------------------------------------------
 
 
 def _inexact(args: list[str], infos: list[ArgInfo]) -> tuple[list[str], bool]:
@@ -191,51 +95,7 @@ def _inexact(args: list[str], infos: list[ArgInfo]) -> tuple[list[str], bool]:
     return out, wrap
 
 
-def arms(args: list[str], infos: list[ArgInfo], shape: tuple) -> list[str]:
-    """The two arms of a choice by a scalar test: a scalar arm of a vector choice is
-    made a vector of the choice's shape."""
-    return [a if not shape or i.shape else f"__np.full({shape}, {a})" for a, i in zip(args, infos)]
-
-
-def truth(expr: str, info: ArgInfo) -> str:
-    """A vector test as numpy booleans, by Scheme's rule: only #f is false."""
-    if info.vtype == "bool":
-        return expr
-    return f"__np.ones({info.shape}, dtype=bool)"
-
-
-NUMPY_FOLDS = {"+": "__vsum", "*": "__vprod", "min": "__vmin", "max": "__vmax"}
-"""The support function of a vector-reduce whose procedure is one of these primitives
-(the procedure object itself, not another procedure of the same name): the same left
-fold, computed by numpy (support.py)."""
-
-
-def numpy_fold(fn: object) -> str | None:
-    """The support function computing `(vector-reduce fn init v)`, or None: `fn` is
-    then a procedure the fold calls for each element."""
-    from grl.scheme.primitives import PRIMITIVES
-
-    for name, support in NUMPY_FOLDS.items():
-        if fn is PRIMITIVES.get(name):
-            return support
-    return None
-
-
 # --- type inference --------------------------------------------------------------------
-
-
-def numeric(result: str, integers: bool = False) -> Callable:
-    """The inference of an element-wise operator over numbers, giving `result`
-    ("number" or "bool"); `integers`: a constant such as 0.5 or +nan.0 is refused."""
-
-    def infer_numeric(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-        for a in args:
-            number(op, a)
-            if integers and type(a.const) is float and not a.const.is_integer():
-                raise LinkError(f"{op}: expected an integer, but {a.label} is not one")
-        return result, broadcast(op, args)
-
-    return infer_numeric
 
 
 def _infer_not(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
@@ -261,79 +121,6 @@ def _infer_if(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
             )
     vtype = then.vtype if then.vtype == alt.vtype else "any"
     return vtype, shape
-
-
-def reducer(result: str | None, nonempty: bool = False, check: Callable | None = None):
-    """The inference of an operator giving a scalar of a vector (its first argument):
-    `result` the type, None for the type of the vector's elements (an element of a
-    vector of booleans is a boolean); `nonempty`: an empty vector is refused; `check`:
-    the operator's own checks of its other arguments, given (op, vector, args)."""
-
-    def infer_reducer(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-        v = args[0]
-        vector(op, v, nonempty=nonempty)
-        if check is not None:
-            check(op, v, args)
-        return (v.vtype if result is None else result), ()
-
-    return infer_reducer
-
-
-def _check_ref(op: str, v: ArgInfo, args: list[ArgInfo]) -> None:
-    index(op, args[1], "index")
-    check_index(op, v, args[1], 0)
-
-
-def _check_min_region(op: str, v: ArgInfo, args: list[ArgInfo]) -> None:
-    index(op, args[1], "start")
-    index(op, args[2], "length")
-    if args[2].const == 0 and type(args[2].const) is int:
-        raise LinkError(
-            f"vector-min-region: an empty region (length 0) of {v.label} has no minimum"
-        )
-    check_length(op, v, args[2].const, args[2].label)
-    check_index(op, v, args[1], args[2].const)
-
-
-def _infer_reduce(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-    vector(op, args[-1])  # the node holds (init, vector), its procedure aside
-    if args[0].shape:
-        raise LinkError(
-            f"vector-reduce: the initial value {args[0].label} is a vector; a fold gives a scalar"
-        )
-    return "any", ()
-
-
-def _infer_region(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-    v, start, n = args
-    vector(op, v)
-    index(op, start, "start")
-    if type(n.const) is not int or n.shape:
-        raise LinkError(f"{op}: the length must be a constant integer >= 0, not {n.label}")
-    check_length(op, v, n.const, n.label)
-    if op == "vector-region":
-        check_index(op, v, start, n.const)
-    return v.vtype, (n.const,)
-
-
-def _infer_vector(op: str, args: list[ArgInfo]) -> tuple[str, tuple]:
-    if len(args) > MAX_VECTOR_LENGTH:
-        raise LinkError(
-            f"vector: {len(args):,} elements are too many for a signal: a vector "
-            f"signal holds at most {MAX_VECTOR_LENGTH:,}"
-        )
-    for a in args:
-        if a.shape:
-            raise LinkError(f"vector: the element {a.label} is itself a vector")
-        if a.vtype == "symbol":
-            raise LinkError(
-                f"vector: the element {a.label} is a symbol (vectors hold numbers or booleans)"
-            )
-        element(op, a, "for a vector element")
-    types = {a.vtype for a in args} - {"any"}
-    if len(types) > 1:
-        raise LinkError("vector: type clash: the elements mix " + " and ".join(sorted(types)))
-    return (types.pop() if types else "number"), (len(args),)
 
 
 # --- code ------------------------------------------------------------------------------
@@ -441,12 +228,6 @@ def _clamp(c: Code) -> str:
     return f"__min(__max({args[0]}, {args[1]}), {args[2]})"
 
 
-def inline(template: str) -> Callable[[Code], str]:
-    """The code of a one-argument operator written the same over scalars and vectors:
-    `template` with {0} its argument."""
-    return lambda c: template.format(*c.args)
-
-
 def math(inline_scalar: bool) -> Callable[[Code], str | None]:
     """A function of one number: numpy's over vectors; over scalars Python's math
     module's when `inline_scalar`, else the primitive (sqrt, log, asin, acos and floor
@@ -465,54 +246,6 @@ def math(inline_scalar: bool) -> Callable[[Code], str | None]:
 
 def _inexact_code(c: Code) -> str | None:
     return None if c.vec else f"float({c.args[0]})"
-
-
-def _extreme(c: Code) -> str:
-    (v,), (info,) = c.args, c.infos
-    # .item() costs ~1 us on a numpy scalar; float() a tenth of that, but is only
-    # right when the elements are known to be floats (an int vector stays exact)
-    which = c.op[7:]
-    reduce = f"{v}.{which}()"
-    if info.nan_free:
-        # Python's min over the elements as floats: a third of numpy's cost on short
-        # vectors, and the same number unless it is a zero, whose sign numpy's
-        # reduction may choose otherwise: then numpy's answer
-        return f"(__x if (__x := {which}({v}.tolist())) != 0.0 else float({reduce}))"
-    return f"float({reduce})" if info.floats else f"{reduce}.item()"
-
-
-def _ref(c: Code) -> str:
-    v, i = c.args
-    if type(c.infos[1].const) is int:  # a constant index was checked at link time
-        return f"{v}.item({i})"
-    return f"__vref({v}, {i})"
-
-
-def _region(c: Code) -> str:
-    start, length = c.infos[1].const, c.infos[2].const
-    if type(start) is int:  # constant start and length were checked at link time
-        assert isinstance(length, int)
-        return f"{c.args[0]}[{start}:{start + length}]"
-    return f"__region({', '.join(c.args)})"
-
-
-def _region_circular(c: Code) -> str:
-    v, start, n = c.args
-    if type(c.infos[1].const) is not int:  # a start signal: an exact integer or an error
-        return f"__regc({v}, {start}, {n})"
-    return f"__np.take({v}, __np.arange({start}, {start} + {n}), mode='wrap')"
-
-
-def _min_region(c: Code) -> str:
-    reduce = f"__region({', '.join(c.args)}, 1).min()"
-    return f"float({reduce})" if c.infos[0].floats else f"{reduce}.item()"
-
-
-def _reduce(c: Code) -> str:
-    fold = numpy_fold(c.fn)
-    if fold is not None:
-        return f"{fold}({c.args[0]}, {c.args[1]})"
-    return f"__vreduce({c.fn_name}, {c.args[0]}, {c.args[1]})"
 
 
 # --- the table -------------------------------------------------------------------------
@@ -565,20 +298,6 @@ for _op in [
     Operator("equal?", None, _infer_equivalence),
     Operator("if", (3, 3), _infer_if, _if),  # a multiplexer: (test, then, else)
     Operator("call", (0, None), _infer_any),  # a lifted Python call
-    Operator("vector-max", (1, 1), reducer(None, nonempty=True), _extreme),
-    Operator("vector-min", (1, 1), reducer(None, nonempty=True), _extreme),
-    Operator(
-        "vector-arg-max", (1, 1), reducer("number", nonempty=True), inline("int({0}.argmax())")
-    ),
-    Operator(
-        "vector-arg-min", (1, 1), reducer("number", nonempty=True), inline("int({0}.argmin())")
-    ),
-    Operator("vector-ref", (2, 2), reducer(None, check=_check_ref), _ref),
-    Operator("vector-length", (1, 1), reducer("number"), lambda c: str(c.infos[0].shape[0])),
-    Operator("vector-min-region", (3, 3), reducer(None, check=_check_min_region), _min_region),
-    Operator("vector-reduce", (2, 2), _infer_reduce, _reduce),  # (init, vector), its fn aside
-    Operator("vector-region", (3, 3), _infer_region, _region),
-    Operator("vector-region-circular", (3, 3), _infer_region, _region_circular),
-    Operator("vector", (0, None), _infer_vector, lambda c: f"__np.array([{', '.join(c.args)}])"),
+    *VECTOR_OPERATORS,
 ]:
     add(_op)

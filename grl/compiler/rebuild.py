@@ -12,10 +12,12 @@ generates in full.
 from __future__ import annotations
 
 from . import assemble, folding, regroup
-from .assemble import Assembly, Chunk, Line, own_chunk, reimport
+from .assemble import own_chunk, reimport
+from .assembly import Assembly, Chunk, Line
 from .change import Change, Fallback, no_slot
-from .generate import StepFunction, body_lines, install, placement
+from .generate import body_lines, install, placement
 from .network import Network, Node
+from .step import StepFunction
 
 
 def regenerate(

@@ -9,7 +9,8 @@ from __future__ import annotations
 from grl.signals.machine import Linked
 
 from . import folding, parts
-from .assemble import Assembly, Block, Group, Line, own_chunk
+from .assemble import own_chunk
+from .assembly import Assembly, Block, Group, Line
 from .change import Change, Fallback, Redefined, no_slot
 from .generate import element_code, node_code
 from .layout import StateLayout, StateSlot

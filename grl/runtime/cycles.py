@@ -9,7 +9,7 @@ import time as _time
 from collections.abc import Callable
 from typing import Any
 
-from grl.compiler.generate import StepFunction
+from grl.compiler.step import StepFunction
 from grl.errors import CallbackError, GrlError, MotorFault, RunError
 
 from .values import root_value

@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from grl.compiler.generate import StepFunction
 from grl.compiler.network import Node, value_type
+from grl.compiler.step import StepFunction
 from grl.errors import GrlError
 from grl.signals.machine import machines
 from grl.signals.signal import StateElement

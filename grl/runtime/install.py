@@ -6,8 +6,8 @@ from __future__ import annotations
 from typing import Any
 
 from grl.compiler.change import Change
-from grl.compiler.generate import StepFunction
 from grl.compiler.network import GroupNode, Node
+from grl.compiler.step import StepFunction
 from grl.errors import InputError
 from grl.signals.machine import machines
 from grl.signals.table import SignalTable

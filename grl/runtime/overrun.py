@@ -28,8 +28,8 @@ from collections.abc import Callable
 from types import FrameType
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-from grl.compiler.generate import StepFunction
 from grl.compiler.operators import OPERATORS, numpy_fold
+from grl.compiler.step import StepFunction
 
 if TYPE_CHECKING:
     from _typeshed import TraceFunction

@@ -11,9 +11,10 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from grl.compiler.change import Change, Fallback
-from grl.compiler.generate import StepFunction, generate
+from grl.compiler.generate import generate
 from grl.compiler.incremental import Linker, relink
 from grl.compiler.rebuild import regenerate
+from grl.compiler.step import StepFunction
 from grl.signals.signal import Clock
 from grl.signals.table import SignalTable
 

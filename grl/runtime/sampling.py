@@ -18,7 +18,7 @@ import numpy as np
 from grl.errors import GrlError
 
 if TYPE_CHECKING:
-    from grl.compiler.generate import StepFunction
+    from grl.compiler.step import StepFunction
 
     from .runtime import Runtime
 

@@ -10,9 +10,9 @@ from typing import Any, cast
 
 import numpy as np
 
-from grl.compiler.generate import StepFunction
 from grl.compiler.layout import StateSlot
 from grl.compiler.network import value_type
+from grl.compiler.step import StepFunction
 from grl.errors import InputError
 from grl.reader.datum import Symbol
 from grl.signals.lifting import MAX_VECTOR_LENGTH
