@@ -29,8 +29,10 @@ from grl.scheme.compiler import (
     special,
     syntax_error,
 )
+from grl.scheme.primitives import fail
 from grl.scheme.procedures import Frame
 from grl.scheme.scope import (
+    UNBOUND,
     GlobalCell,
     Identifier,
     LocalVar,
@@ -109,8 +111,8 @@ def _set(c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None) -
 
     def node(env: Frame) -> object:
         v = value(env)
-        if cell.value is nodes.UNBOUND:
-            raise nodes.fail(f"set!: unbound variable: {cell.name.name}").located(vspan)
+        if cell.value is UNBOUND:
+            raise fail(f"set!: unbound variable: {cell.name.name}").located(vspan)
         cell.value = v
         return UNSPECIFIED
 

@@ -7,6 +7,7 @@ multiplexer (`LiftHooks.mux`) instead of choosing when the program is built.
 
 from __future__ import annotations
 
+from grl.errors import SchemeError
 from grl.reader.datum import UNSPECIFIED, Pair, eqv
 from grl.scheme import nodes
 from grl.scheme.compiler import Compiler, Node, bad_syntax, items, special
@@ -99,7 +100,7 @@ def _arrow_node(test: Node, receiver: Node, span: Span | None, tail: bool, rest:
             return TailCall(f, (t,))
         try:
             return apply_procedure(f, (t,))
-        except nodes.SchemeError as e:
+        except SchemeError as e:
             raise nodes.locate(e, span, f) from None
 
     return node

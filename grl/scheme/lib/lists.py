@@ -278,9 +278,9 @@ def _member(proc: str, x: object, lst: object, same: Callable[[object, object], 
 
 
 def _is(a: object, b: object) -> bool:
-    from grl.scheme.lib.symbols import is_eq
+    from grl.scheme.lib.symbols import eq
 
-    return is_eq.compute(a, b)  # eq? itself, without the lifting wrapper
+    return eq(a, b)
 
 
 @primitive("memq", 2)

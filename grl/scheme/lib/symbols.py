@@ -14,13 +14,16 @@ from grl.scheme.primitives import primitive, runtime_primitive, wrong_type
 _BY_VALUE = frozenset((int, Fraction, float, ExactComplex, complex, Char))
 
 
-@runtime_primitive("eq?", 2, any_type=True)
-def is_eq(a: object, b: object) -> bool:
+def eq(a: object, b: object) -> bool:
+    """eq?, for the procedures that search by it (memq, assq)."""
     # Numbers and characters are boxed anew in Python, so identity would make
     # (eq? 100000 100000) depend on caching; compare them by value, like eqv?.
     if a is b:
         return True
     return type(a) in _BY_VALUE and eqv(a, b)
+
+
+is_eq = runtime_primitive("eq?", 2, any_type=True)(eq)
 
 
 @runtime_primitive("eqv?", 2, any_type=True)
