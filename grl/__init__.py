@@ -21,7 +21,7 @@ from grl.errors import (
 )
 
 if TYPE_CHECKING:  # what __getattr__ hands out, as the type checker should see it
-    from grl.runtime import Definition, Runtime, Trace
+    from grl.runtime import Definition, History, Runtime, Trace, WhatIf
     from grl.runtime.check import check_program
     from grl.signals.signal import GroupValue, Signal
 
@@ -36,6 +36,8 @@ __all__ = [
     "__version__",
     "Runtime",
     "Trace",
+    "History",
+    "WhatIf",
     "Definition",
     "GroupValue",
     "Signal",
@@ -63,7 +65,7 @@ def _language() -> None:
 
 
 def __getattr__(name: str) -> object:
-    if name in ("Runtime", "Trace"):
+    if name in ("Runtime", "Trace", "History", "WhatIf"):
         _language()
         from grl import runtime
 

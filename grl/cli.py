@@ -185,8 +185,8 @@ def _check(args: argparse.Namespace) -> int:
         raise GrlError(f"cannot read {args.file}: {e.strerror}") from None
     if errors:
         sys.stdout.flush()
-        for e in errors:
-            print(e.format(), file=sys.stderr)
+        for error in errors:
+            print(error.format(), file=sys.stderr)
         print(f"{args.file}: {len(errors)} error{'' if len(errors) == 1 else 's'}", file=sys.stderr)
         return 1
     print(f"{args.file}: ok ({len(rt.names())} named signals, {rt.size()} nodes)")
@@ -195,13 +195,22 @@ def _check(args: argparse.Namespace) -> int:
 
 def _repl(args: argparse.Namespace) -> int:
     from grl.bridge.cli import robot_options
-    from grl_repl.app import main as repl_main
+
+    # the REPL's application is the package grl_repl (the folder repl/), which mypy's
+    # files do not hold
+    from grl_repl.app import main as repl_main  # type: ignore[import-not-found]
 
     robot = robot_options(args)  # --robot: the bridge is the host (docs/bridge.md)
     if robot and args.sim:
         raise GrlError("--sim and --robot: the REPL drives one robot, choose one")
     return repl_main(
-        args.file or None, args.sim, args.hz, args.foxglove, robot=robot, record=args.record
+        args.file or None,
+        args.sim,
+        args.hz,
+        args.foxglove,
+        robot=robot,
+        record=args.record,
+        history=args.history,
     )
 
 
@@ -274,6 +283,17 @@ def _add_commands(sub: argparse._SubParsersAction) -> None:
     s = sub.add_parser("scheme", help="run a plain Scheme program and print its output")
     s.add_argument("file")
     s.set_defaults(run=_scheme)
+    _add_run(sub)
+    _add_show(sub)
+    x = sub.add_parser("examples", help="list the bundled example programs, or copy them")
+    x.add_argument("--copy", metavar="DIR", default="", help="copy them into DIR")
+    x.set_defaults(run=_examples)
+    c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
+    c.add_argument("file")
+    c.set_defaults(run=_check)
+
+
+def _add_run(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("run", help="run a GRL program and print a CSV trace")
     r.add_argument("file")
     r.add_argument(
@@ -304,6 +324,9 @@ def _add_commands(sub: argparse._SubParsersAction) -> None:
         help="comma-separated signal names (default: the outputs, or every named signal)",
     )
     r.set_defaults(run=_run)
+
+
+def _add_show(sub: argparse._SubParsersAction) -> None:
     w = sub.add_parser(
         "show", help="print the generated step function, or the network as Graphviz DOT"
     )
@@ -323,12 +346,6 @@ def _add_commands(sub: argparse._SubParsersAction) -> None:
         help="say whether the last load was relinked incrementally, and if not why",
     )
     w.set_defaults(run=_show)
-    x = sub.add_parser("examples", help="list the bundled example programs, or copy them")
-    x.add_argument("--copy", metavar="DIR", default="", help="copy them into DIR")
-    x.set_defaults(run=_examples)
-    c = sub.add_parser("check", help="load and link a GRL program, reporting errors")
-    c.add_argument("file")
-    c.set_defaults(run=_check)
 
 
 def _add_repl(sub: argparse._SubParsersAction) -> None:
@@ -344,6 +361,13 @@ def _add_repl(sub: argparse._SubParsersAction) -> None:
         help="drive the simulated robot (in WORLD, default arena)",
     )
     e.add_argument("--hz", type=positive, default=20.0, help="cycles a second (default 20)")
+    e.add_argument(
+        "--history",
+        type=_seconds,
+        default=60.0,
+        metavar="S",
+        help="keep the last S seconds of cycles for ,at ,why ,rewind ,whatif (default 60; 0: none)",
+    )
     e.add_argument(
         "--foxglove",
         nargs="?",
@@ -367,6 +391,17 @@ def _add_repl(sub: argparse._SubParsersAction) -> None:
 
     robot_arguments(e)
     e.set_defaults(run=_repl)
+
+
+def _seconds(text: str) -> float:
+    """A number of seconds, 0 or more (argparse's type)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number of seconds: {text}") from None
+    if not (v >= 0 and v != float("inf")):
+        raise argparse.ArgumentTypeError(f"seconds must be a finite number, 0 or more: {text}")
+    return v
 
 
 def _examples(args: argparse.Namespace) -> int:

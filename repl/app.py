@@ -145,6 +145,7 @@ def main(
     foxglove: tuple[str, int] | None = None,
     robot: dict | None = None,
     record: str = "",
+    history: float = 60.0,
 ) -> int:
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
@@ -152,7 +153,14 @@ def main(
     with terminated():
         scripted = not sys.stdin.isatty()  # then the loop waits for ,run or ,step
         session = Session(
-            file, world, hz, run=not scripted, foxglove=foxglove, robot=robot, record=record
+            file,
+            world,
+            hz,
+            run=not scripted,
+            foxglove=foxglove,
+            robot=robot,
+            record=record,
+            history=history,
         )
         if scripted:
             try:

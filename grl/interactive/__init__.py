@@ -10,7 +10,7 @@
 - `ControlLoop`: the background thread that cycles at a fixed rate.
 """
 
-from grl.interactive import control, views  # noqa: F401  (they register their commands)
+from grl.interactive import control, timetravel, views  # noqa: F401  (they register commands)
 from grl.interactive.commands import COMMANDS, Command, add, command, find, remove, run_command
 from grl.interactive.frontend import Frontend
 from grl.interactive.loop import ControlLoop

@@ -93,6 +93,7 @@ def _stats(s: Session, args: list[str]) -> None:
         f"late cycles: {loop.late} (started over half a period after their deadline)"
     )
     s.write(relink_line(s))
+    s.write(history_line(s))
     overruns = s.rt.overruns
     if not overruns.count:
         s.write("overruns: none (no cycle took longer than its period)")
@@ -102,6 +103,18 @@ def _stats(s: Session, args: list[str]) -> None:
         s.write(f"  told: {overruns.told}")
     if overruns.last is not None and overruns.last is not overruns.told:
         s.write(f"  the last: {overruns.last}")
+
+
+def history_line(s: Session) -> str:
+    """What the history holds and what it costs."""
+    history = s.rt.history
+    if history is None:
+        return "history: none kept (--history 0)"
+    held = len(history.frames)
+    return (
+        f"history: {history.describe_span()} ({held} of at most {history.capacity} cycles, "
+        f"{s.history_seconds:g} s; about {history.memory() / 1e6:.1f} MB)"
+    )
 
 
 def relink_line(s: Session) -> str:

@@ -18,7 +18,10 @@ SUFFIXES = {"image/png": ".png", "image/svg+xml": ".svg"}
 
 
 class Frontend:
-    """Text output through `write` (default `print`)."""
+    """Text output through `write` (default `print`). `rich`: the front end shows
+    pictures where they are (a notebook), so a command may make one unasked."""
+
+    rich = False
 
     def __init__(self, write: Callable[[str], None] = print) -> None:
         self.write = write

@@ -11,6 +11,7 @@ from __future__ import annotations
 import threading
 from collections import deque
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from grl import GrlError, IncompleteInput, ProgramExit, RunError, Runtime, Signal
@@ -27,6 +28,19 @@ if TYPE_CHECKING:
 
 VALUES_KEPT = 5000
 """Cycles of traced values kept for `,plot` (the oldest are dropped)."""
+
+
+BREAK_PREFIX = "%break-"  # a breakpoint's signal: %break-1, ... (not shown as the program's)
+
+
+@dataclass
+class Break:
+    """A breakpoint: its number, its expression's text, the signal that computes it."""
+
+    number: int
+    text: str
+    signal: str
+    was: bool = False  # its value in the last cycle: it fires when it becomes true
 
 
 class Quit(Exception):
@@ -58,11 +72,16 @@ class Session:
         frontend: Frontend | None = None,
         source_name: str = "repl",
         unit: str = "input",
+        history: float = 60.0,
     ) -> None:
         self.frontend = frontend if frontend is not None else Frontend(write)
         self.write = self.frontend.write
         self.source_name = source_name
         self.unit = unit
+        self.history_seconds = history  # the runtime's history (0: none)
+        self.breaks: list[Break] = []
+        self.next_break = 1
+        self.fired: Break | None = None  # the breakpoint that paused the loop, until it runs
         self.file = file
         self.record = record  # an MCAP file to record the session's cycles to, if asked for
         self.robot = robot  # the bridge's options: profile, connect, listen, namespace
@@ -93,6 +112,9 @@ class Session:
     def _start(self, run: bool) -> None:
         self.rt = Runtime(dt=1.0 / self.hz)
         self.rt.on_overrun(self._overran)
+        if self.history_seconds:
+            self.rt.keep_history(self.history_seconds, hz=self.hz)
+        self.breaks, self.fired = [], None
         self.sim: Simulation | None = None
         self.host: RobotHost | None = None
         if self.file:
@@ -294,6 +316,38 @@ class Session:
             self.values.append((self.rt.time, row))
         for hook in list(self.after_cycle):
             hook()
+        if self.breaks:
+            self._check_breaks()
+
+    def _check_breaks(self) -> None:
+        """Pause after the first cycle in which a breakpoint became true (under the lock:
+        from the loop's thread, or ,step's worker)."""
+        if self.fired is not None and self.loop.running:  # resumed: it is over
+            self.fired = None
+        for b in self.breaks:
+            try:
+                now = self.rt.value(b.signal) is True
+            except GrlError:  # not computed yet (defined since the last cycle)
+                continue
+            if now and not b.was and self.fired is None:
+                self.fired = b
+                self.loop.pause()
+                self.write(f"break {b.number}: {b.text} at cycle {self.rt.cycle - 1}")
+            b.was = now
+
+    def rewound(self, cycle: int) -> None:
+        """The program was put back to just before `cycle`: what the session kept of
+        the cycles since goes too (the caller holds the lock)."""
+        history = self.rt.history
+        kept = history.frame(cycle - 1).time if cycle and history is not None else -1.0
+        self.values = deque((row for row in self.values if row[0] <= kept), VALUES_KEPT)
+        self.fired = None
+        self.restart_trace()
+        for b in self.breaks:
+            try:
+                b.was = self.rt.value(b.signal) is True
+            except GrlError:
+                b.was = False
 
     def run_cycles(self, n: int | None = None, done: threading.Event | None = None) -> int:
         """Run `n` cycles (or until `done` is set) in a worker thread, the loop paused;
@@ -306,9 +360,12 @@ class Session:
         def work() -> None:
             try:
                 with self.rt.lock:
+                    self.fired = None
                     while not stop.is_set() and (n is None or ran[0] < n):
                         self.cycle()
                         ran[0] += 1
+                        if self.fired is not None:  # a breakpoint: stepping stops there too
+                            break
             except BaseException as e:  # raised again by the calling thread below
                 failure.append(e)
                 stop.set()
@@ -485,7 +542,12 @@ class Session:
 
     def completions(self) -> list[str]:
         """Every global name and signal name (for tab completion)."""
-        return sorted(set(self.rt.global_names()) | set(self.rt.names()))
+        names = set(self.rt.global_names()) | set(self.program_names())
+        return sorted(n for n in names if not n.startswith(BREAK_PREFIX))
+
+    def program_names(self) -> list[str]:
+        """The program's named signals, without the session's own (breakpoints)."""
+        return [n for n in self.rt.names() if not n.startswith(BREAK_PREFIX)]
 
     def is_complete(self, text: str) -> bool:
         """Whether `text` can be evaluated now (a meta-command or balanced forms)."""

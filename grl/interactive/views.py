@@ -139,7 +139,7 @@ def _signals(s: Session, args: list[str]) -> None:
     if not any(c in pattern for c in "*?["):
         pattern = f"*{pattern}*"
     roles = {d.name: d.role for d in s.rt.definitions()}
-    for name in s.rt.names():
+    for name in s.program_names():
         if fnmatch.fnmatchcase(name, pattern):
             s.write(f"  {name:<20} {roles.get(name, 'signal'):<9} {s.value_text(name)[:60]}")
 

@@ -56,6 +56,8 @@ class CellFrontend(Frontend):
     """Results and errors of the cell being run belong to its reply; the background
     loop's (a cycle that failed between cells) go to the stream where the user looks."""
 
+    rich = True
+
     def __init__(
         self,
         write: Callable[[str], None],

@@ -1,5 +1,7 @@
 """The runtime: Runtime (load, step, run, inputs, outputs, tracing, redefinition)."""
 
+from grl.runtime.history import Frame, History
 from grl.runtime.runtime import Definition, Runtime, Trace
+from grl.runtime.whatif import WhatIf
 
-__all__ = ["Runtime", "Trace", "Definition"]
+__all__ = ["Runtime", "Trace", "Definition", "History", "Frame", "WhatIf"]

@@ -403,8 +403,11 @@ class Runtime:
                 self._time_base = (t + dt, self.cycle)  # the next cycle starts here
 
     def _sim_time(self) -> float:
+        return self._sim_time_at(self.cycle)
+
+    def _sim_time_at(self, cycle: int) -> float:
         t0, c0 = self._time_base
-        return t0 + (self.cycle - c0) * self.dt if c0 else self.cycle * self.dt
+        return t0 + (cycle - c0) * self.dt if c0 else cycle * self.dt
 
     def _run_cycle(self, t: float, dt: float) -> None:
         for name, source in self._sources.items():
@@ -604,7 +607,8 @@ class Runtime:
             for node, v in zip(self._input_nodes, frame.inputs):
                 self._inputs[node.label] = v
             self.cycle = target
-            self._time_base = (frame.time, target)  # the next simulated cycle runs at its time
+            if self._sim_time_at(target) != frame.time:  # the next cycle runs at its time
+                self._time_base = (frame.time, target)
             if before is not None:
                 prev = history.frame(target - 1)
                 self._values = before

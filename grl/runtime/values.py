@@ -113,6 +113,30 @@ def root_value(r: Any, values: tuple[Any, ...]) -> object:  # r as in flat_roots
     return v.copy() if isinstance(v, np.ndarray) else v
 
 
+def _as_run_time(name: str, value: Any, want_type: str, want_shape: tuple[Any, ...]) -> Any:
+    """A host's value as the runtime holds it: a list or tuple a numpy vector (not of
+    booleans and numbers mixed), an array the program's own copy (a 0-d one its
+    scalar), a string for a symbol input the symbol."""
+    if isinstance(value, (list, tuple)):
+        if len(value) > MAX_VECTOR_LENGTH:  # longer than any input: not looked through
+            raise InputError(
+                f"input {name} wants {shape_words(want_shape)}, got a list of {len(value):,}"
+            )
+        bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
+        if any(bools) and not all(bools):
+            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: {value!r}")
+        value = np.asarray(value)
+    elif isinstance(value, np.ndarray):
+        value = value.copy()  # the host may reuse its array: the program keeps its own
+        if value.ndim == 0:  # a numpy scalar in an array's clothing
+            value = value[()]
+    elif want_type == "symbol" and type(value) is str:
+        value = Symbol.intern(value)  # a host names a symbol with a string
+    if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
+        raise InputError(f"input {name}: a vector must hold numbers or booleans, got {value!r}")
+    return value
+
+
 def check_input(name: str, value: Any, default: Any) -> object:
     kind = type(value)
     if kind is float and type(default) in (float, int):
@@ -132,23 +156,7 @@ def check_input(name: str, value: Any, default: Any) -> object:
             raise _nan_error(name, value)
         return value
     want_type, want_shape = value_type(default)
-    if isinstance(value, (list, tuple)):
-        if len(value) > MAX_VECTOR_LENGTH:  # longer than any input: not looked through
-            raise InputError(
-                f"input {name} wants {shape_words(want_shape)}, got a list of {len(value):,}"
-            )
-        bools = [type(e) is bool or isinstance(e, np.bool_) for e in value]
-        if any(bools) and not all(bools):
-            raise InputError(f"input {name}: a vector cannot mix booleans and numbers: {value!r}")
-        value = np.asarray(value)
-    elif isinstance(value, np.ndarray):
-        value = value.copy()  # the host may reuse its array: the program keeps its own
-        if value.ndim == 0:  # a numpy scalar in an array's clothing
-            value = value[()]
-    elif want_type == "symbol" and type(value) is str:
-        value = Symbol.intern(value)  # a host names a symbol with a string
-    if isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
-        raise InputError(f"input {name}: a vector must hold numbers or booleans, got {value!r}")
+    value = _as_run_time(name, value, want_type, want_shape)
     got_type, got_shape = value_type(value)
     if got_shape != want_shape:
         raise InputError(

@@ -33,7 +33,7 @@ from .elements import callee_registers
 if TYPE_CHECKING:
     from .history import History
 
-DEPTH = 3  # levels of named signals below the one asked about
+DEPTH = 2  # levels of named signals below the one asked about
 RULES = {
     "behavior-or": "the first active of",
     "behavior-max": "the most active of",

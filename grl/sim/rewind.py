@@ -85,8 +85,15 @@ def rewind(sim: Simulation, cycles: int) -> int:
     worlds = sim.worlds
     if worlds is None or sim.rt.history is None:
         raise GrlError("no history is kept (keep_history starts one)")
-    worlds.at(sim.rt.cycle - cycles)  # is it kept? (before the runtime moves)
-    target = sim.rt.rewind(cycles)
+    target = sim.rt.cycle - cycles
+    first = worlds.kept[0].cycle if worlds.kept else sim.rt.cycle
+    history = sim.rt.history.span()
+    if history is not None and history[0] <= target < first:  # the robot came later
+        raise GrlError(
+            f"cannot rewind {cycles} cycles to cycle {target}: the simulated robot is "
+            f"kept from cycle {first} on"
+        )
+    target = sim.rt.rewind(cycles)  # or its refusal: out of the history, or redefined
     w = worlds.at(target)
     sim.robot = copy.copy(w.robot)
     if sim.noise is not None and w.noise is not None:

@@ -15,12 +15,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
 from grl import GroupValue, Runtime
 from grl.errors import GrlError
+from grl.reader import display_string
 
 from .marks import check_marks, declared_marks, declared_units, given_marks, mark_points
 from .noise import Noise, NoiseModel
 from .noise import check as check_noise
+from .rewind import Worlds, rewind
 from .robot import ClosestApproach, Robot
 from .units import Units
 from .world import World
@@ -64,12 +68,15 @@ class Simulation:
         self.behaviors: list[str] | None = None  # named behaviors, known after a cycle
         self.command = (0.0, 0.0)  # the (rotation, translation) the robot was last given
         self.faults = 0  # failed cycles, each answered with the zero command
-        self.readings = None  # the sonar of the last cycle (what a viewer draws)
+        self.readings: np.ndarray | None = None  # the last cycle's sonar (a viewer draws it)
         # the sensors' errors (grl/sim/noise.py), None for perfect sensors
         self.noise = Noise(noise, seed) if noise is not None else None
         self._sensed: tuple | None = None  # (where and when, what the sensors read)
         self.approach = ClosestApproach()
         self.approach.update(world, self.robot, 0.0)
+        self.worlds: Worlds | None = None  # the world of each cycle in the runtime's history
+        if runtime.history is not None:
+            self.worlds = Worlds(runtime.history.capacity)
         runtime.require_finite("base")
         self.relink()
 
@@ -106,7 +113,29 @@ class Simulation:
         self._sensed = (now, {s: values[s] for s in self.sensors})
         return self._sensed[1]
 
+    def keep_history(self, seconds: float = 60.0) -> None:
+        """Keep the last `seconds` of cycles, the program's and the world's, to look back
+        at and to rewind to (`rewind`)."""
+        history = self.rt.keep_history(seconds)
+        self.worlds = Worlds(history.capacity) if history is not None else None
+
+    def rewind(self, cycles: int) -> int:
+        """Put the program and the world back `cycles` cycles (grl/sim/rewind.py); the
+        number of the cycle that runs next."""
+        return rewind(self, cycles)
+
+    @property
+    def path_every(self) -> int:
+        """Every how many cycles a point of the path is kept (it doubles as it thins)."""
+        return self._path_every
+
+    def forget_readings(self) -> None:
+        """The sensors are read afresh at the next cycle (the world was put back)."""
+        self._sensed = None
+
     def step(self) -> None:
+        if self.worlds is not None:
+            self.worlds.keep(self)
         try:
             for name, value in self.sense().items():
                 self.rt.set_input(name, value)
@@ -114,11 +143,12 @@ class Simulation:
             base = self.rt.value("base")
             if not isinstance(base, GroupValue) or base.fields != ("rotation", "translation"):
                 raise GrlError(f"base must be an rt-vector (rotation translation), not {base!r}")
+            command = (_speed(base, "rotation"), _speed(base, "translation"))
         except GrlError:
             self.command = (0.0, 0.0)  # the zero command: the robot stands still
             self.faults += 1
             raise
-        self.command = (base["rotation"], base["translation"])
+        self.command = command
         self.robot.drive(self.world, *self.command, self.rt.dt)
         self.cycles += 1
         self.approach.update(self.world, self.robot, self.cycles * self.rt.dt)
@@ -143,7 +173,7 @@ class Simulation:
         fallback = ""
         for b in self.behaviors or ():
             v = self.rt.value(b)
-            if v["motor-vector"] != base:
+            if not isinstance(v, GroupValue) or v["motor-vector"] != base:
                 continue
             a = v["activation-level"]
             if a is True or (type(a) is not bool and isinstance(a, (int, float)) and a > 0):
@@ -229,3 +259,12 @@ def _is_behavior(rt: Runtime, name: str) -> bool:
     except GrlError:
         return False
     return isinstance(v, GroupValue) and v.type_name == "behavior"
+
+
+def _speed(base: GroupValue, part: str) -> float:
+    """A part of the base's command: a real number (a boolean or a symbol is a fault, as
+    the bridge refuses it for a robot's number field)."""
+    v = base[part]
+    if type(v) is bool or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise GrlError(f"base.{part} is {display_string(v)}, not a number")
+    return float(v)
