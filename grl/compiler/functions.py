@@ -111,26 +111,33 @@ def _chunked(a: Assembly, head_lines, before, after, dirty, dirty_groups):
         ]
     )
     ret = "\n".join(calls) + ("\n" if calls else "") + f"    return [{spread}], {a.nx}\n"
-    prefix = "\n".join(main) + "\n"
-    # the loads and the tail (the aliases and next state: most of the step function
-    # of a program with many plans) are the same lists on the incremental path: their
-    # text is made once, the function's if the rest is the same too
+    parts.append(_step_text(a, "\n".join(main) + "\n", ret, known, len(calls)))
+    parts += [(c.text, c.nlines, c.map) for c in a.chunking.chunks]
+    parts += [(g.text, g.nlines, g.map) for g in a.grouping.groups]
+    names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunking.chunks)))]
+    names += [f"__e{k}" for k in range(len(a.grouping.groups))]
+    return parts, names
+
+
+def _step_text(
+    a: Assembly, prefix: str, ret: str, known: list, ncalls: int
+) -> tuple[str, list, list]:
+    """The step function's text, lines and Lines: `prefix` (its chunk calls and what
+    it reads of them), its loads and tail, and `ret` (its group calls and its return).
+    The loads and the tail (the aliases and next state: most of the step function of a
+    program with many plans) are the same lists on the incremental path: their text is
+    made once (kept in `a.main`), the function's if the rest is the same too."""
     kept = a.main
     if kept is None or kept[0] is not a.tail or kept[1] is not a.chunking.tail_loads:
         rest = "".join(f"{line.text()}\n" for line in [*a.chunking.tail_loads, *a.tail])
         kept = (a.tail, a.chunking.tail_loads, rest, None, None)
     if kept[3] != prefix + ret:
         text = prefix + kept[2] + ret
-        tail_map = [None] * (len(calls) + 1)
+        tail_map = [None] * (ncalls + 1)
         made = (text, text_lines(text), known + a.tail + tail_map)
         kept = (*kept[:3], prefix + ret, made)
     a.main = kept
-    parts.append(kept[4])
-    parts += [(c.text, c.nlines, c.map) for c in a.chunking.chunks]
-    parts += [(g.text, g.nlines, g.map) for g in a.grouping.groups]
-    names = ["__grl_step", *(f"__c{k}" for k in range(len(a.chunking.chunks)))]
-    names += [f"__e{k}" for k in range(len(a.grouping.groups))]
-    return parts, names
+    return kept[4]
 
 
 def _compile_parts(a: Assembly, filename: str, parts: list, names: list[str]):
