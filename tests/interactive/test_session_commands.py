@@ -3,7 +3,6 @@ what a command does is written once; a front end renders its text and rich outpu
 
 from __future__ import annotations
 
-import base64
 import re
 import tempfile
 
