@@ -236,6 +236,7 @@ COMMANDS = (
     "sim",
     "show",
     "repl",
+    "replay",
     "foxglove-layout",
     "examples",
     "check",
@@ -252,7 +253,7 @@ def parser() -> argparse.ArgumentParser:
     its command-line module (their heavy imports wait until a command runs)."""
     from grl.bridge.cli import add_commands as add_bridge  # bridge, robot
     from grl.kernel.install import add_commands as add_kernel  # kernel
-    from grl.observe.options import add_commands as add_observe  # foxglove-layout
+    from grl.observe.options import add_commands as add_observe  # foxglove-layout, replay
     from grl.sim.cli import add_commands as add_sim  # sim
     from grl.testing.cli import add_commands as add_test  # test
 

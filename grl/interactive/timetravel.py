@@ -10,7 +10,7 @@ from __future__ import annotations
 import base64
 import io
 
-from grl import GrlError, GroupValue, History, WhatIf
+from grl import GrlError, History, WhatIf
 from grl.interactive.commands import command
 from grl.interactive.session import BREAK_PREFIX, Break, Session
 from grl.reader import write_string
@@ -124,30 +124,17 @@ def _whatif(s: Session, args: list[str]) -> None:
 
 
 def _picture(result: WhatIf) -> dict[str, str] | None:
-    """Both runs' outputs over time, each number of each output a line (None without
-    matplotlib)."""
-    try:
-        import matplotlib
+    """Both runs' outputs over time (None without matplotlib or a number to draw)."""
+    from grl.sim import runs
 
-        matplotlib.use("Agg")
-        from matplotlib.figure import Figure
-    except ImportError:
-        return None
-    series = []
+    series = {}
     for name in result.outputs:
-        for label, old, new in _numbers(name, result.old[name], result.new[name]):
-            series.append((label, old, new))
-    if not series:
+        old, new = runs.numbers(name, result.old[name]), runs.numbers(name, result.new[name])
+        series.update({label: (old[label], new.get(label, [])) for label in old})
+    try:
+        fig = runs.two_runs(result.times, series)
+    except GrlError:
         return None
-    fig = Figure(figsize=(7, 1.8 * len(series)))
-    for i, (label, old, new) in enumerate(series):
-        ax = fig.add_subplot(len(series), 1, i + 1)
-        ax.plot(result.times, old, label="what happened")
-        ax.plot(result.times, new, label="what if", linestyle="--")
-        ax.set_ylabel(label)
-        if i == 0:
-            ax.legend(loc="upper right")
-    fig.axes[-1].set_xlabel("time (s)")
     out = io.BytesIO()
     fig.savefig(out, format="png", dpi=80)
     return {
@@ -155,25 +142,3 @@ def _picture(result: WhatIf) -> dict[str, str] | None:
         "text/plain": f"<picture: what happened and what if, cycles {result.first} to "
         f"{result.last}>",
     }
-
-
-def _numbers(name: str, old: list[object], new: list[object]) -> list[tuple[str, list, list]]:
-    """(label, old numbers, new numbers) for each numeric part of an output."""
-    first = old[0] if old else None
-    if isinstance(first, GroupValue):
-        return [
-            (f"{name} {f}", [_field(v, f) for v in old], [_field(v, f) for v in new])
-            for f in first.fields
-            if _number(first[f])
-        ]
-    if _number(first):
-        return [(name, list(old), list(new))]
-    return []
-
-
-def _number(v: object) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _field(v: object, f: str) -> object:
-    return v[f] if isinstance(v, GroupValue) else None

@@ -65,7 +65,7 @@ def _names(text: str) -> list[str]:
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
-    """Add `foxglove-layout` to the `grl` command line."""
+    """Add `foxglove-layout` and `replay` to the `grl` command line."""
     f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
     f.add_argument(
         "--watch",
@@ -74,6 +74,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         help="comma-separated signals to plot (as --watch gave them)",
     )
     f.set_defaults(run=_foxglove_layout)
+    from .rerun import add_command as add_replay
+
+    add_replay(sub)
 
 
 def _foxglove_layout(args: argparse.Namespace) -> int:
