@@ -62,6 +62,7 @@ class Action(StateMachine):
 
     role = "action"
     family = staticmethod(_link)
+    name: str
 
     def __init__(
         self,
@@ -82,13 +83,12 @@ class Action(StateMachine):
         self.span = span
 
 
-# Signal.name may be None and StateMachine.name may not: a plan always has its name, but
-# mypy checks the two bases' declarations against each other, not Plan's use of them.
-class Plan(Signal, StateMachine):  # type: ignore[misc]
+class Plan(Signal, StateMachine):
     """A plan: a void signal that turns actions and plans on and off (as a signal, its
     value is its trigger); an element linked with the actions (linking.py)."""
 
     __slots__ = ("trigger", "args", "steps", "version", "state")
+    name: str  # a plan always has its name
     kind = "plan"
     role = "plan"
     family = staticmethod(_link)

@@ -41,7 +41,9 @@ class StateMachine:
     role = "machine"
     family: Callable[[dict[str, StateMachine], Linking], Linked]
     # what every element has (declared here, set by each kind of element)
-    name: str
+    # an element has its name; None is allowed here because an element may also be a
+    # signal (a plan), whose name may be None: each kind declares its own `name: str`
+    name: str | None
     span: Span | None
     trigger: StateElement
     args: dict[str, StateElement]
