@@ -142,3 +142,41 @@ def test_whatif_with_the_program_unchanged_and_changed(s):
     assert f"the outputs first differ at cycle {first}" in text
     assert re.search(r"base: differs in \d+ of 300 cycles, by at most 80", text)
     assert "open-loop on the recorded inputs" in text
+
+
+CORNER = """\
+(define-input sonar (make-vector 16 3000.0))
+(define-input bumper #f)
+(define-signal front (vector-min (vector-region-circular sonar 15 3)))
+(define-signal avoid (behavior (< front 10) (rt-vector 1.0 0.0)))   ; too late: 10 mm
+(define-signal drive (behavior #t (rt-vector 0.0 400.0)))
+(define-output base (motor-vector (behavior-or avoid drive)))
+"""
+
+
+def test_the_worked_session_of_docs_repl_md(tmp_path):
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "repl.md").read_text()
+    assert CORNER in doc  # the program shown
+    program = tmp_path / "corner.grl"
+    program.write_text(CORNER)
+    out: list[str] = []
+    s = Session(str(program), "arena", write=out.append, run=False)
+    s.out = out
+    try:
+        for text in (
+            ",break bumper",
+            ",step 2000",
+            ",why base",
+            ",at -20 front",
+            ",rewind 20",
+            "(define-signal avoid (behavior (< front 300) (rt-vector 1.0 0.0)))",
+            ",whatif 2",
+        ):
+            answer = said(s, text).splitlines()
+            if text == ",why base":  # the doc shows the tree's top and the winner's line
+                answer = answer[:6] + [line for line in answer if "drive:" in line]
+            for line in answer:
+                assert line in doc, (text, line)
+        assert "running at 20 Hz from cycle 87" in said(s, ",resume")
+    finally:
+        s.close()
