@@ -28,6 +28,7 @@ def progress(total: int, label: str, quiet: bool = False) -> Iterator:
         return
     from prompt_toolkit.output import create_output
     from prompt_toolkit.shortcuts import ProgressBar
+    from prompt_toolkit.shortcuts.progress_bar import ProgressBarCounter
     from prompt_toolkit.shortcuts.progress_bar import formatters as f
 
     shown = [
@@ -44,7 +45,7 @@ def progress(total: int, label: str, quiet: bool = False) -> Iterator:
         f.TimeLeft(),
     ]
     with ProgressBar(formatters=shown, output=create_output(stdout=sys.stderr)) as bar:
-        counter = bar(label=label, total=total)
+        counter: ProgressBarCounter[int] = bar(label=label, total=total)
 
         def advance(n: int = 1) -> None:
             counter.items_completed += n

@@ -28,7 +28,8 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable
-from typing import TYPE_CHECKING, cast
+from functools import partial
+from typing import TYPE_CHECKING, TypeVar
 
 from grl.errors import GrlError
 from grl.reader import display_string
@@ -40,17 +41,21 @@ from .middleware import (
     COMMAND_QOS,
     SENSOR_QOS,
     Middleware,
+    Publisher,
     Transport,
     check_node_name,
+    is_transport,
     middleware_for,
     open_on,
 )
-from .profile import Profile, load_profile
+from .profile import InputMap, Profile, load_profile
 from .session import ros_name, topic_key, zenoh_message
 from .topics import Topic
 
 if TYPE_CHECKING:
     from grl import Runtime
+
+T = TypeVar("T")
 
 HOLD_EVERY = 0.1  # seconds between zero commands while no cycle publishes
 
@@ -94,7 +99,7 @@ class Bridge:
         self.zeros = 0  # zero commands published
         self.blocked: GrlError | None = None  # a mapping that no longer fits the program
         self.stats: dict = {}
-        self._publishers: dict[str, object] = {}
+        self._publishers: dict[str, Publisher] = {}
         self._attached = False
         self._closed = False
         self._commanding = False  # nothing is sent before the listen for other commanders
@@ -133,9 +138,9 @@ class Bridge:
     ) -> Transport:
         """The transport the bridge runs on: a host's own (left open on close), or one it
         opens on `middleware` (zenoh-bridge unless said) from `spec`."""
-        if hasattr(spec, "publishers_of"):  # a Transport already
+        if is_transport(spec):
             self._owned = False
-            return cast(Transport, spec)
+            return spec
         self._owned = True
         entry = (
             middleware
@@ -169,7 +174,7 @@ class Bridge:
                             f"the program has no {kind} {name} (did you mean {close[0]}?)", m.where
                         )
                     continue  # a sensor this program does not use
-                if kind == "input":
+                if isinstance(m, InputMap):
                     readers[name] = InputReader(m, inputs[name])
                 else:
                     writers[name] = OutputWriter(m, rt.zero_value(name))
@@ -206,23 +211,21 @@ class Bridge:
             t.readers = [r for r in self.readers.values() if r.map.topic == t.topic]
             if t.subscriber is None and t.readers:
                 t.subscriber = self._call(
-                    lambda t=t: self.transport.subscriber(
-                        ros_name(t.topic, self.namespace),
-                        t.msgtype,
-                        # a best-effort reader takes reliable writers too
-                        self.profile.qos.get(t.topic, SENSOR_QOS),
-                        lambda data, t=t: self._receive(t, data),
-                    )
+                    self.transport.subscriber,
+                    ros_name(t.topic, self.namespace),
+                    t.msgtype,
+                    # a best-effort reader takes reliable writers too
+                    self.profile.qos.get(t.topic, SENSOR_QOS),
+                    partial(self._receive, t),
                 )
         for w in self.writers.values():
             key = topic_key(w.map.topic, self.namespace)
             if key not in self._publishers:
                 self._publishers[key] = self._call(
-                    lambda w=w: self.transport.publisher(
-                        ros_name(w.map.topic, self.namespace),
-                        w.map.msgtype,
-                        self.profile.qos.get(w.map.topic, COMMAND_QOS),
-                    )
+                    self.transport.publisher,
+                    ros_name(w.map.topic, self.namespace),
+                    w.map.msgtype,
+                    self.profile.qos.get(w.map.topic, COMMAND_QOS),
                 )
 
     def _command_topics(self) -> dict[str, str]:
@@ -238,9 +241,10 @@ class Bridge:
         key = topic_key(w.map.topic, self.namespace)
         return self.commanders.another(ros_name(w.map.topic, self.namespace), key)
 
-    def _call(self, declare: Callable[[], object]) -> object:
+    def _call(self, declare: Callable[..., T], *args: object) -> T:
+        """`declare(*args)` of the transport, its own error class said as a GrlError."""
         try:
-            return declare()
+            return declare(*args)
         except GrlError:
             raise
         except Exception as e:  # the middleware's own error class
@@ -419,7 +423,7 @@ class Bridge:
             for name in self.readers:
                 self.rt.on_input(name, self._source(name))
             for name in self.writers:
-                self.rt.on_output(name, lambda v, name=name: self._publish(name, v))
+                self.rt.on_output(name, partial(self._publish, name))
         end = None if seconds is None else time.monotonic() + seconds
 
         def until(_rt) -> bool:

@@ -22,6 +22,13 @@ WAIT = 30.0  # seconds grl bridge waits for its robot by default
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `bridge` and `robot` to the `grl` command line."""
+    _add_bridge(sub)
+    _add_robot(sub)
+
+
+def _add_bridge(sub: argparse._SubParsersAction) -> None:
+    from grl.observe.options import add_options
+
     b = sub.add_parser(
         "bridge", help="run a GRL program on a ROS 2 robot (zenoh-bridge, rmw_zenoh or dds)"
     )
@@ -41,11 +48,15 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="stop after this long (default: run until Ctrl-C)",
     )
-    from grl.observe.options import add_options
-
     _status_argument(b)
     add_options(b, record=True)  # --foxglove, --watch, --record FILE.mcap
     b.set_defaults(run=_bridge)
+
+
+def _add_robot(sub: argparse._SubParsersAction) -> None:
+    from grl.observe.options import add_options
+    from grl.sim import noise_options
+
     r = sub.add_parser(
         "robot", help="serve the simulated robot as a ROS 2 robot (zenoh-bridge, rmw_zenoh or dds)"
     )
@@ -77,8 +88,6 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     )
     _status_argument(r)
     add_options(r, record=True, watch=False)  # the robot's world, pose, scan and path
-    from grl.sim import noise_options
-
     noise_options(r)  # --noise, --seed: errors in the scan and the odometry
     r.set_defaults(run=_robot)
 
@@ -227,7 +236,7 @@ def endpoints(
     connect = [e for text in args.connect for e in text.split(",") if e]
     listen = [e for text in args.listen for e in text.split(",") if e]
     endpoint = DEFAULT_ENDPOINT if entry is None else entry.endpoint
-    if endpoint is None and (connect or listen):
+    if entry is not None and endpoint is None and (connect or listen):
         raise GrlError(f"--connect and --listen mean nothing on {entry.name}: it finds its peers")
     if not connect and not listen and endpoint is not None:
         listens = default == "listen" and (entry is None or entry.robot_listens)

@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from grl import GroupValue
 from grl.errors import GrlError
-from grl.reader import Symbol
+from grl.reader import Symbol, display_string
 
 from . import messages
 from .conversions import CONVERSIONS, FIELD_KINDS, Kind, NoReading, say
@@ -112,7 +113,7 @@ class OutputWriter:
                         m.at.get("fields") or m.where,
                     )
         for part, (path, leaf, _) in m.parts.items():
-            kind = _kind(zero[part] if part is not None else zero)
+            kind = _kind(_part(zero, part, m.name))
             if not FIELD_KINDS[leaf.kind].carries(leaf, kind):
                 name = f"{m.name}.{part}" if part else m.name
                 raise GrlError(
@@ -127,7 +128,7 @@ class OutputWriter:
         m = self.map
         msg = messages.new_message(m.msgtype)
         for part, (path, leaf, scale) in m.parts.items():
-            v = value[part] if part is not None else value
+            v = _part(value, part, m.name)
             messages.put(
                 msg, path, _field_value(v, leaf, scale, f"{m.name}" + (f".{part}" if part else ""))
             )
@@ -143,10 +144,19 @@ class OutputWriter:
         msg = messages.new_message(m.msgtype)
         for part, (path, leaf, scale) in m.parts.items():
             if FIELD_KINDS[leaf.kind].zero:
-                v = self.zero[part] if part is not None else self.zero
+                v = _part(self.zero, part, m.name)
                 messages.put(msg, path, _field_value(v, leaf, scale, m.name))
         messages.stamp(msg)
         return msg
+
+
+def _part(value: object, part: str | None, name: str) -> object:
+    """The value of one mapped part of an output: the whole (None) or a group's field."""
+    if part is None:
+        return value
+    if not isinstance(value, GroupValue):
+        raise GrlError(f"{name} is {display_string(value)}, not a group with a field {part}")
+    return value[part]
 
 
 def _field_value(v: object, leaf: Leaf, scale: float, name: str) -> object:

@@ -168,7 +168,7 @@ class Dds:
         idl.cyclonedds_module()  # or the error saying how to install it
         from cyclonedds import core, pub, qos, sub, topic, util
         from cyclonedds import domain as ddsdomain
-        from cyclonedds._clayer import ddspy_take, ddspy_write  # type: ignore[import-not-found]
+        from cyclonedds._clayer import ddspy_take, ddspy_write
         from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication
 
         self._core, self._pub, self._sub, self._topic_mod = core, pub, sub, topic

@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from functools import cache
+from typing import Any
 
 import numpy as np
 
@@ -121,7 +122,7 @@ def describe(x: Leaf) -> str:
     return ("an " if _what(x)[0] in "aeiou" else "a ") + _what(x)
 
 
-def new_message(msgtype: str) -> object:
+def new_message(msgtype: str) -> Any:  # a rosbags message class made at run time
     """A message of `msgtype` with every field zero, false, empty or of zero length."""
     ts = typestore()
     return ts.types[msgtype](**{name: _zero(desc) for name, desc in ts.fielddefs[msgtype][1]})
@@ -149,7 +150,7 @@ def _zero(desc: tuple) -> object:
     return [_zero(inner) for _ in range(n)]
 
 
-def get(message: object, path: tuple[str, ...]) -> object:
+def get(message: Any, path: tuple[str, ...]) -> Any:
     for part in path:
         message = getattr(message, part)
     return message
@@ -174,7 +175,7 @@ def encode(message: object, msgtype: str) -> bytes:
     return bytes(typestore().serialize_cdr(message, msgtype, little_endian=True))
 
 
-def decode(data: bytes, msgtype: str) -> object:
+def decode(data: bytes, msgtype: str) -> Any:
     """The message in CDR bytes; a GrlError for anything that is not one."""
     from rosbags.serde import SerdeError
 

@@ -24,7 +24,7 @@ import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import import_module
-from typing import Protocol
+from typing import Protocol, TypeGuard
 
 from grl.errors import GrlError
 
@@ -198,6 +198,11 @@ def open_transport(middleware: str | Middleware = DEFAULT, **options: object) ->
     """Open `middleware` (an entry or its name) with the options of the module docstring."""
     entry = middleware if isinstance(middleware, Middleware) else middleware_for(middleware, {})
     return entry.open(**options)
+
+
+def is_transport(x: object) -> TypeGuard[Transport]:
+    """Whether `x` is a Transport already (a host's), not a zenoh.Session or endpoints."""
+    return hasattr(x, "publishers_of")
 
 
 def open_on(entry: Middleware, spec: object, **options: object) -> Transport:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import difflib
 import re
 import tomllib
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -28,8 +29,8 @@ PROFILES_DIR = Path(__file__).resolve().parent / "profiles"
 DEFAULT_STALE_MS = 500.0
 
 _TOP_KEYS = ("name", "stale_ms", "inputs", "outputs")
-_INPUT_KEYS = ("topic", "type", "field", "convert", "scale", "offset", "min", "max")
-_INPUT_KEYS += ("stale_ms", "qos")
+_INPUT_KEYS: tuple[str, ...] = ("topic", "type", "field", "convert", "scale", "offset", "min")
+_INPUT_KEYS += ("max", "stale_ms", "qos")
 _OUTPUT_KEYS = ("topic", "type", "field", "fields", "scale", "qos")
 # ROS 2's QoS presets a topic's `qos` may name (ros2 topic pub --qos-profile); or a table of
 # reliability, durability and depth, the rest the role's own (inputs sensor_data, outputs default)
@@ -81,7 +82,8 @@ class Profile:
     qos: dict[str, Qos] = field(default_factory=dict)  # the topics whose profile sets one
 
     def topics(self) -> list[str]:
-        return sorted({m.topic for m in [*self.inputs.values(), *self.outputs.values()]})
+        maps: list[InputMap | OutputMap] = [*self.inputs.values(), *self.outputs.values()]
+        return sorted({m.topic for m in maps})
 
 
 def bundled() -> list[str]:
@@ -150,17 +152,8 @@ class _Reader:
         if not isinstance(name, str):
             raise self.error("name must be a string", "name")
         stale = self.number(data, "stale_ms", DEFAULT_STALE_MS, positive=True)
-        inputs, outputs = {}, {}
-        for role, build, out in (("inputs", self.input, inputs), ("outputs", self.output, outputs)):
-            table = data.get(role, {})
-            if not isinstance(table, dict):
-                raise self.error(f"{role} must be tables: [{role}.NAME]", role)
-            for signal, body in table.items():
-                if not isinstance(body, dict):
-                    raise self.error(
-                        f"{role}.{signal} must be a table of topic, type, ...", role, signal
-                    )
-                out[signal] = build(signal, body, stale)
+        inputs = {name: self.input(name, b, stale) for name, b in self.tables(data, "inputs")}
+        outputs = {name: self.output(name, b, stale) for name, b in self.tables(data, "outputs")}
         types: dict[str, tuple[str, str]] = {}
         for role, maps in (("inputs", inputs), ("outputs", outputs)):
             for m in maps.values():
@@ -200,6 +193,19 @@ class _Reader:
         return Profile(
             name, self.source, stale, inputs, outputs, {t: q for t, (q, _) in qos.items()}
         )
+
+    def tables(self, data: dict, role: str) -> Iterator[tuple[str, dict]]:
+        """The [inputs.NAME] or [outputs.NAME] tables: (NAME, its settings) each, each
+        checked as it comes."""
+        table = data.get(role, {})
+        if not isinstance(table, dict):
+            raise self.error(f"{role} must be tables: [{role}.NAME]", role)
+        for signal, body in table.items():
+            if not isinstance(body, dict):
+                raise self.error(
+                    f"{role}.{signal} must be a table of topic, type, ...", role, signal
+                )
+            yield signal, body
 
     def qos(self, value: object, base: Qos, *keys: str) -> Qos:
         """A topic's `qos`: a preset's name or a table over the role's own QoS."""

@@ -37,7 +37,7 @@ import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from grl.errors import GrlError
 
@@ -152,12 +152,14 @@ def parse_token(key: str) -> Entity:
     domain, zid, nid, eid, kind = parts[1:6]
     if not domain.isdigit() or kind not in KINDS or (len(parts) == 9) != (kind == "NN"):
         raise ValueError(f"not an rmw_zenoh liveliness token: {key!r}")
-    names = [demangle(p) for p in parts[6:9]]
+    enclave, namespace, node = (demangle(p) for p in parts[6:9])
     if len(parts) == 9:
-        return Entity(int(domain), zid, nid, eid, kind, *names)
+        return Entity(int(domain), zid, nid, eid, kind, enclave, namespace, node)
     parse_qos(parts[12])
     topic, type_, hash_ = (demangle(p) for p in parts[9:12])
-    return Entity(int(domain), zid, nid, eid, kind, *names, topic, type_, hash_, parts[12])
+    return Entity(
+        int(domain), zid, nid, eid, kind, enclave, namespace, node, topic, type_, hash_, parts[12]
+    )
 
 
 def attachment(sequence: int, timestamp_ns: int, gid: bytes) -> bytes:
@@ -178,7 +180,8 @@ def read_attachment(data: bytes) -> tuple[int, int, bytes]:
 class _Endpoint:
     """A publisher or subscription: its Zenoh side and its token, undeclared together."""
 
-    def __init__(self, owner: RmwZenoh, entity: Entity, zenoh_side: object, token: object):
+    def __init__(self, owner: RmwZenoh, entity: Entity, zenoh_side: Any, token: Any):
+        # zenoh_side: a zenoh Publisher or Subscriber, or zenoh-ext's advanced one
         self.owner, self.entity, self._zenoh, self._token = owner, entity, zenoh_side, token
 
     def undeclare(self) -> None:
@@ -193,7 +196,7 @@ class _Endpoint:
 class _Publisher(_Endpoint):
     """A publisher: each sample with the attachment rmw_zenoh's subscriptions need."""
 
-    def __init__(self, owner: RmwZenoh, entity: Entity, publisher: object, token: object):
+    def __init__(self, owner: RmwZenoh, entity: Entity, publisher: Any, token: Any):
         super().__init__(owner, entity, publisher, token)
         self._gid = entity.gid(owner.gid_size)
         self._sequence = itertools.count(1)
@@ -249,7 +252,7 @@ class RmwZenoh:
 
     # --- the graph ---------------------------------------------------------------------
 
-    def _declare_token(self, entity: Entity) -> object:
+    def _declare_token(self, entity: Entity) -> zenoh.LivelinessToken:
         with self._lock:
             self.own.add(entity.key)
         return self.session.liveliness().declare_token(entity.key)
@@ -312,7 +315,7 @@ class RmwZenoh:
         if qos.transient_local:  # late joiners get the last `depth` samples, as rmw_zenoh
             import zenoh.ext as zext
 
-            publisher = zext.declare_advanced_publisher(
+            publisher: Any = zext.declare_advanced_publisher(
                 self.session,
                 key,
                 cache=zext.CacheConfig(max_samples=qos.depth),
@@ -354,7 +357,7 @@ class RmwZenoh:
         if qos.transient_local:
             import zenoh.ext as zext
 
-            subscriber = zext.declare_advanced_subscriber(
+            subscriber: Any = zext.declare_advanced_subscriber(
                 self.session,
                 key,
                 got,

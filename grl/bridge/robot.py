@@ -19,7 +19,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -28,7 +28,7 @@ from grl.sim import ClosestApproach, Noise, Robot, World
 
 from . import messages
 from .commanders import Commanders, and_list
-from .middleware import COMMAND_QOS, SENSOR_QOS, Transport
+from .middleware import COMMAND_QOS, SENSOR_QOS, Transport, is_transport
 from .session import ZenohBridge, ros_name, topic_key
 
 if TYPE_CHECKING:
@@ -62,7 +62,9 @@ class RobotServer:
             raise GrlError(f"--rate must be positive, not {rate:g}")
         self.world = world
         self.robot = robot or Robot(*world.start)
-        self.transport = session if hasattr(session, "publishers_of") else ZenohBridge(session)
+        self.transport = (
+            session if is_transport(session) else ZenohBridge(cast("zenoh.Session", session))
+        )
         self.namespace = namespace.strip("/")
         self.rate = rate
         self.report = report or (lambda text: print(text, file=sys.stderr, flush=True))

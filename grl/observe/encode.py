@@ -40,7 +40,7 @@ import json
 import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -56,10 +56,10 @@ class ChannelKind(NamedTuple):
     """One kind of channel: its name, its foxglove channel, and its messages."""
 
     name: str
-    make: Callable[[str, object, object], object]
+    make: Callable[[str, Any, Any], object]  # (topic, the kind's own spec, a foxglove Context)
     encode: Callable[[tuple], object] | None
     bytes: bool
-    of_spec: Callable[[object], Callable[[tuple], object]] | None = None
+    of_spec: Callable[[Any], Callable[[tuple], object]] | None = None
 
 
 CHANNELS: dict[str, ChannelKind] = {}
@@ -124,7 +124,10 @@ def encode(kind: str, payload: tuple) -> object:
 def encoder(kind: str, spec: object) -> Callable[[tuple], object]:
     """The message maker of one channel of this kind (a value channel's from its schema)."""
     entry = kind_of(kind)
-    return entry.of_spec(spec) if entry.of_spec is not None else entry.encode
+    if entry.of_spec is not None:
+        return entry.of_spec(spec)
+    assert entry.encode is not None  # add() takes an entry with one of them
+    return entry.encode
 
 
 def opened(kind: str) -> str | ChannelKind:
@@ -147,7 +150,7 @@ def adopt(entry: ChannelKind) -> str:
 # --- the kinds grl defines ---------------------------------------------------------
 
 
-def _value_channel(topic: str, spec: object, context):
+def _value_channel(topic: str, spec: dict, context: Any) -> object:
     import foxglove
 
     return foxglove.Channel(
@@ -155,7 +158,7 @@ def _value_channel(topic: str, spec: object, context):
     )
 
 
-def _value_encoder(spec: object) -> Callable[[tuple], bytes]:
+def _value_encoder(spec: dict) -> Callable[[tuple], bytes]:
     make = value_encoder(spec)
     return lambda payload: make(*payload)
 

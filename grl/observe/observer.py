@@ -136,10 +136,12 @@ class Observer:
         host: str = "",
         dt: float | None = None,
     ) -> None:
-        if rt is None and dt is None:
+        if rt is not None:
+            dt = rt.dt
+        elif dt is None:
             raise TypeError("Observer: a host without a runtime gives its period, dt")
         self.rt = rt
-        self.dt = rt.dt if rt is not None else dt
+        self.dt: float = dt
         self.cycles = 0  # published so far (a host without a runtime)
         self.time = 0.0  # of the last cycle published (a host without a runtime)
         self.topics: dict[str, Topic] = {}
@@ -240,7 +242,7 @@ class Observer:
         self._sample = rt.sampler(names, plans, vector=_untracked)
         self._plans = None  # the rows go out again at the next cycle
         if self.file is not None:  # the order of the values in each cycle's record
-            self.file.add(("values", [t.id for t in keep], self.plans.id))
+            self.file.add(("values", [t.id for t in keep], self._plans_topic().id))
 
     @property
     def now(self) -> float:
@@ -252,6 +254,8 @@ class Observer:
         when: its number from 0 and its time in seconds)."""
         rt = self.rt
         if rt is None:
+            if cycle is None or time is None:
+                raise TypeError("Observer.publish: a host without a runtime gives cycle, time")
             self.cycles, self.time = cycle + 1, time
             ns = round(time * 1e9)
             for extra in self.extras:
@@ -282,11 +286,17 @@ class Observer:
         if self.server is not None:  # kept even if no viewer takes it: it is latched
             for topic, v in zip(self._values, sample):
                 topic.send((cycle, t, v), ns)
-            self.plans.send((cycle, t, self._rows), ns)
+            self._plans_topic().send((cycle, t, self._rows), ns)
         for extra in self.extras:
             extra(cycle, t, ns)
         if self.file is not None and len(self.file.batch) >= self.file.BATCH:
             self.file.flush()
+
+    def _plans_topic(self) -> Topic:
+        """/grl/plans, which an observer of a runtime has (the only one that relinks)."""
+        if self.plans is None:
+            raise TypeError("Observer: /grl/plans is a runtime's")
+        return self.plans
 
     def _plan_rows(self, plans: tuple, cycle: int) -> list[tuple]:
         """The /grl/plans rows, and a log line for each start and stop."""

@@ -16,6 +16,7 @@ import sys
 import threading
 import time
 from collections.abc import Mapping
+from typing import Protocol
 
 from grl.errors import GrlError
 
@@ -90,7 +91,11 @@ class FileSink:
             stdout=subprocess.PIPE,
             process_group=0,
         )
-        self._fd = self.process.stdin.fileno()
+        stdin, stdout = self.process.stdin, self.process.stdout
+        if stdin is None or stdout is None:  # never: both are pipes
+            raise GrlError(f"cannot start the writer of {path}")
+        self._stdin, self._stdout = stdin, stdout
+        self._fd = stdin.fileno()
         self._send([("start", path, metadata)])
         self._write(block=True)
         answer = self._answer()
@@ -131,7 +136,7 @@ class FileSink:
             del self.pending[:n]
 
     def _answer(self) -> dict:
-        line = self.process.stdout.readline()
+        line = self._stdout.readline()
         try:
             return json.loads(line)
         except ValueError:
@@ -157,13 +162,25 @@ class FileSink:
             self._send(self.batch)
             self.batch.clear()
         self._write(block=True)
-        self.process.stdin.close()
+        self._stdin.close()
         answer = self._answer()
         self.writer_cpu = answer.get("cpu")  # from its start-up's end to the file's
         # a writer that said "closed" is exiting: wait for it without Popen's polling
         self.process.wait(timeout=None if "closed" in answer else 30)
         if "closed" not in answer:
             raise GrlError(f"the recording {self.path} could not be finished")
+
+
+class Latched(Protocol):
+    """What the server's latch needs of a channel (observer.Topic): its kind, its last
+    payload, the count of messages sent to viewers, and a resend of the last one."""
+
+    kind: str
+    sent: int
+    last: tuple | None
+    live: object
+
+    def resend(self) -> None: ...
 
 
 class ServerSink:
@@ -186,13 +203,13 @@ class ServerSink:
     which a viewer replaces rather than appends, is resent every SCENE_EVERY seconds
     for such a viewer."""
 
-    def __init__(self, host: str, port: int, topics: Mapping[str, object]) -> None:
+    def __init__(self, host: str, port: int, topics: Mapping[str, Latched]) -> None:
         fg = foxglove_module()
         self.context = fg.Context()
         self.subscribed = threading.Event()
         self.topics = topics
         self.lock = threading.RLock()
-        self._looked: dict[object, tuple[bool, int]] = {}  # topic -> (had sinks, sent) then
+        self._looked: dict[Latched, tuple[bool, int]] = {}  # topic -> (had sinks, sent) then
         self._scenes_at = 0.0
         self._stop = threading.Event()
         try:

@@ -17,19 +17,27 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
+from importlib import import_module
+from types import ModuleType
+from typing import Any
 
 import numpy as np
 
 from grl.reader import Symbol, write_string
 
-try:
-    import orjson
-except ImportError:  # the recording works without it, more slowly
-    orjson = None
+
+def _optional(module: str) -> ModuleType | None:
+    try:
+        return import_module(module)
+    except ImportError:
+        return None
 
 
-def to_json(v: object) -> str:
-    """The JSON text of a value."""
+orjson = _optional("orjson")  # the recording works without it, more slowly
+
+
+def to_json(v: Any) -> str:
+    """The JSON text of a value (any a signal holds: told apart by type, fast)."""
     t = type(v)
     if t is float:
         return repr(v) if v - v == 0.0 else _nonfinite(v)
@@ -94,14 +102,14 @@ def value_body(schema: dict) -> Callable[[object], bytes]:
     """The JSON of a value of this schema (see value_encoder)."""
     plain = _plain(schema["properties"]["value"])
 
-    def slow(v: object) -> bytes:
+    def slow(v: Any) -> bytes:
         return to_json(plain(v) if plain is not None else v).encode()
 
     if orjson is None:
         return slow
     dumps, option = orjson.dumps, orjson.OPT_SERIALIZE_NUMPY
 
-    def fast(v: object) -> bytes:
+    def fast(v: Any) -> bytes:
         try:
             out = dumps(plain(v) if plain is not None else v, default=_default, option=option)
         except TypeError:  # an integer beyond 64 bits, a vector orjson does not take
@@ -132,7 +140,7 @@ def _plain(schema: dict) -> Callable[[tuple], dict] | None:
     return lambda v: {f: p if g is None else g(p) for f, g, p in zip(fields, inner, v)}
 
 
-def schema_of(v: object) -> dict:
+def schema_of(v: Any) -> dict:
     """The JSON schema of a value's type (what Foxglove shows and plots)."""
     t = type(v)
     if t is bool or isinstance(v, np.bool_):
@@ -159,7 +167,7 @@ def schema_of(v: object) -> dict:
     return {"type": "string"}  # its Scheme text
 
 
-def type_name(v: object) -> str:
+def type_name(v: Any) -> str:
     """A short name of a value's type, for a schema's title: number, 16-vector, rt-vector."""
     if type(v) is np.ndarray:
         return "×".join(map(str, v.shape)) + "-vector"

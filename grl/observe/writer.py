@@ -24,6 +24,7 @@ import struct
 import sys
 import time
 from collections.abc import Callable
+from typing import Any
 
 from .encode import CHANNELS, CYCLE, adopt, encoder, make_channel, plans_body, plans_message
 from .values import message_head, value_body
@@ -67,10 +68,10 @@ def reply(**what: object) -> None:
 def write_items(batches, writer, context) -> dict[str, str]:
     """Write every batch's items to the file; the end metadata the host sent, if any."""
     # id: (its log, its message maker, its spec, the channel)
-    channels: dict[int, tuple[Callable, Callable, object, object]] = {}
+    channels: dict[int, tuple[Callable, Callable, Any, Any]] = {}  # spec: the kind's own
     values: list[Callable] = []  # the channels of a cycle's record, in its order
     bodies: list[Callable] = []
-    plans = None
+    plans: Callable | None = None
     body = ""
     end: dict[str, str] = {}
     for batch in batches:
@@ -83,6 +84,8 @@ def write_items(batches, writer, context) -> dict[str, str]:
                     log(start + json_of(v) + b"}", ns, None)
                 if rows is not None:  # else the plans are as in the cycle before
                     body = plans_body(rows)
+                if plans is None:
+                    raise ValueError("a cycle's record before the order of its values")
                 plans(plans_message(cycle, t, body), ns, None)
             elif type(head) is int:
                 log, make = channels[head][:2]

@@ -18,6 +18,8 @@ The rule, exactly:
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from grl.errors import GrlError
@@ -33,7 +35,7 @@ class RobotsWorld(World):
     fleet: Fleet
     index: int
 
-    @property  # type: ignore[override]
+    @property
     def obstacles(self) -> np.ndarray:
         """The world's obstacles and the other robots, computed at each use (they move)."""
         return np.vstack([self._fixed, self.fleet.circles(self.index)])
@@ -54,7 +56,7 @@ class Fleet:
     `fleet.worlds[k]` is robot k's view of the world (give it to what drives robot k);
     call `settle()` once a step, after every robot has moved."""
 
-    def __init__(self, world: World, count: int, **robot: object) -> None:
+    def __init__(self, world: World, count: int, **robot: Any) -> None:  # Robot's settings
         if count < 1:
             raise GrlError(f"--robots must be 1 or more, not {count}")
         starts = world.starts or (world.start,)
@@ -65,7 +67,7 @@ class Fleet:
                 f'"start" a list of {count} poses [[x, y, heading], ...]'
             )
         self.world = world
-        self.robots = [Robot(*pose, **robot) for pose in starts[:count]]  # type: ignore[arg-type]
+        self.robots = [Robot(*pose, **robot) for pose in starts[:count]]
         self.worlds: list[World] = []
         for k in range(count):
             view = RobotsWorld(world.name, world.size, world.walls, world.obstacles, starts[k])

@@ -96,7 +96,7 @@ def mark_points(rt: Runtime, label: str, signals: tuple[str, ...]) -> list[tuple
     except (TypeError, ValueError):
         raise GrlError(f"mark {label}: its signals must hold numbers") from None
     if isinstance(v, GroupValue) and v.fields == ("x", "y"):
-        return [(float(v["x"]), float(v["y"]))]
+        return [(_real(v["x"], label), _real(v["y"], label))]
     raise GrlError(f"mark {label}: name an xy-vector signal, or two signals as X:Y")
 
 
@@ -116,3 +116,9 @@ def _words(entry: object) -> list[str] | None:
     if not items or not all(isinstance(x, (Symbol, MString)) for x in items):
         return None
     return [x.name if isinstance(x, Symbol) else str(x) for x in items]
+
+
+def _real(v: object, label: str) -> float:
+    if type(v) is bool or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise GrlError(f"mark {label}: its signals must hold numbers")
+    return float(v)

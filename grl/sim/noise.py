@@ -129,7 +129,7 @@ class Noise:
         truth = (robot.x, robot.y, robot.heading)
         if not self.model.odometry:
             return (*truth, robot.odometer)
-        if self.pose is None:  # the first reading: odometry starts at the true pose
+        if self.pose is None or self._truth is None:  # the first reading: the true pose
             self.pose, self._truth = truth, truth
             return (*truth, self.odometer)
         (x0, y0, h0), (x1, y1, h1) = self._truth, truth

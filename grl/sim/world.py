@@ -160,7 +160,7 @@ def _numbers(value: object, n: int, what: str, shape: str) -> tuple:
         and len(value) == n
         and all(type(v) in (int, float) and np.isfinite(v) for v in value)
     )
-    if not ok:
+    if not ok or not isinstance(value, list):
         raise GrlError(f"{what} must be {n} finite numbers {shape}, not {json.dumps(value)}")
     return tuple(float(v) for v in value)
 

@@ -71,7 +71,7 @@ def _head(datum: object) -> str | None:
     return None
 
 
-def parse(source: TestSource, index: int, form: Pair, span: Span) -> Expectation:
+def parse(source: TestSource, index: int, form: object, span: Span) -> Expectation:
     """The expectation of `(expect E)` (located errors for a malformed one)."""
     parts = elements(form, span)
     if len(parts) != 2:
@@ -188,14 +188,16 @@ def _status(e: Expectation, last_cycle: int) -> str:
             f"(define-signal {e.counter} (+ (previous {e.counter} 0) (if {active} 1 0)))",
         ]
     n, c = e.count, e.counter
-    rules = {
+    # each kind's arms: (the test, the status it gives: -1 failed, 1 passed, or code)
+    by_kind: dict[str, list[tuple[str, int | str]]] = {
         "always": [(negated, -1), (closed, 1)],
         "never": [(active, -1), (closed, 1)],
         "eventually": [(active, 1), (closed, -1)],
         "at-least": [(f"(>= {c} {n})", 1), (closed, -1)],
         "at-most": [(f"(> {c} {n})", -1), (closed, 1)],
         "exactly": [(f"(> {c} {n})", -1), (closed, f"(if (= {c} {n}) 1 -1)")],
-    }[e.kind]
+    }
+    rules = by_kind[e.kind]
     arms = " ".join(f"({test} {value})" for test, value in rules)
     s = e.status
     lines += [

@@ -14,15 +14,19 @@ from __future__ import annotations
 import math
 import os
 import re
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from grl import Runtime
+from grl import Runtime, Trace
 from grl.errors import GrlError
 
 from . import expect
 from .forms import TestSpec
 from .source import TestSource
+
+if TYPE_CHECKING:
+    from grl.sim import NoiseModel
 
 MEASURED = {"collisions": "0", "clearance": "0.0"}
 """What the runner measures and sets before each cycle in a world."""
@@ -43,7 +47,7 @@ class Fixture:
         self.values: dict[str, object] = {}  # the inputs as this fixture last set them
         self.events = [(e, self._value(e.value) if e.value else None) for e in test.events]
         self.done = 0
-        self.trace = None
+        self.trace: Trace | None = None
 
     def _value(self, span) -> object:
         return self.source.eval(self.rt, span)
@@ -123,7 +127,9 @@ class Fixture:
         from grl.sim import figure
 
         trace = self.trace
-        columns = {n: trace.column(n) for n in trace.names} if trace is not None else {}
+        columns: dict[str, list] = {}
+        if trace is not None:
+            columns = {n: trace.column(n) for n in trace.names}
         return figure(None, columns, [r[1] for r in trace.rows] if trace is not None else [])
 
     def picture(self, folder: str, test: TestSpec, result) -> str:
@@ -193,7 +199,9 @@ class ScriptedInputs(Fixture):
 class World(Fixture):
     """The simulated robot in a world, with what it measures for tests."""
 
-    def __init__(self, rt: Runtime, source: TestSource, test: TestSpec, seed: int) -> None:
+    def __init__(
+        self, rt: Runtime, source: TestSource, test: TestSpec, world: str, seed: int
+    ) -> None:
         from grl.sim import Simulation, load_world
 
         super().__init__(rt, source, test)
@@ -212,15 +220,14 @@ class World(Fixture):
                 "<grl test: what the simulator measures>",
             )
         try:
-            self.world = load_world(test.world)
+            self.world = load_world(world)
         except GrlError as e:
             e.located(test.world_span)
             raise
-        options: dict[str, object] = {"sonar": test.sonar}
-        if test.noise is not None:
-            options["noise"], options["seed"] = _noise(test), seed
+        noise = _noise(test) if test.noise is not None else None
+        if noise is not None:
             self.seed = seed
-        self.sim = Simulation(rt, self.world, **options)
+        self.sim = Simulation(rt, self.world, sonar=test.sonar, noise=noise, seed=seed)
         self.measured = [n for n in MEASURED if n in {d.name for d in rt.definitions()}]
 
     def before(self, k: int) -> None:
@@ -248,7 +255,7 @@ class World(Fixture):
         return self.sim.plot(self.trace)
 
 
-def _noise(test: TestSpec) -> object:
+def _noise(test: TestSpec) -> NoiseModel:
     """The noise model of `(noise ...)`, read as grl sim reads `--noise`."""
     from grl.sim import noise_model
 
@@ -260,7 +267,7 @@ def _noise(test: TestSpec) -> object:
 
 def make_fixture(rt: Runtime, source: TestSource, test: TestSpec, seed: int) -> Fixture:
     if test.world is not None:
-        return World(rt, source, test, test.seed if test.seed is not None else seed)
+        return World(rt, source, test, test.world, test.seed if test.seed is not None else seed)
     return ScriptedInputs(rt, source, test)
 
 

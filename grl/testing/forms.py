@@ -92,7 +92,7 @@ class TestFile:
     a `load` is ("load", path, span)) and tests."""
 
     source: TestSource
-    prelude: list[tuple[str, object, Span]]
+    prelude: list[tuple[str, str | None, Span]]
     tests: list[TestSpec]
 
 
@@ -103,7 +103,7 @@ def read_test_file(path: str) -> TestFile:
 
 def parse_test_file(source: TestSource) -> TestFile:
     """The forms of a test file's text, checked."""
-    prelude: list[tuple[str, object, Span]] = []
+    prelude: list[tuple[str, str | None, Span]] = []
     tests: list[TestSpec] = []
     seen: dict[str, Span] = {}
     for datum, span in source.forms():
@@ -149,7 +149,7 @@ CLAUSES = (
 )
 
 
-def _test(source: TestSource, form: Pair, span: Span) -> TestSpec:
+def _test(source: TestSource, form: object, span: Span) -> TestSpec:
     parts = elements(form, span)
     if len(parts) < 2 or not isinstance(parts[1][0], MString):
         raise GrlError('define-test takes a name, then clauses: (define-test "name" ...)', span)
@@ -184,7 +184,9 @@ def _head(datum: object) -> str:
     return ""
 
 
-def _clause(source: TestSource, test: TestSpec, clause: Pair, args: list, where: Span) -> None:
+def _clause(
+    source: TestSource, test: TestSpec, clause: object, args: list[tuple[object, Span]], where: Span
+) -> None:
     head = _head(clause)
 
     def one(what: str) -> tuple[object, Span]:
@@ -254,7 +256,7 @@ def _event(t: float, action: object, at: Span) -> Event:
     return Event(t, at, parts[1][0].name, index, parts[-1][1])
 
 
-def _ramp(args: list, where: Span) -> Ramp:
+def _ramp(args: list[tuple[object, Span]], where: Span) -> Ramp:
     shape = "(ramp NAME [INDEX] FROM TO START END)"
     if len(args) not in (6, 7) or not isinstance(args[1][0], Symbol):
         raise GrlError(f"ramp takes {shape}", where)

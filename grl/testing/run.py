@@ -81,7 +81,7 @@ def build(test_file: TestFile, test: TestSpec, options: Options) -> tuple[Runtim
     rt = Runtime(dt=dt or DT)
     source = test_file.source
     for kind, path, span in test_file.prelude:
-        if kind == "load":
+        if kind == "load" and path is not None:
             try:
                 rt.load(path)
             except GrlError as e:

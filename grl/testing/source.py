@@ -64,11 +64,11 @@ class TestSource:
         return name if os.path.isabs(name) else os.path.join(self.folder, name)
 
 
-def elements(form: Pair, span: Span) -> list[tuple[object, Span]]:
+def elements(form: object, span: Span) -> list[tuple[object, Span]]:
     """A proper list's elements with the span of each (an atom has its pair's
-    `car_span`); a dotted list is a located error."""
+    `car_span`); a dotted list, or anything but a list, is a located error."""
     out = []
-    p = form
+    p: object = form
     while isinstance(p, Pair):
         out.append((p.car, p.car_span or span))
         p = p.cdr

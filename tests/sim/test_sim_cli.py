@@ -64,3 +64,37 @@ def test_sim_errors_are_one_clear_line(grl_cli):
     r = grl_cli("sim", str(EXAMPLES / "obstacle.grl"), "--world", "moon")
     assert r.returncode == 1
     assert "no world 'moon'" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_base_that_is_not_numbers_stops_the_robot_with_an_error(grl_cli, tmp_path):
+    # found by mypy: a symbol reached the robot's drive (a TypeError traceback), and a
+    # boolean drove it at 1 rad/s; now either is a fault, answered with the zero command
+    for command, said in (("'left", "base.rotation is left"), ("#t", "base.rotation is #t")):
+        program = tmp_path / "turn.grl"
+        program.write_text(f"(define-output base (rt-vector {command} 0))\n")
+        r = grl_cli("sim", str(program), "--cycles", "3", "--quiet")
+        assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+        assert f"{said}, not a number" in r.stderr
+        assert "stopped: the cycle failed and the robot was given the zero command" in r.stdout
+        assert "distance driven: 0 mm" in r.stdout and "heading 0.00 rad" in r.stdout
+
+
+def test_a_mark_of_symbols_is_an_error_not_a_traceback(grl_cli, tmp_path):
+    # found by mypy: an xy-vector mark holding symbols reached float() (a TypeError)
+    program = tmp_path / "goal.grl"
+    program.write_text(
+        "(define-output base (rt-vector 0 0))\n(define-signal goal (xy-vector 'a 'b))\n"
+    )
+    r = grl_cli(
+        "sim",
+        str(program),
+        "--cycles",
+        "2",
+        "--quiet",
+        "--plot",
+        str(tmp_path / "p.png"),
+        "--mark",
+        "goal",
+    )
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    assert "error: mark goal: its signals must hold numbers" in r.stderr
