@@ -579,8 +579,9 @@ class Runtime:
     def rewind(self, cycles: int) -> int:
         """Put the program back to how it was `cycles` cycles ago, before the cycle it
         then ran: its state, inputs, clocks and cycle count; that cycle is the next to
-        run, and the history after it is dropped. Returns that cycle's number. Only as
-        far back as the running program goes (a redefinition since is refused)."""
+        run, and the history after it is dropped. Returns that cycle's number. Across a
+        redefinition the running program gets that cycle's state as a redefinition
+        carries state (by slot key), and its inputs by name."""
         history = self.history
         if history is None:
             raise GrlError("no history is kept (keep_history starts one)")
@@ -595,29 +596,20 @@ class Runtime:
                     f"{history.describe_span()}"
                 )
             frame = history.frame(target)
-            if frame.step is not self._step:
-                since = next((f.cycle for f in history.frames if f.step is self._step), self.cycle)
-                raise GrlError(
-                    f"the program was redefined at cycle {since}: a rewind goes back to that "
-                    f"cycle at most ({self.cycle - since} cycles)"
-                )
-            before = history.values(target - 1)[1] if target > span[0] else None
-            self._state_vec = list(frame.state)
-            self._input_vec[:] = frame.inputs
-            for node, v in zip(self._input_nodes, frame.inputs):
-                self._inputs[node.label] = v
+            self._state_vec, _ = carried_state(frame.step, self._step, None, list(frame.state), {})
+            recorded = dict(zip((n.label for n in frame.step.network.inputs), frame.inputs))
+            for i, node in enumerate(self._input_nodes):
+                v = recorded.get(node.label, self._input_vec[i])
+                self._input_vec[i] = self._inputs[node.label] = v
             self.cycle = target
             if self._sim_time_at(target) != frame.time:  # the next cycle runs at its time
                 self._time_base = (frame.time, target)
-            if before is not None:
-                prev = history.frame(target - 1)
-                self._values = before
+            self._values, self._clock, self.time = None, {}, frame.time - frame.dt
+            if target > span[0]:  # what the cycle before computed, as value() shows it
+                prev, self._values = history.values(target - 1)
+                self._values_roots = prev.step.roots
                 self._clock = {"time": prev.time, "dt": prev.dt, "cycle": prev.cycle}
                 self.time = prev.time
-            else:
-                self._values = None
-                self._clock = {}
-                self.time = frame.time - frame.dt
             history.drop_after(target)
         return target
 

@@ -94,21 +94,29 @@ def test_rewind_then_the_same_program_gives_the_same_cycles_again():
     assert run(rt, range(25, 40)) == rows[25:]
 
 
-def test_rewind_is_refused_beyond_the_history_or_a_redefinition():
+def test_rewind_is_refused_beyond_the_history():
     rt = counter(seconds=1.0)
     run(rt, range(30))
     with pytest.raises(
         GrlError, match="cannot rewind 25 cycles to cycle 5: the history keeps cycles 10 to 29"
     ):
         rt.rewind(25)
+    assert rt.cycle == 30  # nothing changed
+
+
+def test_rewind_across_a_redefinition_runs_the_new_program_from_that_state():
+    rt = counter()
+    rows = run(rt, range(30))
     rt.eval("(define-signal y (* 3 x r))")
     run(rt, range(30, 35))
-    with pytest.raises(
-        GrlError,
-        match="the program was redefined at cycle 30: a rewind goes back to that cycle at most \\(5 cycles\\)",
-    ):
-        rt.rewind(8)
-    assert rt.rewind(5) == 30
+    assert rt.rewind(10) == 25
+    assert rt.value("r") == rows[24][2]  # what cycle 24 computed, as value() shows it
+    again = run(rt, range(25, 30))
+    # the state is cycle 25's (the plan's counter r), the program the redefined one
+    assert [r for _, _, r, _ in again] == [r for _, _, r, _ in rows[25:30]]
+    assert [y for _, y, _, _ in again] == [
+        3 * (i % 7) * r for i, (_, _, r, _) in zip(range(25, 30), again)
+    ]
 
 
 def test_the_simulator_rewinds_the_world_too_noise_and_all():
