@@ -9,10 +9,10 @@ registers, so the expressions mean what they say (SPEC §8.3).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 
 from grl.errors import LinkError
-from grl.reader.datum import NIL, EmptyList, MString, Pair, Symbol, make_list
+from grl.reader.datum import MString, Pair, Symbol, make_list
 from grl.reader.printer import write_string
 from grl.scheme import Interpreter
 from grl.scheme.compiler import Compiler, FormRegistry, Node, bad_syntax, items, syntax_error
@@ -20,27 +20,19 @@ from grl.scheme.procedures import apply_procedure
 from grl.scheme.scope import Alias, Scope, identifier_symbol, is_identifier
 from grl.signals.lifting import as_signal, runtime_value
 from grl.signals.machine import Running
-from grl.signals.signal import GroupType, Signal, StateElement
+from grl.signals.signal import Signal, StateElement
 from grl.signals.table import SignalTable
 from grl.source import Span
 
 from . import vocabulary
-from .model import Action, ActionGroup, Plan, Step
+from .model import Action, ActionGroup, Plan
+from .syntax import PlanContext, call_of, compile_step, quote
 from .vocabulary import scheme_form, steps_of
 
 RESERVED = vocabulary.RESERVED
 """Plan form names: not usable as action or plan names."""
 
 CLAUSES = ("initially-running?", "trigger-when", "terminate-when")
-
-
-def _q(c: Compiler, value: object) -> Pair:
-    """(quote value): a Python object embedded in generated Scheme code."""
-    return scheme_form([c.alias("quote"), value])
-
-
-def _call(c: Compiler, fn: Callable[..., object], *args: object) -> Pair:
-    return scheme_form([_q(c, fn), *args])
 
 
 def _params(
@@ -81,18 +73,6 @@ def _declared_then_defined(c: Compiler, name: str, build: Pair, span: Span | Non
 
 FORMS = FormRegistry()
 """The action and plan forms; their context is a `PlanContext`."""
-
-
-class PlanContext:
-    """What the plan forms work on: the signal table, the behavior group type (an action
-    is a behavior), and each plan name's number of definitions so far."""
-
-    __slots__ = ("table", "behavior_type", "versions")
-
-    def __init__(self, table: SignalTable, behavior_type: GroupType) -> None:
-        self.table = table
-        self.behavior_type = behavior_type
-        self.versions: dict[str, int] = {}
 
 
 def install(interp: Interpreter, table: SignalTable) -> None:
@@ -197,13 +177,13 @@ def _action_form(
             ),
         ]
     )
-    return _call(
+    return call_of(
         c,
         _make_action,
-        _q(c, ctx),
+        quote(c, ctx),
         name_form,
-        _q(c, span),
-        _q(c, [identifier_symbol(a).name for a in args]),
+        quote(c, span),
+        quote(c, [identifier_symbol(a).name for a in args]),
         scheme_form([c.alias("list"), *inits]),
         body,
         clauses["initially-running?"],
@@ -249,7 +229,7 @@ def _action(
     build = _action_form(
         ctx,
         c,
-        _call(c, _defining_name, _q(c, ctx.table)),
+        call_of(c, _defining_name, quote(c, ctx.table)),
         args,
         inits,
         parts,
@@ -280,109 +260,6 @@ def _make_plan(
     return Plan(name, trigger, args, steps, ctx.versions[name], span)
 
 
-def _step(
-    kind: MString | str,
-    span: Span | None,
-    target: object,
-    exprs: Pair | EmptyList,
-    body: object = NIL,
-    alt: object = NIL,
-) -> Step:
-    kind = kind.s if isinstance(kind, MString) else kind
-    values = [x if kind == "scheme" else as_signal(x) for x in exprs]
-    return Step(
-        kind,
-        span,
-        target if not isinstance(target, MString) else target.s,
-        values,
-        steps_of(body),
-        steps_of(alt),
-    )
-
-
-class Syntax:
-    """What a plan form's `syntax` (vocabulary.py) is handed: the form, its `head`
-    name, its `args` and `span`, the names of the plan's own registers in scope
-    (`local`), and the helpers that write the Scheme code building its Step."""
-
-    __slots__ = ("ctx", "c", "form", "head", "args", "span", "local")
-
-    def __init__(
-        self, ctx: PlanContext, c: Compiler, form: Pair, span: Span | None, local: set[str]
-    ) -> None:
-        self.ctx, self.c, self.form, self.span, self.local = ctx, c, form, span, local
-        assert is_identifier(form.car)  # _compile_step checked it
-        self.head = identifier_symbol(form.car).name
-        self.args = [p for p, _ in items(form, "(plan-form ...)", span)[1:]]
-
-    def alias(self, name: str) -> object:
-        """An identifier for a global name (lambda, list, begin) user code cannot shadow."""
-        return self.c.alias(name)
-
-    def quote(self, value: object) -> Pair:
-        return _q(self.c, value)
-
-    def error(self, message: str) -> Exception:
-        """A syntax error at the form, to raise."""
-        return syntax_error(message, self.span)
-
-    def need(self, n: int, what: str) -> None:
-        """Refuse the form unless it has `n` arguments; `what` is its shape."""
-        if len(self.args) != n:
-            raise syntax_error(f"{self.head}: bad syntax in plan (expected {what})", self.span)
-
-    def compile(self, form: object, local: set[str] | None = None) -> Pair:
-        """The code building the Step of the plan form `form` (a sub-form)."""
-        return _compile_step(
-            self.ctx, self.c, form, self.span, self.local if local is None else local
-        )
-
-    def steps(self, forms: Iterable[object]) -> Pair:
-        """The code building the list of the Steps of `forms`."""
-        return scheme_form([self.alias("list"), *[self.compile(f) for f in forms]])
-
-    def step_of(
-        self,
-        kind: str,
-        target: object,
-        exprs: list[object],
-        body: Iterable[object] = (),
-        alt: Iterable[object] = (),
-    ) -> Pair:
-        """The code building `Step(kind, span, target, exprs, body, alt)`: `exprs` are
-        evaluated to signals, `body` and `alt` are plan forms."""
-        return _call(
-            self.c,
-            _step,
-            MString(kind),
-            self.quote(self.span),
-            target,
-            scheme_form([self.alias("list"), *exprs]),
-            self.steps(body),
-            self.steps(alt),
-        )
-
-    def build(self, fn: Callable[..., Step], *forms: object) -> Pair:
-        """The code calling `fn(ctx, span, *values of forms)` when the plan is defined,
-        which returns the Step (`vocabulary.register(ctx, ...)` gives it registers)."""
-        return _call(self.c, fn, self.quote(self.ctx), self.quote(self.span), *forms)
-
-
-def _compile_step(
-    ctx: PlanContext, c: Compiler, x: object, span: Span | None, local: set[str]
-) -> Pair:
-    """Scheme code that builds the Step for plan form `x`."""
-    span = x.span if type(x) is Pair and x.span else span
-    if type(x) is not Pair or not is_identifier(x.car):
-        raise syntax_error(
-            f"plan form expected, got {write_string(x)}: a plan body is "
-            "made of calls of actions and plans and the plan forms",
-            span,
-        )
-    s = Syntax(ctx, c, x, span, local)
-    return vocabulary.FORMS.get(s.head, vocabulary.CALL).syntax(s)
-
-
 @FORMS.special("define-plan", "(define-plan (name (arg initial) ...) plan-form ...)")
 def _define_plan(
     ctx: PlanContext, c: Compiler, form: Pair, scope: Scope, tail: bool, span: Span | None
@@ -411,17 +288,17 @@ def _plan_form(
             c.alias("lambda"),
             make_list(args),
             make_list(
-                [c.alias("list"), *[_compile_step(ctx, c, f, s or span, local) for f, s in parts]]
+                [c.alias("list"), *[compile_step(ctx, c, f, s or span, local) for f, s in parts]]
             ),
         ]
     )
-    return _call(
+    return call_of(
         c,
         _make_plan,
-        _q(c, ctx),
+        quote(c, ctx),
         name_form,
-        _q(c, span),
-        _q(c, [identifier_symbol(a).name for a in args]),
+        quote(c, span),
+        quote(c, [identifier_symbol(a).name for a in args]),
         scheme_form([c.alias("list"), *inits]),
         body,
     )
@@ -433,7 +310,7 @@ def _plan(
 ) -> Node:
     parts = items(form, "(plan plan-form ...)", span)[1:]
     return c.compile(
-        _plan_form(ctx, c, _call(c, _defining_name, _q(c, ctx.table)), [], [], parts, span),
+        _plan_form(ctx, c, call_of(c, _defining_name, quote(c, ctx.table)), [], [], parts, span),
         scope,
         tail,
         span,
@@ -463,13 +340,21 @@ def _start(
     parts = items(form, "(start (name arg ...))", span)
     if len(parts) != 2 or type(parts[1][0]) is not Pair or not is_identifier(parts[1][0].car):
         raise bad_syntax(form, "(start (name arg ...))", span)
-    call = parts[1][0]
-    assert type(call) is Pair and is_identifier(call.car)  # checked above
-    target = identifier_symbol(call.car).name
-    args = [x for x, _ in items(call.cdr, "(start (name arg ...))", span)]
+    started = parts[1][0]
+    assert type(started) is Pair and is_identifier(started.car)  # checked above
+    target = identifier_symbol(started.car).name
+    args = [x for x, _ in items(started.cdr, "(start (name arg ...))", span)]
     values = scheme_form([c.alias("list"), *args])
     return c.compile(
-        _call(c, _request, _q(c, ctx.table), _q(c, "start"), _q(c, target), values, _q(c, span)),
+        call_of(
+            c,
+            _request,
+            quote(c, ctx.table),
+            quote(c, "start"),
+            quote(c, target),
+            values,
+            quote(c, span),
+        ),
         scope,
         tail,
         span,
@@ -485,7 +370,15 @@ def _stop(
         raise bad_syntax(form, "(stop name)", span)
     target = identifier_symbol(parts[1][0]).name
     return c.compile(
-        _call(c, _request, _q(c, ctx.table), _q(c, "stop"), _q(c, target), _q(c, []), _q(c, span)),
+        call_of(
+            c,
+            _request,
+            quote(c, ctx.table),
+            quote(c, "stop"),
+            quote(c, target),
+            quote(c, []),
+            quote(c, span),
+        ),
         scope,
         tail,
         span,

@@ -3,7 +3,7 @@
 An entry (`PlanForm`) holds everything about its form:
 
 - `syntax(syntax)`: its syntax check and the Scheme code that builds its `Step` when the
-  plan is defined (forms.py hands it a `Syntax`: the form's parts and the helpers);
+  plan is defined (it is handed a `Syntax`, syntax.py: the form's parts and the helpers);
 - `states(builder, step, next, context)`: the FSM states it compiles to, wired to `next`,
   returning its entry state (fsm.py hands it a `Builder`);
 - `cost`: those states and the cycles the form takes in the plan (`table()` lists
@@ -11,7 +11,7 @@ An entry (`PlanForm`) holds everything about its form:
 - `kinds`: the code of each state kind it introduces (`StateKind`; emit.py hands the
   code a `StateCode`). The kinds "do", "wait" and "branch" are shared by several forms.
 
-forms.py, fsm.py and emit.py keep what is common to every form (define-plan, the
+forms.py (with syntax.py), fsm.py and emit.py keep what is common to every form (define-plan, the
 sequencing of a body, a plan's code skeleton, the write ordering) and look a form up
 here, so adding a form is `add(PlanForm(...))` (docs/plans.md, "Adding a plan form").
 `RESERVED`, the names an action or plan may not take, is the table's names.
@@ -37,8 +37,8 @@ from .model import Step
 
 if TYPE_CHECKING:  # the modules that hand an entry these objects import this one
     from .emit import StateCode
-    from .forms import PlanContext, Syntax
     from .fsm import Builder, State
+    from .syntax import PlanContext, Syntax
 
 SLACK_MS = 1e-6
 """A sleep's deadline counts as reached up to rounding (1 ns): `time` is cycle * dt,
