@@ -4,7 +4,9 @@ commands of either front end work in the other."""
 
 from __future__ import annotations
 
+import re
 import time
+from pathlib import Path
 
 import pytest
 
@@ -58,3 +60,29 @@ def test_the_repls_commands_work_in_a_cell(kc):
     assert "cycle " in text(out) and "z" in text(out)
     reply, out = run(kc, ",stats")
     assert "last relink:" in text(out)
+
+
+WANDER = str(Path(__file__).resolve().parents[2] / "examples" / "wander.grl")
+
+
+def test_the_debugger_in_a_cell(kc):
+    reply, out = run(
+        kc, f",pause\n,reset\n,load {WANDER}\n,sim cluttered\n,break blocked?\n,step 500"
+    )
+    assert reply["status"] == "ok", text(out)
+    m = re.search(r"break 1: blocked\? at cycle (\d+)", text(out))
+    assert m, text(out)
+    cycle = int(m.group(1))
+    reply, out = run(kc, f",at {cycle} blocked?\n,why base {cycle}")
+    assert reply["status"] == "ok", text(out)
+    assert f"blocked? at cycle {cycle} = #t" in text(out)
+    assert "won: the first active of (escape avoid wander)" in text(out)
+    reply, out = run(kc, "(define-signal avoid (behavior blocked? (rt-vector away 0.0)))\n,whatif")
+    assert reply["status"] == "ok", text(out)
+    assert f"the outputs first differ at cycle {cycle}" in text(out)
+    pictures = [m for m in out if m["msg_type"] == "display_data"]
+    assert pictures and "image/png" in pictures[0]["content"]["data"]
+    reply, out = run(kc, ",rewind 3")
+    assert f"rewound to cycle {cycle - 2}, paused" in text(out)
+    reply, out = run(kc, ",rewind 100000")
+    assert reply["status"] == "error" and "cannot rewind 100000 cycles" in reply["evalue"]
