@@ -8,6 +8,21 @@ extra) only when a session is opened or a message is made, so the command line
 and `import grl.bridge` need neither.
 """
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # what __getattr__ hands out, as the type checker should see it
+    from grl.bridge.bridge import Bridge
+    from grl.bridge.middleware import (
+        MIDDLEWARES,
+        Middleware,
+        middleware_for,
+        open_transport,
+        register,
+    )
+    from grl.bridge.profile import Profile, bundled, load_profile, parse_profile
+    from grl.bridge.robot import RobotServer
+    from grl.bridge.session import open_session, topic_key
+
 _HOMES = {
     "Bridge": "bridge",
     "Profile": "profile",
@@ -24,7 +39,22 @@ _HOMES = {
     "topic_key": "session",
 }
 
-__all__ = sorted(_HOMES)
+__all__ = [
+    "Bridge",
+    "MIDDLEWARES",
+    "Middleware",
+    "Profile",
+    "RobotServer",
+    "bundled",
+    "load_profile",
+    "middleware_for",
+    "open_session",
+    "open_transport",
+    "parse_profile",
+    "register",
+    "topic_key",
+]
+assert sorted(__all__) == sorted(_HOMES)  # one list of names, checked where it is made
 
 
 def __getattr__(name: str) -> object:

@@ -9,8 +9,12 @@ with zero commands (docs/bridge.md).
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from grl import GrlError
+
+if TYPE_CHECKING:
+    from grl.bridge import Bridge
 
 
 class RobotHost:
@@ -36,7 +40,7 @@ class RobotHost:
             node_name=options.get("node_name", "grl"),
             report=write,
         )
-        self.bridge = None
+        self.bridge: Bridge | None = None
 
     def attach(self, rt, starting: bool = False) -> None:
         """Drive the robot with `rt` once it defines an output of the profile."""
@@ -67,9 +71,8 @@ class RobotHost:
                 report=self.write,
                 shared=self.options.get("shared", False),
             )
-        self.write(
-            f"the robot ({self.profile.name}) is driven now: " + "; ".join(self.bridge.mapping())
-        )
+        mapping = self.bridge.mapping()
+        self.write(f"the robot ({self.profile.name}) is driven now: " + "; ".join(mapping))
 
     def step(self) -> bool:
         """One cycle on the robot; False if there is no bridge yet."""
