@@ -26,7 +26,6 @@ import difflib
 import sys
 import threading
 import time
-from collections import deque
 from collections.abc import Callable
 from functools import partial
 from typing import TYPE_CHECKING, TypeVar
@@ -48,6 +47,7 @@ from .middleware import (
     middleware_for,
     open_on,
 )
+from .pace import Pace
 from .profile import InputMap, Profile, load_profile
 from .session import ros_name, topic_key, zenoh_message
 from .topics import Topic
@@ -104,9 +104,7 @@ class Bridge:
         self._closed = False
         self._commanding = False  # nothing is sent before the listen for other commanders
         self.commanded: dict[str, str] = {}  # output -> its last command, as the status says
-        self._cycles: deque[tuple[float, float]] = deque(maxlen=1000)  # (when, lateness)
-        self._first_cycle: float | None = None  # when the run's cycle 0 published
-        self._count = 0  # cycles published since then
+        self.pace = Pace()
         self._lock = threading.Lock()  # one publisher of a command at a time
         self._last_publish = time.monotonic()
         self._started = time.monotonic()
@@ -295,8 +293,8 @@ class Bridge:
                 return
             self._last_publish = now
             try:
-                if name == next(iter(self.writers)):
-                    self._cycle(now)
+                if name == next(iter(self.writers)):  # a cycle published: its pace
+                    self.pace.on_time(now, self.hz)
                 another = self._another(name)
                 if self._stale(now) or self.blocked is not None or another:
                     self._put_zero(name)
@@ -310,29 +308,16 @@ class Bridge:
             self.commanded[name] = display_string(value)
             self.sent += 1
 
-    def _cycle(self, now: float) -> None:
-        """A cycle published: its time and how late it was on the run's deadlines (cycle
-        k's is the first cycle's time plus k periods, as Runtime.run schedules them)."""
-        if self._first_cycle is None:
-            self._first_cycle, self._count = now, 0
-        deadline = self._first_cycle + self._count / self.hz
-        self._count += 1
-        self._cycles.append((now, max(0.0, now - deadline)))
-
     def status_line(self) -> str:
         """How the run goes now: `20.0 Hz, late 1.2 ms, stale: none, base (rt-vector 0.5
         0.0), commanders: this bridge only` (the rate and the worst lateness over the
         last second)."""
         now = time.monotonic()
-        recent = [late for when, late in self._cycles if now - when <= 1.0]
-        span = min(1.0, now - self._first_cycle) if self._first_cycle is not None else 0.0
-        rate = len(recent) / span if span > 0 else 0.0
         stale = [  # no fresh message: the inputs that hold the robot at zero now
             self._name(t) for t in self.topics.values() if t.readers and t.quiet(now)
         ]
         parts = [
-            f"{rate:.1f} Hz",
-            f"late {max(recent, default=0.0) * 1000:.1f} ms",
+            self.pace.text(now, self.pace.first),
             "stale: " + (", ".join(stale) or "none"),
             # a copy: the hold thread may add an output while this is read
             *(f"{name} {text}" for name, text in dict(self.commanded).items()),

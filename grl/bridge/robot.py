@@ -17,7 +17,6 @@ import math
 import sys
 import threading
 import time
-from collections import deque
 from collections.abc import Callable
 from typing import TYPE_CHECKING, cast
 
@@ -29,6 +28,7 @@ from grl.sim import ClosestApproach, Noise, Robot, World
 from . import messages
 from .commanders import Commanders, and_list
 from .middleware import COMMAND_QOS, SENSOR_QOS, Transport, is_transport
+from .pace import Pace
 from .session import ZenohBridge, ros_name, topic_key
 
 if TYPE_CHECKING:
@@ -72,7 +72,7 @@ class RobotServer:
         self.commands = 0
         self.malformed = 0
         self.two = False  # two commanders heard at once: the robot stops (a fault)
-        self._cycles: deque[tuple[float, float]] = deque(maxlen=1000)  # (when, lateness)
+        self.pace = Pace()
         self._commanders: Commanders | None = None  # created at the first tick
         self.seconds = 0.0
         self._command = (0.0, 0.0, -math.inf)  # rotation rad/s, translation mm/s, when
@@ -210,8 +210,6 @@ class RobotServer:
         """How the serving goes now: `20.0 Hz, late 0.4 ms, cmd_vel (0.50 rad/s, 200 mm/s),
         commanders: NAME` (the rate and the worst lateness over the last second)."""
         now = time.monotonic()
-        recent = [late for when, late in self._cycles if now - when <= 1.0]
-        span = min(1.0, now - self._start)
         rotation, translation, when = self._command
         key = self.keys["cmd_vel"]
         if now - when > COMMAND_TIMEOUT:
@@ -223,8 +221,7 @@ class RobotServer:
         heard = self._commanders.heard if self._commanders is not None else {}
         names = heard.get(ros_name("cmd_vel", self.namespace), [])
         return (
-            f"{len(recent) / span if span > 0 else 0.0:.1f} Hz, "
-            f"late {max(recent, default=0.0) * 1000:.1f} ms, {command}, "
+            f"{self.pace.text(now, self._start)}, {command}, "
             f"commanders: {and_list(names) if names else 'none'}"
         )
 
@@ -279,7 +276,7 @@ def serve(
         now = time.monotonic()
         dt = min(now - last, 5 * period)
         for server in servers:
-            server._cycles.append((now, max(0.0, now - deadline)))
+            server.pace.add(now, now - deadline)
             server.move(dt)
         if settle is not None:
             settle()
