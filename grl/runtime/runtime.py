@@ -33,11 +33,12 @@ from grl.signals.table import SignalTable
 
 from .cycles import callback_error, cycle_error, log_raised, motor_fault, run_loop
 from .elements import by_role, callee_registers, request_writes, slot_of
-from .history import Frame, History, cycles_for
+from .history import Frame, History
 from .install import carried_inputs, carried_state, describe_definitions, redescribed
 from .overrun import Overrun, Overruns, Pace
 from .records import Definition, Trace
 from .relinking import new_step_function
+from .rewinding import Rewinding
 from .values import (
     check_input,
     count,
@@ -55,7 +56,7 @@ starts and stops (INFO), failed cycles and motor faults (WARNING); plan starts a
 stops inside the program at DEBUG, only while DEBUG is on for this logger."""
 
 
-class Runtime:
+class Runtime(Rewinding):
     """A GRL program: its Scheme environment, signal table, step function and clock."""
 
     def __init__(self, dt: float = 0.01) -> None:
@@ -405,10 +406,6 @@ class Runtime:
     def _sim_time(self) -> float:
         return self._sim_time_at(self.cycle)
 
-    def _sim_time_at(self, cycle: int) -> float:
-        t0, c0 = self._time_base
-        return t0 + (cycle - c0) * self.dt if c0 else cycle * self.dt
-
     def _run_cycle(self, t: float, dt: float) -> None:
         for name, source in self._sources.items():
             try:
@@ -563,55 +560,6 @@ class Runtime:
         from grl.compiler.dot import network_dot
 
         return network_dot(self._step.network, name)
-
-    # --- history ---------------------------------------------------------------------
-
-    def keep_history(self, seconds: float | None = 60.0, hz: float | None = None) -> History | None:
-        """Keep the last `seconds` of cycles (at `hz` cycles a second, default 1/dt) in
-        `history`, to compute any of their values again and to rewind to; None stops."""
-        with self.lock:
-            if seconds is None:
-                self.history = None
-            else:
-                self.history = History(cycles_for(seconds, self.dt, hz), self)
-        return self.history
-
-    def rewind(self, cycles: int) -> int:
-        """Put the program back to how it was `cycles` cycles ago, before the cycle it
-        then ran: its state, inputs, clocks and cycle count; that cycle is the next to
-        run, and the history after it is dropped. Returns that cycle's number. Across a
-        redefinition the running program gets that cycle's state as a redefinition
-        carries state (by slot key), and its inputs by name."""
-        history = self.history
-        if history is None:
-            raise GrlError("no history is kept (keep_history starts one)")
-        if cycles < 1:
-            raise GrlError(f"rewind by at least one cycle, not {cycles}")
-        with self.lock:
-            target = self.cycle - cycles
-            span = history.span()
-            if span is None or target < span[0]:
-                raise GrlError(
-                    f"cannot rewind {cycles} cycles to cycle {target}: the history keeps "
-                    f"{history.describe_span()}"
-                )
-            frame = history.frame(target)
-            self._state_vec, _ = carried_state(frame.step, self._step, None, list(frame.state), {})
-            recorded = dict(zip((n.label for n in frame.step.network.inputs), frame.inputs))
-            for i, node in enumerate(self._input_nodes):
-                v = recorded.get(node.label, self._input_vec[i])
-                self._input_vec[i] = self._inputs[node.label] = v
-            self.cycle = target
-            if self._sim_time_at(target) != frame.time:  # the next cycle runs at its time
-                self._time_base = (frame.time, target)
-            self._values, self._clock, self.time = None, {}, frame.time - frame.dt
-            if target > span[0]:  # what the cycle before computed, as value() shows it
-                prev, self._values = history.values(target - 1)
-                self._values_roots = prev.step.roots
-                self._clock = {"time": prev.time, "dt": prev.dt, "cycle": prev.cycle}
-                self.time = prev.time
-            history.drop_after(target)
-        return target
 
     @property
     def step_function(self) -> StepFunction:
