@@ -6,6 +6,8 @@ from __future__ import annotations
 import argparse
 import os
 
+from grl.cli import names
+
 from .sinks import DEFAULT_PORT, parse_address
 
 
@@ -42,7 +44,7 @@ def add_options(p: argparse.ArgumentParser, record: bool = False, watch: bool = 
     if watch:
         p.add_argument(
             "--watch",
-            type=_names,
+            type=names,
             default=[],
             help="comma-separated signals to publish on /grl/signals/NAME",
         )
@@ -57,19 +59,12 @@ def add_options(p: argparse.ArgumentParser, record: bool = False, watch: bool = 
         )
 
 
-def _names(text: str) -> list[str]:
-    names = [n.strip() for n in text.split(",")]
-    if text.strip() and not all(names):
-        raise argparse.ArgumentTypeError(f"an empty signal name in {text!r}")
-    return [n for n in names if n]
-
-
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `foxglove-layout` and `replay` to the `grl` command line."""
     f = sub.add_parser("foxglove-layout", help="print the Foxglove layout for grl's channels")
     f.add_argument(
         "--watch",
-        type=_names,
+        type=names,
         default=[],
         help="comma-separated signals to plot (as --watch gave them)",
     )
