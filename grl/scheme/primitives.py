@@ -71,7 +71,8 @@ def named(fn: F, name: str, nmin: int, nmax: int | None) -> F:
     """`fn` marked as the Scheme procedure `name` taking `nmin` to `nmax` arguments (None:
     any number): the attributes messages, arity checks and the printer read."""
     # Attributes of a function object are plain Python, but mypy knows only those of
-    # Callable; these three are set here and nowhere else.
+    # Callable: grl/scheme sets these three here only (and runtime_primitive the two of
+    # Lifting), so these are the ignores that stand for that.
     fn.scheme_name = name  # type: ignore[attr-defined]
     fn.arity = (nmin, nmax)  # type: ignore[attr-defined]
     fn.arity_text = _arity_text(nmin, nmax)  # type: ignore[attr-defined]

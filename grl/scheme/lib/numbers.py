@@ -40,7 +40,9 @@ from grl.scheme.lib.tower import (
     norm,
     number,
     real,
-    to_float,
+)
+from grl.scheme.lib.tower import (
+    to_float as to_float,  # re-exported: grl/compiler/support.py imports it from here
 )
 from grl.scheme.primitives import fail, primitive, runtime_primitive, wrong_type
 
