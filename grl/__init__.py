@@ -21,7 +21,7 @@ from grl.errors import (
 )
 
 if TYPE_CHECKING:  # what __getattr__ hands out, as the type checker should see it
-    from grl.runtime import Definition, History, Runtime, Trace, WhatIf
+    from grl.runtime import Arbitration, Definition, History, Runtime, Trace, WhatIf
     from grl.runtime.check import check_program
     from grl.signals.signal import GroupValue, Signal
 
@@ -38,6 +38,7 @@ __all__ = [
     "Trace",
     "History",
     "WhatIf",
+    "Arbitration",
     "Definition",
     "GroupValue",
     "Signal",
@@ -65,7 +66,7 @@ def _language() -> None:
 
 
 def __getattr__(name: str) -> object:
-    if name in ("Runtime", "Trace", "History", "WhatIf"):
+    if name in ("Runtime", "Trace", "History", "WhatIf", "Arbitration"):
         _language()
         from grl import runtime
 

@@ -21,6 +21,8 @@ writer.py look a kind up here, so adding a kind is `add(ChannelKind(...))`
   kind     payload                                     message
   value    (cycle, time, value as Runtime.sampler reads it)   JSON {"cycle","time","value"}
   plans    (cycle, time, [(name, is_plan, running, state)])   JSON {"cycle","time","plans"}
+  plan     (cycle, time, running, state, state_id)     JSON {"cycle","time","running",...}
+  arbitration  (cycle, time, winner, position)         JSON {"cycle","time","winner",...}
   log      (time, level, text)                         foxglove.Log
   pose     (time, x, y, heading)                       foxglove.PoseInFrame
   scan     (time, x, y, heading, ranges as float64 bytes, + offset)  foxglove.LaserScan
@@ -174,6 +176,54 @@ def _plans(payload: tuple) -> bytes:
     return plans_message(cycle, t, plans_body(rows))
 
 
+def _object_schema(title: str, **properties: dict) -> dict:
+    return {
+        "type": "object",
+        "title": title,
+        "properties": {"cycle": {"type": "integer"}, "time": {"type": "number"}, **properties},
+    }
+
+
+PLAN_SCHEMA = _object_schema(
+    "grl.plan",
+    running={"type": "boolean"},
+    state={"type": "string"},
+    state_id={"type": "integer"},  # the state's number, in the order the run first met it
+)
+ARBITRATION_SCHEMA = _object_schema(
+    "grl.arbitration",
+    winner={"type": "string"},  # "" when no behavior is active, or a blend
+    position={"type": "integer"},  # the winner's among the behaviors, from 0; -1: none
+)
+
+
+def _schema_channel(schema: dict) -> Callable[[str, object, object], object]:
+    """A JSON channel of one fixed schema."""
+
+    def make(topic: str, spec: object, context: Any) -> object:
+        import foxglove
+
+        return foxglove.Channel(topic, schema=schema, context=context)
+
+    return make
+
+
+def _plan(payload: tuple) -> bytes:
+    cycle, t, running, state, state_id = payload
+    return (
+        f'{{"cycle":{cycle},"time":{round(t, 9)!r},"running":{"true" if running else "false"},'
+        f'"state":{json.dumps(state)},"state_id":{state_id}}}'
+    ).encode()
+
+
+def _arbitration(payload: tuple) -> bytes:
+    cycle, t, winner, position = payload
+    return (
+        f'{{"cycle":{cycle},"time":{round(t, 9)!r},"winner":{json.dumps(winner)},'
+        f'"position":{position}}}'
+    ).encode()
+
+
 def _protobuf_channel(message: str) -> Callable[[str, object, object], object]:
     """A channel of bytes of a foxglove message that protobuf.py encodes."""
 
@@ -242,6 +292,8 @@ def _scene(payload: tuple):
 
 add(ChannelKind("value", _value_channel, None, True, _value_encoder))
 add(ChannelKind("plans", _plans_channel, _plans, True))
+add(ChannelKind("plan", _schema_channel(PLAN_SCHEMA), _plan, True))
+add(ChannelKind("arbitration", _schema_channel(ARBITRATION_SCHEMA), _arbitration, True))
 add(ChannelKind("log", _log_channel, _log, False))
 add(ChannelKind("pose", _protobuf_channel("PoseInFrame"), _pose_message, True))
 add(ChannelKind("scan", _protobuf_channel("LaserScan"), _scan, True))

@@ -7,6 +7,8 @@
 Channels (the same live and in a file; docs/observe.md):
   /grl/inputs/NAME, /grl/outputs/NAME, /grl/signals/NAME   {"cycle", "time", "value"}
   /grl/plans     each action and plan: running or not, and where it is
+  /grl/plans/NAME        one action or plan: {"cycle", "time", "running", "state", "state_id"}
+  /grl/arbitration/NAME  an arbitration: {"cycle", "time", "winner", "position"}
   /grl/log       redefinitions, errors, plan starts and stops (foxglove.Log)
 A host adds its own (the simulator's robot and world: grl/observe/scene.py).
 
@@ -25,6 +27,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
+from grl import Arbitration
 from grl.errors import GrlError
 
 from .encode import CYCLE, encode, make_channel, opened
@@ -154,6 +157,13 @@ class Observer:
         self._plans: tuple | None = None  # the plans' (running, state) last published
         self._rows: list[tuple] = []
         self._running: dict[str, bool] = {}
+        self._callee_topics: dict[str, Topic] = {}  # /grl/plans/NAME
+        self._callee_last: dict[str, tuple[bool, str]] = {}  # what each one last said
+        self._state_ids: dict[str, dict[str, int]] = {}  # each one's states, numbered
+        self._arbitrations: list[tuple[Topic, Arbitration, list[int]]] = []  # their topics
+        self._behaviors: Callable[[], tuple] | None = None  # reads the behaviors' values
+        self._activation = 0  # the field of a behavior's value that is its activation
+        self._winners: dict[str, int] = {}
         self.file = FileSink(record, self._metadata(program, host)) if record else None
         if self.file is not None and self._source:
             self.file.add(("metadata", "grl.source", self._source))
@@ -238,11 +248,66 @@ class Observer:
                     del self.topics[t.topic]
         self._values = keep
         self._callees = _callees(rt)
+        self._relink_callees_and_arbitrations()
         names, plans = [t.name for t in keep], [n for n, _ in self._callees]
         self._sample = rt.sampler(names, plans, vector=_untracked)
         self._plans = None  # the rows go out again at the next cycle
         if self.file is not None:  # the order of the values in each cycle's record
             self.file.add(("values", [t.id for t in keep], self._plans_topic().id))
+
+    def _relink_callees_and_arbitrations(self) -> None:
+        """/grl/plans/NAME for each action and plan, /grl/arbitration/NAME for each
+        arbitration: kept across a relink while their names stay, closed when they go."""
+        rt = self.rt
+        wanted = {f"/grl/plans/{n}": n for n, _ in self._callees}
+        arbitrations = rt.arbitrations()
+        behaviors = sorted({b for a in arbitrations for b in a.behaviors})
+        if behaviors:
+            try:  # a behavior's value is a group: which of its fields is the activation
+                value = rt.value(behaviors[0])
+                self._activation = value.fields.index("activation-level")
+            except GrlError:  # not computed yet: looked at again at the next cycle
+                arbitrations, self._step = [], None
+            except (AttributeError, ValueError):  # not a behavior after all
+                arbitrations = []
+        old: dict[str, Topic | None] = {t.topic: t for t in self._callee_topics.values()}
+        old.update({t.topic: t for t, _, _ in self._arbitrations})
+        self._callee_topics = {
+            name: old.pop(topic, None) or Topic(self, "plan", topic)
+            for topic, name in wanted.items()
+        }
+        self._arbitrations = []
+        for a in arbitrations:
+            topic = f"/grl/arbitration/{a.name}"
+            kept = old.pop(topic, None) or Topic(self, "arbitration", topic)
+            self._arbitrations.append((kept, a, [behaviors.index(b) for b in a.behaviors]))
+        for t in old.values():
+            if t is not None:
+                t.close()
+                self.topics.pop(t.topic, None)
+        self._behaviors = rt.sampler(behaviors) if self._arbitrations else None
+        self._callee_last, self._winners = {}, {}  # each says where it is again
+
+    def _publish_callees(self, cycle: int, t: float, ns: int) -> None:
+        """A message on /grl/plans/NAME when that action or plan starts, stops or moves."""
+        for name, _, running, state in self._rows:
+            if self._callee_last.get(name) == (running, state):
+                continue
+            self._callee_last[name] = (running, state)
+            ids = self._state_ids.setdefault(name, {})
+            state_id = ids.setdefault(state, len(ids))
+            self._callee_topics[name].log((cycle, t, running, state, state_id), ns)
+
+    def _publish_arbitrations(self, cycle: int, t: float, ns: int) -> None:
+        """A message on /grl/arbitration/NAME when its winner changes."""
+        assert self._behaviors is not None
+        values = self._behaviors()
+        for topic, a, where in self._arbitrations:
+            position = a.winner([values[i][self._activation] for i in where])
+            if self._winners.get(a.name) != position:
+                self._winners[a.name] = position
+                winner = a.behaviors[position] if position >= 0 else ""
+                topic.log((cycle, t, winner, position), ns)
 
     @property
     def now(self) -> float:
@@ -283,6 +348,10 @@ class Observer:
             rows = self._rows = []
         if self.file is not None:  # the values first, then the plans (which it skips)
             self.file.batch.append((CYCLE, ns, cycle, t, sample, rows))
+        if rows is not None and self._callee_topics:
+            self._publish_callees(cycle, t, ns)
+        if self._behaviors is not None:
+            self._publish_arbitrations(cycle, t, ns)
         if self.server is not None:  # kept even if no viewer takes it: it is latched
             for topic, v in zip(self._values, sample):
                 topic.send((cycle, t, v), ns)

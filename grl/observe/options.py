@@ -68,6 +68,12 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         default=[],
         help="comma-separated signals to plot (as --watch gave them)",
     )
+    f.add_argument(
+        "--program",
+        default="",
+        metavar="P.grl",
+        help="a State Transitions series for each plan, action and arbitration of P.grl",
+    )
     f.set_defaults(run=_foxglove_layout)
     from .rerun import add_command as add_replay
 
@@ -77,5 +83,14 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 def _foxglove_layout(args: argparse.Namespace) -> int:
     from grl.observe import layout_text
 
-    print(layout_text(args.watch))
+    callees: list[str] = []
+    arbitrations: list[str] = []
+    if args.program:
+        from grl import Runtime
+
+        rt = Runtime()
+        rt.load(args.program)
+        callees = [d.name for d in rt.definitions() if d.role in ("action", "plan")]
+        arbitrations = [a.name for a in rt.arbitrations()]
+    print(layout_text(args.watch, callees, arbitrations))
     return 0

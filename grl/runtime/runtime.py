@@ -39,6 +39,7 @@ from .overrun import Overrun, Overruns, Pace
 from .records import Definition, Trace
 from .relinking import new_step_function
 from .rewinding import Rewinding
+from .why import Arbitration, arbitrations
 from .values import (
     check_input,
     count,
@@ -553,6 +554,11 @@ class Runtime(Rewinding):
             raise GrlError(f"no signal named {name}")
         out = self._step.lines_of(name)  # as the generator recorded them
         return "\n".join(out) if out else f"# {name} is a constant or an alias"
+
+    def arbitrations(self) -> list[Arbitration]:
+        """Each arbitration of the running program whose behaviors have names: its
+        `name` (the definition it is in), `op`, `behaviors`, and `winner(activations)`."""
+        return arbitrations(self.table)
 
     def dot(self, name: str | None = None) -> str:
         """The running network as Graphviz DOT: a node per signal, an edge per input

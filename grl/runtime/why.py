@@ -10,7 +10,8 @@ running program: for a cycle that an older program ran, it says so.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, NamedTuple
 
 from grl.errors import GrlError
 from grl.reader import write_string
@@ -136,26 +137,18 @@ def _arbitration(
     op, args = origin
     behaviors = [b for b in args if isinstance(b, Cell)]
     names = " ".join(b.name for b in behaviors)
-    parts = []
-    active: list[tuple[str, float]] = []  # (name, how active: true counts as 1)
+    parts: list[tuple[Cell, bool, object, object]] = []
     for b in behaviors:
         v = history.value(c, b.name)
-        if not isinstance(v, GroupValue):
-            continue
-        a = v["activation-level"]
-        level = 1.0 if a is True else float(a) if isinstance(a, (int, float)) else 0.0
-        on = a is True or (type(a) is not bool and level > 0)
-        if on:
-            active.append((b.name, level))
-        parts.append((b, on, a, v["motor-vector"]))
+        if isinstance(v, GroupValue):
+            a = v["activation-level"]
+            parts.append((b, _level(a) > 0, a, v["motor-vector"]))
     rule = RULES.get(op, f"{op} of")
-    if not active:
+    won = winner(op, [a for _, _, a, _ in parts])
+    if not any(on for _, on, _, _ in parts):
         verdict = f"none active of ({names}): inactive itself"
-    elif op == "behavior-or":
-        verdict = f"{active[0][0]} won: {rule} ({names})"
-    elif op == "behavior-max":
-        top = max(active, key=lambda p: p[1])
-        verdict = f"{top[0]} won: {rule} ({names})"
+    elif won >= 0:
+        verdict = f"{parts[won][0].name} won: {rule} ({names})"
     else:
         verdict = f"a blend: {rule} ({names})"
     lines = [f"{pad}({op} {names}): {verdict}"]
@@ -202,3 +195,67 @@ def _value(history: History, c: int, name: str) -> str:
     except GrlError as e:
         return f"? ({e.sentence()})"
     return text if len(text) <= WIDTH else text[: WIDTH - 1] + "…"
+
+
+class Arbitration(NamedTuple):
+    """An arbitration of the program: the definition it is in, its operator and its
+    behaviors' names (`Runtime.arbitrations()`)."""
+
+    name: str
+    op: str
+    behaviors: list[str]
+
+    def winner(self, activations: list[object]) -> int:
+        """The position of the behavior whose motor vector it takes, from the behaviors'
+        activations, or -1: none active, or a blend (several behaviors' at once)."""
+        return winner(self.op, activations)
+
+
+def arbitrations(table: object) -> list[Arbitration]:
+    """Every arbitration of the program whose behaviors have names, in definition order.
+    A definition holding several (nested) names them `base`, `base.2`, ..."""
+    out: list[Arbitration] = []
+    cells = getattr(table, "cells", {})
+    for name, cell in cells.items():
+        if not isinstance(cell, Cell) or cell.definition is None:
+            continue
+        found = list(_origins(cell.definition, set()))
+        for k, (op, args) in enumerate(found):
+            names = [b.name for b in args if isinstance(b, Cell)]
+            if names:
+                out.append(Arbitration(name if k == 0 else f"{name}.{k + 1}", op, names))
+    return out
+
+
+def _origins(sig: object, seen: set[int]) -> Iterator[tuple[str, tuple[object, ...]]]:
+    """The arbitrations in a definition, not looking into other named definitions."""
+    if id(sig) in seen or isinstance(sig, Cell):
+        return
+    seen.add(id(sig))
+    if isinstance(sig, Deferred) and sig.origin is not None:
+        yield sig.origin
+        return
+    if isinstance(sig, Signal):
+        for x in sig.inputs:
+            yield from _origins(x, seen)
+
+
+def _level(a: object) -> float:
+    """How active an activation is: true counts as 1, false and a non-number as 0."""
+    if a is True:
+        return 1.0
+    return float(a) if isinstance(a, (int, float)) and a is not False else 0.0
+
+
+def winner(op: str, activations: list[object]) -> int:
+    """The position of the behavior an arbitration takes its motor vector from, or -1:
+    none active, or a blend (its motor vector is several behaviors')."""
+    levels = [_level(a) for a in activations]
+    active = [i for i, level in enumerate(levels) if level > 0]
+    if not active:
+        return -1
+    if op == "behavior-or":
+        return active[0]
+    if op == "behavior-max":
+        return max(active, key=lambda i: levels[i])
+    return -1

@@ -25,7 +25,7 @@ from grl.observe import encode as channels
 from grl.observe.observer import Topic
 
 DOCS = Path(__file__).resolve().parent.parent.parent / "docs" / "observe.md"
-BUILT_IN = ["value", "plans", "log", "pose", "scan", "scene"]
+BUILT_IN = ["value", "plans", "plan", "arbitration", "log", "pose", "scan", "scene"]
 
 
 def _blocks() -> tuple[str, str]:
@@ -51,7 +51,7 @@ def battery_folder(tmp_path, monkeypatch):
 def test_grl_defines_its_kinds_in_the_table():
     assert list(channels.CHANNELS) == BUILT_IN
     assert channels.BUILT_IN == channels.CHANNELS
-    assert [k for k in BUILT_IN if channels.CHANNELS[k].bytes] == ["value", "plans", "pose", "scan"]
+    assert [k for k in BUILT_IN if channels.CHANNELS[k].bytes] == ["value", "plans", "plan", "arbitration", "pose", "scan"]
 
 
 def test_a_kind_is_added_once_and_removed():

@@ -13,7 +13,7 @@ from observe_helpers import grl
 fl = pytest.importorskip("foxglove.layouts")
 
 
-def sdk_layout(watch: list[str]) -> dict:
+def sdk_layout(watch: list[str], callees: list[str] = (), arbitrations: list[str] = ()) -> dict:
     topics = {
         "/grl/world": fl.BaseRendererSceneUpdateTopicSettings(visible=True),
         "/grl/path": fl.BaseRendererSceneUpdateTopicSettings(visible=True),
@@ -34,12 +34,33 @@ def sdk_layout(watch: list[str]) -> dict:
         title="watched signals", config=fl.PlotConfig(paths=series, show_legend=True)
     )
     plans = fl.TablePanel(title="plans", config=fl.TableConfig(topic_path="/grl/plans.plans"))
+    states = fl.StateTransitionsPanel(
+        title="plans over time",
+        config=fl.StateTransitionsConfig(
+            paths=[
+                fl.StateTransitionsSeries(value=f"/grl/plans/{n}.state", label=n) for n in callees
+            ],
+            show_legend=True,
+        ),
+    )
+    winners = fl.StateTransitionsPanel(
+        title="arbitrations",
+        config=fl.StateTransitionsConfig(
+            paths=[
+                fl.StateTransitionsSeries(value=f"/grl/arbitration/{n}.winner", label=n)
+                for n in arbitrations
+            ],
+            show_legend=True,
+        ),
+    )
     log = fl.LogPanel(title="log", config=fl.LogConfig(topic_to_render="/grl/log"))
     right = fl.SplitContainer(
         direction="column",
         items=[
             fl.SplitItem(proportion=2, content=plot),
             fl.SplitItem(proportion=1, content=plans),
+            fl.SplitItem(proportion=1, content=states),
+            fl.SplitItem(proportion=1, content=winners),
             fl.SplitItem(proportion=1, content=log),
         ],
     )
@@ -61,3 +82,9 @@ def test_the_bundled_layout_is_what_foxglove_sdk_makes_for_its_panels():
     assert json.loads(r.stdout) == sdk_layout(["front", "visited"])
     r = grl("foxglove-layout")
     assert json.loads(r.stdout) == sdk_layout([])
+
+
+def test_a_programs_plans_and_arbitrations_get_state_transitions_series():
+    r = grl("foxglove-layout", "--program", "examples/patrol.grl")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout) == sdk_layout([], ["go-to", "patrol"], ["base"])
