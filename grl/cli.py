@@ -364,7 +364,7 @@ def _add_repl(sub: argparse._SubParsersAction) -> None:
     e.add_argument("--hz", type=positive, default=20.0, help="cycles a second (default 20)")
     e.add_argument(
         "--history",
-        type=_seconds,
+        type=seconds,
         default=60.0,
         metavar="S",
         help="keep the last S seconds of cycles for ,at ,why ,rewind ,whatif (default 60; 0: none)",
@@ -394,7 +394,7 @@ def _add_repl(sub: argparse._SubParsersAction) -> None:
     e.set_defaults(run=_repl)
 
 
-def _seconds(text: str) -> float:
+def seconds(text: str) -> float:
     """A number of seconds, 0 or more (argparse's type)."""
     try:
         v = float(text)

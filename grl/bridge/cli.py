@@ -27,7 +27,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_bridge(sub: argparse._SubParsersAction) -> None:
-    from grl.observe.options import add_options
+    from grl.observe.options import add_options, add_questions
 
     b = sub.add_parser(
         "bridge", help="run a GRL program on a ROS 2 robot (zenoh-bridge, rmw_zenoh or dds)"
@@ -50,6 +50,7 @@ def _add_bridge(sub: argparse._SubParsersAction) -> None:
     )
     _status_argument(b)
     add_options(b, record=True)  # --foxglove, --watch, --record FILE.mcap
+    add_questions(b, history=True)  # --history S, --at C --why NAME / --value EXPR
     b.set_defaults(run=_bridge)
 
 
@@ -256,6 +257,7 @@ def _where(ends: dict[str, list[str]], namespace: str, ros: dict | None = None) 
 
 def _bridge(args: argparse.Namespace) -> int:
     from grl import Runtime
+    from grl.observe.options import answer_questions, check_questions
 
     from .bridge import Bridge
     from .profile import load_profile
@@ -264,11 +266,14 @@ def _bridge(args: argparse.Namespace) -> int:
         raise GrlError(f"--hz must be positive, not {args.hz:g}")
     if args.seconds is not None and not args.seconds > 0:
         raise GrlError(f"--seconds must be positive, not {args.seconds:g}")
+    check_questions(args)
     wait = _wait(args)
     shown = _status(args)
     profile = load_profile(args.robot)  # a bad profile stops here, before any network
     rt = Runtime(dt=1.0 / args.hz)
     rt.load(args.file)
+    if args.history:  # what --at asks about when the run is over
+        rt.keep_history(args.history, hz=args.hz)
     ros = ros_options(args, "grl")
     ends = endpoints(args, "connect", ros["middleware"])
     started = time.monotonic()  # --seconds bounds the whole run, the wait included
@@ -292,6 +297,7 @@ def _bridge(args: argparse.Namespace) -> int:
     print("\n".join(bridge.summary()), flush=True)
     if observer is not None and args.record:
         print(f"recorded {rt.cycle} cycles to {args.record}", flush=True)
+    answer_questions(args, rt.history, sys.stdout)
     silent = _never_heard(bridge)
     if silent and status == 0:  # a robot that never answered is not a run that went well
         print(

@@ -5,10 +5,16 @@ from __future__ import annotations
 
 import argparse
 import os
+from typing import TYPE_CHECKING, TextIO
 
-from grl.cli import names
+from grl.cli import names, seconds
+from grl.errors import GrlError
+from grl.reader import write_string
 
 from .sinks import DEFAULT_PORT, parse_address
+
+if TYPE_CHECKING:
+    from grl import History
 
 
 def address(text: str) -> tuple[str, int]:
@@ -57,6 +63,48 @@ def add_options(p: argparse.ArgumentParser, record: bool = False, watch: bool = 
             help="record every channel to FILE.mcap"
             + (" (replay: grl run FILE --inputs FILE.mcap)" if watch else ""),
         )
+
+
+def add_questions(p: argparse.ArgumentParser, history: bool = False) -> None:
+    """--at C with --why NAME or --value EXPR: the debugger's questions about one cycle,
+    answered from the history when the run is over (grl sim, grl replay); with
+    `history`, --history S too (how much of the run is kept to ask about)."""
+    if history:
+        p.add_argument(
+            "--history",
+            type=seconds,
+            default=60.0,
+            metavar="S",
+            help="keep the last S seconds of cycles for --at (default 60; 0: none)",
+        )
+    p.add_argument(
+        "--at", type=int, default=None, metavar="C", help="a cycle (-K: K before the last)"
+    )
+    p.add_argument("--why", default="", metavar="NAME", help="with --at: why NAME had its value")
+    p.add_argument("--value", default="", metavar="EXPR", help="with --at: EXPR's value")
+
+
+def check_questions(args: argparse.Namespace) -> None:
+    """Refuse --why or --value without --at, and --at without either (before the run)."""
+    if (args.why or args.value) and args.at is None:
+        raise GrlError("--why and --value ask about one cycle: give it with --at C")
+    if args.at is not None and not (args.why or args.value):
+        raise GrlError("--at C: say what to ask about it with --why NAME or --value EXPR")
+    if args.at is not None and getattr(args, "history", 1) == 0:
+        raise GrlError("--at C asks the history: not with --history 0")
+
+
+def answer_questions(args: argparse.Namespace, history: History | None, out: TextIO) -> None:
+    """Print the answers to --at's questions (nothing without --at)."""
+    if args.at is None:
+        return
+    if history is None:
+        raise GrlError("no history was kept to ask about")
+    if args.value:
+        value = write_string(history.at(args.at, args.value))
+        print(f"{args.value} at cycle {history.cycle_of(args.at)} = {value}", file=out)
+    if args.why:
+        print("\n".join(history.why(args.why, args.at)), file=out)
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:

@@ -22,6 +22,7 @@ import tempfile
 
 from grl.errors import GrlError
 
+from .options import add_questions, answer_questions, check_questions
 from .records import RecordFile
 from .replay import Recording, read_recording
 from .values import to_json
@@ -47,17 +48,12 @@ def add_command(sub: argparse._SubParsersAction) -> None:
         help="compare the outputs with the recorded ones (exit 1 if they differ)",
     )
     r.add_argument("--plot", default="", metavar="OUT.png", help="draw both runs' outputs")
-    r.add_argument("--at", type=int, default=None, metavar="C", help="a recorded cycle")
-    r.add_argument("--why", default="", metavar="NAME", help="with --at: why NAME had its value")
-    r.add_argument("--value", default="", metavar="EXPR", help="with --at: EXPR's value")
+    add_questions(r)  # --at C --why NAME / --value EXPR
     r.set_defaults(run=replay_command)
 
 
 def replay_command(args: argparse.Namespace) -> int:
-    if (args.why or args.value) and args.at is None:
-        raise GrlError("--why and --value ask about one cycle: give it with --at C")
-    if args.at is not None and not (args.why or args.value):
-        raise GrlError("--at C: say what to ask about it with --why NAME or --value EXPR")
+    check_questions(args)
     recording = read_recording(args.recording)
     with tempfile.TemporaryDirectory(prefix="grl-replay-") as folder:
         program = args.program or recorded_program(recording, folder)
@@ -76,16 +72,7 @@ def replay_command(args: argparse.Namespace) -> int:
     elif args.plot:
         recorded = recorded_outputs(args.recording, outputs, len(recording.cycles))
         plot(args.plot, rt.dt, outputs, recorded, replayed)
-    if args.at is not None:
-        history = rt.history
-        assert history is not None
-        if args.value:
-            from grl.reader import write_string
-
-            value = write_string(history.at(args.at, args.value))
-            print(f"{args.value} at cycle {args.at} = {value}")
-        if args.why:
-            print("\n".join(history.why(args.why, args.at)))
+    answer_questions(args, rt.history, sys.stdout)
     if not (args.diff or args.plot or args.at is not None):
         print(f"replayed {len(recording.cycles)} cycles of {args.recording} through {program}")
     return status

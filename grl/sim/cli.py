@@ -8,7 +8,7 @@ import sys
 
 from grl.cli import DT, csv_header, csv_row, cycle_count, load_program, names, output_file, positive
 from grl.errors import GrlError
-from grl.observe.options import add_options
+from grl.observe.options import add_options, add_questions, answer_questions, check_questions
 
 from .noise import add_options as noise_options
 
@@ -69,6 +69,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         "its 22.5-degree sector, as a lidar scan reduced to sectors reads",
     )
     noise_options(m)  # --noise, --seed
+    add_questions(m, history=True)  # --history S, --at C --why NAME / --value EXPR
     m.set_defaults(run=_sim)
 
 
@@ -108,9 +109,12 @@ def _sim(args: argparse.Namespace) -> int:
     from grl.progress import stopping
     from grl.sim import Recorder, Simulation, load_world
 
+    check_questions(args)
     world = load_world(args.world)
     rt = load_program(args.file, args.dt)
     sim = Simulation(rt, world, sonar=args.sonar, noise=args.noise, seed=args.seed)
+    if args.history:  # what --at asks about (and costs a few percent of a cycle)
+        sim.keep_history(args.history)
     if args.realtime:  # a cycle longer than dt is told on stderr (docs/reliability.md)
         rt.real_time(1.0 / args.dt)
     if args.plot:  # a mark naming no signal, a malformed declaration: now, not after
@@ -157,6 +161,7 @@ def _sim(args: argparse.Namespace) -> int:
 
         save_picture(sim.plot(trace, marks), args.plot)
         print(f"picture: {args.plot}", file=report)
+    answer_questions(args, rt.history, report)  # of the cycles that ran, a fault's too
     if fault is not None:
         raise fault
     return 0
