@@ -11,7 +11,6 @@ from __future__ import annotations
 import threading
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from grl import GrlError, IncompleteInput, ProgramExit, RunError, Runtime, Signal
@@ -30,17 +29,7 @@ VALUES_KEPT = 5000
 """Cycles of traced values kept for `,plot` (the oldest are dropped)."""
 
 
-BREAK_PREFIX = "%break-"  # a breakpoint's signal: %break-1, ... (not shown as the program's)
-
-
-@dataclass
-class Break:
-    """A breakpoint: its number, its expression's text, the signal that computes it."""
-
-    number: int
-    text: str
-    signal: str
-    was: bool = False  # its value in the last cycle: it fires when it becomes true
+OWN = "%"  # the session's own signals (a breakpoint's, %break-1) are not the program's
 
 
 class Quit(Exception):
@@ -79,9 +68,8 @@ class Session:
         self.source_name = source_name
         self.unit = unit
         self.history_seconds = history  # the runtime's history (0: none)
-        self.breaks: list[Break] = []
-        self.next_break = 1
-        self.fired: Break | None = None  # the breakpoint that paused the loop, until it runs
+        # why the loop stopped by itself (`break 1: bumper`), until cycles run again
+        self.stopped: str | None = None
         self.file = file
         self.record = record  # an MCAP file to record the session's cycles to, if asked for
         self.robot = robot  # the bridge's options: profile, connect, listen, namespace
@@ -114,7 +102,7 @@ class Session:
         self.rt.on_overrun(self._overran)
         if self.history_seconds:
             self.rt.keep_history(self.history_seconds, hz=self.hz)
-        self.breaks, self.fired = [], None
+        self.stopped = None
         self.sim: Simulation | None = None
         self.host: RobotHost | None = None
         if self.file:
@@ -314,40 +302,17 @@ class Session:
                 except GrlError:
                     pass
             self.values.append((self.rt.time, row))
+        if self.stopped is not None and self.loop.running:  # resumed: that is over
+            self.stopped = None
         for hook in list(self.after_cycle):
             hook()
-        if self.breaks:
-            self._check_breaks()
 
-    def _check_breaks(self) -> None:
-        """Pause after the first cycle in which a breakpoint became true (under the lock:
-        from the loop's thread, or ,step's worker)."""
-        if self.fired is not None and self.loop.running:  # resumed: it is over
-            self.fired = None
-        for b in self.breaks:
-            try:
-                now = self.rt.value(b.signal) is True
-            except GrlError:  # not computed yet (defined since the last cycle)
-                continue
-            if now and not b.was and self.fired is None:
-                self.fired = b
-                self.loop.pause()
-                self.write(f"break {b.number}: {b.text} at cycle {self.rt.cycle - 1}")
-            b.was = now
-
-    def rewound(self, cycle: int) -> None:
-        """The program was put back to just before `cycle`: what the session kept of
-        the cycles since goes too (the caller holds the lock)."""
-        history = self.rt.history
-        kept = history.frame(cycle - 1).time if cycle and history is not None else -1.0
-        self.values = deque((row for row in self.values if row[0] <= kept), VALUES_KEPT)
-        self.fired = None
-        self.restart_trace()
-        for b in self.breaks:
-            try:
-                b.was = self.rt.value(b.signal) is True
-            except GrlError:
-                b.was = False
+    def stop_here(self, why: str) -> None:
+        """Pause the loop after this cycle, and stop a ,step's cycles too, saying why
+        (an `after_cycle` hook's: a breakpoint); the toolbar shows it until cycles run."""
+        self.stopped = why
+        self.loop.pause()
+        self.write(why)
 
     def run_cycles(self, n: int | None = None, done: threading.Event | None = None) -> int:
         """Run `n` cycles (or until `done` is set) in a worker thread, the loop paused;
@@ -360,11 +325,11 @@ class Session:
         def work() -> None:
             try:
                 with self.rt.lock:
-                    self.fired = None
+                    self.stopped = None
                     while not stop.is_set() and (n is None or ran[0] < n):
                         self.cycle()
                         ran[0] += 1
-                        if self.fired is not None:  # a breakpoint: stepping stops there too
+                        if self.stopped is not None:  # a breakpoint: stepping stops too
                             break
             except BaseException as e:  # raised again by the calling thread below
                 failure.append(e)
@@ -543,11 +508,11 @@ class Session:
     def completions(self) -> list[str]:
         """Every global name and signal name (for tab completion)."""
         names = set(self.rt.global_names()) | set(self.program_names())
-        return sorted(n for n in names if not n.startswith(BREAK_PREFIX))
+        return sorted(n for n in names if not n.startswith(OWN))
 
     def program_names(self) -> list[str]:
         """The program's named signals, without the session's own (breakpoints)."""
-        return [n for n in self.rt.names() if not n.startswith(BREAK_PREFIX)]
+        return [n for n in self.rt.names() if not n.startswith(OWN)]
 
     def is_complete(self, text: str) -> bool:
         """Whether `text` can be evaluated now (a meta-command or balanced forms)."""

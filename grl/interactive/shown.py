@@ -55,8 +55,8 @@ def status(s: Session) -> list[str]:
     loop = s.loop
     parts = [f"{loop.rate:.0f}/{loop.hz:g} Hz" if loop.running else "paused"]
     parts.append(f"cycle {s.rt.cycle}")
-    if s.fired is not None and not loop.running:
-        parts.append(f"break {s.fired.number}: {s.fired.text}"[:40])
+    if s.stopped is not None and not loop.running:
+        parts.append(s.stopped.split(" at cycle")[0][:40])
     running = [n for n, _ in s.callees() if s.rt.running(n)]
     parts.append("running: " + (" ".join(running) if running else "-"))
     for name in s.watched:

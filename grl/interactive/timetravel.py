@@ -9,11 +9,15 @@ from __future__ import annotations
 
 import base64
 import io
+from collections import deque
+from dataclasses import dataclass
 
 from grl import GrlError, History, WhatIf
 from grl.interactive.commands import command
-from grl.interactive.session import BREAK_PREFIX, Break, Session
+from grl.interactive.session import OWN, Session
 from grl.reader import write_string
+
+BREAK = f"{OWN}break-"  # a breakpoint's signal: %break-1, ...
 
 
 def _history(s: Session) -> History:
@@ -54,28 +58,82 @@ def _why(s: Session, args: list[str]) -> None:
         s.write(line)
 
 
-@command(
-    "break [EXPR]  pause when EXPR becomes true; without EXPR, list the breakpoints", whole=True
-)
+@dataclass
+class Break:
+    """A breakpoint: its number, its expression's text, the signal that computes it."""
+
+    number: int
+    text: str
+    signal: str
+    was: bool = False  # its value in the last cycle: it fires when it becomes true
+
+
+class Breakpoints:
+    """A session's breakpoints, checked after each cycle (an `after_cycle` hook)."""
+
+    def __init__(self, s: Session) -> None:
+        self.session, self.rt = s, s.rt
+        self.breaks: list[Break] = []
+        self.next = 1
+        s.after_cycle.append(self.check)
+
+    def check(self) -> None:
+        """Stop after the first cycle in which a breakpoint became true (under the lock:
+        from the loop's thread, or ,step's worker)."""
+        s = self.session
+        if s.rt is not self.rt:  # a ,reset since: none of these is in its program
+            return
+        for b in self.breaks:
+            try:
+                now = s.rt.value(b.signal) is True
+            except GrlError:  # not computed yet (defined since the last cycle)
+                continue
+            if now and not b.was and s.stopped is None:
+                s.stop_here(f"break {b.number}: {b.text} at cycle {s.rt.cycle - 1}")
+            b.was = now
+
+    def again(self) -> None:
+        """After a rewind: each remembers its value of the cycle before, as it was."""
+        for b in self.breaks:
+            try:
+                b.was = self.rt.value(b.signal) is True
+            except GrlError:
+                b.was = False
+
+
+def breakpoints(s: Session) -> Breakpoints:
+    """The session's breakpoints, which its after-cycle hook holds: made with its runtime
+    (a ,reset's new one has none)."""
+    for hook in list(s.after_cycle):
+        points = getattr(hook, "__self__", None)
+        if isinstance(points, Breakpoints):
+            if points.rt is s.rt:
+                return points
+            s.after_cycle.remove(hook)
+    return Breakpoints(s)
+
+
+@command("break [EXPR]  pause when EXPR becomes true (without EXPR: the list)", whole=True)
 def _break(s: Session, args: list[str]) -> None:
     text = args[0]
+    points = breakpoints(s)
     if not text:
-        if not s.breaks:
+        if not points.breaks:
             s.write("no breakpoints")
-        for b in s.breaks:
+        for b in points.breaks:
             s.write(f"  break {b.number}: {b.text}")
         return
-    number = s.next_break
-    name = f"{BREAK_PREFIX}{number}"
+    number = points.next
+    name = f"{BREAK}{number}"
     # a signal like any other, compiled into the network: refused if it does not link
     s.rt.eval(f"(define-signal {name} {text})", source=f"<break-{number}>")
     d = s.rt.definition(name)
     if d is None or d.type != "bool":
         s.rt.eval(f"(define-signal {name} #f)")  # out of the way: nothing reads it
         raise GrlError(f"a breakpoint is a boolean signal: {text} is of type {d and d.type}")
-    s.next_break += 1
+    points.next += 1
     with s.rt.lock:
-        s.breaks.append(Break(number, text, name))
+        points.breaks.append(Break(number, text, name))
     s.write(f"break {number}: {text}")
 
 
@@ -84,13 +142,12 @@ def _unbreak(s: Session, args: list[str]) -> None:
     if len(args) != 1:
         raise GrlError("usage: ,unbreak K")
     number = _cycle(args[0])
-    found = [b for b in s.breaks if b.number == number]
+    points = breakpoints(s)
+    found = [b for b in points.breaks if b.number == number]
     if not found:
         raise GrlError(f"no breakpoint {number} (,break lists them)")
     with s.rt.lock:
-        s.breaks.remove(found[0])
-        if s.fired is found[0]:
-            s.fired = None
+        points.breaks.remove(found[0])
     s.rt.eval(f"(define-signal {found[0].signal} #f)")  # a constant: nothing computed
     s.write(f"removed break {number}: {found[0].text}")
 
@@ -105,8 +162,19 @@ def _rewind(s: Session, args: list[str]) -> None:
     with s.rt.lock:
         k = _cycle(args[0])
         cycle = s.sim.rewind(k) if s.sim is not None else s.rt.rewind(k)
-        s.rewound(cycle)
+        _rewound(s, cycle)
     s.write(f"rewound to cycle {cycle}, paused: ,resume or ,step runs it again")
+
+
+def _rewound(s: Session, cycle: int) -> None:
+    """The program was put back to just before `cycle`: what the session kept of the
+    cycles since goes too (the caller holds the lock)."""
+    history = s.rt.history
+    kept = history.frame(cycle - 1).time if cycle and history is not None else -1.0
+    s.values = deque((row for row in s.values if row[0] <= kept), s.values.maxlen)
+    s.stopped = None
+    s.restart_trace()
+    breakpoints(s).again()
 
 
 @command("whatif [S]  the last S seconds (default all) of inputs through the current program")
