@@ -39,7 +39,6 @@ from .overrun import Overrun, Overruns, Pace
 from .records import Definition, Trace
 from .relinking import new_step_function
 from .rewinding import Rewinding
-from .why import Arbitration, arbitrations
 from .values import (
     check_input,
     count,
@@ -50,6 +49,7 @@ from .values import (
     root_value,
     zero,
 )
+from .why import Arbitration, arbitrations
 
 log = logging.getLogger("grl")
 """Run-time events a host may route: redefinitions and rejections (INFO), host

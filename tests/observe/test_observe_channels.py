@@ -51,7 +51,14 @@ def battery_folder(tmp_path, monkeypatch):
 def test_grl_defines_its_kinds_in_the_table():
     assert list(channels.CHANNELS) == BUILT_IN
     assert channels.BUILT_IN == channels.CHANNELS
-    assert [k for k in BUILT_IN if channels.CHANNELS[k].bytes] == ["value", "plans", "plan", "arbitration", "pose", "scan"]
+    assert [k for k in BUILT_IN if channels.CHANNELS[k].bytes] == [
+        "value",
+        "plans",
+        "plan",
+        "arbitration",
+        "pose",
+        "scan",
+    ]
 
 
 def test_a_kind_is_added_once_and_removed():

@@ -5,8 +5,8 @@ from prompt_toolkit.document import Document
 from prompt_toolkit.input import create_pipe_input
 from prompt_toolkit.output import DummyOutput
 
-from grl_repl.app import NameCompleter, history_path, interact, prompt_session
 from grl.interactive import Session
+from grl_repl.app import NameCompleter, history_path, interact, prompt_session
 
 
 @pytest.fixture(autouse=True)
