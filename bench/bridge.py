@@ -48,7 +48,7 @@ if "CYCLONEDDS_URI" not in os.environ:  # DDS on loopback only, before cyclonedd
         '</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'
         "</Domain></CycloneDDS>"
     )
-import zenoh  # noqa: E402
+import zenoh
 from rosbags.typesys import Stores, get_typestore
 
 ROOT = Path(__file__).resolve().parent.parent

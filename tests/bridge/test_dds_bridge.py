@@ -11,7 +11,7 @@ import pytest
 
 pytest.importorskip("cyclonedds")  # the ros extra; the test extra installs it
 
-from dds_peers import (  # noqa: E402
+from dds_peers import (
     Header,
     LaserScan,
     Time,
@@ -21,8 +21,8 @@ from dds_peers import (  # noqa: E402
     wait_for,
 )
 
-from grl import GrlError, Runtime  # noqa: E402
-from grl.bridge import Bridge  # noqa: E402
+from grl import GrlError, Runtime
+from grl.bridge import Bridge
 
 pytestmark = pytest.mark.slow  # DDS participants, a lidar thread
 

@@ -13,7 +13,7 @@ import pytest
 
 pytest.importorskip("cyclonedds")  # the ros extra; the test extra installs it
 
-from dds_peers import Bool, Graph, LaserScan, Odometry, Twist, Vector3, ros_qos, wait_for  # noqa: E402
+from dds_peers import Bool, Graph, LaserScan, Odometry, Twist, Vector3, ros_qos, wait_for
 
 pytestmark = pytest.mark.slow  # processes, DDS participants, seconds of real time
 

@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("cyclonedds")  # the ros extra; the test extra installs it
 
-from dds_peers import (  # noqa: E402
+from dds_peers import (
     Bool,
     Header,
     LaserScan,
@@ -29,9 +29,9 @@ from dds_peers import (  # noqa: E402
     wait_for,
 )
 
-from grl.bridge import dds, messages  # noqa: E402
-from grl.bridge.middleware import COMMAND_QOS, SENSOR_QOS, middleware_for  # noqa: E402
-from grl.errors import GrlError  # noqa: E402
+from grl.bridge import dds, messages
+from grl.bridge.middleware import COMMAND_QOS, SENSOR_QOS, middleware_for
+from grl.errors import GrlError
 
 pytestmark = pytest.mark.slow  # DDS participants open sockets (on 127.0.0.1)
 

@@ -8,8 +8,8 @@ import xml.etree.ElementTree as ET
 
 from testing_helpers import EXAMPLES, TESTS, WALL, plugin_args
 
-import grl.sim  # noqa: F401
-import grl.testing.python  # noqa: F401
+import grl.sim
+import grl.testing.python
 import grl.testing.report  # noqa: F401
 from grl import Runtime
 
