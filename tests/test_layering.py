@@ -12,7 +12,7 @@ with `ast`, including those inside functions (a lazy import is still a dependenc
   `grl.testing`, the REPL, `grl.cli`) use only the public faces: `grl`, `grl.errors`,
   `grl.reader`, `grl.scheme`, `grl.sim`, `grl.bridge`, `grl.observe`, `grl.interactive`
   (the REPL's and the kernel's session), the small top-level modules made for hosts
-  (`grl.progress`, `grl.bundled`), and their own package. The command line is put
+  (`grl.progress`, `grl.bundled`, `grl.table`), and their own package. The command line is put
   together from each host's command-line module (`grl.X.cli`, `grl.X.options`,
   `grl.kernel.install`): those may use one another.
 - No import cycles between the packages of grl (lazy imports excepted: they are how a
@@ -41,6 +41,7 @@ PUBLIC = {
     "grl.interactive",
     "grl.progress",
     "grl.bundled",
+    "grl.table",
 }
 COMMAND_LINE = {
     "grl.cli",

@@ -33,14 +33,14 @@ ROS 2 message types, so it does not grow with a host.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
 from grl.errors import GrlError
 from grl.reader import display_string
+from grl.table import Table
 
 from .messages import DTYPES, Leaf
 
@@ -72,33 +72,21 @@ class Conversion(NamedTuple):
     reading: str = ""
 
 
-CONVERSIONS: dict[str, Conversion] = {}
-"""The conversions by name, in the order they were added."""
-
-
-def add(conversion: Conversion) -> Conversion:
-    """Add `conversion` to the table (a name already there is refused)."""
-    if conversion.name in CONVERSIONS:
-        raise ValueError(f"conversion {conversion.name} is already defined")
+def _adding(conversion: Conversion) -> None:
     if conversion.whole and conversion.reads is None:
         raise ValueError(f"conversion {conversion.name}: a whole message needs its type")
-    CONVERSIONS[conversion.name] = conversion
-    return conversion
 
 
-def remove(name: str) -> None:
-    """Take the conversion `name` out of the table."""
-    del CONVERSIONS[name]
+TABLE = Table[Conversion]("conversion", on_add=_adding)
+"""The conversions (grl/table.py): `add(conversion)` refuses a name already there, and a
+`whole` one without the type it reads; `remove(name)`; `with added(conversion): ...`."""
 
+CONVERSIONS: dict[str, Conversion] = TABLE.entries
+"""The conversions by name, in the order they were added."""
 
-@contextmanager
-def added(conversion: Conversion) -> Iterator[Conversion]:
-    """`with added(conversion): ...`: the table with `conversion`, as it was after."""
-    add(conversion)
-    try:
-        yield conversion
-    finally:
-        remove(conversion.name)
+add = TABLE.add
+remove = TABLE.remove
+added = TABLE.added
 
 
 def say(kind: Kind) -> str:

@@ -27,6 +27,7 @@ from importlib import import_module
 from typing import Protocol, TypeGuard
 
 from grl.errors import GrlError
+from grl.table import Table
 
 
 @dataclass(frozen=True)
@@ -100,14 +101,14 @@ def lazy(module: str, function: str = "open_transport") -> Callable[..., Transpo
     return open_transport
 
 
-MIDDLEWARES: dict[str, Middleware] = {}
+TABLE = Table[Middleware]("middleware", replace=True)
+"""The middlewares (grl/table.py): `register(entry)` adds an entry, or replaces the one of
+its name in its place."""
+
+MIDDLEWARES: dict[str, Middleware] = TABLE.entries
 DEFAULT = "zenoh-bridge"  # what grl spoke before there was a choice
 
-
-def register(entry: Middleware) -> Middleware:
-    """Add (or replace) an entry of the table."""
-    MIDDLEWARES[entry.name] = entry
-    return entry
+register = TABLE.add
 
 
 register(

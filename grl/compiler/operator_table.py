@@ -10,6 +10,7 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 from grl.errors import LinkError
+from grl.table import Table
 
 from .argtypes import ArgInfo, broadcast, number, vector
 
@@ -55,18 +56,11 @@ class Operator(NamedTuple):
 _make_code = tuple.__new__
 
 
-OPERATORS: dict[str, Operator] = {}
-"""The run-time operators by name, in the order they were added."""
-
-
-def add(op: Operator) -> Operator:
-    """Add `op` to the table (a name already there is refused); with `compute`, make it
-    the Scheme procedure `op.name` of the interpreters made from now on, lifting onto
-    signals (a primitive of that name is refused)."""
+def _adding(op: Operator) -> None:
+    """With `compute`, make `op` the Scheme procedure `op.name` of the interpreters made
+    from now on, lifting onto signals (a primitive of that name is refused)."""
     from grl.scheme.primitives import PRIMITIVES, runtime_primitive
 
-    if op.name in OPERATORS:
-        raise ValueError(f"run-time operator {op.name} is already defined")
     if op.compute is not None:
         if op.name in PRIMITIVES:
             raise ValueError(f"{op.name} is already a Scheme procedure")
@@ -75,18 +69,28 @@ def add(op: Operator) -> Operator:
         lo, hi = op.arity
         # any_type: a signal among the arguments is looked for before `compute` sees them
         runtime_primitive(op.name, lo, hi, any_type=True)(op.compute)
-    OPERATORS[op.name] = op
-    return op
 
 
-def remove(name: str) -> None:
-    """Take operator `name` out of the table, and its Scheme procedure if `add` made
-    it (another primitive is then called every cycle, as any)."""
+def _removed(op: Operator) -> None:
+    """Take away the Scheme procedure `_adding` made (another primitive is then called
+    every cycle, as any)."""
     from grl.scheme.primitives import PRIMITIVES
 
-    op = OPERATORS.pop(name)
     if op.compute is not None:
-        PRIMITIVES.pop(name, None)
+        PRIMITIVES.pop(op.name, None)
+
+
+TABLE = Table[Operator]("run-time operator", on_add=_adding, on_remove=_removed)
+"""The run-time operators (grl/table.py): `add(op)` refuses a name already there and,
+with `compute`, makes it a Scheme procedure (`_adding`); `remove(name)` takes it and that
+procedure out; `with added(op): ...` is the table with `op`, as it was after."""
+
+OPERATORS: dict[str, Operator] = TABLE.entries
+"""The run-time operators by name, in the order they were added."""
+
+add = TABLE.add
+remove = TABLE.remove
+added = TABLE.added
 
 
 def arity(op: str) -> tuple[int, int | None]:

@@ -14,7 +14,8 @@ An entry (`Operator`) holds everything the compiler knows of its operator:
   (`Code.call`, element-wise over vectors);
 - `compute`: for an operator that is not yet a Scheme primitive, the Python function
   computing it; `add` makes it the Scheme procedure `name` (applied to constants it
-  computes at once, applied to a signal it builds one), `remove` takes it away again.
+  computes at once, applied to a signal it builds one), `remove` takes it away again
+  (`with added(op): ...` both).
   The primitives of grl.scheme (+, sqrt, vector-ref, ...) have their own.
 
 An operator the table does not hold (any other Scheme primitive applied to a signal)
@@ -41,6 +42,7 @@ from .operator_table import (
     Code,
     Operator,
     add,
+    added,
     arity,
     arms,
     code,
@@ -61,6 +63,7 @@ __all__ = [
     "Code",
     "Operator",
     "add",
+    "added",
     "arity",
     "arms",
     "code",

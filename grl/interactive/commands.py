@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from grl import GrlError
+from grl.table import Table
 
 if TYPE_CHECKING:
     from grl.interactive.session import Session
@@ -33,16 +34,15 @@ class Command:
     whole: bool = False
 
 
-COMMANDS: dict[str, Command] = {}
+TABLE = Table[Command]("meta-command", replace=True)
+"""The meta-commands (grl/table.py): `add(entry)` makes `entry` a meta-command (a command
+of the same name is replaced, in its place); `remove(name)`; `with added(entry): ...`."""
 
+COMMANDS: dict[str, Command] = TABLE.entries
 
-def add(entry: Command) -> None:
-    """Make `entry` a meta-command (a command of the same name is replaced)."""
-    COMMANDS[entry.name] = entry
-
-
-def remove(name: str) -> None:
-    del COMMANDS[name]
+add = TABLE.add
+remove = TABLE.remove
+added = TABLE.added
 
 
 def command(usage: str, whole: bool = False) -> Callable[[Run], Run]:

@@ -40,11 +40,12 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
+
+from grl.table import Table
 
 from . import protobuf
 from .values import value_encoder
@@ -64,39 +65,31 @@ class ChannelKind(NamedTuple):
     of_spec: Callable[[Any], Callable[[tuple], object]] | None = None
 
 
-CHANNELS: dict[str, ChannelKind] = {}
-"""The channel kinds by name, in the order they were added."""
-
 _ENCODE: dict[str, Callable[[tuple], object]] = {}  # each kind's `encode`: the live server's
 # look-up for every message it sends, one dict access (faster than the entry's attribute)
 
 
-def add(kind: ChannelKind) -> ChannelKind:
-    """Add `kind` to the table (a name already there is refused)."""
-    if kind.name in CHANNELS:
-        raise ValueError(f"channel kind {kind.name} is already defined")
+def _adding(kind: ChannelKind) -> None:
     if (kind.encode is None) == (kind.of_spec is None):
         raise ValueError(f"channel kind {kind.name}: give one of encode and of_spec")
-    CHANNELS[kind.name] = kind
     if kind.encode is not None:
         _ENCODE[kind.name] = kind.encode
-    return kind
 
 
-def remove(name: str) -> None:
-    """Take the kind `name` out of the table."""
-    del CHANNELS[name]
-    _ENCODE.pop(name, None)
+def _removed(kind: ChannelKind) -> None:
+    _ENCODE.pop(kind.name, None)
 
 
-@contextmanager
-def added(kind: ChannelKind) -> Iterator[ChannelKind]:
-    """`with added(kind): ...`: the table with `kind`, as it was after."""
-    add(kind)
-    try:
-        yield kind
-    finally:
-        remove(kind.name)
+TABLE = Table[ChannelKind]("channel kind", on_add=_adding, on_remove=_removed)
+"""The channel kinds (grl/table.py): `add(kind)` refuses a name already there, and a kind
+without exactly one of encode and of_spec; `remove(name)`; `with added(kind): ...`."""
+
+CHANNELS: dict[str, ChannelKind] = TABLE.entries
+"""The channel kinds by name, in the order they were added."""
+
+add = TABLE.add
+remove = TABLE.remove
+added = TABLE.added
 
 
 def kind_of(name: str) -> ChannelKind:
@@ -143,8 +136,8 @@ def opened(kind: str) -> str | ChannelKind:
 def adopt(entry: ChannelKind) -> str:
     """The writer's side of `opened`: the host's entry, in this process's table too."""
     if CHANNELS.get(entry.name) != entry:
-        CHANNELS.pop(entry.name, None)
-        _ENCODE.pop(entry.name, None)
+        if entry.name in CHANNELS:
+            remove(entry.name)
         add(entry)
     return entry.name
 

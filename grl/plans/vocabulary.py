@@ -19,8 +19,7 @@ here, so adding a form is `add(PlanForm(...))` (docs/plans.md, "Adding a plan fo
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, NamedTuple
 
 from grl.errors import LinkError
@@ -32,6 +31,7 @@ from grl.signals.lifting import as_signal
 from grl.signals.machine import SignalType
 from grl.signals.signal import Signal, StateElement
 from grl.source import Span
+from grl.table import Table
 
 from .model import Step
 
@@ -68,43 +68,38 @@ class PlanForm(NamedTuple):
     kinds: dict[str, StateKind] = {}
 
 
-FORMS: dict[str, PlanForm] = {}
-"""The plan forms by name, in the order they were added."""
-
 KINDS: dict[str, StateKind] = {}
 """Every state kind by name: the shared ones and those of the forms."""
 
-RESERVED = FORMS.keys()
-"""Plan form names (a live view of the table): not usable as action or plan names."""
 
-
-def add(form: PlanForm) -> PlanForm:
-    """Add `form` to the vocabulary (a name already there, or a state kind, is refused)."""
-    if form.name in FORMS or form.name == CALL.name:
+def _adding(form: PlanForm) -> None:
+    if form.name == CALL.name:
         raise ValueError(f"plan form {form.name} is already defined")
     taken = [k for k in form.kinds if k in KINDS]
     if taken:
         raise ValueError(f"state kind {taken[0]} is already defined")
-    FORMS[form.name] = form
     KINDS.update(form.kinds)
-    return form
 
 
-def remove(name: str) -> None:
-    """Take the form `name` and its state kinds out of the vocabulary."""
-    form = FORMS.pop(name)
+def _removed(form: PlanForm) -> None:
     for k in form.kinds:
         del KINDS[k]
 
 
-@contextmanager
-def added(form: PlanForm) -> Iterator[PlanForm]:
-    """`with added(form): ...`: the vocabulary with `form`, as it was after."""
-    add(form)
-    try:
-        yield form
-    finally:
-        remove(form.name)
+TABLE = Table[PlanForm]("plan form", on_add=_adding, on_remove=_removed)
+"""The vocabulary (grl/table.py): `add(form)` refuses a name already there (or "call") and
+a state kind already defined; `remove(name)` takes the form and its state kinds out;
+`with added(form): ...` is the vocabulary with `form`, as it was after."""
+
+FORMS: dict[str, PlanForm] = TABLE.entries
+"""The plan forms by name, in the order they were added."""
+
+RESERVED = FORMS.keys()
+"""Plan form names (a live view of the table): not usable as action or plan names."""
+
+add = TABLE.add
+remove = TABLE.remove
+added = TABLE.added
 
 
 def form_of(kind: str) -> PlanForm | None:
