@@ -10,7 +10,7 @@ shadow or redefine them like any other name.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, TypeVar
 
 from grl.errors import SchemeError
 from grl.reader.datum import NIL, Pair, Symbol
@@ -48,6 +48,9 @@ the form's location (or its nearest enclosing one's)."""
 
 ContextHandler = Callable[..., Node]
 """A `FormRegistry` handler: a `Handler` with the registry's context first."""
+
+H = TypeVar("H", bound=ContextHandler)
+P = TypeVar("P", bound=Callable[..., object])
 
 
 class SpecialForm:
@@ -93,21 +96,19 @@ class FormRegistry:
         self._forms: list[tuple[str, str, ContextHandler]] = []
         self._procedures: list[tuple[str, int, int | None, Callable[..., object]]] = []
 
-    def special(self, name: str, shape: str) -> Callable[[ContextHandler], ContextHandler]:
+    def special(self, name: str, shape: str) -> Callable[[H], H]:
         """Declare the handler of the special form `name`; `shape` is its syntax."""
 
-        def register(handler: ContextHandler) -> ContextHandler:
+        def register(handler: H) -> H:
             self._forms.append((name, shape, handler))
             return handler
 
         return register
 
-    def procedure(
-        self, name: str, lo: int, hi: int | None
-    ) -> Callable[[Callable[..., object]], Callable[..., object]]:
+    def procedure(self, name: str, lo: int, hi: int | None) -> Callable[[P], P]:
         """Declare the procedure `name` taking `lo` to `hi` arguments (None: any more)."""
 
-        def register(fn: Callable[..., object]) -> Callable[..., object]:
+        def register(fn: P) -> P:
             self._procedures.append((name, lo, hi, fn))
             return fn
 
