@@ -17,14 +17,14 @@ from contextlib import contextmanager
 
 from grl.errors import GrlError, SchemeError
 from grl.reader.datum import UNSPECIFIED, MString, Pair, Symbol, list_to_python
-from grl.scheme import (  # noqa: F401  (register forms)
+from grl.scheme import (  # noqa: F401  # imported for their registrations: forms, procedures
     control,
     forms,
     forms_binding,
     forms_conditional,
     forms_derived,
     forms_syntax,
-    lib,  # noqa: F401  (register the standard procedures)
+    lib,
     syntax_rules,
 )
 from grl.scheme.compiler import SPECIAL_FORMS, Compiler, FormRegistry
