@@ -38,7 +38,8 @@ def _run(s: Session, args: list[str]) -> None:
 @command("pause  pause the control loop")
 def _pause(s: Session, args: list[str]) -> None:
     s.loop.pause()
-    s.write(f"paused at cycle {s.rt.cycle}")
+    with s.rt.lock:  # a cycle already under way ends first: the count is the last one
+        s.write(f"paused at cycle {s.rt.cycle}")
 
 
 @command("resume  continue the control loop")

@@ -146,6 +146,7 @@ class Session:
         self.close()
         self.last_error = self.toolbar_error = None
         self.values.clear()
+        self.after_cycle.clear()  # the hooks of the old runtime (its breakpoints)
         self._start(running)
 
     def use_world(self, spec: str) -> None:

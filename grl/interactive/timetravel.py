@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from grl import GrlError, History, WhatIf
 from grl.interactive.commands import command
+from grl.interactive.control import number
 from grl.interactive.session import OWN, Session
 from grl.reader import write_string
 
@@ -35,6 +36,17 @@ def _cycle(text: str) -> int:
         ) from None
 
 
+def _count(text: str, what: str) -> int:
+    """A whole number of at least 1 (,rewind's cycles, ,unbreak's breakpoint)."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise GrlError(f"not {what}: {text} (a whole number, 1 or more)")
+    return n
+
+
 @command("at C EXPR  the value of EXPR at cycle C (-K: K cycles before the last)", whole=True)
 def _at(s: Session, args: list[str]) -> None:
     c, _, expr = args[0].partition(" ")
@@ -43,7 +55,7 @@ def _at(s: Session, args: list[str]) -> None:
     history = _history(s)
     with s.rt.lock:
         cycle = history.cycle_of(_cycle(c))
-        value = history.at(cycle, expr.strip())
+    value = history.at(cycle, expr.strip())  # the values under the lock, the rest not
     s.write(f"{expr.strip()} at cycle {cycle} = {write_string(value)}")
 
 
@@ -141,7 +153,7 @@ def _break(s: Session, args: list[str]) -> None:
 def _unbreak(s: Session, args: list[str]) -> None:
     if len(args) != 1:
         raise GrlError("usage: ,unbreak K")
-    number = _cycle(args[0])
+    number = _count(args[0], "a breakpoint's number")
     points = breakpoints(s)
     found = [b for b in points.breaks if b.number == number]
     if not found:
@@ -154,23 +166,29 @@ def _unbreak(s: Session, args: list[str]) -> None:
 
 @command("rewind K  put the program and the simulated world back K cycles, and pause")
 def _rewind(s: Session, args: list[str]) -> None:
-    if len(args) != 1 or _cycle(args[0]) < 1:
+    if len(args) != 1:
         raise GrlError("usage: ,rewind K (K cycles, at least 1)")
+    k = _count(args[0], "a number of cycles")
     if s.host is not None:
         raise GrlError("a real robot's world cannot be put back: ,rewind is for the simulator")
+    _history(s)
+    running = s.loop.running
     s.loop.pause()
-    with s.rt.lock:
-        k = _cycle(args[0])
-        cycle = s.sim.rewind(k) if s.sim is not None else s.rt.rewind(k)
-        _rewound(s, cycle)
+    try:
+        with s.rt.lock:
+            cycle = s.sim.rewind(k) if s.sim is not None else s.rt.rewind(k)
+            _rewound(s, cycle)
+    except GrlError:
+        if running:  # refused: nothing changed, the loop goes on
+            s.loop.resume()
+        raise
     s.write(f"rewound to cycle {cycle}, paused: ,resume or ,step runs it again")
 
 
 def _rewound(s: Session, cycle: int) -> None:
     """The program was put back to just before `cycle`: what the session kept of the
     cycles since goes too (the caller holds the lock)."""
-    history = s.rt.history
-    kept = history.frame(cycle - 1).time if cycle and history is not None else -1.0
+    kept = s.rt.time  # the rewound runtime's: that of the cycle before `cycle`
     s.values = deque((row for row in s.values if row[0] <= kept), s.values.maxlen)
     s.stopped = None
     s.restart_trace()
@@ -179,7 +197,7 @@ def _rewound(s: Session, cycle: int) -> None:
 
 @command("whatif [S]  the last S seconds (default all) of inputs through the current program")
 def _whatif(s: Session, args: list[str]) -> None:
-    seconds = float(args[0]) if args else None
+    seconds = number(args[0]) if args else None
     history = _history(s)
     with s.rt.lock:
         result = history.whatif(seconds)
@@ -198,7 +216,8 @@ def _picture(result: WhatIf) -> dict[str, str] | None:
     series = {}
     for name in result.outputs:
         old, new = runs.numbers(name, result.old[name]), runs.numbers(name, result.new[name])
-        series.update({label: (old[label], new.get(label, [])) for label in old})
+        gaps: list[float | None] = [None] * len(result.times)  # a part the new output lacks
+        series.update({label: (old[label], new.get(label, gaps)) for label in old})
     try:
         fig = runs.two_runs(result.times, series)
     except GrlError:

@@ -30,6 +30,7 @@ class Recording:
         self.names = names
         self.cycles = cycles
         self.texts: dict[str, str] = {}  # the record grl.source: each file's text, by path
+        self.first = 0  # the first recorded cycle's number (a session recorded from later on)
         self.notes: list[str] = []  # one line each, for standard error: cut short, ...
 
     @property
@@ -159,6 +160,7 @@ def read_recording(path: str) -> Recording:
         if missing:
             raise GrlError(f"{path}: cycle {k} has no value for {', '.join(missing)}")
     recording = Recording(path, meta, names, cycles)
+    recording.first = min(by_cycle) if by_cycle else 0
     recording.texts = metadata.get("grl.source", {})
     if cut is not None:
         recording.notes.append(

@@ -63,14 +63,14 @@ def replay_command(args: argparse.Namespace) -> int:
     outputs = [d.name for d in rt.definitions() if d.role == "output"]
     status = 0
     if args.diff:
-        recorded = recorded_outputs(args.recording, outputs, len(recording.cycles))
-        lines, same = compare(outputs, recorded, replayed)
+        recorded = recorded_outputs(args.recording, outputs, len(recording.cycles), recording.first)
+        lines, same = compare(outputs, recorded, replayed, recording.first)
         print("\n".join(lines))
         status = 0 if same else 1
         if args.plot:
             plot(args.plot, rt.dt, outputs, recorded, replayed)
     elif args.plot:
-        recorded = recorded_outputs(args.recording, outputs, len(recording.cycles))
+        recorded = recorded_outputs(args.recording, outputs, len(recording.cycles), recording.first)
         plot(args.plot, rt.dt, outputs, recorded, replayed)
     answer_questions(args, rt.history, sys.stdout)
     if not (args.diff or args.plot or args.at is not None):
@@ -107,6 +107,13 @@ def run_again(recording: Recording, program: str, any_program: bool):  # -> (Run
     rt = Runtime(dt=dt)
     rt.load(program)
     recording.check(rt, program, any_program)  # another program: a warning, not a refusal
+    if recording.first:  # a session recorded from a later cycle: its numbers, its times
+        rt.cycle = recording.first
+        recording.notes.append(
+            f"note: {recording.path} starts at cycle {recording.first}: replayed from the "
+            "program's first state, not the session's at that cycle (its outputs may differ "
+            "for that reason)"
+        )
     cycles = len(recording.cycles)
     rt.keep_history(max(cycles, 1) * dt + dt)
     outputs = [d.name for d in rt.definitions() if d.role == "output"]
@@ -119,8 +126,11 @@ def run_again(recording: Recording, program: str, any_program: bool):  # -> (Run
     return rt, replayed
 
 
-def recorded_outputs(path: str, names: list[str], cycles: int) -> dict[str, list[object]]:
-    """Each output's recorded JSON value per cycle (None where the recording has none)."""
+def recorded_outputs(
+    path: str, names: list[str], cycles: int, first: int = 0
+) -> dict[str, list[object]]:
+    """Each output's recorded JSON value per cycle from `first` (None where the recording
+    has none)."""
     from mcap.records import Channel, Message
 
     topics: dict[int, str] = {}
@@ -133,13 +143,16 @@ def recorded_outputs(path: str, names: list[str], cycles: int) -> dict[str, list
         elif isinstance(record, Message) and record.channel_id in topics:
             body = json.loads(record.data)
             cycle = body.get("cycle")
-            if isinstance(cycle, int) and 0 <= cycle < cycles:
-                out[topics[record.channel_id]][cycle] = body.get("value")
+            if isinstance(cycle, int) and 0 <= cycle - first < cycles:
+                out[topics[record.channel_id]][cycle - first] = body.get("value")
     return out
 
 
 def compare(
-    names: list[str], recorded: dict[str, list[object]], replayed: dict[str, list[object]]
+    names: list[str],
+    recorded: dict[str, list[object]],
+    replayed: dict[str, list[object]],
+    start: int = 0,
 ) -> tuple[list[str], bool]:
     """The --diff report, and whether every output is the same in every cycle."""
     first: int | None = None
@@ -155,7 +168,7 @@ def compare(
                 first = k if first is None else min(first, k)
     if first is None:
         return [f"identical: {cycles} cycles, every output ({', '.join(names)})"], True
-    lines = [f"the outputs first differ at cycle {first}"]
+    lines = [f"the outputs first differ at cycle {first + start}"]
     for name in names:
         if name in counts:
             lines.append(
@@ -195,7 +208,8 @@ def plot(
     series = {}
     for name in names:
         was, now = _numbers(name, recorded[name]), _numbers(name, replayed[name])
-        series.update({label: (was[label], now.get(label, [])) for label in was})
+        gaps: list[float | None] = [None] * len(replayed[name])  # a part it lacks
+        series.update({label: (was[label], now.get(label, gaps)) for label in was})
     times = [k * dt for k in range(len(next(iter(replayed.values()), [])))]
     fig = runs.two_runs(times, series, ("recorded", "replayed"))
     try:

@@ -76,7 +76,7 @@ class History:
         return "no cycle yet" if span is None else f"cycles {span[0]} to {span[1]}"
 
     def cycle_of(self, spec: int) -> int:
-        """An absolute cycle number, or -K: K cycles before the last (-0 is the last)."""
+        """An absolute cycle number (0 or more), or -K: K cycles before the last."""
         span = self.span()
         if span is None:
             raise GrlError("the history is empty: no cycle has run since it was kept")
@@ -196,11 +196,18 @@ def at(history: History, cycle: int, text: str) -> object:
     if isinstance(datum, Symbol):
         return history.value(c, datum.name)
     known = set(history.names(c)) | {"time", "dt", "cycle"}
-    names = sorted({s.name for s in _symbols(datum) if s.name in known})
+    symbols = {s.name for s in _symbols(datum)}
+    changing = sorted(n for n in symbols if n.startswith("define") or n.endswith("!"))
+    if changing:  # a question about the past changes nothing now
+        raise GrlError(
+            f"{text} would change the program ({changing[0]}): ask with an expression that "
+            "only reads"
+        )
+    with history.rt.lock:  # the values of that cycle; evaluating them needs no lock
+        names = sorted(n for n in symbols if n in known)
+        values = [_scheme(history.value(c, n)) for n in names]
     quote = sym("quote")
-    bindings = make_list(
-        make_list([sym(n), make_list([quote, _scheme(history.value(c, n))])]) for n in names
-    )
+    bindings = make_list(make_list([sym(n), make_list([quote, v])]) for n, v in zip(names, values))
     value = history.rt.interp.eval_datum(make_list([sym("let"), bindings, datum]))
     if isinstance(value, Signal):
         raise GrlError(

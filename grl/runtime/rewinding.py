@@ -66,7 +66,7 @@ class Rewinding:
             span = history.span()
             if span is None or target < span[0]:
                 raise GrlError(
-                    f"cannot rewind {cycles} cycles to cycle {target}: the history keeps "
+                    f"cannot rewind {_cycles(cycles)} to cycle {target}: the history keeps "
                     f"{history.describe_span()}"
                 )
             frame = history.frame(target)
@@ -86,3 +86,7 @@ class Rewinding:
                 self.time = prev.time
             history.drop_after(target)
         return target
+
+
+def _cycles(n: int) -> str:
+    return f"{n} cycle" if n == 1 else f"{n} cycles"

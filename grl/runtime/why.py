@@ -53,9 +53,11 @@ def why(history: History, name: str, cycle: int | None = None) -> list[str]:
     cell = rt.table.cells.get(name)
     definition = rt.definition(name)
     if cell is None or cell.definition is None or definition is None:
+        if name in ("time", "dt", "cycle"):
+            raise GrlError(f"{name} is a clock, not a definition: ,at C {name} gives its value")
         raise GrlError(f"no definition named {name}")
     lines: list[str] = []
-    if history.frame(c).step is not rt.step_function:
+    if history.frame(c).step.source != rt.step_function.source:  # another program then
         lines.append(f"(cycle {c} ran an older program: the definitions shown are today's)")
     if definition.role in ("plan", "action"):
         return lines + _callee(history, cell, definition.role, c)
@@ -136,7 +138,12 @@ def _arbitration(
 ) -> list[str]:
     op, args = origin
     behaviors = [b for b in args if isinstance(b, Cell)]
-    names = " ".join(b.name for b in behaviors)
+    names = " ".join(b.name if isinstance(b, Cell) else _short(b, 1) for b in args)
+    if len(behaviors) != len(args):  # an argument's activation is in no named signal
+        return [
+            f"{pad}({op} {names}): cannot tell who won: a behavior without a name is not "
+            "kept (define it with a name to see its activation)"
+        ]
     parts: list[tuple[Cell, bool, object, object]] = []
     for b in behaviors:
         v = history.value(c, b.name)
@@ -166,16 +173,18 @@ def _arbitration(
 def _callee(history: History, cell: Cell, kind: str, c: int) -> list[str]:
     name = cell.name
     trigger, _ = callee_registers(history.rt.table, name, None)
-    running = history.state(c, trigger) is not False
-    where = history.plan_state(c, name) if kind == "plan" else None
+    now = _where(history, c, trigger, name, kind)
+    if now is None:
+        raise GrlError(
+            f"{name} was not in the program that ran cycle {c} (it was defined or redefined since)"
+        )
+    running, where = now
     since = c
     first = history.frames[0].cycle
-    while since > first:  # back to where it came to be as it is
-        before = since - 1
-        was = history.state(before, trigger) is not False
-        if was != running or (where is not None and history.plan_state(before, name) != where):
+    while since > first:  # back to where it came to be as it is (or was defined)
+        if _where(history, since - 1, trigger, name, kind) != now:
             break
-        since = before
+        since -= 1
     if not running:
         return [f"{name}: {kind}, not running after cycle {c} (since cycle {since})"]
     lines = [f"{name}: {kind}, running after cycle {c} (since cycle {since})"]
@@ -184,6 +193,18 @@ def _callee(history: History, cell: Cell, kind: str, c: int) -> list[str]:
     if since == first:
         lines.append(f"  (the history begins at cycle {first})")
     return lines
+
+
+def _where(
+    history: History, c: int, trigger: object, name: str, kind: str
+) -> tuple[bool, str | None] | None:
+    """(running, where) of an action or plan after cycle c; None if the program that ran
+    it had no such element (defined or redefined since)."""
+    try:
+        running = history.state(c, trigger) is not False
+        return running, history.plan_state(c, name) if kind == "plan" else None
+    except (GrlError, KeyError):  # its registers are not that program's
+        return None
 
 
 WIDTH = 72  # characters of a value in the tree (a long vector is cut)
@@ -222,7 +243,7 @@ def arbitrations(table: object) -> list[Arbitration]:
         found = list(_origins(cell.definition, set()))
         for k, (op, args) in enumerate(found):
             names = [b.name for b in args if isinstance(b, Cell)]
-            if names:
+            if names and len(names) == len(args):  # who won, only if each has a name
                 out.append(Arbitration(name if k == 0 else f"{name}.{k + 1}", op, names))
     return out
 

@@ -90,7 +90,8 @@ def rewind(sim: Simulation, cycles: int) -> int:
     history = sim.rt.history.span()
     if history is not None and history[0] <= target < first:  # the robot came later
         raise GrlError(
-            f"cannot rewind {cycles} cycles to cycle {target}: the simulated robot is "
+            f"cannot rewind {cycles} cycle{'' if cycles == 1 else 's'} to cycle {target}: "
+            "the simulated robot is "
             f"kept from cycle {first} on"
         )
     target = sim.rt.rewind(cycles)  # or its refusal: out of the history, or redefined

@@ -180,3 +180,98 @@ def test_the_worked_session_of_docs_repl_md(tmp_path):
         assert "running at 20 Hz from cycle 87" in said(s, ",resume")
     finally:
         s.close()
+
+
+# --- what the review found (each failed before its fix) ---------------------------------
+
+
+def test_rewind_to_the_oldest_cycle_kept():
+    out: list[str] = []
+    s = Session(WANDER, "cluttered", write=out.append, run=False, history=0.25)  # 5 cycles
+    s.out = out
+    try:
+        said(s, ",trace front")
+        said(s, ",step 10")
+        assert said(s, ",rewind 5") == "rewound to cycle 5, paused: ,resume or ,step runs it again"
+        assert [round(t, 9) for t, _ in s.values] == [round(0.05 * c, 9) for c in range(5)]
+    finally:
+        s.close()
+
+
+def test_a_refused_rewind_leaves_a_running_loop_running(s):
+    said(s, ",step 3")
+    s.loop.resume()
+    try:
+        assert said(s, ",rewind 100000").startswith("error: cannot rewind 100000 cycles")
+        assert s.loop.running
+        assert (
+            said(s, ",rewind x") == "error: not a number of cycles: x (a whole number, 1 or more)"
+        )
+    finally:
+        s.loop.pause()
+
+
+def test_why_does_not_guess_the_winner_of_an_unnamed_behavior():
+    out: list[str] = []
+    s = Session(write=out.append, run=False)
+    s.out = out
+    try:
+        s.handle(
+            "(define-input bumper #t)\n"
+            "(define-signal wander (behavior #t (rt-vector 0.0 350.0)))\n"
+            "(define-output base (motor-vector (behavior-or (behavior bumper (rt-vector 0.0 -100.0)) wander)))"
+        )
+        said(s, ",step 2")
+        text = said(s, ",why base")
+        assert "cannot tell who won: a behavior without a name is not kept" in text
+        assert "wander won" not in text
+        assert s.rt.arbitrations() == []  # no channel that would name a wrong winner
+    finally:
+        s.close()
+
+
+PATROL = str(Path(__file__).resolve().parents[2] / "examples" / "patrol.grl")
+
+
+def test_why_of_an_action_across_its_redefinition():
+    out: list[str] = []
+    s = Session(PATROL, "arena", write=out.append, run=False)
+    s.out = out
+    try:
+        said(s, ",step 3")
+        s.handle(
+            "(define-action (go-to (x 0.0) (y 0.0))\n  (terminate-when #f)\n  (rt-vector 0.5 0.0))"
+        )
+        said(s, ",step 2")
+        assert said(s, ",why go-to").startswith("go-to: action, running after cycle 4")
+        assert said(s, ",why go-to 1") == (  # its state then was the old action's
+            "error: go-to was not in the program that ran cycle 1 (it was defined or "
+            "redefined since)"
+        )
+        s.handle("(define-action (idle-act) (rt-vector 0.0 0.0))")
+        said(s, ",step 2")
+        assert said(s, ",why idle-act 0").startswith(
+            "error: idle-act was not in the program that ran cycle 0"
+        )
+    finally:
+        s.close()
+
+
+def test_at_asks_and_changes_nothing(s):
+    said(s, ",step 3")
+    assert said(s, ",at -1 (define-signal zz 1)").startswith(
+        "error: (define-signal zz 1) would change the program"
+    )
+    assert "zz" not in s.rt.names() and "zz" not in said(s, ",signals zz")
+    assert said(s, ",whatif abc") == "error: not a number: abc"
+
+
+def test_a_reset_lets_the_old_runtime_go(s):
+    import gc
+    import weakref
+
+    said(s, ",break blocked?")
+    old = weakref.ref(s.rt)
+    said(s, ",reset")
+    gc.collect()
+    assert old() is None and s.after_cycle == []

@@ -118,3 +118,17 @@ def test_mistakes_are_told(grl_cli, recorded):
     assert "cycle 500 is not in the history (it keeps cycles 0 to 119)" in done.stderr
     done = grl_cli("replay", "nosuch.mcap", cwd=recorded)
     assert done.returncode == 1 and "nosuch.mcap" in done.stderr
+
+
+def test_a_session_recorded_from_a_later_cycle_keeps_its_cycle_numbers(grl_cli, tmp_path):
+    shutil.copy(WANDER, tmp_path / "wander.grl")
+    script = ",step 5\n,record mid.mcap\n,step 10\n,record stop\n"
+    done = grl_cli("repl", "wander.grl", "--sim", "cluttered", input=script, cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    done = grl_cli("replay", "mid.mcap", "--diff", cwd=tmp_path)
+    assert (
+        "note: mid.mcap starts at cycle 5: replayed from the program's first state" in done.stderr
+    )
+    assert done.stdout == "identical: 10 cycles, every output (base)\n"  # wander's first state
+    done = grl_cli("replay", "mid.mcap", "--at", "3", "--value", "front", cwd=tmp_path)
+    assert "cycle 3 is not in the history (it keeps cycles 5 to 14)" in done.stderr
