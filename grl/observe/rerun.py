@@ -84,8 +84,8 @@ def recorded_program(recording: Recording, folder: str) -> str:
     files = recording.source
     if not files:
         raise GrlError(
-            f"{recording.path} holds no program (recorded before recordings kept their "
-            "source): give one with --program P.grl"
+            f"{recording.path} holds no program (its host ran no program file, or it was "
+            "recorded before recordings kept their source): give one with --program P.grl"
         )
     paths = [os.path.abspath(p) for p, _ in files]
     root = os.path.commonpath([os.path.dirname(p) for p in paths])

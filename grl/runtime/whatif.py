@@ -20,6 +20,7 @@ from grl.errors import GrlError
 from grl.reader import write_string
 from grl.signals.signal import GroupValue
 
+from .cycles import cycle_error
 from .install import carried_state
 from .values import root_value
 
@@ -86,7 +87,10 @@ def whatif(history: History, seconds: float | None = None) -> WhatIf:
         f, old_values = history.values(c)
         recorded = dict(zip((n.label for n in f.step.network.inputs), f.inputs))
         inputs = [recorded.get(n.label, defaults[n.label]) for n in new.network.inputs]
-        new_values, state = new.fn(inputs, state, f.time, f.dt, c)
+        try:
+            new_values, state = new.fn(inputs, state, f.time, f.dt, c)
+        except Exception as e:  # the current program fails on what was recorded
+            raise GrlError(f"whatif: {cycle_error(new, e, c).sentence()}") from None
         result.times.append(f.time)
         differs = False
         for name in outputs:
