@@ -135,14 +135,17 @@ class Runtime(Rewinding):
         change = None
         try:
             value = body()
-            step, change, linker = new_step_function(
-                self._step, self._linker, self.table, self.clocks
-            )
-            with self.lock:
-                self._link(self.table.take_requests(), step, change)
-            if change is not None:
-                change.commit()
-            self._linker = linker
+            if self.table.changed():
+                step, change, linker = new_step_function(
+                    self._step, self._linker, self.table, self.clocks
+                )
+                with self.lock:
+                    self._link(self.table.take_requests(), step, change)
+                if change is not None:
+                    change.commit()
+                self._linker = linker
+            else:  # no signal defined: the same step function (a (start ...) written now)
+                self._request(self.table.take_requests())
         except SchemeExit as e:  # (exit N): nothing of the transaction is kept
             if change is not None:
                 change.rollback()
@@ -207,6 +210,13 @@ class Runtime(Rewinding):
         self._finite_roots = flat_roots(step, self.finite)
         for j, v in writes:
             self._state_vec[j] = v
+
+    def _request(self, requests: list[tuple[Any, ...]]) -> None:
+        """Top-level (start ...) / (stop ...) of a transaction that defined nothing."""
+        writes = [w for r in requests for w in request_writes(self._step, self.table, *r)]
+        with self.lock:
+            for j, v in writes:
+                self._state_vec[j] = v
 
     # --- actions and plans -------------------------------------------------------------
 

@@ -27,7 +27,14 @@ def made_incrementally(monkeypatch) -> list:
 
     def init_watched(self, *args, **kwargs):
         init(self, *args, **kwargs)
-        self.on_relink(lambda rt: made.append(_made(rt)))
+        seen = [self.generation]
+
+        def relinked(rt: Runtime) -> None:
+            if rt.generation != seen[0]:  # an eval that defined nothing makes none
+                seen[0] = rt.generation
+                made.append(_made(rt))
+
+        self.on_relink(relinked)
 
     monkeypatch.setattr(Runtime, "__init__", init_watched)
     return made

@@ -209,3 +209,20 @@ def test_why_of_a_plan_says_where_it_is_and_since_when():
     assert h.why("waiter", 10)[0] == (
         f"waiter: plan, not running after cycle 10 (since cycle {stopped})"
     )
+
+
+def test_an_input_that_defines_no_signal_keeps_the_step_function():
+    rt = counter()
+    run(rt, range(5))
+    step, generation = rt.step_function, rt.generation
+    assert rt.eval("(+ 1 2)") == 3
+    rt.eval("(define (helper x) (* x 2))")  # a Scheme procedure, not a signal
+    assert rt.step_function is step and rt.generation == generation
+    rt.eval("(stop count)")  # a request, written into the same program's state
+    assert rt.step_function is step and not rt.running("count")
+    rt.eval("(start (count))")
+    assert rt.step_function is step and rt.running("count")
+    run(rt, range(5, 8))
+    assert {f.step for f in list(rt.history.frames)} == {step}  # one program in the history
+    rt.eval("(define-signal y (* 2 x r))")
+    assert rt.step_function is not step and rt.generation == generation + 1
