@@ -113,6 +113,12 @@ def root_value(r: Any, values: tuple[Any, ...]) -> object:  # r as in flat_roots
     return v.copy() if isinstance(v, np.ndarray) else v
 
 
+def _widens(given: np.dtype[Any], wanted: np.dtype[Any]) -> bool:
+    """A float array of `given` dtype becomes one of `wanted` with nothing lost, as the
+    general path's np.result_type makes it (float16 or float32 into float64)."""
+    return given.kind == "f" and wanted.kind == "f" and given.itemsize < wanted.itemsize
+
+
 def _as_run_time(name: str, value: Any, want_type: str, want_shape: tuple[Any, ...]) -> Any:
     """A host's value as the runtime holds it: a list or tuple a numpy vector (not of
     booleans and numbers mixed), an array the program's own copy (a 0-d one its
@@ -145,14 +151,26 @@ def check_input(name: str, value: Any, default: Any) -> object:
         return value
     if kind is bool and type(default) is bool:
         return value
+    if kind is np.ndarray and type(default) is np.ndarray and value.shape == default.shape:
+        own = None  # the host may reuse its array: the program keeps its own copy
+        if value.dtype == default.dtype:  # a sensor's vector, the common case
+            own = value.copy()
+        elif _widens(value.dtype, default.dtype):  # float32 readings into a float64 input
+            own = value.astype(default.dtype)  # what the general path makes of it too
+        if own is not None:
+            if own.dtype.kind == "f" and _holds_nan(own):
+                raise _nan_error(name, own)
+            return own
     if (
-        kind is np.ndarray
+        (kind is list or kind is tuple)
         and type(default) is np.ndarray
-        and value.dtype == default.dtype
-        and value.shape == default.shape
-    ):  # a sensor's vector, the common case: its own copy, checked for NaN
-        value = value.copy()  # the host may reuse its array: the program keeps its own
-        if value.dtype.kind == "f" and _holds_nan(value):
+        and default.dtype == np.float64
+        and len(value) == len(default)
+        and default.ndim == 1
+        and all(type(e) is float for e in value)
+    ):  # a host's list of readings (Python floats): as np.asarray would make it
+        value = np.array(value, dtype=np.float64)
+        if _holds_nan(value):
             raise _nan_error(name, value)
         return value
     want_type, want_shape = value_type(default)
