@@ -130,6 +130,19 @@ def repl(tmp_path):
 
 
 @pytest.fixture
+def session():
+    """An interactive session (grl.interactive) without a terminal or a running loop, as
+    the REPL and the kernel run it; what it writes is kept in `session.out`."""
+    from grl.interactive import Session
+
+    out: list[str] = []
+    s = Session(write=out.append, run=False)
+    s.out = out
+    yield s
+    s.close()
+
+
+@pytest.fixture
 def grl_cli():
     """`grl_cli(*args, cwd=None, input="")`: `grl ARGS` run in this process by
     `grl.cli.main(argv)` (run_grl_in_process); returns a CLIResult (`.returncode`,

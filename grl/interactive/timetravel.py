@@ -213,13 +213,8 @@ def _picture(result: WhatIf) -> dict[str, str] | None:
     """Both runs' outputs over time (None without matplotlib or a number to draw)."""
     from grl.sim import runs
 
-    series = {}
-    for name in result.outputs:
-        old, new = runs.numbers(name, result.old[name]), runs.numbers(name, result.new[name])
-        gaps: list[float | None] = [None] * len(result.times)  # a part the new output lacks
-        series.update({label: (old[label], new.get(label, gaps)) for label in old})
     try:
-        fig = runs.two_runs(result.times, series)
+        fig = runs.two_runs(result.times, runs.series(result.outputs, result.old, result.new))
     except GrlError:
         return None
     out = io.BytesIO()

@@ -205,33 +205,10 @@ def plot(
 ) -> None:
     from grl.sim import runs
 
-    series = {}
-    for name in names:
-        was, now = _numbers(name, recorded[name]), _numbers(name, replayed[name])
-        gaps: list[float | None] = [None] * len(replayed[name])  # a part it lacks
-        series.update({label: (was[label], now.get(label, gaps)) for label in was})
     times = [k * dt for k in range(len(next(iter(replayed.values()), [])))]
-    fig = runs.two_runs(times, series, ("recorded", "replayed"))
+    fig = runs.two_runs(times, runs.series(names, recorded, replayed), ("recorded", "replayed"))
     try:
         fig.savefig(path, dpi=80)
     except OSError as e:
         raise GrlError(f"cannot write {path}: {e.strerror}") from None
     print(f"wrote {path}")
-
-
-def _numbers(name: str, values: list[object]) -> dict[str, list[float | None]]:
-    """A JSON output's numbers over time, by label (a group's fields)."""
-    first = next((v for v in values if v is not None), None)
-    if isinstance(first, dict):
-        return {
-            f"{name} {f}": [_number(v.get(f)) if isinstance(v, dict) else None for v in values]
-            for f, x in first.items()
-            if _number(x) is not None
-        }
-    if _number(first) is not None:
-        return {name: [_number(v) for v in values]}
-    return {}
-
-
-def _number(v: object) -> float | None:
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None

@@ -9,20 +9,45 @@ from collections.abc import Sequence
 
 from grl import GrlError, GroupValue
 
+Series = dict[str, tuple[list[float | None], list[float | None]]]
+
+
+def series(
+    names: Sequence[str], first: dict[str, list[object]], second: dict[str, list[object]]
+) -> Series:
+    """Both runs' numbers of each output, by label; a part only the first run's output
+    has is a gap in the second's line."""
+    out: Series = {}
+    for name in names:
+        was, now = numbers(name, first[name]), numbers(name, second[name])
+        gaps: list[float | None] = [None] * len(second[name])
+        out.update({label: (was[label], now.get(label, gaps)) for label in was})
+    return out
+
 
 def numbers(name: str, values: Sequence[object]) -> dict[str, list[float | None]]:
     """Each numeric part of an output over time, by label (`base rotation`): a group's
-    number fields, or the output itself if it is a number."""
-    first = values[0] if values else None
-    if isinstance(first, GroupValue):
+    number fields (a GroupValue, or a recording's JSON object), or the output itself if
+    it is a number; None where a cycle has no such number."""
+    first = next((v for v in values if v is not None), None)
+    fields = _fields(first)
+    if fields is not None:
+        parts = [_fields(v) for v in values]
         return {
-            f"{name} {f}": [_number(v[f]) if isinstance(v, GroupValue) else None for v in values]
-            for f in first.fields
-            if _number(first[f]) is not None
+            f"{name} {f}": [_number(p.get(f)) if p is not None else None for p in parts]
+            for f, x in fields.items()
+            if _number(x) is not None
         }
     if _number(first) is not None:
         return {name: [_number(v) for v in values]}
     return {}
+
+
+def _fields(v: object) -> dict[str, object] | None:
+    """A group's fields by name, as a value or as a recording's JSON holds it."""
+    if isinstance(v, GroupValue):
+        return dict(zip(v.fields, v.values))
+    return v if isinstance(v, dict) else None
 
 
 def _gaps(values: list[float | None]) -> list[float]:
@@ -36,7 +61,7 @@ def _number(v: object) -> float | None:
 
 def two_runs(
     times: Sequence[float],
-    series: dict[str, tuple[list[float | None], list[float | None]]],
+    lines: Series,
     names: tuple[str, str] = ("what happened", "what if"),
 ):  # -> matplotlib.figure.Figure
     """The figure: one row per label, both runs' lines over `times`."""
@@ -44,11 +69,11 @@ def two_runs(
         from matplotlib.figure import Figure
     except ImportError:
         raise GrlError("a picture needs matplotlib: pip install 'grl[plot]'") from None
-    if not series:
+    if not lines:
         raise GrlError("no output holds a number to draw")
-    fig = Figure(figsize=(7, 1.2 + 1.6 * len(series)), layout="constrained")
-    for i, (label, (first, second)) in enumerate(series.items()):
-        ax = fig.add_subplot(len(series), 1, i + 1)
+    fig = Figure(figsize=(7, 1.2 + 1.6 * len(lines)), layout="constrained")
+    for i, (label, (first, second)) in enumerate(lines.items()):
+        ax = fig.add_subplot(len(lines), 1, i + 1)
         ax.plot(times, _gaps(first), label=names[0])
         ax.plot(times, _gaps(second), label=names[1], linestyle="--")
         ax.set_ylabel(label)

@@ -13,15 +13,6 @@ from grl.interactive import COMMANDS, Command, Session, add, remove
 from grl.kernel.frontend import CellFrontend, cell_session
 
 
-@pytest.fixture
-def session():
-    out: list[str] = []
-    s = Session(write=out.append, run=False)
-    s.out = out
-    yield s
-    s.close()
-
-
 def said(s: Session, text: str) -> str:
     del s.out[:]
     s.handle(text)
