@@ -8,8 +8,13 @@ every 50th a `previous`), loads it with Runtime.eval and times, in this process:
   redefine   rt.eval of one define-signal (same type, a new constant) then rt.step();
   full       the same with the incremental path refused (a full relink), the baseline;
   new signal a define-signal of a new name then rt.step(), the same two ways;
+  new input  the redefinition reading an input that no signal read before (the program
+             with unread inputs declared first: each redefinition reads another), the
+             same two ways, in a Runtime of its own;
   cycle      the step function called directly, against the same program generated
              as one function (no chunks), interleaved: the cost of the chunks.
+
+`python bench/redefine.py inputs` runs only the new-input case, at both sizes.
 
 Then two programs with actions and plans (`python bench/redefine.py elements` runs
 only these): the 1,000 signals with 100 plans that count, sleep and test one signal
@@ -86,6 +91,36 @@ def time_new(rt: Runtime, n: int, repeat: int) -> str:
     return f"new signal + cycle {median_ms(added):.2f} ms (full {median_ms(added_full):.1f} ms)"
 
 
+def time_new_input(n: int, repeat: int) -> str:
+    """One signal redefined to read an input no signal read before, then one cycle,
+    incremental and full, interleaved; in a Runtime of its own (program(n) with unread
+    inputs u0, u1, ... declared first)."""
+    unread = "".join(f"(define-input u{k} {k + 0.25!r})\n" for k in range(2 * repeat))
+    rt = Runtime()
+    rt.eval(unread + program(n), f"<{n} signals, unread inputs>")
+    rt.step()
+    mid = n // 2
+    inc, full = [], []
+    taken = 0
+    for i in range(repeat):
+        for times, incremental in ((inc, True), (full, False)):
+            if not incremental:
+                rt._linker = None
+            before = rt._linker
+            k = 2 * i + (not incremental)  # u{k}: read by no signal until now
+            gc.collect()
+            t = time.perf_counter()
+            rt.eval(f"(define-signal x{mid} (+ x{mid - 1} u{k}))")
+            rt.step()
+            times.append(time.perf_counter() - t)
+            taken += incremental and rt.step_function.incremental and rt._linker is before
+            assert rt.value(f"x{mid}") == rt.value(f"x{mid - 1}") + k + 0.25
+    return (
+        f"new input read + cycle {median_ms(inc):.2f} ms ({taken}/{repeat} incremental; "
+        f"full {median_ms(full):.1f} ms)"
+    )
+
+
 def run(n: int, repeat: int) -> None:
     text = program(n)
     loads = []
@@ -114,7 +149,8 @@ def run(n: int, repeat: int) -> None:
         print(
             f"{n:6} signals: load {median_ms(loads):7.1f} ms; redefine + cycle "
             f"{median_ms(redefine):6.2f} ms (no incremental path: the same as full "
-            f"{median_ms(full):7.1f} ms); {time_new(rt, n, repeat)}; cycle {cycle:7.1f} us"
+            f"{median_ms(full):7.1f} ms); {time_new(rt, n, repeat)}; "
+            f"{time_new_input(n, repeat)}; cycle {cycle:7.1f} us"
         )
         return
     from grl.compiler.generate import generate
@@ -154,6 +190,7 @@ def run(n: int, repeat: int) -> None:
         ca.append(per_cycle_us(chunked.fn, inp, st))
         cb.append(per_cycle_us(one.step_function.fn, inp, st))
     new = time_new(rt, n, repeat)  # (after the cycles: they compare the same program)
+    new += "; " + time_new_input(n, repeat)
     print(
         f"{n:6} signals, {chunks} chunks: load {median_ms(loads):7.1f} ms; "
         f"redefine + cycle {median_ms(redefine):6.2f} ms (full relink "
@@ -257,6 +294,10 @@ def main() -> None:
     import sys
 
     print(f"load average {os.getloadavg()[0]:.1f}")
+    if sys.argv[1:] == ["inputs"]:
+        for n, repeat in ((1000, 9), (10000, 7)):
+            print(f"{n:6} signals: {time_new_input(n, repeat)}")
+        return
     if sys.argv[1:] != ["elements"]:
         run(1000, 9)
         run(10000, 7)
