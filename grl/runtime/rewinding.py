@@ -33,7 +33,7 @@ class Rewinding:
     _inputs: dict[str, object]
     _values: tuple[Any, ...] | None
     _values_roots: dict[str, object]
-    _clock: dict[str, float | int]
+    _clock: tuple[float, float, int] | None
     _time_base: tuple[float, int]
 
     def _sim_time_at(self, cycle: int) -> float:
@@ -78,11 +78,11 @@ class Rewinding:
             self.cycle = target
             if self._sim_time_at(target) != frame.time:  # the next cycle runs at its time
                 self._time_base = (frame.time, target)
-            self._values, self._clock, self.time = None, {}, frame.time - frame.dt
+            self._values, self._clock, self.time = None, None, frame.time - frame.dt
             if target > span[0]:  # what the cycle before computed, as value() shows it
                 prev, self._values = history.values(target - 1)
                 self._values_roots = prev.step.roots
-                self._clock = {"time": prev.time, "dt": prev.dt, "cycle": prev.cycle}
+                self._clock = (prev.time, prev.dt, prev.cycle)
                 self.time = prev.time
             history.drop_after(target)
         return target

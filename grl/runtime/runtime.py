@@ -20,6 +20,8 @@ import threading
 from collections.abc import Callable, Iterable
 from typing import Any
 
+import numpy as np
+
 from grl.compiler.change import Change
 from grl.compiler.generate import StepFunction, generate
 from grl.compiler.incremental import Linker
@@ -80,7 +82,7 @@ class Runtime(Rewinding):
         self._state_vec: list[Any] = []  # the committed state, a value per slot
         self._values: tuple[Any, ...] | None = None
         self._values_roots: dict[str, object] = {}
-        self._clock: dict[str, float | int] = {}
+        self._clock: tuple[float, float, int] | None = None  # the last cycle's, as CLOCKS
         self._outputs: dict[str, list[Callable[[object], object]]] = {}
         self._definitions: list[Definition] = []
         self._definition_at: dict[str, int] = {}
@@ -194,6 +196,9 @@ class Runtime(Rewinding):
         )
         self._inputs = carried_inputs(step, self._inputs)
         self._input_nodes = step.network.inputs
+        self._input_at: dict[str, int] = {}  # set_input's: an input's place in _input_vec
+        for i, node in enumerate(self._input_nodes):
+            self._input_at.setdefault(node.label, i)
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
         if old is not None:  # its source is no longer anybody's to show
             linecache.cache.pop(old.filename, None)
@@ -286,20 +291,19 @@ class Runtime(Rewinding):
 
     def set_input(self, name: str, value: object) -> None:
         """Supply an input's value for the next cycles (checked against its default)."""
-        for i, node in enumerate(self._input_nodes):
-            if node.label == name:
-                v = check_input(name, value, node.value)
-                self._inputs[name] = v
-                self._input_vec[i] = v
-                return
-        raise InputError(f"{name} is not an input of this program")
+        i = self._input_at.get(name)
+        if i is None:
+            raise InputError(f"{name} is not an input of this program")
+        v = check_input(name, value, self._input_nodes[i].value)
+        self._inputs[name] = v
+        self._input_vec[i] = v
 
     def on_input(self, name: str, source: Callable[[], object]) -> None:
         """Call `source()` before every cycle for the input's value (a sensor driver).
 
         Its value is checked like `set_input`'s; if it raises or is refused, the cycle
         does not run."""
-        if not any(n.label == name for n in self._input_nodes):
+        if name not in self._input_at:
             raise InputError(f"{name} is not an input of this program")
         self._sources[name] = source
 
@@ -334,11 +338,17 @@ class Runtime(Rewinding):
     def value(self, name: str) -> object:
         """The value the named signal had in the last cycle (`time`, `dt` and
         `cycle` too, unless the program defines signals of those names)."""
+        values = self._values
+        r = self._values_roots.get(name)
+        if type(r) is int and values is not None and name in self._step.roots:
+            v = values[r]  # the common case, read every cycle: a number, a boolean
+            if not isinstance(v, np.ndarray):  # (a vector: the host's own copy, below)
+                return v
         if name not in self._step.roots:
             if name in CLOCKS:
-                if self._values is None:
+                if self._values is None or self._clock is None:
                     raise GrlError("no cycle has run yet")
-                return self._clock[name]
+                return self._clock[CLOCKS.index(name)]
             raise GrlError(
                 f"no signal named {name}" + did_you_mean(name, [*self._step.roots, *CLOCKS])
             )
@@ -402,30 +412,42 @@ class Runtime(Rewinding):
         With `dt`, each of these cycles lasts `dt` seconds instead of the Runtime's own
         step (a host with a measured period): `time` goes on from the end of the last
         cycle, and later plain steps go on from there at the Runtime's `dt`."""
-        n = count("step", n)
+        # A host calls step() once a cycle: what it costs beside the network is the fixed
+        # cost of every tick (issue 28), hence the cheap checks first and the lock taken
+        # with acquire/release (cheaper than `with`). The cycle itself reads
+        # `_one_cycle` each time: a callback may switch to real time in between.
+        if type(n) is not int or n < 0:
+            n = count("step", n)
         if dt is not None:
             dt = positive("step: dt", dt)
+        lock = self.lock
+        if n == 1 and dt is None:  # the common call, without a loop
+            lock.acquire()
+            try:
+                self._one_cycle(self._sim_time_at(self.cycle), self.dt)
+            finally:
+                lock.release()
+            return
         for _ in range(n):
-            with self.lock:
+            lock.acquire()
+            try:
+                t = self._sim_time_at(self.cycle)
                 if dt is None:
-                    self._one_cycle(self._sim_time(), self.dt)
-                    continue
-                t = self._sim_time()
-                self._one_cycle(t, dt)
-                self._time_base = (t + dt, self.cycle)  # the next cycle starts here
+                    self._one_cycle(t, self.dt)
+                else:
+                    self._one_cycle(t, dt)
+                    self._time_base = (t + dt, self.cycle)  # the next cycle starts here
+            finally:
+                lock.release()
 
     def _sim_time(self) -> float:
         return self._sim_time_at(self.cycle)
 
     def _run_cycle(self, t: float, dt: float) -> None:
-        for name, source in self._sources.items():
-            try:
-                value = source()
-            except Exception as e:  # a failing driver is reported, not fatal
-                raise InputError(
-                    f"the source of input {name} failed: {type(e).__name__}: {e}"
-                ) from None
-            self.set_input(name, value)
+        # What a host has not asked for costs a truth test: no input sources, history,
+        # motor commands, traces or output callbacks, no loop over them.
+        if self._sources:
+            self._read_sources()
         step = self._step
         history = self.history
         if history is not None:  # what the cycle starts from, before the step can change it
@@ -446,12 +468,8 @@ class Runtime(Rewinding):
             raise err from None
         except SchemeExit as e:  # a lifted Scheme procedure called (exit)
             raise ProgramExit(e.code, e.emergency) from None
-        for name, i in self._finite_roots:  # a motor command must be finite (SPEC §10.1)
-            v = values[i]
-            if not finite(v):
-                fault = motor_fault(step, name, values, self.cycle)
-                log_raised(fault)
-                raise fault
+        if self._finite_roots:
+            self._check_finite(step, values)
         # commit: the whole cycle at once, before the host sees it (a callback that
         # raises cannot leave the state committed but the cycle counted as not run)
         if log.isEnabledFor(logging.DEBUG):
@@ -459,13 +477,36 @@ class Runtime(Rewinding):
         self._state_vec = nxt
         self._values = values
         self._values_roots = step.roots
-        self._clock = {"time": t, "dt": dt, "cycle": self.cycle}
+        self._clock = (t, dt, self.cycle)  # value("time"), value("dt"), value("cycle")
         self.time = t
         self.cycle += 1
         if history is not None:
             history.keep(frame)
-        for trace in self._traces:
-            trace.record(self)
+        if self._traces:
+            for trace in self._traces:
+                trace.record(self)
+        if self._outputs:
+            self._call_outputs()
+
+    def _read_sources(self) -> None:
+        for name, source in self._sources.items():
+            try:
+                value = source()
+            except Exception as e:  # a failing driver is reported, not fatal
+                raise InputError(
+                    f"the source of input {name} failed: {type(e).__name__}: {e}"
+                ) from None
+            self.set_input(name, value)
+
+    def _check_finite(self, step: StepFunction, values: tuple[Any, ...]) -> None:
+        for name, i in self._finite_roots:  # a motor command must be finite (SPEC §10.1)
+            v = values[i]
+            if not finite(v):
+                fault = motor_fault(step, name, values, self.cycle)
+                log_raised(fault)
+                raise fault
+
+    def _call_outputs(self) -> None:
         failed: tuple[str, Callable[[object], object], Exception] | None = None
         for name, callbacks in self._outputs.items():
             v = self.value(name)
