@@ -143,14 +143,26 @@ def _as_run_time(name: str, value: Any, want_type: str, want_shape: tuple[Any, .
     return value
 
 
+_FLOAT_SCALARS = (np.float64, np.float32, np.float16)
+
+
 def check_input(name: str, value: Any, default: Any) -> object:
     kind = type(value)
     if kind is float and type(default) in (float, int):
         if value != value:  # the common case first: a reading for a number
             raise InputError(f"input {name}: NaN is not a reading (±inf is)")
         return value
+    if kind in _FLOAT_SCALARS and type(default) in (float, int):
+        # a numpy scalar, as a host reads it out of an array (a pose from a state
+        # vector): the Python float the general path's .item() makes of it
+        value = float(value)
+        if value != value:
+            raise InputError(f"input {name}: NaN is not a reading (±inf is)")
+        return value
     if kind is bool and type(default) is bool:
         return value
+    if kind is np.bool_ and type(default) is bool:
+        return bool(value)
     if kind is np.ndarray and type(default) is np.ndarray and value.shape == default.shape:
         own = None  # the host may reuse its array: the program keeps its own copy
         if value.dtype == default.dtype:  # a sensor's vector, the common case
