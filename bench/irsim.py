@@ -1,0 +1,209 @@
+"""A third-party simulator driving grl through the public API (issue 28, "A host's
+inputs"): IR-SIM (`pip install ir-sim`) steps a differential robot with a 2D lidar in a
+walled room; each cycle the host makes 16 sonar-like sectors of the scan (the nearest
+return in each), hands them and the robot's pose to a grl wall follower with
+`set_input`, runs one `step` and reads the command, which drives IR-SIM's next step.
+
+    python bench/irsim.py [--cycles N] [--rounds R] [--floats]
+
+Timed per cycle, interleaved in the one process: IR-SIM's own `env.step`, the host's
+glue (the sectors from the scan, the pose from the state: not grl's), and grl's part
+(`set_input` of the sectors and the three pose numbers, `rt.step()`, reading `base`),
+that part also split into its pieces. Medians over each round's cycles; a round starts
+a new world and a new Runtime. The pose is given as the host has it, numpy float64
+scalars read out of IR-SIM's state array (`--floats`: every other cycle converted to
+Python floats first, timed apart). Without ir-sim installed it says so and
+exits 0.
+
+Target (issue 28): grl's part under 2% of IR-SIM's step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import math
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from grl import Runtime
+
+# this file is irsim.py too: IR-SIM's package must not be found as this script's folder
+_HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:] = [d for d in sys.path if os.path.abspath(d or ".") != _HERE]
+
+SECTORS = 16
+BEAMS = 160  # IR-SIM's lidar2d, over the whole circle
+WORLD = f"""\
+world: {{height: 10, width: 10, step_time: 0.1, sample_time: 0.1, collision_mode: stop}}
+robot:
+  - kinematics: {{name: diff}}
+    shape: {{name: circle, radius: 0.2}}
+    state: [2.0, 1.0, 0.0]
+    vel_max: [1.0, 1.5]
+    sensors:
+      - {{name: lidar2d, range_min: 0, range_max: 5, angle_range: {2 * math.pi!r},
+          number: {BEAMS}}}
+obstacle:
+  - {{shape: {{name: rectangle, length: 10, width: 0.2}}, state: [5.0, 0.1, 0.0]}}
+  - {{shape: {{name: rectangle, length: 10, width: 0.2}}, state: [5.0, 9.9, 0.0]}}
+  - {{shape: {{name: rectangle, length: 0.2, width: 10}}, state: [0.1, 5.0, 0.0]}}
+  - {{shape: {{name: rectangle, length: 0.2, width: 10}}, state: [9.9, 5.0, 0.0]}}
+  - {{shape: {{name: rectangle, length: 2.0, width: 2.0}}, state: [5.0, 5.0, 0.0]}}
+"""
+
+# examples/wall-follow.grl's logic in IR-SIM's units (m, m/s, rad/s), with the pose read:
+# slower on the room's east side, heading east
+PROGRAM = """\
+(define-input sonar (make-vector 16 5.0))   ; m, sector 0 straight ahead, counterclockwise
+(define-input pose-x 0.0)
+(define-input pose-y 0.0)
+(define-input heading 0.0)
+
+(define-signal right (vector-min (vector-region sonar 11 3)))          ; sectors 11-13
+(define-signal front (vector-min (vector-region-circular sonar 15 3)))  ; 15, 0, 1
+(define-signal distance 0.5)
+(define-signal gain 3.0)
+(define (steer-toward range) (clamp (* (- gain) (- range distance)) -0.8 0.8))
+(define-signal east (and (> pose-x 7.0) (< (abs heading) 0.8) (> pose-y 0.0)))
+(define-signal cruise (if east 0.25 0.4))
+
+(define-signal follow (behavior #t (rt-vector (steer-toward right) cruise)))
+(define-signal corner (behavior (< front 0.8) (rt-vector 1.2 0.15)))
+(define-output base
+  (motor-vector (if (activation-level corner) corner follow)))
+"""
+
+
+def sectors_of(angle_min: float, increment: float) -> tuple[np.ndarray, np.ndarray]:
+    """The beam order that puts each sector's beams together, and where each sector
+    starts in it (for np.minimum.reduceat): sector k is centred on k * 2π/16."""
+    angles = angle_min + increment * np.arange(BEAMS)
+    width = 2 * math.pi / SECTORS
+    sector = np.round(angles / width).astype(int) % SECTORS
+    order = np.argsort(sector, kind="stable")
+    starts = np.searchsorted(sector[order], np.arange(SECTORS))
+    return order, starts
+
+
+def world(folder: str):
+    import irsim
+
+    path = os.path.join(folder, "irsim-world.yaml")
+    with open(path, "w") as f:
+        f.write(WORLD)
+    return irsim.make(path, headless=True, log_level="WARNING")
+
+
+def run(folder: str, cycles: int, floats: bool) -> dict[str, float]:
+    """One round: µs per cycle (medians) of IR-SIM's step, the host's glue, grl's part
+    and its pieces; and whether the robot collided."""
+    env = world(folder)
+    robot = env.robot_list[0]
+    scan = env.get_lidar_scan()
+    order, starts = sectors_of(scan["angle_min"], scan["angle_increment"])
+    rt = Runtime(dt=env.step_time)
+    rt.eval(PROGRAM, "<irsim wall follower>")
+    parts: dict[str, list[float]] = {
+        k: []
+        for k in (
+            "IR-SIM step",
+            "host glue",
+            "grl",
+            "set_input sonar",
+            "set_input pose",
+            "step",
+            "read base",
+            "grl, Python floats",
+        )
+    }
+    clock = time.perf_counter
+    command = [0.0, 0.0]
+    collided = 0
+    travelled = 0.0
+    for c in range(cycles):
+        t0 = clock()
+        env.step(command)
+        t1 = clock()
+        ranges = env.get_lidar_scan()["ranges"]
+        sonar = np.minimum.reduceat(ranges[order], starts)
+        state = robot.state
+        x, y, th = state[0, 0], state[1, 0], state[2, 0]  # numpy float64 scalars
+        as_floats = floats and c % 2 == 1  # every other cycle, with --floats
+        if as_floats:
+            x, y, th = float(x), float(y), float(th)
+        t2 = clock()
+        rt.set_input("sonar", sonar)
+        t3 = clock()
+        rt.set_input("pose-x", x)
+        rt.set_input("pose-y", y)
+        rt.set_input("heading", th)
+        t4 = clock()
+        rt.step()
+        t5 = clock()
+        base = rt.value("base")
+        command = [base["translation"], base["rotation"]]
+        t6 = clock()
+        parts["IR-SIM step"].append(t1 - t0)
+        parts["host glue"].append(t2 - t1)
+        collided += bool(robot.collision)
+        travelled += abs(command[0]) * env.step_time
+        if as_floats:
+            parts["grl, Python floats"].append(t6 - t2)
+            continue
+        for k, dt in zip(list(parts)[2:], (t6 - t2, t3 - t2, t4 - t3, t5 - t4, t6 - t5)):
+            parts[k].append(dt)
+    env.end(0)
+    out = {k: statistics.median(v) * 1e6 for k, v in parts.items() if v}
+    out["collided"] = collided
+    out["travelled"] = travelled
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--cycles", type=int, default=2000)
+    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--floats", action="store_true", help="also time the pose as Python floats")
+    args = p.parse_args()
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):  # its tries of GUI backends
+            import irsim
+    except ImportError:
+        print("ir-sim is not installed (pip install ir-sim): nothing measured")
+        return
+    print(f"load average {os.getloadavg()[0]:.1f}")
+    rounds = []
+    with tempfile.TemporaryDirectory() as folder:
+        for _ in range(args.rounds):
+            rounds.append(run(folder, args.cycles, args.floats))
+    print(
+        f"IR-SIM {irsim.__version__}, {BEAMS}-beam lidar in {SECTORS} sectors, "
+        f"{args.cycles} cycles a round, {args.rounds} rounds (medians per cycle, µs)"
+    )
+    for r in rounds:
+        share = r["grl"] / r["IR-SIM step"] * 100
+        pieces = ", ".join(
+            f"{k} {r[k]:.1f}" for k in ("set_input sonar", "set_input pose", "step", "read base")
+        )
+        floats = (
+            f"; from Python floats {r['grl, Python floats']:.1f} "
+            f"({r['grl, Python floats'] / r['IR-SIM step'] * 100:.2f}%)"
+            if "grl, Python floats" in r
+            else ""
+        )
+        print(
+            f"  IR-SIM step {r['IR-SIM step']:7.1f}  host glue {r['host glue']:5.1f}  "
+            f"grl {r['grl']:5.1f} = {share:.2f}% of IR-SIM's step ({pieces}){floats}; "
+            f"{r['travelled']:.0f} m driven, {r['collided']} cycles in collision"
+        )
+
+
+if __name__ == "__main__":
+    sys.exit(main())
