@@ -32,6 +32,12 @@ EVERY = None
 UNREAD = object()
 """The place of a register that nothing reads."""
 
+MAX_ARM_DEPTH = 50
+"""Arms nest at most this deep: an `if` inside an arm this deep is computed there as an
+expression, not an `if` statement of its own, so a long chain of choices (a
+`behavior-or` of a thousand behaviors) stays within Python's limit of 100 levels of
+indentation."""
+
 
 class Arm:
     """One arm of a signal `if` (its `branch`, 1 or 2, is the argument it computes)."""
@@ -119,7 +125,13 @@ def place(net: Network) -> tuple[dict[int, object], dict[int, tuple[Arm, Arm]]]:
         if kind != "op":
             continue
         args = n.args
-        if n.op == "if" and len(args) == 3 and not args[0].shape and not _element_part(here):
+        if (
+            n.op == "if"
+            and len(args) == 3
+            and not args[0].shape
+            and not _element_part(here)
+            and not (isinstance(here, Arm) and here.depth >= MAX_ARM_DEPTH)
+        ):
             assert here is EVERY or isinstance(here, Arm)  # not an element's part
             pair = arms[id(n)] = (Arm(n, 1, here), Arm(n, 2, here))
             read(args[0], here)

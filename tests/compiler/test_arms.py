@@ -471,3 +471,51 @@ def test_a_vector_reduce_a_plan_state_reads_calls_its_procedure_every_cycle():
     assert calls == [1.0, 1.0] * 3  # SPEC 3: called every cycle, whatever state p is in
     rt.step(3)
     assert rt.value("r") == 2.0
+
+
+def arbitration(n: int) -> str:
+    """A `behavior-or` of n behaviors, pair i active below 10 (i + 1): its motor chain is
+    n nested choices, each in an arm of the one before."""
+    lines = ["(define-input range 0.0)"]
+    lines += [
+        f"(define-signal pair{i} (behavior (< range {10.0 * (i + 1)}) {i}))" for i in range(n)
+    ]
+    lines.append("(define-signal fallback (behavior #t -1))")
+    pairs = " ".join(f"pair{i}" for i in range(n))
+    lines.append(f"(define-output command (motor-vector (behavior-or {pairs} fallback)))")
+    return "\n".join(lines)
+
+
+def test_a_chain_of_hundreds_of_choices_nests_arms_only_so_deep(monkeypatch):
+    # Python allows 100 levels of indentation: deeper than MAX_ARM_DEPTH, a choice is
+    # computed as an expression inside the deepest arm (this program failed to compile)
+    taken = made_incrementally(monkeypatch)
+
+    def run() -> tuple[list, str]:
+        rt = Runtime()
+        rt.eval(arbitration(300), "arbitrate.grl")
+        out = []
+        for redefine in (
+            None,
+            "(define-signal pair250 (behavior (< range 1.0) 250))",
+            "(define-signal next (+ command 1))",
+        ):
+            if redefine:
+                rt.eval(redefine)
+            for r in (5.0, 1005.0, 2505.0, 2995.0, 3005.0, 0.5):
+                rt.set_input("range", r)
+                rt.step()
+                out.append(rt.value("command"))
+        return out, rt.generated_source()
+
+    def depth(source: str) -> int:  # the step function's body is at depth 1
+        return max((len(x) - len(x.lstrip(" "))) // 4 for x in source.splitlines())
+
+    got, source = run()
+    assert got == [0, 100, 250, 299, -1, 0] + [0, 100, 251, 299, -1, 0] * 2
+    assert taken[-1] is True  # the last definition took the incremental path
+    assert depth(source) == parts.MAX_ARM_DEPTH + 1
+    with monkeypatch.context() as m:
+        m.setattr(relinking, "relink", refuse)
+        want, full = run()
+    assert got == want and depth(full) == parts.MAX_ARM_DEPTH + 1
