@@ -1,0 +1,1 @@
+"""Code generation targets beside the Python step function: C (`grl.backends.c`)."""
