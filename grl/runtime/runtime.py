@@ -619,6 +619,13 @@ class Runtime(Rewinding):
         return network_dot(self._step.network, name)
 
     @property
+    def committed_state(self) -> tuple[Any, ...]:
+        """The committed state, one value per slot of `step_function.slots`: what the
+        next cycle starts from, with the (start ...) of the program's top level in it
+        (the C back end's initial state)."""
+        return tuple(self._state_vec)
+
+    @property
     def step_function(self) -> StepFunction:
         return self._step
 
