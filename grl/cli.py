@@ -240,6 +240,7 @@ COMMANDS = (
     "foxglove-layout",
     "examples",
     "check",
+    "compile",
     "bridge",
     "robot",
     "kernel",
@@ -251,6 +252,7 @@ COMMANDS = (
 def parser() -> argparse.ArgumentParser:
     """The `grl` command line: the program commands here, and each host's own, added by
     its command-line module (their heavy imports wait until a command runs)."""
+    from grl.backends.cli import add_commands as add_compile  # compile
     from grl.bridge.cli import add_commands as add_bridge  # bridge, robot
     from grl.kernel.install import add_commands as add_kernel  # kernel
     from grl.observe.options import add_commands as add_observe  # foxglove-layout, replay
@@ -261,7 +263,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--debug", action="store_true", help="show Python tracebacks")
     p.add_argument("--version", action="version", version=f"grl {_version()}")
     sub = p.add_subparsers(dest="command", required=True)
-    for add in (_add_commands, _add_repl, add_sim, add_observe, add_bridge, add_kernel, add_test):
+    hosts = (add_sim, add_observe, add_bridge, add_kernel, add_test, add_compile)
+    for add in (_add_commands, _add_repl, *hosts):
         add(sub)
     _in_order(sub, COMMANDS)
     return p

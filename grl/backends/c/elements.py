@@ -162,6 +162,15 @@ class Translator:
                 return (f"!{truth}" if isinstance(op, ast.Is) else truth), CType("bool")
             right, rt = self.expr(right_e)
             return f"({left} {_COMPARE[type(op)]} {right})", CType("bool")
+        if isinstance(e, ast.BoolOp):  # on tests (booleans) only
+            parts = [self.expr(v) for v in e.values]
+            if any(t.kind != "bool" for _, t in parts):
+                raise ValueError("and/or of a value that is not a test")
+            sym = " && " if isinstance(e.op, ast.And) else " || "
+            return "(" + sym.join(c for c, _ in parts) + ")", CType("bool")
+        if isinstance(e, ast.UnaryOp) and isinstance(e.op, ast.Not):
+            a, at = self.expr(e.operand)
+            return (f"!{a}" if at.kind == "bool" else "false"), CType("bool")
         if isinstance(e, ast.BinOp) and type(e.op) in (ast.Add, ast.Sub, ast.Mult):
             a, at = self.expr(e.left)
             b, bt = self.expr(e.right)
