@@ -263,6 +263,73 @@ class LeanCounter:
         return values, st
 
 
+# --- workload 3 --------------------------------------------------------------------------
+
+PERIOD = 400  # cycles from one count of a plan of workload 3 to its next
+NAP = (PERIOD - 4) * 10  # ms: the sleep between counts (the loop's other states: 4 cycles)
+
+
+def napper_text() -> str:
+    """Workload 3: each plan sleeps a staggered while, then counts once every PERIOD
+    cycles, so about 4 * N / PERIOD plans have something to do in a cycle (10 of 1000)."""
+    out = []
+    for i in range(N):
+        out.append(
+            f"(define-register w{i} 0)\n"
+            f"(define-plan (z{i}) (sleep {10 * (i % PERIOD)})"
+            f" (while #t (set! w{i} (+ w{i} 1)) (sleep {NAP})))\n"
+            f"(start (z{i}))"
+        )
+    return "\n".join(out) + "\n"
+
+
+NAP0, WAKE0 = 6, 7  # workload 3's first sleep: arm, wait (the rest: TEST .. SLEEP)
+
+
+class LeanNapper:
+    """Workload 3 updated in place, every plan checked every cycle (as a careful person
+    writes it without a timer structure): the first sleep, then test (always true),
+    count, arm the sleep, sleep."""
+
+    def __init__(self) -> None:
+        self.first = [10.0 * (i % PERIOD) for i in range(N)]
+
+    def initial(self) -> tuple:
+        # w, plan trigger, plan state, sleep deadline
+        return ([0] * N, [True] * N, [IDLE] * N, [0.0] * N)
+
+    def step(self, st: tuple, t: float, cycle: int) -> tuple:
+        w, ptrig, state, deadline = st
+        first = self.first
+        now = t * 1000.0
+        values = []
+        for i in range(N):
+            wi, pi = w[i], ptrig[i]
+            values += (wi, pi)
+            s = state[i]
+            if not pi:
+                if s != IDLE:
+                    state[i] = IDLE
+                continue
+            if s == IDLE:
+                s = state[i] = NAP0
+            if s == SLEEP or s == WAKE0:
+                if now >= deadline[i]:
+                    state[i] = TEST
+            elif s == TEST:
+                state[i] = SET
+            elif s == SET:
+                w[i] = wi + 1
+                state[i] = ARM
+            elif s == ARM:
+                deadline[i] = now + NAP - 1e-6
+                state[i] = SLEEP
+            elif s == NAP0:
+                deadline[i] = now + first[i] - 1e-6
+                state[i] = WAKE0
+        return values, st
+
+
 # --- measuring -------------------------------------------------------------------------
 
 
@@ -280,11 +347,11 @@ def interleaved(runs: dict, rounds: int = ROUNDS) -> dict[str, float]:
     return {name: statistics.median(ts) for name, ts in times.items()}
 
 
-def generated_run(fn, inp, st0):
+def generated_run(fn, inp, st0, warm: int = WARM):
     def make():
         def run(n: int) -> None:
             st = st0
-            for c in range(WARM, WARM + n):
+            for c in range(warm, warm + n):
                 st = fn(inp, st, c * DT, DT, c)[1]
 
         return run
@@ -292,15 +359,16 @@ def generated_run(fn, inp, st0):
     return make
 
 
-def hand_run(hw, st0):
-    """A run from a copy of `st0` (the lean versions update it in place)."""
+def hand_run(hw, st0, warm: int = WARM):
+    """A run from a copy of `st0` (the lean versions update it in place), from cycle
+    `warm` on."""
 
     def make():
         st = tuple(x[:] for x in st0)
 
         def run(n: int) -> None:
             s = st
-            for c in range(WARM, WARM + n):
+            for c in range(warm, warm + n):
                 s = hw.step(s, c * DT, c)[1]
 
         return run
@@ -342,9 +410,9 @@ def workload1_registers(rt: Runtime) -> list[list]:
     return out
 
 
-def workload2_registers(rt: Runtime) -> list[list]:
+def workload2_registers(rt: Runtime, r: str = "r", q: str = "q") -> list[list]:
     cells = rt.table.cells
-    return [[cells[f"r{i}"].definition, cells[f"q{i}"].definition.trigger] for i in range(N)]
+    return [[cells[f"{r}{i}"].definition, cells[f"{q}{i}"].definition.trigger] for i in range(N)]
 
 
 def check_same(rt: Runtime, hws: list, regs: list[tuple[int, ...]], cycles: int) -> tuple:
@@ -378,13 +446,13 @@ def load(text: str, name: str) -> tuple[Runtime, float]:
     return rt, time.perf_counter() - t
 
 
-def saved(directory: str, name: str, like, st):
+def saved(directory: str, name: str, like, st, warm: int = WARM):
     """The step function saved by `--save` in `directory` (another commit's), bound to
     the namespace of `like` (this one's), as a run."""
     ns = dict(like.__globals__)
     source = (Path(directory) / f"{name}.py").read_text()
     exec(compile(source, f"<{name} saved>", "exec"), ns)  # our own output
-    return generated_run(ns["__grl_step"], [], st)
+    return generated_run(ns["__grl_step"], [], st, warm)
 
 
 def main() -> None:
@@ -423,11 +491,23 @@ def main() -> None:
         f"{len(sf2.source.splitlines())} generated lines; loaded in {t_load2:.1f} s; "
         f"counts agree over {WARM + CYCLES} cycles ({counts2} counted in all)"
     )
+    rt3, t_load3 = load(napper_text(), "<bench 1000 nappers>")
+    sf3 = rt3.step_function
+    lean3 = LeanNapper()
+    regs3 = slots_of(rt3, workload2_registers(rt3, "w", "z"))
+    st3, (lst3,), _ = check_same(rt3, [lean3], regs3, PERIOD)  # timed from cycle PERIOD
+    *_, counts3 = check_same(rt3, [lean3], regs3, 2 * PERIOD + CYCLES)
+    print(
+        f"workload 3: {N} plans: {len(sf3.slots)} state slots, "
+        f"{len(sf3.source.splitlines())} generated lines; loaded in {t_load3:.1f} s; "
+        f"counts agree over {2 * PERIOD + CYCLES} cycles ({counts3} counted in all)"
+    )
     rt.step(WARM)
     if args.save:
         Path(args.save).mkdir(parents=True, exist_ok=True)
         (Path(args.save) / "workload1.py").write_text(sf.source)
         (Path(args.save) / "workload2.py").write_text(sf2.source)
+        (Path(args.save) / "workload3.py").write_text(sf3.source)
     runs = {
         "1 (a) generated": generated_run(sf.fn, [], st),
         "1 (a) rt.step()": step_run(rt),
@@ -435,17 +515,21 @@ def main() -> None:
         "1 (c) lean": hand_run(lean, lst),
         "2 (a) generated": generated_run(sf2.fn, [], st2),
         "2 (c) lean": hand_run(lean2, lst2),
+        "3 (a) generated": generated_run(sf3.fn, [], st3, PERIOD),
+        "3 (c) lean": hand_run(lean3, lst3, PERIOD),
     }
-    for w, (f, s) in {"1": (sf.fn, st), "2": (sf2.fn, st2)}.items():
+    timed = {"1": (sf.fn, st, WARM), "2": (sf2.fn, st2, WARM), "3": (sf3.fn, st3, PERIOD)}
+    for w, (f, s, warm) in timed.items():
         for d in args.against:
-            runs[f"{w} (a') {Path(d).name}"] = saved(d, f"workload{w}", f, s)
+            runs[f"{w} (a') {Path(d).name}"] = saved(d, f"workload{w}", f, s, warm)
     us = interleaved(runs, args.rounds)
     for name, v in us.items():
         print(f"{name:32} {v:8.1f} us/cycle")
     print(f"workload 1: a/b = {us['1 (a) generated'] / us['1 (b) hand-written']:.2f} (<= 1.5)")
     print(f"workload 1: a/c = {us['1 (a) generated'] / us['1 (c) lean']:.2f}")
-    print(f"workload 2: a/c = {us['2 (a) generated'] / us['2 (c) lean']:.2f} (<= 1.3)")
-    for w in "12":
+    print(f"workload 2: a/c = {us['2 (a) generated'] / us['2 (c) lean']:.2f} (<= 1.0)")
+    print(f"workload 3: a/c = {us['3 (a) generated'] / us['3 (c) lean']:.2f} (<= 0.2)")
+    for w in "123":
         for d in args.against:
             a = us[f"{w} (a') {Path(d).name}"]
             print(f"workload {w}: {Path(d).name} a'/c = {a / us[f'{w} (c) lean']:.2f}")

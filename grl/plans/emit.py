@@ -122,12 +122,14 @@ def _plan(
     s = slot(p.state)
     state_code = StateCode(f, code, slot, emission.name_of, writes)
     head = [
-        f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""),
         f"    __ps = __st[{s}]",  # committed: read once, here
         f"    if {code(p.trigger)} is False:",
         f"        if __ps != {IDLE}:",
         f"            __nx[{s}] = {IDLE}",
     ]
+    sleeps = any(vocabulary.KINDS[st.kind].asleep for st in f.states)
+    if sleeps:  # stopped: awake from now on, so that it starts at once when started again
+        head.append(f"            __nx[{slot(p.wake)}] = __now")
     # stopping a plan stops what it waits on in a call
     for st in (st for st in f.states if st.in_call):
         head += [
@@ -142,13 +144,14 @@ def _plan(
         else f"            __ps = {DONE}"
     )
     out = _own(head)
+    at: dict[int, State] = {}  # index in `out` → the state whose lines start there
     # the waiting states first: they are where a running plan spends its cycles
     waiting = [vocabulary.KINDS[st.kind].waiting for st in f.states]
     order = [st for st, w in zip(f.states, waiting) if w]
     order += [st for st, w in zip(f.states, waiting) if not w]
     first = True
     for st in order:
-        states_at[base + len(out)] = st
+        at[len(out)] = st
         out.append(
             Code(f"        {'if' if first else 'elif'} __ps == {st.sid}:  # {st.description}")
         )
@@ -158,7 +161,19 @@ def _plan(
     if f.entry == DONE:
         out.append(Code(f"        {'if' if first else 'elif'} __ps == {DONE}:"))
         out += _own(["            " + line for line in _goto(f, DONE, slot)])
-    return out
+    title = [Code(f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""))]
+    if sleeps:
+        # a running plan that sleeps has nothing to do until its wake time: its code is
+        # skipped, one comparison (the trigger is tested too: a stop must run it)
+        title.append(
+            Code(
+                f"    if __now >= __st[{slot(p.wake)}] or {code(p.trigger)} is False:"
+                f"  # {p.name}: awake, or stopped"
+            )
+        )
+        out = [x.indented("    ") for x in out]
+    states_at.update((base + len(title) + i, st) for i, st in at.items())
+    return title + out
 
 
 class StateCode:

@@ -91,8 +91,8 @@ class LinkedPlans(Linked):
         action's terminate-when in the part of its code that runs while the action
         runs (the part: the Action); the rest inside the state (the part) reading it:
         its test, the callee it waits on, the values it writes, and the registers of
-        its own it reads (`(register, None)` in `own`: a sleep's deadline in the
-        state that waits on it)."""
+        its own it reads (`(register, None)` in `own`: a let variable in a state
+        that reads it; the plan's wake time, which its code reads from `__st`)."""
         a = self.by_action.get(name)
         if a is not None:
             return [(a.trigger, None), (a.trigger_when, None), (a.terminate_when, a)]
@@ -101,7 +101,10 @@ class LinkedPlans(Linked):
         for st in f.states:
             out += [(x, st) for x in (st.test, st.callee) if x is not None]
             for reg, value in st.own:
-                out.append((value, st) if isinstance(value, Signal) else (reg, st))
+                if isinstance(value, Signal):
+                    out.append((value, st))
+                elif reg is not f.plan.wake:  # (read from __st where used, as its state)
+                    out.append((reg, st))
             out += [(v, st) for _, v in st.writes if isinstance(v, Signal)]
         return out
 

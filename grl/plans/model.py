@@ -20,6 +20,10 @@ def _link(elements: dict, linking: Linking) -> Linked:
     return link_plans(elements, linking)
 
 
+WAKE_INIT = float("-inf")
+"""A plan's wake time before its first sleep: any time has reached it."""
+
+
 class Step:
     """One plan form. `kind` names its entry in vocabulary.py (scheme, call, start,
     stop, wait-action, sleep, wait, set!, begin, while, if, let, let*, or a form added
@@ -87,7 +91,7 @@ class Plan(Signal, StateMachine):
     """A plan: a void signal that turns actions and plans on and off (as a signal, its
     value is its trigger); an element linked with the actions (linking.py)."""
 
-    __slots__ = ("trigger", "args", "steps", "version", "state")
+    __slots__ = ("trigger", "args", "steps", "version", "state", "wake")
     name: str  # a plan always has its name
     kind = "plan"
     role = "plan"
@@ -110,6 +114,11 @@ class Plan(Signal, StateMachine):
         # the FSM's state register: keyed by version, so a redefinition restarts it
         self.state = StateElement(
             "register", (), -1, (name, "state", version), span, f"{name} state"
+        )
+        # its wake time (ms): until `time` reaches it, a running plan that is sleeping
+        # has nothing to do and its code is skipped (emit.py); keyed as its state is
+        self.wake = StateElement(
+            "register", (), WAKE_INIT, (name, "wake", version), span, f"{name} wake time"
         )
 
 

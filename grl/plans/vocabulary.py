@@ -49,12 +49,16 @@ class StateKind(NamedTuple):
     """A kind of FSM state: `code(emit, state)`, its lines given a `StateCode`; `waiting`:
     a running plan spends its cycles in it (tested first); `now`: its code reads `__now`
     (the cycle's time in ms); `check(state, register, value)`: the type check of its
-    writes (types as `Typing.type_of` gives them), instead of the register's own."""
+    writes (types as `Typing.type_of` gives them), instead of the register's own;
+    `asleep`: while the plan's trigger stays set, the state does nothing until `__now`
+    reaches the plan's wake time (`Plan.wake`, which the state that leads to it sets), so
+    the plan's code is skipped until then (emit.py)."""
 
     code: Callable[[StateCode, State], list[str]]
     waiting: bool = False
     now: bool = False
     check: Callable[[State, SignalType, SignalType], None] | None = None
+    asleep: bool = False
 
 
 class PlanForm(NamedTuple):
@@ -284,15 +288,18 @@ def _sleep_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
     wait.own.append((deadline, None))
     wait.next = nxt
     arm = builder.new("sleep-arm", "starting to sleep", step.span, context)
-    arm.own.append((deadline, step.exprs[0]))
+    # the deadline is the plan's wake time too, which lets its code be skipped while it
+    # sleeps (emit.py): one wake time for all its sleeps, a plan is in one state at once
+    arm.own += [(deadline, step.exprs[0]), (builder.plan.wake, None)]
     arm.next = wait.sid
     return arm.sid
 
 
 def _sleep_arm(emit: StateCode, state: State) -> list[str]:
-    ((reg, ms),) = state.own
+    (reg, ms), (wake, _) = state.own
     # the deadline is kept less the slack, so the wait is one comparison
-    return [emit.own(reg, f"__now + {emit.code(ms)} - {SLACK_MS!r}")] + emit.goto(state.next)
+    at = f"__now + {emit.code(ms)} - {SLACK_MS!r}"
+    return [f"__nx[{emit.slot(reg)}] = __nx[{emit.slot(wake)}] = {at}"] + emit.goto(state.next)
 
 
 def _sleep_wait(emit: StateCode, state: State) -> list[str]:
@@ -486,7 +493,7 @@ for _form in (
         "S1: d := now_ms + ms -> S2; S2: if now_ms >= d -> next   >= 2",
         {
             "sleep-arm": StateKind(_sleep_arm, now=True, check=_sleep_check),
-            "sleep-wait": StateKind(_sleep_wait, waiting=True, now=True),
+            "sleep-wait": StateKind(_sleep_wait, waiting=True, now=True, asleep=True),
         },
     ),
     PlanForm("set!", "(set! r e)", _set_syntax, _set_states, "S: r := e -> next   1"),
