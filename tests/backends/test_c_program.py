@@ -1,0 +1,203 @@
+"""The C back end as a user meets it: `grl compile FILE --target c -o DIR`, the C compiled
+with the strict flags the docs give, and its harness replaying a recording, whose trace
+must be the one `grl run FILE --inputs REC.csv` prints, character for character (the same
+IEEE operations in the same order give the same numbers, printed the same way).
+
+Compiling C starts processes (gcc), so the module is in the slow tier."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from grl import Runtime
+from grl.backends.c import Refused, compile_program
+
+pytestmark = pytest.mark.slow
+
+CC = shutil.which("cc") or shutil.which("gcc")
+STRICT = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+RUNNABLE = [
+    p.stem
+    for p in sorted(EXAMPLES.glob("*.grl"))
+    if not p.name.endswith(".test.grl") and p.stem != "go-to"  # go-to: a library
+]
+
+if CC is None:  # CI has gcc; a machine without a C compiler cannot run these
+    pytest.skip("no C compiler (cc or gcc) on PATH", allow_module_level=True)
+
+
+def build(grl_cli, program: Path, out: Path, *extra: str) -> Path:
+    """`grl compile` then cc: the harness executable."""
+    r = grl_cli("compile", program, "--target", "c", "-o", out, *extra)
+    assert r.returncode == 0, r.stderr
+    exe = out / "harness"
+    cc = subprocess.run(
+        [CC, *STRICT, *sorted(str(p) for p in out.glob("*.c")), "-lm", "-o", str(exe)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert cc.returncode == 0, cc.stderr
+    return exe
+
+
+def harness_trace(exe: Path, recording: Path) -> subprocess.CompletedProcess:
+    with open(recording, encoding="utf-8") as f:
+        return subprocess.run([str(exe)], stdin=f, capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize("name", RUNNABLE)
+def test_every_bundled_example_gives_grl_runs_trace(grl_cli, tmp_path, name):
+    program = EXAMPLES / f"{name}.grl"
+    rec = tmp_path / "rec.csv"
+    r = grl_cli("sim", program, "--seconds", "20", "--record", rec)
+    assert r.returncode == 0, r.stderr
+    exe = build(grl_cli, program, tmp_path / "build")
+    c = harness_trace(exe, rec)
+    assert c.returncode == 0, c.stderr
+    py = grl_cli("run", program, "--inputs", rec)
+    assert py.returncode == 0, py.stderr
+    assert len(c.stdout.splitlines()) == 401  # the header and 400 cycles
+    assert c.stdout == py.stdout
+
+
+ELEMENTS = """
+(define-input x 0.0)
+(define-input n 0)
+(define-input on #f)
+(define-input v (make-vector 4 0.0))
+(define-signal p (previous x 1.5))
+(define-signal i (integrator x 0.25))
+(define-signal l (latch x on 0.5))
+(define-signal up (rising-edge on))
+(define-signal down (falling-edge on))
+(define-signal flip (toggle on #f))
+(define-signal held (true-time on))
+(define-signal q (quotient n 3))
+(define-signal m (modulo n -4))
+(define-signal r (remainder n -4))
+(define-signal half (/ n 2))
+(define-signal w (vector-ref v (modulo n 4)))
+(define-signal big (vector-max v))
+(define-signal small (vector-min (vector-region-circular v 3 3)))
+(define-signal total (vector-reduce + 0 v))
+(define-signal shifted (vector-map-test))
+(define-output out (+ p i l (if up 1 0) (if down 2 0) (if flip 4 0) held q m r half w
+                      big small total))
+(define-output flags (vector (> x 1.0) (< x -1.0) on))
+(define-output scaled (* v (clamp x -2 2)))
+"""
+
+
+def scripted(path: Path, cycles: int) -> None:
+    """A recording of varied inputs: signs, zeros, edges, repeats."""
+    rows = ["cycle,time,x,n,on,v"]
+    for k in range(cycles):
+        x = [0.0, 1.25, -3.5, 2.0, -0.0, 7.75, 1e-7, -2.5][k % 8] * (1 + k // 8)
+        n = [0, 5, -7, 12, 3, -1][k % 6] + k
+        on = "#t" if (k // 3) % 2 else "#f"
+        v = " ".join(repr(float((k * 7 + j * 3) % 11) - 4.5) for j in range(4))
+        rows.append(f"{k},{round(k * 0.05, 9)!r},{x!r},{n},{on},#({v})")
+    path.write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+def test_state_elements_integers_and_vectors_cycle_for_cycle(grl_cli, tmp_path):
+    program = tmp_path / "elements.grl"
+    program.write_text(ELEMENTS.replace("(define-signal shifted (vector-map-test))\n", ""))
+    rec = tmp_path / "rec.csv"
+    scripted(rec, 120)
+    exe = build(grl_cli, program, tmp_path / "build")
+    c = harness_trace(exe, rec)
+    py = grl_cli("run", program, "--inputs", rec)
+    assert py.returncode == 0, py.stderr
+    assert c.returncode == 0, c.stderr
+    assert c.stdout == py.stdout
+
+
+def test_a_failing_cycle_stops_the_harness_with_the_signals_location(grl_cli, tmp_path):
+    program = tmp_path / "div.grl"
+    program.write_text("(define-input n 1)\n(define-output q (quotient 10 n))\n")
+    rec = tmp_path / "rec.csv"
+    rec.write_text("cycle,time,n\n0,0.0,5\n1,0.05,0\n2,0.1,2\n", encoding="utf-8")
+    exe = build(grl_cli, program, tmp_path / "build")
+    c = harness_trace(exe, rec)
+    assert c.returncode == 1
+    assert c.stdout.splitlines() == ["cycle,time,q", "0,0.0,2"]
+    assert c.stderr.strip() == (f"error: cycle 1: {program}:2:1: quotient: division by zero (in q)")
+
+
+def test_float_mode_compiles_cleanly(grl_cli, tmp_path):
+    build(grl_cli, EXAMPLES / "patrol.grl", tmp_path / "build", "--float")
+    header = (tmp_path / "build" / "patrol.h").read_text()
+    assert "typedef float grl_real;" in header
+
+
+def test_names_are_c_identifiers_with_the_grl_name_beside(grl_cli, tmp_path):
+    program = tmp_path / "names.grl"
+    program.write_text(
+        "(define-input blocked? #f)\n(define-input for 1.0)\n"
+        "(define-output set-speed! (if blocked? 0.0 for))\n"
+    )
+    r = grl_cli("compile", program, "-o", tmp_path / "b")
+    assert r.returncode == 0, r.stderr
+    header = (tmp_path / "b" / "names.h").read_text()
+    assert f"bool blocked_p;  /* blocked?  {program}:1:1 */" in header
+    assert "grl_real for_;  /* for" in header
+    assert "grl_real set_speed_x;  /* set-speed! */" in header
+    source = (tmp_path / "b" / "names.c").read_text()
+    assert f"/* set-speed!  {program}:3:1 */" in source
+
+
+@pytest.mark.parametrize(
+    ("text", "message", "where"),
+    [
+        (
+            "(define-input x 0.0)\n(define-output s (if (> x 0) 'ahead 'behind))\n",
+            "the C back end cannot compile a symbol",
+            "2:",
+        ),
+        (
+            "(define (f x) (* x 2))\n(define-input x 0.0)\n(define-output y ((lift f) x))\n",
+            "the C back end cannot compile a Scheme procedure called at run time (y)",
+            "3:1",
+        ),
+        (
+            "(define-input x 0.0)\n(define-output y (if (> x 0) 1.0 #f))\n",
+            "a number in some cycles and a boolean in others",
+            "2:1",
+        ),
+    ],
+)
+def test_what_c_cannot_be_is_refused_with_its_location(grl_cli, tmp_path, text, message, where):
+    program = tmp_path / "bad.grl"
+    program.write_text(text)
+    r = grl_cli("compile", program, "-o", tmp_path / "b")
+    assert r.returncode == 1
+    first = r.stderr.splitlines()[0]
+    assert first.startswith(f"{program}:{where}"), first
+    assert message in first, first
+    assert "Traceback" not in r.stderr
+    assert not (tmp_path / "b").exists()  # nothing written
+
+
+def test_a_register_written_reals_is_a_real():
+    rt = Runtime()
+    rt.eval(
+        "(define-register r 0)\n(define-input x 0.5)\n"
+        "(define-plan (p) (set! r x))\n(start (p))\n(define-output o r)\n"
+    )
+    program = compile_program(rt.step_function, "p")
+    assert "grl_real r;" in program.header
+
+
+def test_refusal_is_a_link_error_through_the_api():
+    rt = Runtime()
+    rt.eval("(define-input x 0.0)\n(define-output s (if (> x 0) 'a 'b))\n", "prog.grl")
+    with pytest.raises(Refused) as e:
+        compile_program(rt.step_function, "s")
+    assert "symbol" in str(e.value)
