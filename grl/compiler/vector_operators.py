@@ -114,10 +114,21 @@ def region_code(c: Code) -> str:
     return f"__region({', '.join(c.args)})"
 
 
+CIRCULAR_LIST = 32
+"""The longest circular region taken by a list of its indices (longer: np.take)."""
+
+
 def region_circular_code(c: Code) -> str:
     v, start, n = c.args
-    if type(c.infos[1].const) is not int:  # a start signal: an exact integer or an error
+    first, length = c.infos[1].const, c.infos[2].const
+    if type(first) is not int:  # a start signal: an exact integer or an error
         return f"__regc({v}, {start}, {n})"
+    shape = c.infos[0].shape
+    size = shape[0] if len(shape) == 1 and type(shape[0]) is int else 0
+    if size > 0 and type(length) is int and 0 < length <= min(size, CIRCULAR_LIST):
+        # the indices known at link time, wrapped as np.take's mode='wrap' wraps them:
+        # a fifth of the cost of np.take of an arange (1.3 µs, more in a host's cycle)
+        return f"{v}.take({[(first + i) % size for i in range(length)]})"
     return f"__np.take({v}, __np.arange({start}, {start} + {n}), mode='wrap')"
 
 

@@ -107,7 +107,8 @@ def kept(state: dict[tuple[Any, ...], tuple[Any, Any]], slot: StateSlot) -> obje
 def root_value(r: Any, values: tuple[Any, ...]) -> object:  # r as in flat_roots
     if isinstance(r, tuple):
         gtype: GroupType = r[0]
-        return GroupValue(gtype.name, gtype.fields, tuple(root_value(p, values) for p in r[1]))
+        # (a list, not a generator: a host reads its command, a group, every cycle)
+        return GroupValue(gtype.name, gtype.fields, tuple([root_value(p, values) for p in r[1]]))
     v = values[r]
     # the host gets its own copy of a vector: the same array may be the program's state
     return v.copy() if isinstance(v, np.ndarray) else v
