@@ -24,15 +24,18 @@ from __future__ import annotations
 import itertools
 import json
 from collections.abc import Callable, Iterable
+from operator import itemgetter
+from typing import Any
 
 import numpy as np
 
 from grl import Arbitration
 from grl.errors import GrlError
 
-from .encode import CYCLE, encode, make_channel, opened
+from .encode import CYCLE, encode, kind_of, make_channel, opened, plans_body, plans_message
 from .sinks import FileSink, ServerSink
 from .values import schema_of, type_name, value_encoder
+from .writer import raw_log, typed_log
 
 _ids = itertools.count(1)
 
@@ -41,7 +44,12 @@ class Topic:
     """One channel: a kind (encode.py), in the file and on the server. It keeps its last
     payload so that a viewer subscribing late gets the current state at once, and counts
     the messages that went out to a viewer (`sent`: the latch, sinks.ServerSink, tells
-    by it whether a new subscriber has the last one)."""
+    by it whether a new subscriber has the last one).
+
+    A message is encoded once for both sinks: when a viewer takes this channel, the
+    message made for it goes to the file as it is (a bytes kind's; encode.py), and the
+    writer process only writes it; otherwise the file gets the payload and its writer
+    encodes it."""
 
     sent = 0
 
@@ -52,9 +60,15 @@ class Topic:
         self.file = observer.file
         self.batch = self.file.batch if self.file is not None else None  # appended to
         self.live = None
+        self.shared = False  # the file takes the message a viewer got (a kind of bytes)
         if observer.server is not None:
             self.live = make_channel(kind, topic, spec, observer.server.context)
             self.lock = observer.server.lock  # a send and the latch's resend, one at a time
+            self.shared = kind_of(kind).bytes
+            # the SDK's log of a channel (a kind of bytes: without Channel.log's checks)
+            self.raw: Callable[[Any, int, None], None] = (
+                raw_log(self.live) if self.shared else typed_log(self.live)
+            )
         if self.file is not None:
             self.file.add(("open", self.id, opened(kind), topic, spec))
         self.last: tuple | None = None  # (payload, log_time)
@@ -62,21 +76,27 @@ class Topic:
         observer.topics[topic] = self
 
     def log(self, payload: tuple, log_time: int) -> None:
+        message = self.send(payload, log_time) if self.live is not None else None
         if self.batch is not None:  # sent when the Observer flushes, after the cycle
-            self.batch.append((self.id, log_time, payload))
-        if self.live is not None:
-            self.send(payload, log_time)
+            if message is not None and self.shared:  # encoded: the writer writes it as is
+                self.batch.append((-self.id, log_time, message))
+            else:
+                self.batch.append((self.id, log_time, payload))
 
-    def send(self, payload: tuple, log_time: int) -> None:
-        """To the viewers only (and kept for one that subscribes later)."""
+    def send(self, payload: tuple, log_time: int) -> object | None:
+        """To the viewers only (and kept for one that subscribes later): the message
+        sent, or None when no viewer takes this channel."""
         if self.live is None:
             self.last = (payload, log_time)
-            return
+            return None
         with self.lock:
             self.last = (payload, log_time)
             if self.live.has_sinks():
-                self.live.log(self.encode(payload), log_time=log_time)
+                message = self.encode(payload)
+                self.raw(message, log_time, None)
                 self.sent += 1
+                return message
+        return None
 
     def encode(self, payload: tuple) -> object:
         return encode(self.kind, payload)
@@ -84,7 +104,7 @@ class Topic:
     def resend(self) -> None:
         """Send the last message again, to the viewers only."""
         if self.last is not None and self.live is not None:
-            self.live.log(self.encode(self.last[0]), log_time=self.last[1])
+            self.raw(self.encode(self.last[0]), self.last[1], None)
 
     def close(self) -> None:
         if self.closed:  # a channel whose type changed is closed once, not again as unused
@@ -117,6 +137,20 @@ class ValueTopic(Topic):
 
     def encode(self, payload: tuple) -> bytes:
         return self._encode(*payload)  # (cycle, time, the value as the sampler reads it)
+
+
+class PlansTopic(Topic):
+    """/grl/plans: its rows made into JSON again only when they change (the Observer
+    makes a new list of rows then, and keeps the same one while they stay)."""
+
+    _rows: list | None = None
+    _body = ""
+
+    def encode(self, payload: tuple) -> bytes:
+        cycle, t, rows = payload
+        if rows is not self._rows:
+            self._rows, self._body = rows, plans_body(rows)
+        return plans_message(cycle, t, self._body)
 
 
 def _key(value: object) -> str:
@@ -162,7 +196,8 @@ class Observer:
         self._state_ids: dict[str, dict[str, int]] = {}  # each one's states, numbered
         self._arbitrations: list[tuple[Topic, Arbitration, list[int]]] = []  # their topics
         self._behaviors: Callable[[], tuple] | None = None  # reads the behaviors' values
-        self._activation = 0  # the field of a behavior's value that is its activation
+        self._level_of: Callable[[tuple], object] = itemgetter(0)  # a behavior's activation
+        self._levels: tuple | None = None  # the behaviors' activations last cycle
         self._winners: dict[str, int] = {}
         self.file = FileSink(record, self._metadata(program, host)) if record else None
         if self.file is not None and self._source:
@@ -175,7 +210,7 @@ class Observer:
                 if self.file is not None:
                     self.file.close()
                 raise
-        self.plans = Topic(self, "plans", "/grl/plans") if rt is not None else None
+        self.plans = PlansTopic(self, "plans", "/grl/plans") if rt is not None else None
         self.logs = Topic(self, "log", "/grl/log")
         self.watch(*watch)
 
@@ -265,7 +300,7 @@ class Observer:
         if behaviors:
             try:  # a behavior's value is a group: which of its fields is the activation
                 value = rt.value(behaviors[0])
-                self._activation = value.fields.index("activation-level")
+                self._level_of = itemgetter(value.fields.index("activation-level"))
             except GrlError:  # not computed yet: looked at again at the next cycle
                 arbitrations, self._step = [], None
             except (AttributeError, ValueError):  # not a behavior after all
@@ -287,6 +322,7 @@ class Observer:
                 self.topics.pop(t.topic, None)
         self._behaviors = rt.sampler(behaviors) if self._arbitrations else None
         self._callee_last, self._winners = {}, {}  # each says where it is again
+        self._levels = None
 
     def _publish_callees(self, cycle: int, t: float, ns: int) -> None:
         """A message on /grl/plans/NAME when that action or plan starts, stops or moves."""
@@ -299,11 +335,19 @@ class Observer:
             self._callee_topics[name].log((cycle, t, running, state, state_id), ns)
 
     def _publish_arbitrations(self, cycle: int, t: float, ns: int) -> None:
-        """A message on /grl/arbitration/NAME when its winner changes."""
+        """A message on /grl/arbitration/NAME when its winner changes. A winner follows
+        from the behaviors' activations alone, so a cycle that changed none of them
+        costs reading them and one comparison."""
         assert self._behaviors is not None
-        values = self._behaviors()
+        levels = tuple(map(self._level_of, self._behaviors()))
+        try:
+            if levels == self._levels:
+                return
+        except ValueError:  # an activation that is no single number: looked at every cycle
+            pass
+        self._levels = levels
         for topic, a, where in self._arbitrations:
-            position = a.winner([values[i][self._activation] for i in where])
+            position = a.winner([levels[i] for i in where])
             if self._winners.get(a.name) != position:
                 self._winners[a.name] = position
                 winner = a.behaviors[position] if position >= 0 else ""
@@ -346,20 +390,28 @@ class Observer:
         elif self._plans is None:
             self._plans = ()
             rows = self._rows = []
+        shared = self._serve(cycle, t, ns, sample) if self.server is not None else None
         if self.file is not None:  # the values first, then the plans (which it skips)
-            self.file.batch.append((CYCLE, ns, cycle, t, sample, rows))
+            if shared is None:
+                self.file.batch.append((CYCLE, ns, cycle, t, sample, rows))
+            else:  # what the viewers got, which the writer need not make again
+                self.file.batch.append((CYCLE, ns, cycle, t, sample, rows, shared))
         if rows is not None and self._callee_topics:
             self._publish_callees(cycle, t, ns)
         if self._behaviors is not None:
             self._publish_arbitrations(cycle, t, ns)
-        if self.server is not None:  # kept even if no viewer takes it: it is latched
-            for topic, v in zip(self._values, sample):
-                topic.send((cycle, t, v), ns)
-            self._plans_topic().send((cycle, t, self._rows), ns)
         for extra in self.extras:
             extra(cycle, t, ns)
         if self.file is not None and len(self.file.batch) >= self.file.BATCH:
             self.file.flush()
+
+    def _serve(self, cycle: int, t: float, ns: int, sample: tuple) -> tuple | None:
+        """Each value and /grl/plans to the viewers (kept even if no viewer takes it: it
+        is latched). The messages sent, in the order of a cycle's record (the values,
+        then /grl/plans; None for each that no viewer took), or None if none was."""
+        sent = [topic.send((cycle, t, v), ns) for topic, v in zip(self._values, sample)]
+        sent.append(self._plans_topic().send((cycle, t, self._rows), ns))
+        return None if sent.count(None) == len(sent) else tuple(sent)
 
     def _plans_topic(self) -> Topic:
         """/grl/plans, which an observer of a runtime has (the only one that relinks)."""

@@ -78,18 +78,30 @@ def write_items(batches, writer, context) -> dict[str, str]:
         for item in batch:
             head = item[0]
             if head == CYCLE:
-                _, ns, cycle, t, vals, rows = item
+                if len(item) == 6:
+                    _, ns, cycle, t, vals, rows = item
+                    shared = None
+                else:  # with the messages a viewer got: written as they are
+                    _, ns, cycle, t, vals, rows, shared = item
                 start = message_head(cycle, t)  # the same for every value of the cycle
-                for log, json_of, v in zip(values, bodies, vals):
-                    log(start + json_of(v) + b"}", ns, None)
+                if shared is None:
+                    for log, json_of, v in zip(values, bodies, vals):
+                        log(start + json_of(v) + b"}", ns, None)
+                else:
+                    for log, json_of, v, m in zip(values, bodies, vals, shared):
+                        log(start + json_of(v) + b"}" if m is None else m, ns, None)
                 if rows is not None:  # else the plans are as in the cycle before
                     body = plans_body(rows)
                 if plans is None:
                     raise ValueError("a cycle's record before the order of its values")
-                plans(plans_message(cycle, t, body), ns, None)
+                m = shared[-1] if shared is not None else None
+                plans(plans_message(cycle, t, body) if m is None else m, ns, None)
             elif type(head) is int:
-                log, make = channels[head][:2]
-                log(make(item[2]), item[1], None)
+                if head > 0:
+                    log, make = channels[head][:2]
+                    log(make(item[2]), item[1], None)
+                else:  # a message a viewer got, made in the host
+                    channels[-head][0](item[2], item[1], None)
             elif head == "values":
                 values = [channels[i][0] for i in item[1]]
                 bodies = [value_body(channels[i][2]) for i in item[1]]
