@@ -7,6 +7,7 @@ Compiling C starts processes (gcc), so the module is in the slow tier."""
 
 from __future__ import annotations
 
+import random
 import shutil
 import subprocess
 from pathlib import Path
@@ -31,18 +32,19 @@ if CC is None:  # CI has gcc; a machine without a C compiler cannot run these
     pytest.skip("no C compiler (cc or gcc) on PATH", allow_module_level=True)
 
 
-def build(grl_cli, program: Path, out: Path, *extra: str) -> Path:
+def build(grl_cli, program: Path, out: Path, *extra: str, cc: str | None = CC) -> Path:
     """`grl compile` then cc: the harness executable."""
     r = grl_cli("compile", program, "--target", "c", "-o", out, *extra)
     assert r.returncode == 0, r.stderr
     exe = out / "harness"
+    assert cc is not None
     cc = subprocess.run(
-        [CC, *STRICT, *sorted(str(p) for p in out.glob("*.c")), "-lm", "-o", str(exe)],
+        [cc, *STRICT, *sorted(str(p) for p in out.glob("*.c")), "-lm", "-o", str(exe)],
         capture_output=True,
         text=True,
         timeout=120,
     )
-    assert cc.returncode == 0, cc.stderr
+    assert cc.returncode == 0, cc.stderr  # type: ignore[union-attr]
     return exe
 
 
@@ -64,6 +66,71 @@ def test_every_bundled_example_gives_grl_runs_trace(grl_cli, tmp_path, name):
     assert py.returncode == 0, py.stderr
     assert len(c.stdout.splitlines()) == 401  # the header and 400 cycles
     assert c.stdout == py.stdout
+
+
+COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
+
+
+@pytest.mark.parametrize("cc", COMPILERS)
+def test_every_example_compiles_warning_free_under_each_compiler(grl_cli, tmp_path, cc):
+    for name in [*RUNNABLE, "go-to"]:
+        build(grl_cli, EXAMPLES / f"{name}.grl", tmp_path / name, cc=cc)
+        build(grl_cli, EXAMPLES / f"{name}.grl", tmp_path / f"{name}-f", "--float", cc=cc)
+
+
+PLANS = """
+(define-input x 0.0)
+(define-input go #f)
+(define-register count 0)
+(define-register total 0.0)
+(define-register phase 0)
+(define-action (push (level 0.0))
+  (trigger-when (> x 5.0))
+  (terminate-when (> x level))
+  (rt-vector 0.5 level))
+(define-plan (first)               ; defined before the plan it calls: deferred writes
+  (while #t
+    (second 2)
+    (if (> x 1.0) (set! phase 1) (set! phase 2))
+    (when go (push 3.0))
+    (wait (or go (> x 2.0)))
+    (sleep 50)))
+(define-plan (second n)
+  (let* ((a n) (b (* a 2)))
+    (set! count (+ count b))
+    (set! total (+ total x))
+    (sleep 100)))
+(define-plan (third)
+  (start (second 5))
+  (wait-action push)
+  (stop second)
+  (set! phase 9))
+(start (first))
+(start (third))
+(define-output c count)
+(define-output t total)
+(define-output ph phase)
+(define-output m (motor-vector (behavior-or push (behavior #t (rt-vector 0.0 0.0)))))
+(define-output busy (running? second))
+"""
+
+
+def test_actions_and_plans_cycle_for_cycle(grl_cli, tmp_path):
+    program = tmp_path / "plans.grl"
+    program.write_text(PLANS)
+    rows = ["cycle,time,x,go"]
+    for k in range(400):
+        x = round(random.Random(k).uniform(-1, 7), 3)
+        rows.append(f"{k},{round(k * 0.05, 9)!r},{x!r},{'#t' if (k // 13) % 3 == 0 else '#f'}")
+    rec = tmp_path / "rec.csv"
+    rec.write_text("\n".join(rows) + "\n", encoding="utf-8")
+    c = harness_trace(build(grl_cli, program, tmp_path / "build"), rec)
+    py = grl_cli("run", program, "--inputs", rec)
+    assert py.returncode == 0, py.stderr
+    assert c.returncode == 0, c.stderr
+    assert c.stdout == py.stdout
+    phases = {line.split(",")[4] for line in py.stdout.splitlines()[1:]}
+    assert {"1", "2", "9"} <= phases  # every branch ran
 
 
 ELEMENTS = """

@@ -99,7 +99,7 @@ class Translator:
         for head, c in (("if ", "if"), ("elif ", "else if")):
             if body.startswith(head) and body.endswith(":"):
                 test, _ = self.expr(ast.parse(body[len(head) : -1], mode="eval").body)
-                return f"{c} ({test}) {{"
+                return f"{c} ({_bare(test)}) {{"
         tree = ast.parse(body).body[0]
         if isinstance(tree, ast.Assign):
             value, vt = self.expr(tree.value)
@@ -187,6 +187,18 @@ class Translator:
 
 
 _COMPARE = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.Gt: ">", ast.LtE: "<=", ast.GtE: ">="}
+
+
+def _bare(test: str) -> str:
+    """`test` without the parentheses enclosing all of it (clang warns of `if ((a == b))`)."""
+    if not (test.startswith("(") and test.endswith(")")):
+        return test
+    depth = 0
+    for i, ch in enumerate(test):
+        depth += {"(": 1, ")": -1}.get(ch, 0)
+        if depth == 0 and i < len(test) - 1:
+            return test
+    return _bare(test[1:-1])
 
 
 def _a(t: CType) -> str:

@@ -379,10 +379,12 @@ class _Generator:
                 *([helpers, ""] if helpers else []),
                 *self.nodes.consts,
                 "",
-                f"static const char *const {p}_errors[] = {{{errors}}};",
+                f"static const char *const {p}_errors[] = {{{errors}}};" if self.errors else "",
                 "",
                 f"const char *{p}_error(int code) {{",
-                f'    return code > 0 && code <= {len(self.errors)} ? {p}_errors[code] : "";',
+                f'    return code > 0 && code <= {len(self.errors)} ? {p}_errors[code] : "";'
+                if self.errors
+                else '    (void)code;\n    return "";',
                 "}",
                 "",
                 f"void {p}_init({p}_state *st) {{",

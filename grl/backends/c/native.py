@@ -1,0 +1,536 @@
+"""The native step function (docs/c-backend.md, "Runtime(backend="c")"): a linked
+program's C (every named signal in its outputs struct) compiled through `cffi` with the
+system C compiler into a shared library, cached by a hash of what was compiled, and
+wrapped as a callable with the Python step function's protocol,
+
+    fn(inputs, state, t, dt, cycle) -> (values, next_state)
+
+so that a Runtime runs it in place of the Python one. `values` and `next_state` are
+light sequence views of C structs that decode a value when it is read: a boolean, an
+integer, a float, a numpy array for a vector, None for a true-time's start (NaN in C).
+
+A view owns its struct. The structs of the views a call returned are used again by a
+later call once nobody else holds the view (the common case: a Runtime drops the
+previous cycle's state and values when it commits the next), so a cycle allocates
+nothing; a view somebody keeps (a history replay's, a test's) stays as it was."""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.machinery
+import importlib.util
+import logging
+import os
+import re
+import shlex
+import shutil
+import sys
+import sysconfig
+import tempfile
+import threading
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from operator import attrgetter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from grl.compiler.network import Node
+from grl.compiler.step import StepFunction
+from grl.errors import GrlError
+
+from .program import CProgram, Field, Output, compile_program
+from .types import CType, Refused
+
+log = logging.getLogger("grl")
+
+PREFIX = "program"  # the C names: program_state, program_step, ...
+VERSION = "1"  # of the glue below and of how it is built: part of the cache key
+FLAGS = ["-O2", "-g0", "-ffp-contract=off"]  # after Python's own: these win
+"""-ffp-contract=off: no fused multiply-add, so each operation rounds as Python's does."""
+
+_GLUE = f"""
+int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
+        const {PREFIX}_inputs *in, {PREFIX}_outputs *out,
+        double time, double dt, int64_t cycle) {{
+    *to = *from;
+    to->grl_cycle = cycle;
+    return {PREFIX}_step(to, in, out, time, dt);
+}}
+"""
+_GLUE_DECL = f"""
+int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
+        const {PREFIX}_inputs *in, {PREFIX}_outputs *out,
+        double time, double dt, int64_t cycle);
+"""
+
+_loaded: dict[str, Any] = {}  # hash → the module (ffi, lib) loaded in this process
+_building = threading.Lock()
+
+_DTYPES = {"bool": np.dtype(np.bool_), "int": np.dtype(np.int64), "real": np.dtype(np.float64)}
+
+
+class CycleFailure(Exception):
+    """A native cycle that stopped on an error: `node` is the signal that failed, so the
+    Runtime's cycle error names it as it does for the Python step function."""
+
+    def __init__(self, detail: str, node: Node | None) -> None:
+        super().__init__(detail)
+        self.node = node
+
+
+# --- the compiler and the cache -------------------------------------------------------
+
+
+def cache_dir() -> Path:
+    """Where compiled step functions are kept: $GRL_CACHE, else $XDG_CACHE_HOME/grl, else
+    ~/.cache/grl (a folder `native` in it)."""
+    root = os.environ.get("GRL_CACHE")
+    if root:
+        return Path(root) / "native"
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg) if xdg else Path.home() / ".cache"
+    return base / "grl" / "native"
+
+
+def compiler() -> list[str]:
+    """The C compiler command Python's build tools run: $CC, else the one Python was
+    built with."""
+    cc = os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc"
+    return shlex.split(cc)
+
+
+def check_compiler() -> None:
+    """A GrlError unless there is a C compiler to build native step functions with."""
+    try:
+        import cffi  # type: ignore[import-untyped]  # noqa: F401  (cffi has no stubs)
+    except ImportError:
+        raise GrlError(
+            'Runtime(backend="c") needs cffi: pip install "grl[native]" (or cffi)'
+        ) from None
+    if os.name == "nt":  # MSVC: found by the build tools themselves
+        return
+    cmd = compiler()
+    if not cmd or shutil.which(cmd[0]) is None:
+        raise GrlError(
+            f'Runtime(backend="c") needs a C compiler: {" ".join(cmd) or "cc"} not found '
+            '(install gcc or clang, set CC, or use backend="python")'
+        )
+
+
+def _key(program: CProgram) -> str:
+    import cffi
+
+    h = hashlib.sha256()
+    for part in (
+        VERSION,
+        cffi.__version__,
+        sys.version,
+        str(sysconfig.get_config_var("EXT_SUFFIX")),
+        " ".join(compiler()),
+        " ".join(FLAGS),
+        program.header,
+        program.source,
+    ):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:24]
+
+
+def load(program: CProgram) -> Any:
+    """The compiled module of `program` (its `ffi` and `lib`): from this process, from
+    the cache, or compiled now and put in the cache."""
+    key = _key(program)
+    module = _loaded.get(key)
+    if module is not None:
+        return module
+    with _building:
+        module = _loaded.get(key)
+        if module is None:
+            module = _loaded[key] = _load_or_build(program, f"_grl_native_{key}")
+    return module
+
+
+def _load_or_build(program: CProgram, name: str) -> Any:
+    suffix = str(sysconfig.get_config_var("EXT_SUFFIX") or ".so")
+    folder = cache_dir()
+    path = folder / (name + suffix)
+    if not path.exists():
+        _build(program, name, folder, path)
+    loader = importlib.machinery.ExtensionFileLoader(name, str(path))
+    spec = importlib.util.spec_from_file_location(name, str(path), loader=loader)
+    assert spec is not None
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
+    import cffi
+
+    check_compiler()
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="build-", dir=folder) as tmp:
+        header = f"{PREFIX}.h"
+        Path(tmp, header).write_text(program.header)
+        ffi = cffi.FFI()
+        ffi.cdef(_declarations(program.header) + _GLUE_DECL)
+        ffi.set_source(
+            name,
+            program.source + _GLUE,
+            include_dirs=[tmp],
+            extra_compile_args=FLAGS,
+            libraries=[] if os.name == "nt" else ["m"],
+        )
+        try:
+            built = ffi.compile(tmpdir=tmp, verbose=False)
+        except Exception as e:  # cffi's VerificationError wraps the build tools' errors
+            raise GrlError(_build_failure(e)) from None
+        os.replace(built, path)  # whole or not at all: another process may be loading it
+
+
+def _build_failure(e: Exception) -> str:
+    text = str(e).strip().splitlines()
+    first = text[-1] if text else type(e).__name__
+    if re.search(r"No such file|not found|cannot find|exec", str(e)):
+        return (
+            f'Runtime(backend="c") could not run the C compiler ({" ".join(compiler())}): {first}'
+        )
+    return f"the native step function did not compile (a bug in grl's C back end): {first}"
+
+
+def _declarations(header: str) -> str:
+    """The header as cffi's cdef reads it: no preprocessor lines."""
+    return "\n".join(line for line in header.splitlines() if not line.lstrip().startswith("#"))
+
+
+# --- reading and writing the structs ---------------------------------------------------
+
+Getter = Callable[[Any], object]
+Setter = Callable[[Any, object], None]
+
+
+def _getter(ffi: Any, path: str, t: CType, none_is_nan: bool = False) -> Getter:
+    get = attrgetter(path)
+    if t.shape:
+        dtype = _DTYPES[t.kind]
+
+        def vector(buf: Any) -> object:
+            return np.frombuffer(ffi.buffer(get(buf)), dtype).copy()
+
+        return vector
+    if none_is_nan:
+
+        def start(buf: Any) -> object:
+            v = get(buf)
+            return None if v != v else v
+
+        return start
+    return get
+
+
+def _setter(ffi: Any, f: Field) -> Setter:
+    name, t = f.name, f.ctype
+    if t.shape:
+        dtype, n = _DTYPES[t.kind], t.n
+
+        def vector(buf: Any, v: object) -> None:
+            a = np.ascontiguousarray(v, dtype)
+            if a.shape != (n,):
+                raise GrlError(f"{f.label} holds a vector of {n}, not of {a.size}")
+            ffi.memmove(getattr(buf, name), a, a.nbytes)
+
+        return vector
+    convert: Callable[[Any], object] = {"bool": bool, "int": _exact, "real": float}[t.kind]
+    nan = f.none_is_nan
+
+    def scalar(buf: Any, v: object) -> None:
+        setattr(buf, name, float("nan") if v is None and nan else convert(v))
+
+    return scalar
+
+
+def _exact(v: Any) -> int:
+    if isinstance(v, float) and v.is_integer():
+        return int(v)
+    return int(v.__index__())
+
+
+def _leaves(root: object, out: Output, found: dict[int, tuple[str, CType]], path: str) -> None:
+    """Values index → (the outputs struct path, type) of each leaf of a signal's root."""
+    if isinstance(root, tuple):
+        for r, o in zip(root[1], out.fields):
+            _leaves(r, o, found, f"{path}.{o.cname}")
+        return
+    assert isinstance(root, int) and out.ctype is not None, out.name
+    found[root] = (path, out.ctype)
+
+
+class _View(Sequence[Any]):
+    """A sequence of values decoded from a C struct when read."""
+
+    __slots__ = ("buf", "_get")
+
+    def __init__(self, buf: Any, get: list[Getter]) -> None:
+        self.buf = buf
+        self._get = get
+
+    def __len__(self) -> int:
+        return len(self._get)
+
+    def __getitem__(self, i: Any) -> Any:
+        if isinstance(i, slice):
+            return [g(self.buf) for g in self._get[i]]
+        return self._get[i](self.buf)
+
+    def __iter__(self) -> Iterator[Any]:
+        buf = self.buf
+        return iter([g(buf) for g in self._get])
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({list(self)!r})"
+
+
+class Values(_View):
+    """The values of one native cycle, indexed as the Python step function's."""
+
+    __slots__ = ()
+
+
+class State(_View):
+    """A committed state of a native step function: one item per state slot, in slot
+    order; writable (a start or stop of a plan, a host's state write)."""
+
+    __slots__ = ("owner",)
+
+    def __init__(self, buf: Any, get: list[Getter], owner: NativeStep) -> None:
+        super().__init__(buf, get)
+        self.owner = owner
+
+    def __setitem__(self, j: int, v: object) -> None:
+        self.owner.set_slot[j](self.buf, v)
+
+
+def _no_refcount(x: object) -> int:
+    return 1 << 30  # no reference counts (not CPython): never reuse, allocate
+
+
+_refs: Callable[[object], int] = getattr(sys, "getrefcount", _no_refcount)
+
+
+class NativeStep:
+    """The native step function of one linked program, callable as its Python one."""
+
+    def __init__(self, step: StepFunction, program: CProgram, module: Any) -> None:
+        ffi, lib = module.ffi, module.lib
+        self.ffi, self.lib, self.program = ffi, lib, program
+        self.python = step.fn  # the Python step function it stands in for
+        self.network = step.network
+        self._step = lib.grl_native_step
+        self._inputs = ffi.new(f"{PREFIX}_inputs *")
+        getattr(lib, f"{PREFIX}_default_inputs")(self._inputs)
+        self._scratch = ffi.new(f"{PREFIX}_state *")  # a state loaded from a sequence
+        getattr(lib, f"{PREFIX}_init")(self._scratch)
+        self._load_inputs = _input_loader(ffi, program.inputs)
+        self._last_inputs: list[object] = [None] * len(program.inputs)
+        self.get_slot = [_getter(ffi, f.name, f.ctype, f.none_is_nan) for f in program.state]
+        self.set_slot = [_setter(ffi, f) for f in program.state]
+        found: dict[int, tuple[str, CType]] = {}
+        by_name = {o.name: o for o in program.outputs}
+        for name, root in step.roots.items():
+            _leaves(root, by_name[name], found, by_name[name].cname)
+        size = max(found, default=-1) + 1
+        self.get_value: list[Getter] = [_missing] * size
+        for i, (path, t) in found.items():
+            self.get_value[i] = _getter(ffi, path, t)
+
+    def initial(self) -> State:
+        """The state before cycle 0, as NAME_init sets it."""
+        buf = self.ffi.new(f"{PREFIX}_state *")
+        getattr(self.lib, f"{PREFIX}_init")(buf)
+        return State(buf, self.get_slot, self)
+
+    def function(self) -> Callable[..., tuple[Values, State]]:
+        """The step function itself: `fn(inputs, state, t, dt, cycle) -> (values,
+        next_state)`, a plain function (what it reads are its closure's cells: a call
+        costs what the Python step function's call costs, plus the C)."""
+        me, ffi, c_step, inputs_buf = self, self.ffi, self._step, self._inputs
+        load_inputs, last = self._load_inputs, self._last_inputs
+        states: list[State | None] = [None, None]  # the views returned by the last two calls
+        pool: list[Values | None] = [None, None]
+        get_slot, get_value, load_state, refs = (
+            self.get_slot,
+            self.get_value,
+            self._load_state,
+            _refs,
+        )
+        state_t, outputs_t = ffi.typeof(f"{PREFIX}_state *"), ffi.typeof(f"{PREFIX}_outputs *")
+        new = ffi.new
+        lock = threading.Lock()  # one inputs struct and one scratch state: one call at a time
+        acquire, release = lock.acquire, lock.release
+
+        def native(
+            inputs: Sequence[Any], state: Sequence[Any], t: float, dt: float, cycle: int
+        ) -> tuple[Values, State]:
+            acquire()
+            try:
+                try:
+                    load_inputs(inputs_buf, inputs, last)
+                except (TypeError, ValueError, OverflowError) as e:
+                    last[:] = [None] * len(last)
+                    raise _input_error(me.program.inputs, inputs, e) from None
+                if type(state) is State and state.owner is me:
+                    src = state.buf
+                else:
+                    src = load_state(state)
+                # the structs of the views returned the call before last, if nobody
+                # holds them now: the list and this local (3 with getrefcount's argument)
+                nx = states[0]
+                if nx is None or refs(nx) != 3:
+                    nx = State(new(state_t), get_slot, me)
+                values = pool[0]
+                if values is None or refs(values) != 3:
+                    values = Values(new(outputs_t), get_value)
+                err = c_step(src, nx.buf, inputs_buf, values.buf, t, dt, cycle)
+                if err:
+                    raise me.failure(err)
+                states[0] = states[1]
+                states[1] = nx
+                pool[0] = pool[1]
+                pool[1] = values
+                return values, nx
+            finally:
+                release()
+
+        native.native = me  # type: ignore[attr-defined]
+        return native
+
+    def _load_state(self, state: Sequence[Any]) -> Any:
+        if len(state) != len(self.set_slot):
+            raise GrlError(f"a state of {len(state)} slots for a program of {len(self.set_slot)}")
+        buf = self._scratch
+        for setter, v in zip(self.set_slot, state):
+            setter(buf, v)
+        return buf
+
+    def failure(self, err: int) -> CycleFailure:
+        text = self.ffi.string(getattr(self.lib, f"{PREFIX}_error")(err)).decode()
+        where, detail, label = _parts(text)
+        node = next(
+            (n for n in self.network.nodes if n.label == label and str(n.span or "") == where),
+            None,
+        )
+        return CycleFailure(detail, node)
+
+
+def _missing(buf: Any) -> object:
+    return None  # a value index no named signal reads (a chunk's export)
+
+
+def _parts(text: str) -> tuple[str, str, str]:
+    """An error's text `file:line:col: message (in label)` as its three parts."""
+    m = re.fullmatch(r"(?:(.*?:\d+:\d+): )?(.*) \(in (.*)\)", text, re.S)
+    if m is None:
+        return "", text, ""
+    return m.group(1) or "", m.group(2), m.group(3)
+
+
+def _input_loader(ffi: Any, fields: list[Field]) -> Callable[[Any, Sequence[Any], list[Any]], None]:
+    """A function writing a cycle's inputs (a sequence in the network's input order)
+    into the inputs struct: each scalar by its field; a vector copied when it is not the
+    array written last time (the runtime's inputs are its own arrays, never changed in
+    place: set_input copies)."""
+    lines = ["def load(s, v, last):"]
+    env: dict[str, Any] = {"memmove": ffi.memmove, "contiguous": np.ascontiguousarray}
+    for i, f in enumerate(fields):
+        if f.ctype.shape:
+            dtype = _DTYPES[f.ctype.kind]
+            env[f"d{i}"] = dtype
+            nbytes = f.ctype.n * dtype.itemsize
+            lines += [
+                f"    a = v[{i}]",
+                f"    if a is not last[{i}]:",
+                f"        b = contiguous(a, d{i})",
+                f"        if b.nbytes != {nbytes}: raise ValueError('a vector of ' + str(b.size))",
+                f"        memmove(s.{f.name}, b, {nbytes})",
+                f"        last[{i}] = a",
+            ]
+        else:
+            lines.append(f"    s.{f.name} = v[{i}]")
+    if len(lines) == 1:
+        lines.append("    pass")
+    exec(compile("\n".join(lines) + "\n", "<grl native inputs>", "exec"), env)
+    load: Callable[[Any, Sequence[Any], list[Any]], None] = env["load"]
+    return load
+
+
+def _input_error(fields: list[Field], inputs: Sequence[Any], e: Exception) -> GrlError:
+    for f, v in zip(fields, inputs):
+        kind = {"bool": "a boolean", "int": "a 64-bit integer", "real": "a number"}[f.ctype.kind]
+        if f.ctype.shape:
+            kind = f"a vector of {f.ctype.n} " + kind.split(" ", 1)[1] + "s"
+        try:
+            _setter_check(f, v)
+        except (TypeError, ValueError, OverflowError):
+            return GrlError(f"input {f.label}: the C back end holds {kind} here, not {v!r}")
+    return GrlError(f"the inputs did not go into C: {e}")
+
+
+def _setter_check(f: Field, v: Any) -> None:
+    t = f.ctype
+    if t.shape:
+        a = np.ascontiguousarray(v, _DTYPES[t.kind])
+        if a.shape != (t.n,):
+            raise ValueError(a.shape)
+    elif t.kind == "int":
+        x = _exact(v)
+        if not -(1 << 63) <= x < (1 << 63):
+            raise OverflowError(x)
+    elif t.kind == "real":
+        float(v)
+
+
+def native_step(step: StepFunction) -> Callable[..., tuple[Values, State]]:
+    """The native step function of `step`'s program (compiled, or from the cache), its
+    NativeStep at `.native`. Raises Refused for a program the C back end does not
+    compile, a GrlError when it cannot be built."""
+    program = compile_program(step, PREFIX, every_signal=True)
+    return NativeStep(step, program, load(program)).function()
+
+
+class FallbackWarning(UserWarning):
+    """A program the C back end refuses runs on the Python back end, all of it."""
+
+
+class Backend:
+    """A Runtime's C back end (`Runtime(backend="c")`): each new step function's `fn`
+    replaced by its native one, or, for a program the back end refuses, the Python one
+    kept for the whole program, said once (a FallbackWarning, and the logger `grl` at
+    WARNING) when the program falls back, not again at each redefinition while it
+    stays refused. Made without a C compiler, a GrlError."""
+
+    def __init__(self) -> None:
+        check_compiler()
+        self.refused: Refused | None = None  # why the running program is Python's
+
+    def install(self, step: StepFunction) -> None:
+        if getattr(step.fn, "native", None) is not None:  # made native already
+            return
+        try:
+            fn = native_step(step)
+        except Refused as e:
+            if self.refused is None:
+                text = (
+                    "the C back end cannot compile this program: "
+                    f"{e.format().splitlines()[0].replace('link error: ', '')}; "
+                    "it runs on the Python back end"
+                )
+                log.warning("%s", text)
+                warnings.warn(text, FallbackWarning, stacklevel=2)
+            self.refused = e
+            return
+        if self.refused is not None:
+            log.info("the C back end compiles the program again: it runs native")
+            self.refused = None
+        step.fn = fn
