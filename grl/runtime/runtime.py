@@ -62,8 +62,16 @@ stops inside the program at DEBUG, only while DEBUG is on for this logger."""
 class Runtime(Rewinding):
     """A GRL program: its Scheme environment, signal table, step function and clock."""
 
-    def __init__(self, dt: float = 0.01) -> None:
+    def __init__(self, dt: float = 0.01, backend: str = "python") -> None:
         self.dt = positive("dt", dt)
+        if backend not in ("python", "c"):
+            raise ValueError(f'backend must be "python" or "c", not {backend!r}')
+        self.backend = backend  # "c": each step function runs compiled (docs/c-backend.md)
+        self._native: Any = None  # the C back end (grl/backends/c/native.py's Backend)
+        if backend == "c":  # a GrlError here without a C compiler
+            from grl.backends.c.native import Backend
+
+            self._native = Backend()
         # held by every cycle, by the install at the end of a transaction and by host
         # start/stop, so a host thread stepping the program (the REPL's control loop)
         # never sees half a redefinition; a transaction's evaluation runs without it
@@ -141,6 +149,8 @@ class Runtime(Rewinding):
                 step, change, linker = new_step_function(
                     self._step, self._linker, self.table, self.clocks
                 )
+                if self._native is not None:  # compiled outside the lock: cycles go on
+                    self._native.install(step)
                 with self.lock:
                     self._link(self.table.take_requests(), step, change)
                 if change is not None:
@@ -179,6 +189,8 @@ class Runtime(Rewinding):
         if step is None:
             self._linker = Linker(self.table, self.clocks)
             step = generate(self._linker.link())
+        if self._native is not None:  # backend="c": step.fn becomes the native one
+            self._native.install(step)
         old = getattr(self, "_step", None)
         if old is not None:  # what the host feeds or reads keeps its type and shape
             check_bindings(
