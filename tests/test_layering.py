@@ -14,7 +14,7 @@ with `ast`, including those inside functions (a lazy import is still a dependenc
   (the REPL's and the kernel's session), the small top-level modules made for hosts
   (`grl.progress`, `grl.bundled`, `grl.table`), and their own package. The command line is put
   together from each host's command-line module (`grl.X.cli`, `grl.X.options`,
-  `grl.kernel.install`): those may use one another.
+  `grl.kernel.install`, and the back ends' `grl.backends.cli`): those may use one another.
 - No import cycles between the packages of grl (lazy imports excepted: they are how a
   lower layer reaches an optional upper one at run time).
 - Inside `grl.compiler`, no import circle between modules at module level (its stages are
@@ -45,6 +45,7 @@ PUBLIC = {
 }
 COMMAND_LINE = {
     "grl.cli",
+    "grl.backends.cli",
     "grl.bridge.cli",
     "grl.observe.options",
     "grl.kernel.install",
