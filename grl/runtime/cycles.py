@@ -79,6 +79,8 @@ def cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
     while tb is not None:
         node = step.node_in(tb.tb_frame.f_code, tb.tb_lineno) or node
         tb = tb.tb_next
+    if node is None:  # a native step function's failure names its node (backends/c/native.py)
+        node = getattr(e, "node", None)
     # a Python class name is noise to a GRL user: the message says what went wrong
     detail = e.sentence() if isinstance(e, GrlError) else str(e) or type(e).__name__
     if node is None:

@@ -512,25 +512,38 @@ class Backend:
 
     def __init__(self) -> None:
         check_compiler()
-        self.refused: Refused | None = None  # why the running program is Python's
+        self.refused: str | None = None  # why the running program runs on Python
 
     def install(self, step: StepFunction) -> None:
         if getattr(step.fn, "native", None) is not None:  # made native already
             return
         try:
-            fn = native_step(step)
+            program = compile_program(step, PREFIX, every_signal=True)
         except Refused as e:
-            if self.refused is None:
-                text = (
-                    "the C back end cannot compile this program: "
-                    f"{e.format().splitlines()[0].replace('link error: ', '')}; "
-                    "it runs on the Python back end"
-                )
-                log.warning("%s", text)
-                warnings.warn(text, FallbackWarning, stacklevel=2)
-            self.refused = e
+            self._fall_back(e.format().splitlines()[0].replace("link error: ", ""))
             return
+        except Exception as e:  # a bug in the C back end: the program still runs
+            self._fall_back(f"{type(e).__name__}: {e} (a bug in grl's C back end)")
+            return
+        fn = NativeStep(step, program, load(program)).function()
         if self.refused is not None:
             log.info("the C back end compiles the program again: it runs native")
             self.refused = None
         step.fn = fn
+
+    def _fall_back(self, why: str) -> None:
+        if self.refused is None:
+            text = f"the C back end cannot compile this program: {why}; it runs on Python"
+            log.warning("%s", text)
+            warnings.warn(text, FallbackWarning, stacklevel=_outside_grl())
+        self.refused = why
+
+
+def _outside_grl() -> int:
+    """The stack level of the first caller outside the grl package (the host's load or
+    eval), for a warning to name the host's line."""
+    here = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    frame, level = sys._getframe(1), 2
+    while frame.f_back is not None and frame.f_code.co_filename.startswith(here):
+        frame, level = frame.f_back, level + 1
+    return level
