@@ -107,8 +107,14 @@ def kept(state: dict[tuple[Any, ...], tuple[Any, Any]], slot: StateSlot) -> obje
 def root_value(r: Any, values: tuple[Any, ...]) -> object:  # r as in flat_roots
     if isinstance(r, tuple):
         gtype: GroupType = r[0]
-        # (a list, not a generator: a host reads its command, a group, every cycle)
-        return GroupValue(gtype.name, gtype.fields, tuple([root_value(p, values) for p in r[1]]))
+        # a host reads its command, a group, every cycle: its parts without a call each
+        parts = [
+            root_value(p, values)
+            if type(p) is not int
+            else (v.copy() if isinstance(v := values[p], np.ndarray) else v)
+            for p in r[1]
+        ]
+        return GroupValue(gtype.name, gtype.fields, tuple(parts))
     v = values[r]
     # the host gets its own copy of a vector: the same array may be the program's state
     return v.copy() if isinstance(v, np.ndarray) else v
@@ -166,10 +172,11 @@ def check_input(name: str, value: Any, default: Any) -> object:
         return bool(value)
     if kind is np.ndarray and type(default) is np.ndarray and value.shape == default.shape:
         own = None  # the host may reuse its array: the program keeps its own copy
-        if value.dtype == default.dtype:  # a sensor's vector, the common case
+        dtype, want = value.dtype, default.dtype
+        if dtype is want or dtype == want:  # a sensor's vector, the common case
             own = value.copy()
-        elif _widens(value.dtype, default.dtype):  # float32 readings into a float64 input
-            own = value.astype(default.dtype)  # what the general path makes of it too
+        elif _widens(dtype, want):  # float32 readings into a float64 input
+            own = value.astype(want)  # what the general path makes of it too
         if own is not None:
             if own.dtype.kind == "f" and _holds_nan(own):
                 raise _nan_error(name, own)
