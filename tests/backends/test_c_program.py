@@ -186,6 +186,29 @@ def test_state_elements_integers_and_vectors_cycle_for_cycle(grl_cli, tmp_path):
     assert c.stdout == py.stdout
 
 
+def test_arg_max_and_min_pick_the_first_as_numpy_does(grl_cli, tmp_path):
+    program = tmp_path / "arg.grl"
+    program.write_text(
+        "(define-input v (make-vector 5 0.0))\n(define-input b (make-vector 3 #f))\n"
+        "(define-input w (vector 1 2 3))\n"
+        "(define-output hi (vector-arg-max v))\n(define-output lo (vector-arg-min v))\n"
+        "(define-output bh (vector-arg-max b))\n(define-output bl (vector-arg-min b))\n"
+        "(define-output wh (vector-arg-max w))\n"
+    )
+    rec = tmp_path / "rec.csv"
+    rec.write_text(
+        "cycle,time,v,b,w\n0,0.0,#(1.0 3.0 3.0 -2.0 -2.0),#(#f #t #t),#(3 1 3)\n"
+        "1,0.05,#(-0.0 0.0 0.0 -0.0 5.0),#(#t #t #f),#(0 5 -5)\n"
+        "2,0.1,#(1.0 1.0 1.0 1.0 1.0),#(#f #f #f),#(1 1 1)\n",
+        encoding="utf-8",
+    )
+    c = harness_trace(build(grl_cli, program, tmp_path / "build"), rec)
+    py = grl_cli("run", program, "--inputs", rec)
+    assert py.returncode == 0, py.stderr
+    assert c.stdout == py.stdout
+    assert c.stdout.splitlines()[1] == "0,0.0,1,3,1,0,0"
+
+
 def test_a_failing_cycle_stops_the_harness_with_the_signals_location(grl_cli, tmp_path):
     program = tmp_path / "div.grl"
     program.write_text("(define-input n 1)\n(define-output q (quotient 10 n))\n")
@@ -236,6 +259,34 @@ def test_names_are_c_identifiers_with_the_grl_name_beside(grl_cli, tmp_path):
         (
             "(define-input x 0.0)\n(define-output y (if (> x 0) 1.0 #f))\n",
             "a number in some cycles and a boolean in others",
+            "2:1",
+        ),
+        (
+            "(define-register r 0)\n(define-plan (p) (scheme (display 1)) (set! r 1))\n"
+            "(start (p))\n(define-output o r)\n",
+            "cannot compile a (scheme ...) step of p: it runs Scheme at run time",
+            "2:1",
+        ),
+        (
+            "(define-input v (make-vector 3 1.0))\n"
+            "(define-output o (vector-reduce (lambda (a b) (+ a b)) 0.0 v))\n",
+            "(vector-reduce ...) of a procedure other than + * min max (o)",
+            "2:1",
+        ),
+        (
+            "(define-input x 1.5)\n(define-output o (exact x))\n",
+            "(exact ...) of a real (its result may be a ratio) (o)",
+            "2:1",
+        ),
+        (
+            "(define-input x 1.5)\n(define-output o (quotient x 2))\n",
+            "(quotient ...) of a real or a vector",
+            "2:1",
+        ),
+        (
+            "(define-input v (make-vector 3 1.0))\n"
+            "(define-output o (integrator v (make-vector 3 0.0)))\n",
+            "(integrator ...) of a vector (o)",
             "2:1",
         ),
     ],

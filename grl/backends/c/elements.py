@@ -74,6 +74,12 @@ class Translator:
             except (SyntaxError, KeyError, ValueError, TypeError, AttributeError) as e:
                 span = getattr(where, "span", None)
                 name = where.label if where is not None else "an element"
+                if "__thunk" in body:
+                    raise Refused(
+                        f"the C back end cannot compile a (scheme ...) step of {name}: "
+                        "it runs Scheme at run time",
+                        span,
+                    ) from None
                 raise Refused(
                     f"the C back end cannot compile this line of {name}: {body!r} "
                     f"({type(e).__name__})",

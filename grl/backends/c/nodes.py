@@ -116,6 +116,11 @@ class Nodes:
             return [f"{ct} {local}[{t.n}] = {{{items}}};"]
         if n.op in ("vector-max", "vector-min", "vector-min-region", "vector-reduce"):
             return self._fold(n, t, ct, local)
+        if n.op in ("vector-arg-max", "vector-arg-min"):  # numpy's: the first, a NaN first
+            v = n.args[0]
+            which = "most" if n.op == "vector-arg-max" else "least"
+            fn = f"grl_arg{which}_{self.t(v).kind[0]}"
+            return [f"{ct} {local} = {fn}({self.ref(v)}, {self.t(v).n});"]
         if t.shape:  # element-wise
             return [
                 f"{ct} {local}[{t.n}];",

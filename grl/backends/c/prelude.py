@@ -131,6 +131,64 @@ static inline int64_t grl_fold_max_i(int64_t first, const int64_t *v, int n) {
     m = grl_most_i(v, n);
     return m > first ? m : first;
 }""",
+    "grl_argmost_r": """
+static inline int64_t grl_argmost_r(const grl_real *v, int n) {
+    int64_t at = 0;
+    int k;
+    if (v[0] != v[0]) return 0;
+    for (k = 1; k < n; k++) {
+        if (v[k] != v[k]) return k;
+        if (v[k] > v[at]) at = k;
+    }
+    return at;
+}""",
+    "grl_argmost_i": """
+static inline int64_t grl_argmost_i(const int64_t *v, int n) {
+    int64_t at = 0;
+    int k;
+    for (k = 1; k < n; k++) {
+        if (v[k] > v[at]) at = k;
+    }
+    return at;
+}""",
+    "grl_argmost_b": """
+static inline int64_t grl_argmost_b(const bool *v, int n) {
+    int64_t at = 0;
+    int k;
+    for (k = 1; k < n; k++) {
+        if (v[k] > v[at]) at = k;
+    }
+    return at;
+}""",
+    "grl_argleast_r": """
+static inline int64_t grl_argleast_r(const grl_real *v, int n) {
+    int64_t at = 0;
+    int k;
+    if (v[0] != v[0]) return 0;
+    for (k = 1; k < n; k++) {
+        if (v[k] != v[k]) return k;
+        if (v[k] < v[at]) at = k;
+    }
+    return at;
+}""",
+    "grl_argleast_i": """
+static inline int64_t grl_argleast_i(const int64_t *v, int n) {
+    int64_t at = 0;
+    int k;
+    for (k = 1; k < n; k++) {
+        if (v[k] < v[at]) at = k;
+    }
+    return at;
+}""",
+    "grl_argleast_b": """
+static inline int64_t grl_argleast_b(const bool *v, int n) {
+    int64_t at = 0;
+    int k;
+    for (k = 1; k < n; k++) {
+        if (v[k] < v[at]) at = k;
+    }
+    return at;
+}""",
     "grl_integrate": """
 /* One step of Neumaier's compensated sum: value = sum + compensation. */
 static inline void grl_integrate(grl_real *sum, grl_real *comp, grl_real s, grl_real c,

@@ -146,7 +146,7 @@ def _infer(n: Node, args: list[CType], visible: set[int]) -> CType:
         if op == "vector-ref" and args[1].kind != "int":
             raise refuse(n, "(vector-ref ...) with an index that is not an exact integer")
         return args[0].scalar()
-    if op == "vector-length":
+    if op in ("vector-length", "vector-arg-max", "vector-arg-min"):
         return CType("int")
     if op in ("vector-region", "vector-region-circular"):
         if args[1].kind != "int":
