@@ -1,0 +1,279 @@
+"""`Runtime(backend="c")` through the public API: the same programs run by the Python
+and the C back end, traces of every named signal equal cycle for cycle; redefinition
+keeping state; a program the C back end refuses falling back, said once; a failing
+cycle's error and its commit of nothing; no C compiler, a clear error.
+
+Compiling C starts the compiler (gcc), so the module is in the slow tier; the programs
+compile once into a cache folder the module shares."""
+
+from __future__ import annotations
+
+import logging
+import shutil
+import warnings
+
+import numpy as np
+import pytest
+
+from grl import Runtime
+from grl.backends.c.native import FallbackWarning
+from grl.bundled import EXAMPLES
+from grl.errors import GrlError, RunError
+from grl.sim import Simulation, load_world
+from grl.signals.signal import GroupValue
+
+pytestmark = pytest.mark.slow
+
+if shutil.which("cc") is None and shutil.which("gcc") is None:  # CI has gcc
+    pytest.skip("no C compiler (cc or gcc) on PATH", allow_module_level=True)
+
+PROGRAMS = [p.stem for p in sorted(EXAMPLES.glob("*.grl")) if not p.name.endswith(".test.grl")]
+CYCLES = 400  # 20 s at dt = 0.05
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("grl-cache")
+
+
+@pytest.fixture(autouse=True)
+def _cache(cache, monkeypatch):
+    monkeypatch.setenv("GRL_CACHE", str(cache))
+
+
+def native(rt: Runtime) -> bool:
+    """Whether the running program runs on the C back end."""
+    return hasattr(rt.step_function.fn, "native")
+
+
+def same(a: object, b: object) -> bool:
+    """Exactly equal, as a host sees the values: the same kind (a boolean is not a
+    number), equal numbers (NaN equal to NaN), vectors of the same dtype and elements,
+    groups of the same type and fields."""
+    if isinstance(a, GroupValue) or isinstance(b, GroupValue):
+        return (
+            isinstance(a, GroupValue)
+            and isinstance(b, GroupValue)
+            and a.fields == b.fields
+            and all(same(x, y) for x, y in zip(a.values, b.values))
+        )
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return (
+            isinstance(a, np.ndarray)
+            and isinstance(b, np.ndarray)
+            and a.dtype == b.dtype
+            and np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+        )
+    if (type(a) is bool) != (type(b) is bool):
+        return False
+    if a is None or b is None:
+        return a is b
+    return a == b or (a != a and b != b)
+
+
+def assert_same_traces(py, c) -> None:
+    assert py.names == c.names
+    assert len(py.rows) == len(c.rows)
+    for row_p, row_c in zip(py.rows, c.rows):
+        for name, a, b in zip(["cycle", "time", *py.names], row_p, row_c):
+            assert same(a, b), f"cycle {row_p[0]}: {name} is {a!r} in Python, {b!r} in C"
+
+
+def both(text: str | None = None, path: str | None = None, dt: float = 0.05):
+    out = []
+    for backend in ("python", "c"):
+        rt = Runtime(dt=dt, backend=backend)
+        if path is not None:
+            rt.load(path)
+        if text is not None:
+            rt.eval(text, "prog.grl")
+        out.append(rt)
+    return out
+
+
+@pytest.mark.parametrize("name", PROGRAMS)
+def test_every_bundled_example_runs_the_same_on_both_back_ends(name):
+    py, c = both(path=str(EXAMPLES / f"{name}.grl"))
+    assert native(c), f"{name} fell back to the Python back end"
+    names = py.names()
+    assert c.names() == names
+    traces = [rt.trace(names) for rt in (py, c)]
+    if "base" in names:  # a robot program: each drives the simulated robot in the arena
+        sims = [Simulation(rt, load_world("arena")) for rt in (py, c)]
+        for _ in range(CYCLES):
+            for sim in sims:
+                sim.step()
+        assert sims[0].robot.x == sims[1].robot.x and sims[0].robot.y == sims[1].robot.y
+    else:  # a library (go-to): its inputs set by hand, its action started by the host
+        for k in range(CYCLES):
+            for rt in (py, c):
+                for d in rt.definitions():
+                    if d.role == "input" and type(d.default) is float:
+                        rt.set_input(d.name, 10.0 * k + 300.0 * np.sin(0.01 * k * len(d.name)))
+                if k % 100 == 10:
+                    rt.start("go-to", 2000.0 + k, -500.0)
+                rt.step()
+    assert_same_traces(*traces)
+    assert py.cycle == c.cycle == CYCLES
+
+
+def test_vector_inputs_booleans_integers_and_groups_are_read_and_fed_as_in_python():
+    program = """
+(define-input sonar (make-vector 8 3000.0))
+(define-input bumper #f)
+(define-input ticks 0)
+(define-signal near (vector-min sonar))
+(define-signal scaled (* sonar 0.5))
+(define-signal blocked (or bumper (< near 400)))
+(define-signal twice (* 2 ticks))
+(define-signal odd (odd? ticks))
+(define-signal since (true-time blocked))
+(define-signal before (previous near 0.0))
+(define-output base (rt-vector (if blocked 0.5 0.0) (if blocked 0.0 300.0)))
+"""
+    py, c = both(program)
+    assert native(c)
+    traces = [rt.trace(py.names()) for rt in (py, c)]
+    rng = np.random.default_rng(29)
+    for k in range(300):
+        sonar = rng.uniform(100.0, 3000.0, 8)
+        for rt in (py, c):
+            if k % 3 == 0:
+                rt.set_input("sonar", sonar)
+            rt.set_input("bumper", k % 17 < 3)
+            rt.set_input("ticks", k * 7 - 1000)
+            rt.step()
+    assert_same_traces(*traces)
+    assert type(c.value("twice")) is int and type(c.value("odd")) is bool
+    assert isinstance(c.value("scaled"), np.ndarray) and c.value("scaled").dtype == np.float64
+
+
+COUNTER = """
+(define-input speed 1.0)
+(define-input tick 1.0)
+(define-signal count (integrator tick 0.0))
+(define-signal dist (integrator speed 0.0))
+(define-signal last-speed (previous speed 0.0))
+(define-signal shown (* count 2))
+"""
+FEEDBACK = """
+(define-signal count)
+(define-signal count (+ (previous count 0) 1))
+"""
+
+
+def test_a_redefinition_on_the_c_back_end_keeps_the_state_as_python_does():
+    py, c = both(COUNTER, dt=0.5)  # (the integrator of 1.0 counts half cycles exactly)
+    traces = [rt.trace(["count", "dist", "last-speed", "shown"]) for rt in (py, c)]
+    for rt in (py, c):
+        rt.step(50)
+        rt.eval("(define-signal shown (+ count 100))")  # the state: untouched
+        rt.set_input("speed", 2.5)
+        rt.step(50)
+        rt.eval("(define-signal dist (integrator tick 0.0))")  # another integrator
+        rt.step(50)
+    assert native(c)
+    assert c.value("count") == 74.5 and c.value("shown") == 174.5
+    assert_same_traces(*traces)
+
+
+def test_a_counter_fed_back_through_previous_runs_native():
+    py, c = both(FEEDBACK)
+    assert native(c), "the C back end could not compile a counter fed back through previous"
+    for rt in (py, c):
+        rt.step(10)
+        rt.eval("(define-signal count (+ (previous count 0) 2))")
+        rt.step(10)
+    assert c.value("count") == py.value("count") == 30
+
+
+def test_the_history_of_a_native_program_replays_its_cycles():
+    py, c = both(COUNTER)
+    for rt in (py, c):
+        rt.keep_history(10.0)
+        rt.step(20)
+        rt.set_input("speed", -1.0)
+        rt.step(20)
+    for cycle in (0, 5, 25, 39):
+        assert c.history.value(cycle, "dist") == py.history.value(cycle, "dist")
+    for rt in (py, c):
+        rt.rewind(15)
+        rt.step(5)
+    assert c.cycle == py.cycle == 30
+    assert c.value("count") == py.value("count")
+    assert c.value("dist") == py.value("dist")
+    assert c.value("last-speed") == py.value("last-speed") == -1.0
+
+
+def test_a_refused_program_falls_back_to_python_and_says_so_once(caplog):
+    caplog.set_level(logging.INFO, logger="grl")
+    c = Runtime(dt=0.05, backend="c")
+    with pytest.warns(FallbackWarning) as told:
+        c.eval(
+            "(define-signal mode 'cruise)\n(define-input one 1.0)\n(define-signal n (integrator one))",
+            "sym.grl",
+        )
+    assert len(told) == 1
+    message = str(told[0].message)
+    assert "the C back end cannot compile this program: sym.grl:1:1:" in message
+    assert "symbol" in message and message.endswith("it runs on Python")
+    assert not native(c)
+    c.step(3)
+    assert c.value("mode").name == "cruise" and c.value("n") == 0.1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FallbackWarning)  # said once: not again
+        c.eval("(define-signal m (* 2 n))")
+        c.step()
+    assert c.value("m") == 0.30000000000000004
+    assert [r.levelname for r in caplog.records if "cannot compile" in r.message] == ["WARNING"]
+    c.eval("(define-signal mode 3)")  # C can hold it now: native again, the state kept
+    assert native(c)
+    c.step()
+    assert c.value("n") == 0.2 and c.value("mode") == 3
+
+
+def test_an_error_in_a_cycle_is_the_python_back_ends_and_commits_nothing():
+    program = """(define-input i 0)
+(define-input v (vector 1.0 2.0 3.0))
+(define-input one 1.0)
+(define-signal n (integrator one))
+(define-signal x (vector-ref v i))
+"""
+    py, c = both(program)
+    assert native(c)
+    errors = {}
+    for rt in (py, c):
+        rt.step(4)
+        rt.set_input("i", 7)
+        with pytest.raises(RunError) as e:
+            rt.step()
+        errors[rt.backend] = e.value
+        assert rt.cycle == 4 and rt.value("n") == pytest.approx(0.15)
+        rt.set_input("i", 2)
+        rt.step()
+    assert c.value("n") == py.value("n") and c.cycle == 5
+    assert c.value("x") == 3.0
+    text = errors["c"].format()
+    assert text.startswith(
+        "prog.grl:5:1: run-time error: cycle 4: computing x failed: "
+        "vector-ref: index out of range for a vector of 3"
+    )
+    assert errors["c"].span == errors["python"].span
+    # Python's says which index: C's message is a constant of the generated program
+    assert "index 7 is out of range for a vector of 3" in errors["python"].format()
+
+
+def test_without_a_c_compiler_a_runtime_on_the_c_back_end_is_a_clear_error(monkeypatch):
+    monkeypatch.setenv("CC", "/nonexistent/cc")
+    with pytest.raises(GrlError) as e:
+        Runtime(backend="c")
+    assert str(e.value) == (
+        'error: Runtime(backend="c") needs a C compiler: /nonexistent/cc not found '
+        '(install gcc or clang, set CC, or use backend="python")'
+    )
+    Runtime(backend="python")  # the Python back end needs none
+
+
+def test_a_back_end_that_is_not_one_of_the_two_is_a_value_error():
+    with pytest.raises(ValueError, match='backend must be "python" or "c", not \'rust\''):
+        Runtime(backend="rust")
