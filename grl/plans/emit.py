@@ -127,9 +127,8 @@ def _plan(
         f"        if __ps != {IDLE}:",
         f"            __nx[{s}] = {IDLE}",
     ]
-    sleeps = any(vocabulary.KINDS[st.kind].asleep for st in f.states)
-    if sleeps:  # stopped: awake from now on, so that it starts at once when started again
-        head.append(f"            __nx[{slot(p.wake)}] = __now")
+    if f.wake is not None:  # stopped: awake from now on, to start at once when started
+        head.append(f"            __nx[{slot(f.wake)}] = __now")
     # stopping a plan stops what it waits on in a call
     for st in (st for st in f.states if st.in_call):
         head += [
@@ -162,12 +161,12 @@ def _plan(
         out.append(Code(f"        {'if' if first else 'elif'} __ps == {DONE}:"))
         out += _own(["            " + line for line in _goto(f, DONE, slot)])
     title = [Code(f"    # plan {p.name}" + (f"  {p.span}" if p.span else ""))]
-    if sleeps:
+    if f.wake is not None:
         # a running plan that sleeps has nothing to do until its wake time: its code is
         # skipped, one comparison (the trigger is tested too: a stop must run it)
         title.append(
             Code(
-                f"    if __now >= __st[{slot(p.wake)}] or {code(p.trigger)} is False:"
+                f"    if __now >= __st[{slot(f.wake)}] or {code(p.trigger)} is False:"
                 f"  # {p.name}: awake, or stopped"
             )
         )
@@ -190,6 +189,9 @@ class StateCode:
         return _value(v, self.code)
 
     def own(self, reg: object, value: str) -> str:
+        wake = self.f.wake
+        if id(reg) in self.f.sleeps and wake is not reg:  # the plan's wake time too
+            return f"__nx[{self.slot(reg)}] = __nx[{self.slot(wake)}] = {value}"
         return f"__nx[{self.slot(reg)}] = {value}"
 
     def write(self, reg: object, value: str) -> str:

@@ -81,6 +81,10 @@ class FSM:
         # (register, initializer) of each let variable, outer before inner: the
         # linker gives a register the type and shape of its initializer
         self.lets: list[tuple] = []
+        # the register its code compares with `__now` to skip while it sleeps (None: it
+        # never does); `sleeps`: the registers of its states that sleep (`asleep`)
+        self.wake: Signal | None = None
+        self.sleeps: set[int] = set()
 
 
 def _line(span: Span | None) -> str:
@@ -144,7 +148,21 @@ def compile_plan(
     global register signal (both raise LinkError when there is none)."""
     b = Builder(plan, callee, register)
     b.fsm.entry = b.seq(plan.steps, DONE, "")
+    _wake_time(b.fsm)
     return b.fsm
+
+
+def _wake_time(f: FSM) -> None:
+    """The plan's wake time: the register of its one sleep (a state kind `asleep`); with
+    several, the plan's own (`Plan.wake`), written with each of theirs (emit.py)."""
+    regs: dict[int, Signal] = {}
+    for st in f.states:
+        if vocabulary.KINDS[st.kind].asleep:
+            reg = st.own[0][0]
+            regs.setdefault(id(reg), reg)
+    if regs:
+        f.sleeps = set(regs)
+        f.wake = next(iter(regs.values())) if len(regs) == 1 else f.plan.wake
 
 
 def check_recursion(fsms: dict[str, FSM], changed: tuple | list = ()) -> None:

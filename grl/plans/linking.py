@@ -91,8 +91,8 @@ class LinkedPlans(Linked):
         action's terminate-when in the part of its code that runs while the action
         runs (the part: the Action); the rest inside the state (the part) reading it:
         its test, the callee it waits on, the values it writes, and the registers of
-        its own it reads (`(register, None)` in `own`: a let variable in a state
-        that reads it; the plan's wake time, which its code reads from `__st`)."""
+        its own it reads (`(register, None)` in `own`: a sleep's deadline in the
+        state that waits on it; the plan's code reads its wake time from `__st`)."""
         a = self.by_action.get(name)
         if a is not None:
             return [(a.trigger, None), (a.trigger_when, None), (a.terminate_when, a)]
@@ -101,10 +101,7 @@ class LinkedPlans(Linked):
         for st in f.states:
             out += [(x, st) for x in (st.test, st.callee) if x is not None]
             for reg, value in st.own:
-                if isinstance(value, Signal):
-                    out.append((value, st))
-                elif reg is not f.plan.wake:  # (read from __st where used, as its state)
-                    out.append((reg, st))
+                out.append((value, st) if isinstance(value, Signal) else (reg, st))
             out += [(v, st) for _, v in st.writes if isinstance(v, Signal)]
         return out
 
@@ -134,6 +131,8 @@ class LinkedPlans(Linked):
             for reg, _ in st.own:
                 if isinstance(reg, StateElement) and id(reg) not in known:
                     own.setdefault(id(reg), reg)
+        if isinstance(f.wake, StateElement):  # the plan's own wake time (several sleeps)
+            own.setdefault(id(f.wake), f.wake)
         ordered = sorted(own.values(), key=lambda r: repr(r.key))
         return [*f.plan.registers(), f.plan.state, *ordered]
 
@@ -292,6 +291,8 @@ def _plan_reads(f: FSM) -> list:
     p = f.plan
     owner = (p.name, p.span)
     used: list = [(x, owner) for x in (p.trigger, p.state, *p.args.values())]
+    if f.wake is not None:
+        used.append((f.wake, owner))
     for st in f.states:
         here = (p.name, st.span or p.span)  # a state's signals: located at its form
         for reg, value in st.own + st.writes:

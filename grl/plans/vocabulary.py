@@ -33,7 +33,7 @@ from grl.signals.signal import Signal, StateElement
 from grl.source import Span
 from grl.table import Table
 
-from .model import Step
+from .model import WAKE_INIT, Step
 
 if TYPE_CHECKING:  # the modules that hand an entry these objects import this one
     from .emit import StateCode
@@ -50,9 +50,9 @@ class StateKind(NamedTuple):
     a running plan spends its cycles in it (tested first); `now`: its code reads `__now`
     (the cycle's time in ms); `check(state, register, value)`: the type check of its
     writes (types as `Typing.type_of` gives them), instead of the register's own;
-    `asleep`: while the plan's trigger stays set, the state does nothing until `__now`
-    reaches the plan's wake time (`Plan.wake`, which the state that leads to it sets), so
-    the plan's code is skipped until then (emit.py)."""
+    `asleep`: the state's first `own` register holds a time (ms; the state that leads to
+    it writes it): while the plan's trigger stays set, the state does nothing until
+    `__now` reaches it, so the plan's code is skipped until then (its wake time, fsm.py)."""
 
     code: Callable[[StateCode, State], list[str]]
     waiting: bool = False
@@ -116,10 +116,17 @@ def table() -> str:
     return "\n".join(f"{f.shape:24} {f.cost}" for f in (*FORMS.values(), CALL))
 
 
-def register(ctx: PlanContext, span: Span | None, label: str, init: object = 0) -> StateElement:
+def register(
+    ctx: PlanContext, span: Span | None, label: str, init: object = 0, anew: bool = False
+) -> StateElement:
     """A register of the plan being defined (a let variable, a sleep's deadline): for a
-    Step builder, run when the plan is defined, with the `ctx` the Syntax passed it."""
-    return StateElement("register", (), init, ctx.table.state_key(), span, label)
+    Step builder, run when the plan is defined, with the `ctx` the Syntax passed it.
+    `anew`: keyed by the plan's version too, as its state is, so that it starts again
+    from `init` when the plan is redefined (else it keeps its value, as a let variable)."""
+    key: tuple = ctx.table.state_key()
+    if anew:
+        key = (*key, ctx.versions.get(ctx.table.defining_name(), 0))
+    return StateElement("register", (), init, key, span, label)
 
 
 def step(
@@ -274,7 +281,10 @@ def _wait_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
 
 
 def _sleep_step(ctx: PlanContext, span: Span | None, ms: object) -> Step:
-    return step("sleep", span, [ms], regs=[register(ctx, span, "sleep deadline", 0.0)])
+    # reached until armed, and anew when the plan is redefined (it restarts at its
+    # entry): the plan's wake time may be this deadline (fsm.py)
+    deadline = register(ctx, span, "sleep deadline", WAKE_INIT, anew=True)
+    return step("sleep", span, [ms], regs=[deadline])
 
 
 def _sleep_syntax(syntax: Syntax) -> Pair:
@@ -288,18 +298,15 @@ def _sleep_states(builder: Builder, step: Step, nxt: int, context: str) -> int:
     wait.own.append((deadline, None))
     wait.next = nxt
     arm = builder.new("sleep-arm", "starting to sleep", step.span, context)
-    # the deadline is the plan's wake time too, which lets its code be skipped while it
-    # sleeps (emit.py): one wake time for all its sleeps, a plan is in one state at once
-    arm.own += [(deadline, step.exprs[0]), (builder.plan.wake, None)]
+    arm.own.append((deadline, step.exprs[0]))
     arm.next = wait.sid
     return arm.sid
 
 
 def _sleep_arm(emit: StateCode, state: State) -> list[str]:
-    (reg, ms), (wake, _) = state.own
+    ((reg, ms),) = state.own
     # the deadline is kept less the slack, so the wait is one comparison
-    at = f"__now + {emit.code(ms)} - {SLACK_MS!r}"
-    return [f"__nx[{emit.slot(reg)}] = __nx[{emit.slot(wake)}] = {at}"] + emit.goto(state.next)
+    return [emit.own(reg, f"__now + {emit.code(ms)} - {SLACK_MS!r}")] + emit.goto(state.next)
 
 
 def _sleep_wait(emit: StateCode, state: State) -> list[str]:

@@ -100,6 +100,20 @@ def test_a_plan_redefined_while_it_sleeps_starts_at_its_entry_with_a_wake_time_a
     assert rt.plan_state("p").startswith("p: sleeping")
 
 
+@pytest.mark.parametrize("path", ["incremental", "full"])
+def test_a_plan_with_two_sleeps_redefined_in_the_second_starts_at_its_entry(path):
+    rt = Runtime(dt=0.01)
+    rt.eval("(define-register r 0)\n(define-input k 0)\n(define-signal kk (+ k 1))\n")
+    rt.eval("(define-plan (p) (sleep 10) (set! r 1) (sleep 500) (set! r 0))\n(start (p))")
+    got = steps(rt, ["r"], 6)["r"]  # 0 arm; 1 move on; 2 r := 1; 3 arm until 530 ms
+    assert rt.plan_state("p").startswith("p: sleeping")
+    extra = "(define-signal kk (+ k 2))\n" if path == "full" else ""  # not only p: full
+    rt.eval(extra + "(define-plan (p) (set! r (+ r 5)) (sleep 20) (set! r 7) (sleep 30))")
+    got += steps(rt, ["r"], 6)["r"]
+    # 6: r := 6; 7 arm until 90 ms; 8 stays; 9 moves on; 10 r := 7
+    assert got == [0, 0, 0, 1, 1, 1, 1, 6, 6, 6, 6, 7]
+
+
 def test_rewinding_into_a_sleep_runs_it_again_cycle_for_cycle():
     rt = Runtime(dt=0.01)
     rt.keep_history(10.0)
