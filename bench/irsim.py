@@ -4,16 +4,16 @@ walled room; each cycle the host makes 16 sonar-like sectors of the scan (the ne
 return in each), hands them and the robot's pose to a grl wall follower with
 `set_input`, runs one `step` and reads the command, which drives IR-SIM's next step.
 
-    python bench/irsim.py [--cycles N] [--rounds R] [--floats]
+    python bench/irsim.py [--cycles N] [--rounds R]
 
 Timed per cycle, interleaved in the one process: IR-SIM's own `env.step`, the host's
 glue (the sectors from the scan, the pose from the state: not grl's), and grl's part
-(`set_input` of the sectors and the three pose numbers, `rt.step()`, reading `base`),
-that part also split into its pieces. Medians over each round's cycles; a round starts
-a new world and a new Runtime. The pose is given as the host has it, numpy float64
-scalars read out of IR-SIM's state array (`--floats`: every other cycle converted to
-Python floats first, timed apart). Without ir-sim installed it says so and
-exits 0.
+(`set_input` of the sectors and the three pose numbers, `rt.step()`, reading `base`).
+The pose is given as the host has it, numpy float64 scalars read out of IR-SIM's state
+array. Cycles take turns (KINDS): grl's part timed whole; timed piece by piece; timed
+whole with the pose converted to Python floats first. Medians over each round's cycles
+of each kind; a round starts a new world and a new Runtime. Without ir-sim installed it
+says so and exits 0.
 
 Target (issue 28): grl's part under 2% of IR-SIM's step.
 """
@@ -101,33 +101,31 @@ def world(folder: str):
     return irsim.make(path, headless=True, log_level="WARNING")
 
 
-def run(folder: str, cycles: int, floats: bool) -> dict[str, float]:
+KINDS = ("grl", "pieces", "grl, Python floats")
+"""The three kinds of cycle, in turn: grl's part timed whole, timed piece by piece (the
+clocks between the pieces cost a little), and timed whole with the pose as Python
+floats."""
+
+
+def run(folder: str, cycles: int) -> dict[str, float]:
     """One round: µs per cycle (medians) of IR-SIM's step, the host's glue, grl's part
-    and its pieces; and whether the robot collided."""
+    and its pieces; how far the robot drove and how many cycles it collided."""
     env = world(folder)
     robot = env.robot_list[0]
     scan = env.get_lidar_scan()
     order, starts = sectors_of(scan["angle_min"], scan["angle_increment"])
     rt = Runtime(dt=env.step_time)
     rt.eval(PROGRAM, "<irsim wall follower>")
+    pieces = ("set_input sonar", "set_input pose", "step", "read base")
     parts: dict[str, list[float]] = {
-        k: []
-        for k in (
-            "IR-SIM step",
-            "host glue",
-            "grl",
-            "set_input sonar",
-            "set_input pose",
-            "step",
-            "read base",
-            "grl, Python floats",
-        )
+        k: [] for k in ("IR-SIM step", "host glue", "grl", "grl, Python floats", *pieces)
     }
     clock = time.perf_counter
     command = [0.0, 0.0]
     collided = 0
     travelled = 0.0
     for c in range(cycles):
+        kind = KINDS[c % len(KINDS)]
         t0 = clock()
         env.step(command)
         t1 = clock()
@@ -135,32 +133,38 @@ def run(folder: str, cycles: int, floats: bool) -> dict[str, float]:
         sonar = np.minimum.reduceat(ranges[order], starts)
         state = robot.state
         x, y, th = state[0, 0], state[1, 0], state[2, 0]  # numpy float64 scalars
-        as_floats = floats and c % 2 == 1  # every other cycle, with --floats
-        if as_floats:
+        if kind == "grl, Python floats":
             x, y, th = float(x), float(y), float(th)
         t2 = clock()
-        rt.set_input("sonar", sonar)
-        t3 = clock()
-        rt.set_input("pose-x", x)
-        rt.set_input("pose-y", y)
-        rt.set_input("heading", th)
-        t4 = clock()
-        rt.step()
-        t5 = clock()
-        base = rt.value("base")
-        command = [base["translation"], base["rotation"]]
-        t6 = clock()
+        if kind == "pieces":
+            rt.set_input("sonar", sonar)
+            t3 = clock()
+            rt.set_input("pose-x", x)
+            rt.set_input("pose-y", y)
+            rt.set_input("heading", th)
+            t4 = clock()
+            rt.step()
+            t5 = clock()
+            base = rt.value("base")
+            command = [base["translation"], base["rotation"]]
+            t6 = clock()
+            for k, dt in zip(pieces, (t3 - t2, t4 - t3, t5 - t4, t6 - t5)):
+                parts[k].append(dt)
+        else:  # the same calls, timed whole
+            rt.set_input("sonar", sonar)
+            rt.set_input("pose-x", x)
+            rt.set_input("pose-y", y)
+            rt.set_input("heading", th)
+            rt.step()
+            base = rt.value("base")
+            command = [base["translation"], base["rotation"]]
+            parts[kind].append(clock() - t2)
         parts["IR-SIM step"].append(t1 - t0)
         parts["host glue"].append(t2 - t1)
         collided += bool(robot.collision)
         travelled += abs(command[0]) * env.step_time
-        if as_floats:
-            parts["grl, Python floats"].append(t6 - t2)
-            continue
-        for k, dt in zip(list(parts)[2:], (t6 - t2, t3 - t2, t4 - t3, t5 - t4, t6 - t5)):
-            parts[k].append(dt)
     env.end(0)
-    out = {k: statistics.median(v) * 1e6 for k, v in parts.items() if v}
+    out = {k: statistics.median(v) * 1e6 for k, v in parts.items()}
     out["collided"] = collided
     out["travelled"] = travelled
     return out
@@ -168,9 +172,8 @@ def run(folder: str, cycles: int, floats: bool) -> dict[str, float]:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--cycles", type=int, default=2000)
+    p.add_argument("--cycles", type=int, default=3000)
     p.add_argument("--rounds", type=int, default=3)
-    p.add_argument("--floats", action="store_true", help="also time the pose as Python floats")
     args = p.parse_args()
     try:
         with contextlib.redirect_stdout(io.StringIO()):  # its tries of GUI backends
@@ -182,26 +185,22 @@ def main() -> None:
     rounds = []
     with tempfile.TemporaryDirectory() as folder:
         for _ in range(args.rounds):
-            rounds.append(run(folder, args.cycles, args.floats))
+            rounds.append(run(folder, args.cycles))
     print(
         f"IR-SIM {irsim.__version__}, {BEAMS}-beam lidar in {SECTORS} sectors, "
         f"{args.cycles} cycles a round, {args.rounds} rounds (medians per cycle, µs)"
     )
     for r in rounds:
-        share = r["grl"] / r["IR-SIM step"] * 100
+        floats = r["grl, Python floats"]
         pieces = ", ".join(
             f"{k} {r[k]:.1f}" for k in ("set_input sonar", "set_input pose", "step", "read base")
         )
-        floats = (
-            f"; from Python floats {r['grl, Python floats']:.1f} "
-            f"({r['grl, Python floats'] / r['IR-SIM step'] * 100:.2f}%)"
-            if "grl, Python floats" in r
-            else ""
-        )
         print(
-            f"  IR-SIM step {r['IR-SIM step']:7.1f}  host glue {r['host glue']:5.1f}  "
-            f"grl {r['grl']:5.1f} = {share:.2f}% of IR-SIM's step ({pieces}){floats}; "
-            f"{r['travelled']:.0f} m driven, {r['collided']} cycles in collision"
+            f"  IR-SIM step {r['IR-SIM step']:6.1f}  host glue {r['host glue']:4.1f}  grl "
+            f"{r['grl']:4.1f} = {r['grl'] / r['IR-SIM step'] * 100:.2f}% of IR-SIM's step "
+            f"(pose as Python floats {floats:.1f}, {floats / r['IR-SIM step'] * 100:.2f}%; "
+            f"pieces: {pieces}); {r['travelled']:.0f} m driven, {r['collided']} cycles "
+            "in collision"
         )
 
 
