@@ -8,6 +8,7 @@ only when a sink is asked for.
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import pickle
@@ -67,6 +68,20 @@ _WRITER = (
 )
 
 
+def pickled(batch: list) -> memoryview:
+    """A batch for the writer, pickled without pickle's memo (which costs the loop half
+    the time and finds nothing to share in a batch: its numbers and tuples are new each
+    cycle); one that refers to itself (a host's payload may) is pickled with it."""
+    out = io.BytesIO()
+    pickler = pickle.Pickler(out, protocol=pickle.HIGHEST_PROTOCOL)
+    pickler.fast = True
+    try:
+        pickler.dump(batch)
+        return out.getbuffer()
+    except ValueError:  # "can't pickle cyclic objects"
+        return memoryview(pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL))
+
+
 class FileSink:
     """An MCAP file, written by a process of its own (grl/observe/writer.py) from the
     payloads the control loop gathers, sent in pickled batches on a pipe that never
@@ -117,7 +132,7 @@ class FileSink:
     def _send(self, batch: list) -> None:
         from .writer import HEADER
 
-        data = pickle.dumps(batch, protocol=pickle.HIGHEST_PROTOCOL)
+        data = pickled(batch)
         self.pending += HEADER.pack(len(data))
         self.pending += data
 

@@ -122,9 +122,21 @@ def write_items(batches, writer, context) -> dict[str, str]:
     return end
 
 
+def batch_scheduling() -> None:
+    """Where the system has it (Linux), run as a batch process: its fair share of the
+    processor as before, but a batch of cycles arriving does not preempt the control
+    loop that sent it when the two share a core; on a machine with a core free for
+    the writer it changes nothing."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_BATCH, os.sched_param(0))
+    except (AttributeError, OSError):
+        pass
+
+
 def main() -> int:
     for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, signal.SIG_IGN)
+    batch_scheduling()
     batches = read_batches(sys.stdin.buffer)
     try:
         [(_, path, metadata)] = next(batches)
