@@ -10,7 +10,7 @@ every 50th a `previous`), loads it with Runtime.eval and times, in this process:
   new signal a define-signal of a new name then rt.step(), the same two ways;
   new input  the redefinition reading an input that no signal read before (the program
              with unread inputs declared first: each redefinition reads another), the
-             same two ways, in a Runtime of its own;
+             same two ways, in a Runtime of its own; also in CPU time;
   cycle      the step function called directly, against the same program generated
              as one function (no chunks), interleaved: the cost of the chunks.
 
@@ -94,13 +94,14 @@ def time_new(rt: Runtime, n: int, repeat: int) -> str:
 def time_new_input(n: int, repeat: int) -> str:
     """One signal redefined to read an input no signal read before, then one cycle,
     incremental and full, interleaved; in a Runtime of its own (program(n) with unread
-    inputs u0, u1, ... declared first)."""
+    inputs u0, u1, ... declared first). Wall time, and the process's CPU time (what a
+    loaded machine's other processes do not add to)."""
     unread = "".join(f"(define-input u{k} {k + 0.25!r})\n" for k in range(2 * repeat))
     rt = Runtime()
     rt.eval(unread + program(n), f"<{n} signals, unread inputs>")
     rt.step()
     mid = n // 2
-    inc, full = [], []
+    inc, full, inc_cpu = [], [], []
     taken = 0
     for i in range(repeat):
         for times, incremental in ((inc, True), (full, False)):
@@ -109,15 +110,18 @@ def time_new_input(n: int, repeat: int) -> str:
             before = rt._linker
             k = 2 * i + (not incremental)  # u{k}: read by no signal until now
             gc.collect()
+            c = time.process_time()
             t = time.perf_counter()
             rt.eval(f"(define-signal x{mid} (+ x{mid - 1} u{k}))")
             rt.step()
             times.append(time.perf_counter() - t)
+            if incremental:
+                inc_cpu.append(time.process_time() - c)
             taken += incremental and rt.step_function.incremental and rt._linker is before
             assert rt.value(f"x{mid}") == rt.value(f"x{mid - 1}") + k + 0.25
     return (
-        f"new input read + cycle {median_ms(inc):.2f} ms ({taken}/{repeat} incremental; "
-        f"full {median_ms(full):.1f} ms)"
+        f"new input read + cycle {median_ms(inc):.2f} ms (CPU {median_ms(inc_cpu):.2f} ms; "
+        f"{taken}/{repeat} incremental; full {median_ms(full):.1f} ms)"
     )
 
 
