@@ -41,9 +41,10 @@ Each hand-written version gives the same counts, triggers and arguments as the
 generated code, cycle by cycle (checked below). Targets: (1) a/b <= 1.5 (DESIGN.md);
 (2) a/c <= 1.3 (issue 14).
 
-`--save DIR` writes the generated step functions' source; `--against DIR` also times
-step functions saved so by another commit (the same programs: the same state slots),
-interleaved with the rest, for before/after figures.
+`--save DIR` writes the generated step functions' source and the state each run starts
+from; `--against DIR` also times step functions saved so by another commit (the same
+programs, each from its own saved state), interleaved with the rest, for before/after
+figures.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ from __future__ import annotations
 import argparse
 import gc
 import os
+import pickle
 import statistics
 import time
 from pathlib import Path
@@ -448,10 +450,14 @@ def load(text: str, name: str) -> tuple[Runtime, float]:
 
 def saved(directory: str, name: str, like, st, warm: int = WARM):
     """The step function saved by `--save` in `directory` (another commit's), bound to
-    the namespace of `like` (this one's), as a run."""
+    the namespace of `like` (this one's), as a run: from the state saved with it (its
+    own slots, after the same warm-up), or from `st` if none was saved."""
     ns = dict(like.__globals__)
     source = (Path(directory) / f"{name}.py").read_text()
     exec(compile(source, f"<{name} saved>", "exec"), ns)  # our own output
+    state = Path(directory) / f"{name}.state"
+    if state.exists():
+        st = pickle.loads(state.read_bytes())  # our own output
     return generated_run(ns["__grl_step"], [], st, warm)
 
 
@@ -505,9 +511,9 @@ def main() -> None:
     rt.step(WARM)
     if args.save:
         Path(args.save).mkdir(parents=True, exist_ok=True)
-        (Path(args.save) / "workload1.py").write_text(sf.source)
-        (Path(args.save) / "workload2.py").write_text(sf2.source)
-        (Path(args.save) / "workload3.py").write_text(sf3.source)
+        for w, (f, s) in {"1": (sf, st), "2": (sf2, st2), "3": (sf3, st3)}.items():
+            (Path(args.save) / f"workload{w}.py").write_text(f.source)
+            (Path(args.save) / f"workload{w}.state").write_bytes(pickle.dumps(s))
     runs = {
         "1 (a) generated": generated_run(sf.fn, [], st),
         "1 (a) rt.step()": step_run(rt),

@@ -35,7 +35,7 @@ from grl.signals.machine import Code, Emission
 
 from . import vocabulary
 from .fsm import DONE, FSM, IDLE, State
-from .model import Action
+from .model import WAKE_INIT, Action
 
 
 class _Writes:
@@ -127,8 +127,8 @@ def _plan(
         f"        if __ps != {IDLE}:",
         f"            __nx[{s}] = {IDLE}",
     ]
-    if f.wake is not None:  # stopped: awake from now on, to start at once when started
-        head.append(f"            __nx[{slot(f.wake)}] = __now")
+    if f.wake is not None:  # stopped: awake, to start at once when started again
+        head.append(f"            __nx[{slot(f.wake)}] = {WAKE_INIT!r}")
     # stopping a plan stops what it waits on in a call
     for st in (st for st in f.states if st.in_call):
         head += [
@@ -180,7 +180,8 @@ class StateCode:
     committed value, `slot(register)`, `name_of(object)` a name bound to it, `value`
     the code of a written value (a signal or #t/#f), `own(register, text)` a write to
     the plan's own register, `write(register, text)` one to another's (ordered, see
-    above), `goto(state id)` the transition, `when(test, lines)` a guarded block."""
+    above), `goto(state id)` the transition, `when(test, lines)` a guarded block, `awake()`
+    the end of a sleep."""
 
     def __init__(self, f: FSM, code, slot, name_of, writes: _Writes) -> None:
         self.f, self.code, self.slot, self.name_of, self.writes = f, code, slot, name_of, writes
@@ -199,6 +200,13 @@ class StateCode:
 
     def goto(self, target: int) -> list[str]:
         return _goto(self.f, target, self.slot)
+
+    def awake(self) -> list[str]:
+        """The write that ends the plan's sleep (an `asleep` state moving on): its wake
+        time reached at any time again, were `time` to start again from 0."""
+        if self.f.wake is None:  # (its states are not `asleep`: no wake time)
+            return []
+        return [f"__nx[{self.slot(self.f.wake)}] = {WAKE_INIT!r}"]
 
     def when(self, test: str, then: list[str]) -> list[str]:
         return _if(test, then, "")

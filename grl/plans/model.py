@@ -20,8 +20,9 @@ def _link(elements: dict, linking: Linking) -> Linked:
     return link_plans(elements, linking)
 
 
-WAKE_INIT = float("-inf")
-"""A plan's wake time before its first sleep: any time has reached it."""
+WAKE_INIT = 0.0
+"""A plan's wake time when it is not sleeping: any time has reached it (`time` is never
+negative, and may start again from 0: `rt.run(hz=...)` counts from its start)."""
 
 
 class Step:

@@ -52,7 +52,8 @@ class StateKind(NamedTuple):
     writes (types as `Typing.type_of` gives them), instead of the register's own;
     `asleep`: the state's first `own` register holds a time (ms; the state that leads to
     it writes it): while the plan's trigger stays set, the state does nothing until
-    `__now` reaches it, so the plan's code is skipped until then (its wake time, fsm.py)."""
+    `__now` reaches it, so the plan's code is skipped until then (its wake time, fsm.py);
+    its code writes `emit.awake()` when it moves on."""
 
     code: Callable[[StateCode, State], list[str]]
     waiting: bool = False
@@ -311,7 +312,7 @@ def _sleep_arm(emit: StateCode, state: State) -> list[str]:
 
 def _sleep_wait(emit: StateCode, state: State) -> list[str]:
     ((reg, _),) = state.own
-    return [f"if __now >= {emit.code(reg)}:"] + indent(emit.goto(state.next))
+    return [f"if __now >= {emit.code(reg)}:"] + indent(emit.awake() + emit.goto(state.next))
 
 
 def _sleep_check(state: State, register: SignalType, value: SignalType) -> None:

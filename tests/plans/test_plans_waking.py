@@ -243,3 +243,23 @@ def test_random_programs_run_as_the_naive_code_does(seed):
             for rt in (fast, slow):
                 rt.step()
         assert _seen(fast, n) == _seen(slow, n), (seed, step, program)
+
+
+@pytest.mark.slow
+def test_a_plan_that_has_woken_runs_when_time_starts_again_from_zero():
+    # rt.run(hz=...) counts its time from its own start: after 0.6 s of simulated
+    # steps the plan has woken (at 0.5 s) and waits for go; in real time from 0 it
+    # must still see go at once, as the naive code does
+    src = "(define-input go #f)\n(define-register r 0)\n"
+    src += "(define-plan (p) (sleep 500) (wait go) (set! r 1))\n(start (p))"
+    got = []
+    for ctx in (contextlib.nullcontext(), naive()):
+        rt = Runtime(dt=0.01)
+        with ctx:
+            rt.eval(src)
+        rt.step(60)
+        assert rt.plan_state("p").startswith("p: waiting")
+        rt.set_input("go", True)
+        rt.run(cycles=5, hz=100)
+        got.append(rt.value("r"))
+    assert got == [1, 1]
