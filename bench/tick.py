@@ -9,7 +9,9 @@ the reading. Beside the whole tick, each part is timed alone, and the step funct
 itself (`step_function.fn(...)`, the network's own work, no checks, no commit), in the
 same interleaved rounds (medians, bench/timing.py); "fixed cost" is the tick less the
 step function. Every run is a loop of the same shape, whose own cost ("the loop") is in
-every figure. Target (issue 28): the tick at most 2 us on this machine.
+every figure. The figures are CPU time (time.process_time): on this shared machine wall
+time moves with the other engineers' load; --wall times wall time. Target (issue 28):
+the tick at most 2 us on this machine.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 
 import numpy as np
 
@@ -81,10 +84,15 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeat", type=int, default=15)
     p.add_argument("--ticks", type=int, default=20000)
+    p.add_argument("--wall", action="store_true", help="wall time instead of CPU time")
     args = p.parse_args()
-    print(f"N = 10, {args.repeat} interleaved rounds of {args.ticks} ticks, medians (us)")
+    clock = time.perf_counter if args.wall else time.process_time
+    print(
+        f"N = 10, {args.repeat} interleaved rounds of {args.ticks} ticks, medians, "
+        f"{'wall' if args.wall else 'CPU'} time (us)"
+    )
     for workload in ("bands", "vector"):
-        times = interleaved(runs(workload), repeat=args.repeat, cycles=args.ticks)
+        times = interleaved(runs(workload), args.repeat, args.ticks, clock)
         print(f"{workload} ({'a number' if workload == 'bands' else 'a vector of 10'}):")
         for name, t in times.items():
             print(f"  {name:<32} {t:6.3f}")
