@@ -1,7 +1,8 @@
 """Priority arbitration in GRL against the same reactive logic in py_trees and in
 BehaviorTree.CPP v4, and a plain-Python loop.
 
-Run: python bench/arbitration.py [--ticks T] [--sizes 10,100,1000]. py_trees and
+Run: python bench/arbitration.py [--ticks T] [--sizes 10,100,1000] [--cpu] (--cpu:
+CPU time, for a machine others load; wall time by default). py_trees and
 behaviortreepy (BehaviorTree.CPP v4's Python bindings) are the `bench` extra (pip install
 -e '.[bench]'); without one of them its columns are "-" and the rest is timed.
 
@@ -60,6 +61,7 @@ takes the fixed cost of a GRL tick apart.
 from __future__ import annotations
 
 import argparse
+import time
 
 import numpy as np
 from timing import interleaved
@@ -367,7 +369,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=20000, help="ticks per run at N = 10")
     parser.add_argument("--sizes", default="10,100,1000", help="the values of N")
+    parser.add_argument(
+        "--cpu", action="store_true", help="CPU time (time.process_time), not wall time"
+    )
     args = parser.parse_args()
+    clock = time.process_time if args.cpu else time.perf_counter
     sizes = [int(x) for x in args.sizes.split(",")]
     have = set()
     for module in ("py_trees", "behaviortreepy"):
@@ -390,7 +396,7 @@ def main() -> None:
                 runs = sides(n, workload, scenario, have)
                 m = len(schedule(n, workload, scenario))
                 ticks = -(-max(m, args.ticks * 10 // n) // m) * m  # whole passes
-                t = interleaved({k: side.run for k, side in runs.items()}, 5, ticks)
+                t = interleaved({k: side.run for k, side in runs.items()}, 5, ticks, clock)
                 per_n[n] = t
                 print(_row(workload, scenario, f"{n}", t, cols, n))
             for a, b in zip(sizes, sizes[1:]):
