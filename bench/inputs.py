@@ -7,7 +7,9 @@ every host had), interleaved in one process, medians.
 A float32 array (a simulator or a driver in single precision) and a list or tuple of
 Python floats (a host that builds its readings in Python) now take a fast path too:
 the same value as the general path makes (tests/runtime/test_input_fast_path.py), a copy
-in the input's own dtype, checked for NaN.
+in the input's own dtype, checked for NaN. So does a numpy scalar for a number input (a
+pose read out of a simulator's state array: the Python float of its value), timed beside
+a Python float.
 """
 
 from __future__ import annotations
@@ -23,7 +25,9 @@ from timing import interleaved
 
 from grl import Runtime
 
-PROGRAM = "(define-input sonar (make-vector 16 3000.0))\n(define-output near (vector-min sonar))"
+PROGRAM = """(define-input sonar (make-vector 16 3000.0))
+(define-input heading 0.0)
+(define-output near (vector-min sonar))"""
 
 
 def main() -> None:
@@ -39,12 +43,16 @@ def main() -> None:
         "list of floats": reading.tolist(),
         "tuple of floats": tuple(reading.tolist()),
         "float64 array + step": reading,
+        "heading: a Python float": 0.25,
+        "heading: a numpy float64": np.float64(0.25),  # state[2, 0] of a simulator's array
     }
 
     def runner(value, step: bool = False):
+        name = "heading" if not isinstance(value, (np.ndarray, list, tuple)) else "sonar"
+
         def run(n: int) -> None:
             for _ in range(n):
-                rt.set_input("sonar", value)
+                rt.set_input(name, value)
                 if step:
                     rt.step()
 
