@@ -33,13 +33,18 @@ Lengths arrive in millimetres and leave in metres, in the frame "world".
 A recording sends each cycle's values and plans as one record (CYCLE, log time, cycle,
 time, what Runtime.sampler read: the values in the order of the last "values" record,
 then the plans' states; the plans' rows, or None when they have not changed), so the
-loop pays for one tuple a cycle, not one a channel.
+loop pays for one tuple a cycle, not one a channel. When a live server is serving too,
+the record has a seventh item when a viewer took any of them: the messages sent, one
+per value and then /grl/plans' (None for each no viewer took), which the writer writes
+as they are; likewise a channel's own message is (-id, log time, message) instead of
+(id, log time, payload) when the viewer's message, of a kind of bytes, was made for it.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import struct
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -238,10 +243,26 @@ def _pose_message(payload: tuple) -> bytes:
 def _scan(payload: tuple) -> bytes:
     t, x, y, heading, ranges, offset = payload  # float64 bytes in mm (cheap to send)
     n = len(ranges) // 8
-    metres = np.frombuffer(ranges) + offset
-    metres /= 1000
     end = 2 * math.pi * (n - 1) / max(n, 1)
-    return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, metres.tobytes())
+    return protobuf.laser_scan(_FRAME, t, x / 1000, y / 1000, heading, end, _metres(ranges, offset))
+
+
+_FEW = 64  # ranges up to this many are done in Python: numpy's cost per call is more
+_PACKS: dict[int, struct.Struct] = {}
+
+
+def _metres(ranges: bytes, offset: float) -> bytes:
+    """Little-endian float64 ranges in mm, plus `offset`, in metres: a sonar's few by
+    struct, a lidar's many by numpy, each range `(r + offset) / 1000` either way."""
+    n = len(ranges) // 8
+    if n > _FEW:
+        metres = np.frombuffer(ranges, "<f8") + offset
+        metres /= 1000
+        return metres.tobytes()
+    pack = _PACKS.get(n)
+    if pack is None:
+        pack = _PACKS[n] = struct.Struct(f"<{n}d")
+    return pack.pack(*[(r + offset) / 1000 for r in pack.unpack(ranges)])
 
 
 def _log_channel(topic: str, spec: object, context):
@@ -306,6 +327,16 @@ def plans_body(rows: list) -> str:
 
 def plans_message(cycle: int, t: float, body: str) -> bytes:
     return f'{{"cycle":{cycle},"time":{round(t, 9)!r},"plans":[{body}]}}'.encode()
+
+
+_VALUE = len(b'"value":')
+
+
+def plans_after(head: bytes, body: bytes) -> bytes:
+    """plans_message's bytes from the head of the cycle's value messages
+    (values.message_head) and the body as bytes: a recording's writer makes the
+    cycle's head once for all its messages."""
+    return head[:-_VALUE] + b'"plans":[' + body + b"]}"
 
 
 PLANS_SCHEMA = {

@@ -15,8 +15,8 @@ A host adds its own (the simulator's robot and world: grl/observe/scene.py).
 The host calls `publish()` after each cycle, holding the runtime's lock, so every
 value comes from one cycle. It reads the cycle in one call (`Runtime.sampler`) and
 gathers payloads (grl/observe/encode.py); the file's writer process encodes them, and
-the server encodes only what a viewer subscribed. A viewer that does not read costs
-messages, never a wait.
+the server encodes only what a viewer subscribed, once for both: the file gets the
+viewer's message as it is. A viewer that does not read costs messages, never a wait.
 """
 
 from __future__ import annotations

@@ -52,11 +52,26 @@ def laser_scan(
     )
 
 
-def _head(frame: bytes, t: float, x: float, y: float, heading: float) -> bytes:
-    """timestamp, frame_id and pose: the first three fields of both messages."""
+_stamped: tuple[float, bytes] = (math.nan, b"")  # the last time stamped, its fields (one
+# tuple, read and replaced whole: the live server's latch thread encodes too)
+
+
+def _stamp(t: float) -> bytes:
+    """A Timestamp's fields (a cycle's pose and scan share one: made once)."""
+    global _stamped
+    last, stamp = _stamped
+    if t == last:
+        return stamp
     sec = math.floor(t)
     nsec = min(round((t - sec) * 1e9), 999_999_999)
     stamp = b"\x08" + _varint(sec) + b"\x10" + _varint(nsec)
+    _stamped = (t, stamp)
+    return stamp
+
+
+def _head(frame: bytes, t: float, x: float, y: float, heading: float) -> bytes:
+    """timestamp, frame_id and pose: the first three fields of both messages."""
+    stamp = _stamp(t)
     h = heading / 2
     pose = _POSE.pack(0x0A, 18, 0x09, x, 0x11, y, 0x12, 18, 0x19, math.sin(h), 0x21, math.cos(h))
     return b"".join(

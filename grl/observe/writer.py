@@ -26,7 +26,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from .encode import CHANNELS, CYCLE, adopt, encoder, make_channel, plans_body, plans_message
+from .encode import CHANNELS, CYCLE, adopt, encoder, make_channel, plans_after, plans_body
 from .values import message_head, value_body
 
 HEADER = struct.Struct("<I")
@@ -72,7 +72,7 @@ def write_items(batches, writer, context) -> dict[str, str]:
     values: list[Callable] = []  # the channels of a cycle's record, in its order
     bodies: list[Callable] = []
     plans: Callable | None = None
-    body = ""
+    body = b""
     end: dict[str, str] = {}
     for batch in batches:
         for item in batch:
@@ -91,11 +91,11 @@ def write_items(batches, writer, context) -> dict[str, str]:
                     for log, json_of, v, m in zip(values, bodies, vals, shared):
                         log(start + json_of(v) + b"}" if m is None else m, ns, None)
                 if rows is not None:  # else the plans are as in the cycle before
-                    body = plans_body(rows)
+                    body = plans_body(rows).encode()
                 if plans is None:
                     raise ValueError("a cycle's record before the order of its values")
                 m = shared[-1] if shared is not None else None
-                plans(plans_message(cycle, t, body) if m is None else m, ns, None)
+                plans(plans_after(start, body) if m is None else m, ns, None)
             elif type(head) is int:
                 if head > 0:
                     log, make = channels[head][:2]

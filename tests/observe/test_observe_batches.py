@@ -1,10 +1,14 @@
-"""What crosses from the control loop to the recording's writer: a batch, pickled."""
+"""What crosses from the control loop to the recording's writer (a batch, pickled), and
+what the writer makes of it."""
 
 from __future__ import annotations
 
+import json
 import pickle
 
+from grl.observe.encode import plans_after, plans_body, plans_message
 from grl.observe.sinks import pickled
+from grl.observe.values import message_head
 
 
 def test_a_batch_comes_back_as_it_was_sent():
@@ -20,3 +24,13 @@ def test_a_payload_that_refers_to_itself_is_sent_too():
     back = pickle.loads(pickled([(7, 0, (0.0, ring))]))
     (_, _, (_, got)) = back[0]
     assert got[0] == 1.0 and got[1] is got
+
+
+def test_the_writers_plans_message_is_the_live_servers():
+    """The writer makes /grl/plans from the head it made for the cycle's values; a viewer
+    gets plans_message's, and the file holds either one (tests/observe/test_observe_shared)."""
+    body = plans_body([("patrol", True, True, 'patrol: at "a"'), ("go-to", False, False, "")])
+    for cycle, t in [(0, 0.0), (12, 0.6000000000000001), (10**7, 1e6 / 3)]:
+        made = plans_after(message_head(cycle, t), body.encode())
+        assert made == plans_message(cycle, t, body)
+        assert json.loads(made)["plans"][0]["state"] == 'patrol: at "a"'
