@@ -202,8 +202,10 @@ def _expt(c: Code) -> str | None:
         c.vec or (type(c.infos[1].const) is int and abs(c.infos[1].const) <= 64)
     ):
         # a signal exponent calls the primitive: it refuses an exact result of
-        # millions of digits, which ** would compute for minutes
-        return f"({c.args[0]} ** {c.args[1]})"
+        # millions of digits, which ** would compute for minutes; a negative constant
+        # base is parenthesized (-2 ** 2 is -(2 ** 2) in Python)
+        base = c.args[0]
+        return f"({f'({base})' if base.startswith('-') else base} ** {c.args[1]})"
     return None
 
 

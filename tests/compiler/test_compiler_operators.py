@@ -132,3 +132,13 @@ def test_division_of_constants_folds_like_run_time_division():
     rt.step()
     assert (rt.value("folded"), rt.value("computed"), rt.value("half")) == (2, 2, 1.5)
     assert type(rt.value("computed")) is int
+
+
+def test_a_negative_constant_base_of_expt_is_the_base():
+    # -2 ** v would be -(2 ** v) in the generated Python (found by the C back end's sweep)
+    rt = Runtime()
+    rt.eval("(define-input v (vector 2.0 3.0 0.5))\n(define-signal p (expt -2 v))")
+    rt.step()
+    got = rt.value("p").tolist()
+    assert got[:2] == [4.0, -8.0]
+    assert got[2] != got[2]  # (-2) ** 0.5 is NaN in a vector, as numpy and C compute it
