@@ -15,12 +15,11 @@ import warnings
 import numpy as np
 import pytest
 
-from grl import Runtime
+from grl import GroupValue, Runtime
 from grl.backends.c.native import FallbackWarning
 from grl.bundled import EXAMPLES
 from grl.errors import GrlError, RunError
 from grl.sim import Simulation, load_world
-from grl.signals.signal import GroupValue
 
 pytestmark = pytest.mark.slow
 

@@ -47,8 +47,12 @@ log = logging.getLogger("grl")
 
 PREFIX = "program"  # the C names: program_state, program_step, ...
 VERSION = "1"  # of the glue below and of how it is built: part of the cache key
-FLAGS = ["-O2", "-g0", "-ffp-contract=off"]  # after Python's own: these win
+FLAGS = ["-g0", "-ffp-contract=off"]  # after Python's own (-O3 -g ...): these win
 """-ffp-contract=off: no fused multiply-add, so each operation rounds as Python's does."""
+BIG = 4000  # lines of C: a longer program is compiled -O0, a shorter one -O1
+"""gcc's time at -O1 grows faster than the program (about 1 s of CPU for a 1,000-signal
+network, 16 s for 10,000), at -O0 with it (0.1 s, 1.2 s); the code -O1 makes is about
+1.5x as fast, the call's own cost beside it the same."""
 
 _GLUE = f"""
 int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
@@ -129,7 +133,7 @@ def _key(program: CProgram) -> str:
         sys.version,
         str(sysconfig.get_config_var("EXT_SUFFIX")),
         " ".join(compiler()),
-        " ".join(FLAGS),
+        " ".join(_flags(program)),
         program.header,
         program.source,
     ):
@@ -180,7 +184,7 @@ def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
             name,
             program.source + _GLUE,
             include_dirs=[tmp],
-            extra_compile_args=FLAGS,
+            extra_compile_args=_flags(program),
             libraries=[] if os.name == "nt" else ["m"],
         )
         try:
@@ -188,6 +192,10 @@ def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
         except Exception as e:  # cffi's VerificationError wraps the build tools' errors
             raise GrlError(_build_failure(e)) from None
         os.replace(built, path)  # whole or not at all: another process may be loading it
+
+
+def _flags(program: CProgram) -> list[str]:
+    return ["-O1" if program.source.count("\n") <= BIG else "-O0", *FLAGS]
 
 
 def _build_failure(e: Exception) -> str:
