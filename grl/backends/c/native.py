@@ -118,7 +118,7 @@ def check_compiler() -> None:
     cmd = compiler()
     if not cmd or shutil.which(cmd[0]) is None:
         raise GrlError(
-            f'Runtime(backend="c") needs a C compiler: {" ".join(cmd) or "cc"} not found '
+            f'Runtime(backend="c") needs a C compiler: {cmd[0] if cmd else "cc"} not found '
             '(install gcc or clang, set CC, or use backend="python")'
         )
 
