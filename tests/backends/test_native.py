@@ -214,8 +214,10 @@ def test_a_refused_program_falls_back_to_python_and_says_so_once(caplog):
         )
     assert len(told) == 1
     message = str(told[0].message)
-    assert "the C back end cannot compile this program: sym.grl:1:1:" in message
-    assert "symbol" in message and message.endswith("it runs on Python")
+    assert message == (
+        "the C back end cannot compile this program: sym.grl:1:1: a symbol: C holds "
+        "booleans, integers, reals and vectors of them (cruise); it runs on Python"
+    )
     assert not native(c)
     c.step(3)
     assert c.value("mode").name == "cruise" and c.value("n") == 0.1

@@ -528,7 +528,8 @@ class Backend:
         try:
             program = compile_program(step, PREFIX, every_signal=True)
         except Refused as e:
-            self._fall_back(e.format().splitlines()[0].replace("link error: ", ""))
+            where = f"{e.span}: " if e.span is not None else ""
+            self._fall_back(where + e.sentence().replace("the C back end cannot compile ", ""))
             return
         except Exception as e:  # a bug in the C back end: the program still runs
             self._fall_back(f"{type(e).__name__}: {e} (a bug in grl's C back end)")
