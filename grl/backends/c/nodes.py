@@ -178,6 +178,8 @@ class Nodes:
         if op == "inexact":
             return self.conv(xs[0], ts[0], "real")
         if op in COMPARE:
+            if len(xs) < 2:  # (< x) holds
+                return "true"
             if len({a.kind for a in ts}) > 1:
                 xs = [self.conv(x, a, "real") for x, a in zip(xs, ts)]
             pairs = [f"{a} {COMPARE[op]} {b}" for a, b in zip(xs, xs[1:])]

@@ -101,6 +101,18 @@ static inline int64_t grl_most_i(const int64_t *v, int n) {
     for (i = 1; i < n; i++) if (v[i] > m) m = v[i];
     return m;
 }""",
+    "grl_least_b": """
+static inline bool grl_least_b(const bool *v, int n) {
+    int i;
+    for (i = 0; i < n; i++) if (!v[i]) return false;
+    return true;
+}""",
+    "grl_most_b": """
+static inline bool grl_most_b(const bool *v, int n) {
+    int i;
+    for (i = 0; i < n; i++) if (v[i]) return true;
+    return false;
+}""",
     "grl_fold_min_r": """
 static inline grl_real grl_fold_min_r(grl_real first, const grl_real *v, int n) {
     grl_real m;

@@ -41,9 +41,13 @@ def refuse(node: Node | None, what: str) -> Refused:
 
 def of_value(v: object, node: Node | None) -> CType:
     """The C type of a Python value a node starts with or holds."""
+    if isinstance(v, np.ndarray) and v.ndim == 1 and len(v) == 0:
+        raise refuse(node, "a vector of no elements (C has no empty arrays)")
     if type(v) is bool or isinstance(v, np.bool_):
         return CType("bool")
     if type(v) is int or isinstance(v, np.integer):
+        if not -(2**63) <= int(v) < 2**63:
+            raise refuse(node, f"the integer {v}, beyond C's 64 bits")
         return CType("int")
     if type(v) is float or isinstance(v, np.floating):
         return CType("real")
@@ -86,9 +90,15 @@ def infer(net: Network, visible: set[int], reals: set[int]) -> dict[int, CType]:
     `visible`: the ids of the nodes a named signal shows; `reals`: the registers that
     start as integers but are written reals (reals, then)."""
     types: dict[int, CType] = {}
+
+    def of(n: Node) -> CType:
+        if id(n) not in types:  # a node outside the order: a state element's constant
+            t = _infer(n, [of(a) for a in n.args], visible)
+            types[id(n)] = CType("real", t.shape) if id(n) in reals else t
+        return types[id(n)]
+
     for n in net.nodes:
-        t = _infer(n, [types[id(a)] for a in n.args], visible)
-        types[id(n)] = CType("real", t.shape) if id(n) in reals else t
+        of(n)
     return types
 
 
@@ -153,7 +163,9 @@ def _infer(n: Node, args: list[CType], visible: set[int]) -> CType:
             raise refuse(n, f"({op} ...) with a start that is not an exact integer")
         return CType(args[0].kind, n.shape)
     if op == "vector":
-        t = args[0].scalar() if args else CType("real")
+        if not args:
+            raise refuse(n, "a vector of no elements (C has no empty arrays)")
+        t = args[0].scalar()
         for a in args[1:]:
             t = join(t, a, n)
         return CType(t.kind, (len(args),))
