@@ -9,6 +9,7 @@ the element."""
 from __future__ import annotations
 
 import ast
+import re
 from collections.abc import Callable
 
 from grl.compiler.network import Node
@@ -44,10 +45,21 @@ class Translator:
         self.ps = CType("int")  # the type of the plan state being read (__ps)
 
     def block(self, codes: list[Code], where: Node | None, indent: str = "    ") -> list[str]:
-        """The C of one element's lines, `where` its location for a refusal."""
+        """The C of one element's lines, `where` its location for a refusal. A chain of
+        tests of the plan state (`if __ps == 3: ... elif __ps == 5: ...`) is a `switch`."""
         out: list[str] = []
         depth: list[int] = []  # the Python indentation of each open C block
-        for code in codes:
+        switch: list[bool] = []  # whether that block is a case of a switch on ps
+
+        def close() -> None:
+            depth.pop()
+            pad = indent + "    " * len(depth)
+            if switch.pop():
+                out.extend([pad + "    break;", pad + "}", pad + "}"])
+            else:
+                out.append(pad + "}")
+
+        for i, code in enumerate(codes):
             text = code.text.rstrip()
             if not text.strip():
                 continue
@@ -55,8 +67,7 @@ class Translator:
             body = text.strip()
             follows = body.startswith(("elif ", "else:"))  # continues the `if` at its level
             while depth and level <= depth[-1] and not (follows and level == depth[-1]):
-                depth.pop()
-                out.append(indent + "    " * len(depth) + "}")
+                close()
             pad = indent + "    " * (len(depth) - 1 if follows else len(depth))
             if isinstance(code.origin, Node):  # a signal only this part reads
                 out += [pad + x for x in self.node_lines(code.origin)]
@@ -64,38 +75,49 @@ class Translator:
             comment = ""
             if "  # " in body:
                 body, comment = body.split("  # ", 1)
+            note = f"  /* {comment.strip()} */" if comment else ""
             if body.startswith("#"):
                 out.append(f"{pad}/* {body[1:].strip()} */")
                 continue
-            try:
-                c = self.statement(body)
-            except (Refused, Widen):
-                raise
-            except (SyntaxError, KeyError, ValueError, TypeError, AttributeError) as e:
-                span = getattr(where, "span", None)
-                name = where.label if where is not None else "an element"
-                if "__thunk" in body:
-                    raise Refused(
-                        f"the C back end cannot compile a (scheme ...) step of {name}: "
-                        "it runs Scheme at run time",
-                        span,
-                    ) from None
-                raise Refused(
-                    f"the C back end cannot compile this line of {name}: {body!r} "
-                    f"({type(e).__name__})",
-                    span,
-                ) from None
-            note = f"  /* {comment.strip()} */" if comment else ""
+            case = _STATE_TEST.fullmatch(body)
+            if case and follows and switch and switch[-1]:
+                out += [pad + "    break;", pad + "}", f"{pad}case {case.group(2)}: {{{note}"]
+                continue
+            if case and not follows and _chain(codes, i, level):
+                out += [pad + "switch (ps) {", f"{pad}case {case.group(2)}: {{{note}"]
+                depth.append(level)
+                switch.append(True)
+                continue
+            c = self._statement(body, where)
             if follows:
                 out.append(pad + "} " + c + note)
             else:
                 out.append(pad + c + note)
                 if body.endswith(":"):
                     depth.append(level)
+                    switch.append(False)
         while depth:
-            depth.pop()
-            out.append(indent + "    " * len(depth) + "}")
+            close()
         return out
+
+    def _statement(self, body: str, where: Node | None) -> str:
+        try:
+            return self.statement(body)
+        except (Refused, Widen):
+            raise
+        except (SyntaxError, KeyError, ValueError, TypeError, AttributeError) as e:
+            span = getattr(where, "span", None)
+            name = where.label if where is not None else "an element"
+            if "__thunk" in body:
+                raise Refused(
+                    f"the C back end cannot compile a (scheme ...) step of {name}: "
+                    "it runs Scheme at run time",
+                    span,
+                ) from None
+            raise Refused(
+                f"the C back end cannot compile this line of {name}: {body!r} ({type(e).__name__})",
+                span,
+            ) from None
 
     def statement(self, body: str) -> str:
         if body == "pass":
@@ -190,6 +212,33 @@ class Translator:
             a, at = self.expr(e.operand)
             return f"(-{a})", at
         raise ValueError(ast.unparse(e))
+
+
+_STATE_TEST = re.compile(r"(el)?if __ps == (-?\d+):")
+
+
+def _chain(codes: list[Code], i: int, level: int) -> bool:
+    """Whether the `if __ps == K:` at codes[i] heads a chain of such tests, each `elif
+    __ps == K:`, with no `else` (a switch on the plan state)."""
+    cases = 1
+    for code in codes[i + 1 :]:
+        text = code.text.rstrip()
+        if not text.strip() or isinstance(code.origin, Node):
+            continue
+        at = len(text) - len(text.lstrip())
+        if at > level:
+            continue
+        if at < level:
+            break
+        body = text.strip().split("  # ")[0]
+        m = _STATE_TEST.fullmatch(body)
+        if m is not None and m.group(1):  # another case
+            cases += 1
+            continue
+        if body.startswith(("elif", "else")):  # a test of something else: no switch
+            return False
+        break
+    return cases > 1
 
 
 _COMPARE = {ast.Eq: "==", ast.NotEq: "!=", ast.Lt: "<", ast.Gt: ">", ast.LtE: "<=", ast.GtE: ">="}
