@@ -191,6 +191,10 @@ class _Generator:
             self.single,
         )
 
+    def _local_lines(self, n: Node) -> list[str]:
+        """The lines of a signal only a plan state reads, placed there, with its comment."""
+        return [x[4:] for x in self._located(n, self.nodes.lines(n))]
+
     def _located(self, n: Node, lines: list[str]) -> list[str]:
         if not lines:
             return []
@@ -223,7 +227,7 @@ class _Generator:
         def local_lines(part: object) -> list[Code]:
             return [Code("__node", n) for n in local.pop(part, ())]
 
-        tr = Translator(names, slot, lambda n: nodes.lines(n), self.single)
+        tr = Translator(names, slot, self._local_lines, self.single)
         out: list[str] = []
         for linked in net.machines:
             for element in linked.names():
