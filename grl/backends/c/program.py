@@ -6,6 +6,7 @@ constant tables. Each line names its signal and place, as `grl show` does for Py
 from __future__ import annotations
 
 import re
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -408,11 +409,11 @@ class _Generator:
 def _unused(body: list[str], step: list[str]) -> list[str]:
     """`(void)s12;` for each local of `body` nothing reads: a named signal is computed
     every cycle as in Python (its failure fails the cycle), though no output shows it."""
-    text = "\n".join(step)
+    uses = Counter(re.findall(r"\bs\d+\b", "\n".join(step)))  # one pass: linear in the text
     out = []
     for line in body:
         m = re.match(r"\s*(?:const )?\w+ \*?(s\d+)\b", line)
-        if m and len(re.findall(rf"\b{m.group(1)}\b", text)) == 1:
+        if m and uses[m.group(1)] == 1:
             out.append(f"    (void){m.group(1)};")
     return out
 
