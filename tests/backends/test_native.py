@@ -18,7 +18,7 @@ import pytest
 from grl import GroupValue, Runtime
 from grl.backends.c.native import FallbackWarning
 from grl.bundled import EXAMPLES
-from grl.errors import GrlError, RunError
+from grl.errors import GrlError, MotorFault, RunError
 from grl.sim import Simulation, load_world
 
 pytestmark = pytest.mark.slow
@@ -278,3 +278,49 @@ def test_without_a_c_compiler_a_runtime_on_the_c_back_end_is_a_clear_error(monke
 def test_a_back_end_that_is_not_one_of_the_two_is_a_value_error():
     with pytest.raises(ValueError, match='backend must be "python" or "c", not \'rust\''):
         Runtime(backend="rust")
+
+
+def test_the_host_calls_read_a_native_program_as_they_read_a_python_one():
+    py, c = both(path=str(EXAMPLES / "patrol.grl"))
+    assert native(c)
+    seen = {"python": [], "c": []}
+    for rt in (py, c):
+        rt.on_output("base", seen[rt.backend].append)
+    samplers = [rt.sampler(["base", "visited", "pose-x"], ["patrol", "go-to"]) for rt in (py, c)]
+    sims = [Simulation(rt, load_world("arena")) for rt in (py, c)]
+    for k in range(300):
+        for sim in sims:
+            sim.step()
+        assert c.running("patrol") == py.running("patrol")
+        assert c.running("go-to") == py.running("go-to")
+        assert c.plan_state("patrol") == py.plan_state("patrol")
+        a, b = (read() for read in samplers)
+        assert all(same(x, y) for x, y in zip(a, b)), (k, a, b)
+        assert all(same(x, y) for x, y in zip(py.committed_state, c.committed_state))
+    assert c.value("visited") == py.value("visited") > 0
+    assert all(same(a, b) for a, b in zip(seen["python"], seen["c"])) and len(seen["c"]) == 300
+    for rt in (py, c):
+        rt.stop("patrol")
+        rt.step()
+    assert not c.running("patrol") and not py.running("patrol")
+    assert same(c.zero_value("base"), py.zero_value("base"))
+
+
+def test_a_motor_command_that_is_not_finite_is_the_same_fault_on_both_back_ends():
+    program = """(define-input gain 1.0)
+(define-input one 1.0)
+(define-signal n (integrator one))
+(define-output base (rt-vector 0.0 (/ 100.0 gain)))
+"""
+    py, c = both(program)
+    faults = []
+    for rt in (py, c):
+        rt.require_finite("base")
+        rt.step(2)
+        rt.set_input("gain", 0.0)
+        with pytest.raises(MotorFault) as e:
+            rt.step()
+        faults.append(e.value.format())
+        assert rt.cycle == 2 and rt.value("n") == pytest.approx(0.05)
+    assert faults[0] == faults[1]
+    assert faults[1].startswith("prog.grl:4:1: run-time error: cycle 2: the motor command base")
