@@ -1,6 +1,6 @@
 """Benchmark of 1000 plans running at once, against the same FSMs hand-written in Python.
 
-Run: python bench/plans.py (about a minute). Two workloads, each of N = 1000 plans.
+Run: python bench/plans.py (about two minutes). Three workloads, each of N = 1000 plans.
 
 (1) Each plan i calls its own action, sleeps and counts, for ever:
 
@@ -22,6 +22,17 @@ every cycle.
     (define-plan (q_i) (while #t (set! r_i (+ r_i 1)) (sleep 25)))
     (start (q_i))
 
+(3) Each plan sleeps a staggered while, then counts once every PERIOD = 400 cycles
+(issue 28's "1000 plans of which 10 are awake per cycle"):
+
+    (define-register w_i 0)
+    (define-plan (z_i) (sleep 10 * (i mod 400))
+      (while #t (set! w_i (+ w_i 1)) (sleep 3960)))
+    (start (z_i))
+
+so a plan has something to do in 4 cycles of 400 (the test, the count, the arm, the
+cycle its sleep ends): about 10 plans a cycle. It is timed from cycle PERIOD on.
+
 Timed in this process, interleaved (one run of each in turn, ROUNDS rounds, the median
 of each), threading each one's own state from cycle to cycle:
 
@@ -33,13 +44,14 @@ of each), threading each one's own state from cycle to cycle:
       committed state (SPEC §7), every write goes to the next state, an action's
       self-update first and its plan's writes after; it returns the same values (each
       n_i, each action's activation and motor vector, each plan's running flag);
-  (c) the lean anchor, of both workloads: the same FSMs with the state updated in
+  (c) the lean anchor, of every workload: the same FSMs with the state updated in
       place (each plan reads what it needs of its committed state into locals first,
-      so no copy is needed), returning the same values.
+      so no copy is needed), every plan checked every cycle, returning the same values.
 
 Each hand-written version gives the same counts, triggers and arguments as the
 generated code, cycle by cycle (checked below). Targets: (1) a/b <= 1.5 (DESIGN.md);
-(2) a/c <= 1.3 (issue 14).
+(2) a/c <= 1.0 (issue 28; 1.3 in issue 14); (3) a/c <= 0.2 (issue 28). `--cpu` times
+this process's CPU time instead of wall time, steadier when the machine is loaded.
 
 `--save DIR` writes the generated step functions' source and the state each run starts
 from; `--against DIR` also times step functions saved so by another commit (the same
@@ -335,17 +347,18 @@ class LeanNapper:
 # --- measuring -------------------------------------------------------------------------
 
 
-def interleaved(runs: dict, rounds: int = ROUNDS) -> dict[str, float]:
+def interleaved(runs: dict, rounds: int = ROUNDS, clock=time.perf_counter) -> dict[str, float]:
     """`runs`: name → a function making a fresh run of `n` cycles. One timed run of
-    CYCLES cycles of each in turn, `rounds` rounds; the median of each, us per cycle."""
+    CYCLES cycles of each in turn, `rounds` rounds; the median of each, us per cycle
+    (of wall time, or of this process's CPU time with `clock=time.process_time`)."""
     times: dict[str, list[float]] = {name: [] for name in runs}
     for _ in range(rounds):
         for name, make in runs.items():
             run = make()
             gc.collect()
-            t = time.perf_counter()
+            t = clock()
             run(CYCLES)
-            times[name].append((time.perf_counter() - t) / CYCLES * 1e6)
+            times[name].append((clock() - t) / CYCLES * 1e6)
     return {name: statistics.median(ts) for name, ts in times.items()}
 
 
@@ -471,6 +484,11 @@ def main() -> None:
         help="also time the step functions saved in this folder (may be repeated)",
     )
     ap.add_argument("--rounds", type=int, default=ROUNDS, help="interleaved rounds")
+    ap.add_argument(
+        "--cpu",
+        action="store_true",
+        help="time this process's CPU time, not wall time (steadier on a loaded machine)",
+    )
     args = ap.parse_args()
     t_all = time.perf_counter()
 
@@ -528,7 +546,7 @@ def main() -> None:
     for w, (f, s, warm) in timed.items():
         for d in args.against:
             runs[f"{w} (a') {Path(d).name}"] = saved(d, f"workload{w}", f, s, warm)
-    us = interleaved(runs, args.rounds)
+    us = interleaved(runs, args.rounds, time.process_time if args.cpu else time.perf_counter)
     for name, v in us.items():
         print(f"{name:32} {v:8.1f} us/cycle")
     print(f"workload 1: a/b = {us['1 (a) generated'] / us['1 (b) hand-written']:.2f} (<= 1.5)")
