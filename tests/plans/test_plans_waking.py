@@ -11,7 +11,10 @@ import random
 import pytest
 from plans_helpers import run, steps
 
+import grl.runtime.relinking as relinking
 from grl import Runtime
+from grl.compiler import assemble
+from grl.compiler.change import Fallback
 from grl.errors import GrlError
 from grl.plans import vocabulary
 
@@ -100,15 +103,29 @@ def test_a_plan_redefined_while_it_sleeps_starts_at_its_entry_with_a_wake_time_a
     assert rt.plan_state("p").startswith("p: sleeping")
 
 
+def _refuse(linker, table):
+    raise Fallback("full relinks only")
+
+
+def small_groups(monkeypatch) -> None:
+    """Small chunk and group functions, so that a short program's redefinition of a plan
+    takes the incremental path (as tests/compiler/test_incremental.py's `chunks`)."""
+    monkeypatch.setattr(assemble, "CHUNK", 3)
+    monkeypatch.setattr(assemble, "ECHUNK", 12)
+
+
 @pytest.mark.parametrize("path", ["incremental", "full"])
-def test_a_plan_with_two_sleeps_redefined_in_the_second_starts_at_its_entry(path):
+def test_a_plan_with_two_sleeps_redefined_in_the_second_starts_at_its_entry(path, monkeypatch):
+    small_groups(monkeypatch)
     rt = Runtime(dt=0.01)
-    rt.eval("(define-register r 0)\n(define-input k 0)\n(define-signal kk (+ k 1))\n")
+    rt.eval("(define-register r 0)\n")
     rt.eval("(define-plan (p) (sleep 10) (set! r 1) (sleep 500) (set! r 0))\n(start (p))")
     got = steps(rt, ["r"], 6)["r"]  # 0 arm; 1 move on; 2 r := 1; 3 arm until 530 ms
     assert rt.plan_state("p").startswith("p: sleeping")
-    extra = "(define-signal kk (+ k 2))\n" if path == "full" else ""  # not only p: full
-    rt.eval(extra + "(define-plan (p) (set! r (+ r 5)) (sleep 20) (set! r 7) (sleep 30))")
+    if path == "full":  # the runtime's relink refuses: the full relink (as tests/compiler)
+        monkeypatch.setattr(relinking, "relink", _refuse)
+    rt.eval("(define-plan (p) (set! r (+ r 5)) (sleep 20) (set! r 7) (sleep 30))")
+    assert bool(rt.step_function.incremental) == (path == "incremental")
     got += steps(rt, ["r"], 6)["r"]
     # 6: r := 6; 7 arm until 90 ms; 8 stays; 9 moves on; 10 r := 7
     assert got == [0, 0, 0, 1, 1, 1, 1, 6, 6, 6, 6, 7]
@@ -202,7 +219,9 @@ def _seen(rt: Runtime, n: int) -> list:
 
 
 @pytest.mark.parametrize("seed", range(12))
-def test_random_programs_run_as_the_naive_code_does(seed):
+def test_random_programs_run_as_the_naive_code_does(seed, monkeypatch):
+    if seed % 2:  # a plan's redefinition: the incremental path
+        small_groups(monkeypatch)
     rng = random.Random(seed)
     n = rng.randint(1, 4)
     dt = rng.choice([0.01, 0.005, 0.02])
