@@ -9,7 +9,8 @@ a fresh cache folder). The programs:
   - the 1,000 plans of bench/plans.py's workload 1 (each calls its own action, sleeps
     and counts; 6,000 state slots).
 
-For each, timed in this process, interleaved (bench/timing.py, median of 7 rounds):
+For each, timed in this process, interleaved (bench/timing.py, median of 7 rounds of
+3,000, 1,000 and 300 cycles):
 
   (a) `rt.step()` once per cycle on a Runtime of each back end, with what a host pays
       per tick (the lock, the commit, the views), the figure the target is about;
@@ -136,11 +137,20 @@ def measure(label: str, text: str, setup, cycles: int) -> dict:
     return {"label": label, "eval": took, **med}
 
 
-def compile_times() -> dict:
-    """The 1,000-signal program's C text, build and load from the cache."""
+def compile_times(original=None) -> dict:
+    """The 1,000-signal program's C text (also with `original`, program.py's own
+    _unused, if given), build and load from the cache."""
     rt = Runtime(dt=0.01)
     rt.eval(scalar_text(1000), "<bench native>")
     step = rt.step_function
+    as_committed = None
+    if original is not None:
+        linear = program_module._unused
+        program_module._unused = original
+        started, cpu = time.perf_counter(), time.process_time()
+        compile_program(step, native_module.PREFIX, every_signal=True)
+        as_committed = (time.perf_counter() - started, time.process_time() - cpu)
+        program_module._unused = linear
     started = time.perf_counter()
     cpu = time.process_time()
     prog = compile_program(step, native_module.PREFIX, every_signal=True)
@@ -165,6 +175,7 @@ def compile_times() -> dict:
         "cc_cpu": cc_cpu,
         "cached": cached,
         "lines": prog.source.count("\n"),
+        "as_committed": as_committed,
     }
 
 
@@ -174,11 +185,11 @@ def main() -> None:
     ap.add_argument("--skip-10000", action="store_true", help="only 1,000 signals and plans")
     args = ap.parse_args()
     os.environ["GRL_CACHE"] = tempfile.mkdtemp(prefix="grl-bench-native-")
+    original = program_module._unused
     if args.linear_unused:
         rt = Runtime(dt=0.01)
         rt.eval(scalar_text(1000), "<check>")
         want = compile_program(rt.step_function, "program", every_signal=True).source
-        original = program_module._unused
         program_module._unused = linear_unused
         got = compile_program(rt.step_function, "program", every_signal=True).source
         if got != want:
@@ -187,7 +198,7 @@ def main() -> None:
         print("(program._unused replaced by a linear count for this run: the same C)")
     print(f"GRL_CACHE={os.environ['GRL_CACHE']} (a fresh cache: every program compiled)")
 
-    c = compile_times()
+    c = compile_times(original if args.linear_unused else None)
     print(
         f"compile time, 1,000-signal scalar network ({c['lines']} lines of C):\n"
         f"  compile_program (the C text)      {c['text']:7.2f} s  ({c['text_cpu']:.2f} s CPU)\n"
@@ -195,6 +206,9 @@ def main() -> None:
         f"({c['cc_cpu']:.2f} s CPU in the compiler)\n"
         f"  load from the cache               {c['cached'] * 1e3:7.1f} ms"
     )
+    if c["as_committed"] is not None:
+        wall, cpu = c["as_committed"]
+        print(f"  compile_program, its own _unused  {wall:7.2f} s  ({cpu:.2f} s CPU)")
 
     def scalar_inputs(rt: Runtime) -> None:
         for i, v in enumerate([0.37, -1.25, 2.5, 40.0]):
@@ -203,16 +217,17 @@ def main() -> None:
     def warm_plans(rt: Runtime) -> None:
         rt.step(plans.WARM)  # the plans drifted apart, as bench/plans.py times them
 
-    work = [("scalar, 1,000 signals", scalar_text(1000), scalar_inputs, 300)]
+    # cycles per timed run: enough that the C's run lasts milliseconds, not microseconds
+    work = [("scalar, 1,000 signals", scalar_text(1000), scalar_inputs, 3000)]
     if not args.skip_10000:
-        work.append(("scalar, 10,000 signals", scalar_text(10000), scalar_inputs, 100))
+        work.append(("scalar, 10,000 signals", scalar_text(10000), scalar_inputs, 1000))
     work.append((f"{plans.N:,} plans (bench/plans.py 1)", plans.grl_text(), warm_plans, 300))
     rows = []
     for label, text, setup, cycles in work:
         m = measure(label, text, setup, cycles)
         rows.append(m)
         print(
-            f"{label}: Runtime(backend='c').eval {m['eval']:.1f} s (link, C, build)\n"
+            f"{label}: Runtime(backend='c').eval {m['eval']:.1f} s (link, C text, build or cache)\n"
             f"  rt.step()   python {m['python rt.step']:9.2f} us   c {m['c rt.step']:8.2f} us"
             f"   c/python = {m['c rt.step'] / m['python rt.step']:.3f}  (target <= 0.05)\n"
             f"  fn alone    python {m['python fn']:9.2f} us   c {m['c fn']:8.2f} us"
