@@ -119,7 +119,7 @@ class _Generator:
         for nid, j in self.state_slot.items():
             if nid in by_id:
                 owner[j] = by_id[nid]
-        names = unique([identifier(s.label) for s in slots])
+        names = unique([identifier(_slot_name(s.label)) for s in slots])
         out = []
         for j, s in enumerate(slots):
             node = owner.get(j)
@@ -404,6 +404,12 @@ class _Generator:
                 "",
             ]
         )
+
+
+def _slot_name(label: str) -> str:
+    """A state slot's name from its label: `(previous ...) in c` is `c_previous`."""
+    m = re.fullmatch(r"\((\S+) \.\.\.\) in (.+)", label)
+    return f"{m.group(2)}_{m.group(1)}" if m else label
 
 
 def _unused(body: list[str], step: list[str]) -> list[str]:

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from grl.compiler.network import Network, Node
+from grl.compiler.network import DELAYED, Network, Node
 from grl.errors import LinkError
 
 NUMBER = ("int", "real")
@@ -88,16 +88,40 @@ FOLDS = ("+", "*", "min", "max")
 def infer(net: Network, visible: set[int], reals: set[int]) -> dict[int, CType]:
     """id(node) → its C type, for every node of `net` (in order: each after its args);
     `visible`: the ids of the nodes a named signal shows; `reals`: the registers that
-    start as integers but are written reals (reals, then)."""
+    start as integers but are written reals (reals, then). A `previous` takes its
+    initial value's type (its signal may read it back: a counter), made a real when its
+    signal is one."""
+    reals = set(reals)
+    while True:
+        types = _typed(net, visible, reals)
+        widen = set()
+        for n in net.nodes:
+            if n.kind == "state" and n.op == "previous":
+                t, arg = types[id(n)], types[id(n.args[0])]
+                if (t.kind == "bool") != (arg.kind == "bool"):
+                    raise refuse(
+                        n, "(previous ...) whose initial value and signal mix booleans and numbers"
+                    )
+                if t.kind == "int" and arg.kind == "real":
+                    widen.add(id(n))
+        if not widen:
+            return types
+        reals |= widen
+
+
+def _typed(net: Network, visible: set[int], reals: set[int]) -> dict[int, CType]:
     types: dict[int, CType] = {}
 
     def of(n: Node) -> CType:
         if id(n) not in types:  # a node outside the order: a state element's constant
-            t = _infer(n, [of(a) for a in n.args], visible)
+            delayed = n.kind == "state" and n.op in DELAYED
+            t = _infer(n, [] if delayed else [of(a) for a in n.args], visible)
             types[id(n)] = CType("real", t.shape) if id(n) in reals else t
         return types[id(n)]
 
     for n in net.nodes:
+        for a in n.args:
+            of(a)
         of(n)
     return types
 
@@ -191,10 +215,10 @@ def _state(n: Node, args: list[CType]) -> CType:
         if n.shape:
             raise refuse(n, "(integrator ...) of a vector")
         return CType("real")
-    if op == "register":
+    if op in ("register", "previous"):  # its signal's type is checked after (infer)
         assert init is not None
-        return init
-    # previous, latch: the initial value's type and the signal's
+        return CType(init.kind, n.shape)
+    # latch: the initial value's type and the signal's
     t = args[0] if init is None else join(init, args[0], n)
     if t.kind != (init or t).kind and "bool" in (t.kind, args[0].kind, getattr(init, "kind", "")):
         raise refuse(n, f"({op} ...) whose initial value and signal mix booleans and numbers")
