@@ -47,8 +47,8 @@ import scalar
 from timing import interleaved
 
 from grl import Runtime
+from grl.backends.c import build as build_module
 from grl.backends.c import compile_program
-from grl.backends.c import native as native_module
 from grl.backends.c import program as program_module
 
 ROUNDS = 7
@@ -148,25 +148,25 @@ def compile_times(original=None) -> dict:
         linear = program_module._unused
         program_module._unused = original
         started, cpu = time.perf_counter(), time.process_time()
-        compile_program(step, native_module.PREFIX, every_signal=True)
+        compile_program(step, build_module.PREFIX, every_signal=True)
         as_committed = (time.perf_counter() - started, time.process_time() - cpu)
         program_module._unused = linear
     started = time.perf_counter()
     cpu = time.process_time()
-    prog = compile_program(step, native_module.PREFIX, every_signal=True)
+    prog = compile_program(step, build_module.PREFIX, every_signal=True)
     text, text_cpu = time.perf_counter() - started, time.process_time() - cpu
     children = os.times()
     started = time.perf_counter()
-    native_module._loaded.clear()
-    native_module.load(prog)
+    build_module.loaded.clear()
+    build_module.load(prog)
     build = time.perf_counter() - started
     after = os.times()
     cc_cpu = (after.children_user + after.children_system) - (
         children.children_user + children.children_system
     )
-    native_module._loaded.clear()  # as a new process finds it: in the cache folder
+    build_module.loaded.clear()  # as a new process finds it: in the cache folder
     started = time.perf_counter()
-    native_module.load(prog)
+    build_module.load(prog)
     cached = time.perf_counter() - started
     return {
         "text": text,

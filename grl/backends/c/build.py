@@ -1,0 +1,176 @@
+"""Building a native step function (docs/c-backend.md, "Runtime(backend="c")"): a
+program's C compiled through `cffi` with the system C compiler into a shared library,
+kept in a cache folder under a hash of everything that went into it, and loaded."""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.machinery
+import importlib.util
+import os
+import re
+import shlex
+import shutil
+import sys
+import sysconfig
+import tempfile
+import threading
+from pathlib import Path
+from typing import Any
+
+from grl.errors import GrlError
+
+from .program import CProgram
+
+PREFIX = "program"  # the C names: program_state, program_step, ...
+VERSION = "1"  # of the glue below and of how it is built: part of the cache key
+FLAGS = ["-g0", "-ffp-contract=off"]  # after Python's own (-O3 -g ...): these win
+"""-ffp-contract=off: no fused multiply-add, so each operation rounds as Python's does."""
+BIG = 4000  # lines of C: a longer program is compiled -O0, a shorter one -O2
+"""gcc's time at -O1 and -O2 grows faster than the program (-O2: about 1.4 s of CPU for
+a 1,000-signal network; -O1: 0.9 s, and 16 s for 10,000), at -O0 with it (0.1 s, 1.2 s);
+the 1,000-signal network's cycle takes 1.3-1.7 us at -O2, 2.1-3.0 at -O1, 4.0-4.4 at -O0."""
+
+_GLUE = f"""
+int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
+        const {PREFIX}_inputs *in, {PREFIX}_outputs *out,
+        double time, double dt, int64_t cycle) {{
+    *to = *from;
+    to->grl_cycle = cycle;
+    return {PREFIX}_step(to, in, out, time, dt);
+}}
+"""
+_GLUE_DECL = f"""
+int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
+        const {PREFIX}_inputs *in, {PREFIX}_outputs *out,
+        double time, double dt, int64_t cycle);
+"""
+
+loaded: dict[str, Any] = {}  # hash → the module (ffi, lib) loaded in this process
+_building = threading.Lock()
+
+
+def cache_dir() -> Path:
+    """Where compiled step functions are kept: $GRL_CACHE, else $XDG_CACHE_HOME/grl, else
+    ~/.cache/grl (a folder `native` in it)."""
+    root = os.environ.get("GRL_CACHE")
+    if root:
+        return Path(root) / "native"
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg) if xdg else Path.home() / ".cache"
+    return base / "grl" / "native"
+
+
+def compiler() -> list[str]:
+    """The C compiler command Python's build tools run: $CC, else the one Python was
+    built with."""
+    cc = os.environ.get("CC") or sysconfig.get_config_var("CC") or "cc"
+    return shlex.split(cc)
+
+
+def check_compiler() -> None:
+    """A GrlError unless there is a C compiler to build native step functions with."""
+    try:
+        import cffi  # type: ignore[import-untyped]  # noqa: F401  (cffi has no stubs)
+    except ImportError:
+        raise GrlError(
+            'Runtime(backend="c") needs cffi: pip install "grl[native]" (or cffi)'
+        ) from None
+    if os.name == "nt":  # MSVC: found by the build tools themselves
+        return
+    cmd = compiler()
+    if not cmd or shutil.which(cmd[0]) is None:
+        raise GrlError(
+            f'Runtime(backend="c") needs a C compiler: {cmd[0] if cmd else "cc"} not found '
+            '(install gcc or clang, set CC, or use backend="python")'
+        )
+
+
+def _key(program: CProgram) -> str:
+    import cffi
+
+    h = hashlib.sha256()
+    for part in (
+        VERSION,
+        cffi.__version__,
+        sys.version,
+        str(sysconfig.get_config_var("EXT_SUFFIX")),
+        " ".join(compiler()),
+        " ".join(_flags(program)),
+        program.header,
+        program.source,
+    ):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:24]
+
+
+def load(program: CProgram) -> Any:
+    """The compiled module of `program` (its `ffi` and `lib`): from this process, from
+    the cache, or compiled now and put in the cache."""
+    key = _key(program)
+    module = loaded.get(key)
+    if module is not None:
+        return module
+    with _building:
+        module = loaded.get(key)
+        if module is None:
+            module = loaded[key] = _load_or_build(program, f"_grl_native_{key}")
+    return module
+
+
+def _load_or_build(program: CProgram, name: str) -> Any:
+    suffix = str(sysconfig.get_config_var("EXT_SUFFIX") or ".so")
+    folder = cache_dir()
+    path = folder / (name + suffix)
+    if not path.exists():
+        _build(program, name, folder, path)
+    loader = importlib.machinery.ExtensionFileLoader(name, str(path))
+    spec = importlib.util.spec_from_file_location(name, str(path), loader=loader)
+    assert spec is not None
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
+    import cffi
+
+    check_compiler()
+    folder.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="build-", dir=folder) as tmp:
+        header = f"{PREFIX}.h"
+        Path(tmp, header).write_text(program.header)
+        ffi = cffi.FFI()
+        ffi.cdef(_declarations(program.header) + _GLUE_DECL)
+        ffi.set_source(
+            name,
+            program.source + _GLUE,
+            include_dirs=[tmp],
+            extra_compile_args=_flags(program),
+            libraries=[] if os.name == "nt" else ["m"],
+        )
+        try:
+            built = ffi.compile(tmpdir=tmp, verbose=False)
+        except Exception as e:  # cffi's VerificationError wraps the build tools' errors
+            raise GrlError(_build_failure(e)) from None
+        os.replace(built, path)  # whole or not at all: another process may be loading it
+
+
+def _flags(program: CProgram) -> list[str]:
+    return ["-O2" if program.source.count("\n") <= BIG else "-O0", *FLAGS]
+
+
+def _build_failure(e: Exception) -> str:
+    text = str(e).strip().splitlines()
+    first = text[-1] if text else type(e).__name__
+    if re.search(r"No such file|not found|cannot find|exec", str(e)):
+        return (
+            f'Runtime(backend="c") could not run the C compiler ({" ".join(compiler())}): {first}'
+        )
+    return f"the native step function did not compile (a bug in grl's C back end): {first}"
+
+
+def _declarations(header: str) -> str:
+    """The header as cffi's cdef reads it: no preprocessor lines."""
+    return "\n".join(line for line in header.splitlines() if not line.lstrip().startswith("#"))
