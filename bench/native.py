@@ -24,23 +24,15 @@ process's cost when the program has been compiled before).
 
 Target (DESIGN.md): the C step through Runtime(backend="c") at most 0.05x the Python
 step per cycle.
-
-`--linear-unused`: program.py's `_unused` (the `(void)sN;` lines) counts each local's
-uses with one regular-expression scan of the whole step function per local, quadratic
-in the program: ~3 CPU-s at 1,000 signals, minutes at 10,000. This flag swaps in a
-linear count giving the same lines (checked here on the 1,000-signal program) for the
-run, so the 10,000-signal figure can be had until program.py's own is linear.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 import tempfile
 import time
-from collections import Counter
 
 import plans
 import scalar
@@ -49,21 +41,9 @@ from timing import interleaved
 from grl import Runtime
 from grl.backends.c import build as build_module
 from grl.backends.c import compile_program
-from grl.backends.c import program as program_module
 
 ROUNDS = 7
 AGREE = 20  # cycles both back ends run before timing, compared signal by signal
-
-
-def linear_unused(body: list[str], step: list[str]) -> list[str]:
-    """program._unused with one count of every local's uses."""
-    uses = Counter(re.findall(r"\bs\d+\b", "\n".join(step)))
-    out = []
-    for line in body:
-        m = re.match(r"\s*(?:const )?\w+ \*?(s\d+)\b", line)
-        if m and uses[m.group(1)] == 1:
-            out.append(f"    (void){m.group(1)};")
-    return out
 
 
 def scalar_text(n: int) -> str:
@@ -137,20 +117,11 @@ def measure(label: str, text: str, setup, cycles: int) -> dict:
     return {"label": label, "eval": took, **med}
 
 
-def compile_times(original=None) -> dict:
-    """The 1,000-signal program's C text (also with `original`, program.py's own
-    _unused, if given), build and load from the cache."""
+def compile_times() -> dict:
+    """The 1,000-signal program's C text, build and load from the cache."""
     rt = Runtime(dt=0.01)
     rt.eval(scalar_text(1000), "<bench native>")
     step = rt.step_function
-    as_committed = None
-    if original is not None:
-        linear = program_module._unused
-        program_module._unused = original
-        started, cpu = time.perf_counter(), time.process_time()
-        compile_program(step, build_module.PREFIX, every_signal=True)
-        as_committed = (time.perf_counter() - started, time.process_time() - cpu)
-        program_module._unused = linear
     started = time.perf_counter()
     cpu = time.process_time()
     prog = compile_program(step, build_module.PREFIX, every_signal=True)
@@ -175,30 +146,17 @@ def compile_times(original=None) -> dict:
         "cc_cpu": cc_cpu,
         "cached": cached,
         "lines": prog.source.count("\n"),
-        "as_committed": as_committed,
     }
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--linear-unused", action="store_true", help="see the module's docstring")
     ap.add_argument("--skip-10000", action="store_true", help="only 1,000 signals and plans")
     args = ap.parse_args()
     os.environ["GRL_CACHE"] = tempfile.mkdtemp(prefix="grl-bench-native-")
-    original = program_module._unused
-    if args.linear_unused:
-        rt = Runtime(dt=0.01)
-        rt.eval(scalar_text(1000), "<check>")
-        want = compile_program(rt.step_function, "program", every_signal=True).source
-        program_module._unused = linear_unused
-        got = compile_program(rt.step_function, "program", every_signal=True).source
-        if got != want:
-            program_module._unused = original
-            raise SystemExit("--linear-unused: not the same C as program._unused makes")
-        print("(program._unused replaced by a linear count for this run: the same C)")
     print(f"GRL_CACHE={os.environ['GRL_CACHE']} (a fresh cache: every program compiled)")
 
-    c = compile_times(original if args.linear_unused else None)
+    c = compile_times()
     print(
         f"compile time, 1,000-signal scalar network ({c['lines']} lines of C):\n"
         f"  compile_program (the C text)      {c['text']:7.2f} s  ({c['text_cpu']:.2f} s CPU)\n"
@@ -206,9 +164,6 @@ def main() -> None:
         f"({c['cc_cpu']:.2f} s CPU in the compiler)\n"
         f"  load from the cache               {c['cached'] * 1e3:7.1f} ms"
     )
-    if c["as_committed"] is not None:
-        wall, cpu = c["as_committed"]
-        print(f"  compile_program, its own _unused  {wall:7.2f} s  ({cpu:.2f} s CPU)")
 
     def scalar_inputs(rt: Runtime) -> None:
         for i, v in enumerate([0.37, -1.25, 2.5, 40.0]):
