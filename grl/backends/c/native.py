@@ -358,10 +358,14 @@ class Backend:
     def __init__(self) -> None:
         check_compiler()
         self.refused: str | None = None  # why the running program runs on Python
+        self._tried: StepFunction | None = None  # the last step function installed
 
     def install(self, step: StepFunction) -> None:
-        if getattr(step.fn, "native", None) is not None:  # made native already
+        """Make `step` native (a transaction asks before taking the Runtime's lock, and
+        `_link` again, which then finds it done)."""
+        if step is self._tried:
             return
+        self._tried = step
         try:
             program = compile_program(step, PREFIX, every_signal=True)
         except Refused as e:
