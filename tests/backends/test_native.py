@@ -324,3 +324,16 @@ def test_a_motor_command_that_is_not_finite_is_the_same_fault_on_both_back_ends(
         assert rt.cycle == 2 and rt.value("n") == pytest.approx(0.05)
     assert faults[0] == faults[1]
     assert faults[1].startswith("prog.grl:4:1: run-time error: cycle 2: the motor command base")
+
+
+def test_a_compiler_that_fails_is_a_clear_error_and_the_program_before_runs_on(monkeypatch):
+    c = Runtime(dt=0.05, backend="c")
+    c.eval(COUNTER, "prog.grl")
+    c.step(3)
+    monkeypatch.setenv("CC", "false")  # there, and fails on everything
+    with pytest.raises(GrlError) as e:
+        c.eval("(define-signal shown (+ count 7))")
+    assert e.value.format().startswith("error: the C compiler (false) failed on the program's C")
+    assert "\n" not in e.value.format()
+    c.step()
+    assert native(c) and c.value("shown") == 2 * c.value("count")  # the program before

@@ -162,13 +162,16 @@ def _flags(program: CProgram) -> list[str]:
 
 
 def _build_failure(e: Exception) -> str:
+    """The one line a failed build is told in: the compiler's last line of output."""
     text = str(e).strip().splitlines()
-    first = text[-1] if text else type(e).__name__
-    if re.search(r"No such file|not found|cannot find|exec", str(e)):
-        return (
-            f'Runtime(backend="c") could not run the C compiler ({" ".join(compiler())}): {first}'
-        )
-    return f"the native step function did not compile (a bug in grl's C back end): {first}"
+    last = text[-1] if text else type(e).__name__
+    cc = " ".join(compiler())
+    if re.search(r"No such file|not found|cannot find", str(e)):
+        return f'Runtime(backend="c") could not run the C compiler ({cc}): {last}'
+    return (
+        f"the C compiler ({cc}) failed on the program's C (if it compiles other C, this is "
+        f"a bug in grl's C back end): {last}"
+    )
 
 
 def _declarations(header: str) -> str:
