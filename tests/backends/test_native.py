@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import shutil
+import threading
 import warnings
 
 import numpy as np
@@ -337,3 +338,23 @@ def test_a_compiler_that_fails_is_a_clear_error_and_the_program_before_runs_on(m
     assert "\n" not in e.value.format()
     c.step()
     assert native(c) and c.value("shown") == 2 * c.value("count")  # the program before
+
+
+def test_a_history_replayed_while_another_thread_runs_the_cycles_is_the_cycles_own():
+    py, c = both(COUNTER)
+    for rt in (py, c):
+        rt.keep_history(200.0)  # 4,000 cycles: none of the first 200 is dropped below
+        for k in range(200):
+            rt.set_input("speed", 0.01 * k * k)
+            rt.step()
+    want = [py.history.value(k, "dist") for k in range(200)]
+    stepping = threading.Thread(target=lambda: c.step(400))
+    stepping.start()
+    got = []
+    while stepping.is_alive() or not got:  # replays (native calls) beside the cycles
+        got = [c.history.value(k, "dist") for k in range(0, 200, 7)]
+        assert got == want[::7]
+    stepping.join()
+    assert c.cycle == 600
+    py.step(400)
+    assert c.value("dist") == py.value("dist")
