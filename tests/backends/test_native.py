@@ -358,3 +358,42 @@ def test_a_history_replayed_while_another_thread_runs_the_cycles_is_the_cycles_o
     assert c.cycle == 600
     py.step(400)
     assert c.value("dist") == py.value("dist")
+
+
+MATH = """(define-input v (make-vector 64 0.0))
+(define-input x 0.0)
+(define-signal vs (sin v))
+(define-signal ve (exp v))
+(define-signal vl (log (+ 3.5 v)))
+(define-signal va (atan v))
+(define-signal vq (sqrt (abs v)))
+(define-signal xs (sin x))
+(define-signal xe (exp x))
+(define-signal xl (log (+ 3.5 x)))
+(define-signal xa (atan x 2.0))
+(define-signal xc (cos x))
+"""
+
+
+def test_math_functions_agree_exactly_on_scalars_and_to_one_ulp_on_vectors():
+    """Scalars call the C library on both back ends: equal. Over a vector Python calls
+    numpy's own exp/log/atan/sin, C the C library's per element: exp, log and atan
+    differ in the last bit for some arguments (numpy's SIMD loops), never by more;
+    sqrt is correctly rounded in both: equal."""
+    py, c = both(MATH)
+    assert native(c)
+    rng = np.random.default_rng(29)
+    ulps = dict.fromkeys(["vs", "ve", "vl", "va", "vq"], 0.0)
+    for _ in range(300):
+        v = rng.uniform(-3.0, 3.0, 64)
+        for rt in (py, c):
+            rt.set_input("v", v)
+            rt.set_input("x", float(v[0]))
+            rt.step()
+        for name in ("xs", "xe", "xl", "xa", "xc"):
+            assert same(py.value(name), c.value(name)), name
+        for name in ulps:
+            a, b = py.value(name), c.value(name)
+            ulps[name] = max(ulps[name], float(np.max(np.abs(a - b) / np.spacing(np.abs(a)))))
+    assert ulps["vq"] == 0.0, ulps  # sqrt is correctly rounded in both
+    assert max(ulps.values()) <= 1.0, ulps
