@@ -190,12 +190,6 @@ class NativeStep:
         for i, (path, t) in found.items():
             self.get_value[i] = _getter(ffi, path, t)
 
-    def initial(self) -> State:
-        """The state before cycle 0, as NAME_init sets it."""
-        buf = self.ffi.new(f"{PREFIX}_state *")
-        getattr(self.lib, f"{PREFIX}_init")(buf)
-        return State(buf, self.get_slot, self)
-
     def function(self) -> Callable[..., tuple[Values, State]]:
         """The step function itself: `fn(inputs, state, t, dt, cycle) -> (values,
         next_state)`, a plain function (what it reads are its closure's cells: a call
@@ -204,12 +198,8 @@ class NativeStep:
         load_inputs, last = self._load_inputs, self._last_inputs
         states: list[State | None] = [None, None]  # the views returned by the last two calls
         pool: list[Values | None] = [None, None]
-        get_slot, get_value, load_state, refs = (
-            self.get_slot,
-            self.get_value,
-            self._load_state,
-            _refs,
-        )
+        get_slot, get_value, load_state = self.get_slot, self.get_value, self._load_state
+        refs = _refs
         state_t, outputs_t = ffi.typeof(f"{PREFIX}_state *"), ffi.typeof(f"{PREFIX}_outputs *")
         new = ffi.new
         lock = threading.Lock()  # one inputs struct and one scratch state: one call at a time
