@@ -2,10 +2,13 @@
 the same run without it.
 
 Run: python bench/observe.py [recording] [server] [viewer] (about three minutes for
-all; name the rows to time only those). For each example (patrol in the arena,
-wall-follow in the corridor, wander in the cluttered room) it times, interleaved in
-this process, blocks of CYCLES cycles (a two-minute run at dt 0.05, the issue's
-example) of
+all; name the rows to time only those), or python bench/observe.py publish: the
+median `Observer.publish()` call of a recorded run, in place in the loop (with and
+without a server), and what the calls that send a batch to the writer cost per cycle.
+
+For each example (patrol in the arena, wall-follow in the corridor, wander in the
+cluttered room) it times, interleaved in this process, blocks of CYCLES cycles (a
+two-minute run at dt 0.05, the issue's example) of
 
   (a) the simulator alone: `Simulation.step()` per cycle, as `grl sim` runs it;
   (b) the same, plus `Observer.publish()` into an MCAP file after each cycle, with the
@@ -150,8 +153,48 @@ MODES = {  # the rows of each example after the first: (serve, with a viewer)
 }
 
 
+def publish_calls(program: str, world: str, serve: bool, path: str) -> tuple[float, float]:
+    """One recorded block, each `publish()` timed: the median call, and the seconds per
+    cycle of the calls over 20 times it (those that send a batch to the writer: the
+    pickling, the pipe, and whatever preempts the loop there)."""
+    rt = Runtime(dt=0.05)
+    rt.load(str(EXAMPLES / program))
+    sim = Simulation(rt, load_world(world))
+    address = ("127.0.0.1", 0) if serve else None
+    obs = Observer(rt, record=path, serve=address, program=str(EXAMPLES / program))
+    watch_simulation(obs, sim)
+    calls = []
+    clock = time.perf_counter
+    for _ in range(CYCLES):
+        sim.step()
+        start = clock()
+        obs.publish()
+        calls.append(clock() - start)
+    obs.close()
+    calls = calls[10:]  # the first cycles open the channels
+    median = statistics.median(calls)
+    return median, sum(c for c in calls if c > 20 * median) / len(calls)
+
+
+def publish(path: str) -> None:
+    """`python bench/observe.py publish`: where the loop's time goes, call by call."""
+    print(
+        f"{'run':<28} {'':<10} {'publish()':>10} {'sending':>9}   (load {os.getloadavg()[0]:.1f})"
+    )
+    for program, world in RUNS:
+        for k, (mode, serve) in enumerate([("recording", False), ("+ server", True)]):
+            got = [publish_calls(program, world, serve, path) for _ in range(5)]
+            median, sending = (statistics.median(x) for x in zip(*got))
+            name = program + " in " + world if k == 0 else ""
+            print(f"{name:<28} {mode:<10} {median * 1e6:8.2f}us {sending * 1e6:7.2f}us")
+
+
 def main() -> None:
     sinks.DRAIN = 0  # a server's close waits for no viewer: the block times the work
+    if sys.argv[1:] == ["publish"]:
+        with tempfile.TemporaryDirectory() as tmp:
+            publish(os.path.join(tmp, "run.mcap"))
+        return
     only = sys.argv[1:]  # the modes to time besides the run alone (default: all)
     modes = {m: v for m, v in MODES.items() if not only or m.strip("+ ") in only}
     viewer = Viewer() if any(v for _, v in modes.values()) else None

@@ -409,9 +409,18 @@ class Observer:
         """Each value and /grl/plans to the viewers (kept even if no viewer takes it: it
         is latched). The messages sent, in the order of a cycle's record (the values,
         then /grl/plans; None for each that no viewer took), or None if none was."""
-        sent = [topic.send((cycle, t, v), ns) for topic, v in zip(self._values, sample)]
-        sent.append(self._plans_topic().send((cycle, t, self._rows), ns))
-        return None if sent.count(None) == len(sent) else tuple(sent)
+        sent: list | None = None  # made at the first message a viewer took
+        n = len(self._values)
+        for i, topic, v in zip(range(n), self._values, sample):
+            message = topic.send((cycle, t, v), ns)
+            if message is not None:
+                sent = sent or [None] * (n + 1)
+                sent[i] = message
+        message = self._plans_topic().send((cycle, t, self._rows), ns)
+        if message is not None:
+            sent = sent or [None] * (n + 1)
+            sent[n] = message
+        return None if sent is None else tuple(sent)
 
     def _plans_topic(self) -> Topic:
         """/grl/plans, which an observer of a runtime has (the only one that relinks)."""
