@@ -9,6 +9,7 @@ import time as _time
 from collections.abc import Callable
 from typing import Any
 
+from grl.compiler.network import Node
 from grl.compiler.step import StepFunction
 from grl.errors import CallbackError, GrlError, MotorFault, RunError
 
@@ -79,8 +80,9 @@ def cycle_error(step: StepFunction, e: Exception, cycle: int) -> GrlError:
     while tb is not None:
         node = step.node_in(tb.tb_frame.f_code, tb.tb_lineno) or node
         tb = tb.tb_next
-    if node is None:  # a native step function's failure names its node (backends/c/native.py)
-        node = getattr(e, "node", None)
+    failed = getattr(e, "node", None)  # a native step function's failure names its node
+    if node is None and isinstance(failed, Node):  # (grl/backends/c/native.py)
+        node = failed
     # a Python class name is noise to a GRL user: the message says what went wrong
     detail = e.sentence() if isinstance(e, GrlError) else str(e) or type(e).__name__
     if node is None:
