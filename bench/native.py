@@ -153,8 +153,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--skip-10000", action="store_true", help="only 1,000 signals and plans")
     args = ap.parse_args()
-    os.environ["GRL_CACHE"] = tempfile.mkdtemp(prefix="grl-bench-native-")
-    print(f"GRL_CACHE={os.environ['GRL_CACHE']} (a fresh cache: every program compiled)")
+    with tempfile.TemporaryDirectory(prefix="grl-bench-native-") as cache:
+        os.environ["GRL_CACHE"] = cache  # a fresh cache: every program compiled, then gone
+        run(args.skip_10000)
+
+
+def run(skip_10000: bool) -> None:
 
     c = compile_times()
     print(
@@ -174,13 +178,11 @@ def main() -> None:
 
     # cycles per timed run: enough that the C's run lasts milliseconds, not microseconds
     work = [("scalar, 1,000 signals", scalar_text(1000), scalar_inputs, 3000)]
-    if not args.skip_10000:
+    if not skip_10000:
         work.append(("scalar, 10,000 signals", scalar_text(10000), scalar_inputs, 1000))
     work.append((f"{plans.N:,} plans (bench/plans.py 1)", plans.grl_text(), warm_plans, 300))
-    rows = []
     for label, text, setup, cycles in work:
         m = measure(label, text, setup, cycles)
-        rows.append(m)
         print(
             f"{label}: Runtime(backend='c').eval {m['eval']:.1f} s (link, C text, build or cache)\n"
             f"  rt.step()   python {m['python rt.step']:9.2f} us   c {m['c rt.step']:8.2f} us"
