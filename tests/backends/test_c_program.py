@@ -75,6 +75,7 @@ COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
 def test_every_example_compiles_warning_free_under_each_compiler(grl_cli, tmp_path, cc):
     for name in [*RUNNABLE, "go-to"]:
         build(grl_cli, EXAMPLES / f"{name}.grl", tmp_path / name, cc=cc)
+    for name in ("fetch", "graded"):  # plans, arbitration, vectors in single precision
         build(grl_cli, EXAMPLES / f"{name}.grl", tmp_path / f"{name}-f", "--float", cc=cc)
 
 

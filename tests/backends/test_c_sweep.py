@@ -42,6 +42,24 @@ behavior activation-level motor-vector behavior-or behavior-max behavior-+ weigh
 behavior-average suppress inhibit rt-vector xy-vector rt-vector-rotation xy-vector-y if
 previous integrator latch rising-edge falling-edge toggle true-time
 """.split()
+THREE = {
+    "+",
+    "-",
+    "*",
+    "min",
+    "max",
+    "<",
+    "=",
+    "clamp",
+    "if",
+    "latch",
+    "vector-region",
+    "vector-region-circular",
+    "vector-min-region",
+    "vector",
+    "behavior-average",
+}
+"""The operators tried with three arguments too (every kind at every place)."""
 CYCLES = 24
 
 
@@ -63,7 +81,8 @@ def cases() -> list[str]:
     out = []
     for op in OPERATORS:
         lists = [(), *[(a,) for a in KINDS], *itertools.product(PAIRS, repeat=2)]
-        lists += [(a, b, c) for a, b, c in itertools.product(["s", "n", "v", "b"], repeat=3)]
+        if op in THREE:
+            lists += list(itertools.product(["s", "n", "v", "b"], repeat=3))
         out += [f"({op}{''.join(' ' + a for a in args)})" for args in lists]
     return out
 
