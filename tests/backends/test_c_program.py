@@ -222,6 +222,47 @@ def test_a_failing_cycle_stops_the_harness_with_the_signals_location(grl_cli, tm
     assert c.stderr.strip() == (f"error: cycle 1: {program}:2:1: quotient: division by zero (in q)")
 
 
+@pytest.mark.parametrize(
+    ("expr", "value", "message"),
+    [
+        ("(sqrt x)", "-4.0", "sqrt: the square root of a negative number is a complex number"),
+        ("(log x)", "-1.0", "log: the logarithm of a negative number is a complex number"),
+        ("(asin x)", "2.0", "asin: the arcsine of a number beyond -1 to 1 is a complex number"),
+        ("(expt x 0.5)", "-8.0", "expt: a negative number to a fractional power is a complex"),
+    ],
+)
+def test_a_complex_result_fails_the_cycle_as_in_python(grl_cli, tmp_path, expr, value, message):
+    program = tmp_path / "c.grl"
+    program.write_text(f"(define-input x 1.0)\n(define-output y {expr})\n")
+    rec = tmp_path / "rec.csv"
+    rec.write_text(f"cycle,time,x\n0,0.0,0.5\n1,0.05,{value}\n", encoding="utf-8")
+    c = harness_trace(build(grl_cli, program, tmp_path / "build"), rec)
+    assert c.returncode == 1
+    assert len(c.stdout.splitlines()) == 2  # the header and cycle 0
+    assert c.stderr.startswith(f"error: cycle 1: {program}:2:1: {message}"), c.stderr
+    py = grl_cli("run", program, "--inputs", rec)
+    assert py.returncode == 1 and "complex number" in py.stderr
+
+
+def test_a_plan_writes_a_vector_into_a_register(grl_cli, tmp_path):
+    program = tmp_path / "v.grl"
+    program.write_text(
+        "(define-input sonar (make-vector 4 1.0))\n"
+        "(define-action (go (v (vector 0.0 0.0))) v)\n"
+        "(define-output mv (motor-vector go))\n"
+        "(define-plan (p) (let* ((v (vector-region sonar 1 2)) (w (* v 2))) (go w)))\n"
+        "(start (p))\n"
+    )
+    rec = tmp_path / "rec.csv"
+    rows = [f"{k},{round(k * 0.05, 9)!r},#(1.0 {k}.5 2.0 3.0)" for k in range(6)]
+    rec.write_text("cycle,time,sonar\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    c = harness_trace(build(grl_cli, program, tmp_path / "build"), rec)
+    py = grl_cli("run", program, "--inputs", rec)
+    assert c.returncode == 0, c.stderr
+    assert c.stdout == py.stdout
+    assert "3,0.15,#(1.0 4.0)" in c.stdout  # the region bound in cycle 0, doubled
+
+
 def test_float_mode_compiles_cleanly(grl_cli, tmp_path):
     build(grl_cli, EXAMPLES / "patrol.grl", tmp_path / "build", "--float")
     header = (tmp_path / "build" / "patrol.h").read_text()

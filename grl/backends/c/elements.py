@@ -131,7 +131,11 @@ class Translator:
         tree = ast.parse(body).body[0]
         if isinstance(tree, ast.Assign):
             value, vt = self.expr(tree.value)
-            return " ".join(self.target(t, vt) + " =" for t in tree.targets) + f" {value};"
+            targets = [self.target(t, vt) for t in tree.targets]
+            if vt.shape:  # a vector register: C copies an array element by element
+                copies = " ".join(f"{t}[i] = {value}[i];" for t in targets)
+                return f"for (int i = 0; i < {vt.n}; i++) {{ {copies} }}"
+            return " ".join(t + " =" for t in targets) + f" {value};"
         if (
             isinstance(tree, ast.Expr)
             and isinstance(tree.value, ast.Call)
@@ -144,6 +148,11 @@ class Translator:
             value, vt = self.expr(v_node)
             self.check_write(field, t, vt)
             self.deferred[j] = field
+            if vt.shape:
+                return (
+                    f"w_set_{field} = true; "
+                    f"for (int i = 0; i < {vt.n}; i++) w_{field}[i] = {value}[i];"
+                )
             return f"w_set_{field} = true; w_{field} = {value};"
         raise ValueError(body)
 

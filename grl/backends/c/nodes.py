@@ -26,6 +26,14 @@ MATH = {
     "round": "nearbyint",  # half to even, as Scheme's round (the default rounding mode)
     "truncate": "trunc",
 }
+COMPLEX = {
+    "sqrt": "the square root of a negative number",
+    "log": "the logarithm of a negative number",
+    "asin": "the arcsine of a number beyond -1 to 1",
+    "acos": "the arccosine of a number beyond -1 to 1",
+}
+"""The scalar functions whose result is complex outside a domain: an error in a cycle,
+as Python's step function raises (language.md §5: signals carry real numbers)."""
 COMPARE = {"=": "==", "<": "<", ">": ">", "<=": "<=", ">=": ">="}
 
 
@@ -167,11 +175,19 @@ class Nodes:
                 return f"{self.fn('atan2')}({xs[0]}, {xs[1]})"
             if len(xs) != 1:
                 raise refuse(n, f"({op} ...) of {len(xs)} arguments")
+            if op in COMPLEX and not i:  # a complex result fails the cycle, as in Python
+                e = self.fail(n, f"{op}: {COMPLEX[op]} is a complex number")
+                return f"grl_{op}_real({xs[0]}, &err, {e})"
             return f"{self.fn(MATH.get(op, op))}({xs[0]})"
         if op == "expt":
             if kind == "int":
                 return f"grl_ipow({xs[0]}, {xs[1]})"
             xs = [self.conv(x, a, "real") for x, a in zip(xs, ts)]
+            if not i:
+                e = self.fail(
+                    n, "expt: a negative number to a fractional power is a complex number"
+                )
+                return f"grl_expt_real({xs[0]}, {xs[1]}, &err, {e})"
             return f"{self.fn('pow')}({xs[0]}, {xs[1]})"
         if op in ("exact",):
             return xs[0]

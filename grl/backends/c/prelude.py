@@ -201,6 +201,31 @@ static inline int64_t grl_argleast_b(const bool *v, int n) {
     }
     return at;
 }""",
+    "grl_sqrt_real": """
+static inline grl_real grl_sqrt_real(grl_real x, int *err, int code) {
+    if (x < 0) { if (!*err) *err = code; return 0; }
+    return sqrt(x);
+}""",
+    "grl_log_real": """
+static inline grl_real grl_log_real(grl_real x, int *err, int code) {
+    if (x < 0) { if (!*err) *err = code; return 0; }
+    return log(x);
+}""",
+    "grl_asin_real": """
+static inline grl_real grl_asin_real(grl_real x, int *err, int code) {
+    if (x < -1 || x > 1) { if (!*err) *err = code; return 0; }
+    return asin(x);
+}""",
+    "grl_acos_real": """
+static inline grl_real grl_acos_real(grl_real x, int *err, int code) {
+    if (x < -1 || x > 1) { if (!*err) *err = code; return 0; }
+    return acos(x);
+}""",
+    "grl_expt_real": """
+static inline grl_real grl_expt_real(grl_real a, grl_real b, int *err, int code) {
+    if (a < 0 && isfinite(b) && b != floor(b)) { if (!*err) *err = code; return 0; }
+    return pow(a, b);
+}""",
     "grl_integrate": """
 /* One step of Neumaier's compensated sum: value = sum + compensation. */
 static inline void grl_integrate(grl_real *sum, grl_real *comp, grl_real s, grl_real c,

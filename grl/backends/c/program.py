@@ -248,8 +248,19 @@ class _Generator:
             head.append(f"    grl_real now = time * {nodes.lit(1000.0, 'real')};  /* ms */")
         for f in tr.deferred.values():
             t = next(s.ctype for s in self.state if s.name == f)
-            head.append(f"    bool w_set_{f} = false; {nodes.ctype(t)} w_{f} = 0;")
-        tail = [f"    if (w_set_{f}) nx.{f} = w_{f};" for f in tr.deferred.values()]
+            if t.shape:
+                head.append(f"    bool w_set_{f} = false; {nodes.ctype(t)} w_{f}[{t.n}];")
+            else:
+                head.append(f"    bool w_set_{f} = false; {nodes.ctype(t)} w_{f} = 0;")
+        tail = []
+        for f in tr.deferred.values():
+            t = next(s.ctype for s in self.state if s.name == f)
+            copy = (
+                f"for (int i = 0; i < {t.n}; i++) nx.{f}[i] = w_{f}[i];"
+                if t.shape
+                else f"nx.{f} = w_{f};"
+            )
+            tail.append(f"    if (w_set_{f}) {{ {copy} }}")
         return head + out + tail
 
     # --- the text ---------------------------------------------------------------------
