@@ -88,9 +88,7 @@ def run(program: str, world: str, path, serve: bool) -> dict[str, int] | None:
 @pytest.mark.parametrize(
     "program, world", [("patrol.grl", "arena"), ("wall-follow.grl", "corridor")]
 )
-def test_a_recording_made_while_a_viewer_watches_is_the_one_made_without(
-    tmp_path, program, world
-):
+def test_a_recording_made_while_a_viewer_watches_is_the_one_made_without(tmp_path, program, world):
     got = run(program, world, tmp_path / "served.mcap", serve=True)
     run(program, world, tmp_path / "alone.mcap", serve=False)
     served, alone = read_mcap(tmp_path / "served.mcap"), read_mcap(tmp_path / "alone.mcap")
