@@ -68,6 +68,24 @@ def test_every_bundled_example_gives_grl_runs_trace(grl_cli, tmp_path, name):
     assert c.stdout == py.stdout
 
 
+@pytest.mark.parametrize("name", ["graded", "fetch"])
+def test_a_step_function_in_parts_gives_the_same_trace(grl_cli, tmp_path, monkeypatch, name):
+    # a large program's step is cut into functions (large.py); small limits cut these too
+    import grl.backends.c.large as large
+
+    monkeypatch.setattr(large, "LINES", 10)
+    monkeypatch.setattr(large, "PART", 15)
+    program = EXAMPLES / f"{name}.grl"
+    rec = tmp_path / "rec.csv"
+    assert grl_cli("sim", program, "--seconds", "10", "--record", rec).returncode == 0
+    exe = build(grl_cli, program, tmp_path / "build")
+    assert "_part3(" in (tmp_path / "build" / f"{name}.c").read_text()
+    c = harness_trace(exe, rec)
+    py = grl_cli("run", program, "--inputs", rec)
+    assert c.returncode == 0, c.stderr
+    assert c.stdout == py.stdout
+
+
 COMPILERS = [c for c in ("gcc", "clang") if shutil.which(c)]
 
 

@@ -23,13 +23,14 @@ from grl.errors import GrlError
 from .program import CProgram
 
 PREFIX = "program"  # the C names: program_state, program_step, ...
-VERSION = "1"  # of the glue below and of how it is built: part of the cache key
+VERSION = "2"  # of the glue below and of how it is built: part of the cache key
 FLAGS = ["-g0", "-ffp-contract=off"]  # after Python's own (-O3 -g ...): these win
 """-ffp-contract=off: no fused multiply-add, so each operation rounds as Python's does."""
-BIG = 4000  # lines of C: a longer program is compiled -O0, a shorter one -O2
-"""gcc's time at -O1 and -O2 grows faster than the program (-O2: about 1.4 s of CPU for
-a 1,000-signal network; -O1: 0.9 s, and 16 s for 10,000), at -O0 with it (0.1 s, 1.2 s);
-the 1,000-signal network's cycle takes 1.3-1.7 us at -O2, 2.1-3.0 at -O1, 4.0-4.4 at -O0."""
+BIG = 4000  # lines of C: a longer program is compiled -O1, a shorter one -O2
+"""A large program's step function comes in parts of at most 400 lines (large.py), so
+gcc's time grows with the program: at 10,000 signals (33,000 lines) -O0 2 s, -O1 10 s,
+-O2 22 s (one function of 21,000 lines took -O1 25 s); the 1,000-signal network's cycle
+takes 1.3-1.7 us at -O2, 2.1-3.0 at -O1, 4.0-4.4 at -O0."""
 
 _GLUE = f"""
 int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
@@ -158,7 +159,7 @@ def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
 
 
 def _flags(program: CProgram) -> list[str]:
-    return ["-O2" if program.source.count("\n") <= BIG else "-O0", *FLAGS]
+    return ["-O2" if program.source.count("\n") <= BIG else "-O1", *FLAGS]
 
 
 def _build_failure(e: Exception) -> str:

@@ -15,6 +15,7 @@ from grl.compiler.network import GroupNode, Network, Node, flatten
 from grl.compiler.step import StepFunction
 from grl.signals.machine import Code, Emission
 
+from . import large
 from .elements import Translator, Widen
 from .nodes import Nodes
 from .prelude import prelude
@@ -179,7 +180,7 @@ class _Generator:
             else:
                 local.setdefault(where, []).append(n)
         updates = [x for n in net.nodes if n.kind == "state" for x in self.nodes.next_state(n)]
-        elements = self._elements(local) if net.machines else []
+        elements = self._elements(local) if net.machines else ([], [], [])
         outputs = self._outputs()
         return CProgram(
             self.name,
@@ -204,7 +205,11 @@ class _Generator:
         lines[-1] += f"  /* {n.label}{where} */"
         return ["    " + x for x in lines]
 
-    def _elements(self, local: dict[object, list[Node]]) -> list[str]:
+    def _elements(
+        self, local: dict[object, list[Node]]
+    ) -> tuple[list[str], list[list[str]], list[str]]:
+        """The element section: its declarations, each element's block, the deferred
+        writes applied."""
         net, nodes = self.net, self.nodes
         by_local = {f"s{n.order}": n for n in net.nodes}
         const = {f"__k{n.order}": n for n in net.nodes if n.kind == "const"}
@@ -229,7 +234,7 @@ class _Generator:
             return [Code("__node", n) for n in local.pop(part, ())]
 
         tr = Translator(names, slot, self._local_lines, self.single)
-        out: list[str] = []
+        blocks: list[list[str]] = []
         for linked in net.machines:
             for element in linked.names():
                 emission = Emission(
@@ -239,8 +244,8 @@ class _Generator:
                     local_lines,
                 )
                 codes = linked.emit_element(element, emission)
-                out += tr.block(codes, _where(net, element))
-        text = "\n".join(out)
+                blocks.append(tr.block(codes, _where(net, element)))
+        text = "\n".join(x for b in blocks for x in b)
         head = []
         if re.search(r"\bps\b", text):
             head.append("    int64_t ps = 0;  /* the plan state being run */")
@@ -261,7 +266,7 @@ class _Generator:
                 else f"nx.{f} = w_{f};"
             )
             tail.append(f"    if (w_set_{f}) {{ {copy} }}")
-        return head + out + tail
+        return head, blocks, tail
 
     # --- the text ---------------------------------------------------------------------
 
@@ -358,7 +363,11 @@ class _Generator:
         return [f"    {target} = {nodes.conv(nodes.ref(o.node), nodes.t(o.node), o.ctype.kind)};"]
 
     def _source(
-        self, body: list[str], updates: list[str], elements: list[str], outputs: list[Output]
+        self,
+        body: list[str],
+        updates: list[str],
+        elements: tuple[list[str], list[list[str]], list[str]],
+        outputs: list[Output],
     ) -> str:
         p = self.name
         writes = [x for o in outputs for x in self._write_outputs(o, f"out->{o.cname}")]
@@ -366,35 +375,41 @@ class _Generator:
         defaults = []
         for f, n in zip(self.inputs, self.net.inputs):
             defaults += self._assign(f"in->{f.name}", f.ctype, n.value)
-        step = [
+        head, blocks, tail = elements
+        opening = [
             f"int {p}_step({p}_state *st, const {p}_inputs *in, {p}_outputs *out,",
             "        double time, double dt) {",
             "    int err = 0;",
             "    const int64_t cycle = st->grl_cycle;",
             f"    {p}_state nx = *st;  /* the next state: the committed one, then each write */",
             "    (void)in; (void)out; (void)time; (void)dt; (void)cycle;",
-            *body,
-            *["    " + x for x in updates],
-            *elements,
-            "    if (err) return err;",
-            *writes,
-            "    nx.grl_cycle = cycle + 1;",
-            "    *st = nx;",
-            "    return 0;",
-            "}",
         ]
-        at = step.index("    if (err) return err;")
-        step[at:at] = _unused(body, step)
-        helpers = prelude("\n".join(step))
+        statements = [*body, *["    " + x for x in updates], *head]
+        statements += [x for b in blocks for x in b] + tail
+        closing = ["    nx.grl_cycle = cycle + 1;", "    *st = nx;", "    return 0;", "}"]
+        unused = _unused(body, [*statements, *writes])
+        defs: list[str] = []
+        if len(statements) <= large.LINES:
+            step = [*opening, *statements, *unused, "    if (err) return err;", *writes]
+        else:  # a large program: its statements in parts (large.py)
+            units = [[x] for x in body] + [["    " + x] for x in updates] + blocks
+            defs, main = large.split(p, units, head, tail, [*unused])
+            out_defs, writes = large.writes(p, writes)
+            defs += out_defs
+            step = [*opening, *main, "    if (err) return err;", *writes]
+        step += closing
+        helpers = prelude("\n".join(defs + step))
         return "\n".join(
             [
                 f"/* {p}.c: generated by grl from {self.source_name}; do not edit. */",
                 f'#include "{p}.h"',
                 "#include <math.h>",
+                *(["#include <string.h>  /* memset */"] if defs else []),
                 "",
                 *([helpers, ""] if helpers else []),
                 *self.nodes.consts,
                 "",
+                *defs,
                 f"static const char *const {p}_errors[] = {{{errors}}};" if self.errors else "",
                 "",
                 f"const char *{p}_error(int code) {{",
