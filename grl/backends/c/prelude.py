@@ -31,14 +31,6 @@ static inline int64_t grl_modulo(int64_t a, int64_t b, int *err, int code) {
 }""",
     "grl_iabs": """
 static inline int64_t grl_iabs(int64_t a) { return a < 0 ? -a : a; }""",
-    "grl_min_r": """
-static inline grl_real grl_min_r(grl_real a, grl_real b) { return b < a ? b : a; }""",
-    "grl_max_r": """
-static inline grl_real grl_max_r(grl_real a, grl_real b) { return b > a ? b : a; }""",
-    "grl_min_i": """
-static inline int64_t grl_min_i(int64_t a, int64_t b) { return b < a ? b : a; }""",
-    "grl_max_i": """
-static inline int64_t grl_max_i(int64_t a, int64_t b) { return b > a ? b : a; }""",
     "grl_vmin": """
 static inline grl_real grl_vmin(grl_real a, grl_real b) {
     return (a != a || b != b) ? (grl_real)NAN : (b < a ? b : a);
@@ -46,16 +38,6 @@ static inline grl_real grl_vmin(grl_real a, grl_real b) {
     "grl_vmax": """
 static inline grl_real grl_vmax(grl_real a, grl_real b) {
     return (a != a || b != b) ? (grl_real)NAN : (b > a ? b : a);
-}""",
-    "grl_clamp_r": """
-static inline grl_real grl_clamp_r(grl_real x, grl_real lo, grl_real hi) {
-    grl_real m = lo > x ? lo : x;
-    return hi < m ? hi : m;
-}""",
-    "grl_clamp_i": """
-static inline int64_t grl_clamp_i(int64_t x, int64_t lo, int64_t hi) {
-    int64_t m = lo > x ? lo : x;
-    return hi < m ? hi : m;
 }""",
     "grl_ipow": """
 static inline int64_t grl_ipow(int64_t a, int64_t e) {
@@ -73,159 +55,6 @@ static inline int64_t grl_wrap(int64_t i, int64_t n) {
     int64_t r = i % n;
     return r < 0 ? r + n : r;
 }""",
-    "grl_least_r": """
-static inline grl_real grl_least_r(const grl_real *v, int n) {
-    grl_real m = v[0];
-    int i;
-    for (i = 1; i < n; i++) if (v[i] != v[i] || v[i] < m) m = v[i];
-    return m;
-}""",
-    "grl_most_r": """
-static inline grl_real grl_most_r(const grl_real *v, int n) {
-    grl_real m = v[0];
-    int i;
-    for (i = 1; i < n; i++) if (v[i] != v[i] || v[i] > m) m = v[i];
-    return m;
-}""",
-    "grl_least_i": """
-static inline int64_t grl_least_i(const int64_t *v, int n) {
-    int64_t m = v[0];
-    int i;
-    for (i = 1; i < n; i++) if (v[i] < m) m = v[i];
-    return m;
-}""",
-    "grl_most_i": """
-static inline int64_t grl_most_i(const int64_t *v, int n) {
-    int64_t m = v[0];
-    int i;
-    for (i = 1; i < n; i++) if (v[i] > m) m = v[i];
-    return m;
-}""",
-    "grl_least_b": """
-static inline bool grl_least_b(const bool *v, int n) {
-    int i;
-    for (i = 0; i < n; i++) if (!v[i]) return false;
-    return true;
-}""",
-    "grl_most_b": """
-static inline bool grl_most_b(const bool *v, int n) {
-    int i;
-    for (i = 0; i < n; i++) if (v[i]) return true;
-    return false;
-}""",
-    "grl_fold_min_r": """
-static inline grl_real grl_fold_min_r(grl_real first, const grl_real *v, int n) {
-    grl_real m;
-    if (n == 0) return first;
-    m = grl_least_r(v, n);
-    if (first != first || m != m) return (grl_real)NAN;
-    return m < first ? m : first;
-}""",
-    "grl_fold_max_r": """
-static inline grl_real grl_fold_max_r(grl_real first, const grl_real *v, int n) {
-    grl_real m;
-    if (n == 0) return first;
-    m = grl_most_r(v, n);
-    if (first != first || m != m) return (grl_real)NAN;
-    return m > first ? m : first;
-}""",
-    "grl_fold_min_i": """
-static inline int64_t grl_fold_min_i(int64_t first, const int64_t *v, int n) {
-    int64_t m;
-    if (n == 0) return first;
-    m = grl_least_i(v, n);
-    return m < first ? m : first;
-}""",
-    "grl_fold_max_i": """
-static inline int64_t grl_fold_max_i(int64_t first, const int64_t *v, int n) {
-    int64_t m;
-    if (n == 0) return first;
-    m = grl_most_i(v, n);
-    return m > first ? m : first;
-}""",
-    "grl_argmost_r": """
-static inline int64_t grl_argmost_r(const grl_real *v, int n) {
-    int64_t at = 0;
-    int k;
-    if (v[0] != v[0]) return 0;
-    for (k = 1; k < n; k++) {
-        if (v[k] != v[k]) return k;
-        if (v[k] > v[at]) at = k;
-    }
-    return at;
-}""",
-    "grl_argmost_i": """
-static inline int64_t grl_argmost_i(const int64_t *v, int n) {
-    int64_t at = 0;
-    int k;
-    for (k = 1; k < n; k++) {
-        if (v[k] > v[at]) at = k;
-    }
-    return at;
-}""",
-    "grl_argmost_b": """
-static inline int64_t grl_argmost_b(const bool *v, int n) {
-    int64_t at = 0;
-    int k;
-    for (k = 1; k < n; k++) {
-        if (v[k] > v[at]) at = k;
-    }
-    return at;
-}""",
-    "grl_argleast_r": """
-static inline int64_t grl_argleast_r(const grl_real *v, int n) {
-    int64_t at = 0;
-    int k;
-    if (v[0] != v[0]) return 0;
-    for (k = 1; k < n; k++) {
-        if (v[k] != v[k]) return k;
-        if (v[k] < v[at]) at = k;
-    }
-    return at;
-}""",
-    "grl_argleast_i": """
-static inline int64_t grl_argleast_i(const int64_t *v, int n) {
-    int64_t at = 0;
-    int k;
-    for (k = 1; k < n; k++) {
-        if (v[k] < v[at]) at = k;
-    }
-    return at;
-}""",
-    "grl_argleast_b": """
-static inline int64_t grl_argleast_b(const bool *v, int n) {
-    int64_t at = 0;
-    int k;
-    for (k = 1; k < n; k++) {
-        if (v[k] < v[at]) at = k;
-    }
-    return at;
-}""",
-    "grl_sqrt_real": """
-static inline grl_real grl_sqrt_real(grl_real x, int *err, int code) {
-    if (x < 0) { if (!*err) *err = code; return 0; }
-    return sqrt(x);
-}""",
-    "grl_log_real": """
-static inline grl_real grl_log_real(grl_real x, int *err, int code) {
-    if (x < 0) { if (!*err) *err = code; return 0; }
-    return log(x);
-}""",
-    "grl_asin_real": """
-static inline grl_real grl_asin_real(grl_real x, int *err, int code) {
-    if (x < -1 || x > 1) { if (!*err) *err = code; return 0; }
-    return asin(x);
-}""",
-    "grl_acos_real": """
-static inline grl_real grl_acos_real(grl_real x, int *err, int code) {
-    if (x < -1 || x > 1) { if (!*err) *err = code; return 0; }
-    return acos(x);
-}""",
-    "grl_expt_real": """
-static inline grl_real grl_expt_real(grl_real a, grl_real b, int *err, int code) {
-    if (a < 0 && isfinite(b) && b != floor(b)) { if (!*err) *err = code; return 0; }
-    return pow(a, b);
-}""",
     "grl_integrate": """
 /* One step of Neumaier's compensated sum: value = sum + compensation. */
 static inline void grl_integrate(grl_real *sum, grl_real *comp, grl_real s, grl_real c,
@@ -237,6 +66,90 @@ static inline void grl_integrate(grl_real *sum, grl_real *comp, grl_real s, grl_
     else *comp = c + ((y - t) + s);
 }""",
 }
+_TYPES = {"r": "grl_real", "i": "int64_t", "b": "bool"}
+_NAN = {"r": True, "i": False, "b": False}
+
+
+def _typed() -> dict[str, str]:
+    """The helpers written once for each C type: min and max by Python's builtin rule,
+    clamp, the least and most element (a NaN wins, as numpy's), the folds of min and max
+    (Scheme's: the first of equals), the index of the first least or most element."""
+    out = {}
+    for k in "ri":
+        t = _TYPES[k]
+        for name, cmp in (("min", "<"), ("max", ">")):
+            out[f"grl_{name}_{k}"] = (
+                f"static inline {t} grl_{name}_{k}({t} a, {t} b) {{ return b {cmp} a ? b : a; }}"
+            )
+        out[f"grl_clamp_{k}"] = f"""
+static inline {t} grl_clamp_{k}({t} x, {t} lo, {t} hi) {{
+    {t} m = lo > x ? lo : x;
+    return hi < m ? hi : m;
+}}"""
+    for k, t in _TYPES.items():
+        for which, cmp, fold in (("least", "<", "min"), ("most", ">", "max")):
+            nan = "v[i] != v[i] || " if _NAN[k] else ""
+            if k != "b":
+                out[f"grl_{which}_{k}"] = f"""
+static inline {t} grl_{which}_{k}(const {t} *v, int n) {{
+    {t} m = v[0];
+    int i;
+    for (i = 1; i < n; i++) if ({nan}v[i] {cmp} m) m = v[i];
+    return m;
+}}"""
+                first_nan = (
+                    "    if (first != first || m != m) return (grl_real)NAN;\n" if _NAN[k] else ""
+                )
+                out[f"grl_fold_{fold}_{k}"] = f"""
+static inline {t} grl_fold_{fold}_{k}({t} first, const {t} *v, int n) {{
+    {t} m;
+    if (n == 0) return first;
+    m = grl_{which}_{k}(v, n);
+{first_nan}    return m {cmp} first ? m : first;
+}}"""
+            at_nan = "        if (v[k] != v[k]) return k;\n" if _NAN[k] else ""
+            first = "    if (v[0] != v[0]) return 0;\n" if _NAN[k] else ""
+            out[f"grl_arg{which}_{k}"] = f"""
+static inline int64_t grl_arg{which}_{k}(const {t} *v, int n) {{
+    int64_t at = 0;
+    int k;
+{first}    for (k = 1; k < n; k++) {{
+{at_nan}        if (v[k] {cmp} v[at]) at = k;
+    }}
+    return at;
+}}"""
+    out["grl_least_b"] = """
+static inline bool grl_least_b(const bool *v, int n) {
+    int i;
+    for (i = 0; i < n; i++) if (!v[i]) return false;
+    return true;
+}"""
+    out["grl_most_b"] = """
+static inline bool grl_most_b(const bool *v, int n) {
+    int i;
+    for (i = 0; i < n; i++) if (v[i]) return true;
+    return false;
+}"""
+    for fn, bad in (
+        ("sqrt", "x < 0"),
+        ("log", "x < 0"),
+        ("asin", "x < -1 || x > 1"),
+        ("acos", "x < -1 || x > 1"),
+    ):  # a complex result: the cycle fails (nodes.COMPLEX)
+        out[f"grl_{fn}_real"] = f"""
+static inline grl_real grl_{fn}_real(grl_real x, int *err, int code) {{
+    if ({bad}) {{ if (!*err) *err = code; return 0; }}
+    return {fn}(x);
+}}"""
+    out["grl_expt_real"] = """
+static inline grl_real grl_expt_real(grl_real a, grl_real b, int *err, int code) {
+    if (a < 0 && isfinite(b) && b != floor(b)) { if (!*err) *err = code; return 0; }
+    return pow(a, b);
+}"""
+    return out
+
+
+HELPERS.update(_typed())
 _NEEDS = {
     "grl_fold_min_r": ["grl_least_r"],
     "grl_fold_max_r": ["grl_most_r"],
