@@ -47,12 +47,15 @@ class Nodes:
         single: bool,
         fail: Callable[[Node, str], int],
         state_field: Callable[[Node, int], str],
+        input_field: Callable[[Node], str],
     ) -> None:
         self.types = types
         self.single = single
         self.fail = fail
         self.state_field = state_field  # (state node, sub-slot) → its state struct field
+        self.input_field = input_field  # an input node → its inputs struct field
         self.consts: list[str] = []  # file-scope constant vectors
+        self._const_names: set[str] = set()  # theirs
 
     # --- types and names ---------------------------------------------------------------
 
@@ -74,11 +77,11 @@ class Nodes:
             t = self.t(n)
             if t.shape:
                 name = f"k{n.order}"
-                head = f"static const {self.ctype(t)} {name}[{t.n}]"
-                if not any(c.startswith(head) for c in self.consts):
+                if name not in self._const_names:
+                    self._const_names.add(name)
                     values = n.value.tolist()  # type: ignore[attr-defined]
                     items = ", ".join(self.lit(x, t.kind) for x in values)
-                    self.consts.append(f"{head} = {{{items}}};")
+                    self.consts.append(f"static const {self.ctype(t)} {name}[{t.n}] = {{{items}}};")
                 return name
             return self.lit(n.value, t.kind)
         if n.kind == "clock":
@@ -135,8 +138,6 @@ class Nodes:
                 f"for (int i = 0; i < {t.n}; i++) {local}[i] = {self.scalar(n, 'i')};",
             ]
         return [f"{ct} {local} = {self.scalar(n, '')};"]
-
-    input_field: Callable[[Node], str]  # set by the program: an input's field
 
     def scalar(self, n: Node, i: str) -> str:
         """The expression of n's value (of its element i, element-wise ops)."""

@@ -78,9 +78,7 @@ def compile_program(
     LinkError) for what C cannot be."""
     reals: set[int] = set()  # registers written reals though they start as integers
     while True:
-        gen = _Generator(step, identifier(name), single, every_signal, reals)
-        gen.source_name = source or gen.source_name
-        gen.initial = list(initial) if initial is not None else [s.init for s in step.slots]
+        gen = _Generator(step, identifier(name), single, every_signal, reals, source, initial)
         try:
             return gen.program()
         except Widen as w:
@@ -90,7 +88,14 @@ def compile_program(
 
 class _Generator:
     def __init__(
-        self, step: StepFunction, name: str, single: bool, every: bool, reals: set[int]
+        self,
+        step: StepFunction,
+        name: str,
+        single: bool,
+        every: bool,
+        reals: set[int],
+        source: str,
+        initial: Sequence[object] | None,
     ) -> None:
         self.step, self.net, self.name, self.single = step, step.network, name, single
         net = self.net
@@ -105,11 +110,12 @@ class _Generator:
             Field(f, self.types[id(n)], n.label, str(n.span or ""))
             for f, n in zip(unique([identifier(n.label) for n in net.inputs]), net.inputs)
         ]
-        self.nodes = Nodes(self.types, single, self._fail, self._state_field)
         input_field = {id(n): f.name for n, f in zip(net.inputs, self.inputs)}
-        self.nodes.input_field = lambda n: input_field[id(n)]
-        self.source_name = "a GRL program"
-        self.initial: list[object] = [s.init for s in step.slots]
+        self.nodes = Nodes(
+            self.types, single, self._fail, self._state_field, lambda n: input_field[id(n)]
+        )
+        self.source_name = source or "a GRL program"
+        self.initial = list(initial) if initial is not None else [s.init for s in step.slots]
 
     # --- the structs ----------------------------------------------------------------
 

@@ -59,7 +59,7 @@ def of_value(v: object, node: Node | None) -> CType:
     raise refuse(node, f"{what}: C holds booleans, integers, reals and vectors of them")
 
 
-def join(a: CType, b: CType, node: Node) -> CType:
+def join(a: CType, b: CType) -> CType:
     """The type holding either: an integer and a real are a real; a boolean and a number
     mix only as a number (as the generated Python compares #t with 0)."""
     shape = a.shape or b.shape
@@ -174,7 +174,7 @@ def _infer(n: Node, args: list[CType], visible: set[int]) -> CType:
             # #t/#f beside a number inside a computation (an arbitration's (if a a 0) > 0)
             # is a number; a named signal that shows either cannot be one C type
             raise refuse(n, "a signal that is a number in some cycles and a boolean in others")
-        t = join(args[1], args[2], n)
+        t = join(args[1], args[2])
         return CType(t.kind, args[0].shape or t.shape)
     if op in _ELEMENT:
         if op == "vector-ref" and args[1].kind != "int":
@@ -191,7 +191,7 @@ def _infer(n: Node, args: list[CType], visible: set[int]) -> CType:
             raise refuse(n, "a vector of no elements (C has no empty arrays)")
         t = args[0].scalar()
         for a in args[1:]:
-            t = join(t, a, n)
+            t = join(t, a)
         return CType(t.kind, (len(args),))
     if op == "vector-reduce":
         from grl.compiler.operators import numpy_fold
@@ -219,7 +219,7 @@ def _state(n: Node, args: list[CType]) -> CType:
         assert init is not None
         return CType(init.kind, n.shape)
     # latch: the initial value's type and the signal's
-    t = args[0] if init is None else join(init, args[0], n)
+    t = args[0] if init is None else join(init, args[0])
     if t.kind != (init or t).kind and "bool" in (t.kind, args[0].kind, getattr(init, "kind", "")):
         raise refuse(n, f"({op} ...) whose initial value and signal mix booleans and numbers")
     return CType(t.kind, n.shape)
