@@ -45,7 +45,8 @@ if "CYCLONEDDS_URI" not in os.environ:  # DDS on loopback only, before cyclonedd
         '<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface '
         'address="127.0.0.1"/></Interfaces><AllowMulticast>false</AllowMulticast></General>'
         "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60"
-        '</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery>'
+        '</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers>'
+        "<SPDPInterval>1s</SPDPInterval></Discovery>"
         "</Domain></CycloneDDS>"
     )
 import zenoh

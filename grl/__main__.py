@@ -1,3 +1,3 @@
-from grl.cli import main
+from grl.cli import run
 
-raise SystemExit(main())
+run()

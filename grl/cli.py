@@ -446,6 +446,19 @@ def _bundled(args: argparse.Namespace) -> None:
             raise error
 
 
+def run() -> None:
+    """The `grl` command: main's status as the process's. When a middleware's connection
+    hung closing (grl.bridge.middleware.abandoned, reported already), the process ends at
+    once rather than wait on the library again at interpreter exit."""
+    status = main()
+    middleware = sys.modules.get("grl.bridge.middleware")
+    if middleware is not None and middleware.abandoned:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    raise SystemExit(status)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:

@@ -100,22 +100,25 @@ def prompt_session(session: Session, history: History | None = None, **kwargs) -
 def interact(session: Session, prompt: PromptSession, patch: bool = True) -> int:
     """Read and evaluate until Ctrl-D, ,quit or (exit); Ctrl-C interrupts an evaluation.
 
-    With `patch`, whatever any thread prints appears above the prompt. Returns the
-    exit status ((exit N) gives N)."""
-    with patch_stdout(raw=True) if patch else contextlib.nullcontext():
-        while True:
-            try:
+    With `patch`, whatever any thread prints while the prompt is shown appears above it.
+    Returns the exit status ((exit N) gives N)."""
+    while True:
+        try:
+            # patched for the prompt only: what an evaluation prints is on the terminal
+            # before the next prompt is drawn (a proxy kept across evaluations writes it
+            # from its own thread, which could come after that prompt and over it)
+            with patch_stdout(raw=True) if patch else contextlib.nullcontext():
                 text = prompt.prompt()
-            except KeyboardInterrupt:  # Ctrl-C at the prompt: drop the line
-                continue
-            except EOFError:
-                return 0
-            try:
-                session.handle(text)
-            except Quit as q:
-                return q.status
-            except KeyboardInterrupt:
-                session.write("interrupted")
+        except KeyboardInterrupt:  # Ctrl-C at the prompt: drop the line
+            continue
+        except EOFError:
+            return 0
+        try:
+            session.handle(text)
+        except Quit as q:
+            return q.status
+        except KeyboardInterrupt:
+            session.write("interrupted")
 
 
 def run_script(session: Session, lines: Iterable[str]) -> int:

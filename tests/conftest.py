@@ -8,12 +8,15 @@ import os
 # DDS discovery is multicast by default: every participant the test suite makes (in this process
 # or in a process it starts, which inherits the environment) talks on 127.0.0.1 only, whatever the
 # caller's environment says. Set before anything can import cyclonedds, which reads it once.
-# tests/bridge/test_dds_loopback.py checks that it is in force.
+# tests/bridge/test_dds_loopback.py checks that it is in force. Participants announce themselves
+# every second (Cyclone's default is 30 s), so a first announcement a loaded machine lost is
+# made good within a second, not after a test's whole run.
 LOOPBACK_CYCLONEDDS_URI = (
     '<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/>'
     "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
     "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>"
-    '<Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>'
+    '<Peers><Peer address="127.0.0.1"/></Peers><SPDPInterval>1s</SPDPInterval></Discovery>'
+    "</Domain></CycloneDDS>"
 )
 os.environ["CYCLONEDDS_URI"] = LOOPBACK_CYCLONEDDS_URI
 

@@ -43,6 +43,7 @@ from .middleware import (
     Publisher,
     Transport,
     check_node_name,
+    close_within,
     is_transport,
     middleware_for,
     open_on,
@@ -436,13 +437,11 @@ class Bridge:
             except Exception as e:  # the subscriptions and the session are closed all the same
                 self.report(f"the bridge could not send its last zero command: {e}")
             self._closed = True
-        for t in self.topics.values():
-            if t.subscriber is not None:
-                _quietly(t.subscriber.undeclare)
-        for p in self._publishers.values():
-            _quietly(p.undeclare)
+        closes = [t.subscriber.undeclare for t in self.topics.values() if t.subscriber is not None]
+        closes += [p.undeclare for p in self._publishers.values()]
         if self._owned and getattr(self, "transport", None) is not None:
-            _quietly(self.transport.close)
+            closes.append(self.transport.close)
+        close_within("the bridge's connection", self.report, *closes)
 
     def __enter__(self) -> Bridge:
         return self

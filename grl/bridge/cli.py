@@ -14,7 +14,14 @@ import time
 from grl.errors import GrlError
 from grl.progress import Status, stopping
 
-from .middleware import MIDDLEWARES, Middleware, check_node_name, domain_for, middleware_for
+from .middleware import (
+    MIDDLEWARES,
+    Middleware,
+    check_node_name,
+    close_within,
+    domain_for,
+    middleware_for,
+)
 from .session import DEFAULT_ENDPOINT
 
 WAIT = 30.0  # seconds grl bridge waits for its robot by default
@@ -417,6 +424,7 @@ def _robot(args: argparse.Namespace) -> int:
         report=tell,
     )
     observer = None
+    server: RobotServer | None = None
     try:
         server = RobotServer(
             world, transport, namespace=args.namespace, rate=args.rate, report=shown.note
@@ -433,12 +441,12 @@ def _robot(args: argparse.Namespace) -> int:
         )
         with stopping() as stop:
             server.run(args.seconds, stop)
-        server.close()
     finally:
         shown.close()
         if observer is not None:
             observer.close()
-        transport.close()
+        closes = [transport.close] if server is None else [server.close, transport.close]
+        close_within("the robot's connection", tell, *closes)
     print("\n".join(server.summary()), flush=True)
     if observer is not None and args.record:
         print(f"recorded {observer.cycles} cycles to {args.record}", flush=True)

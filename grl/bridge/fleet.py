@@ -23,7 +23,7 @@ from grl.errors import GrlError
 from grl.progress import Status, stopping
 from grl.sim import Fleet, Noise, World
 
-from .middleware import Middleware, Transport
+from .middleware import Middleware, Transport, close_within
 from .robot import RobotServer, serve
 
 
@@ -139,7 +139,8 @@ def serve_fleet(
         raise GrlError("--record and --foxglove show one robot: not with --robots")
     fleet = Fleet(world, args.robots)  # too few start poses: an error before any network
     entry: Middleware = ros["middleware"]
-    with ExitStack() as close:
+    close = ExitStack()  # every robot's connection, closed however the run ends
+    try:
         transports = open_transports(
             entry,
             args.robots,
@@ -169,6 +170,8 @@ def serve_fleet(
                 server.run(args.seconds, stop)
         finally:
             shown.close()
+    finally:
+        close_within("the robots' connections", shown.note, close.close)
     print("\n".join(server.summary()), flush=True)
     return 0
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import os
 import re
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import import_module
@@ -199,6 +200,41 @@ def open_transport(middleware: str | Middleware = DEFAULT, **options: object) ->
     """Open `middleware` (an entry or its name) with the options of the module docstring."""
     entry = middleware if isinstance(middleware, Middleware) else middleware_for(middleware, {})
     return entry.open(**options)
+
+
+CLOSE_S = 5.0  # how long closing a connection may take before the process goes on without it
+# what did not close in time: grl's command line then ends the process at once (grl.cli.run)
+abandoned: list[str] = []
+
+
+def close_within(
+    what: str,
+    report: Callable[[str], None],
+    *closes: Callable[[], object],
+    seconds: float | None = None,
+) -> bool:
+    """Run `closes` in order, each quietly (closing: nothing left to tell), on a thread
+    of their own, waiting at most `seconds` (CLOSE_S): a middleware library whose shutdown
+    never returns must not keep a stopped robot's process from ending. True if all ended
+    in time; else `what` is reported and kept in `abandoned`. Whatever must reach the robot
+    (a bridge's zero command) is sent before: only the connection's tidying is left."""
+
+    def run() -> None:
+        for close in closes:
+            try:
+                close()
+            except Exception:  # closing: nothing left to tell
+                pass
+
+    thread = threading.Thread(target=run, name=f"grl closing {what}", daemon=True)
+    thread.start()
+    seconds = CLOSE_S if seconds is None else seconds
+    thread.join(seconds)
+    if not thread.is_alive():
+        return True
+    abandoned.append(what)
+    report(f"{what} did not close within {seconds:g} s (the middleware hangs): left behind")
+    return False
 
 
 def is_transport(x: object) -> TypeGuard[Transport]:

@@ -82,15 +82,14 @@ class RobotHost:
         return True
 
     def close(self) -> None:
+        from grl.bridge.middleware import close_within
+
         try:
             if self.bridge is not None:
-                self.bridge.close()
+                self.bridge.close()  # its zero command, then its own part of the connection
         finally:
             self.bridge = None
-            try:
-                self.session.close()
-            except Exception:  # closing: nothing left to tell
-                pass
+            close_within("the robot's connection", self.write, self.session.close)
 
 
 def start(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import queue
 import signal
 import socket
@@ -48,6 +49,7 @@ class Grl:
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
+            env={**os.environ, "PYTHONFAULTHANDLER": "1"},  # SIGABRT prints every thread
         )
         self.out: list[str] = []
         self.err: list[str] = []
@@ -91,7 +93,7 @@ class Grl:
         try:
             rc = self.proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
-            self.kill()
+            self.dump_stacks()
             raise AssertionError(
                 f"grl {' '.join(self.args)} did not end in {timeout} s; "
                 f"stdout {''.join(self.out)!r} stderr {''.join(self.err)!r}"
@@ -99,6 +101,19 @@ class Grl:
         for t in self._readers:  # the last lines
             t.join(timeout=5)
         return rc
+
+    def dump_stacks(self) -> None:
+        """End a hung process with SIGABRT: faulthandler (PYTHONFAULTHANDLER) writes every
+        thread's stack to its stderr, which the failure then shows."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGABRT)
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+        self.kill()
+        for t in self._readers:
+            t.join(timeout=5)
 
     def kill(self) -> None:
         if self.proc.poll() is None:

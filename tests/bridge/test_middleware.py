@@ -4,6 +4,10 @@ that adding a middleware is one entry: a toy one, registered here, carries a bri
 
 from __future__ import annotations
 
+import re
+import subprocess
+import sys
+
 import pytest
 from bridge_helpers import ROOT, STORE, laser_scan
 
@@ -236,3 +240,49 @@ def test_a_bad_watch_closes_the_bridge_it_comes_after(loopback, tmp_path, monkey
     assert main([*argv, "--seconds", "1"]) == 1
     assert "error: cannot watch nosuch: no signal has that name" in capsys.readouterr().err
     assert OPENED[-1].closed  # the bridge's transport, not left open behind the error
+
+
+# --- a middleware that hangs closing does not keep a stopped process alive ---------------
+
+HANGING = """
+import sys, threading
+sys.path.insert(0, {tests!r})
+import grl.bridge.middleware as middleware
+from test_middleware import Loopback
+
+class Hanging(Loopback):
+    name = "hanging"
+
+    def close(self):  # a library whose shutdown never returns
+        threading.Event().wait()
+
+middleware.CLOSE_S = 0.5
+middleware.register(middleware.Middleware("hanging", "closes never", (), Hanging))
+sys.argv = ["grl", *sys.argv[1:]]
+from grl.cli import run
+run()
+"""
+
+
+@pytest.mark.slow  # grl processes, each a wall-clock run of 1 s
+@pytest.mark.parametrize("command", ["bridge", "robot"])
+def test_a_connection_that_never_closes_is_left_behind_and_the_process_ends(command, tmp_path):
+    program = tmp_path / "go.grl"
+    program.write_text("(define-output base (rt-vector 0.5 100.0))")
+    args = [str(program)] if command == "bridge" else []
+    script = HANGING.format(tests=str(ROOT / "tests" / "bridge"))
+    done = subprocess.run(
+        [sys.executable, "-c", script, command, *args, "--middleware", "hanging", "--seconds", "1"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=ROOT,
+    )
+    what = "the bridge's connection" if command == "bridge" else "the robot's connection"
+    assert f"{what} did not close within 0.5 s (the middleware hangs): left behind" in done.stderr
+    assert done.returncode == 0, done.stderr  # the run itself went well: its summary is whole
+    if command == "bridge":  # the zero command went before the connection was left
+        assert re.search(r"commands sent: \d+ to cmd_vel, zero commands: [1-9]", done.stdout)
+    else:
+        assert "served " in done.stdout and "collisions: 0" in done.stdout
+    assert "Traceback" not in done.stderr
