@@ -265,6 +265,27 @@ def test_an_error_in_a_cycle_is_the_python_back_ends_and_commits_nothing():
     assert "index 7 is out of range for a vector of 3" in errors["python"].format()
 
 
+def test_a_real_into_an_integer_input_is_refused_naming_the_input_and_its_place():
+    py, c = both("(define-input n 3)\n(define-signal m (+ n 1))\n")
+    assert native(c)
+    for rt in (py, c):
+        rt.step()
+        rt.set_input("n", 2.5)
+    py.step()
+    assert py.value("m") == 3.5  # Python's signals hold any number
+    with pytest.raises(RunError) as e:
+        c.step()
+    assert e.value.format() == (
+        "run-time error: cycle 1 failed: input n (defined at prog.grl:1:1): the C back end "
+        "holds a 64-bit integer here, not 2.5: its initial value is an integer (define it "
+        "with 3.0, not 3, for any number)"
+    )
+    assert c.cycle == 1  # nothing of the cycle committed
+    c.set_input("n", 2)
+    c.step()
+    assert c.value("m") == 3
+
+
 def test_without_a_c_compiler_a_runtime_on_the_c_back_end_is_a_clear_error(monkeypatch):
     monkeypatch.setenv("CC", "/nonexistent/cc")
     with pytest.raises(GrlError) as e:

@@ -99,7 +99,10 @@ def _setter(ffi: Any, f: Field) -> Setter:
 def _exact(v: Any) -> int:
     if isinstance(v, float) and v.is_integer():
         return int(v)
-    return int(v.__index__())
+    index = getattr(type(v), "__index__", None)
+    if index is None:  # 2.5, "3": no integer (a TypeError, as int fields raise)
+        raise TypeError(f"an integer is required, not {v!r}")
+    return int(index(v))
 
 
 def _leaves(root: object, out: Output, found: dict[int, tuple[str, CType]], path: str) -> None:
@@ -308,7 +311,15 @@ def _input_error(fields: list[Field], inputs: Sequence[Any], e: Exception) -> Gr
         try:
             _setter_check(f, v)
         except (TypeError, ValueError, OverflowError):
-            return GrlError(f"input {f.label}: the C back end holds {kind} here, not {v!r}")
+            where = f" (defined at {f.where})" if f.where else ""
+            why = (
+                ": its initial value is an integer (define it with 3.0, not 3, for any number)"
+                if f.ctype.kind == "int" and not f.ctype.shape
+                else ""
+            )
+            return GrlError(
+                f"input {f.label}{where}: the C back end holds {kind} here, not {v!r}{why}"
+            )
     return GrlError(f"the inputs did not go into C: {e}")
 
 
