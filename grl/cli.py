@@ -12,6 +12,7 @@ import errno
 import math
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from grl.errors import GrlError, ProgramExit
@@ -43,10 +44,10 @@ DT = 0.05
 (--hz 20) all run at this one rate, so a trace of `grl run` reads as the robot's would."""
 
 
-def load_program(path: str, dt: float = DT):
+def load_program(path: str, dt: float = DT, backend: str = "python"):
     from grl import Runtime
 
-    rt = Runtime(dt=dt)
+    rt = Runtime(dt=dt, backend=backend)
     rt.load(path)
     return rt
 
@@ -68,7 +69,7 @@ def _run(args: argparse.Namespace) -> int:
         inputs, replay, times = read_inputs(args.inputs)
         if dt is None and len(times) > 1:
             dt = times[1] - times[0]  # the recording's own step
-    rt = load_program(args.file, dt or DT)
+    rt = load_program(args.file, dt or DT, args.backend)
     if recording is not None:
         recording.check(rt, args.file, args.any_program)
         for note in recording.notes:  # cut short, ...
@@ -298,6 +299,8 @@ def _add_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_run(sub: argparse._SubParsersAction) -> None:
+    from grl.backends.cli import add_backend_option
+
     r = sub.add_parser("run", help="run a GRL program and print a CSV trace")
     r.add_argument("file")
     r.add_argument(
@@ -327,6 +330,7 @@ def _add_run(sub: argparse._SubParsersAction) -> None:
         default=[],
         help="comma-separated signal names (default: the outputs, or every named signal)",
     )
+    add_backend_option(r)
     r.set_defaults(run=_run)
 
 
@@ -450,6 +454,9 @@ def run() -> None:
     """The `grl` command: main's status as the process's. When a middleware's connection
     hung closing (grl.bridge.middleware.abandoned, reported already), the process ends at
     once rather than wait on the library again at interpreter exit."""
+    # --backend c: a program the C back end refuses is said once, by the logger `grl`
+    # (the FallbackWarning is for hosts that turn warnings into errors)
+    warnings.filterwarnings("ignore", message="the C back end cannot compile")
     status = main()
     middleware = sys.modules.get("grl.bridge.middleware")
     if middleware is not None and middleware.abandoned:

@@ -7,6 +7,17 @@ import os
 from pathlib import Path
 
 
+def add_backend_option(parser: argparse.ArgumentParser) -> None:
+    """`--backend python|c`: what runs the step function (grl run, grl sim, grl bridge)."""
+    parser.add_argument(
+        "--backend",
+        choices=["python", "c"],
+        default="python",
+        help="run the step function as Python (default) or compiled to native code through "
+        "the system C compiler (docs/c-backend.md)",
+    )
+
+
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `compile` to the `grl` command line."""
     c = sub.add_parser(

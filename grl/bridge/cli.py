@@ -34,6 +34,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_bridge(sub: argparse._SubParsersAction) -> None:
+    from grl.backends.cli import add_backend_option
     from grl.observe.options import add_options, add_questions
 
     b = sub.add_parser(
@@ -49,6 +50,7 @@ def _add_bridge(sub: argparse._SubParsersAction) -> None:
     _session_arguments(b, "connect")
     _commander_arguments(b)
     b.add_argument("--hz", type=float, default=20.0, help="cycles a second (default 20)")
+    add_backend_option(b)
     b.add_argument(
         "--seconds",
         type=float,
@@ -277,7 +279,7 @@ def _bridge(args: argparse.Namespace) -> int:
     wait = _wait(args)
     shown = _status(args)
     profile = load_profile(args.robot)  # a bad profile stops here, before any network
-    rt = Runtime(dt=1.0 / args.hz)
+    rt = Runtime(dt=1.0 / args.hz, backend=args.backend)
     rt.load(args.file)
     if args.history:  # what --at asks about when the run is over
         rt.keep_history(args.history, hz=args.hz)

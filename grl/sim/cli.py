@@ -15,6 +15,8 @@ from .noise import add_options as noise_options
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `sim` to the `grl` command line."""
+    from grl.backends.cli import add_backend_option
+
     m = sub.add_parser("sim", help="run a GRL program on the simulated robot")
     m.add_argument("file")
     m.add_argument(
@@ -25,6 +27,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     m.add_argument("--seconds", type=positive, default=30.0, help="simulated seconds (default 30)")
     m.add_argument("--cycles", type=cycle_count, default=None, help="cycles (instead of --seconds)")
     m.add_argument("--dt", type=positive, default=DT, help=f"seconds per cycle (default {DT:g})")
+    add_backend_option(m)
     m.add_argument(
         "--trace", type=names, default=[], help="comma-separated signals to plot under the map"
     )
@@ -111,7 +114,7 @@ def _sim(args: argparse.Namespace) -> int:
 
     check_questions(args)
     world = load_world(args.world)
-    rt = load_program(args.file, args.dt)
+    rt = load_program(args.file, args.dt, args.backend)
     sim = Simulation(rt, world, sonar=args.sonar, noise=args.noise, seed=args.seed)
     if args.history:  # what --at asks about (and costs a few percent of a cycle)
         sim.keep_history(args.history)

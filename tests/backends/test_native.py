@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import logging
 import shutil
+import subprocess
+import sys
 import threading
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,6 +30,7 @@ pytestmark = pytest.mark.slow
 if shutil.which("cc") is None and shutil.which("gcc") is None:  # CI has gcc
     pytest.skip("no C compiler (cc or gcc) on PATH", allow_module_level=True)
 
+ROOT = Path(__file__).resolve().parents[2]
 PROGRAMS = [p.stem for p in sorted(EXAMPLES.glob("*.grl")) if not p.name.endswith(".test.grl")]
 CYCLES = 400  # 20 s at dt = 0.05
 
@@ -418,3 +422,52 @@ def test_math_functions_agree_exactly_on_scalars_and_to_one_ulp_on_vectors():
             ulps[name] = max(ulps[name], float(np.max(np.abs(a - b) / np.spacing(np.abs(a)))))
     assert ulps["vq"] == 0.0, ulps  # sqrt is correctly rounded in both
     assert max(ulps.values()) <= 1.0, ulps
+
+
+# --- --backend c on the command line ------------------------------------------------------
+
+
+def grl(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "grl", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+    )
+
+
+def test_grl_run_and_grl_sim_on_the_c_back_end_print_what_python_prints(tmp_path):
+    recording, again = tmp_path / "c.csv", tmp_path / "python.csv"
+    sim = ("sim", "wall-follow", "--seconds", "10", "--record")
+    made = grl(*sim, str(recording), "--backend", "c")
+    python = grl(*sim, str(again))
+    assert made.returncode == 0 and python.returncode == 0, made.stderr + python.stderr
+    # the summary and every recorded input: the same run, to the millimetre
+    assert made.stdout == python.stdout.replace(str(again), str(recording))
+    assert recording.read_text() == again.read_text()
+    assert made.stderr == ""
+    traces = [
+        grl("run", "wall-follow", "--inputs", str(recording), *backend)
+        for backend in ([], ["--backend", "c"])
+    ]
+    assert traces[0].returncode == traces[1].returncode == 0, traces[1].stderr
+    assert traces[0].stdout.count("\n") == 201  # the header and 200 cycles
+    assert traces[1].stdout == traces[0].stdout
+
+
+def test_a_program_the_c_back_end_refuses_runs_on_python_said_once(tmp_path):
+    program = tmp_path / "refused.grl"
+    program.write_text(
+        "(define (f x) (if (> x 1) (quote big) (quote small)))\n"
+        "(define-input a 1.0)\n"
+        "(define-signal s (f a))\n"
+        "(define-output o s)\n"
+    )
+    done = grl("run", str(program), "--cycles", "2", "--backend", "c")
+    assert done.returncode == 0
+    assert done.stdout == "cycle,time,o\n0,0.0,small\n1,0.05,small\n"
+    assert done.stderr == (
+        f"the C back end cannot compile this program: {program}:3:1: a symbol: C holds "
+        "booleans, integers, reals and vectors of them (big); it runs on Python\n"
+    )
