@@ -15,6 +15,7 @@ if TYPE_CHECKING:  # what __getattr__ hands out, as the type checker should see 
     from grl.bridge.middleware import (
         MIDDLEWARES,
         Middleware,
+        close_within,
         middleware_for,
         open_transport,
         register,
@@ -31,6 +32,7 @@ _HOMES = {
     "parse_profile": "profile",
     "Middleware": "middleware",
     "MIDDLEWARES": "middleware",
+    "close_within": "middleware",
     "RobotServer": "robot",
     "middleware_for": "middleware",
     "open_session": "session",
@@ -46,6 +48,7 @@ __all__ = [
     "Profile",
     "RobotServer",
     "bundled",
+    "close_within",
     "load_profile",
     "middleware_for",
     "open_session",

@@ -82,7 +82,7 @@ class RobotHost:
         return True
 
     def close(self) -> None:
-        from grl.bridge.middleware import close_within
+        from grl.bridge import close_within
 
         try:
             if self.bridge is not None:
