@@ -212,6 +212,7 @@ def _repl(args: argparse.Namespace) -> int:
         robot=robot,
         record=args.record,
         history=args.history,
+        backend=args.backend,
     )
 
 
@@ -369,6 +370,9 @@ def _add_repl(sub: argparse._SubParsersAction) -> None:
         help="drive the simulated robot (in WORLD, default arena)",
     )
     e.add_argument("--hz", type=positive, default=20.0, help="cycles a second (default 20)")
+    from grl.backends.cli import add_backend_option
+
+    add_backend_option(e)
     e.add_argument(
         "--history",
         type=seconds,

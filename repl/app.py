@@ -149,6 +149,7 @@ def main(
     robot: dict | None = None,
     record: str = "",
     history: float = 60.0,
+    backend: str = "python",
 ) -> int:
     if file and not os.path.isfile(file):
         print(f"error: cannot read {file}: no such file", file=sys.stderr)
@@ -164,6 +165,7 @@ def main(
             robot=robot,
             record=record,
             history=history,
+            backend=backend,
         )
         if scripted:
             try:

@@ -62,7 +62,9 @@ class Session:
         source_name: str = "repl",
         unit: str = "input",
         history: float = 60.0,
+        backend: str = "python",
     ) -> None:
+        self.backend = backend  # what runs each step function: "python" or "c"
         self.frontend = frontend if frontend is not None else Frontend(write)
         self.write = self.frontend.write
         self.source_name = source_name
@@ -98,7 +100,7 @@ class Session:
     # --- the program -----------------------------------------------------------------
 
     def _start(self, run: bool) -> None:
-        self.rt = Runtime(dt=1.0 / self.hz)
+        self.rt = Runtime(dt=1.0 / self.hz, backend=self.backend)
         self.rt.on_overrun(self._overran)
         if self.history_seconds:
             self.rt.keep_history(self.history_seconds, hz=self.hz)

@@ -471,3 +471,34 @@ def test_a_program_the_c_back_end_refuses_runs_on_python_said_once(tmp_path):
         f"the C back end cannot compile this program: {program}:3:1: a symbol: C holds "
         "booleans, integers, reals and vectors of them (big); it runs on Python\n"
     )
+
+
+def test_the_repl_on_the_c_back_end_runs_native_and_falls_back_where_c_cannot():
+    inputs = (
+        "(define-input a 2.0)\n(define-signal b (* a 3))\n,step\nb\n"
+        "(define (f x) (if (> x 1) (quote big) (quote small)))\n"
+        "(define-signal s (f a))\n,step\ns\n"
+        "(define-signal s (* a 10))\n,step\ns\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-m", "grl", "repl", "--backend", "c"],
+        input=inputs,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == [
+        "cycle 1",
+        "#{signal 14 b} = 6.0",
+        "cycle 2",
+        "#{signal 20 s} = big",  # a symbol: the program runs on Python
+        "redefined s",
+        "cycle 3",
+        "#{signal 20 s} = 20.0",  # C again
+    ]
+    assert done.stderr == (
+        "the C back end cannot compile this program: <repl-5>:1:1: a symbol: C holds "
+        "booleans, integers, reals and vectors of them (small); it runs on Python\n"
+    )
