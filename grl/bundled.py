@@ -68,7 +68,7 @@ def program_path(text: str) -> str:
     """A program to run: the file `text` if it exists, else the bundled example of that
     name (`wall-follow` or `wall-follow.grl`); a path that is neither is left as it is,
     for the reader to report."""
-    if Path(text).exists() or "/" in text:
+    if Path(text).is_file() or "/" in text:  # a folder (grl compile -o wall-follow) is none
         return text
     name = text.removesuffix(".grl")
     if (EXAMPLES / f"{name}.grl").is_file():

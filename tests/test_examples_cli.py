@@ -80,6 +80,13 @@ def test_a_file_of_that_name_wins_over_the_example(tmp_path):
     assert program_path("no-such-example") == "no-such-example"
 
 
+def test_a_folder_of_that_name_does_not_hide_the_example(grl_cli, tmp_path):
+    (tmp_path / "wall-follow").mkdir()  # what `grl compile wall-follow -o wall-follow` made
+    r = grl_cli("run", "wall-follow", "--cycles", "2", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("cycle,time,base\n")
+
+
 def test_copy_writes_them_and_keeps_the_users_edits(grl_cli, tmp_path):
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "wander.grl").write_text("; mine\n")

@@ -7,6 +7,7 @@ Compiling C starts processes (gcc), so the module is in the slow tier."""
 
 from __future__ import annotations
 
+import os
 import random
 import shutil
 import subprocess
@@ -279,6 +280,48 @@ def test_a_plan_writes_a_vector_into_a_register(grl_cli, tmp_path):
     assert c.returncode == 0, c.stderr
     assert c.stdout == py.stdout
     assert "3,0.15,#(1.0 4.0)" in c.stdout  # the region bound in cycle 0, doubled
+
+
+def program_c(grl_cli, program: Path, out: Path, *extra: str) -> Path:
+    """`grl compile`: the program's own C file (not the harness)."""
+    r = grl_cli("compile", program, "--target", "c", "-o", out, *extra)
+    assert r.returncode == 0, r.stderr
+    return next(p for p in out.glob("*.c") if not p.name.endswith("_harness.c"))
+
+
+def compiles(cc: list[str], source: Path) -> None:
+    done = subprocess.run(
+        [*cc, "-c", str(source), "-o", os.devnull], capture_output=True, text=True
+    )
+    assert done.returncode == 0, f"{' '.join(cc)} {source.name}:\n{done.stderr}"
+
+
+def test_float_mode_computes_in_float_only(grl_cli, tmp_path):
+    """--float: no double arithmetic in the step (-Wdouble-promotion finds any float made
+    double), the time and dt of the call made reals first."""
+    assert CC is not None
+    for name in [*RUNNABLE, "go-to"]:
+        source = program_c(grl_cli, EXAMPLES / f"{name}.grl", tmp_path / name, "--float")
+        compiles([CC, *STRICT, "-Wdouble-promotion"], source)
+
+
+# Microcontroller toolchains, where this machine has them (Debian: gcc-arm-none-eabi with
+# libnewlib-arm-none-eabi, gcc-avr with avr-libc); CI has neither
+BOARDS = {
+    "cortex-m4f": ["arm-none-eabi-gcc", "-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
+                   "-mfpu=fpv4-sp-d16", "-Os", "-Wdouble-promotion"],
+    "atmega328p": ["avr-gcc", "-mmcu=atmega328p", "-Os"],
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("board", list(BOARDS))
+def test_every_example_compiles_for_a_microcontroller(grl_cli, tmp_path, board):
+    cc = BOARDS[board]
+    if shutil.which(cc[0]) is None:
+        pytest.skip(f"{cc[0]} is not installed (a cross compiler; CI has none)")
+    for name in [*RUNNABLE, "go-to"]:
+        source = program_c(grl_cli, EXAMPLES / f"{name}.grl", tmp_path / name, "--float")
+        compiles([*cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"], source)
 
 
 def test_float_mode_compiles_cleanly(grl_cli, tmp_path):

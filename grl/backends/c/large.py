@@ -43,13 +43,13 @@ def split(
         text = "\n".join(lines)
         own = []
         if re.search(r"\bps\b", text):
-            own.append("    int64_t ps = 0;  /* the plan state being run */")
+            own.append("    int ps = 0;  /* the plan state being run */")
         if re.search(r"\bnow\b", text):
             own += [line for line in head if "grl_real now" in line]
         defs += [
             f"static void {p}_part{k}(const {p}_state *st, {p}_state *nx, "
             f"const {p}_inputs *in, {p}_locals *v,",
-            "        double time, double dt, int64_t cycle, int *errp) {",
+            "        grl_real time, grl_real dt, int64_t cycle, int *errp) {",
             "    int err = 0;",
             *own,
             "    (void)st; (void)nx; (void)in; (void)v; (void)time; (void)dt; (void)cycle;",

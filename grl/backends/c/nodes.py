@@ -23,7 +23,6 @@ MATH = {
     "acos": "acos",
     "floor": "floor",
     "ceiling": "ceil",
-    "round": "nearbyint",  # half to even, as Scheme's round (the default rounding mode)
     "truncate": "trunc",
 }
 COMPLEX = {
@@ -169,7 +168,9 @@ class Nodes:
             xs = [self.conv(x, a, kind) for x, a in zip(xs, ts)]
             return f"grl_clamp_{kind[0]}({', '.join(xs)})"
         if op in ("floor", "ceiling", "round", "truncate"):
-            return xs[0] if kind == "int" else f"{self.fn(MATH[op])}({xs[0]})"
+            if kind == "int":
+                return xs[0]
+            return f"grl_round({xs[0]})" if op == "round" else f"{self.fn(MATH[op])}({xs[0]})"
         if op in ("sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan"):
             xs = [self.conv(x, a, "real") for x, a in zip(xs, ts)]
             if op == "atan" and len(xs) == 2:
@@ -330,7 +331,10 @@ class Nodes:
         if op == "toggle":
             return [f"bool {local} = st->{f} != ({b} && !st->{self.state_field(n, 1)});"]
         if op == "true-time":  # the start time, NaN while b is false (Python's None)
-            return [f"grl_real {local} = !{b} ? 0.0 : (isnan(st->{f}) ? 0.0 : time - st->{f});"]
+            zero = self.lit(0.0, "real")
+            return [
+                f"grl_real {local} = !{b} ? {zero} : (isnan(st->{f}) ? {zero} : time - st->{f});"
+            ]
         raise refuse(n, f"the state element {op}")
 
     def next_state(self, n: Node) -> list[str]:
@@ -355,5 +359,5 @@ class Nodes:
         if op == "toggle":
             return [f"nx.{f} = {self.ref(n)};", f"nx.{self.state_field(n, 1)} = {b};"]
         if op == "true-time":
-            return [f"nx.{f} = !{b} ? NAN : (isnan(st->{f}) ? time : st->{f});"]
+            return [f"nx.{f} = !{b} ? (grl_real)NAN : (isnan(st->{f}) ? time : st->{f});"]
         raise refuse(n, f"the state element {op}")

@@ -12,6 +12,16 @@ static inline grl_real grl_divide(int64_t a, int64_t b, int *err, int code) {
     if (b == 0) { if (!*err) *err = code; return 0; }
     return a % b == 0 ? (grl_real)(a / b) : (grl_real)a / (grl_real)b;
 }""",
+    "grl_round": """
+static inline grl_real grl_round(grl_real x) {
+#if defined(__AVR__)  /* avr-libc has no nearbyint: half to even by hand */
+    grl_real r = floor(x), d = x - r;
+    if (d > 0.5 || (d == 0.5 && fmod(r, 2) != 0)) r += 1;
+    return r == 0 ? copysign(r, x) : r;
+#else
+    return nearbyint(x);  /* half to even, the default rounding mode, as Scheme's round */
+#endif
+}""",
     "grl_quotient": """
 static inline int64_t grl_quotient(int64_t a, int64_t b, int *err, int code) {
     if (b == 0) { if (!*err) *err = code; return 0; }
@@ -158,9 +168,16 @@ _NEEDS = {
 }
 
 
-def prelude(text: str) -> str:
-    """The helpers `text` calls, each after those it calls."""
+# <math.h>'s functions of double the helpers call: their float variants under --float
+_MATH = re.compile(
+    r"\b(pow|floor|fabs|sqrt|exp|log|sin|cos|tan|asin|acos|atan2?|fmod|nearbyint|copysign)\("
+)
+
+
+def prelude(text: str, single: bool = False) -> str:
+    """The helpers `text` calls, each after those it calls (`single`: reals are float)."""
     used = set(re.findall(r"\bgrl_[a-z_]+\b", text)) & set(HELPERS)
     for name in list(used):
         used.update(_NEEDS.get(name, ()))
-    return "\n\n".join(code.strip() for name, code in HELPERS.items() if name in used)
+    code = "\n\n".join(code.strip() for name, code in HELPERS.items() if name in used)
+    return _MATH.sub(r"\1f(", code) if single else code

@@ -263,10 +263,11 @@ def literal(v: object, kind: str, single: bool) -> str:
         i = int(v)  # type: ignore[call-overload]
         return str(i) if -(2**31) < i < 2**31 else f"INT64_C({i})"
     x = float(v)  # type: ignore[arg-type]
+    # NAN and INFINITY are floats in C99: as grl_real, no promotion where reals are double
     if math.isnan(x):
-        return "NAN"
+        return "(grl_real)NAN"
     if math.isinf(x):
-        return "INFINITY" if x > 0 else "(-INFINITY)"
+        return "(grl_real)INFINITY" if x > 0 else "(-(grl_real)INFINITY)"
     text = repr(x)
     if "." not in text and "e" not in text:
         text += ".0"
