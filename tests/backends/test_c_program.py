@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import random
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -422,3 +423,84 @@ def test_refusal_is_a_link_error_through_the_api():
     with pytest.raises(Refused) as e:
         compile_program(rt.step_function, "s")
     assert "symbol" in str(e.value)
+
+
+def replay_main(rows: list[list[float]], avr: bool) -> str:
+    """A board's main for the wall follower: the recorded sonar in a table, each cycle's
+    base as the bits of its floats in hex (exact), on the UART (AVR) or stdout (host)."""
+    table = ",\n".join("{" + ", ".join(f"{v!r}f" for v in row) + "}" for row in rows)
+    avr_io = "#include <avr/io.h>\n#include <avr/pgmspace.h>\n#include <avr/sleep.h>\n"
+    return f"""#include <stdint.h>
+#include <string.h>
+#include "wall_follow.h"
+{avr_io + "#include <avr/interrupt.h>" if avr else "#include <stdio.h>"}
+static const float SONAR[{len(rows)}][16] {"PROGMEM" if avr else ""} = {{
+{table}
+}};
+static void put(char c) {{ {"while (!(UCSR0A & (1 << UDRE0))) {} UDR0 = c;" if avr else "putchar(c);"} }}
+static void hex(float f) {{
+    uint32_t b;
+    memcpy(&b, &f, 4);
+    for (int i = 7; i >= 0; i--) put("0123456789abcdef"[(b >> (4 * i)) & 15]);
+}}
+int main(void) {{
+    static wall_follow_state st;
+    static wall_follow_inputs in;
+    static wall_follow_outputs out;
+    {"UBRR0H = 0; UBRR0L = 8; UCSR0B = (1 << TXEN0); UCSR0C = (3 << UCSZ00);" if avr else ""}
+    wall_follow_init(&st);
+    wall_follow_default_inputs(&in);
+    for (int k = 0; k < {len(rows)}; k++) {{
+        for (int i = 0; i < 16; i++)
+            in.sonar[i] = {"pgm_read_float(&SONAR[k][i])" if avr else "SONAR[k][i]"};
+        put(wall_follow_step(&st, &in, &out, (float)k * 0.05f, 0.05f) ? 'E' : ' ');
+        hex(out.base.rotation);
+        put(' ');
+        hex(out.base.translation);
+        put('\\n');
+    }}
+    {"cli(); sleep_mode();" if avr else ""}
+    return 0;
+}}
+"""
+
+
+def test_the_wall_follower_on_a_simulated_atmega328p_gives_the_pcs_floats(grl_cli, tmp_path):
+    """The --float C on an 8-bit AVR (simavr running avr-gcc's build) against the same C
+    on this machine, fed 200 cycles the simulator recorded in the cluttered world: the
+    same bits in every output of every cycle."""
+    missing = [t for t in ("avr-gcc", "simavr") if shutil.which(t) is None]
+    if missing:
+        pytest.skip(f"{' and '.join(missing)} not installed (CI has neither)")
+    recording = tmp_path / "rec.csv"
+    r = grl_cli("sim", "wall-follow", "--world", "cluttered", "--seconds", "10",
+                "--record", recording)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    lines = recording.read_text().splitlines()[1:]
+    rows = [[float(x) for x in line.split(",", 2)[2].strip("#()").split()] for line in lines]
+    source = program_c(grl_cli, EXAMPLES / "wall-follow.grl", tmp_path / "wf", "--float")
+    for board, avr in (("avr", True), ("pc", False)):
+        (tmp_path / f"{board}.c").write_text(replay_main(rows, avr))
+    elf, pc = tmp_path / "replay.elf", tmp_path / "replay"
+    for cc, out in ((["avr-gcc", "-mmcu=atmega328p", "-Os"], elf), ([CC, "-O2"], pc)):
+        board = "avr" if out == elf else "pc"
+        built = subprocess.run(
+            [*cc, "-std=c99", "-ffp-contract=off", f"-I{source.parent}", str(source),
+             str(tmp_path / f"{board}.c"), "-lm", "-o", str(out)],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+        assert built.returncode == 0, built.stderr
+    on_pc = subprocess.run([str(pc)], capture_output=True, text=True, timeout=60).stdout
+    ran = subprocess.run(
+        ["simavr", "-m", "atmega328p", "-f", "16000000", str(elf)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    # simavr shows the UART's output coloured, each newline as "." and a newline
+    uart = re.sub(r"\x1b\[[0-9;]*m", "", ran.stdout + ran.stderr)
+    on_avr = [
+        line[:-1]
+        for line in uart.splitlines()
+        if re.fullmatch(r"[ E][0-9a-f]{8} [0-9a-f]{8}\.", line)
+    ]
+    assert len(on_pc.splitlines()) == 200 and len(set(on_pc.splitlines())) > 50
+    assert on_avr == on_pc.splitlines()
