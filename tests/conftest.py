@@ -43,6 +43,14 @@ def _unclosed_context(self) -> None:
 zmq.Context.__del__ = _unclosed_context
 from cli_in_process import CLIResult, run_grl_in_process  # noqa: E402
 
+# GRL_TEST_BACKEND=c: every Runtime a test makes without naming its back end runs on the C
+# back end, to find where the two differ (docs/c-backend.md, "The test suite on C"). A check
+# by hand: CI runs the tests as they are, tests/backends comparing the two back ends.
+if os.environ.get("GRL_TEST_BACKEND") == "c":
+    from grl.runtime.runtime import Runtime
+
+    Runtime.__init__.__defaults__ = (0.01, "c")
+
 # The modules written before the `slow` marker whose tests start `python -m grl` or a kernel,
 # open sockets, drive a pseudo-terminal or run wall-clock loops: the whole module is slow. A
 # new module marks itself (`pytestmark = pytest.mark.slow`) or its tests; this list only

@@ -502,3 +502,21 @@ def test_the_repl_on_the_c_back_end_runs_native_and_falls_back_where_c_cannot():
         "the C back end cannot compile this program: <repl-5>:1:1: a symbol: C holds "
         "booleans, integers, reals and vectors of them (small); it runs on Python\n"
     )
+
+
+def test_a_vector_of_a_million_elements_runs_native():
+    # its defaults are a loop in C, not a line an element (two million lines took gcc
+    # minutes and gigabytes); a register's start that is not one value, a table
+    program = (
+        "(define-input scan (make-vector 1000000 3000.0))\n"
+        "(define-input ids (make-vector 1000000 7))\n"
+        "(define-signal total (vector-reduce + 0 ids))\n"
+        "(define-register r (vector 1.0 2.0 3.0))\n"
+        "(define-signal q (+ (vector-ref r 1) (vector-ref scan 999999)))\n"
+    )
+    py, c = both(program)
+    assert native(c)
+    for rt in (py, c):
+        rt.step()
+    assert c.value("total") == py.value("total") == 7_000_000
+    assert c.value("q") == py.value("q") == 3002.0

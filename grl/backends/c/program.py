@@ -350,11 +350,13 @@ class _Generator:
     def _assign(self, target: str, t: CType, value: object, none_is_nan: bool = False) -> list[str]:
         if value is None and none_is_nan:
             return [f"    {target} = (grl_real)NAN;"]
-        if t.shape:
-            items = list(value.tolist())  # type: ignore[attr-defined]
-            return [
-                f"    {target}[{i}] = {self.nodes.lit(v, t.kind)};" for i, v in enumerate(items)
-            ]
+        if t.shape:  # a loop, not a line an element: a vector may have a million
+            items = [self.nodes.lit(v, t.kind) for v in value.tolist()]  # type: ignore[attr-defined]
+            if len(set(items)) == 1:
+                return [f"    for (int i = 0; i < {t.n}; i++) {target}[i] = {items[0]};"]
+            table = f"static const {self.nodes.ctype(t)} v[{t.n}] = {{{', '.join(items)}}};"
+            copy = f"for (int i = 0; i < {t.n}; i++) {target}[i] = v[i];"
+            return [f"    {{ {table}", f"      {copy} }}"]
         of_value(value, None)
         return [f"    {target} = {self.nodes.lit(value, t.kind)};"]
 
