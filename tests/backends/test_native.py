@@ -259,14 +259,13 @@ def test_an_error_in_a_cycle_is_the_python_back_ends_and_commits_nothing():
         rt.step()
     assert c.value("n") == py.value("n") and c.cycle == 5
     assert c.value("x") == 3.0
-    text = errors["c"].format()
-    assert text.startswith(
+    # the same error: a failed native cycle is run again on Python for its message, which
+    # names the index (C's is a constant of the generated program)
+    assert errors["c"].format() == errors["python"].format()
+    assert errors["c"].format().startswith(
         "prog.grl:5:1: run-time error: cycle 4: computing x failed: "
-        "vector-ref: index out of range for a vector of 3"
+        "vector-ref: index 7 is out of range for a vector of 3"
     )
-    assert errors["c"].span == errors["python"].span
-    # Python's says which index: C's message is a constant of the generated program
-    assert "index 7 is out of range for a vector of 3" in errors["python"].format()
 
 
 def test_a_real_into_an_integer_input_is_refused_naming_the_input_and_its_place():

@@ -232,7 +232,7 @@ class NativeStep:
                     values = Values(new(outputs_t), get_value)
                 err = c_step(src, nx.buf, inputs_buf, values.buf, t, dt, cycle)
                 if err:
-                    raise me.failure(err)
+                    raise me.failure(err, (inputs, list(state), t, dt, cycle))
                 states[0] = states[1]
                 states[1] = nx
                 pool[0] = pool[1]
@@ -252,7 +252,14 @@ class NativeStep:
             setter(buf, v)
         return buf
 
-    def failure(self, err: int) -> CycleFailure:
+    def failure(self, err: int, call: tuple[Any, ...]) -> Exception:
+        """The error of a cycle the C stopped with error `err`: the Python step function's
+        own, run on the same `call` (its message names the values: `(sqrt -4) is the
+        complex number +2i`, where C's text is a constant), else C's."""
+        try:
+            self.python(*call)
+        except Exception as e:  # the cycle's error, as Python gives it
+            return e
         text = self.ffi.string(getattr(self.lib, f"{PREFIX}_error")(err)).decode()
         where, detail, label = _parts(text)
         node = next(
