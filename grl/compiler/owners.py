@@ -48,11 +48,14 @@ class Linker(_link.Linker):
         out = super().resolve(sig)
         if isinstance(sig, Signal):
             self.recent.append(id(sig))
-        if isinstance(out, Node) and id(out) not in self.owner and out.kind != "clock":
-            name = self.context[-1][0]
-            self.owner[id(out)] = name
-            self.owned.setdefault(name, []).append(out)
-            self.keep.append(out)  # its id stays its own while `owner` names it
+        # a group's fields are its definition's too: a later definition reading one
+        # (`(rt-vector-rotation base)`) reads base's node, it does not take it over
+        for n in [out] if isinstance(out, Node) else flatten([out]):
+            if id(n) not in self.owner and n.kind != "clock":
+                name = self.context[-1][0]
+                self.owner[id(n)] = name
+                self.owned.setdefault(name, []).append(n)
+                self.keep.append(n)  # its id stays its own while `owner` names it
         return out
 
     def constant(self, value: object, span: Span | None) -> Node:

@@ -262,9 +262,13 @@ def test_an_error_in_a_cycle_is_the_python_back_ends_and_commits_nothing():
     # the same error: a failed native cycle is run again on Python for its message, which
     # names the index (C's is a constant of the generated program)
     assert errors["c"].format() == errors["python"].format()
-    assert errors["c"].format().startswith(
-        "prog.grl:5:1: run-time error: cycle 4: computing x failed: "
-        "vector-ref: index 7 is out of range for a vector of 3"
+    assert (
+        errors["c"]
+        .format()
+        .startswith(
+            "prog.grl:5:1: run-time error: cycle 4: computing x failed: "
+            "vector-ref: index 7 is out of range for a vector of 3"
+        )
     )
 
 

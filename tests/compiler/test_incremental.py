@@ -825,3 +825,40 @@ def test_random_redefinitions_of_many_elements_against_the_full_relink(monkeypat
         steps.append(rnd.randint(1, 6))
     against_full(monkeypatch, _many_plans(60), steps, {"gain": 0.4}, ("p0", "p1", "p5"))
     assert chunks["incremental"] >= 20
+
+
+GROUPED = """
+(define-input range 900.0)
+(define-output base (if (< range 800.0) (rt-vector 1.2 150.0) (rt-vector -0.8 400.0)))
+"""
+
+
+def test_a_new_definition_reading_a_groups_field_reads_it_and_does_not_take_it(monkeypatch, chunks):
+    # `(rt-vector-rotation base)` is base's own node: the new definition read it, and it
+    # was in the network twice (the C back end's `s26` defined twice), owned by the probe
+    steps = [
+        2,
+        "(define-signal probe (> (rt-vector-rotation base) 0.3))",
+        2,
+        "(define-signal probe (> 2 1))",  # the probe stops reading base: base stays whole
+        2,
+        "(define-signal probe (< (rt-vector-translation base) 200.0))",
+        2,
+    ]
+    rt = against_full(monkeypatch, GROUPED, steps, inputs={"range": 700.0})
+    # base's fields are base's: reading one is reading another definition's node, which
+    # the full relink does (it took the incremental path, with the node twice, before)
+    assert "probe read an unnamed node of another definition" in chunks.why
+    live = Runtime()
+    live.eval(GROUPED)
+    live.step()
+    live.eval("(define-signal probe (> (rt-vector-rotation base) 0.3))")
+    nodes = live.step_function.network.nodes
+    assert len(nodes) == len({id(n) for n in nodes})
+    fresh = Runtime()
+    fresh.eval(GROUPED)
+    fresh.eval("(define-signal probe (> (rt-vector-rotation base) 0.3))")
+    assert live.generated_source() == fresh.generated_source()
+    nodes = rt.step_function.network.nodes
+    assert len(nodes) == len({id(n) for n in nodes})
+    assert rt.value("probe") is True and rt.value("base").values == (1.2, 150.0)
