@@ -336,7 +336,9 @@ def _setter_check(f: Field, v: Any) -> None:
         a = np.ascontiguousarray(v, _DTYPES[t.kind])
         if a.shape != (t.n,):
             raise ValueError(a.shape)
-    elif t.kind == "int":
+    elif t.kind == "int":  # as cffi takes an integer field: no float, even -0.0 or 2.0
+        if isinstance(v, (float, np.floating)):
+            raise TypeError(v)
         x = _exact(v)
         if not -(1 << 63) <= x < (1 << 63):
             raise OverflowError(x)
