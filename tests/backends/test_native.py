@@ -523,3 +523,62 @@ def test_a_vector_of_a_million_elements_runs_native():
         rt.step()
     assert c.value("total") == py.value("total") == 7_000_000
     assert c.value("q") == py.value("q") == 3002.0
+
+
+GUARDS = """
+(define-input sonar (vector 100.0 200.0 300.0))
+(define-input i 7)
+(define-input near #f)
+(define-signal x (if (< i 3) (vector-ref sonar i) 0.0))
+(define-signal y (if (> i 0) (/ 10.0 i) 0.0))
+(define-signal deep (if (>= i 0) (if (< i 3) (sqrt (- (vector-ref sonar i) 150.0)) -1.0) 0.0))
+(define-signal turn (if near (rt-vector (* 0.001 (vector-ref sonar i)) 0.0) (rt-vector 0.0 300.0)))
+"""
+
+
+def test_what_an_if_does_not_take_is_not_computed_a_guard_holds():
+    # C computed both arms' values before choosing: the guard's own arm failed the cycle
+    # (vector-ref index 7 of 3) where Python's, computing only the arm it takes, did not
+    py, c = both(GUARDS)
+    assert native(c)
+    for i, near in ((7, False), (1, True), (3, False), (2, True)):
+        for rt in (py, c):
+            rt.set_input("i", i)
+            rt.set_input("near", near)
+            rt.step()
+        for name in ("x", "y", "deep", "turn"):
+            assert same(c.value(name), py.value(name)), (i, near, name)
+    for rt in (py, c):  # the arm taken fails, on both
+        rt.set_input("i", 5)
+        rt.set_input("near", True)
+    errors = []
+    for rt in (py, c):
+        with pytest.raises(RunError) as e:
+            rt.step()
+        errors.append(e.value.format())
+    assert errors[0] == errors[1] and "vector-ref: index 5" in errors[0]
+
+
+def test_an_empty_region_runs_on_python_and_a_computed_length_is_checked_each_cycle():
+    with pytest.warns(FallbackWarning, match="a vector of no elements"):
+        py, c = both(
+            "(define-input v (vector 1.0 2.0 3.0))\n(define-signal r (vector-region-circular v 2 0))"
+        )
+    assert not native(c)
+    py, c = both(
+        "(define-input v (vector 5 2 7))\n(define-input k 2)\n(define-input i 0)\n"
+        "(define-signal m (vector-min-region v i k))"
+    )
+    assert native(c)
+    for inputs in ({"k": 4}, {"k": 0}, {"k": 1, "i": 3}, {"k": 2, "i": 1}):
+        errors = []
+        for rt in (py, c):
+            for name, value in inputs.items():
+                rt.set_input(name, value)
+            try:
+                rt.step()
+                errors.append(rt.value("m"))
+            except RunError as e:
+                errors.append(e.format())
+        assert errors[0] == errors[1], inputs
+    assert errors[1] == 2  # the last: elements 1 and 2 of #(5 2 7)

@@ -293,11 +293,12 @@ class Nodes:
         vt = self.t(v)
         if op == "vector-min-region":
             start, length = n.args[1], n.args[2]
-            s = self.ref(start)
-            if start.kind != "const":
+            s, k = self.ref(start), self.ref(length)
+            if start.kind != "const" or length.kind != "const":  # as Python, every cycle
                 e = self.fail(n, f"{op}: elements out of range for a vector of {vt.n}")
-                s = f"grl_index({s}, {vt.n} - {self.ref(length)} + 1, &err, {e})"
-            least = f"grl_least_{t.kind[0]}({self.ref(v)} + {s}, {self.ref(length)})"
+                s = f"grl_region_start({s}, {k}, {vt.n}, &err, {e})"
+                k = f"grl_region_length({k}, {vt.n})"  # what is read stays in the vector
+            least = f"grl_least_{t.kind[0]}({self.ref(v)} + {s}, {k})"
             return [f"{ct} {local} = {least};"]
         which = "least" if op == "vector-min" else "most"
         return [f"{ct} {local} = grl_{which}_{t.kind[0]}({self.ref(v)}, {vt.n});"]

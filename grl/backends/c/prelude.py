@@ -22,6 +22,15 @@ static inline grl_real grl_round(grl_real x) {
     return nearbyint(x);  /* half to even, the default rounding mode, as Scheme's round */
 #endif
 }""",
+    "grl_region_start": """
+static inline int64_t grl_region_start(int64_t s, int64_t k, int64_t n, int *err, int code) {
+    if (k < 1 || s < 0 || s > n - k) { if (!*err) *err = code; return 0; }  /* start, length */
+    return s;
+}""",
+    "grl_region_length": """
+static inline int64_t grl_region_length(int64_t length, int64_t n) {
+    return length < 1 || length > n ? 1 : length;  /* the cycle fails then: read one */
+}""",
     "grl_quotient": """
 static inline int64_t grl_quotient(int64_t a, int64_t b, int *err, int code) {
     if (b == 0) { if (!*err) *err = code; return 0; }

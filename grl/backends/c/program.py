@@ -173,18 +173,28 @@ class _Generator:
     def program(self) -> CProgram:
         net = self.net
         placed: dict[int, object] = {}
-        if net.machines:
-            placed, _ = parts.place(net)
+        arms: dict[int, tuple[parts.Arm, parts.Arm]] = {}
+        if net.machines or parts.has_arms(net):
+            placed, arms = parts.place(net)
         local: dict[object, list[Node]] = {}
-        body: list[str] = []
+        body: list[list[str]] = []  # the statements, each a unit of lines kept together
+        inner: dict[parts.Arm, list[list[str]]] = {}  # an arm's, until its `if` is written
         for n in net.nodes:
             where = placed.get(id(n), parts.EVERY)
             if where is parts.UNREAD and n.kind == "state":
                 where = parts.EVERY
-            if where is parts.EVERY or isinstance(where, parts.Arm) or n.kind == "state":
-                body += self._located(n, self.nodes.lines(n))
+            # what only one arm of an `if` reads is computed in that arm, as in Python: a
+            # guard, (if (< i 3) (vector-ref v i) 0.0), keeps its arm from failing
+            arm = where if isinstance(where, parts.Arm) and n.kind != "state" else None
+            if where is parts.EVERY or arm is not None or n.kind == "state":
+                lines = self._located(n, self.nodes.lines(n))
+                if id(n) in arms:
+                    lines = self._arms(n, arms[id(n)], inner) + lines
+                if lines:
+                    (inner.setdefault(arm, []) if arm is not None else body).append(lines)
             else:
                 local.setdefault(where, []).append(n)
+        assert not any(inner.values()), "lines placed in an arm no `if` holds"
         updates = [x for n in net.nodes if n.kind == "state" for x in self.nodes.next_state(n)]
         elements = self._elements(local) if net.machines else ([], [], [])
         outputs = self._outputs()
@@ -198,6 +208,21 @@ class _Generator:
             self.errors,
             self.single,
         )
+
+    def _arms(self, n: Node, pair: tuple[parts.Arm, parts.Arm], inner: dict) -> list[str]:
+        """The `if` statement computing each arm's own lines of mux `n` (its value's line
+        follows, choosing between them). Their locals are declared before it, zero, so that
+        whatever follows reads them (C scopes a local to its block)."""
+        branches = [[x for unit in inner.pop(arm, []) for x in unit] for arm in pair]
+        if not any(branches):
+            return []
+        decls: list[str] = []
+        stmts = [[s for line in b for s in _hoisted(line, decls)] for b in branches]
+        test = self.nodes.truth(n.args[0])
+        out = [*decls, f"    if ({test}) {{", *["    " + x for x in stmts[0]]]
+        if stmts[1]:
+            out += ["    } else {", *["    " + x for x in stmts[1]]]
+        return out + ["    }"]
 
     def _local_lines(self, n: Node) -> list[str]:
         """The lines of a signal only a plan state reads, placed there, with its comment."""
@@ -372,7 +397,7 @@ class _Generator:
 
     def _source(
         self,
-        body: list[str],
+        body: list[list[str]],
         updates: list[str],
         elements: tuple[list[str], list[list[str]], list[str]],
         outputs: list[Output],
@@ -393,15 +418,16 @@ class _Generator:
             f"    {p}_state nx = *st;  /* the next state: the committed one, then each write */",
             "    (void)in; (void)out; (void)time; (void)dt; (void)cycle;",
         ]
-        statements = [*body, *["    " + x for x in updates], *head]
+        lines = [x for unit in body for x in unit]
+        statements = [*lines, *["    " + x for x in updates], *head]
         statements += [x for b in blocks for x in b] + tail
         closing = ["    nx.grl_cycle = cycle + 1;", "    *st = nx;", "    return 0;", "}"]
-        unused = _unused(body, [*statements, *writes])
+        unused = _unused(lines, [*statements, *writes])
         defs: list[str] = []
         if len(statements) <= large.LINES:
             step = [*opening, *statements, *unused, "    if (err) return err;", *writes]
         else:  # a large program: its statements in parts (large.py)
-            units = [[x] for x in body] + [["    " + x] for x in updates] + blocks
+            units = [*body, *[["    " + x] for x in updates], *blocks]
             defs, main = large.split(p, units, head, tail, [*unused])
             out_defs, writes = large.writes(p, writes)
             defs += out_defs
@@ -448,6 +474,26 @@ def _slot_name(label: str) -> str:
     """A state slot's name from its label: `(previous ...) in c` is `c_previous`."""
     m = re.fullmatch(r"\((\S+) \.\.\.\) in (.+)", label)
     return f"{m.group(2)}_{m.group(1)}" if m else label
+
+
+def _hoisted(line: str, decls: list[str]) -> list[str]:
+    """A line of an arm: a declaration's local declared (zero) into `decls`, the line
+    left as the assignment of its value (nothing for an array filled by the next line)."""
+    m = large._DECL.match(line)
+    if m is None:
+        return [line]
+    name, dims, value, rest = m["name"], m["dims"] or "", m["value"], m["rest"]
+    if m["star"]:
+        decls.append(f"    {m['const'] or ''}{m['type']} *{name} = 0;")
+    else:
+        decls.append(f"    {m['type']} {name}{dims} = {'{0}' if dims else '0'};")
+    pad = m["pad"]
+    if value is None:
+        return [f"{pad}/* {name} */{rest}"] if rest.strip() else []
+    if value.startswith("{"):  # an array's initializer: element by element
+        items = value.strip("{}").split(", ")
+        return [pad + " ".join(f"{name}[{i}] = {x};" for i, x in enumerate(items)) + rest]
+    return [f"{pad}{name} = {value};{rest}"]
 
 
 def _unused(body: list[str], step: list[str]) -> list[str]:

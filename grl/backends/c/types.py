@@ -116,6 +116,8 @@ def _typed(net: Network, visible: set[int], reals: set[int]) -> dict[int, CType]
         if id(n) not in types:  # a node outside the order: a state element's constant
             delayed = n.kind == "state" and n.op in DELAYED
             t = _infer(n, [] if delayed else [of(a) for a in n.args], visible)
+            if t.shape == (0,):  # (vector-region v i 0) as well as (vector)
+                raise refuse(n, "a vector of no elements (C has no empty arrays)")
             types[id(n)] = CType("real", t.shape) if id(n) in reals else t
         return types[id(n)]
 
