@@ -582,3 +582,30 @@ def test_an_empty_region_runs_on_python_and_a_computed_length_is_checked_each_cy
                 errors.append(e.format())
         assert errors[0] == errors[1], inputs
     assert errors[1] == 2  # the last: elements 1 and 2 of #(5 2 7)
+
+
+def test_an_integer_beyond_64_bits_fails_the_native_cycle_where_python_grows():
+    # C's signed overflow is undefined (wraps at best): the cycle fails instead, named
+    program = (
+        "(define-input a 9223372036854775000)\n(define-input b 1000)\n"
+        "(define-signal s (+ a b))\n(define-signal m (* (- a) 2))\n"
+        "(define-input v (vector 9223372036854775807 1))\n(define-signal r (vector-reduce + 0 v))\n"
+    )
+    py, c = both(program)
+    assert native(c)
+    py.step()
+    assert py.value("s") == 9223372036854775000 + 1000  # Python's integers grow
+    with pytest.raises(RunError) as e:
+        c.step()
+    assert e.value.format().splitlines()[0] == (
+        "prog.grl:3:1: run-time error: cycle 0: computing s failed: "
+        "+: an integer beyond the 64 bits C holds"
+    )
+    for rt in (py, c):  # within 64 bits: the same numbers
+        rt.set_input("a", -5)
+        rt.set_input("v", np.array([2**62, 2**62 - 1]))
+        rt.step()
+    assert [c.value(n) for n in "smr"] == [py.value(n) for n in "smr"] == [995, 10, 2**63 - 1]
+    c.set_input("v", np.array([2**62, 2**62]))
+    with pytest.raises(RunError, match="computing r failed: vector-reduce: an integer beyond"):
+        c.step()

@@ -64,6 +64,10 @@ class Nodes:
     def t(self, n: Node) -> CType:
         return self.types[id(n)]
 
+    def overflow(self, n: Node) -> int:
+        """The error of an integer result beyond 64 bits (Python's integers grow)."""
+        return self.fail(n, f"{n.op}: an integer beyond the 64 bits C holds")
+
     def fn(self, name: str) -> str:
         """A <math.h> function for the real type (its float variant under --float)."""
         return f"{name}f" if self.single else name
@@ -148,6 +152,15 @@ class Nodes:
         if op in ("+", "*", "-"):
             if kind == "real":
                 xs = [self.conv(x, a, "real") for x, a in zip(xs, ts)]
+            elif kind == "int":  # beyond 64 bits fails the cycle: C would wrap (or worse)
+                e = self.overflow(n)
+                if len(xs) == 1:
+                    return f"grl_ineg({xs[0]}, &err, {e})" if op == "-" else xs[0]
+                checked = {"+": "grl_iadd", "-": "grl_isub", "*": "grl_imul"}[op]
+                out = xs[0]
+                for x in xs[1:]:
+                    out = f"{checked}({out}, {x}, &err, {e})"
+                return out
             if op == "-" and len(xs) == 1:
                 return f"(-{xs[0]})"
             return "(" + f" {op} ".join(xs) + ")"
@@ -158,7 +171,9 @@ class Nodes:
             fn = {"quotient": "grl_quotient", "remainder": "grl_remainder", "modulo": "grl_modulo"}
             return f"{fn[op]}({xs[0]}, {xs[1]}, &err, {e})"
         if op == "abs":
-            return f"{self.fn('fabs')}({xs[0]})" if kind == "real" else f"grl_iabs({xs[0]})"
+            if kind == "real":
+                return f"{self.fn('fabs')}({xs[0]})"
+            return f"grl_iabs({xs[0]}, &err, {self.overflow(n)})"
         if op == "square":
             return f"({xs[0]} * {xs[0]})"
         if op in ("min", "max"):
@@ -183,7 +198,7 @@ class Nodes:
             return f"{self.fn(MATH.get(op, op))}({xs[0]})"
         if op == "expt":
             if kind == "int":
-                return f"grl_ipow({xs[0]}, {xs[1]})"
+                return f"grl_ipow({xs[0]}, {xs[1]}, &err, {self.overflow(n)})"
             xs = [self.conv(x, a, "real") for x, a in zip(xs, ts)]
             if not i:
                 e = self.fail(
@@ -281,6 +296,14 @@ class Nodes:
             if name in ("+", "*"):
                 if t.kind == "real" and name == "+":
                     first = f"({self.lit(0.0, 'real')} + {first})"  # Scheme's float +
+                if t.kind == "int":
+                    fn = {"+": "grl_iadd", "*": "grl_imul"}[name]
+                    x = self.conv(f"{self.ref(v)}[i]", vt.scalar(), "int")
+                    return [
+                        f"{ct} {local} = {first};",
+                        f"for (int i = 0; i < {size}; i++) "
+                        f"{local} = {fn}({local}, {x}, &err, {self.overflow(n)});",
+                    ]
                 return [
                     f"{ct} {local} = {first};",
                     f"for (int i = 0; i < {size}; i++) "

@@ -49,7 +49,36 @@ static inline int64_t grl_modulo(int64_t a, int64_t b, int *err, int code) {
     return (r != 0 && ((r < 0) != (b < 0))) ? r + b : r;
 }""",
     "grl_iabs": """
-static inline int64_t grl_iabs(int64_t a) { return a < 0 ? -a : a; }""",
+static inline int64_t grl_iabs(int64_t a, int *err, int code) {
+    if (a == INT64_MIN) { if (!*err) *err = code; return 0; }
+    return a < 0 ? -a : a;
+}""",
+    "grl_ineg": """
+static inline int64_t grl_ineg(int64_t a, int *err, int code) {
+    if (a == INT64_MIN) { if (!*err) *err = code; return 0; }
+    return -a;
+}""",
+    "grl_iadd": """
+static inline int64_t grl_iadd(int64_t a, int64_t b, int *err, int code) {
+    int64_t r = (int64_t)((uint64_t)a + (uint64_t)b);  /* unsigned: no overflow to assume */
+    if (((a ^ r) & (b ^ r)) < 0) { if (!*err) *err = code; return 0; }  /* r's sign is neither */
+    return r;
+}""",
+    "grl_isub": """
+static inline int64_t grl_isub(int64_t a, int64_t b, int *err, int code) {
+    int64_t r = (int64_t)((uint64_t)a - (uint64_t)b);
+    if (((a ^ b) & (a ^ r)) < 0) { if (!*err) *err = code; return 0; }  /* a, b differ; r, a */
+    return r;
+}""",
+    "grl_imul": """
+static inline int64_t grl_imul(int64_t a, int64_t b, int *err, int code) {
+    if (a > 0 ? (b > 0 ? a > INT64_MAX / b : b < INT64_MIN / a)
+              : (b > 0 ? a < INT64_MIN / b : (a != 0 && b < INT64_MAX / a))) {
+        if (!*err) *err = code;
+        return 0;
+    }
+    return a * b;
+}""",
     "grl_vmin": """
 static inline grl_real grl_vmin(grl_real a, grl_real b) {
     return (a != a || b != b) ? (grl_real)NAN : (b < a ? b : a);
@@ -59,9 +88,9 @@ static inline grl_real grl_vmax(grl_real a, grl_real b) {
     return (a != a || b != b) ? (grl_real)NAN : (b > a ? b : a);
 }""",
     "grl_ipow": """
-static inline int64_t grl_ipow(int64_t a, int64_t e) {
+static inline int64_t grl_ipow(int64_t a, int64_t e, int *err, int code) {
     int64_t r = 1;
-    while (e-- > 0) r *= a;
+    while (e-- > 0 && !*err) r = grl_imul(r, a, err, code);
     return r;
 }""",
     "grl_index": """
@@ -170,6 +199,7 @@ static inline grl_real grl_expt_real(grl_real a, grl_real b, int *err, int code)
 
 HELPERS.update(_typed())
 _NEEDS = {
+    "grl_ipow": ["grl_imul"],
     "grl_fold_min_r": ["grl_least_r"],
     "grl_fold_max_r": ["grl_most_r"],
     "grl_fold_min_i": ["grl_least_i"],

@@ -103,6 +103,7 @@ class _Generator:
         visible = {id(x) for cell in self.cells.values() for x in flatten([cell])}
         self.types = infer(net, visible, reals)
         self.errors: list[str] = []
+        self._error_codes: dict[str, int] = {}  # an error's text → its number
         layout = step.assembly.layout if step.assembly is not None else None
         self.state_slot = dict(layout.state_slot) if layout is not None else {}
         self.state = self._state_fields()
@@ -147,8 +148,11 @@ class _Generator:
 
     def _fail(self, n: Node, message: str) -> int:
         where = f"{n.span}: " if n.span else ""
-        self.errors.append(f"{where}{message} (in {n.label})")
-        return len(self.errors)
+        text = f"{where}{message} (in {n.label})"
+        if text not in self._error_codes:  # one number an error, however often it is asked
+            self.errors.append(text)
+            self._error_codes[text] = len(self.errors)
+        return self._error_codes[text]
 
     def _outputs(self) -> list[Output]:
         names = unique([identifier(n) for n in self.cells])
