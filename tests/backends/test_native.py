@@ -609,3 +609,23 @@ def test_an_integer_beyond_64_bits_fails_the_native_cycle_where_python_grows():
     c.set_input("v", np.array([2**62, 2**62]))
     with pytest.raises(RunError, match="computing r failed: vector-reduce: an integer beyond"):
         c.step()
+
+
+def test_the_least_64_bit_integer_divided_by_minus_one():
+    # INT64_MIN / -1 overflows in C (a trap on x86): quotient fails the cycle, remainder and
+    # modulo are 0, / is the real 2^63; the constant itself is written so that C takes it
+    py, c = both(
+        "(define-input a -9223372036854775808)\n(define-input b -1)\n"
+        "(define-signal r (remainder a b))\n(define-signal m (modulo a b))\n"
+        "(define-signal d (/ a b))\n"
+    )
+    assert native(c)
+    for rt in (py, c):
+        rt.step()
+    assert [c.value(n) for n in "rmd"] == [0, 0, 2.0**63] == [py.value(n) for n in "rmd"]
+    py, c = both("(define-input a -9223372036854775808)\n(define-input b -1)\n"
+                 "(define-signal q (quotient a b))\n")  # fmt: skip
+    py.step()
+    assert py.value("q") == 2**63
+    with pytest.raises(RunError, match="computing q failed: quotient: an integer beyond the 64"):
+        c.step()

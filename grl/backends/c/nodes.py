@@ -169,6 +169,8 @@ class Nodes:
         if op in ("quotient", "remainder", "modulo"):
             e = self.fail(n, f"{op}: division by zero")
             fn = {"quotient": "grl_quotient", "remainder": "grl_remainder", "modulo": "grl_modulo"}
+            if op == "quotient":  # (quotient INT64_MIN -1) is beyond 64 bits
+                return f"grl_quotient({xs[0]}, {xs[1]}, &err, {e}, {self.overflow(n)})"
             return f"{fn[op]}({xs[0]}, {xs[1]}, &err, {e})"
         if op == "abs":
             if kind == "real":

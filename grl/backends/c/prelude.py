@@ -10,6 +10,7 @@ HELPERS = {
     "grl_divide": """
 static inline grl_real grl_divide(int64_t a, int64_t b, int *err, int code) {
     if (b == 0) { if (!*err) *err = code; return 0; }
+    if (b == -1) return -(grl_real)a;  /* INT64_MIN / -1 overflows */
     return a % b == 0 ? (grl_real)(a / b) : (grl_real)a / (grl_real)b;
 }""",
     "grl_round": """
@@ -32,20 +33,21 @@ static inline int64_t grl_region_length(int64_t length, int64_t n) {
     return length < 1 || length > n ? 1 : length;  /* the cycle fails then: read one */
 }""",
     "grl_quotient": """
-static inline int64_t grl_quotient(int64_t a, int64_t b, int *err, int code) {
+static inline int64_t grl_quotient(int64_t a, int64_t b, int *err, int code, int beyond) {
     if (b == 0) { if (!*err) *err = code; return 0; }
+    if (b == -1 && a == INT64_MIN) { if (!*err) *err = beyond; return 0; }
     return a / b;
 }""",
     "grl_remainder": """
 static inline int64_t grl_remainder(int64_t a, int64_t b, int *err, int code) {
     if (b == 0) { if (!*err) *err = code; return 0; }
-    return a % b;
+    return b == -1 ? 0 : a % b;  /* INT64_MIN % -1 overflows */
 }""",
     "grl_modulo": """
 static inline int64_t grl_modulo(int64_t a, int64_t b, int *err, int code) {
     int64_t r;
     if (b == 0) { if (!*err) *err = code; return 0; }
-    r = a % b;
+    r = b == -1 ? 0 : a % b;
     return (r != 0 && ((r < 0) != (b < 0))) ? r + b : r;
 }""",
     "grl_iabs": """

@@ -263,6 +263,8 @@ def literal(v: object, kind: str, single: bool) -> str:
         return "true" if v else "false"
     if kind == "int":
         i = int(v)  # type: ignore[call-overload]
+        if i == -(2**63):  # 9223372036854775808 is no int64_t: its negation is not either
+            return "INT64_MIN"
         return str(i) if -(2**31) < i < 2**31 else f"INT64_C({i})"
     x = float(v)  # type: ignore[arg-type]
     # NAN and INFINITY are floats in C99: as grl_real, no promotion where reals are double
