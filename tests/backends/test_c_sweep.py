@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -170,3 +173,27 @@ def test_every_operator_case_c_accepts_gives_pythons_values(tmp_path, monkeypatc
         assert not wrong, f"cycle {k}:\n" + "\n".join(wrong[:20])
     # numpy's vector math and the C library's differ in the last bit in a few cases only
     assert len(inexact) < 20, sorted(inexact)
+
+
+@pytest.mark.parametrize("cc", [c for c in ("gcc", "clang") if shutil.which(c)])
+def test_every_operator_case_is_warning_free_c(tmp_path, cc):
+    """The sweep as one program's C, double and --float, under -Werror -pedantic (and,
+    in float, -Wdouble-promotion: nothing computed in double)."""
+    probe = Runtime(dt=0.05)
+    probe.eval(PRELUDE)
+    accepted, _ = sorted_cases(probe)
+    rt = Runtime(dt=0.05)
+    rt.eval(PRELUDE + "".join(f"(define-signal c{i} {t})\n" for i, t in enumerate(accepted)))
+    for single in (False, True):
+        program = compile_program(rt.step_function, "sweep", single=single, source="sweep.grl")
+        folder = tmp_path / ("float" if single else "double")
+        folder.mkdir()
+        for name, text in program.files.items():
+            (folder / name).write_text(text)
+        flags = ["-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+        flags += ["-Wdouble-promotion"] if single else []
+        done = subprocess.run(
+            [cc, *flags, "-c", str(folder / "sweep.c"), "-o", os.devnull],
+            capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+        assert done.returncode == 0, done.stderr[:2000]

@@ -217,7 +217,15 @@ class Nodes:
                 return "true"
             if len({a.kind for a in ts}) > 1:
                 xs = [self.conv(x, a, "real") for x, a in zip(xs, ts)]
-            pairs = [f"{a} {COMPARE[op]} {b}" for a, b in zip(xs, xs[1:])]
+            exact = all(a.kind != "real" for a in ts)
+            pairs = [
+                # an integer compared with itself: what it gives (clang's -Werror refuses
+                # the tautology; a real is not equal to itself when it is NaN)
+                ("true" if op in ("=", "<=", ">=") else "false")
+                if exact and a == b
+                else f"{a} {COMPARE[op]} {b}"
+                for a, b in zip(xs, xs[1:])
+            ]
             return "(" + " && ".join(pairs) + ")"
         if op in ("zero?", "positive?", "negative?"):
             return f"({xs[0]} {({'zero?': '==', 'positive?': '>', 'negative?': '<'})[op]} 0)"
@@ -228,7 +236,7 @@ class Nodes:
         if op in ("eq?", "eqv?", "equal?"):
             if ts[0].kind != ts[1].kind or ts[0].kind == "real":
                 raise refuse(n, f"({op} ...) of reals or of values of two types")
-            return f"({xs[0]} == {xs[1]})"
+            return "true" if xs[0] == xs[1] else f"({xs[0]} == {xs[1]})"  # as = of itself
         if op == "if":
             test = self.truth(args[0], i if ts[0].shape else "")
             a, b = (self.conv(x, at, kind) for x, at in zip(xs[1:], ts[1:]))
