@@ -80,21 +80,32 @@ def _deferred_fields(head: list[str], fields: list[str]) -> set[str]:
     return names
 
 
+def split_declaration(line: str) -> tuple[str, str] | None:
+    """A local's declaration in two: what declares it, with no value (`grl_real s4`,
+    `const grl_real *s3`, `bool s7[3]`), and the line that sets its value (an array's
+    initializer element by element; its comment alone, or "", when it has no value). None
+    for a line that declares no local."""
+    m = _DECL.match(line)
+    if m is None:
+        return None
+    const = (m["const"] or "") if m["star"] else ""  # a pointer to what it may not change
+    declared = f"{const}{m['type']} {m['star']}{m['name']}{m['dims'] or ''}"
+    pad, name, value, rest = m["pad"], m["name"], m["value"], m["rest"]
+    if value is None:
+        return declared, (f"{pad}/* {name} */{rest}" if rest.strip() else "")
+    if value.startswith("{"):  # an array's initializer: element by element
+        items = value.strip("{}").split(", ")
+        return declared, pad + " ".join(f"{name}[{i}] = {x};" for i, x in enumerate(items)) + rest
+    return declared, f"{pad}{name} = {value};{rest}"
+
+
 def _moved(line: str, fields: list[str], deferred: set[str], to: str) -> str:
     """`line` with its locals read from the locals struct (`to` is `v->` or `v.`); a
     declaration becomes a field (added to `fields`) and an assignment."""
-    m = _DECL.match(line)
-    if m:
-        const = (m["const"] or "") if m["star"] else ""  # a pointer to what it may not change
-        fields.append(f"    {const}{m['type']} {m['star']}{m['name']}{m['dims'] or ''};")
-        pad, name, value, rest = m["pad"], m["name"], m["value"], m["rest"]
-        if value is None:
-            return f"{pad}/* {name} */{rest}" if rest.strip() else ""
-        if value.startswith("{"):  # an array's initializer: element by element
-            items = value.strip("{}").split(", ")
-            line = pad + " ".join(f"{name}[{i}] = {x};" for i, x in enumerate(items)) + rest
-        else:
-            line = f"{pad}{name} = {value};{rest}"
+    split = split_declaration(line)
+    if split is not None:
+        fields.append(f"    {split[0]};")
+        line = split[1]
     line = _LOCAL.sub(lambda k: f"{to}s{k.group(1)}", line)
     return _DEFERRED.sub(
         lambda k: f"{to}{k.group(1)}" if k.group(1) in deferred else k.group(1), line

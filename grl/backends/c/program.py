@@ -483,21 +483,12 @@ def _slot_name(label: str) -> str:
 def _hoisted(line: str, decls: list[str]) -> list[str]:
     """A line of an arm: a declaration's local declared (zero) into `decls`, the line
     left as the assignment of its value (nothing for an array filled by the next line)."""
-    m = large._DECL.match(line)
-    if m is None:
+    split = large.split_declaration(line)
+    if split is None:
         return [line]
-    name, dims, value, rest = m["name"], m["dims"] or "", m["value"], m["rest"]
-    if m["star"]:
-        decls.append(f"    {m['const'] or ''}{m['type']} *{name} = 0;")
-    else:
-        decls.append(f"    {m['type']} {name}{dims} = {'{0}' if dims else '0'};")
-    pad = m["pad"]
-    if value is None:
-        return [f"{pad}/* {name} */{rest}"] if rest.strip() else []
-    if value.startswith("{"):  # an array's initializer: element by element
-        items = value.strip("{}").split(", ")
-        return [pad + " ".join(f"{name}[{i}] = {x};" for i, x in enumerate(items)) + rest]
-    return [f"{pad}{name} = {value};{rest}"]
+    declared, assign = split
+    decls.append(f"    {declared} = {'{0}' if declared.endswith(']') else '0'};")
+    return [assign] if assign else []
 
 
 def _unused(body: list[str], step: list[str]) -> list[str]:
