@@ -8,7 +8,7 @@ from pathlib import Path
 
 
 def add_backend_option(parser: argparse.ArgumentParser) -> None:
-    """`--backend python|c`: what runs the step function (grl run, grl sim, grl bridge)."""
+    """`--backend python|c`: what runs the step function (grl run, sim, bridge, repl)."""
     parser.add_argument(
         "--backend",
         choices=["python", "c"],

@@ -6,6 +6,7 @@ and the cycle commits nothing (language.md §6, as in Python)."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 from grl.compiler.network import Node
@@ -34,6 +35,8 @@ COMPLEX = {
 """The scalar functions whose result is complex outside a domain: an error in a cycle,
 as Python's step function raises (language.md §5: signals carry real numbers)."""
 COMPARE = {"=": "==", "<": "<", ">": ">", "<=": "<=", ">=": ">="}
+CHECKED = {"+": "grl_iadd", "-": "grl_isub", "*": "grl_imul"}
+"""The integer operations as C helpers that fail the cycle beyond 64 bits (prelude.py)."""
 
 
 class Nodes:
@@ -156,10 +159,9 @@ class Nodes:
                 e = self.overflow(n)
                 if len(xs) == 1:
                     return f"grl_ineg({xs[0]}, &err, {e})" if op == "-" else xs[0]
-                checked = {"+": "grl_iadd", "-": "grl_isub", "*": "grl_imul"}[op]
                 out = xs[0]
                 for x in xs[1:]:
-                    out = f"{checked}({out}, {x}, &err, {e})"
+                    out = f"{CHECKED[op]}({out}, {x}, &err, {e})"
                 return out
             if op == "-" and len(xs) == 1:
                 return f"(-{xs[0]})"
@@ -307,12 +309,11 @@ class Nodes:
                 if t.kind == "real" and name == "+":
                     first = f"({self.lit(0.0, 'real')} + {first})"  # Scheme's float +
                 if t.kind == "int":
-                    fn = {"+": "grl_iadd", "*": "grl_imul"}[name]
                     x = self.conv(f"{self.ref(v)}[i]", vt.scalar(), "int")
                     return [
                         f"{ct} {local} = {first};",
                         f"for (int i = 0; i < {size}; i++) "
-                        f"{local} = {fn}({local}, {x}, &err, {self.overflow(n)});",
+                        f"{local} = {CHECKED[name]}({local}, {x}, &err, {self.overflow(n)});",
                     ]
                 return [
                     f"{ct} {local} = {first};",
@@ -393,5 +394,6 @@ class Nodes:
         if op == "toggle":
             return [f"nx.{f} = {self.ref(n)};", f"nx.{self.state_field(n, 1)} = {b};"]
         if op == "true-time":
-            return [f"nx.{f} = !{b} ? (grl_real)NAN : (isnan(st->{f}) ? time : st->{f});"]
+            nan = self.lit(math.nan, "real")
+            return [f"nx.{f} = !{b} ? {nan} : (isnan(st->{f}) ? time : st->{f});"]
         raise refuse(n, f"the state element {op}")

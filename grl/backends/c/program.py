@@ -5,6 +5,7 @@ constant tables. Each line names its signal and place, as `grl show` does for Py
 
 from __future__ import annotations
 
+import math
 import re
 from collections import Counter
 from collections.abc import Sequence
@@ -378,7 +379,7 @@ class _Generator:
 
     def _assign(self, target: str, t: CType, value: object, none_is_nan: bool = False) -> list[str]:
         if value is None and none_is_nan:
-            return [f"    {target} = (grl_real)NAN;"]
+            return [f"    {target} = {self.nodes.lit(math.nan, 'real')};"]
         if t.shape:  # a loop, not a line an element: a vector may have a million
             items = [self.nodes.lit(v, t.kind) for v in value.tolist()]  # type: ignore[attr-defined]
             if len(set(items)) == 1:
