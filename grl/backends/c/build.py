@@ -4,13 +4,16 @@ kept in a cache folder under a hash of everything that went into it, and loaded.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.machinery
 import importlib.util
 import os
+import platform
 import re
 import shlex
 import shutil
+import subprocess
 import sys
 import sysconfig
 import tempfile
@@ -23,7 +26,7 @@ from grl.errors import GrlError
 from .program import CProgram
 
 PREFIX = "program"  # the C names: program_state, program_step, ...
-VERSION = "2"  # of the glue below and of how it is built: part of the cache key
+VERSION = "4"  # of the glue below and of how it is built: part of the cache key
 FLAGS = ["-g0", "-ffp-contract=off"]  # after Python's own (-O3 -g ...): these win
 """-ffp-contract=off: no fused multiply-add, so each operation rounds as Python's does."""
 BIG = 4000  # lines of C: a longer program is compiled -O1, a shorter one -O2
@@ -31,14 +34,17 @@ BIG = 4000  # lines of C: a longer program is compiled -O1, a shorter one -O2
 gcc's time grows with the program: at 10,000 signals (33,000 lines) -O0 2 s, -O1 10 s,
 -O2 22 s (one function of 21,000 lines took -O1 25 s); the 1,000-signal network's cycle
 takes 1.3-1.7 us at -O2, 2.1-3.0 at -O1, 4.0-4.4 at -O0."""
+NATIVE = "-march=native"
+"""The library runs where it is built: the host's own instructions (AVX on x86-64 halves
+the 1,000-signal cycle: its three-operand forms). The IEEE results are the same (no fused
+multiply-add, above; no fast-math), so the CPU is part of the cache key, not of the values."""
 
 _GLUE = f"""
 int grl_native_step(const {PREFIX}_state *from, {PREFIX}_state *to,
         const {PREFIX}_inputs *in, {PREFIX}_outputs *out,
         double time, double dt, int64_t cycle) {{
-    *to = *from;
-    to->grl_cycle = cycle;
-    return {PREFIX}_step(to, in, out, time, dt);
+    *to = *from;  /* what the cycle does not write */
+    return {PREFIX}_next(from, to, in, out, time, dt, cycle);
 }}
 """
 _GLUE_DECL = f"""
@@ -98,6 +104,7 @@ def _key(program: CProgram) -> str:
         str(sysconfig.get_config_var("EXT_SUFFIX")),
         " ".join(compiler()),
         " ".join(_flags(program)),
+        _host() if NATIVE in _flags(program) else "",
         program.header,
         program.source,
     ):
@@ -159,7 +166,39 @@ def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
 
 
 def _flags(program: CProgram) -> list[str]:
-    return ["-O2" if program.source.count("\n") <= BIG else "-O1", *FLAGS]
+    level = "-O2" if program.source.count("\n") <= BIG else "-O1"
+    return [level, *FLAGS, *([NATIVE] if _takes_native() else [])]
+
+
+@functools.cache
+def _takes_native() -> bool:
+    """Whether the compiler accepts -march=native (gcc and clang on x86-64 and on most
+    ARM; not every compiler or target): asked once a process, by preprocessing nothing."""
+    if os.name == "nt":
+        return False
+    try:
+        done = subprocess.run(
+            [*compiler(), NATIVE, "-E", "-x", "c", os.devnull],
+            capture_output=True,
+            timeout=30,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return False
+    return done.returncode == 0
+
+
+@functools.cache
+def _host() -> str:
+    """What names this machine's CPU for the cache (a cache folder shared by machines of
+    other CPUs must not hand one a library built for another): the model and feature
+    lines of /proc/cpuinfo on Linux, the platform's processor elsewhere."""
+    keys = ("model name", "flags", "Features", "CPU part")
+    try:
+        with open("/proc/cpuinfo") as f:
+            lines = {line for line in f if line.split(":")[0].strip() in keys}
+        return "".join(sorted(lines))
+    except OSError:
+        return f"{platform.machine()} {platform.processor()}"
 
 
 def _build_failure(e: Exception) -> str:

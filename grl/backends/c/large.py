@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import re
 
+from . import shapes
+
 LINES = 2000
 """A step function longer than this is cut into parts."""
 PART = 400
@@ -23,21 +25,37 @@ _DEFERRED = re.compile(r"(?<![\w.>])(w_set_\w+|w_\w+)\b")
 
 
 def split(
-    p: str, units: list[list[str]], head: list[str], tail: list[str], end: list[str]
+    p: str,
+    units: list[list[str]],
+    head: list[str],
+    tail: list[str],
+    end: list[str],
+    structs: dict[str, shapes.Types] | None = None,
 ) -> tuple[list[str], list[str]]:
     """The parts' definitions (the locals struct first) and the step function's lines
     between its opening and `if (err) return err;`: `units` the statements in order
     (each a list kept in one part), `head` the element section's declarations (ps, now,
     the deferred writes), `tail` what runs after every part (the deferred writes
-    applied), `end` what follows (the outputs written, the unused marks)."""
+    applied), `end` what follows (the outputs written, the unused marks). With
+    `structs` (the fields of "state" and "inputs"), runs of units of one shape share a
+    function (shapes.py)."""
     fields: list[str] = []
     deferred = _deferred_fields(head, fields)
+    moved = [
+        [re.sub(r"\bnx\.", "nx->", _moved(line, fields, deferred, "v->")) for line in unit]
+        for unit in units
+    ]
+    shared: list[str] = []
+    if structs is not None:
+        known = {**structs, "locals": shapes.fields_of(fields)}
+        shared, moved = shapes.share(p, moved, known, head)
     parts: list[list[str]] = [[]]
-    for unit in units:
+    for unit in moved:
         if parts[-1] and len(parts[-1]) + len(unit) > PART:
             parts.append([])
-        parts[-1] += [_moved(line, fields, deferred, "v->") for line in unit]
+        parts[-1] += unit
     defs = [f"typedef struct {p}_locals {{", *fields, "    char unused;", f"}} {p}_locals;", ""]
+    defs += shared
     calls = []
     for k, lines in enumerate(parts):
         text = "\n".join(lines)
@@ -53,19 +71,21 @@ def split(
             "    int err = 0;",
             *own,
             "    (void)st; (void)nx; (void)in; (void)v; (void)time; (void)dt; (void)cycle;",
-            *[re.sub(r"\bnx\.", "nx->", line) for line in lines],
+            *lines,
             "    if (err && !*errp) *errp = err;",
             "}",
             "",
         ]
-        calls.append(f"    {p}_part{k}(st, &nx, in, &v, time, dt, cycle, &err);")
+        calls.append(f"    {p}_part{k}(st, nx, in, &v, time, dt, cycle, &err);")
     main = [
         f"    {p}_locals v;",
         "    memset(&v, 0, sizeof v);",
         *calls,
         *[_moved(line, [], deferred, "v.") for line in tail],
     ]
-    return defs, main + [_moved(line, [], deferred, "v.") for line in end]
+    return defs, [re.sub(r"\bnx\.", "nx->", x) for x in main] + [
+        _moved(line, [], deferred, "v.") for line in end
+    ]
 
 
 def _deferred_fields(head: list[str], fields: list[str]) -> set[str]:

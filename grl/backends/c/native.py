@@ -19,6 +19,7 @@ from __future__ import annotations
 import logging
 import os
 import re
+import struct
 import sys
 import threading
 import warnings
@@ -180,7 +181,7 @@ class NativeStep:
         getattr(lib, f"{PREFIX}_default_inputs")(self._inputs)
         self._scratch = ffi.new(f"{PREFIX}_state *")  # a state loaded from a sequence
         getattr(lib, f"{PREFIX}_init")(self._scratch)
-        self._load_inputs = _input_loader(ffi, program.inputs)
+        self._load_inputs = _input_loader(ffi, program.inputs, self._inputs)
         self._last_inputs: list[object] = [None] * len(program.inputs)
         self.get_slot = [_getter(ffi, f.name, f.ctype, f.none_is_nan) for f in program.state]
         self.set_slot = [_setter(ffi, f) for f in program.state]
@@ -214,8 +215,8 @@ class NativeStep:
             acquire()
             try:
                 try:
-                    load_inputs(inputs_buf, inputs, last)
-                except (TypeError, ValueError, OverflowError) as e:
+                    load_inputs(inputs, last)
+                except (TypeError, ValueError, OverflowError, struct.error) as e:
                     last[:] = [None] * len(last)
                     raise _input_error(me.program.inputs, inputs, e) from None
                 if type(state) is State and state.owner is me:
@@ -281,33 +282,63 @@ def _parts(text: str) -> tuple[str, str, str]:
     return m.group(1) or "", m.group(2), m.group(3)
 
 
-def _input_loader(ffi: Any, fields: list[Field]) -> Callable[[Any, Sequence[Any], list[Any]], None]:
+def _input_loader(
+    ffi: Any, fields: list[Field], s: Any
+) -> Callable[[Sequence[Any], list[Any]], None]:
     """A function writing a cycle's inputs (a sequence in the network's input order)
-    into the inputs struct: each scalar by its field; a vector copied when it is not the
-    array written last time (the runtime's inputs are its own arrays, never changed in
-    place: set_input copies)."""
-    lines = ["def load(s, v, last):"]
-    env: dict[str, Any] = {"memmove": ffi.memmove, "contiguous": np.ascontiguousarray}
+    into the inputs struct `s`: the scalars of each run of them between vectors in one
+    `struct.pack_into` (a field set through cffi costs as much as the whole run; the
+    format checks as cffi does: an integer field takes no float); a vector copied when
+    it is not the array written last time (the runtime's inputs are its own arrays,
+    never changed in place: set_input copies)."""
+    lines = ["def load(v, last):"]
+    env: dict[str, Any] = {
+        "memmove": ffi.memmove,
+        "contiguous": np.ascontiguousarray,
+        "s": s,
+        "b": ffi.buffer(s),  # made once: a buffer costs more than packing four numbers
+    }
+    run: list[tuple[int, Field]] = []  # the scalars since the last vector
+
+    def pack() -> None:
+        if not run:
+            return
+        fmt, at = "=", ffi.offsetof(f"{PREFIX}_inputs", run[0][1].name)
+        start = at
+        for _, f in run:
+            offset = ffi.offsetof(f"{PREFIX}_inputs", f.name)
+            fmt += "x" * (offset - at) + _PACK[f.ctype.kind]
+            at = offset + struct.calcsize("=" + _PACK[f.ctype.kind])
+        k = len(env)
+        env[f"p{k}"] = struct.Struct(fmt).pack_into
+        lines.append(f"    p{k}(b, {start}, " + ", ".join(f"v[{i}]" for i, _ in run) + ")")
+        run.clear()
+
     for i, f in enumerate(fields):
-        if f.ctype.shape:
-            dtype = _DTYPES[f.ctype.kind]
-            env[f"d{i}"] = dtype
-            nbytes = f.ctype.n * dtype.itemsize
-            lines += [
-                f"    a = v[{i}]",
-                f"    if a is not last[{i}]:",
-                f"        b = contiguous(a, d{i})",
-                f"        if b.nbytes != {nbytes}: raise ValueError('a vector of ' + str(b.size))",
-                f"        memmove(s.{f.name}, b, {nbytes})",
-                f"        last[{i}] = a",
-            ]
-        else:
-            lines.append(f"    s.{f.name} = v[{i}]")
+        if not f.ctype.shape:
+            run.append((i, f))
+            continue
+        pack()
+        dtype = _DTYPES[f.ctype.kind]
+        env[f"d{i}"] = dtype
+        nbytes = f.ctype.n * dtype.itemsize
+        lines += [
+            f"    a = v[{i}]",
+            f"    if a is not last[{i}]:",
+            f"        c = contiguous(a, d{i})",
+            f"        if c.nbytes != {nbytes}: raise ValueError('a vector of ' + str(c.size))",
+            f"        memmove(s.{f.name}, c, {nbytes})",
+            f"        last[{i}] = a",
+        ]
+    pack()
     if len(lines) == 1:
         lines.append("    pass")
     exec(compile("\n".join(lines) + "\n", "<grl native inputs>", "exec"), env)
-    load: Callable[[Any, Sequence[Any], list[Any]], None] = env["load"]
+    load: Callable[[Sequence[Any], list[Any]], None] = env["load"]
     return load
+
+
+_PACK = {"bool": "?", "int": "q", "real": "d"}  # as the native build's C types: double reals
 
 
 def _input_error(fields: list[Field], inputs: Sequence[Any], e: Exception) -> GrlError:

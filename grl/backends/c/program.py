@@ -16,7 +16,7 @@ from grl.compiler.network import GroupNode, Network, Node, flatten
 from grl.compiler.step import StepFunction
 from grl.signals.machine import Code, Emission
 
-from . import large
+from . import large, shapes
 from .elements import Translator, Widen
 from .nodes import Nodes
 from .prelude import prelude
@@ -415,29 +415,41 @@ class _Generator:
             defaults += self._assign(f"in->{f.name}", f.ctype, n.value)
         head, blocks, tail = elements
         opening = [
-            f"int {p}_step({p}_state *st, const {p}_inputs *in, {p}_outputs *out,",
-            "        double time_s, double dt_s) {",
+            f"static int {p}_next(const {p}_state *restrict st, {p}_state *restrict nx,",
+            f"        const {p}_inputs *in, {p}_outputs *out, double time_s, double dt_s,",
+            "        int64_t cycle) {",
             "    const grl_real time = (grl_real)time_s, dt = (grl_real)dt_s;  /* as reals */",
             "    int err = 0;",
-            "    const int64_t cycle = st->grl_cycle;",
-            f"    {p}_state nx = *st;  /* the next state: the committed one, then each write */",
-            "    (void)in; (void)out; (void)time; (void)dt; (void)cycle;",
+            "    (void)st; (void)in; (void)out; (void)time; (void)dt; (void)cycle;",
         ]
         lines = [x for unit in body for x in unit]
         statements = [*lines, *["    " + x for x in updates], *head]
         statements += [x for b in blocks for x in b] + tail
-        closing = ["    nx.grl_cycle = cycle + 1;", "    *st = nx;", "    return 0;", "}"]
+        closing = ["    nx->grl_cycle = cycle + 1;", "    return 0;", "}", ""]
         unused = _unused(lines, [*statements, *writes])
         defs: list[str] = []
         if len(statements) <= large.LINES:
-            step = [*opening, *statements, *unused, "    if (err) return err;", *writes]
+            step = [*opening, *_pointed(statements), *unused, "    if (err) return err;", *writes]
         else:  # a large program: its statements in parts (large.py)
             units = [*body, *[["    " + x] for x in updates], *blocks]
-            defs, main = large.split(p, units, head, tail, [*unused])
+            structs = {
+                "state": shapes.fields_of([self._struct_field(f) for f in self.state]),
+                "inputs": shapes.fields_of([self._struct_field(f) for f in self.inputs]),
+            }
+            defs, main = large.split(p, units, head, tail, [*unused], structs)
             out_defs, writes = large.writes(p, writes)
             defs += out_defs
             step = [*opening, *main, "    if (err) return err;", *writes]
         step += closing
+        step += [  # the caller's API: a state updated in place, whole or not at all
+            f"int {p}_step({p}_state *st, const {p}_inputs *in, {p}_outputs *out,",
+            "        double time_s, double dt_s) {",
+            f"    {p}_state nx = *st;  /* the next state: the committed one, then each write */",
+            f"    int err = {p}_next(st, &nx, in, out, time_s, dt_s, st->grl_cycle);",
+            "    if (!err) *st = nx;",
+            "    return err;",
+            "}",
+        ]
         code = "\n".join(defs + step)
         helpers = prelude(code, self.single)
         used = set(re.findall(r"\bk\d+\b", code))  # a constant whose reader was dropped: none
@@ -448,6 +460,7 @@ class _Generator:
                 f'#include "{p}.h"',
                 "#include <math.h>",
                 *(["#include <string.h>  /* memset */"] if defs else []),
+                *(["#include <stddef.h>  /* offsetof */"] if "offsetof(" in code else []),
                 "",
                 *([helpers, ""] if helpers else []),
                 *consts,
@@ -479,6 +492,12 @@ def _slot_name(label: str) -> str:
     """A state slot's name from its label: `(previous ...) in c` is `c_previous`."""
     m = re.fullmatch(r"\((\S+) \.\.\.\) in (.+)", label)
     return f"{m.group(2)}_{m.group(1)}" if m else label
+
+
+def _pointed(lines: list[str]) -> list[str]:
+    """The statements writing the next state through the pointer `nx` (the generators
+    write `nx.f`, the next state's field)."""
+    return [re.sub(r"\bnx\.", "nx->", line) for line in lines]
 
 
 def _hoisted(line: str, decls: list[str]) -> list[str]:
