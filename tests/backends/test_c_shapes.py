@@ -6,10 +6,11 @@ from __future__ import annotations
 
 import random
 import re
+import shutil
 from pathlib import Path
 
 import pytest
-from test_c_program import build, harness_trace
+from test_c_program import BOARDS, COMPILERS, build, compiles, harness_trace, program_c
 
 from grl import Runtime
 
@@ -145,3 +146,20 @@ def test_a_shared_plans_error_names_that_plan(small_parts):
     message = str(caught.value)
     assert "in p6" in message and "grow.grl:" in message, message
     assert "64 bits" in message, message
+
+
+@pytest.mark.parametrize("mode", ["double", "float"])
+def test_shared_plans_compile_warning_free_everywhere(grl_cli, tmp_path, small_parts, mode):
+    # every compiler here, strict; the boards where their cross compilers are installed
+    src = tmp_path / "many.grl"
+    src.write_text(program(LAYOUT))
+    extra = ["--float"] if mode == "float" else []
+    source = program_c(grl_cli, src, tmp_path / "build", *extra)
+    assert "_shape0(" in source.read_text()
+    strict = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+    promoted = ["-Wdouble-promotion"] if mode == "float" else []
+    for cc in COMPILERS:
+        compiles([cc, *strict, "-O2", *promoted], source)
+    for board in BOARDS.values():
+        if mode == "float" and shutil.which(board[0]) is not None:
+            compiles([*board, *strict], source)

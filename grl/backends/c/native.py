@@ -311,7 +311,10 @@ def _input_loader(
             at = offset + struct.calcsize("=" + _PACK[f.ctype.kind])
         k = len(env)
         env[f"p{k}"] = struct.Struct(fmt).pack_into
-        lines.append(f"    p{k}(b, {start}, " + ", ".join(f"v[{i}]" for i, _ in run) + ")")
+        if len(run) == len(fields):  # every input a scalar: the sequence unpacked whole
+            lines.append(f"    p{k}(b, {start}, *v)")
+        else:
+            lines.append(f"    p{k}(b, {start}, " + ", ".join(f"v[{i}]" for i, _ in run) + ")")
         run.clear()
 
     for i, f in enumerate(fields):

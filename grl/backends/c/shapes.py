@@ -55,11 +55,13 @@ class _Unit:
 
 
 def _literal_type(text: str) -> str:
-    """The C type of a number as written: what a column holding it must be."""
-    if text.startswith("INT64_C"):
-        return "int64_t"
-    if re.search(r"[.e]", text):
+    """The C type of a column holding a number as written: its own type (a real's
+    `double` or `float`; `int` for an integer that is an int on every C99 target), or
+    int64_t for an integer an `int` may not hold (16 bits on an 8-bit board)."""
+    if re.search(r"[.e]", text) and not text.startswith("INT64_C"):
         return "float" if text.endswith("f") else "double"
+    if text.startswith("INT64_C") or abs(int(text)) > 32767:
+        return "int64_t"
     return "int"
 
 
@@ -153,29 +155,30 @@ def _shared(
     holes: list[int] = []  # each column's first hole
     fill: list[str] = []  # what each hole of the first unit's lines becomes
     members: list[str] = []  # the row struct's members
-    pointers: list[str] = []  # the function's pointers to its row's fields
+    pointers: dict[str, str] = {}  # the function's pointers to its row's fields
     for j, hole in enumerate(first.holes):
         values = tuple(u.holes[j] for u in run)
         if all(v == hole for v in values):
             fill.append(f"{hole[0]}->{hole[1]}" if hole[0] in _BASES else hole[1])
             continue
-        c = columns.get(values)
+        base = hole[0] if hole[0] in _BASES else ""
+        # a field's offset is one column however it is reached (st->f and nx->f)
+        key = tuple((_BASES[b], f) for b, f in values) if base else values
+        c = columns.get(key)
         if c is None:
-            c = columns[values] = len(columns)
+            c = columns[key] = len(columns)
             holes.append(j)
-            if hole[0] in _BASES:
-                ctype, elements = structs[_BASES[hole[0]]][hole[1]]
-                const = "const " if hole[0] in ("st", "in") else ""
-                cast = f"({const}char *){hole[0]}"
-                members.append(f"    unsigned f{c};")
-                pointers.append(f"    {ctype} {const}*f{c} = ({ctype} {const}*)({cast} + r->f{c});")
-            else:
-                members.append(f"    {hole[0]} c{c};")
-        if hole[0] in _BASES:
-            elements = structs[_BASES[hole[0]]][hole[1]][1]
-            fill.append(f"f{c}" if elements else f"(*f{c})")
-        else:
+            members.append(f"    unsigned o{c};" if base else f"    {hole[0]} c{c};")
+        if not base:
             fill.append(f"r->c{c}")
+            continue
+        ctype, elements = structs[_BASES[base]][hole[1]]
+        pointer = f"{base}_{c}"
+        if pointer not in pointers:
+            const = "const " if base in ("st", "in") else ""
+            at = f"({const}char *){base} + r->o{c}"
+            pointers[pointer] = f"    {ctype} {const}*{pointer} = ({ctype} {const}*)({at});"
+        fill.append(pointer if elements else f"(*{pointer})")
     rows = []
     for u in run:
         cells = []
@@ -208,7 +211,7 @@ def _shared(
         f"        const {name}_row *r) {{",
         "    int err = 0;",
         *own,
-        *pointers,
+        *pointers.values(),
         "    (void)st; (void)nx; (void)in; (void)v; (void)time; (void)dt; (void)cycle;",
         *body,
         "    if (err && !*errp) *errp = err;",
