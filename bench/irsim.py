@@ -4,7 +4,7 @@ walled room; each cycle the host makes 16 sonar-like sectors of the scan (the ne
 return in each), hands them and the robot's pose to a grl wall follower with
 `set_input`, runs one `step` and reads the command, which drives IR-SIM's next step.
 
-    python bench/irsim.py [--cycles N] [--rounds R]
+    python bench/irsim.py [--cycles N] [--rounds R] [--backend c]
 
 Timed per cycle, interleaved in the one process: IR-SIM's own `env.step`, the host's
 glue (the sectors from the scan, the pose from the state: not grl's), and grl's part
@@ -14,6 +14,9 @@ array. Cycles take turns (KINDS): grl's part timed whole; timed piece by piece; 
 whole with the pose converted to Python floats first. Medians over each round's cycles
 of each kind; a round starts a new world and a new Runtime. Without ir-sim installed it
 says so and exits 0.
+
+`--backend c` runs the wall follower on the native step function (`Runtime(backend="c")`,
+docs/c-backend.md), as a host that has a C compiler may.
 
 Target (issue 28): grl's part under 2% of IR-SIM's step.
 """
@@ -107,15 +110,17 @@ clocks between the pieces cost a little), and timed whole with the pose as Pytho
 floats."""
 
 
-def run(folder: str, cycles: int) -> dict[str, float]:
+def run(folder: str, cycles: int, backend: str = "python") -> dict[str, float]:
     """One round: µs per cycle (medians) of IR-SIM's step, the host's glue, grl's part
     and its pieces; how far the robot drove and how many cycles it collided."""
     env = world(folder)
     robot = env.robot_list[0]
     scan = env.get_lidar_scan()
     order, starts = sectors_of(scan["angle_min"], scan["angle_increment"])
-    rt = Runtime(dt=env.step_time)
+    rt = Runtime(dt=env.step_time, backend=backend)
     rt.eval(PROGRAM, "<irsim wall follower>")
+    if backend == "c" and not hasattr(rt.step_function.fn, "native"):
+        raise SystemExit("the C back end fell back to Python on the wall follower")
     pieces = ("set_input sonar", "set_input pose", "step", "read base")
     parts: dict[str, list[float]] = {
         k: [] for k in ("IR-SIM step", "host glue", "grl", "grl, Python floats", *pieces)
@@ -174,6 +179,7 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--cycles", type=int, default=3000)
     p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--backend", choices=("python", "c"), default="python")
     args = p.parse_args()
     try:
         with contextlib.redirect_stdout(io.StringIO()):  # its tries of GUI backends
@@ -185,10 +191,11 @@ def main() -> None:
     rounds = []
     with tempfile.TemporaryDirectory() as folder:
         for _ in range(args.rounds):
-            rounds.append(run(folder, args.cycles))
+            rounds.append(run(folder, args.cycles, args.backend))
     print(
         f"IR-SIM {irsim.__version__}, {BEAMS}-beam lidar in {SECTORS} sectors, "
-        f"{args.cycles} cycles a round, {args.rounds} rounds (medians per cycle, µs)"
+        f"{args.cycles} cycles a round, {args.rounds} rounds, the {args.backend} back end "
+        "(medians per cycle, µs)"
     )
     for r in rounds:
         floats = r["grl, Python floats"]
