@@ -8,7 +8,8 @@ from pathlib import Path
 
 
 def add_backend_option(parser: argparse.ArgumentParser) -> None:
-    """`--backend python|c`: what runs the step function (grl run, sim, bridge, repl)."""
+    """`--backend python|c`: what runs the step function (grl run, sim, bridge, repl,
+    test)."""
     parser.add_argument(
         "--backend",
         choices=["python", "c"],

@@ -301,6 +301,13 @@ class Runtime(Rewinding):
 
     # --- inputs and outputs ----------------------------------------------------------
 
+    @property
+    def fallback(self) -> str | None:
+        """With backend="c": why the running program runs on the Python back end (the
+        located refusal of the C back end), None when it runs native; always None with
+        backend="python"."""
+        return None if self._native is None else self._native.refused
+
     def set_input(self, name: str, value: object) -> None:
         """Supply an input's value for the next cycles (checked against its default)."""
         i = self._input_at.get(name)

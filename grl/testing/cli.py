@@ -1,7 +1,7 @@
 """`grl test [PATH ...] [-k SUBSTRING] [--junit OUT.xml] [--plots DIR] [--seed N] [-x]
-[-j N]`: find the tests, run each in a fresh Runtime, print one line per test and, for a
-failure, what failed where. Exit 0 when all pass, 1 when any fails (a test file that does
-not load counts as failed), 2 on a usage error.
+[-j N] [--backend c]`: find the tests, run each in a fresh Runtime, print one line per
+test and, for a failure, what failed where. Exit 0 when all pass, 1 when any fails (a test
+file that does not load counts as failed), 2 on a usage error.
 """
 
 from __future__ import annotations
@@ -43,6 +43,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     t.add_argument(
         "-j", dest="jobs", type=_count(1), default=1, metavar="N", help="run in N processes"
     )
+    from grl.backends.cli import add_backend_option
+
+    add_backend_option(t)
     t.set_defaults(run=run)
 
 
@@ -90,7 +93,16 @@ def run(args: argparse.Namespace) -> int:
         if args.keyword:
             return _usage(f"no test's name holds {args.keyword!r}")
         return _usage(f"no define-test in {', '.join(files)}")
-    options = Options(seed=args.seed, plots=args.plots or None, keep_trace=False)
+    if args.backend == "c":  # no compiler: said once, before any test runs
+        from grl.backends.c.build import check_compiler
+
+        try:
+            check_compiler()
+        except GrlError as e:
+            return _usage(str(e))
+    options = Options(
+        seed=args.seed, plots=args.plots or None, keep_trace=False, backend=args.backend
+    )
     for result in broken:
         print(text(result), flush=True)
     stop = args.first and bool(broken)
@@ -103,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
             stop_at_failure=args.first,
             each=lambda r: print(text(r), flush=True),
         )
-    print(tally(results))
+    print(tally(results) + (" (on the C back end)" if args.backend == "c" else ""))
     if args.junit:
         try:
             with open(args.junit, "wb") as f:

@@ -5,8 +5,8 @@ as a test would: grl/testing/python.py).
 
 Loaded into every pytest session of an environment where grl is installed, so it costs
 nothing until it is used: this module imports only pytest; grl is imported when a test
-file is collected or a fixture is asked for. `--grl-seed N` and `--grl-plots DIR` are
-`grl test`'s `--seed` and `--plots`.
+file is collected or a fixture is asked for. `--grl-seed N`, `--grl-plots DIR` and
+`--grl-backend c` are `grl test`'s `--seed`, `--plots` and `--backend`.
 """
 
 from __future__ import annotations
@@ -24,6 +24,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         default=0,
         metavar="N",
         help="the noise seed of every grl test that names none (default 0)",
+    )
+    group.addoption(
+        "--grl-backend",
+        choices=["python", "c"],
+        default="python",
+        help="run every grl test on this back end (c: the native step function, docs/c-backend.md)",
     )
     group.addoption(
         "--grl-plots",
@@ -75,6 +81,7 @@ class GrlItem(pytest.Item):
             seed=config.getoption("grl_seed"),
             plots=config.getoption("grl_plots") or None,
             keep_trace=False,
+            backend=config.getoption("grl_backend"),
         )
         result = run_test(self.test_file, self.spec, options)
         self.add_report_section("call", "grl", "\n".join(result.summary))

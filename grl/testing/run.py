@@ -8,6 +8,10 @@ the same test gives the same trace every time, in any process.
 
 from __future__ import annotations
 
+import contextlib
+import logging
+import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from grl import Runtime
@@ -66,6 +70,7 @@ class Options:
     plots: str | None = None  # a folder for the pictures of failing runs
     keep_trace: bool = True
     watch: tuple[str, ...] = ()  # signals to trace besides what expectations read ("*": all)
+    backend: str = "python"  # "c": every test on the native step function (docs/testing.md)
 
 
 def build(test_file: TestFile, test: TestSpec, options: Options) -> tuple[Runtime, Fixture]:
@@ -78,7 +83,7 @@ def build(test_file: TestFile, test: TestSpec, options: Options) -> tuple[Runtim
         except GrlError as e:
             e.located(test.recording_span)
             raise
-    rt = Runtime(dt=dt or DT)
+    rt = Runtime(dt=dt or DT, backend=options.backend)
     source = test_file.source
     for kind, path, span in test_file.prelude:
         if kind == "load" and path is not None:
@@ -121,12 +126,34 @@ def run_kept(
     result = Result(test.name, test_file.source.path, test.span.line, False)
     kept: list[Fixture] = []
     try:
-        _run(test_file, test, options, result, kept)
+        with warnings.catch_warnings(), _no_fallback_log(options.backend == "c"):
+            if options.backend == "c":  # a refusal is the test's error, not a warning too
+                from grl.backends.c.native import FallbackWarning
+
+                warnings.simplefilter("ignore", FallbackWarning)
+            _run(test_file, test, options, result, kept)
     except GrlError as e:
         result.passed = False
         result.error = e.format()
     result.wall = clock.perf_counter() - began
     return result, (kept[0] if kept else None)
+
+
+@contextlib.contextmanager
+def _no_fallback_log(on: bool) -> Iterator[None]:
+    """The C back end's warning that a program falls back to Python, not logged (the
+    test's error says it)."""
+    grl_log = logging.getLogger("grl")
+
+    def keep(record: logging.LogRecord) -> bool:
+        return not getattr(record, "grl_fallback", False)
+
+    if on:
+        grl_log.addFilter(keep)
+    try:
+        yield
+    finally:
+        grl_log.removeFilter(keep)
 
 
 def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result, kept: list) -> None:
@@ -136,6 +163,8 @@ def _run(test_file: TestFile, test: TestSpec, options: Options, result: Result, 
     n = cycles_of(test, fixture, rt.dt)
     fixture.check_names(test.expectations)
     expect.compile_all(rt, test_file.source, test.expectations, n - 1)
+    if rt.fallback is not None:  # asked for C: a test on Python would not be one of C
+        raise GrlError(f"the C back end cannot compile this test's program: {rt.fallback}")
     fixture.start(options.watch)
     statuses = [e.status for e in test.expectations]
     read = rt.sampler(statuses)

@@ -428,7 +428,7 @@ class Backend:
     def _fall_back(self, why: str) -> None:
         if self.refused is None:
             text = f"the C back end cannot compile this program: {why}; it runs on Python"
-            log.warning("%s", text)
+            log.warning("%s", text, extra={"grl_fallback": True})
             warnings.warn(text, FallbackWarning, stacklevel=_outside_grl())
         self.refused = why
 
