@@ -46,11 +46,14 @@ class Verdict:
 class Run:
     """A finished run of a program: its summary, its trace, and its expectations."""
 
-    def __init__(self, clauses: str, program: MString, setup: str, seed: int) -> None:
+    def __init__(
+        self, clauses: str, program: MString, setup: str, seed: int, backend: str = "python"
+    ) -> None:
         self._program = program
         self._clauses = clauses
         self._setup = setup
         self._seed = seed
+        self._backend = backend
         self.result, fixture = self._run(f"(expect {TRUE})", watch=("*",))
         if self.result.error is not None:
             raise GrlError(self.result.error)
@@ -69,7 +72,8 @@ class Run:
         source = f"<grl_sim {os.path.basename(self._program.s)}>"
         register_source(source, text)
         test_file = read_test_file_text(source, text)
-        return run_kept(test_file, test_file.tests[0], Options(seed=self._seed, watch=watch))
+        options = Options(seed=self._seed, watch=watch, backend=self._backend)
+        return run_kept(test_file, test_file.tests[0], options)
 
     def frame(self):
         """The trace as a pandas DataFrame indexed by cycle (needs pandas)."""
@@ -113,10 +117,12 @@ def simulate(
     seed: int = 0,
     noise: str | None = None,
     sonar: str = "ray",
+    backend: str = "python",
 ) -> Run:
     """Run `program` (a file) as a test would: in `world` (a bundled name or a JSON
     file), or on scripted `inputs` (name → GRL expression text); `setup` is GRL source
-    evaluated first (redefinitions, `(start (plan))`). A Run, or a GrlError."""
+    evaluated first (redefinitions, `(start (plan))`); `backend="c"` on the native step
+    function, as `grl test --backend c`. A Run, or a GrlError."""
     clauses = []
     if world is not None:
         clauses.append(f"(world {write_string(MString(os.path.abspath(world)))})")
@@ -135,7 +141,7 @@ def simulate(
     if inputs:
         clauses.append("(inputs " + " ".join(f"({k} {v})" for k, v in inputs.items()) + ")")
     path = MString(os.path.abspath(program))
-    return Run("\n  ".join(clauses), path, setup, seed)
+    return Run("\n  ".join(clauses), path, setup, seed, backend)
 
 
 __all__ = ["Run", "Verdict", "simulate"]

@@ -6,9 +6,10 @@ located, not a pass on Python."""
 from __future__ import annotations
 
 import pytest
-from testing_helpers import TESTS, plugin_args
+from testing_helpers import TESTS, WALL, plugin_args
 
 from grl.cli import main
+from grl.errors import GrlError
 
 pytestmark = pytest.mark.slow
 pytest_plugins = ["pytester"]
@@ -82,3 +83,13 @@ def test_pytest_runs_grl_tests_on_c(pytester):
     failure = [x for x in python.outlines if "expectation 2 failed" in x]
     assert failure and all(x in c.outlines for x in failure)
     assert any("the C back end cannot compile this test's program" in x for x in c.outlines)
+
+
+def test_grl_sim_runs_a_program_on_c(grl_sim):
+    python = grl_sim(str(WALL), world="corridor", seconds=5)
+    c = grl_sim(str(WALL), world="corridor", seconds=5, backend="c")
+    assert c.runtime.backend == "c" and hasattr(c.runtime.step_function.fn, "native")
+    assert c.summary == python.summary
+    assert bool(c.never("(> collisions 0)")) and bool(python.never("(> collisions 0)"))
+    with pytest.raises(GrlError, match="the C back end cannot compile this test's program"):
+        grl_sim(str(WALL), cycles=5, setup="(define-signal mode 'fast)", backend="c")
