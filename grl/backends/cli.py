@@ -40,6 +40,12 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         dest="single",
         help="real numbers as C float, for boards without a double unit",
     )
+    c.add_argument(
+        "--no-share",
+        action="store_false",
+        dest="share",
+        help="no function shared by plans of one shape (their tables are RAM on an AVR)",
+    )
     c.set_defaults(run=_compile)
 
 
@@ -58,6 +64,7 @@ def _compile(args: argparse.Namespace) -> int:
         single=args.single,
         source=args.file,
         initial=rt.committed_state,
+        share=args.share,
     )
     folder = Path(args.output or os.path.join("build", stem))
     folder.mkdir(parents=True, exist_ok=True)

@@ -504,3 +504,22 @@ def test_the_wall_follower_on_a_simulated_atmega328p_gives_the_pcs_floats(grl_cl
     ]
     assert len(on_pc.splitlines()) == 200 and len(set(on_pc.splitlines())) > 50
     assert on_avr == on_pc.splitlines()
+
+
+def test_names_that_would_end_a_c_comment_are_written_safely(grl_cli, tmp_path):
+    # `a*/b` is a GRL identifier; in a C comment it ended the comment (the C did not build)
+    program = tmp_path / "names.grl"
+    program.write_text(
+        "(define-input x 0.0)\n(define-signal a*/b (+ x 1))\n(define-signal c/*d (* a*/b 2))\n"
+        "(define-register n*/ 0)\n(define-plan (p*/q) (while #t (set! n*/ (+ n*/ 1)) (sleep 10)))\n"
+        "(start (p*/q))\n(define-output o c/*d)\n(define-output m n*/)\n"
+    )
+    rec = tmp_path / "rec.csv"
+    rec.write_text("cycle,time,x\n" + "".join(f"{k},{k * 0.05!r},{k * 0.5!r}\n" for k in range(30)))
+    exe = build(grl_cli, program, tmp_path / "build")  # strict, -Werror: -Wcomment too
+    c = harness_trace(exe, rec)
+    py = grl_cli("run", program, "--inputs", rec)
+    assert py.returncode == 0, py.stderr
+    assert c.returncode == 0, c.stderr
+    assert c.stdout == py.stdout
+    assert "/* a* /b  " in (tmp_path / "build" / "names.c").read_text()

@@ -163,3 +163,18 @@ def test_shared_plans_compile_warning_free_everywhere(grl_cli, tmp_path, small_p
     for board in BOARDS.values():
         if mode == "float" and shutil.which(board[0]) is not None:
             compiles([*board, *strict], source)
+
+
+def test_no_share_keeps_each_plans_own_code(grl_cli, tmp_path, small_parts):
+    # for an AVR, whose avr-gcc keeps constant tables in RAM: the copies, the same trace
+    src = tmp_path / "many.grl"
+    src.write_text(program(LAYOUT))
+    rec = tmp_path / "rec.csv"
+    recording(rec, 200)
+    exe = build(grl_cli, src, tmp_path / "build", "--no-share")
+    text = (tmp_path / "build" / "many.c").read_text()
+    assert "_shape" not in text and text.count("/* plan p") == 10
+    c = harness_trace(exe, rec)
+    py = grl_cli("run", src, "--inputs", rec)
+    assert c.returncode == 0, c.stderr
+    assert c.stdout == py.stdout

@@ -293,6 +293,24 @@ def test_a_real_into_an_integer_input_is_refused_naming_the_input_and_its_place(
     assert c.value("m") == 3
 
 
+def test_the_step_function_takes_for_a_boolean_input_what_cffi_takes():
+    # a host calling the step function itself: a bool, a numpy bool, 0 or 1, nothing else
+    # (the inputs are packed in one call whose `?` would take anything by its truth)
+    c = Runtime(backend="c")
+    c.eval("(define-input b #f)\n(define-input x 0.0)\n(define-signal y (if b x 1.0))\n", "p.grl")
+    fn, state = c.step_function.fn, c.committed_state
+    for good, y in ((True, 3.0), (np.bool_(True), 3.0), (1, 3.0), (0, 1.0), (False, 1.0)):
+        values, _ = fn([good, 3.0], state, 0.0, 0.01, 0)
+        assert values[c.step_function.roots["y"]] == y, good
+    for bad in (2, None, "yes", 1.0):
+        with pytest.raises(GrlError) as e:
+            fn([bad, 3.0], state, 0.0, 0.01, 0)
+        assert str(e.value) == (
+            f"error: input b (defined at p.grl:1:1): the C back end holds a boolean here, "
+            f"not {bad!r}"
+        )
+
+
 def test_without_a_c_compiler_a_runtime_on_the_c_back_end_is_a_clear_error(monkeypatch):
     monkeypatch.setenv("CC", "/nonexistent/cc")
     with pytest.raises(GrlError) as e:
@@ -302,6 +320,32 @@ def test_without_a_c_compiler_a_runtime_on_the_c_back_end_is_a_clear_error(monke
         '(install gcc or clang, set CC, or use backend="python")'
     )
     Runtime(backend="python")  # the Python back end needs none
+
+
+def test_a_build_that_refuses_march_native_is_built_portable(tmp_path, monkeypatch):
+    # a compiler that takes -march=native alone but not in a real build (as a Python
+    # built for two architectures at once may): the program is built without it
+    real = shutil.which("cc") or shutil.which("gcc")
+    assert real is not None
+    cc = tmp_path / "picky-cc"
+    log = tmp_path / "calls"
+    cc.write_text(
+        "#!/bin/sh\n"
+        f'echo "$*" >> {log}\n'
+        'case " $* " in *" -E "*) ;; *" -march=native "*) echo "picky-cc: no" >&2; exit 1;; esac\n'
+        f'exec {real} "$@"\n'
+    )
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    monkeypatch.setenv("GRL_CACHE", str(tmp_path / "cache"))
+    py, c = both("(define-input x 1.5)\n(define-signal y (* x 3.0))\n")
+    assert native(c)
+    for rt in (py, c):
+        rt.step()
+    assert c.value("y") == py.value("y") == 4.5
+    calls = log.read_text().splitlines()
+    assert any("-march=native" in x and "-E" not in x for x in calls)  # tried, refused
+    assert any("-march=native" not in x and " -c " in f" {x} " for x in calls)  # built
 
 
 def test_a_back_end_that_is_not_one_of_the_two_is_a_value_error():

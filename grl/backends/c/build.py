@@ -142,10 +142,24 @@ def _load_or_build(program: CProgram, name: str) -> Any:
 
 
 def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
-    import cffi
-
     check_compiler()
     folder.mkdir(parents=True, exist_ok=True)
+    flags = _flags(program)
+    try:
+        _compile(program, name, folder, flags, path)
+    except GrlError:
+        if NATIVE not in flags:
+            raise
+        # a compiler that took -march=native alone but not in the build's own flags (a
+        # Python built for two architectures at once): the portable build, as good
+        _compile(program, name, folder, [f for f in flags if f != NATIVE], path)
+
+
+def _compile(program: CProgram, name: str, folder: Path, flags: list[str], path: Path) -> None:
+    """The library built in a temporary folder in `folder` and moved to `path` (a
+    GrlError with the compiler's last line if it fails)."""
+    import cffi
+
     with tempfile.TemporaryDirectory(prefix="build-", dir=folder) as tmp:
         header = f"{PREFIX}.h"
         Path(tmp, header).write_text(program.header)
@@ -155,7 +169,7 @@ def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
             name,
             program.source + _GLUE,
             include_dirs=[tmp],
-            extra_compile_args=_flags(program),
+            extra_compile_args=flags,
             libraries=[] if os.name == "nt" else ["m"],
         )
         try:
@@ -167,18 +181,19 @@ def _build(program: CProgram, name: str, folder: Path, path: Path) -> None:
 
 def _flags(program: CProgram) -> list[str]:
     level = "-O2" if program.source.count("\n") <= BIG else "-O1"
-    return [level, *FLAGS, *([NATIVE] if _takes_native() else [])]
+    return [level, *FLAGS, *([NATIVE] if _takes_native(tuple(compiler())) else [])]
 
 
 @functools.cache
-def _takes_native() -> bool:
-    """Whether the compiler accepts -march=native (gcc and clang on x86-64 and on most
-    ARM; not every compiler or target): asked once a process, by preprocessing nothing."""
+def _takes_native(cc: tuple[str, ...]) -> bool:
+    """Whether the compiler `cc` accepts -march=native (gcc and clang on x86-64 and on
+    most ARM; not every compiler or target): asked once a process, by preprocessing
+    nothing."""
     if os.name == "nt":
         return False
     try:
         done = subprocess.run(
-            [*compiler(), NATIVE, "-E", "-x", "c", os.devnull],
+            [*cc, NATIVE, "-E", "-x", "c", os.devnull],
             capture_output=True,
             timeout=30,
         )

@@ -16,6 +16,7 @@ from grl.compiler.network import Node
 from grl.signals.machine import Code
 
 from .types import CType, Refused, literal
+from .types import comment as safe
 
 
 class Widen(Exception):
@@ -75,9 +76,9 @@ class Translator:
             comment = ""
             if "  # " in body:
                 body, comment = body.split("  # ", 1)
-            note = f"  /* {comment.strip()} */" if comment else ""
+            note = f"  /* {safe(comment.strip())} */" if comment else ""
             if body.startswith("#"):
-                out.append(f"{pad}/* {body[1:].strip()} */")
+                out.append(f"{pad}/* {safe(body[1:].strip())} */")
                 continue
             case = _STATE_TEST.fullmatch(body)
             if case and follows and switch and switch[-1]:

@@ -126,10 +126,12 @@ def _moved(line: str, fields: list[str], deferred: set[str], to: str) -> str:
     if split is not None:
         fields.append(f"    {split[0]};")
         line = split[1]
-    line = _LOCAL.sub(lambda k: f"{to}s{k.group(1)}", line)
-    return _DEFERRED.sub(
-        lambda k: f"{to}{k.group(1)}" if k.group(1) in deferred else k.group(1), line
+    code, sep, note = line.partition("/*")  # a comment's words stay (a file s1.grl)
+    code = _LOCAL.sub(lambda k: f"{to}s{k.group(1)}", code)
+    code = _DEFERRED.sub(
+        lambda k: f"{to}{k.group(1)}" if k.group(1) in deferred else k.group(1), code
     )
+    return code + sep + note
 
 
 def writes(p: str, lines: list[str]) -> tuple[list[str], list[str]]:

@@ -288,7 +288,8 @@ def _input_loader(
     """A function writing a cycle's inputs (a sequence in the network's input order)
     into the inputs struct `s`: the scalars of each run of them between vectors in one
     `struct.pack_into` (a field set through cffi costs as much as the whole run; the
-    format checks as cffi does: an integer field takes no float); a vector copied when
+    format checks as cffi does: an integer field takes no float, a boolean one a bool, 0
+    or 1); a vector copied when
     it is not the array written last time (the runtime's inputs are its own arrays,
     never changed in place: set_input copies)."""
     lines = ["def load(v, last):"]
@@ -297,6 +298,7 @@ def _input_loader(
         "contiguous": np.ascontiguousarray,
         "s": s,
         "b": ffi.buffer(s),  # made once: a buffer costs more than packing four numbers
+        "truth": _truth,
     }
     run: list[tuple[int, Field]] = []  # the scalars since the last vector
 
@@ -311,10 +313,15 @@ def _input_loader(
             at = offset + struct.calcsize("=" + _PACK[f.ctype.kind])
         k = len(env)
         env[f"p{k}"] = struct.Struct(fmt).pack_into
-        if len(run) == len(fields):  # every input a scalar: the sequence unpacked whole
-            lines.append(f"    p{k}(b, {start}, *v)")
-        else:
-            lines.append(f"    p{k}(b, {start}, " + ", ".join(f"v[{i}]" for i, _ in run) + ")")
+        args = [
+            f"(v[{i}] if v[{i}].__class__ is bool else truth(v[{i}]))"
+            if f.ctype.kind == "bool"
+            else f"v[{i}]"
+            for i, f in run
+        ]
+        if len(run) == len(fields) and all(f.ctype.kind != "bool" for _, f in run):
+            args = ["*v"]  # every input a number: the sequence unpacked whole
+        lines.append(f"    p{k}(b, {start}, " + ", ".join(args) + ")")
         run.clear()
 
     for i, f in enumerate(fields):
@@ -342,6 +349,17 @@ def _input_loader(
 
 
 _PACK = {"bool": "?", "int": "q", "real": "d"}  # as the native build's C types: double reals
+
+
+def _truth(v: Any) -> bool:
+    """A boolean field's value as cffi takes one: a bool, a numpy bool, 0 or 1 (struct's
+    `?` takes anything by its truth)."""
+    if isinstance(v, np.bool_):
+        return bool(v)
+    index = getattr(type(v), "__index__", None)
+    if index is not None and index(v) in (0, 1):
+        return bool(index(v))
+    raise TypeError(f"a boolean is required, not {v!r}")
 
 
 def _input_error(fields: list[Field], inputs: Sequence[Any], e: Exception) -> GrlError:
@@ -378,6 +396,8 @@ def _setter_check(f: Field, v: Any) -> None:
             raise OverflowError(x)
     elif t.kind == "real":
         float(v)
+    else:
+        _truth(v)
 
 
 def native_step(step: StepFunction) -> Callable[..., tuple[Values, State]]:

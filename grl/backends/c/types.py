@@ -257,6 +257,12 @@ def unique(names: list[str]) -> list[str]:
     return out
 
 
+def comment(text: object) -> str:
+    """`text` (a GRL name, a file's path) as it may stand in a C comment: no `*/` to end
+    it early, no `/*` for -Wcomment to refuse."""
+    return str(text).replace("*/", "* /").replace("/*", "/ *")
+
+
 def literal(v: object, kind: str, single: bool) -> str:
     """The C literal of a scalar constant as type `kind` (`single`: reals are float)."""
     if kind == "bool":
