@@ -4,6 +4,7 @@ end cycle for cycle, an error names its own plan, and what cannot be shared stay
 
 from __future__ import annotations
 
+import os
 import random
 import re
 import shutil
@@ -178,3 +179,72 @@ def test_no_share_keeps_each_plans_own_code(grl_cli, tmp_path, small_parts):
     py = grl_cli("run", src, "--inputs", rec)
     assert c.returncode == 0, c.stderr
     assert c.stdout == py.stdout
+
+
+def random_program(seed: int) -> str:
+    """Runs of plans from three templates, each plan's constants drawn at random: signs,
+    integers beyond an int's 16 bits, reals; a register some read and one writes."""
+    r = random.Random(seed)
+    parts = ["(define-input x 0.0)\n(define-input k 0)\n(define-register shared 0)\n"]
+    i = 0
+    for run in range(r.randint(3, 6)):
+        kind = r.choice("abc") if run else "a"  # the first run is shared whatever follows
+        for _ in range(r.randint(1 if run else 3, 5)):
+            big = r.choice([3, -7, 40000, -123456, 2**40])
+            real = r.choice([0.5, -1.25, 3e5, -2e-3, 7.0])
+            if kind == "a":
+                parts.append(plan_a(i))
+            elif kind == "b":
+                parts.append(
+                    f"(define-register m{i} {r.randint(-3, 3)})\n"
+                    f"(define-plan (b{i})\n"
+                    f"  (while #t\n"
+                    f"    (wait (> (+ x {real}) {r.uniform(-2, 4):.3f}))\n"
+                    f"    (set! m{i} (+ m{i} (modulo (+ k {big}) {r.randint(2, 9)})))\n"
+                    f"    (if (> m{i} {r.randint(5, 50)}) (set! shared (+ shared 1)))\n"
+                    f"    (sleep {r.choice([0, 10, 35, 120])})))\n"
+                    f"(start (b{i}))\n"
+                )
+            else:
+                parts.append(
+                    f"(define-register c{i} 0.0)\n"
+                    f"(define-action (act{i} (level 0.0))\n"
+                    f"  (terminate-when (> x level))\n"
+                    f"  (rt-vector (* {real} x) level))\n"
+                    f"(define-plan (c{i}p)\n"
+                    f"  (while #t\n"
+                    f"    (act{i} {r.uniform(-1, 5):.2f})\n"
+                    f"    (set! c{i} (+ c{i} (* {real} (if (< shared {r.randint(0, 9)}) 1.0 -1.0))))\n"
+                    f"    (sleep {r.choice([10, 60])})))\n"
+                    f"(start (c{i}p))\n"
+                )
+            i += 1
+    return "".join(parts)
+
+
+SEEDS = int(os.environ.get("GRL_SHAPE_SEEDS", "6"))
+"""How many random programs (more by hand: GRL_SHAPE_SEEDS=100)."""
+
+
+@pytest.mark.parametrize("seed", range(SEEDS))
+def test_random_runs_of_shared_plans_agree_with_python(small_parts, seed):
+    text = random_program(seed)
+    py, c = Runtime(dt=0.05), Runtime(dt=0.05, backend="c")
+    for rt in (py, c):
+        rt.eval(text, f"random{seed}.grl")
+    assert hasattr(c.step_function.fn, "native")
+    from grl.backends.c import compile_program
+
+    assert "_shape" in compile_program(c.step_function, "p", every_signal=True).source
+    names = py.names()
+    r = random.Random(seed)
+    for cycle in range(150):
+        x, k = round(r.uniform(-3, 8), 3), r.randint(-50, 50)
+        for rt in (py, c):
+            rt.set_input("x", x)
+            rt.set_input("k", k)
+            rt.step()
+        for name in names:
+            a, b = py.value(name), c.value(name)
+            same = bool((a == b).all()) if hasattr(a, "shape") else a == b
+            assert same, (seed, cycle, name, a, b)
