@@ -103,6 +103,7 @@ class CellFrontend(Frontend):
         self.show(data)
 
 
-def cell_session(frontend: CellFrontend, hz: float = 20.0) -> Session:
-    """The session a kernel runs: no program, no world yet (,sim WORLD adds one)."""
-    return Session(hz=hz, frontend=frontend, source_name="cell", unit="cell")
+def cell_session(frontend: CellFrontend, hz: float = 20.0, backend: str = "python") -> Session:
+    """The session a kernel runs: no program, no world yet (,sim WORLD adds one), on
+    `backend` (a GrlError for "c" without a C compiler)."""
+    return Session(hz=hz, frontend=frontend, source_name="cell", unit="cell", backend=backend)

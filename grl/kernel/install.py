@@ -21,17 +21,24 @@ from grl.errors import GrlError
 
 NAME = "grl"
 DISPLAY_NAME = "GRL"
+KERNELS = {"python": (NAME, DISPLAY_NAME), "c": ("grl-c", "GRL (C back end)")}
+"""Each back end's kernelspec: its name and the name a notebook shows."""
+BACKEND = "GRL_KERNEL_BACKEND"
+"""The variable the C kernel's spec sets: the back end its session runs on."""
 
 
-def spec() -> dict:
-    """The kernel.json of the `grl` kernel."""
-    return {
+def spec(backend: str = "python") -> dict:
+    """The kernel.json of the grl kernel running on `backend`."""
+    out = {
         "argv": [sys.executable, "-P", "-m", "grl.kernel", "-f", "{connection_file}"],
-        "display_name": DISPLAY_NAME,
+        "display_name": KERNELS[backend][1],
         "language": "grl",
         "interrupt_mode": "signal",
         "metadata": {"debugger": False},
     }
+    if backend != "python":
+        out["env"] = {BACKEND: backend}
+    return out
 
 
 def _kernelspecs():
@@ -42,14 +49,16 @@ def _kernelspecs():
     return KernelSpecManager()
 
 
-def install(user: bool = False, prefix: str | None = None) -> str:
+def install(user: bool = False, prefix: str | None = None, backend: str = "python") -> str:
     """Write the kernelspec for the user, or under `prefix`; the folder written."""
     manager = _kernelspecs()
     with tempfile.TemporaryDirectory() as folder:
         with open(os.path.join(folder, "kernel.json"), "w", encoding="utf-8") as f:
-            json.dump(spec(), f, indent=2)
+            json.dump(spec(backend), f, indent=2)
         try:
-            return manager.install_kernel_spec(folder, NAME, user=user, prefix=prefix)
+            return manager.install_kernel_spec(
+                folder, KERNELS[backend][0], user=user, prefix=prefix
+            )
         except OSError as e:
             raise GrlError(
                 f"cannot install the kernel: {e.strerror}: {e.filename} "
@@ -66,14 +75,17 @@ def kernels_folder(user: bool = False, prefix: str | None = None) -> str:
     return os.path.join(jupyter_data_dir(), "kernels")
 
 
-def uninstall(user: bool = False, prefix: str | None = None, anywhere: bool = True) -> str:
-    """Remove the `grl` kernelspec (from where these options say, or wherever Jupyter
-    finds it first); the folder removed."""
+def uninstall(
+    user: bool = False, prefix: str | None = None, anywhere: bool = True, backend: str = "python"
+) -> str:
+    """Remove the grl kernelspec of `backend` (from where these options say, or wherever
+    Jupyter finds it first); the folder removed."""
     manager = _kernelspecs()
+    name = KERNELS[backend][0]
     if anywhere:
-        found = manager.find_kernel_specs().get(NAME)
+        found = manager.find_kernel_specs().get(name)
     else:
-        found = os.path.join(kernels_folder(user, prefix), NAME)
+        found = os.path.join(kernels_folder(user, prefix), name)
         found = found if os.path.isdir(found) else None
     if not found:
         raise GrlError("no grl kernel is installed there")
@@ -92,14 +104,15 @@ def _place(args: argparse.Namespace) -> tuple[bool, str | None]:
 
 def _install(args: argparse.Namespace) -> int:
     user, prefix = _place(args)
-    folder = install(user=user or not prefix, prefix=prefix)
-    print(f"installed the kernel {DISPLAY_NAME} ({NAME}) in {folder}")
+    folder = install(user=user or not prefix, prefix=prefix, backend=args.backend)
+    name, shown = KERNELS[args.backend]
+    print(f"installed the kernel {shown} ({name}) in {folder}")
     return 0
 
 
 def _uninstall(args: argparse.Namespace) -> int:
     user, prefix = _place(args)
-    folder = uninstall(user, prefix, anywhere=not (user or prefix))
+    folder = uninstall(user, prefix, anywhere=not (user or prefix), backend=args.backend)
     print(f"removed {folder}")
     return 0
 
@@ -109,8 +122,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     k = sub.add_parser("kernel", help="the GRL kernel for Jupyter (JupyterLab, VS Code)")
     actions = k.add_subparsers(dest="kernel_command", required=True)
     for name, run, what in (
-        ("install", _install, "write the kernelspec 'grl'"),
-        ("uninstall", _uninstall, "remove the kernelspec 'grl'"),
+        ("install", _install, "write the kernelspec 'grl' ('grl-c' with --backend c)"),
+        ("uninstall", _uninstall, "remove the kernelspec 'grl' ('grl-c' with --backend c)"),
     ):
         a = actions.add_parser(name, help=what)
         where = a.add_mutually_exclusive_group()
@@ -124,5 +137,12 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         )
         where.add_argument(
             "--prefix", default=None, metavar="DIR", help="under DIR/share/jupyter/kernels"
+        )
+        a.add_argument(
+            "--backend",
+            choices=["python", "c"],
+            default="python",
+            help="the kernel whose session runs on this back end: c is the kernelspec "
+            "'grl-c', 'GRL (C back end)' (docs/c-backend.md)",
         )
         a.set_defaults(run=run)

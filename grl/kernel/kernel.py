@@ -5,9 +5,14 @@ are meta-commands, run in order with the forms around them. The control loop kee
 running in the background between cells. A mistake in a program is an `error` reply
 with its located one-sentence message and the excerpt, never a Python traceback;
 Ctrl-C (an interrupt) undoes the evaluation it stops and leaves the kernel running.
+The kernelspec `grl-c` (`grl kernel install --backend c`) runs the session on the C back
+end; without a C compiler it runs on Python and its first cell says why.
 """
 
 from __future__ import annotations
+
+import os
+import warnings
 
 from ipykernel.kernelbase import Kernel
 
@@ -15,6 +20,7 @@ from grl import GrlError
 from grl.interactive import Quit, run_command
 from grl.kernel import inspection
 from grl.kernel.frontend import CellFrontend, Outcome, cell_session, split_cell
+from grl.kernel.install import BACKEND
 
 VERSION = "0.1.0"
 
@@ -36,7 +42,33 @@ class GrlKernel(Kernel):
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self.frontend = CellFrontend(write=self._say, write_error=self._warn, display=self._show)
-        self.grl = cell_session(self.frontend)
+        backend = "c" if os.environ.get(BACKEND) == "c" else "python"
+        self._untold = ""  # why the C kernel runs on Python: said by the first cell
+        try:
+            self.grl = cell_session(self.frontend, backend=backend)
+        except GrlError as e:  # no C compiler: a kernel that starts, on Python
+            self._untold = f"{e.sentence()}: this kernel runs on the Python back end"
+            self.grl = cell_session(self.frontend)
+        if self.grl.backend == "c":
+            self.banner = self.banner + " on the C back end"
+            self._tell_fallbacks()
+
+    def _tell_fallbacks(self) -> None:
+        """A program the C back end refuses (it runs on Python) is said in the output of
+        the cell that made it so, once, as a line of stderr: the kernel's process is its
+        own, so its warnings are shown this way (the logger's go to the kernel's log)."""
+        from grl.backends.c.native import FallbackWarning
+
+        shown = warnings.showwarning
+
+        def show(message, category, filename, lineno, file=None, line=None) -> None:
+            if issubclass(category, FallbackWarning):
+                self._warn(str(message))
+            else:
+                shown(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = show
+        warnings.simplefilter("always", FallbackWarning)  # the back end says it once
 
     # --- output ----------------------------------------------------------------------
 
@@ -66,6 +98,9 @@ class GrlKernel(Kernel):
         s = self.grl
         outcome = self.frontend.begin_cell()
         payload: list[dict] = []
+        if self._untold:
+            self._warn(self._untold)
+            self._untold = ""
         try:
             for part in split_cell(code):
                 if part.command:
