@@ -49,6 +49,7 @@ class Overrun(NamedTuple):
     share: float = 0.0  # the culprit's part of the step function's time
     elsewhere: float | None = None  # the signals' time, when it is within the period
     next_cycle: bool = False  # measured in the next cycle (the program calls Scheme)
+    on_python: bool = False  # the culprit by the Python step function's lines (backend="c")
 
     def __str__(self) -> str:
         text = f"cycle {self.cycle} took {_ms(self.seconds)} ms at {self.hz:g} Hz"
@@ -63,6 +64,8 @@ class Overrun(NamedTuple):
         if self.culprit is None:
             return text
         where = " (measured in the next cycle)" if self.next_cycle else ""
+        if self.on_python:  # native code has no lines to time: its Python twin's do
+            where = " (timed on the Python back end)"
         if self.share >= 0.5:
             return f"{text}: most of it in {self.culprit}{where}"
         return (
@@ -130,7 +133,11 @@ class Pace:
             return
         inputs = list(rt._input_vec)
         try:
-            costs = line_costs(step, lambda: step.fn(inputs, state, t, dt, o.cycle))
+            native = getattr(step.fn, "native", None)
+            if native is None:
+                costs = line_costs(step, lambda: step.fn(inputs, state, t, dt, o.cycle))
+            else:
+                o, costs = native_costs(o, step, native.python, inputs, state, t, dt)
         except Exception:  # the cycle ran; its second run only explains it
             costs = None
         tell(rt, explained(o, step, costs))
@@ -241,6 +248,29 @@ def line_costs(
     return costs
 
 
+def native_costs(
+    o: Overrun,
+    step: StepFunction,
+    python: Callable[..., object],
+    inputs: list[Any],
+    state: Any,
+    t: float,
+    dt: float,
+) -> tuple[Overrun, dict[int, float] | None]:
+    """An overrun of a native cycle (backend="c"): its C run again, timed whole (within
+    the period: the time went elsewhere); else the lines of its Python step function
+    (`python`, the same program) timed on the same state and inputs, for the signal that
+    costs most (native code has no lines to time)."""
+    started = time.perf_counter()
+    step.fn(inputs, state, t, dt, o.cycle)
+    again = time.perf_counter() - started
+    if again <= 1.0 / o.hz:
+        return o._replace(elsewhere=again), None
+    own = list(state)  # the Python step function's state: a list of Python values
+    costs = line_costs(step, lambda: python(inputs, own, t, dt, o.cycle))
+    return o._replace(on_python=True), costs
+
+
 def explained(
     o: Overrun, step: StepFunction, costs: dict[int, float] | None, next_cycle: bool = False
 ) -> Overrun:
@@ -248,8 +278,9 @@ def explained(
     if not costs:
         return o
     total = sum(costs.values())
-    if total <= 1.0 / o.hz:  # the signals alone fit the period: the cycle's time was
-        # the host's, the collector's, a first cycle's (the memory a new program touches)
+    # the signals alone fit the period: the cycle's time was the host's, the collector's,
+    # a first cycle's (the memory a new program touches); on Python it was the C's
+    if total <= 1.0 / o.hz and not o.on_python:
         return o._replace(elsewhere=total, next_cycle=next_cycle)
     named = line_signals(step)
     per: dict[str, float] = {}

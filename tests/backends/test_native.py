@@ -9,10 +9,12 @@ compile once into a cache folder the module shares."""
 from __future__ import annotations
 
 import logging
+import re
 import shutil
 import subprocess
 import sys
 import threading
+import time
 import warnings
 from pathlib import Path
 
@@ -673,3 +675,35 @@ def test_the_least_64_bit_integer_divided_by_minus_one():
     assert py.value("q") == 2**63
     with pytest.raises(RunError, match="computing q failed: quotient: an integer beyond the 64"):
         c.step()
+
+
+def test_an_overrun_on_the_native_step_names_the_signal_that_cost_most():
+    # native code has no lines to time: the culprit is found on its Python twin (the same
+    # program, state and inputs), and the message says so
+    c = Runtime(backend="c")
+    c.eval(
+        "(define-input big (make-vector 1000000 1.0))\n(define-input front 3000.0)\n"
+        "(define-signal near (< front 500))\n(define-signal bs (vector-reduce + 0 big))\n",
+        "heavy.grl",
+    )
+    assert native(c)
+    told: list = []
+    c.on_overrun(told.append)
+    c.run(cycles=5, hz=5000)
+    assert len(told) == 1
+    assert re.fullmatch(
+        r"cycle \d+ took [\d.]+ ms at 5000 Hz: most of it in bs \(timed on the Python back end\)",
+        str(told[0]),
+    ), str(told[0])
+    assert c.value("bs") == 1e6  # the native cycles committed as they ran
+
+
+def test_an_overrun_whose_time_went_elsewhere_says_so_on_the_native_step():
+    c = Runtime(backend="c")
+    c.eval("(define-input x 1.0)\n(define-output y (* x 2.0))\n", "light.grl")
+    assert native(c)
+    told: list = []
+    c.on_overrun(told.append)
+    c.on_output("y", lambda v: time.sleep(0.03))  # the host's callback takes the time
+    c.run(cycles=3, hz=100)
+    assert told and "within the period: the time went elsewhere" in str(told[0]), told
