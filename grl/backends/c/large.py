@@ -58,12 +58,7 @@ def split(
     defs += shared
     calls = []
     for k, lines in enumerate(parts):
-        text = "\n".join(lines)
-        own = []
-        if re.search(r"\bps\b", text):
-            own.append("    int ps = 0;  /* the plan state being run */")
-        if re.search(r"\bnow\b", text):
-            own += [line for line in head if "grl_real now" in line]
+        own = shapes.scratch_locals(lines, head)
         defs += [
             f"static void {p}_part{k}(const {p}_state *st, {p}_state *nx, "
             f"const {p}_inputs *in, {p}_locals *v,",

@@ -115,6 +115,18 @@ def _read(unit: list[str], structs: dict[str, Types]) -> _Unit | None:
     return _Unit(tuple(shape), holes, lines, label.strip())
 
 
+def scratch_locals(lines: list[str], head: list[str]) -> list[str]:
+    """The declarations a function made of element code needs for what `lines` use:
+    the plan state being run (`ps`), the time in ms (`now`, from `head`)."""
+    text = "\n".join(lines)
+    own = []
+    if re.search(r"\bps\b", text):
+        own.append("    int ps = 0;  /* the plan state being run */")
+    if re.search(r"\bnow\b", text):
+        own += [line for line in head if "grl_real now" in line]
+    return own
+
+
 def share(
     p: str, units: list[list[str]], structs: dict[str, Types], head: list[str]
 ) -> tuple[list[str], list[list[str]]]:
@@ -190,12 +202,7 @@ def _shared(
                 cells.append(hole[1])
         rows.append("    {" + ", ".join(cells) + "},  " + u.label)
     body = [re.sub(r"\0(\d+)\0", lambda m: fill[int(m.group(1))], line) for line in first.lines]
-    text = "\n".join(body)
-    own = []
-    if re.search(r"\bps\b", text):
-        own.append("    int ps = 0;  /* the plan state being run */")
-    if re.search(r"\bnow\b", text):
-        own += [line for line in head if "grl_real now" in line]
+    own = scratch_locals(body, head)
     labels = f"{run[0].label.strip('/* ')} ... {run[-1].label.strip('/* ')}"
     defs = [
         f"/* {len(run)} elements of one shape ({labels}): one function, called for each",
