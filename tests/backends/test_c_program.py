@@ -242,6 +242,29 @@ def test_a_failing_cycle_stops_the_harness_with_the_signals_location(grl_cli, tm
     assert c.stderr.strip() == (f"error: cycle 1: {program}:2:1: quotient: division by zero (in q)")
 
 
+def test_error_texts_can_be_left_out_for_a_board_short_of_ram(grl_cli, tmp_path):
+    # -DGRL_NO_ERROR_TEXTS: no text table (avr-gcc keeps constants in RAM); the cycle
+    # still fails with its error's number, the same trace before it
+    program = tmp_path / "div.grl"
+    program.write_text("(define-input n 1)\n(define-output q (quotient 10 n))\n")
+    rec = tmp_path / "rec.csv"
+    rec.write_text("cycle,time,n\n0,0.0,5\n1,0.05,0\n2,0.1,2\n", encoding="utf-8")
+    program_c(grl_cli, program, tmp_path / "build")
+    exe = tmp_path / "build" / "harness"
+    assert CC is not None
+    done = subprocess.run(
+        [CC, *STRICT, "-DGRL_NO_ERROR_TEXTS", *map(str, (tmp_path / "build").glob("*.c")),
+         "-lm", "-o", str(exe)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    c = harness_trace(exe, rec)
+    assert c.returncode == 1
+    assert c.stdout.splitlines() == ["cycle,time,q", "0,0.0,2"]
+    assert c.stderr.strip() == "error: cycle 1: error 1"
+    assert "division by zero" not in exe.read_bytes().decode("latin-1")
+
+
 @pytest.mark.parametrize(
     ("expr", "value", "message"),
     [
@@ -523,3 +546,39 @@ def test_names_that_would_end_a_c_comment_are_written_safely(grl_cli, tmp_path):
     assert c.returncode == 0, c.stderr
     assert c.stdout == py.stdout
     assert "/* a* /b  " in (tmp_path / "build" / "names.c").read_text()
+
+
+def test_eight_plans_fit_an_atmega328p_without_their_error_texts(grl_cli, tmp_path):
+    # avr-gcc keeps every constant in RAM: 8 counting plans' error texts alone do not
+    # leave room in the ATmega328P's 2 KB; without them the program links
+    if shutil.which("avr-gcc") is None:
+        pytest.skip("avr-gcc is not installed (a cross compiler; CI has none)")
+    program = tmp_path / "eight.grl"
+    program.write_text(
+        "".join(
+            f"(define-register n{i} 0)\n"
+            f"(define-action (a{i} (until 0)) (terminate-when (>= cycle until)) (* until 2))\n"
+            f"(define-plan (p{i}) (while (< n{i} 1000000) (a{i} (+ cycle {1 + i % 5}))"
+            f" (sleep {10 * (1 + i % 7)}) (set! n{i} (+ n{i} 1))))\n(start (p{i}))\n"
+            for i in range(8)
+        )
+    )
+    source = program_c(grl_cli, program, tmp_path / "build", "--float")
+    main = tmp_path / "main.c"
+    main.write_text(
+        '#include "eight.h"\n'
+        "static eight_state st; static eight_inputs in; static eight_outputs out;\n"
+        "int main(void) { eight_init(&st); eight_default_inputs(&in);\n"
+        "    for (;;) if (eight_step(&st, &in, &out, 0.0, 0.05)) break;\n    return 0; }\n"
+    )
+
+    def link(*extra: str) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            ["avr-gcc", "-mmcu=atmega328p", "-Os", "-std=c99", *extra, f"-I{source.parent}",
+             str(source), str(main), "-o", str(tmp_path / "eight.elf")],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+
+    assert "not within region" in link().stderr  # the texts overflow its RAM
+    done = link("-DGRL_NO_ERROR_TEXTS")
+    assert done.returncode == 0, done.stderr

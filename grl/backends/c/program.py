@@ -364,7 +364,8 @@ class _Generator:
                 " * cycle (nothing committed): its text is NAME_error's. */",
                 f"int {p}_step({p}_state *st, const {p}_inputs *in, {p}_outputs *out,",
                 "        double time, double dt);",
-                '/* The text of error `code` (file:line:col: message), or "" for 0. */',
+                '/* The text of error `code` (file:line:col: message), or "" for 0 (and for',
+                "   every code when compiled with -DGRL_NO_ERROR_TEXTS). */",
                 f"const char *{p}_error(int code);",
                 "/* The inputs as the program's defaults give them. */",
                 f"void {p}_default_inputs({p}_inputs *in);",
@@ -471,13 +472,7 @@ class _Generator:
                 *consts,
                 "",
                 *defs,
-                f"static const char *const {p}_errors[] = {{{errors}}};" if self.errors else "",
-                "",
-                f"const char *{p}_error(int code) {{",
-                f'    return code > 0 && code <= {len(self.errors)} ? {p}_errors[code] : "";'
-                if self.errors
-                else '    (void)code;\n    return "";',
-                "}",
+                *_error_texts(p, self.errors, errors),
                 "",
                 f"void {p}_init({p}_state *st) {{",
                 *self._init(),
@@ -497,6 +492,28 @@ def _slot_name(label: str) -> str:
     """A state slot's name from its label: `(previous ...) in c` is `c_previous`."""
     m = re.fullmatch(r"\((\S+) \.\.\.\) in (.+)", label)
     return f"{m.group(2)}_{m.group(1)}" if m else label
+
+
+def _error_texts(p: str, texts: list[str], joined: str) -> list[str]:
+    """The errors' texts and `NAME_error`. -DGRL_NO_ERROR_TEXTS leaves the texts out: a
+    board whose compiler keeps constants in RAM (avr-gcc) has little of it."""
+    if not texts:
+        return ["", f"const char *{p}_error(int code) {{", "    (void)code;", '    return "";', "}"]
+    last = len(texts)
+    return [
+        "#ifndef GRL_NO_ERROR_TEXTS",
+        f"static const char *const {p}_errors[] = {{{joined}}};",
+        "#endif",
+        "",
+        f"const char *{p}_error(int code) {{",
+        "#ifdef GRL_NO_ERROR_TEXTS",
+        "    (void)code;",
+        '    return "";',
+        "#else",
+        f'    return code > 0 && code <= {last} ? {p}_errors[code] : "";',
+        "#endif",
+        "}",
+    ]
 
 
 def _pointed(lines: list[str]) -> list[str]:
