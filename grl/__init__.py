@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 from grl.errors import (
     CycleError,
+    FallbackWarning,
     GrlError,
     GrlSyntaxError,
     IncompleteInput,
@@ -53,6 +54,7 @@ __all__ = [
     "InputError",
     "MotorFault",
     "ProgramExit",
+    "FallbackWarning",
 ]
 
 

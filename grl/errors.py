@@ -174,3 +174,9 @@ class InputError(GrlError):
 
     def kind(self) -> str:
         return "input error"
+
+
+class FallbackWarning(UserWarning):
+    """`Runtime(backend="c")`: a program the C back end refuses runs on the Python back
+    end, all of it (docs/c-backend.md). A warning, not an error: the program runs; a
+    host that must not fall back makes it one (`warnings.simplefilter("error", ...)`)."""

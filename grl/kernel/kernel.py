@@ -16,7 +16,7 @@ import warnings
 
 from ipykernel.kernelbase import Kernel
 
-from grl import GrlError
+from grl import FallbackWarning, GrlError
 from grl.interactive import Quit, run_command
 from grl.kernel import inspection
 from grl.kernel.frontend import CellFrontend, Outcome, cell_session, split_cell
@@ -57,8 +57,6 @@ class GrlKernel(Kernel):
         """A program the C back end refuses (it runs on Python) is said in the output of
         the cell that made it so, once, as a line of stderr: the kernel's process is its
         own, so its warnings are shown this way (the logger's go to the kernel's log)."""
-        from grl.backends.c.native import FallbackWarning
-
         shown = warnings.showwarning
 
         def show(message, category, filename, lineno, file=None, line=None) -> None:

@@ -132,6 +132,7 @@ class Pace:
             self.pending = (o, record.program)
             return
         inputs = list(rt._input_vec)
+        costs: dict[int, float] | None
         try:
             native = getattr(step.fn, "native", None)
             if native is None:

@@ -94,12 +94,12 @@ def run(args: argparse.Namespace) -> int:
             return _usage(f"no test's name holds {args.keyword!r}")
         return _usage(f"no define-test in {', '.join(files)}")
     if args.backend == "c":  # no compiler: said once, before any test runs
-        from grl.backends.c.build import check_compiler
+        from grl import Runtime
 
         try:
-            check_compiler()
+            Runtime(backend="c")
         except GrlError as e:
-            return _usage(str(e))
+            return _usage(e.sentence())
     options = Options(
         seed=args.seed, plots=args.plots or None, keep_trace=False, backend=args.backend
     )

@@ -15,7 +15,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from grl import Runtime
-from grl.errors import GrlError
+from grl.errors import FallbackWarning, GrlError
 from grl.reader import write_string
 
 from . import expect
@@ -128,8 +128,6 @@ def run_kept(
     try:
         with warnings.catch_warnings(), _no_fallback_log(options.backend == "c"):
             if options.backend == "c":  # a refusal is the test's error, not a warning too
-                from grl.backends.c.native import FallbackWarning
-
                 warnings.simplefilter("ignore", FallbackWarning)
             _run(test_file, test, options, result, kept)
     except GrlError as e:

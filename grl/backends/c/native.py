@@ -31,7 +31,7 @@ import numpy as np
 
 from grl.compiler.network import Node
 from grl.compiler.step import StepFunction
-from grl.errors import GrlError
+from grl.errors import FallbackWarning, GrlError
 
 from .build import PREFIX, check_compiler, load
 from .program import CProgram, Field, Output, compile_program
@@ -406,10 +406,6 @@ def native_step(step: StepFunction) -> Callable[..., tuple[Values, State]]:
     compile, a GrlError when it cannot be built."""
     program = compile_program(step, PREFIX, every_signal=True)
     return NativeStep(step, program, load(program)).function()
-
-
-class FallbackWarning(UserWarning):
-    """A program the C back end refuses runs on the Python back end, all of it."""
 
 
 class Backend:
