@@ -289,9 +289,8 @@ def _input_loader(
     into the inputs struct `s`: the scalars of each run of them between vectors in one
     `struct.pack_into` (a field set through cffi costs as much as the whole run; the
     format checks as cffi does: an integer field takes no float, a boolean one a bool, 0
-    or 1); a vector copied when
-    it is not the array written last time (the runtime's inputs are its own arrays,
-    never changed in place: set_input copies)."""
+    or 1); a vector copied when it is not the array written last time (the runtime's
+    inputs are its own arrays, never changed in place: set_input copies)."""
     lines = ["def load(v, last):"]
     env: dict[str, Any] = {
         "memmove": ffi.memmove,

@@ -81,8 +81,9 @@ def compile_program(
     cannot be."""
     reals: set[int] = set()  # registers written reals though they start as integers
     while True:
-        gen = _Generator(step, identifier(name), single, every_signal, reals, source, initial)
-        gen.share = share
+        gen = _Generator(
+            step, identifier(name), single, every_signal, reals, source, initial, share
+        )
         try:
             return gen.program()
         except Widen as w:
@@ -100,9 +101,10 @@ class _Generator:
         reals: set[int],
         source: str,
         initial: Sequence[object] | None,
+        share: bool = True,
     ) -> None:
         self.step, self.net, self.name, self.single = step, step.network, name, single
-        self.share = True  # elements of one shape share a function (shapes.py)
+        self.share = share  # elements of one shape share a function (shapes.py)
         net = self.net
         self.cells = {n: x for n, x in net.cells.items() if every or net.roles.get(n) == "output"}
         visible = {id(x) for cell in self.cells.values() for x in flatten([cell])}
