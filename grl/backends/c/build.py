@@ -206,14 +206,27 @@ def _takes_native(cc: tuple[str, ...]) -> bool:
 def _host() -> str:
     """What names this machine's CPU for the cache (a cache folder shared by machines of
     other CPUs must not hand one a library built for another): the model and feature
-    lines of /proc/cpuinfo on Linux, the platform's processor elsewhere."""
+    lines of /proc/cpuinfo on Linux, the chip's name on macOS, the platform's processor
+    elsewhere."""
     keys = ("model name", "flags", "Features", "CPU part")
     try:
         with open("/proc/cpuinfo") as f:
             lines = {line for line in f if line.split(":")[0].strip() in keys}
         return "".join(sorted(lines))
     except OSError:
-        return f"{platform.machine()} {platform.processor()}"
+        pass
+    brand = ""
+    if sys.platform == "darwin":  # one Mac's chip is not another's
+        try:
+            brand = subprocess.run(
+                ["sysctl", "-n", "machdep.cpu.brand_string"],
+                capture_output=True,
+                text=True,
+                timeout=10,
+            ).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            pass
+    return f"{platform.machine()} {platform.processor()} {brand}"
 
 
 def _build_failure(e: Exception) -> str:
