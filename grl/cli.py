@@ -15,7 +15,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from grl.errors import GrlError, ProgramExit
+from grl.errors import FallbackWarning, GrlError, ProgramExit
 
 
 def _read(args: argparse.Namespace) -> int:
@@ -460,7 +460,7 @@ def run() -> None:
     once rather than wait on the library again at interpreter exit."""
     # --backend c: a program the C back end refuses is said once, by the logger `grl`
     # (the FallbackWarning is for hosts that turn warnings into errors)
-    warnings.filterwarnings("ignore", message="the C back end cannot compile")
+    warnings.simplefilter("ignore", FallbackWarning)
     status = main()
     middleware = sys.modules.get("grl.bridge.middleware")
     if middleware is not None and middleware.abandoned:

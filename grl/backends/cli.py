@@ -7,14 +7,15 @@ import os
 from pathlib import Path
 
 
-def add_backend_option(parser: argparse.ArgumentParser) -> None:
+def add_backend_option(parser: argparse.ArgumentParser, help: str = "") -> None:
     """`--backend python|c`: what runs the step function (grl run, sim, bridge, repl,
-    test)."""
+    test; `grl kernel install`'s kernel, with its own `help`)."""
     parser.add_argument(
         "--backend",
         choices=["python", "c"],
         default="python",
-        help="run the step function as Python (default) or compiled to native code through "
+        help=help
+        or "run the step function as Python (default) or compiled to native code through "
         "the system C compiler (docs/c-backend.md)",
     )
 

@@ -119,6 +119,8 @@ def _uninstall(args: argparse.Namespace) -> int:
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Add `kernel install` and `kernel uninstall` to the `grl` command line."""
+    from grl.backends.cli import add_backend_option
+
     k = sub.add_parser("kernel", help="the GRL kernel for Jupyter (JupyterLab, VS Code)")
     actions = k.add_subparsers(dest="kernel_command", required=True)
     for name, run, what in (
@@ -138,10 +140,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         where.add_argument(
             "--prefix", default=None, metavar="DIR", help="under DIR/share/jupyter/kernels"
         )
-        a.add_argument(
-            "--backend",
-            choices=["python", "c"],
-            default="python",
+        add_backend_option(
+            a,
             help="the kernel whose session runs on this back end: c is the kernelspec "
             "'grl-c', 'GRL (C back end)' (docs/c-backend.md)",
         )

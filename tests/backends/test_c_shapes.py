@@ -113,22 +113,34 @@ def test_shared_plans_give_grl_runs_trace(grl_cli, tmp_path, small_parts):
     assert len(set(counts)) > 3  # the plans drifted apart: every row did its own work
 
 
-def test_shared_plans_on_the_native_step_cycle_for_cycle(small_parts):
-    text = program(LAYOUT)
+def both_back_ends(text: str, source: str) -> tuple[Runtime, Runtime]:
+    """The program on the Python back end and on the native one (which must not fall
+    back)."""
     py, c = Runtime(dt=0.05), Runtime(dt=0.05, backend="c")
     for rt in (py, c):
-        rt.eval(text, "many.grl")
+        rt.eval(text, source)
     assert hasattr(c.step_function.fn, "native")
+    return py, c
+
+
+def agree(py: Runtime, c: Runtime, inputs: list[dict[str, object]]) -> None:
+    """One cycle on each back end for each of `inputs`' settings: every named signal
+    the same value after each."""
     names = py.names()
-    for k in range(300):
-        x = round(random.Random(k).uniform(-3, 8), 3)
+    for k, given in enumerate(inputs):
         for rt in (py, c):
-            rt.set_input("x", x)
+            for name, value in given.items():
+                rt.set_input(name, value)
             rt.step()
         for name in names:
             a, b = py.value(name), c.value(name)
             same = bool((a == b).all()) if hasattr(a, "shape") else a == b
             assert same, (k, name, a, b)
+
+
+def test_shared_plans_on_the_native_step_cycle_for_cycle(small_parts):
+    py, c = both_back_ends(program(LAYOUT), "many.grl")
+    agree(py, c, [{"x": round(random.Random(k).uniform(-3, 8), 3)} for k in range(300)])
 
 
 def test_a_shared_plans_error_names_that_plan(small_parts):
@@ -228,23 +240,13 @@ SEEDS = int(os.environ.get("GRL_SHAPE_SEEDS", "6"))
 
 @pytest.mark.parametrize("seed", range(SEEDS))
 def test_random_runs_of_shared_plans_agree_with_python(small_parts, seed):
-    text = random_program(seed)
-    py, c = Runtime(dt=0.05), Runtime(dt=0.05, backend="c")
-    for rt in (py, c):
-        rt.eval(text, f"random{seed}.grl")
-    assert hasattr(c.step_function.fn, "native")
+    py, c = both_back_ends(random_program(seed), f"random{seed}.grl")
     from grl.backends.c import compile_program
 
     assert "_shape" in compile_program(c.step_function, "p", every_signal=True).source
-    names = py.names()
     r = random.Random(seed)
-    for cycle in range(150):
-        x, k = round(r.uniform(-3, 8), 3), r.randint(-50, 50)
-        for rt in (py, c):
-            rt.set_input("x", x)
-            rt.set_input("k", k)
-            rt.step()
-        for name in names:
-            a, b = py.value(name), c.value(name)
-            same = bool((a == b).all()) if hasattr(a, "shape") else a == b
-            assert same, (seed, cycle, name, a, b)
+    agree(
+        py,
+        c,
+        [{"x": round(r.uniform(-3, 8), 3), "k": r.randint(-50, 50)} for _ in range(150)],
+    )

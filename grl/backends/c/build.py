@@ -97,14 +97,15 @@ def _key(program: CProgram) -> str:
     import cffi
 
     h = hashlib.sha256()
+    flags = _flags(program)
     for part in (
         VERSION,
         cffi.__version__,
         sys.version,
         str(sysconfig.get_config_var("EXT_SUFFIX")),
         " ".join(compiler()),
-        " ".join(_flags(program)),
-        _host() if NATIVE in _flags(program) else "",
+        " ".join(flags),
+        _host() if NATIVE in flags else "",
         program.header,
         program.source,
     ):

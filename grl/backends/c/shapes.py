@@ -136,6 +136,7 @@ def share(
     read = [_read(u, structs) if len(u) >= MIN_LINES else None for u in units]
     defs: list[str] = []
     out: list[list[str]] = []
+    shared = 0  # the functions made so far: the next one's number
     k = 0
     while k < len(units):
         first = read[k]
@@ -150,8 +151,8 @@ def share(
             k += 1
             continue
         run = [u for u in read[k:end] if u is not None]
-        n = sum(1 for d in defs if d.startswith("typedef struct"))
-        more, loop = _shared(p, n, run, structs, head)
+        more, loop = _shared(p, shared, run, structs, head)
+        shared += 1
         defs += more
         out.append(loop)
         k = end
