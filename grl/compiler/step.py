@@ -5,7 +5,8 @@ from, and the map from each line of its functions to the node it computes."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from .assembly import Assembly
 from .layout import StateSlot
@@ -27,6 +28,9 @@ class StepFunction:
         assembly: Assembly | None = None,
     ) -> None:
         self.fn = fn
+        # the entry of the Runtime's own cycles where a back end has a cheaper one than
+        # `fn` (the C back end's, grl/backends/c/native.py: NativeStep.own), else None
+        self.own: Callable[..., Any] | None = None
         self.source = source
         self.filename = filename
         self.slots = slots

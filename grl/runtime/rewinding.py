@@ -29,6 +29,7 @@ class Rewinding:
     _step: StepFunction
     _state_vec: list[Any]
     _input_vec: list[Any]
+    _inputs_changed: list[bool]
     _input_nodes: list[Node]
     _inputs: dict[str, object]
     _values: tuple[Any, ...] | None
@@ -75,6 +76,7 @@ class Rewinding:
             for i, node in enumerate(self._input_nodes):
                 v = recorded.get(node.label, self._input_vec[i])
                 self._input_vec[i] = self._inputs[node.label] = v
+            self._inputs_changed[0] = True
             self.cycle = target
             if self._sim_time_at(target) != frame.time:  # the next cycle runs at its time
                 self._time_base = (frame.time, target)

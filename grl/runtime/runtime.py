@@ -68,10 +68,12 @@ class Runtime(Rewinding):
             raise ValueError(f'backend must be "python" or "c", not {backend!r}')
         self.backend = backend  # "c": each step function runs compiled (docs/c-backend.md)
         self._native: Any = None  # the C back end (grl/backends/c/native.py's Backend)
+        # set whenever _input_vec changes: the C back end loads its inputs struct then only
+        self._inputs_changed = [True]
         if backend == "c":  # a GrlError here without a C compiler
             from grl.backends.c.native import Backend
 
-            self._native = Backend()
+            self._native = Backend(self._inputs_changed)
         # held by every cycle, by the install at the end of a transaction and by host
         # start/stop, so a host thread stepping the program (the REPL's control loop)
         # never sees half a redefinition; a transaction's evaluation runs without it
@@ -212,9 +214,11 @@ class Runtime(Rewinding):
         for i, node in enumerate(self._input_nodes):
             self._input_at.setdefault(node.label, i)
         self._input_vec = [self._inputs.get(n.label, n.value) for n in self._input_nodes]
+        self._inputs_changed[0] = True
         if old is not None:  # its source is no longer anybody's to show
             linecache.cache.pop(old.filename, None)
         self._step = step
+        self._cycle_fn = step.own or step.fn  # what _run_cycle calls
         if change is not None:  # the same definitions, some of them moved
             self._definitions = redescribed(
                 self.table, step, self._definitions, self._definition_at
@@ -316,6 +320,7 @@ class Runtime(Rewinding):
         v = check_input(name, value, self._input_nodes[i].value)
         self._inputs[name] = v
         self._input_vec[i] = v
+        self._inputs_changed[0] = True
 
     def on_input(self, name: str, source: Callable[[], object]) -> None:
         """Call `source()` before every cycle for the input's value (a sensor driver).
@@ -435,18 +440,21 @@ class Runtime(Rewinding):
         # cost of every tick (issue 28), hence the cheap checks first and the lock taken
         # with acquire/release (cheaper than `with`). The cycle itself reads
         # `_one_cycle` each time: a callback may switch to real time in between.
+        if type(n) is int and n == 1 and dt is None:  # the common call, without a loop
+            lock = self.lock
+            lock.acquire()
+            try:
+                t0, c0 = self._time_base  # _sim_time_at(self.cycle), inlined
+                c, d = self.cycle, self.dt
+                self._one_cycle(t0 + (c - c0) * d if c0 else c * d, d)
+            finally:
+                lock.release()
+            return
         if type(n) is not int or n < 0:
             n = count("step", n)
         if dt is not None:
             dt = positive("step: dt", dt)
         lock = self.lock
-        if n == 1 and dt is None:  # the common call, without a loop
-            lock.acquire()
-            try:
-                self._one_cycle(self._sim_time_at(self.cycle), self.dt)
-            finally:
-                lock.release()
-            return
         for _ in range(n):
             lock.acquire()
             try:
@@ -480,7 +488,7 @@ class Runtime(Rewinding):
                 self.generation,
             )
         try:
-            values, nxt = step.fn(self._input_vec, self._state_vec, t, dt, self.cycle)
+            values, nxt = self._cycle_fn(self._input_vec, self._state_vec, t, dt, self.cycle)
         except Exception as e:  # any failure of a cycle is reported
             err = cycle_error(step, e, self.cycle)
             log_raised(err)
@@ -491,7 +499,7 @@ class Runtime(Rewinding):
             self._check_finite(step, values)
         # commit: the whole cycle at once, before the host sees it (a callback that
         # raises cannot leave the state committed but the cycle counted as not run)
-        if log.isEnabledFor(logging.DEBUG):
+        if step.network.machines and log.isEnabledFor(logging.DEBUG):
             self._log_starts_and_stops(nxt)
         self._state_vec = nxt
         self._values = values

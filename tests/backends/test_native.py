@@ -211,6 +211,26 @@ def test_the_history_of_a_native_program_replays_its_cycles():
     assert c.value("last-speed") == py.value("last-speed") == -1.0
 
 
+def test_the_inputs_a_rewind_puts_back_reach_the_next_native_cycle():
+    # the Runtime's own native cycles load the inputs struct only when an input changed:
+    # a rewind changes them without set_input
+    py, c = both(COUNTER)
+    for rt in (py, c):
+        rt.keep_history(10.0)
+        for k in range(30):
+            rt.set_input("speed", float(k))
+            rt.step()
+        rt.rewind(20)  # to cycle 10, whose speed was 10.0 (29.0 until now)
+        rt.step(2)
+    assert c.value("last-speed") == py.value("last-speed") == 10.0
+    assert c.value("dist") == py.value("dist")
+    for rt in (py, c):
+        rt.set_input("speed", 2.5)
+        rt.step(2)
+    assert c.value("last-speed") == py.value("last-speed") == 2.5
+    assert c.value("dist") == py.value("dist")
+
+
 def test_a_refused_program_falls_back_to_python_and_says_so_once(caplog):
     caplog.set_level(logging.INFO, logger="grl")
     c = Runtime(dt=0.05, backend="c")

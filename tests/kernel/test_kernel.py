@@ -167,8 +167,9 @@ def test_an_interrupt_stops_a_long_evaluation_and_the_kernel_and_loop_go_on(grl_
     assert reply["parent_header"]["msg_id"] == msg_id
     assert reply["content"]["status"] == "error"
     assert "interrupted" in reply["content"]["evalue"]
-    _, out = run(kc, "(+ 1 2)")
-    assert result(out) == "3"
+    after, out = run(kc, "(+ 1 2)")
+    assert after["status"] == "ok", after
+    assert result(out) == "3", out
     assert "never" not in text(run(kc, ",signals never")[1])  # rolled back
     deadline = time.monotonic() + TIMEOUT
     while _cycle(kc) <= before and time.monotonic() < deadline:

@@ -177,12 +177,6 @@ class NativeStep:
         self.python = step.fn  # the Python step function it stands in for
         self.network = step.network
         self._step = lib.grl_native_step
-        self._inputs = ffi.new(f"{PREFIX}_inputs *")
-        getattr(lib, f"{PREFIX}_default_inputs")(self._inputs)
-        self._scratch = ffi.new(f"{PREFIX}_state *")  # a state loaded from a sequence
-        getattr(lib, f"{PREFIX}_init")(self._scratch)
-        self._load_inputs = _input_loader(ffi, program.inputs, self._inputs)
-        self._last_inputs: list[object] = [None] * len(program.inputs)
         self.get_slot = [_getter(ffi, f.name, f.ctype, f.none_is_nan) for f in program.state]
         self.set_slot = [_setter(ffi, f) for f in program.state]
         found: dict[int, tuple[str, CType]] = {}
@@ -196,17 +190,11 @@ class NativeStep:
 
     def function(self) -> Callable[..., tuple[Values, State]]:
         """The step function itself: `fn(inputs, state, t, dt, cycle) -> (values,
-        next_state)`, a plain function (what it reads are its closure's cells: a call
-        costs what the Python step function's call costs, plus the C)."""
-        me, ffi, c_step, inputs_buf = self, self.ffi, self._step, self._inputs
-        load_inputs, last = self._load_inputs, self._last_inputs
-        states: list[State | None] = [None, None]  # the views returned by the last two calls
-        pool: list[Values | None] = [None, None]
-        get_slot, get_value, load_state = self.get_slot, self.get_value, self._load_state
-        refs = _refs
-        state_t, outputs_t = ffi.typeof(f"{PREFIX}_state *"), ffi.typeof(f"{PREFIX}_outputs *")
-        new = ffi.new
-        lock = threading.Lock()  # one inputs struct and one scratch state: one call at a time
+        next_state)`, for any caller and thread: one call at a time (a lock: the call's
+        structs are the function's), its inputs loaded at every call."""
+        changed = [True]
+        cycle_of = self.own(changed)
+        lock = threading.Lock()
         acquire, release = lock.acquire, lock.release
 
         def native(
@@ -214,41 +202,67 @@ class NativeStep:
         ) -> tuple[Values, State]:
             acquire()
             try:
+                changed[0] = True
+                return cycle_of(inputs, state, t, dt, cycle)
+            finally:
+                release()
+
+        native.native = self  # type: ignore[attr-defined]
+        return native
+
+    def own(self, changed: list[bool]) -> Callable[..., tuple[Values, State]]:
+        """The entry of one caller that serializes its own calls (a Runtime's cycles,
+        under its lock), with the protocol of `function()` and structs of its own: no
+        lock, and the inputs loaded only when `changed[0]` is true (the caller sets it
+        when its input sequence changed; the call clears it). A Runtime's tick costs the
+        C, not the glue (issue 29's 1,000-signal figure)."""
+        me, ffi, c_step = self, self.ffi, self._step
+        inputs_buf = ffi.new(f"{PREFIX}_inputs *")
+        getattr(self.lib, f"{PREFIX}_default_inputs")(inputs_buf)
+        load_inputs = _input_loader(ffi, self.program.inputs, inputs_buf)
+        last: list[object] = [None] * len(self.program.inputs)  # the vectors loaded last
+        scratch = ffi.new(f"{PREFIX}_state *")  # a state loaded from a sequence
+        getattr(self.lib, f"{PREFIX}_init")(scratch)
+        # the (values, next state) pairs returned by the last two calls
+        ring: list[tuple[Values, State] | None] = [None, None]
+        get_slot, get_value, load_state = self.get_slot, self.get_value, self._load_state
+        refs = _refs
+        state_t, outputs_t = ffi.typeof(f"{PREFIX}_state *"), ffi.typeof(f"{PREFIX}_outputs *")
+        new = ffi.new
+
+        def native(
+            inputs: Sequence[Any], state: Sequence[Any], t: float, dt: float, cycle: int
+        ) -> tuple[Values, State]:
+            if changed[0]:
+                changed[0] = False  # before loading: a change made meanwhile is seen next time
                 try:
                     load_inputs(inputs, last)
                 except (TypeError, ValueError, OverflowError, struct.error) as e:
+                    changed[0] = True
                     last[:] = [None] * len(last)
                     raise _input_error(me.program.inputs, inputs, e) from None
-                if type(state) is State and state.owner is me:
-                    src = state.buf
-                else:
-                    src = load_state(state)
-                # the structs of the views returned the call before last, if nobody
-                # holds them now: the list and this local (3 with getrefcount's argument)
-                nx = states[0]
-                if nx is None or refs(nx) != 3:
-                    nx = State(new(state_t), get_slot, me)
-                values = pool[0]
-                if values is None or refs(values) != 3:
-                    values = Values(new(outputs_t), get_value)
-                err = c_step(src, nx.buf, inputs_buf, values.buf, t, dt, cycle)
-                if err:
-                    raise me.failure(err, (inputs, list(state), t, dt, cycle))
-                states[0] = states[1]
-                states[1] = nx
-                pool[0] = pool[1]
-                pool[1] = values
-                return values, nx
-            finally:
-                release()
+            if type(state) is State and state.owner is me:
+                src = state.buf
+            else:
+                src = load_state(state, scratch)
+            # the structs of the views returned the call before last, if nobody holds
+            # them now: only the pair (2 with getrefcount's argument); else new ones
+            pair = ring[0]
+            if pair is None or refs(pair[0]) != 2 or refs(pair[1]) != 2:
+                pair = (Values(new(outputs_t), get_value), State(new(state_t), get_slot, me))
+            err = c_step(src, pair[1].buf, inputs_buf, pair[0].buf, t, dt, cycle)
+            if err:
+                raise me.failure(err, (inputs, list(state), t, dt, cycle))
+            ring[0] = ring[1]
+            ring[1] = pair
+            return pair
 
         native.native = me  # type: ignore[attr-defined]
         return native
 
-    def _load_state(self, state: Sequence[Any]) -> Any:
+    def _load_state(self, state: Sequence[Any], buf: Any) -> Any:
         if len(state) != len(self.set_slot):
             raise GrlError(f"a state of {len(state)} slots for a program of {len(self.set_slot)}")
-        buf = self._scratch
         for setter, v in zip(self.set_slot, state):
             setter(buf, v)
         return buf
@@ -414,8 +428,9 @@ class Backend:
     WARNING) when the program falls back, not again at each redefinition while it
     stays refused. Made without a C compiler, a GrlError."""
 
-    def __init__(self) -> None:
+    def __init__(self, inputs_changed: list[bool]) -> None:
         check_compiler()
+        self.inputs_changed = inputs_changed  # the Runtime's: set when its inputs change
         self.refused: str | None = None  # why the running program runs on Python
         self._tried: StepFunction | None = None  # the last step function installed
 
@@ -434,11 +449,12 @@ class Backend:
         except Exception as e:  # a bug in the C back end: the program still runs
             self._fall_back(f"{type(e).__name__}: {e} (a bug in grl's C back end)")
             return
-        fn = NativeStep(step, program, load(program)).function()
+        native = NativeStep(step, program, load(program))
         if self.refused is not None:
             log.info("the C back end compiles the program again: it runs native")
             self.refused = None
-        step.fn = fn
+        step.fn = native.function()
+        step.own = native.own(self.inputs_changed)
 
     def _fall_back(self, why: str) -> None:
         if self.refused is None:
