@@ -86,7 +86,11 @@ def run(kc, code: str, timeout: float = TIMEOUT) -> tuple[dict, list[dict]]:
         if msg["msg_type"] in ("stream", "execute_result", "display_data", "error"):
             out.append(msg)
 
-    reply = kc.execute_interactive(code, timeout=timeout, output_hook=keep)
+    # stop_on_error=False: the tests send a cell only after the last one's reply, so
+    # there is never a queue to abort; with True, ipykernel 7 aborts a cell that reaches
+    # it between an error's reply and its "stop aborting" message (a race of its shell
+    # thread: a cell sent at once after an interrupted one came back "aborted")
+    reply = kc.execute_interactive(code, timeout=timeout, output_hook=keep, stop_on_error=False)
     return reply["content"], out
 
 

@@ -159,7 +159,7 @@ def test_an_interrupt_stops_a_long_evaluation_and_the_kernel_and_loop_go_on(grl_
     km, _ = grl_kernel
     run(kc, ",run")
     before = _cycle(kc)
-    msg_id = kc.execute("(define-signal never 1)\n(let loop () (loop))")
+    msg_id = kc.execute("(define-signal never 1)\n(let loop () (loop))", stop_on_error=False)
     _busy(kc, msg_id)
     time.sleep(0.3)  # into the loop; an interrupt before it would end the cell as well
     km.interrupt_kernel()

@@ -39,7 +39,7 @@ def test_an_interrupt_leaves_the_recording_going(jupyter_home, tmp_path, end):
         assert "driven by base" in text(out), text(out)
         reply, out = run(kc, f",record {path}\n,run")
         assert reply["status"] == "ok" and f"recording to {path}" in text(out), text(out)
-        msg_id = kc.execute("(let loop () (loop))")
+        msg_id = kc.execute("(let loop () (loop))", stop_on_error=False)
         time.sleep(1.0)
         km.interrupt_kernel()  # to the kernel's process group
         reply = kc.get_shell_msg(timeout=TIMEOUT)
