@@ -159,6 +159,18 @@ def check_input(name: str, value: Any, default: Any) -> object:
         if value != value:  # the common case first: a reading for a number
             raise InputError(f"input {name}: NaN is not a reading (±inf is)")
         return value
+    if kind is np.ndarray and type(default) is np.ndarray and value.shape == default.shape:
+        # a vector reading: tested before the rarer scalar kinds
+        own = None  # the host may reuse its array: the program keeps its own copy
+        dtype, want = value.dtype, default.dtype
+        if dtype is want or dtype == want:  # a sensor's vector, the common case
+            own = value.copy()
+        elif _widens(dtype, want):  # float32 readings into a float64 input
+            own = value.astype(want)  # what the general path makes of it too
+        if own is not None:
+            if own.dtype.kind == "f" and _holds_nan(own):
+                raise _nan_error(name, own)
+            return own
     if kind in _FLOAT_SCALARS and type(default) in (float, int):
         # a numpy scalar, as a host reads it out of an array (a pose from a state
         # vector): the Python float the general path's .item() makes of it
@@ -170,17 +182,6 @@ def check_input(name: str, value: Any, default: Any) -> object:
         return value
     if kind is np.bool_ and type(default) is bool:
         return bool(value)
-    if kind is np.ndarray and type(default) is np.ndarray and value.shape == default.shape:
-        own = None  # the host may reuse its array: the program keeps its own copy
-        dtype, want = value.dtype, default.dtype
-        if dtype is want or dtype == want:  # a sensor's vector, the common case
-            own = value.copy()
-        elif _widens(dtype, want):  # float32 readings into a float64 input
-            own = value.astype(want)  # what the general path makes of it too
-        if own is not None:
-            if own.dtype.kind == "f" and _holds_nan(own):
-                raise _nan_error(name, own)
-            return own
     if (
         (kind is list or kind is tuple)
         and type(default) is np.ndarray
