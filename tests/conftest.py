@@ -46,10 +46,26 @@ from cli_in_process import CLIResult, run_grl_in_process  # noqa: E402
 # GRL_TEST_BACKEND=c: every Runtime a test makes without naming its back end runs on the C
 # back end, to find where the two differ (docs/c-backend.md, "The test suite on C"). A check
 # by hand: CI runs the tests as they are, tests/backends comparing the two back ends.
-if os.environ.get("GRL_TEST_BACKEND") == "c":
+ON_C = os.environ.get("GRL_TEST_BACKEND") == "c"
+if ON_C:
     from grl.runtime.runtime import Runtime
 
     Runtime.__init__.__defaults__ = (0.01, "c")
+
+
+def c_differences() -> dict[str, str]:
+    """tests/c_differences.txt: each test that fails on the C back end by a documented
+    difference, and why (GRL_TEST_BACKEND=c marks it a strict xfail)."""
+    known: dict[str, str] = {}
+    reason = ""
+    with open(os.path.join(os.path.dirname(__file__), "c_differences.txt")) as f:
+        for line in f.read().splitlines():
+            if line.startswith("reason: "):
+                reason = line[len("reason: ") :]
+            elif line and not line.startswith("#"):
+                known[line] = reason
+    return known
+
 
 # The modules written before the `slow` marker whose tests start `python -m grl` or a kernel,
 # open sockets, drive a pseudo-terminal or run wall-clock loops: the whole module is slow. A
@@ -70,10 +86,14 @@ SLOW_MODULES = frozenset(
 
 def pytest_collection_modifyitems(config, items):
     slow = pytest.mark.slow
+    known = c_differences() if ON_C else {}
     for item in items:
         path = os.path.relpath(str(item.path), ROOT).replace(os.sep, "/")
         if path in SLOW_MODULES or "repl" in getattr(item, "fixturenames", ()):
             item.add_marker(slow)
+        why = known.get(item.nodeid)
+        if why is not None:
+            item.add_marker(pytest.mark.xfail(reason=f"on C: {why}", strict=True))
 
 
 def pytest_addoption(parser):
