@@ -231,6 +231,31 @@ def test_the_inputs_a_rewind_puts_back_reach_the_next_native_cycle():
     assert c.value("dist") == py.value("dist")
 
 
+def test_inputs_a_host_thread_sets_while_the_loop_runs_reach_the_native_cycle():
+    # set_input does not take the Runtime's lock: the flag it raises is cleared before
+    # the inputs are loaded, so a change made meanwhile is loaded at the next cycle
+    c = Runtime(dt=0.05, backend="c")
+    c.eval(COUNTER, "prog.grl")
+    assert native(c)
+    stop = threading.Event()
+    seen: list[float] = []
+
+    def loop() -> None:
+        while not stop.is_set():
+            c.step()
+            seen.append(c.value("last-speed"))
+
+    stepping = threading.Thread(target=loop)
+    stepping.start()
+    for k in range(3000):
+        c.set_input("speed", float(k))
+    stop.set()
+    stepping.join()
+    c.step(2)
+    assert c.value("last-speed") == 2999.0
+    assert seen == sorted(seen)  # each cycle read one of the values set, in their order
+
+
 def test_a_refused_program_falls_back_to_python_and_says_so_once(caplog):
     caplog.set_level(logging.INFO, logger="grl")
     c = Runtime(dt=0.05, backend="c")
