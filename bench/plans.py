@@ -391,10 +391,14 @@ def hand_run(hw, st0, warm: int = WARM):
     return make
 
 
-def step_run(rt: Runtime):
-    """`rt.step()`, continuing from where the runtime is."""
+def step_run(rt: Runtime, st0: list, warm: int = WARM):
+    """`rt.step()` from the state and cycle generated_run's runs start from: the runtime
+    is put back there before each run (continuing from where it was, it timed later
+    cycles, whose plans are in other states, than the step function's runs do)."""
 
     def make():
+        rt._state_vec = list(st0)
+        rt.cycle = warm
         return rt.step
 
     return make
@@ -534,7 +538,7 @@ def main() -> None:
             (Path(args.save) / f"workload{w}.state").write_bytes(pickle.dumps(s))
     runs = {
         "1 (a) generated": generated_run(sf.fn, [], st),
-        "1 (a) rt.step()": step_run(rt),
+        "1 (a) rt.step()": step_run(rt, st),
         "1 (b) hand-written": hand_run(hw, hst),
         "1 (c) lean": hand_run(lean, lst),
         "2 (a) generated": generated_run(sf2.fn, [], st2),
